@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(Atoll VERSION 0.1.0 LANGUAGES C CXX)
+
+option(ATOLL_BUILD_TESTS "Build the test suite" ON)
+option(ATOLL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(ATOLL_STATIC_PLUGINS "Link every plugin into the host instead of loading libraries" OFF)
+option(ATOLL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# The build tree mirrors the install layout (bin/, lib/atoll/plugins/, share/atoll/shaders/),
+# so the host finds plugins and shaders relative to its own executable in both.
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(ATOLL_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/atoll/plugins)
+set(ATOLL_SHADER_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/atoll/shaders)
+set(ATOLL_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/${ATOLL_PLUGIN_INSTALL_DIR})
+
+add_compile_options(-Wall -Wextra)
+if(ATOLL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(Threads REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+include(cmake/Glad.cmake)
+include(sdk/cmake/AtollPluginTargets.cmake)
+
+add_subdirectory(sdk)
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+
+# The shared GLSL library, linked (not copied) so edits are live for hot reload.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/atoll)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/shaders ${CMAKE_BINARY_DIR}/${ATOLL_SHADER_INSTALL_DIR} SYMBOLIC)
+install(DIRECTORY shaders/ DESTINATION ${ATOLL_SHADER_INSTALL_DIR})
+
+if(ATOLL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,83 @@
+#include "gl/shader_program.hpp"
+
+#include "shader/shader_source.hpp"
+
+#include <glad/gl.h>
+
+namespace atl::gl {
+namespace {
+GLenum gl_stage(atoll_shader_stage s) {
+    switch (s) {
+    case ATOLL_STAGE_VERTEX: return GL_VERTEX_SHADER;
+    case ATOLL_STAGE_FRAGMENT: return GL_FRAGMENT_SHADER;
+    case ATOLL_STAGE_GEOMETRY: return GL_GEOMETRY_SHADER;
+    case ATOLL_STAGE_TESS_CONTROL: return GL_TESS_CONTROL_SHADER;
+    case ATOLL_STAGE_TESS_EVALUATION: return GL_TESS_EVALUATION_SHADER;
+    case ATOLL_STAGE_COMPUTE: return GL_COMPUTE_SHADER;
+    default: return GL_NONE;
+    }
+}
+
+std::string info_log(GLuint object, bool program) {
+    GLint length = 0;
+    program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length)
+            : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+    std::string text(static_cast<size_t>(std::max(length, 0)), '\0');
+    if (length > 0)
+        program ? glGetProgramInfoLog(object, length, nullptr, text.data())
+                : glGetShaderInfoLog(object, length, nullptr, text.data());
+    while (!text.empty() && (text.back() == '\0' || text.back() == '\n')) text.pop_back();
+    return text;
+}
+} // namespace
+
+uint32_t build_program(const std::vector<StageSource> &stages,
+                       const std::vector<std::filesystem::path> &include_dirs, std::string &log) {
+    log.clear();
+    std::vector<GLuint> shaders;
+    bool ok = !stages.empty();
+    if (!ok) log = "a program needs at least one shader stage";
+    for (const auto &stage : stages) {
+        shader::ExpandedSource source;
+        try {
+            source = shader::expand(stage.file, include_dirs, stage.defines);
+        } catch (const shader::ShaderSourceError &e) {
+            log += std::string(e.what()) + "\n";
+            ok = false;
+            continue;
+        }
+        const GLuint s = glCreateShader(gl_stage(stage.stage));
+        const char *text = source.text.c_str();
+        glShaderSource(s, 1, &text, nullptr);
+        glCompileShader(s);
+        GLint compiled = GL_FALSE;
+        glGetShaderiv(s, GL_COMPILE_STATUS, &compiled);
+        const std::string stage_log = info_log(s, false);
+        if (!stage_log.empty()) log += shader::map_log(stage_log, source) + "\n";
+        if (!compiled) {
+            log += stage.file.string() + ": compilation failed\n";
+            ok = false;
+        }
+        shaders.push_back(s);
+    }
+    GLuint program = 0;
+    if (ok) {
+        program = glCreateProgram();
+        for (GLuint s : shaders) glAttachShader(program, s);
+        glLinkProgram(program);
+        GLint linked = GL_FALSE;
+        glGetProgramiv(program, GL_LINK_STATUS, &linked);
+        const std::string link_log = info_log(program, true);
+        if (!link_log.empty()) log += "link: " + link_log + "\n";
+        for (GLuint s : shaders) glDetachShader(program, s);
+        if (!linked) {
+            glDeleteProgram(program);
+            program = 0;
+        }
+    }
+    for (GLuint s : shaders) glDeleteShader(s);
+    while (!log.empty() && log.back() == '\n') log.pop_back();
+    return program;
+}
+
+} // namespace atl::gl

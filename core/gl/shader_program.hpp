@@ -1,0 +1,24 @@
+// Compiling and linking GLSL from files, with #include expanded and errors mapped back to the
+// file and line they came from.
+#pragma once
+
+#include "atoll/plugin.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace atl::gl {
+
+struct StageSource {
+    atoll_shader_stage stage;
+    std::filesystem::path file;
+    std::string defines;
+};
+
+// Returns the program, or 0 with `log` holding "file:line:col: error ..." lines (and the link
+// log). Shader objects are deleted before returning.
+uint32_t build_program(const std::vector<StageSource> &stages,
+                       const std::vector<std::filesystem::path> &include_dirs, std::string &log);
+
+} // namespace atl::gl

@@ -1,0 +1,98 @@
+// Frame graph compilation: ordering, culling and resource lifetimes, independent of GL.
+#pragma once
+
+#include "atoll/plugin.h"
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace atl::graph {
+
+// Cycles, missing producers, two writers of one resource, unknown names.
+class GraphError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ResourceInfo {
+    std::string name;
+    atoll_format format = ATOLL_FORMAT_RGBA16F;
+    uint32_t width = 0, height = 0; // 0: output size times scale
+    float scale = 1.0f;
+    bool persistent = false;
+};
+
+struct PassInfo {
+    std::string name;
+    std::string owner; // plugin id, for messages
+    std::vector<std::string> reads;
+    std::vector<std::string> writes; // a name also in reads is a modification
+    bool side_effect = false;
+    int32_t order = 0; // among modifiers of one resource: lower first; ties by registration
+};
+
+struct CompiledPass {
+    size_t pass = 0;                         // index into the PassInfo list
+    std::vector<std::string> first_use;      // transient resources to acquire before it runs
+    std::vector<std::string> last_use;       // transient resources to release after it runs
+};
+
+struct CompiledGraph {
+    std::vector<CompiledPass> order;  // live passes in execution order
+    std::vector<size_t> culled;       // indices of passes that will not run
+    std::vector<std::string> live_resources;
+    std::string to_dot(const std::vector<PassInfo> &passes) const;
+};
+
+// Resource versions: a pass that reads and writes R modifies it; the modifiers of R run after
+// R's one pure writer, sorted by `order`; read-only users of R see its last version.
+// A pass is live when it has a side effect or writes something a live pass reads or `outputs`
+// names (Filament-style reference-count culling). Throws GraphError naming the passes and
+// resources involved.
+CompiledGraph compile(const std::vector<PassInfo> &passes,
+                      const std::vector<ResourceInfo> &resources,
+                      const std::vector<std::string> &outputs);
+
+// Key of a poolable texture.
+struct TextureKey {
+    atoll_format format;
+    uint32_t width, height;
+    bool operator==(const TextureKey &) const = default;
+};
+
+class TextureAllocator {
+public:
+    virtual ~TextureAllocator() = default;
+    virtual uint32_t create(const TextureKey &key) = 0;
+    virtual void destroy(uint32_t texture) = 0;
+};
+
+// Transient textures: released ones are reused by later acquires of the same key.
+class TexturePool {
+public:
+    explicit TexturePool(TextureAllocator &allocator) : allocator_(allocator) {}
+    ~TexturePool();
+    TexturePool(const TexturePool &) = delete;
+    TexturePool &operator=(const TexturePool &) = delete;
+
+    uint32_t acquire(const TextureKey &key);
+    void release(uint32_t texture);
+    void clear(); // destroys every free texture
+    size_t allocated() const { return entries_.size(); }
+    uint64_t allocated_bytes() const; // of every texture the pool owns, in use or free
+
+private:
+    struct Entry {
+        TextureKey key;
+        uint32_t texture;
+        bool in_use;
+    };
+    TextureAllocator &allocator_;
+    std::vector<Entry> entries_;
+};
+
+uint64_t bytes_per_texel(atoll_format format);
+
+} // namespace atl::graph

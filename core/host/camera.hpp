@@ -1,0 +1,13 @@
+#pragma once
+
+#include "atoll/plugin.h"
+#include "scene/scene_file.hpp"
+
+namespace atl::host {
+
+// View and projection (GL clip space, depth -1..1) from the scene's look-at camera. A camera
+// whose target equals its position, or whose up is parallel to the view, still gets a finite
+// basis.
+atoll_camera make_camera(const scene::Camera &camera, uint32_t width, uint32_t height);
+
+} // namespace atl::host

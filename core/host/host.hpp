@@ -1,0 +1,91 @@
+// The host: loads the plugins a scene names, owns their parameters, resources, passes and
+// drawables, compiles the frame graph and executes it on the current GL context.
+#pragma once
+
+#include "graph/frame_graph.hpp"
+#include "image/image.hpp"
+#include "params/parameter.hpp"
+#include "plugin/plugin_library.hpp"
+#include "scene/scene_file.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace atl::host {
+
+struct HostOptions {
+    plugin::SearchOptions search;
+    plugin::AbiRange abi;
+    std::vector<std::filesystem::path> shader_dirs; // shared GLSL library; empty = install dir
+    bool timer_queries = true;                      // per-pass GPU time
+};
+
+struct PassTiming {
+    std::string name;
+    std::string plugin;
+    double gpu_ms = 0; // from GL_TIME_ELAPSED; 0 when timer queries are off
+    double cpu_ms = 0; // wall time of the execute call
+    bool skipped = false; // persistent output unchanged
+};
+
+struct FrameStats {
+    std::vector<PassTiming> passes; // live passes, in execution order
+    std::vector<std::string> culled;
+    double cpu_ms = 0;              // whole frame on the CPU, graph compile included
+    uint64_t transient_bytes = 0;   // textures owned by the pool
+};
+
+struct RenderSettings {
+    uint32_t width = 1280, height = 720;
+    std::string output = "scene.color";
+    scene::Camera camera;
+};
+
+class Host {
+public:
+    explicit Host(HostOptions options = {});
+    ~Host(); // unloads every plugin in reverse load order; needs the GL context still current
+    Host(const Host &) = delete;
+    Host &operator=(const Host &) = delete;
+
+    // Loads the named plugins (ids or short names) and their dependencies, dependencies first.
+    // Plugins already loaded are kept. Throws plugin::LoadError.
+    void load_plugins(const std::vector<std::string> &names);
+    // Loads one library by path, bypassing the search folders (test hosts, check tools).
+    const plugin::PluginDescription &load_file(const std::filesystem::path &file);
+    void unload(const std::string &id); // releases every GL object the plugin left behind
+    std::vector<const plugin::PluginDescription *> plugins() const;
+    bool is_loaded(const std::string &id) const;
+
+    // Loads the scene's plugins and applies its settings and parameters; throws SceneError
+    // with the file position of the offending value.
+    void apply_scene(const scene::Scene &scene);
+    // "plugin.param=value"; throws params::ParamError naming what exists.
+    void apply_assignment(const std::string &assignment);
+    void set_parameter(const std::string &plugin, const std::string &param, const atoll_value &value);
+    atoll_value parameter(const std::string &plugin, const std::string &param) const;
+    std::vector<const params::ParamDecl *> parameters(const std::string &plugin) const;
+    void set_enabled(const std::string &plugin, bool enabled);
+    bool enabled(const std::string &plugin) const;
+
+    RenderSettings &settings() { return settings_; }
+    const RenderSettings &settings() const { return settings_; }
+
+    // Compiles the graph if anything changed, runs the live passes. Throws graph::GraphError
+    // or std::runtime_error naming the pass that failed.
+    FrameStats render_frame(double time, uint64_t frame);
+    // The resource's contents after the last frame, rows top to bottom; depth goes to RGB.
+    image::Image read_resource(const std::string &resource) const;
+    const graph::CompiledGraph &compiled_graph() const;
+    const std::vector<graph::PassInfo> &pass_infos() const;
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+    RenderSettings settings_;
+};
+
+} // namespace atl::host

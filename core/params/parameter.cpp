@@ -1,0 +1,397 @@
+// Typed parameters: copying plugin declarations across the ABI and validating values.
+#include "params/parameter.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <optional>
+#include <type_traits>
+
+namespace atl::params {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr std::size_t kMaxNameLength = 64;
+// A plugin must fill at least these: struct_size, name, type, default_value.
+constexpr std::size_t kRequiredSize =
+    offsetof(atoll_param_desc, default_value) + sizeof(atoll_value);
+// int64_t's range as doubles: [-2^63, 2^63).
+constexpr double kInt64Low = -9223372036854775808.0, kInt64High = 9223372036854775808.0;
+
+template <typename T> std::string format(T value) {
+    char buffer[64];
+    return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+}
+
+// The double whose shortest form is the float's, so 0.1f is written as 0.1, not 0.100000001.
+double widen(float value) {
+    const std::string text = format(value);
+    double out = value;
+    std::from_chars(text.data(), text.data() + text.size(), out);
+    return out;
+}
+
+std::string shown(const Json &value) {
+    if (value.is_number_float() && !std::isfinite(value.get<double>()))
+        return format(value.get<double>()); // dump() would write null
+    std::string text = value.dump(-1, ' ', true);
+    return text.size() > 40 ? text.substr(0, 37) + "..." : text;
+}
+
+std::string quote(std::string_view text) { return Json(std::string(text)).dump(-1, ' ', true); }
+
+[[noreturn]] void fail(const ParamDecl &decl, const std::string &message) {
+    throw ParamError(decl.full_name() + ": " + message);
+}
+
+std::string_view trim(std::string_view text) {
+    const auto first = text.find_first_not_of(" \t\r\n");
+    if (first == std::string_view::npos) return {};
+    return text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
+}
+
+std::string names_of(const ParamDecl &decl) {
+    std::string list;
+    for (const auto &name : decl.enum_names) list += (list.empty() ? "" : ", ") + name;
+    return list;
+}
+
+std::string range_of(const ParamDecl &decl) {
+    return "[" + format(decl.min) + ", " + format(decl.max) + "]";
+}
+
+bool is_vector(atoll_param_type type) {
+    return type == ATOLL_PARAM_VEC3 || type == ATOLL_PARAM_COLOR || type == ATOLL_PARAM_DIRECTION;
+}
+
+// What is wrong with a value of the declared type, or "" when it is acceptable.
+std::string problem(const ParamDecl &decl, const atoll_value &value) {
+    const bool ranged = decl.has_range();
+    switch (decl.type) {
+    case ATOLL_PARAM_FLOAT:
+        if (!std::isfinite(value.f)) return format(value.f) + " is not a finite number";
+        if (ranged && (value.f < decl.min || value.f > decl.max))
+            return format(value.f) + " is outside the range " + range_of(decl);
+        return {};
+    case ATOLL_PARAM_INT: {
+        const auto i = static_cast<double>(value.i);
+        if (ranged && (i < decl.min || i > decl.max))
+            return std::to_string(value.i) + " is outside the range " + range_of(decl);
+        return {};
+    }
+    case ATOLL_PARAM_BOOL:
+        if (value.i != 0 && value.i != 1)
+            return std::to_string(value.i) + " is not 0 (false) or 1 (true)";
+        return {};
+    case ATOLL_PARAM_ENUM:
+        if (value.i < 0 || value.i >= static_cast<int64_t>(decl.enum_names.size()))
+            return "index " + std::to_string(value.i) + " is outside 0.." +
+                   std::to_string(static_cast<int64_t>(decl.enum_names.size()) - 1) + " (" +
+                   names_of(decl) + ")";
+        return {};
+    case ATOLL_PARAM_VEC3:
+    case ATOLL_PARAM_COLOR:
+    case ATOLL_PARAM_DIRECTION:
+        for (int i = 0; i < 3; ++i) {
+            const char component = (decl.type == ATOLL_PARAM_COLOR ? "rgb" : "xyz")[i];
+            const std::string which =
+                std::string("component ") + component + " = " + format(value.v[i]);
+            if (!std::isfinite(value.v[i])) return which + " is not a finite number";
+            if (ranged && (value.v[i] < decl.min || value.v[i] > decl.max))
+                return which + " is outside the range " + range_of(decl);
+        }
+        return {};
+    default: return "unknown parameter type " + std::to_string(static_cast<uint32_t>(decl.type));
+    }
+}
+
+float to_float(const ParamDecl &decl, double value) {
+    if (!std::isfinite(value) || std::abs(value) > FLT_MAX)
+        fail(decl, format(value) + " is not a finite 32-bit number");
+    return static_cast<float>(value);
+}
+
+int64_t integral(const ParamDecl &decl, double value, const std::string &given) {
+    if (!std::isfinite(value) || value != std::trunc(value))
+        fail(decl, given + " is not an integer");
+    if (value < kInt64Low || value >= kInt64High)
+        fail(decl, given + " is outside the 64-bit integer range");
+    return static_cast<int64_t>(value);
+}
+
+int64_t json_integer(const ParamDecl &decl, const Json &value) {
+    if (value.is_number_unsigned() && value.get<uint64_t>() > uint64_t(INT64_MAX))
+        fail(decl, shown(value) + " is outside the 64-bit integer range");
+    if (value.is_number_integer()) return value.get<int64_t>();
+    if (value.is_number_float()) return integral(decl, value.get<double>(), shown(value));
+    fail(decl, "expected an integer, got " + shown(value));
+}
+
+// from_chars reads no '+' sign; people type one. The whole text must be the number.
+template <typename T> std::optional<T> parse_number(const ParamDecl &decl, std::string_view text) {
+    std::string_view digits = text;
+    if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+')
+        digits.remove_prefix(1);
+    T out{};
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), out);
+    if (error == std::errc::result_out_of_range)
+        fail(decl, quote(text) + " is outside the range of " +
+                       (std::is_integral_v<T> ? "a 64-bit integer" : "a double"));
+    if (error != std::errc() || end != digits.data() + digits.size()) return {};
+    return out;
+}
+
+std::optional<int64_t> parse_integer(const ParamDecl &decl, std::string_view text) {
+    if (const auto i = parse_number<int64_t>(decl, text)) return i;
+    if (const auto d = parse_number<double>(decl, text)) return integral(decl, *d, quote(text));
+    return {};
+}
+
+std::optional<int64_t> find_enum(const ParamDecl &decl, std::string_view name) {
+    const auto it = std::find(decl.enum_names.begin(), decl.enum_names.end(), name);
+    if (it == decl.enum_names.end()) return {};
+    return it - decl.enum_names.begin();
+}
+
+[[noreturn]] void not_an_enum(const ParamDecl &decl, const std::string &given) {
+    fail(decl, given + " is not one of: " + names_of(decl) + " (or an index 0.." +
+                   std::to_string(decl.enum_names.size() - 1) + ")");
+}
+
+bool valid_name(const std::string &name) {
+    if (name.empty() || name.size() > kMaxNameLength || name[0] < 'a' || name[0] > 'z')
+        return false;
+    return std::all_of(name.begin(), name.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+}
+
+} // namespace
+
+ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *desc) {
+    if (!desc) throw ParamError(plugin + ": parameter descriptor is NULL");
+    if (desc->struct_size < kRequiredSize)
+        throw ParamError(plugin + ": atoll_param_desc.struct_size is " +
+                         std::to_string(desc->struct_size) + ", smaller than the " +
+                         std::to_string(kRequiredSize) +
+                         " bytes of its required fields (struct_size, name, type, default_value)");
+    // ABI rule: a plugin built against an older header leaves the newer fields zero.
+    atoll_param_desc d;
+    std::memset(&d, 0, sizeof d);
+    std::memcpy(&d, desc, std::min<std::size_t>(desc->struct_size, sizeof d));
+
+    if (!d.name) throw ParamError(plugin + ": a parameter descriptor has a NULL name");
+    ParamDecl decl;
+    decl.plugin = plugin;
+    decl.name = d.name;
+    if (!valid_name(decl.name))
+        throw ParamError(plugin + ": parameter name " + quote(decl.name) +
+                         " is invalid; names are 1 to " + std::to_string(kMaxNameLength) +
+                         " characters of a-z, 0-9 and _, starting with a letter");
+    if (static_cast<uint32_t>(d.type) >= ATOLL_PARAM_TYPE_COUNT)
+        fail(decl, "unknown type " + std::to_string(static_cast<uint32_t>(d.type)) +
+                       " (this host knows 0.." + std::to_string(ATOLL_PARAM_TYPE_COUNT - 1) + ")");
+    decl.type = d.type;
+    decl.default_value = d.default_value;
+    decl.min = d.min;
+    decl.max = d.max;
+    decl.step = d.step;
+    decl.flags = d.flags;
+    decl.label = d.label && *d.label ? d.label : decl.name;
+    decl.description = d.description ? d.description : "";
+
+    if (!std::isfinite(d.min) || !std::isfinite(d.max))
+        fail(decl, "min and max must be finite, got " + range_of(decl));
+    if (!std::isfinite(d.step) || d.step < 0)
+        fail(decl, "step must be a finite number >= 0, got " + format(d.step));
+    if (decl.has_range() && decl.min > decl.max)
+        fail(decl, "min is greater than max in " + range_of(decl));
+    if ((decl.flags & ATOLL_PARAM_LOG_SCALE) && !(decl.min > 0))
+        fail(decl, "ATOLL_PARAM_LOG_SCALE needs min > 0, got min " + format(decl.min));
+    if (decl.type == ATOLL_PARAM_ENUM) {
+        for (const char *const *name = d.enum_names; name && *name; ++name) {
+            if (!**name) fail(decl, "enum_names contains an empty name");
+            if (std::find(decl.enum_names.begin(), decl.enum_names.end(), *name) !=
+                decl.enum_names.end())
+                fail(decl, "enum_names contains " + quote(*name) + " twice");
+            decl.enum_names.emplace_back(*name);
+        }
+        if (decl.enum_names.empty())
+            fail(decl, "an enum parameter needs at least one name in enum_names (a NULL-terminated "
+                       "array)");
+    }
+    if (const std::string p = problem(decl, decl.default_value); !p.empty())
+        fail(decl, "the declared default is invalid: " + p);
+
+    if (decl.flags & ATOLL_PARAM_QUALITY_KNOB) {
+        decl.reference_value = d.reference_value;
+        if (const std::string p = problem(decl, decl.reference_value); !p.empty())
+            fail(decl, "the declared reference_value is invalid: " + p);
+        if (d.sweep_count > 0 && !d.sweep_values)
+            fail(decl,
+                 "sweep_count is " + std::to_string(d.sweep_count) + " but sweep_values is NULL");
+        if (d.sweep_count > 0)
+            decl.sweep_values.assign(d.sweep_values, d.sweep_values + d.sweep_count);
+        for (const double v : decl.sweep_values)
+            if (!std::isfinite(v)) fail(decl, "sweep_values contains " + format(v));
+    }
+    return decl;
+}
+
+void check_range(const ParamDecl &decl, const atoll_value &value) {
+    if (const std::string p = problem(decl, value); !p.empty()) fail(decl, p);
+}
+
+atoll_value from_json(const ParamDecl &decl, const nlohmann::ordered_json &json) {
+    atoll_value value{};
+    switch (decl.type) {
+    case ATOLL_PARAM_FLOAT:
+        if (!json.is_number()) fail(decl, "expected a number, got " + shown(json));
+        value.f = json.get<double>();
+        break;
+    case ATOLL_PARAM_INT: value.i = json_integer(decl, json); break;
+    case ATOLL_PARAM_BOOL:
+        if (!json.is_boolean()) fail(decl, "expected true or false, got " + shown(json));
+        value.i = json.get<bool>() ? 1 : 0;
+        break;
+    case ATOLL_PARAM_ENUM:
+        if (json.is_string()) {
+            const auto i = find_enum(decl, json.get_ref<const std::string &>());
+            if (!i) not_an_enum(decl, shown(json));
+            value.i = *i;
+        } else if (json.is_number())
+            value.i = json_integer(decl, json);
+        else
+            fail(decl, "expected one of " + names_of(decl) + " (or its index), got " + shown(json));
+        break;
+    default:
+        if (!is_vector(decl.type)) fail(decl, problem(decl, value));
+        if (!json.is_array() || json.size() != 3 ||
+            !std::all_of(json.begin(), json.end(), [](const Json &c) { return c.is_number(); }))
+            fail(decl, "expected an array of 3 numbers [x, y, z], got " + shown(json));
+        for (int i = 0; i < 3; ++i) value.v[i] = to_float(decl, json[i].get<double>());
+    }
+    check_range(decl, value);
+    return value;
+}
+
+atoll_value from_string(const ParamDecl &decl, std::string_view text) {
+    const std::string_view t = trim(text);
+    atoll_value value{};
+    switch (decl.type) {
+    case ATOLL_PARAM_FLOAT: {
+        const auto d = parse_number<double>(decl, t);
+        if (!d) fail(decl, quote(text) + " is not a number");
+        value.f = *d;
+        break;
+    }
+    case ATOLL_PARAM_INT: {
+        const auto i = parse_integer(decl, t);
+        if (!i) fail(decl, quote(text) + " is not an integer");
+        value.i = *i;
+        break;
+    }
+    case ATOLL_PARAM_BOOL: {
+        std::string lower(t);
+        std::transform(lower.begin(), lower.end(), lower.begin(),
+                       [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        if (lower == "true" || lower == "on" || lower == "1")
+            value.i = 1;
+        else if (lower == "false" || lower == "off" || lower == "0")
+            value.i = 0;
+        else
+            fail(decl, quote(text) + " is not a boolean; use true/false, on/off or 1/0");
+        break;
+    }
+    case ATOLL_PARAM_ENUM: {
+        auto i = find_enum(decl, t);
+        if (!i) i = parse_integer(decl, t);
+        if (!i) not_an_enum(decl, quote(text));
+        value.i = *i;
+        break;
+    }
+    default: {
+        if (!is_vector(decl.type)) fail(decl, problem(decl, value));
+        std::string_view inner = t;
+        if (inner.starts_with('[') && inner.ends_with(']'))
+            inner = inner.substr(1, inner.size() - 2);
+        std::vector<std::string_view> parts;
+        for (std::size_t start = 0, comma = 0; comma != std::string_view::npos; start = comma + 1) {
+            comma = inner.find(',', start);
+            parts.push_back(trim(inner.substr(start, comma - start)));
+        }
+        std::optional<double> d[3];
+        for (std::size_t i = 0; i < 3 && parts.size() == 3; ++i)
+            d[i] = parse_number<double>(decl, parts[i]);
+        if (!d[0] || !d[1] || !d[2])
+            fail(decl, quote(text) + " is not a vector; expected x,y,z such as 0.1,0.2,0.3");
+        for (int i = 0; i < 3; ++i) value.v[i] = to_float(decl, *d[i]);
+    }
+    }
+    check_range(decl, value);
+    return value;
+}
+
+nlohmann::ordered_json to_json(const ParamDecl &decl, const atoll_value &value) {
+    switch (decl.type) {
+    case ATOLL_PARAM_FLOAT: return value.f;
+    case ATOLL_PARAM_INT: return value.i;
+    case ATOLL_PARAM_BOOL: return value.i != 0;
+    case ATOLL_PARAM_ENUM:
+        if (value.i >= 0 && value.i < static_cast<int64_t>(decl.enum_names.size()))
+            return decl.enum_names[static_cast<std::size_t>(value.i)];
+        return value.i;
+    default: return Json::array({widen(value.v[0]), widen(value.v[1]), widen(value.v[2])});
+    }
+}
+
+std::string to_string(const ParamDecl &decl, const atoll_value &value) {
+    switch (decl.type) {
+    case ATOLL_PARAM_FLOAT: return format(value.f);
+    case ATOLL_PARAM_INT: return std::to_string(value.i);
+    case ATOLL_PARAM_BOOL: return value.i != 0 ? "true" : "false";
+    case ATOLL_PARAM_ENUM: {
+        const Json json = to_json(decl, value);
+        return json.is_string() ? json.get<std::string>() : std::to_string(value.i);
+    }
+    default: return format(value.v[0]) + "," + format(value.v[1]) + "," + format(value.v[2]);
+    }
+}
+
+const char *type_name(atoll_param_type type) {
+    switch (type) {
+    case ATOLL_PARAM_FLOAT: return "float";
+    case ATOLL_PARAM_INT: return "int";
+    case ATOLL_PARAM_BOOL: return "bool";
+    case ATOLL_PARAM_ENUM: return "enum";
+    case ATOLL_PARAM_VEC3: return "vec3";
+    case ATOLL_PARAM_COLOR: return "color";
+    case ATOLL_PARAM_DIRECTION: return "direction";
+    default: return "unknown";
+    }
+}
+
+Assignment parse_assignment(std::string_view text) {
+    auto refuse = [&](const std::string &why) {
+        return ParamError("invalid assignment " + quote(text) + ": " + why +
+                          "; expected plugin.param=value, e.g. sky.exposure=1.5");
+    };
+    const auto equals = text.find('=');
+    if (equals == std::string_view::npos) throw refuse("no '='");
+    const std::string_view left = trim(text.substr(0, equals));
+    const auto dot = left.rfind('.');
+    if (dot == std::string_view::npos) throw refuse("no '.' between plugin and parameter name");
+    Assignment a{std::string(trim(left.substr(0, dot))), std::string(trim(left.substr(dot + 1))),
+                 std::string(trim(text.substr(equals + 1)))};
+    if (a.plugin.empty()) throw refuse("the plugin name is empty");
+    if (a.param.empty()) throw refuse("the parameter name is empty");
+    if (a.value.empty()) throw refuse("the value is empty");
+    return a;
+}
+
+} // namespace atl::params

@@ -1,0 +1,113 @@
+// Finding, opening and negotiating with plugin libraries (Boost.DLL). Nothing here calls a
+// plugin's init: that is the host's job, with a GL context current.
+#pragma once
+
+#include "atoll/plugin.h"
+
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace atl::plugin {
+
+namespace fs = std::filesystem;
+
+// Why a plugin was refused; tests assert on the kind, users read the message.
+enum class LoadErrorKind {
+    not_found,          // no file for the id in any search folder
+    not_a_plugin,       // not loadable, or no entry symbol
+    abi_mismatch,       // no ABI version in common
+    invalid_info,       // negotiation answered with a malformed or too small plugin info
+    id_mismatch,        // file name and declared id disagree
+    duplicate_id,       // two libraries declare one id
+    missing_dependency, // a declared dependency cannot be found
+    dependency_cycle,   // dependencies form a cycle
+    init_failed,        // the plugin's init refused; its own message is included
+};
+
+class LoadError : public std::runtime_error {
+public:
+    LoadError(LoadErrorKind kind, const std::string &message)
+        : std::runtime_error(message), kind_(kind) {}
+    LoadErrorKind kind() const noexcept { return kind_; }
+
+private:
+    LoadErrorKind kind_;
+};
+
+// The ABI versions this host accepts, adjustable so tests can model older and newer hosts.
+struct AbiRange {
+    uint32_t min = ATOLL_ABI_VERSION_MIN;
+    uint32_t max = ATOLL_ABI_VERSION;
+};
+
+// Host-owned copy of what a plugin declared about itself.
+struct PluginDescription {
+    std::string id, name, description;
+    uint32_t version_major = 0, version_minor = 0, version_patch = 0;
+    uint32_t abi_version = 0;
+    std::vector<std::string> depends, provides;
+    std::string version() const;
+};
+
+// "sky" -> "org.atoll.sky"; a name with a dot is already an id.
+std::string resolve_id(const std::string &name);
+// "org.atoll.sky" -> "sky"; other ids are kept whole.
+std::string short_name(const std::string &id);
+// File name of a plugin library: "<id>.so".
+std::string library_file_name(const std::string &id);
+
+// Plugin folders in search order: explicit folders (--plugin-dir), then ATOLL_PLUGIN_PATH
+// (':'-separated; empty and relative entries are ignored with a warning, so the current
+// directory is never searched by accident), then the install layout next to the executable.
+struct SearchOptions {
+    std::vector<fs::path> explicit_dirs;
+    bool use_environment = true;
+    bool use_install_dir = true;
+};
+std::vector<fs::path> search_dirs(const SearchOptions &options);
+fs::path install_plugin_dir(); // <executable>/../lib/atoll/plugins (per GNUInstallDirs)
+fs::path install_shader_dir(); // <executable>/../share/atoll/shaders
+
+// The first folder holding "<id>.so", or LoadError(not_found) listing every folder searched.
+fs::path find_library(const std::string &id, const std::vector<fs::path> &dirs);
+
+// An opened, negotiated plugin library.
+class Library {
+public:
+    // Opens `file` (made absolute) and negotiates. Throws LoadError.
+    static std::unique_ptr<Library> open(const fs::path &file, atoll_get_suite_fn get_suite,
+                                         AbiRange range = {});
+    ~Library();
+    Library(const Library &) = delete;
+    Library &operator=(const Library &) = delete;
+
+    const fs::path &path() const { return path_; }
+    const PluginDescription &description() const { return description_; }
+    // The plugin's info, copied up to its struct_size into a zeroed struct of ours.
+    const atoll_plugin_info &info() const { return info_; }
+
+private:
+    Library() = default;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    fs::path path_;
+    PluginDescription description_;
+    atoll_plugin_info info_{};
+};
+
+// Negotiates with `file` in a child process, so a plugin that crashes in its entry point (or
+// in a static constructor) cannot take the caller down.
+struct ProbeResult {
+    bool ok = false;
+    PluginDescription description; // when ok
+    std::string error;             // when not ok: the refusal, or how the child died
+};
+ProbeResult probe_isolated(const fs::path &file, AbiRange range = {});
+
+// Every "*.so" in the folders, first folder winning for a file name.
+std::vector<fs::path> list_libraries(const std::vector<fs::path> &dirs);
+
+} // namespace atl::plugin

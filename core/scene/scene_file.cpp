@@ -1,0 +1,494 @@
+// Scene files: a SAX parse that records where each key and value starts, then a schema walk
+// that reports every error at the position of what is wrong.
+#include "scene/scene_file.hpp"
+
+#include <cerrno>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <initializer_list>
+#include <iterator>
+#include <memory>
+#include <system_error>
+
+namespace atl::scene {
+namespace {
+
+constexpr int kFormatVersion = 1; // the only scene format version this host reads
+constexpr int kMaxOutputSize = 16384;
+
+// nlohmann's input adapters hide how far the lexer has read; this iterator publishes it so a
+// SAX callback can find the token that was just scanned.
+class CountingIterator {
+public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = char;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const char *;
+    using reference = const char &;
+
+    CountingIterator(const char *text, std::size_t pos, std::size_t *consumed)
+        : text_(text), pos_(pos), consumed_(consumed) {}
+    reference operator*() const { return text_[pos_]; }
+    CountingIterator &operator++() {
+        *consumed_ = ++pos_;
+        return *this;
+    }
+    CountingIterator operator++(int) {
+        CountingIterator old = *this;
+        ++*this;
+        return old;
+    }
+    bool operator==(const CountingIterator &other) const { return pos_ == other.pos_; }
+
+private:
+    const char *text_;
+    std::size_t pos_;
+    std::size_t *consumed_;
+};
+
+// Byte offset -> line and column (in code points). Queries come in increasing order, so a
+// cursor that only moves forward keeps the whole parse linear.
+class Locator {
+public:
+    explicit Locator(const std::string &text) : text_(text) {}
+    SourcePos at(std::size_t offset) {
+        if (offset < offset_) {
+            offset_ = 0;
+            pos_ = {1, 1};
+        }
+        for (; offset_ < offset && offset_ < text_.size(); ++offset_) {
+            const auto c = static_cast<unsigned char>(text_[offset_]);
+            if (c == '\n') {
+                ++pos_.line;
+                pos_.column = 1;
+            } else if ((c & 0xC0) != 0x80) { // UTF-8 continuation bytes share their lead's column
+                ++pos_.column;
+            }
+        }
+        return pos_;
+    }
+
+private:
+    const std::string &text_;
+    std::size_t offset_ = 0;
+    SourcePos pos_{1, 1};
+};
+
+std::string format_where(const std::string &path, SourcePos pos) {
+    if (pos.line == 0) return path;
+    return path + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column);
+}
+
+std::string show(float value) {
+    char buffer[32];
+    return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+}
+
+std::string json_quote(const std::string &key) { return Json(key).dump(-1, ' ', true); }
+
+// "200", "string \"wide\"", "array [1,2]": names the JSON type except for plain numbers.
+std::string describe(const Json &value) {
+    std::string text = value.dump(-1, ' ', true);
+    if (text.size() > 40) text = text.substr(0, 37) + "...";
+    if (value.is_number()) return text;
+    if (value.is_null()) return "null";
+    return std::string(value.type_name()) + " " + text;
+}
+
+// Builds the ordered document and records positions. Errors are thrown from the callbacks.
+class Builder final : public nlohmann::json_sax<Json> {
+public:
+    Builder(const std::string &text, const std::string &path, const std::size_t &consumed,
+            PositionMap &positions)
+        : text_(text), path_(path), consumed_(consumed), positions_(positions), locator_(text) {}
+
+    Json root;
+
+    bool null() override { return add(nullptr, consumed_ - 4); }
+    bool boolean(bool value) override { return add(value, consumed_ - (value ? 4 : 5)); }
+    bool number_integer(number_integer_t value) override { return add(value, number_start()); }
+    bool number_unsigned(number_unsigned_t value) override { return add(value, number_start()); }
+    bool number_float(number_float_t value, const string_t &) override {
+        return add(value, number_start());
+    }
+    bool string(string_t &value) override { return add(std::move(value), string_start()); }
+    bool binary(binary_t &) override { return false; } // JSON text never produces binary
+    bool start_object(std::size_t) override { return open(Json::object()); }
+    bool start_array(std::size_t) override { return open(Json::array()); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+
+    bool key(string_t &key) override {
+        const std::string pointer = stack_.back().pointer + "/" + pointer_escape(key);
+        const SourcePos pos = locator_.at(string_start());
+        if (stack_.back().node->contains(key)) {
+            const SourcePos first = positions_.key_at(pointer);
+            throw SceneError(format_where(path_, pos) + ": duplicate key " + json_quote(key) +
+                             " (first at line " + std::to_string(first.line) + ", column " +
+                             std::to_string(first.column) + ")");
+        }
+        positions_.set_key(pointer, pos);
+        key_ = std::move(key);
+        return true;
+    }
+
+    bool parse_error(std::size_t byte, const std::string &,
+                     const nlohmann::detail::exception &error) override {
+        // `byte` counts the characters read, including the one that failed (or end of input).
+        const SourcePos pos = locator_.at(byte > 0 ? byte - 1 : 0);
+        // what() is "[json.exception.parse_error.101] parse error at line L, column C: reason"
+        // (or "[json.exception.out_of_range.406] reason"); our position replaces nlohmann's.
+        std::string reason = error.what();
+        auto drop_through = [&](const char *prefix, const char *separator) {
+            const auto end = reason.find(separator);
+            if (reason.starts_with(prefix) && end != std::string::npos)
+                reason.erase(0, end + std::strlen(separator));
+        };
+        drop_through("[json.exception.", "] ");
+        drop_through("parse error", ": ");
+        throw SceneError(format_where(path_, pos) + ": invalid JSON: " + reason);
+    }
+
+private:
+    struct Open {
+        Json *node;
+        std::string pointer;
+    };
+
+    bool add(Json value, std::size_t start) {
+        insert(std::move(value), start);
+        return true;
+    }
+    bool open(Json container) {
+        stack_.push_back(insert(std::move(container), consumed_ - 1));
+        return true;
+    }
+    bool close() {
+        stack_.pop_back();
+        return true;
+    }
+
+    // Containers on the stack stay put: a parent only grows after its open child is closed.
+    Open insert(Json value, std::size_t start) {
+        Open slot;
+        if (stack_.empty()) {
+            root = std::move(value);
+            slot = {&root, ""};
+        } else if (Json &parent = *stack_.back().node; parent.is_array()) {
+            slot.pointer = stack_.back().pointer + "/" + std::to_string(parent.size());
+            parent.push_back(std::move(value));
+            slot.node = &parent.back();
+        } else {
+            slot.pointer = stack_.back().pointer + "/" + pointer_escape(key_);
+            slot.node = &parent.emplace(key_, std::move(value)).first.value();
+        }
+        positions_.set(slot.pointer, locator_.at(start));
+        return slot;
+    }
+
+    // The lexer has just read the closing quote; the opening one is the nearest quote before
+    // it that is not escaped (preceded by an even run of backslashes).
+    std::size_t string_start() const {
+        for (std::size_t i = consumed_ - 1; i-- > 0;) {
+            if (text_[i] != '"') continue;
+            std::size_t slashes = 0;
+            while (slashes < i && text_[i - 1 - slashes] == '\\') ++slashes;
+            if (slashes % 2 == 0) return i;
+        }
+        return 0;
+    }
+
+    // The lexer reads one character past a number (unless the input ends there).
+    std::size_t number_start() const {
+        auto numeric = [](char c) {
+            return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' ||
+                   c == 'E';
+        };
+        std::size_t start = consumed_;
+        if (start > 0 && !numeric(text_[start - 1])) --start;
+        while (start > 0 && numeric(text_[start - 1])) --start;
+        return start;
+    }
+
+    const std::string &text_;
+    const std::string &path_;
+    const std::size_t &consumed_;
+    PositionMap &positions_;
+    Locator locator_;
+    std::vector<Open> stack_;
+    std::string key_;
+};
+
+// The schema walk. Each check names the key and what it accepts.
+class Checker {
+public:
+    explicit Checker(Scene &scene) : s_(scene) {}
+
+    void run() {
+        const Json &doc = s_.document;
+        if (!doc.is_object()) fail("", "a scene file must be a JSON object, got " + describe(doc));
+        const Json *version = find(doc, "atoll_scene");
+        const std::string readable = "this host reads version " + std::to_string(kFormatVersion);
+        if (!version)
+            fail("", "missing required key \"atoll_scene\" (the scene format version; " + readable +
+                         ")");
+        if (!version->is_number_integer())
+            fail("/atoll_scene",
+                 "\"atoll_scene\" must be an integer format version, got " + describe(*version));
+        if (*version != kFormatVersion)
+            fail("/atoll_scene",
+                 "scene format version " + version->dump() + " is not supported; " + readable);
+        known_keys(doc, "", "at the top level",
+                   {"atoll_scene", "output", "time", "camera", "plugins"});
+
+        if (const Json *output = find(doc, "output")) read_output(*output);
+        if (const Json *time = find(doc, "time"))
+            s_.time = number(*time, "/time", "time", "a number of seconds");
+        if (const Json *camera = find(doc, "camera")) read_camera(*camera);
+        const Json *plugins = find(doc, "plugins");
+        if (!plugins)
+            fail("", "missing required key \"plugins\" (an object mapping plugin names to "
+                     "{\"enabled\": ..., \"params\": {...}}; may be empty)");
+        read_plugins(*plugins);
+    }
+
+private:
+    [[noreturn]] void fail(const std::string &pointer, const std::string &message) const {
+        throw SceneError(s_.where(pointer) + ": " + message);
+    }
+    [[noreturn]] void fail_key(const std::string &pointer, const std::string &message) const {
+        throw SceneError(s_.where_key(pointer) + ": " + message);
+    }
+
+    static const Json *find(const Json &object, const char *key) {
+        const auto it = object.find(key);
+        return it == object.end() ? nullptr : &*it;
+    }
+    static std::string child(const std::string &pointer, const std::string &key) {
+        return pointer + "/" + pointer_escape(key);
+    }
+
+    void expect_object(const Json &value, const std::string &pointer,
+                       const std::string &what) const {
+        if (!value.is_object()) fail(pointer, what + " must be an object, got " + describe(value));
+    }
+
+    void known_keys(const Json &object, const std::string &pointer, const std::string &context,
+                    std::initializer_list<const char *> known) const {
+        for (const auto &[key, value] : object.items()) {
+            if (key.starts_with('_')) continue;
+            bool found = false;
+            for (const char *k : known) found = found || key == k;
+            if (found) continue;
+            std::string list;
+            for (const char *k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+            fail_key(child(pointer, key),
+                     "unknown key " + json_quote(key) + " " + context + "; known keys: " + list);
+        }
+    }
+
+    double number(const Json &value, const std::string &pointer, const std::string &key,
+                  const std::string &expected) const {
+        if (!value.is_number() || !std::isfinite(value.get<double>()))
+            fail(pointer, json_quote(key) + " must be " + expected + ", got " + describe(value));
+        return value.get<double>();
+    }
+
+    float single(const Json &value, const std::string &pointer, const std::string &key,
+                 const std::string &expected) const {
+        const double d = number(value, pointer, key, expected);
+        if (std::abs(d) > FLT_MAX)
+            fail(pointer, json_quote(key) + " must be " + expected +
+                              " within single precision, got " + describe(value));
+        return static_cast<float>(d);
+    }
+
+    void read_output(const Json &output) {
+        expect_object(output, "/output", "\"output\"");
+        known_keys(output, "/output", "in \"output\"", {"width", "height", "resource"});
+        auto size = [&](const char *key, uint32_t &out) {
+            const Json *v = find(output, key);
+            if (!v) return;
+            if (!v->is_number_integer() || *v < 1 || *v > kMaxOutputSize)
+                fail(child("/output", key), json_quote(key) + " must be an integer in [1, " +
+                                                std::to_string(kMaxOutputSize) + "], got " +
+                                                describe(*v));
+            out = v->get<uint32_t>();
+        };
+        size("width", s_.width);
+        size("height", s_.height);
+        if (const Json *resource = find(output, "resource")) {
+            if (!resource->is_string() || resource->get_ref<const std::string &>().empty())
+                fail(
+                    "/output/resource",
+                    "\"resource\" must be a non-empty resource name such as \"scene.color\", got " +
+                        describe(*resource));
+            s_.output = resource->get<std::string>();
+        }
+    }
+
+    std::array<float, 3> vec3(const Json &value, const std::string &pointer,
+                              const std::string &key) const {
+        const std::string expected = "an array of 3 numbers [x, y, z]";
+        if (!value.is_array() || value.size() != 3)
+            fail(pointer, json_quote(key) + " must be " + expected + ", got " + describe(value));
+        std::array<float, 3> out{};
+        for (std::size_t i = 0; i < 3; ++i)
+            out[i] = single(value[i], pointer + "/" + std::to_string(i), key, expected);
+        return out;
+    }
+
+    void read_camera(const Json &camera) {
+        expect_object(camera, "/camera", "\"camera\"");
+        known_keys(camera, "/camera", "in \"camera\"",
+                   {"position", "target", "up", "fov_y_degrees", "near", "far"});
+        Camera &c = s_.camera;
+        auto field = [&](const char *key) { return find(camera, key); };
+        auto at = [](const char *key) { return std::string("/camera/") + key; };
+        if (const Json *v = field("position")) c.position = vec3(*v, at("position"), "position");
+        if (const Json *v = field("target")) c.target = vec3(*v, at("target"), "target");
+        if (const Json *v = field("up")) c.up = vec3(*v, at("up"), "up");
+        if (const Json *v = field("fov_y_degrees")) {
+            const std::string expected = "a number in (0, 180)";
+            c.fov_y_degrees = single(*v, at("fov_y_degrees"), "fov_y_degrees", expected);
+            if (!(c.fov_y_degrees > 0 && c.fov_y_degrees < 180)) // as stored, after rounding
+                fail(at("fov_y_degrees"),
+                     "\"fov_y_degrees\" must be " + expected + ", got " + describe(*v));
+        }
+        if (const Json *v = field("near")) {
+            c.near_plane = single(*v, at("near"), "near", "a number > 0");
+            if (!(c.near_plane > 0))
+                fail(at("near"), "\"near\" must be a number > 0, got " + describe(*v));
+        }
+        if (const Json *v = field("far")) {
+            c.far_plane = single(*v, at("far"), "far", "a number");
+            if (!(c.far_plane > c.near_plane))
+                fail(at("far"), "\"far\" must be greater than \"near\" (" + show(c.near_plane) +
+                                    "), got " + describe(*v));
+        } else if (!(c.far_plane > c.near_plane)) {
+            fail(at("near"), "\"near\" must be less than \"far\" (" + show(c.far_plane) +
+                                 " when not given), got " + show(c.near_plane));
+        }
+
+        // No view matrix exists for a zero view direction or an up vector along it.
+        double d[3], u[3];
+        for (int i = 0; i < 3; ++i) {
+            d[i] = double(c.target[i]) - c.position[i];
+            u[i] = c.up[i];
+        }
+        const double cross[3] = {u[1] * d[2] - u[2] * d[1], u[2] * d[0] - u[0] * d[2],
+                                 u[0] * d[1] - u[1] * d[0]};
+        auto length = [](const double *x) {
+            return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        };
+        if (length(d) == 0)
+            fail(at(field("target") ? "target" : "position"),
+                 "\"target\" must differ from \"position\"");
+        if (length(u) == 0 || length(cross) <= 1e-6 * length(u) * length(d))
+            fail(at("up"), "\"up\" must be non-zero and not parallel to the view direction "
+                           "(target - position)");
+    }
+
+    void read_plugins(const Json &plugins) {
+        expect_object(plugins, "/plugins", "\"plugins\"");
+        for (const auto &[name, entry] : plugins.items()) {
+            if (name.starts_with('_')) continue;
+            const std::string at = child("/plugins", name);
+            if (name.empty()) fail_key(at, "a plugin name must not be empty");
+            const std::string what = "plugin " + json_quote(name);
+            expect_object(entry, at, what);
+            known_keys(entry, at, "in " + what, {"enabled", "params"});
+            PluginEntry plugin;
+            plugin.name = name;
+            if (const Json *enabled = find(entry, "enabled")) {
+                if (!enabled->is_boolean())
+                    fail(at + "/enabled",
+                         "\"enabled\" must be true or false, got " + describe(*enabled));
+                plugin.enabled = enabled->get<bool>();
+            }
+            if (const Json *params = find(entry, "params")) {
+                expect_object(*params, at + "/params", "\"params\" of " + what);
+                for (const auto &[param, value] : params->items())
+                    if (!param.starts_with('_')) plugin.params[param] = value;
+            }
+            s_.plugins.push_back(std::move(plugin));
+        }
+    }
+
+    Scene &s_;
+};
+
+} // namespace
+
+SourcePos PositionMap::at(const std::string &pointer) const {
+    std::string p = pointer;
+    for (;;) {
+        if (const auto it = positions_.find(p); it != positions_.end()) return it->second;
+        if (p.empty()) return {};
+        const auto slash = p.rfind('/');
+        p.erase(slash == std::string::npos ? 0 : slash);
+    }
+}
+
+SourcePos PositionMap::key_at(const std::string &pointer) const {
+    const auto it = keys_.find(pointer);
+    return it != keys_.end() ? it->second : at(pointer);
+}
+
+std::string Scene::where(const std::string &pointer) const {
+    return format_where(path, positions.at(pointer));
+}
+
+std::string Scene::where_key(const std::string &pointer) const {
+    return format_where(path, positions.key_at(pointer));
+}
+
+std::string pointer_escape(const std::string &key) {
+    std::string out;
+    out.reserve(key.size());
+    for (const char c : key) {
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
+    }
+    return out;
+}
+
+Scene parse_scene(const std::string &text, const std::string &path_for_messages) {
+    Scene scene;
+    scene.path = path_for_messages;
+    std::size_t consumed = 0;
+    Builder builder(text, scene.path, consumed, scene.positions);
+    Json::sax_parse(CountingIterator(text.data(), 0, &consumed),
+                    CountingIterator(text.data(), text.size(), nullptr), &builder);
+    scene.document = std::move(builder.root);
+    Checker(scene).run();
+    return scene;
+}
+
+Scene load_scene_file(const std::string &path) {
+    // stdio rather than iostreams: it reliably leaves the reason in errno.
+    auto fail = [&](int err) {
+        return SceneError(path +
+                          ": cannot read scene file: " + std::generic_category().message(err));
+    };
+    struct Close {
+        void operator()(std::FILE *f) const { std::fclose(f); }
+    };
+    const std::unique_ptr<std::FILE, Close> file(std::fopen(path.c_str(), "rb"));
+    if (!file) throw fail(errno);
+    std::string text;
+    char buffer[65536];
+    std::size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) text.append(buffer, n);
+    if (std::ferror(file.get())) throw fail(errno);
+    return parse_scene(text, path);
+}
+
+} // namespace atl::scene

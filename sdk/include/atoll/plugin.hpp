@@ -1,0 +1,448 @@
+// Header-only C++17 wrapper over the Atoll C ABI (plugin.h).
+//
+// A plugin derives from atl::Plugin, registers what it offers in init(), and ends its source
+// with ATOLL_PLUGIN(Class). Every call from the host into the plugin goes through a trampoline
+// that catches every exception and turns it into an error status plus a log line, so no C++
+// exception ever crosses the library boundary. Closures live in the plugin; the host only sees
+// C function pointers and `user` pointers.
+#ifndef ATOLL_PLUGIN_HPP
+#define ATOLL_PLUGIN_HPP
+
+#include "atoll/plugin.h"
+
+#include <array>
+#include <cstring>
+#include <exception>
+#include <functional>
+#include <initializer_list>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace atl {
+
+// Thrown by the wrapper (and by plugins) to fail an init or a pass with a message.
+class Error : public std::runtime_error {
+public:
+    explicit Error(const std::string &what, atoll_status status = ATOLL_ERROR)
+        : std::runtime_error(what), status_(status) {}
+    atoll_status status() const noexcept { return status_; }
+
+private:
+    atoll_status status_;
+};
+
+// Static description of a plugin; strings must outlive the library (literals do).
+struct PluginInfo {
+    const char *id;
+    const char *name;
+    uint32_t major, minor, patch;
+    const char *description = nullptr;
+    std::vector<const char *> depends = {};
+    std::vector<const char *> provides = {};
+};
+
+struct Param {
+    atoll_param_id id = 0;
+};
+
+// Zero-initialised descriptor of the given type with its struct_size set.
+template <class T> T desc() {
+    T d;
+    std::memset(&d, 0, sizeof d);
+    d.struct_size = static_cast<uint32_t>(sizeof d);
+    return d;
+}
+
+namespace detail {
+// Runs f, converting any exception to a status and logging it through `log`.
+template <class Log, class F> atoll_status guarded(Log &&log, const char *where, F &&f) noexcept {
+    try {
+        f();
+        return ATOLL_OK;
+    } catch (const Error &e) {
+        log(std::string(where) + ": " + e.what());
+        return e.status();
+    } catch (const std::exception &e) {
+        log(std::string(where) + ": unexpected exception: " + e.what());
+    } catch (...) {
+        log(std::string(where) + ": unexpected non-standard exception");
+    }
+    return ATOLL_ERROR;
+}
+
+// Keeps a list of strings alive and exposes it as a NULL-terminated array.
+class CStringList {
+public:
+    CStringList() = default;
+    CStringList(std::initializer_list<std::string> items) : strings_(items) {}
+    CStringList(const std::vector<std::string> &items) : strings_(items) {}
+    const char *const *get() {
+        pointers_.clear();
+        for (const auto &s : strings_) pointers_.push_back(s.c_str());
+        pointers_.push_back(nullptr);
+        return pointers_.data();
+    }
+    bool empty() const { return strings_.empty(); }
+
+private:
+    std::vector<std::string> strings_;
+    std::vector<const char *> pointers_;
+};
+} // namespace detail
+
+// What a pass's callback receives: the C context plus convenience accessors.
+class PassContext {
+public:
+    explicit PassContext(const atoll_pass_context *c) : c_(c) {}
+    const atoll_pass_context &raw() const { return *c_; }
+    double time() const { return c_->time; }
+    uint64_t frame() const { return c_->frame; }
+    uint32_t width() const { return c_->width; }
+    uint32_t height() const { return c_->height; }
+    const atoll_camera &camera() const { return *c_->camera; }
+    uint32_t framebuffer() const { return c_->framebuffer; }
+    uint32_t texture(const char *resource) const {
+        return c_->services->texture(c_, resource);
+    }
+    void draw_drawables(uint32_t phase, const atoll_camera &cam) const {
+        c_->services->draw_drawables(c_, phase, &cam);
+    }
+
+private:
+    const atoll_pass_context *c_;
+};
+
+struct PassSpec {
+    std::string name;
+    std::vector<std::string> reads;
+    std::vector<std::string> writes;
+    uint32_t flags = 0;
+    int32_t order = 0;
+};
+
+// The host as a plugin sees it: suites fetched once, registration helpers.
+class Host {
+public:
+    Host(atoll_host *host, atoll_get_suite_fn get_suite) : host_(host) {
+        core_ = static_cast<const atoll_core_suite_v1 *>(
+            get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
+        registry_ = static_cast<const atoll_registry_suite_v1 *>(
+            get_suite(ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION));
+        params_ = static_cast<const atoll_params_suite_v1 *>(
+            get_suite(ATOLL_SUITE_PARAMS, ATOLL_SUITE_PARAMS_VERSION));
+        shaders_ = static_cast<const atoll_shaders_suite_v1 *>(
+            get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION));
+        if (!core_ || !registry_ || !params_ || !shaders_)
+            throw Error("the host lacks a suite this plugin needs (atoll.core, atoll.registry, "
+                        "atoll.params or atoll.shaders at version 1)",
+                        ATOLL_ERROR_UNSUPPORTED);
+    }
+    Host(const Host &) = delete;
+    Host &operator=(const Host &) = delete;
+
+    atoll_host *raw() const { return host_; }
+    void log(atoll_log_level level, const std::string &message) const {
+        core_->log(host_, level, message.c_str());
+    }
+    void info(const std::string &m) const { log(ATOLL_LOG_INFO, m); }
+    void warn(const std::string &m) const { log(ATOLL_LOG_WARNING, m); }
+    void error(const std::string &m) const { log(ATOLL_LOG_ERROR, m); }
+    atoll_proc (*gl_loader() const)(const char *) { return core_->gl_get_proc_address; }
+    std::string resource_dir() const { return core_->resource_dir(host_); }
+
+    Param add_parameter(const atoll_param_desc &d) {
+        Param p;
+        check(registry_->add_parameter(host_, &d, &p.id), "add_parameter", d.name);
+        return p;
+    }
+    Param add_float(const char *name, double def, double min, double max,
+                    const char *description = nullptr, uint32_t flags = 0) {
+        auto d = desc<atoll_param_desc>();
+        d.name = name;
+        d.type = ATOLL_PARAM_FLOAT;
+        d.default_value.f = def;
+        d.min = min;
+        d.max = max;
+        d.flags = flags;
+        d.description = description;
+        return add_parameter(d);
+    }
+    Param add_int(const char *name, int64_t def, int64_t min, int64_t max,
+                  const char *description = nullptr, uint32_t flags = 0) {
+        auto d = desc<atoll_param_desc>();
+        d.name = name;
+        d.type = ATOLL_PARAM_INT;
+        d.default_value.i = def;
+        d.min = static_cast<double>(min);
+        d.max = static_cast<double>(max);
+        d.flags = flags;
+        d.description = description;
+        return add_parameter(d);
+    }
+    Param add_bool(const char *name, bool def, const char *description = nullptr) {
+        auto d = desc<atoll_param_desc>();
+        d.name = name;
+        d.type = ATOLL_PARAM_BOOL;
+        d.default_value.i = def ? 1 : 0;
+        d.description = description;
+        return add_parameter(d);
+    }
+    Param add_vec3(const char *name, atoll_param_type type, std::array<float, 3> def,
+                   double min = 0, double max = 0, const char *description = nullptr,
+                   uint32_t flags = 0) {
+        auto d = desc<atoll_param_desc>();
+        d.name = name;
+        d.type = type;
+        for (int k = 0; k < 3; ++k) d.default_value.v[k] = def[k];
+        d.min = min;
+        d.max = max;
+        d.flags = flags;
+        d.description = description;
+        return add_parameter(d);
+    }
+
+    atoll_value get(Param p) const {
+        atoll_value v{};
+        check(params_->get(host_, p.id, &v), "get parameter", nullptr);
+        return v;
+    }
+    double get_float(Param p) const { return get(p).f; }
+    int64_t get_int(Param p) const { return get(p).i; }
+    bool get_bool(Param p) const { return get(p).i != 0; }
+    std::array<float, 3> get_vec3(Param p) const {
+        auto v = get(p);
+        return {v.v[0], v.v[1], v.v[2]};
+    }
+    uint64_t params_generation() const { return params_->generation(host_); }
+
+    void add_resource(const char *name, atoll_format format, float scale = 1.0f,
+                      uint32_t width = 0, uint32_t height = 0, uint32_t flags = 0) {
+        auto d = desc<atoll_resource_desc>();
+        d.name = name;
+        d.format = format;
+        d.scale = scale;
+        d.width = width;
+        d.height = height;
+        d.flags = flags;
+        check(registry_->add_resource(host_, &d), "add_resource", name);
+    }
+
+    using PassFn = std::function<void(const PassContext &)>;
+    void add_pass(const PassSpec &spec, PassFn fn) {
+        auto entry = std::make_unique<PassEntry>();
+        entry->self = this;
+        entry->name = spec.name;
+        entry->fn = std::move(fn);
+        detail::CStringList reads(spec.reads), writes(spec.writes);
+        auto d = desc<atoll_pass_desc>();
+        d.name = spec.name.c_str();
+        d.reads = reads.get();
+        d.writes = writes.get();
+        d.flags = spec.flags;
+        d.order = spec.order;
+        d.user = entry.get();
+        d.execute = [](void *user, const atoll_pass_context *ctx) -> atoll_status {
+            auto *e = static_cast<PassEntry *>(user);
+            return detail::guarded([e](const std::string &m) { e->self->error(m); },
+                                   e->name.c_str(), [&] { e->fn(PassContext(ctx)); });
+        };
+        check(registry_->add_pass(host_, &d), "add_pass", spec.name.c_str());
+        passes_.push_back(std::move(entry));
+    }
+
+    using DrawFn = std::function<void(const atoll_draw_context &)>;
+    void add_drawable(const std::string &name, uint32_t phases, DrawFn fn,
+                      std::array<float, 3> bounds_min = {}, std::array<float, 3> bounds_max = {}) {
+        auto entry = std::make_unique<DrawEntry>();
+        entry->self = this;
+        entry->name = name;
+        entry->fn = std::move(fn);
+        auto d = desc<atoll_drawable_desc>();
+        d.name = name.c_str();
+        d.phases = phases;
+        d.user = entry.get();
+        for (int k = 0; k < 3; ++k) {
+            d.bounds_min[k] = bounds_min[k];
+            d.bounds_max[k] = bounds_max[k];
+        }
+        d.draw = [](void *user, const atoll_draw_context *ctx) -> atoll_status {
+            auto *e = static_cast<DrawEntry *>(user);
+            return detail::guarded([e](const std::string &m) { e->self->error(m); },
+                                   e->name.c_str(), [&] { e->fn(*ctx); });
+        };
+        check(registry_->add_drawable(host_, &d), "add_drawable", name.c_str());
+        drawables_.push_back(std::move(entry));
+    }
+
+    using PanelFn = std::function<void(const atoll_widgets &)>;
+    void add_panel(const std::string &title, PanelFn fn) {
+        auto entry = std::make_unique<PanelEntry>();
+        entry->self = this;
+        entry->title = title;
+        entry->fn = std::move(fn);
+        auto d = desc<atoll_panel_desc>();
+        d.title = title.c_str();
+        d.user = entry.get();
+        d.draw = [](void *user, const atoll_widgets *w) {
+            auto *e = static_cast<PanelEntry *>(user);
+            detail::guarded([e](const std::string &m) { e->self->error(m); }, e->title.c_str(),
+                            [&] { e->fn(*w); });
+        };
+        check(registry_->add_panel(host_, &d), "add_panel", title.c_str());
+        panels_.push_back(std::move(entry));
+    }
+
+    // Builds a program from the plugin's shader files; throws with the host's message logged.
+    uint32_t build_program(std::initializer_list<std::pair<atoll_shader_stage, const char *>> stages,
+                           const std::string &defines = {}) {
+        std::vector<atoll_shader_source> sources;
+        for (const auto &[stage, path] : stages) {
+            auto s = desc<atoll_shader_source>();
+            s.stage = stage;
+            s.path = path;
+            s.defines = defines.empty() ? nullptr : defines.c_str();
+            sources.push_back(s);
+        }
+        uint32_t program = 0;
+        if (shaders_->build_program(host_, sources.data(), static_cast<uint32_t>(sources.size()),
+                                    &program) != ATOLL_OK)
+            throw Error("shader program failed to build (errors above)");
+        return program;
+    }
+
+private:
+    struct PassEntry {
+        Host *self;
+        std::string name;
+        PassFn fn;
+    };
+    struct DrawEntry {
+        Host *self;
+        std::string name;
+        DrawFn fn;
+    };
+    struct PanelEntry {
+        Host *self;
+        std::string title;
+        PanelFn fn;
+    };
+
+    static void check(atoll_status s, const char *what, const char *name) {
+        if (s != ATOLL_OK)
+            throw Error(std::string(what) + (name ? std::string(" '") + name + "'" : "") +
+                            " was refused by the host (see its message above)",
+                        s);
+    }
+
+    atoll_host *host_;
+    const atoll_core_suite_v1 *core_ = nullptr;
+    const atoll_registry_suite_v1 *registry_ = nullptr;
+    const atoll_params_suite_v1 *params_ = nullptr;
+    const atoll_shaders_suite_v1 *shaders_ = nullptr;
+    std::vector<std::unique_ptr<PassEntry>> passes_;
+    std::vector<std::unique_ptr<DrawEntry>> drawables_;
+    std::vector<std::unique_ptr<PanelEntry>> panels_;
+};
+
+// Base class of a C++ plugin. The constructor runs inside the host's init call, with `host`
+// ready; throw atl::Error to refuse. The destructor runs at shutdown, with GL current.
+class Plugin {
+public:
+    explicit Plugin(Host &host) : host_(host) {}
+    virtual ~Plugin() = default;
+    Plugin(const Plugin &) = delete;
+    Plugin &operator=(const Plugin &) = delete;
+
+protected:
+    Host &host() const { return host_; }
+
+private:
+    Host &host_;
+};
+
+namespace detail {
+// Per-library state behind the generated entry point.
+template <class P> struct Entry {
+    static inline atoll_get_suite_fn get_suite = nullptr;
+    struct Instance {
+        std::unique_ptr<Host> host;
+        std::unique_ptr<P> plugin;
+    };
+
+    static void log_raw(atoll_host *host, const std::string &message) {
+        if (!get_suite) return;
+        auto core = static_cast<const atoll_core_suite_v1 *>(
+            get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
+        if (core) core->log(host, ATOLL_LOG_ERROR, message.c_str());
+    }
+
+    static atoll_status init(atoll_host *h, void **user) {
+        auto instance = std::make_unique<Instance>();
+        atoll_status s = guarded([h](const std::string &m) { log_raw(h, m); }, "init", [&] {
+            instance->host = std::make_unique<Host>(h, get_suite);
+            instance->plugin = std::make_unique<P>(*instance->host);
+        });
+        if (s == ATOLL_OK) *user = instance.release();
+        return s;
+    }
+
+    static void shutdown(void *user) {
+        auto *instance = static_cast<Instance *>(user);
+        atoll_host *h = instance->host ? instance->host->raw() : nullptr;
+        guarded([h](const std::string &m) { log_raw(h, m); }, "shutdown", [&] {
+            instance->plugin.reset();
+        });
+        delete instance;
+    }
+
+    static atoll_status negotiate(atoll_negotiation *n, const PluginInfo &meta) noexcept {
+        if (!n || n->struct_size < offsetof(atoll_negotiation, info) + sizeof(n->info))
+            return ATOLL_ERROR_INVALID;
+        static std::vector<const char *> depends, provides;
+        static atoll_plugin_info info;
+        depends = meta.depends;
+        depends.push_back(nullptr);
+        provides = meta.provides;
+        provides.push_back(nullptr);
+        info = desc<atoll_plugin_info>();
+        info.id = meta.id;
+        info.name = meta.name;
+        info.version_major = meta.major;
+        info.version_minor = meta.minor;
+        info.version_patch = meta.patch;
+        info.description = meta.description;
+        info.depends = depends.data();
+        info.provides = provides.data();
+        info.init = &init;
+        info.shutdown = &shutdown;
+        n->info = &info;
+        n->abi_version = ATOLL_ABI_VERSION;
+        if (ATOLL_ABI_VERSION < n->host_abi_min || ATOLL_ABI_VERSION > n->host_abi_max)
+            return ATOLL_ERROR_ABI;
+        get_suite = n->get_suite;
+        return ATOLL_OK;
+    }
+};
+} // namespace detail
+} // namespace atl
+
+// In a static build (ATOLL_STATIC_PLUGINS) each plugin gets a unique entry symbol, set by the
+// build through ATOLL_PLUGIN_ENTRY_NAME, which the host's static table refers to.
+#ifdef ATOLL_PLUGIN_ENTRY_NAME
+#define ATOLL_DETAIL_ENTRY_NAME ATOLL_PLUGIN_ENTRY_NAME
+#else
+#define ATOLL_DETAIL_ENTRY_NAME atoll_plugin_negotiate
+#endif
+
+// Defines the plugin's entry point. CLASS derives from atl::Plugin and has a static
+// `atl::PluginInfo info()`.
+#define ATOLL_PLUGIN(CLASS)                                                                      \
+    extern "C" ATOLL_EXPORT atoll_status ATOLL_DETAIL_ENTRY_NAME(atoll_negotiation *n) {       \
+        static const ::atl::PluginInfo meta = CLASS::info();                                   \
+        return ::atl::detail::Entry<CLASS>::negotiate(n, meta);                                \
+    }
+
+#endif // ATOLL_PLUGIN_HPP

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tiers (Magnum's naming): *Test needs no GL, *GLTest needs a headless EGL context.
+file(GLOB ATOLL_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(atoll-unit-tests ${ATOLL_UNIT_TEST_SOURCES})
+target_link_libraries(atoll-unit-tests PRIVATE Atoll::core GTest::gtest_main)
+target_compile_definitions(atoll-unit-tests PRIVATE
+  ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}")
+gtest_discover_tests(atoll-unit-tests DISCOVERY_TIMEOUT 60)
+
+# plugin.h compiled as C99 and as C++ with -Werror: a build failure is the test.
+add_library(atoll_abi_header_check OBJECT abi/header_c.c abi/header_cxx.cpp)
+target_link_libraries(atoll_abi_header_check PRIVATE Atoll::sdk)
+target_compile_options(atoll_abi_header_check PRIVATE -Werror -Wpedantic
+  $<$<COMPILE_LANGUAGE:C>:-std=c99>)
+
+add_subdirectory(plugins)
+
+file(GLOB ATOLL_GL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+add_executable(atoll-gl-tests ${ATOLL_GL_TEST_SOURCES})
+target_link_libraries(atoll-gl-tests PRIVATE Atoll::core GTest::gtest)
+target_compile_definitions(atoll-gl-tests PRIVATE
+  ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  ATOLL_PLUGIN_DIR="${ATOLL_PLUGIN_OUTPUT_DIR}" ATOLL_TEST_PLUGIN_DIR="${ATOLL_TEST_PLUGIN_DIR}")
+get_property(test_plugins GLOBAL PROPERTY ATOLL_TEST_PLUGINS)
+add_dependencies(atoll-gl-tests ${test_plugins} atoll atoll_plugin_sky)
+gtest_discover_tests(atoll-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)

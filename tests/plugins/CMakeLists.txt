@@ -1,0 +1,29 @@
+# Test plugins go to their own folder so `atoll plugins` on the build tree lists only real ones.
+set(ATOLL_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test-plugins PARENT_SCOPE)
+set(dir ${CMAKE_BINARY_DIR}/test-plugins)
+
+function(atoll_test_plugin id)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEFINES" ${ARGN})
+  string(REPLACE "." "_" target "test_plugin_${id}")
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE Atoll::sdk atoll_glad_plugin)
+  target_compile_definitions(${target} PRIVATE ${ARG_DEFINES})
+  target_compile_options(${target} PRIVATE -Werror)
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${id}
+    LIBRARY_OUTPUT_DIRECTORY ${dir} C_VISIBILITY_PRESET hidden)
+  target_link_options(${target} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+  set_property(GLOBAL APPEND PROPERTY ATOLL_TEST_PLUGINS ${target})
+endfunction()
+
+atoll_test_plugin(org.atoll.test.cplugin SOURCES c_plugin.c)
+set_source_files_properties(c_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
+
+foreach(variant abi_old abi_new no_entry info_too_small info_no_optional info_larger null_init
+                depends_missing cycle_a cycle_b depends_ok crash init_fail)
+  string(TOUPPER ${variant} upper)
+  atoll_test_plugin(org.atoll.test.${variant} SOURCES variant_plugin.c
+    DEFINES VARIANT_${upper} PLUGIN_ID="org.atoll.test.${variant}")
+endforeach()
+# Two files declaring one id.
+atoll_test_plugin(org.atoll.test.dup_a SOURCES variant_plugin.c DEFINES PLUGIN_ID="org.atoll.test.dup")
+atoll_test_plugin(org.atoll.test.dup_b SOURCES variant_plugin.c DEFINES PLUGIN_ID="org.atoll.test.dup")
