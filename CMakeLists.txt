@@ -52,4 +52,8 @@ install(DIRECTORY shaders/ DESTINATION ${ATOLL_SHADER_INSTALL_DIR})
 if(ATOLL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # Benchmarks use the test plugins (chains of empty passes).
+  if(ATOLL_BUILD_BENCHMARKS)
+    add_subdirectory(benchmarks)
+  endif()
 endif()

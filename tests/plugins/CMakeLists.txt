@@ -27,3 +27,9 @@ endforeach()
 # Two files declaring one id.
 atoll_test_plugin(org.atoll.test.dup_a SOURCES variant_plugin.c DEFINES PLUGIN_ID="org.atoll.test.dup")
 atoll_test_plugin(org.atoll.test.dup_b SOURCES variant_plugin.c DEFINES PLUGIN_ID="org.atoll.test.dup")
+
+# Chains of empty passes for the host-overhead benchmark.
+foreach(count 1 10 100)
+  atoll_test_plugin(org.atoll.test.empty${count} SOURCES empty_passes.c
+    DEFINES PASS_COUNT=${count} PLUGIN_ID="org.atoll.test.empty${count}")
+endforeach()
