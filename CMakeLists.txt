@@ -31,6 +31,7 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(glm REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(Threads REQUIRED)

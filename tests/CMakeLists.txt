@@ -26,3 +26,14 @@ target_compile_definitions(atoll-gl-tests PRIVATE
 get_property(test_plugins GLOBAL PROPERTY ATOLL_TEST_PLUGINS)
 add_dependencies(atoll-gl-tests ${test_plugins} atoll atoll_plugin_sky)
 gtest_discover_tests(atoll-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
+
+# Window tests need a display: CTest starts them under xvfb-run.
+find_program(XVFB_RUN xvfb-run)
+add_executable(atoll-window-tests window/WindowGLTest.cpp)
+target_link_libraries(atoll-window-tests PRIVATE Atoll::core GTest::gtest_main)
+if(XVFB_RUN)
+  add_test(NAME WindowGLTest COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:atoll-window-tests>)
+else()
+  add_test(NAME WindowGLTest COMMAND atoll-window-tests)
+endif()
+set_tests_properties(WindowGLTest PROPERTIES LABELS window)
