@@ -17,19 +17,27 @@ template <GlObject T> void forget(GLsizei n, const GLuint *names) {
         for (GLsizei k = 0; k < n; ++k) t_ledger->remove(T, names[k]);
 }
 
-// Wrappers for glGen*/glCreate*/glDelete* of one object type, calling the host's glad.
+// The context's own entry points, resolved when a plugin asks for the wrapper. Wrappers never
+// call through glad's globals: in a static build plugins share the host's glad, whose globals
+// then hold the wrappers themselves.
+#define ATOLL_REAL(fn) decltype(fn) real_##fn = nullptr;
+
+// Wrappers for glGen*/glCreate*/glDelete* of one object type.
 #define ATOLL_TRACK_ARRAY(TYPE, Gen, Create, Delete)                                           \
+    decltype(Gen) real_##Gen = nullptr;                                                         \
+    decltype(Create) real_##Create = nullptr;                                                   \
+    decltype(Delete) real_##Delete = nullptr;                                                   \
     void GLAD_API_PTR w_##Gen(GLsizei n, GLuint *names) {                                       \
-        Gen(n, names);                                                                          \
+        real_##Gen(n, names);                                                                   \
         record<GlObject::TYPE>(n, names);                                                       \
     }                                                                                           \
     void GLAD_API_PTR w_##Create(GLsizei n, GLuint *names) {                                    \
-        Create(n, names);                                                                       \
+        real_##Create(n, names);                                                                \
         record<GlObject::TYPE>(n, names);                                                       \
     }                                                                                           \
     void GLAD_API_PTR w_##Delete(GLsizei n, const GLuint *names) {                              \
         forget<GlObject::TYPE>(n, names);                                                       \
-        Delete(n, names);                                                                       \
+        real_##Delete(n, names);                                                                \
     }
 
 ATOLL_TRACK_ARRAY(buffer, glGenBuffers, glCreateBuffers, glDeleteBuffers)
@@ -41,62 +49,75 @@ ATOLL_TRACK_ARRAY(program_pipeline, glGenProgramPipelines, glCreateProgramPipeli
 ATOLL_TRACK_ARRAY(transform_feedback, glGenTransformFeedbacks, glCreateTransformFeedbacks, glDeleteTransformFeedbacks)
 #undef ATOLL_TRACK_ARRAY
 
+ATOLL_REAL(glGenQueries)
+ATOLL_REAL(glDeleteQueries)
+ATOLL_REAL(glGenTextures)
+ATOLL_REAL(glCreateTextures)
+ATOLL_REAL(glDeleteTextures)
+ATOLL_REAL(glCreateQueries)
+ATOLL_REAL(glCreateProgram)
+ATOLL_REAL(glDeleteProgram)
+ATOLL_REAL(glCreateShaderProgramv)
+ATOLL_REAL(glCreateShader)
+ATOLL_REAL(glDeleteShader)
+
 void GLAD_API_PTR w_glGenQueries(GLsizei n, GLuint *names) {
-    glGenQueries(n, names);
+    real_glGenQueries(n, names);
     record<GlObject::query>(n, names);
 }
 void GLAD_API_PTR w_glDeleteQueries(GLsizei n, const GLuint *names) {
     forget<GlObject::query>(n, names);
-    glDeleteQueries(n, names);
+    real_glDeleteQueries(n, names);
 }
 
 // Textures and queries have a target argument on their glCreate* form.
 void GLAD_API_PTR w_glGenTextures(GLsizei n, GLuint *names) {
-    glGenTextures(n, names);
+    real_glGenTextures(n, names);
     record<GlObject::texture>(n, names);
 }
 void GLAD_API_PTR w_glCreateTextures(GLenum target, GLsizei n, GLuint *names) {
-    glCreateTextures(target, n, names);
+    real_glCreateTextures(target, n, names);
     record<GlObject::texture>(n, names);
 }
 void GLAD_API_PTR w_glDeleteTextures(GLsizei n, const GLuint *names) {
     forget<GlObject::texture>(n, names);
-    glDeleteTextures(n, names);
+    real_glDeleteTextures(n, names);
 }
 void GLAD_API_PTR w_glCreateQueries(GLenum target, GLsizei n, GLuint *names) {
-    glCreateQueries(target, n, names);
+    real_glCreateQueries(target, n, names);
     record<GlObject::query>(n, names);
 }
 GLuint GLAD_API_PTR w_glCreateProgram() {
-    GLuint p = glCreateProgram();
+    GLuint p = real_glCreateProgram();
     if (t_ledger) t_ledger->add(GlObject::program, p);
     return p;
 }
 void GLAD_API_PTR w_glDeleteProgram(GLuint p) {
     if (t_ledger) t_ledger->remove(GlObject::program, p);
-    glDeleteProgram(p);
+    real_glDeleteProgram(p);
 }
 GLuint GLAD_API_PTR w_glCreateShaderProgramv(GLenum type, GLsizei count, const GLchar *const *s) {
-    GLuint p = glCreateShaderProgramv(type, count, s);
+    GLuint p = real_glCreateShaderProgramv(type, count, s);
     if (t_ledger) t_ledger->add(GlObject::program, p);
     return p;
 }
 GLuint GLAD_API_PTR w_glCreateShader(GLenum type) {
-    GLuint s = glCreateShader(type);
+    GLuint s = real_glCreateShader(type);
     if (t_ledger) t_ledger->add(GlObject::shader, s);
     return s;
 }
 void GLAD_API_PTR w_glDeleteShader(GLuint s) {
     if (t_ledger) t_ledger->remove(GlObject::shader, s);
-    glDeleteShader(s);
+    real_glDeleteShader(s);
 }
 
 struct Wrapper {
     const char *name;
     gl::ProcAddress proc;
+    void **real; // where the wrapper finds the context's entry point
 };
 
-#define W(fn) {#fn, reinterpret_cast<gl::ProcAddress>(&w_##fn)}
+#define W(fn) {#fn, reinterpret_cast<gl::ProcAddress>(&w_##fn), reinterpret_cast<void **>(&real_##fn)}
 const Wrapper k_wrappers[] = {
     W(glGenBuffers), W(glCreateBuffers), W(glDeleteBuffers),
     W(glGenVertexArrays), W(glCreateVertexArrays), W(glDeleteVertexArrays),
@@ -151,7 +172,10 @@ LedgerScope::~LedgerScope() { t_ledger = previous_; }
 gl::ProcAddress tracking_proc_address(const char *name) {
     if (!name) return nullptr;
     for (const auto &w : k_wrappers)
-        if (std::strcmp(w.name, name) == 0) return w.proc;
+        if (std::strcmp(w.name, name) == 0) {
+            *w.real = reinterpret_cast<void *>(gl::current_proc_address(name));
+            return *w.real ? w.proc : nullptr;
+        }
     return gl::current_proc_address(name);
 }
 
