@@ -43,6 +43,7 @@ include(sdk/cmake/AtollPluginTargets.cmake)
 add_subdirectory(sdk)
 add_subdirectory(core)
 add_subdirectory(plugins)
+include(cmake/StaticPlugins.cmake)
 add_subdirectory(apps)
 
 # The shared GLSL library, linked (not copied) so edits are live for hot reload.

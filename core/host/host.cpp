@@ -494,7 +494,10 @@ void Host::Impl::load_recursive(const std::string &id, std::vector<std::string> 
     }
     std::unique_ptr<plugin::Library> lib;
     try {
-        lib = plugin::Library::open(plugin::find_library(id, dirs), get_suite, options.abi);
+        if (const auto *linked = plugin::find_static(id))
+            lib = plugin::Library::open_static(*linked, get_suite, options.abi);
+        else
+            lib = plugin::Library::open(plugin::find_library(id, dirs), get_suite, options.abi);
     } catch (const LoadError &e) {
         if (!stack.empty() && e.kind() == LoadErrorKind::not_found)
             throw LoadError(LoadErrorKind::missing_dependency,

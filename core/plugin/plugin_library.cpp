@@ -153,15 +153,35 @@ std::unique_ptr<Library> Library::open(const fs::path &file, atoll_get_suite_fn 
         throw LoadError(LoadErrorKind::not_a_plugin,
                         where + ": not an Atoll plugin: it does not export " ATOLL_ENTRY_SYMBOL
                                 "; define it with ATOLL_PLUGIN(...) or export it from C");
-    auto negotiate = lib->impl_->library.get<atoll_status(atoll_negotiation *)>(ATOLL_ENTRY_SYMBOL);
+    lib->negotiate(&lib->impl_->library.get<atoll_status(atoll_negotiation *)>(ATOLL_ENTRY_SYMBOL),
+                   get_suite, range);
+    return lib;
+}
 
+const StaticPlugin *find_static(const std::string &id) {
+    for (const auto &p : static_plugins())
+        if (id == p.id) return &p;
+    return nullptr;
+}
+
+std::unique_ptr<Library> Library::open_static(const StaticPlugin &plugin, atoll_get_suite_fn get_suite,
+                                              AbiRange range) {
+    std::unique_ptr<Library> lib(new Library);
+    lib->impl_ = std::make_unique<Impl>();
+    lib->path_ = install_plugin_dir() / library_file_name(plugin.id);
+    lib->negotiate(plugin.negotiate, get_suite, range);
+    return lib;
+}
+
+void Library::negotiate(atoll_negotiate_fn entry, atoll_get_suite_fn get_suite, AbiRange range) {
+    const std::string where = path_.string();
     atoll_negotiation n;
     std::memset(&n, 0, sizeof n);
     n.struct_size = sizeof n;
     n.host_abi_min = range.min;
     n.host_abi_max = range.max;
     n.get_suite = get_suite;
-    const atoll_status status = negotiate(&n);
+    const atoll_status status = entry(&n);
 
     // The info is read even on refusal so the message can name the plugin.
     const atoll_plugin_info *raw = n.info;
@@ -188,10 +208,10 @@ std::unique_ptr<Library> Library::open(const fs::path &file, atoll_get_suite_fn 
                             " bytes, too small for the required fields (id, name, init need " +
                             std::to_string(offsetof(atoll_plugin_info, init) + sizeof(raw->init)) +
                             "); was it zero-initialised and built against plugin.h?");
-    std::memset(&lib->info_, 0, sizeof lib->info_);
-    std::memcpy(&lib->info_, raw, std::min<size_t>(size, sizeof lib->info_));
-    lib->info_.struct_size = sizeof lib->info_;
-    const atoll_plugin_info &info = lib->info_;
+    std::memset(&info_, 0, sizeof info_);
+    std::memcpy(&info_, raw, std::min<size_t>(size, sizeof info_));
+    info_.struct_size = sizeof info_;
+    const atoll_plugin_info &info = info_;
     std::string missing;
     if (!info.id || !*info.id) missing += " id";
     if (!info.name || !*info.name) missing += " name";
@@ -200,7 +220,7 @@ std::unique_ptr<Library> Library::open(const fs::path &file, atoll_get_suite_fn 
         throw LoadError(LoadErrorKind::invalid_info,
                         named + ": atoll_plugin_info lacks required field(s):" + missing);
 
-    PluginDescription &d = lib->description_;
+    PluginDescription &d = description_;
     d.id = info.id;
     d.name = info.name;
     d.description = info.description ? info.description : "";
@@ -210,7 +230,6 @@ std::unique_ptr<Library> Library::open(const fs::path &file, atoll_get_suite_fn 
     d.abi_version = n.abi_version;
     d.depends = copy_list(info.depends);
     d.provides = copy_list(info.provides);
-    return lib;
 }
 
 Library::~Library() = default;

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -74,12 +75,24 @@ fs::path install_shader_dir(); // <executable>/../share/atoll/shaders
 // The first folder holding "<id>.so", or LoadError(not_found) listing every folder searched.
 fs::path find_library(const std::string &id, const std::vector<fs::path> &dirs);
 
+// Plugins linked into the host (ATOLL_STATIC_PLUGINS=ON); empty in a dynamic build.
+struct StaticPlugin {
+    const char *id;
+    atoll_negotiate_fn negotiate;
+};
+std::span<const StaticPlugin> static_plugins();
+const StaticPlugin *find_static(const std::string &id);
+
 // An opened, negotiated plugin library.
 class Library {
 public:
     // Opens `file` (made absolute) and negotiates. Throws LoadError.
     static std::unique_ptr<Library> open(const fs::path &file, atoll_get_suite_fn get_suite,
                                          AbiRange range = {});
+    // Negotiates with a plugin linked into the host. Its files live where a library of the
+    // same id would be installed.
+    static std::unique_ptr<Library> open_static(const StaticPlugin &plugin, atoll_get_suite_fn get_suite,
+                                                AbiRange range = {});
     ~Library();
     Library(const Library &) = delete;
     Library &operator=(const Library &) = delete;
@@ -91,6 +104,7 @@ public:
 
 private:
     Library() = default;
+    void negotiate(atoll_negotiate_fn entry, atoll_get_suite_fn get_suite, AbiRange range);
     struct Impl;
     std::unique_ptr<Impl> impl_;
     fs::path path_;

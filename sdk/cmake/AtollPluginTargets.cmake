@@ -1,7 +1,8 @@
-# atoll_add_plugin(NAME <short name> SOURCES ... [SHADERS_DIR dir]) builds one plugin library
-# `<id>.so` into the plugin folder. The id is org.atoll.<NAME> unless ID is given.
+# atoll_add_plugin(NAME <short name> SOURCES ... [SHADERS_DIR dir] [STRESS_CASES file]) builds
+# one plugin library `<id>.so` into the plugin folder. The id is org.atoll.<NAME> unless ID is
+# given. STRESS_CASES (a stress.json for `atoll stress`) goes to <id>/stress.json beside it.
 function(atoll_add_plugin)
-  cmake_parse_arguments(ARG "" "NAME;ID;SHADERS_DIR" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;ID;SHADERS_DIR;STRESS_CASES" "SOURCES;LIBRARIES" ${ARGN})
   if(NOT ARG_NAME)
     message(FATAL_ERROR "atoll_add_plugin: NAME is required")
   endif()
@@ -9,6 +10,23 @@ function(atoll_add_plugin)
     set(ARG_ID org.atoll.${ARG_NAME})
   endif()
   set(target atoll_plugin_${ARG_NAME})
+  if(ATOLL_STATIC_PLUGINS)
+    # Linked into the host: a unique entry symbol, listed in the host's static table, and the
+    # host's own glad (two copies of glad's globals cannot share one binary).
+    string(MAKE_C_IDENTIFIER ${ARG_ID} symbol)
+    set(symbol atoll_static_negotiate_${symbol})
+    add_library(${target} STATIC ${ARG_SOURCES})
+    target_link_libraries(${target} PRIVATE Atoll::sdk atoll_glad ${ARG_LIBRARIES})
+    target_compile_definitions(${target} PRIVATE ATOLL_PLUGIN_ENTRY_NAME=${symbol})
+    set_property(GLOBAL APPEND PROPERTY ATOLL_STATIC_PLUGIN_ENTRIES "${ARG_ID}|${symbol}|${target}")
+    if(ARG_SHADERS_DIR)
+      file(MAKE_DIRECTORY ${ATOLL_PLUGIN_OUTPUT_DIR}/${ARG_ID})
+      get_filename_component(shaders ${ARG_SHADERS_DIR} ABSOLUTE)
+      file(CREATE_LINK ${shaders} ${ATOLL_PLUGIN_OUTPUT_DIR}/${ARG_ID}/shaders SYMBOLIC)
+      install(DIRECTORY ${ARG_SHADERS_DIR}/ DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR}/${ARG_ID}/shaders)
+    endif()
+    return()
+  endif()
   add_library(${target} MODULE ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE Atoll::sdk atoll_glad_plugin ${ARG_LIBRARIES})
   # Hidden symbols, no GNU unique symbols: an unloaded plugin really leaves (hot reload), and
@@ -26,6 +44,12 @@ function(atoll_add_plugin)
     get_filename_component(shaders ${ARG_SHADERS_DIR} ABSOLUTE)
     file(CREATE_LINK ${shaders} ${ATOLL_PLUGIN_OUTPUT_DIR}/${ARG_ID}/shaders SYMBOLIC)
     install(DIRECTORY ${ARG_SHADERS_DIR}/ DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR}/${ARG_ID}/shaders)
+  endif()
+  if(ARG_STRESS_CASES)
+    file(MAKE_DIRECTORY ${ATOLL_PLUGIN_OUTPUT_DIR}/${ARG_ID})
+    get_filename_component(cases ${ARG_STRESS_CASES} ABSOLUTE)
+    file(CREATE_LINK ${cases} ${ATOLL_PLUGIN_OUTPUT_DIR}/${ARG_ID}/stress.json SYMBOLIC)
+    install(FILES ${cases} DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR}/${ARG_ID} RENAME stress.json)
   endif()
   install(TARGETS ${target} LIBRARY DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR})
 endfunction()
