@@ -37,6 +37,11 @@ find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(Threads REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
+# Before any subdirectory, so plugins can register their own tests.
+if(ATOLL_BUILD_TESTS)
+  enable_testing()
+endif()
+
 include(cmake/Glad.cmake)
 include(sdk/cmake/AtollPluginTargets.cmake)
 
@@ -52,7 +57,6 @@ file(CREATE_LINK ${CMAKE_SOURCE_DIR}/shaders ${CMAKE_BINARY_DIR}/${ATOLL_SHADER_
 install(DIRECTORY shaders/ DESTINATION ${ATOLL_SHADER_INSTALL_DIR})
 
 if(ATOLL_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
   # Benchmarks use the test plugins (chains of empty passes).
   if(ATOLL_BUILD_BENCHMARKS)

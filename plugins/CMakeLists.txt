@@ -1,1 +1,2 @@
 add_subdirectory(sky)
+add_subdirectory(terrain)

@@ -4,6 +4,7 @@
 #include "gl/shader_program.hpp"
 #include "host/camera.hpp"
 #include "host/gl_tracking.hpp"
+#include "host/image_suite.hpp"
 #include "util/log.hpp"
 
 #include <glad/gl.h>
@@ -432,6 +433,7 @@ const void *get_suite(const char *name, uint32_t version) {
         {ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION, &k_registry},
         {ATOLL_SUITE_PARAMS, ATOLL_SUITE_PARAMS_VERSION, &k_params},
         {ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION, &k_shaders},
+        {ATOLL_SUITE_IMAGES, ATOLL_SUITE_IMAGES_VERSION, &k_images_suite},
     };
     // A suite at version N serves every request for a version up to N.
     for (const auto &e : entries)
@@ -439,6 +441,8 @@ const void *get_suite(const char *name, uint32_t version) {
     return nullptr;
 }
 } // namespace
+
+const char *plugin_resource_dir(atoll_host *h) { return core_resource_dir(h); } // for image_suite.cpp
 
 // ---------------------------------------------------------------------------------------------
 // Loading
@@ -762,6 +766,7 @@ void Host::apply_scene(const scene::Scene &scene) {
     settings_.height = scene.height;
     settings_.output = scene.output;
     settings_.camera = scene.camera;
+    if (!scene.path.empty()) set_scene_folder(std::filesystem::absolute(scene.path).parent_path());
     for (const auto &entry : scene.plugins) {
         const std::string pointer = "/plugins/" + scene::pointer_escape(entry.name);
         try {

@@ -9,9 +9,28 @@
 
 namespace atl::image {
 
+// What went wrong, so callers and tests can tell a hostile file from a missing one.
+enum class ImageErrorKind {
+    other,          // writing, comparing, size mismatches
+    not_found,      // no such file, or not a regular file
+    unreadable,     // the file exists but cannot be read (permissions, I/O)
+    unknown_format, // the content matches no format the reader knows
+    corrupt_header, // the format is known but its header is damaged
+    too_large,      // the header declares more pixels or bytes than the limits allow
+    corrupt_pixels, // the header is fine but the pixel data is damaged or truncated
+    out_of_memory,  // the decoder ran out of memory (std::bad_alloc)
+    bad_channel     // the requested channel does not exist
+};
+const char *kind_name(ImageErrorKind kind); // "corrupt_header", ...
+
 class ImageError : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    explicit ImageError(const std::string &what, ImageErrorKind kind = ImageErrorKind::other)
+        : std::runtime_error(what), kind_(kind) {}
+    ImageErrorKind kind() const noexcept { return kind_; }
+
+private:
+    ImageErrorKind kind_;
 };
 
 struct Image {
@@ -29,6 +48,29 @@ void write_image(const std::string &path, const Image &image);
 // Reads any format OpenImageIO knows, expanding grey and RGB to RGBA (alpha 1). Values are as
 // stored (PNG stays sRGB-encoded, in [0, 1]).
 Image read_image(const std::string &path);
+
+// Hardened reading for files nobody vouches for (heightmaps named by scene files): the format
+// is detected from the content, not the extension; the header is read first and a declared
+// size above the limits is refused before any pixel is read; every exception the decoder can
+// throw (std::bad_alloc included) becomes an ImageError naming the file and the kind.
+struct ReadLimits {
+    uint64_t max_pixels = uint64_t(1) << 26; // 64 Mi pixels: 8192x8192
+    uint64_t max_bytes = uint64_t(1) << 30;  // of the float buffer handed back
+};
+constexpr uint32_t all_channels = 0xffffffffu;
+
+struct RawImage {
+    uint32_t width = 0, height = 0, channels = 0; // channels handed back
+    uint32_t file_channels = 0;
+    uint32_t bits = 0;       // per channel as stored: 8, 16, 32...
+    bool is_float = false;   // stored as half/float (heights in metres), not normalised integers
+    std::string format;      // OpenImageIO's name: "png", "openexr", "tiff"...
+    std::vector<float> pixels; // width * height * channels, rows top to bottom; integers in [0, 1]
+};
+// `channel` picks one channel, or all_channels for every one.
+RawImage read_raw(const std::string &path, uint32_t channel = all_channels, const ReadLimits &limits = {});
+// The format a file's first bytes announce ("png", "openexr", "tiff", "jpeg", ...), "" if none.
+std::string sniff_format(const std::string &path);
 
 // Magnum's CompareImage: the largest and the mean absolute per-channel difference.
 struct Difference {

@@ -6,6 +6,9 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <new>
 #include <unistd.h>
 
 namespace atl::image {
@@ -73,39 +76,132 @@ void write_image(const std::string &path, const Image &image) {
     }
 }
 
-Image read_image(const std::string &path) {
-    try {
-        auto in = OIIO::ImageInput::open(path);
-        if (!in) throw ImageError(path + ": cannot read image: " + OIIO::geterror());
-        const OIIO::ImageSpec &spec = in->spec();
-        if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
-            static_cast<int64_t>(spec.width) * spec.height > (int64_t(1) << 28))
-            throw ImageError(path + ": image size " + std::to_string(spec.width) + "x" +
-                             std::to_string(spec.height) + " is empty or too large");
-        const int channels = spec.nchannels;
-        std::vector<float> raw(static_cast<size_t>(spec.width) * spec.height * channels);
-        if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, raw.data()))
-            throw ImageError(path + ": cannot read pixels: " + in->geterror());
-        Image image;
-        image.width = static_cast<uint32_t>(spec.width);
-        image.height = static_cast<uint32_t>(spec.height);
-        image.pixels.resize(static_cast<size_t>(image.width) * image.height * 4);
-        for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p) {
-            const float *s = &raw[p * channels];
-            float *d = &image.pixels[p * 4];
-            if (channels >= 3) {
-                d[0] = s[0], d[1] = s[1], d[2] = s[2];
-            } else {
-                d[0] = d[1] = d[2] = s[0];
-            }
-            d[3] = channels == 4 ? s[3] : channels == 2 ? s[1] : 1.0f;
-        }
-        return image;
-    } catch (const ImageError &) {
-        throw;
-    } catch (const std::exception &e) {
-        throw ImageError(path + ": cannot read image: " + e.what());
+const char *kind_name(ImageErrorKind kind) {
+    switch (kind) {
+    case ImageErrorKind::not_found: return "not_found";
+    case ImageErrorKind::unreadable: return "unreadable";
+    case ImageErrorKind::unknown_format: return "unknown_format";
+    case ImageErrorKind::corrupt_header: return "corrupt_header";
+    case ImageErrorKind::too_large: return "too_large";
+    case ImageErrorKind::corrupt_pixels: return "corrupt_pixels";
+    case ImageErrorKind::out_of_memory: return "out_of_memory";
+    case ImageErrorKind::bad_channel: return "bad_channel";
+    default: return "other";
     }
+}
+
+std::string sniff_format(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char b[16] = {};
+    in.read(reinterpret_cast<char *>(b), sizeof b);
+    const auto n = in.gcount();
+    auto is = [&](std::initializer_list<int> sig) {
+        if (n < static_cast<std::streamsize>(sig.size())) return false;
+        size_t k = 0;
+        for (int v : sig)
+            if (b[k++] != v) return false;
+        return true;
+    };
+    if (is({0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a})) return "png";
+    if (is({0x76, 0x2f, 0x31, 0x01})) return "openexr";
+    if (is({'I', 'I', 42, 0}) || is({'M', 'M', 0, 42}) || is({'I', 'I', 43, 0}) || is({'M', 'M', 0, 43}))
+        return "tiff";
+    if (is({0xff, 0xd8, 0xff})) return "jpeg";
+    if (is({'#', '?'})) return "hdr";
+    if (is({'B', 'M'})) return "bmp";
+    return "";
+}
+
+RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &limits) {
+    using K = ImageErrorKind;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        throw ImageError(path + ": no such image file (not_found); check the path and that it names a file",
+                         K::not_found);
+    if (!std::ifstream(path, std::ios::binary))
+        throw ImageError(path + ": cannot open the file for reading (unreadable); check its permissions",
+                         K::unreadable);
+    // The extension is a claim the file makes about itself; the content decides the reader.
+    const std::string format = sniff_format(path);
+    if (format.empty())
+        throw ImageError(path + ": the content is no image format Atoll reads (unknown_format); "
+                                "expected PNG, OpenEXR, TIFF, JPEG, HDR or BMP",
+                         K::unknown_format);
+    const std::string what = path + ": damaged " + format + " file";
+    RawImage out;
+    K stage = K::corrupt_header;
+    try {
+        auto in = OIIO::ImageInput::create(format);
+        if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + OIIO::geterror(), K::unknown_format);
+        OIIO::ImageSpec spec;
+        if (!in->open(path, spec))
+            throw ImageError(what + " (corrupt_header): " + in->geterror(), K::corrupt_header);
+        const uint64_t pixels = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0));
+        if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
+            throw ImageError(what + " (corrupt_header): declares an empty or 3D image of " +
+                                 std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                                 std::to_string(spec.nchannels) + " channels", K::corrupt_header);
+        if (channel != all_channels && channel >= uint32_t(spec.nchannels))
+            throw ImageError(path + ": has " + std::to_string(spec.nchannels) + " channel(s), no channel " +
+                                 std::to_string(channel) + " (bad_channel); pick a channel below " +
+                                 std::to_string(spec.nchannels), K::bad_channel);
+        const uint32_t chans = channel == all_channels ? uint32_t(spec.nchannels) : 1u;
+        const uint64_t bytes = pixels * chans * sizeof(float);
+        // Before any pixel is read: a header is cheap to forge, the allocation it asks for is not.
+        if (pixels > limits.max_pixels || bytes > limits.max_bytes)
+            throw ImageError(path + ": declares " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                                 " pixels (" + std::to_string(bytes >> 20) + " MiB as float), over the limit of " +
+                                 std::to_string(limits.max_pixels) + " pixels and " +
+                                 std::to_string(limits.max_bytes >> 20) + " MiB (too_large); use a smaller image "
+                                 "or raise the reader's limits", K::too_large);
+        stage = K::corrupt_pixels;
+        out.width = uint32_t(spec.width);
+        out.height = uint32_t(spec.height);
+        out.channels = chans;
+        out.file_channels = uint32_t(spec.nchannels);
+        out.bits = uint32_t(spec.format.size() * 8);
+        out.is_float = spec.format.is_floating_point();
+        out.format = format;
+        out.pixels.resize(pixels * chans);
+        const int first = channel == all_channels ? 0 : int(channel);
+        if (!in->read_image(0, 0, first, first + int(chans), OIIO::TypeDesc::FLOAT, out.pixels.data()))
+            throw ImageError(what + " (corrupt_pixels): " + in->geterror(), K::corrupt_pixels);
+        in->close();
+    } catch (const ImageError &) {
+        OIIO::geterror(); // drop OpenImageIO's pending global message so it does not leak into the next one
+        throw;
+    } catch (const std::bad_alloc &) {
+        OIIO::geterror();
+        throw ImageError(what + " (out_of_memory): the decoder ran out of memory; the file probably "
+                                "declares a huge size", K::out_of_memory);
+    } catch (const std::exception &e) {
+        OIIO::geterror();
+        throw ImageError(what + " (" + kind_name(stage) + "): " + e.what(), stage);
+    } catch (...) {
+        OIIO::geterror();
+        throw ImageError(what + " (" + kind_name(stage) + "): the decoder threw a non-standard exception", stage);
+    }
+    return out;
+}
+
+Image read_image(const std::string &path) {
+    const RawImage raw = read_raw(path);
+    Image image;
+    image.width = raw.width;
+    image.height = raw.height;
+    image.pixels.resize(static_cast<size_t>(image.width) * image.height * 4);
+    const uint32_t channels = raw.channels;
+    for (size_t p = 0; p < static_cast<size_t>(image.width) * image.height; ++p) {
+        const float *s = &raw.pixels[p * channels];
+        float *d = &image.pixels[p * 4];
+        if (channels >= 3) {
+            d[0] = s[0], d[1] = s[1], d[2] = s[2];
+        } else {
+            d[0] = d[1] = d[2] = s[0];
+        }
+        d[3] = channels >= 4 ? s[3] : channels == 2 ? s[1] : 1.0f;
+    }
+    return image;
 }
 
 Difference compare(const Image &a, const Image &b) {

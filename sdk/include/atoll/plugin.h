@@ -304,6 +304,44 @@ typedef struct atoll_shaders_suite_v1 {
 } atoll_shaders_suite_v1;
 
 /* ---------------------------------------------------------------------------------------------
+ * Images: the host reads image files (it owns OpenImageIO) and lends the plugin float pixels.
+ *
+ * Paths are data a downloaded scene may control, so they are always relative and may not leave
+ * their root: an absolute path, a '..' component, a backslash or an empty path is refused.
+ *   "scene:<rel>"  relative to the folder of the scene file the host applied last
+ *   "<rel>"        relative to the plugin's resource_dir (files the plugin ships)
+ * The format is detected from the content, not the extension. The header is read first and a
+ * declared size above the host's limits is refused before any pixel is read. On failure
+ * `error` explains what failed, naming the file and the fix; the plugin decides how to report.
+ */
+#define ATOLL_SUITE_IMAGES "atoll.images"
+#define ATOLL_SUITE_IMAGES_VERSION 1u
+#define ATOLL_IMAGE_ALL_CHANNELS 0xffffffffu
+
+typedef struct atoll_image {
+    uint32_t struct_size;      /* set by the plugin before load */
+    uint32_t width, height;
+    uint32_t channels;         /* in `pixels`: 1 when one channel was asked for */
+    const float *pixels;       /* host-owned, width*height*channels, rows top to bottom;
+                                  integer formats normalised to [0, 1], float formats as stored */
+    uint32_t file_channels;    /* channels the file has */
+    uint32_t bits_per_channel; /* as stored: 8, 16, 32... */
+    uint32_t is_float;         /* 1 for half/float storage (e.g. heights in metres) */
+    const char *format;        /* "png", "openexr", "tiff"...; host-owned */
+    const char *error;         /* NULL on success; host-owned, valid until release */
+    void *host_private;        /* the host's; do not touch */
+} atoll_image;
+
+typedef struct atoll_images_suite_v1 {
+    uint32_t struct_size;
+    /* channel: one channel index, or ATOLL_IMAGE_ALL_CHANNELS. Returns ATOLL_ERROR_NOT_FOUND for
+     * a missing file, ATOLL_ERROR_INVALID for a refused path or channel, ATOLL_ERROR otherwise. */
+    atoll_status (*load)(atoll_host *host, const char *path, uint32_t channel, atoll_image *out);
+    /* Frees what load lent, also after a failed load; safe on a zeroed atoll_image. */
+    void (*release)(atoll_host *host, atoll_image *image);
+} atoll_images_suite_v1;
+
+/* ---------------------------------------------------------------------------------------------
  * Negotiation
  */
 typedef struct atoll_plugin_info {

@@ -123,6 +123,33 @@ struct PassSpec {
     int32_t order = 0;
 };
 
+// Pixels lent by the host's image service; released when this is destroyed.
+class Image {
+public:
+    Image(Image &&o) noexcept : host_(o.host_), suite_(o.suite_), raw_(o.raw_) { o.suite_ = nullptr; }
+    Image(const Image &) = delete;
+    Image &operator=(const Image &) = delete;
+    Image &operator=(Image &&) = delete;
+    ~Image() {
+        if (suite_) suite_->release(host_, &raw_);
+    }
+    const atoll_image &raw() const { return raw_; }
+    uint32_t width() const { return raw_.width; }
+    uint32_t height() const { return raw_.height; }
+    uint32_t channels() const { return raw_.channels; }
+    const float *pixels() const { return raw_.pixels; }
+
+private:
+    friend class Host;
+    Image(atoll_host *host, const atoll_images_suite_v1 *suite) : host_(host), suite_(suite) {
+        std::memset(&raw_, 0, sizeof raw_);
+        raw_.struct_size = sizeof raw_;
+    }
+    atoll_host *host_;
+    const atoll_images_suite_v1 *suite_;
+    atoll_image raw_;
+};
+
 // The host as a plugin sees it: suites fetched once, registration helpers.
 class Host {
 public:
@@ -135,6 +162,9 @@ public:
             get_suite(ATOLL_SUITE_PARAMS, ATOLL_SUITE_PARAMS_VERSION));
         shaders_ = static_cast<const atoll_shaders_suite_v1 *>(
             get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION));
+        // Optional: older hosts lack it, and only plugins that read images need it.
+        images_ = static_cast<const atoll_images_suite_v1 *>(
+            get_suite(ATOLL_SUITE_IMAGES, ATOLL_SUITE_IMAGES_VERSION));
         if (!core_ || !registry_ || !params_ || !shaders_)
             throw Error("the host lacks a suite this plugin needs (atoll.core, atoll.registry, "
                         "atoll.params or atoll.shaders at version 1)",
@@ -313,6 +343,19 @@ public:
         return program;
     }
 
+    // Loads an image through the host (paths as documented at ATOLL_SUITE_IMAGES); throws
+    // atl::Error with the host's message. The pixels stay valid while the Image lives.
+    Image load_image(const std::string &path, uint32_t channel = ATOLL_IMAGE_ALL_CHANNELS) const {
+        if (!images_)
+            throw Error("the host has no image service (atoll.images version 1); update the host",
+                        ATOLL_ERROR_UNSUPPORTED);
+        Image image(host_, images_);
+        const atoll_status s = images_->load(host_, path.c_str(), channel, &image.raw_);
+        if (s != ATOLL_OK)
+            throw Error(image.raw_.error ? image.raw_.error : "image '" + path + "' failed to load", s);
+        return image;
+    }
+
 private:
     struct PassEntry {
         Host *self;
@@ -342,6 +385,7 @@ private:
     const atoll_registry_suite_v1 *registry_ = nullptr;
     const atoll_params_suite_v1 *params_ = nullptr;
     const atoll_shaders_suite_v1 *shaders_ = nullptr;
+    const atoll_images_suite_v1 *images_ = nullptr;
     std::vector<std::unique_ptr<PassEntry>> passes_;
     std::vector<std::unique_ptr<DrawEntry>> drawables_;
     std::vector<std::unique_ptr<PanelEntry>> panels_;

@@ -1,0 +1,122 @@
+#include "host/image_suite.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+#include <new>
+#include <string>
+
+namespace atl::host {
+namespace {
+namespace fs = std::filesystem;
+
+std::mutex g_mutex;
+fs::path g_scene_folder;
+image::ReadLimits g_limits;
+
+// What the host keeps behind atoll_image::host_private.
+struct Lent {
+    image::RawImage image;
+    std::string error;
+};
+
+bool escapes(const fs::path &p) {
+    for (const auto &part : p)
+        if (part == "..") return true;
+    return false;
+}
+
+atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_image *out) {
+    if (!out || out->struct_size < offsetof(atoll_image, host_private) + sizeof(void *))
+        return ATOLL_ERROR_INVALID; // no room to hand anything back, not even the error
+    const uint32_t size = out->struct_size;
+    std::memset(out, 0, size);
+    out->struct_size = size;
+    Lent *lent = new (std::nothrow) Lent;
+    if (!lent) return ATOLL_ERROR;
+    out->host_private = lent;
+    const std::string name = path ? path : "";
+    try {
+        const fs::path file = resolve_image_path(name, plugin_resource_dir(host));
+        lent->image = image::read_raw(file.string(), channel, image_limits());
+    } catch (const image::ImageError &e) {
+        lent->error = e.what();
+        out->error = lent->error.c_str();
+        const auto k = e.kind();
+        return k == image::ImageErrorKind::not_found ? ATOLL_ERROR_NOT_FOUND
+               : k == image::ImageErrorKind::bad_channel || k == image::ImageErrorKind::other ? ATOLL_ERROR_INVALID
+                                                                                               : ATOLL_ERROR;
+    } catch (const std::exception &e) { // bad_alloc of the pixel vector, filesystem errors
+        lent->error = "image '" + name + "' failed to load: " + e.what();
+        out->error = lent->error.c_str();
+        return ATOLL_ERROR;
+    }
+    const auto &im = lent->image;
+    out->width = im.width;
+    out->height = im.height;
+    out->channels = im.channels;
+    out->pixels = im.pixels.data();
+    out->file_channels = im.file_channels;
+    out->bits_per_channel = im.bits;
+    out->is_float = im.is_float ? 1u : 0u;
+    out->format = im.format.c_str();
+    return ATOLL_OK;
+}
+
+void release(atoll_host *, atoll_image *img) {
+    if (!img || img->struct_size < offsetof(atoll_image, host_private) + sizeof(void *)) return;
+    delete static_cast<Lent *>(img->host_private);
+    const uint32_t size = img->struct_size;
+    std::memset(img, 0, size);
+    img->struct_size = size;
+}
+} // namespace
+
+const atoll_images_suite_v1 k_images_suite = {sizeof(atoll_images_suite_v1), load, release};
+
+void set_scene_folder(const fs::path &folder) {
+    std::lock_guard lock(g_mutex);
+    g_scene_folder = folder;
+}
+
+void set_image_limits(const image::ReadLimits &limits) {
+    std::lock_guard lock(g_mutex);
+    g_limits = limits;
+}
+
+image::ReadLimits image_limits() {
+    std::lock_guard lock(g_mutex);
+    return g_limits;
+}
+
+fs::path resolve_image_path(const std::string &path, const fs::path &resource_dir) {
+    using image::ImageError;
+    using K = image::ImageErrorKind;
+    std::string rel = path;
+    fs::path root = resource_dir;
+    const bool in_scene = rel.rfind("scene:", 0) == 0;
+    if (in_scene) {
+        rel = rel.substr(6);
+        std::lock_guard lock(g_mutex);
+        root = g_scene_folder;
+        if (root.empty())
+            throw ImageError("image path '" + path + "': no scene file was applied, so 'scene:' paths have "
+                             "no folder; load the scene from a file or use a path in the plugin's folder", K::other);
+    }
+    const fs::path p(rel);
+    if (rel.empty() || p.is_absolute() || rel.find('\\') != std::string::npos || escapes(p))
+        throw ImageError("image path '" + path + "' is refused: paths must be relative, without '..' or '\\', "
+                         "and stay inside the " + std::string(in_scene ? "scene's folder" : "plugin's folder") +
+                         " (" + root.string() + "); copy the file there and name it relative to it", K::other);
+    // A symbolic link could still point outside the root: compare the resolved paths too.
+    std::error_code ec;
+    const fs::path base = fs::weakly_canonical(root, ec);
+    const fs::path full = fs::weakly_canonical(root / p, ec);
+    const auto [b, f] = std::mismatch(base.begin(), base.end(), full.begin(), full.end());
+    if (ec || b != base.end())
+        throw ImageError("image path '" + path + "' resolves to " + full.string() + ", outside " + base.string() +
+                         " (through a symbolic link); refusing to read it", K::other);
+    return full;
+}
+
+} // namespace atl::host

@@ -1,0 +1,252 @@
+// Terrain: a grid displaced by a heightmap the host's image service reads, normals baked on
+// the GPU by the shared height-field GLSL, shaded sand to grass to rock under a default sun.
+#include "heightmap.hpp"
+
+#include "atoll/plugin.hpp"
+
+#include <glad/gl.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cmath>
+#include <sstream>
+
+namespace {
+
+using atl::terrain::Encoding;
+
+const char *const k_heightmaps[] = {"island", "scene_file", nullptr};
+const char *const k_encodings[] = {"greyscale", "terrain_rgb", nullptr};
+const char *const k_methods[] = {"seed", "central", "central_clamp", nullptr};
+// Where each `heightmap` choice is read from (see ATOLL_SUITE_IMAGES for the path rules).
+// scene_file: a file named terrain.heightmap beside the scene, of any format (found by content).
+const char *const k_heightmap_paths[] = {"assets/island.png", "scene:terrain.heightmap"};
+
+class Terrain final : public atl::Plugin {
+public:
+    static atl::PluginInfo info() {
+        return {"org.atoll.terrain", "Terrain", 1, 0, 0,
+                "Heightmap terrain: displaced grid, height-field normals, sand/grass/rock shading.", {}, {"terrain"}};
+    }
+
+    explicit Terrain(atl::Host &host) : Plugin(host) {
+        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
+            throw atl::Error("cannot load OpenGL functions through the host");
+        heightmap_ = add_enum("heightmap", k_heightmaps, 0, "Which heightmap: the generated island, or "
+                              "terrain.heightmap beside the scene file.");
+        encoding_ = add_enum("encoding", k_encodings, 0, "greyscale: one channel; terrain_rgb: "
+                             "h = (R*65536 + G*256 + B)*0.1 - 10000 metres.");
+        channel_ = host.add_int("channel", 0, 0, 3, "Channel holding heights (greyscale encoding).");
+        nodata_ = host.add_float("nodata", -32768.0, -1e30, 1e30, "Height value marking voids; filled, never used.");
+        {
+            static const double sweep[] = {65, 129, 257, 513, 1025};
+            auto d = atl::desc<atoll_param_desc>();
+            d.name = "mesh_resolution";
+            d.type = ATOLL_PARAM_INT;
+            d.default_value.i = 257;
+            d.min = 2;
+            d.max = 2049;
+            d.flags = ATOLL_PARAM_QUALITY_KNOB;
+            d.description = "Grid vertices per side (one per texel when equal to the heightmap's size).";
+            d.reference_value.i = 1025;
+            d.sweep_values = sweep;
+            d.sweep_count = 5;
+            resolution_ = host.add_parameter(d);
+        }
+        world_size_ = host.add_float("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.");
+        height_scale_ = host.add_float("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.");
+        method_ = add_enum("normal_method", k_methods, 1, "seed: four cross products; central: central "
+                           "differences, one-sided at borders; central_clamp: clamp-to-edge borders.",
+                           ATOLL_PARAM_QUALITY_KNOB, 1);
+        sand_level_ = host.add_float("sand_level", 0.12, 0.0, 1.0, "Height fraction where sand turns to grass.");
+        blend_ = host.add_float("blend", 0.04, 0.0, 0.5, "Half-width of the sand-to-grass transition.");
+        sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
+                             "Towards the default sun (used until a lighting plugin exists).", ATOLL_PARAM_NO_RANGE);
+        sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Sun colour.");
+        ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Sky fill light.");
+        color_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
+                                             {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}});
+        depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
+                                             {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
+        normal_program_ = host.build_program({{ATOLL_STAGE_COMPUTE, "shaders/normals.comp"}});
+        glCreateVertexArrays(1, &vao_);
+        // Reads and writes the scene targets: it draws over what the sky (or any creator) left.
+        host.add_pass({"terrain.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}},
+                      [this](const atl::PassContext &ctx) { draw(ctx.camera(), color_program_); });
+        // Depth only for now: the colour phase joins when the shared lit pass exists, so the
+        // terrain is not drawn twice by terrain.draw and by that pass.
+        host.add_drawable("terrain.mesh", ATOLL_PHASE_DEPTH,
+                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_); });
+    }
+
+    ~Terrain() override {
+        glDeleteVertexArrays(1, &vao_);
+        glDeleteBuffers(1, &indices_);
+        glDeleteTextures(1, &heights_tex_);
+        glDeleteTextures(1, &normals_tex_);
+        glDeleteProgram(color_program_);
+        glDeleteProgram(depth_program_);
+        glDeleteProgram(normal_program_);
+    }
+
+private:
+    atl::Param add_enum(const char *name, const char *const *names, int def, const char *description,
+                        uint32_t flags = 0, int reference = -1) {
+        static const double sweep[] = {0, 1, 2};
+        auto d = atl::desc<atoll_param_desc>();
+        if (reference >= 0) {
+            d.reference_value.i = reference;
+            d.sweep_values = sweep;
+            d.sweep_count = 3;
+        }
+        d.name = name;
+        d.type = ATOLL_PARAM_ENUM;
+        d.default_value.i = def;
+        d.enum_names = names;
+        d.description = description;
+        d.flags = flags;
+        return host().add_parameter(d);
+    }
+
+    // Brings GPU state up to date with the parameters; each stage only when its inputs changed.
+    void update() {
+        auto &h = host();
+        const uint64_t generation = h.params_generation();
+        if (generation == generation_) return;
+        const std::string path = k_heightmap_paths[h.get_int(heightmap_)];
+        const auto encoding = static_cast<Encoding>(h.get_int(encoding_));
+        const uint32_t channel = static_cast<uint32_t>(h.get_int(channel_));
+        const double nodata = h.get_float(nodata_);
+        std::ostringstream source_key;
+        source_key << path << '|' << int(encoding) << '|' << channel << '|' << nodata;
+        if (source_key.str() != source_key_) {
+            source_key_.clear(); // stays clear if loading throws, so the next frame retries
+            load(path, encoding, channel, nodata);
+            source_key_ = source_key.str();
+            bake_key_.clear();
+        }
+        const float world = static_cast<float>(h.get_float(world_size_));
+        const float scale = static_cast<float>(h.get_float(height_scale_));
+        const int method = static_cast<int>(h.get_int(method_));
+        std::ostringstream bake_key;
+        bake_key << world << '|' << scale << '|' << method;
+        if (bake_key.str() != bake_key_) {
+            bake(world, scale, method);
+            bake_key_ = bake_key.str();
+        }
+        const int grid = static_cast<int>(h.get_int(resolution_));
+        if (grid != grid_) build_grid(grid);
+        generation_ = generation; // only once everything succeeded: a failure retries next frame
+    }
+
+    void load(const std::string &path, Encoding encoding, uint32_t channel, double nodata) {
+        const atl::Image image = host().load_image(path);
+        const auto &raw = image.raw();
+        const auto heights = atl::terrain::decode(image.pixels(), image.width(), image.height(), image.channels(),
+                                                  raw.is_float != 0, encoding, channel, nodata,
+                                                  "heightmap '" + path + "'");
+        std::ostringstream msg;
+        msg << "heightmap '" << path << "': " << raw.width << "x" << raw.height << " " << raw.format << ", "
+            << raw.bits_per_channel << "-bit" << (raw.is_float ? " float" : "") << "; heights " << heights.low
+            << " to " << heights.high << (raw.is_float || encoding == Encoding::terrain_rgb ? " m" : " (fraction)")
+            << " mapped to 0..height_scale";
+        if (heights.voids) msg << "; " << heights.voids << " void texel(s) filled with the lowest height";
+        host().info(msg.str());
+        glDeleteTextures(1, &heights_tex_);
+        glDeleteTextures(1, &normals_tex_);
+        width_ = heights.width;
+        height_ = heights.height;
+        glCreateTextures(GL_TEXTURE_2D, 1, &heights_tex_);
+        glTextureStorage2D(heights_tex_, 1, GL_R32F, GLsizei(width_), GLsizei(height_));
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTextureSubImage2D(heights_tex_, 0, 0, 0, GLsizei(width_), GLsizei(height_), GL_RED, GL_FLOAT,
+                            heights.values.data());
+        glCreateTextures(GL_TEXTURE_2D, 1, &normals_tex_);
+        glTextureStorage2D(normals_tex_, 1, GL_RGBA32F, GLsizei(width_), GLsizei(height_));
+        for (GLuint t : {heights_tex_, normals_tex_}) {
+            glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+            glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+            glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        }
+    }
+
+    void bake(float world, float scale, int method) {
+        const float dx = width_ > 1 ? world / float(width_ - 1) : 0.0f;
+        const float dz = height_ > 1 ? world / float(height_ - 1) : 0.0f;
+        glUseProgram(normal_program_);
+        glProgramUniform1f(normal_program_, glGetUniformLocation(normal_program_, "u_height_scale"), scale);
+        glProgramUniform2f(normal_program_, glGetUniformLocation(normal_program_, "u_spacing"), dx, dz);
+        glProgramUniform1i(normal_program_, glGetUniformLocation(normal_program_, "u_method"), method);
+        glBindTextureUnit(0, heights_tex_);
+        glBindImageTexture(0, normals_tex_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+        glDispatchCompute((width_ + 7) / 8, (height_ + 7) / 8, 1);
+        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+        glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+        glUseProgram(0);
+    }
+
+    void build_grid(int grid) {
+        std::vector<uint32_t> idx;
+        idx.reserve(size_t(grid - 1) * size_t(grid - 1) * 6);
+        for (int j = 0; j + 1 < grid; ++j)
+            for (int i = 0; i + 1 < grid; ++i) {
+                const uint32_t a = uint32_t(j * grid + i), b = a + 1, c = a + uint32_t(grid), e = c + 1;
+                // Counter-clockwise seen from above (+y), with +z towards the viewer.
+                idx.insert(idx.end(), {a, c, b, b, c, e});
+            }
+        glDeleteBuffers(1, &indices_);
+        glCreateBuffers(1, &indices_);
+        glNamedBufferStorage(indices_, GLsizeiptr(idx.size() * sizeof(uint32_t)), idx.data(), 0);
+        glVertexArrayElementBuffer(vao_, indices_);
+        grid_ = grid;
+        index_count_ = GLsizei(idx.size());
+    }
+
+    void draw(const atoll_camera &cam, GLuint program) {
+        update();
+        auto &h = host();
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
+        auto loc = [&](const char *name) { return glGetUniformLocation(program, name); };
+        glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+        glProgramUniform1i(program, loc("u_grid"), grid_);
+        glProgramUniform1f(program, loc("u_world_size"), float(h.get_float(world_size_)));
+        glProgramUniform1f(program, loc("u_height_scale"), float(h.get_float(height_scale_)));
+        if (program == color_program_) {
+            auto set3 = [&](const char *name, atl::Param p) {
+                const auto v = h.get_vec3(p);
+                glProgramUniform3f(program, loc(name), v[0], v[1], v[2]);
+            };
+            set3("u_to_light", sun_);
+            set3("u_light_color", sun_color_);
+            set3("u_ambient", ambient_);
+            glProgramUniform1f(program, loc("u_sand_level"), float(h.get_float(sand_level_)));
+            glProgramUniform1f(program, loc("u_blend"), float(h.get_float(blend_)));
+        }
+        glUseProgram(program);
+        glBindTextureUnit(0, heights_tex_);
+        glBindTextureUnit(1, normals_tex_);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_CULL_FACE); // seen from below at grazing angles the skirt-less edge stays closed
+        glBindVertexArray(vao_);
+        glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+        glBindVertexArray(0);
+        glUseProgram(0);
+    }
+
+    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, world_size_, height_scale_, method_,
+        sand_level_, blend_, sun_, sun_color_, ambient_;
+    GLuint color_program_ = 0, depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
+    GLuint heights_tex_ = 0, normals_tex_ = 0;
+    uint32_t width_ = 0, height_ = 0;
+    int grid_ = 0;
+    GLsizei index_count_ = 0;
+    uint64_t generation_ = 0;
+    std::string source_key_, bake_key_;
+};
+
+} // namespace
+
+ATOLL_PLUGIN(Terrain)

@@ -1,0 +1,141 @@
+// The shared height-field GLSL, compiled as C++, against an analytic height field; the decoder
+// of heightmap encodings; and the numerical hazards of DESIGN.md. Prints the normal-error
+// table the README quotes.
+#include "heightmap.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace atl::terrain;
+
+namespace {
+
+constexpr double k_pi = 3.14159265358979323846;
+// v(u, w) in [0.2, 0.8] over the unit square; heights are v * scale over world x world.
+double field(double u, double w) { return 0.5 + 0.3 * std::sin(2 * k_pi * (0.8 * u + 0.1)) * std::cos(2 * k_pi * 0.6 * w); }
+glm::dvec2 field_gradient(double u, double w) {
+    return {0.3 * 2 * k_pi * 0.8 * std::cos(2 * k_pi * (0.8 * u + 0.1)) * std::cos(2 * k_pi * 0.6 * w),
+            -0.3 * 2 * k_pi * 0.6 * std::sin(2 * k_pi * (0.8 * u + 0.1)) * std::sin(2 * k_pi * 0.6 * w)};
+}
+
+// bits: 8 or 16 quantise like a PNG; 0 keeps floats.
+Heights sample(uint32_t n, int bits) {
+    std::vector<float> px(size_t(n) * n);
+    for (uint32_t z = 0; z < n; ++z)
+        for (uint32_t x = 0; x < n; ++x) {
+            double v = field(double(x) / (n - 1), double(z) / (n - 1));
+            if (bits) v = std::round(v * ((1 << bits) - 1)) / ((1 << bits) - 1);
+            px[size_t(z) * n + x] = float(v);
+        }
+    return decode(px.data(), n, n, 1, false, Encoding::greyscale, 0, -32768, "analytic");
+}
+
+struct Error {
+    double interior_mean = 0, interior_max = 0, border_mean = 0, border_max = 0;
+};
+
+Error normal_error(const Heights &h, float world, float scale, NormalMethod m) {
+    Error e;
+    size_t ni = 0, nb = 0;
+    const int n = int(h.width);
+    for (int z = 0; z < n; ++z)
+        for (int x = 0; x < n; ++x) {
+            const glm::dvec2 g = field_gradient(double(x) / (n - 1), double(z) / (n - 1)) * double(scale) / double(world);
+            const glm::dvec3 exact = glm::normalize(glm::dvec3(-g.x, 1.0, -g.y));
+            const glm::dvec3 got = glm::dvec3(normal_at(h, x, z, world, scale, m));
+            const double deg = std::acos(std::clamp(glm::dot(exact, got), -1.0, 1.0)) * 180.0 / k_pi;
+            const bool border = x == 0 || z == 0 || x == n - 1 || z == n - 1;
+            (border ? e.border_mean : e.interior_mean) += deg;
+            double &mx = border ? e.border_max : e.interior_max;
+            mx = std::max(mx, deg);
+            ++(border ? nb : ni);
+        }
+    e.interior_mean /= double(ni);
+    e.border_mean /= double(nb);
+    return e;
+}
+
+} // namespace
+
+TEST(HeightfieldTest, CentralDifferencesMatchTheAnalyticFieldInsideAndAtBorders) {
+    const auto h = sample(257, 0);
+    const auto e = normal_error(h, 64.0f, 16.0f, NormalMethod::central);
+    EXPECT_LT(e.interior_max, 0.05);
+    EXPECT_LT(e.border_max, 0.2); // one-sided second order: same order of error at the edge
+    const auto clamped = normal_error(h, 64.0f, 16.0f, NormalMethod::central_clamp);
+    EXPECT_GT(clamped.border_max, 10 * e.border_max); // clamp-to-edge halves the border slope
+}
+
+TEST(HeightfieldTest, SlopeFormulasAreExactForQuadratics) {
+    auto f = [](float x) { return 3.0f * x * x - 2.0f * x + 1.0f; }; // f' = 6x - 2
+    const float h = 0.5f;
+    using atl::glsl::heightfield_slope;
+    EXPECT_NEAR(heightfield_slope(0, 0, f(0), f(h), f(2 * h), 0, 5, h, 1), -2.0f, 1e-5f);
+    EXPECT_NEAR(heightfield_slope(f(0), f(h), f(2 * h), 0, 0, 4, 5, h, 1), 6.0f * 2 * h - 2.0f, 1e-5f);
+    EXPECT_NEAR(heightfield_slope(f(0), f(h), f(2 * h), f(3 * h), f(4 * h), 2, 5, h, 1), 6.0f * 2 * h - 2.0f, 1e-5f);
+}
+
+TEST(HeightfieldTest, PrintsTheNormalErrorTable) {
+    std::printf("method,bits,height_scale,interior_mean_deg,interior_max_deg,border_mean_deg,border_max_deg\n");
+    const char *names[] = {"seed", "central", "central_clamp"};
+    for (int m = 0; m < 3; ++m)
+        for (int bits : {8, 16})
+            for (float scale : {16.0f, 256.0f}) {
+                const auto e = normal_error(sample(513, bits), 64.0f, scale, NormalMethod(m));
+                std::printf("%s,%d,%g,%.4f,%.4f,%.4f,%.4f\n", names[m], bits, scale, e.interior_mean,
+                            e.interior_max, e.border_mean, e.border_max);
+                EXPECT_TRUE(std::isfinite(e.interior_max) && std::isfinite(e.border_max));
+            }
+}
+
+TEST(HeightfieldTest, NumericalHazardsGiveFiniteUnitNormals) {
+    const auto h = sample(17, 16);
+    for (float scale : {0.0f, 1e-6f, 1e6f})
+        for (float world : {0.0f, 1e-6f, 64.0f, 1e6f})
+            for (int m = 0; m < 3; ++m)
+                for (int z : {0, 8, 16})
+                    for (int x : {0, 1, 16}) {
+                        const glm::vec3 n = normal_at(h, x, z, world, scale, NormalMethod(m));
+                        ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
+                        ASSERT_NEAR(glm::length(n), 1.0f, 1e-4f) << scale << " " << world << " " << m;
+                        ASSERT_GE(n.y, 0.0f);
+                    }
+    // 1x1, 2x2 and 4097x17 heightmaps.
+    for (auto [w, hgt] : {std::pair{1u, 1u}, {2u, 2u}, {4097u, 17u}}) {
+        std::vector<float> px(size_t(w) * hgt, 0.25f);
+        px[0] = 0.75f;
+        const auto d = decode(px.data(), w, hgt, 1, false, Encoding::greyscale, 0, -32768, "t");
+        for (int m = 0; m < 3; ++m) {
+            const glm::vec3 n = normal_at(d, 0, 0, 64.0f, 16.0f, NormalMethod(m));
+            ASSERT_TRUE(std::isfinite(n.x + n.y + n.z) && std::abs(glm::length(n) - 1.0f) < 1e-4f) << w << "x" << hgt;
+        }
+    }
+    // Zero normal and zero light direction in the shading.
+    const glm::vec3 c = atl::glsl::terrain_shade(glm::vec3(0.5f), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(1.0f),
+                                                 glm::vec3(0.1f));
+    EXPECT_TRUE(std::isfinite(c.x + c.y + c.z));
+    const glm::vec3 a = atl::glsl::terrain_albedo(0.5f, 0.0f, 0.5f, 0.0f);
+    EXPECT_TRUE(std::isfinite(a.x + a.y + a.z));
+}
+
+TEST(HeightfieldTest, DecodesTerrainRgbAndFillsVoids) {
+    // (R, G, B) = (1, 134, 160): (65536 + 34304 + 160) * 0.1 - 10000 = 0 m; (1, 138, 56) = +92 m.
+    const float px[] = {1 / 255.f, 134 / 255.f, 160 / 255.f, 1 / 255.f, 138 / 255.f, 56 / 255.f};
+    const auto h = decode(px, 2, 1, 3, false, Encoding::terrain_rgb, 0, -32768, "rgb");
+    EXPECT_NEAR(h.low, 0.0, 1e-6);
+    EXPECT_NEAR(h.high, 92.0, 1e-6);
+    EXPECT_EQ(h.values[0], 0.0f);
+    EXPECT_EQ(h.values[1], 1.0f);
+    const float metres[] = {12.0f, NAN, -32768.0f, 40.0f, INFINITY, 20.0f};
+    const auto v = decode(metres, 3, 2, 1, true, Encoding::greyscale, 0, -32768, "dem");
+    EXPECT_EQ(v.voids, 3u);
+    EXPECT_EQ(v.low, 12.0);
+    for (float x : v.values) EXPECT_TRUE(x >= 0.0f && x <= 1.0f);
+    const float all_void[] = {NAN, -32768.0f};
+    EXPECT_THROW(decode(all_void, 2, 1, 1, true, Encoding::greyscale, 0, -32768, "void"), std::runtime_error);
+    EXPECT_THROW(decode(px, 2, 1, 3, false, Encoding::greyscale, 5, -32768, "chan"), std::runtime_error);
+    const float flat[] = {5.0f, 5.0f};
+    for (float x : decode(flat, 2, 1, 1, true, Encoding::greyscale, 0, -32768, "flat").values) EXPECT_EQ(x, 0.0f);
+}

@@ -1,0 +1,147 @@
+// The terrain plugin alone in a test host (with a test plugin that clears the targets): golden
+// image, stability cases through real scene files and heightmap files, clean failures.
+#include "gl_test_support.hpp"
+
+#include "host/image_suite.hpp"
+#include "image/image.hpp"
+#include "scene/scene_file.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+using namespace atl::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path work_dir() {
+    const fs::path d = fs::temp_directory_path() / ("atoll-terrain-gl-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+// A scene beside which `terrain.heightmap` may sit; `params` is the terrain's JSON params body.
+fs::path write_scene(const std::string &name, const std::string &params) {
+    const fs::path p = work_dir() / (name + ".json");
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90},
+      "camera": {"position": [0, 40, 70], "target": [0, 0, 0], "fov_y_degrees": 55},
+      "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {)" << params << "}}}}";
+    return p;
+}
+
+atl::image::Image render(atl::host::Host &host, const fs::path &scene) {
+    host.apply_scene(atl::scene::load_scene_file(scene.string()));
+    host.render_frame(0.0, 0);
+    return host.read_resource("scene.color");
+}
+
+size_t bad_pixels(const atl::image::Image &im) {
+    size_t n = 0;
+    for (float v : im.pixels) n += !std::isfinite(v);
+    return n;
+}
+
+void write_heightmap(const fs::path &dir, uint32_t w, uint32_t h, const std::string &ext, bool nan_texels) {
+    atl::image::Image im;
+    im.width = w, im.height = h;
+    im.pixels.assign(size_t(w) * h * 4, 1.0f);
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) {
+            float *p = im.at(x, y);
+            p[0] = p[1] = p[2] = 0.5f + 0.4f * std::sin(0.05f * float(x)) * std::cos(0.3f * float(y));
+            if (nan_texels && (x * 7 + y * 3) % 11 == 0) p[0] = NAN;
+        }
+    const fs::path tmp = dir / ("heightmap" + ext); // the writer picks the format by extension
+    atl::image::write_image(tmp.string(), im);
+    fs::rename(tmp, dir / "terrain.heightmap");
+}
+
+atl::host::HostOptions options() {
+    return isolated_options({plugin_dir(), test_plugin_dir()});
+}
+
+} // namespace
+
+TEST(TerrainGLTest, LoadsAloneAndDrawsOverTheClearedTargets) {
+    atl::host::Host host(options());
+    const auto image = render(host, write_scene("alone", R"("mesh_resolution": 129, "height_scale": 12)"));
+    EXPECT_EQ(bad_pixels(image), 0u);
+    // The centre of the view is terrain, not the clear colour (0.3, 0.4, 0.6).
+    const float *c = image.at(80, 50);
+    EXPECT_GT(std::abs(c[2] - 0.6f) + std::abs(c[0] - 0.3f), 0.05f);
+    const auto &order = host.compiled_graph().order;
+    ASSERT_EQ(order.size(), 2u);
+    EXPECT_EQ(host.pass_infos()[order[1].pass].name, "terrain.draw");
+}
+
+TEST(TerrainGLTest, MatchesGoldenImage) {
+    atl::host::Host host(options());
+    const auto linear = render(host, write_scene("golden", R"("mesh_resolution": 129, "height_scale": 12)"));
+    auto srgb = atl::image::encode_srgb(linear);
+    for (float &v : srgb.pixels) v = std::round(v * 255.0f) / 255.0f;
+    const auto golden_path = (source_dir() / "plugins/terrain/tests/golden/terrain.png").string();
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
+        atl::image::write_image(golden_path, linear);
+        GTEST_SKIP() << "golden image written to " << golden_path;
+    }
+    const auto diff = atl::image::compare(srgb, atl::image::read_image(golden_path));
+    // Rasterisation at triangle edges may move by a pixel between llvmpipe versions.
+    EXPECT_LE(diff.max, 40.0f / 255.0f) << diff.max * 255.0f;
+    EXPECT_LE(diff.mean, 0.5 / 255.0) << diff.mean * 255.0;
+}
+
+TEST(TerrainGLTest, StabilityCasesRenderWithoutNaN) {
+    struct Case {
+        const char *name;
+        uint32_t w, h;
+        const char *ext;
+        bool nans;
+        std::string params;
+    };
+    const Case cases[] = {
+        {"scale0", 65, 65, ".png", false, R"("height_scale": 0)"},
+        {"scale1e-6", 65, 65, ".png", false, R"("height_scale": 1e-6)"},
+        {"scale1e6", 65, 65, ".png", false, R"("height_scale": 1e6)"},
+        {"world0", 65, 65, ".png", false, R"("world_size": 0)"},
+        {"one", 1, 1, ".png", false, "{}"},
+        {"two", 2, 2, ".png", false, R"("normal_method": "seed")"},
+        {"wide", 4097, 17, ".png", false, R"("mesh_resolution": 65)"},
+        {"nan_exr", 64, 32, ".exr", true, R"("nodata": -9999)"},
+        {"tiff", 33, 47, ".tif", false, R"("normal_method": "central_clamp")"},
+    };
+    for (const auto &c : cases) {
+        SCOPED_TRACE(c.name);
+        const fs::path dir = work_dir() / c.name;
+        fs::create_directories(dir);
+        write_heightmap(dir, c.w, c.h, c.ext, c.nans);
+        std::string params = std::string(R"("heightmap": "scene_file", "mesh_resolution": 65)");
+        if (c.params != "{}") params = R"("heightmap": "scene_file", )" + c.params;
+        const fs::path scene = dir / "scene.json";
+        fs::rename(write_scene(c.name, params), scene);
+        atl::host::Host host(options());
+        EXPECT_EQ(bad_pixels(render(host, scene)), 0u);
+    }
+}
+
+TEST(TerrainGLTest, MissingOrCorruptHeightmapFailsNamingTheFile) {
+    for (const char *what : {"missing", "corrupt"}) {
+        const fs::path dir = work_dir() / what;
+        fs::create_directories(dir);
+        if (std::string(what) == "corrupt") std::ofstream(dir / "terrain.heightmap") << "\x89PNG\r\n\x1a\nbroken";
+        const fs::path scene = dir / "scene.json";
+        fs::rename(write_scene(what, R"("heightmap": "scene_file")"), scene);
+        atl::host::Host host(options());
+        LogCapture log;
+        EXPECT_THROW(render(host, scene), std::runtime_error);
+        EXPECT_TRUE(log.contains((dir / "terrain.heightmap").string())) << log.all();
+    }
+}
+
+TEST(TerrainGLTest, ImagePathsThatEscapeTheirFolderAreRefused) {
+    const fs::path root = work_dir();
+    for (const char *bad : {"/etc/passwd", "../x.png", "a/../../x.png", "", "a\\b.png", "scene:../x.png"}) {
+        EXPECT_THROW(atl::host::resolve_image_path(bad, root), atl::image::ImageError) << bad;
+    }
+    EXPECT_NO_THROW(atl::host::resolve_image_path("assets/island.png", root));
+}
