@@ -120,9 +120,29 @@ std::string edge_reason(const std::vector<PassInfo> &passes, size_t from, size_t
 
 } // namespace
 
-CompiledGraph compile(const std::vector<PassInfo> &passes,
-                      const std::vector<ResourceInfo> &resources,
+namespace {
+CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
+                               const std::vector<ResourceInfo> &resources,
+                               const std::vector<std::string> &outputs);
+} // namespace
+
+CompiledGraph compile(const std::vector<PassInfo> &passes, const std::vector<ResourceInfo> &resources,
                       const std::vector<std::string> &outputs) {
+    std::unordered_set<std::string> written;
+    for (const auto &p : passes) written.insert(p.writes.begin(), p.writes.end());
+    std::vector<PassInfo> resolved = passes;
+    for (auto &p : resolved) {
+        for (const auto &name : p.optional_reads)
+            if (written.count(name) && !contains(p.reads, name)) p.reads.push_back(name);
+        p.optional_reads.clear();
+    }
+    return compile_resolved(resolved, resources, outputs);
+}
+
+namespace {
+CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
+                               const std::vector<ResourceInfo> &resources,
+                               const std::vector<std::string> &outputs) {
     std::unordered_map<std::string, size_t> by_name;
     for (size_t i = 0; i < passes.size(); ++i) {
         auto [it, fresh] = by_name.emplace(passes[i].name, i);
@@ -257,6 +277,8 @@ CompiledGraph compile(const std::vector<PassInfo> &passes,
             g.order[last[name]].last_use.push_back(name);
     return g;
 }
+
+} // namespace
 
 std::string CompiledGraph::to_dot(const std::vector<PassInfo> &passes) const {
     auto quote = [](const std::string &s) {

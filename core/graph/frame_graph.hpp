@@ -31,6 +31,9 @@ struct PassInfo {
     std::vector<std::string> writes; // a name also in reads is a modification
     bool side_effect = false;
     int32_t order = 0; // among modifiers of one resource: lower first; ties by registration
+    // Read when some pass writes them, ignored otherwise: a geometry pass uses the lights or
+    // shadow maps of a lighting plugin only when one is loaded.
+    std::vector<std::string> optional_reads;
 };
 
 struct CompiledPass {

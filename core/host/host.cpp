@@ -126,7 +126,7 @@ public:
 struct ExecContext {
     atoll_pass_context c;
     Host::Impl *impl;
-    const atoll_host::Pass *pass;
+    size_t index; // into pass_infos
 };
 
 const void *get_suite(const char *name, uint32_t version);
@@ -147,6 +147,7 @@ struct Host::Impl {
     graph::TexturePool pool{allocator};
     std::map<std::string, uint32_t> frame_textures;      // transient, this frame
     std::map<std::string, uint32_t> persistent_textures; // kept across frames
+    std::map<std::string, uint32_t> buffers;             // ATOLL_FORMAT_BUFFER resources
     std::map<std::vector<uint32_t>, GLuint> framebuffers;
     std::vector<GLuint> queries;
     uint32_t compiled_width = 0, compiled_height = 0;
@@ -193,6 +194,19 @@ struct Host::Impl {
     void compile_graph(const RenderSettings &settings);
     graph::TextureKey key_of(const graph::ResourceInfo &r, const RenderSettings &s) const;
     uint32_t texture_of(const std::string &name) const;
+    bool is_written(const std::string &name) const {
+        for (const auto &p : pass_infos)
+            if (std::find(p.writes.begin(), p.writes.end(), name) != p.writes.end()) return true;
+        return false;
+    }
+    uint32_t buffer_of(const graph::ResourceInfo &r) {
+        GLuint &b = buffers[r.name];
+        if (!b) {
+            glCreateBuffers(1, &b);
+            glNamedBufferStorage(b, r.width, nullptr, GL_DYNAMIC_STORAGE_BIT);
+        }
+        return b;
+    }
     void run_pass(const graph::CompiledPass &cp, const RenderSettings &s, FrameStats &stats, size_t slot);
     void release_graph_objects();
     void release_last_use(const graph::CompiledPass &cp) {
@@ -264,16 +278,22 @@ atoll_status reg_add_resource(atoll_host *h, const atoll_resource_desc *desc) {
     if (!(d.scale >= 0.0f && d.scale <= 16.0f) || d.width > 16384 || d.height > 16384)
         return refuse(h, "add_resource '" + std::string(d.name) +
                              "': size out of range (scale in [0, 16], width and height <= 16384)");
-    if ((d.width == 0) != (d.height == 0))
+    if (d.format == ATOLL_FORMAT_BUFFER) {
+        if (d.width == 0 || d.height != 0)
+            return refuse(h, "add_resource '" + std::string(d.name) +
+                                 "': a buffer needs width = its size in bytes and height = 0");
+    } else if ((d.width == 0) != (d.height == 0)) {
         return refuse(h, "add_resource '" + std::string(d.name) +
                              "': give both width and height, or neither (output size)");
+    }
     graph::ResourceInfo r;
     r.name = d.name;
     r.format = d.format;
     r.width = d.width;
     r.height = d.height;
     r.scale = d.scale == 0.0f ? 1.0f : d.scale;
-    r.persistent = (d.flags & ATOLL_RESOURCE_PERSISTENT) != 0;
+    // Buffers hold data a pass uploads when it changes (light lists), so they always persist.
+    r.persistent = (d.flags & ATOLL_RESOURCE_PERSISTENT) != 0 || d.format == ATOLL_FORMAT_BUFFER;
     if (r.name == "scene.color" || r.name == "scene.depth")
         return refuse(h, "add_resource: '" + r.name + "' belongs to the host; use it without declaring it");
     for (const auto &other : h->impl->plugins)
@@ -303,13 +323,14 @@ atoll_status reg_add_pass(atoll_host *h, const atoll_pass_desc *desc) {
     pass.info.owner = h->id;
     pass.info.reads = string_list(pass.desc.reads);
     pass.info.writes = string_list(pass.desc.writes);
+    pass.info.optional_reads = string_list(pass.desc.optional_reads);
     pass.info.side_effect = (pass.desc.flags & ATOLL_PASS_SIDE_EFFECT) != 0;
     pass.info.order = pass.desc.order;
     if (pass.info.writes.empty() && !pass.info.side_effect)
         return refuse(h, "add_pass '" + name + "': writes nothing and has no side effect, so it "
                                                "would always be culled");
     pass.desc.name = nullptr;
-    pass.desc.reads = pass.desc.writes = nullptr;
+    pass.desc.reads = pass.desc.writes = pass.desc.optional_reads = nullptr;
     h->passes.push_back(std::move(pass));
     return ATOLL_OK;
 }
@@ -381,15 +402,23 @@ atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uin
     return ATOLL_OK;
 }
 
-uint32_t svc_texture(const atoll_pass_context *ctx, const char *name) {
+// The GL name of a resource the running pass declared (optional reads count while some pass
+// writes them), of the kind asked for; 0 for anything else, so a plugin cannot reach resources
+// behind the graph's back.
+uint32_t declared_object(const atoll_pass_context *ctx, const char *name, bool buffer) {
     if (!ctx || !name) return 0;
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
-    const auto &info = e->pass->info;
-    const bool declared = std::find(info.reads.begin(), info.reads.end(), name) != info.reads.end() ||
-                          std::find(info.writes.begin(), info.writes.end(), name) != info.writes.end();
-    if (!declared) return 0;
-    return e->impl->texture_of(name);
+    const auto &info = e->impl->pass_infos[e->index];
+    auto in = [&](const std::vector<std::string> &v) { return std::find(v.begin(), v.end(), name) != v.end(); };
+    if (!in(info.reads) && !in(info.writes) && !(in(info.optional_reads) && e->impl->is_written(name)))
+        return 0;
+    const auto it = e->impl->resources.find(name);
+    if (it == e->impl->resources.end() || (it->second.format == ATOLL_FORMAT_BUFFER) != buffer) return 0;
+    return buffer ? e->impl->buffer_of(it->second) : e->impl->texture_of(name);
 }
+
+uint32_t svc_texture(const atoll_pass_context *ctx, const char *name) { return declared_object(ctx, name, false); }
+uint32_t svc_buffer(const atoll_pass_context *ctx, const char *name) { return declared_object(ctx, name, true); }
 
 void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const atoll_camera *camera) {
     if (!ctx) return;
@@ -419,7 +448,7 @@ const atoll_registry_suite_v1 k_registry = {sizeof(atoll_registry_suite_v1), reg
                                             reg_add_resource, reg_add_pass, reg_add_drawable, reg_add_panel};
 const atoll_params_suite_v1 k_params = {sizeof(atoll_params_suite_v1), params_get, params_generation};
 const atoll_shaders_suite_v1 k_shaders = {sizeof(atoll_shaders_suite_v1), shaders_build};
-const atoll_pass_services k_services = {sizeof(atoll_pass_services), svc_texture, svc_draw_drawables};
+const atoll_pass_services k_services = {sizeof(atoll_pass_services), svc_texture, svc_draw_drawables, svc_buffer};
 
 const void *get_suite(const char *name, uint32_t version) {
     if (!name || version == 0) return nullptr;
@@ -611,6 +640,11 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
     bool writes_persistent = false;
     for (size_t k = 0; k < pass.info.writes.size(); ++k) {
         const auto &r = resources.at(pass.info.writes[k]);
+        if (r.format == ATOLL_FORMAT_BUFFER) { // written through GL calls, not attached
+            writes_persistent = true;
+            buffer_of(r);
+            continue;
+        }
         if (r.persistent) {
             writes_persistent = true;
             auto &t = persistent_textures[r.name];
@@ -619,7 +653,7 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
         const uint32_t t = texture_of(r.name);
         if (is_depth(r.format)) depth = t;
         else colors.push_back(t);
-        if (k == 0) target = key_of(r, s);
+        if (colors.size() + (depth ? 1 : 0) == 1) target = key_of(r, s);
     }
 
     ExecContext e;
@@ -633,7 +667,7 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
     e.c.output_height = s.height;
     e.c.services = &k_services;
     e.impl = this;
-    e.pass = &pass;
+    e.index = cp.pass;
     atoll_camera camera = make_camera(s.camera, s.width, s.height);
     e.c.camera = &camera;
 
@@ -648,7 +682,8 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
         }
     }
 
-    if (!(pass.desc.flags & ATOLL_PASS_NO_FRAMEBUFFER)) {
+    // A pass that writes only buffers (or binds its own targets) gets no framebuffer.
+    if (!(pass.desc.flags & ATOLL_PASS_NO_FRAMEBUFFER) && (!colors.empty() || depth)) {
         std::vector<uint32_t> attachments = colors;
         attachments.push_back(depth);
         GLuint &fbo = framebuffers[attachments];
@@ -665,8 +700,8 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
             const GLenum fb_status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
             if (fb_status != GL_FRAMEBUFFER_COMPLETE)
                 throw std::runtime_error("pass '" + pass.info.name + "': its written resources do not form a "
-                                         "complete framebuffer (status 0x" + std::to_string(fb_status) +
-                                         "); colour resources must share one size");
+                                         "complete framebuffer (GL status " + std::to_string(fb_status) +
+                                         "); its colour and depth resources must share one size");
         }
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         e.c.framebuffer = fbo;
@@ -725,6 +760,7 @@ Host::~Host() {
     }
     impl_->release_graph_objects();
     for (auto &[_, t] : impl_->persistent_textures) glDeleteTextures(1, &t);
+    for (auto &[_, b] : impl_->buffers) glDeleteBuffers(1, &b);
     if (!impl_->queries.empty())
         glDeleteQueries(static_cast<GLsizei>(impl_->queries.size()), impl_->queries.data());
 }

@@ -33,3 +33,7 @@ foreach(count 1 10 100)
   atoll_test_plugin(org.atoll.test.empty${count} SOURCES empty_passes.c
     DEFINES PASS_COUNT=${count} PLUGIN_ID="org.atoll.test.empty${count}")
 endforeach()
+
+# A buffer resource and an optional read of it.
+atoll_test_plugin(org.atoll.test.bufwriter SOURCES buffer_plugin.c DEFINES WRITER PLUGIN_ID="org.atoll.test.bufwriter")
+atoll_test_plugin(org.atoll.test.bufreader SOURCES buffer_plugin.c DEFINES PLUGIN_ID="org.atoll.test.bufreader")

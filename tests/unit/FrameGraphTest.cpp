@@ -14,7 +14,7 @@ namespace {
 PassInfo pass(std::string name, std::vector<std::string> reads, std::vector<std::string> writes,
               bool side_effect = false, int32_t order = 0) {
     return PassInfo{std::move(name), "org.atoll.test", std::move(reads), std::move(writes),
-                    side_effect, order};
+                    side_effect, order, {}};
 }
 
 ResourceInfo resource(std::string name, bool persistent = false,
@@ -372,4 +372,21 @@ TEST(FrameGraphTest, DotShowsPassesAndDashesCulledOnes) {
         << dot;
     EXPECT_NE(dot.find("\"p:lit\" -> \"r:scene.color\""), std::string::npos) << dot;
     EXPECT_NE(dot.find("shape=ellipse"), std::string::npos) << dot;
+}
+
+TEST(FrameGraphTest, OptionalReadOrdersAfterItsProducerWhenOneExists) {
+    auto lit = pass("lit", {"scene.color"}, {"scene.color"});
+    lit.optional_reads = {"lights.data"};
+    std::vector<PassInfo> passes{pass("sky", {}, {"scene.color"}), lit, pass("lights", {}, {"lights.data"})};
+    auto g = compile(passes, {resource("lights.data")}, {"scene.color"});
+    EXPECT_EQ(order_names(g, passes), (Strings{"sky", "lights", "lit"}));
+    EXPECT_TRUE(g.culled.empty()); // the lights pass is live because the lit pass reads it
+}
+
+TEST(FrameGraphTest, OptionalReadWithoutProducerIsIgnored) {
+    auto lit = pass("lit", {}, {"scene.color"});
+    lit.optional_reads = {"lights.data", "undeclared.anything"};
+    std::vector<PassInfo> passes{lit};
+    auto g = compile(passes, {}, {"scene.color"});
+    EXPECT_EQ(order_names(g, passes), (Strings{"lit"}));
 }

@@ -122,6 +122,9 @@ typedef enum atoll_format {
     ATOLL_FORMAT_R32F = 3,
     ATOLL_FORMAT_DEPTH32F = 4,
     ATOLL_FORMAT_DEPTH24_STENCIL8 = 5,
+    /* A GL buffer object (uniform or storage data, e.g. a light list), width = size in bytes.
+     * Buffers keep their contents across frames, like persistent textures. */
+    ATOLL_FORMAT_BUFFER = 6,
     ATOLL_FORMAT_COUNT,
     ATOLL_FORMAT_FORCE_U32 = 0x7fffffff
 } atoll_format;
@@ -160,6 +163,9 @@ typedef struct atoll_pass_services {
     uint32_t (*texture)(const atoll_pass_context *ctx, const char *resource);
     /* Draws every registered drawable that takes part in `phase` (atoll_draw_phase). */
     void (*draw_drawables)(const atoll_pass_context *ctx, uint32_t phase, const atoll_camera *camera);
+    /* GL buffer name of an ATOLL_FORMAT_BUFFER resource the pass declared (reads, writes, or
+     * optional reads that resolved), 0 otherwise. */
+    uint32_t (*buffer)(const atoll_pass_context *ctx, const char *resource);
 } atoll_pass_services;
 
 struct atoll_pass_context {
@@ -192,6 +198,10 @@ typedef struct atoll_pass_desc {
     /* Optional, for passes that write persistent resources: a hash of everything the output
      * depends on. While it returns the value of the last run, the pass is skipped. */
     uint64_t (*depends_hash)(void *user, const atoll_pass_context *ctx);
+    /* NULL-terminated resources read when some live plugin writes them and ignored otherwise,
+     * e.g. a lighting plugin's light list: texture() and buffer() return 0 for the absent ones,
+     * so the pass can pick a shader variant without them. */
+    const char *const *optional_reads;
 } atoll_pass_desc;
 
 /* ---------------------------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include "atoll/plugin.h"
 
 #include <array>
+#include <cstddef>
 #include <cstring>
 #include <exception>
 #include <functional>
@@ -107,6 +108,13 @@ public:
     uint32_t texture(const char *resource) const {
         return c_->services->texture(c_, resource);
     }
+    // 0 on a host older than the buffer service, like an absent resource.
+    uint32_t buffer(const char *resource) const {
+        const auto *s = c_->services;
+        return s->struct_size >= offsetof(atoll_pass_services, buffer) + sizeof(s->buffer) && s->buffer
+                   ? s->buffer(c_, resource)
+                   : 0;
+    }
     void draw_drawables(uint32_t phase, const atoll_camera &cam) const {
         c_->services->draw_drawables(c_, phase, &cam);
     }
@@ -121,6 +129,7 @@ struct PassSpec {
     std::vector<std::string> writes;
     uint32_t flags = 0;
     int32_t order = 0;
+    std::vector<std::string> optional_reads = {};
 };
 
 // Pixels lent by the host's image service; released when this is destroyed.
@@ -266,11 +275,12 @@ public:
         entry->self = this;
         entry->name = spec.name;
         entry->fn = std::move(fn);
-        detail::CStringList reads(spec.reads), writes(spec.writes);
+        detail::CStringList reads(spec.reads), writes(spec.writes), optional(spec.optional_reads);
         auto d = desc<atoll_pass_desc>();
         d.name = spec.name.c_str();
         d.reads = reads.get();
         d.writes = writes.get();
+        d.optional_reads = optional.get();
         d.flags = spec.flags;
         d.order = spec.order;
         d.user = entry.get();
