@@ -1,1 +1,2 @@
 add_subdirectory(atoll)
+add_subdirectory(atoll-viewer)

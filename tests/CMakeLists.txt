@@ -37,3 +37,6 @@ else()
   add_test(NAME WindowGLTest COMMAND atoll-window-tests)
 endif()
 set_tests_properties(WindowGLTest PROPERTIES LABELS window)
+
+# The viewer under Xvfb (tests/viewer/CMakeLists.txt): golden screenshot, save round trip, hot reload.
+add_subdirectory(viewer)

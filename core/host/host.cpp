@@ -57,6 +57,7 @@ struct atoll_host {
         atoll_panel_desc desc;
     };
     std::vector<Panel> panels;
+    std::vector<std::vector<atl::gl::StageSource>> shader_builds; // for Host::check_shaders
 
     std::string label() const { return "plugin '" + id + "'"; }
 };
@@ -394,6 +395,13 @@ atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uin
         sources.push_back({s.stage, path, s.defines ? s.defines : ""});
     }
     std::string log_text;
+    // Kept once per distinct build, so a plugin that rebuilds variants does not grow the list.
+    auto same = [&](const std::vector<gl::StageSource> &b) {
+        return std::equal(b.begin(), b.end(), sources.begin(), sources.end(), [](const auto &x, const auto &y) {
+            return x.stage == y.stage && x.file == y.file && x.defines == y.defines;
+        });
+    };
+    if (std::none_of(h->shader_builds.begin(), h->shader_builds.end(), same)) h->shader_builds.push_back(sources);
     const GLuint p = gl::build_program(sources, h->impl->shader_dirs(), log_text);
     if (!p) return refuse(h, "shader program failed to build:\n" + log_text);
     if (!log_text.empty()) core_log(h, ATOLL_LOG_DEBUG, log_text.c_str());
@@ -924,5 +932,51 @@ image::Image Host::read_resource(const std::string &resource) const {
 
 const graph::CompiledGraph &Host::compiled_graph() const { return impl_->compiled; }
 const std::vector<graph::PassInfo> &Host::pass_infos() const { return impl_->pass_infos; }
+
+// ---------------------------------------------------------------------------------------------
+// For the viewer
+
+std::vector<std::string> Host::panel_titles(const std::string &plugin) const {
+    std::vector<std::string> out;
+    for (const auto &p : impl_->require(plugin).panels) out.push_back(p.title);
+    return out;
+}
+
+void Host::draw_panel(const std::string &plugin, size_t index, const atoll_widgets &widgets) {
+    atoll_host &p = impl_->require(plugin);
+    if (index >= p.panels.size())
+        throw ParamError("plugin '" + p.short_name + "' has no panel " + std::to_string(index) +
+                         " (it registered " + std::to_string(p.panels.size()) + ")");
+    const auto &panel = p.panels[index];
+    LedgerScope scope(&p.ledger);
+    panel.desc.draw(panel.desc.user, &widgets);
+}
+
+uint32_t Host::output_texture() const { return impl_->texture_of(settings_.output); }
+
+std::filesystem::path Host::library_path(const std::string &plugin) const {
+    return impl_->require(plugin).library->path();
+}
+
+std::vector<std::filesystem::path> Host::shader_files(const std::string &plugin) const {
+    std::vector<std::filesystem::path> out;
+    for (const auto &build : impl_->require(plugin).shader_builds)
+        for (const auto &stage : build)
+            if (std::find(out.begin(), out.end(), stage.file) == out.end()) out.push_back(stage.file);
+    return out;
+}
+
+std::vector<std::filesystem::path> Host::shader_dirs() const { return impl_->shader_dirs(); }
+
+std::string Host::check_shaders(const std::string &plugin) const {
+    std::string errors;
+    for (const auto &build : impl_->require(plugin).shader_builds) {
+        std::string log_text;
+        if (const GLuint p = gl::build_program(build, impl_->shader_dirs(), log_text)) glDeleteProgram(p);
+        else errors += log_text.empty() ? std::string("a program failed to link\n") : log_text;
+    }
+    return errors;
+}
+
 
 } // namespace atl::host

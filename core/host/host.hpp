@@ -81,6 +81,21 @@ public:
     const graph::CompiledGraph &compiled_graph() const;
     const std::vector<graph::PassInfo> &pass_infos() const;
 
+    // For the viewer: custom panels, the output texture, and what hot reload watches.
+    std::vector<std::string> panel_titles(const std::string &plugin) const;
+    // Runs the plugin's panel `index` with the host's widget table; GL objects it creates are
+    // recorded against the plugin, as for every call into plugin code.
+    void draw_panel(const std::string &plugin, size_t index, const atoll_widgets &widgets);
+    // GL texture name of settings().output after the last frame; 0 when no live pass wrote it.
+    uint32_t output_texture() const;
+    std::filesystem::path library_path(const std::string &plugin) const; // "" for static plugins
+    // Stage files of every program the plugin built (includes are not listed).
+    std::vector<std::filesystem::path> shader_files(const std::string &plugin) const;
+    std::vector<std::filesystem::path> shader_dirs() const; // the shared GLSL library
+    // Builds every program the plugin built, from the files as they are now, and deletes the
+    // results: "" when all build, else the compiler's "file:line: message" lines.
+    std::string check_shaders(const std::string &plugin) const;
+
     struct Impl;
 
 private:

@@ -1,2 +1,2 @@
 atoll_add_plugin(NAME sky SOURCES sky.cpp SHADERS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders
-                 LIBRARIES glm::glm)
+                 STRESS_CASES ${CMAKE_CURRENT_SOURCE_DIR}/stress.json LIBRARIES glm::glm)

@@ -34,6 +34,14 @@ foreach(count 1 10 100)
     DEFINES PASS_COUNT=${count} PLUGIN_ID="org.atoll.test.empty${count}")
 endforeach()
 
+# The evaluation harness's test plugin, with its stress catalogue beside it as atoll stress
+# expects (<plugin dir>/<id>/stress.json).
+atoll_test_plugin(org.atoll.test.harness SOURCES harness_plugin.cpp)
+file(MAKE_DIRECTORY ${dir}/org.atoll.test.harness)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/harness_stress.json ${dir}/org.atoll.test.harness/stress.json SYMBOLIC)
+set_target_properties(test_plugin_org_atoll_test_harness PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
 # A buffer resource and an optional read of it.
 atoll_test_plugin(org.atoll.test.bufwriter SOURCES buffer_plugin.c DEFINES WRITER PLUGIN_ID="org.atoll.test.bufwriter")
 atoll_test_plugin(org.atoll.test.bufreader SOURCES buffer_plugin.c DEFINES PLUGIN_ID="org.atoll.test.bufreader")

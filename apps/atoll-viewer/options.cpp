@@ -1,0 +1,69 @@
+#include "options.hpp"
+
+#include <charconv>
+#include <cstring>
+
+namespace atl::viewer {
+
+const char *const k_usage =
+    "usage: atoll-viewer SCENE [options]\n"
+    "  --set plugin.param=value   override a parameter (repeatable)\n"
+    "  --disable PLUGIN           start with a plugin disabled (repeatable)\n"
+    "  --plugin-dir DIR           search DIR for plugins first (repeatable)\n"
+    "  --size WxH                 window size (default: the scene's output size)\n"
+    "  --frames N                 render N frames, then exit (with --screenshot / --save)\n"
+    "  --screenshot FILE.png      with --frames: write the last frame\n"
+    "  --save                     with --frames: save the scene file after the last frame\n"
+    "  --save-as FILE             save to FILE instead (implies --save)\n"
+    "  --hide-gui                 draw the scene without panels (F1 toggles)\n"
+    "  --quit-after-reloads N     exit after N hot reloads (tests)\n"
+    "keys: F1 panels, F5 reload scene, F12 screenshot, Ctrl+S save, Tab camera mode,\n"
+    "      orbit: left-drag rotate, right-drag pan, wheel zoom; fly: WASD/QE, right-drag look\n";
+
+namespace {
+uint64_t number(const std::string &option, const std::string &text) {
+    uint64_t n = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size())
+        throw UsageError(option + " needs a non-negative integer, got '" + text + "'");
+    return n;
+}
+} // namespace
+
+Options parse_options(int argc, char **argv) {
+    Options o;
+    for (int k = 1; k < argc; ++k) {
+        const std::string arg = argv[k];
+        auto value = [&]() -> std::string {
+            if (k + 1 >= argc) throw UsageError(arg + " needs a value");
+            return argv[++k];
+        };
+        if (arg == "--set") o.sets.push_back(value());
+        else if (arg == "--disable") o.disabled.push_back(value());
+        else if (arg == "--plugin-dir") o.plugin_dirs.push_back(value());
+        else if (arg == "--frames") o.frames = number(arg, value());
+        else if (arg == "--screenshot") o.screenshot = value();
+        else if (arg == "--save") o.save = true;
+        else if (arg == "--save-as") { o.save_as = value(); o.save = true; }
+        else if (arg == "--hide-gui") o.hide_gui = true;
+        else if (arg == "--quit-after-reloads") o.quit_after_reloads = static_cast<uint32_t>(number(arg, value()));
+        else if (arg == "--size") {
+            const std::string v = value();
+            const auto x = v.find('x');
+            if (x == std::string::npos) throw UsageError("--size needs WxH, e.g. 640x360, got '" + v + "'");
+            const uint64_t w = number("--size", v.substr(0, x)), h = number("--size", v.substr(x + 1));
+            if (w == 0 || h == 0 || w > 16384 || h > 16384)
+                throw UsageError("--size " + v + " is out of range (1..16384 each)");
+            o.size = {{static_cast<uint32_t>(w), static_cast<uint32_t>(h)}};
+        } else if (arg == "-h" || arg == "--help") throw UsageError("");
+        else if (arg.starts_with("-")) throw UsageError("unknown option '" + arg + "'");
+        else if (o.scene.empty()) o.scene = arg;
+        else throw UsageError("one SCENE only; got '" + o.scene + "' and '" + arg + "'");
+    }
+    if (o.scene.empty()) throw UsageError("no SCENE file given");
+    if ((!o.screenshot.empty() || o.save) && o.frames == 0 && o.quit_after_reloads == 0)
+        throw UsageError("--screenshot and --save act after the last frame: give --frames N");
+    return o;
+}
+
+} // namespace atl::viewer

@@ -1,0 +1,35 @@
+// Command line of atoll-viewer.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace atl::viewer {
+
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct Options {
+    std::string scene;
+    std::vector<std::string> sets;        // --set plugin.param=value, after the scene
+    std::vector<std::string> disabled;    // --disable plugin
+    std::vector<std::string> plugin_dirs; // --plugin-dir, searched first
+    std::optional<std::pair<uint32_t, uint32_t>> size; // window size; default: the scene's
+    uint64_t frames = 0;     // 0: run until the window closes; N: N frames, then exit
+    std::string screenshot;  // with --frames: the last frame, as the window shows it
+    bool save = false;       // with --frames: save the scene after the last frame
+    std::string save_as;     // save to this file instead of the scene's own
+    bool hide_gui = false;   // the scene alone (golden images do not depend on fonts)
+    uint32_t quit_after_reloads = 0; // exit a few frames after this many hot reloads (tests)
+};
+
+extern const char *const k_usage;
+Options parse_options(int argc, char **argv); // throws UsageError
+
+} // namespace atl::viewer

@@ -1,0 +1,371 @@
+#include "viewer.hpp"
+
+#include "panels.hpp"
+#include "scene/scene_save.hpp"
+#include "util/log.hpp"
+
+#include <glad/gl.h>
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace atl::viewer {
+namespace {
+
+constexpr size_t k_log_lines = 200;
+
+double wall_seconds() {
+    using namespace std::chrono;
+    return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+bool same_camera(const scene::Camera &a, const scene::Camera &b) {
+    return a.position == b.position && a.target == b.target && a.up == b.up && a.fov_y_degrees == b.fov_y_degrees &&
+           a.near_plane == b.near_plane && a.far_plane == b.far_plane;
+}
+
+const ImVec4 k_red(1.0f, 0.45f, 0.4f, 1.0f), k_green(0.5f, 0.9f, 0.5f, 1.0f);
+
+log::Sink g_previous_sink; // the viewer's sink forwards here (stderr by default)
+
+} // namespace
+
+Viewer::Viewer(Options options) : options_(std::move(options)) {
+    scene_ = scene::load_scene_file(options_.scene);
+    const auto [w, h] = options_.size.value_or(std::pair{scene_.width, scene_.height});
+    window_ = gl::create_window("atoll-viewer: " + options_.scene, w, h, true);
+    // Tests render as fast as they can; people get vsync.
+    glfwSwapInterval(options_.frames || options_.quit_after_reloads ? 0 : 1);
+    show_gui_ = !options_.hide_gui;
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr; // no imgui.ini dropped into the user's folder
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(static_cast<GLFWwindow *>(window_->native()), true);
+    ImGui_ImplOpenGL3_Init("#version 450");
+    presenter_ = std::make_unique<Presenter>();
+
+    // Host messages (plugin logs, shader errors) also go to the window's log.
+    g_previous_sink = log::set_sink([this](log::Level level, const std::string &line) {
+        log_.emplace_back(level >= log::Level::warning, line);
+        if (log_.size() > k_log_lines) log_.pop_front();
+        if (g_previous_sink) g_previous_sink(level, line);
+    });
+
+    host_ = make_host(scene_, true);
+    reloader_.track(*host_);
+    scene_watch_ = FileWatch({scene_.path});
+    last_wall_ = wall_seconds();
+    time_ = scene_.time;
+}
+
+Viewer::~Viewer() {
+    host_.reset(); // plugins release their GL objects while the context is still current
+    presenter_.reset();
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    log::set_sink(g_previous_sink);
+    window_.reset();
+}
+
+std::unique_ptr<host::Host> Viewer::make_host(const scene::Scene &scene, bool initial) {
+    host::HostOptions o;
+    for (const auto &d : options_.plugin_dirs) o.search.explicit_dirs.emplace_back(d);
+    auto host = std::make_unique<host::Host>(o);
+    host->apply_scene(scene);
+    if (initial) { // command-line overrides apply to the first load; a reload takes the file as it is
+        for (const auto &s : options_.sets) host->apply_assignment(s);
+        for (const auto &d : options_.disabled) host->set_enabled(d, false);
+    }
+    return host;
+}
+
+void Viewer::status(const std::string &text, bool error) {
+    status_ = text;
+    status_is_error_ = error;
+    if (error) std::fprintf(stderr, "atoll-viewer: %s\n", text.c_str());
+    else std::printf("atoll-viewer: %s\n", text.c_str());
+    std::fflush(stdout);
+}
+
+void Viewer::reload_scene() {
+    try {
+        scene::Scene fresh = scene::load_scene_file(scene_.path);
+        // The new host is built before the old one goes, so a scene that fails keeps the old.
+        auto host = make_host(fresh, false);
+        host_ = std::move(host);
+        scene_ = std::move(fresh);
+        reloader_.track(*host_);
+        status("reloaded " + scene_.path, false);
+    } catch (const std::exception &e) {
+        status("reloading " + scene_.path + " failed; still showing the previous version: " + e.what(), true);
+    }
+    ++reloads_;
+}
+
+bool Viewer::save(const std::string &path) {
+    try {
+        scene::SceneState state;
+        const auto &camera = host_->settings().camera;
+        if (!same_camera(camera, scene_.camera)) state.camera = camera;
+        auto file_name = [&](const std::string &id) {
+            for (const auto &entry : scene_.plugins)
+                if (plugin::resolve_id(entry.name) == id) return entry.name;
+            return plugin::short_name(id);
+        };
+        for (const auto *p : host_->plugins()) {
+            scene::PluginState ps{file_name(p->id), host_->enabled(p->id), {}};
+            for (const auto *decl : host_->parameters(p->id)) ps.params.push_back({decl, host_->parameter(p->id, decl->name)});
+            state.plugins.push_back(std::move(ps));
+        }
+        // A plugin whose rebuild failed is not loaded, but its values are not forgotten.
+        for (const auto &[id, missing] : reloader_.missing()) {
+            scene::PluginState ps{file_name(id), missing.enabled, {}};
+            for (const auto &[decl, value] : missing.values) ps.params.push_back({&decl, value});
+            state.plugins.push_back(std::move(ps));
+        }
+        const scene::Json document = scene::merge_state(scene_.document, state);
+        scene::write_scene_file(path, scene::dump_scene(document));
+        std::error_code ec;
+        if (std::filesystem::equivalent(path, scene_.path, ec)) {
+            scene_.document = document;
+            scene_.camera = camera;
+            scene_watch_.accept(); // our own write is not a change to reload
+        }
+        status("saved " + path, false);
+        return true;
+    } catch (const std::exception &e) {
+        status(e.what(), true);
+        return false;
+    }
+}
+
+bool Viewer::screenshot(const std::string &path) {
+    try {
+        const auto [w, h] = window_->framebuffer_size();
+        image::write_image(path, Presenter::read_window(w, h));
+        status("wrote " + path, false);
+        return true;
+    } catch (const std::exception &e) {
+        status("screenshot " + path + " failed: " + e.what(), true);
+        return false;
+    }
+}
+
+void Viewer::poll_reloads() {
+    if (want_reload_ || scene_watch_.changed()) {
+        want_reload_ = false;
+        reload_scene();
+    }
+    for (const auto &e : reloader_.poll(*host_)) {
+        status(e.text, !e.ok);
+        ++reloads_;
+    }
+    if (options_.quit_after_reloads && reloads_ >= options_.quit_after_reloads && exit_countdown_ == 0)
+        exit_countdown_ = 3; // a few frames with the new code before the screenshot
+}
+
+void Viewer::handle_keys() {
+    GLFWwindow *w = static_cast<GLFWwindow *>(window_->native());
+    auto pressed = [&](int key) { // once per press
+        const bool down = glfwGetKey(w, key) == GLFW_PRESS;
+        const bool edge = down && !keys_down_[key];
+        keys_down_[key] = down;
+        return edge;
+    };
+    const bool typing = ImGui::GetIO().WantCaptureKeyboard;
+    if (pressed(GLFW_KEY_F1)) show_gui_ = !show_gui_;
+    if (pressed(GLFW_KEY_F5)) want_reload_ = true;
+    if (pressed(GLFW_KEY_F12)) want_screenshot_ = true;
+    const bool ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+    if (pressed(GLFW_KEY_S) && ctrl) want_save_ = true;
+    if (pressed(GLFW_KEY_TAB) && !typing)
+        camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit;
+}
+
+void Viewer::draw_timing() {
+    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 10, 10), ImGuiCond_FirstUseEver, ImVec2(1, 0));
+    ImGui::SetNextWindowBgAlpha(0.6f);
+    if (!ImGui::Begin("Timing", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::End();
+        return;
+    }
+    ImGui::Text("%.1f fps (%.1f ms a frame)   host %.2f ms (CPU)", fps_, frame_dt_ * 1e3, stats_.cpu_ms);
+    double gpu = 0;
+    if (ImGui::BeginTable("passes", 4, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg)) {
+        ImGui::TableSetupColumn("pass");
+        ImGui::TableSetupColumn("GPU ms");
+        ImGui::TableSetupColumn("CPU ms");
+        ImGui::TableSetupColumn("plugin");
+        ImGui::TableHeadersRow();
+        for (const auto &p : stats_.passes) {
+            gpu += p.gpu_ms;
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::TextUnformatted(p.name.c_str());
+            ImGui::TableNextColumn();
+            if (p.skipped) ImGui::TextDisabled("cached");
+            else ImGui::Text("%.2f", p.gpu_ms);
+            ImGui::TableNextColumn();
+            ImGui::Text("%.2f", p.cpu_ms);
+            ImGui::TableNextColumn();
+            ImGui::TextDisabled("%s", p.plugin.c_str());
+        }
+        ImGui::EndTable();
+    }
+    ImGui::Text("GPU total %.2f ms, transient textures %.1f MiB", gpu, static_cast<double>(stats_.transient_bytes) / (1 << 20));
+    if (!stats_.culled.empty()) {
+        std::string culled;
+        for (const auto &c : stats_.culled) culled += (culled.empty() ? "" : ", ") + c;
+        ImGui::TextDisabled("culled: %s", culled.c_str());
+    }
+    ImGui::End();
+}
+
+void Viewer::draw_gui() {
+    draw_timing();
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(440, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    if (!ImGui::Begin("Atoll")) {
+        ImGui::End();
+        return;
+    }
+    ImGui::TextWrapped("%s", scene_.path.c_str());
+    if (ImGui::Button("Save (Ctrl+S)")) want_save_ = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Reload (F5)")) want_reload_ = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Screenshot (F12)")) want_screenshot_ = true;
+    ImGui::Checkbox("wireframe", &wireframe_);
+    ImGui::SameLine();
+    ImGui::Checkbox("pause time", &paused_);
+    ImGui::SliderFloat("render scale", &render_scale_, 0.25f, 1.0f, "%.2f");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("render at a fraction of the window size (llvmpipe is fill-bound)");
+
+    int mode = camera_mode_ == CameraMode::orbit ? 0 : 1;
+    ImGui::RadioButton("orbit", &mode, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("fly (WASD, Tab)", &mode, 1);
+    camera_mode_ = mode == 0 ? CameraMode::orbit : CameraMode::fly;
+    auto &cam = host_->settings().camera;
+    ImGui::DragFloat3("camera position", cam.position.data(), 0.1f);
+    ImGui::DragFloat3("camera target", cam.target.data(), 0.1f);
+    ImGui::SliderFloat("field of view", &cam.fov_y_degrees, 5.0f, 120.0f, "%.0f deg");
+    if (camera_mode_ == CameraMode::fly) ImGui::SliderFloat("fly speed", &fly_speed_, 0.1f, 200.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
+
+    if (!status_.empty()) ImGui::TextColored(status_is_error_ ? k_red : k_green, "%s", status_.c_str());
+    if (!render_error_.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
+        ImGui::TextWrapped("frame failed: %s", render_error_.c_str());
+        ImGui::PopStyleColor();
+    }
+    if (!gui_error_.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
+        ImGui::TextWrapped("%s", gui_error_.c_str());
+        ImGui::PopStyleColor();
+        if (ImGui::SmallButton("dismiss")) gui_error_.clear();
+    }
+    for (const auto &[id, missing] : reloader_.missing()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
+        ImGui::TextWrapped("%s is not running: %s", id.c_str(), missing.why.c_str());
+        ImGui::PopStyleColor();
+    }
+    ImGui::Separator();
+    draw_plugin_panels(*host_, gui_error_);
+    if (ImGui::CollapsingHeader("Log")) {
+        for (const auto &[error, line] : log_) {
+            if (error) ImGui::TextColored(k_red, "%s", line.c_str());
+            else ImGui::TextUnformatted(line.c_str());
+        }
+    }
+    ImGui::End();
+}
+
+void Viewer::frame() {
+    window_->poll_events();
+    poll_reloads();
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    handle_keys();
+
+    const double now = wall_seconds(), dt = now - last_wall_;
+    last_wall_ = now;
+    // Frame time averaged (not its inverse), so one fast frame cannot claim a high rate.
+    frame_dt_ = frame_ == 0 ? dt : 0.8 * frame_dt_ + 0.2 * dt;
+    fps_ = frame_dt_ > 0 ? 1.0 / frame_dt_ : 0.0;
+    // Scripted runs step time by frame, so their screenshots do not depend on the machine.
+    if (options_.frames || options_.quit_after_reloads) time_ = scene_.time + static_cast<double>(frame_) / 60.0;
+    else if (!paused_) time_ += dt;
+
+    const ImGuiIO &io = ImGui::GetIO();
+    auto *native = static_cast<GLFWwindow *>(window_->native());
+    update_camera(host_->settings().camera, camera_mode_,
+                  read_input(native, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard), dt, fly_speed_);
+
+    const auto [fw, fh] = window_->framebuffer_size();
+    if (fw > 0 && fh > 0) { // zero while minimised
+        auto &s = host_->settings();
+        s.width = std::max(1u, static_cast<uint32_t>(std::lround(fw * render_scale_)));
+        s.height = std::max(1u, static_cast<uint32_t>(std::lround(fh * render_scale_)));
+        try {
+            if (wireframe_) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+            stats_ = host_->render_frame(time_, frame_);
+            render_error_.clear();
+        } catch (const std::exception &e) {
+            stats_ = {};
+            render_error_ = e.what();
+        }
+        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        presenter_->present(render_error_.empty() ? host_->output_texture() : 0, fw, fh);
+    }
+    if (show_gui_) draw_gui();
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+    const bool last = (options_.frames && frame_ + 1 >= options_.frames) || exit_countdown_ == 1;
+    if (last && !options_.screenshot.empty()) screenshot_ok_ = screenshot(options_.screenshot);
+    if (want_screenshot_) {
+        want_screenshot_ = false;
+        char name[64];
+        std::snprintf(name, sizeof name, "atoll-screenshot-%06llu.png", static_cast<unsigned long long>(frame_));
+        screenshot(name);
+    }
+    if (want_save_) {
+        want_save_ = false;
+        save(scene_.path);
+    }
+    window_->swap_buffers();
+    // Tests that change files under a running viewer wait for this line.
+    if (frame_ == 0 && options_.quit_after_reloads) status("first frame shown; watching for changes", false);
+    ++frame_;
+}
+
+int Viewer::run() {
+    for (;;) {
+        if (window_->should_close()) break;
+        frame();
+        if (options_.frames && frame_ >= options_.frames) break;
+        if (exit_countdown_ && --exit_countdown_ == 0) break;
+    }
+    int status = 0;
+    if (!options_.screenshot.empty() && !screenshot_ok_) status = 1;
+    if (options_.save && !save(options_.save_as.empty() ? scene_.path : options_.save_as)) status = 1;
+    if ((options_.frames || options_.quit_after_reloads) && !render_error_.empty()) {
+        std::fprintf(stderr, "atoll-viewer: the last frame failed: %s\n", render_error_.c_str());
+        status = 1;
+    }
+    return status;
+}
+
+} // namespace atl::viewer

@@ -1,0 +1,64 @@
+// The viewer: one window, one host, the GUI around them, and what reloads them.
+#pragma once
+
+#include "camera_control.hpp"
+#include "file_watch.hpp"
+#include "options.hpp"
+#include "plugin_reload.hpp"
+#include "presenter.hpp"
+
+#include "gl/glfw_window.hpp"
+#include "host/host.hpp"
+#include "scene/scene_file.hpp"
+
+#include <deque>
+#include <memory>
+#include <string>
+
+namespace atl::viewer {
+
+class Viewer {
+public:
+    explicit Viewer(Options options); // opens the window and loads the scene; throws on failure
+    ~Viewer();
+    int run(); // the frame loop; returns the exit status
+
+private:
+    std::unique_ptr<host::Host> make_host(const scene::Scene &scene, bool initial);
+    void reload_scene();
+    bool save(const std::string &path);
+    bool screenshot(const std::string &path);
+    void frame();
+    void draw_gui();
+    void draw_timing();
+    void poll_reloads();
+    void handle_keys();
+    void status(const std::string &text, bool error);
+
+    Options options_;
+    std::unique_ptr<gl::Window> window_;
+    std::unique_ptr<Presenter> presenter_;
+    scene::Scene scene_;
+    std::unique_ptr<host::Host> host_;
+    PluginReloader reloader_;
+    FileWatch scene_watch_;
+
+    host::FrameStats stats_;
+    std::string render_error_, gui_error_;
+    std::string status_;
+    bool status_is_error_ = false;
+    std::deque<std::pair<bool, std::string>> log_; // (is error, line), newest last
+
+    CameraMode camera_mode_ = CameraMode::orbit;
+    float fly_speed_ = 10.0f, render_scale_ = 1.0f;
+    bool wireframe_ = false, paused_ = false, show_gui_ = true;
+    bool want_screenshot_ = false, want_save_ = false, want_reload_ = false;
+    uint64_t frame_ = 0;
+    double time_ = 0, last_wall_ = 0, fps_ = 0, frame_dt_ = 0;
+    uint32_t reloads_ = 0;        // scene and plugin reloads, failed ones included
+    bool screenshot_ok_ = false;
+    uint32_t exit_countdown_ = 0; // frames left after the last reload --quit-after-reloads wants
+    bool keys_down_[512] = {};
+};
+
+} // namespace atl::viewer

@@ -1,0 +1,87 @@
+// render, plugins, check-plugin: one frame to a file, and what the plugin folders hold.
+#include "commands/commands.hpp"
+
+#include "image/image.hpp"
+#include "plugin/plugin_library.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+namespace atl::cli {
+namespace {
+void print_timings(const host::FrameStats &stats) {
+    std::printf("%-28s %-22s %10s %10s\n", "pass", "plugin", "GPU ms", "CPU ms");
+    double gpu = 0, cpu = 0;
+    for (const auto &p : stats.passes) {
+        std::printf("%-28s %-22s %10.3f %10.3f%s\n", p.name.c_str(), p.plugin.c_str(), p.gpu_ms,
+                    p.cpu_ms, p.skipped ? "  (unchanged, skipped)" : "");
+        gpu += p.gpu_ms;
+        cpu += p.cpu_ms;
+    }
+    std::printf("%-28s %-22s %10.3f %10.3f\n", "total", "", gpu, cpu);
+    for (const auto &c : stats.culled) std::printf("culled: %s\n", c.c_str());
+    std::printf("frame CPU time (host included): %.3f ms; transient textures: %.1f MiB\n", stats.cpu_ms,
+                static_cast<double>(stats.transient_bytes) / (1024.0 * 1024.0));
+}
+} // namespace
+
+int cmd_render(const Options &o) {
+    o.allow({"-o", "--size", "--set", "--time", "--frame", "--plugin-dir"});
+    if (o.positional.size() != 1) throw UsageError("render needs exactly one SCENE file");
+    if (o.output.empty()) throw UsageError("render needs -o OUT.png or -o OUT.exr");
+    const auto start = std::chrono::steady_clock::now();
+    auto s = open_session(o);
+    auto &host = *s.host;
+    const auto stats = host.render_frame(o.time.value_or(s.scene.time), o.frame);
+    const auto image = host.read_resource(host.settings().output);
+    image::write_image(o.output, image);
+    const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::printf("rendered %s (%ux%u, %s) on %s\n", o.output.c_str(), image.width, image.height,
+                host.settings().output.c_str(), s.context->renderer().c_str());
+    print_timings(stats);
+    std::printf("cold start to written image: %.1f ms\n", total);
+    return 0;
+}
+
+int cmd_plugins(const Options &o) {
+    o.allow({"--plugin-dir"});
+    plugin::SearchOptions search;
+    search.explicit_dirs = o.plugin_dirs;
+    const auto dirs = plugin::search_dirs(search);
+    std::printf("search folders:\n");
+    for (const auto &d : dirs) std::printf("  %s\n", d.string().c_str());
+    std::printf("%-26s %-9s %-4s %-18s %s\n", "id", "version", "ABI", "name", "file");
+    for (const auto &file : plugin::list_libraries(dirs)) {
+        const auto r = plugin::probe_isolated(file);
+        if (r.ok)
+            std::printf("%-26s %-9s %-4u %-18s %s\n", r.description.id.c_str(), r.description.version().c_str(),
+                        r.description.abi_version, r.description.name.c_str(), file.string().c_str());
+        else
+            std::printf("%-26s refused: %s\n", file.filename().string().c_str(), r.error.c_str());
+    }
+    return 0;
+}
+
+int cmd_check_plugin(const Options &o) {
+    o.allow({});
+    if (o.positional.size() != 1) throw UsageError("check-plugin needs exactly one FILE");
+    const auto r = plugin::probe_isolated(o.positional[0]);
+    if (!r.ok) {
+        std::fprintf(stderr, "atoll: error: %s\n", r.error.c_str());
+        return 1;
+    }
+    const auto &d = r.description;
+    auto join = [](const std::vector<std::string> &v) {
+        std::string s;
+        for (const auto &x : v) s += (s.empty() ? "" : ", ") + x;
+        return s.empty() ? std::string("-") : s;
+    };
+    std::printf("file:        %s\nid:          %s\nname:        %s\nversion:     %s\nABI:         %u "
+                "(this host: %u..%u)\ndepends:     %s\nprovides:    %s\ndescription: %s\n",
+                std::filesystem::absolute(o.positional[0]).string().c_str(), d.id.c_str(), d.name.c_str(),
+                d.version().c_str(), d.abi_version, ATOLL_ABI_VERSION_MIN, ATOLL_ABI_VERSION,
+                join(d.depends).c_str(), join(d.provides).c_str(), d.description.c_str());
+    return 0;
+}
+
+} // namespace atl::cli

@@ -1,0 +1,370 @@
+// sweep: error against time for every setting of the scene's quality knobs.
+#include "commands/commands.hpp"
+
+#include "metrics/harness.hpp"
+#include "metrics/image_metrics.hpp"
+#include "metrics/table.hpp"
+#include "params/parameter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace atl::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using params::ParamDecl;
+
+// One swept parameter: the values it takes and the one the reference uses.
+struct Axis {
+    std::string plugin; // id, for the host
+    const ParamDecl *decl;
+    std::vector<atoll_value> values;
+    atoll_value reference;
+    std::string name() const { return decl->full_name(); }
+};
+
+bool is_scalar(atoll_param_type t) {
+    return t == ATOLL_PARAM_FLOAT || t == ATOLL_PARAM_INT || t == ATOLL_PARAM_BOOL || t == ATOLL_PARAM_ENUM;
+}
+
+bool same(const ParamDecl &d, const atoll_value &a, const atoll_value &b) {
+    return d.type == ATOLL_PARAM_FLOAT ? a.f == b.f : a.i == b.i;
+}
+
+// sweep_values are doubles whatever the type; integers and enum indices are whole numbers.
+atoll_value from_double(const ParamDecl &d, double v) {
+    atoll_value out{};
+    if (d.type == ATOLL_PARAM_FLOAT) out.f = v;
+    else out.i = static_cast<int64_t>(std::llround(v));
+    return out;
+}
+
+// Every quality knob of the loaded plugins, at its reference, with no values to sweep yet.
+std::vector<Axis> quality_knobs(const host::Host &host) {
+    std::vector<Axis> out;
+    for (const auto *p : host.plugins())
+        for (const auto *d : host.parameters(p->id))
+            if (d->flags & ATOLL_PARAM_QUALITY_KNOB) out.push_back({p->id, d, {}, d->reference_value});
+    return out;
+}
+
+std::string describe(const std::vector<Axis> &knobs) {
+    if (knobs.empty()) return "none";
+    std::string s;
+    for (const auto &k : knobs) {
+        std::string values;
+        for (double v : k.decl->sweep_values)
+            values += (values.empty() ? "" : ",") + params::to_string(*k.decl, from_double(*k.decl, v));
+        s += (s.empty() ? "" : "; ") + k.name() + " (sweeps " + (values.empty() ? "nothing" : values) +
+             ", reference " + params::to_string(*k.decl, k.reference) + ")";
+    }
+    return s;
+}
+
+// Every quality knob is an axis, so all of them appear in the CSV and are pinned in every row;
+// --knob adds parameters or replaces the values of a knob.
+std::vector<Axis> make_axes(const host::Host &host, const std::vector<metrics::KnobSpec> &specs) {
+    const auto knobs = quality_knobs(host);
+    std::vector<Axis> axes = knobs;
+    if (specs.empty())
+        for (auto &a : axes)
+            for (double v : a.decl->sweep_values) a.values.push_back(from_double(*a.decl, v));
+    for (const auto &spec : specs) {
+        // The plugin as written in the scene ("sky", an id) or as the CSV columns name it.
+        Axis found{{}, nullptr, {}, {}};
+        for (const auto *p : host.plugins())
+            if (p->id == plugin::resolve_id(spec.plugin) || plugin::short_name(p->id) == spec.plugin)
+                for (const auto *d : host.parameters(p->id))
+                    if (d->name == spec.param) found = {p->id, d, {}, d->reference_value};
+        const ParamDecl *decl = found.decl;
+        if (!decl)
+            throw std::runtime_error("--knob " + spec.full_name() + ": the scene's plugins have no such parameter; "
+                                     "their quality knobs: " + describe(knobs));
+        if (!is_scalar(decl->type))
+            throw std::runtime_error("--knob " + spec.full_name() + ": a " + params::type_name(decl->type) +
+                                     " cannot be swept; sweep a float, int, bool or enum parameter");
+        auto it = std::find_if(axes.begin(), axes.end(), [&](const Axis &a) { return a.decl == decl; });
+        if (it == axes.end()) it = axes.insert(axes.end(), found);
+        else if (!it->values.empty())
+            throw std::runtime_error("--knob " + spec.full_name() + " is given twice; list all its values in one");
+        for (const auto &text : spec.values) {
+            try {
+                it->values.push_back(params::from_string(*decl, text));
+            } catch (const params::ParamError &e) {
+                throw std::runtime_error("--knob " + spec.full_name() + ": " + e.what());
+            }
+        }
+        if (spec.reference) it->reference = it->values[*spec.reference];
+        else if (!(decl->flags & ATOLL_PARAM_QUALITY_KNOB))
+            throw std::runtime_error("--knob " + spec.full_name() + ": not a declared quality knob, so it has no "
+                                     "reference value; mark one with ref:, e.g. --knob " + spec.full_name() +
+                                     "=ref:" + spec.values[0] + (spec.values.size() > 1 ? "," + spec.values[1] : ""));
+    }
+    return axes;
+}
+
+struct Setting {
+    std::vector<atoll_value> values; // one per axis
+    bool reference = false;
+    std::string label;
+};
+
+std::vector<Setting> make_settings(const std::vector<Axis> &axes, bool cartesian) {
+    Setting ref;
+    for (const auto &a : axes) ref.values.push_back(a.reference);
+    std::vector<Setting> out{ref};
+    out[0].reference = true;
+    auto add = [&](Setting s) {
+        for (const auto &o : out) {
+            bool equal = true;
+            for (size_t k = 0; k < axes.size(); ++k) equal = equal && same(*axes[k].decl, o.values[k], s.values[k]);
+            if (equal) return;
+        }
+        out.push_back(std::move(s));
+    };
+    if (cartesian) {
+        std::vector<size_t> counts;
+        for (const auto &a : axes) counts.push_back(a.values.empty() ? 1 : a.values.size());
+        for (const auto &index : metrics::cartesian(counts)) {
+            Setting s = ref;
+            for (size_t k = 0; k < axes.size(); ++k)
+                if (!axes[k].values.empty()) s.values[k] = axes[k].values[index[k]];
+            add(s);
+        }
+    } else {
+        for (size_t k = 0; k < axes.size(); ++k)
+            for (const auto &v : axes[k].values) {
+                Setting s = ref;
+                s.values[k] = v;
+                add(s);
+            }
+    }
+    for (auto &s : out) {
+        for (size_t k = 0; k < axes.size(); ++k)
+            if (!same(*axes[k].decl, s.values[k], ref.values[k]))
+                s.label += (s.label.empty() ? "" : " ") + axes[k].decl->name + "=" +
+                           params::to_string(*axes[k].decl, s.values[k]);
+        if (s.label.empty()) s.label = "reference";
+    }
+    return out;
+}
+
+std::string shell_quote(const std::string &s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+bool on_path(const std::string &program) {
+    const char *path = std::getenv("PATH");
+    std::stringstream dirs(path ? path : "");
+    for (std::string dir; std::getline(dirs, dir, ':');)
+        if (!dir.empty() && access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+    return false;
+}
+
+// The plot script reads sweep.csv by column number; the Pareto set goes in as a datablock,
+// sorted by time so its line runs left to right.
+std::string plot_script(const metrics::Table &t, const std::string &cost,
+                        const std::vector<std::pair<double, double>> &front, const std::string &title) {
+    auto col = [&](const std::string &name) { return std::to_string(t.column(name) + 1); };
+    const std::string axis = cost == "gpu" ? "GPU time per frame from timer queries, ms"
+                                           : "frame time with the GPU drained, ms";
+    std::string s = "# Written by `atoll sweep`; run `gnuplot sweep.gp` in this folder to redraw sweep.png.\n"
+                    "set datafile separator ','\n"
+                    "set terminal pngcairo size 960,600 noenhanced font 'sans,10'\n"
+                    "set output 'sweep.png'\n"
+                    "set title '" + title + "'\n"
+                    "set xlabel '" + axis + " (median; bars: min to max)'\n"
+                    "set ylabel 'RMSE against the reference (linear RGB)'\n"
+                    "set grid\nset key top right opaque box\n"
+                    "set offsets graph 0.08, graph 0.25, graph 0.12, graph 0.04\n"
+                    "$pareto << EOD\n";
+    for (const auto &[x, y] : front) s += metrics::format_number(x) + "," + metrics::format_number(y) + "\n";
+    const std::string x = col(cost + "_ms_median"), e = col("rmse");
+    s += "EOD\nplot 'sweep.csv' every ::1 using " + x + ":" + e + ":" + col(cost + "_ms_min") + ":" +
+         col(cost + "_ms_max") + " with xerrorbars pt 7 ps 1.2 lc rgb '#3060a0' title 'setting', \\\n"
+         "     '' every ::1 using " + x + ":" + e + ":(stringcolumn(" + col("label") +
+         ")) with labels left offset char 1,char 0.7 font ',8' notitle, \\\n"
+         "     $pareto using 1:2 with linespoints lw 2 pt 6 ps 2.4 lc rgb '#d03020' title 'Pareto set'\n";
+    return s;
+}
+
+void write_text(const fs::path &path, const std::string &text) {
+    const fs::path tmp = path.string() + ".tmp";
+    {
+        std::ofstream out(tmp);
+        out << text;
+        if (!out.flush())
+            throw std::runtime_error("cannot write " + tmp.string() + "; check the folder is writable");
+    }
+    fs::rename(tmp, path);
+}
+
+} // namespace
+
+int cmd_sweep(const Options &o) {
+    o.allow({"-o", "--knob", "--frames", "--size", "--data-range", "--cost", "--no-plot", "--set", "--plugin-dir",
+             "--time"});
+    if (o.output.empty()) throw UsageError("sweep needs -o DIR, the folder for sweep.csv and sweep.png");
+    const std::string cost = o.cost.empty() ? "frame" : o.cost;
+    if (cost != "frame" && cost != "gpu")
+        throw UsageError("--cost expects frame (wall time with the GPU drained) or gpu (timer queries), got '" +
+                         o.cost + "'");
+    std::vector<metrics::KnobSpec> specs;
+    for (const auto &k : o.knobs) {
+        try {
+            specs.push_back(metrics::parse_knob(k));
+        } catch (const metrics::HarnessError &e) {
+            throw UsageError(e.what());
+        }
+    }
+    const uint32_t frames = o.frames.value_or(5);
+    const double range = o.data_range.value_or(1.0);
+    auto s = open_session(o);
+    auto &host = *s.host;
+    const double time = o.time.value_or(s.scene.time);
+    const auto &out = host.settings();
+    if (out.width < 11 || out.height < 11)
+        throw UsageError("sweep renders " + std::to_string(out.width) + "x" + std::to_string(out.height) +
+                         ", smaller than SSIM's 11x11 window; pass --size of at least 11x11");
+    const auto axes = make_axes(host, specs);
+    if (axes.empty())
+        throw std::runtime_error(s.scene.path + ": no plugin of this scene declares a quality knob; sweep a "
+                                 "parameter with --knob plugin.param=ref:v1,v2");
+    for (const auto &a : axes)
+        if (const auto set = host.parameter(a.plugin, a.decl->name); !same(*a.decl, set, a.reference))
+            std::fprintf(stderr, "atoll: note: the scene sets %s to %s; every row uses the reference %s unless it "
+                         "sweeps that knob (pin it with --knob %s=ref:%s)\n", a.name().c_str(),
+                         params::to_string(*a.decl, set).c_str(), params::to_string(*a.decl, a.reference).c_str(),
+                         a.name().c_str(), params::to_string(*a.decl, set).c_str());
+    const auto settings = make_settings(axes, !specs.empty());
+
+    struct Row {
+        cli::Measurement m;
+        metrics::Comparison error;
+        metrics::NonFinite bad;
+    };
+    std::vector<Row> rows;
+    image::Image reference;
+    Progress progress("sweep", settings.size());
+    for (size_t k = 0; k < settings.size(); ++k) {
+        progress.start(k, settings[k].label);
+        for (size_t a = 0; a < axes.size(); ++a)
+            host.set_parameter(axes[a].plugin, axes[a].decl->name, settings[k].values[a]);
+        Row row{measure(host, time, frames), {}, {}};
+        const auto image = host.read_resource(out.output);
+        if (k == 0) reference = image;
+        row.error = metrics::compare(image, reference, range);
+        row.bad = metrics::count_non_finite(image);
+        if (k == 0 && (row.bad.nan_pixels || row.bad.inf_pixels))
+            std::fprintf(stderr, "atoll: warning: the reference holds %llu NaN and %llu Inf pixels, so every error "
+                         "is nan; run atoll stress on the scene\n", static_cast<unsigned long long>(row.bad.nan_pixels),
+                         static_cast<unsigned long long>(row.bad.inf_pixels));
+        const auto gpu = metrics::spread(row.m.gpu_ms);
+        progress.finish(metrics::format_number(metrics::spread(row.m.wall_ms).median) + " ms frame, " +
+                        metrics::format_number(gpu.median) + " ms GPU, RMSE " + metrics::format_number(row.error.rmse) +
+                        ", SSIM " + metrics::format_number(row.error.ssim));
+        rows.push_back(std::move(row));
+    }
+
+    // Passes in first-appearance order over all rows: a setting may cull or add a pass.
+    std::vector<std::string> passes;
+    for (const auto &r : rows)
+        for (const auto &p : r.m.passes)
+            if (std::find(passes.begin(), passes.end(), p.name) == passes.end()) passes.push_back(p.name);
+    std::vector<std::pair<double, double>> points;
+    for (const auto &r : rows)
+        points.emplace_back(metrics::spread(cost == "gpu" ? r.m.gpu_ms : r.m.wall_ms).median, r.error.rmse);
+    const auto pareto = metrics::pareto_front(points);
+
+    metrics::Table t;
+    for (const auto &a : axes) t.header.push_back(a.name());
+    for (const char *c : {"label", "reference", "width", "height", "frames", "gpu_ms_median", "gpu_ms_min",
+                          "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max", "frame_ms_median", "frame_ms_min",
+                          "frame_ms_max", "rmse", "psnr_db", "ssim", "data_range", "nan_pixels", "inf_pixels",
+                          "pareto", "pareto_by"})
+        t.header.emplace_back(c);
+    for (const auto &p : passes)
+        for (const char *c : {"gpu_ms_median", "gpu_ms_min", "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max"})
+            t.header.push_back(p + ":" + c);
+    auto num = metrics::format_number;
+    for (size_t k = 0; k < rows.size(); ++k) {
+        const auto &r = rows[k];
+        std::vector<std::string> f;
+        auto add_spread = [&](const std::vector<double> &samples) {
+            const auto sp = metrics::spread(samples);
+            for (double v : {sp.median, sp.min, sp.max}) f.push_back(num(v));
+        };
+        for (size_t a = 0; a < axes.size(); ++a) f.push_back(params::to_string(*axes[a].decl, settings[k].values[a]));
+        f.push_back(settings[k].label);
+        f.push_back(settings[k].reference ? "1" : "0");
+        f.push_back(std::to_string(out.width));
+        f.push_back(std::to_string(out.height));
+        f.push_back(std::to_string(frames));
+        add_spread(r.m.gpu_ms);
+        add_spread(r.m.cpu_ms);
+        add_spread(r.m.wall_ms);
+        for (double v : {r.error.rmse, r.error.psnr, r.error.ssim, range}) f.push_back(num(v));
+        f.push_back(std::to_string(r.bad.nan_pixels));
+        f.push_back(std::to_string(r.bad.inf_pixels));
+        f.push_back(pareto[k] ? "1" : "0");
+        f.push_back(cost + "_ms_median");
+        for (const auto &name : passes) {
+            auto it = std::find_if(r.m.passes.begin(), r.m.passes.end(),
+                                   [&](const PassSeries &p) { return p.name == name; });
+            if (it == r.m.passes.end()) {
+                f.insert(f.end(), 6, "");
+                continue;
+            }
+            add_spread(it->gpu_ms);
+            add_spread(it->cpu_ms);
+        }
+        t.rows.push_back(std::move(f));
+    }
+
+    const fs::path dir = o.output;
+    fs::create_directories(dir);
+    write_text(dir / "sweep.csv", metrics::to_csv(t));
+    std::vector<std::pair<double, double>> front;
+    for (size_t k = 0; k < points.size(); ++k)
+        if (pareto[k]) front.push_back(points[k]);
+    std::sort(front.begin(), front.end());
+    std::string title = fs::path(s.scene.path).filename().string() + ": error against " +
+                        (cost == "gpu" ? "GPU" : "frame") + " time, " +
+                        std::to_string(out.width) + "x" + std::to_string(out.height) +
+                        ", median of " + std::to_string(frames) + " frames, " + s.context->renderer();
+    std::replace(title.begin(), title.end(), '\'', '"'); // gnuplot's single-quoted string
+    write_text(dir / "sweep.gp", plot_script(t, cost, front, title));
+
+    std::printf("%-36s %10s %10s %10s %10s %8s %5s %s\n", "setting", "frame ms", "GPU ms", "CPU ms", "RMSE", "SSIM",
+                "NaN", "Pareto");
+    for (size_t k = 0; k < rows.size(); ++k)
+        std::printf("%-36s %10s %10s %10s %10s %8s %5llu %s\n", settings[k].label.c_str(),
+                    num(metrics::spread(rows[k].m.wall_ms).median).c_str(),
+                    num(metrics::spread(rows[k].m.gpu_ms).median).c_str(),
+                    num(metrics::spread(rows[k].m.cpu_ms).median).c_str(), num(rows[k].error.rmse).c_str(),
+                    num(rows[k].error.ssim).c_str(), static_cast<unsigned long long>(rows[k].bad.nan_pixels),
+                    pareto[k] ? "*" : "");
+    std::printf("wrote %s\n", (dir / "sweep.csv").string().c_str());
+    if (o.no_plot) return 0;
+    if (!on_path("gnuplot"))
+        throw std::runtime_error("gnuplot is not on PATH, so " + (dir / "sweep.png").string() + " was not drawn; " +
+                                 (dir / "sweep.csv").string() + " and sweep.gp are written: install gnuplot "
+                                 "(apt-get install gnuplot-nox) and run `gnuplot sweep.gp` in " + dir.string() +
+                                 ", or pass --no-plot");
+    const int status = std::system(("cd " + shell_quote(dir.string()) + " && gnuplot sweep.gp").c_str());
+    if (status != 0)
+        throw std::runtime_error("gnuplot failed on " + (dir / "sweep.gp").string() + " (status " +
+                                 std::to_string(status) + ", its messages are above); sweep.csv is written");
+    std::printf("wrote %s\n", (dir / "sweep.png").string().c_str());
+    return 0;
+}
+
+} // namespace atl::cli

@@ -1,0 +1,58 @@
+// The harness's inputs as data, parsed without a host or GL so the rules are unit-tested:
+// `--knob` specifications for `atoll sweep`, and the stress catalogues (stress.json) that
+// plugins ship beside their library for `atoll stress`.
+#pragma once
+
+#include "scene/scene_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace atl::metrics {
+
+class HarnessError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// "plugin.param=v1,v2,ref:v3": the values to sweep, as text (the parameter's declaration,
+// known only to the host, converts them); at most one carries "ref:", marking the reference.
+struct KnobSpec {
+    std::string plugin, param;
+    std::vector<std::string> values;
+    std::optional<size_t> reference; // index into values
+    std::string full_name() const { return plugin + "." + param; }
+};
+KnobSpec parse_knob(std::string_view text); // HarnessError naming the problem and the syntax
+
+// Every combination of one index per axis (axis k has counts[k] values), the last axis
+// varying fastest. An axis with no values gives no combination.
+std::vector<std::vector<size_t>> cartesian(const std::vector<size_t> &counts);
+
+// One stress case: parameter assignments (keys are the owning plugin's parameter names, or
+// "plugin.param" for another plugin's), and what must happen.
+struct StressCase {
+    std::string plugin; // short name of the plugin whose file holds the case
+    std::string name;
+    std::string about;
+    nlohmann::ordered_json set = nlohmann::ordered_json::object();
+    bool expect_reject = false;      // the host must refuse the assignments or the frame
+    std::string message;             // reject: a substring the refusal must contain
+    std::optional<std::pair<uint32_t, uint32_t>> size;
+    std::optional<scene::Camera> camera; // replaces the scene's camera
+    double bound = 0;                // accept: every |value| of the output must be <= bound
+    std::string full_name() const { return plugin + "." + name; }
+};
+
+// Parses a plugin's stress.json. `scene_camera` is the base a case's partial "camera" object
+// is laid over. Errors read "FILE: cases[K] (NAME): what; what to do".
+std::vector<StressCase> parse_stress_file(const std::string &text, const std::string &path,
+                                          const std::string &plugin, const scene::Camera &scene_camera);
+
+} // namespace atl::metrics

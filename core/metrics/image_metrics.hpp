@@ -1,0 +1,56 @@
+// Image error metrics for the evaluation harness (`atoll sweep`, `atoll stress`), on linear
+// float RGBA images as the host reads them back. Channels combine as the mean over R, G and B;
+// alpha is ignored (every output so far is opaque, and alpha is never seen on screen).
+#pragma once
+
+#include "image/image.hpp"
+
+#include <cstdint>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace atl::metrics {
+
+class MetricError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// sqrt of the mean squared difference over every pixel's R, G and B. NaN when any compared
+// value is not finite (a NaN must never read as a small error). Throws MetricError on a size
+// mismatch.
+double rmse(const image::Image &a, const image::Image &b);
+
+// 20 log10(data_range / rmse) in dB; +inf for rmse 0, NaN for a NaN rmse.
+double psnr(double rmse, double data_range);
+
+// Mean SSIM (Wang, Bovik, Sheikh, Simoncelli 2004, and their ssim_index.m): 11x11 Gaussian
+// window with sigma 1.5 normalised to sum 1, K1 = 0.01, K2 = 0.03, C = (K L)^2 with L the
+// explicit data range, map over 'valid' window positions only (no padding, no downsampling),
+// averaged; the result is the mean of the R, G and B means. Throws MetricError on a size
+// mismatch, a non-positive data range, or an image smaller than 11x11.
+double ssim(const image::Image &a, const image::Image &b, double data_range);
+
+// Pixels with a NaN or an infinite value in any channel (alpha included: a NaN alpha poisons
+// blending just as well), and the largest finite |value| of R, G and B (alpha is 1 in every
+// opaque output, which would hide a colour bound below 1).
+struct NonFinite {
+    uint64_t nan_pixels = 0;
+    uint64_t inf_pixels = 0;
+    double max_abs = 0;
+};
+NonFinite count_non_finite(const image::Image &image);
+
+struct Comparison {
+    double rmse = 0, psnr = 0, ssim = 0;
+};
+// All three at once; SSIM is NaN (not an exception) for an image with non-finite values.
+Comparison compare(const image::Image &test, const image::Image &reference, double data_range);
+
+// Minimising both coordinates (time, error): true for every point no other point dominates
+// (no worse in both, better in one). Points with a NaN coordinate are never on the front and
+// dominate nothing. Equal points are all kept.
+std::vector<bool> pareto_front(const std::vector<std::pair<double, double>> &points);
+
+} // namespace atl::metrics

@@ -1,0 +1,150 @@
+#include "scene/scene_save.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace atl::scene {
+namespace {
+namespace fs = std::filesystem;
+
+// The shortest decimal that reads back as the same float, so 0.1f is saved as 0.1 and not
+// 0.10000000149011612.
+double tidy(float x) {
+    char buffer[32];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, x);
+    *r.ptr = '\0';
+    return std::strtod(buffer, nullptr);
+}
+
+Json vec3(const std::array<float, 3> &v) { return Json::array({tidy(v[0]), tidy(v[1]), tidy(v[2])}); }
+
+bool same_value(const params::ParamDecl &d, const atoll_value &a, const atoll_value &b) {
+    switch (d.type) {
+    case ATOLL_PARAM_FLOAT: return a.f == b.f;
+    case ATOLL_PARAM_INT:
+    case ATOLL_PARAM_BOOL:
+    case ATOLL_PARAM_ENUM: return a.i == b.i;
+    default: return a.v[0] == b.v[0] && a.v[1] == b.v[1] && a.v[2] == b.v[2];
+    }
+}
+
+// Replaces object[key] when `differs(old)`, appends it when absent and `add` is true.
+template <class Differs>
+void put(Json &object, const std::string &key, const Json &value, bool add, Differs differs) {
+    const auto it = object.find(key);
+    if (it == object.end()) {
+        if (add) object[key] = value;
+    } else if (differs(*it)) {
+        *it = value;
+    }
+}
+
+void merge_plugin(Json &plugins, const PluginState &p) {
+    bool non_default = !p.enabled;
+    for (const auto &param : p.params)
+        non_default = non_default || !same_value(*param.decl, param.value, param.decl->default_value);
+    if (!plugins.contains(p.name)) {
+        if (!non_default) return;
+        plugins[p.name] = Json::object();
+    }
+    Json &entry = plugins[p.name];
+    if (!entry.is_object()) return; // not ours to repair: parse_scene refuses such a file
+    if (entry.contains("enabled") || !p.enabled) entry["enabled"] = p.enabled;
+    for (const auto &param : p.params) {
+        const auto &d = *param.decl;
+        const bool is_default = same_value(d, param.value, d.default_value);
+        if (!entry.contains("params")) {
+            if (is_default) continue;
+            entry["params"] = Json::object();
+        }
+        Json &params = entry["params"];
+        if (!params.is_object()) continue;
+        put(params, d.name, params::to_json(d, param.value), !is_default, [&](const Json &old) {
+            try {
+                return !same_value(d, params::from_json(d, old), param.value);
+            } catch (const std::exception &) {
+                return true; // an invalid old value is replaced by the valid current one
+            }
+        });
+    }
+}
+
+void merge_camera(Json &doc, const Camera &c) {
+    const Camera defaults;
+    if (!doc.contains("camera")) doc["camera"] = Json::object();
+    Json &cam = doc["camera"];
+    if (!cam.is_object()) return;
+    auto three = [&](const char *key, const std::array<float, 3> &v, const std::array<float, 3> &dflt) {
+        put(cam, key, vec3(v), v != dflt, [&](const Json &old) {
+            if (!old.is_array() || old.size() != 3) return true;
+            for (size_t k = 0; k < 3; ++k)
+                if (!old[k].is_number() || static_cast<float>(old[k].get<double>()) != v[k]) return true;
+            return false;
+        });
+    };
+    auto one = [&](const char *key, float v, float dflt) {
+        put(cam, key, tidy(v), v != dflt, [&](const Json &old) {
+            return !old.is_number() || static_cast<float>(old.get<double>()) != v;
+        });
+    };
+    three("position", c.position, defaults.position);
+    three("target", c.target, defaults.target);
+    three("up", c.up, defaults.up);
+    one("fov_y_degrees", c.fov_y_degrees, defaults.fov_y_degrees);
+    one("near", c.near_plane, defaults.near_plane);
+    one("far", c.far_plane, defaults.far_plane);
+}
+
+} // namespace
+
+Json merge_state(const Json &document, const SceneState &state) {
+    Json doc = document;
+    if (!doc.is_object()) doc = Json::object();
+    if (state.camera) merge_camera(doc, *state.camera);
+    if (!doc.contains("plugins") || !doc["plugins"].is_object()) doc["plugins"] = Json::object();
+    for (const auto &p : state.plugins) merge_plugin(doc["plugins"], p);
+    return doc;
+}
+
+std::string dump_scene(const Json &document) { return document.dump(2) + "\n"; }
+
+void write_scene_file(const std::string &path, const std::string &text) {
+    std::error_code ec;
+    fs::path target = path;
+    if (fs::is_symlink(target, ec)) target = fs::canonical(target, ec);
+    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    const fs::path temp = folder / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
+    auto fail = [&](const std::string &why) {
+        fs::remove(temp, ec);
+        return SceneError(path + ": cannot save the scene: " + why +
+                          "; the file was left as it was (check the folder exists and is writable)");
+    };
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw fail("cannot create " + temp.string() + ": " + std::strerror(errno));
+    size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const int e = errno;
+            ::close(fd);
+            throw fail("writing " + temp.string() + " failed: " + std::strerror(e));
+        }
+        done += static_cast<size_t>(n);
+    }
+    // Flushed before the rename, or a crash could leave the new name pointing at no data.
+    const bool synced = ::fsync(fd) == 0;
+    const int sync_error = errno;
+    if (::close(fd) != 0 || !synced)
+        throw fail("flushing " + temp.string() + " failed: " + std::strerror(synced ? errno : sync_error));
+    if (const auto status = fs::status(target, ec); !ec && fs::exists(status))
+        fs::permissions(temp, status.permissions(), ec);
+    fs::rename(temp, target, ec);
+    if (ec) throw fail("renaming " + temp.string() + " over it failed: " + ec.message());
+}
+
+} // namespace atl::scene

@@ -1,0 +1,46 @@
+// Saving a scene without losing anything: what the user edited is merged into the document the
+// file was parsed from, so keys the host does not know ('_' keys), key order and values nobody
+// touched stay as they were; the file is replaced atomically.
+#pragma once
+
+#include "params/parameter.hpp"
+#include "scene/scene_file.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace atl::scene {
+
+struct ParamState {
+    const params::ParamDecl *decl = nullptr; // for the JSON form and the default
+    atoll_value value{};
+};
+
+struct PluginState {
+    std::string name; // as the file names it ("sky"); plugins absent from the file are added
+    bool enabled = true;
+    std::vector<ParamState> params;
+};
+
+struct SceneState {
+    std::optional<Camera> camera; // merged when set
+    std::vector<PluginState> plugins;
+};
+
+// `document` with the state merged in. A value already in the file is replaced only when it
+// differs from the state; a key the file lacks is appended to its object only when the state
+// differs from the default (so a save does not spell out every default); a plugin the file
+// lacks is added only when it is disabled or has a non-default value.
+Json merge_state(const Json &document, const SceneState &state);
+
+// Two-space indentation and a final newline, like the hand-written scenes.
+std::string dump_scene(const Json &document);
+
+// Writes through a temporary file in the same folder, flushed to disk, then renamed over the
+// target, so a reader (or a crash) never sees half a file and a failed write keeps the old one.
+// A symbolic link is followed and the file's permissions are kept. Throws SceneError naming
+// the file and the cause.
+void write_scene_file(const std::string &path, const std::string &text);
+
+} // namespace atl::scene

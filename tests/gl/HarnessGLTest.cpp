@@ -1,0 +1,251 @@
+// atoll sweep, bench and stress as users run them: the built binary on scenes/sky.json and on
+// the harness test plugin, whose flat grey has errors known in closed form.
+#include "gl_test_support.hpp"
+
+#include "image/image.hpp"
+#include "metrics/table.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+using namespace atl::test;
+namespace fs = std::filesystem;
+
+namespace {
+struct Run {
+    int status;
+    std::string output; // stdout and stderr
+};
+
+Run run(const std::string &args, const std::string &env = "") {
+    const std::string command = env + " " + (binary_dir() / "bin/atoll").string() + " " + args + " 2>&1";
+    Run r{-1, {}};
+    FILE *pipe = popen(command.c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buffer;
+    while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) r.output.append(buffer.data(), n);
+    const int status = pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return r;
+}
+
+// A fresh folder per test, removed afterwards.
+class TempDir {
+public:
+    explicit TempDir(const std::string &name)
+        : path_(fs::temp_directory_path() / ("atoll-harness-" + std::to_string(getpid()) + "-" + name)) {
+        fs::remove_all(path_);
+        fs::create_directories(path_);
+    }
+    ~TempDir() { fs::remove_all(path_); }
+    const fs::path &path() const { return path_; }
+    std::string operator/(const std::string &f) const { return (path_ / f).string(); }
+
+private:
+    fs::path path_;
+};
+
+std::string read_file(const fs::path &p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+double number(const atl::metrics::Table &t, size_t row, const std::string &column) {
+    return std::strtod(t.at(row, column).c_str(), nullptr);
+}
+
+std::string sky() { return (source_dir() / "scenes/sky.json").string(); }
+
+// A scene of the harness test plugin alone, and the flag that finds it.
+std::string harness_scene(const TempDir &dir) {
+    const std::string path = dir / "harness.json";
+    std::ofstream(path) << R"({"atoll_scene": 1, "output": {"width": 24, "height": 16},
+                             "plugins": {"org.atoll.test.harness": {}}})";
+    return path + " --plugin-dir " + test_plugin_dir().string();
+}
+
+size_t count(const std::string &text, const std::string &what) {
+    size_t n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+}
+} // namespace
+
+TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
+    TempDir dir("sweep-sky");
+    const auto r = run("sweep " + sky() + " -o " + dir.path().string() + " --size 96x54 --frames 3");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
+    ASSERT_EQ(t.rows.size(), 5u) << r.output; // the reference and the 4 declared sweep values
+    for (const char *c : {"sky.resolution_scale", "label", "reference", "frames", "gpu_ms_median", "gpu_ms_min",
+                          "gpu_ms_max", "cpu_ms_median", "frame_ms_median", "rmse", "psnr_db", "ssim", "nan_pixels",
+                          "inf_pixels", "pareto", "sky.gradient:gpu_ms_median", "sky.gradient:cpu_ms_max"})
+        EXPECT_NO_THROW(t.column(c)) << c;
+    EXPECT_EQ(t.at(0, "sky.resolution_scale"), "1");
+    EXPECT_EQ(t.at(0, "reference"), "1");
+    EXPECT_EQ(number(t, 0, "rmse"), 0.0);
+    EXPECT_EQ(t.at(0, "psnr_db"), "inf");
+    EXPECT_EQ(number(t, 0, "ssim"), 1.0);
+    EXPECT_EQ(t.at(0, "pareto"), "1"); // error 0 and nothing else has error 0
+    double previous = 0;
+    for (size_t k = 0; k < t.rows.size(); ++k) {
+        EXPECT_EQ(t.at(k, "width"), "96");
+        EXPECT_EQ(t.at(k, "frames"), "3");
+        EXPECT_EQ(t.at(k, "nan_pixels"), "0");
+        EXPECT_GT(number(t, k, "frame_ms_median"), 0.0);
+        EXPECT_LE(number(t, k, "gpu_ms_min"), number(t, k, "gpu_ms_median"));
+        EXPECT_LE(number(t, k, "gpu_ms_median"), number(t, k, "gpu_ms_max"));
+        if (k == 0) continue;
+        EXPECT_EQ(t.at(k, "reference"), "0");
+        // Shading at a lower resolution loses more of the horizon, never less.
+        const double rmse = number(t, k, "rmse");
+        EXPECT_GT(rmse, previous) << t.at(k, "label");
+        // Sane, not tight: at 96x54 the lowest scale shades 6x3 texels (RMSE 0.07, SSIM 0.8).
+        EXPECT_LT(rmse, 0.2) << t.at(k, "label");
+        EXPECT_GT(number(t, k, "ssim"), 0.5);
+        EXPECT_LT(number(t, k, "ssim"), 1.0);
+        EXPECT_NEAR(number(t, k, "psnr_db"), 20 * std::log10(1.0 / rmse), 1e-3);
+        previous = rmse;
+    }
+    const auto png = atl::image::read_image(dir / "sweep.png");
+    EXPECT_GT(png.width, 100u);
+    EXPECT_NE(read_file(dir.path() / "sweep.gp").find("Pareto set"), std::string::npos);
+}
+
+TEST(HarnessGLTest, SweepErrorsMatchClosedForm) {
+    TempDir dir("sweep-analytic");
+    // value 0.3 rounded to `levels` steps; RGBA16F holds these exactly (307/1024 = 1228 * 2^-12).
+    const auto r = run("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                       " --frames 2 --no-plot --knob org.atoll.test.harness.levels=1,2,ref:1024,4");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find("sweep.png"), std::string::npos) << r.output; // --no-plot
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
+    ASSERT_EQ(t.rows.size(), 4u) << r.output;
+    const double ref = 307.0 / 1024.0, c1 = 1e-4;
+    const std::map<std::string, double> grey = {{"1024", ref}, {"1", 0.0}, {"2", 0.5}, {"4", 0.25}};
+    for (size_t k = 0; k < t.rows.size(); ++k) {
+        const double q = grey.at(t.at(k, "test.harness.levels"));
+        EXPECT_NEAR(number(t, k, "rmse"), std::abs(q - ref), 1e-6) << t.at(k, "label");
+        EXPECT_NEAR(number(t, k, "ssim"), (2 * q * ref + c1) / (q * q + ref * ref + c1), 1e-6) << t.at(k, "label");
+    }
+    EXPECT_EQ(t.at(0, "label"), "reference");
+    EXPECT_EQ(t.at(1, "label"), "levels=1");
+}
+
+TEST(HarnessGLTest, SweepCartesianNeedsReferenceForPlainParameters) {
+    TempDir dir("sweep-cartesian");
+    auto r = run("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                 " --frames 1 --no-plot --knob org.atoll.test.harness.value=0.5,1");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("not a declared quality knob"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("ref:"), std::string::npos) << r.output;
+    r = run("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+            " --frames 1 --no-plot --knob org.atoll.test.harness.levels=ref:1024,2 "
+            "--knob org.atoll.test.harness.value=ref:0.3,1");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
+    ASSERT_EQ(t.rows.size(), 4u);
+    std::vector<std::string> labels;
+    for (size_t k = 0; k < t.rows.size(); ++k) labels.push_back(t.at(k, "label"));
+    EXPECT_EQ(labels, (std::vector<std::string>{"reference", "value=1", "levels=2", "levels=2 value=1"}));
+    EXPECT_NEAR(number(t, 3, "rmse"), 1.0 - 307.0 / 1024.0, 1e-6); // round(1 * 2) / 2 = 1
+}
+
+TEST(HarnessGLTest, SweepNamesUnknownKnobsAndBadSyntax) {
+    TempDir dir("sweep-errors");
+    auto r = run("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.samples=1,2");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("--knob sky.samples: the scene's plugins have no such parameter"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("sky.resolution_scale (sweeps 0.5,0.25,0.125,0.0625, reference 1)"), std::string::npos)
+        << r.output;
+    r = run("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.resolution_scale=2");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("outside the range"), std::string::npos) << r.output;
+    EXPECT_EQ(run("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.resolution_scale").status, 2);
+    EXPECT_EQ(run("sweep " + sky() + " --frames 2").status, 2); // no -o
+    EXPECT_EQ(run("sweep " + sky() + " -o x --cost wall").status, 2);
+    EXPECT_EQ(run("bench " + sky() + " --knob sky.resolution_scale=1").status, 2);
+}
+
+TEST(HarnessGLTest, SweepWithoutGnuplotStillWritesCsv) {
+    TempDir dir("sweep-nognuplot");
+    const auto r = run("sweep " + sky() + " -o " + dir.path().string() + " --size 32x18 --frames 1",
+                       "PATH=" + (dir.path() / "empty").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("gnuplot is not on PATH"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--no-plot"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir.path() / "sweep.csv"));
+    EXPECT_TRUE(fs::exists(dir.path() / "sweep.gp"));
+    EXPECT_FALSE(fs::exists(dir.path() / "sweep.png"));
+}
+
+TEST(HarnessGLTest, BenchJsonAndTable) {
+    auto r = run("bench " + sky() + " --frames 3 --size 64x36 --json");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["width"], 64);
+    EXPECT_EQ(j["frames"], 3);
+    ASSERT_EQ(j["passes"].size(), 1u);
+    EXPECT_EQ(j["passes"][0]["name"], "sky.gradient");
+    EXPECT_GE(j["passes"][0]["gpu_ms"]["median"].get<double>(), 0.0);
+    EXPECT_TRUE(j["culled"].empty());
+    EXPECT_GT(j["fps"].get<double>(), 0.0);
+    EXPECT_EQ(j["peak_transient_bytes"], 64 * 36 * (8 + 4)); // scene.color RGBA16F + scene.depth DEPTH32F
+    const double ratio = j["timer_queries"]["ratio"].get<double>();
+    EXPECT_GT(ratio, 0.0);
+    EXPECT_TRUE(std::isfinite(ratio));
+    r = run("bench " + sky() + " --frames 2 --size 64x36");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char *text : {"sky.gradient", "passes culled: 0", "frames per second",
+                             "peak transient textures: 27648 bytes", "timer queries: frame"})
+        EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
+}
+
+TEST(HarnessGLTest, StressCatchesPlantedNan) {
+    TempDir dir("stress-nan");
+    auto r = run("stress " + harness_scene(dir) + " --case planted_nan");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("FAIL  test.harness.planted_nan"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("nan 16  inf 0"), std::string::npos) << r.output; // the 4x4 poisoned block
+    r = run("stress " + harness_scene(dir) + " --case test.harness.clean");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("PASS  test.harness.clean"), std::string::npos) << r.output;
+}
+
+TEST(HarnessGLTest, StressReportsEveryKindOfFailure) {
+    TempDir dir("stress-all");
+    const auto r = run("stress " + harness_scene(dir) + " --case all");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_EQ(count(r.output, "\nPASS  ") + r.output.starts_with("PASS  "), 2u) << r.output;
+    for (const char *line : {"PASS  test.harness.clean", "PASS  test.harness.levels_zero",
+                             "FAIL  test.harness.planted_nan", "FAIL  test.harness.overflow",
+                             "FAIL  test.harness.over_bound", "FAIL  test.harness.wrongly_expects_reject"})
+        EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
+    EXPECT_NE(r.output.find("max|v| 29.96"), std::string::npos) << r.output; // 0.3 * 100 in half precision
+    EXPECT_NE(r.output.find("accepted, but the case expects a refusal"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("6 cases: 2 passed, 4 failed"), std::string::npos) << r.output;
+}
+
+TEST(HarnessGLTest, StressSkyCatalogue) {
+    auto r = run("stress " + sky() + " --case all --size 48x27");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(" 0 failed"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("PASS  sky.brightest                        nan 0  inf 0  max|v| 4096"), std::string::npos)
+        << r.output;
+    r = run("stress " + sky() + " --case nothing");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("no stress case 'nothing'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("sky.looking_straight_up"), std::string::npos) << r.output;
+    EXPECT_EQ(run("stress " + sky()).status, 2); // no --case
+}

@@ -1,0 +1,169 @@
+// Image metrics and the Pareto set, against values worked out by hand and an independent,
+// direct (non-separable) SSIM written here from the paper's definitions.
+#include "metrics/image_metrics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using atl::image::Image;
+namespace m = atl::metrics;
+
+namespace {
+
+Image filled(uint32_t w, uint32_t h, float r, float g, float b, float a = 1.0f) {
+    Image im{w, h, {}};
+    for (size_t k = 0; k < static_cast<size_t>(w) * h; ++k) im.pixels.insert(im.pixels.end(), {r, g, b, a});
+    return im;
+}
+
+// Deterministic, structured content: a ramp plus a hash, different per channel.
+Image pattern(uint32_t w, uint32_t h, uint32_t seed) {
+    Image im = filled(w, h, 0, 0, 0);
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x)
+            for (uint32_t c = 0; c < 3; ++c) {
+                const uint32_t hash = (x * 73856093u) ^ (y * 19349663u) ^ ((c + 1) * 83492791u) ^ (seed * 2654435761u);
+                im.at(x, y)[c] = 0.5f * static_cast<float>(x + y) / static_cast<float>(w + h) +
+                                 0.5f * static_cast<float>(hash % 1000u) / 1000.0f;
+            }
+    return im;
+}
+
+// SSIM straight from Wang et al. 2004, eq. 13 with the 11x11 Gaussian window (sigma 1.5)
+// weighting each local statistic, evaluated window by window without separability.
+double direct_ssim(const Image &a, const Image &b, double range) {
+    double w[11][11], sum = 0;
+    for (int i = 0; i < 11; ++i)
+        for (int j = 0; j < 11; ++j)
+            sum += w[i][j] = std::exp(-((i - 5) * (i - 5) + (j - 5) * (j - 5)) / (2 * 1.5 * 1.5));
+    const double c1 = std::pow(0.01 * range, 2), c2 = std::pow(0.03 * range, 2);
+    double total = 0;
+    for (int c = 0; c < 3; ++c) {
+        double channel = 0;
+        int windows = 0;
+        for (uint32_t y0 = 0; y0 + 11 <= a.height; ++y0)
+            for (uint32_t x0 = 0; x0 + 11 <= a.width; ++x0, ++windows) {
+                double mx = 0, my = 0;
+                for (int i = 0; i < 11; ++i)
+                    for (int j = 0; j < 11; ++j) {
+                        mx += w[i][j] / sum * a.at(x0 + j, y0 + i)[c];
+                        my += w[i][j] / sum * b.at(x0 + j, y0 + i)[c];
+                    }
+                double vx = 0, vy = 0, cov = 0;
+                for (int i = 0; i < 11; ++i)
+                    for (int j = 0; j < 11; ++j) {
+                        const double dx = a.at(x0 + j, y0 + i)[c] - mx, dy = b.at(x0 + j, y0 + i)[c] - my;
+                        vx += w[i][j] / sum * dx * dx;
+                        vy += w[i][j] / sum * dy * dy;
+                        cov += w[i][j] / sum * dx * dy;
+                    }
+                channel += (2 * mx * my + c1) * (2 * cov + c2) / ((mx * mx + my * my + c1) * (vx + vy + c2));
+            }
+        total += channel / windows;
+    }
+    return total / 3;
+}
+
+} // namespace
+
+TEST(ImageMetricsTest, IdenticalImages) {
+    const Image a = pattern(23, 17, 1);
+    EXPECT_EQ(m::rmse(a, a), 0.0);
+    EXPECT_EQ(m::psnr(0.0, 1.0), std::numeric_limits<double>::infinity());
+    EXPECT_NEAR(m::ssim(a, a, 1.0), 1.0, 1e-12);
+    const auto c = m::compare(a, a, 1.0);
+    EXPECT_EQ(c.rmse, 0.0);
+    EXPECT_TRUE(std::isinf(c.psnr));
+}
+
+TEST(ImageMetricsTest, ConstantOffsetGivesOffsetAsRmse) {
+    Image a = pattern(16, 16, 2), b = a;
+    for (size_t k = 0; k < b.pixels.size(); ++k) b.pixels[k] += k % 4 == 3 ? 5.0f : 0.125f; // alpha is ignored
+    EXPECT_NEAR(m::rmse(a, b), 0.125, 1e-7);
+    EXPECT_NEAR(m::psnr(0.125, 1.0), 20 * std::log10(8.0), 1e-12); // 18.0618 dB
+    EXPECT_NEAR(m::psnr(0.1, 1.0), 20.0, 1e-12);
+    EXPECT_NEAR(m::psnr(0.1, 2.0), 20.0 + 20 * std::log10(2.0), 1e-12);
+}
+
+TEST(ImageMetricsTest, RmseOfTwoPixelsByHand) {
+    Image a = filled(2, 1, 0, 0, 0), b = filled(2, 1, 0, 0, 0);
+    b.at(0, 0)[0] = 0.1f, b.at(0, 0)[1] = 0.2f, b.at(0, 0)[2] = 0.3f, b.at(1, 0)[2] = 0.6f;
+    // (0.01 + 0.04 + 0.09 + 0.36) / 6 values = 0.08333...
+    EXPECT_NEAR(m::rmse(a, b), std::sqrt(0.5 / 6.0), 1e-7);
+}
+
+TEST(ImageMetricsTest, SsimOfConstantImagesByHand) {
+    // Flat images: no variance and no covariance, so SSIM is the luminance term alone,
+    // (2ab + C1) / (a^2 + b^2 + C1) with C1 = (0.01 L)^2.
+    const Image a = filled(11, 11, 0.5f, 0.5f, 0.5f), b = filled(11, 11, 0.25f, 0.25f, 0.25f);
+    EXPECT_NEAR(m::ssim(a, b, 1.0), (0.25 + 1e-4) / (0.3125 + 1e-4), 1e-12); // 0.800064
+    EXPECT_NEAR(m::ssim(a, b, 2.0), (0.25 + 4e-4) / (0.3125 + 4e-4), 1e-12);
+    // Channels are averaged: only red differs here.
+    const Image c = filled(12, 11, 0.5f, 0.25f, 0.25f);
+    EXPECT_NEAR(m::ssim(filled(12, 11, 0.25f, 0.25f, 0.25f), c, 1.0), (2 + (0.25 + 1e-4) / (0.3125 + 1e-4)) / 3, 1e-12);
+}
+
+TEST(ImageMetricsTest, SsimMatchesDirectComputation) {
+    const Image a = pattern(14, 12, 3), b = pattern(14, 12, 4);
+    const double fast = m::ssim(a, b, 1.0);
+    EXPECT_NEAR(fast, direct_ssim(a, b, 1.0), 1e-12);
+    EXPECT_LT(fast, 0.9); // different noise: clearly not the same image
+    EXPECT_NEAR(m::ssim(b, a, 1.0), fast, 1e-12);
+    // A larger data range makes C1 and C2 larger, which pulls SSIM towards 1.
+    EXPECT_GT(m::ssim(a, b, 10.0), fast);
+    EXPECT_NEAR(m::ssim(a, b, 10.0), direct_ssim(a, b, 10.0), 1e-12);
+}
+
+TEST(ImageMetricsTest, InvertedStructureHasNegativeSsim) {
+    const Image a = pattern(16, 16, 5);
+    Image b = a;
+    for (size_t k = 0; k < b.pixels.size(); ++k)
+        if (k % 4 != 3) b.pixels[k] = 1.0f - b.pixels[k];
+    EXPECT_LT(m::ssim(a, b, 1.0), 0.0);
+}
+
+TEST(ImageMetricsTest, RefusesMismatchedOrTinyImages) {
+    const Image a = filled(16, 16, 0, 0, 0), b = filled(16, 15, 0, 0, 0);
+    try {
+        m::rmse(a, b);
+        FAIL() << "no exception";
+    } catch (const m::MetricError &e) {
+        EXPECT_NE(std::string(e.what()).find("16x16 against 16x15"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(m::ssim(a, b, 1.0), m::MetricError);
+    EXPECT_THROW(m::ssim(filled(10, 30, 0, 0, 0), filled(10, 30, 0, 0, 0), 1.0), m::MetricError);
+    EXPECT_THROW(m::ssim(a, a, 0.0), m::MetricError);
+    EXPECT_THROW(m::rmse(Image{}, Image{}), m::MetricError);
+}
+
+TEST(ImageMetricsTest, NonFiniteValuesAreCountedAndNeverLookSmall) {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    Image a = filled(12, 12, 0.5f, 0.5f, 0.5f);
+    const Image ref = a;
+    a.at(0, 0)[1] = nan;
+    a.at(1, 0)[3] = nan; // alpha counts for NaN
+    a.at(2, 0)[0] = -inf;
+    a.at(3, 0)[0] = nan, a.at(3, 0)[1] = inf; // one pixel, both kinds
+    a.at(4, 0)[2] = -7.0f;
+    a.at(5, 0)[3] = 100.0f; // alpha is not a colour: not in max_abs
+    const auto n = m::count_non_finite(a);
+    EXPECT_EQ(n.nan_pixels, 3u);
+    EXPECT_EQ(n.inf_pixels, 2u);
+    EXPECT_EQ(n.max_abs, 7.0);
+    EXPECT_TRUE(std::isnan(m::rmse(a, ref)));
+    EXPECT_TRUE(std::isnan(m::psnr(m::rmse(a, ref), 1.0)));
+    EXPECT_TRUE(std::isnan(m::compare(a, ref, 1.0).ssim));
+    EXPECT_EQ(m::count_non_finite(ref).nan_pixels, 0u);
+}
+
+TEST(ImageMetricsTest, ParetoFront) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<std::pair<double, double>> points = {
+        {1, 5}, {2, 3}, {3, 3}, {4, 1}, {2.5, 4}, {nan, 0}, {0.5, nan}, {4, 1}, {5, 0}};
+    const std::vector<bool> expected = {true, true, false, true, false, false, false, true, true};
+    EXPECT_EQ(m::pareto_front(points), expected);
+    EXPECT_TRUE(m::pareto_front({}).empty());
+    EXPECT_EQ(m::pareto_front({{1, 1}}), std::vector<bool>{true});
+}

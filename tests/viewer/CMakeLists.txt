@@ -1,0 +1,35 @@
+# The viewer in a real window under Xvfb: golden screenshot, save round trip, hot reloads.
+if(NOT TARGET atoll-viewer)
+  return() # no Dear ImGui: apps/atoll-viewer said why
+endif()
+
+# Two builds of one test plugin, so a test can swap the second in under a running viewer.
+foreach(version 1 2)
+  set(target test_plugin_viewer_reload_v${version})
+  add_library(${target} MODULE reload_plugin/reload_plugin.c)
+  target_link_libraries(${target} PRIVATE Atoll::sdk atoll_glad_plugin)
+  target_compile_definitions(${target} PRIVATE RELOAD_VERSION=${version})
+  target_compile_options(${target} PRIVATE -Werror)
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME org.atoll.test.reload
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-plugins/viewer-reload/v${version}
+    C_VISIBILITY_PRESET hidden)
+  target_link_options(${target} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+endforeach()
+
+add_executable(atoll-viewer-tests ViewerGLTest.cpp)
+target_link_libraries(atoll-viewer-tests PRIVATE Atoll::core GTest::gtest_main)
+target_compile_definitions(atoll-viewer-tests PRIVATE
+  ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ATOLL_VIEWER="$<TARGET_FILE:atoll-viewer>"
+  RELOAD_V1="$<TARGET_FILE:test_plugin_viewer_reload_v1>"
+  RELOAD_V2="$<TARGET_FILE:test_plugin_viewer_reload_v2>")
+add_dependencies(atoll-viewer-tests atoll-viewer atoll_plugin_sky
+  test_plugin_viewer_reload_v1 test_plugin_viewer_reload_v2)
+
+# Every viewer the tests start inherits the Xvfb display of the test binary.
+if(XVFB_RUN)
+  add_test(NAME ViewerGLTest COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:atoll-viewer-tests>)
+else()
+  add_test(NAME ViewerGLTest COMMAND atoll-viewer-tests)
+endif()
+set_tests_properties(ViewerGLTest PROPERTIES LABELS window TIMEOUT 300)

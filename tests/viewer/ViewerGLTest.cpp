@@ -1,0 +1,247 @@
+// atoll-viewer in a real window (Xvfb in CI), driven as a subprocess: a golden screenshot, the
+// GUI drawing over it, a save that loses nothing, and hot reloads of the scene, of a plugin
+// library swapped under the running viewer, and of that plugin's shaders.
+#include "image/image.hpp"
+#include "scene/scene_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using atl::scene::Json;
+
+namespace {
+
+const fs::path k_source = ATOLL_SOURCE_DIR;
+
+struct Result {
+    int status = -1;
+    std::string output;
+};
+
+std::string quote(const fs::path &p) { return "'" + p.string() + "'"; }
+
+// A viewer run; `on_line` sees each line of its output as it comes (stdout and stderr merged).
+Result run_viewer(const std::string &args, const std::function<void(const std::string &)> &on_line = {}) {
+    const std::string command = std::string(ATOLL_VIEWER) + " " + args + " 2>&1";
+    FILE *pipe = ::popen(command.c_str(), "r");
+    Result r;
+    if (!pipe) return r;
+    char line[4096];
+    while (std::fgets(line, sizeof line, pipe)) {
+        r.output += line;
+        if (on_line) on_line(line);
+    }
+    const int status = ::pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+std::string read_text(const fs::path &p) {
+    std::stringstream s;
+    s << std::ifstream(p).rdbuf();
+    return s.str();
+}
+
+void write_text(const fs::path &p, const std::string &text) { std::ofstream(p) << text; }
+
+// Replaces `target` the way a build does: a new file renamed over the old one.
+void swap_in(const fs::path &target, const std::function<void(const fs::path &)> &write_new) {
+    const fs::path temp = target.parent_path() / (".swap-" + target.filename().string());
+    write_new(temp);
+    fs::last_write_time(temp, fs::file_time_type::clock::now());
+    fs::rename(temp, target);
+}
+
+struct ViewerGLTest : ::testing::Test {
+    fs::path dir;
+    void SetUp() override {
+        const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir = fs::temp_directory_path() / ("atoll-viewer-test-" + std::to_string(::getpid()) + "-" + info->name());
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override {
+        if (!HasFailure()) fs::remove_all(dir);
+        else std::printf("kept %s for inspection\n", dir.c_str());
+    }
+
+    // The reload test plugin as a build leaves it: <dir>/plugins/<id>.so beside <id>/shaders.
+    fs::path plugin_dir() {
+        const fs::path plugins = dir / "plugins";
+        fs::create_directories(plugins / "org.atoll.test.reload");
+        fs::copy(k_source / "tests/viewer/reload_plugin/shaders", plugins / "org.atoll.test.reload/shaders",
+                 fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+        fs::copy_file(RELOAD_V1, plugins / "org.atoll.test.reload.so", fs::copy_options::overwrite_existing);
+        return plugins;
+    }
+    fs::path reload_scene() {
+        const fs::path scene = dir / "reload.json";
+        write_text(scene, R"({
+  "atoll_scene": 1,
+  "_about": "sky, painted over by the reload test plugin",
+  "output": {"width": 96, "height": 64, "_note": "kept"},
+  "plugins": {
+    "sky": {"params": {"sharpness": 1.5, "_why": "kept"}, "_owner": "me"},
+    "org.atoll.test.reload": {"params": {"level": 0.5}}
+  },
+  "_tail": [1, 2, 3]
+})");
+        return scene;
+    }
+};
+
+// The centre pixel of a screenshot, as stored (sRGB-encoded, 0..1).
+std::array<float, 3> centre(const fs::path &png) {
+    const auto image = atl::image::read_image(png.string());
+    const float *p = image.at(image.width / 2, image.height / 2);
+    return {p[0], p[1], p[2]};
+}
+
+} // namespace
+
+TEST_F(ViewerGLTest, SkyScreenshotMatchesGolden) {
+    const fs::path shot = dir / "out.png";
+    const auto r = run_viewer(quote(k_source / "scenes/sky.json") + " --frames 5 --size 320x180 --hide-gui --screenshot " +
+                              quote(shot));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto image = atl::image::read_image(shot.string());
+    ASSERT_EQ(image.width, 320u);
+    ASSERT_EQ(image.height, 180u);
+    const fs::path golden = k_source / "tests/golden/viewer_sky.png";
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
+        fs::copy_file(shot, golden, fs::copy_options::overwrite_existing);
+        GTEST_SKIP() << "golden image written to " << golden;
+    }
+    const auto diff = atl::image::compare(image, atl::image::read_image(golden.string()));
+    // One 8-bit step (llvmpipe versions round differently), and tiny on average.
+    EXPECT_LE(diff.max, 1.5f / 255.0f) << "max delta " << diff.max * 255.0f << " (8-bit steps)";
+    EXPECT_LE(diff.mean, 0.1 / 255.0) << "mean delta " << diff.mean * 255.0 << " (8-bit steps)";
+}
+
+TEST_F(ViewerGLTest, GuiDrawsPanelsOverTheScene) {
+    const fs::path shot = dir / "gui.png";
+    const auto r = run_viewer(quote(k_source / "scenes/sky.json") + " --frames 3 --size 320x180 --screenshot " + quote(shot));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto golden = atl::image::read_image((k_source / "tests/golden/viewer_sky.png").string());
+    const auto diff = atl::image::compare(atl::image::read_image(shot.string()), golden);
+    EXPECT_GT(diff.mean, 5.0 / 255.0) << "the panels should cover much of a small window";
+}
+
+TEST_F(ViewerGLTest, SaveRoundTripKeepsUnknownKeysAndOrder) {
+    const fs::path plugins = plugin_dir();
+    const fs::path scene = reload_scene();
+    const Json before = Json::parse(read_text(scene));
+    const std::string common = quote(scene) + " --plugin-dir " + quote(plugins) + " --frames 2 --hide-gui --save";
+    auto r = run_viewer(common + " --set sky.sharpness=3 --set org.atoll.test.reload.level=0.75"
+                                 " --disable org.atoll.test.reload");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string saved = read_text(scene);
+    const Json after = Json::parse(saved);
+
+    auto keys = [](const Json &j) {
+        std::vector<std::string> out;
+        for (const auto &[k, _] : j.items()) out.push_back(k);
+        return out;
+    };
+    EXPECT_EQ(keys(after), keys(before));
+    EXPECT_EQ(after["_about"], before["_about"]);
+    EXPECT_EQ(after["_tail"], before["_tail"]);
+    EXPECT_EQ(after["output"], before["output"]);
+    EXPECT_EQ(after["plugins"]["sky"]["_owner"], "me");
+    EXPECT_EQ(after["plugins"]["sky"]["params"]["_why"], "kept");
+    EXPECT_EQ(after["plugins"]["sky"]["params"]["sharpness"], 3.0);
+    EXPECT_EQ(after["plugins"]["org.atoll.test.reload"]["enabled"], false);
+    EXPECT_EQ(after["plugins"]["org.atoll.test.reload"]["params"]["level"], 0.75);
+    EXPECT_EQ(keys(after["plugins"]), keys(before["plugins"]));
+    EXPECT_FALSE(after.contains("camera")) << "an untouched camera is not written out";
+    const auto parsed = atl::scene::load_scene_file(scene.string());
+    ASSERT_EQ(parsed.plugins.size(), 2u);
+    EXPECT_FALSE(parsed.plugins[1].enabled);
+
+    // Saving again without edits changes nothing; no temporary is left behind.
+    r = run_viewer(common);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(read_text(scene), saved);
+    for (const auto &e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(ViewerGLTest, SceneReloadsWhenTheFileChanges) {
+    const fs::path scene = dir / "sky.json";
+    fs::copy_file(k_source / "scenes/sky.json", scene);
+    const fs::path shot = dir / "out.png";
+    const auto r = run_viewer(quote(scene) + " --frames 100000 --quit-after-reloads 1 --hide-gui --size 64x36 --screenshot " +
+                                  quote(shot),
+                              [&](const std::string &line) {
+                                  if (line.find("watching for changes") == std::string::npos) return;
+                                  Json doc = Json::parse(read_text(scene));
+                                  doc["plugins"]["sky"]["params"]["exposure"] = 0.0;
+                                  swap_in(scene, [&](const fs::path &p) { write_text(p, doc.dump(2)); });
+                              });
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("reloaded " + scene.string()), std::string::npos) << r.output;
+    const auto c = centre(shot);
+    EXPECT_LT(c[0] + c[1] + c[2], 0.01f) << "exposure 0 from the rewritten file should give black";
+}
+
+TEST_F(ViewerGLTest, PluginHotReloadKeepsValuesAndRunsTheNewCode) {
+    const fs::path plugins = plugin_dir();
+    const fs::path library = plugins / "org.atoll.test.reload.so";
+    const fs::path shot = dir / "out.png";
+    int step = 0;
+    const auto r = run_viewer(
+        quote(reload_scene()) + " --plugin-dir " + quote(plugins) +
+            " --set org.atoll.test.reload.level=0.6 --frames 100000 --quit-after-reloads 2 --hide-gui --screenshot " +
+            quote(shot),
+        [&](const std::string &line) {
+            if (step == 0 && line.find("watching for changes") != std::string::npos) {
+                ++step; // a broken build first: the viewer must survive it and say why
+                swap_in(library, [](const fs::path &p) { write_text(p, "not a shared library"); });
+            } else if (step == 1 && line.find("running without it") != std::string::npos) {
+                ++step;
+                swap_in(library, [](const fs::path &p) { fs::copy_file(RELOAD_V2, p); });
+            }
+        });
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(step, 2) << r.output;
+    EXPECT_NE(r.output.find("reloaded 'org.atoll.test.reload'"), std::string::npos) << r.output;
+    const auto c = centre(shot);
+    // Build 2 paints green; 0.6 is the value set before both reloads.
+    EXPECT_NEAR(c[0], 0.0f, 1.5f / 255.0f);
+    EXPECT_NEAR(c[1], atl::image::linear_to_srgb(0.6f), 1.5f / 255.0f);
+}
+
+TEST_F(ViewerGLTest, ShaderHotReloadKeepsOldProgramOnError) {
+    const fs::path plugins = plugin_dir();
+    const fs::path frag = plugins / "org.atoll.test.reload/shaders/fill.frag";
+    const fs::path shot = dir / "out.png";
+    const std::string good = read_text(frag);
+    int step = 0;
+    const auto r = run_viewer(
+        quote(reload_scene()) + " --plugin-dir " + quote(plugins) +
+            " --frames 100000 --quit-after-reloads 2 --hide-gui --screenshot " + quote(shot),
+        [&](const std::string &line) {
+            if (step == 0 && line.find("watching for changes") != std::string::npos) {
+                ++step;
+                swap_in(frag, [&](const fs::path &p) { write_text(p, good + "\nthis does not compile;\n"); });
+            } else if (step == 1 && line.find("do not build") != std::string::npos) {
+                ++step;
+                std::string half = good;
+                half.replace(half.find("vec3(1.0)"), 9, "vec3(0.5)");
+                swap_in(frag, [&](const fs::path &p) { write_text(p, half); });
+            }
+        });
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(step, 2) << r.output;
+    EXPECT_NE(r.output.find("fill.frag"), std::string::npos) << "the error names the file:\n" << r.output;
+    const auto c = centre(shot);
+    EXPECT_NEAR(c[0], atl::image::linear_to_srgb(0.25f), 1.5f / 255.0f) << "level 0.5 times the new tint 0.5";
+}
