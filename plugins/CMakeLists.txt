@@ -1,2 +1,4 @@
 add_subdirectory(sky)
 add_subdirectory(terrain)
+add_subdirectory(lighting)
+add_subdirectory(primitives)

@@ -45,6 +45,7 @@ struct atoll_host {
         atoll_pass_desc desc; // name/reads/writes pointers are not kept: see info
         uint64_t last_hash = 0;
         bool has_run = false;
+        bool active = true; // desc.enabled's answer at the last graph compile
     };
     std::vector<Pass> passes;
     struct Drawable {
@@ -276,9 +277,12 @@ atoll_status reg_add_resource(atoll_host *h, const atoll_resource_desc *desc) {
     if (d.format >= ATOLL_FORMAT_COUNT)
         return refuse(h, "add_resource '" + std::string(d.name) + "': unknown format " +
                              std::to_string(d.format));
-    if (!(d.scale >= 0.0f && d.scale <= 16.0f) || d.width > 16384 || d.height > 16384)
+    // Buffers may be as large as GL 4.3 guarantees for a storage block (128 MiB).
+    const uint32_t max_width = d.format == ATOLL_FORMAT_BUFFER ? (1u << 27) : 16384u;
+    if (!(d.scale >= 0.0f && d.scale <= 16.0f) || d.width > max_width || d.height > 16384)
         return refuse(h, "add_resource '" + std::string(d.name) +
-                             "': size out of range (scale in [0, 16], width and height <= 16384)");
+                             "': size out of range (scale in [0, 16], width and height <= 16384, "
+                             "buffers <= 128 MiB)");
     if (d.format == ATOLL_FORMAT_BUFFER) {
         if (d.width == 0 || d.height != 0)
             return refuse(h, "add_resource '" + std::string(d.name) +
@@ -410,9 +414,8 @@ atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uin
     return ATOLL_OK;
 }
 
-// The GL name of a resource the running pass declared (optional reads count while some pass
-// writes them), of the kind asked for; 0 for anything else, so a plugin cannot reach resources
-// behind the graph's back.
+// The GL name of a resource the running pass declared and the graph resolved, of the kind
+// asked for; 0 for anything else, so a plugin cannot reach resources behind the graph's back.
 uint32_t declared_object(const atoll_pass_context *ctx, const char *name, bool buffer) {
     if (!ctx || !name) return 0;
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
@@ -451,12 +454,27 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
     (void)caller;
 }
 
+uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase) {
+    if (!ctx) return 0;
+    const auto *e = reinterpret_cast<const ExecContext *>(ctx);
+    uint64_t h = 1469598103934665603ull; // FNV-1a over (plugin, enabled, generation)
+    for (size_t k = 0; k < e->impl->plugins.size(); ++k) {
+        const auto &p = e->impl->plugins[k];
+        if (std::none_of(p->drawables.begin(), p->drawables.end(),
+                         [&](const auto &d) { return (d.desc.phases & phase) != 0; }))
+            continue;
+        for (uint64_t v : {uint64_t(k), uint64_t(p->enabled), p->generation}) h = (h ^ v) * 1099511628211ull;
+    }
+    return h;
+}
+
 const atoll_core_suite_v1 k_core = {sizeof(atoll_core_suite_v1), core_log, core_gl_proc, core_resource_dir};
 const atoll_registry_suite_v1 k_registry = {sizeof(atoll_registry_suite_v1), reg_add_parameter,
                                             reg_add_resource, reg_add_pass, reg_add_drawable, reg_add_panel};
 const atoll_params_suite_v1 k_params = {sizeof(atoll_params_suite_v1), params_get, params_generation};
 const atoll_shaders_suite_v1 k_shaders = {sizeof(atoll_shaders_suite_v1), shaders_build};
-const atoll_pass_services k_services = {sizeof(atoll_pass_services), svc_texture, svc_draw_drawables, svc_buffer};
+const atoll_pass_services k_services = {sizeof(atoll_pass_services), svc_texture, svc_draw_drawables, svc_buffer,
+                                         svc_drawables_generation};
 
 const void *get_suite(const char *name, uint32_t version) {
     if (!name || version == 0) return nullptr;
@@ -620,7 +638,10 @@ void Host::Impl::compile_graph(const RenderSettings &s) {
         for (const auto &r : p->resources) resources[r.name] = r;
         if (!p->enabled) continue;
         for (size_t k = 0; k < p->passes.size(); ++k) {
-            pass_infos.push_back(p->passes[k].info);
+            auto &pass = p->passes[k];
+            pass.active = !pass.desc.enabled || pass.desc.enabled(pass.desc.user) != 0;
+            if (!pass.active) continue;
+            pass_infos.push_back(pass.info);
             pass_refs.emplace_back(p.get(), k);
         }
     }
@@ -873,6 +894,11 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     const auto start = std::chrono::steady_clock::now();
     FrameStats stats;
     auto &im = *impl_;
+    // A pass that switched itself on or off (atoll_pass_desc.enabled) changes the graph.
+    for (const auto &p : im.plugins)
+        for (const auto &pass : p->passes)
+            if (p->enabled && pass.desc.enabled && (pass.desc.enabled(pass.desc.user) != 0) != pass.active)
+                im.dirty = true;
     if (im.dirty || settings_.width != im.compiled_width || settings_.height != im.compiled_height ||
         settings_.output != im.compiled_output)
         im.compile_graph(settings_);
@@ -977,6 +1003,5 @@ std::string Host::check_shaders(const std::string &plugin) const {
     }
     return errors;
 }
-
 
 } // namespace atl::host

@@ -1,6 +1,7 @@
 // Terrain: a grid displaced by a heightmap the host's image service reads, normals baked on
 // the GPU by the shared height-field GLSL, shaded sand to grass to rock under a default sun.
 #include "heightmap.hpp"
+#include "plugins/lighting/lit_variants.hpp"
 
 #include "atoll/plugin.hpp"
 
@@ -61,22 +62,33 @@ public:
         sand_level_ = host.add_float("sand_level", 0.12, 0.0, 1.0, "Height fraction where sand turns to grass.");
         blend_ = host.add_float("blend", 0.04, 0.0, 0.5, "Half-width of the sand-to-grass transition.");
         sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
-                             "Towards the default sun (used until a lighting plugin exists).", ATOLL_PARAM_NO_RANGE);
+                             "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
         sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Sun colour.");
         ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Sky fill light.");
-        color_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
-                                             {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}});
         depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
                                              {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         normal_program_ = host.build_program({{ATOLL_STAGE_COMPUTE, "shaders/normals.comp"}});
         glCreateVertexArrays(1, &vao_);
         // Reads and writes the scene targets: it draws over what the sky (or any creator) left.
-        host.add_pass({"terrain.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}},
-                      [this](const atl::PassContext &ctx) { draw(ctx.camera(), color_program_); });
+        // Lit by the lighting plugin's list and shadow maps when a scene has them, else by the
+        // default sun; each shader variant is compiled the first time it is needed.
+        atl::PassSpec spec{"terrain.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
+        spec.optional_reads = atl::lighting::k_optional_reads;
+        host.add_pass(spec, [this](const atl::PassContext &ctx) {
+            const unsigned f = atl::lighting::features(ctx);
+            const GLuint program = variants_.get(f, [&](const std::string &defines) {
+                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
+                                                   {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
+                                                  defines);
+            });
+            bindings_.bind(ctx, f);
+            draw(ctx.camera(), program, true);
+            bindings_.unbind();
+        });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
         // terrain is not drawn twice by terrain.draw and by that pass.
         host.add_drawable("terrain.mesh", ATOLL_PHASE_DEPTH,
-                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_); });
+                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); });
     }
 
     ~Terrain() override {
@@ -84,7 +96,6 @@ public:
         glDeleteBuffers(1, &indices_);
         glDeleteTextures(1, &heights_tex_);
         glDeleteTextures(1, &normals_tex_);
-        glDeleteProgram(color_program_);
         glDeleteProgram(depth_program_);
         glDeleteProgram(normal_program_);
     }
@@ -203,7 +214,7 @@ private:
         index_count_ = GLsizei(idx.size());
     }
 
-    void draw(const atoll_camera &cam, GLuint program) {
+    void draw(const atoll_camera &cam, GLuint program, bool lit) {
         update();
         auto &h = host();
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
@@ -212,7 +223,8 @@ private:
         glProgramUniform1i(program, loc("u_grid"), grid_);
         glProgramUniform1f(program, loc("u_world_size"), float(h.get_float(world_size_)));
         glProgramUniform1f(program, loc("u_height_scale"), float(h.get_float(height_scale_)));
-        if (program == color_program_) {
+        if (lit) {
+            glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
             auto set3 = [&](const char *name, atl::Param p) {
                 const auto v = h.get_vec3(p);
                 glProgramUniform3f(program, loc(name), v[0], v[1], v[2]);
@@ -238,13 +250,15 @@ private:
 
     atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, world_size_, height_scale_, method_,
         sand_level_, blend_, sun_, sun_color_, ambient_;
-    GLuint color_program_ = 0, depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
+    GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
     GLuint heights_tex_ = 0, normals_tex_ = 0;
     uint32_t width_ = 0, height_ = 0;
     int grid_ = 0;
     GLsizei index_count_ = 0;
     uint64_t generation_ = 0;
     std::string source_key_, bake_key_;
+    atl::lighting::Variants variants_;
+    atl::lighting::Bindings bindings_;
 };
 
 } // namespace

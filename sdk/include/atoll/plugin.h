@@ -166,6 +166,9 @@ typedef struct atoll_pass_services {
     /* GL buffer name of an ATOLL_FORMAT_BUFFER resource the pass declared (reads, writes, or
      * optional reads that resolved), 0 otherwise. */
     uint32_t (*buffer)(const atoll_pass_context *ctx, const char *resource);
+    /* Changes whenever a plugin owning drawables of `phase` changes a parameter or is enabled or
+     * disabled: what a cached pass that draws them (a shadow map) puts in its depends_hash. */
+    uint64_t (*drawables_generation)(const atoll_pass_context *ctx, uint32_t phase);
 } atoll_pass_services;
 
 struct atoll_pass_context {
@@ -202,6 +205,10 @@ typedef struct atoll_pass_desc {
      * e.g. a lighting plugin's light list: texture() and buffer() return 0 for the absent ones,
      * so the pass can pick a shader variant without them. */
     const char *const *optional_reads;
+    /* Optional: asked before each frame; while it returns 0 the pass is left out of the graph
+     * (not executed, its outputs absent for optional readers), e.g. the shadow pass of a light
+     * that is switched off, so nothing downstream compiles shadow code for it. */
+    uint32_t (*enabled)(void *user);
 } atoll_pass_desc;
 
 /* ---------------------------------------------------------------------------------------------

@@ -1,0 +1,331 @@
+// The lighting plugin in a test host: CPU-vs-llvmpipe agreement of the shared lighting GLSL
+// (through the std430 light struct), scenes/lighting.json with visible shadows and a golden
+// image, cached shadow maps, no shadow passes without casters, and the stability cases.
+#include "gl_test_support.hpp"
+
+#include "gl/shader_program.hpp"
+#include "image/image.hpp"
+#include "metrics/image_metrics.hpp"
+#include "lights_layout.hpp"
+#include "scene/scene_file.hpp"
+
+#include <glad/gl.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <chrono>
+#include <fstream>
+#include <random>
+
+using namespace atl::test;
+using namespace atl::glsl;
+namespace fs = std::filesystem;
+
+namespace {
+
+// scenes/lighting.json, smaller and coarser so the test runs in seconds on llvmpipe.
+std::unique_ptr<atl::host::Host> scene_host(std::vector<std::string> assignments = {}) {
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
+    host->settings().width = 320;
+    host->settings().height = 180;
+    for (const char *a : {"terrain.mesh_resolution=129", "lighting.shadow_map_size=1024"}) host->apply_assignment(a);
+    for (const auto &a : assignments) host->apply_assignment(a);
+    return host;
+}
+
+atl::image::Image render(atl::host::Host &host, uint64_t frame = 0) {
+    host.render_frame(double(frame) / 60.0, frame);
+    return host.read_resource("scene.color");
+}
+
+size_t bad_pixels(const atl::image::Image &im) {
+    size_t n = 0;
+    for (float v : im.pixels) n += !std::isfinite(v);
+    return n;
+}
+
+const atl::host::PassTiming *find(const atl::host::FrameStats &s, const std::string &name) {
+    for (const auto &p : s.passes)
+        if (p.name == name) return &p;
+    return nullptr;
+}
+
+struct Sample {
+    vec4 position, normal, view; // position.w: distance for attenuation; normal.w shininess; view.w shadow
+};
+
+} // namespace
+
+TEST(LightingGLTest, CpuAndLlvmpipeAgree) {
+    std::string log;
+    const GLuint program = atl::gl::build_program(
+        {{ATOLL_STAGE_COMPUTE, source_dir() / "plugins/lighting/tests/agreement.comp", ""}}, {source_dir() / "shaders"}, log);
+    ASSERT_NE(program, 0u) << log;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    auto rv = [&](float s) { return vec3(u(rng), u(rng), u(rng)) * s; };
+    std::vector<AtollLight> lights;
+    for (int k = 0; k < 24; ++k) {
+        AtollLight l{};
+        l.position_type = vec4(rv(10.0f), float(k % 3));
+        l.direction_range = vec4(k % 7 == 0 ? vec3(0.0f) : rv(1.0f), 0.0f); // some zero directions
+        l.color_intensity = vec4(abs(rv(1.0f)), 2.0f);
+        l.attenuation = k % 5 == 0 ? vec4(0.0f) : vec4(0.5f, 0.125f, 0.01f * float(k), 0.3f);
+        const float inner = k % 4 == 0 ? 0.0f : (k % 4 == 1 ? 3.14159265f : 0.3f);
+        l.cone_shadow = vec4(std::cos(inner), std::cos(k % 4 == 2 ? 0.6f : inner), -1.0f, 0.0f);
+        l.shadow_params = vec4(0.001f, 0.05f, 1.0f, 0.25f);
+        l.shadow_matrix = mat4(vec4(rv(1.0f), 0.0f), vec4(rv(1.0f), 0.0f), vec4(rv(1.0f), 0.0f), vec4(rv(3.0f), 1.0f));
+        lights.push_back(l);
+    }
+    const float shininess[] = {0.0f, 1.0f, 32.0f, 1e4f};
+    std::vector<Sample> samples;
+    for (int i = 0; i < 4096; ++i) {
+        Sample s;
+        s.position = vec4(rv(10.0f), i % 9 == 0 ? 0.0f : std::abs(u(rng)) * 20.0f);
+        if (i % 31 == 0) s.position = lights[size_t(i) % lights.size()].position_type; // light on the surface
+        s.position.w = std::abs(s.position.w);
+        s.normal = vec4(i % 13 == 0 ? vec3(0.0f) : rv(1.0f), shininess[i % 4]);
+        s.view = vec4(i % 17 == 0 ? vec3(0.0f) : rv(5.0f), float(i % 3) * 0.5f);
+        samples.push_back(s);
+    }
+    // shininess also rides in the light (cone_shadow.w) for light_contribution
+    GLuint buffers[3];
+    glCreateBuffers(3, buffers);
+    glNamedBufferStorage(buffers[0], GLsizeiptr(lights.size() * sizeof(AtollLight)), lights.data(), 0);
+    glNamedBufferStorage(buffers[1], GLsizeiptr(samples.size() * sizeof(Sample)), samples.data(), 0);
+    glNamedBufferStorage(buffers[2], GLsizeiptr(samples.size() * 3 * sizeof(vec4)), nullptr, 0);
+    for (GLuint k = 0; k < 3; ++k) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k, buffers[k]);
+    glProgramUniform1ui(program, glGetUniformLocation(program, "u_count"), GLuint(samples.size()));
+    glProgramUniform1ui(program, glGetUniformLocation(program, "u_lights"), GLuint(lights.size()));
+    glUseProgram(program);
+    glDispatchCompute(GLuint(samples.size() + 63) / 64, 1, 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<vec4> gpu(samples.size() * 3);
+    glGetNamedBufferSubData(buffers[2], 0, GLsizeiptr(gpu.size() * sizeof(vec4)), gpu.data());
+    glUseProgram(0);
+    glDeleteBuffers(3, buffers);
+    glDeleteProgram(program);
+
+    // Relative tolerance: llvmpipe's pow is exp2(y log2 x), so power 1e4 amplifies the last bit of
+    // n.h by 1e4; everything else agrees to float rounding.
+    double worst = 0;
+    auto near = [&](float g, float c, float tol, const char *what, size_t i) {
+        const double e = std::abs(double(g) - double(c)) / std::max(1.0, std::abs(double(c)));
+        worst = std::max(worst, e);
+        EXPECT_LE(e, tol) << what << " sample " << i << ": gpu " << g << " cpu " << c;
+    };
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const auto &s = samples[i];
+        const AtollLight &l = lights[i % lights.size()];
+        const vec3 c = light_contribution(l, vec3(s.position), vec3(s.normal), vec3(s.view), vec3(0.7f, 0.5f, 0.3f), s.view.w);
+        const vec4 m = l.shadow_matrix * vec4(vec3(s.position), 1.0f);
+        const vec2 bp = blinn_phong(vec3(s.normal), vec3(light_vector(l, vec3(s.position))), vec3(s.view), s.normal.w);
+        const float sp = spot_factor(vec3(s.position) - vec3(l.position_type), vec3(l.direction_range), l.cone_shadow.x, l.cone_shadow.y);
+        const float tol = s.normal.w > 100.0f ? 5e-3f : 1e-4f;
+        for (int k = 0; k < 3; ++k) near(gpu[3 * i][k], c[k], 1e-4f, "contribution", i);
+        near(gpu[3 * i].w, light_attenuation(s.position.w, vec3(l.attenuation)), 1e-5f, "attenuation", i);
+        for (int k = 0; k < 4; ++k) near(gpu[3 * i + 1][k], m[k], 1e-5f, "shadow matrix (std430 layout)", i);
+        near(gpu[3 * i + 2].x, bp.x, 1e-5f, "diffuse", i);
+        near(gpu[3 * i + 2].y, bp.y, tol, "specular", i);
+        near(gpu[3 * i + 2].z, sp, 1e-4f, "spot", i);
+        for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(gpu[3 * i][k])) << i;
+    }
+    RecordProperty("worst_relative_error", std::to_string(worst));
+    std::printf("CPU vs llvmpipe: worst relative error %.3g over %zu samples\n", worst, samples.size());
+}
+
+TEST(LightingGLTest, SceneRendersWithVisibleShadows) {
+    auto lit = scene_host();
+    const auto with = render(*lit);
+    auto unlit = scene_host({"lighting.dir0_shadows=false", "lighting.dir1_shadows=false"});
+    const auto without = render(*unlit);
+    ASSERT_EQ(bad_pixels(with), 0u);
+    size_t shadowed = 0, brighter = 0;
+    for (size_t i = 0; i < with.pixels.size(); i += 4) {
+        const float a = with.pixels[i] + with.pixels[i + 1] + with.pixels[i + 2];
+        const float b = without.pixels[i] + without.pixels[i + 1] + without.pixels[i + 2];
+        shadowed += a < b - 0.03f;
+        brighter += a > b + 1e-3f; // a shadow only ever removes light
+    }
+    const double fraction = double(shadowed) / double(with.width * with.height);
+    std::printf("shadowed pixels: %.1f%%\n", 100.0 * fraction);
+    EXPECT_GT(fraction, 0.05) << "the casters should shadow a visible part of the terrain";
+    EXPECT_LT(fraction, 0.6) << "most of the view is shadowed: acne or a wrong shadow matrix";
+    EXPECT_EQ(brighter, 0u);
+}
+
+TEST(LightingGLTest, MatchesGoldenImage) {
+    auto host = scene_host();
+    const auto linear = render(*host);
+    auto srgb = atl::image::encode_srgb(linear);
+    for (float &v : srgb.pixels) v = std::round(v * 255.0f) / 255.0f;
+    const auto golden_path = (source_dir() / "plugins/lighting/tests/golden/lighting.png").string();
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
+        atl::image::write_image(golden_path, linear);
+        GTEST_SKIP() << "golden image written to " << golden_path;
+    }
+    const auto diff = atl::image::compare(srgb, atl::image::read_image(golden_path));
+    // Strict for llvmpipe (the reference rasteriser here): edges may move by a pixel between Mesa
+    // versions, shadow-map texels along with them; the mean catches anything broader.
+    EXPECT_LE(diff.max, 48.0f / 255.0f) << diff.max * 255.0f;
+    EXPECT_LE(diff.mean, 0.5 / 255.0) << diff.mean * 255.0;
+}
+
+TEST(LightingGLTest, StaticShadowMapsAreRenderedOnce) {
+    auto host = scene_host();
+    const auto first = host->render_frame(0.0, 0);
+    for (const char *p : {"lighting.upload", "lighting.shadow.dir0", "lighting.shadow.dir1"}) {
+        ASSERT_NE(find(first, p), nullptr) << p;
+        EXPECT_FALSE(find(first, p)->skipped) << p;
+    }
+    const auto second = host->render_frame(1.0 / 60, 1);
+    for (const char *p : {"lighting.upload", "lighting.shadow.dir0", "lighting.shadow.dir1"})
+        EXPECT_TRUE(find(second, p)->skipped) << p;
+    // A moving point light re-uploads the list but leaves both shadow maps alone.
+    host->apply_assignment("lighting.point0_position=1,5,2");
+    const auto point = host->render_frame(2.0 / 60, 2);
+    EXPECT_FALSE(find(point, "lighting.upload")->skipped);
+    EXPECT_TRUE(find(point, "lighting.shadow.dir0")->skipped);
+    // A moving directional light re-renders its own map only.
+    host->apply_assignment("lighting.dir0_direction=-0.4,-0.8,-0.2");
+    const auto dir = host->render_frame(3.0 / 60, 3);
+    EXPECT_FALSE(find(dir, "lighting.shadow.dir0")->skipped);
+    EXPECT_TRUE(find(dir, "lighting.shadow.dir1")->skipped);
+    // A moving caster (another plugin's parameter) re-renders both.
+    host->apply_assignment("primitives.box0_position=-3,7,1");
+    const auto caster = host->render_frame(4.0 / 60, 4);
+    EXPECT_FALSE(find(caster, "lighting.shadow.dir0")->skipped);
+    EXPECT_FALSE(find(caster, "lighting.shadow.dir1")->skipped);
+}
+
+TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
+    auto host = scene_host({"lighting.dir0_shadows=false", "lighting.dir1_enabled=false"});
+    const auto stats = host->render_frame(0.0, 0);
+    for (const auto &p : stats.passes) EXPECT_EQ(p.name.find("lighting.shadow"), std::string::npos) << p.name;
+    EXPECT_NE(find(stats, "lighting.upload"), nullptr);
+    // Switching a caster back on brings its pass back.
+    host->apply_assignment("lighting.dir0_shadows=true");
+    EXPECT_NE(find(host->render_frame(1.0 / 60, 1), "lighting.shadow.dir0"), nullptr);
+}
+
+TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
+    const std::vector<std::vector<std::string>> cases = {
+        {"lighting.dir0_direction=0,0,0", "lighting.spot0_direction=0,0,0"},
+        {"lighting.dir0_color=0,0,0", "lighting.point0_color=0,0,0", "lighting.spot0_intensity=0"},
+        {"lighting.point0_attenuation_constant=0", "lighting.point0_attenuation_linear=0",
+         "lighting.spot0_attenuation_constant=0", "lighting.spot0_attenuation_linear=0"},
+        {"lighting.point0_position=-4,4,3.25", "lighting.point0_attenuation_constant=0"}, // on the box face
+        {"lighting.spot0_inner_angle=0", "lighting.spot0_outer_angle=0"},
+        {"lighting.spot0_inner_angle=180", "lighting.spot0_outer_angle=180"},
+        {"lighting.shininess=0"},
+        {"lighting.shininess=10000"},
+        {"lighting.dir0_direction=0,-0.4226,-0.9063"}, // the camera's view direction
+        {"lighting.dir0_direction=1,-0.001,0"},         // grazing
+        {"lighting.dir0_enabled=false", "lighting.dir1_enabled=false", "lighting.spot0_enabled=false",
+         "lighting.point0_enabled=false"}, // 0 lights
+        {"lighting.extra_point_lights=256"},
+        {"lighting.shadow_near=0.0001", "lighting.shadow_far=1000"}, // near/far 1e7
+        {"lighting.pcf_radius=3", "lighting.constant_bias=0", "lighting.slope_bias=0", "lighting.normal_offset=0"},
+    };
+    // One host, the scene re-applied before each case: loading the terrain once keeps this fast.
+    auto host = scene_host();
+    for (const auto &c : cases) {
+        std::string name;
+        for (const auto &a : c) name += a + " ";
+        SCOPED_TRACE(name);
+        host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
+        for (const char *a : {"terrain.mesh_resolution=129", "lighting.shadow_map_size=1024"}) host->apply_assignment(a);
+        for (const auto &a : c) host->apply_assignment(a);
+        const auto image = render(*host);
+        EXPECT_EQ(bad_pixels(image), 0u);
+        float peak = 0;
+        for (float v : image.pixels) peak = std::max(peak, v);
+        EXPECT_LT(peak, 65504.0f);
+    }
+}
+
+TEST(LightingGLTest, InvalidShadowRangeIsAClearError) {
+    LogCapture logs;
+    auto host = scene_host({"lighting.shadow_near=10", "lighting.shadow_far=5"});
+    EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error);
+    EXPECT_TRUE(logs.contains("shadow_far")) << logs.all();
+}
+
+// The README's numbers: ATOLL_LIGHTING_NUMBERS=1 ./atoll-lighting-tests --gtest_filter=*Numbers*
+// (skipped otherwise: it takes minutes on llvmpipe).
+TEST(LightingGLTest, Numbers) {
+    if (!std::getenv("ATOLL_LIGHTING_NUMBERS")) GTEST_SKIP() << "set ATOLL_LIGHTING_NUMBERS=1";
+    setenv("ATOLL_LIGHTING_MAX_SHADOW", "8192", 1);
+    auto lit_ms = [](const atl::host::FrameStats &st) {
+        double ms = 0;
+        for (const auto &p : st.passes)
+            if (p.name.rfind("lighting.shadow", 0) == 0 || p.name == "terrain.draw" || p.name == "primitives.draw") ms += p.gpu_ms;
+        return ms;
+    };
+    {
+        auto host = scene_host({"terrain.mesh_resolution=257", "lighting.shadow_map_size=8192", "lighting.pcf_radius=3"});
+        host->settings().width = 640, host->settings().height = 360;
+        const auto reference = render(*host);
+        std::printf("map,pcf,rmse,psnr_db,shadow+lit_gpu_ms\n");
+        for (const char *size : {"512", "1024", "2048", "4096"})
+            for (int pcf = 0; pcf <= 3; ++pcf) {
+                host->apply_assignment(std::string("lighting.shadow_map_size=") + size);
+                host->apply_assignment("lighting.pcf_radius=" + std::to_string(pcf));
+                host->render_frame(0, 0); // warm the variant and the map
+                host->apply_assignment("primitives.box0_color=0.8,0.3,0.25"); // a caster "change": re-render both
+                const auto st = host->render_frame(0, 1);
+                const auto im = host->read_resource("scene.color");
+                const double e = atl::metrics::rmse(atl::image::encode_srgb(im), atl::image::encode_srgb(reference));
+                std::printf("%s,%d,%.5f,%.2f,%.1f\n", size, pcf, e, atl::metrics::psnr(e, 1.0), lit_ms(st));
+            }
+    }
+    {   // Acne: a ground plane under a grazing sun and nothing that could shadow it.
+        const fs::path p = fs::temp_directory_path() / "atoll-acne.json";
+        std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 320, "height": 180},
+          "camera": {"position": [0, 6, 14], "target": [0, 0, 0], "fov_y_degrees": 55},
+          "plugins": {"sky": {}, "primitives": {"params": {"box0_enabled": false, "sphere0_enabled": false}},
+          "lighting": {"params": {"dir0_direction": [1, -0.12, 0.2], "dir1_enabled": false, "spot0_enabled": false,
+            "point0_enabled": false, "shadow_center": [0, 0, 0], "shadow_radius": 20, "shadow_map_size": "1024"}}}})";
+        std::printf("constant_bias,slope_bias,normal_offset,acne_percent\n");
+        auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+        host->apply_scene(atl::scene::load_scene_file(p.string()));
+        host->apply_assignment("lighting.dir0_shadows=false");
+        const auto truth = render(*host);
+        host->apply_assignment("lighting.dir0_shadows=true");
+        for (const char *b : {"0", "0.02", "0.1"})
+            for (const char *sl : {"0", "1.5", "4"})
+                for (const char *no : {"0", "0.05"}) {
+                    host->apply_assignment(std::string("lighting.constant_bias=") + b);
+                    host->apply_assignment(std::string("lighting.slope_bias=") + sl);
+                    host->apply_assignment(std::string("lighting.normal_offset=") + no);
+                    const auto im = render(*host);
+                    size_t ground = 0, acne = 0;
+                    for (size_t i = 0; i < im.pixels.size(); i += 4) {
+                        const float t = truth.pixels[i] + truth.pixels[i + 1] + truth.pixels[i + 2];
+                        const float a = im.pixels[i] + im.pixels[i + 1] + im.pixels[i + 2];
+                        if (std::abs(truth.pixels[i] - truth.pixels[i + 2]) < 0.02f && truth.pixels[i + 1] > truth.pixels[i + 2] + 0.02f) {
+                            ++ground; // the ground's greenish albedo, not the sky
+                            acne += a < 0.99f * t;
+                        }
+                    }
+                    std::printf("%s,%s,%s,%.2f\n", b, sl, no, 100.0 * double(acne) / double(std::max<size_t>(ground, 1)));
+                }
+    }
+    {   // Frame time of scenes/lighting.json at 1280x720, as shipped.
+        auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+        host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
+        for (int moving = 0; moving < 2; ++moving) {
+            double total = 0;
+            for (int f = 0; f < 8; ++f) {
+                if (moving) host->apply_assignment("lighting.dir0_direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
+                const auto t0 = std::chrono::steady_clock::now();
+                host->render_frame(f / 60.0, uint64_t(f));
+                glFinish();
+                const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+                if (f >= 3) total += ms;
+            }
+            std::printf("lighting.json 1280x720 %s: %.1f ms/frame\n", moving ? "dir0 moving every frame" : "static lights", total / 5);
+        }
+    }
+}

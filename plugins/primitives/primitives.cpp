@@ -1,0 +1,205 @@
+// Primitives: up to four boxes, four spheres and a ground plane, each placed by parameters; lit
+// by the lighting plugin when a scene has one (else a default sun) and drawn into shadow maps
+// through a depth-phase drawable. Simple geometry for scenes and for other plugins' tests.
+#include "lit_variants.hpp"
+
+#include "atoll/plugin.hpp"
+
+#include <glad/gl.h>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr int k_boxes = 4, k_spheres = 4;
+
+struct Mesh {
+    GLint first = 0; // first index
+    GLsizei count = 0;
+};
+
+class Primitives final : public atl::Plugin {
+public:
+    static atl::PluginInfo info() {
+        return {"org.atoll.primitives", "Primitives", 1, 0, 0,
+                "Boxes, spheres and a ground plane placed by parameters; lit and casting shadows.", {}, {"geometry"}};
+    }
+
+    explicit Primitives(atl::Host &host) : Plugin(host) {
+        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
+            throw atl::Error("primitives: cannot load OpenGL functions through the host");
+        for (int k = 0; k < k_boxes + k_spheres; ++k) {
+            const bool box = k < k_boxes;
+            const int i = box ? k : k - k_boxes;
+            const std::string p = (box ? "box" : "sphere") + std::to_string(i) + "_";
+            auto &s = shapes_[k];
+            s.enabled = host.add_bool(name(p + "enabled"), i == 0, "Shape drawn.");
+            s.position = host.add_vec3(name(p + "position"), ATOLL_PARAM_VEC3,
+                                       {box ? 0.0f : 3.0f + 2.5f * float(i), 1.0f, box ? 2.5f * float(i) : 0.0f}, 0, 0,
+                                       "Centre, world units.", ATOLL_PARAM_NO_RANGE);
+            s.size = box ? host.add_vec3(name(p + "size"), ATOLL_PARAM_VEC3, {2.0f, 2.0f, 2.0f}, 0, 1e6, "Edge lengths.")
+                         : host.add_float(name(p + "radius"), 1.0, 0.0, 1e6, "Radius.");
+            s.color = host.add_vec3(name(p + "color"), ATOLL_PARAM_COLOR,
+                                    box ? std::array<float, 3>{0.8f, 0.3f, 0.25f} : std::array<float, 3>{0.85f, 0.85f, 0.8f},
+                                    0, 64, "Albedo.");
+        }
+        ground_ = host.add_bool("ground_enabled", true, "Ground plane drawn.");
+        ground_height_ = host.add_float("ground_height", 0.0, -1e6, 1e6, "Height of the ground plane.");
+        ground_size_ = host.add_float("ground_size", 40.0, 0.0, 1e6, "Edge length of the square ground plane.");
+        ground_color_ = host.add_vec3("ground_color", ATOLL_PARAM_COLOR, {0.55f, 0.6f, 0.5f}, 0, 64, "Albedo.");
+        build_meshes();
+        depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"},
+                                             {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
+        atl::PassSpec spec{"primitives.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
+        spec.order = 10; // after the terrain, which draws at 0: both depth-test against each other
+        spec.optional_reads = atl::lighting::k_optional_reads;
+        host.add_pass(spec, [this](const atl::PassContext &ctx) {
+            const unsigned f = atl::lighting::features(ctx);
+            const GLuint program = variants_.get(f, [&](const std::string &defines) {
+                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"},
+                                                   {ATOLL_STAGE_FRAGMENT, "shaders/primitives.frag"}},
+                                                  defines);
+            });
+            bindings_.bind(ctx, f);
+            draw(ctx.camera(), program, true);
+            bindings_.unbind();
+        });
+        host.add_drawable("primitives.shapes", ATOLL_PHASE_DEPTH,
+                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); });
+    }
+
+    ~Primitives() override {
+        glDeleteVertexArrays(1, &vao_);
+        glDeleteBuffers(1, &vbo_);
+        glDeleteBuffers(1, &ibo_);
+        glDeleteProgram(depth_program_);
+    }
+
+private:
+    struct Shape {
+        atl::Param enabled, position, size, color;
+    };
+
+    const char *name(const std::string &s) { return names_.emplace_back(s).c_str(); }
+
+    // Unit shapes centred at the origin: a cube of edge 1, a sphere of radius 1, a 1x1 quad at y 0.
+    void build_meshes() {
+        std::vector<float> v; // position, normal
+        std::vector<uint32_t> idx;
+        auto vertex = [&](glm::vec3 p, glm::vec3 n) {
+            v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+            return uint32_t(v.size() / 6 - 1);
+        };
+        auto quad = [&](glm::vec3 c, glm::vec3 u, glm::vec3 w) { // counter-clockwise around n = u x w
+            const glm::vec3 n = glm::normalize(glm::cross(u, w));
+            const uint32_t a = vertex(c - u - w, n), b = vertex(c + u - w, n), e = vertex(c + u + w, n),
+                           d = vertex(c - u + w, n);
+            idx.insert(idx.end(), {a, b, e, a, e, d});
+        };
+        const glm::vec3 X(0.5f, 0, 0), Y(0, 0.5f, 0), Z(0, 0, 0.5f);
+        box_.first = GLint(idx.size());
+        quad(X, -Z, Y), quad(-X, Z, Y), quad(Y, Z, X), quad(-Y, X, Z), quad(Z, X, Y), quad(-Z, -X, Y);
+        box_.count = GLsizei(idx.size()) - box_.first;
+        sphere_.first = GLint(idx.size());
+        const int seg = 32, rings = 16;
+        const uint32_t base = uint32_t(v.size() / 6);
+        for (int r = 0; r <= rings; ++r)
+            for (int s = 0; s <= seg; ++s) {
+                const float th = glm::pi<float>() * float(r) / float(rings), ph = 2.0f * glm::pi<float>() * float(s) / float(seg);
+                const glm::vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+                vertex(p, p);
+            }
+        for (int r = 0; r < rings; ++r)
+            for (int s = 0; s < seg; ++s) {
+                const uint32_t a = base + uint32_t(r * (seg + 1) + s), b = a + uint32_t(seg + 1);
+                idx.insert(idx.end(), {a, a + 1, b, a + 1, b + 1, b});
+            }
+        sphere_.count = GLsizei(idx.size()) - sphere_.first;
+        plane_.first = GLint(idx.size());
+        quad(glm::vec3(0), Z, X);
+        plane_.count = GLsizei(idx.size()) - plane_.first;
+
+        glCreateBuffers(1, &vbo_);
+        glNamedBufferStorage(vbo_, GLsizeiptr(v.size() * sizeof(float)), v.data(), 0);
+        glCreateBuffers(1, &ibo_);
+        glNamedBufferStorage(ibo_, GLsizeiptr(idx.size() * sizeof(uint32_t)), idx.data(), 0);
+        glCreateVertexArrays(1, &vao_);
+        glVertexArrayVertexBuffer(vao_, 0, vbo_, 0, 6 * sizeof(float));
+        glVertexArrayElementBuffer(vao_, ibo_);
+        for (GLuint a = 0; a < 2; ++a) {
+            glEnableVertexArrayAttrib(vao_, a);
+            glVertexArrayAttribFormat(vao_, a, 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
+            glVertexArrayAttribBinding(vao_, a, 0);
+        }
+    }
+
+    glm::vec3 vec(atl::Param p) const {
+        const auto a = host().get_vec3(p);
+        return {a[0], a[1], a[2]};
+    }
+
+    void draw(const atoll_camera &cam, GLuint program, bool lit) {
+        auto &h = host();
+        auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
+        glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+        if (lit) {
+            glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
+            // The default sun matches the terrain's, so scenes look alike with or without lighting.
+            glProgramUniform3f(program, loc("u_to_light"), 0.45f, 0.75f, 0.35f);
+            glProgramUniform3f(program, loc("u_light_color"), 1.0f, 0.95f, 0.85f);
+            glProgramUniform3f(program, loc("u_ambient"), 0.22f, 0.26f, 0.32f);
+        }
+        glUseProgram(program);
+        glBindVertexArray(vao_);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_CULL_FACE); // the ground plane is seen from both sides
+        auto one = [&](const Mesh &m, const glm::mat4 &model, glm::vec3 albedo) {
+            const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(model)));
+            glProgramUniformMatrix4fv(program, loc("u_model"), 1, GL_FALSE, glm::value_ptr(model));
+            glProgramUniformMatrix3fv(program, loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(nm));
+            if (lit) glProgramUniform3f(program, loc("u_albedo"), albedo.x, albedo.y, albedo.z);
+            glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT,
+                           reinterpret_cast<const void *>(uintptr_t(m.first) * sizeof(uint32_t)));
+        };
+        for (int k = 0; k < k_boxes + k_spheres; ++k) {
+            const auto &s = shapes_[k];
+            if (!h.get_bool(s.enabled)) continue;
+            const bool box = k < k_boxes;
+            const glm::vec3 size = box ? vec(s.size) : glm::vec3(float(h.get_float(s.size)));
+            // A zero size would make the normal matrix singular (NaN normals): draw nothing.
+            if (!(size.x > 0 && size.y > 0 && size.z > 0)) continue;
+            one(box ? box_ : sphere_, glm::scale(glm::translate(glm::mat4(1), vec(s.position)), size), vec(s.color));
+        }
+        const float g = float(h.get_float(ground_size_));
+        if (h.get_bool(ground_) && g > 0)
+            one(plane_, glm::scale(glm::translate(glm::mat4(1), glm::vec3(0, float(h.get_float(ground_height_)), 0)),
+                                   glm::vec3(g, 1, g)),
+                vec(ground_color_));
+        glBindVertexArray(0);
+        glUseProgram(0);
+    }
+
+    std::deque<std::string> names_;
+    Shape shapes_[k_boxes + k_spheres];
+    atl::Param ground_, ground_height_, ground_size_, ground_color_;
+    Mesh box_, sphere_, plane_;
+    GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, depth_program_ = 0;
+    atl::lighting::Variants variants_;
+    atl::lighting::Bindings bindings_;
+};
+
+} // namespace
+
+ATOLL_PLUGIN(Primitives)

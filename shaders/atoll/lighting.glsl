@@ -1,0 +1,133 @@
+// Atoll shared lighting math: attenuation, spot cone, Blinn-Phong, shadow-map depth compare, and
+// one light's whole contribution. Dual-compiled as GLSL and as C++ (plugins/lighting/
+// lighting_math.hpp), following the subset rules at the top of common.glsl, so CPU tests call
+// the exact code the GPU runs. Every function returns finite values for any finite input,
+// including the degenerate ones the seed's formulas break on (see each comment).
+#ifndef ATOLL_LIGHTING_GLSL
+#define ATOLL_LIGHTING_GLSL
+
+// Needs atoll/common.glsl included first (like heightfield.glsl), so C++ can include both.
+
+// Light types, stored as a float in AtollLight.position_type.w (the seed used position.w too).
+const float ATOLL_LIGHT_DIRECTIONAL = 0.0f;
+const float ATOLL_LIGHT_POINT = 1.0f;
+const float ATOLL_LIGHT_SPOT = 2.0f;
+
+// The largest factor attenuation may give: with colour * intensity <= 64 the product stays far
+// below RGBA16F's 65504, so a light touching a surface cannot write Inf.
+const float ATOLL_MAX_ATTENUATION = 64.0f;
+
+// One light as the std430 buffer "lights.data" holds it (160 bytes, all members 16-aligned so
+// C++ and std430 agree; plugins/lighting/lights_layout.hpp checks the offsets).
+struct AtollLight {
+    vec4 position_type;    // xyz world position (point, spot); w type
+    vec4 direction_range;  // xyz direction the light travels (directional, spot); w unused
+    vec4 color_intensity;  // linear rgb, intensity
+    vec4 attenuation;      // constant, linear, quadratic, specular strength
+    vec4 cone_shadow;      // cos(inner), cos(outer), shadow map index (-1 none), shininess
+    vec4 shadow_params;    // constant bias, normal offset (world), PCF radius (texels), uv scale
+    mat4 shadow_matrix;    // world -> shadow map [0,1]^3 (uv already scaled to the viewport)
+};
+
+// 1 / (c + l d + q d^2), the seed's falloff. All coefficients 0 means "no falloff" (1), not
+// 1/0; a light on the surface (d = 0) with c = 0 is capped at ATOLL_MAX_ATTENUATION instead of
+// Inf. Negative or NaN inputs count as 0.
+ATOLL_FN float light_attenuation(float d, vec3 clq)
+{
+    float c = clq.x > 0.0f ? clq.x : 0.0f;
+    float l = clq.y > 0.0f ? clq.y : 0.0f;
+    float q = clq.z > 0.0f ? clq.z : 0.0f;
+    float dd = d > 0.0f ? min(d, 1e18f) : 0.0f;
+    if (c + l + q == 0.0f) {
+        return 1.0f;
+    }
+    float denom = c + l * dd + q * dd * dd;
+    return denom > 1.0f / ATOLL_MAX_ATTENUATION ? 1.0f / denom : ATOLL_MAX_ATTENUATION;
+}
+
+// Smooth spot falloff from 1 inside the inner cone to 0 outside the outer one. The cones are
+// given as cosines of their half-angles: 0 degrees (cos 1) lights only the exact axis, 180
+// (cos -1) lights every direction. Equal cones give a hard edge instead of smoothstep's 0/0.
+ATOLL_FN float spot_factor(vec3 light_to_point, vec3 spot_direction, float cos_inner, float cos_outer)
+{
+    vec3 a = safe_normalize(spot_direction, vec3(0.0f, -1.0f, 0.0f));
+    vec3 d = safe_normalize(light_to_point, a);
+    float c = dot(a, d);
+    float outer = clamp(cos_outer, -1.0f, 1.0f);
+    float inner = clamp(max(cos_inner, outer), -1.0f, 1.0f);
+    if (inner - outer < 1e-6f) {
+        // A few ulp of slack: normalize() leaves dot(a, a) at 1 - 1e-7 on some GPUs, which
+        // would make a 0-degree cone dark even on its axis.
+        return c >= outer - 1e-6f ? 1.0f : 0.0f;
+    }
+    return smoothstep(outer, inner, c);
+}
+
+// Blinn-Phong: x = Lambert diffuse, y = specular. Zero normal, zero light or view direction and
+// view opposite to the light (half vector 0) fall back to defined directions; shininess 0 gives
+// a constant lobe of 1 on the lit side (pow(0, 0) is undefined in GLSL), 1e4 a needle that
+// underflows to 0 off-peak. No specular on the unlit side.
+ATOLL_FN vec2 blinn_phong(vec3 normal, vec3 to_light, vec3 to_view, float shininess)
+{
+    vec3 n = safe_normalize(normal, vec3(0.0f, 1.0f, 0.0f));
+    vec3 l = safe_normalize(to_light, n);
+    vec3 v = safe_normalize(to_view, n);
+    float ndotl = dot(n, l);
+    if (!(ndotl > 0.0f)) {
+        return vec2(0.0f, 0.0f);
+    }
+    vec3 h = safe_normalize(l + v, n);
+    float ndoth = dot(n, h);
+    float s = shininess > 0.0f ? min(shininess, 1e6f) : 0.0f;
+    float spec = ndoth > 0.0f ? (s == 0.0f ? 1.0f : pow(min(ndoth, 1.0f), s)) : 0.0f;
+    return vec2(ndotl, spec);
+}
+
+// 1 where the receiver at depth `receiver` (after biasing) is nearer the light than the stored
+// occluder depth, else 0: what one hardware GL_COMPARE_REF_TO_TEXTURE tap (GL_LEQUAL) returns.
+ATOLL_FN float shadow_compare(float receiver, float stored, float bias)
+{
+    return receiver - bias <= stored ? 1.0f : 0.0f;
+}
+
+// Receiver position moved along the normal by `offset` world units, more at grazing light
+// (where acne is worst), none when the light is straight above.
+ATOLL_FN vec3 shadow_offset_position(vec3 world, vec3 normal, vec3 to_light, float offset)
+{
+    vec3 n = safe_normalize(normal, vec3(0.0f, 1.0f, 0.0f));
+    vec3 l = safe_normalize(to_light, n);
+    float grazing = 1.0f - saturate(dot(n, l));
+    return world + n * (offset * grazing);
+}
+
+// Light direction towards the light and distance for any light type (distance 0 for
+// directional). A zero directional vector means "straight down" rather than NaN.
+ATOLL_FN vec4 light_vector(AtollLight light, vec3 world)
+{
+    if (light.position_type.w == ATOLL_LIGHT_DIRECTIONAL) {
+        return vec4(-safe_normalize(vec3(light.direction_range), vec3(0.0f, -1.0f, 0.0f)), 0.0f);
+    }
+    vec3 d = vec3(light.position_type) - world;
+    float dist = length(d);
+    return vec4(safe_normalize(d, vec3(0.0f, 1.0f, 0.0f)), dist);
+}
+
+// One light's reflected radiance at `world`, `shadow` in [0, 1] already looked up.
+ATOLL_FN vec3 light_contribution(AtollLight light, vec3 world, vec3 normal, vec3 to_view, vec3 albedo,
+                                 float shadow)
+{
+    vec4 lv = light_vector(light, world);
+    vec3 l = vec3(lv);
+    float k = 1.0f;
+    if (light.position_type.w != ATOLL_LIGHT_DIRECTIONAL) {
+        k = light_attenuation(lv.w, vec3(light.attenuation));
+    }
+    if (light.position_type.w == ATOLL_LIGHT_SPOT) {
+        k *= spot_factor(-l, vec3(light.direction_range), light.cone_shadow.x, light.cone_shadow.y);
+    }
+    vec2 bp = blinn_phong(normal, l, to_view, light.cone_shadow.w);
+    vec3 radiance = vec3(light.color_intensity) * light.color_intensity.w * (k * shadow);
+    return radiance * (albedo * bp.x + vec3(light.attenuation.w * bp.y));
+}
+
+#endif // ATOLL_LIGHTING_GLSL
