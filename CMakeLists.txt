@@ -63,3 +63,34 @@ if(ATOLL_BUILD_TESTS)
     add_subdirectory(benchmarks)
   endif()
 endif()
+
+# The SDK package: find_package(Atoll) from an install prefix, or from this build tree (which
+# mirrors the install layout, so the same relative paths hold). Targets: Atoll::sdk,
+# Atoll::glad_plugin, Atoll::testhost; atoll_add_plugin comes with AtollPluginTargets.cmake.
+include(CMakePackageConfigHelpers)
+set(ATOLL_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Atoll)
+file(STRINGS sdk/include/atoll/plugin.h abi_line REGEX "^#define ATOLL_ABI_VERSION [0-9]+u")
+string(REGEX MATCH "[0-9]+" ATOLL_ABI_VERSION "${abi_line}")
+set(ATOLL_CONFIG_BINDIR ${CMAKE_INSTALL_BINDIR})
+set(config_vars PATH_VARS ATOLL_CONFIG_BINDIR ATOLL_PLUGIN_INSTALL_DIR ATOLL_SHADER_INSTALL_DIR)
+configure_package_config_file(sdk/cmake/AtollConfig.cmake.in ${CMAKE_BINARY_DIR}/generated/AtollConfig.cmake
+  INSTALL_DESTINATION ${ATOLL_CMAKE_INSTALL_DIR} ${config_vars})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/generated/AtollConfigVersion.cmake
+  COMPATIBILITY AnyNewerVersion)
+install(FILES ${CMAKE_BINARY_DIR}/generated/AtollConfig.cmake ${CMAKE_BINARY_DIR}/generated/AtollConfigVersion.cmake
+  DESTINATION ${ATOLL_CMAKE_INSTALL_DIR})
+install(EXPORT AtollTargets NAMESPACE Atoll:: DESTINATION ${ATOLL_CMAKE_INSTALL_DIR})
+set(build_config_dir ${CMAKE_BINARY_DIR}/${ATOLL_CMAKE_INSTALL_DIR})
+export(EXPORT AtollTargets NAMESPACE Atoll:: FILE ${build_config_dir}/AtollTargets.cmake)
+configure_package_config_file(sdk/cmake/AtollConfig.cmake.in ${build_config_dir}/AtollConfig.cmake
+  INSTALL_DESTINATION ${build_config_dir} INSTALL_PREFIX ${CMAKE_BINARY_DIR} ${config_vars})
+configure_file(${CMAKE_BINARY_DIR}/generated/AtollConfigVersion.cmake ${build_config_dir}/ COPYONLY)
+configure_file(sdk/cmake/AtollPluginTargets.cmake ${build_config_dir}/ COPYONLY)
+
+# The SDK's own tests: ABI v1 plugins keep loading; install, build the out-of-tree example
+# against the prefix, and run it with the installed host (tests/sdk/run.cmake, about a minute).
+if(ATOLL_BUILD_TESTS)
+  option(ATOLL_TEST_INSTALL "Test cmake --install and an out-of-tree plugin build against it" ON)
+  add_subdirectory(tests/abi)
+  add_subdirectory(tests/sdk)
+endif()

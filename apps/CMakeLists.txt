@@ -1,2 +1,3 @@
 add_subdirectory(atoll)
+add_subdirectory(atoll-test-host)
 add_subdirectory(atoll-viewer)

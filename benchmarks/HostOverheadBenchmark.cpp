@@ -2,6 +2,7 @@
 // on a headless llvmpipe context at 64x64 so the GPU work is negligible.
 #include "gl/gl_context.hpp"
 #include "host/host.hpp"
+#include "plugin/plugin_library.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -9,15 +10,18 @@ namespace {
 
 std::unique_ptr<atl::gl::Context> g_context;
 
-void frame(benchmark::State &state, bool timer_queries) {
+void frame(benchmark::State &state, bool timer_queries, const char *dir = ATOLL_TEST_PLUGIN_DIR,
+           const std::string &prefix = "org.atoll.test.empty") {
     const int passes = static_cast<int>(state.range(0));
     atl::host::HostOptions options;
-    options.search.explicit_dirs = {ATOLL_TEST_PLUGIN_DIR};
+    options.search.explicit_dirs = {dir};
     options.search.use_environment = false;
     options.search.use_install_dir = false;
     options.timer_queries = timer_queries;
     atl::host::Host host(options);
-    host.load_plugins({"org.atoll.test.empty" + std::to_string(passes)});
+    const std::string id = prefix + std::to_string(passes);
+    host.load_plugins({id});
+    state.SetLabel(atl::plugin::find_static(id) ? "static" : "dynamic");
     host.settings().width = 64;
     host.settings().height = 64;
     uint64_t n = 0;
@@ -31,9 +35,15 @@ void frame(benchmark::State &state, bool timer_queries) {
 
 void BM_FrameEmptyPasses(benchmark::State &state) { frame(state, false); }
 void BM_FrameEmptyPassesTimerQueries(benchmark::State &state) { frame(state, true); }
+// The same chain built by atoll_add_plugin: linked into the host when ATOLL_STATIC_PLUGINS=ON,
+// a module otherwise. benchmarks/static-vs-dynamic.sh runs it from both builds for the ratio.
+void BM_FramePluginChain(benchmark::State &state) {
+    frame(state, false, ATOLL_BENCH_PLUGIN_DIR, "org.atoll.bench.empty");
+}
 
 BENCHMARK(BM_FrameEmptyPasses)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FrameEmptyPassesTimerQueries)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FramePluginChain)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 } // namespace
 

@@ -1,0 +1,381 @@
+/* FROZEN: sdk/include/atoll/plugin.h as of commit 556e3eb (ABI 1, Atoll 0.1.0), the first
+ * version third parties built against. Never edit it: tests/abi builds a plugin and a layout
+ * table from it, and the current host and header must stay compatible with both. */
+/*
+ * Atoll plugin ABI: the only contract between the host and a plugin library.
+ *
+ * C99, no C++ type, exception, STL container or allocator crosses it. The rules that keep old
+ * plugins loading (see docs/writing-a-plugin.md):
+ *   - Every struct either side hands over starts with `struct_size`. The receiver copies
+ *     min(struct_size, sizeof what it knows) into a zeroed struct and refuses a struct whose
+ *     required fields end beyond struct_size. Structs grow only at their end.
+ *   - Host services are reached only through function tables fetched by name and version
+ *     (`get_suite`). A new function goes at the end of a table, and the table's version rises;
+ *     an incompatible change is a new table name or a new ABI version.
+ *   - Value 0 of every enum and every zero-initialised field means "default", so a plugin
+ *     written against an older header, with zeroed descriptors, gets the defaults.
+ *   - Every string is UTF-8, NUL-terminated, and owned by whoever passes it; the receiver copies
+ *     what it keeps. Lists of strings are NULL-terminated arrays.
+ */
+#ifndef ATOLL_PLUGIN_H
+#define ATOLL_PLUGIN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ABI versions the current header describes. The host accepts a range; a plugin picks one. */
+#define ATOLL_ABI_VERSION 1u
+#define ATOLL_ABI_VERSION_MIN 1u
+
+#if defined(_WIN32)
+#define ATOLL_EXPORT __declspec(dllexport)
+#else
+#define ATOLL_EXPORT __attribute__((visibility("default")))
+#endif
+
+/* The one symbol a plugin library exports. */
+#define ATOLL_ENTRY_SYMBOL "atoll_plugin_negotiate"
+
+/* ---------------------------------------------------------------------------------------------
+ * Status codes and logging
+ */
+typedef enum atoll_status {
+    ATOLL_OK = 0,
+    ATOLL_ERROR = 1,              /* generic failure; the log line says what */
+    ATOLL_ERROR_ABI = 2,          /* no ABI version in common */
+    ATOLL_ERROR_INVALID = 3,      /* a descriptor or argument is malformed */
+    ATOLL_ERROR_NOT_FOUND = 4,    /* a named thing (suite, resource, parameter) does not exist */
+    ATOLL_ERROR_UNSUPPORTED = 5,  /* the host or GL cannot do what was asked */
+    ATOLL_STATUS_FORCE_U32 = 0x7fffffff
+} atoll_status;
+
+typedef enum atoll_log_level {
+    ATOLL_LOG_DEBUG = 0,
+    ATOLL_LOG_INFO = 1,
+    ATOLL_LOG_WARNING = 2,
+    ATOLL_LOG_ERROR = 3,
+    ATOLL_LOG_FORCE_U32 = 0x7fffffff
+} atoll_log_level;
+
+/* Opaque: the host's record of one loaded plugin. Passed back on every host call. */
+typedef struct atoll_host atoll_host;
+
+typedef void (*atoll_proc)(void);
+
+/* Returns a suite (a versioned table of host functions) or NULL when the host has no such
+ * suite at that version. Higher versions of a suite extend lower ones at their end. */
+typedef const void *(*atoll_get_suite_fn)(const char *name, uint32_t version);
+
+/* ---------------------------------------------------------------------------------------------
+ * Parameters: declared once, they drive the scene file, `--set`, and the viewer's panels.
+ */
+typedef enum atoll_param_type {
+    ATOLL_PARAM_FLOAT = 0,
+    ATOLL_PARAM_INT = 1,
+    ATOLL_PARAM_BOOL = 2,
+    ATOLL_PARAM_ENUM = 3,      /* value.i indexes enum_names */
+    ATOLL_PARAM_VEC3 = 4,
+    ATOLL_PARAM_COLOR = 5,     /* linear RGB in value.v */
+    ATOLL_PARAM_DIRECTION = 6, /* a vec3 the host normalises for the GUI; may be zero */
+    ATOLL_PARAM_TYPE_COUNT,
+    ATOLL_PARAM_TYPE_FORCE_U32 = 0x7fffffff
+} atoll_param_type;
+
+typedef enum atoll_param_flags {
+    ATOLL_PARAM_LOG_SCALE = 1u << 0,    /* GUI slider is logarithmic (needs min > 0) */
+    ATOLL_PARAM_QUALITY_KNOB = 1u << 1, /* trades image error for time: swept by `atoll sweep` */
+    ATOLL_PARAM_NO_RANGE = 1u << 2      /* min/max are not enforced (e.g. positions) */
+} atoll_param_flags;
+
+typedef struct atoll_value {
+    double f;       /* FLOAT */
+    int64_t i;      /* INT, ENUM, BOOL (0 or 1) */
+    float v[3];     /* VEC3, COLOR, DIRECTION */
+} atoll_value;
+
+typedef uint32_t atoll_param_id; /* 0 is invalid */
+
+typedef struct atoll_param_desc {
+    uint32_t struct_size;
+    const char *name;          /* required: [a-z0-9_]+, unique within the plugin */
+    atoll_param_type type;
+    atoll_value default_value;
+    double min, max;           /* inclusive; ignored when min == max == 0 or NO_RANGE is set */
+    double step;               /* GUI hint; 0 = automatic */
+    uint32_t flags;            /* atoll_param_flags */
+    const char *const *enum_names; /* ENUM: NULL-terminated, required */
+    const char *label;         /* GUI label; NULL = name */
+    const char *description;   /* one sentence for docs and tooltips */
+    atoll_value reference_value;   /* QUALITY_KNOB: the setting errors are measured against */
+    const double *sweep_values;    /* QUALITY_KNOB: the settings `atoll sweep` tries */
+    uint32_t sweep_count;
+} atoll_param_desc;
+
+/* ---------------------------------------------------------------------------------------------
+ * Frame graph: resources and passes
+ */
+typedef enum atoll_format {
+    ATOLL_FORMAT_RGBA16F = 0,
+    ATOLL_FORMAT_RGBA8 = 1,
+    ATOLL_FORMAT_RGBA32F = 2,
+    ATOLL_FORMAT_R32F = 3,
+    ATOLL_FORMAT_DEPTH32F = 4,
+    ATOLL_FORMAT_DEPTH24_STENCIL8 = 5,
+    ATOLL_FORMAT_COUNT,
+    ATOLL_FORMAT_FORCE_U32 = 0x7fffffff
+} atoll_format;
+
+typedef enum atoll_resource_flags {
+    /* Kept across frames instead of returned to the pool; see atoll_pass_desc.depends_hash. */
+    ATOLL_RESOURCE_PERSISTENT = 1u << 0
+} atoll_resource_flags;
+
+/* A named texture. The host owns it and creates it when a live pass first needs it.
+ * Names are "<owner>.<what>" such as "scene.color"; "scene.color" and "scene.depth" are the
+ * host's own (RGBA16F and DEPTH32F at output size) and need no declaration. */
+typedef struct atoll_resource_desc {
+    uint32_t struct_size;
+    const char *name;     /* required */
+    atoll_format format;
+    uint32_t width, height; /* absolute size; 0 = output size times scale */
+    float scale;          /* 0 = 1.0 */
+    uint32_t flags;       /* atoll_resource_flags */
+} atoll_resource_desc;
+
+typedef struct atoll_camera {
+    float view[16];       /* column-major, like GLSL */
+    float projection[16];
+    float position[3];
+    float near_plane, far_plane;
+    float fov_y_radians;
+} atoll_camera;
+
+typedef struct atoll_pass_context atoll_pass_context;
+
+/* Host services valid only during a pass's execute call. */
+typedef struct atoll_pass_services {
+    uint32_t struct_size;
+    /* GL texture name of a resource the pass declared, 0 if it declared none of that name. */
+    uint32_t (*texture)(const atoll_pass_context *ctx, const char *resource);
+    /* Draws every registered drawable that takes part in `phase` (atoll_draw_phase). */
+    void (*draw_drawables)(const atoll_pass_context *ctx, uint32_t phase, const atoll_camera *camera);
+} atoll_pass_services;
+
+struct atoll_pass_context {
+    uint32_t struct_size;
+    double time;            /* seconds since the scene started */
+    uint64_t frame;         /* frame index */
+    uint32_t width, height; /* size of the pass's render target (its first written resource) */
+    uint32_t output_width, output_height;
+    const atoll_camera *camera;
+    const atoll_pass_services *services;
+    /* The host binds a framebuffer with the pass's written resources attached (colour ones in
+     * the order of `writes`, then depth) and sets the viewport before execute. */
+    uint32_t framebuffer;
+};
+
+typedef enum atoll_pass_flags {
+    ATOLL_PASS_SIDE_EFFECT = 1u << 0, /* never culled, even when nothing reads its outputs */
+    ATOLL_PASS_NO_FRAMEBUFFER = 1u << 1 /* the pass binds its own targets */
+} atoll_pass_flags;
+
+typedef struct atoll_pass_desc {
+    uint32_t struct_size;
+    const char *name;                /* required: unique among all passes */
+    const char *const *reads;        /* NULL-terminated resource names; NULL = none */
+    const char *const *writes;       /* NULL-terminated; a name also in reads is modified */
+    atoll_status (*execute)(void *user, const atoll_pass_context *ctx); /* required */
+    void *user;
+    uint32_t flags;                  /* atoll_pass_flags */
+    int32_t order;                   /* among passes modifying the same resource: lower first */
+    /* Optional, for passes that write persistent resources: a hash of everything the output
+     * depends on. While it returns the value of the last run, the pass is skipped. */
+    uint64_t (*depends_hash)(void *user, const atoll_pass_context *ctx);
+} atoll_pass_desc;
+
+/* ---------------------------------------------------------------------------------------------
+ * Drawables: geometry that any pass (shadow maps, depth, lit colour) can ask to be drawn.
+ */
+typedef enum atoll_draw_phase {
+    ATOLL_PHASE_DEPTH = 1u << 0, /* depth only: shadow maps, depth pre-pass */
+    ATOLL_PHASE_COLOR = 1u << 1  /* lit colour */
+} atoll_draw_phase;
+
+typedef struct atoll_draw_context {
+    uint32_t struct_size;
+    uint32_t phase;            /* one atoll_draw_phase bit */
+    const atoll_camera *camera;
+    double time;
+    uint64_t frame;
+} atoll_draw_context;
+
+typedef struct atoll_drawable_desc {
+    uint32_t struct_size;
+    const char *name;          /* required */
+    uint32_t phases;           /* atoll_draw_phase bits; required non-zero */
+    atoll_status (*draw)(void *user, const atoll_draw_context *ctx); /* required */
+    void *user;
+    float bounds_min[3], bounds_max[3]; /* world-space box; all zero = unknown */
+} atoll_drawable_desc;
+
+/* ---------------------------------------------------------------------------------------------
+ * Custom GUI panels through a widget table, so no plugin links Dear ImGui.
+ * Each widget returns 1 when the user changed the value this frame.
+ */
+typedef struct atoll_widgets {
+    uint32_t struct_size;
+    int (*slider_float)(const char *label, float *value, float min, float max);
+    int (*checkbox)(const char *label, int *value);
+    int (*color_edit3)(const char *label, float rgb[3]);
+    int (*combo)(const char *label, int *current, const char *const *items, int count);
+    void (*text)(const char *text);
+} atoll_widgets;
+
+typedef struct atoll_panel_desc {
+    uint32_t struct_size;
+    const char *title;         /* required */
+    void (*draw)(void *user, const atoll_widgets *widgets); /* required */
+    void *user;
+} atoll_panel_desc;
+
+/* ---------------------------------------------------------------------------------------------
+ * Host suites. Fetch with get_suite(ATOLL_SUITE_X, ATOLL_SUITE_X_VERSION).
+ */
+#define ATOLL_SUITE_CORE "atoll.core"
+#define ATOLL_SUITE_CORE_VERSION 1u
+typedef struct atoll_core_suite_v1 {
+    uint32_t struct_size;
+    void (*log)(atoll_host *host, atoll_log_level level, const char *message);
+    /* For the plugin's own GL loader (glad's GLADloadfunc has this shape). */
+    atoll_proc (*gl_get_proc_address)(const char *name);
+    /* Absolute folder of the plugin's own files (shaders...), without trailing slash. */
+    const char *(*resource_dir)(atoll_host *host);
+} atoll_core_suite_v1;
+
+#define ATOLL_SUITE_REGISTRY "atoll.registry"
+#define ATOLL_SUITE_REGISTRY_VERSION 1u
+/* Valid during init only. Each call copies what it needs from the descriptor. */
+typedef struct atoll_registry_suite_v1 {
+    uint32_t struct_size;
+    atoll_status (*add_parameter)(atoll_host *host, const atoll_param_desc *desc, atoll_param_id *out);
+    atoll_status (*add_resource)(atoll_host *host, const atoll_resource_desc *desc);
+    atoll_status (*add_pass)(atoll_host *host, const atoll_pass_desc *desc);
+    atoll_status (*add_drawable)(atoll_host *host, const atoll_drawable_desc *desc);
+    atoll_status (*add_panel)(atoll_host *host, const atoll_panel_desc *desc);
+} atoll_registry_suite_v1;
+
+#define ATOLL_SUITE_PARAMS "atoll.params"
+#define ATOLL_SUITE_PARAMS_VERSION 1u
+typedef struct atoll_params_suite_v1 {
+    uint32_t struct_size;
+    atoll_status (*get)(atoll_host *host, atoll_param_id id, atoll_value *out);
+    /* Incremented whenever any of this plugin's parameters changes. */
+    uint64_t (*generation)(atoll_host *host);
+} atoll_params_suite_v1;
+
+#define ATOLL_SUITE_SHADERS "atoll.shaders"
+#define ATOLL_SUITE_SHADERS_VERSION 1u
+typedef enum atoll_shader_stage {
+    ATOLL_STAGE_VERTEX = 0,
+    ATOLL_STAGE_FRAGMENT = 1,
+    ATOLL_STAGE_GEOMETRY = 2,
+    ATOLL_STAGE_TESS_CONTROL = 3,
+    ATOLL_STAGE_TESS_EVALUATION = 4,
+    ATOLL_STAGE_COMPUTE = 5,
+    ATOLL_STAGE_COUNT,
+    ATOLL_STAGE_FORCE_U32 = 0x7fffffff
+} atoll_shader_stage;
+
+typedef struct atoll_shader_source {
+    uint32_t struct_size;
+    atoll_shader_stage stage;
+    const char *path;     /* relative to the plugin's resource_dir, else the shared library */
+    const char *defines;  /* lines inserted after #version, e.g. "#define SHADOWS 1\n"; may be NULL */
+} atoll_shader_source;
+
+typedef struct atoll_shaders_suite_v1 {
+    uint32_t struct_size;
+    /* Loads, expands #include, compiles and links. On failure logs "file:line: message" for
+     * every error and returns non-OK with *program = 0. The program belongs to the plugin and
+     * is deleted by the host at unload if the plugin has not deleted it. */
+    atoll_status (*build_program)(atoll_host *host, const atoll_shader_source *stages,
+                                  uint32_t count, uint32_t *program);
+} atoll_shaders_suite_v1;
+
+/* ---------------------------------------------------------------------------------------------
+ * Images: the host reads image files (it owns OpenImageIO) and lends the plugin float pixels.
+ *
+ * Paths are data a downloaded scene may control, so they are always relative and may not leave
+ * their root: an absolute path, a '..' component, a backslash or an empty path is refused.
+ *   "scene:<rel>"  relative to the folder of the scene file the host applied last
+ *   "<rel>"        relative to the plugin's resource_dir (files the plugin ships)
+ * The format is detected from the content, not the extension. The header is read first and a
+ * declared size above the host's limits is refused before any pixel is read. On failure
+ * `error` explains what failed, naming the file and the fix; the plugin decides how to report.
+ */
+#define ATOLL_SUITE_IMAGES "atoll.images"
+#define ATOLL_SUITE_IMAGES_VERSION 1u
+#define ATOLL_IMAGE_ALL_CHANNELS 0xffffffffu
+
+typedef struct atoll_image {
+    uint32_t struct_size;      /* set by the plugin before load */
+    uint32_t width, height;
+    uint32_t channels;         /* in `pixels`: 1 when one channel was asked for */
+    const float *pixels;       /* host-owned, width*height*channels, rows top to bottom;
+                                  integer formats normalised to [0, 1], float formats as stored */
+    uint32_t file_channels;    /* channels the file has */
+    uint32_t bits_per_channel; /* as stored: 8, 16, 32... */
+    uint32_t is_float;         /* 1 for half/float storage (e.g. heights in metres) */
+    const char *format;        /* "png", "openexr", "tiff"...; host-owned */
+    const char *error;         /* NULL on success; host-owned, valid until release */
+    void *host_private;        /* the host's; do not touch */
+} atoll_image;
+
+typedef struct atoll_images_suite_v1 {
+    uint32_t struct_size;
+    /* channel: one channel index, or ATOLL_IMAGE_ALL_CHANNELS. Returns ATOLL_ERROR_NOT_FOUND for
+     * a missing file, ATOLL_ERROR_INVALID for a refused path or channel, ATOLL_ERROR otherwise. */
+    atoll_status (*load)(atoll_host *host, const char *path, uint32_t channel, atoll_image *out);
+    /* Frees what load lent, also after a failed load; safe on a zeroed atoll_image. */
+    void (*release)(atoll_host *host, atoll_image *image);
+} atoll_images_suite_v1;
+
+/* ---------------------------------------------------------------------------------------------
+ * Negotiation
+ */
+typedef struct atoll_plugin_info {
+    uint32_t struct_size;
+    const char *id;             /* required: reverse-DNS, e.g. "org.atoll.sky" */
+    const char *name;           /* required: human name */
+    uint32_t version_major, version_minor, version_patch;
+    const char *const *depends; /* plugin ids that must be loaded first; NULL-terminated */
+    const char *const *provides;/* capabilities, e.g. "lights"; NULL-terminated */
+    const char *description;
+    /* Required. Register parameters, resources, passes, drawables, panels. *user is handed back
+     * to shutdown. On failure log why and return non-OK; shutdown is not called. */
+    atoll_status (*init)(atoll_host *host, void **user);
+    void (*shutdown)(void *user);
+} atoll_plugin_info;
+
+typedef struct atoll_negotiation {
+    uint32_t struct_size;
+    uint32_t host_abi_min;        /* in */
+    uint32_t host_abi_max;        /* in */
+    atoll_get_suite_fn get_suite; /* in */
+    uint32_t abi_version;         /* out: chosen; when none is in common, the plugin's own */
+    const atoll_plugin_info *info;/* out: static storage, valid while loaded */
+} atoll_negotiation;
+
+/* Exported by every plugin as ATOLL_ENTRY_SYMBOL. Returns ATOLL_ERROR_ABI (and still fills
+ * info when it can) when no version is in common. */
+typedef atoll_status (*atoll_negotiate_fn)(atoll_negotiation *negotiation);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* ATOLL_PLUGIN_H */

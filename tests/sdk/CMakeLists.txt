@@ -1,0 +1,34 @@
+# The test host on the in-tree plugins, as plugin authors use it, and the install test.
+if(NOT ATOLL_STATIC_PLUGINS)
+  # Linked-in plugins have no library file to hand to the test host.
+  add_test(NAME TestHostSkyStress COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_sky> --stress all)
+  add_test(NAME TestHostTerrain COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_terrain>
+           --with $<TARGET_FILE:terrain_test_clear> --size 96x64 --frames 2 -o ${CMAKE_CURRENT_BINARY_DIR}/terrain.exr)
+  set_tests_properties(TestHostSkyStress TestHostTerrain PROPERTIES LABELS gl)
+endif()
+add_test(NAME TestHostUsage COMMAND atoll-test-host --frames 0)
+set_tests_properties(TestHostUsage PROPERTIES
+  PASS_REGULAR_EXPRESSION "--frames '0' is not a whole number in 1..16384")
+
+if(ATOLL_TEST_INSTALL)
+  add_test(NAME SdkInstallTest COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
+    -DGENERATOR=${CMAKE_GENERATOR} -DSTATIC=${ATOLL_STATIC_PLUGINS} -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
+  # It compiles a project of its own: give it both cores, and no more than two minutes.
+  set_tests_properties(SdkInstallTest PROPERTIES LABELS sdk TIMEOUT 240 PROCESSORS 2
+    FIXTURES_SETUP atoll_prefix)
+  # docs/writing-a-plugin.md, followed block by block against the same prefix.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME SdkDocWalkthrough COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough.py
+    ${CMAKE_SOURCE_DIR}/docs/writing-a-plugin.md ${CMAKE_CURRENT_BINARY_DIR}/install-test/prefix
+    ${CMAKE_CURRENT_BINARY_DIR}/walkthrough)
+  set_tests_properties(SdkDocWalkthrough PROPERTIES LABELS sdk TIMEOUT 240 PROCESSORS 2
+    FIXTURES_REQUIRED atoll_prefix)
+  if(ATOLL_SANITIZE)
+    # The installed test host library is instrumented, so the consumers' test programs must be
+    # too (the ASan runtime has to come first); CMake reads these at their first configure.
+    set(flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+    set_tests_properties(SdkInstallTest SdkDocWalkthrough PROPERTIES
+      ENVIRONMENT "CFLAGS=${flags};CXXFLAGS=${flags};LDFLAGS=-fsanitize=address,undefined")
+  endif()
+endif()

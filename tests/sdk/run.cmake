@@ -1,0 +1,92 @@
+# The SDK as a third party gets it (zxing-cpp's test/install/run.cmake): install this build
+# into a scratch prefix, configure and build sdk/examples/hello_plugin against it in a separate
+# tree with CMAKE_PREFIX_PATH, render it with the INSTALLED atoll, run its own tests (the
+# installed test host), install it into the prefix and render it again with no search path.
+#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DGENERATOR=Ninja] [-DSTATIC=ON] -P run.cmake
+foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
+  if(NOT ${var})
+    message(FATAL_ERROR "run.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+set(prefix ${WORK_DIR}/prefix)
+set(consumer ${WORK_DIR}/hello-build)
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+function(run what)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "SDK install test: ${what} failed (${rc}):\n  ${ARGN}\n${out}")
+  endif()
+  message(STATUS "ok: ${what}")
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run("cmake --install into ${prefix}" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+
+# The layout the installed host and the package promise. Build-tree resource folders are
+# symlinks into the sources; the prefix must hold real files.
+file(GLOB_RECURSE cmake_dirs LIST_DIRECTORIES true ${prefix}/*/cmake/Atoll)
+list(FILTER cmake_dirs INCLUDE REGEX "/cmake/Atoll$")
+if(NOT cmake_dirs)
+  message(FATAL_ERROR "SDK install test: no <libdir>/cmake/Atoll under ${prefix}")
+endif()
+list(GET cmake_dirs 0 cmake_dir)
+get_filename_component(libdir ${cmake_dir}/../.. ABSOLUTE)
+set(expected
+  bin/atoll bin/atoll-test-host include/atoll/plugin.h include/atoll/plugin.hpp include/atoll/testhost.hpp
+  include/atoll/glad/glad/gl.h include/atoll/glad/KHR/khrplatform.h share/atoll/shaders/atoll/common.glsl
+  ${libdir}/atoll/plugins/org.atoll.sky/shaders/sky.frag ${libdir}/atoll/plugins/org.atoll.sky/stress.json
+  ${libdir}/atoll/plugins/org.atoll.terrain/shaders/terrain.vert
+  ${libdir}/atoll/plugins/org.atoll.terrain/assets/island.png
+  ${cmake_dir}/AtollConfig.cmake ${cmake_dir}/AtollConfigVersion.cmake ${cmake_dir}/AtollTargets.cmake
+  ${cmake_dir}/AtollPluginTargets.cmake)
+if(NOT STATIC)
+  list(APPEND expected ${libdir}/atoll/plugins/org.atoll.sky.so ${libdir}/atoll/plugins/org.atoll.terrain.so)
+endif()
+foreach(f IN LISTS expected)
+  if(NOT IS_ABSOLUTE ${f})
+    set(f ${prefix}/${f})
+  endif()
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "SDK install test: ${f} was not installed")
+  endif()
+endforeach()
+file(GLOB_RECURSE links LIST_DIRECTORIES true ${prefix}/*)
+foreach(f IN LISTS links)
+  if(IS_SYMLINK ${f} AND NOT f MATCHES "\\.so(\\.[0-9]+)*$")
+    message(FATAL_ERROR "SDK install test: ${f} is a symlink; the prefix must hold copies "
+                        "(install(DIRECTORY <dir>/ ...) of the source folder, not of the build-tree link)")
+  endif()
+endforeach()
+message(STATUS "ok: layout (${libdir})")
+
+set(generator)
+if(GENERATOR)
+  set(generator -G ${GENERATOR})
+endif()
+run("configure hello_plugin against the prefix" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/sdk/examples/hello_plugin
+    -B ${consumer} ${generator} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+run("build hello_plugin" ${CMAKE_COMMAND} --build ${consumer})
+
+set(scene ${SOURCE_DIR}/sdk/examples/hello_plugin/scenes/hello.json)
+run("render hello with the installed atoll (--plugin-dir)"
+    ${prefix}/bin/atoll render ${scene} -o ${WORK_DIR}/hello.png --plugin-dir ${consumer}/atoll-plugins)
+run("hello's tests with the installed test host" ${CMAKE_CTEST_COMMAND} --test-dir ${consumer} --output-on-failure)
+
+# Installed beside the host, the plugin is found with no search path at all.
+run("install hello into the prefix" ${CMAKE_COMMAND} --install ${consumer} --prefix ${prefix})
+run("render hello from the prefix" ${CMAKE_COMMAND} -E env --unset=ATOLL_PLUGIN_PATH
+    ${prefix}/bin/atoll render ${scene} -o ${WORK_DIR}/hello-installed.png)
+file(SHA256 ${WORK_DIR}/hello.png a)
+file(SHA256 ${WORK_DIR}/hello-installed.png b)
+if(NOT a STREQUAL b)
+  message(FATAL_ERROR "SDK install test: hello.png and hello-installed.png differ: the same plugin "
+                      "rendered differently from the build tree and from the prefix")
+endif()
+if(NOT STATIC)
+  run("installed sky's stress cases in the installed test host"
+      ${prefix}/bin/atoll-test-host ${libdir}/atoll/plugins/org.atoll.sky.so --stress all)
+endif()
+message(STATUS "SDK install test passed")
