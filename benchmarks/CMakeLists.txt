@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 # measures static linking against dynamic loading from the same sources. Not installed.
 set(bench_plugins ${CMAKE_BINARY_DIR}/bench-plugins)
 foreach(count 1 10 100)
-  atoll_add_plugin(NAME bench_empty${count} ID org.atoll.bench.empty${count} SOURCES empty_passes_plugin.c
+  atoll_add_plugin(NAME bench_empty${count} ID org.atoll.bench.empty${count} SOURCES ${CMAKE_SOURCE_DIR}/tests/plugins/empty_passes.c
                    OUTPUT_DIR ${bench_plugins} NO_INSTALL)
   target_compile_definitions(atoll_plugin_bench_empty${count} PRIVATE
     PASS_COUNT=${count} PLUGIN_ID="org.atoll.bench.empty${count}")

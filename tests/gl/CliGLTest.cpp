@@ -3,31 +3,12 @@
 
 #include "image/image.hpp"
 
-#include <array>
-#include <cstdio>
 #include <fstream>
-#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace atl::test;
 
 namespace {
-struct Run {
-    int status;
-    std::string output; // stdout and stderr
-};
-
-Run run(const std::string &args) {
-    const std::string command = (binary_dir() / "bin/atoll").string() + " " + args + " 2>&1";
-    Run r{-1, {}};
-    FILE *pipe = popen(command.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buffer;
-    while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) r.output.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return r;
-}
-
 std::filesystem::path temp_path(const std::string &name) {
     return std::filesystem::temp_directory_path() / ("atoll-cli-" + std::to_string(getpid()) + "-" + name);
 }
@@ -41,7 +22,7 @@ std::string write_scene(const std::string &name, const std::string &text) {
 
 TEST(CliGLTest, RenderWritesPngAndTimingTable) {
     const auto out = temp_path("sky.png");
-    const auto r = run("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 64x32");
+    const auto r = run_atoll("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 64x32");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("sky.gradient"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("GPU ms"), std::string::npos) << r.output;
@@ -53,7 +34,7 @@ TEST(CliGLTest, RenderWritesPngAndTimingTable) {
 
 TEST(CliGLTest, RenderWritesExr) {
     const auto out = temp_path("sky.exr");
-    const auto r = run("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 16x8");
+    const auto r = run_atoll("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 16x8");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(atl::image::read_image(out.string()).width, 16u);
     std::filesystem::remove(out);
@@ -61,7 +42,7 @@ TEST(CliGLTest, RenderWritesExr) {
 
 TEST(CliGLTest, MalformedSceneReportsLineAndColumn) {
     const auto scene = write_scene("bad.json", "{\n  \"atoll_scene\": 1,\n  \"plugins\": {\n    \"sky\": {\"params\": {,}}\n  }\n}\n");
-    const auto r = run("render " + scene + " -o " + temp_path("x.png").string());
+    const auto r = run_atoll("render " + scene + " -o " + temp_path("x.png").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find(scene + ":4:"), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(temp_path("x.png")));
@@ -69,7 +50,7 @@ TEST(CliGLTest, MalformedSceneReportsLineAndColumn) {
 
 TEST(CliGLTest, UnknownPluginIsNamed) {
     const auto scene = write_scene("unknown.json", "{\"atoll_scene\": 1, \"plugins\": {\"skyy\": {}}}\n");
-    const auto r = run("render " + scene + " -o " + temp_path("x.png").string());
+    const auto r = run_atoll("render " + scene + " -o " + temp_path("x.png").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("plugin 'org.atoll.skyy' not found"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(scene + ":1:"), std::string::npos) << r.output;
@@ -77,7 +58,7 @@ TEST(CliGLTest, UnknownPluginIsNamed) {
 
 TEST(CliGLTest, IncompatiblePluginNamesBothAbiVersions) {
     const auto scene = write_scene("abi.json", "{\"atoll_scene\": 1, \"plugins\": {\"org.atoll.test.abi_new\": {}}}\n");
-    const auto r = run("render " + scene + " -o " + temp_path("x.png").string() + " --plugin-dir " + test_plugin_dir().string());
+    const auto r = run_atoll("render " + scene + " -o " + temp_path("x.png").string() + " --plugin-dir " + test_plugin_dir().string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("built for Atoll plugin ABI " + std::to_string(ATOLL_ABI_VERSION + 1)), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("this host supports ABI " + std::to_string(ATOLL_ABI_VERSION)), std::string::npos) << r.output;
@@ -85,35 +66,35 @@ TEST(CliGLTest, IncompatiblePluginNamesBothAbiVersions) {
 
 TEST(CliGLTest, SetOverridesAndRangeErrors) {
     const auto sky = (source_dir() / "scenes/sky.json").string();
-    auto r = run("render " + sky + " -o " + temp_path("y.png").string() + " --size 8x8 --set sky.exposure=1000");
+    auto r = run_atoll("render " + sky + " -o " + temp_path("y.png").string() + " --size 8x8 --set sky.exposure=1000");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("sky.exposure"), std::string::npos) << r.output;
-    r = run("render " + sky + " -o " + temp_path("y.png").string() + " --size 8x8 --set sky.nothing=1");
+    r = run_atoll("render " + sky + " -o " + temp_path("y.png").string() + " --size 8x8 --set sky.nothing=1");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("zenith_color"), std::string::npos) << r.output;
 }
 
 TEST(CliGLTest, CheckPluginSurvivesCrashingPlugin) {
-    const auto r = run("check-plugin " + (test_plugin_dir() / "org.atoll.test.crash.so").string());
+    const auto r = run_atoll("check-plugin " + (test_plugin_dir() / "org.atoll.test.crash.so").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("org.atoll.test.crash.so"), std::string::npos) << r.output;
 }
 
 TEST(CliGLTest, CheckPluginDescribesPlugin) {
-    const auto r = run("check-plugin " + (plugin_dir() / "org.atoll.sky.so").string());
+    const auto r = run_atoll("check-plugin " + (plugin_dir() / "org.atoll.sky.so").string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("org.atoll.sky"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("ABI:         " + std::to_string(ATOLL_ABI_VERSION)), std::string::npos) << r.output;
 }
 
 TEST(CliGLTest, PluginsListsInstalled) {
-    const auto r = run("plugins");
+    const auto r = run_atoll("plugins");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("org.atoll.sky"), std::string::npos) << r.output;
 }
 
 TEST(CliGLTest, UsageErrorsExitTwo) {
-    EXPECT_EQ(run("render").status, 2);
-    EXPECT_EQ(run("frobnicate").status, 2);
-    EXPECT_EQ(run("render x.json -o y.png --size 0x5").status, 2);
+    EXPECT_EQ(run_atoll("render").status, 2);
+    EXPECT_EQ(run_atoll("frobnicate").status, 2);
+    EXPECT_EQ(run_atoll("render x.json -o y.png --size 0x5").status, 2);
 }

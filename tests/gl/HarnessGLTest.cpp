@@ -20,23 +20,6 @@ using namespace atl::test;
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-    int status;
-    std::string output; // stdout and stderr
-};
-
-Run run(const std::string &args, const std::string &env = "") {
-    const std::string command = env + " " + (binary_dir() / "bin/atoll").string() + " " + args + " 2>&1";
-    Run r{-1, {}};
-    FILE *pipe = popen(command.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buffer;
-    while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) r.output.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return r;
-}
-
 // A fresh folder per test, removed afterwards.
 class TempDir {
 public:
@@ -83,7 +66,7 @@ size_t count(const std::string &text, const std::string &what) {
 
 TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
     TempDir dir("sweep-sky");
-    const auto r = run("sweep " + sky() + " -o " + dir.path().string() + " --size 96x54 --frames 3");
+    const auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --size 96x54 --frames 3");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
     ASSERT_EQ(t.rows.size(), 5u) << r.output; // the reference and the 4 declared sweep values
@@ -125,7 +108,7 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
 TEST(HarnessGLTest, SweepErrorsMatchClosedForm) {
     TempDir dir("sweep-analytic");
     // value 0.3 rounded to `levels` steps; RGBA16F holds these exactly (307/1024 = 1228 * 2^-12).
-    const auto r = run("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+    const auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
                        " --frames 2 --no-plot --knob org.atoll.test.harness.levels=1,2,ref:1024,4");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(r.output.find("sweep.png"), std::string::npos) << r.output; // --no-plot
@@ -144,12 +127,12 @@ TEST(HarnessGLTest, SweepErrorsMatchClosedForm) {
 
 TEST(HarnessGLTest, SweepCartesianNeedsReferenceForPlainParameters) {
     TempDir dir("sweep-cartesian");
-    auto r = run("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+    auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
                  " --frames 1 --no-plot --knob org.atoll.test.harness.value=0.5,1");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("not a declared quality knob"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("ref:"), std::string::npos) << r.output;
-    r = run("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+    r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
             " --frames 1 --no-plot --knob org.atoll.test.harness.levels=ref:1024,2 "
             "--knob org.atoll.test.harness.value=ref:0.3,1");
     ASSERT_EQ(r.status, 0) << r.output;
@@ -163,24 +146,24 @@ TEST(HarnessGLTest, SweepCartesianNeedsReferenceForPlainParameters) {
 
 TEST(HarnessGLTest, SweepNamesUnknownKnobsAndBadSyntax) {
     TempDir dir("sweep-errors");
-    auto r = run("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.samples=1,2");
+    auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.samples=1,2");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("--knob sky.samples: the scene's plugins have no such parameter"), std::string::npos)
         << r.output;
     EXPECT_NE(r.output.find("sky.resolution_scale (sweeps 0.5,0.25,0.125,0.0625, reference 1)"), std::string::npos)
         << r.output;
-    r = run("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.resolution_scale=2");
+    r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.resolution_scale=2");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("outside the range"), std::string::npos) << r.output;
-    EXPECT_EQ(run("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.resolution_scale").status, 2);
-    EXPECT_EQ(run("sweep " + sky() + " --frames 2").status, 2); // no -o
-    EXPECT_EQ(run("sweep " + sky() + " -o x --cost wall").status, 2);
-    EXPECT_EQ(run("bench " + sky() + " --knob sky.resolution_scale=1").status, 2);
+    EXPECT_EQ(run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.resolution_scale").status, 2);
+    EXPECT_EQ(run_atoll("sweep " + sky() + " --frames 2").status, 2); // no -o
+    EXPECT_EQ(run_atoll("sweep " + sky() + " -o x --cost wall").status, 2);
+    EXPECT_EQ(run_atoll("bench " + sky() + " --knob sky.resolution_scale=1").status, 2);
 }
 
 TEST(HarnessGLTest, SweepWithoutGnuplotStillWritesCsv) {
     TempDir dir("sweep-nognuplot");
-    const auto r = run("sweep " + sky() + " -o " + dir.path().string() + " --size 32x18 --frames 1",
+    const auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --size 32x18 --frames 1",
                        "PATH=" + (dir.path() / "empty").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("gnuplot is not on PATH"), std::string::npos) << r.output;
@@ -191,7 +174,7 @@ TEST(HarnessGLTest, SweepWithoutGnuplotStillWritesCsv) {
 }
 
 TEST(HarnessGLTest, BenchJsonAndTable) {
-    auto r = run("bench " + sky() + " --frames 3 --size 64x36 --json");
+    auto r = run_atoll("bench " + sky() + " --frames 3 --size 64x36 --json");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto j = nlohmann::json::parse(r.output);
     EXPECT_EQ(j["width"], 64);
@@ -205,7 +188,7 @@ TEST(HarnessGLTest, BenchJsonAndTable) {
     const double ratio = j["timer_queries"]["ratio"].get<double>();
     EXPECT_GT(ratio, 0.0);
     EXPECT_TRUE(std::isfinite(ratio));
-    r = run("bench " + sky() + " --frames 2 --size 64x36");
+    r = run_atoll("bench " + sky() + " --frames 2 --size 64x36");
     ASSERT_EQ(r.status, 0) << r.output;
     for (const char *text : {"sky.gradient", "passes culled: 0", "frames per second",
                              "peak transient textures: 27648 bytes", "timer queries: frame"})
@@ -214,18 +197,18 @@ TEST(HarnessGLTest, BenchJsonAndTable) {
 
 TEST(HarnessGLTest, StressCatchesPlantedNan) {
     TempDir dir("stress-nan");
-    auto r = run("stress " + harness_scene(dir) + " --case planted_nan");
+    auto r = run_atoll("stress " + harness_scene(dir) + " --case planted_nan");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("FAIL  test.harness.planted_nan"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("nan 16  inf 0"), std::string::npos) << r.output; // the 4x4 poisoned block
-    r = run("stress " + harness_scene(dir) + " --case test.harness.clean");
+    r = run_atoll("stress " + harness_scene(dir) + " --case test.harness.clean");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("PASS  test.harness.clean"), std::string::npos) << r.output;
 }
 
 TEST(HarnessGLTest, StressReportsEveryKindOfFailure) {
     TempDir dir("stress-all");
-    const auto r = run("stress " + harness_scene(dir) + " --case all");
+    const auto r = run_atoll("stress " + harness_scene(dir) + " --case all");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_EQ(count(r.output, "\nPASS  ") + r.output.starts_with("PASS  "), 2u) << r.output;
     for (const char *line : {"PASS  test.harness.clean", "PASS  test.harness.levels_zero",
@@ -238,14 +221,14 @@ TEST(HarnessGLTest, StressReportsEveryKindOfFailure) {
 }
 
 TEST(HarnessGLTest, StressSkyCatalogue) {
-    auto r = run("stress " + sky() + " --case all --size 48x27");
+    auto r = run_atoll("stress " + sky() + " --case all --size 48x27");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find(" 0 failed"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("PASS  sky.brightest                        nan 0  inf 0  max|v| 4096"), std::string::npos)
         << r.output;
-    r = run("stress " + sky() + " --case nothing");
+    r = run_atoll("stress " + sky() + " --case nothing");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("no stress case 'nothing'"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("sky.looking_straight_up"), std::string::npos) << r.output;
-    EXPECT_EQ(run("stress " + sky()).status, 2); // no --case
+    EXPECT_EQ(run_atoll("stress " + sky()).status, 2); // no --case
 }

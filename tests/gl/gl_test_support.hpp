@@ -8,8 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <sys/wait.h>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,24 @@ inline host::HostOptions isolated_options(std::vector<std::filesystem::path> dir
     o.search.use_install_dir = false;
     o.shader_dirs = {source_dir() / "shaders"};
     return o;
+}
+
+struct Run {
+    int status;
+    std::string output; // stdout and stderr
+};
+
+// Runs the built `atoll` as a user would; `env` is put before the command ("PATH=/x").
+inline Run run_atoll(const std::string &args, const std::string &env = "") {
+    const std::string command = env + " " + (binary_dir() / "bin/atoll").string() + " " + args + " 2>&1";
+    Run r{-1, {}};
+    FILE *pipe = popen(command.c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buffer;
+    while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) r.output.append(buffer.data(), n);
+    const int status = pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return r;
 }
 
 // Collects log lines while alive.

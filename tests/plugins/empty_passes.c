@@ -1,4 +1,7 @@
-/* PASS_COUNT passes that do nothing, chained on scene.color: the host's per-pass cost alone. */
+/* PASS_COUNT passes that do nothing, chained on scene.color: the host's per-pass cost alone.
+ * Built twice: as a test module (always loaded), and by atoll_add_plugin for the benchmarks,
+ * where ATOLL_STATIC_PLUGINS=ON links it into the host under ATOLL_PLUGIN_ENTRY_NAME, so one
+ * benchmark compares loaded and linked plugins. */
 #include "atoll/plugin.h"
 
 #include <stdio.h>
@@ -32,7 +35,11 @@ static atoll_status init(atoll_host *host, void **user) {
     return ATOLL_OK;
 }
 
-ATOLL_EXPORT atoll_status atoll_plugin_negotiate(atoll_negotiation *n) {
+#ifndef ATOLL_PLUGIN_ENTRY_NAME
+#define ATOLL_PLUGIN_ENTRY_NAME atoll_plugin_negotiate
+#endif
+atoll_status ATOLL_PLUGIN_ENTRY_NAME(atoll_negotiation *n);
+ATOLL_EXPORT atoll_status ATOLL_PLUGIN_ENTRY_NAME(atoll_negotiation *n) {
     static atoll_plugin_info info;
     memset(&info, 0, sizeof info);
     info.struct_size = sizeof info;
