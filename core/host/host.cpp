@@ -441,7 +441,6 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
     dc.camera = camera ? camera : ctx->camera;
     dc.time = ctx->time;
     dc.frame = ctx->frame;
-    GlLedger *caller = current_ledger();
     for (const auto &p : e->impl->plugins) {
         if (!p->enabled) continue;
         for (const auto &d : p->drawables) {
@@ -451,7 +450,6 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
                 log::error(p->id + ": drawable '" + d.name + "' failed to draw");
         }
     }
-    (void)caller;
 }
 
 uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase) {
