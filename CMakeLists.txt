@@ -44,6 +44,9 @@ endif()
 
 include(cmake/Glad.cmake)
 include(sdk/cmake/AtollPluginTargets.cmake)
+include(cmake/AtollPluginTests.cmake)
+# Test plugins go to their own folder so `atoll plugins` on the build tree lists only real ones.
+set(ATOLL_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test-plugins)
 
 add_subdirectory(sdk)
 add_subdirectory(core)

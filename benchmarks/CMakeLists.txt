@@ -19,7 +19,7 @@ endif()
 
 add_executable(atoll-host-benchmark HostOverheadBenchmark.cpp)
 target_link_libraries(atoll-host-benchmark PRIVATE Atoll::core benchmark::benchmark)
-target_compile_definitions(atoll-host-benchmark PRIVATE ATOLL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
+target_compile_definitions(atoll-host-benchmark PRIVATE ATOLL_TEST_PLUGIN_DIR="${ATOLL_TEST_PLUGIN_DIR}"
   ATOLL_BENCH_PLUGIN_DIR="${bench_plugins}")
 get_property(test_plugins GLOBAL PROPERTY ATOLL_TEST_PLUGINS)
 add_dependencies(atoll-host-benchmark ${test_plugins} ${bench_targets})

@@ -17,22 +17,5 @@ add_dependencies(atoll_plugin_terrain atoll_terrain_assets)
 install(FILES ${terrain_assets}/island.png DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR}/org.atoll.terrain/assets)
 
 if(ATOLL_BUILD_TESTS)
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
-  # A creator of scene.color/scene.depth, so the terrain can be tested without the sky.
-  set(terrain_test_plugins ${CMAKE_BINARY_DIR}/terrain-test-plugins)
-  add_library(terrain_test_clear MODULE tests/clear_plugin.c)
-  target_link_libraries(terrain_test_clear PRIVATE Atoll::sdk atoll_glad_plugin)
-  set_target_properties(terrain_test_clear PROPERTIES PREFIX "" OUTPUT_NAME org.atoll.test.clear
-    LIBRARY_OUTPUT_DIRECTORY ${terrain_test_plugins} C_VISIBILITY_PRESET hidden)
-
-  file(GLOB terrain_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
-  add_executable(atoll-terrain-tests ${terrain_tests} ${CMAKE_SOURCE_DIR}/tests/gl/main.cpp)
-  target_include_directories(atoll-terrain-tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/gl ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(atoll-terrain-tests PRIVATE Atoll::core GTest::gtest)
-  target_compile_definitions(atoll-terrain-tests PRIVATE
-    ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}"
-    ATOLL_PLUGIN_DIR="${ATOLL_PLUGIN_OUTPUT_DIR}" ATOLL_TEST_PLUGIN_DIR="${terrain_test_plugins}")
-  add_dependencies(atoll-terrain-tests atoll_plugin_terrain atoll_plugin_sky terrain_test_clear)
-  gtest_discover_tests(atoll-terrain-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
+  atoll_add_plugin_tests(NAME terrain DEPENDS atoll_plugin_sky test_plugin_org_atoll_test_clear)
 endif()

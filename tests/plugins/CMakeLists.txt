@@ -1,6 +1,4 @@
-# Test plugins go to their own folder so `atoll plugins` on the build tree lists only real ones.
-set(ATOLL_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test-plugins PARENT_SCOPE)
-set(dir ${CMAKE_BINARY_DIR}/test-plugins)
+set(dir ${ATOLL_TEST_PLUGIN_DIR})
 
 function(atoll_test_plugin id)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEFINES" ${ARGN})
@@ -27,6 +25,10 @@ endforeach()
 # Two files declaring one id.
 atoll_test_plugin(org.atoll.test.dup_a SOURCES variant_plugin.c DEFINES PLUGIN_ID="org.atoll.test.dup")
 atoll_test_plugin(org.atoll.test.dup_b SOURCES variant_plugin.c DEFINES PLUGIN_ID="org.atoll.test.dup")
+
+# Creates scene.color (flat grey-blue) and scene.depth (far plane) in place of the sky, so a
+# geometry plugin's tests render it alone.
+atoll_test_plugin(org.atoll.test.clear SOURCES clear_plugin.c)
 
 # Chains of empty passes for the host-overhead benchmark.
 foreach(count 1 10 100)

@@ -3,7 +3,7 @@ if(NOT ATOLL_STATIC_PLUGINS)
   # Linked-in plugins have no library file to hand to the test host.
   add_test(NAME TestHostSkyStress COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_sky> --stress all)
   add_test(NAME TestHostTerrain COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_terrain>
-           --with $<TARGET_FILE:terrain_test_clear> --size 96x64 --frames 2 -o ${CMAKE_CURRENT_BINARY_DIR}/terrain.exr)
+           --with $<TARGET_FILE:test_plugin_org_atoll_test_clear> --size 96x64 --frames 2 -o ${CMAKE_CURRENT_BINARY_DIR}/terrain.exr)
   set_tests_properties(TestHostSkyStress TestHostTerrain PROPERTIES LABELS gl)
 endif()
 add_test(NAME TestHostUsage COMMAND atoll-test-host --frames 0)
