@@ -296,6 +296,7 @@ private:
         auto &h = host();
         std::vector<Light> lights;
         uint32_t shadow_count = 0;
+        uint32_t map_light[2] = {0, 0};
         for (int k = 0; k < 2; ++k) {
             const auto &d = dir_[k];
             if (!h.get_bool(d.enabled)) continue;
@@ -314,6 +315,7 @@ private:
                 l.shadow_params = glm::vec4(float(h.get_float(bias_)) / depth_range,
                                             float(h.get_float(normal_offset_)), float(h.get_int(pcf_)), scale);
                 ++shadow_count;
+                map_light[k] = uint32_t(lights.size()) + 1;
             }
             lights.push_back(l);
         }
@@ -348,6 +350,7 @@ private:
         std::memset(&head, 0, sizeof head);
         head.count = uint32_t(lights.size());
         head.shadow_count = shadow_count;
+        head.map_light[0] = map_light[0], head.map_light[1] = map_light[1];
         const glm::vec3 amb = vec(ambient_);
         head.ambient[0] = amb.x, head.ambient[1] = amb.y, head.ambient[2] = amb.z;
         const GLuint buffer = ctx->services->buffer(ctx, "lights.data");

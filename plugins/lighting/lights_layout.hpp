@@ -23,7 +23,9 @@ using Light = glsl::AtollLight;
 struct Header {
     uint32_t count;
     uint32_t shadow_count;
-    uint32_t pad[2];
+    // 1 + index in the list of the light that shadow map k belongs to, 0 when map k is unused:
+    // the lit shader looks each map up once, outside its loop over lights.
+    uint32_t map_light[2];
     float ambient[4];
 };
 

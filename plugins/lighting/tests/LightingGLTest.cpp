@@ -11,7 +11,9 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <chrono>
 #include <fstream>
@@ -135,6 +137,110 @@ TEST(LightingGLTest, CpuAndLlvmpipeAgree) {
     std::printf("CPU vs llvmpipe: worst relative error %.3g over %zu samples\n", worst, samples.size());
 }
 
+// The shader's PCF takes (r+1)^2 compare gathers with per-texel weights instead of (2r+1)^2
+// bilinear compare taps; this holds it to the tap loop, computed here from the texels, for
+// every radius, on two maps with different contents (a swapped gather component or a wrong
+// weight shows as a difference far above rounding).
+TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
+    std::string log;
+    const GLuint program = atl::gl::build_program(
+        {{ATOLL_STAGE_COMPUTE, source_dir() / "plugins/lighting/tests/pcf.comp", ""}}, {source_dir() / "shaders"}, log);
+    ASSERT_NE(program, 0u) << log;
+    constexpr int n = 64;         // texture size
+    constexpr float scale = 0.5f; // used corner, as with a map smaller than the texture
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<float> depth[2];
+    GLuint tex[2];
+    glCreateTextures(GL_TEXTURE_2D, 2, tex);
+    for (int m = 0; m < 2; ++m) {
+        depth[m].resize(n * n);
+        for (int k = 0; k < n * n; ++k) depth[m][size_t(k)] = m == 0 ? u(rng) : 0.3f + 0.4f * float((k % n) / 4 % 2);
+        glTextureStorage2D(tex[m], 1, GL_DEPTH_COMPONENT32F, n, n);
+        glTextureSubImage2D(tex[m], 0, 0, 0, n, n, GL_DEPTH_COMPONENT, GL_FLOAT, depth[m].data());
+    }
+    GLuint sampler;
+    glCreateSamplers(1, &sampler);
+    glSamplerParameteri(sampler, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glSamplerParameteri(sampler, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glSamplerParameteri(sampler, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glSamplerParameteri(sampler, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glSamplerParameteri(sampler, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    for (GLuint k = 0; k < 2; ++k) {
+        glBindTextureUnit(6 + k, tex[k]);
+        glBindSampler(6 + k, sampler);
+    }
+    // CPU: the average of bilinear compare taps one texel apart (what GL_LINEAR + compare does).
+    auto texel = [&](int m, int x, int y) {
+        x = std::clamp(x, 0, n - 1), y = std::clamp(y, 0, n - 1);
+        return depth[m][size_t(y * n + x)];
+    };
+    auto taps = [&](int m, vec3 c, int r) {
+        double sum = 0;
+        for (int y = -r; y <= r; ++y)
+            for (int x = -r; x <= r; ++x) {
+                const float h = 0.5f / n;
+                const vec2 uv = clamp(vec2(c) + vec2(float(x), float(y)) / float(n), vec2(h), vec2(scale - h));
+                const vec2 t = uv * float(n) - 0.5f, i0 = floor(t), f = t - i0;
+                auto lit = [&](int dx, int dy) { return c.z <= texel(m, int(i0.x) + dx, int(i0.y) + dy) ? 1.0 : 0.0; };
+                sum += (lit(0, 0) * (1 - f.x) + lit(1, 0) * f.x) * (1 - f.y) + (lit(0, 1) * (1 - f.x) + lit(1, 1) * f.x) * f.y;
+            }
+        return sum / double((2 * r + 1) * (2 * r + 1));
+    };
+    for (int r = 0; r <= 3; ++r) {
+        SCOPED_TRACE("pcf radius " + std::to_string(r));
+        // Two directional lights whose shadow matrix is the identity: world xy = uv, z = depth.
+        std::vector<unsigned char> buffer(sizeof(atl::lighting::Header) + 2 * sizeof(AtollLight), 0);
+        for (int m = 0; m < 2; ++m) {
+            AtollLight l{};
+            l.position_type = vec4(0.0f, 0.0f, 0.0f, ATOLL_LIGHT_DIRECTIONAL);
+            l.direction_range = vec4(0.0f, -1.0f, 0.0f, 0.0f);
+            l.cone_shadow = vec4(-1.0f, -1.0f, float(m), 0.0f);
+            l.shadow_params = vec4(0.0f, 0.0f, float(r), scale);
+            l.shadow_matrix = mat4(1.0f);
+            std::memcpy(buffer.data() + sizeof(atl::lighting::Header) + size_t(m) * sizeof l, &l, sizeof l);
+        }
+        std::vector<vec4> points;
+        const float margin = (float(r) + 1.5f) / n; // away from the viewport clamp, which differs by design
+        std::uniform_real_distribution<float> p(margin, scale - margin);
+        for (int i = 0; i < 512; ++i) points.push_back(vec4(p(rng), p(rng), u(rng), 0.0f));
+        GLuint buffers[3];
+        glCreateBuffers(3, buffers);
+        glNamedBufferStorage(buffers[0], GLsizeiptr(points.size() * sizeof(vec4)), points.data(), 0);
+        glNamedBufferStorage(buffers[1], GLsizeiptr(points.size() * sizeof(vec4)), nullptr, 0);
+        glNamedBufferStorage(buffers[2], GLsizeiptr(buffer.size()), buffer.data(), 0);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, buffers[0]);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, buffers[1]);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, atl::lighting::k_binding, buffers[2]);
+        glProgramUniform1ui(program, glGetUniformLocation(program, "u_count"), GLuint(points.size()));
+        glUseProgram(program);
+        glDispatchCompute(GLuint(points.size() + 63) / 64, 1, 1);
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        std::vector<vec4> gpu(points.size());
+        glGetNamedBufferSubData(buffers[1], 0, GLsizeiptr(gpu.size() * sizeof(vec4)), gpu.data());
+        glUseProgram(0);
+        glDeleteBuffers(3, buffers);
+        double worst = 0, mean = 0;
+        for (size_t i = 0; i < points.size(); ++i)
+            for (int m = 0; m < 2; ++m) {
+                const double e = std::abs(double(gpu[i][m]) - taps(m, vec3(points[i]), r));
+                worst = std::max(worst, e);
+                mean += e / double(2 * points.size());
+            }
+        // llvmpipe agrees exactly (float weights); hardware filtering may use 8-bit weights.
+        EXPECT_LE(worst, 1.0 / 256.0);
+        std::printf("pcf radius %d: gather vs tap loop worst %.5f mean %.6f\n", r, worst, mean);
+    }
+    for (GLuint k = 0; k < 2; ++k) {
+        glBindTextureUnit(6 + k, 0);
+        glBindSampler(6 + k, 0);
+    }
+    glDeleteSamplers(1, &sampler);
+    glDeleteTextures(2, tex);
+    glDeleteProgram(program);
+}
+
 TEST(LightingGLTest, SceneRendersWithVisibleShadows) {
     auto lit = scene_host();
     const auto with = render(*lit);
@@ -166,6 +272,7 @@ TEST(LightingGLTest, MatchesGoldenImage) {
         GTEST_SKIP() << "golden image written to " << golden_path;
     }
     const auto diff = atl::image::compare(srgb, atl::image::read_image(golden_path));
+    std::printf("golden: max %.1f/255, mean %.3f/255\n", diff.max * 255.0f, diff.mean * 255.0);
     // Strict for llvmpipe (the reference rasteriser here): edges may move by a pixel between Mesa
     // versions, shadow-map texels along with them; the mean catches anything broader.
     EXPECT_LE(diff.max, 48.0f / 255.0f) << diff.max * 255.0f;
