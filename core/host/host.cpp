@@ -51,6 +51,7 @@ struct atoll_host {
     struct Drawable {
         std::string name;
         atoll_drawable_desc desc;
+        mutable bool warned_no_bounds = false; // logged once, not every frame
     };
     std::vector<Drawable> drawables;
     struct Panel {
@@ -452,18 +453,106 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
     }
 }
 
+atoll_draw_context draw_context_of(const atoll_pass_context *ctx, uint32_t phase) {
+    atoll_draw_context dc;
+    std::memset(&dc, 0, sizeof dc);
+    dc.struct_size = sizeof dc;
+    dc.phase = phase;
+    dc.camera = ctx->camera;
+    dc.time = ctx->time;
+    dc.frame = ctx->frame;
+    return dc;
+}
+
+// The drawable's box now: get_bounds when it has one (0: draws nothing now), else the static
+// box (0 when it is all zero, i.e. unknown). `known` tells the two zeros apart.
+bool drawable_bounds(const atoll_host::Drawable &d, const atoll_draw_context &dc, float mn[3], float mx[3],
+                     bool &known) {
+    known = true;
+    if (d.desc.get_bounds) return d.desc.get_bounds(d.desc.user, &dc, mn, mx) != 0;
+    bool zero = true;
+    for (int k = 0; k < 3; ++k) {
+        mn[k] = d.desc.bounds_min[k], mx[k] = d.desc.bounds_max[k];
+        zero = zero && mn[k] == 0.0f && mx[k] == 0.0f;
+    }
+    known = !zero;
+    return known;
+}
+
 uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase) {
     if (!ctx) return 0;
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
-    uint64_t h = 1469598103934665603ull; // FNV-1a over (plugin, enabled, generation)
+    const atoll_draw_context dc = draw_context_of(ctx, phase);
+    uint64_t h = 1469598103934665603ull; // FNV-1a over (plugin, enabled, generation[, time])
+    auto mix = [&](uint64_t v) { h = (h ^ v) * 1099511628211ull; };
     for (size_t k = 0; k < e->impl->plugins.size(); ++k) {
         const auto &p = e->impl->plugins[k];
         if (std::none_of(p->drawables.begin(), p->drawables.end(),
                          [&](const auto &d) { return (d.desc.phases & phase) != 0; }))
             continue;
-        for (uint64_t v : {uint64_t(k), uint64_t(p->enabled), p->generation}) h = (h ^ v) * 1099511628211ull;
+        for (uint64_t v : {uint64_t(k), uint64_t(p->enabled), p->generation}) mix(v);
+        if (!p->enabled) continue;
+        // An animated drawable draws something new whenever the time moves (a paused clock
+        // keeps the cache), unless it says it draws nothing now.
+        for (const auto &d : p->drawables) {
+            if (!(d.desc.phases & phase) || !(d.desc.flags & ATOLL_DRAWABLE_ANIMATED)) continue;
+            float mn[3], mx[3];
+            bool known;
+            LedgerScope scope(&p->ledger);
+            if (!d.desc.get_bounds || drawable_bounds(d, dc, mn, mx, known)) {
+                uint64_t bits;
+                std::memcpy(&bits, &ctx->time, sizeof bits);
+                mix(bits);
+            }
+        }
     }
     return h;
+}
+
+uint32_t svc_drawables_bounds(const atoll_pass_context *ctx, uint32_t phase, float bounds_min[3],
+                              float bounds_max[3]) {
+    if (!ctx || !bounds_min || !bounds_max) return 0;
+    const auto *e = reinterpret_cast<const ExecContext *>(ctx);
+    const atoll_draw_context dc = draw_context_of(ctx, phase);
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    bool any = false, complete = true;
+    for (const auto &p : e->impl->plugins) {
+        if (!p->enabled) continue;
+        for (const auto &d : p->drawables) {
+            if (!(d.desc.phases & phase)) continue;
+            float mn[3], mx[3];
+            bool known;
+            bool drawn;
+            {
+                LedgerScope scope(&p->ledger);
+                drawn = drawable_bounds(d, dc, mn, mx, known);
+            }
+            if (!known) {
+                complete = false;
+                if (!d.warned_no_bounds)
+                    log::warning(p->id + ": drawable '" + d.name + "' declares no bounds, so the union of its phase's "
+                                 "boxes is unknown; give it bounds_min/bounds_max or get_bounds");
+                d.warned_no_bounds = true;
+                continue;
+            }
+            if (!drawn) continue;
+            bool finite = true;
+            for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(mn[k]) && std::isfinite(mx[k]) && mn[k] <= mx[k];
+            if (!finite) {
+                complete = false;
+                if (!d.warned_no_bounds)
+                    log::warning(p->id + ": drawable '" + d.name + "' gave a non-finite or inverted box; "
+                                 "bounds_min must be <= bounds_max, both finite");
+                d.warned_no_bounds = true;
+                continue;
+            }
+            any = true;
+            for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], mn[k]), hi[k] = std::max(hi[k], mx[k]);
+        }
+    }
+    if (!any || !complete) return 0;
+    for (int k = 0; k < 3; ++k) bounds_min[k] = lo[k], bounds_max[k] = hi[k];
+    return 1;
 }
 
 const atoll_core_suite_v1 k_core = {sizeof(atoll_core_suite_v1), core_log, core_gl_proc, core_resource_dir};
@@ -472,7 +561,7 @@ const atoll_registry_suite_v1 k_registry = {sizeof(atoll_registry_suite_v1), reg
 const atoll_params_suite_v1 k_params = {sizeof(atoll_params_suite_v1), params_get, params_generation};
 const atoll_shaders_suite_v1 k_shaders = {sizeof(atoll_shaders_suite_v1), shaders_build};
 const atoll_pass_services k_services = {sizeof(atoll_pass_services), svc_texture, svc_draw_drawables, svc_buffer,
-                                         svc_drawables_generation};
+                                         svc_drawables_generation, svc_drawables_bounds};
 
 const void *get_suite(const char *name, uint32_t version) {
     if (!name || version == 0) return nullptr;

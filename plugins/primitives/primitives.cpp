@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -51,7 +52,10 @@ public:
             s.color = host.add_vec3(name(p + "color"), ATOLL_PARAM_COLOR,
                                     box ? std::array<float, 3>{0.8f, 0.3f, 0.25f} : std::array<float, 3>{0.85f, 0.85f, 0.8f},
                                     0, 64, "Albedo.");
+            s.bob = host.add_float(name(p + "bob"), 0.0, 0.0, 1e6,
+                                   "Vertical bobbing amplitude, world units (0 = still): an animated shadow caster.");
         }
+        bob_period_ = host.add_float("bob_period", 2.0, 1e-3, 1e6, "Seconds per bobbing cycle.");
         ground_ = host.add_bool("ground_enabled", true, "Ground plane drawn.");
         ground_height_ = host.add_float("ground_height", 0.0, -1e6, 1e6, "Height of the ground plane.");
         ground_size_ = host.add_float("ground_size", 40.0, 0.0, 1e6, "Edge length of the square ground plane.");
@@ -70,11 +74,21 @@ public:
                                                   defines);
             });
             bindings_.bind(ctx, f);
-            draw(ctx.camera(), program, true);
+            draw(ctx.camera(), program, true, ctx.time(), k_all);
             bindings_.unbind();
         });
-        host.add_drawable("primitives.shapes", ATOLL_PHASE_DEPTH,
-                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); });
+        // Still and bobbing shapes are two drawables, so only the bobbing ones (when there are
+        // any) make the shadow maps re-render every frame: the animated one draws nothing, and
+        // says so through its bounds, while every amplitude is 0.
+        host.add_drawable(
+            "primitives.shapes", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false, dc.time, k_still); }, {}, {},
+            0, [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_still, mn, mx); });
+        host.add_drawable(
+            "primitives.animated", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false, dc.time, k_bobbing); }, {},
+            {}, ATOLL_DRAWABLE_ANIMATED,
+            [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_bobbing, mn, mx); });
     }
 
     ~Primitives() override {
@@ -86,8 +100,47 @@ public:
 
 private:
     struct Shape {
-        atl::Param enabled, position, size, color;
+        atl::Param enabled, position, size, color, bob;
     };
+    enum Which : unsigned { k_still = 1, k_bobbing = 2, k_all = 3 };
+
+    // The shape's centre and half-extent at `time`; false when it is not drawn (off, or a zero
+    // size, which would make the normal matrix singular: NaN normals).
+    bool place(int k, double time, glm::vec3 &center, glm::vec3 &half, bool &bobbing) const {
+        auto &h = host();
+        const auto &s = shapes_[k];
+        if (!h.get_bool(s.enabled)) return false;
+        const bool box = k < k_boxes;
+        const glm::vec3 size = box ? vec(s.size) : glm::vec3(2.0f * float(h.get_float(s.size)));
+        if (!(size.x > 0 && size.y > 0 && size.z > 0)) return false;
+        const double amp = h.get_float(s.bob);
+        bobbing = amp > 0;
+        // The phase wraps per cycle in double, so hours of running keep float precision.
+        const double cycles = time / h.get_float(bob_period_);
+        const float y = float(amp * std::sin(2.0 * glm::pi<double>() * (cycles - std::floor(cycles))));
+        center = vec(s.position) + glm::vec3(0, y, 0);
+        half = 0.5f * size;
+        return true;
+    }
+
+    bool bounds(double time, unsigned which, std::array<float, 3> &mn, std::array<float, 3> &mx) const {
+        glm::vec3 lo(INFINITY), hi(-INFINITY);
+        bool any = false;
+        for (int k = 0; k < k_boxes + k_spheres; ++k) {
+            glm::vec3 c, half;
+            bool bobbing;
+            if (!place(k, time, c, half, bobbing) || !(which & (bobbing ? k_bobbing : k_still))) continue;
+            lo = glm::min(lo, c - half), hi = glm::max(hi, c + half), any = true;
+        }
+        const float g = float(host().get_float(ground_size_));
+        if ((which & k_still) && host().get_bool(ground_) && g > 0) {
+            const float y = float(host().get_float(ground_height_));
+            lo = glm::min(lo, glm::vec3(-0.5f * g, y, -0.5f * g)), hi = glm::max(hi, glm::vec3(0.5f * g, y, 0.5f * g));
+            any = true;
+        }
+        for (int k = 0; k < 3; ++k) mn[size_t(k)] = lo[k], mx[size_t(k)] = hi[k];
+        return any;
+    }
 
     const char *name(const std::string &s) { return names_.emplace_back(s).c_str(); }
 
@@ -147,7 +200,7 @@ private:
         return {a[0], a[1], a[2]};
     }
 
-    void draw(const atoll_camera &cam, GLuint program, bool lit) {
+    void draw(const atoll_camera &cam, GLuint program, bool lit, double time, unsigned which) {
         auto &h = host();
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
@@ -174,16 +227,16 @@ private:
                            reinterpret_cast<const void *>(uintptr_t(m.first) * sizeof(uint32_t)));
         };
         for (int k = 0; k < k_boxes + k_spheres; ++k) {
-            const auto &s = shapes_[k];
-            if (!h.get_bool(s.enabled)) continue;
+            glm::vec3 c, half;
+            bool bobbing;
+            if (!place(k, time, c, half, bobbing) || !(which & (bobbing ? k_bobbing : k_still))) continue;
             const bool box = k < k_boxes;
-            const glm::vec3 size = box ? vec(s.size) : glm::vec3(float(h.get_float(s.size)));
-            // A zero size would make the normal matrix singular (NaN normals): draw nothing.
-            if (!(size.x > 0 && size.y > 0 && size.z > 0)) continue;
-            one(box ? box_ : sphere_, glm::scale(glm::translate(glm::mat4(1), vec(s.position)), size), vec(s.color));
+            // The unit sphere has radius 1, the unit box edge 1.
+            one(box ? box_ : sphere_, glm::scale(glm::translate(glm::mat4(1), c), box ? 2.0f * half : half),
+                vec(shapes_[k].color));
         }
         const float g = float(h.get_float(ground_size_));
-        if (h.get_bool(ground_) && g > 0)
+        if ((which & k_still) && h.get_bool(ground_) && g > 0)
             one(plane_, glm::scale(glm::translate(glm::mat4(1), glm::vec3(0, float(h.get_float(ground_height_)), 0)),
                                    glm::vec3(g, 1, g)),
                 vec(ground_color_));
@@ -193,7 +246,7 @@ private:
 
     std::deque<std::string> names_;
     Shape shapes_[k_boxes + k_spheres];
-    atl::Param ground_, ground_height_, ground_size_, ground_color_;
+    atl::Param ground_, ground_height_, ground_size_, ground_color_, bob_period_;
     Mesh box_, sphere_, plane_;
     GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, depth_program_ = 0;
     atl::lighting::Variants variants_;

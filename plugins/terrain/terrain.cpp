@@ -87,8 +87,17 @@ public:
         });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
         // terrain is not drawn twice by terrain.draw and by that pass.
-        host.add_drawable("terrain.mesh", ATOLL_PHASE_DEPTH,
-                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); });
+        // Bounds (for shadow volumes fitted to the casters): heights are normalised to [0, 1]
+        // and scaled by height_scale, so the box is exact in x and z and conservative in y.
+        host.add_drawable(
+            "terrain.mesh", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); }, {}, {}, 0,
+            [this](const atoll_draw_context &, std::array<float, 3> &mn, std::array<float, 3> &mx) {
+                const float w = 0.5f * float(this->host().get_float(world_size_));
+                const float top = float(this->host().get_float(height_scale_));
+                mn = {-w, 0.0f, -w}, mx = {w, top, w};
+                return w > 0.0f;
+            });
     }
 
     ~Terrain() override {

@@ -306,6 +306,32 @@ TEST(LightingGLTest, StaticShadowMapsAreRenderedOnce) {
     EXPECT_FALSE(find(caster, "lighting.shadow.dir1")->skipped);
 }
 
+// A caster animated by time (a bobbing sphere: the primitives plugin's ATOLL_DRAWABLE_ANIMATED
+// drawable) changes drawables_generation whenever the time does, so both maps re-render every
+// frame while it bobs, and not while the clock stands still or nothing bobs.
+TEST(LightingGLTest, AnimatedCasterReRendersShadowMapsEveryFrame) {
+    auto host = scene_host();
+    const char *maps[] = {"lighting.shadow.dir0", "lighting.shadow.dir1"};
+    uint64_t frame = 0;
+    auto next = [&](double time) { return host->render_frame(time, frame++); };
+    next(0.0);
+    for (int k = 1; k <= 3; ++k) {
+        const auto st = next(k / 60.0);
+        for (const char *p : maps) EXPECT_TRUE(find(st, p)->skipped) << p << " frame " << k << ": nothing moves";
+    }
+    host->apply_assignment("primitives.sphere0_bob=1.5");
+    for (int k = 4; k <= 7; ++k) {
+        const auto st = next(k / 60.0);
+        for (const char *p : maps) EXPECT_FALSE(find(st, p)->skipped) << p << " frame " << k << ": the sphere bobs";
+    }
+    const auto paused = next(7 / 60.0); // the same time again: a paused clock
+    for (const char *p : maps) EXPECT_TRUE(find(paused, p)->skipped) << p << " paused";
+    host->apply_assignment("primitives.sphere0_bob=0");
+    next(8 / 60.0); // the parameter change itself re-renders once
+    const auto still = next(9 / 60.0);
+    for (const char *p : maps) EXPECT_TRUE(find(still, p)->skipped) << p << " after the bobbing stopped";
+}
+
 TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
     auto host = scene_host({"lighting.dir0_shadows=false", "lighting.dir1_enabled=false"});
     const auto stats = host->render_frame(0.0, 0);

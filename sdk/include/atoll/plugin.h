@@ -169,6 +169,12 @@ typedef struct atoll_pass_services {
     /* Changes whenever a plugin owning drawables of `phase` changes a parameter or is enabled or
      * disabled: what a cached pass that draws them (a shadow map) puts in its depends_hash. */
     uint64_t (*drawables_generation)(const atoll_pass_context *ctx, uint32_t phase);
+    /* Union of the world-space boxes of the drawables of `phase` as they are now (each one's
+     * get_bounds, else its static bounds), e.g. for a shadow volume fitted to its casters.
+     * Returns 1 with the box written; 0, leaving it untouched, when nothing of the phase is drawn
+     * or a drawable declares no bounds (the host logs which one). Check struct_size first. */
+    uint32_t (*drawables_bounds)(const atoll_pass_context *ctx, uint32_t phase, float bounds_min[3],
+                                 float bounds_max[3]);
 } atoll_pass_services;
 
 struct atoll_pass_context {
@@ -227,6 +233,14 @@ typedef struct atoll_draw_context {
     uint64_t frame;
 } atoll_draw_context;
 
+typedef enum atoll_drawable_flags {
+    /* What draw() draws changes with atoll_draw_context.time even while the plugin's parameters
+     * do not (an animated caster): drawables_generation of its phases then changes whenever the
+     * time does, so cached passes that draw it (shadow maps) are rendered again. While its
+     * get_bounds returns 0 (nothing to draw now) it does not count. */
+    ATOLL_DRAWABLE_ANIMATED = 1u << 0
+} atoll_drawable_flags;
+
 typedef struct atoll_drawable_desc {
     uint32_t struct_size;
     const char *name;          /* required */
@@ -234,6 +248,12 @@ typedef struct atoll_drawable_desc {
     atoll_status (*draw)(void *user, const atoll_draw_context *ctx); /* required */
     void *user;
     float bounds_min[3], bounds_max[3]; /* world-space box; all zero = unknown */
+    /* Fields below were added after ABI v1's first release; zero = the old behaviour. */
+    uint32_t flags;            /* atoll_drawable_flags */
+    /* Optional: the world-space box of what draw() would draw now (ctx->camera may be NULL),
+     * for drawables that move with parameters or time; returns 0 when it would draw nothing.
+     * NULL = bounds_min/bounds_max. */
+    uint32_t (*get_bounds)(void *user, const atoll_draw_context *ctx, float bounds_min[3], float bounds_max[3]);
 } atoll_drawable_desc;
 
 /* ---------------------------------------------------------------------------------------------

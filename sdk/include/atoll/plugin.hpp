@@ -294,16 +294,41 @@ public:
     }
 
     using DrawFn = std::function<void(const atoll_draw_context &)>;
+    /* The box of what the drawable draws now; false when it draws nothing (see get_bounds). */
+    using BoundsFn = std::function<bool(const atoll_draw_context &, std::array<float, 3> &bounds_min,
+                                        std::array<float, 3> &bounds_max)>;
     void add_drawable(const std::string &name, uint32_t phases, DrawFn fn,
-                      std::array<float, 3> bounds_min = {}, std::array<float, 3> bounds_max = {}) {
+                      std::array<float, 3> bounds_min = {}, std::array<float, 3> bounds_max = {},
+                      uint32_t flags = 0, BoundsFn bounds = {}) {
         auto entry = std::make_unique<DrawEntry>();
         entry->self = this;
         entry->name = name;
         entry->fn = std::move(fn);
+        entry->bounds = std::move(bounds);
         auto d = desc<atoll_drawable_desc>();
         d.name = name.c_str();
         d.phases = phases;
+        d.flags = flags;
         d.user = entry.get();
+        if (entry->bounds)
+            d.get_bounds = [](void *user, const atoll_draw_context *ctx, float mn[3], float mx[3]) -> uint32_t {
+                auto *e = static_cast<DrawEntry *>(user);
+                try {
+                    std::array<float, 3> a{}, b{};
+                    if (!e->bounds(*ctx, a, b)) return 0u;
+                    for (int k = 0; k < 3; ++k) mn[k] = a[k], mx[k] = b[k];
+                    return 1u;
+                } catch (const std::exception &x) {
+                    // Nothing may cross the C boundary; an inverted box tells the host "unusable".
+                    e->self->error(e->name + ": bounds: " + x.what());
+                    for (int k = 0; k < 3; ++k) mn[k] = 1.0f, mx[k] = -1.0f;
+                    return 1u;
+                } catch (...) {
+                    e->self->error(e->name + ": bounds: unknown exception");
+                    for (int k = 0; k < 3; ++k) mn[k] = 1.0f, mx[k] = -1.0f;
+                    return 1u;
+                }
+            };
         for (int k = 0; k < 3; ++k) {
             d.bounds_min[k] = bounds_min[k];
             d.bounds_max[k] = bounds_max[k];
@@ -376,6 +401,7 @@ private:
         Host *self;
         std::string name;
         DrawFn fn;
+        BoundsFn bounds;
     };
     struct PanelEntry {
         Host *self;
