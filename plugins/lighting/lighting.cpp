@@ -4,6 +4,7 @@
 // every plugin's depth-phase drawables. Geometry plugins read both as optional reads; the
 // shading math lives in shaders/atoll/lighting.glsl.
 #include "lights_layout.hpp"
+#include "shadow_fit.hpp"
 
 #include "atoll/plugin.hpp"
 
@@ -38,6 +39,8 @@ uint32_t shadow_texture_size() {
     return e && std::string(e) == "8192" ? 8192u : 4096u;
 }
 const char *const k_shadow_names[] = {"shadow.dir0", "shadow.dir1"};
+const char *const k_fit_modes[] = {"manual", "scene_bounds", nullptr};
+enum Fit { k_fit_manual = 0, k_fit_scene_bounds = 1 };
 
 uint64_t fnv(uint64_t h, const void *data, size_t n) {
     const auto *p = static_cast<const unsigned char *>(data);
@@ -124,6 +127,15 @@ public:
         radius_ = host.add_float("shadow_radius", 36.0, 1e-3, 1e6, "Half-width of the covered volume.");
         near_ = host.add_float("shadow_near", 0.0, 0.0, 1e9, "Near plane, distance from the light's eye (0 = auto).");
         far_ = host.add_float("shadow_far", 0.0, 0.0, 1e9, "Far plane (0 = auto: 4 radii).");
+        {
+            auto d = atl::desc<atoll_param_desc>();
+            d.name = "shadow_fit";
+            d.type = ATOLL_PARAM_ENUM;
+            d.enum_names = k_fit_modes;
+            d.default_value.i = k_fit_manual;
+            d.description = "Shadow volume: manual (shadow_center/radius/near/far) or fitted to the casters' bounds.";
+            fit_ = host.add_parameter(d);
+        }
 
         host.add_resource("lights.data", ATOLL_FORMAT_BUFFER, 0.0f, atl::lighting::k_buffer_bytes);
         for (const char *n : k_shadow_names)
@@ -213,11 +225,46 @@ private:
         return n;
     }
 
-    // The light's orthographic view of the shadow volume: a box of shadow_radius around
-    // shadow_center, seen along the light's direction from two radii away.
-    ShadowSetup setup(int k) const {
+    // The union of the depth-phase drawables' boxes now, false when the host cannot tell (an
+    // older host, or a caster without bounds: the host's warning names it).
+    bool caster_bounds(const atoll_pass_context *ctx, glm::vec3 &mn, glm::vec3 &mx) const {
+        const auto *svc = ctx->services;
+        if (svc->struct_size < offsetof(atoll_pass_services, drawables_bounds) + sizeof(void *) ||
+            !svc->drawables_bounds)
+            return false;
+        float a[3], b[3];
+        if (!svc->drawables_bounds(ctx, ATOLL_PHASE_DEPTH, a, b)) return false;
+        mn = glm::vec3(a[0], a[1], a[2]), mx = glm::vec3(b[0], b[1], b[2]);
+        return true;
+    }
+
+    // The light's orthographic view of the shadow volume. Manual: a box of shadow_radius around
+    // shadow_center, seen along the light's direction from two radii away. scene_bounds: the
+    // tightest light-space box around the casters (shadow_fit.hpp), so the map's texels cover
+    // only where something can cast; without known bounds it falls back to manual, once saying so.
+    ShadowSetup setup(int k, const atoll_pass_context *ctx) const {
         auto &h = host();
         const glm::vec3 dir = atl::glsl::safe_normalize(vec(dir_[k].direction), glm::vec3(0, -1, 0));
+        glm::vec3 mn, mx;
+        if (h.get_int(fit_) == k_fit_scene_bounds) {
+            if (caster_bounds(ctx, mn, mx)) {
+                const auto v = atl::lighting::fit_directional(dir, mn, mx);
+                ShadowSetup s;
+                std::memset(&s, 0, sizeof s);
+                s.view = v.view;
+                s.projection = v.projection;
+                s.near_plane = v.near_plane;
+                s.far_plane = v.far_plane;
+                s.size = float(map_size());
+                s.slope_bias = float(h.get_float(slope_bias_));
+                return s;
+            }
+            if (!warned_fit_) {
+                h.warn("lighting: shadow_fit=scene_bounds, but the casters' bounds are unknown (see above, or the "
+                          "host is older); using the manual volume (shadow_center, shadow_radius)");
+                warned_fit_ = true;
+            }
+        }
         const glm::vec3 center = vec(center_);
         const float r = float(h.get_float(radius_));
         const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
@@ -236,7 +283,7 @@ private:
     }
 
     template <int K> static uint64_t shadow_hash(Lighting &l, const atoll_pass_context *ctx) {
-        const ShadowSetup s = l.setup(K);
+        const ShadowSetup s = l.setup(K, ctx);
         uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
         const auto *svc = ctx->services;
         if (svc->struct_size >= offsetof(atoll_pass_services, drawables_generation) + sizeof(void *) &&
@@ -250,7 +297,7 @@ private:
     }
 
     template <int K> void shadow(const atoll_pass_context *ctx) {
-        const ShadowSetup s = setup(K);
+        const ShadowSetup s = setup(K, ctx);
         const GLsizei n = GLsizei(s.size);
         glViewport(0, 0, n, n);
         glEnable(GL_SCISSOR_TEST); // clear only the used corner: the rest is never sampled
@@ -303,7 +350,7 @@ private:
             Light l = make(atl::glsl::ATOLL_LIGHT_DIRECTIONAL, glm::vec3(0), vec(d.direction), vec(d.color),
                            float(h.get_float(d.intensity)));
             if (casts(k)) {
-                const ShadowSetup s = setup(k);
+                const ShadowSetup s = setup(k, ctx);
                 const float scale = s.size / float(texture_size_);
                 // NDC -> [0,1]^3, then uv into the used corner of the texture.
                 glm::mat4 bias(1.0f);
@@ -366,7 +413,8 @@ private:
     std::deque<std::string> names_; // parameter names built at run time; the host copies them anyway
     Slot dir_[2], spot_, point_;
     atl::Param ambient_, specular_, shininess_, spot_inner_, spot_outer_, extra_, extra_intensity_, map_size_, pcf_,
-        bias_, slope_bias_, normal_offset_, center_, radius_, near_, far_;
+        bias_, slope_bias_, normal_offset_, center_, radius_, near_, far_, fit_;
+    mutable bool warned_fit_ = false;
 };
 
 } // namespace

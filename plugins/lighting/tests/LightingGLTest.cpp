@@ -332,6 +332,68 @@ TEST(LightingGLTest, AnimatedCasterReRendersShadowMapsEveryFrame) {
     for (const char *p : maps) EXPECT_TRUE(find(still, p)->skipped) << p << " after the bobbing stopped";
 }
 
+namespace {
+// Pixels a shadow darkens: darker than the same scene with both maps off.
+std::vector<bool> shadow_mask(const atl::image::Image &with, const atl::image::Image &without) {
+    std::vector<bool> m(with.pixels.size() / 4);
+    for (size_t i = 0; i < m.size(); ++i) {
+        const float a = with.pixels[4 * i] + with.pixels[4 * i + 1] + with.pixels[4 * i + 2];
+        const float b = without.pixels[4 * i] + without.pixels[4 * i + 1] + without.pixels[4 * i + 2];
+        m[i] = a < b - 0.03f;
+    }
+    return m;
+}
+double changed_texels(const atl::image::Image &a, const atl::image::Image &b, uint32_t used) {
+    size_t n = 0;
+    for (uint32_t y = 0; y < used; ++y)
+        for (uint32_t x = 0; x < used; ++x) {
+            const size_t i = 4 * (size_t(a.height - 1 - y) * a.width + x); // rows top to bottom
+            n += std::abs(a.pixels[i] - b.pixels[i]) > 1e-4f;
+        }
+    return double(n) / double(used * used);
+}
+} // namespace
+
+// shadow_fit=scene_bounds: the volume fitted to the casters' boxes (terrain, primitives) casts
+// the same shadows as a manual volume wide enough for everything, with a sphere lifted high above
+// the manual default's reach; moving a caster re-fits the whole map (a large part of its texels change, where a
+// manual volume changes only the caster's few), and re-renders it.
+TEST(LightingGLTest, ShadowVolumeFittedToTheCasters) {
+    const std::vector<std::string> high = {"primitives.sphere0_position=0,26,5", "lighting.shadow_map_size=2048"};
+    auto with_fit = high, without = high, wide = high;
+    with_fit.push_back("lighting.shadow_fit=scene_bounds");
+    wide.insert(wide.end(), {"lighting.shadow_radius=80", "lighting.shadow_map_size=4096"});
+    without.insert(without.end(), {"lighting.dir0_shadows=false", "lighting.dir1_shadows=false"});
+    auto fit_host = scene_host(with_fit);
+    const auto fitted = render(*fit_host);
+    const auto reference = render(*scene_host(wide));
+    const auto unshadowed = render(*scene_host(without));
+    ASSERT_EQ(bad_pixels(fitted), 0u);
+    const auto a = shadow_mask(fitted, unshadowed), b = shadow_mask(reference, unshadowed);
+    size_t differ = 0, shadowed = 0;
+    for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i], shadowed += b[i];
+    std::printf("fitted vs wide manual volume: %zu of %zu shadowed pixels differ\n", differ, shadowed);
+    EXPECT_GT(shadowed, a.size() / 20);
+    EXPECT_LT(double(differ), 0.05 * double(shadowed)) << "a caster is missing from the fitted volume";
+
+    // Moving the lifted sphere re-fits: the map is re-rendered and a large part of it changes.
+    const auto map0 = fit_host->read_resource("shadow.dir0");
+    fit_host->apply_assignment("primitives.sphere0_position=0,18,5");
+    const auto st = fit_host->render_frame(1.0 / 60, 1);
+    EXPECT_FALSE(find(st, "lighting.shadow.dir0")->skipped);
+    const double refit = changed_texels(map0, fit_host->read_resource("shadow.dir0"), 2048);
+    // The same move in the wide manual volume touches only the sphere's texels.
+    auto manual = scene_host(wide);
+    render(*manual);
+    const auto m0 = manual->read_resource("shadow.dir0");
+    manual->apply_assignment("primitives.sphere0_position=0,18,5");
+    manual->render_frame(1.0 / 60, 1);
+    const double moved = changed_texels(m0, manual->read_resource("shadow.dir0"), 4096);
+    std::printf("texels changed by the move: fitted %.1f%%, manual %.1f%%\n", 100 * refit, 100 * moved);
+    EXPECT_GT(refit, 0.2); // 39% measured: texels empty in both (no caster) stay at 1
+    EXPECT_LT(moved, 0.05);
+}
+
 TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
     auto host = scene_host({"lighting.dir0_shadows=false", "lighting.dir1_enabled=false"});
     const auto stats = host->render_frame(0.0, 0);
@@ -359,6 +421,7 @@ TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
          "lighting.point0_enabled=false"}, // 0 lights
         {"lighting.extra_point_lights=256"},
         {"lighting.shadow_near=0.0001", "lighting.shadow_far=1000"}, // near/far 1e7
+        {"lighting.shadow_fit=scene_bounds", "lighting.dir0_direction=0,0,0", "primitives.sphere0_radius=0"},
         {"lighting.pcf_radius=3", "lighting.constant_bias=0", "lighting.slope_bias=0", "lighting.normal_offset=0"},
     };
     // One host, the scene re-applied before each case: loading the terrain once keeps this fast.

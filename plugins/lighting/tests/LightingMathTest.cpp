@@ -1,9 +1,11 @@
 // The shared lighting GLSL compiled as C++: the seed's formulas on the inputs that break them.
 #include "lights_layout.hpp"
+#include "shadow_fit.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <limits>
 
 using namespace atl::glsl;
@@ -110,4 +112,39 @@ TEST(LightingMathTest, ContributionIsFiniteForEveryDegenerateLight) {
     EXPECT_EQ(light_contribution(zero, p, n, v, albedo, 1.0f), vec3(0.0f));
     // A zero directional vector is "straight down": full Lambert on a floor.
     EXPECT_FLOAT_EQ(light_vector(lights[0], p).y, 1.0f);
+}
+
+// shadow_fit=scene_bounds: every corner of the casters' box lands inside the light's clip volume,
+// and the volume is tight (each of its six faces within the padding of some corner), for random
+// boxes and directions including straight down, grazing, and a flat box (a ground plane).
+TEST(LightingMathTest, FittedShadowVolumeHoldsTheBoxTightly) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<vec3> dirs = {vec3(0, -1, 0), vec3(0, 0, 0), vec3(1, -0.1f, 0), vec3(0.5f, -0.55f, 0.65f)};
+    for (int k = 0; k < 40; ++k) dirs.push_back(vec3(u(rng), u(rng), u(rng)));
+    for (size_t k = 0; k < dirs.size(); ++k) {
+        const vec3 c(u(rng) * 50, u(rng) * 10, u(rng) * 50);
+        vec3 half(std::abs(u(rng)) * 30 + 0.1f, std::abs(u(rng)) * 8 + 0.1f, std::abs(u(rng)) * 30 + 0.1f);
+        if (k % 5 == 0) half.y = 0; // flat
+        const auto v = atl::lighting::fit_directional(dirs[k], c - half, c + half);
+        ASSERT_GT(v.far_plane, v.near_plane);
+        vec3 lo(1e9f), hi(-1e9f);
+        for (int i = 0; i < 8; ++i) {
+            const vec3 corner = c + half * vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1);
+            const vec4 p = v.projection * v.view * vec4(corner, 1.0f);
+            const vec3 ndc = vec3(p) / p.w;
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_GE(ndc[a], -1.0f) << "dir " << k << " corner " << i << " axis " << a;
+                EXPECT_LE(ndc[a], 1.0f) << "dir " << k << " corner " << i << " axis " << a;
+            }
+            lo = min(lo, ndc), hi = max(hi, ndc);
+        }
+        // Tight: per axis the window exceeds the corners' spread by the padding alone.
+        const float pad = 1e-3f * std::max(length(half), 1e-3f);
+        const float window[3] = {2.0f / v.projection[0][0], 2.0f / v.projection[1][1], -2.0f / v.projection[2][2]};
+        for (int a = 0; a < 3; ++a) {
+            const float slack = (2.0f - (hi[a] - lo[a])) * window[a] / 2.0f; // world units
+            EXPECT_LE(slack, 2.0f * pad * 1.01f + 1e-4f) << "dir " << k << " axis " << a << ": not tight";
+        }
+    }
 }
