@@ -59,6 +59,52 @@ struct Sample {
 
 } // namespace
 
+namespace {
+// Acne on scenes/lighting_acne.json (lone convex spheres under a 7-degree sun: nothing can truly
+// shadow their lit side). Lit pixels: where the sun adds light with its shadows off. Acne: a lit
+// pixel whose shadow lookup removes more than 10% of the sun's light. Returns the acne fraction.
+struct Acne {
+    std::unique_ptr<atl::host::Host> host;
+    atl::image::Image reference, dark;
+    explicit Acne(uint32_t w, uint32_t h) {
+        host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+        host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting_acne.json").string()));
+        host->settings().width = w, host->settings().height = h;
+        host->apply_assignment("lighting.dir0_shadows=false");
+        reference = render(*host);
+        host->apply_assignment("lighting.dir0_intensity=0");
+        dark = render(*host);
+        host->apply_assignment("lighting.dir0_intensity=1");
+        host->apply_assignment("lighting.dir0_shadows=true");
+    }
+    double rate(const std::string &bias, const std::string &slope, const std::string &offset, uint64_t frame) {
+        host->apply_assignment("lighting.constant_bias=" + bias);
+        host->apply_assignment("lighting.slope_bias=" + slope);
+        host->apply_assignment("lighting.normal_offset=" + offset);
+        const auto im = render(*host, frame);
+        size_t lit = 0, acne = 0;
+        for (size_t i = 0; i < im.pixels.size(); i += 4) {
+            auto sum = [&](const atl::image::Image &x) { return x.pixels[i] + x.pixels[i + 1] + x.pixels[i + 2]; };
+            const float sun = sum(reference) - sum(dark);
+            if (!(sun > 0.01f)) continue;
+            ++lit;
+            acne += sum(reference) - sum(im) > 0.1f * sun;
+        }
+        return double(acne) / double(std::max<size_t>(lit, 1));
+    }
+};
+} // namespace
+
+// Without any bias a grazing sun speckles the spheres' lit side (so the scene does provoke
+// acne); the default biases remove it.
+TEST(LightingGLTest, GrazingLightAcneNeedsTheBiases) {
+    Acne acne(320, 180);
+    const double none = acne.rate("0", "0", "0", 1), defaults = acne.rate("0.02", "1.5", "0.05", 2);
+    std::printf("acne: no bias %.2f%%, default biases %.2f%%\n", 100 * none, 100 * defaults);
+    EXPECT_GT(none, 0.05);
+    EXPECT_LT(defaults, 0.005);
+}
+
 TEST(LightingGLTest, CpuAndLlvmpipeAgree) {
     std::string log;
     const GLuint program = atl::gl::build_program(
@@ -476,52 +522,34 @@ TEST(LightingGLTest, Numbers) {
                 std::printf("%s,%d,%.5f,%.2f,%.1f\n", size, pcf, e, atl::metrics::psnr(e, 1.0), lit_ms(st));
             }
     }
-    {   // Acne: a ground plane under a grazing sun and nothing that could shadow it.
-        const fs::path p = fs::temp_directory_path() / "atoll-acne.json";
-        std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 320, "height": 180},
-          "camera": {"position": [0, 6, 14], "target": [0, 0, 0], "fov_y_degrees": 55},
-          "plugins": {"sky": {}, "primitives": {"params": {"box0_enabled": false, "sphere0_enabled": false}},
-          "lighting": {"params": {"dir0_direction": [1, -0.12, 0.2], "dir1_enabled": false, "spot0_enabled": false,
-            "point0_enabled": false, "shadow_center": [0, 0, 0], "shadow_radius": 20, "shadow_map_size": "1024"}}}})";
+    {   // Acne on scenes/lighting_acne.json at 640x360, per bias setting.
+        Acne acne(640, 360);
         std::printf("constant_bias,slope_bias,normal_offset,acne_percent\n");
-        auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
-        host->apply_scene(atl::scene::load_scene_file(p.string()));
-        host->apply_assignment("lighting.dir0_shadows=false");
-        const auto truth = render(*host);
-        host->apply_assignment("lighting.dir0_shadows=true");
+        uint64_t frame = 1;
         for (const char *b : {"0", "0.02", "0.1"})
             for (const char *sl : {"0", "1.5", "4"})
-                for (const char *no : {"0", "0.05"}) {
-                    host->apply_assignment(std::string("lighting.constant_bias=") + b);
-                    host->apply_assignment(std::string("lighting.slope_bias=") + sl);
-                    host->apply_assignment(std::string("lighting.normal_offset=") + no);
-                    const auto im = render(*host);
-                    size_t ground = 0, acne = 0;
-                    for (size_t i = 0; i < im.pixels.size(); i += 4) {
-                        const float t = truth.pixels[i] + truth.pixels[i + 1] + truth.pixels[i + 2];
-                        const float a = im.pixels[i] + im.pixels[i + 1] + im.pixels[i + 2];
-                        if (std::abs(truth.pixels[i] - truth.pixels[i + 2]) < 0.02f && truth.pixels[i + 1] > truth.pixels[i + 2] + 0.02f) {
-                            ++ground; // the ground's greenish albedo, not the sky
-                            acne += a < 0.99f * t;
-                        }
-                    }
-                    std::printf("%s,%s,%s,%.2f\n", b, sl, no, 100.0 * double(acne) / double(std::max<size_t>(ground, 1)));
-                }
+                for (const char *no : {"0", "0.05", "0.2"})
+                    std::printf("%s,%s,%s,%.2f\n", b, sl, no, 100.0 * acne.rate(b, sl, no, frame++));
     }
-    {   // Frame time of scenes/lighting.json at 1280x720, as shipped.
+    {   // Frame time of scenes/lighting.json at 1280x720, as shipped: median of frames 2-11.
         auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
         host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
-        for (int moving = 0; moving < 2; ++moving) {
-            double total = 0;
-            for (int f = 0; f < 8; ++f) {
-                if (moving) host->apply_assignment("lighting.dir0_direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
+        const char *cases[] = {"static lights", "dir0 moving every frame", "sphere0 bobbing (animated caster)"};
+        uint64_t frame = 0;
+        for (int c = 0; c < 3; ++c) {
+            if (c == 2) host->apply_assignment("lighting.dir0_direction=0.5,-0.55,0.65");
+            if (c == 2) host->apply_assignment("primitives.sphere0_bob=1");
+            std::vector<double> ms;
+            for (int f = 0; f < 12; ++f, ++frame) {
+                if (c == 1) host->apply_assignment("lighting.dir0_direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
                 const auto t0 = std::chrono::steady_clock::now();
-                host->render_frame(f / 60.0, uint64_t(f));
+                host->render_frame(double(frame) / 60.0, frame);
                 glFinish();
-                const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-                if (f >= 3) total += ms;
+                if (f >= 2) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
             }
-            std::printf("lighting.json 1280x720 %s: %.1f ms/frame\n", moving ? "dir0 moving every frame" : "static lights", total / 5);
+            std::sort(ms.begin(), ms.end());
+            std::printf("lighting.json 1280x720 %s: %.1f ms/frame median (%.1f..%.1f)\n", cases[c],
+                        0.5 * (ms[4] + ms[5]), ms.front(), ms.back());
         }
     }
 }
