@@ -143,8 +143,8 @@ public:
                               ATOLL_RESOURCE_PERSISTENT);
         registry_ = static_cast<const atoll_registry_suite_v1 *>(atl::detail::Entry<Lighting>::get_suite(
             ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION));
-        add_pass("lighting.upload", "lights.data", ATOLL_PASS_NO_FRAMEBUFFER, &Lighting::upload,
-                 [](Lighting &l, const atoll_pass_context *) { return l.host().params_generation(); }, nullptr);
+        add_pass("lighting.upload", "lights.data", ATOLL_PASS_NO_FRAMEBUFFER, &Lighting::upload, &Lighting::upload_hash,
+                 nullptr);
         add_pass("lighting.shadow.dir0", k_shadow_names[0], 0, &Lighting::shadow<0>, &Lighting::shadow_hash<0>,
                  [](Lighting &l) { return l.casts(0); });
         add_pass("lighting.shadow.dir1", k_shadow_names[1], 0, &Lighting::shadow<1>, &Lighting::shadow_hash<1>,
@@ -280,6 +280,20 @@ private:
         s.size = float(map_size());
         s.slope_bias = float(h.get_float(slope_bias_));
         return s;
+    }
+
+    // The list depends on this plugin's parameters and, with a fitted volume, on the casters'
+    // bounds through the shadow matrices: a moving caster must re-upload them, or the lit passes
+    // would look up the re-fitted map with the old matrix.
+    static uint64_t upload_hash(Lighting &l, const atoll_pass_context *ctx) {
+        uint64_t h = l.host().params_generation();
+        if (l.host().get_int(l.fit_) != k_fit_scene_bounds) return h;
+        for (int k = 0; k < 2; ++k)
+            if (l.casts(k)) {
+                const ShadowSetup s = l.setup(k, ctx);
+                h = fnv(h, &s, sizeof s);
+            }
+        return h;
     }
 
     template <int K> static uint64_t shadow_hash(Lighting &l, const atoll_pass_context *ctx) {

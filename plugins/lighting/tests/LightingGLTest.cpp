@@ -427,6 +427,13 @@ TEST(LightingGLTest, ShadowVolumeFittedToTheCasters) {
     fit_host->apply_assignment("primitives.sphere0_position=0,18,5");
     const auto st = fit_host->render_frame(1.0 / 60, 1);
     EXPECT_FALSE(find(st, "lighting.shadow.dir0")->skipped);
+    EXPECT_FALSE(find(st, "lighting.upload")->skipped) << "the re-fitted shadow matrices must be uploaded";
+    // ... and the frame equals one rendered from scratch with the sphere there.
+    auto fresh_args = with_fit;
+    fresh_args.push_back("primitives.sphere0_position=0,18,5");
+    const auto moved_image = fit_host->read_resource("scene.color");
+    const auto fresh = render(*scene_host(fresh_args));
+    EXPECT_LE(atl::image::compare(moved_image, fresh).max, 1e-3f);
     const double refit = changed_texels(map0, fit_host->read_resource("shadow.dir0"), 2048);
     // The same move in the wide manual volume touches only the sphere's texels.
     auto manual = scene_host(wide);
