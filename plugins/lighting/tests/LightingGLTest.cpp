@@ -11,7 +11,9 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <chrono>
 #include <fstream>
@@ -56,6 +58,52 @@ struct Sample {
 };
 
 } // namespace
+
+namespace {
+// Acne on scenes/lighting_acne.json (lone convex spheres under a 7-degree sun: nothing can truly
+// shadow their lit side). Lit pixels: where the sun adds light with its shadows off. Acne: a lit
+// pixel whose shadow lookup removes more than 10% of the sun's light. Returns the acne fraction.
+struct Acne {
+    std::unique_ptr<atl::host::Host> host;
+    atl::image::Image reference, dark;
+    explicit Acne(uint32_t w, uint32_t h) {
+        host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+        host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting_acne.json").string()));
+        host->settings().width = w, host->settings().height = h;
+        host->apply_assignment("lighting.dir0_shadows=false");
+        reference = render(*host);
+        host->apply_assignment("lighting.dir0_intensity=0");
+        dark = render(*host);
+        host->apply_assignment("lighting.dir0_intensity=1");
+        host->apply_assignment("lighting.dir0_shadows=true");
+    }
+    double rate(const std::string &bias, const std::string &slope, const std::string &offset, uint64_t frame) {
+        host->apply_assignment("lighting.constant_bias=" + bias);
+        host->apply_assignment("lighting.slope_bias=" + slope);
+        host->apply_assignment("lighting.normal_offset=" + offset);
+        const auto im = render(*host, frame);
+        size_t lit = 0, acne = 0;
+        for (size_t i = 0; i < im.pixels.size(); i += 4) {
+            auto sum = [&](const atl::image::Image &x) { return x.pixels[i] + x.pixels[i + 1] + x.pixels[i + 2]; };
+            const float sun = sum(reference) - sum(dark);
+            if (!(sun > 0.01f)) continue;
+            ++lit;
+            acne += sum(reference) - sum(im) > 0.1f * sun;
+        }
+        return double(acne) / double(std::max<size_t>(lit, 1));
+    }
+};
+} // namespace
+
+// Without any bias a grazing sun speckles the spheres' lit side (so the scene does provoke
+// acne); the default biases remove it.
+TEST(LightingGLTest, GrazingLightAcneNeedsTheBiases) {
+    Acne acne(320, 180);
+    const double none = acne.rate("0", "0", "0", 1), defaults = acne.rate("0.02", "1.5", "0.05", 2);
+    std::printf("acne: no bias %.2f%%, default biases %.2f%%\n", 100 * none, 100 * defaults);
+    EXPECT_GT(none, 0.05);
+    EXPECT_LT(defaults, 0.005);
+}
 
 TEST(LightingGLTest, CpuAndLlvmpipeAgree) {
     std::string log;
@@ -135,6 +183,110 @@ TEST(LightingGLTest, CpuAndLlvmpipeAgree) {
     std::printf("CPU vs llvmpipe: worst relative error %.3g over %zu samples\n", worst, samples.size());
 }
 
+// The shader's PCF takes (r+1)^2 compare gathers with per-texel weights instead of (2r+1)^2
+// bilinear compare taps; this holds it to the tap loop, computed here from the texels, for
+// every radius, on two maps with different contents (a swapped gather component or a wrong
+// weight shows as a difference far above rounding).
+TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
+    std::string log;
+    const GLuint program = atl::gl::build_program(
+        {{ATOLL_STAGE_COMPUTE, source_dir() / "plugins/lighting/tests/pcf.comp", ""}}, {source_dir() / "shaders"}, log);
+    ASSERT_NE(program, 0u) << log;
+    constexpr int n = 64;         // texture size
+    constexpr float scale = 0.5f; // used corner, as with a map smaller than the texture
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<float> depth[2];
+    GLuint tex[2];
+    glCreateTextures(GL_TEXTURE_2D, 2, tex);
+    for (int m = 0; m < 2; ++m) {
+        depth[m].resize(n * n);
+        for (int k = 0; k < n * n; ++k) depth[m][size_t(k)] = m == 0 ? u(rng) : 0.3f + 0.4f * float((k % n) / 4 % 2);
+        glTextureStorage2D(tex[m], 1, GL_DEPTH_COMPONENT32F, n, n);
+        glTextureSubImage2D(tex[m], 0, 0, 0, n, n, GL_DEPTH_COMPONENT, GL_FLOAT, depth[m].data());
+    }
+    GLuint sampler;
+    glCreateSamplers(1, &sampler);
+    glSamplerParameteri(sampler, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glSamplerParameteri(sampler, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glSamplerParameteri(sampler, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glSamplerParameteri(sampler, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glSamplerParameteri(sampler, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    for (GLuint k = 0; k < 2; ++k) {
+        glBindTextureUnit(6 + k, tex[k]);
+        glBindSampler(6 + k, sampler);
+    }
+    // CPU: the average of bilinear compare taps one texel apart (what GL_LINEAR + compare does).
+    auto texel = [&](int m, int x, int y) {
+        x = std::clamp(x, 0, n - 1), y = std::clamp(y, 0, n - 1);
+        return depth[m][size_t(y * n + x)];
+    };
+    auto taps = [&](int m, vec3 c, int r) {
+        double sum = 0;
+        for (int y = -r; y <= r; ++y)
+            for (int x = -r; x <= r; ++x) {
+                const float h = 0.5f / n;
+                const vec2 uv = clamp(vec2(c) + vec2(float(x), float(y)) / float(n), vec2(h), vec2(scale - h));
+                const vec2 t = uv * float(n) - 0.5f, i0 = floor(t), f = t - i0;
+                auto lit = [&](int dx, int dy) { return c.z <= texel(m, int(i0.x) + dx, int(i0.y) + dy) ? 1.0 : 0.0; };
+                sum += (lit(0, 0) * (1 - f.x) + lit(1, 0) * f.x) * (1 - f.y) + (lit(0, 1) * (1 - f.x) + lit(1, 1) * f.x) * f.y;
+            }
+        return sum / double((2 * r + 1) * (2 * r + 1));
+    };
+    for (int r = 0; r <= 3; ++r) {
+        SCOPED_TRACE("pcf radius " + std::to_string(r));
+        // Two directional lights whose shadow matrix is the identity: world xy = uv, z = depth.
+        std::vector<unsigned char> buffer(sizeof(atl::lighting::Header) + 2 * sizeof(AtollLight), 0);
+        for (int m = 0; m < 2; ++m) {
+            AtollLight l{};
+            l.position_type = vec4(0.0f, 0.0f, 0.0f, ATOLL_LIGHT_DIRECTIONAL);
+            l.direction_range = vec4(0.0f, -1.0f, 0.0f, 0.0f);
+            l.cone_shadow = vec4(-1.0f, -1.0f, float(m), 0.0f);
+            l.shadow_params = vec4(0.0f, 0.0f, float(r), scale);
+            l.shadow_matrix = mat4(1.0f);
+            std::memcpy(buffer.data() + sizeof(atl::lighting::Header) + size_t(m) * sizeof l, &l, sizeof l);
+        }
+        std::vector<vec4> points;
+        const float margin = (float(r) + 1.5f) / n; // away from the viewport clamp, which differs by design
+        std::uniform_real_distribution<float> p(margin, scale - margin);
+        for (int i = 0; i < 512; ++i) points.push_back(vec4(p(rng), p(rng), u(rng), 0.0f));
+        GLuint buffers[3];
+        glCreateBuffers(3, buffers);
+        glNamedBufferStorage(buffers[0], GLsizeiptr(points.size() * sizeof(vec4)), points.data(), 0);
+        glNamedBufferStorage(buffers[1], GLsizeiptr(points.size() * sizeof(vec4)), nullptr, 0);
+        glNamedBufferStorage(buffers[2], GLsizeiptr(buffer.size()), buffer.data(), 0);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, buffers[0]);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, buffers[1]);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, atl::lighting::k_binding, buffers[2]);
+        glProgramUniform1ui(program, glGetUniformLocation(program, "u_count"), GLuint(points.size()));
+        glUseProgram(program);
+        glDispatchCompute(GLuint(points.size() + 63) / 64, 1, 1);
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        std::vector<vec4> gpu(points.size());
+        glGetNamedBufferSubData(buffers[1], 0, GLsizeiptr(gpu.size() * sizeof(vec4)), gpu.data());
+        glUseProgram(0);
+        glDeleteBuffers(3, buffers);
+        double worst = 0, mean = 0;
+        for (size_t i = 0; i < points.size(); ++i)
+            for (int m = 0; m < 2; ++m) {
+                const double e = std::abs(double(gpu[i][m]) - taps(m, vec3(points[i]), r));
+                worst = std::max(worst, e);
+                mean += e / double(2 * points.size());
+            }
+        // llvmpipe agrees exactly (float weights); hardware filtering may use 8-bit weights.
+        EXPECT_LE(worst, 1.0 / 256.0);
+        std::printf("pcf radius %d: gather vs tap loop worst %.5f mean %.6f\n", r, worst, mean);
+    }
+    for (GLuint k = 0; k < 2; ++k) {
+        glBindTextureUnit(6 + k, 0);
+        glBindSampler(6 + k, 0);
+    }
+    glDeleteSamplers(1, &sampler);
+    glDeleteTextures(2, tex);
+    glDeleteProgram(program);
+}
+
 TEST(LightingGLTest, SceneRendersWithVisibleShadows) {
     auto lit = scene_host();
     const auto with = render(*lit);
@@ -166,6 +318,7 @@ TEST(LightingGLTest, MatchesGoldenImage) {
         GTEST_SKIP() << "golden image written to " << golden_path;
     }
     const auto diff = atl::image::compare(srgb, atl::image::read_image(golden_path));
+    std::printf("golden: max %.1f/255, mean %.3f/255\n", diff.max * 255.0f, diff.mean * 255.0);
     // Strict for llvmpipe (the reference rasteriser here): edges may move by a pixel between Mesa
     // versions, shadow-map texels along with them; the mean catches anything broader.
     EXPECT_LE(diff.max, 48.0f / 255.0f) << diff.max * 255.0f;
@@ -199,6 +352,101 @@ TEST(LightingGLTest, StaticShadowMapsAreRenderedOnce) {
     EXPECT_FALSE(find(caster, "lighting.shadow.dir1")->skipped);
 }
 
+// A caster animated by time (a bobbing sphere: the primitives plugin's ATOLL_DRAWABLE_ANIMATED
+// drawable) changes drawables_generation whenever the time does, so both maps re-render every
+// frame while it bobs, and not while the clock stands still or nothing bobs.
+TEST(LightingGLTest, AnimatedCasterReRendersShadowMapsEveryFrame) {
+    auto host = scene_host();
+    const char *maps[] = {"lighting.shadow.dir0", "lighting.shadow.dir1"};
+    uint64_t frame = 0;
+    auto next = [&](double time) { return host->render_frame(time, frame++); };
+    next(0.0);
+    for (int k = 1; k <= 3; ++k) {
+        const auto st = next(k / 60.0);
+        for (const char *p : maps) EXPECT_TRUE(find(st, p)->skipped) << p << " frame " << k << ": nothing moves";
+    }
+    host->apply_assignment("primitives.sphere0_bob=1.5");
+    for (int k = 4; k <= 7; ++k) {
+        const auto st = next(k / 60.0);
+        for (const char *p : maps) EXPECT_FALSE(find(st, p)->skipped) << p << " frame " << k << ": the sphere bobs";
+    }
+    const auto paused = next(7 / 60.0); // the same time again: a paused clock
+    for (const char *p : maps) EXPECT_TRUE(find(paused, p)->skipped) << p << " paused";
+    host->apply_assignment("primitives.sphere0_bob=0");
+    next(8 / 60.0); // the parameter change itself re-renders once
+    const auto still = next(9 / 60.0);
+    for (const char *p : maps) EXPECT_TRUE(find(still, p)->skipped) << p << " after the bobbing stopped";
+}
+
+namespace {
+// Pixels a shadow darkens: darker than the same scene with both maps off.
+std::vector<bool> shadow_mask(const atl::image::Image &with, const atl::image::Image &without) {
+    std::vector<bool> m(with.pixels.size() / 4);
+    for (size_t i = 0; i < m.size(); ++i) {
+        const float a = with.pixels[4 * i] + with.pixels[4 * i + 1] + with.pixels[4 * i + 2];
+        const float b = without.pixels[4 * i] + without.pixels[4 * i + 1] + without.pixels[4 * i + 2];
+        m[i] = a < b - 0.03f;
+    }
+    return m;
+}
+double changed_texels(const atl::image::Image &a, const atl::image::Image &b, uint32_t used) {
+    size_t n = 0;
+    for (uint32_t y = 0; y < used; ++y)
+        for (uint32_t x = 0; x < used; ++x) {
+            const size_t i = 4 * (size_t(a.height - 1 - y) * a.width + x); // rows top to bottom
+            n += std::abs(a.pixels[i] - b.pixels[i]) > 1e-4f;
+        }
+    return double(n) / double(used * used);
+}
+} // namespace
+
+// shadow_fit=scene_bounds: the volume fitted to the casters' boxes (terrain, primitives) casts
+// the same shadows as a manual volume wide enough for everything, with a sphere lifted high above
+// the manual default's reach; moving a caster re-fits the whole map (a large part of its texels change, where a
+// manual volume changes only the caster's few), and re-renders it.
+TEST(LightingGLTest, ShadowVolumeFittedToTheCasters) {
+    const std::vector<std::string> high = {"primitives.sphere0_position=0,26,5", "lighting.shadow_map_size=2048"};
+    auto with_fit = high, without = high, wide = high;
+    with_fit.push_back("lighting.shadow_fit=scene_bounds");
+    wide.insert(wide.end(), {"lighting.shadow_radius=80", "lighting.shadow_map_size=4096"});
+    without.insert(without.end(), {"lighting.dir0_shadows=false", "lighting.dir1_shadows=false"});
+    auto fit_host = scene_host(with_fit);
+    const auto fitted = render(*fit_host);
+    const auto reference = render(*scene_host(wide));
+    const auto unshadowed = render(*scene_host(without));
+    ASSERT_EQ(bad_pixels(fitted), 0u);
+    const auto a = shadow_mask(fitted, unshadowed), b = shadow_mask(reference, unshadowed);
+    size_t differ = 0, shadowed = 0;
+    for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i], shadowed += b[i];
+    std::printf("fitted vs wide manual volume: %zu of %zu shadowed pixels differ\n", differ, shadowed);
+    EXPECT_GT(shadowed, a.size() / 20);
+    EXPECT_LT(double(differ), 0.05 * double(shadowed)) << "a caster is missing from the fitted volume";
+
+    // Moving the lifted sphere re-fits: the map is re-rendered and a large part of it changes.
+    const auto map0 = fit_host->read_resource("shadow.dir0");
+    fit_host->apply_assignment("primitives.sphere0_position=0,18,5");
+    const auto st = fit_host->render_frame(1.0 / 60, 1);
+    EXPECT_FALSE(find(st, "lighting.shadow.dir0")->skipped);
+    EXPECT_FALSE(find(st, "lighting.upload")->skipped) << "the re-fitted shadow matrices must be uploaded";
+    // ... and the frame equals one rendered from scratch with the sphere there.
+    auto fresh_args = with_fit;
+    fresh_args.push_back("primitives.sphere0_position=0,18,5");
+    const auto moved_image = fit_host->read_resource("scene.color");
+    const auto fresh = render(*scene_host(fresh_args));
+    EXPECT_LE(atl::image::compare(moved_image, fresh).max, 1e-3f);
+    const double refit = changed_texels(map0, fit_host->read_resource("shadow.dir0"), 2048);
+    // The same move in the wide manual volume touches only the sphere's texels.
+    auto manual = scene_host(wide);
+    render(*manual);
+    const auto m0 = manual->read_resource("shadow.dir0");
+    manual->apply_assignment("primitives.sphere0_position=0,18,5");
+    manual->render_frame(1.0 / 60, 1);
+    const double moved = changed_texels(m0, manual->read_resource("shadow.dir0"), 4096);
+    std::printf("texels changed by the move: fitted %.1f%%, manual %.1f%%\n", 100 * refit, 100 * moved);
+    EXPECT_GT(refit, 0.2); // 39% measured: texels empty in both (no caster) stay at 1
+    EXPECT_LT(moved, 0.05);
+}
+
 TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
     auto host = scene_host({"lighting.dir0_shadows=false", "lighting.dir1_enabled=false"});
     const auto stats = host->render_frame(0.0, 0);
@@ -226,6 +474,7 @@ TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
          "lighting.point0_enabled=false"}, // 0 lights
         {"lighting.extra_point_lights=256"},
         {"lighting.shadow_near=0.0001", "lighting.shadow_far=1000"}, // near/far 1e7
+        {"lighting.shadow_fit=scene_bounds", "lighting.dir0_direction=0,0,0", "primitives.sphere0_radius=0"},
         {"lighting.pcf_radius=3", "lighting.constant_bias=0", "lighting.slope_bias=0", "lighting.normal_offset=0"},
     };
     // One host, the scene re-applied before each case: loading the terrain once keeps this fast.
@@ -280,52 +529,34 @@ TEST(LightingGLTest, Numbers) {
                 std::printf("%s,%d,%.5f,%.2f,%.1f\n", size, pcf, e, atl::metrics::psnr(e, 1.0), lit_ms(st));
             }
     }
-    {   // Acne: a ground plane under a grazing sun and nothing that could shadow it.
-        const fs::path p = fs::temp_directory_path() / "atoll-acne.json";
-        std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 320, "height": 180},
-          "camera": {"position": [0, 6, 14], "target": [0, 0, 0], "fov_y_degrees": 55},
-          "plugins": {"sky": {}, "primitives": {"params": {"box0_enabled": false, "sphere0_enabled": false}},
-          "lighting": {"params": {"dir0_direction": [1, -0.12, 0.2], "dir1_enabled": false, "spot0_enabled": false,
-            "point0_enabled": false, "shadow_center": [0, 0, 0], "shadow_radius": 20, "shadow_map_size": "1024"}}}})";
+    {   // Acne on scenes/lighting_acne.json at 640x360, per bias setting.
+        Acne acne(640, 360);
         std::printf("constant_bias,slope_bias,normal_offset,acne_percent\n");
-        auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
-        host->apply_scene(atl::scene::load_scene_file(p.string()));
-        host->apply_assignment("lighting.dir0_shadows=false");
-        const auto truth = render(*host);
-        host->apply_assignment("lighting.dir0_shadows=true");
+        uint64_t frame = 1;
         for (const char *b : {"0", "0.02", "0.1"})
             for (const char *sl : {"0", "1.5", "4"})
-                for (const char *no : {"0", "0.05"}) {
-                    host->apply_assignment(std::string("lighting.constant_bias=") + b);
-                    host->apply_assignment(std::string("lighting.slope_bias=") + sl);
-                    host->apply_assignment(std::string("lighting.normal_offset=") + no);
-                    const auto im = render(*host);
-                    size_t ground = 0, acne = 0;
-                    for (size_t i = 0; i < im.pixels.size(); i += 4) {
-                        const float t = truth.pixels[i] + truth.pixels[i + 1] + truth.pixels[i + 2];
-                        const float a = im.pixels[i] + im.pixels[i + 1] + im.pixels[i + 2];
-                        if (std::abs(truth.pixels[i] - truth.pixels[i + 2]) < 0.02f && truth.pixels[i + 1] > truth.pixels[i + 2] + 0.02f) {
-                            ++ground; // the ground's greenish albedo, not the sky
-                            acne += a < 0.99f * t;
-                        }
-                    }
-                    std::printf("%s,%s,%s,%.2f\n", b, sl, no, 100.0 * double(acne) / double(std::max<size_t>(ground, 1)));
-                }
+                for (const char *no : {"0", "0.05", "0.2"})
+                    std::printf("%s,%s,%s,%.2f\n", b, sl, no, 100.0 * acne.rate(b, sl, no, frame++));
     }
-    {   // Frame time of scenes/lighting.json at 1280x720, as shipped.
+    {   // Frame time of scenes/lighting.json at 1280x720, as shipped: median of frames 2-11.
         auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
         host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
-        for (int moving = 0; moving < 2; ++moving) {
-            double total = 0;
-            for (int f = 0; f < 8; ++f) {
-                if (moving) host->apply_assignment("lighting.dir0_direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
+        const char *cases[] = {"static lights", "dir0 moving every frame", "sphere0 bobbing (animated caster)"};
+        uint64_t frame = 0;
+        for (int c = 0; c < 3; ++c) {
+            if (c == 2) host->apply_assignment("lighting.dir0_direction=0.5,-0.55,0.65");
+            if (c == 2) host->apply_assignment("primitives.sphere0_bob=1");
+            std::vector<double> ms;
+            for (int f = 0; f < 12; ++f, ++frame) {
+                if (c == 1) host->apply_assignment("lighting.dir0_direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
                 const auto t0 = std::chrono::steady_clock::now();
-                host->render_frame(f / 60.0, uint64_t(f));
+                host->render_frame(double(frame) / 60.0, frame);
                 glFinish();
-                const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-                if (f >= 3) total += ms;
+                if (f >= 2) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
             }
-            std::printf("lighting.json 1280x720 %s: %.1f ms/frame\n", moving ? "dir0 moving every frame" : "static lights", total / 5);
+            std::sort(ms.begin(), ms.end());
+            std::printf("lighting.json 1280x720 %s: %.1f ms/frame median (%.1f..%.1f)\n", cases[c],
+                        0.5 * (ms[4] + ms[5]), ms.front(), ms.back());
         }
     }
 }
