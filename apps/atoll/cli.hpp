@@ -37,6 +37,7 @@ struct Options {
     std::optional<double> data_range;
     std::string stress_case;
     std::string cost; // sweep: what the Pareto set and plot use as time
+    std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
     bool json = false, no_plot = false;
     std::set<std::string> given; // every flag on the command line
 

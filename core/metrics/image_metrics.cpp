@@ -148,4 +148,45 @@ std::vector<bool> pareto_front(const std::vector<std::pair<double, double>> &poi
     return front;
 }
 
+AngularError angular_error(const image::Image &test, const image::Image &reference) {
+    check_sizes(test, reference, "angular error");
+    struct Sum {
+        double total = 0, max = 0;
+        uint64_t count = 0;
+        bool broken = false;
+    } sums[2]; // interior, border
+    const size_t texels = static_cast<size_t>(test.width) * test.height;
+    for (size_t t = 0; t < texels; ++t) {
+        const float *a = &test.pixels[t * 4], *r = &reference.pixels[t * 4];
+        const float alpha = r[3];
+        if (!(alpha > 0.25f)) continue; // NaN alpha too: nothing says what that pixel is
+        Sum &s = sums[alpha >= 0.75f ? 0 : 1];
+        ++s.count;
+        const double ax = a[0], ay = a[1], az = a[2], rx = r[0], ry = r[1], rz = r[2];
+        const double la = std::sqrt(ax * ax + ay * ay + az * az), lr = std::sqrt(rx * rx + ry * ry + rz * rz);
+        if (!std::isfinite(la) || !std::isfinite(lr) || la == 0 || lr == 0) {
+            s.broken = true;
+            continue;
+        }
+        const double cx = ay * rz - az * ry, cy = az * rx - ax * rz, cz = ax * ry - ay * rx;
+        const double deg = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), ax * rx + ay * ry + az * rz) *
+                           (180.0 / 3.14159265358979323846);
+        s.total += deg;
+        s.max = std::max(s.max, deg);
+    }
+    if (sums[0].count + sums[1].count == 0)
+        throw MetricError("angular error: no pixel of the reference has alpha above 0.25, so none holds a vector; "
+                          "output a resource that marks its vectors in alpha (e.g. terrain.normals)");
+    AngularError out;
+    AngleStats *stats[2] = {&out.interior, &out.border};
+    for (int k = 0; k < 2; ++k) {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        const bool empty = sums[k].count == 0, bad = sums[k].broken;
+        stats[k]->pixels = sums[k].count;
+        stats[k]->mean_deg = empty || bad ? nan : sums[k].total / double(sums[k].count);
+        stats[k]->max_deg = empty || bad ? nan : sums[k].max;
+    }
+    return out;
+}
+
 } // namespace atl::metrics

@@ -48,6 +48,22 @@ struct Comparison {
 // All three at once; SSIM is NaN (not an exception) for an image with non-finite values.
 Comparison compare(const image::Image &test, const image::Image &reference, double data_range);
 
+// Angle in degrees between the RGB vectors of two images of unit vectors (normals written by a
+// debug output, e.g. the terrain's terrain.normals), pixel by pixel; both vectors are
+// normalised first, and the angle is atan2(|a x b|, a.b), accurate near 0 where acos is not.
+// The REFERENCE's alpha sorts the pixels: >= 0.75 interior, in (0.25, 0.75) border, <= 0.25
+// ignored (no vector there). A non-finite or zero vector in a sorted pixel makes its class's
+// mean and max NaN: a broken normal must never read as a small error. A class with no pixels
+// reports NaN too. Throws MetricError on a size mismatch or when no pixel is sorted.
+struct AngleStats {
+    double mean_deg = 0, max_deg = 0;
+    uint64_t pixels = 0;
+};
+struct AngularError {
+    AngleStats interior, border;
+};
+AngularError angular_error(const image::Image &test, const image::Image &reference);
+
 // Minimising both coordinates (time, error): true for every point no other point dominates
 // (no worse in both, better in one). Points with a NaN coordinate are never on the front and
 // dominate nothing. Equal points are all kept.

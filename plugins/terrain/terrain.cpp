@@ -16,9 +16,14 @@ namespace {
 
 using atl::terrain::Encoding;
 
-const char *const k_heightmaps[] = {"island", "scene_file", nullptr};
+// analytic: heightfield_analytic (shaders/atoll/heightfield.glsl) sampled and quantised here,
+// the field whose exact normals (normal_method analytic) are the error reference of a sweep.
+const char *const k_heightmaps[] = {"island", "scene_file", "analytic", nullptr};
+constexpr int k_analytic_source = 2;
 const char *const k_encodings[] = {"greyscale", "terrain_rgb", nullptr};
-const char *const k_methods[] = {"seed", "central", "central_clamp", nullptr};
+const char *const k_methods[] = {"seed", "central", "central_clamp", "analytic", nullptr};
+constexpr int k_analytic_method = 3; // HEIGHTFIELD_ANALYTIC
+const char *const k_stages[] = {"vertex", "fragment", nullptr};
 // Where each `heightmap` choice is read from (see ATOLL_SUITE_IMAGES for the path rules).
 // scene_file: a file named terrain.heightmap beside the scene, of any format (found by content).
 const char *const k_heightmap_paths[] = {"assets/island.png", "scene:terrain.heightmap"};
@@ -56,9 +61,19 @@ public:
         }
         world_size_ = host.add_float("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.");
         height_scale_ = host.add_float("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.");
+        // analytic is left out of the default sweep: it exists only for heightmap analytic.
         method_ = add_enum("normal_method", k_methods, 1, "seed: four cross products; central: central "
-                           "differences, one-sided at borders; central_clamp: clamp-to-edge borders.",
-                           ATOLL_PARAM_QUALITY_KNOB, 1);
+                           "differences, one-sided at borders; central_clamp: clamp-to-edge borders; "
+                           "analytic: exact (heightmap analytic only; the error reference).",
+                           ATOLL_PARAM_QUALITY_KNOB, 1, 3);
+        stage_ = add_enum("normal_stage", k_stages, 0, "vertex: normals baked per texel, interpolated "
+                          "between grid vertices; fragment: computed per fragment from the heights.",
+                          ATOLL_PARAM_QUALITY_KNOB, 1, 2);
+        analytic_size_ = host.add_int("analytic_size", 513, 1, 8192, "Texels per side of heightmap analytic.");
+        analytic_bits_ = host.add_int("analytic_bits", 16, 0, 16, "Quantisation of heightmap analytic, like an "
+                                      "integer image of that many bits; 0 keeps 32-bit floats.");
+        rebake_ = host.add_bool("rebake_every_frame", false, "Bake the vertex-stage normals every frame, not once "
+                                "per change, so a sweep's GPU time includes their cost (measurement only).");
         sand_level_ = host.add_float("sand_level", 0.12, 0.0, 1.0, "Height fraction where sand turns to grass.");
         blend_ = host.add_float("blend", 0.04, 0.0, 0.5, "Half-width of the sand-to-grass transition.");
         sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
@@ -69,6 +84,17 @@ public:
                                              {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         normal_program_ = host.build_program({{ATOLL_STAGE_COMPUTE, "shaders/normals.comp"}});
         glCreateVertexArrays(1, &vao_);
+        // World-space normals in plan view, for the angular-error sweep (plugins/terrain/sweep):
+        // its own 32-bit float target (scene.color's half floats would hide errors below ~0.05
+        // degrees), written only when a scene outputs it, culled otherwise.
+        host.add_resource("terrain.normals", ATOLL_FORMAT_RGBA32F);
+        host.add_pass({"terrain.normals", {}, {"terrain.normals"}}, [this](const atl::PassContext &ctx) {
+            if (!normals_out_program_)
+                normals_out_program_ = this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
+                                                                   {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
+                                                                  "#define TERRAIN_NORMALS_OUTPUT 1\n");
+            draw(ctx.camera(), normals_out_program_, Mode::normals);
+        });
         // Reads and writes the scene targets: it draws over what the sky (or any creator) left.
         // Lit by the lighting plugin's list and shadow maps when a scene has them, else by the
         // default sun; each shader variant is compiled the first time it is needed.
@@ -82,13 +108,13 @@ public:
                                                   defines);
             });
             bindings_.bind(ctx, f);
-            draw(ctx.camera(), program, true);
+            draw(ctx.camera(), program, Mode::lit);
             bindings_.unbind();
         });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
         // terrain is not drawn twice by terrain.draw and by that pass.
         host.add_drawable("terrain.mesh", ATOLL_PHASE_DEPTH,
-                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); });
+                          [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, Mode::depth); });
     }
 
     ~Terrain() override {
@@ -98,17 +124,21 @@ public:
         glDeleteTextures(1, &normals_tex_);
         glDeleteProgram(depth_program_);
         glDeleteProgram(normal_program_);
+        glDeleteProgram(normals_out_program_);
     }
 
 private:
+    enum class Mode { depth, lit, normals };
+
+    // A quality knob sweeps the first `sweep_count` choices by default.
     atl::Param add_enum(const char *name, const char *const *names, int def, const char *description,
-                        uint32_t flags = 0, int reference = -1) {
-        static const double sweep[] = {0, 1, 2};
+                        uint32_t flags = 0, int reference = -1, uint32_t sweep_count = 0) {
+        static const double sweep[] = {0, 1, 2, 3};
         auto d = atl::desc<atoll_param_desc>();
         if (reference >= 0) {
             d.reference_value.i = reference;
             d.sweep_values = sweep;
-            d.sweep_count = 3;
+            d.sweep_count = sweep_count;
         }
         d.name = name;
         d.type = ATOLL_PARAM_ENUM;
@@ -124,21 +154,31 @@ private:
         auto &h = host();
         const uint64_t generation = h.params_generation();
         if (generation == generation_) return;
-        const std::string path = k_heightmap_paths[h.get_int(heightmap_)];
-        const auto encoding = static_cast<Encoding>(h.get_int(encoding_));
-        const uint32_t channel = static_cast<uint32_t>(h.get_int(channel_));
-        const double nodata = h.get_float(nodata_);
+        const int source = static_cast<int>(h.get_int(heightmap_));
+        const int method = static_cast<int>(h.get_int(method_));
+        if (method == k_analytic_method && source != k_analytic_source)
+            throw atl::Error("normal_method analytic is exact only for heightmap analytic (the test field it "
+                             "differentiates), but heightmap is " + std::string(k_heightmaps[source]) +
+                             "; set normal_method to seed, central or central_clamp, or heightmap to analytic");
         std::ostringstream source_key;
-        source_key << path << '|' << int(encoding) << '|' << channel << '|' << nodata;
+        if (source == k_analytic_source) {
+            source_key << "analytic|" << h.get_int(analytic_size_) << '|' << h.get_int(analytic_bits_);
+        } else {
+            source_key << k_heightmap_paths[source] << '|' << h.get_int(encoding_) << '|' << h.get_int(channel_)
+                       << '|' << h.get_float(nodata_);
+        }
         if (source_key.str() != source_key_) {
             source_key_.clear(); // stays clear if loading throws, so the next frame retries
-            load(path, encoding, channel, nodata);
+            if (source == k_analytic_source)
+                load_analytic(static_cast<uint32_t>(h.get_int(analytic_size_)), static_cast<int>(h.get_int(analytic_bits_)));
+            else
+                load(k_heightmap_paths[source], static_cast<Encoding>(h.get_int(encoding_)),
+                     static_cast<uint32_t>(h.get_int(channel_)), h.get_float(nodata_));
             source_key_ = source_key.str();
             bake_key_.clear();
         }
         const float world = static_cast<float>(h.get_float(world_size_));
         const float scale = static_cast<float>(h.get_float(height_scale_));
-        const int method = static_cast<int>(h.get_int(method_));
         std::ostringstream bake_key;
         bake_key << world << '|' << scale << '|' << method;
         if (bake_key.str() != bake_key_) {
@@ -163,6 +203,27 @@ private:
             << " mapped to 0..height_scale";
         if (heights.voids) msg << "; " << heights.voids << " void texel(s) filled with the lowest height";
         host().info(msg.str());
+        upload(heights);
+    }
+
+    // heightfield_analytic at texel centres u = x / (size - 1), rounded like an integer image of
+    // `bits` bits (0: left as floats), so 8- and 16-bit errors are measured on the same field.
+    void load_analytic(uint32_t size, int bits) {
+        atl::terrain::Heights heights;
+        heights.width = heights.height = size;
+        heights.values.resize(size_t(size) * size);
+        const double levels = bits > 0 ? double((1u << bits) - 1u) : 0.0;
+        const float step = size > 1 ? 1.0f / float(size - 1) : 0.0f;
+        for (uint32_t z = 0; z < size; ++z)
+            for (uint32_t x = 0; x < size; ++x) {
+                double v = atl::glsl::heightfield_analytic(glm::vec2(float(x) * step, float(z) * step));
+                if (levels > 0) v = std::round(v * levels) / levels;
+                heights.values[size_t(z) * size + x] = float(v);
+            }
+        upload(heights);
+    }
+
+    void upload(const atl::terrain::Heights &heights) {
         glDeleteTextures(1, &heights_tex_);
         glDeleteTextures(1, &normals_tex_);
         width_ = heights.width;
@@ -189,6 +250,7 @@ private:
         glProgramUniform1f(normal_program_, glGetUniformLocation(normal_program_, "u_height_scale"), scale);
         glProgramUniform2f(normal_program_, glGetUniformLocation(normal_program_, "u_spacing"), dx, dz);
         glProgramUniform1i(normal_program_, glGetUniformLocation(normal_program_, "u_method"), method);
+        glProgramUniform1f(normal_program_, glGetUniformLocation(normal_program_, "u_world_size"), world);
         glBindTextureUnit(0, heights_tex_);
         glBindImageTexture(0, normals_tex_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
         glDispatchCompute((width_ + 7) / 8, (height_ + 7) / 8, 1);
@@ -214,16 +276,23 @@ private:
         index_count_ = GLsizei(idx.size());
     }
 
-    void draw(const atoll_camera &cam, GLuint program, bool lit) {
+    void draw(const atoll_camera &cam, GLuint program, Mode mode) {
         update();
         auto &h = host();
+        const int stage = static_cast<int>(h.get_int(stage_));
+        // The depth phase needs no normals; only a draw that reads the baked ones re-bakes.
+        if (mode != Mode::depth && stage == 0 && h.get_bool(rebake_))
+            bake(float(h.get_float(world_size_)), float(h.get_float(height_scale_)), int(h.get_int(method_)));
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
         auto loc = [&](const char *name) { return glGetUniformLocation(program, name); };
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
         glProgramUniform1i(program, loc("u_grid"), grid_);
         glProgramUniform1f(program, loc("u_world_size"), float(h.get_float(world_size_)));
         glProgramUniform1f(program, loc("u_height_scale"), float(h.get_float(height_scale_)));
-        if (lit) {
+        glProgramUniform1i(program, loc("u_plan"), mode == Mode::normals);
+        glProgramUniform1i(program, loc("u_normal_stage"), stage);
+        glProgramUniform1i(program, loc("u_method"), int(h.get_int(method_)));
+        if (mode == Mode::lit) {
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
             auto set3 = [&](const char *name, atl::Param p) {
                 const auto v = h.get_vec3(p);
@@ -238,7 +307,9 @@ private:
         glUseProgram(program);
         glBindTextureUnit(0, heights_tex_);
         glBindTextureUnit(1, normals_tex_);
-        glEnable(GL_DEPTH_TEST);
+        // Plan view has no depth target and no overlap (a height field is single-valued).
+        if (mode == Mode::normals) glDisable(GL_DEPTH_TEST);
+        else glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         glDepthMask(GL_TRUE);
         glDisable(GL_CULL_FACE); // seen from below at grazing angles the skirt-less edge stays closed
@@ -248,9 +319,9 @@ private:
         glUseProgram(0);
     }
 
-    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, world_size_, height_scale_, method_,
-        sand_level_, blend_, sun_, sun_color_, ambient_;
-    GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
+    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, world_size_, height_scale_, method_, stage_,
+        analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_;
+    GLuint depth_program_ = 0, normal_program_ = 0, normals_out_program_ = 0, vao_ = 0, indices_ = 0;
     GLuint heights_tex_ = 0, normals_tex_ = 0;
     uint32_t width_ = 0, height_ = 0;
     int grid_ = 0;

@@ -7,6 +7,7 @@
 const int HEIGHTFIELD_SEED = 0;          // the seed's four cross products, clamp-to-edge
 const int HEIGHTFIELD_CENTRAL = 1;       // central differences, one-sided 2nd order at borders
 const int HEIGHTFIELD_CENTRAL_CLAMP = 2; // central differences, clamp-to-edge at borders
+const int HEIGHTFIELD_ANALYTIC = 3;      // exact, from heightfield_analytic (the error reference)
 
 // dh/dx at sample i of n from the samples i-2..i+2 (callers clamp the indices; samples past an
 // edge are fetched but not used). Clamp-to-edge makes a border difference span one texel while
@@ -35,6 +36,20 @@ ATOLL_FN float heightfield_slope(float fm2, float fm1, float f0, float fp1, floa
     return (fp1 - fm1) / (2.0f * spacing);
 }
 
+// The index heightfield_slope should be given for a continuous sample position s in [0, n-1]
+// (texel units; the fragment stage): the border rule where a sample one texel away would fall
+// past the edge, the central rule elsewhere. Samples are then taken at s-2..s+2, clamped.
+ATOLL_FN int heightfield_rule_index(float s, int n)
+{
+    if (s < 1.0f) {
+        return 0;
+    }
+    if (s > float(n - 2)) {
+        return n - 1;
+    }
+    return 1;
+}
+
 // Normal of h(x, z) from its gradient. Huge slopes (height scale 1e6) stay finite because
 // safe_normalize scales by the largest component first; a non-finite slope gives straight up.
 ATOLL_FN vec3 heightfield_normal(float dhdx, float dhdz)
@@ -54,6 +69,29 @@ ATOLL_FN vec3 heightfield_normal_seed(float h0, float hw, float he, float hn, fl
     vec3 sum = safe_normalize(cross(s, e), up) + safe_normalize(cross(e, n), up) +
                safe_normalize(cross(n, w), up) + safe_normalize(cross(w, s), up);
     return safe_normalize(sum, up);
+}
+
+// The analytic test field v(u, w) = 0.5 + 0.3 sin(2 pi (0.8 u + 0.1)) cos(2 pi 0.6 w) over the
+// unit square (u along +x, w along +z), in [0.2, 0.8]: smooth, not periodic over the square, so
+// the borders see slopes in every direction. Its exact normals are the sweep's reference.
+const float HEIGHTFIELD_TWO_PI = 6.28318530717958648f;
+
+ATOLL_FN float heightfield_analytic(vec2 uv)
+{
+    return 0.5f + 0.3f * sin(HEIGHTFIELD_TWO_PI * (0.8f * uv.x + 0.1f)) * cos(HEIGHTFIELD_TWO_PI * 0.6f * uv.y);
+}
+
+// Exact normal of heightfield_analytic * height_scale over a world_size square. A terrain of
+// zero size has no slope (as in heightfield_slope), never a division by zero.
+ATOLL_FN vec3 heightfield_analytic_normal(vec2 uv, float world_size, float height_scale)
+{
+    if (!(world_size > 0.0f)) {
+        return vec3(0.0f, 1.0f, 0.0f);
+    }
+    float a = HEIGHTFIELD_TWO_PI * (0.8f * uv.x + 0.1f);
+    float b = HEIGHTFIELD_TWO_PI * 0.6f * uv.y;
+    float k = 0.3f * HEIGHTFIELD_TWO_PI * height_scale / world_size;
+    return heightfield_normal(k * 0.8f * cos(a) * cos(b), -k * 0.6f * sin(a) * sin(b));
 }
 
 // Procedural albedo: sand below `sand_level` (a fraction of the height range), grass above,

@@ -167,3 +167,56 @@ TEST(ImageMetricsTest, ParetoFront) {
     EXPECT_TRUE(m::pareto_front({}).empty());
     EXPECT_EQ(m::pareto_front({{1, 1}}), std::vector<bool>{true});
 }
+
+// Reference: up (0, 1, 0) everywhere; column 0 is border (alpha 0.5), column 3 background
+// (alpha 0), the rest interior. The test tilts each pixel by a known angle about z.
+TEST(ImageMetricsTest, AngularErrorSeparatesInteriorAndBorderByReferenceAlpha) {
+    Image ref = filled(4, 2, 0, 1, 0);
+    for (uint32_t y = 0; y < 2; ++y) ref.at(0, y)[3] = 0.5f, ref.at(3, y)[3] = 0.0f;
+    Image test = ref;
+    const double deg[4] = {30, 1, 3, 90}; // per column; column 3 is ignored
+    for (uint32_t y = 0; y < 2; ++y)
+        for (uint32_t x = 0; x < 4; ++x) {
+            const double a = (deg[x] + y) * 3.14159265358979323846 / 180.0; // row 1 adds a degree
+            // Scaled by 2: vectors are normalised, so length does not count.
+            test.at(x, y)[0] = float(2 * std::sin(a)), test.at(x, y)[1] = float(2 * std::cos(a));
+            test.at(x, y)[2] = 0.0f, test.at(x, y)[3] = 1.0f; // the test's alpha is not used
+        }
+    const auto e = m::angular_error(test, ref);
+    EXPECT_EQ(e.interior.pixels, 4u);
+    EXPECT_EQ(e.border.pixels, 2u);
+    EXPECT_NEAR(e.interior.mean_deg, (1 + 2 + 3 + 4) / 4.0, 1e-4);
+    EXPECT_NEAR(e.interior.max_deg, 4.0, 1e-4);
+    EXPECT_NEAR(e.border.mean_deg, 30.5, 1e-4);
+    EXPECT_NEAR(e.border.max_deg, 31.0, 1e-4);
+}
+
+TEST(ImageMetricsTest, AngularErrorIsAccurateForTinyAnglesAndExactForEqualVectors) {
+    const Image ref = filled(3, 3, 0.3f, 0.9f, -0.2f);
+    EXPECT_EQ(m::angular_error(ref, ref).interior.max_deg, 0.0);
+    // 1e-3 degrees: acos(dot) in single precision would round this to 0 or to ~0.02.
+    Image up = filled(1, 1, 0, 1, 0), tilted = up;
+    const double a = 1e-3 * 3.14159265358979323846 / 180.0;
+    tilted.pixels[0] = float(std::sin(a)), tilted.pixels[1] = float(std::cos(a));
+    EXPECT_NEAR(m::angular_error(tilted, up).interior.mean_deg, 1e-3, 1e-6);
+    // Opposite vectors: 180 degrees.
+    Image down = filled(1, 1, 0, -1, 0);
+    EXPECT_NEAR(m::angular_error(down, up).interior.max_deg, 180.0, 1e-9);
+}
+
+TEST(ImageMetricsTest, AngularErrorReportsBrokenVectorsAsNaNAndRefusesMismatches) {
+    Image ref = filled(2, 1, 0, 1, 0);
+    ref.at(1, 0)[3] = 0.5f;
+    Image test = ref;
+    test.at(0, 0)[0] = std::numeric_limits<float>::quiet_NaN();
+    test.at(1, 0)[0] = test.at(1, 0)[1] = test.at(1, 0)[2] = 0.0f; // zero vector: no direction
+    const auto e = m::angular_error(test, ref);
+    EXPECT_TRUE(std::isnan(e.interior.mean_deg) && std::isnan(e.interior.max_deg));
+    EXPECT_TRUE(std::isnan(e.border.mean_deg) && std::isnan(e.border.max_deg));
+    // Only interior pixels: the border has none and says so with NaN, not 0.
+    const auto only = m::angular_error(filled(2, 2, 0, 1, 0), filled(2, 2, 0, 1, 0));
+    EXPECT_EQ(only.border.pixels, 0u);
+    EXPECT_TRUE(std::isnan(only.border.mean_deg));
+    EXPECT_THROW(m::angular_error(filled(2, 2, 0, 1, 0), filled(3, 2, 0, 1, 0)), m::MetricError);
+    EXPECT_THROW(m::angular_error(filled(2, 2, 0, 1, 0), filled(2, 2, 0, 1, 0, 0.0f)), m::MetricError);
+}

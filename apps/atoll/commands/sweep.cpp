@@ -171,7 +171,7 @@ bool on_path(const std::string &program) {
 
 // The plot script reads sweep.csv by column number; the Pareto set goes in as a datablock,
 // sorted by time so its line runs left to right.
-std::string plot_script(const metrics::Table &t, const std::string &cost,
+std::string plot_script(const metrics::Table &t, const std::string &cost, bool angle,
                         const std::vector<std::pair<double, double>> &front, const std::string &title) {
     auto col = [&](const std::string &name) { return std::to_string(t.column(name) + 1); };
     const std::string axis = cost == "gpu" ? "GPU time per frame from timer queries, ms"
@@ -182,12 +182,13 @@ std::string plot_script(const metrics::Table &t, const std::string &cost,
                     "set output 'sweep.png'\n"
                     "set title '" + title + "'\n"
                     "set xlabel '" + axis + " (median; bars: min to max)'\n"
-                    "set ylabel 'RMSE against the reference (linear RGB)'\n"
+                    "set ylabel '" + std::string(angle ? "mean angular error against the reference, interior, degrees"
+                                                       : "RMSE against the reference (linear RGB)") + "'\n"
                     "set grid\nset key top right opaque box\n"
                     "set offsets graph 0.08, graph 0.25, graph 0.12, graph 0.04\n"
                     "$pareto << EOD\n";
     for (const auto &[x, y] : front) s += metrics::format_number(x) + "," + metrics::format_number(y) + "\n";
-    const std::string x = col(cost + "_ms_median"), e = col("rmse");
+    const std::string x = col(cost + "_ms_median"), e = col(angle ? "angle_interior_mean_deg" : "rmse");
     s += "EOD\nplot 'sweep.csv' every ::1 using " + x + ":" + e + ":" + col(cost + "_ms_min") + ":" +
          col(cost + "_ms_max") + " with xerrorbars pt 7 ps 1.2 lc rgb '#3060a0' title 'setting', \\\n"
          "     '' every ::1 using " + x + ":" + e + ":(stringcolumn(" + col("label") +
@@ -211,7 +212,7 @@ void write_text(const fs::path &path, const std::string &text) {
 
 int cmd_sweep(const Options &o) {
     o.allow({"-o", "--knob", "--frames", "--size", "--data-range", "--cost", "--no-plot", "--set", "--plugin-dir",
-             "--time"});
+             "--time", "--metric"});
     if (o.output.empty()) throw UsageError("sweep needs -o DIR, the folder for sweep.csv and sweep.png");
     const std::string cost = o.cost.empty() ? "frame" : o.cost;
     if (cost != "frame" && cost != "gpu")
@@ -225,6 +226,12 @@ int cmd_sweep(const Options &o) {
             throw UsageError(e.what());
         }
     }
+    const std::string metric = o.metric.empty() ? "rgb" : o.metric;
+    if (metric != "rgb" && metric != "angle")
+        throw UsageError("--metric expects rgb (RMSE, PSNR, SSIM of the colours) or angle (RGB read as vectors: "
+                         "angular error in degrees, interior and border apart by the reference's alpha), got '" +
+                         o.metric + "'");
+    const bool angle = metric == "angle";
     const uint32_t frames = o.frames.value_or(5);
     const double range = o.data_range.value_or(1.0);
     auto s = open_session(o);
@@ -250,6 +257,7 @@ int cmd_sweep(const Options &o) {
         cli::Measurement m;
         metrics::Comparison error;
         metrics::NonFinite bad;
+        metrics::AngularError angle;
     };
     std::vector<Row> rows;
     image::Image reference;
@@ -258,19 +266,29 @@ int cmd_sweep(const Options &o) {
         progress.start(k, settings[k].label);
         for (size_t a = 0; a < axes.size(); ++a)
             host.set_parameter(axes[a].plugin, axes[a].decl->name, settings[k].values[a]);
-        Row row{measure(host, time, frames), {}, {}};
+        Row row{measure(host, time, frames), {}, {}, {}};
         const auto image = host.read_resource(out.output);
         if (k == 0) reference = image;
         row.error = metrics::compare(image, reference, range);
         row.bad = metrics::count_non_finite(image);
+        if (angle) {
+            try {
+                row.angle = metrics::angular_error(image, reference);
+            } catch (const metrics::MetricError &e) {
+                throw std::runtime_error("--metric angle on " + out.output + ": " + e.what());
+            }
+        }
         if (k == 0 && (row.bad.nan_pixels || row.bad.inf_pixels))
             std::fprintf(stderr, "atoll: warning: the reference holds %llu NaN and %llu Inf pixels, so every error "
                          "is nan; run atoll stress on the scene\n", static_cast<unsigned long long>(row.bad.nan_pixels),
                          static_cast<unsigned long long>(row.bad.inf_pixels));
         const auto gpu = metrics::spread(row.m.gpu_ms);
         progress.finish(metrics::format_number(metrics::spread(row.m.wall_ms).median) + " ms frame, " +
-                        metrics::format_number(gpu.median) + " ms GPU, RMSE " + metrics::format_number(row.error.rmse) +
-                        ", SSIM " + metrics::format_number(row.error.ssim));
+                        metrics::format_number(gpu.median) + " ms GPU, " +
+                        (angle ? "angle interior " + metrics::format_number(row.angle.interior.mean_deg) + " deg, border " +
+                                     metrics::format_number(row.angle.border.mean_deg) + " deg"
+                               : "RMSE " + metrics::format_number(row.error.rmse) + ", SSIM " +
+                                     metrics::format_number(row.error.ssim)));
         rows.push_back(std::move(row));
     }
 
@@ -281,7 +299,8 @@ int cmd_sweep(const Options &o) {
             if (std::find(passes.begin(), passes.end(), p.name) == passes.end()) passes.push_back(p.name);
     std::vector<std::pair<double, double>> points;
     for (const auto &r : rows)
-        points.emplace_back(metrics::spread(cost == "gpu" ? r.m.gpu_ms : r.m.wall_ms).median, r.error.rmse);
+        points.emplace_back(metrics::spread(cost == "gpu" ? r.m.gpu_ms : r.m.wall_ms).median,
+                            angle ? r.angle.interior.mean_deg : r.error.rmse);
     const auto pareto = metrics::pareto_front(points);
 
     metrics::Table t;
@@ -291,6 +310,10 @@ int cmd_sweep(const Options &o) {
                           "frame_ms_max", "rmse", "psnr_db", "ssim", "data_range", "nan_pixels", "inf_pixels",
                           "pareto", "pareto_by"})
         t.header.emplace_back(c);
+    if (angle)
+        for (const char *c : {"angle_interior_mean_deg", "angle_interior_max_deg", "angle_interior_pixels",
+                              "angle_border_mean_deg", "angle_border_max_deg", "angle_border_pixels"})
+            t.header.emplace_back(c);
     for (const auto &p : passes)
         for (const char *c : {"gpu_ms_median", "gpu_ms_min", "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max"})
             t.header.push_back(p + ":" + c);
@@ -316,6 +339,12 @@ int cmd_sweep(const Options &o) {
         f.push_back(std::to_string(r.bad.inf_pixels));
         f.push_back(pareto[k] ? "1" : "0");
         f.push_back(cost + "_ms_median");
+        if (angle)
+            for (const auto *st : {&r.angle.interior, &r.angle.border}) {
+                f.push_back(num(st->mean_deg));
+                f.push_back(num(st->max_deg));
+                f.push_back(std::to_string(st->pixels));
+            }
         for (const auto &name : passes) {
             auto it = std::find_if(r.m.passes.begin(), r.m.passes.end(),
                                    [&](const PassSeries &p) { return p.name == name; });
@@ -341,17 +370,18 @@ int cmd_sweep(const Options &o) {
                         std::to_string(out.width) + "x" + std::to_string(out.height) +
                         ", median of " + std::to_string(frames) + " frames, " + s.context->renderer();
     std::replace(title.begin(), title.end(), '\'', '"'); // gnuplot's single-quoted string
-    write_text(dir / "sweep.gp", plot_script(t, cost, front, title));
+    write_text(dir / "sweep.gp", plot_script(t, cost, angle, front, title));
 
-    std::printf("%-36s %10s %10s %10s %10s %8s %5s %s\n", "setting", "frame ms", "GPU ms", "CPU ms", "RMSE", "SSIM",
-                "NaN", "Pareto");
+    std::printf("%-36s %10s %10s %10s %10s %8s %5s %s\n", "setting", "frame ms", "GPU ms", "CPU ms",
+                angle ? "in. deg" : "RMSE", angle ? "bor. deg" : "SSIM", "NaN", "Pareto");
     for (size_t k = 0; k < rows.size(); ++k)
         std::printf("%-36s %10s %10s %10s %10s %8s %5llu %s\n", settings[k].label.c_str(),
                     num(metrics::spread(rows[k].m.wall_ms).median).c_str(),
                     num(metrics::spread(rows[k].m.gpu_ms).median).c_str(),
-                    num(metrics::spread(rows[k].m.cpu_ms).median).c_str(), num(rows[k].error.rmse).c_str(),
-                    num(rows[k].error.ssim).c_str(), static_cast<unsigned long long>(rows[k].bad.nan_pixels),
-                    pareto[k] ? "*" : "");
+                    num(metrics::spread(rows[k].m.cpu_ms).median).c_str(),
+                    num(angle ? rows[k].angle.interior.mean_deg : rows[k].error.rmse).c_str(),
+                    num(angle ? rows[k].angle.border.mean_deg : rows[k].error.ssim).c_str(),
+                    static_cast<unsigned long long>(rows[k].bad.nan_pixels), pareto[k] ? "*" : "");
     std::printf("wrote %s\n", (dir / "sweep.csv").string().c_str());
     if (o.no_plot) return 0;
     if (!on_path("gnuplot"))

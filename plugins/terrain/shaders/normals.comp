@@ -10,6 +10,7 @@ layout(binding = 0, rgba32f) writeonly uniform image2D u_normals;
 uniform float u_height_scale;
 uniform vec2 u_spacing; // world size of one texel step in x and z
 uniform int u_method;
+uniform float u_world_size; // for HEIGHTFIELD_ANALYTIC
 
 float H(int x, int z, ivec2 n) {
     return texelFetch(u_heights, clamp(ivec2(x, z), ivec2(0), n - 1), 0).r * u_height_scale;
@@ -24,7 +25,10 @@ void main() {
     int x = p.x;
     int z = p.y;
     vec3 normal;
-    if (u_method == HEIGHTFIELD_SEED) {
+    if (u_method == HEIGHTFIELD_ANALYTIC) {
+        vec2 uv = vec2(p) / vec2(max(n - 1, ivec2(1)));
+        normal = heightfield_analytic_normal(uv, u_world_size, u_height_scale);
+    } else if (u_method == HEIGHTFIELD_SEED) {
         normal = heightfield_normal_seed(H(x, z, n), H(x - 1, z, n), H(x + 1, z, n), H(x, z - 1, n), H(x, z + 1, n),
                                          max(u_spacing.x, 1e-30f), max(u_spacing.y, 1e-30f));
     } else {

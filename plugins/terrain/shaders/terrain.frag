@@ -4,23 +4,75 @@
 #include "atoll/lighting.glsl"
 #include "atoll/lights_block.glsl"
 
+layout(binding = 0) uniform sampler2D u_heights;
 in vec3 v_normal;
 in float v_height01;
 in vec3 v_world;
+in vec2 v_uv;
 uniform vec3 u_eye;
 uniform vec3 u_to_light; // default sun, when no lighting plugin offers a light list
 uniform vec3 u_light_color;
 uniform vec3 u_ambient;
 uniform float u_sand_level;
 uniform float u_blend;
+uniform float u_world_size;
+uniform float u_height_scale;
+uniform int u_normal_stage; // 0: interpolated from the vertices, 1: computed here
+uniform int u_method;       // HEIGHTFIELD_*
 layout(location = 0) out vec4 o_color;
 
+// World height at continuous texel position s (texel centres at whole numbers), bilinear and
+// clamped to the edge texels like the bake's texelFetch.
+float height_at(vec2 s, vec2 n) {
+    return texture(u_heights, (clamp(s, vec2(0.0f), n - 1.0f) + 0.5f) / n).r * u_height_scale;
+}
+
+// The bake's formulas (normals.comp) at this fragment's own position instead of at texels:
+// neighbours one and two texels away, the border rule within a texel of an edge.
+vec3 fragment_normal(vec2 uv) {
+    if (u_method == HEIGHTFIELD_ANALYTIC) {
+        return heightfield_analytic_normal(uv, u_world_size, u_height_scale);
+    }
+    ivec2 size = textureSize(u_heights, 0);
+    vec2 n = vec2(size);
+    vec2 s = uv * (n - 1.0f);
+    vec2 spacing = vec2(size.x > 1 ? u_world_size / (n.x - 1.0f) : 0.0f,
+                        size.y > 1 ? u_world_size / (n.y - 1.0f) : 0.0f);
+    vec2 ex = vec2(1.0f, 0.0f);
+    vec2 ez = vec2(0.0f, 1.0f);
+    if (u_method == HEIGHTFIELD_SEED) {
+        if (!(spacing.x > 0.0f) && !(spacing.y > 0.0f)) {
+            return vec3(0.0f, 1.0f, 0.0f);
+        }
+        return heightfield_normal_seed(height_at(s, n), height_at(s - ex, n), height_at(s + ex, n),
+                                       height_at(s - ez, n), height_at(s + ez, n), max(spacing.x, 1e-30f),
+                                       max(spacing.y, 1e-30f));
+    }
+    float sx = heightfield_slope(height_at(s - 2.0f * ex, n), height_at(s - ex, n), height_at(s, n),
+                                 height_at(s + ex, n), height_at(s + 2.0f * ex, n),
+                                 heightfield_rule_index(s.x, size.x), size.x, spacing.x, u_method);
+    float sz = heightfield_slope(height_at(s - 2.0f * ez, n), height_at(s - ez, n), height_at(s, n),
+                                 height_at(s + ez, n), height_at(s + 2.0f * ez, n),
+                                 heightfield_rule_index(s.y, size.y), size.y, spacing.y, u_method);
+    return heightfield_normal(sx, sz);
+}
+
 void main() {
-    vec3 n = safe_normalize(v_normal, vec3(0.0f, 1.0f, 0.0f));
+    vec3 n = safe_normalize(u_normal_stage == 1 ? fragment_normal(v_uv) : v_normal, vec3(0.0f, 1.0f, 0.0f));
+#ifdef TERRAIN_NORMALS_OUTPUT
+    // Alpha 0.5 marks the border band (within a texel of an edge, where the border rules
+    // apply), 1 the interior; the sweep's angle metric reports them apart.
+    vec2 s = v_uv * (vec2(textureSize(u_heights, 0)) - 1.0f);
+    float limit = float(textureSize(u_heights, 0).x) - 2.0f;
+    float limit_z = float(textureSize(u_heights, 0).y) - 2.0f;
+    bool border = s.x < 1.0f || s.y < 1.0f || s.x > limit || s.y > limit_z;
+    o_color = vec4(n, border ? 0.5f : 1.0f);
+#else
     vec3 albedo = terrain_albedo(v_height01, 1.0f - n.y, u_sand_level, u_blend);
 #ifdef ATOLL_LIGHTS
     o_color = vec4(atoll_shade(v_world, n, u_eye - v_world, albedo), 1.0);
 #else
     o_color = vec4(terrain_shade(albedo, n, u_to_light, u_light_color, u_ambient), 1.0);
+#endif
 #endif
 }

@@ -139,3 +139,34 @@ TEST(HeightfieldTest, DecodesTerrainRgbAndFillsVoids) {
     const float flat[] = {5.0f, 5.0f};
     for (float x : decode(flat, 2, 1, 1, true, Encoding::greyscale, 0, -32768, "flat").values) EXPECT_EQ(x, 0.0f);
 }
+
+TEST(HeightfieldTest, SharedAnalyticFieldAndNormalMatchTheDoublePrecisionOnes) {
+    for (double u : {0.0, 0.13, 0.5, 0.77, 1.0})
+        for (double w : {0.0, 0.31, 0.9, 1.0}) {
+            const glm::vec2 uv{float(u), float(w)};
+            EXPECT_NEAR(atl::glsl::heightfield_analytic(uv), field(u, w), 1e-6);
+            for (float scale : {16.0f, 256.0f}) {
+                const glm::dvec2 g = field_gradient(u, w) * double(scale) / 64.0;
+                const glm::dvec3 exact = glm::normalize(glm::dvec3(-g.x, 1.0, -g.y));
+                const glm::vec3 got = atl::glsl::heightfield_analytic_normal(uv, 64.0f, scale);
+                const glm::dvec3 g3(got); // atan2 of |cross| and dot: acos(dot) cannot resolve 1e-3 degrees
+                const double deg = std::atan2(glm::length(glm::cross(exact, g3)), glm::dot(exact, g3)) * 180 / k_pi;
+                EXPECT_LT(deg, 1e-3) << u << " " << w;
+            }
+        }
+    // A terrain of zero size: straight up, not 0/0.
+    EXPECT_EQ(atl::glsl::heightfield_analytic_normal(glm::vec2(0.3f), 0.0f, 16.0f), glm::vec3(0, 1, 0));
+}
+
+TEST(HeightfieldTest, RuleIndexPicksTheBorderRuleWithinATexelOfAnEdge) {
+    using atl::glsl::heightfield_rule_index;
+    EXPECT_EQ(heightfield_rule_index(0.0f, 9), 0);
+    EXPECT_EQ(heightfield_rule_index(0.99f, 9), 0);
+    EXPECT_EQ(heightfield_rule_index(1.0f, 9), 1);
+    EXPECT_EQ(heightfield_rule_index(7.0f, 9), 1);
+    EXPECT_EQ(heightfield_rule_index(7.01f, 9), 8);
+    EXPECT_EQ(heightfield_rule_index(8.0f, 9), 8);
+    // Two texels: every position is within a texel of an edge.
+    EXPECT_EQ(heightfield_rule_index(0.5f, 2), 0);
+    EXPECT_EQ(heightfield_rule_index(1.0f, 2), 1); // n - 1 == 1: the last texel's rule
+}

@@ -4,11 +4,14 @@
 
 #include "host/image_suite.hpp"
 #include "image/image.hpp"
+#include "metrics/image_metrics.hpp"
 #include "scene/scene_file.hpp"
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+
+#include <glm/glm.hpp>
 
 using namespace atl::test;
 namespace fs = std::filesystem;
@@ -31,9 +34,10 @@ fs::path write_scene(const std::string &name, const std::string &params) {
 }
 
 atl::image::Image render(atl::host::Host &host, const fs::path &scene) {
-    host.apply_scene(atl::scene::load_scene_file(scene.string()));
+    const auto s = atl::scene::load_scene_file(scene.string());
+    host.apply_scene(s);
     host.render_frame(0.0, 0);
-    return host.read_resource("scene.color");
+    return host.read_resource(s.output);
 }
 
 size_t bad_pixels(const atl::image::Image &im) {
@@ -144,4 +148,101 @@ TEST(TerrainGLTest, ImagePathsThatEscapeTheirFolderAreRefused) {
         EXPECT_THROW(atl::host::resolve_image_path(bad, root), atl::image::ImageError) << bad;
     }
     EXPECT_NO_THROW(atl::host::resolve_image_path("assets/island.png", root));
+}
+
+namespace {
+
+// A scene that outputs the plan-view normals (terrain.normals) of the analytic heightmap. The
+// clear plugin is culled (nothing reads scene.color), but the graph checks every pass's inputs
+// have a creator before culling, and terrain.draw reads scene.color.
+fs::path write_normals_scene(const std::string &name, uint32_t size, const std::string &params) {
+    const fs::path p = work_dir() / (name + ".json");
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << size << R"(, "height": )" << size
+                     << R"(, "resource": "terrain.normals"}, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"heightmap": "analytic", )"
+                     << R"("world_size": 64, "height_scale": 16, )" << params << "}}}}";
+    return p;
+}
+
+constexpr double k_pi = 3.14159265358979323846;
+
+// Exact normal of the analytic field (as HeightfieldTest has it) at a plan-view pixel centre.
+glm::dvec3 exact_normal(uint32_t x, uint32_t y, uint32_t size, double scale) {
+    const double u = (x + 0.5) / size, w = (y + 0.5) / size; // row 0 at the top is w = 0
+    const double a = 2 * k_pi * (0.8 * u + 0.1), b = 2 * k_pi * 0.6 * w, k = 0.3 * 2 * k_pi * scale / 64.0;
+    return glm::normalize(glm::dvec3(-k * 0.8 * std::cos(a) * std::cos(b), 1.0, k * 0.6 * std::sin(a) * std::sin(b)));
+}
+
+} // namespace
+
+TEST(TerrainGLTest, NormalsOutputHoldsExactAnalyticNormalsAndMarksTheBorderBand) {
+    atl::host::Host host(options());
+    // 33 texels over 128 pixels: the border band (a texel, 1/32 of the width) is 4 pixels wide.
+    const auto image = render(host, write_normals_scene("analytic", 128, R"("analytic_size": 33,
+      "normal_method": "analytic", "normal_stage": "fragment")"));
+    ASSERT_EQ(image.width, 128u);
+    double worst = 0;
+    for (uint32_t y = 0; y < 128; ++y)
+        for (uint32_t x = 0; x < 128; ++x) {
+            const float *p = image.at(x, y);
+            const glm::dvec3 got(p[0], p[1], p[2]);
+            worst = std::max(worst, std::acos(std::min(1.0, glm::dot(got, exact_normal(x, y, 128, 16)) /
+                                                       glm::length(got))) * 180 / k_pi);
+            const bool border = x < 4 || y < 4 || x >= 124 || y >= 124;
+            ASSERT_EQ(p[3], border ? 0.5f : 1.0f) << x << "," << y;
+        }
+    // Pixel centres vs. interpolated (u, w): rasterisation puts them within float rounding.
+    EXPECT_LT(worst, 0.01);
+}
+
+TEST(TerrainGLTest, FragmentAndVertexNormalsMatchTheAnalyticFieldAndQuantisationCosts) {
+    atl::host::Host host(options());
+    auto error = [&](const std::string &params) {
+        const auto reference = render(host, write_normals_scene("ref", 256, R"("analytic_size": 129,
+          "normal_method": "analytic", "normal_stage": "fragment")"));
+        const auto test = render(host, write_normals_scene("test", 256, R"("analytic_size": 129, )" + params));
+        return atl::metrics::angular_error(test, reference);
+    };
+    // Float heights: only the differencing error, second order, small.
+    for (const char *stage : {"fragment", "vertex"}) {
+        SCOPED_TRACE(stage);
+        const auto e = error(std::string(R"("analytic_bits": 0, "normal_method": "central", "normal_stage": ")") +
+                             stage + R"(", "mesh_resolution": 129)");
+        EXPECT_LT(e.interior.mean_deg, 0.1);
+        EXPECT_LT(e.border.max_deg, 1.0);
+        EXPECT_GT(e.border.pixels, 0u);
+        // Clamp-to-edge halves the border slope: far worse there, the same inside.
+        const auto c = error(std::string(R"("analytic_bits": 0, "normal_method": "central_clamp", "normal_stage": ")") +
+                             stage + R"(", "mesh_resolution": 129)");
+        EXPECT_GT(c.border.max_deg, 5 * e.border.max_deg);
+        EXPECT_NEAR(c.interior.mean_deg, e.interior.mean_deg, 1e-3);
+    }
+    // 8-bit terracing is far worse than 16-bit.
+    const auto e8 = error(R"("analytic_bits": 8, "normal_method": "central", "normal_stage": "fragment")");
+    const auto e16 = error(R"("analytic_bits": 16, "normal_method": "central", "normal_stage": "fragment")");
+    EXPECT_GT(e8.interior.mean_deg, 10 * e16.interior.mean_deg);
+    // The mesh interpolates: a coarse grid in the vertex stage loses detail the fragment stage keeps.
+    const auto coarse = error(R"("analytic_bits": 0, "normal_method": "central", "normal_stage": "vertex",
+      "mesh_resolution": 17)");
+    EXPECT_GT(coarse.interior.mean_deg, 5 * error(R"("analytic_bits": 0, "normal_method": "central",
+      "normal_stage": "fragment", "mesh_resolution": 17)").interior.mean_deg);
+}
+
+TEST(TerrainGLTest, AnalyticNormalsOnAnotherHeightmapAreRefusedNamingTheFix) {
+    atl::host::Host host(options());
+    LogCapture log;
+    EXPECT_THROW(render(host, write_scene("analytic_island", R"("normal_method": "analytic")")), std::runtime_error);
+    EXPECT_TRUE(log.contains("normal_method analytic is exact only for heightmap analytic")) << log.all();
+    EXPECT_TRUE(log.contains("set normal_method to seed, central or central_clamp")) << log.all();
+}
+
+TEST(TerrainGLTest, ShadedFragmentStageRendersWithoutNaNAndCloseToTheVertexStage) {
+    atl::host::Host host(options());
+    const auto vertex = render(host, write_scene("vs", R"("mesh_resolution": 513, "height_scale": 12)"));
+    const auto fragment = render(host, write_scene("fs", R"("mesh_resolution": 513, "height_scale": 12,
+      "normal_stage": "fragment")"));
+    EXPECT_EQ(bad_pixels(fragment), 0u);
+    const double rmse = atl::metrics::rmse(vertex, fragment);
+    // One vertex per texel: the two differ only between texels, and not by nothing.
+    EXPECT_GT(rmse, 0.0);
+    EXPECT_LT(rmse, 0.02);
 }
