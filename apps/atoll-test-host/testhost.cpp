@@ -201,7 +201,9 @@ void TestHost::set(const std::string &assignment) {
 std::string TestHost::get(const std::string &name) const {
     return rethrow([&] {
         for (const auto *d : impl_->host->parameters(impl_->id))
-            if (d->name == name) return params::to_string(*d, impl_->host->parameter(impl_->id, name));
+            if (d->name == name)
+                return d->type == ATOLL_PARAM_STRING ? impl_->host->string_parameter(impl_->id, name)
+                                                     : params::to_string(*d, impl_->host->parameter(impl_->id, name));
         impl_->host->parameter(impl_->id, name); // throws the host's message listing what exists
         return std::string();
     });
@@ -270,18 +272,19 @@ std::vector<StressResult> TestHost::run_stress(const std::string &file, const st
     const auto cases = rethrow([&] { return metrics::parse_stress_file(text.str(), path, impl_->id, base.camera); });
 
     // Every case starts from the same state: the parameters as they are now, and the settings.
+    // As JSON, which holds every type (strings too) and reads back exactly.
     struct Saved {
         std::string plugin, name;
-        atoll_value value;
+        nlohmann::ordered_json value;
     };
     std::vector<Saved> saved;
     for (const auto *p : h.plugins())
-        for (const auto *d : h.parameters(p->id)) saved.push_back({p->id, d->name, h.parameter(p->id, d->name)});
+        for (const auto *d : h.parameters(p->id)) saved.push_back({p->id, d->name, h.parameter_json(p->id, d->name)});
 
     std::vector<StressResult> results;
     for (const auto &c : cases) {
         if (!only.empty() && only != c.name) continue;
-        for (const auto &v : saved) h.set_parameter(v.plugin, v.name, v.value);
+        for (const auto &v : saved) h.set_parameter_json(v.plugin, v.name, v.value);
         h.settings() = base;
         if (c.size) std::tie(h.settings().width, h.settings().height) = *c.size;
         if (c.camera) h.settings().camera = *c.camera;
@@ -292,11 +295,7 @@ std::vector<StressResult> TestHost::run_stress(const std::string &file, const st
                 const auto dot = key.rfind('.');
                 const std::string owner = dot == std::string::npos ? c.plugin : key.substr(0, dot);
                 const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
-                const params::ParamDecl *decl = nullptr;
-                for (const auto *d : h.parameters(owner))
-                    if (d->name == name) decl = d;
-                if (!decl) h.parameter(owner, name); // throws the host's message naming what exists
-                h.set_parameter(owner, name, params::from_json(*decl, value));
+                h.set_parameter_json(owner, name, value); // throws the host's message naming what exists
             }
             h.render_frame(impl_->time, impl_->frame++);
             bad = metrics::count_non_finite(h.read_resource(h.settings().output));
@@ -318,7 +317,7 @@ std::vector<StressResult> TestHost::run_stress(const std::string &file, const st
         }
         results.push_back(std::move(r));
     }
-    for (const auto &v : saved) h.set_parameter(v.plugin, v.name, v.value);
+    for (const auto &v : saved) h.set_parameter_json(v.plugin, v.name, v.value);
     h.settings() = base;
     if (results.empty() && !only.empty())
         throw std::runtime_error(path + ": no stress case '" + only + "'");

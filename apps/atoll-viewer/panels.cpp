@@ -116,6 +116,17 @@ bool edit_parameter(const params::ParamDecl &d, atoll_value &value) {
     return changed;
 }
 
+bool edit_string(const params::ParamDecl &d, std::string &text) {
+    const std::string label = d.label.empty() ? d.name : d.label;
+    std::vector<char> buffer(params::kMaxStringLength + 1, '\0');
+    std::copy_n(text.begin(), std::min(text.size(), params::kMaxStringLength), buffer.begin());
+    ImGui::InputText(label.c_str(), buffer.data(), buffer.size());
+    if (!d.description.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d.description.c_str());
+    if (!ImGui::IsItemDeactivatedAfterEdit()) return false;
+    text = buffer.data();
+    return true;
+}
+
 void draw_plugin_panels(host::Host &host, std::string &error) {
     for (const auto *plugin : host.plugins()) {
         const std::string &id = plugin->id;
@@ -128,6 +139,16 @@ void draw_plugin_panels(host::Host &host, std::string &error) {
         if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
             if (!on) ImGui::TextDisabled("disabled: its passes do not run");
             for (const auto *decl : host.parameters(id)) {
+                if (decl->type == ATOLL_PARAM_STRING) {
+                    std::string text = host.string_parameter(id, decl->name);
+                    if (!edit_string(*decl, text)) continue;
+                    try {
+                        host.set_string_parameter(id, decl->name, text);
+                    } catch (const std::exception &e) {
+                        error = e.what();
+                    }
+                    continue;
+                }
                 atoll_value value = host.parameter(id, decl->name);
                 if (!edit_parameter(*decl, value)) continue;
                 try {

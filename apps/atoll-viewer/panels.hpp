@@ -12,6 +12,9 @@ const atoll_widgets &widget_table();
 
 // One widget for a parameter; returns true and sets `value` when the user changed it.
 bool edit_parameter(const params::ParamDecl &decl, atoll_value &value);
+// A STRING parameter: a text field whose change counts on Enter (or leaving the field), so a
+// heightmap path is not loaded at every keystroke.
+bool edit_string(const params::ParamDecl &decl, std::string &text);
 
 // A collapsing section per plugin: enable toggle, its parameters, its custom panels.
 // Errors (a value the host refused, a throwing panel) go to `error`.

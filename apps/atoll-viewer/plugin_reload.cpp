@@ -64,7 +64,9 @@ ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
         saved = m->second;
     } else {
         saved.enabled = host.enabled(id);
-        for (const auto *decl : host.parameters(id)) saved.values.emplace_back(*decl, host.parameter(id, decl->name));
+        for (const auto *decl : host.parameters(id))
+            saved.values.push_back({*decl, host.parameter(id, decl->name),
+                                    decl->type == ATOLL_PARAM_STRING ? host.string_parameter(id, decl->name) : ""});
         try {
             host.unload(id);
         } catch (const std::exception &e) {
@@ -81,14 +83,15 @@ ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
     missing_.erase(id);
     // Values the new build still declares, with the same type, come back; the rest take its defaults.
     std::string dropped;
-    for (const auto &[decl, value] : saved.values) {
+    for (const auto &[decl, value, text] : saved.values) {
         try {
             const auto now = host.parameters(id);
             const bool same = std::any_of(now.begin(), now.end(), [&, &d = decl](const params::ParamDecl *n) {
                 return n->name == d.name && n->type == d.type;
             });
             if (!same) throw params::ParamError("not declared with that type any more");
-            host.set_parameter(id, decl.name, value);
+            if (decl.type == ATOLL_PARAM_STRING) host.set_string_parameter(id, decl.name, text);
+            else host.set_parameter(id, decl.name, value);
         } catch (const std::exception &e) {
             dropped += " " + decl.name + " (" + e.what() + ")";
         }

@@ -38,7 +38,13 @@ public:
 
     struct Missing {
         std::string why; // the load error
-        std::vector<std::pair<params::ParamDecl, atoll_value>> values; // re-applied on success
+        // Re-applied on success; a STRING parameter's value is its text.
+        struct Value {
+            params::ParamDecl decl;
+            atoll_value value;
+            std::string text;
+        };
+        std::vector<Value> values;
         bool enabled = true;
     };
     // Plugins whose new build failed to load: shown in the window, kept for saving.

@@ -124,13 +124,15 @@ bool Viewer::save(const std::string &path) {
         };
         for (const auto *p : host_->plugins()) {
             scene::PluginState ps{file_name(p->id), host_->enabled(p->id), {}};
-            for (const auto *decl : host_->parameters(p->id)) ps.params.push_back({decl, host_->parameter(p->id, decl->name)});
+            for (const auto *decl : host_->parameters(p->id))
+                ps.params.push_back({decl, host_->parameter(p->id, decl->name),
+                                     decl->type == ATOLL_PARAM_STRING ? host_->string_parameter(p->id, decl->name) : ""});
             state.plugins.push_back(std::move(ps));
         }
         // A plugin whose rebuild failed is not loaded, but its values are not forgotten.
         for (const auto &[id, missing] : reloader_.missing()) {
             scene::PluginState ps{file_name(id), missing.enabled, {}};
-            for (const auto &[decl, value] : missing.values) ps.params.push_back({&decl, value});
+            for (const auto &[decl, value, text] : missing.values) ps.params.push_back({&decl, value, text});
             state.plugins.push_back(std::move(ps));
         }
         const scene::Json document = scene::merge_state(scene_.document, state);

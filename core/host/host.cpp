@@ -35,6 +35,7 @@ struct atoll_host {
     struct Param {
         atl::params::ParamDecl decl;
         atoll_value value;
+        std::string text; // STRING parameters (atoll_value has a frozen size)
     };
     std::vector<Param> params;
     uint64_t generation = 1;
@@ -259,7 +260,7 @@ atoll_status reg_add_parameter(atoll_host *h, const atoll_param_desc *desc, atol
         for (const auto &p : h->params)
             if (p.decl.name == decl.name)
                 return refuse(h, "add_parameter: parameter '" + decl.name + "' is declared twice");
-        h->params.push_back({decl, decl.default_value});
+        h->params.push_back({decl, decl.default_value, decl.default_string});
         if (out) *out = static_cast<atoll_param_id>(h->params.size());
         return ATOLL_OK;
     } catch (const std::exception &e) {
@@ -382,6 +383,43 @@ atoll_status params_get(atoll_host *h, atoll_param_id id, atoll_value *out) {
 
 uint64_t params_generation(atoll_host *h) { return h ? h->generation : 0; }
 
+atoll_host::Param *string_param(atoll_host *h, atoll_param_id id, const char *what) {
+    if (id == 0 || id > h->params.size()) {
+        core_log(h, ATOLL_LOG_ERROR, (std::string(what) + ": no parameter with id " + std::to_string(id)).c_str());
+        return nullptr;
+    }
+    auto &param = h->params[id - 1];
+    if (param.decl.type != ATOLL_PARAM_STRING) {
+        core_log(h, ATOLL_LOG_ERROR, (std::string(what) + ": " + param.decl.full_name() + " is a " +
+                                      params::type_name(param.decl.type) + ", not a string; read it with get")
+                                         .c_str());
+        return nullptr;
+    }
+    return &param;
+}
+
+atoll_status params_get_string(atoll_host *h, atoll_param_id id, const char **out) {
+    if (!h || !out) return ATOLL_ERROR_INVALID;
+    auto *param = string_param(h, id, "params.get_string");
+    if (!param) return ATOLL_ERROR_NOT_FOUND;
+    *out = param->text.c_str();
+    return ATOLL_OK;
+}
+
+atoll_status params_set_string(atoll_host *h, atoll_param_id id, const char *value) {
+    if (!h || !value) return ATOLL_ERROR_INVALID;
+    auto *param = string_param(h, id, "params.set_string");
+    if (!param) return ATOLL_ERROR_NOT_FOUND;
+    try {
+        param->text = params::check_string(param->decl, value);
+    } catch (const ParamError &e) {
+        core_log(h, ATOLL_LOG_ERROR, (std::string("params.set_string: ") + e.what()).c_str());
+        return ATOLL_ERROR_INVALID;
+    }
+    ++h->generation;
+    return ATOLL_OK;
+}
+
 atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uint32_t count,
                            uint32_t *program) {
     if (!h || !program) return ATOLL_ERROR_INVALID;
@@ -469,7 +507,9 @@ uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase)
 const atoll_core_suite_v1 k_core = {sizeof(atoll_core_suite_v1), core_log, core_gl_proc, core_resource_dir};
 const atoll_registry_suite_v1 k_registry = {sizeof(atoll_registry_suite_v1), reg_add_parameter,
                                             reg_add_resource, reg_add_pass, reg_add_drawable, reg_add_panel};
-const atoll_params_suite_v1 k_params = {sizeof(atoll_params_suite_v1), params_get, params_generation};
+// One table serves v1 and v2 requests: v2 only appends to v1.
+const atoll_params_suite_v2 k_params = {sizeof(atoll_params_suite_v2), params_get, params_generation,
+                                        params_get_string, params_set_string};
 const atoll_shaders_suite_v1 k_shaders = {sizeof(atoll_shaders_suite_v1), shaders_build};
 const atoll_pass_services k_services = {sizeof(atoll_pass_services), svc_texture, svc_draw_drawables, svc_buffer,
                                          svc_drawables_generation};
@@ -843,7 +883,8 @@ void Host::apply_scene(const scene::Scene &scene) {
             const std::string where = scene.where(pointer + "/params/" + scene::pointer_escape(key));
             try {
                 auto &param = impl_->require_param(p, key);
-                param.value = params::from_json(param.decl, value);
+                if (param.decl.type == ATOLL_PARAM_STRING) param.text = params::string_from_json(param.decl, value);
+                else param.value = params::from_json(param.decl, value);
             } catch (const ParamError &e) {
                 throw scene::SceneError(where + ": " + e.what());
             }
@@ -857,21 +898,58 @@ void Host::apply_assignment(const std::string &assignment) {
     const auto a = params::parse_assignment(assignment);
     atoll_host &p = impl_->require(a.plugin);
     auto &param = impl_->require_param(p, a.param);
-    param.value = params::from_string(param.decl, a.value);
+    if (param.decl.type == ATOLL_PARAM_STRING) param.text = params::check_string(param.decl, a.value);
+    else param.value = params::from_string(param.decl, a.value);
     ++p.generation;
 }
 
 void Host::set_parameter(const std::string &plugin, const std::string &name, const atoll_value &value) {
     atoll_host &p = impl_->require(plugin);
     auto &param = impl_->require_param(p, name);
+    if (param.decl.type == ATOLL_PARAM_STRING)
+        throw ParamError(param.decl.full_name() + " is a string parameter; set it with set_string_parameter");
     params::check_range(param.decl, value);
     param.value = value;
     ++p.generation;
 }
 
+void Host::set_string_parameter(const std::string &plugin, const std::string &name, const std::string &text) {
+    atoll_host &p = impl_->require(plugin);
+    auto &param = impl_->require_param(p, name);
+    if (param.decl.type != ATOLL_PARAM_STRING)
+        throw ParamError(param.decl.full_name() + " is a " + params::type_name(param.decl.type) +
+                         " parameter, not a string; set it with set_parameter");
+    param.text = params::check_string(param.decl, text);
+    ++p.generation;
+}
+
+std::string Host::string_parameter(const std::string &plugin, const std::string &name) const {
+    atoll_host &p = impl_->require(plugin);
+    const auto &param = impl_->require_param(p, name);
+    if (param.decl.type != ATOLL_PARAM_STRING)
+        throw ParamError(param.decl.full_name() + " is a " + params::type_name(param.decl.type) +
+                         " parameter, not a string; read it with parameter");
+    return param.text;
+}
+
 atoll_value Host::parameter(const std::string &plugin, const std::string &name) const {
     atoll_host &p = impl_->require(plugin);
     return impl_->require_param(p, name).value;
+}
+
+nlohmann::ordered_json Host::parameter_json(const std::string &plugin, const std::string &name) const {
+    atoll_host &p = impl_->require(plugin);
+    const auto &param = impl_->require_param(p, name);
+    if (param.decl.type == ATOLL_PARAM_STRING) return param.text;
+    return params::to_json(param.decl, param.value);
+}
+
+void Host::set_parameter_json(const std::string &plugin, const std::string &name, const nlohmann::ordered_json &value) {
+    atoll_host &p = impl_->require(plugin);
+    auto &param = impl_->require_param(p, name);
+    if (param.decl.type == ATOLL_PARAM_STRING) param.text = params::string_from_json(param.decl, value);
+    else param.value = params::from_json(param.decl, value);
+    ++p.generation;
 }
 
 std::vector<const params::ParamDecl *> Host::parameters(const std::string &plugin) const {

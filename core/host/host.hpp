@@ -66,6 +66,12 @@ public:
     void apply_assignment(const std::string &assignment);
     void set_parameter(const std::string &plugin, const std::string &param, const atoll_value &value);
     atoll_value parameter(const std::string &plugin, const std::string &param) const;
+    // STRING parameters (the two above refuse them): ParamError naming what is wrong.
+    void set_string_parameter(const std::string &plugin, const std::string &param, const std::string &text);
+    std::string string_parameter(const std::string &plugin, const std::string &param) const;
+    // Any type as its scene-file JSON (a STRING as its text): for saving and restoring values.
+    nlohmann::ordered_json parameter_json(const std::string &plugin, const std::string &param) const;
+    void set_parameter_json(const std::string &plugin, const std::string &param, const nlohmann::ordered_json &value);
     std::vector<const params::ParamDecl *> parameters(const std::string &plugin) const;
     void set_enabled(const std::string &plugin, bool enabled);
     bool enabled(const std::string &plugin) const;

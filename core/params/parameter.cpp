@@ -106,8 +106,14 @@ std::string problem(const ParamDecl &decl, const atoll_value &value) {
                 return which + " is outside the range " + range_of(decl);
         }
         return {};
+    case ATOLL_PARAM_STRING: return {}; // the text is checked by check_string
     default: return "unknown parameter type " + std::to_string(static_cast<uint32_t>(decl.type));
     }
+}
+
+[[noreturn]] void not_text(const ParamDecl &decl) {
+    fail(decl, "is a string parameter, whose value is text held beside atoll_value; this is a host bug "
+               "(it should have used the string functions of params/parameter.hpp)");
 }
 
 float to_float(const ParamDecl &decl, double value) {
@@ -227,6 +233,20 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
     }
     if (const std::string p = problem(decl, decl.default_value); !p.empty())
         fail(decl, "the declared default is invalid: " + p);
+    if (decl.type == ATOLL_PARAM_STRING) {
+        // default_string exists only in descriptors that are long enough (not in v1's).
+        const bool has_default = desc->struct_size >= offsetof(atoll_param_desc, default_string) + sizeof(const char *);
+        if (has_default && d.default_string) {
+            try {
+                decl.default_string = check_string(decl, d.default_string);
+            } catch (const ParamError &e) {
+                fail(decl, std::string("the declared default_string is invalid: ") + e.what());
+            }
+        }
+        if (decl.flags & ATOLL_PARAM_QUALITY_KNOB)
+            fail(decl, "a string parameter cannot be a quality knob (atoll sweep sweeps numbers); drop "
+                       "ATOLL_PARAM_QUALITY_KNOB");
+    }
 
     if (decl.flags & ATOLL_PARAM_QUALITY_KNOB) {
         decl.reference_value = d.reference_value;
@@ -247,9 +267,28 @@ void check_range(const ParamDecl &decl, const atoll_value &value) {
     if (const std::string p = problem(decl, value); !p.empty()) fail(decl, p);
 }
 
+std::string check_string(const ParamDecl &decl, std::string_view text) {
+    if (text.size() > kMaxStringLength)
+        fail(decl, "the text is " + std::to_string(text.size()) + " bytes, more than the " +
+                       std::to_string(kMaxStringLength) + " a string parameter holds");
+    for (std::size_t k = 0; k < text.size(); ++k)
+        if (static_cast<unsigned char>(text[k]) < 0x20 || text[k] == 0x7f)
+            fail(decl, "the text has a control character (code " +
+                           std::to_string(static_cast<unsigned char>(text[k])) + ") at byte " + std::to_string(k) +
+                           "; a string parameter is one line of printable text");
+    return std::string(text);
+}
+
+std::string string_from_json(const ParamDecl &decl, const nlohmann::ordered_json &json) {
+    if (decl.type != ATOLL_PARAM_STRING) fail(decl, "is not a string parameter");
+    if (!json.is_string()) fail(decl, "expected a string, got " + shown(json));
+    return check_string(decl, json.get_ref<const std::string &>());
+}
+
 atoll_value from_json(const ParamDecl &decl, const nlohmann::ordered_json &json) {
     atoll_value value{};
     switch (decl.type) {
+    case ATOLL_PARAM_STRING: not_text(decl);
     case ATOLL_PARAM_FLOAT:
         if (!json.is_number()) fail(decl, "expected a number, got " + shown(json));
         value.f = json.get<double>();
@@ -284,6 +323,7 @@ atoll_value from_string(const ParamDecl &decl, std::string_view text) {
     const std::string_view t = trim(text);
     atoll_value value{};
     switch (decl.type) {
+    case ATOLL_PARAM_STRING: not_text(decl);
     case ATOLL_PARAM_FLOAT: {
         const auto d = parse_number<double>(decl, t);
         if (!d) fail(decl, quote(text) + " is not a number");
@@ -339,6 +379,7 @@ atoll_value from_string(const ParamDecl &decl, std::string_view text) {
 
 nlohmann::ordered_json to_json(const ParamDecl &decl, const atoll_value &value) {
     switch (decl.type) {
+    case ATOLL_PARAM_STRING: not_text(decl);
     case ATOLL_PARAM_FLOAT: return value.f;
     case ATOLL_PARAM_INT: return value.i;
     case ATOLL_PARAM_BOOL: return value.i != 0;
@@ -352,6 +393,7 @@ nlohmann::ordered_json to_json(const ParamDecl &decl, const atoll_value &value) 
 
 std::string to_string(const ParamDecl &decl, const atoll_value &value) {
     switch (decl.type) {
+    case ATOLL_PARAM_STRING: not_text(decl);
     case ATOLL_PARAM_FLOAT: return format(value.f);
     case ATOLL_PARAM_INT: return std::to_string(value.i);
     case ATOLL_PARAM_BOOL: return value.i != 0 ? "true" : "false";
@@ -372,6 +414,7 @@ const char *type_name(atoll_param_type type) {
     case ATOLL_PARAM_VEC3: return "vec3";
     case ATOLL_PARAM_COLOR: return "color";
     case ATOLL_PARAM_DIRECTION: return "direction";
+    case ATOLL_PARAM_STRING: return "string";
     default: return "unknown";
     }
 }

@@ -30,6 +30,7 @@ struct ParamDecl {
     std::string label, description;
     atoll_value reference_value{};
     std::vector<double> sweep_values;
+    std::string default_string; // STRING only: its value is text, never an atoll_value
 
     bool has_range() const { return !(flags & ATOLL_PARAM_NO_RANGE) && !(min == 0 && max == 0); }
     std::string full_name() const { return plugin + "." + name; }
@@ -47,6 +48,15 @@ nlohmann::ordered_json to_json(const ParamDecl &decl, const atoll_value &value);
 std::string to_string(const ParamDecl &decl, const atoll_value &value);
 void check_range(const ParamDecl &decl, const atoll_value &value);
 const char *type_name(atoll_param_type type);
+
+// STRING parameters: text of at most kMaxStringLength bytes with no control characters (a
+// path or a name; a newline or NUL would be cut short or break the scene file's line:col).
+// ParamError naming the parameter and what is wrong.
+constexpr std::size_t kMaxStringLength = 4096;
+std::string check_string(const ParamDecl &decl, std::string_view text);
+std::string string_from_json(const ParamDecl &decl, const nlohmann::ordered_json &value);
+// The from_json/from_string/to_json/to_string above refuse or never see a STRING parameter:
+// its text travels beside atoll_value (which has a frozen size), through these.
 
 // Splits "plugin.param=value" at the last '.' before '='.
 struct Assignment {

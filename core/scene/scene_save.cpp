@@ -32,6 +32,21 @@ bool same_value(const params::ParamDecl &d, const atoll_value &a, const atoll_va
     }
 }
 
+bool is_default(const ParamState &p) {
+    if (p.decl->type == ATOLL_PARAM_STRING) return p.text == p.decl->default_string;
+    return same_value(*p.decl, p.value, p.decl->default_value);
+}
+
+Json json_of(const ParamState &p) {
+    return p.decl->type == ATOLL_PARAM_STRING ? Json(p.text) : params::to_json(*p.decl, p.value);
+}
+
+// Whether the file's value `old` reads as something else than the state.
+bool differs(const ParamState &p, const Json &old) {
+    if (p.decl->type == ATOLL_PARAM_STRING) return !old.is_string() || old.get<std::string>() != p.text;
+    return !same_value(*p.decl, params::from_json(*p.decl, old), p.value);
+}
+
 // Replaces object[key] when `differs(old)`, appends it when absent and `add` is true.
 template <class Differs>
 void put(Json &object, const std::string &key, const Json &value, bool add, Differs differs) {
@@ -46,7 +61,7 @@ void put(Json &object, const std::string &key, const Json &value, bool add, Diff
 void merge_plugin(Json &plugins, const PluginState &p) {
     bool non_default = !p.enabled;
     for (const auto &param : p.params)
-        non_default = non_default || !same_value(*param.decl, param.value, param.decl->default_value);
+        non_default = non_default || !is_default(param);
     if (!plugins.contains(p.name)) {
         if (!non_default) return;
         plugins[p.name] = Json::object();
@@ -56,16 +71,16 @@ void merge_plugin(Json &plugins, const PluginState &p) {
     if (entry.contains("enabled") || !p.enabled) entry["enabled"] = p.enabled;
     for (const auto &param : p.params) {
         const auto &d = *param.decl;
-        const bool is_default = same_value(d, param.value, d.default_value);
+        const bool at_default = is_default(param);
         if (!entry.contains("params")) {
-            if (is_default) continue;
+            if (at_default) continue;
             entry["params"] = Json::object();
         }
         Json &params = entry["params"];
         if (!params.is_object()) continue;
-        put(params, d.name, params::to_json(d, param.value), !is_default, [&](const Json &old) {
+        put(params, d.name, json_of(param), !at_default, [&](const Json &old) {
             try {
-                return !same_value(d, params::from_json(d, old), param.value);
+                return differs(param, old);
             } catch (const std::exception &) {
                 return true; // an invalid old value is replaced by the valid current one
             }

@@ -15,6 +15,7 @@ namespace atl::scene {
 struct ParamState {
     const params::ParamDecl *decl = nullptr; // for the JSON form and the default
     atoll_value value{};
+    std::string text = {}; // STRING parameters
 };
 
 struct PluginState {

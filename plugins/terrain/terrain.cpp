@@ -16,17 +16,24 @@ namespace {
 
 using atl::terrain::Encoding;
 
-// analytic: heightfield_analytic (shaders/atoll/heightfield.glsl) sampled and quantised here,
-// the field whose exact normals (normal_method analytic) are the error reference of a sweep.
-const char *const k_heightmaps[] = {"island", "scene_file", "analytic", nullptr};
-constexpr int k_analytic_source = 2;
 const char *const k_encodings[] = {"greyscale", "terrain_rgb", nullptr};
 const char *const k_methods[] = {"seed", "central", "central_clamp", "analytic", nullptr};
 constexpr int k_analytic_method = 3; // HEIGHTFIELD_ANALYTIC
 const char *const k_stages[] = {"vertex", "fragment", nullptr};
-// Where each `heightmap` choice is read from (see ATOLL_SUITE_IMAGES for the path rules).
-// scene_file: a file named terrain.heightmap beside the scene, of any format (found by content).
-const char *const k_heightmap_paths[] = {"assets/island.png", "scene:terrain.heightmap"};
+// The `heightmap` names that are not files. analytic: heightfield_analytic (shaders/atoll/
+// heightfield.glsl) sampled and quantised here, the field whose exact normals (normal_method
+// analytic) are the error reference of a sweep.
+const char *const k_island = "island";
+const char *const k_analytic = "analytic";
+
+// Where a `heightmap` value is read from. Any other name is a file relative to the scene's
+// folder, read by the host's image service, whose "scene:" rules refuse absolute paths, '..'
+// and links out of that folder (see ATOLL_SUITE_IMAGES): the name can only ever reach an
+// image beside the scene, never a library or anything outside.
+std::string heightmap_path(const std::string &name) {
+    if (name.empty() || name == k_island) return "assets/island.png";
+    return "scene:" + name;
+}
 
 class Terrain final : public atl::Plugin {
 public:
@@ -38,8 +45,9 @@ public:
     explicit Terrain(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("cannot load OpenGL functions through the host");
-        heightmap_ = add_enum("heightmap", k_heightmaps, 0, "Which heightmap: the generated island, or "
-                              "terrain.heightmap beside the scene file.");
+        heightmap_ = host.add_string("heightmap", k_island, "island (or empty): the generated island; analytic: "
+                                     "the test field; else an image file relative to the scene's folder "
+                                     "(any format, found by content; ./island for a file named island).");
         encoding_ = add_enum("encoding", k_encodings, 0, "greyscale: one channel; terrain_rgb: "
                              "h = (R*65536 + G*256 + B)*0.1 - 10000 metres.");
         channel_ = host.add_int("channel", 0, 0, 3, "Channel holding heights (greyscale encoding).");
@@ -154,25 +162,26 @@ private:
         auto &h = host();
         const uint64_t generation = h.params_generation();
         if (generation == generation_) return;
-        const int source = static_cast<int>(h.get_int(heightmap_));
+        const std::string source = h.get_string(heightmap_);
+        const bool analytic = source == k_analytic;
         const int method = static_cast<int>(h.get_int(method_));
-        if (method == k_analytic_method && source != k_analytic_source)
+        if (method == k_analytic_method && !analytic)
             throw atl::Error("normal_method analytic is exact only for heightmap analytic (the test field it "
-                             "differentiates), but heightmap is " + std::string(k_heightmaps[source]) +
-                             "; set normal_method to seed, central or central_clamp, or heightmap to analytic");
+                             "differentiates), but heightmap is '" + source +
+                             "'; set normal_method to seed, central or central_clamp, or heightmap to analytic");
         std::ostringstream source_key;
-        if (source == k_analytic_source) {
+        if (analytic) {
             source_key << "analytic|" << h.get_int(analytic_size_) << '|' << h.get_int(analytic_bits_);
         } else {
-            source_key << k_heightmap_paths[source] << '|' << h.get_int(encoding_) << '|' << h.get_int(channel_)
-                       << '|' << h.get_float(nodata_);
+            source_key << heightmap_path(source) << '|' << h.get_int(encoding_) << '|' << h.get_int(channel_) << '|'
+                       << h.get_float(nodata_);
         }
         if (source_key.str() != source_key_) {
             source_key_.clear(); // stays clear if loading throws, so the next frame retries
-            if (source == k_analytic_source)
+            if (analytic)
                 load_analytic(static_cast<uint32_t>(h.get_int(analytic_size_)), static_cast<int>(h.get_int(analytic_bits_)));
             else
-                load(k_heightmap_paths[source], static_cast<Encoding>(h.get_int(encoding_)),
+                load(heightmap_path(source), static_cast<Encoding>(h.get_int(encoding_)),
                      static_cast<uint32_t>(h.get_int(channel_)), h.get_float(nodata_));
             source_key_ = source_key.str();
             bake_key_.clear();

@@ -240,3 +240,34 @@ TEST(PluginLoaderGLTest, UnknownParameterListsTheExistingOnes) {
     host.apply_assignment("org.atoll.test.cplugin.gray=0.75");
     EXPECT_DOUBLE_EQ(host.parameter("org.atoll.test.cplugin", "gray").f, 0.75);
 }
+
+// STRING parameters end to end through the raw C suite (atoll.params v2): the declared
+// default, a value from the host, and set_string called by the plugin during a frame.
+TEST(PluginLoaderGLTest, StringParametersReachACPluginAndComeBack) {
+    Host host(isolated_options({test_plugin_dir()}));
+    host.load_plugins({"org.atoll.test.strings"});
+    host.settings().width = 4;
+    host.settings().height = 2;
+    auto grey = [&] {
+        host.render_frame(0.0, 0);
+        return host.read_resource("scene.color").pixels[0];
+    };
+    EXPECT_EQ(host.string_parameter("org.atoll.test.strings", "level"), "light");
+    EXPECT_EQ(grey(), 1.0f);
+    host.set_string_parameter("org.atoll.test.strings", "level", "dark");
+    EXPECT_EQ(grey(), 0.0f);
+    host.apply_assignment("org.atoll.test.strings.level=mid grey");
+    EXPECT_EQ(grey(), 0.5f);
+    host.set_string_parameter("org.atoll.test.strings", "level", "once");
+    EXPECT_EQ(grey(), 0.0f);
+    EXPECT_EQ(host.string_parameter("org.atoll.test.strings", "level"), "dark"); // set by the plugin
+    // The numeric accessors refuse a string, and the string ones a number, naming the fix.
+    try {
+        host.set_parameter("org.atoll.test.strings", "level", atoll_value{});
+        ADD_FAILURE() << "set_parameter accepted a string parameter";
+    } catch (const atl::params::ParamError &e) {
+        EXPECT_NE(std::string(e.what()).find("set it with set_string_parameter"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(host.set_string_parameter("org.atoll.test.strings", "level", "a\tb"), atl::params::ParamError);
+    EXPECT_EQ(host.parameter_json("org.atoll.test.strings", "level"), "dark");
+}

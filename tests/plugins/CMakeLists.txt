@@ -17,6 +17,8 @@ endfunction()
 
 atoll_test_plugin(org.atoll.test.cplugin SOURCES c_plugin.c)
 set_source_files_properties(c_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
+atoll_test_plugin(org.atoll.test.strings SOURCES string_plugin.c)
+set_source_files_properties(string_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
 
 foreach(variant abi_old abi_new no_entry info_too_small info_no_optional info_larger null_init
                 depends_missing cycle_a cycle_b depends_ok crash init_fail)

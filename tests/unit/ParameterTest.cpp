@@ -77,6 +77,7 @@ TEST(ParameterTest, TypeNames) {
     EXPECT_STREQ(type_name(ATOLL_PARAM_VEC3), "vec3");
     EXPECT_STREQ(type_name(ATOLL_PARAM_COLOR), "color");
     EXPECT_STREQ(type_name(ATOLL_PARAM_DIRECTION), "direction");
+    EXPECT_STREQ(type_name(ATOLL_PARAM_STRING), "string");
     EXPECT_STREQ(type_name(ATOLL_PARAM_TYPE_COUNT), "unknown");
 }
 
@@ -403,9 +404,9 @@ TEST(ParameterTest, CopyDeclarationRefusesBadNames) {
 TEST(ParameterTest, CopyDeclarationRefusesBadTypesAndEnums) {
     atoll_param_desc desc = float_desc("mode");
     desc.type = static_cast<atoll_param_type>(ATOLL_PARAM_TYPE_COUNT);
-    EXPECT_EQ(decl_error(desc), "sky.mode: unknown type 7 (this host knows 0..6)");
+    EXPECT_EQ(decl_error(desc), "sky.mode: unknown type 8 (this host knows 0..7)");
     desc.type = static_cast<atoll_param_type>(99);
-    EXPECT_EQ(decl_error(desc), "sky.mode: unknown type 99 (this host knows 0..6)");
+    EXPECT_EQ(decl_error(desc), "sky.mode: unknown type 99 (this host knows 0..7)");
 
     desc = float_desc("mode");
     desc.type = ATOLL_PARAM_ENUM;
@@ -528,4 +529,46 @@ TEST(ParameterTest, ParseAssignment) {
     EXPECT_EQ(error(""), "invalid assignment \"\": no '='" + form);
     EXPECT_EQ(error("=1"),
               "invalid assignment \"=1\": no '.' between plugin and parameter name" + form);
+}
+
+TEST(ParameterTest, StringDeclarationCopiesItsDefaultOnlyWhenTheDescriptorHasIt) {
+    atoll_param_desc desc{};
+    desc.struct_size = sizeof desc;
+    desc.name = "heightmap";
+    desc.type = ATOLL_PARAM_STRING;
+    desc.default_string = "island";
+    EXPECT_EQ(copy_declaration("terrain", &desc).default_string, "island");
+    // A descriptor that ends before default_string (a v1-sized one) gets "", whatever follows.
+    desc.struct_size = offsetof(atoll_param_desc, default_string);
+    EXPECT_EQ(copy_declaration("terrain", &desc).default_string, "");
+    desc.struct_size = sizeof desc;
+    desc.default_string = nullptr;
+    EXPECT_EQ(copy_declaration("terrain", &desc).default_string, "");
+    desc.default_string = "bad\tname";
+    EXPECT_NE(error_of([&] { copy_declaration("terrain", &desc); }).find("default_string is invalid"),
+              std::string::npos);
+    desc.default_string = "ok";
+    desc.flags = ATOLL_PARAM_QUALITY_KNOB;
+    EXPECT_NE(error_of([&] { copy_declaration("terrain", &desc); }).find("cannot be a quality knob"),
+              std::string::npos);
+}
+
+TEST(ParameterTest, StringValuesAreOneLineOfBoundedText) {
+    const ParamDecl d = decl_of(ATOLL_PARAM_STRING, 0, 0, "heightmap");
+    EXPECT_EQ(string_from_json(d, Json("maps/hill 2.png")), "maps/hill 2.png");
+    EXPECT_EQ(string_from_json(d, Json("")), "");
+    EXPECT_EQ(check_string(d, "h\xc3\xb6he.png"), "h\xc3\xb6he.png"); // UTF-8 is text
+    const std::string json_error = error_of([&] { string_from_json(d, Json(3)); });
+    EXPECT_NE(json_error.find("sky.heightmap: expected a string, got 3"), std::string::npos) << json_error;
+    const std::string control = error_of([&] { check_string(d, "a\nb"); });
+    EXPECT_NE(control.find("control character (code 10) at byte 1"), std::string::npos) << control;
+    EXPECT_FALSE(error_of([&] { check_string(d, std::string("a\0b", 3)); }).empty());
+    EXPECT_NO_THROW(check_string(d, std::string(kMaxStringLength, 'x')));
+    EXPECT_NE(error_of([&] { check_string(d, std::string(kMaxStringLength + 1, 'x')); }).find("more than the 4096"),
+              std::string::npos);
+    // The atoll_value conversions never take a string: a host bug, said so.
+    EXPECT_NE(error_of([&] { from_json(d, Json("x")); }).find("host bug"), std::string::npos);
+    EXPECT_NE(error_of([&] { from_string(d, "x"); }).find("host bug"), std::string::npos);
+    EXPECT_NE(error_of([&] { string_from_json(exposure(), Json("x")); }).find("not a string parameter"),
+              std::string::npos);
 }

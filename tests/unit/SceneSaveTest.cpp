@@ -158,3 +158,19 @@ TEST(SceneSaveFileTest, AtomicWriteReplacesAndLeavesNoTemporary) {
     }
     fs::remove_all(dir);
 }
+
+TEST_F(SceneSaveTest, StringParametersAreSavedAsTextAndOnlyWhenChanged) {
+    params::ParamDecl map = decl("heightmap", ATOLL_PARAM_STRING, {});
+    map.default_string = "island";
+    scene::SceneState s;
+    scene::PluginState terrain{"terrain", true, {{&map, {}, "island"}}};
+    s.plugins.push_back(terrain);
+    EXPECT_EQ(scene::merge_state(doc, s), doc); // at its default: not added
+    s.plugins[0].params[0].text = "maps/hill.png";
+    Json out = scene::merge_state(doc, s);
+    EXPECT_EQ(out["plugins"]["terrain"]["params"]["heightmap"], "maps/hill.png");
+    // Already in the file with that text: untouched; with another: replaced.
+    EXPECT_EQ(scene::merge_state(out, s), out);
+    s.plugins[0].params[0].text = "other.exr";
+    EXPECT_EQ(scene::merge_state(out, s)["plugins"]["terrain"]["params"]["heightmap"], "other.exr");
+}

@@ -46,11 +46,7 @@ void apply(host::Host &host, const metrics::StressCase &c) {
         const auto dot = key.rfind('.');
         const std::string plugin = dot == std::string::npos ? c.plugin : key.substr(0, dot);
         const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
-        const params::ParamDecl *decl = nullptr;
-        for (const auto *d : host.parameters(plugin))
-            if (d->name == name) decl = d;
-        if (!decl) host.parameter(plugin, name); // throws the host's message listing the parameters
-        else host.set_parameter(plugin, name, params::from_json(*decl, value));
+        host.set_parameter_json(plugin, name, value); // throws the host's message listing the parameters
     }
 }
 
@@ -111,19 +107,20 @@ int cmd_stress(const Options &o) {
     }
 
     // Every case starts from the scene as loaded: parameters, size and camera are put back.
+    // As JSON, which holds every type (strings too) and reads back exactly.
     struct Saved {
         std::string plugin, name;
-        atoll_value value;
+        nlohmann::ordered_json value;
     };
     std::vector<Saved> saved;
     for (const auto *p : host.plugins())
-        for (const auto *d : host.parameters(p->id)) saved.push_back({p->id, d->name, host.parameter(p->id, d->name)});
+        for (const auto *d : host.parameters(p->id)) saved.push_back({p->id, d->name, host.parameter_json(p->id, d->name)});
     const host::RenderSettings base = host.settings();
     const double time = o.time.value_or(s.scene.time);
 
     size_t failed = 0;
     for (const auto *c : chosen) {
-        for (const auto &v : saved) host.set_parameter(v.plugin, v.name, v.value);
+        for (const auto &v : saved) host.set_parameter_json(v.plugin, v.name, v.value);
         host.settings() = base;
         if (c->size) {
             host.settings().width = c->size->first;

@@ -119,8 +119,8 @@ TEST(TerrainGLTest, StabilityCasesRenderWithoutNaN) {
         const fs::path dir = work_dir() / c.name;
         fs::create_directories(dir);
         write_heightmap(dir, c.w, c.h, c.ext, c.nans);
-        std::string params = std::string(R"("heightmap": "scene_file", "mesh_resolution": 65)");
-        if (c.params != "{}") params = R"("heightmap": "scene_file", )" + c.params;
+        std::string params = std::string(R"("heightmap": "terrain.heightmap", "mesh_resolution": 65)");
+        if (c.params != "{}") params = R"("heightmap": "terrain.heightmap", )" + c.params;
         const fs::path scene = dir / "scene.json";
         fs::rename(write_scene(c.name, params), scene);
         atl::host::Host host(options());
@@ -134,7 +134,7 @@ TEST(TerrainGLTest, MissingOrCorruptHeightmapFailsNamingTheFile) {
         fs::create_directories(dir);
         if (std::string(what) == "corrupt") std::ofstream(dir / "terrain.heightmap") << "\x89PNG\r\n\x1a\nbroken";
         const fs::path scene = dir / "scene.json";
-        fs::rename(write_scene(what, R"("heightmap": "scene_file")"), scene);
+        fs::rename(write_scene(what, R"("heightmap": "terrain.heightmap")"), scene);
         atl::host::Host host(options());
         LogCapture log;
         EXPECT_THROW(render(host, scene), std::runtime_error);
@@ -245,4 +245,47 @@ TEST(TerrainGLTest, ShadedFragmentStageRendersWithoutNaNAndCloseToTheVertexStage
     // One vertex per texel: the two differ only between texels, and not by nothing.
     EXPECT_GT(rmse, 0.0);
     EXPECT_LT(rmse, 0.02);
+}
+
+TEST(TerrainGLTest, HeightmapNamesAFileRelativeToTheSceneFolder) {
+    const fs::path dir = work_dir() / "named";
+    fs::create_directories(dir / "maps");
+    write_heightmap(dir / "maps", 33, 33, ".png", false); // writes maps/terrain.heightmap
+    fs::rename(dir / "maps" / "terrain.heightmap", dir / "maps" / "hill.png");
+    const fs::path scene = dir / "scene.json";
+    fs::rename(write_scene("named", R"("heightmap": "maps/hill.png", "mesh_resolution": 33)"), scene);
+    atl::host::Host host(options());
+    LogCapture log;
+    const auto named = render(host, scene);
+    EXPECT_EQ(bad_pixels(named), 0u);
+    EXPECT_TRUE(log.contains("heightmap 'scene:maps/hill.png': 33x33 png")) << log.all();
+    EXPECT_EQ(host.string_parameter("org.atoll.terrain", "heightmap"), "maps/hill.png");
+    // The same file by --set, and back to the built-in island: a different image.
+    host.apply_assignment("terrain.heightmap=island");
+    host.render_frame(0.0, 1);
+    const auto island = host.read_resource("scene.color");
+    EXPECT_GT(atl::metrics::rmse(named, island), 0.01);
+    EXPECT_TRUE(log.contains("heightmap 'assets/island.png'")) << log.all();
+}
+
+TEST(TerrainGLTest, HeightmapPathsOutsideTheSceneFolderAreRefusedNamingThePath) {
+    for (const char *bad : {"../escape.png", "/etc/passwd", "maps/../../escape.png"}) {
+        SCOPED_TRACE(bad);
+        atl::host::Host host(options());
+        LogCapture log;
+        EXPECT_THROW(render(host, write_scene("escape", std::string(R"("heightmap": ")") + bad + "\"")),
+                     std::runtime_error);
+        EXPECT_TRUE(log.contains(std::string("image path 'scene:") + bad + "' is refused")) << log.all();
+    }
+    // A control character is refused by the host's parameter store, with line and column.
+    atl::host::Host host(options());
+    try {
+        render(host, write_scene("control", R"("heightmap": "a\nb.png")"));
+        ADD_FAILURE() << "a newline in a string parameter was accepted";
+    } catch (const std::exception &e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("terrain.heightmap"), std::string::npos) << what;
+        EXPECT_NE(what.find("control character"), std::string::npos) << what;
+        EXPECT_NE(what.find("control.json:3:"), std::string::npos) << what;
+    }
 }

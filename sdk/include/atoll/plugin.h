@@ -78,6 +78,8 @@ typedef enum atoll_param_type {
     ATOLL_PARAM_VEC3 = 4,
     ATOLL_PARAM_COLOR = 5,     /* linear RGB in value.v */
     ATOLL_PARAM_DIRECTION = 6, /* a vec3 the host normalises for the GUI; may be zero */
+    ATOLL_PARAM_STRING = 7,    /* UTF-8 text, read with the params suite's get_string (v2); its
+                                  value lives outside atoll_value, whose size is frozen */
     ATOLL_PARAM_TYPE_COUNT,
     ATOLL_PARAM_TYPE_FORCE_U32 = 0x7fffffff
 } atoll_param_type;
@@ -110,6 +112,8 @@ typedef struct atoll_param_desc {
     atoll_value reference_value;   /* QUALITY_KNOB: the setting errors are measured against */
     const double *sweep_values;    /* QUALITY_KNOB: the settings `atoll sweep` tries */
     uint32_t sweep_count;
+    /* Added after v1 (struct_size tells): */
+    const char *default_string;    /* STRING: the default; NULL = "" */
 } atoll_param_desc;
 
 /* ---------------------------------------------------------------------------------------------
@@ -283,13 +287,26 @@ typedef struct atoll_registry_suite_v1 {
 } atoll_registry_suite_v1;
 
 #define ATOLL_SUITE_PARAMS "atoll.params"
-#define ATOLL_SUITE_PARAMS_VERSION 1u
+#define ATOLL_SUITE_PARAMS_VERSION 2u
 typedef struct atoll_params_suite_v1 {
     uint32_t struct_size;
     atoll_status (*get)(atoll_host *host, atoll_param_id id, atoll_value *out);
     /* Incremented whenever any of this plugin's parameters changes. */
     uint64_t (*generation)(atoll_host *host);
 } atoll_params_suite_v1;
+
+/* v2 = v1 + STRING parameters. */
+typedef struct atoll_params_suite_v2 {
+    uint32_t struct_size;
+    atoll_status (*get)(atoll_host *host, atoll_param_id id, atoll_value *out);
+    uint64_t (*generation)(atoll_host *host);
+    /* *out: the STRING parameter's NUL-terminated text, owned by the host and valid until that
+     * parameter next changes (the host changes parameters only between frames; this plugin's
+     * own set_string changes it at once) or the plugin is unloaded. */
+    atoll_status (*get_string)(atoll_host *host, atoll_param_id id, const char **out);
+    /* Sets a STRING parameter of this plugin (copied); bumps the generation. */
+    atoll_status (*set_string)(atoll_host *host, atoll_param_id id, const char *value);
+} atoll_params_suite_v2;
 
 #define ATOLL_SUITE_SHADERS "atoll.shaders"
 #define ATOLL_SUITE_SHADERS_VERSION 1u

@@ -167,8 +167,10 @@ public:
             get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
         registry_ = static_cast<const atoll_registry_suite_v1 *>(
             get_suite(ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION));
-        params_ = static_cast<const atoll_params_suite_v1 *>(
-            get_suite(ATOLL_SUITE_PARAMS, ATOLL_SUITE_PARAMS_VERSION));
+        // v2 adds STRING parameters; a v1 host still runs every plugin that declares none.
+        params_v2_ = static_cast<const atoll_params_suite_v2 *>(get_suite(ATOLL_SUITE_PARAMS, 2));
+        params_ = params_v2_ ? reinterpret_cast<const atoll_params_suite_v1 *>(params_v2_)
+                             : static_cast<const atoll_params_suite_v1 *>(get_suite(ATOLL_SUITE_PARAMS, 1));
         shaders_ = static_cast<const atoll_shaders_suite_v1 *>(
             get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION));
         // Optional: older hosts lack it, and only plugins that read images need it.
@@ -241,6 +243,27 @@ public:
         d.flags = flags;
         d.description = description;
         return add_parameter(d);
+    }
+
+    // A STRING parameter; throws atl::Error on a host without atoll.params v2.
+    Param add_string(const char *name, const char *def, const char *description = nullptr) {
+        require_strings("add_string", name);
+        auto d = desc<atoll_param_desc>();
+        d.name = name;
+        d.type = ATOLL_PARAM_STRING;
+        d.default_string = def;
+        d.description = description;
+        return add_parameter(d);
+    }
+    std::string get_string(Param p) const {
+        require_strings("get_string", nullptr);
+        const char *text = nullptr;
+        check(params_v2_->get_string(host_, p.id, &text), "get_string", nullptr);
+        return text ? text : "";
+    }
+    void set_string(Param p, const std::string &value) {
+        require_strings("set_string", nullptr);
+        check(params_v2_->set_string(host_, p.id, value.c_str()), "set_string", nullptr);
     }
 
     atoll_value get(Param p) const {
@@ -383,6 +406,14 @@ private:
         PanelFn fn;
     };
 
+    void require_strings(const char *what, const char *name) const {
+        if (!params_v2_)
+            throw Error(std::string(what) + (name ? std::string(" '") + name + "'" : "") +
+                            ": this host's atoll.params suite is version 1, without STRING parameters; "
+                            "run the plugin on a host with atoll.params version 2",
+                        ATOLL_ERROR_UNSUPPORTED);
+    }
+
     static void check(atoll_status s, const char *what, const char *name) {
         if (s != ATOLL_OK)
             throw Error(std::string(what) + (name ? std::string(" '") + name + "'" : "") +
@@ -394,6 +425,7 @@ private:
     const atoll_core_suite_v1 *core_ = nullptr;
     const atoll_registry_suite_v1 *registry_ = nullptr;
     const atoll_params_suite_v1 *params_ = nullptr;
+    const atoll_params_suite_v2 *params_v2_ = nullptr; // NULL on a v1 host: no STRING parameters
     const atoll_shaders_suite_v1 *shaders_ = nullptr;
     const atoll_images_suite_v1 *images_ = nullptr;
     std::vector<std::unique_ptr<PassEntry>> passes_;
