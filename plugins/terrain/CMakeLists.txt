@@ -33,6 +33,7 @@ if(ATOLL_BUILD_TESTS)
   target_compile_definitions(atoll-terrain-tests PRIVATE
     ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}"
     ATOLL_PLUGIN_DIR="${ATOLL_PLUGIN_OUTPUT_DIR}" ATOLL_TEST_PLUGIN_DIR="${terrain_test_plugins}")
-  add_dependencies(atoll-terrain-tests atoll_plugin_terrain atoll_plugin_sky terrain_test_clear)
+  # atoll: the sweep test runs the CLI as run.sh does.
+  add_dependencies(atoll-terrain-tests atoll atoll_plugin_terrain atoll_plugin_sky terrain_test_clear)
   gtest_discover_tests(atoll-terrain-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 endif()

@@ -5,11 +5,13 @@
 #include "host/image_suite.hpp"
 #include "image/image.hpp"
 #include "metrics/image_metrics.hpp"
+#include "metrics/table.hpp"
 #include "scene/scene_file.hpp"
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include <glm/glm.hpp>
 
@@ -288,4 +290,36 @@ TEST(TerrainGLTest, HeightmapPathsOutsideTheSceneFolderAreRefusedNamingThePath) 
         EXPECT_NE(what.find("control character"), std::string::npos) << what;
         EXPECT_NE(what.find("control.json:3:"), std::string::npos) << what;
     }
+}
+
+// The sweep as run.sh runs it, small: atoll sweep --metric angle on normals.json writes the
+// angle columns, zero for the reference, and sees clamp-to-edge lose at the border.
+TEST(TerrainGLTest, SweepWithTheAngleMetricThroughTheCli) {
+    const fs::path out = work_dir() / "sweep";
+    const std::string scene = (source_dir() / "plugins/terrain/sweep/normals.json").string();
+    const auto r = run_atoll("sweep " + scene + " -o " + out.string() + " --size 64x64 --frames 1 --no-plot "
+                             "--metric angle --set terrain.analytic_size=33 --set terrain.analytic_bits=0 "
+                             "--knob terrain.mesh_resolution=ref:33 --knob terrain.normal_stage=ref:fragment "
+                             "--knob terrain.normal_method=ref:analytic,central,central_clamp");
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(out / "sweep.csv");
+    std::stringstream text;
+    text << in.rdbuf();
+    const auto t = atl::metrics::parse_csv(text.str());
+    ASSERT_EQ(t.rows.size(), 3u) << r.output;
+    auto num = [&](size_t row, const char *column) { return std::strtod(t.at(row, column).c_str(), nullptr); };
+    EXPECT_EQ(t.at(0, "terrain.normal_method"), "analytic");
+    EXPECT_EQ(num(0, "angle_interior_max_deg"), 0.0);
+    EXPECT_GT(num(0, "angle_interior_pixels"), 0.0);
+    EXPECT_GT(num(0, "angle_border_pixels"), 0.0);
+    EXPECT_EQ(t.at(1, "terrain.normal_method"), "central");
+    EXPECT_GT(num(1, "angle_interior_mean_deg"), 0.0);
+    EXPECT_LT(num(1, "angle_interior_mean_deg"), 1.0);
+    EXPECT_GT(num(2, "angle_border_mean_deg"), 5 * num(1, "angle_border_mean_deg"));
+    EXPECT_EQ(t.at(2, "nan_pixels"), "0");
+    EXPECT_FALSE(t.at(1, "terrain.normals:gpu_ms_median").empty());
+
+    const auto bad = run_atoll("sweep " + scene + " -o " + out.string() + " --metric degrees");
+    EXPECT_NE(bad.status, 0);
+    EXPECT_NE(bad.output.find("--metric expects rgb"), std::string::npos) << bad.output;
 }
