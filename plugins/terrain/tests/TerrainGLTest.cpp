@@ -1,6 +1,7 @@
 // The terrain plugin alone in a test host (with a test plugin that clears the targets): golden
 // image, stability cases through real scene files and heightmap files, clean failures.
 #include "gl_test_support.hpp"
+#include "heightmap.hpp"
 
 #include "host/image_suite.hpp"
 #include "image/image.hpp"
@@ -322,4 +323,41 @@ TEST(TerrainGLTest, SweepWithTheAngleMetricThroughTheCli) {
     const auto bad = run_atoll("sweep " + scene + " -o " + out.string() + " --metric degrees");
     EXPECT_NE(bad.status, 0);
     EXPECT_NE(bad.output.find("--metric expects rgb"), std::string::npos) << bad.output;
+}
+
+// The GPU bake against the CPU build of the same GLSL (heightmap.hpp): vertex-stage normals in
+// plan view are the baked texels, interpolated across the grid's triangles (a c b, b c e; see
+// build_grid), so each pixel is predicted from normal_at on the same heights.
+TEST(TerrainGLTest, BakedNormalsMatchTheCpuBuildOfTheSameGlsl) {
+    constexpr uint32_t n = 17, size = 96;
+    atl::terrain::Heights h;
+    h.width = h.height = n;
+    for (uint32_t z = 0; z < n; ++z)
+        for (uint32_t x = 0; x < n; ++x) // as the plugin's load_analytic makes them, unquantised
+            h.values.push_back(atl::glsl::heightfield_analytic(glm::vec2(float(x) / (n - 1), float(z) / (n - 1))));
+    atl::host::Host host(options());
+    for (const char *method : {"seed", "central", "central_clamp"}) {
+        SCOPED_TRACE(method);
+        const auto image = render(host, write_normals_scene("bake", size, std::string(R"("analytic_size": 17,
+          "analytic_bits": 0, "mesh_resolution": 17, "normal_stage": "vertex", "normal_method": ")") + method + "\""));
+        const auto m = static_cast<atl::terrain::NormalMethod>(std::string(method) == "seed" ? 0
+                                                               : std::string(method) == "central" ? 1 : 2);
+        auto cpu = [&](int x, int z) { return glm::dvec3(atl::terrain::normal_at(h, x, z, 64.0f, 16.0f, m)); };
+        double worst = 0;
+        for (uint32_t py = 0; py < size; ++py)
+            for (uint32_t px = 0; px < size; ++px) {
+                const double su = (px + 0.5) / size * (n - 1), sw = (py + 0.5) / size * (n - 1);
+                const int i = int(su), j = int(sw);
+                const double fx = su - i, fz = sw - j;
+                const glm::dvec3 expected =
+                    fx + fz <= 1 ? (1 - fx - fz) * cpu(i, j) + fx * cpu(i + 1, j) + fz * cpu(i, j + 1)
+                                 : (1 - fz) * cpu(i + 1, j) + (1 - fx) * cpu(i, j + 1) + (fx + fz - 1) * cpu(i + 1, j + 1);
+                const float *p = image.at(px, py);
+                const glm::dvec3 got(p[0], p[1], p[2]), e = glm::normalize(expected);
+                worst = std::max(worst, std::atan2(glm::length(glm::cross(got, e)), glm::dot(got, e)) * 180 / k_pi);
+            }
+        // Float rounding of the interpolation and of the GPU's sin/cos (1e-5 degrees on llvmpipe),
+        // far below the methods' differences (degrees at the border).
+        EXPECT_LT(worst, 1e-3);
+    }
 }
