@@ -17,5 +17,6 @@ add_dependencies(atoll_plugin_terrain atoll_terrain_assets)
 install(FILES ${terrain_assets}/island.png DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR}/org.atoll.terrain/assets)
 
 if(ATOLL_BUILD_TESTS)
-  atoll_add_plugin_tests(NAME terrain DEPENDS atoll_plugin_sky test_plugin_org_atoll_test_clear)
+  # atoll: the sweep test runs the CLI as plugins/terrain/sweep/run.sh does.
+  atoll_add_plugin_tests(NAME terrain DEPENDS atoll atoll_plugin_sky test_plugin_org_atoll_test_clear)
 endif()
