@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -188,17 +189,6 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
                              describe(passes[u.creators[0]]) + " and " + describe(passes[u.creators[1]]) +
                              "; only one pass may create a resource: let the other also read it to "
                              "modify it, or have it write a different resource");
-        bool keeps = persistent.count(name) > 0;
-        // A persistent resource holds last frame's contents, so it may be modified with no creator.
-        if (u.creators.empty() && !u.modifiers.empty() && !keeps)
-            throw GraphError(describe(passes[u.modifiers[0]]) + " modifies resource '" + name +
-                             "' (reads and writes it) but no pass creates it; add a pass that "
-                             "writes '" + name + "' without reading it, or declare it persistent");
-        if (u.creators.empty() && u.modifiers.empty())
-            throw GraphError(describe(passes[u.readers[0]]) + " reads " +
-                             (keeps ? "persistent " : "") + "resource '" + name +
-                             "' but no pass writes it (missing producer); add a pass that writes '" +
-                             name + "' or remove the read");
         std::stable_sort(u.modifiers.begin(), u.modifiers.end(), [&](size_t a, size_t b) {
             return passes[a].order < passes[b].order;
         });
@@ -214,6 +204,7 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
     std::vector<std::vector<size_t>> needs(passes.size());
     for (const auto &[name, u] : usage) {
         const auto chain = u.writers();
+        if (chain.empty()) continue; // read but never written: an error only if a reader lives
         for (size_t i = 1; i < chain.size(); ++i) {
             dag.add(chain[i - 1], chain[i], edge_reason(passes, chain[i - 1], chain[i], name));
             needs[chain[i]].push_back(chain[i - 1]);
@@ -230,6 +221,7 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
         for (const auto &name : reads[r]) {
             if (!persistent.count(name) || contains(writes[r], name)) continue;
             const auto chain = usage[name].writers();
+            if (chain.empty()) continue;
             if (dag.reaches(r, chain.back()))
                 dag.add(r, chain.front(), "'" + passes[r].name + "' reads last frame's '" + name +
                                               "' before '" + passes[chain.front()].name +
@@ -250,6 +242,27 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
         if (live[p]) continue;
         live[p] = true;
         work.insert(work.end(), needs[p].begin(), needs[p].end());
+    }
+
+    // Producers are checked for live passes only, as Filament does: a culled pass never runs,
+    // so its unmet reads cannot matter (a debug view that outputs terrain.normals needs no sky
+    // for terrain.draw, which nothing reads).
+    auto first_live = [&](const std::vector<size_t> &users) {
+        auto it = std::find_if(users.begin(), users.end(), [&](size_t p) { return live[p]; });
+        return it == users.end() ? std::optional<size_t>{} : std::optional<size_t>{*it};
+    };
+    for (const auto &[name, u] : usage) {
+        if (!u.creators.empty()) continue;
+        const bool keeps = persistent.count(name) > 0;
+        // A persistent resource holds last frame's contents, so it may be modified with no creator.
+        if (auto m = first_live(u.modifiers); m && !keeps)
+            throw GraphError(describe(passes[*m]) + " modifies resource '" + name +
+                             "' (reads and writes it) but no pass creates it; add a pass that "
+                             "writes '" + name + "' without reading it, or declare it persistent");
+        if (auto r = first_live(u.readers); r && u.modifiers.empty())
+            throw GraphError(describe(passes[*r]) + " reads " + (keeps ? "persistent " : "") + "resource '" +
+                             name + "' but no pass writes it (missing producer); add a pass that writes '" +
+                             name + "' or remove the read");
     }
 
     CompiledGraph g;

@@ -180,6 +180,23 @@ TEST(FrameGraphTest, MissingProducerIsAnError) {
     EXPECT_NE(msg.find("'lit'"), std::string::npos) << msg;
 }
 
+TEST(FrameGraphTest, CulledPassesNeedNoProducers) {
+    // A debug view outputs the terrain's normals; the lit pass nobody reads would need
+    // scene.color and a shadow map nobody writes, and a fog pass modifies what nobody creates.
+    std::vector<PassInfo> passes{pass("lit", {"shadow.map", "scene.color"}, {"scene.color"}),
+                                 pass("fog", {"fog.tex"}, {"fog.tex"}),
+                                 pass("normals", {}, {"terrain.normals"})};
+    auto g = compile(passes, {resource("shadow.map"), resource("fog.tex"), resource("terrain.normals")},
+                     {"terrain.normals"});
+    EXPECT_EQ(order_names(g, passes), (Strings{"normals"}));
+    EXPECT_EQ(g.culled, (std::vector<size_t>{0, 1}));
+    // The same passes with the lit pass live: its unmet read is an error again.
+    auto msg = error_of(passes, {resource("shadow.map"), resource("fog.tex"), resource("terrain.normals")},
+                        {"terrain.normals", "scene.color"});
+    EXPECT_NE(msg.find("no pass creates it"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'lit'"), std::string::npos) << msg;
+}
+
 TEST(FrameGraphTest, PersistentResourceStillNeedsAWriter) {
     std::vector<PassInfo> passes{pass("lit", {"history"}, {"scene.color"})};
     auto msg = error_of(passes, {resource("history", true)}, {"scene.color"});

@@ -307,6 +307,8 @@ typedef struct atoll_registry_suite_v1 {
 } atoll_registry_suite_v1;
 
 #define ATOLL_SUITE_PARAMS "atoll.params"
+/* The newest version this header describes. Ask for the lowest version whose functions the
+ * plugin uses (1 without STRING parameters), so it also runs on hosts that predate v2. */
 #define ATOLL_SUITE_PARAMS_VERSION 2u
 typedef struct atoll_params_suite_v1 {
     uint32_t struct_size;

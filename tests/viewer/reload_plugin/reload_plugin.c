@@ -120,7 +120,7 @@ ATOLL_EXPORT atoll_status atoll_plugin_negotiate(atoll_negotiation *n) {
     if (ATOLL_ABI_VERSION < n->host_abi_min || ATOLL_ABI_VERSION > n->host_abi_max) return ATOLL_ERROR_ABI;
     g_core = (const atoll_core_suite_v1 *)n->get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION);
     g_registry = (const atoll_registry_suite_v1 *)n->get_suite(ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION);
-    g_params = (const atoll_params_suite_v1 *)n->get_suite(ATOLL_SUITE_PARAMS, ATOLL_SUITE_PARAMS_VERSION);
+    g_params = (const atoll_params_suite_v1 *)n->get_suite(ATOLL_SUITE_PARAMS, 1u);
     g_shaders = (const atoll_shaders_suite_v1 *)n->get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION);
     return ATOLL_OK;
 }
