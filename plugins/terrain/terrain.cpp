@@ -97,11 +97,9 @@ public:
         // degrees), written only when a scene outputs it, culled otherwise.
         host.add_resource("terrain.normals", ATOLL_FORMAT_RGBA32F);
         host.add_pass({"terrain.normals", {}, {"terrain.normals"}}, [this](const atl::PassContext &ctx) {
-            if (!normals_out_program_)
-                normals_out_program_ = this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
-                                                                   {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
-                                                                  "#define TERRAIN_NORMALS_OUTPUT 1\n");
-            draw(ctx.camera(), normals_out_program_, Mode::normals);
+            GLuint &program = normals_out_programs_[fragment_stage()];
+            if (!program) program = build_lit("#define TERRAIN_NORMALS_OUTPUT 1\n");
+            draw(ctx.camera(), program, Mode::normals);
         });
         // Reads and writes the scene targets: it draws over what the sky (or any creator) left.
         // Lit by the lighting plugin's list and shadow maps when a scene has them, else by the
@@ -110,11 +108,8 @@ public:
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             const unsigned f = atl::lighting::features(ctx);
-            const GLuint program = variants_.get(f, [&](const std::string &defines) {
-                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
-                                                   {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
-                                                  defines);
-            });
+            const GLuint program =
+                variants_[fragment_stage()].get(f, [&](const std::string &defines) { return build_lit(defines); });
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, Mode::lit);
             bindings_.unbind();
@@ -141,7 +136,7 @@ public:
         glDeleteTextures(1, &normals_tex_);
         glDeleteProgram(depth_program_);
         glDeleteProgram(normal_program_);
-        glDeleteProgram(normals_out_program_);
+        for (GLuint p : normals_out_programs_) glDeleteProgram(p);
     }
 
 private:
@@ -294,12 +289,19 @@ private:
         index_count_ = GLsizei(idx.size());
     }
 
+    bool fragment_stage() const { return host().get_int(stage_) == 1; }
+    // The lit (or normals-output) program with `defines`, in this frame's normal stage.
+    GLuint build_lit(const std::string &defines) {
+        return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
+                                     {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
+                                    (fragment_stage() ? "#define TERRAIN_FRAGMENT_NORMALS 1\n" : "") + defines);
+    }
+
     void draw(const atoll_camera &cam, GLuint program, Mode mode) {
         update();
         auto &h = host();
-        const int stage = static_cast<int>(h.get_int(stage_));
         // The depth phase needs no normals; only a draw that reads the baked ones re-bakes.
-        if (mode != Mode::depth && stage == 0 && h.get_bool(rebake_))
+        if (mode != Mode::depth && !fragment_stage() && h.get_bool(rebake_))
             bake(float(h.get_float(world_size_)), float(h.get_float(height_scale_)), int(h.get_int(method_)));
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
         auto loc = [&](const char *name) { return glGetUniformLocation(program, name); };
@@ -308,7 +310,6 @@ private:
         glProgramUniform1f(program, loc("u_world_size"), float(h.get_float(world_size_)));
         glProgramUniform1f(program, loc("u_height_scale"), float(h.get_float(height_scale_)));
         glProgramUniform1i(program, loc("u_plan"), mode == Mode::normals);
-        glProgramUniform1i(program, loc("u_normal_stage"), stage);
         glProgramUniform1i(program, loc("u_method"), int(h.get_int(method_)));
         if (mode == Mode::lit) {
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
@@ -339,14 +340,15 @@ private:
 
     atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, world_size_, height_scale_, method_, stage_,
         analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_;
-    GLuint depth_program_ = 0, normal_program_ = 0, normals_out_program_ = 0, vao_ = 0, indices_ = 0;
+    GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
+    GLuint normals_out_programs_[2] = {}; // by fragment_stage()
     GLuint heights_tex_ = 0, normals_tex_ = 0;
     uint32_t width_ = 0, height_ = 0;
     int grid_ = 0;
     GLsizei index_count_ = 0;
     uint64_t generation_ = 0;
     std::string source_key_, bake_key_;
-    atl::lighting::Variants variants_;
+    atl::lighting::Variants variants_[2]; // by fragment_stage()
     atl::lighting::Bindings bindings_;
 };
 

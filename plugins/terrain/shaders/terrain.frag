@@ -17,7 +17,6 @@ uniform float u_sand_level;
 uniform float u_blend;
 uniform float u_world_size;
 uniform float u_height_scale;
-uniform int u_normal_stage; // 0: interpolated from the vertices, 1: computed here
 uniform int u_method;       // HEIGHTFIELD_*
 layout(location = 0) out vec4 o_color;
 
@@ -58,7 +57,13 @@ vec3 fragment_normal(vec2 uv) {
 }
 
 void main() {
-    vec3 n = safe_normalize(u_normal_stage == 1 ? fragment_normal(v_uv) : v_normal, vec3(0.0f, 1.0f, 0.0f));
+    // The stage is a compile-time variant, not a uniform: llvmpipe runs both sides of a
+    // uniform branch, and the fragment normal's ten fetches doubled the vertex stage's frame.
+#ifdef TERRAIN_FRAGMENT_NORMALS
+    vec3 n = safe_normalize(fragment_normal(v_uv), vec3(0.0f, 1.0f, 0.0f));
+#else
+    vec3 n = safe_normalize(v_normal, vec3(0.0f, 1.0f, 0.0f));
+#endif
 #ifdef TERRAIN_NORMALS_OUTPUT
     // Alpha 0.5 marks the border band (within a texel of an edge, where the border rules
     // apply), 1 the interior; the sweep's angle metric reports them apart.
