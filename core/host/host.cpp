@@ -565,23 +565,22 @@ uint32_t svc_drawables_bounds(const atoll_pass_context *ctx, uint32_t phase, flo
                 LedgerScope scope(&p->ledger);
                 drawn = drawable_bounds(d, dc, mn, mx, known);
             }
-            if (!known) {
+            // One unusable box makes the union unknown; each drawable is warned about once.
+            auto unusable = [&](const char *why) {
                 complete = false;
-                if (!d.warned_no_bounds)
-                    log::warning(p->id + ": drawable '" + d.name + "' declares no bounds, so the union of its phase's "
-                                 "boxes is unknown; give it bounds_min/bounds_max or get_bounds");
+                if (!d.warned_no_bounds) log::warning(p->id + ": drawable '" + d.name + "' " + why);
                 d.warned_no_bounds = true;
+            };
+            if (!known) {
+                unusable("declares no bounds, so the union of its phase's boxes is unknown; give it "
+                         "bounds_min/bounds_max or get_bounds");
                 continue;
             }
             if (!drawn) continue;
             bool finite = true;
             for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(mn[k]) && std::isfinite(mx[k]) && mn[k] <= mx[k];
             if (!finite) {
-                complete = false;
-                if (!d.warned_no_bounds)
-                    log::warning(p->id + ": drawable '" + d.name + "' gave a non-finite or inverted box; "
-                                 "bounds_min must be <= bounds_max, both finite");
-                d.warned_no_bounds = true;
+                unusable("gave a non-finite or inverted box; bounds_min must be <= bounds_max, both finite");
                 continue;
             }
             any = true;

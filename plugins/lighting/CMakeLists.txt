@@ -4,5 +4,6 @@ target_include_directories(atoll_plugin_lighting PRIVATE ${CMAKE_SOURCE_DIR})
 
 if(ATOLL_BUILD_TESTS)
   atoll_add_plugin_tests(NAME lighting INCLUDES ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core LIBRARIES glm::glm
-                         DEPENDS atoll_plugin_primitives atoll_plugin_terrain atoll_plugin_sky test_plugin_org_atoll_test_clear)
+                         DEPENDS atoll_plugin_primitives atoll_plugin_terrain atoll_plugin_sky test_plugin_org_atoll_test_clear
+                                 test_plugin_org_atoll_test_boundless)
 endif()

@@ -10,6 +10,7 @@
 #include "scene/scene_file.hpp"
 
 #include <glad/gl.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -445,6 +446,31 @@ TEST(LightingGLTest, ShadowVolumeFittedToTheCasters) {
     std::printf("texels changed by the move: fitted %.1f%%, manual %.1f%%\n", 100 * refit, 100 * moved);
     EXPECT_GT(refit, 0.2); // 39% measured: texels empty in both (no caster) stay at 1
     EXPECT_LT(moved, 0.05);
+}
+
+// A caster without a box makes the fitted volume unknown: the host warns once, naming the plugin
+// and the drawable, and the maps keep the manual volume (the caster draws nothing, so the image
+// is the manual scene's).
+TEST(LightingGLTest, FittedVolumeFallsBackForACasterWithoutBounds) {
+    std::ifstream in(source_dir() / "scenes/lighting.json");
+    auto json = nlohmann::ordered_json::parse(in);
+    json["plugins"]["org.atoll.test.boundless"] = nlohmann::ordered_json::object();
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host->apply_scene(atl::scene::parse_scene(json.dump(), "lighting+boundless.json"));
+    host->settings().width = 320;
+    host->settings().height = 180;
+    for (const char *a : {"terrain.mesh_resolution=129", "lighting.shadow_map_size=1024", "lighting.shadow_fit=scene_bounds"})
+        host->apply_assignment(a);
+    LogCapture log;
+    render(*host, 0);
+    const auto image = render(*host, 1);
+    const std::string warning = "org.atoll.test.boundless: drawable 'boundless.caster' declares no bounds";
+    EXPECT_TRUE(log.contains(warning)) << log.all();
+    EXPECT_EQ(std::count_if(log.lines().begin(), log.lines().end(),
+                            [&](const std::string &l) { return l.find(warning) != std::string::npos; }),
+              1)
+        << "warned every frame:\n" << log.all();
+    EXPECT_LE(atl::image::compare(image, render(*scene_host())).max, 1e-3f);
 }
 
 TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
