@@ -245,38 +245,33 @@ private:
     ShadowSetup setup(int k, const atoll_pass_context *ctx) const {
         auto &h = host();
         const glm::vec3 dir = atl::glsl::safe_normalize(vec(dir_[k].direction), glm::vec3(0, -1, 0));
-        glm::vec3 mn, mx;
-        if (h.get_int(fit_) == k_fit_scene_bounds) {
-            if (caster_bounds(ctx, mn, mx)) {
-                const auto v = atl::lighting::fit_directional(dir, mn, mx);
-                ShadowSetup s;
-                std::memset(&s, 0, sizeof s);
-                s.view = v.view;
-                s.projection = v.projection;
-                s.near_plane = v.near_plane;
-                s.far_plane = v.far_plane;
-                s.size = float(map_size());
-                s.slope_bias = float(h.get_float(slope_bias_));
-                return s;
-            }
-            if (!warned_fit_) {
-                h.warn("lighting: shadow_fit=scene_bounds, but the casters' bounds are unknown (see above, or the "
-                          "host is older); using the manual volume (shadow_center, shadow_radius)");
-                warned_fit_ = true;
-            }
-        }
-        const glm::vec3 center = vec(center_);
-        const float r = float(h.get_float(radius_));
-        const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
         ShadowSetup s;
         std::memset(&s, 0, sizeof s); // padding-free, but hashed bytewise: keep it deterministic
-        s.view = glm::lookAt(center - dir * (2.0f * r), center, up);
-        s.near_plane = h.get_float(near_) > 0 ? float(h.get_float(near_)) : 0.0f;
-        s.far_plane = h.get_float(far_) > 0 ? float(h.get_float(far_)) : 4.0f * r;
-        if (!(s.far_plane > s.near_plane))
-            throw atl::Error("lighting: shadow_far (" + std::to_string(s.far_plane) + ") must exceed shadow_near (" +
-                             std::to_string(s.near_plane) + "); set shadow_far larger or 0 for automatic");
-        s.projection = glm::ortho(-r, r, -r, r, s.near_plane, s.far_plane);
+        glm::vec3 mn, mx;
+        const bool fit = h.get_int(fit_) == k_fit_scene_bounds;
+        if (fit && caster_bounds(ctx, mn, mx)) {
+            const auto v = atl::lighting::fit_directional(dir, mn, mx);
+            s.view = v.view;
+            s.projection = v.projection;
+            s.near_plane = v.near_plane;
+            s.far_plane = v.far_plane;
+        } else {
+            if (fit && !warned_fit_) {
+                h.warn("lighting: shadow_fit=scene_bounds, but the casters' bounds are unknown (see above, or the "
+                       "host is older); using the manual volume (shadow_center, shadow_radius)");
+                warned_fit_ = true;
+            }
+            const glm::vec3 center = vec(center_);
+            const float r = float(h.get_float(radius_));
+            const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+            s.view = glm::lookAt(center - dir * (2.0f * r), center, up);
+            s.near_plane = h.get_float(near_) > 0 ? float(h.get_float(near_)) : 0.0f;
+            s.far_plane = h.get_float(far_) > 0 ? float(h.get_float(far_)) : 4.0f * r;
+            if (!(s.far_plane > s.near_plane))
+                throw atl::Error("lighting: shadow_far (" + std::to_string(s.far_plane) + ") must exceed shadow_near (" +
+                                 std::to_string(s.near_plane) + "); set shadow_far larger or 0 for automatic");
+            s.projection = glm::ortho(-r, r, -r, r, s.near_plane, s.far_plane);
+        }
         s.size = float(map_size());
         s.slope_bias = float(h.get_float(slope_bias_));
         return s;
