@@ -377,7 +377,7 @@ void TexturePool::clear() {
 uint64_t TexturePool::allocated_bytes() const {
     uint64_t total = 0;
     for (const auto &e : entries_)
-        total += uint64_t(e.key.width) * e.key.height * bytes_per_texel(e.key.format);
+        total += uint64_t(e.key.width) * e.key.height * std::max(1u, e.key.layers) * bytes_per_texel(e.key.format);
     return total;
 }
 

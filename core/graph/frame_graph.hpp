@@ -22,6 +22,7 @@ struct ResourceInfo {
     uint32_t width = 0, height = 0; // 0: output size times scale
     float scale = 1.0f;
     bool persistent = false;
+    uint32_t layers = 0; // 0: a 2D texture; >= 1: a 2D array texture of that many layers
 };
 
 struct PassInfo {
@@ -62,6 +63,7 @@ CompiledGraph compile(const std::vector<PassInfo> &passes,
 struct TextureKey {
     atoll_format format;
     uint32_t width, height;
+    uint32_t layers = 0; // as ResourceInfo::layers
     bool operator==(const TextureKey &) const = default;
 };
 

@@ -4,7 +4,7 @@
 
 #include "graph/frame_graph.hpp"
 #include "image/image.hpp"
-#include "params/parameter.hpp"
+#include "params/param_store.hpp"
 #include "plugin/plugin_library.hpp"
 #include "scene/scene_file.hpp"
 
@@ -62,8 +62,11 @@ public:
     // Loads the scene's plugins and applies its settings and parameters; throws SceneError
     // with the file position of the offending value.
     void apply_scene(const scene::Scene &scene);
-    // "plugin.param=value"; throws params::ParamError naming what exists.
+    // "plugin.param=value" or "plugin.kind[entity].param=value"; throws params::ParamError
+    // naming what exists.
     void apply_assignment(const std::string &assignment);
+    // "plugin.kind[entity]": adds the entity at its defaults (add) or removes it.
+    void apply_entity_command(const std::string &reference, bool add);
     void set_parameter(const std::string &plugin, const std::string &param, const atoll_value &value);
     atoll_value parameter(const std::string &plugin, const std::string &param) const;
     // STRING parameters (the two above refuse them): ParamError naming what is wrong.
@@ -73,6 +76,26 @@ public:
     nlohmann::ordered_json parameter_json(const std::string &plugin, const std::string &param) const;
     void set_parameter_json(const std::string &plugin, const std::string &param, const nlohmann::ordered_json &value);
     std::vector<const params::ParamDecl *> parameters(const std::string &plugin) const;
+
+    // Entities of the plugin's kinds (atoll_entity_kind_desc), changed between frames. Each
+    // throws params::ParamError naming the plugin, kind or entity, and what exists.
+    std::vector<const params::EntityKind *> entity_kinds(const std::string &plugin) const;
+    const params::EntityKind &entity_kind(const std::string &plugin, const std::string &kind) const;
+    void add_entity(const std::string &plugin, const std::string &kind, const std::string &name);
+    void duplicate_entity(const std::string &plugin, const std::string &kind, const std::string &name,
+                          const std::string &copy);
+    void remove_entity(const std::string &plugin, const std::string &kind, const std::string &name);
+    void rename_entity(const std::string &plugin, const std::string &kind, const std::string &name,
+                       const std::string &new_name);
+    void set_entity_parameter_json(const std::string &plugin, const std::string &kind, const std::string &entity,
+                                   const std::string &param, const nlohmann::ordered_json &value);
+    nlohmann::ordered_json entity_parameter_json(const std::string &plugin, const std::string &kind,
+                                                 const std::string &entity, const std::string &param) const;
+    // Every entity of the plugin in the scene file's form ({"kind": [{"name": ..., ...}]}), and
+    // back (kinds it omits are emptied): what plugin hot reload carries across.
+    nlohmann::ordered_json entities_json(const std::string &plugin) const;
+    void set_entities_json(const std::string &plugin, const nlohmann::ordered_json &entities);
+
     void set_enabled(const std::string &plugin, bool enabled);
     bool enabled(const std::string &plugin) const;
 
@@ -82,8 +105,9 @@ public:
     // Compiles the graph if anything changed, runs the live passes. Throws graph::GraphError
     // or std::runtime_error naming the pass that failed.
     FrameStats render_frame(double time, uint64_t frame);
-    // The resource's contents after the last frame, rows top to bottom; depth goes to RGB.
-    image::Image read_resource(const std::string &resource) const;
+    // The resource's contents after the last frame (one layer of a layered one), rows top to
+    // bottom; depth goes to RGB.
+    image::Image read_resource(const std::string &resource, uint32_t layer = 0) const;
     const graph::CompiledGraph &compiled_graph() const;
     const std::vector<graph::PassInfo> &pass_infos() const;
 

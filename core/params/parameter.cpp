@@ -419,22 +419,65 @@ const char *type_name(atoll_param_type type) {
     }
 }
 
+namespace {
+// Splits "plugin.kind[entity]" (the part before a parameter name); `refuse` builds the error.
+template <class Refuse>
+EntityReference split_reference(std::string_view text, Refuse &&refuse) {
+    const auto open = text.find('['), close = text.rfind(']');
+    if (open == std::string_view::npos || close == std::string_view::npos || close < open)
+        throw refuse("expected plugin.kind[entity]");
+    const std::string_view head = trim(text.substr(0, open));
+    const auto dot = head.rfind('.');
+    if (dot == std::string_view::npos) throw refuse("no '.' between plugin and entity kind");
+    EntityReference r{std::string(trim(head.substr(0, dot))), std::string(trim(head.substr(dot + 1))),
+                      std::string(text.substr(open + 1, close - open - 1))};
+    if (r.plugin.empty()) throw refuse("the plugin name is empty");
+    if (r.kind.empty()) throw refuse("the entity kind is empty");
+    if (r.entity.empty()) throw refuse("the entity name between [ and ] is empty");
+    return r;
+}
+} // namespace
+
 Assignment parse_assignment(std::string_view text) {
     auto refuse = [&](const std::string &why) {
         return ParamError("invalid assignment " + quote(text) + ": " + why +
-                          "; expected plugin.param=value, e.g. sky.exposure=1.5");
+                          "; expected plugin.param=value or plugin.kind[entity].param=value, e.g. sky.exposure=1.5 "
+                          "or lighting.spot_light[beach].color=1,0.5,0");
     };
+    // Entity names cannot hold '=' (check_entity_name), so the first '=' ends the target.
     const auto equals = text.find('=');
     if (equals == std::string_view::npos) throw refuse("no '='");
     const std::string_view left = trim(text.substr(0, equals));
-    const auto dot = left.rfind('.');
-    if (dot == std::string_view::npos) throw refuse("no '.' between plugin and parameter name");
-    Assignment a{std::string(trim(left.substr(0, dot))), std::string(trim(left.substr(dot + 1))),
-                 std::string(trim(text.substr(equals + 1)))};
+    Assignment a;
+    a.value = std::string(trim(text.substr(equals + 1)));
+    if (const auto close = left.rfind(']'); left.find('[') != std::string_view::npos) {
+        if (close == std::string_view::npos) throw refuse("'[' without ']'");
+        const auto r = split_reference(left.substr(0, close + 1), refuse);
+        a.plugin = r.plugin, a.kind = r.kind, a.entity = r.entity;
+        const std::string_view after = trim(left.substr(close + 1));
+        if (after.size() < 2 || after[0] != '.') throw refuse("expected .param after ]");
+        a.param = std::string(trim(after.substr(1)));
+    } else {
+        const auto dot = left.rfind('.');
+        if (dot == std::string_view::npos) throw refuse("no '.' between plugin and parameter name");
+        a.plugin = std::string(trim(left.substr(0, dot)));
+        a.param = std::string(trim(left.substr(dot + 1)));
+    }
     if (a.plugin.empty()) throw refuse("the plugin name is empty");
     if (a.param.empty()) throw refuse("the parameter name is empty");
     if (a.value.empty()) throw refuse("the value is empty");
     return a;
+}
+
+EntityReference parse_entity_reference(std::string_view text) {
+    auto refuse = [&](const std::string &why) {
+        return ParamError("invalid entity " + quote(text) + ": " + why +
+                          "; expected plugin.kind[entity], e.g. lighting.spot_light[beach]");
+    };
+    const auto close = text.rfind(']');
+    if (close != std::string_view::npos && !trim(text.substr(close + 1)).empty())
+        throw refuse("text after ]");
+    return split_reference(trim(text), refuse);
 }
 
 } // namespace atl::params

@@ -58,10 +58,17 @@ std::string string_from_json(const ParamDecl &decl, const nlohmann::ordered_json
 // The from_json/from_string/to_json/to_string above refuse or never see a STRING parameter:
 // its text travels beside atoll_value (which has a frozen size), through these.
 
-// Splits "plugin.param=value" at the last '.' before '='.
+// "plugin.param=value", or "plugin.kind[entity].param=value" for an entity's parameter (kind
+// and entity empty for a plugin parameter). The plugin part may hold dots (an id).
 struct Assignment {
-    std::string plugin, param, value;
+    std::string plugin, kind, entity, param, value;
 };
 Assignment parse_assignment(std::string_view text);
+
+// "plugin.kind[entity]", as --add and --remove name an entity.
+struct EntityReference {
+    std::string plugin, kind, entity;
+};
+EntityReference parse_entity_reference(std::string_view text);
 
 } // namespace atl::params

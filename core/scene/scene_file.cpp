@@ -400,7 +400,7 @@ private:
             if (name.empty()) fail_key(at, "a plugin name must not be empty");
             const std::string what = "plugin " + json_quote(name);
             expect_object(entry, at, what);
-            known_keys(entry, at, "in " + what, {"enabled", "params"});
+            known_keys(entry, at, "in " + what, {"enabled", "params", "entities"});
             PluginEntry plugin;
             plugin.name = name;
             if (const Json *enabled = find(entry, "enabled")) {
@@ -413,6 +413,27 @@ private:
                 expect_object(*params, at + "/params", "\"params\" of " + what);
                 for (const auto &[param, value] : params->items())
                     if (!param.starts_with('_')) plugin.params[param] = value;
+            }
+            // The kinds and their schemas are the plugin's, so the host checks the lists; the
+            // shape every list shares is checked here.
+            if (const Json *entities = find(entry, "entities")) {
+                expect_object(*entities, at + "/entities", "\"entities\" of " + what);
+                for (const auto &[kind, list] : entities->items()) {
+                    if (kind.starts_with('_')) continue;
+                    const std::string list_at = child(at + "/entities", kind);
+                    if (!list.is_array())
+                        fail(list_at, "entity kind " + json_quote(kind) + " must list its entities, " +
+                                          "[{\"name\": \"...\", ...}], got " + describe(list));
+                    for (size_t k = 0; k < list.size(); ++k) {
+                        const std::string item_at = list_at + "/" + std::to_string(k);
+                        expect_object(list[k], item_at, "entity " + std::to_string(k) + " of " + json_quote(kind));
+                        const Json *entity_name = find(list[k], "name");
+                        if (!entity_name || !entity_name->is_string())
+                            fail(item_at, "entity " + std::to_string(k) + " of " + json_quote(kind) +
+                                              " needs a \"name\" string, unique within its kind");
+                    }
+                    plugin.entities[kind] = list;
+                }
             }
             s_.plugins.push_back(std::move(plugin));
         }

@@ -37,6 +37,7 @@ struct PluginEntry {
     std::string name;     // as written: "sky" or "org.example.foo"
     bool enabled = true;
     Json params = Json::object(); // parameter name -> JSON value, unvalidated
+    Json entities = Json::object(); // kind -> [{"name": ..., param: value}], checked by the host
 };
 
 // Positions of every key and value, addressed by JSON pointer ("/plugins/sky/params/top").

@@ -1,5 +1,6 @@
 #include "scene/scene_save.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
@@ -125,7 +126,51 @@ Json merge_state(const Json &document, const SceneState &state) {
     return doc;
 }
 
-std::string dump_scene(const Json &document) { return document.dump(2) + "\n"; }
+namespace {
+// Objects one key a line; arrays of numbers, strings and booleans on one line ([0, 2, 10]), as
+// people write vectors and colours; arrays holding objects or arrays one element a line.
+void dump_value(std::string &out, const Json &value, int indent) {
+    const bool container = value.is_object() || value.is_array();
+    if (!container || value.empty()) {
+        out += value.dump(-1, ' ', false, Json::error_handler_t::replace);
+        return;
+    }
+    const bool inline_array =
+        value.is_array() && std::none_of(value.begin(), value.end(), [](const Json &v) { return v.is_structured(); });
+    if (inline_array) {
+        out += '[';
+        for (size_t k = 0; k < value.size(); ++k) {
+            if (k) out += ", ";
+            dump_value(out, value[k], indent);
+        }
+        out += ']';
+        return;
+    }
+    const std::string pad(static_cast<size_t>(indent + 2), ' ');
+    out += value.is_object() ? "{\n" : "[\n";
+    size_t k = 0;
+    if (value.is_object()) {
+        for (const auto &[key, item] : value.items()) {
+            out += pad + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
+            dump_value(out, item, indent + 2);
+            out += ++k < value.size() ? ",\n" : "\n";
+        }
+    } else {
+        for (const auto &item : value) {
+            out += pad;
+            dump_value(out, item, indent + 2);
+            out += ++k < value.size() ? ",\n" : "\n";
+        }
+    }
+    out += std::string(static_cast<size_t>(indent), ' ') + (value.is_object() ? "}" : "]");
+}
+} // namespace
+
+std::string dump_scene(const Json &document) {
+    std::string out;
+    dump_value(out, document, 0);
+    return out + "\n";
+}
 
 void write_scene_file(const std::string &path, const std::string &text) {
     std::error_code ec;

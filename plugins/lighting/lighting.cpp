@@ -1,8 +1,9 @@
-// Lighting: the seed's four lights (two shadow-casting directional, one spot, one point) plus up
-// to 256 extra point lights, uploaded as one std430 buffer ("lights.data"), and a depth-32F
-// shadow map per shadow-casting directional light ("shadow.dir0", "shadow.dir1") drawn from
-// every plugin's depth-phase drawables. Geometry plugins read both as optional reads; the
-// shading math lives in shaders/atoll/lighting.glsl.
+// Lighting: any number of directional, spot and point lights (entity kinds), uploaded as one
+// std430 buffer ("lights.data") sized from the light count, and a shadow map for every
+// directional or spot light that casts one, all layers of one depth array ("shadow.maps") sized
+// from the scene: one layer per shadow-casting light at the requested size. One instanced pass
+// renders each map from every plugin's depth-phase drawables and is cached per map. Geometry
+// plugins read both as optional reads; the shading math lives in shaders/atoll/lighting.glsl.
 #include "lights_layout.hpp"
 #include "shadow_fit.hpp"
 
@@ -13,13 +14,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include <cmath>
 #include <algorithm>
 #include <array>
-#include <cstdlib>
+#include <cmath>
 #include <cstring>
-#include <deque>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -30,17 +28,10 @@ using atl::lighting::Light;
 
 const char *const k_map_sizes[] = {"512", "1024", "2048", "4096", "8192", nullptr};
 const uint32_t k_map_size_values[] = {512, 1024, 2048, 4096, 8192};
-// The shadow textures are declared once, at init, before the scene's parameters arrive, so they
-// are declared at the largest product size and the chosen size is a viewport into their corner
-// (uv scaled in the lookup). 8192 (the error reference) needs ATOLL_LIGHTING_MAX_SHADOW=8192 at
-// start: two 8192^2 depth maps are 512 MiB and cost llvmpipe 1.7 s to allocate.
-uint32_t shadow_texture_size() {
-    const char *e = std::getenv("ATOLL_LIGHTING_MAX_SHADOW");
-    return e && std::string(e) == "8192" ? 8192u : 4096u;
-}
-const char *const k_shadow_names[] = {"shadow.dir0", "shadow.dir1"};
 const char *const k_fit_modes[] = {"manual", "scene_bounds", nullptr};
 enum Fit { k_fit_manual = 0, k_fit_scene_bounds = 1 };
+// All maps together may take this much memory: 128 lights at 1024^2, or 32 at 2048^2.
+constexpr uint64_t k_shadow_budget_bytes = 512ull << 20;
 
 uint64_t fnv(uint64_t h, const void *data, size_t n) {
     const auto *p = static_cast<const unsigned char *>(data);
@@ -48,11 +39,14 @@ uint64_t fnv(uint64_t h, const void *data, size_t n) {
     return h;
 }
 
+glm::vec3 vec(const std::array<float, 3> &v) { return {v[0], v[1], v[2]}; }
+
 class Lighting final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.lighting", "Lighting", 1, 0, 0,
-                "Directional, point and spot lights in one buffer; directional shadow maps with PCF.",
+        return {"org.atoll.lighting", "Lighting", 2, 0, 0,
+                "Any number of directional, spot and point lights in one buffer; shadow maps for directional and "
+                "spot lights with PCF.",
                 {}, {"lights", "shadows"}};
     }
 
@@ -62,167 +56,176 @@ public:
         ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.18f, 0.21f, 0.26f}, 0, 64, "Ambient light.");
         specular_ = host.add_float("specular_strength", 0.25, 0.0, 16.0, "Specular colour scale of every surface.");
         shininess_ = host.add_float("shininess", 32.0, 0.0, 1e4, "Blinn-Phong specular power (0 = flat lobe).");
-        const std::array<float, 3> dir_defaults[2] = {{-0.45f, -0.75f, -0.35f}, {0.6f, -0.5f, -0.3f}};
-        const std::array<float, 3> dir_colors[2] = {{1.0f, 0.95f, 0.85f}, {0.35f, 0.4f, 0.55f}};
-        for (int k = 0; k < 2; ++k) {
-            auto &d = dir_[k];
-            const std::string p = "dir" + std::to_string(k) + "_";
-            d.enabled = host.add_bool(name(p + "enabled"), true, "Directional light on.");
-            d.direction = host.add_vec3(name(p + "direction"), ATOLL_PARAM_DIRECTION, dir_defaults[k], 0, 0,
-                                        "Direction the light travels (zero = straight down).", ATOLL_PARAM_NO_RANGE);
-            d.color = host.add_vec3(name(p + "color"), ATOLL_PARAM_COLOR, dir_colors[k], 0, 64, "Light colour.");
-            d.intensity = host.add_float(name(p + "intensity"), k == 0 ? 1.0 : 0.6, 0.0, 64.0, "Intensity.");
-            d.shadows = host.add_bool(name(p + "shadows"), true, "Casts a shadow map.");
-        }
-        spot_.enabled = host.add_bool("spot0_enabled", true, "Spot light on.");
-        spot_.position = host.add_vec3("spot0_position", ATOLL_PARAM_VEC3, {-6.0f, 10.0f, 6.0f}, 0, 0,
-                                       "World position.", ATOLL_PARAM_NO_RANGE);
-        spot_.direction = host.add_vec3("spot0_direction", ATOLL_PARAM_DIRECTION, {0.5f, -1.0f, -0.5f}, 0, 0,
-                                        "Axis of the cone (zero = straight down).", ATOLL_PARAM_NO_RANGE);
-        spot_.color = host.add_vec3("spot0_color", ATOLL_PARAM_COLOR, {1.0f, 0.6f, 0.3f}, 0, 64, "Light colour.");
-        spot_.intensity = host.add_float("spot0_intensity", 3.0, 0.0, 64.0, "Intensity.");
-        spot_inner_ = host.add_float("spot0_inner_angle", 15.0, 0.0, 180.0, "Half-angle of the full-intensity cone, degrees.");
-        spot_outer_ = host.add_float("spot0_outer_angle", 25.0, 0.0, 180.0, "Half-angle where the light reaches 0, degrees.");
-        add_attenuation(spot_, "spot0_");
-        point_.enabled = host.add_bool("point0_enabled", true, "Point light on.");
-        point_.position = host.add_vec3("point0_position", ATOLL_PARAM_VEC3, {5.0f, 4.0f, 4.0f}, 0, 0,
-                                        "World position.", ATOLL_PARAM_NO_RANGE);
-        point_.color = host.add_vec3("point0_color", ATOLL_PARAM_COLOR, {0.3f, 0.6f, 1.0f}, 0, 64, "Light colour.");
-        point_.intensity = host.add_float("point0_intensity", 2.0, 0.0, 64.0, "Intensity.");
-        add_attenuation(point_, "point0_");
-        extra_ = host.add_int("extra_point_lights", 0, 0, 256, "Extra point lights on a ring (stress test).");
-        extra_intensity_ = host.add_float("extra_intensity", 0.05, 0.0, 64.0, "Intensity of each extra light.");
         {
             static const double sweep[] = {0, 1, 2, 3, 4};
-            auto d = atl::desc<atoll_param_desc>();
-            d.name = "shadow_map_size";
-            d.type = ATOLL_PARAM_ENUM;
-            d.enum_names = k_map_sizes;
-            d.default_value.i = 2;
+            auto d = atl::enum_param("shadow_map_size", k_map_sizes, 2, "Shadow map texels per side, every map.");
             d.flags = ATOLL_PARAM_QUALITY_KNOB;
             d.reference_value.i = 4;
             d.sweep_values = sweep;
             d.sweep_count = 5;
-            d.description = "Shadow map texels per side.";
             map_size_ = host.add_parameter(d);
             static const double pcf_sweep[] = {0, 1, 2, 3};
-            d = atl::desc<atoll_param_desc>();
-            d.name = "pcf_radius";
-            d.type = ATOLL_PARAM_INT;
-            d.default_value.i = 1;
-            d.min = 0;
-            d.max = 3;
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
+            d = atl::int_param("pcf_radius", 1, 0, 3, "PCF kernel (2r+1)^2 bilinear compare taps; 0 = one tap.",
+                               ATOLL_PARAM_QUALITY_KNOB);
             d.reference_value.i = 3;
             d.sweep_values = pcf_sweep;
             d.sweep_count = 4;
-            d.description = "PCF kernel (2r+1)^2 bilinear compare taps; 0 = one tap.";
             pcf_ = host.add_parameter(d);
         }
         bias_ = host.add_float("constant_bias", 0.02, 0.0, 100.0, "Receiver depth bias, world units.");
         slope_bias_ = host.add_float("slope_bias", 1.5, 0.0, 64.0, "glPolygonOffset factor while drawing casters.");
         normal_offset_ = host.add_float("normal_offset", 0.05, 0.0, 100.0, "Receiver offset along its normal at grazing light, world units.");
         center_ = host.add_vec3("shadow_center", ATOLL_PARAM_VEC3, {0.0f, 2.0f, 0.0f}, 0, 0,
-                                "Centre of the volume the shadow maps cover.", ATOLL_PARAM_NO_RANGE);
+                                "Centre of the volume directional shadow maps cover.", ATOLL_PARAM_NO_RANGE);
         radius_ = host.add_float("shadow_radius", 36.0, 1e-3, 1e6, "Half-width of the covered volume.");
         near_ = host.add_float("shadow_near", 0.0, 0.0, 1e9, "Near plane, distance from the light's eye (0 = auto).");
         far_ = host.add_float("shadow_far", 0.0, 0.0, 1e9, "Far plane (0 = auto: 4 radii).");
-        {
-            auto d = atl::desc<atoll_param_desc>();
-            d.name = "shadow_fit";
-            d.type = ATOLL_PARAM_ENUM;
-            d.enum_names = k_fit_modes;
-            d.default_value.i = k_fit_manual;
-            d.description = "Shadow volume: manual (shadow_center/radius/near/far) or fitted to the casters' bounds.";
-            fit_ = host.add_parameter(d);
-        }
+        fit_ = host.add_parameter(atl::enum_param("shadow_fit", k_fit_modes, k_fit_manual,
+                                                  "Directional shadow volumes: manual (shadow_center/radius/near/far) "
+                                                  "or fitted to the casters' bounds."));
+        declare_lights(host);
 
-        host.add_resource("lights.data", ATOLL_FORMAT_BUFFER, 0.0f, atl::lighting::k_buffer_bytes);
-        for (const char *n : k_shadow_names)
-            host.add_resource(n, ATOLL_FORMAT_DEPTH32F, 1.0f, texture_size_, texture_size_,
-                              ATOLL_RESOURCE_PERSISTENT);
-        registry_ = static_cast<const atoll_registry_suite_v1 *>(atl::detail::Entry<Lighting>::get_suite(
-            ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION));
-        add_pass("lighting.upload", "lights.data", ATOLL_PASS_NO_FRAMEBUFFER, &Lighting::upload, &Lighting::upload_hash,
-                 nullptr);
-        add_pass("lighting.shadow.dir0", k_shadow_names[0], 0, &Lighting::shadow<0>, &Lighting::shadow_hash<0>,
-                 [](Lighting &l) { return l.casts(0); });
-        add_pass("lighting.shadow.dir1", k_shadow_names[1], 0, &Lighting::shadow<1>, &Lighting::shadow_hash<1>,
-                 [](Lighting &l) { return l.casts(1); });
+        host.add_resource(atl::ResourceSpec{"lights.data", ATOLL_FORMAT_BUFFER, 0.0f, Header::bytes_for(1), 0, 0, 0,
+                                            [this](std::array<uint32_t, 3> &size) {
+                                                size = {Header::bytes_for(lit_count()), 0, 0};
+                                                return true;
+                                            }});
+        host.add_resource(atl::ResourceSpec{"shadow.maps", ATOLL_FORMAT_DEPTH32F, 1.0f, 512, 512,
+                                            ATOLL_RESOURCE_PERSISTENT, 1, [this](std::array<uint32_t, 3> &size) {
+                                                return shadow_size(size);
+                                            }});
+
+        atl::PassSpec upload{"lighting.upload", {}, {"lights.data"}, ATOLL_PASS_NO_FRAMEBUFFER};
+        upload.depends_hash = [this](const atl::PassContext &ctx) { return upload_hash(ctx); };
+        host.add_pass(upload, [this](const atl::PassContext &ctx) { this->upload(ctx); });
+
+        atl::PassSpec shadow{"lighting.shadow", {}, {"shadow.maps"}};
+        shadow.depends_hash = [this](const atl::PassContext &ctx) { return shadow_hash(ctx); };
+        shadow.instance_count = [this] { return uint32_t(casters().size()); };
+        shadow.instance_name = [this](uint32_t k) { return casters().at(k).name; };
+        host.add_pass(shadow, [this](const atl::PassContext &ctx) { render_shadow(ctx); });
     }
 
 private:
-    struct Slot {
-        atl::Param enabled, position, direction, color, intensity, shadows, c, l, q;
+    enum Type { k_directional, k_spot, k_point };
+    struct Kind {
+        atl::EntityKind kind;
+        atl::Param enabled, position, direction, color, intensity, shadows, c, l, q, inner, outer, near_plane, far_plane;
+    };
+    // One light as this frame sees it, whichever kind it came from.
+    struct Source {
+        Type type;
+        std::string name;
+        glm::vec3 position{0.0f}, direction{0.0f, -1.0f, 0.0f}, color{1.0f};
+        float intensity = 1, c = 1, l = 0, q = 0, inner = 0, outer = 0, near_plane = 0.5f, far_plane = 100;
+        bool shadows = false;
     };
     struct ShadowSetup { // everything a shadow map's texels depend on, hashed bytewise
         glm::mat4 view, projection;
         float size, slope_bias, near_plane, far_plane;
     };
-    struct PassEntry {
-        Lighting *self;
-        std::string name;
-        void (Lighting::*run)(const atoll_pass_context *);
-        uint64_t (*hash)(Lighting &, const atoll_pass_context *);
-        bool (*enabled)(Lighting &);
-    };
 
-    const char *name(const std::string &s) { return names_.emplace_back(s).c_str(); }
-    void add_attenuation(Slot &s, const std::string &p) {
-        s.c = host().add_float(name(p + "attenuation_constant"), 0.5, 0.0, 1e6, "c in 1/(c + l d + q d^2).");
-        s.l = host().add_float(name(p + "attenuation_linear"), 0.125, 0.0, 1e6, "l in 1/(c + l d + q d^2).");
-        s.q = host().add_float(name(p + "attenuation_quadratic"), 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2).");
+    void declare_lights(atl::Host &h) {
+        auto common = [&](Kind &k, const char *what) {
+            k.enabled = h.add_entity_parameter(k.kind, atl::bool_param("enabled", true, "Light on."));
+            k.color = h.add_entity_parameter(k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 64, "Light colour."));
+            k.intensity = h.add_entity_parameter(k.kind, atl::float_param("intensity", 1.0, 0.0, 64.0, what));
+        };
+        auto placed = [&](Kind &k) {
+            k.position = h.add_entity_parameter(k.kind, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 10, 0}, 0, 0,
+                                                                        "World position.", ATOLL_PARAM_NO_RANGE));
+            k.c = h.add_entity_parameter(k.kind, atl::float_param("attenuation_constant", 0.5, 0.0, 1e6, "c in 1/(c + l d + q d^2)."));
+            k.l = h.add_entity_parameter(k.kind, atl::float_param("attenuation_linear", 0.125, 0.0, 1e6, "l in 1/(c + l d + q d^2)."));
+            k.q = h.add_entity_parameter(k.kind, atl::float_param("attenuation_quadratic", 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2)."));
+        };
+        auto &dir = kinds_[k_directional];
+        dir.kind = h.add_entity_kind("directional_light", 64, "A light from infinitely far away: sun, moon, sky fill.");
+        common(dir, "Intensity.");
+        dir.direction = h.add_entity_parameter(
+            dir.kind, atl::vec3_param("direction", ATOLL_PARAM_DIRECTION, {-0.45f, -0.75f, -0.35f}, 0, 0,
+                                      "Direction the light travels (zero = straight down).", ATOLL_PARAM_NO_RANGE));
+        dir.shadows = h.add_entity_parameter(dir.kind, atl::bool_param("shadows", true, "Casts a shadow map."));
+
+        auto &spot = kinds_[k_spot];
+        spot.kind = h.add_entity_kind("spot_light", 1024, "A cone of light from a point.");
+        common(spot, "Intensity.");
+        placed(spot);
+        spot.direction = h.add_entity_parameter(
+            spot.kind, atl::vec3_param("direction", ATOLL_PARAM_DIRECTION, {0.0f, -1.0f, 0.0f}, 0, 0,
+                                       "Axis of the cone (zero = straight down).", ATOLL_PARAM_NO_RANGE));
+        spot.inner = h.add_entity_parameter(spot.kind, atl::float_param("inner_angle", 15.0, 0.0, 180.0,
+                                                                        "Half-angle of the full-intensity cone, degrees."));
+        spot.outer = h.add_entity_parameter(spot.kind, atl::float_param("outer_angle", 25.0, 0.0, 180.0,
+                                                                        "Half-angle where the light reaches 0, degrees."));
+        spot.shadows = h.add_entity_parameter(spot.kind, atl::bool_param("shadows", false,
+                                                                         "Casts a perspective shadow map (cones up to 85 degrees)."));
+        spot.near_plane = h.add_entity_parameter(spot.kind, atl::float_param("shadow_near", 0.5, 1e-4, 1e9,
+                                                                             "Shadow map near plane, distance from the light."));
+        spot.far_plane = h.add_entity_parameter(spot.kind, atl::float_param("shadow_far", 100.0, 1e-3, 1e9,
+                                                                            "Shadow map far plane: casters beyond it cast nothing."));
+
+        auto &point = kinds_[k_point];
+        point.kind = h.add_entity_kind("point_light", 4096, "Light from a point in every direction.");
+        common(point, "Intensity.");
+        placed(point);
     }
 
-    // atl::PassSpec has no depends_hash or enabled callback, so these passes go to the C
-    // registry directly; every callback catches, as the wrapper's trampolines do.
-    void add_pass(const char *pass_name, const char *writes, uint32_t flags,
-                  void (Lighting::*run)(const atoll_pass_context *),
-                  uint64_t (*hash)(Lighting &, const atoll_pass_context *), bool (*enabled)(Lighting &)) {
-        entries_.push_back(std::make_unique<PassEntry>(PassEntry{this, pass_name, run, hash, enabled}));
-        const char *const write_list[] = {writes, nullptr};
-        auto d = atl::desc<atoll_pass_desc>();
-        d.name = pass_name;
-        d.writes = write_list;
-        d.flags = flags;
-        d.user = entries_.back().get();
-        d.execute = [](void *user, const atoll_pass_context *ctx) -> atoll_status {
-            auto *e = static_cast<PassEntry *>(user);
-            return atl::detail::guarded([e](const std::string &m) { e->self->host().error(m); }, e->name.c_str(),
-                                        [&] { (e->self->*e->run)(ctx); });
-        };
-        d.depends_hash = [](void *user, const atoll_pass_context *ctx) -> uint64_t {
-            auto *e = static_cast<PassEntry *>(user);
-            try {
-                return e->hash(*e->self, ctx);
-            } catch (...) {
-                return 0; // unknown inputs: a value that differs from a successful run's re-renders
-            }
-        };
-        if (enabled)
-            d.enabled = [](void *user) -> uint32_t {
-                auto *e = static_cast<PassEntry *>(user);
-                try {
-                    return e->enabled(*e->self) ? 1u : 0u;
-                } catch (...) {
-                    return 0u;
+    // This frame's lights, cached on the kinds' generations: shadow casters first, in the order
+    // of their map layers, then the rest.
+    const std::vector<Source> &sources() const {
+        auto &h = host();
+        const uint64_t gen = h.params_generation(); // moves on with every entity edit too
+        if (gen == sources_generation_ && sources_valid_) return sources_;
+        std::vector<Source> shadowed, rest;
+        for (int t = 0; t < 3; ++t) {
+            const Kind &k = kinds_[t];
+            for (const auto &e : h.entities(k.kind)) {
+                if (!e.get_bool(k.enabled)) continue;
+                Source s;
+                s.type = Type(t);
+                s.name = e.name();
+                s.color = vec(e.get_vec3(k.color));
+                s.intensity = float(e.get_float(k.intensity));
+                if (t != k_point) s.direction = vec(e.get_vec3(k.direction));
+                if (t != k_directional) {
+                    s.position = vec(e.get_vec3(k.position));
+                    s.c = float(e.get_float(k.c)), s.l = float(e.get_float(k.l)), s.q = float(e.get_float(k.q));
                 }
-            };
-        if (!registry_ || registry_->add_pass(host().raw(), &d) != ATOLL_OK)
-            throw atl::Error(std::string("lighting: the host refused pass '") + pass_name + "' (message above)");
+                if (t == k_spot) {
+                    s.outer = float(e.get_float(k.outer));
+                    s.inner = std::min(float(e.get_float(k.inner)), s.outer);
+                    s.near_plane = float(e.get_float(k.near_plane));
+                    s.far_plane = float(e.get_float(k.far_plane));
+                }
+                s.shadows = t != k_point && e.get_bool(k.shadows);
+                (s.shadows ? shadowed : rest).push_back(std::move(s));
+            }
+        }
+        shadow_count_ = shadowed.size();
+        sources_ = std::move(shadowed);
+        sources_.insert(sources_.end(), rest.begin(), rest.end());
+        sources_generation_ = gen;
+        sources_valid_ = true;
+        return sources_;
     }
+    std::vector<Source> casters() const {
+        const auto &s = sources();
+        return {s.begin(), s.begin() + std::ptrdiff_t(shadow_count_)};
+    }
+    uint32_t lit_count() const { return uint32_t(sources().size()); }
+    uint32_t map_size() const { return k_map_size_values[host().get_int(map_size_)]; }
 
-    glm::vec3 vec(atl::Param p) const {
-        const auto v = host().get_vec3(p);
-        return {v[0], v[1], v[2]};
-    }
-    bool casts(int k) const { return host().get_bool(dir_[k].enabled) && host().get_bool(dir_[k].shadows); }
-    uint32_t map_size() const {
-        const uint32_t n = k_map_size_values[host().get_int(map_size_)];
-        if (n > texture_size_)
-            throw atl::Error("lighting: shadow_map_size " + std::to_string(n) + " exceeds the shadow textures (" +
-                             std::to_string(texture_size_) + "); start with ATOLL_LIGHTING_MAX_SHADOW=8192 for the reference size");
-        return n;
+    bool shadow_size(std::array<uint32_t, 3> &size) const {
+        const uint32_t n = map_size();
+        const uint64_t layers = std::max<uint64_t>(1, casters().size());
+        const uint64_t bytes = layers * n * n * 4;
+        if (bytes > k_shadow_budget_bytes)
+            throw atl::Error("lighting: " + std::to_string(layers) + " shadow-casting lights at shadow_map_size " +
+                             std::to_string(n) + " need " + std::to_string(bytes >> 20) + " MiB of shadow maps, over the " +
+                             std::to_string(k_shadow_budget_bytes >> 20) +
+                             " MiB limit; lower shadow_map_size or turn off some lights' shadows");
+        size = {n, n, uint32_t(layers)};
+        return true;
     }
 
     // The union of the depth-phase drawables' boxes now, false when the host cannot tell (an
@@ -238,79 +241,88 @@ private:
         return true;
     }
 
-    // The light's orthographic view of the shadow volume. Manual: a box of shadow_radius around
-    // shadow_center, seen along the light's direction from two radii away. scene_bounds: the
-    // tightest light-space box around the casters (shadow_fit.hpp), so the map's texels cover
-    // only where something can cast; without known bounds it falls back to manual, once saying so.
-    ShadowSetup setup(int k, const atoll_pass_context *ctx) const {
+    // A directional light's orthographic view of the shadow volume. Manual: a box of
+    // shadow_radius around shadow_center, seen along the light from two radii away.
+    // scene_bounds: the tightest light-space box around the casters (shadow_fit.hpp); without
+    // known bounds it falls back to manual, once saying so. A spot light's perspective view: its
+    // cone (twice the outer angle, at most 170 degrees) from its position.
+    ShadowSetup setup(const Source &light, const atoll_pass_context *ctx) const {
         auto &h = host();
-        const glm::vec3 dir = atl::glsl::safe_normalize(vec(dir_[k].direction), glm::vec3(0, -1, 0));
         ShadowSetup s;
         std::memset(&s, 0, sizeof s); // padding-free, but hashed bytewise: keep it deterministic
-        glm::vec3 mn, mx;
-        const bool fit = h.get_int(fit_) == k_fit_scene_bounds;
-        if (fit && caster_bounds(ctx, mn, mx)) {
-            const auto v = atl::lighting::fit_directional(dir, mn, mx);
-            s.view = v.view;
-            s.projection = v.projection;
-            s.near_plane = v.near_plane;
-            s.far_plane = v.far_plane;
+        const glm::vec3 dir = atl::glsl::safe_normalize(light.direction, glm::vec3(0, -1, 0));
+        const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+        if (light.type == k_spot) {
+            if (!(light.far_plane > light.near_plane))
+                throw atl::Error("lighting: spot light '" + light.name + "': shadow_far (" + std::to_string(light.far_plane) +
+                                 ") must exceed shadow_near (" + std::to_string(light.near_plane) + ")");
+            s.view = glm::lookAt(light.position, light.position + dir, up);
+            const float fov = glm::radians(std::clamp(2.0f * light.outer, 1.0f, 170.0f));
+            s.projection = glm::perspective(fov, 1.0f, light.near_plane, light.far_plane);
+            s.near_plane = light.near_plane;
+            s.far_plane = light.far_plane;
         } else {
-            if (fit && !warned_fit_) {
-                h.warn("lighting: shadow_fit=scene_bounds, but the casters' bounds are unknown (see above, or the "
-                       "host is older); using the manual volume (shadow_center, shadow_radius)");
-                warned_fit_ = true;
+            glm::vec3 mn, mx;
+            const bool fit = h.get_int(fit_) == k_fit_scene_bounds;
+            if (fit && caster_bounds(ctx, mn, mx)) {
+                const auto v = atl::lighting::fit_directional(dir, mn, mx);
+                s.view = v.view;
+                s.projection = v.projection;
+                s.near_plane = v.near_plane;
+                s.far_plane = v.far_plane;
+            } else {
+                if (fit && !warned_fit_) {
+                    h.warn("lighting: shadow_fit=scene_bounds, but the casters' bounds are unknown (see above, or the "
+                           "host is older); using the manual volume (shadow_center, shadow_radius)");
+                    warned_fit_ = true;
+                }
+                const glm::vec3 center = vec(h.get_vec3(center_));
+                const float r = float(h.get_float(radius_));
+                s.view = glm::lookAt(center - dir * (2.0f * r), center, up);
+                s.near_plane = h.get_float(near_) > 0 ? float(h.get_float(near_)) : 0.0f;
+                s.far_plane = h.get_float(far_) > 0 ? float(h.get_float(far_)) : 4.0f * r;
+                if (!(s.far_plane > s.near_plane))
+                    throw atl::Error("lighting: shadow_far (" + std::to_string(s.far_plane) + ") must exceed shadow_near (" +
+                                     std::to_string(s.near_plane) + "); set shadow_far larger or 0 for automatic");
+                s.projection = glm::ortho(-r, r, -r, r, s.near_plane, s.far_plane);
             }
-            const glm::vec3 center = vec(center_);
-            const float r = float(h.get_float(radius_));
-            const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
-            s.view = glm::lookAt(center - dir * (2.0f * r), center, up);
-            s.near_plane = h.get_float(near_) > 0 ? float(h.get_float(near_)) : 0.0f;
-            s.far_plane = h.get_float(far_) > 0 ? float(h.get_float(far_)) : 4.0f * r;
-            if (!(s.far_plane > s.near_plane))
-                throw atl::Error("lighting: shadow_far (" + std::to_string(s.far_plane) + ") must exceed shadow_near (" +
-                                 std::to_string(s.near_plane) + "); set shadow_far larger or 0 for automatic");
-            s.projection = glm::ortho(-r, r, -r, r, s.near_plane, s.far_plane);
         }
         s.size = float(map_size());
         s.slope_bias = float(h.get_float(slope_bias_));
         return s;
     }
 
-    // The list depends on this plugin's parameters and, with a fitted volume, on the casters'
-    // bounds through the shadow matrices: a moving caster must re-upload them, or the lit passes
-    // would look up the re-fitted map with the old matrix.
-    static uint64_t upload_hash(Lighting &l, const atoll_pass_context *ctx) {
-        uint64_t h = l.host().params_generation();
-        if (l.host().get_int(l.fit_) != k_fit_scene_bounds) return h;
-        for (int k = 0; k < 2; ++k)
-            if (l.casts(k)) {
-                const ShadowSetup s = l.setup(k, ctx);
-                h = fnv(h, &s, sizeof s);
-            }
-        return h;
-    }
-
-    template <int K> static uint64_t shadow_hash(Lighting &l, const atoll_pass_context *ctx) {
-        const ShadowSetup s = l.setup(K, ctx);
-        uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
-        const auto *svc = ctx->services;
-        if (svc->struct_size >= offsetof(atoll_pass_services, drawables_generation) + sizeof(void *) &&
-            svc->drawables_generation) {
-            const uint64_t g = svc->drawables_generation(ctx, ATOLL_PHASE_DEPTH);
-            h = fnv(h, &g, sizeof g);
-        } else {
-            h = fnv(h, &ctx->frame, sizeof ctx->frame); // a host that cannot tell: re-render every frame
+    // The list depends on this plugin's parameters and entities and, with a fitted volume, on
+    // the casters' bounds through the shadow matrices: a moving caster must re-upload them, or
+    // the lit passes would look up the re-fitted map with the old matrix.
+    uint64_t upload_hash(const atl::PassContext &ctx) const {
+        uint64_t h = host().params_generation();
+        if (host().get_int(fit_) != k_fit_scene_bounds) return h;
+        for (const auto &light : casters()) {
+            const ShadowSetup s = setup(light, &ctx.raw());
+            h = fnv(h, &s, sizeof s);
         }
         return h;
     }
 
-    template <int K> void shadow(const atoll_pass_context *ctx) {
-        const ShadowSetup s = setup(K, ctx);
-        const GLsizei n = GLsizei(s.size);
-        glViewport(0, 0, n, n);
-        glEnable(GL_SCISSOR_TEST); // clear only the used corner: the rest is never sampled
-        glScissor(0, 0, n, n);
+    uint64_t shadow_hash(const atl::PassContext &ctx) const {
+        const ShadowSetup s = setup(casters().at(ctx.instance()), &ctx.raw());
+        uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
+        const auto *svc = ctx.raw().services;
+        if (svc->struct_size >= offsetof(atoll_pass_services, drawables_generation) + sizeof(void *) &&
+            svc->drawables_generation) {
+            const uint64_t g = svc->drawables_generation(&ctx.raw(), ATOLL_PHASE_DEPTH);
+            h = fnv(h, &g, sizeof g);
+        } else {
+            const uint64_t f = ctx.frame(); // a host that cannot tell: re-render every frame
+            h = fnv(h, &f, sizeof f);
+        }
+        return h;
+    }
+
+    // The host attached layer ctx.instance() of shadow.maps and set the viewport to the map.
+    void render_shadow(const atl::PassContext &ctx) const {
+        const ShadowSetup s = setup(casters().at(ctx.instance()), &ctx.raw());
         glDepthMask(GL_TRUE);
         glClearDepth(1.0);
         glClear(GL_DEPTH_BUFFER_BIT);
@@ -324,105 +336,70 @@ private:
         cam.position[0] = eye.x, cam.position[1] = eye.y, cam.position[2] = eye.z;
         cam.near_plane = s.near_plane;
         cam.far_plane = s.far_plane;
-        ctx->services->draw_drawables(ctx, ATOLL_PHASE_DEPTH, &cam);
+        ctx.draw_drawables(ATOLL_PHASE_DEPTH, cam);
         glDisable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(0.0f, 0.0f);
-        glDisable(GL_SCISSOR_TEST);
     }
 
-    Light make(float type, glm::vec3 pos, glm::vec3 dir, glm::vec3 color, float intensity) const {
+    Light make(const Source &src, uint32_t layer, const atoll_pass_context *ctx) const {
+        auto &h = host();
+        const float types[] = {atl::glsl::ATOLL_LIGHT_DIRECTIONAL, atl::glsl::ATOLL_LIGHT_SPOT, atl::glsl::ATOLL_LIGHT_POINT};
         Light l;
         std::memset(&l, 0, sizeof l);
-        l.position_type = glm::vec4(pos, type);
-        l.direction_range = glm::vec4(dir, 0.0f);
-        l.color_intensity = glm::vec4(color, intensity);
-        l.attenuation = glm::vec4(0.0f, 0.0f, 0.0f, float(host().get_float(specular_)));
-        l.cone_shadow = glm::vec4(-1.0f, -1.0f, -1.0f, float(host().get_float(shininess_)));
+        l.position_type = glm::vec4(src.position, types[src.type]);
+        l.direction_range = glm::vec4(src.type == k_point ? glm::vec3(0) : src.direction, 0.0f);
+        l.color_intensity = glm::vec4(src.color, src.intensity);
+        l.attenuation = glm::vec4(src.c, src.l, src.q, float(h.get_float(specular_)));
+        if (src.type == k_directional) l.attenuation = glm::vec4(0.0f, 0.0f, 0.0f, l.attenuation.w);
+        l.cone_shadow = glm::vec4(-1.0f, -1.0f, -1.0f, float(h.get_float(shininess_)));
+        if (src.type == k_spot) {
+            l.cone_shadow.x = std::cos(glm::radians(src.inner));
+            l.cone_shadow.y = std::cos(glm::radians(src.outer));
+        }
         l.shadow_params = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
         l.shadow_matrix = glm::mat4(1.0f);
+        if (src.shadows) {
+            const ShadowSetup s = setup(src, ctx);
+            glm::mat4 bias(1.0f); // NDC -> [0,1]^3
+            bias = glm::translate(bias, glm::vec3(0.5f));
+            bias = glm::scale(bias, glm::vec3(0.5f));
+            l.shadow_matrix = bias * s.projection * s.view;
+            l.cone_shadow.z = float(layer);
+            // Orthographic depth is linear, so the bias in world units divides by the range.
+            // Perspective depth is not; the same division over-biases far receivers a little
+            // (slope bias and normal offset carry most of the work there).
+            l.shadow_params = glm::vec4(float(h.get_float(bias_)) / (s.far_plane - s.near_plane),
+                                        float(h.get_float(normal_offset_)), float(h.get_int(pcf_)), 1.0f);
+        }
         return l;
     }
-    void set_attenuation(Light &l, const Slot &s) const {
-        auto &h = host();
-        l.attenuation = glm::vec4(float(h.get_float(s.c)), float(h.get_float(s.l)), float(h.get_float(s.q)),
-                                  l.attenuation.w);
-    }
 
-    void upload(const atoll_pass_context *ctx) {
-        auto &h = host();
+    void upload(const atl::PassContext &ctx) {
+        const auto &list = sources();
         std::vector<Light> lights;
-        uint32_t shadow_count = 0;
-        uint32_t map_light[2] = {0, 0};
-        for (int k = 0; k < 2; ++k) {
-            const auto &d = dir_[k];
-            if (!h.get_bool(d.enabled)) continue;
-            Light l = make(atl::glsl::ATOLL_LIGHT_DIRECTIONAL, glm::vec3(0), vec(d.direction), vec(d.color),
-                           float(h.get_float(d.intensity)));
-            if (casts(k)) {
-                const ShadowSetup s = setup(k, ctx);
-                const float scale = s.size / float(texture_size_);
-                // NDC -> [0,1]^3, then uv into the used corner of the texture.
-                glm::mat4 bias(1.0f);
-                bias = glm::translate(bias, glm::vec3(0.5f * scale, 0.5f * scale, 0.5f));
-                bias = glm::scale(bias, glm::vec3(0.5f * scale, 0.5f * scale, 0.5f));
-                l.shadow_matrix = bias * s.projection * s.view;
-                const float depth_range = s.far_plane - s.near_plane;
-                l.cone_shadow.z = float(k);
-                l.shadow_params = glm::vec4(float(h.get_float(bias_)) / depth_range,
-                                            float(h.get_float(normal_offset_)), float(h.get_int(pcf_)), scale);
-                ++shadow_count;
-                map_light[k] = uint32_t(lights.size()) + 1;
-            }
-            lights.push_back(l);
-        }
-        if (h.get_bool(spot_.enabled)) {
-            Light l = make(atl::glsl::ATOLL_LIGHT_SPOT, vec(spot_.position), vec(spot_.direction), vec(spot_.color),
-                           float(h.get_float(spot_.intensity)));
-            const float outer = float(h.get_float(spot_outer_)), inner = std::min(float(h.get_float(spot_inner_)), outer);
-            l.cone_shadow.x = std::cos(glm::radians(inner));
-            l.cone_shadow.y = std::cos(glm::radians(outer));
-            set_attenuation(l, spot_);
-            lights.push_back(l);
-        }
-        if (h.get_bool(point_.enabled)) {
-            Light l = make(atl::glsl::ATOLL_LIGHT_POINT, vec(point_.position), glm::vec3(0), vec(point_.color),
-                           float(h.get_float(point_.intensity)));
-            set_attenuation(l, point_);
-            lights.push_back(l);
-        }
-        // Extra lights on a golden-angle spiral over the shadow volume, hues around the wheel.
-        const int extra = int(h.get_int(extra_));
-        const glm::vec3 center = vec(center_);
-        const float r = float(h.get_float(radius_));
-        for (int i = 0; i < extra; ++i) {
-            const float t = (float(i) + 0.5f) / float(extra), a = 2.39996323f * float(i);
-            const glm::vec3 pos = center + glm::vec3(std::cos(a) * r * std::sqrt(t), 3.0f, std::sin(a) * r * std::sqrt(t));
-            const glm::vec3 color = 0.5f + 0.5f * glm::cos(glm::vec3(0.0f, 2.094f, 4.189f) + a);
-            Light l = make(atl::glsl::ATOLL_LIGHT_POINT, pos, glm::vec3(0), color, float(h.get_float(extra_intensity_)));
-            set_attenuation(l, point_);
-            lights.push_back(l);
-        }
+        lights.reserve(list.size());
+        for (size_t k = 0; k < list.size(); ++k) lights.push_back(make(list[k], uint32_t(k), &ctx.raw()));
         Header head;
         std::memset(&head, 0, sizeof head);
         head.count = uint32_t(lights.size());
-        head.shadow_count = shadow_count;
-        head.map_light[0] = map_light[0], head.map_light[1] = map_light[1];
-        const glm::vec3 amb = vec(ambient_);
+        head.shadow_count = uint32_t(shadow_count_);
+        head.layout_version = atl::lighting::k_layout_version;
+        const glm::vec3 amb = vec(host().get_vec3(ambient_));
         head.ambient[0] = amb.x, head.ambient[1] = amb.y, head.ambient[2] = amb.z;
-        const GLuint buffer = ctx->services->buffer(ctx, "lights.data");
+        const GLuint buffer = ctx.buffer("lights.data");
         if (!buffer) throw atl::Error("lighting.upload: the host gave no buffer for 'lights.data'; update the host");
         glNamedBufferSubData(buffer, 0, sizeof head, &head);
         if (!lights.empty())
             glNamedBufferSubData(buffer, sizeof head, GLsizeiptr(lights.size() * sizeof(Light)), lights.data());
     }
 
-    const uint32_t texture_size_ = shadow_texture_size();
-    const atoll_registry_suite_v1 *registry_ = nullptr;
-    std::vector<std::unique_ptr<PassEntry>> entries_;
-    std::deque<std::string> names_; // parameter names built at run time; the host copies them anyway
-    Slot dir_[2], spot_, point_;
-    atl::Param ambient_, specular_, shininess_, spot_inner_, spot_outer_, extra_, extra_intensity_, map_size_, pcf_,
-        bias_, slope_bias_, normal_offset_, center_, radius_, near_, far_, fit_;
+    Kind kinds_[3];
+    atl::Param ambient_, specular_, shininess_, map_size_, pcf_, bias_, slope_bias_, normal_offset_, center_, radius_,
+        near_, far_, fit_;
+    mutable std::vector<Source> sources_;
+    mutable size_t shadow_count_ = 0;
+    mutable uint64_t sources_generation_ = 0;
+    mutable bool sources_valid_ = false;
     mutable bool warned_fit_ = false;
 };
 

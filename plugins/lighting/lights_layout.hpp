@@ -19,20 +19,24 @@ namespace atl::lighting {
 
 using Light = glsl::AtollLight;
 
-// Mirrors `AtollLights` in shaders/atoll/lights_block.glsl: a 32-byte header, then the lights.
+// Mirrors `AtollLights` in shaders/atoll/lights_block.glsl: a 32-byte header, then the lights,
+// the shadow-casting ones first (light k < shadow_count uses layer k of "shadow.maps").
+constexpr uint32_t k_layout_version = 2; // 1: two fixed maps named by slot (before entities)
+
 struct Header {
     uint32_t count;
     uint32_t shadow_count;
-    // 1 + index in the list of the light that shadow map k belongs to, 0 when map k is unused:
-    // the lit shader looks each map up once, outside its loop over lights.
-    uint32_t map_light[2];
+    uint32_t layout_version; // k_layout_version: a reader built for another refuses the buffer
+    uint32_t reserved;
     float ambient[4];
+
+    static constexpr uint32_t bytes_for(uint32_t lights) {
+        return 32u + (lights > 0 ? lights : 1u) * 160u;
+    }
 };
 
 constexpr uint32_t k_binding = 3;      // ATOLL_LIGHTS_BINDING
-constexpr uint32_t k_shadow_unit0 = 6; // ATOLL_SHADOW_UNIT0 (unit1 = +1)
-constexpr uint32_t k_max_lights = 4 + 256; // the seed's four slots + up to 256 extra point lights
-constexpr uint32_t k_buffer_bytes = sizeof(Header) + k_max_lights * sizeof(glsl::AtollLight);
+constexpr uint32_t k_shadow_unit = 6;  // ATOLL_SHADOW_UNIT: the depth array "shadow.maps"
 
 static_assert(sizeof(Header) == 32);
 static_assert(offsetof(Header, ambient) == 16);
@@ -45,5 +49,6 @@ static_assert(offsetof(Light, cone_shadow) == 64);
 static_assert(offsetof(Light, shadow_params) == 80);
 static_assert(offsetof(Light, shadow_matrix) == 96);
 static_assert(sizeof(Light) == 160, "std430 array stride of AtollLight is 160 bytes");
+static_assert(Header::bytes_for(1) == sizeof(Header) + sizeof(Light));
 
 } // namespace atl::lighting

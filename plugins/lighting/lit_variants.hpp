@@ -19,11 +19,11 @@ namespace atl::lighting {
 
 enum Feature : unsigned { k_lights = 1u, k_shadows = 2u };
 
-inline const std::vector<std::string> k_optional_reads = {"lights.data", "shadow.dir0", "shadow.dir1"};
+inline const std::vector<std::string> k_optional_reads = {"lights.data", "shadow.maps"};
 
 inline unsigned features(const atl::PassContext &ctx) {
     if (!ctx.buffer("lights.data")) return 0;
-    return k_lights | (ctx.texture("shadow.dir0") || ctx.texture("shadow.dir1") ? k_shadows : 0u);
+    return k_lights | (ctx.texture("shadow.maps") ? k_shadows : 0u);
 }
 
 inline std::string defines(unsigned f) {
@@ -48,8 +48,8 @@ private:
     std::array<GLuint, 4> programs_{};
 };
 
-// Binds lights.data at its fixed binding and the shadow maps, with a depth-compare sampler, at
-// their fixed units (shaders/atoll/lights_block.glsl); unbinds what it bound.
+// Binds lights.data at its fixed binding and the shadow maps' depth array, with a depth-compare
+// sampler, at its fixed unit (shaders/atoll/lights_block.glsl); unbinds what it bound.
 class Bindings {
 public:
     void bind(const atl::PassContext &ctx, unsigned f) {
@@ -64,17 +64,13 @@ public:
             glSamplerParameteri(sampler_, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
             glSamplerParameteri(sampler_, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
         }
-        for (GLuint k = 0; k < 2; ++k) {
-            glBindTextureUnit(6 + k, ctx.texture(k ? "shadow.dir1" : "shadow.dir0"));
-            glBindSampler(6 + k, sampler_);
-        }
+        glBindTextureUnit(6, ctx.texture("shadow.maps"));
+        glBindSampler(6, sampler_);
     }
     void unbind() {
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, 0);
-        for (GLuint k = 0; k < 2; ++k) {
-            glBindTextureUnit(6 + k, 0);
-            glBindSampler(6 + k, 0);
-        }
+        glBindTextureUnit(6, 0);
+        glBindSampler(6, 0);
     }
     ~Bindings() { glDeleteSamplers(1, &sampler_); }
 

@@ -1,4 +1,4 @@
-// Primitives: up to four boxes, four spheres and a ground plane, each placed by parameters; lit
+// Primitives: any number of boxes, spheres and planes (entity kinds), each placed by parameters; lit
 // by the lighting plugin when a scene has one (else a default sun) and drawn into shadow maps
 // through a depth-phase drawable. Simple geometry for scenes and for other plugins' tests.
 #include "lit_variants.hpp"
@@ -15,13 +15,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <deque>
 #include <string>
 #include <vector>
 
 namespace {
-
-constexpr int k_boxes = 4, k_spheres = 4;
 
 struct Mesh {
     GLint first = 0; // first index
@@ -31,35 +28,34 @@ struct Mesh {
 class Primitives final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.primitives", "Primitives", 1, 0, 0,
-                "Boxes, spheres and a ground plane placed by parameters; lit and casting shadows.", {}, {"geometry"}};
+        return {"org.atoll.primitives", "Primitives", 2, 0, 0,
+                "Any number of boxes, spheres and planes placed by parameters; lit and casting shadows.", {},
+                {"geometry"}};
     }
 
     explicit Primitives(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("primitives: cannot load OpenGL functions through the host");
-        for (int k = 0; k < k_boxes + k_spheres; ++k) {
-            const bool box = k < k_boxes;
-            const int i = box ? k : k - k_boxes;
-            const std::string p = (box ? "box" : "sphere") + std::to_string(i) + "_";
-            auto &s = shapes_[k];
-            s.enabled = host.add_bool(name(p + "enabled"), i == 0, "Shape drawn.");
-            s.position = host.add_vec3(name(p + "position"), ATOLL_PARAM_VEC3,
-                                       {box ? 0.0f : 3.0f + 2.5f * float(i), 1.0f, box ? 2.5f * float(i) : 0.0f}, 0, 0,
-                                       "Centre, world units.", ATOLL_PARAM_NO_RANGE);
-            s.size = box ? host.add_vec3(name(p + "size"), ATOLL_PARAM_VEC3, {2.0f, 2.0f, 2.0f}, 0, 1e6, "Edge lengths.")
-                         : host.add_float(name(p + "radius"), 1.0, 0.0, 1e6, "Radius.");
-            s.color = host.add_vec3(name(p + "color"), ATOLL_PARAM_COLOR,
-                                    box ? std::array<float, 3>{0.8f, 0.3f, 0.25f} : std::array<float, 3>{0.85f, 0.85f, 0.8f},
-                                    0, 64, "Albedo.");
-            s.bob = host.add_float(name(p + "bob"), 0.0, 0.0, 1e6,
-                                   "Vertical bobbing amplitude, world units (0 = still): an animated shadow caster.");
+        const char *what[] = {"An axis-aligned box.", "A sphere.", "A square, horizontal plane (seen from both sides)."};
+        const char *names[] = {"box", "sphere", "plane"};
+        for (int t = 0; t < 3; ++t) {
+            auto &k = kinds_[t];
+            k.kind = host.add_entity_kind(names[t], 4096, what[t]);
+            k.position = host.add_entity_parameter(k.kind, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 1, 0}, 0, 0,
+                                                                           "Centre, world units.", ATOLL_PARAM_NO_RANGE));
+            if (t == k_box)
+                k.size = host.add_entity_parameter(k.kind, atl::vec3_param("size", ATOLL_PARAM_VEC3, {2, 2, 2}, 0, 1e6, "Edge lengths."));
+            else if (t == k_sphere)
+                k.size = host.add_entity_parameter(k.kind, atl::float_param("radius", 1.0, 0.0, 1e6, "Radius."));
+            else
+                k.size = host.add_entity_parameter(k.kind, atl::float_param("size", 40.0, 0.0, 1e6, "Edge length."));
+            const std::array<float, 3> colors[] = {{0.8f, 0.3f, 0.25f}, {0.85f, 0.85f, 0.8f}, {0.55f, 0.6f, 0.5f}};
+            k.color = host.add_entity_parameter(k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, colors[t], 0, 64, "Albedo."));
+            if (t != k_plane)
+                k.bob = host.add_entity_parameter(k.kind, atl::float_param("bob", 0.0, 0.0, 1e6,
+                                                                           "Vertical bobbing amplitude, world units (0 = still): an animated shadow caster."));
         }
         bob_period_ = host.add_float("bob_period", 2.0, 1e-3, 1e6, "Seconds per bobbing cycle.");
-        ground_ = host.add_bool("ground_enabled", true, "Ground plane drawn.");
-        ground_height_ = host.add_float("ground_height", 0.0, -1e6, 1e6, "Height of the ground plane.");
-        ground_size_ = host.add_float("ground_size", 40.0, 0.0, 1e6, "Edge length of the square ground plane.");
-        ground_color_ = host.add_vec3("ground_color", ATOLL_PARAM_COLOR, {0.55f, 0.6f, 0.5f}, 0, 64, "Albedo.");
         build_meshes();
         depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"},
                                              {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
@@ -99,50 +95,64 @@ public:
     }
 
 private:
+    enum Type { k_box, k_sphere, k_plane };
+    struct Kind {
+        atl::EntityKind kind;
+        atl::Param position, size, color, bob;
+    };
+    // One entity as drawn: what its parameters say, read once per change of them.
     struct Shape {
-        atl::Param enabled, position, size, color, bob;
+        Type type;
+        glm::vec3 center, half, color;
+        double bob;
     };
     enum Which : unsigned { k_still = 1, k_bobbing = 2, k_all = 3 };
 
-    // The shape's centre and half-extent at `time`; false when it is not drawn (off, or a zero
-    // size, which would make the normal matrix singular: NaN normals).
-    bool place(int k, double time, glm::vec3 &center, glm::vec3 &half, bool &bobbing) const {
+    // The shapes that draw something, cached on the parameters' generation (which entity edits
+    // move on too). A zero size is left out: it would make the normal matrix singular (NaN).
+    const std::vector<Shape> &shapes() const {
         auto &h = host();
-        const auto &s = shapes_[k];
-        if (!h.get_bool(s.enabled)) return false;
-        const bool box = k < k_boxes;
-        const glm::vec3 size = box ? vec(s.size) : glm::vec3(2.0f * float(h.get_float(s.size)));
-        if (!(size.x > 0 && size.y > 0 && size.z > 0)) return false;
-        const double amp = h.get_float(s.bob);
-        bobbing = amp > 0;
-        // The phase wraps per cycle in double, so hours of running keep float precision.
-        const double cycles = time / h.get_float(bob_period_);
-        const float y = float(amp * std::sin(2.0 * glm::pi<double>() * (cycles - std::floor(cycles))));
-        center = vec(s.position) + glm::vec3(0, y, 0);
-        half = 0.5f * size;
-        return true;
+        if (shapes_valid_ && shapes_generation_ == h.params_generation()) return shapes_;
+        shapes_.clear();
+        for (int t = 0; t < 3; ++t) {
+            const auto &k = kinds_[t];
+            for (const auto &e : h.entities(k.kind)) {
+                Shape s{Type(t), vec(e.get_vec3(k.position)), {}, vec(e.get_vec3(k.color)), 0.0};
+                if (t == k_box) s.half = 0.5f * vec(e.get_vec3(k.size));
+                else if (t == k_sphere) s.half = glm::vec3(float(e.get_float(k.size)));
+                else s.half = glm::vec3(0.5f * float(e.get_float(k.size)), 0.0f, 0.5f * float(e.get_float(k.size)));
+                if (t != k_plane) s.bob = e.get_float(k.bob);
+                const bool flat_ok = t == k_plane;
+                if (!(s.half.x > 0 && s.half.z > 0 && (flat_ok || s.half.y > 0))) continue;
+                shapes_.push_back(s);
+            }
+        }
+        shapes_generation_ = h.params_generation();
+        shapes_valid_ = true;
+        return shapes_;
     }
+
+    // The shape's centre at `time`: the phase wraps per cycle in double, so hours of running
+    // keep float precision.
+    glm::vec3 place(const Shape &s, double time) const {
+        if (s.bob <= 0) return s.center;
+        const double cycles = time / host().get_float(bob_period_);
+        const float y = float(s.bob * std::sin(2.0 * glm::pi<double>() * (cycles - std::floor(cycles))));
+        return s.center + glm::vec3(0, y, 0);
+    }
+    static bool wanted(const Shape &s, unsigned which) { return (which & (s.bob > 0 ? k_bobbing : k_still)) != 0; }
 
     bool bounds(double time, unsigned which, std::array<float, 3> &mn, std::array<float, 3> &mx) const {
         glm::vec3 lo(INFINITY), hi(-INFINITY);
         bool any = false;
-        for (int k = 0; k < k_boxes + k_spheres; ++k) {
-            glm::vec3 c, half;
-            bool bobbing;
-            if (!place(k, time, c, half, bobbing) || !(which & (bobbing ? k_bobbing : k_still))) continue;
-            lo = glm::min(lo, c - half), hi = glm::max(hi, c + half), any = true;
-        }
-        const float g = float(host().get_float(ground_size_));
-        if ((which & k_still) && host().get_bool(ground_) && g > 0) {
-            const float y = float(host().get_float(ground_height_));
-            lo = glm::min(lo, glm::vec3(-0.5f * g, y, -0.5f * g)), hi = glm::max(hi, glm::vec3(0.5f * g, y, 0.5f * g));
-            any = true;
+        for (const auto &s : shapes()) {
+            if (!wanted(s, which)) continue;
+            const glm::vec3 c = place(s, time);
+            lo = glm::min(lo, c - s.half), hi = glm::max(hi, c + s.half), any = true;
         }
         for (int k = 0; k < 3; ++k) mn[size_t(k)] = lo[k], mx[size_t(k)] = hi[k];
         return any;
     }
-
-    const char *name(const std::string &s) { return names_.emplace_back(s).c_str(); }
 
     // Unit shapes centred at the origin: a cube of edge 1, a sphere of radius 1, a 1x1 quad at y 0.
     void build_meshes() {
@@ -195,13 +205,9 @@ private:
         }
     }
 
-    glm::vec3 vec(atl::Param p) const {
-        const auto a = host().get_vec3(p);
-        return {a[0], a[1], a[2]};
-    }
+    static glm::vec3 vec(const std::array<float, 3> &a) { return {a[0], a[1], a[2]}; }
 
     void draw(const atoll_camera &cam, GLuint program, bool lit, double time, unsigned which) {
-        auto &h = host();
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
@@ -226,27 +232,23 @@ private:
             glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT,
                            reinterpret_cast<const void *>(uintptr_t(m.first) * sizeof(uint32_t)));
         };
-        for (int k = 0; k < k_boxes + k_spheres; ++k) {
-            glm::vec3 c, half;
-            bool bobbing;
-            if (!place(k, time, c, half, bobbing) || !(which & (bobbing ? k_bobbing : k_still))) continue;
-            const bool box = k < k_boxes;
-            // The unit sphere has radius 1, the unit box edge 1.
-            one(box ? box_ : sphere_, glm::scale(glm::translate(glm::mat4(1), c), box ? 2.0f * half : half),
-                vec(shapes_[k].color));
+        const Mesh *meshes[] = {&box_, &sphere_, &plane_};
+        for (const auto &s : shapes()) {
+            if (!wanted(s, which)) continue;
+            // The unit box has edge 1, the unit sphere radius 1, the unit plane edge 1.
+            const glm::vec3 scale = s.type == k_sphere ? s.half : s.type == k_box ? 2.0f * s.half
+                                                                                   : glm::vec3(2.0f * s.half.x, 1, 2.0f * s.half.z);
+            one(*meshes[s.type], glm::scale(glm::translate(glm::mat4(1), place(s, time)), scale), s.color);
         }
-        const float g = float(h.get_float(ground_size_));
-        if ((which & k_still) && h.get_bool(ground_) && g > 0)
-            one(plane_, glm::scale(glm::translate(glm::mat4(1), glm::vec3(0, float(h.get_float(ground_height_)), 0)),
-                                   glm::vec3(g, 1, g)),
-                vec(ground_color_));
         glBindVertexArray(0);
         glUseProgram(0);
     }
 
-    std::deque<std::string> names_;
-    Shape shapes_[k_boxes + k_spheres];
-    atl::Param ground_, ground_height_, ground_size_, ground_color_, bob_period_;
+    Kind kinds_[3];
+    atl::Param bob_period_;
+    mutable std::vector<Shape> shapes_;
+    mutable uint64_t shapes_generation_ = 0;
+    mutable bool shapes_valid_ = false;
     Mesh box_, sphere_, plane_;
     GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, depth_program_ = 0;
     atl::lighting::Variants variants_;

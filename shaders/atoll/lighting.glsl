@@ -24,9 +24,9 @@ struct AtollLight {
     vec4 direction_range;  // xyz direction the light travels (directional, spot); w unused
     vec4 color_intensity;  // linear rgb, intensity
     vec4 attenuation;      // constant, linear, quadratic, specular strength
-    vec4 cone_shadow;      // cos(inner), cos(outer), shadow map index (-1 none), shininess
-    vec4 shadow_params;    // constant bias, normal offset (world), PCF radius (texels), uv scale
-    mat4 shadow_matrix;    // world -> shadow map [0,1]^3 (uv already scaled to the viewport)
+    vec4 cone_shadow;      // cos(inner), cos(outer), layer of its shadow map (-1 none), shininess
+    vec4 shadow_params;    // constant bias (depth units), normal offset (world), PCF radius (texels), 1
+    mat4 shadow_matrix;    // world -> shadow map [0,1]^3 (after the divide by w)
 };
 
 // 1 / (c + l d + q d^2), the seed's falloff. All coefficients 0 means "no falloff" (1), not

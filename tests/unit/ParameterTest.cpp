@@ -516,7 +516,22 @@ TEST(ParameterTest, ParseAssignment) {
     EXPECT_EQ(a.param, "label");
     EXPECT_EQ(a.value, "a=b.c");
 
-    const std::string form = "; expected plugin.param=value, e.g. sky.exposure=1.5";
+    a = parse_assignment(" lighting.spot_light[beach hut].color = 1,0.5,0");
+    EXPECT_EQ(a.plugin, "lighting");
+    EXPECT_EQ(a.kind, "spot_light");
+    EXPECT_EQ(a.entity, "beach hut");
+    EXPECT_EQ(a.param, "color");
+    EXPECT_EQ(a.value, "1,0.5,0");
+    a = parse_assignment("org.atoll.lighting.point_light[a.b].intensity=2");
+    EXPECT_EQ(a.plugin, "org.atoll.lighting");
+    EXPECT_EQ(a.kind, "point_light");
+    EXPECT_EQ(a.entity, "a.b");
+    EXPECT_EQ(a.param, "intensity");
+    a = parse_assignment("sky.exposure=2");
+    EXPECT_TRUE(a.kind.empty() && a.entity.empty());
+
+    const std::string form = "; expected plugin.param=value or plugin.kind[entity].param=value, e.g. "
+                             "sky.exposure=1.5 or lighting.spot_light[beach].color=1,0.5,0";
     auto error = [](const char *text) { return error_of([&] { parse_assignment(text); }); };
     EXPECT_EQ(error("sky.exposure"), "invalid assignment \"sky.exposure\": no '='" + form);
     EXPECT_EQ(error("exposure=2"),
@@ -529,6 +544,25 @@ TEST(ParameterTest, ParseAssignment) {
     EXPECT_EQ(error(""), "invalid assignment \"\": no '='" + form);
     EXPECT_EQ(error("=1"),
               "invalid assignment \"=1\": no '.' between plugin and parameter name" + form);
+    EXPECT_EQ(error("lighting.spot_light[beach.color=1"),
+              "invalid assignment \"lighting.spot_light[beach.color=1\": '[' without ']'" + form);
+    EXPECT_EQ(error("lighting.spot_light[].color=1"),
+              "invalid assignment \"lighting.spot_light[].color=1\": the entity name between [ and ] is empty" + form);
+    EXPECT_EQ(error("lighting[beach].color=1"),
+              "invalid assignment \"lighting[beach].color=1\": no '.' between plugin and entity kind" + form);
+    EXPECT_EQ(error("lighting.spot_light[beach]color=1"),
+              "invalid assignment \"lighting.spot_light[beach]color=1\": expected .param after ]" + form);
+}
+
+TEST(ParameterTest, ParseEntityReference) {
+    const auto r = parse_entity_reference("lighting.spot_light[beach]");
+    EXPECT_EQ(r.plugin, "lighting");
+    EXPECT_EQ(r.kind, "spot_light");
+    EXPECT_EQ(r.entity, "beach");
+    auto error = [](const char *text) { return error_of([&] { parse_entity_reference(text); }); };
+    const std::string form = "; expected plugin.kind[entity], e.g. lighting.spot_light[beach]";
+    EXPECT_EQ(error("lighting.spot_light"), "invalid entity \"lighting.spot_light\": expected plugin.kind[entity]" + form);
+    EXPECT_EQ(error("lighting.spot_light[a].x"), "invalid entity \"lighting.spot_light[a].x\": text after ]" + form);
 }
 
 TEST(ParameterTest, StringDeclarationCopiesItsDefaultOnlyWhenTheDescriptorHasIt) {

@@ -277,7 +277,7 @@ TEST(SceneFileTest, UnknownKeysListTheKnownOnes) {
               "fov_y_degrees, near, far");
     EXPECT_EQ(
         error_of("{\"atoll_scene\": 1, \"plugins\": {\"sky\": {\"parameters\": {}}}}"),
-        "x.json:1:40: unknown key \"parameters\" in plugin \"sky\"; known keys: enabled, params");
+        "x.json:1:40: unknown key \"parameters\" in plugin \"sky\"; known keys: enabled, params, entities");
 }
 
 TEST(SceneFileTest, UnderscoreKeysAreAllowedEverywhereAndKept) {

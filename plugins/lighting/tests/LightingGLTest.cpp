@@ -71,12 +71,12 @@ struct Acne {
         host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
         host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting_acne.json").string()));
         host->settings().width = w, host->settings().height = h;
-        host->apply_assignment("lighting.dir0_shadows=false");
+        host->apply_assignment("lighting.directional_light[sun].shadows=false");
         reference = render(*host);
-        host->apply_assignment("lighting.dir0_intensity=0");
+        host->apply_assignment("lighting.directional_light[sun].intensity=0");
         dark = render(*host);
-        host->apply_assignment("lighting.dir0_intensity=1");
-        host->apply_assignment("lighting.dir0_shadows=true");
+        host->apply_assignment("lighting.directional_light[sun].intensity=1");
+        host->apply_assignment("lighting.directional_light[sun].shadows=true");
     }
     double rate(const std::string &bias, const std::string &slope, const std::string &offset, uint64_t frame) {
         host->apply_assignment("lighting.constant_bias=" + bias);
@@ -193,18 +193,17 @@ TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
     const GLuint program = atl::gl::build_program(
         {{ATOLL_STAGE_COMPUTE, source_dir() / "plugins/lighting/tests/pcf.comp", ""}}, {source_dir() / "shaders"}, log);
     ASSERT_NE(program, 0u) << log;
-    constexpr int n = 64;         // texture size
-    constexpr float scale = 0.5f; // used corner, as with a map smaller than the texture
+    constexpr int n = 64; // map size
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     std::vector<float> depth[2];
-    GLuint tex[2];
-    glCreateTextures(GL_TEXTURE_2D, 2, tex);
+    GLuint tex; // both maps as layers of one array, as the lighting plugin's "shadow.maps"
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &tex);
+    glTextureStorage3D(tex, 1, GL_DEPTH_COMPONENT32F, n, n, 2);
     for (int m = 0; m < 2; ++m) {
         depth[m].resize(n * n);
         for (int k = 0; k < n * n; ++k) depth[m][size_t(k)] = m == 0 ? u(rng) : 0.3f + 0.4f * float((k % n) / 4 % 2);
-        glTextureStorage2D(tex[m], 1, GL_DEPTH_COMPONENT32F, n, n);
-        glTextureSubImage2D(tex[m], 0, 0, 0, n, n, GL_DEPTH_COMPONENT, GL_FLOAT, depth[m].data());
+        glTextureSubImage3D(tex, 0, 0, 0, m, n, n, 1, GL_DEPTH_COMPONENT, GL_FLOAT, depth[m].data());
     }
     GLuint sampler;
     glCreateSamplers(1, &sampler);
@@ -214,10 +213,8 @@ TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
     glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glSamplerParameteri(sampler, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
     glSamplerParameteri(sampler, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-    for (GLuint k = 0; k < 2; ++k) {
-        glBindTextureUnit(6 + k, tex[k]);
-        glBindSampler(6 + k, sampler);
-    }
+    glBindTextureUnit(atl::lighting::k_shadow_unit, tex);
+    glBindSampler(atl::lighting::k_shadow_unit, sampler);
     // CPU: the average of bilinear compare taps one texel apart (what GL_LINEAR + compare does).
     auto texel = [&](int m, int x, int y) {
         x = std::clamp(x, 0, n - 1), y = std::clamp(y, 0, n - 1);
@@ -228,7 +225,7 @@ TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
         for (int y = -r; y <= r; ++y)
             for (int x = -r; x <= r; ++x) {
                 const float h = 0.5f / n;
-                const vec2 uv = clamp(vec2(c) + vec2(float(x), float(y)) / float(n), vec2(h), vec2(scale - h));
+                const vec2 uv = clamp(vec2(c) + vec2(float(x), float(y)) / float(n), vec2(h), vec2(1.0f - h));
                 const vec2 t = uv * float(n) - 0.5f, i0 = floor(t), f = t - i0;
                 auto lit = [&](int dx, int dy) { return c.z <= texel(m, int(i0.x) + dx, int(i0.y) + dy) ? 1.0 : 0.0; };
                 sum += (lit(0, 0) * (1 - f.x) + lit(1, 0) * f.x) * (1 - f.y) + (lit(0, 1) * (1 - f.x) + lit(1, 1) * f.x) * f.y;
@@ -238,19 +235,19 @@ TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
     for (int r = 0; r <= 3; ++r) {
         SCOPED_TRACE("pcf radius " + std::to_string(r));
         // Two directional lights whose shadow matrix is the identity: world xy = uv, z = depth.
-        std::vector<unsigned char> buffer(sizeof(atl::lighting::Header) + 2 * sizeof(AtollLight), 0);
+        std::vector<unsigned char> buffer(atl::lighting::Header::bytes_for(2), 0);
         for (int m = 0; m < 2; ++m) {
             AtollLight l{};
             l.position_type = vec4(0.0f, 0.0f, 0.0f, ATOLL_LIGHT_DIRECTIONAL);
             l.direction_range = vec4(0.0f, -1.0f, 0.0f, 0.0f);
             l.cone_shadow = vec4(-1.0f, -1.0f, float(m), 0.0f);
-            l.shadow_params = vec4(0.0f, 0.0f, float(r), scale);
+            l.shadow_params = vec4(0.0f, 0.0f, float(r), 1.0f);
             l.shadow_matrix = mat4(1.0f);
             std::memcpy(buffer.data() + sizeof(atl::lighting::Header) + size_t(m) * sizeof l, &l, sizeof l);
         }
         std::vector<vec4> points;
-        const float margin = (float(r) + 1.5f) / n; // away from the viewport clamp, which differs by design
-        std::uniform_real_distribution<float> p(margin, scale - margin);
+        const float margin = (float(r) + 1.5f) / n; // away from the border clamp, which differs by design
+        std::uniform_real_distribution<float> p(margin, 1.0f - margin);
         for (int i = 0; i < 512; ++i) points.push_back(vec4(p(rng), p(rng), u(rng), 0.0f));
         GLuint buffers[3];
         glCreateBuffers(3, buffers);
@@ -279,19 +276,17 @@ TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
         EXPECT_LE(worst, 1.0 / 256.0);
         std::printf("pcf radius %d: gather vs tap loop worst %.5f mean %.6f\n", r, worst, mean);
     }
-    for (GLuint k = 0; k < 2; ++k) {
-        glBindTextureUnit(6 + k, 0);
-        glBindSampler(6 + k, 0);
-    }
+    glBindTextureUnit(atl::lighting::k_shadow_unit, 0);
+    glBindSampler(atl::lighting::k_shadow_unit, 0);
     glDeleteSamplers(1, &sampler);
-    glDeleteTextures(2, tex);
+    glDeleteTextures(1, &tex);
     glDeleteProgram(program);
 }
 
 TEST(LightingGLTest, SceneRendersWithVisibleShadows) {
     auto lit = scene_host();
     const auto with = render(*lit);
-    auto unlit = scene_host({"lighting.dir0_shadows=false", "lighting.dir1_shadows=false"});
+    auto unlit = scene_host({"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].shadows=false"});
     const auto without = render(*unlit);
     ASSERT_EQ(bad_pixels(with), 0u);
     size_t shadowed = 0, brighter = 0;
@@ -329,28 +324,28 @@ TEST(LightingGLTest, MatchesGoldenImage) {
 TEST(LightingGLTest, StaticShadowMapsAreRenderedOnce) {
     auto host = scene_host();
     const auto first = host->render_frame(0.0, 0);
-    for (const char *p : {"lighting.upload", "lighting.shadow.dir0", "lighting.shadow.dir1"}) {
+    for (const char *p : {"lighting.upload", "lighting.shadow[sun]", "lighting.shadow[fill]"}) {
         ASSERT_NE(find(first, p), nullptr) << p;
         EXPECT_FALSE(find(first, p)->skipped) << p;
     }
     const auto second = host->render_frame(1.0 / 60, 1);
-    for (const char *p : {"lighting.upload", "lighting.shadow.dir0", "lighting.shadow.dir1"})
+    for (const char *p : {"lighting.upload", "lighting.shadow[sun]", "lighting.shadow[fill]"})
         EXPECT_TRUE(find(second, p)->skipped) << p;
     // A moving point light re-uploads the list but leaves both shadow maps alone.
-    host->apply_assignment("lighting.point0_position=1,5,2");
+    host->apply_assignment("lighting.point_light[lagoon].position=1,5,2");
     const auto point = host->render_frame(2.0 / 60, 2);
     EXPECT_FALSE(find(point, "lighting.upload")->skipped);
-    EXPECT_TRUE(find(point, "lighting.shadow.dir0")->skipped);
+    EXPECT_TRUE(find(point, "lighting.shadow[sun]")->skipped);
     // A moving directional light re-renders its own map only.
-    host->apply_assignment("lighting.dir0_direction=-0.4,-0.8,-0.2");
+    host->apply_assignment("lighting.directional_light[sun].direction=-0.4,-0.8,-0.2");
     const auto dir = host->render_frame(3.0 / 60, 3);
-    EXPECT_FALSE(find(dir, "lighting.shadow.dir0")->skipped);
-    EXPECT_TRUE(find(dir, "lighting.shadow.dir1")->skipped);
+    EXPECT_FALSE(find(dir, "lighting.shadow[sun]")->skipped);
+    EXPECT_TRUE(find(dir, "lighting.shadow[fill]")->skipped);
     // A moving caster (another plugin's parameter) re-renders both.
-    host->apply_assignment("primitives.box0_position=-3,7,1");
+    host->apply_assignment("primitives.box[box0].position=-3,7,1");
     const auto caster = host->render_frame(4.0 / 60, 4);
-    EXPECT_FALSE(find(caster, "lighting.shadow.dir0")->skipped);
-    EXPECT_FALSE(find(caster, "lighting.shadow.dir1")->skipped);
+    EXPECT_FALSE(find(caster, "lighting.shadow[sun]")->skipped);
+    EXPECT_FALSE(find(caster, "lighting.shadow[fill]")->skipped);
 }
 
 // A caster animated by time (a bobbing sphere: the primitives plugin's ATOLL_DRAWABLE_ANIMATED
@@ -358,7 +353,7 @@ TEST(LightingGLTest, StaticShadowMapsAreRenderedOnce) {
 // frame while it bobs, and not while the clock stands still or nothing bobs.
 TEST(LightingGLTest, AnimatedCasterReRendersShadowMapsEveryFrame) {
     auto host = scene_host();
-    const char *maps[] = {"lighting.shadow.dir0", "lighting.shadow.dir1"};
+    const char *maps[] = {"lighting.shadow[sun]", "lighting.shadow[fill]"};
     uint64_t frame = 0;
     auto next = [&](double time) { return host->render_frame(time, frame++); };
     next(0.0);
@@ -366,14 +361,14 @@ TEST(LightingGLTest, AnimatedCasterReRendersShadowMapsEveryFrame) {
         const auto st = next(k / 60.0);
         for (const char *p : maps) EXPECT_TRUE(find(st, p)->skipped) << p << " frame " << k << ": nothing moves";
     }
-    host->apply_assignment("primitives.sphere0_bob=1.5");
+    host->apply_assignment("primitives.sphere[sphere0].bob=1.5");
     for (int k = 4; k <= 7; ++k) {
         const auto st = next(k / 60.0);
         for (const char *p : maps) EXPECT_FALSE(find(st, p)->skipped) << p << " frame " << k << ": the sphere bobs";
     }
     const auto paused = next(7 / 60.0); // the same time again: a paused clock
     for (const char *p : maps) EXPECT_TRUE(find(paused, p)->skipped) << p << " paused";
-    host->apply_assignment("primitives.sphere0_bob=0");
+    host->apply_assignment("primitives.sphere[sphere0].bob=0");
     next(8 / 60.0); // the parameter change itself re-renders once
     const auto still = next(9 / 60.0);
     for (const char *p : maps) EXPECT_TRUE(find(still, p)->skipped) << p << " after the bobbing stopped";
@@ -406,11 +401,11 @@ double changed_texels(const atl::image::Image &a, const atl::image::Image &b, ui
 // the manual default's reach; moving a caster re-fits the whole map (a large part of its texels change, where a
 // manual volume changes only the caster's few), and re-renders it.
 TEST(LightingGLTest, ShadowVolumeFittedToTheCasters) {
-    const std::vector<std::string> high = {"primitives.sphere0_position=0,26,5", "lighting.shadow_map_size=2048"};
+    const std::vector<std::string> high = {"primitives.sphere[sphere0].position=0,26,5", "lighting.shadow_map_size=2048"};
     auto with_fit = high, without = high, wide = high;
     with_fit.push_back("lighting.shadow_fit=scene_bounds");
     wide.insert(wide.end(), {"lighting.shadow_radius=80", "lighting.shadow_map_size=4096"});
-    without.insert(without.end(), {"lighting.dir0_shadows=false", "lighting.dir1_shadows=false"});
+    without.insert(without.end(), {"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].shadows=false"});
     auto fit_host = scene_host(with_fit);
     const auto fitted = render(*fit_host);
     const auto reference = render(*scene_host(wide));
@@ -424,25 +419,25 @@ TEST(LightingGLTest, ShadowVolumeFittedToTheCasters) {
     EXPECT_LT(double(differ), 0.05 * double(shadowed)) << "a caster is missing from the fitted volume";
 
     // Moving the lifted sphere re-fits: the map is re-rendered and a large part of it changes.
-    const auto map0 = fit_host->read_resource("shadow.dir0");
-    fit_host->apply_assignment("primitives.sphere0_position=0,18,5");
+    const auto map0 = fit_host->read_resource("shadow.maps", 0);
+    fit_host->apply_assignment("primitives.sphere[sphere0].position=0,18,5");
     const auto st = fit_host->render_frame(1.0 / 60, 1);
-    EXPECT_FALSE(find(st, "lighting.shadow.dir0")->skipped);
+    EXPECT_FALSE(find(st, "lighting.shadow[sun]")->skipped);
     EXPECT_FALSE(find(st, "lighting.upload")->skipped) << "the re-fitted shadow matrices must be uploaded";
     // ... and the frame equals one rendered from scratch with the sphere there.
     auto fresh_args = with_fit;
-    fresh_args.push_back("primitives.sphere0_position=0,18,5");
+    fresh_args.push_back("primitives.sphere[sphere0].position=0,18,5");
     const auto moved_image = fit_host->read_resource("scene.color");
     const auto fresh = render(*scene_host(fresh_args));
     EXPECT_LE(atl::image::compare(moved_image, fresh).max, 1e-3f);
-    const double refit = changed_texels(map0, fit_host->read_resource("shadow.dir0"), 2048);
+    const double refit = changed_texels(map0, fit_host->read_resource("shadow.maps", 0), 2048);
     // The same move in the wide manual volume touches only the sphere's texels.
     auto manual = scene_host(wide);
     render(*manual);
-    const auto m0 = manual->read_resource("shadow.dir0");
-    manual->apply_assignment("primitives.sphere0_position=0,18,5");
+    const auto m0 = manual->read_resource("shadow.maps", 0);
+    manual->apply_assignment("primitives.sphere[sphere0].position=0,18,5");
     manual->render_frame(1.0 / 60, 1);
-    const double moved = changed_texels(m0, manual->read_resource("shadow.dir0"), 4096);
+    const double moved = changed_texels(m0, manual->read_resource("shadow.maps", 0), 4096);
     std::printf("texels changed by the move: fitted %.1f%%, manual %.1f%%\n", 100 * refit, 100 * moved);
     EXPECT_GT(refit, 0.2); // 39% measured: texels empty in both (no caster) stay at 1
     EXPECT_LT(moved, 0.05);
@@ -474,33 +469,32 @@ TEST(LightingGLTest, FittedVolumeFallsBackForACasterWithoutBounds) {
 }
 
 TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
-    auto host = scene_host({"lighting.dir0_shadows=false", "lighting.dir1_enabled=false"});
+    auto host = scene_host({"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].enabled=false"});
     const auto stats = host->render_frame(0.0, 0);
     for (const auto &p : stats.passes) EXPECT_EQ(p.name.find("lighting.shadow"), std::string::npos) << p.name;
     EXPECT_NE(find(stats, "lighting.upload"), nullptr);
     // Switching a caster back on brings its pass back.
-    host->apply_assignment("lighting.dir0_shadows=true");
-    EXPECT_NE(find(host->render_frame(1.0 / 60, 1), "lighting.shadow.dir0"), nullptr);
+    host->apply_assignment("lighting.directional_light[sun].shadows=true");
+    EXPECT_NE(find(host->render_frame(1.0 / 60, 1), "lighting.shadow[sun]"), nullptr);
 }
 
 TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
     const std::vector<std::vector<std::string>> cases = {
-        {"lighting.dir0_direction=0,0,0", "lighting.spot0_direction=0,0,0"},
-        {"lighting.dir0_color=0,0,0", "lighting.point0_color=0,0,0", "lighting.spot0_intensity=0"},
-        {"lighting.point0_attenuation_constant=0", "lighting.point0_attenuation_linear=0",
-         "lighting.spot0_attenuation_constant=0", "lighting.spot0_attenuation_linear=0"},
-        {"lighting.point0_position=-4,4,3.25", "lighting.point0_attenuation_constant=0"}, // on the box face
-        {"lighting.spot0_inner_angle=0", "lighting.spot0_outer_angle=0"},
-        {"lighting.spot0_inner_angle=180", "lighting.spot0_outer_angle=180"},
+        {"lighting.directional_light[sun].direction=0,0,0", "lighting.spot_light[beach].direction=0,0,0"},
+        {"lighting.directional_light[sun].color=0,0,0", "lighting.point_light[lagoon].color=0,0,0", "lighting.spot_light[beach].intensity=0"},
+        {"lighting.point_light[lagoon].attenuation_constant=0", "lighting.point_light[lagoon].attenuation_linear=0",
+         "lighting.spot_light[beach].attenuation_constant=0", "lighting.spot_light[beach].attenuation_linear=0"},
+        {"lighting.point_light[lagoon].position=-4,4,3.25", "lighting.point_light[lagoon].attenuation_constant=0"}, // on the box face
+        {"lighting.spot_light[beach].inner_angle=0", "lighting.spot_light[beach].outer_angle=0"},
+        {"lighting.spot_light[beach].inner_angle=180", "lighting.spot_light[beach].outer_angle=180"},
         {"lighting.shininess=0"},
         {"lighting.shininess=10000"},
-        {"lighting.dir0_direction=0,-0.4226,-0.9063"}, // the camera's view direction
-        {"lighting.dir0_direction=1,-0.001,0"},         // grazing
-        {"lighting.dir0_enabled=false", "lighting.dir1_enabled=false", "lighting.spot0_enabled=false",
-         "lighting.point0_enabled=false"}, // 0 lights
-        {"lighting.extra_point_lights=256"},
+        {"lighting.directional_light[sun].direction=0,-0.4226,-0.9063"}, // the camera's view direction
+        {"lighting.directional_light[sun].direction=1,-0.001,0"},         // grazing
+        {"lighting.directional_light[sun].enabled=false", "lighting.directional_light[fill].enabled=false", "lighting.spot_light[beach].enabled=false",
+         "lighting.point_light[lagoon].enabled=false"}, // 0 lights
         {"lighting.shadow_near=0.0001", "lighting.shadow_far=1000"}, // near/far 1e7
-        {"lighting.shadow_fit=scene_bounds", "lighting.dir0_direction=0,0,0", "primitives.sphere0_radius=0"},
+        {"lighting.shadow_fit=scene_bounds", "lighting.directional_light[sun].direction=0,0,0", "primitives.sphere[sphere0].radius=0"},
         {"lighting.pcf_radius=3", "lighting.constant_bias=0", "lighting.slope_bias=0", "lighting.normal_offset=0"},
     };
     // One host, the scene re-applied before each case: loading the terrain once keeps this fast.
@@ -520,6 +514,137 @@ TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
     }
 }
 
+namespace {
+std::unique_ptr<atl::host::Host> spots_host(std::vector<std::string> assignments = {}) {
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting_spots.json").string()));
+    host->settings().width = 320;
+    host->settings().height = 180;
+    host->apply_assignment("terrain.mesh_resolution=129");
+    for (const auto &a : assignments) host->apply_assignment(a);
+    return host;
+}
+size_t darker_pixels(const atl::image::Image &a, const atl::image::Image &b) {
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); i += 4)
+        n += a.pixels[i] + a.pixels[i + 1] + a.pixels[i + 2] < b.pixels[i] + b.pixels[i + 1] + b.pixels[i + 2] - 0.03f;
+    return n;
+}
+} // namespace
+
+// scenes/lighting_spots.json: three spot lights, two casting: one instance of the shadow pass per
+// caster, named after it, each on its own layer of shadow.maps; each spot's shadow darkens pixels
+// its own map alone accounts for.
+TEST(LightingGLTest, SpotLightsCastPerspectiveShadows) {
+    auto host = spots_host();
+    const auto stats = host->render_frame(0, 0);
+    std::vector<std::string> shadow_passes;
+    for (const auto &p : stats.passes)
+        if (p.name.rfind("lighting.shadow", 0) == 0) shadow_passes.push_back(p.name);
+    EXPECT_EQ(shadow_passes, (std::vector<std::string>{"lighting.shadow[tower]", "lighting.shadow[pier]"}));
+    const auto with = host->read_resource("scene.color");
+    ASSERT_EQ(bad_pixels(with), 0u);
+    EXPECT_NO_THROW(host->read_resource("shadow.maps", 1));
+    EXPECT_THROW(host->read_resource("shadow.maps", 2), std::runtime_error);
+    for (const char *spot : {"tower", "pier"}) {
+        SCOPED_TRACE(spot);
+        auto off = spots_host({std::string("lighting.spot_light[") + spot + "].shadows=false"});
+        const auto without = render(*off);
+        const size_t n = darker_pixels(with, without);
+        std::printf("pixels shadowed by spot '%s': %zu\n", spot, n);
+        EXPECT_GT(n, 100u) << "the spot's shadow should show";
+        EXPECT_EQ(darker_pixels(without, with), 0u) << "a shadow only ever removes light";
+    }
+}
+
+// The map array follows the casters: a third caster re-creates it with three layers and renders
+// all three maps (the new array starts empty); switching every caster off removes the pass and
+// the shadow code (the lit passes see no shadow.maps).
+TEST(LightingGLTest, ShadowMapArrayFollowsTheCasterCount) {
+    auto host = spots_host();
+    host->render_frame(0, 0);
+    EXPECT_TRUE(find(host->render_frame(0.1, 1), "lighting.shadow[tower]")->skipped);
+    host->apply_assignment("lighting.spot_light[hut].shadows=true");
+    const auto three = host->render_frame(0.2, 2);
+    for (const char *p : {"lighting.shadow[tower]", "lighting.shadow[pier]", "lighting.shadow[hut]"}) {
+        ASSERT_NE(find(three, p), nullptr) << p;
+        EXPECT_FALSE(find(three, p)->skipped) << p;
+    }
+    EXPECT_NO_THROW(host->read_resource("shadow.maps", 2));
+    host->apply_assignment("lighting.shadow_map_size=512"); // resized: re-rendered
+    const auto smaller = host->render_frame(0.3, 3);
+    EXPECT_FALSE(find(smaller, "lighting.shadow[hut]")->skipped);
+    EXPECT_EQ(host->read_resource("shadow.maps", 0).width, 512u);
+    for (const char *spot : {"tower", "pier", "hut"})
+        host->apply_assignment(std::string("lighting.spot_light[") + spot + "].shadows=false");
+    const auto none = host->render_frame(0.4, 4);
+    for (const auto &p : none.passes) EXPECT_EQ(p.name.find("lighting.shadow"), std::string::npos) << p.name;
+    EXPECT_THROW(host->read_resource("shadow.maps"), std::runtime_error);
+}
+
+// 64 shadow-casting lights at 2048^2 would take 1 GiB: refused with the sizes and the fix, not a
+// GL error; at 512^2 all 64 maps render.
+TEST(LightingGLTest, SixtyFourShadowCastersAndTheMemoryLimit) {
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+    host->apply_scene(atl::scene::parse_scene(R"({"atoll_scene": 1, "output": {"width": 160, "height": 90},
+        "camera": {"position": [0, 8, 12]}, "plugins": {"sky": {}, "lighting": {"params": {"shadow_map_size": "2048"}},
+        "primitives": {"entities": {"sphere": [{"name": "s", "position": [0, 1, 0]}],
+                                    "plane": [{"name": "ground", "position": [0, 0, 0], "size": 20}]}}}})",
+                                              "many_casters.json"));
+    for (int k = 0; k < 64; ++k) {
+        const std::string name = "sun" + std::to_string(k);
+        host->add_entity("lighting", "directional_light", name);
+        host->apply_assignment("lighting.directional_light[" + name + "].intensity=0.02");
+        host->apply_assignment("lighting.directional_light[" + name + "].direction=" + std::to_string(std::cos(k * 0.1)) +
+                               ",-1," + std::to_string(std::sin(k * 0.1)));
+    }
+    LogCapture log;
+    try {
+        host->render_frame(0, 0);
+        ADD_FAILURE() << "64 maps of 2048^2 should be refused";
+    } catch (const std::runtime_error &e) {
+        EXPECT_NE(std::string(e.what()).find("shadow.maps"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(log.contains("64 shadow-casting lights at shadow_map_size 2048 need 1024 MiB")) << log.all();
+    EXPECT_TRUE(log.contains("lower shadow_map_size")) << log.all();
+    host->apply_assignment("lighting.shadow_map_size=512");
+    const auto stats = host->render_frame(0, 1);
+    size_t maps = 0;
+    for (const auto &p : stats.passes) maps += p.name.rfind("lighting.shadow[", 0) == 0;
+    EXPECT_EQ(maps, 64u);
+    EXPECT_EQ(bad_pixels(host->read_resource("scene.color")), 0u);
+}
+
+// Any number of point lights: 0, 1 and 1,000 render without NaN; the light buffer grows with
+// the count (1,000 would not fit the seed's fixed 260-light buffer) and light adds up.
+TEST(LightingGLTest, AThousandPointLights) {
+    auto host = scene_host({"lighting.directional_light[sun].enabled=false", "lighting.directional_light[fill].enabled=false",
+                            "lighting.spot_light[beach].enabled=false", "lighting.point_light[lagoon].enabled=false"});
+    const auto dark = render(*host);
+    double previous = 0;
+    int added = 0;
+    for (int n : {1, 1000}) {
+        for (; added < n; ++added) {
+            const std::string name = "p" + std::to_string(added);
+            host->add_entity("lighting", "point_light", name);
+            const float a = 2.39996323f * float(added), r = 30.0f * std::sqrt((added + 0.5f) / 1000.0f);
+            host->apply_assignment("lighting.point_light[" + name + "].position=" + std::to_string(r * std::cos(a)) +
+                                   ",4," + std::to_string(r * std::sin(a)));
+            host->apply_assignment("lighting.point_light[" + name + "].intensity=0.02");
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto image = render(*host, uint64_t(n));
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        ASSERT_EQ(bad_pixels(image), 0u);
+        double sum = 0;
+        for (size_t i = 0; i < image.pixels.size(); i += 4) sum += image.pixels[i] - dark.pixels[i];
+        std::printf("%d point lights at 320x180: frame %.0f ms, mean added red %.4f\n", n, ms,
+                    sum / double(image.width * image.height));
+        EXPECT_GT(sum, previous);
+        previous = sum;
+    }
+}
+
 TEST(LightingGLTest, InvalidShadowRangeIsAClearError) {
     LogCapture logs;
     auto host = scene_host({"lighting.shadow_near=10", "lighting.shadow_far=5"});
@@ -531,7 +656,6 @@ TEST(LightingGLTest, InvalidShadowRangeIsAClearError) {
 // (skipped otherwise: it takes minutes on llvmpipe).
 TEST(LightingGLTest, Numbers) {
     if (!std::getenv("ATOLL_LIGHTING_NUMBERS")) GTEST_SKIP() << "set ATOLL_LIGHTING_NUMBERS=1";
-    setenv("ATOLL_LIGHTING_MAX_SHADOW", "8192", 1);
     auto lit_ms = [](const atl::host::FrameStats &st) {
         double ms = 0;
         for (const auto &p : st.passes)
@@ -548,7 +672,7 @@ TEST(LightingGLTest, Numbers) {
                 host->apply_assignment(std::string("lighting.shadow_map_size=") + size);
                 host->apply_assignment("lighting.pcf_radius=" + std::to_string(pcf));
                 host->render_frame(0, 0); // warm the variant and the map
-                host->apply_assignment("primitives.box0_color=0.8,0.3,0.25"); // a caster "change": re-render both
+                host->apply_assignment("primitives.box[box0].color=0.8,0.3,0.25"); // a caster "change": re-render both
                 const auto st = host->render_frame(0, 1);
                 const auto im = host->read_resource("scene.color");
                 const double e = atl::metrics::rmse(atl::image::encode_srgb(im), atl::image::encode_srgb(reference));
@@ -567,14 +691,14 @@ TEST(LightingGLTest, Numbers) {
     {   // Frame time of scenes/lighting.json at 1280x720, as shipped: median of frames 2-11.
         auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
         host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
-        const char *cases[] = {"static lights", "dir0 moving every frame", "sphere0 bobbing (animated caster)"};
+        const char *cases[] = {"static lights", "the sun moving every frame", "sphere0 bobbing (animated caster)"};
         uint64_t frame = 0;
         for (int c = 0; c < 3; ++c) {
-            if (c == 2) host->apply_assignment("lighting.dir0_direction=0.5,-0.55,0.65");
-            if (c == 2) host->apply_assignment("primitives.sphere0_bob=1");
+            if (c == 2) host->apply_assignment("lighting.directional_light[sun].direction=0.5,-0.55,0.65");
+            if (c == 2) host->apply_assignment("primitives.sphere[sphere0].bob=1");
             std::vector<double> ms;
             for (int f = 0; f < 12; ++f, ++frame) {
-                if (c == 1) host->apply_assignment("lighting.dir0_direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
+                if (c == 1) host->apply_assignment("lighting.directional_light[sun].direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
                 const auto t0 = std::chrono::steady_clock::now();
                 host->render_frame(double(frame) / 60.0, frame);
                 glFinish();

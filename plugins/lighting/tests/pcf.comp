@@ -1,6 +1,6 @@
 #version 450 core
 // The lit shaders' PCF (atoll_shadow_pcf in atoll/lights_block.glsl) at given points, for both
-// maps, so the test can hold its compare gathers against a CPU loop of bilinear compare taps.
+// layers of the map array, so the test can hold its compare gathers against a CPU loop of bilinear compare taps.
 #define ATOLL_LIGHTS 1
 #define ATOLL_SHADOWS 1
 #include "atoll/common.glsl"
@@ -16,6 +16,5 @@ void main() {
     if (i >= u_count) return;
     vec3 w = points[i].xyz;
     vec3 up = vec3(0.0, 1.0, 0.0);
-    results[i] = vec4(atoll_shadow_pcf(atoll_shadow_map0, atoll_lights[0], w, up),
-                      atoll_shadow_pcf(atoll_shadow_map1, atoll_lights[1], w, up), 0.0, 0.0);
+    results[i] = vec4(atoll_shadow_pcf(atoll_lights[0], w, up), atoll_shadow_pcf(atoll_lights[1], w, up), 0.0, 0.0);
 }

@@ -133,6 +133,8 @@ typedef enum atoll_format {
     ATOLL_FORMAT_FORCE_U32 = 0x7fffffff
 } atoll_format;
 
+#define ATOLL_SIZE_FAILED 0xffffffffu /* atoll_resource_desc.get_size: cannot be sized now */
+
 typedef enum atoll_resource_flags {
     /* Kept across frames instead of returned to the pool; see atoll_pass_desc.depends_hash. */
     ATOLL_RESOURCE_PERSISTENT = 1u << 0
@@ -148,6 +150,17 @@ typedef struct atoll_resource_desc {
     uint32_t width, height; /* absolute size; 0 = output size times scale */
     float scale;          /* 0 = 1.0 */
     uint32_t flags;       /* atoll_resource_flags */
+    /* Added after v1's first release (struct_size tells); zero = the old behaviour. */
+    uint32_t layers;      /* > 1: a 2D array texture of that many layers; 0 or 1: a 2D texture */
+    /* Optional: asked before each frame. Returns 1 with size[0..2] = width, height, layers (a
+     * buffer: size[0] = bytes) when the resource should have that size now, 0 to keep the
+     * declared one. When the answer changes the host re-creates the resource between frames
+     * (a persistent one starts empty, and the passes writing it run again), so a resource is
+     * sized from the parameters (one layer per shadow-casting light) instead of declared at its
+     * maximum. Sizes over the GL limits fail the frame with an error naming the limit, and so
+     * does an answer of ATOLL_SIZE_FAILED (the plugin logs why first). */
+    uint32_t (*get_size)(void *user, uint32_t size[3]);
+    void *user;
 } atoll_resource_desc;
 
 typedef struct atoll_camera {
@@ -192,6 +205,8 @@ struct atoll_pass_context {
     /* The host binds a framebuffer with the pass's written resources attached (colour ones in
      * the order of `writes`, then depth) and sets the viewport before execute. */
     uint32_t framebuffer;
+    /* Added after v1's first release (check struct_size): */
+    uint32_t instance;      /* which run of an instanced pass this is (atoll_pass_desc.instance_count) */
 };
 
 typedef enum atoll_pass_flags {
@@ -219,6 +234,15 @@ typedef struct atoll_pass_desc {
      * (not executed, its outputs absent for optional readers), e.g. the shadow pass of a light
      * that is switched off, so nothing downstream compiles shadow code for it. */
     uint32_t (*enabled)(void *user);
+    /* Optional: the pass runs this many times a frame, once per instance (ctx->instance = 0, 1,
+     * ...), e.g. one shadow map per shadow-casting light; 0 leaves it out of the graph as
+     * enabled() == 0 does. Each instance is cached on its own (depends_hash is asked per
+     * instance) and timed on its own. Written layered resources are attached at layer
+     * `instance`. NULL = one run. */
+    uint32_t (*instance_count)(void *user);
+    /* Optional: the instance's label in timings, "name[label]" (e.g. the light's name); the
+     * string needs to live until the next call. NULL, or a NULL answer, labels it by index. */
+    const char *(*instance_name)(void *user, uint32_t instance);
 } atoll_pass_desc;
 
 /* ---------------------------------------------------------------------------------------------
@@ -281,6 +305,32 @@ typedef struct atoll_panel_desc {
 } atoll_panel_desc;
 
 /* ---------------------------------------------------------------------------------------------
+ * Entities: what a scene holds any number of (lights, shapes, models), after OBS's source types.
+ * During init a plugin declares entity kinds (registry v2), each with its own parameter schema;
+ * scene files, `--set plugin.kind[name].param=value`, the viewer and the host's API add,
+ * rename, edit and remove named instances between frames. The plugin reads them each frame
+ * through atoll.entities, and keys caches on the kind's generation.
+ */
+typedef uint32_t atoll_entity_kind; /* 0 is invalid */
+
+#define ATOLL_ENTITY_MAX_DEFAULT 1024u
+
+typedef struct atoll_entity_kind_desc {
+    uint32_t struct_size;
+    const char *name;          /* required: [a-z0-9_]+, unique within the plugin */
+    uint32_t max_count;        /* the host refuses more instances; 0 = ATOLL_ENTITY_MAX_DEFAULT */
+    const char *label;         /* GUI label; NULL = name */
+    const char *description;   /* one sentence for docs and tooltips */
+} atoll_entity_kind_desc;
+
+typedef struct atoll_entity_info {
+    uint32_t struct_size;      /* set by the plugin before the call */
+    uint64_t id;               /* stable while the entity exists: survives renames, edits and
+                                  reordering; never reused within a process */
+    const char *name;          /* host-owned, valid until entities next change (between frames) */
+} atoll_entity_info;
+
+/* ---------------------------------------------------------------------------------------------
  * Host suites. Fetch with get_suite(ATOLL_SUITE_X, ATOLL_SUITE_X_VERSION).
  */
 #define ATOLL_SUITE_CORE "atoll.core"
@@ -295,7 +345,8 @@ typedef struct atoll_core_suite_v1 {
 } atoll_core_suite_v1;
 
 #define ATOLL_SUITE_REGISTRY "atoll.registry"
-#define ATOLL_SUITE_REGISTRY_VERSION 1u
+/* The newest version this header describes; ask for 1 unless the plugin declares entities. */
+#define ATOLL_SUITE_REGISTRY_VERSION 2u
 /* Valid during init only. Each call copies what it needs from the descriptor. */
 typedef struct atoll_registry_suite_v1 {
     uint32_t struct_size;
@@ -305,6 +356,21 @@ typedef struct atoll_registry_suite_v1 {
     atoll_status (*add_drawable)(atoll_host *host, const atoll_drawable_desc *desc);
     atoll_status (*add_panel)(atoll_host *host, const atoll_panel_desc *desc);
 } atoll_registry_suite_v1;
+
+/* v2 = v1 + entity kinds. */
+typedef struct atoll_registry_suite_v2 {
+    uint32_t struct_size;
+    atoll_status (*add_parameter)(atoll_host *host, const atoll_param_desc *desc, atoll_param_id *out);
+    atoll_status (*add_resource)(atoll_host *host, const atoll_resource_desc *desc);
+    atoll_status (*add_pass)(atoll_host *host, const atoll_pass_desc *desc);
+    atoll_status (*add_drawable)(atoll_host *host, const atoll_drawable_desc *desc);
+    atoll_status (*add_panel)(atoll_host *host, const atoll_panel_desc *desc);
+    atoll_status (*add_entity_kind)(atoll_host *host, const atoll_entity_kind_desc *desc, atoll_entity_kind *out);
+    /* A parameter every entity of `kind` has, with the rules of add_parameter; ids count from 1
+     * within the kind. Declare a kind's parameters before init returns. */
+    atoll_status (*add_entity_parameter)(atoll_host *host, atoll_entity_kind kind, const atoll_param_desc *desc,
+                                         atoll_param_id *out);
+} atoll_registry_suite_v2;
 
 #define ATOLL_SUITE_PARAMS "atoll.params"
 /* The newest version this header describes. Ask for the lowest version whose functions the
@@ -329,6 +395,25 @@ typedef struct atoll_params_suite_v2 {
     /* Sets a STRING parameter of this plugin (copied); bumps the generation. */
     atoll_status (*set_string)(atoll_host *host, atoll_param_id id, const char *value);
 } atoll_params_suite_v2;
+
+#define ATOLL_SUITE_ENTITIES "atoll.entities"
+#define ATOLL_SUITE_ENTITIES_VERSION 1u
+/* Entities change only between frames, so what a plugin reads during a frame stays true for
+ * that frame. Every edit of an entity also changes atoll.params' generation of its plugin, so
+ * caches keyed on that (shadow maps of a plugin's drawables) see entity edits too. */
+typedef struct atoll_entities_suite_v1 {
+    uint32_t struct_size;
+    uint32_t (*count)(atoll_host *host, atoll_entity_kind kind);
+    /* Changes whenever an entity of the kind is added, removed, renamed, moved or edited; never
+     * returns to an earlier value. */
+    uint64_t (*generation)(atoll_host *host, atoll_entity_kind kind);
+    atoll_status (*info)(atoll_host *host, atoll_entity_kind kind, uint32_t index, atoll_entity_info *out);
+    atoll_status (*get)(atoll_host *host, atoll_entity_kind kind, uint32_t index, atoll_param_id param,
+                        atoll_value *out);
+    /* A STRING parameter's text, host-owned, valid until entities next change. */
+    atoll_status (*get_string)(atoll_host *host, atoll_entity_kind kind, uint32_t index, atoll_param_id param,
+                               const char **out);
+} atoll_entities_suite_v1;
 
 #define ATOLL_SUITE_SHADERS "atoll.shaders"
 #define ATOLL_SUITE_SHADERS_VERSION 1u

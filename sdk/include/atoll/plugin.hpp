@@ -49,6 +49,10 @@ struct Param {
     atoll_param_id id = 0;
 };
 
+struct EntityKind {
+    atoll_entity_kind id = 0;
+};
+
 // Zero-initialised descriptor of the given type with its struct_size set.
 template <class T> T desc() {
     T d;
@@ -57,7 +61,67 @@ template <class T> T desc() {
     return d;
 }
 
+// Parameter descriptors, for Host::add_parameter and Host::add_entity_parameter; set further
+// fields (step, label, sweep values...) on the result before adding it.
+inline atoll_param_desc float_param(const char *name, double def, double min, double max,
+                                    const char *description = nullptr, uint32_t flags = 0) {
+    auto d = desc<atoll_param_desc>();
+    d.name = name;
+    d.type = ATOLL_PARAM_FLOAT;
+    d.default_value.f = def;
+    d.min = min;
+    d.max = max;
+    d.flags = flags;
+    d.description = description;
+    return d;
+}
+inline atoll_param_desc int_param(const char *name, int64_t def, int64_t min, int64_t max,
+                                  const char *description = nullptr, uint32_t flags = 0) {
+    auto d = float_param(name, 0.0, static_cast<double>(min), static_cast<double>(max), description, flags);
+    d.type = ATOLL_PARAM_INT;
+    d.default_value.i = def;
+    return d;
+}
+inline atoll_param_desc bool_param(const char *name, bool def, const char *description = nullptr) {
+    auto d = float_param(name, 0.0, 0.0, 0.0, description);
+    d.type = ATOLL_PARAM_BOOL;
+    d.default_value.i = def ? 1 : 0;
+    return d;
+}
+inline atoll_param_desc vec3_param(const char *name, atoll_param_type type, std::array<float, 3> def,
+                                   double min = 0, double max = 0, const char *description = nullptr,
+                                   uint32_t flags = 0) {
+    auto d = float_param(name, 0.0, min, max, description, flags);
+    d.type = type;
+    for (int k = 0; k < 3; ++k) d.default_value.v[k] = def[k];
+    return d;
+}
+inline atoll_param_desc enum_param(const char *name, const char *const *names, int64_t def,
+                                   const char *description = nullptr) {
+    auto d = float_param(name, 0.0, 0.0, 0.0, description);
+    d.type = ATOLL_PARAM_ENUM;
+    d.enum_names = names;
+    d.default_value.i = def;
+    return d;
+}
+
 namespace detail {
+// Typed reads over a class's get(Param) -> atoll_value, shared by the plugin's own parameters
+// (Host) and an entity's (Entity).
+template <class Self> class Getters {
+public:
+    double get_float(Param p) const { return self().get(p).f; }
+    int64_t get_int(Param p) const { return self().get(p).i; }
+    bool get_bool(Param p) const { return self().get(p).i != 0; }
+    std::array<float, 3> get_vec3(Param p) const {
+        const auto v = self().get(p);
+        return {v.v[0], v.v[1], v.v[2]};
+    }
+
+private:
+    const Self &self() const { return static_cast<const Self &>(*this); }
+};
+
 // Runs f, converting any exception to a status and logging it through `log`.
 template <class Log, class F> atoll_status guarded(Log &&log, const char *where, F &&f) noexcept {
     try {
@@ -105,6 +169,10 @@ public:
     uint32_t height() const { return c_->height; }
     const atoll_camera &camera() const { return *c_->camera; }
     uint32_t framebuffer() const { return c_->framebuffer; }
+    // Which run of an instanced pass this is (PassSpec::instance_count); 0 on older hosts.
+    uint32_t instance() const {
+        return c_->struct_size >= offsetof(atoll_pass_context, instance) + sizeof(c_->instance) ? c_->instance : 0;
+    }
     uint32_t texture(const char *resource) const {
         return c_->services->texture(c_, resource);
     }
@@ -130,6 +198,46 @@ struct PassSpec {
     uint32_t flags = 0;
     int32_t order = 0;
     std::vector<std::string> optional_reads = {};
+    // Optional, as the atoll_pass_desc fields of the same names. An exception thrown by one of
+    // them is logged; depends_hash then answers 0 (the pass runs), the others "off".
+    std::function<uint64_t(const PassContext &)> depends_hash = {};
+    std::function<bool()> enabled = {};
+    std::function<uint32_t()> instance_count = {};
+    std::function<std::string(uint32_t)> instance_name = {};
+};
+
+struct ResourceSpec {
+    std::string name;
+    atoll_format format = ATOLL_FORMAT_RGBA16F;
+    float scale = 1.0f;
+    uint32_t width = 0, height = 0;
+    uint32_t flags = 0;
+    uint32_t layers = 0; // >= 1: a 2D array texture
+    // Optional: the size now (width, height, layers; a buffer: bytes), asked before each frame;
+    // false keeps the declared size, an exception fails the frame. See atoll_resource_desc.get_size.
+    std::function<bool(std::array<uint32_t, 3> &)> size = {};
+};
+
+class Host;
+
+// One entity as a plugin reads it during a frame (see Host::entities).
+class Entity : public detail::Getters<Entity> {
+public:
+    uint64_t id() const { return id_; }
+    const std::string &name() const { return name_; }
+    uint32_t index() const { return index_; }
+    atoll_value get(Param p) const;
+    std::string get_string(Param p) const;
+
+private:
+    friend class Host;
+    Entity(const Host *host, EntityKind kind, uint32_t index, uint64_t id, std::string name)
+        : host_(host), kind_(kind), index_(index), id_(id), name_(std::move(name)) {}
+    const Host *host_;
+    EntityKind kind_;
+    uint32_t index_;
+    uint64_t id_;
+    std::string name_;
 };
 
 // Pixels lent by the host's image service; released when this is destroyed.
@@ -160,13 +268,17 @@ private:
 };
 
 // The host as a plugin sees it: suites fetched once, registration helpers.
-class Host {
+class Host : public detail::Getters<Host> {
 public:
     Host(atoll_host *host, atoll_get_suite_fn get_suite) : host_(host) {
         core_ = static_cast<const atoll_core_suite_v1 *>(
             get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
-        registry_ = static_cast<const atoll_registry_suite_v1 *>(
-            get_suite(ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION));
+        // v2 adds entity kinds; a v1 host still runs every plugin that declares none.
+        registry_v2_ = static_cast<const atoll_registry_suite_v2 *>(get_suite(ATOLL_SUITE_REGISTRY, 2));
+        registry_ = registry_v2_ ? reinterpret_cast<const atoll_registry_suite_v1 *>(registry_v2_)
+                                 : static_cast<const atoll_registry_suite_v1 *>(get_suite(ATOLL_SUITE_REGISTRY, 1));
+        entities_ = static_cast<const atoll_entities_suite_v1 *>(
+            get_suite(ATOLL_SUITE_ENTITIES, ATOLL_SUITE_ENTITIES_VERSION));
         // v2 adds STRING parameters; a v1 host still runs every plugin that declares none.
         params_v2_ = static_cast<const atoll_params_suite_v2 *>(get_suite(ATOLL_SUITE_PARAMS, 2));
         params_ = params_v2_ ? reinterpret_cast<const atoll_params_suite_v1 *>(params_v2_)
@@ -201,48 +313,66 @@ public:
     }
     Param add_float(const char *name, double def, double min, double max,
                     const char *description = nullptr, uint32_t flags = 0) {
-        auto d = desc<atoll_param_desc>();
-        d.name = name;
-        d.type = ATOLL_PARAM_FLOAT;
-        d.default_value.f = def;
-        d.min = min;
-        d.max = max;
-        d.flags = flags;
-        d.description = description;
-        return add_parameter(d);
+        return add_parameter(float_param(name, def, min, max, description, flags));
     }
     Param add_int(const char *name, int64_t def, int64_t min, int64_t max,
                   const char *description = nullptr, uint32_t flags = 0) {
-        auto d = desc<atoll_param_desc>();
-        d.name = name;
-        d.type = ATOLL_PARAM_INT;
-        d.default_value.i = def;
-        d.min = static_cast<double>(min);
-        d.max = static_cast<double>(max);
-        d.flags = flags;
-        d.description = description;
-        return add_parameter(d);
+        return add_parameter(int_param(name, def, min, max, description, flags));
     }
     Param add_bool(const char *name, bool def, const char *description = nullptr) {
-        auto d = desc<atoll_param_desc>();
-        d.name = name;
-        d.type = ATOLL_PARAM_BOOL;
-        d.default_value.i = def ? 1 : 0;
-        d.description = description;
-        return add_parameter(d);
+        return add_parameter(bool_param(name, def, description));
     }
     Param add_vec3(const char *name, atoll_param_type type, std::array<float, 3> def,
                    double min = 0, double max = 0, const char *description = nullptr,
                    uint32_t flags = 0) {
-        auto d = desc<atoll_param_desc>();
+        return add_parameter(vec3_param(name, type, def, min, max, description, flags));
+    }
+
+    // Entities (see ATOLL_SUITE_ENTITIES); throw atl::Error on a host without them.
+    EntityKind add_entity_kind(const char *name, uint32_t max_count = 0, const char *description = nullptr,
+                               const char *label = nullptr) {
+        require_entities("add_entity_kind", name);
+        auto d = desc<atoll_entity_kind_desc>();
         d.name = name;
-        d.type = type;
-        for (int k = 0; k < 3; ++k) d.default_value.v[k] = def[k];
-        d.min = min;
-        d.max = max;
-        d.flags = flags;
+        d.max_count = max_count;
         d.description = description;
-        return add_parameter(d);
+        d.label = label;
+        EntityKind kind;
+        check(registry_v2_->add_entity_kind(host_, &d, &kind.id), "add_entity_kind", name);
+        return kind;
+    }
+    Param add_entity_parameter(EntityKind kind, const atoll_param_desc &d) {
+        require_entities("add_entity_parameter", d.name);
+        Param p;
+        check(registry_v2_->add_entity_parameter(host_, kind.id, &d, &p.id), "add_entity_parameter", d.name);
+        return p;
+    }
+    // The kind's entities now, in scene order. Cheap enough per frame; cache what is derived
+    // from them on entities_generation.
+    std::vector<Entity> entities(EntityKind kind) const {
+        require_entities("entities", nullptr);
+        std::vector<Entity> out;
+        const uint32_t n = entities_->count(host_, kind.id);
+        for (uint32_t k = 0; k < n; ++k) {
+            auto info = desc<atoll_entity_info>();
+            check(entities_->info(host_, kind.id, k, &info), "entity info", nullptr);
+            out.push_back(Entity(this, kind, k, info.id, info.name ? info.name : ""));
+        }
+        return out;
+    }
+    uint64_t entities_generation(EntityKind kind) const {
+        require_entities("entities_generation", nullptr);
+        return entities_->generation(host_, kind.id);
+    }
+    atoll_value entity_value(EntityKind kind, uint32_t index, Param p) const {
+        atoll_value v{};
+        check(entities_->get(host_, kind.id, index, p.id, &v), "entity parameter", nullptr);
+        return v;
+    }
+    std::string entity_string(EntityKind kind, uint32_t index, Param p) const {
+        const char *text = nullptr;
+        check(entities_->get_string(host_, kind.id, index, p.id, &text), "entity string parameter", nullptr);
+        return text ? text : "";
     }
 
     // A STRING parameter; throws atl::Error on a host without atoll.params v2.
@@ -271,13 +401,6 @@ public:
         check(params_->get(host_, p.id, &v), "get parameter", nullptr);
         return v;
     }
-    double get_float(Param p) const { return get(p).f; }
-    int64_t get_int(Param p) const { return get(p).i; }
-    bool get_bool(Param p) const { return get(p).i != 0; }
-    std::array<float, 3> get_vec3(Param p) const {
-        auto v = get(p);
-        return {v.v[0], v.v[1], v.v[2]};
-    }
     uint64_t params_generation() const { return params_->generation(host_); }
 
     void add_resource(const char *name, atoll_format format, float scale = 1.0f,
@@ -291,6 +414,38 @@ public:
         d.flags = flags;
         check(registry_->add_resource(host_, &d), "add_resource", name);
     }
+    void add_resource(const ResourceSpec &spec) {
+        auto entry = std::make_unique<ResourceEntry>();
+        entry->self = this;
+        entry->name = spec.name;
+        entry->size = spec.size;
+        auto d = desc<atoll_resource_desc>();
+        d.name = spec.name.c_str();
+        d.format = spec.format;
+        d.scale = spec.scale;
+        d.width = spec.width;
+        d.height = spec.height;
+        d.flags = spec.flags;
+        d.layers = spec.layers;
+        if (entry->size) {
+            d.user = entry.get();
+            d.get_size = [](void *user, uint32_t size[3]) -> uint32_t {
+                auto *e = static_cast<ResourceEntry *>(user);
+                uint32_t answer = 0;
+                const atoll_status s = detail::guarded([e](const std::string &m) { e->self->error(m); },
+                                                       e->name.c_str(), [&] {
+                                                           std::array<uint32_t, 3> s3{};
+                                                           if (e->size(s3)) {
+                                                               for (int k = 0; k < 3; ++k) size[k] = s3[k];
+                                                               answer = 1;
+                                                           }
+                                                       });
+                return s == ATOLL_OK ? answer : ATOLL_SIZE_FAILED; // the log says why
+            };
+        }
+        check(registry_->add_resource(host_, &d), "add_resource", spec.name.c_str());
+        resources_.push_back(std::move(entry));
+    }
 
     using PassFn = std::function<void(const PassContext &)>;
     void add_pass(const PassSpec &spec, PassFn fn) {
@@ -298,6 +453,7 @@ public:
         entry->self = this;
         entry->name = spec.name;
         entry->fn = std::move(fn);
+        entry->spec = spec;
         detail::CStringList reads(spec.reads), writes(spec.writes), optional(spec.optional_reads);
         auto d = desc<atoll_pass_desc>();
         d.name = spec.name.c_str();
@@ -312,6 +468,40 @@ public:
             return detail::guarded([e](const std::string &m) { e->self->error(m); },
                                    e->name.c_str(), [&] { e->fn(PassContext(ctx)); });
         };
+        if (spec.depends_hash)
+            d.depends_hash = [](void *user, const atoll_pass_context *ctx) -> uint64_t {
+                auto *e = static_cast<PassEntry *>(user);
+                uint64_t h = 0; // unknown inputs: differs from a successful run's hash, so it re-renders
+                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(),
+                                [&] { h = e->spec.depends_hash(PassContext(ctx)); });
+                return h;
+            };
+        if (spec.enabled)
+            d.enabled = [](void *user) -> uint32_t {
+                auto *e = static_cast<PassEntry *>(user);
+                bool on = false;
+                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(),
+                                [&] { on = e->spec.enabled(); });
+                return on ? 1u : 0u;
+            };
+        if (spec.instance_count)
+            d.instance_count = [](void *user) -> uint32_t {
+                auto *e = static_cast<PassEntry *>(user);
+                uint32_t n = 0;
+                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(),
+                                [&] { n = e->spec.instance_count(); });
+                return n;
+            };
+        if (spec.instance_name)
+            d.instance_name = [](void *user, uint32_t instance) -> const char * {
+                auto *e = static_cast<PassEntry *>(user);
+                const char *label = nullptr;
+                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(), [&] {
+                    e->label = e->spec.instance_name(instance);
+                    label = e->label.c_str();
+                });
+                return label;
+            };
         check(registry_->add_pass(host_, &d), "add_pass", spec.name.c_str());
         passes_.push_back(std::move(entry));
     }
@@ -419,6 +609,13 @@ private:
         Host *self;
         std::string name;
         PassFn fn;
+        PassSpec spec;
+        std::string label; // instance_name's last answer, alive until the next call
+    };
+    struct ResourceEntry {
+        Host *self;
+        std::string name;
+        std::function<bool(std::array<uint32_t, 3> &)> size;
     };
     struct DrawEntry {
         Host *self;
@@ -440,6 +637,14 @@ private:
                         ATOLL_ERROR_UNSUPPORTED);
     }
 
+    void require_entities(const char *what, const char *name) const {
+        if (!registry_v2_ || !entities_)
+            throw Error(std::string(what) + (name ? std::string(" '") + name + "'" : "") +
+                            ": this host has no entities (atoll.registry version 2 and atoll.entities "
+                            "version 1); run the plugin on a newer host",
+                        ATOLL_ERROR_UNSUPPORTED);
+    }
+
     static void check(atoll_status s, const char *what, const char *name) {
         if (s != ATOLL_OK)
             throw Error(std::string(what) + (name ? std::string(" '") + name + "'" : "") +
@@ -450,6 +655,8 @@ private:
     atoll_host *host_;
     const atoll_core_suite_v1 *core_ = nullptr;
     const atoll_registry_suite_v1 *registry_ = nullptr;
+    const atoll_registry_suite_v2 *registry_v2_ = nullptr; // NULL on a v1 host: no entity kinds
+    const atoll_entities_suite_v1 *entities_ = nullptr;
     const atoll_params_suite_v1 *params_ = nullptr;
     const atoll_params_suite_v2 *params_v2_ = nullptr; // NULL on a v1 host: no STRING parameters
     const atoll_shaders_suite_v1 *shaders_ = nullptr;
@@ -457,7 +664,11 @@ private:
     std::vector<std::unique_ptr<PassEntry>> passes_;
     std::vector<std::unique_ptr<DrawEntry>> drawables_;
     std::vector<std::unique_ptr<PanelEntry>> panels_;
+    std::vector<std::unique_ptr<ResourceEntry>> resources_;
 };
+
+inline atoll_value Entity::get(Param p) const { return host_->entity_value(kind_, index_, p); }
+inline std::string Entity::get_string(Param p) const { return host_->entity_string(kind_, index_, p); }
 
 // Base class of a C++ plugin. The constructor runs inside the host's init call, with `host`
 // ready; throw atl::Error to refuse. The destructor runs at shutdown, with GL current.

@@ -1,0 +1,440 @@
+// Frame graph execution: resources sized and created, the graph compiled when something it
+// depends on changed, and each live pass run (once per instance) with its framebuffer, its
+// cache check and its timing.
+#include "host/host_impl.hpp"
+
+#include "host/camera.hpp"
+#include "util/log.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+namespace atl::host {
+namespace {
+
+GLenum internal_format(atoll_format f) {
+    switch (f) {
+    case ATOLL_FORMAT_RGBA16F: return GL_RGBA16F;
+    case ATOLL_FORMAT_RGBA8: return GL_RGBA8;
+    case ATOLL_FORMAT_RGBA32F: return GL_RGBA32F;
+    case ATOLL_FORMAT_R32F: return GL_R32F;
+    case ATOLL_FORMAT_DEPTH32F: return GL_DEPTH_COMPONENT32F;
+    case ATOLL_FORMAT_DEPTH24_STENCIL8: return GL_DEPTH24_STENCIL8;
+    default: return GL_RGBA16F;
+    }
+}
+
+bool is_depth(atoll_format f) {
+    return f == ATOLL_FORMAT_DEPTH32F || f == ATOLL_FORMAT_DEPTH24_STENCIL8;
+}
+
+GLint gl_limit(GLenum what) {
+    GLint v = 0;
+    glGetIntegerv(what, &v);
+    return v;
+}
+
+// Sizes the GL would refuse (with a GL error and an incomplete framebuffer) are refused here,
+// naming the resource, its owner and the limit.
+void check_limits(const graph::ResourceInfo &r, const graph::TextureKey &key, const std::string &owner) {
+    auto refuse = [&](const std::string &what, uint64_t value, const char *limit, GLint max) {
+        throw std::runtime_error("resource '" + r.name + "' of " + owner + ": " + what + " " + std::to_string(value) +
+                                 " exceeds this GL's " + limit + " (" + std::to_string(max) +
+                                 "); lower the parameters it is sized from");
+    };
+    if (r.format == ATOLL_FORMAT_BUFFER) {
+        const GLint max = gl_limit(GL_MAX_SHADER_STORAGE_BLOCK_SIZE);
+        if (max > 0 && key.width > static_cast<uint32_t>(max))
+            refuse("size in bytes", key.width, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", max);
+        return;
+    }
+    const GLint max_size = gl_limit(GL_MAX_TEXTURE_SIZE);
+    if (key.width > static_cast<uint32_t>(max_size) || key.height > static_cast<uint32_t>(max_size))
+        refuse("size", std::max(key.width, key.height), "GL_MAX_TEXTURE_SIZE", max_size);
+    const GLint max_layers = gl_limit(GL_MAX_ARRAY_TEXTURE_LAYERS);
+    if (key.layers > static_cast<uint32_t>(max_layers))
+        refuse("layer count", key.layers, "GL_MAX_ARRAY_TEXTURE_LAYERS", max_layers);
+}
+
+std::string instance_label(const atoll_host::Pass &pass, uint32_t instance) {
+    const char *label = pass.desc.instance_name ? pass.desc.instance_name(pass.desc.user, instance) : nullptr;
+    return pass.info.name + "[" + (label ? std::string(label) : std::to_string(instance)) + "]";
+}
+
+} // namespace
+
+} // namespace atl::host
+
+uint32_t atoll_host::Pass::instance_count() const {
+    return desc.instance_count ? desc.instance_count(desc.user) : 1u;
+}
+
+namespace atl::host {
+
+uint32_t GlTextureAllocator::create(const graph::TextureKey &key) {
+    GLuint t = 0;
+    const auto w = static_cast<GLsizei>(key.width), h = static_cast<GLsizei>(key.height);
+    if (key.layers > 0) {
+        glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &t);
+        glTextureStorage3D(t, 1, internal_format(key.format), w, h, static_cast<GLsizei>(key.layers));
+    } else {
+        glCreateTextures(GL_TEXTURE_2D, 1, &t);
+        glTextureStorage2D(t, 1, internal_format(key.format), w, h);
+    }
+    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return t;
+}
+
+graph::TextureKey Host::Impl::key_of(const graph::ResourceInfo &r, const RenderSettings &s) const {
+    uint32_t w = r.width, h = r.height;
+    if (w == 0) {
+        w = std::max(1u, static_cast<uint32_t>(std::lround(s.width * r.scale)));
+        h = std::max(1u, static_cast<uint32_t>(std::lround(s.height * r.scale)));
+    }
+    return {r.format, w, h, r.layers};
+}
+
+uint32_t Host::Impl::texture_of(const std::string &name) const {
+    if (auto it = frame_textures.find(name); it != frame_textures.end()) return it->second;
+    if (auto it = persistent_textures.find(name); it != persistent_textures.end()) return it->second;
+    return 0;
+}
+
+bool Host::Impl::is_written(const std::string &name) const {
+    for (const auto &p : pass_infos)
+        if (std::find(p.writes.begin(), p.writes.end(), name) != p.writes.end()) return true;
+    return false;
+}
+
+uint32_t Host::Impl::buffer_of(const graph::ResourceInfo &r) {
+    GLuint &b = buffers[r.name];
+    if (!b) {
+        glCreateBuffers(1, &b);
+        glNamedBufferStorage(b, r.width, nullptr, GL_DYNAMIC_STORAGE_BIT);
+    }
+    return b;
+}
+
+void Host::Impl::release_last_use(const graph::CompiledPass &cp) {
+    for (const auto &name : cp.last_use) {
+        pool.release(frame_textures.at(name));
+        frame_textures.erase(name);
+    }
+}
+
+void Host::Impl::release_graph_objects() {
+    for (auto &[_, fbo] : framebuffers) glDeleteFramebuffers(1, &fbo);
+    framebuffers.clear();
+    for (auto &[_, t] : frame_textures) pool.release(t);
+    frame_textures.clear();
+    pool.clear();
+}
+
+// A persistent resource re-created at a new size starts empty: every pass writing it runs again.
+void Host::Impl::release_persistent(const std::string &name) {
+    for (auto *objects : {&persistent_textures, &buffers}) {
+        auto it = objects->find(name);
+        if (it == objects->end()) continue;
+        if (objects == &buffers) glDeleteBuffers(1, &it->second);
+        else glDeleteTextures(1, &it->second);
+        objects->erase(it);
+    }
+    // Framebuffers are keyed by texture names, which GL may hand out again.
+    for (auto &[_, fbo] : framebuffers) glDeleteFramebuffers(1, &fbo);
+    framebuffers.clear();
+    for (auto &p : plugins)
+        for (auto &pass : p->passes)
+            if (std::find(pass.info.writes.begin(), pass.info.writes.end(), name) != pass.info.writes.end())
+                pass.caches.clear();
+}
+
+void Host::Impl::update_resource_sizes() {
+    for (auto &p : plugins) {
+        if (!p->enabled) continue;
+        for (auto &r : p->resources) {
+            if (!r.get_size) continue;
+            uint32_t size[3] = {0, 0, 0};
+            uint32_t answered;
+            {
+                LedgerScope scope(&p->ledger);
+                answered = r.get_size(r.user, size);
+            }
+            if (answered == ATOLL_SIZE_FAILED)
+                throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() +
+                                         " cannot be sized for this frame (its message is above)");
+            if (!answered) continue;
+            graph::ResourceInfo next = r.info;
+            next.width = size[0];
+            next.height = r.info.format == ATOLL_FORMAT_BUFFER ? 0 : size[1];
+            if (r.info.layers > 0) next.layers = std::max(1u, size[2]);
+            else if (size[2] > 1)
+                throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() + ": get_size asked for " +
+                                         std::to_string(size[2]) + " layers, but it was declared as a 2D texture; "
+                                         "declare it with layers >= 1");
+            if (next.width == 0 || (next.format != ATOLL_FORMAT_BUFFER && next.height == 0))
+                throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() +
+                                         ": get_size answered a zero size; answer 0 to keep the declared size");
+            if (next.width == r.info.width && next.height == r.info.height && next.layers == r.info.layers) continue;
+            check_limits(next, {next.format, next.width, std::max(1u, next.height), next.layers}, p->label());
+            r.info = next;
+            release_persistent(r.info.name);
+            dirty = true;
+        }
+    }
+}
+
+void Host::Impl::compile_graph(const RenderSettings &s) {
+    if (s.width != compiled_width || s.height != compiled_height) {
+        release_graph_objects();
+        for (auto &[_, t] : persistent_textures) glDeleteTextures(1, &t);
+        persistent_textures.clear();
+        for (auto &p : plugins)
+            for (auto &pass : p->passes) pass.caches.clear();
+    }
+    pass_infos.clear();
+    pass_refs.clear();
+    resources.clear();
+    resources["scene.color"] = {"scene.color", ATOLL_FORMAT_RGBA16F, 0, 0, 1.0f, false};
+    resources["scene.depth"] = {"scene.depth", ATOLL_FORMAT_DEPTH32F, 0, 0, 1.0f, false};
+    for (const auto &p : plugins) {
+        for (const auto &r : p->resources) {
+            resources[r.info.name] = r.info;
+            if (p->enabled && r.info.format != ATOLL_FORMAT_BUFFER) check_limits(r.info, key_of(r.info, s), p->label());
+        }
+        if (!p->enabled) continue;
+        for (size_t k = 0; k < p->passes.size(); ++k) {
+            auto &pass = p->passes[k];
+            pass.active = pass.wants_to_run();
+            if (!pass.active) continue;
+            pass_infos.push_back(pass.info);
+            pass_refs.emplace_back(p.get(), k);
+        }
+    }
+    std::vector<graph::ResourceInfo> list;
+    for (const auto &[_, r] : resources) list.push_back(r);
+    compiled = graph::compile(pass_infos, list, {s.output});
+    compiled_width = s.width;
+    compiled_height = s.height;
+    compiled_output = s.output;
+    dirty = false;
+}
+
+void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s, FrameStats &stats) {
+    auto [owner, index] = pass_refs[cp.pass];
+    auto &pass = owner->passes[index];
+    for (const auto &name : cp.first_use) frame_textures[name] = pool.acquire(key_of(resources.at(name), s));
+    const uint32_t n = pass.instance_count();
+    if (pass.caches.size() != n) pass.caches.resize(n);
+    for (uint32_t i = 0; i < n; ++i) run_instance(*owner, pass, cp, s, i, stats);
+    release_last_use(cp);
+}
+
+void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const graph::CompiledPass &cp,
+                              const RenderSettings &s, uint32_t instance, FrameStats &stats) {
+    PassTiming timing;
+    timing.name = pass.desc.instance_count ? instance_label(pass, instance) : pass.info.name;
+    timing.plugin = owner.id;
+
+    std::vector<uint32_t> colors;
+    uint32_t depth = 0;
+    graph::TextureKey target{ATOLL_FORMAT_RGBA16F, s.width, s.height};
+    bool writes_persistent = false, layered = false;
+    for (size_t k = 0; k < pass.info.writes.size(); ++k) {
+        const auto &r = resources.at(pass.info.writes[k]);
+        if (r.format == ATOLL_FORMAT_BUFFER) { // written through GL calls, not attached
+            writes_persistent = true;
+            buffer_of(r);
+            continue;
+        }
+        if (r.persistent) {
+            writes_persistent = true;
+            auto &t = persistent_textures[r.name];
+            if (!t) t = allocator.create(key_of(r, s));
+        }
+        if (r.layers > 0 && pass.desc.instance_count) {
+            if (instance >= r.layers)
+                throw std::runtime_error("pass '" + timing.name + "' of " + owner.label() + " is instance " +
+                                         std::to_string(instance) + " and writes layer " + std::to_string(instance) +
+                                         " of '" + r.name + "', which has " + std::to_string(r.layers) +
+                                         " layers; size the resource from the same count as instance_count");
+            layered = true;
+        }
+        const uint32_t t = texture_of(r.name);
+        if (is_depth(r.format)) depth = t;
+        else colors.push_back(t);
+        if (colors.size() + (depth ? 1 : 0) == 1) target = key_of(r, s);
+    }
+
+    ExecContext e;
+    std::memset(&e.c, 0, sizeof e.c);
+    e.c.struct_size = sizeof e.c;
+    e.c.time = time;
+    e.c.frame = frame;
+    e.c.width = target.width;
+    e.c.height = target.height;
+    e.c.output_width = s.width;
+    e.c.output_height = s.height;
+    e.c.services = &k_pass_services;
+    e.c.instance = instance;
+    e.impl = this;
+    e.index = cp.pass;
+    atoll_camera camera = make_camera(s.camera, s.width, s.height);
+    e.c.camera = &camera;
+
+    // A persistent output whose inputs did not change is not rendered again.
+    auto &cache = pass.caches[instance];
+    if (writes_persistent && pass.desc.depends_hash && cache.has_run) {
+        LedgerScope scope(&owner.ledger);
+        if (pass.desc.depends_hash(pass.desc.user, &e.c) == cache.hash) {
+            timing.skipped = true;
+            stats.passes.push_back(timing);
+            return;
+        }
+    }
+
+    // A pass that writes only buffers (or binds its own targets) gets no framebuffer.
+    if (!(pass.desc.flags & ATOLL_PASS_NO_FRAMEBUFFER) && (!colors.empty() || depth)) {
+        std::vector<uint32_t> attachments = colors;
+        attachments.push_back(depth);
+        attachments.push_back(layered ? instance + 1 : 0); // which layer, 0 = all of them
+        GLuint &fbo = framebuffers[attachments];
+        if (!fbo) {
+            glCreateFramebuffers(1, &fbo);
+            auto attach = [&](GLenum point, uint32_t texture) {
+                if (layered) glNamedFramebufferTextureLayer(fbo, point, texture, 0, static_cast<GLint>(instance));
+                else glNamedFramebufferTexture(fbo, point, texture, 0);
+            };
+            std::vector<GLenum> buffers;
+            for (size_t k = 0; k < colors.size(); ++k) {
+                attach(GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(k), colors[k]);
+                buffers.push_back(GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(k));
+            }
+            if (depth) attach(GL_DEPTH_ATTACHMENT, depth);
+            if (buffers.empty()) glNamedFramebufferDrawBuffer(fbo, GL_NONE);
+            else glNamedFramebufferDrawBuffers(fbo, static_cast<GLsizei>(buffers.size()), buffers.data());
+            const GLenum fb_status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
+            if (fb_status != GL_FRAMEBUFFER_COMPLETE)
+                throw std::runtime_error("pass '" + timing.name + "': its written resources do not form a "
+                                         "complete framebuffer (GL status " + std::to_string(fb_status) +
+                                         "); its colour and depth resources must share one size");
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        e.c.framebuffer = fbo;
+        glViewport(0, 0, static_cast<GLsizei>(target.width), static_cast<GLsizei>(target.height));
+    }
+
+    const size_t slot = stats.passes.size();
+    glPushDebugGroup(GL_DEBUG_SOURCE_APPLICATION, 0, -1, timing.name.c_str());
+    // Timestamps around the pass rather than GL_TIME_ELAPSED: llvmpipe's elapsed queries report
+    // the end time alone (the start reads as 0) for passes that begin a new scene.
+    if (options.timer_queries) {
+        if (queries.size() < 2 * (slot + 1)) {
+            const size_t old = queries.size();
+            queries.resize(2 * (slot + 1));
+            glGenQueries(static_cast<GLsizei>(queries.size() - old), queries.data() + old);
+        }
+        glQueryCounter(queries[2 * slot], GL_TIMESTAMP);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    atoll_status status;
+    {
+        LedgerScope scope(&owner.ledger);
+        status = pass.desc.execute(pass.desc.user, &e.c);
+    }
+    timing.cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (options.timer_queries) glQueryCounter(queries[2 * slot + 1], GL_TIMESTAMP);
+    glPopDebugGroup();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (status != ATOLL_OK)
+        throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id +
+                                 "' failed (status " + std::to_string(status) + "; its message is above)");
+    if (writes_persistent && pass.desc.depends_hash) {
+        LedgerScope scope(&owner.ledger);
+        cache.hash = pass.desc.depends_hash(pass.desc.user, &e.c);
+        cache.has_run = true;
+    }
+    stats.passes.push_back(timing);
+}
+
+FrameStats Host::render_frame(double time, uint64_t frame) {
+    const auto start = std::chrono::steady_clock::now();
+    FrameStats stats;
+    auto &im = *impl_;
+    im.update_resource_sizes();
+    // A pass that switched itself on or off (enabled, instance_count) changes the graph.
+    for (const auto &p : im.plugins)
+        for (const auto &pass : p->passes)
+            if (p->enabled && (pass.desc.enabled || pass.desc.instance_count) && pass.wants_to_run() != pass.active)
+                im.dirty = true;
+    if (im.dirty || settings_.width != im.compiled_width || settings_.height != im.compiled_height ||
+        settings_.output != im.compiled_output)
+        im.compile_graph(settings_);
+    // Last frame's outputs go back to the pool now that nobody will read them.
+    for (auto &[_, t] : im.frame_textures) im.pool.release(t);
+    im.frame_textures.clear();
+    im.time = time;
+    im.frame = frame;
+    for (const auto &cp : im.compiled.order) im.run_pass(cp, settings_, stats);
+    for (size_t k : im.compiled.culled) stats.culled.push_back(im.pass_infos[k].name);
+    if (im.options.timer_queries) {
+        for (size_t k = 0; k < stats.passes.size(); ++k) {
+            if (stats.passes[k].skipped) continue;
+            GLuint64 begin = 0, end = 0;
+            glGetQueryObjectui64v(im.queries[2 * k], GL_QUERY_RESULT, &begin);
+            glGetQueryObjectui64v(im.queries[2 * k + 1], GL_QUERY_RESULT, &end);
+            stats.passes[k].gpu_ms = end > begin ? static_cast<double>(end - begin) * 1e-6 : 0.0;
+        }
+    }
+    stats.transient_bytes = im.pool.allocated_bytes();
+    stats.cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return stats;
+}
+
+image::Image Host::read_resource(const std::string &resource, uint32_t layer) const {
+    const auto &im = *impl_;
+    const uint32_t texture = im.texture_of(resource);
+    auto it = im.resources.find(resource);
+    if (!texture || it == im.resources.end())
+        throw std::runtime_error("resource '" + resource + "' holds no image: it is not written by any "
+                                 "live pass of the last frame; render it as the output or make it persistent");
+    const auto key = im.key_of(it->second, settings_);
+    if (layer >= std::max(1u, key.layers))
+        throw std::runtime_error("resource '" + resource + "' has " + std::to_string(std::max(1u, key.layers)) +
+                                 " layer(s), no layer " + std::to_string(layer));
+    const auto w = static_cast<GLsizei>(key.width), h = static_cast<GLsizei>(key.height);
+    const auto z = static_cast<GLint>(layer);
+    image::Image image;
+    image.width = key.width;
+    image.height = key.height;
+    const size_t texels = static_cast<size_t>(key.width) * key.height;
+    image.pixels.resize(texels * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    if (is_depth(key.format)) {
+        std::vector<float> depth(texels);
+        glGetTextureSubImage(texture, 0, 0, 0, z, w, h, 1, GL_DEPTH_COMPONENT, GL_FLOAT,
+                             static_cast<GLsizei>(depth.size() * 4), depth.data());
+        for (size_t k = 0; k < texels; ++k) {
+            image.pixels[4 * k] = image.pixels[4 * k + 1] = image.pixels[4 * k + 2] = depth[k];
+            image.pixels[4 * k + 3] = 1.0f;
+        }
+    } else {
+        glGetTextureSubImage(texture, 0, 0, 0, z, w, h, 1, GL_RGBA, GL_FLOAT,
+                             static_cast<GLsizei>(image.pixels.size() * 4), image.pixels.data());
+    }
+    // GL stores the bottom row first.
+    const size_t row = static_cast<size_t>(key.width) * 4;
+    for (uint32_t y = 0; y < key.height / 2; ++y)
+        std::swap_ranges(image.pixels.begin() + y * row, image.pixels.begin() + (y + 1) * row,
+                         image.pixels.begin() + (key.height - 1 - y) * row);
+    return image;
+}
+
+const graph::CompiledGraph &Host::compiled_graph() const { return impl_->compiled; }
+const std::vector<graph::PassInfo> &Host::pass_infos() const { return impl_->pass_infos; }
+
+} // namespace atl::host

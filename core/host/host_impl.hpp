@@ -1,0 +1,147 @@
+// The host's private state, shared by its files: the record of each loaded plugin (what the
+// plugin registered and what the scene set), and Host::Impl (the plugins, the compiled graph
+// and its GL objects). host.cpp loads plugins and serves the public API, suites.cpp the C
+// suites plugins call, graph_executor.cpp compiles and runs the frame graph.
+#pragma once
+
+#include "gl/shader_program.hpp"
+#include "graph/frame_graph.hpp"
+#include "host/gl_tracking.hpp"
+#include "host/host.hpp"
+#include "params/param_store.hpp"
+
+#include <glad/gl.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+// The host's record of one loaded plugin; plugins hold it as an opaque atoll_host*.
+struct atoll_host {
+    atl::host::Host::Impl *impl = nullptr;
+    std::unique_ptr<atl::plugin::Library> library;
+    std::string id, short_name, resource_dir;
+    void *user = nullptr;
+    bool in_init = false;
+    bool enabled = true;
+    std::vector<std::string> init_errors; // what the plugin logged while its init ran
+    atl::host::GlLedger ledger;
+
+    atl::params::Schema schema;
+    atl::params::ParamValues values;
+    uint64_t generation = 1; // atoll.params' generation: parameters and entities
+    std::vector<std::unique_ptr<atl::params::EntityKind>> kinds; // stable addresses
+
+    struct Resource {
+        atl::graph::ResourceInfo info; // the size it has now (get_size's last answer)
+        uint32_t (*get_size)(void *, uint32_t[3]) = nullptr;
+        void *user = nullptr;
+    };
+    std::vector<Resource> resources;
+    struct Pass {
+        atl::graph::PassInfo info;
+        atoll_pass_desc desc; // name/reads/writes pointers are not kept: see info
+        struct Cache {
+            uint64_t hash = 0;
+            bool has_run = false;
+        };
+        std::vector<Cache> caches; // one per instance
+        bool active = true; // enabled and with instances at the last graph compile
+        uint32_t instances = 1;
+        uint32_t instance_count() const; // asks the plugin (1 without instance_count)
+        bool wants_to_run() const { return (!desc.enabled || desc.enabled(desc.user) != 0) && instance_count() > 0; }
+    };
+    std::vector<Pass> passes;
+    struct Drawable {
+        std::string name;
+        atoll_drawable_desc desc;
+        mutable bool warned_no_bounds = false; // logged once, not every frame
+    };
+    std::vector<Drawable> drawables;
+    struct Panel {
+        std::string title;
+        atoll_panel_desc desc;
+    };
+    std::vector<Panel> panels;
+    std::vector<std::vector<atl::gl::StageSource>> shader_builds; // for Host::check_shaders
+
+    std::string label() const { return "plugin '" + id + "'"; }
+    // The kind by its 1-based id, or by name (ParamError listing the kinds).
+    atl::params::EntityKind *kind(atoll_entity_kind id) const {
+        return id >= 1 && id <= kinds.size() ? kinds[id - 1].get() : nullptr;
+    }
+    atl::params::EntityKind &require_kind(const std::string &name) const;
+    // After any change of a parameter or an entity: caches keyed on atoll.params' generation see it.
+    void changed() { generation = atl::params::next_generation(); }
+};
+
+namespace atl::host {
+
+// The pass context a plugin sees is the first member, so services can find the rest.
+struct ExecContext {
+    atoll_pass_context c;
+    Host::Impl *impl;
+    size_t index; // into pass_infos
+};
+
+extern const atoll_pass_services k_pass_services;
+const void *get_suite(const char *name, uint32_t version);
+void core_log(atoll_host *h, atoll_log_level level, const char *message);
+
+class GlTextureAllocator final : public graph::TextureAllocator {
+public:
+    uint32_t create(const graph::TextureKey &key) override;
+    void destroy(uint32_t texture) override { glDeleteTextures(1, &texture); }
+};
+
+struct Host::Impl {
+    HostOptions options;
+    Host *self = nullptr;
+    std::vector<std::unique_ptr<atoll_host>> plugins; // load order
+
+    // Graph state
+    bool dirty = true;
+    std::vector<graph::PassInfo> pass_infos;
+    std::vector<std::pair<atoll_host *, size_t>> pass_refs; // parallel to pass_infos
+    std::map<std::string, graph::ResourceInfo> resources;
+    graph::CompiledGraph compiled;
+    GlTextureAllocator allocator;
+    graph::TexturePool pool{allocator};
+    std::map<std::string, uint32_t> frame_textures;      // transient, this frame
+    std::map<std::string, uint32_t> persistent_textures; // kept across frames
+    std::map<std::string, uint32_t> buffers;             // ATOLL_FORMAT_BUFFER resources
+    std::map<std::vector<uint32_t>, GLuint> framebuffers;
+    std::vector<GLuint> queries;
+    uint32_t compiled_width = 0, compiled_height = 0;
+    std::string compiled_output;
+    double time = 0;
+    uint64_t frame = 0;
+
+    atoll_host *find(const std::string &name) const;
+    atoll_host &require(const std::string &name) const;
+    std::vector<std::filesystem::path> shader_dirs() const;
+
+    // Loading (host.cpp)
+    void load_recursive(const std::string &id, std::vector<std::string> &stack,
+                        const std::vector<std::filesystem::path> &dirs);
+    atoll_host &adopt(std::unique_ptr<plugin::Library> lib);
+    void initialise(atoll_host &p);
+    void unload(atoll_host &p);
+
+    // Execution (graph_executor.cpp)
+    void update_resource_sizes();
+    void compile_graph(const RenderSettings &settings);
+    graph::TextureKey key_of(const graph::ResourceInfo &r, const RenderSettings &s) const;
+    uint32_t texture_of(const std::string &name) const;
+    bool is_written(const std::string &name) const;
+    uint32_t buffer_of(const graph::ResourceInfo &r);
+    void run_pass(const graph::CompiledPass &cp, const RenderSettings &s, FrameStats &stats);
+    void run_instance(atoll_host &owner, atoll_host::Pass &pass, const graph::CompiledPass &cp,
+                      const RenderSettings &s, uint32_t instance, FrameStats &stats);
+    void release_graph_objects();
+    void release_persistent(const std::string &name);
+    void release_last_use(const graph::CompiledPass &cp);
+};
+
+} // namespace atl::host
