@@ -2,6 +2,8 @@
 // that reports every error at the position of what is wrong.
 #include "scene/scene_file.hpp"
 
+#include "util/printable.hpp"
+
 #include <cerrno>
 #include <cfloat>
 #include <charconv>
@@ -12,6 +14,8 @@
 #include <iterator>
 #include <memory>
 #include <system_error>
+
+#include <sys/stat.h>
 
 namespace atl::scene {
 namespace {
@@ -122,16 +126,13 @@ public:
     bool end_array() override { return close(); }
 
     bool key(string_t &key) override {
-        const std::string pointer = stack_.back().pointer + "/" + pointer_escape(key);
         const SourcePos pos = locator_.at(string_start());
-        if (stack_.back().node->contains(key)) {
-            const SourcePos first = positions_.key_at(pointer);
+        if (const PositionMap::Entry *first = positions_.find(stack_.back().id, key))
             throw SceneError(format_where(path_, pos) + ": duplicate key " + json_quote(key) +
-                             " (first at line " + std::to_string(first.line) + ", column " +
-                             std::to_string(first.column) + ")");
-        }
-        positions_.set_key(pointer, pos);
+                             " (first at line " + std::to_string(first->key.line) + ", column " +
+                             std::to_string(first->key.column) + ")");
         key_ = std::move(key);
+        key_pos_ = pos;
         return true;
     }
 
@@ -149,13 +150,17 @@ public:
         };
         drop_through("[json.exception.", "] ");
         drop_through("parse error", ": ");
-        throw SceneError(format_where(path_, pos) + ": invalid JSON: " + reason);
+        // The reason quotes the token read so far ("last read: '...'"): raw bytes of a damaged
+        // file, possibly all of an unterminated string.
+        constexpr std::size_t kMaxReason = 200;
+        if (reason.size() > kMaxReason) reason = reason.substr(0, kMaxReason - 3) + "...";
+        throw SceneError(format_where(path_, pos) + ": invalid JSON: " + util::printable(reason));
     }
 
 private:
     struct Open {
         Json *node;
-        std::string pointer;
+        PositionMap::Id id;
     };
 
     bool add(Json value, std::size_t start) {
@@ -163,6 +168,12 @@ private:
         return true;
     }
     bool open(Json container) {
+        // Before the container is built: depth is what a hostile file multiplies cost with.
+        if (stack_.size() == kMaxSceneDepth)
+            throw SceneError(format_where(path_, locator_.at(consumed_ - 1)) +
+                             ": nesting deeper than the limit of " + std::to_string(kMaxSceneDepth) +
+                             " arrays and objects inside one another; a scene needs a few levels, "
+                             "so check for unbalanced brackets or flatten the structure");
         stack_.push_back(insert(std::move(container), consumed_ - 1));
         return true;
     }
@@ -173,20 +184,23 @@ private:
 
     // Containers on the stack stay put: a parent only grows after its open child is closed.
     Open insert(Json value, std::size_t start) {
-        Open slot;
+        const SourcePos pos = locator_.at(start);
         if (stack_.empty()) {
             root = std::move(value);
-            slot = {&root, ""};
-        } else if (Json &parent = *stack_.back().node; parent.is_array()) {
-            slot.pointer = stack_.back().pointer + "/" + std::to_string(parent.size());
-            parent.push_back(std::move(value));
-            slot.node = &parent.back();
-        } else {
-            slot.pointer = stack_.back().pointer + "/" + pointer_escape(key_);
-            slot.node = &parent.emplace(key_, std::move(value)).first.value();
+            return {&root, positions_.add(0, {}, pos)};
         }
-        positions_.set(slot.pointer, locator_.at(start));
-        return slot;
+        const auto [parent_node, parent] = stack_.back();
+        if (parent_node->is_array()) {
+            std::string index = std::to_string(parent_node->size());
+            parent_node->push_back(std::move(value));
+            return {&parent_node->back(), positions_.add(parent, std::move(index), pos)};
+        }
+        // ordered_map::emplace looks for the key first, a linear search per member; key()
+        // has already refused duplicates, so the member is appended directly.
+        auto &members = static_cast<Json::object_t::Container &>(
+            parent_node->get_ref<Json::object_t &>());
+        members.emplace_back(key_, std::move(value));
+        return {&members.back().second, positions_.add(parent, std::move(key_), pos, key_pos_)};
     }
 
     // The lexer has just read the closing quote; the opening one is the nearest quote before
@@ -220,6 +234,7 @@ private:
     Locator locator_;
     std::vector<Open> stack_;
     std::string key_;
+    SourcePos key_pos_;
 };
 
 // The schema walk. Each check names the key and what it accepts.
@@ -423,19 +438,53 @@ private:
 
 } // namespace
 
-SourcePos PositionMap::at(const std::string &pointer) const {
-    std::string p = pointer;
-    for (;;) {
-        if (const auto it = positions_.find(p); it != positions_.end()) return it->second;
-        if (p.empty()) return {};
-        const auto slash = p.rfind('/');
-        p.erase(slash == std::string::npos ? 0 : slash);
+PositionMap::Id PositionMap::add(Id parent, std::string token, SourcePos value, SourcePos key) {
+    const Id id = static_cast<Id>(entries_.size());
+    entries_.push_back({value, key});
+    if (id > 0) children_.emplace(std::to_string(parent) + "/" + std::move(token), id);
+    return id;
+}
+
+const PositionMap::Entry *PositionMap::find(Id parent, const std::string &token) const {
+    const auto it = children_.find(std::to_string(parent) + "/" + token);
+    return it == children_.end() ? nullptr : &entries_[it->second];
+}
+
+// Walks `pointer` ("/a/b~1c/0") down from the root as far as it is recorded; `complete` says
+// whether every token was found.
+const PositionMap::Entry &PositionMap::resolve(const std::string &pointer, bool &complete) const {
+    Id id = 0;
+    complete = true;
+    for (std::size_t i = 0; i < pointer.size() && pointer[i] == '/';) {
+        std::string token = std::to_string(id) + "/";
+        for (++i; i < pointer.size() && pointer[i] != '/'; ++i) {
+            if (pointer[i] == '~' && i + 1 < pointer.size() &&
+                (pointer[i + 1] == '0' || pointer[i + 1] == '1'))
+                token += pointer[++i] == '0' ? '~' : '/';
+            else
+                token += pointer[i];
+        }
+        const auto it = children_.find(token);
+        if (it == children_.end()) {
+            complete = false;
+            break;
+        }
+        id = it->second;
     }
+    return entries_[id];
+}
+
+SourcePos PositionMap::at(const std::string &pointer) const {
+    if (entries_.empty()) return {};
+    bool complete;
+    return resolve(pointer, complete).value;
 }
 
 SourcePos PositionMap::key_at(const std::string &pointer) const {
-    const auto it = keys_.find(pointer);
-    return it != keys_.end() ? it->second : at(pointer);
+    if (entries_.empty()) return {};
+    bool complete;
+    const Entry &e = resolve(pointer, complete);
+    return complete && e.key.line != 0 ? e.key : e.value;
 }
 
 std::string Scene::where(const std::string &pointer) const {
@@ -460,7 +509,17 @@ std::string pointer_escape(const std::string &key) {
     return out;
 }
 
+namespace {
+SceneError too_large(const std::string &path, const std::string &bytes) {
+    return SceneError(path + ":1:1: scene file of " + bytes +
+                      " bytes is over the limit of " + std::to_string(kMaxSceneBytes >> 20) +
+                      " MiB; a scene holds settings, so keep large data (heightmaps, meshes) in "
+                      "the files it names");
+}
+} // namespace
+
 Scene parse_scene(const std::string &text, const std::string &path_for_messages) {
+    if (text.size() > kMaxSceneBytes) throw too_large(path_for_messages, std::to_string(text.size()));
     Scene scene;
     scene.path = path_for_messages;
     std::size_t consumed = 0;
@@ -483,11 +542,20 @@ Scene load_scene_file(const std::string &path) {
     };
     const std::unique_ptr<std::FILE, Close> file(std::fopen(path.c_str(), "rb"));
     if (!file) throw fail(errno);
+    struct stat info;
+    if (fstat(fileno(file.get()), &info) != 0) throw fail(errno);
+    if (S_ISREG(info.st_mode) && std::uintmax_t(info.st_size) > kMaxSceneBytes)
+        throw too_large(path, std::to_string(info.st_size));
+    // A pipe or a file still growing has no size to check first: stop one byte past the limit.
     std::string text;
     char buffer[65536];
     std::size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) text.append(buffer, n);
+    while (text.size() <= kMaxSceneBytes &&
+           (n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0)
+        text.append(buffer, n);
     if (std::ferror(file.get())) throw fail(errno);
+    if (text.size() > kMaxSceneBytes)
+        throw too_large(path, "more than " + std::to_string(kMaxSceneBytes));
     return parse_scene(text, path);
 }
 

@@ -4,9 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
-#include <map>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace atl::scene {
@@ -40,16 +41,28 @@ struct PluginEntry {
 };
 
 // Positions of every key and value, addressed by JSON pointer ("/plugins/sky/params/top").
-// A position is that of the token's first character.
+// A position is that of the token's first character. Stored as a tree (each value under its
+// parent's id and its own key or index), not by full pointer: a full pointer per value costs
+// the square of the nesting depth, or of a long key's length times its members.
 class PositionMap {
 public:
-    void set(const std::string &pointer, SourcePos pos) { positions_[pointer] = pos; }
-    void set_key(const std::string &pointer, SourcePos pos) { keys_[pointer] = pos; }
+    using Id = std::uint32_t;
+    struct Entry {
+        SourcePos value;
+        SourcePos key; // line 0 for array elements and the root
+    };
+    // Records a value as child `token` (an object key as written, or an array index in
+    // decimal) of `parent`; returns the id its own children are recorded under. The first call
+    // records the root; its parent and token are ignored.
+    Id add(Id parent, std::string token, SourcePos value, SourcePos key = {});
+    const Entry *find(Id parent, const std::string &token) const; // nullptr when absent
     SourcePos at(const std::string &pointer) const; // nearest known ancestor when absent
     // Position of the key naming the value at `pointer`; at(pointer) when it has none.
     SourcePos key_at(const std::string &pointer) const;
 private:
-    std::map<std::string, SourcePos> positions_, keys_;
+    const Entry &resolve(const std::string &pointer, bool &complete) const;
+    std::vector<Entry> entries_;
+    std::unordered_map<std::string, Id> children_; // "<parent id>/<token>" -> id
 };
 
 struct Scene {
@@ -70,8 +83,12 @@ struct Scene {
 
 // Keys beginning with '_' are free for users and tools and are kept untouched; any other
 // unknown key is an error that lists the known ones.
+// Scene files are bounded input: larger or more deeply nested ones are refused (SceneError)
+// before they cost memory or time; parsing is linear in the size.
+constexpr std::size_t kMaxSceneBytes = std::size_t(16) << 20;
+constexpr std::size_t kMaxSceneDepth = 64; // arrays and objects inside one another
 Scene parse_scene(const std::string &text, const std::string &path_for_messages);
-Scene load_scene_file(const std::string &path); // SceneError when unreadable
+Scene load_scene_file(const std::string &path); // SceneError when unreadable or over the limits
 
 // Escapes a key for use in a JSON pointer (RFC 6901).
 std::string pointer_escape(const std::string &key);

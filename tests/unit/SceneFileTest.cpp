@@ -454,3 +454,88 @@ TEST(SceneFileTest, UnreadableSceneFile) {
         EXPECT_STREQ(e.what(), "/tmp: cannot read scene file: Is a directory");
     }
 }
+
+// Scene files are bounded input: a hostile file is refused with the limit it crossed before it
+// costs time or memory.
+
+TEST(SceneFileTest, DeepNestingIsRefusedAtTheLimit) {
+    // 50,000 brackets took 30 s and 5.5 GB to refuse while every value kept its full pointer.
+    const std::string deep(50000, '[');
+    EXPECT_EQ(error_of(deep),
+              "x.json:1:65: nesting deeper than the limit of 64 arrays and objects inside one "
+              "another; a scene needs a few levels, so check for unbalanced brackets or flatten "
+              "the structure");
+    // The same limit inside a scene, counted from the top-level object: 63 arrays under it
+    // reach the limit, one more crosses it.
+    const std::string inner = std::string(63, '[') + std::string(63, ']');
+    const Scene s = parse_scene(scene_with("\"_deep\": " + inner), "x.json");
+    std::string innermost = "/_deep";
+    for (int i = 0; i < 62; ++i) innermost += "/0";
+    EXPECT_EQ(s.positions.at(innermost).column, 12 + 62);
+    const std::string crossed = "x.json:4:75: nesting deeper than the limit of 64";
+    EXPECT_EQ(error_of(scene_with("\"_deep\": [" + inner + "]")).substr(0, crossed.size()), crossed);
+}
+
+TEST(SceneFileTest, AtTheDepthLimitTheSchemaSpeaks) {
+    const std::string at_limit = std::string(64, '[') + std::string(64, ']');
+    EXPECT_EQ(error_of(at_limit), "x.json:1:1: a scene file must be a JSON object, got array " +
+                                      std::string(37, '[') + "...");
+}
+
+TEST(SceneFileTest, OverSizeTextIsRefused) {
+    const std::string big(kMaxSceneBytes + 1, ' ');
+    EXPECT_EQ(error_of(big), "x.json:1:1: scene file of 16777217 bytes is over the limit of 16 MiB; "
+                             "a scene holds settings, so keep large data (heightmaps, meshes) in "
+                             "the files it names");
+}
+
+TEST(SceneFileTest, OverSizeFileIsRefusedBeforeReading) {
+    char path[] = "/tmp/atoll_scene_big_XXXXXX";
+    const int fd = mkstemp(path);
+    ASSERT_GE(fd, 0);
+    // Sparse: reading it would take minutes and 64 GiB, so a quick refusal was made unread.
+    ASSERT_EQ(ftruncate(fd, off_t(64) << 30), 0);
+    close(fd);
+    try {
+        load_scene_file(path);
+        ADD_FAILURE() << "accepted";
+    } catch (const SceneError &e) {
+        EXPECT_EQ(e.what(), std::string(path) + ":1:1: scene file of 68719476736 bytes is over the "
+                                                "limit of 16 MiB; a scene holds settings, so keep "
+                                                "large data (heightmaps, meshes) in the files it names");
+    }
+    std::remove(path);
+}
+
+TEST(SceneFileTest, LongKeysAndManyMembersParseInLinearTime) {
+    // Both were quadratic: each element of an array under a 1 MB key copied the key into its
+    // pointer (100 GB here), and each new member of an object searched all earlier ones.
+    const std::string key = "_" + std::string(1 << 20, 'k');
+    std::string elements = "0";
+    for (int i = 1; i < 100000; ++i) elements += ",0";
+    std::string members = "\"_m0\": 0";
+    for (int i = 1; i < 100000; ++i) members += ", \"_m" + std::to_string(i) + "\": 0";
+    const Scene s = parse_scene(
+        scene_with("\"" + key + "\": [" + elements + "],\n  \"_many\": {" + members + "}"), "x.json");
+    EXPECT_EQ(s.document[key].size(), 100000u);
+    EXPECT_EQ(s.document["_many"].size(), 100000u);
+    EXPECT_EQ(s.positions.at("/" + key + "/99999").column, int(key.size()) + 8 + 2 * 99999);
+    const SourcePos last = s.positions.key_at("/_many/_m99999");
+    EXPECT_EQ(last.line, 5);
+    const std::string twice = scene_with("\"_many\": {" + members + ", \"_m5\": 1}");
+    EXPECT_EQ(error_of(twice), "x.json:4:" + std::to_string(13 + members.size() + 2) +
+                                   ": duplicate key \"_m5\" (first at line " +
+                                   pos_of(twice, "\"_m5\"").replace(1, 1, ", column ") + ")");
+}
+
+TEST(SceneFileTest, RawBytesInSyntaxErrorsAreEscaped) {
+    // A damaged file: an invalid UTF-8 byte and a terminal escape sequence where a value goes.
+    const std::string error = error_of("{\"atoll_scene\": \xff\x1b[31m}");
+    EXPECT_NE(error.find("\\xff"), std::string::npos) << error;
+    for (const char c : error)
+        EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << int(static_cast<unsigned char>(c));
+    // The token quoted by the reason may be all of an unterminated string: it is cut short.
+    const std::string unterminated = error_of("{\"atoll_scene\": \"" + std::string(100000, 'a'));
+    EXPECT_LT(unterminated.size(), 300u) << unterminated.substr(0, 300);
+    EXPECT_EQ(unterminated.substr(unterminated.size() - 3), "...");
+}
