@@ -5,6 +5,7 @@ option(ATOLL_BUILD_TESTS "Build the test suite" ON)
 option(ATOLL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ATOLL_STATIC_PLUGINS "Link every plugin into the host instead of loading libraries" OFF)
 option(ATOLL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ATOLL_FUZZ "Build the libFuzzer targets (tests/fuzz; needs CMAKE_CXX_COMPILER=clang++)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -65,6 +66,10 @@ if(ATOLL_BUILD_TESTS)
   if(ATOLL_BUILD_BENCHMARKS)
     add_subdirectory(benchmarks)
   endif()
+endif()
+
+if(ATOLL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # The SDK package: find_package(Atoll) from an install prefix, or from this build tree (which

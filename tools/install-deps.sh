@@ -3,9 +3,10 @@
 set -eu
 export DEBIAN_FRONTEND=noninteractive
 apt-get update
+# clang's libFuzzer runtime (libclang-rt-14-dev) is only a recommendation of clang, so it is named.
 apt-get install -y --no-install-recommends \
   build-essential cmake ninja-build pkg-config python3-glad \
   libglm-dev libglfw3-dev libboost-filesystem-dev libopenimageio-dev \
   libtinygltf-dev libstb-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libimgui-dev \
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri \
-  xvfb xauth gnuplot-nox
+  xvfb xauth gnuplot-nox clang libclang-rt-14-dev
