@@ -31,7 +31,13 @@ std::unique_ptr<Context> create_headless_context();
 void set_current_loader(const Context *context);
 ProcAddress current_proc_address(const char *name);
 
-// Routes KHR_debug messages to the host log (errors as errors, notifications dropped).
+// Routes KHR_debug messages to the host log (errors as errors, notifications dropped) and
+// keeps the error messages for take_errors().
 void enable_debug_output();
+
+// The GL errors raised since the last call, for the caller to pin on what it just ran:
+// "GL_INVALID_ENUM (0x0500): <KHR_debug message>", the message only once enable_debug_output()
+// was called; empty when there were none. Drains glGetError.
+std::string take_errors();
 
 } // namespace atl::gl

@@ -863,6 +863,11 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
         glViewport(0, 0, static_cast<GLsizei>(target.width), static_cast<GLsizei>(target.height));
     }
 
+    // GL errors are pinned on the pass that raised them; any raised earlier (the host's own
+    // calls, a plugin's init or parameter code) are reported as such, not as this pass's.
+    if (const std::string earlier = gl::take_errors(); !earlier.empty())
+        throw std::runtime_error("GL error raised outside any pass, before pass '" + pass.info.name +
+                                 "': " + earlier);
     glPushDebugGroup(GL_DEBUG_SOURCE_APPLICATION, 0, -1, pass.info.name.c_str());
     // Timestamps around the pass rather than GL_TIME_ELAPSED: llvmpipe's elapsed queries report
     // the end time alone (the start reads as 0) for passes that begin a new scene.
@@ -884,9 +889,14 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
     if (options.timer_queries) glQueryCounter(queries[2 * slot + 1], GL_TIMESTAMP);
     glPopDebugGroup();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    const std::string gl_errors = gl::take_errors();
     if (status != ATOLL_OK)
         throw std::runtime_error("pass '" + pass.info.name + "' of plugin '" + owner->id +
-                                 "' failed (status " + std::to_string(status) + "; its message is above)");
+                                 "' failed (status " + std::to_string(status) + "; its message is above)" +
+                                 (gl_errors.empty() ? "" : "; it also raised GL errors: " + gl_errors));
+    if (!gl_errors.empty())
+        throw std::runtime_error("pass '" + pass.info.name + "' of plugin '" + owner->id +
+                                 "' raised a GL error: " + gl_errors + "; fix the GL call this names");
     if (writes_persistent && pass.desc.depends_hash) {
         LedgerScope scope(&owner->ledger);
         pass.last_hash = pass.desc.depends_hash(pass.desc.user, &e.c);

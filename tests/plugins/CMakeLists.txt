@@ -31,6 +31,8 @@ atoll_test_plugin(org.atoll.test.dup_b SOURCES variant_plugin.c DEFINES PLUGIN_I
 # Creates scene.color (flat grey-blue) and scene.depth (far plane) in place of the sky, so a
 # geometry plugin's tests render it alone.
 atoll_test_plugin(org.atoll.test.clear SOURCES clear_plugin.c)
+# A pass that raises a GL error: the host fails the frame and names the pass.
+atoll_test_plugin(org.atoll.test.glerror SOURCES gl_error_plugin.c)
 # A depth drawable without bounds: shadow volumes fitted to the casters fall back and name it.
 atoll_test_plugin(org.atoll.test.boundless SOURCES boundless_plugin.c)
 
