@@ -206,6 +206,14 @@ private:
     void load(const std::string &path, Encoding encoding, uint32_t channel, double nodata) {
         const atl::Image image = host().load_image(path);
         const auto &raw = image.raw();
+        // Past the limit glTextureStorage2D fails and the terrain would draw from no texture.
+        GLint max_size = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+        if (image.width() > uint32_t(max_size) || image.height() > uint32_t(max_size))
+            throw atl::Error("heightmap '" + path + "': " + std::to_string(image.width()) + "x" +
+                             std::to_string(image.height()) + " texels is over this GL's GL_MAX_TEXTURE_SIZE of " +
+                             std::to_string(max_size) + "; resample it to at most " + std::to_string(max_size) +
+                             " texels a side");
         const auto heights = atl::terrain::decode(image.pixels(), image.width(), image.height(), image.channels(),
                                                   raw.is_float != 0, encoding, channel, nodata,
                                                   "heightmap '" + path + "'");

@@ -9,6 +9,8 @@
 #include "metrics/table.hpp"
 #include "scene/scene_file.hpp"
 
+#include <glad/gl.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -248,6 +250,23 @@ TEST(TerrainGLTest, ShadedFragmentStageRendersWithoutNaNAndCloseToTheVertexStage
     // One vertex per texel: the two differ only between texels, and not by nothing.
     EXPECT_GT(rmse, 0.0);
     EXPECT_LT(rmse, 0.02);
+}
+
+TEST(TerrainGLTest, HeightmapOverTheMaximumTextureSizeIsRefusedNamingFileSizeAndLimit) {
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    ASSERT_LT(max_size, 65623);
+    const fs::path dir = work_dir() / "wide";
+    fs::create_directories(dir);
+    write_heightmap(dir, 65623, 1, ".exr", false); // through OpenImageIO
+    const fs::path scene = dir / "scene.json";
+    fs::rename(write_scene("wide", R"("heightmap": "terrain.heightmap")"), scene);
+    atl::host::Host host(options());
+    LogCapture log;
+    EXPECT_THROW(render(host, scene), std::runtime_error);
+    EXPECT_TRUE(log.contains("heightmap 'scene:terrain.heightmap': 65623x1 texels is over this GL's "
+                             "GL_MAX_TEXTURE_SIZE of " + std::to_string(max_size) + "; resample it"))
+        << log.all();
 }
 
 TEST(TerrainGLTest, HeightmapNamesAFileRelativeToTheSceneFolder) {
