@@ -1,5 +1,7 @@
 #include "host/image_suite.hpp"
 
+#include "util/printable.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <mutex>
@@ -40,14 +42,15 @@ atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_im
         const fs::path file = resolve_image_path(name, plugin_resource_dir(host));
         lent->image = image::read_raw(file.string(), channel, image_limits());
     } catch (const image::ImageError &e) {
-        lent->error = e.what();
+        // The path came from a scene or a plugin, and may hold any bytes.
+        lent->error = util::printable(e.what());
         out->error = lent->error.c_str();
         const auto k = e.kind();
         return k == image::ImageErrorKind::not_found ? ATOLL_ERROR_NOT_FOUND
                : k == image::ImageErrorKind::bad_channel || k == image::ImageErrorKind::other ? ATOLL_ERROR_INVALID
                                                                                                : ATOLL_ERROR;
     } catch (const std::exception &e) { // bad_alloc of the pixel vector, filesystem errors
-        lent->error = "image '" + name + "' failed to load: " + e.what();
+        lent->error = util::printable("image '" + name + "' failed to load: " + e.what());
         out->error = lent->error.c_str();
         return ATOLL_ERROR;
     }

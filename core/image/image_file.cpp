@@ -1,5 +1,7 @@
 #include "image/image.hpp"
 
+#include "util/printable.hpp"
+
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -52,7 +54,7 @@ void write_image(const std::string &path, const Image &image) {
                            std::to_string(counter++) + ext);
     auto out = OIIO::ImageOutput::create(temp.string());
     if (!out)
-        throw ImageError(path + ": cannot write this format (" + OIIO::geterror() +
+        throw ImageError(path + ": cannot write this format (" + util::printable(OIIO::geterror()) +
                          "); use .png or .exr");
     const bool linear = is_float_format(ext);
     OIIO::ImageSpec spec(static_cast<int>(image.width), static_cast<int>(image.height), 4,
@@ -63,7 +65,7 @@ void write_image(const std::string &path, const Image &image) {
               out->write_image(OIIO::TypeDesc::FLOAT, encoded.pixels.data());
     ok = out->close() && ok;
     if (!ok) {
-        const std::string why = out->geterror();
+        const std::string why = util::printable(out->geterror());
         std::error_code ec;
         fs::remove(temp, ec);
         throw ImageError(path + ": writing failed: " + why);
@@ -132,10 +134,10 @@ RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &l
     K stage = K::corrupt_header;
     try {
         auto in = OIIO::ImageInput::create(format);
-        if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + OIIO::geterror(), K::unknown_format);
+        if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + util::printable(OIIO::geterror()), K::unknown_format);
         OIIO::ImageSpec spec;
         if (!in->open(path, spec))
-            throw ImageError(what + " (corrupt_header): " + in->geterror(), K::corrupt_header);
+            throw ImageError(what + " (corrupt_header): " + util::printable(in->geterror()), K::corrupt_header);
         const uint64_t pixels = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0));
         if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
             throw ImageError(what + " (corrupt_header): declares an empty or 3D image of " +
@@ -165,7 +167,7 @@ RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &l
         out.pixels.resize(pixels * chans);
         const int first = channel == all_channels ? 0 : int(channel);
         if (!in->read_image(0, 0, first, first + int(chans), OIIO::TypeDesc::FLOAT, out.pixels.data()))
-            throw ImageError(what + " (corrupt_pixels): " + in->geterror(), K::corrupt_pixels);
+            throw ImageError(what + " (corrupt_pixels): " + util::printable(in->geterror()), K::corrupt_pixels);
         in->close();
     } catch (const ImageError &) {
         OIIO::geterror(); // drop OpenImageIO's pending global message so it does not leak into the next one
@@ -176,7 +178,7 @@ RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &l
                                 "declares a huge size", K::out_of_memory);
     } catch (const std::exception &e) {
         OIIO::geterror();
-        throw ImageError(what + " (" + kind_name(stage) + "): " + e.what(), stage);
+        throw ImageError(what + " (" + kind_name(stage) + "): " + util::printable(e.what()), stage);
     } catch (...) {
         OIIO::geterror();
         throw ImageError(what + " (" + kind_name(stage) + "): the decoder threw a non-standard exception", stage);

@@ -183,3 +183,16 @@ TEST(ImageReaderTest, LimitsAreConfigurable) {
     tight.max_bytes = 100;
     EXPECT_THROW(atl::image::read_raw(p.string(), atl::image::all_channels, tight), ImageError);
 }
+
+TEST(ImageReaderTest, RawBytesQuotedByTheDecoderAreEscaped) {
+    // OpenEXR quotes a channel name from the header, here an invalid UTF-8 byte and the start of
+    // a terminal escape sequence ("The x subsampling factor for the \"...\" channel is invalid").
+    const std::string header("\x76\x2f\x31\x01\x02\0\0\0channels\0chlist\0\x05\0\0\0\xff\x1b[31m", 33);
+    const fs::path p = temp_dir() / "raw-channel-name.exr";
+    write_bytes(p, header + std::string(30, '\0'));
+    std::string message;
+    EXPECT_EQ(kind_of(p, &message), ImageErrorKind::corrupt_header);
+    EXPECT_NE(message.find("\\xff\\x1b[31"), std::string::npos) << message;
+    for (const char c : message)
+        EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << int(static_cast<unsigned char>(c));
+}
