@@ -22,7 +22,8 @@ add_executable(atoll-gl-tests ${ATOLL_GL_TEST_SOURCES})
 target_link_libraries(atoll-gl-tests PRIVATE Atoll::core GTest::gtest)
 target_compile_definitions(atoll-gl-tests PRIVATE
   ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}"
-  ATOLL_PLUGIN_DIR="${ATOLL_PLUGIN_OUTPUT_DIR}" ATOLL_TEST_PLUGIN_DIR="${ATOLL_TEST_PLUGIN_DIR}")
+  ATOLL_PLUGIN_DIR="${ATOLL_PLUGIN_OUTPUT_DIR}" ATOLL_TEST_PLUGIN_DIR="${ATOLL_TEST_PLUGIN_DIR}"
+  ATOLL_VERSION="${Atoll_VERSION}")
 get_property(test_plugins GLOBAL PROPERTY ATOLL_TEST_PLUGINS)
 add_dependencies(atoll-gl-tests ${test_plugins} atoll atoll_plugin_sky)
 gtest_discover_tests(atoll-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)

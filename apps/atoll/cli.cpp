@@ -1,5 +1,9 @@
 #include "cli.hpp"
 
+#include "atoll/plugin.h"
+#include "metrics/table.hpp"
+
+#include <CLI/CLI.hpp>
 #include <glad/gl.h>
 
 #include <algorithm>
@@ -10,101 +14,150 @@
 
 namespace atl::cli {
 
-const char *const k_usage = R"(usage:
-  atoll render SCENE -o OUT.png|OUT.exr [--size WxH] [--set plugin.param=value]...
-                     [--time SECONDS] [--frame N] [--plugin-dir DIR]...
-  atoll sweep SCENE -o DIR [--knob plugin.param=v1,v2,...]... [--frames N] [--size WxH]
-                     [--data-range L] [--cost frame|gpu] [--metric rgb|angle] [--no-plot]
-                     [--set plugin.param=value]...
-                     [--time SECONDS] [--plugin-dir DIR]...
-  atoll bench SCENE [--frames N] [--size WxH] [--json] [--set plugin.param=value]...
-                     [--time SECONDS] [--plugin-dir DIR]...
-  atoll stress SCENE --case NAME|all [--size WxH] [--set plugin.param=value]... [--time SECONDS]
-                     [--plugin-dir DIR]...
-  atoll plugins [--plugin-dir DIR]...
-  atoll check-plugin FILE
-  atoll help
-
-Plugins are searched in --plugin-dir folders, then ATOLL_PLUGIN_PATH (absolute folders,
-':'-separated), then the install folder next to this program; never the current directory.
-sweep, bench and stress are described in docs/evaluation.md.
-)";
-
 namespace {
-double parse_number(const std::string &flag, const std::string &text) {
-    size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception &) {
-        used = 0;
-    }
-    if (used != text.size() || !std::isfinite(v))
-        throw UsageError(flag + " expects a finite number, got '" + text + "'");
-    return v;
+
+// Number options are read by CLI11, which takes "inf" and "nan" for numbers.
+CLI::Option *add_number(CLI::App *c, const std::string &flag, std::optional<double> &out, const std::string &help,
+                        bool positive = false) {
+    return c->add_option_function<double>(
+        flag,
+        [&out, flag, positive](double v) {
+            if (!std::isfinite(v) || (positive && !(v > 0)))
+                throw CLI::ValidationError(flag, std::string("expects a finite number") + (positive ? " > 0" : "") +
+                                                     ", got " + metrics::format_number(v));
+            out = v;
+        },
+        help);
 }
+
+CLI::Option *add_frames(CLI::App *c, Options &o, const std::string &help) {
+    return c->add_option_function<uint32_t>("--frames", [&o](uint32_t n) { o.frames = n; }, help)
+        ->check(CLI::Range(1u, 100000u).description(""));
+}
+
+void add_plugin_dirs(CLI::App *c, Options &o) {
+    c->add_option("--plugin-dir", o.plugin_dirs, "a folder to search for plugins first (repeatable)")
+        ->type_name("DIR");
+}
+
+// What every command that renders a scene takes.
+void add_scene_options(CLI::App *c, Options &o) {
+    c->add_option("SCENE", o.scene, "the scene file (JSON)")->required();
+    c->add_option("--set", o.sets, "override a parameter, plugin.param=value (repeatable)")
+        ->type_name("PLUGIN.PARAM=VALUE");
+    c->add_option_function<std::string>(
+         "--size",
+         [&o](const std::string &s) {
+             unsigned w = 0, h = 0;
+             char extra = 0;
+             if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 ||
+                 h > 16384)
+                 throw CLI::ValidationError("--size", "expects WIDTHxHEIGHT within 1..16384, got '" + s + "'");
+             o.size = {{w, h}};
+         },
+         "output size in pixels (default: the scene's)")
+        ->type_name("WxH");
+    add_number(c, "--time", o.time, "scene time in seconds (default: the scene's)")->type_name("SECONDS");
+    add_plugin_dirs(c, o);
+}
+
+std::string version() {
+    return "atoll " ATOLL_VERSION " (plugin ABI " + std::to_string(ATOLL_ABI_VERSION_MIN) + ".." +
+           std::to_string(ATOLL_ABI_VERSION) + ")";
+}
+
 } // namespace
 
-void Options::allow(std::initializer_list<const char *> flags) const {
-    for (const auto &g : given) {
-        bool ok = false;
-        for (const char *f : flags) ok = ok || g == f;
-        if (!ok) throw UsageError(command + " does not take " + g);
-    }
+int usage_error(const std::string &command, const std::string &message) {
+    const std::string prefix = command.empty() ? "atoll" : "atoll " + command;
+    std::fprintf(stderr, "%s: %s\nRun '%s --help' for the %s.\n", prefix.c_str(), message.c_str(), prefix.c_str(),
+                 command.empty() ? "commands" : "options");
+    return 2;
 }
 
-Options parse_options(int argc, char **argv) {
-    Options o;
-    if (argc < 2) throw UsageError("no command given");
-    o.command = argv[1];
-    for (int k = 2; k < argc; ++k) {
-        std::string arg = argv[k];
-        auto value = [&]() -> std::string {
-            if (k + 1 >= argc) throw UsageError(arg + " needs a value");
-            return argv[++k];
-        };
-        if (arg.starts_with("-")) o.given.insert(arg == "--output" ? "-o" : arg);
-        if (arg == "-o" || arg == "--output") o.output = value();
-        else if (arg == "--set") o.sets.push_back(value());
-        else if (arg == "--plugin-dir") o.plugin_dirs.emplace_back(value());
-        else if (arg == "--time") o.time = parse_number(arg, value());
-        else if (arg == "--frame") o.frame = static_cast<uint64_t>(parse_number(arg, value()));
-        else if (arg == "--knob") o.knobs.push_back(value());
-        else if (arg == "--case") o.stress_case = value();
-        else if (arg == "--cost") o.cost = value();
-        else if (arg == "--metric") o.metric = value();
-        else if (arg == "--json") o.json = true;
-        else if (arg == "--no-plot") o.no_plot = true;
-        else if (arg == "--data-range") {
-            o.data_range = parse_number(arg, value());
-            if (!(*o.data_range > 0)) throw UsageError("--data-range expects a number > 0 (the L of PSNR and SSIM)");
-        } else if (arg == "--frames") {
-            const double n = parse_number(arg, value());
-            if (n < 1 || n > 100000 || n != std::floor(n))
-                throw UsageError("--frames expects a whole number within 1..100000, got " + std::string(argv[k]));
-            o.frames = static_cast<uint32_t>(n);
-        } else if (arg == "--size") {
-            const std::string s = value();
-            unsigned w = 0, h = 0;
-            char extra = 0;
-            if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384)
-                throw UsageError("--size expects WIDTHxHEIGHT within 1..16384, got '" + s + "'");
-            o.size = {{w, h}};
-        } else if (arg.starts_with("-")) throw UsageError("unknown option '" + arg + "'");
-        else o.positional.push_back(arg);
+std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
+    CLI::App app("Renders Atoll scenes headless, measures them and inspects plugins.", "atoll");
+    app.set_help_flag("-h,--help", "print this help and exit"); // subcommands inherit it
+    app.set_version_flag("--version", version, "print the version and the plugin ABI range, then exit");
+    app.require_subcommand(1);
+    app.footer("Plugins are searched in --plugin-dir folders, then ATOLL_PLUGIN_PATH (absolute folders,\n"
+               "':'-separated), then the install folder next to this program; never the current directory.\n"
+               "sweep, bench and stress are described in docs/evaluation.md.");
+
+    auto *render = app.add_subcommand("render", "render frames of a scene to PNG or EXR and print per-pass times");
+    add_scene_options(render, o);
+    render->add_option("-o,--output", o.output, "the image file: .png or .exr")
+        ->required()
+        ->type_name("OUT");
+    render->add_option("--frame", o.frame, "the frame number passed to the plugins")->type_name("N");
+
+    auto *sweep = app.add_subcommand("sweep", "error against time for every setting of the quality knobs");
+    add_scene_options(sweep, o);
+    sweep->add_option("-o,--output", o.output, "the folder for sweep.csv and sweep.png")->required()->type_name("DIR");
+    sweep->add_option("--knob", o.knobs, "sweep a parameter, plugin.param=[ref:]v0,v1,... (repeatable)")
+        ->type_name("PLUGIN.PARAM=VALUES");
+    add_frames(sweep, o, "measured frames per setting (default 5, at most 100000)")->type_name("N");
+    add_number(sweep, "--data-range", o.data_range, "the L of PSNR and SSIM, > 0 (default 1)", true)->type_name("L");
+    sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
+    sweep->add_option("--metric", o.metric, "rgb (default) or angle")->type_name("rgb|angle");
+    sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");
+
+    auto *bench = app.add_subcommand("bench", "per-pass and per-frame times, culled passes, fps");
+    add_scene_options(bench, o);
+    add_frames(bench, o, "measured frames after one warm-up (default 20, at most 100000)")->type_name("N");
+    bench->add_flag("--json", o.json, "print JSON instead of a table");
+
+    auto *stress = app.add_subcommand("stress", "extreme parameters of each plugin, checked for NaN, Inf and bounds");
+    add_scene_options(stress, o);
+    stress->add_option("--case", o.stress_case, "a case of the plugins' stress.json, or all")
+        ->required()
+        ->type_name("NAME|all");
+
+    auto *plugins = app.add_subcommand("plugins", "list the installed plugins: id, version, ABI, file");
+    add_plugin_dirs(plugins, o);
+
+    auto *check = app.add_subcommand("check-plugin", "negotiate with a plugin in a child process and describe it");
+    check->add_option("FILE", o.file, "the plugin library (.so)")->required();
+
+    std::string about;
+    auto *help = app.add_subcommand("help", "print this help, or a command's");
+    help->add_option("COMMAND", about, "the command to describe");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion &e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError &e) {
+        const auto chosen = app.get_subcommands();
+        if (chosen.empty() && argc > 1 && argv[1][0] != '-')
+            return usage_error("", "unknown command '" + std::string(argv[1]) + "'");
+        return usage_error(chosen.empty() ? "" : chosen[0]->get_name(), e.what());
     }
-    return o;
+    o.command = app.get_subcommands()[0]->get_name();
+    if (o.command != "help") return std::nullopt;
+    if (about.empty()) {
+        std::fputs(app.help().c_str(), stdout);
+        return 0;
+    }
+    for (const auto *c : app.get_subcommands({}))
+        if (c->get_name() == about) {
+            std::fputs(c->help("atoll").c_str(), stdout);
+            return 0;
+        }
+    return usage_error("help", "unknown command '" + about + "'");
 }
 
-host::HostOptions host_options(const Options &o, bool timer_queries) {
+host::HostOptions host_options(const Options &o, PassClock clock) {
     host::HostOptions h;
     h.search.explicit_dirs = o.plugin_dirs;
-    h.timer_queries = timer_queries;
+    h.timer_queries = clock == PassClock::timer_queries;
     return h;
 }
 
-std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, bool timer_queries) {
-    auto host = std::make_unique<host::Host>(host_options(o, timer_queries));
+std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, PassClock clock) {
+    auto host = std::make_unique<host::Host>(host_options(o, clock));
     host->apply_scene(scene);
     for (const auto &s : o.sets) host->apply_assignment(s);
     if (o.size) {
@@ -114,13 +167,12 @@ std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scen
     return host;
 }
 
-Session open_session(const Options &o, bool timer_queries) {
-    if (o.positional.size() != 1) throw UsageError(o.command + " needs exactly one SCENE file");
+Session open_session(const Options &o, PassClock clock) {
     Session s;
-    s.scene = scene::load_scene_file(o.positional[0]);
+    s.scene = scene::load_scene_file(o.scene);
     s.context = gl::create_headless_context();
     gl::enable_debug_output();
-    s.host = make_host(o, s.scene, timer_queries);
+    s.host = make_host(o, s.scene, clock);
     return s;
 }
 

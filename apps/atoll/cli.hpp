@@ -8,24 +8,24 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <initializer_list>
 #include <memory>
 #include <optional>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace atl::cli {
 
-// A mistake in the command line: exit status 2 and the usage text.
+// A mistake in the command line that only a command can see (a --cost it does not know):
+// exit status 2 and a pointer to the command's --help.
 struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
 struct Options {
     std::string command;
-    std::vector<std::string> positional;
+    std::string scene; // SCENE of the commands that render
+    std::string file;  // check-plugin's FILE
     std::string output;
     std::optional<std::pair<uint32_t, uint32_t>> size;
     std::vector<std::string> sets;
@@ -39,16 +39,18 @@ struct Options {
     std::string cost; // sweep: what the Pareto set and plot use as time
     std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
     bool json = false, no_plot = false;
-    std::set<std::string> given; // every flag on the command line
-
-    // UsageError naming the first given flag the command does not take.
-    void allow(std::initializer_list<const char *> flags) const;
 };
 
-Options parse_options(int argc, char **argv);
-extern const char *const k_usage;
+// Fills `o` from the command line. Returns an exit status when the command line is all there
+// is to do: 0 after printing --help or --version, 2 after reporting a mistake.
+std::optional<int> parse_command_line(int argc, char **argv, Options &o);
+// Reports a mistake in `command`'s arguments on stderr; returns exit status 2.
+int usage_error(const std::string &command, const std::string &message);
 
-host::HostOptions host_options(const Options &o, bool timer_queries = true);
+// How a host times each pass: GL timestamp queries or not at all.
+enum class PassClock { timer_queries, none };
+
+host::HostOptions host_options(const Options &o, PassClock clock = PassClock::timer_queries);
 
 // The scene loaded into a host on a fresh headless context, with --set and --size applied.
 struct Session {
@@ -56,9 +58,9 @@ struct Session {
     std::unique_ptr<gl::Context> context;
     std::unique_ptr<host::Host> host;
 };
-Session open_session(const Options &o, bool timer_queries = true);
+Session open_session(const Options &o, PassClock clock = PassClock::timer_queries);
 // A further host on the session's context, set up the same way.
-std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, bool timer_queries);
+std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, PassClock clock);
 
 // One frame with the GPU drained (glFinish), so wall time is the frame's real cost whether or
 // not timer queries synchronise.

@@ -11,12 +11,11 @@
 namespace atl::cli {
 
 int cmd_bench(const Options &o) {
-    o.allow({"--frames", "--size", "--json", "--set", "--time", "--plugin-dir"});
     const uint32_t frames = o.frames.value_or(20);
-    auto s = open_session(o, true);
+    auto s = open_session(o);
     // A second host without timer queries on the same context renders the same scene; frames
     // alternate between the two (ABBA) so drift on a shared machine hits both alike.
-    auto untimed = make_host(o, s.scene, false);
+    auto untimed = make_host(o, s.scene, PassClock::none);
     const double time = o.time.value_or(s.scene.time);
     Measurement with, without;
     timed_frame(*s.host, time, 0);

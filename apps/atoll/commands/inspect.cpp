@@ -26,9 +26,6 @@ void print_timings(const host::FrameStats &stats) {
 } // namespace
 
 int cmd_render(const Options &o) {
-    o.allow({"-o", "--size", "--set", "--time", "--frame", "--plugin-dir"});
-    if (o.positional.size() != 1) throw UsageError("render needs exactly one SCENE file");
-    if (o.output.empty()) throw UsageError("render needs -o OUT.png or -o OUT.exr");
     const auto start = std::chrono::steady_clock::now();
     auto s = open_session(o);
     auto &host = *s.host;
@@ -44,7 +41,6 @@ int cmd_render(const Options &o) {
 }
 
 int cmd_plugins(const Options &o) {
-    o.allow({"--plugin-dir"});
     plugin::SearchOptions search;
     search.explicit_dirs = o.plugin_dirs;
     const auto dirs = plugin::search_dirs(search);
@@ -63,9 +59,7 @@ int cmd_plugins(const Options &o) {
 }
 
 int cmd_check_plugin(const Options &o) {
-    o.allow({});
-    if (o.positional.size() != 1) throw UsageError("check-plugin needs exactly one FILE");
-    const auto r = plugin::probe_isolated(o.positional[0]);
+    const auto r = plugin::probe_isolated(o.file);
     if (!r.ok) {
         std::fprintf(stderr, "atoll: error: %s\n", r.error.c_str());
         return 1;
@@ -78,7 +72,7 @@ int cmd_check_plugin(const Options &o) {
     };
     std::printf("file:        %s\nid:          %s\nname:        %s\nversion:     %s\nABI:         %u "
                 "(this host: %u..%u)\ndepends:     %s\nprovides:    %s\ndescription: %s\n",
-                std::filesystem::absolute(o.positional[0]).string().c_str(), d.id.c_str(), d.name.c_str(),
+                std::filesystem::absolute(o.file).string().c_str(), d.id.c_str(), d.name.c_str(),
                 d.version().c_str(), d.abi_version, ATOLL_ABI_VERSION_MIN, ATOLL_ABI_VERSION,
                 join(d.depends).c_str(), join(d.provides).c_str(), d.description.c_str());
     return 0;

@@ -83,9 +83,7 @@ Outcome run_case(host::Host &host, const metrics::StressCase &c, double time) {
 } // namespace
 
 int cmd_stress(const Options &o) {
-    o.allow({"--case", "--size", "--set", "--time", "--plugin-dir"});
-    if (o.stress_case.empty()) throw UsageError("stress needs --case NAME or --case all");
-    auto s = open_session(o, false);
+    auto s = open_session(o, PassClock::none);
     auto &host = *s.host;
     std::vector<std::string> looked_at;
     const auto cases = load_cases(o, host, s.scene, looked_at);

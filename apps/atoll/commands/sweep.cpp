@@ -211,9 +211,6 @@ void write_text(const fs::path &path, const std::string &text) {
 } // namespace
 
 int cmd_sweep(const Options &o) {
-    o.allow({"-o", "--knob", "--frames", "--size", "--data-range", "--cost", "--no-plot", "--set", "--plugin-dir",
-             "--time", "--metric"});
-    if (o.output.empty()) throw UsageError("sweep needs -o DIR, the folder for sweep.csv and sweep.png");
     const std::string cost = o.cost.empty() ? "frame" : o.cost;
     if (cost != "frame" && cost != "gpu")
         throw UsageError("--cost expects frame (wall time with the GPU drained) or gpu (timer queries), got '" +
