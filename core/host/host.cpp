@@ -874,6 +874,7 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
         }
         glQueryCounter(queries[2 * slot], GL_TIMESTAMP);
     }
+    if (options.sync_passes) glFinish(); // earlier passes' queued work is not billed to this one
     const auto start = std::chrono::steady_clock::now();
     atoll_status status;
     {
@@ -881,6 +882,10 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
         status = pass.desc.execute(pass.desc.user, &e.c);
     }
     timing.cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (options.sync_passes) {
+        glFinish();
+        timing.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
     if (options.timer_queries) glQueryCounter(queries[2 * slot + 1], GL_TIMESTAMP);
     glPopDebugGroup();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

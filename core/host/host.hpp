@@ -20,6 +20,10 @@ struct HostOptions {
     plugin::AbiRange abi;
     std::vector<std::filesystem::path> shader_dirs; // shared GLSL library; empty = install dir
     bool timer_queries = true;                      // per-pass GPU time
+    // glFinish before and after each pass, timed on the wall clock (PassTiming::wall_ms): honest
+    // where timestamp queries bill one pass's work to another (llvmpipe), at the cost of the
+    // overlap between passes.
+    bool sync_passes = false;
 };
 
 struct PassTiming {
@@ -27,6 +31,7 @@ struct PassTiming {
     std::string plugin;
     double gpu_ms = 0; // from GL_TIME_ELAPSED; 0 when timer queries are off
     double cpu_ms = 0; // wall time of the execute call
+    double wall_ms = 0; // execute call to GPU drained; 0 unless HostOptions::sync_passes
     bool skipped = false; // persistent output unchanged
 };
 
