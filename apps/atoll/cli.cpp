@@ -105,6 +105,10 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     auto *bench = app.add_subcommand("bench", "per-pass and per-frame times, culled passes, fps");
     add_scene_options(bench, o);
     add_frames(bench, o, "measured frames after one warm-up (default 20, at most 100000)")->type_name("N");
+    bench->add_flag("--sync", o.sync, "time each pass on the wall clock with glFinish before and after it, "
+                                      "instead of GL timestamp queries");
+    add_number(bench, "--time-step", o.time_step, "frame k at --time + k * DT, to measure animation (default 0)")
+        ->type_name("DT");
     bench->add_flag("--json", o.json, "print JSON instead of a table");
 
     auto *stress = app.add_subcommand("stress", "extreme parameters of each plugin, checked for NaN, Inf and bounds");
@@ -153,6 +157,7 @@ host::HostOptions host_options(const Options &o, PassClock clock) {
     host::HostOptions h;
     h.search.explicit_dirs = o.plugin_dirs;
     h.timer_queries = clock == PassClock::timer_queries;
+    h.sync_passes = clock == PassClock::sync;
     return h;
 }
 
@@ -186,17 +191,20 @@ TimedFrame timed_frame(host::Host &host, double time, uint64_t frame) {
 }
 
 void Measurement::add(const TimedFrame &f) {
-    double gpu = 0, cpu = 0;
+    double gpu = 0, cpu = 0, pass_wall = 0;
     for (const auto &p : f.stats.passes) {
         auto it = std::find_if(passes.begin(), passes.end(), [&](const PassSeries &s) { return s.name == p.name; });
-        if (it == passes.end()) it = passes.insert(passes.end(), PassSeries{p.name, p.plugin, {}, {}});
+        if (it == passes.end()) it = passes.insert(passes.end(), PassSeries{p.name, p.plugin, {}, {}, {}});
         it->gpu_ms.push_back(p.gpu_ms);
         it->cpu_ms.push_back(p.cpu_ms);
+        it->wall_ms.push_back(p.wall_ms);
         gpu += p.gpu_ms;
         cpu += p.cpu_ms;
+        pass_wall += p.wall_ms;
     }
     gpu_ms.push_back(gpu);
     cpu_ms.push_back(cpu);
+    pass_wall_ms.push_back(pass_wall);
     wall_ms.push_back(f.wall_ms);
     culled = f.stats.culled;
     peak_transient_bytes = std::max(peak_transient_bytes, f.stats.transient_bytes);

@@ -31,6 +31,7 @@ struct Options {
     std::vector<std::string> sets;
     std::vector<std::filesystem::path> plugin_dirs;
     std::optional<double> time;
+    std::optional<double> time_step; // frame k at time + k * time_step
     uint64_t frame = 0;
     std::vector<std::string> knobs;
     std::optional<uint32_t> frames;
@@ -39,6 +40,7 @@ struct Options {
     std::string cost; // sweep: what the Pareto set and plot use as time
     std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
     bool json = false, no_plot = false;
+    bool sync = false; // bench: per-pass wall clock, glFinish around each pass
 };
 
 // Fills `o` from the command line. Returns an exit status when the command line is all there
@@ -47,8 +49,9 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o);
 // Reports a mistake in `command`'s arguments on stderr; returns exit status 2.
 int usage_error(const std::string &command, const std::string &message);
 
-// How a host times each pass: GL timestamp queries or not at all.
-enum class PassClock { timer_queries, none };
+// How a host times each pass: GL timestamp queries, the wall clock with the GPU drained around
+// the pass (glFinish), or not at all.
+enum class PassClock { timer_queries, sync, none };
 
 host::HostOptions host_options(const Options &o, PassClock clock = PassClock::timer_queries);
 
@@ -73,11 +76,12 @@ TimedFrame timed_frame(host::Host &host, double time, uint64_t frame);
 // Per-pass and per-frame samples of a series of frames.
 struct PassSeries {
     std::string name, plugin;
-    std::vector<double> gpu_ms, cpu_ms;
+    std::vector<double> gpu_ms, cpu_ms, wall_ms; // wall_ms: PassClock::sync only
 };
 struct Measurement {
     std::vector<PassSeries> passes; // first appearance order
-    std::vector<double> gpu_ms, cpu_ms, wall_ms; // per frame; gpu and cpu summed over passes
+    std::vector<double> gpu_ms, cpu_ms, pass_wall_ms; // per frame, summed over passes
+    std::vector<double> wall_ms;                      // per frame, the whole frame
     std::vector<std::string> culled;
     uint64_t peak_transient_bytes = 0;
     void add(const TimedFrame &frame);

@@ -1,7 +1,11 @@
-// The `atoll` command line's conventions: --help and -h on every command, --version, usage
-// errors that name the argument, point at --help and exit 2.
+// The `atoll` command line's conventions (--help and -h on every command, --version, usage
+// errors that name the argument, point at --help and exit 2) and its measuring options: bench
+// --sync and --time-step.
 #include "gl_test_support.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <fstream>
 #include <unistd.h>
 
 using namespace atl::test;
@@ -10,6 +14,19 @@ namespace {
 const char *const k_commands[] = {"render", "sweep", "bench", "stress", "plugins", "check-plugin"};
 
 std::string sky() { return (source_dir() / "scenes/sky.json").string(); }
+
+std::filesystem::path temp_path(const std::string &name) {
+    return std::filesystem::temp_directory_path() / ("atoll-cli-options-" + std::to_string(getpid()) + "-" + name);
+}
+
+// Sky and primitives, the box bobbing by 1 unit once per 2 s: frames at different times differ.
+std::string animated_scene() {
+    const auto path = temp_path("animated.json");
+    std::ofstream(path) << R"({"atoll_scene": 1,
+  "camera": {"position": [0, 3, 8], "target": [0, 1, 0]},
+  "plugins": {"sky": {}, "primitives": {"params": {"box0_bob": 1.0, "bob_period": 2.0}}}})";
+    return path.string();
+}
 
 bool contains(const Run &r, const std::string &text) { return r.output.find(text) != std::string::npos; }
 } // namespace
@@ -88,7 +105,7 @@ TEST(CliOptionsGLTest, UsageErrorsNameTheArgumentAndPointAtHelp) {
 // A --set value keeps every character after its first '=': vectors use commas, and entity
 // assignments will use brackets.
 TEST(CliOptionsGLTest, SetValuesArriveWhole) {
-    const auto out = std::filesystem::temp_directory_path() / ("atoll-cli-options-" + std::to_string(getpid()) + ".png");
+    const auto out = temp_path("set.png");
     auto r = run_atoll("render " + sky() + " -o " + out.string() +
                        " --size 8x8 --set sky.zenith_color=1,0.5,0 --set=sky.horizon_color=0,0.5,1");
     EXPECT_EQ(r.status, 0) << r.output;
@@ -96,4 +113,34 @@ TEST(CliOptionsGLTest, SetValuesArriveWhole) {
     r = run_atoll("render " + sky() + " -o " + out.string() + " --set 'sky.zenith_color=[1,0.5,0]=x'");
     EXPECT_EQ(r.status, 1) << r.output; // the host's refusal, not the command line's
     EXPECT_TRUE(contains(r, "[1,0.5,0]=x")) << r.output;
+}
+
+TEST(CliOptionsGLTest, BenchSyncTimesEveryPassOnTheWallClock) {
+    auto r = run_atoll("bench " + animated_scene() + " --frames 2 --size 64x36 --sync --json");
+    ASSERT_EQ(r.status, 0) << r.output;
+    auto j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["per_pass_clock"], "sync");
+    EXPECT_NE(j["per_pass_clock_description"].get<std::string>().find("glFinish"), std::string::npos);
+    ASSERT_EQ(j["passes"].size(), 2u) << r.output;
+    for (const auto &p : j["passes"]) {
+        EXPECT_GT(p["wall_ms"]["median"].get<double>(), 0.0) << p;
+        EXPECT_FALSE(p.contains("gpu_ms")) << p; // no number from the other clock
+    }
+    EXPECT_GT(j["wall_ms"]["median"].get<double>(), 0.0);
+    EXPECT_GT(j["frame_ms"]["median"].get<double>(), 0.0);
+    EXPECT_GT(j["sync"]["ratio"].get<double>(), 0.0);
+
+    r = run_atoll("bench " + animated_scene() + " --frames 1 --size 64x36 --json --time 1 --time-step 0.25");
+    ASSERT_EQ(r.status, 0) << r.output;
+    j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["per_pass_clock"], "timer_queries");
+    EXPECT_EQ(j["time"], 1.0);
+    EXPECT_EQ(j["time_step"], 0.25);
+    EXPECT_TRUE(j["passes"][0].contains("gpu_ms"));
+
+    r = run_atoll("bench " + animated_scene() + " --frames 1 --size 64x36 --sync --time-step 0.5");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char *text : {"per-pass times: synchronised wall clock (glFinish around each pass)",
+                             "scene time: frame k at 0 + k * 0.5 s", "wall ms", "glFinish around each pass: frame"})
+        EXPECT_TRUE(contains(r, text)) << text << "\n" << r.output;
 }
