@@ -86,10 +86,14 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
 
     auto *render = app.add_subcommand("render", "render frames of a scene to PNG or EXR and print per-pass times");
     add_scene_options(render, o);
-    render->add_option("-o,--output", o.output, "the image file: .png or .exr")
+    render->add_option("-o,--output", o.output, "the image file: .png or .exr; a %d-style field (frame_%04d.png) "
+                                                "takes the frame number, and --frames N > 1 needs one")
         ->required()
         ->type_name("OUT");
-    render->add_option("--frame", o.frame, "the frame number passed to the plugins")->type_name("N");
+    render->add_option("--frame", o.frame, "the (first) frame number passed to the plugins (default 0)")
+        ->type_name("N");
+    add_frames(render, o, "render N frames, numbered from --frame (default 1, at most 100000)")->type_name("N");
+    add_number(render, "--time-step", o.time_step, "frame k at --time + k * DT (default 0)")->type_name("DT");
 
     auto *sweep = app.add_subcommand("sweep", "error against time for every setting of the quality knobs");
     add_scene_options(sweep, o);

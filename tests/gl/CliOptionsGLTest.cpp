@@ -1,10 +1,13 @@
 // The `atoll` command line's conventions (--help and -h on every command, --version, usage
-// errors that name the argument, point at --help and exit 2) and its measuring options: bench
-// --sync and --time-step.
+// errors that name the argument, point at --help and exit 2) and its options for measuring and
+// animating: bench --sync, --time-step, render --frames.
 #include "gl_test_support.hpp"
+
+#include "image/image.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <fstream>
 #include <unistd.h>
 
@@ -51,7 +54,10 @@ TEST(CliOptionsGLTest, HelpOnEveryCommand) {
     EXPECT_TRUE(contains(r, "Usage: atoll bench")) << r.output;
     EXPECT_TRUE(contains(r, "--frames")) << r.output;
     r = run_atoll("render --help");
-    for (const char *option : {"--output", "--size", "--set", "--time", "--frame", "--plugin-dir"})
+    for (const char *option : {"--output", "--size", "--set", "--time", "--frame", "--frames", "--time-step", "--plugin-dir"})
+        EXPECT_TRUE(contains(r, option)) << option << "\n" << r.output;
+    r = run_atoll("bench --help");
+    for (const char *option : {"--frames", "--sync", "--time-step", "--json"})
         EXPECT_TRUE(contains(r, option)) << option << "\n" << r.output;
 }
 
@@ -143,4 +149,32 @@ TEST(CliOptionsGLTest, BenchSyncTimesEveryPassOnTheWallClock) {
     for (const char *text : {"per-pass times: synchronised wall clock (glFinish around each pass)",
                              "scene time: frame k at 0 + k * 0.5 s", "wall ms", "glFinish around each pass: frame"})
         EXPECT_TRUE(contains(r, text)) << text << "\n" << r.output;
+}
+
+// Frame k of `render --frames` is at --time + k * --time-step and goes to the pattern's file.
+TEST(CliOptionsGLTest, RenderFramesFollowTimeStep) {
+    const auto pattern = temp_path("frame_%03d.png").string();
+    auto file = [&](int frame) {
+        char name[16];
+        std::snprintf(name, sizeof name, "frame_%03d.png", frame);
+        return temp_path(name).string();
+    };
+    auto r = run_atoll("render " + animated_scene() + " -o " + pattern + " --size 64x36 --frames 2 --frame 5 --time-step 0.5");
+    ASSERT_EQ(r.status, 0) << r.output;
+    // t = 0 and 0.5: the box is at its rest height, then a quarter cycle up.
+    EXPECT_NE(atl::image::read_image(file(5)).pixels, atl::image::read_image(file(6)).pixels);
+    r = run_atoll("render " + animated_scene() + " -o " + pattern + " --size 64x36 --frames 2 --frame 5");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(atl::image::read_image(file(5)).pixels, atl::image::read_image(file(6)).pixels);
+    std::filesystem::remove(file(5));
+    std::filesystem::remove(file(6));
+
+    r = run_atoll("render " + animated_scene() + " -o " + temp_path("one.png").string() + " --frames 2");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_TRUE(contains(r, "names one file for 2 frames")) << r.output;
+    EXPECT_TRUE(contains(r, "frame_%04d.png")) << r.output;
+    r = run_atoll("render " + animated_scene() + " -o " + temp_path("f_%d_%d.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_TRUE(contains(r, "one %d-style field")) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(temp_path("one.png")));
 }

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <regex>
 
 namespace atl::cli {
 namespace {
@@ -23,20 +24,47 @@ void print_timings(const host::FrameStats &stats) {
     std::printf("frame CPU time (host included): %.3f ms; transient textures: %.1f MiB\n", stats.cpu_ms,
                 static_cast<double>(stats.transient_bytes) / (1024.0 * 1024.0));
 }
+// -o with its one printf-style integer field (%d, %04d) replaced by the frame number; a name
+// without a field is written as it is, which only one frame can be.
+std::string frame_file(const std::string &pattern, uint64_t frame, uint32_t frames) {
+    static const std::regex field("([^%]*)%(0?)([1-9][0-9]*)?d([^%]*)");
+    std::smatch m;
+    if (std::regex_match(pattern, m, field)) {
+        std::string number = std::to_string(frame);
+        const size_t width = m[3].matched ? std::stoul(m[3].str()) : 0;
+        if (number.size() < width) number.insert(0, width - number.size(), m[2].length() ? '0' : ' ');
+        return m[1].str() + number + m[4].str();
+    }
+    if (pattern.find('%') != std::string::npos)
+        throw UsageError("-o " + pattern + ": a file name takes one %d-style field (%d, %04d) and no other %");
+    if (frames > 1)
+        throw UsageError("-o " + pattern + " names one file for " + std::to_string(frames) +
+                         " frames; put a %d-style field in it for the frame number, e.g. frame_%04d.png");
+    return pattern;
+}
+
 } // namespace
 
 int cmd_render(const Options &o) {
+    const uint32_t frames = o.frames.value_or(1);
     const auto start = std::chrono::steady_clock::now();
+    const std::string first = frame_file(o.output, o.frame, frames); // a bad pattern fails before any work
     auto s = open_session(o);
     auto &host = *s.host;
-    const auto stats = host.render_frame(o.time.value_or(s.scene.time), o.frame);
-    const auto image = host.read_resource(host.settings().output);
-    image::write_image(o.output, image);
+    const double t0 = o.time.value_or(s.scene.time), dt = o.time_step.value_or(0);
+    host::FrameStats stats;
+    for (uint32_t k = 0; k < frames; ++k) {
+        const std::string file = k == 0 ? first : frame_file(o.output, o.frame + k, frames);
+        stats = host.render_frame(t0 + k * dt, o.frame + k);
+        const auto image = host.read_resource(host.settings().output);
+        image::write_image(file, image);
+        std::printf("rendered %s (%ux%u, %s) on %s\n", file.c_str(), image.width, image.height,
+                    host.settings().output.c_str(), s.context->renderer().c_str());
+    }
     const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    std::printf("rendered %s (%ux%u, %s) on %s\n", o.output.c_str(), image.width, image.height,
-                host.settings().output.c_str(), s.context->renderer().c_str());
+    if (frames > 1) std::printf("the last frame's passes:\n");
     print_timings(stats);
-    std::printf("cold start to written image: %.1f ms\n", total);
+    std::printf("cold start to %swritten image: %.1f ms\n", frames > 1 ? "the last " : "", total);
     return 0;
 }
 
