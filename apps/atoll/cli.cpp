@@ -154,7 +154,7 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
             std::fputs(c->help("atoll").c_str(), stdout);
             return 0;
         }
-    return usage_error("help", "unknown command '" + about + "'");
+    return usage_error("", "unknown command '" + about + "'");
 }
 
 host::HostOptions host_options(const Options &o, PassClock clock) {

@@ -76,9 +76,9 @@ TEST(CliOptionsGLTest, UsageErrorsNameTheArgumentAndPointAtHelp) {
     };
     const std::string render = "render " + sky() + " -o unused.png ";
     for (const Case &c : std::vector<Case>{
-             {render + "--bogus", "--bogus"},
-             {render + "--time", "--time"},
-             {render + "--time abc", "abc"},
+             {render + "--bogus", "not expected: --bogus"},
+             {render + "--time", "--time: 1 required"},
+             {render + "--time abc", "--time = abc"},
              {render + "--time inf", "--time: expects a finite number"},
              {render + "--size 0x5", "--size: expects WIDTHxHEIGHT within 1..16384, got '0x5'"},
              {render + "--knob sky.resolution_scale=1", "--knob"},
@@ -100,7 +100,7 @@ TEST(CliOptionsGLTest, UsageErrorsNameTheArgumentAndPointAtHelp) {
     for (const std::string args : {"", "frobnicate", "help frobnicate"}) {
         const auto r = run_atoll(args);
         EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
-        EXPECT_TRUE(contains(r, "--help")) << args << "\n" << r.output;
+        EXPECT_TRUE(contains(r, "Run 'atoll --help' for the commands.")) << args << "\n" << r.output;
         if (!args.empty()) {
             EXPECT_TRUE(contains(r, "unknown command 'frobnicate'")) << args << "\n" << r.output;
         }
