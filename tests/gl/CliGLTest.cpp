@@ -85,6 +85,39 @@ TEST(CliGLTest, CheckPluginDescribesPlugin) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("org.atoll.sky"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("ABI:         " + std::to_string(ATOLL_ABI_VERSION)), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("entity kinds: none"), std::string::npos) << r.output;
+}
+
+// A plugin's schema: its parameters and each entity kind with its own.
+TEST(CliGLTest, CheckPluginListsParametersAndEntityKinds) {
+    const auto r = run_atoll("check-plugin " + (plugin_dir() / "org.atoll.lighting.so").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char *line : {"parameters:", "  shadow_map_size", "entity kinds:", "  spot_light (at most 1024)",
+                             "    outer_angle              float     default 25 in [0, 180]", "  point_light (at most 4096)"})
+        EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
+}
+
+// --add and --remove edit a scene's entities from the command line; --set reaches an entity's
+// parameter; each names what exists when the target does not.
+TEST(CliGLTest, EntitiesFromTheCommandLine) {
+    const std::string scene = (source_dir() / "scenes/lighting_spots.json").string();
+    const std::string out = (std::filesystem::temp_directory_path() / "atoll-cli-entities.png").string();
+    const std::string base = "render " + scene + " -o " + out + " --size 160x90 --set terrain.mesh_resolution=65 ";
+    auto r = run_atoll(base + "--add 'lighting.spot_light[new]' --set 'lighting.spot_light[new].shadows=true' "
+                              "--remove 'lighting.spot_light[tower]'");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("lighting.shadow[new]"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("lighting.shadow[tower]"), std::string::npos) << r.output;
+    r = run_atoll(base + "--set 'lighting.spot_light[nope].color=1,0,0'");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.output.find("has no entity named 'nope'; its entities: tower, pier, hut"), std::string::npos) << r.output;
+    r = run_atoll(base + "--add 'lighting.lamp[x]'");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.output.find("no entity kind 'lamp'; its kinds: directional_light, spot_light, point_light"),
+              std::string::npos)
+        << r.output;
+    r = run_atoll(base + "--add 'lighting.spot_light[pier]'");
+    EXPECT_NE(r.output.find("an entity named 'pier' already exists"), std::string::npos) << r.output;
 }
 
 TEST(CliGLTest, PluginsListsInstalled) {

@@ -1,11 +1,13 @@
 // render, plugins, check-plugin: one frame to a file, and what the plugin folders hold.
 #include "commands/commands.hpp"
 
+#include "gl/gl_context.hpp"
 #include "image/image.hpp"
 #include "plugin/plugin_library.hpp"
 
 #include <chrono>
 #include <cstdio>
+#include <regex>
 
 namespace atl::cli {
 namespace {
@@ -23,28 +25,51 @@ void print_timings(const host::FrameStats &stats) {
     std::printf("frame CPU time (host included): %.3f ms; transient textures: %.1f MiB\n", stats.cpu_ms,
                 static_cast<double>(stats.transient_bytes) / (1024.0 * 1024.0));
 }
+// -o with its one printf-style integer field (%d, %04d) replaced by the frame number; a name
+// without a field is written as it is, which only one frame can be.
+std::string frame_file(const std::string &pattern, uint64_t frame, uint32_t frames) {
+    static const std::regex field("([^%]*)%(0?)([1-9][0-9]*)?d([^%]*)");
+    std::smatch m;
+    if (std::regex_match(pattern, m, field)) {
+        std::string number = std::to_string(frame);
+        const size_t width = m[3].matched ? std::stoul(m[3].str()) : 0;
+        if (number.size() < width) number.insert(0, width - number.size(), m[2].length() ? '0' : ' ');
+        return m[1].str() + number + m[4].str();
+    }
+    if (pattern.find('%') != std::string::npos)
+        throw UsageError("-o " + pattern + ": a file name takes one %d-style field (%d, %04d) and no other %");
+    if (frames > 1)
+        throw UsageError("-o " + pattern + " names one file for " + std::to_string(frames) +
+                         " frames; put a %d-style field in it for the frame number, e.g. frame_%04d.png");
+    return pattern;
+}
+
 } // namespace
 
 int cmd_render(const Options &o) {
-    o.allow({"-o", "--size", "--set", "--time", "--frame", "--plugin-dir"});
-    if (o.positional.size() != 1) throw UsageError("render needs exactly one SCENE file");
-    if (o.output.empty()) throw UsageError("render needs -o OUT.png or -o OUT.exr");
+    const uint32_t frames = o.frames.value_or(1);
     const auto start = std::chrono::steady_clock::now();
+    const std::string first = frame_file(o.output, o.frame, frames); // a bad pattern fails before any work
     auto s = open_session(o);
     auto &host = *s.host;
-    const auto stats = host.render_frame(o.time.value_or(s.scene.time), o.frame);
-    const auto image = host.read_resource(host.settings().output);
-    image::write_image(o.output, image);
+    const double t0 = o.time.value_or(s.scene.time), dt = o.time_step.value_or(0);
+    host::FrameStats stats;
+    for (uint32_t k = 0; k < frames; ++k) {
+        const std::string file = k == 0 ? first : frame_file(o.output, o.frame + k, frames);
+        stats = host.render_frame(t0 + k * dt, o.frame + k);
+        const auto image = host.read_resource(host.settings().output);
+        image::write_image(file, image);
+        std::printf("rendered %s (%ux%u, %s) on %s\n", file.c_str(), image.width, image.height,
+                    host.settings().output.c_str(), s.context->renderer().c_str());
+    }
     const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    std::printf("rendered %s (%ux%u, %s) on %s\n", o.output.c_str(), image.width, image.height,
-                host.settings().output.c_str(), s.context->renderer().c_str());
+    if (frames > 1) std::printf("the last frame's passes:\n");
     print_timings(stats);
-    std::printf("cold start to written image: %.1f ms\n", total);
+    std::printf("cold start to %swritten image: %.1f ms\n", frames > 1 ? "the last " : "", total);
     return 0;
 }
 
 int cmd_plugins(const Options &o) {
-    o.allow({"--plugin-dir"});
     plugin::SearchOptions search;
     search.explicit_dirs = o.plugin_dirs;
     const auto dirs = plugin::search_dirs(search);
@@ -63,9 +88,7 @@ int cmd_plugins(const Options &o) {
 }
 
 int cmd_check_plugin(const Options &o) {
-    o.allow({});
-    if (o.positional.size() != 1) throw UsageError("check-plugin needs exactly one FILE");
-    const auto r = plugin::probe_isolated(o.positional[0]);
+    const auto r = plugin::probe_isolated(o.file);
     if (!r.ok) {
         std::fprintf(stderr, "atoll: error: %s\n", r.error.c_str());
         return 1;
@@ -78,9 +101,39 @@ int cmd_check_plugin(const Options &o) {
     };
     std::printf("file:        %s\nid:          %s\nname:        %s\nversion:     %s\nABI:         %u "
                 "(this host: %u..%u)\ndepends:     %s\nprovides:    %s\ndescription: %s\n",
-                std::filesystem::absolute(o.positional[0]).string().c_str(), d.id.c_str(), d.name.c_str(),
+                std::filesystem::absolute(o.file).string().c_str(), d.id.c_str(), d.name.c_str(),
                 d.version().c_str(), d.abi_version, ATOLL_ABI_VERSION_MIN, ATOLL_ABI_VERSION,
                 join(d.depends).c_str(), join(d.provides).c_str(), d.description.c_str());
+    // What it declares needs its init, so only a plugin that negotiated in the child is loaded
+    // here, on a headless context, with its dependencies from the search folders.
+    const auto context = gl::create_headless_context();
+    host::HostOptions options;
+    options.search.explicit_dirs = o.plugin_dirs;
+    options.search.explicit_dirs.push_back(std::filesystem::absolute(o.file).parent_path());
+    host::Host host(options);
+    host.load_plugins(d.depends);
+    host.load_file(o.file);
+    auto print_params = [](const std::vector<const params::ParamDecl *> &list, const char *indent) {
+        for (const auto *p : list) {
+            char range[64] = "";
+            if (p->has_range()) std::snprintf(range, sizeof range, " in [%g, %g]", p->min, p->max);
+            const std::string def = p->type == ATOLL_PARAM_STRING ? "\"" + p->default_string + "\""
+                                                                  : params::to_string(*p, p->default_value);
+            std::printf("%s%-24s %-9s default %s%s%s%s\n", indent, p->name.c_str(), params::type_name(p->type),
+                        def.c_str(), range, p->description.empty() ? "" : ": ", p->description.c_str());
+        }
+    };
+    std::printf("parameters:\n");
+    print_params(host.parameters(d.id), "  ");
+    const auto kinds = host.entity_kinds(d.id);
+    std::printf("entity kinds:%s\n", kinds.empty() ? " none" : "");
+    for (const auto *k : kinds) {
+        std::printf("  %s (at most %u)%s%s\n", k->name().c_str(), k->max_count(), k->description().empty() ? "" : ": ",
+                    k->description().c_str());
+        std::vector<const params::ParamDecl *> list;
+        for (const auto &p : k->schema().decls()) list.push_back(&p);
+        print_params(list, "    ");
+    }
     return 0;
 }
 
