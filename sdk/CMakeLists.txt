@@ -3,12 +3,17 @@
 # names work in-tree and, through find_package(Atoll), against an installed SDK.
 add_library(atoll_sdk INTERFACE)
 add_library(Atoll::sdk ALIAS atoll_sdk)
+# The shared GLSL library (shaders/atoll/*.glsl) is part of it: atoll/glsl.hpp and
+# atoll/lighting.hpp compile it as C++, by the same names ("atoll/lighting.glsl") in-tree and
+# installed, where it sits beside the headers.
 target_include_directories(atoll_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/shaders>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(atoll_sdk INTERFACE cxx_std_17)
 set_target_properties(atoll_sdk PROPERTIES EXPORT_NAME sdk)
 install(DIRECTORY include/atoll DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/shaders/atoll DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.glsl")
 
 # Third-party plugins get the glad this SDK was generated with, prebuilt as a static PIC
 # archive with hidden symbols (cmake/Glad.cmake), and its headers under include/atoll/glad so

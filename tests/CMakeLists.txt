@@ -15,6 +15,14 @@ target_link_libraries(atoll_abi_header_check PRIVATE Atoll::sdk)
 target_compile_options(atoll_abi_header_check PRIVATE -Werror -Wpedantic
   $<$<COMPILE_LANGUAGE:C>:-std=c99>)
 
+# A plugin sees only the SDK: the check passes on the tree and refuses a fixture plugin that
+# includes the host and another plugin (naming both lines).
+add_test(NAME PluginIncludeCheck COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/CheckPluginIncludes.cmake)
+add_test(NAME PluginIncludeCheckRefusesTheHost
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/include_check -P ${CMAKE_SOURCE_DIR}/cmake/CheckPluginIncludes.cmake)
+set_tests_properties(PluginIncludeCheckRefusesTheHost PROPERTIES PASS_REGULAR_EXPRESSION
+  "leaky.cpp: #include \"core/host/host.hpp\" is neither.*leaky.cpp: #include \"../other/other.hpp\" is neither")
+
 add_subdirectory(plugins)
 
 file(GLOB ATOLL_GL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)

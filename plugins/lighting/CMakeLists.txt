@@ -1,6 +1,4 @@
 atoll_add_plugin(NAME lighting SOURCES lighting.cpp LIBRARIES glm::glm)
-# lights_layout.hpp compiles shaders/atoll/lighting.glsl as C++.
-target_include_directories(atoll_plugin_lighting PRIVATE ${CMAKE_SOURCE_DIR})
 
 if(ATOLL_BUILD_TESTS)
   atoll_add_plugin_tests(NAME lighting INCLUDES ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core LIBRARIES glm::glm

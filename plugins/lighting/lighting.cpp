@@ -4,9 +4,9 @@
 // from the scene: one layer per shadow-casting light at the requested size. One instanced pass
 // renders each map from every plugin's depth-phase drawables and is cached per map. Geometry
 // plugins read both as optional reads; the shading math lives in shaders/atoll/lighting.glsl.
-#include "lights_layout.hpp"
 #include "shadow_fit.hpp"
 
+#include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
 #include <glad/gl.h>

@@ -3,7 +3,7 @@
 // range that hold all of it. Header-only so the CPU tests check the plugin's own code.
 #pragma once
 
-#include "core/shader/glsl_cpp.hpp"
+#include "atoll/glsl.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 

@@ -1,8 +1,7 @@
 // Primitives: any number of boxes, spheres and planes (entity kinds), each placed by parameters; lit
 // by the lighting plugin when a scene has one (else a default sun) and drawn into shadow maps
 // through a depth-phase drawable. Simple geometry for scenes and for other plugins' tests.
-#include "lit_variants.hpp"
-
+#include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
 #include <glad/gl.h>

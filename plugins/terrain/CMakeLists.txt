@@ -11,8 +11,6 @@ add_custom_target(atoll_terrain_assets DEPENDS ${terrain_assets}/island.png)
 
 atoll_add_plugin(NAME terrain SOURCES terrain.cpp SHADERS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders
                  LIBRARIES glm::glm)
-# heightmap.hpp compiles the shared GLSL (shaders/atoll/*.glsl) as C++.
-target_include_directories(atoll_plugin_terrain PRIVATE ${CMAKE_SOURCE_DIR})
 add_dependencies(atoll_plugin_terrain atoll_terrain_assets)
 install(FILES ${terrain_assets}/island.png DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR}/org.atoll.terrain/assets)
 

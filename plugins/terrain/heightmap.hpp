@@ -3,11 +3,11 @@
 // here, so the plugin and its tests share it.
 #pragma once
 
-#include "core/shader/glsl_cpp.hpp"
+#include "atoll/glsl.hpp"
 
 #define ATOLL_FN inline
 namespace atl::glsl {
-#include "shaders/atoll/heightfield.glsl"
+#include "atoll/heightfield.glsl"
 } // namespace atl::glsl
 #undef ATOLL_FN
 

@@ -1,7 +1,7 @@
 // Terrain: a grid displaced by a heightmap the host's image service reads, normals baked on
 // the GPU by the shared height-field GLSL, shaded sand to grass to rock under a default sun.
 #include "heightmap.hpp"
-#include "plugins/lighting/lit_variants.hpp"
+#include "atoll/lighting.hpp"
 
 #include "atoll/plugin.hpp"
 

@@ -2,7 +2,7 @@
 // mean thresholds) and against the CPU evaluation of the same shared GLSL function.
 #include "gl_test_support.hpp"
 
-#include "core/shader/glsl_cpp.hpp"
+#include "atoll/glsl.hpp"
 #include "host/camera.hpp"
 #include "image/image.hpp"
 #include "scene/scene_file.hpp"

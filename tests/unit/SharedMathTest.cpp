@@ -1,5 +1,5 @@
 // Runs the shared GLSL math (shaders/atoll/common.glsl) on the CPU through GLM.
-#include "core/shader/glsl_cpp.hpp"
+#include "atoll/glsl.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include "gl/shader_program.hpp"
 #include "image/image.hpp"
 #include "metrics/image_metrics.hpp"
-#include "lights_layout.hpp"
+#include "atoll/lighting.hpp"
 #include "scene/scene_file.hpp"
 
 #include <glad/gl.h>
@@ -643,6 +643,40 @@ TEST(LightingGLTest, AThousandPointLights) {
         EXPECT_GT(sum, previous);
         previous = sum;
     }
+}
+
+// A geometry plugin built for one light-list layout refuses another, naming both versions,
+// instead of mis-reading it (atl::lighting::Bindings, the SDK's lit-pass helper).
+TEST(LightingGLTest, ALightListOfAnotherLayoutIsRefusedNamingBothVersions) {
+    static GLuint buffer = 0;
+    glCreateBuffers(1, &buffer);
+    atl::lighting::Header head{};
+    head.layout_version = atl::lighting::k_layout_version + 1;
+    glNamedBufferStorage(buffer, atl::lighting::Header::bytes_for(1), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glNamedBufferSubData(buffer, 0, sizeof head, &head);
+    atoll_pass_services services{};
+    services.struct_size = sizeof services;
+    services.texture = [](const atoll_pass_context *, const char *) -> uint32_t { return 0; };
+    services.buffer = [](const atoll_pass_context *, const char *name) -> uint32_t {
+        return std::string(name) == "lights.data" ? buffer : 0;
+    };
+    atoll_pass_context c{};
+    c.struct_size = sizeof c;
+    c.services = &services;
+    const atl::PassContext ctx(&c);
+    atl::lighting::Bindings bindings;
+    try {
+        bindings.bind(ctx, atl::lighting::features(ctx));
+        ADD_FAILURE() << "a light list of layout version 3 was bound";
+    } catch (const atl::Error &e) {
+        EXPECT_STREQ(e.what(), "lights.data has light-list layout version 3, but this plugin reads version 2; rebuild "
+                               "it against the SDK of the lighting plugin in use");
+    }
+    head.layout_version = atl::lighting::k_layout_version;
+    glNamedBufferSubData(buffer, 0, sizeof head, &head);
+    EXPECT_NO_THROW(bindings.bind(ctx, atl::lighting::features(ctx)));
+    bindings.unbind();
+    glDeleteBuffers(1, &buffer);
 }
 
 TEST(LightingGLTest, InvalidShadowRangeIsAClearError) {

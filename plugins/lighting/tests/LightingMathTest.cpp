@@ -1,5 +1,5 @@
 // The shared lighting GLSL compiled as C++: the seed's formulas on the inputs that break them.
-#include "lights_layout.hpp"
+#include "atoll/lighting.hpp"
 #include "shadow_fit.hpp"
 
 #include <gtest/gtest.h>

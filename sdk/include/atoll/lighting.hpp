@@ -1,0 +1,158 @@
+// The lighting contract: what a geometry plugin needs to be lit and shadowed by a lighting
+// plugin (org.atoll.lighting or any other that offers the same resources), part of the
+// installed SDK. See docs/writing-a-plugin.md, "Lit geometry".
+//
+//   resources  "lights.data"  ATOLL_FORMAT_BUFFER: Header, then Header::count AtollLights, the
+//                             Header::shadow_count shadow-casting ones first (light k on layer k)
+//              "shadow.maps"  DEPTH32F 2D array, one layer per shadow-casting light
+//   bindings   k_binding (storage buffer), k_shadow_unit (texture unit, with a compare sampler)
+//   GLSL       atoll/common.glsl, atoll/lighting.glsl, atoll/lights_block.glsl; defines
+//              ATOLL_LIGHTS and ATOLL_SHADOWS select what is compiled in
+//   version    Header::layout_version == k_layout_version, checked by Bindings::bind
+//
+// A lit pass lists k_optional_reads as optional reads, then each frame:
+//     const unsigned f = atl::lighting::features(ctx);        // what exists this frame
+//     GLuint program = variants.get(f, [&](const std::string &defines) { return build(defines); });
+//     bindings.bind(ctx, f);  ... draw ...  bindings.unbind();
+// Variants are built on first use, so a scene without lights or shadows never compiles them.
+// Header-only; GL through the including plugin's own glad. AtollLight comes from
+// atoll/lighting.glsl compiled as C++, so the struct the GPU reads and the one the CPU writes
+// are one declaration; the asserts pin it to std430's offsets.
+#ifndef ATOLL_LIGHTING_HPP
+#define ATOLL_LIGHTING_HPP
+
+#include "atoll/glsl.hpp"
+#include "atoll/plugin.hpp"
+
+#define ATOLL_FN inline
+namespace atl::glsl {
+#include "atoll/lighting.glsl"
+} // namespace atl::glsl
+#undef ATOLL_FN
+
+#include <glad/gl.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace atl::lighting {
+
+
+using Light = glsl::AtollLight;
+
+// Mirrors `AtollLights` in shaders/atoll/lights_block.glsl: a 32-byte header, then the lights,
+// the shadow-casting ones first (light k < shadow_count uses layer k of "shadow.maps").
+constexpr uint32_t k_layout_version = 2; // 1: two fixed maps named by slot (before entities)
+
+struct Header {
+    uint32_t count;
+    uint32_t shadow_count;
+    uint32_t layout_version; // k_layout_version: a reader built for another refuses the buffer
+    uint32_t reserved;
+    float ambient[4];
+
+    static constexpr uint32_t bytes_for(uint32_t lights) {
+        return 32u + (lights > 0 ? lights : 1u) * 160u;
+    }
+};
+
+constexpr uint32_t k_binding = 3;      // ATOLL_LIGHTS_BINDING
+constexpr uint32_t k_shadow_unit = 6;  // ATOLL_SHADOW_UNIT: the depth array "shadow.maps"
+
+static_assert(sizeof(Header) == 32);
+static_assert(offsetof(Header, ambient) == 16);
+static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::mat4) == 64);
+static_assert(offsetof(Light, position_type) == 0);
+static_assert(offsetof(Light, direction_range) == 16);
+static_assert(offsetof(Light, color_intensity) == 32);
+static_assert(offsetof(Light, attenuation) == 48);
+static_assert(offsetof(Light, cone_shadow) == 64);
+static_assert(offsetof(Light, shadow_params) == 80);
+static_assert(offsetof(Light, shadow_matrix) == 96);
+static_assert(sizeof(Light) == 160, "std430 array stride of AtollLight is 160 bytes");
+static_assert(Header::bytes_for(1) == sizeof(Header) + sizeof(Light));
+
+
+
+enum Feature : unsigned { k_lights = 1u, k_shadows = 2u };
+
+inline const std::vector<std::string> k_optional_reads = {"lights.data", "shadow.maps"};
+
+inline unsigned features(const atl::PassContext &ctx) {
+    if (!ctx.buffer("lights.data")) return 0;
+    return k_lights | (ctx.texture("shadow.maps") ? k_shadows : 0u);
+}
+
+inline std::string defines(unsigned f) {
+    std::string d;
+    if (f & k_lights) d += "#define ATOLL_LIGHTS 1\n";
+    if (f & k_shadows) d += "#define ATOLL_SHADOWS 1\n";
+    return d;
+}
+
+// One program per feature set, built lazily by `build(defines)`.
+class Variants {
+public:
+    template <class Build> GLuint get(unsigned f, Build &&build) {
+        if (!programs_[f]) programs_[f] = build(defines(f));
+        return programs_[f];
+    }
+    ~Variants() {
+        for (GLuint p : programs_) glDeleteProgram(p);
+    }
+
+private:
+    std::array<GLuint, 4> programs_{};
+};
+
+// Binds lights.data at its fixed binding and the shadow maps' depth array, with a depth-compare
+// sampler, at its fixed unit (shaders/atoll/lights_block.glsl); unbinds what it bound.
+class Bindings {
+public:
+    // Throws atl::Error naming both versions when the light list has a layout this plugin was
+    // not built for (checked when the buffer first appears: it is re-created, never re-laid).
+    void bind(const atl::PassContext &ctx, unsigned f) {
+        if (f & k_lights) {
+            const GLuint buffer = ctx.buffer("lights.data");
+            if (buffer != checked_) {
+                Header head{};
+                glGetNamedBufferSubData(buffer, 0, sizeof head, &head);
+                if (head.layout_version != k_layout_version)
+                    throw atl::Error("lights.data has light-list layout version " + std::to_string(head.layout_version) +
+                                     ", but this plugin reads version " + std::to_string(k_layout_version) +
+                                     "; rebuild it against the SDK of the lighting plugin in use");
+                checked_ = buffer;
+            }
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, buffer);
+        }
+        if (!(f & k_shadows)) return;
+        if (!sampler_) {
+            glCreateSamplers(1, &sampler_);
+            glSamplerParameteri(sampler_, GL_TEXTURE_MIN_FILTER, GL_LINEAR); // 2x2 hardware PCF per tap
+            glSamplerParameteri(sampler_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            glSamplerParameteri(sampler_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+            glSamplerParameteri(sampler_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+            glSamplerParameteri(sampler_, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+            glSamplerParameteri(sampler_, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+        }
+        glBindTextureUnit(k_shadow_unit, ctx.texture("shadow.maps"));
+        glBindSampler(k_shadow_unit, sampler_);
+    }
+    void unbind() {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, 0);
+        glBindTextureUnit(k_shadow_unit, 0);
+        glBindSampler(k_shadow_unit, 0);
+    }
+    ~Bindings() { glDeleteSamplers(1, &sampler_); }
+
+private:
+    GLuint sampler_ = 0;
+    GLuint checked_ = 0; // the light buffer whose layout version was checked
+};
+
+} // namespace atl::lighting
+
+#endif // ATOLL_LIGHTING_HPP
