@@ -78,6 +78,10 @@ struct Difference {
     double mean = 0;
 };
 Difference compare(const Image &a, const Image &b); // throws ImageError on a size mismatch
+// RGB only: alpha (1 everywhere in a rendered frame) would dilute the mean by a quarter.
+Difference compare_rgb(const Image &a, const Image &b);
+// |a - b| per channel, alpha 1, scaled by `gain` so small differences show.
+Image difference_image(const Image &a, const Image &b, float gain);
 
 // The exact sRGB transfer function, as an 8-bit PNG would store the value.
 float linear_to_srgb(float linear);

@@ -222,4 +222,28 @@ Difference compare(const Image &a, const Image &b) {
     return d;
 }
 
+Difference compare_rgb(const Image &a, const Image &b) {
+    if (a.width != b.width || a.height != b.height)
+        throw ImageError("image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                         " and " + std::to_string(b.width) + "x" + std::to_string(b.height));
+    Difference d;
+    double sum = 0;
+    for (size_t k = 0; k < a.pixels.size(); ++k) {
+        if (k % 4 == 3) continue;
+        const float delta = std::abs(a.pixels[k] - b.pixels[k]);
+        const float v = std::isnan(delta) ? INFINITY : delta;
+        d.max = std::max(d.max, v);
+        sum += v;
+    }
+    d.mean = a.pixels.empty() ? 0.0 : sum / (0.75 * static_cast<double>(a.pixels.size()));
+    return d;
+}
+
+Image difference_image(const Image &a, const Image &b, float gain) {
+    Image d = a;
+    for (size_t k = 0; k < d.pixels.size(); ++k)
+        d.pixels[k] = k % 4 == 3 ? 1.0f : std::min(1.0f, gain * std::abs(a.pixels[k] - b.pixels[k]));
+    return d;
+}
+
 } // namespace atl::image

@@ -303,22 +303,39 @@ TEST(LightingGLTest, SceneRendersWithVisibleShadows) {
     EXPECT_EQ(brighter, 0u);
 }
 
+// llvmpipe renders this scene bit for bit the same run to run (0/255 against the golden, which
+// even survived the move to entities and one shadow-map array). The limits leave room for a
+// Mesa version moving a few edge pixels and sit below the smallest change that must fail
+// (GoldenFailsWhenTheFeatureBreaks: ten times the bias, max 14/255, mean 0.068/255).
+constexpr float k_golden_max = 10.0f;
+constexpr double k_golden_mean = 0.04;
+
 TEST(LightingGLTest, MatchesGoldenImage) {
     auto host = scene_host();
-    const auto linear = render(*host);
-    auto srgb = atl::image::encode_srgb(linear);
-    for (float &v : srgb.pixels) v = std::round(v * 255.0f) / 255.0f;
-    const auto golden_path = (source_dir() / "plugins/lighting/tests/golden/lighting.png").string();
-    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
-        atl::image::write_image(golden_path, linear);
-        GTEST_SKIP() << "golden image written to " << golden_path;
+    const auto r = compare_golden(render(*host), source_dir() / "plugins/lighting/tests/golden/lighting.png",
+                                  k_golden_max, k_golden_mean);
+    std::printf("%s\n", r.message.c_str());
+    EXPECT_TRUE(r.pass) << r.message;
+}
+
+// The golden must fail when a feature it shows breaks or degrades.
+TEST(LightingGLTest, GoldenFailsWhenTheFeatureBreaks) {
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) GTEST_SKIP();
+    const std::vector<std::vector<std::string>> mutations = {
+        {"lighting.directional_light[fill].shadows=false"}, // the second shadow map off
+        {"lighting.pcf_radius=0"},
+        {"lighting.shadow_map_size=512"},
+        {"lighting.constant_bias=0.2"},                       // ten times the bias
+        {"primitives.sphere[sphere0].position=0,12.5,5"},    // a caster moved by its radius
+        {"lighting.spot_light[beach].enabled=false"},
+        {"lighting.point_light[lagoon].intensity=1.5"},      // half the point light
+    };
+    for (const auto &m : mutations) {
+        const auto r = compare_golden(render(*scene_host(m)), source_dir() / "plugins/lighting/tests/golden/lighting.png",
+                                      k_golden_max, k_golden_mean, true);
+        std::printf("mutation %s: %s\n", m[0].c_str(), r.message.c_str());
+        EXPECT_FALSE(r.pass) << m[0] << " still matches the golden: " << r.message;
     }
-    const auto diff = atl::image::compare(srgb, atl::image::read_image(golden_path));
-    std::printf("golden: max %.1f/255, mean %.3f/255\n", diff.max * 255.0f, diff.mean * 255.0);
-    // Strict for llvmpipe (the reference rasteriser here): edges may move by a pixel between Mesa
-    // versions, shadow-map texels along with them; the mean catches anything broader.
-    EXPECT_LE(diff.max, 48.0f / 255.0f) << diff.max * 255.0f;
-    EXPECT_LE(diff.mean, 0.5 / 255.0) << diff.mean * 255.0;
 }
 
 TEST(LightingGLTest, StaticShadowMapsAreRenderedOnce) {

@@ -61,6 +61,39 @@ TEST(PrimitivesGLTest, LitByTheLightingPluginWithShadows) {
     EXPECT_GT(differing(no_shadow, lit), 100u) << "the box and sphere should shadow the ground";
 }
 
+namespace {
+const std::string k_lit_scene = R"("lighting": {"entities": {"directional_light": [{"name": "sun"},
+    {"name": "fill", "direction": [0.6, -0.5, -0.3], "intensity": 0.6}], "point_light": [{"name": "p",
+    "position": [-3, 3, 3], "color": [0.3, 0.6, 1.0], "intensity": 2}]}})";
+// Bit-exact on llvmpipe run to run; below the smallest mutation that must fail (see below).
+constexpr float k_golden_max = 10.0f;
+constexpr double k_golden_mean = 0.1;
+} // namespace
+
+TEST(PrimitivesGLTest, MatchesGoldenImage) {
+    const auto r = compare_golden(render(k_lit_scene), source_dir() / "plugins/primitives/tests/golden/primitives.png",
+                                  k_golden_max, k_golden_mean);
+    std::printf("%s\n", r.message.c_str());
+    EXPECT_TRUE(r.pass) << r.message;
+}
+
+TEST(PrimitivesGLTest, GoldenFailsWhenTheFeatureBreaks) {
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) GTEST_SKIP();
+    const std::vector<std::vector<std::string>> mutations = {
+        {"lighting.directional_light[sun].shadows=false"},
+        {"primitives.sphere[sphere0].position=3,2,0"}, // moved by its radius
+        {"primitives.box[box0].size=2,2.2,2"},
+        {"primitives.box[box0].color=0.8,0.35,0.25"},
+        {"-primitives.plane[ground]"},
+    };
+    for (const auto &m : mutations) {
+        const auto r = compare_golden(render(k_lit_scene, m), source_dir() / "plugins/primitives/tests/golden/primitives.png",
+                                      k_golden_max, k_golden_mean, true);
+        std::printf("mutation %s: %s\n", m[0].c_str(), r.message.c_str());
+        EXPECT_FALSE(r.pass) << m[0] << " still matches the golden: " << r.message;
+    }
+}
+
 TEST(PrimitivesGLTest, ZeroSizesDrawNothingAndStayFinite) {
     const auto im = render("\"_x\": {}", {"primitives.box[box0].size=0,0,0", "primitives.sphere[sphere0].radius=0",
                                           "primitives.plane[ground].size=0"});
