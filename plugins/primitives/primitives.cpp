@@ -62,7 +62,7 @@ public:
         spec.order = 10; // after the terrain, which draws at 0: both depth-test against each other
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
-            const unsigned f = atl::lighting::features(ctx);
+            const auto f = atl::lighting::features(ctx);
             const GLuint program = variants_.get(f, [&](const std::string &defines) {
                 return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"},
                                                    {ATOLL_STAGE_FRAGMENT, "shaders/primitives.frag"}},

@@ -107,7 +107,7 @@ public:
         atl::PassSpec spec{"terrain.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
-            const unsigned f = atl::lighting::features(ctx);
+            const auto f = atl::lighting::features(ctx);
             const GLuint program =
                 variants_[fragment_stage()].get(f, [&](const std::string &defines) { return build_lit(defines); });
             bindings_.bind(ctx, f);

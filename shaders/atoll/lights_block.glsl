@@ -65,8 +65,14 @@ float atoll_shadow_pcf(AtollLight light, vec3 world, vec3 normal)
 vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
 {
     vec3 color = albedo * atoll_ambient.rgb;
+#ifdef ATOLL_LIGHT_COUNT
+    // Specialised for the scene's counts (atl::lighting::defines): constant loop bounds.
+    const uint count = ATOLL_LIGHT_COUNT;
+    uint shadowed = ATOLL_SHADOW_COUNT;
+#else
     uint count = atoll_light_header.x;
     uint shadowed = min(atoll_light_header.y, count);
+#endif
 #ifdef ATOLL_SHADOWS
     for (uint i = 0u; i < shadowed; ++i)
         color += light_contribution(atoll_lights[i], world, normal, to_view, albedo,

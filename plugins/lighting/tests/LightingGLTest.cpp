@@ -662,6 +662,22 @@ TEST(LightingGLTest, AThousandPointLights) {
     }
 }
 
+// The lit shaders are compiled for the scene's light counts up to k_max_specialized_lights and
+// generic above; both must shade alike. Thirteen extra lights of intensity 0 push the scene's 4
+// past the limit without adding light: the images agree within 1/255 (they are equal here).
+TEST(LightingGLTest, SpecialisedAndGenericLitShadersAgree) {
+    auto host = scene_host();
+    const auto specialised = render(*host);
+    for (int k = 0; k < 13; ++k) {
+        host->add_entity("lighting", "point_light", "zero" + std::to_string(k));
+        host->apply_assignment("lighting.point_light[zero" + std::to_string(k) + "].intensity=0");
+    }
+    const auto generic = render(*host, 1);
+    const auto d = atl::image::compare_rgb(atl::image::encode_srgb(specialised), atl::image::encode_srgb(generic));
+    std::printf("specialised vs generic: max %.3f/255, mean %.5f/255\n", d.max * 255.0f, d.mean * 255.0);
+    EXPECT_LE(d.max, 1.0f / 255.0f);
+}
+
 // A geometry plugin built for one light-list layout refuses another, naming both versions,
 // instead of mis-reading it (atl::lighting::Bindings, the SDK's lit-pass helper).
 TEST(LightingGLTest, ALightListOfAnotherLayoutIsRefusedNamingBothVersions) {

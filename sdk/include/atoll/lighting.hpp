@@ -32,14 +32,15 @@ namespace atl::glsl {
 
 #include <glad/gl.h>
 
-#include <array>
+#include <algorithm>
+#include <map>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 namespace atl::lighting {
-
 
 using Light = glsl::AtollLight;
 
@@ -54,9 +55,9 @@ struct Header {
     uint32_t reserved;
     float ambient[4];
 
-    static constexpr uint32_t bytes_for(uint32_t lights) {
-        return 32u + (lights > 0 ? lights : 1u) * 160u;
-    }
+    // The buffer is exactly this size, so a lit pass learns the count from the buffer's size
+    // (GL_BUFFER_SIZE) without reading the GPU's memory back.
+    static constexpr uint32_t bytes_for(uint32_t lights) { return 32u + lights * 160u; }
 };
 
 constexpr uint32_t k_binding = 3;      // ATOLL_LIGHTS_BINDING
@@ -75,37 +76,79 @@ static_assert(offsetof(Light, shadow_matrix) == 96);
 static_assert(sizeof(Light) == 160, "std430 array stride of AtollLight is 160 bytes");
 static_assert(Header::bytes_for(1) == sizeof(Header) + sizeof(Light));
 
-
-
 enum Feature : unsigned { k_lights = 1u, k_shadows = 2u };
 
 inline const std::vector<std::string> k_optional_reads = {"lights.data", "shadow.maps"};
 
-inline unsigned features(const atl::PassContext &ctx) {
-    if (!ctx.buffer("lights.data")) return 0;
-    return k_lights | (ctx.texture("shadow.maps") ? k_shadows : 0u);
+// Up to this many lights the lit shader is compiled for the exact counts (loops with constant
+// bounds, nothing for a light type that is absent); above it one generic variant reads the
+// counts from the header, so a scene adding lights every frame does not compile every frame.
+// ATOLL_LIT_GENERIC=1 in the environment forces the generic variant, to measure what the
+// specialisation buys.
+constexpr uint32_t k_max_specialized_lights = 16;
+
+// What the lighting offers this frame: which resources, and how many lights of each sort.
+struct Config {
+    unsigned flags = 0;     // Feature bits
+    uint32_t lights = 0;    // in lights.data
+    uint32_t shadowed = 0;  // the first `shadowed` lights cast, one layer of shadow.maps each
+    bool operator<(const Config &o) const {
+        return flags != o.flags ? flags < o.flags : lights != o.lights ? lights < o.lights : shadowed < o.shadowed;
+    }
+};
+
+// Counts come from the objects' sizes (GL state queries, no read-back of GPU memory).
+inline Config features(const atl::PassContext &ctx) {
+    Config c;
+    const GLuint buffer = ctx.buffer("lights.data");
+    if (!buffer) return c;
+    c.flags = k_lights;
+    GLint64 size = 0;
+    glGetNamedBufferParameteri64v(buffer, GL_BUFFER_SIZE, &size);
+    c.lights = size >= 32 ? uint32_t((size - 32) / 160) : 0;
+    if (const GLuint maps = ctx.texture("shadow.maps")) {
+        c.flags |= k_shadows;
+        GLint layers = 0;
+        glGetTextureLevelParameteriv(maps, 0, GL_TEXTURE_DEPTH, &layers);
+        c.shadowed = std::min(uint32_t(layers), c.lights);
+    }
+    return c;
 }
 
-inline std::string defines(unsigned f) {
+inline bool specialised(const Config &c) {
+    static const bool generic = [] {
+        const char *e = std::getenv("ATOLL_LIT_GENERIC");
+        return e && *e && std::string(e) != "0";
+    }();
+    return !generic && (c.flags & k_lights) && c.lights <= k_max_specialized_lights;
+}
+
+inline std::string defines(const Config &c) {
     std::string d;
-    if (f & k_lights) d += "#define ATOLL_LIGHTS 1\n";
-    if (f & k_shadows) d += "#define ATOLL_SHADOWS 1\n";
+    if (c.flags & k_lights) d += "#define ATOLL_LIGHTS 1\n";
+    if (c.flags & k_shadows) d += "#define ATOLL_SHADOWS 1\n";
+    if (specialised(c))
+        d += "#define ATOLL_LIGHT_COUNT " + std::to_string(c.lights) + "u\n#define ATOLL_SHADOW_COUNT " +
+             std::to_string(c.flags & k_shadows ? c.shadowed : 0) + "u\n";
     return d;
 }
 
-// One program per feature set, built lazily by `build(defines)`.
+// One program per light configuration, built lazily by `build(defines)` and kept.
 class Variants {
 public:
-    template <class Build> GLuint get(unsigned f, Build &&build) {
-        if (!programs_[f]) programs_[f] = build(defines(f));
-        return programs_[f];
+    template <class Build> GLuint get(const Config &c, Build &&build) {
+        Config key = c;
+        if (!specialised(key)) key.lights = key.shadowed = UINT32_MAX; // the generic one
+        GLuint &p = programs_[key];
+        if (!p) p = build(defines(c));
+        return p;
     }
     ~Variants() {
-        for (GLuint p : programs_) glDeleteProgram(p);
+        for (const auto &[_, p] : programs_) glDeleteProgram(p);
     }
 
 private:
-    std::array<GLuint, 4> programs_{};
+    std::map<Config, GLuint> programs_;
 };
 
 // Binds lights.data at its fixed binding and the shadow maps' depth array, with a depth-compare
@@ -114,8 +157,8 @@ class Bindings {
 public:
     // Throws atl::Error naming both versions when the light list has a layout this plugin was
     // not built for (checked when the buffer first appears: it is re-created, never re-laid).
-    void bind(const atl::PassContext &ctx, unsigned f) {
-        if (f & k_lights) {
+    void bind(const atl::PassContext &ctx, const Config &c) {
+        if (c.flags & k_lights) {
             const GLuint buffer = ctx.buffer("lights.data");
             if (buffer != checked_) {
                 Header head{};
@@ -128,7 +171,7 @@ public:
             }
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, buffer);
         }
-        if (!(f & k_shadows)) return;
+        if (!(c.flags & k_shadows)) return;
         if (!sampler_) {
             glCreateSamplers(1, &sampler_);
             glSamplerParameteri(sampler_, GL_TEXTURE_MIN_FILTER, GL_LINEAR); // 2x2 hardware PCF per tap
