@@ -59,8 +59,63 @@ void put(Json &object, const std::string &key, const Json &value, bool add, Diff
     }
 }
 
+// Puts the parameter into `object` under the rules of merge_state.
+void merge_param(Json &object, const ParamState &param) {
+    put(object, param.decl->name, json_of(param), !is_default(param), [&](const Json &old) {
+        try {
+            return differs(param, old);
+        } catch (const std::exception &) {
+            return true; // an invalid old value is replaced by the valid current one
+        }
+    });
+}
+
+bool has_entities(const PluginState &p) {
+    return std::any_of(p.kinds.begin(), p.kinds.end(), [](const KindState &k) { return !k.entities.empty(); });
+}
+
+// The object of `list` named `name`, or null.
+const Json *find_entity(const Json &list, const std::string &name) {
+    if (name.empty()) return nullptr;
+    for (const auto &item : list)
+        if (item.is_object() && item.contains("name") && item["name"] == name) return &item;
+    return nullptr;
+}
+
+Json entity_object(const Json &list, const EntityState &e) {
+    Json object;
+    if (const Json *old = find_entity(list, e.loaded_name)) {
+        object = *old;
+        if (object["name"] != e.name) object["name"] = e.name;
+    } else {
+        object = Json::object({{"name", e.name}});
+    }
+    for (const auto &value : e.values) merge_param(object, value);
+    return object;
+}
+
+void merge_entities(Json &entry, const PluginState &p) {
+    if (!entry.contains("entities")) {
+        if (!has_entities(p)) return;
+        entry["entities"] = Json::object();
+    }
+    Json &kinds = entry["entities"];
+    if (!kinds.is_object()) return;
+    for (const auto &k : p.kinds) {
+        if (!kinds.contains(k.name)) {
+            if (k.entities.empty()) continue;
+            kinds[k.name] = Json::array();
+        }
+        Json &list = kinds[k.name];
+        if (!list.is_array()) continue;
+        Json rebuilt = Json::array();
+        for (const auto &e : k.entities) rebuilt.push_back(entity_object(list, e));
+        list = std::move(rebuilt);
+    }
+}
+
 void merge_plugin(Json &plugins, const PluginState &p) {
-    bool non_default = !p.enabled;
+    bool non_default = !p.enabled || has_entities(p);
     for (const auto &param : p.params)
         non_default = non_default || !is_default(param);
     if (!plugins.contains(p.name)) {
@@ -71,22 +126,14 @@ void merge_plugin(Json &plugins, const PluginState &p) {
     if (!entry.is_object()) return; // not ours to repair: parse_scene refuses such a file
     if (entry.contains("enabled") || !p.enabled) entry["enabled"] = p.enabled;
     for (const auto &param : p.params) {
-        const auto &d = *param.decl;
-        const bool at_default = is_default(param);
         if (!entry.contains("params")) {
-            if (at_default) continue;
+            if (is_default(param)) continue;
             entry["params"] = Json::object();
         }
         Json &params = entry["params"];
-        if (!params.is_object()) continue;
-        put(params, d.name, json_of(param), !at_default, [&](const Json &old) {
-            try {
-                return differs(param, old);
-            } catch (const std::exception &) {
-                return true; // an invalid old value is replaced by the valid current one
-            }
-        });
+        if (params.is_object()) merge_param(params, param);
     }
+    merge_entities(entry, p);
 }
 
 void merge_camera(Json &doc, const Camera &c) {

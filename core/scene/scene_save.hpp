@@ -18,10 +18,23 @@ struct ParamState {
     std::string text = {}; // STRING parameters
 };
 
+struct EntityState {
+    std::string name;
+    // Its name in the document being merged into ("" when added since): the object it keeps.
+    std::string loaded_name = {};
+    std::vector<ParamState> values = {};
+};
+
+struct KindState {
+    std::string name;
+    std::vector<EntityState> entities = {}; // in the host's order, which the file takes
+};
+
 struct PluginState {
     std::string name; // as the file names it ("sky"); plugins absent from the file are added
     bool enabled = true;
     std::vector<ParamState> params;
+    std::vector<KindState> kinds = {};
 };
 
 struct SceneState {
@@ -32,7 +45,12 @@ struct SceneState {
 // `document` with the state merged in. A value already in the file is replaced only when it
 // differs from the state; a key the file lacks is appended to its object only when the state
 // differs from the default (so a save does not spell out every default); a plugin the file
-// lacks is added only when it is disabled or has a non-default value.
+// lacks is added only when it is disabled, has a non-default value or has entities.
+// Entities: each kind's list is rebuilt in the state's order. An entity whose loaded_name
+// names an object of the list keeps that object ('_' keys, key order, untouched values), with
+// "name" updated after a rename; any other is a new object, "name" first, then its non-default
+// values. Entities the state lacks are dropped; a kind the file lacks is added only when it
+// has entities.
 Json merge_state(const Json &document, const SceneState &state);
 
 // Two-space indentation and a final newline, like the hand-written scenes.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -173,4 +174,219 @@ TEST_F(SceneSaveTest, StringParametersAreSavedAsTextAndOnlyWhenChanged) {
     EXPECT_EQ(scene::merge_state(out, s), out);
     s.plugins[0].params[0].text = "other.exr";
     EXPECT_EQ(scene::merge_state(out, s)["plugins"]["terrain"]["params"]["heightmap"], "other.exr");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Entities
+
+namespace {
+
+std::string read_file(const std::filesystem::path &p) {
+    std::stringstream s;
+    s << std::ifstream(p).rdbuf();
+    return s.str();
+}
+
+// Declarations guessed from the values a scene file gives, so the round trips below run on the
+// real scenes without a GL host (tests/gl/SceneSaveGLTest.cpp does the same with the plugins'
+// own declarations). Defaults are values no scene uses, so a state that puts a default where the
+// file had nothing must not add it.
+struct InferredKinds {
+    std::deque<params::ParamDecl> decls; // stable addresses for ParamState::decl
+
+    const params::ParamDecl &decl_for(const std::string &plugin, const std::string &name, const Json &value) {
+        for (const auto &d : decls)
+            if (d.plugin == plugin && d.name == name) return d;
+        atoll_param_type type = ATOLL_PARAM_FLOAT;
+        if (value.is_boolean()) type = ATOLL_PARAM_BOOL;
+        else if (value.is_array()) type = ATOLL_PARAM_VEC3;
+        else if (value.is_string()) type = ATOLL_PARAM_STRING;
+        auto &d = decls.emplace_back(decl(name.c_str(), type, v3(-123, -123, -123)));
+        d.plugin = plugin;
+        if (type == ATOLL_PARAM_FLOAT) d.default_value = f(-123);
+        if (type == ATOLL_PARAM_BOOL) d.default_value = i(0);
+        return d;
+    }
+
+    // The state a host would hold after loading `document`, entity kinds only.
+    scene::SceneState state(const Json &document) {
+        scene::SceneState s;
+        for (const auto &[plugin, entry] : document["plugins"].items()) {
+            if (!entry.contains("entities")) continue;
+            scene::PluginState p{plugin, true, {}};
+            // Every key any entity of a kind has is a parameter of every entity of the kind.
+            for (const auto &[kind, list] : entry["entities"].items()) {
+                const std::string owner = plugin + "." + kind;
+                for (const auto &item : list)
+                    for (const auto &[key, value] : item.items())
+                        if (key != "name") decl_for(owner, key, value);
+                scene::KindState k{kind};
+                for (const auto &item : list) {
+                    scene::EntityState e{item["name"], item["name"]};
+                    for (const auto &d : decls) {
+                        if (d.plugin != owner) continue;
+                        scene::ParamState v{&d, d.default_value};
+                        if (item.contains(d.name)) {
+                            if (d.type == ATOLL_PARAM_STRING) v.text = item[d.name];
+                            else v.value = params::from_json(d, item[d.name]);
+                        }
+                        e.values.push_back(v);
+                    }
+                    k.entities.push_back(std::move(e));
+                }
+                p.kinds.push_back(std::move(k));
+            }
+            s.plugins.push_back(std::move(p));
+        }
+        return s;
+    }
+};
+
+const char *k_lights = R"({
+  "atoll_scene": 1,
+  "plugins": {
+    "lighting": {
+      "params": {"pcf_radius": 1},
+      "entities": {
+        "_note": "kept",
+        "spot_light": [
+          {"name": "beach", "_why": "over the sand", "intensity": 4.0, "position": [-8, 14, 8]},
+          {"name": "hut", "position": [0, 9, -10], "shadows": true}
+        ]
+      }
+    }
+  }
+})";
+
+struct SceneSaveEntitiesTest : ::testing::Test {
+    params::ParamDecl intensity = decl("intensity", ATOLL_PARAM_FLOAT, f(1.0));
+    params::ParamDecl position = decl("position", ATOLL_PARAM_VEC3, v3(0, 0, 0));
+    params::ParamDecl shadows = decl("shadows", ATOLL_PARAM_BOOL, i(0));
+    Json doc = Json::parse(k_lights);
+
+    scene::EntityState light(const std::string &name, const std::string &loaded, double power,
+                             atoll_value where, bool shadow) {
+        return {name, loaded, {{&intensity, f(power)}, {&position, where}, {&shadows, i(shadow)}}};
+    }
+    // The state matching k_lights.
+    scene::SceneState state() {
+        scene::SceneState s;
+        s.plugins.push_back({"lighting", true, {}, {{"spot_light", {light("beach", "beach", 4, v3(-8, 14, 8), false),
+                                                                    light("hut", "hut", 1, v3(0, 9, -10), true)}}}});
+        return s;
+    }
+    std::vector<scene::EntityState> &spots(scene::SceneState &s) { return s.plugins[0].kinds[0].entities; }
+    static std::vector<std::string> keys(const Json &j) {
+        std::vector<std::string> out;
+        for (const auto &[k, _] : j.items()) out.push_back(k);
+        return out;
+    }
+};
+
+} // namespace
+
+TEST_F(SceneSaveEntitiesTest, UnchangedEntitiesLeaveTheDocumentAsItWas) {
+    EXPECT_EQ(scene::merge_state(doc, state()), doc);
+}
+
+TEST_F(SceneSaveEntitiesTest, EditedValueReplacedAndNothingElseChanges) {
+    auto s = state();
+    spots(s)[1].values[1].value = v3(1, 2, 3);
+    Json expected = doc;
+    expected["plugins"]["lighting"]["entities"]["spot_light"][1]["position"] = Json::parse("[1.0, 2.0, 3.0]");
+    EXPECT_EQ(scene::merge_state(doc, s), expected);
+    // A value the object lacks is appended only when it is not the default.
+    spots(s)[1].values[0].value = f(2.5);
+    const Json hut = scene::merge_state(doc, s)["plugins"]["lighting"]["entities"]["spot_light"][1];
+    EXPECT_EQ(keys(hut), (std::vector<std::string>{"name", "position", "shadows", "intensity"}));
+    EXPECT_EQ(hut["intensity"], 2.5);
+}
+
+TEST_F(SceneSaveEntitiesTest, RenameKeepsTheObjectAndItsUnderscoreKeys) {
+    auto s = state();
+    spots(s)[0].name = "cove";
+    const Json beach = scene::merge_state(doc, s)["plugins"]["lighting"]["entities"]["spot_light"][0];
+    Json expected = doc["plugins"]["lighting"]["entities"]["spot_light"][0];
+    expected["name"] = "cove";
+    EXPECT_EQ(beach, expected);
+    EXPECT_EQ(keys(beach), (std::vector<std::string>{"name", "_why", "intensity", "position"}));
+}
+
+TEST_F(SceneSaveEntitiesTest, DeletedEntityIsDroppedAndTheRestKept) {
+    auto s = state();
+    spots(s).erase(spots(s).begin());
+    const Json out = scene::merge_state(doc, s);
+    const Json &list = out["plugins"]["lighting"]["entities"]["spot_light"];
+    ASSERT_EQ(list.size(), 1u);
+    EXPECT_EQ(list[0], doc["plugins"]["lighting"]["entities"]["spot_light"][1]);
+    EXPECT_EQ(out["plugins"]["lighting"]["entities"]["_note"], "kept");
+    spots(s).clear();
+    EXPECT_EQ(scene::merge_state(doc, s)["plugins"]["lighting"]["entities"]["spot_light"], Json::array());
+}
+
+TEST_F(SceneSaveEntitiesTest, AddedEntityAppendedWithNameFirstAndOnlyNonDefaults) {
+    auto s = state();
+    spots(s).push_back(light("spot_light 2", "", 1, v3(0, 5, 0), false));
+    const Json list = scene::merge_state(doc, s)["plugins"]["lighting"]["entities"]["spot_light"];
+    ASSERT_EQ(list.size(), 3u);
+    EXPECT_EQ(list[2].dump(), R"({"name":"spot_light 2","position":[0.0,5.0,0.0]})");
+    // The order is the state's: a reordered list is written in that order.
+    std::swap(spots(s)[0], spots(s)[2]);
+    const Json moved = scene::merge_state(doc, s)["plugins"]["lighting"]["entities"]["spot_light"];
+    EXPECT_EQ(moved[0]["name"], "spot_light 2");
+    EXPECT_EQ(moved[2], doc["plugins"]["lighting"]["entities"]["spot_light"][0]);
+}
+
+TEST_F(SceneSaveEntitiesTest, NewEntityNamedLikeADeletedOneGetsAFreshObject) {
+    auto s = state();
+    spots(s)[0] = light("beach", "", 4, v3(-8, 14, 8), false); // deleted, then added again
+    const Json beach = scene::merge_state(doc, s)["plugins"]["lighting"]["entities"]["spot_light"][0];
+    EXPECT_FALSE(beach.contains("_why")) << beach.dump();
+    EXPECT_EQ(keys(beach), (std::vector<std::string>{"name", "intensity", "position"}));
+}
+
+TEST_F(SceneSaveEntitiesTest, KindsAndPluginsAddedOnlyWithEntities) {
+    auto s = state();
+    s.plugins[0].kinds.push_back({"point_light", {}});
+    EXPECT_EQ(scene::merge_state(doc, s), doc) << "an empty kind the file did not list is not added";
+    s.plugins[0].kinds.back().entities.push_back(light("lagoon", "", 3, v3(7, 7, 6), false));
+    const Json out = scene::merge_state(doc, s);
+    EXPECT_EQ(keys(out["plugins"]["lighting"]["entities"]), (std::vector<std::string>{"_note", "spot_light", "point_light"}));
+
+    scene::SceneState other;
+    other.plugins.push_back({"primitives", true, {}, {{"box", {}}}});
+    EXPECT_FALSE(scene::merge_state(doc, other)["plugins"].contains("primitives"));
+    other.plugins[0].kinds[0].entities.push_back({"box0", "", {{&position, v3(1, 1, 1)}}});
+    const Json added = scene::merge_state(doc, other)["plugins"]["primitives"];
+    EXPECT_EQ(added.dump(), R"({"entities":{"box":[{"name":"box0","position":[1.0,1.0,1.0]}]}})");
+}
+
+TEST_F(SceneSaveEntitiesTest, MergedEntitiesStillParse) {
+    auto s = state();
+    spots(s)[0].name = "cove";
+    spots(s).push_back(light("spot_light 2", "", 2, v3(0, 5, 0), true));
+    const auto parsed = scene::parse_scene(scene::dump_scene(scene::merge_state(doc, s)), "merged.json");
+    ASSERT_EQ(parsed.plugins.size(), 1u);
+    const Json &list = parsed.plugins[0].entities["spot_light"];
+    ASSERT_EQ(list.size(), 3u);
+    EXPECT_EQ(list[0]["name"], "cove");
+    EXPECT_EQ(list[2]["shadows"], true);
+}
+
+// The shipped multi-light scenes: one save writes them out byte for byte, and a second save of
+// what the first wrote changes nothing.
+TEST(SceneSaveRoundTripTest, LightingScenesSurviveSavesByteForByte) {
+    for (const char *name : {"scenes/lighting.json", "scenes/lighting_spots.json"}) {
+        SCOPED_TRACE(name);
+        const std::string text = read_file(std::filesystem::path(ATOLL_SOURCE_DIR) / name);
+        ASSERT_FALSE(text.empty());
+        const Json document = scene::parse_scene(text, name).document;
+        InferredKinds kinds;
+        const auto state = kinds.state(document);
+        ASSERT_FALSE(state.plugins.empty());
+        const std::string once = scene::dump_scene(scene::merge_state(document, state));
+        EXPECT_EQ(once, text);
+        const Json reread = scene::parse_scene(once, name).document;
+        EXPECT_EQ(scene::dump_scene(scene::merge_state(reread, kinds.state(reread))), once);
+    }
 }
