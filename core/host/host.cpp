@@ -212,8 +212,10 @@ template <class F> void at(const scene::Scene *scene, const std::string &pointer
 // Replaces the plugin's entities of every kind with those of `entities` (the scene file's
 // {"kind": [{"name": ..., "param": value, ...}]}); kinds it omits end up empty. Built aside and
 // swapped in, so an error leaves the entities as they were. An entity whose name existed keeps
-// its id, so caches keyed on ids survive a re-applied scene.
-void apply_entities(atoll_host &p, const scene::Json &entities, const scene::Scene *scene, const std::string &base) {
+// its id, so caches keyed on ids survive a re-applied scene. With `skipped`, unknown kinds and
+// parameters and refused values are listed there and left out rather than thrown.
+void apply_entities(atoll_host &p, const scene::Json &entities, const scene::Scene *scene, const std::string &base,
+                    std::vector<std::string> *skipped = nullptr) {
     if (!entities.is_object())
         at(scene, base, [&] { throw ParamError("\"entities\" must be an object mapping kind names to lists"); });
     std::vector<params::EntityKind> next;
@@ -223,6 +225,10 @@ void apply_entities(atoll_host &p, const scene::Json &entities, const scene::Sce
     }
     for (const auto &[kind_name, list] : entities.items()) {
         if (kind_name.starts_with('_')) continue;
+        if (skipped && std::none_of(p.kinds.begin(), p.kinds.end(), [&](const auto &k) { return k->name() == kind_name; })) {
+            skipped->push_back(p.short_name + "." + kind_name + ": the plugin declares no such entity kind now");
+            continue;
+        }
         const std::string kind_at = base + "/" + scene::pointer_escape(kind_name);
         size_t kind_index = 0;
         at(scene, kind_at, [&] {
@@ -247,9 +253,16 @@ void apply_entities(atoll_host &p, const scene::Json &entities, const scene::Sce
             entity->loaded_name = entity->name;
             for (const auto &[key, value] : item.items()) {
                 if (key == "name" || key.starts_with('_')) continue;
-                at(scene, item_at + "/" + scene::pointer_escape(key), [&] {
-                    entity->values.set_json(kind.schema(), kind.schema().index_of(key), value);
-                });
+                auto set = [&] { entity->values.set_json(kind.schema(), kind.schema().index_of(key), value); };
+                if (!skipped) {
+                    at(scene, item_at + "/" + scene::pointer_escape(key), set);
+                    continue;
+                }
+                try {
+                    set();
+                } catch (const ParamError &e) {
+                    skipped->push_back(kind.full_name() + "[" + entity->name + "]." + key + ": " + e.what());
+                }
             }
         }
     }
@@ -421,6 +434,19 @@ void Host::set_entities_json(const std::string &plugin, const nlohmann::ordered_
     apply_entities(impl_->require(plugin), entities, nullptr, "");
 }
 
+std::vector<std::string> Host::set_entities_json_lenient(const std::string &plugin,
+                                                         const nlohmann::ordered_json &entities) {
+    std::vector<std::string> skipped;
+    apply_entities(impl_->require(plugin), entities, nullptr, "", &skipped);
+    return skipped;
+}
+
+void Host::set_entity_loaded_name(const std::string &plugin, const std::string &kind, const std::string &entity,
+                                  const std::string &loaded_name) {
+    // What the plugin reads does not change, so neither do the generations.
+    kind_of(*impl_, plugin, kind).find(entity).loaded_name = loaded_name;
+}
+
 void Host::set_enabled(const std::string &plugin, bool on) {
     atoll_host &p = impl_->require(plugin);
     if (p.enabled != on) impl_->dirty = true;
@@ -451,6 +477,8 @@ uint32_t Host::output_texture() const { return impl_->texture_of(settings_.outpu
 std::filesystem::path Host::library_path(const std::string &plugin) const {
     return impl_->require(plugin).library->path();
 }
+
+size_t Host::gl_object_count(const std::string &plugin) const { return impl_->require(plugin).ledger.size(); }
 
 std::vector<std::filesystem::path> Host::shader_files(const std::string &plugin) const {
     std::vector<std::filesystem::path> out;

@@ -100,6 +100,14 @@ public:
     // back (kinds it omits are emptied): what plugin hot reload carries across.
     nlohmann::ordered_json entities_json(const std::string &plugin) const;
     void set_entities_json(const std::string &plugin, const nlohmann::ordered_json &entities);
+    // The same for entities saved from another build of the plugin (hot reload): a kind or
+    // parameter it no longer declares, or a value it now refuses, is left out instead of
+    // failing the whole set, and named in the result ("lighting.spot_light[beach].gain: why").
+    std::vector<std::string> set_entities_json_lenient(const std::string &plugin, const nlohmann::ordered_json &entities);
+    // The entity's name in the scene file saves merge into (params::Entity::loaded_name): moved
+    // on after a save wrote the file, restored after hot reload re-created the entity.
+    void set_entity_loaded_name(const std::string &plugin, const std::string &kind, const std::string &entity,
+                                const std::string &loaded_name);
 
     void set_enabled(const std::string &plugin, bool enabled);
     bool enabled(const std::string &plugin) const;
@@ -124,6 +132,9 @@ public:
     // GL texture name of settings().output after the last frame; 0 when no live pass wrote it.
     uint32_t output_texture() const;
     std::filesystem::path library_path(const std::string &plugin) const; // "" for static plugins
+    // GL objects the plugin's code created and has not deleted yet, as the host tracks them to
+    // release them at unload: what leak tests watch.
+    size_t gl_object_count(const std::string &plugin) const;
     // Stage files of every program the plugin built (includes are not listed).
     std::vector<std::filesystem::path> shader_files(const std::string &plugin) const;
     std::vector<std::filesystem::path> shader_dirs() const; // the shared GLSL library
