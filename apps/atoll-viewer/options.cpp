@@ -17,6 +17,10 @@ const char *const k_usage =
     "  --save-as FILE             save to FILE instead (implies --save)\n"
     "  --hide-gui                 draw the scene without panels (F1 toggles)\n"
     "  --quit-after-reloads N     exit after N hot reloads (tests)\n"
+    "  --entity-action ACTION     after frame k, the k-th ACTION, as the entity panels do it (tests;\n"
+    "                             repeatable): add plugin.kind, duplicate|delete plugin.kind[name],\n"
+    "                             rename plugin.kind[name]=new, set plugin.kind[name].param=JSON\n"
+    "  --repeat-entity-actions    run the actions over and over; report GL objects and entity memory\n"
     "keys: F1 panels, F5 reload scene, F12 screenshot, Ctrl+S save, Tab camera mode,\n"
     "      orbit: left-drag rotate, right-drag pan, wheel zoom; fly: WASD/QE, right-drag look\n";
 
@@ -46,6 +50,8 @@ Options parse_options(int argc, char **argv) {
         else if (arg == "--save") o.save = true;
         else if (arg == "--save-as") { o.save_as = value(); o.save = true; }
         else if (arg == "--hide-gui") o.hide_gui = true;
+        else if (arg == "--entity-action") o.entity_actions.push_back(value());
+        else if (arg == "--repeat-entity-actions") o.repeat_entity_actions = true;
         else if (arg == "--quit-after-reloads") o.quit_after_reloads = static_cast<uint32_t>(number(arg, value()));
         else if (arg == "--size") {
             const std::string v = value();
@@ -61,6 +67,8 @@ Options parse_options(int argc, char **argv) {
         else throw UsageError("one SCENE only; got '" + o.scene + "' and '" + arg + "'");
     }
     if (o.scene.empty()) throw UsageError("no SCENE file given");
+    if (o.repeat_entity_actions && o.entity_actions.empty())
+        throw UsageError("--repeat-entity-actions repeats the --entity-action list: give at least one");
     if ((!o.screenshot.empty() || o.save) && o.frames == 0 && o.quit_after_reloads == 0)
         throw UsageError("--screenshot and --save act after the last frame: give --frames N");
     return o;

@@ -27,6 +27,10 @@ struct Options {
     std::string save_as;     // save to this file instead of the scene's own
     bool hide_gui = false;   // the scene alone (golden images do not depend on fonts)
     uint32_t quit_after_reloads = 0; // exit a few frames after this many hot reloads (tests)
+    // Tests press the entity panels' buttons through these: the k-th runs after frame k, as a
+    // click would (panels.hpp, parse_entity_action, for the forms).
+    std::vector<std::string> entity_actions;
+    bool repeat_entity_actions = false; // start over after the last, and report GL objects and memory
 };
 
 extern const char *const k_usage;

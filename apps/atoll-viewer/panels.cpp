@@ -1,9 +1,12 @@
 #include "panels.hpp"
 
+#include "options.hpp"
+
 #include <imgui.h>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace atl::viewer {
@@ -58,9 +61,176 @@ bool edit_direction(const char *label, float v[3]) {
     return changed;
 }
 
+// The first "<base> N", counting from `first`, that no entity of the kind is named.
+std::string fresh_name(const params::EntityKind &kind, const std::string &base, size_t first) {
+    for (size_t n = first;; ++n) {
+        std::string name = base + " " + std::to_string(n);
+        const auto &es = kind.entities();
+        if (std::none_of(es.begin(), es.end(), [&](const params::Entity &e) { return e.name == name; })) return name;
+    }
+}
+
+const ImVec4 k_refusal(1.0f, 0.45f, 0.4f, 1.0f);
+
+void show_refusal(const PanelState &state, const std::string &at) {
+    if (state.refused_at != at) return;
+    ImGui::PushStyleColor(ImGuiCol_Text, k_refusal);
+    ImGui::TextWrapped("%s", state.refusal.c_str());
+    ImGui::PopStyleColor();
+}
+
+// A parameter of any type, STRING included; true when the user changed it.
+bool edit_value(const params::ParamDecl &decl, atoll_value &value, std::string &text) {
+    return decl.type == ATOLL_PARAM_STRING ? edit_string(decl, text) : edit_parameter(decl, value);
+}
+
+// The rename field of the entity, open after its Rename button; true when the name is submitted.
+bool rename_field(PanelState &state) {
+    std::vector<char> buffer(256, '\0'); // longer than any valid name, so the host says why it is too long
+    std::copy_n(state.new_name.begin(), std::min(state.new_name.size(), buffer.size() - 1), buffer.begin());
+    bool submit = ImGui::InputText("new name", buffer.data(), buffer.size(), ImGuiInputTextFlags_EnterReturnsTrue);
+    state.new_name = buffer.data();
+    ImGui::SameLine();
+    submit |= ImGui::SmallButton("OK");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Cancel")) state.renaming = 0;
+    return submit;
+}
+
+// Each kind of the plugin: Add, then a section per entity built from the kind's schema.
+void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &state) {
+    using Op = EntityAction::Op;
+    // Carried out after the loop, which walks the list the action changes.
+    std::optional<EntityAction> action;
+    std::string action_at;
+    for (const auto *kind : host.entity_kinds(id)) {
+        const std::string &k = kind->name();
+        ImGui::PushID(k.c_str());
+        const std::string title = (kind->label().empty() ? k : kind->label()) + " (" +
+                                  std::to_string(kind->entities().size()) + ")";
+        const bool open = ImGui::TreeNodeEx("##kind", ImGuiTreeNodeFlags_DefaultOpen, "%s", title.c_str());
+        if (!kind->description().empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", kind->description().c_str());
+        if (open) {
+            if (ImGui::SmallButton("Add")) {
+                action = EntityAction{Op::add, id, k};
+                action_at = kind->full_name();
+            }
+            show_refusal(state, kind->full_name());
+            const auto &decls = kind->schema().decls();
+            for (const auto &e : kind->entities()) {
+                const std::string at = kind->full_name() + "#" + std::to_string(e.id);
+                ImGui::PushID(at.c_str());
+                if (ImGui::TreeNodeEx("##entity", ImGuiTreeNodeFlags_Framed, "%s", e.name.c_str())) {
+                    for (size_t i = 0; i < decls.size(); ++i) {
+                        atoll_value value = e.values.values[i];
+                        std::string text = e.values.texts[i];
+                        if (!edit_value(decls[i], value, text)) continue;
+                        const auto json = decls[i].type == ATOLL_PARAM_STRING ? nlohmann::ordered_json(text)
+                                                                             : params::to_json(decls[i], value);
+                        action = EntityAction{Op::set, id, k, e.name, decls[i].name, json};
+                        action_at = at;
+                    }
+                    if (ImGui::SmallButton("Duplicate")) {
+                        action = EntityAction{Op::duplicate, id, k, e.name};
+                        action_at = at;
+                    }
+                    ImGui::SameLine();
+                    if (ImGui::SmallButton("Rename")) {
+                        state.renaming = e.id;
+                        state.new_name = e.name;
+                    }
+                    ImGui::SameLine();
+                    if (ImGui::SmallButton("Delete")) {
+                        action = EntityAction{Op::remove, id, k, e.name};
+                        action_at = at;
+                    }
+                    if (state.renaming == e.id && rename_field(state)) {
+                        action = EntityAction{Op::rename, id, k, e.name, state.new_name};
+                        action_at = at;
+                    }
+                    show_refusal(state, at);
+                    ImGui::TreePop();
+                }
+                ImGui::PopID();
+            }
+            ImGui::TreePop();
+        }
+        ImGui::PopID();
+    }
+    if (!action) return;
+    try {
+        perform(host, *action);
+        if (action->op == Op::rename) state.renaming = 0;
+        state.refused_at.clear();
+    } catch (const std::exception &e) {
+        state.refused_at = action_at;
+        state.refusal = e.what();
+    }
+}
+
 } // namespace
 
 const atoll_widgets &widget_table() { return k_widgets; }
+
+std::string perform(host::Host &host, const EntityAction &a) {
+    switch (a.op) {
+    case EntityAction::Op::add: {
+        const auto &kind = host.entity_kind(a.plugin, a.kind);
+        const std::string name = fresh_name(kind, a.kind, kind.entities().size() + 1);
+        host.add_entity(a.plugin, a.kind, name);
+        return name;
+    }
+    case EntityAction::Op::duplicate: {
+        const std::string copy = fresh_name(host.entity_kind(a.plugin, a.kind), a.entity, 2);
+        host.duplicate_entity(a.plugin, a.kind, a.entity, copy);
+        return copy;
+    }
+    case EntityAction::Op::rename: host.rename_entity(a.plugin, a.kind, a.entity, a.text); return a.text;
+    case EntityAction::Op::remove: host.remove_entity(a.plugin, a.kind, a.entity); return {};
+    case EntityAction::Op::set: host.set_entity_parameter_json(a.plugin, a.kind, a.entity, a.text, a.value); return a.entity;
+    }
+    return {};
+}
+
+EntityAction parse_entity_action(const std::string &text) {
+    using Op = EntityAction::Op;
+    auto refuse = [&](const std::string &why) {
+        return UsageError("--entity-action '" + text + "': " + why +
+                          "; expected add plugin.kind, duplicate plugin.kind[name], rename plugin.kind[name]=new, "
+                          "delete plugin.kind[name] or set plugin.kind[name].param=JSON");
+    };
+    const auto space = text.find(' ');
+    if (space == std::string::npos) throw refuse("no space after the verb");
+    const std::string verb = text.substr(0, space), rest = text.substr(space + 1);
+    try {
+        if (verb == "add") {
+            const auto dot = rest.rfind('.');
+            if (dot == std::string::npos) throw refuse("no '.' between plugin and entity kind");
+            return {Op::add, rest.substr(0, dot), rest.substr(dot + 1)};
+        }
+        if (verb == "duplicate" || verb == "delete") {
+            const auto r = params::parse_entity_reference(rest);
+            return {verb == "delete" ? Op::remove : Op::duplicate, r.plugin, r.kind, r.entity};
+        }
+        if (verb == "rename") {
+            // A valid old name holds no ']' nor '=', so the first "]=" ends the reference.
+            const auto end = rest.find("]=");
+            if (end == std::string::npos) throw refuse("no ]= before the new name");
+            const auto r = params::parse_entity_reference(rest.substr(0, end + 1));
+            return {Op::rename, r.plugin, r.kind, r.entity, rest.substr(end + 2)};
+        }
+        if (verb == "set") {
+            const auto a = params::parse_assignment(rest);
+            if (a.kind.empty()) throw refuse("not an entity's parameter");
+            return {Op::set, a.plugin, a.kind, a.entity, a.param, nlohmann::ordered_json::parse(a.value)};
+        }
+    } catch (const UsageError &) {
+        throw;
+    } catch (const std::exception &e) {
+        throw refuse(e.what());
+    }
+    throw refuse("unknown verb '" + verb + "'");
+}
 
 bool edit_parameter(const params::ParamDecl &d, atoll_value &value) {
     const std::string label = d.label.empty() ? d.name : d.label;
@@ -127,7 +297,7 @@ bool edit_string(const params::ParamDecl &d, std::string &text) {
     return true;
 }
 
-void draw_plugin_panels(host::Host &host, std::string &error) {
+void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error) {
     for (const auto *plugin : host.plugins()) {
         const std::string &id = plugin->id;
         ImGui::PushID(id.c_str());
@@ -139,24 +309,18 @@ void draw_plugin_panels(host::Host &host, std::string &error) {
         if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
             if (!on) ImGui::TextDisabled("disabled: its passes do not run");
             for (const auto *decl : host.parameters(id)) {
-                if (decl->type == ATOLL_PARAM_STRING) {
-                    std::string text = host.string_parameter(id, decl->name);
-                    if (!edit_string(*decl, text)) continue;
-                    try {
-                        host.set_string_parameter(id, decl->name, text);
-                    } catch (const std::exception &e) {
-                        error = e.what();
-                    }
-                    continue;
-                }
+                const bool is_string = decl->type == ATOLL_PARAM_STRING;
                 atoll_value value = host.parameter(id, decl->name);
-                if (!edit_parameter(*decl, value)) continue;
+                std::string text = is_string ? host.string_parameter(id, decl->name) : std::string();
+                if (!edit_value(*decl, value, text)) continue;
                 try {
-                    host.set_parameter(id, decl->name, value);
+                    if (is_string) host.set_string_parameter(id, decl->name, text);
+                    else host.set_parameter(id, decl->name, value);
                 } catch (const std::exception &e) {
                     error = e.what();
                 }
             }
+            draw_entity_kinds(host, id, state);
             const auto titles = host.panel_titles(id);
             for (size_t k = 0; k < titles.size(); ++k) {
                 ImGui::PushID(static_cast<int>(k));

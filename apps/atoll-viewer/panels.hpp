@@ -16,8 +16,38 @@ bool edit_parameter(const params::ParamDecl &decl, atoll_value &value);
 // heightmap path is not loaded at every keystroke.
 bool edit_string(const params::ParamDecl &decl, std::string &text);
 
-// A collapsing section per plugin: enable toggle, its parameters, its custom panels.
-// Errors (a value the host refused, a throwing panel) go to `error`.
-void draw_plugin_panels(host::Host &host, std::string &error);
+// What an entity panel's buttons and fields do. The panels and --entity-action (the tests'
+// way to press them) both go through perform(), so a scripted run tests the GUI's own path.
+struct EntityAction {
+    enum class Op { add, duplicate, rename, remove, set };
+    Op op = Op::add;
+    std::string plugin, kind;
+    std::string entity = {}; // all but add
+    std::string text = {};   // rename: the new name; set: the parameter
+    nlohmann::ordered_json value = {}; // set: the scene-file form (a STRING's text)
+};
+// Carries the action out between frames; returns the name of the entity it created or renamed
+// (add and duplicate pick a fresh one: "spot_light 2", "beach 2"). Throws params::ParamError
+// with the host's message when the host refuses (a taken or invalid name, a value out of range).
+std::string perform(host::Host &host, const EntityAction &action);
+// "add plugin.kind", "duplicate plugin.kind[name]", "rename plugin.kind[name]=new name",
+// "delete plugin.kind[name]", "set plugin.kind[name].param=JSON"; UsageError naming the text
+// and the forms when it is none of them.
+EntityAction parse_entity_action(const std::string &text);
+
+// What the panels keep between frames: the one rename field open, and the last refusal.
+struct PanelState {
+    uint64_t renaming = 0; // entity id; 0 when no rename field is open
+    std::string new_name;
+    // The host's last refusal, shown beside what was refused: a kind ("lighting.spot_light", for
+    // Add) or one of its entities by id ("lighting.spot_light#7"), so a rename does not lose it.
+    std::string refused_at;
+    std::string refusal;
+};
+
+// A collapsing section per plugin: enable toggle, its parameters, its entity kinds (Add, and a
+// section per entity with Duplicate, Rename, Delete), its custom panels. Errors (a value the
+// host refused, a throwing panel) go to `error`.
+void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error);
 
 } // namespace atl::viewer

@@ -54,6 +54,17 @@ fs::path PluginReloader::fresh_copy(const std::string &id, const fs::path &libra
     return copy;
 }
 
+namespace {
+// Entities re-created from their JSON count as loaded under their current names; the next save
+// must still find the objects they came from, under the names the file has.
+void restore_loaded_names(host::Host &host, const std::string &id, const std::vector<params::EntityKind> &saved) {
+    for (const auto *kind : host.entity_kinds(id))
+        for (const auto &old : saved)
+            if (old.name() == kind->name())
+                for (const auto &e : old.entities()) host.set_entity_loaded_name(id, kind->name(), e.name, e.loaded_name);
+}
+} // namespace
+
 ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
     auto it = tracked_.find(id);
     if (it == tracked_.end())
@@ -67,6 +78,8 @@ ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
         for (const auto *decl : host.parameters(id))
             saved.values.push_back({*decl, host.parameter(id, decl->name),
                                     decl->type == ATOLL_PARAM_STRING ? host.string_parameter(id, decl->name) : ""});
+        saved.entities = host.entities_json(id);
+        for (const auto *kind : host.entity_kinds(id)) saved.kinds.push_back(*kind);
         try {
             host.unload(id);
         } catch (const std::exception &e) {
@@ -82,7 +95,7 @@ ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
     }
     missing_.erase(id);
     // Values the new build still declares, with the same type, come back; the rest take its defaults.
-    std::string dropped;
+    std::vector<std::string> dropped;
     for (const auto &[decl, value, text] : saved.values) {
         try {
             const auto now = host.parameters(id);
@@ -93,14 +106,32 @@ ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
             if (decl.type == ATOLL_PARAM_STRING) host.set_string_parameter(id, decl.name, text);
             else host.set_parameter(id, decl.name, value);
         } catch (const std::exception &e) {
-            dropped += " " + decl.name + " (" + e.what() + ")";
+            dropped.push_back(decl.full_name() + ": " + e.what());
         }
+    }
+    try {
+        for (auto &line : host.set_entities_json_lenient(id, saved.entities)) dropped.push_back(std::move(line));
+        restore_loaded_names(host, id, saved.kinds);
+    } catch (const std::exception &e) { // the new build takes fewer entities of a kind than there were
+        dropped.push_back("the entities of '" + id + "': " + e.what());
     }
     host.set_enabled(id, saved.enabled);
     watch_shaders(host, id, t);
     ++reloads_;
+    if (!dropped.empty()) {
+        std::string lines;
+        for (const auto &d : dropped) lines += "\n  " + d;
+        log::write(log::Level::warning, "reloaded '" + id + "', but its new build does not take these values; "
+                                        "they were left out and the rest re-applied:" + lines);
+    }
     return {true, "reloaded '" + id + "' from " + t.library.string() +
-                      (dropped.empty() ? std::string() : "; values not re-applied:" + dropped)};
+                      (dropped.empty() ? std::string() : " (" + std::to_string(dropped.size()) + " value(s) left out)")};
+}
+
+void PluginReloader::entities_saved() {
+    for (auto &[id, missing] : missing_)
+        for (auto &kind : missing.kinds)
+            for (auto &e : kind.entities_mutable()) e.loaded_name = e.name;
 }
 
 std::vector<ReloadEvent> PluginReloader::poll(host::Host &host) {

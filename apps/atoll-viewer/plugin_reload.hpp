@@ -4,8 +4,9 @@
 // STB_GNU_UNIQUE symbols (C++ inline and template statics) mapped after dlclose, so opening
 // the same path again could hand back the old code. The copy's folder gets a link named after
 // the plugin id to the original resource folder, so the plugin still finds its shaders.
-// The user's parameter values and enable flag are re-applied to the new build; when it fails
-// to load, the viewer runs without it, shows why, and tries again on the next rebuild.
+// The user's parameter values, entities and enable flag are re-applied to the new build; what it
+// no longer declares is named in a warning. When it fails to load, the viewer runs without it,
+// shows why, and tries again on the next rebuild.
 #pragma once
 
 #include "file_watch.hpp"
@@ -46,10 +47,17 @@ public:
         };
         std::vector<Value> values;
         bool enabled = true;
+        // Entities in the scene file's form, re-applied through Host::set_entities_json_lenient,
+        // and copies of the kinds: their declarations (to save them while the plugin is missing)
+        // and each entity's name in the scene file.
+        nlohmann::ordered_json entities;
+        std::vector<params::EntityKind> kinds;
     };
     // Plugins whose new build failed to load: shown in the window, kept for saving.
     const std::map<std::string, Missing> &missing() const { return missing_; }
     uint32_t reload_count() const { return reloads_; }
+    // After a save wrote the scene file: the missing plugins' entities bear their current names there.
+    void entities_saved();
 
 private:
     struct Tracked {

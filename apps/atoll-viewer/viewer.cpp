@@ -1,6 +1,6 @@
 #include "viewer.hpp"
 
-#include "panels.hpp"
+#include "host/scene_state.hpp"
 #include "scene/scene_save.hpp"
 #include "util/log.hpp"
 
@@ -26,9 +26,19 @@ double wall_seconds() {
     return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-bool same_camera(const scene::Camera &a, const scene::Camera &b) {
-    return a.position == b.position && a.target == b.target && a.up == b.up && a.fov_y_degrees == b.fov_y_degrees &&
-           a.near_plane == b.near_plane && a.far_plane == b.far_plane;
+size_t entity_store_bytes(const host::Host &host) {
+    size_t n = 0;
+    for (const auto *p : host.plugins()) {
+        for (const auto *kind : host.entity_kinds(p->id)) {
+            n += kind->entities().capacity() * sizeof(params::Entity);
+            for (const auto &e : kind->entities()) {
+                n += e.name.capacity() + e.loaded_name.capacity() + e.values.values.capacity() * sizeof(atoll_value) +
+                     e.values.texts.capacity() * sizeof(std::string);
+                for (const auto &t : e.values.texts) n += t.capacity();
+            }
+        }
+    }
+    return n;
 }
 
 const ImVec4 k_red(1.0f, 0.45f, 0.4f, 1.0f), k_green(0.5f, 0.9f, 0.5f, 1.0f);
@@ -60,6 +70,7 @@ Viewer::Viewer(Options options) : options_(std::move(options)) {
         if (g_previous_sink) g_previous_sink(level, line);
     });
 
+    for (const auto &a : options_.entity_actions) entity_actions_.push_back(parse_entity_action(a));
     host_ = make_host(scene_, true);
     reloader_.track(*host_);
     scene_watch_ = FileWatch({scene_.path});
@@ -114,25 +125,12 @@ void Viewer::reload_scene() {
 
 bool Viewer::save(const std::string &path) {
     try {
-        scene::SceneState state;
-        const auto &camera = host_->settings().camera;
-        if (!same_camera(camera, scene_.camera)) state.camera = camera;
-        auto file_name = [&](const std::string &id) {
-            for (const auto &entry : scene_.plugins)
-                if (plugin::resolve_id(entry.name) == id) return entry.name;
-            return plugin::short_name(id);
-        };
-        for (const auto *p : host_->plugins()) {
-            scene::PluginState ps{file_name(p->id), host_->enabled(p->id), {}};
-            for (const auto *decl : host_->parameters(p->id))
-                ps.params.push_back({decl, host_->parameter(p->id, decl->name),
-                                     decl->type == ATOLL_PARAM_STRING ? host_->string_parameter(p->id, decl->name) : ""});
-            state.plugins.push_back(std::move(ps));
-        }
-        // A plugin whose rebuild failed is not loaded, but its values are not forgotten.
+        scene::SceneState state = host::scene_state(*host_, scene_);
+        // A plugin whose rebuild failed is not loaded, but its values and entities are not forgotten.
         for (const auto &[id, missing] : reloader_.missing()) {
-            scene::PluginState ps{file_name(id), missing.enabled, {}};
+            scene::PluginState ps{host::scene_name(scene_, id), missing.enabled, {}};
             for (const auto &[decl, value, text] : missing.values) ps.params.push_back({&decl, value, text});
+            for (const auto &kind : missing.kinds) ps.kinds.push_back(host::kind_state(kind));
             state.plugins.push_back(std::move(ps));
         }
         const scene::Json document = scene::merge_state(scene_.document, state);
@@ -140,7 +138,10 @@ bool Viewer::save(const std::string &path) {
         std::error_code ec;
         if (std::filesystem::equivalent(path, scene_.path, ec)) {
             scene_.document = document;
-            scene_.camera = camera;
+            scene_.camera = host_->settings().camera;
+            // The next save finds renamed entities under the names just written.
+            host::entities_saved(*host_);
+            reloader_.entities_saved();
             scene_watch_.accept(); // our own write is not a change to reload
         }
         status("saved " + path, false);
@@ -192,6 +193,22 @@ void Viewer::handle_keys() {
     if (pressed(GLFW_KEY_S) && ctrl) want_save_ = true;
     if (pressed(GLFW_KEY_TAB) && !typing)
         camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit;
+}
+
+void Viewer::run_entity_action() {
+    if (entity_actions_.empty() || (frame_ >= entity_actions_.size() && !options_.repeat_entity_actions)) return;
+    const size_t k = frame_ % entity_actions_.size();
+    try {
+        perform(*host_, entity_actions_[k]);
+    } catch (const std::exception &e) {
+        status("--entity-action '" + options_.entity_actions[k] + "' was refused: " + e.what(), true);
+    }
+    if (k + 1 < entity_actions_.size()) return;
+    Footprint now;
+    for (const auto *p : host_->plugins()) now.gl_objects += host_->gl_object_count(p->id);
+    now.entity_bytes = entity_store_bytes(*host_);
+    if (rounds_++ == 0) first_round_ = now;
+    last_round_ = now;
 }
 
 void Viewer::draw_timing() {
@@ -283,7 +300,7 @@ void Viewer::draw_gui() {
         ImGui::PopStyleColor();
     }
     ImGui::Separator();
-    draw_plugin_panels(*host_, gui_error_);
+    draw_plugin_panels(*host_, panels_, gui_error_);
     if (ImGui::CollapsingHeader("Log")) {
         for (const auto &[error, line] : log_) {
             if (error) ImGui::TextColored(k_red, "%s", line.c_str());
@@ -332,6 +349,7 @@ void Viewer::frame() {
         presenter_->present(render_error_.empty() ? host_->output_texture() : 0, fw, fh);
     }
     if (show_gui_) draw_gui();
+    run_entity_action(); // where a click on an entity panel takes effect
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -361,6 +379,11 @@ int Viewer::run() {
         if (exit_countdown_ && --exit_countdown_ == 0) break;
     }
     int status = 0;
+    if (options_.repeat_entity_actions)
+        std::printf("atoll-viewer: entity actions: %llu rounds; GL objects held by plugins: %zu after the first, "
+                    "%zu after the last; entity store: %zu bytes after the first, %zu after the last\n",
+                    static_cast<unsigned long long>(rounds_), first_round_.gl_objects, last_round_.gl_objects,
+                    first_round_.entity_bytes, last_round_.entity_bytes);
     if (!options_.screenshot.empty() && !screenshot_ok_) status = 1;
     if (options_.save && !save(options_.save_as.empty() ? scene_.path : options_.save_as)) status = 1;
     if ((options_.frames || options_.quit_after_reloads) && !render_error_.empty()) {

@@ -4,6 +4,7 @@
 #include "camera_control.hpp"
 #include "file_watch.hpp"
 #include "options.hpp"
+#include "panels.hpp"
 #include "plugin_reload.hpp"
 #include "presenter.hpp"
 
@@ -33,6 +34,7 @@ private:
     void draw_timing();
     void poll_reloads();
     void handle_keys();
+    void run_entity_action();
     void status(const std::string &text, bool error);
 
     Options options_;
@@ -48,6 +50,15 @@ private:
     std::string status_;
     bool status_is_error_ = false;
     std::deque<std::pair<bool, std::string>> log_; // (is error, line), newest last
+    PanelState panels_;
+    std::vector<EntityAction> entity_actions_; // --entity-action, parsed
+    // What --repeat-entity-actions reports: what the host holds after each full round.
+    struct Footprint {
+        size_t gl_objects = 0;   // created by plugins and not deleted (Host::gl_object_count)
+        size_t entity_bytes = 0; // the entity store: vectors and strings, by capacity
+    };
+    Footprint first_round_, last_round_;
+    uint64_t rounds_ = 0;
 
     CameraMode camera_mode_ = CameraMode::orbit;
     float fly_speed_ = 10.0f, render_scale_ = 1.0f;

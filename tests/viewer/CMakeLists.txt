@@ -1,4 +1,4 @@
-# The viewer in a real window under Xvfb: golden screenshot, save round trip, hot reloads.
+# The viewer in a real window under Xvfb: golden screenshot, save round trip, hot reloads, entities.
 if(NOT TARGET atoll-viewer)
   return() # no Dear ImGui: apps/atoll-viewer said why
 endif()
@@ -23,7 +23,7 @@ target_compile_definitions(atoll-viewer-tests PRIVATE
   ATOLL_VIEWER="$<TARGET_FILE:atoll-viewer>"
   RELOAD_V1="$<TARGET_FILE:test_plugin_viewer_reload_v1>"
   RELOAD_V2="$<TARGET_FILE:test_plugin_viewer_reload_v2>")
-add_dependencies(atoll-viewer-tests atoll-viewer atoll_plugin_sky
+add_dependencies(atoll-viewer-tests atoll-viewer atoll_plugin_sky atoll_plugin_lighting atoll_plugin_primitives
   test_plugin_viewer_reload_v1 test_plugin_viewer_reload_v2)
 
 # Every viewer the tests start inherits the Xvfb display of the test binary.

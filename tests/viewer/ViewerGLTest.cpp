@@ -245,3 +245,143 @@ TEST_F(ViewerGLTest, ShaderHotReloadKeepsOldProgramOnError) {
     const auto c = centre(shot);
     EXPECT_NEAR(c[0], atl::image::linear_to_srgb(0.25f), 1.5f / 255.0f) << "level 0.5 times the new tint 0.5";
 }
+
+// ---------------------------------------------------------------------------------------------
+// Entities, edited through --entity-action: the functions the entity panels' buttons call.
+
+namespace {
+
+const char *k_lights_scene = R"({
+  "atoll_scene": 1,
+  "output": {"width": 64, "height": 36},
+  "plugins": {
+    "sky": {},
+    "lighting": {
+      "params": {"shadow_map_size": "512"},
+      "entities": {
+        "spot_light": [
+          {"name": "beach", "_why": "over the sand", "position": [-8, 14, 8], "intensity": 4.0},
+          {"name": "tower", "position": [-9, 16, 6], "shadows": true}
+        ],
+        "point_light": [{"name": "lagoon", "position": [7, 7, 6], "intensity": 3.0}]
+      }
+    },
+    "primitives": {"entities": {"box": [{"name": "box0", "position": [0, 1, 0]}]}}
+  }
+})";
+
+std::string actions(const std::vector<std::string> &list) {
+    std::string out;
+    for (const auto &a : list) out += " --entity-action '" + a + "'";
+    return out;
+}
+
+// The number after `label` in the viewer's output; -1 when absent.
+long long number_after(const std::string &output, const std::string &label) {
+    const auto at = output.find(label);
+    return at == std::string::npos ? -1 : std::atoll(output.c_str() + at + label.size());
+}
+
+} // namespace
+
+TEST_F(ViewerGLTest, EntityAddEditRenameDeleteAreSaved) {
+    const fs::path scene = dir / "lights.json";
+    write_text(scene, k_lights_scene);
+    const Json before = Json::parse(read_text(scene));
+    auto r = run_viewer(quote(scene) + " --frames 8 --hide-gui --save" +
+                        actions({"add lighting.spot_light", "set lighting.spot_light[spot_light 3].intensity=2.5",
+                                 "rename lighting.spot_light[beach]=cove",
+                                 "rename lighting.spot_light[cove]=spot_light 3", // taken: refused
+                                 "set lighting.spot_light[cove].position=[1, 2, 3]",
+                                 "duplicate lighting.point_light[lagoon]", "delete lighting.point_light[lagoon]"}));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("an entity named 'spot_light 3' already exists"), std::string::npos) << r.output;
+    const std::string saved = read_text(scene);
+    const Json after = Json::parse(saved);
+    const Json &spots = after["plugins"]["lighting"]["entities"]["spot_light"];
+    ASSERT_EQ(spots.size(), 3u) << saved;
+    Json cove = before["plugins"]["lighting"]["entities"]["spot_light"][0];
+    cove["name"] = "cove";
+    cove["position"] = Json::parse("[1.0, 2.0, 3.0]");
+    EXPECT_EQ(spots[0], cove) << "the renamed light keeps its object, '_why' and key order included";
+    EXPECT_EQ(spots[1], before["plugins"]["lighting"]["entities"]["spot_light"][1]);
+    EXPECT_EQ(spots[2].dump(), R"({"name":"spot_light 3","intensity":2.5})");
+    // The copy is a new object: "name" first, then the values it took that are not defaults.
+    EXPECT_EQ(after["plugins"]["lighting"]["entities"]["point_light"].dump(),
+              R"([{"name":"lagoon 2","intensity":3.0,"position":[7.0,7.0,6.0]}])");
+    EXPECT_EQ(after["plugins"]["primitives"], before["plugins"]["primitives"]);
+    EXPECT_EQ(after["plugins"]["sky"], before["plugins"]["sky"]);
+
+    // Saved again without edits: nothing changes. Renamed again after that save: the light is
+    // found under the name the file has now and still keeps its '_why'.
+    r = run_viewer(quote(scene) + " --frames 2 --hide-gui --save");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(read_text(scene), saved);
+    r = run_viewer(quote(scene) + " --frames 2 --hide-gui --save" + actions({"rename lighting.spot_light[cove]=bay"}));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Json bay = Json::parse(read_text(scene))["plugins"]["lighting"]["entities"]["spot_light"][0];
+    EXPECT_EQ(bay["name"], "bay");
+    EXPECT_EQ(bay["_why"], "over the sand");
+}
+
+TEST_F(ViewerGLTest, EntityActionThatIsNoneOfTheFormsIsAUsageError) {
+    const fs::path scene = dir / "lights.json";
+    write_text(scene, k_lights_scene);
+    const auto r = run_viewer(quote(scene) + " --frames 1 --hide-gui" + actions({"paint lighting.spot_light[beach]"}));
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--entity-action 'paint lighting.spot_light[beach]': unknown verb 'paint'"), std::string::npos)
+        << r.output;
+}
+
+// An entity added or removed every frame, each living two frames (drawn, shadow-casting ones
+// included): what plugins hold in GL and what the entity store holds must not grow.
+TEST_F(ViewerGLTest, EntityChurnLeaksNoGlObjectsNorMemory) {
+    const fs::path scene = dir / "lights.json";
+    write_text(scene, k_lights_scene);
+    const auto r = run_viewer(quote(scene) + " --frames 2000 --hide-gui --repeat-entity-actions" +
+                              actions({"duplicate lighting.spot_light[tower]", "add primitives.box",
+                                       "delete lighting.spot_light[tower 2]", "delete primitives.box[box 2]"}));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find("refused"), std::string::npos) << r.output;
+    EXPECT_EQ(number_after(r.output, "entity actions: "), 500) << r.output;
+    const long long gl_first = number_after(r.output, "GL objects held by plugins: ");
+    const long long gl_last = number_after(r.output, "after the first, ");
+    const long long bytes_first = number_after(r.output, "entity store: ");
+    const long long bytes_last = number_after(r.output, "bytes after the first, ");
+    std::printf("GL objects held by plugins: %lld after round 1, %lld after round 500; entity store %lld -> %lld bytes\n",
+                gl_first, gl_last, bytes_first, bytes_last);
+    EXPECT_GT(gl_first, 0) << r.output;
+    EXPECT_EQ(gl_last, gl_first) << r.output;
+    EXPECT_GT(bytes_first, 0) << r.output;
+    EXPECT_EQ(bytes_last, bytes_first) << r.output;
+}
+
+TEST_F(ViewerGLTest, PluginHotReloadKeepsEntitiesAndTheirValues) {
+    const fs::path plugins = plugin_dir();
+    const fs::path library = plugins / "org.atoll.test.reload.so";
+    const fs::path scene = reload_scene();
+    Json doc = Json::parse(read_text(scene));
+    doc["plugins"]["org.atoll.test.reload"]["entities"] =
+        Json::parse(R"({"patch": [{"name": "a", "_note": "kept", "size": 2.0, "gain": 3.0}, {"name": "b"}]})");
+    write_text(scene, doc.dump(2));
+    bool swapped = false;
+    const auto r = run_viewer(quote(scene) + " --plugin-dir " + quote(plugins) +
+                                  " --frames 100000 --quit-after-reloads 1 --hide-gui --save" +
+                                  actions({"rename org.atoll.test.reload.patch[a]=c",
+                                           "set org.atoll.test.reload.patch[b].size=4"}),
+                              [&](const std::string &line) {
+                                  if (swapped || line.find("watching for changes") == std::string::npos) return;
+                                  swapped = true; // build 2: "patch" without "gain"
+                                  swap_in(library, [](const fs::path &p) { fs::copy_file(RELOAD_V2, p); });
+                              });
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_TRUE(swapped) << r.output;
+    EXPECT_NE(r.output.find("reloaded 'org.atoll.test.reload'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("patch[c].gain"), std::string::npos) << "the warning names what was left out:\n" << r.output;
+    const Json patches = Json::parse(read_text(scene))["plugins"]["org.atoll.test.reload"]["entities"]["patch"];
+    ASSERT_EQ(patches.size(), 2u) << patches.dump();
+    EXPECT_EQ(patches[0]["name"], "c");
+    EXPECT_EQ(patches[0]["_note"], "kept") << "renamed before the reload, still found in the file after it";
+    EXPECT_EQ(patches[0]["size"], 2.0);
+    EXPECT_EQ(patches[1].dump(), R"({"name":"b","size":4.0})");
+}

@@ -1,7 +1,9 @@
 /* The viewer's hot-reload test plugin, built twice (RELOAD_VERSION 1 and 2): version 1 paints
  * the frame (level, 0, 0) times the shader's TINT, version 2 (0, level, 0), so a screenshot
  * tells which code runs and with which parameter value. It also registers a custom panel
- * through the widget table, and creates GL objects the host must release at unload. */
+ * through the widget table, creates GL objects the host must release at unload, and declares an
+ * entity kind, "patch", whose "gain" parameter build 2 no longer has, so a reload must carry
+ * the entities across and say which value it left out. */
 #include "atoll/plugin.h"
 
 #include <glad/gl.h>
@@ -9,7 +11,7 @@
 #include <string.h>
 
 static const atoll_core_suite_v1 *g_core;
-static const atoll_registry_suite_v1 *g_registry;
+static const atoll_registry_suite_v2 *g_registry;
 static const atoll_params_suite_v1 *g_params;
 static const atoll_shaders_suite_v1 *g_shaders;
 
@@ -51,6 +53,31 @@ static void panel(void *user, const atoll_widgets *w) {
     w->combo("panel choice", &choice, items, 2);
 }
 
+static atoll_status add_float(atoll_host *host, atoll_entity_kind kind, const char *name, double dflt) {
+    atoll_param_desc d;
+    atoll_param_id id;
+    memset(&d, 0, sizeof d);
+    d.struct_size = sizeof d;
+    d.name = name;
+    d.type = ATOLL_PARAM_FLOAT;
+    d.default_value.f = dflt;
+    d.min = 0.0;
+    d.max = 10.0;
+    return g_registry->add_entity_parameter(host, kind, &d, &id);
+}
+
+static atoll_status add_patch_kind(atoll_host *host) {
+    atoll_entity_kind_desc k;
+    atoll_entity_kind kind;
+    memset(&k, 0, sizeof k);
+    k.struct_size = sizeof k;
+    k.name = "patch";
+    k.description = "A value holder for the reload tests; nothing is drawn from it.";
+    if (g_registry->add_entity_kind(host, &k, &kind) != ATOLL_OK) return ATOLL_ERROR;
+    if (add_float(host, kind, "size", 1.0) != ATOLL_OK) return ATOLL_ERROR;
+    return RELOAD_VERSION == 1 ? add_float(host, kind, "gain", 1.0) : ATOLL_OK;
+}
+
 static atoll_status init(atoll_host *host, void **user) {
     static const char *const rw[] = {"scene.color", NULL};
     atoll_param_desc level;
@@ -74,6 +101,8 @@ static atoll_status init(atoll_host *host, void **user) {
     level.max = 1.0;
     level.description = "Brightness of the painted channel.";
     if (g_registry->add_parameter(host, &level, &g_state.level) != ATOLL_OK) return ATOLL_ERROR;
+
+    if (add_patch_kind(host) != ATOLL_OK) return ATOLL_ERROR;
 
     memset(stages, 0, sizeof stages);
     stages[0].struct_size = stages[1].struct_size = sizeof stages[0];
@@ -119,7 +148,7 @@ ATOLL_EXPORT atoll_status atoll_plugin_negotiate(atoll_negotiation *n) {
     n->abi_version = ATOLL_ABI_VERSION;
     if (ATOLL_ABI_VERSION < n->host_abi_min || ATOLL_ABI_VERSION > n->host_abi_max) return ATOLL_ERROR_ABI;
     g_core = (const atoll_core_suite_v1 *)n->get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION);
-    g_registry = (const atoll_registry_suite_v1 *)n->get_suite(ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION);
+    g_registry = (const atoll_registry_suite_v2 *)n->get_suite(ATOLL_SUITE_REGISTRY, ATOLL_SUITE_REGISTRY_VERSION);
     g_params = (const atoll_params_suite_v1 *)n->get_suite(ATOLL_SUITE_PARAMS, 1u);
     g_shaders = (const atoll_shaders_suite_v1 *)n->get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION);
     return ATOLL_OK;
