@@ -206,38 +206,29 @@ Image read_image(const std::string &path) {
     return image;
 }
 
-Difference compare(const Image &a, const Image &b) {
+namespace {
+Difference compare_channels(const Image &a, const Image &b, bool with_alpha) {
     if (a.width != b.width || a.height != b.height)
         throw ImageError("image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
                          " and " + std::to_string(b.width) + "x" + std::to_string(b.height));
     Difference d;
     double sum = 0;
+    size_t counted = 0;
     for (size_t k = 0; k < a.pixels.size(); ++k) {
+        if (!with_alpha && k % 4 == 3) continue;
         const float delta = std::abs(a.pixels[k] - b.pixels[k]);
         const float v = std::isnan(delta) ? INFINITY : delta;
         d.max = std::max(d.max, v);
         sum += v;
+        ++counted;
     }
-    d.mean = a.pixels.empty() ? 0.0 : sum / static_cast<double>(a.pixels.size());
+    d.mean = counted ? sum / static_cast<double>(counted) : 0.0;
     return d;
 }
+} // namespace
 
-Difference compare_rgb(const Image &a, const Image &b) {
-    if (a.width != b.width || a.height != b.height)
-        throw ImageError("image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
-                         " and " + std::to_string(b.width) + "x" + std::to_string(b.height));
-    Difference d;
-    double sum = 0;
-    for (size_t k = 0; k < a.pixels.size(); ++k) {
-        if (k % 4 == 3) continue;
-        const float delta = std::abs(a.pixels[k] - b.pixels[k]);
-        const float v = std::isnan(delta) ? INFINITY : delta;
-        d.max = std::max(d.max, v);
-        sum += v;
-    }
-    d.mean = a.pixels.empty() ? 0.0 : sum / (0.75 * static_cast<double>(a.pixels.size()));
-    return d;
-}
+Difference compare(const Image &a, const Image &b) { return compare_channels(a, b, true); }
+Difference compare_rgb(const Image &a, const Image &b) { return compare_channels(a, b, false); }
 
 Image difference_image(const Image &a, const Image &b, float gain) {
     Image d = a;
