@@ -1,7 +1,13 @@
 /* Every field and every fixed value of ABI 1, as X-macros. layout_v1.c expands them against
- * the frozen header (plugin_v1.h), layout_current.c against today's; AbiV1GLTest requires each
- * v1 field at the same offset with the same size, and each value unchanged. Add a line here
- * only for a new field of plugin_v1.h, which never happens: it is frozen. */
+ * the frozen header (plugin_v1.h), layout_current.c against today's; AbiV1Test requires each
+ * v1 field at the same offset with the same size, and each value unchanged. ABI_V1_FIELDS and
+ * ABI_V1_VALUES never change: plugin_v1.h is frozen.
+ *
+ * ABI_ADDED_FIELDS lists what today's header added since, struct by struct in declaration
+ * order, and ABI_STRUCTS every struct of today's header; layout_current.c alone expands them.
+ * AbiV1Test requires the added fields after their struct's v1 fields, in this order, and the
+ * listed fields to fill each struct to its size: a field added to plugin.h without a line here
+ * fails the test, so add one at the end of its struct's group with every new field. */
 #ifndef ATOLL_ABI_LAYOUT_FIELDS_H
 #define ATOLL_ABI_LAYOUT_FIELDS_H
 
@@ -77,9 +83,52 @@ typedef struct abi_entry {
     X(ATOLL_STAGE_VERTEX) X(ATOLL_STAGE_FRAGMENT) X(ATOLL_STAGE_GEOMETRY) X(ATOLL_STAGE_TESS_CONTROL) \
     X(ATOLL_STAGE_TESS_EVALUATION) X(ATOLL_STAGE_COMPUTE) X(ATOLL_IMAGE_ALL_CHANNELS)
 
+/* Fields after v1's, and the structs and suites that v1 did not have. A new suite version
+ * (atoll_registry_suite_v2) must start with the whole previous one at the same offsets. */
+#define ABI_ADDED_FIELDS(X) \
+    X(atoll_param_desc, default_string) \
+    X(atoll_resource_desc, layers) X(atoll_resource_desc, get_size) X(atoll_resource_desc, user) \
+    X(atoll_pass_services, buffer) X(atoll_pass_services, drawables_generation) \
+    X(atoll_pass_services, drawables_bounds) \
+    X(atoll_pass_context, instance) \
+    X(atoll_pass_desc, optional_reads) X(atoll_pass_desc, enabled) X(atoll_pass_desc, instance_count) \
+    X(atoll_pass_desc, instance_name) \
+    X(atoll_drawable_desc, flags) X(atoll_drawable_desc, get_bounds) \
+    X(atoll_entity_kind_desc, struct_size) X(atoll_entity_kind_desc, name) X(atoll_entity_kind_desc, max_count) \
+    X(atoll_entity_kind_desc, label) X(atoll_entity_kind_desc, description) \
+    X(atoll_entity_info, struct_size) X(atoll_entity_info, id) X(atoll_entity_info, name) \
+    X(atoll_registry_suite_v2, struct_size) X(atoll_registry_suite_v2, add_parameter) \
+    X(atoll_registry_suite_v2, add_resource) X(atoll_registry_suite_v2, add_pass) \
+    X(atoll_registry_suite_v2, add_drawable) X(atoll_registry_suite_v2, add_panel) \
+    X(atoll_registry_suite_v2, add_entity_kind) X(atoll_registry_suite_v2, add_entity_parameter) \
+    X(atoll_params_suite_v2, struct_size) X(atoll_params_suite_v2, get) X(atoll_params_suite_v2, generation) \
+    X(atoll_params_suite_v2, get_string) X(atoll_params_suite_v2, set_string) \
+    X(atoll_entities_suite_v1, struct_size) X(atoll_entities_suite_v1, count) \
+    X(atoll_entities_suite_v1, generation) X(atoll_entities_suite_v1, info) X(atoll_entities_suite_v1, get) \
+    X(atoll_entities_suite_v1, get_string)
+
+#define ABI_STRUCTS(X) \
+    X(atoll_value) X(atoll_param_desc) X(atoll_resource_desc) X(atoll_camera) X(atoll_pass_services) \
+    X(atoll_pass_context) X(atoll_pass_desc) X(atoll_draw_context) X(atoll_drawable_desc) X(atoll_widgets) \
+    X(atoll_panel_desc) X(atoll_entity_kind_desc) X(atoll_entity_info) X(atoll_core_suite_v1) \
+    X(atoll_registry_suite_v1) X(atoll_registry_suite_v2) X(atoll_params_suite_v1) X(atoll_params_suite_v2) \
+    X(atoll_entities_suite_v1) X(atoll_shader_source) X(atoll_shaders_suite_v1) X(atoll_image) \
+    X(atoll_images_suite_v1) X(atoll_plugin_info) X(atoll_negotiation)
+
+typedef struct abi_struct {
+    const char *name;
+    size_t size, align;
+} abi_struct;
+
 #define ABI_FIELD_ENTRY(type, field) {#type "." #field, offsetof(type, field), sizeof(((type *)0)->field)},
 #define ABI_VALUE_ENTRY(name) {#name, (size_t)(name), 0},
 #define ABI_TABLE(symbol) \
     const abi_entry symbol[] = {ABI_V1_FIELDS(ABI_FIELD_ENTRY) ABI_V1_VALUES(ABI_VALUE_ENTRY) {NULL, 0, 0}}
+#define ABI_ADDED_TABLE(symbol) const abi_entry symbol[] = {ABI_ADDED_FIELDS(ABI_FIELD_ENTRY) {NULL, 0, 0}}
+/* C99 has no _Alignof: a struct's alignment is the offset of one placed after a char. */
+#define ABI_ALIGN_PROBE(type) struct abi_align_##type { char c; type t; };
+#define ABI_STRUCT_ENTRY(type) {#type, sizeof(type), offsetof(struct abi_align_##type, t)},
+#define ABI_STRUCT_TABLE(symbol) \
+    ABI_STRUCTS(ABI_ALIGN_PROBE) const abi_struct symbol[] = {ABI_STRUCTS(ABI_STRUCT_ENTRY) {NULL, 0, 0}}
 
 #endif
