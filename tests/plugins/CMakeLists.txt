@@ -53,3 +53,7 @@ set_target_properties(test_plugin_org_atoll_test_harness PROPERTIES
 # A buffer resource and an optional read of it.
 atoll_test_plugin(org.atoll.test.bufwriter SOURCES buffer_plugin.c DEFINES WRITER PLUGIN_ID="org.atoll.test.bufwriter")
 atoll_test_plugin(org.atoll.test.bufreader SOURCES buffer_plugin.c DEFINES PLUGIN_ID="org.atoll.test.bufreader")
+
+# Entity kinds through the raw C suites (atoll.registry v2, atoll.entities v1).
+atoll_test_plugin(org.atoll.test.dots SOURCES entity_plugin.c)
+set_source_files_properties(entity_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
