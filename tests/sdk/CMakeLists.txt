@@ -11,14 +11,16 @@ set_tests_properties(TestHostUsage PROPERTIES
   PASS_REGULAR_EXPRESSION "--frames '0' is not a whole number in 1..16384")
 
 if(ATOLL_TEST_INSTALL)
+  # Python reads the rendered PNGs (run.cmake) and follows the walkthrough.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME SdkInstallTest COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
     -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
-    -DGENERATOR=${CMAKE_GENERATOR} -DSTATIC=${ATOLL_STATIC_PLUGINS} -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
+    -DGENERATOR=${CMAKE_GENERATOR} -DSTATIC=${ATOLL_STATIC_PLUGINS} -DPYTHON=${Python3_EXECUTABLE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
   # It compiles a project of its own: give it both cores, and no more than two minutes.
   set_tests_properties(SdkInstallTest PROPERTIES LABELS sdk TIMEOUT 240 PROCESSORS 2
     FIXTURES_SETUP atoll_prefix)
   # docs/writing-a-plugin.md, followed block by block against the same prefix.
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME SdkDocWalkthrough COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough.py
     ${CMAKE_SOURCE_DIR}/docs/writing-a-plugin.md ${CMAKE_CURRENT_BINARY_DIR}/install-test/prefix
     ${CMAKE_CURRENT_BINARY_DIR}/walkthrough)

@@ -2,8 +2,10 @@
 # into a scratch prefix, configure and build sdk/examples/hello_plugin against it in a separate
 # tree with CMAKE_PREFIX_PATH, render it with the INSTALLED atoll, run its own tests (the
 # installed test host), install it into the prefix and render it again with no search path.
-#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DGENERATOR=Ninja] [-DSTATIC=ON] -P run.cmake
-foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
+# Then sdk/examples/markers, the entity example: its scene's three markers are in the image,
+# and one fewer after --remove.
+#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DPYTHON=python3 [-DGENERATOR=Ninja] [-DSTATIC=ON] -P run.cmake
+foreach(var BUILD_DIR SOURCE_DIR WORK_DIR PYTHON)
   if(NOT ${var})
     message(FATAL_ERROR "run.cmake: -D${var}=... is required")
   endif()
@@ -89,4 +91,23 @@ if(NOT STATIC)
   run("installed sky's stress cases in the installed test host"
       ${prefix}/bin/atoll-test-host ${libdir}/atoll/plugins/org.atoll.sky.so --stress all)
 endif()
+
+# Entities: the scene's markers, red (top left), green (centre), blue (bottom right) on black,
+# each 20 pixels wide in a 160x90 image; pixels.py counts rows from the top, as the scene's y
+# does. The red square covers columns 30..49 and rows 12..31: its edges pin the convention.
+set(markers ${WORK_DIR}/markers-build)
+run("configure markers against the prefix" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/sdk/examples/markers
+    -B ${markers} ${generator} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+run("build markers" ${CMAKE_COMMAND} --build ${markers})
+set(render_markers ${prefix}/bin/atoll render ${SOURCE_DIR}/sdk/examples/markers/scenes/markers.json
+    --plugin-dir ${markers}/atoll-plugins)
+set(pixels ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/pixels.py)
+run("render three markers" ${render_markers} -o ${WORK_DIR}/markers.png)
+run("three markers in markers.png" ${pixels} ${WORK_DIR}/markers.png
+    40,22=255,0,0 80,45=0,255,0 120,67=0,0,255 10,80=0,0,0
+    30,22=255,0,0 50,22=0,0,0 40,12=255,0,0 40,11=0,0,0)
+run("render with --remove 'com.example.markers.marker[green]'" ${render_markers} -o ${WORK_DIR}/markers-removed.png
+    --remove "com.example.markers.marker[green]")
+run("two markers in markers-removed.png" ${pixels} ${WORK_DIR}/markers-removed.png
+    40,22=255,0,0 80,45=0,0,0 120,67=0,0,255)
 message(STATUS "SDK install test passed")
