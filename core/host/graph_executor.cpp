@@ -241,10 +241,10 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     timing.name = pass.desc.instance_count ? instance_label(pass, instance) : pass.info.name;
     timing.plugin = owner.id;
 
-    std::vector<uint32_t> colors;
+    std::vector<uint32_t> colors, at_layer; // at_layer: textures attached at layer `instance`
     uint32_t depth = 0;
     graph::TextureKey target{ATOLL_FORMAT_RGBA16F, s.width, s.height};
-    bool writes_persistent = false, layered = false;
+    bool writes_persistent = false;
     for (size_t k = 0; k < pass.info.writes.size(); ++k) {
         const auto &r = resources.at(pass.info.writes[k]);
         if (r.format == ATOLL_FORMAT_BUFFER) { // written through GL calls, not attached
@@ -263,7 +263,7 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
                                          std::to_string(instance) + " and writes layer " + std::to_string(instance) +
                                          " of '" + r.name + "', which has " + std::to_string(r.layers) +
                                          " layers; size the resource from the same count as instance_count");
-            layered = true;
+            at_layer.push_back(texture_of(r.name));
         }
         const uint32_t t = texture_of(r.name);
         if (is_depth(r.format)) depth = t;
@@ -302,12 +302,14 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     if (!(pass.desc.flags & ATOLL_PASS_NO_FRAMEBUFFER) && (!colors.empty() || depth)) {
         std::vector<uint32_t> attachments = colors;
         attachments.push_back(depth);
-        attachments.push_back(layered ? instance + 1 : 0); // which layer, 0 = all of them
+        attachments.push_back(at_layer.empty() ? 0 : instance + 1); // which layer, 0 = all of them
         GLuint &fbo = framebuffers[attachments];
         if (!fbo) {
             glCreateFramebuffers(1, &fbo);
             auto attach = [&](GLenum point, uint32_t texture) {
-                if (layered) glNamedFramebufferTextureLayer(fbo, point, texture, 0, static_cast<GLint>(instance));
+                // A 2D texture beside the array is attached whole: a layer of it is a GL error.
+                if (std::find(at_layer.begin(), at_layer.end(), texture) != at_layer.end())
+                    glNamedFramebufferTextureLayer(fbo, point, texture, 0, static_cast<GLint>(instance));
                 else glNamedFramebufferTexture(fbo, point, texture, 0);
             };
             std::vector<GLenum> buffers;

@@ -40,3 +40,57 @@ TEST(ResourceGLTest, DisablingTheProducerFallsBackWithoutRecompilingPlugins) {
     host.set_enabled("org.atoll.test.bufwriter", false);
     EXPECT_EQ(first_pixel(host)[0], 1.0f);
 }
+
+// A resource sized from a parameter, written by an instanced pass (tests/plugins/layers_plugin.c):
+// each instance draws into its own layer of the array, and also into a plain 2D texture, which
+// is attached whole; each instance is timed on its own.
+TEST(ResourceGLTest, InstancedPassWritesOneLayerEachAndPlainTexturesWhole) {
+    LogCapture log;
+    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    host.load_plugins({"org.atoll.test.layers"});
+    host.settings().width = host.settings().height = 4;
+    host.settings().output = "layers.flat";
+    host.apply_assignment("org.atoll.test.layers.count=3");
+    const auto stats = host.render_frame(0.0, 0);
+    ASSERT_EQ(stats.passes.size(), 3u) << log.all();
+    for (uint32_t k = 0; k < 3; ++k) {
+        EXPECT_EQ(stats.passes[k].name, "layers.fill[" + std::to_string(k) + "]");
+        EXPECT_EQ(host.read_resource("layers.maps", k).pixels[0], float(k + 1) / 4) << "layer " << k;
+    }
+    EXPECT_THROW(host.read_resource("layers.maps", 3), std::runtime_error);
+    EXPECT_EQ(host.read_resource("layers.flat").pixels[0], 0.75f); // the last instance's
+    // No instances: the pass leaves the graph, and nothing writes the output any more.
+    host.apply_assignment("org.atoll.test.layers.count=0");
+    try {
+        host.render_frame(0.0, 1);
+        ADD_FAILURE() << "a pass with 0 instances stayed in the graph";
+    } catch (const std::exception &e) {
+        EXPECT_NE(std::string(e.what()).find("output 'layers.flat' is not written by any pass"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(ResourceGLTest, SizesOverTheGlLimitOrRefusedFailTheFrameNamingWhy) {
+    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    host.load_plugins({"org.atoll.test.layers"});
+    host.settings().width = host.settings().height = 4;
+    host.settings().output = "layers.flat";
+    auto frame_error = [&] {
+        try {
+            host.render_frame(0.0, 0);
+        } catch (const std::exception &e) {
+            return std::string(e.what());
+        }
+        return std::string("the frame rendered");
+    };
+    host.apply_assignment("org.atoll.test.layers.count=100000");
+    const std::string error = frame_error();
+    EXPECT_NE(error.find("resource 'layers.maps' of plugin 'org.atoll.test.layers': layer count 100000 exceeds "
+                         "this GL's GL_MAX_ARRAY_TEXTURE_LAYERS"),
+              std::string::npos)
+        << error;
+    host.apply_assignment("org.atoll.test.layers.count=1");
+    host.apply_assignment("org.atoll.test.layers.fail=true");
+    EXPECT_EQ(frame_error(), "resource 'layers.maps' of plugin 'org.atoll.test.layers' cannot be sized for this "
+                             "frame (its message is above)");
+}

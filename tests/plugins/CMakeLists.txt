@@ -57,3 +57,6 @@ atoll_test_plugin(org.atoll.test.bufreader SOURCES buffer_plugin.c DEFINES PLUGI
 # Entity kinds through the raw C suites (atoll.registry v2, atoll.entities v1).
 atoll_test_plugin(org.atoll.test.dots SOURCES entity_plugin.c)
 set_source_files_properties(entity_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
+# A resource sized from a parameter, written by an instanced pass.
+atoll_test_plugin(org.atoll.test.layers SOURCES layers_plugin.c)
+set_source_files_properties(layers_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
