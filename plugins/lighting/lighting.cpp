@@ -101,8 +101,8 @@ public:
 
         atl::PassSpec shadow{"lighting.shadow", {}, {"shadow.maps"}};
         shadow.depends_hash = [this](const atl::PassContext &ctx) { return shadow_hash(ctx); };
-        shadow.instance_count = [this] { return uint32_t(casters().size()); };
-        shadow.instance_name = [this](uint32_t k) { return casters().at(k).name; };
+        shadow.instance_count = [this] { return uint32_t(caster_count()); };
+        shadow.instance_name = [this](uint32_t k) { return caster(k).name; };
         host.add_pass(shadow, [this](const atl::PassContext &ctx) { render_shadow(ctx); });
     }
 
@@ -208,16 +208,23 @@ private:
         sources_valid_ = true;
         return sources_;
     }
-    std::vector<Source> casters() const {
-        const auto &s = sources();
-        return {s.begin(), s.begin() + std::ptrdiff_t(shadow_count_)};
+    // The shadow-casting lights are the first caster_count() of sources(), light k on layer k.
+    size_t caster_count() const {
+        sources();
+        return shadow_count_;
+    }
+    const Source &caster(size_t k) const {
+        if (k >= caster_count())
+            throw atl::Error("lighting: no shadow-casting light " + std::to_string(k) + " (there are " +
+                             std::to_string(shadow_count_) + ")");
+        return sources()[k];
     }
     uint32_t lit_count() const { return uint32_t(sources().size()); }
     uint32_t map_size() const { return k_map_size_values[host().get_int(map_size_)]; }
 
     bool shadow_size(std::array<uint32_t, 3> &size) const {
         const uint32_t n = map_size();
-        const uint64_t layers = std::max<uint64_t>(1, casters().size());
+        const uint64_t layers = std::max<uint64_t>(1, caster_count());
         const uint64_t bytes = layers * n * n * 4;
         if (bytes > k_shadow_budget_bytes)
             throw atl::Error("lighting: " + std::to_string(layers) + " shadow-casting lights at shadow_map_size " +
@@ -298,15 +305,15 @@ private:
     uint64_t upload_hash(const atl::PassContext &ctx) const {
         uint64_t h = host().params_generation();
         if (host().get_int(fit_) != k_fit_scene_bounds) return h;
-        for (const auto &light : casters()) {
-            const ShadowSetup s = setup(light, &ctx.raw());
+        for (size_t k = 0; k < caster_count(); ++k) {
+            const ShadowSetup s = setup(caster(k), &ctx.raw());
             h = fnv(h, &s, sizeof s);
         }
         return h;
     }
 
     uint64_t shadow_hash(const atl::PassContext &ctx) const {
-        const ShadowSetup s = setup(casters().at(ctx.instance()), &ctx.raw());
+        const ShadowSetup s = setup(caster(ctx.instance()), &ctx.raw());
         uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
         const auto *svc = ctx.raw().services;
         if (svc->struct_size >= offsetof(atoll_pass_services, drawables_generation) + sizeof(void *) &&
@@ -322,7 +329,7 @@ private:
 
     // The host attached layer ctx.instance() of shadow.maps and set the viewport to the map.
     void render_shadow(const atl::PassContext &ctx) const {
-        const ShadowSetup s = setup(casters().at(ctx.instance()), &ctx.raw());
+        const ShadowSetup s = setup(caster(ctx.instance()), &ctx.raw());
         glDepthMask(GL_TRUE);
         glClearDepth(1.0);
         glClear(GL_DEPTH_BUFFER_BIT);
