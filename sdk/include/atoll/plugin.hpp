@@ -432,14 +432,13 @@ public:
             d.get_size = [](void *user, uint32_t size[3]) -> uint32_t {
                 auto *e = static_cast<ResourceEntry *>(user);
                 uint32_t answer = 0;
-                const atoll_status s = detail::guarded([e](const std::string &m) { e->self->error(m); },
-                                                       e->name.c_str(), [&] {
-                                                           std::array<uint32_t, 3> s3{};
-                                                           if (e->size(s3)) {
-                                                               for (int k = 0; k < 3; ++k) size[k] = s3[k];
-                                                               answer = 1;
-                                                           }
-                                                       });
+                const atoll_status s = guard(e, e->name, [&] {
+                    std::array<uint32_t, 3> s3{};
+                    if (e->size(s3)) {
+                        for (int k = 0; k < 3; ++k) size[k] = s3[k];
+                        answer = 1;
+                    }
+                });
                 return s == ATOLL_OK ? answer : ATOLL_SIZE_FAILED; // the log says why
             };
         }
@@ -465,42 +464,31 @@ public:
         d.user = entry.get();
         d.execute = [](void *user, const atoll_pass_context *ctx) -> atoll_status {
             auto *e = static_cast<PassEntry *>(user);
-            return detail::guarded([e](const std::string &m) { e->self->error(m); },
-                                   e->name.c_str(), [&] { e->fn(PassContext(ctx)); });
+            return guard(e, e->name, [&] { e->fn(PassContext(ctx)); });
         };
         if (spec.depends_hash)
             d.depends_hash = [](void *user, const atoll_pass_context *ctx) -> uint64_t {
                 auto *e = static_cast<PassEntry *>(user);
-                uint64_t h = 0; // unknown inputs: differs from a successful run's hash, so it re-renders
-                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(),
-                                [&] { h = e->spec.depends_hash(PassContext(ctx)); });
-                return h;
+                // Unknown inputs: 0 differs from a successful run's hash, so the pass re-renders.
+                return guarded_value(e, uint64_t(0), [&] { return e->spec.depends_hash(PassContext(ctx)); });
             };
         if (spec.enabled)
             d.enabled = [](void *user) -> uint32_t {
                 auto *e = static_cast<PassEntry *>(user);
-                bool on = false;
-                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(),
-                                [&] { on = e->spec.enabled(); });
-                return on ? 1u : 0u;
+                return guarded_value(e, false, [&] { return e->spec.enabled(); }) ? 1u : 0u;
             };
         if (spec.instance_count)
             d.instance_count = [](void *user) -> uint32_t {
                 auto *e = static_cast<PassEntry *>(user);
-                uint32_t n = 0;
-                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(),
-                                [&] { n = e->spec.instance_count(); });
-                return n;
+                return guarded_value(e, uint32_t(0), [&] { return e->spec.instance_count(); });
             };
         if (spec.instance_name)
             d.instance_name = [](void *user, uint32_t instance) -> const char * {
                 auto *e = static_cast<PassEntry *>(user);
-                const char *label = nullptr;
-                detail::guarded([e](const std::string &m) { e->self->error(m); }, e->name.c_str(), [&] {
+                return guarded_value(e, static_cast<const char *>(nullptr), [&] {
                     e->label = e->spec.instance_name(instance);
-                    label = e->label.c_str();
+                    return e->label.c_str();
                 });
-                return label;
             };
         check(registry_->add_pass(host_, &d), "add_pass", spec.name.c_str());
         passes_.push_back(std::move(entry));
@@ -548,8 +536,7 @@ public:
         }
         d.draw = [](void *user, const atoll_draw_context *ctx) -> atoll_status {
             auto *e = static_cast<DrawEntry *>(user);
-            return detail::guarded([e](const std::string &m) { e->self->error(m); },
-                                   e->name.c_str(), [&] { e->fn(*ctx); });
+            return guard(e, e->name, [&] { e->fn(*ctx); });
         };
         check(registry_->add_drawable(host_, &d), "add_drawable", name.c_str());
         drawables_.push_back(std::move(entry));
@@ -566,8 +553,7 @@ public:
         d.user = entry.get();
         d.draw = [](void *user, const atoll_widgets *w) {
             auto *e = static_cast<PanelEntry *>(user);
-            detail::guarded([e](const std::string &m) { e->self->error(m); }, e->title.c_str(),
-                            [&] { e->fn(*w); });
+            guard(e, e->title, [&] { e->fn(*w); });
         };
         check(registry_->add_panel(host_, &d), "add_panel", title.c_str());
         panels_.push_back(std::move(entry));
@@ -635,6 +621,18 @@ private:
                             ": this host's atoll.params suite is version 1, without STRING parameters; "
                             "run the plugin on a host with atoll.params version 2",
                         ATOLL_ERROR_UNSUPPORTED);
+    }
+
+    // Runs a callback of one of this host's entries (a pass, drawable, panel or resource): what it
+    // throws is logged under `where` and becomes an error status.
+    template <class Entry, class F> static atoll_status guard(Entry *e, const std::string &where, F &&f) {
+        return detail::guarded([e](const std::string &m) { e->self->error(m); }, where.c_str(), std::forward<F>(f));
+    }
+    // The same for a callback that answers a value: `fallback` when it throws.
+    template <class Entry, class T, class F> static T guarded_value(Entry *e, T fallback, F &&f) {
+        T out = fallback;
+        guard(e, e->name, [&] { out = f(); });
+        return out;
     }
 
     void require_entities(const char *what, const char *name) const {
