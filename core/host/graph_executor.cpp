@@ -66,14 +66,6 @@ std::string instance_label(const atoll_host::Pass &pass, uint32_t instance) {
 
 } // namespace
 
-} // namespace atl::host
-
-uint32_t atoll_host::Pass::instance_count() const {
-    return desc.instance_count ? desc.instance_count(desc.user) : 1u;
-}
-
-namespace atl::host {
-
 uint32_t GlTextureAllocator::create(const graph::TextureKey &key) {
     GLuint t = 0;
     const auto w = static_cast<GLsizei>(key.width), h = static_cast<GLsizei>(key.height);
@@ -210,7 +202,7 @@ void Host::Impl::compile_graph(const RenderSettings &s) {
         if (!p->enabled) continue;
         for (size_t k = 0; k < p->passes.size(); ++k) {
             auto &pass = p->passes[k];
-            pass.active = pass.wants_to_run();
+            pass.active = pass.wanted;
             if (!pass.active) continue;
             pass_infos.push_back(pass.info);
             pass_refs.emplace_back(p.get(), k);
@@ -229,7 +221,7 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
     auto [owner, index] = pass_refs[cp.pass];
     auto &pass = owner->passes[index];
     for (const auto &name : cp.first_use) frame_textures[name] = pool.acquire(key_of(resources.at(name), s));
-    const uint32_t n = pass.instance_count();
+    const uint32_t n = pass.instances;
     if (pass.caches.size() != n) pass.caches.resize(n);
     for (uint32_t i = 0; i < n; ++i) run_instance(*owner, pass, cp, s, i, stats);
     release_last_use(cp);
@@ -384,10 +376,13 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     auto &im = *impl_;
     im.update_resource_sizes();
     // A pass that switched itself on or off (enabled, instance_count) changes the graph.
-    for (const auto &p : im.plugins)
-        for (const auto &pass : p->passes)
-            if (p->enabled && (pass.desc.enabled || pass.desc.instance_count) && pass.wants_to_run() != pass.active)
-                im.dirty = true;
+    for (auto &p : im.plugins) {
+        if (!p->enabled) continue;
+        for (auto &pass : p->passes) {
+            pass.poll();
+            if (pass.wanted != pass.active) im.dirty = true;
+        }
+    }
     if (im.dirty || settings_.width != im.compiled_width || settings_.height != im.compiled_height ||
         settings_.output != im.compiled_output)
         im.compile_graph(settings_);

@@ -47,10 +47,16 @@ struct atoll_host {
             bool has_run = false;
         };
         std::vector<Cache> caches; // one per instance
-        bool active = true; // enabled and with instances at the last graph compile
+        // Asked of the plugin once a frame, before the graph is compiled, so the graph and the
+        // runs of one frame agree: instance_count's answer (1 without it), and whether the pass
+        // takes part (enabled() and at least one instance).
         uint32_t instances = 1;
-        uint32_t instance_count() const; // asks the plugin (1 without instance_count)
-        bool wants_to_run() const { return (!desc.enabled || desc.enabled(desc.user) != 0) && instance_count() > 0; }
+        bool wanted = true;
+        bool active = true; // `wanted` at the last graph compile
+        void poll() {
+            instances = desc.instance_count ? desc.instance_count(desc.user) : 1u;
+            wanted = instances > 0 && (!desc.enabled || desc.enabled(desc.user) != 0);
+        }
     };
     std::vector<Pass> passes;
     struct Drawable {
