@@ -225,21 +225,19 @@ void apply_entities(atoll_host &p, const scene::Json &entities, const scene::Sce
     }
     for (const auto &[kind_name, list] : entities.items()) {
         if (kind_name.starts_with('_')) continue;
-        if (skipped && std::none_of(p.kinds.begin(), p.kinds.end(), [&](const auto &k) { return k->name() == kind_name; })) {
+        const auto found =
+            std::find_if(p.kinds.begin(), p.kinds.end(), [&](const auto &k) { return k->name() == kind_name; });
+        if (found == p.kinds.end() && skipped) {
             skipped->push_back(p.short_name + "." + kind_name + ": the plugin declares no such entity kind now");
             continue;
         }
         const std::string kind_at = base + "/" + scene::pointer_escape(kind_name);
-        size_t kind_index = 0;
         at(scene, kind_at, [&] {
-            const auto &kind = p.require_kind(kind_name);
-            kind_index = static_cast<size_t>(std::find_if(p.kinds.begin(), p.kinds.end(), [&](const auto &k) {
-                             return k.get() == &kind;
-                         }) - p.kinds.begin());
+            if (found == p.kinds.end()) p.require_kind(kind_name); // throws, listing the kinds there are
             if (!list.is_array())
-                throw ParamError(kind.full_name() + " must be a list of entities [{\"name\": ..., ...}]");
+                throw ParamError((*found)->full_name() + " must be a list of entities [{\"name\": ..., ...}]");
         });
-        auto &kind = next[kind_index];
+        auto &kind = next[static_cast<size_t>(found - p.kinds.begin())];
         for (size_t n = 0; n < list.size(); ++n) {
             const auto &item = list[n];
             const std::string item_at = kind_at + "/" + std::to_string(n);
@@ -279,6 +277,14 @@ params::EntityKind &kind_of(Host::Impl &im, const std::string &plugin, const std
     return im.require(plugin).require_kind(kind);
 }
 
+// An edit of one kind's entities, then the plugin's generation moves on, so caches keyed on
+// atoll.params' generation (shadow maps of its drawables) see entity edits too.
+template <class F> void edit_kind(Host::Impl &im, const std::string &plugin, const std::string &kind, F &&f) {
+    atoll_host &p = im.require(plugin);
+    f(p.require_kind(kind));
+    p.changed();
+}
+
 } // namespace
 
 void Host::apply_scene(const scene::Scene &scene) {
@@ -311,10 +317,7 @@ void Host::apply_assignment(const std::string &assignment) {
     if (a.kind.empty()) {
         p.values.set_text(p.schema, p.schema.index_of(a.param), a.value);
     } else {
-        auto &kind = p.require_kind(a.kind);
-        auto &entity = kind.find(a.entity);
-        entity.values.set_text(kind.schema(), kind.schema().index_of(a.param), a.value);
-        kind.touch();
+        p.require_kind(a.kind).set_text(a.entity, a.param, a.value);
     }
     p.changed();
 }
@@ -382,33 +385,26 @@ const params::EntityKind &Host::entity_kind(const std::string &plugin, const std
 }
 
 void Host::add_entity(const std::string &plugin, const std::string &kind, const std::string &name) {
-    kind_of(*impl_, plugin, kind).add(name);
-    impl_->require(plugin).changed();
+    edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.add(name); });
 }
 
 void Host::duplicate_entity(const std::string &plugin, const std::string &kind, const std::string &name,
                             const std::string &copy) {
-    kind_of(*impl_, plugin, kind).duplicate(name, copy);
-    impl_->require(plugin).changed();
+    edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.duplicate(name, copy); });
 }
 
 void Host::remove_entity(const std::string &plugin, const std::string &kind, const std::string &name) {
-    kind_of(*impl_, plugin, kind).remove(name);
-    impl_->require(plugin).changed();
+    edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.remove(name); });
 }
 
 void Host::rename_entity(const std::string &plugin, const std::string &kind, const std::string &name,
                          const std::string &new_name) {
-    kind_of(*impl_, plugin, kind).rename(name, new_name);
-    impl_->require(plugin).changed();
+    edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.rename(name, new_name); });
 }
 
 void Host::set_entity_parameter_json(const std::string &plugin, const std::string &kind, const std::string &entity,
                                      const std::string &param, const nlohmann::ordered_json &value) {
-    auto &k = kind_of(*impl_, plugin, kind);
-    k.find(entity).values.set_json(k.schema(), k.schema().index_of(param), value);
-    k.touch();
-    impl_->require(plugin).changed();
+    edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.set_json(entity, param, value); });
 }
 
 nlohmann::ordered_json Host::entity_parameter_json(const std::string &plugin, const std::string &kind,

@@ -69,15 +69,6 @@ nlohmann::ordered_json ParamValues::json(const Schema &schema, size_t index) con
     return to_json(d, values[index]);
 }
 
-bool ParamValues::operator==(const ParamValues &o) const {
-    if (texts != o.texts || values.size() != o.values.size()) return false;
-    for (size_t k = 0; k < values.size(); ++k)
-        if (values[k].f != o.values[k].f || values[k].i != o.values[k].i ||
-            !std::equal(values[k].v, values[k].v + 3, o.values[k].v))
-            return false;
-    return true;
-}
-
 uint64_t next_generation() {
     static std::atomic<uint64_t> counter{1};
     return ++counter;
@@ -181,6 +172,16 @@ void EntityKind::rename(const std::string &name, const std::string &new_name) {
     if (name == new_name) return;
     check_new_name(new_name);
     e.name = new_name;
+    touch();
+}
+
+void EntityKind::set_json(const std::string &entity, std::string_view param, const nlohmann::ordered_json &value) {
+    find(entity).values.set_json(schema_, schema_.index_of(param), value);
+    touch();
+}
+
+void EntityKind::set_text(const std::string &entity, std::string_view param, std::string_view text) {
+    find(entity).values.set_text(schema_, schema_.index_of(param), text);
     touch();
 }
 

@@ -45,7 +45,6 @@ struct ParamValues {
     void set_value(const Schema &schema, size_t index, const atoll_value &value);
     void set_string(const Schema &schema, size_t index, std::string_view text);
     nlohmann::ordered_json json(const Schema &schema, size_t index) const;
-    bool operator==(const ParamValues &) const;
 };
 
 // One instance of an entity kind.
@@ -82,7 +81,10 @@ public:
     Entity &find(const std::string &name);                        // ParamError listing the names
     const Entity &find(const std::string &name) const;
     Entity *find_if_any(const std::string &name);
-    // For edits made through find(): the caller changed values and says so.
+    // One parameter of one entity, validated as ParamValues::set_json/set_text do.
+    void set_json(const std::string &entity, std::string_view param, const nlohmann::ordered_json &value);
+    void set_text(const std::string &entity, std::string_view param, std::string_view text);
+    // After changes through entities_mutable().
     void touch();
 
 private:
