@@ -93,11 +93,7 @@ atoll_status reg_add_entity_kind(atoll_host *h, const atoll_entity_kind_desc *de
     if (!copy_sized(desc, ATOLL_END_OF(atoll_entity_kind_desc, name), d, error))
         return refuse(h, "add_entity_kind: " + error);
     const std::string name = d.name ? d.name : "";
-    const bool valid = !name.empty() && name.size() <= 64 && name[0] >= 'a' && name[0] <= 'z' &&
-                       std::all_of(name.begin(), name.end(), [](char c) {
-                           return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-                       });
-    if (!valid) return refuse(h, "add_entity_kind: name '" + name + "' must be [a-z][a-z0-9_]*, at most 64 bytes");
+    if (!params::valid_name(name)) return refuse(h, "add_entity_kind: name '" + name + "' must be [a-z][a-z0-9_]*, at most 64 bytes");
     for (const auto &k : h->kinds)
         if (k->name() == name) return refuse(h, "add_entity_kind: kind '" + name + "' is declared twice");
     h->kinds.push_back(std::make_unique<params::EntityKind>(

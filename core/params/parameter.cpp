@@ -169,6 +169,9 @@ std::optional<int64_t> find_enum(const ParamDecl &decl, std::string_view name) {
                    std::to_string(decl.enum_names.size() - 1) + ")");
 }
 
+
+} // namespace
+
 bool valid_name(const std::string &name) {
     if (name.empty() || name.size() > kMaxNameLength || name[0] < 'a' || name[0] > 'z')
         return false;
@@ -176,8 +179,6 @@ bool valid_name(const std::string &name) {
         return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
     });
 }
-
-} // namespace
 
 ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *desc) {
     if (!desc) throw ParamError(plugin + ": parameter descriptor is NULL");

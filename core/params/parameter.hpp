@@ -36,6 +36,9 @@ struct ParamDecl {
     std::string full_name() const { return plugin + "." + name; }
 };
 
+// A parameter or entity kind name: 1 to 64 bytes of [a-z0-9_], starting with a letter.
+bool valid_name(const std::string &name);
+
 // Copies a plugin's descriptor, honouring struct_size: fields beyond it take their zero
 // default; a descriptor too small to hold the required fields, a bad name, an unknown type,
 // a default out of range, or an enum without names is refused.
