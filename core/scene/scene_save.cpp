@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fcntl.h>
+#include <iterator>
 #include <unistd.h>
 
 namespace atl::scene {
@@ -195,19 +196,11 @@ void dump_value(std::string &out, const Json &value, int indent) {
     }
     const std::string pad(static_cast<size_t>(indent + 2), ' ');
     out += value.is_object() ? "{\n" : "[\n";
-    size_t k = 0;
-    if (value.is_object()) {
-        for (const auto &[key, item] : value.items()) {
-            out += pad + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
-            dump_value(out, item, indent + 2);
-            out += ++k < value.size() ? ",\n" : "\n";
-        }
-    } else {
-        for (const auto &item : value) {
-            out += pad;
-            dump_value(out, item, indent + 2);
-            out += ++k < value.size() ? ",\n" : "\n";
-        }
+    for (auto it = value.begin(); it != value.end(); ++it) {
+        out += pad;
+        if (value.is_object()) out += Json(it.key()).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
+        dump_value(out, *it, indent + 2);
+        out += std::next(it) != value.end() ? ",\n" : "\n";
     }
     out += std::string(static_cast<size_t>(indent), ' ') + (value.is_object() ? "}" : "]");
 }
