@@ -131,6 +131,16 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     auto *check = app.add_subcommand("check-plugin", "negotiate with a plugin in a child process and describe it");
     check->add_option("FILE", o.file, "the plugin library (.so)")->required();
 
+    auto *compare = app.add_subcommand("compare", "an image against a reference: RGB max and mean difference "
+                                                  "in 1/255, exit 1 above the limits");
+    compare->add_option("ACTUAL", o.file, "the image to check (e.g. what atoll render wrote)")->required();
+    compare->add_option("EXPECTED", o.reference, "the reference image (a golden PNG)")->required();
+    add_number(compare, "--max", o.max_difference, "largest allowed difference of one channel, in 1/255 (default 0)")
+        ->type_name("N");
+    add_number(compare, "--mean", o.mean_difference, "largest allowed mean difference over RGB, in 1/255 (default 0)")
+        ->type_name("N");
+    compare->add_option("--diff", o.output, "write |ACTUAL - EXPECTED| x8 to this image")->type_name("OUT");
+
     std::string about;
     auto *help = app.add_subcommand("help", "print this help, or a command's");
     help->add_option("COMMAND", about, "the command to describe");

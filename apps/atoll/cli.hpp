@@ -25,7 +25,9 @@ struct UsageError : std::runtime_error {
 struct Options {
     std::string command;
     std::string scene; // SCENE of the commands that render
-    std::string file;  // check-plugin's FILE
+    std::string file;  // check-plugin's FILE, compare's ACTUAL
+    std::string reference; // compare's EXPECTED
+    std::optional<double> max_difference, mean_difference; // compare's limits, in 1/255 (default 0)
     std::string output;
     std::optional<std::pair<uint32_t, uint32_t>> size;
     std::vector<std::string> sets;

@@ -189,9 +189,6 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
                              describe(passes[u.creators[0]]) + " and " + describe(passes[u.creators[1]]) +
                              "; only one pass may create a resource: let the other also read it to "
                              "modify it, or have it write a different resource");
-        std::stable_sort(u.modifiers.begin(), u.modifiers.end(), [&](size_t a, size_t b) {
-            return passes[a].order < passes[b].order;
-        });
     }
 
     for (const auto &o : outputs)
@@ -199,8 +196,43 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
             throw GraphError("output '" + o + "' is not written by any pass; add a pass that writes '" +
                              o + "' or remove it from the outputs");
 
-    // `needs[p]`: the passes whose versions p reads, which must therefore run when p runs.
+    // What data alone demands: a creator before its modifiers, every writer before a read-only
+    // reader. A pass that only reads scene.depth therefore follows every pass that writes it,
+    // whatever the order numbers say: that is how a blended surface runs after opaque geometry.
     Dag dag(passes.size());
+    for (const auto &[name, u] : usage) {
+        for (size_t c : u.creators)
+            for (size_t m : u.modifiers) dag.add(c, m, edge_reason(passes, c, m, name));
+        if (persistent.count(name)) continue; // its readers may see last frame's version
+        for (size_t w : u.writers())
+            for (size_t r : u.readers) dag.add(w, r, edge_reason(passes, w, r, name));
+    }
+    // The modifiers of one resource run in a chain: by `order`, then registration, except where
+    // the graph already puts one after another. Each chain joins the graph before the next is
+    // ordered, so chains of different resources never contradict each other, and a chain that
+    // follows reachability cannot close a cycle.
+    for (auto &[name, u] : usage) {
+        std::vector<size_t> left = u.modifiers, chain;
+        while (!left.empty()) {
+            auto free = [&](size_t m) {
+                return std::none_of(left.begin(), left.end(),
+                                    [&](size_t o) { return o != m && dag.reaches(o, m); });
+            };
+            size_t best = left.size();
+            for (size_t i = 0; i < left.size(); ++i)
+                if (free(left[i]) && (best == left.size() || passes[left[i]].order < passes[left[best]].order))
+                    best = i;
+            if (best == left.size()) break; // only with a cycle already in the graph: sort() names it
+            chain.push_back(left[best]);
+            left.erase(left.begin() + static_cast<std::ptrdiff_t>(best));
+        }
+        chain.insert(chain.end(), left.begin(), left.end());
+        for (size_t i = 1; i < chain.size(); ++i)
+            dag.add(chain[i - 1], chain[i], edge_reason(passes, chain[i - 1], chain[i], name));
+        u.modifiers = std::move(chain);
+    }
+
+    // `needs[p]`: the passes whose versions p reads, which must therefore run when p runs.
     std::vector<std::vector<size_t>> needs(passes.size());
     for (const auto &[name, u] : usage) {
         const auto chain = u.writers();

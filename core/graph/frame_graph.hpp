@@ -51,7 +51,8 @@ struct CompiledGraph {
 };
 
 // Resource versions: a pass that reads and writes R modifies it; the modifiers of R run after
-// R's one pure writer, sorted by `order`; read-only users of R see its last version.
+// R's one pure writer, sorted by `order` where the data leaves them free; read-only users of R
+// see its last version, so they follow every writer of R whatever its order.
 // A pass is live when it has a side effect or writes something a live pass reads or `outputs`
 // names (Filament-style reference-count culling). Throws GraphError naming the passes and
 // resources involved.

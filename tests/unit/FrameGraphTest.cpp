@@ -109,6 +109,40 @@ TEST(FrameGraphTest, ModifiersRunAfterCreatorByOrderThenRegistration) {
     EXPECT_TRUE(g.culled.empty());
 }
 
+TEST(FrameGraphTest, BlendedPassFollowsEveryDepthWriterWhateverItsOrder) {
+    // "water" reads scene.depth without writing it, so it sees the depth of all opaque geometry,
+    // although its order (0) would put it before "primitives" (10) among scene.color's modifiers.
+    std::vector<PassInfo> passes{pass("sky", {}, {"scene.color", "scene.depth"}),
+                                 pass("terrain", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}),
+                                 pass("water", {"scene.color", "scene.depth"}, {"scene.color"}),
+                                 pass("primitives", {"scene.color", "scene.depth"},
+                                      {"scene.color", "scene.depth"}, false, 10),
+                                 pass("fog", {"scene.color"}, {"scene.color"}, false, 20)};
+    auto g = compile(passes, {}, {"scene.color"});
+    EXPECT_EQ(order_names(g, passes), (Strings{"sky", "terrain", "primitives", "water", "fog"}));
+    EXPECT_TRUE(g.culled.empty());
+}
+
+TEST(FrameGraphTest, BlendedPassesAmongThemselvesKeepTheirOrder) {
+    std::vector<PassInfo> passes{pass("sky", {}, {"scene.color", "scene.depth"}),
+                                 pass("glass", {"scene.color", "scene.depth"}, {"scene.color"}, false, 5),
+                                 pass("water", {"scene.color", "scene.depth"}, {"scene.color"}, false, -5),
+                                 pass("terrain", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"},
+                                      false, 50)};
+    auto g = compile(passes, {}, {"scene.color"});
+    EXPECT_EQ(order_names(g, passes), (Strings{"sky", "terrain", "water", "glass"}));
+}
+
+TEST(FrameGraphTest, DataThatContradictsItselfIsStillACycle) {
+    // "ssr" modifies scene.depth and reads the finished scene.color; "water" modifies
+    // scene.color and reads the finished scene.depth: each must follow the other.
+    std::vector<PassInfo> passes{pass("sky", {}, {"scene.color", "scene.depth"}),
+                                 pass("water", {"scene.color", "scene.depth"}, {"scene.color"}),
+                                 pass("ssr", {"scene.color", "scene.depth"}, {"scene.depth"})};
+    auto msg = error_of(passes, {}, {"scene.color"});
+    EXPECT_NE(msg.find("cycle: water -> ssr -> water"), std::string::npos) << msg;
+}
+
 TEST(FrameGraphTest, OutputKeepsWholeModifierChainAlive) {
     std::vector<PassInfo> passes{pass("base", {}, {"scene.color"}),
                                  pass("fog", {"scene.color"}, {"scene.color"}),

@@ -11,5 +11,6 @@ int cmd_check_plugin(const Options &o);
 int cmd_sweep(const Options &o);
 int cmd_bench(const Options &o);
 int cmd_stress(const Options &o);
+int cmd_compare(const Options &o);
 
 } // namespace atl::cli

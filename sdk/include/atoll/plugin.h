@@ -222,7 +222,8 @@ typedef struct atoll_pass_desc {
     atoll_status (*execute)(void *user, const atoll_pass_context *ctx); /* required */
     void *user;
     uint32_t flags;                  /* atoll_pass_flags */
-    int32_t order;                   /* among passes modifying the same resource: lower first */
+    int32_t order;                   /* among passes modifying the same resource: lower first,
+                                      * where what they read does not already order them */
     /* Optional, for passes that write persistent resources: a hash of everything the output
      * depends on. While it returns the value of the last run, the pass is skipped. */
     uint64_t (*depends_hash)(void *user, const atoll_pass_context *ctx);
