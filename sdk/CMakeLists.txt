@@ -11,6 +11,8 @@ target_include_directories(atoll_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/shaders>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(atoll_sdk INTERFACE cxx_std_17)
+# atoll/glsl.hpp (and so atoll/lighting.hpp) compiles the GLSL library with GLM's vector types.
+target_link_libraries(atoll_sdk INTERFACE glm::glm)
 set_target_properties(atoll_sdk PROPERTIES EXPORT_NAME sdk)
 install(DIRECTORY include/atoll DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/shaders/atoll DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.glsl")

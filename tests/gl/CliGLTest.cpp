@@ -131,3 +131,33 @@ TEST(CliGLTest, UsageErrorsExitTwo) {
     EXPECT_EQ(run_atoll("frobnicate").status, 2);
     EXPECT_EQ(run_atoll("render x.json -o y.png --size 0x5").status, 2);
 }
+
+TEST(CliGLTest, CompareChecksTheLimitsAndWritesTheDifference) {
+    atl::image::Image a{4, 2, std::vector<float>(4 * 2 * 4, 0.5f)}, b = a;
+    b.at(1, 1)[1] = 0.5f + 6.0f / 255.0f; // one channel of one pixel 6/255 off
+    // EXR keeps the values as they are (as half floats), so the difference is 6/255 to 1e-3.
+    const auto pa = temp_path("cmp-a.exr"), pb = temp_path("cmp-b.exr"), diff = temp_path("cmp-diff.png");
+    atl::image::write_image(pa.string(), a);
+    atl::image::write_image(pb.string(), b);
+    const std::string both = " " + pa.string() + " " + pb.string();
+
+    auto r = run_atoll("compare" + both + " --max 6.1 --mean 1 --diff " + diff.string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("pass"), std::string::npos) << r.output;
+    EXPECT_EQ(atl::image::read_image(diff.string()).width, 4u);
+    r = run_atoll("compare" + both + " --max 5.9 --mean 1");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("FAIL"), std::string::npos) << r.output;
+    r = run_atoll("compare" + both + " --max 6.1 --mean 0.26"); // 6/255 over 24 values is 0.25/255
+    EXPECT_EQ(r.status, 0) << r.output;
+    r = run_atoll("compare" + both + " --max 6.1 --mean 0.24");
+    EXPECT_EQ(r.status, 1) << r.output;
+    r = run_atoll("compare" + both + " --max -1");
+    EXPECT_EQ(r.status, 2) << r.output;
+
+    atl::image::write_image(pb.string(), atl::image::Image{2, 2, std::vector<float>(16, 0.5f)});
+    r = run_atoll("compare" + both);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("is 4x2 but"), std::string::npos) << r.output;
+    for (const auto &p : {pa, pb, diff}) std::filesystem::remove(p);
+}

@@ -18,7 +18,7 @@ if(ATOLL_TEST_INSTALL)
     -DGENERATOR=${CMAKE_GENERATOR} -DSTATIC=${ATOLL_STATIC_PLUGINS} -DPYTHON=${Python3_EXECUTABLE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
   # It compiles a project of its own: give it both cores, and no more than two minutes.
-  set_tests_properties(SdkInstallTest PROPERTIES LABELS sdk TIMEOUT 240 PROCESSORS 2
+  set_tests_properties(SdkInstallTest PROPERTIES LABELS sdk TIMEOUT 480 PROCESSORS 2
     FIXTURES_SETUP atoll_prefix)
   # docs/writing-a-plugin.md, followed block by block against the same prefix.
   add_test(NAME SdkDocWalkthrough COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough.py

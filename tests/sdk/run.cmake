@@ -3,7 +3,7 @@
 # tree with CMAKE_PREFIX_PATH, render it with the INSTALLED atoll, run its own tests (the
 # installed test host), install it into the prefix and render it again with no search path.
 # Then sdk/examples/markers, the entity example: its scene's three markers are in the image,
-# and one fewer after --remove.
+# and one fewer after --remove. Then sdk/examples/lit_torus against its golden.
 #   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DPYTHON=python3 [-DGENERATOR=Ninja] [-DSTATIC=ON] -P run.cmake
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR PYTHON)
   if(NOT ${var})
@@ -110,4 +110,30 @@ run("render with --remove 'com.example.markers.marker[green]'" ${render_markers}
     --remove "com.example.markers.marker[green]")
 run("two markers in markers-removed.png" ${pixels} ${WORK_DIR}/markers-removed.png
     40,22=255,0,0 80,45=0,0,0 120,67=0,0,255)
+# Lit geometry from outside the tree: sdk/examples/lit_torus is lit and shadowed by the
+# installed lighting plugin, casts onto the installed primitives plugin's plane and receives the
+# box's shadow. Its golden must match, and each mutation (a shadow or a light lost, a coarser
+# map, the geometry moved) must fail the same comparison.
+set(torus ${WORK_DIR}/torus-build)
+run("configure lit_torus against the prefix" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/sdk/examples/lit_torus
+    -B ${torus} ${generator} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+run("build lit_torus" ${CMAKE_COMMAND} --build ${torus})
+set(render_torus ${CMAKE_COMMAND} -E env --unset=ATOLL_PLUGIN_PATH ${prefix}/bin/atoll render
+    ${SOURCE_DIR}/sdk/examples/lit_torus/scenes/lit_torus.json --plugin-dir ${torus}/atoll-plugins)
+set(golden ${SOURCE_DIR}/sdk/examples/lit_torus/golden/lit_torus.png)
+set(compare ${prefix}/bin/atoll compare --max 10 --mean 0.05)
+run("render lit_torus with the installed host and plugins" ${render_torus} -o ${WORK_DIR}/lit_torus.png)
+run("lit_torus.png matches its golden" ${compare} ${WORK_DIR}/lit_torus.png ${golden}
+    --diff ${WORK_DIR}/lit_torus.diff.png)
+foreach(mutation "--set;com.example.torus.casts_shadows=false" "--set;lighting.pcf_radius=0"
+                 "--set;lighting.shadow_map_size=512" "--set;lighting.spot_light[lamp].shadows=false"
+                 "--remove;primitives.box[block]" "--set;com.example.torus.tilt_degrees=62")
+  run("render lit_torus with ${mutation}" ${render_torus} -o ${WORK_DIR}/lit_torus_mutated.png ${mutation})
+  execute_process(COMMAND ${compare} ${WORK_DIR}/lit_torus_mutated.png ${golden} RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 1)
+    message(FATAL_ERROR "SDK install test: lit_torus with ${mutation} still matches its golden (${rc}): ${out}")
+  endif()
+  message(STATUS "ok: lit_torus with ${mutation} fails its golden")
+endforeach()
 message(STATUS "SDK install test passed")
