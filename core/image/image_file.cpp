@@ -60,6 +60,9 @@ void write_image(const std::string &path, const Image &image) {
     OIIO::ImageSpec spec(static_cast<int>(image.width), static_cast<int>(image.height), 4,
                          linear ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", linear ? "Linear" : "sRGB");
+    // Colour and alpha are written as they are: OpenImageIO would otherwise divide PNG colour by
+    // alpha (its "associated alpha" convention), turning RGB 0.7 at alpha 0.5 into white.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     const Image encoded = linear ? image : encode_srgb(image);
     bool ok = out->open(temp.string(), spec) &&
               out->write_image(OIIO::TypeDesc::FLOAT, encoded.pixels.data());
@@ -135,8 +138,9 @@ RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &l
     try {
         auto in = OIIO::ImageInput::create(format);
         if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + util::printable(OIIO::geterror()), K::unknown_format);
-        OIIO::ImageSpec spec;
-        if (!in->open(path, spec))
+        OIIO::ImageSpec spec, config;
+        config.attribute("oiio:UnassociatedAlpha", 1); // colour as stored, not multiplied by alpha
+        if (!in->open(path, spec, config))
             throw ImageError(what + " (corrupt_header): " + util::printable(in->geterror()), K::corrupt_header);
         const uint64_t pixels = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0));
         if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)

@@ -196,3 +196,16 @@ TEST(ImageReaderTest, RawBytesQuotedByTheDecoderAreEscaped) {
     for (const char c : message)
         EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << int(static_cast<unsigned char>(c));
 }
+
+TEST(ImageReaderTest, PngKeepsColourUnderPartialAlpha) {
+    // OpenImageIO's default divides colour by alpha on write and multiplies on read; an image
+    // with alpha 0.5 must come back as it was written (to 8-bit sRGB precision) instead.
+    atl::image::Image img{2, 1, {0.5f, 0.25f, 0.1f, 0.5f, 0.8f, 0.2f, 0.05f, 0.0f}};
+    const auto path = temp_dir() / "half-alpha.png";
+    atl::image::write_image(path.string(), img);
+    const auto back = atl::image::read_image(path.string());
+    const auto expected = atl::image::encode_srgb(img);
+    ASSERT_EQ(back.pixels.size(), expected.pixels.size());
+    for (size_t i = 0; i < back.pixels.size(); ++i)
+        EXPECT_NEAR(back.pixels[i], expected.pixels[i], 0.5 / 255.0 + 1e-6) << "value " << i;
+}
