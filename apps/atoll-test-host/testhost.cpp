@@ -7,6 +7,7 @@
 #include "host/host.hpp"
 #include "image/image.hpp"
 #include "metrics/harness.hpp"
+#include "metrics/stress_run.hpp"
 #include "metrics/image_metrics.hpp"
 #include "metrics/table.hpp"
 #include "params/parameter.hpp"
@@ -271,54 +272,16 @@ std::vector<StressResult> TestHost::run_stress(const std::string &file, const st
     const auto base = h.settings();
     const auto cases = rethrow([&] { return metrics::parse_stress_file(text.str(), path, impl_->id, base.camera); });
 
-    // Every case starts from the same state: the parameters as they are now, and the settings.
-    // As JSON, which holds every type (strings too) and reads back exactly.
-    struct Saved {
-        std::string plugin, name;
-        nlohmann::ordered_json value;
-    };
-    std::vector<Saved> saved;
-    for (const auto *p : h.plugins())
-        for (const auto *d : h.parameters(p->id)) saved.push_back({p->id, d->name, h.parameter_json(p->id, d->name)});
-
+    // Every case starts from the same state: the plugins and settings as they are now.
+    const metrics::HostSnapshot start(h);
     std::vector<StressResult> results;
     for (const auto &c : cases) {
         if (!only.empty() && only != c.name) continue;
-        for (const auto &v : saved) h.set_parameter_json(v.plugin, v.name, v.value);
-        h.settings() = base;
-        if (c.size) std::tie(h.settings().width, h.settings().height) = *c.size;
-        if (c.camera) h.settings().camera = *c.camera;
-        StressResult r{plugin::short_name(c.plugin) + "." + c.name, false, {}};
-        metrics::NonFinite bad;
-        try {
-            for (const auto &[key, value] : c.set.items()) {
-                const auto dot = key.rfind('.');
-                const std::string owner = dot == std::string::npos ? c.plugin : key.substr(0, dot);
-                const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
-                h.set_parameter_json(owner, name, value); // throws the host's message naming what exists
-            }
-            h.render_frame(impl_->time, impl_->frame++);
-            bad = metrics::count_non_finite(h.read_resource(h.settings().output));
-        } catch (const std::exception &e) {
-            const std::string what = e.what();
-            r.pass = c.expect_reject && what.find(c.message) != std::string::npos;
-            r.detail = !c.expect_reject ? "refused: " + what
-                       : r.pass         ? "refused as expected: " + what
-                                        : "refused, but the message lacks \"" + c.message + "\": " + what;
-            results.push_back(std::move(r));
-            continue;
-        }
-        if (c.expect_reject) {
-            r.detail = "accepted, but the case expects a refusal containing \"" + c.message + "\"";
-        } else {
-            r.pass = !bad.nan_pixels && !bad.inf_pixels && bad.max_abs <= c.bound;
-            r.detail = "nan " + std::to_string(bad.nan_pixels) + "  inf " + std::to_string(bad.inf_pixels) +
-                       "  max|v| " + metrics::format_number(bad.max_abs) + "  bound " + metrics::format_number(c.bound);
-        }
-        results.push_back(std::move(r));
+        start.restore(h);
+        const auto r = metrics::run_stress_case(h, c, impl_->time, impl_->frame++);
+        results.push_back({plugin::short_name(c.plugin) + "." + c.name, r.pass, r.detail});
     }
-    for (const auto &v : saved) h.set_parameter_json(v.plugin, v.name, v.value);
-    h.settings() = base;
+    start.restore(h);
     if (results.empty() && !only.empty())
         throw std::runtime_error(path + ": no stress case '" + only + "'");
     return results;

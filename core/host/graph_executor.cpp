@@ -155,11 +155,13 @@ void Host::Impl::update_resource_sizes() {
             uint32_t answered;
             {
                 LedgerScope scope(&p->ledger);
+                p->last_error.clear();
                 answered = r.get_size(r.user, size);
             }
             if (answered == ATOLL_SIZE_FAILED)
                 throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() +
-                                         " cannot be sized for this frame (its message is above)");
+                                         " cannot be sized for this frame: " +
+                                         (p->last_error.empty() ? "it logged no message" : p->last_error));
             if (!answered) continue;
             graph::ResourceInfo next = r.info;
             next.width = size[0];
@@ -342,6 +344,7 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     if (options.sync_passes) glFinish(); // earlier passes' queued work is not billed to this one
     const auto start = std::chrono::steady_clock::now();
     atoll_status status;
+    owner.last_error.clear();
     {
         LedgerScope scope(&owner.ledger);
         status = pass.desc.execute(pass.desc.user, &e.c);
@@ -357,7 +360,8 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     const std::string gl_errors = gl::take_errors();
     if (status != ATOLL_OK)
         throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id + "' failed (status " +
-                                 std::to_string(status) + "; its message is above)" +
+                                 std::to_string(status) + "): " +
+                                 (owner.last_error.empty() ? "it logged no message" : owner.last_error) +
                                  (gl_errors.empty() ? "" : "; it also raised GL errors: " + gl_errors));
     if (!gl_errors.empty())
         throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id + "' raised a GL error: " +

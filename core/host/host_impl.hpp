@@ -26,6 +26,7 @@ struct atoll_host {
     bool in_init = false;
     bool enabled = true;
     std::vector<std::string> init_errors; // what the plugin logged while its init ran
+    std::string last_error;               // its latest error message, for a failed call's exception
     atl::host::GlLedger ledger;
 
     atl::params::Schema schema;

@@ -50,7 +50,10 @@ void core_log(atoll_host *h, atoll_log_level level, const char *message) {
              : level == ATOLL_LOG_WARNING ? log::Level::warning
              : level == ATOLL_LOG_INFO    ? log::Level::info
                                           : log::Level::debug;
-    if (h && h->in_init && level == ATOLL_LOG_ERROR) h->init_errors.push_back(message ? message : "");
+    if (h && level == ATOLL_LOG_ERROR) {
+        h->last_error = message ? message : "";
+        if (h->in_init) h->init_errors.push_back(h->last_error);
+    }
     log::write(l, text);
 }
 

@@ -106,7 +106,8 @@ std::vector<StressCase> parse_stress_file(const std::string &text, const std::st
     if (!doc.contains("cases") || !doc["cases"].is_array())
         throw HarnessError(path + ": \"cases\" must be an array of case objects");
 
-    const std::set<std::string> case_keys = {"name", "about", "set", "expect", "message", "size", "camera", "bound"};
+    const std::set<std::string> case_keys = {"name",   "about",  "set",   "expect", "message", "size",
+                                             "camera", "bound", "every", "add",    "alone"};
     std::vector<StressCase> out;
     std::set<std::string> names;
     for (size_t k = 0; k < doc["cases"].size(); ++k) {
@@ -123,11 +124,39 @@ std::vector<StressCase> parse_stress_file(const std::string &text, const std::st
         for (const auto &[key, _] : c.items())
             if (!case_keys.count(key) && !key.starts_with("_"))
                 throw HarnessError(where + ": unknown key '" + key +
-                                   "'; known: name, about, set, expect, message, size, camera, bound");
+                                   "'; known: name, about, set, every, add, alone, expect, message, size, "
+                                   "camera, bound");
         s.about = c.value("about", "");
         if (c.contains("set")) {
             if (!c["set"].is_object()) throw HarnessError(where + ": \"set\" must map parameter names to values");
             s.set = c["set"];
+        }
+        if (c.contains("every")) {
+            const auto &v = c["every"];
+            const std::string want = ": \"every\" must map entity kinds to {\"param\": value} objects";
+            if (!v.is_object()) throw HarnessError(where + want);
+            for (const auto &[_, values] : v.items())
+                if (!values.is_object()) throw HarnessError(where + want);
+            s.every = v;
+        }
+        if (c.contains("add")) {
+            const auto &v = c["add"];
+            if (!v.is_object()) throw HarnessError(where + ": \"add\" must map entity kinds to lists of entities");
+            for (const auto &[kind, list] : v.items()) {
+                if (!list.is_array()) throw HarnessError(where + ": add." + kind + " must be a list of entities");
+                for (const auto &e : list) {
+                    if (!e.is_object() || !e.contains("name") || !e["name"].is_string())
+                        throw HarnessError(where + ": add." + kind + ": each entity needs a \"name\" string");
+                    if (e.contains("count") && (!e["count"].is_number_unsigned() || e["count"].get<uint64_t>() == 0 ||
+                                                e["count"].get<uint64_t>() > 100000))
+                        throw HarnessError(where + ": add." + kind + ": \"count\" must be a whole number in 1..100000");
+                }
+            }
+            s.add = v;
+        }
+        if (c.contains("alone")) {
+            if (!c["alone"].is_boolean()) throw HarnessError(where + ": \"alone\" must be true or false");
+            s.alone = c["alone"].get<bool>();
         }
         const std::string expect = c.value("expect", "accept");
         if (expect != "accept" && expect != "reject")

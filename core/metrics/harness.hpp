@@ -47,6 +47,14 @@ struct StressCase {
     std::optional<std::pair<uint32_t, uint32_t>> size;
     std::optional<scene::Camera> camera; // replaces the scene's camera
     double bound = 0;                // accept: every |value| of the output must be <= bound
+    // The case's own plugin's entities: {"kind": {"param": value}} for every entity of the kind
+    // the scene has, and {"kind": [{"name": N, "count": K, "param": value}]} for K new ones
+    // (named N0..N(K-1) when K > 1).
+    nlohmann::ordered_json every = nlohmann::ordered_json::object();
+    nlohmann::ordered_json add = nlohmann::ordered_json::object();
+    // Every other plugin disabled: an expectation about this plugin's output alone (the sky's
+    // black image), which geometry drawn over it would break.
+    bool alone = false;
     std::string full_name() const { return plugin + "." + name; }
 };
 

@@ -1,4 +1,4 @@
-atoll_add_plugin(NAME lighting SOURCES lighting.cpp LIBRARIES glm::glm)
+atoll_add_plugin(NAME lighting SOURCES lighting.cpp STRESS_CASES ${CMAKE_CURRENT_SOURCE_DIR}/stress.json LIBRARIES glm::glm)
 
 if(ATOLL_BUILD_TESTS)
   atoll_add_plugin_tests(NAME lighting INCLUDES ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core LIBRARIES glm::glm

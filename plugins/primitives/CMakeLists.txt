@@ -1,4 +1,5 @@
 atoll_add_plugin(NAME primitives SOURCES primitives.cpp SHADERS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders
+                 STRESS_CASES ${CMAKE_CURRENT_SOURCE_DIR}/stress.json
                  LIBRARIES glm::glm)
 
 if(ATOLL_BUILD_TESTS)

@@ -10,6 +10,7 @@ add_custom_command(OUTPUT ${terrain_assets}/island.png
 add_custom_target(atoll_terrain_assets DEPENDS ${terrain_assets}/island.png)
 
 atoll_add_plugin(NAME terrain SOURCES terrain.cpp SHADERS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders
+                 STRESS_CASES ${CMAKE_CURRENT_SOURCE_DIR}/stress.json
                  LIBRARIES glm::glm)
 add_dependencies(atoll_plugin_terrain atoll_terrain_assets)
 install(FILES ${terrain_assets}/island.png DESTINATION ${ATOLL_PLUGIN_INSTALL_DIR}/org.atoll.terrain/assets)

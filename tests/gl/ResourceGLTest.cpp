@@ -92,5 +92,5 @@ TEST(ResourceGLTest, SizesOverTheGlLimitOrRefusedFailTheFrameNamingWhy) {
     host.apply_assignment("org.atoll.test.layers.count=1");
     host.apply_assignment("org.atoll.test.layers.fail=true");
     EXPECT_EQ(frame_error(), "resource 'layers.maps' of plugin 'org.atoll.test.layers' cannot be sized for this "
-                             "frame (its message is above)");
+                             "frame: layers.maps: fail is set");
 }

@@ -34,3 +34,9 @@ if(ATOLL_TEST_INSTALL)
       ENVIRONMENT "CFLAGS=${flags};CXXFLAGS=${flags};LDFLAGS=-fsanitize=address,undefined")
   endif()
 endif()
+
+# Every loaded plugin's stress catalogue on a composed scene (sky, terrain, lighting,
+# primitives), as a user runs it; small, so it stays quick on llvmpipe.
+add_test(NAME StressEveryPluginOfTheLightingScene
+         COMMAND atoll stress ${CMAKE_SOURCE_DIR}/scenes/lighting.json --case all --size 160x90)
+set_tests_properties(StressEveryPluginOfTheLightingScene PROPERTIES LABELS gl TIMEOUT 600)

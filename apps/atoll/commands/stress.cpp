@@ -3,6 +3,7 @@
 #include "commands/commands.hpp"
 
 #include "metrics/harness.hpp"
+#include "metrics/stress_run.hpp"
 #include "metrics/image_metrics.hpp"
 #include "metrics/table.hpp"
 #include "params/parameter.hpp"
@@ -40,46 +41,6 @@ std::vector<metrics::StressCase> load_cases(const Options &o, const host::Host &
 
 std::string display_name(const metrics::StressCase &c) { return plugin::short_name(c.plugin) + "." + c.name; }
 
-// Keys name the case's own plugin's parameters, or another's as "plugin.param".
-void apply(host::Host &host, const metrics::StressCase &c) {
-    for (const auto &[key, value] : c.set.items()) {
-        const auto dot = key.rfind('.');
-        const std::string plugin = dot == std::string::npos ? c.plugin : key.substr(0, dot);
-        const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
-        host.set_parameter_json(plugin, name, value); // throws the host's message listing the parameters
-    }
-}
-
-struct Outcome {
-    bool pass = false;
-    std::string detail;
-};
-
-Outcome run_case(host::Host &host, const metrics::StressCase &c, double time) {
-    metrics::NonFinite bad;
-    try {
-        apply(host, c);
-        host.render_frame(time, 0);
-        bad = metrics::count_non_finite(host.read_resource(host.settings().output));
-    } catch (const std::exception &e) {
-        const std::string what = e.what();
-        if (!c.expect_reject) return {false, "refused: " + what};
-        if (what.find(c.message) == std::string::npos)
-            return {false, "refused, but the message lacks \"" + c.message + "\": " + what};
-        return {true, "refused as expected: " + what};
-    }
-    if (c.expect_reject) return {false, "accepted, but the case expects a refusal containing \"" + c.message + "\""};
-    const std::string counts = "nan " + std::to_string(bad.nan_pixels) + "  inf " + std::to_string(bad.inf_pixels) +
-                               "  max|v| " + metrics::format_number(bad.max_abs) + "  bound " +
-                               metrics::format_number(c.bound);
-    std::string why;
-    if (bad.nan_pixels) why += std::to_string(bad.nan_pixels) + " pixels hold NaN; ";
-    if (bad.inf_pixels) why += std::to_string(bad.inf_pixels) + " pixels hold Inf; ";
-    if (bad.max_abs > c.bound) why += "a value exceeds the bound; ";
-    if (why.empty()) return {true, counts};
-    return {false, counts + ": " + why.substr(0, why.size() - 2)};
-}
-
 } // namespace
 
 int cmd_stress(const Options &o) {
@@ -104,32 +65,24 @@ int cmd_stress(const Options &o) {
                                  " (or all)");
     }
 
-    // Every case starts from the scene as loaded: parameters, size and camera are put back.
-    // As JSON, which holds every type (strings too) and reads back exactly.
-    struct Saved {
-        std::string plugin, name;
-        nlohmann::ordered_json value;
-    };
-    std::vector<Saved> saved;
-    for (const auto *p : host.plugins())
-        for (const auto *d : host.parameters(p->id)) saved.push_back({p->id, d->name, host.parameter_json(p->id, d->name)});
-    const host::RenderSettings base = host.settings();
+    // Every case starts from the scene as loaded, with the command line's changes.
+    const metrics::HostSnapshot start(host);
     const double time = o.time.value_or(s.scene.time);
 
     size_t failed = 0;
+    std::string table_of;
     for (const auto *c : chosen) {
-        for (const auto &v : saved) host.set_parameter_json(v.plugin, v.name, v.value);
-        host.settings() = base;
-        if (c->size) {
-            host.settings().width = c->size->first;
-            host.settings().height = c->size->second;
+        start.restore(host);
+        if (c->plugin != table_of) { // one table per plugin
+            std::printf("%s== %s\n", table_of.empty() ? "" : "\n", plugin::short_name(c->plugin).c_str());
+            table_of = c->plugin;
         }
-        if (c->camera) host.settings().camera = *c->camera;
-        const Outcome r = run_case(host, *c, time);
+        const auto r = metrics::run_stress_case(host, *c, time);
         failed += !r.pass;
         std::printf("%s  %-36s %s\n", r.pass ? "PASS" : "FAIL", display_name(*c).c_str(), r.detail.c_str());
         std::fflush(stdout);
     }
+    start.restore(host);
     std::printf("%zu cases: %zu passed, %zu failed\n", chosen.size(), chosen.size() - failed, failed);
     return failed ? 1 : 0;
 }

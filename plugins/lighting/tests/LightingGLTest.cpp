@@ -6,6 +6,7 @@
 #include "gl/shader_program.hpp"
 #include "image/image.hpp"
 #include "metrics/image_metrics.hpp"
+#include "metrics/stress_run.hpp"
 #include "atoll/lighting.hpp"
 #include "scene/scene_file.hpp"
 
@@ -495,40 +496,28 @@ TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
     EXPECT_NE(find(host->render_frame(1.0 / 60, 1), "lighting.shadow[sun]"), nullptr);
 }
 
+// The plugin's stress catalogue (stress.json, what `atoll stress` runs on any scene) on
+// scenes/lighting.json, through the same runner; then what needs this scene's own geometry.
 TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
-    const std::vector<std::vector<std::string>> cases = {
-        {"lighting.directional_light[sun].direction=0,0,0", "lighting.spot_light[beach].direction=0,0,0"},
-        {"lighting.directional_light[sun].color=0,0,0", "lighting.point_light[lagoon].color=0,0,0", "lighting.spot_light[beach].intensity=0"},
-        {"lighting.point_light[lagoon].attenuation_constant=0", "lighting.point_light[lagoon].attenuation_linear=0",
-         "lighting.spot_light[beach].attenuation_constant=0", "lighting.spot_light[beach].attenuation_linear=0"},
-        {"lighting.point_light[lagoon].position=-4,4,3.25", "lighting.point_light[lagoon].attenuation_constant=0"}, // on the box face
-        {"lighting.spot_light[beach].inner_angle=0", "lighting.spot_light[beach].outer_angle=0"},
-        {"lighting.spot_light[beach].inner_angle=180", "lighting.spot_light[beach].outer_angle=180"},
-        {"lighting.shininess=0"},
-        {"lighting.shininess=10000"},
-        {"lighting.directional_light[sun].direction=0,-0.4226,-0.9063"}, // the camera's view direction
-        {"lighting.directional_light[sun].direction=1,-0.001,0"},         // grazing
-        {"lighting.directional_light[sun].enabled=false", "lighting.directional_light[fill].enabled=false", "lighting.spot_light[beach].enabled=false",
-         "lighting.point_light[lagoon].enabled=false"}, // 0 lights
-        {"lighting.shadow_near=0.0001", "lighting.shadow_far=1000"}, // near/far 1e7
-        {"lighting.shadow_fit=scene_bounds", "lighting.directional_light[sun].direction=0,0,0", "primitives.sphere[sphere0].radius=0"},
-        {"lighting.pcf_radius=3", "lighting.constant_bias=0", "lighting.slope_bias=0", "lighting.normal_offset=0"},
-    };
-    // One host, the scene re-applied before each case: loading the terrain once keeps this fast.
     auto host = scene_host();
+    const auto path = source_dir() / "plugins/lighting/stress.json";
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto cases = atl::metrics::parse_stress_file(text, path.string(), "org.atoll.lighting", host->settings().camera);
+    ASSERT_GE(cases.size(), 20u);
+    const atl::metrics::HostSnapshot start(*host);
     for (const auto &c : cases) {
-        std::string name;
-        for (const auto &a : c) name += a + " ";
-        SCOPED_TRACE(name);
-        host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
-        for (const char *a : {"terrain.mesh_resolution=129", "lighting.shadow_map_size=1024"}) host->apply_assignment(a);
-        for (const auto &a : c) host->apply_assignment(a);
-        const auto image = render(*host);
-        EXPECT_EQ(bad_pixels(image), 0u);
-        float peak = 0;
-        for (float v : image.pixels) peak = std::max(peak, v);
-        EXPECT_LT(peak, 65504.0f);
+        start.restore(*host);
+        const auto r = atl::metrics::run_stress_case(*host, c, 0.0);
+        EXPECT_TRUE(r.pass) << c.name << ": " << r.detail;
     }
+    // A light exactly on the box's face, with no attenuation to soften the distance of 0.
+    start.restore(*host);
+    for (const char *a : {"lighting.point_light[lagoon].position=-4,4,3.25", "lighting.point_light[lagoon].attenuation_constant=0"})
+        host->apply_assignment(a);
+    const auto image = render(*host);
+    EXPECT_EQ(bad_pixels(image), 0u);
+    EXPECT_LT(*std::max_element(image.pixels.begin(), image.pixels.end()), 65504.0f);
 }
 
 namespace {
