@@ -41,8 +41,9 @@ void add_plugin_dirs(CLI::App *c, Options &o) {
 }
 
 // What every command that renders a scene takes.
-void add_scene_options(CLI::App *c, Options &o) {
-    c->add_option("SCENE", o.scene, "the scene file (JSON)")->required();
+void add_scene_options(CLI::App *c, Options &o, bool scene_required = true) {
+    auto *scene = c->add_option("SCENE", o.scene, "the scene file (JSON)");
+    if (scene_required) scene->required();
     c->add_option("--set", o.sets,
                   "override a parameter, plugin.param=value or plugin.kind[entity].param=value (repeatable)")
         ->type_name("PLUGIN.PARAM=VALUE");
@@ -100,7 +101,7 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     add_number(render, "--time-step", o.time_step, "frame k at --time + k * DT (default 0)")->type_name("DT");
 
     auto *sweep = app.add_subcommand("sweep", "error against time for every setting of the quality knobs");
-    add_scene_options(sweep, o);
+    add_scene_options(sweep, o, false); // not with --merge
     sweep->add_option("-o,--output", o.output, "the folder for sweep.csv and sweep.png")->required()->type_name("DIR");
     sweep->add_option("--knob", o.knobs, "sweep a parameter, plugin.param=[ref:]v0,v1,... (repeatable)")
         ->type_name("PLUGIN.PARAM=VALUES");
@@ -109,6 +110,20 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
     sweep->add_option("--metric", o.metric, "rgb (default) or angle")->type_name("rgb|angle");
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");
+    sweep->add_option_function<std::string>(
+         "--shard",
+         [&o](const std::string &v) {
+             unsigned k = 0, n = 0;
+             char extra = 0;
+             if (std::sscanf(v.c_str(), "%u/%u%c", &k, &n, &extra) != 2 || n == 0 || k == 0 || k > n || n > 100000)
+                 throw CLI::ValidationError("--shard", "expects K/N with 1 <= K <= N (run every N-th setting from "
+                                                       "the K-th), got '" + v + "'");
+             o.shard = {{k, n}};
+         },
+         "run only settings K-1, K-1+N, ... of the sweep (one job of an array); join with --merge")
+        ->type_name("K/N");
+    sweep->add_option("--merge", o.merge, "join the sweep.csv of these shard folders into -o DIR (no SCENE)")
+        ->type_name("DIR...");
 
     auto *bench = app.add_subcommand("bench", "per-pass and per-frame times, culled passes, fps");
     add_scene_options(bench, o);

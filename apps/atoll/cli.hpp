@@ -42,6 +42,8 @@ struct Options {
     std::string stress_case;
     std::string cost; // sweep: what the Pareto set and plot use as time
     std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
+    std::optional<std::pair<uint32_t, uint32_t>> shard; // sweep: K of N
+    std::vector<std::string> merge;                     // sweep: shard folders to join
     bool json = false, no_plot = false;
     bool sync = false; // bench: per-pass wall clock, glFinish around each pass
 };

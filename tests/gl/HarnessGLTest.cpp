@@ -144,6 +144,45 @@ TEST(HarnessGLTest, SweepCartesianNeedsReferenceForPlainParameters) {
     EXPECT_NEAR(number(t, 3, "rmse"), 1.0 - 307.0 / 1024.0, 1e-6); // round(1 * 2) / 2 = 1
 }
 
+// A 3-shard sweep merged equals the single run in every column but the measured times.
+TEST(HarnessGLTest, ShardedSweepMergesIntoTheSingleRun) {
+    TempDir dir("sweep-shards");
+    const std::string scene = harness_scene(dir),
+                      args = " --frames 1 --no-plot --knob org.atoll.test.harness.levels=ref:1024,1,2,4,8,16,32";
+    auto r = run_atoll("sweep " + scene + " -o " + (dir.path() / "whole").string() + args);
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::string merge = "sweep --no-plot -o " + (dir.path() / "merged").string() + " --merge";
+    for (int k = 1; k <= 3; ++k) {
+        const auto out = dir.path() / ("shard" + std::to_string(k));
+        r = run_atoll("sweep " + scene + " -o " + out.string() + args + " --shard " + std::to_string(k) + "/3");
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_NE(r.output.find("shard " + std::to_string(k) + "/3"), std::string::npos) << r.output;
+        merge += " " + out.string();
+    }
+    const auto shard2 = atl::metrics::parse_csv(read_file(dir.path() / "shard2" / "sweep.csv"));
+    ASSERT_EQ(shard2.rows.size(), 2u); // settings 1 and 4 of 0..6; the reference only in shard 1
+    EXPECT_EQ(shard2.at(0, "setting"), "1");
+    EXPECT_EQ(shard2.at(1, "setting"), "4");
+
+    r = run_atoll(merge);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto whole = atl::metrics::parse_csv(read_file(dir.path() / "whole" / "sweep.csv"));
+    const auto merged = atl::metrics::parse_csv(read_file(dir.path() / "merged" / "sweep.csv"));
+    ASSERT_EQ(merged.rows.size(), 7u);
+    for (size_t k = 0; k < whole.rows.size(); ++k)
+        for (const char *c : {"test.harness.levels", "setting", "label", "reference", "rmse", "psnr_db", "ssim", "nan_pixels"})
+            EXPECT_EQ(merged.at(k, c), whole.at(k, c)) << c << " of row " << k;
+
+    r = run_atoll("sweep --no-plot -o " + (dir.path() / "partial").string() + " --merge " +
+                  (dir.path() / "shard1").string() + " " + (dir.path() / "shard3").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("no row for setting(s) 1, 4"), std::string::npos) << r.output;
+    r = run_atoll("sweep --no-plot -o " + (dir.path() / "twice").string() + " --merge " +
+                  (dir.path() / "shard2").string() + " " + (dir.path() / "shard2").string());
+    EXPECT_NE(r.output.find("setting 1 is in both"), std::string::npos) << r.output;
+    EXPECT_EQ(run_atoll("sweep " + scene + " -o x" + args + " --shard 4/3").status, 2);
+}
+
 TEST(HarnessGLTest, SweepNamesUnknownKnobsAndBadSyntax) {
     TempDir dir("sweep-errors");
     auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.samples=1,2");

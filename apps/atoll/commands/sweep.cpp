@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <unistd.h>
 
@@ -208,9 +209,125 @@ void write_text(const fs::path &path, const std::string &text) {
     fs::rename(tmp, path);
 }
 
+// sweep.csv, sweep.gp and (unless no_plot) sweep.png in `dir`; the Pareto set is the rows
+// marked in the table's pareto column, at (cost_ms_median, error).
+int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string &cost, bool angle,
+                const std::vector<std::pair<double, double>> &front_points, std::string title, bool no_plot) {
+    fs::create_directories(dir);
+    write_text(dir / "sweep.csv", metrics::to_csv(t));
+    auto front = front_points;
+    std::sort(front.begin(), front.end());
+    std::replace(title.begin(), title.end(), '\'', '"'); // gnuplot's single-quoted string
+    write_text(dir / "sweep.gp", plot_script(t, cost, angle, front, title));
+    std::printf("wrote %s\n", (dir / "sweep.csv").string().c_str());
+    if (no_plot) return 0;
+    if (!on_path("gnuplot"))
+        throw std::runtime_error("gnuplot is not on PATH, so " + (dir / "sweep.png").string() + " was not drawn; " +
+                                 (dir / "sweep.csv").string() + " and sweep.gp are written: install gnuplot "
+                                 "(apt-get install gnuplot-nox) and run `gnuplot sweep.gp` in " + dir.string() +
+                                 ", or pass --no-plot");
+    const int status = std::system(("cd " + shell_quote(dir.string()) + " && gnuplot sweep.gp").c_str());
+    if (status != 0)
+        throw std::runtime_error("gnuplot failed on " + (dir / "sweep.gp").string() + " (status " +
+                                 std::to_string(status) + ", its messages are above); sweep.csv is written");
+    std::printf("wrote %s\n", (dir / "sweep.png").string().c_str());
+    return 0;
+}
+
+double number(const metrics::Table &t, size_t row, const std::string &column) {
+    return std::strtod(t.at(row, column).c_str(), nullptr); // "nan" and "inf" read back as such
+}
+
+// --merge: the shards' rows in setting order, under the union of their columns (a setting may
+// add or cull a pass), with the Pareto set of them all.
+int merge_sweeps(const Options &o) {
+    if (o.output.empty()) throw UsageError("--merge needs -o DIR for the merged sweep.csv");
+    if (!o.scene.empty()) throw UsageError("--merge joins sweeps already run; it takes no SCENE");
+    std::vector<std::string> header;
+    std::vector<std::pair<std::string, metrics::Table>> parts;
+    for (const auto &dir : o.merge) {
+        const fs::path file = fs::path(dir) / "sweep.csv";
+        std::ifstream in(file);
+        if (!in) throw std::runtime_error(file.string() + ": no such file; pass the folders the shards wrote with -o");
+        std::stringstream text;
+        text << in.rdbuf();
+        try {
+            parts.emplace_back(file.string(), metrics::parse_csv(text.str()));
+        } catch (const metrics::TableError &e) {
+            throw std::runtime_error(file.string() + ": " + e.what());
+        }
+        for (const auto &h : parts.back().second.header)
+            if (std::find(header.begin(), header.end(), h) == header.end()) header.push_back(h);
+    }
+    // What every row must agree on, or the rows are not one sweep.
+    const std::vector<std::string> same_everywhere = {"width", "height", "frames", "data_range", "pareto_by"};
+    const auto knob_end = std::find(header.begin(), header.end(), "setting");
+    if (knob_end == header.end())
+        throw std::runtime_error(parts.front().first + ": no 'setting' column; only sweeps written with --shard merge");
+    const std::vector<std::string> knobs(header.begin(), knob_end);
+    std::map<long, std::pair<std::string, std::vector<std::string>>> rows; // setting -> (file, row in header order)
+    std::map<std::string, std::string> agreed;
+    for (const auto &[file, t] : parts) {
+        if (std::vector<std::string>(t.header.begin(), std::find(t.header.begin(), t.header.end(), "setting")) != knobs)
+            throw std::runtime_error(file + ": sweeps other knobs than " + parts.front().first +
+                                     "; merge shards of one sweep (the same SCENE and --knob options)");
+        for (size_t r = 0; r < t.rows.size(); ++r) {
+            for (const auto &c : same_everywhere) {
+                const auto &v = t.at(r, c);
+                auto [it, fresh] = agreed.emplace(c, v);
+                if (!fresh && it->second != v)
+                    throw std::runtime_error(file + ": " + c + " is " + v + " where another shard has " + it->second +
+                                             "; run every shard with the same --size, --frames, --data-range and --cost");
+            }
+            const long k = std::strtol(t.at(r, "setting").c_str(), nullptr, 10);
+            std::vector<std::string> row;
+            for (const auto &h : header) {
+                const auto at = std::find(t.header.begin(), t.header.end(), h);
+                row.push_back(at == t.header.end() ? "" : t.rows[r][size_t(at - t.header.begin())]);
+            }
+            if (!rows.emplace(k, std::make_pair(file, std::move(row))).second)
+                throw std::runtime_error("setting " + std::to_string(k) + " is in both " + rows[k].first + " and " +
+                                         file + "; merge each shard once");
+        }
+    }
+    std::string missing;
+    long expected = 0;
+    for (const auto &[k, _] : rows) {
+        for (; expected < k; ++expected) missing += (missing.empty() ? "" : ", ") + std::to_string(expected);
+        expected = k + 1;
+    }
+    if (rows.empty() || rows.begin()->first != 0 || !missing.empty())
+        throw std::runtime_error("the shards hold no row for setting(s) " + (missing.empty() ? std::string("0") : missing) +
+                                 "; merge the folders of every shard K/N, K = 1..N");
+
+    metrics::Table t;
+    t.header = header;
+    for (auto &[_, r] : rows) t.rows.push_back(std::move(r.second));
+    const std::string by = agreed["pareto_by"];
+    const std::string cost = by.substr(0, by.find('_'));
+    const bool angle = std::find(header.begin(), header.end(), "angle_interior_mean_deg") != header.end();
+    std::vector<std::pair<double, double>> points;
+    for (size_t r = 0; r < t.rows.size(); ++r)
+        points.emplace_back(number(t, r, by), number(t, r, angle ? "angle_interior_mean_deg" : "rmse"));
+    const auto pareto = metrics::pareto_front(points);
+    std::vector<std::pair<double, double>> front;
+    for (size_t r = 0; r < t.rows.size(); ++r) {
+        t.rows[r][t.column("pareto")] = pareto[r] ? "1" : "0";
+        if (pareto[r]) front.push_back(points[r]);
+    }
+    std::printf("merged %zu settings from %zu shards\n", t.rows.size(), parts.size());
+    return write_sweep(o.output, t, cost, angle, front,
+                       "merged sweep (" + std::to_string(parts.size()) + " shards): error against " +
+                           (cost == "gpu" ? "GPU" : "frame") + " time, " + agreed["width"] + "x" + agreed["height"] +
+                           ", median of " + agreed["frames"] + " frames",
+                       o.no_plot);
+}
+
 } // namespace
 
 int cmd_sweep(const Options &o) {
+    if (!o.merge.empty()) return merge_sweeps(o);
+    if (o.scene.empty()) throw UsageError("SCENE is required (or --merge DIR... to join shards)");
     const std::string cost = o.cost.empty() ? "frame" : o.cost;
     if (cost != "frame" && cost != "gpu")
         throw UsageError("--cost expects frame (wall time with the GPU drained) or gpu (timer queries), got '" +
@@ -256,11 +373,20 @@ int cmd_sweep(const Options &o) {
         metrics::NonFinite bad;
         metrics::AngularError angle;
     };
+    // Shard K of N runs settings K-1, K-1+N, ...; every shard renders the reference (setting
+    // 0), which the errors are measured against, and only shard 1 writes its row.
+    const auto [shard, shards] = o.shard.value_or(std::pair<uint32_t, uint32_t>{1, 1});
+    auto mine = [&, shard = shard, shards = shards](size_t k) { return k % shards == shard - 1; };
+    std::vector<size_t> run;
+    for (size_t k = 0; k < settings.size(); ++k)
+        if (k == 0 || mine(k)) run.push_back(k);
     std::vector<Row> rows;
+    std::vector<size_t> row_setting; // the setting each row measured
     image::Image reference;
-    Progress progress("sweep", settings.size());
-    for (size_t k = 0; k < settings.size(); ++k) {
-        progress.start(k, settings[k].label);
+    Progress progress("sweep", run.size());
+    for (size_t step = 0; step < run.size(); ++step) {
+        const size_t k = run[step];
+        progress.start(step, settings[k].label);
         for (size_t a = 0; a < axes.size(); ++a)
             host.set_parameter(axes[a].plugin, axes[a].decl->name, settings[k].values[a]);
         Row row{measure(host, time, frames), {}, {}, {}};
@@ -286,7 +412,10 @@ int cmd_sweep(const Options &o) {
                                      metrics::format_number(row.angle.border.mean_deg) + " deg"
                                : "RMSE " + metrics::format_number(row.error.rmse) + ", SSIM " +
                                      metrics::format_number(row.error.ssim)));
-        rows.push_back(std::move(row));
+        if (mine(k)) {
+            rows.push_back(std::move(row));
+            row_setting.push_back(k);
+        }
     }
 
     // Passes in first-appearance order over all rows: a setting may cull or add a pass.
@@ -302,7 +431,7 @@ int cmd_sweep(const Options &o) {
 
     metrics::Table t;
     for (const auto &a : axes) t.header.push_back(a.name());
-    for (const char *c : {"label", "reference", "width", "height", "frames", "gpu_ms_median", "gpu_ms_min",
+    for (const char *c : {"setting", "label", "reference", "width", "height", "frames", "gpu_ms_median", "gpu_ms_min",
                           "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max", "frame_ms_median", "frame_ms_min",
                           "frame_ms_max", "rmse", "psnr_db", "ssim", "data_range", "nan_pixels", "inf_pixels",
                           "pareto", "pareto_by"})
@@ -322,9 +451,11 @@ int cmd_sweep(const Options &o) {
             const auto sp = metrics::spread(samples);
             for (double v : {sp.median, sp.min, sp.max}) f.push_back(num(v));
         };
-        for (size_t a = 0; a < axes.size(); ++a) f.push_back(params::to_string(*axes[a].decl, settings[k].values[a]));
-        f.push_back(settings[k].label);
-        f.push_back(settings[k].reference ? "1" : "0");
+        const auto &setting = settings[row_setting[k]];
+        for (size_t a = 0; a < axes.size(); ++a) f.push_back(params::to_string(*axes[a].decl, setting.values[a]));
+        f.push_back(std::to_string(row_setting[k]));
+        f.push_back(setting.label);
+        f.push_back(setting.reference ? "1" : "0");
         f.push_back(std::to_string(out.width));
         f.push_back(std::to_string(out.height));
         f.push_back(std::to_string(frames));
@@ -355,43 +486,29 @@ int cmd_sweep(const Options &o) {
         t.rows.push_back(std::move(f));
     }
 
-    const fs::path dir = o.output;
-    fs::create_directories(dir);
-    write_text(dir / "sweep.csv", metrics::to_csv(t));
     std::vector<std::pair<double, double>> front;
     for (size_t k = 0; k < points.size(); ++k)
         if (pareto[k]) front.push_back(points[k]);
-    std::sort(front.begin(), front.end());
-    std::string title = fs::path(s.scene.path).filename().string() + ": error against " +
-                        (cost == "gpu" ? "GPU" : "frame") + " time, " +
-                        std::to_string(out.width) + "x" + std::to_string(out.height) +
-                        ", median of " + std::to_string(frames) + " frames, " + s.context->renderer();
-    std::replace(title.begin(), title.end(), '\'', '"'); // gnuplot's single-quoted string
-    write_text(dir / "sweep.gp", plot_script(t, cost, angle, front, title));
+    const std::string title = fs::path(s.scene.path).filename().string() + ": error against " +
+                              (cost == "gpu" ? "GPU" : "frame") + " time, " + std::to_string(out.width) + "x" +
+                              std::to_string(out.height) + ", median of " + std::to_string(frames) + " frames, " +
+                              s.context->renderer() +
+                              (shards > 1 ? ", shard " + std::to_string(shard) + "/" + std::to_string(shards) : "");
 
     std::printf("%-36s %10s %10s %10s %10s %8s %5s %s\n", "setting", "frame ms", "GPU ms", "CPU ms",
                 angle ? "in. deg" : "RMSE", angle ? "bor. deg" : "SSIM", "NaN", "Pareto");
     for (size_t k = 0; k < rows.size(); ++k)
-        std::printf("%-36s %10s %10s %10s %10s %8s %5llu %s\n", settings[k].label.c_str(),
+        std::printf("%-36s %10s %10s %10s %10s %8s %5llu %s\n", settings[row_setting[k]].label.c_str(),
                     num(metrics::spread(rows[k].m.wall_ms).median).c_str(),
                     num(metrics::spread(rows[k].m.gpu_ms).median).c_str(),
                     num(metrics::spread(rows[k].m.cpu_ms).median).c_str(),
                     num(angle ? rows[k].angle.interior.mean_deg : rows[k].error.rmse).c_str(),
                     num(angle ? rows[k].angle.border.mean_deg : rows[k].error.ssim).c_str(),
                     static_cast<unsigned long long>(rows[k].bad.nan_pixels), pareto[k] ? "*" : "");
-    std::printf("wrote %s\n", (dir / "sweep.csv").string().c_str());
-    if (o.no_plot) return 0;
-    if (!on_path("gnuplot"))
-        throw std::runtime_error("gnuplot is not on PATH, so " + (dir / "sweep.png").string() + " was not drawn; " +
-                                 (dir / "sweep.csv").string() + " and sweep.gp are written: install gnuplot "
-                                 "(apt-get install gnuplot-nox) and run `gnuplot sweep.gp` in " + dir.string() +
-                                 ", or pass --no-plot");
-    const int status = std::system(("cd " + shell_quote(dir.string()) + " && gnuplot sweep.gp").c_str());
-    if (status != 0)
-        throw std::runtime_error("gnuplot failed on " + (dir / "sweep.gp").string() + " (status " +
-                                 std::to_string(status) + ", its messages are above); sweep.csv is written");
-    std::printf("wrote %s\n", (dir / "sweep.png").string().c_str());
-    return 0;
+    if (shards > 1)
+        std::printf("shard %u/%u: %zu of %zu settings; join the shards with atoll sweep --merge DIR... -o OUT\n", shard,
+                    shards, rows.size(), settings.size());
+    return write_sweep(o.output, t, cost, angle, front, title, o.no_plot);
 }
 
 } // namespace atl::cli
