@@ -1,0 +1,57 @@
+#!/bin/sh
+# Atoll against the OGRE 1.12 peer (../shared/peers/ogre-island) on the same machine, back to
+# back: for each round and each configuration, the peer's run (its own process, under Xvfb),
+# then Atoll's `atoll bench --sync` on the matching scene. Prints every run, then per
+# configuration the median of the rounds' medians and the ratio Atoll / OGRE.
+#   benchmarks/ogre-side-by-side.sh [FRAMES] [WARMUP] [ROUNDS]    (defaults 100 10 3)
+# Needs the peer's packages (apt-get install -y libogre-1.12-dev xvfb) and a built Atoll in
+# $BUILD_DIR (default build/; built here when missing). A benchmark, not a test: not in ctest.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${BUILD_DIR:-$root/build}
+peer=${OGRE_PEER:-$root/../shared/peers/ogre-island}
+frames=${1:-100}
+warmup=${2:-10}
+rounds=${3:-3}
+scene=$root/benchmarks/ogre/island_terrain.json
+
+[ -x "$peer/run.sh" ] || { echo "no OGRE peer at $peer (set OGRE_PEER)" >&2; exit 1; }
+command -v xvfb-run >/dev/null || { echo "xvfb-run missing: apt-get install -y xvfb" >&2; exit 1; }
+[ -f /usr/include/OGRE/Ogre.h ] || { echo "OGRE 1.12 missing: apt-get install -y libogre-1.12-dev" >&2; exit 1; }
+if [ ! -x "$build/bin/atoll" ]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" --target atoll >/dev/null
+fi
+
+# config | the peer's config | Atoll's changes to the scene
+configs="terrain|terrain|--set lighting.directional_light[sun].shadows=false --set lighting.directional_light[fill].shadows=false
+terrainshadow|terrainshadow|
+terrainshadow_moving|terrainshadow|--add primitives.sphere[bob] --set primitives.sphere[bob].position=0,60,0 --set primitives.sphere[bob].radius=4 --set primitives.sphere[bob].bob=5 --time-step 0.04"
+
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+echo "round config ogre_median_ms atoll_median_ms load_before"
+for round in $(seq "$rounds"); do
+  echo "$configs" | while IFS='|' read -r name ogre extra; do
+    load=$(cut -d' ' -f1 /proc/loadavg)
+    o=$(CONFIGS=$ogre "$peer/run.sh" "$frames" "$warmup" | sed -n 's/.*median_ms=\([0-9.]*\).*/\1/p')
+    # shellcheck disable=SC2086 # $extra is a list of arguments
+    a=$("$build/bin/atoll" bench "$scene" --frames "$frames" --sync --json $extra |
+        python3 -c 'import json, sys; print(round(json.load(sys.stdin)["frame_ms"]["median"], 2))')
+    echo "$round $name $o $a $load" | tee -a "$out"
+  done
+done
+echo
+echo "config                 OGRE ms   Atoll ms   Atoll/OGRE   (medians of $rounds rounds of $frames frames)"
+python3 - "$out" <<'PY'
+import statistics, sys
+runs = {}
+for line in open(sys.argv[1]):
+    _, name, o, a, _ = line.split()
+    runs.setdefault(name, []).append((float(o), float(a)))
+for name, rs in runs.items():
+    o = statistics.median(r[0] for r in rs)
+    a = statistics.median(r[1] for r in rs)
+    per_round = ", ".join(f"{r[1] / r[0]:.2f}" for r in rs)
+    print(f"{name:22s} {o:8.1f} {a:10.1f} {a / o:12.2f}   (per round: {per_round})")
+PY
