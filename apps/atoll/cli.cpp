@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 #include <unistd.h>
 
 namespace atl::cli {
@@ -110,6 +112,7 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
     sweep->add_option("--metric", o.metric, "rgb (default) or angle")->type_name("rgb|angle");
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");
+    sweep->add_flag("--images", o.images, "write each setting's output as DIR/images/setting-K.png");
     sweep->add_option_function<std::string>(
          "--shard",
          [&o](const std::string &v) {
@@ -139,6 +142,12 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     stress->add_option("--case", o.stress_case, "a case of the plugins' stress.json, or all")
         ->required()
         ->type_name("NAME|all");
+
+    auto *report = app.add_subcommand("report", "one HTML page: per plugin its knobs' sweeps with their Pareto "
+                                                "sets and images, its stress cases and its passes' times");
+    add_scene_options(report, o);
+    report->add_option("-o,--output", o.output, "the folder for index.html and what it shows")->required()->type_name("DIR");
+    add_frames(report, o, "measured frames per setting and for the bench (default 3)")->type_name("N");
 
     auto *plugins = app.add_subcommand("plugins", "list the installed plugins: id, version, ABI, file");
     add_plugin_dirs(plugins, o);
@@ -184,6 +193,20 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
             return 0;
         }
     return usage_error("", "unknown command '" + about + "'");
+}
+
+std::string shell_quote(const std::string &s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+bool on_path(const std::string &program) {
+    const char *path = std::getenv("PATH");
+    std::stringstream dirs(path ? path : "");
+    for (std::string dir; std::getline(dirs, dir, ':');)
+        if (!dir.empty() && access((std::filesystem::path(dir) / program).c_str(), X_OK) == 0) return true;
+    return false;
 }
 
 host::HostOptions host_options(const Options &o, PassClock clock) {

@@ -45,6 +45,7 @@ struct Options {
     std::optional<std::pair<uint32_t, uint32_t>> shard; // sweep: K of N
     std::vector<std::string> merge;                     // sweep: shard folders to join
     bool json = false, no_plot = false;
+    bool images = false; // sweep: each setting's output as DIR/images/setting-K.png
     bool sync = false; // bench: per-pass wall clock, glFinish around each pass
 };
 
@@ -59,6 +60,10 @@ int usage_error(const std::string &command, const std::string &message);
 enum class PassClock { timer_queries, sync, none };
 
 host::HostOptions host_options(const Options &o, PassClock clock = PassClock::timer_queries);
+
+// For commands that run other programs (gnuplot) or this one (report).
+std::string shell_quote(const std::string &s);
+bool on_path(const std::string &program);
 
 // The scene loaded into a host on a fresh headless context, with --set and --size applied.
 struct Session {

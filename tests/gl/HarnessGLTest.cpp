@@ -271,3 +271,36 @@ TEST(HarnessGLTest, StressSkyCatalogue) {
     EXPECT_NE(r.output.find("sky.looking_straight_up"), std::string::npos) << r.output;
     EXPECT_EQ(run_atoll("stress " + sky()).status, 2); // no --case
 }
+
+// atoll report: one page whose every linked file exists, with the sky's knob sweep (plot,
+// rows, images of the reference and the Pareto set), its stress table and its pass.
+TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
+    TempDir dir("report");
+    const auto r = run_atoll("report " + sky() + " -o " + dir.path().string() + " --size 96x54 --frames 1");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string html = read_file(dir.path() / "index.html");
+    size_t links = 0;
+    for (const std::string attr : {"src=\"", "href=\""})
+        for (size_t at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
+            const size_t start = at + attr.size(), end = html.find('"', start);
+            const std::string target = html.substr(start, end - start);
+            EXPECT_EQ(target.find("://"), std::string::npos) << target; // self-contained: no network
+            EXPECT_TRUE(std::filesystem::is_regular_file(dir.path() / target)) << target;
+            ++links;
+        }
+    EXPECT_GE(links, 4u); // the scene, the sweep plot, the reference's and a Pareto setting's image
+    for (const std::string tag : {"table", "section", "tr", "figure", "h3"}) {
+        size_t open = 0, close = 0;
+        for (size_t at = html.find("<" + tag); at != std::string::npos; at = html.find("<" + tag, at + 1))
+            open += html[at + 1 + tag.size()] == '>' || html[at + 1 + tag.size()] == ' ';
+        for (size_t at = html.find("</" + tag + ">"); at != std::string::npos; at = html.find("</" + tag + ">", at + 1))
+            ++close;
+        EXPECT_EQ(open, close) << "<" << tag << "> is not closed as often as it opens";
+    }
+    EXPECT_NE(html.find("sky.resolution_scale"), std::string::npos);
+    EXPECT_NE(html.find("sweep-sky.resolution_scale/images/setting-0.png"), std::string::npos);
+    EXPECT_NE(html.find("sky.gradient"), std::string::npos);
+    const auto cases = atl::metrics::parse_csv(read_file(dir.path() / "sweep-sky.resolution_scale" / "sweep.csv"));
+    EXPECT_EQ(cases.rows.size(), 5u);
+    EXPECT_NE(html.find("Stress cases: 17 of 17 pass"), std::string::npos) << html.substr(0, 4000);
+}

@@ -12,5 +12,6 @@ int cmd_sweep(const Options &o);
 int cmd_bench(const Options &o);
 int cmd_stress(const Options &o);
 int cmd_compare(const Options &o);
+int cmd_report(const Options &o);
 
 } // namespace atl::cli

@@ -1,6 +1,7 @@
 // sweep: error against time for every setting of the scene's quality knobs.
 #include "commands/commands.hpp"
 
+#include "image/image.hpp"
 #include "metrics/harness.hpp"
 #include "metrics/image_metrics.hpp"
 #include "metrics/table.hpp"
@@ -154,20 +155,6 @@ std::vector<Setting> make_settings(const std::vector<Axis> &axes, bool cartesian
         if (s.label.empty()) s.label = "reference";
     }
     return out;
-}
-
-std::string shell_quote(const std::string &s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-bool on_path(const std::string &program) {
-    const char *path = std::getenv("PATH");
-    std::stringstream dirs(path ? path : "");
-    for (std::string dir; std::getline(dirs, dir, ':');)
-        if (!dir.empty() && access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
-    return false;
 }
 
 // The plot script reads sweep.csv by column number; the Pareto set goes in as a datablock,
@@ -392,6 +379,10 @@ int cmd_sweep(const Options &o) {
         Row row{measure(host, time, frames), {}, {}, {}};
         const auto image = host.read_resource(out.output);
         if (k == 0) reference = image;
+        if (o.images && mine(k)) {
+            fs::create_directories(fs::path(o.output) / "images");
+            image::write_image((fs::path(o.output) / "images" / ("setting-" + std::to_string(k) + ".png")).string(), image);
+        }
         row.error = metrics::compare(image, reference, range);
         row.bad = metrics::count_non_finite(image);
         if (angle) {
