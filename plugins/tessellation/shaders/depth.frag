@@ -1,0 +1,3 @@
+#version 450 core
+// Depth-only phase (shadow maps).
+void main() {}

@@ -1,0 +1,238 @@
+// Tessellation: owns the tessellation policy (metric, partition mode, levels) and publishes it
+// to every surface plugin as the buffer "tessellation.policy" (the contract of
+// atoll/tessellation.hpp); draws the seed's tessellated quad, a grid of patches, as its own
+// lit and shadow-casting surface, with a wireframe view.
+#include "atoll/lighting.hpp"
+#include "atoll/plugin.hpp"
+#include "atoll/tessellation.hpp"
+
+#include <glad/gl.h>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace {
+
+namespace tess = atl::tessellation;
+
+const char *const k_metrics[] = {"uniform", "distance", "screen", nullptr};
+const char *const k_partitions[] = {"integer", "fractional_even", "fractional_odd", nullptr};
+
+class Tessellation final : public atl::Plugin {
+public:
+    static atl::PluginInfo info() {
+        return {"org.atoll.tessellation", "Tessellation", 1, 0, 0,
+                "Distance and screen-space adaptive tessellation policy for any surface plugin, and the seed's "
+                "tessellated quad.",
+                {}, {"tessellation"}};
+    }
+
+    explicit Tessellation(atl::Host &host) : Plugin(host) {
+        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
+            throw atl::Error("tessellation: cannot load OpenGL functions through the host");
+        GLint gl_max = 0;
+        glGetIntegerv(GL_MAX_TESS_GEN_LEVEL, &gl_max);
+        if (gl_max < 1)
+            throw atl::Error("tessellation: this GL reports GL_MAX_TESS_GEN_LEVEL " + std::to_string(gl_max) +
+                             "; it needs OpenGL 4.0 tessellation shaders");
+        gl_max_ = float(gl_max);
+
+        metric_ = host.add_parameter(atl::enum_param("metric", k_metrics, tess::k_distance,
+                                                     "uniform: every factor max_level; distance: the seed's ramp "
+                                                     "from max_level at near to min_level at far; screen: projected "
+                                                     "edge length over target_pixels."));
+        partition_ = host.add_parameter(atl::enum_param("partition", k_partitions, tess::k_fractional_odd,
+                                                        "Spacing of the generated vertices (GLSL equal_spacing, "
+                                                        "fractional_even_spacing, fractional_odd_spacing)."));
+        near_ = host.add_float("near", 10.0, 0.0, 1e9, "Distance metric: at this distance and closer, max_level.");
+        far_ = host.add_float("far", 80.0, 0.0, 1e9, "Distance metric: at this distance and beyond, min_level; "
+                              "far <= near steps from max to min at near (no ramp).");
+        min_level_ = host.add_float("min_level", 1.0, 1.0, 64.0, "Smallest factor any metric gives.");
+        {
+            static const double sweep[] = {1, 2, 4, 8, 16, 32};
+            auto d = atl::float_param("max_level", 64.0, 1.0, 64.0,
+                                      "Largest factor (also the uniform metric's), at most the GL's "
+                                      "GL_MAX_TESS_GEN_LEVEL.",
+                                      ATOLL_PARAM_QUALITY_KNOB);
+            d.reference_value.f = 64.0;
+            d.sweep_values = sweep;
+            d.sweep_count = 6;
+            max_level_ = host.add_parameter(d);
+        }
+        target_ = host.add_float("target_pixels", 8.0, 1e-3, 1e6, "Screen metric: projected length of one "
+                                 "generated segment, pixels.");
+        quad_ = host.add_bool("quad", true, "Draw the plugin's own tessellated quad (off: the policy only, for "
+                              "other surfaces).");
+        center_ = host.add_vec3("quad_center", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0, "Centre of the quad, world units.",
+                                ATOLL_PARAM_NO_RANGE);
+        size_ = host.add_float("quad_size", 40.0, 0.0, 1e6, "Edge length of the quad.");
+        patches_ = host.add_int("quad_patches", 8, 1, 256, "Patches per side of the quad.");
+        bump_height_ = host.add_float("bump_height", 1.5, 0.0, 1e6, "Height of the bumps displacing the quad "
+                                      "(0: the seed's flat quad).");
+        bump_waves_ = host.add_float("bump_waves", 3.0, 0.0, 1e3, "Bumps across the quad, per side.");
+        color_ = host.add_vec3("quad_color", ATOLL_PARAM_COLOR, {0.75f, 0.55f, 0.35f}, 0, 64, "Albedo of the quad.");
+        wireframe_ = host.add_bool("wireframe", false, "Draw the quad's triangles as lines.");
+        wire_color_ = host.add_vec3("wire_color", ATOLL_PARAM_COLOR, {1.0f, 1.0f, 0.9f}, 0, 64, "Wireframe colour.");
+        cull_ = host.add_bool("cull", true, "Cull patches outside the drawing camera's view in the control stage.");
+
+        host.add_resource(atl::ResourceSpec{tess::k_resource, ATOLL_FORMAT_BUFFER, 0.0f, tess::k_bytes, 0, 0, 0, {}});
+        atl::PassSpec policy{"tessellation.policy", {}, {tess::k_resource}, ATOLL_PASS_NO_FRAMEBUFFER};
+        host.add_pass(policy, [this](const atl::PassContext &ctx) { publish(ctx); });
+
+        atl::PassSpec spec{"tessellation.draw", {"scene.color", "scene.depth", tess::k_resource},
+                           {"scene.color", "scene.depth"}};
+        spec.order = 10; // with the other surfaces after the terrain; the depth test sorts them out
+        spec.optional_reads = atl::lighting::k_optional_reads;
+        spec.enabled = [this] { return drawn(); };
+        host.add_pass(spec, [this](const atl::PassContext &ctx) {
+            const auto f = atl::lighting::features(ctx);
+            const uint32_t partition = policy_.header.z;
+            const GLuint program = variants_[partition].get(f, [&](const std::string &defines) {
+                return build("shaders/surface.frag", defines);
+            });
+            bindings_.bind(ctx, f);
+            draw(ctx.camera(), program, true);
+            bindings_.unbind();
+        });
+        // Factors follow the main camera, so the caster changes whenever the view does: the
+        // shadow maps re-render each frame while the quad is drawn (ANIMATED).
+        host.add_drawable(
+            "tessellation.quad", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) {
+                if (!published_ || !drawn()) return;
+                GLuint &program = depth_programs_[policy_.header.z];
+                if (!program) program = build("shaders/depth.frag", "");
+                draw(*dc.camera, program, false);
+            },
+            {}, {}, ATOLL_DRAWABLE_ANIMATED,
+            [this](const atoll_draw_context &, std::array<float, 3> &mn, std::array<float, 3> &mx) {
+                return quad_bounds(mn, mx);
+            });
+    }
+
+    ~Tessellation() override {
+        glDeleteVertexArrays(1, &vao_);
+        for (GLuint p : depth_programs_) glDeleteProgram(p);
+    }
+
+private:
+    bool drawn() const { return host().get_bool(quad_); }
+
+    bool quad_bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) const {
+        const auto &h = host();
+        const auto c = h.get_vec3(center_);
+        const float r = 0.5f * float(h.get_float(size_)), b = float(h.get_float(bump_height_));
+        mn = {c[0] - r, c[1] - b, c[2] - r}, mx = {c[0] + r, c[1] + b, c[2] + r};
+        return drawn();
+    }
+
+    // The policy of this frame, for the main camera of this pass (the view every phase's
+    // factors follow). The GL limit caps max_level here, and atoll_tess_limit caps every
+    // computed factor again, so no metric ever asks the primitive generator for more.
+    void publish(const atl::PassContext &ctx) {
+        auto &h = host();
+        const atoll_camera &cam = ctx.camera();
+        const float near_d = float(h.get_float(near_)), far_d = float(h.get_float(far_));
+        const float lo = float(h.get_float(min_level_)), hi = float(h.get_float(max_level_));
+        if (far_d <= near_d || lo > hi) {
+            // Rendered, not refused (a closed surface either way), but never silently: say once
+            // per setting what the GLSL library does with it.
+            const std::string key = std::to_string(near_d) + "|" + std::to_string(far_d) + "|" + std::to_string(lo) +
+                                    "|" + std::to_string(hi);
+            if (key != warned_) {
+                warned_ = key;
+                if (far_d <= near_d)
+                    h.warn("tessellation: far (" + std::to_string(far_d) + ") is not beyond near (" +
+                           std::to_string(near_d) + "): the distance metric steps from max_level to min_level at "
+                           "near instead of ramping; set far > near for a ramp");
+                if (lo > hi)
+                    h.warn("tessellation: min_level (" + std::to_string(lo) + ") is above max_level (" +
+                           std::to_string(hi) + "): every factor is min_level; lower min_level or raise max_level");
+            }
+        }
+        tess::PolicyData p{};
+        p.header = glm::uvec4(tess::k_layout_version, uint32_t(h.get_int(metric_)), uint32_t(h.get_int(partition_)), 0u);
+        p.levels = glm::vec4(lo, std::min(hi, gl_max_), gl_max_, 0.0f);
+        p.distance = glm::vec4(near_d, far_d, 0.0f, 0.0f);
+        // Focal length in pixels from the projection's y scale (1 / tan(fov / 2)).
+        const float focal = 0.5f * float(ctx.height()) * cam.projection[5];
+        p.screen = glm::vec4(float(h.get_float(target_)), focal, float(ctx.width()), float(ctx.height()));
+        p.eye = glm::vec4(cam.position[0], cam.position[1], cam.position[2], 0.0f);
+        const GLuint buffer = ctx.buffer(tess::k_resource);
+        if (!buffer) throw atl::Error("tessellation.policy: the host gave no buffer for 'tessellation.policy'; update the host");
+        glNamedBufferSubData(buffer, 0, tess::k_bytes, &p);
+        policy_ = p;
+        buffer_ = buffer;
+        published_ = true;
+    }
+
+    GLuint build(const char *fragment, const std::string &defines) {
+        return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/quad.vert"},
+                                     {ATOLL_STAGE_TESS_CONTROL, "shaders/quad.tesc"},
+                                     {ATOLL_STAGE_TESS_EVALUATION, "shaders/quad.tese"},
+                                     {ATOLL_STAGE_FRAGMENT, fragment}},
+                                    tess::defines(policy_) + defines);
+    }
+
+    void draw(const atoll_camera &cam, GLuint program, bool lit) {
+        auto &h = host();
+        if (!vao_) glCreateVertexArrays(1, &vao_);
+        auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
+        const int patches = int(h.get_int(patches_));
+        const auto c = h.get_vec3(center_);
+        glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+        glProgramUniform1i(program, loc("u_patches"), patches);
+        glProgramUniform1f(program, loc("u_size"), float(h.get_float(size_)));
+        glProgramUniform3f(program, loc("u_center"), c[0], c[1], c[2]);
+        glProgramUniform2f(program, loc("u_bump"), float(h.get_float(bump_height_)), float(h.get_float(bump_waves_)));
+        glProgramUniform1i(program, loc("u_cull"), h.get_bool(cull_));
+        const bool wire = h.get_bool(wireframe_);
+        if (lit) {
+            auto set3 = [&](const char *name, std::array<float, 3> v) { glProgramUniform3f(program, loc(name), v[0], v[1], v[2]); };
+            set3("u_albedo", h.get_vec3(color_));
+            set3("u_eye", {cam.position[0], cam.position[1], cam.position[2]});
+            // The default sun matches the terrain's and the primitives', so scenes look alike
+            // with or without the lighting plugin.
+            set3("u_to_light", {0.45f, 0.75f, 0.35f});
+            set3("u_light_color", {1.0f, 0.95f, 0.85f});
+            set3("u_ambient", {0.22f, 0.26f, 0.32f});
+            glProgramUniform1i(program, loc("u_wireframe"), wire);
+            set3("u_wire_color", h.get_vec3(wire_color_));
+        }
+        glUseProgram(program);
+        glBindVertexArray(vao_);
+        glBindBufferBase(GL_UNIFORM_BUFFER, tess::k_binding, buffer_);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_CULL_FACE); // seen from below as well
+        if (lit && wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+        tess::draw_patches(policy_, uint32_t(patches * patches));
+        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        tess::Policy::unbind();
+        glBindVertexArray(0);
+        glUseProgram(0);
+    }
+
+    atl::Param metric_, partition_, near_, far_, min_level_, max_level_, target_, quad_, center_, size_, patches_,
+        bump_height_, bump_waves_, color_, wireframe_, wire_color_, cull_;
+    float gl_max_ = 64.0f;
+    tess::PolicyData policy_{};
+    GLuint buffer_ = 0;
+    bool published_ = false;
+    std::string warned_;
+    GLuint vao_ = 0;
+    GLuint depth_programs_[3] = {};
+    atl::lighting::Variants variants_[3]; // by partition mode: the spacing is a layout qualifier
+    atl::lighting::Bindings bindings_;
+};
+
+} // namespace
+
+ATOLL_PLUGIN(Tessellation)
