@@ -2,6 +2,7 @@
 // the GPU by the shared height-field GLSL, shaded sand to grass to rock under a default sun.
 #include "heightmap.hpp"
 #include "atoll/lighting.hpp"
+#include "atoll/tessellation.hpp"
 
 #include "atoll/plugin.hpp"
 
@@ -88,6 +89,9 @@ public:
                              "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
         sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Sun colour.");
         ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Sky fill light.");
+        patches_ = host.add_int("tess_patches", 32, 1, 1024, "Patches per side of the tessellated variant (drawn "
+                                "instead of the grid while a tessellation plugin offers its policy).");
+        wireframe_ = host.add_bool("wireframe", false, "Draw the triangles' edges (either variant).");
         depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
                                              {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         normal_program_ = host.build_program({{ATOLL_STAGE_COMPUTE, "shaders/normals.comp"}});
@@ -104,28 +108,56 @@ public:
         // Reads and writes the scene targets: it draws over what the sky (or any creator) left.
         // Lit by the lighting plugin's list and shadow maps when a scene has them, else by the
         // default sun; each shader variant is compiled the first time it is needed.
-        atl::PassSpec spec{"terrain.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
+        // The tessellation policy (atoll/tessellation.hpp) is read by a pass of its own, which
+        // terrain.draw orders after itself through "terrain.tessellation", so that the shadow
+        // pass's depth drawing of this frame already knows it when it runs after this pass
+        // (a scene lists the tessellation plugin before the lighting plugin for that).
+        host.add_resource(atl::ResourceSpec{"terrain.tessellation", ATOLL_FORMAT_BUFFER, 0.0f, 16, 0, 0, 0, {}});
+        atl::PassSpec policy{"terrain.tessellation", {}, {"terrain.tessellation"}, ATOLL_PASS_NO_FRAMEBUFFER};
+        policy.optional_reads = atl::tessellation::k_optional_reads;
+        host.add_pass(policy, [this](const atl::PassContext &ctx) { policy_.read(ctx); });
+        atl::PassSpec spec{"terrain.draw", {"scene.color", "scene.depth", "terrain.tessellation"},
+                           {"scene.color", "scene.depth"}};
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             const auto f = atl::lighting::features(ctx);
-            const GLuint program =
-                variants_[fragment_stage()].get(f, [&](const std::string &defines) { return build_lit(defines); });
+            const bool tess = policy_.present();
+            auto &variants = tess ? tess_variants_[fragment_stage()][partition()] : variants_[fragment_stage()];
+            const GLuint program = variants.get(f, [&](const std::string &defines) {
+                return tess ? build_tessellated("shaders/terrain.frag", lit_defines() + defines) : build_lit(defines);
+            });
             bindings_.bind(ctx, f);
-            draw(ctx.camera(), program, Mode::lit);
+            draw(ctx.camera(), program, Mode::lit, tess);
             bindings_.unbind();
         });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
         // terrain is not drawn twice by terrain.draw and by that pass.
         // Bounds (for shadow volumes fitted to the casters): heights are normalised to [0, 1]
         // and scaled by height_scale, so the box is exact in x and z and conservative in y.
+        // Two drawables, one drawing at a time: the grid, cached in shadow maps while nothing
+        // changes, and the tessellated variant, whose factors follow the main camera, so a
+        // shadow map re-renders every frame it is drawn (ANIMATED) and sees the surface the
+        // camera sees (the policy's camera drives the factors in every phase).
         host.add_drawable(
             "terrain.mesh", ATOLL_PHASE_DEPTH,
-            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, Mode::depth); }, {}, {}, 0,
+            [this](const atoll_draw_context &dc) {
+                if (!policy_.present()) draw(*dc.camera, depth_program_, Mode::depth);
+            },
+            {}, {}, 0,
             [this](const atoll_draw_context &, std::array<float, 3> &mn, std::array<float, 3> &mx) {
-                const float w = 0.5f * float(this->host().get_float(world_size_));
-                const float top = float(this->host().get_float(height_scale_));
-                mn = {-w, 0.0f, -w}, mx = {w, top, w};
-                return w > 0.0f;
+                return bounds(mn, mx) && !policy_.present();
+            });
+        host.add_drawable(
+            "terrain.tessellated", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) {
+                if (!policy_.present()) return;
+                GLuint &program = tess_depth_[partition()];
+                if (!program) program = build_tessellated("shaders/depth.frag", "");
+                draw(*dc.camera, program, Mode::depth, true);
+            },
+            {}, {}, ATOLL_DRAWABLE_ANIMATED,
+            [this](const atoll_draw_context &, std::array<float, 3> &mn, std::array<float, 3> &mx) {
+                return bounds(mn, mx) && policy_.present();
             });
     }
 
@@ -137,6 +169,7 @@ public:
         glDeleteProgram(depth_program_);
         glDeleteProgram(normal_program_);
         for (GLuint p : normals_out_programs_) glDeleteProgram(p);
+        for (GLuint p : tess_depth_) glDeleteProgram(p);
     }
 
 private:
@@ -298,6 +331,26 @@ private:
     }
 
     bool fragment_stage() const { return host().get_int(stage_) == 1; }
+    uint32_t partition() const { return std::min<uint32_t>(policy_.data().header.z, 2u); }
+
+    // Heights are normalised to [0, 1] and scaled by height_scale, so the box is exact in x and
+    // z and conservative in y (for shadow volumes fitted to the casters).
+    bool bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) const {
+        const float w = 0.5f * float(host().get_float(world_size_));
+        const float top = float(host().get_float(height_scale_));
+        mn = {-w, 0.0f, -w}, mx = {w, top, w};
+        return w > 0.0f;
+    }
+    std::string lit_defines() const { return fragment_stage() ? "#define TERRAIN_FRAGMENT_NORMALS 1\n" : ""; }
+    // The tessellated variant: built only once a policy exists, so a scene without a
+    // tessellation plugin compiles no tessellation shader.
+    GLuint build_tessellated(const char *fragment, const std::string &defines) {
+        return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/patches.vert"},
+                                     {ATOLL_STAGE_TESS_CONTROL, "shaders/patches.tesc"},
+                                     {ATOLL_STAGE_TESS_EVALUATION, "shaders/patches.tese"},
+                                     {ATOLL_STAGE_FRAGMENT, fragment}},
+                                    atl::tessellation::defines(policy_.data()) + defines);
+    }
     // The lit (or normals-output) program with `defines`, in this frame's normal stage.
     GLuint build_lit(const std::string &defines) {
         return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
@@ -305,7 +358,7 @@ private:
                                     (fragment_stage() ? "#define TERRAIN_FRAGMENT_NORMALS 1\n" : "") + defines);
     }
 
-    void draw(const atoll_camera &cam, GLuint program, Mode mode) {
+    void draw(const atoll_camera &cam, GLuint program, Mode mode, bool tessellated = false) {
         update();
         auto &h = host();
         // The depth phase needs no normals; only a draw that reads the baked ones re-bakes.
@@ -319,6 +372,8 @@ private:
         glProgramUniform1f(program, loc("u_height_scale"), float(h.get_float(height_scale_)));
         glProgramUniform1i(program, loc("u_plan"), mode == Mode::normals);
         glProgramUniform1i(program, loc("u_method"), int(h.get_int(method_)));
+        const int patches = int(h.get_int(patches_));
+        if (tessellated) glProgramUniform1i(program, loc("u_patches"), patches);
         if (mode == Mode::lit) {
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
             auto set3 = [&](const char *name, atl::Param p) {
@@ -341,13 +396,22 @@ private:
         glDepthMask(GL_TRUE);
         glDisable(GL_CULL_FACE); // seen from below at grazing angles the skirt-less edge stays closed
         glBindVertexArray(vao_);
-        glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+        const bool wire = mode == Mode::lit && h.get_bool(wireframe_);
+        if (wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+        if (tessellated) {
+            policy_.bind();
+            atl::tessellation::draw_patches(policy_.data(), uint32_t(patches * patches));
+            atl::tessellation::Policy::unbind();
+        } else {
+            glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+        }
+        if (wire) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
         glBindVertexArray(0);
         glUseProgram(0);
     }
 
     atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, world_size_, height_scale_, method_, stage_,
-        analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_;
+        analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_, patches_, wireframe_;
     GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
     GLuint normals_out_programs_[2] = {}; // by fragment_stage()
     GLuint heights_tex_ = 0, normals_tex_ = 0;
@@ -357,6 +421,9 @@ private:
     uint64_t generation_ = 0;
     std::string source_key_, bake_key_;
     atl::lighting::Variants variants_[2]; // by fragment_stage()
+    atl::lighting::Variants tess_variants_[2][3]; // by fragment_stage() and partition mode (a layout qualifier)
+    GLuint tess_depth_[3] = {};
+    atl::tessellation::Policy policy_;
     atl::lighting::Bindings bindings_;
 };
 

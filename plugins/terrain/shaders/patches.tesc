@@ -1,0 +1,50 @@
+#version 450 core
+// Factors from the tessellation plugin's policy (the SDK's atoll/tessellation.glsl): each outer
+// level from its edge's two corners only, so neighbouring patches agree and nothing cracks; the
+// inside levels from the patch. Patches whose box (their corners' x and z, the terrain's whole
+// height range) lies outside the drawing camera's view get level 0: culled.
+#include "atoll/common.glsl"
+#include "atoll/tessellation.glsl"
+#include "atoll/tessellation_block.glsl"
+
+layout(vertices = 4) out;
+
+in vec2 v_grid[];
+in vec3 v_corner[];
+out vec2 tc_grid[];
+
+uniform mat4 u_view_projection; // the camera drawing now: the view, or a light's in a shadow map
+uniform float u_height_scale;
+
+void main() {
+    tc_grid[gl_InvocationID] = v_grid[gl_InvocationID];
+    if (gl_InvocationID != 0) {
+        return;
+    }
+    vec3 lo = min(min(v_corner[0], v_corner[1]), min(v_corner[2], v_corner[3]));
+    vec3 hi = max(max(v_corner[0], v_corner[1]), max(v_corner[2], v_corner[3]));
+    lo.y = min(0.0, u_height_scale);
+    hi.y = max(0.0, u_height_scale);
+    if (atoll_tess_outside_frustum(u_view_projection, lo, hi)) {
+        gl_TessLevelOuter[0] = 0.0;
+        gl_TessLevelOuter[1] = 0.0;
+        gl_TessLevelOuter[2] = 0.0;
+        gl_TessLevelOuter[3] = 0.0;
+        gl_TessLevelInner[0] = 0.0;
+        gl_TessLevelInner[1] = 0.0;
+        return;
+    }
+    // Quad domain: outer 0 is the edge u = 0 (corners 0, 3), 1 is v = 0 (0, 1), 2 is u = 1
+    // (1, 2), 3 is v = 1 (3, 2); inner 0 runs along u, inner 1 along v.
+    float e0 = atoll_tess_edge_level(atoll_tess_policy, v_corner[0], v_corner[3]);
+    float e1 = atoll_tess_edge_level(atoll_tess_policy, v_corner[0], v_corner[1]);
+    float e2 = atoll_tess_edge_level(atoll_tess_policy, v_corner[1], v_corner[2]);
+    float e3 = atoll_tess_edge_level(atoll_tess_policy, v_corner[3], v_corner[2]);
+    vec3 center = 0.25 * (v_corner[0] + v_corner[1] + v_corner[2] + v_corner[3]);
+    gl_TessLevelOuter[0] = e0;
+    gl_TessLevelOuter[1] = e1;
+    gl_TessLevelOuter[2] = e2;
+    gl_TessLevelOuter[3] = e3;
+    gl_TessLevelInner[0] = atoll_tess_inside_level(atoll_tess_policy, center, e1, e3);
+    gl_TessLevelInner[1] = atoll_tess_inside_level(atoll_tess_policy, center, e0, e2);
+}

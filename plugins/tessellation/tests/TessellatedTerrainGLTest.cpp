@@ -1,0 +1,141 @@
+// The terrain's tessellated variant, driven only by the SDK contract (tessellation.policy):
+// it is drawn when the tessellation plugin is loaded, closed (no crack pixels) in every metric
+// and partition mode, culled per patch outside the view, and drawn into shadow maps with the
+// very factors the camera's view gets (the depth phase generates the same primitives).
+#include "gl_test_support.hpp"
+
+#include "image/image.hpp"
+#include "scene/scene_file.hpp"
+
+#include <glad/gl.h>
+
+#include <cmath>
+#include <fstream>
+
+using namespace atl::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Straight down onto the 64 x 64 terrain from 25 units: it covers the whole view.
+const char *const k_top = R"({"position": [0, 25, 0.01], "target": [0, 0, 0], "fov_y_degrees": 55})";
+// Far enough that the whole terrain is inside the view and the sun's shadow volume.
+const char *const k_whole = R"({"position": [0, 70, 75], "target": [0, 0, 0], "fov_y_degrees": 55, "far": 500})";
+const char *const k_sun = R"(, "lighting": {"entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.55, 0.65]}]},
+    "params": {"shadow_center": [0, 3, 0], "shadow_radius": 40}})";
+
+struct Frame {
+    atl::image::Image image;
+    uint64_t primitives = 0;
+    std::vector<fs::path> terrain_shaders;
+};
+
+// tessellation: whether the tessellation plugin is in the scene (listed before the lighting
+// plugin, so its policy exists before the shadow pass runs).
+Frame render(const std::string &camera, bool tessellation, const std::string &lighting = "",
+             std::vector<std::string> assignments = {}, int width = 160, int height = 90) {
+    const fs::path p = fs::temp_directory_path() / ("atoll-tess-terrain-" + std::to_string(::getpid()) + ".json");
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << width << R"(, "height": )" << height
+                     << R"(}, "camera": )" << camera
+                     << R"(, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 129, "tess_patches": 8}})"
+                     << (tessellation ? R"(, "tessellation": {"params": {"quad": false, "near": 10, "far": 80, "max_level": 16}})" : "")
+                     << lighting << "}}";
+    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host.apply_scene(atl::scene::load_scene_file(p.string()));
+    for (const auto &a : assignments) host.apply_assignment(a);
+    GLuint query = 0;
+    glGenQueries(1, &query);
+    glBeginQuery(GL_PRIMITIVES_GENERATED, query);
+    host.render_frame(0.0, 0);
+    glEndQuery(GL_PRIMITIVES_GENERATED);
+    Frame f;
+    glGetQueryObjectui64v(query, GL_QUERY_RESULT, &f.primitives);
+    glDeleteQueries(1, &query);
+    f.image = host.read_resource("scene.color");
+    f.terrain_shaders = host.shader_files("org.atoll.terrain");
+    return f;
+}
+
+bool built_tessellation(const Frame &f) {
+    for (const auto &s : f.terrain_shaders)
+        if (s.extension() == ".tesc") return true;
+    return false;
+}
+
+size_t background_pixels(const atl::image::Image &im) {
+    // The test clear plugin's flat colour, as scene.color holds it.
+    static const auto clear = [] {
+        const fs::path p = fs::temp_directory_path() / ("atoll-tess-clear-" + std::to_string(::getpid()) + ".json");
+        std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 1, "height": 1}, "plugins": {"org.atoll.test.clear": {}}})";
+        atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+        host.apply_scene(atl::scene::load_scene_file(p.string()));
+        host.render_frame(0.0, 0);
+        return host.read_resource("scene.color");
+    }();
+    size_t n = 0;
+    for (size_t i = 0; i + 3 < im.pixels.size(); i += 4)
+        n += im.pixels[i] == clear.pixels[0] && im.pixels[i + 1] == clear.pixels[1] && im.pixels[i + 2] == clear.pixels[2];
+    return n;
+}
+
+size_t differing(const atl::image::Image &a, const atl::image::Image &b, float tolerance) {
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); i += 4)
+        n += std::abs(a.pixels[i] - b.pixels[i]) > tolerance || std::abs(a.pixels[i + 1] - b.pixels[i + 1]) > tolerance ||
+             std::abs(a.pixels[i + 2] - b.pixels[i + 2]) > tolerance;
+    return n;
+}
+
+} // namespace
+
+TEST(TessellatedTerrainGLTest, TessellatesOnlyWhenThePolicyExists) {
+    const auto plain = render(k_whole, false);
+    const auto tess = render(k_whole, true);
+    EXPECT_FALSE(built_tessellation(plain)) << "no tessellation shader without the tessellation plugin";
+    EXPECT_TRUE(built_tessellation(tess));
+    EXPECT_EQ(plain.primitives, 2u * 128u * 128u) << "the plain 129 x 129 grid";
+    EXPECT_NE(tess.primitives, plain.primitives);
+    for (float v : tess.image.pixels) ASSERT_TRUE(std::isfinite(v));
+    // Same heightmap, same normals, same shading: the images agree except along silhouettes.
+    EXPECT_LT(differing(plain.image, tess.image, 0.05f), 160u * 90u / 20);
+    EXPECT_EQ(background_pixels(tess.image), background_pixels(plain.image)) << "the same footprint";
+}
+
+TEST(TessellatedTerrainGLTest, UniformLevelCountsAndCulling) {
+    // The whole terrain in view: 8 x 8 patches at level 16 under equal spacing.
+    const auto all = render(k_whole, true, "", {"tessellation.metric=uniform", "tessellation.partition=integer"});
+    EXPECT_EQ(all.primitives, 2u * 16u * 16u * 64u);
+    // From above only the middle of the terrain is in view: the rest is culled in the control stage.
+    const auto top = render(k_top, true, "", {"tessellation.metric=uniform", "tessellation.partition=integer"});
+    EXPECT_LT(top.primitives, all.primitives);
+    EXPECT_EQ(background_pixels(top.image), 0u);
+}
+
+TEST(TessellatedTerrainGLTest, NoCrackPixelsInAnyMetricOrPartitionMode) {
+    for (const char *metric : {"uniform", "distance", "screen"})
+        for (const char *partition : {"integer", "fractional_even", "fractional_odd"}) {
+            const auto f = render(k_top, true, "",
+                                  {std::string("tessellation.metric=") + metric,
+                                   std::string("tessellation.partition=") + partition, "tessellation.target_pixels=4",
+                                   "tessellation.near=20", "tessellation.far=40"},
+                                  320, 180);
+            EXPECT_EQ(background_pixels(f.image), 0u) << metric << " " << partition;
+        }
+}
+
+// The shadow pass draws the depth phase with the policy's camera driving the factors: with
+// nothing culled (the whole terrain inside the view and the sun's volume) it generates exactly
+// the triangles the colour pass does, for the adaptive metrics too.
+TEST(TessellatedTerrainGLTest, ShadowMapsUseTheSameTessellation) {
+    for (const char *metric : {"distance", "screen"}) {
+        const std::vector<std::string> set = {std::string("tessellation.metric=") + metric, "tessellation.target_pixels=6"};
+        const auto unlit = render(k_whole, true, "", set);
+        const auto lit = render(k_whole, true, k_sun, set);
+        EXPECT_EQ(lit.primitives, 2 * unlit.primitives) << metric << ": colour + one shadow map";
+        for (float v : lit.image.pixels) ASSERT_TRUE(std::isfinite(v));
+    }
+    // And the shadows look like the plain terrain's (no acne from mismatched surfaces).
+    const auto plain = render(k_whole, false, k_sun, {}, 320, 180);
+    const auto tess = render(k_whole, true, k_sun, {"tessellation.metric=uniform"}, 320, 180);
+    EXPECT_LT(differing(plain.image, tess.image, 0.08f), 320u * 180u / 50);
+}
