@@ -79,9 +79,12 @@ TEST(TerrainGLTest, LoadsAloneAndDrawsOverTheClearedTargets) {
     // The centre of the view is terrain, not the clear colour (0.3, 0.4, 0.6).
     const float *c = image.at(80, 50);
     EXPECT_GT(std::abs(c[2] - 0.6f) + std::abs(c[0] - 0.3f), 0.05f);
+    // clear.fill, terrain.tessellation (finds no tessellation policy and keeps the plain grid;
+    // no GL work) and terrain.draw.
     const auto &order = host.compiled_graph().order;
-    ASSERT_EQ(order.size(), 2u);
-    EXPECT_EQ(host.pass_infos()[order[1].pass].name, "terrain.draw");
+    ASSERT_EQ(order.size(), 3u);
+    EXPECT_EQ(host.pass_infos()[order[1].pass].name, "terrain.tessellation");
+    EXPECT_EQ(host.pass_infos()[order[2].pass].name, "terrain.draw");
 }
 
 TEST(TerrainGLTest, MatchesGoldenImage) {
