@@ -20,7 +20,7 @@ namespace {
 
 namespace tess = atl::tessellation;
 
-const char *const k_metrics[] = {"uniform", "distance", "screen", nullptr};
+const char *const k_metrics[] = {"uniform", "distance", "screen", "deviation", nullptr};
 const char *const k_partitions[] = {"integer", "fractional_even", "fractional_odd", nullptr};
 
 class Tessellation final : public atl::Plugin {
@@ -45,7 +45,8 @@ public:
         metric_ = host.add_parameter(atl::enum_param("metric", k_metrics, tess::k_distance,
                                                      "uniform: every factor max_level; distance: the seed's ramp "
                                                      "from max_level at near to min_level at far; screen: projected "
-                                                     "edge length over target_pixels."));
+                                                     "edge length over target_pixels; deviation: chords at most "
+                                                     "target_pixels from the surface, from its curvature."));
         partition_ = host.add_parameter(atl::enum_param("partition", k_partitions, tess::k_fractional_odd,
                                                         "Spacing of the generated vertices (GLSL equal_spacing, "
                                                         "fractional_even_spacing, fractional_odd_spacing)."));
@@ -65,7 +66,8 @@ public:
             max_level_ = host.add_parameter(d);
         }
         target_ = host.add_float("target_pixels", 8.0, 1e-3, 1e6, "Screen metric: projected length of one "
-                                 "generated segment, pixels.");
+                                 "generated segment, pixels; deviation metric: largest distance of a generated "
+                                 "triangle from the surface, pixels.");
         quad_ = host.add_bool("quad", true, "Draw the plugin's own tessellated quad (off: the policy only, for "
                               "other surfaces).");
         center_ = host.add_vec3("quad_center", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0, "Centre of the quad, world units.",
@@ -192,6 +194,11 @@ private:
         glProgramUniform3f(program, loc("u_center"), c[0], c[1], c[2]);
         glProgramUniform2f(program, loc("u_bump"), float(h.get_float(bump_height_)), float(h.get_float(bump_waves_)));
         glProgramUniform1i(program, loc("u_cull"), h.get_bool(cull_));
+        // The bumps' largest curvature: the Hessian of A sin(kx) sin(kz) has eigenvalues of at
+        // most sqrt(2) A k^2 (k in radians per world unit), for the deviation metric.
+        const double size = h.get_float(size_);
+        const double k = size > 0.0 ? 2.0 * 3.14159265358979 * h.get_float(bump_waves_) / size : 0.0;
+        glProgramUniform1f(program, loc("u_curvature"), float(std::sqrt(2.0) * h.get_float(bump_height_) * k * k));
         const bool wire = h.get_bool(wireframe_);
         if (lit) {
             auto set3 = [&](const char *name, std::array<float, 3> v) { glProgramUniform3f(program, loc(name), v[0], v[1], v[2]); };

@@ -18,6 +18,7 @@
 const uint ATOLL_TESS_UNIFORM = 0u;  // every factor is the maximum level (the reference)
 const uint ATOLL_TESS_DISTANCE = 1u; // the seed's: s = (far - d) / (far - near), level min..max
 const uint ATOLL_TESS_SCREEN = 2u;   // projected edge length / target pixels per segment
+const uint ATOLL_TESS_DEVIATION = 3u; // chord-to-surface distance under target pixels, from the surface's curvature
 
 // Partition modes (header.z), in the order of GLSL's spacing qualifiers.
 const uint ATOLL_TESS_INTEGER = 0u;        // equal_spacing
@@ -83,16 +84,46 @@ ATOLL_FN float atoll_tess_screen_level(AtollTessellationPolicy p, vec3 a, vec3 b
     return len * (p.screen.y / d) / target;
 }
 
-// The factor of the edge from a to b; equal for (a, b) and (b, a).
-ATOLL_FN float atoll_tess_edge_level(AtollTessellationPolicy p, vec3 a, vec3 b)
+// Deviation metric for the segment a-b of a surface whose curvature is at most `curvature`
+// (1 / world units): n segments of a curve of curvature k leave chords k (L/n)^2 / 8 from it,
+// which projects to k (L/n)^2 f / (8 d) pixels; keeping that under the target gives
+// n = L sqrt(k f / (8 d target)) = sqrt(P L k / (8 target)) with P the projected length.
+// Segments per unit length then fall as 1/sqrt(d), not 1/d as the screen metric's do: near
+// segments are no longer over-refined nor far ones under-refined for the same image error. A
+// flat surface (k = 0) needs level 1. An unknown curvature (< 0 or NaN) falls back to the
+// screen metric.
+ATOLL_FN float atoll_tess_deviation_level(AtollTessellationPolicy p, vec3 a, vec3 b, float curvature)
+{
+    if (!(curvature >= 0.0f)) {
+        return atoll_tess_screen_level(p, a, b);
+    }
+    float len = length(a - b);
+    float projected = atoll_tess_screen_level(p, a, b) * (p.screen.x > 1e-6f ? p.screen.x : 1e-6f);
+    float target = p.screen.x > 1e-6f ? p.screen.x : 1e-6f;
+    float k = curvature < 1e30f ? curvature : 1e30f;
+    float squared = projected * len * k / (8.0f * target);
+    return squared > 0.0f ? sqrt(squared) : 0.0f;
+}
+
+// The factor of the edge from a to b of a surface of curvature at most `curvature` (only the
+// deviation metric reads it; < 0 = unknown); equal for (a, b) and (b, a).
+ATOLL_FN float atoll_tess_surface_edge_level(AtollTessellationPolicy p, vec3 a, vec3 b, float curvature)
 {
     float level = p.levels.y;
     if (p.header.y == ATOLL_TESS_DISTANCE) {
         level = atoll_tess_distance_level(p, (a + b) * 0.5f);
     } else if (p.header.y == ATOLL_TESS_SCREEN) {
         level = atoll_tess_screen_level(p, a, b);
+    } else if (p.header.y == ATOLL_TESS_DEVIATION) {
+        level = atoll_tess_deviation_level(p, a, b, curvature);
     }
     return atoll_tess_limit(level, p.levels.x, p.levels.y);
+}
+
+// The same for a surface of unknown curvature (the deviation metric acts as the screen one).
+ATOLL_FN float atoll_tess_edge_level(AtollTessellationPolicy p, vec3 a, vec3 b)
+{
+    return atoll_tess_surface_edge_level(p, a, b, -1.0f);
 }
 
 // An inside factor of a patch, from the patch alone: the distance metric at its centre (the

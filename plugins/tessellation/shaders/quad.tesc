@@ -15,6 +15,7 @@ out vec2 tc_grid[];
 
 uniform mat4 u_view_projection; // the camera drawing now (culling only)
 uniform bool u_cull;
+uniform float u_curvature; // of the displaced surface, at most (deviation metric)
 
 void main() {
     tc_grid[gl_InvocationID] = v_grid[gl_InvocationID];
@@ -34,10 +35,10 @@ void main() {
     }
     // Quad domain: outer 0 is the edge u = 0 (corners 0, 3), 1 is v = 0 (0, 1), 2 is u = 1
     // (1, 2), 3 is v = 1 (3, 2); inner 0 runs along u, inner 1 along v.
-    float e0 = atoll_tess_edge_level(atoll_tess_policy, v_world[0], v_world[3]);
-    float e1 = atoll_tess_edge_level(atoll_tess_policy, v_world[0], v_world[1]);
-    float e2 = atoll_tess_edge_level(atoll_tess_policy, v_world[1], v_world[2]);
-    float e3 = atoll_tess_edge_level(atoll_tess_policy, v_world[3], v_world[2]);
+    float e0 = atoll_tess_surface_edge_level(atoll_tess_policy, v_world[0], v_world[3], u_curvature);
+    float e1 = atoll_tess_surface_edge_level(atoll_tess_policy, v_world[0], v_world[1], u_curvature);
+    float e2 = atoll_tess_surface_edge_level(atoll_tess_policy, v_world[1], v_world[2], u_curvature);
+    float e3 = atoll_tess_surface_edge_level(atoll_tess_policy, v_world[3], v_world[2], u_curvature);
     vec3 center = surface_position(0.5 * (v_grid[0] + v_grid[2]));
     gl_TessLevelOuter[0] = e0;
     gl_TessLevelOuter[1] = e1;

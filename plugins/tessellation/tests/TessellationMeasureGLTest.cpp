@@ -62,6 +62,8 @@ TEST(TessellationMeasureGLTest, ErrorAgainstPrimitives) {
         settings.push_back({"tessellation.metric=distance", "tessellation.near=5", std::string("tessellation.far=") + far_d});
     for (const char *target : {"0.5", "1", "2", "4", "8", "16", "32"})
         settings.push_back({"tessellation.metric=screen", std::string("tessellation.target_pixels=") + target});
+    for (const char *target : {"0.05", "0.1", "0.2", "0.4", "0.8", "1.6"})
+        settings.push_back({"tessellation.metric=deviation", std::string("tessellation.target_pixels=") + target});
     std::printf("setting,primitives,rmse\n");
     for (const auto &s : settings) {
         const auto m = measure(s, w, h);

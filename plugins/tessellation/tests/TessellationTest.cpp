@@ -62,7 +62,7 @@ TEST(TessellationTest, DistanceRampIsTheSeedsWithAGuardedDenominator) {
 TEST(TessellationTest, EveryMetricGivesAFactorInRangeOnExtremeInputs) {
     const vec3 points[] = {vec3(0.0f, 5.0f, 20.0f) /* the eye */, vec3(1e6f, 0.0f, 0.0f), vec3(-1e6f, 1e6f, 0.0f),
                            vec3(0.0f), vec3(1e-30f, 0.0f, 0.0f), vec3(3.0f, 1.0f, -2.0f)};
-    for (uint32_t metric : {tess::k_uniform, tess::k_distance, tess::k_screen})
+    for (uint32_t metric : {tess::k_uniform, tess::k_distance, tess::k_screen, tess::k_deviation})
         for (float near_d : {0.0f, 10.0f, 80.0f})
             for (float far_d : {0.0f, 10.0f, 80.0f})
                 for (float target : {1e-3f, 8.0f, 1e6f})
@@ -70,7 +70,7 @@ TEST(TessellationTest, EveryMetricGivesAFactorInRangeOnExtremeInputs) {
                         for (const vec3 &b : points) {
                             auto p = policy(metric, near_d, far_d);
                             p.screen.x = target;
-                            const float e = atoll_tess_edge_level(p, a, b);
+                            const float e = atoll_tess_surface_edge_level(p, a, b, target > 1.0f ? 1e35f : 0.3f);
                             const float i = atoll_tess_inside_level(p, (a + b) * 0.5f, e, e);
                             ASSERT_TRUE(e >= 1.0f && e <= 64.0f) << metric << " " << e;
                             ASSERT_TRUE(i >= 1.0f && i <= 64.0f) << metric << " " << i;
@@ -94,11 +94,11 @@ TEST(TessellationTest, ScreenMetricOnDegenerateEdges) {
 TEST(TessellationTest, EdgeFactorIsSymmetricBitForBit) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(-200.0f, 200.0f);
-    for (uint32_t metric : {tess::k_distance, tess::k_screen}) {
+    for (uint32_t metric : {tess::k_distance, tess::k_screen, tess::k_deviation}) {
         const auto p = policy(metric);
         for (int k = 0; k < 20000; ++k) {
             const vec3 a(u(rng), u(rng) * 0.1f, u(rng)), b(u(rng), u(rng) * 0.1f, u(rng));
-            ASSERT_EQ(atoll_tess_edge_level(p, a, b), atoll_tess_edge_level(p, b, a));
+            ASSERT_EQ(atoll_tess_surface_edge_level(p, a, b, 0.05f), atoll_tess_surface_edge_level(p, b, a, 0.05f));
         }
     }
 }
@@ -111,4 +111,20 @@ TEST(TessellationTest, FrustumTestCullsOnlyBoxesFullyOutside) {
     EXPECT_TRUE(atoll_tess_outside_frustum(vp, vec3(1.5f, 0, 0), vec3(3.0f, 0, 0)));
     EXPECT_TRUE(atoll_tess_outside_frustum(vp, vec3(0, 0, -9.0f), vec3(0, 0, -2.0f)));
     EXPECT_FALSE(atoll_tess_outside_frustum(vp, vec3(0.0f), vec3(0.0f))) << "a zero-area box inside";
+}
+
+TEST(TessellationTest, DeviationMetricFollowsTheCurvature) {
+    auto p = policy(tess::k_deviation);
+    p.screen.x = 0.5f; // half a pixel of chord error
+    const vec3 a(0.0f, 0.0f, -10.0f), b(4.0f, 0.0f, -10.0f);
+    EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, 0.0f), 1.0f) << "a flat surface needs no subdivision";
+    EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, -1.0f), atoll_tess_screen_level(p, a, b) > 64.0f ? 64.0f
+              : atoll_tess_limit(atoll_tess_screen_level(p, a, b), 1.0f, 64.0f)) << "unknown curvature: the screen metric";
+    EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, k_nan), atoll_tess_surface_edge_level(p, a, b, -1.0f));
+    // Four times the curvature, twice the segments; the chord error n segments leave is the target.
+    const float n1 = atoll_tess_deviation_level(p, a, b, 0.01f), n4 = atoll_tess_deviation_level(p, a, b, 0.04f);
+    EXPECT_NEAR(n4 / n1, 2.0f, 1e-4f);
+    const float d = length(0.5f * (a + b) - vec3(p.eye)), segment = 4.0f / n1;
+    EXPECT_NEAR(0.01f * segment * segment / 8.0f * p.screen.y / d, 0.5f, 1e-3f);
+    EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, k_inf), 64.0f);
 }

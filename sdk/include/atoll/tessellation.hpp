@@ -49,7 +49,7 @@ constexpr uint32_t k_binding = 4; // ATOLL_TESSELLATION_BINDING
 inline const char *const k_resource = "tessellation.policy";
 inline const std::vector<std::string> k_optional_reads = {"tessellation.policy"};
 
-enum Metric : uint32_t { k_uniform = 0, k_distance = 1, k_screen = 2 };
+enum Metric : uint32_t { k_uniform = 0, k_distance = 1, k_screen = 2, k_deviation = 3 };
 enum Partition : uint32_t { k_integer = 0, k_fractional_even = 1, k_fractional_odd = 2 };
 
 static_assert(sizeof(PolicyData) == k_bytes, "std140 size of AtollTessellationPolicy is 80 bytes");
