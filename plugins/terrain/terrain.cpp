@@ -108,10 +108,11 @@ public:
         // Reads and writes the scene targets: it draws over what the sky (or any creator) left.
         // Lit by the lighting plugin's list and shadow maps when a scene has them, else by the
         // default sun; each shader variant is compiled the first time it is needed.
-        // The tessellation policy (atoll/tessellation.hpp) is read by a pass of its own, which
-        // terrain.draw orders after itself through "terrain.tessellation", so that the shadow
-        // pass's depth drawing of this frame already knows it when it runs after this pass
-        // (a scene lists the tessellation plugin before the lighting plugin for that).
+        // The tessellation policy (atoll/tessellation.hpp) is read by a pass of its own, kept
+        // live by terrain.draw's read of "terrain.tessellation" (an ordering token, never
+        // written), so that the shadow pass's depth drawing of this frame already knows it when
+        // it runs after this pass (a scene lists the tessellation plugin before the lighting
+        // plugin for that).
         host.add_resource(atl::ResourceSpec{"terrain.tessellation", ATOLL_FORMAT_BUFFER, 0.0f, 16, 0, 0, 0, {}});
         atl::PassSpec policy{"terrain.tessellation", {}, {"terrain.tessellation"}, ATOLL_PASS_NO_FRAMEBUFFER};
         policy.optional_reads = atl::tessellation::k_optional_reads;
@@ -132,8 +133,6 @@ public:
         });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
         // terrain is not drawn twice by terrain.draw and by that pass.
-        // Bounds (for shadow volumes fitted to the casters): heights are normalised to [0, 1]
-        // and scaled by height_scale, so the box is exact in x and z and conservative in y.
         // Two drawables, one drawing at a time: the grid, cached in shadow maps while nothing
         // changes, and the tessellated variant, whose factors follow the main camera, so a
         // shadow map re-renders every frame it is drawn (ANIMATED) and sees the surface the
@@ -355,7 +354,7 @@ private:
     GLuint build_lit(const std::string &defines) {
         return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
                                      {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
-                                    (fragment_stage() ? "#define TERRAIN_FRAGMENT_NORMALS 1\n" : "") + defines);
+                                    lit_defines() + defines);
     }
 
     void draw(const atoll_camera &cam, GLuint program, Mode mode, bool tessellated = false) {

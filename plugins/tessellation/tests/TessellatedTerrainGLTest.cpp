@@ -139,3 +139,13 @@ TEST(TessellatedTerrainGLTest, ShadowMapsUseTheSameTessellation) {
     const auto tess = render(k_whole, true, k_sun, {"tessellation.metric=uniform"}, 320, 180);
     EXPECT_LT(differing(plain.image, tess.image, 0.08f), 320u * 180u / 50);
 }
+
+TEST(TessellatedTerrainGLTest, WireframeViewOfBothVariants) {
+    for (bool tessellation : {false, true}) {
+        const auto solid = render(k_top, tessellation, "", {"terrain.mesh_resolution=33"});
+        const auto wire = render(k_top, tessellation, "", {"terrain.mesh_resolution=33", "terrain.wireframe=true"});
+        EXPECT_EQ(solid.primitives, wire.primitives);
+        EXPECT_EQ(background_pixels(solid.image), 0u);
+        EXPECT_GT(background_pixels(wire.image), 160u * 90u / 10) << (tessellation ? "tessellated" : "plain");
+    }
+}
