@@ -12,6 +12,8 @@
 #include <glad/gl.h>
 
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 using namespace atl::test;
 
@@ -71,5 +73,56 @@ TEST(TessellationMeasureGLTest, ErrorAgainstPrimitives) {
         for (const auto &a : s) name += (name.empty() ? "" : " ") + a.substr(a.find('.') + 1);
         std::printf("%s,%llu,%.6f\n", name.c_str(), static_cast<unsigned long long>(m.primitives),
                     atl::metrics::rmse(m.image, reference.image));
+    }
+}
+
+// The island's terrain tessellated (the report's fragment: tessellation before lighting, quad
+// off) against its plain 513 x 513 grid, the full-resolution surface.
+TEST(TessellationMeasureGLTest, IslandTerrainAgainstThePlainGrid) {
+    if (!std::getenv("ATOLL_TESS_MEASURE")) GTEST_SKIP() << "set ATOLL_TESS_MEASURE=1 to measure";
+    const auto island = source_dir() / "scenes/island.json";
+    auto frame = [&](const std::string &file, const std::vector<std::string> &assignments) {
+        atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+        host.apply_scene(atl::scene::load_scene_file(file));
+        for (const auto &a : assignments) host.apply_assignment(a);
+        host.render_frame(0.0, 0);
+        GLuint query = 0;
+        glGenQueries(1, &query);
+        glBeginQuery(GL_PRIMITIVES_GENERATED, query);
+        host.render_frame(0.0, 1);
+        glEndQuery(GL_PRIMITIVES_GENERATED);
+        Measured m;
+        glGetQueryObjectui64v(query, GL_QUERY_RESULT, &m.primitives);
+        glDeleteQueries(1, &query);
+        m.image = host.read_resource("scene.color");
+        return m;
+    };
+    // The island with "tessellation" inserted before "lighting" (scene files keep key order).
+    std::ifstream in(island);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find("\"lighting\": {");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at, R"("tessellation": {"params": {"quad": false, "partition": "fractional_odd", "max_level": 16}}, )");
+    const auto file = std::filesystem::temp_directory_path() / ("atoll-island-tess-" + std::to_string(::getpid()) + ".json");
+    std::ofstream(file) << text;
+    const auto plain = frame(island.string(), {});
+    std::printf("island,setting,primitives,rmse_vs_grid513\nisland,plain grid 513,%llu,0\n",
+                static_cast<unsigned long long>(plain.primitives));
+    const std::vector<std::vector<std::string>> settings = {
+        {"tessellation.metric=uniform", "tessellation.max_level=8"},
+        {"tessellation.metric=uniform", "tessellation.max_level=16"},
+        {"tessellation.metric=screen", "tessellation.target_pixels=12"},
+        {"tessellation.metric=screen", "tessellation.target_pixels=6"},
+        {"tessellation.metric=screen", "tessellation.target_pixels=3"},
+        {"tessellation.metric=distance", "tessellation.near=20", "tessellation.far=80"},
+    };
+    for (const auto &s : settings) {
+        auto all = s;
+        all.push_back("terrain.tess_patches=32");
+        const auto m = frame(file.string(), all);
+        std::string name;
+        for (const auto &a : s) name += (name.empty() ? "" : " ") + a.substr(a.find('.') + 1);
+        std::printf("island,%s,%llu,%.6f\n", name.c_str(), static_cast<unsigned long long>(m.primitives),
+                    atl::metrics::rmse(m.image, plain.image));
     }
 }
