@@ -232,7 +232,7 @@ double TestHost::render(uint32_t frames, double dt) {
 
 Image TestHost::read(const std::string &resource) const {
     return rethrow([&] {
-        return from_core(impl_->host->read_resource(resource.empty() ? impl_->host->settings().output : resource));
+        return from_core(impl_->host->read_resource(resource));
     });
 }
 
@@ -298,7 +298,7 @@ std::vector<StressResult> TestHost::run_stress(const std::string &file, const st
                 h.set_parameter_json(owner, name, value); // throws the host's message naming what exists
             }
             h.render_frame(impl_->time, impl_->frame++);
-            bad = metrics::count_non_finite(h.read_resource(h.settings().output));
+            bad = metrics::count_non_finite(h.read_resource(h.output_resource()));
         } catch (const std::exception &e) {
             const std::string what = e.what();
             r.pass = c.expect_reject && what.find(c.message) != std::string::npos;

@@ -22,9 +22,10 @@ const char *const k_fragment = R"(#version 450 core
 in vec2 v_uv;
 out vec4 o_color;
 layout(binding = 0) uniform sampler2D u_image;
+uniform bool u_display_encoded; // display.color is sRGB already: encoding it again would wash it out
 void main() {
     vec3 c = clamp(texture(u_image, v_uv).rgb, 0.0, 1.0);
-    vec3 encoded = mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+    vec3 encoded = u_display_encoded ? c : mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
     o_color = vec4(encoded, 1.0);
 })";
 
@@ -70,7 +71,7 @@ Presenter::~Presenter() {
     glDeleteProgram(program_);
 }
 
-void Presenter::present(uint32_t texture, uint32_t width, uint32_t height) {
+void Presenter::present(uint32_t texture, uint32_t width, uint32_t height, bool display_encoded) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, static_cast<GLsizei>(width), static_cast<GLsizei>(height));
     // Plugins may leave any state behind; the blit needs none of it.
@@ -85,6 +86,7 @@ void Presenter::present(uint32_t texture, uint32_t width, uint32_t height) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (!texture) return;
     glUseProgram(program_);
+    glProgramUniform1i(program_, glGetUniformLocation(program_, "u_display_encoded"), display_encoded ? 1 : 0);
     glBindTextureUnit(0, texture);
     glBindVertexArray(vao_);
     glDrawArrays(GL_TRIANGLES, 0, 3);

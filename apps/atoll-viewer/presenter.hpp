@@ -16,7 +16,8 @@ public:
 
     // Draws `texture` (linear RGB, any size) over the whole default framebuffer, sRGB-encoded
     // as the PNG writer would; texture 0 clears to a dark grey.
-    void present(uint32_t texture, uint32_t width, uint32_t height);
+    // display_encoded: the texture holds sRGB-encoded values (display.color), shown as they are.
+    void present(uint32_t texture, uint32_t width, uint32_t height, bool display_encoded = false);
 
     // The default framebuffer's back buffer, rows top to bottom, as linear values, so that
     // image::write_image stores the bytes the window shows.

@@ -346,7 +346,8 @@ void Viewer::frame() {
             render_error_ = e.what();
         }
         glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-        presenter_->present(render_error_.empty() ? host_->output_texture() : 0, fw, fh);
+        presenter_->present(render_error_.empty() ? host_->output_texture() : 0, fw, fh,
+                            host_->output_resource() == host::k_display_output);
     }
     if (show_gui_) draw_gui();
     run_entity_action(); // where a click on an entity panel takes effect

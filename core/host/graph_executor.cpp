@@ -181,6 +181,18 @@ void Host::Impl::update_resource_sizes() {
     }
 }
 
+namespace {
+// The post-processing chain (docs/writing-a-plugin.md): without an explicit output the frame
+// shows the last stage some pass produces, so adding a tone mapper or a depth of field to a
+// scene needs no output setting, and a scene without them reads scene.color as before.
+std::string chain_output(const std::vector<graph::PassInfo> &passes) {
+    for (const char *stage : k_output_chain)
+        for (const auto &p : passes)
+            if (std::find(p.writes.begin(), p.writes.end(), stage) != p.writes.end()) return stage;
+    return k_output_chain[std::size(k_output_chain) - 1];
+}
+} // namespace
+
 void Host::Impl::compile_graph(const RenderSettings &s) {
     if (s.width != compiled_width || s.height != compiled_height) {
         release_graph_objects();
@@ -210,7 +222,8 @@ void Host::Impl::compile_graph(const RenderSettings &s) {
     }
     std::vector<graph::ResourceInfo> list;
     for (const auto &[_, r] : resources) list.push_back(r);
-    compiled = graph::compile(pass_infos, list, {s.output});
+    resolved_output = s.output.empty() ? chain_output(pass_infos) : s.output;
+    compiled = graph::compile(pass_infos, list, {resolved_output});
     compiled_width = s.width;
     compiled_height = s.height;
     compiled_output = s.output;
@@ -407,8 +420,9 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     return stats;
 }
 
-image::Image Host::read_resource(const std::string &resource, uint32_t layer) const {
+image::Image Host::read_resource(const std::string &name, uint32_t layer) const {
     const auto &im = *impl_;
+    const std::string &resource = name.empty() ? im.resolved_output : name;
     const uint32_t texture = im.texture_of(resource);
     auto it = im.resources.find(resource);
     if (!texture || it == im.resources.end())
@@ -423,6 +437,7 @@ image::Image Host::read_resource(const std::string &resource, uint32_t layer) co
     image::Image image;
     image.width = key.width;
     image.height = key.height;
+    image.display_encoded = resource == k_display_output;
     const size_t texels = static_cast<size_t>(key.width) * key.height;
     image.pixels.resize(texels * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);

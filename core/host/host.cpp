@@ -468,7 +468,8 @@ void Host::draw_panel(const std::string &plugin, size_t index, const atoll_widge
     panel.desc.draw(panel.desc.user, &widgets);
 }
 
-uint32_t Host::output_texture() const { return impl_->texture_of(settings_.output); }
+uint32_t Host::output_texture() const { return impl_->texture_of(impl_->resolved_output); }
+const std::string &Host::output_resource() const { return impl_->resolved_output; }
 
 std::filesystem::path Host::library_path(const std::string &plugin) const {
     return impl_->require(plugin).library->path();

@@ -42,9 +42,15 @@ struct FrameStats {
     uint64_t transient_bytes = 0;   // textures owned by the pool
 };
 
+// The post-processing chain, last stage first: without an explicit RenderSettings::output the
+// frame's image is the first of these that a live pass writes. display.color holds values
+// already sRGB-encoded for an 8-bit display (image::Image::display_encoded).
+inline constexpr const char *k_output_chain[] = {"display.color", "post.color", "scene.color"};
+inline constexpr const char *k_display_output = "display.color";
+
 struct RenderSettings {
     uint32_t width = 1280, height = 720;
-    std::string output = "scene.color";
+    std::string output; // the resource written to the image; "" = the chain's choice (k_output_chain)
     scene::Camera camera;
 };
 
@@ -119,8 +125,10 @@ public:
     // or std::runtime_error naming the pass that failed.
     FrameStats render_frame(double time, uint64_t frame);
     // The resource's contents after the last frame (one layer of a layered one), rows top to
-    // bottom; depth goes to RGB.
+    // bottom; depth goes to RGB. "" reads the frame's output (output_resource()).
     image::Image read_resource(const std::string &resource, uint32_t layer = 0) const;
+    // The resource the last compiled frame shows: settings().output, or the chain's choice.
+    const std::string &output_resource() const;
     const graph::CompiledGraph &compiled_graph() const;
     const std::vector<graph::PassInfo> &pass_infos() const;
 
@@ -129,7 +137,7 @@ public:
     // Runs the plugin's panel `index` with the host's widget table; GL objects it creates are
     // recorded against the plugin, as for every call into plugin code.
     void draw_panel(const std::string &plugin, size_t index, const atoll_widgets &widgets);
-    // GL texture name of settings().output after the last frame; 0 when no live pass wrote it.
+    // GL texture name of output_resource() after the last frame; 0 when no live pass wrote it.
     uint32_t output_texture() const;
     std::filesystem::path library_path(const std::string &plugin) const; // "" for static plugins
     // GL objects the plugin's code created and has not deleted yet, as the host tracks them to

@@ -120,7 +120,8 @@ struct Host::Impl {
     std::map<std::vector<uint32_t>, GLuint> framebuffers;
     std::vector<GLuint> queries;
     uint32_t compiled_width = 0, compiled_height = 0;
-    std::string compiled_output;
+    std::string compiled_output;   // RenderSettings::output as asked ("" = the chain's choice)
+    std::string resolved_output;   // the resource the frame's image is read from
     double time = 0;
     uint64_t frame = 0;
 

@@ -36,13 +36,17 @@ private:
 struct Image {
     uint32_t width = 0, height = 0;
     std::vector<float> pixels; // width * height * 4
+    // The values are already sRGB-encoded for an 8-bit display (the host's display.color, a
+    // tone mapper's output), so writers and encode_srgb must not encode them a second time.
+    bool display_encoded = false;
     float *at(uint32_t x, uint32_t y) { return &pixels[(static_cast<size_t>(y) * width + x) * 4]; }
     const float *at(uint32_t x, uint32_t y) const { return &pixels[(static_cast<size_t>(y) * width + x) * 4]; }
 };
 
 // Writes atomically: a temporary file in the same folder, then rename, so a reader never sees
 // half an image and a failed write leaves an older file intact. PNG, JPEG and TIFF (8-bit)
-// get sRGB-encoded values clamped to [0, 1]; EXR and HDR keep linear floats (EXR as half).
+// get sRGB-encoded values clamped to [0, 1]; EXR and HDR keep linear floats (EXR as half). A
+// display_encoded image goes into an 8-bit file as it is, and is decoded to linear for EXR/HDR.
 void write_image(const std::string &path, const Image &image);
 
 // Reads any format OpenImageIO knows, expanding grey and RGB to RGBA (alpha 1). Values are as
@@ -85,6 +89,7 @@ Image difference_image(const Image &a, const Image &b, float gain);
 
 // The exact sRGB transfer function, as an 8-bit PNG would store the value.
 float linear_to_srgb(float linear);
-Image encode_srgb(const Image &linear); // alpha unchanged, values clamped to [0, 1]
+Image encode_srgb(const Image &linear); // alpha unchanged, values clamped to [0, 1]; a display_encoded image only clamped
+float srgb_to_linear(float encoded);      // the inverse, for display-encoded values in [0, 1]
 
 } // namespace atl::image

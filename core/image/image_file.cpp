@@ -32,14 +32,32 @@ float linear_to_srgb(float c) {
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
+float srgb_to_linear(float s) {
+    if (!(s > 0.0f)) return 0.0f;
+    if (s >= 1.0f) return 1.0f;
+    return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
+
 Image encode_srgb(const Image &linear) {
     Image out = linear;
     for (size_t k = 0; k < out.pixels.size(); ++k) {
         float &v = out.pixels[k];
-        v = (k % 4 == 3) ? std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f) : linear_to_srgb(v);
+        v = (k % 4 == 3 || linear.display_encoded) ? std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f)
+                                                   : linear_to_srgb(v);
     }
+    out.display_encoded = true;
     return out;
 }
+
+namespace {
+Image decode_srgb(const Image &encoded) {
+    Image out = encoded;
+    for (size_t k = 0; k < out.pixels.size(); ++k)
+        if (k % 4 != 3) out.pixels[k] = srgb_to_linear(out.pixels[k]);
+    out.display_encoded = false;
+    return out;
+}
+} // namespace
 
 void write_image(const std::string &path, const Image &image) {
     if (image.width == 0 || image.height == 0 ||
@@ -60,7 +78,7 @@ void write_image(const std::string &path, const Image &image) {
     OIIO::ImageSpec spec(static_cast<int>(image.width), static_cast<int>(image.height), 4,
                          linear ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", linear ? "Linear" : "sRGB");
-    const Image encoded = linear ? image : encode_srgb(image);
+    const Image encoded = linear ? (image.display_encoded ? decode_srgb(image) : image) : encode_srgb(image);
     bool ok = out->open(temp.string(), spec) &&
               out->write_image(OIIO::TypeDesc::FLOAT, encoded.pixels.data());
     ok = out->close() && ok;

@@ -69,7 +69,7 @@ private:
 struct Scene {
     std::string path; // for messages
     uint32_t width = 1280, height = 720;
-    std::string output = "scene.color"; // resource written to the image
+    std::string output; // resource written to the image; "" = the host's post-processing chain
     double time = 0.0;
     Camera camera;
     std::vector<PluginEntry> plugins; // in file order

@@ -60,3 +60,6 @@ set_source_files_properties(entity_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99
 # A resource sized from a parameter, written by an instanced pass.
 atoll_test_plugin(org.atoll.test.layers SOURCES layers_plugin.c)
 set_source_files_properties(layers_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
+# Stages of the post-processing chain: post.color (HDR) and display.color (sRGB-encoded RGBA8).
+atoll_test_plugin(org.atoll.test.chain_post SOURCES chain_plugin.c DEFINES CHAIN_POST PLUGIN_ID="org.atoll.test.chain_post")
+atoll_test_plugin(org.atoll.test.chain_display SOURCES chain_plugin.c DEFINES PLUGIN_ID="org.atoll.test.chain_display")

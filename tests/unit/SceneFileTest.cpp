@@ -116,7 +116,7 @@ TEST(SceneFileTest, DefaultsWhenOptionalKeysAreAbsent) {
     const Camera camera;
     EXPECT_EQ(s.width, 1280u);
     EXPECT_EQ(s.height, 720u);
-    EXPECT_EQ(s.output, "scene.color");
+    EXPECT_EQ(s.output, "") << "no output named: the host picks the post-processing chain's last stage";
     EXPECT_EQ(s.time, 0.0);
     EXPECT_EQ(s.camera.position, camera.position);
     EXPECT_EQ(s.camera.fov_y_degrees, camera.fov_y_degrees);

@@ -57,10 +57,10 @@ int cmd_render(const Options &o) {
     for (uint32_t k = 0; k < frames; ++k) {
         const std::string file = k == 0 ? first : frame_file(o.output, o.frame + k, frames);
         stats = host.render_frame(t0 + k * dt, o.frame + k);
-        const auto image = host.read_resource(host.settings().output);
+        const auto image = host.read_resource(host.output_resource());
         image::write_image(file, image);
         std::printf("rendered %s (%ux%u, %s) on %s\n", file.c_str(), image.width, image.height,
-                    host.settings().output.c_str(), s.context->renderer().c_str());
+                    host.output_resource().c_str(), s.context->renderer().c_str());
     }
     const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (frames > 1) std::printf("the last frame's passes:\n");

@@ -60,7 +60,7 @@ Outcome run_case(host::Host &host, const metrics::StressCase &c, double time) {
     try {
         apply(host, c);
         host.render_frame(time, 0);
-        bad = metrics::count_non_finite(host.read_resource(host.settings().output));
+        bad = metrics::count_non_finite(host.read_resource(host.output_resource()));
     } catch (const std::exception &e) {
         const std::string what = e.what();
         if (!c.expect_reject) return {false, "refused: " + what};

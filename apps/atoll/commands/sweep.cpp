@@ -264,7 +264,7 @@ int cmd_sweep(const Options &o) {
         for (size_t a = 0; a < axes.size(); ++a)
             host.set_parameter(axes[a].plugin, axes[a].decl->name, settings[k].values[a]);
         Row row{measure(host, time, frames), {}, {}, {}};
-        const auto image = host.read_resource(out.output);
+        const auto image = host.read_resource(host.output_resource());
         if (k == 0) reference = image;
         row.error = metrics::compare(image, reference, range);
         row.bad = metrics::count_non_finite(image);
@@ -272,7 +272,7 @@ int cmd_sweep(const Options &o) {
             try {
                 row.angle = metrics::angular_error(image, reference);
             } catch (const metrics::MetricError &e) {
-                throw std::runtime_error("--metric angle on " + out.output + ": " + e.what());
+                throw std::runtime_error("--metric angle on " + host.output_resource() + ": " + e.what());
             }
         }
         if (k == 0 && (row.bad.nan_pixels || row.bad.inf_pixels))
