@@ -1,0 +1,212 @@
+// Depth of field: reads scene.color and scene.depth (read-only, so it runs after all geometry,
+// blended water included) and writes post.color, the HDR image after the effect, for the tone
+// mapper or the host to show. Two modes: the seed's blend of sharp and blurred by depth
+// difference, and a thin lens's circle of confusion on linear depth. The blur is a separable
+// Gaussian gathered per pixel, at full or half resolution, with discrete or bilinear taps.
+#include "atoll/plugin.hpp"
+
+#include <glad/gl.h>
+
+#include "atoll/glsl.hpp"
+#define ATOLL_FN inline
+namespace atl::glsl {
+#include "shaders/dof.glsl"
+}
+#undef ATOLL_FN
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+namespace {
+
+const char *const k_modes[] = {"seed", "thin_lens", nullptr};
+const char *const k_resolutions[] = {"full", "half", nullptr};
+const char *const k_taps[] = {"discrete", "bilinear", nullptr};
+enum Mode { k_seed = 0, k_thin_lens = 1 };
+
+class DepthOfField final : public atl::Plugin {
+public:
+    static atl::PluginInfo info() {
+        return {"org.atoll.dof", "Depth of field", 1, 0, 0,
+                "Seed and thin-lens depth of field: scene.color and scene.depth to post.color.", {}, {"dof"}};
+    }
+
+    explicit DepthOfField(atl::Host &host) : Plugin(host) {
+        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
+            throw atl::Error("cannot load OpenGL functions through the host");
+        mode_ = host.add_parameter(atl::enum_param(
+            "mode", k_modes, k_thin_lens,
+            "seed: blend sharp and blurred by |focus depth - depth| * seed_scale on window depth; thin_lens: "
+            "circle of confusion from aperture, focal length and focus distance on linear depth."));
+        sigma_ = host.add_float("sigma", 6.0, 0.0, 1000.0,
+                                "seed: the Gaussian's sigma in output pixels; thin_lens: the largest sigma drawn.");
+        focus_u_ = host.add_float("focus_u", 0.5, 0.0, 1.0,
+                                  "Where focus is measured (seed, autofocus): 0 left edge, 1 right edge.");
+        focus_v_ = host.add_float("focus_v", 0.5, 0.0, 1.0,
+                                  "Where focus is measured: 0 bottom edge, 1 top edge (the seed used 1, usually sky).");
+        seed_scale_ = host.add_float("seed_scale", 300.0, 0.0, 1e6, "seed: factor on the window-depth difference.");
+        aperture_ = host.add_float("aperture_mm", 25.0, 0.0, 10000.0,
+                                   "thin_lens: aperture diameter in millimetres (focal length / f-number); 0 is a pinhole.");
+        focal_ = host.add_float("focal_length_mm", 50.0, 1.0, 10000.0, "thin_lens: focal length in millimetres.");
+        focus_distance_ = host.add_float("focus_distance", 10.0, 0.001, 1e7,
+                                         "thin_lens: distance in focus, metres (unless autofocus).");
+        autofocus_ = host.add_bool("autofocus", false,
+                                   "thin_lens: focus on the depth at (focus_u, focus_v), smoothed over time.");
+        autofocus_time_ = host.add_float("autofocus_time", 0.25, 0.0, 60.0,
+                                         "Time constant of the autofocus in seconds; 0 jumps at once.");
+        resolution_ = add_knob("resolution", k_resolutions,
+                               "Resolution of the blur: full, or half (a quarter of the pixels, upsampled).");
+        taps_ = add_knob("taps", k_taps, "discrete: one fetch per tap; bilinear: two taps per linear fetch.");
+
+        blur_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
+                                    {ATOLL_STAGE_FRAGMENT, "shaders/blur.frag"}});
+        composite_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
+                                         {ATOLL_STAGE_FRAGMENT, "shaders/composite.frag"}});
+        glCreateVertexArrays(1, &vao_);
+
+        host.add_resource("dof.blur_h", ATOLL_FORMAT_RGBA16F);
+        host.add_resource("dof.blur", ATOLL_FORMAT_RGBA16F);
+        host.add_resource("dof.half_h", ATOLL_FORMAT_RGBA16F, 0.5f);
+        host.add_resource("dof.half", ATOLL_FORMAT_RGBA16F, 0.5f);
+        host.add_resource("post.color", ATOLL_FORMAT_RGBA16F);
+        add_blur_pass("dof.blur_h", {"scene.color", "scene.depth"}, "dof.blur_h", false, true);
+        add_blur_pass("dof.blur_v", {"dof.blur_h", "scene.depth"}, "dof.blur", false, false);
+        add_blur_pass("dof.half_h", {"scene.color", "scene.depth"}, "dof.half_h", true, true);
+        add_blur_pass("dof.half_v", {"dof.half_h", "scene.depth"}, "dof.half", true, false);
+        atl::PassSpec composite{"dof.composite", {"scene.color", "scene.depth"}, {"post.color"}};
+        composite.optional_reads = {"dof.blur", "dof.half"};
+        host.add_pass(composite, [this](const atl::PassContext &ctx) { draw_composite(ctx); });
+    }
+
+    ~DepthOfField() override {
+        glDeleteVertexArrays(1, &vao_);
+        glDeleteProgram(composite_);
+        glDeleteProgram(blur_);
+    }
+
+private:
+    atl::Param add_knob(const char *name, const char *const *names, const char *description) {
+        static const double k_second[] = {1};
+        auto d = atl::enum_param(name, names, 0, description);
+        d.flags = ATOLL_PARAM_QUALITY_KNOB;
+        d.reference_value.i = 0;
+        d.sweep_values = k_second;
+        d.sweep_count = 1;
+        return host().add_parameter(d);
+    }
+
+    // Whether any pixel can be blurred: a zero sigma or a pinhole leaves the blur passes out of
+    // the frame graph, and the composite copies the sharp image.
+    bool blurs() const {
+        if (host().get_float(sigma_) <= 0.0) return false;
+        return host().get_int(mode_) == k_seed ? host().get_float(seed_scale_) > 0.0
+                                               : host().get_float(aperture_) > 0.0;
+    }
+    bool half() const { return host().get_int(resolution_) == 1; }
+
+    void add_blur_pass(const char *name, std::vector<std::string> reads, const char *write, bool half_res,
+                       bool first) {
+        atl::PassSpec spec{name, std::move(reads), {write}};
+        spec.enabled = [this, half_res] { return blurs() && half() == half_res; };
+        host().add_pass(spec, [this, half_res, first](const atl::PassContext &ctx) {
+            draw_blur(ctx, half_res, first);
+        });
+    }
+
+    // Focus distance for this frame: the parameter, or the depth under the focus point eased
+    // towards with time constant autofocus_time. One texel read back per frame.
+    void update_focus(const atl::PassContext &ctx) {
+        if (!host().get_bool(autofocus_)) {
+            focus_ = static_cast<float>(host().get_float(focus_distance_));
+            have_focus_ = false; // autofocus, once on, starts from the depth it finds
+            return;
+        }
+        if (have_focus_ && ctx.frame() == focus_frame_) return; // read once a frame, not once a pass
+        focus_frame_ = ctx.frame();
+        const atoll_camera &cam = ctx.camera();
+        const uint32_t depth = ctx.texture("scene.depth");
+        const uint32_t w = ctx.raw().output_width, h = ctx.raw().output_height;
+        const auto x = static_cast<GLint>(std::min<double>(w - 1, std::floor(host().get_float(focus_u_) * w)));
+        const auto y = static_cast<GLint>(std::min<double>(h - 1, std::floor(host().get_float(focus_v_) * h)));
+        float d = 1.0f;
+        glGetTextureSubImage(depth, 0, x, y, 0, 1, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, sizeof d, &d);
+        const float target = atl::glsl::dof_linear_depth(d, cam.near_plane, cam.far_plane);
+        const double tau = host().get_float(autofocus_time_);
+        const double dt = ctx.time() - focus_time_;
+        if (!have_focus_ || tau <= 0.0 || dt < 0.0) focus_ = target;
+        else focus_ += static_cast<float>((target - focus_) * (1.0 - std::exp(-dt / tau)));
+        focus_time_ = ctx.time();
+        have_focus_ = true;
+    }
+
+    void set_lens_uniforms(GLuint program, const atl::PassContext &ctx) {
+        update_focus(ctx);
+        const atoll_camera &cam = ctx.camera();
+        auto f1 = [&](const char *name, double v) {
+            glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(v));
+        };
+        glProgramUniform1i(program, glGetUniformLocation(program, "u_mode"), static_cast<GLint>(host().get_int(mode_)));
+        f1("u_sigma", host().get_float(sigma_));
+        glProgramUniform2f(program, glGetUniformLocation(program, "u_focus_uv"),
+                           static_cast<float>(host().get_float(focus_u_)), static_cast<float>(host().get_float(focus_v_)));
+        f1("u_seed_scale", host().get_float(seed_scale_));
+        f1("u_focus", focus_);
+        f1("u_aperture", host().get_float(aperture_) * 1e-3);
+        f1("u_focal", host().get_float(focal_) * 1e-3);
+        f1("u_tan_half_fov", std::tan(0.5 * cam.fov_y_radians));
+        f1("u_height", ctx.raw().output_height);
+        f1("u_near", cam.near_plane);
+        f1("u_far", cam.far_plane);
+        glBindTextureUnit(1, ctx.texture("scene.depth"));
+    }
+
+    void draw_blur(const atl::PassContext &ctx, bool half_res, bool first) {
+        set_lens_uniforms(blur_, ctx);
+        const float dst = half_res ? 0.5f : 1.0f;
+        glProgramUniform2f(blur_, glGetUniformLocation(blur_, "u_direction"), first ? 1.0f : 0.0f, first ? 0.0f : 1.0f);
+        glProgramUniform1f(blur_, glGetUniformLocation(blur_, "u_dst_scale"), dst);
+        glProgramUniform1f(blur_, glGetUniformLocation(blur_, "u_src_scale"), first ? 1.0f : dst);
+        glProgramUniform1i(blur_, glGetUniformLocation(blur_, "u_bilinear"), host().get_int(taps_) == 1);
+        const char *source = first ? "scene.color" : (half_res ? "dof.half_h" : "dof.blur_h");
+        glBindTextureUnit(0, ctx.texture(source));
+        draw(blur_);
+    }
+
+    void draw_composite(const atl::PassContext &ctx) {
+        set_lens_uniforms(composite_, ctx);
+        const uint32_t blurred = ctx.texture(half() ? "dof.half" : "dof.blur");
+        glProgramUniform1i(composite_, glGetUniformLocation(composite_, "u_has_blur"), blurred != 0);
+        // Half resolution cannot show a blur below about one full-res pixel: blend towards it.
+        glProgramUniform1f(composite_, glGetUniformLocation(composite_, "u_full_sigma"), half() ? 1.0f : 0.01f);
+        glBindTextureUnit(0, ctx.texture("scene.color"));
+        glBindTextureUnit(2, blurred);
+        draw(composite_);
+        glBindTextureUnit(2, 0);
+    }
+
+    void draw(GLuint program) {
+        glDisable(GL_DEPTH_TEST);
+        glDisable(GL_BLEND);
+        glUseProgram(program);
+        glBindVertexArray(vao_);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glBindVertexArray(0);
+        glUseProgram(0);
+        glBindTextureUnit(0, 0);
+        glBindTextureUnit(1, 0);
+    }
+
+    atl::Param mode_, sigma_, focus_u_, focus_v_, seed_scale_, aperture_, focal_, focus_distance_, autofocus_,
+        autofocus_time_, resolution_, taps_;
+    GLuint blur_ = 0, composite_ = 0, vao_ = 0;
+    float focus_ = 10.0f;
+    double focus_time_ = 0.0;
+    uint64_t focus_frame_ = 0;
+    bool have_focus_ = false;
+};
+
+} // namespace
+
+ATOLL_PLUGIN(DepthOfField)

@@ -1,0 +1,88 @@
+#version 450 core
+// One direction of the separable Gaussian, gathered per pixel: weights from sigma, normalised
+// by the sum of the weights used, radius about 3 sigma (at most DOF_MAX_TAPS a side; wider, a
+// stride). Taps that are not finite, and sharp taps in front of the centre (dof_tap_mask), are
+// left out, so NaN does not spread and a sharp foreground does not bleed over the blurred
+// background.
+#include "dof_common.glsl"
+
+layout(binding = 0) uniform sampler2D u_source; // scene.color or the first pass's result
+uniform vec2 u_direction;   // (1, 0) or (0, 1)
+uniform float u_dst_scale;  // destination pixels per full-res pixel: 1 or 0.5
+uniform float u_src_scale;  // source texels per full-res pixel
+uniform bool u_bilinear;    // pairs of taps merged into one linear fetch
+
+layout(location = 0) out vec4 o_color;
+
+// The sum is kept relative to the first finite tap, so a constant neighbourhood sums to exactly
+// zero and comes out as its own value, bit for bit, whatever the weights' rounding.
+vec4 g_base = vec4(0.0);
+vec4 g_sum = vec4(0.0);
+float g_weight = 0.0;
+float g_focus_depth;
+float g_centre_z;
+
+// Whether the tap `offset` destination pixels from the centre may add to it (dof_tap_mask).
+float mask_at(vec2 centre, float offset) {
+    vec2 p = centre + u_direction * (offset / u_dst_scale); // full-res pixels
+    float d = depth_at(ivec2(floor(p)));
+    float z = dof_linear_depth(d, u_near, u_far);
+    return dof_tap_mask(g_centre_z, z, pixel_sigma(d, z, g_focus_depth), abs(offset) / u_dst_scale);
+}
+
+// Adds the source at `offset` destination pixels from the centre (between texels: a linear
+// fetch) with weight `w`, unless it is not finite.
+void add(vec2 centre, float offset, float w) {
+    if (w <= 0.0) {
+        return;
+    }
+    vec2 p = centre + u_direction * (offset / u_dst_scale);
+    vec4 c = textureLod(u_source, p * u_src_scale / vec2(textureSize(u_source, 0)), 0.0);
+    if (!finite4(c)) {
+        return;
+    }
+    if (g_weight == 0.0) {
+        g_base = c;
+    }
+    g_sum += (c - g_base) * w;
+    g_weight += w;
+}
+
+void main() {
+    vec2 centre = gl_FragCoord.xy / u_dst_scale;
+    g_focus_depth = seed_focus_depth();
+    float d = depth_at(ivec2(floor(centre)));
+    g_centre_z = dof_linear_depth(d, u_near, u_far);
+    // The seed blurs everything by one sigma and blends afterwards; the thin lens blurs each
+    // pixel by its own circle of confusion.
+    float sigma = (u_mode == 0 ? u_sigma : pixel_sigma(d, g_centre_z, g_focus_depth)) * u_dst_scale;
+    int radius = dof_radius(sigma);
+    int stride = max(1, (radius + DOF_MAX_TAPS - 1) / DOF_MAX_TAPS);
+    add(centre, 0.0, 1.0);
+    if (u_bilinear && stride == 1 && u_src_scale == u_dst_scale) {
+        // Taps k and k + 1 as one linear fetch between them, weighted by their sum (Rákos
+        // 2010), where the mask keeps both; where it drops one, the pair is fetched apart, so
+        // the mask stays exact at depth edges.
+        for (int k = 1; k <= radius; k += 2) {
+            float a = dof_weight(float(k), sigma);
+            float b = k + 1 <= radius ? dof_weight(float(k + 1), sigma) : 0.0;
+            for (int side = -1; side <= 1; side += 2) {
+                float s = float(side);
+                float ma = mask_at(centre, s * float(k)), mb = mask_at(centre, s * float(k + 1));
+                if (ma == 1.0 && mb == 1.0) {
+                    add(centre, s * (float(k) + b / (a + b)), a + b);
+                } else {
+                    add(centre, s * float(k), a * ma);
+                    add(centre, s * float(k + 1), b * mb);
+                }
+            }
+        }
+    } else {
+        for (int k = stride; k <= radius; k += stride) {
+            float w = dof_weight(float(k), sigma);
+            add(centre, float(k), w * mask_at(centre, float(k)));
+            add(centre, -float(k), w * mask_at(centre, -float(k)));
+        }
+    }
+    o_color = g_weight > 0.0 ? g_base + g_sum / g_weight : vec4(0.0, 0.0, 0.0, 1.0);
+}
