@@ -111,13 +111,14 @@ TEST(TonemapGLTest, DisabledItLeavesTheOutputAsBefore) {
 }
 
 namespace {
-// A lit HDR scene: a bright sun and a sky over 1, so the curves have highlights to compress.
+// A lit HDR scene: a sun at 2.5 and a sky at 1.5 times its colours, so the curves have highlights
+// to compress.
 atl::image::Image lit(std::vector<std::string> assignments = {}) {
     const fs::path p = fs::temp_directory_path() / ("atoll-tonemap-" + std::to_string(::getpid()) + ".json");
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90},
-      "camera": {"position": [0, 4, 9], "target": [0, 1, 0], "fov_y_degrees": 55},
-      "plugins": {"sky": {"params": {"exposure": 2.5}},
-        "lighting": {"entities": {"directional_light": [{"name": "sun", "intensity": 4}]}},
+      "camera": {"position": [0, 2.5, 6], "target": [0, 1, 0], "fov_y_degrees": 55},
+      "plugins": {"sky": {"params": {"exposure": 1.5}},
+        "lighting": {"entities": {"directional_light": [{"name": "sun", "intensity": 2.5}]}},
         "primitives": {"entities": {"box": [{"name": "box0", "position": [-1.5, 1, 0]}],
           "sphere": [{"name": "sphere0", "position": [1.5, 1, 0]}], "plane": [{"name": "ground"}]}},
         "tonemap": {"params": {"curve": "aces", "exposure_ev": 0}}}})";
