@@ -66,15 +66,24 @@ public:
                                          {ATOLL_STAGE_FRAGMENT, "shaders/composite.frag"}});
         glCreateVertexArrays(1, &vao_);
 
+        coc_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
+                                   {ATOLL_STAGE_FRAGMENT, "shaders/coc.frag"}});
+        host.add_resource("dof.coc", ATOLL_FORMAT_RGBA16F);
         host.add_resource("dof.blur_h", ATOLL_FORMAT_RGBA16F);
         host.add_resource("dof.blur", ATOLL_FORMAT_RGBA16F);
         host.add_resource("dof.half_h", ATOLL_FORMAT_RGBA16F, 0.5f);
         host.add_resource("dof.half", ATOLL_FORMAT_RGBA16F, 0.5f);
         host.add_resource("post.color", ATOLL_FORMAT_RGBA16F);
-        add_blur_pass("dof.blur_h", {"scene.color", "scene.depth"}, "dof.blur_h", false, true);
-        add_blur_pass("dof.blur_v", {"dof.blur_h", "scene.depth"}, "dof.blur", false, false);
-        add_blur_pass("dof.half_h", {"scene.color", "scene.depth"}, "dof.half_h", true, true);
-        add_blur_pass("dof.half_v", {"dof.half_h", "scene.depth"}, "dof.half", true, false);
+        atl::PassSpec coc{"dof.coc", {"scene.depth"}, {"dof.coc"}};
+        coc.enabled = [this] { return blurs(); };
+        host.add_pass(coc, [this](const atl::PassContext &ctx) {
+            set_lens_uniforms(coc_, ctx);
+            draw(coc_);
+        });
+        add_blur_pass("dof.blur_h", {"scene.color", "scene.depth", "dof.coc"}, "dof.blur_h", false, true);
+        add_blur_pass("dof.blur_v", {"dof.blur_h", "scene.depth", "dof.coc"}, "dof.blur", false, false);
+        add_blur_pass("dof.half_h", {"scene.color", "scene.depth", "dof.coc"}, "dof.half_h", true, true);
+        add_blur_pass("dof.half_v", {"dof.half_h", "scene.depth", "dof.coc"}, "dof.half", true, false);
         atl::PassSpec composite{"dof.composite", {"scene.color", "scene.depth"}, {"post.color"}};
         composite.optional_reads = {"dof.blur", "dof.half"};
         host.add_pass(composite, [this](const atl::PassContext &ctx) { draw_composite(ctx); });
@@ -83,6 +92,7 @@ public:
     ~DepthOfField() override {
         glDeleteVertexArrays(1, &vao_);
         glDeleteProgram(composite_);
+        glDeleteProgram(coc_);
         glDeleteProgram(blur_);
     }
 
@@ -171,7 +181,9 @@ private:
         glProgramUniform1i(blur_, glGetUniformLocation(blur_, "u_bilinear"), host().get_int(taps_) == 1);
         const char *source = first ? "scene.color" : (half_res ? "dof.half_h" : "dof.blur_h");
         glBindTextureUnit(0, ctx.texture(source));
+        glBindTextureUnit(3, ctx.texture("dof.coc"));
         draw(blur_);
+        glBindTextureUnit(3, 0);
     }
 
     void draw_composite(const atl::PassContext &ctx) {
@@ -200,7 +212,7 @@ private:
 
     atl::Param mode_, sigma_, focus_u_, focus_v_, seed_scale_, aperture_, focal_, focus_distance_, autofocus_,
         autofocus_time_, resolution_, taps_;
-    GLuint blur_ = 0, composite_ = 0, vao_ = 0;
+    GLuint blur_ = 0, coc_ = 0, composite_ = 0, vao_ = 0;
     float focus_ = 10.0f;
     double focus_time_ = 0.0;
     uint64_t focus_frame_ = 0;

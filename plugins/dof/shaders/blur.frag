@@ -7,6 +7,7 @@
 #include "dof_common.glsl"
 
 layout(binding = 0) uniform sampler2D u_source; // scene.color or the first pass's result
+layout(binding = 3) uniform sampler2D u_coc;    // dof.coc: linear depth, sigma (coc.frag)
 uniform vec2 u_direction;   // (1, 0) or (0, 1)
 uniform float u_dst_scale;  // destination pixels per full-res pixel: 1 or 0.5
 uniform float u_src_scale;  // source texels per full-res pixel
@@ -19,15 +20,18 @@ layout(location = 0) out vec4 o_color;
 vec4 g_base = vec4(0.0);
 vec4 g_sum = vec4(0.0);
 float g_weight = 0.0;
-float g_focus_depth;
 float g_centre_z;
+
+vec2 coc_at(ivec2 p) {
+    ivec2 size = textureSize(u_coc, 0);
+    return texelFetch(u_coc, clamp(p, ivec2(0), size - 1), 0).xy;
+}
 
 // Whether the tap `offset` destination pixels from the centre may add to it (dof_tap_mask).
 float mask_at(vec2 centre, float offset) {
     vec2 p = centre + u_direction * (offset / u_dst_scale); // full-res pixels
-    float d = depth_at(ivec2(floor(p)));
-    float z = dof_linear_depth(d, u_near, u_far);
-    return dof_tap_mask(g_centre_z, z, pixel_sigma(d, z, g_focus_depth), abs(offset) / u_dst_scale);
+    vec2 tap = coc_at(ivec2(floor(p)));
+    return dof_tap_mask(g_centre_z, tap.x, tap.y, abs(offset) / u_dst_scale);
 }
 
 // Adds the source at `offset` destination pixels from the centre (between texels: a linear
@@ -50,12 +54,11 @@ void add(vec2 centre, float offset, float w) {
 
 void main() {
     vec2 centre = gl_FragCoord.xy / u_dst_scale;
-    g_focus_depth = seed_focus_depth();
-    float d = depth_at(ivec2(floor(centre)));
-    g_centre_z = dof_linear_depth(d, u_near, u_far);
+    vec2 own = coc_at(ivec2(floor(centre)));
+    g_centre_z = own.x;
     // The seed blurs everything by one sigma and blends afterwards; the thin lens blurs each
     // pixel by its own circle of confusion.
-    float sigma = (u_mode == 0 ? u_sigma : pixel_sigma(d, g_centre_z, g_focus_depth)) * u_dst_scale;
+    float sigma = (u_mode == 0 ? u_sigma : own.y) * u_dst_scale;
     int radius = dof_radius(sigma);
     int stride = max(1, (radius + DOF_MAX_TAPS - 1) / DOF_MAX_TAPS);
     add(centre, 0.0, 1.0);
