@@ -92,7 +92,7 @@ image::ReadLimits image_limits() {
     return g_limits;
 }
 
-fs::path resolve_image_path(const std::string &path, const fs::path &resource_dir) {
+fs::path resolve_image_path(const std::string &path, const fs::path &resource_dir, const char *what) {
     using image::ImageError;
     using K = image::ImageErrorKind;
     std::string rel = path;
@@ -103,12 +103,12 @@ fs::path resolve_image_path(const std::string &path, const fs::path &resource_di
         std::lock_guard lock(g_mutex);
         root = g_scene_folder;
         if (root.empty())
-            throw ImageError("image path '" + path + "': no scene file was applied, so 'scene:' paths have "
+            throw ImageError(std::string(what) + " path '" + path + "': no scene file was applied, so 'scene:' paths have "
                              "no folder; load the scene from a file or use a path in the plugin's folder", K::other);
     }
     const fs::path p(rel);
     if (rel.empty() || p.is_absolute() || rel.find('\\') != std::string::npos || escapes(p))
-        throw ImageError("image path '" + path + "' is refused: paths must be relative, without '..' or '\\', "
+        throw ImageError(std::string(what) + " path '" + path + "' is refused: paths must be relative, without '..' or '\\', "
                          "and stay inside the " + std::string(in_scene ? "scene's folder" : "plugin's folder") +
                          " (" + root.string() + "); copy the file there and name it relative to it", K::other);
     // A symbolic link could still point outside the root: compare the resolved paths too.
@@ -117,7 +117,7 @@ fs::path resolve_image_path(const std::string &path, const fs::path &resource_di
     const fs::path full = fs::weakly_canonical(root / p, ec);
     const auto [b, f] = std::mismatch(base.begin(), base.end(), full.begin(), full.end());
     if (ec || b != base.end())
-        throw ImageError("image path '" + path + "' resolves to " + full.string() + ", outside " + base.string() +
+        throw ImageError(std::string(what) + " path '" + path + "' resolves to " + full.string() + ", outside " + base.string() +
                          " (through a symbolic link); refusing to read it", K::other);
     return full;
 }

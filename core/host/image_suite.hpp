@@ -19,7 +19,11 @@ image::ReadLimits image_limits();
 
 // Resolves a plugin-given path (see plugin.h) under its root; throws image::ImageError
 // naming the path and the rule it breaks.
-std::filesystem::path resolve_image_path(const std::string &path, const std::filesystem::path &resource_dir);
+std::filesystem::path resolve_image_path(const std::string &path, const std::filesystem::path &resource_dir,
+                                         const char *what = "image");
+
+// The host's file service (ATOLL_SUITE_FILES): whole files under the same path rules.
+extern const atoll_files_suite_v1 k_files_suite;
 
 // Defined in host.cpp: the plugin record is private there.
 const char *plugin_resource_dir(atoll_host *host);

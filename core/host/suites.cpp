@@ -544,6 +544,7 @@ const void *get_suite(const char *name, uint32_t version) {
         {ATOLL_SUITE_ENTITIES, ATOLL_SUITE_ENTITIES_VERSION, &k_entities},
         {ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION, &k_shaders},
         {ATOLL_SUITE_IMAGES, ATOLL_SUITE_IMAGES_VERSION, &k_images_suite},
+        {ATOLL_SUITE_FILES, ATOLL_SUITE_FILES_VERSION, &k_files_suite},
     };
     // A suite at version N serves every request for a version up to N.
     for (const auto &e : entries)

@@ -483,6 +483,32 @@ typedef struct atoll_images_suite_v1 {
 } atoll_images_suite_v1;
 
 /* ---------------------------------------------------------------------------------------------
+ * Files: the host reads whole files that scenes name (a glTF model and its buffers), under the
+ * image service's path rules ("scene:<rel>" or relative to resource_dir; absolute paths, '..',
+ * backslashes and symbolic links out of the root are refused). A file larger than max_bytes is
+ * refused from its size before any byte is read. On failure `error` names the file and the fix.
+ */
+#define ATOLL_SUITE_FILES "atoll.files"
+#define ATOLL_SUITE_FILES_VERSION 1u
+
+typedef struct atoll_file {
+    uint32_t struct_size;      /* set by the plugin before read */
+    const unsigned char *data; /* host-owned, `size` bytes */
+    uint64_t size;
+    const char *error;         /* NULL on success; host-owned, valid until release */
+    void *host_private;        /* the host's; do not touch */
+} atoll_file;
+
+typedef struct atoll_files_suite_v1 {
+    uint32_t struct_size;
+    /* Returns ATOLL_ERROR_NOT_FOUND for a missing file, ATOLL_ERROR_INVALID for a refused path
+     * or a file over max_bytes, ATOLL_ERROR otherwise. */
+    atoll_status (*read)(atoll_host *host, const char *path, uint64_t max_bytes, atoll_file *out);
+    /* Frees what read lent, also after a failed read; safe on a zeroed atoll_file. */
+    void (*release)(atoll_host *host, atoll_file *file);
+} atoll_files_suite_v1;
+
+/* ---------------------------------------------------------------------------------------------
  * Negotiation
  */
 typedef struct atoll_plugin_info {

@@ -288,6 +288,8 @@ public:
         // Optional: older hosts lack it, and only plugins that read images need it.
         images_ = static_cast<const atoll_images_suite_v1 *>(
             get_suite(ATOLL_SUITE_IMAGES, ATOLL_SUITE_IMAGES_VERSION));
+        // Optional too: only plugins that read whole files (models) need it.
+        files_ = static_cast<const atoll_files_suite_v1 *>(get_suite(ATOLL_SUITE_FILES, 1));
         if (!core_ || !registry_ || !params_ || !shaders_)
             throw Error("the host lacks a suite this plugin needs (atoll.core, atoll.registry, "
                         "atoll.params or atoll.shaders at version 1)",
@@ -590,6 +592,25 @@ public:
         return image;
     }
 
+    // Reads a whole file through the host (paths as documented at ATOLL_SUITE_FILES); throws
+    // atl::Error with the host's message, also for a file over max_bytes.
+    std::vector<unsigned char> read_file(const std::string &path, uint64_t max_bytes) const {
+        if (!files_)
+            throw Error("the host has no file service (atoll.files version 1); update the host",
+                        ATOLL_ERROR_UNSUPPORTED);
+        atoll_file f{};
+        f.struct_size = sizeof f;
+        const atoll_status s = files_->read(host_, path.c_str(), max_bytes, &f);
+        if (s != ATOLL_OK) {
+            const std::string why = f.error ? f.error : "file '" + path + "' failed to read";
+            files_->release(host_, &f);
+            throw Error(why, s);
+        }
+        std::vector<unsigned char> bytes(f.data, f.data + f.size);
+        files_->release(host_, &f);
+        return bytes;
+    }
+
 private:
     struct PassEntry {
         Host *self;
@@ -659,6 +680,7 @@ private:
     const atoll_params_suite_v2 *params_v2_ = nullptr; // NULL on a v1 host: no STRING parameters
     const atoll_shaders_suite_v1 *shaders_ = nullptr;
     const atoll_images_suite_v1 *images_ = nullptr;
+    const atoll_files_suite_v1 *files_ = nullptr; // NULL on a host without atoll.files
     std::vector<std::unique_ptr<PassEntry>> passes_;
     std::vector<std::unique_ptr<DrawEntry>> drawables_;
     std::vector<std::unique_ptr<PanelEntry>> panels_;
