@@ -1,0 +1,26 @@
+# The loading path (tinygltf + our checks) is CPU-only, in its own library, so the unit tests and
+# the fuzzer use exactly what the plugin uses.
+add_library(atoll_models_gltf STATIC gltf_model.cpp)
+set_target_properties(atoll_models_gltf PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(atoll_models_gltf PRIVATE /usr/include/stb)
+target_link_libraries(atoll_models_gltf PUBLIC glm::glm)
+
+atoll_add_plugin(NAME models SOURCES models.cpp SHADERS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders
+                 STRESS_CASES ${CMAKE_CURRENT_SOURCE_DIR}/stress.json
+                 LIBRARIES glm::glm atoll_models_gltf)
+
+if(ATOLL_BUILD_TESTS)
+  atoll_add_plugin_tests(NAME models LIBRARIES atoll_models_gltf
+                         DEPENDS atoll_plugin_lighting atoll_plugin_primitives test_plugin_org_atoll_test_clear)
+endif()
+
+# libFuzzer on the loading path (plugins/models/fuzz/run.sh; ATOLL_FUZZ=ON needs clang, see
+# tests/fuzz/CMakeLists.txt). It compiles gltf_model.cpp itself, instrumented.
+if(ATOLL_FUZZ)
+  set(models_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_executable(atoll-gltf-fuzzer fuzz/gltf_fuzzer.cpp gltf_model.cpp)
+  target_include_directories(atoll-gltf-fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/stb)
+  target_link_libraries(atoll-gltf-fuzzer PRIVATE glm::glm)
+  target_compile_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
+  target_link_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
+endif()

@@ -1,0 +1,41 @@
+// libFuzzer target: load_model on arbitrary bytes (as .gltf or .glb, by the content), then every
+// animation posed and skinned. Any outcome but a model or a ModelError is a finding: a crash, a
+// sanitizer report, another exception (uncaught, so it aborts), or a message with a raw byte.
+#include "../gltf_model.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+
+namespace {
+void check_printable(const std::string &m) {
+    for (unsigned char c : m)
+        if (c < 0x20 || c > 0x7e) {
+            std::fprintf(stderr, "message has the raw byte 0x%02x: %s\n", c, m.c_str());
+            std::abort();
+        }
+}
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
+    models::Limits limits;
+    limits.max_vertices = 1u << 16;
+    limits.max_texture_pixels = 1u << 20;
+    // External files are refused (no file system under the fuzzer); embedded ones are decoded.
+    auto read = [](const std::string &uri, uint64_t) -> std::vector<unsigned char> { throw std::runtime_error("no file '" + uri + "'"); };
+    auto decode = [](const std::string &uri, uint64_t) -> models::Texture { throw std::runtime_error("no image '" + uri + "'"); };
+    try {
+        const models::Model m = models::load_model("fuzz.gltf", std::vector<unsigned char>(data, data + size), limits, read, decode);
+        for (const auto &w : m.warnings) check_printable(w);
+        std::vector<models::Vertex> posed;
+        for (int a = -1; a < int(m.animations.size()) && a < 4; ++a) {
+            const auto world = models::pose_nodes(m, a, 0.37);
+            models::skin_vertices(m, world, posed);
+            glm::vec3 lo, hi;
+            models::model_bounds(m, world, posed, lo, hi);
+        }
+    } catch (const models::ModelError &e) {
+        check_printable(e.what());
+    }
+    return 0;
+}

@@ -1,0 +1,877 @@
+// glTF loading: tinygltf parses, then every index, range and count it trusts is checked here
+// before anything is copied (tinygltf 2.7.0 accepts indices past the vertex count, accessors
+// past their buffer view, node cycles, non-finite positions and returns success with errors).
+#include "gltf_model.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream> // tinygltf's writer needs it even without TINYGLTF_NO_FS's reader
+#include <limits>
+#include <sstream>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STBI_NO_STDIO
+#include <stb_image.h>
+// Our own file and image callbacks only: tinygltf never opens a file or decodes an image.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_FS
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+#pragma GCC diagnostic pop
+
+namespace models {
+namespace {
+
+std::string str(uint64_t v) { return std::to_string(v); }
+
+// Messages quote names and uris from the file, which may hold any bytes.
+std::string printable(const std::string &s) {
+    std::string out;
+    for (unsigned char c : s) {
+        if (c >= 0x20 && c <= 0x7e) out += char(c);
+        else {
+            char hex[5];
+            std::snprintf(hex, sizeof hex, "\\x%02x", c);
+            out += hex;
+        }
+    }
+    return out;
+}
+
+// Everything tinygltf is asked to do from outside memory goes through here.
+struct Context {
+    const std::string *name;
+    const Limits *limits;
+    const ReadFile *read_file;
+    const DecodeImage *decode_image;
+    std::vector<Texture> *embedded; // decoded by the image callback, by image index
+    std::string failure;            // the first refusal inside a callback
+};
+
+std::string strip_dot(const std::string &p) { return p.rfind("./", 0) == 0 ? p.substr(2) : p; }
+
+bool fs_exists(const std::string &, void *) { return true; } // read_file reports a missing one
+std::string fs_expand(const std::string &p, void *) { return p; }
+bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::string &path, void *user) {
+    auto *c = static_cast<Context *>(user);
+    try {
+        // tinygltf hands over data URIs it cannot decode as if they were files.
+        if (strip_dot(path).rfind("data:", 0) == 0)
+            throw ModelError("a buffer's data URI is not base64 application/octet-stream or application/gltf-buffer data");
+        *out = (*c->read_file)(strip_dot(path), c->limits->max_file_bytes);
+        return true;
+    } catch (const std::exception &e) {
+        if (c->failure.empty()) c->failure = e.what();
+        if (err) *err += e.what();
+        return false;
+    }
+}
+bool fs_write(std::string *err, const std::string &, const std::vector<unsigned char> &, void *) {
+    if (err) *err += "writing is not supported";
+    return false;
+}
+
+// Embedded images (data URIs, buffer views): the header's size is checked before decoding.
+bool load_image_data(tinygltf::Image *image, const int index, std::string *err, std::string *, int, int,
+                     const unsigned char *bytes, int size, void *user) {
+    auto *c = static_cast<Context *>(user);
+    auto fail = [&](const std::string &why) {
+        const std::string m = *c->name + ": image " + str(uint64_t(index)) + ": " + why;
+        if (c->failure.empty()) c->failure = m;
+        if (err) *err += m;
+        return false;
+    };
+    int w = 0, h = 0, n = 0;
+    if (!bytes || size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &n))
+        return fail(std::string("cannot decode the embedded image (") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown") +
+                    "); embed a PNG or JPEG");
+    if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > c->limits->max_texture_pixels)
+        return fail(str(uint64_t(w)) + "x" + str(uint64_t(h)) + " pixels is over the limit of " +
+                    str(c->limits->max_texture_pixels) + " (max_texture_pixels); use a smaller texture");
+    unsigned char *pixels = stbi_load_from_memory(bytes, size, &w, &h, &n, 4);
+    if (!pixels) return fail(std::string("corrupt embedded image: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown"));
+    Texture t;
+    t.width = uint32_t(w), t.height = uint32_t(h);
+    t.rgba.assign(pixels, pixels + size_t(w) * size_t(h) * 4);
+    stbi_image_free(pixels);
+    if (size_t(index) >= c->embedded->size()) c->embedded->resize(size_t(index) + 1);
+    (*c->embedded)[size_t(index)] = std::move(t);
+    image->width = w, image->height = h, image->component = 4;
+    return true;
+}
+
+// GLB: the container header and chunk table are checked here, before tinygltf reads them.
+void check_glb(const std::string &name, const std::vector<unsigned char> &b) {
+    auto u32 = [&](size_t at) {
+        uint32_t v;
+        std::memcpy(&v, b.data() + at, 4);
+        return v;
+    };
+    if (b.size() < 20) throw ModelError(name + ": GLB file of " + str(b.size()) + " bytes is shorter than its 12-byte header and first chunk header");
+    if (u32(4) != 2) throw ModelError(name + ": GLB container version " + str(u32(4)) + " is not 2 (glTF 1.0 binary is not supported; convert the model to glTF 2.0)");
+    if (u32(8) != b.size())
+        throw ModelError(name + ": GLB header says " + str(u32(8)) + " bytes but the file has " + str(b.size()) + "; the file is truncated or padded");
+    size_t at = 12;
+    for (int chunk = 0; at < b.size(); ++chunk) {
+        if (b.size() - at < 8) throw ModelError(name + ": GLB chunk " + str(uint64_t(chunk)) + " header runs past the end of the file");
+        const uint64_t length = u32(at), type = u32(at + 4);
+        if (length > b.size() - at - 8)
+            throw ModelError(name + ": GLB chunk " + str(uint64_t(chunk)) + " declares " + str(length) + " bytes, past the end of the file");
+        if (chunk == 0 && type != 0x4E4F534Au) throw ModelError(name + ": GLB chunk 0 is not the JSON chunk");
+        if (chunk == 0 && length == 0) throw ModelError(name + ": GLB JSON chunk is empty");
+        at += 8 + size_t(length);
+    }
+}
+
+class Builder {
+public:
+    Builder(const std::string &name, const tinygltf::Model &g, const Limits &limits, Model &out)
+        : name_(name), g_(g), limits_(limits), m_(out) {}
+
+    void build() {
+        check_asset();
+        check_buffers();
+        check_nodes();
+        count_vertices();
+        materials();
+        meshes();
+        skins();
+        animations();
+        draws();
+    }
+
+    std::vector<Texture> embedded; // by image index
+    const DecodeImage *decode_image = nullptr;
+
+private:
+    [[noreturn]] void fail(const std::string &what) const { throw ModelError(name_ + ": " + what); }
+    void warn(const std::string &what) { m_.warnings.push_back(name_ + ": " + what); }
+
+    void check_asset() {
+        const std::string &v = g_.asset.version;
+        if (v.empty()) fail("the file has no 'asset' object with a 'version' (required by glTF 2.0); add \"asset\": {\"version\": \"2.0\"}");
+        if (v.rfind("2.", 0) != 0) fail("asset.version is '" + v + "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
+        for (const auto &e : g_.extensionsRequired)
+            fail("requires the extension " + e + ", which this loader does not implement");
+    }
+
+    void check_buffers() {
+        for (size_t k = 0; k < g_.bufferViews.size(); ++k) {
+            const auto &v = g_.bufferViews[k];
+            const std::string at = "bufferView " + str(k);
+            if (v.buffer < 0 || size_t(v.buffer) >= g_.buffers.size()) fail(at + ": buffer " + std::to_string(v.buffer) + " does not exist");
+            const size_t size = g_.buffers[size_t(v.buffer)].data.size();
+            if (v.byteOffset > size || v.byteLength > size - v.byteOffset)
+                fail(at + ": bytes " + str(v.byteOffset) + ".." + str(uint64_t(v.byteOffset) + v.byteLength) + " run past buffer " +
+                     std::to_string(v.buffer) + " of " + str(size) + " bytes");
+            if (v.byteStride != 0 && (v.byteStride < 4 || v.byteStride > 252 || v.byteStride % 4 != 0))
+                fail(at + ": byteStride " + str(v.byteStride) + " is not a multiple of 4 in 4..252");
+        }
+    }
+
+    // Each node has one parent, children exist, and no node is its own ancestor.
+    void check_nodes() {
+        const size_t n = g_.nodes.size();
+        m_.nodes.resize(n);
+        for (size_t k = 0; k < n; ++k) {
+            const auto &src = g_.nodes[k];
+            Node &d = m_.nodes[k];
+            const std::string at = "node " + str(k);
+            for (int c : src.children) {
+                if (c < 0 || size_t(c) >= n) fail(at + ": child " + std::to_string(c) + " does not exist (" + str(n) + " nodes)");
+                if (m_.nodes[size_t(c)].parent >= 0 || size_t(c) == k)
+                    fail(at + ": node " + std::to_string(c) + " is its child but already has a parent (a node may have one parent; the hierarchy must be a forest)");
+                m_.nodes[size_t(c)].parent = int(k);
+                d.children.push_back(c);
+            }
+            if (src.mesh >= 0 && size_t(src.mesh) >= g_.meshes.size()) fail(at + ": mesh " + std::to_string(src.mesh) + " does not exist");
+            if (src.skin >= 0 && size_t(src.skin) >= g_.skins.size()) fail(at + ": skin " + std::to_string(src.skin) + " does not exist");
+            d.mesh = src.mesh, d.skin = src.skin;
+            if (src.matrix.size() == 16) {
+                d.has_matrix = true;
+                for (int e = 0; e < 16; ++e) glm::value_ptr(d.matrix)[e] = float(src.matrix[size_t(e)]);
+            } else if (!src.matrix.empty()) fail(at + ": matrix has " + str(src.matrix.size()) + " numbers, not 16");
+            auto vec = [&](const std::vector<double> &v, size_t count, const char *what, float *out) {
+                if (v.empty()) return;
+                if (v.size() != count) fail(at + ": " + what + " has " + str(v.size()) + " numbers, not " + str(count));
+                for (size_t e = 0; e < count; ++e) out[e] = float(v[e]);
+            };
+            vec(src.translation, 3, "translation", glm::value_ptr(d.translation));
+            vec(src.scale, 3, "scale", glm::value_ptr(d.scale));
+            if (!src.rotation.empty()) {
+                float q[4];
+                vec(src.rotation, 4, "rotation", q);
+                d.rotation = glm::quat(q[3], q[0], q[1], q[2]);
+            }
+            const float *all[] = {glm::value_ptr(d.matrix), glm::value_ptr(d.translation), glm::value_ptr(d.scale), &d.rotation.x};
+            const int sizes[] = {16, 3, 3, 4};
+            for (int a = 0; a < 4; ++a)
+                for (int e = 0; e < sizes[a]; ++e)
+                    if (!std::isfinite(all[a][e])) fail(at + ": its transform has a non-finite number (NaN or Inf)");
+        }
+        // A cycle has no root, so walking up from any node must end within n steps.
+        for (size_t k = 0; k < n; ++k) {
+            int p = int(k);
+            for (size_t steps = 0; p >= 0; ++steps) {
+                if (steps > n) fail("node " + str(k) + " is part of a cycle in the node hierarchy (a node is its own ancestor)");
+                p = m_.nodes[size_t(p)].parent;
+            }
+        }
+        int scene = g_.defaultScene >= 0 ? g_.defaultScene : 0;
+        if (g_.scenes.empty()) {
+            for (size_t k = 0; k < n; ++k)
+                if (m_.nodes[k].parent < 0) m_.roots.push_back(int(k));
+        } else {
+            if (size_t(scene) >= g_.scenes.size()) fail("scene " + std::to_string(scene) + " (the default scene) does not exist");
+            for (int r : g_.scenes[size_t(scene)].nodes) {
+                if (r < 0 || size_t(r) >= n) fail("scene " + std::to_string(scene) + ": node " + std::to_string(r) + " does not exist");
+                if (m_.nodes[size_t(r)].parent >= 0) fail("scene " + std::to_string(scene) + ": node " + std::to_string(r) + " is a root of the scene but has a parent");
+                m_.roots.push_back(r);
+            }
+        }
+    }
+
+    // An accessor's elements lie inside its buffer view and buffer; returns a reader.
+    struct View {
+        const unsigned char *base = nullptr;
+        size_t stride = 0, count = 0;
+        int component = 0, components = 0;
+        bool normalized = false;
+    };
+    static int component_bytes(int type) {
+        switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        default: return 0;
+        }
+    }
+    static int type_components(int type) {
+        switch (type) {
+        case TINYGLTF_TYPE_SCALAR: return 1;
+        case TINYGLTF_TYPE_VEC2: return 2;
+        case TINYGLTF_TYPE_VEC3: return 3;
+        case TINYGLTF_TYPE_VEC4: return 4;
+        case TINYGLTF_TYPE_MAT4: return 16;
+        default: return 0;
+        }
+    }
+    View view(int index, const std::string &use, std::initializer_list<int> types, std::initializer_list<int> components) const {
+        if (index < 0 || size_t(index) >= g_.accessors.size()) fail(use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) + " accessors)");
+        const auto &a = g_.accessors[size_t(index)];
+        const std::string at = use + ": accessor " + std::to_string(index);
+        if (a.sparse.isSparse) fail(at + ": sparse accessors are not supported");
+        if (a.bufferView >= 0 && size_t(a.bufferView) >= g_.bufferViews.size())
+            fail(at + ": bufferView " + std::to_string(a.bufferView) + " does not exist (" + str(g_.bufferViews.size()) + " buffer views)");
+        if (std::find(types.begin(), types.end(), a.type) == types.end()) fail(at + ": type " + std::to_string(a.type) + " is not allowed here");
+        if (std::find(components.begin(), components.end(), a.componentType) == components.end())
+            fail(at + ": componentType " + std::to_string(a.componentType) + " is not allowed here");
+        if (a.count == 0) fail(at + ": count is 0");
+        if (a.bufferView < 0) { // no data: every element is zero (glTF 2.0, 3.6.2.4)
+            static const unsigned char zeros[64] = {};
+            View v;
+            v.base = zeros, v.stride = 0, v.count = a.count, v.component = a.componentType, v.components = type_components(a.type);
+            return v;
+        }
+        const auto &bv = g_.bufferViews[size_t(a.bufferView)];
+        const size_t elem = size_t(component_bytes(a.componentType)) * size_t(type_components(a.type));
+        const size_t stride = bv.byteStride ? bv.byteStride : elem;
+        if (stride < elem) fail(at + ": bufferView " + std::to_string(a.bufferView) + "'s byteStride " + str(stride) + " is smaller than an element (" + str(elem) + " bytes)");
+        if (a.byteOffset % size_t(component_bytes(a.componentType)) != 0) fail(at + ": byteOffset " + str(a.byteOffset) + " is not aligned to its component size");
+        // Overflow-free: count is bounded by the view's length before multiplying.
+        if (a.byteOffset > bv.byteLength || (a.count - 1) > (bv.byteLength - a.byteOffset) / stride ||
+            (a.count - 1) * stride + elem > bv.byteLength - a.byteOffset)
+            fail(at + ": " + str(a.count) + " elements of " + str(elem) + " bytes (stride " + str(stride) + ") from byte " + str(a.byteOffset) +
+                 " run past bufferView " + std::to_string(a.bufferView) + " of " + str(bv.byteLength) + " bytes");
+        View v;
+        v.base = g_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + a.byteOffset;
+        v.stride = stride, v.count = a.count, v.component = a.componentType, v.components = type_components(a.type);
+        v.normalized = a.normalized;
+        return v;
+    }
+    static float component(const View &v, size_t i, int c) {
+        const unsigned char *p = v.base + i * v.stride + size_t(c) * size_t(component_bytes(v.component));
+        switch (v.component) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return v.normalized ? float(*p) / 255.0f : float(*p);
+        case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t s; std::memcpy(&s, p, 1); return v.normalized ? std::max(float(s) / 127.0f, -1.0f) : float(s); }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); return v.normalized ? float(s) / 65535.0f : float(s); }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t s; std::memcpy(&s, p, 2); return v.normalized ? std::max(float(s) / 32767.0f, -1.0f) : float(s); }
+        default: return 0.0f;
+        }
+    }
+    static uint32_t integer(const View &v, size_t i, int c) {
+        const unsigned char *p = v.base + i * v.stride + size_t(c) * size_t(component_bytes(v.component));
+        switch (v.component) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); return s; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t s; std::memcpy(&s, p, 4); return s; }
+        default: return 0;
+        }
+    }
+
+    static std::string prim_at(size_t mesh, size_t prim) { return "mesh " + str(mesh) + " primitive " + str(prim); }
+
+    // The vertex limit is checked from the accessors' counts before any vertex is decoded.
+    void count_vertices() const {
+        uint64_t total = 0;
+        for (size_t m = 0; m < g_.meshes.size(); ++m)
+            for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p) {
+                const auto &prim = g_.meshes[m].primitives[p];
+                const auto it = prim.attributes.find("POSITION");
+                if (it == prim.attributes.end() || it->second < 0 || size_t(it->second) >= g_.accessors.size()) continue;
+                uint64_t n = g_.accessors[size_t(it->second)].count;
+                if (prim.indices >= 0 && size_t(prim.indices) < g_.accessors.size() && prim.attributes.find("NORMAL") == prim.attributes.end())
+                    n = std::max<uint64_t>(n, g_.accessors[size_t(prim.indices)].count); // flat normals un-index
+                total += n;
+                if (total > limits_.max_vertices)
+                    fail(prim_at(m, p) + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices); raise the limit or simplify the model");
+            }
+    }
+
+    void materials() {
+        m_.textures.resize(g_.images.size());
+        std::vector<bool> image_ready(g_.images.size(), false);
+        for (size_t k = 0; k < g_.materials.size(); ++k) {
+            const auto &src = g_.materials[k];
+            const std::string at = "material " + str(k);
+            Material d;
+            const auto &f = src.pbrMetallicRoughness.baseColorFactor;
+            if (f.size() != 4) fail(at + ": baseColorFactor has " + str(f.size()) + " numbers, not 4");
+            for (int c = 0; c < 4; ++c) {
+                d.base_color[c] = float(f[size_t(c)]);
+                if (!std::isfinite(d.base_color[c])) fail(at + ": baseColorFactor is not finite");
+            }
+            d.mask = src.alphaMode == "MASK";
+            d.blend = src.alphaMode == "BLEND";
+            if (d.blend) warn(at + ": alphaMode BLEND is drawn opaque (blending is not implemented)");
+            d.cutoff = float(src.alphaCutoff);
+            if (!std::isfinite(d.cutoff)) fail(at + ": alphaCutoff is not finite");
+            const int t = src.pbrMetallicRoughness.baseColorTexture.index;
+            if (t >= 0) {
+                if (size_t(t) >= g_.textures.size()) fail(at + ": baseColorTexture " + std::to_string(t) + " does not exist");
+                if (src.pbrMetallicRoughness.baseColorTexture.texCoord != 0)
+                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(src.pbrMetallicRoughness.baseColorTexture.texCoord) + ", which is not loaded; the texture is ignored");
+                else {
+                    const int img = g_.textures[size_t(t)].source;
+                    if (img < 0 || size_t(img) >= g_.images.size()) fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
+                    if (!image_ready[size_t(img)]) {
+                        m_.textures[size_t(img)] = image(size_t(img));
+                        image_ready[size_t(img)] = true;
+                    }
+                    d.texture = img;
+                }
+            }
+            m_.materials.push_back(d);
+        }
+    }
+
+    Texture image(size_t k) {
+        const auto &im = g_.images[k];
+        const std::string at = "image " + str(k);
+        if (!im.uri.empty() && im.uri.rfind("data:", 0) != 0) {
+            if (!decode_image || !*decode_image) fail(at + ": external image '" + im.uri + "' cannot be read here");
+            Texture t;
+            try {
+                t = (*decode_image)(im.uri, limits_.max_texture_pixels);
+            } catch (const std::exception &e) {
+                fail(at + ": " + e.what());
+            }
+            if (t.width == 0 || t.height == 0 || t.rgba.size() != size_t(t.width) * t.height * 4) fail(at + ": '" + im.uri + "' decoded to no pixels");
+            return t;
+        }
+        if (k >= embedded.size() || embedded[k].rgba.empty()) fail(at + ": the embedded image was not decoded (see the messages above)");
+        return std::move(embedded[k]);
+    }
+
+    void meshes() {
+        mesh_primitives_.resize(g_.meshes.size());
+        for (size_t m = 0; m < g_.meshes.size(); ++m)
+            for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p) primitive(m, p);
+    }
+
+    void primitive(size_t m, size_t p) {
+        const auto &src = g_.meshes[m].primitives[p];
+        const std::string at = prim_at(m, p);
+        if (src.mode < 4 && src.mode >= 0) {
+            warn(at + ": mode " + std::to_string(src.mode) + " (points or lines) is not drawn");
+            return;
+        }
+        if (src.mode > 6 || src.mode < 0) fail(at + ": mode " + std::to_string(src.mode) + " is not a glTF primitive mode (0..6)");
+        if (src.material >= 0 && size_t(src.material) >= g_.materials.size()) fail(at + ": material " + std::to_string(src.material) + " does not exist");
+        auto attr = [&](const char *n) {
+            const auto it = src.attributes.find(n);
+            return it == src.attributes.end() ? -1 : it->second;
+        };
+        if (attr("POSITION") < 0) fail(at + ": has no POSITION attribute");
+        const View pos = view(attr("POSITION"), at + " POSITION", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+        const size_t n = pos.count;
+        auto same_count = [&](const View &v, const char *what, int index) {
+            if (v.count != n) fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) + " elements but POSITION has " + str(n));
+        };
+        View nor, uv, joints, weights;
+        const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0;
+        const bool skinned = attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0;
+        if (has_normal) nor = view(attr("NORMAL"), at + " NORMAL", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}), same_count(nor, "NORMAL", attr("NORMAL"));
+        if (has_uv)
+            uv = view(attr("TEXCOORD_0"), at + " TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
+                      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
+            same_count(uv, "TEXCOORD_0", attr("TEXCOORD_0"));
+        if (skinned) {
+            joints = view(attr("JOINTS_0"), at + " JOINTS_0", {TINYGLTF_TYPE_VEC4}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+            weights = view(attr("WEIGHTS_0"), at + " WEIGHTS_0", {TINYGLTF_TYPE_VEC4},
+                           {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+            same_count(joints, "JOINTS_0", attr("JOINTS_0"));
+            same_count(weights, "WEIGHTS_0", attr("WEIGHTS_0"));
+        }
+        // The triangle list, every index checked against the vertex count.
+        std::vector<uint32_t> list;
+        if (src.indices >= 0) {
+            const View iv = view(src.indices, at + " indices", {TINYGLTF_TYPE_SCALAR},
+                                 {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
+            list.resize(iv.count);
+            for (size_t i = 0; i < iv.count; ++i) {
+                list[i] = integer(iv, i, 0);
+                if (list[i] >= n)
+                    fail(at + " indices: accessor " + std::to_string(src.indices) + " element " + str(i) + " is " + str(list[i]) + ", past the " + str(n) + " vertices; the index data is corrupt");
+            }
+        } else {
+            list.resize(n);
+            for (size_t i = 0; i < n; ++i) list[i] = uint32_t(i);
+        }
+        if (src.mode == TINYGLTF_MODE_TRIANGLES && list.size() % 3 != 0)
+            fail(at + ": " + str(list.size()) + (src.indices >= 0 ? " indices" : " vertices") + " is not a multiple of 3 for TRIANGLES");
+        if ((src.mode == TINYGLTF_MODE_TRIANGLE_STRIP || src.mode == TINYGLTF_MODE_TRIANGLE_FAN) && list.size() < 3) {
+            warn(at + ": a triangle " + std::string(src.mode == TINYGLTF_MODE_TRIANGLE_FAN ? "fan" : "strip") + " of " + str(list.size()) + " indices draws nothing; dropped");
+            return;
+        }
+        std::vector<uint32_t> tris;
+        if (src.mode == TINYGLTF_MODE_TRIANGLES) tris = std::move(list);
+        else
+            for (size_t i = 2; i < list.size(); ++i) {
+                if (src.mode == TINYGLTF_MODE_TRIANGLE_FAN) tris.insert(tris.end(), {list[0], list[i - 1], list[i]});
+                else if (i % 2 == 0) tris.insert(tris.end(), {list[i - 2], list[i - 1], list[i]});
+                else tris.insert(tris.end(), {list[i - 1], list[i - 2], list[i]});
+            }
+        // Vertices with a non-finite position are skipped with the triangles that use them.
+        std::vector<bool> bad(n, false);
+        size_t bad_count = 0;
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 3; ++c)
+                if (!std::isfinite(component(pos, i, c))) bad[i] = true;
+        for (size_t i = 0; i < n; ++i) bad_count += bad[i];
+        if (bad_count) {
+            std::vector<uint32_t> kept;
+            for (size_t t = 0; t + 2 < tris.size(); t += 3)
+                if (!bad[tris[t]] && !bad[tris[t + 1]] && !bad[tris[t + 2]]) kept.insert(kept.end(), {tris[t], tris[t + 1], tris[t + 2]});
+            warn(at + " POSITION: accessor " + std::to_string(attr("POSITION")) + " has " + str(bad_count) + " non-finite vertices; " +
+                 str((tris.size() - kept.size()) / 3) + " triangles using them are skipped");
+            tris = std::move(kept);
+        }
+        if (tris.empty()) {
+            warn(at + ": no triangle is left to draw; dropped");
+            return;
+        }
+        Primitive out;
+        out.material = src.material;
+        out.skinned = skinned;
+        out.first_vertex = uint32_t(m_.vertices.size());
+        out.first_index = uint32_t(m_.indices.size());
+        auto vertex = [&](size_t i) {
+            Vertex v{};
+            for (int c = 0; c < 3; ++c) v.position[c] = component(pos, i, c);
+            if (has_normal)
+                for (int c = 0; c < 3; ++c) {
+                    v.normal[c] = component(nor, i, c);
+                    if (!std::isfinite(v.normal[c])) v.normal[0] = v.normal[1] = v.normal[2] = 0.0f, c = 3, ++bad_normals_;
+                }
+            if (has_uv)
+                for (int c = 0; c < 2; ++c) {
+                    v.uv[c] = component(uv, i, c);
+                    if (!std::isfinite(v.uv[c])) v.uv[c] = 0.0f, ++bad_uvs_;
+                }
+            return v;
+        };
+        auto skin_of = [&](size_t i) {
+            Skinning s{};
+            float sum = 0.0f;
+            for (int c = 0; c < 4; ++c) {
+                s.joints[c] = uint16_t(integer(joints, i, c));
+                s.weights[c] = component(weights, i, c);
+                if (!std::isfinite(s.weights[c]) || s.weights[c] < 0) s.weights[c] = 0.0f, ++bad_weights_;
+                sum += s.weights[c];
+            }
+            if (sum > 0)
+                for (float &w : s.weights) w /= sum;
+            return s;
+        };
+        const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_;
+        if (has_normal) {
+            for (size_t i = 0; i < n; ++i) {
+                m_.vertices.push_back(vertex(i));
+                if (skinned) skin_buffer_.push_back(skin_of(i));
+            }
+            for (uint32_t t : tris) m_.indices.push_back(out.first_vertex + t);
+        } else {
+            // Flat normals: each triangle gets its own three vertices with the face's normal.
+            for (size_t t = 0; t + 2 < tris.size(); t += 3) {
+                Vertex v[3] = {vertex(tris[t]), vertex(tris[t + 1]), vertex(tris[t + 2])};
+                const glm::vec3 a = glm::make_vec3(v[0].position), b = glm::make_vec3(v[1].position), c = glm::make_vec3(v[2].position);
+                glm::vec3 nrm = glm::cross(b - a, c - a);
+                const float len = glm::length(nrm);
+                nrm = len > 0 && std::isfinite(len) ? nrm / len : glm::vec3(0.0f);
+                for (int k = 0; k < 3; ++k) {
+                    std::memcpy(v[k].normal, glm::value_ptr(nrm), sizeof v[k].normal);
+                    m_.indices.push_back(uint32_t(m_.vertices.size()));
+                    m_.vertices.push_back(v[k]);
+                    if (skinned) skin_buffer_.push_back(skin_of(tris[t + size_t(k)]));
+                }
+            }
+        }
+        if (bad_normals_ > before_normals) warn(at + " NORMAL: " + str(bad_normals_ - before_normals) + " non-finite normals are set to zero");
+        if (bad_uvs_ > before_uvs) warn(at + " TEXCOORD_0: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
+        if (bad_weights_ > before_weights) warn(at + " WEIGHTS_0: " + str(bad_weights_ - before_weights) + " negative or non-finite weights are set to zero");
+        if (m_.vertices.size() > limits_.max_vertices) fail(at + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices)");
+        out.vertex_count = uint32_t(m_.vertices.size()) - out.first_vertex;
+        out.index_count = uint32_t(m_.indices.size()) - out.first_index;
+        out.lo = glm::vec3(INFINITY), out.hi = glm::vec3(-INFINITY);
+        for (uint32_t i = out.first_vertex; i < out.first_vertex + out.vertex_count; ++i) {
+            out.lo = glm::min(out.lo, glm::make_vec3(m_.vertices[i].position));
+            out.hi = glm::max(out.hi, glm::make_vec3(m_.vertices[i].position));
+        }
+        skinned_ranges_.push_back({out.first_vertex, out.vertex_count, skinned});
+        mesh_primitives_[m].push_back(uint32_t(m_.primitives.size()));
+        m_.primitives.push_back(out);
+    }
+
+    void skins() {
+        // Skinning entries exist only for skinned primitives' vertices; spread them to parallel.
+        if (!skin_buffer_.empty()) {
+            m_.skinning.assign(m_.vertices.size(), Skinning{});
+            size_t from = 0;
+            for (const auto &r : skinned_ranges_) {
+                if (!r.skinned) continue;
+                std::copy(skin_buffer_.begin() + std::ptrdiff_t(from), skin_buffer_.begin() + std::ptrdiff_t(from + r.count),
+                          m_.skinning.begin() + r.first);
+                from += r.count;
+            }
+        }
+        for (size_t k = 0; k < g_.skins.size(); ++k) {
+            const auto &src = g_.skins[k];
+            const std::string at = "skin " + str(k);
+            if (src.joints.empty()) fail(at + ": has no joints");
+            if (src.joints.size() > limits_.max_joints)
+                fail(at + ": " + str(src.joints.size()) + " joints is over the limit of " + str(limits_.max_joints) + " (max_joints)");
+            Skin d;
+            for (int j : src.joints) {
+                if (j < 0 || size_t(j) >= g_.nodes.size()) fail(at + ": joint node " + std::to_string(j) + " does not exist");
+                d.joints.push_back(j);
+            }
+            d.inverse_bind.assign(d.joints.size(), glm::mat4(1.0f));
+            if (src.inverseBindMatrices >= 0) {
+                const View v = view(src.inverseBindMatrices, at + " inverseBindMatrices", {TINYGLTF_TYPE_MAT4}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+                if (v.count < d.joints.size()) fail(at + ": inverseBindMatrices accessor " + std::to_string(src.inverseBindMatrices) + " has " + str(v.count) + " matrices for " + str(d.joints.size()) + " joints");
+                for (size_t j = 0; j < d.joints.size(); ++j)
+                    for (int e = 0; e < 16; ++e) {
+                        glm::value_ptr(d.inverse_bind[j])[e] = component(v, j, e);
+                        if (!std::isfinite(glm::value_ptr(d.inverse_bind[j])[e])) fail(at + ": inverse bind matrix " + str(j) + " is not finite");
+                    }
+            }
+            m_.skins.push_back(std::move(d));
+        }
+    }
+
+    void animations() {
+        for (size_t k = 0; k < g_.animations.size(); ++k) {
+            const auto &src = g_.animations[k];
+            const std::string at = "animation " + str(k);
+            Animation d;
+            d.name = src.name;
+            for (size_t c = 0; c < src.channels.size(); ++c) {
+                const auto &ch = src.channels[c];
+                const std::string cat = at + " channel " + str(c);
+                if (ch.target_path == "weights") {
+                    warn(cat + ": morph target weights are not animated");
+                    continue;
+                }
+                if (ch.target_node < 0 || size_t(ch.target_node) >= g_.nodes.size()) fail(cat + ": target node " + std::to_string(ch.target_node) + " does not exist");
+                if (ch.sampler < 0 || size_t(ch.sampler) >= src.samplers.size()) fail(cat + ": sampler " + std::to_string(ch.sampler) + " does not exist");
+                const auto &s = src.samplers[size_t(ch.sampler)];
+                Channel out;
+                out.node = ch.target_node;
+                int width = 3;
+                if (ch.target_path == "translation") out.path = Channel::translation;
+                else if (ch.target_path == "rotation") out.path = Channel::rotation, width = 4;
+                else if (ch.target_path == "scale") out.path = Channel::scale;
+                else fail(cat + ": target path '" + ch.target_path + "' is not translation, rotation, scale or weights");
+                const bool cubic = s.interpolation == "CUBICSPLINE";
+                if (cubic) warn(cat + ": CUBICSPLINE interpolation is played as LINEAR between its keys");
+                else if (s.interpolation == "STEP") out.step = true;
+                else if (s.interpolation != "LINEAR" && !s.interpolation.empty()) fail(cat + ": interpolation '" + s.interpolation + "' is unknown");
+                const View in = view(s.input, cat + " input", {TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+                const View ov = view(s.output, cat + " output", {width == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3},
+                                     {TINYGLTF_COMPONENT_TYPE_FLOAT});
+                const size_t per_key = cubic ? 3 : 1;
+                if (ov.count != in.count * per_key)
+                    fail(cat + ": output accessor " + std::to_string(s.output) + " has " + str(ov.count) + " values for " + str(in.count) + " keys");
+                for (size_t i = 0; i < in.count; ++i) {
+                    const float t = component(in, i, 0);
+                    if (!std::isfinite(t) || t < 0 || (i > 0 && t < out.times.back()))
+                        fail(cat + ": input accessor " + std::to_string(s.input) + " key " + str(i) + " time is negative, not finite or decreasing");
+                    out.times.push_back(t);
+                    for (int e = 0; e < width; ++e) {
+                        const float v = component(ov, i * per_key + (cubic ? 1 : 0), e);
+                        if (!std::isfinite(v)) fail(cat + ": output accessor " + std::to_string(s.output) + " value " + str(i) + " is not finite");
+                        out.values.push_back(v);
+                    }
+                }
+                d.duration = std::max(d.duration, out.times.back());
+                d.channels.push_back(std::move(out));
+            }
+            m_.animations.push_back(std::move(d));
+        }
+    }
+
+    void draws() {
+        // Only what the default scene reaches is drawn.
+        std::vector<bool> reached(m_.nodes.size(), false);
+        std::vector<int> stack = m_.roots;
+        while (!stack.empty()) {
+            const int k = stack.back();
+            stack.pop_back();
+            reached[size_t(k)] = true;
+            for (int c : m_.nodes[size_t(k)].children) stack.push_back(c);
+        }
+        for (size_t k = 0; k < m_.nodes.size(); ++k) {
+            const Node &n = m_.nodes[k];
+            if (!reached[k] || n.mesh < 0 || mesh_primitives_[size_t(n.mesh)].empty()) continue;
+            Draw d{int(k), mesh_primitives_[size_t(n.mesh)], n.skin};
+            if (n.skin >= 0) {
+                const Skin &s = m_.skins[size_t(n.skin)];
+                for (uint32_t p : d.primitives) {
+                    const Primitive &prim = m_.primitives[p];
+                    if (!prim.skinned) continue;
+                    for (uint32_t i = prim.first_vertex; i < prim.first_vertex + prim.vertex_count; ++i)
+                        for (int c = 0; c < 4; ++c)
+                            if (m_.skinning[i].weights[c] > 0 && m_.skinning[i].joints[c] >= s.joints.size())
+                                fail("mesh " + std::to_string(n.mesh) + ": JOINTS_0 value " + std::to_string(m_.skinning[i].joints[c]) + " is past skin " +
+                                     std::to_string(n.skin) + "'s " + str(s.joints.size()) + " joints (node " + str(k) + ")");
+                }
+                if (skinned_by_.size() < m_.primitives.size()) skinned_by_.resize(m_.primitives.size(), -1);
+                for (uint32_t p : d.primitives)
+                    if (m_.primitives[p].skinned) {
+                        if (skinned_by_[p] >= 0 && skinned_by_[p] != n.skin)
+                            fail("mesh " + std::to_string(n.mesh) + " is skinned by skins " + std::to_string(skinned_by_[p]) + " and " + std::to_string(n.skin) + "; one skin per mesh is supported");
+                        skinned_by_[p] = n.skin;
+                    }
+            }
+            m_.draws.push_back(std::move(d));
+        }
+        // A skinned primitive drawn without a skin keeps its rest pose.
+        for (auto &p : m_.primitives)
+            if (p.skinned && (skinned_by_.empty() || skinned_by_[size_t(&p - m_.primitives.data())] < 0)) p.skinned = false;
+    }
+
+    struct Range {
+        uint32_t first, count;
+        bool skinned;
+    };
+    const std::string &name_;
+    const tinygltf::Model &g_;
+    const Limits &limits_;
+    Model &m_;
+    std::vector<std::vector<uint32_t>> mesh_primitives_;
+    std::vector<Skinning> skin_buffer_;
+    std::vector<Range> skinned_ranges_;
+    std::vector<int> skinned_by_;
+    size_t bad_normals_ = 0, bad_uvs_ = 0, bad_weights_ = 0;
+};
+
+glm::mat4 local_matrix(const Node &n, const glm::vec3 &t, const glm::quat &r, const glm::vec3 &s) {
+    if (n.has_matrix) return n.matrix;
+    return glm::translate(glm::mat4(1.0f), t) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.0f), s);
+}
+
+} // namespace
+
+namespace {
+Model load_unchecked(const std::string &name, const std::vector<unsigned char> &bytes, const Limits &limits,
+                     const ReadFile &read_file, const DecodeImage &decode_image) {
+    if (bytes.size() > limits.max_file_bytes)
+        throw ModelError(name + ": " + str(bytes.size()) + " bytes is over the limit of " + str(limits.max_file_bytes) + " (max_file_bytes)");
+    if (bytes.empty()) throw ModelError(name + ": the file is empty");
+    const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    if (glb) check_glb(name, bytes);
+    std::vector<Texture> embedded;
+    ReadFile no_files = [&](const std::string &uri, uint64_t) -> std::vector<unsigned char> {
+        throw ModelError(name + ": external file '" + uri + "' cannot be read here");
+    };
+    Context ctx{&name, &limits, read_file ? &read_file : &no_files, &decode_image, &embedded, {}};
+    tinygltf::TinyGLTF loader;
+    loader.SetFsCallbacks({fs_exists, fs_expand, fs_read, fs_write, &ctx});
+    loader.SetImageLoader(load_image_data, &ctx);
+    tinygltf::Model g;
+    std::string err, warn;
+    bool ok = false;
+    try {
+        ok = glb ? loader.LoadBinaryFromMemory(&g, &err, &warn, bytes.data(), unsigned(bytes.size()), "")
+                 : loader.LoadASCIIFromString(&g, &err, &warn, reinterpret_cast<const char *>(bytes.data()), unsigned(bytes.size()), "");
+    } catch (const std::exception &e) {
+        throw ModelError(name + ": the glTF parser failed: " + e.what());
+    }
+    if (!ctx.failure.empty()) throw ModelError(ctx.failure.rfind(name, 0) == 0 ? ctx.failure : name + ": " + ctx.failure);
+    // tinygltf can answer success with errors; either one refuses the file.
+    auto tidy = [](std::string s) {
+        while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+        for (char &c : s)
+            if (c == '\n') c = ';';
+        return s;
+    };
+    if (!ok || !err.empty())
+        throw ModelError(name + ": not a valid glTF 2.0 file: " + (err.empty() ? std::string("the parser refused it") : tidy(err)));
+    Model m;
+    m.name = name;
+    if (!warn.empty()) m.warnings.push_back(name + ": " + tidy(warn));
+    Builder b(name, g, limits, m);
+    b.embedded = std::move(embedded);
+    b.decode_image = &decode_image;
+    b.build();
+    return m;
+}
+} // namespace
+
+Model load_model(const std::string &name, const std::vector<unsigned char> &bytes, const Limits &limits,
+                 const ReadFile &read_file, const DecodeImage &decode_image) {
+    try {
+        Model m = load_unchecked(name, bytes, limits, read_file, decode_image);
+        for (auto &w : m.warnings) w = printable(w);
+        return m;
+    } catch (const ModelError &e) {
+        throw ModelError(printable(e.what()));
+    } catch (const std::bad_alloc &) {
+        throw ModelError(printable(name) + ": out of memory while loading; lower the model's size or the limits");
+    } catch (const std::exception &e) { // from the callers' callbacks or the parser
+        throw ModelError(printable(name + ": " + e.what()));
+    }
+}
+
+std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time) {
+    const size_t n = model.nodes.size();
+    std::vector<glm::vec3> t(n), s(n);
+    std::vector<glm::quat> r(n);
+    for (size_t k = 0; k < n; ++k) t[k] = model.nodes[k].translation, r[k] = model.nodes[k].rotation, s[k] = model.nodes[k].scale;
+    if (animation >= 0 && size_t(animation) < model.animations.size()) {
+        const Animation &a = model.animations[size_t(animation)];
+        // Looped in double so hours of running keep the key search exact.
+        double local = 0.0;
+        if (a.duration > 0) {
+            local = std::fmod(time, double(a.duration));
+            if (local < 0) local += a.duration;
+        }
+        const float at = float(local);
+        for (const Channel &c : a.channels) {
+            const size_t keys = c.times.size(), w = c.path == Channel::rotation ? 4 : 3;
+            size_t k1 = size_t(std::upper_bound(c.times.begin(), c.times.end(), at) - c.times.begin());
+            size_t k0 = k1 == 0 ? 0 : k1 - 1;
+            if (k1 >= keys) k1 = keys - 1;
+            float f = 0.0f;
+            if (!c.step && k1 != k0 && c.times[k1] > c.times[k0]) f = std::clamp((at - c.times[k0]) / (c.times[k1] - c.times[k0]), 0.0f, 1.0f);
+            const float *a0 = &c.values[k0 * w], *a1 = &c.values[k1 * w];
+            const size_t node = size_t(c.node);
+            if (c.path == Channel::rotation) {
+                const glm::quat q0(a0[3], a0[0], a0[1], a0[2]), q1(a1[3], a1[0], a1[1], a1[2]);
+                glm::quat q = glm::slerp(q0, q1, f);
+                const float len = glm::length(q);
+                r[node] = len > 0 && std::isfinite(len) ? q / len : glm::quat(1, 0, 0, 0);
+            } else {
+                const glm::vec3 v = glm::mix(glm::make_vec3(a0), glm::make_vec3(a1), f);
+                (c.path == Channel::translation ? t[node] : s[node]) = v;
+            }
+        }
+    }
+    std::vector<glm::mat4> world(n, glm::mat4(1.0f));
+    std::vector<bool> done(n, false);
+    // Parents first: walk from the roots (the hierarchy was checked to be a forest).
+    std::vector<int> stack;
+    for (size_t k = 0; k < n; ++k)
+        if (model.nodes[k].parent < 0) stack.push_back(int(k));
+    while (!stack.empty()) {
+        const size_t k = size_t(stack.back());
+        stack.pop_back();
+        const Node &node = model.nodes[k];
+        const glm::mat4 local = local_matrix(node, t[k], r[k], s[k]);
+        world[k] = node.parent >= 0 ? world[size_t(node.parent)] * local : local;
+        for (int c : node.children) stack.push_back(c);
+    }
+    return world;
+}
+
+void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out) {
+    out = model.vertices;
+    if (model.skinning.empty()) return;
+    std::vector<glm::mat4> joint;
+    for (const Draw &d : model.draws) {
+        if (d.skin < 0) continue;
+        const Skin &s = model.skins[size_t(d.skin)];
+        joint.resize(s.joints.size());
+        for (size_t j = 0; j < s.joints.size(); ++j) joint[j] = world[size_t(s.joints[j])] * s.inverse_bind[j];
+        for (uint32_t p : d.primitives) {
+            const Primitive &prim = model.primitives[p];
+            if (!prim.skinned) continue;
+            for (uint32_t i = prim.first_vertex; i < prim.first_vertex + prim.vertex_count; ++i) {
+                const Skinning &sk = model.skinning[i];
+                glm::mat4 m(0.0f);
+                for (int c = 0; c < 4; ++c)
+                    if (sk.weights[c] > 0) m += sk.weights[c] * joint[sk.joints[c]];
+                const Vertex &v = model.vertices[i];
+                const glm::vec3 p3 = glm::vec3(m * glm::vec4(glm::make_vec3(v.position), 1.0f));
+                const glm::vec3 n3 = glm::mat3(m) * glm::make_vec3(v.normal);
+                std::memcpy(out[i].position, glm::value_ptr(p3), sizeof out[i].position);
+                std::memcpy(out[i].normal, glm::value_ptr(n3), sizeof out[i].normal);
+            }
+        }
+    }
+}
+
+bool model_bounds(const Model &model, const std::vector<glm::mat4> &world, const std::vector<Vertex> &vertices,
+                  glm::vec3 &lo, glm::vec3 &hi) {
+    lo = glm::vec3(INFINITY), hi = glm::vec3(-INFINITY);
+    bool any = false;
+    for (const Draw &d : model.draws)
+        for (uint32_t p : d.primitives) {
+            const Primitive &prim = model.primitives[p];
+            if (prim.skinned && d.skin >= 0) {
+                for (uint32_t i = prim.first_vertex; i < prim.first_vertex + prim.vertex_count; ++i) {
+                    lo = glm::min(lo, glm::make_vec3(vertices[i].position));
+                    hi = glm::max(hi, glm::make_vec3(vertices[i].position));
+                }
+            } else {
+                const glm::mat4 &m = world[size_t(d.node)];
+                for (int c = 0; c < 8; ++c) {
+                    const glm::vec3 corner((c & 1) ? prim.hi.x : prim.lo.x, (c & 2) ? prim.hi.y : prim.lo.y, (c & 4) ? prim.hi.z : prim.lo.z);
+                    const glm::vec3 w = glm::vec3(m * glm::vec4(corner, 1.0f));
+                    lo = glm::min(lo, w), hi = glm::max(hi, w);
+                }
+            }
+            any = true;
+        }
+    return any && std::isfinite(lo.x) && std::isfinite(hi.x) && std::isfinite(lo.y) && std::isfinite(hi.y) && std::isfinite(lo.z) && std::isfinite(hi.z);
+}
+
+} // namespace models

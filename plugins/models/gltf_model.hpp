@@ -1,0 +1,143 @@
+// A glTF 2.0 model as the models plugin draws it: parsed by tinygltf, then checked by us for
+// everything tinygltf lets through, flattened to one vertex and one index array, with its node
+// hierarchy, skins and animations kept for posing on the CPU. No GL here, so the loading path
+// can be unit-tested and fuzzed on its own.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace models {
+
+// Refusals happen before the memory they guard is spent: from headers, accessor counts and
+// image headers, never after decoding.
+struct Limits {
+    uint64_t max_file_bytes = 64ull << 20;     // the .gltf/.glb and each external buffer
+    uint64_t max_vertices = 1u << 20;          // summed over every primitive, after repair
+    uint32_t max_joints = 256;                 // per skin
+    uint64_t max_texture_pixels = 4096ull * 4096ull; // per image
+};
+
+// A refused model: the message names the file, the glTF object (mesh/accessor/node index) and
+// the defect.
+class ModelError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct Vertex { // the GPU's layout: 32 bytes
+    float position[3];
+    float normal[3];
+    float uv[2];
+};
+
+struct Skinning { // parallel to `vertices` when the model has skins
+    uint16_t joints[4];
+    float weights[4];
+};
+
+struct Primitive {
+    uint32_t first_index = 0, index_count = 0;  // triangles in Model::indices
+    uint32_t first_vertex = 0, vertex_count = 0; // its own range of Model::vertices
+    int material = -1;                           // -1: the default material
+    bool skinned = false;                        // has JOINTS_0 and WEIGHTS_0
+    glm::vec3 lo{0}, hi{0};                      // bind-pose bounds of its vertices, mesh space
+};
+
+struct Material {
+    glm::vec4 base_color{1.0f};
+    int texture = -1; // into Model::textures
+    bool mask = false; // alphaMode MASK
+    float cutoff = 0.5f;
+    bool blend = false; // alphaMode BLEND: drawn as opaque, with a warning
+};
+
+struct Texture { // 8-bit RGBA, sRGB-encoded colour, rows top to bottom
+    uint32_t width = 0, height = 0;
+    std::vector<uint8_t> rgba;
+};
+
+struct Node {
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::vec3 scale{1.0f};
+    bool has_matrix = false;
+    glm::mat4 matrix{1.0f};
+    int parent = -1;
+    std::vector<int> children;
+    int mesh = -1, skin = -1;
+};
+
+struct Skin {
+    std::vector<int> joints;            // node indices
+    std::vector<glm::mat4> inverse_bind; // one per joint
+};
+
+struct Channel {
+    int node = -1;
+    enum Path { translation, rotation, scale } path = translation;
+    bool step = false;         // STEP interpolation, else LINEAR
+    std::vector<float> times;  // seconds, non-decreasing
+    std::vector<float> values; // 3 (translation, scale) or 4 (rotation, x y z w) per key
+};
+
+struct Animation {
+    std::string name;
+    std::vector<Channel> channels;
+    float duration = 0.0f;
+};
+
+// One mesh node drawn: its primitives, placed by the node (a skinned one by its joints).
+struct Draw {
+    int node;
+    std::vector<uint32_t> primitives;
+    int skin = -1;
+};
+
+struct Model {
+    std::string name; // the file, for messages
+    std::vector<Vertex> vertices;
+    std::vector<Skinning> skinning; // empty, or one per vertex
+    std::vector<uint32_t> indices;
+    std::vector<Primitive> primitives;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Node> nodes;
+    std::vector<int> roots; // of the default scene
+    std::vector<Skin> skins;
+    std::vector<Animation> animations;
+    std::vector<Draw> draws;
+    std::vector<std::string> warnings; // what was repaired, each naming the object
+};
+
+// Reads a file that the model names (an external buffer), relative to the model's folder;
+// throws with a message naming it. Given the relative uri as written in the model.
+using ReadFile = std::function<std::vector<unsigned char>(const std::string &uri, uint64_t max_bytes)>;
+// Decodes an external image file (relative uri) to 8-bit RGBA, checking the pixel limit
+// before decoding; throws with a message naming it.
+using DecodeImage = std::function<Texture(const std::string &uri, uint64_t max_pixels)>;
+
+// Parses and validates `bytes` (a .gltf or a .glb) named `name` in messages. Throws ModelError.
+Model load_model(const std::string &name, const std::vector<unsigned char> &bytes, const Limits &limits,
+                 const ReadFile &read_file, const DecodeImage &decode_image);
+
+// World matrices (model space) of every node, posed by `animation` (-1: the rest pose) at
+// `time` seconds, looped over the animation's duration.
+std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time);
+
+// The vertices with every skinned primitive moved by its joints' `world` matrices (from
+// pose_nodes); unskinned ones are copied. Posed skinned vertices are in model space.
+void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out);
+
+// Model-space bounds of what the draws cover for the posed `world` and `vertices`; false when
+// nothing is drawn.
+bool model_bounds(const Model &model, const std::vector<glm::mat4> &world, const std::vector<Vertex> &vertices,
+                  glm::vec3 &lo, glm::vec3 &hi);
+
+} // namespace models

@@ -1,0 +1,374 @@
+// Models: any number of glTF 2.0 models (the `model` entity kind), each file loaded, checked
+// and uploaded once however many entities use it; lit by the lighting plugin when a scene has
+// one (else a default sun), drawn into shadow maps through depth-phase drawables, and skinned
+// and animated on the CPU (an animated caster re-renders shadow maps only while it moves).
+#include "gltf_model.hpp"
+
+#include "atoll/lighting.hpp"
+#include "atoll/plugin.hpp"
+
+#include <glad/gl.h>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+// The folder part of a scene-relative file name, with its slash ("" beside the scene).
+std::string folder_of(const std::string &file) {
+    const size_t slash = file.rfind('/');
+    return slash == std::string::npos ? std::string() : file.substr(0, slash + 1);
+}
+
+// One file, loaded and uploaded once; posed per (animation, time) on demand.
+struct Loaded {
+    std::unique_ptr<models::Model> model;
+    std::string error; // why it was refused, repeated every frame until the entities change
+    GLuint vao = 0, vbo = 0, ibo = 0;
+    std::vector<GLuint> textures; // by image index
+    bool skinned = false;
+    int posed_animation = -2;
+    double posed_time = -1.0;
+    std::vector<glm::mat4> world;
+    std::vector<models::Vertex> posed;
+    glm::vec3 lo{0}, hi{0};
+    bool has_bounds = false;
+};
+
+class Models final : public atl::Plugin {
+public:
+    static atl::PluginInfo info() {
+        return {"org.atoll.models", "Models", 1, 0, 0,
+                "Any number of glTF 2.0 models: loaded once per file, validated, lit, shadowed, skinned and animated.",
+                {}, {"geometry"}};
+    }
+
+    explicit Models(atl::Host &host) : Plugin(host) {
+        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
+            throw atl::Error("models: cannot load OpenGL functions through the host");
+        max_file_mib_ = host.add_int("max_file_mib", 64, 1, 4096, "Largest model or external buffer file, MiB; a larger one is refused before it is read.");
+        max_vertices_ = host.add_int("max_vertices", 1 << 20, 1, 1 << 26, "Most vertices of one model; a model with more is refused from its accessor counts.");
+        max_joints_ = host.add_int("max_joints", 256, 1, 65536, "Most joints of one skin.");
+        max_texture_pixels_ = host.add_int("max_texture_pixels", 4096 * 4096, 1, 1 << 28,
+                                           "Most pixels of one texture; a larger one is refused from its header.");
+        kind_ = host.add_entity_kind("model", 1024, "A glTF 2.0 model (.gltf or .glb) placed in the scene.");
+        auto file = atl::float_param("file", 0, 0, 0, "The .gltf or .glb file, relative to the scene's folder.");
+        file.type = ATOLL_PARAM_STRING;
+        file.default_string = "";
+        file_ = host.add_entity_parameter(kind_, file);
+        position_ = host.add_entity_parameter(kind_, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0,
+                                                                     "Where the model's origin goes, world units.", ATOLL_PARAM_NO_RANGE));
+        rotation_ = host.add_entity_parameter(kind_, atl::vec3_param("rotation", ATOLL_PARAM_VEC3, {0, 0, 0}, -360, 360,
+                                                                     "Degrees about x, y and z (applied z, then x, then y)."));
+        scale_ = host.add_entity_parameter(kind_, atl::vec3_param("scale", ATOLL_PARAM_VEC3, {1, 1, 1}, 1e-4, 1e6, "Scale along x, y, z."));
+        visible_ = host.add_entity_parameter(kind_, atl::bool_param("visible", true, "Drawn in the colour pass."));
+        casts_ = host.add_entity_parameter(kind_, atl::bool_param("casts_shadows", true, "Drawn into shadow maps."));
+        animation_ = host.add_entity_parameter(kind_, atl::int_param("animation", 0, -1, 1023,
+                                                                     "Which of the file's animations plays, looped (-1: the rest pose; a model without animations always rests)."));
+
+        depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
+        atl::PassSpec spec{"models.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
+        spec.order = 20; // after the terrain (0) and primitives (10): all depth-test against each other
+        spec.optional_reads = atl::lighting::k_optional_reads;
+        host.add_pass(spec, [this](const atl::PassContext &ctx) {
+            sync();
+            const auto f = atl::lighting::features(ctx);
+            const GLuint program = variants_.get(f, [&](const std::string &defines) {
+                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
+                                                  defines);
+            });
+            bindings_.bind(ctx, f);
+            draw(ctx.camera(), program, true, ctx.time(), k_all);
+            bindings_.unbind();
+        });
+        // Still and animated models are two drawables, so only animated ones (when any casts)
+        // make shadow maps re-render every frame.
+        host.add_drawable(
+            "models.still", ATOLL_PHASE_DEPTH, [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false, dc.time, k_still); },
+            {}, {}, 0, [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_still, mn, mx); });
+        host.add_drawable(
+            "models.animated", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false, dc.time, k_animated); }, {}, {},
+            ATOLL_DRAWABLE_ANIMATED, [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_animated, mn, mx); });
+    }
+
+    ~Models() override {
+        for (auto &[_, l] : files_) release(l);
+        glDeleteProgram(depth_program_);
+    }
+
+private:
+    enum Which : unsigned { k_still = 1, k_animated = 2, k_all = 3 };
+    struct Placed {
+        Loaded *file;
+        std::string name;
+        glm::mat4 matrix;
+        bool visible, casts;
+        int animation; // -1 when it rests
+    };
+
+    static void release(Loaded &l) {
+        glDeleteVertexArrays(1, &l.vao);
+        glDeleteBuffers(1, &l.vbo);
+        glDeleteBuffers(1, &l.ibo);
+        if (!l.textures.empty()) glDeleteTextures(GLsizei(l.textures.size()), l.textures.data());
+        l = Loaded{};
+    }
+
+    models::Limits limits() const {
+        models::Limits lim;
+        lim.max_file_bytes = uint64_t(host().get_int(max_file_mib_)) << 20;
+        lim.max_vertices = uint64_t(host().get_int(max_vertices_));
+        lim.max_joints = uint32_t(host().get_int(max_joints_));
+        lim.max_texture_pixels = uint64_t(host().get_int(max_texture_pixels_));
+        return lim;
+    }
+
+    // Entities and files, re-read when the parameters (entity edits included) change. A file is
+    // loaded once, for every entity that names it; a refused file fails every frame that draws it.
+    void sync() {
+        auto &h = host();
+        const uint64_t generation = h.params_generation();
+        if (synced_ && generation == generation_) {
+            if (!error_.empty()) throw atl::Error(error_);
+            return;
+        }
+        synced_ = true, generation_ = generation, error_.clear();
+        placed_.clear();
+        const models::Limits lim = limits();
+        if (lim.max_file_bytes != limits_.max_file_bytes || lim.max_vertices != limits_.max_vertices || lim.max_joints != limits_.max_joints ||
+            lim.max_texture_pixels != limits_.max_texture_pixels) {
+            for (auto &[_, l] : files_) release(l);
+            files_.clear();
+            limits_ = lim;
+        }
+        for (auto it = files_.begin(); it != files_.end();) // a refused file is tried again
+            if (!it->second.model) it = files_.erase(it);
+            else ++it;
+        for (const atl::Entity &e : h.entities(kind_)) {
+            const std::string file = e.get_string(file_);
+            if (file.empty()) {
+                error_ = "models: model '" + e.name() + "' has no file; set its \"file\" to a .gltf or .glb beside the scene";
+                throw atl::Error(error_);
+            }
+            Loaded &l = load(file);
+            if (!l.model) {
+                error_ = "models: model '" + e.name() + "': " + l.error;
+                throw atl::Error(error_);
+            }
+            const auto p = e.get_vec3(position_), r = e.get_vec3(rotation_), s = e.get_vec3(scale_);
+            glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(p[0], p[1], p[2]));
+            m = glm::rotate(m, glm::radians(r[1]), glm::vec3(0, 1, 0));
+            m = glm::rotate(m, glm::radians(r[0]), glm::vec3(1, 0, 0));
+            m = glm::rotate(m, glm::radians(r[2]), glm::vec3(0, 0, 1));
+            m = glm::scale(m, glm::vec3(s[0], s[1], s[2]));
+            int animation = int(e.get_int(animation_));
+            const int count = int(l.model->animations.size());
+            if (animation >= count && count > 0) {
+                error_ = "models: model '" + e.name() + "': animation " + std::to_string(animation) + " does not exist; " + file + " has " +
+                         std::to_string(count) + " (0.." + std::to_string(count - 1) + ", or -1 for the rest pose)";
+                throw atl::Error(error_);
+            }
+            if (animation >= count || (animation >= 0 && !(l.model->animations[size_t(animation)].duration > 0))) animation = -1;
+            placed_.push_back({&l, e.name(), m, e.get_bool(visible_), e.get_bool(casts_), animation});
+        }
+    }
+
+    Loaded &load(const std::string &file) {
+        auto [it, fresh] = files_.try_emplace(file);
+        Loaded &l = it->second;
+        if (!fresh) return l;
+        const std::string dir = folder_of(file);
+        const auto start = std::chrono::steady_clock::now();
+        try {
+            const auto bytes = host().read_file("scene:" + file, limits_.max_file_bytes);
+            auto read = [&](const std::string &uri, uint64_t max_bytes) { return host().read_file("scene:" + dir + uri, max_bytes); };
+            auto decode = [&](const std::string &uri, uint64_t max_pixels) {
+                const atl::Image image = host().load_image("scene:" + dir + uri);
+                const atoll_image &raw = image.raw();
+                if (uint64_t(raw.width) * raw.height > max_pixels)
+                    throw atl::Error("'" + uri + "' has " + std::to_string(raw.width) + "x" + std::to_string(raw.height) + " pixels, over max_texture_pixels (" +
+                                     std::to_string(max_pixels) + ")");
+                models::Texture t;
+                t.width = raw.width, t.height = raw.height;
+                t.rgba.resize(size_t(raw.width) * raw.height * 4);
+                for (size_t i = 0; i < size_t(raw.width) * raw.height; ++i)
+                    for (uint32_t c = 0; c < 4; ++c) {
+                        const float grey = raw.pixels[i * raw.channels];
+                        const float v = c < raw.channels ? raw.pixels[i * raw.channels + c] : c == 3 ? 1.0f : raw.channels < 3 ? grey : 0.0f;
+                        t.rgba[i * 4 + c] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+                    }
+                if (raw.channels == 2) // grey + alpha
+                    for (size_t i = 0; i < size_t(raw.width) * raw.height; ++i)
+                        t.rgba[i * 4 + 1] = t.rgba[i * 4 + 2] = t.rgba[i * 4], t.rgba[i * 4 + 3] = uint8_t(std::lround(std::clamp(raw.pixels[i * 2 + 1], 0.0f, 1.0f) * 255.0f));
+                return t;
+            };
+            l.model = std::make_unique<models::Model>(models::load_model(file, bytes, limits_, read, decode));
+        } catch (const std::exception &e) {
+            l.error = e.what();
+            return l;
+        }
+        for (const auto &w : l.model->warnings) host().log(ATOLL_LOG_WARNING, "models: " + w);
+        upload(l);
+        glFinish(); // the upload belongs to the load time
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        char text[96];
+        std::snprintf(text, sizeof text, "%zu vertices, %zu triangles, %zu textures, %zu animations in %.1f ms", l.model->vertices.size(),
+                      l.model->indices.size() / 3, l.model->textures.size(), l.model->animations.size(), ms);
+        host().log(ATOLL_LOG_INFO, "models: loaded " + file + ": " + text);
+        return l;
+    }
+
+    void upload(Loaded &l) {
+        const models::Model &m = *l.model;
+        l.skinned = !m.skinning.empty();
+        glCreateBuffers(1, &l.vbo);
+        glNamedBufferStorage(l.vbo, GLsizeiptr(std::max<size_t>(1, m.vertices.size()) * sizeof(models::Vertex)),
+                             m.vertices.empty() ? nullptr : m.vertices.data(), l.skinned ? GL_DYNAMIC_STORAGE_BIT : 0);
+        glCreateBuffers(1, &l.ibo);
+        glNamedBufferStorage(l.ibo, GLsizeiptr(std::max<size_t>(1, m.indices.size()) * sizeof(uint32_t)),
+                             m.indices.empty() ? nullptr : m.indices.data(), 0);
+        glCreateVertexArrays(1, &l.vao);
+        glVertexArrayVertexBuffer(l.vao, 0, l.vbo, 0, sizeof(models::Vertex));
+        glVertexArrayElementBuffer(l.vao, l.ibo);
+        const GLint sizes[] = {3, 3, 2};
+        const GLuint offsets[] = {0, 12, 24};
+        for (GLuint a = 0; a < 3; ++a) {
+            glEnableVertexArrayAttrib(l.vao, a);
+            glVertexArrayAttribFormat(l.vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
+            glVertexArrayAttribBinding(l.vao, a, 0);
+        }
+        l.textures.assign(m.textures.size(), 0);
+        for (size_t k = 0; k < m.textures.size(); ++k) {
+            const auto &t = m.textures[k];
+            if (t.rgba.empty()) continue; // an image no material uses
+            GLuint tex = 0;
+            glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+            const GLsizei levels = GLsizei(1 + std::floor(std::log2(double(std::max(t.width, t.height)))));
+            glTextureStorage2D(tex, levels, GL_SRGB8_ALPHA8, GLsizei(t.width), GLsizei(t.height));
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            glTextureSubImage2D(tex, 0, 0, 0, GLsizei(t.width), GLsizei(t.height), GL_RGBA, GL_UNSIGNED_BYTE, t.rgba.data());
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            glGenerateTextureMipmap(tex);
+            glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+            glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_REPEAT);
+            glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_REPEAT);
+            l.textures[k] = tex;
+        }
+        // The CPU copy of the pixels is not needed once uploaded.
+        for (auto &t : l.model->textures) std::vector<uint8_t>().swap(t.rgba);
+        pose(l, -1, 0.0);
+    }
+
+    // Nodes (and skinned vertices, uploaded) for one animation at one time, kept until asked
+    // for another: the colour pass and every shadow map of a frame share one pose.
+    void pose(Loaded &l, int animation, double time) {
+        if (animation < 0) time = 0.0;
+        if (l.posed_animation == animation && l.posed_time == time) return;
+        l.world = models::pose_nodes(*l.model, animation, time);
+        if (l.skinned) {
+            models::skin_vertices(*l.model, l.world, l.posed);
+            glNamedBufferSubData(l.vbo, 0, GLsizeiptr(l.posed.size() * sizeof(models::Vertex)), l.posed.data());
+        } else if (l.posed.empty()) l.posed = l.model->vertices;
+        l.has_bounds = models::model_bounds(*l.model, l.world, l.posed, l.lo, l.hi);
+        l.posed_animation = animation, l.posed_time = time;
+    }
+
+    static bool wanted(const Placed &p, unsigned which) { return (which & (p.animation >= 0 ? k_animated : k_still)) != 0; }
+
+    bool bounds(double time, unsigned which, std::array<float, 3> &mn, std::array<float, 3> &mx) {
+        sync();
+        glm::vec3 lo(INFINITY), hi(-INFINITY);
+        bool any = false;
+        for (const Placed &p : placed_) {
+            if (!p.casts || !wanted(p, which)) continue;
+            pose(*p.file, p.animation, time);
+            if (!p.file->has_bounds) continue;
+            for (int c = 0; c < 8; ++c) {
+                const glm::vec3 corner((c & 1) ? p.file->hi.x : p.file->lo.x, (c & 2) ? p.file->hi.y : p.file->lo.y, (c & 4) ? p.file->hi.z : p.file->lo.z);
+                const glm::vec3 w = glm::vec3(p.matrix * glm::vec4(corner, 1.0f));
+                lo = glm::min(lo, w), hi = glm::max(hi, w);
+            }
+            any = true;
+        }
+        for (int k = 0; k < 3; ++k) mn[size_t(k)] = lo[k], mx[size_t(k)] = hi[k];
+        return any;
+    }
+
+    void draw(const atoll_camera &cam, GLuint program, bool lit, double time, unsigned which) {
+        sync();
+        auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
+        glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+        glProgramUniform1i(program, loc("u_base_texture"), 0);
+        if (lit) {
+            glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
+            // The default sun matches the terrain's and primitives', so scenes look alike without lighting.
+            glProgramUniform3f(program, loc("u_to_light"), 0.45f, 0.75f, 0.35f);
+            glProgramUniform3f(program, loc("u_light_color"), 1.0f, 0.95f, 0.85f);
+            glProgramUniform3f(program, loc("u_ambient"), 0.22f, 0.26f, 0.32f);
+        }
+        glUseProgram(program);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_CULL_FACE); // glTF's doubleSided is not honoured yet: both sides are drawn
+        for (const Placed &p : placed_) {
+            if (!wanted(p, which) || !(lit ? p.visible : p.casts)) continue;
+            Loaded &l = *p.file;
+            pose(l, p.animation, time);
+            glBindVertexArray(l.vao);
+            const models::Model &m = *l.model;
+            for (const models::Draw &d : m.draws) {
+                for (uint32_t k : d.primitives) {
+                    const models::Primitive &prim = m.primitives[k];
+                    const glm::mat4 model = prim.skinned ? p.matrix : p.matrix * l.world[size_t(d.node)];
+                    const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(model)));
+                    glProgramUniformMatrix4fv(program, loc("u_model"), 1, GL_FALSE, glm::value_ptr(model));
+                    glProgramUniformMatrix3fv(program, loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(nm));
+                    const models::Material mat = prim.material >= 0 ? m.materials[size_t(prim.material)] : models::Material{};
+                    const GLuint tex = mat.texture >= 0 ? l.textures[size_t(mat.texture)] : 0;
+                    glProgramUniform4fv(program, loc("u_base_color"), 1, glm::value_ptr(mat.base_color));
+                    glProgramUniform1i(program, loc("u_has_texture"), tex ? 1 : 0);
+                    glProgramUniform1f(program, loc("u_cutoff"), mat.mask ? mat.cutoff : -1.0f);
+                    glBindTextureUnit(0, tex);
+                    glDrawElements(GL_TRIANGLES, GLsizei(prim.index_count), GL_UNSIGNED_INT,
+                                   reinterpret_cast<const void *>(uintptr_t(prim.first_index) * sizeof(uint32_t)));
+                }
+            }
+        }
+        glBindTextureUnit(0, 0);
+        glBindVertexArray(0);
+        glUseProgram(0);
+    }
+
+    atl::Param max_file_mib_, max_vertices_, max_joints_, max_texture_pixels_;
+    atl::EntityKind kind_;
+    atl::Param file_, position_, rotation_, scale_, visible_, casts_, animation_;
+    std::map<std::string, Loaded> files_;
+    std::vector<Placed> placed_;
+    models::Limits limits_;
+    bool synced_ = false;
+    uint64_t generation_ = 0;
+    std::string error_;
+    GLuint depth_program_ = 0;
+    atl::lighting::Variants variants_;
+    atl::lighting::Bindings bindings_;
+};
+
+} // namespace
+
+ATOLL_PLUGIN(Models)

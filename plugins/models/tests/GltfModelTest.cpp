@@ -1,0 +1,252 @@
+// The loading path without GL: the Khronos samples load as they should, every malformed file
+// of the glTF-Validator and tinygltf suites is loaded or refused with a message that names the
+// file (never a crash: CI runs this under ASan+UBSan), the defects tinygltf 2.7.0 lets through
+// are caught, limits refuse before memory is spent, and the Fox poses differently over time.
+#include "gltf_model.hpp"
+
+#include "image/image.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace models;
+
+namespace {
+fs::path external() { return fs::path(ATOLL_SOURCE_DIR) / "../shared/testdata/external"; }
+
+std::vector<unsigned char> read_bytes(const fs::path &p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// What the plugin does through the host's services, done here on plain files (same rules:
+// relative, no '..').
+Model load_file(const fs::path &path, const Limits &limits = {}) {
+    const fs::path dir = path.parent_path();
+    auto read = [&](const std::string &uri, uint64_t max_bytes) {
+        if (uri.empty() || fs::path(uri).is_absolute() || uri.find("..") != std::string::npos)
+            throw std::runtime_error("file path '" + uri + "' is refused");
+        if (!fs::is_regular_file(dir / uri)) throw std::runtime_error("file '" + uri + "' does not exist");
+        if (fs::file_size(dir / uri) > max_bytes) throw std::runtime_error("file '" + uri + "' is over the limit");
+        return read_bytes(dir / uri);
+    };
+    auto decode = [&](const std::string &uri, uint64_t max_pixels) {
+        if (uri.find("..") != std::string::npos || fs::path(uri).is_absolute()) throw std::runtime_error("image path '" + uri + "' is refused");
+        atl::image::ReadLimits lim;
+        lim.max_pixels = max_pixels;
+        const auto raw = atl::image::read_raw((dir / uri).string(), atl::image::all_channels, lim);
+        Texture t;
+        t.width = raw.width, t.height = raw.height;
+        t.rgba.resize(size_t(t.width) * t.height * 4, 255);
+        for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
+            for (uint32_t c = 0; c < std::min(raw.channels, 4u); ++c) t.rgba[i * 4 + c] = uint8_t(raw.pixels[i * raw.channels + c] * 255.0f + 0.5f);
+        return t;
+    };
+    return load_model(path.filename().string(), read_bytes(path), limits, read, decode);
+}
+
+std::string refusal(const std::string &text, const Limits &limits = {}) {
+    try {
+        load_model("test.gltf", std::vector<unsigned char>(text.begin(), text.end()), limits, {}, {});
+    } catch (const ModelError &e) {
+        return e.what();
+    }
+    return "";
+}
+std::vector<std::string> warnings(const std::string &text) {
+    return load_model("test.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {}).warnings;
+}
+
+// A triangle (3 float positions: 36 bytes) plus 6 u16 indices (12 bytes), base64 in a data URI;
+// `mesh` is the primitive's JSON, `extra` more top-level members.
+std::string triangle_gltf(const std::string &primitive, const std::string &extra = "", const char *positions = nullptr) {
+    // Positions (0,0,0) (1,0,0) (0,1,0), then indices 0 1 2 0 1 2.
+    const std::string data = positions ? positions : "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAABAAIA";
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 48, "uri": "data:application/octet-stream;base64,)" + data + R"("}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 12}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"},
+                    {"bufferView": 1, "componentType": 5123, "count": 2, "type": "SCALAR"},
+                    {"bufferView": 1, "componentType": 5123, "count": 4, "type": "SCALAR"}],
+      "meshes": [{"primitives": [)" + primitive + "]}]" + extra + "}";
+}
+} // namespace
+
+TEST(GltfModelTest, LoadsTheKhronosSamples) {
+    const Model box = load_file(external() / "gltf-samples/Box/Box.gltf");
+    EXPECT_EQ(box.vertices.size(), 24u);
+    EXPECT_EQ(box.indices.size(), 36u);
+    EXPECT_TRUE(box.warnings.empty()) << box.warnings[0];
+    EXPECT_TRUE(box.textures.empty() || box.textures[0].rgba.empty());
+    const Model textured = load_file(external() / "gltf-samples/BoxTextured/BoxTextured.gltf");
+    ASSERT_EQ(textured.textures.size(), 1u);
+    EXPECT_GT(textured.textures[0].width, 0u);
+    ASSERT_EQ(textured.materials.size(), 1u);
+    EXPECT_EQ(textured.materials[0].texture, 0);
+    const Model fox = load_file(external() / "gltf-samples/Fox/Fox.gltf");
+    EXPECT_EQ(fox.vertices.size(), 1728u);
+    ASSERT_EQ(fox.skins.size(), 1u);
+    EXPECT_EQ(fox.animations.size(), 3u);
+    EXPECT_EQ(fox.textures.at(0).width, 1024u);
+    EXPECT_EQ(fox.skinning.size(), fox.vertices.size());
+}
+
+// The rest pose skinned gives the bind-pose vertices back; the walk moves them, differently at
+// two times, and loops over its duration.
+TEST(GltfModelTest, FoxSkinsAndAnimates) {
+    const Model fox = load_file(external() / "gltf-samples/Fox/Fox.gltf");
+    std::vector<Vertex> rest, a, b, looped;
+    skin_vertices(fox, pose_nodes(fox, -1, 0.0), rest);
+    double rest_error = 0;
+    for (size_t i = 0; i < rest.size(); ++i)
+        for (int c = 0; c < 3; ++c) rest_error = std::max(rest_error, double(std::abs(rest[i].position[c] - fox.vertices[i].position[c])));
+    EXPECT_LT(rest_error, 0.05) << "skinning the rest pose should give the mesh as modelled";
+    int walk = -1;
+    for (size_t k = 0; k < fox.animations.size(); ++k)
+        if (fox.animations[k].name == "Walk") walk = int(k);
+    ASSERT_GE(walk, 0);
+    const float duration = fox.animations[size_t(walk)].duration;
+    skin_vertices(fox, pose_nodes(fox, walk, 0.1), a);
+    skin_vertices(fox, pose_nodes(fox, walk, 0.4), b);
+    skin_vertices(fox, pose_nodes(fox, walk, 0.1 + 3.0 * duration), looped);
+    double moved = 0, loop_error = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            moved = std::max(moved, double(std::abs(a[i].position[c] - b[i].position[c])));
+            loop_error = std::max(loop_error, double(std::abs(a[i].position[c] - looped[i].position[c])));
+            ASSERT_TRUE(std::isfinite(a[i].position[c]));
+        }
+    EXPECT_GT(moved, 1.0) << "the legs move by more than a unit (the fox is ~100 units long)";
+    EXPECT_LT(loop_error, 0.05);
+    glm::vec3 lo, hi;
+    ASSERT_TRUE(model_bounds(fox, pose_nodes(fox, walk, 0.1), a, lo, hi));
+    EXPECT_GT(hi.y - lo.y, 10.0f);
+}
+
+// Every file is loaded or refused with its name in the message; no crash, no out-of-bounds read
+// (ASan in CI). Files whose defect this loader must catch are listed with what the message says.
+TEST(GltfModelTest, MalformedSuitesLoadOrRefuseByName) {
+    // By folder/file: what the message must say (the tinygltf ones as its own tests expect).
+    const std::map<std::string, std::string> must_refuse = {
+        {"mesh_data/index_buffer_oob.gltf", "past the"},
+        {"buffer_view/invalid_length.gltf", "bufferView 0: bytes 0..5 run past buffer 0"},
+        {"buffer_view/unresolved_buffer.gltf", "bufferView 0: buffer 1 does not exist"},
+        {"buffer/not_found.gltf", "not_found.bin"},
+        {"glb/chunk_too_big.glb", "GLB"},
+        {"glb/empty_file.glb", "empty"},
+        {"glb/invalid_version.glb", "GLB"},
+        {"glb/length_mismatch.glb", "GLB header says 49 bytes"},
+        {"glb/truncated_chunk_data.glb", "GLB"},
+        {"glb/truncated_chunk_header.glb", "GLB"},
+        {"glb/empty_json_chunk.glb", "GLB JSON chunk is empty"},
+        {"glb/only_bin_chunk.glb", "not the JSON chunk"},
+        {"json/empty_file.gltf", "empty"},
+        {"json/invalid_syntax.gltf", ""},
+        {"BoundsChecking/invalid-primitive-indices.gltf", "out of bounds"},
+        {"BoundsChecking/invalid-buffer-view-index.gltf", "accessor[0] invalid bufferView"},
+        {"BoundsChecking/invalid-buffer-index.gltf", "buffer \"1\" not found"},
+        {"BoundsChecking/integer-out-of-bounds.gltf", "not a positive integer"},
+    };
+    size_t loaded = 0, refused = 0;
+    for (const char *suite : {"gltf-validator", "tinygltf"})
+        for (const auto &entry : fs::recursive_directory_iterator(external() / suite)) {
+            const fs::path p = entry.path();
+            if (p.extension() != ".gltf" && p.extension() != ".glb") continue;
+            const std::string name = p.filename().string();
+            std::string message;
+            try {
+                const Model m = load_file(p);
+                ++loaded;
+                for (const auto &w : m.warnings) EXPECT_EQ(w.rfind(name, 0), 0u) << w;
+            } catch (const ModelError &e) {
+                message = e.what();
+                ++refused;
+                EXPECT_EQ(message.rfind(name + ": ", 0), 0u) << "the message should begin with the file: " << message;
+            }
+            std::printf("%-48s %s\n", (std::string(suite) + "/" + p.parent_path().filename().string() + "/" + name).c_str(),
+                        message.empty() ? "loaded" : message.c_str());
+            const auto it = must_refuse.find(p.parent_path().filename().string() + "/" + name);
+            if (it != must_refuse.end()) {
+                EXPECT_FALSE(message.empty()) << name << " should be refused";
+                EXPECT_NE(message.find(it->second), std::string::npos) << name << ": " << message;
+            }
+        }
+    std::printf("%zu loaded, %zu refused\n", loaded, refused);
+    EXPECT_GT(loaded, 10u);
+    EXPECT_GT(refused, 30u);
+}
+
+// What tinygltf 2.7.0 accepts without an error, caught here with the object's index.
+TEST(GltfModelTest, CatchesWhatTinygltfLetsThrough) {
+    EXPECT_EQ(refusal(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 1})")), "") << "0 1 2 0 1 2 is fine";
+    // An index past the vertex count (2 vertices, index 2).
+    std::string oob = triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 1})");
+    oob.replace(oob.find(R"("count": 3)"), 10, R"("count": 2)");
+    EXPECT_NE(refusal(oob).find("mesh 0 primitive 0 indices: accessor 1 element 2 is 2, past the 2 vertices"), std::string::npos) << refusal(oob);
+    // An accessor past its buffer view.
+    std::string past = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
+    past.replace(past.find(R"("count": 3)"), 10, R"("count": 4)");
+    EXPECT_NE(refusal(past).find("accessor 0: 4 elements"), std::string::npos) << refusal(past);
+    // Vertex counts that are not a multiple of 3 for TRIANGLES (4 indices).
+    EXPECT_NE(refusal(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 3})")).find("4 indices is not a multiple of 3"), std::string::npos);
+    // Degenerate strips and fans (2 indices) are dropped with a warning.
+    const auto strip = warnings(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 2, "mode": 5}, {"attributes": {"POSITION": 0}})"));
+    ASSERT_EQ(strip.size(), 1u);
+    EXPECT_NE(strip[0].find("mesh 0 primitive 0: a triangle strip of 2 indices draws nothing; dropped"), std::string::npos) << strip[0];
+    const auto fan = warnings(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 2, "mode": 6}, {"attributes": {"POSITION": 0}})"));
+    ASSERT_EQ(fan.size(), 1u);
+    // Node cycles.
+    std::string cycle = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
+    cycle.replace(cycle.find(R"("nodes": [{"mesh": 0}])"), 22, R"("nodes": [{"mesh": 0}, {"children": [2]}, {"children": [1]}])");
+    EXPECT_NE(refusal(cycle).find("node"), std::string::npos) << refusal(cycle);
+    EXPECT_NE(refusal(cycle).find("cycle"), std::string::npos) << refusal(cycle);
+    // Non-finite positions: (NaN, 0, 0) as the first vertex; its triangle is skipped, and with
+    // no triangle left the primitive is dropped.
+    const auto nan = warnings(triangle_gltf(R"({"attributes": {"POSITION": 0}}, {"attributes": {"POSITION": 0}, "indices": 1})", "",
+                                            "AADA/wAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAABAAIA"));
+    ASSERT_GE(nan.size(), 1u);
+    EXPECT_NE(nan[0].find("mesh 0 primitive 0 POSITION: accessor 0 has 1 non-finite vertices; 1 triangles using them are skipped"), std::string::npos) << nan[0];
+    // Missing asset, glTF 1.0.
+    std::string no_asset = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
+    no_asset.replace(no_asset.find(R"("asset": {"version": "2.0"}, )"), 29, "");
+    EXPECT_NE(refusal(no_asset), "");
+    std::string v1 = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
+    v1.replace(v1.find(R"("2.0")"), 5, R"("1.0")");
+    EXPECT_NE(refusal(v1).find("glTF 1.0"), std::string::npos) << refusal(v1);
+    // Flat normals when NORMAL is absent: one face normal per triangle, +z here.
+    const Model flat = load_model("flat.gltf", [] { const auto s = triangle_gltf(R"({"attributes": {"POSITION": 0}})"); return std::vector<unsigned char>(s.begin(), s.end()); }(), {}, {}, {});
+    ASSERT_EQ(flat.vertices.size(), 3u);
+    EXPECT_FLOAT_EQ(flat.vertices[0].normal[2], 1.0f);
+}
+
+// Each limit refuses the Fox with a message that names the limit.
+TEST(GltfModelTest, LimitsRefuseBeforeLoading) {
+    const fs::path fox = external() / "gltf-samples/Fox/Fox.gltf";
+    auto refused = [&](const Limits &lim) {
+        try {
+            load_file(fox, lim);
+        } catch (const ModelError &e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    Limits l;
+    l.max_vertices = 1000;
+    EXPECT_NE(refused(l).find("max_vertices"), std::string::npos) << refused(l);
+    l = {};
+    l.max_joints = 4;
+    EXPECT_NE(refused(l).find("skin 0: 24 joints is over the limit of 4 (max_joints)"), std::string::npos) << refused(l);
+    l = {};
+    l.max_texture_pixels = 512 * 512;
+    EXPECT_NE(refused(l).find("1024x1024 pixels is over the limit"), std::string::npos) << refused(l);
+    l = {};
+    l.max_file_bytes = 1000;
+    EXPECT_NE(refused(l).find("max_file_bytes"), std::string::npos) << refused(l);
+    EXPECT_EQ(refused({}), "");
+}

@@ -1,0 +1,164 @@
+// The models plugin in the host: the three Khronos samples lit and shadowed (golden image and
+// its mutations), the Fox walking, a file shared by many entities loaded once, refused files
+// failing the frame with the file's name, and the animated Fox as the only reason shadow maps
+// re-render.
+#include "gl_test_support.hpp"
+
+#include "image/image.hpp"
+#include "scene/scene_file.hpp"
+
+#include <cmath>
+#include <fstream>
+
+using namespace atl::test;
+namespace fs = std::filesystem;
+
+namespace {
+// Scenes are written beside a copy of scenes/models/, as model files are relative to the scene.
+fs::path work_dir() {
+    static const fs::path dir = [] {
+        const fs::path d = fs::temp_directory_path() / ("atoll-models-" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        fs::copy(source_dir() / "scenes/models", d / "models", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+        return d;
+    }();
+    return dir;
+}
+
+const std::string k_models = R"("models": {"entities": {"model": [
+    {"name": "box", "file": "models/Box/Box.gltf", "position": [-2.2, 0.5, 0], "rotation": [0, 20, 0]},
+    {"name": "textured", "file": "models/BoxTextured/BoxTextured.gltf", "position": [0, 0.5, 0.4], "rotation": [0, -25, 0]},
+    {"name": "fox", "file": "models/Fox/Fox.gltf", "position": [2.0, 0, 0], "rotation": [0, -60, 0], "scale": [0.015, 0.015, 0.015], "animation": 1}]}})";
+const std::string k_lighting = R"("lighting": {"params": {"shadow_center": [0, 0.5, 0], "shadow_radius": 5, "shadow_map_size": "1024"},
+    "entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.8, -0.4]},
+    {"name": "fill", "direction": [-0.7, -0.45, -0.25], "intensity": 0.5, "shadows": false}]}})";
+
+std::unique_ptr<atl::host::Host> scene_host(const std::string &plugins, std::vector<std::string> assignments = {}) {
+    const fs::path p = work_dir() / "scene.json";
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90},
+      "camera": {"position": [0, 3.2, 6.5], "target": [0, 0.6, 0], "fov_y_degrees": 50, "near": 0.1, "far": 100},
+      "plugins": {"org.atoll.test.clear": {}, "primitives": {"entities": {"plane": [{"name": "ground", "position": [0, 0, 0], "size": 12}]}}, )"
+                     << plugins << "}}";
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file(p.string()));
+    // "+plugin.kind[name]" adds an entity, "-plugin.kind[name]" removes one, as --add and --remove.
+    for (const auto &a : assignments) {
+        if (a[0] == '+' || a[0] == '-') host->apply_entity_command(a.substr(1), a[0] == '+');
+        else host->apply_assignment(a);
+    }
+    return host;
+}
+atl::image::Image render(const std::string &plugins, std::vector<std::string> assignments = {}, double time = 0.5) {
+    auto host = scene_host(plugins, std::move(assignments));
+    host->render_frame(time, 0);
+    return host->read_resource("scene.color");
+}
+size_t differing(const atl::image::Image &a, const atl::image::Image &b) {
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); i += 4) n += std::abs(a.pixels[i] - b.pixels[i]) + std::abs(a.pixels[i + 1] - b.pixels[i + 1]) > 0.02f;
+    return n;
+}
+const atl::host::PassTiming *find(const atl::host::FrameStats &s, const std::string &name) {
+    for (const auto &p : s.passes)
+        if (p.name == name) return &p;
+    return nullptr;
+}
+// Bit-exact on llvmpipe run to run; below the smallest mutation that must fail (see below).
+constexpr float k_golden_max = 10.0f;
+constexpr double k_golden_mean = 0.1;
+const fs::path k_golden = source_dir() / "plugins/models/tests/golden/models.png";
+} // namespace
+
+TEST(ModelsGLTest, DrawsTheSamplesUnderTheDefaultSun) {
+    const auto none = render("\"_x\": {}");
+    const auto models = render(k_models);
+    for (float v : models.pixels) ASSERT_TRUE(std::isfinite(v));
+    EXPECT_GT(differing(none, models), 160u * 90u / 20) << "the three models should cover a twentieth of the view";
+}
+
+TEST(ModelsGLTest, MatchesGoldenImage) {
+    const auto r = compare_golden(render(k_models + ", " + k_lighting), k_golden, k_golden_max, k_golden_mean);
+    std::printf("%s\n", r.message.c_str());
+    EXPECT_TRUE(r.pass) << r.message;
+}
+
+TEST(ModelsGLTest, GoldenFailsWhenTheFeatureBreaks) {
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) GTEST_SKIP();
+    const std::vector<std::vector<std::string>> mutations = {
+        {"lighting.directional_light[sun].shadows=false"},
+        {"models.model[fox].animation=-1"},                        // the rest pose instead of the walk
+        {"models.model[fox].casts_shadows=false"},
+        {"models.model[textured].file=models/Box/Box.gltf"},       // no texture
+        {"models.model[box].position=-2.2,0.6,0"},
+        {"models.model[box].rotation=0,30,0"},
+        {"models.model[textured].scale=1,1.1,1"},
+        {"-models.model[fox]"},
+    };
+    for (const auto &m : mutations) {
+        const auto r = compare_golden(render(k_models + ", " + k_lighting, m), k_golden, k_golden_max, k_golden_mean, true);
+        std::printf("mutation %s: %s\n", m[0].c_str(), r.message.c_str());
+        EXPECT_FALSE(r.pass) << m[0] << " still matches the golden: " << r.message;
+    }
+    const auto later = compare_golden(render(k_models + ", " + k_lighting, {}, 0.9), k_golden, k_golden_max, k_golden_mean, true);
+    std::printf("mutation time 0.9 s: %s\n", later.message.c_str());
+    EXPECT_FALSE(later.pass) << "the Fox at another time still matches the golden: " << later.message;
+}
+
+TEST(ModelsGLTest, TheFoxWalks) {
+    const auto a = render(k_models, {}, 0.2), b = render(k_models, {}, 0.6), rest_a = render(k_models, {"models.model[fox].animation=-1"}, 0.2),
+               rest_b = render(k_models, {"models.model[fox].animation=-1"}, 0.6);
+    EXPECT_GT(differing(a, b), 20u) << "the walk moves the legs";
+    EXPECT_EQ(differing(rest_a, rest_b), 0u) << "the rest pose does not move";
+}
+
+// Forty entities of one file: it is loaded (and logged) once, and the image changes with them.
+TEST(ModelsGLTest, AFileSharedByEntitiesIsLoadedOnce) {
+    std::vector<std::string> edits;
+    for (int k = 0; k < 40; ++k) {
+        const std::string name = "models.model[b" + std::to_string(k) + "]";
+        edits.push_back("+" + name);
+        edits.push_back(name + ".file=models/Box/Box.gltf");
+        edits.push_back(name + ".position=" + std::to_string(-4.0 + 0.2 * k) + ",2,-2");
+        edits.push_back(name + ".scale=0.15,0.15,0.15");
+    }
+    LogCapture log;
+    const auto many = render(k_models, edits);
+    size_t loads = 0;
+    for (const auto &l : log.lines()) loads += l.find("loaded models/Box/Box.gltf") != std::string::npos;
+    EXPECT_EQ(loads, 1u) << log.all();
+    EXPECT_GT(differing(many, render(k_models)), 100u);
+}
+
+TEST(ModelsGLTest, ARefusedFileFailsTheFrameNamingIt) {
+    std::ofstream(work_dir() / "broken.gltf") << R"({"asset": {"version": "2.0"}, "nodes": [{"children": [0]}]})";
+    for (const std::string &file : {std::string("missing.gltf"), std::string("broken.gltf"), std::string("../escape.gltf")}) {
+        auto host = scene_host(k_models, {"models.model[box].file=" + file});
+        LogCapture log;
+        EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error) << file;
+        EXPECT_TRUE(log.contains(file)) << log.all();
+        EXPECT_TRUE(log.contains("model 'box'")) << log.all();
+    }
+    auto host = scene_host(k_models, {"models.model[fox].animation=7"});
+    LogCapture log;
+    EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error);
+    EXPECT_TRUE(log.contains("animation 7 does not exist; models/Fox/Fox.gltf has 3")) << log.all();
+}
+
+// Still models leave cached shadow maps alone; the walking Fox re-renders them every frame,
+// and the resting Fox does not.
+TEST(ModelsGLTest, OnlyTheWalkingFoxReRendersShadowMaps) {
+    auto host = scene_host(k_models + ", " + k_lighting);
+    uint64_t frame = 0;
+    host->render_frame(0.0, frame++);
+    for (int k = 1; k <= 3; ++k) {
+        const auto st = host->render_frame(k / 30.0, frame++);
+        ASSERT_NE(find(st, "lighting.shadow[sun]"), nullptr);
+        EXPECT_FALSE(find(st, "lighting.shadow[sun]")->skipped) << "frame " << k << ": the fox walks";
+    }
+    host->apply_assignment("models.model[fox].animation=-1");
+    host->render_frame(4 / 30.0, frame++);
+    for (int k = 5; k <= 7; ++k) {
+        const auto st = host->render_frame(k / 30.0, frame++);
+        EXPECT_TRUE(find(st, "lighting.shadow[sun]")->skipped) << "frame " << k << ": nothing moves";
+    }
+}
