@@ -22,8 +22,9 @@
 #pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
+// PNG only: Debian's stb_image JPEG decoder reads out of bounds on malformed Huffman tables
+// (found by plugins/models/fuzz); external JPEGs go through the host's image service instead.
 #define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
 #define STBI_NO_STDIO
 #include <stb_image.h>
 // Our own file and image callbacks only: tinygltf never opens a file or decodes an image.
@@ -98,9 +99,11 @@ bool load_image_data(tinygltf::Image *image, const int index, std::string *err, 
         return false;
     };
     int w = 0, h = 0, n = 0;
+    if (bytes && size >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)
+        return fail("embedded JPEG images are not decoded; embed a PNG, or reference the JPEG as an external file (decoded by the host's image service)");
     if (!bytes || size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &n))
         return fail(std::string("cannot decode the embedded image (") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown") +
-                    "); embed a PNG or JPEG");
+                    "); embed a PNG");
     if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > c->limits->max_texture_pixels)
         return fail(str(uint64_t(w)) + "x" + str(uint64_t(h)) + " pixels is over the limit of " +
                     str(c->limits->max_texture_pixels) + " (max_texture_pixels); use a smaller texture");

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -127,6 +128,16 @@ TEST(GltfModelTest, FoxSkinsAndAnimates) {
     glm::vec3 lo, hi;
     ASSERT_TRUE(model_bounds(fox, pose_nodes(fox, walk, 0.1), a, lo, hi));
     EXPECT_GT(hi.y - lo.y, 10.0f);
+    // The cost of one frame's pose (printed for the README, never asserted).
+    const auto start = std::chrono::steady_clock::now();
+    const int n = 200;
+    for (int k = 0; k < n; ++k) {
+        const auto world = pose_nodes(fox, walk, 0.01 * k);
+        skin_vertices(fox, world, a);
+        model_bounds(fox, world, a, lo, hi);
+    }
+    std::printf("Fox pose + skin + bounds: %.3f ms a frame (mean of %d)\n",
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / n, n);
 }
 
 // Every file is loaded or refused with its name in the message; no crash, no out-of-bounds read
@@ -249,4 +260,13 @@ TEST(GltfModelTest, LimitsRefuseBeforeLoading) {
     l.max_file_bytes = 1000;
     EXPECT_NE(refused(l).find("max_file_bytes"), std::string::npos) << refused(l);
     EXPECT_EQ(refused({}), "");
+}
+
+// stb_image's JPEG decoder reads out of bounds on malformed Huffman tables (a fuzzer finding),
+// so an embedded JPEG is refused with the way out, before stb sees it.
+TEST(GltfModelTest, EmbeddedJpegIsRefusedWithTheWayOut) {
+    const std::string jpeg = triangle_gltf(R"({"attributes": {"POSITION": 0}, "material": 0})",
+                                           R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+        "textures": [{"source": 0}], "images": [{"uri": "data:image/jpeg;base64,/9j/4AAQSkZJRgABAQAAAQABAAD/2wBDAP8="}])");
+    EXPECT_NE(refusal(jpeg).find("test.gltf: image 0: embedded JPEG images are not decoded"), std::string::npos) << refusal(jpeg);
 }
