@@ -84,6 +84,7 @@ public:
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             sync();
+            if (!error_.empty()) throw atl::Error(error_);
             const auto f = atl::lighting::features(ctx);
             const GLuint program = variants_.get(f, [&](const std::string &defines) {
                 return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
@@ -137,14 +138,20 @@ private:
     }
 
     // Entities and files, re-read when the parameters (entity edits included) change. A file is
-    // loaded once, for every entity that names it; a refused file fails every frame that draws it.
+    // loaded once, for every entity that names it. A refusal is kept in error_: the colour pass
+    // fails every frame with it (one message), the shadow drawables then draw nothing.
     void sync() {
+        try {
+            sync_entities();
+        } catch (const std::exception &e) {
+            error_ = e.what();
+            placed_.clear();
+        }
+    }
+    void sync_entities() {
         auto &h = host();
         const uint64_t generation = h.params_generation();
-        if (synced_ && generation == generation_) {
-            if (!error_.empty()) throw atl::Error(error_);
-            return;
-        }
+        if (synced_ && generation == generation_) return;
         synced_ = true, generation_ = generation, error_.clear();
         placed_.clear();
         const models::Limits lim = limits();
