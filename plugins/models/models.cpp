@@ -198,6 +198,7 @@ private:
         Loaded &l = it->second;
         if (!fresh) return l;
         const std::string dir = folder_of(file);
+        glFinish(); // the frame's earlier GL work is not the load's (a load happens once per file)
         const auto start = std::chrono::steady_clock::now();
         try {
             const auto bytes = host().read_file("scene:" + file, limits_.max_file_bytes);
@@ -228,12 +229,14 @@ private:
             return l;
         }
         for (const auto &w : l.model->warnings) host().log(ATOLL_LOG_WARNING, "models: " + w);
+        const auto parsed = std::chrono::steady_clock::now();
         upload(l);
         glFinish(); // the upload belongs to the load time
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        char text[96];
-        std::snprintf(text, sizeof text, "%zu vertices, %zu triangles, %zu textures, %zu animations in %.1f ms", l.model->vertices.size(),
-                      l.model->indices.size() / 3, l.model->textures.size(), l.model->animations.size(), ms);
+        using ms = std::chrono::duration<double, std::milli>;
+        char text[160];
+        std::snprintf(text, sizeof text, "%zu vertices, %zu triangles, %zu textures, %zu animations in %.1f ms (read and checked %.1f, uploaded %.1f)",
+                      l.model->vertices.size(), l.model->indices.size() / 3, l.model->textures.size(), l.model->animations.size(),
+                      ms(std::chrono::steady_clock::now() - start).count(), ms(parsed - start).count(), ms(std::chrono::steady_clock::now() - parsed).count());
         host().log(ATOLL_LOG_INFO, "models: loaded " + file + ": " + text);
         return l;
     }
@@ -266,9 +269,15 @@ private:
             const GLsizei levels = GLsizei(1 + std::floor(std::log2(double(std::max(t.width, t.height)))));
             glTextureStorage2D(tex, levels, GL_SRGB8_ALPHA8, GLsizei(t.width), GLsizei(t.height));
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            glTextureSubImage2D(tex, 0, 0, 0, GLsizei(t.width), GLsizei(t.height), GL_RGBA, GL_UNSIGNED_BYTE, t.rgba.data());
+            // Mip levels are averaged here, in linear light: llvmpipe's glGenerateTextureMipmap
+            // cost ~200 ms a texture (measured), this costs a few.
+            std::vector<uint8_t> level = t.rgba;
+            uint32_t w = t.width, h = t.height;
+            for (GLint k = 0; k < levels; ++k) {
+                glTextureSubImage2D(tex, k, 0, 0, GLsizei(w), GLsizei(h), GL_RGBA, GL_UNSIGNED_BYTE, level.data());
+                if (k + 1 < levels) level = half_size(level, w, h);
+            }
             glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-            glGenerateTextureMipmap(tex);
             glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
             glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
             glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_REPEAT);
@@ -278,6 +287,43 @@ private:
         // The CPU copy of the pixels is not needed once uploaded.
         for (auto &t : l.model->textures) std::vector<uint8_t>().swap(t.rgba);
         pose(l, -1, 0.0);
+    }
+
+    // The next mip level of an sRGB-encoded RGBA8 image: 2x2 (or 2x1, 1x2 at an odd edge) texels
+    // averaged in linear light, alpha linearly; w and h become the new size.
+    static std::vector<uint8_t> half_size(const std::vector<uint8_t> &src, uint32_t &w, uint32_t &h) {
+        static const auto to_linear = [] {
+            std::array<float, 256> t{};
+            for (int i = 0; i < 256; ++i) {
+                const float c = float(i) / 255.0f;
+                t[size_t(i)] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+            }
+            return t;
+        }();
+        auto to_srgb = [](float l) {
+            const float c = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+            return uint8_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
+        };
+        const uint32_t nw = std::max(1u, w / 2), nh = std::max(1u, h / 2);
+        std::vector<uint8_t> dst(size_t(nw) * nh * 4);
+        for (uint32_t y = 0; y < nh; ++y)
+            for (uint32_t x = 0; x < nw; ++x) {
+                float sum[4] = {0, 0, 0, 0};
+                int n = 0;
+                for (uint32_t dy = 0; dy < 2; ++dy)
+                    for (uint32_t dx = 0; dx < 2; ++dx) {
+                        const uint32_t sx = std::min(w - 1, 2 * x + dx), sy = std::min(h - 1, 2 * y + dy);
+                        const uint8_t *p = &src[(size_t(sy) * w + sx) * 4];
+                        for (int c = 0; c < 3; ++c) sum[c] += to_linear[p[c]];
+                        sum[3] += float(p[3]) / 255.0f;
+                        ++n;
+                    }
+                uint8_t *q = &dst[(size_t(y) * nw + x) * 4];
+                for (int c = 0; c < 3; ++c) q[c] = to_srgb(sum[c] / float(n));
+                q[3] = uint8_t(std::lround(sum[3] / float(n) * 255.0f));
+            }
+        w = nw, h = nh;
+        return dst;
     }
 
     // Nodes (and skinned vertices, uploaded) for one animation at one time, kept until asked
