@@ -270,3 +270,52 @@ TEST(GltfModelTest, EmbeddedJpegIsRefusedWithTheWayOut) {
         "textures": [{"source": 0}], "images": [{"uri": "data:image/jpeg;base64,/9j/4AAQSkZJRgABAQAAAQABAAD/2wBDAP8="}])");
     EXPECT_NE(refusal(jpeg).find("test.gltf: image 0: embedded JPEG images are not decoded"), std::string::npos) << refusal(jpeg);
 }
+
+namespace {
+std::string base64(const std::vector<unsigned char> &in) {
+    static const char *k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < in.size(); i += 3) {
+        const uint32_t n = (uint32_t(in[i]) << 16) | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) | (i + 2 < in.size() ? in[i + 2] : 0);
+        out += k[(n >> 18) & 63], out += k[(n >> 12) & 63];
+        out += i + 1 < in.size() ? k[(n >> 6) & 63] : '=';
+        out += i + 2 < in.size() ? k[n & 63] : '=';
+    }
+    return out;
+}
+template <class T> void append(std::vector<unsigned char> &b, std::initializer_list<T> values) {
+    for (T v : values) {
+        const auto *p = reinterpret_cast<const unsigned char *>(&v);
+        b.insert(b.end(), p, p + sizeof v);
+    }
+}
+// One triangle on node 0, whose translation an animation moves from x = 0 at t = 0 to x = 4 at
+// t = 1, with the given interpolation.
+std::string animated_gltf(const char *interpolation) {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0}); // 36: positions
+    append<float>(b, {0, 1});                      // 8: key times
+    append<float>(b, {0, 0, 0, 4, 0, 0});          // 24: translations
+    return std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 8}, {"buffer": 0, "byteOffset": 44, "byteLength": 24}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR"},
+                    {"bufferView": 2, "componentType": 5126, "count": 2, "type": "VEC3"}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                      "samplers": [{"input": 1, "output": 2, "interpolation": ")" + interpolation + R"("}]}]})";
+}
+} // namespace
+
+TEST(GltfModelTest, LinearAndStepInterpolation) {
+    for (const char *how : {"LINEAR", "STEP"}) {
+        const std::string text = animated_gltf(how);
+        const Model m = load_model("anim.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+        ASSERT_EQ(m.animations.size(), 1u);
+        EXPECT_FLOAT_EQ(m.animations[0].duration, 1.0f);
+        const float x = pose_nodes(m, 0, 0.25)[0][3][0];
+        EXPECT_FLOAT_EQ(x, std::string(how) == "STEP" ? 0.0f : 1.0f) << how;
+        EXPECT_FLOAT_EQ(pose_nodes(m, -1, 0.25)[0][3][0], 0.0f) << "the rest pose";
+    }
+}

@@ -162,3 +162,38 @@ TEST(ModelsGLTest, OnlyTheWalkingFoxReRendersShadowMaps) {
         EXPECT_TRUE(find(st, "lighting.shadow[sun]")->skipped) << "frame " << k << ": nothing moves";
     }
 }
+
+// A .gltf with an external buffer and an external PNG (decoded by the host's image service), and
+// a .glb (tinygltf's box01.glb), placed beside the scene: each draws.
+TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
+    const fs::path dir = work_dir() / "external";
+    fs::create_directories(dir);
+    std::vector<float> data = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 0}; // 4 positions, 4 uvs
+    std::vector<uint16_t> idx = {0, 1, 2, 0, 2, 3};
+    std::ofstream bin(dir / "quad.bin", std::ios::binary);
+    bin.write(reinterpret_cast<const char *>(data.data()), std::streamsize(data.size() * 4));
+    bin.write(reinterpret_cast<const char *>(idx.data()), std::streamsize(idx.size() * 2));
+    bin.close();
+    atl::image::Image red;
+    red.width = red.height = 4;
+    red.pixels.assign(4 * 4 * 4, 0.0f);
+    for (size_t i = 0; i < red.pixels.size(); i += 4) red.pixels[i] = red.pixels[i + 3] = 1.0f;
+    atl::image::write_image((dir / "red.png").string(), red);
+    std::ofstream(dir / "quad.gltf") << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 92, "uri": "quad.bin"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32}, {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                    {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}], "textures": [{"source": 0}], "images": [{"uri": "red.png"}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}]})";
+    fs::copy_file(source_dir() / "../shared/testdata/external/tinygltf/box01.glb", dir / "box01.glb", fs::copy_options::overwrite_existing);
+    const std::string none = R"("models": {})";
+    const auto empty = render(none);
+    const auto quad = render(R"("models": {"entities": {"model": [{"name": "quad", "file": "external/quad.gltf", "position": [0, 1, 2]}]}})");
+    size_t red_pixels = 0;
+    for (size_t i = 0; i < quad.pixels.size(); i += 4) red_pixels += quad.pixels[i] > 0.3f && quad.pixels[i + 1] < 0.1f && quad.pixels[i + 2] < 0.1f;
+    EXPECT_GT(red_pixels, 200u) << "the quad shows its external red texture";
+    const auto glb = render(R"("models": {"entities": {"model": [{"name": "glb", "file": "external/box01.glb", "position": [0, 1, 2]}]}})");
+    EXPECT_GT(differing(empty, glb), 200u);
+}
