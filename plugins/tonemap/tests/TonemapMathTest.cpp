@@ -25,7 +25,9 @@ TEST(TonemapMathTest, ZeroStaysBlackAndHalfMaxIsWhite) {
             EXPECT_EQ(tonemap_display(vec3(0.0f), ev, curve), vec3(0.0f)) << curve << " " << ev;
             const vec3 top = tonemap_display(vec3(65504.0f), ev, curve);
             ASSERT_TRUE(finite(top)) << curve << " " << ev;
-            if (ev >= 0.0f) EXPECT_GT(top.x, 0.999f) << curve << " " << ev;
+            if (ev >= 0.0f) {
+                EXPECT_GT(top.x, 0.999f) << curve << " " << ev;
+            }
         }
     }
     EXPECT_TRUE(finite(tonemap_aces_fit(vec3(65504.0f * 65536.0f)))) << "the squares of 2^16 * half max fit a float";
