@@ -1,0 +1,89 @@
+#version 450 core
+// Water over the opaque scene: Fresnel between the sky's reflection and a body colour tinted by
+// the depth of water under it, specular highlights from every light of the lighting plugin
+// (shadowed where it has shadow maps), and a fade of alpha and colour towards the shore, where
+// the water above the terrain gets thin. Output is premultiplied: rgb + (1 - a) * background.
+#include "atoll/common.glsl"
+#include "atoll/lighting.glsl"
+#include "atoll/lights_block.glsl"
+#include "water_math.glsl"
+#include "opaque_depth.glsl"
+
+in vec3 v_world;
+in vec3 v_normal;
+layout(binding = 0) uniform sampler2D u_opaque_depth;
+uniform vec3 u_eye;
+uniform vec2 u_near_far;
+uniform vec3 u_shallow_color;
+uniform vec3 u_deep_color;
+uniform vec3 u_sky_zenith;
+uniform vec3 u_sky_horizon;
+uniform vec4 u_depths;     // tint depth, clarity (transmittance 1/e), shore fade, Fresnel F0
+uniform vec2 u_specular;   // strength, shininess
+uniform vec3 u_to_sun;     // the default sun, without a lighting plugin
+uniform vec3 u_sun_color;
+uniform vec3 u_ambient;
+layout(location = 0) out vec4 o_color;
+
+// Diffuse irradiance and specular radiance summed over the lights.
+struct WaterLight { vec3 diffuse; vec3 specular; };
+
+void add_light(inout WaterLight acc, vec3 radiance, vec3 l, vec3 n, vec3 v)
+{
+    vec2 bp = blinn_phong(n, l, v, u_specular.y);
+    acc.diffuse += radiance * bp.x;
+    acc.specular += radiance * (u_specular.x * bp.y);
+}
+
+#ifdef ATOLL_LIGHTS
+void add_atoll_light(inout WaterLight acc, AtollLight light, vec3 world, vec3 n, vec3 v, float shadow)
+{
+    vec4 lv = light_vector(light, world);
+    float k = 1.0;
+    if (light.position_type.w != ATOLL_LIGHT_DIRECTIONAL) k = light_attenuation(lv.w, vec3(light.attenuation));
+    if (light.position_type.w == ATOLL_LIGHT_SPOT)
+        k *= spot_factor(-vec3(lv), vec3(light.direction_range), light.cone_shadow.x, light.cone_shadow.y);
+    add_light(acc, vec3(light.color_intensity) * light.color_intensity.w * (k * shadow), vec3(lv), n, v);
+}
+#endif
+
+void main()
+{
+    float opaque = opaque_depth_test(u_opaque_depth);
+    float thickness = opaque_thickness(opaque, u_near_far.x, u_near_far.y);
+    vec3 v = safe_normalize(u_eye - v_world, vec3(0.0, 1.0, 0.0));
+    vec3 n = safe_normalize(v_normal, vec3(0.0, 1.0, 0.0));
+    if (dot(n, v) < 0.0) n = -n; // seen from below (camera under water): shade the side facing it
+
+    WaterLight acc = WaterLight(vec3(0.0), vec3(0.0));
+    vec3 ambient;
+#ifdef ATOLL_LIGHTS
+    ambient = atoll_ambient.rgb;
+#ifdef ATOLL_LIGHT_COUNT
+    const uint count = ATOLL_LIGHT_COUNT;
+    uint shadowed = ATOLL_SHADOW_COUNT;
+#else
+    uint count = atoll_light_header.x;
+    uint shadowed = min(atoll_light_header.y, count);
+#endif
+#ifdef ATOLL_SHADOWS
+    for (uint i = 0u; i < shadowed; ++i)
+        add_atoll_light(acc, atoll_lights[i], v_world, n, v, atoll_shadow_pcf(atoll_lights[i], v_world, n));
+#else
+    shadowed = 0u;
+#endif
+    for (uint i = shadowed; i < count; ++i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, 1.0);
+#else
+    ambient = u_ambient;
+    add_light(acc, u_sun_color, safe_normalize(u_to_sun, vec3(0.0, 1.0, 0.0)), n, v);
+#endif
+
+    float fresnel = water_fresnel(dot(n, v), u_depths.w);
+    vec3 sky = sky_gradient(reflect(-v, n), u_sky_horizon, u_sky_zenith, u_sky_horizon, 1.5);
+    vec3 body = mix(u_shallow_color, u_deep_color, 1.0 - exp(-thickness / u_depths.x)) * (ambient + acc.diffuse);
+    float transmit = exp(-thickness / u_depths.y); // of the opaque surface seen through the water
+    float shore = saturate(thickness / u_depths.z);
+    vec3 rgb = (1.0 - fresnel) * (1.0 - transmit) * body + fresnel * sky + acc.specular;
+    float alpha = 1.0 - (1.0 - fresnel) * transmit;
+    o_color = shore * vec4(rgb, alpha);
+}

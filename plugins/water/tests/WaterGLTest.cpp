@@ -1,0 +1,244 @@
+// The water plugin in a real GL context: over the test clear plugin alone, then around the
+// island terrain lit by the lighting plugin. It draws and animates, repeats after its period at
+// late times, refuses steepness above the self-intersection limit, survives 0 and 10^4 waves,
+// dt = 0 and negative dt and a camera under water without a NaN, and matches goldens at two
+// times that fail when a feature breaks.
+#include "gl_test_support.hpp"
+
+#include "image/image.hpp"
+#include "scene/scene_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+using namespace atl::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Over the clear plugin (far-plane depth: deep water everywhere), default sun, 160x90.
+const std::string k_alone = R"("org.atoll.test.clear": {}, "water": {"params": {"level": 0.5}})";
+
+// scenes/water.json at 160x90 with a coarser terrain: shore fade, shadows, both lights.
+const std::string k_dry_island = R"(
+  "org.atoll.test.clear": {},
+  "terrain": {"params": {"heightmap": "island", "mesh_resolution": 129, "world_size": 64, "height_scale": 8}},
+  "lighting": {"params": {"ambient_color": [0.16, 0.19, 0.24], "shadow_map_size": "1024", "pcf_radius": 1,
+                          "shadow_center": [0, 2, 8], "shadow_radius": 40},
+    "entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.55, 0.65], "color": [1.0, 0.93, 0.8]}],
+                 "point_light": [{"name": "lagoon", "position": [6, 1.5, 16], "color": [1.0, 0.6, 0.3], "intensity": 3.0}]}},
+  "primitives": {"entities": {"box": [{"name": "post", "position": [-6, 1.5, 20], "size": [1.5, 5, 1.5]}]}})";
+const std::string k_island =
+    k_dry_island + R"(, "water": {"params": {"level": 0.6, "wavelength": 6, "amplitude": 0.12, "steepness": 0.6}})";
+
+const std::string k_camera = R"({"position": [0, 14, 44], "target": [0, 1, 0], "fov_y_degrees": 55, "near": 0.5, "far": 500})";
+
+std::unique_ptr<atl::host::Host> make_host(const std::string &plugins, const std::string &camera = k_camera) {
+    const fs::path p = fs::temp_directory_path() / ("atoll-water-" + std::to_string(::getpid()) + ".json");
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90}, "camera": )" << camera
+                     << R"(, "plugins": {)" << plugins << "}}";
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file(p.string()));
+    return host;
+}
+
+void apply_edits(atl::host::Host &host, const std::vector<std::string> &assignments) {
+    // "+plugin.kind[name]" adds an entity, "-plugin.kind[name]" removes one, as --add and --remove.
+    for (const auto &a : assignments) {
+        if (a[0] == '+' || a[0] == '-') host.apply_entity_command(a.substr(1), a[0] == '+');
+        else host.apply_assignment(a);
+    }
+}
+
+atl::image::Image render(const std::string &plugins, std::vector<std::string> assignments = {}, double time = 0.0,
+                         const std::string &camera = k_camera) {
+    auto host = make_host(plugins, camera);
+    apply_edits(*host, assignments);
+    host->render_frame(time, 0);
+    return host->read_resource("scene.color");
+}
+
+float max_difference(const atl::image::Image &a, const atl::image::Image &b) {
+    float m = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+        if (i % 4 != 3) m = std::max(m, std::abs(a.pixels[i] - b.pixels[i]));
+    return m;
+}
+size_t differing(const atl::image::Image &a, const atl::image::Image &b, float by = 0.02f) {
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); i += 4)
+        n += std::abs(a.pixels[i] - b.pixels[i]) + std::abs(a.pixels[i + 1] - b.pixels[i + 1]) +
+                 std::abs(a.pixels[i + 2] - b.pixels[i + 2]) > by;
+    return n;
+}
+void expect_finite(const atl::image::Image &im, const std::string &what) {
+    size_t bad = 0;
+    for (float v : im.pixels) bad += !std::isfinite(v);
+    EXPECT_EQ(bad, 0u) << what << ": non-finite values";
+}
+
+} // namespace
+
+TEST(WaterGLTest, DrawsAndAnimatesBothModels) {
+    const auto none = render(R"("org.atoll.test.clear": {})");
+    for (const char *model : {"gerstner", "blend"}) {
+        const std::string m = std::string("water.model=") + model;
+        const auto a = render(k_alone, {m}, 0.0), b = render(k_alone, {m}, 1.0);
+        expect_finite(a, model);
+        EXPECT_GT(differing(none, a), 160u * 90u / 3) << model << ": the water should cover the lower view";
+        EXPECT_GT(differing(a, b, 0.005f), 200u) << model << ": the surface should move between t = 0 and 1";
+    }
+}
+
+// Each wave's phase is wrapped in double on the CPU, so after 1e6 and 1e9 seconds the surface at
+// t and at t plus the repeat period is the one at t, to float rounding of the phase.
+TEST(WaterGLTest, RepeatsAfterItsPeriodAtLateTimes) {
+    for (const char *model : {"gerstner", "blend"}) {
+        const std::string m = std::string("water.model=") + model;
+        const double period = std::string(model) == "gerstner" ? 120.0 : 4.0; // repeat_period, blend_period
+        for (double t : {0.0, 1e6, 1e9}) {
+            const auto a = render(k_island, {m}, t + 0.5), b = render(k_island, {m}, t + 0.5 + period);
+            expect_finite(a, model);
+            EXPECT_LT(max_difference(a, b), 0.01f) << model << " at t = " << t;
+        }
+        // And the late image is the early one: nothing drifts with the magnitude of t.
+        const auto early = render(k_island, {m}, 0.5), late = render(k_island, {m}, 0.5 + std::round(1e9 / period) * period);
+        EXPECT_LT(max_difference(early, late), 0.02f) << model;
+    }
+}
+
+TEST(WaterGLTest, SteepnessAboveTheLimitIsRefusedNamingIt) {
+    auto host = make_host(k_alone);
+    for (const char *s : {"0", "0.5", "1"}) {
+        host->apply_assignment(std::string("water.steepness=") + s);
+        EXPECT_NO_THROW(host->render_frame(0.0, 0)) << s;
+        expect_finite(host->read_resource("scene.color"), std::string("steepness ") + s);
+    }
+    host->apply_assignment("water.steepness=1.25");
+    {
+        // The host's exception names the pass; the plugin's reason is in the log line before it.
+        LogCapture log;
+        EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error) << "steepness 1.25 was accepted";
+        EXPECT_TRUE(log.contains("water.steepness is 1.25, above the self-intersection limit 1")) << log.all();
+        EXPECT_TRUE(log.contains("set water.steepness to at most 1")) << log.all();
+    }
+    host->apply_assignment("water.steepness=0.5");
+    EXPECT_NO_THROW(host->render_frame(0.0, 0)) << "a refused frame leaves the plugin usable";
+    EXPECT_THROW(host->apply_assignment("water.wavelength=0"), std::runtime_error);
+    host->apply_assignment("water.resolution=100");
+    LogCapture log;
+    EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error);
+    EXPECT_TRUE(log.contains("water.resolution is 100, not a multiple of 16")) << log.all();
+}
+
+TEST(WaterGLTest, NoWavesAndTenThousandWaves) {
+    const auto flat = render(k_alone, {"water.wave_count=0"});
+    expect_finite(flat, "0 waves");
+    EXPECT_EQ(max_difference(flat, render(k_alone, {"water.wave_count=0"}, 7.0)), 0.0f) << "no wave, no motion";
+    const auto many = render(k_alone, {"water.wave_count=10000", "water.resolution=16"}, 3.0);
+    expect_finite(many, "10^4 waves");
+    EXPECT_GT(differing(flat, many), 100u);
+}
+
+// The surface is a function of the time alone: the same time twice (dt = 0) gives the same
+// image, and going back (dt < 0) gives the image of the earlier time.
+TEST(WaterGLTest, ZeroAndNegativeTimeSteps) {
+    auto host = make_host(k_alone);
+    host->render_frame(2.0, 0);
+    const auto a = host->read_resource("scene.color");
+    host->render_frame(2.0, 1);
+    EXPECT_EQ(max_difference(a, host->read_resource("scene.color")), 0.0f);
+    host->render_frame(1.0, 2);
+    const auto back = host->read_resource("scene.color");
+    EXPECT_EQ(max_difference(back, render(k_alone, {}, 1.0)), 0.0f);
+    EXPECT_GT(differing(a, back, 0.005f), 100u);
+}
+
+TEST(WaterGLTest, CameraUnderTheSurface) {
+    const std::string below = R"({"position": [10, -0.5, 30], "target": [0, 0.5, 0], "near": 0.1, "far": 500})";
+    for (const char *model : {"gerstner", "blend"}) {
+        const auto im = render(k_island, {std::string("water.model=") + model}, 1.0, below);
+        expect_finite(im, model);
+        const auto dry = render(k_dry_island, {}, 1.0, below);
+        EXPECT_GT(differing(dry, im), 500u) << model << ": the surface should be seen from below";
+    }
+}
+
+TEST(WaterGLTest, CullingChangesNothingVisible) {
+    const std::string side = R"({"position": [70, 6, 70], "target": [90, 0, 40], "near": 0.5, "far": 500})";
+    const auto culled = render(k_island, {}, 1.0, side), all = render(k_island, {"water.cull=false"}, 1.0, side);
+    EXPECT_EQ(max_difference(culled, all), 0.0f);
+}
+
+TEST(WaterGLTest, LitByEveryLightAndShadowed) {
+    const auto lit = render(k_island);
+    expect_finite(lit, "lit");
+    EXPECT_GT(differing(lit, render(k_island, {"-lighting.point_light[lagoon]"})), 50u) << "the point light's highlight";
+    EXPECT_GT(differing(lit, render(k_island, {"lighting.directional_light[sun].shadows=false"})), 30u);
+    EXPECT_GT(differing(lit, render(k_island, {"water.specular=0"})), 50u);
+}
+
+namespace {
+// Bit-exact on llvmpipe run to run; below the smallest mutation that must fail.
+constexpr float k_golden_max = 10.0f;
+constexpr double k_golden_mean = 0.1;
+const double k_golden_times[] = {0.0, 1.5};
+fs::path golden(int k) {
+    return source_dir() / ("plugins/water/tests/golden/water_t" + std::to_string(k) + ".png");
+}
+} // namespace
+
+TEST(WaterGLTest, MatchesGoldenImagesAtTwoTimes) {
+    for (int k = 0; k < 2; ++k) {
+        const auto r = compare_golden(render(k_island, {}, k_golden_times[k]), golden(k), k_golden_max, k_golden_mean);
+        std::printf("t = %g: %s\n", k_golden_times[k], r.message.c_str());
+        EXPECT_TRUE(r.pass) << r.message;
+    }
+    EXPECT_GT(max_difference(render(k_island, {}, k_golden_times[0]), render(k_island, {}, k_golden_times[1])), 0.05f)
+        << "the two goldens should show two states of the animation";
+}
+
+TEST(WaterGLTest, GoldensFailWhenTheFeatureBreaks) {
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) GTEST_SKIP();
+    const std::vector<std::vector<std::string>> mutations = {
+        {"water.model=blend"},
+        {"water.steepness=0.3"},
+        {"water.wave_count=3"},
+        {"water.level=0.8"},
+        {"water.shore_fade=2"},
+        {"water.clarity=4"},
+        {"water.tint_depth=0.5"},
+        {"water.fresnel_f0=0.1"},
+        {"water.specular=0.5"},
+        {"lighting.directional_light[sun].shadows=false"},
+        {"-lighting.point_light[lagoon]"},
+        {"water.sky_zenith=0.1,0.3,0.5"},
+        {"water.normal_method=finite_differences"},
+    };
+    for (int k = 0; k < 2; ++k)
+        for (const auto &m : mutations) {
+            const auto r = compare_golden(render(k_island, m, k_golden_times[k]), golden(k), k_golden_max,
+                                          k_golden_mean, true);
+            std::printf("t = %g, mutation %s: %s\n", k_golden_times[k], m[0].c_str(), r.message.c_str());
+            EXPECT_FALSE(r.pass) << m[0] << " still matches golden " << k << ": " << r.message;
+        }
+    // The other time's image must not match either: the goldens pin the animation.
+    const auto r = compare_golden(render(k_island, {}, k_golden_times[1]), golden(0), k_golden_max, k_golden_mean, true);
+    EXPECT_FALSE(r.pass) << r.message;
+}
+
+// The catalogue (plugins/water/stress.json) through `atoll stress`, on the island scene above
+// (the clear plugin instead of the sky, whose own cases expect to be alone), now and at 1e9 s.
+TEST(WaterGLTest, StressCatalogue) {
+    const fs::path scene = fs::temp_directory_path() / ("atoll-water-stress-" + std::to_string(::getpid()) + ".json");
+    std::ofstream(scene) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90}, "camera": )" << k_camera
+                         << R"(, "plugins": {)" << k_island << "}}";
+    const std::string dirs = " --plugin-dir " + plugin_dir().string() + " --plugin-dir " + test_plugin_dir().string();
+    for (const char *time : {"0", "1e9"}) {
+        const auto r = run_atoll("stress " + scene.string() + " --case all --time " + time + dirs);
+        std::printf("%s\n", r.output.c_str());
+        EXPECT_EQ(r.status, 0) << r.output;
+        EXPECT_NE(r.output.find("28 cases: 28 passed, 0 failed"), std::string::npos) << r.output;
+    }
+}

@@ -1,0 +1,381 @@
+// Water: a grid over the scene displaced by a sum of Gerstner waves or by the seed's blend of two
+// heightmaps, drawn as a blended surface after the opaque geometry. It reads the opaque depth to
+// depth-test itself and to fade towards the shore, and is lit (specular from every light,
+// shadows received) through the installed lighting contract, or by a default sun without it.
+#include "water_math.hpp"
+
+#include "atoll/lighting.hpp"
+#include "atoll/plugin.hpp"
+
+#include <glad/gl.h>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char *const k_models[] = {"gerstner", "blend", nullptr};
+const char *const k_normal_methods[] = {"analytic", "finite_differences", nullptr};
+enum Model { k_gerstner = 0, k_blend = 1 };
+constexpr int k_tiles = 16;           // tiles per side: the unit of culling
+constexpr int k_cosines = 8;          // per heightmap of the blend model
+constexpr double k_steepness_limit = 1.0; // sum of Q k A at which crests fold into cusps
+constexpr GLuint k_wave_binding = 4;  // water.vert's WaterWaves (the lighting contract owns 3)
+
+class Water final : public atl::Plugin {
+public:
+    static atl::PluginInfo info() {
+        return {"org.atoll.water", "Water", 1, 0, 0,
+                "Animated water (Gerstner waves or the seed's heightmap blend), blended over the opaque "
+                "scene with Fresnel, depth tint, shore fade, lit and shadowed.", {}, {"water"}};
+    }
+
+    explicit Water(atl::Host &host) : Plugin(host) {
+        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
+            throw atl::Error("water: cannot load OpenGL functions through the host");
+        model_ = host.add_parameter(atl::enum_param("model", k_models, k_gerstner,
+                                                    "gerstner: a sum of Gerstner waves; blend: the seed's blend of "
+                                                    "two heightmaps with a per-vertex random amplitude."));
+        {
+            static const double sweep[] = {1};
+            auto d = atl::enum_param("normal_method", k_normal_methods, 0,
+                                     "analytic: exact (Gerstner partial derivatives; for blend the blend of the "
+                                     "gradients); finite_differences: the seed's four neighbours at the grid spacing.");
+            d.flags = ATOLL_PARAM_QUALITY_KNOB;
+            d.reference_value.i = 0;
+            d.sweep_values = sweep;
+            d.sweep_count = 1;
+            normal_method_ = host.add_parameter(d);
+        }
+        level_ = host.add_float("level", 0.5, -1e6, 1e6, "Rest height of the surface, world units.");
+        size_ = host.add_float("size", 192.0, 1e-3, 1e6, "Width and depth of the water grid, centred on the origin.");
+        {
+            static const double sweep[] = {64, 128, 256, 512};
+            auto d = atl::int_param("resolution", 256, k_tiles, 4096,
+                                    "Grid cells per side, a multiple of 16 (the grid is 16x16 tiles).");
+            d.flags = ATOLL_PARAM_QUALITY_KNOB;
+            d.reference_value.i = 1024;
+            d.sweep_values = sweep;
+            d.sweep_count = 4;
+            resolution_ = host.add_parameter(d);
+        }
+        cull_ = host.add_bool("cull", true, "Skip the tiles outside the view (off only to measure what it saves).");
+        // Gerstner
+        wave_count_ = host.add_int("wave_count", 4, 0, 10000, "Gerstner waves in the set.");
+        wavelength_ = host.add_float("wavelength", 8.0, 0.01, 1e4, "Median wavelength (waves span half to twice it).");
+        amplitude_ = host.add_float("amplitude", 0.15, 0.0, 1e3, "Amplitude of a median wave in a set of one; "
+                                    "divided by sqrt(wave_count), proportional to each wavelength.");
+        steepness_ = host.add_float("steepness", 0.6, 0.0, 8.0, "Sum of Q k A over the waves; 1 is the "
+                                    "self-intersection limit, above it a frame is refused.");
+        wind_ = host.add_float("wind_degrees", 30.0, -360.0, 360.0, "Mean direction the waves travel, degrees from +x towards +z.");
+        spread_ = host.add_float("spread_degrees", 40.0, 0.0, 180.0, "Directions spread this much either side of the wind.");
+        repeat_ = host.add_float("repeat_period", 120.0, 1.0, 1e6, "Seconds after which the wave set repeats exactly "
+                                 "(each wave's frequency is rounded to whole cycles of it).");
+        seed_ = host.add_int("seed", 1, 0, 2147483647, "Seed of the wave set, the heightmaps and the random amplitudes.");
+        // Blend
+        blend_period_ = host.add_float("blend_period", 4.0, 1e-3, 1e6, "Seconds for t to go 0 -> 1 -> 0.");
+        blend_height_ = host.add_float("blend_height", 0.004, 0.0, 100.0, "Root-mean-square height of each heightmap "
+                                       "before the random amplitude, world units.");
+        heightmap_tile_ = host.add_float("heightmap_tile", 24.0, 1e-3, 1e6, "World units over which the heightmaps repeat.");
+        amplitude_min_ = host.add_float("amplitude_min", 1.0, 0.0, 1e3, "Smallest random amplitude factor.");
+        amplitude_max_ = host.add_float("amplitude_max", 30.0, 0.0, 1e3, "Largest random amplitude factor.");
+        amplitude_cell_ = host.add_float("amplitude_cell", 1.0, 1e-3, 1e6, "Spacing of the random amplitudes, world units.");
+        // Look
+        shallow_ = host.add_vec3("shallow_color", ATOLL_PARAM_COLOR, {0.10f, 0.50f, 0.50f}, 0, 64, "Body colour of thin water.");
+        deep_ = host.add_vec3("deep_color", ATOLL_PARAM_COLOR, {0.02f, 0.10f, 0.20f}, 0, 64, "Body colour of deep water.");
+        sky_zenith_ = host.add_vec3("sky_zenith", ATOLL_PARAM_COLOR, {0.10f, 0.30f, 0.78f}, 0, 64, "Reflected sky overhead.");
+        sky_horizon_ = host.add_vec3("sky_horizon", ATOLL_PARAM_COLOR, {0.75f, 0.85f, 0.95f}, 0, 64, "Reflected sky at the horizon.");
+        tint_depth_ = host.add_float("tint_depth", 1.5, 1e-3, 1e6, "Water depth (world units) over which shallow turns to deep.");
+        clarity_ = host.add_float("clarity", 0.6, 1e-3, 1e6, "Depth through which the bottom shows at 1/e.");
+        shore_fade_ = host.add_float("shore_fade", 0.3, 1e-3, 1e6, "Depth over which the water fades in from the shore.");
+        f0_ = host.add_float("fresnel_f0", 0.02, 0.0, 1.0, "Reflectance seen straight down (water: 0.02).");
+        specular_ = host.add_float("specular", 1.0, 0.0, 64.0, "Strength of the lights' highlights.");
+        shininess_ = host.add_float("shininess", 200.0, 0.0, 1e4, "Blinn-Phong exponent of the highlights.");
+        sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
+                             "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
+        sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Default sun colour.");
+        ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Default sky fill light.");
+        cast_shadows_ = host.add_bool("cast_shadows", false, "Draw the water into shadow maps (re-renders them every frame).");
+
+        glCreateVertexArrays(1, &vao_);
+        glCreateBuffers(1, &waves_buffer_);
+        glCreateSamplers(1, &depth_sampler_);
+        glSamplerParameteri(depth_sampler_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glSamplerParameteri(depth_sampler_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glSamplerParameteri(depth_sampler_, GL_TEXTURE_COMPARE_MODE, GL_NONE);
+
+        // Blended over the opaque scene: reads its depth (never writes it) and modifies its colour.
+        atl::PassSpec spec{"water.draw", {"scene.color", "scene.depth"}, {"scene.color"}};
+        // Until the frame graph orders a reader of scene.depth after every writer of it, the
+        // modifiers of scene.color run by `order` alone: 100 puts the water after the opaque
+        // geometry (terrain 0, primitives 10). To be removed when the graph does it by data.
+        spec.order = 100;
+        spec.optional_reads = atl::lighting::k_optional_reads;
+        host.add_pass(spec, [this](const atl::PassContext &ctx) { draw_lit(ctx); });
+        host.add_drawable(
+            "water.surface", ATOLL_PHASE_DEPTH, [this](const atoll_draw_context &dc) { draw_depth(dc); }, {}, {},
+            ATOLL_DRAWABLE_ANIMATED, [this](const atoll_draw_context &, auto &mn, auto &mx) { return bounds(mn, mx); });
+    }
+
+    ~Water() override {
+        glDeleteVertexArrays(1, &vao_);
+        glDeleteBuffers(1, &waves_buffer_);
+        for (const auto &[_, b] : indices_) glDeleteBuffers(1, &b);
+        glDeleteSamplers(1, &depth_sampler_);
+        for (const auto &[_, p] : depth_programs_) glDeleteProgram(p);
+    }
+
+private:
+    // Parameters as the draw uses them, re-read when the parameters' generation moves.
+    struct Settings {
+        int model = k_gerstner;
+        bool finite_differences = false;
+        float level = 0, size = 0;
+        int resolution = 0;
+        atl::water::GerstnerSettings gerstner;
+        std::vector<atl::water::Wave> waves;
+        std::vector<glm::vec4> heightmaps;
+        double blend_period = 1;
+        float amplitude_min = 0, amplitude_max = 0, amplitude_cell = 1;
+        float vertical = 0, horizontal = 0; // largest displacement, for the tiles' bounds
+    };
+
+    const Settings &settings() {
+        auto &h = host();
+        if (settings_valid_ && settings_generation_ == h.params_generation()) return s_;
+        settings_valid_ = false;
+        Settings s;
+        s.model = int(h.get_int(model_));
+        s.finite_differences = h.get_int(normal_method_) == 1;
+        s.level = float(h.get_float(level_));
+        s.size = float(h.get_float(size_));
+        s.resolution = int(h.get_int(resolution_));
+        if (s.resolution % k_tiles != 0) {
+            const int lo = s.resolution / k_tiles * k_tiles;
+            throw atl::Error("water.resolution is " + std::to_string(s.resolution) +
+                             ", not a multiple of 16 (the grid is drawn as 16x16 tiles of equal size); set it to " +
+                             std::to_string(std::max(lo, k_tiles)) + " or " + std::to_string(lo + k_tiles));
+        }
+        auto &g = s.gerstner;
+        g.count = int(h.get_int(wave_count_));
+        g.wavelength = h.get_float(wavelength_);
+        g.amplitude = h.get_float(amplitude_);
+        g.steepness = h.get_float(steepness_);
+        g.direction_degrees = h.get_float(wind_);
+        g.spread_degrees = h.get_float(spread_);
+        g.repeat_period = h.get_float(repeat_);
+        g.seed = uint32_t(h.get_int(seed_));
+        if (s.model == k_gerstner && g.count > 0 && g.steepness > k_steepness_limit) {
+            std::ostringstream m;
+            m << "water.steepness is " << g.steepness << ", above the self-intersection limit "
+              << k_steepness_limit << " (the sum of Q k A over the waves: above it the crests fold over "
+              << "themselves); set water.steepness to at most " << k_steepness_limit;
+            throw atl::Error(m.str());
+        }
+        s.blend_period = h.get_float(blend_period_);
+        s.amplitude_min = float(h.get_float(amplitude_min_));
+        s.amplitude_max = float(h.get_float(amplitude_max_));
+        s.amplitude_cell = float(h.get_float(amplitude_cell_));
+        if (s.model == k_blend && s.amplitude_max < s.amplitude_min) {
+            std::ostringstream m;
+            m << "water.amplitude_max (" << s.amplitude_max << ") is below water.amplitude_min (" << s.amplitude_min
+              << "); the random amplitude lies between them, so raise amplitude_max or lower amplitude_min";
+            throw atl::Error(m.str());
+        }
+        if (s.model == k_gerstner) {
+            s.waves = atl::water::gerstner_waves(g);
+            for (const auto &w : s.waves) {
+                s.vertical += float(w.amplitude);
+                s.horizontal += float(w.q * w.amplitude);
+            }
+        } else {
+            const double height = h.get_float(blend_height_);
+            s.heightmaps = atl::water::blend_heightmaps(k_cosines, h.get_float(heightmap_tile_), height, g.seed);
+            s.vertical = float(atl::water::heightmaps_peak(s.heightmaps) * std::max(s.amplitude_min, s.amplitude_max));
+        }
+        s_ = std::move(s);
+        settings_generation_ = h.params_generation();
+        settings_valid_ = true;
+        return s_;
+    }
+
+    bool bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) {
+        if (!host().get_bool(cast_shadows_)) return false;
+        const Settings &s = settings();
+        const float w = 0.5f * s.size + s.horizontal;
+        mn = {-w, s.level - s.vertical, -w};
+        mx = {w, s.level + s.vertical, w};
+        return true;
+    }
+
+    std::string model_defines(const Settings &s) const {
+        std::string d = s.model == k_gerstner ? "#define WATER_GERSTNER 1\n" : "";
+        if (s.finite_differences) d += "#define WATER_FINITE_DIFFERENCES 1\n";
+        return d;
+    }
+
+    // Uploads what the vertex shader reads at `time`: phases are wrapped per wave in double.
+    void upload(GLuint program, const Settings &s, double time) {
+        if (s.model == k_gerstner) atl::water::pack_gerstner(s.waves, time, s.gerstner.repeat_period, packed_);
+        else packed_ = s.heightmaps;
+        if (packed_.empty()) packed_.emplace_back(0.0f); // a zero-sized storage buffer cannot be bound
+        glNamedBufferData(waves_buffer_, GLsizeiptr(packed_.size() * sizeof(glm::vec4)), packed_.data(), GL_STREAM_DRAW);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, waves_buffer_);
+        auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
+        glProgramUniform1f(program, loc("u_level"), s.level);
+        glProgramUniform1f(program, loc("u_fd_spacing"), s.size / float(s.resolution));
+        if (s.model == k_gerstner) {
+            glProgramUniform1i(program, loc("u_wave_count"), int(s.waves.size()));
+        } else {
+            glProgramUniform1i(program, loc("u_wave_count"), k_cosines);
+            glProgramUniform1f(program, loc("u_blend_t"), float(atl::water::blend_t(time, s.blend_period)));
+            glProgramUniform3f(program, loc("u_amplitude"), s.amplitude_min, s.amplitude_max - s.amplitude_min,
+                               1.0f / s.amplitude_cell);
+            glProgramUniform1ui(program, loc("u_seed"), s.gerstner.seed);
+        }
+    }
+
+    // An index buffer for a tile of c x c cells over (c + 1)^2 vertices numbered row by row.
+    GLuint tile_indices(int c) {
+        GLuint &b = indices_[c];
+        if (b) return b;
+        std::vector<uint32_t> idx;
+        idx.reserve(size_t(c) * size_t(c) * 6);
+        const uint32_t side = uint32_t(c) + 1;
+        for (uint32_t j = 0; j < uint32_t(c); ++j)
+            for (uint32_t i = 0; i < uint32_t(c); ++i) {
+                const uint32_t a = j * side + i, bb = a + 1, d = a + side, e = d + 1;
+                idx.insert(idx.end(), {a, d, bb, bb, d, e});
+            }
+        glCreateBuffers(1, &b);
+        glNamedBufferStorage(b, GLsizeiptr(idx.size() * sizeof(uint32_t)), idx.data(), 0);
+        return b;
+    }
+
+    // A tile's box (grown by the largest displacement) is outside the view when all its corners
+    // lie beyond one clip plane.
+    static bool outside(const glm::mat4 &vp, glm::vec3 lo, glm::vec3 hi) {
+        glm::vec4 c[8];
+        for (int k = 0; k < 8; ++k)
+            c[k] = vp * glm::vec4(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z, 1.0f);
+        for (int axis = 0; axis < 3; ++axis)
+            for (float sign : {-1.0f, 1.0f}) {
+                bool all = true;
+                for (const auto &p : c) all = all && sign * p[axis] > p.w;
+                if (all) return true;
+            }
+        return false;
+    }
+
+    void draw_grid(GLuint program, const atoll_camera &cam, const Settings &s, bool cull) {
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
+        glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_view_projection"), 1, GL_FALSE,
+                                  glm::value_ptr(vp));
+        const int c = s.resolution / k_tiles;
+        const float tile = s.size / float(k_tiles), cell = tile / float(c), half = 0.5f * s.size;
+        const GLint tile_loc = glGetUniformLocation(program, "u_tile");
+        glUseProgram(program);
+        glBindVertexArray(vao_);
+        glVertexArrayElementBuffer(vao_, tile_indices(c));
+        drawn_tiles_ = 0;
+        for (int tz = 0; tz < k_tiles; ++tz)
+            for (int tx = 0; tx < k_tiles; ++tx) {
+                const float x0 = -half + float(tx) * tile, z0 = -half + float(tz) * tile;
+                const glm::vec3 lo(x0 - s.horizontal, s.level - s.vertical, z0 - s.horizontal);
+                const glm::vec3 hi(x0 + tile + s.horizontal, s.level + s.vertical, z0 + tile + s.horizontal);
+                if (cull && outside(vp, lo, hi)) continue;
+                glProgramUniform4f(program, tile_loc, x0, z0, cell, float(c));
+                glDrawElements(GL_TRIANGLES, GLsizei(c) * GLsizei(c) * 6, GL_UNSIGNED_INT, nullptr);
+                ++drawn_tiles_;
+            }
+        glBindVertexArray(0);
+        glUseProgram(0);
+    }
+
+    void draw_lit(const atl::PassContext &ctx) {
+        const Settings &s = settings();
+        auto &h = host();
+        const auto f = atl::lighting::features(ctx);
+        const std::string extra = model_defines(s);
+        const GLuint program = variants_[extra].get(f, [&](const std::string &defines) {
+            return h.build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/water.frag"}},
+                                   extra + defines);
+        });
+        upload(program, s, ctx.time());
+        const atoll_camera &cam = ctx.camera();
+        auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
+        auto vec = [&](const char *n, atl::Param p) {
+            const auto v = h.get_vec3(p);
+            glProgramUniform3f(program, loc(n), v[0], v[1], v[2]);
+        };
+        glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
+        glProgramUniform2f(program, loc("u_near_far"), cam.near_plane, cam.far_plane);
+        vec("u_shallow_color", shallow_);
+        vec("u_deep_color", deep_);
+        vec("u_sky_zenith", sky_zenith_);
+        vec("u_sky_horizon", sky_horizon_);
+        vec("u_to_sun", sun_);
+        vec("u_sun_color", sun_color_);
+        vec("u_ambient", ambient_);
+        glProgramUniform4f(program, loc("u_depths"), float(h.get_float(tint_depth_)), float(h.get_float(clarity_)),
+                           float(h.get_float(shore_fade_)), float(h.get_float(f0_)));
+        glProgramUniform2f(program, loc("u_specular"), float(h.get_float(specular_)), float(h.get_float(shininess_)));
+        bindings_.bind(ctx, f);
+        glBindTextureUnit(0, ctx.texture("scene.depth"));
+        glBindSampler(0, depth_sampler_);
+        // The framebuffer holds scene.color alone: the depth test is the shader's, against the
+        // opaque depth it reads. Premultiplied blending: rgb + (1 - a) * what lies behind.
+        glDisable(GL_DEPTH_TEST);
+        glDisable(GL_CULL_FACE); // seen from below when the camera is under water
+        glEnable(GL_BLEND);
+        glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+        draw_grid(program, cam, s, h.get_bool(cull_));
+        glDisable(GL_BLEND);
+        glBlendFunc(GL_ONE, GL_ZERO);
+        glBindSampler(0, 0);
+        glBindTextureUnit(0, 0);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
+        bindings_.unbind();
+    }
+
+    void draw_depth(const atoll_draw_context &dc) {
+        if (!host().get_bool(cast_shadows_)) return;
+        const Settings &s = settings();
+        const std::string extra = model_defines(s);
+        GLuint &program = depth_programs_[extra];
+        if (!program)
+            program = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"},
+                                            {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}}, extra);
+        upload(program, s, dc.time);
+        draw_grid(program, *dc.camera, s, false); // the light's view is not the camera's
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
+    }
+
+    atl::Param model_, normal_method_, level_, size_, resolution_, cull_;
+    atl::Param wave_count_, wavelength_, amplitude_, steepness_, wind_, spread_, repeat_, seed_;
+    atl::Param blend_period_, blend_height_, heightmap_tile_, amplitude_min_, amplitude_max_, amplitude_cell_;
+    atl::Param shallow_, deep_, sky_zenith_, sky_horizon_, tint_depth_, clarity_, shore_fade_, f0_, specular_,
+        shininess_, sun_, sun_color_, ambient_, cast_shadows_;
+    Settings s_;
+    uint64_t settings_generation_ = 0;
+    bool settings_valid_ = false;
+    std::vector<glm::vec4> packed_;
+    GLuint vao_ = 0, waves_buffer_ = 0, depth_sampler_ = 0;
+    std::map<int, GLuint> indices_;
+    std::map<std::string, atl::lighting::Variants> variants_;
+    std::map<std::string, GLuint> depth_programs_;
+    atl::lighting::Bindings bindings_;
+    int drawn_tiles_ = 0;
+};
+
+} // namespace
+
+ATOLL_PLUGIN(Water)
