@@ -67,6 +67,18 @@ public:
             d.sweep_count = 4;
             resolution_ = host.add_parameter(d);
         }
+        {
+            static const double sweep[] = {64, 32, 16, 8};
+            auto d = atl::float_param("lod_distance", 32.0, 0.0, 1e6,
+                                      "Distance from the camera (world units) beyond which the grid spacing grows "
+                                      "with the distance (tiles coarsen by halves; waves shorter than four "
+                                      "spacings fade out). 0: full resolution everywhere.");
+            d.flags = ATOLL_PARAM_QUALITY_KNOB;
+            d.reference_value.f = 0.0;
+            d.sweep_values = sweep;
+            d.sweep_count = 4;
+            lod_distance_ = host.add_parameter(d);
+        }
         cull_ = host.add_bool("cull", true, "Skip the tiles outside the view (off only to measure what it saves).");
         // Gerstner
         wave_count_ = host.add_int("wave_count", 4, 0, 10000, "Gerstner waves in the set.");
@@ -138,7 +150,7 @@ private:
     struct Settings {
         int model = k_gerstner;
         bool finite_differences = false;
-        float level = 0, size = 0;
+        float level = 0, size = 0, lod_distance = 0;
         int resolution = 0;
         atl::water::GerstnerSettings gerstner;
         std::vector<atl::water::Wave> waves;
@@ -158,6 +170,7 @@ private:
         s.level = float(h.get_float(level_));
         s.size = float(h.get_float(size_));
         s.resolution = int(h.get_int(resolution_));
+        s.lod_distance = float(h.get_float(lod_distance_));
         if (s.resolution % k_tiles != 0) {
             const int lo = s.resolution / k_tiles * k_tiles;
             throw atl::Error("water.resolution is " + std::to_string(s.resolution) +
@@ -231,7 +244,6 @@ private:
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, waves_buffer_);
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
         glProgramUniform1f(program, loc("u_level"), s.level);
-        glProgramUniform1f(program, loc("u_fd_spacing"), s.size / float(s.resolution));
         if (s.model == k_gerstner) {
             glProgramUniform1i(program, loc("u_wave_count"), int(s.waves.size()));
         } else {
@@ -275,26 +287,70 @@ private:
         return false;
     }
 
-    void draw_grid(GLuint program, const atoll_camera &cam, const Settings &s, bool cull) {
-        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
-        glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_view_projection"), 1, GL_FALSE,
-                                  glm::value_ptr(vp));
+    // Levels of detail per tile: level L has c / 2^L cells per side, chosen from the distance
+    // between the camera and the tile's box, with levels only while the cells halve evenly (so a
+    // tile's cells are whole multiples of a finer neighbour's); -1 marks a culled tile.
+    void choose_levels(const atoll_camera &cam, const glm::mat4 &vp, const Settings &s, bool cull) {
         const int c = s.resolution / k_tiles;
-        const float tile = s.size / float(k_tiles), cell = tile / float(c), half = 0.5f * s.size;
-        const GLint tile_loc = glGetUniformLocation(program, "u_tile");
-        glUseProgram(program);
-        glBindVertexArray(vao_);
-        glVertexArrayElementBuffer(vao_, tile_indices(c));
-        drawn_tiles_ = 0;
+        int max_level = 0;
+        while ((c >> max_level) % 2 == 0 && (c >> max_level) > 1) ++max_level;
+        const float tile = s.size / float(k_tiles), half = 0.5f * s.size;
+        const glm::vec3 eye(cam.position[0], cam.position[1], cam.position[2]);
         for (int tz = 0; tz < k_tiles; ++tz)
             for (int tx = 0; tx < k_tiles; ++tx) {
                 const float x0 = -half + float(tx) * tile, z0 = -half + float(tz) * tile;
                 const glm::vec3 lo(x0 - s.horizontal, s.level - s.vertical, z0 - s.horizontal);
                 const glm::vec3 hi(x0 + tile + s.horizontal, s.level + s.vertical, z0 + tile + s.horizontal);
-                if (cull && outside(vp, lo, hi)) continue;
-                glProgramUniform4f(program, tile_loc, x0, z0, cell, float(c));
-                glDrawElements(GL_TRIANGLES, GLsizei(c) * GLsizei(c) * 6, GL_UNSIGNED_INT, nullptr);
+                int &level = levels_[size_t(tz * k_tiles + tx)];
+                if (cull && outside(vp, lo, hi)) {
+                    level = -1;
+                    continue;
+                }
+                level = 0;
+                if (s.lod_distance > 0) {
+                    const float d = glm::length(glm::max(glm::max(lo - eye, eye - hi), glm::vec3(0.0f)));
+                    // Spacing at most cell * d / lod_distance (lod_spacing in water_math.glsl)
+                    // at the tile's nearest point, so the waves faded for it are not aliased.
+                    level = d > s.lod_distance ? int(std::floor(std::log2(d / s.lod_distance))) : 0;
+                    level = std::min(level, max_level);
+                }
+            }
+    }
+
+    void draw_grid(GLuint program, const atoll_camera &cam, const Settings &s, bool cull) {
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
+        glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_view_projection"), 1, GL_FALSE,
+                                  glm::value_ptr(vp));
+        const int c = s.resolution / k_tiles;
+        const float cell = s.size / float(s.resolution);
+        glProgramUniform3f(program, glGetUniformLocation(program, "u_grid"), -0.5f * s.size, -0.5f * s.size, cell);
+        glProgramUniform4f(program, glGetUniformLocation(program, "u_lod"), cam.position[0], cam.position[1],
+                           cam.position[2], s.lod_distance);
+        const GLint tile_loc = glGetUniformLocation(program, "u_tile"), stitch_loc = glGetUniformLocation(program, "u_stitch"),
+                    fd_loc = glGetUniformLocation(program, "u_fd_spacing");
+        choose_levels(cam, vp, s, cull);
+        auto level_at = [&](int tx, int tz) {
+            return tx < 0 || tz < 0 || tx >= k_tiles || tz >= k_tiles ? -1 : levels_[size_t(tz * k_tiles + tx)];
+        };
+        glUseProgram(program);
+        glBindVertexArray(vao_);
+        drawn_tiles_ = 0;
+        drawn_triangles_ = 0;
+        for (int tz = 0; tz < k_tiles; ++tz)
+            for (int tx = 0; tx < k_tiles; ++tx) {
+                const int level = level_at(tx, tz);
+                if (level < 0) continue;
+                const int cells = c >> level;
+                // A coarser neighbour (a culled one draws nothing to meet) sets this edge's step.
+                auto stitch = [&](int n) { return n > level ? 1 << (n - level) : 1; };
+                glProgramUniform4i(program, stitch_loc, stitch(level_at(tx - 1, tz)), stitch(level_at(tx + 1, tz)),
+                                   stitch(level_at(tx, tz - 1)), stitch(level_at(tx, tz + 1)));
+                glProgramUniform4i(program, tile_loc, tx * c, tz * c, 1 << level, cells);
+                glProgramUniform1f(program, fd_loc, cell * float(1 << level));
+                glVertexArrayElementBuffer(vao_, tile_indices(cells));
+                glDrawElements(GL_TRIANGLES, GLsizei(cells) * GLsizei(cells) * 6, GL_UNSIGNED_INT, nullptr);
                 ++drawn_tiles_;
+                drawn_triangles_ += 2 * int64_t(cells) * cells;
             }
         glBindVertexArray(0);
         glUseProgram(0);
@@ -338,6 +394,13 @@ private:
         glEnable(GL_BLEND);
         glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
         draw_grid(program, cam, s, h.get_bool(cull_));
+        if (drawn_tiles_ != logged_tiles_ || drawn_triangles_ != logged_triangles_) {
+            // What culling and the levels of detail leave, for measuring them (atoll -v).
+            h.log(ATOLL_LOG_DEBUG, "water.draw: " + std::to_string(drawn_tiles_) + " of " +
+                                       std::to_string(k_tiles * k_tiles) + " tiles, " +
+                                       std::to_string(drawn_triangles_) + " triangles");
+            logged_tiles_ = drawn_tiles_, logged_triangles_ = drawn_triangles_;
+        }
         glDisable(GL_BLEND);
         glBlendFunc(GL_ONE, GL_ZERO);
         glBindSampler(0, 0);
@@ -359,7 +422,7 @@ private:
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
     }
 
-    atl::Param model_, normal_method_, level_, size_, resolution_, cull_;
+    atl::Param model_, normal_method_, level_, size_, resolution_, lod_distance_, cull_;
     atl::Param wave_count_, wavelength_, amplitude_, steepness_, wind_, spread_, repeat_, seed_;
     atl::Param blend_period_, blend_height_, heightmap_tile_, amplitude_min_, amplitude_max_, amplitude_cell_;
     atl::Param shallow_, deep_, sky_zenith_, sky_horizon_, tint_depth_, clarity_, shore_fade_, f0_, specular_,
@@ -373,7 +436,9 @@ private:
     std::map<std::string, atl::lighting::Variants> variants_;
     std::map<std::string, GLuint> depth_programs_;
     atl::lighting::Bindings bindings_;
-    int drawn_tiles_ = 0;
+    std::array<int, k_tiles * k_tiles> levels_{};
+    int drawn_tiles_ = 0, logged_tiles_ = -1;
+    int64_t drawn_triangles_ = 0, logged_triangles_ = -1;
 };
 
 } // namespace

@@ -57,6 +57,28 @@ ATOLL_FN vec3 surface_normal(vec3 dpdx, vec3 dpdz)
     return safe_normalize(n, vec3(0.0f, 1.0f, 0.0f));
 }
 
+// ---- Level of detail -------------------------------------------------------------------------
+// The grid's spacing grows with the distance from the camera beyond `lod_distance` (0: never);
+// a wave too short for it would alias into long false waves, so it fades out instead: whole at
+// four samples per wavelength and more, gone at two (Nyquist). The fade is a function of the
+// rest position (not of a tile's level), so neighbouring tiles agree where they meet.
+ATOLL_FN float lod_spacing(float distance_to_eye, float cell, float lod_distance)
+{
+    if (!(lod_distance > 0.0f)) {
+        return 0.0f;
+    }
+    return cell * max(1.0f, distance_to_eye / lod_distance);
+}
+
+ATOLL_FN float wave_fade(float wavenumber, float spacing)
+{
+    if (!(spacing > 0.0f)) {
+        return 1.0f;
+    }
+    // wavelength / spacing = 2 pi / (k s): 1 at >= 4 samples per wavelength, 0 at <= 2.
+    return saturate(WATER_TAU / (wavenumber * spacing) * 0.5f - 1.0f);
+}
+
 // ---- The seed's blend of two heightmaps -----------------------------------------------------
 // Each heightmap is a sum of cosines c = (k x, k z, amplitude, phase), tileable and generated
 // from the seed; h = sum a cos(k . p + phase), so its gradient is exact.

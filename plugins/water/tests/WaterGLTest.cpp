@@ -136,7 +136,8 @@ TEST(WaterGLTest, NoWavesAndTenThousandWaves) {
     const auto flat = render(k_alone, {"water.wave_count=0"});
     expect_finite(flat, "0 waves");
     EXPECT_EQ(max_difference(flat, render(k_alone, {"water.wave_count=0"}, 7.0)), 0.0f) << "no wave, no motion";
-    const auto many = render(k_alone, {"water.wave_count=10000", "water.resolution=16"}, 3.0);
+    // lod_distance 0: at one cell per tile every wave is shorter than four cells and would fade.
+    const auto many = render(k_alone, {"water.wave_count=10000", "water.resolution=16", "water.lod_distance=0"}, 3.0);
     expect_finite(many, "10^4 waves");
     EXPECT_GT(differing(flat, many), 100u);
 }
@@ -169,6 +170,67 @@ TEST(WaterGLTest, CullingChangesNothingVisible) {
     const std::string side = R"({"position": [70, 6, 70], "target": [90, 0, 40], "near": 0.5, "far": 500})";
     const auto culled = render(k_island, {}, 1.0, side), all = render(k_island, {"water.cull=false"}, 1.0, side);
     EXPECT_EQ(max_difference(culled, all), 0.0f);
+}
+
+namespace {
+// The tiles and triangles the last frame drew, from the plugin's debug line.
+std::pair<int, long> drawn(const LogCapture &log) {
+    int tiles = -1;
+    long triangles = -1;
+    for (const auto &l : log.lines())
+        if (const auto at = l.find("water.draw: "); at != std::string::npos)
+            std::sscanf(l.c_str() + at, "water.draw: %d of 256 tiles, %ld triangles", &tiles, &triangles);
+    return {tiles, triangles};
+}
+} // namespace
+
+// What is not seen is not drawn: tiles outside the view are skipped, and far tiles are coarser.
+TEST(WaterGLTest, CostFollowsWhatIsSeen) {
+    std::pair<int, long> full, lod, side;
+    {
+        LogCapture log;
+        render(k_island, {"water.lod_distance=0"});
+        full = drawn(log);
+    }
+    {
+        LogCapture log;
+        render(k_island, {"water.lod_distance=24"});
+        lod = drawn(log);
+    }
+    {
+        LogCapture log;
+        render(k_island, {"water.lod_distance=0"}, 0.0, R"({"position": [70, 6, 70], "target": [90, 0, 40]})");
+        side = drawn(log);
+    }
+    EXPECT_GT(full.first, 0);
+    EXPECT_LT(full.first, 256) << "the tiles behind the camera are culled";
+    EXPECT_EQ(lod.first, full.first);
+    EXPECT_LT(lod.second, full.second / 2) << "far tiles should be coarser";
+    EXPECT_LT(side.first, 64) << "looking out to sea from a corner sees few tiles";
+}
+
+// Tiles of different levels meet without cracks: over the clear plugin (deep water, opaque),
+// looking across many level changes, no pixel below the horizon shows the background.
+TEST(WaterGLTest, LevelsOfDetailLeaveNoCracks) {
+    const std::string across = R"({"position": [0, 6, 0], "target": [30, 0, 30], "near": 0.5, "far": 500})";
+    const auto clear = render(R"("org.atoll.test.clear": {})", {}, 0.0, across);
+    for (const char *model : {"gerstner", "blend"})
+        for (const char *lod : {"2", "6"}) {
+            const auto im = render(k_alone, {std::string("water.model=") + model, std::string("water.lod_distance=") + lod,
+                                             "water.amplitude=0.5"}, 0.7, across);
+            size_t background = 0;
+            std::string where;
+            for (uint32_t y = im.height / 2; y < im.height; ++y)
+                for (uint32_t x = 0; x < im.width; ++x) {
+                    const size_t i = 4 * (size_t(y) * im.width + x);
+                    if (std::abs(im.pixels[i] - clear.pixels[i]) + std::abs(im.pixels[i + 1] - clear.pixels[i + 1]) +
+                            std::abs(im.pixels[i + 2] - clear.pixels[i + 2]) < 1e-3f) {
+                        ++background;
+                        where += " (" + std::to_string(x) + ", " + std::to_string(y) + ")";
+                    }
+                }
+            EXPECT_EQ(background, 0u) << model << ", lod_distance " << lod << ": background at" << where;
+        }
 }
 
 TEST(WaterGLTest, LitByEveryLightAndShadowed) {
