@@ -124,12 +124,9 @@ public:
         glSamplerParameteri(depth_sampler_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         glSamplerParameteri(depth_sampler_, GL_TEXTURE_COMPARE_MODE, GL_NONE);
 
-        // Blended over the opaque scene: reads its depth (never writes it) and modifies its colour.
+        // Blended over the opaque scene: it reads the opaque depth without writing it, so the frame
+        // graph runs it after every pass that writes scene.depth, and it modifies the colour.
         atl::PassSpec spec{"water.draw", {"scene.color", "scene.depth"}, {"scene.color"}};
-        // Until the frame graph orders a reader of scene.depth after every writer of it, the
-        // modifiers of scene.color run by `order` alone: 100 puts the water after the opaque
-        // geometry (terrain 0, primitives 10). To be removed when the graph does it by data.
-        spec.order = 100;
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) { draw_lit(ctx); });
         host.add_drawable(

@@ -241,6 +241,22 @@ TEST(WaterGLTest, LitByEveryLightAndShadowed) {
     EXPECT_GT(differing(lit, render(k_island, {"water.specular=0"})), 50u);
 }
 
+// The water is in no shadow map unless cast_shadows asks: the sun's map with the water equals
+// the map without it, and with cast_shadows it holds the water's depth too.
+TEST(WaterGLTest, CastsShadowsOnlyWhenAsked) {
+    auto map_of = [](const std::string &plugins, std::vector<std::string> edits) {
+        auto host = make_host(plugins);
+        apply_edits(*host, edits);
+        host->render_frame(0.5, 0);
+        return host->read_resource("shadow.maps", 0);
+    };
+    const auto dry = map_of(k_dry_island, {});
+    EXPECT_EQ(max_difference(dry, map_of(k_island, {})), 0.0f);
+    const auto cast = map_of(k_island, {"water.cast_shadows=true"});
+    for (float v : cast.pixels) ASSERT_TRUE(std::isfinite(v));
+    EXPECT_GT(differing(dry, cast, 1e-4f), 1000u);
+}
+
 namespace {
 // Bit-exact on llvmpipe run to run; below the smallest mutation that must fail.
 constexpr float k_golden_max = 10.0f;
