@@ -24,6 +24,7 @@ namespace {
 
 const char *const k_models[] = {"gerstner", "blend", nullptr};
 const char *const k_normal_methods[] = {"analytic", "finite_differences", nullptr};
+const char *const k_shadow_stages[] = {"fragment", "vertex", nullptr};
 enum Model { k_gerstner = 0, k_blend = 1 };
 constexpr int k_tiles = 16;           // tiles per side: the unit of culling
 constexpr int k_cosines = 8;          // per heightmap of the blend model
@@ -78,6 +79,17 @@ public:
             d.sweep_values = sweep;
             d.sweep_count = 4;
             lod_distance_ = host.add_parameter(d);
+        }
+        {
+            static const double sweep[] = {1};
+            auto d = atl::enum_param("shadow_stage", k_shadow_stages, 0,
+                                     "fragment: shadow maps looked up per pixel; vertex: per grid vertex and "
+                                     "interpolated (softer shadow edges, a fraction of the lookups).");
+            d.flags = ATOLL_PARAM_QUALITY_KNOB;
+            d.reference_value.i = 0;
+            d.sweep_values = sweep;
+            d.sweep_count = 1;
+            shadow_stage_ = host.add_parameter(d);
         }
         cull_ = host.add_bool("cull", true, "Skip the tiles outside the view (off only to measure what it saves).");
         // Gerstner
@@ -357,7 +369,12 @@ private:
         const Settings &s = settings();
         auto &h = host();
         const auto f = atl::lighting::features(ctx);
-        const std::string extra = model_defines(s);
+        std::string extra = model_defines(s);
+        // Per-vertex shadows need the shadow count as a constant (the varying array's size):
+        // the specialised light configurations have it; the generic one looks up per fragment.
+        if (h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0 &&
+            atl::lighting::specialised(f))
+            extra += "#define WATER_VERTEX_SHADOWS 1\n";
         const GLuint program = variants_[extra].get(f, [&](const std::string &defines) {
             return h.build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/water.frag"}},
                                    extra + defines);
@@ -419,7 +436,7 @@ private:
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
     }
 
-    atl::Param model_, normal_method_, level_, size_, resolution_, lod_distance_, cull_;
+    atl::Param model_, normal_method_, level_, size_, resolution_, lod_distance_, shadow_stage_, cull_;
     atl::Param wave_count_, wavelength_, amplitude_, steepness_, wind_, spread_, repeat_, seed_;
     atl::Param blend_period_, blend_height_, heightmap_tile_, amplitude_min_, amplitude_max_, amplitude_cell_;
     atl::Param shallow_, deep_, sky_zenith_, sky_horizon_, tint_depth_, clarity_, shore_fade_, f0_, specular_,

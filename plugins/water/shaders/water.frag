@@ -11,6 +11,9 @@
 
 in vec3 v_world;
 in vec3 v_normal;
+#ifdef WATER_VERTEX_SHADOWS
+in float v_shadow[ATOLL_SHADOW_COUNT]; // looked up per vertex (water.vert)
+#endif
 layout(binding = 0) uniform sampler2D u_opaque_depth;
 uniform vec3 u_eye;
 uniform vec2 u_near_far;
@@ -67,8 +70,14 @@ void main()
     uint shadowed = min(atoll_light_header.y, count);
 #endif
 #ifdef ATOLL_SHADOWS
-    for (uint i = 0u; i < shadowed; ++i)
-        add_atoll_light(acc, atoll_lights[i], v_world, n, v, atoll_shadow_pcf(atoll_lights[i], v_world, n));
+    for (uint i = 0u; i < shadowed; ++i) {
+#ifdef WATER_VERTEX_SHADOWS
+        float shadow = saturate(v_shadow[i]);
+#else
+        float shadow = atoll_shadow_pcf(atoll_lights[i], v_world, n);
+#endif
+        add_atoll_light(acc, atoll_lights[i], v_world, n, v, shadow);
+    }
 #else
     shadowed = 0u;
 #endif

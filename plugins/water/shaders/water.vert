@@ -9,6 +9,14 @@
 // the two tiles meet without cracks.
 #include "atoll/common.glsl"
 #include "water_math.glsl"
+#ifdef WATER_VERTEX_SHADOWS
+// Shadows looked up per vertex (shadow_stage vertex): the PCF taps of each shadow-casting light
+// once per vertex instead of once per fragment, interpolated; defined only for the specialised
+// light configurations (ATOLL_SHADOW_COUNT >= 1).
+#include "atoll/lighting.glsl"
+#include "atoll/lights_block.glsl"
+out float v_shadow[ATOLL_SHADOW_COUNT];
+#endif
 
 layout(std430, binding = 4) readonly buffer WaterWaves {
     vec4 water_waves[]; // Gerstner: two per wave; blend: the two heightmaps' cosines, one each
@@ -118,5 +126,8 @@ void main()
     vec3 q = surface_point(p), n = vertex_normal(p);
     v_normal = n;
     v_world = vec3(q.x, u_level + q.y, q.z);
+#ifdef WATER_VERTEX_SHADOWS
+    for (uint i = 0u; i < ATOLL_SHADOW_COUNT; ++i) v_shadow[i] = atoll_shadow_pcf(atoll_lights[i], v_world, n);
+#endif
     gl_Position = u_view_projection * vec4(v_world, 1.0);
 }

@@ -239,6 +239,13 @@ TEST(WaterGLTest, LitByEveryLightAndShadowed) {
     EXPECT_GT(differing(lit, render(k_island, {"-lighting.point_light[lagoon]"})), 50u) << "the point light's highlight";
     EXPECT_GT(differing(lit, render(k_island, {"lighting.directional_light[sun].shadows=false"})), 30u);
     EXPECT_GT(differing(lit, render(k_island, {"water.specular=0"})), 50u);
+    // Shadows looked up per vertex: still shadowed, close to the per-fragment image.
+    const auto per_vertex = render(k_island, {"water.shadow_stage=vertex"});
+    expect_finite(per_vertex, "shadow_stage vertex");
+    EXPECT_GT(differing(per_vertex, render(k_island, {"water.shadow_stage=vertex",
+                                                      "lighting.directional_light[sun].shadows=false"})), 30u);
+    EXPECT_GT(differing(lit, per_vertex, 0.005f), 0u);
+    EXPECT_LT(differing(lit, per_vertex), 160u * 90u / 50) << "per-vertex shadows differ only at shadow edges";
 }
 
 // The water is in no shadow map unless cast_shadows asks: the sun's map with the water equals
@@ -317,6 +324,6 @@ TEST(WaterGLTest, StressCatalogue) {
         const auto r = run_atoll("stress " + scene.string() + " --case all --time " + time + dirs);
         std::printf("%s\n", r.output.c_str());
         EXPECT_EQ(r.status, 0) << r.output;
-        EXPECT_NE(r.output.find("28 cases: 28 passed, 0 failed"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("30 cases: 30 passed, 0 failed"), std::string::npos) << r.output;
     }
 }
