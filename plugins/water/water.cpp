@@ -299,7 +299,7 @@ private:
     // Levels of detail per tile: level L has c / 2^L cells per side, chosen from the distance
     // between the camera and the tile's box, with levels only while the cells halve evenly (so a
     // tile's cells are whole multiples of a finer neighbour's); -1 marks a culled tile.
-    void choose_levels(const atoll_camera &cam, const glm::mat4 &vp, const Settings &s, bool cull) {
+    void choose_levels(const atoll_camera &cam, const glm::mat4 &vp, const Settings &s, bool cull, float lod_distance) {
         const int c = s.resolution / k_tiles;
         int max_level = 0;
         while ((c >> max_level) % 2 == 0 && (c >> max_level) > 1) ++max_level;
@@ -316,17 +316,21 @@ private:
                     continue;
                 }
                 level = 0;
-                if (s.lod_distance > 0) {
+                if (lod_distance > 0) {
                     const float d = glm::length(glm::max(glm::max(lo - eye, eye - hi), glm::vec3(0.0f)));
                     // Spacing at most cell * d / lod_distance (lod_spacing in water_math.glsl)
                     // at the tile's nearest point, so the waves faded for it are not aliased.
-                    level = d > s.lod_distance ? int(std::floor(std::log2(d / s.lod_distance))) : 0;
+                    level = d > lod_distance ? int(std::floor(std::log2(d / lod_distance))) : 0;
                     level = std::min(level, max_level);
                 }
             }
     }
 
-    void draw_grid(GLuint program, const atoll_camera &cam, const Settings &s, bool cull) {
+    // `view`: the camera's own view, culled and coarsened with distance; a light's view (shadow
+    // maps) gets the whole grid at full resolution, as the camera's frustum does not bound it.
+    void draw_grid(GLuint program, const atoll_camera &cam, const Settings &s, bool view) {
+        const bool cull = view && host().get_bool(cull_);
+        const float lod_distance = view ? s.lod_distance : 0.0f;
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
         glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_view_projection"), 1, GL_FALSE,
                                   glm::value_ptr(vp));
@@ -334,10 +338,10 @@ private:
         const float cell = s.size / float(s.resolution);
         glProgramUniform3f(program, glGetUniformLocation(program, "u_grid"), -0.5f * s.size, -0.5f * s.size, cell);
         glProgramUniform4f(program, glGetUniformLocation(program, "u_lod"), cam.position[0], cam.position[1],
-                           cam.position[2], s.lod_distance);
+                           cam.position[2], lod_distance);
         const GLint tile_loc = glGetUniformLocation(program, "u_tile"), stitch_loc = glGetUniformLocation(program, "u_stitch"),
                     fd_loc = glGetUniformLocation(program, "u_fd_spacing");
-        choose_levels(cam, vp, s, cull);
+        choose_levels(cam, vp, s, cull, lod_distance);
         auto level_at = [&](int tx, int tz) {
             return tx < 0 || tz < 0 || tx >= k_tiles || tz >= k_tiles ? -1 : levels_[size_t(tz * k_tiles + tx)];
         };
@@ -407,7 +411,7 @@ private:
         glDisable(GL_CULL_FACE); // seen from below when the camera is under water
         glEnable(GL_BLEND);
         glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-        draw_grid(program, cam, s, h.get_bool(cull_));
+        draw_grid(program, cam, s, true);
         if (drawn_tiles_ != logged_tiles_ || drawn_triangles_ != logged_triangles_) {
             // What culling and the levels of detail leave, for measuring them (atoll -v).
             h.log(ATOLL_LOG_DEBUG, "water.draw: " + std::to_string(drawn_tiles_) + " of " +
@@ -432,7 +436,7 @@ private:
             program = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"},
                                             {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}}, extra);
         upload(program, s, dc.time);
-        draw_grid(program, *dc.camera, s, false); // the light's view is not the camera's
+        draw_grid(program, *dc.camera, s, false);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
     }
 
