@@ -313,6 +313,22 @@ TEST(WaterGLTest, GoldensFailWhenTheFeatureBreaks) {
     EXPECT_FALSE(r.pass) << r.message;
 }
 
+// scenes/water.json as a user renders it: headless, through the CLI, animated by --time.
+TEST(WaterGLTest, SceneRendersAndAnimatesThroughTheCli) {
+    const fs::path dir = fs::temp_directory_path() / ("atoll-water-cli-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::vector<atl::image::Image> frames;
+    for (const char *t : {"0", "2.5"}) {
+        const fs::path out = dir / (std::string("t") + t + ".png");
+        const auto r = run_atoll("render " + (source_dir() / "scenes/water.json").string() + " --size 160x90 --time " + t +
+                                 " -o " + out.string() + " --plugin-dir " + plugin_dir().string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        frames.push_back(atl::image::read_image(out.string()));
+    }
+    EXPECT_GT(differing(frames[0], frames[1], 0.01f), 200u) << "the water should move between t = 0 and 2.5";
+    fs::remove_all(dir);
+}
+
 // The catalogue (plugins/water/stress.json) through `atoll stress`, on the island scene above
 // (the clear plugin instead of the sky, whose own cases expect to be alone), now and at 1e9 s.
 TEST(WaterGLTest, StressCatalogue) {
