@@ -6,10 +6,12 @@
 #include "gl_test_support.hpp"
 
 #include "image/image.hpp"
+#include "metrics/stress_run.hpp"
 #include "scene/scene_file.hpp"
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <memory>
 
 using namespace atl::test;
@@ -116,12 +118,13 @@ TEST(WaterGLTest, SteepnessAboveTheLimitIsRefusedNamingIt) {
         expect_finite(host->read_resource("scene.color"), std::string("steepness ") + s);
     }
     host->apply_assignment("water.steepness=1.25");
-    {
-        // The host's exception names the pass; the plugin's reason is in the log line before it.
-        LogCapture log;
-        EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error) << "steepness 1.25 was accepted";
-        EXPECT_TRUE(log.contains("water.steepness is 1.25, above the self-intersection limit 1")) << log.all();
-        EXPECT_TRUE(log.contains("set water.steepness to at most 1")) << log.all();
+    try {
+        host->render_frame(0.0, 0);
+        ADD_FAILURE() << "steepness 1.25 was accepted";
+    } catch (const std::exception &e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("water.steepness is 1.25, above the self-intersection limit 1"), std::string::npos) << what;
+        EXPECT_NE(what.find("set water.steepness to at most 1"), std::string::npos) << what;
     }
     host->apply_assignment("water.steepness=0.5");
     EXPECT_NO_THROW(host->render_frame(0.0, 0)) << "a refused frame leaves the plugin usable";
@@ -329,17 +332,20 @@ TEST(WaterGLTest, SceneRendersAndAnimatesThroughTheCli) {
     fs::remove_all(dir);
 }
 
-// The catalogue (plugins/water/stress.json) through `atoll stress`, on the island scene above
-// (the clear plugin instead of the sky, whose own cases expect to be alone), now and at 1e9 s.
+// The catalogue (plugins/water/stress.json) on the island scene above, through the runner
+// `atoll stress` uses, now and at 1e9 s.
 TEST(WaterGLTest, StressCatalogue) {
-    const fs::path scene = fs::temp_directory_path() / ("atoll-water-stress-" + std::to_string(::getpid()) + ".json");
-    std::ofstream(scene) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90}, "camera": )" << k_camera
-                         << R"(, "plugins": {)" << k_island << "}}";
-    const std::string dirs = " --plugin-dir " + plugin_dir().string() + " --plugin-dir " + test_plugin_dir().string();
-    for (const char *time : {"0", "1e9"}) {
-        const auto r = run_atoll("stress " + scene.string() + " --case all --time " + time + dirs);
-        std::printf("%s\n", r.output.c_str());
-        EXPECT_EQ(r.status, 0) << r.output;
-        EXPECT_NE(r.output.find("30 cases: 30 passed, 0 failed"), std::string::npos) << r.output;
-    }
+    auto host = make_host(k_island);
+    const auto path = source_dir() / "plugins/water/stress.json";
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto cases = atl::metrics::parse_stress_file(text, path.string(), "org.atoll.water", host->settings().camera);
+    ASSERT_GE(cases.size(), 30u);
+    const atl::metrics::HostSnapshot start(*host);
+    for (double time : {0.0, 1e9})
+        for (const auto &c : cases) {
+            start.restore(*host);
+            const auto r = atl::metrics::run_stress_case(*host, c, time);
+            EXPECT_TRUE(r.pass) << c.name << " at t = " << time << ": " << r.detail;
+        }
 }
