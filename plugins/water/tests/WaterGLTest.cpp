@@ -316,7 +316,8 @@ TEST(WaterGLTest, GoldensFailWhenTheFeatureBreaks) {
     EXPECT_FALSE(r.pass) << r.message;
 }
 
-// scenes/water.json as a user renders it: headless, through the CLI, animated by --time.
+// scenes/water.json as a user renders it: headless, through the CLI, animated by --time, and
+// through `atoll stress`.
 TEST(WaterGLTest, SceneRendersAndAnimatesThroughTheCli) {
     const fs::path dir = fs::temp_directory_path() / ("atoll-water-cli-" + std::to_string(::getpid()));
     fs::create_directories(dir);
@@ -330,6 +331,10 @@ TEST(WaterGLTest, SceneRendersAndAnimatesThroughTheCli) {
     }
     EXPECT_GT(differing(frames[0], frames[1], 0.01f), 200u) << "the water should move between t = 0 and 2.5";
     fs::remove_all(dir);
+    // Every loaded plugin's catalogue (sky, terrain, lighting, primitives, water) on this scene.
+    const auto r = run_atoll("stress " + (source_dir() / "scenes/water.json").string() +
+                             " --case all --size 160x90 --plugin-dir " + plugin_dir().string());
+    EXPECT_EQ(r.status, 0) << r.output;
 }
 
 // The catalogue (plugins/water/stress.json) on the island scene above, through the runner
