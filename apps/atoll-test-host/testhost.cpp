@@ -233,7 +233,7 @@ double TestHost::render(uint32_t frames, double dt) {
 
 Image TestHost::read(const std::string &resource) const {
     return rethrow([&] {
-        return from_core(impl_->host->read_resource(resource.empty() ? impl_->host->settings().output : resource));
+        return from_core(impl_->host->read_resource(resource));
     });
 }
 

@@ -67,7 +67,7 @@ StressOutcome run_stress_case(host::Host &host, const StressCase &c, double time
     try {
         apply(host, c);
         host.render_frame(time, frame);
-        bad = count_non_finite(host.read_resource(host.settings().output));
+        bad = count_non_finite(host.read_resource(host.output_resource()));
     } catch (const std::exception &e) {
         const std::string what = e.what();
         if (!c.expect_reject) return {false, "refused: " + what};
