@@ -1,7 +1,8 @@
 #!/bin/sh
 # Atoll against the OGRE 1.12 peer (../shared/peers/ogre-island) on the same machine, back to
 # back: for each round and each configuration, the peer's run (its own process, under Xvfb),
-# then Atoll's `atoll bench --sync` on the matching scene. Prints every run, then per
+# then Atoll's `atoll bench --sync` on the matching scene, with and without Atoll's terrain level
+# of detail. Prints every run, then per
 # configuration the median of the rounds' medians and the ratio Atoll / OGRE.
 #   benchmarks/ogre-side-by-side.sh [FRAMES] [WARMUP] [ROUNDS]    (defaults 100 10 3)
 # Needs the peer's packages (apt-get install -y libogre-1.12-dev xvfb) and a built Atoll in
@@ -23,10 +24,18 @@ if [ ! -x "$build/bin/atoll" ]; then
   cmake --build "$build" --target atoll >/dev/null
 fi
 
-# config | the peer's config | Atoll's changes to the scene
-configs="terrain|terrain|--set lighting.directional_light[sun].shadows=false --set lighting.directional_light[fill].shadows=false
-terrainshadow|terrainshadow|
-terrainshadow_moving|terrainshadow|--add primitives.sphere[bob] --set primitives.sphere[bob].position=0,60,0 --set primitives.sphere[bob].radius=4 --set primitives.sphere[bob].bob=5 --time-step 0.04"
+# config | the peer's config | Atoll's changes to the scene. The peer draws its full grid; each
+# configuration runs with Atoll's terrain level of detail (the tessellation plugin, "lod") and
+# with the full grid like the peer's (--disable tessellation).
+full="--disable tessellation"
+unshadowed="--set lighting.directional_light[sun].shadows=false --set lighting.directional_light[fill].shadows=false"
+moving="--add primitives.sphere[bob] --set primitives.sphere[bob].position=0,60,0 --set primitives.sphere[bob].radius=4 --set primitives.sphere[bob].bob=5 --time-step 0.04"
+configs="terrain|terrain|$full $unshadowed
+terrain_lod|terrain|$unshadowed
+terrainshadow|terrainshadow|$full
+terrainshadow_lod|terrainshadow|
+terrainshadow_moving|terrainshadow|$full $moving
+terrainshadow_moving_lod|terrainshadow|$moving"
 
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT

@@ -52,6 +52,8 @@ void add_scene_options(CLI::App *c, Options &o, bool scene_required = true) {
     c->add_option("--add", o.adds, "add an entity at its defaults, e.g. lighting.spot_light[beach] (repeatable)")
         ->type_name("PLUGIN.KIND[NAME]");
     c->add_option("--remove", o.removes, "remove an entity the scene has (repeatable)")->type_name("PLUGIN.KIND[NAME]");
+    c->add_option("--disable", o.disables, "switch a plugin of the scene off: its passes are culled (repeatable)")
+        ->type_name("PLUGIN");
     c->add_option_function<std::string>(
          "--size",
          [&o](const std::string &s) {
@@ -224,6 +226,7 @@ std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scen
     for (const auto &r : o.removes) host->apply_entity_command(r, false);
     for (const auto &a : o.adds) host->apply_entity_command(a, true);
     for (const auto &s : o.sets) host->apply_assignment(s);
+    for (const auto &d : o.disables) host->set_enabled(d, false);
     if (o.size) {
         host->settings().width = o.size->first;
         host->settings().height = o.size->second;

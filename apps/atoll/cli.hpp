@@ -32,6 +32,7 @@ struct Options {
     std::optional<std::pair<uint32_t, uint32_t>> size;
     std::vector<std::string> sets;
     std::vector<std::string> adds, removes; // entities, plugin.kind[name]
+    std::vector<std::string> disables;      // plugins switched off
     std::vector<std::filesystem::path> plugin_dirs;
     std::optional<double> time;
     std::optional<double> time_step; // frame k at time + k * time_step
