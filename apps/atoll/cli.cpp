@@ -52,6 +52,8 @@ void add_scene_options(CLI::App *c, Options &o, bool scene_required = true) {
     c->add_option("--add", o.adds, "add an entity at its defaults, e.g. lighting.spot_light[beach] (repeatable)")
         ->type_name("PLUGIN.KIND[NAME]");
     c->add_option("--remove", o.removes, "remove an entity the scene has (repeatable)")->type_name("PLUGIN.KIND[NAME]");
+    c->add_option("--preset", o.preset, "apply the scene's preset NAME (\"presets\" in the scene file) first")
+        ->type_name("NAME");
     c->add_option("--disable", o.disables, "switch a plugin of the scene off: its passes are culled (repeatable)")
         ->type_name("PLUGIN");
     c->add_option_function<std::string>(
@@ -114,6 +116,7 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
     sweep->add_option("--metric", o.metric, "rgb (default) or angle")->type_name("rgb|angle");
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");
+    sweep->add_flag("--presets", o.sweep_presets, "one row per preset of the scene, against the preset \"ultra\"");
     sweep->add_flag("--images", o.images, "write each setting's output as DIR/images/setting-K.png");
     sweep->add_option_function<std::string>(
          "--shard",
@@ -222,6 +225,7 @@ host::HostOptions host_options(const Options &o, PassClock clock) {
 std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, PassClock clock) {
     auto host = std::make_unique<host::Host>(host_options(o, clock));
     host->apply_scene(scene);
+    if (!o.preset.empty()) host->apply_preset(scene, o.preset);
     // Removals, then additions, then values: --add X --set X.param=v works in any order.
     for (const auto &r : o.removes) host->apply_entity_command(r, false);
     for (const auto &a : o.adds) host->apply_entity_command(a, true);

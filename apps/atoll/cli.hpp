@@ -33,6 +33,7 @@ struct Options {
     std::vector<std::string> sets;
     std::vector<std::string> adds, removes; // entities, plugin.kind[name]
     std::vector<std::string> disables;      // plugins switched off
+    std::string preset;                     // the scene's preset applied first
     std::vector<std::filesystem::path> plugin_dirs;
     std::optional<double> time;
     std::optional<double> time_step; // frame k at time + k * time_step
@@ -47,6 +48,7 @@ struct Options {
     std::vector<std::string> merge;                     // sweep: shard folders to join
     bool json = false, no_plot = false;
     bool images = false; // sweep: each setting's output as DIR/images/setting-K.png
+    bool sweep_presets = false; // sweep: the scene's presets against "ultra"
     bool sync = false; // bench: per-pass wall clock, glFinish around each pass
 };
 

@@ -311,6 +311,25 @@ void Host::apply_scene(const scene::Scene &scene) {
     impl_->dirty = true;
 }
 
+void Host::apply_preset(const scene::Scene &scene, const std::string &name) {
+    const auto it = std::find_if(scene.presets.begin(), scene.presets.end(),
+                                 [&](const scene::Scene::Preset &p) { return p.name == name; });
+    if (it == scene.presets.end()) {
+        std::string names;
+        for (const auto &p : scene.presets) names += (names.empty() ? "" : ", ") + p.name;
+        throw ParamError(scene.path + ": no preset '" + name + "'; " +
+                         (names.empty() ? "the scene declares none (\"presets\": {\"low\": {...}})"
+                                        : "its presets: " + names));
+    }
+    const std::string base = "/presets/" + scene::pointer_escape(name);
+    for (const auto &[key, value] : it->values)
+        at(&scene, base + "/" + scene::pointer_escape(key), [&] {
+            const auto a = params::parse_assignment(key + "=x"); // only the key is used; the value stays JSON
+            if (a.kind.empty()) set_parameter_json(a.plugin, a.param, value);
+            else set_entity_parameter_json(a.plugin, a.kind, a.entity, a.param, value);
+        });
+}
+
 void Host::apply_assignment(const std::string &assignment) {
     const auto a = params::parse_assignment(assignment);
     atoll_host &p = impl_->require(a.plugin);

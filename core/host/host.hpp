@@ -76,6 +76,9 @@ public:
     // "plugin.param=value" or "plugin.kind[entity].param=value"; throws params::ParamError
     // naming what exists.
     void apply_assignment(const std::string &assignment);
+    // The scene's preset `name` ("presets" in the scene file); SceneError at the value's
+    // position, or ParamError listing the presets when there is none of that name.
+    void apply_preset(const scene::Scene &scene, const std::string &name);
     // "plugin.kind[entity]": adds the entity at its defaults (add) or removes it.
     void apply_entity_command(const std::string &reference, bool add);
     void set_parameter(const std::string &plugin, const std::string &param, const atoll_value &value);

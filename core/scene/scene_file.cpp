@@ -257,7 +257,7 @@ public:
             fail("/atoll_scene",
                  "scene format version " + version->dump() + " is not supported; " + readable);
         known_keys(doc, "", "at the top level",
-                   {"atoll_scene", "output", "time", "camera", "plugins"});
+                   {"atoll_scene", "output", "time", "camera", "plugins", "presets"});
 
         if (const Json *output = find(doc, "output")) read_output(*output);
         if (const Json *time = find(doc, "time"))
@@ -268,6 +268,7 @@ public:
             fail("", "missing required key \"plugins\" (an object mapping plugin names to "
                      "{\"enabled\": ..., \"params\": {...}}; may be empty)");
         read_plugins(*plugins);
+        if (const Json *presets = find(doc, "presets")) read_presets(*presets);
     }
 
 private:
@@ -319,6 +320,26 @@ private:
             fail(pointer, json_quote(key) + " must be " + expected +
                               " within single precision, got " + describe(value));
         return static_cast<float>(d);
+    }
+
+    // The keys' plugins and parameters are checked when a preset is applied, by the host that
+    // knows them; here only the shape.
+    void read_presets(const Json &presets) {
+        expect_object(presets, "/presets", "\"presets\"");
+        for (const auto &[name, values] : presets.items()) {
+            if (name.starts_with('_')) continue;
+            const std::string at = child("/presets", name);
+            expect_object(values, at, "preset " + json_quote(name));
+            Scene::Preset p{name, {}};
+            for (const auto &[key, value] : values.items()) {
+                if (key.starts_with('_')) continue;
+                if (key.find('.') == std::string::npos)
+                    fail_key(child(at, key), "preset key " + json_quote(key) +
+                                                 " must name plugin.param or plugin.kind[entity].param");
+                p.values.emplace_back(key, value);
+            }
+            s_.presets.push_back(std::move(p));
+        }
     }
 
     void read_output(const Json &output) {

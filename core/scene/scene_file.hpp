@@ -73,6 +73,13 @@ struct Scene {
     double time = 0.0;
     Camera camera;
     std::vector<PluginEntry> plugins; // in file order
+    // "presets": {"low": {"plugin.param": value, "plugin.kind[entity].param": value}}: named
+    // sets of values applied over the plugins' (--preset NAME), in file order.
+    struct Preset {
+        std::string name;
+        std::vector<std::pair<std::string, Json>> values; // key as written, value
+    };
+    std::vector<Preset> presets;
     Json document;                    // whole file, key order kept, for lossless saving
     PositionMap positions;
 

@@ -161,3 +161,24 @@ TEST(CliGLTest, CompareChecksTheLimitsAndWritesTheDifference) {
     EXPECT_NE(r.output.find("is 4x2 but"), std::string::npos) << r.output;
     for (const auto &p : {pa, pb, diff}) std::filesystem::remove(p);
 }
+
+TEST(CliGLTest, PresetsApplyOverTheSceneAndUnknownOnesAreListed) {
+    const auto scene = write_scene("presets.json", R"({
+  "atoll_scene": 1,
+  "output": {"width": 32, "height": 16},
+  "plugins": {"sky": {}},
+  "presets": {"dark": {"sky.exposure": 0}, "bad": {"sky.exposure": 1000}}
+})");
+    const auto out = temp_path("preset.png");
+    auto r = run_atoll("render " + scene + " -o " + out.string() + " --preset dark");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto dark = atl::image::read_image(out.string());
+    EXPECT_EQ(*std::max_element(dark.pixels.begin(), dark.pixels.begin() + 3), 0.0f); // exposure 0: black
+    r = run_atoll("render " + scene + " -o " + out.string() + " --preset nope");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("no preset 'nope'; its presets: dark, bad"), std::string::npos) << r.output;
+    r = run_atoll("render " + scene + " -o " + out.string() + " --preset bad");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("presets.json:5:68: sky.exposure: 1000 is outside the range"), std::string::npos) << r.output;
+    std::filesystem::remove(out);
+}

@@ -1,6 +1,6 @@
 // scenes/island.json with every plugin composed (sky, tessellated terrain and quad, four lights
-// with shadows, three glTF models, water, depth of field, tone mapping), at 320x180: against its
-// golden, and each part switched off or changed must fail that comparison.
+// with shadows, three glTF models, water, depth of field, tone mapping) at its low preset, 320x180:
+// against its golden, and each part switched off or changed must fail that comparison.
 #include "gl_test_support.hpp"
 
 #include "image/image.hpp"
@@ -16,7 +16,9 @@ namespace {
 // "-plugin" switches a plugin off; anything else is a --set assignment.
 atl::image::Image render_island(const std::vector<std::string> &changes, std::string *output = nullptr) {
     atl::host::Host host(isolated_options({plugin_dir()}));
-    host.apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/island.json").string()));
+    const auto scene = atl::scene::load_scene_file((source_dir() / "scenes/island.json").string());
+    host.apply_scene(scene);
+    host.apply_preset(scene, "low");
     host.settings().width = 320;
     host.settings().height = 180;
     for (const auto &c : changes) {
@@ -28,7 +30,7 @@ atl::image::Image render_island(const std::vector<std::string> &changes, std::st
     return host.read_resource(host.output_resource());
 }
 
-const auto k_golden = source_dir() / "tests/golden/island.png";
+const auto k_golden = source_dir() / "tests/golden/island_low.png";
 // Repeated renders on llvmpipe are identical; the margin absorbs rasterisation moving by a pixel
 // at an edge between llvmpipe versions, far below what each mutation below changes.
 constexpr float k_max = 12.0f;
@@ -53,9 +55,10 @@ TEST(IslandGLTest, GoldenFailsWhenAPartBreaks) {
         "lighting.directional_light[sun].shadows=false",
         "lighting.spot_light[beach].enabled=false",
         "models.model[fox].position=3,4.3,8",
-        "water.steepness=0.2",
+        "water.level=0.7", // the shore line moves
         "tonemap.curve=reinhard",
         "dof.resolution=full",
+        "lighting.shadow_map_size=1024", // the low preset's 512
     };
     for (const auto &m : mutations) {
         const auto r = compare_golden(render_island({m}), k_golden, k_max, k_mean, true);

@@ -271,7 +271,7 @@ TEST(SceneFileTest, UnknownKeysListTheKnownOnes) {
     EXPECT_EQ(error_of(scene_with("\"lights\": []")),
               "x.json:4:3: unknown key \"lights\" at the top level; known keys: atoll_scene, "
               "output, time, "
-              "camera, plugins");
+              "camera, plugins, presets");
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"fov\": 50}")),
               "x.json:4:14: unknown key \"fov\" in \"camera\"; known keys: position, target, up, "
               "fov_y_degrees, near, far");
@@ -538,4 +538,23 @@ TEST(SceneFileTest, RawBytesInSyntaxErrorsAreEscaped) {
     const std::string unterminated = error_of("{\"atoll_scene\": \"" + std::string(100000, 'a'));
     EXPECT_LT(unterminated.size(), 300u) << unterminated.substr(0, 300);
     EXPECT_EQ(unterminated.substr(unterminated.size() - 3), "...");
+}
+
+TEST(SceneFileTest, PresetsAreNamedSetsOfValues) {
+    const auto scene = atl::scene::parse_scene(R"({
+  "atoll_scene": 1,
+  "plugins": {},
+  "presets": {"low": {"sky.resolution_scale": 0.25, "lighting.spot_light[beach].intensity": 2, "_note": 1},
+              "ultra": {}}
+})",
+                                               "x.json");
+    ASSERT_EQ(scene.presets.size(), 2u);
+    EXPECT_EQ(scene.presets[0].name, "low");
+    ASSERT_EQ(scene.presets[0].values.size(), 2u); // "_note" is a comment
+    EXPECT_EQ(scene.presets[0].values[1].first, "lighting.spot_light[beach].intensity");
+    EXPECT_EQ(scene.presets[1].name, "ultra");
+    EXPECT_EQ(error_of(scene_with("\"presets\": {\"low\": {\"exposure\": 1}}")),
+              "x.json:4:23: preset key \"exposure\" must name plugin.param or plugin.kind[entity].param");
+    EXPECT_EQ(error_of(scene_with("\"presets\": {\"low\": 3}")),
+              "x.json:4:22: preset \"low\" must be an object, got 3");
 }

@@ -119,6 +119,7 @@ int cmd_report(const Options &o) {
     for (const auto &a : o.adds) child.common += " --add " + shell_quote(a);
     for (const auto &r : o.removes) child.common += " --remove " + shell_quote(r);
     for (const auto &d : o.disables) child.common += " --disable " + shell_quote(d);
+    if (!o.preset.empty()) child.common += " --preset " + shell_quote(o.preset);
     for (const auto &d : o.plugin_dirs) child.common += " --plugin-dir " + shell_quote(d.string());
     if (o.size) child.common += " --size " + std::to_string(o.size->first) + "x" + std::to_string(o.size->second);
     if (o.time) child.common += " --time " + metrics::format_number(*o.time);

@@ -3,6 +3,7 @@
 
 #include "image/image.hpp"
 #include "metrics/harness.hpp"
+#include "metrics/stress_run.hpp"
 #include "metrics/image_metrics.hpp"
 #include "metrics/table.hpp"
 #include "params/parameter.hpp"
@@ -342,8 +343,11 @@ int cmd_sweep(const Options &o) {
     if (out.width < 11 || out.height < 11)
         throw UsageError("sweep renders " + std::to_string(out.width) + "x" + std::to_string(out.height) +
                          ", smaller than SSIM's 11x11 window; pass --size of at least 11x11");
-    const auto axes = make_axes(host, specs);
-    if (axes.empty())
+    // --presets: one row per preset of the scene, measured against the one named "ultra".
+    const bool by_preset = o.sweep_presets;
+    if (by_preset && !specs.empty()) throw UsageError("--presets sweeps the scene's presets; it takes no --knob");
+    const auto axes = by_preset ? std::vector<Axis>{} : make_axes(host, specs);
+    if (axes.empty() && !by_preset)
         throw std::runtime_error(s.scene.path + ": no plugin of this scene declares a quality knob; sweep a "
                                  "parameter with --knob plugin.param=ref:v1,v2");
     for (const auto &a : axes)
@@ -352,7 +356,21 @@ int cmd_sweep(const Options &o) {
                          "sweeps that knob (pin it with --knob %s=ref:%s)\n", a.name().c_str(),
                          params::to_string(*a.decl, set).c_str(), params::to_string(*a.decl, a.reference).c_str(),
                          a.name().c_str(), params::to_string(*a.decl, set).c_str());
-    const auto settings = make_settings(axes, !specs.empty());
+    std::vector<Setting> settings;
+    if (by_preset) {
+        const auto &presets = s.scene.presets;
+        std::string names;
+        for (const auto &p : presets) names += (names.empty() ? "" : ", ") + p.name;
+        if (std::none_of(presets.begin(), presets.end(), [](const auto &p) { return p.name == "ultra"; }))
+            throw std::runtime_error(s.scene.path + ": --presets measures every preset against the one named "
+                                     "\"ultra\"; the scene's presets: " + (names.empty() ? "none" : names));
+        settings.push_back({{}, true, "ultra"});
+        for (const auto &p : presets)
+            if (p.name != "ultra") settings.push_back({{}, false, p.name});
+    } else {
+        settings = make_settings(axes, !specs.empty());
+    }
+    const metrics::HostSnapshot start(host); // what each preset is applied over
 
     struct Row {
         cli::Measurement m;
@@ -374,6 +392,10 @@ int cmd_sweep(const Options &o) {
     for (size_t step = 0; step < run.size(); ++step) {
         const size_t k = run[step];
         progress.start(step, settings[k].label);
+        if (by_preset) {
+            start.restore(host);
+            host.apply_preset(s.scene, settings[k].label);
+        }
         for (size_t a = 0; a < axes.size(); ++a)
             host.set_parameter(axes[a].plugin, axes[a].decl->name, settings[k].values[a]);
         Row row{measure(host, time, frames), {}, {}, {}};
