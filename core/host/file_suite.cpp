@@ -4,9 +4,7 @@
 
 #include "util/printable.hpp"
 
-#include <cstring>
 #include <fstream>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -20,13 +18,8 @@ struct Lent {
 };
 
 atoll_status read(atoll_host *host, const char *path, uint64_t max_bytes, atoll_file *out) {
-    if (!out || out->struct_size < offsetof(atoll_file, host_private) + sizeof(void *)) return ATOLL_ERROR_INVALID;
-    const uint32_t size = out->struct_size;
-    std::memset(out, 0, size);
-    out->struct_size = size;
-    Lent *lent = new (std::nothrow) Lent;
-    if (!lent) return ATOLL_ERROR;
-    out->host_private = lent;
+    Lent *lent = lend<Lent>(out);
+    if (!lent) return lent_status(out);
     const std::string name = path ? path : "";
     auto fail = [&](const std::string &why, atoll_status s) {
         lent->error = util::printable(why);
@@ -59,13 +52,7 @@ atoll_status read(atoll_host *host, const char *path, uint64_t max_bytes, atoll_
     return ATOLL_OK;
 }
 
-void release(atoll_host *, atoll_file *f) {
-    if (!f || f->struct_size < offsetof(atoll_file, host_private) + sizeof(void *)) return;
-    delete static_cast<Lent *>(f->host_private);
-    const uint32_t size = f->struct_size;
-    std::memset(f, 0, size);
-    f->struct_size = size;
-}
+void release(atoll_host *, atoll_file *f) { release_lent<Lent>(f); }
 } // namespace
 
 const atoll_files_suite_v1 k_files_suite = {sizeof(atoll_files_suite_v1), read, release};

@@ -3,9 +3,7 @@
 #include "util/printable.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <mutex>
-#include <new>
 #include <string>
 
 namespace atl::host {
@@ -29,14 +27,8 @@ bool escapes(const fs::path &p) {
 }
 
 atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_image *out) {
-    if (!out || out->struct_size < offsetof(atoll_image, host_private) + sizeof(void *))
-        return ATOLL_ERROR_INVALID; // no room to hand anything back, not even the error
-    const uint32_t size = out->struct_size;
-    std::memset(out, 0, size);
-    out->struct_size = size;
-    Lent *lent = new (std::nothrow) Lent;
-    if (!lent) return ATOLL_ERROR;
-    out->host_private = lent;
+    Lent *lent = lend<Lent>(out);
+    if (!lent) return lent_status(out);
     const std::string name = path ? path : "";
     try {
         const fs::path file = resolve_image_path(name, plugin_resource_dir(host));
@@ -66,13 +58,7 @@ atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_im
     return ATOLL_OK;
 }
 
-void release(atoll_host *, atoll_image *img) {
-    if (!img || img->struct_size < offsetof(atoll_image, host_private) + sizeof(void *)) return;
-    delete static_cast<Lent *>(img->host_private);
-    const uint32_t size = img->struct_size;
-    std::memset(img, 0, size);
-    img->struct_size = size;
-}
+void release(atoll_host *, atoll_image *img) { release_lent<Lent>(img); }
 } // namespace
 
 const atoll_images_suite_v1 k_images_suite = {sizeof(atoll_images_suite_v1), load, release};

@@ -4,9 +4,6 @@
 
 #include "metrics/harness.hpp"
 #include "metrics/stress_run.hpp"
-#include "metrics/image_metrics.hpp"
-#include "metrics/table.hpp"
-#include "params/parameter.hpp"
 #include "plugin/plugin_library.hpp"
 
 #include <cstdio>

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -370,7 +371,8 @@ int cmd_sweep(const Options &o) {
     } else {
         settings = make_settings(axes, !specs.empty());
     }
-    const metrics::HostSnapshot start(host); // what each preset is applied over
+    std::optional<metrics::HostSnapshot> start; // what each preset is applied over
+    if (by_preset) start.emplace(host);
 
     struct Row {
         cli::Measurement m;
@@ -393,7 +395,7 @@ int cmd_sweep(const Options &o) {
         const size_t k = run[step];
         progress.start(step, settings[k].label);
         if (by_preset) {
-            start.restore(host);
+            start->restore(host);
             host.apply_preset(s.scene, settings[k].label);
         }
         for (size_t a = 0; a < axes.size(); ++a)
