@@ -288,7 +288,6 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
             EXPECT_TRUE(std::filesystem::is_regular_file(dir.path() / target)) << target;
             ++links;
         }
-    EXPECT_GE(links, 4u); // the scene, the sweep plot, the reference's and a Pareto setting's image
     for (const std::string tag : {"table", "section", "tr", "figure", "h3"}) {
         size_t open = 0, close = 0;
         for (size_t at = html.find("<" + tag); at != std::string::npos; at = html.find("<" + tag, at + 1))
@@ -302,5 +301,17 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
     EXPECT_NE(html.find("sky.gradient"), std::string::npos);
     const auto cases = atl::metrics::parse_csv(read_file(dir.path() / "sweep-sky.resolution_scale" / "sweep.csv"));
     EXPECT_EQ(cases.rows.size(), 5u);
+    // The scene, the sweep plot, and one image per row that is the reference or in the Pareto set;
+    // which rows are in it depends on timings, so the count comes from the sweep's own table.
+    size_t shown = 0;
+    for (size_t r = 0; r < cases.rows.size(); ++r)
+        if (cases.at(r, "pareto") == "1" || cases.at(r, "reference") == "1") {
+            ++shown;
+            EXPECT_NE(html.find("sweep-sky.resolution_scale/images/setting-" + cases.at(r, "setting") + ".png"),
+                      std::string::npos)
+                << "row " << r;
+        }
+    EXPECT_GE(shown, 1u);
+    EXPECT_EQ(links, 2 + shown);
     EXPECT_NE(html.find("Stress cases: 17 of 17 pass"), std::string::npos) << html.substr(0, 4000);
 }
