@@ -4,6 +4,7 @@
 // from the scene: one layer per shadow-casting light at the requested size. One instanced pass
 // renders each map from every plugin's depth-phase drawables and is cached per map. Geometry
 // plugins read both as optional reads; the shading math lives in shaders/atoll/lighting.glsl.
+#include "clusters.hpp"
 #include "shadow_fit.hpp"
 
 #include "atoll/lighting.hpp"
@@ -30,6 +31,11 @@ const char *const k_map_sizes[] = {"512", "1024", "2048", "4096", "8192", nullpt
 const uint32_t k_map_size_values[] = {512, 1024, 2048, 4096, 8192};
 const char *const k_fit_modes[] = {"manual", "scene_bounds", nullptr};
 enum Fit { k_fit_manual = 0, k_fit_scene_bounds = 1 };
+const char *const k_cluster_modes[] = {"auto", "off", "on", nullptr};
+enum Clustering { k_cluster_auto = 0, k_cluster_off = 1, k_cluster_on = 2 };
+// clustering=auto clusters from this many ranged lights on: where clustered shading overtakes
+// looping over every light (plugins/lighting/README.md, "Clustered shading").
+constexpr size_t k_cluster_auto_threshold = 32;
 // All maps together may take this much memory: 128 lights at 1024^2, or 32 at 2048^2.
 constexpr uint64_t k_shadow_budget_bytes = 512ull << 20;
 
@@ -83,6 +89,11 @@ public:
         fit_ = host.add_parameter(atl::enum_param("shadow_fit", k_fit_modes, k_fit_manual,
                                                   "Directional shadow volumes: manual (shadow_center/radius/near/far) "
                                                   "or fitted to the casters' bounds."));
+        static const std::string clustering_about =
+            "Lights with a range reach only the screen cells their sphere touches: auto (from " +
+            std::to_string(k_cluster_auto_threshold) + " ranged lights), off, on.";
+        clustering_ = host.add_parameter(
+            atl::enum_param("clustering", k_cluster_modes, k_cluster_auto, clustering_about.c_str()));
         declare_lights(host);
 
         host.add_resource(atl::ResourceSpec{"lights.data", ATOLL_FORMAT_BUFFER, 0.0f, Header::bytes_for(1), 0, 0, 0,
@@ -95,9 +106,23 @@ public:
                                                 return shadow_size(size);
                                             }});
 
+        host.add_resource(atl::ResourceSpec{"lights.clusters", ATOLL_FORMAT_BUFFER, 0.0f, 112, 0, 0, 0,
+                                            [this](std::array<uint32_t, 3> &size) {
+                                                const auto h = grid(glm::mat4(1.0f), glm::mat4(1.0f), 1, 2);
+                                                size = {uint32_t(atl::lighting::ClusterHeader::bytes_for(h.dims)), 0, 0};
+                                                return true;
+                                            }});
+
         atl::PassSpec upload{"lighting.upload", {}, {"lights.data"}, ATOLL_PASS_NO_FRAMEBUFFER};
         upload.depends_hash = [this](const atl::PassContext &ctx) { return upload_hash(ctx); };
         host.add_pass(upload, [this](const atl::PassContext &ctx) { this->upload(ctx); });
+
+        atl::PassSpec cluster{"lighting.cluster", {}, {"lights.clusters"}, ATOLL_PASS_NO_FRAMEBUFFER};
+        cluster.enabled = [this] { return clustered(); };
+        cluster.depends_hash = [this](const atl::PassContext &ctx) {
+            return fnv(this->host().params_generation(), ctx.raw().camera, sizeof(atoll_camera));
+        };
+        host.add_pass(cluster, [this](const atl::PassContext &ctx) { upload_clusters(ctx); });
 
         atl::PassSpec shadow{"lighting.shadow", {}, {"shadow.maps"}};
         shadow.depends_hash = [this](const atl::PassContext &ctx) { return shadow_hash(ctx); };
@@ -110,14 +135,15 @@ private:
     enum Type { k_directional, k_spot, k_point };
     struct Kind {
         atl::EntityKind kind;
-        atl::Param enabled, position, direction, color, intensity, shadows, c, l, q, inner, outer, near_plane, far_plane;
+        atl::Param enabled, position, direction, color, intensity, shadows, c, l, q, range, inner, outer, near_plane,
+            far_plane;
     };
     // One light as this frame sees it, whichever kind it came from.
     struct Source {
         Type type;
         std::string name;
         glm::vec3 position{0.0f}, direction{0.0f, -1.0f, 0.0f}, color{1.0f};
-        float intensity = 1, c = 1, l = 0, q = 0, inner = 0, outer = 0, near_plane = 0.5f, far_plane = 100;
+        float intensity = 1, c = 1, l = 0, q = 0, range = 0, inner = 0, outer = 0, near_plane = 0.5f, far_plane = 100;
         bool shadows = false;
     };
     struct ShadowSetup { // everything a shadow map's texels depend on, hashed bytewise
@@ -137,6 +163,10 @@ private:
             k.c = h.add_entity_parameter(k.kind, atl::float_param("attenuation_constant", 0.5, 0.0, 1e6, "c in 1/(c + l d + q d^2)."));
             k.l = h.add_entity_parameter(k.kind, atl::float_param("attenuation_linear", 0.125, 0.0, 1e6, "l in 1/(c + l d + q d^2)."));
             k.q = h.add_entity_parameter(k.kind, atl::float_param("attenuation_quadratic", 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2)."));
+            k.range = h.add_entity_parameter(
+                k.kind, atl::float_param("range", 0.0, 0.0, 1e6,
+                                         "Distance where the light fades to exactly 0 (0 = unlimited, the seed's "
+                                         "falloff); ranged lights can be clustered."));
         };
         auto &dir = kinds_[k_directional];
         dir.kind = h.add_entity_kind("directional_light", 64, "A light from infinitely far away: sun, moon, sky fill.");
@@ -171,12 +201,12 @@ private:
     }
 
     // This frame's lights, cached on the kinds' generations: shadow casters first, in the order
-    // of their map layers, then the rest.
+    // of their map layers, then the unlimited ones, then those with a range (the clustered ones).
     const std::vector<Source> &sources() const {
         auto &h = host();
         const uint64_t gen = h.params_generation(); // moves on with every entity edit too
         if (gen == sources_generation_ && sources_valid_) return sources_;
-        std::vector<Source> shadowed, rest;
+        std::vector<Source> shadowed, rest, ranged;
         for (int t = 0; t < 3; ++t) {
             const Kind &k = kinds_[t];
             for (const auto &e : h.entities(k.kind)) {
@@ -190,6 +220,7 @@ private:
                 if (t != k_directional) {
                     s.position = vec(e.get_vec3(k.position));
                     s.c = float(e.get_float(k.c)), s.l = float(e.get_float(k.l)), s.q = float(e.get_float(k.q));
+                    s.range = float(e.get_float(k.range));
                 }
                 if (t == k_spot) {
                     s.outer = float(e.get_float(k.outer));
@@ -198,12 +229,14 @@ private:
                     s.far_plane = float(e.get_float(k.far_plane));
                 }
                 s.shadows = t != k_point && e.get_bool(k.shadows);
-                (s.shadows ? shadowed : rest).push_back(std::move(s));
+                (s.shadows ? shadowed : s.range > 0 ? ranged : rest).push_back(std::move(s));
             }
         }
         shadow_count_ = shadowed.size();
+        ranged_count_ = ranged.size();
         sources_ = std::move(shadowed);
         sources_.insert(sources_.end(), rest.begin(), rest.end());
+        sources_.insert(sources_.end(), ranged.begin(), ranged.end());
         sources_generation_ = gen;
         sources_valid_ = true;
         return sources_;
@@ -220,6 +253,35 @@ private:
         return sources()[k];
     }
     uint32_t lit_count() const { return uint32_t(sources().size()); }
+    // Whether the ranged lights (the last ranged_count_ of sources()) reach pixels through
+    // "lights.clusters" instead of every pixel looping over them.
+    bool clustered() const {
+        sources();
+        const int mode = int(host().get_int(clustering_));
+        return ranged_count_ > 0 &&
+               (mode == k_cluster_on || (mode == k_cluster_auto && ranged_count_ >= k_cluster_auto_threshold));
+    }
+    atl::lighting::ClusterHeader grid(const glm::mat4 &view, const glm::mat4 &projection, float near_plane,
+                                      float far_plane) const {
+        sources();
+        return atl::lighting::cluster_header(view, projection, near_plane, far_plane, uint32_t(ranged_count_));
+    }
+
+    void upload_clusters(const atl::PassContext &ctx) const {
+        const atoll_camera &cam = ctx.camera();
+        const glm::mat4 view = glm::make_mat4(cam.view), projection = glm::make_mat4(cam.projection);
+        const auto head = grid(view, projection, cam.near_plane, cam.far_plane);
+        const auto &list = sources();
+        std::vector<atl::lighting::Sphere> spheres;
+        spheres.reserve(ranged_count_);
+        for (size_t k = list.size() - ranged_count_; k < list.size(); ++k)
+            spheres.push_back({list[k].position, list[k].range});
+        const auto mask = atl::lighting::assign_clusters(head, view, projection, spheres);
+        const GLuint buffer = ctx.buffer("lights.clusters");
+        if (!buffer) throw atl::Error("lighting.cluster: the host gave no buffer for 'lights.clusters'; update the host");
+        glNamedBufferSubData(buffer, 0, sizeof head, &head);
+        glNamedBufferSubData(buffer, sizeof head, GLsizeiptr(mask.size() * sizeof(uint32_t)), mask.data());
+    }
     uint32_t map_size() const { return k_map_size_values[host().get_int(map_size_)]; }
 
     bool shadow_size(std::array<uint32_t, 3> &size) const {
@@ -354,7 +416,7 @@ private:
         Light l;
         std::memset(&l, 0, sizeof l);
         l.position_type = glm::vec4(src.position, types[src.type]);
-        l.direction_range = glm::vec4(src.type == k_point ? glm::vec3(0) : src.direction, 0.0f);
+        l.direction_range = glm::vec4(src.type == k_point ? glm::vec3(0) : src.direction, src.range);
         l.color_intensity = glm::vec4(src.color, src.intensity);
         l.attenuation = glm::vec4(src.c, src.l, src.q, float(h.get_float(specular_)));
         if (src.type == k_directional) l.attenuation = glm::vec4(0.0f, 0.0f, 0.0f, l.attenuation.w);
@@ -390,6 +452,7 @@ private:
         std::memset(&head, 0, sizeof head);
         head.count = uint32_t(lights.size());
         head.shadow_count = uint32_t(shadow_count_);
+        head.everywhere = uint32_t(lights.size() - (clustered() ? ranged_count_ : 0));
         head.layout_version = atl::lighting::k_layout_version;
         const glm::vec3 amb = vec(host().get_vec3(ambient_));
         head.ambient[0] = amb.x, head.ambient[1] = amb.y, head.ambient[2] = amb.z;
@@ -402,9 +465,9 @@ private:
 
     Kind kinds_[3];
     atl::Param ambient_, specular_, shininess_, map_size_, pcf_, bias_, slope_bias_, normal_offset_, center_, radius_,
-        near_, far_, fit_;
+        near_, far_, fit_, clustering_;
     mutable std::vector<Source> sources_;
-    mutable size_t shadow_count_ = 0;
+    mutable size_t shadow_count_ = 0, ranged_count_ = 0;
     mutable uint64_t sources_generation_ = 0;
     mutable bool sources_valid_ = false;
     mutable bool warned_fit_ = false;

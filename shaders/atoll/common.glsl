@@ -8,7 +8,7 @@
 //   * No out/inout parameters (C++ has references instead), no swizzle assignment (GLM has no
 //     swizzle lvalues), no array constructors (float[2](...) is not C++).
 //   * Only built-ins that GLM also has: mix, clamp, pow, dot, length, normalize, max, min, step,
-//     smoothstep, sqrt, abs, exp. Vector constructors such as vec3(1.0f) are fine.
+//     smoothstep, sqrt, abs, exp, log2, floor. Vector constructors such as vec3(1.0f) are fine.
 //   * Every function is declared ATOLL_FN (empty in GLSL, `inline` in C++ so the header can be
 //     included by several translation units).
 //   * No #version, precision or #extension here: the including shader owns those.

@@ -21,7 +21,7 @@ const float ATOLL_MAX_ATTENUATION = 64.0f;
 // C++ and std430 agree; plugins/lighting/lights_layout.hpp checks the offsets).
 struct AtollLight {
     vec4 position_type;    // xyz world position (point, spot); w type
-    vec4 direction_range;  // xyz direction the light travels (directional, spot); w unused
+    vec4 direction_range;  // xyz direction the light travels (directional, spot); w range (0 = unlimited)
     vec4 color_intensity;  // linear rgb, intensity
     vec4 attenuation;      // constant, linear, quadratic, specular strength
     vec4 cone_shadow;      // cos(inner), cos(outer), layer of its shadow map (-1 none), shininess
@@ -43,6 +43,21 @@ ATOLL_FN float light_attenuation(float d, vec3 clq)
     }
     float denom = c + l * dd + q * dd * dd;
     return denom > 1.0f / ATOLL_MAX_ATTENUATION ? 1.0f / denom : ATOLL_MAX_ATTENUATION;
+}
+
+// Window that takes a light's falloff to exactly 0 at its range, so the light can be left out of
+// every cluster its sphere does not touch: (1 - (d/r)^4)^2 (Karis 2013, as in Filament), 1 at the
+// light and flat near it, so short of the range the seed's falloff is kept. Range 0 or less, or
+// NaN, is "unlimited" (1 everywhere), the seed's behaviour.
+ATOLL_FN float range_window(float d, float range)
+{
+    if (!(range > 0.0f)) {
+        return 1.0f;
+    }
+    float x = d / range;
+    float x2 = x * x;
+    float w = saturate(1.0f - x2 * x2);
+    return w * w;
 }
 
 // Smooth spot falloff from 1 inside the inner cone to 0 outside the outer one. The cones are
@@ -120,7 +135,7 @@ ATOLL_FN vec3 light_contribution(AtollLight light, vec3 world, vec3 normal, vec3
     vec3 l = vec3(lv);
     float k = 1.0f;
     if (light.position_type.w != ATOLL_LIGHT_DIRECTIONAL) {
-        k = light_attenuation(lv.w, vec3(light.attenuation));
+        k = light_attenuation(lv.w, vec3(light.attenuation)) * range_window(lv.w, light.direction_range.w);
     }
     if (light.position_type.w == ATOLL_LIGHT_SPOT) {
         k *= spot_factor(-l, vec3(light.direction_range), light.cone_shadow.x, light.cone_shadow.y);
@@ -128,6 +143,24 @@ ATOLL_FN vec3 light_contribution(AtollLight light, vec3 world, vec3 normal, vec3
     vec2 bp = blinn_phong(normal, l, to_view, light.cone_shadow.w);
     vec3 radiance = vec3(light.color_intensity) * light.color_intensity.w * (k * shadow);
     return radiance * (albedo * bp.x + vec3(light.attenuation.w * bp.y));
+}
+
+// The cluster of a view-aligned grid (dims.xyz tiles across, tiles up, depth slices) that holds
+// a point at clip-space position `clip`, `depth` along the view axis: tiles split NDC evenly,
+// slices split [near, far] geometrically, slice s starting at near * (far / near)^(s / dims.z)
+// (`slicing` = near, dims.z / log2(far / near)). Points outside the grid clamp to its border
+// cells; NaN lands in cell 0. Returns x + dims.x * (y + dims.y * z). The lighting plugin assigns
+// lights to cells on the CPU with this same function's boundaries.
+ATOLL_FN int cluster_index(vec4 clip, float depth, vec4 dims, vec4 slicing)
+{
+    float w = clip.w > 1e-30f ? clip.w : 1e-30f;
+    float fx = floor((clip.x / w * 0.5f + 0.5f) * dims.x);
+    float fy = floor((clip.y / w * 0.5f + 0.5f) * dims.y);
+    float fz = depth > slicing.x ? floor(log2(depth / slicing.x) * slicing.y) : 0.0f;
+    int x = fx >= 0.0f ? int(min(fx, dims.x - 1.0f)) : 0;
+    int y = fy >= 0.0f ? int(min(fy, dims.y - 1.0f)) : 0;
+    int z = fz >= 0.0f ? int(min(fz, dims.z - 1.0f)) : 0;
+    return x + int(dims.x) * (y + int(dims.y) * z);
 }
 
 #endif // ATOLL_LIGHTING_GLSL

@@ -3,8 +3,10 @@
 // atoll/lighting.glsl. Compiled in only under the defines a geometry plugin sets when the
 // resources exist: ATOLL_LIGHTS (buffer "lights.data" bound at ATOLL_LIGHTS_BINDING) and
 // ATOLL_SHADOWS (the depth array "shadow.maps" at unit ATOLL_SHADOW_UNIT, with a
-// GL_COMPARE_REF_TO_TEXTURE sampler). Numbers mirror plugins/lighting/lights_layout.hpp
-// (layout version 2: the lights that cast shadows come first, light k on layer k).
+// GL_COMPARE_REF_TO_TEXTURE sampler) and ATOLL_CLUSTERS (buffer "lights.clusters" at
+// ATOLL_CLUSTERS_BINDING). Numbers mirror atoll/lighting.hpp (layout version 3: the lights that
+// cast shadows come first, light k on layer k; then those every pixel loops over; then, when
+// clustered, the ones only the clusters they reach list).
 #ifndef ATOLL_LIGHTS_BLOCK_GLSL
 #define ATOLL_LIGHTS_BLOCK_GLSL
 
@@ -13,10 +15,26 @@
 #define ATOLL_SHADOW_UNIT 6
 
 layout(std430, binding = ATOLL_LIGHTS_BINDING) readonly buffer AtollLights {
-    uvec4 atoll_light_header;  // x count, y shadow count (lights 0..y-1 cast, on layers 0..y-1), z layout version
+    uvec4 atoll_light_header;  // x count, y shadow count (lights 0..y-1 cast, on layers 0..y-1), z layout
+                               // version, w lights every pixel loops over (the rest: through clusters)
     vec4 atoll_ambient;        // rgb ambient light, w unused
     AtollLight atoll_lights[];
 };
+
+#ifdef ATOLL_CLUSTERS
+#define ATOLL_CLUSTERS_BINDING 5
+
+// Clustered forward shading (Olsson, Billeter and Assarsson 2012), with a bit per light and
+// cell instead of index lists, so the buffer's size follows the light count, not the camera.
+// Bit i of a cell's words is light atoll_light_header.w + i.
+layout(std430, binding = ATOLL_CLUSTERS_BINDING) readonly buffer AtollClusters {
+    mat4 atoll_cluster_view_projection; // the camera the cells were built for: world -> clip
+    vec4 atoll_cluster_view_depth;      // dot with vec4(world, 1): distance along the view axis
+    vec4 atoll_cluster_slicing;         // near, slices / log2(far / near) (see cluster_index)
+    uvec4 atoll_cluster_dims;           // tiles across, tiles up, slices, 32-bit words per cell
+    uint atoll_cluster_masks[];
+};
+#endif
 
 #ifdef ATOLL_SHADOWS
 layout(binding = ATOLL_SHADOW_UNIT) uniform sampler2DArrayShadow atoll_shadow_maps;
@@ -80,8 +98,29 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
 #else
     shadowed = 0u;
 #endif
-    for (uint i = shadowed; i < count; ++i)
+#ifdef ATOLL_CLUSTERS
+    uint everywhere = min(atoll_light_header.w, count);
+#else
+    uint everywhere = count;
+#endif
+    for (uint i = shadowed; i < everywhere; ++i)
         color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, 1.0);
+#ifdef ATOLL_CLUSTERS
+    vec4 dims = vec4(atoll_cluster_dims);
+    int cell = cluster_index(atoll_cluster_view_projection * vec4(world, 1.0),
+                             dot(atoll_cluster_view_depth, vec4(world, 1.0)), dims, atoll_cluster_slicing);
+    uint words = atoll_cluster_dims.w;
+    uint first = uint(cell) * words;
+    for (uint k = 0u; k < words; ++k) {
+        uint bits = atoll_cluster_masks[first + k];
+        while (bits != 0u) {
+            uint i = everywhere + 32u * k + uint(findLSB(bits));
+            bits &= bits - 1u;
+            if (i < count)
+                color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, 1.0);
+        }
+    }
+#endif
     return color;
 }
 #endif // ATOLL_LIGHTS

@@ -667,6 +667,48 @@ TEST(LightingGLTest, SpecialisedAndGenericLitShadersAgree) {
     EXPECT_LE(d.max, 1.0f / 255.0f);
 }
 
+// Ranged point lights on a spiral over the island, as plugins/lighting/bench/light_count.py
+// places them: `count` of them, each reaching `range`.
+void add_ranged_lights(atl::host::Host &host, int count, float range) {
+    for (int k = 0; k < count; ++k) {
+        const std::string name = "ranged" + std::to_string(k);
+        host.add_entity("lighting", "point_light", name);
+        const float a = 2.39996323f * float(k), r = 30.0f * std::sqrt((float(k) + 0.5f) / float(count));
+        host.apply_assignment("lighting.point_light[" + name + "].position=" + std::to_string(r * std::cos(a)) + ",4," +
+                              std::to_string(r * std::sin(a)));
+        host.apply_assignment("lighting.point_light[" + name + "].range=" + std::to_string(range));
+        host.apply_assignment("lighting.point_light[" + name + "].color=1,0.6,0.3");
+    }
+}
+
+// Clustered shading gives the image that looping over every light gives (within 1/255), the
+// cluster pass exists only while clustering is on, `auto` turns it on from its threshold, and
+// the ranged lights do light the scene (so the comparison is not of two images without them).
+TEST(LightingGLTest, ClusteredShadingMatchesLoopingOverEveryLight) {
+    auto host = scene_host({"lighting.clustering=off"});
+    const auto unlit = render(*host);
+    add_ranged_lights(*host, 100, 5.0f);
+    auto stats = host->render_frame(0.0, 0);
+    EXPECT_EQ(find(stats, "lighting.cluster"), nullptr);
+    const auto every = host->read_resource("scene.color");
+    host->apply_assignment("lighting.clustering=on");
+    stats = host->render_frame(0.0, 1);
+    EXPECT_NE(find(stats, "lighting.cluster"), nullptr);
+    const auto clustered = host->read_resource("scene.color");
+    const auto d = atl::image::compare_rgb(atl::image::encode_srgb(every), atl::image::encode_srgb(clustered));
+    const auto lit = atl::image::compare_rgb(atl::image::encode_srgb(unlit), atl::image::encode_srgb(every));
+    std::printf("clustered vs every light: max %.3f/255, mean %.5f/255; the 100 lights add mean %.3f/255\n",
+                d.max * 255.0f, d.mean * 255.0, lit.mean * 255.0);
+    EXPECT_LE(d.max, 1.0f / 255.0f);
+    EXPECT_GT(lit.mean, 2.0f / 255.0f);
+    EXPECT_EQ(bad_pixels(clustered), 0u);
+
+    host->apply_assignment("lighting.clustering=auto"); // 100 ranged lights: past the threshold
+    EXPECT_NE(find(host->render_frame(0.0, 2), "lighting.cluster"), nullptr);
+    for (int k = 8; k < 100; ++k) host->remove_entity("lighting", "point_light", "ranged" + std::to_string(k));
+    EXPECT_EQ(find(host->render_frame(0.0, 3), "lighting.cluster"), nullptr); // 8: below it
+}
+
 // A geometry plugin built for one light-list layout refuses another, naming both versions,
 // instead of mis-reading it (atl::lighting::Bindings, the SDK's lit-pass helper).
 TEST(LightingGLTest, ALightListOfAnotherLayoutIsRefusedNamingBothVersions) {
@@ -689,9 +731,9 @@ TEST(LightingGLTest, ALightListOfAnotherLayoutIsRefusedNamingBothVersions) {
     atl::lighting::Bindings bindings;
     try {
         bindings.bind(ctx, atl::lighting::features(ctx));
-        ADD_FAILURE() << "a light list of layout version 3 was bound";
+        ADD_FAILURE() << "a light list of layout version 4 was bound";
     } catch (const atl::Error &e) {
-        EXPECT_STREQ(e.what(), "lights.data has light-list layout version 3, but this plugin reads version 2; rebuild "
+        EXPECT_STREQ(e.what(), "lights.data has light-list layout version 4, but this plugin reads version 3; rebuild "
                                "it against the SDK of the lighting plugin in use");
     }
     head.layout_version = atl::lighting::k_layout_version;

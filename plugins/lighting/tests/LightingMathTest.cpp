@@ -1,7 +1,9 @@
 // The shared lighting GLSL compiled as C++: the seed's formulas on the inputs that break them.
 #include "atoll/lighting.hpp"
+#include "clusters.hpp"
 #include "shadow_fit.hpp"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -147,4 +149,77 @@ TEST(LightingMathTest, FittedShadowVolumeHoldsTheBoxTightly) {
             EXPECT_LE(slack, 2.0f * pad * 1.01f + 1e-4f) << "dir " << k << " axis " << a << ": not tight";
         }
     }
+}
+
+// A ranged light fades to exactly 0 at its range and keeps the seed's falloff near the light;
+// range 0 (and NaN or negative) is unlimited.
+TEST(LightingMathTest, RangeWindowEndsAtTheRange) {
+    EXPECT_EQ(range_window(0.0f, 5.0f), 1.0f);
+    EXPECT_NEAR(range_window(2.0f, 5.0f), 0.9494f, 1e-4f); // (1 - 0.4^4)^2: near the light the seed's falloff rules
+    EXPECT_EQ(range_window(5.0f, 5.0f), 0.0f);
+    EXPECT_EQ(range_window(50.0f, 5.0f), 0.0f);
+    for (float r : {0.0f, -1.0f, k_nan}) EXPECT_EQ(range_window(123.0f, r), 1.0f) << r;
+    float previous = 1.0f;
+    for (float d = 0.0f; d <= 6.0f; d += 0.01f) {
+        const float w = range_window(d, 5.0f);
+        EXPECT_LE(w, previous) << d;
+        previous = w;
+    }
+    AtollLight l = light(ATOLL_LIGHT_POINT, vec3(0.0f, 3.0f, 0.0f), vec3(0.0f));
+    l.direction_range.w = 2.0f;
+    EXPECT_EQ(light_contribution(l, vec3(0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(1.0f), 1.0f),
+              vec3(0.0f)); // 3 units away, range 2
+    l.direction_range.w = 4.0f;
+    EXPECT_GT(light_contribution(l, vec3(0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(1.0f), 1.0f).x,
+              0.0f);
+}
+
+namespace {
+// For random points in random lights' spheres inside the view, the cell the shader computes
+// (cluster_index, the GPU's code) must list the light; and the lists must cull (not every cell
+// lists every light). Returns the fraction of (cell, light) bits set.
+double check_clusters(const mat4 &view, const mat4 &projection, float near_plane, float far_plane, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<atl::lighting::Sphere> lights;
+    for (int i = 0; i < 100; ++i)
+        lights.push_back({vec3(40.0f * u(rng), 10.0f * u(rng), 40.0f * u(rng)), 0.5f + 6.0f * (u(rng) + 1.0f)});
+    const auto h = atl::lighting::cluster_header(view, projection, near_plane, far_plane, uint32_t(lights.size()));
+    EXPECT_EQ(h.dims[3], 4u); // 100 lights: 4 words a cell
+    const auto mask = atl::lighting::assign_clusters(h, view, projection, lights);
+    const mat4 vp = projection * view;
+    const vec4 dims(float(h.dims[0]), float(h.dims[1]), float(h.dims[2]), float(h.dims[3]));
+    const vec4 depth_row(h.view_depth[0], h.view_depth[1], h.view_depth[2], h.view_depth[3]);
+    const vec4 slicing(h.slicing[0], h.slicing[1], 0.0f, 0.0f);
+    size_t checked = 0;
+    for (size_t i = 0; i < lights.size(); ++i)
+        for (int k = 0; k < 2000; ++k) {
+            // Just inside the sphere's surface, where a light is most easily left out.
+            const vec3 p = lights[i].center + lights[i].radius * 0.999f *
+                                                  safe_normalize(vec3(u(rng), u(rng), u(rng)), vec3(0.0f, 1.0f, 0.0f));
+            const vec4 clip = vp * vec4(p, 1.0f);
+            if (!(clip.w > 0.0f) || std::abs(clip.x) > clip.w || std::abs(clip.y) > clip.w || std::abs(clip.z) > clip.w)
+                continue; // not rasterised by this camera
+            const int cell = cluster_index(clip, dot(depth_row, vec4(p, 1.0f)), dims, slicing);
+            ++checked;
+            if (!(mask[size_t(cell) * h.dims[3] + i / 32] & (1u << (i % 32)))) {
+                ADD_FAILURE() << "light " << i << " missing from cell " << cell << " that holds a point it reaches";
+                return 1.0;
+            }
+        }
+    EXPECT_GT(checked, 10000u);
+    size_t set = 0;
+    for (uint32_t w : mask) set += size_t(__builtin_popcount(w));
+    return double(set) / double(size_t(h.dims[0]) * h.dims[1] * h.dims[2] * lights.size());
+}
+} // namespace
+
+TEST(LightingMathTest, ClusterAssignmentListsEveryLightWhereItShines) {
+    const mat4 view = lookAt(vec3(0.0f, 22.0f, 58.0f), vec3(0.0f, 2.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f));
+    const double island = check_clusters(view, perspective(radians(55.0f), 16.0f / 9.0f, 0.5f, 500.0f), 0.5f, 500.0f, 1);
+    const double inside = check_clusters(lookAt(vec3(0.0f, 2.0f, 0.0f), vec3(10.0f, 0.0f, 3.0f), vec3(0.0f, 1.0f, 0.0f)),
+                                         perspective(radians(70.0f), 1.0f, 0.1f, 200.0f), 0.1f, 200.0f, 2);
+    const double flat = check_clusters(view, ortho(-40.0f, 40.0f, -25.0f, 25.0f, 1.0f, 150.0f), 1.0f, 150.0f, 3);
+    std::printf("bits set: perspective %.4f, camera among the lights %.4f, orthographic %.4f\n", island, inside, flat);
+    for (double f : {island, inside, flat}) EXPECT_LT(f, 0.05); // each light reaches a small part of the view
 }

@@ -2,12 +2,16 @@
 // plugin (org.atoll.lighting or any other that offers the same resources), part of the
 // installed SDK. See docs/writing-a-plugin.md, "Lit geometry".
 //
-//   resources  "lights.data"  ATOLL_FORMAT_BUFFER: Header, then Header::count AtollLights, the
-//                             Header::shadow_count shadow-casting ones first (light k on layer k)
-//              "shadow.maps"  DEPTH32F 2D array, one layer per shadow-casting light
-//   bindings   k_binding (storage buffer), k_shadow_unit (texture unit, with a compare sampler)
+//   resources  "lights.data"     ATOLL_FORMAT_BUFFER: Header, then Header::count AtollLights, the
+//                                Header::shadow_count shadow-casting ones first (light k on layer k)
+//              "shadow.maps"     DEPTH32F 2D array, one layer per shadow-casting light
+//              "lights.clusters" ATOLL_FORMAT_BUFFER: ClusterHeader, then a bit mask per cell
+//                                of the lights past Header::everywhere that reach it; exists
+//                                only while the lighting clusters its lights
+//   bindings   k_binding, k_cluster_binding (storage buffers), k_shadow_unit (texture unit,
+//              with a compare sampler)
 //   GLSL       atoll/common.glsl, atoll/lighting.glsl, atoll/lights_block.glsl; defines
-//              ATOLL_LIGHTS and ATOLL_SHADOWS select what is compiled in
+//              ATOLL_LIGHTS, ATOLL_SHADOWS and ATOLL_CLUSTERS select what is compiled in
 //   version    Header::layout_version == k_layout_version, checked by Bindings::bind
 //
 // A lit pass lists k_optional_reads as optional reads, then each frame:
@@ -45,14 +49,16 @@ namespace atl::lighting {
 using Light = glsl::AtollLight;
 
 // Mirrors `AtollLights` in shaders/atoll/lights_block.glsl: a 32-byte header, then the lights,
-// the shadow-casting ones first (light k < shadow_count uses layer k of "shadow.maps").
-constexpr uint32_t k_layout_version = 2; // 1: two fixed maps named by slot (before entities)
+// the shadow-casting ones first (light k < shadow_count uses layer k of "shadow.maps"), then
+// those every lit pixel loops over, then the ones only "lights.clusters" lists.
+// 1: two fixed maps named by slot (before entities); 2: no light range, no clusters.
+constexpr uint32_t k_layout_version = 3;
 
 struct Header {
     uint32_t count;
     uint32_t shadow_count;
     uint32_t layout_version; // k_layout_version: a reader built for another refuses the buffer
-    uint32_t reserved;
+    uint32_t everywhere;     // lights [0, everywhere) reach every pixel; == count unless clustered
     float ambient[4];
 
     // The buffer is exactly this size, so a lit pass learns the count from the buffer's size
@@ -60,8 +66,24 @@ struct Header {
     static constexpr uint32_t bytes_for(uint32_t lights) { return 32u + lights * 160u; }
 };
 
-constexpr uint32_t k_binding = 3;      // ATOLL_LIGHTS_BINDING
-constexpr uint32_t k_shadow_unit = 6;  // ATOLL_SHADOW_UNIT: the depth array "shadow.maps"
+constexpr uint32_t k_binding = 3;         // ATOLL_LIGHTS_BINDING
+constexpr uint32_t k_cluster_binding = 5; // ATOLL_CLUSTERS_BINDING
+constexpr uint32_t k_shadow_unit = 6;     // ATOLL_SHADOW_UNIT: the depth array "shadow.maps"
+
+// Mirrors `AtollClusters` in shaders/atoll/lights_block.glsl; then dims[0..2] cells of dims[3]
+// 32-bit words each, cell x + dims[0] * (y + dims[1] * z) (glsl::cluster_index), bit i of a
+// cell = light Header::everywhere + i.
+struct ClusterHeader {
+    float view_projection[16]; // the camera the cells were built for
+    float view_depth[4];       // dot(view_depth, (world, 1)) = distance along the view axis
+    float slicing[4];          // near, slices / log2(far / near), 0, 0
+    uint32_t dims[4];          // tiles across, tiles up, depth slices, words per cell
+
+    static constexpr uint64_t bytes_for(const uint32_t d[4]) {
+        return 112u + uint64_t(d[0]) * d[1] * d[2] * d[3] * 4u;
+    }
+};
+static_assert(sizeof(ClusterHeader) == 112);
 
 static_assert(sizeof(Header) == 32);
 static_assert(offsetof(Header, ambient) == 16);
@@ -76,9 +98,9 @@ static_assert(offsetof(Light, shadow_matrix) == 96);
 static_assert(sizeof(Light) == 160, "std430 array stride of AtollLight is 160 bytes");
 static_assert(Header::bytes_for(1) == sizeof(Header) + sizeof(Light));
 
-enum Feature : unsigned { k_lights = 1u, k_shadows = 2u };
+enum Feature : unsigned { k_lights = 1u, k_shadows = 2u, k_clusters = 4u };
 
-inline const std::vector<std::string> k_optional_reads = {"lights.data", "shadow.maps"};
+inline const std::vector<std::string> k_optional_reads = {"lights.data", "shadow.maps", "lights.clusters"};
 
 // Up to this many lights the lit shader is compiled for the exact counts (loops with constant
 // bounds, nothing for a light type that is absent); above it one generic variant reads the
@@ -112,6 +134,7 @@ inline Config features(const atl::PassContext &ctx) {
         glGetTextureLevelParameteriv(maps, 0, GL_TEXTURE_DEPTH, &layers);
         c.shadowed = std::min(uint32_t(layers), c.lights);
     }
+    if (ctx.buffer("lights.clusters")) c.flags |= k_clusters;
     return c;
 }
 
@@ -120,13 +143,14 @@ inline bool specialised(const Config &c) {
         const char *e = std::getenv("ATOLL_LIT_GENERIC");
         return e && *e && std::string(e) != "0";
     }();
-    return !generic && (c.flags & k_lights) && c.lights <= k_max_specialized_lights;
+    return !generic && (c.flags & k_lights) && !(c.flags & k_clusters) && c.lights <= k_max_specialized_lights;
 }
 
 inline std::string defines(const Config &c) {
     std::string d;
     if (c.flags & k_lights) d += "#define ATOLL_LIGHTS 1\n";
     if (c.flags & k_shadows) d += "#define ATOLL_SHADOWS 1\n";
+    if (c.flags & k_clusters) d += "#define ATOLL_CLUSTERS 1\n";
     if (specialised(c))
         d += "#define ATOLL_LIGHT_COUNT " + std::to_string(c.lights) + "u\n#define ATOLL_SHADOW_COUNT " +
              std::to_string(c.flags & k_shadows ? c.shadowed : 0) + "u\n";
@@ -171,6 +195,7 @@ public:
             }
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, buffer);
         }
+        if (c.flags & k_clusters) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_cluster_binding, ctx.buffer("lights.clusters"));
         if (!(c.flags & k_shadows)) return;
         if (!sampler_) {
             glCreateSamplers(1, &sampler_);
@@ -186,6 +211,7 @@ public:
     }
     void unbind() {
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, 0);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_cluster_binding, 0);
         glBindTextureUnit(k_shadow_unit, 0);
         glBindSampler(k_shadow_unit, 0);
     }
