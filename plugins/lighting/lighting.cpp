@@ -35,7 +35,7 @@ const char *const k_cluster_modes[] = {"auto", "off", "on", nullptr};
 enum Clustering { k_cluster_auto = 0, k_cluster_off = 1, k_cluster_on = 2 };
 // clustering=auto clusters from this many ranged lights on: where clustered shading overtakes
 // looping over every light (plugins/lighting/README.md, "Clustered shading").
-constexpr size_t k_cluster_auto_threshold = 32;
+constexpr size_t k_cluster_auto_threshold = 16;
 // All maps together may take this much memory: 128 lights at 1024^2, or 32 at 2048^2.
 constexpr uint64_t k_shadow_budget_bytes = 512ull << 20;
 
