@@ -313,5 +313,5 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
         }
     EXPECT_GE(shown, 1u);
     EXPECT_EQ(links, 2 + shown);
-    EXPECT_NE(html.find("Stress cases: 17 of 17 pass"), std::string::npos) << html.substr(0, 4000);
+    EXPECT_NE(html.find("Stress cases: 32 of 32 pass"), std::string::npos) << html.substr(0, 4000);
 }
