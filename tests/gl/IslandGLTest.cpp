@@ -1,4 +1,4 @@
-// scenes/island.json with every plugin composed (sky, tessellated terrain and quad, four lights
+// scenes/island.json with every plugin composed (sky with its sun and haze, tessellated terrain and quad, four lights
 // with shadows, three glTF models, water, depth of field, tone mapping) at its low preset, 320x180:
 // against its golden, and each part switched off or changed must fail that comparison.
 #include "gl_test_support.hpp"
@@ -59,6 +59,8 @@ TEST(IslandGLTest, GoldenFailsWhenAPartBreaks) {
         "tonemap.curve=reinhard",
         "dof.resolution=full",
         "lighting.shadow_map_size=1024", // the low preset's 512
+        "sky.haze_density=0",             // haze off: the sky.haze pass is left out
+        "sky.sun_size_degrees=0",         // sun off: no disc (its glow stays)
     };
     for (const auto &m : mutations) {
         const auto r = compare_golden(render_island({m}), k_golden, k_max, k_mean, true);
