@@ -100,17 +100,18 @@ public:
     }
 
 private:
-    // The program for this frame: with a light list, the variant that finds and draws the sun
-    // (built on first use, so a scene without lights compiles none of it).
-    GLuint pick(const atl::PassContext &ctx, GLuint plain, GLuint &lit, const char *fragment) {
+    // The program for this frame: with a light list, the variant that finds and draws the sun.
+    // Each is built on first use, so a scene without lights compiles none of the sun's code.
+    GLuint pick(const atl::PassContext &ctx, GLuint &plain, GLuint &lit, const char *fragment) {
         const atl::lighting::Config lights = atl::lighting::features(ctx);
-        if (!(lights.flags & atl::lighting::k_lights)) return plain;
-        bindings_.bind(ctx, lights); // checks the list's layout version
-        if (!lit)
-            lit = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                        {ATOLL_STAGE_FRAGMENT, fragment}},
-                                       "#define ATOLL_LIGHTS 1\n");
-        return lit;
+        const bool sun = lights.flags & atl::lighting::k_lights;
+        if (sun) bindings_.bind(ctx, lights); // checks the list's layout version
+        GLuint &program = sun ? lit : plain;
+        if (!program)
+            program = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
+                                            {ATOLL_STAGE_FRAGMENT, fragment}},
+                                           sun ? "#define ATOLL_LIGHTS 1\n" : "");
+        return program;
     }
 
     // Camera, gradient and sun uniforms, shared by the sky and the haze.
@@ -178,9 +179,6 @@ private:
     }
 
     void draw_haze(const atl::PassContext &ctx) {
-        if (!haze_)
-            haze_ = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                          {ATOLL_STAGE_FRAGMENT, "shaders/haze.frag"}});
         const GLuint program = pick(ctx, haze_, haze_lit_, "shaders/haze.frag");
         set_sky_uniforms(program, ctx, static_cast<float>(ctx.width()), static_cast<float>(ctx.height()));
         glProgramUniform2f(program, glGetUniformLocation(program, "u_haze"),
