@@ -1,5 +1,6 @@
 #include "viewer.hpp"
 
+#include "host/camera.hpp"
 #include "host/scene_state.hpp"
 #include "scene/scene_save.hpp"
 #include "util/log.hpp"
@@ -277,8 +278,14 @@ void Viewer::draw_gui() {
     ImGui::RadioButton("fly (WASD, Tab)", &mode, 1);
     camera_mode_ = mode == 0 ? CameraMode::orbit : CameraMode::fly;
     auto &cam = host_->settings().camera;
-    ImGui::DragFloat3("camera position", cam.position.data(), 0.1f);
-    ImGui::DragFloat3("camera target", cam.target.data(), 0.1f);
+    if (!cam.path.empty()) {
+        ImGui::Text("camera on its path (%zu keys); moving it leaves the path", cam.path.keys.size());
+        ImGui::SameLine();
+        if (ImGui::Button("leave path")) cam = host::camera_at(cam, time_);
+    } else {
+        ImGui::DragFloat3("camera position", cam.position.data(), 0.1f);
+        ImGui::DragFloat3("camera target", cam.target.data(), 0.1f);
+    }
     ImGui::SliderFloat("field of view", &cam.fov_y_degrees, 5.0f, 120.0f, "%.0f deg");
     if (camera_mode_ == CameraMode::fly) ImGui::SliderFloat("fly speed", &fly_speed_, 0.1f, 200.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
 
@@ -329,8 +336,14 @@ void Viewer::frame() {
 
     const ImGuiIO &io = ImGui::GetIO();
     auto *native = static_cast<GLFWwindow *>(window_->native());
-    update_camera(host_->settings().camera, camera_mode_,
-                  read_input(native, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard), dt, fly_speed_);
+    // A camera on a path moves from the pose it has now; any input takes it off the path (a save
+    // then writes that pose instead of the path).
+    auto &camera = host_->settings().camera;
+    scene::Camera moved = host::camera_at(camera, time_);
+    const scene::Camera posed = moved;
+    update_camera(moved, camera_mode_, read_input(native, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard),
+                  dt, fly_speed_);
+    if (camera.path.empty() || moved.position != posed.position || moved.target != posed.target) camera = moved;
 
     const auto [fw, fh] = window_->framebuffer_size();
     if (fw > 0 && fh > 0) { // zero while minimised

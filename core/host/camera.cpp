@@ -36,4 +36,14 @@ atoll_camera make_camera(const scene::Camera &c, uint32_t width, uint32_t height
     return out;
 }
 
+scene::Camera camera_at(const scene::Camera &camera, double time) {
+    scene::Camera out = camera;
+    out.path = {};
+    if (camera.path.empty()) return out;
+    const scene::Pose pose = scene::sample(camera.path, time);
+    out.position = pose.position;
+    out.target = pose.target;
+    return out;
+}
+
 } // namespace atl::host

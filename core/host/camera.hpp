@@ -10,4 +10,8 @@ namespace atl::host {
 // basis.
 atoll_camera make_camera(const scene::Camera &camera, uint32_t width, uint32_t height);
 
+// The camera at scene time `time`: its path's pose there, or the camera as it is without one.
+// The result has no path.
+scene::Camera camera_at(const scene::Camera &camera, double time);
+
 } // namespace atl::host

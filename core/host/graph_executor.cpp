@@ -291,7 +291,8 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     e.c.instance = instance;
     e.impl = this;
     e.index = cp.pass;
-    atoll_camera camera = make_camera(s.camera, s.width, s.height);
+    // A copy per pass: a pass that wrote through the pointer could not move the next one's camera.
+    atoll_camera camera = frame_camera;
     e.c.camera = &camera;
 
     // A persistent output whose inputs did not change is not rendered again.
@@ -408,6 +409,7 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     im.frame_textures.clear();
     im.time = time;
     im.frame = frame;
+    im.frame_camera = make_camera(camera_at(settings_.camera, time), settings_.width, settings_.height);
     for (const auto &cp : im.compiled.order) im.run_pass(cp, settings_, stats);
     for (size_t k : im.compiled.culled) stats.culled.push_back(im.pass_infos[k].name);
     if (im.options.timer_queries) {

@@ -125,6 +125,7 @@ struct Host::Impl {
     std::string resolved_output;   // the resource the frame's image is read from
     double time = 0;
     uint64_t frame = 0;
+    atoll_camera frame_camera{}; // the camera at this frame's time (its path's pose), once a frame
 
     atoll_host *find(const std::string &name) const;
     atoll_host &require(const std::string &name) const;

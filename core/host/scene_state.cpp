@@ -23,7 +23,7 @@ scene::SceneState scene_state(const Host &host, const scene::Scene &scene) {
     scene::SceneState state;
     const auto &c = host.settings().camera, &s = scene.camera;
     if (c.position != s.position || c.target != s.target || c.up != s.up || c.fov_y_degrees != s.fov_y_degrees ||
-        c.near_plane != s.near_plane || c.far_plane != s.far_plane)
+        c.near_plane != s.near_plane || c.far_plane != s.far_plane || c.path != s.path)
         state.camera = c;
     for (const auto *p : host.plugins()) {
         scene::PluginState ps{scene_name(scene, p->id), host.enabled(p->id), {}};

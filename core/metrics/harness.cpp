@@ -181,8 +181,9 @@ std::vector<StressCase> parse_stress_file(const std::string &text, const std::st
             scene::Camera cam = scene_camera;
             for (const auto &[key, value] : v.items()) {
                 const std::string w = where + ": camera." + key;
-                if (key == "position") cam.position = vec3_of(value, w);
-                else if (key == "target") cam.target = vec3_of(value, w);
+                // A case's pose replaces the scene's path: the case means that pose at every time.
+                if (key == "position") cam.position = vec3_of(value, w), cam.path = {};
+                else if (key == "target") cam.target = vec3_of(value, w), cam.path = {};
                 else if (key == "up") cam.up = vec3_of(value, w);
                 else if (key == "fov_y_degrees") cam.fov_y_degrees = number_of(value, w);
                 else if (key == "near") cam.near_plane = number_of(value, w);

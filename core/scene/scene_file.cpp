@@ -380,10 +380,20 @@ private:
     void read_camera(const Json &camera) {
         expect_object(camera, "/camera", "\"camera\"");
         known_keys(camera, "/camera", "in \"camera\"",
-                   {"position", "target", "up", "fov_y_degrees", "near", "far"});
+                   {"position", "target", "up", "fov_y_degrees", "near", "far", "path"});
         Camera &c = s_.camera;
         auto field = [&](const char *key) { return find(camera, key); };
         auto at = [](const char *key) { return std::string("/camera/") + key; };
+        if (const Json *path = field("path")) {
+            // Two sources of one pose would leave a reader guessing which one renders.
+            for (const char *key : {"position", "target"})
+                if (field(key))
+                    fail_key(at(key), json_quote(key) + " and \"path\" both set the camera's pose; remove " +
+                                          json_quote(key) + " (the path's first key is the pose at its start)");
+            read_path(*path);
+            c.position = c.path.keys.front().position;
+            c.target = c.path.keys.front().target;
+        }
         if (const Json *v = field("position")) c.position = vec3(*v, at("position"), "position");
         if (const Json *v = field("target")) c.target = vec3(*v, at("target"), "target");
         if (const Json *v = field("up")) c.up = vec3(*v, at("up"), "up");
@@ -409,23 +419,86 @@ private:
                                  " when not given), got " + show(c.near_plane));
         }
 
-        // No view matrix exists for a zero view direction or an up vector along it.
+        if (field("path")) {
+            // Each key is a pose the camera takes; poses between keys get a finite basis from
+            // make_camera even where the interpolated view degenerates.
+            for (size_t i = 0; i < c.path.keys.size(); ++i) {
+                const auto &key = c.path.keys[i];
+                const std::string k = "/camera/path/keys/" + std::to_string(i);
+                check_view(key.position, key.target, c.up, k + "/target",
+                           field("up") ? at("up") : k + "/target", " of key " + std::to_string(i));
+            }
+        } else {
+            check_view(c.position, c.target, c.up, at(field("target") ? "target" : "position"), at("up"), "");
+        }
+    }
+
+    // No view matrix exists for a zero view direction or an up vector along it.
+    void check_view(const std::array<float, 3> &position, const std::array<float, 3> &target,
+                    const std::array<float, 3> &up, const std::string &target_at, const std::string &up_at,
+                    const std::string &which) const {
         double d[3], u[3];
         for (int i = 0; i < 3; ++i) {
-            d[i] = double(c.target[i]) - c.position[i];
-            u[i] = c.up[i];
+            d[i] = double(target[i]) - position[i];
+            u[i] = up[i];
         }
         const double cross[3] = {u[1] * d[2] - u[2] * d[1], u[2] * d[0] - u[0] * d[2],
                                  u[0] * d[1] - u[1] * d[0]};
         auto length = [](const double *x) {
             return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         };
-        if (length(d) == 0)
-            fail(at(field("target") ? "target" : "position"),
-                 "\"target\" must differ from \"position\"");
+        if (length(d) == 0) fail(target_at, "\"target\"" + which + " must differ from \"position\"");
         if (length(u) == 0 || length(cross) <= 1e-6 * length(u) * length(d))
-            fail(at("up"), "\"up\" must be non-zero and not parallel to the view direction "
-                           "(target - position)");
+            fail(up_at, "\"up\" must be non-zero and not parallel to the view direction "
+                        "(target - position" + which + ")");
+    }
+
+    void read_path(const Json &path) {
+        const std::string at = "/camera/path";
+        expect_object(path, at, "\"path\"");
+        known_keys(path, at, "in \"path\"", {"keys", "interpolation", "loop"});
+        CameraPath &p = s_.camera.path;
+        if (const Json *v = find(path, "interpolation")) {
+            if (*v == "catmull_rom") p.interpolation = Interpolation::catmull_rom;
+            else if (*v == "linear") p.interpolation = Interpolation::linear;
+            else
+                fail(at + "/interpolation",
+                     "\"interpolation\" must be \"catmull_rom\" or \"linear\", got " + describe(*v));
+        }
+        if (const Json *v = find(path, "loop")) {
+            if (!v->is_boolean()) fail(at + "/loop", "\"loop\" must be true or false, got " + describe(*v));
+            p.loop = v->get<bool>();
+        }
+        const Json *keys = find(path, "keys");
+        const std::string shape = "an array of at least 2 keys {\"time\": seconds, \"position\": [x, y, z], "
+                                  "\"target\": [x, y, z]} in increasing time";
+        if (!keys) fail(at, "missing required key \"keys\" in \"path\" (" + shape + ")");
+        if (!keys->is_array() || keys->size() < 2)
+            fail(at + "/keys", "\"keys\" must be " + shape + ", got " + describe(*keys));
+        for (size_t i = 0; i < keys->size(); ++i) {
+            const Json &key = (*keys)[i];
+            const std::string k = at + "/keys/" + std::to_string(i);
+            const std::string what = "key " + std::to_string(i) + " of \"path\"";
+            expect_object(key, k, what);
+            known_keys(key, k, "in " + what, {"time", "position", "target"});
+            CameraKey out;
+            for (const char *required : {"time", "position", "target"})
+                if (!find(key, required))
+                    fail(k, what + " lacks " + json_quote(required) + " (each key has time, position and target)");
+            out.time = number(key["time"], k + "/time", "time", "a number of seconds");
+            if (i > 0 && !(out.time > p.keys.back().time))
+                fail(k + "/time", "\"time\" of " + what + " must be greater than the previous key's (" +
+                                      describe((*keys)[i - 1]["time"]) + "), got " + describe(key["time"]) +
+                                      "; list the keys in increasing time");
+            out.position = vec3(key["position"], k + "/position", "position");
+            out.target = vec3(key["target"], k + "/target", "target");
+            p.keys.push_back(out);
+        }
+        // A loop that did not close would jump from the last pose to the first each period.
+        const auto &first = p.keys.front(), &last = p.keys.back();
+        if (p.loop && (first.position != last.position || first.target != last.target))
+            fail(at + "/keys/" + std::to_string(keys->size() - 1), "with \"loop\": true the last key must repeat the first key's position "
+                                       "and target, so the loop closes; copy them or set \"loop\": false");
     }
 
     void read_plugins(const Json &plugins) {

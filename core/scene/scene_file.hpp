@@ -1,6 +1,8 @@
 // Scene files: JSON that names plugins by id, their parameters, the camera and the output.
 #pragma once
 
+#include "scene/camera_path.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -32,6 +34,9 @@ struct Camera {
     float fov_y_degrees = 60.0f;
     float near_plane = 0.1f;
     float far_plane = 1000.0f;
+    // "path": when it has keys, position and target come from it at each frame's time
+    // (camera_at); position and target above then hold its first key, for what reads one pose.
+    CameraPath path;
 };
 
 struct PluginEntry {

@@ -155,8 +155,17 @@ void merge_camera(Json &doc, const Camera &c) {
             return !old.is_number() || static_cast<float>(old.get<double>()) != v;
         });
     };
-    three("position", c.position, defaults.position);
-    three("target", c.target, defaults.target);
+    // The path is edited in the file, not in the host, so the file's path stays as written; a
+    // camera that left its path (the viewer's camera taken over) writes its pose instead.
+    if (c.path.empty()) {
+        if (cam.contains("path")) {
+            cam.erase("path");
+            cam["position"] = vec3(c.position);
+            cam["target"] = vec3(c.target);
+        }
+        three("position", c.position, defaults.position);
+        three("target", c.target, defaults.target);
+    }
     three("up", c.up, defaults.up);
     one("fov_y_degrees", c.fov_y_degrees, defaults.fov_y_degrees);
     one("near", c.near_plane, defaults.near_plane);

@@ -274,7 +274,7 @@ TEST(SceneFileTest, UnknownKeysListTheKnownOnes) {
               "camera, plugins, presets");
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"fov\": 50}")),
               "x.json:4:14: unknown key \"fov\" in \"camera\"; known keys: position, target, up, "
-              "fov_y_degrees, near, far");
+              "fov_y_degrees, near, far, path");
     EXPECT_EQ(
         error_of("{\"atoll_scene\": 1, \"plugins\": {\"sky\": {\"parameters\": {}}}}"),
         "x.json:1:40: unknown key \"parameters\" in plugin \"sky\"; known keys: enabled, params, entities");
