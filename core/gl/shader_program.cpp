@@ -4,8 +4,11 @@
 
 #include <glad/gl.h>
 
+#include <chrono>
+
 namespace atl::gl {
 namespace {
+BuildStats g_build_stats; // GL runs on one thread
 GLenum gl_stage(atoll_shader_stage s) {
     switch (s) {
     case ATOLL_STAGE_VERTEX: return GL_VERTEX_SHADER;
@@ -34,6 +37,16 @@ std::string info_log(GLuint object, bool program) {
 uint32_t build_program(const std::vector<StageSource> &stages,
                        const std::vector<std::filesystem::path> &include_dirs, std::string &log) {
     log.clear();
+    const auto start = std::chrono::steady_clock::now();
+    struct Count { // on every return path
+        std::chrono::steady_clock::time_point start;
+        size_t stages;
+        ~Count() {
+            ++g_build_stats.programs;
+            g_build_stats.stages += static_cast<uint32_t>(stages);
+            g_build_stats.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        }
+    } count{start, stages.size()};
     std::vector<GLuint> shaders;
     bool ok = !stages.empty();
     if (!ok) log = "a program needs at least one shader stage";
@@ -79,5 +92,7 @@ uint32_t build_program(const std::vector<StageSource> &stages,
     while (!log.empty() && log.back() == '\n') log.pop_back();
     return program;
 }
+
+BuildStats build_stats() { return g_build_stats; }
 
 } // namespace atl::gl

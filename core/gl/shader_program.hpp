@@ -21,4 +21,13 @@ struct StageSource {
 uint32_t build_program(const std::vector<StageSource> &stages,
                        const std::vector<std::filesystem::path> &include_dirs, std::string &log);
 
+// Programs built in this process and the wall time spent in them (source expansion, compile,
+// link, status queries, which wait for the driver): for `ATOLL_STARTUP_TIMES` start-up reports.
+struct BuildStats {
+    uint32_t programs = 0;
+    uint32_t stages = 0;
+    double ms = 0;
+};
+BuildStats build_stats();
+
 } // namespace atl::gl

@@ -81,6 +81,9 @@ void write_image(const std::string &path, const Image &image) {
     // Colour and alpha are written as they are: OpenImageIO would otherwise divide PNG colour by
     // alpha (its "associated alpha" convention), turning RGB 0.7 at alpha 0.5 into white.
     spec.attribute("oiio:UnassociatedAlpha", 1);
+    // zlib's fastest level: the default (6) spent several times longer compressing a 1280x720
+    // frame than the rest of writing it, for files about a fifth smaller (README "Measured").
+    if (ext == ".png") spec.attribute("png:compressionLevel", 1);
     const Image encoded = linear ? (image.display_encoded ? decode_srgb(image) : image) : encode_srgb(image);
     bool ok = out->open(temp.string(), spec) &&
               out->write_image(OIIO::TypeDesc::FLOAT, encoded.pixels.data());

@@ -178,3 +178,19 @@ TEST(CliOptionsGLTest, RenderFramesFollowTimeStep) {
     EXPECT_TRUE(contains(r, "one %d-style field")) << r.output;
     EXPECT_FALSE(std::filesystem::exists(temp_path("one.png")));
 }
+
+// ATOLL_STARTUP_TIMES=1 splits the first written frame into its phases; without it nothing is
+// added to the output.
+TEST(CliOptionsGLTest, StartupTimesNameEveryPhase) {
+    const auto out = temp_path("startup.png").string();
+    auto r = run_atoll("render " + sky() + " -o " + out + " --size 64x36", "ATOLL_STARTUP_TIMES=1");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char *phase : {"start-up times (ms):", "exec to command", "scene file read and parsed", "EGL context",
+                              "plugins loaded and initialised", "first frame (GPU drained)", "read back", "image written",
+                              "command total", "of which 2 programs (4 stages) built", "program binary formats"})
+        EXPECT_TRUE(contains(r, phase)) << phase << "\n" << r.output;
+    r = run_atoll("render " + sky() + " -o " + out + " --size 64x36");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_FALSE(contains(r, "start-up times")) << r.output;
+    std::filesystem::remove(out);
+}

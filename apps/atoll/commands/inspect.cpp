@@ -5,8 +5,16 @@
 #include "image/image.hpp"
 #include "plugin/plugin_library.hpp"
 
+#include "gl/shader_program.hpp"
+
+#include <glad/gl.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <regex>
 
 namespace atl::cli {
@@ -46,19 +54,85 @@ std::string frame_file(const std::string &pattern, uint64_t frame, uint32_t fram
 
 } // namespace
 
+// Seconds since this process started (exec to now), from /proc at its 10 ms resolution; -1
+// where /proc cannot say.
+double seconds_since_exec() {
+    std::ifstream stat("/proc/self/stat"), uptime("/proc/uptime");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = text.rfind(')'); // the command name may hold spaces
+    double up = 0;
+    if (close == std::string::npos || !(uptime >> up)) return -1;
+    std::istringstream fields(text.substr(close + 2));
+    std::string field;
+    for (int k = 3; k < 22 && fields >> field; ++k) {} // field 22 is starttime
+    unsigned long long start_ticks = 0;
+    if (!(fields >> start_ticks)) return -1;
+    return up - static_cast<double>(start_ticks) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// ATOLL_STARTUP_TIMES=1: where the first frame's time goes, phase by phase, on stderr.
+class StartupTimes {
+public:
+    StartupTimes() : on_(std::getenv("ATOLL_STARTUP_TIMES") != nullptr), before_main_(on_ ? seconds_since_exec() : 0) {}
+    void mark(const char *phase) {
+        if (!on_) return;
+        const auto now = std::chrono::steady_clock::now();
+        phases_.emplace_back(phase, std::chrono::duration<double, std::milli>(now - last_).count());
+        last_ = now;
+    }
+    void print() const {
+        if (!on_) return;
+        std::fprintf(stderr, "start-up times (ms):\n  %-44s %8.0f (10 ms resolution)\n", "exec to command (loader, static init)",
+                     before_main_ * 1000.0);
+        double total = 0;
+        for (const auto &[phase, ms] : phases_) {
+            std::fprintf(stderr, "  %-44s %8.1f\n", phase.c_str(), ms);
+            total += ms;
+        }
+        const auto b = gl::build_stats();
+        // Whether a program binary cache could exist here at all (0 formats: the driver has none).
+        GLint formats = 0;
+        glGetIntegerv(GL_NUM_PROGRAM_BINARY_FORMATS, &formats);
+        std::fprintf(stderr, "  %-44s %8.1f\n  of which %u programs (%u stages) built: %.1f ms; program binary formats: %d\n",
+                     "command total", total, b.programs, b.stages, b.ms, formats);
+    }
+private:
+    bool on_;
+    double before_main_;
+    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+    std::vector<std::pair<std::string, double>> phases_;
+};
+
 int cmd_render(const Options &o) {
     const uint32_t frames = o.frames.value_or(1);
     const auto start = std::chrono::steady_clock::now();
+    StartupTimes times;
     const std::string first = frame_file(o.output, o.frame, frames); // a bad pattern fails before any work
-    auto s = open_session(o);
+    Session s;
+    s.scene = scene::load_scene_file(o.scene);
+    times.mark("scene file read and parsed");
+    s.context = gl::create_headless_context();
+    gl::enable_debug_output();
+    times.mark("EGL context");
+    s.host = make_host(o, s.scene, PassClock::timer_queries);
+    times.mark("plugins loaded and initialised");
     auto &host = *s.host;
     const double t0 = o.time.value_or(s.scene.time), dt = o.time_step.value_or(0);
     host::FrameStats stats;
     for (uint32_t k = 0; k < frames; ++k) {
         const std::string file = k == 0 ? first : frame_file(o.output, o.frame + k, frames);
         stats = host.render_frame(t0 + k * dt, o.frame + k);
+        if (k == 0) {
+            glFinish();
+            times.mark("first frame (GPU drained)");
+        }
         const auto image = host.read_resource(host.output_resource());
+        if (k == 0) times.mark("read back");
         image::write_image(file, image);
+        if (k == 0) {
+            times.mark("image written");
+            times.print();
+        }
         std::printf("rendered %s (%ux%u, %s) on %s\n", file.c_str(), image.width, image.height,
                     host.output_resource().c_str(), s.context->renderer().c_str());
     }
