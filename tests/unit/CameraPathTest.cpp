@@ -3,13 +3,15 @@
 #include "scene/camera_path.hpp"
 #include "scene/scene_file.hpp"
 #include "scene/scene_save.hpp"
+#include "scene_test_support.hpp"
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 using namespace atl::scene;
+using atl::test::error_of;
+using atl::test::pos_of;
 
 namespace {
 
@@ -31,26 +33,6 @@ CameraPath three(Interpolation interpolation) {
 
 void expect_near(const V &actual, const V &expected, float tolerance = 1e-5f) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(actual[c], expected[c], tolerance) << "component " << c;
-}
-
-std::string error_of(const std::string &text) {
-    try {
-        parse_scene(text, "x.json");
-    } catch (const SceneError &e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "accepted: " << text;
-    return {};
-}
-
-// "LINE:COL" of the first occurrence of `needle` at or after `from`, counted without the parser.
-std::string pos_of(const std::string &text, const std::string &needle, std::size_t from = 0) {
-    const auto offset = text.find(needle, from);
-    EXPECT_NE(offset, std::string::npos) << needle;
-    const auto line_start = text.rfind('\n', offset);
-    const std::size_t line = 1 + std::count(text.begin(), text.begin() + offset, '\n');
-    const std::size_t column = line_start == std::string::npos ? offset + 1 : offset - line_start;
-    return std::to_string(line) + ":" + std::to_string(column);
 }
 
 // A scene whose camera has `path` as its "path" value, one member a line.

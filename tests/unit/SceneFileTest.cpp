@@ -1,4 +1,5 @@
 #include "scene/scene_file.hpp"
+#include "scene_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,8 @@
 #include <unistd.h>
 
 using namespace atl::scene;
+using atl::test::error_of;
+using atl::test::pos_of;
 
 namespace {
 
@@ -30,27 +33,6 @@ const char *const kFullScene = R"({
     "ground": {}
   }
 })";
-
-// The message parse_scene throws, or a test failure when it accepts the text.
-std::string error_of(const std::string &text) {
-    try {
-        parse_scene(text, "x.json");
-    } catch (const SceneError &e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "accepted: " << text;
-    return {};
-}
-
-// "LINE:COL" of the first occurrence of `needle`, counted independently of the parser.
-std::string pos_of(const std::string &text, const std::string &needle) {
-    const auto offset = text.find(needle);
-    EXPECT_NE(offset, std::string::npos) << needle;
-    const auto line_start = text.rfind('\n', offset);
-    const std::size_t line = 1 + std::count(text.begin(), text.begin() + offset, '\n');
-    const std::size_t column = line_start == std::string::npos ? offset + 1 : offset - line_start;
-    return std::to_string(line) + ":" + std::to_string(column);
-}
 
 // A minimal valid scene with `extra` spliced in as further top-level members.
 std::string scene_with(const std::string &extra) {
