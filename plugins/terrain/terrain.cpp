@@ -106,8 +106,8 @@ public:
             draw(ctx.camera(), program, Mode::normals);
         });
         // Reads and writes the scene targets: it draws over what the sky (or any creator) left.
-        // Lit by the lighting plugin's list and shadow maps when a scene has them, else by the
-        // default sun; each shader variant is compiled the first time it is needed.
+        // Lit (deferred, see draw_lit) by the lighting plugin's list and shadow maps when a scene
+        // has them, else by the default sun; each shader variant is compiled when first needed.
         // The tessellation policy (atoll/tessellation.hpp) is read by a pass of its own, kept
         // live by terrain.draw's read of "terrain.tessellation" (an ordering token, never
         // written), so that the shadow pass's depth drawing of this frame already knows it when
@@ -120,17 +120,7 @@ public:
         atl::PassSpec spec{"terrain.draw", {"scene.color", "scene.depth", "terrain.tessellation"},
                            {"scene.color", "scene.depth"}};
         spec.optional_reads = atl::lighting::k_optional_reads;
-        host.add_pass(spec, [this](const atl::PassContext &ctx) {
-            const auto f = atl::lighting::features(ctx);
-            const bool tess = policy_.present();
-            auto &variants = tess ? tess_variants_[fragment_stage()][partition()] : variants_[fragment_stage()];
-            const GLuint program = variants.get(f, [&](const std::string &defines) {
-                return tess ? build_tessellated("shaders/terrain.frag", lit_defines() + defines) : build_lit(defines);
-            });
-            bindings_.bind(ctx, f);
-            draw(ctx.camera(), program, Mode::lit, tess);
-            bindings_.unbind();
-        });
+        host.add_pass(spec, [this](const atl::PassContext &ctx) { draw_lit(ctx); });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
         // terrain is not drawn twice by terrain.draw and by that pass.
         // Two drawables, one drawing at a time: the grid, cached in shadow maps while nothing
@@ -169,10 +159,98 @@ public:
         glDeleteProgram(normal_program_);
         for (GLuint p : normals_out_programs_) glDeleteProgram(p);
         for (GLuint p : tess_depth_) glDeleteProgram(p);
+        for (GLuint p : surface_) glDeleteProgram(p);
+        for (const auto &by_partition : tess_surface_)
+            for (GLuint p : by_partition) glDeleteProgram(p);
+        glDeleteFramebuffers(1, &surface_fbo_);
+        glDeleteTextures(2, surface_tex_);
     }
 
 private:
     enum class Mode { depth, lit, normals };
+
+    // The colour phase, deferred: the surface pass writes position, height and normal into the
+    // plugin's own targets (depth-testing against scene.depth as before), then one full-screen
+    // pass shades each pixel the terrain covers, once. Forward shading ran the four lights and
+    // two shadow lookups for every lane of llvmpipe's 4x2 pixel blocks a triangle touched, and
+    // the level of detail's 6-pixel triangles touch several times the pixels they cover.
+    void draw_lit(const atl::PassContext &ctx) {
+        const bool tess = policy_.present();
+        GLuint &surface = tess ? tess_surface_[fragment_stage()][partition()] : surface_[fragment_stage()];
+        if (!surface) surface = tess ? build_tessellated("shaders/terrain.frag", lit_defines()) : build_lit("");
+        bind_surface_targets(ctx);
+        draw(ctx.camera(), surface, Mode::lit, tess);
+        glBindFramebuffer(GL_FRAMEBUFFER, ctx.framebuffer());
+
+        const auto f = atl::lighting::features(ctx);
+        const GLuint program = resolve_.get(f, [&](const std::string &defines) {
+            return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/resolve.vert"},
+                                         {ATOLL_STAGE_FRAGMENT, "shaders/resolve.frag"}},
+                                        defines);
+        });
+        set_shading(program, ctx.camera());
+        bindings_.bind(ctx, f);
+        glBindTextureUnit(2, surface_tex_[0]);
+        glBindTextureUnit(3, surface_tex_[1]);
+        glUseProgram(program);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_GREATER); // the triangle lies at depth 1: only where a surface drew
+        glDepthMask(GL_FALSE);
+        glBindVertexArray(vao_);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glBindVertexArray(0);
+        glDepthMask(GL_TRUE);
+        glDepthFunc(GL_LESS);
+        glBindTextureUnit(2, 0);
+        glBindTextureUnit(3, 0);
+        glUseProgram(0);
+        bindings_.unbind();
+    }
+
+    // The surface pass's targets, sized like scene.color, sharing scene.depth; cleared to 0
+    // (normal.w 0: not terrain) each frame.
+    void bind_surface_targets(const atl::PassContext &ctx) {
+        const auto w = GLsizei(ctx.width()), h = GLsizei(ctx.height());
+        const GLuint depth = ctx.texture("scene.depth");
+        if (!surface_fbo_ || w != surface_w_ || h != surface_h_ || depth != surface_depth_) {
+            glDeleteFramebuffers(1, &surface_fbo_);
+            glDeleteTextures(2, surface_tex_);
+            glCreateTextures(GL_TEXTURE_2D, 2, surface_tex_);
+            glTextureStorage2D(surface_tex_[0], 1, GL_RGBA32F, w, h); // world position, height fraction
+            glTextureStorage2D(surface_tex_[1], 1, GL_RGBA16F, w, h); // unit normal, coverage
+            glCreateFramebuffers(1, &surface_fbo_);
+            glNamedFramebufferTexture(surface_fbo_, GL_COLOR_ATTACHMENT0, surface_tex_[0], 0);
+            glNamedFramebufferTexture(surface_fbo_, GL_COLOR_ATTACHMENT1, surface_tex_[1], 0);
+            glNamedFramebufferTexture(surface_fbo_, GL_DEPTH_ATTACHMENT, depth, 0);
+            const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+            glNamedFramebufferDrawBuffers(surface_fbo_, 2, buffers);
+            const GLenum status = glCheckNamedFramebufferStatus(surface_fbo_, GL_FRAMEBUFFER);
+            if (status != GL_FRAMEBUFFER_COMPLETE)
+                throw atl::Error("terrain.draw: its surface targets (" + std::to_string(w) + "x" + std::to_string(h) +
+                                 ") and scene.depth do not form a complete framebuffer (GL status " +
+                                 std::to_string(status) + "); scene.depth must be the size of scene.color");
+            surface_w_ = w, surface_h_ = h, surface_depth_ = depth;
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, surface_fbo_);
+        const GLfloat zero[4] = {0, 0, 0, 0};
+        glClearNamedFramebufferfv(surface_fbo_, GL_COLOR, 1, zero);
+    }
+
+    // The lit shading's uniforms: the eye and the default sun's, used when no lighting plugin is.
+    void set_shading(GLuint program, const atoll_camera &cam) {
+        auto &h = host();
+        auto loc = [&](const char *name) { return glGetUniformLocation(program, name); };
+        glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
+        auto set3 = [&](const char *name, atl::Param p) {
+            const auto v = h.get_vec3(p);
+            glProgramUniform3f(program, loc(name), v[0], v[1], v[2]);
+        };
+        set3("u_to_light", sun_);
+        set3("u_light_color", sun_color_);
+        set3("u_ambient", ambient_);
+        glProgramUniform1f(program, loc("u_sand_level"), float(h.get_float(sand_level_)));
+        glProgramUniform1f(program, loc("u_blend"), float(h.get_float(blend_)));
+    }
 
     // A quality knob sweeps the first `sweep_count` choices by default.
     atl::Param add_enum(const char *name, const char *const *names, int def, const char *description,
@@ -373,18 +451,6 @@ private:
         glProgramUniform1i(program, loc("u_method"), int(h.get_int(method_)));
         const int patches = int(h.get_int(patches_));
         if (tessellated) glProgramUniform1i(program, loc("u_patches"), patches);
-        if (mode == Mode::lit) {
-            glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
-            auto set3 = [&](const char *name, atl::Param p) {
-                const auto v = h.get_vec3(p);
-                glProgramUniform3f(program, loc(name), v[0], v[1], v[2]);
-            };
-            set3("u_to_light", sun_);
-            set3("u_light_color", sun_color_);
-            set3("u_ambient", ambient_);
-            glProgramUniform1f(program, loc("u_sand_level"), float(h.get_float(sand_level_)));
-            glProgramUniform1f(program, loc("u_blend"), float(h.get_float(blend_)));
-        }
         glUseProgram(program);
         glBindTextureUnit(0, heights_tex_);
         glBindTextureUnit(1, normals_tex_);
@@ -419,8 +485,11 @@ private:
     GLsizei index_count_ = 0;
     uint64_t generation_ = 0;
     std::string source_key_, bake_key_;
-    atl::lighting::Variants variants_[2]; // by fragment_stage()
-    atl::lighting::Variants tess_variants_[2][3]; // by fragment_stage() and partition mode (a layout qualifier)
+    GLuint surface_[2] = {};          // by fragment_stage()
+    GLuint tess_surface_[2][3] = {};  // by fragment_stage() and partition mode (a layout qualifier)
+    atl::lighting::Variants resolve_; // by the lighting's configuration
+    GLuint surface_fbo_ = 0, surface_tex_[2] = {}, surface_depth_ = 0;
+    GLsizei surface_w_ = 0, surface_h_ = 0;
     GLuint tess_depth_[3] = {};
     atl::tessellation::Policy policy_;
     atl::lighting::Bindings bindings_;

@@ -1,24 +1,21 @@
 #version 450 core
 #include "atoll/common.glsl"
 #include "atoll/heightfield.glsl"
-#include "atoll/lighting.glsl"
-#include "atoll/lights_block.glsl"
 
 layout(binding = 0) uniform sampler2D u_heights;
 in vec3 v_normal;
 in float v_height01;
 in vec3 v_world;
 in vec2 v_uv;
-uniform vec3 u_eye;
-uniform vec3 u_to_light; // default sun, when no lighting plugin offers a light list
-uniform vec3 u_light_color;
-uniform vec3 u_ambient;
-uniform float u_sand_level;
-uniform float u_blend;
 uniform float u_world_size;
 uniform float u_height_scale;
 uniform int u_method;       // HEIGHTFIELD_*
+// The surface (G-buffer) variant writes what resolve.frag shades: world position and height
+// fraction, and the unit normal with 1 marking covered pixels.
 layout(location = 0) out vec4 o_color;
+#ifndef TERRAIN_NORMALS_OUTPUT
+layout(location = 1) out vec4 o_normal;
+#endif
 
 // World height at continuous texel position s (texel centres at whole numbers), bilinear and
 // clamped to the edge texels like the bake's texelFetch.
@@ -73,11 +70,7 @@ void main() {
     bool border = s.x < 1.0f || s.y < 1.0f || s.x > limit || s.y > limit_z;
     o_color = vec4(n, border ? 0.5f : 1.0f);
 #else
-    vec3 albedo = terrain_albedo(v_height01, 1.0f - n.y, u_sand_level, u_blend);
-#ifdef ATOLL_LIGHTS
-    o_color = vec4(atoll_shade(v_world, n, u_eye - v_world, albedo), 1.0);
-#else
-    o_color = vec4(terrain_shade(albedo, n, u_to_light, u_light_color, u_ambient), 1.0);
-#endif
+    o_color = vec4(v_world, v_height01);
+    o_normal = vec4(n, 1.0);
 #endif
 }

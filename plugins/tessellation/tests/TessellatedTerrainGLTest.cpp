@@ -24,6 +24,9 @@ const char *const k_whole = R"({"position": [0, 70, 75], "target": [0, 0, 0], "f
 const char *const k_sun = R"(, "lighting": {"entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.55, 0.65]}]},
     "params": {"shadow_center": [0, 3, 0], "shadow_radius": 40}})";
 
+// terrain.draw shades deferred: one full-screen triangle after the surface's own primitives.
+constexpr uint64_t k_resolve = 1;
+
 struct Frame {
     atl::image::Image image;
     uint64_t primitives = 0;
@@ -93,7 +96,7 @@ TEST(TessellatedTerrainGLTest, TessellatesOnlyWhenThePolicyExists) {
     const auto tess = render(k_whole, true);
     EXPECT_FALSE(built_tessellation(plain)) << "no tessellation shader without the tessellation plugin";
     EXPECT_TRUE(built_tessellation(tess));
-    EXPECT_EQ(plain.primitives, 2u * 128u * 128u) << "the plain 129 x 129 grid";
+    EXPECT_EQ(plain.primitives, 2u * 128u * 128u + k_resolve) << "the plain 129 x 129 grid";
     EXPECT_NE(tess.primitives, plain.primitives);
     for (float v : tess.image.pixels) ASSERT_TRUE(std::isfinite(v));
     // Same heightmap, same normals, same shading: the images agree except along silhouettes.
@@ -104,7 +107,7 @@ TEST(TessellatedTerrainGLTest, TessellatesOnlyWhenThePolicyExists) {
 TEST(TessellatedTerrainGLTest, UniformLevelCountsAndCulling) {
     // The whole terrain in view: 8 x 8 patches at level 16 under equal spacing.
     const auto all = render(k_whole, true, "", {"tessellation.metric=uniform", "tessellation.partition=integer"});
-    EXPECT_EQ(all.primitives, 2u * 16u * 16u * 64u);
+    EXPECT_EQ(all.primitives, 2u * 16u * 16u * 64u + k_resolve);
     // From above only the middle of the terrain is in view: the rest is culled in the control stage.
     const auto top = render(k_top, true, "", {"tessellation.metric=uniform", "tessellation.partition=integer"});
     EXPECT_LT(top.primitives, all.primitives);
@@ -131,7 +134,7 @@ TEST(TessellatedTerrainGLTest, ShadowMapsUseTheSameTessellation) {
         const std::vector<std::string> set = {std::string("tessellation.metric=") + metric, "tessellation.target_pixels=6"};
         const auto unlit = render(k_whole, true, "", set);
         const auto lit = render(k_whole, true, k_sun, set);
-        EXPECT_EQ(lit.primitives, 2 * unlit.primitives) << metric << ": colour + one shadow map";
+        EXPECT_EQ(lit.primitives - k_resolve, 2 * (unlit.primitives - k_resolve)) << metric << ": colour + one shadow map";
         for (float v : lit.image.pixels) ASSERT_TRUE(std::isfinite(v));
     }
     // And the shadows look like the plain terrain's (no acne from mismatched surfaces).
