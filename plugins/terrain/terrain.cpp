@@ -207,8 +207,8 @@ private:
         bindings_.unbind();
     }
 
-    // The surface pass's targets, sized like scene.color, sharing scene.depth; cleared to 0
-    // (normal.w 0: not terrain) each frame.
+    // The surface pass's targets, sized like scene.color, sharing scene.depth. Only the normal
+    // target is cleared (normal.w 0: not terrain): the position is read only where it is 1.
     void bind_surface_targets(const atl::PassContext &ctx) {
         const auto w = GLsizei(ctx.width()), h = GLsizei(ctx.height());
         const GLuint depth = ctx.texture("scene.depth");
@@ -233,7 +233,7 @@ private:
         }
         glBindFramebuffer(GL_FRAMEBUFFER, surface_fbo_);
         const GLfloat zero[4] = {0, 0, 0, 0};
-        glClearNamedFramebufferfv(surface_fbo_, GL_COLOR, 1, zero);
+        glClearNamedFramebufferfv(surface_fbo_, GL_COLOR, 1, zero); // draw buffer 1: the normal
     }
 
     // The lit shading's uniforms: the eye and the default sun's, used when no lighting plugin is.
