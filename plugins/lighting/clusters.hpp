@@ -27,6 +27,13 @@ struct Sphere {
     float radius;
 };
 
+// The grid's size for `lights` ranged lights: tiles across, tiles up, slices, words per cell.
+// It does not depend on the camera, so the host can size "lights.clusters" before the frame.
+inline void cluster_dims(uint32_t lights, uint32_t dims[4]) {
+    dims[0] = k_cluster_tiles_x, dims[1] = k_cluster_tiles_y, dims[2] = k_cluster_slices;
+    dims[3] = std::max<uint32_t>(1, (lights + 31) / 32);
+}
+
 // The grid for a camera and `lights` ranged lights: header values the shader reads.
 inline ClusterHeader cluster_header(const glm::mat4 &view, const glm::mat4 &projection, float near_plane,
                                     float far_plane, uint32_t lights) {
@@ -38,8 +45,7 @@ inline ClusterHeader cluster_header(const glm::mat4 &view, const glm::mat4 &proj
     const float n = std::max(near_plane, 1e-4f), f = std::max(far_plane, n * 1.001f);
     h.slicing[0] = n;
     h.slicing[1] = float(k_cluster_slices) / std::log2(f / n);
-    h.dims[0] = k_cluster_tiles_x, h.dims[1] = k_cluster_tiles_y, h.dims[2] = k_cluster_slices;
-    h.dims[3] = std::max<uint32_t>(1, (lights + 31) / 32);
+    cluster_dims(lights, h.dims);
     return h;
 }
 

@@ -108,8 +108,10 @@ public:
 
         host.add_resource(atl::ResourceSpec{"lights.clusters", ATOLL_FORMAT_BUFFER, 0.0f, 112, 0, 0, 0,
                                             [this](std::array<uint32_t, 3> &size) {
-                                                const auto h = grid(glm::mat4(1.0f), glm::mat4(1.0f), 1, 2);
-                                                size = {uint32_t(atl::lighting::ClusterHeader::bytes_for(h.dims)), 0, 0};
+                                                sources();
+                                                uint32_t dims[4];
+                                                atl::lighting::cluster_dims(uint32_t(ranged_count_), dims);
+                                                size = {uint32_t(atl::lighting::ClusterHeader::bytes_for(dims)), 0, 0};
                                                 return true;
                                             }});
 
@@ -261,17 +263,12 @@ private:
         return ranged_count_ > 0 &&
                (mode == k_cluster_on || (mode == k_cluster_auto && ranged_count_ >= k_cluster_auto_threshold));
     }
-    atl::lighting::ClusterHeader grid(const glm::mat4 &view, const glm::mat4 &projection, float near_plane,
-                                      float far_plane) const {
-        sources();
-        return atl::lighting::cluster_header(view, projection, near_plane, far_plane, uint32_t(ranged_count_));
-    }
-
     void upload_clusters(const atl::PassContext &ctx) const {
         const atoll_camera &cam = ctx.camera();
         const glm::mat4 view = glm::make_mat4(cam.view), projection = glm::make_mat4(cam.projection);
-        const auto head = grid(view, projection, cam.near_plane, cam.far_plane);
         const auto &list = sources();
+        const auto head =
+            atl::lighting::cluster_header(view, projection, cam.near_plane, cam.far_plane, uint32_t(ranged_count_));
         std::vector<atl::lighting::Sphere> spheres;
         spheres.reserve(ranged_count_);
         for (size_t k = list.size() - ranged_count_; k < list.size(); ++k)

@@ -49,6 +49,13 @@ size_t bad_pixels(const atl::image::Image &im) {
     return n;
 }
 
+// Light k of `count` on a golden-angle spiral over the island, 4 units up (as
+// plugins/lighting/bench/light_count.py places them), as an assignment's value.
+std::string spiral(int k, int count) {
+    const float a = 2.39996323f * float(k), r = 30.0f * std::sqrt((float(k) + 0.5f) / float(count));
+    return std::to_string(r * std::cos(a)) + ",4," + std::to_string(r * std::sin(a));
+}
+
 const atl::host::PassTiming *find(const atl::host::FrameStats &s, const std::string &name) {
     for (const auto &p : s.passes)
         if (p.name == name) return &p;
@@ -633,9 +640,7 @@ TEST(LightingGLTest, AThousandPointLights) {
         for (; added < n; ++added) {
             const std::string name = "p" + std::to_string(added);
             host->add_entity("lighting", "point_light", name);
-            const float a = 2.39996323f * float(added), r = 30.0f * std::sqrt((added + 0.5f) / 1000.0f);
-            host->apply_assignment("lighting.point_light[" + name + "].position=" + std::to_string(r * std::cos(a)) +
-                                   ",4," + std::to_string(r * std::sin(a)));
+            host->apply_assignment("lighting.point_light[" + name + "].position=" + spiral(added, 1000));
             host->apply_assignment("lighting.point_light[" + name + "].intensity=0.02");
         }
         const auto t0 = std::chrono::steady_clock::now();
@@ -667,15 +672,12 @@ TEST(LightingGLTest, SpecialisedAndGenericLitShadersAgree) {
     EXPECT_LE(d.max, 1.0f / 255.0f);
 }
 
-// Ranged point lights on a spiral over the island, as plugins/lighting/bench/light_count.py
-// places them: `count` of them, each reaching `range`.
+// `count` ranged point lights on the spiral, each reaching `range`.
 void add_ranged_lights(atl::host::Host &host, int count, float range) {
     for (int k = 0; k < count; ++k) {
         const std::string name = "ranged" + std::to_string(k);
         host.add_entity("lighting", "point_light", name);
-        const float a = 2.39996323f * float(k), r = 30.0f * std::sqrt((float(k) + 0.5f) / float(count));
-        host.apply_assignment("lighting.point_light[" + name + "].position=" + std::to_string(r * std::cos(a)) + ",4," +
-                              std::to_string(r * std::sin(a)));
+        host.apply_assignment("lighting.point_light[" + name + "].position=" + spiral(k, count));
         host.apply_assignment("lighting.point_light[" + name + "].range=" + std::to_string(range));
         host.apply_assignment("lighting.point_light[" + name + "].color=1,0.6,0.3");
     }
