@@ -62,6 +62,7 @@ struct Context {
     const ReadFile *read_file;
     const DecodeImage *decode_image;
     std::vector<Texture> *embedded; // decoded by the image callback, by image index
+    const tinygltf::Model *model;   // being parsed: its buffers exist when images are decoded
     std::string failure;            // the first refusal inside a callback
 };
 
@@ -98,6 +99,16 @@ bool load_image_data(tinygltf::Image *image, const int index, std::string *err, 
         if (err) *err += m;
         return false;
     };
+    // tinygltf hands over a buffer view's bytes without checking that the view lies inside its
+    // buffer, and decodes images before the loader's own bounds checks run.
+    if (image->bufferView >= 0) {
+        const auto &bv = c->model->bufferViews[size_t(image->bufferView)];
+        const size_t have = c->model->buffers[size_t(bv.buffer)].data.size();
+        if (bv.byteOffset > have || bv.byteLength > have - bv.byteOffset)
+            return fail("bufferView " + std::to_string(image->bufferView) + " (bytes " + str(bv.byteOffset) + ".." +
+                        str(uint64_t(bv.byteOffset) + bv.byteLength) + ") runs past buffer " + std::to_string(bv.buffer) + " of " +
+                        str(have) + " bytes");
+    }
     int w = 0, h = 0, n = 0;
     if (bytes && size >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)
         return fail("embedded JPEG images are not decoded; embed a PNG, or reference the JPEG as an external file (decoded by the host's image service)");
@@ -725,11 +736,11 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
     ReadFile no_files = [&](const std::string &uri, uint64_t) -> std::vector<unsigned char> {
         throw ModelError(name + ": external file '" + uri + "' cannot be read here");
     };
-    Context ctx{&name, &limits, read_file ? &read_file : &no_files, &decode_image, &embedded, {}};
+    tinygltf::Model g;
+    Context ctx{&name, &limits, read_file ? &read_file : &no_files, &decode_image, &embedded, &g, {}};
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({fs_exists, fs_expand, fs_read, fs_write, &ctx});
     loader.SetImageLoader(load_image_data, &ctx);
-    tinygltf::Model g;
     std::string err, warn;
     bool ok = false;
     try {

@@ -271,6 +271,19 @@ TEST(GltfModelTest, EmbeddedJpegIsRefusedWithTheWayOut) {
     EXPECT_NE(refusal(jpeg).find("test.gltf: image 0: embedded JPEG images are not decoded"), std::string::npos) << refusal(jpeg);
 }
 
+// tinygltf passes an image's buffer view to the decoder without checking that the view lies
+// inside its buffer (a fuzzer finding: stb read past the 8 bytes here).
+TEST(GltfModelTest, ImageViewPastItsBufferIsRefused) {
+    const std::string text = R"({"asset": {"version": "2.0"},
+        "buffers": [{"byteLength": 8, "uri": "data:application/octet-stream;base64,iVBORw0KGgo="}],
+        "bufferViews": [{"buffer": 0, "byteLength": 73}], "images": [{"bufferView": 0, "mimeType": "image/png"}]})";
+    EXPECT_NE(refusal(text).find("test.gltf: image 0: bufferView 0 (bytes 0..73) runs past buffer 0 of 8 bytes"), std::string::npos)
+        << refusal(text);
+    std::string inside = text;
+    inside.replace(inside.find(R"("byteLength": 73)"), 16, R"("byteLength": 8)");
+    EXPECT_EQ(refusal(inside).find("runs past"), std::string::npos) << refusal(inside);
+}
+
 namespace {
 std::string base64(const std::vector<unsigned char> &in) {
     static const char *k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
