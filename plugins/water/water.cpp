@@ -30,6 +30,7 @@ constexpr int k_tiles = 16;           // tiles per side: the unit of culling
 constexpr int k_cosines = 8;          // per heightmap of the blend model
 constexpr double k_steepness_limit = 1.0; // sum of Q k A at which crests fold into cusps
 constexpr GLuint k_wave_binding = 4;  // water.vert's WaterWaves (the lighting contract owns 3)
+constexpr size_t k_max_uniform_waves = 32; // up to this many, the set is compiled in (water.vert)
 
 class Water final : public atl::Plugin {
 public:
@@ -238,9 +239,15 @@ private:
         return true;
     }
 
+    static size_t wave_terms(const Settings &s) { return s.model == k_gerstner ? s.waves.size() : size_t(k_cosines); }
+    static bool uniform_waves(const Settings &s) { return wave_terms(s) <= k_max_uniform_waves; }
+
     std::string model_defines(const Settings &s) const {
         std::string d = s.model == k_gerstner ? "#define WATER_GERSTNER 1\n" : "";
         if (s.finite_differences) d += "#define WATER_FINITE_DIFFERENCES 1\n";
+        if (uniform_waves(s))
+            d += "#define WATER_WAVE_COUNT " + std::to_string(wave_terms(s)) + "\n#define WATER_WAVE_VEC4S " +
+                 std::to_string(std::max<size_t>(1, 2 * wave_terms(s))) + "\n";
         return d;
     }
 
@@ -249,9 +256,13 @@ private:
         if (s.model == k_gerstner) atl::water::pack_gerstner(s.waves, time, s.gerstner.repeat_period, packed_);
         else packed_ = s.heightmaps;
         if (packed_.empty()) packed_.emplace_back(0.0f); // a zero-sized storage buffer cannot be bound
-        glNamedBufferData(waves_buffer_, GLsizeiptr(packed_.size() * sizeof(glm::vec4)), packed_.data(), GL_STREAM_DRAW);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, waves_buffer_);
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
+        if (uniform_waves(s)) {
+            glProgramUniform4fv(program, loc("water_waves"), GLsizei(packed_.size()), glm::value_ptr(packed_[0]));
+        } else {
+            glNamedBufferData(waves_buffer_, GLsizeiptr(packed_.size() * sizeof(glm::vec4)), packed_.data(), GL_STREAM_DRAW);
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, waves_buffer_);
+        }
         glProgramUniform1f(program, loc("u_level"), s.level);
         if (s.model == k_gerstner) {
             glProgramUniform1i(program, loc("u_wave_count"), int(s.waves.size()));

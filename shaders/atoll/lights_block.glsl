@@ -14,12 +14,23 @@
 #define ATOLL_LIGHTS_BINDING 3
 #define ATOLL_SHADOW_UNIT 6
 
+#ifdef ATOLL_LIGHT_ARRAY
+// Specialised for the count: the same bytes as a uniform block (std140 lays this struct out as
+// std430 does), whose constant-index loads llvmpipe broadcasts once per draw instead of fetching
+// every light per lane as it does for a storage buffer.
+layout(std140, binding = ATOLL_LIGHTS_BINDING) uniform AtollLights {
+    uvec4 atoll_light_header;
+    vec4 atoll_ambient;
+    AtollLight atoll_lights[ATOLL_LIGHT_ARRAY];
+};
+#else
 layout(std430, binding = ATOLL_LIGHTS_BINDING) readonly buffer AtollLights {
     uvec4 atoll_light_header;  // x count, y shadow count (lights 0..y-1 cast, on layers 0..y-1), z layout
                                // version, w lights every pixel loops over (the rest: through clusters)
     vec4 atoll_ambient;        // rgb ambient light, w unused
     AtollLight atoll_lights[];
 };
+#endif
 
 #ifdef ATOLL_CLUSTERS
 #define ATOLL_CLUSTERS_BINDING 5

@@ -18,15 +18,24 @@
 out float v_shadow[ATOLL_SHADOW_COUNT];
 #endif
 
+// Gerstner: two vec4 per wave; blend: the two heightmaps' cosines, one each. A set of up to
+// k_max_uniform_waves waves is compiled in (WATER_WAVE_COUNT): a uniform array read at constant
+// indices, which llvmpipe loads once per draw where it fetches a storage buffer per vertex.
+#ifdef WATER_WAVE_COUNT
+uniform vec4 water_waves[WATER_WAVE_VEC4S];
+#define WAVE_COUNT WATER_WAVE_COUNT
+#else
 layout(std430, binding = 4) readonly buffer WaterWaves {
-    vec4 water_waves[]; // Gerstner: two per wave; blend: the two heightmaps' cosines, one each
+    vec4 water_waves[];
 };
+#define WAVE_COUNT u_wave_count
+#endif
 uniform mat4 u_view_projection;
 uniform ivec4 u_tile;       // x0, z0 in finest cells; finest cells per cell of this tile; cells per side
 uniform vec3 u_grid;        // x, z of the grid's corner; size of a finest cell
 uniform ivec4 u_stitch;     // -x, +x, -z, +z edges: this tile's cells per neighbour's cell (1: none)
 uniform float u_level;      // rest height of the surface
-uniform int u_wave_count;   // Gerstner waves, or cosines per heightmap
+uniform int u_wave_count;   // Gerstner waves, or cosines per heightmap (without WATER_WAVE_COUNT)
 uniform float u_blend_t;    // blend: 0 first heightmap .. 1 second
 uniform vec3 u_amplitude;   // blend: min factor, max - min, 1 / lattice cell
 uniform uint u_seed;        // blend: of the random amplitudes
@@ -47,7 +56,7 @@ vec3 surface_point(vec2 p)
 {
     vec3 q = vec3(p.x, 0.0, p.y);
     float s = spacing_at(p);
-    for (int i = 0; i < u_wave_count; ++i) q += gerstner_offset(p, faded(water_waves[2 * i], s), water_waves[2 * i + 1]);
+    for (int i = 0; i < WAVE_COUNT; ++i) q += gerstner_offset(p, faded(water_waves[2 * i], s), water_waves[2 * i + 1]);
     return q;
 }
 // Exact for the faded waves, whose fade varies slowly enough with p to leave out of it.
@@ -55,7 +64,7 @@ vec3 analytic_normal(vec2 p)
 {
     vec3 dx = vec3(1.0, 0.0, 0.0), dz = vec3(0.0, 0.0, 1.0);
     float s = spacing_at(p);
-    for (int i = 0; i < u_wave_count; ++i) {
+    for (int i = 0; i < WAVE_COUNT; ++i) {
         vec4 a = faded(water_waves[2 * i], s);
         dx += gerstner_dpdx(p, a, water_waves[2 * i + 1]);
         dz += gerstner_dpdz(p, a, water_waves[2 * i + 1]);
@@ -68,8 +77,8 @@ vec3 blend_field(vec2 p)
 {
     vec3 m0 = vec3(0.0), m1 = vec3(0.0);
     float s = spacing_at(p);
-    for (int i = 0; i < u_wave_count; ++i) {
-        vec4 c0 = water_waves[i], c1 = water_waves[u_wave_count + i];
+    for (int i = 0; i < WAVE_COUNT; ++i) {
+        vec4 c0 = water_waves[i], c1 = water_waves[WAVE_COUNT + i];
         c0.z *= wave_fade(length(c0.xy), s);
         c1.z *= wave_fade(length(c1.xy), s);
         m0 += cosine_term(p, c0);

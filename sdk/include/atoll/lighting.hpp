@@ -153,7 +153,8 @@ inline std::string defines(const Config &c) {
     if (c.flags & k_clusters) d += "#define ATOLL_CLUSTERS 1\n";
     if (specialised(c))
         d += "#define ATOLL_LIGHT_COUNT " + std::to_string(c.lights) + "u\n#define ATOLL_SHADOW_COUNT " +
-             std::to_string(c.flags & k_shadows ? c.shadowed : 0) + "u\n";
+             std::to_string(c.flags & k_shadows ? c.shadowed : 0) + "u\n" +
+             (c.lights > 0 ? "#define ATOLL_LIGHT_ARRAY " + std::to_string(c.lights) + "\n" : std::string());
     return d;
 }
 
@@ -194,6 +195,7 @@ public:
                 checked_ = buffer;
             }
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, buffer);
+            glBindBufferBase(GL_UNIFORM_BUFFER, k_binding, buffer); // the specialised variants' block
         }
         if (c.flags & k_clusters) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_cluster_binding, ctx.buffer("lights.clusters"));
         if (!(c.flags & k_shadows)) return;
@@ -211,6 +213,7 @@ public:
     }
     void unbind() {
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, 0);
+        glBindBufferBase(GL_UNIFORM_BUFFER, k_binding, 0);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_cluster_binding, 0);
         glBindTextureUnit(k_shadow_unit, 0);
         glBindSampler(k_shadow_unit, 0);
