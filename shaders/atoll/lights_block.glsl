@@ -15,9 +15,10 @@
 #define ATOLL_SHADOW_UNIT 6
 
 #ifdef ATOLL_LIGHT_ARRAY
-// Specialised for the count: the same bytes as a uniform block (std140 lays this struct out as
-// std430 does), whose constant-index loads llvmpipe broadcasts once per draw instead of fetching
-// every light per lane as it does for a storage buffer.
+// While the list fits a uniform block (atl::lighting::uniform_capacity): the same bytes as a
+// uniform block (std140 lays this struct out as std430 does), which llvmpipe reads once per
+// draw where it fetches a storage buffer's lights for every pixel lane. ATOLL_LIGHT_ARRAY is the
+// count when specialised, else a capacity of at least the count.
 layout(std140, binding = ATOLL_LIGHTS_BINDING) uniform AtollLights {
     uvec4 atoll_light_header;
     vec4 atoll_ambient;
@@ -99,7 +100,11 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
     const uint count = ATOLL_LIGHT_COUNT;
     uint shadowed = ATOLL_SHADOW_COUNT;
 #else
+#ifdef ATOLL_LIGHT_ARRAY
+    uint count = min(atoll_light_header.x, uint(ATOLL_LIGHT_ARRAY));
+#else
     uint count = atoll_light_header.x;
+#endif
     uint shadowed = min(atoll_light_header.y, count);
 #endif
 #ifdef ATOLL_SHADOWS
