@@ -5,6 +5,7 @@
 # of detail. Prints every run, then per
 # configuration the median of the rounds' medians and the ratio Atoll / OGRE.
 #   benchmarks/ogre-side-by-side.sh [FRAMES] [WARMUP] [ROUNDS]    (defaults 100 10 3)
+# ONLY="terrain_lod full" limits the run to those configurations (default: all).
 # Needs the peer's packages (apt-get install -y libogre-1.12-dev xvfb) and a built Atoll in
 # $BUILD_DIR (default build/; built here when missing). A benchmark, not a test: not in ctest.
 set -eu
@@ -14,7 +15,8 @@ peer=${OGRE_PEER:-$root/../shared/peers/ogre-island}
 frames=${1:-100}
 warmup=${2:-10}
 rounds=${3:-3}
-scene=$root/benchmarks/ogre/island_terrain.json
+terrain_scene=$root/benchmarks/ogre/island_terrain.json
+island=$root/scenes/island.json
 
 [ -x "$peer/run.sh" ] || { echo "no OGRE peer at $peer (set OGRE_PEER)" >&2; exit 1; }
 command -v xvfb-run >/dev/null || { echo "xvfb-run missing: apt-get install -y xvfb" >&2; exit 1; }
@@ -24,24 +26,37 @@ if [ ! -x "$build/bin/atoll" ]; then
   cmake --build "$build" --target atoll >/dev/null
 fi
 
-# config | the peer's config | Atoll's changes to the scene. The peer draws its full grid; each
-# configuration runs with Atoll's terrain level of detail (the tessellation plugin, "lod") and
-# with the full grid like the peer's (--disable tessellation).
+# config | the peer's config | Atoll's scene | Atoll's changes to it. The peer draws its full
+# grid; each terrain configuration runs with Atoll's terrain level of detail (the tessellation
+# plugin, "lod") and with the full grid like the peer's (--disable tessellation). The peer's
+# `full` (terrain, water, three prefab models, both maps re-rendered, no post-processing) is
+# set against Atoll's island as written (more: Gerstner water to the horizon, glTF models with
+# a skinned Fox, haze, depth of field, tone mapping), without its depth of field, and at its
+# low preset.
 full="--disable tessellation"
 unshadowed="--set lighting.directional_light[sun].shadows=false --set lighting.directional_light[fill].shadows=false"
 moving="--add primitives.sphere[bob] --set primitives.sphere[bob].position=0,60,0 --set primitives.sphere[bob].radius=4 --set primitives.sphere[bob].bob=5 --time-step 0.04"
-configs="terrain|terrain|$full $unshadowed
-terrain_lod|terrain|$unshadowed
-terrainshadow|terrainshadow|$full
-terrainshadow_lod|terrainshadow|
-terrainshadow_moving|terrainshadow|$full $moving
-terrainshadow_moving_lod|terrainshadow|$moving"
+configs="terrain|terrain|$terrain_scene|$full $unshadowed
+terrain_lod|terrain|$terrain_scene|$unshadowed
+terrainshadow|terrainshadow|$terrain_scene|$full
+terrainshadow_lod|terrainshadow|$terrain_scene|
+terrainshadow_moving|terrainshadow|$terrain_scene|$full $moving
+terrainshadow_moving_lod|terrainshadow|$terrain_scene|$moving
+full|full|$island|
+full_no_dof|full|$island|--disable dof
+full_low|full|$island|--preset low"
+if [ -n "${ONLY:-}" ]; then
+  configs=$(echo "$configs" | while IFS='|' read -r name rest; do
+    case " $ONLY " in *" $name "*) echo "$name|$rest" ;; esac
+  done)
+  [ -n "$configs" ] || { echo "ONLY='$ONLY' names no configuration" >&2; exit 1; }
+fi
 
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 echo "round config ogre_median_ms atoll_median_ms load_before"
 for round in $(seq "$rounds"); do
-  echo "$configs" | while IFS='|' read -r name ogre extra; do
+  echo "$configs" | while IFS='|' read -r name ogre scene extra; do
     load=$(cut -d' ' -f1 /proc/loadavg)
     o=$(CONFIGS=$ogre "$peer/run.sh" "$frames" "$warmup" | sed -n 's/.*median_ms=\([0-9.]*\).*/\1/p')
     # shellcheck disable=SC2086 # $extra is a list of arguments
