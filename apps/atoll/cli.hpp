@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -74,7 +75,9 @@ struct Session {
     std::unique_ptr<gl::Context> context;
     std::unique_ptr<host::Host> host;
 };
-Session open_session(const Options &o, PassClock clock = PassClock::timer_queries);
+// `phase_done`, when given, is called after each step with its name (for start-up reports).
+Session open_session(const Options &o, PassClock clock = PassClock::timer_queries,
+                     const std::function<void(const char *)> &phase_done = {});
 // A further host on the session's context, set up the same way.
 std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, PassClock clock);
 

@@ -108,14 +108,7 @@ int cmd_render(const Options &o) {
     const auto start = std::chrono::steady_clock::now();
     StartupTimes times;
     const std::string first = frame_file(o.output, o.frame, frames); // a bad pattern fails before any work
-    Session s;
-    s.scene = scene::load_scene_file(o.scene);
-    times.mark("scene file read and parsed");
-    s.context = gl::create_headless_context();
-    gl::enable_debug_output();
-    times.mark("EGL context");
-    s.host = make_host(o, s.scene, PassClock::timer_queries);
-    times.mark("plugins loaded and initialised");
+    auto s = open_session(o, PassClock::timer_queries, [&](const char *phase) { times.mark(phase); });
     auto &host = *s.host;
     const double t0 = o.time.value_or(s.scene.time), dt = o.time_step.value_or(0);
     host::FrameStats stats;
