@@ -22,6 +22,9 @@ add_test(NAME PluginIncludeCheckRefusesTheHost
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/include_check -P ${CMAKE_SOURCE_DIR}/cmake/CheckPluginIncludes.cmake)
 set_tests_properties(PluginIncludeCheckRefusesTheHost PROPERTIES PASS_REGULAR_EXPRESSION
   "leaky.cpp: #include \"core/host/host.hpp\" is neither.*leaky.cpp: #include \"../other/other.hpp\" is neither")
+add_test(NAME ImageModuleLoadsOnlyForImages
+         COMMAND ${CMAKE_COMMAND} -DATOLL=$<TARGET_FILE:atoll> -DPNG=${CMAKE_CURRENT_SOURCE_DIR}/data/pngsuite/basn2c08.png
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/image-module-check -P ${CMAKE_SOURCE_DIR}/cmake/CheckImageModuleLoading.cmake)
 
 add_subdirectory(plugins)
 

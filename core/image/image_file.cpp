@@ -1,8 +1,5 @@
 #include "image/image.hpp"
-
-#include "util/printable.hpp"
-
-#include <OpenImageIO/imageio.h>
+#include "image/image_module.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -10,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
-#include <new>
 #include <unistd.h>
 
 namespace atl::image {
@@ -70,29 +66,14 @@ void write_image(const std::string &path, const Image &image) {
     const fs::path temp = target.parent_path() /
                           ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) + "-" +
                            std::to_string(counter++) + ext);
-    auto out = OIIO::ImageOutput::create(temp.string());
-    if (!out)
-        throw ImageError(path + ": cannot write this format (" + util::printable(OIIO::geterror()) +
-                         "); use .png or .exr");
+    const auto &io = module::functions();
     const bool linear = is_float_format(ext);
-    OIIO::ImageSpec spec(static_cast<int>(image.width), static_cast<int>(image.height), 4,
-                         linear ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", linear ? "Linear" : "sRGB");
-    // Colour and alpha are written as they are: OpenImageIO would otherwise divide PNG colour by
-    // alpha (its "associated alpha" convention), turning RGB 0.7 at alpha 0.5 into white.
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    // zlib's fastest level: the default (6) spent several times longer compressing a 1280x720
-    // frame than the rest of writing it, for files about a fifth smaller (README "Measured").
-    if (ext == ".png") spec.attribute("png:compressionLevel", 1);
     const Image encoded = linear ? (image.display_encoded ? decode_srgb(image) : image) : encode_srgb(image);
-    bool ok = out->open(temp.string(), spec) &&
-              out->write_image(OIIO::TypeDesc::FLOAT, encoded.pixels.data());
-    ok = out->close() && ok;
-    if (!ok) {
-        const std::string why = util::printable(out->geterror());
+    module::Failure failure;
+    if (!io.write(path, temp.string(), encoded, linear, failure)) {
         std::error_code ec;
         fs::remove(temp, ec);
-        throw ImageError(path + ": writing failed: " + why);
+        throw ImageError(failure.message, failure.kind);
     }
     std::error_code ec;
     fs::rename(temp, target, ec);
@@ -153,61 +134,9 @@ RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &l
         throw ImageError(path + ": the content is no image format Atoll reads (unknown_format); "
                                 "expected PNG, OpenEXR, TIFF, JPEG, HDR or BMP",
                          K::unknown_format);
-    const std::string what = path + ": damaged " + format + " file";
     RawImage out;
-    K stage = K::corrupt_header;
-    try {
-        auto in = OIIO::ImageInput::create(format);
-        if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + util::printable(OIIO::geterror()), K::unknown_format);
-        OIIO::ImageSpec spec, config;
-        config.attribute("oiio:UnassociatedAlpha", 1); // colour as stored, not multiplied by alpha
-        if (!in->open(path, spec, config))
-            throw ImageError(what + " (corrupt_header): " + util::printable(in->geterror()), K::corrupt_header);
-        const uint64_t pixels = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0));
-        if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
-            throw ImageError(what + " (corrupt_header): declares an empty or 3D image of " +
-                                 std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
-                                 std::to_string(spec.nchannels) + " channels", K::corrupt_header);
-        if (channel != all_channels && channel >= uint32_t(spec.nchannels))
-            throw ImageError(path + ": has " + std::to_string(spec.nchannels) + " channel(s), no channel " +
-                                 std::to_string(channel) + " (bad_channel); pick a channel below " +
-                                 std::to_string(spec.nchannels), K::bad_channel);
-        const uint32_t chans = channel == all_channels ? uint32_t(spec.nchannels) : 1u;
-        const uint64_t bytes = pixels * chans * sizeof(float);
-        // Before any pixel is read: a header is cheap to forge, the allocation it asks for is not.
-        if (pixels > limits.max_pixels || bytes > limits.max_bytes)
-            throw ImageError(path + ": declares " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                                 " pixels (" + std::to_string(bytes >> 20) + " MiB as float), over the limit of " +
-                                 std::to_string(limits.max_pixels) + " pixels and " +
-                                 std::to_string(limits.max_bytes >> 20) + " MiB (too_large); use a smaller image "
-                                 "or raise the reader's limits", K::too_large);
-        stage = K::corrupt_pixels;
-        out.width = uint32_t(spec.width);
-        out.height = uint32_t(spec.height);
-        out.channels = chans;
-        out.file_channels = uint32_t(spec.nchannels);
-        out.bits = uint32_t(spec.format.size() * 8);
-        out.is_float = spec.format.is_floating_point();
-        out.format = format;
-        out.pixels.resize(pixels * chans);
-        const int first = channel == all_channels ? 0 : int(channel);
-        if (!in->read_image(0, 0, first, first + int(chans), OIIO::TypeDesc::FLOAT, out.pixels.data()))
-            throw ImageError(what + " (corrupt_pixels): " + util::printable(in->geterror()), K::corrupt_pixels);
-        in->close();
-    } catch (const ImageError &) {
-        OIIO::geterror(); // drop OpenImageIO's pending global message so it does not leak into the next one
-        throw;
-    } catch (const std::bad_alloc &) {
-        OIIO::geterror();
-        throw ImageError(what + " (out_of_memory): the decoder ran out of memory; the file probably "
-                                "declares a huge size", K::out_of_memory);
-    } catch (const std::exception &e) {
-        OIIO::geterror();
-        throw ImageError(what + " (" + kind_name(stage) + "): " + util::printable(e.what()), stage);
-    } catch (...) {
-        OIIO::geterror();
-        throw ImageError(what + " (" + kind_name(stage) + "): the decoder threw a non-standard exception", stage);
-    }
+    module::Failure failure;
+    if (!module::functions().read(path, format, channel, limits, out, failure)) throw ImageError(failure.message, failure.kind);
     return out;
 }
 

@@ -300,10 +300,19 @@ private:
             }
             return t;
         }();
-        auto to_srgb = [](float l) {
-            const float c = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
-            return uint8_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
-        };
+        // The linear value where the 8-bit code steps from k - 1 to k: the code of l is the
+        // number of steps at or below it: rounding the encoded l to 1/255 (237 of the 10^9 floats
+        // in [0, 1], each on a step, come out one code higher), by a binary search instead of a
+        // pow per channel.
+        static const auto steps = [] {
+            std::array<float, 255> t{};
+            for (int k = 1; k < 256; ++k) {
+                const double c = (k - 0.5) / 255.0;
+                t[size_t(k - 1)] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+            }
+            return t;
+        }();
+        auto to_srgb = [](float l) { return uint8_t(std::upper_bound(steps.begin(), steps.end(), l) - steps.begin()); };
         const uint32_t nw = std::max(1u, w / 2), nh = std::max(1u, h / 2);
         std::vector<uint8_t> dst(size_t(nw) * nh * 4);
         for (uint32_t y = 0; y < nh; ++y)
