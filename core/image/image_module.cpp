@@ -53,4 +53,6 @@ const Functions &functions() {
 }
 } // namespace module
 
+void load_library() { module::functions(); }
+
 } // namespace atl::image
