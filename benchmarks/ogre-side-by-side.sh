@@ -42,6 +42,7 @@ terrainshadow|terrainshadow|$terrain_scene|$full
 terrainshadow_lod|terrainshadow|$terrain_scene|
 terrainshadow_moving|terrainshadow|$terrain_scene|$full $moving
 terrainshadow_moving_lod|terrainshadow|$terrain_scene|$moving
+terrainshadow_moving_caster2|terrainshadow|$terrain_scene|$full $moving --set terrain.shadow_caster_step=2
 full|full|$island|
 full_no_dof|full|$island|--disable dof
 full_low|full|$island|--preset low"

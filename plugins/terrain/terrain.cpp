@@ -68,6 +68,23 @@ public:
             d.sweep_count = 5;
             resolution_ = host.add_parameter(d);
         }
+        {
+            static const double sweep[] = {1, 2, 4};
+            auto d = atl::desc<atoll_param_desc>();
+            d.name = "shadow_caster_step";
+            d.type = ATOLL_PARAM_INT;
+            d.default_value.i = 1;
+            d.min = 1;
+            d.max = 64;
+            d.flags = ATOLL_PARAM_QUALITY_KNOB;
+            d.description = "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other one "
+                            "(a quarter of the triangles), 4 every fourth. The grid only: the tessellated "
+                            "variant casts as it is drawn.";
+            d.reference_value.i = 1;
+            d.sweep_values = sweep;
+            d.sweep_count = 3;
+            caster_step_ = host.add_parameter(d);
+        }
         world_size_ = host.add_float("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.");
         height_scale_ = host.add_float("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.");
         // analytic is left out of the default sweep: it exists only for heightmap analytic.
@@ -153,6 +170,8 @@ public:
     ~Terrain() override {
         glDeleteVertexArrays(1, &vao_);
         glDeleteBuffers(1, &indices_);
+        glDeleteVertexArrays(1, &caster_vao_);
+        glDeleteBuffers(1, &caster_indices_);
         glDeleteTextures(1, &heights_tex_);
         glDeleteTextures(1, &normals_tex_);
         glDeleteProgram(depth_program_);
@@ -390,7 +409,8 @@ private:
         glUseProgram(0);
     }
 
-    void build_grid(int grid) {
+    // The triangles of a grid x grid vertex grid into `buffer` (replaced), bound to `vao`.
+    static GLsizei build_grid_indices(int grid, GLuint vao, GLuint &buffer) {
         std::vector<uint32_t> idx;
         idx.reserve(size_t(grid - 1) * size_t(grid - 1) * 6);
         for (int j = 0; j + 1 < grid; ++j)
@@ -399,13 +419,21 @@ private:
                 // Counter-clockwise seen from above (+y), with +z towards the viewer.
                 idx.insert(idx.end(), {a, c, b, b, c, e});
             }
-        glDeleteBuffers(1, &indices_);
-        glCreateBuffers(1, &indices_);
-        glNamedBufferStorage(indices_, GLsizeiptr(idx.size() * sizeof(uint32_t)), idx.data(), 0);
-        glVertexArrayElementBuffer(vao_, indices_);
-        grid_ = grid;
-        index_count_ = GLsizei(idx.size());
+        glDeleteBuffers(1, &buffer);
+        glCreateBuffers(1, &buffer);
+        glNamedBufferStorage(buffer, GLsizeiptr(idx.size() * sizeof(uint32_t)), idx.data(), 0);
+        glVertexArrayElementBuffer(vao, buffer);
+        return GLsizei(idx.size());
     }
+
+    void build_grid(int grid) {
+        index_count_ = build_grid_indices(grid, vao_, indices_);
+        grid_ = grid;
+    }
+
+    // The grid shadow maps draw: every step-th vertex of the mesh grid (its corners kept, so the
+    // caster covers the same square), from the same heights texture.
+    int caster_grid() const { return std::max(2, (grid_ - 1) / int(host().get_int(caster_step_)) + 1); }
 
     bool fragment_stage() const { return host().get_int(stage_) == 1; }
     uint32_t partition() const { return std::min<uint32_t>(policy_.data().header.z, 2u); }
@@ -444,7 +472,21 @@ private:
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
         auto loc = [&](const char *name) { return glGetUniformLocation(program, name); };
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
-        glProgramUniform1i(program, loc("u_grid"), grid_);
+        // The grid drawn: the mesh, or in shadow maps (the depth phase) its coarser caster.
+        int grid = grid_;
+        GLuint vao = vao_;
+        GLsizei count = index_count_;
+        if (mode == Mode::depth && !tessellated && caster_grid() != grid_) {
+            grid = caster_grid();
+            if (grid != caster_grid_) {
+                if (!caster_vao_) glCreateVertexArrays(1, &caster_vao_);
+                caster_count_ = build_grid_indices(grid, caster_vao_, caster_indices_);
+                caster_grid_ = grid;
+            }
+            vao = caster_vao_;
+            count = caster_count_;
+        }
+        glProgramUniform1i(program, loc("u_grid"), grid);
         glProgramUniform1f(program, loc("u_world_size"), float(h.get_float(world_size_)));
         glProgramUniform1f(program, loc("u_height_scale"), float(h.get_float(height_scale_)));
         glProgramUniform1i(program, loc("u_plan"), mode == Mode::normals);
@@ -460,7 +502,7 @@ private:
         glDepthFunc(GL_LESS);
         glDepthMask(GL_TRUE);
         glDisable(GL_CULL_FACE); // seen from below at grazing angles the skirt-less edge stays closed
-        glBindVertexArray(vao_);
+        glBindVertexArray(vao);
         const bool wire = mode == Mode::lit && h.get_bool(wireframe_);
         if (wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
         if (tessellated) {
@@ -468,14 +510,14 @@ private:
             atl::tessellation::draw_patches(policy_.data(), uint32_t(patches * patches));
             atl::tessellation::Policy::unbind();
         } else {
-            glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+            glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
         }
         if (wire) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
         glBindVertexArray(0);
         glUseProgram(0);
     }
 
-    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, world_size_, height_scale_, method_, stage_,
+    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, caster_step_, world_size_, height_scale_, method_, stage_,
         analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_, patches_, wireframe_;
     GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
     GLuint normals_out_programs_[2] = {}; // by fragment_stage()
@@ -483,6 +525,9 @@ private:
     uint32_t width_ = 0, height_ = 0;
     int grid_ = 0;
     GLsizei index_count_ = 0;
+    GLuint caster_vao_ = 0, caster_indices_ = 0; // the shadow maps' grid (shadow_caster_step > 1)
+    int caster_grid_ = 0;
+    GLsizei caster_count_ = 0;
     uint64_t generation_ = 0;
     std::string source_key_, bake_key_;
     GLuint surface_[2] = {};          // by fragment_stage()

@@ -810,3 +810,21 @@ TEST(LightingGLTest, Numbers) {
         }
     }
 }
+
+// terrain.shadow_caster_step draws every step-th grid vertex into the shadow maps: the shadows
+// stay (their error is a small part of what they add to the image) and the error grows with
+// the step, which shows that the step reaches the maps.
+TEST(LightingGLTest, CoarserTerrainCasterKeepsTheShadows) {
+    const auto unshadowed = render(*scene_host({"terrain.mesh_resolution=257", "lighting.directional_light[sun].shadows=false",
+                                                "lighting.directional_light[fill].shadows=false"}));
+    const auto fine = render(*scene_host({"terrain.mesh_resolution=257"}));
+    const auto step2 = render(*scene_host({"terrain.mesh_resolution=257", "terrain.shadow_caster_step=2"}));
+    const auto step4 = render(*scene_host({"terrain.mesh_resolution=257", "terrain.shadow_caster_step=4"}));
+    const double shadows = atl::metrics::rmse(fine, unshadowed), e2 = atl::metrics::rmse(fine, step2),
+                 e4 = atl::metrics::rmse(fine, step4);
+    std::printf("RMSE against the full caster: step 2 %.5f, step 4 %.5f; the shadows themselves %.5f\n", e2, e4, shadows);
+    EXPECT_GT(e2, 0.0);
+    EXPECT_GT(e4, e2);
+    EXPECT_LT(e2, 0.1 * shadows);
+    EXPECT_EQ(bad_pixels(step4), 0u);
+}
