@@ -67,7 +67,7 @@ for round in $(seq "$rounds"); do
   done
 done
 echo
-echo "config                 OGRE ms   Atoll ms   Atoll/OGRE   (medians of $rounds rounds of $frames frames)"
+echo "config                         OGRE ms   Atoll ms   Atoll/OGRE   (medians of $rounds rounds of $frames frames)"
 python3 - "$out" <<'PY'
 import statistics, sys
 runs = {}
@@ -78,5 +78,5 @@ for name, rs in runs.items():
     o = statistics.median(r[0] for r in rs)
     a = statistics.median(r[1] for r in rs)
     per_round = ", ".join(f"{r[1] / r[0]:.2f}" for r in rs)
-    print(f"{name:22s} {o:8.1f} {a:10.1f} {a / o:12.2f}   (per round: {per_round})")
+    print(f"{name:30s} {o:8.1f} {a:10.1f} {a / o:12.2f}   (per round: {per_round})")
 PY
