@@ -3,6 +3,8 @@
 #include <dlfcn.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace atl::image {
 namespace module {
@@ -35,10 +37,13 @@ const Functions *load() {
         using Entry = const Functions *(*)();
         const auto entry = reinterpret_cast<Entry>(dlsym(handle, k_entry));
         const Functions *f = entry ? entry() : nullptr;
-        if (!f || f->version != k_version || !f->read || !f->write)
+        if (!f || f->version != k_version || !f->read || !f->write) {
+            const uint32_t version = f ? f->version : 0; // read before the module's memory goes
+            dlclose(handle);
             throw ImageError("image I/O: " + path.string() + " is not this build's image module (interface version " +
-                             std::to_string(f ? f->version : 0) + ", expected " + std::to_string(k_version) +
+                             std::to_string(version) + ", expected " + std::to_string(k_version) +
                              "); rebuild or reinstall Atoll");
+        }
         return f;
     }
     throw ImageError("image I/O: the module " + std::string(k_file_name) + " is missing (looked in " + looked +
