@@ -55,14 +55,9 @@ public:
         nodata_ = host.add_float("nodata", -32768.0, -1e30, 1e30, "Height value marking voids; filled, never used.");
         {
             static const double sweep[] = {65, 129, 257, 513, 1025};
-            auto d = atl::desc<atoll_param_desc>();
-            d.name = "mesh_resolution";
-            d.type = ATOLL_PARAM_INT;
-            d.default_value.i = 257;
-            d.min = 2;
-            d.max = 2049;
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
-            d.description = "Grid vertices per side (one per texel when equal to the heightmap's size).";
+            auto d = atl::int_param("mesh_resolution", 257, 2, 2049,
+                                    "Grid vertices per side (one per texel when equal to the heightmap's size).",
+                                    ATOLL_PARAM_QUALITY_KNOB);
             d.reference_value.i = 1025;
             d.sweep_values = sweep;
             d.sweep_count = 5;
@@ -70,16 +65,11 @@ public:
         }
         {
             static const double sweep[] = {1, 2, 4};
-            auto d = atl::desc<atoll_param_desc>();
-            d.name = "shadow_caster_step";
-            d.type = ATOLL_PARAM_INT;
-            d.default_value.i = 1;
-            d.min = 1;
-            d.max = 64;
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
-            d.description = "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other one "
-                            "(a quarter of the triangles), 4 every fourth. The grid only: the tessellated "
-                            "variant casts as it is drawn.";
+            auto d = atl::int_param("shadow_caster_step", 1, 1, 64,
+                                    "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other "
+                                    "one (a quarter of the triangles), 4 every fourth. The grid only: the "
+                                    "tessellated variant casts as it is drawn.",
+                                    ATOLL_PARAM_QUALITY_KNOB);
             d.reference_value.i = 1;
             d.sweep_values = sweep;
             d.sweep_count = 3;
@@ -476,8 +466,8 @@ private:
         int grid = grid_;
         GLuint vao = vao_;
         GLsizei count = index_count_;
-        if (mode == Mode::depth && !tessellated && caster_grid() != grid_) {
-            grid = caster_grid();
+        if (const int caster = caster_grid(); mode == Mode::depth && !tessellated && caster != grid_) {
+            grid = caster;
             if (grid != caster_grid_) {
                 if (!caster_vao_) glCreateVertexArrays(1, &caster_vao_);
                 caster_count_ = build_grid_indices(grid, caster_vao_, caster_indices_);

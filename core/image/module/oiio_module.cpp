@@ -52,9 +52,9 @@ bool write(const std::string &path, const std::string &temp, const atl::image::I
     }
 }
 
-RawImage decode(const std::string &path, const std::string &format, uint32_t channel, const ReadLimits &limits,
-                K &stage) {
-    const std::string what = path + ": damaged " + format + " file";
+// `what` opens every message about a damaged file ("PATH: damaged FORMAT file").
+RawImage decode(const std::string &path, const std::string &what, const std::string &format, uint32_t channel,
+                const ReadLimits &limits, K &stage) {
     auto in = OIIO::ImageInput::create(format);
     if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + printable(OIIO::geterror()), K::unknown_format);
     OIIO::ImageSpec spec, config;
@@ -103,7 +103,7 @@ bool read(const std::string &path, const std::string &format, uint32_t channel, 
     K stage = K::corrupt_header; // where a decoder's own exception came from
     auto stage_name = [&] { return stage == K::corrupt_header ? " (corrupt_header): " : " (corrupt_pixels): "; };
     try {
-        out = decode(path, format, channel, limits, stage);
+        out = decode(path, what, format, channel, limits, stage);
         return true;
     } catch (const ImageError &e) {
         failure = {e.kind(), e.what()};
