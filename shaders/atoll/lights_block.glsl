@@ -96,9 +96,19 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
 {
     vec3 color = albedo * atoll_ambient.rgb;
 #ifdef ATOLL_LIGHT_COUNT
-    // Specialised for the scene's counts (atl::lighting::defines): constant loop bounds.
-    const uint count = ATOLL_LIGHT_COUNT;
-    uint shadowed = ATOLL_SHADOW_COUNT;
+    // Specialised for the scene's counts (atl::lighting::defines): one call per light at a
+    // constant index, which NIR does not unroll from a loop (the body is over its size limit):
+    // a constant index is one load per draw on llvmpipe, a loop counter one per pixel lane.
+#ifdef ATOLL_SHADOWS
+#define ATOLL_SHADE_SHADOWED_(i) \
+    color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, \
+                                atoll_shadow_pcf(atoll_lights[i], world, normal));
+    ATOLL_SHADOWED_LIGHTS(ATOLL_SHADE_SHADOWED_)
+#undef ATOLL_SHADE_SHADOWED_
+#endif
+#define ATOLL_SHADE_(i) color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, 1.0);
+    ATOLL_UNSHADOWED_LIGHTS(ATOLL_SHADE_)
+#undef ATOLL_SHADE_
 #else
 #ifdef ATOLL_LIGHT_ARRAY
     uint count = min(atoll_light_header.x, uint(ATOLL_LIGHT_ARRAY));
@@ -106,7 +116,6 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
     uint count = atoll_light_header.x;
 #endif
     uint shadowed = min(atoll_light_header.y, count);
-#endif
 #ifdef ATOLL_SHADOWS
     for (uint i = 0u; i < shadowed; ++i)
         color += light_contribution(atoll_lights[i], world, normal, to_view, albedo,
@@ -136,6 +145,7 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
                 color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, 1.0);
         }
     }
+#endif
 #endif
     return color;
 }

@@ -63,25 +63,27 @@ void main()
 #ifdef ATOLL_LIGHTS
     ambient = atoll_ambient.rgb;
 #ifdef ATOLL_LIGHT_COUNT
-    const uint count = ATOLL_LIGHT_COUNT;
-    uint shadowed = ATOLL_SHADOW_COUNT;
+    // One call per light at a constant index (atoll_shade in atoll/lights_block.glsl says why).
+#ifdef ATOLL_SHADOWS
+#ifdef WATER_VERTEX_SHADOWS
+#define WATER_SHADOWED_(i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, saturate(v_shadow[i]));
+#else
+#define WATER_SHADOWED_(i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, atoll_shadow_pcf(atoll_lights[i], v_world, n));
+#endif
+    ATOLL_SHADOWED_LIGHTS(WATER_SHADOWED_)
+#endif
+#define WATER_UNSHADOWED_(i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, 1.0);
+    ATOLL_UNSHADOWED_LIGHTS(WATER_UNSHADOWED_)
 #else
     uint count = atoll_light_header.x;
     uint shadowed = min(atoll_light_header.y, count);
-#endif
 #ifdef ATOLL_SHADOWS
-    for (uint i = 0u; i < shadowed; ++i) {
-#ifdef WATER_VERTEX_SHADOWS
-        float shadow = saturate(v_shadow[i]);
-#else
-        float shadow = atoll_shadow_pcf(atoll_lights[i], v_world, n);
-#endif
-        add_atoll_light(acc, atoll_lights[i], v_world, n, v, shadow);
-    }
+    for (uint i = 0u; i < shadowed; ++i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, atoll_shadow_pcf(atoll_lights[i], v_world, n));
 #else
     shadowed = 0u;
 #endif
     for (uint i = shadowed; i < count; ++i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, 1.0);
+#endif
 #else
     ambient = u_ambient;
     add_light(acc, u_sun_color, safe_normalize(u_to_sun, vec3(0.0, 1.0, 0.0)), n, v);

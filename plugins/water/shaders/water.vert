@@ -136,7 +136,8 @@ void main()
     v_normal = n;
     v_world = vec3(q.x, u_level + q.y, q.z);
 #ifdef WATER_VERTEX_SHADOWS
-    for (uint i = 0u; i < ATOLL_SHADOW_COUNT; ++i) v_shadow[i] = atoll_shadow_pcf(atoll_lights[i], v_world, n);
+#define WATER_VERTEX_SHADOW_(i) v_shadow[i] = atoll_shadow_pcf(atoll_lights[i], v_world, n);
+    ATOLL_SHADOWED_LIGHTS(WATER_VERTEX_SHADOW_)
 #endif
     gl_Position = u_view_projection * vec4(v_world, 1.0);
 }

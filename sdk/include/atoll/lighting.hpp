@@ -172,9 +172,20 @@ inline std::string defines(const Config &c) {
     if (c.flags & k_lights) d += "#define ATOLL_LIGHTS 1\n";
     if (c.flags & k_shadows) d += "#define ATOLL_SHADOWS 1\n";
     if (c.flags & k_clusters) d += "#define ATOLL_CLUSTERS 1\n";
-    if (specialised(c))
+    if (specialised(c)) {
+        const uint32_t shadowed = c.flags & k_shadows ? c.shadowed : 0;
         d += "#define ATOLL_LIGHT_COUNT " + std::to_string(c.lights) + "u\n#define ATOLL_SHADOW_COUNT " +
-             std::to_string(c.flags & k_shadows ? c.shadowed : 0) + "u\n";
+             std::to_string(shadowed) + "u\n";
+        // F(i) for each light at a constant index: NIR unrolls no loop over a lit body, and a
+        // loop counter makes every load from the light list a per-lane gather on llvmpipe.
+        auto each = [&](const char *name, uint32_t from, uint32_t to) {
+            d += std::string("#define ") + name + "(F)";
+            for (uint32_t i = from; i < to; ++i) d += " F(" + std::to_string(i) + "u)";
+            d += "\n";
+        };
+        each("ATOLL_SHADOWED_LIGHTS", 0, shadowed);
+        each("ATOLL_UNSHADOWED_LIGHTS", shadowed, c.lights);
+    }
     if (const uint32_t cap = uniform_capacity(c)) d += "#define ATOLL_LIGHT_ARRAY " + std::to_string(cap) + "\n";
     return d;
 }
