@@ -5,6 +5,7 @@
 // With a lighting plugin's light list (an optional read through the SDK's lighting contract) it
 // draws a sun where the brightest directional light comes from; with haze_density > 0 a second
 // pass, sky.haze, fades the opaque scene into that sky with distance (aerial perspective).
+#include "atoll/depth_tested.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
@@ -185,9 +186,9 @@ private:
                            static_cast<float>(host().get_float(haze_density_)),
                            static_cast<float>(host().get_float(haze_falloff_)));
         glUseProgram(program);
-        glBindTextureUnit(0, ctx.texture("scene.depth"));
-        glDisable(GL_DEPTH_TEST);
-        glDepthMask(GL_FALSE);
+        // The triangle lies at depth 1: GL_GREATER reaches only the surfaces, and the sky's pixels
+        // (depth 1) are not shaded at all.
+        glBindTextureUnit(0, haze_target_.bind(ctx, GL_GREATER));
         glEnable(GL_BLEND);
         // Colour: sky over surface by the haze amount; alpha (unused downstream) is kept.
         glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
@@ -196,7 +197,7 @@ private:
         glBindVertexArray(0);
         glDisable(GL_BLEND);
         glBlendFunc(GL_ONE, GL_ZERO);
-        glDepthMask(GL_TRUE);
+        haze_target_.unbind(ctx);
         glBindTextureUnit(0, 0);
         glUseProgram(0);
         bindings_.unbind();
@@ -223,6 +224,7 @@ private:
     atl::Param zenith_, horizon_, ground_, sharpness_, ground_fade_, exposure_, scale_;
     atl::Param sun_size_, sun_disc_, sun_glow_, sun_glow_sharpness_, haze_density_, haze_falloff_;
     atl::lighting::Bindings bindings_;
+    atl::DepthTestedTarget haze_target_;
     GLuint program_ = 0, upsample_ = 0, vao_ = 0, low_ = 0, fbo_ = 0;
     GLuint program_lit_ = 0, haze_ = 0, haze_lit_ = 0; // built on first use
     GLsizei low_w_ = 0, low_h_ = 0;

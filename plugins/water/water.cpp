@@ -4,6 +4,7 @@
 // shadows received) through the installed lighting contract, or by a default sun without it.
 #include "water_math.hpp"
 
+#include "atoll/depth_tested.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
@@ -414,11 +415,11 @@ private:
                            float(h.get_float(shore_fade_)), float(h.get_float(f0_)));
         glProgramUniform2f(program, loc("u_specular"), float(h.get_float(specular_)), float(h.get_float(shininess_)));
         bindings_.bind(ctx, f);
-        glBindTextureUnit(0, ctx.texture("scene.depth"));
+        // Depth-tested against the opaque scene without writing depth, so the water behind the
+        // island is not shaded; the shader reads a copy of the depth for the thickness.
+        glBindTextureUnit(0, depth_target_.bind(ctx, GL_LESS));
         glBindSampler(0, depth_sampler_);
-        // The framebuffer holds scene.color alone: the depth test is the shader's, against the
-        // opaque depth it reads. Premultiplied blending: rgb + (1 - a) * what lies behind.
-        glDisable(GL_DEPTH_TEST);
+        // Premultiplied blending: rgb + (1 - a) * what lies behind.
         glDisable(GL_CULL_FACE); // seen from below when the camera is under water
         glEnable(GL_BLEND);
         glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
@@ -432,6 +433,7 @@ private:
         }
         glDisable(GL_BLEND);
         glBlendFunc(GL_ONE, GL_ZERO);
+        depth_target_.unbind(ctx);
         glBindSampler(0, 0);
         glBindTextureUnit(0, 0);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
@@ -465,6 +467,7 @@ private:
     std::map<std::string, atl::lighting::Variants> variants_;
     std::map<std::string, GLuint> depth_programs_;
     atl::lighting::Bindings bindings_;
+    atl::DepthTestedTarget depth_target_;
     std::array<int, k_tiles * k_tiles> levels_{};
     int drawn_tiles_ = 0, logged_tiles_ = -1;
     int64_t drawn_triangles_ = 0, logged_triangles_ = -1;

@@ -1,7 +1,8 @@
 #version 450 core
 // Aerial perspective over the opaque scene: blends (src alpha, one minus src alpha) the sky's
 // colour in the view direction over each surface by haze_amount of its distance, which comes
-// from the depth through the inverse view-projection. Sky pixels (depth 1) are left alone.
+// from the depth through the inverse view-projection. Sky pixels (depth 1) are left alone: the
+// pass's depth test (GL_GREATER at the far plane) does not shade them.
 #include "atoll/common.glsl"
 #include "gradient.glsl"
 #include "haze.glsl"
@@ -20,7 +21,6 @@ layout(location = 0) out vec4 o_color;
 
 void main() {
     float depth = texelFetch(u_depth, ivec2(gl_FragCoord.xy), 0).r;
-    if (!(depth < 1.0)) discard;
     vec3 ndc = vec3(gl_FragCoord.xy / u_viewport, depth) * 2.0 - 1.0;
     vec4 world = u_inverse_view_projection * vec4(ndc, 1.0);
     vec3 ray = world.xyz / world.w - u_camera_position;

@@ -1,7 +1,7 @@
-// A blended surface's view of the opaque scene: the opaque depth at this pixel ("scene.depth",
-// read-only for the pass, bound to a sampler without depth compare), the depth test against it
-// done here because the pass's framebuffer has no depth attachment, and eye-space distances for
-// fades by the thickness of what lies between. GLSL only; GL perspective ([-1, 1] clip depth).
+// A blended surface's view of the opaque scene: the opaque depth at this pixel (a copy of
+// "scene.depth", which the pass is also depth-tested against by GL: atoll/depth_tested.hpp),
+// and eye-space distances for fades by the thickness of what lies between. GLSL only; GL
+// perspective ([-1, 1] clip depth).
 #ifndef OPAQUE_DEPTH_GLSL
 #define OPAQUE_DEPTH_GLSL
 
@@ -13,13 +13,11 @@ float opaque_linear_depth(float window_z, float near_plane, float far_plane)
     return denom > 0.0 ? 2.0 * near_plane * far_plane / denom : far_plane;
 }
 
-// The opaque depth under this fragment; discards the fragment when the opaque surface is in
-// front of it (what a depth test with GL_LESS would have done), else returns that depth.
-float opaque_depth_test(sampler2D opaque_depth)
+// The opaque depth under this fragment, which the depth test (GL_LESS) has already found to be
+// behind it.
+float opaque_depth_at(sampler2D opaque_depth)
 {
-    float opaque = texelFetch(opaque_depth, ivec2(gl_FragCoord.xy), 0).r;
-    if (!(gl_FragCoord.z < opaque)) discard;
-    return opaque;
+    return texelFetch(opaque_depth, ivec2(gl_FragCoord.xy), 0).r;
 }
 
 // Eye-space thickness between this fragment and the opaque surface behind it (>= 0).

@@ -52,7 +52,7 @@ void add_atoll_light(inout WaterLight acc, AtollLight light, vec3 world, vec3 n,
 
 void main()
 {
-    float opaque = opaque_depth_test(u_opaque_depth);
+    float opaque = opaque_depth_at(u_opaque_depth);
     float thickness = opaque_thickness(opaque, u_near_far.x, u_near_far.y);
     vec3 v = safe_normalize(u_eye - v_world, vec3(0.0, 1.0, 0.0));
     vec3 n = safe_normalize(v_normal, vec3(0.0, 1.0, 0.0));
