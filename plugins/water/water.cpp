@@ -25,7 +25,7 @@ namespace {
 
 const char *const k_models[] = {"gerstner", "blend", nullptr};
 const char *const k_normal_methods[] = {"analytic", "finite_differences", nullptr};
-const char *const k_shadow_stages[] = {"fragment", "vertex", nullptr};
+const char *const k_stages[] = {"fragment", "vertex", nullptr}; // shadow_stage, light_stage
 enum Model { k_gerstner = 0, k_blend = 1 };
 constexpr int k_tiles = 16;           // tiles per side: the unit of culling
 constexpr int k_cosines = 8;          // per heightmap of the blend model
@@ -82,17 +82,21 @@ public:
             d.sweep_count = 4;
             lod_distance_ = host.add_parameter(d);
         }
-        {
+        auto stage_knob = [&](const char *name, const char *description) {
             static const double sweep[] = {1};
-            auto d = atl::enum_param("shadow_stage", k_shadow_stages, 0,
-                                     "fragment: shadow maps looked up per pixel; vertex: per grid vertex and "
-                                     "interpolated (softer shadow edges, a fraction of the lookups).");
+            auto d = atl::enum_param(name, k_stages, 0, description);
             d.flags = ATOLL_PARAM_QUALITY_KNOB;
             d.reference_value.i = 0;
             d.sweep_values = sweep;
             d.sweep_count = 1;
-            shadow_stage_ = host.add_parameter(d);
-        }
+            return host.add_parameter(d);
+        };
+        shadow_stage_ = stage_knob("shadow_stage", "fragment: shadow maps looked up per pixel; vertex: per grid vertex "
+                                                   "and interpolated (softer shadow edges, a fraction of the lookups).");
+        light_stage_ = stage_knob("light_stage", "fragment: each light's direction, falloff and spot cone per pixel; "
+                                                 "vertex: per grid vertex and interpolated, the highlights still per "
+                                                 "pixel (a fraction of the light math; cones and falloff smoothed over "
+                                                 "a grid cell).");
         cull_ = host.add_bool("cull", true, "Skip the tiles outside the view (off only to measure what it saves).");
         // Gerstner
         wave_count_ = host.add_int("wave_count", 4, 0, 10000, "Gerstner waves in the set.");
@@ -386,11 +390,13 @@ private:
         auto &h = host();
         const auto f = atl::lighting::features(ctx);
         std::string extra = model_defines(s);
-        // Per-vertex shadows need the shadow count as a constant (the varying array's size):
-        // the specialised light configurations have it; the generic one looks up per fragment.
-        if (h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0 &&
-            atl::lighting::specialised(f))
-            extra += "#define WATER_VERTEX_SHADOWS 1\n";
+        // Per-vertex terms need the counts as constants (the varying arrays' sizes): the
+        // specialised light configurations have them; the generic one works per fragment.
+        if (atl::lighting::specialised(f)) {
+            if (h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0)
+                extra += "#define WATER_VERTEX_SHADOWS 1\n";
+            if (h.get_int(light_stage_) == 1 && f.lights > 0) extra += "#define WATER_VERTEX_LIGHTS 1\n";
+        }
         const GLuint program = variants_[extra].get(f, [&](const std::string &defines) {
             return h.build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/water.frag"}},
                                    extra + defines);
@@ -453,7 +459,7 @@ private:
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
     }
 
-    atl::Param model_, normal_method_, level_, size_, resolution_, lod_distance_, shadow_stage_, cull_;
+    atl::Param model_, normal_method_, level_, size_, resolution_, lod_distance_, shadow_stage_, light_stage_, cull_;
     atl::Param wave_count_, wavelength_, amplitude_, steepness_, wind_, spread_, repeat_, seed_;
     atl::Param blend_period_, blend_height_, heightmap_tile_, amplitude_min_, amplitude_max_, amplitude_cell_;
     atl::Param shallow_, deep_, sky_zenith_, sky_horizon_, tint_depth_, clarity_, shore_fade_, f0_, specular_,

@@ -127,21 +127,29 @@ ATOLL_FN vec4 light_vector(AtollLight light, vec3 world)
     return vec4(safe_normalize(d, vec3(0.0f, 1.0f, 0.0f)), dist);
 }
 
-// One light's reflected radiance at `world`, `shadow` in [0, 1] already looked up.
-ATOLL_FN vec3 light_contribution(AtollLight light, vec3 world, vec3 normal, vec3 to_view, vec3 albedo,
-                                 float shadow)
+// How a light arrives at `world`, before shadows: xyz the unit direction towards it, w the
+// factor of its colour * intensity that arrives (falloff, range window, spot cone; 1 for a
+// directional light). Smooth in `world`, so a surface may compute it per vertex and interpolate.
+ATOLL_FN vec4 light_incidence(AtollLight light, vec3 world)
 {
     vec4 lv = light_vector(light, world);
-    vec3 l = vec3(lv);
     float k = 1.0f;
     if (light.position_type.w != ATOLL_LIGHT_DIRECTIONAL) {
         k = light_attenuation(lv.w, vec3(light.attenuation)) * range_window(lv.w, light.direction_range.w);
     }
     if (light.position_type.w == ATOLL_LIGHT_SPOT) {
-        k *= spot_factor(-l, vec3(light.direction_range), light.cone_shadow.x, light.cone_shadow.y);
+        k *= spot_factor(-vec3(lv), vec3(light.direction_range), light.cone_shadow.x, light.cone_shadow.y);
     }
-    vec2 bp = blinn_phong(normal, l, to_view, light.cone_shadow.w);
-    vec3 radiance = vec3(light.color_intensity) * light.color_intensity.w * (k * shadow);
+    return vec4(vec3(lv), k);
+}
+
+// One light's reflected radiance at `world`, `shadow` in [0, 1] already looked up.
+ATOLL_FN vec3 light_contribution(AtollLight light, vec3 world, vec3 normal, vec3 to_view, vec3 albedo,
+                                 float shadow)
+{
+    vec4 incidence = light_incidence(light, world);
+    vec2 bp = blinn_phong(normal, vec3(incidence), to_view, light.cone_shadow.w);
+    vec3 radiance = vec3(light.color_intensity) * light.color_intensity.w * (incidence.w * shadow);
     return radiance * (albedo * bp.x + vec3(light.attenuation.w * bp.y));
 }
 

@@ -116,6 +116,25 @@ TEST(LightingMathTest, ContributionIsFiniteForEveryDegenerateLight) {
     EXPECT_FLOAT_EQ(light_vector(lights[0], p).y, 1.0f);
 }
 
+// light_incidence is the part of light_contribution before the surface: a directional light
+// arrives whole from the opposite of its direction, a point light by its falloff, a spot not at
+// all outside its outer cone; and light_contribution is Blinn-Phong over exactly that.
+TEST(LightingMathTest, IncidenceIsTheLightBeforeTheSurface) {
+    const vec3 p(1.0f, 0.0f, 2.0f), n(0.0f, 1.0f, 0.0f), v(0.0f, 1.0f, 1.0f), albedo(0.5f);
+    const vec4 sun = light_incidence(light(ATOLL_LIGHT_DIRECTIONAL, vec3(9.0f), vec3(0.0f, -2.0f, 0.0f)), p);
+    EXPECT_EQ(sun, vec4(0.0f, 1.0f, 0.0f, 1.0f));
+    const AtollLight point = light(ATOLL_LIGHT_POINT, p + vec3(0.0f, 4.0f, 0.0f), vec3(0.0f));
+    EXPECT_EQ(light_incidence(point, p), vec4(0.0f, 1.0f, 0.0f, 1.0f / (0.5f + 0.125f * 4.0f)));
+    const AtollLight spot = light(ATOLL_LIGHT_SPOT, p + vec3(0.0f, 4.0f, 0.0f), vec3(1.0f, 0.0f, 0.0f));
+    EXPECT_EQ(light_incidence(spot, p).w, 0.0f) << "90 degrees off a 0.5 rad cone";
+    for (const AtollLight &l : {point, light(ATOLL_LIGHT_SPOT, p + vec3(0.0f, 4.0f, 0.0f), vec3(0.0f, -1.0f, 0.0f))}) {
+        const vec4 in = light_incidence(l, p);
+        const vec2 bp = blinn_phong(n, vec3(in), v, l.cone_shadow.w);
+        const vec3 expected = vec3(l.color_intensity) * (in.w * 0.5f) * (albedo * bp.x + vec3(l.attenuation.w * bp.y));
+        EXPECT_EQ(light_contribution(l, p, n, v, albedo, 0.5f), expected);
+    }
+}
+
 // shadow_fit=scene_bounds: every corner of the casters' box lands inside the light's clip volume,
 // and the volume is tight (each of its six faces within the padding of some corner), for random
 // boxes and directions including straight down, grazing, and a flat box (a ground plane).

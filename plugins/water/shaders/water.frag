@@ -14,6 +14,9 @@ in vec3 v_normal;
 #ifdef WATER_VERTEX_SHADOWS
 in float v_shadow[ATOLL_SHADOW_COUNT]; // looked up per vertex (water.vert)
 #endif
+#ifdef WATER_VERTEX_LIGHTS
+in vec4 v_light[ATOLL_LIGHT_COUNT];   // light_incidence per vertex (water.vert)
+#endif
 layout(binding = 0) uniform sampler2D u_opaque_depth;
 uniform vec3 u_eye;
 uniform vec2 u_near_far;
@@ -39,14 +42,10 @@ void add_light(inout WaterLight acc, vec3 radiance, vec3 l, vec3 n, vec3 v)
 }
 
 #ifdef ATOLL_LIGHTS
-void add_atoll_light(inout WaterLight acc, AtollLight light, vec3 world, vec3 n, vec3 v, float shadow)
+// `incidence`: light_incidence, at this fragment or interpolated from the vertices.
+void add_atoll_light(inout WaterLight acc, AtollLight light, vec4 incidence, vec3 n, vec3 v, float shadow)
 {
-    vec4 lv = light_vector(light, world);
-    float k = 1.0;
-    if (light.position_type.w != ATOLL_LIGHT_DIRECTIONAL) k = light_attenuation(lv.w, vec3(light.attenuation));
-    if (light.position_type.w == ATOLL_LIGHT_SPOT)
-        k *= spot_factor(-vec3(lv), vec3(light.direction_range), light.cone_shadow.x, light.cone_shadow.y);
-    add_light(acc, vec3(light.color_intensity) * light.color_intensity.w * (k * shadow), vec3(lv), n, v);
+    add_light(acc, vec3(light.color_intensity) * light.color_intensity.w * (incidence.w * shadow), vec3(incidence), n, v);
 }
 #endif
 
@@ -64,25 +63,34 @@ void main()
     ambient = atoll_ambient.rgb;
 #ifdef ATOLL_LIGHT_COUNT
     // One call per light at a constant index (atoll_shade in atoll/lights_block.glsl says why).
-#ifdef ATOLL_SHADOWS
-#ifdef WATER_VERTEX_SHADOWS
-#define WATER_SHADOWED_(i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, saturate(v_shadow[i]));
+#ifdef WATER_VERTEX_LIGHTS
+#define WATER_INCIDENCE_(i) v_light[i]
 #else
-#define WATER_SHADOWED_(i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, atoll_shadow_pcf(atoll_lights[i], v_world, n));
+#define WATER_INCIDENCE_(i) light_incidence(atoll_lights[i], v_world)
 #endif
+#ifdef WATER_VERTEX_SHADOWS
+#define WATER_SHADOW_(i) saturate(v_shadow[i])
+#else
+#define WATER_SHADOW_(i) atoll_shadow_pcf(atoll_lights[i], v_world, n)
+#endif
+#ifdef ATOLL_SHADOWS
+#define WATER_SHADOWED_(i) add_atoll_light(acc, atoll_lights[i], WATER_INCIDENCE_(i), n, v, WATER_SHADOW_(i));
     ATOLL_SHADOWED_LIGHTS(WATER_SHADOWED_)
 #endif
-#define WATER_UNSHADOWED_(i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, 1.0);
+#define WATER_UNSHADOWED_(i) add_atoll_light(acc, atoll_lights[i], WATER_INCIDENCE_(i), n, v, 1.0);
     ATOLL_UNSHADOWED_LIGHTS(WATER_UNSHADOWED_)
 #else
     uint count = atoll_light_header.x;
     uint shadowed = min(atoll_light_header.y, count);
 #ifdef ATOLL_SHADOWS
-    for (uint i = 0u; i < shadowed; ++i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, atoll_shadow_pcf(atoll_lights[i], v_world, n));
+    for (uint i = 0u; i < shadowed; ++i)
+        add_atoll_light(acc, atoll_lights[i], light_incidence(atoll_lights[i], v_world), n, v,
+                        atoll_shadow_pcf(atoll_lights[i], v_world, n));
 #else
     shadowed = 0u;
 #endif
-    for (uint i = shadowed; i < count; ++i) add_atoll_light(acc, atoll_lights[i], v_world, n, v, 1.0);
+    for (uint i = shadowed; i < count; ++i)
+        add_atoll_light(acc, atoll_lights[i], light_incidence(atoll_lights[i], v_world), n, v, 1.0);
 #endif
 #else
     ambient = u_ambient;

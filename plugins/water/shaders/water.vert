@@ -9,13 +9,19 @@
 // the two tiles meet without cracks.
 #include "atoll/common.glsl"
 #include "water_math.glsl"
-#ifdef WATER_VERTEX_SHADOWS
-// Shadows looked up per vertex (shadow_stage vertex): the PCF taps of each shadow-casting light
-// once per vertex instead of once per fragment, interpolated; defined only for the specialised
-// light configurations (ATOLL_SHADOW_COUNT >= 1).
+#if defined(WATER_VERTEX_SHADOWS) || defined(WATER_VERTEX_LIGHTS)
+// Per vertex instead of per fragment, interpolated, in the specialised light configurations
+// only (the varyings' sizes are the counts): the PCF taps of each shadow-casting light
+// (shadow_stage vertex, ATOLL_SHADOW_COUNT >= 1), and each light's direction and falloff
+// (light_stage vertex, ATOLL_LIGHT_COUNT >= 1).
 #include "atoll/lighting.glsl"
 #include "atoll/lights_block.glsl"
+#endif
+#ifdef WATER_VERTEX_SHADOWS
 out float v_shadow[ATOLL_SHADOW_COUNT];
+#endif
+#ifdef WATER_VERTEX_LIGHTS
+out vec4 v_light[ATOLL_LIGHT_COUNT];
 #endif
 
 // Gerstner: two vec4 per wave; blend: the two heightmaps' cosines, one each. A set of up to
@@ -138,6 +144,11 @@ void main()
 #ifdef WATER_VERTEX_SHADOWS
 #define WATER_VERTEX_SHADOW_(i) v_shadow[i] = atoll_shadow_pcf(atoll_lights[i], v_world, n);
     ATOLL_SHADOWED_LIGHTS(WATER_VERTEX_SHADOW_)
+#endif
+#ifdef WATER_VERTEX_LIGHTS
+#define WATER_VERTEX_LIGHT_(i) v_light[i] = light_incidence(atoll_lights[i], v_world);
+    ATOLL_SHADOWED_LIGHTS(WATER_VERTEX_LIGHT_)
+    ATOLL_UNSHADOWED_LIGHTS(WATER_VERTEX_LIGHT_)
 #endif
     gl_Position = u_view_projection * vec4(v_world, 1.0);
 }

@@ -251,6 +251,24 @@ TEST(WaterGLTest, LitByEveryLightAndShadowed) {
     EXPECT_LT(differing(lit, per_vertex), 160u * 90u / 50) << "per-vertex shadows differ only at shadow edges";
 }
 
+// Each light's direction and falloff per vertex (light_stage vertex): still lit by the point
+// light and shadowed by the sun, with per-pixel or per-vertex shadows, and close to the
+// per-fragment image.
+TEST(WaterGLTest, LightsComputedPerVertexStayLitAndShadowed) {
+    const auto lit = render(k_island);
+    for (const char *shadows : {"water.shadow_stage=fragment", "water.shadow_stage=vertex"}) {
+        const auto per_vertex = render(k_island, {"water.light_stage=vertex", shadows});
+        expect_finite(per_vertex, shadows);
+        EXPECT_GT(differing(per_vertex, render(k_island, {"water.light_stage=vertex", shadows,
+                                                          "-lighting.point_light[lagoon]"})), 50u) << shadows;
+        EXPECT_GT(differing(per_vertex, render(k_island, {"water.light_stage=vertex", shadows,
+                                                          "lighting.directional_light[sun].shadows=false"})), 30u)
+            << shadows;
+        EXPECT_GT(differing(lit, per_vertex, 0.001f), 0u) << shadows << ": not the per-fragment shader";
+        EXPECT_LT(differing(lit, per_vertex), 160u * 90u / 50) << shadows;
+    }
+}
+
 // The water is in no shadow map unless cast_shadows asks: the sun's map with the water equals
 // the map without it, and with cast_shadows it holds the water's depth too.
 TEST(WaterGLTest, CastsShadowsOnlyWhenAsked) {
