@@ -62,6 +62,11 @@ public:
 
         blur_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
                                     {ATOLL_STAGE_FRAGMENT, "shaders/blur.frag"}});
+        blur_half_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
+                                         {ATOLL_STAGE_FRAGMENT, "shaders/blur.frag"}},
+                                        "#define DOF_HALF_INPUTS 1\n");
+        half_prepare_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
+                                            {ATOLL_STAGE_FRAGMENT, "shaders/half_prepare.frag"}});
         composite_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
                                          {ATOLL_STAGE_FRAGMENT, "shaders/composite.frag"}});
         glCreateVertexArrays(1, &vao_);
@@ -71,19 +76,30 @@ public:
         host.add_resource("dof.coc", ATOLL_FORMAT_RGBA16F);
         host.add_resource("dof.blur_h", ATOLL_FORMAT_RGBA16F);
         host.add_resource("dof.blur", ATOLL_FORMAT_RGBA16F);
+        host.add_resource("dof.half_color", ATOLL_FORMAT_RGBA16F, 0.5f);
+        host.add_resource("dof.half_coc", ATOLL_FORMAT_RGBA16F, 0.5f);
         host.add_resource("dof.half_h", ATOLL_FORMAT_RGBA16F, 0.5f);
         host.add_resource("dof.half", ATOLL_FORMAT_RGBA16F, 0.5f);
         host.add_resource("post.color", ATOLL_FORMAT_RGBA16F);
         atl::PassSpec coc{"dof.coc", {"scene.depth"}, {"dof.coc"}};
-        coc.enabled = [this] { return blurs(); };
+        coc.enabled = [this] { return blurs() && !half(); };
         host.add_pass(coc, [this](const atl::PassContext &ctx) {
             set_lens_uniforms(coc_, ctx);
             draw(coc_);
         });
+        // At half resolution the colour and the coc are brought to half size first, once: the
+        // blur's taps then fetch texels of quarter-size images (half_prepare.frag).
+        atl::PassSpec prepare{"dof.half_prepare", {"scene.color", "scene.depth"}, {"dof.half_color", "dof.half_coc"}};
+        prepare.enabled = [this] { return blurs() && half(); };
+        host.add_pass(prepare, [this](const atl::PassContext &ctx) {
+            set_lens_uniforms(half_prepare_, ctx);
+            glBindTextureUnit(0, ctx.texture("scene.color"));
+            draw(half_prepare_);
+        });
         add_blur_pass("dof.blur_h", {"scene.color", "scene.depth", "dof.coc"}, "dof.blur_h", false, true);
         add_blur_pass("dof.blur_v", {"dof.blur_h", "scene.depth", "dof.coc"}, "dof.blur", false, false);
-        add_blur_pass("dof.half_h", {"scene.color", "scene.depth", "dof.coc"}, "dof.half_h", true, true);
-        add_blur_pass("dof.half_v", {"dof.half_h", "scene.depth", "dof.coc"}, "dof.half", true, false);
+        add_blur_pass("dof.half_h", {"dof.half_color", "scene.depth", "dof.half_coc"}, "dof.half_h", true, true);
+        add_blur_pass("dof.half_v", {"dof.half_h", "scene.depth", "dof.half_coc"}, "dof.half", true, false);
         atl::PassSpec composite{"dof.composite", {"scene.color", "scene.depth"}, {"post.color"}};
         composite.optional_reads = {"dof.blur", "dof.half"};
         host.add_pass(composite, [this](const atl::PassContext &ctx) { draw_composite(ctx); });
@@ -94,6 +110,8 @@ public:
         glDeleteProgram(composite_);
         glDeleteProgram(coc_);
         glDeleteProgram(blur_);
+        glDeleteProgram(blur_half_);
+        glDeleteProgram(half_prepare_);
     }
 
 private:
@@ -173,16 +191,15 @@ private:
     }
 
     void draw_blur(const atl::PassContext &ctx, bool half_res, bool first) {
-        set_lens_uniforms(blur_, ctx);
-        const float dst = half_res ? 0.5f : 1.0f;
-        glProgramUniform2f(blur_, glGetUniformLocation(blur_, "u_direction"), first ? 1.0f : 0.0f, first ? 0.0f : 1.0f);
-        glProgramUniform1f(blur_, glGetUniformLocation(blur_, "u_dst_scale"), dst);
-        glProgramUniform1f(blur_, glGetUniformLocation(blur_, "u_src_scale"), first ? 1.0f : dst);
-        glProgramUniform1i(blur_, glGetUniformLocation(blur_, "u_bilinear"), host().get_int(taps_) == 1);
-        const char *source = first ? "scene.color" : (half_res ? "dof.half_h" : "dof.blur_h");
+        const GLuint program = half_res ? blur_half_ : blur_;
+        set_lens_uniforms(program, ctx);
+        glProgramUniform2f(program, glGetUniformLocation(program, "u_direction"), first ? 1.0f : 0.0f, first ? 0.0f : 1.0f);
+        glProgramUniform1f(program, glGetUniformLocation(program, "u_dst_scale"), half_res ? 0.5f : 1.0f);
+        glProgramUniform1i(program, glGetUniformLocation(program, "u_bilinear"), host().get_int(taps_) == 1);
+        const char *source = half_res ? (first ? "dof.half_color" : "dof.half_h") : (first ? "scene.color" : "dof.blur_h");
         glBindTextureUnit(0, ctx.texture(source));
-        glBindTextureUnit(3, ctx.texture("dof.coc"));
-        draw(blur_);
+        glBindTextureUnit(3, ctx.texture(half_res ? "dof.half_coc" : "dof.coc"));
+        draw(program);
         glBindTextureUnit(3, 0);
     }
 
@@ -212,7 +229,7 @@ private:
 
     atl::Param mode_, sigma_, focus_u_, focus_v_, seed_scale_, aperture_, focal_, focus_distance_, autofocus_,
         autofocus_time_, resolution_, taps_;
-    GLuint blur_ = 0, coc_ = 0, composite_ = 0, vao_ = 0;
+    GLuint blur_ = 0, blur_half_ = 0, half_prepare_ = 0, coc_ = 0, composite_ = 0, vao_ = 0;
     float focus_ = 10.0f;
     double focus_time_ = 0.0;
     uint64_t focus_frame_ = 0;

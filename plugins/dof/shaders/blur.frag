@@ -6,11 +6,12 @@
 // background.
 #include "dof_common.glsl"
 
-layout(binding = 0) uniform sampler2D u_source; // scene.color or the first pass's result
-layout(binding = 3) uniform sampler2D u_coc;    // dof.coc: linear depth, sigma (coc.frag)
+// DOF_HALF_INPUTS (resolution half): the source and the coc are half-res images
+// (half_prepare.frag), else scene.color (or the first pass's result) and dof.coc at full size.
+layout(binding = 0) uniform sampler2D u_source;
+layout(binding = 3) uniform sampler2D u_coc;    // linear depth, sigma
 uniform vec2 u_direction;   // (1, 0) or (0, 1)
-uniform float u_dst_scale;  // destination pixels per full-res pixel: 1 or 0.5
-uniform float u_src_scale;  // source texels per full-res pixel
+uniform float u_dst_scale;  // destination (and source) pixels per full-res pixel: 1 or 0.5
 uniform bool u_bilinear;    // pairs of taps merged into one linear fetch
 
 layout(location = 0) out vec4 o_color;
@@ -22,8 +23,12 @@ vec4 g_sum = vec4(0.0);
 float g_weight = 0.0;
 float g_centre_z;
 
+// At full-res pixel p.
 vec2 coc_at(ivec2 p) {
     ivec2 size = textureSize(u_coc, 0);
+#ifdef DOF_HALF_INPUTS
+    p >>= 1; // texel p / 2 holds pixel (p / 2) * 2 + 1, which is p itself for the taps' odd p
+#endif
     return texelFetch(u_coc, clamp(p, ivec2(0), size - 1), 0).xy;
 }
 
@@ -34,14 +39,17 @@ float mask_at(vec2 centre, float offset) {
     return dof_tap_mask(g_centre_z, tap.x, tap.y, abs(offset) / u_dst_scale);
 }
 
-// Adds the source at `offset` destination pixels from the centre (between texels: a linear
-// fetch) with weight `w`, unless it is not finite.
-void add(vec2 centre, float offset, float w) {
+// Adds the source at `offset` destination pixels from the centre with weight `w`, unless it is
+// not finite: a texel when `on_texel` (a whole offset, in a source of the destination's size),
+// else a linear fetch.
+void add(vec2 centre, float offset, float w, bool on_texel) {
     if (w <= 0.0) {
         return;
     }
     vec2 p = centre + u_direction * (offset / u_dst_scale);
-    vec4 c = textureLod(u_source, p * u_src_scale / vec2(textureSize(u_source, 0)), 0.0);
+    ivec2 size = textureSize(u_source, 0);
+    vec4 c = on_texel ? texelFetch(u_source, clamp(ivec2(floor(p * u_dst_scale)), ivec2(0), size - 1), 0)
+                      : textureLod(u_source, p * u_dst_scale / vec2(size), 0.0);
     if (!finite4(c)) {
         return;
     }
@@ -61,8 +69,8 @@ void main() {
     float sigma = (u_mode == 0 ? u_sigma : own.y) * u_dst_scale;
     int radius = dof_radius(sigma);
     int stride = max(1, (radius + DOF_MAX_TAPS - 1) / DOF_MAX_TAPS);
-    add(centre, 0.0, 1.0);
-    if (u_bilinear && stride == 1 && u_src_scale == u_dst_scale) {
+    add(centre, 0.0, 1.0, true);
+    if (u_bilinear && stride == 1) {
         // Taps k and k + 1 as one linear fetch between them, weighted by their sum (Rákos
         // 2010), where the mask keeps both; where it drops one, the pair is fetched apart, so
         // the mask stays exact at depth edges.
@@ -73,18 +81,18 @@ void main() {
                 float s = float(side);
                 float ma = mask_at(centre, s * float(k)), mb = mask_at(centre, s * float(k + 1));
                 if (ma == 1.0 && mb == 1.0) {
-                    add(centre, s * (float(k) + b / (a + b)), a + b);
+                    add(centre, s * (float(k) + b / (a + b)), a + b, false);
                 } else {
-                    add(centre, s * float(k), a * ma);
-                    add(centre, s * float(k + 1), b * mb);
+                    add(centre, s * float(k), a * ma, true);
+                    add(centre, s * float(k + 1), b * mb, true);
                 }
             }
         }
     } else {
         for (int k = stride; k <= radius; k += stride) {
             float w = dof_weight(float(k), sigma);
-            add(centre, float(k), w * mask_at(centre, float(k)));
-            add(centre, -float(k), w * mask_at(centre, -float(k)));
+            add(centre, float(k), w * mask_at(centre, float(k)), true);
+            add(centre, -float(k), w * mask_at(centre, -float(k)), true);
         }
     }
     o_color = g_weight > 0.0 ? g_base + g_sum / g_weight : vec4(0.0, 0.0, 0.0, 1.0);

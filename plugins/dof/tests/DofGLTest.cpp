@@ -236,7 +236,43 @@ TEST(DofGLTest, DisabledOrAbsentItsPassesAndTexturesDoNotExist) {
     const auto half = host->render_frame(0.0, 2);
     const auto n = names(half);
     EXPECT_NE(std::find(n.begin(), n.end(), "dof.half_h"), n.end());
+    EXPECT_NE(std::find(n.begin(), n.end(), "dof.half_prepare"), n.end());
     EXPECT_EQ(std::find(n.begin(), n.end(), "dof.blur_h"), n.end());
+    EXPECT_EQ(std::find(n.begin(), n.end(), "dof.coc"), n.end()) << "the full-size coc is the full blur's";
+    const auto full = names(on);
+    EXPECT_NE(std::find(full.begin(), full.end(), "dof.coc"), full.end());
+    EXPECT_EQ(std::find(full.begin(), full.end(), "dof.half_prepare"), full.end());
+}
+
+// dof.half_prepare brings the full-size inputs down once: each half-size texel's colour is the
+// mean of the 2x2 pixels under it (to RGBA16F rounding) and its coc is, exactly, dof.coc at the
+// pixel the half blur's taps read (GL (2i + 1, 2j + 1)).
+TEST(DofGLTest, HalfResolutionInputsAreTheFullSizeOnesBroughtDown) {
+    auto host = scene_host({"dof.resolution=full"});
+    const auto sharp = sharp_of(*host);
+    const auto coc = read(*host, "dof.coc");
+    host->apply_assignment("dof.resolution=half");
+    const auto colour = read(*host, "dof.half_color");
+    const auto half_coc = read(*host, "dof.half_coc");
+    ASSERT_EQ(colour.width * 2, sharp.width);
+    ASSERT_EQ(colour.height * 2, sharp.height);
+    // Images are top row first; GL counts rows from the bottom.
+    auto gl = [](const atl::image::Image &im, uint32_t x, uint32_t y) { return im.at(x, im.height - 1 - y); };
+    size_t checked = 0, blurred = 0;
+    for (uint32_t j = 0; j < colour.height; ++j)
+        for (uint32_t i = 0; i < colour.width; ++i) {
+            for (int c = 0; c < 3; ++c) {
+                const float mean = 0.25f * (gl(sharp, 2 * i, 2 * j)[c] + gl(sharp, 2 * i + 1, 2 * j)[c] +
+                                            gl(sharp, 2 * i, 2 * j + 1)[c] + gl(sharp, 2 * i + 1, 2 * j + 1)[c]);
+                ASSERT_NEAR(gl(colour, i, j)[c], mean, 2e-3f * std::max(1.0f, std::abs(mean))) << i << ", " << j;
+            }
+            for (int c = 0; c < 2; ++c)
+                ASSERT_EQ(gl(half_coc, i, j)[c], gl(coc, 2 * i + 1, 2 * j + 1)[c]) << i << ", " << j << " channel " << c;
+            blurred += gl(half_coc, i, j)[1] > 0.5f;
+            ++checked;
+        }
+    EXPECT_EQ(checked, size_t(160) * 90);
+    EXPECT_GT(blurred, checked / 10) << "the scene should blur a good part of the frame";
 }
 
 TEST(DofGLTest, HalfResolutionAndBilinearTapsAgainstTheFullBlur) {
