@@ -17,6 +17,7 @@ namespace atl::glsl {
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <string>
 
 namespace {
@@ -60,19 +61,8 @@ public:
                                "Resolution of the blur: full, or half (a quarter of the pixels, upsampled).");
         taps_ = add_knob("taps", k_taps, "discrete: one fetch per tap; bilinear: two taps per linear fetch.");
 
-        blur_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                    {ATOLL_STAGE_FRAGMENT, "shaders/blur.frag"}});
-        blur_half_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                         {ATOLL_STAGE_FRAGMENT, "shaders/blur.frag"}},
-                                        "#define DOF_HALF_INPUTS 1\n");
-        half_prepare_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                            {ATOLL_STAGE_FRAGMENT, "shaders/half_prepare.frag"}});
-        composite_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                         {ATOLL_STAGE_FRAGMENT, "shaders/composite.frag"}});
         glCreateVertexArrays(1, &vao_);
 
-        coc_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                   {ATOLL_STAGE_FRAGMENT, "shaders/coc.frag"}});
         host.add_resource("dof.coc", ATOLL_FORMAT_RGBA16F);
         host.add_resource("dof.blur_h", ATOLL_FORMAT_RGBA16F);
         host.add_resource("dof.blur", ATOLL_FORMAT_RGBA16F);
@@ -84,17 +74,19 @@ public:
         atl::PassSpec coc{"dof.coc", {"scene.depth"}, {"dof.coc"}};
         coc.enabled = [this] { return blurs() && !half(); };
         host.add_pass(coc, [this](const atl::PassContext &ctx) {
-            set_lens_uniforms(coc_, ctx);
-            draw(coc_);
+            const GLuint program = this->program("shaders/coc.frag");
+            set_lens_uniforms(program, ctx);
+            draw(program);
         });
         // At half resolution the colour and the coc are brought to half size first, once: the
         // blur's taps then fetch texels of quarter-size images (half_prepare.frag).
         atl::PassSpec prepare{"dof.half_prepare", {"scene.color", "scene.depth"}, {"dof.half_color", "dof.half_coc"}};
         prepare.enabled = [this] { return blurs() && half(); };
         host.add_pass(prepare, [this](const atl::PassContext &ctx) {
-            set_lens_uniforms(half_prepare_, ctx);
+            const GLuint program = this->program("shaders/half_prepare.frag");
+            set_lens_uniforms(program, ctx);
             glBindTextureUnit(0, ctx.texture("scene.color"));
-            draw(half_prepare_);
+            draw(program);
         });
         add_blur_pass("dof.blur_h", {"scene.color", "scene.depth", "dof.coc"}, "dof.blur_h", false, true);
         add_blur_pass("dof.blur_v", {"dof.blur_h", "scene.depth", "dof.coc"}, "dof.blur", false, false);
@@ -107,11 +99,7 @@ public:
 
     ~DepthOfField() override {
         glDeleteVertexArrays(1, &vao_);
-        glDeleteProgram(composite_);
-        glDeleteProgram(coc_);
-        glDeleteProgram(blur_);
-        glDeleteProgram(blur_half_);
-        glDeleteProgram(half_prepare_);
+        for (const auto &[_, p] : programs_) glDeleteProgram(p);
     }
 
 private:
@@ -133,6 +121,18 @@ private:
                                                : host().get_float(aperture_) > 0.0;
     }
     bool half() const { return host().get_int(resolution_) == 1; }
+
+    // A full-screen program with the mode compiled in (llvmpipe runs both sides of a branch on
+    // a uniform: the composite paid for the seed's blend in thin-lens mode), built on first use,
+    // so a scene compiles only the mode and resolution it draws.
+    GLuint program(const char *fragment, const char *extra = "") {
+        const std::string defines = "#define DOF_MODE " + std::to_string(host().get_int(mode_)) + "\n" + extra;
+        GLuint &p = programs_[fragment + defines];
+        if (!p)
+            p = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}},
+                                     defines);
+        return p;
+    }
 
     void add_blur_pass(const char *name, std::vector<std::string> reads, const char *write, bool half_res,
                        bool first) {
@@ -175,7 +175,6 @@ private:
         auto f1 = [&](const char *name, double v) {
             glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(v));
         };
-        glProgramUniform1i(program, glGetUniformLocation(program, "u_mode"), static_cast<GLint>(host().get_int(mode_)));
         f1("u_sigma", host().get_float(sigma_));
         glProgramUniform2f(program, glGetUniformLocation(program, "u_focus_uv"),
                            static_cast<float>(host().get_float(focus_u_)), static_cast<float>(host().get_float(focus_v_)));
@@ -191,7 +190,7 @@ private:
     }
 
     void draw_blur(const atl::PassContext &ctx, bool half_res, bool first) {
-        const GLuint program = half_res ? blur_half_ : blur_;
+        const GLuint program = this->program("shaders/blur.frag", half_res ? "#define DOF_HALF_INPUTS 1\n" : "");
         set_lens_uniforms(program, ctx);
         glProgramUniform2f(program, glGetUniformLocation(program, "u_direction"), first ? 1.0f : 0.0f, first ? 0.0f : 1.0f);
         glProgramUniform1f(program, glGetUniformLocation(program, "u_dst_scale"), half_res ? 0.5f : 1.0f);
@@ -204,14 +203,15 @@ private:
     }
 
     void draw_composite(const atl::PassContext &ctx) {
-        set_lens_uniforms(composite_, ctx);
+        const GLuint program = this->program("shaders/composite.frag");
+        set_lens_uniforms(program, ctx);
         const uint32_t blurred = ctx.texture(half() ? "dof.half" : "dof.blur");
-        glProgramUniform1i(composite_, glGetUniformLocation(composite_, "u_has_blur"), blurred != 0);
+        glProgramUniform1i(program, glGetUniformLocation(program, "u_has_blur"), blurred != 0);
         // Half resolution cannot show a blur below about one full-res pixel: blend towards it.
-        glProgramUniform1f(composite_, glGetUniformLocation(composite_, "u_full_sigma"), half() ? 1.0f : 0.01f);
+        glProgramUniform1f(program, glGetUniformLocation(program, "u_full_sigma"), half() ? 1.0f : 0.01f);
         glBindTextureUnit(0, ctx.texture("scene.color"));
         glBindTextureUnit(2, blurred);
-        draw(composite_);
+        draw(program);
         glBindTextureUnit(2, 0);
     }
 
@@ -229,7 +229,8 @@ private:
 
     atl::Param mode_, sigma_, focus_u_, focus_v_, seed_scale_, aperture_, focal_, focus_distance_, autofocus_,
         autofocus_time_, resolution_, taps_;
-    GLuint blur_ = 0, blur_half_ = 0, half_prepare_ = 0, coc_ = 0, composite_ = 0, vao_ = 0;
+    std::map<std::string, GLuint> programs_; // by fragment shader and defines
+    GLuint vao_ = 0;
     float focus_ = 10.0f;
     double focus_time_ = 0.0;
     uint64_t focus_frame_ = 0;

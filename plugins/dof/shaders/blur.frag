@@ -66,7 +66,7 @@ void main() {
     g_centre_z = own.x;
     // The seed blurs everything by one sigma and blends afterwards; the thin lens blurs each
     // pixel by its own circle of confusion.
-    float sigma = (u_mode == 0 ? u_sigma : own.y) * u_dst_scale;
+    float sigma = (DOF_MODE == 0 ? u_sigma : own.y) * u_dst_scale;
     int radius = dof_radius(sigma);
     int stride = max(1, (radius + DOF_MAX_TAPS - 1) / DOF_MAX_TAPS);
     add(centre, 0.0, 1.0, true);

@@ -3,7 +3,7 @@
 #include "dof.glsl"
 
 layout(binding = 1) uniform sampler2D u_depth; // scene.depth, full resolution
-uniform int u_mode;            // 0 seed, 1 thin_lens
+// DOF_MODE, compiled in: 0 seed, 1 thin_lens (dof.cpp, program()).
 uniform float u_sigma;         // seed: the blur's sigma; thin_lens: the largest; full-res pixels
 uniform vec2 u_focus_uv;       // seed: where the focus depth is sampled (GL uv, v = 1 at the top)
 uniform float u_seed_scale;
@@ -28,7 +28,7 @@ float seed_focus_depth() {
 // The blur of a pixel of window depth d (linear distance z), as a Gaussian sigma in full-res
 // pixels: the seed's blend times its sigma, or the thin lens's circle of confusion.
 float pixel_sigma(float d, float z, float focus_depth) {
-    if (u_mode == 0) {
+    if (DOF_MODE == 0) {
         return dof_seed_blend(focus_depth, d, u_seed_scale) * u_sigma;
     }
     float coc = dof_coc_pixels(z, u_focus, u_aperture, u_focal, u_tan_half_fov, u_height, 4.0 * u_sigma);
