@@ -1,5 +1,6 @@
 #include "viewer.hpp"
 
+#include "gl/program_cache.hpp"
 #include "host/camera.hpp"
 #include "host/scene_state.hpp"
 #include "scene/scene_save.hpp"
@@ -92,6 +93,7 @@ Viewer::~Viewer() {
 std::unique_ptr<host::Host> Viewer::make_host(const scene::Scene &scene, bool initial) {
     host::HostOptions o;
     for (const auto &d : options_.plugin_dirs) o.search.explicit_dirs.emplace_back(d);
+    o.program_cache_dir = gl::default_program_cache_dir();
     auto host = std::make_unique<host::Host>(o);
     host->apply_scene(scene);
     if (initial) { // command-line overrides apply to the first load; a reload takes the file as it is

@@ -1,6 +1,7 @@
 #include "cli.hpp"
 
 #include "atoll/plugin.h"
+#include "gl/program_cache.hpp"
 #include "metrics/table.hpp"
 
 #include <CLI/CLI.hpp>
@@ -219,6 +220,7 @@ host::HostOptions host_options(const Options &o, PassClock clock) {
     h.search.explicit_dirs = o.plugin_dirs;
     h.timer_queries = clock == PassClock::timer_queries;
     h.sync_passes = clock == PassClock::sync;
+    h.program_cache_dir = gl::default_program_cache_dir();
     return h;
 }
 

@@ -1,5 +1,7 @@
 #include "gl/shader_program.hpp"
 
+#include "gl/program_cache.hpp"
+
 #include "shader/shader_source.hpp"
 
 #include <glad/gl.h>
@@ -35,7 +37,7 @@ std::string info_log(GLuint object, bool program) {
 } // namespace
 
 uint32_t build_program(const std::vector<StageSource> &stages,
-                       const std::vector<std::filesystem::path> &include_dirs, std::string &log) {
+                       const std::vector<std::filesystem::path> &include_dirs, std::string &log, ProgramCache *cache) {
     log.clear();
     const auto start = std::chrono::steady_clock::now();
     struct Count { // on every return path
@@ -47,18 +49,29 @@ uint32_t build_program(const std::vector<StageSource> &stages,
             g_build_stats.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         }
     } count{start, stages.size()};
-    std::vector<GLuint> shaders;
     bool ok = !stages.empty();
     if (!ok) log = "a program needs at least one shader stage";
+    // Every stage is expanded (and compiled) even after one fails, so the log names them all.
+    std::vector<std::pair<const StageSource *, shader::ExpandedSource>> sources;
+    std::string key; // what is compiled, stage by stage: the program cache's key
     for (const auto &stage : stages) {
-        shader::ExpandedSource source;
         try {
-            source = shader::expand(stage.file, include_dirs, stage.defines);
+            sources.emplace_back(&stage, shader::expand(stage.file, include_dirs, stage.defines));
+            key += std::to_string(stage.stage) + "\n" + sources.back().second.text + "\n";
         } catch (const shader::ShaderSourceError &e) {
             log += std::string(e.what()) + "\n";
             ok = false;
-            continue;
         }
+    }
+    if (ok && cache) {
+        if (const GLuint cached = cache->load(key)) {
+            ++g_build_stats.from_cache;
+            return cached;
+        }
+    }
+    std::vector<GLuint> shaders;
+    for (const auto &[stage_ptr, source] : sources) {
+        const StageSource &stage = *stage_ptr;
         const GLuint s = glCreateShader(gl_stage(stage.stage));
         const char *text = source.text.c_str();
         glShaderSource(s, 1, &text, nullptr);
@@ -77,6 +90,7 @@ uint32_t build_program(const std::vector<StageSource> &stages,
     if (ok) {
         program = glCreateProgram();
         for (GLuint s : shaders) glAttachShader(program, s);
+        if (cache && cache->enabled()) glProgramParameteri(program, GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);
         glLinkProgram(program);
         GLint linked = GL_FALSE;
         glGetProgramiv(program, GL_LINK_STATUS, &linked);
@@ -89,6 +103,7 @@ uint32_t build_program(const std::vector<StageSource> &stages,
         }
     }
     for (GLuint s : shaders) glDeleteShader(s);
+    if (program && cache) program = cache->store(key, program);
     while (!log.empty() && log.back() == '\n') log.pop_back();
     return program;
 }

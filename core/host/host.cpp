@@ -147,6 +147,7 @@ void Host::Impl::unload(atoll_host &p) {
 Host::Host(HostOptions options) : impl_(std::make_unique<Impl>()) {
     impl_->options = std::move(options);
     impl_->self = this;
+    impl_->program_cache = gl::ProgramCache(impl_->options.program_cache_dir);
 }
 
 Host::~Host() {

@@ -24,6 +24,9 @@ struct HostOptions {
     // where timestamp queries bill one pass's work to another (llvmpipe), at the cost of the
     // overlap between passes.
     bool sync_passes = false;
+    // Where linked programs are kept between processes (gl/program_cache.hpp); empty: nowhere,
+    // every program is compiled (tests, which must not depend on what ran before them).
+    std::filesystem::path program_cache_dir;
 };
 
 struct PassTiming {

@@ -4,6 +4,8 @@
 // suites plugins call, graph_executor.cpp compiles and runs the frame graph.
 #pragma once
 
+#include "gl/program_cache.hpp"
+
 #include "gl/shader_program.hpp"
 #include "graph/frame_graph.hpp"
 #include "host/gl_tracking.hpp"
@@ -105,6 +107,7 @@ public:
 struct Host::Impl {
     HostOptions options;
     Host *self = nullptr;
+    gl::ProgramCache program_cache{{}}; // from options.program_cache_dir (Host::Host)
     std::vector<std::unique_ptr<atoll_host>> plugins; // load order
 
     // Graph state

@@ -369,7 +369,7 @@ atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uin
         });
     };
     if (std::none_of(h->shader_builds.begin(), h->shader_builds.end(), same)) h->shader_builds.push_back(sources);
-    const GLuint p = gl::build_program(sources, h->impl->shader_dirs(), log_text);
+    const GLuint p = gl::build_program(sources, h->impl->shader_dirs(), log_text, &h->impl->program_cache);
     if (!p) return refuse(h, "shader program failed to build:\n" + log_text);
     if (!log_text.empty()) core_log(h, ATOLL_LOG_DEBUG, log_text.c_str());
     h->ledger.add(GlObject::program, p);

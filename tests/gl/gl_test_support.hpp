@@ -41,9 +41,11 @@ struct Run {
     std::string output; // stdout and stderr
 };
 
-// Runs the built `atoll` as a user would; `env` is put before the command ("PATH=/x").
+// Runs the built `atoll` as a user would; `env` is put before the command ("PATH=/x"). Without
+// the user's program cache, so no test depends on what ran before it (`env` may name one).
 inline Run run_atoll(const std::string &args, const std::string &env = "") {
-    const std::string command = env + " " + (binary_dir() / "bin/atoll").string() + " " + args + " 2>&1";
+    const std::string command =
+        "ATOLL_PROGRAM_CACHE=off " + env + " " + (binary_dir() / "bin/atoll").string() + " " + args + " 2>&1";
     Run r{-1, {}};
     FILE *pipe = popen(command.c_str(), "r");
     if (!pipe) return r;

@@ -93,8 +93,10 @@ public:
         // Whether a program binary cache could exist here at all (0 formats: the driver has none).
         GLint formats = 0;
         glGetIntegerv(GL_NUM_PROGRAM_BINARY_FORMATS, &formats);
-        std::fprintf(stderr, "  %-44s %8.1f\n  of which %u programs (%u stages) built: %.1f ms; program binary formats: %d\n",
-                     "command total", total, b.programs, b.stages, b.ms, formats);
+        std::fprintf(stderr,
+                     "  %-44s %8.1f\n  of which %u programs (%u stages) built: %.1f ms, %u of them from the program "
+                     "cache; program binary formats: %d\n",
+                     "command total", total, b.programs, b.stages, b.ms, b.from_cache, formats);
     }
 private:
     bool on_;
