@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -393,9 +394,11 @@ private:
         // Per-vertex terms need the counts as constants (the varying arrays' sizes): the
         // specialised light configurations have them; the generic one works per fragment.
         if (atl::lighting::specialised(f)) {
-            if (h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0)
-                extra += "#define WATER_VERTEX_SHADOWS 1\n";
-            if (h.get_int(light_stage_) == 1 && f.lights > 0) extra += "#define WATER_VERTEX_LIGHTS 1\n";
+            const bool vertex_shadows = h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0;
+            if (vertex_shadows) extra += "#define WATER_VERTEX_SHADOWS 1\n";
+            if (h.get_int(light_stage_) == 1 && f.lights > 0) {
+                if (vertex_light_terms_fit(f.lights, vertex_shadows ? f.shadowed : 0)) extra += "#define WATER_VERTEX_LIGHTS 1\n";
+            }
         }
         const GLuint program = variants_[extra].get(f, [&](const std::string &defines) {
             return h.build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/water.frag"}},
@@ -446,6 +449,24 @@ private:
         bindings_.unbind();
     }
 
+    // Whether the varyings of light_stage vertex fit the driver (a slot each for the position,
+    // the normal, every per-vertex shadow and every light's terms); if not, the terms are
+    // computed per fragment, and the log says so once per light count.
+    bool vertex_light_terms_fit(uint32_t lights, uint32_t vertex_shadows) {
+        GLint out = 0, in = 0;
+        glGetIntegerv(GL_MAX_VERTEX_OUTPUT_COMPONENTS, &out);
+        glGetIntegerv(GL_MAX_FRAGMENT_INPUT_COMPONENTS, &in);
+        const int64_t needed = 4 * (2 + int64_t(vertex_shadows) + int64_t(lights)), limit = std::min(out, in);
+        if (needed <= limit) return true;
+        if (lights != refused_lights_) {
+            host().log(ATOLL_LOG_INFO, "water.light_stage is vertex, but " + std::to_string(lights) + " lights need " +
+                                           std::to_string(needed) + " varying components, over this driver's " +
+                                           std::to_string(limit) + ": their terms are computed per fragment");
+            refused_lights_ = lights;
+        }
+        return false;
+    }
+
     void draw_depth(const atoll_draw_context &dc) {
         if (!host().get_bool(cast_shadows_)) return;
         const Settings &s = settings();
@@ -476,6 +497,7 @@ private:
     atl::DepthTestedTarget depth_target_;
     std::array<int, k_tiles * k_tiles> levels_{};
     int drawn_tiles_ = 0, logged_tiles_ = -1;
+    uint32_t refused_lights_ = 0; // the light count last logged as too many for vertex terms
     int64_t drawn_triangles_ = 0, logged_triangles_ = -1;
 };
 

@@ -8,6 +8,9 @@
 #include "image/image.hpp"
 #include "metrics/stress_run.hpp"
 #include "scene/scene_file.hpp"
+#include "util/log.hpp"
+
+#include <glad/gl.h>
 
 #include <cmath>
 #include <fstream>
@@ -266,6 +269,40 @@ TEST(WaterGLTest, LightsComputedPerVertexStayLitAndShadowed) {
             << shadows;
         EXPECT_GT(differing(lit, per_vertex, 0.001f), 0u) << shadows << ": not the per-fragment shader";
         EXPECT_LT(differing(lit, per_vertex), 160u * 90u / 50) << shadows;
+    }
+}
+
+// light_stage vertex with the most lights a specialised variant has (16), every one casting and
+// looked up per vertex: where the varyings exceed the driver's limit the terms are computed per
+// fragment and the log says so, and either way the image is finite and within 2% of the pixels
+// of the per-fragment one.
+TEST(WaterGLTest, VertexLightTermsFallBackWhereTheVaryingsDoNotFit) {
+    std::string lights = R"("org.atoll.test.clear": {},
+      "lighting": {"params": {"shadow_map_size": "512"}, "entities": {"directional_light": [)";
+    for (int i = 0; i < 16; ++i)
+        lights += std::string(i ? "," : "") + R"({"name": "d)" + std::to_string(i) + R"(", "direction": [)" +
+                  std::to_string(0.05 * i - 0.4) + R"(, -1, 0.3], "intensity": 0.1})";
+    lights += R"(]}}, "water": {"params": {"level": 0.5}})";
+    GLint out = 0, in = 0;
+    {
+        auto probe = make_host(lights);
+        glGetIntegerv(GL_MAX_VERTEX_OUTPUT_COMPONENTS, &out);
+        glGetIntegerv(GL_MAX_FRAGMENT_INPUT_COMPONENTS, &in);
+    }
+    // With the shadows per vertex too: 4 * (2 + 16 + 16) components, over llvmpipe's 128.
+    for (const char *shadows : {"water.shadow_stage=vertex"}) {
+        const bool fits = 4 * (2 + 16 + 16) <= std::min(out, in);
+        std::vector<std::string> logged;
+        const auto previous = atl::log::set_sink([&](atl::log::Level, const std::string &m) { logged.push_back(m); });
+        const auto per_vertex = render(lights, {"water.light_stage=vertex", shadows});
+        atl::log::set_sink(previous);
+        expect_finite(per_vertex, shadows);
+        const bool said = std::any_of(logged.begin(), logged.end(), [](const std::string &m) {
+            return m.find("varying components") != std::string::npos;
+        });
+        EXPECT_EQ(said, !fits) << shadows << ": limit " << std::min(out, in);
+        std::printf("varying components: limit %d, fits %d\n", std::min(out, in), fits);
+        EXPECT_LT(differing(per_vertex, render(lights, {shadows})), 160u * 90u / 50) << shadows;
     }
 }
 
