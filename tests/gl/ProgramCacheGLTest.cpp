@@ -33,11 +33,13 @@ struct TempDir {
 
 // A compute program that writes 8 values of `scale * i + OFFSET`: what it computes shows which
 // text it was built from.
-fs::path write_shader(const TempDir &dir) {
+// `offset_times` multiplies OFFSET in the source itself, so an edited file computes otherwise.
+fs::path write_shader(const TempDir &dir, const std::string &offset_times = "1.0") {
     const fs::path file = dir.path / "values.comp";
     std::ofstream(file) << "#version 450 core\nlayout(local_size_x = 8) in;\n"
                            "layout(std430, binding = 0) buffer Out { float v[]; };\nuniform float scale;\n"
-                           "void main() { v[gl_LocalInvocationIndex] = scale * float(gl_LocalInvocationIndex) + OFFSET; }\n";
+                           "void main() { v[gl_LocalInvocationIndex] = scale * float(gl_LocalInvocationIndex) + OFFSET * "
+                        << offset_times << "; }\n";
     return file;
 }
 
@@ -101,10 +103,10 @@ TEST(ProgramCacheGLTest, AnotherTextIsAnotherEntry) {
     EXPECT_EQ(run(a), expected(0.5f));
     EXPECT_EQ(run(b), expected(7.0f));
     // The source file itself changes: a new entry, never the old program.
-    std::ofstream(file, std::ios::app) << "// edited\n";
+    write_shader(dir, "3.0");
     const uint32_t c = build(file, "0.5", cache);
     EXPECT_EQ(dir.files().size(), 3u);
-    EXPECT_EQ(run(c), expected(0.5f));
+    EXPECT_EQ(run(c), expected(1.5f));
     for (uint32_t p : {a, b, c}) glDeleteProgram(p);
 }
 
