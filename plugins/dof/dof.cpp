@@ -105,12 +105,7 @@ public:
 private:
     atl::Param add_knob(const char *name, const char *const *names, const char *description) {
         static const double k_second[] = {1};
-        auto d = atl::enum_param(name, names, 0, description);
-        d.flags = ATOLL_PARAM_QUALITY_KNOB;
-        d.reference_value.i = 0;
-        d.sweep_values = k_second;
-        d.sweep_count = 1;
-        return host().add_parameter(d);
+        return host().add_parameter(atl::quality_knob(atl::enum_param(name, names, 0, description), 0, k_second));
     }
 
     // Whether any pixel can be blurred: a zero sigma or a pinhole leaves the blur passes out of

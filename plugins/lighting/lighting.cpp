@@ -64,19 +64,12 @@ public:
         shininess_ = host.add_float("shininess", 32.0, 0.0, 1e4, "Blinn-Phong specular power (0 = flat lobe).");
         {
             static const double sweep[] = {0, 1, 2, 3, 4};
-            auto d = atl::enum_param("shadow_map_size", k_map_sizes, 2, "Shadow map texels per side, every map.");
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
-            d.reference_value.i = 4;
-            d.sweep_values = sweep;
-            d.sweep_count = 5;
-            map_size_ = host.add_parameter(d);
+            map_size_ = host.add_parameter(atl::quality_knob(
+                atl::enum_param("shadow_map_size", k_map_sizes, 2, "Shadow map texels per side, every map."), 4, sweep));
             static const double pcf_sweep[] = {0, 1, 2, 3};
-            d = atl::int_param("pcf_radius", 1, 0, 3, "PCF kernel (2r+1)^2 bilinear compare taps; 0 = one tap.",
-                               ATOLL_PARAM_QUALITY_KNOB);
-            d.reference_value.i = 3;
-            d.sweep_values = pcf_sweep;
-            d.sweep_count = 4;
-            pcf_ = host.add_parameter(d);
+            pcf_ = host.add_parameter(atl::quality_knob(
+                atl::int_param("pcf_radius", 1, 0, 3, "PCF kernel (2r+1)^2 bilinear compare taps; 0 = one tap."), 3,
+                pcf_sweep));
         }
         bias_ = host.add_float("constant_bias", 0.02, 0.0, 100.0, "Receiver depth bias, world units.");
         slope_bias_ = host.add_float("slope_bias", 1.5, 0.0, 64.0, "glPolygonOffset factor while drawing casters.");

@@ -43,17 +43,11 @@ public:
                                       ATOLL_PARAM_LOG_SCALE);
         exposure_ = host.add_float("exposure", 1.0, 0.0, 64.0, "Linear scale of the result.");
         static const double k_scales[] = {0.5, 0.25, 0.125, 0.0625};
-        auto d = atl::desc<atoll_param_desc>();
-        d.name = "resolution_scale";
-        d.type = ATOLL_PARAM_FLOAT;
-        d.default_value.f = d.reference_value.f = 1.0;
-        d.min = 0.0625;
-        d.max = 1.0;
-        d.flags = ATOLL_PARAM_QUALITY_KNOB | ATOLL_PARAM_LOG_SCALE;
-        d.description = "Fraction of the output size the gradient is shaded at, then upsampled.";
-        d.sweep_values = k_scales;
-        d.sweep_count = sizeof k_scales / sizeof k_scales[0];
-        scale_ = host.add_parameter(d);
+        scale_ = host.add_parameter(atl::quality_knob(
+            atl::float_param("resolution_scale", 1.0, 0.0625, 1.0,
+                             "Fraction of the output size the gradient is shaded at, then upsampled.",
+                             ATOLL_PARAM_LOG_SCALE),
+            1.0, k_scales));
         sun_size_ = host.add_float("sun_size_degrees", 1.5, 0.0, 30.0,
                                    "Angular radius of the sun disc (0: no disc; the real sun's is 0.27).");
         sun_disc_ = host.add_float("sun_disc", 20.0, 0.0, 1000.0,

@@ -55,25 +55,19 @@ public:
         nodata_ = host.add_float("nodata", -32768.0, -1e30, 1e30, "Height value marking voids; filled, never used.");
         {
             static const double sweep[] = {65, 129, 257, 513, 1025};
-            auto d = atl::int_param("mesh_resolution", 257, 2, 2049,
-                                    "Grid vertices per side (one per texel when equal to the heightmap's size).",
-                                    ATOLL_PARAM_QUALITY_KNOB);
-            d.reference_value.i = 1025;
-            d.sweep_values = sweep;
-            d.sweep_count = 5;
-            resolution_ = host.add_parameter(d);
+            resolution_ = host.add_parameter(atl::quality_knob(
+                atl::int_param("mesh_resolution", 257, 2, 2049,
+                               "Grid vertices per side (one per texel when equal to the heightmap's size)."),
+                1025, sweep));
         }
         {
             static const double sweep[] = {1, 2, 4};
-            auto d = atl::int_param("shadow_caster_step", 1, 1, 64,
-                                    "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other "
-                                    "one (a quarter of the triangles), 4 every fourth. The grid only: the "
-                                    "tessellated variant casts as it is drawn.",
-                                    ATOLL_PARAM_QUALITY_KNOB);
-            d.reference_value.i = 1;
-            d.sweep_values = sweep;
-            d.sweep_count = 3;
-            caster_step_ = host.add_parameter(d);
+            caster_step_ = host.add_parameter(atl::quality_knob(
+                atl::int_param("shadow_caster_step", 1, 1, 64,
+                               "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other "
+                               "one (a quarter of the triangles), 4 every fourth. The grid only: the "
+                               "tessellated variant casts as it is drawn."),
+                1, sweep));
         }
         world_size_ = host.add_float("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.");
         height_scale_ = host.add_float("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.");

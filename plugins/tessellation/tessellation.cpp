@@ -56,14 +56,10 @@ public:
         min_level_ = host.add_float("min_level", 1.0, 1.0, 64.0, "Smallest factor any metric gives.");
         {
             static const double sweep[] = {1, 2, 4, 8, 16, 32};
-            auto d = atl::float_param("max_level", 64.0, 1.0, 64.0,
-                                      "Largest factor (also the uniform metric's), at most the GL's "
-                                      "GL_MAX_TESS_GEN_LEVEL.",
-                                      ATOLL_PARAM_QUALITY_KNOB);
-            d.reference_value.f = 64.0;
-            d.sweep_values = sweep;
-            d.sweep_count = 6;
-            max_level_ = host.add_parameter(d);
+            max_level_ = host.add_parameter(atl::quality_knob(
+                atl::float_param("max_level", 64.0, 1.0, 64.0,
+                                 "Largest factor (also the uniform metric's), at most the GL's GL_MAX_TESS_GEN_LEVEL."),
+                64.0, sweep));
         }
         target_ = host.add_float("target_pixels", 8.0, 1e-3, 1e6, "Screen metric: projected length of one "
                                  "generated segment, pixels; deviation metric: largest distance of a generated "

@@ -48,49 +48,28 @@ public:
         model_ = host.add_parameter(atl::enum_param("model", k_models, k_gerstner,
                                                     "gerstner: a sum of Gerstner waves; blend: the seed's blend of "
                                                     "two heightmaps with a per-vertex random amplitude."));
-        {
-            static const double sweep[] = {1};
-            auto d = atl::enum_param("normal_method", k_normal_methods, 0,
-                                     "analytic: exact (Gerstner partial derivatives; for blend the blend of the "
-                                     "gradients); finite_differences: the seed's four neighbours at the grid spacing.");
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
-            d.reference_value.i = 0;
-            d.sweep_values = sweep;
-            d.sweep_count = 1;
-            normal_method_ = host.add_parameter(d);
-        }
+        static const double k_second[] = {1}; // the enum knobs: their second choice against the first
+        normal_method_ = host.add_parameter(atl::quality_knob(
+            atl::enum_param("normal_method", k_normal_methods, 0,
+                            "analytic: exact (Gerstner partial derivatives; for blend the blend of the "
+                            "gradients); finite_differences: the seed's four neighbours at the grid spacing."),
+            0, k_second));
         level_ = host.add_float("level", 0.5, -1e6, 1e6, "Rest height of the surface, world units.");
         size_ = host.add_float("size", 192.0, 1e-3, 1e6, "Width and depth of the water grid, centred on the origin.");
-        {
-            static const double sweep[] = {64, 128, 256, 512};
-            auto d = atl::int_param("resolution", 256, k_tiles, 4096,
-                                    "Grid cells per side, a multiple of 16 (the grid is 16x16 tiles).");
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
-            d.reference_value.i = 1024;
-            d.sweep_values = sweep;
-            d.sweep_count = 4;
-            resolution_ = host.add_parameter(d);
-        }
-        {
-            static const double sweep[] = {64, 32, 16, 8};
-            auto d = atl::float_param("lod_distance", 32.0, 0.0, 1e6,
-                                      "Distance from the camera (world units) beyond which the grid spacing grows "
-                                      "with the distance (tiles coarsen by halves; waves shorter than four "
-                                      "spacings fade out). 0: full resolution everywhere.");
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
-            d.reference_value.f = 0.0;
-            d.sweep_values = sweep;
-            d.sweep_count = 4;
-            lod_distance_ = host.add_parameter(d);
-        }
+        static const double k_resolutions[] = {64, 128, 256, 512};
+        resolution_ = host.add_parameter(atl::quality_knob(
+            atl::int_param("resolution", 256, k_tiles, 4096,
+                           "Grid cells per side, a multiple of 16 (the grid is 16x16 tiles)."),
+            1024, k_resolutions));
+        static const double k_lod_distances[] = {64, 32, 16, 8};
+        lod_distance_ = host.add_parameter(atl::quality_knob(
+            atl::float_param("lod_distance", 32.0, 0.0, 1e6,
+                             "Distance from the camera (world units) beyond which the grid spacing grows "
+                             "with the distance (tiles coarsen by halves; waves shorter than four "
+                             "spacings fade out). 0: full resolution everywhere."),
+            0.0, k_lod_distances));
         auto stage_knob = [&](const char *name, const char *description) {
-            static const double sweep[] = {1};
-            auto d = atl::enum_param(name, k_stages, 0, description);
-            d.flags = ATOLL_PARAM_QUALITY_KNOB;
-            d.reference_value.i = 0;
-            d.sweep_values = sweep;
-            d.sweep_count = 1;
-            return host.add_parameter(d);
+            return host.add_parameter(atl::quality_knob(atl::enum_param(name, k_stages, 0, description), 0, k_second));
         };
         shadow_stage_ = stage_knob("shadow_stage", "fragment: shadow maps looked up per pixel; vertex: per grid vertex "
                                                    "and interpolated (softer shadow edges, a fraction of the lookups).");

@@ -105,6 +105,18 @@ inline atoll_param_desc enum_param(const char *name, const char *const *names, i
     return d;
 }
 
+// Makes `d` a quality knob: `atoll sweep` measures each of the `sweep` settings (a static
+// array, read when the parameter is added) against `reference`, which is stored as the
+// parameter's type holds it (a float's .f, an int's, enum's or bool's .i).
+template <size_t N> atoll_param_desc quality_knob(atoll_param_desc d, double reference, const double (&sweep)[N]) {
+    d.flags |= ATOLL_PARAM_QUALITY_KNOB;
+    if (d.type == ATOLL_PARAM_FLOAT) d.reference_value.f = reference;
+    else d.reference_value.i = static_cast<int64_t>(reference);
+    d.sweep_values = sweep;
+    d.sweep_count = static_cast<uint32_t>(N);
+    return d;
+}
+
 namespace detail {
 // Typed reads over a class's get(Param) -> atoll_value, shared by the plugin's own parameters
 // (Host) and an entity's (Entity).
