@@ -432,10 +432,13 @@ private:
     // the normal, every per-vertex shadow and every light's terms); if not, the terms are
     // computed per fragment, and the log says so once per light count.
     bool vertex_light_terms_fit(uint32_t lights, uint32_t vertex_shadows) {
-        GLint out = 0, in = 0;
-        glGetIntegerv(GL_MAX_VERTEX_OUTPUT_COMPONENTS, &out);
-        glGetIntegerv(GL_MAX_FRAGMENT_INPUT_COMPONENTS, &in);
-        const int64_t needed = 4 * (2 + int64_t(vertex_shadows) + int64_t(lights)), limit = std::min(out, in);
+        if (!varying_limit_) { // the context's, asked once
+            GLint out = 0, in = 0;
+            glGetIntegerv(GL_MAX_VERTEX_OUTPUT_COMPONENTS, &out);
+            glGetIntegerv(GL_MAX_FRAGMENT_INPUT_COMPONENTS, &in);
+            varying_limit_ = std::min(out, in);
+        }
+        const int64_t needed = 4 * (2 + int64_t(vertex_shadows) + int64_t(lights)), limit = varying_limit_;
         if (needed <= limit) return true;
         if (lights != refused_lights_) {
             host().log(ATOLL_LOG_INFO, "water.light_stage is vertex, but " + std::to_string(lights) + " lights need " +
@@ -477,6 +480,7 @@ private:
     std::array<int, k_tiles * k_tiles> levels_{};
     int drawn_tiles_ = 0, logged_tiles_ = -1;
     uint32_t refused_lights_ = 0; // the light count last logged as too many for vertex terms
+    GLint varying_limit_ = 0;     // components a vertex may pass to a fragment (0: not asked yet)
     int64_t drawn_triangles_ = 0, logged_triangles_ = -1;
 };
 
