@@ -6,12 +6,20 @@
 # configuration the median of the rounds' medians and the ratio Atoll / OGRE.
 #   benchmarks/ogre-side-by-side.sh [FRAMES] [WARMUP] [ROUNDS]    (defaults 100 10 3)
 # ONLY="terrain_lod full" limits the run to those configurations (default: all).
+# PEER_HEAP=atoll runs the peer with the heap settings Atoll's programs make for themselves
+# (core/util/heap.hpp), as glibc tunables, to see whether they are what makes the difference.
 # Needs the peer's packages (apt-get install -y libogre-1.12-dev xvfb) and a built Atoll in
 # $BUILD_DIR (default build/; built here when missing). A benchmark, not a test: not in ctest.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 peer=${OGRE_PEER:-$root/../shared/peers/ogre-island}
+peer_env=
+if [ "${PEER_HEAP:-}" = atoll ]; then
+  peer_env="GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824"
+elif [ -n "${PEER_HEAP:-}" ]; then
+  echo "PEER_HEAP='$PEER_HEAP': the only value is atoll" >&2; exit 1
+fi
 frames=${1:-100}
 warmup=${2:-10}
 rounds=${3:-3}
@@ -59,7 +67,8 @@ echo "round config ogre_median_ms atoll_median_ms load_before"
 for round in $(seq "$rounds"); do
   echo "$configs" | while IFS='|' read -r name ogre scene extra; do
     load=$(cut -d' ' -f1 /proc/loadavg)
-    o=$(CONFIGS=$ogre "$peer/run.sh" "$frames" "$warmup" | sed -n 's/.*median_ms=\([0-9.]*\).*/\1/p')
+    # shellcheck disable=SC2086 # $peer_env is empty or one assignment
+    o=$(env $peer_env CONFIGS=$ogre "$peer/run.sh" "$frames" "$warmup" | sed -n 's/.*median_ms=\([0-9.]*\).*/\1/p')
     # shellcheck disable=SC2086 # $extra is a list of arguments
     a=$("$build/bin/atoll" bench "$scene" --frames "$frames" --sync --json $extra |
         python3 -c 'import json, sys; print(round(json.load(sys.stdin)["frame_ms"]["median"], 2))')

@@ -1,9 +1,11 @@
 // atoll-viewer: the host in a window. Exit status: 0 success, 1 failure, 2 a command-line mistake.
 #include "viewer.hpp"
+#include "util/heap.hpp"
 
 #include <cstdio>
 
 int main(int argc, char **argv) {
+    atl::heap::keep_freed_memory();
     using namespace atl::viewer;
     try {
         Options options = parse_options(argc, argv);

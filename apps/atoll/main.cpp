@@ -1,10 +1,12 @@
 // atoll: the command-line host. Renders scenes headless, measures them (sweep, bench,
 // stress) and inspects plugins. Exit status: 0 success, 1 failure, 2 a command-line mistake.
 #include "commands/commands.hpp"
+#include "util/heap.hpp"
 
 #include <cstdio>
 
 int main(int argc, char **argv) {
+    atl::heap::keep_freed_memory();
     using namespace atl::cli;
     Options o;
     if (const auto status = parse_command_line(argc, argv, o)) return *status;
