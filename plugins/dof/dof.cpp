@@ -185,7 +185,10 @@ private:
     }
 
     void draw_blur(const atl::PassContext &ctx, bool half_res, bool first) {
-        const GLuint program = this->program("shaders/blur.frag", half_res ? "#define DOF_HALF_INPUTS 1\n" : "");
+        const bool depth_in_alpha = half_res && host().get_int(mode_) == k_thin_lens && host().get_int(taps_) == 0;
+        const GLuint program = this->program("shaders/blur.frag", !half_res         ? ""
+                                                                  : depth_in_alpha ? "#define DOF_HALF_INPUTS 1\n#define DOF_DEPTH_IN_ALPHA 1\n"
+                                                                                   : "#define DOF_HALF_INPUTS 1\n");
         set_lens_uniforms(program, ctx);
         glProgramUniform2f(program, glGetUniformLocation(program, "u_direction"), first ? 1.0f : 0.0f, first ? 0.0f : 1.0f);
         glProgramUniform1f(program, glGetUniformLocation(program, "u_dst_scale"), half_res ? 0.5f : 1.0f);

@@ -8,6 +8,9 @@
 
 // DOF_HALF_INPUTS (resolution half): the source and the coc are half-res images
 // (half_prepare.frag), else scene.color (or the first pass's result) and dof.coc at full size.
+// DOF_DEPTH_IN_ALPHA (half inputs, thin lens, discrete taps): the source's alpha is each texel's
+// linear depth, and a tap's sigma follows from it, so a tap is one fetch instead of two (the
+// coc's); the output's alpha passes the centre's depth on to the second pass.
 layout(binding = 0) uniform sampler2D u_source;
 layout(binding = 3) uniform sampler2D u_coc;    // linear depth, sigma
 uniform vec2 u_direction;   // (1, 0) or (0, 1)
@@ -60,6 +63,39 @@ void add(vec2 centre, float offset, float w, bool on_texel) {
     g_weight += w;
 }
 
+#ifdef DOF_DEPTH_IN_ALPHA
+// The tap `offset` destination pixels from the centre, a texel of the source, masked by its own
+// depth and blur (dof_tap_mask) and weighted by `w`, unless it is not finite.
+void add_tap(vec2 centre, float offset, float w) {
+    ivec2 size = textureSize(u_source, 0);
+    vec4 c = texelFetch(u_source, clamp(ivec2(floor(centre * u_dst_scale)) + ivec2(u_direction * offset), ivec2(0), size - 1), 0);
+    w *= dof_tap_mask(g_centre_z, c.a, pixel_sigma(0.0, c.a, 0.0), abs(offset) / u_dst_scale);
+    if (w <= 0.0 || !finite4(c)) {
+        return;
+    }
+    if (g_weight == 0.0) {
+        g_base = c;
+    }
+    g_sum += (c - g_base) * w;
+    g_weight += w;
+}
+
+void main() {
+    vec2 centre = gl_FragCoord.xy / u_dst_scale;
+    vec4 own = texelFetch(u_source, ivec2(gl_FragCoord.xy), 0);
+    g_centre_z = own.a;
+    float sigma = pixel_sigma(0.0, own.a, 0.0) * u_dst_scale;
+    int radius = dof_radius(sigma);
+    int stride = max(1, (radius + DOF_MAX_TAPS - 1) / DOF_MAX_TAPS);
+    add_tap(centre, 0.0, 1.0);
+    for (int k = stride; k <= radius; k += stride) {
+        float w = dof_weight(float(k), sigma);
+        add_tap(centre, float(k), w);
+        add_tap(centre, -float(k), w);
+    }
+    o_color = vec4(g_weight > 0.0 ? g_base.rgb + g_sum.rgb / g_weight : vec3(0.0), own.a);
+}
+#else
 void main() {
     vec2 centre = gl_FragCoord.xy / u_dst_scale;
     vec2 own = coc_at(ivec2(floor(centre)));
@@ -97,3 +133,4 @@ void main() {
     }
     o_color = g_weight > 0.0 ? g_base + g_sum / g_weight : vec4(0.0, 0.0, 0.0, 1.0);
 }
+#endif

@@ -1,7 +1,8 @@
 #version 450 core
 // Half resolution's inputs, once per half-res texel: the colour, the mean of the 2x2 full-res
-// pixels under the texel (what a bilinear fetch at their shared corner returned), and the linear
-// depth and sigma of the pixel above and right of that corner, the one a tap at the corner
+// pixels under the texel (what a bilinear fetch at their shared corner returned), with the
+// linear depth in its alpha, and the linear depth and sigma of the pixel above and right of
+// that corner, the one a tap at the corner
 // reads (blur.frag, coc_at of the floored full-res position). The blur passes then fetch texels
 // of quarter-size images instead of filtering the full-res colour and reading a full-res coc.
 #include "dof_common.glsl"
@@ -17,8 +18,10 @@ void main() {
     ivec2 hi = min(lo + 1, last);
     vec4 bottom = 0.5 * (texelFetch(u_source, lo, 0) + texelFetch(u_source, ivec2(hi.x, lo.y), 0));
     vec4 top = 0.5 * (texelFetch(u_source, ivec2(lo.x, hi.y), 0) + texelFetch(u_source, hi, 0));
-    o_color = 0.5 * (bottom + top);
     float d = depth_at(hi);
     float z = dof_linear_depth(d, u_near, u_far);
+    // The colour's alpha carries the depth too (no pass reads the blur's alpha): the thin lens's
+    // discrete taps read a tap's depth and blur from the one fetch of its colour.
+    o_color = vec4(0.5 * (bottom.rgb + top.rgb), z);
     o_coc = vec4(z, pixel_sigma(d, z, seed_focus_depth()), 0.0, 1.0);
 }

@@ -246,7 +246,7 @@ TEST(DofGLTest, DisabledOrAbsentItsPassesAndTexturesDoNotExist) {
 
 // dof.half_prepare brings the full-size inputs down once: each half-size texel's colour is the
 // mean of the 2x2 pixels under it (to RGBA16F rounding) and its coc is, exactly, dof.coc at the
-// pixel the half blur's taps read (GL (2i + 1, 2j + 1)).
+// pixel the half blur's taps read (GL (2i + 1, 2j + 1)), whose depth is also the colour's alpha.
 TEST(DofGLTest, HalfResolutionInputsAreTheFullSizeOnesBroughtDown) {
     auto host = scene_host({"dof.resolution=full"});
     const auto sharp = sharp_of(*host);
@@ -268,6 +268,8 @@ TEST(DofGLTest, HalfResolutionInputsAreTheFullSizeOnesBroughtDown) {
             }
             for (int c = 0; c < 2; ++c)
                 ASSERT_EQ(gl(half_coc, i, j)[c], gl(coc, 2 * i + 1, 2 * j + 1)[c]) << i << ", " << j << " channel " << c;
+            // The colour's alpha is that pixel's depth too, for the thin lens's one-fetch taps.
+            ASSERT_EQ(gl(colour, i, j)[3], gl(half_coc, i, j)[0]) << i << ", " << j;
             blurred += gl(half_coc, i, j)[1] > 0.5f;
             ++checked;
         }
