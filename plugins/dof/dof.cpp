@@ -185,10 +185,11 @@ private:
     }
 
     void draw_blur(const atl::PassContext &ctx, bool half_res, bool first) {
-        const bool depth_in_alpha = half_res && host().get_int(mode_) == k_thin_lens && host().get_int(taps_) == 0;
-        const GLuint program = this->program("shaders/blur.frag", !half_res         ? ""
-                                                                  : depth_in_alpha ? "#define DOF_HALF_INPUTS 1\n#define DOF_DEPTH_IN_ALPHA 1\n"
-                                                                                   : "#define DOF_HALF_INPUTS 1\n");
+        std::string defines = half_res ? "#define DOF_HALF_INPUTS 1\n" : "";
+        // The thin lens's discrete taps at half resolution read each tap's depth from its colour.
+        if (half_res && host().get_int(mode_) == k_thin_lens && host().get_int(taps_) == 0)
+            defines += "#define DOF_DEPTH_IN_ALPHA 1\n";
+        const GLuint program = this->program("shaders/blur.frag", defines.c_str());
         set_lens_uniforms(program, ctx);
         glProgramUniform2f(program, glGetUniformLocation(program, "u_direction"), first ? 1.0f : 0.0f, first ? 0.0f : 1.0f);
         glProgramUniform1f(program, glGetUniformLocation(program, "u_dst_scale"), half_res ? 0.5f : 1.0f);

@@ -2,9 +2,9 @@
 // Half resolution's inputs, once per half-res texel: the colour, the mean of the 2x2 full-res
 // pixels under the texel (what a bilinear fetch at their shared corner returned), with the
 // linear depth in its alpha, and the linear depth and sigma of the pixel above and right of
-// that corner, the one a tap at the corner
-// reads (blur.frag, coc_at of the floored full-res position). The blur passes then fetch texels
-// of quarter-size images instead of filtering the full-res colour and reading a full-res coc.
+// that corner, the one a tap at the corner reads (blur.frag, coc_at of the floored full-res
+// position). The blur passes then fetch texels of quarter-size images instead of filtering the
+// full-res colour and reading a full-res coc.
 #include "dof_common.glsl"
 
 layout(binding = 0) uniform sampler2D u_source; // scene.color
