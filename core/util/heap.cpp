@@ -17,6 +17,8 @@ bool keep_freed_memory() {
     // Both: setting either turns off glibc's own threshold adjustment, so without the first the
     // blocks above the default 128 KiB would each be a mapping of their own, unmapped on free.
     // 32 MiB is the largest mmap threshold glibc accepts on 64-bit targets.
+    // benchmarks/ogre-side-by-side.sh (PEER_HEAP=atoll) gives the OGRE peer these two values as
+    // glibc tunables: change them together.
     const bool mapped = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1;
     const bool trimmed = mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1;
     return mapped && trimmed;

@@ -42,6 +42,18 @@ float mask_at(vec2 centre, float offset) {
     return dof_tap_mask(g_centre_z, tap.x, tap.y, abs(offset) / u_dst_scale);
 }
 
+// Adds the fetched tap `c` with weight `w` (> 0), unless it is not finite.
+void accumulate(vec4 c, float w) {
+    if (!finite4(c)) {
+        return;
+    }
+    if (g_weight == 0.0) {
+        g_base = c;
+    }
+    g_sum += (c - g_base) * w;
+    g_weight += w;
+}
+
 // Adds the source at `offset` destination pixels from the centre with weight `w`, unless it is
 // not finite: a texel when `on_texel` (a whole offset, in a source of the destination's size),
 // else a linear fetch.
@@ -53,14 +65,7 @@ void add(vec2 centre, float offset, float w, bool on_texel) {
     ivec2 size = textureSize(u_source, 0);
     vec4 c = on_texel ? texelFetch(u_source, clamp(ivec2(floor(p * u_dst_scale)), ivec2(0), size - 1), 0)
                       : textureLod(u_source, p * u_dst_scale / vec2(size), 0.0);
-    if (!finite4(c)) {
-        return;
-    }
-    if (g_weight == 0.0) {
-        g_base = c;
-    }
-    g_sum += (c - g_base) * w;
-    g_weight += w;
+    accumulate(c, w);
 }
 
 #ifdef DOF_DEPTH_IN_ALPHA
@@ -70,14 +75,9 @@ void add_tap(vec2 centre, float offset, float w) {
     ivec2 size = textureSize(u_source, 0);
     vec4 c = texelFetch(u_source, clamp(ivec2(floor(centre * u_dst_scale)) + ivec2(u_direction * offset), ivec2(0), size - 1), 0);
     w *= dof_tap_mask(g_centre_z, c.a, pixel_sigma(0.0, c.a, 0.0), abs(offset) / u_dst_scale);
-    if (w <= 0.0 || !finite4(c)) {
-        return;
+    if (w > 0.0) {
+        accumulate(c, w);
     }
-    if (g_weight == 0.0) {
-        g_base = c;
-    }
-    g_sum += (c - g_base) * w;
-    g_weight += w;
 }
 
 void main() {
