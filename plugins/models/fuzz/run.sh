@@ -2,7 +2,7 @@
 # Fuzzes the glTF loading path (load_model, then posing and skinning) with libFuzzer for SECONDS
 # (default 60), building only the fuzz target in BUILD_DIR (default: build-fuzz) with Debian's
 # clang, as tools/fuzz-scenes.sh does for scenes. Seeds: the sample models and the malformed
-# suites under ../shared/testdata/external when present. Findings land as BUILD_DIR/gltf-crash-*;
+# suites under tests/data/gltf. Findings land as BUILD_DIR/gltf-crash-*;
 # replay one with BUILD_DIR/bin/atoll-gltf-fuzzer FILE.
 set -eu
 root=$(cd "$(dirname "$0")/../../.." && pwd)
@@ -14,8 +14,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COM
 cmake --build "$build" --target atoll-gltf-fuzzer
 fuzzer=$(find "$build" -name atoll-gltf-fuzzer -type f -perm -u+x | head -n 1)
 mkdir -p "$build/gltf-corpus"
-seeds="$root/scenes/models"
-[ -d "$root/../shared/testdata/external" ] && seeds="$seeds $root/../shared/testdata/external/gltf-validator $root/../shared/testdata/external/tinygltf"
+seeds="$root/scenes/models $root/tests/data/gltf/gltf-validator $root/tests/data/gltf/tinygltf $root/tests/data/gltf/gltf-samples-2"
 # -rss_limit_mb: a model within the fuzzer's limits must not need more.
 # shellcheck disable=SC2086
 if ! "$fuzzer" -max_total_time="$seconds" -max_len=262144 -rss_limit_mb=2048 -artifact_prefix="$build/gltf-" \

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 using namespace models;
 
 namespace {
-fs::path external() { return fs::path(ATOLL_SOURCE_DIR) / "../shared/testdata/external"; }
+fs::path external() { return fs::path(ATOLL_SOURCE_DIR) / "tests/data/gltf"; }
 
 std::vector<unsigned char> read_bytes(const fs::path &p) {
     std::ifstream in(p, std::ios::binary);

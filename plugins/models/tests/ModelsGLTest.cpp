@@ -187,7 +187,7 @@ TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
                     {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
       "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}], "textures": [{"source": 0}], "images": [{"uri": "red.png"}],
       "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}]})";
-    fs::copy_file(source_dir() / "../shared/testdata/external/tinygltf/box01.glb", dir / "box01.glb", fs::copy_options::overwrite_existing);
+    fs::copy_file(source_dir() / "tests/data/gltf/tinygltf/box01.glb", dir / "box01.glb", fs::copy_options::overwrite_existing);
     const std::string none = R"("models": {})";
     const auto empty = render(none);
     const auto quad = render(R"("models": {"entities": {"model": [{"name": "quad", "file": "external/quad.gltf", "position": [0, 1, 2]}]}})");
