@@ -1,6 +1,8 @@
 // Typed parameters: copying plugin declarations across the ABI and validating values.
 #include "params/parameter.hpp"
 
+#include "plugin/plugin_id.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cfloat>
@@ -433,6 +435,7 @@ EntityReference split_reference(std::string_view text, Refuse &&refuse) {
     EntityReference r{std::string(trim(head.substr(0, dot))), std::string(trim(head.substr(dot + 1))),
                       std::string(text.substr(open + 1, close - open - 1))};
     if (r.plugin.empty()) throw refuse("the plugin name is empty");
+    if (std::string why = plugin::id_violation(r.plugin); !why.empty()) throw refuse(why);
     if (r.kind.empty()) throw refuse("the entity kind is empty");
     if (r.entity.empty()) throw refuse("the entity name between [ and ] is empty");
     return r;
@@ -465,6 +468,7 @@ Assignment parse_assignment(std::string_view text) {
         a.param = std::string(trim(left.substr(dot + 1)));
     }
     if (a.plugin.empty()) throw refuse("the plugin name is empty");
+    if (std::string why = plugin::id_violation(a.plugin); !why.empty()) throw refuse(why);
     if (a.param.empty()) throw refuse("the parameter name is empty");
     if (a.value.empty()) throw refuse("the value is empty");
     return a;

@@ -32,17 +32,6 @@ std::string PluginDescription::version() const {
            std::to_string(version_patch);
 }
 
-std::string resolve_id(const std::string &name) {
-    return name.find('.') == std::string::npos ? "org.atoll." + name : name;
-}
-
-std::string short_name(const std::string &id) {
-    const std::string prefix = "org.atoll.";
-    return id.starts_with(prefix) ? id.substr(prefix.size()) : id;
-}
-
-std::string library_file_name(const std::string &id) { return id + ".so"; }
-
 static fs::path executable_dir() { return boost::dll::program_location().parent_path(); }
 
 fs::path install_plugin_dir() {
@@ -88,12 +77,33 @@ static std::string join_dirs(const std::vector<fs::path> &dirs) {
     return out.empty() ? "(none)" : out;
 }
 
+// "" when `file`, with every symlink resolved, lies inside `dir` (also resolved); else why not.
+static std::string outside_reason(const fs::path &file, const fs::path &dir) {
+    std::error_code ec;
+    const fs::path real_dir = fs::canonical(dir, ec);
+    if (ec) return "its folder " + dir.string() + " cannot be resolved (" + ec.message() + ")";
+    const fs::path real_file = fs::canonical(file, ec);
+    if (ec) return "it cannot be resolved (" + ec.message() + ")";
+    auto f = real_file.begin();
+    for (auto d = real_dir.begin(); d != real_dir.end(); ++d, ++f)
+        if (f == real_file.end() || *f != *d)
+            return "it resolves to " + real_file.string() + ", outside its folder " + real_dir.string();
+    return "";
+}
+
 fs::path find_library(const std::string &id, const std::vector<fs::path> &dirs) {
+    require_valid_id(id);
     const std::string file = library_file_name(id);
     for (const auto &dir : dirs) {
         std::error_code ec;
         fs::path candidate = dir / file;
-        if (fs::is_regular_file(candidate, ec)) return candidate;
+        if (!fs::is_regular_file(candidate, ec)) continue;
+        if (std::string why = outside_reason(candidate, dir); !why.empty())
+            throw LoadError(LoadErrorKind::outside_folder,
+                            "plugin '" + id + "': " + candidate.string() + " was not loaded: " + why +
+                                "; a library is loaded only from inside a plugin folder, so copy it "
+                                "there or add its own folder with --plugin-dir or ATOLL_PLUGIN_PATH");
+        return candidate;
     }
     throw LoadError(LoadErrorKind::not_found,
                     "plugin '" + id + "' not found: no " + file + " in " + join_dirs(dirs) +
@@ -107,8 +117,17 @@ std::vector<fs::path> list_libraries(const std::vector<fs::path> &dirs) {
     for (const auto &dir : dirs) {
         std::error_code ec;
         std::vector<fs::path> here;
-        for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-            if (it->path().extension() == ".so" && it->is_regular_file(ec)) here.push_back(it->path());
+        for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+            const fs::path &path = it->path();
+            if (path.extension() != ".so" || !it->is_regular_file(ec)) continue;
+            std::string why = id_violation(path.stem().string());
+            if (why.empty()) why = outside_reason(path, dir);
+            if (!why.empty()) {
+                log::warning(path.string() + " is not listed and cannot be loaded: " + why);
+                continue;
+            }
+            here.push_back(path);
+        }
         std::sort(here.begin(), here.end());
         for (auto &p : here) {
             std::string name = p.filename().string();
@@ -166,6 +185,7 @@ const StaticPlugin *find_static(const std::string &id) {
 
 std::unique_ptr<Library> Library::open_static(const StaticPlugin &plugin, atoll_get_suite_fn get_suite,
                                               AbiRange range) {
+    require_valid_id(plugin.id);
     std::unique_ptr<Library> lib(new Library);
     lib->impl_ = std::make_unique<Impl>();
     lib->path_ = install_plugin_dir() / library_file_name(plugin.id);
@@ -220,7 +240,16 @@ void Library::negotiate(atoll_negotiate_fn entry, atoll_get_suite_fn get_suite, 
         throw LoadError(LoadErrorKind::invalid_info,
                         named + ": atoll_plugin_info lacks required field(s):" + missing);
 
+    // What a plugin declares about itself is outside input too: its id names its resource
+    // folder and its depends are loaded by id.
+    if (std::string why = id_violation(info.id); !why.empty())
+        throw LoadError(LoadErrorKind::invalid_info, where + ": its declared id " + why);
     PluginDescription &d = description_;
+    d.depends = copy_list(info.depends);
+    for (const auto &dep : d.depends)
+        if (std::string why = id_violation(dep); !why.empty())
+            throw LoadError(LoadErrorKind::invalid_info,
+                            named + ": its depends list names " + why + "; fix the plugin's depends");
     d.id = info.id;
     d.name = info.name;
     d.description = info.description ? info.description : "";
@@ -228,7 +257,6 @@ void Library::negotiate(atoll_negotiate_fn entry, atoll_get_suite_fn get_suite, 
     d.version_minor = info.version_minor;
     d.version_patch = info.version_patch;
     d.abi_version = n.abi_version;
-    d.depends = copy_list(info.depends);
     d.provides = copy_list(info.provides);
 }
 

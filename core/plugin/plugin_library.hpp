@@ -3,40 +3,19 @@
 #pragma once
 
 #include "atoll/plugin.h"
+#include "plugin/plugin_id.hpp"
 
 #include <filesystem>
 #include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace atl::plugin {
 
 namespace fs = std::filesystem;
-
-// Why a plugin was refused; tests assert on the kind, users read the message.
-enum class LoadErrorKind {
-    not_found,          // no file for the id in any search folder
-    not_a_plugin,       // not loadable, or no entry symbol
-    abi_mismatch,       // no ABI version in common
-    invalid_info,       // negotiation answered with a malformed or too small plugin info
-    id_mismatch,        // file name and declared id disagree
-    duplicate_id,       // two libraries declare one id
-    missing_dependency, // a declared dependency cannot be found
-    dependency_cycle,   // dependencies form a cycle
-    init_failed,        // the plugin's init refused; its own message is included
-};
-
-class LoadError : public std::runtime_error {
-public:
-    LoadError(LoadErrorKind kind, const std::string &message)
-        : std::runtime_error(message), kind_(kind) {}
-    LoadErrorKind kind() const noexcept { return kind_; }
-
-private:
-    LoadErrorKind kind_;
-};
 
 // The ABI versions this host accepts, adjustable so tests can model older and newer hosts.
 struct AbiRange {
@@ -53,13 +32,6 @@ struct PluginDescription {
     std::string version() const;
 };
 
-// "sky" -> "org.atoll.sky"; a name with a dot is already an id.
-std::string resolve_id(const std::string &name);
-// "org.atoll.sky" -> "sky"; other ids are kept whole.
-std::string short_name(const std::string &id);
-// File name of a plugin library: "<id>.so".
-std::string library_file_name(const std::string &id);
-
 // Plugin folders in search order: explicit folders (--plugin-dir), then ATOLL_PLUGIN_PATH
 // (':'-separated; empty and relative entries are ignored with a warning, so the current
 // directory is never searched by accident), then the install layout next to the executable.
@@ -73,6 +45,9 @@ fs::path install_plugin_dir(); // <executable>/../lib/atoll/plugins (per GNUInst
 fs::path install_shader_dir(); // <executable>/../share/atoll/shaders
 
 // The first folder holding "<id>.so", or LoadError(not_found) listing every folder searched.
+// The id is checked first (invalid_id), and the file's canonical path (symlinks resolved)
+// must lie inside the canonical folder it was found in (outside_folder): nothing outside the
+// search folders is ever opened for an id.
 fs::path find_library(const std::string &id, const std::vector<fs::path> &dirs);
 
 // Plugins linked into the host (ATOLL_STATIC_PLUGINS=ON); empty in a dynamic build.
@@ -121,7 +96,9 @@ struct ProbeResult {
 };
 ProbeResult probe_isolated(const fs::path &file, AbiRange range = {});
 
-// Every "*.so" in the folders, first folder winning for a file name.
+// Every "<id>.so" in the folders, first folder winning for a file name. A file whose name is
+// not a valid id, or that resolves outside its folder, is left out with a warning: no id could
+// load it.
 std::vector<fs::path> list_libraries(const std::vector<fs::path> &dirs);
 
 } // namespace atl::plugin

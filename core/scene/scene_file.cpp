@@ -2,6 +2,7 @@
 // that reports every error at the position of what is wrong.
 #include "scene/scene_file.hpp"
 
+#include "plugin/plugin_id.hpp"
 #include "util/printable.hpp"
 
 #include <cerrno>
@@ -507,6 +508,8 @@ private:
             if (name.starts_with('_')) continue;
             const std::string at = child("/plugins", name);
             if (name.empty()) fail_key(at, "a plugin name must not be empty");
+            // Refused here, before any host sees it: the id becomes a file name.
+            if (std::string why = plugin::id_violation(name); !why.empty()) fail_key(at, why);
             const std::string what = "plugin " + json_quote(name);
             expect_object(entry, at, what);
             known_keys(entry, at, "in " + what, {"enabled", "params", "entities"});

@@ -7,8 +7,9 @@ endif()
 
 set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_executable(atoll-scene-fuzzer scene_fuzzer.cpp
-  ${CMAKE_SOURCE_DIR}/core/scene/scene_file.cpp ${CMAKE_SOURCE_DIR}/core/util/printable.cpp)
-target_include_directories(atoll-scene-fuzzer PRIVATE ${CMAKE_SOURCE_DIR}/core)
+  ${CMAKE_SOURCE_DIR}/core/scene/scene_file.cpp ${CMAKE_SOURCE_DIR}/core/plugin/plugin_id.cpp
+  ${CMAKE_SOURCE_DIR}/core/util/printable.cpp)
+target_include_directories(atoll-scene-fuzzer PRIVATE ${CMAKE_SOURCE_DIR}/core ${CMAKE_SOURCE_DIR}/sdk/include)
 target_link_libraries(atoll-scene-fuzzer PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(atoll-scene-fuzzer PRIVATE ${fuzz_flags})
 target_link_options(atoll-scene-fuzzer PRIVATE ${fuzz_flags})

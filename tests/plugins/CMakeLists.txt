@@ -19,7 +19,7 @@ atoll_test_plugin(org.atoll.test.strings SOURCES string_plugin.c)
 set_source_files_properties(string_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
 
 foreach(variant abi_old abi_new no_entry info_too_small info_no_optional info_larger null_init
-                depends_missing cycle_a cycle_b depends_ok crash init_fail)
+                depends_missing cycle_a cycle_b depends_ok depends_escape crash init_fail)
   string(TOUPPER ${variant} upper)
   atoll_test_plugin(org.atoll.test.${variant} SOURCES variant_plugin.c
     DEFINES VARIANT_${upper} PLUGIN_ID="org.atoll.test.${variant}")
@@ -63,3 +63,16 @@ set_source_files_properties(layers_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99
 # Stages of the post-processing chain: post.color (HDR) and display.color (sRGB-encoded RGBA8).
 atoll_test_plugin(org.atoll.test.chain_post SOURCES chain_plugin.c DEFINES CHAIN_POST PLUGIN_ID="org.atoll.test.chain_post")
 atoll_test_plugin(org.atoll.test.chain_display SOURCES chain_plugin.c DEFINES PLUGIN_ID="org.atoll.test.chain_display")
+
+# A library outside every plugin folder whose constructor writes a marker file: the security
+# tests name it in every way an id could escape a plugin folder and check that it never runs.
+# Two names: evil.so (reached by paths) and org.atoll.evil.so (reached by a symlink placed in a
+# plugin folder).
+foreach(name evil org.atoll.evil)
+  string(REPLACE "." "_" target "untrusted_${name}")
+  add_library(${target} MODULE marker_library.c)
+  target_compile_options(${target} PRIVATE -Werror)
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${name}
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/untrusted)
+  set_property(GLOBAL APPEND PROPERTY ATOLL_TEST_PLUGINS ${target})
+endforeach()

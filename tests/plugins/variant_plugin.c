@@ -42,6 +42,9 @@ ATOLL_EXPORT atoll_status ENTRY_NAME(atoll_negotiation *n) {
     static const char *const depends[] = {"org.atoll.test.cycle_a", NULL};
 #elif defined(VARIANT_DEPENDS_OK)
     static const char *const depends[] = {"org.atoll.test.cplugin", NULL};
+#elif defined(VARIANT_DEPENDS_ESCAPE)
+    /* A depends entry that is a path: the host must refuse it before looking for a file. */
+    static const char *const depends[] = {"org.atoll.test.cplugin", "../untrusted/evil", NULL};
 #else
     static const char *const *depends = NULL;
 #endif

@@ -165,8 +165,8 @@ TEST(SceneFileTest, PointerEscape) {
     EXPECT_EQ(pointer_escape("a/b~c"), "a~1b~0c");
     EXPECT_EQ(pointer_escape("~1"), "~01");
     const Scene s =
-        parse_scene("{\"atoll_scene\": 1, \"plugins\": {\"a/b\": {\"enabled\": true}}}", "x.json");
-    EXPECT_EQ(s.where("/plugins/a~1b/enabled"), "x.json:1:51");
+        parse_scene("{\"atoll_scene\": 1, \"plugins\": {\"sky\": {\"params\": {\"a/b\": 1}}}}", "x.json");
+    EXPECT_EQ(s.where("/plugins/sky/params/a~1b"), "x.json:1:58");
 }
 
 TEST(SceneFileTest, WhereWithoutPositionsIsJustThePath) {

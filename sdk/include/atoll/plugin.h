@@ -512,12 +512,64 @@ typedef struct atoll_files_suite_v1 {
 /* ---------------------------------------------------------------------------------------------
  * Negotiation
  */
+/* Plugin ids. An id is a name, never a path: the host looks for "<folder>/<id>.so" in its
+ * plugin folders, so an id comes from scene files, `--set` and `--disable` and must not be able
+ * to leave the folder. The grammar, enforced by the host wherever an id arrives (scene files,
+ * command lines, `depends` lists, library file names, the static-plugin table) before any file
+ * is looked at:
+ *   - dot-separated labels, e.g. "org.atoll.sky"; a name without a dot ("sky") is short for
+ *     "org.atoll.<name>";
+ *   - each label 1..ATOLL_PLUGIN_ID_LABEL_MAX bytes of [a-z0-9_-], beginning with [a-z0-9];
+ *   - at most ATOLL_PLUGIN_ID_MAX bytes in all (after the "org.atoll." prefix is added).
+ * So no '/', '\', "..", NUL, control byte, space, upper case or non-ASCII byte can appear. */
+#define ATOLL_PLUGIN_ID_MAX 128u
+#define ATOLL_PLUGIN_ID_LABEL_MAX 63u
+
+/* NULL when the `length` bytes at `id` are a valid plugin id; otherwise the rule they break,
+ * with *offset (when not NULL) set to the first offending byte. `length` is explicit so a NUL
+ * inside the text is seen as the violation it is. */
+static inline const char *atoll_plugin_id_error(const char *id, size_t length, size_t *offset) {
+    size_t k, label = 0;
+    size_t where = 0;
+    const char *rule = NULL;
+    if (!id || length == 0) {
+        rule = "a plugin id must not be empty";
+    } else if (length > ATOLL_PLUGIN_ID_MAX) {
+        rule = "a plugin id is at most 128 bytes long";
+        where = ATOLL_PLUGIN_ID_MAX;
+    } else {
+        for (k = 0; k < length && !rule; ++k) {
+            const unsigned char c = (unsigned char)id[k];
+            const int lower = c >= 'a' && c <= 'z', digit = c >= '0' && c <= '9';
+            where = k;
+            if (c == '.') {
+                if (label == 0) rule = "a plugin id has no empty label: no leading, trailing or doubled '.'";
+                label = 0;
+            } else if (!lower && !digit && c != '_' && c != '-') {
+                rule = "a plugin id holds only [a-z0-9_-] and '.' (no '/', '\\', space, upper case, "
+                       "control or non-ASCII byte)";
+            } else if (label == 0 && !lower && !digit) {
+                rule = "each label of a plugin id begins with [a-z0-9]";
+            } else if (++label > ATOLL_PLUGIN_ID_LABEL_MAX) {
+                rule = "each label of a plugin id is at most 63 bytes long";
+            }
+        }
+        if (!rule && label == 0) {
+            rule = "a plugin id has no empty label: no leading, trailing or doubled '.'";
+            where = length - 1;
+        }
+    }
+    if (rule && offset) *offset = where;
+    return rule;
+}
+
 typedef struct atoll_plugin_info {
     uint32_t struct_size;
-    const char *id;             /* required: reverse-DNS, e.g. "org.atoll.sky" */
+    const char *id;             /* required: a plugin id (see atoll_plugin_id_error), e.g. "org.atoll.sky" */
     const char *name;           /* required: human name */
     uint32_t version_major, version_minor, version_patch;
-    const char *const *depends; /* plugin ids that must be loaded first; NULL-terminated */
+    const char *const *depends; /* plugin ids that must be loaded first; NULL-terminated; each
+                                   must follow the id grammar or the plugin is refused */
     const char *const *provides;/* capabilities, e.g. "lights"; NULL-terminated */
     const char *description;
     /* Required. Register parameters, resources, passes, drawables, panels. *user is handed back
