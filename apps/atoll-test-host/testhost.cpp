@@ -153,6 +153,7 @@ TestHost::TestHost(const std::string &plugin_file, Options options) : impl_(std:
         host::HostOptions o;
         o.search.use_environment = false; // alone: nothing but the files named here
         o.search.use_install_dir = false;
+        o.strict_resource_names = true; // a plugin under test must not misspell what it reads
         if (m.options.shader_dirs.empty()) o.shader_dirs = {default_shader_dir()};
         for (const auto &d : m.options.shader_dirs) o.shader_dirs.emplace_back(d);
         m.host = std::make_unique<host::Host>(o);

@@ -70,6 +70,8 @@ void add_scene_options(CLI::App *c, Options &o, bool scene_required = true) {
          "output size in pixels (default: the scene's)")
         ->type_name("WxH");
     add_number(c, "--time", o.time, "scene time in seconds (default: the scene's)")->type_name("SECONDS");
+    c->add_flag("--strict", o.strict, "an optional read of a resource no loaded plugin declares (a misspelt name) "
+                                      "is an error, not a warning");
     add_plugin_dirs(c, o);
 }
 
@@ -218,6 +220,7 @@ bool on_path(const std::string &program) {
 host::HostOptions host_options(const Options &o, PassClock clock) {
     host::HostOptions h;
     h.search.explicit_dirs = o.plugin_dirs;
+    h.strict_resource_names = o.strict;
     h.timer_queries = clock == PassClock::timer_queries;
     h.sync_passes = clock == PassClock::sync;
     h.program_cache_dir = gl::default_program_cache_dir();

@@ -2,12 +2,15 @@
 // depends on changed, and each live pass run (once per instance) with its framebuffer, its
 // cache check and its timing.
 #include "host/host_impl.hpp"
+#include "host/gl_state.hpp"
+#include "graph/resource_names.hpp"
 
 #include "gl/gl_context.hpp"
 #include "host/camera.hpp"
 #include "util/log.hpp"
 
 #include <algorithm>
+#include <set>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -223,7 +226,20 @@ void Host::Impl::compile_graph(const RenderSettings &s) {
         }
     }
     std::vector<graph::ResourceInfo> list;
-    for (const auto &[_, r] : resources) list.push_back(r);
+    std::set<std::string> declared;
+    for (const auto &[name, r] : resources) {
+        list.push_back(r);
+        declared.insert(name);
+    }
+    // A misspelt optional read would only be absent: say so (once), or fail when strict. A
+    // misspelt read or write fails in compile() below; its message gains the nearest names here.
+    for (const auto &unknown : graph::unknown_names(pass_infos, declared)) {
+        const std::string message = unknown.message();
+        if (options.strict_resource_names || unknown.use != std::string("optionally reads"))
+            throw graph::GraphError(message + (options.strict_resource_names && unknown.use == std::string("optionally reads")
+                                                   ? " (an error with --strict)" : ""));
+        if (warned_names.insert(message).second) log::warning(message);
+    }
     resolved_output = s.output.empty() ? chain_output(pass_infos) : s.output;
     compiled = graph::compile(pass_infos, list, {resolved_output});
     compiled_width = s.width;
@@ -356,6 +372,9 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
         glQueryCounter(queries[2 * slot], GL_TIMESTAMP);
     }
     if (options.sync_passes) glFinish(); // earlier passes' queued work is not billed to this one
+    const bool check_state = gl_state_checks_enabled();
+    const GlState state_before = check_state ? GlState::capture() : GlState{};
+    drawable_state_leak.clear();
     const auto start = std::chrono::steady_clock::now();
     atoll_status status;
     owner.last_error.clear();
@@ -380,6 +399,13 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     if (!gl_errors.empty())
         throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id + "' raised a GL error: " +
                                  gl_errors + "; fix the GL call this names");
+    if (!drawable_state_leak.empty()) throw std::runtime_error("in pass '" + timing.name + "': " + drawable_state_leak);
+    if (check_state)
+        if (const std::string leaked = describe_changes(state_before, GlState::capture()); !leaked.empty())
+            throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id +
+                                     "' did not leave the GL state as it found it: " + leaked +
+                                     "; restore what the pass changes before it returns (docs/writing-a-plugin.md, "
+                                     "GL state)");
     if (writes_persistent && pass.desc.depends_hash) {
         LedgerScope scope(&owner.ledger);
         cache.hash = pass.desc.depends_hash(pass.desc.user, &e.c);
@@ -410,6 +436,7 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     im.time = time;
     im.frame = frame;
     im.frame_camera = make_camera(camera_at(settings_.camera, time), settings_.width, settings_.height);
+    apply_baseline_state();
     for (const auto &cp : im.compiled.order) im.run_pass(cp, settings_, stats);
     for (size_t k : im.compiled.culled) stats.culled.push_back(im.pass_infos[k].name);
     if (im.options.timer_queries) {

@@ -27,6 +27,9 @@ struct HostOptions {
     // Where linked programs are kept between processes (gl/program_cache.hpp); empty: nowhere,
     // every program is compiled (tests, which must not depend on what ran before them).
     std::filesystem::path program_cache_dir;
+    // A pass's optional read of a resource no loaded plugin declares and that is not well known
+    // (graph/resource_names.hpp) fails the graph instead of being a warning (--strict).
+    bool strict_resource_names = false;
 };
 
 struct PassTiming {

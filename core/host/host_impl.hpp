@@ -15,6 +15,7 @@
 #include <glad/gl.h>
 
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,6 +113,10 @@ struct Host::Impl {
 
     // Graph state
     bool dirty = true;
+    // The first GL state leak of a drawable during the running pass (gl_state.hpp); the pass
+    // fails with it once its execute returns.
+    std::string drawable_state_leak;
+    std::set<std::string> warned_names; // unknown optional reads already logged
     std::vector<graph::PassInfo> pass_infos;
     std::vector<std::pair<atoll_host *, size_t>> pass_refs; // parallel to pass_infos
     std::map<std::string, graph::ResourceInfo> resources;

@@ -1,6 +1,7 @@
 // The C suites a plugin calls (atoll.core, .registry, .params, .entities, .shaders) and the
 // services a running pass gets. Each checks what the plugin passed before touching the record.
 #include "host/host_impl.hpp"
+#include "host/gl_state.hpp"
 #include "host/image_suite.hpp"
 
 #include "gl/shader_program.hpp"
@@ -404,15 +405,31 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
     dc.camera = camera ? camera : ctx->camera;
     dc.time = ctx->time;
     dc.frame = ctx->frame;
+    // Drawables draw depth-tested in every phase: the host turns the test on around them and
+    // gives the pass back its own setting.
+    const bool pass_depth_test = glIsEnabled(GL_DEPTH_TEST);
+    glEnable(GL_DEPTH_TEST);
     for (const auto &p : e->impl->plugins) {
         if (!p->enabled) continue;
         for (const auto &d : p->drawables) {
             if (!(d.desc.phases & phase)) continue;
-            LedgerScope scope(&p->ledger);
-            if (d.desc.draw(d.desc.user, &dc) != ATOLL_OK)
-                log::error(p->id + ": drawable '" + d.name + "' failed to draw");
+            const bool check_state = gl_state_checks_enabled() && e->impl->drawable_state_leak.empty();
+            const GlState before = check_state ? GlState::capture() : GlState{};
+            {
+                LedgerScope scope(&p->ledger);
+                if (d.desc.draw(d.desc.user, &dc) != ATOLL_OK)
+                    log::error(p->id + ": drawable '" + d.name + "' failed to draw");
+            }
+            // Reported by the pass that asked for the drawing, once its execute returns: this
+            // is a callback from plugin code, which no exception may cross.
+            if (check_state)
+                if (const std::string leaked = describe_changes(before, GlState::capture()); !leaked.empty())
+                    e->impl->drawable_state_leak = "drawable '" + d.name + "' of plugin '" + p->id +
+                                                   "' did not leave the GL state as it found it: " + leaked +
+                                                   "; restore what it changes before it returns (docs/writing-a-plugin.md, GL state)";
         }
     }
+    if (!pass_depth_test) glDisable(GL_DEPTH_TEST);
 }
 
 atoll_draw_context draw_context_of(const atoll_pass_context *ctx, uint32_t phase) {

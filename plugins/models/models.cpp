@@ -92,6 +92,7 @@ public:
             });
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, true, ctx.time(), k_all);
+            glDisable(GL_DEPTH_TEST); // draw() enables it, as drawables are depth-tested
             bindings_.unbind();
         });
         // Still and animated models are two drawables, so only animated ones (when any casts)

@@ -70,6 +70,7 @@ public:
             });
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, true, ctx.time(), k_all);
+            glDisable(GL_DEPTH_TEST); // draw() enables it, as drawables are depth-tested
             bindings_.unbind();
         });
         // Still and bobbing shapes are two drawables, so only the bobbing ones (when there are

@@ -204,6 +204,7 @@ private:
         glBindVertexArray(0);
         glDepthMask(GL_TRUE);
         glDepthFunc(GL_LESS);
+        glDisable(GL_DEPTH_TEST);
         glBindTextureUnit(2, 0);
         glBindTextureUnit(3, 0);
         glUseProgram(0);
@@ -488,6 +489,9 @@ private:
         glDisable(GL_CULL_FACE); // seen from below at grazing angles the skirt-less edge stays closed
         glBindVertexArray(vao);
         const bool wire = mode == Mode::lit && h.get_bool(wireframe_);
+        // The polygon mode is left as found: the viewer's wireframe sets it for the whole frame.
+        GLint found_mode[2] = {GL_FILL, GL_FILL};
+        glGetIntegerv(GL_POLYGON_MODE, found_mode);
         if (wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
         if (tessellated) {
             policy_.bind();
@@ -496,7 +500,7 @@ private:
         } else {
             glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
         }
-        if (wire) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        if (wire) glPolygonMode(GL_FRONT_AND_BACK, static_cast<GLenum>(found_mode[0]));
         glBindVertexArray(0);
         glUseProgram(0);
     }

@@ -95,6 +95,7 @@ public:
             });
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, true);
+            glDisable(GL_DEPTH_TEST); // draw() enables it, as drawables are depth-tested
             bindings_.unbind();
         });
         // Factors follow the main camera, so the caster changes whenever the view does: the
@@ -215,9 +216,12 @@ private:
         glDepthFunc(GL_LESS);
         glDepthMask(GL_TRUE);
         glDisable(GL_CULL_FACE); // seen from below as well
+        // The polygon mode is left as found: the viewer's wireframe sets it for the whole frame.
+        GLint found_mode[2] = {GL_FILL, GL_FILL};
+        glGetIntegerv(GL_POLYGON_MODE, found_mode);
         if (lit && wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
         tess::draw_patches(policy_, uint32_t(patches * patches));
-        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        glPolygonMode(GL_FRONT_AND_BACK, static_cast<GLenum>(found_mode[0]));
         tess::Policy::unbind();
         glBindVertexArray(0);
         glUseProgram(0);

@@ -65,3 +65,47 @@ TEST(GlErrorGLTest, RenderExitsNonZeroWithTheMessage) {
     EXPECT_FALSE(std::filesystem::exists(out));
     std::filesystem::remove(scene);
 }
+
+// The GL state contract (docs/writing-a-plugin.md): a pass or drawable that leaves state
+// changed fails the frame, naming itself and the state; one that restores it renders.
+TEST(GlErrorGLTest, PassThatLeaksStateFailsNamingTheState) {
+    LogCapture log;
+    const std::pair<const char *, const char *> cases[] = {
+        {"org.atoll.test.leak_blend", "pass 'leak.draw' of plugin 'org.atoll.test.leak_blend' did not leave the GL "
+                                      "state as it found it: GL_BLEND enabled (found disabled)"},
+        {"org.atoll.test.leak_depth", "pass 'leak.draw' of plugin 'org.atoll.test.leak_depth' did not leave the GL "
+                                      "state as it found it: GL_DEPTH_TEST enabled (found disabled)"},
+        {"org.atoll.test.leak_drawable", "in pass 'leak.draw': drawable 'leak.shape' of plugin "
+                                         "'org.atoll.test.leak_drawable' did not leave the GL state as it found it: "
+                                         "GL_CULL_FACE enabled (found disabled)"},
+    };
+    for (const auto &[id, expected] : cases) {
+        Host host(isolated_options({test_plugin_dir()}));
+        host.load_plugins({id});
+        const std::string error = render_error(host);
+        EXPECT_NE(error.find(expected), std::string::npos) << error;
+        // What the pass did restore is not listed.
+        if (std::string(id) != "org.atoll.test.leak_blend") {
+            EXPECT_EQ(error.find("GL_BLEND"), std::string::npos) << error;
+        }
+    }
+    Host tidy(isolated_options({test_plugin_dir()}));
+    tidy.load_plugins({"org.atoll.test.leak_tidy"});
+    tidy.settings().width = 8;
+    tidy.settings().height = 4;
+    EXPECT_EQ(tidy.render_frame(0.0, 0).passes.size(), 1u);
+}
+
+TEST(GlErrorGLTest, FrameStartsFromTheBaselineState) {
+    LogCapture log;
+    Host host(isolated_options({test_plugin_dir()}));
+    host.load_plugins({"org.atoll.test.leak_tidy"});
+    host.settings().width = 8;
+    host.settings().height = 4;
+    // State left by code outside any pass (a GUI, another renderer) does not reach the passes.
+    glEnable(GL_BLEND);
+    glEnable(GL_CULL_FACE);
+    EXPECT_EQ(host.render_frame(0.0, 0).passes.size(), 1u);
+    EXPECT_FALSE(glIsEnabled(GL_BLEND));
+    EXPECT_FALSE(glIsEnabled(GL_CULL_FACE));
+}

@@ -94,3 +94,32 @@ TEST(ResourceGLTest, SizesOverTheGlLimitOrRefusedFailTheFrameNamingWhy) {
     EXPECT_EQ(frame_error(), "resource 'layers.maps' of plugin 'org.atoll.test.layers' cannot be sized for this "
                              "frame: layers.maps: fail is set");
 }
+
+TEST(ResourceGLTest, OptionalReadOfAnUndeclaredNameWarnsOnceOrFailsWhenStrict) {
+    // bufreader optionally reads "absent.thing", which nothing declares and no contract names.
+    {
+        LogCapture log;
+        atl::host::Host host(isolated_options({test_plugin_dir()}));
+        host.load_plugins({"org.atoll.test.bufreader"});
+        EXPECT_EQ(first_pixel(host)[0], 1.0f);
+        host.set_enabled("org.atoll.test.bufreader", false); // the graph compiles again
+        host.set_enabled("org.atoll.test.bufreader", true);
+        first_pixel(host);
+        size_t warnings = 0;
+        for (const auto &line : log.lines())
+            warnings += line.find("pass 'bufreader.fill' of plugin 'org.atoll.test.bufreader' optionally reads "
+                                  "'absent.thing', which no loaded plugin declares") != std::string::npos;
+        EXPECT_EQ(warnings, 1u) << log.all();
+    }
+    auto options = isolated_options({test_plugin_dir()});
+    options.strict_resource_names = true;
+    atl::host::Host strict(options);
+    strict.load_plugins({"org.atoll.test.bufreader", "org.atoll.test.bufwriter"});
+    try {
+        first_pixel(strict);
+        FAIL() << "a strict host compiled an unknown optional read";
+    } catch (const atl::graph::GraphError &e) {
+        EXPECT_NE(std::string(e.what()).find("'absent.thing'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("--strict"), std::string::npos) << e.what();
+    }
+}

@@ -33,6 +33,13 @@ atoll_test_plugin(org.atoll.test.dup_b SOURCES variant_plugin.c DEFINES PLUGIN_I
 atoll_test_plugin(org.atoll.test.clear SOURCES clear_plugin.c)
 # A pass that raises a GL error: the host fails the frame and names the pass.
 atoll_test_plugin(org.atoll.test.glerror SOURCES gl_error_plugin.c)
+# Passes and a drawable that leave GL state changed (or, the "tidy" one, restore it): the host
+# fails the one that leaked, naming the state.
+foreach(variant blend depth drawable tidy)
+  string(TOUPPER ${variant} upper)
+  atoll_test_plugin(org.atoll.test.leak_${variant} SOURCES state_leak_plugin.c
+    DEFINES LEAK_${upper} PLUGIN_ID="org.atoll.test.leak_${variant}")
+endforeach()
 # A depth drawable without bounds: shadow volumes fitted to the casters fall back and name it.
 atoll_test_plugin(org.atoll.test.boundless SOURCES boundless_plugin.c)
 
