@@ -1,13 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Tiers (Magnum's naming): *Test needs no GL, *GLTest needs a headless EGL context.
+# Tiers (Magnum's naming): *Test needs no GL (label `unit`, never opens EGL, links no GL or EGL
+# library: cmake/AtollPluginTests.cmake), *GLTest needs a headless EGL context (label `gl`).
 file(GLOB ATOLL_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(atoll-unit-tests ${ATOLL_UNIT_TEST_SOURCES})
-target_link_libraries(atoll-unit-tests PRIVATE Atoll::core GTest::gtest_main)
-target_compile_definitions(atoll-unit-tests PRIVATE
-  ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}")
-gtest_discover_tests(atoll-unit-tests DISCOVERY_TIMEOUT 60)
+atoll_add_unit_tests(atoll-unit-tests ${ATOLL_UNIT_TEST_SOURCES})
 
 # plugin.h compiled as C99 and as C++ with -Werror: a build failure is the test.
 add_library(atoll_abi_header_check OBJECT abi/header_c.c abi/header_cxx.cpp)

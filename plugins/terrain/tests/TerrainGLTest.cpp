@@ -3,7 +3,6 @@
 #include "gl_test_support.hpp"
 #include "heightmap.hpp"
 
-#include "host/image_suite.hpp"
 #include "image/image.hpp"
 #include "metrics/image_metrics.hpp"
 #include "metrics/table.hpp"
@@ -148,14 +147,6 @@ TEST(TerrainGLTest, MissingOrCorruptHeightmapFailsNamingTheFile) {
         EXPECT_THROW(render(host, scene), std::runtime_error);
         EXPECT_TRUE(log.contains((dir / "terrain.heightmap").string())) << log.all();
     }
-}
-
-TEST(TerrainGLTest, ImagePathsThatEscapeTheirFolderAreRefused) {
-    const fs::path root = work_dir();
-    for (const char *bad : {"/etc/passwd", "../x.png", "a/../../x.png", "", "a\\b.png", "scene:../x.png"}) {
-        EXPECT_THROW(atl::host::resolve_image_path(bad, root), atl::image::ImageError) << bad;
-    }
-    EXPECT_NO_THROW(atl::host::resolve_image_path("assets/island.png", root));
 }
 
 namespace {
