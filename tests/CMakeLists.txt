@@ -5,6 +5,7 @@ include(GoogleTest)
 # library: cmake/AtollPluginTests.cmake), *GLTest needs a headless EGL context (label `gl`).
 file(GLOB ATOLL_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 atoll_add_unit_tests(atoll-unit-tests ${ATOLL_UNIT_TEST_SOURCES})
+target_include_directories(atoll-unit-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gl) # golden.hpp
 
 # plugin.h compiled as C99 and as C++ with -Werror: a build failure is the test.
 add_library(atoll_abi_header_check OBJECT abi/header_c.c abi/header_cxx.cpp)

@@ -10,37 +10,53 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <cmath>
-#include <cstdlib>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 using namespace atl::test;
 
 namespace {
 
-atl::image::Image render_sky(atl::host::Host &host) {
+atl::image::Image render_sky(atl::host::Host &host, const std::vector<std::string> &assignments = {}) {
     host.apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/sky.json").string()));
+    for (const auto &a : assignments) host.apply_assignment(a);
     host.settings().width = 160;
     host.settings().height = 90;
     host.render_frame(0.0, 0);
     return host.read_resource("scene.color");
 }
 
+const auto k_golden = source_dir() / "tests/golden/sky.png";
+// One 8-bit step at most (rounding differs between llvmpipe versions), and tiny on average.
+// Alpha counts: the sky clears the whole target, alpha included.
+constexpr float k_golden_max = 1.5f;
+constexpr double k_golden_mean = 0.1;
+
 } // namespace
 
 TEST(SkyGLTest, MatchesGoldenImage) {
     atl::host::Host host(isolated_options({plugin_dir()}));
-    const auto linear = render_sky(host);
-    auto srgb = atl::image::encode_srgb(linear);
-    for (float &v : srgb.pixels) v = std::round(v * 255.0f) / 255.0f; // what the 8-bit PNG stores
-    const auto golden_path = (source_dir() / "tests/golden/sky.png").string();
-    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
-        atl::image::write_image(golden_path, linear);
-        GTEST_SKIP() << "golden image written to " << golden_path;
+    const auto r = compare_golden(render_sky(host), k_golden, k_golden_max, k_golden_mean, false, Channels::rgba);
+    EXPECT_TRUE(r.pass) << r.message;
+}
+
+// Each of the gradient's inputs, changed a little, fails the golden.
+TEST(SkyGLTest, GoldenFailsWhenTheGradientChanges) {
+    const std::vector<std::string> mutations = {
+        "sky.sharpness=1.3",               // a softer horizon
+        "sky.zenith_color=0.10,0.30,0.70", // a zenith 0.08 darker in blue
+        "sky.horizon_color=0.75,0.80,0.95",
+        "sky.ground_color=0.25,0.22,0.30", // below the horizon, the bottom rows only
+        "sky.exposure=0.97",
+        "sky.resolution_scale=0.5", // the quality knob: shaded at half size, upsampled
+    };
+    for (const auto &m : mutations) {
+        atl::host::Host host(isolated_options({plugin_dir()}));
+        const auto r = compare_golden(render_sky(host, {m}), k_golden, k_golden_max, k_golden_mean, true, Channels::rgba);
+        std::printf("mutation %s: %s\n", m.c_str(), r.message.c_str());
+        EXPECT_FALSE(r.pass) << m << " still matches the golden: " << r.message;
     }
-    const auto golden = atl::image::read_image(golden_path);
-    const auto diff = atl::image::compare(srgb, golden);
-    // One 8-bit step at most (rounding differs between llvmpipe versions), and tiny on average.
-    EXPECT_LE(diff.max, 1.5f / 255.0f) << "max delta " << diff.max * 255.0f << " (8-bit steps)";
-    EXPECT_LE(diff.mean, 0.1 / 255.0) << "mean delta " << diff.mean * 255.0 << " (8-bit steps)";
 }
 
 TEST(SkyGLTest, AgreesWithCpuEvaluationOfSharedMath) {

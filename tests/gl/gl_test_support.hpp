@@ -3,6 +3,7 @@
 #pragma once
 
 #include "gl/gl_context.hpp"
+#include "golden.hpp"
 #include "host/host.hpp"
 #include "image/image.hpp"
 #include "util/log.hpp"
@@ -53,42 +54,6 @@ inline Run run_atoll(const std::string &args, const std::string &env = "") {
     while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) r.output.append(buffer.data(), n);
     const int status = pclose(pipe);
     r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return r;
-}
-
-// A rendered frame (linear) against a golden PNG (sRGB, 8 bits), RGB only, Magnum-style max and
-// mean thresholds in 1/255. ATOLL_UPDATE_GOLDENS=1 rewrites the golden instead. On a failure
-// the actual image and a difference image (x8) go to <build>/golden-failures/ and the message
-// names them; `quiet` leaves them out (mutation checks, which expect to fail).
-struct GoldenResult {
-    bool pass;
-    image::Difference diff;
-    std::string message;
-};
-inline GoldenResult compare_golden(const image::Image &linear, const std::filesystem::path &golden, float max_255,
-                                   double mean_255, bool quiet = false) {
-    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
-        image::write_image(golden.string(), linear);
-        return {true, {}, "golden image written to " + golden.string()};
-    }
-    auto srgb = image::encode_srgb(linear);
-    for (float &v : srgb.pixels) v = std::round(v * 255.0f) / 255.0f;
-    const auto expected = image::read_image(golden.string());
-    GoldenResult r{false, image::compare_rgb(srgb, expected), {}};
-    char text[160];
-    std::snprintf(text, sizeof text, "%s: max %.1f/255 (limit %.1f), mean %.3f/255 (limit %.3f)",
-                  golden.filename().string().c_str(), r.diff.max * 255.0f, max_255, r.diff.mean * 255.0, mean_255);
-    r.message = text;
-    r.pass = r.diff.max * 255.0f <= max_255 && r.diff.mean * 255.0 <= mean_255;
-    if (!r.pass && !quiet) {
-        const auto dir = binary_dir() / "golden-failures";
-        std::filesystem::create_directories(dir);
-        const auto stem = golden.stem().string();
-        image::write_image((dir / (stem + ".actual.png")).string(), linear);
-        image::write_image((dir / (stem + ".diff.png")).string(), image::difference_image(srgb, expected, 8.0f));
-        r.message += "; actual " + (dir / (stem + ".actual.png")).string() + ", difference x8 " +
-                     (dir / (stem + ".diff.png")).string();
-    }
     return r;
 }
 

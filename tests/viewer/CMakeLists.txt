@@ -18,8 +18,9 @@ endforeach()
 
 add_executable(atoll-viewer-tests ViewerGLTest.cpp)
 target_link_libraries(atoll-viewer-tests PRIVATE Atoll::core GTest::gtest_main)
+target_include_directories(atoll-viewer-tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/gl) # golden.hpp
 target_compile_definitions(atoll-viewer-tests PRIVATE
-  ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}"
   ATOLL_VIEWER="$<TARGET_FILE:atoll-viewer>"
   RELOAD_V1="$<TARGET_FILE:test_plugin_viewer_reload_v1>"
   RELOAD_V2="$<TARGET_FILE:test_plugin_viewer_reload_v2>")

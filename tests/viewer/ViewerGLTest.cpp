@@ -1,6 +1,7 @@
 // atoll-viewer in a real window (Xvfb in CI), driven as a subprocess: a golden screenshot, the
 // GUI drawing over it, a save that loses nothing, and hot reloads of the scene, of a plugin
 // library swapped under the running viewer, and of that plugin's shaders.
+#include "golden.hpp"
 #include "image/image.hpp"
 #include "scene/scene_file.hpp"
 
@@ -21,6 +22,7 @@ using atl::scene::Json;
 namespace {
 
 const fs::path k_source = ATOLL_SOURCE_DIR;
+const fs::path k_golden = k_source / "tests/golden/viewer_sky.png";
 
 struct Result {
     int status = -1;
@@ -116,24 +118,27 @@ TEST_F(ViewerGLTest, SkyScreenshotMatchesGolden) {
     const auto image = atl::image::read_image(shot.string());
     ASSERT_EQ(image.width, 320u);
     ASSERT_EQ(image.height, 180u);
-    const fs::path golden = k_source / "tests/golden/viewer_sky.png";
-    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
-        fs::copy_file(shot, golden, fs::copy_options::overwrite_existing);
-        GTEST_SKIP() << "golden image written to " << golden;
-    }
-    const auto diff = atl::image::compare(image, atl::image::read_image(golden.string()));
     // One 8-bit step (llvmpipe versions round differently), and tiny on average.
-    EXPECT_LE(diff.max, 1.5f / 255.0f) << "max delta " << diff.max * 255.0f << " (8-bit steps)";
-    EXPECT_LE(diff.mean, 0.1 / 255.0) << "mean delta " << diff.mean * 255.0 << " (8-bit steps)";
+    const auto g = atl::test::compare_golden_png(shot, k_golden, 1.5f, 0.1, false, atl::test::Channels::rgba);
+    EXPECT_TRUE(g.pass) << g.message;
+}
+
+// The screenshot shows the scene as the viewer set it: a parameter changed a little fails it.
+TEST_F(ViewerGLTest, SkyScreenshotGoldenFailsWhenTheSkyChanges) {
+    const fs::path shot = dir / "mutated.png";
+    const auto r = run_viewer(quote(k_source / "scenes/sky.json") +
+                              " --frames 5 --size 320x180 --hide-gui --set sky.sharpness=1.3 --screenshot " + quote(shot));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto g = atl::test::compare_golden_png(shot, k_golden, 1.5f, 0.1, true, atl::test::Channels::rgba);
+    EXPECT_FALSE(g.pass) << "sky.sharpness=1.3 still matches the golden: " << g.message;
 }
 
 TEST_F(ViewerGLTest, GuiDrawsPanelsOverTheScene) {
     const fs::path shot = dir / "gui.png";
     const auto r = run_viewer(quote(k_source / "scenes/sky.json") + " --frames 3 --size 320x180 --screenshot " + quote(shot));
     ASSERT_EQ(r.status, 0) << r.output;
-    const auto golden = atl::image::read_image((k_source / "tests/golden/viewer_sky.png").string());
-    const auto diff = atl::image::compare(atl::image::read_image(shot.string()), golden);
-    EXPECT_GT(diff.mean, 5.0 / 255.0) << "the panels should cover much of a small window";
+    const auto g = atl::test::compare_golden_png(shot, k_golden, 1.5f, 0.1, true, atl::test::Channels::rgba);
+    EXPECT_GT(g.diff.mean, 5.0 / 255.0) << "the panels should cover much of a small window: " << g.message;
 }
 
 TEST_F(ViewerGLTest, SaveRoundTripKeepsUnknownKeysAndOrder) {

@@ -86,20 +86,38 @@ TEST(TerrainGLTest, LoadsAloneAndDrawsOverTheClearedTargets) {
     EXPECT_EQ(host.pass_infos()[order[2].pass].name, "terrain.draw");
 }
 
+const auto k_golden = source_dir() / "plugins/terrain/tests/golden/terrain.png";
+const std::string k_golden_params = R"("mesh_resolution": 129, "height_scale": 12)";
+// Rasterisation at triangle edges may move by a pixel between llvmpipe versions. Alpha counts:
+// the terrain writes it over the cleared target.
+constexpr float k_golden_max = 40.0f;
+constexpr double k_golden_mean = 0.5;
+
 TEST(TerrainGLTest, MatchesGoldenImage) {
     atl::host::Host host(options());
-    const auto linear = render(host, write_scene("golden", R"("mesh_resolution": 129, "height_scale": 12)"));
-    auto srgb = atl::image::encode_srgb(linear);
-    for (float &v : srgb.pixels) v = std::round(v * 255.0f) / 255.0f;
-    const auto golden_path = (source_dir() / "plugins/terrain/tests/golden/terrain.png").string();
-    if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
-        atl::image::write_image(golden_path, linear);
-        GTEST_SKIP() << "golden image written to " << golden_path;
+    const auto r = compare_golden(render(host, write_scene("golden", k_golden_params)), k_golden, k_golden_max,
+                                  k_golden_mean, false, Channels::rgba);
+    EXPECT_TRUE(r.pass) << r.message;
+}
+
+// The shape, the grid and the shading each show in the golden (the normal methods differ at
+// the heightmap's border only, outside this view).
+TEST(TerrainGLTest, GoldenFailsWhenAFeatureIsOffOrCoarser) {
+    const std::vector<std::string> mutations = {
+        R"("mesh_resolution": 129, "height_scale": 10)",    // lower hills
+        R"("mesh_resolution": 65, "height_scale": 12)",     // a coarser grid
+        k_golden_params + R"(, "blend": 0.15)",             // a wider sand-to-grass transition
+        k_golden_params + R"(, "sand_level": 0.2)",         // the sand-to-grass boundary moved
+        k_golden_params + R"(, "sun_direction": [0.6, 0.6, 0.35])",
+        k_golden_params + R"(, "ambient_color": [0.1, 0.1, 0.1])", // less fill light
+    };
+    for (const auto &m : mutations) {
+        atl::host::Host host(options());
+        const auto scene = write_scene("mutated", m);
+        const auto r = compare_golden(render(host, scene), k_golden, k_golden_max, k_golden_mean, true, Channels::rgba);
+        std::printf("mutation %s: %s\n", m.c_str(), r.message.c_str());
+        EXPECT_FALSE(r.pass) << m << " still matches the golden: " << r.message;
     }
-    const auto diff = atl::image::compare(srgb, atl::image::read_image(golden_path));
-    // Rasterisation at triangle edges may move by a pixel between llvmpipe versions.
-    EXPECT_LE(diff.max, 40.0f / 255.0f) << diff.max * 255.0f;
-    EXPECT_LE(diff.mean, 0.5 / 255.0) << diff.mean * 255.0;
 }
 
 TEST(TerrainGLTest, StabilityCasesRenderWithoutNaN) {
