@@ -23,3 +23,10 @@ target_compile_definitions(atoll-host-benchmark PRIVATE ATOLL_TEST_PLUGIN_DIR="$
   ATOLL_BENCH_PLUGIN_DIR="${bench_plugins}")
 get_property(test_plugins GLOBAL PROPERTY ATOLL_TEST_PLUGINS)
 add_dependencies(atoll-host-benchmark ${test_plugins} ${bench_targets})
+
+# Whole frames of scenes/lighting.json with the in-tree plugins (the lighting README's frame times).
+add_executable(atoll-scene-benchmark SceneBenchmark.cpp)
+target_link_libraries(atoll-scene-benchmark PRIVATE Atoll::core benchmark::benchmark)
+target_compile_definitions(atoll-scene-benchmark PRIVATE ATOLL_PLUGIN_DIR="${ATOLL_PLUGIN_OUTPUT_DIR}"
+  ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(atoll-scene-benchmark atoll_plugin_sky atoll_plugin_terrain atoll_plugin_primitives atoll_plugin_lighting)

@@ -366,29 +366,62 @@ TEST(DofGLTest, GoldenFailsWhenTheFeatureBreaks) {
     }
 }
 
-// The README's error table: every mode and setting against the accumulation reference (256
-// pinhole cameras) at 320x180. Frame times come from `atoll bench --sync` (plugins/dof/README.md).
-TEST(DofGLTest, Numbers) {
-    if (!std::getenv("ATOLL_DOF_NUMBERS")) GTEST_SKIP() << "set ATOLL_DOF_NUMBERS=1";
-    auto host = scene_host({});
-    const auto reference = accumulation_reference(*host, 0.4f, 10.0f, 256);
-    const std::vector<std::vector<std::string>> rows = {
-        {"dof.aperture_mm=0"},
-        {},
-        {"dof.taps=bilinear"},
-        {"dof.resolution=half"},
-        {"dof.resolution=half", "dof.taps=bilinear"},
-        {"dof.sigma=1.5"},
-        {"dof.mode=seed", "dof.sigma=2.6"},
-        {"dof.mode=seed", "dof.sigma=2.6", "dof.focus_v=1"},
-        {"dof.mode=seed", "dof.sigma=2.6", "dof.resolution=half"},
-        {"dof.autofocus=true", "dof.autofocus_time=0"},
+// The README's error table (plugins/dof/README.md), every mode and setting against the
+// accumulation reference, as the order it shows: every thin-lens setting much closer to the
+// reference than the sharp image; bilinear taps the discrete ones' equal; half resolution costs
+// a little; the seed's blend costs more, and more again focused on the sky or at half resolution.
+// By default at 160x90 with 64 cameras (where the seed's sigma, in pixels, blurs more than the
+// sharp image misses); ATOLL_DOF_NUMBERS=1: the README's 320x180 and 256 cameras (a minute).
+TEST(DofGLTest, EveryTableRowAgainstTheAccumulationReference) {
+    const bool full = std::getenv("ATOLL_DOF_NUMBERS") != nullptr;
+    const uint32_t w = full ? 320 : 160, h = full ? 180 : 90;
+    auto host = scene_host({}, w, h);
+    const auto reference = accumulation_reference(*host, 0.4f, 10.0f, full ? 256 : 64);
+    const auto sharp = atl::metrics::compare(sharp_of(*host), reference, 1.0);
+    struct Row {
+        std::vector<std::string> assignments;
+        atl::metrics::Comparison e;
     };
-    for (const auto &row : rows) {
-        auto h = scene_host(row);
-        const auto e = atl::metrics::compare(post(*h), reference, 1.0);
+    std::vector<Row> rows = {
+        {{"dof.aperture_mm=0"}, {}},
+        {{}, {}},
+        {{"dof.taps=bilinear"}, {}},
+        {{"dof.resolution=half"}, {}},
+        {{"dof.resolution=half", "dof.taps=bilinear"}, {}},
+        {{"dof.sigma=1.5"}, {}},
+        {{"dof.mode=seed", "dof.sigma=2.6"}, {}},
+        {{"dof.mode=seed", "dof.sigma=2.6", "dof.focus_v=1"}, {}},
+        {{"dof.mode=seed", "dof.sigma=2.6", "dof.resolution=half"}, {}},
+        {{"dof.autofocus=true", "dof.autofocus_time=0"}, {}},
+    };
+    std::printf("%ux%u, the sharp image: %.2f dB, SSIM %.4f\n| setting | PSNR dB | SSIM |\n", w, h, sharp.psnr, sharp.ssim);
+    for (auto &row : rows) {
+        auto h_row = scene_host(row.assignments, w, h);
+        const auto image = post(*h_row);
+        ASSERT_EQ(non_finite(image), 0u);
+        row.e = atl::metrics::compare(image, reference, 1.0);
         std::string label;
-        for (const auto &a : row) label += (label.empty() ? "" : " ") + a;
-        std::printf("| %s | %.2f | %.4f |\n", label.empty() ? "defaults" : label.c_str(), e.psnr, e.ssim);
+        for (const auto &a : row.assignments) label += (label.empty() ? "" : " ") + a;
+        std::printf("| %s | %.2f | %.4f |\n", label.empty() ? "defaults" : label.c_str(), row.e.psnr, row.e.ssim);
     }
+    const auto &none = rows[0].e, &defaults = rows[1].e, &bilinear = rows[2].e, &half = rows[3].e,
+               &half_bilinear = rows[4].e, &small_cap = rows[5].e, &seed = rows[6].e, &seed_sky = rows[7].e,
+               &seed_half = rows[8].e, &autofocus = rows[9].e;
+    EXPECT_NEAR(none.psnr, sharp.psnr, 0.05) << "aperture 0 is the sharp image";
+    for (const auto *thin_lens : {&defaults, &bilinear, &half, &half_bilinear, &small_cap, &autofocus}) {
+        EXPECT_GT(thin_lens->psnr, sharp.psnr + 3.0) << "row " << thin_lens - &rows[0].e;
+        EXPECT_GT(thin_lens->ssim, sharp.ssim) << "row " << thin_lens - &rows[0].e;
+    }
+    EXPECT_NEAR(bilinear.psnr, defaults.psnr, 0.1);
+    EXPECT_NEAR(half_bilinear.psnr, half.psnr, 0.1);
+    EXPECT_LT(half.psnr, defaults.psnr);
+    EXPECT_GT(half.psnr, defaults.psnr - 2.5);
+    // The cap binds only where the blur is wide in pixels: at 320x180, not at 160x90.
+    if (full) {
+        EXPECT_LT(small_cap.psnr, defaults.psnr);
+    }
+    EXPECT_LT(seed.psnr, defaults.psnr - 1.0) << "the seed's blend against the thin lens";
+    EXPECT_LT(seed_sky.psnr, seed.psnr) << "the seed focused on the sky against at the centre";
+    EXPECT_LT(seed_half.psnr, seed.psnr);
+    EXPECT_GT(autofocus.psnr, defaults.psnr - 1.5);
 }

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <cstdlib>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <random>
 
@@ -752,63 +753,82 @@ TEST(LightingGLTest, InvalidShadowRangeIsAClearError) {
     EXPECT_TRUE(logs.contains("shadow_far")) << logs.all();
 }
 
-// The README's numbers: ATOLL_LIGHTING_NUMBERS=1 ./atoll-lighting-tests --gtest_filter=*Numbers*
-// (skipped otherwise: it takes minutes on llvmpipe).
-TEST(LightingGLTest, Numbers) {
-    if (!std::getenv("ATOLL_LIGHTING_NUMBERS")) GTEST_SKIP() << "set ATOLL_LIGHTING_NUMBERS=1";
-    auto lit_ms = [](const atl::host::FrameStats &st) {
-        double ms = 0;
-        for (const auto &p : st.passes)
-            if (p.name.rfind("lighting.shadow", 0) == 0 || p.name == "terrain.draw" || p.name == "primitives.draw") ms += p.gpu_ms;
-        return ms;
-    };
-    {
-        auto host = scene_host({"terrain.mesh_resolution=257", "lighting.shadow_map_size=8192", "lighting.pcf_radius=3"});
-        host->settings().width = 640, host->settings().height = 360;
-        const auto reference = render(*host);
-        std::printf("map,pcf,rmse,psnr_db,shadow+lit_gpu_ms\n");
-        for (const char *size : {"512", "1024", "2048", "4096"})
-            for (int pcf = 0; pcf <= 3; ++pcf) {
-                host->apply_assignment(std::string("lighting.shadow_map_size=") + size);
-                host->apply_assignment("lighting.pcf_radius=" + std::to_string(pcf));
-                host->render_frame(0, 0); // warm the variant and the map
-                host->apply_assignment("primitives.box[box0].color=0.8,0.3,0.25"); // a caster "change": re-render both
-                const auto st = host->render_frame(0, 1);
-                const auto im = host->read_resource("scene.color");
-                const double e = atl::metrics::rmse(atl::image::encode_srgb(im), atl::image::encode_srgb(reference));
-                std::printf("%s,%d,%.5f,%.2f,%.1f\n", size, pcf, e, atl::metrics::psnr(e, 1.0), lit_ms(st));
-            }
-    }
-    {   // Acne on scenes/lighting_acne.json at 640x360, per bias setting.
-        Acne acne(640, 360);
-        std::printf("constant_bias,slope_bias,normal_offset,acne_percent\n");
-        uint64_t frame = 1;
-        for (const char *b : {"0", "0.02", "0.1"})
-            for (const char *sl : {"0", "1.5", "4"})
-                for (const char *no : {"0", "0.05", "0.2"})
-                    std::printf("%s,%s,%s,%.2f\n", b, sl, no, 100.0 * acne.rate(b, sl, no, frame++));
-    }
-    {   // Frame time of scenes/lighting.json at 1280x720, as shipped: median of frames 2-11.
-        auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
-        host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
-        const char *cases[] = {"static lights", "the sun moving every frame", "sphere0 bobbing (animated caster)"};
-        uint64_t frame = 0;
-        for (int c = 0; c < 3; ++c) {
-            if (c == 2) host->apply_assignment("lighting.directional_light[sun].direction=0.5,-0.55,0.65");
-            if (c == 2) host->apply_assignment("primitives.sphere[sphere0].bob=1");
-            std::vector<double> ms;
-            for (int f = 0; f < 12; ++f, ++frame) {
-                if (c == 1) host->apply_assignment("lighting.directional_light[sun].direction=" + std::to_string(0.5 + 0.01 * f) + ",-0.55,0.65");
-                const auto t0 = std::chrono::steady_clock::now();
-                host->render_frame(double(frame) / 60.0, frame);
-                glFinish();
-                if (f >= 2) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-            }
-            std::sort(ms.begin(), ms.end());
-            std::printf("lighting.json 1280x720 %s: %.1f ms/frame median (%.1f..%.1f)\n", cases[c],
-                        0.5 * (ms[4] + ms[5]), ms.front(), ms.back());
+// The README's shadow-error and acne tables, as properties: the error against a finer, wider
+// reference falls as the map grows (at every PCF radius), and acne never grows with any of the
+// three biases. By default a corner of each table at 320x180, in seconds; with
+// ATOLL_LIGHTING_NUMBERS=1 the README's whole tables at 640x360 (minutes on llvmpipe), checked the
+// same way. Frame times are a benchmark (benchmarks/SceneBenchmark.cpp).
+bool readme_tables() { return std::getenv("ATOLL_LIGHTING_NUMBERS") != nullptr; }
+
+TEST(LightingGLTest, ShadowErrorFallsAsTheMapGrows) {
+    const bool full = readme_tables();
+    const std::string reference_size = full ? "8192" : "4096";
+    const std::vector<std::string> sizes = full ? std::vector<std::string>{"512", "1024", "2048", "4096"}
+                                                : std::vector<std::string>{"512", "1024", "2048"};
+    const std::vector<int> radii = full ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{1, 3};
+    auto host = scene_host({"terrain.mesh_resolution=257", "lighting.shadow_map_size=" + reference_size,
+                            "lighting.pcf_radius=3"});
+    if (full) host->settings().width = 640, host->settings().height = 360;
+    const auto reference = atl::image::encode_srgb(render(*host));
+    std::printf("reference %sx%s, PCF 3, %ux%u\nmap,pcf,rmse,psnr_db\n", reference_size.c_str(), reference_size.c_str(),
+                host->settings().width, host->settings().height);
+    uint64_t frame = 1;
+    for (int pcf : radii) {
+        std::vector<double> errors;
+        for (const auto &size : sizes) {
+            host->apply_assignment("lighting.shadow_map_size=" + size);
+            host->apply_assignment("lighting.pcf_radius=" + std::to_string(pcf));
+            const auto im = render(*host, frame++);
+            ASSERT_EQ(bad_pixels(im), 0u) << size << " PCF " << pcf;
+            errors.push_back(atl::metrics::rmse(atl::image::encode_srgb(im), reference));
+            std::printf("%s,%d,%.5f,%.2f\n", size.c_str(), pcf, errors.back(), atl::metrics::psnr(errors.back(), 1.0));
         }
+        // Each step no worse (PCF 0 levels off at the reference's own blur), the whole range better.
+        for (size_t k = 1; k < errors.size(); ++k)
+            EXPECT_LE(errors[k], errors[k - 1] * 1.05) << sizes[k] << " against " << sizes[k - 1] << ", PCF " << pcf;
+        EXPECT_LT(errors.back(), 0.75 * errors.front()) << "PCF " << pcf << ": " << sizes.back() << " against "
+                                                        << sizes.front();
+        EXPECT_GT(errors.front(), 0.0) << "PCF " << pcf << ": the smallest map cannot match the reference";
     }
+}
+
+TEST(LightingGLTest, AcneFallsAsEveryBiasGrows) {
+    const bool full = readme_tables();
+    const std::vector<std::string> constant = full ? std::vector<std::string>{"0", "0.02", "0.1"}
+                                                   : std::vector<std::string>{"0", "0.02"};
+    const std::vector<std::string> slope = full ? std::vector<std::string>{"0", "1.5", "4"}
+                                                : std::vector<std::string>{"0", "1.5"};
+    const std::vector<std::string> offset = full ? std::vector<std::string>{"0", "0.05", "0.2"}
+                                                 : std::vector<std::string>{"0", "0.05"};
+    Acne acne(full ? 640 : 320, full ? 360 : 180);
+    std::printf("constant_bias,slope_bias,normal_offset,acne_percent\n");
+    // rate[b][s][o]
+    std::vector<std::vector<std::vector<double>>> rate(constant.size(), std::vector<std::vector<double>>(slope.size()));
+    uint64_t frame = 1;
+    for (size_t b = 0; b < constant.size(); ++b)
+        for (size_t sl = 0; sl < slope.size(); ++sl)
+            for (size_t o = 0; o < offset.size(); ++o) {
+                rate[b][sl].push_back(acne.rate(constant[b], slope[sl], offset[o], frame++));
+                std::printf("%s,%s,%s,%.2f\n", constant[b].c_str(), slope[sl].c_str(), offset[o].c_str(),
+                            100.0 * rate[b][sl][o]);
+            }
+    // One pixel in ten thousand of slack: the lit set's edge moves with the map's texels.
+    constexpr double k_slack = 1e-4;
+    for (size_t b = 0; b < constant.size(); ++b)
+        for (size_t sl = 0; sl < slope.size(); ++sl)
+            for (size_t o = 0; o < offset.size(); ++o) {
+                const std::string at = constant[b] + "/" + slope[sl] + "/" + offset[o];
+                if (b) {
+                    EXPECT_LE(rate[b][sl][o], rate[b - 1][sl][o] + k_slack) << "a larger constant bias at " << at;
+                }
+                if (sl) {
+                    EXPECT_LE(rate[b][sl][o], rate[b][sl - 1][o] + k_slack) << "a larger slope bias at " << at;
+                }
+                if (o) {
+                    EXPECT_LE(rate[b][sl][o], rate[b][sl][o - 1] + k_slack) << "a larger normal offset at " << at;
+                }
+            }
+    EXPECT_GT(rate[0][0][0], 0.5) << "without biases the grazing sun speckles most of the lit side";
 }
 
 // terrain.shadow_caster_step draws every step-th grid vertex into the shadow maps: the shadows

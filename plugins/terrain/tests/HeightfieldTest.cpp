@@ -77,17 +77,33 @@ TEST(HeightfieldTest, SlopeFormulasAreExactForQuadratics) {
     EXPECT_NEAR(heightfield_slope(f(0), f(h), f(2 * h), f(3 * h), f(4 * h), 2, 5, h, 1), 6.0f * 2 * h - 2.0f, 1e-5f);
 }
 
-TEST(HeightfieldTest, PrintsTheNormalErrorTable) {
+// The README's CPU table, and the order it shows: 8-bit terracing dominates (16 bits are ten
+// times better inside, for every method), a steeper field is harder, and with 16-bit data the
+// one-sided second-order border (central) is ten times better than clamping or the seed's.
+TEST(HeightfieldTest, NormalErrorTableOrder) {
     std::printf("method,bits,height_scale,interior_mean_deg,interior_max_deg,border_mean_deg,border_max_deg\n");
     const char *names[] = {"seed", "central", "central_clamp"};
+    const int bit_depths[] = {8, 16};
+    const float scales[] = {16.0f, 256.0f};
+    Error e[3][2][2];
     for (int m = 0; m < 3; ++m)
-        for (int bits : {8, 16})
-            for (float scale : {16.0f, 256.0f}) {
-                const auto e = normal_error(sample(513, bits), 64.0f, scale, NormalMethod(m));
-                std::printf("%s,%d,%g,%.4f,%.4f,%.4f,%.4f\n", names[m], bits, scale, e.interior_mean,
-                            e.interior_max, e.border_mean, e.border_max);
-                EXPECT_TRUE(std::isfinite(e.interior_max) && std::isfinite(e.border_max));
+        for (int b = 0; b < 2; ++b)
+            for (int s = 0; s < 2; ++s) {
+                const auto &r = e[m][b][s] = normal_error(sample(513, bit_depths[b]), 64.0f, scales[s], NormalMethod(m));
+                std::printf("%s,%d,%g,%.4f,%.4f,%.4f,%.4f\n", names[m], bit_depths[b], scales[s], r.interior_mean,
+                            r.interior_max, r.border_mean, r.border_max);
+                EXPECT_TRUE(std::isfinite(r.interior_max) && std::isfinite(r.border_max));
             }
+    for (int m = 0; m < 3; ++m)
+        for (int s = 0; s < 2; ++s) {
+            EXPECT_LT(e[m][1][s].interior_mean, 0.1 * e[m][0][s].interior_mean) << names[m] << " at scale " << scales[s];
+            for (int b = 0; b < 2; ++b)
+                EXPECT_GT(e[m][b][1].interior_mean, e[m][b][0].interior_mean) << names[m] << ", " << bit_depths[b] << " bits";
+        }
+    for (int s = 0; s < 2; ++s)
+        for (int other : {0, 2})
+            EXPECT_LT(e[1][1][s].border_mean, 0.1 * e[other][1][s].border_mean) << "central against " << names[other]
+                                                                                << " at scale " << scales[s];
 }
 
 TEST(HeightfieldTest, NumericalHazardsGiveFiniteUnitNormals) {
