@@ -127,7 +127,7 @@ TEST(TessellationMeasureGLTest, ErrorAgainstPrimitives) {
 // The island's terrain tessellated (its quad off) against the plain 513 x 513 grid it draws
 // with the tessellation plugin disabled, the full-resolution surface: along each metric the error
 // falls as the primitives grow, and stays small. By default at 320x180 and two rows per metric;
-// ATOLL_TESS_MEASURE=1: the README's rows at the scene's size.
+// ATOLL_TESS_MEASURE=1: the README's rows (uniform 8 and 16 among them) at the scene's size.
 TEST(TessellationMeasureGLTest, IslandTerrainAgainstThePlainGrid) {
     const bool full = readme_tables();
     auto island_host = [&] {
@@ -143,19 +143,24 @@ TEST(TessellationMeasureGLTest, IslandTerrainAgainstThePlainGrid) {
     const auto plain = measure(*grid, {});
     std::printf("island,setting,primitives,rmse_vs_grid513\nisland,plain grid 513,%llu,0\n",
                 static_cast<unsigned long long>(plain.primitives));
-    std::vector<std::vector<std::vector<std::string>>> metrics = {
-        {{"tessellation.metric=uniform", "tessellation.max_level=8"},
-         {"tessellation.metric=uniform", "tessellation.max_level=16"}},
-        {{"tessellation.metric=screen", "tessellation.target_pixels=12"},
-         {"tessellation.metric=screen", "tessellation.target_pixels=3"}},
+    // One host for every row: each row sets every parameter the metrics read.
+    auto uniform = [](const char *level) {
+        return std::vector<std::string>{"tessellation.metric=uniform", std::string("tessellation.max_level=") + level};
     };
+    auto screen = [](const char *target) {
+        return std::vector<std::string>{"tessellation.metric=screen", "tessellation.max_level=16",
+                                        std::string("tessellation.target_pixels=") + target};
+    };
+    std::vector<std::vector<std::vector<std::string>>> metrics = {{uniform("4"), uniform("8")},
+                                                                  {screen("12"), screen("3")}};
     if (full) {
-        metrics[1].insert(metrics[1].begin() + 1,
-                          std::vector<std::string>{"tessellation.metric=screen", "tessellation.target_pixels=6"});
-        metrics.push_back({{"tessellation.metric=distance", "tessellation.near=20", "tessellation.far=80"}});
+        metrics[0].push_back(uniform("16"));
+        metrics[1].insert(metrics[1].begin() + 1, screen("6"));
+        metrics.push_back({{"tessellation.metric=distance", "tessellation.max_level=16", "tessellation.near=20",
+                            "tessellation.far=80"}});
     }
+    auto host = island_host();
     for (const auto &rows : metrics) {
-        auto host = island_host();
         std::vector<Measured> measured;
         for (const auto &row : rows) measured.push_back(measure(*host, row));
         expect_quality_order(rows, measured, plain.image, "island,");
