@@ -408,9 +408,9 @@ TEST(DofGLTest, EveryTableRowAgainstTheAccumulationReference) {
                &half_bilinear = rows[4].e, &small_cap = rows[5].e, &seed = rows[6].e, &seed_sky = rows[7].e,
                &seed_half = rows[8].e, &autofocus = rows[9].e;
     EXPECT_NEAR(none.psnr, sharp.psnr, 0.05) << "aperture 0 is the sharp image";
-    for (const auto *thin_lens : {&defaults, &bilinear, &half, &half_bilinear, &small_cap, &autofocus}) {
-        EXPECT_GT(thin_lens->psnr, sharp.psnr + 3.0) << "row " << thin_lens - &rows[0].e;
-        EXPECT_GT(thin_lens->ssim, sharp.ssim) << "row " << thin_lens - &rows[0].e;
+    for (size_t thin_lens : {1, 2, 3, 4, 5, 9}) {
+        EXPECT_GT(rows[thin_lens].e.psnr, sharp.psnr + 3.0) << "row " << thin_lens;
+        EXPECT_GT(rows[thin_lens].e.ssim, sharp.ssim) << "row " << thin_lens;
     }
     EXPECT_NEAR(bilinear.psnr, defaults.psnr, 0.1);
     EXPECT_NEAR(half_bilinear.psnr, half.psnr, 0.1);
