@@ -29,7 +29,7 @@ glm::vec3 from_angles(float yaw, float pitch) {
 
 } // namespace
 
-CameraInput read_input(GLFWwindow *window, CameraMode mode, bool gui_has_mouse, bool gui_has_keys) {
+CameraInput read_input(const FrameInput &input, CameraMode mode, bool gui_has_mouse, bool gui_has_keys) {
     CameraInput in;
     const ImGuiIO &io = ImGui::GetIO();
     if (!gui_has_mouse) {
@@ -42,11 +42,11 @@ CameraInput read_input(GLFWwindow *window, CameraMode mode, bool gui_has_mouse, 
     // A mouse delta of FLT_MAX marks "no previous position" in ImGui.
     if (std::abs(in.mouse_dx) > 1e6f || std::abs(in.mouse_dy) > 1e6f) in.mouse_dx = in.mouse_dy = 0;
     if (!gui_has_keys && mode == CameraMode::fly) {
-        auto key = [&](int k) { return glfwGetKey(window, k) == GLFW_PRESS ? 1.0f : 0.0f; };
+        auto key = [&](int k) { return input.plain(k) ? 1.0f : 0.0f; };
         in.move[0] = key(GLFW_KEY_D) - key(GLFW_KEY_A);
         in.move[1] = key(GLFW_KEY_E) - key(GLFW_KEY_Q);
         in.move[2] = key(GLFW_KEY_W) - key(GLFW_KEY_S);
-        in.fast = key(GLFW_KEY_LEFT_SHIFT) > 0;
+        in.fast = input.shift();
     }
     return in;
 }

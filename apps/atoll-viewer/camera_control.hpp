@@ -2,9 +2,8 @@
 // free-fly camera (WASD + mouse). Both edit host.settings().camera, so a save writes them.
 #pragma once
 
+#include "input_queue.hpp"
 #include "scene/scene_file.hpp"
-
-struct GLFWwindow;
 
 namespace atl::viewer {
 
@@ -17,8 +16,9 @@ struct CameraInput {
     bool fast = false;
 };
 
-// Reads mouse and keys from the window unless the GUI wants them.
-CameraInput read_input(GLFWwindow *window, CameraMode mode, bool gui_has_mouse, bool gui_has_keys);
+// Mouse and keys of this frame's input unless the GUI wants them. A key held with Ctrl or Alt,
+// or pressed in such a chord (Ctrl+S), is a shortcut and never moves the camera.
+CameraInput read_input(const FrameInput &input, CameraMode mode, bool gui_has_mouse, bool gui_has_keys);
 
 // Moves the camera; `speed` is in world units per second for the fly camera.
 void update_camera(scene::Camera &camera, CameraMode mode, const CameraInput &in, double dt, float speed);

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 namespace atl::viewer {
 namespace {
@@ -61,7 +62,9 @@ Viewer::Viewer(Options options) : options_(std::move(options)) {
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr; // no imgui.ini dropped into the user's folder
     ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(static_cast<GLFWwindow *>(window_->native()), true);
+    // The viewer owns the input callbacks and feeds ImGui from its queue each frame.
+    input_ = std::make_unique<InputQueue>(static_cast<GLFWwindow *>(window_->native()));
+    ImGui_ImplGlfw_InitForOpenGL(static_cast<GLFWwindow *>(window_->native()), false);
     ImGui_ImplOpenGL3_Init("#version 450");
     presenter_ = std::make_unique<Presenter>();
 
@@ -86,6 +89,7 @@ Viewer::~Viewer() {
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
+    input_.reset();
     log::set_sink(g_previous_sink);
     window_.reset();
 }
@@ -180,22 +184,22 @@ void Viewer::poll_reloads() {
         exit_countdown_ = 3; // a few frames with the new code before the screenshot
 }
 
-void Viewer::handle_keys() {
-    GLFWwindow *w = static_cast<GLFWwindow *>(window_->native());
-    auto pressed = [&](int key) { // once per press
-        const bool down = glfwGetKey(w, key) == GLFW_PRESS;
-        const bool edge = down && !keys_down_[key];
-        keys_down_[key] = down;
-        return edge;
-    };
-    const bool typing = ImGui::GetIO().WantCaptureKeyboard;
-    if (pressed(GLFW_KEY_F1)) show_gui_ = !show_gui_;
-    if (pressed(GLFW_KEY_F5)) want_reload_ = true;
-    if (pressed(GLFW_KEY_F12)) want_screenshot_ = true;
-    const bool ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
-    if (pressed(GLFW_KEY_S) && ctrl) want_save_ = true;
-    if (pressed(GLFW_KEY_TAB) && !typing)
-        camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit;
+void Viewer::handle_keys(const FrameInput &input) {
+    // A field being typed into keeps every key, shortcuts included.
+    if (ImGui::GetIO().WantCaptureKeyboard) return;
+    for (const auto &[key, chord] : input.presses) {
+        if (chord) {
+            if (key == GLFW_KEY_S && input.ctrl()) want_save_ = true;
+            continue;
+        }
+        switch (key) {
+        case GLFW_KEY_F1: show_gui_ = !show_gui_; break;
+        case GLFW_KEY_F5: want_reload_ = true; break;
+        case GLFW_KEY_F12: want_screenshot_ = true; break;
+        case GLFW_KEY_TAB: camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit; break;
+        default: break;
+        }
+    }
 }
 
 void Viewer::run_entity_action() {
@@ -324,8 +328,9 @@ void Viewer::frame() {
     poll_reloads();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    const FrameInput &input = input_->next_frame(ImGui::GetIO());
     ImGui::NewFrame();
-    handle_keys();
+    handle_keys(input);
 
     const double now = wall_seconds(), dt = now - last_wall_;
     last_wall_ = now;
@@ -337,13 +342,12 @@ void Viewer::frame() {
     else if (!paused_) time_ += dt;
 
     const ImGuiIO &io = ImGui::GetIO();
-    auto *native = static_cast<GLFWwindow *>(window_->native());
     // A camera on a path moves from the pose it has now; any input takes it off the path (a save
     // then writes that pose instead of the path).
     auto &camera = host_->settings().camera;
     scene::Camera moved = host::camera_at(camera, time_);
     const scene::Camera posed = moved;
-    update_camera(moved, camera_mode_, read_input(native, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard),
+    update_camera(moved, camera_mode_, read_input(input, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard),
                   dt, fly_speed_);
     if (camera.path.empty() || moved.position != posed.position || moved.target != posed.target) camera = moved;
 
@@ -382,8 +386,9 @@ void Viewer::frame() {
         save(scene_.path);
     }
     window_->swap_buffers();
-    // Tests that change files under a running viewer wait for this line.
-    if (frame_ == 0 && options_.quit_after_reloads) status("first frame shown; watching for changes", false);
+    // Tests that change files or send input to a running viewer wait for this line.
+    if (frame_ == 0) status("first frame shown; watching for changes", false);
+    if (options_.frame_delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(options_.frame_delay_ms));
     ++frame_;
 }
 

@@ -3,6 +3,7 @@
 
 #include "camera_control.hpp"
 #include "file_watch.hpp"
+#include "input_queue.hpp"
 #include "options.hpp"
 #include "panels.hpp"
 #include "plugin_reload.hpp"
@@ -33,12 +34,13 @@ private:
     void draw_gui();
     void draw_timing();
     void poll_reloads();
-    void handle_keys();
+    void handle_keys(const FrameInput &input);
     void run_entity_action();
     void status(const std::string &text, bool error);
 
     Options options_;
     std::unique_ptr<gl::Window> window_;
+    std::unique_ptr<InputQueue> input_;
     std::unique_ptr<Presenter> presenter_;
     scene::Scene scene_;
     std::unique_ptr<host::Host> host_;
@@ -69,7 +71,6 @@ private:
     uint32_t reloads_ = 0;        // scene and plugin reloads, failed ones included
     bool screenshot_ok_ = false;
     uint32_t exit_countdown_ = 0; // frames left after the last reload --quit-after-reloads wants
-    bool keys_down_[512] = {};
 };
 
 } // namespace atl::viewer

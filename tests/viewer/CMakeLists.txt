@@ -16,8 +16,10 @@ foreach(version 1 2)
   target_link_options(${target} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 endforeach()
 
-add_executable(atoll-viewer-tests ViewerGLTest.cpp)
-target_link_libraries(atoll-viewer-tests PRIVATE Atoll::core GTest::gtest_main)
+# Keys and clicks reach the viewer as X events on its window (x_input.hpp), as a user's do.
+find_package(X11 REQUIRED)
+add_executable(atoll-viewer-tests ViewerGLTest.cpp x_input.cpp)
+target_link_libraries(atoll-viewer-tests PRIVATE Atoll::core GTest::gtest_main X11::X11)
 target_compile_definitions(atoll-viewer-tests PRIVATE
   ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   ATOLL_VIEWER="$<TARGET_FILE:atoll-viewer>"

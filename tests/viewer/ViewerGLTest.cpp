@@ -3,6 +3,7 @@
 // library swapped under the running viewer, and of that plugin's shaders.
 #include "image/image.hpp"
 #include "scene/scene_file.hpp"
+#include "x_input.hpp"
 
 #include <gtest/gtest.h>
 
@@ -384,4 +385,92 @@ TEST_F(ViewerGLTest, PluginHotReloadKeepsEntitiesAndTheirValues) {
     EXPECT_EQ(patches[0]["_note"], "kept") << "renamed before the reload, still found in the file after it";
     EXPECT_EQ(patches[0]["size"], 2.0);
     EXPECT_EQ(patches[1].dump(), R"({"name":"b","size":4.0})");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Keys and the mouse, sent as X events to the viewer's window (x_input.hpp).
+
+namespace {
+
+std::array<double, 3> camera_position(const Json &scene) {
+    const Json &p = scene.at("camera").at("position");
+    return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+}
+
+// Runs the viewer on `scene` and calls `script` with the viewer's window once the first frame
+// is shown and again after each "saved" line (with the count so far); the script closes the
+// window when done. --frames bounds a run whose input went missing.
+Result drive_viewer(const fs::path &scene, const std::string &args,
+                    const std::function<void(XInput &, int saves)> &script) {
+    XInput x;
+    int saves = 0;
+    bool found = false;
+    return run_viewer(quote(scene) + " " + args, [&](const std::string &line) {
+        if (line.find("watching for changes") != std::string::npos) {
+            found = x.find("atoll-viewer: " + scene.string());
+            if (found) script(x, 0);
+        } else if (found && line.find("atoll-viewer: saved ") != std::string::npos) {
+            script(x, ++saves);
+        }
+    });
+}
+
+} // namespace
+
+// Ctrl+S in fly mode saves and does not fly the camera back, however long S is held; S alone
+// does (so the test sees movement when there is some).
+TEST_F(ViewerGLTest, CtrlChordNeverMovesTheCamera) {
+    const fs::path scene = dir / "sky.json";
+    fs::copy_file(k_source / "scenes/sky.json", scene);
+    const Json original = Json::parse(read_text(scene));
+    std::vector<Json> saved;
+    const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10", [&](XInput &x, int saves) {
+        if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
+        if (saves == 0) {
+            x.tap(XK_Tab); // fly mode
+            x.key(XK_Control_L, true);
+            x.key(XK_s, true, XInput::k_control);
+            XInput::wait_ms(300); // held over many frames
+            x.key(XK_s, false, XInput::k_control);
+            x.key(XK_Control_L, false, XInput::k_control);
+        } else if (saves == 1) {
+            x.key(XK_s, true);
+            XInput::wait_ms(300);
+            x.key(XK_s, false);
+            x.ctrl_tap(XK_s);
+        } else {
+            x.close();
+        }
+    });
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(saved.size(), 2u) << r.output;
+    EXPECT_EQ(camera_position(saved[0]), camera_position(original)) << "Ctrl+S moved the camera:\n" << saved[0].dump(2);
+    EXPECT_GT(camera_position(saved[1])[2], camera_position(original)[2] + 0.1) << "S alone flies back:\n" << saved[1].dump(2);
+}
+
+// At about 3 frames a second, a key chord and a mouse drag that start and end within one frame
+// are still applied: the events are queued, not polled.
+TEST_F(ViewerGLTest, SlowFramesLoseNoInput) {
+    const fs::path scene = dir / "sky.json";
+    fs::copy_file(k_source / "scenes/sky.json", scene);
+    const Json original = Json::parse(read_text(scene));
+    std::vector<Json> saved;
+    const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 60 --frame-delay 300", [&](XInput &x, int saves) {
+        if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
+        if (saves == 0) {
+            x.ctrl_tap(XK_s); // press and release inside one frame
+        } else if (saves == 1) {
+            x.move(80, 45);
+            x.button(1, true, 80, 45); // an orbit drag, all inside one frame
+            x.move(120, 45, XInput::k_button1);
+            x.button(1, false, 120, 45);
+            x.ctrl_tap(XK_s);
+        } else {
+            x.close();
+        }
+    });
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(saved.size(), 2u) << "a quick Ctrl+S was lost:\n" << r.output;
+    EXPECT_EQ(camera_position(saved[0]), camera_position(original));
+    EXPECT_NE(camera_position(saved[1]), camera_position(original)) << "the quick drag was lost:\n" << saved[1].dump(2);
 }
