@@ -17,6 +17,8 @@ const char *const k_usage =
     "  --save-as FILE             save to FILE instead (implies --save)\n"
     "  --hide-gui                 draw the scene without panels (F1 toggles)\n"
     "  --quit-after-reloads N     exit after N hot reloads (tests)\n"
+    "  --edit-field FIELD         open the text entry of a number field, plugin.param or\n"
+    "                             plugin.kind[entity].param, as Ctrl+click does (tests type into it)\n"
     "  --frame-delay MS           sleep MS after each frame, as on a slow machine (input tests)\n"
     "  --entity-action ACTION     after frame k, the k-th ACTION, as the entity panels do it (tests;\n"
     "                             repeatable): add plugin.kind, duplicate|delete plugin.kind[name],\n"
@@ -53,6 +55,7 @@ Options parse_options(int argc, char **argv) {
         else if (arg == "--hide-gui") o.hide_gui = true;
         else if (arg == "--entity-action") o.entity_actions.push_back(value());
         else if (arg == "--repeat-entity-actions") o.repeat_entity_actions = true;
+        else if (arg == "--edit-field") o.edit_field = value();
         else if (arg == "--frame-delay") o.frame_delay_ms = static_cast<uint32_t>(number(arg, value()));
         else if (arg == "--quit-after-reloads") o.quit_after_reloads = static_cast<uint32_t>(number(arg, value()));
         else if (arg == "--size") {

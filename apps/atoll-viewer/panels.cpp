@@ -1,6 +1,7 @@
 #include "panels.hpp"
 
 #include "options.hpp"
+#include "util/log.hpp"
 
 #include <imgui.h>
 
@@ -72,6 +73,12 @@ std::string fresh_name(const params::EntityKind &kind, const std::string &base, 
 
 const ImVec4 k_refusal(1.0f, 0.45f, 0.4f, 1.0f);
 
+// A refused value: under its field until the field takes one, and once in the log.
+void refuse_field(PanelState &state, const std::string &field, const std::string &why) {
+    state.field_refusals[field] = why;
+    log::warning("refused: " + why);
+}
+
 void show_refusal(const PanelState &state, const std::string &at) {
     if (state.refused_at != at) return;
     ImGui::PushStyleColor(ImGuiCol_Text, k_refusal);
@@ -79,9 +86,134 @@ void show_refusal(const PanelState &state, const std::string &at) {
     ImGui::PopStyleColor();
 }
 
-// A parameter of any type, STRING included; true when the user changed it.
-bool edit_value(const params::ParamDecl &decl, atoll_value &value, std::string &text) {
-    return decl.type == ATOLL_PARAM_STRING ? edit_string(decl, text) : edit_parameter(decl, value);
+// A FLOAT or INT typed as text: parsed and checked by the host's rules on Enter, refused with
+// the reason; leaving the field (or Escape) closes it.
+bool type_number(PanelState &state, const std::string &field, const params::ParamDecl &d, const char *label,
+                 atoll_value &value) {
+    std::vector<char> buffer(64, '\0');
+    std::copy_n(state.typed.begin(), std::min(state.typed.size(), buffer.size() - 1), buffer.begin());
+    if (state.focus_typing) {
+        ImGui::SetKeyboardFocusHere();
+        ImGui::SetScrollHereY();
+        state.focus_typing = false;
+    }
+    const bool enter = ImGui::InputText(label, buffer.data(), buffer.size(),
+                                        ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+    state.typed = buffer.data();
+    if (enter) {
+        try {
+            value = params::from_string(d, state.typed);
+            state.typing.clear();
+            return true;
+        } catch (const std::exception &e) {
+            refuse_field(state, field, e.what());
+            state.focus_typing = true; // stays open to be corrected
+        }
+    } else if (ImGui::IsItemDeactivated() && !state.focus_typing) {
+        state.typing.clear();
+    }
+    return false;
+}
+
+// One widget for a parameter; true, with `value` set, when the user changed it.
+bool edit_parameter(PanelState &state, const std::string &field, const params::ParamDecl &d, atoll_value &value) {
+    const std::string label = d.label.empty() ? d.name : d.label;
+    const char *l = label.c_str();
+    const bool ranged = d.has_range();
+    const bool number = d.type == ATOLL_PARAM_FLOAT || d.type == ATOLL_PARAM_INT;
+    if (number && state.open_typing == field) {
+        state.open_typing.clear();
+        state.typing = field;
+        state.typed = params::to_string(d, value);
+        state.focus_typing = true;
+    }
+    if (number && state.typing == field) return type_number(state, field, d, l, value);
+    bool changed = false;
+    // ImGui's own Ctrl+click text entry drops what it cannot parse without a word; the viewer's
+    // (type_number) says why.
+    const ImGuiSliderFlags no_input = ImGuiSliderFlags_NoInput;
+    switch (d.type) {
+    case ATOLL_PARAM_FLOAT: {
+        if (ranged) {
+            changed = ImGui::SliderScalar(l, ImGuiDataType_Double, &value.f, &d.min, &d.max, "%.4g", slider_flags(d) | no_input);
+        } else {
+            const float speed = d.step > 0 ? static_cast<float>(d.step) : 0.01f;
+            changed = ImGui::DragScalar(l, ImGuiDataType_Double, &value.f, speed, nullptr, nullptr, "%.4g", no_input);
+        }
+        break;
+    }
+    case ATOLL_PARAM_INT: {
+        if (ranged) {
+            const int64_t lo = static_cast<int64_t>(d.min), hi = static_cast<int64_t>(d.max);
+            changed = ImGui::SliderScalar(l, ImGuiDataType_S64, &value.i, &lo, &hi, "%lld", slider_flags(d) | no_input);
+        } else {
+            changed = ImGui::DragScalar(l, ImGuiDataType_S64, &value.i, d.step > 0 ? static_cast<float>(d.step) : 1.0f,
+                                        nullptr, nullptr, "%lld", no_input);
+        }
+        break;
+    }
+    case ATOLL_PARAM_BOOL: {
+        bool b = value.i != 0;
+        if ((changed = ImGui::Checkbox(l, &b))) value.i = b ? 1 : 0;
+        break;
+    }
+    case ATOLL_PARAM_ENUM: {
+        std::vector<const char *> names;
+        for (const auto &n : d.enum_names) names.push_back(n.c_str());
+        int current = static_cast<int>(value.i);
+        if ((changed = ImGui::Combo(l, &current, names.data(), static_cast<int>(names.size()))))
+            value.i = current;
+        break;
+    }
+    case ATOLL_PARAM_COLOR: {
+        // Colours above 1 are light intensities: HDR lets the picker go there.
+        const ImGuiColorEditFlags flags = ImGuiColorEditFlags_Float | (d.max > 1 ? ImGuiColorEditFlags_HDR : 0);
+        changed = ImGui::ColorEdit3(l, value.v, flags);
+        break;
+    }
+    case ATOLL_PARAM_DIRECTION: changed = edit_direction(l, value.v); break;
+    default: {
+        const float lo = ranged ? static_cast<float>(d.min) : 0.0f, hi = ranged ? static_cast<float>(d.max) : 0.0f;
+        changed = ImGui::DragFloat3(l, value.v, d.step > 0 ? static_cast<float>(d.step) : 0.05f, lo, hi);
+        break;
+    }
+    }
+    if (number && ImGui::IsItemHovered() &&
+        ((ImGui::IsMouseClicked(0) && ImGui::GetIO().KeyCtrl) || ImGui::IsMouseDoubleClicked(0))) {
+        state.typing = field;
+        state.typed = params::to_string(d, value);
+        state.focus_typing = true;
+        changed = false; // the click that opens the text entry does not also move the slider
+    }
+    if (!d.description.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d.description.c_str());
+    return changed;
+}
+
+// A STRING parameter: a text field whose change counts on Enter (or leaving the field), so a
+// heightmap path is not loaded at every keystroke.
+bool edit_string(const params::ParamDecl &d, std::string &text) {
+    const std::string label = d.label.empty() ? d.name : d.label;
+    std::vector<char> buffer(params::kMaxStringLength + 1, '\0');
+    std::copy_n(text.begin(), std::min(text.size(), params::kMaxStringLength), buffer.begin());
+    ImGui::InputText(label.c_str(), buffer.data(), buffer.size());
+    if (!d.description.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d.description.c_str());
+    if (!ImGui::IsItemDeactivatedAfterEdit()) return false;
+    text = buffer.data();
+    return true;
+}
+
+// A parameter of any type, STRING included, with the field's last refusal under it; true when
+// the user changed it.
+bool edit_value(PanelState &state, const std::string &field, const params::ParamDecl &decl, atoll_value &value,
+                std::string &text) {
+    const bool changed = decl.type == ATOLL_PARAM_STRING ? edit_string(decl, text) : edit_parameter(state, field, decl, value);
+    const auto refusal = state.field_refusals.find(field);
+    if (refusal != state.field_refusals.end()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, k_refusal);
+        ImGui::TextWrapped("%s", refusal->second.c_str());
+        ImGui::PopStyleColor();
+    }
+    return changed;
 }
 
 // The rename field of the entity, open after its Rename button; true when the name is submitted.
@@ -102,7 +234,7 @@ void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &stat
     using Op = EntityAction::Op;
     // Carried out after the loop, which walks the list the action changes.
     std::optional<EntityAction> action;
-    std::string action_at;
+    std::string action_at, action_field;
     for (const auto *kind : host.entity_kinds(id)) {
         const std::string &k = kind->name();
         ImGui::PushID(k.c_str());
@@ -119,16 +251,19 @@ void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &stat
             const auto &decls = kind->schema().decls();
             for (const auto &e : kind->entities()) {
                 const std::string at = kind->full_name() + "#" + std::to_string(e.id);
+                const std::string fields = kind->full_name() + "[" + e.name + "].";
                 ImGui::PushID(at.c_str());
+                if (state.open_typing.starts_with(fields)) ImGui::SetNextItemOpen(true);
                 if (ImGui::TreeNodeEx("##entity", ImGuiTreeNodeFlags_Framed, "%s", e.name.c_str())) {
                     for (size_t i = 0; i < decls.size(); ++i) {
                         atoll_value value = e.values.values[i];
                         std::string text = e.values.texts[i];
-                        if (!edit_value(decls[i], value, text)) continue;
+                        if (!edit_value(state, fields + decls[i].name, decls[i], value, text)) continue;
                         const auto json = decls[i].type == ATOLL_PARAM_STRING ? nlohmann::ordered_json(text)
                                                                              : params::to_json(decls[i], value);
                         action = EntityAction{Op::set, id, k, e.name, decls[i].name, json};
                         action_at = at;
+                        action_field = fields + decls[i].name;
                     }
                     if (ImGui::SmallButton("Duplicate")) {
                         action = EntityAction{Op::duplicate, id, k, e.name};
@@ -162,9 +297,14 @@ void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &stat
         perform(host, *action);
         if (action->op == Op::rename) state.renaming = 0;
         state.refused_at.clear();
+        if (action->op == Op::set) state.field_refusals.erase(action_field);
     } catch (const std::exception &e) {
-        state.refused_at = action_at;
-        state.refusal = e.what();
+        if (action->op == Op::set) {
+            refuse_field(state, action_field, e.what());
+        } else {
+            state.refused_at = action_at;
+            state.refusal = e.what();
+        }
     }
 }
 
@@ -232,71 +372,6 @@ EntityAction parse_entity_action(const std::string &text) {
     throw refuse("unknown verb '" + verb + "'");
 }
 
-bool edit_parameter(const params::ParamDecl &d, atoll_value &value) {
-    const std::string label = d.label.empty() ? d.name : d.label;
-    const char *l = label.c_str();
-    const bool ranged = d.has_range();
-    bool changed = false;
-    switch (d.type) {
-    case ATOLL_PARAM_FLOAT: {
-        if (ranged) {
-            changed = ImGui::SliderScalar(l, ImGuiDataType_Double, &value.f, &d.min, &d.max, "%.4g", slider_flags(d));
-        } else {
-            const float speed = d.step > 0 ? static_cast<float>(d.step) : 0.01f;
-            changed = ImGui::DragScalar(l, ImGuiDataType_Double, &value.f, speed, nullptr, nullptr, "%.4g");
-        }
-        break;
-    }
-    case ATOLL_PARAM_INT: {
-        if (ranged) {
-            const int64_t lo = static_cast<int64_t>(d.min), hi = static_cast<int64_t>(d.max);
-            changed = ImGui::SliderScalar(l, ImGuiDataType_S64, &value.i, &lo, &hi, "%lld", slider_flags(d));
-        } else {
-            changed = ImGui::DragScalar(l, ImGuiDataType_S64, &value.i, d.step > 0 ? static_cast<float>(d.step) : 1.0f);
-        }
-        break;
-    }
-    case ATOLL_PARAM_BOOL: {
-        bool b = value.i != 0;
-        if ((changed = ImGui::Checkbox(l, &b))) value.i = b ? 1 : 0;
-        break;
-    }
-    case ATOLL_PARAM_ENUM: {
-        std::vector<const char *> names;
-        for (const auto &n : d.enum_names) names.push_back(n.c_str());
-        int current = static_cast<int>(value.i);
-        if ((changed = ImGui::Combo(l, &current, names.data(), static_cast<int>(names.size()))))
-            value.i = current;
-        break;
-    }
-    case ATOLL_PARAM_COLOR: {
-        // Colours above 1 are light intensities: HDR lets the picker go there.
-        const ImGuiColorEditFlags flags = ImGuiColorEditFlags_Float | (d.max > 1 ? ImGuiColorEditFlags_HDR : 0);
-        changed = ImGui::ColorEdit3(l, value.v, flags);
-        break;
-    }
-    case ATOLL_PARAM_DIRECTION: changed = edit_direction(l, value.v); break;
-    default: {
-        const float lo = ranged ? static_cast<float>(d.min) : 0.0f, hi = ranged ? static_cast<float>(d.max) : 0.0f;
-        changed = ImGui::DragFloat3(l, value.v, d.step > 0 ? static_cast<float>(d.step) : 0.05f, lo, hi);
-        break;
-    }
-    }
-    if (!d.description.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d.description.c_str());
-    return changed;
-}
-
-bool edit_string(const params::ParamDecl &d, std::string &text) {
-    const std::string label = d.label.empty() ? d.name : d.label;
-    std::vector<char> buffer(params::kMaxStringLength + 1, '\0');
-    std::copy_n(text.begin(), std::min(text.size(), params::kMaxStringLength), buffer.begin());
-    ImGui::InputText(label.c_str(), buffer.data(), buffer.size());
-    if (!d.description.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d.description.c_str());
-    if (!ImGui::IsItemDeactivatedAfterEdit()) return false;
-    text = buffer.data();
-    return true;
-}
-
 void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error) {
     for (const auto *plugin : host.plugins()) {
         const std::string &id = plugin->id;
@@ -312,12 +387,14 @@ void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error)
                 const bool is_string = decl->type == ATOLL_PARAM_STRING;
                 atoll_value value = host.parameter(id, decl->name);
                 std::string text = is_string ? host.string_parameter(id, decl->name) : std::string();
-                if (!edit_value(*decl, value, text)) continue;
+                const std::string field = id + "." + decl->name;
+                if (!edit_value(state, field, *decl, value, text)) continue;
                 try {
                     if (is_string) host.set_string_parameter(id, decl->name, text);
                     else host.set_parameter(id, decl->name, value);
+                    state.field_refusals.erase(field);
                 } catch (const std::exception &e) {
-                    error = e.what();
+                    refuse_field(state, field, e.what());
                 }
             }
             draw_entity_kinds(host, id, state);

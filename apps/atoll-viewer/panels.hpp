@@ -3,18 +3,13 @@
 
 #include "host/host.hpp"
 
+#include <map>
 #include <string>
 
 namespace atl::viewer {
 
 // Dear ImGui behind the ABI's widget table: plugins never link ImGui nor share its context.
 const atoll_widgets &widget_table();
-
-// One widget for a parameter; returns true and sets `value` when the user changed it.
-bool edit_parameter(const params::ParamDecl &decl, atoll_value &value);
-// A STRING parameter: a text field whose change counts on Enter (or leaving the field), so a
-// heightmap path is not loaded at every keystroke.
-bool edit_string(const params::ParamDecl &decl, std::string &text);
 
 // What an entity panel's buttons and fields do. The panels and --entity-action (the tests'
 // way to press them) both go through perform(), so a scripted run tests the GUI's own path.
@@ -35,7 +30,8 @@ std::string perform(host::Host &host, const EntityAction &action);
 // and the forms when it is none of them.
 EntityAction parse_entity_action(const std::string &text);
 
-// What the panels keep between frames: the one rename field open, and the last refusal.
+// What the panels keep between frames: the one rename field open, the one number being typed,
+// and the last refusals.
 struct PanelState {
     uint64_t renaming = 0; // entity id; 0 when no rename field is open
     std::string new_name;
@@ -43,6 +39,15 @@ struct PanelState {
     // Add) or one of its entities by id ("lighting.spot_light#7"), so a rename does not lose it.
     std::string refused_at;
     std::string refusal;
+    // A FLOAT or INT field typed into (Ctrl+click or double-click on its slider): the field,
+    // "plugin.param" or "plugin.kind[entity].param", and its text. The text is parsed by the
+    // host's rules (params::from_string), so a refusal says why: not a number, NaN or Inf,
+    // outside the range.
+    std::string typing, typed;
+    bool focus_typing = false;  // the field takes the keyboard on the next frame
+    std::string open_typing;    // --edit-field: open this field's text entry when it is drawn
+    // The last refusal of each field, shown under it until the field takes a value.
+    std::map<std::string, std::string> field_refusals;
 };
 
 // A collapsing section per plugin: enable toggle, its parameters, its entity kinds (Add, and a

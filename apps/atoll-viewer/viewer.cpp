@@ -57,6 +57,7 @@ Viewer::Viewer(Options options) : options_(std::move(options)) {
     // Tests render as fast as they can; people get vsync.
     glfwSwapInterval(options_.frames || options_.quit_after_reloads ? 0 : 1);
     show_gui_ = !options_.hide_gui;
+    panels_.open_typing = options_.edit_field;
 
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();

@@ -474,3 +474,61 @@ TEST_F(ViewerGLTest, SlowFramesLoseNoInput) {
     EXPECT_EQ(camera_position(saved[0]), camera_position(original));
     EXPECT_NE(camera_position(saved[1]), camera_position(original)) << "the quick drag was lost:\n" << saved[1].dump(2);
 }
+
+namespace {
+
+// The keys that type `text` (digits, letters, '-', '.').
+void type_text(XInput &x, const std::string &text) {
+    for (const char c : text) x.tap(c == '-' ? XK_minus : c == '.' ? XK_period : static_cast<unsigned long>(c));
+}
+
+size_t count(const std::string &text, const std::string &what) {
+    size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+}
+
+} // namespace
+
+// Each value typed into a number field that the field cannot take says why, once in the log (and
+// under the field); the old value stays until a good one is typed.
+TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
+    const fs::path scene = dir / "lights.json";
+    write_text(scene, k_lights_scene);
+    const std::vector<std::pair<std::string, std::string>> refused = {
+        {"abc", "\"abc\" is not a number"}, {"-100", "outside the range"},
+        {"nan", "is not a finite number"}, {"1e30", "outside the range"}};
+    size_t typed = 0;
+    XInput x;
+    bool found = false;
+    auto next = [&] {
+        if (typed < refused.size()) {
+            type_text(x, refused[typed++].first);
+            x.tap(XK_Return);
+        } else if (typed++ == refused.size()) {
+            type_text(x, "2.5");
+            x.tap(XK_Return);
+            XInput::wait_ms(200);
+            x.ctrl_tap(XK_s);
+        }
+    };
+    const auto r = run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10"
+                                             " --edit-field 'lighting.spot_light[beach].intensity'",
+                              [&](const std::string &line) {
+                                  if (line.find("watching for changes") != std::string::npos) {
+                                      if ((found = x.find("atoll-viewer: " + scene.string()))) next();
+                                  } else if (found && line.find("refused: ") != std::string::npos) {
+                                      XInput::wait_ms(100); // lines a frame might repeat come now
+                                      next();
+                                  } else if (found && line.find("atoll-viewer: saved ") != std::string::npos) {
+                                      x.close();
+                                  }
+                              });
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const auto &[text, why] : refused) EXPECT_NE(r.output.find(why), std::string::npos) << why << ":\n" << r.output;
+    EXPECT_EQ(count(r.output, "refused: lighting.spot_light.intensity: "), refused.size())
+        << "one log line per refusal, naming the field:\n"
+        << r.output;
+    const Json saved = Json::parse(read_text(scene));
+    EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["intensity"], 2.5) << r.output;
+}
