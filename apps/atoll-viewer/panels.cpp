@@ -6,7 +6,9 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <vector>
 
@@ -39,6 +41,33 @@ ImGuiSliderFlags slider_flags(const params::ParamDecl &d) {
     return (d.flags & ATOLL_PARAM_LOG_SCALE) && d.min > 0 ? ImGuiSliderFlags_Logarithmic : 0;
 }
 
+// A label that does not fit left of its field at the panel's width goes on its own line above
+// a field as wide as the panel; the widget then takes `id` ("##label") as its label.
+class FieldLabel {
+public:
+    // `beside` false: the label never moves (a checkbox's stands right of its box).
+    FieldLabel(const std::string &label, bool beside) : id_(label) {
+        if (!beside) return;
+        const ImGuiStyle &style = ImGui::GetStyle();
+        const float room = ImGui::GetContentRegionAvail().x - ImGui::CalcItemWidth() - style.ItemInnerSpacing.x;
+        if (ImGui::CalcTextSize(label.c_str()).x <= room) return;
+        ImGui::TextWrapped("%s", label.c_str());
+        id_ = "##" + label;
+        ImGui::PushItemWidth(-FLT_MIN);
+        own_line_ = true;
+    }
+    ~FieldLabel() {
+        if (own_line_) ImGui::PopItemWidth();
+    }
+    FieldLabel(const FieldLabel &) = delete;
+    FieldLabel &operator=(const FieldLabel &) = delete;
+    const char *id() const { return id_.c_str(); }
+
+private:
+    std::string id_;
+    bool own_line_ = false;
+};
+
 // Direction as azimuth/elevation: two angles are easier to steer than three coupled numbers.
 bool edit_direction(const char *label, float v[3]) {
     const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -49,7 +78,7 @@ bool edit_direction(const char *label, float v[3]) {
     }
     bool changed = false;
     ImGui::PushID(label);
-    if (ImGui::SliderFloat2("azimuth, elevation", angles, -180.0f, 180.0f, "%.1f deg")) {
+    if (ImGui::SliderFloat2(FieldLabel("azimuth, elevation", true).id(), angles, -180.0f, 180.0f, "%.1f deg")) {
         const float az = angles[0] / 57.2957795f, el = std::clamp(angles[1], -90.0f, 90.0f) / 57.2957795f;
         const float r = len > 0 ? len : 1.0f;
         v[0] = r * std::sin(az) * std::cos(el);
@@ -73,6 +102,10 @@ std::string fresh_name(const params::EntityKind &kind, const std::string &base, 
 
 const ImVec4 k_refusal(1.0f, 0.45f, 0.4f, 1.0f);
 
+bool g_report_items = false;
+std::map<std::string, std::pair<std::pair<int, int>, std::string>> g_reported; // where each was last, and its text
+
+
 // A refused value: under its field until the field takes one, and once in the log.
 void refuse_field(PanelState &state, const std::string &field, const std::string &why) {
     state.field_refusals[field] = why;
@@ -80,10 +113,7 @@ void refuse_field(PanelState &state, const std::string &field, const std::string
 }
 
 void show_refusal(const PanelState &state, const std::string &at) {
-    if (state.refused_at != at) return;
-    ImGui::PushStyleColor(ImGuiCol_Text, k_refusal);
-    ImGui::TextWrapped("%s", state.refusal.c_str());
-    ImGui::PopStyleColor();
+    if (state.refused_at == at) show_message(at.c_str(), state.refusal, k_refusal);
 }
 
 // A FLOAT or INT typed as text: parsed and checked by the host's rules on Enter, refused with
@@ -117,8 +147,8 @@ bool type_number(PanelState &state, const std::string &field, const params::Para
 
 // One widget for a parameter; true, with `value` set, when the user changed it.
 bool edit_parameter(PanelState &state, const std::string &field, const params::ParamDecl &d, atoll_value &value) {
-    const std::string label = d.label.empty() ? d.name : d.label;
-    const char *l = label.c_str();
+    const FieldLabel label(d.label.empty() ? d.name : d.label, d.type != ATOLL_PARAM_BOOL);
+    const char *l = label.id();
     const bool ranged = d.has_range();
     const bool number = d.type == ATOLL_PARAM_FLOAT || d.type == ATOLL_PARAM_INT;
     if (number && state.open_typing == field) {
@@ -192,10 +222,10 @@ bool edit_parameter(PanelState &state, const std::string &field, const params::P
 // A STRING parameter: a text field whose change counts on Enter (or leaving the field), so a
 // heightmap path is not loaded at every keystroke.
 bool edit_string(const params::ParamDecl &d, std::string &text) {
-    const std::string label = d.label.empty() ? d.name : d.label;
+    const FieldLabel label(d.label.empty() ? d.name : d.label, true);
     std::vector<char> buffer(params::kMaxStringLength + 1, '\0');
     std::copy_n(text.begin(), std::min(text.size(), params::kMaxStringLength), buffer.begin());
-    ImGui::InputText(label.c_str(), buffer.data(), buffer.size());
+    ImGui::InputText(label.id(), buffer.data(), buffer.size());
     if (!d.description.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d.description.c_str());
     if (!ImGui::IsItemDeactivatedAfterEdit()) return false;
     text = buffer.data();
@@ -208,11 +238,7 @@ bool edit_value(PanelState &state, const std::string &field, const params::Param
                 std::string &text) {
     const bool changed = decl.type == ATOLL_PARAM_STRING ? edit_string(decl, text) : edit_parameter(state, field, decl, value);
     const auto refusal = state.field_refusals.find(field);
-    if (refusal != state.field_refusals.end()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, k_refusal);
-        ImGui::TextWrapped("%s", refusal->second.c_str());
-        ImGui::PopStyleColor();
-    }
+    if (refusal != state.field_refusals.end()) show_message(field.c_str(), refusal->second, k_refusal);
     return changed;
 }
 
@@ -311,6 +337,26 @@ void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &stat
 } // namespace
 
 const atoll_widgets &widget_table() { return k_widgets; }
+
+void report_items(bool on) { g_report_items = on; }
+
+void show_message(const char *id, const std::string &text, const ImVec4 &colour) {
+    ImGui::PushStyleColor(ImGuiCol_Text, colour);
+    ImGui::TextWrapped("%s", text.c_str());
+    ImGui::PopStyleColor();
+    ImGui::PushID(id);
+    if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(text.c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("copy the whole message");
+    ImGui::PopID();
+    if (!g_report_items) return;
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    const std::pair<int, int> at{static_cast<int>((lo.x + hi.x) / 2), static_cast<int>((lo.y + hi.y) / 2)};
+    auto [it, fresh] = g_reported.try_emplace(id, at, text);
+    if (!fresh && it->second.first == at && it->second.second == text) return;
+    it->second = {at, text};
+    std::printf("atoll-viewer: item '%s' at %d,%d\n", id, at.first, at.second);
+    std::fflush(stdout);
+}
 
 std::string perform(host::Host &host, const EntityAction &a) {
     switch (a.op) {

@@ -3,6 +3,8 @@
 
 #include "host/host.hpp"
 
+#include <imgui.h>
+
 #include <map>
 #include <string>
 
@@ -10,6 +12,14 @@ namespace atl::viewer {
 
 // Dear ImGui behind the ABI's widget table: plugins never link ImGui nor share its context.
 const atoll_widgets &widget_table();
+
+// A message in a panel: wrapped at the panel's width, in `colour`, with a Copy button that puts
+// the whole text on the clipboard. `id` tells its Copy button from the others.
+void show_message(const char *id, const std::string &text, const ImVec4 &colour);
+// Tests click what the panels show: with this on, each Copy button prints where it is,
+// "atoll-viewer: item 'ID' at X,Y" (window pixels, its centre), when it appears, moves or its
+// message changes.
+void report_items(bool on);
 
 // What an entity panel's buttons and fields do. The panels and --entity-action (the tests'
 // way to press them) both go through perform(), so a scripted run tests the GUI's own path.

@@ -82,6 +82,15 @@ Viewer::Viewer(Options options) : options_(std::move(options)) {
     scene_watch_ = FileWatch({scene_.path});
     last_wall_ = wall_seconds();
     time_ = scene_.time;
+    report_items(options_.report_items);
+
+    // ImGui hides a window that sizes itself for its first frame (the panels fit their content):
+    // one GUI frame laid out and dropped here, so the first frame shown has the panels.
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    if (show_gui_) draw_gui();
+    ImGui::EndFrame();
 }
 
 Viewer::~Viewer() {
@@ -286,7 +295,7 @@ void Viewer::draw_gui() {
     camera_mode_ = mode == 0 ? CameraMode::orbit : CameraMode::fly;
     auto &cam = host_->settings().camera;
     if (!cam.path.empty()) {
-        ImGui::Text("camera on its path (%zu keys); moving it leaves the path", cam.path.keys.size());
+        ImGui::TextWrapped("camera on its path (%zu keys); moving it leaves the path", cam.path.keys.size());
         ImGui::SameLine();
         if (ImGui::Button("leave path")) cam = host::camera_at(cam, time_);
     } else {
@@ -296,29 +305,27 @@ void Viewer::draw_gui() {
     ImGui::SliderFloat("field of view", &cam.fov_y_degrees, 5.0f, 120.0f, "%.0f deg");
     if (camera_mode_ == CameraMode::fly) ImGui::SliderFloat("fly speed", &fly_speed_, 0.1f, 200.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
 
-    if (!status_.empty()) ImGui::TextColored(status_is_error_ ? k_red : k_green, "%s", status_.c_str());
-    if (!render_error_.empty()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
-        ImGui::TextWrapped("frame failed: %s", render_error_.c_str());
-        ImGui::PopStyleColor();
-    }
+    if (!status_.empty()) show_message("status", status_, status_is_error_ ? k_red : k_green);
+    if (!render_error_.empty()) show_message("frame", "frame failed: " + render_error_, k_red);
     if (!gui_error_.empty()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
-        ImGui::TextWrapped("%s", gui_error_.c_str());
-        ImGui::PopStyleColor();
+        show_message("panel", gui_error_, k_red);
+        ImGui::SameLine();
         if (ImGui::SmallButton("dismiss")) gui_error_.clear();
     }
-    for (const auto &[id, missing] : reloader_.missing()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
-        ImGui::TextWrapped("%s is not running: %s", id.c_str(), missing.why.c_str());
-        ImGui::PopStyleColor();
-    }
+    for (const auto &[id, missing] : reloader_.missing())
+        show_message(id.c_str(), id + " is not running: " + missing.why, k_red);
     ImGui::Separator();
     draw_plugin_panels(*host_, panels_, gui_error_);
     if (ImGui::CollapsingHeader("Log")) {
+        if (ImGui::SmallButton("Copy log")) {
+            std::string all;
+            for (const auto &entry : log_) all += entry.second + "\n";
+            ImGui::SetClipboardText(all.c_str());
+        }
         for (const auto &[error, line] : log_) {
-            if (error) ImGui::TextColored(k_red, "%s", line.c_str());
-            else ImGui::TextUnformatted(line.c_str());
+            ImGui::PushStyleColor(ImGuiCol_Text, error ? k_red : ImGui::GetStyleColorVec4(ImGuiCol_Text));
+            ImGui::TextWrapped("%s", line.c_str());
+            ImGui::PopStyleColor();
         }
     }
     ImGui::End();

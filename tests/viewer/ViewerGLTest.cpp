@@ -532,3 +532,63 @@ TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
     const Json saved = Json::parse(read_text(scene));
     EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["intensity"], 2.5) << r.output;
 }
+
+// Panels from the first frame: a one-frame run with the GUI differs from one without it where
+// the main panel (top left) and the timing window (top right) stand.
+TEST_F(ViewerGLTest, PanelsShowFromTheFirstFrame) {
+    const fs::path gui = dir / "gui.png", bare = dir / "bare.png";
+    const std::string common = quote(k_source / "scenes/sky.json") + " --frames 1 --size 320x180 --screenshot ";
+    auto r = run_viewer(common + quote(gui));
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_viewer(common + quote(bare) + " --hide-gui");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto a = atl::image::read_image(gui.string()), b = atl::image::read_image(bare.string());
+    auto mean_delta = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
+        double sum = 0;
+        for (uint32_t y = y0; y < y1; ++y)
+            for (uint32_t x = x0; x < x1; ++x)
+                for (int c = 0; c < 3; ++c) sum += std::abs(a.at(x, y)[c] - b.at(x, y)[c]);
+        return sum / (3.0 * (x1 - x0) * (y1 - y0));
+    };
+    EXPECT_GT(mean_delta(12, 12, 100, 40), 0.05) << "no main panel on the first frame";
+    EXPECT_GT(mean_delta(a.width - 40, 12, a.width - 12, 30), 0.05) << "no timing window on the first frame";
+}
+
+// A message in a panel is wrapped, not cut, and its Copy button puts the whole of it, the
+// file:line:column included, on the clipboard.
+TEST_F(ViewerGLTest, MessagesCanBeCopiedWhole) {
+    const fs::path scene = dir / "sky.json";
+    fs::copy_file(k_source / "scenes/sky.json", scene);
+    std::string broken = read_text(scene);
+    broken.replace(broken.find("\"sharpness\": 1.5"), 16, "\"sharpness\": \"sharp\"");
+    XInput x;
+    std::string status, copied;
+    int step = 0;
+    const auto r = run_viewer(
+        quote(scene) + " --size 480x400 --frames 3000 --frame-delay 10 --report-items", [&](const std::string &line) {
+            const std::string prefix = "atoll-viewer: reloading ";
+            if (step == 0 && line.find("watching for changes") != std::string::npos) {
+                ASSERT_TRUE(x.find("atoll-viewer: " + scene.string()));
+                ++step;
+                swap_in(scene, [&](const fs::path &p) { write_text(p, broken); });
+            } else if (step == 1 && line.starts_with(prefix)) {
+                ++step;
+                status = line.substr(std::string("atoll-viewer: ").size());
+                status.pop_back(); // the newline
+            } else if (step == 2 && line.starts_with("atoll-viewer: item 'status' at ")) {
+                ++step;
+                int cx = 0, cy = 0;
+                std::sscanf(line.c_str(), "atoll-viewer: item 'status' at %d,%d", &cx, &cy);
+                x.move(cx, cy);
+                x.button(1, true, cx, cy);
+                x.button(1, false, cx, cy);
+                copied = x.clipboard();
+                x.close();
+            }
+        });
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(step, 3) << r.output;
+    EXPECT_EQ(copied, status);
+    EXPECT_NE(copied.find(scene.string() + ":"), std::string::npos) << copied;
+    EXPECT_GT(status.size(), 100u) << "a message longer than the panel is wide: " << status;
+}

@@ -89,4 +89,38 @@ void XInput::close() {
     impl_->send(e, NoEventMask);
 }
 
+std::string XInput::clipboard() {
+    Display *d = impl_->display;
+    const Atom selection = XInternAtom(d, "CLIPBOARD", False), utf8 = XInternAtom(d, "UTF8_STRING", False),
+               property = XInternAtom(d, "ATOLL_TEST_CLIPBOARD", False);
+    const Window w = XCreateSimpleWindow(d, DefaultRootWindow(d), 0, 0, 1, 1, 0, 0, 0);
+    std::string text;
+    for (int tries = 0; tries < 30 && text.empty(); ++tries) {
+        if (XGetSelectionOwner(d, selection) == 0) {
+            wait_ms(100);
+            continue;
+        }
+        XConvertSelection(d, selection, utf8, property, w, CurrentTime);
+        XFlush(d);
+        XEvent e;
+        bool answered = false;
+        for (int waits = 0; waits < 100 && !answered; ++waits) {
+            while (XCheckTypedWindowEvent(d, w, SelectionNotify, &e)) answered = true;
+            if (!answered) wait_ms(10);
+        }
+        if (!answered || e.xselection.property == 0) continue;
+        Atom type;
+        int format;
+        unsigned long count, after;
+        unsigned char *data = nullptr;
+        if (XGetWindowProperty(d, w, property, 0, 1 << 20, True, AnyPropertyType, &type, &format, &count, &after, &data) ==
+                Success && data) {
+            text.assign(reinterpret_cast<const char *>(data), count);
+            XFree(data);
+        }
+    }
+    XDestroyWindow(d, w);
+    return text;
+}
+
 void XInput::wait_ms(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }

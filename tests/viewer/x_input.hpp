@@ -35,6 +35,8 @@ public:
     void button(unsigned button, bool press, int x, int y); // 1 left, 2 middle, 3 right
     void move(int x, int y, unsigned state = 0);
     void close(); // what the window manager sends when the user closes the window
+    // The CLIPBOARD selection as UTF-8, asked of its owner; "" when nobody owns it within 3 s.
+    std::string clipboard();
     static void wait_ms(int ms);
 
 private:
