@@ -256,7 +256,8 @@ bool rename_field(PanelState &state) {
 }
 
 // Each kind of the plugin: Add, then a section per entity built from the kind's schema.
-void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &state) {
+void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &state,
+                       const std::vector<const host::PassFailure *> &failures) {
     using Op = EntityAction::Op;
     // Carried out after the loop, which walks the list the action changes.
     std::optional<EntityAction> action;
@@ -280,7 +281,11 @@ void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &stat
                 const std::string fields = kind->full_name() + "[" + e.name + "].";
                 ImGui::PushID(at.c_str());
                 if (state.open_typing.starts_with(fields)) ImGui::SetNextItemOpen(true);
-                if (ImGui::TreeNodeEx("##entity", ImGuiTreeNodeFlags_Framed, "%s", e.name.c_str())) {
+                const bool entity_open = ImGui::TreeNodeEx("##entity", ImGuiTreeNodeFlags_Framed, "%s", e.name.c_str());
+                for (const auto *f : failures)
+                    if (f->message.find("'" + e.name + "'") != std::string::npos)
+                        show_message((at + f->pass).c_str(), "not drawn: " + f->message, k_refusal);
+                if (entity_open) {
                     for (size_t i = 0; i < decls.size(); ++i) {
                         atoll_value value = e.values.values[i];
                         std::string text = e.values.texts[i];
@@ -418,9 +423,13 @@ EntityAction parse_entity_action(const std::string &text) {
     throw refuse("unknown verb '" + verb + "'");
 }
 
-void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error) {
+void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<host::PassFailure> &failures,
+                        std::string &error) {
     for (const auto *plugin : host.plugins()) {
         const std::string &id = plugin->id;
+        std::vector<const host::PassFailure *> own;
+        for (const auto &f : failures)
+            if (f.plugin == id) own.push_back(&f);
         ImGui::PushID(id.c_str());
         bool on = host.enabled(id);
         if (ImGui::Checkbox("##enabled", &on)) host.set_enabled(id, on); // the graph recompiles
@@ -429,6 +438,9 @@ void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error)
         const std::string header = plugin->name + " (" + id + " " + plugin->version() + ")";
         if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
             if (!on) ImGui::TextDisabled("disabled: its passes do not run");
+            for (const auto *f : own)
+                show_message(f->pass.c_str(), "pass '" + f->pass + "' failed; the frame renders without it: " + f->message,
+                             k_refusal);
             for (const auto *decl : host.parameters(id)) {
                 const bool is_string = decl->type == ATOLL_PARAM_STRING;
                 atoll_value value = host.parameter(id, decl->name);
@@ -443,7 +455,7 @@ void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error)
                     refuse_field(state, field, e.what());
                 }
             }
-            draw_entity_kinds(host, id, state);
+            draw_entity_kinds(host, id, state, own);
             const auto titles = host.panel_titles(id);
             for (size_t k = 0; k < titles.size(); ++k) {
                 ImGui::PushID(static_cast<int>(k));

@@ -61,8 +61,10 @@ struct PanelState {
 };
 
 // A collapsing section per plugin: enable toggle, its parameters, its entity kinds (Add, and a
-// section per entity with Duplicate, Rename, Delete), its custom panels. Errors (a value the
-// host refused, a throwing panel) go to `error`.
-void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error);
+// section per entity with Duplicate, Rename, Delete), its custom panels. A pass of the plugin
+// that failed this frame is shown under its header, and under each entity its message names
+// (quoted, as 'name'). Errors of custom panels go to `error`.
+void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<host::PassFailure> &failures,
+                        std::string &error);
 
 } // namespace atl::viewer

@@ -108,6 +108,7 @@ std::unique_ptr<host::Host> Viewer::make_host(const scene::Scene &scene, bool in
     host::HostOptions o;
     for (const auto &d : options_.plugin_dirs) o.search.explicit_dirs.emplace_back(d);
     o.program_cache_dir = gl::default_program_cache_dir();
+    o.keep_going = true; // an entity that cannot be drawn is shown failing; the rest renders
     auto host = std::make_unique<host::Host>(o);
     host->apply_scene(scene);
     if (initial) { // command-line overrides apply to the first load; a reload takes the file as it is
@@ -141,6 +142,14 @@ void Viewer::reload_scene() {
 }
 
 bool Viewer::save(const std::string &path) {
+    // A scene whose frame fails somewhere would not render in `atoll render`: not written.
+    if (!stats_.failures.empty()) {
+        const auto &f = stats_.failures.front();
+        status("not saved: the scene would not render (pass '" + f.pass + "' fails: " + f.message +
+                   "); fix or delete what it names, or disable " + f.plugin + ", then save",
+               true);
+        return false;
+    }
     try {
         scene::SceneState state = host::scene_state(*host_, scene_);
         // A plugin whose rebuild failed is not loaded, but its values and entities are not forgotten.
@@ -249,7 +258,10 @@ void Viewer::draw_timing() {
             ImGui::TableNextColumn();
             ImGui::TextUnformatted(p.name.c_str());
             ImGui::TableNextColumn();
-            if (p.skipped) ImGui::TextDisabled("cached");
+            const bool failed = std::any_of(stats_.failures.begin(), stats_.failures.end(),
+                                            [&](const host::PassFailure &f) { return f.pass == p.name; });
+            if (failed) ImGui::TextColored(k_red, "failed");
+            else if (p.skipped) ImGui::TextDisabled("cached");
             else ImGui::Text("%.2f", p.gpu_ms);
             ImGui::TableNextColumn();
             ImGui::Text("%.2f", p.cpu_ms);
@@ -315,7 +327,7 @@ void Viewer::draw_gui() {
     for (const auto &[id, missing] : reloader_.missing())
         show_message(id.c_str(), id + " is not running: " + missing.why, k_red);
     ImGui::Separator();
-    draw_plugin_panels(*host_, panels_, gui_error_);
+    draw_plugin_panels(*host_, panels_, stats_.failures, gui_error_);
     if (ImGui::CollapsingHeader("Log")) {
         if (ImGui::SmallButton("Copy log")) {
             std::string all;
@@ -417,6 +429,11 @@ int Viewer::run() {
     if (options_.save && !save(options_.save_as.empty() ? scene_.path : options_.save_as)) status = 1;
     if ((options_.frames || options_.quit_after_reloads) && !render_error_.empty()) {
         std::fprintf(stderr, "atoll-viewer: the last frame failed: %s\n", render_error_.c_str());
+        status = 1;
+    }
+    if ((options_.frames || options_.quit_after_reloads) && !stats_.failures.empty()) {
+        std::fprintf(stderr, "atoll-viewer: the last frame rendered without pass '%s': %s\n",
+                     stats_.failures.front().pass.c_str(), stats_.failures.front().message.c_str());
         status = 1;
     }
     return status;

@@ -106,6 +106,9 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
         ->type_name("N");
     add_frames(render, o, "render N frames, numbered from --frame (default 1, at most 100000)")->type_name("N");
     add_number(render, "--time-step", o.time_step, "frame k at --time + k * DT (default 0)")->type_name("DT");
+    render->add_flag("--keep-going", o.keep_going,
+                     "a pass that fails (a model with no file) is left out, named on stderr, and the rest "
+                     "renders (default: the render fails)");
 
     auto *sweep = app.add_subcommand("sweep", "error against time for every setting of the quality knobs");
     add_scene_options(sweep, o, false); // not with --merge
@@ -221,6 +224,7 @@ host::HostOptions host_options(const Options &o, PassClock clock) {
     h.timer_queries = clock == PassClock::timer_queries;
     h.sync_passes = clock == PassClock::sync;
     h.program_cache_dir = gl::default_program_cache_dir();
+    h.keep_going = o.keep_going;
     return h;
 }
 

@@ -51,6 +51,7 @@ struct Options {
     bool images = false; // sweep: each setting's output as DIR/images/setting-K.png
     bool sweep_presets = false; // sweep: the scene's presets against "ultra"
     bool sync = false; // bench: per-pass wall clock, glFinish around each pass
+    bool keep_going = false; // render: a pass that fails (an entity it cannot draw) is left out
 };
 
 // Fills `o` from the command line. Returns an exit status when the command line is all there

@@ -361,7 +361,9 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     owner.last_error.clear();
     {
         LedgerScope scope(&owner.ledger);
+        owner.in_pass = options.keep_going; // then a failure is logged once, by the code below
         status = pass.desc.execute(pass.desc.user, &e.c);
+        owner.in_pass = false;
     }
     timing.cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (options.sync_passes) {
@@ -372,6 +374,20 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     glPopDebugGroup();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     const std::string gl_errors = gl::take_errors();
+    if (options.keep_going && status == ATOLL_OK && !owner.last_error.empty()) // held back, yet the pass went on
+        log::error(owner.id + ": " + owner.last_error);
+    if (status != ATOLL_OK && options.keep_going && gl_errors.empty()) {
+        const std::string message = owner.last_error.empty() ? "it logged no message" : owner.last_error;
+        std::string &said = failing_passes[timing.name];
+        if (said != message)
+            log::error("pass '" + timing.name + "' of plugin '" + owner.id + "' failed; the rest of the frame "
+                       "renders without it: " + message);
+        said = message;
+        stats.failures.push_back({timing.name, owner.id, message});
+        stats.passes.push_back(timing);
+        return;
+    }
+    failing_passes.erase(timing.name);
     if (status != ATOLL_OK)
         throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id + "' failed (status " +
                                  std::to_string(status) + "): " +

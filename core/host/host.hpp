@@ -27,6 +27,10 @@ struct HostOptions {
     // Where linked programs are kept between processes (gl/program_cache.hpp); empty: nowhere,
     // every program is compiled (tests, which must not depend on what ran before them).
     std::filesystem::path program_cache_dir;
+    // A pass whose execute fails (a plugin's error status: a model with no file) is left as it
+    // got, reported in FrameStats::failures and logged once, and the rest of the frame renders.
+    // Off: such a pass fails the frame (render_frame throws). GL errors fail the frame either way.
+    bool keep_going = false;
 };
 
 struct PassTiming {
@@ -38,8 +42,15 @@ struct PassTiming {
     bool skipped = false; // persistent output unchanged
 };
 
+// A pass that failed under HostOptions::keep_going: what it said. A plugin's message names the
+// entity that could not be drawn ("models: model 'model 4' has no file").
+struct PassFailure {
+    std::string pass, plugin, message;
+};
+
 struct FrameStats {
     std::vector<PassTiming> passes; // live passes, in execution order
+    std::vector<PassFailure> failures; // HostOptions::keep_going: passes that failed this frame
     std::vector<std::string> culled;
     double cpu_ms = 0;              // whole frame on the CPU, graph compile included
     uint64_t transient_bytes = 0;   // textures owned by the pool

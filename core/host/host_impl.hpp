@@ -26,6 +26,7 @@ struct atoll_host {
     std::string id, short_name, resource_dir;
     void *user = nullptr;
     bool in_init = false;
+    bool in_pass = false; // keep_going: errors it logs now are its pass's, reported once by the executor
     bool enabled = true;
     std::vector<std::string> init_errors; // what the plugin logged while its init ran
     std::string last_error;               // its latest error message, for a failed call's exception
@@ -118,6 +119,7 @@ struct Host::Impl {
     graph::CompiledGraph compiled;
     GlTextureAllocator allocator;
     graph::TexturePool pool{allocator};
+    std::map<std::string, std::string> failing_passes;   // keep_going: pass -> what it last said, logged once
     std::map<std::string, uint32_t> frame_textures;      // transient, this frame
     std::map<std::string, uint32_t> persistent_textures; // kept across frames
     std::map<std::string, uint32_t> buffers;             // ATOLL_FORMAT_BUFFER resources

@@ -53,6 +53,7 @@ void core_log(atoll_host *h, atoll_log_level level, const char *message) {
     if (h && level == ATOLL_LOG_ERROR) {
         h->last_error = message ? message : "";
         if (h->in_init) h->init_errors.push_back(h->last_error);
+        if (h->in_pass) return; // the executor reports it with the pass's name, once
     }
     log::write(l, text);
 }

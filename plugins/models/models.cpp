@@ -84,7 +84,6 @@ public:
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             sync();
-            if (!error_.empty()) throw atl::Error(error_);
             const auto f = atl::lighting::features(ctx);
             const GLuint program = variants_.get(f, [&](const std::string &defines) {
                 return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
@@ -93,6 +92,7 @@ public:
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, true, ctx.time(), k_all);
             bindings_.unbind();
+            if (!error_.empty()) throw atl::Error(error_); // the models that can be drawn were
         });
         // Still and animated models are two drawables, so only animated ones (when any casts)
         // make shadow maps re-render every frame.
@@ -138,8 +138,8 @@ private:
     }
 
     // Entities and files, re-read when the parameters (entity edits included) change. A file is
-    // loaded once, for every entity that names it. A refusal is kept in error_: the colour pass
-    // fails every frame with it (one message), the shadow drawables then draw nothing.
+    // loaded once, for every entity that names it. A refused entity is left out and its reason
+    // kept in error_: the colour pass draws the rest, then fails with it.
     void sync() {
         try {
             sync_entities();
@@ -167,13 +167,13 @@ private:
         for (const atl::Entity &e : h.entities(kind_)) {
             const std::string file = e.get_string(file_);
             if (file.empty()) {
-                error_ = "models: model '" + e.name() + "' has no file; set its \"file\" to a .gltf or .glb beside the scene";
-                throw atl::Error(error_);
+                refuse("models: model '" + e.name() + "' has no file; set its \"file\" to a .gltf or .glb beside the scene");
+                continue;
             }
             Loaded &l = load(file);
             if (!l.model) {
-                error_ = "models: model '" + e.name() + "': " + l.error;
-                throw atl::Error(error_);
+                refuse("models: model '" + e.name() + "': " + l.error);
+                continue;
             }
             const auto p = e.get_vec3(position_), r = e.get_vec3(rotation_), s = e.get_vec3(scale_);
             glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(p[0], p[1], p[2]));
@@ -184,14 +184,16 @@ private:
             int animation = int(e.get_int(animation_));
             const int count = int(l.model->animations.size());
             if (animation >= count && count > 0) {
-                error_ = "models: model '" + e.name() + "': animation " + std::to_string(animation) + " does not exist; " + file + " has " +
-                         std::to_string(count) + " (0.." + std::to_string(count - 1) + ", or -1 for the rest pose)";
-                throw atl::Error(error_);
+                refuse("models: model '" + e.name() + "': animation " + std::to_string(animation) + " does not exist; " + file + " has " +
+                       std::to_string(count) + " (0.." + std::to_string(count - 1) + ", or -1 for the rest pose)");
+                continue;
             }
             if (animation >= count || (animation >= 0 && !(l.model->animations[size_t(animation)].duration > 0))) animation = -1;
             placed_.push_back({&l, e.name(), m, e.get_bool(visible_), e.get_bool(casts_), animation});
         }
     }
+
+    void refuse(const std::string &why) { error_ += (error_.empty() ? "" : "; ") + why; }
 
     Loaded &load(const std::string &file) {
         auto [it, fresh] = files_.try_emplace(file);

@@ -23,9 +23,10 @@ target_link_libraries(atoll-viewer-tests PRIVATE Atoll::core GTest::gtest_main X
 target_compile_definitions(atoll-viewer-tests PRIVATE
   ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   ATOLL_VIEWER="$<TARGET_FILE:atoll-viewer>"
+  ATOLL_CLI="$<TARGET_FILE:atoll>"
   RELOAD_V1="$<TARGET_FILE:test_plugin_viewer_reload_v1>"
   RELOAD_V2="$<TARGET_FILE:test_plugin_viewer_reload_v2>")
-add_dependencies(atoll-viewer-tests atoll-viewer atoll_plugin_sky atoll_plugin_lighting atoll_plugin_primitives
+add_dependencies(atoll-viewer-tests atoll-viewer atoll atoll_plugin_sky atoll_plugin_lighting atoll_plugin_primitives atoll_plugin_models
   test_plugin_viewer_reload_v1 test_plugin_viewer_reload_v2)
 
 # Every viewer the tests start inherits the Xvfb display of the test binary.

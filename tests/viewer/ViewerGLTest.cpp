@@ -592,3 +592,59 @@ TEST_F(ViewerGLTest, MessagesCanBeCopiedWhole) {
     EXPECT_NE(copied.find(scene.string() + ":"), std::string::npos) << copied;
     EXPECT_GT(status.size(), 100u) << "a message longer than the panel is wide: " << status;
 }
+
+// A model added without a file cannot be drawn: the sky and the box still render, the failure
+// is logged once (not every frame), and a save refuses to write a scene `atoll render` would
+// refuse, saying why.
+TEST_F(ViewerGLTest, BrokenEntityNeverBreaksTheFrame) {
+    const fs::path scene = dir / "broken.json";
+    write_text(scene, R"({
+  "atoll_scene": 1,
+  "output": {"width": 64, "height": 36},
+  "plugins": {"sky": {}, "primitives": {"entities": {"box": [{"name": "box0", "position": [0, 1, 0]}]}}, "models": {}}
+})");
+    const std::string before = read_text(scene);
+    const fs::path shot = dir / "out.png";
+    const auto r = run_viewer(quote(scene) + " --frames 20 --hide-gui --save --screenshot " + quote(shot) +
+                              actions({"add models.model"}));
+    EXPECT_EQ(r.status, 1) << "the save is refused:\n" << r.output;
+    EXPECT_EQ(count(r.output, "model 'model 1' has no file"), 3u)
+        << "once in the log, then in the save's refusal and the exit message:\n"
+        << r.output;
+    EXPECT_EQ(count(r.output, "pass 'models.draw' of plugin 'org.atoll.models' failed; the rest of the frame renders"), 1u)
+        << r.output;
+    EXPECT_NE(r.output.find("not saved: the scene would not render"), std::string::npos) << r.output;
+    EXPECT_EQ(read_text(scene), before) << "nothing written";
+    const auto c = centre(shot);
+    EXPECT_GT(c[0] + c[1] + c[2], 0.1f) << "the rest of the frame renders";
+}
+
+// The same rule in `atoll render`: a model with no file is an error by default; --keep-going
+// renders the rest and names what it left out.
+TEST_F(ViewerGLTest, RenderKeepsGoingPastABrokenEntityWhenAsked) {
+    const fs::path scene = dir / "broken.json";
+    write_text(scene, R"({
+  "atoll_scene": 1,
+  "output": {"width": 64, "height": 36},
+  "plugins": {"sky": {}, "models": {"entities": {"model": [{"name": "lost"}]}}}
+})");
+    const fs::path out = dir / "out.png";
+    auto render = [&](const std::string &extra) {
+        Result r;
+        FILE *pipe = ::popen((std::string(ATOLL_CLI) + " render " + quote(scene) + " -o " + quote(out) + extra + " 2>&1").c_str(), "r");
+        char line[4096];
+        while (pipe && std::fgets(line, sizeof line, pipe)) r.output += line;
+        const int status = pipe ? ::pclose(pipe) : -1;
+        r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        return r;
+    };
+    auto r = render("");
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("model 'lost' has no file"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    r = render(" --keep-going");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("rendered without pass 'models.draw' (--keep-going): "), std::string::npos) << r.output;
+    const auto c = centre(out);
+    EXPECT_GT(c[0] + c[1] + c[2], 0.1f) << "the sky renders";
+}

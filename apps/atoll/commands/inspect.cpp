@@ -132,6 +132,9 @@ int cmd_render(const Options &o) {
         }
         std::printf("rendered %s (%ux%u, %s) on %s\n", file.c_str(), image.width, image.height,
                     host.output_resource().c_str(), s.context->renderer().c_str());
+        for (const auto &f : stats.failures)
+            std::fprintf(stderr, "atoll render: %s rendered without pass '%s' (--keep-going): %s\n", file.c_str(),
+                         f.pass.c_str(), f.message.c_str());
     }
     const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (frames > 1) std::printf("the last frame's passes:\n");
