@@ -19,6 +19,8 @@ const char *const k_usage =
     "  --quit-after-reloads N     exit after N hot reloads (tests)\n"
     "  --edit-field FIELD         open the text entry of a number field, plugin.param or\n"
     "                             plugin.kind[entity].param, as Ctrl+click does (tests type into it)\n"
+    "  --camera-save path|pose    a camera taken off the scene's path: a save keeps the path\n"
+    "                             (default) or writes the pose (the panel's checkbox)\n"
     "  --report-items             print where each Copy button is drawn (tests click them)\n"
     "  --frame-delay MS           sleep MS after each frame, as on a slow machine (input tests)\n"
     "  --entity-action ACTION     after frame k, the k-th ACTION, as the entity panels do it (tests;\n"
@@ -58,6 +60,11 @@ Options parse_options(int argc, char **argv) {
         else if (arg == "--repeat-entity-actions") o.repeat_entity_actions = true;
         else if (arg == "--edit-field") o.edit_field = value();
         else if (arg == "--report-items") o.report_items = true;
+        else if (arg == "--camera-save") {
+            o.camera_save = value();
+            if (o.camera_save != "path" && o.camera_save != "pose")
+                throw UsageError("--camera-save takes path or pose, got '" + o.camera_save + "'");
+        }
         else if (arg == "--frame-delay") o.frame_delay_ms = static_cast<uint32_t>(number(arg, value()));
         else if (arg == "--quit-after-reloads") o.quit_after_reloads = static_cast<uint32_t>(number(arg, value()));
         else if (arg == "--size") {

@@ -57,6 +57,7 @@ Viewer::Viewer(Options options) : options_(std::move(options)) {
     // Tests render as fast as they can; people get vsync.
     glfwSwapInterval(options_.frames || options_.quit_after_reloads ? 0 : 1);
     show_gui_ = !options_.hide_gui;
+    keep_camera_path_ = options_.camera_save != "pose";
     panels_.open_typing = options_.edit_field;
 
     IMGUI_CHECKVERSION();
@@ -159,8 +160,18 @@ bool Viewer::save(const std::string &path) {
             for (const auto &kind : missing.kinds) ps.kinds.push_back(host::kind_state(kind));
             state.plugins.push_back(std::move(ps));
         }
+        // A camera taken off its path: the setting says whether the file keeps the path.
+        if (keep_camera_path_ && !scene_.camera.path.empty() && host_->settings().camera.path.empty())
+            state.camera.reset();
         const scene::Json document = scene::merge_state(scene_.document, state);
-        scene::write_scene_file(path, scene::dump_scene(document));
+        // The file's own text, edited where the values changed (its layout stays).
+        std::string original;
+        if (FILE *f = std::fopen(scene_.path.c_str(), "rb")) {
+            char buffer[65536];
+            for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) original.append(buffer, n);
+            std::fclose(f);
+        }
+        scene::write_scene_file(path, scene::save_text(original, scene_.document, document));
         std::error_code ec;
         if (std::filesystem::equivalent(path, scene_.path, ec)) {
             scene_.document = document;
@@ -310,7 +321,13 @@ void Viewer::draw_gui() {
         ImGui::TextWrapped("camera on its path (%zu keys); moving it leaves the path", cam.path.keys.size());
         ImGui::SameLine();
         if (ImGui::Button("leave path")) cam = host::camera_at(cam, time_);
-    } else {
+    } else if (!scene_.camera.path.empty()) {
+        ImGui::Checkbox("save keeps the camera path", &keep_camera_path_);
+        ImGui::TextWrapped(keep_camera_path_ ? "the camera left its path; a save keeps the path and not this pose"
+                                             : "the camera left its path; a save writes this pose in place of the path");
+        if (ImGui::Button("back on the path")) cam = scene_.camera;
+    }
+    if (cam.path.empty()) {
         ImGui::DragFloat3("camera position", cam.position.data(), 0.1f);
         ImGui::DragFloat3("camera target", cam.target.data(), 0.1f);
     }

@@ -65,6 +65,7 @@ private:
     CameraMode camera_mode_ = CameraMode::orbit;
     float fly_speed_ = 10.0f, render_scale_ = 1.0f;
     bool wireframe_ = false, paused_ = false, show_gui_ = true;
+    bool keep_camera_path_ = true; // a camera taken off the scene's path: the save keeps the path
     bool want_screenshot_ = false, want_save_ = false, want_reload_ = false;
     uint64_t frame_ = 0;
     double time_ = 0, last_wall_ = 0, fps_ = 0, frame_dt_ = 0;

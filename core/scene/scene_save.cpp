@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fcntl.h>
 #include <iterator>
+#include <stdexcept>
 #include <unistd.h>
 
 namespace atl::scene {
@@ -254,6 +255,254 @@ void write_scene_file(const std::string &path, const std::string &text) {
         fs::permissions(temp, status.permissions(), ec);
     fs::rename(temp, target, ec);
     if (ec) throw fail("renaming " + temp.string() + " over it failed: " + ec.message());
+}
+
+
+namespace {
+
+// Where each value of a JSON text is: [begin, end) of the value, and for an object's members
+// where the key begins. Built by a small reader of the strict JSON scene files are.
+struct Span {
+    size_t begin = 0, end = 0;
+    std::vector<size_t> key_begins; // objects: one per member, in order
+    std::vector<Span> children;     // object members' values, or array elements, in order
+};
+
+class SpanReader {
+public:
+    explicit SpanReader(const std::string &text) : t_(text) {}
+    Span document() {
+        Span s = value();
+        skip();
+        if (at_ != t_.size()) throw std::runtime_error("text after the document");
+        return s;
+    }
+
+private:
+    void skip() {
+        while (at_ < t_.size() && (t_[at_] == ' ' || t_[at_] == '\t' || t_[at_] == '\n' || t_[at_] == '\r')) ++at_;
+    }
+    char peek() {
+        skip();
+        if (at_ >= t_.size()) throw std::runtime_error("unexpected end");
+        return t_[at_];
+    }
+    void expect(char c) {
+        if (peek() != c) throw std::runtime_error(std::string("expected ") + c);
+        ++at_;
+    }
+    void string() {
+        expect('"');
+        while (at_ < t_.size() && t_[at_] != '"') at_ += t_[at_] == '\\' ? 2 : 1;
+        if (at_ >= t_.size()) throw std::runtime_error("unterminated string");
+        ++at_;
+    }
+    Span value() {
+        Span s;
+        const char c = peek();
+        s.begin = at_;
+        if (c == '{' || c == '[') {
+            ++at_;
+            const char close = c == '{' ? '}' : ']';
+            if (peek() != close) {
+                for (;;) {
+                    if (c == '{') {
+                        s.key_begins.push_back((skip(), at_));
+                        string();
+                        expect(':');
+                    }
+                    s.children.push_back(value());
+                    if (peek() == ',') {
+                        ++at_;
+                        continue;
+                    }
+                    break;
+                }
+            }
+            expect(close);
+        } else if (c == '"') {
+            string();
+        } else {
+            while (at_ < t_.size() && std::strchr(",]} \t\r\n", t_[at_]) == nullptr) ++at_;
+        }
+        s.end = at_;
+        return s;
+    }
+
+    const std::string &t_;
+    size_t at_ = 0;
+};
+
+// A value on one line, the way a one-line object or vector of the file is written.
+std::string one_line(const Json &value) {
+    if (!value.is_structured() || value.empty()) return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+    std::string out = value.is_object() ? "{" : "[";
+    for (auto it = value.begin(); it != value.end(); ++it) {
+        if (it != value.begin()) out += ", ";
+        if (value.is_object()) out += Json(it.key()).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
+        out += one_line(*it);
+    }
+    return out + (value.is_object() ? "}" : "]");
+}
+
+// Replacements of [begin, end) of the original text, none overlapping.
+struct Edit {
+    size_t begin, end;
+    std::string text;
+};
+
+class Patcher {
+public:
+    Patcher(const std::string &text, std::vector<Edit> &edits) : t_(text), edits_(edits) {}
+
+    void diff(const Json &old, const Json &now, const Span &s) {
+        if (old == now) return;
+        if (old.is_object() && now.is_object() && !old.empty() && keys_kept_in_order(old, now)) return object(old, now, s);
+        if (old.is_array() && now.is_array() && !old.empty() && !now.empty()) return array(old, now, s);
+        edits_.push_back({s.begin, s.end, written(now, s)});
+    }
+
+private:
+    // `value` written like the text at `model`: on one line where that is, else one key or
+    // element a line at its indentation.
+    std::string written(const Json &value, const Span &model) const {
+        if (t_.find('\n', model.begin) >= model.end) return one_line(value);
+        std::string out;
+        dump_value(out, value, static_cast<int>(column(model.begin)));
+        return out;
+    }
+    size_t column(size_t at) const {
+        const size_t line = t_.rfind('\n', at == 0 ? 0 : at - 1);
+        const size_t start = line == std::string::npos ? 0 : line + 1;
+        return t_.find_first_not_of(' ', start) - start;
+    }
+    // What separates two members or elements of the container: ",\n" plus the indentation of
+    // its first one, or ", " when it is written on one line.
+    std::string separator(size_t container_begin, size_t first_child) const {
+        if (t_.find('\n', container_begin) > first_child) return ", ";
+        return ",\n" + std::string(column(first_child), ' ');
+    }
+
+    // The keys both have are in the same order (merge_state keeps the file's order and appends).
+    static bool keys_kept_in_order(const Json &old, const Json &now) {
+        auto o = old.begin();
+        for (auto n = now.begin(); n != now.end(); ++n) {
+            if (!old.contains(n.key())) continue;
+            while (o != old.end() && !now.contains(o.key())) ++o;
+            if (o == old.end() || o.key() != n.key()) return false;
+            ++o;
+        }
+        return true;
+    }
+
+    void object(const Json &old, const Json &now, const Span &s) {
+        std::vector<bool> kept;
+        for (auto it = old.begin(); it != old.end(); ++it) kept.push_back(now.contains(it.key()));
+        const size_t first = static_cast<size_t>(std::find(kept.begin(), kept.end(), true) - kept.begin());
+        if (first == kept.size()) {
+            edits_.push_back({s.begin, s.end, written(now, s)}); // nothing kept: written anew
+            return;
+        }
+        size_t k = 0, last = first;
+        for (auto it = old.begin(); it != old.end(); ++it, ++k) {
+            if (kept[k]) {
+                diff(*it, now.at(it.key()), s.children[k]);
+                last = k;
+            } else if (k > first) {
+                edits_.push_back({s.children[k - 1].end, s.children[k].end, ""}); // with the separator before it
+            }
+        }
+        if (first > 0) edits_.push_back({s.key_begins[0], s.key_begins[first], ""}); // and the separators after them
+        const std::string sep = separator(s.begin, s.key_begins[first]);
+        std::string added;
+        for (auto it = now.begin(); it != now.end(); ++it)
+            if (!old.contains(it.key()))
+                added += sep + Json(it.key()).dump(-1, ' ', false, Json::error_handler_t::replace) + ": " +
+                         written(*it, s.children[first]);
+        if (!added.empty()) edits_.push_back({s.children[last].end, s.children[last].end, added});
+    }
+
+    // What pairs an old element with a new one: an entity's name, else the whole value.
+    static std::string identity(const Json &e) {
+        if (e.is_object() && e.contains("name") && e["name"].is_string()) return "name " + e["name"].get<std::string>();
+        return e.dump();
+    }
+    static bool named(const Json &list) {
+        return std::any_of(list.begin(), list.end(), [](const Json &e) { return e.is_object() && e.contains("name"); });
+    }
+
+    // Vectors change element by element; lists of entities keep the entities both have (paired
+    // by name, in order, and diffed), drop the others and insert the new ones beside their
+    // neighbours.
+    void array(const Json &old, const Json &now, const Span &s) {
+        if (old.size() == now.size() && !named(old) && !named(now)) {
+            for (size_t k = 0; k < old.size(); ++k) diff(old[k], now[k], s.children[k]);
+            return;
+        }
+        constexpr size_t none = std::string::npos;
+        std::vector<size_t> partner(now.size(), none); // old index of each new element
+        std::vector<bool> kept(old.size(), false);
+        for (size_t i = 0, j = 0; i < now.size(); ++i) {
+            const std::string id = identity(now[i]);
+            for (size_t m = j; m < old.size(); ++m)
+                if (identity(old[m]) == id) {
+                    partner[i] = m, kept[m] = true, j = m + 1;
+                    break;
+                }
+        }
+        const size_t first = static_cast<size_t>(std::find(kept.begin(), kept.end(), true) - kept.begin());
+        if (first == kept.size()) {
+            edits_.push_back({s.begin, s.end, written(now, s)}); // nothing kept: written anew
+            return;
+        }
+        for (size_t k = 0; k < old.size(); ++k)
+            if (!kept[k] && k > first) edits_.push_back({s.children[k - 1].end, s.children[k].end, ""});
+        if (first > 0) edits_.push_back({s.children[0].begin, s.children[first].begin, ""});
+        const std::string sep = separator(s.begin, s.children[first].begin);
+        std::string leading; // new elements before the first kept one
+        size_t anchor = none;
+        std::string after;
+        auto flush = [&] {
+            if (anchor != none && !after.empty()) edits_.push_back({s.children[anchor].end, s.children[anchor].end, after});
+            after.clear();
+        };
+        for (size_t i = 0; i < now.size(); ++i) {
+            if (partner[i] != none) {
+                diff(old[partner[i]], now[i], s.children[partner[i]]);
+                flush();
+                anchor = partner[i];
+            } else if (anchor == none) {
+                leading += written(now[i], s.children[first]) + sep;
+            } else {
+                after += sep + written(now[i], s.children[first]);
+            }
+        }
+        flush();
+        if (!leading.empty()) edits_.push_back({s.children[first].begin, s.children[first].begin, leading});
+    }
+
+    const std::string &t_;
+    std::vector<Edit> &edits_;
+};
+
+} // namespace
+
+std::string save_text(const std::string &original_text, const Json &original, const Json &merged) {
+    try {
+        if (Json::parse(original_text) != original) return dump_scene(merged); // not the text it came from
+        const Span root = SpanReader(original_text).document();
+        std::vector<Edit> edits;
+        Patcher(original_text, edits).diff(original, merged, root);
+        // From the end, so earlier offsets hold; at one place a removal before an insertion.
+        std::sort(edits.begin(), edits.end(),
+                  [](const Edit &a, const Edit &b) { return a.begin != b.begin ? a.begin > b.begin : a.end > b.end; });
+        std::string out = original_text;
+        for (const auto &e : edits) out.replace(e.begin, e.end - e.begin, e.text);
+        if (Json::parse(out) == merged) return out;
+    } catch (const std::exception &) {
+        // A text the reader does not follow: the whole file is written.
+    }
+    return dump_scene(merged);
 }
 
 } // namespace atl::scene

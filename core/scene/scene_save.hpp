@@ -56,6 +56,14 @@ Json merge_state(const Json &document, const SceneState &state);
 // Two-space indentation and a final newline, like the hand-written scenes.
 std::string dump_scene(const Json &document);
 
+// The text of `merged` made from the file's own text: only the values that differ from
+// `original` (the document `original_text` parses to) are rewritten, in place; a member or
+// entity added or removed is a text edit beside its neighbours, written on one line where they
+// are. Everything else (order, '_' keys, spacing, number formatting) stays byte for byte. A
+// text that is not `original`'s gets dump_scene(merged), as does a change no such edit covers
+// (an object whose every member is replaced); the result always parses to `merged`.
+std::string save_text(const std::string &original_text, const Json &original, const Json &merged);
+
 // Writes through a temporary file in the same folder, flushed to disk, then renamed over the
 // target, so a reader (or a crash) never sees half a file and a failed write keeps the old one.
 // A symbolic link is followed and the file's permissions are kept. Throws SceneError naming

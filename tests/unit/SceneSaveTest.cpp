@@ -7,6 +7,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 using namespace atl;
@@ -389,4 +390,108 @@ TEST(SceneSaveRoundTripTest, LightingScenesSurviveSavesByteForByte) {
         const Json reread = scene::parse_scene(once, name).document;
         EXPECT_EQ(scene::dump_scene(scene::merge_state(reread, kinds.state(reread))), once);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Saves that keep the file's own text
+
+namespace {
+
+// The first number under "plugins", in the file's order, as a JSON pointer.
+std::optional<Json::json_pointer> first_number(const Json &value, const Json::json_pointer &at) {
+    if (value.is_number()) return at;
+    if (value.is_object()) {
+        for (const auto &[key, child] : value.items())
+            if (auto found = first_number(child, at / key)) return found;
+    } else if (value.is_array()) {
+        for (size_t k = 0; k < value.size(); ++k)
+            if (auto found = first_number(value[k], at / k)) return found;
+    }
+    return std::nullopt;
+}
+
+// The parts of `a` and `b` between their common prefix and common suffix.
+std::pair<std::string, std::string> difference(const std::string &a, const std::string &b) {
+    size_t head = 0, tail = 0;
+    while (head < a.size() && head < b.size() && a[head] == b[head]) ++head;
+    while (tail < a.size() - head && tail < b.size() - head && a[a.size() - 1 - tail] == b[b.size() - 1 - tail]) ++tail;
+    return {a.substr(head, a.size() - head - tail), b.substr(head, b.size() - head - tail)};
+}
+
+} // namespace
+
+// One value edited in every shipped scene: the saved text differs from the file in that
+// value's text alone, whatever the file's layout (one-line objects, inline arrays, spacing).
+TEST(SceneSaveTextTest, EveryShippedSceneChangesOnlyTheEditedValue) {
+    size_t scenes = 0;
+    for (const auto &entry : std::filesystem::directory_iterator(std::filesystem::path(ATOLL_SOURCE_DIR) / "scenes")) {
+        if (entry.path().extension() != ".json") continue;
+        SCOPED_TRACE(entry.path().string());
+        ++scenes;
+        const std::string text = read_file(entry.path());
+        const Json original = Json::parse(text);
+        EXPECT_EQ(scene::save_text(text, original, original), text) << "no edit, no change";
+        const auto at = first_number(original["plugins"], Json::json_pointer("/plugins"));
+        ASSERT_TRUE(at) << "a scene with a number under plugins";
+        Json edited = original;
+        edited[*at] = original[*at].get<double>() + 1.25;
+        const std::string saved = scene::save_text(text, original, edited);
+        EXPECT_EQ(Json::parse(saved), edited);
+        const auto [was, now] = difference(text, saved);
+        EXPECT_EQ(Json::parse(was), original[*at]) << "only the value's text differs: '" << was << "' -> '" << now << "'";
+        EXPECT_EQ(Json::parse(now), edited[*at]) << now;
+    }
+    EXPECT_GE(scenes, 10u);
+}
+
+TEST(SceneSaveTextTest, AddedAndRemovedMembersAreEditsBesideTheirNeighbours) {
+    const std::string text = R"({
+  "atoll_scene": 1,
+  "plugins": {
+    "lighting": {
+      "params": {"pcf_radius": 1,   "_kept":  [1,2]},
+      "entities": {
+        "spot_light": [
+          {"name": "beach", "_why": "over the sand", "intensity": 4.0, "position": [-8, 14, 8]},
+          {"name": "hut", "position": [0, 9, -10], "shadows": true},
+          {"name": "pier", "intensity": 2e1}
+        ]
+      }
+    }
+  }
+}
+)";
+    const Json original = Json::parse(text);
+    Json edited = original;
+    auto &spots = edited["plugins"]["lighting"]["entities"]["spot_light"];
+    spots.erase(1);                                          // hut goes
+    spots.push_back(Json::parse(R"({"name": "cove", "intensity": 3.5})")); // cove comes
+    edited["plugins"]["lighting"]["params"]["shadow_map_size"] = "1024";
+    edited["plugins"]["lighting"]["params"].erase("pcf_radius");
+    const std::string saved = scene::save_text(text, original, edited);
+    EXPECT_EQ(Json::parse(saved), edited);
+    EXPECT_EQ(saved, R"({
+  "atoll_scene": 1,
+  "plugins": {
+    "lighting": {
+      "params": {"_kept":  [1,2], "shadow_map_size": "1024"},
+      "entities": {
+        "spot_light": [
+          {"name": "beach", "_why": "over the sand", "intensity": 4.0, "position": [-8, 14, 8]},
+          {"name": "pier", "intensity": 2e1},
+          {"name": "cove", "intensity": 3.5}
+        ]
+      }
+    }
+  }
+}
+)");
+}
+
+TEST(SceneSaveTextTest, ATextThatIsNotTheDocumentsIsWrittenWhole) {
+    const Json original = Json::parse(R"({"atoll_scene": 1, "plugins": {}})");
+    Json edited = original;
+    edited["plugins"]["sky"] = Json::object();
+    EXPECT_EQ(scene::save_text("{\"other\": 2}", original, edited), scene::dump_scene(edited));
+    EXPECT_EQ(Json::parse(scene::save_text(R"({"atoll_scene": 1, "plugins": {}})", original, edited)), edited);
 }

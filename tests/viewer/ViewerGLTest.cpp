@@ -648,3 +648,42 @@ TEST_F(ViewerGLTest, RenderKeepsGoingPastABrokenEntityWhenAsked) {
     const auto c = centre(out);
     EXPECT_GT(c[0] + c[1] + c[2], 0.1f) << "the sky renders";
 }
+
+// A camera dragged off the scene's path: by default the save keeps the path (the file comes
+// back byte for byte, its layout included); with --camera-save pose (the panel's checkbox) it
+// writes the pose in its place.
+TEST_F(ViewerGLTest, LeavingTheCameraPathKeepsItUnlessThePoseIsAskedFor) {
+    const fs::path scene = dir / "path.json";
+    const std::string text = R"({
+  "atoll_scene": 1,
+  "output": {"width": 64,   "height": 36},
+  "camera": {"path": {"keys": [{"time": 0, "position": [0, 1.5, 8], "target": [0, 2.5, 0]},
+                               {"time": 10, "position": [8, 1.5, 0], "target": [0, 2.5, 0]}]}},
+  "plugins": {"sky": {"params": {"sharpness": 1.50}}}
+}
+)";
+    for (const std::string mode : {"path", "pose"}) {
+        SCOPED_TRACE(mode);
+        write_text(scene, text);
+        const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10 --camera-save " + mode,
+                                    [&](XInput &x, int saves) {
+                                        if (saves > 0) return x.close();
+                                        x.move(80, 45);
+                                        x.button(1, true, 80, 45);
+                                        x.move(120, 45, XInput::k_button1);
+                                        x.button(1, false, 120, 45);
+                                        x.ctrl_tap(XK_s);
+                                    });
+        ASSERT_EQ(r.status, 0) << r.output;
+        const std::string saved = read_text(scene);
+        if (mode == "path") {
+            EXPECT_EQ(saved, text);
+        } else {
+            const Json camera = Json::parse(saved)["camera"];
+            EXPECT_FALSE(camera.contains("path")) << saved;
+            EXPECT_TRUE(camera.contains("position")) << saved;
+            EXPECT_NE(saved.find(R"("output": {"width": 64,   "height": 36})"), std::string::npos) << "the rest keeps its text:\n" << saved;
+            EXPECT_NE(saved.find(R"("sharpness": 1.50)"), std::string::npos) << saved;
+        }
+    }
+}
