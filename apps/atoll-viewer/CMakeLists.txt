@@ -18,6 +18,6 @@ target_compile_options(atoll_imgui_backends PRIVATE -w -include glad/gl.h)
 target_link_libraries(atoll_imgui_backends PUBLIC PkgConfig::IMGUI glfw atoll_glad)
 
 add_executable(atoll-viewer main.cpp options.cpp viewer.cpp panels.cpp camera_control.cpp
-                            presenter.cpp file_watch.cpp plugin_reload.cpp input_queue.cpp)
+                            presenter.cpp file_watch.cpp plugin_reload.cpp input_queue.cpp journal.cpp)
 target_link_libraries(atoll-viewer PRIVATE Atoll::core atoll_imgui_backends glfw)
 install(TARGETS atoll-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -21,6 +21,7 @@ const char *const k_usage =
     "                             plugin.kind[entity].param, as Ctrl+click does (tests type into it)\n"
     "  --camera-save path|pose    a camera taken off the scene's path: a save keeps the path\n"
     "                             (default) or writes the pose (the panel's checkbox)\n"
+    "  --restore                  restore the unsaved edits a crashed run left (.SCENE.journal)\n"
     "  --report-items             print where each Copy button is drawn (tests click them)\n"
     "  --frame-delay MS           sleep MS after each frame, as on a slow machine (input tests)\n"
     "  --entity-action ACTION     after frame k, the k-th ACTION, as the entity panels do it (tests;\n"
@@ -60,6 +61,7 @@ Options parse_options(int argc, char **argv) {
         else if (arg == "--repeat-entity-actions") o.repeat_entity_actions = true;
         else if (arg == "--edit-field") o.edit_field = value();
         else if (arg == "--report-items") o.report_items = true;
+        else if (arg == "--restore") o.restore = true;
         else if (arg == "--camera-save") {
             o.camera_save = value();
             if (o.camera_save != "path" && o.camera_save != "pose")

@@ -50,7 +50,7 @@ log::Sink g_previous_sink; // the viewer's sink forwards here (stderr by default
 
 } // namespace
 
-Viewer::Viewer(Options options) : options_(std::move(options)) {
+Viewer::Viewer(Options options) : options_(std::move(options)), journal_(options_.scene) {
     scene_ = scene::load_scene_file(options_.scene);
     const auto [w, h] = options_.size.value_or(std::pair{scene_.width, scene_.height});
     window_ = gl::create_window("atoll-viewer: " + options_.scene, w, h, true);
@@ -80,6 +80,11 @@ Viewer::Viewer(Options options) : options_(std::move(options)) {
     for (const auto &a : options_.entity_actions) entity_actions_.push_back(parse_entity_action(a));
     host_ = make_host(scene_, true);
     reloader_.track(*host_);
+    left_over_ = journal_.left_over();
+    if (options_.restore) {
+        if (!left_over_) throw scene::SceneError("--restore: no unsaved edits to restore (" + journal_.path() + " is not there)");
+        restore(*left_over_);
+    }
     scene_watch_ = FileWatch({scene_.path});
     last_wall_ = wall_seconds();
     time_ = scene_.time;
@@ -142,6 +147,64 @@ void Viewer::reload_scene() {
     ++reloads_;
 }
 
+scene::Json Viewer::edited_document() const {
+    scene::SceneState state = host::scene_state(*host_, scene_);
+    // A plugin whose rebuild failed is not loaded, but its values and entities are not forgotten.
+    for (const auto &[id, missing] : reloader_.missing()) {
+        scene::PluginState ps{host::scene_name(scene_, id), missing.enabled, {}};
+        for (const auto &[decl, value, text] : missing.values) ps.params.push_back({&decl, value, text});
+        for (const auto &kind : missing.kinds) ps.kinds.push_back(host::kind_state(kind));
+        state.plugins.push_back(std::move(ps));
+    }
+    // A camera taken off its path: the setting says whether the file keeps the path.
+    if (keep_camera_path_ && !scene_.camera.path.empty() && host_->settings().camera.path.empty())
+        state.camera.reset();
+    return scene::merge_state(scene_.document, state);
+}
+
+void Viewer::journal_edits() {
+    if (left_over_) return; // the earlier run's edits stay until restored or discarded
+    // Looked at five times a second (every frame in scripted runs, which step by frame).
+    const double now = wall_seconds();
+    if (!options_.frames && !options_.quit_after_reloads && now - last_journal_ < 0.2) return;
+    last_journal_ = now;
+    try {
+        const scene::Json document = edited_document();
+        if (document == scene_.document) {
+            journal_.remove();
+        } else if (journal_.record(document)) {
+            std::printf("atoll-viewer: journaled unsaved edits to %s\n", journal_.path().c_str());
+            std::fflush(stdout);
+        }
+    } catch (const std::exception &e) {
+        status("cannot journal the unsaved edits: " + std::string(e.what()), true);
+    }
+}
+
+void Viewer::restore(const scene::Json &document) {
+    // The host takes the journaled edits; scene_ stays the file, so a save merges into its text.
+    host_ = make_host(scene::parse_scene(scene::dump_scene(document), scene_.path), false);
+    reloader_.track(*host_);
+    left_over_.reset();
+    status("restored the unsaved edits of an earlier run from " + journal_.path(), false);
+}
+
+void Viewer::draw_left_over() {
+    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, 60), ImGuiCond_Always, ImVec2(0.5f, 0));
+    ImGui::SetNextWindowSize(ImVec2(420, 0));
+    if (ImGui::Begin("Unsaved edits", nullptr, ImGuiWindowFlags_NoCollapse)) {
+        ImGui::TextWrapped("A run that did not end (a crash) left unsaved edits of this scene in %s.",
+                           journal_.path().c_str());
+        if (ImGui::Button("Restore them")) restore(*left_over_);
+        ImGui::SameLine();
+        if (ImGui::Button("Discard them")) {
+            journal_.remove();
+            left_over_.reset();
+        }
+    }
+    ImGui::End();
+}
+
 bool Viewer::save(const std::string &path) {
     // A scene whose frame fails somewhere would not render in `atoll render`: not written.
     if (!stats_.failures.empty()) {
@@ -152,18 +215,7 @@ bool Viewer::save(const std::string &path) {
         return false;
     }
     try {
-        scene::SceneState state = host::scene_state(*host_, scene_);
-        // A plugin whose rebuild failed is not loaded, but its values and entities are not forgotten.
-        for (const auto &[id, missing] : reloader_.missing()) {
-            scene::PluginState ps{host::scene_name(scene_, id), missing.enabled, {}};
-            for (const auto &[decl, value, text] : missing.values) ps.params.push_back({&decl, value, text});
-            for (const auto &kind : missing.kinds) ps.kinds.push_back(host::kind_state(kind));
-            state.plugins.push_back(std::move(ps));
-        }
-        // A camera taken off its path: the setting says whether the file keeps the path.
-        if (keep_camera_path_ && !scene_.camera.path.empty() && host_->settings().camera.path.empty())
-            state.camera.reset();
-        const scene::Json document = scene::merge_state(scene_.document, state);
+        const scene::Json document = edited_document();
         // The file's own text, edited where the values changed (its layout stays).
         std::string original;
         if (FILE *f = std::fopen(scene_.path.c_str(), "rb")) {
@@ -174,6 +226,7 @@ bool Viewer::save(const std::string &path) {
         scene::write_scene_file(path, scene::save_text(original, scene_.document, document));
         std::error_code ec;
         if (std::filesystem::equivalent(path, scene_.path, ec)) {
+            journal_.remove();
             scene_.document = document;
             scene_.camera = host_->settings().camera;
             // The next save finds renamed entities under the names just written.
@@ -406,7 +459,9 @@ void Viewer::frame() {
                             host_->output_resource() == host::k_display_output);
     }
     if (show_gui_) draw_gui();
+    if (left_over_) draw_left_over(); // shown with the panels hidden too: the choice is needed
     run_entity_action(); // where a click on an entity panel takes effect
+    journal_edits();
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -444,6 +499,7 @@ int Viewer::run() {
                     first_round_.entity_bytes, last_round_.entity_bytes);
     if (!options_.screenshot.empty() && !screenshot_ok_) status = 1;
     if (options_.save && !save(options_.save_as.empty() ? scene_.path : options_.save_as)) status = 1;
+    if (!left_over_) journal_.remove(); // a clean exit: unsaved edits are discarded, as closing means
     if ((options_.frames || options_.quit_after_reloads) && !render_error_.empty()) {
         std::fprintf(stderr, "atoll-viewer: the last frame failed: %s\n", render_error_.c_str());
         status = 1;

@@ -4,6 +4,7 @@
 #include "camera_control.hpp"
 #include "file_watch.hpp"
 #include "input_queue.hpp"
+#include "journal.hpp"
 #include "options.hpp"
 #include "panels.hpp"
 #include "plugin_reload.hpp"
@@ -15,6 +16,7 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace atl::viewer {
@@ -29,6 +31,10 @@ private:
     std::unique_ptr<host::Host> make_host(const scene::Scene &scene, bool initial);
     void reload_scene();
     bool save(const std::string &path);
+    scene::Json edited_document() const; // what a save would write
+    void journal_edits();
+    void restore(const scene::Json &document);
+    void draw_left_over();
     bool screenshot(const std::string &path);
     void frame();
     void draw_gui();
@@ -46,6 +52,8 @@ private:
     std::unique_ptr<host::Host> host_;
     PluginReloader reloader_;
     FileWatch scene_watch_;
+    Journal journal_;
+    std::optional<scene::Json> left_over_; // an earlier run's unsaved edits, until restored or discarded
 
     host::FrameStats stats_;
     std::string render_error_, gui_error_;
@@ -68,7 +76,7 @@ private:
     bool keep_camera_path_ = true; // a camera taken off the scene's path: the save keeps the path
     bool want_screenshot_ = false, want_save_ = false, want_reload_ = false;
     uint64_t frame_ = 0;
-    double time_ = 0, last_wall_ = 0, fps_ = 0, frame_dt_ = 0;
+    double time_ = 0, last_wall_ = 0, fps_ = 0, frame_dt_ = 0, last_journal_ = 0;
     uint32_t reloads_ = 0;        // scene and plugin reloads, failed ones included
     bool screenshot_ok_ = false;
     uint32_t exit_countdown_ = 0; // frames left after the last reload --quit-after-reloads wants

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -686,4 +687,74 @@ TEST_F(ViewerGLTest, LeavingTheCameraPathKeepsItUnlessThePoseIsAskedFor) {
             EXPECT_NE(saved.find(R"("sharpness": 1.50)"), std::string::npos) << saved;
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Recovery: the journal of unsaved edits.
+
+namespace {
+
+// Starts the viewer with `args` and SIGKILLs it once `kill_after` lines of its output contain
+// `marker`; returns what it printed.
+std::string run_and_kill(const std::string &args, const std::string &marker, int kill_after) {
+    int fds[2];
+    if (::pipe(fds) != 0) return "pipe failed";
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        ::dup2(fds[1], 1);
+        ::dup2(fds[1], 2);
+        ::close(fds[0]);
+        ::execl("/bin/sh", "sh", "-c", ("exec " + std::string(ATOLL_VIEWER) + " " + args).c_str(), nullptr);
+        ::_exit(127);
+    }
+    ::close(fds[1]);
+    FILE *out = ::fdopen(fds[0], "r");
+    std::string output;
+    char line[4096];
+    int seen = 0;
+    while (std::fgets(line, sizeof line, out)) {
+        output += line;
+        if (std::string(line).find(marker) != std::string::npos && ++seen == kill_after) {
+            ::kill(pid, SIGKILL);
+            break;
+        }
+    }
+    std::fclose(out);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!WIFSIGNALED(status) || WTERMSIG(status) != SIGKILL) output += "\n(the viewer was not killed)";
+    return output;
+}
+
+} // namespace
+
+// Edits, then SIGKILL: the next start with --restore brings them back, and saving then writes
+// what a save before the crash would have. Without --restore the journal waits for the choice.
+TEST_F(ViewerGLTest, KilledViewerRestoresItsUnsavedEdits) {
+    const std::vector<std::string> edits = {"set lighting.spot_light[beach].intensity=2.5", "delete lighting.point_light[lagoon]",
+                                            "add primitives.box"};
+    // What saving the edits writes when nothing crashes.
+    const fs::path reference = dir / "reference.json";
+    write_text(reference, k_lights_scene);
+    auto r = run_viewer(quote(reference) + " --frames 5 --hide-gui --save" + actions(edits));
+    ASSERT_EQ(r.status, 0) << r.output;
+
+    const fs::path scene = dir / "lights.json";
+    const fs::path journal = dir / ".lights.json.journal";
+    write_text(scene, k_lights_scene);
+    const std::string output =
+        run_and_kill(quote(scene) + " --frames 100000 --hide-gui" + actions(edits), "journaled unsaved edits", 3);
+    ASSERT_EQ(output.find("not killed"), std::string::npos) << output;
+    ASSERT_TRUE(fs::exists(journal)) << output;
+    EXPECT_EQ(read_text(scene), k_lights_scene) << "nothing saved";
+
+    r = run_viewer(quote(scene) + " --frames 2 --hide-gui");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(journal)) << "kept while the prompt is not answered";
+
+    r = run_viewer(quote(scene) + " --frames 2 --hide-gui --restore --save");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("restored the unsaved edits"), std::string::npos) << r.output;
+    EXPECT_EQ(read_text(scene), read_text(reference));
+    EXPECT_FALSE(fs::exists(journal)) << "a save removes the journal";
 }
