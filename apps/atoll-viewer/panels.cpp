@@ -105,7 +105,6 @@ const ImVec4 k_refusal(1.0f, 0.45f, 0.4f, 1.0f);
 bool g_report_items = false;
 std::map<std::string, std::pair<std::pair<int, int>, std::string>> g_reported; // where each was last, and its text
 
-
 // A refused value: under its field until the field takes one, and once in the log.
 void refuse_field(PanelState &state, const std::string &field, const std::string &why) {
     state.field_refusals[field] = why;
