@@ -29,7 +29,7 @@ struct Options {
     std::string edit_field;          // open this number field's text entry (tests type into it)
     std::string camera_save = "path"; // a camera taken off the scene's path: save the "path" or the "pose"
     bool restore = false;            // take an earlier run's unsaved edits without asking
-    bool report_items = false;       // print where Copy buttons are (tests click them)
+    bool report_items = false;       // print where Copy buttons are, when an entry takes the keyboard
     uint32_t frame_delay_ms = 0;     // sleep after each frame: a slow machine, for input tests
     uint32_t quit_after_reloads = 0; // exit a few frames after this many hot reloads (tests)
     // Tests press the entity panels' buttons through these: the k-th runs after frame k, as a

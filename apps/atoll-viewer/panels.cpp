@@ -128,6 +128,10 @@ bool type_number(PanelState &state, const std::string &field, const params::Para
     }
     const bool enter = ImGui::InputText(label, buffer.data(), buffer.size(),
                                         ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+    if (g_report_items && ImGui::IsItemActivated()) {
+        std::printf("atoll-viewer: item '%s' takes the keyboard\n", field.c_str());
+        std::fflush(stdout);
+    }
     state.typed = buffer.data();
     if (enter) {
         try {

@@ -18,7 +18,8 @@ const atoll_widgets &widget_table();
 void show_message(const char *id, const std::string &text, const ImVec4 &colour);
 // Tests click what the panels show: with this on, each Copy button prints where it is,
 // "atoll-viewer: item 'ID' at X,Y" (window pixels, its centre), when it appears, moves or its
-// message changes.
+// message changes, and a number's text entry prints "item 'FIELD' takes the keyboard" when it
+// does, so keys are sent once they have somewhere to go.
 void report_items(bool on);
 
 // What an entity panel's buttons and fields do. The panels and --entity-action (the tests'

@@ -509,21 +509,16 @@ TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
         } else if (typed++ == refused.size()) {
             type_text(x, "2.5");
             x.tap(XK_Return);
-            XInput::wait_ms(200);
-            x.ctrl_tap(XK_s);
+            x.ctrl_tap(XK_s); // applied after the Return, once the field has let the keyboard go
         }
     };
-    const auto r = run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10"
+    const auto r = run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10 --report-items"
                                              " --edit-field 'lighting.spot_light[beach].intensity'",
                               [&](const std::string &line) {
-                                  if (line.find("watching for changes") != std::string::npos) {
-                                      if ((found = x.find("atoll-viewer: " + scene.string()))) next();
-                                  } else if (found && line.find("refused: ") != std::string::npos) {
-                                      XInput::wait_ms(100); // lines a frame might repeat come now
-                                      next();
-                                  } else if (found && line.find("atoll-viewer: saved ") != std::string::npos) {
-                                      x.close();
-                                  }
+                                  if (!found) found = x.find("atoll-viewer: " + scene.string());
+                                  if (!found) return;
+                                  if (line.find("takes the keyboard") != std::string::npos) next(); // again after each refusal
+                                  else if (line.find("atoll-viewer: saved ") != std::string::npos) x.close();
                               });
     ASSERT_EQ(r.status, 0) << r.output;
     for (const auto &[text, why] : refused) EXPECT_NE(r.output.find(why), std::string::npos) << why << ":\n" << r.output;
