@@ -87,7 +87,7 @@ bool edit_direction(const char *label, float v[3]) {
         changed = true;
     }
     ImGui::PopID();
-    changed |= ImGui::DragFloat3(label, v, 0.01f, -1.0f, 1.0f);
+    changed |= ImGui::DragFloat3(label, v, 0.01f, -1.0f, 1.0f, "%.3f", ImGuiSliderFlags_NoInput);
     return changed;
 }
 
@@ -115,11 +115,11 @@ void show_refusal(const PanelState &state, const std::string &at) {
     if (state.refused_at == at) show_message(at.c_str(), state.refusal, k_refusal);
 }
 
-// A FLOAT or INT typed as text: parsed and checked by the host's rules on Enter, refused with
+// A number or vector typed as text: parsed and checked by the host's rules on Enter, refused with
 // the reason; leaving the field (or Escape) closes it.
 bool type_number(PanelState &state, const std::string &field, const params::ParamDecl &d, const char *label,
                  atoll_value &value) {
-    std::vector<char> buffer(64, '\0');
+    std::vector<char> buffer(128, '\0');
     std::copy_n(state.typed.begin(), std::min(state.typed.size(), buffer.size() - 1), buffer.begin());
     if (state.focus_typing) {
         ImGui::SetKeyboardFocusHere();
@@ -153,7 +153,9 @@ bool edit_parameter(PanelState &state, const std::string &field, const params::P
     const FieldLabel label(d.label.empty() ? d.name : d.label, d.type != ATOLL_PARAM_BOOL);
     const char *l = label.id();
     const bool ranged = d.has_range();
-    const bool number = d.type == ATOLL_PARAM_FLOAT || d.type == ATOLL_PARAM_INT;
+    // COLOR keeps ImGui's picker, whose text fields take only numbers in its range.
+    const bool number = d.type == ATOLL_PARAM_FLOAT || d.type == ATOLL_PARAM_INT || d.type == ATOLL_PARAM_VEC3 ||
+                        d.type == ATOLL_PARAM_DIRECTION;
     if (number && state.open_typing == field) {
         state.open_typing.clear();
         state.typing = field;
@@ -207,7 +209,7 @@ bool edit_parameter(PanelState &state, const std::string &field, const params::P
     case ATOLL_PARAM_DIRECTION: changed = edit_direction(l, value.v); break;
     default: {
         const float lo = ranged ? static_cast<float>(d.min) : 0.0f, hi = ranged ? static_cast<float>(d.max) : 0.0f;
-        changed = ImGui::DragFloat3(l, value.v, d.step > 0 ? static_cast<float>(d.step) : 0.05f, lo, hi);
+        changed = ImGui::DragFloat3(l, value.v, d.step > 0 ? static_cast<float>(d.step) : 0.05f, lo, hi, "%.3f", no_input);
         break;
     }
     }

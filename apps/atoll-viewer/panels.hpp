@@ -50,10 +50,10 @@ struct PanelState {
     // Add) or one of its entities by id ("lighting.spot_light#7"), so a rename does not lose it.
     std::string refused_at;
     std::string refusal;
-    // A FLOAT or INT field typed into (Ctrl+click or double-click on its slider): the field,
-    // "plugin.param" or "plugin.kind[entity].param", and its text. The text is parsed by the
-    // host's rules (params::from_string), so a refusal says why: not a number, NaN or Inf,
-    // outside the range.
+    // A FLOAT, INT, VEC3 or DIRECTION field typed into (Ctrl+click or double-click on it): the
+    // field, "plugin.param" or "plugin.kind[entity].param", and its text. The text is parsed by the
+    // host's rules (params::from_string, "x,y,z" for vectors), so a refusal says why: not a
+    // number, NaN or Inf, outside the range.
     std::string typing, typed;
     bool focus_typing = false;  // the field takes the keyboard on the next frame
     std::string open_typing;    // --edit-field: open this field's text entry when it is drawn

@@ -491,42 +491,62 @@ size_t count(const std::string &text, const std::string &what) {
 
 } // namespace
 
-// Each value typed into a number field that the field cannot take says why, once in the log (and
-// under the field); the old value stays until a good one is typed.
+namespace {
+
+// Types each of `refused` into `field` (opened with --edit-field), Enter after each, then `good`
+// and Ctrl+S; returns the viewer's output.
+Result type_into_field(const fs::path &scene, const std::string &field, const std::vector<std::string> &refused,
+                       const std::string &good) {
+    size_t typed = 0;
+    XInput x;
+    bool found = false;
+    auto next = [&] {
+        if (typed < refused.size()) {
+            type_text(x, refused[typed++]);
+            x.tap(XK_Return);
+        } else if (typed++ == refused.size()) {
+            type_text(x, good);
+            x.tap(XK_Return);
+            x.ctrl_tap(XK_s); // applied after the Return, once the field has let the keyboard go
+        }
+    };
+    return run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10 --report-items --edit-field '" + field + "'",
+                      [&](const std::string &line) {
+                          if (!found) found = x.find("atoll-viewer: " + scene.string());
+                          if (!found) return;
+                          if (line.find("takes the keyboard") != std::string::npos) next(); // again after each refusal
+                          else if (line.find("atoll-viewer: saved ") != std::string::npos) x.close();
+                      });
+}
+
+} // namespace
+
+// Each value typed into a number or vector field that the field cannot take says why, once in
+// the log (and under the field); the old value stays until a good one is typed.
 TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
     const fs::path scene = dir / "lights.json";
     write_text(scene, k_lights_scene);
     const std::vector<std::pair<std::string, std::string>> refused = {
         {"abc", "\"abc\" is not a number"}, {"-100", "outside the range"},
         {"nan", "is not a finite number"}, {"1e30", "outside the range"}};
-    size_t typed = 0;
-    XInput x;
-    bool found = false;
-    auto next = [&] {
-        if (typed < refused.size()) {
-            type_text(x, refused[typed++].first);
-            x.tap(XK_Return);
-        } else if (typed++ == refused.size()) {
-            type_text(x, "2.5");
-            x.tap(XK_Return);
-            x.ctrl_tap(XK_s); // applied after the Return, once the field has let the keyboard go
-        }
-    };
-    const auto r = run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10 --report-items"
-                                             " --edit-field 'lighting.spot_light[beach].intensity'",
-                              [&](const std::string &line) {
-                                  if (!found) found = x.find("atoll-viewer: " + scene.string());
-                                  if (!found) return;
-                                  if (line.find("takes the keyboard") != std::string::npos) next(); // again after each refusal
-                                  else if (line.find("atoll-viewer: saved ") != std::string::npos) x.close();
-                              });
+    std::vector<std::string> texts;
+    for (const auto &[text, why] : refused) texts.push_back(text);
+    auto r = type_into_field(scene, "lighting.spot_light[beach].intensity", texts, "2.5");
     ASSERT_EQ(r.status, 0) << r.output;
     for (const auto &[text, why] : refused) EXPECT_NE(r.output.find(why), std::string::npos) << why << ":\n" << r.output;
     EXPECT_EQ(count(r.output, "refused: lighting.spot_light.intensity: "), refused.size())
         << "one log line per refusal, naming the field:\n"
         << r.output;
-    const Json saved = Json::parse(read_text(scene));
+    Json saved = Json::parse(read_text(scene));
     EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["intensity"], 2.5) << r.output;
+
+    r = type_into_field(scene, "lighting.spot_light[beach].position", {"1,2", "1,nan,3"}, "1,2,3");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("\"1,2\" is not a vector; expected x,y,z"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("is not a finite 32-bit number"), std::string::npos) << r.output;
+    EXPECT_EQ(count(r.output, "refused: lighting.spot_light.position: "), 2u) << r.output;
+    saved = Json::parse(read_text(scene));
+    EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["position"], Json::parse("[1.0, 2.0, 3.0]")) << r.output;
 }
 
 // Panels from the first frame: a one-frame run with the GUI differs from one without it where
