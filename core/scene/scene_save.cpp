@@ -374,7 +374,8 @@ private:
     size_t column(size_t at) const {
         const size_t line = t_.rfind('\n', at == 0 ? 0 : at - 1);
         const size_t start = line == std::string::npos ? 0 : line + 1;
-        return t_.find_first_not_of(' ', start) - start;
+        const size_t text = t_.find_first_not_of(' ', start);
+        return text == std::string::npos ? 0 : text - start;
     }
     // What separates two members or elements of the container: ",\n" plus the indentation of
     // its first one, or ", " when it is written on one line.

@@ -92,7 +92,7 @@ public:
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, true, ctx.time(), k_all);
             bindings_.unbind();
-            if (!error_.empty()) throw atl::Error(error_); // the models that can be drawn were
+            if (!error_.empty()) throw atl::Error(error_); // after drawing the models that can be
         });
         // Still and animated models are two drawables, so only animated ones (when any casts)
         // make shadow maps re-render every frame.
