@@ -3,6 +3,9 @@
 
 #include "host/host.hpp"
 
+#include <imgui.h>
+
+#include <map>
 #include <string>
 
 namespace atl::viewer {
@@ -10,11 +13,14 @@ namespace atl::viewer {
 // Dear ImGui behind the ABI's widget table: plugins never link ImGui nor share its context.
 const atoll_widgets &widget_table();
 
-// One widget for a parameter; returns true and sets `value` when the user changed it.
-bool edit_parameter(const params::ParamDecl &decl, atoll_value &value);
-// A STRING parameter: a text field whose change counts on Enter (or leaving the field), so a
-// heightmap path is not loaded at every keystroke.
-bool edit_string(const params::ParamDecl &decl, std::string &text);
+// A message in a panel: wrapped at the panel's width, in `colour`, with a Copy button that puts
+// the whole text on the clipboard. `id` tells its Copy button from the others.
+void show_message(const char *id, const std::string &text, const ImVec4 &colour);
+// Tests click what the panels show: with this on, each Copy button prints where it is,
+// "atoll-viewer: item 'ID' at X,Y" (window pixels, its centre), when it appears, moves or its
+// message changes, and a number's text entry prints "item 'FIELD' takes the keyboard" when it
+// does, so keys are sent once they have somewhere to go.
+void report_items(bool on);
 
 // What an entity panel's buttons and fields do. The panels and --entity-action (the tests'
 // way to press them) both go through perform(), so a scripted run tests the GUI's own path.
@@ -35,7 +41,8 @@ std::string perform(host::Host &host, const EntityAction &action);
 // and the forms when it is none of them.
 EntityAction parse_entity_action(const std::string &text);
 
-// What the panels keep between frames: the one rename field open, and the last refusal.
+// What the panels keep between frames: the one rename field open, the one number being typed,
+// and the last refusals.
 struct PanelState {
     uint64_t renaming = 0; // entity id; 0 when no rename field is open
     std::string new_name;
@@ -43,11 +50,22 @@ struct PanelState {
     // Add) or one of its entities by id ("lighting.spot_light#7"), so a rename does not lose it.
     std::string refused_at;
     std::string refusal;
+    // A FLOAT, INT, VEC3 or DIRECTION field typed into (Ctrl+click or double-click on it): the
+    // field, "plugin.param" or "plugin.kind[entity].param", and its text. The text is parsed by the
+    // host's rules (params::from_string, "x,y,z" for vectors), so a refusal says why: not a
+    // number, NaN or Inf, outside the range.
+    std::string typing, typed;
+    bool focus_typing = false;  // the field takes the keyboard on the next frame
+    std::string open_typing;    // --edit-field: open this field's text entry when it is drawn
+    // The last refusal of each field, shown under it until the field takes a value.
+    std::map<std::string, std::string> field_refusals;
 };
 
 // A collapsing section per plugin: enable toggle, its parameters, its entity kinds (Add, and a
-// section per entity with Duplicate, Rename, Delete), its custom panels. Errors (a value the
-// host refused, a throwing panel) go to `error`.
-void draw_plugin_panels(host::Host &host, PanelState &state, std::string &error);
+// section per entity with Duplicate, Rename, Delete), its custom panels. A pass of the plugin
+// that failed this frame is shown under its header, and under each entity its message names
+// (quoted, as 'name'). Errors of custom panels go to `error`.
+void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<host::PassFailure> &failures,
+                        std::string &error);
 
 } // namespace atl::viewer

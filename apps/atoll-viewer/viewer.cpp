@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 namespace atl::viewer {
 namespace {
@@ -49,19 +50,23 @@ log::Sink g_previous_sink; // the viewer's sink forwards here (stderr by default
 
 } // namespace
 
-Viewer::Viewer(Options options) : options_(std::move(options)) {
+Viewer::Viewer(Options options) : options_(std::move(options)), journal_(options_.scene) {
     scene_ = scene::load_scene_file(options_.scene);
     const auto [w, h] = options_.size.value_or(std::pair{scene_.width, scene_.height});
     window_ = gl::create_window("atoll-viewer: " + options_.scene, w, h, true);
     // Tests render as fast as they can; people get vsync.
     glfwSwapInterval(options_.frames || options_.quit_after_reloads ? 0 : 1);
     show_gui_ = !options_.hide_gui;
+    keep_camera_path_ = options_.camera_save != "pose";
+    panels_.open_typing = options_.edit_field;
 
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr; // no imgui.ini dropped into the user's folder
     ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(static_cast<GLFWwindow *>(window_->native()), true);
+    // The viewer owns the input callbacks and feeds ImGui from its queue each frame.
+    input_ = std::make_unique<InputQueue>(static_cast<GLFWwindow *>(window_->native()));
+    ImGui_ImplGlfw_InitForOpenGL(static_cast<GLFWwindow *>(window_->native()), false);
     ImGui_ImplOpenGL3_Init("#version 450");
     presenter_ = std::make_unique<Presenter>();
 
@@ -75,9 +80,23 @@ Viewer::Viewer(Options options) : options_(std::move(options)) {
     for (const auto &a : options_.entity_actions) entity_actions_.push_back(parse_entity_action(a));
     host_ = make_host(scene_, true);
     reloader_.track(*host_);
+    left_over_ = journal_.left_over();
+    if (options_.restore) {
+        if (!left_over_) throw scene::SceneError("--restore: no unsaved edits to restore (" + journal_.path() + " is not there)");
+        restore(*left_over_);
+    }
     scene_watch_ = FileWatch({scene_.path});
     last_wall_ = wall_seconds();
     time_ = scene_.time;
+    report_items(options_.report_items);
+
+    // ImGui hides a window that sizes itself for its first frame (the panels fit their content):
+    // one GUI frame laid out and dropped here, so the first frame shown has the panels.
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    if (show_gui_) draw_gui();
+    ImGui::EndFrame();
 }
 
 Viewer::~Viewer() {
@@ -86,6 +105,7 @@ Viewer::~Viewer() {
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
+    input_.reset();
     log::set_sink(g_previous_sink);
     window_.reset();
 }
@@ -94,6 +114,7 @@ std::unique_ptr<host::Host> Viewer::make_host(const scene::Scene &scene, bool in
     host::HostOptions o;
     for (const auto &d : options_.plugin_dirs) o.search.explicit_dirs.emplace_back(d);
     o.program_cache_dir = gl::default_program_cache_dir();
+    o.keep_going = true; // an entity that cannot be drawn is shown failing; the rest renders
     auto host = std::make_unique<host::Host>(o);
     host->apply_scene(scene);
     if (initial) { // command-line overrides apply to the first load; a reload takes the file as it is
@@ -126,20 +147,86 @@ void Viewer::reload_scene() {
     ++reloads_;
 }
 
-bool Viewer::save(const std::string &path) {
+scene::Json Viewer::edited_document() const {
+    scene::SceneState state = host::scene_state(*host_, scene_);
+    // A plugin whose rebuild failed is not loaded, but its values and entities are not forgotten.
+    for (const auto &[id, missing] : reloader_.missing()) {
+        scene::PluginState ps{host::scene_name(scene_, id), missing.enabled, {}};
+        for (const auto &[decl, value, text] : missing.values) ps.params.push_back({&decl, value, text});
+        for (const auto &kind : missing.kinds) ps.kinds.push_back(host::kind_state(kind));
+        state.plugins.push_back(std::move(ps));
+    }
+    // A camera taken off its path: the setting says whether the file keeps the path.
+    if (keep_camera_path_ && !scene_.camera.path.empty() && host_->settings().camera.path.empty())
+        state.camera.reset();
+    return scene::merge_state(scene_.document, state);
+}
+
+void Viewer::journal_edits() {
+    if (left_over_) return; // the earlier run's edits stay until restored or discarded
+    // Looked at five times a second (every frame in scripted runs, which step by frame).
+    const double now = wall_seconds();
+    if (!options_.frames && !options_.quit_after_reloads && now - last_journal_ < 0.2) return;
+    last_journal_ = now;
     try {
-        scene::SceneState state = host::scene_state(*host_, scene_);
-        // A plugin whose rebuild failed is not loaded, but its values and entities are not forgotten.
-        for (const auto &[id, missing] : reloader_.missing()) {
-            scene::PluginState ps{host::scene_name(scene_, id), missing.enabled, {}};
-            for (const auto &[decl, value, text] : missing.values) ps.params.push_back({&decl, value, text});
-            for (const auto &kind : missing.kinds) ps.kinds.push_back(host::kind_state(kind));
-            state.plugins.push_back(std::move(ps));
+        const scene::Json document = edited_document();
+        if (document == scene_.document) {
+            journal_.remove();
+        } else if (journal_.record(document)) {
+            std::printf("atoll-viewer: journaled unsaved edits to %s\n", journal_.path().c_str());
+            std::fflush(stdout);
         }
-        const scene::Json document = scene::merge_state(scene_.document, state);
-        scene::write_scene_file(path, scene::dump_scene(document));
+    } catch (const std::exception &e) {
+        status("cannot journal the unsaved edits: " + std::string(e.what()), true);
+    }
+}
+
+void Viewer::restore(const scene::Json &document) {
+    // The host takes the journaled edits; scene_ stays the file, so a save merges into its text.
+    host_ = make_host(scene::parse_scene(scene::dump_scene(document), scene_.path), false);
+    reloader_.track(*host_);
+    left_over_.reset();
+    status("restored the unsaved edits of an earlier run from " + journal_.path(), false);
+}
+
+void Viewer::draw_left_over() {
+    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, 60), ImGuiCond_Always, ImVec2(0.5f, 0));
+    ImGui::SetNextWindowSize(ImVec2(420, 0));
+    if (ImGui::Begin("Unsaved edits", nullptr, ImGuiWindowFlags_NoCollapse)) {
+        ImGui::TextWrapped("A run that did not end (a crash) left unsaved edits of this scene in %s.",
+                           journal_.path().c_str());
+        if (ImGui::Button("Restore them")) restore(*left_over_);
+        ImGui::SameLine();
+        if (ImGui::Button("Discard them")) {
+            journal_.remove();
+            left_over_.reset();
+        }
+    }
+    ImGui::End();
+}
+
+bool Viewer::save(const std::string &path) {
+    // A scene whose frame fails somewhere would not render in `atoll render`: not written.
+    if (!stats_.failures.empty()) {
+        const auto &f = stats_.failures.front();
+        status("not saved: the scene would not render (pass '" + f.pass + "' fails: " + f.message +
+                   "); fix or delete what it names, or disable " + f.plugin + ", then save",
+               true);
+        return false;
+    }
+    try {
+        const scene::Json document = edited_document();
+        // The file's own text, edited where the values changed (its layout stays).
+        std::string original;
+        if (FILE *f = std::fopen(scene_.path.c_str(), "rb")) {
+            char buffer[65536];
+            for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) original.append(buffer, n);
+            std::fclose(f);
+        }
+        scene::write_scene_file(path, scene::save_text(original, scene_.document, document));
         std::error_code ec;
         if (std::filesystem::equivalent(path, scene_.path, ec)) {
+            journal_.remove();
             scene_.document = document;
             scene_.camera = host_->settings().camera;
             // The next save finds renamed entities under the names just written.
@@ -180,22 +267,22 @@ void Viewer::poll_reloads() {
         exit_countdown_ = 3; // a few frames with the new code before the screenshot
 }
 
-void Viewer::handle_keys() {
-    GLFWwindow *w = static_cast<GLFWwindow *>(window_->native());
-    auto pressed = [&](int key) { // once per press
-        const bool down = glfwGetKey(w, key) == GLFW_PRESS;
-        const bool edge = down && !keys_down_[key];
-        keys_down_[key] = down;
-        return edge;
-    };
-    const bool typing = ImGui::GetIO().WantCaptureKeyboard;
-    if (pressed(GLFW_KEY_F1)) show_gui_ = !show_gui_;
-    if (pressed(GLFW_KEY_F5)) want_reload_ = true;
-    if (pressed(GLFW_KEY_F12)) want_screenshot_ = true;
-    const bool ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
-    if (pressed(GLFW_KEY_S) && ctrl) want_save_ = true;
-    if (pressed(GLFW_KEY_TAB) && !typing)
-        camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit;
+void Viewer::handle_keys(const FrameInput &input) {
+    // A field being typed into keeps every key, shortcuts included.
+    if (ImGui::GetIO().WantCaptureKeyboard) return;
+    for (const auto &[key, chord] : input.presses) {
+        if (chord) {
+            if (key == GLFW_KEY_S && input.ctrl()) want_save_ = true;
+            continue;
+        }
+        switch (key) {
+        case GLFW_KEY_F1: show_gui_ = !show_gui_; break;
+        case GLFW_KEY_F5: want_reload_ = true; break;
+        case GLFW_KEY_F12: want_screenshot_ = true; break;
+        case GLFW_KEY_TAB: camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit; break;
+        default: break;
+        }
+    }
 }
 
 void Viewer::run_entity_action() {
@@ -235,7 +322,10 @@ void Viewer::draw_timing() {
             ImGui::TableNextColumn();
             ImGui::TextUnformatted(p.name.c_str());
             ImGui::TableNextColumn();
-            if (p.skipped) ImGui::TextDisabled("cached");
+            const bool failed = std::any_of(stats_.failures.begin(), stats_.failures.end(),
+                                            [&](const host::PassFailure &f) { return f.pass == p.name; });
+            if (failed) ImGui::TextColored(k_red, "failed");
+            else if (p.skipped) ImGui::TextDisabled("cached");
             else ImGui::Text("%.2f", p.gpu_ms);
             ImGui::TableNextColumn();
             ImGui::Text("%.2f", p.cpu_ms);
@@ -281,39 +371,43 @@ void Viewer::draw_gui() {
     camera_mode_ = mode == 0 ? CameraMode::orbit : CameraMode::fly;
     auto &cam = host_->settings().camera;
     if (!cam.path.empty()) {
-        ImGui::Text("camera on its path (%zu keys); moving it leaves the path", cam.path.keys.size());
+        ImGui::TextWrapped("camera on its path (%zu keys); moving it leaves the path", cam.path.keys.size());
         ImGui::SameLine();
         if (ImGui::Button("leave path")) cam = host::camera_at(cam, time_);
-    } else {
+    } else if (!scene_.camera.path.empty()) {
+        ImGui::Checkbox("save keeps the camera path", &keep_camera_path_);
+        ImGui::TextWrapped(keep_camera_path_ ? "the camera left its path; a save keeps the path and not this pose"
+                                             : "the camera left its path; a save writes this pose in place of the path");
+        if (ImGui::Button("back on the path")) cam = scene_.camera;
+    }
+    if (cam.path.empty()) {
         ImGui::DragFloat3("camera position", cam.position.data(), 0.1f);
         ImGui::DragFloat3("camera target", cam.target.data(), 0.1f);
     }
     ImGui::SliderFloat("field of view", &cam.fov_y_degrees, 5.0f, 120.0f, "%.0f deg");
     if (camera_mode_ == CameraMode::fly) ImGui::SliderFloat("fly speed", &fly_speed_, 0.1f, 200.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
 
-    if (!status_.empty()) ImGui::TextColored(status_is_error_ ? k_red : k_green, "%s", status_.c_str());
-    if (!render_error_.empty()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
-        ImGui::TextWrapped("frame failed: %s", render_error_.c_str());
-        ImGui::PopStyleColor();
-    }
+    if (!status_.empty()) show_message("status", status_, status_is_error_ ? k_red : k_green);
+    if (!render_error_.empty()) show_message("frame", "frame failed: " + render_error_, k_red);
     if (!gui_error_.empty()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
-        ImGui::TextWrapped("%s", gui_error_.c_str());
-        ImGui::PopStyleColor();
+        show_message("panel", gui_error_, k_red);
+        ImGui::SameLine();
         if (ImGui::SmallButton("dismiss")) gui_error_.clear();
     }
-    for (const auto &[id, missing] : reloader_.missing()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, k_red);
-        ImGui::TextWrapped("%s is not running: %s", id.c_str(), missing.why.c_str());
-        ImGui::PopStyleColor();
-    }
+    for (const auto &[id, missing] : reloader_.missing())
+        show_message(id.c_str(), id + " is not running: " + missing.why, k_red);
     ImGui::Separator();
-    draw_plugin_panels(*host_, panels_, gui_error_);
+    draw_plugin_panels(*host_, panels_, stats_.failures, gui_error_);
     if (ImGui::CollapsingHeader("Log")) {
+        if (ImGui::SmallButton("Copy log")) {
+            std::string all;
+            for (const auto &entry : log_) all += entry.second + "\n";
+            ImGui::SetClipboardText(all.c_str());
+        }
         for (const auto &[error, line] : log_) {
-            if (error) ImGui::TextColored(k_red, "%s", line.c_str());
-            else ImGui::TextUnformatted(line.c_str());
+            ImGui::PushStyleColor(ImGuiCol_Text, error ? k_red : ImGui::GetStyleColorVec4(ImGuiCol_Text));
+            ImGui::TextWrapped("%s", line.c_str());
+            ImGui::PopStyleColor();
         }
     }
     ImGui::End();
@@ -324,8 +418,9 @@ void Viewer::frame() {
     poll_reloads();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    const FrameInput &input = input_->next_frame(ImGui::GetIO());
     ImGui::NewFrame();
-    handle_keys();
+    handle_keys(input);
 
     const double now = wall_seconds(), dt = now - last_wall_;
     last_wall_ = now;
@@ -337,13 +432,12 @@ void Viewer::frame() {
     else if (!paused_) time_ += dt;
 
     const ImGuiIO &io = ImGui::GetIO();
-    auto *native = static_cast<GLFWwindow *>(window_->native());
     // A camera on a path moves from the pose it has now; any input takes it off the path (a save
     // then writes that pose instead of the path).
     auto &camera = host_->settings().camera;
     scene::Camera moved = host::camera_at(camera, time_);
     const scene::Camera posed = moved;
-    update_camera(moved, camera_mode_, read_input(native, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard),
+    update_camera(moved, camera_mode_, read_input(input, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard),
                   dt, fly_speed_);
     if (camera.path.empty() || moved.position != posed.position || moved.target != posed.target) camera = moved;
 
@@ -365,7 +459,9 @@ void Viewer::frame() {
                             host_->output_resource() == host::k_display_output);
     }
     if (show_gui_) draw_gui();
+    if (left_over_) draw_left_over(); // shown with the panels hidden too: the choice is needed
     run_entity_action(); // where a click on an entity panel takes effect
+    journal_edits();
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -382,8 +478,9 @@ void Viewer::frame() {
         save(scene_.path);
     }
     window_->swap_buffers();
-    // Tests that change files under a running viewer wait for this line.
-    if (frame_ == 0 && options_.quit_after_reloads) status("first frame shown; watching for changes", false);
+    // Tests that change files or send input to a running viewer wait for this line.
+    if (frame_ == 0) status("first frame shown; watching for changes", false);
+    if (options_.frame_delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(options_.frame_delay_ms));
     ++frame_;
 }
 
@@ -402,8 +499,14 @@ int Viewer::run() {
                     first_round_.entity_bytes, last_round_.entity_bytes);
     if (!options_.screenshot.empty() && !screenshot_ok_) status = 1;
     if (options_.save && !save(options_.save_as.empty() ? scene_.path : options_.save_as)) status = 1;
+    if (!left_over_) journal_.remove(); // a clean exit: unsaved edits are discarded, as closing means
     if ((options_.frames || options_.quit_after_reloads) && !render_error_.empty()) {
         std::fprintf(stderr, "atoll-viewer: the last frame failed: %s\n", render_error_.c_str());
+        status = 1;
+    }
+    if ((options_.frames || options_.quit_after_reloads) && !stats_.failures.empty()) {
+        std::fprintf(stderr, "atoll-viewer: the last frame rendered without pass '%s': %s\n",
+                     stats_.failures.front().pass.c_str(), stats_.failures.front().message.c_str());
         status = 1;
     }
     return status;

@@ -30,6 +30,10 @@ struct HostOptions {
     // A pass's optional read of a resource no loaded plugin declares and that is not well known
     // (graph/resource_names.hpp) fails the graph instead of being a warning (--strict).
     bool strict_resource_names = false;
+    // A pass whose execute fails (a plugin's error status: a model with no file) is left as it
+    // got, reported in FrameStats::failures and logged once, and the rest of the frame renders.
+    // Off: such a pass fails the frame (render_frame throws). GL errors fail the frame either way.
+    bool keep_going = false;
 };
 
 struct PassTiming {
@@ -41,8 +45,15 @@ struct PassTiming {
     bool skipped = false; // persistent output unchanged
 };
 
+// A pass that failed under HostOptions::keep_going: what it said. A plugin's message names the
+// entity that could not be drawn ("models: model 'model 4' has no file").
+struct PassFailure {
+    std::string pass, plugin, message;
+};
+
 struct FrameStats {
     std::vector<PassTiming> passes; // live passes, in execution order
+    std::vector<PassFailure> failures; // HostOptions::keep_going: passes that failed this frame
     std::vector<std::string> culled;
     double cpu_ms = 0;              // whole frame on the CPU, graph compile included
     uint64_t transient_bytes = 0;   // textures owned by the pool

@@ -16,15 +16,18 @@ foreach(version 1 2)
   target_link_options(${target} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 endforeach()
 
-add_executable(atoll-viewer-tests ViewerGLTest.cpp)
-target_link_libraries(atoll-viewer-tests PRIVATE Atoll::core GTest::gtest_main)
+# Keys and clicks reach the viewer as X events on its window (x_input.hpp), as a user's do.
+find_package(X11 REQUIRED)
+add_executable(atoll-viewer-tests ViewerGLTest.cpp x_input.cpp)
+target_link_libraries(atoll-viewer-tests PRIVATE Atoll::core GTest::gtest_main X11::X11)
 target_include_directories(atoll-viewer-tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/gl) # golden.hpp
 target_compile_definitions(atoll-viewer-tests PRIVATE
   ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ATOLL_BINARY_DIR="${CMAKE_BINARY_DIR}"
   ATOLL_VIEWER="$<TARGET_FILE:atoll-viewer>"
+  ATOLL_CLI="$<TARGET_FILE:atoll>"
   RELOAD_V1="$<TARGET_FILE:test_plugin_viewer_reload_v1>"
   RELOAD_V2="$<TARGET_FILE:test_plugin_viewer_reload_v2>")
-add_dependencies(atoll-viewer-tests atoll-viewer atoll_plugin_sky atoll_plugin_lighting atoll_plugin_primitives
+add_dependencies(atoll-viewer-tests atoll-viewer atoll atoll_plugin_sky atoll_plugin_lighting atoll_plugin_primitives atoll_plugin_models
   test_plugin_viewer_reload_v1 test_plugin_viewer_reload_v2)
 
 # Every viewer the tests start inherits the Xvfb display of the test binary.

@@ -4,6 +4,7 @@
 #include "golden.hpp"
 #include "image/image.hpp"
 #include "scene/scene_file.hpp"
+#include "x_input.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -389,4 +391,390 @@ TEST_F(ViewerGLTest, PluginHotReloadKeepsEntitiesAndTheirValues) {
     EXPECT_EQ(patches[0]["_note"], "kept") << "renamed before the reload, still found in the file after it";
     EXPECT_EQ(patches[0]["size"], 2.0);
     EXPECT_EQ(patches[1].dump(), R"({"name":"b","size":4.0})");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Keys and the mouse, sent as X events to the viewer's window (x_input.hpp).
+
+namespace {
+
+std::array<double, 3> camera_position(const Json &scene) {
+    const Json &p = scene.at("camera").at("position");
+    return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+}
+
+// Runs the viewer on `scene` and calls `script` with the viewer's window once the first frame
+// is shown and again after each "saved" line (with the count so far); the script closes the
+// window when done. --frames bounds a run whose input went missing.
+Result drive_viewer(const fs::path &scene, const std::string &args,
+                    const std::function<void(XInput &, int saves)> &script) {
+    XInput x;
+    int saves = 0;
+    bool found = false;
+    return run_viewer(quote(scene) + " " + args, [&](const std::string &line) {
+        if (line.find("watching for changes") != std::string::npos) {
+            found = x.find("atoll-viewer: " + scene.string());
+            if (found) script(x, 0);
+        } else if (found && line.find("atoll-viewer: saved ") != std::string::npos) {
+            script(x, ++saves);
+        }
+    });
+}
+
+} // namespace
+
+// Ctrl+S in fly mode saves and does not fly the camera back, however long S is held; S alone
+// does (so the test sees movement when there is some).
+TEST_F(ViewerGLTest, CtrlChordNeverMovesTheCamera) {
+    const fs::path scene = dir / "sky.json";
+    fs::copy_file(k_source / "scenes/sky.json", scene);
+    const Json original = Json::parse(read_text(scene));
+    std::vector<Json> saved;
+    const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10", [&](XInput &x, int saves) {
+        if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
+        if (saves == 0) {
+            x.tap(XK_Tab); // fly mode
+            x.key(XK_Control_L, true);
+            x.key(XK_s, true, XInput::k_control);
+            XInput::wait_ms(300); // held over many frames
+            x.key(XK_s, false, XInput::k_control);
+            x.key(XK_Control_L, false, XInput::k_control);
+        } else if (saves == 1) {
+            x.key(XK_s, true);
+            XInput::wait_ms(300);
+            x.key(XK_s, false);
+            x.ctrl_tap(XK_s);
+        } else {
+            x.close();
+        }
+    });
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(saved.size(), 2u) << r.output;
+    EXPECT_EQ(camera_position(saved[0]), camera_position(original)) << "Ctrl+S moved the camera:\n" << saved[0].dump(2);
+    EXPECT_GT(camera_position(saved[1])[2], camera_position(original)[2] + 0.1) << "S alone flies back:\n" << saved[1].dump(2);
+}
+
+// At about 3 frames a second, a key chord and a mouse drag that start and end within one frame
+// are still applied: the events are queued, not polled.
+TEST_F(ViewerGLTest, SlowFramesLoseNoInput) {
+    const fs::path scene = dir / "sky.json";
+    fs::copy_file(k_source / "scenes/sky.json", scene);
+    const Json original = Json::parse(read_text(scene));
+    std::vector<Json> saved;
+    const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 60 --frame-delay 300", [&](XInput &x, int saves) {
+        if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
+        if (saves == 0) {
+            x.ctrl_tap(XK_s); // press and release inside one frame
+        } else if (saves == 1) {
+            x.move(80, 45);
+            x.button(1, true, 80, 45); // an orbit drag, all inside one frame
+            x.move(120, 45, XInput::k_button1);
+            x.button(1, false, 120, 45);
+            x.ctrl_tap(XK_s);
+        } else {
+            x.close();
+        }
+    });
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(saved.size(), 2u) << "a quick Ctrl+S was lost:\n" << r.output;
+    EXPECT_EQ(camera_position(saved[0]), camera_position(original));
+    EXPECT_NE(camera_position(saved[1]), camera_position(original)) << "the quick drag was lost:\n" << saved[1].dump(2);
+}
+
+namespace {
+
+// The keys that type `text` (digits, letters, '-', '.').
+void type_text(XInput &x, const std::string &text) {
+    for (const char c : text) x.tap(c == '-' ? XK_minus : c == '.' ? XK_period : static_cast<unsigned long>(c));
+}
+
+size_t count(const std::string &text, const std::string &what) {
+    size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+}
+
+} // namespace
+
+namespace {
+
+// Types each of `refused` into `field` (opened with --edit-field), Enter after each, then `good`
+// and Ctrl+S; returns the viewer's output.
+Result type_into_field(const fs::path &scene, const std::string &field, const std::vector<std::string> &refused,
+                       const std::string &good) {
+    size_t typed = 0;
+    XInput x;
+    bool found = false;
+    auto next = [&] {
+        if (typed < refused.size()) {
+            type_text(x, refused[typed++]);
+            x.tap(XK_Return);
+        } else if (typed++ == refused.size()) {
+            type_text(x, good);
+            x.tap(XK_Return);
+            x.ctrl_tap(XK_s); // applied after the Return, once the field has let the keyboard go
+        }
+    };
+    return run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10 --report-items --edit-field '" + field + "'",
+                      [&](const std::string &line) {
+                          if (!found) found = x.find("atoll-viewer: " + scene.string());
+                          if (!found) return;
+                          if (line.find("takes the keyboard") != std::string::npos) next(); // again after each refusal
+                          else if (line.find("atoll-viewer: saved ") != std::string::npos) x.close();
+                      });
+}
+
+} // namespace
+
+// Each value typed into a number or vector field that the field cannot take says why, once in
+// the log (and under the field); the old value stays until a good one is typed.
+TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
+    const fs::path scene = dir / "lights.json";
+    write_text(scene, k_lights_scene);
+    const std::vector<std::pair<std::string, std::string>> refused = {
+        {"abc", "\"abc\" is not a number"}, {"-100", "outside the range"},
+        {"nan", "is not a finite number"}, {"1e30", "outside the range"}};
+    std::vector<std::string> texts;
+    for (const auto &[text, why] : refused) texts.push_back(text);
+    auto r = type_into_field(scene, "lighting.spot_light[beach].intensity", texts, "2.5");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const auto &[text, why] : refused) EXPECT_NE(r.output.find(why), std::string::npos) << why << ":\n" << r.output;
+    EXPECT_EQ(count(r.output, "refused: lighting.spot_light.intensity: "), refused.size())
+        << "one log line per refusal, naming the field:\n"
+        << r.output;
+    Json saved = Json::parse(read_text(scene));
+    EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["intensity"], 2.5) << r.output;
+
+    r = type_into_field(scene, "lighting.spot_light[beach].position", {"1,2", "1,nan,3"}, "1,2,3");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("\"1,2\" is not a vector; expected x,y,z"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("is not a finite 32-bit number"), std::string::npos) << r.output;
+    EXPECT_EQ(count(r.output, "refused: lighting.spot_light.position: "), 2u) << r.output;
+    saved = Json::parse(read_text(scene));
+    EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["position"], Json::parse("[1.0, 2.0, 3.0]")) << r.output;
+}
+
+// Panels from the first frame: a one-frame run with the GUI differs from one without it where
+// the main panel (top left) and the timing window (top right) stand.
+TEST_F(ViewerGLTest, PanelsShowFromTheFirstFrame) {
+    const fs::path gui = dir / "gui.png", bare = dir / "bare.png";
+    const std::string common = quote(k_source / "scenes/sky.json") + " --frames 1 --size 320x180 --screenshot ";
+    auto r = run_viewer(common + quote(gui));
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_viewer(common + quote(bare) + " --hide-gui");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto a = atl::image::read_image(gui.string()), b = atl::image::read_image(bare.string());
+    auto mean_delta = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
+        double sum = 0;
+        for (uint32_t y = y0; y < y1; ++y)
+            for (uint32_t x = x0; x < x1; ++x)
+                for (int c = 0; c < 3; ++c) sum += std::abs(a.at(x, y)[c] - b.at(x, y)[c]);
+        return sum / (3.0 * (x1 - x0) * (y1 - y0));
+    };
+    EXPECT_GT(mean_delta(12, 12, 100, 40), 0.05) << "no main panel on the first frame";
+    EXPECT_GT(mean_delta(a.width - 40, 12, a.width - 12, 30), 0.05) << "no timing window on the first frame";
+}
+
+// A message in a panel is wrapped, not cut, and its Copy button puts the whole of it, the
+// file:line:column included, on the clipboard.
+TEST_F(ViewerGLTest, MessagesCanBeCopiedWhole) {
+    const fs::path scene = dir / "sky.json";
+    fs::copy_file(k_source / "scenes/sky.json", scene);
+    std::string broken = read_text(scene);
+    broken.replace(broken.find("\"sharpness\": 1.5"), 16, "\"sharpness\": \"sharp\"");
+    XInput x;
+    std::string status, copied;
+    int step = 0;
+    const auto r = run_viewer(
+        quote(scene) + " --size 480x400 --frames 3000 --frame-delay 10 --report-items", [&](const std::string &line) {
+            const std::string prefix = "atoll-viewer: reloading ";
+            if (step == 0 && line.find("watching for changes") != std::string::npos) {
+                ASSERT_TRUE(x.find("atoll-viewer: " + scene.string()));
+                ++step;
+                swap_in(scene, [&](const fs::path &p) { write_text(p, broken); });
+            } else if (step == 1 && line.starts_with(prefix)) {
+                ++step;
+                status = line.substr(std::string("atoll-viewer: ").size());
+                status.pop_back(); // the newline
+            } else if (step == 2 && line.starts_with("atoll-viewer: item 'status' at ")) {
+                ++step;
+                int cx = 0, cy = 0;
+                std::sscanf(line.c_str(), "atoll-viewer: item 'status' at %d,%d", &cx, &cy);
+                x.move(cx, cy);
+                x.button(1, true, cx, cy);
+                x.button(1, false, cx, cy);
+                copied = x.clipboard();
+                x.close();
+            }
+        });
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(step, 3) << r.output;
+    EXPECT_EQ(copied, status);
+    EXPECT_NE(copied.find(scene.string() + ":"), std::string::npos) << copied;
+    EXPECT_GT(status.size(), 100u) << "a message longer than the panel is wide: " << status;
+}
+
+// A model added without a file cannot be drawn: the sky and the box still render, the failure
+// is logged once (not every frame), and a save refuses to write a scene `atoll render` would
+// refuse, saying why.
+TEST_F(ViewerGLTest, BrokenEntityNeverBreaksTheFrame) {
+    const fs::path scene = dir / "broken.json";
+    write_text(scene, R"({
+  "atoll_scene": 1,
+  "output": {"width": 64, "height": 36},
+  "plugins": {"sky": {}, "primitives": {"entities": {"box": [{"name": "box0", "position": [0, 1, 0]}]}}, "models": {}}
+})");
+    const std::string before = read_text(scene);
+    const fs::path shot = dir / "out.png";
+    const auto r = run_viewer(quote(scene) + " --frames 20 --hide-gui --save --screenshot " + quote(shot) +
+                              actions({"add models.model"}));
+    EXPECT_EQ(r.status, 1) << "the save is refused:\n" << r.output;
+    EXPECT_EQ(count(r.output, "model 'model 1' has no file"), 3u)
+        << "once in the log, then in the save's refusal and the exit message:\n"
+        << r.output;
+    EXPECT_EQ(count(r.output, "pass 'models.draw' of plugin 'org.atoll.models' failed; the rest of the frame renders"), 1u)
+        << r.output;
+    EXPECT_NE(r.output.find("not saved: the scene would not render"), std::string::npos) << r.output;
+    EXPECT_EQ(read_text(scene), before) << "nothing written";
+    const auto c = centre(shot);
+    EXPECT_GT(c[0] + c[1] + c[2], 0.1f) << "the rest of the frame renders";
+}
+
+// The same rule in `atoll render`: a model with no file is an error by default; --keep-going
+// renders the rest and names what it left out.
+TEST_F(ViewerGLTest, RenderKeepsGoingPastABrokenEntityWhenAsked) {
+    const fs::path scene = dir / "broken.json";
+    write_text(scene, R"({
+  "atoll_scene": 1,
+  "output": {"width": 64, "height": 36},
+  "plugins": {"sky": {}, "models": {"entities": {"model": [{"name": "lost"}]}}}
+})");
+    const fs::path out = dir / "out.png";
+    auto render = [&](const std::string &extra) {
+        Result r;
+        FILE *pipe = ::popen((std::string(ATOLL_CLI) + " render " + quote(scene) + " -o " + quote(out) + extra + " 2>&1").c_str(), "r");
+        char line[4096];
+        while (pipe && std::fgets(line, sizeof line, pipe)) r.output += line;
+        const int status = pipe ? ::pclose(pipe) : -1;
+        r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        return r;
+    };
+    auto r = render("");
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("model 'lost' has no file"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    r = render(" --keep-going");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("rendered without pass 'models.draw' (--keep-going): "), std::string::npos) << r.output;
+    const auto c = centre(out);
+    EXPECT_GT(c[0] + c[1] + c[2], 0.1f) << "the sky renders";
+}
+
+// A camera dragged off the scene's path: by default the save keeps the path (the file comes
+// back byte for byte, its layout included); with --camera-save pose (the panel's checkbox) it
+// writes the pose in its place.
+TEST_F(ViewerGLTest, LeavingTheCameraPathKeepsItUnlessThePoseIsAskedFor) {
+    const fs::path scene = dir / "path.json";
+    const std::string text = R"({
+  "atoll_scene": 1,
+  "output": {"width": 64,   "height": 36},
+  "camera": {"path": {"keys": [{"time": 0, "position": [0, 1.5, 8], "target": [0, 2.5, 0]},
+                               {"time": 10, "position": [8, 1.5, 0], "target": [0, 2.5, 0]}]}},
+  "plugins": {"sky": {"params": {"sharpness": 1.50}}}
+}
+)";
+    for (const std::string mode : {"path", "pose"}) {
+        SCOPED_TRACE(mode);
+        write_text(scene, text);
+        const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10 --camera-save " + mode,
+                                    [&](XInput &x, int saves) {
+                                        if (saves > 0) return x.close();
+                                        x.move(80, 45);
+                                        x.button(1, true, 80, 45);
+                                        x.move(120, 45, XInput::k_button1);
+                                        x.button(1, false, 120, 45);
+                                        x.ctrl_tap(XK_s);
+                                    });
+        ASSERT_EQ(r.status, 0) << r.output;
+        const std::string saved = read_text(scene);
+        if (mode == "path") {
+            EXPECT_EQ(saved, text);
+        } else {
+            const Json camera = Json::parse(saved)["camera"];
+            EXPECT_FALSE(camera.contains("path")) << saved;
+            EXPECT_TRUE(camera.contains("position")) << saved;
+            EXPECT_NE(saved.find(R"("output": {"width": 64,   "height": 36})"), std::string::npos) << "the rest keeps its text:\n" << saved;
+            EXPECT_NE(saved.find(R"("sharpness": 1.50)"), std::string::npos) << saved;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Recovery: the journal of unsaved edits.
+
+namespace {
+
+// Starts the viewer with `args` and SIGKILLs it once `kill_after` lines of its output contain
+// `marker`; returns what it printed.
+std::string run_and_kill(const std::string &args, const std::string &marker, int kill_after) {
+    int fds[2];
+    if (::pipe(fds) != 0) return "pipe failed";
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        ::dup2(fds[1], 1);
+        ::dup2(fds[1], 2);
+        ::close(fds[0]);
+        ::execl("/bin/sh", "sh", "-c", ("exec " + std::string(ATOLL_VIEWER) + " " + args).c_str(), nullptr);
+        ::_exit(127);
+    }
+    ::close(fds[1]);
+    FILE *out = ::fdopen(fds[0], "r");
+    std::string output;
+    char line[4096];
+    int seen = 0;
+    while (std::fgets(line, sizeof line, out)) {
+        output += line;
+        if (std::string(line).find(marker) != std::string::npos && ++seen == kill_after) {
+            ::kill(pid, SIGKILL);
+            break;
+        }
+    }
+    std::fclose(out);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!WIFSIGNALED(status) || WTERMSIG(status) != SIGKILL) output += "\n(the viewer was not killed)";
+    return output;
+}
+
+} // namespace
+
+// Edits, then SIGKILL: the next start with --restore brings them back, and saving then writes
+// what a save before the crash would have. Without --restore the journal waits for the choice.
+TEST_F(ViewerGLTest, KilledViewerRestoresItsUnsavedEdits) {
+    const std::vector<std::string> edits = {"set lighting.spot_light[beach].intensity=2.5", "delete lighting.point_light[lagoon]",
+                                            "add primitives.box"};
+    // What saving the edits writes when nothing crashes.
+    const fs::path reference = dir / "reference.json";
+    write_text(reference, k_lights_scene);
+    auto r = run_viewer(quote(reference) + " --frames 5 --hide-gui --save" + actions(edits));
+    ASSERT_EQ(r.status, 0) << r.output;
+
+    const fs::path scene = dir / "lights.json";
+    const fs::path journal = dir / ".lights.json.journal";
+    write_text(scene, k_lights_scene);
+    const std::string output =
+        run_and_kill(quote(scene) + " --frames 100000 --hide-gui" + actions(edits), "journaled unsaved edits", 3);
+    ASSERT_EQ(output.find("not killed"), std::string::npos) << output;
+    ASSERT_TRUE(fs::exists(journal)) << output;
+    EXPECT_EQ(read_text(scene), k_lights_scene) << "nothing saved";
+
+    r = run_viewer(quote(scene) + " --frames 2 --hide-gui");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(journal)) << "kept while the prompt is not answered";
+
+    r = run_viewer(quote(scene) + " --frames 2 --hide-gui --restore --save");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("restored the unsaved edits"), std::string::npos) << r.output;
+    EXPECT_EQ(read_text(scene), read_text(reference));
+    EXPECT_FALSE(fs::exists(journal)) << "a save removes the journal";
 }
