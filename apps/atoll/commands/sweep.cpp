@@ -16,6 +16,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <tuple>
 #include <unistd.h>
 
 namespace atl::cli {
@@ -312,19 +313,35 @@ int merge_sweeps(const Options &o) {
                        o.no_plot);
 }
 
-} // namespace
+// What a sweep measures and how: read from the options before any host exists, so a usage
+// mistake is reported without loading the scene, then completed with the settings the loaded
+// plugins' knobs give (choose_settings).
+struct Plan {
+    std::string cost = "frame"; // what the Pareto set and the plot use as time
+    bool angle = false;         // --metric angle
+    uint32_t frames = 5;
+    double range = 1;
+    double time = 0;
+    bool by_preset = false;
+    std::vector<metrics::KnobSpec> specs;
+    std::vector<Axis> axes;
+    std::vector<Setting> settings;
+    // Shard K of N runs settings K-1, K-1+N, ...; every shard renders the reference (setting
+    // 0), which the errors are measured against, and only shard 1 writes its row.
+    uint32_t shard = 1, shards = 1;
+    bool mine(size_t k) const { return k % shards == shard - 1; }
+};
 
-int cmd_sweep(const Options &o) {
-    if (!o.merge.empty()) return merge_sweeps(o);
+Plan plan_options(const Options &o) {
+    Plan p;
     if (o.scene.empty()) throw UsageError("SCENE is required (or --merge DIR... to join shards)");
-    const std::string cost = o.cost.empty() ? "frame" : o.cost;
-    if (cost != "frame" && cost != "gpu")
+    p.cost = o.cost.empty() ? "frame" : o.cost;
+    if (p.cost != "frame" && p.cost != "gpu")
         throw UsageError("--cost expects frame (wall time with the GPU drained) or gpu (timer queries), got '" +
                          o.cost + "'");
-    std::vector<metrics::KnobSpec> specs;
     for (const auto &k : o.knobs) {
         try {
-            specs.push_back(metrics::parse_knob(k));
+            p.specs.push_back(metrics::parse_knob(k));
         } catch (const metrics::HarnessError &e) {
             throw UsageError(e.what());
         }
@@ -334,82 +351,97 @@ int cmd_sweep(const Options &o) {
         throw UsageError("--metric expects rgb (RMSE, PSNR, SSIM of the colours) or angle (RGB read as vectors: "
                          "angular error in degrees, interior and border apart by the reference's alpha), got '" +
                          o.metric + "'");
-    const bool angle = metric == "angle";
-    const uint32_t frames = o.frames.value_or(5);
-    const double range = o.data_range.value_or(1.0);
-    auto s = open_session(o);
+    p.angle = metric == "angle";
+    p.frames = o.frames.value_or(5);
+    p.range = o.data_range.value_or(1.0);
+    // --presets: one row per preset of the scene, measured against the one named "ultra".
+    p.by_preset = o.sweep_presets;
+    if (p.by_preset && !p.specs.empty()) throw UsageError("--presets sweeps the scene's presets; it takes no --knob");
+    std::tie(p.shard, p.shards) = o.shard.value_or(std::pair<uint32_t, uint32_t>{1, 1});
+    return p;
+}
+
+void choose_settings(Plan &p, const Options &o, Session &s) {
     auto &host = *s.host;
-    const double time = o.time.value_or(s.scene.time);
+    p.time = o.time.value_or(s.scene.time);
     const auto &out = host.settings();
     if (out.width < 11 || out.height < 11)
         throw UsageError("sweep renders " + std::to_string(out.width) + "x" + std::to_string(out.height) +
                          ", smaller than SSIM's 11x11 window; pass --size of at least 11x11");
-    // --presets: one row per preset of the scene, measured against the one named "ultra".
-    const bool by_preset = o.sweep_presets;
-    if (by_preset && !specs.empty()) throw UsageError("--presets sweeps the scene's presets; it takes no --knob");
-    const auto axes = by_preset ? std::vector<Axis>{} : make_axes(host, specs);
-    if (axes.empty() && !by_preset)
+    if (!p.by_preset) p.axes = make_axes(host, p.specs);
+    if (p.axes.empty() && !p.by_preset)
         throw std::runtime_error(s.scene.path + ": no plugin of this scene declares a quality knob; sweep a "
                                  "parameter with --knob plugin.param=ref:v1,v2");
-    for (const auto &a : axes)
+    for (const auto &a : p.axes)
         if (const auto set = host.parameter(a.plugin, a.decl->name); !same(*a.decl, set, a.reference))
             std::fprintf(stderr, "atoll: note: the scene sets %s to %s; every row uses the reference %s unless it "
                          "sweeps that knob (pin it with --knob %s=ref:%s)\n", a.name().c_str(),
                          params::to_string(*a.decl, set).c_str(), params::to_string(*a.decl, a.reference).c_str(),
                          a.name().c_str(), params::to_string(*a.decl, set).c_str());
-    std::vector<Setting> settings;
-    if (by_preset) {
-        const auto &presets = s.scene.presets;
-        std::string names;
-        for (const auto &p : presets) names += (names.empty() ? "" : ", ") + p.name;
-        if (std::none_of(presets.begin(), presets.end(), [](const auto &p) { return p.name == "ultra"; }))
-            throw std::runtime_error(s.scene.path + ": --presets measures every preset against the one named "
-                                     "\"ultra\"; the scene's presets: " + (names.empty() ? "none" : names));
-        settings.push_back({{}, true, "ultra"});
-        for (const auto &p : presets)
-            if (p.name != "ultra") settings.push_back({{}, false, p.name});
-    } else {
-        settings = make_settings(axes, !specs.empty());
+    if (!p.by_preset) {
+        p.settings = make_settings(p.axes, !p.specs.empty());
+        return;
     }
-    std::optional<metrics::HostSnapshot> start; // what each preset is applied over
-    if (by_preset) start.emplace(host);
+    const auto &presets = s.scene.presets;
+    std::string names;
+    for (const auto &preset : presets) names += (names.empty() ? "" : ", ") + preset.name;
+    if (std::none_of(presets.begin(), presets.end(), [](const auto &preset) { return preset.name == "ultra"; }))
+        throw std::runtime_error(s.scene.path + ": --presets measures every preset against the one named "
+                                 "\"ultra\"; the scene's presets: " + (names.empty() ? "none" : names));
+    p.settings.push_back({{}, true, "ultra"});
+    for (const auto &preset : presets)
+        if (preset.name != "ultra") p.settings.push_back({{}, false, preset.name});
+}
 
-    struct Row {
-        cli::Measurement m;
-        metrics::Comparison error;
-        metrics::NonFinite bad;
-        metrics::AngularError angle;
-    };
-    // Shard K of N runs settings K-1, K-1+N, ...; every shard renders the reference (setting
-    // 0), which the errors are measured against, and only shard 1 writes its row.
-    const auto [shard, shards] = o.shard.value_or(std::pair<uint32_t, uint32_t>{1, 1});
-    auto mine = [&, shard = shard, shards = shards](size_t k) { return k % shards == shard - 1; };
+// One measured setting.
+struct Row {
+    size_t setting = 0; // index into Plan::settings
+    cli::Measurement m;
+    metrics::Comparison error;
+    metrics::NonFinite bad;
+    metrics::AngularError angle;
+};
+
+std::string summary(const Plan &p, const Row &row) {
+    const auto num = metrics::format_number;
+    return num(metrics::spread(row.m.wall_ms).median) + " ms frame, " + num(metrics::spread(row.m.gpu_ms).median) +
+           " ms GPU, " +
+           (p.angle ? "angle interior " + num(row.angle.interior.mean_deg) + " deg, border " +
+                          num(row.angle.border.mean_deg) + " deg"
+                    : "RMSE " + num(row.error.rmse) + ", SSIM " + num(row.error.ssim));
+}
+
+// Renders every setting of this shard (and the reference), in setting order; the rows of this
+// shard's settings.
+std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
+    auto &host = *s.host;
+    std::optional<metrics::HostSnapshot> start; // what each preset is applied over
+    if (p.by_preset) start.emplace(host);
     std::vector<size_t> run;
-    for (size_t k = 0; k < settings.size(); ++k)
-        if (k == 0 || mine(k)) run.push_back(k);
+    for (size_t k = 0; k < p.settings.size(); ++k)
+        if (k == 0 || p.mine(k)) run.push_back(k);
     std::vector<Row> rows;
-    std::vector<size_t> row_setting; // the setting each row measured
     image::Image reference;
     Progress progress("sweep", run.size());
     for (size_t step = 0; step < run.size(); ++step) {
         const size_t k = run[step];
-        progress.start(step, settings[k].label);
-        if (by_preset) {
+        progress.start(step, p.settings[k].label);
+        if (p.by_preset) {
             start->restore(host);
-            host.apply_preset(s.scene, settings[k].label);
+            host.apply_preset(s.scene, p.settings[k].label);
         }
-        for (size_t a = 0; a < axes.size(); ++a)
-            host.set_parameter(axes[a].plugin, axes[a].decl->name, settings[k].values[a]);
-        Row row{measure(host, time, frames), {}, {}, {}};
+        for (size_t a = 0; a < p.axes.size(); ++a)
+            host.set_parameter(p.axes[a].plugin, p.axes[a].decl->name, p.settings[k].values[a]);
+        Row row{k, measure(host, p.time, p.frames), {}, {}, {}};
         const auto image = host.read_resource(host.output_resource());
         if (k == 0) reference = image;
-        if (o.images && mine(k)) {
+        if (o.images && p.mine(k)) {
             fs::create_directories(fs::path(o.output) / "images");
             image::write_image((fs::path(o.output) / "images" / ("setting-" + std::to_string(k) + ".png")).string(), image);
         }
-        row.error = metrics::compare(image, reference, range);
+        row.error = metrics::compare(image, reference, p.range);
         row.bad = metrics::count_non_finite(image);
-        if (angle) {
+        if (p.angle) {
             try {
                 row.angle = metrics::angular_error(image, reference);
             } catch (const metrics::MetricError &e) {
@@ -420,45 +452,43 @@ int cmd_sweep(const Options &o) {
             std::fprintf(stderr, "atoll: warning: the reference holds %llu NaN and %llu Inf pixels, so every error "
                          "is nan; run atoll stress on the scene\n", static_cast<unsigned long long>(row.bad.nan_pixels),
                          static_cast<unsigned long long>(row.bad.inf_pixels));
-        const auto gpu = metrics::spread(row.m.gpu_ms);
-        progress.finish(metrics::format_number(metrics::spread(row.m.wall_ms).median) + " ms frame, " +
-                        metrics::format_number(gpu.median) + " ms GPU, " +
-                        (angle ? "angle interior " + metrics::format_number(row.angle.interior.mean_deg) + " deg, border " +
-                                     metrics::format_number(row.angle.border.mean_deg) + " deg"
-                               : "RMSE " + metrics::format_number(row.error.rmse) + ", SSIM " +
-                                     metrics::format_number(row.error.ssim)));
-        if (mine(k)) {
-            rows.push_back(std::move(row));
-            row_setting.push_back(k);
-        }
+        progress.finish(summary(p, row));
+        if (p.mine(k)) rows.push_back(std::move(row));
     }
+    return rows;
+}
 
+// (time, error) of each row: what the Pareto set is computed from.
+std::vector<std::pair<double, double>> cost_and_error(const Plan &p, const std::vector<Row> &rows) {
+    std::vector<std::pair<double, double>> points;
+    for (const auto &r : rows)
+        points.emplace_back(metrics::spread(p.cost == "gpu" ? r.m.gpu_ms : r.m.wall_ms).median,
+                            p.angle ? r.angle.interior.mean_deg : r.error.rmse);
+    return points;
+}
+
+metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const std::vector<bool> &pareto,
+                           uint32_t width, uint32_t height) {
     // Passes in first-appearance order over all rows: a setting may cull or add a pass.
     std::vector<std::string> passes;
     for (const auto &r : rows)
-        for (const auto &p : r.m.passes)
-            if (std::find(passes.begin(), passes.end(), p.name) == passes.end()) passes.push_back(p.name);
-    std::vector<std::pair<double, double>> points;
-    for (const auto &r : rows)
-        points.emplace_back(metrics::spread(cost == "gpu" ? r.m.gpu_ms : r.m.wall_ms).median,
-                            angle ? r.angle.interior.mean_deg : r.error.rmse);
-    const auto pareto = metrics::pareto_front(points);
-
+        for (const auto &pass : r.m.passes)
+            if (std::find(passes.begin(), passes.end(), pass.name) == passes.end()) passes.push_back(pass.name);
     metrics::Table t;
-    for (const auto &a : axes) t.header.push_back(a.name());
+    for (const auto &a : p.axes) t.header.push_back(a.name());
     for (const char *c : {"setting", "label", "reference", "width", "height", "frames", "gpu_ms_median", "gpu_ms_min",
                           "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max", "frame_ms_median", "frame_ms_min",
                           "frame_ms_max", "rmse", "psnr_db", "ssim", "data_range", "nan_pixels", "inf_pixels",
                           "pareto", "pareto_by"})
         t.header.emplace_back(c);
-    if (angle)
+    if (p.angle)
         for (const char *c : {"angle_interior_mean_deg", "angle_interior_max_deg", "angle_interior_pixels",
                               "angle_border_mean_deg", "angle_border_max_deg", "angle_border_pixels"})
             t.header.emplace_back(c);
-    for (const auto &p : passes)
+    for (const auto &pass : passes)
         for (const char *c : {"gpu_ms_median", "gpu_ms_min", "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max"})
-            t.header.push_back(p + ":" + c);
-    auto num = metrics::format_number;
+            t.header.push_back(pass + ":" + c);
+    const auto num = metrics::format_number;
     for (size_t k = 0; k < rows.size(); ++k) {
         const auto &r = rows[k];
         std::vector<std::string> f;
@@ -466,23 +496,23 @@ int cmd_sweep(const Options &o) {
             const auto sp = metrics::spread(samples);
             for (double v : {sp.median, sp.min, sp.max}) f.push_back(num(v));
         };
-        const auto &setting = settings[row_setting[k]];
-        for (size_t a = 0; a < axes.size(); ++a) f.push_back(params::to_string(*axes[a].decl, setting.values[a]));
-        f.push_back(std::to_string(row_setting[k]));
+        const auto &setting = p.settings[r.setting];
+        for (size_t a = 0; a < p.axes.size(); ++a) f.push_back(params::to_string(*p.axes[a].decl, setting.values[a]));
+        f.push_back(std::to_string(r.setting));
         f.push_back(setting.label);
         f.push_back(setting.reference ? "1" : "0");
-        f.push_back(std::to_string(out.width));
-        f.push_back(std::to_string(out.height));
-        f.push_back(std::to_string(frames));
+        f.push_back(std::to_string(width));
+        f.push_back(std::to_string(height));
+        f.push_back(std::to_string(p.frames));
         add_spread(r.m.gpu_ms);
         add_spread(r.m.cpu_ms);
         add_spread(r.m.wall_ms);
-        for (double v : {r.error.rmse, r.error.psnr, r.error.ssim, range}) f.push_back(num(v));
+        for (double v : {r.error.rmse, r.error.psnr, r.error.ssim, p.range}) f.push_back(num(v));
         f.push_back(std::to_string(r.bad.nan_pixels));
         f.push_back(std::to_string(r.bad.inf_pixels));
         f.push_back(pareto[k] ? "1" : "0");
-        f.push_back(cost + "_ms_median");
-        if (angle)
+        f.push_back(p.cost + "_ms_median");
+        if (p.angle)
             for (const auto *st : {&r.angle.interior, &r.angle.border}) {
                 f.push_back(num(st->mean_deg));
                 f.push_back(num(st->max_deg));
@@ -490,7 +520,7 @@ int cmd_sweep(const Options &o) {
             }
         for (const auto &name : passes) {
             auto it = std::find_if(r.m.passes.begin(), r.m.passes.end(),
-                                   [&](const PassSeries &p) { return p.name == name; });
+                                   [&](const PassSeries &pass) { return pass.name == name; });
             if (it == r.m.passes.end()) {
                 f.insert(f.end(), 6, "");
                 continue;
@@ -500,30 +530,51 @@ int cmd_sweep(const Options &o) {
         }
         t.rows.push_back(std::move(f));
     }
+    return t;
+}
 
-    std::vector<std::pair<double, double>> front;
-    for (size_t k = 0; k < points.size(); ++k)
-        if (pareto[k]) front.push_back(points[k]);
-    const std::string title = fs::path(s.scene.path).filename().string() + ": error against " +
-                              (cost == "gpu" ? "GPU" : "frame") + " time, " + std::to_string(out.width) + "x" +
-                              std::to_string(out.height) + ", median of " + std::to_string(frames) + " frames, " +
-                              s.context->renderer() +
-                              (shards > 1 ? ", shard " + std::to_string(shard) + "/" + std::to_string(shards) : "");
-
+void print_rows(const Plan &p, const std::vector<Row> &rows, const std::vector<bool> &pareto) {
+    const auto num = metrics::format_number;
     std::printf("%-36s %10s %10s %10s %10s %8s %5s %s\n", "setting", "frame ms", "GPU ms", "CPU ms",
-                angle ? "in. deg" : "RMSE", angle ? "bor. deg" : "SSIM", "NaN", "Pareto");
+                p.angle ? "in. deg" : "RMSE", p.angle ? "bor. deg" : "SSIM", "NaN", "Pareto");
     for (size_t k = 0; k < rows.size(); ++k)
-        std::printf("%-36s %10s %10s %10s %10s %8s %5llu %s\n", settings[row_setting[k]].label.c_str(),
+        std::printf("%-36s %10s %10s %10s %10s %8s %5llu %s\n", p.settings[rows[k].setting].label.c_str(),
                     num(metrics::spread(rows[k].m.wall_ms).median).c_str(),
                     num(metrics::spread(rows[k].m.gpu_ms).median).c_str(),
                     num(metrics::spread(rows[k].m.cpu_ms).median).c_str(),
-                    num(angle ? rows[k].angle.interior.mean_deg : rows[k].error.rmse).c_str(),
-                    num(angle ? rows[k].angle.border.mean_deg : rows[k].error.ssim).c_str(),
+                    num(p.angle ? rows[k].angle.interior.mean_deg : rows[k].error.rmse).c_str(),
+                    num(p.angle ? rows[k].angle.border.mean_deg : rows[k].error.ssim).c_str(),
                     static_cast<unsigned long long>(rows[k].bad.nan_pixels), pareto[k] ? "*" : "");
-    if (shards > 1)
-        std::printf("shard %u/%u: %zu of %zu settings; join the shards with atoll sweep --merge DIR... -o OUT\n", shard,
-                    shards, rows.size(), settings.size());
-    return write_sweep(o.output, t, cost, angle, front, title, o.no_plot);
+    if (p.shards > 1)
+        std::printf("shard %u/%u: %zu of %zu settings; join the shards with atoll sweep --merge DIR... -o OUT\n", p.shard,
+                    p.shards, rows.size(), p.settings.size());
+}
+
+} // namespace
+
+int cmd_sweep(const Options &o) {
+    if (!o.merge.empty()) return merge_sweeps(o);
+    Plan plan = plan_options(o);
+    auto s = open_session(o);
+    choose_settings(plan, o, s);
+    const auto rows = measure_settings(plan, o, s);
+
+    const auto points = cost_and_error(plan, rows);
+    const auto pareto = metrics::pareto_front(points);
+    std::vector<std::pair<double, double>> front;
+    for (size_t k = 0; k < points.size(); ++k)
+        if (pareto[k]) front.push_back(points[k]);
+    const auto &out = s.host->settings();
+    const std::string title = fs::path(s.scene.path).filename().string() + ": error against " +
+                              (plan.cost == "gpu" ? "GPU" : "frame") + " time, " + std::to_string(out.width) + "x" +
+                              std::to_string(out.height) + ", median of " + std::to_string(plan.frames) + " frames, " +
+                              s.context->renderer() +
+                              (plan.shards > 1 ? ", shard " + std::to_string(plan.shard) + "/" +
+                                                     std::to_string(plan.shards)
+                                               : "");
+    print_rows(plan, rows, pareto);
+    return write_sweep(o.output, sweep_table(plan, rows, pareto, out.width, out.height), plan.cost, plan.angle, front,
+                       title, o.no_plot);
 }
 
 } // namespace atl::cli
