@@ -43,10 +43,32 @@ struct NonFinite {
 NonFinite count_non_finite(const image::Image &image);
 
 struct Comparison {
-    double rmse = 0, psnr = 0, ssim = 0;
+    double rmse = 0, psnr = 0, ssim = 0, flip = 0;
 };
-// All three at once; SSIM is NaN (not an exception) for an image with non-finite values.
+// All four at once (FLIP at its default pixels per degree); SSIM and FLIP are NaN (not an
+// exception) for an image with non-finite values.
 Comparison compare(const image::Image &test, const image::Image &reference, double data_range);
+
+// FLIP, the LDR variant (Andersson, Nilsson, Akenine-Moller, Oskarsson, Astrom and Fairchild,
+// "FLIP: A Difference Evaluator for Alternating Images", HPG 2020): the per-pixel error a
+// viewer sees when flipping between the two images, in [0, 1]. Colour: both images to the
+// opponent space YCxCz, each channel filtered by its contrast sensitivity function at the
+// viewing distance given as pixels per degree of visual angle, back to linear RGB clamped to
+// the unit cube, Hunt-adjusted L*a*b*, HyAB distance raised to 0.7 and remapped (the lower
+// 40% of the largest difference, green against blue, to [0, 0.95], the rest to [0.95, 1]).
+// Features: edges (first derivative of a Gaussian) and points (second derivative) of the
+// luminance, their largest difference scaled by 1/sqrt(2) and raised to 0.5. The error is
+// colour^(1 - feature). Values are clamped to [0, 1] first (LDR); an image whose values are
+// display-encoded (Image::display_encoded) is decoded from sRGB, any other is taken as
+// linear. Borders repeat the edge pixel. A non-finite value makes the mean NaN. Throws
+// MetricError on a size mismatch, an empty image or a non-positive pixels per degree.
+// The default, 67.02 pixels per degree, is the paper's: a 0.7 m wide 3840-pixel monitor seen
+// from 0.7 m.
+constexpr double kFlipPixelsPerDegree = 0.7 * 3840 / 0.7 * 3.14159265358979323846 / 180;
+std::vector<float> flip_map(const image::Image &test, const image::Image &reference,
+                            double pixels_per_degree = kFlipPixelsPerDegree);
+// The mean of flip_map over every pixel, the paper's pooled LDR-FLIP value.
+double flip(const image::Image &test, const image::Image &reference, double pixels_per_degree = kFlipPixelsPerDegree);
 
 // Angle in degrees between the RGB vectors of two images of unit vectors (normals written by a
 // debug output, e.g. the terrain's terrain.normals), pixel by pixel; both vectors are

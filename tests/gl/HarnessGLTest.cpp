@@ -71,7 +71,7 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
     ASSERT_EQ(t.rows.size(), 5u) << r.output; // the reference and the 4 declared sweep values
     for (const char *c : {"sky.resolution_scale", "label", "reference", "frames", "gpu_ms_median", "gpu_ms_min",
-                          "gpu_ms_max", "cpu_ms_median", "frame_ms_median", "rmse", "psnr_db", "ssim", "nan_pixels",
+                          "gpu_ms_max", "cpu_ms_median", "frame_ms_median", "rmse", "psnr_db", "ssim", "flip", "nan_pixels",
                           "inf_pixels", "pareto", "sky.gradient:gpu_ms_median", "sky.gradient:cpu_ms_max"})
         EXPECT_NO_THROW(t.column(c)) << c;
     EXPECT_EQ(t.at(0, "sky.resolution_scale"), "1");
@@ -79,6 +79,7 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
     EXPECT_EQ(number(t, 0, "rmse"), 0.0);
     EXPECT_EQ(t.at(0, "psnr_db"), "inf");
     EXPECT_EQ(number(t, 0, "ssim"), 1.0);
+    EXPECT_EQ(number(t, 0, "flip"), 0.0);
     EXPECT_EQ(t.at(0, "pareto"), "1"); // error 0 and nothing else has error 0
     double previous = 0;
     for (size_t k = 0; k < t.rows.size(); ++k) {
@@ -96,6 +97,8 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
         // Sane, not tight: at 96x54 the lowest scale shades 6x3 texels (RMSE 0.07, SSIM 0.8).
         EXPECT_LT(rmse, 0.2) << t.at(k, "label");
         EXPECT_GT(number(t, k, "ssim"), 0.5);
+        EXPECT_GT(number(t, k, "flip"), 0.0) << t.at(k, "label");
+        EXPECT_LT(number(t, k, "flip"), 0.5) << t.at(k, "label");
         EXPECT_LT(number(t, k, "ssim"), 1.0);
         EXPECT_NEAR(number(t, k, "psnr_db"), 20 * std::log10(1.0 / rmse), 1e-3);
         previous = rmse;

@@ -220,3 +220,99 @@ TEST(ImageMetricsTest, AngularErrorReportsBrokenVectorsAsNaNAndRefusesMismatches
     EXPECT_THROW(m::angular_error(filled(2, 2, 0, 1, 0), filled(3, 2, 0, 1, 0)), m::MetricError);
     EXPECT_THROW(m::angular_error(filled(2, 2, 0, 1, 0), filled(2, 2, 0, 1, 0, 0.0f)), m::MetricError);
 }
+
+// FLIP against the paper's stated properties. The colour constants are checked through
+// black against white and green against blue, whose CIELAB values come from the CIE tables
+// for the sRGB primaries (green L* 87.737, a* -86.185, b* 83.181; blue L* 32.303, a* 79.197,
+// b* -107.864), not from the implementation.
+TEST(ImageMetricsTest, FlipOfIdenticalImagesIsZero) {
+    const auto a = pattern(40, 30, 1);
+    for (float v : m::flip_map(a, a)) EXPECT_EQ(v, 0.0f);
+    EXPECT_EQ(m::flip(a, a), 0.0);
+}
+
+TEST(ImageMetricsTest, FlipLiesInTheUnitInterval) {
+    const auto a = pattern(48, 32, 1), b = pattern(48, 32, 2);
+    const auto map = m::flip_map(a, b);
+    for (float v : map) {
+        EXPECT_GE(v, 0.0f);
+        EXPECT_LE(v, 1.0f);
+    }
+    const double mean = m::flip(a, b);
+    EXPECT_GT(mean, 0.05);
+    EXPECT_LT(mean, 1.0);
+    EXPECT_DOUBLE_EQ(m::flip(a, b), m::flip(b, a)) << "FLIP is symmetric in its two images";
+}
+
+TEST(ImageMetricsTest, FlipOfBlackAgainstWhiteFallsInThePapersTopRange) {
+    // HyAB(black, white) = 100 (L* 0 against 100, no chroma); the largest difference, Hunt-
+    // adjusted green against blue, sets cmax. 100^0.7 is above 0.4 cmax, so the error lands
+    // in the top range (0.95, 1] that the remapping keeps for the largest differences.
+    const double gl = 87.737, ga = -86.185 * gl / 100, gb = 83.181 * gl / 100;
+    const double bl = 32.303, ba = 79.197 * bl / 100, bb = -107.864 * bl / 100;
+    const double cmax = std::pow(std::abs(gl - bl) + std::hypot(ga - ba, gb - bb), 0.7);
+    const double e = std::pow(100.0, 0.7);
+    ASSERT_GT(e, 0.4 * cmax);
+    const double expected = 0.95 + (e - 0.4 * cmax) / (cmax - 0.4 * cmax) * 0.05;
+    const auto black = filled(32, 32, 0, 0, 0), white = filled(32, 32, 1, 1, 1);
+    for (float v : m::flip_map(black, white)) EXPECT_NEAR(v, expected, 2e-4);
+    EXPECT_GT(expected, 0.95);
+    // Green against blue is the largest colour difference: exactly 1.
+    const auto green = filled(16, 16, 0, 1, 0), blue = filled(16, 16, 0, 0, 1);
+    for (float v : m::flip_map(green, blue)) EXPECT_NEAR(v, 1.0f, 1e-5);
+}
+
+TEST(ImageMetricsTest, FlipOfOnePixelIsSmallAndLocal) {
+    const auto a = filled(64, 64, 0.5f, 0.5f, 0.5f);
+    auto b = a;
+    for (int c = 0; c < 3; ++c) b.at(32, 32)[c] = 1.0f;
+    const auto map = m::flip_map(b, a);
+    // At 67 pixels per degree the widest kernel reaches 10 pixels (the blue-yellow CSF's three
+    // standard deviations) and the feature detectors 9: nothing beyond them may change.
+    float peak = 0;
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 0; x < 64; ++x) {
+            const float v = map[y * 64 + x];
+            peak = std::max(peak, v);
+            if (std::abs(int(x) - 32) > 10 || std::abs(int(y) - 32) > 10) EXPECT_EQ(v, 0.0f) << x << "," << y;
+        }
+    EXPECT_EQ(map[32 * 64 + 32], peak) << "the error peaks at the changed pixel";
+    EXPECT_GT(peak, 0.05f);
+    EXPECT_LT(m::flip(b, a), 0.01);
+    // Seen from farther away (fewer pixels per degree) a single pixel is harder to see.
+    EXPECT_LT(m::flip(b, a, 20.0), m::flip(b, a)) << "a one-pixel change must fade with viewing distance";
+}
+
+TEST(ImageMetricsTest, FlipGrowsWithTheChange) {
+    const auto a = pattern(48, 48, 3);
+    auto small = a, large = a, brighter = a;
+    for (uint32_t y = 20; y < 28; ++y)
+        for (uint32_t x = 20; x < 28; ++x)
+            for (int c = 0; c < 3; ++c) {
+                if (x < 22 && y < 22) small.at(x, y)[c] = 1.0f;
+                large.at(x, y)[c] = 1.0f;
+            }
+    for (auto &v : brighter.pixels) v = std::min(1.0f, v * 1.3f);
+    const double e_small = m::flip(small, a), e_large = m::flip(large, a);
+    EXPECT_GT(e_small, 0);
+    EXPECT_GT(e_large, e_small) << "8x8 changed pixels against 2x2";
+    auto much_brighter = a;
+    for (auto &v : much_brighter.pixels) v = std::min(1.0f, v * 1.8f);
+    EXPECT_GT(m::flip(much_brighter, a), m::flip(brighter, a));
+}
+
+TEST(ImageMetricsTest, FlipDecodesDisplayEncodedImagesAndRefusesBadInput) {
+    // Display-encoded mid grey (sRGB 0.5) is linear 0.214: the same colour either way.
+    auto encoded = filled(16, 16, 0.5f, 0.5f, 0.5f);
+    encoded.display_encoded = true;
+    const float lin = static_cast<float>(std::pow((0.5 + 0.055) / 1.055, 2.4));
+    const auto linear = filled(16, 16, lin, lin, lin);
+    EXPECT_LT(m::flip(encoded, linear), 1e-5);
+    EXPECT_GT(m::flip(filled(16, 16, 0.5f, 0.5f, 0.5f), linear), 0.1);
+    auto poisoned = linear;
+    poisoned.at(3, 3)[1] = std::numeric_limits<float>::infinity();
+    EXPECT_TRUE(std::isnan(m::flip(poisoned, linear))) << "an Inf must not be clamped into a colour";
+    EXPECT_THROW(m::flip(linear, filled(8, 16, 0, 0, 0)), m::MetricError);
+    EXPECT_THROW(m::flip(linear, linear, 0.0), m::MetricError);
+    EXPECT_TRUE(std::isnan(m::compare(poisoned, linear, 1.0).flip));
+}

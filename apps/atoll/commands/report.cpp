@@ -92,13 +92,14 @@ std::string sweep_section(const Child &child, const fs::path &dir, const std::st
         h += "<img class=\"plot\" src=\"" + html_escape(rel + "/sweep.png") + "\" alt=\"error against time of " +
              html_escape(id) + "\">\n";
     h += "<table><tr><th>setting</th><th>frame ms (median)</th><th>RMSE</th><th>PSNR dB</th><th>SSIM</th>"
-         "<th>Pareto</th></tr>\n";
+         "<th>FLIP</th><th>Pareto</th></tr>\n";
     std::string images;
     for (size_t r = 0; r < t.rows.size(); ++r) {
         const bool pareto = t.at(r, "pareto") == "1", reference = t.at(r, "reference") == "1";
         h += std::string("<tr") + (pareto ? " class=\"pareto\"" : "") + "><td>" + html_escape(t.at(r, "label")) +
              "</td><td>" + t.at(r, "frame_ms_median") + "</td><td>" + t.at(r, "rmse") + "</td><td>" +
-             t.at(r, "psnr_db") + "</td><td>" + t.at(r, "ssim") + "</td><td>" + (pareto ? "yes" : "") +
+             t.at(r, "psnr_db") + "</td><td>" + t.at(r, "ssim") + "</td><td>" + t.at(r, "flip") + "</td><td>" +
+             (pareto ? "yes" : "") +
              "</td></tr>\n";
         const std::string image = rel + "/images/setting-" + t.at(r, "setting") + ".png";
         if ((pareto || reference) && fs::exists(dir / image))

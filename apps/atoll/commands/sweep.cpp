@@ -408,7 +408,7 @@ std::string summary(const Plan &p, const Row &row) {
            " ms GPU, " +
            (p.angle ? "angle interior " + num(row.angle.interior.mean_deg) + " deg, border " +
                           num(row.angle.border.mean_deg) + " deg"
-                    : "RMSE " + num(row.error.rmse) + ", SSIM " + num(row.error.ssim));
+                    : "RMSE " + num(row.error.rmse) + ", SSIM " + num(row.error.ssim) + ", FLIP " + num(row.error.flip));
 }
 
 // Renders every setting of this shard (and the reference), in setting order; the rows of this
@@ -478,7 +478,7 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const st
     for (const auto &a : p.axes) t.header.push_back(a.name());
     for (const char *c : {"setting", "label", "reference", "width", "height", "frames", "gpu_ms_median", "gpu_ms_min",
                           "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max", "frame_ms_median", "frame_ms_min",
-                          "frame_ms_max", "rmse", "psnr_db", "ssim", "data_range", "nan_pixels", "inf_pixels",
+                          "frame_ms_max", "rmse", "psnr_db", "ssim", "flip", "data_range", "nan_pixels", "inf_pixels",
                           "pareto", "pareto_by"})
         t.header.emplace_back(c);
     if (p.angle)
@@ -507,7 +507,7 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const st
         add_spread(r.m.gpu_ms);
         add_spread(r.m.cpu_ms);
         add_spread(r.m.wall_ms);
-        for (double v : {r.error.rmse, r.error.psnr, r.error.ssim, p.range}) f.push_back(num(v));
+        for (double v : {r.error.rmse, r.error.psnr, r.error.ssim, r.error.flip, p.range}) f.push_back(num(v));
         f.push_back(std::to_string(r.bad.nan_pixels));
         f.push_back(std::to_string(r.bad.inf_pixels));
         f.push_back(pareto[k] ? "1" : "0");
