@@ -114,6 +114,12 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
         ->type_name("PLUGIN.PARAM=VALUES");
     add_frames(sweep, o, "measured frames per setting (default 5, at most 100000)")->type_name("N");
     add_number(sweep, "--data-range", o.data_range, "the L of PSNR and SSIM, > 0 (default 1)", true)->type_name("L");
+    add_number(sweep, "--time-step", o.time_step,
+               "frame k at --time + k * DT, each compared with the reference's frame k: temporal error")
+        ->type_name("DT");
+    add_number(sweep, "--flicker-threshold", o.flicker_threshold,
+               "the luminance step both sides of a flicker exceed, > 0 (default 0.01)", true)
+        ->type_name("V");
     sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
     sweep->add_option("--metric", o.metric, "rgb (default) or angle")->type_name("rgb|angle");
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");

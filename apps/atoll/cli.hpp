@@ -42,6 +42,7 @@ struct Options {
     std::vector<std::string> knobs;
     std::optional<uint32_t> frames;
     std::optional<double> data_range;
+    std::optional<double> flicker_threshold; // sweep: the step a flicker must exceed
     std::string stress_case;
     std::string cost; // sweep: what the Pareto set and plot use as time
     std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)

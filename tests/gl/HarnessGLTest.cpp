@@ -186,6 +186,63 @@ TEST(HarnessGLTest, ShardedSweepMergesIntoTheSingleRun) {
     EXPECT_EQ(run_atoll("sweep " + scene + " -o x" + args + " --shard 4/3").status, 2);
 }
 
+// In motion: frames at 0.1, 0.2, ..., 0.6 s; the harness brightens the frames timed within
+// [0.25, 0.35), frame 3 alone, by `pop`. value=0.30004 rounds to the reference's grey
+// (round(0.30004 * 1024) = 307), so it is a setting identical to the reference. Mutations this
+// catches: frames not read back one by one (every figure 0), frames compared with the wrong
+// reference frame or at the wrong times (the pop would miss frame 3, or show in the identical
+// settings). That the reference's own motion cancels is TemporalMetricsTest's, on a moving pattern.
+TEST(HarnessGLTest, SweepTemporalErrorIsZeroForTheReferenceAndGrowsWithAPop) {
+    TempDir dir("sweep-temporal");
+    const std::string h = "org.atoll.test.harness.";
+    const auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                             " --frames 6 --time-step 0.1 --no-plot --images --set " + h +
+                             "pop_start=0.25 --set " + h + "pop_end=0.35 --knob " + h + "value=ref:0.3,0.30004 --knob " +
+                             h + "pop=ref:0,0.1,0.2");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
+    ASSERT_EQ(t.rows.size(), 6u) << r.output;
+    for (size_t k = 0; k < t.rows.size(); ++k) {
+        const std::string label = t.at(k, "label");
+        const double pop = number(t, k, "test.harness.pop");
+        EXPECT_EQ(number(t, k, "time_step"), 0.1);
+        if (pop == 0) {
+            // Identical to the reference in every frame: no temporal error at all.
+            for (const char *c : {"temporal_mean", "temporal_p99", "max_jump", "flicker_share"})
+                EXPECT_EQ(number(t, k, c), 0.0) << c << " of " << label;
+            continue;
+        }
+        // Every pixel steps by pop into frame 3 and back out of it: 2 of the 5 steps.
+        EXPECT_NEAR(number(t, k, "temporal_mean"), 2 * pop / 5, 1e-3) << label;
+        EXPECT_NEAR(number(t, k, "temporal_p99"), pop, 1e-3) << label;
+        EXPECT_NEAR(number(t, k, "max_jump"), pop, 1e-3) << label;
+        const auto frame = t.at(k, "max_jump_frame");
+        EXPECT_TRUE(frame == "3" || frame == "4") << label << ": " << frame;
+        // Up then down at every pixel, once in the 4 triples of frames.
+        EXPECT_NEAR(number(t, k, "flicker_share"), 0.25, 1e-9) << label;
+        // The strip of frames around the jump, the setting's and the reference's.
+        const std::string f = "-frame-" + frame + ".png";
+        EXPECT_TRUE(fs::exists(dir.path() / "images" / ("setting-" + t.at(k, "setting") + f))) << label;
+        EXPECT_TRUE(fs::exists(dir.path() / "images" / ("setting-0" + f))) << label;
+    }
+    // A larger pop scores higher.
+    auto row = [&](const std::string &label) {
+        for (size_t k = 0; k < t.rows.size(); ++k)
+            if (t.at(k, "label") == label) return k;
+        ADD_FAILURE() << "no row " << label;
+        return size_t{0};
+    };
+    EXPECT_GT(number(t, row("pop=0.2"), "temporal_mean"), number(t, row("pop=0.1"), "temporal_mean"));
+    EXPECT_GT(number(t, row("pop=0.2"), "max_jump"), number(t, row("pop=0.1"), "max_jump"));
+    // Flicker needs three frames, and a flicker threshold needs frames in motion.
+    EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                        " --frames 2 --time-step 0.1 --no-plot").status,
+              2);
+    EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                        " --frames 3 --flicker-threshold 0.1 --no-plot").status,
+              2);
+}
+
 TEST(HarnessGLTest, SweepNamesUnknownKnobsAndBadSyntax) {
     TempDir dir("sweep-errors");
     auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.samples=1,2");

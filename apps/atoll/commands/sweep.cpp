@@ -6,6 +6,7 @@
 #include "metrics/stress_run.hpp"
 #include "metrics/image_metrics.hpp"
 #include "metrics/table.hpp"
+#include "metrics/temporal.hpp"
 #include "params/parameter.hpp"
 
 #include <algorithm>
@@ -250,7 +251,9 @@ int merge_sweeps(const Options &o) {
             if (std::find(header.begin(), header.end(), h) == header.end()) header.push_back(h);
     }
     // What every row must agree on, or the rows are not one sweep.
-    const std::vector<std::string> same_everywhere = {"width", "height", "frames", "data_range", "pareto_by"};
+    std::vector<std::string> same_everywhere = {"width", "height", "frames", "data_range", "pareto_by"};
+    for (const char *c : {"time_step", "flicker_threshold"})
+        if (std::find(header.begin(), header.end(), c) != header.end()) same_everywhere.emplace_back(c);
     const auto knob_end = std::find(header.begin(), header.end(), "setting");
     if (knob_end == header.end())
         throw std::runtime_error(parts.front().first + ": no 'setting' column; only sweeps written with --shard merge");
@@ -267,7 +270,8 @@ int merge_sweeps(const Options &o) {
                 auto [it, fresh] = agreed.emplace(c, v);
                 if (!fresh && it->second != v)
                     throw std::runtime_error(file + ": " + c + " is " + v + " where another shard has " + it->second +
-                                             "; run every shard with the same --size, --frames, --data-range and --cost");
+                                             "; run every shard with the same --size, --frames, --data-range, --cost, --time-step and "
+                                             "--flicker-threshold");
             }
             const long k = std::strtol(t.at(r, "setting").c_str(), nullptr, 10);
             std::vector<std::string> row;
@@ -322,6 +326,10 @@ struct Plan {
     uint32_t frames = 5;
     double range = 1;
     double time = 0;
+    // --time-step: frame k of each setting at time + k * time_step, every frame read back and
+    // compared with the reference's frame k for the temporal error.
+    std::optional<double> time_step;
+    double flicker_threshold = 0.01;
     bool by_preset = false;
     std::vector<metrics::KnobSpec> specs;
     std::vector<Axis> axes;
@@ -354,6 +362,13 @@ Plan plan_options(const Options &o) {
     p.angle = metric == "angle";
     p.frames = o.frames.value_or(5);
     p.range = o.data_range.value_or(1.0);
+    p.time_step = o.time_step;
+    p.flicker_threshold = o.flicker_threshold.value_or(0.01);
+    if (o.flicker_threshold && !p.time_step)
+        throw UsageError("--flicker-threshold needs --time-step DT: flicker is measured over frames in motion");
+    if (p.time_step && p.frames < 3)
+        throw UsageError("--time-step measures motion over the frames of each setting; pass --frames 3 or more "
+                         "(flicker compares three frames)");
     // --presets: one row per preset of the scene, measured against the one named "ultra".
     p.by_preset = o.sweep_presets;
     if (p.by_preset && !p.specs.empty()) throw UsageError("--presets sweeps the scene's presets; it takes no --knob");
@@ -400,6 +415,7 @@ struct Row {
     metrics::Comparison error;
     metrics::NonFinite bad;
     metrics::AngularError angle;
+    metrics::TemporalError temporal; // --time-step only
 };
 
 std::string summary(const Plan &p, const Row &row) {
@@ -409,6 +425,35 @@ std::string summary(const Plan &p, const Row &row) {
            (p.angle ? "angle interior " + num(row.angle.interior.mean_deg) + " deg, border " +
                           num(row.angle.border.mean_deg) + " deg"
                     : "RMSE " + num(row.error.rmse) + ", SSIM " + num(row.error.ssim) + ", FLIP " + num(row.error.flip));
+}
+
+// One warm-up frame (dropped), then p.frames measured ones, frame k at time + k * time_step
+// (at time when there is no time step). In motion every frame is read back after its time is
+// taken and added to the temporal error against `reference` (the reference's own frames,
+// filled when this is the reference); `frames` keeps them for the images of the worst jump.
+// Returns the last frame.
+image::Image render_sequence(const Plan &p, host::Host &host, Row &row, std::vector<image::Image> &reference,
+                             std::vector<image::Image> *frames) {
+    const double dt = p.time_step.value_or(0.0);
+    timed_frame(host, p.time, 0);
+    metrics::TemporalAccumulator temporal(p.flicker_threshold);
+    const bool filling = reference.empty();
+    image::Image last;
+    for (uint32_t k = 1; k <= p.frames; ++k) {
+        row.m.add(timed_frame(host, p.time + k * dt, k));
+        if (!p.time_step && k < p.frames) continue;
+        last = host.read_resource(host.output_resource());
+        if (!p.time_step) break;
+        if (filling) reference.push_back(last);
+        temporal.add(last, reference[k - 1]);
+        if (frames) frames->push_back(last);
+    }
+    if (p.time_step) row.temporal = temporal.result();
+    return last;
+}
+
+std::string frame_image(size_t setting, uint64_t frame) {
+    return "setting-" + std::to_string(setting) + "-frame-" + std::to_string(frame) + ".png";
 }
 
 // Renders every setting of this shard (and the reference), in setting order; the rows of this
@@ -422,6 +467,9 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
         if (k == 0 || p.mine(k)) run.push_back(k);
     std::vector<Row> rows;
     image::Image reference;
+    std::vector<image::Image> reference_frames; // in motion: the reference's sequence
+    std::vector<uint64_t> strip_frames;          // the reference frames the images of worst jumps need
+    const fs::path images = fs::path(o.output) / "images";
     Progress progress("sweep", run.size());
     for (size_t step = 0; step < run.size(); ++step) {
         const size_t k = run[step];
@@ -432,12 +480,22 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
         }
         for (size_t a = 0; a < p.axes.size(); ++a)
             host.set_parameter(p.axes[a].plugin, p.axes[a].decl->name, p.settings[k].values[a]);
-        Row row{k, measure(host, p.time, p.frames), {}, {}, {}};
-        const auto image = host.read_resource(host.output_resource());
+        Row row;
+        row.setting = k;
+        std::vector<image::Image> frames;
+        const auto image = render_sequence(p, host, row, reference_frames, o.images && p.time_step ? &frames : nullptr);
         if (k == 0) reference = image;
         if (o.images && p.mine(k)) {
-            fs::create_directories(fs::path(o.output) / "images");
-            image::write_image((fs::path(o.output) / "images" / ("setting-" + std::to_string(k) + ".png")).string(), image);
+            fs::create_directories(images);
+            image::write_image((images / ("setting-" + std::to_string(k) + ".png")).string(), image);
+            // The frames around the worst jump: before it, the jump, after it (frame numbers from 1).
+            if (p.time_step && k != 0 && row.temporal.max_jump > 0)
+                for (uint64_t f = row.temporal.max_jump_frame; f <= row.temporal.max_jump_frame + 2; ++f)
+                    if (f >= 1 && f <= frames.size()) {
+                        image::write_image((images / frame_image(k, f)).string(), frames[f - 1]);
+                        if (std::find(strip_frames.begin(), strip_frames.end(), f) == strip_frames.end())
+                            strip_frames.push_back(f);
+                    }
         }
         row.error = metrics::compare(image, reference, p.range);
         row.bad = metrics::count_non_finite(image);
@@ -455,6 +513,7 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
         progress.finish(summary(p, row));
         if (p.mine(k)) rows.push_back(std::move(row));
     }
+    for (uint64_t f : strip_frames) image::write_image((images / frame_image(0, f)).string(), reference_frames[f - 1]);
     return rows;
 }
 
@@ -481,6 +540,10 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const st
                           "frame_ms_max", "rmse", "psnr_db", "ssim", "flip", "data_range", "nan_pixels", "inf_pixels",
                           "pareto", "pareto_by"})
         t.header.emplace_back(c);
+    if (p.time_step)
+        for (const char *c : {"time_step", "temporal_mean", "temporal_p99", "max_jump", "max_jump_frame",
+                              "flicker_share", "flicker_threshold"})
+            t.header.emplace_back(c);
     if (p.angle)
         for (const char *c : {"angle_interior_mean_deg", "angle_interior_max_deg", "angle_interior_pixels",
                               "angle_border_mean_deg", "angle_border_max_deg", "angle_border_pixels"})
@@ -512,6 +575,13 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const st
         f.push_back(std::to_string(r.bad.inf_pixels));
         f.push_back(pareto[k] ? "1" : "0");
         f.push_back(p.cost + "_ms_median");
+        if (p.time_step) {
+            const auto &e = r.temporal;
+            for (double v : {*p.time_step, e.mean, e.p99, e.max_jump}) f.push_back(num(v));
+            // The rendered frame's number (the first added is frame 1); 0 when no frame jumps.
+            f.push_back(std::to_string(e.max_jump > 0 ? e.max_jump_frame + 1 : 0));
+            for (double v : {e.flicker_share, e.flicker_threshold}) f.push_back(num(v));
+        }
         if (p.angle)
             for (const auto *st : {&r.angle.interior, &r.angle.border}) {
                 f.push_back(num(st->mean_deg));
