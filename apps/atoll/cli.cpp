@@ -120,6 +120,11 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     add_number(sweep, "--flicker-threshold", o.flicker_threshold,
                "the luminance step both sides of a flicker exceed, > 0 (default 0.01)", true)
         ->type_name("V");
+    sweep->add_option_function<uint32_t>("--rounds", [&o](uint32_t n) { o.rounds = n; },
+                                         "rounds of reference and setting frames for the time ratio and its 95% "
+                                         "interval, 0 for none (default 5)")
+        ->check(CLI::Range(0u, 100000u).description(""))
+        ->type_name("N");
     sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
     sweep->add_option("--metric", o.metric, "rgb (default) or angle")->type_name("rgb|angle");
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");

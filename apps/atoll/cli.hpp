@@ -43,6 +43,7 @@ struct Options {
     std::optional<uint32_t> frames;
     std::optional<double> data_range;
     std::optional<double> flicker_threshold; // sweep: the step a flicker must exceed
+    std::optional<uint32_t> rounds;          // sweep: timing rounds against the reference
     std::string stress_case;
     std::string cost; // sweep: what the Pareto set and plot use as time
     std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)

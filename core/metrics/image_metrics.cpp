@@ -1,5 +1,7 @@
 #include "metrics/image_metrics.hpp"
 
+#include "metrics/timing.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -371,19 +373,9 @@ double flip(const image::Image &test, const image::Image &reference, double pixe
 }
 
 std::vector<bool> pareto_front(const std::vector<std::pair<double, double>> &points) {
-    std::vector<bool> front(points.size(), false);
-    auto valid = [](const std::pair<double, double> &p) { return !std::isnan(p.first) && !std::isnan(p.second); };
-    for (size_t i = 0; i < points.size(); ++i) {
-        if (!valid(points[i])) continue;
-        bool dominated = false;
-        for (size_t j = 0; j < points.size() && !dominated; ++j) {
-            if (j == i || !valid(points[j])) continue;
-            const auto &p = points[i], &q = points[j];
-            dominated = q.first <= p.first && q.second <= p.second && (q.first < p.first || q.second < p.second);
-        }
-        front[i] = !dominated;
-    }
-    return front;
+    std::vector<TimedPoint> timed;
+    for (const auto &[time, error] : points) timed.push_back({time, time, error});
+    return pareto_front(timed);
 }
 
 AngularError angular_error(const image::Image &test, const image::Image &reference) {

@@ -243,6 +243,28 @@ TEST(HarnessGLTest, SweepTemporalErrorIsZeroForTheReferenceAndGrowsWithAPop) {
               2);
 }
 
+// Timing in rounds: the ratio and its interval are written per row with the rounds they took,
+// and the Pareto set is computed from them. Times themselves are not asserted (noisy machines).
+TEST(HarnessGLTest, SweepTimesSettingsInRoundsAgainstTheReference) {
+    TempDir dir("sweep-rounds");
+    auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                       " --frames 1 --rounds 4 --no-plot --knob org.atoll.test.harness.levels=ref:1024,1,2");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
+    ASSERT_EQ(t.rows.size(), 3u);
+    for (size_t k = 0; k < t.rows.size(); ++k) {
+        EXPECT_EQ(t.at(k, "pareto_by"), "frame_ratio");
+        EXPECT_EQ(t.at(k, "rounds"), "4");
+        const double ratio = number(t, k, "frame_ratio");
+        EXPECT_GT(ratio, 0.0);
+        EXPECT_LE(number(t, k, "frame_ratio_low"), ratio);
+        EXPECT_GE(number(t, k, "frame_ratio_high"), ratio);
+    }
+    EXPECT_EQ(t.at(0, "pareto"), "1") << "error 0, nothing else reaches it";
+    EXPECT_NE(read_file(dir.path() / "sweep.gp").find("95% interval"), std::string::npos);
+    EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() + " --rounds 1").status, 2);
+}
+
 TEST(HarnessGLTest, SweepNamesUnknownKnobsAndBadSyntax) {
     TempDir dir("sweep-errors");
     auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.samples=1,2");

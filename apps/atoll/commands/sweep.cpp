@@ -7,6 +7,7 @@
 #include "metrics/image_metrics.hpp"
 #include "metrics/table.hpp"
 #include "metrics/temporal.hpp"
+#include "metrics/timing.hpp"
 #include "params/parameter.hpp"
 
 #include <algorithm>
@@ -163,26 +164,29 @@ std::vector<Setting> make_settings(const std::vector<Axis> &axes, bool cartesian
 
 // The plot script reads sweep.csv by column number; the Pareto set goes in as a datablock,
 // sorted by time so its line runs left to right.
-std::string plot_script(const metrics::Table &t, const std::string &cost, bool angle,
+std::string plot_script(const metrics::Table &t, const std::string &by, bool angle,
                         const std::vector<std::pair<double, double>> &front, const std::string &title) {
     auto col = [&](const std::string &name) { return std::to_string(t.column(name) + 1); };
-    const std::string axis = cost == "gpu" ? "GPU time per frame from timer queries, ms"
-                                           : "frame time with the GPU drained, ms";
+    const std::string cost = by.substr(0, by.find('_'));
+    const bool ratio = by.ends_with("_ratio");
+    const std::string clock = cost == "gpu" ? "GPU time per frame from timer queries" : "frame time with the GPU drained";
+    const std::string axis = ratio ? clock + " relative to the reference (geometric mean of the rounds; bars: 95% interval)"
+                                   : clock + ", ms (median; bars: min to max)";
     std::string s = "# Written by `atoll sweep`; run `gnuplot sweep.gp` in this folder to redraw sweep.png.\n"
                     "set datafile separator ','\n"
                     "set terminal pngcairo size 960,600 noenhanced font 'sans,10'\n"
                     "set output 'sweep.png'\n"
                     "set title '" + title + "'\n"
-                    "set xlabel '" + axis + " (median; bars: min to max)'\n"
+                    "set xlabel '" + axis + "'\n"
                     "set ylabel '" + std::string(angle ? "mean angular error against the reference, interior, degrees"
                                                        : "RMSE against the reference (linear RGB)") + "'\n"
                     "set grid\nset key top right opaque box\n"
                     "set offsets graph 0.08, graph 0.25, graph 0.12, graph 0.04\n"
                     "$pareto << EOD\n";
     for (const auto &[x, y] : front) s += metrics::format_number(x) + "," + metrics::format_number(y) + "\n";
-    const std::string x = col(cost + "_ms_median"), e = col(angle ? "angle_interior_mean_deg" : "rmse");
-    s += "EOD\nplot 'sweep.csv' every ::1 using " + x + ":" + e + ":" + col(cost + "_ms_min") + ":" +
-         col(cost + "_ms_max") + " with xerrorbars pt 7 ps 1.2 lc rgb '#3060a0' title 'setting', \\\n"
+    const std::string x = col(by), e = col(angle ? "angle_interior_mean_deg" : "rmse");
+    s += "EOD\nplot 'sweep.csv' every ::1 using " + x + ":" + e + ":" + col(ratio ? by + "_low" : cost + "_ms_min") +
+         ":" + col(ratio ? by + "_high" : cost + "_ms_max") + " with xerrorbars pt 7 ps 1.2 lc rgb '#3060a0' title 'setting', \\\n"
          "     '' every ::1 using " + x + ":" + e + ":(stringcolumn(" + col("label") +
          ")) with labels left offset char 1,char 0.7 font ',8' notitle, \\\n"
          "     $pareto using 1:2 with linespoints lw 2 pt 6 ps 2.4 lc rgb '#d03020' title 'Pareto set'\n";
@@ -200,16 +204,40 @@ void write_text(const fs::path &path, const std::string &text) {
     fs::rename(tmp, path);
 }
 
+double number(const metrics::Table &t, size_t row, const std::string &column) {
+    return std::strtod(t.at(row, column).c_str(), nullptr); // "nan" and "inf" read back as such
+}
+
+// Fills the table's pareto column from its `by` time column (with its interval when `by` is a
+// ratio with _low and _high columns) and its error; the front's (time, error), for the plot.
+std::vector<std::pair<double, double>> mark_pareto(metrics::Table &t, const std::string &by, bool angle) {
+    const bool interval = by.ends_with("_ratio");
+    const std::string error = angle ? "angle_interior_mean_deg" : "rmse";
+    std::vector<metrics::TimedPoint> points;
+    for (size_t r = 0; r < t.rows.size(); ++r) {
+        const double x = number(t, r, by), e = number(t, r, error);
+        points.push_back(interval ? metrics::TimedPoint{number(t, r, by + "_low"), number(t, r, by + "_high"), e}
+                                  : metrics::TimedPoint{x, x, e});
+    }
+    const auto pareto = metrics::pareto_front(points);
+    std::vector<std::pair<double, double>> front;
+    for (size_t r = 0; r < t.rows.size(); ++r) {
+        t.rows[r][t.column("pareto")] = pareto[r] ? "1" : "0";
+        if (pareto[r]) front.emplace_back(number(t, r, by), points[r].error);
+    }
+    return front;
+}
+
 // sweep.csv, sweep.gp and (unless no_plot) sweep.png in `dir`; the Pareto set is the rows
-// marked in the table's pareto column, at (cost_ms_median, error).
-int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string &cost, bool angle,
+// marked in the table's pareto column, at (by, error).
+int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string &by, bool angle,
                 const std::vector<std::pair<double, double>> &front_points, std::string title, bool no_plot) {
     fs::create_directories(dir);
     write_text(dir / "sweep.csv", metrics::to_csv(t));
     auto front = front_points;
     std::sort(front.begin(), front.end());
     std::replace(title.begin(), title.end(), '\'', '"'); // gnuplot's single-quoted string
-    write_text(dir / "sweep.gp", plot_script(t, cost, angle, front, title));
+    write_text(dir / "sweep.gp", plot_script(t, by, angle, front, title));
     std::printf("wrote %s\n", (dir / "sweep.csv").string().c_str());
     if (no_plot) return 0;
     if (!on_path("gnuplot"))
@@ -223,10 +251,6 @@ int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string 
                                  std::to_string(status) + ", its messages are above); sweep.csv is written");
     std::printf("wrote %s\n", (dir / "sweep.png").string().c_str());
     return 0;
-}
-
-double number(const metrics::Table &t, size_t row, const std::string &column) {
-    return std::strtod(t.at(row, column).c_str(), nullptr); // "nan" and "inf" read back as such
 }
 
 // --merge: the shards' rows in setting order, under the union of their columns (a setting may
@@ -300,20 +324,14 @@ int merge_sweeps(const Options &o) {
     const std::string by = agreed["pareto_by"];
     const std::string cost = by.substr(0, by.find('_'));
     const bool angle = std::find(header.begin(), header.end(), "angle_interior_mean_deg") != header.end();
-    std::vector<std::pair<double, double>> points;
-    for (size_t r = 0; r < t.rows.size(); ++r)
-        points.emplace_back(number(t, r, by), number(t, r, angle ? "angle_interior_mean_deg" : "rmse"));
-    const auto pareto = metrics::pareto_front(points);
-    std::vector<std::pair<double, double>> front;
-    for (size_t r = 0; r < t.rows.size(); ++r) {
-        t.rows[r][t.column("pareto")] = pareto[r] ? "1" : "0";
-        if (pareto[r]) front.push_back(points[r]);
-    }
+    const auto front = mark_pareto(t, by, angle);
     std::printf("merged %zu settings from %zu shards\n", t.rows.size(), parts.size());
-    return write_sweep(o.output, t, cost, angle, front,
+    return write_sweep(o.output, t, by, angle, front,
                        "merged sweep (" + std::to_string(parts.size()) + " shards): error against " +
-                           (cost == "gpu" ? "GPU" : "frame") + " time, " + agreed["width"] + "x" + agreed["height"] +
-                           ", median of " + agreed["frames"] + " frames",
+                           (cost == "gpu" ? "GPU" : "frame") + " time" +
+                           (by.ends_with("_ratio") ? " relative to the reference"
+                                                   : " (median of " + agreed["frames"] + " frames)") +
+                           ", " + agreed["width"] + "x" + agreed["height"],
                        o.no_plot);
 }
 
@@ -324,6 +342,8 @@ struct Plan {
     std::string cost = "frame"; // what the Pareto set and the plot use as time
     bool angle = false;         // --metric angle
     uint32_t frames = 5;
+    // Rounds of one reference frame and one setting frame each, for the time ratio; 0: none.
+    uint32_t rounds = 5;
     double range = 1;
     double time = 0;
     // --time-step: frame k of each setting at time + k * time_step, every frame read back and
@@ -363,6 +383,9 @@ Plan plan_options(const Options &o) {
     p.frames = o.frames.value_or(5);
     p.range = o.data_range.value_or(1.0);
     p.time_step = o.time_step;
+    p.rounds = o.rounds.value_or(5);
+    if (p.rounds == 1)
+        throw UsageError("--rounds 1 gives a ratio without an interval; pass --rounds 2 or more (or 0 for none)");
     p.flicker_threshold = o.flicker_threshold.value_or(0.01);
     if (o.flicker_threshold && !p.time_step)
         throw UsageError("--flicker-threshold needs --time-step DT: flicker is measured over frames in motion");
@@ -416,7 +439,48 @@ struct Row {
     metrics::NonFinite bad;
     metrics::AngularError angle;
     metrics::TemporalError temporal; // --time-step only
+    metrics::RatioInterval ratio;    // --rounds only: time against the reference's
 };
+
+double cost_ms(const Plan &p, const TimedFrame &f) {
+    if (p.cost != "gpu") return f.wall_ms;
+    double sum = 0;
+    for (const auto &pass : f.stats.passes) sum += pass.gpu_ms;
+    return sum;
+}
+
+// The reference in a host of its own on the same context, so the rounds switch no parameter
+// (a switch would bill reallocations and recompiles to the frame after it).
+struct TimingReference {
+    std::unique_ptr<host::Host> host;
+    uint64_t frame = 0;
+};
+
+TimingReference timing_reference(const Plan &p, const Options &o, Session &s) {
+    TimingReference r{make_host(o, s.scene, PassClock::timer_queries), 0};
+    if (p.by_preset) r.host->apply_preset(s.scene, "ultra");
+    for (const auto &a : p.axes) r.host->set_parameter(a.plugin, a.decl->name, a.reference);
+    timed_frame(*r.host, p.time, r.frame++); // warm-up
+    return r;
+}
+
+// p.rounds rounds of one frame of the reference and one of the setting, in alternating order
+// (so drift within a round hits both), round r at time + (r + 1) * time_step on both hosts.
+metrics::RatioInterval time_rounds(const Plan &p, host::Host &host, TimingReference &ref) {
+    std::vector<double> setting_ms, reference_ms;
+    uint64_t frame = p.frames + 1;
+    // The reference's host sat idle through the setting's frames: one frame of each, untimed.
+    timed_frame(*ref.host, p.time, ref.frame++);
+    timed_frame(host, p.time, frame++);
+    for (uint32_t r = 0; r < p.rounds; ++r) {
+        const double t = p.time + (r + 1) * p.time_step.value_or(0.0);
+        auto reference = [&] { reference_ms.push_back(cost_ms(p, timed_frame(*ref.host, t, ref.frame++))); };
+        auto setting = [&] { setting_ms.push_back(cost_ms(p, timed_frame(host, t, frame++))); };
+        if (r % 2 == 0) reference(), setting();
+        else setting(), reference();
+    }
+    return metrics::ratio_interval(setting_ms, reference_ms);
+}
 
 std::string summary(const Plan &p, const Row &row) {
     const auto num = metrics::format_number;
@@ -470,6 +534,8 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
     std::vector<image::Image> reference_frames; // in motion: the reference's sequence
     std::vector<uint64_t> strip_frames;          // the reference frames the images of worst jumps need
     const fs::path images = fs::path(o.output) / "images";
+    std::optional<TimingReference> timing;
+    if (p.rounds) timing.emplace(timing_reference(p, o, s));
     Progress progress("sweep", run.size());
     for (size_t step = 0; step < run.size(); ++step) {
         const size_t k = run[step];
@@ -484,6 +550,16 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
         row.setting = k;
         std::vector<image::Image> frames;
         const auto image = render_sequence(p, host, row, reference_frames, o.images && p.time_step ? &frames : nullptr);
+        if (timing) row.ratio = time_rounds(p, host, *timing);
+        if (timing && k == 0) {
+            // The reference's ratio is 1 by definition; measured against its twin host it shows
+            // the noise of the rounds, which every other setting's interval holds already.
+            const auto num = metrics::format_number;
+            std::printf("the reference against its twin host: %s (%s..%s) in %u rounds, the noise of this machine\n",
+                        num(row.ratio.ratio).c_str(), num(row.ratio.low).c_str(), num(row.ratio.high).c_str(),
+                        row.ratio.rounds);
+            row.ratio = {1, 1, 1, row.ratio.rounds};
+        }
         if (k == 0) reference = image;
         if (o.images && p.mine(k)) {
             fs::create_directories(images);
@@ -517,17 +593,11 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
     return rows;
 }
 
-// (time, error) of each row: what the Pareto set is computed from.
-std::vector<std::pair<double, double>> cost_and_error(const Plan &p, const std::vector<Row> &rows) {
-    std::vector<std::pair<double, double>> points;
-    for (const auto &r : rows)
-        points.emplace_back(metrics::spread(p.cost == "gpu" ? r.m.gpu_ms : r.m.wall_ms).median,
-                            p.angle ? r.angle.interior.mean_deg : r.error.rmse);
-    return points;
-}
+// The time the Pareto set and the plot use: the ratio to the reference when timed in rounds.
+std::string pareto_by(const Plan &p) { return p.cost + (p.rounds ? "_ratio" : "_ms_median"); }
 
-metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const std::vector<bool> &pareto,
-                           uint32_t width, uint32_t height) {
+// Every row, its pareto column still to be marked (mark_pareto).
+metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, uint32_t width, uint32_t height) {
     // Passes in first-appearance order over all rows: a setting may cull or add a pass.
     std::vector<std::string> passes;
     for (const auto &r : rows)
@@ -540,6 +610,9 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const st
                           "frame_ms_max", "rmse", "psnr_db", "ssim", "flip", "data_range", "nan_pixels", "inf_pixels",
                           "pareto", "pareto_by"})
         t.header.emplace_back(c);
+    if (p.rounds)
+        for (const char *c : {"_ratio", "_ratio_low", "_ratio_high"}) t.header.push_back(p.cost + c);
+    if (p.rounds) t.header.emplace_back("rounds");
     if (p.time_step)
         for (const char *c : {"time_step", "temporal_mean", "temporal_p99", "max_jump", "max_jump_frame",
                               "flicker_share", "flicker_threshold"})
@@ -573,8 +646,12 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const st
         for (double v : {r.error.rmse, r.error.psnr, r.error.ssim, r.error.flip, p.range}) f.push_back(num(v));
         f.push_back(std::to_string(r.bad.nan_pixels));
         f.push_back(std::to_string(r.bad.inf_pixels));
-        f.push_back(pareto[k] ? "1" : "0");
-        f.push_back(p.cost + "_ms_median");
+        f.push_back("0");
+        f.push_back(pareto_by(p));
+        if (p.rounds) {
+            for (double v : {r.ratio.ratio, r.ratio.low, r.ratio.high}) f.push_back(num(v));
+            f.push_back(std::to_string(r.ratio.rounds));
+        }
         if (p.time_step) {
             const auto &e = r.temporal;
             for (double v : {*p.time_step, e.mean, e.p99, e.max_jump}) f.push_back(num(v));
@@ -603,18 +680,23 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, const st
     return t;
 }
 
-void print_rows(const Plan &p, const std::vector<Row> &rows, const std::vector<bool> &pareto) {
+void print_rows(const Plan &p, const std::vector<Row> &rows, const metrics::Table &t) {
     const auto num = metrics::format_number;
-    std::printf("%-36s %10s %10s %10s %10s %8s %5s %s\n", "setting", "frame ms", "GPU ms", "CPU ms",
-                p.angle ? "in. deg" : "RMSE", p.angle ? "bor. deg" : "SSIM", "NaN", "Pareto");
-    for (size_t k = 0; k < rows.size(); ++k)
-        std::printf("%-36s %10s %10s %10s %10s %8s %5llu %s\n", p.settings[rows[k].setting].label.c_str(),
+    std::printf("%-36s %10s %10s %10s %22s %10s %8s %5s %s\n", "setting", "frame ms", "GPU ms", "CPU ms",
+                p.rounds ? "ratio (95% interval)" : "", p.angle ? "in. deg" : "RMSE", p.angle ? "bor. deg" : "SSIM",
+                "NaN", "Pareto");
+    for (size_t k = 0; k < rows.size(); ++k) {
+        const auto &ratio = rows[k].ratio;
+        const std::string interval =
+            p.rounds ? num(ratio.ratio) + " (" + num(ratio.low) + ".." + num(ratio.high) + ")" : "";
+        std::printf("%-36s %10s %10s %10s %22s %10s %8s %5llu %s\n", p.settings[rows[k].setting].label.c_str(),
                     num(metrics::spread(rows[k].m.wall_ms).median).c_str(),
                     num(metrics::spread(rows[k].m.gpu_ms).median).c_str(),
-                    num(metrics::spread(rows[k].m.cpu_ms).median).c_str(),
+                    num(metrics::spread(rows[k].m.cpu_ms).median).c_str(), interval.c_str(),
                     num(p.angle ? rows[k].angle.interior.mean_deg : rows[k].error.rmse).c_str(),
                     num(p.angle ? rows[k].angle.border.mean_deg : rows[k].error.ssim).c_str(),
-                    static_cast<unsigned long long>(rows[k].bad.nan_pixels), pareto[k] ? "*" : "");
+                    static_cast<unsigned long long>(rows[k].bad.nan_pixels), t.at(k, "pareto") == "1" ? "*" : "");
+    }
     if (p.shards > 1)
         std::printf("shard %u/%u: %zu of %zu settings; join the shards with atoll sweep --merge DIR... -o OUT\n", p.shard,
                     p.shards, rows.size(), p.settings.size());
@@ -629,22 +711,18 @@ int cmd_sweep(const Options &o) {
     choose_settings(plan, o, s);
     const auto rows = measure_settings(plan, o, s);
 
-    const auto points = cost_and_error(plan, rows);
-    const auto pareto = metrics::pareto_front(points);
-    std::vector<std::pair<double, double>> front;
-    for (size_t k = 0; k < points.size(); ++k)
-        if (pareto[k]) front.push_back(points[k]);
     const auto &out = s.host->settings();
-    const std::string title = fs::path(s.scene.path).filename().string() + ": error against " +
-                              (plan.cost == "gpu" ? "GPU" : "frame") + " time, " + std::to_string(out.width) + "x" +
-                              std::to_string(out.height) + ", median of " + std::to_string(plan.frames) + " frames, " +
-                              s.context->renderer() +
-                              (plan.shards > 1 ? ", shard " + std::to_string(plan.shard) + "/" +
-                                                     std::to_string(plan.shards)
-                                               : "");
-    print_rows(plan, rows, pareto);
-    return write_sweep(o.output, sweep_table(plan, rows, pareto, out.width, out.height), plan.cost, plan.angle, front,
-                       title, o.no_plot);
+    auto table = sweep_table(plan, rows, out.width, out.height);
+    const auto front = mark_pareto(table, pareto_by(plan), plan.angle);
+    const std::string clock = plan.cost == "gpu" ? "GPU" : "frame";
+    const std::string title =
+        fs::path(s.scene.path).filename().string() + ": error against " +
+        (plan.rounds ? clock + " time relative to the reference (" + std::to_string(plan.rounds) + " rounds)"
+                     : clock + " time (median of " + std::to_string(plan.frames) + " frames)") +
+        ", " + std::to_string(out.width) + "x" + std::to_string(out.height) + ", " + s.context->renderer() +
+        (plan.shards > 1 ? ", shard " + std::to_string(plan.shard) + "/" + std::to_string(plan.shards) : "");
+    print_rows(plan, rows, table);
+    return write_sweep(o.output, table, pareto_by(plan), plan.angle, front, title, o.no_plot);
 }
 
 } // namespace atl::cli
