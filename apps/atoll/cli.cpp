@@ -165,6 +165,9 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     add_scene_options(report, o);
     report->add_option("-o,--output", o.output, "the folder for index.html and what it shows")->required()->type_name("DIR");
     add_frames(report, o, "measured frames per setting and for the bench (default 3)")->type_name("N");
+    add_number(report, "--time-step", o.time_step,
+               "sweep each knob in motion, frame k at --time + k * DT: temporal error and the frames of the worst jump")
+        ->type_name("DT");
 
     auto *plugins = app.add_subcommand("plugins", "list the installed plugins: id, version, ABI, file");
     add_plugin_dirs(plugins, o);

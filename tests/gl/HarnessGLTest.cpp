@@ -397,3 +397,36 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
     EXPECT_EQ(links, 2 + shown);
     EXPECT_NE(html.find("Stress cases: 32 of 32 pass"), std::string::npos) << html.substr(0, 4000);
 }
+
+// atoll report --time-step: each knob's sweep in motion, with the temporal plot and the strip
+// of frames around the worst jump. The harness pops by 0.4 in frame 3 before rounding, so at
+// levels=1 the grey jumps from 0 to 1 where the reference's jumps by 0.4: the worst setting.
+TEST(HarnessGLTest, ReportInMotionShowsTemporalErrorAndTheWorstJump) {
+    TempDir dir("report-motion");
+    const std::string h = "org.atoll.test.harness.";
+    const auto r = run_atoll("report " + harness_scene(dir) + " -o " + dir.path().string() +
+                             " --frames 6 --time-step 0.1 --set " + h + "pop=0.4 --set " + h + "pop_start=0.25 --set " +
+                             h + "pop_end=0.35");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string html = read_file(dir.path() / "index.html");
+    for (const std::string attr : {"src=\"", "href=\""})
+        for (size_t at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
+            const size_t start = at + attr.size(), end = html.find('"', start);
+            EXPECT_TRUE(fs::is_regular_file(dir.path() / html.substr(start, end - start)))
+                << html.substr(start, end - start);
+        }
+    const std::string sub = "sweep-test.harness.levels/";
+    EXPECT_NE(html.find(sub + "temporal.png"), std::string::npos) << html;
+    EXPECT_NE(html.find("<th>temporal mean</th>"), std::string::npos);
+    EXPECT_NE(html.find("The largest one-frame jump: <code>levels=1</code>"), std::string::npos) << html;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / sub / "sweep.csv"));
+    size_t worst = 0;
+    for (size_t k = 0; k < t.rows.size(); ++k)
+        if (t.at(k, "label") == "levels=1") worst = k;
+    EXPECT_NEAR(number(t, worst, "max_jump"), 0.6, 2e-3);
+    const std::string frame = t.at(worst, "max_jump_frame");
+    EXPECT_NE(html.find(sub + "images/setting-" + t.at(worst, "setting") + "-frame-" + frame + ".png"),
+              std::string::npos)
+        << html;
+    EXPECT_NE(html.find(sub + "images/setting-0-frame-" + frame + ".png"), std::string::npos) << html;
+}

@@ -39,7 +39,8 @@ public:
         value_ = host.add_float("value", 0.3, 0.0, 1.0, "The grey before rounding.");
         gain_ = host.add_float("gain", 1.0, 0.0, 1e6, "Scales the result; 1e5 does not fit RGBA16F.");
         poison_ = host.add_bool("poison", false, "Writes NaN into the 4x4 pixels at the bottom left.");
-        pop_ = host.add_float("pop", 0.0, 0.0, 1.0, "Added to the grey in frames timed within [pop_start, pop_end).");
+        pop_ = host.add_float("pop", 0.0, 0.0, 1.0,
+                              "Added to the grey before rounding in frames timed within [pop_start, pop_end).");
         pop_start_ = host.add_float("pop_start", 0.0, -1e6, 1e6, "Start of the time window of `pop`, seconds.");
         pop_end_ = host.add_float("pop_end", 0.0, -1e6, 1e6, "End of the time window of `pop`, seconds.");
         host.add_pass({"harness.fill", {}, {"scene.color"}}, [this](const atl::PassContext &ctx) { fill(ctx); });
@@ -50,7 +51,7 @@ private:
         const double levels = static_cast<double>(host().get_int(levels_));
         const double t = ctx.time();
         const double pop = t >= host().get_float(pop_start_) && t < host().get_float(pop_end_) ? host().get_float(pop_) : 0;
-        const auto grey = static_cast<float>((std::round(host().get_float(value_) * levels) / levels + pop) *
+        const auto grey = static_cast<float>(std::round((host().get_float(value_) + pop) * levels) / levels *
                                              host().get_float(gain_));
         const float color[4] = {grey, grey, grey, 1.0f};
         glClearBufferfv(GL_COLOR, 0, color);

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -76,13 +77,43 @@ std::string failed_part(const std::string &what, int status, const fs::path &log
 }
 
 // The sweep of one knob: plot, table, and the images of the reference and the Pareto set.
+// In motion (--time-step): the temporal plot, and the frames of the setting with the largest
+// jump around that jump, above the reference's frames of the same numbers.
+std::string temporal_part(const metrics::Table &t, const fs::path &dir, const std::string &rel) {
+    std::string h;
+    if (fs::exists(dir / rel / "temporal.png"))
+        h += "<img class=\"plot\" src=\"" + html_escape(rel + "/temporal.png") + "\" alt=\"temporal error\">\n";
+    size_t worst = 0;
+    double jump = 0;
+    for (size_t r = 0; r < t.rows.size(); ++r)
+        if (const double j = std::strtod(t.at(r, "max_jump").c_str(), nullptr); t.at(r, "reference") != "1" && j > jump)
+            jump = j, worst = r;
+    if (jump == 0) return h + "<p>No setting adds a frame-to-frame change to the reference's.</p>\n";
+    const long frame = std::strtol(t.at(worst, "max_jump_frame").c_str(), nullptr, 10);
+    std::string strip[2];
+    for (long f = frame - 1; f <= frame + 1; ++f) {
+        const std::string name = "-frame-" + std::to_string(f) + ".png";
+        const std::string mine = rel + "/images/setting-" + t.at(worst, "setting") + name,
+                          ref = rel + "/images/setting-0" + name;
+        if (!fs::exists(dir / mine) || !fs::exists(dir / ref)) continue;
+        strip[0] += "<figure><img src=\"" + html_escape(mine) + "\" alt=\"frame " + std::to_string(f) +
+                    "\"><figcaption>frame " + std::to_string(f) + "</figcaption></figure>\n";
+        strip[1] += "<figure><img src=\"" + html_escape(ref) + "\" alt=\"reference frame " + std::to_string(f) +
+                    "\"><figcaption>reference, frame " + std::to_string(f) + "</figcaption></figure>\n";
+    }
+    return h + "<p>The largest one-frame jump: <code>" + html_escape(t.at(worst, "label")) + "</code>, " +
+           t.at(worst, "max_jump") + " into frame " + std::to_string(frame) + "; the frames around it:</p>\n" +
+           "<div class=\"images\">\n" + strip[0] + "</div>\n<div class=\"images\">\n" + strip[1] + "</div>\n";
+}
+
 std::string sweep_section(const Child &child, const fs::path &dir, const std::string &scene, const Knob &k,
-                          uint32_t frames) {
+                          uint32_t frames, const std::string &motion) {
     const std::string id = k.plugin + "." + k.name;
     const fs::path sub = dir / ("sweep-" + id);
     const fs::path log = dir / ("sweep-" + id + ".log");
     const int status = child.run("sweep " + shell_quote(scene) + " --images --frames " + std::to_string(frames) +
-                                     " -o " + shell_quote(sub.string()) + " --knob " + shell_quote(id + "=" + k.values),
+                                     motion + " -o " + shell_quote(sub.string()) + " --knob " +
+                                     shell_quote(id + "=" + k.values),
                                  log);
     std::string h = "<h3>Quality knob <code>" + html_escape(id) + "</code></h3>\n";
     if (status != 0) return h + failed_part("atoll sweep", status, log);
@@ -91,14 +122,27 @@ std::string sweep_section(const Child &child, const fs::path &dir, const std::st
     if (fs::exists(sub / "sweep.png"))
         h += "<img class=\"plot\" src=\"" + html_escape(rel + "/sweep.png") + "\" alt=\"error against time of " +
              html_escape(id) + "\">\n";
-    h += "<table><tr><th>setting</th><th>frame ms (median)</th><th>RMSE</th><th>PSNR dB</th><th>SSIM</th>"
-         "<th>FLIP</th><th>Pareto</th></tr>\n";
+    const bool moving = std::find(t.header.begin(), t.header.end(), "temporal_mean") != t.header.end();
+    const bool rounds = std::find(t.header.begin(), t.header.end(), "rounds") != t.header.end();
+    const std::string ratio = t.rows.empty() ? "" : t.at(0, "pareto_by");
+    h += std::string("<table><tr><th>setting</th><th>frame ms (median)</th>") +
+         (rounds ? "<th>time over the reference's (95% interval, rounds)</th>" : "") + "<th>RMSE</th><th>PSNR dB</th><th>SSIM</th>"
+         "<th>FLIP</th>" +
+         (moving ? "<th>temporal mean</th><th>temporal p99</th><th>largest jump</th><th>flickering</th>" : "") +
+         "<th>Pareto</th></tr>\n";
     std::string images;
     for (size_t r = 0; r < t.rows.size(); ++r) {
         const bool pareto = t.at(r, "pareto") == "1", reference = t.at(r, "reference") == "1";
         h += std::string("<tr") + (pareto ? " class=\"pareto\"" : "") + "><td>" + html_escape(t.at(r, "label")) +
-             "</td><td>" + t.at(r, "frame_ms_median") + "</td><td>" + t.at(r, "rmse") + "</td><td>" +
+             "</td><td>" + t.at(r, "frame_ms_median") + "</td><td>" +
+             (rounds ? t.at(r, ratio) + " (" + t.at(r, ratio + "_low") + ".." + t.at(r, ratio + "_high") + ", " +
+                           t.at(r, "rounds") + ")</td><td>"
+                     : "") +
+             t.at(r, "rmse") + "</td><td>" +
              t.at(r, "psnr_db") + "</td><td>" + t.at(r, "ssim") + "</td><td>" + t.at(r, "flip") + "</td><td>" +
+             (moving ? t.at(r, "temporal_mean") + "</td><td>" + t.at(r, "temporal_p99") + "</td><td>" +
+                           t.at(r, "max_jump") + "</td><td>" + t.at(r, "flicker_share") + "</td><td>"
+                     : "") +
              (pareto ? "yes" : "") +
              "</td></tr>\n";
         const std::string image = rel + "/images/setting-" + t.at(r, "setting") + ".png";
@@ -106,7 +150,8 @@ std::string sweep_section(const Child &child, const fs::path &dir, const std::st
             images += "<figure><img src=\"" + html_escape(image) + "\" alt=\"" + html_escape(t.at(r, "label")) +
                       "\"><figcaption>" + html_escape(t.at(r, "label")) + "</figcaption></figure>\n";
     }
-    return h + "</table>\n<div class=\"images\">\n" + images + "</div>\n";
+    h += "</table>\n<div class=\"images\">\n" + images + "</div>\n";
+    return moving ? h + temporal_part(t, dir, rel) : h;
 }
 
 } // namespace
@@ -125,6 +170,9 @@ int cmd_report(const Options &o) {
     if (o.size) child.common += " --size " + std::to_string(o.size->first) + "x" + std::to_string(o.size->second);
     if (o.time) child.common += " --time " + metrics::format_number(*o.time);
     const std::string scene = fs::absolute(o.scene).string();
+    // The sweeps in motion, with at least the three frames flicker needs.
+    const std::string motion = o.time_step ? " --time-step " + metrics::format_number(*o.time_step) : "";
+    const uint32_t sweep_frames = o.time_step ? std::max<uint32_t>(frames, 3) : frames;
 
     // Which plugins and knobs: from a host on the scene, released before the children run.
     std::vector<std::string> plugins;
@@ -189,7 +237,7 @@ int cmd_report(const Options &o) {
                 body += "<h3>Passes</h3>\n<table><tr><th>pass</th><th>wall ms (median)</th></tr>\n" + rows + "</table>\n";
         }
         for (const auto &k : knobs)
-            if (k.plugin == plugin) body += sweep_section(child, dir, scene, k, frames);
+            if (k.plugin == plugin) body += sweep_section(child, dir, scene, k, sweep_frames, motion);
         if (auto it = stress.find(plugin); it != stress.end()) {
             size_t passed = 0;
             std::string rows;

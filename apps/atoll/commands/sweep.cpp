@@ -193,6 +193,25 @@ std::string plot_script(const metrics::Table &t, const std::string &by, bool ang
     return s;
 }
 
+// The second plot of a sweep in motion: temporal error against the same time as sweep.png.
+std::string temporal_plot_script(const metrics::Table &t, const std::string &by, const std::string &title) {
+    auto col = [&](const std::string &name) { return std::to_string(t.column(name) + 1); };
+    const std::string x = col(by), y = col("temporal_mean");
+    return "# Written by `atoll sweep --time-step`; run `gnuplot temporal.gp` in this folder to redraw temporal.png.\n"
+           "set datafile separator ','\n"
+           "set terminal pngcairo size 960,480 noenhanced font 'sans,10'\n"
+           "set output 'temporal.png'\n"
+           "set title '" + title + "'\n"
+           "set xlabel '" + std::string(by.ends_with("_ratio") ? "time relative to the reference" : "time, ms") + "'\n"
+           "set ylabel 'temporal error: mean |frame step - reference step| (bars: to the largest one-frame jump)'\n"
+           "set grid\nset key top right opaque box\n"
+           "set offsets graph 0.08, graph 0.25, graph 0.12, graph 0.04\n"
+           "plot 'sweep.csv' every ::1 using " + x + ":" + y + ":" + y + ":" + col("max_jump") +
+           " with yerrorbars pt 7 ps 1.2 lc rgb '#208040' title 'setting', \\\n"
+           "     '' every ::1 using " + x + ":" + y + ":(stringcolumn(" + col("label") +
+           ")) with labels left offset char 1,char 0.7 font ',8' notitle\n";
+}
+
 void write_text(const fs::path &path, const std::string &text) {
     const fs::path tmp = path.string() + ".tmp";
     {
@@ -238,6 +257,8 @@ int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string 
     std::sort(front.begin(), front.end());
     std::replace(title.begin(), title.end(), '\'', '"'); // gnuplot's single-quoted string
     write_text(dir / "sweep.gp", plot_script(t, by, angle, front, title));
+    const bool temporal = std::find(t.header.begin(), t.header.end(), "temporal_mean") != t.header.end();
+    if (temporal) write_text(dir / "temporal.gp", temporal_plot_script(t, by, title));
     std::printf("wrote %s\n", (dir / "sweep.csv").string().c_str());
     if (no_plot) return 0;
     if (!on_path("gnuplot"))
@@ -245,11 +266,14 @@ int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string 
                                  (dir / "sweep.csv").string() + " and sweep.gp are written: install gnuplot "
                                  "(apt-get install gnuplot-nox) and run `gnuplot sweep.gp` in " + dir.string() +
                                  ", or pass --no-plot");
-    const int status = std::system(("cd " + shell_quote(dir.string()) + " && gnuplot sweep.gp").c_str());
-    if (status != 0)
-        throw std::runtime_error("gnuplot failed on " + (dir / "sweep.gp").string() + " (status " +
-                                 std::to_string(status) + ", its messages are above); sweep.csv is written");
-    std::printf("wrote %s\n", (dir / "sweep.png").string().c_str());
+    for (const std::string plot : {"sweep", "temporal"}) {
+        if (plot == "temporal" && !temporal) continue;
+        const int status = std::system(("cd " + shell_quote(dir.string()) + " && gnuplot " + plot + ".gp").c_str());
+        if (status != 0)
+            throw std::runtime_error("gnuplot failed on " + (dir / (plot + ".gp")).string() + " (status " +
+                                     std::to_string(status) + ", its messages are above); sweep.csv is written");
+        std::printf("wrote %s\n", (dir / (plot + ".png")).string().c_str());
+    }
     return 0;
 }
 
