@@ -40,7 +40,121 @@ float number_of(const Json &v, const std::string &where) {
     return v.get<float>();
 }
 
+// A partial "camera" object laid over `base`; a position or target replaces a camera path, so
+// the case means that pose at every time.
+scene::Camera camera_of(const Json &v, const std::string &where, scene::Camera cam) {
+    if (!v.is_object()) throw HarnessError(where + ": \"camera\" must be an object");
+    for (const auto &[key, value] : v.items()) {
+        const std::string w = where + ": camera." + key;
+        if (key == "position") cam.position = vec3_of(value, w), cam.path = {};
+        else if (key == "target") cam.target = vec3_of(value, w), cam.path = {};
+        else if (key == "up") cam.up = vec3_of(value, w);
+        else if (key == "fov_y_degrees") cam.fov_y_degrees = number_of(value, w);
+        else if (key == "near") cam.near_plane = number_of(value, w);
+        else if (key == "far") cam.far_plane = number_of(value, w);
+        else throw HarnessError(w + ": unknown; known: position, target, up, fov_y_degrees, near, far");
+    }
+    return cam;
+}
+
+// Both ends of a motion must have one shape, so every frame between them is defined.
+void same_shape(const Json &a, const Json &b, const std::string &where) {
+    const bool numbers = a.is_number() && b.is_number();
+    const bool arrays = a.is_array() && b.is_array() && a.size() == b.size();
+    const bool objects = a.is_object() && b.is_object() && a.size() == b.size();
+    if (!numbers && !arrays && !objects && a != b)
+        throw HarnessError(where + ": \"from\" has " + a.dump() + " where \"to\" has " + b.dump() +
+                           "; give both ends the same keys, numbers or arrays of one length (other values equal)");
+    if (arrays)
+        for (size_t k = 0; k < a.size(); ++k) same_shape(a[k], b[k], where + "[" + std::to_string(k) + "]");
+    if (objects)
+        for (const auto &[key, value] : a.items()) {
+            if (!b.contains(key))
+                throw HarnessError(where + ": \"" + key + "\" is in \"from\" but not in \"to\"; name it at both ends");
+            same_shape(value, b[key], where + "." + key);
+        }
+}
+
+StressMotion motion_of(const Json &v, const std::string &where, const scene::Camera &base) {
+    const std::string w = where + ": motion";
+    if (!v.is_object()) throw HarnessError(w + " must be an object with frames, max_jump, from and to");
+    for (const auto &[key, _] : v.items())
+        if (key != "frames" && key != "time_step" && key != "max_jump" && key != "from" && key != "to" &&
+            !key.starts_with("_"))
+            throw HarnessError(w + ": unknown key '" + key + "'; known: frames, time_step, max_jump, from, to");
+    StressMotion m;
+    if (!v.contains("frames") || !v["frames"].is_number_unsigned() || v["frames"].get<uint64_t>() < 2 ||
+        v["frames"].get<uint64_t>() > 1000)
+        throw HarnessError(w + ".frames must be a whole number in 2..1000");
+    m.frames = v["frames"].get<uint32_t>();
+    if (v.contains("time_step")) {
+        number_of(v["time_step"], w + ".time_step");
+        m.time_step = v["time_step"].get<double>();
+    }
+    if (!v.contains("max_jump"))
+        throw HarnessError(w + ".max_jump is missing: state the largest mean change from one frame to the next");
+    number_of(v["max_jump"], w + ".max_jump"); // a finite number, kept in double precision
+    m.max_jump = v["max_jump"].get<double>();
+    if (!v.contains("from") || !v.contains("to") || !v["from"].is_object() || !v["to"].is_object())
+        throw HarnessError(w + " needs \"from\" and \"to\" objects (each with set, every and/or camera)");
+    const Json &from = v["from"], &to = v["to"];
+    for (const auto *end : {&from, &to})
+        for (const auto &[key, _] : end->items())
+            if (key != "set" && key != "every" && key != "camera")
+                throw HarnessError(w + ": unknown key '" + key + "' in an end; known: set, every, camera");
+    same_shape(from, to, w);
+    m.from_set = from.value("set", Json::object());
+    m.to_set = to.value("set", Json::object());
+    m.from_every = from.value("every", Json::object());
+    m.to_every = to.value("every", Json::object());
+    if (from.contains("camera")) {
+        m.from_camera = camera_of(from["camera"], w + ".from", base);
+        m.to_camera = camera_of(to["camera"], w + ".to", base);
+    }
+    return m;
+}
+
 } // namespace
+
+namespace {
+Json lerp_value(const Json &a, const Json &b, double t, bool in_array) {
+    if (a.is_number() && b.is_number()) {
+        const double v = a.get<double>() + (b.get<double>() - a.get<double>()) * t;
+        // A scalar written as a whole number at both ends is an integer or enum parameter's;
+        // vectors are floats however they are written.
+        if (!in_array && a.is_number_integer() && b.is_number_integer()) return static_cast<int64_t>(std::llround(v));
+        return v;
+    }
+    if (a.is_array() && b.is_array() && a.size() == b.size()) {
+        Json out = Json::array();
+        for (size_t k = 0; k < a.size(); ++k) out.push_back(lerp_value(a[k], b[k], t, true));
+        return out;
+    }
+    if (a.is_object() && b.is_object()) {
+        Json out = Json::object();
+        for (const auto &[key, value] : a.items())
+            out[key] = b.contains(key) ? lerp_value(value, b[key], t, false) : value;
+        return out;
+    }
+    return a;
+}
+} // namespace
+
+Json lerp_json(const Json &a, const Json &b, double t) { return lerp_value(a, b, t, false); }
+
+scene::Camera lerp_camera(const scene::Camera &a, const scene::Camera &b, double t) {
+    scene::Camera c = a;
+    auto mix = [t](float x, float y) { return static_cast<float>(x + (y - x) * t); };
+    for (size_t k = 0; k < 3; ++k) {
+        c.position[k] = mix(a.position[k], b.position[k]);
+        c.target[k] = mix(a.target[k], b.target[k]);
+        c.up[k] = mix(a.up[k], b.up[k]);
+    }
+    c.fov_y_degrees = mix(a.fov_y_degrees, b.fov_y_degrees);
+    c.near_plane = mix(a.near_plane, b.near_plane);
+    c.far_plane = mix(a.far_plane, b.far_plane);
+    return c;
+}
 
 KnobSpec parse_knob(std::string_view text) {
     const std::string syntax = "; write --knob plugin.param=v1,v2,... and mark at most one value "
@@ -106,8 +220,8 @@ std::vector<StressCase> parse_stress_file(const std::string &text, const std::st
     if (!doc.contains("cases") || !doc["cases"].is_array())
         throw HarnessError(path + ": \"cases\" must be an array of case objects");
 
-    const std::set<std::string> case_keys = {"name",   "about",  "set",   "expect", "message", "size",
-                                             "camera", "bound", "every", "add",    "alone"};
+    const std::set<std::string> case_keys = {"name",   "about", "set",   "expect", "message", "size",
+                                             "camera", "bound", "every", "add",    "alone",   "motion"};
     std::vector<StressCase> out;
     std::set<std::string> names;
     for (size_t k = 0; k < doc["cases"].size(); ++k) {
@@ -125,7 +239,7 @@ std::vector<StressCase> parse_stress_file(const std::string &text, const std::st
             if (!case_keys.count(key) && !key.starts_with("_"))
                 throw HarnessError(where + ": unknown key '" + key +
                                    "'; known: name, about, set, every, add, alone, expect, message, size, "
-                                   "camera, bound");
+                                   "camera, bound, motion");
         s.about = c.value("about", "");
         if (c.contains("set")) {
             if (!c["set"].is_object()) throw HarnessError(where + ": \"set\" must map parameter names to values");
@@ -175,22 +289,10 @@ std::vector<StressCase> parse_stress_file(const std::string &text, const std::st
                 throw HarnessError(where + ": \"size\" must be [width, height] within 1..16384, got " + v.dump());
             s.size = {{v[0].get<uint32_t>(), v[1].get<uint32_t>()}};
         }
-        if (c.contains("camera")) {
-            const auto &v = c["camera"];
-            if (!v.is_object()) throw HarnessError(where + ": \"camera\" must be an object");
-            scene::Camera cam = scene_camera;
-            for (const auto &[key, value] : v.items()) {
-                const std::string w = where + ": camera." + key;
-                // A case's pose replaces the scene's path: the case means that pose at every time.
-                if (key == "position") cam.position = vec3_of(value, w), cam.path = {};
-                else if (key == "target") cam.target = vec3_of(value, w), cam.path = {};
-                else if (key == "up") cam.up = vec3_of(value, w);
-                else if (key == "fov_y_degrees") cam.fov_y_degrees = number_of(value, w);
-                else if (key == "near") cam.near_plane = number_of(value, w);
-                else if (key == "far") cam.far_plane = number_of(value, w);
-                else throw HarnessError(w + ": unknown; known: position, target, up, fov_y_degrees, near, far");
-            }
-            s.camera = cam;
+        if (c.contains("camera")) s.camera = camera_of(c["camera"], where, scene_camera);
+        if (c.contains("motion")) {
+            s.motion = motion_of(c["motion"], where, s.camera.value_or(scene_camera));
+            if (s.expect_reject) throw HarnessError(where + ": a rejected case cannot be in motion; drop \"motion\"");
         }
         s.bound = c.contains("bound") ? number_of(c["bound"], where + ": bound") : file_bound;
         out.push_back(std::move(s));

@@ -35,6 +35,26 @@ KnobSpec parse_knob(std::string_view text); // HarnessError naming the problem a
 // varying fastest. An axis with no values gives no combination.
 std::vector<std::vector<size_t>> cartesian(const std::vector<size_t> &counts);
 
+// A stress case in motion: `frames` frames, frame k at time + k * time_step, each with the
+// case's "set", "every" and camera moved linearly from `from` (frame 0) to `to` (the last):
+// numbers and arrays of numbers interpolate; both ends name the same keys. Every frame must
+// pass the case's NaN, Inf and bound checks, and no frame may differ from the one before by
+// more than `max_jump` (the mean over pixels of the mean |change| of R, G and B).
+struct StressMotion {
+    uint32_t frames = 0; // 0: not in motion
+    double time_step = 0;
+    double max_jump = 0;
+    nlohmann::ordered_json from_set = nlohmann::ordered_json::object(), to_set = nlohmann::ordered_json::object();
+    nlohmann::ordered_json from_every = nlohmann::ordered_json::object(), to_every = nlohmann::ordered_json::object();
+    std::optional<scene::Camera> from_camera, to_camera;
+};
+
+// The JSON value a fraction t of the way from a to b (numbers, arrays and objects of numbers
+// interpolate; any other value is a's). A scalar written as a whole number at both ends stays
+// one, rounded (an integer or enum parameter); write 0.0 for a float that should not round.
+nlohmann::ordered_json lerp_json(const nlohmann::ordered_json &a, const nlohmann::ordered_json &b, double t);
+scene::Camera lerp_camera(const scene::Camera &a, const scene::Camera &b, double t);
+
 // One stress case: parameter assignments (keys are the owning plugin's parameter names, or
 // "plugin.param" for another plugin's), and what must happen.
 struct StressCase {
@@ -55,6 +75,7 @@ struct StressCase {
     // Every other plugin disabled: an expectation about this plugin's output alone (the sky's
     // black image), which geometry drawn over it would break.
     bool alone = false;
+    StressMotion motion;
     std::string full_name() const { return plugin + "." + name; }
 };
 

@@ -34,7 +34,8 @@ struct StressOutcome {
 };
 
 // Applies the case to the host as it is (size, camera, "alone", "set", "every", "add"), renders
-// one frame at `time` and checks the output against the case's expectation.
+// one frame at `time` (or, in motion, the case's frames, frame k at time + k * time_step) and
+// checks the output against the case's expectation. The counts are the worst of any frame.
 StressOutcome run_stress_case(host::Host &host, const StressCase &c, double time, uint64_t frame = 0);
 
 } // namespace atl::metrics

@@ -331,14 +331,16 @@ TEST(HarnessGLTest, StressReportsEveryKindOfFailure) {
     TempDir dir("stress-all");
     const auto r = run_atoll("stress " + harness_scene(dir) + " --case all");
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_EQ(count(r.output, "\nPASS  ") + r.output.starts_with("PASS  "), 2u) << r.output;
-    for (const char *line : {"PASS  test.harness.clean", "PASS  test.harness.levels_zero",
+    EXPECT_EQ(count(r.output, "\nPASS  ") + r.output.starts_with("PASS  "), 3u) << r.output;
+    for (const char *line : {"PASS  test.harness.clean", "PASS  test.harness.levels_zero", "PASS  test.harness.smooth_motion",
+                             "FAIL  test.harness.popping_in_motion",
                              "FAIL  test.harness.planted_nan", "FAIL  test.harness.overflow",
                              "FAIL  test.harness.over_bound", "FAIL  test.harness.wrongly_expects_reject"})
         EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
     EXPECT_NE(r.output.find("max|v| 29.96"), std::string::npos) << r.output; // 0.3 * 100 in half precision
     EXPECT_NE(r.output.find("accepted, but the case expects a refusal"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("6 cases: 2 passed, 4 failed"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("frame 2 jumps from the one before by more than the bound"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("8 cases: 3 passed, 5 failed"), std::string::npos) << r.output;
 }
 
 TEST(HarnessGLTest, StressSkyCatalogue) {

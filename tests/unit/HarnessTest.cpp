@@ -157,3 +157,50 @@ TEST(HarnessTest, ShippedStressFilesParse) {
         EXPECT_GE(cases.size(), 5u) << path;
     }
 }
+
+TEST(HarnessTest, StressMotionParsesAndInterpolates) {
+    atl::scene::Camera base;
+    base.target = {0, 1, 0};
+    const auto cases = m::parse_stress_file(R"({"atoll_stress": 1, "bound": 10, "cases": [
+        {"name": "moving", "motion": {"frames": 5, "time_step": 0.5, "max_jump": 0.1,
+          "from": {"set": {"gain": 0, "levels": 2}, "every": {"light": {"direction": [0, 1, 0]}}, "camera": {"position": [0, 0, 10]}},
+          "to": {"set": {"gain": 4, "levels": 6}, "every": {"light": {"direction": [1, 0, 0]}}, "camera": {"position": [0, 0, 2]}}}}]})",
+                                            "p/stress.json", "sky", base);
+    ASSERT_EQ(cases.size(), 1u);
+    const auto &mo = cases[0].motion;
+    EXPECT_EQ(mo.frames, 5u);
+    EXPECT_EQ(mo.time_step, 0.5);
+    EXPECT_EQ(mo.max_jump, 0.1);
+    const auto mid = m::lerp_json(mo.from_set, mo.to_set, 0.25);
+    EXPECT_DOUBLE_EQ(mid["gain"].get<double>(), 1.0);
+    EXPECT_TRUE(mid["levels"].is_number_integer()) << "integers stay integers";
+    EXPECT_EQ(mid["levels"].get<int>(), 3);
+    const auto dir = m::lerp_json(mo.from_every, mo.to_every, 0.5)["light"]["direction"];
+    EXPECT_DOUBLE_EQ(dir[0].get<double>(), 0.5);
+    EXPECT_DOUBLE_EQ(dir[1].get<double>(), 0.5);
+    ASSERT_TRUE(mo.from_camera && mo.to_camera);
+    const auto cam = m::lerp_camera(*mo.from_camera, *mo.to_camera, 0.5);
+    EXPECT_FLOAT_EQ(cam.position[2], 6.0f);
+    EXPECT_FLOAT_EQ(cam.target[1], 1.0f) << "the ends lie over the case's camera";
+    EXPECT_EQ(m::lerp_json(mo.from_set, mo.to_set, 1.0), mo.to_set);
+
+    auto error = [](const std::string &motion) {
+        return error_of([&] {
+            m::parse_stress_file(R"({"atoll_stress": 1, "bound": 10, "cases": [{"name": "c", "motion": )" + motion + "}]}",
+                                 "p/stress.json", "sky", {});
+        });
+    };
+    EXPECT_NE(error(R"({"frames": 1, "max_jump": 1, "from": {}, "to": {}})").find("frames must be a whole number in 2..1000"),
+              std::string::npos);
+    EXPECT_NE(error(R"({"frames": 3, "from": {}, "to": {}})").find("max_jump is missing"), std::string::npos);
+    EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {"set": {"a": 1}}, "to": {"set": {"b": 1}}})")
+                  .find("\"a\" is in \"from\" but not in \"to\""),
+              std::string::npos);
+    EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {"set": {"a": [1, 2]}}, "to": {"set": {"a": [1]}}})")
+                  .find("give both ends the same keys"),
+              std::string::npos);
+    EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {"add": {}}, "to": {"add": {}}})").find("known: set, every, camera"),
+              std::string::npos);
+    EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {}, "to": {}, "speed": 2})").find("unknown key 'speed'"),
+              std::string::npos);
+}
