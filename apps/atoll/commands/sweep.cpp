@@ -515,7 +515,8 @@ std::string summary(const Plan &p, const Row &row) {
                     : "RMSE " + num(row.error.rmse) + ", SSIM " + num(row.error.ssim) + ", FLIP " + num(row.error.flip));
 }
 
-// One warm-up frame (dropped), then p.frames measured ones, frame k at time + k * time_step
+// One warm-up frame (graph compile, first allocations, the driver's lazy shader compiles),
+// dropped, then p.frames measured ones, frame k at time + k * time_step
 // (at time when there is no time step). In motion every frame is read back after its time is
 // taken and added to the temporal error against `reference` (the reference's own frames,
 // filled when this is the reference); `frames` keeps them for the images of the worst jump.
