@@ -76,7 +76,6 @@ std::string failed_part(const std::string &what, int status, const fs::path &log
            html_escape(log.filename().string()) + "</a></p>\n";
 }
 
-// The sweep of one knob: plot, table, and the images of the reference and the Pareto set.
 // In motion (--time-step): the temporal plot, and the frames of the setting with the largest
 // jump around that jump, above the reference's frames of the same numbers.
 std::string temporal_part(const metrics::Table &t, const fs::path &dir, const std::string &rel) {
@@ -106,6 +105,7 @@ std::string temporal_part(const metrics::Table &t, const fs::path &dir, const st
            "<div class=\"images\">\n" + strip[0] + "</div>\n<div class=\"images\">\n" + strip[1] + "</div>\n";
 }
 
+// The sweep of one knob: plot, table, and the images of the reference and the Pareto set.
 std::string sweep_section(const Child &child, const fs::path &dir, const std::string &scene, const Knob &k,
                           uint32_t frames, const std::string &motion) {
     const std::string id = k.plugin + "." + k.name;

@@ -203,7 +203,7 @@ std::string temporal_plot_script(const metrics::Table &t, const std::string &by,
            "set output 'temporal.png'\n"
            "set title '" + title + "'\n"
            "set xlabel '" + std::string(by.ends_with("_ratio") ? "time relative to the reference" : "time, ms") + "'\n"
-           "set ylabel 'temporal error: mean |frame step - reference step| (bars: to the largest one-frame jump)'\n"
+           "set ylabel 'temporal error, mean (bars: up to the largest jump)'\n"
            "set grid\nset key top right opaque box\n"
            "set offsets graph 0.08, graph 0.25, graph 0.12, graph 0.04\n"
            "plot 'sweep.csv' every ::1 using " + x + ":" + y + ":" + y + ":" + col("max_jump") +
@@ -258,7 +258,12 @@ int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string 
     std::replace(title.begin(), title.end(), '\'', '"'); // gnuplot's single-quoted string
     write_text(dir / "sweep.gp", plot_script(t, by, angle, front, title));
     const bool temporal = std::find(t.header.begin(), t.header.end(), "temporal_mean") != t.header.end();
-    if (temporal) write_text(dir / "temporal.gp", temporal_plot_script(t, by, title));
+    if (temporal) {
+        std::string temporal_title = title;
+        if (const auto at = temporal_title.find(": error against"); at != std::string::npos)
+            temporal_title.insert(at + 2, "temporal ");
+        write_text(dir / "temporal.gp", temporal_plot_script(t, by, temporal_title));
+    }
     std::printf("wrote %s\n", (dir / "sweep.csv").string().c_str());
     if (no_plot) return 0;
     if (!on_path("gnuplot"))
