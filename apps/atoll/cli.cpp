@@ -119,6 +119,17 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
         ->type_name("PLUGIN.PARAM=VALUES");
     add_frames(sweep, o, "measured frames per setting (default 5, at most 100000)")->type_name("N");
     add_number(sweep, "--data-range", o.data_range, "the L of PSNR and SSIM, > 0 (default 1)", true)->type_name("L");
+    add_number(sweep, "--time-step", o.time_step,
+               "frame k at --time + k * DT, each compared with the reference's frame k: temporal error")
+        ->type_name("DT");
+    add_number(sweep, "--flicker-threshold", o.flicker_threshold,
+               "the luminance step both sides of a flicker exceed, > 0 (default 0.01)", true)
+        ->type_name("V");
+    sweep->add_option_function<uint32_t>("--rounds", [&o](uint32_t n) { o.rounds = n; },
+                                         "rounds of reference and setting frames for the time ratio and its 95% "
+                                         "interval, 0 for none (default 5)")
+        ->check(CLI::Range(0u, 100000u).description(""))
+        ->type_name("N");
     sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
     sweep->add_option("--metric", o.metric, "rgb (default) or angle")->type_name("rgb|angle");
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");
@@ -159,6 +170,9 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     add_scene_options(report, o);
     report->add_option("-o,--output", o.output, "the folder for index.html and what it shows")->required()->type_name("DIR");
     add_frames(report, o, "measured frames per setting and for the bench (default 3)")->type_name("N");
+    add_number(report, "--time-step", o.time_step,
+               "sweep each knob in motion, frame k at --time + k * DT: temporal error and the frames of the worst jump")
+        ->type_name("DT");
 
     auto *plugins = app.add_subcommand("plugins", "list the installed plugins: id, version, ABI, file");
     add_plugin_dirs(plugins, o);
@@ -289,13 +303,6 @@ void Measurement::add(const TimedFrame &f) {
     wall_ms.push_back(f.wall_ms);
     culled = f.stats.culled;
     peak_transient_bytes = std::max(peak_transient_bytes, f.stats.transient_bytes);
-}
-
-Measurement measure(host::Host &host, double time, uint32_t frames) {
-    Measurement m;
-    timed_frame(host, time, 0);
-    for (uint32_t k = 0; k < frames; ++k) m.add(timed_frame(host, time, k + 1));
-    return m;
 }
 
 Progress::Progress(std::string what, size_t total)

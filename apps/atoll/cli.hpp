@@ -42,6 +42,8 @@ struct Options {
     std::vector<std::string> knobs;
     std::optional<uint32_t> frames;
     std::optional<double> data_range;
+    std::optional<double> flicker_threshold; // sweep: the step a flicker must exceed
+    std::optional<uint32_t> rounds;          // sweep: timing rounds against the reference
     std::string stress_case;
     std::string cost; // sweep: what the Pareto set and plot use as time
     std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
@@ -104,9 +106,6 @@ struct Measurement {
     uint64_t peak_transient_bytes = 0;
     void add(const TimedFrame &frame);
 };
-// One warm-up frame (graph compile, first allocations, driver shader compiles) that is not
-// counted, then `frames` measured ones.
-Measurement measure(host::Host &host, double time, uint32_t frames);
 
 // A bar redrawn in place on a terminal (stderr); one plain line per step otherwise (stdout),
 // so logs of CI runs stay readable.

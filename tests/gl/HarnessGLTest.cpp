@@ -71,7 +71,7 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
     ASSERT_EQ(t.rows.size(), 5u) << r.output; // the reference and the 4 declared sweep values
     for (const char *c : {"sky.resolution_scale", "label", "reference", "frames", "gpu_ms_median", "gpu_ms_min",
-                          "gpu_ms_max", "cpu_ms_median", "frame_ms_median", "rmse", "psnr_db", "ssim", "nan_pixels",
+                          "gpu_ms_max", "cpu_ms_median", "frame_ms_median", "rmse", "psnr_db", "ssim", "flip", "nan_pixels",
                           "inf_pixels", "pareto", "sky.gradient:gpu_ms_median", "sky.gradient:cpu_ms_max"})
         EXPECT_NO_THROW(t.column(c)) << c;
     EXPECT_EQ(t.at(0, "sky.resolution_scale"), "1");
@@ -79,6 +79,7 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
     EXPECT_EQ(number(t, 0, "rmse"), 0.0);
     EXPECT_EQ(t.at(0, "psnr_db"), "inf");
     EXPECT_EQ(number(t, 0, "ssim"), 1.0);
+    EXPECT_EQ(number(t, 0, "flip"), 0.0);
     EXPECT_EQ(t.at(0, "pareto"), "1"); // error 0 and nothing else has error 0
     double previous = 0;
     for (size_t k = 0; k < t.rows.size(); ++k) {
@@ -96,6 +97,8 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
         // Sane, not tight: at 96x54 the lowest scale shades 6x3 texels (RMSE 0.07, SSIM 0.8).
         EXPECT_LT(rmse, 0.2) << t.at(k, "label");
         EXPECT_GT(number(t, k, "ssim"), 0.5);
+        EXPECT_GT(number(t, k, "flip"), 0.0) << t.at(k, "label");
+        EXPECT_LT(number(t, k, "flip"), 0.5) << t.at(k, "label");
         EXPECT_LT(number(t, k, "ssim"), 1.0);
         EXPECT_NEAR(number(t, k, "psnr_db"), 20 * std::log10(1.0 / rmse), 1e-3);
         previous = rmse;
@@ -183,6 +186,85 @@ TEST(HarnessGLTest, ShardedSweepMergesIntoTheSingleRun) {
     EXPECT_EQ(run_atoll("sweep " + scene + " -o x" + args + " --shard 4/3").status, 2);
 }
 
+// In motion: frames at 0.1, 0.2, ..., 0.6 s; the harness brightens the frames timed within
+// [0.25, 0.35), frame 3 alone, by `pop`. value=0.30004 rounds to the reference's grey
+// (round(0.30004 * 1024) = 307), so it is a setting identical to the reference. Mutations this
+// catches: frames not read back one by one (every figure 0), frames compared with the wrong
+// reference frame or at the wrong times (the pop would miss frame 3, or show in the identical
+// settings). That the reference's own motion cancels is TemporalMetricsTest's, on a moving pattern.
+TEST(HarnessGLTest, SweepTemporalErrorIsZeroForTheReferenceAndGrowsWithAPop) {
+    TempDir dir("sweep-temporal");
+    const std::string h = "org.atoll.test.harness.";
+    const auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                             " --frames 6 --time-step 0.1 --no-plot --images --set " + h +
+                             "pop_start=0.25 --set " + h + "pop_end=0.35 --knob " + h + "value=ref:0.3,0.30004 --knob " +
+                             h + "pop=ref:0,0.1,0.2");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
+    ASSERT_EQ(t.rows.size(), 6u) << r.output;
+    for (size_t k = 0; k < t.rows.size(); ++k) {
+        const std::string label = t.at(k, "label");
+        const double pop = number(t, k, "test.harness.pop");
+        EXPECT_EQ(number(t, k, "time_step"), 0.1);
+        if (pop == 0) {
+            // Identical to the reference in every frame: no temporal error at all.
+            for (const char *c : {"temporal_mean", "temporal_p99", "max_jump", "flicker_share"})
+                EXPECT_EQ(number(t, k, c), 0.0) << c << " of " << label;
+            continue;
+        }
+        // Every pixel steps by pop into frame 3 and back out of it: 2 of the 5 steps.
+        EXPECT_NEAR(number(t, k, "temporal_mean"), 2 * pop / 5, 1e-3) << label;
+        EXPECT_NEAR(number(t, k, "temporal_p99"), pop, 1e-3) << label;
+        EXPECT_NEAR(number(t, k, "max_jump"), pop, 1e-3) << label;
+        const auto frame = t.at(k, "max_jump_frame");
+        EXPECT_TRUE(frame == "3" || frame == "4") << label << ": " << frame;
+        // Up then down at every pixel, once in the 4 triples of frames.
+        EXPECT_NEAR(number(t, k, "flicker_share"), 0.25, 1e-9) << label;
+        // The strip of frames around the jump, the setting's and the reference's.
+        const std::string f = "-frame-" + frame + ".png";
+        EXPECT_TRUE(fs::exists(dir.path() / "images" / ("setting-" + t.at(k, "setting") + f))) << label;
+        EXPECT_TRUE(fs::exists(dir.path() / "images" / ("setting-0" + f))) << label;
+    }
+    // A larger pop scores higher.
+    auto row = [&](const std::string &label) {
+        for (size_t k = 0; k < t.rows.size(); ++k)
+            if (t.at(k, "label") == label) return k;
+        ADD_FAILURE() << "no row " << label;
+        return size_t{0};
+    };
+    EXPECT_GT(number(t, row("pop=0.2"), "temporal_mean"), number(t, row("pop=0.1"), "temporal_mean"));
+    EXPECT_GT(number(t, row("pop=0.2"), "max_jump"), number(t, row("pop=0.1"), "max_jump"));
+    // Flicker needs three frames, and a flicker threshold needs frames in motion.
+    EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                        " --frames 2 --time-step 0.1 --no-plot").status,
+              2);
+    EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                        " --frames 3 --flicker-threshold 0.1 --no-plot").status,
+              2);
+}
+
+// Timing in rounds: the ratio and its interval are written per row with the rounds they took,
+// and the Pareto set is computed from them. Times themselves are not asserted (noisy machines).
+TEST(HarnessGLTest, SweepTimesSettingsInRoundsAgainstTheReference) {
+    TempDir dir("sweep-rounds");
+    auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
+                       " --frames 1 --rounds 4 --no-plot --knob org.atoll.test.harness.levels=ref:1024,1,2");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
+    ASSERT_EQ(t.rows.size(), 3u);
+    for (size_t k = 0; k < t.rows.size(); ++k) {
+        EXPECT_EQ(t.at(k, "pareto_by"), "frame_ratio");
+        EXPECT_EQ(t.at(k, "rounds"), "4");
+        const double ratio = number(t, k, "frame_ratio");
+        EXPECT_GT(ratio, 0.0);
+        EXPECT_LE(number(t, k, "frame_ratio_low"), ratio);
+        EXPECT_GE(number(t, k, "frame_ratio_high"), ratio);
+    }
+    EXPECT_EQ(t.at(0, "pareto"), "1") << "error 0, nothing else reaches it";
+    EXPECT_NE(read_file(dir.path() / "sweep.gp").find("95% interval"), std::string::npos);
+    EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() + " --rounds 1").status, 2);
+}
+
 TEST(HarnessGLTest, SweepNamesUnknownKnobsAndBadSyntax) {
     TempDir dir("sweep-errors");
     auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --knob sky.samples=1,2");
@@ -249,14 +331,16 @@ TEST(HarnessGLTest, StressReportsEveryKindOfFailure) {
     TempDir dir("stress-all");
     const auto r = run_atoll("stress " + harness_scene(dir) + " --case all");
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_EQ(count(r.output, "\nPASS  ") + r.output.starts_with("PASS  "), 2u) << r.output;
-    for (const char *line : {"PASS  test.harness.clean", "PASS  test.harness.levels_zero",
+    EXPECT_EQ(count(r.output, "\nPASS  ") + r.output.starts_with("PASS  "), 3u) << r.output;
+    for (const char *line : {"PASS  test.harness.clean", "PASS  test.harness.levels_zero", "PASS  test.harness.smooth_motion",
+                             "FAIL  test.harness.popping_in_motion",
                              "FAIL  test.harness.planted_nan", "FAIL  test.harness.overflow",
                              "FAIL  test.harness.over_bound", "FAIL  test.harness.wrongly_expects_reject"})
         EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
     EXPECT_NE(r.output.find("max|v| 29.96"), std::string::npos) << r.output; // 0.3 * 100 in half precision
     EXPECT_NE(r.output.find("accepted, but the case expects a refusal"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("6 cases: 2 passed, 4 failed"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("frame 2 jumps from the one before by more than the bound"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("8 cases: 3 passed, 5 failed"), std::string::npos) << r.output;
 }
 
 TEST(HarnessGLTest, StressSkyCatalogue) {
@@ -314,4 +398,37 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
     EXPECT_GE(shown, 1u);
     EXPECT_EQ(links, 2 + shown);
     EXPECT_NE(html.find("Stress cases: 32 of 32 pass"), std::string::npos) << html.substr(0, 4000);
+}
+
+// atoll report --time-step: each knob's sweep in motion, with the temporal plot and the strip
+// of frames around the worst jump. The harness pops by 0.4 in frame 3 before rounding, so at
+// levels=1 the grey jumps from 0 to 1 where the reference's jumps by 0.4: the worst setting.
+TEST(HarnessGLTest, ReportInMotionShowsTemporalErrorAndTheWorstJump) {
+    TempDir dir("report-motion");
+    const std::string h = "org.atoll.test.harness.";
+    const auto r = run_atoll("report " + harness_scene(dir) + " -o " + dir.path().string() +
+                             " --frames 6 --time-step 0.1 --set " + h + "pop=0.4 --set " + h + "pop_start=0.25 --set " +
+                             h + "pop_end=0.35");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string html = read_file(dir.path() / "index.html");
+    for (const std::string attr : {"src=\"", "href=\""})
+        for (size_t at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
+            const size_t start = at + attr.size(), end = html.find('"', start);
+            EXPECT_TRUE(fs::is_regular_file(dir.path() / html.substr(start, end - start)))
+                << html.substr(start, end - start);
+        }
+    const std::string sub = "sweep-test.harness.levels/";
+    EXPECT_NE(html.find(sub + "temporal.png"), std::string::npos) << html;
+    EXPECT_NE(html.find("<th>temporal mean</th>"), std::string::npos);
+    EXPECT_NE(html.find("The largest one-frame jump: <code>levels=1</code>"), std::string::npos) << html;
+    const auto t = atl::metrics::parse_csv(read_file(dir.path() / sub / "sweep.csv"));
+    size_t worst = 0;
+    for (size_t k = 0; k < t.rows.size(); ++k)
+        if (t.at(k, "label") == "levels=1") worst = k;
+    EXPECT_NEAR(number(t, worst, "max_jump"), 0.6, 2e-3);
+    const std::string frame = t.at(worst, "max_jump_frame");
+    EXPECT_NE(html.find(sub + "images/setting-" + t.at(worst, "setting") + "-frame-" + frame + ".png"),
+              std::string::npos)
+        << html;
+    EXPECT_NE(html.find(sub + "images/setting-0-frame-" + frame + ".png"), std::string::npos) << html;
 }
