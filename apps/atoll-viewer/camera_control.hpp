@@ -1,5 +1,5 @@
-// The seed's two cameras over the scene's look-at camera: orbit around the target, and a
-// free-fly camera (WASD + mouse). Both edit host.settings().camera, so a save writes them.
+// The reference scene's two cameras over the scene's look-at camera: orbit around the target,
+// and a free-fly camera (WASD + mouse). Both edit host.settings().camera, so a save writes them.
 #pragma once
 
 #include "scene/scene_file.hpp"

@@ -160,8 +160,10 @@ std::optional<int64_t> parse_integer(const ParamDecl &decl, std::string_view tex
 
 std::optional<int64_t> find_enum(const ParamDecl &decl, std::string_view name) {
     const auto it = std::find(decl.enum_names.begin(), decl.enum_names.end(), name);
-    if (it == decl.enum_names.end()) return {};
-    return it - decl.enum_names.begin();
+    if (it != decl.enum_names.end()) return it - decl.enum_names.begin();
+    for (const auto &[alias, index] : decl.enum_aliases)
+        if (alias == name) return index;
+    return {};
 }
 
 [[noreturn]] void not_an_enum(const ParamDecl &decl, const std::string &given) {
@@ -231,6 +233,19 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
         if (decl.enum_names.empty())
             fail(decl, "an enum parameter needs at least one name in enum_names (a NULL-terminated "
                        "array)");
+        // enum_aliases exists only in descriptors that are long enough.
+        const bool has_aliases = desc->struct_size >= offsetof(atoll_param_desc, enum_aliases) + sizeof(const char *);
+        for (const char *const *pair = has_aliases ? d.enum_aliases : nullptr; pair && *pair; pair += 2) {
+            const std::string alias = pair[0];
+            if (!pair[1]) fail(decl, "enum_aliases ends after " + quote(alias) + "; it holds {old name, name} pairs");
+            if (find_enum(decl, alias))
+                fail(decl, "enum_aliases names " + quote(alias) + ", which is already a name or an alias");
+            const auto target = std::find(decl.enum_names.begin(), decl.enum_names.end(), pair[1]);
+            if (target == decl.enum_names.end())
+                fail(decl, "enum_aliases maps " + quote(alias) + " to " + quote(pair[1]) + ", which is not one of: " +
+                               names_of(decl));
+            decl.enum_aliases.emplace_back(alias, target - decl.enum_names.begin());
+        }
     }
     if (const std::string p = problem(decl, decl.default_value); !p.empty())
         fail(decl, "the declared default is invalid: " + p);

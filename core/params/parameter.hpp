@@ -27,6 +27,7 @@ struct ParamDecl {
     double min = 0, max = 0, step = 0;
     uint32_t flags = 0;
     std::vector<std::string> enum_names;
+    std::vector<std::pair<std::string, int64_t>> enum_aliases; // old name -> index into enum_names
     std::string label, description;
     atoll_value reference_value{};
     std::vector<double> sweep_values;

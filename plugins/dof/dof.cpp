@@ -1,8 +1,9 @@
 // Depth of field: reads scene.color and scene.depth (read-only, so it runs after all geometry,
 // blended water included) and writes post.color, the HDR image after the effect, for the tone
-// mapper or the host to show. Two modes: the seed's blend of sharp and blurred by depth
-// difference, and a thin lens's circle of confusion on linear depth. The blur is a separable
-// Gaussian gathered per pixel, at full or half resolution, with discrete or bilinear taps.
+// mapper or the host to show. Two modes: the reference scene's blend of sharp and blurred by
+// window-depth difference (depth_blend), and a thin lens's circle of confusion on linear depth.
+// The blur is a separable Gaussian gathered per pixel, at full or half resolution, with discrete
+// or bilinear taps.
 #include "atoll/plugin.hpp"
 
 #include <glad/gl.h>
@@ -22,16 +23,17 @@ namespace atl::glsl {
 
 namespace {
 
-const char *const k_modes[] = {"seed", "thin_lens", nullptr};
+const char *const k_modes[] = {"depth_blend", "thin_lens", nullptr};
+const char *const k_mode_aliases[] = {"seed", "depth_blend", nullptr}; // older scene files' name
 const char *const k_resolutions[] = {"full", "half", nullptr};
 const char *const k_taps[] = {"discrete", "bilinear", nullptr};
-enum Mode { k_seed = 0, k_thin_lens = 1 };
+enum Mode { k_depth_blend = 0, k_thin_lens = 1 };
 
 class DepthOfField final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
         return {"org.atoll.dof", "Depth of field", 1, 0, 0,
-                "Seed and thin-lens depth of field: scene.color and scene.depth to post.color.", {}, {"dof"}};
+                "Depth-blend and thin-lens depth of field: scene.color and scene.depth to post.color.", {}, {"dof"}};
     }
 
     explicit DepthOfField(atl::Host &host) : Plugin(host) {
@@ -39,15 +41,16 @@ public:
             throw atl::Error("cannot load OpenGL functions through the host");
         mode_ = host.add_parameter(atl::enum_param(
             "mode", k_modes, k_thin_lens,
-            "seed: blend sharp and blurred by |focus depth - depth| * seed_scale on window depth; thin_lens: "
-            "circle of confusion from aperture, focal length and focus distance on linear depth."));
+            "depth_blend: blend sharp and blurred by |focus depth - depth| * seed_scale on window depth; "
+            "thin_lens: circle of confusion from aperture, focal length and focus distance on linear depth.",
+            k_mode_aliases));
         sigma_ = host.add_float("sigma", 6.0, 0.0, 1000.0,
-                                "seed: the Gaussian's sigma in output pixels; thin_lens: the largest sigma drawn.");
+                                "depth_blend: the Gaussian's sigma in output pixels; thin_lens: the largest sigma drawn.");
         focus_u_ = host.add_float("focus_u", 0.5, 0.0, 1.0,
-                                  "Where focus is measured (seed, autofocus): 0 left edge, 1 right edge.");
+                                  "Where focus is measured (depth_blend, autofocus): 0 left edge, 1 right edge.");
         focus_v_ = host.add_float("focus_v", 0.5, 0.0, 1.0,
-                                  "Where focus is measured: 0 bottom edge, 1 top edge (the seed used 1, usually sky).");
-        seed_scale_ = host.add_float("seed_scale", 300.0, 0.0, 1e6, "seed: factor on the window-depth difference.");
+                                  "Where focus is measured: 0 bottom edge, 1 top edge (the reference scene used 1, usually sky).");
+        seed_scale_ = host.add_float("seed_scale", 300.0, 0.0, 1e6, "depth_blend: factor on the window-depth difference.");
         aperture_ = host.add_float("aperture_mm", 25.0, 0.0, 10000.0,
                                    "thin_lens: aperture diameter in millimetres (focal length / f-number); 0 is a pinhole.");
         focal_ = host.add_float("focal_length_mm", 50.0, 1.0, 10000.0, "thin_lens: focal length in millimetres.");
@@ -112,13 +115,13 @@ private:
     // the frame graph, and the composite copies the sharp image.
     bool blurs() const {
         if (host().get_float(sigma_) <= 0.0) return false;
-        return host().get_int(mode_) == k_seed ? host().get_float(seed_scale_) > 0.0
-                                               : host().get_float(aperture_) > 0.0;
+        return host().get_int(mode_) == k_depth_blend ? host().get_float(seed_scale_) > 0.0
+                                                      : host().get_float(aperture_) > 0.0;
     }
     bool half() const { return host().get_int(resolution_) == 1; }
 
     // A full-screen program with the mode compiled in (llvmpipe runs both sides of a branch on
-    // a uniform: the composite paid for the seed's blend in thin-lens mode), built on first use,
+    // a uniform: the composite paid for the depth blend in thin-lens mode), built on first use,
     // so a scene compiles only the mode and resolution it draws.
     GLuint program(const char *fragment, const char *extra = "") {
         const std::string defines = "#define DOF_MODE " + std::to_string(host().get_int(mode_)) + "\n" + extra;

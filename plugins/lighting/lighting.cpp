@@ -160,7 +160,7 @@ private:
             k.q = h.add_entity_parameter(k.kind, atl::float_param("attenuation_quadratic", 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2)."));
             k.range = h.add_entity_parameter(
                 k.kind, atl::float_param("range", 0.0, 0.0, 1e6,
-                                         "Distance where the light fades to exactly 0 (0 = unlimited, the seed's "
+                                         "Distance where the light fades to exactly 0 (0 = unlimited, the reference scene's "
                                          "falloff); ranged lights can be clustered."));
         };
         auto &dir = kinds_[k_directional];

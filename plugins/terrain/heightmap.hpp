@@ -91,7 +91,7 @@ inline Heights decode(const float *pixels, uint32_t width, uint32_t height, uint
     return h;
 }
 
-enum class NormalMethod { seed = 0, central = 1, central_clamp = 2 };
+enum class NormalMethod { cross_products = 0, central = 1, central_clamp = 2 };
 
 // Normal at texel (x, z) of a terrain `world_size` across (both directions: a non-square
 // heightmap is stretched over the square) with heights values * height_scale.
@@ -100,10 +100,10 @@ inline glm::vec3 normal_at(const Heights &h, int x, int z, float world_size, flo
     const float dx = w > 1 ? world_size / float(w - 1) : 0.0f;
     const float dz = n > 1 ? world_size / float(n - 1) : 0.0f;
     auto H = [&](int i, int j) { return h.at(i, j) * height_scale; };
-    if (m == NormalMethod::seed) {
+    if (m == NormalMethod::cross_products) {
         if (!(dx > 0.0f) && !(dz > 0.0f)) return {0, 1, 0};
-        return glsl::heightfield_normal_seed(H(x, z), H(x - 1, z), H(x + 1, z), H(x, z - 1), H(x, z + 1),
-                                             std::max(dx, 1e-30f), std::max(dz, 1e-30f));
+        return glsl::heightfield_normal_cross_products(H(x, z), H(x - 1, z), H(x + 1, z), H(x, z - 1), H(x, z + 1),
+                                                       std::max(dx, 1e-30f), std::max(dz, 1e-30f));
     }
     const int method = int(m);
     const float sx = glsl::heightfield_slope(H(x - 2, z), H(x - 1, z), H(x, z), H(x + 1, z), H(x + 2, z), x, w, dx, method);

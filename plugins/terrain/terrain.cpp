@@ -18,7 +18,8 @@ namespace {
 using atl::terrain::Encoding;
 
 const char *const k_encodings[] = {"greyscale", "terrain_rgb", nullptr};
-const char *const k_methods[] = {"seed", "central", "central_clamp", "analytic", nullptr};
+const char *const k_methods[] = {"cross_products", "central", "central_clamp", "analytic", nullptr};
+const char *const k_method_aliases[] = {"seed", "cross_products", nullptr}; // older scene files' name
 constexpr int k_analytic_method = 3; // HEIGHTFIELD_ANALYTIC
 const char *const k_stages[] = {"vertex", "fragment", nullptr};
 // The `heightmap` names that are not files. analytic: heightfield_analytic (shaders/atoll/
@@ -72,10 +73,11 @@ public:
         world_size_ = host.add_float("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.");
         height_scale_ = host.add_float("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.");
         // analytic is left out of the default sweep: it exists only for heightmap analytic.
-        method_ = add_enum("normal_method", k_methods, 1, "seed: four cross products; central: central "
+        method_ = add_enum("normal_method", k_methods, 1, "cross_products: the mean of four cross products "
+                           "towards the neighbours, clamp-to-edge (the reference scene's); central: central "
                            "differences, one-sided at borders; central_clamp: clamp-to-edge borders; "
                            "analytic: exact (heightmap analytic only; the error reference).",
-                           ATOLL_PARAM_QUALITY_KNOB, 1, 3);
+                           ATOLL_PARAM_QUALITY_KNOB, 1, 3, k_method_aliases);
         stage_ = add_enum("normal_stage", k_stages, 0, "vertex: normals baked per texel, interpolated "
                           "between grid vertices; fragment: computed per fragment from the heights.",
                           ATOLL_PARAM_QUALITY_KNOB, 1, 2);
@@ -257,7 +259,8 @@ private:
 
     // A quality knob sweeps the first `sweep_count` choices by default.
     atl::Param add_enum(const char *name, const char *const *names, int def, const char *description,
-                        uint32_t flags = 0, int reference = -1, uint32_t sweep_count = 0) {
+                        uint32_t flags = 0, int reference = -1, uint32_t sweep_count = 0,
+                        const char *const *aliases = nullptr) {
         static const double sweep[] = {0, 1, 2, 3};
         auto d = atl::desc<atoll_param_desc>();
         if (reference >= 0) {
@@ -269,6 +272,7 @@ private:
         d.type = ATOLL_PARAM_ENUM;
         d.default_value.i = def;
         d.enum_names = names;
+        d.enum_aliases = aliases;
         d.description = description;
         d.flags = flags;
         return host().add_parameter(d);
@@ -285,7 +289,7 @@ private:
         if (method == k_analytic_method && !analytic)
             throw atl::Error("normal_method analytic is exact only for heightmap analytic (the test field it "
                              "differentiates), but heightmap is '" + source +
-                             "'; set normal_method to seed, central or central_clamp, or heightmap to analytic");
+                             "'; set normal_method to cross_products, central or central_clamp, or heightmap to analytic");
         std::ostringstream source_key;
         if (analytic) {
             source_key << "analytic|" << h.get_int(analytic_size_) << '|' << h.get_int(analytic_bits_);

@@ -1,6 +1,6 @@
 // Tessellation: owns the tessellation policy (metric, partition mode, levels) and publishes it
 // to every surface plugin as the buffer "tessellation.policy" (the contract of
-// atoll/tessellation.hpp); draws the seed's tessellated quad, a grid of patches, as its own
+// atoll/tessellation.hpp); draws the reference scene's tessellated quad, a grid of patches, as its own
 // lit and shadow-casting surface, with a wireframe view.
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
@@ -27,7 +27,7 @@ class Tessellation final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
         return {"org.atoll.tessellation", "Tessellation", 1, 0, 0,
-                "Distance and screen-space adaptive tessellation policy for any surface plugin, and the seed's "
+                "Distance and screen-space adaptive tessellation policy for any surface plugin, and the reference scene's "
                 "tessellated quad.",
                 {}, {"tessellation"}};
     }
@@ -43,7 +43,7 @@ public:
         gl_max_ = float(gl_max);
 
         metric_ = host.add_parameter(atl::enum_param("metric", k_metrics, tess::k_distance,
-                                                     "uniform: every factor max_level; distance: the seed's ramp "
+                                                     "uniform: every factor max_level; distance: the reference scene's ramp "
                                                      "from max_level at near to min_level at far; screen: projected "
                                                      "edge length over target_pixels; deviation: chords at most "
                                                      "target_pixels from the surface, from its curvature."));
@@ -71,7 +71,7 @@ public:
         size_ = host.add_float("quad_size", 40.0, 0.0, 1e6, "Edge length of the quad.");
         patches_ = host.add_int("quad_patches", 8, 1, 256, "Patches per side of the quad.");
         bump_height_ = host.add_float("bump_height", 1.5, 0.0, 1e6, "Height of the bumps displacing the quad "
-                                      "(0: the seed's flat quad).");
+                                      "(0: the reference scene's flat quad).");
         bump_waves_ = host.add_float("bump_waves", 3.0, 0.0, 1e3, "Bumps across the quad, per side.");
         color_ = host.add_vec3("quad_color", ATOLL_PARAM_COLOR, {0.75f, 0.55f, 0.35f}, 0, 64, "Albedo of the quad.");
         wireframe_ = host.add_bool("wireframe", false, "Draw the quad's triangles as lines.");

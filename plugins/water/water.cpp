@@ -1,4 +1,4 @@
-// Water: a grid over the scene displaced by a sum of Gerstner waves or by the seed's blend of two
+// Water: a grid over the scene displaced by a sum of Gerstner waves or by the reference scene's blend of two
 // heightmaps, drawn as a blended surface after the opaque geometry. It reads the opaque depth to
 // depth-test itself and to fade towards the shore, and is lit (specular from every light,
 // shadows received) through the installed lighting contract, or by a default sun without it.
@@ -38,7 +38,7 @@ class Water final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
         return {"org.atoll.water", "Water", 1, 0, 0,
-                "Animated water (Gerstner waves or the seed's heightmap blend), blended over the opaque "
+                "Animated water (Gerstner waves or the reference scene's heightmap blend), blended over the opaque "
                 "scene with Fresnel, depth tint, shore fade, lit and shadowed.", {}, {"water"}};
     }
 
@@ -46,13 +46,13 @@ public:
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("water: cannot load OpenGL functions through the host");
         model_ = host.add_parameter(atl::enum_param("model", k_models, k_gerstner,
-                                                    "gerstner: a sum of Gerstner waves; blend: the seed's blend of "
+                                                    "gerstner: a sum of Gerstner waves; blend: the reference scene's blend of "
                                                     "two heightmaps with a per-vertex random amplitude."));
         static const double k_second[] = {1}; // the enum knobs: their second choice against the first
         normal_method_ = host.add_parameter(atl::quality_knob(
             atl::enum_param("normal_method", k_normal_methods, 0,
                             "analytic: exact (Gerstner partial derivatives; for blend the blend of the "
-                            "gradients); finite_differences: the seed's four neighbours at the grid spacing."),
+                            "gradients); finite_differences: the reference scene's four neighbours at the grid spacing."),
             0, k_second));
         level_ = host.add_float("level", 0.5, -1e6, 1e6, "Rest height of the surface, world units.");
         size_ = host.add_float("size", 192.0, 1e-3, 1e6, "Width and depth of the water grid, centred on the origin.");

@@ -104,7 +104,7 @@ inline void pack_gerstner(const std::vector<Wave> &waves, double time, double re
     }
 }
 
-// The seed's two heightmaps as sums of `count` cosines each, tileable over `tile` world units
+// The reference scene's two heightmaps as sums of `count` cosines each, tileable over `tile` world units
 // (whole cycles per tile), each scaled to the root-mean-square height `height` (sum a^2 / 2 =
 // height^2), so the two have the same variance and the blend's loss of it mid-cycle is the
 // blend's alone.
@@ -138,7 +138,7 @@ inline std::vector<glm::vec4> blend_heightmaps(int count, double tile, double he
     return out;
 }
 
-// The seed's t: 0 -> 1 -> 0 over one period, from a time in double.
+// The reference scene's t: 0 -> 1 -> 0 over one period, from a time in double.
 // The largest |h| of either heightmap: the sum of its amplitudes.
 inline double heightmaps_peak(const std::vector<glm::vec4> &maps) {
     double peak[2] = {0, 0};

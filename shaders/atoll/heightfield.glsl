@@ -4,10 +4,10 @@
 #ifndef ATOLL_HEIGHTFIELD_GLSL
 #define ATOLL_HEIGHTFIELD_GLSL
 
-const int HEIGHTFIELD_SEED = 0;          // the seed's four cross products, clamp-to-edge
-const int HEIGHTFIELD_CENTRAL = 1;       // central differences, one-sided 2nd order at borders
-const int HEIGHTFIELD_CENTRAL_CLAMP = 2; // central differences, clamp-to-edge at borders
-const int HEIGHTFIELD_ANALYTIC = 3;      // exact, from heightfield_analytic (the error reference)
+const int HEIGHTFIELD_CROSS_PRODUCTS = 0; // the reference scene's four cross products, clamp-to-edge
+const int HEIGHTFIELD_CENTRAL = 1;        // central differences, one-sided 2nd order at borders
+const int HEIGHTFIELD_CENTRAL_CLAMP = 2;  // central differences, clamp-to-edge at borders
+const int HEIGHTFIELD_ANALYTIC = 3;       // exact, from heightfield_analytic (the error reference)
 
 // dh/dx at sample i of n from the samples i-2..i+2 (callers clamp the indices; samples past an
 // edge are fetched but not used). Clamp-to-edge makes a border difference span one texel while
@@ -57,9 +57,9 @@ ATOLL_FN vec3 heightfield_normal(float dhdx, float dhdz)
     return safe_normalize(vec3(-dhdx, 1.0f, -dhdz), vec3(0.0f, 1.0f, 0.0f));
 }
 
-// The seed's method: tangents from the centre to the four neighbours (west, east, north = row
-// above, south = row below; clamped at borders), the four cross products averaged.
-ATOLL_FN vec3 heightfield_normal_seed(float h0, float hw, float he, float hn, float hs, float dx, float dz)
+// The reference scene's method: tangents from the centre to the four neighbours (west, east,
+// north = row above, south = row below; clamped at borders), the four cross products averaged.
+ATOLL_FN vec3 heightfield_normal_cross_products(float h0, float hw, float he, float hn, float hs, float dx, float dz)
 {
     vec3 e = vec3(dx, he - h0, 0.0f);
     vec3 w = vec3(-dx, hw - h0, 0.0f);

@@ -2,13 +2,13 @@
 // one light's whole contribution. Dual-compiled as GLSL and as C++ (plugins/lighting/
 // lighting_math.hpp), following the subset rules at the top of common.glsl, so CPU tests call
 // the exact code the GPU runs. Every function returns finite values for any finite input,
-// including the degenerate ones the seed's formulas break on (see each comment).
+// including the degenerate ones the reference scene's formulas break on (see each comment).
 #ifndef ATOLL_LIGHTING_GLSL
 #define ATOLL_LIGHTING_GLSL
 
 // Needs atoll/common.glsl included first (like heightfield.glsl), so C++ can include both.
 
-// Light types, stored as a float in AtollLight.position_type.w (the seed used position.w too).
+// Light types, stored as a float in AtollLight.position_type.w (the reference scene used position.w too).
 const float ATOLL_LIGHT_DIRECTIONAL = 0.0f;
 const float ATOLL_LIGHT_POINT = 1.0f;
 const float ATOLL_LIGHT_SPOT = 2.0f;
@@ -29,7 +29,7 @@ struct AtollLight {
     mat4 shadow_matrix;    // world -> shadow map [0,1]^3 (after the divide by w)
 };
 
-// 1 / (c + l d + q d^2), the seed's falloff. All coefficients 0 means "no falloff" (1), not
+// 1 / (c + l d + q d^2), the reference scene's falloff. All coefficients 0 means "no falloff" (1), not
 // 1/0; a light on the surface (d = 0) with c = 0 is capped at ATOLL_MAX_ATTENUATION instead of
 // Inf. Negative or NaN inputs count as 0.
 ATOLL_FN float light_attenuation(float d, vec3 clq)
@@ -47,8 +47,8 @@ ATOLL_FN float light_attenuation(float d, vec3 clq)
 
 // Window that takes a light's falloff to exactly 0 at its range, so the light can be left out of
 // every cluster its sphere does not touch: (1 - (d/r)^4)^2 (Karis 2013, as in Filament), 1 at the
-// light and flat near it, so short of the range the seed's falloff is kept. Range 0 or less, or
-// NaN, is "unlimited" (1 everywhere), the seed's behaviour.
+// light and flat near it, so short of the range the reference scene's falloff is kept. Range 0 or less, or
+// NaN, is "unlimited" (1 everywhere), the reference scene's behaviour.
 ATOLL_FN float range_window(float d, float range)
 {
     if (!(range > 0.0f)) {

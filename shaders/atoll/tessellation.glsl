@@ -16,7 +16,7 @@
 
 // Metrics (AtollTessellationPolicy.header.y).
 const uint ATOLL_TESS_UNIFORM = 0u;  // every factor is the maximum level (the reference)
-const uint ATOLL_TESS_DISTANCE = 1u; // the seed's: s = (far - d) / (far - near), level min..max
+const uint ATOLL_TESS_DISTANCE = 1u; // the reference scene's: s = (far - d) / (far - near), level min..max
 const uint ATOLL_TESS_SCREEN = 2u;   // projected edge length / target pixels per segment
 const uint ATOLL_TESS_DEVIATION = 3u; // chord-to-surface distance under target pixels, from the surface's curvature
 
@@ -47,7 +47,7 @@ ATOLL_FN float atoll_tess_limit(float level, float lo, float hi)
     return level < top ? level : top;
 }
 
-// The seed's ramp, 1 at `near` and closer, 0 at `far` and beyond. Its denominator is guarded:
+// The reference scene's ramp, 1 at `near` and closer, 0 at `far` and beyond. Its denominator is guarded:
 // when far <= near (equal, or given in the wrong order) there is no ramp, and the answer steps
 // from 1 to 0 at `near` instead of 0/0 or a negative ramp. A NaN distance answers 0.
 ATOLL_FN float atoll_tess_distance_ramp(float d, float near_d, float far_d)
@@ -127,7 +127,7 @@ ATOLL_FN float atoll_tess_edge_level(AtollTessellationPolicy p, vec3 a, vec3 b)
 }
 
 // An inside factor of a patch, from the patch alone: the distance metric at its centre (the
-// seed's), else the larger of the two outer factors of the edges parallel to that direction,
+// reference scene's), else the larger of the two outer factors of the edges parallel to that direction,
 // so the interior is never coarser than its boundary.
 ATOLL_FN float atoll_tess_inside_level(AtollTessellationPolicy p, vec3 center, float edge_a, float edge_b)
 {

@@ -401,6 +401,49 @@ TEST(ParameterTest, CopyDeclarationRefusesBadNames) {
     EXPECT_EQ(decl_error(float_desc(nullptr)), "sky: a parameter descriptor has a NULL name");
 }
 
+// A renamed enum value keeps loading: scene files go through from_json, --set through
+// from_string; what is shown and saved is the new name.
+TEST(ParameterTest, EnumAliasesLoadOldNamesAndSaveNewOnes) {
+    const char *const names[] = {"cross_products", "central", nullptr};
+    const char *const aliases[] = {"seed", "cross_products", nullptr};
+    atoll_param_desc desc = float_desc("normal_method");
+    desc.type = ATOLL_PARAM_ENUM;
+    desc.default_value.i = 1;
+    desc.enum_names = names;
+    desc.enum_aliases = aliases;
+    const ParamDecl d = copy_declaration("terrain", &desc);
+    EXPECT_EQ(d.enum_names, (std::vector<std::string>{"cross_products", "central"}));
+    EXPECT_EQ(from_json(d, "seed").i, 0);
+    EXPECT_EQ(from_string(d, "seed").i, 0);
+    EXPECT_EQ(from_json(d, "cross_products").i, 0);
+    EXPECT_EQ(to_json(d, from_string(d, "seed")).dump(), "\"cross_products\"");
+    EXPECT_EQ(to_string(d, from_json(d, "seed")), "cross_products");
+    // Errors list the names, not the aliases.
+    EXPECT_EQ(string_error(d, "sed"),
+              "terrain.normal_method: \"sed\" is not one of: cross_products, central (or an index 0..1)");
+
+    // A descriptor from before enum_aliases existed: the field is not read.
+    desc.struct_size = offsetof(atoll_param_desc, enum_aliases);
+    EXPECT_EQ(string_error(copy_declaration("terrain", &desc), "seed"),
+              "terrain.normal_method: \"seed\" is not one of: cross_products, central (or an index 0..1)");
+    desc.struct_size = sizeof desc;
+
+    const char *const to_nothing[] = {"seed", "forward", nullptr};
+    desc.enum_aliases = to_nothing;
+    EXPECT_EQ(decl_error(desc), "sky.normal_method: enum_aliases maps \"seed\" to \"forward\", which is not one "
+                                "of: cross_products, central");
+    const char *const a_name[] = {"central", "cross_products", nullptr};
+    desc.enum_aliases = a_name;
+    EXPECT_EQ(decl_error(desc),
+              "sky.normal_method: enum_aliases names \"central\", which is already a name or an alias");
+    const char *const twice[] = {"seed", "central", "seed", "cross_products", nullptr};
+    desc.enum_aliases = twice;
+    EXPECT_EQ(decl_error(desc), "sky.normal_method: enum_aliases names \"seed\", which is already a name or an alias");
+    const char *const odd[] = {"seed", nullptr};
+    desc.enum_aliases = odd;
+    EXPECT_EQ(decl_error(desc), "sky.normal_method: enum_aliases ends after \"seed\"; it holds {old name, name} pairs");
+}
+
 TEST(ParameterTest, CopyDeclarationRefusesBadTypesAndEnums) {
     atoll_param_desc desc = float_desc("mode");
     desc.type = static_cast<atoll_param_type>(ATOLL_PARAM_TYPE_COUNT);

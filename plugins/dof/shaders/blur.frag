@@ -100,7 +100,7 @@ void main() {
     vec2 centre = gl_FragCoord.xy / u_dst_scale;
     vec2 own = coc_at(ivec2(floor(centre)));
     g_centre_z = own.x;
-    // The seed blurs everything by one sigma and blends afterwards; the thin lens blurs each
+    // The depth blend blurs everything by one sigma and blends afterwards; the thin lens blurs each
     // pixel by its own circle of confusion.
     float sigma = (DOF_MODE == 0 ? u_sigma : own.y) * u_dst_scale;
     int radius = dof_radius(sigma);

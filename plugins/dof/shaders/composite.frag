@@ -1,5 +1,5 @@
 #version 450 core
-// Sharp and blurred images blended by each pixel's own blur (the seed's t, or the thin lens's
+// Sharp and blurred images blended by each pixel's own blur (the reference scene's t, or the thin lens's
 // sigma), into post.color. A pixel of zero blur is the sharp pixel, bit for bit; a pixel whose
 // sharp value is not finite takes the blur of its finite neighbours (black without one), so
 // no NaN leaves the pass.

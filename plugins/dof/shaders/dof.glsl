@@ -1,6 +1,6 @@
 // Depth of field's math, in the dual GLSL/C++ subset of atoll/common.glsl (its rules apply),
 // so CPU tests call what the GPU runs: linear depth, the thin-lens circle of confusion, the
-// seed's blend factor and the Gaussian's weights and radius.
+// depth blend factor and the Gaussian's weights and radius.
 #ifndef ATOLL_DOF_GLSL
 #define ATOLL_DOF_GLSL
 
@@ -50,7 +50,7 @@ ATOLL_FN float dof_sigma_of_coc(float coc)
     return 0.25f * coc;
 }
 
-// The seed's blend: t = clamp(|focus - depth| * scale, 0, 1) on window depths (z/w).
+// The reference scene's blend: t = clamp(|focus - depth| * scale, 0, 1) on window depths (z/w).
 ATOLL_FN float dof_seed_blend(float focus_depth, float depth, float scale)
 {
     return clamp(abs(focus_depth - depth) * scale, 0.0f, 1.0f);

@@ -3,9 +3,9 @@
 #include "dof.glsl"
 
 layout(binding = 1) uniform sampler2D u_depth; // scene.depth, full resolution
-// DOF_MODE, compiled in: 0 seed, 1 thin_lens (dof.cpp, program()).
-uniform float u_sigma;         // seed: the blur's sigma; thin_lens: the largest; full-res pixels
-uniform vec2 u_focus_uv;       // seed: where the focus depth is sampled (GL uv, v = 1 at the top)
+// DOF_MODE, compiled in: 0 depth_blend, 1 thin_lens (dof.cpp, program()).
+uniform float u_sigma;         // depth_blend: the blur's sigma; thin_lens: the largest; full-res pixels
+uniform vec2 u_focus_uv;       // depth_blend: where the focus depth is sampled (GL uv, v = 1 at the top)
 uniform float u_seed_scale;
 uniform float u_focus;         // thin_lens: focus distance, metres
 uniform float u_aperture;
@@ -26,7 +26,7 @@ float seed_focus_depth() {
 }
 
 // The blur of a pixel of window depth d (linear distance z), as a Gaussian sigma in full-res
-// pixels: the seed's blend times its sigma, or the thin lens's circle of confusion.
+// pixels: the reference scene's blend times its sigma, or the thin lens's circle of confusion.
 float pixel_sigma(float d, float z, float focus_depth) {
     if (DOF_MODE == 0) {
         return dof_seed_blend(focus_depth, d, u_seed_scale) * u_sigma;

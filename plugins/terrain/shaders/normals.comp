@@ -28,9 +28,9 @@ void main() {
     if (u_method == HEIGHTFIELD_ANALYTIC) {
         vec2 uv = vec2(p) / vec2(max(n - 1, ivec2(1)));
         normal = heightfield_analytic_normal(uv, u_world_size, u_height_scale);
-    } else if (u_method == HEIGHTFIELD_SEED) {
-        normal = heightfield_normal_seed(H(x, z, n), H(x - 1, z, n), H(x + 1, z, n), H(x, z - 1, n), H(x, z + 1, n),
-                                         max(u_spacing.x, 1e-30f), max(u_spacing.y, 1e-30f));
+    } else if (u_method == HEIGHTFIELD_CROSS_PRODUCTS) {
+        normal = heightfield_normal_cross_products(H(x, z, n), H(x - 1, z, n), H(x + 1, z, n), H(x, z - 1, n),
+                                                   H(x, z + 1, n), max(u_spacing.x, 1e-30f), max(u_spacing.y, 1e-30f));
     } else {
         float sx = heightfield_slope(H(x - 2, z, n), H(x - 1, z, n), H(x, z, n), H(x + 1, z, n), H(x + 2, z, n),
                                      x, n.x, u_spacing.x, u_method);

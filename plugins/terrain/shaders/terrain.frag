@@ -36,11 +36,11 @@ vec3 fragment_normal(vec2 uv) {
                         size.y > 1 ? u_world_size / (n.y - 1.0f) : 0.0f);
     vec2 ex = vec2(1.0f, 0.0f);
     vec2 ez = vec2(0.0f, 1.0f);
-    if (u_method == HEIGHTFIELD_SEED) {
+    if (u_method == HEIGHTFIELD_CROSS_PRODUCTS) {
         if (!(spacing.x > 0.0f) && !(spacing.y > 0.0f)) {
             return vec3(0.0f, 1.0f, 0.0f);
         }
-        return heightfield_normal_seed(height_at(s, n), height_at(s - ex, n), height_at(s + ex, n),
+        return heightfield_normal_cross_products(height_at(s, n), height_at(s - ex, n), height_at(s + ex, n),
                                        height_at(s - ez, n), height_at(s + ez, n), max(spacing.x, 1e-30f),
                                        max(spacing.y, 1e-30f));
     }

@@ -11,7 +11,7 @@ set format y '%g'
 set xlabel 'frame ms, GPU drained (median of 5; timer queries under-report on llvmpipe)'
 set ylabel 'angular error, degrees (point: mean; bar: max)'
 set key off
-colour(m) = m eq 'seed' ? 0xd03020 : m eq 'central' ? 0x3060a0 : m eq 'central_clamp' ? 0x30a050 : 0x808080
+colour(m) = (m eq 'cross_products' || m eq 'seed') ? 0xd03020 : m eq 'central' ? 0x3060a0 : m eq 'central_clamp' ? 0x30a050 : 0x808080
 ptype(s) = s eq 'fragment' ? 7 : 6
 lab(m, b, s, r) = (m eq 'analytic' ? 'analytic ' : m . ' ' . b . 'b ') . s[1:4] . ' ' . r
 M = 'terrain.normal_method'; B = 'terrain.analytic_bits'; S = 'terrain.normal_stage'; R = 'terrain.mesh_resolution'; T = 'frame_ms_median'

@@ -15,7 +15,7 @@ for scale in 16 256; do
     out=$(mktemp -d)
     "$build/bin/atoll" sweep "$here/normals.json" -o "$out" --metric angle --frames "$frames" --no-plot \
         --set terrain.height_scale=$scale \
-        --knob terrain.normal_method=ref:analytic,seed,central,central_clamp \
+        --knob terrain.normal_method=ref:analytic,cross_products,central,central_clamp \
         --knob terrain.analytic_bits=8,ref:16 \
         --knob terrain.normal_stage=vertex,ref:fragment \
         --knob terrain.mesh_resolution=129,ref:513

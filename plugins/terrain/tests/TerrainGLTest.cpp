@@ -240,7 +240,7 @@ TEST(TerrainGLTest, AnalyticNormalsOnAnotherHeightmapAreRefusedNamingTheFix) {
     LogCapture log;
     EXPECT_THROW(render(host, write_scene("analytic_island", R"("normal_method": "analytic")")), std::runtime_error);
     EXPECT_TRUE(log.contains("normal_method analytic is exact only for heightmap analytic")) << log.all();
-    EXPECT_TRUE(log.contains("set normal_method to seed, central or central_clamp")) << log.all();
+    EXPECT_TRUE(log.contains("set normal_method to cross_products, central or central_clamp")) << log.all();
 }
 
 TEST(TerrainGLTest, ShadedFragmentStageRendersWithoutNaNAndCloseToTheVertexStage) {

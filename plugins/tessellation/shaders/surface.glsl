@@ -1,5 +1,5 @@
 // The plugin's surface: a square of u_size centred at u_center, u_patches patches a side,
-// displaced by bumps of u_bump.x height and u_bump.y waves across (0 height: the seed's flat
+// displaced by bumps of u_bump.x height and u_bump.y waves across (0 height: the reference scene's flat
 // quad). Shared by the vertex, evaluation and fragment stages so the corners the control
 // stage measures are the points the evaluation stage produces.
 uniform int u_patches;

@@ -1,8 +1,8 @@
 #version 450 core
 // One tile of the water grid, (c + 1)^2 vertices from gl_VertexID (no vertex buffer), c =
 // u_tile.w cells per side at this tile's level of detail, displaced by the model the defines
-// select: WATER_GERSTNER (a sum of Gerstner waves) or the seed's blend of two heightmaps;
-// WATER_FINITE_DIFFERENCES replaces the analytic normal with the seed's differences over the
+// select: WATER_GERSTNER (a sum of Gerstner waves) or the reference scene's blend of two heightmaps;
+// WATER_FINITE_DIFFERENCES replaces the analytic normal with the reference scene's differences over the
 // tile's grid spacing, to compare the two. Positions come from integer coordinates on the finest
 // grid, so a vertex shared by two tiles is computed from the same numbers in both; on an edge
 // next to a coarser tile the vertices between the coarse ones collapse onto them (u_stitch), so

@@ -79,7 +79,7 @@ ATOLL_FN float wave_fade(float wavenumber, float spacing)
     return saturate(WATER_TAU / (wavenumber * spacing) * 0.5f - 1.0f);
 }
 
-// ---- The seed's blend of two heightmaps -----------------------------------------------------
+// ---- The reference scene's blend of two heightmaps ---------------------------------------
 // Each heightmap is a sum of cosines c = (k x, k z, amplitude, phase), tileable and generated
 // from the seed; h = sum a cos(k . p + phase), so its gradient is exact.
 
@@ -91,7 +91,7 @@ ATOLL_FN vec3 cosine_term(vec2 p, vec4 c)
     return vec3(c.z * cos(t), s * c.x, s * c.y);
 }
 
-// The per-vertex random amplitude of the seed: a random value in [0, 1] on an integer lattice,
+// The reference scene's per-vertex random amplitude: a random value in [0, 1] on an integer lattice,
 // from an integer hash of the lattice point and the seed (the same bits on every platform).
 ATOLL_FN float lattice_random(int x, int y, uint seed)
 {
@@ -126,7 +126,7 @@ ATOLL_FN vec3 lattice_noise(vec2 q, uint seed)
 
 // Blend of the two heights and gradients: (1 - t) m0 + t m1, each (h, dh/dx, dh/dz), scaled by
 // the amplitude field g = (A, dA/dx, dA/dz). The gradient of A * blend is A * (blend of the
-// gradients) + blend * grad A: exact, where the seed differenced neighbouring vertices.
+// gradients) + blend * grad A: exact, where the reference scene differenced neighbouring vertices.
 ATOLL_FN vec3 blend_height(vec3 m0, vec3 m1, float t, vec3 g)
 {
     vec3 m = mix(m0, m1, t);
@@ -138,7 +138,7 @@ ATOLL_FN vec3 height_normal(vec3 hg)
     return safe_normalize(vec3(-hg.y, 1.0f, -hg.z), vec3(0.0f, 1.0f, 0.0f));
 }
 
-// The seed's normal: the four cardinal neighbours at spacing d on the height field.
+// The reference scene's normal: the four cardinal neighbours at spacing d on the height field.
 ATOLL_FN vec3 height_normal_fd(float left, float right, float down, float up, float d)
 {
     return safe_normalize(vec3(left - right, 2.0f * d, down - up), vec3(0.0f, 1.0f, 0.0f));

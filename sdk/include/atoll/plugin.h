@@ -114,6 +114,9 @@ typedef struct atoll_param_desc {
     uint32_t sweep_count;
     /* Added after v1 (struct_size tells): */
     const char *default_string;    /* STRING: the default; NULL = "" */
+    /* ENUM: NULL or a NULL-terminated list of pairs {old name, name, ..., NULL}: each old name
+     * is still accepted for the name it became (scene files, --set), never shown or saved. */
+    const char *const *enum_aliases;
 } atoll_param_desc;
 
 /* ---------------------------------------------------------------------------------------------

@@ -96,12 +96,15 @@ inline atoll_param_desc vec3_param(const char *name, atoll_param_type type, std:
     for (int k = 0; k < 3; ++k) d.default_value.v[k] = def[k];
     return d;
 }
+// `aliases`: {old name, name, ..., nullptr} (atoll_param_desc::enum_aliases), so scene files
+// written before a value was renamed keep loading.
 inline atoll_param_desc enum_param(const char *name, const char *const *names, int64_t def,
-                                   const char *description = nullptr) {
+                                   const char *description = nullptr, const char *const *aliases = nullptr) {
     auto d = float_param(name, 0.0, 0.0, 0.0, description);
     d.type = ATOLL_PARAM_ENUM;
     d.enum_names = names;
     d.default_value.i = def;
+    d.enum_aliases = aliases;
     return d;
 }
 
