@@ -1,6 +1,6 @@
 add_executable(atoll main.cpp cli.cpp commands/inspect.cpp commands/sweep.cpp commands/bench.cpp
                      commands/stress.cpp commands/compare.cpp
-                     commands/report.cpp)
+                     commands/report.cpp commands/graph.cpp)
 target_include_directories(atoll PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(CLI11 CONFIG REQUIRED)
 target_link_libraries(atoll PRIVATE Atoll::core CLI11::CLI11)

@@ -155,6 +155,16 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     report->add_option("-o,--output", o.output, "the folder for index.html and what it shows")->required()->type_name("DIR");
     add_frames(report, o, "measured frames per setting and for the bench (default 3)")->type_name("N");
 
+    auto *graph = app.add_subcommand("graph", "the compiled frame graph as a picture: passes by plugin, resources, "
+                                              "reads and writes, culled passes");
+    add_scene_options(graph, o);
+    graph->add_option("-o,--output", o.output, "graph.dot (Graphviz text) or graph.svg (drawn by Graphviz's dot)")
+        ->required()
+        ->type_name("OUT");
+    graph->add_flag("--bench", o.bench, "measure the frames and show each pass's median wall time "
+                                        "(glFinish around each pass)");
+    add_frames(graph, o, "measured frames after one warm-up with --bench (default 5, at most 100000)")->type_name("N");
+
     auto *plugins = app.add_subcommand("plugins", "list the installed plugins: id, version, ABI, file");
     add_plugin_dirs(plugins, o);
 

@@ -51,6 +51,7 @@ struct Options {
     bool images = false; // sweep: each setting's output as DIR/images/setting-K.png
     bool sweep_presets = false; // sweep: the scene's presets against "ultra"
     bool sync = false; // bench: per-pass wall clock, glFinish around each pass
+    bool bench = false; // graph: per-pass times on the picture
 };
 
 // Fills `o` from the command line. Returns an exit status when the command line is all there

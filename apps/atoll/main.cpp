@@ -18,6 +18,7 @@ int main(int argc, char **argv) {
         if (o.command == "plugins") return cmd_plugins(o);
         if (o.command == "compare") return cmd_compare(o);
         if (o.command == "report") return cmd_report(o);
+        if (o.command == "graph") return cmd_graph(o);
         return cmd_check_plugin(o);
     } catch (const UsageError &e) {
         return usage_error(o.command, e.what());

@@ -1,6 +1,7 @@
 #include "graph/frame_graph.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <set>
@@ -325,39 +326,13 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
 
 } // namespace
 
-std::string CompiledGraph::to_dot(const std::vector<PassInfo> &passes) const {
-    auto quote = [](const std::string &s) {
-        std::string q = "\"";
-        for (char c : s) {
-            if (c == '"' || c == '\\') q += '\\';
-            q += c;
-        }
-        return q + "\"";
-    };
-    std::vector<bool> culled_pass(passes.size());
-    for (size_t c : culled)
-        if (c < passes.size()) culled_pass[c] = true;
-
-    std::string dot = "digraph frame_graph {\n  rankdir=LR;\n";
-    std::set<std::string> drawn;
-    auto resource = [&](const std::string &name) {
-        std::string id = quote("r:" + name);
-        if (drawn.insert(name).second) {
-            bool used = contains(live_resources, name);
-            dot += "  " + id + " [label=" + quote(name) + ", shape=ellipse" +
-                   (used ? "" : ", style=dashed") + "];\n";
-        }
-        return id;
-    };
-    for (size_t i = 0; i < passes.size(); ++i) {
-        const auto &p = passes[i];
-        std::string id = quote("p:" + p.name);
-        dot += "  " + id + " [label=" + quote(p.name) + ", shape=box" +
-               (culled_pass[i] ? ", style=dashed" : "") + "];\n";
-        for (const auto &r : unique(p.reads)) dot += "  " + resource(r) + " -> " + id + ";\n";
-        for (const auto &w : unique(p.writes)) dot += "  " + id + " -> " + resource(w) + ";\n";
+TextureKey texture_key(const ResourceInfo &r, uint32_t width, uint32_t height) {
+    uint32_t w = r.width, h = r.height;
+    if (w == 0) {
+        w = std::max(1u, static_cast<uint32_t>(std::lround(width * r.scale)));
+        h = std::max(1u, static_cast<uint32_t>(std::lround(height * r.scale)));
     }
-    return dot + "}\n";
+    return {r.format, w, h, r.layers};
 }
 
 uint64_t bytes_per_texel(atoll_format format) {

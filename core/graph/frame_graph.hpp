@@ -47,7 +47,6 @@ struct CompiledGraph {
     std::vector<CompiledPass> order;  // live passes in execution order
     std::vector<size_t> culled;       // indices of passes that will not run
     std::vector<std::string> live_resources;
-    std::string to_dot(const std::vector<PassInfo> &passes) const;
 };
 
 // Resource versions: a pass that reads and writes R modifies it; the modifiers of R run after
@@ -67,6 +66,9 @@ struct TextureKey {
     uint32_t layers = 0; // as ResourceInfo::layers
     bool operator==(const TextureKey &) const = default;
 };
+
+// The texture `r` needs in a frame of width x height (its own size, or the frame's times scale).
+TextureKey texture_key(const ResourceInfo &r, uint32_t width, uint32_t height);
 
 class TextureAllocator {
 public:

@@ -84,12 +84,7 @@ uint32_t GlTextureAllocator::create(const graph::TextureKey &key) {
 }
 
 graph::TextureKey Host::Impl::key_of(const graph::ResourceInfo &r, const RenderSettings &s) const {
-    uint32_t w = r.width, h = r.height;
-    if (w == 0) {
-        w = std::max(1u, static_cast<uint32_t>(std::lround(s.width * r.scale)));
-        h = std::max(1u, static_cast<uint32_t>(std::lround(s.height * r.scale)));
-    }
-    return {r.format, w, h, r.layers};
+    return graph::texture_key(r, s.width, s.height);
 }
 
 uint32_t Host::Impl::texture_of(const std::string &name) const {
@@ -469,5 +464,10 @@ image::Image Host::read_resource(const std::string &name, uint32_t layer) const 
 
 const graph::CompiledGraph &Host::compiled_graph() const { return impl_->compiled; }
 const std::vector<graph::PassInfo> &Host::pass_infos() const { return impl_->pass_infos; }
+std::vector<graph::ResourceInfo> Host::resource_infos() const {
+    std::vector<graph::ResourceInfo> list;
+    for (const auto &[_, r] : impl_->resources) list.push_back(r);
+    return list;
+}
 
 } // namespace atl::host

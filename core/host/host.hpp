@@ -137,6 +137,7 @@ public:
     const std::string &output_resource() const;
     const graph::CompiledGraph &compiled_graph() const;
     const std::vector<graph::PassInfo> &pass_infos() const;
+    std::vector<graph::ResourceInfo> resource_infos() const; // of the last compiled graph
 
     // For the viewer: custom panels, the output texture, and what hot reload watches.
     std::vector<std::string> panel_titles(const std::string &plugin) const;

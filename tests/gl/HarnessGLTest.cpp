@@ -301,8 +301,9 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
     EXPECT_NE(html.find("sky.gradient"), std::string::npos);
     const auto cases = atl::metrics::parse_csv(read_file(dir.path() / "sweep-sky.resolution_scale" / "sweep.csv"));
     EXPECT_EQ(cases.rows.size(), 5u);
-    // The scene, the sweep plot, and one image per row that is the reference or in the Pareto set;
-    // which rows are in it depends on timings, so the count comes from the sweep's own table.
+    // The scene, the frame graph, the sweep plot, and one image per row that is the reference or
+    // in the Pareto set; which rows are in it depends on timings, so the count comes from the
+    // sweep's own table.
     size_t shown = 0;
     for (size_t r = 0; r < cases.rows.size(); ++r)
         if (cases.at(r, "pareto") == "1" || cases.at(r, "reference") == "1") {
@@ -312,6 +313,7 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
                 << "row " << r;
         }
     EXPECT_GE(shown, 1u);
-    EXPECT_EQ(links, 2 + shown);
+    EXPECT_EQ(links, 3 + shown);
+    EXPECT_NE(html.find("<img class=\"graph\" src=\"graph.svg\""), std::string::npos);
     EXPECT_NE(html.find("Stress cases: 32 of 32 pass"), std::string::npos) << html.substr(0, 4000);
 }

@@ -413,18 +413,6 @@ TEST(FrameGraphTest, BytesPerTexel) {
     EXPECT_EQ(bytes_per_texel(ATOLL_FORMAT_DEPTH24_STENCIL8), 4u);
 }
 
-TEST(FrameGraphTest, DotShowsPassesAndDashesCulledOnes) {
-    std::vector<PassInfo> passes{pass("lit", {}, {"scene.color"}), pass("unused", {}, {"x"})};
-    auto g = compile(passes, {resource("x")}, {"scene.color"});
-    auto dot = g.to_dot(passes);
-    EXPECT_EQ(dot.rfind("digraph", 0), 0u) << dot;
-    EXPECT_NE(dot.find("\"p:lit\" [label=\"lit\", shape=box];"), std::string::npos) << dot;
-    EXPECT_NE(dot.find("\"p:unused\" [label=\"unused\", shape=box, style=dashed];"), std::string::npos)
-        << dot;
-    EXPECT_NE(dot.find("\"p:lit\" -> \"r:scene.color\""), std::string::npos) << dot;
-    EXPECT_NE(dot.find("shape=ellipse"), std::string::npos) << dot;
-}
-
 TEST(FrameGraphTest, OptionalReadOrdersAfterItsProducerWhenOneExists) {
     auto lit = pass("lit", {"scene.color"}, {"scene.color"});
     lit.optional_reads = {"lights.data"};

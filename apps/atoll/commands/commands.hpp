@@ -13,5 +13,6 @@ int cmd_bench(const Options &o);
 int cmd_stress(const Options &o);
 int cmd_compare(const Options &o);
 int cmd_report(const Options &o);
+int cmd_graph(const Options &o);
 
 } // namespace atl::cli

@@ -1,7 +1,7 @@
-// report: one self-contained HTML page per scene. For each plugin: the error-against-time plot
-// of each quality knob with its Pareto set and the images at the reference and at each Pareto
-// setting (atoll sweep), its stress table (atoll stress) and its passes' times (atoll bench
-// --sync). Each part runs as a child `atoll` process, so a crash or a GL error in one part is
+// report: one self-contained HTML page per scene: the image, the frame graph (atoll graph), and
+// for each plugin the error-against-time plot of each quality knob with its Pareto set and the
+// images at the reference and at each Pareto setting (atoll sweep), its stress table (atoll
+// stress) and its passes' times (atoll bench --sync). Each part runs as a child `atoll` process, so a crash or a GL error in one part is
 // reported on the page instead of losing the others.
 #include "commands/commands.hpp"
 
@@ -147,6 +147,8 @@ int cmd_report(const Options &o) {
     const int bench_status = child.run("bench " + shell_quote(scene) + " --sync --json --frames " + std::to_string(frames),
                                        dir / "bench.json", dir / "bench.log");
     const int stress_status = child.run("stress " + shell_quote(scene) + " --case all", dir / "stress.txt");
+    const int graph_status = child.run("graph " + shell_quote(scene) + " -o " + shell_quote((dir / "graph.svg").string()),
+                                       dir / "graph.log");
     nlohmann::json bench;
     if (bench_status == 0) bench = nlohmann::json::parse(read_text(dir / "bench.json"), nullptr, false);
     // stress.txt: "== plugin" headers, then "PASS|FAIL  plugin.case  detail" lines.
@@ -175,6 +177,11 @@ int cmd_report(const Options &o) {
     else
         body += failed_part("atoll bench", bench_status, dir / "bench.log");
     if (stress_status > 1) body += failed_part("atoll stress", stress_status, dir / "stress.txt");
+    if (graph_status == 0)
+        body += "<h2>Frame graph</h2>\n<img class=\"graph\" src=\"graph.svg\" alt=\"the compiled frame graph: passes "
+                "by plugin in execution order, resources, culled passes grey\">\n";
+    else
+        body += failed_part("atoll graph", graph_status, dir / "graph.log");
 
     for (const auto &plugin : plugins) {
         body += "<section>\n<h2>" + html_escape(plugin) + "</h2>\n";
@@ -209,7 +216,7 @@ int cmd_report(const Options &o) {
         "</title>\n<style>\nbody{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}\n"
         "table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;font-size:90%}\n"
         "tr.pareto td{background:#fde8e4}tr.fail td,p.fail{color:#b00020}img.plot{max-width:100%}\n"
-        "img.scene{max-width:100%}.images{display:flex;flex-wrap:wrap;gap:8px}\n"
+        "img.scene,img.graph{max-width:100%}.images{display:flex;flex-wrap:wrap;gap:8px}\n"
         "figure{margin:0}figure img{width:260px}figcaption{font-size:80%}\n</style>\n</head>\n<body>\n<h1>" +
         html_escape(title) + "</h1>\n" + body + "</body>\n</html>\n";
     std::ofstream(dir / "index.html") << page;
