@@ -51,8 +51,8 @@ void write_image(const std::string &path, const Image &image);
 
 // Loads OpenImageIO now instead of at the first image read or write (image_module.hpp), for a
 // program sure to touch images: before the GL driver is loaded its libraries bind faster, since
-// every symbol lookup walks the libraries already loaded (measured: 40 ms less for OpenImageIO,
-// and the driver's own load no longer walks OpenImageIO's 260). Throws ImageError as a read would.
+// every symbol lookup walks the libraries already loaded (and the driver's own load then does not
+// walk OpenImageIO's 260). Throws ImageError as a read would.
 void load_library();
 
 // Reads any format OpenImageIO knows, expanding grey and RGB to RGBA (alpha 1). Values are as

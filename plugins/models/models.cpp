@@ -270,7 +270,7 @@ private:
             glTextureStorage2D(tex, levels, GL_SRGB8_ALPHA8, GLsizei(t.width), GLsizei(t.height));
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
             // Mip levels are averaged here, in linear light: llvmpipe's glGenerateTextureMipmap
-            // cost ~200 ms a texture (measured), this costs a few.
+            // is far slower than this on the CPU.
             std::vector<uint8_t> level = t.rgba;
             uint32_t w = t.width, h = t.height;
             for (GLint k = 0; k < levels; ++k) {

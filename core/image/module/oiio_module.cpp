@@ -34,8 +34,8 @@ bool write(const std::string &path, const std::string &temp, const atl::image::I
             // zlib's fastest level: the default (6) spent several times longer compressing a
             // 1280x720 frame than the rest of writing it, for files about a fifth smaller.
             spec.attribute("png:compressionLevel", 1);
-            // One filter (Sub) for every row instead of libpng's per-row trial of all five: a
-            // 1280x720 island frame in 52 ms instead of 72, and 3% smaller (README "Measured").
+            // One filter (Sub) for every row instead of libpng's per-row trial of all five: faster
+            // to write, and on rendered frames no larger.
             spec.attribute("png:filter", 0x10);
         }
         bool ok = out->open(temp, spec) && out->write_image(OIIO::TypeDesc::FLOAT, encoded.pixels.data());

@@ -4,10 +4,10 @@
 //
 // Why both: llvmpipe tests depth before the fragment shader and skips the shading of every
 // pixel block that fails, where a shader's own test (fetch the depth, discard) still shades
-// the whole block. The island's haze, which discards 90% of the screen, went from 15.6 to
-// 6.5 ms a frame. GL leaves sampling a texture that is attached to the framebuffer undefined
-// even with depth writes off (GL 4.5, 9.3.1), so the shader samples a copy made at bind time
-// (at 1280x720 a 3.5 MiB copy, about 0.4 ms on llvmpipe).
+// the whole block, so a pass that leaves most of the screen untouched (the haze over the sky)
+// pays only for the pixels it shades. GL leaves sampling a texture that is attached to the
+// framebuffer undefined even with depth writes off (GL 4.5, 9.3.1), so the shader samples a
+// copy made at bind time, which costs far less than the shading it saves.
 //
 //     const GLuint depth = target_.bind(ctx, GL_LESS); // framebuffer bound, depth test on
 //     glBindTextureUnit(0, depth);                     // the copy, to sample
