@@ -9,4 +9,4 @@ apt-get install -y --no-install-recommends \
   libglm-dev libglfw3-dev libboost-filesystem-dev libopenimageio-dev \
   libtinygltf-dev libstb-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libimgui-dev \
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri \
-  xvfb xauth gnuplot-nox graphviz clang libclang-rt-14-dev
+  xvfb xauth gnuplot-nox graphviz clang clang-format libclang-rt-14-dev
