@@ -123,7 +123,8 @@ std::string frame_graph_dot(const std::vector<PassInfo> &passes, const std::vect
             if (!contains(touched, w)) touched.push_back(w);
     }
     for (const auto &name : touched) {
-        auto it = std::find_if(resources.begin(), resources.end(), [&](const ResourceInfo &r) { return r.name == name; });
+        auto it =
+            std::find_if(resources.begin(), resources.end(), [&](const ResourceInfo &r) { return r.name == name; });
         std::vector<std::string> lines{name};
         if (it != resources.end()) lines.push_back(format_name(it->format) + " " + size_text(*it, options));
         if (it != resources.end() && it->persistent) lines.push_back("persistent");

@@ -11,9 +11,9 @@
 namespace atl::graph {
 
 struct DotOptions {
-    std::string title;                    // the graph's caption; "" for none
-    uint32_t width = 0, height = 0;       // the frame's size, for resources sized from it
-    std::vector<std::string> outputs;     // what the frame shows: drawn with a double border
+    std::string title;                     // the graph's caption; "" for none
+    uint32_t width = 0, height = 0;        // the frame's size, for resources sized from it
+    std::vector<std::string> outputs;      // what the frame shows: drawn with a double border
     std::map<std::string, double> pass_ms; // per pass name; passes without an entry show no time
 };
 

@@ -32,7 +32,8 @@ TEST(GraphCliGLTest, IslandDotShowsClustersEdgesAndTheCulledPass) {
     for (const char *plugin : {"sky", "terrain", "lighting", "tessellation", "models", "water", "dof", "tonemap"})
         EXPECT_TRUE(has(dot, std::string("label=\"org.atoll.") + plugin + "\";")) << plugin << "\n" << dot;
     // On the island nothing live reads what terrain.normals writes, so it is culled.
-    EXPECT_TRUE(has(dot, "\"p:terrain.normals\" [shape=box, label=\"terrain.normals\\nculled\", style=\"dashed,filled\""))
+    EXPECT_TRUE(
+        has(dot, "\"p:terrain.normals\" [shape=box, label=\"terrain.normals\\nculled\", style=\"dashed,filled\""))
         << dot;
     EXPECT_TRUE(has(dot, "\"p:terrain.normals\" -> \"r:terrain.normals\" [color=\"gray60\"];")) << dot;
     EXPECT_TRUE(has(dot, "\"p:sky.gradient\" -> \"r:scene.color\";")) << dot;
@@ -47,8 +48,8 @@ TEST(GraphCliGLTest, IslandDotShowsClustersEdgesAndTheCulledPass) {
 
 TEST(GraphCliGLTest, BenchPutsEachLivePassTimeOnThePicture) {
     const auto out = temp_path("sky.dot");
-    const auto r = run_atoll("graph " + (source_dir() / "scenes/sky.json").string() + " --bench --frames 2 --size 32x16 -o " +
-                             out.string());
+    const auto r = run_atoll("graph " + (source_dir() / "scenes/sky.json").string() +
+                             " --bench --frames 2 --size 32x16 -o " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
     const auto dot = read_text(out);
     EXPECT_TRUE(has(dot, "median wall ms of 2 frames")) << dot;
@@ -99,7 +100,8 @@ TEST(GraphCliGLTest, RenamedEnumValuesLoadFromSceneFilesAndSet) {
     const auto old_name = temp_path("old.png"), new_name = temp_path("new.png"), other = temp_path("other.png");
     auto r = run_atoll("render " + scene.string() + " -o " + old_name.string());
     ASSERT_EQ(r.status, 0) << r.output;
-    r = run_atoll("render " + scene.string() + " -o " + new_name.string() + " --set terrain.normal_method=cross_products");
+    r = run_atoll("render " + scene.string() + " -o " + new_name.string() +
+                  " --set terrain.normal_method=cross_products");
     ASSERT_EQ(r.status, 0) << r.output;
     r = run_atoll("render " + scene.string() + " -o " + other.string() + " --set terrain.normal_method=central_clamp");
     ASSERT_EQ(r.status, 0) << r.output;

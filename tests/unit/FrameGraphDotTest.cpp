@@ -36,10 +36,11 @@ struct Fixture {
     std::vector<ResourceInfo> resources;
     CompiledGraph graph;
     Fixture() {
-        passes = {pass("sky.gradient", "org.atoll.sky", {}, {"scene.color"}),
-                  pass("terrain.shadow", "org.atoll.terrain", {}, {"shadow.map"}),
-                  pass("terrain.lit", "org.atoll.terrain", {"scene.color", "shadow.map"}, {"scene.color", "scene.depth"}),
-                  pass("debug.view", "org.atoll.debug", {"scene.depth"}, {"debug.half"})};
+        passes = {
+            pass("sky.gradient", "org.atoll.sky", {}, {"scene.color"}),
+            pass("terrain.shadow", "org.atoll.terrain", {}, {"shadow.map"}),
+            pass("terrain.lit", "org.atoll.terrain", {"scene.color", "shadow.map"}, {"scene.color", "scene.depth"}),
+            pass("debug.view", "org.atoll.debug", {"scene.depth"}, {"debug.half"})};
         passes[2].optional_reads = {"lights.data"};
         auto shadow = texture("shadow.map", ATOLL_FORMAT_DEPTH32F, 1024, 1024);
         shadow.persistent = true;
@@ -72,11 +73,11 @@ TEST(FrameGraphDotTest, CulledPassAndWhatOnlyItTouchesAreGrey) {
     Fixture f;
     ASSERT_EQ(f.graph.culled, (std::vector<size_t>{3}));
     const auto dot = frame_graph_dot(f.passes, f.resources, f.graph, {});
-    EXPECT_TRUE(has(dot, "\"p:debug.view\" [shape=box, label=\"debug.view\\nculled\", style=\"dashed,filled\""))
-        << dot;
+    EXPECT_TRUE(has(dot, "\"p:debug.view\" [shape=box, label=\"debug.view\\nculled\", style=\"dashed,filled\"")) << dot;
     EXPECT_FALSE(has(dot, "\"p:terrain.lit\" [shape=box, label=\"#3 terrain.lit\", style=\"dashed")) << dot;
     EXPECT_TRUE(has(dot, "\"r:debug.half\" [shape=ellipse, label=\"debug.half\\nRGBA8 frame size x 0.5\", "
-                         "style=dashed")) << dot;
+                         "style=dashed"))
+        << dot;
     EXPECT_TRUE(has(dot, "\"p:debug.view\" -> \"r:debug.half\" [color=\"gray60\"];")) << dot;
     EXPECT_TRUE(has(dot, "\"r:scene.depth\" -> \"p:debug.view\" [color=\"gray60\"];")) << dot;
 }

@@ -16,7 +16,8 @@ int cmd_graph(const Options &o) {
                          o.output + "'");
     // Before any rendering, so a machine without Graphviz learns it at once.
     if (ext == ".svg" && !on_path("dot"))
-        throw std::runtime_error("writing " + o.output + " needs Graphviz's 'dot' program, which is not on PATH; "
+        throw std::runtime_error("writing " + o.output +
+                                 " needs Graphviz's 'dot' program, which is not on PATH; "
                                  "install it (Debian: apt-get install graphviz) or write DOT text with -o graph.dot");
     auto s = open_session(o, o.bench ? PassClock::sync : PassClock::none);
     auto &host = *s.host;
@@ -36,11 +37,13 @@ int cmd_graph(const Options &o) {
                 (o.bench ? ", median wall ms of " + std::to_string(o.frames.value_or(5)) +
                                " frames, glFinish around each pass, on " + s.context->renderer()
                          : "");
-    const std::string text = graph::frame_graph_dot(host.pass_infos(), host.resource_infos(), host.compiled_graph(), dot);
+    const std::string text =
+        graph::frame_graph_dot(host.pass_infos(), host.resource_infos(), host.compiled_graph(), dot);
     if (ext == ".dot") {
         std::ofstream out(o.output);
         out << text;
-        if (!out.flush()) throw std::runtime_error("cannot write " + o.output + ": check the folder exists and is writable");
+        if (!out.flush())
+            throw std::runtime_error("cannot write " + o.output + ": check the folder exists and is writable");
     } else {
         const std::string cmd = "dot -Tsvg -o " + shell_quote(o.output);
         FILE *pipe = popen(cmd.c_str(), "w");
