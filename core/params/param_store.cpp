@@ -8,19 +8,22 @@ namespace atl::params {
 atoll_param_id Schema::add(const atoll_param_desc *desc) {
     ParamDecl decl = copy_declaration(owner_, desc);
     if (find(decl.name)) throw ParamError("parameter '" + decl.full_name() + "' is declared twice");
+    for (const auto &alias : decl.aliases)
+        if (find(alias))
+            throw ParamError("parameter '" + decl.full_name() + "' has the alias '" + alias +
+                             "', which another parameter already answers to");
     decls_.push_back(std::move(decl));
     return static_cast<atoll_param_id>(decls_.size());
 }
 
 const ParamDecl *Schema::find(std::string_view name) const {
     for (const auto &d : decls_)
-        if (d.name == name) return &d;
+        if (d.name == name || std::find(d.aliases.begin(), d.aliases.end(), name) != d.aliases.end()) return &d;
     return nullptr;
 }
 
 size_t Schema::index_of(std::string_view name) const {
-    for (size_t k = 0; k < decls_.size(); ++k)
-        if (decls_[k].name == name) return k;
+    if (const ParamDecl *d = find(name)) return static_cast<size_t>(d - decls_.data());
     std::string known;
     for (const auto &d : decls_) known += (known.empty() ? "" : ", ") + d.name + " (" + type_name(d.type) + ")";
     throw ParamError("'" + owner_ + "' has no parameter '" + std::string(name) +

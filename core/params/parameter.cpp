@@ -249,6 +249,15 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
     }
     if (const std::string p = problem(decl, decl.default_value); !p.empty())
         fail(decl, "the declared default is invalid: " + p);
+    // aliases exists only in descriptors that are long enough.
+    const bool has_aliases = desc->struct_size >= offsetof(atoll_param_desc, aliases) + sizeof(const char *);
+    for (const char *const *alias = has_aliases ? d.aliases : nullptr; alias && *alias; ++alias) {
+        if (!valid_name(*alias) || *alias == decl.name ||
+            std::find(decl.aliases.begin(), decl.aliases.end(), *alias) != decl.aliases.end())
+            fail(decl, "aliases holds " + quote(*alias) + ", which is not a valid parameter name or is "
+                                                        "already the name or an alias");
+        decl.aliases.emplace_back(*alias);
+    }
     if (decl.type == ATOLL_PARAM_STRING) {
         // default_string exists only in descriptors that are long enough (not in v1's).
         const bool has_default = desc->struct_size >= offsetof(atoll_param_desc, default_string) + sizeof(const char *);

@@ -28,6 +28,7 @@ struct ParamDecl {
     uint32_t flags = 0;
     std::vector<std::string> enum_names;
     std::vector<std::pair<std::string, int64_t>> enum_aliases; // old name -> index into enum_names
+    std::vector<std::string> aliases;                          // the parameter's former names
     std::string label, description;
     atoll_value reference_value{};
     std::vector<double> sweep_values;

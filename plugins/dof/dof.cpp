@@ -24,7 +24,8 @@ namespace atl::glsl {
 namespace {
 
 const char *const k_modes[] = {"depth_blend", "thin_lens", nullptr};
-const char *const k_mode_aliases[] = {"seed", "depth_blend", nullptr}; // older scene files' name
+const char *const k_mode_aliases[] = {"seed", "depth_blend", nullptr}; // older scene files' names
+const char *const k_blend_scale_aliases[] = {"seed_scale", nullptr};
 const char *const k_resolutions[] = {"full", "half", nullptr};
 const char *const k_taps[] = {"discrete", "bilinear", nullptr};
 enum Mode { k_depth_blend = 0, k_thin_lens = 1 };
@@ -41,7 +42,7 @@ public:
             throw atl::Error("cannot load OpenGL functions through the host");
         mode_ = host.add_parameter(atl::enum_param(
             "mode", k_modes, k_thin_lens,
-            "depth_blend: blend sharp and blurred by |focus depth - depth| * seed_scale on window depth; "
+            "depth_blend: blend sharp and blurred by |focus depth - depth| * blend_scale on window depth; "
             "thin_lens: circle of confusion from aperture, focal length and focus distance on linear depth.",
             k_mode_aliases));
         sigma_ = host.add_float("sigma", 6.0, 0.0, 1000.0,
@@ -50,7 +51,9 @@ public:
                                   "Where focus is measured (depth_blend, autofocus): 0 left edge, 1 right edge.");
         focus_v_ = host.add_float("focus_v", 0.5, 0.0, 1.0,
                                   "Where focus is measured: 0 bottom edge, 1 top edge (the reference scene used 1, usually sky).");
-        seed_scale_ = host.add_float("seed_scale", 300.0, 0.0, 1e6, "depth_blend: factor on the window-depth difference.");
+        blend_scale_ = host.add_parameter(atl::renamed_from(
+            atl::float_param("blend_scale", 300.0, 0.0, 1e6, "depth_blend: factor on the window-depth difference."),
+            k_blend_scale_aliases));
         aperture_ = host.add_float("aperture_mm", 25.0, 0.0, 10000.0,
                                    "thin_lens: aperture diameter in millimetres (focal length / f-number); 0 is a pinhole.");
         focal_ = host.add_float("focal_length_mm", 50.0, 1.0, 10000.0, "thin_lens: focal length in millimetres.");
@@ -115,7 +118,7 @@ private:
     // the frame graph, and the composite copies the sharp image.
     bool blurs() const {
         if (host().get_float(sigma_) <= 0.0) return false;
-        return host().get_int(mode_) == k_depth_blend ? host().get_float(seed_scale_) > 0.0
+        return host().get_int(mode_) == k_depth_blend ? host().get_float(blend_scale_) > 0.0
                                                       : host().get_float(aperture_) > 0.0;
     }
     bool half() const { return host().get_int(resolution_) == 1; }
@@ -176,7 +179,7 @@ private:
         f1("u_sigma", host().get_float(sigma_));
         glProgramUniform2f(program, glGetUniformLocation(program, "u_focus_uv"),
                            static_cast<float>(host().get_float(focus_u_)), static_cast<float>(host().get_float(focus_v_)));
-        f1("u_seed_scale", host().get_float(seed_scale_));
+        f1("u_blend_scale", host().get_float(blend_scale_));
         f1("u_focus", focus_);
         f1("u_aperture", host().get_float(aperture_) * 1e-3);
         f1("u_focal", host().get_float(focal_) * 1e-3);
@@ -229,7 +232,7 @@ private:
         glBindTextureUnit(1, 0);
     }
 
-    atl::Param mode_, sigma_, focus_u_, focus_v_, seed_scale_, aperture_, focal_, focus_distance_, autofocus_,
+    atl::Param mode_, sigma_, focus_u_, focus_v_, blend_scale_, aperture_, focal_, focus_distance_, autofocus_,
         autofocus_time_, resolution_, taps_;
     std::map<std::string, GLuint> programs_; // by fragment shader and defines
     GLuint vao_ = 0;

@@ -86,7 +86,7 @@ typedef struct abi_entry {
 /* Fields after v1's, and the structs and suites that v1 did not have. A new suite version
  * (atoll_registry_suite_v2) must start with the whole previous one at the same offsets. */
 #define ABI_ADDED_FIELDS(X) \
-    X(atoll_param_desc, default_string) X(atoll_param_desc, enum_aliases) \
+    X(atoll_param_desc, default_string) X(atoll_param_desc, enum_aliases) X(atoll_param_desc, aliases) \
     X(atoll_resource_desc, layers) X(atoll_resource_desc, get_size) X(atoll_resource_desc, user) \
     X(atoll_pass_services, buffer) X(atoll_pass_services, drawables_generation) \
     X(atoll_pass_services, drawables_bounds) \

@@ -88,9 +88,9 @@ TEST(GraphCliGLTest, OutputMustBeDotOrSvg) {
     EXPECT_TRUE(has(r.output, "atoll graph --help")) << r.output;
 }
 
-// terrain.normal_method "seed" is now cross_products and dof.mode "seed" depth_blend: the old
-// names load from a scene file and from --set as the new ones, to the pixel; another value
-// renders differently, so the alias is not silently ignored.
+// "seed" is an alias of terrain.normal_method cross_products and of dof.mode depth_blend, and
+// dof.seed_scale of dof.blend_scale: from a scene file and from --set each renders as what it
+// stands for, to the pixel; another value renders differently, so no alias is silently ignored.
 TEST(GraphCliGLTest, RenamedEnumValuesLoadFromSceneFilesAndSet) {
     const auto scene = temp_path("old-names.json");
     std::ofstream(scene) << R"({"atoll_scene": 1, "output": {"width": 64, "height": 32},
@@ -115,6 +115,14 @@ TEST(GraphCliGLTest, RenamedEnumValuesLoadFromSceneFilesAndSet) {
     ASSERT_EQ(r.status, 0) << r.output;
     r = run_atoll("render " + dof + " --size 64x36 -o " + other.string() + " --set dof.mode=thin_lens");
     ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(run_atoll("compare " + old_name.string() + " " + new_name.string()).status, 0);
+    EXPECT_EQ(run_atoll("compare " + old_name.string() + " " + other.string()).status, 1);
+
+    // dof.seed_scale is the former name of dof.blend_scale.
+    const std::string blend = " --size 64x36 --set dof.mode=depth_blend --set dof.";
+    ASSERT_EQ(run_atoll("render " + dof + " -o " + old_name.string() + blend + "seed_scale=40").status, 0);
+    ASSERT_EQ(run_atoll("render " + dof + " -o " + new_name.string() + blend + "blend_scale=40").status, 0);
+    ASSERT_EQ(run_atoll("render " + dof + " -o " + other.string() + blend + "blend_scale=2000").status, 0);
     EXPECT_EQ(run_atoll("compare " + old_name.string() + " " + new_name.string()).status, 0);
     EXPECT_EQ(run_atoll("compare " + old_name.string() + " " + other.string()).status, 1);
 

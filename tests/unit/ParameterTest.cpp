@@ -1,3 +1,4 @@
+#include "params/param_store.hpp"
 #include "params/parameter.hpp"
 
 #include <gtest/gtest.h>
@@ -442,6 +443,46 @@ TEST(ParameterTest, EnumAliasesLoadOldNamesAndSaveNewOnes) {
     const char *const odd[] = {"seed", nullptr};
     desc.enum_aliases = odd;
     EXPECT_EQ(decl_error(desc), "sky.normal_method: enum_aliases ends after \"seed\"; it holds {old name, name} pairs");
+}
+
+// A renamed parameter answers to its former names wherever a name is looked up (scene files,
+// presets and --set all go through Schema::index_of); its declaration keeps the new name.
+TEST(ParameterTest, ParameterAliasesFindTheRenamedParameter) {
+    const char *const former[] = {"seed_scale", nullptr};
+    atoll_param_desc desc = float_desc("blend_scale");
+    desc.aliases = former;
+    Schema schema("dof");
+    const atoll_param_desc sigma = float_desc("sigma");
+    schema.add(&sigma);
+    schema.add(&desc);
+    EXPECT_EQ(schema.index_of("seed_scale"), 1u);
+    EXPECT_EQ(schema.index_of("blend_scale"), 1u);
+    ASSERT_NE(schema.find("seed_scale"), nullptr);
+    EXPECT_EQ(schema.find("seed_scale")->name, "blend_scale");
+    EXPECT_EQ(error_of([&] { schema.index_of("seed"); }),
+              "'dof' has no parameter 'seed'; its parameters: sigma (float), blend_scale (float)");
+
+    // Another parameter may not take the alias, nor the alias another's name.
+    const char *const taken[] = {"sigma", nullptr};
+    atoll_param_desc clash = float_desc("radius");
+    clash.aliases = taken;
+    EXPECT_EQ(error_of([&] { schema.add(&clash); }),
+              "parameter 'dof.radius' has the alias 'sigma', which another parameter already answers to");
+    const atoll_param_desc former_name = float_desc("seed_scale");
+    EXPECT_EQ(error_of([&] { schema.add(&former_name); }), "parameter 'dof.seed_scale' is declared twice");
+
+    const char *const bad[] = {"Seed Scale", nullptr};
+    desc.aliases = bad;
+    EXPECT_EQ(decl_error(desc), "sky.blend_scale: aliases holds \"Seed Scale\", which is not a valid parameter name "
+                                "or is already the name or an alias");
+    const char *const own[] = {"blend_scale", nullptr};
+    desc.aliases = own;
+    EXPECT_EQ(decl_error(desc), "sky.blend_scale: aliases holds \"blend_scale\", which is not a valid parameter "
+                                "name or is already the name or an alias");
+    // A descriptor from before the field existed: not read.
+    desc.aliases = bad;
+    desc.struct_size = offsetof(atoll_param_desc, aliases);
+    EXPECT_TRUE(copy_declaration("dof", &desc).aliases.empty());
 }
 
 TEST(ParameterTest, CopyDeclarationRefusesBadTypesAndEnums) {

@@ -10,5 +10,5 @@ layout(location = 0) out vec4 o_coc;
 void main() {
     float d = depth_at(ivec2(gl_FragCoord.xy));
     float z = dof_linear_depth(d, u_near, u_far);
-    o_coc = vec4(z, pixel_sigma(d, z, seed_focus_depth()), 0.0, 1.0);
+    o_coc = vec4(z, pixel_sigma(d, z, focus_point_depth()), 0.0, 1.0);
 }

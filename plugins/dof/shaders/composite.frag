@@ -23,7 +23,7 @@ void main() {
         float z = dof_linear_depth(d, u_near, u_far);
         float sigma = pixel_sigma(d, z, 0.0);
         // Below the blur's own cut-off (dof_radius) a pixel is sharp, at either resolution.
-        t = DOF_MODE == 0 ? dof_seed_blend(seed_focus_depth(), d, u_seed_scale)
+        t = DOF_MODE == 0 ? dof_seed_blend(focus_point_depth(), d, u_blend_scale)
                         : (dof_radius(sigma) == 0 ? 0.0 : saturate(sigma / u_full_sigma));
     }
     if (!finite4(sharp)) {

@@ -6,7 +6,7 @@ layout(binding = 1) uniform sampler2D u_depth; // scene.depth, full resolution
 // DOF_MODE, compiled in: 0 depth_blend, 1 thin_lens (dof.cpp, program()).
 uniform float u_sigma;         // depth_blend: the blur's sigma; thin_lens: the largest; full-res pixels
 uniform vec2 u_focus_uv;       // depth_blend: where the focus depth is sampled (GL uv, v = 1 at the top)
-uniform float u_seed_scale;
+uniform float u_blend_scale;
 uniform float u_focus;         // thin_lens: focus distance, metres
 uniform float u_aperture;
 uniform float u_focal;
@@ -20,7 +20,7 @@ float depth_at(ivec2 p) {
     return texelFetch(u_depth, clamp(p, ivec2(0), size - 1), 0).r;
 }
 
-float seed_focus_depth() {
+float focus_point_depth() {
     ivec2 size = textureSize(u_depth, 0);
     return depth_at(ivec2(u_focus_uv * vec2(size)));
 }
@@ -29,7 +29,7 @@ float seed_focus_depth() {
 // pixels: the reference scene's blend times its sigma, or the thin lens's circle of confusion.
 float pixel_sigma(float d, float z, float focus_depth) {
     if (DOF_MODE == 0) {
-        return dof_seed_blend(focus_depth, d, u_seed_scale) * u_sigma;
+        return dof_seed_blend(focus_depth, d, u_blend_scale) * u_sigma;
     }
     float coc = dof_coc_pixels(z, u_focus, u_aperture, u_focal, u_tan_half_fov, u_height, 4.0 * u_sigma);
     return min(dof_sigma_of_coc(coc), u_sigma);

@@ -23,5 +23,5 @@ void main() {
     // The colour's alpha carries the depth too (no pass reads the blur's alpha): the thin lens's
     // discrete taps read a tap's depth and blur from the one fetch of its colour.
     o_color = vec4(0.5 * (bottom.rgb + top.rgb), z);
-    o_coc = vec4(z, pixel_sigma(d, z, seed_focus_depth()), 0.0, 1.0);
+    o_coc = vec4(z, pixel_sigma(d, z, focus_point_depth()), 0.0, 1.0);
 }

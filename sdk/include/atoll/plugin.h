@@ -117,6 +117,9 @@ typedef struct atoll_param_desc {
     /* ENUM: NULL or a NULL-terminated list of pairs {old name, name, ..., NULL}: each old name
      * is still accepted for the name it became (scene files, --set), never shown or saved. */
     const char *const *enum_aliases;
+    /* NULL or a NULL-terminated list of the parameter's former names, still accepted wherever a
+     * name is (scene files, presets, --set); never shown or saved. */
+    const char *const *aliases;
 } atoll_param_desc;
 
 /* ---------------------------------------------------------------------------------------------

@@ -108,6 +108,13 @@ inline atoll_param_desc enum_param(const char *name, const char *const *names, i
     return d;
 }
 
+// `d` keeps answering to its former names (atoll_param_desc::aliases, a static NULL-terminated
+// array), so scene files written before a rename keep loading.
+inline atoll_param_desc renamed_from(atoll_param_desc d, const char *const *aliases) {
+    d.aliases = aliases;
+    return d;
+}
+
 // Makes `d` a quality knob: `atoll sweep` measures each of the `sweep` settings (a static
 // array, read when the parameter is added) against `reference`, which is stored as the
 // parameter's type holds it (a float's .f, an int's, enum's or bool's .i).
