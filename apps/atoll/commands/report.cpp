@@ -1,8 +1,9 @@
 // report: one self-contained HTML page per scene: the image, the frame graph (atoll graph), and
 // for each plugin the error-against-time plot of each quality knob with its Pareto set and the
 // images at the reference and at each Pareto setting (atoll sweep), its stress table (atoll
-// stress) and its passes' times (atoll bench --sync). Each part runs as a child `atoll` process, so a crash or a GL error in one part is
-// reported on the page instead of losing the others.
+// stress) and its passes' times (atoll bench --sync). Each part runs as a child `atoll`
+// process, so a crash or a GL error in one part is reported on the page instead of losing the
+// others.
 #include "commands/commands.hpp"
 
 #include "metrics/table.hpp"
