@@ -174,6 +174,16 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
                "sweep each knob in motion, frame k at --time + k * DT: temporal error and the frames of the worst jump")
         ->type_name("DT");
 
+    auto *graph = app.add_subcommand("graph", "the compiled frame graph as a picture: passes by plugin, resources, "
+                                              "reads and writes, culled passes");
+    add_scene_options(graph, o);
+    graph->add_option("-o,--output", o.output, "graph.dot (Graphviz text) or graph.svg (drawn by Graphviz's dot)")
+        ->required()
+        ->type_name("OUT");
+    graph->add_flag("--bench", o.bench, "measure the frames and show each pass's median wall time "
+                                        "(glFinish around each pass)");
+    add_frames(graph, o, "measured frames after one warm-up with --bench (default 5, at most 100000)")->type_name("N");
+
     auto *plugins = app.add_subcommand("plugins", "list the installed plugins: id, version, ABI, file");
     add_plugin_dirs(plugins, o);
 

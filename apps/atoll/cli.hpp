@@ -55,6 +55,7 @@ struct Options {
     bool sync = false; // bench: per-pass wall clock, glFinish around each pass
     bool strict = false; // unknown optional reads fail the graph (HostOptions::strict_resource_names)
     bool keep_going = false; // render: a pass that fails (an entity it cannot draw) is left out
+    bool bench = false; // graph: per-pass times on the picture
 };
 
 // Fills `o` from the command line. Returns an exit status when the command line is all there

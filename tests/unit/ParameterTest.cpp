@@ -1,3 +1,4 @@
+#include "params/param_store.hpp"
 #include "params/parameter.hpp"
 
 #include <gtest/gtest.h>
@@ -399,6 +400,89 @@ TEST(ParameterTest, CopyDeclarationRefusesBadNames) {
         EXPECT_EQ(copy_declaration("sky", &desc).name, good);
     }
     EXPECT_EQ(decl_error(float_desc(nullptr)), "sky: a parameter descriptor has a NULL name");
+}
+
+// A renamed enum value keeps loading: scene files go through from_json, --set through
+// from_string; what is shown and saved is the new name.
+TEST(ParameterTest, EnumAliasesLoadOldNamesAndSaveNewOnes) {
+    const char *const names[] = {"cross_products", "central", nullptr};
+    const char *const aliases[] = {"seed", "cross_products", nullptr};
+    atoll_param_desc desc = float_desc("normal_method");
+    desc.type = ATOLL_PARAM_ENUM;
+    desc.default_value.i = 1;
+    desc.enum_names = names;
+    desc.enum_aliases = aliases;
+    const ParamDecl d = copy_declaration("terrain", &desc);
+    EXPECT_EQ(d.enum_names, (std::vector<std::string>{"cross_products", "central"}));
+    EXPECT_EQ(from_json(d, "seed").i, 0);
+    EXPECT_EQ(from_string(d, "seed").i, 0);
+    EXPECT_EQ(from_json(d, "cross_products").i, 0);
+    EXPECT_EQ(to_json(d, from_string(d, "seed")).dump(), "\"cross_products\"");
+    EXPECT_EQ(to_string(d, from_json(d, "seed")), "cross_products");
+    // Errors list the names, not the aliases.
+    EXPECT_EQ(string_error(d, "sed"),
+              "terrain.normal_method: \"sed\" is not one of: cross_products, central (or an index 0..1)");
+
+    // A descriptor from before enum_aliases existed: the field is not read.
+    desc.struct_size = offsetof(atoll_param_desc, enum_aliases);
+    EXPECT_EQ(string_error(copy_declaration("terrain", &desc), "seed"),
+              "terrain.normal_method: \"seed\" is not one of: cross_products, central (or an index 0..1)");
+    desc.struct_size = sizeof desc;
+
+    const char *const to_nothing[] = {"seed", "forward", nullptr};
+    desc.enum_aliases = to_nothing;
+    EXPECT_EQ(decl_error(desc), "sky.normal_method: enum_aliases maps \"seed\" to \"forward\", which is not one "
+                                "of: cross_products, central");
+    const char *const a_name[] = {"central", "cross_products", nullptr};
+    desc.enum_aliases = a_name;
+    EXPECT_EQ(decl_error(desc),
+              "sky.normal_method: enum_aliases names \"central\", which is already a name or an alias");
+    const char *const twice[] = {"seed", "central", "seed", "cross_products", nullptr};
+    desc.enum_aliases = twice;
+    EXPECT_EQ(decl_error(desc), "sky.normal_method: enum_aliases names \"seed\", which is already a name or an alias");
+    const char *const odd[] = {"seed", nullptr};
+    desc.enum_aliases = odd;
+    EXPECT_EQ(decl_error(desc), "sky.normal_method: enum_aliases ends after \"seed\"; it holds {old name, name} pairs");
+}
+
+// A renamed parameter answers to its former names wherever a name is looked up (scene files,
+// presets and --set all go through Schema::index_of); its declaration keeps the new name.
+TEST(ParameterTest, ParameterAliasesFindTheRenamedParameter) {
+    const char *const former[] = {"seed_scale", nullptr};
+    atoll_param_desc desc = float_desc("blend_scale");
+    desc.aliases = former;
+    Schema schema("dof");
+    const atoll_param_desc sigma = float_desc("sigma");
+    schema.add(&sigma);
+    schema.add(&desc);
+    EXPECT_EQ(schema.index_of("seed_scale"), 1u);
+    EXPECT_EQ(schema.index_of("blend_scale"), 1u);
+    ASSERT_NE(schema.find("seed_scale"), nullptr);
+    EXPECT_EQ(schema.find("seed_scale")->name, "blend_scale");
+    EXPECT_EQ(error_of([&] { schema.index_of("seed"); }),
+              "'dof' has no parameter 'seed'; its parameters: sigma (float), blend_scale (float)");
+
+    // Another parameter may not take the alias, nor the alias another's name.
+    const char *const taken[] = {"sigma", nullptr};
+    atoll_param_desc clash = float_desc("radius");
+    clash.aliases = taken;
+    EXPECT_EQ(error_of([&] { schema.add(&clash); }),
+              "parameter 'dof.radius' has the alias 'sigma', which another parameter already answers to");
+    const atoll_param_desc former_name = float_desc("seed_scale");
+    EXPECT_EQ(error_of([&] { schema.add(&former_name); }), "parameter 'dof.seed_scale' is declared twice");
+
+    const char *const bad[] = {"Seed Scale", nullptr};
+    desc.aliases = bad;
+    EXPECT_EQ(decl_error(desc), "sky.blend_scale: aliases holds \"Seed Scale\", which is not a valid parameter name "
+                                "or is already the name or an alias");
+    const char *const own[] = {"blend_scale", nullptr};
+    desc.aliases = own;
+    EXPECT_EQ(decl_error(desc), "sky.blend_scale: aliases holds \"blend_scale\", which is not a valid parameter "
+                                "name or is already the name or an alias");
+    // A descriptor from before the field existed: not read.
+    desc.aliases = bad;
+    desc.struct_size = offsetof(atoll_param_desc, aliases);
+    EXPECT_TRUE(copy_declaration("dof", &desc).aliases.empty());
 }
 
 TEST(ParameterTest, CopyDeclarationRefusesBadTypesAndEnums) {

@@ -1,5 +1,5 @@
 #version 450 core
-// Sharp and blurred images blended by each pixel's own blur (the seed's t, or the thin lens's
+// Sharp and blurred images blended by each pixel's own blur (the reference scene's t, or the thin lens's
 // sigma), into post.color. A pixel of zero blur is the sharp pixel, bit for bit; a pixel whose
 // sharp value is not finite takes the blur of its finite neighbours (black without one), so
 // no NaN leaves the pass.
@@ -23,7 +23,7 @@ void main() {
         float z = dof_linear_depth(d, u_near, u_far);
         float sigma = pixel_sigma(d, z, 0.0);
         // Below the blur's own cut-off (dof_radius) a pixel is sharp, at either resolution.
-        t = DOF_MODE == 0 ? dof_seed_blend(seed_focus_depth(), d, u_seed_scale)
+        t = DOF_MODE == 0 ? dof_seed_blend(focus_point_depth(), d, u_blend_scale)
                         : (dof_radius(sigma) == 0 ? 0.0 : saturate(sigma / u_full_sigma));
     }
     if (!finite4(sharp)) {
