@@ -315,6 +315,13 @@ void Measurement::add(const TimedFrame &f) {
     peak_transient_bytes = std::max(peak_transient_bytes, f.stats.transient_bytes);
 }
 
+Measurement measure(host::Host &host, double time, uint32_t frames) {
+    Measurement m;
+    timed_frame(host, time, 0);
+    for (uint32_t k = 0; k < frames; ++k) m.add(timed_frame(host, time, k + 1));
+    return m;
+}
+
 Progress::Progress(std::string what, size_t total)
     : what_(std::move(what)), total_(total), tty_(isatty(fileno(stderr)) == 1) {}
 

@@ -107,6 +107,9 @@ struct Measurement {
     uint64_t peak_transient_bytes = 0;
     void add(const TimedFrame &frame);
 };
+// One warm-up frame (graph compile, first allocations, driver shader compiles) that is not
+// counted, then `frames` measured ones at one scene time.
+Measurement measure(host::Host &host, double time, uint32_t frames);
 
 // A bar redrawn in place on a terminal (stderr); one plain line per step otherwise (stdout),
 // so logs of CI runs stay readable.
