@@ -3,6 +3,7 @@
 #include "util/printable.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <mutex>
 #include <string>
 
@@ -26,15 +27,15 @@ bool escapes(const fs::path &p) {
     return false;
 }
 
-atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_image *out) {
+// Runs `read` (which fills a RawImage) into `out`, turning every failure into a status and a
+// message that the plugin may print.
+template <class Read> atoll_status lend_image(atoll_image *out, const std::string &name, Read &&read) {
     Lent *lent = lend<Lent>(out);
     if (!lent) return lent_status(out);
-    const std::string name = path ? path : "";
     try {
-        const fs::path file = resolve_image_path(name, plugin_resource_dir(host));
-        lent->image = image::read_raw(file.string(), channel, image_limits());
+        lent->image = read();
     } catch (const image::ImageError &e) {
-        // The path came from a scene or a plugin, and may hold any bytes.
+        // The name came from a scene or a plugin, and may hold any bytes.
         lent->error = util::printable(e.what());
         out->error = lent->error.c_str();
         const auto k = e.kind();
@@ -58,10 +59,31 @@ atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_im
     return ATOLL_OK;
 }
 
+atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_image *out) {
+    const std::string name = path ? path : "";
+    return lend_image(out, name, [&] {
+        const fs::path file = resolve_image_path(name, plugin_resource_dir(host));
+        return image::read_raw(file.string(), channel, image_limits());
+    });
+}
+
+atoll_status load_memory(atoll_host *, const void *data, uint64_t size, const char *name_in, uint32_t channel,
+                         uint64_t max_pixels, atoll_image *out) {
+    const std::string name = name_in && *name_in ? name_in : "image in memory";
+    return lend_image(out, name, [&] {
+        if (!data || size == 0 || size > std::numeric_limits<size_t>::max())
+            throw image::ImageError(name + ": no image bytes were given", image::ImageErrorKind::other);
+        image::ReadLimits limits = image_limits();
+        if (max_pixels != 0) limits.max_pixels = std::min(limits.max_pixels, max_pixels);
+        return image::read_raw_memory(data, size_t(size), name, channel, limits);
+    });
+}
+
 void release(atoll_host *, atoll_image *img) { release_lent<Lent>(img); }
 } // namespace
 
-const atoll_images_suite_v1 k_images_suite = {sizeof(atoll_images_suite_v1), load, release};
+// One table serves v1 and v2 requests: v2 only appends to v1.
+const atoll_images_suite_v2 k_images_suite = {sizeof(atoll_images_suite_v2), load, release, load_memory};
 
 void set_scene_folder(const fs::path &folder) {
     std::lock_guard lock(g_mutex);

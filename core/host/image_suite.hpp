@@ -11,7 +11,7 @@
 
 namespace atl::host {
 
-extern const atoll_images_suite_v1 k_images_suite;
+extern const atoll_images_suite_v2 k_images_suite;
 
 // Root of "scene:" paths: the folder of the scene file applied last (process-wide, as the
 // plugins that read it run in this process). Empty until a scene is applied.

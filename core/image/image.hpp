@@ -79,8 +79,13 @@ struct RawImage {
 };
 // `channel` picks one channel, or all_channels for every one.
 RawImage read_raw(const std::string &path, uint32_t channel = all_channels, const ReadLimits &limits = {});
+// The same for `size` bytes in memory (an image embedded in a model), under the same limits;
+// `name` stands for the file in every message.
+RawImage read_raw_memory(const void *data, size_t size, const std::string &name, uint32_t channel = all_channels,
+                         const ReadLimits &limits = {});
 // The format a file's first bytes announce ("png", "openexr", "tiff", "jpeg", ...), "" if none.
 std::string sniff_format(const std::string &path);
+std::string sniff_format(const unsigned char *bytes, size_t size);
 
 // Magnum's CompareImage: the largest and the mean absolute per-channel difference.
 struct Difference {

@@ -97,13 +97,9 @@ const char *kind_name(ImageErrorKind kind) {
     }
 }
 
-std::string sniff_format(const std::string &path) {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char b[16] = {};
-    in.read(reinterpret_cast<char *>(b), sizeof b);
-    const auto n = in.gcount();
+std::string sniff_format(const unsigned char *b, size_t n) {
     auto is = [&](std::initializer_list<int> sig) {
-        if (n < static_cast<std::streamsize>(sig.size())) return false;
+        if (n < sig.size()) return false;
         size_t k = 0;
         for (int v : sig)
             if (b[k++] != v) return false;
@@ -119,6 +115,21 @@ std::string sniff_format(const std::string &path) {
     return "";
 }
 
+std::string sniff_format(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char b[16] = {};
+    in.read(reinterpret_cast<char *>(b), sizeof b);
+    return sniff_format(b, size_t(std::max<std::streamsize>(in.gcount(), 0)));
+}
+
+namespace {
+ImageError unknown_format(const std::string &name) {
+    return ImageError(name + ": the content is no image format Atoll reads (unknown_format); "
+                             "expected PNG, OpenEXR, TIFF, JPEG, HDR or BMP",
+                      ImageErrorKind::unknown_format);
+}
+} // namespace
+
 RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &limits) {
     using K = ImageErrorKind;
     std::error_code ec;
@@ -130,13 +141,22 @@ RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &l
                          K::unreadable);
     // The extension is a claim the file makes about itself; the content decides the reader.
     const std::string format = sniff_format(path);
-    if (format.empty())
-        throw ImageError(path + ": the content is no image format Atoll reads (unknown_format); "
-                                "expected PNG, OpenEXR, TIFF, JPEG, HDR or BMP",
-                         K::unknown_format);
+    if (format.empty()) throw unknown_format(path);
     RawImage out;
     module::Failure failure;
     if (!module::functions().read(path, format, channel, limits, out, failure)) throw ImageError(failure.message, failure.kind);
+    return out;
+}
+
+RawImage read_raw_memory(const void *data, size_t size, const std::string &name, uint32_t channel, const ReadLimits &limits) {
+    const auto *bytes = static_cast<const unsigned char *>(data);
+    if (!bytes || size == 0) throw ImageError(name + ": the image has no bytes (corrupt_header)", ImageErrorKind::corrupt_header);
+    const std::string format = sniff_format(bytes, size);
+    if (format.empty()) throw unknown_format(name);
+    RawImage out;
+    module::Failure failure;
+    if (!module::functions().read_memory(name, bytes, size, format, channel, limits, out, failure))
+        throw ImageError(failure.message, failure.kind);
     return out;
 }
 

@@ -37,7 +37,7 @@ const Functions *load() {
         using Entry = const Functions *(*)();
         const auto entry = reinterpret_cast<Entry>(dlsym(handle, k_entry));
         const Functions *f = entry ? entry() : nullptr;
-        if (!f || f->version != k_version || !f->read || !f->write) {
+        if (!f || f->version != k_version || !f->read || !f->write || !f->read_memory) {
             const uint32_t version = f ? f->version : 0; // read before the module's memory goes
             dlclose(handle);
             throw ImageError("image I/O: " + path.string() + " is not this build's image module (interface version " +

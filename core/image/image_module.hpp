@@ -12,7 +12,7 @@
 
 namespace atl::image::module {
 
-inline constexpr uint32_t k_version = 1; // bump with any change below
+inline constexpr uint32_t k_version = 2; // bump with any change below
 inline constexpr const char *k_file_name = "atoll_image_oiio.so";
 inline constexpr const char *k_entry = "atoll_image_module";
 
@@ -32,6 +32,10 @@ struct Functions {
     // `format` is the sniffed one; the file exists and is readable.
     bool (*read)(const std::string &path, const std::string &format, uint32_t channel, const ReadLimits &limits,
                  RawImage &out, Failure &failure) = nullptr;
+    // The same from `size` bytes in memory (an image embedded in a model); `name` stands for the
+    // file in messages.
+    bool (*read_memory)(const std::string &name, const unsigned char *data, size_t size, const std::string &format,
+                        uint32_t channel, const ReadLimits &limits, RawImage &out, Failure &failure) = nullptr;
 };
 
 // The module's functions, loading it on first call (thread-safe; callers wait for a load in

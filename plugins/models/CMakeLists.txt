@@ -2,7 +2,6 @@
 # the fuzzer use exactly what the plugin uses.
 add_library(atoll_models_gltf STATIC gltf_model.cpp)
 set_target_properties(atoll_models_gltf PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(atoll_models_gltf PRIVATE /usr/include/stb)
 target_link_libraries(atoll_models_gltf PUBLIC glm::glm)
 
 atoll_add_plugin(NAME models SOURCES models.cpp SHADERS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders
@@ -15,12 +14,15 @@ if(ATOLL_BUILD_TESTS)
 endif()
 
 # libFuzzer on the loading path (plugins/models/fuzz/run.sh; ATOLL_FUZZ=ON needs clang, see
-# tests/fuzz/CMakeLists.txt). It compiles gltf_model.cpp itself, instrumented.
+# tests/fuzz/CMakeLists.txt). It compiles gltf_model.cpp and the host's image reading (linked in
+# instead of loaded as a module) itself, instrumented, so embedded images are decoded as the
+# host decodes them.
 if(ATOLL_FUZZ)
   set(models_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_executable(atoll-gltf-fuzzer fuzz/gltf_fuzzer.cpp gltf_model.cpp)
-  target_include_directories(atoll-gltf-fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/stb)
-  target_link_libraries(atoll-gltf-fuzzer PRIVATE glm::glm)
+  add_executable(atoll-gltf-fuzzer fuzz/gltf_fuzzer.cpp gltf_model.cpp ${CMAKE_SOURCE_DIR}/core/image/image_file.cpp
+                 ${CMAKE_SOURCE_DIR}/core/image/module/oiio_module.cpp ${CMAKE_SOURCE_DIR}/core/util/printable.cpp)
+  target_include_directories(atoll-gltf-fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
+  target_link_libraries(atoll-gltf-fuzzer PRIVATE glm::glm PkgConfig::OIIO)
   target_compile_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
   target_link_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
 endif()

@@ -20,13 +20,6 @@
 #pragma GCC diagnostic ignored "-Wsign-compare"
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-// PNG only: Debian's stb_image JPEG decoder reads out of bounds on malformed Huffman tables
-// (found by plugins/models/fuzz); external JPEGs go through the host's image service instead.
-#define STBI_ONLY_PNG
-#define STBI_NO_STDIO
-#include <stb_image.h>
 // Our own file and image callbacks only: tinygltf never opens a file or decodes an image.
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_FS
@@ -60,8 +53,7 @@ struct Context {
     const std::string *name;
     const Limits *limits;
     const ReadFile *read_file;
-    const DecodeImage *decode_image;
-    std::vector<Texture> *embedded; // decoded by the image callback, by image index
+    std::vector<std::vector<unsigned char>> *embedded; // encoded bytes, kept by the image callback, by image index
     const tinygltf::Model *model;   // being parsed: its buffers exist when images are decoded
     std::string failure;            // the first refusal inside a callback
 };
@@ -89,8 +81,9 @@ bool fs_write(std::string *err, const std::string &, const std::vector<unsigned 
     return false;
 }
 
-// Embedded images (data URIs, buffer views): the header's size is checked before decoding.
-bool load_image_data(tinygltf::Image *image, const int index, std::string *err, std::string *, int, int,
+// Embedded images (data URIs, buffer views): their encoded bytes are kept here and decoded,
+// like external ones, through DecodeImage once a material uses them.
+bool keep_image_data(tinygltf::Image *image, const int index, std::string *err, std::string *, int, int,
                      const unsigned char *bytes, int size, void *user) {
     auto *c = static_cast<Context *>(user);
     auto fail = [&](const std::string &why) {
@@ -100,7 +93,7 @@ bool load_image_data(tinygltf::Image *image, const int index, std::string *err, 
         return false;
     };
     // tinygltf hands over a buffer view's bytes without checking that the view lies inside its
-    // buffer, and decodes images before the loader's own bounds checks run.
+    // buffer, and calls this before the loader's own bounds checks run.
     if (image->bufferView >= 0) {
         const auto &bv = c->model->bufferViews[size_t(image->bufferView)];
         const size_t have = c->model->buffers[size_t(bv.buffer)].data.size();
@@ -109,24 +102,10 @@ bool load_image_data(tinygltf::Image *image, const int index, std::string *err, 
                         str(uint64_t(bv.byteOffset) + bv.byteLength) + ") runs past buffer " + std::to_string(bv.buffer) + " of " +
                         str(have) + " bytes");
     }
-    int w = 0, h = 0, n = 0;
-    if (bytes && size >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)
-        return fail("embedded JPEG images are not decoded; embed a PNG, or reference the JPEG as an external file (decoded by the host's image service)");
-    if (!bytes || size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &n))
-        return fail(std::string("cannot decode the embedded image (") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown") +
-                    "); embed a PNG");
-    if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > c->limits->max_texture_pixels)
-        return fail(str(uint64_t(w)) + "x" + str(uint64_t(h)) + " pixels is over the limit of " +
-                    str(c->limits->max_texture_pixels) + " (max_texture_pixels); use a smaller texture");
-    unsigned char *pixels = stbi_load_from_memory(bytes, size, &w, &h, &n, 4);
-    if (!pixels) return fail(std::string("corrupt embedded image: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown"));
-    Texture t;
-    t.width = uint32_t(w), t.height = uint32_t(h);
-    t.rgba.assign(pixels, pixels + size_t(w) * size_t(h) * 4);
-    stbi_image_free(pixels);
+    if (!bytes || size <= 0) return fail("the embedded image has no bytes");
+    if (index < 0) return fail("has no index");
     if (size_t(index) >= c->embedded->size()) c->embedded->resize(size_t(index) + 1);
-    (*c->embedded)[size_t(index)] = std::move(t);
-    image->width = w, image->height = h, image->component = 4;
+    (*c->embedded)[size_t(index)].assign(bytes, bytes + size);
     return true;
 }
 
@@ -170,7 +149,8 @@ public:
         draws();
     }
 
-    std::vector<Texture> embedded; // by image index
+    std::vector<std::vector<unsigned char>> embedded; // encoded, by image index
+    const ReadFile *read_file = nullptr;
     const DecodeImage *decode_image = nullptr;
 
 private:
@@ -396,22 +376,39 @@ private:
         }
     }
 
+    // Every image, embedded or external, is decoded by decode_image from its encoded bytes.
     Texture image(size_t k) {
         const auto &im = g_.images[k];
         const std::string at = "image " + str(k);
+        std::vector<unsigned char> external;
+        const std::vector<unsigned char> *bytes = nullptr;
         if (!im.uri.empty() && im.uri.rfind("data:", 0) != 0) {
-            if (!decode_image || !*decode_image) fail(at + ": external image '" + im.uri + "' cannot be read here");
-            Texture t;
+            if (!read_file || !*read_file) fail(at + ": external image '" + im.uri + "' cannot be read here");
             try {
-                t = (*decode_image)(im.uri, limits_.max_texture_pixels);
+                external = (*read_file)(strip_dot(im.uri), limits_.max_file_bytes);
             } catch (const std::exception &e) {
                 fail(at + ": " + e.what());
             }
-            if (t.width == 0 || t.height == 0 || t.rgba.size() != size_t(t.width) * t.height * 4) fail(at + ": '" + im.uri + "' decoded to no pixels");
-            return t;
+            bytes = &external;
+        } else {
+            if (k >= embedded.size() || embedded[k].empty()) fail(at + ": the embedded image has no data (no bufferView and no data URI)");
+            bytes = &embedded[k];
         }
-        if (k >= embedded.size() || embedded[k].rgba.empty()) fail(at + ": the embedded image was not decoded (see the messages above)");
-        return std::move(embedded[k]);
+        if (!decode_image || !*decode_image) fail(at + ": images cannot be decoded here");
+        Texture t;
+        try {
+            t = (*decode_image)(name_ + ": " + at + (external.empty() ? "" : " ('" + im.uri + "')"), *bytes, limits_.max_texture_pixels);
+        } catch (const std::exception &e) {
+            std::string why = e.what();
+            if (why.find("too_large") != std::string::npos) why += " (max_texture_pixels is " + str(limits_.max_texture_pixels) + ")";
+            fail(why.rfind(name_ + ": ", 0) == 0 ? why.substr(name_.size() + 2) : at + ": " + why);
+        }
+        if (t.width == 0 || t.height == 0 || t.rgba.size() != size_t(t.width) * t.height * 4) fail(at + ": decoded to no pixels");
+        if (uint64_t(t.width) * t.height > limits_.max_texture_pixels)
+            fail(at + ": " + str(t.width) + "x" + str(t.height) + " pixels is over the limit of " + str(limits_.max_texture_pixels) +
+                 " (max_texture_pixels); use a smaller texture");
+        if (bytes != &external) std::vector<unsigned char>().swap(embedded[k]); // decoded once, by image_ready
+        return t;
     }
 
     void meshes() {
@@ -732,15 +729,15 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
     if (bytes.empty()) throw ModelError(name + ": the file is empty");
     const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     if (glb) check_glb(name, bytes);
-    std::vector<Texture> embedded;
+    std::vector<std::vector<unsigned char>> embedded;
     ReadFile no_files = [&](const std::string &uri, uint64_t) -> std::vector<unsigned char> {
         throw ModelError(name + ": external file '" + uri + "' cannot be read here");
     };
     tinygltf::Model g;
-    Context ctx{&name, &limits, read_file ? &read_file : &no_files, &decode_image, &embedded, &g, {}};
+    Context ctx{&name, &limits, read_file ? &read_file : &no_files, &embedded, &g, {}};
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({fs_exists, fs_expand, fs_read, fs_write, &ctx});
-    loader.SetImageLoader(load_image_data, &ctx);
+    loader.SetImageLoader(keep_image_data, &ctx);
     std::string err, warn;
     bool ok = false;
     try {
@@ -764,6 +761,7 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
     if (!warn.empty()) m.warnings.push_back(name + ": " + tidy(warn));
     Builder b(name, g, limits, m);
     b.embedded = std::move(embedded);
+    b.read_file = ctx.read_file;
     b.decode_image = &decode_image;
     b.build();
     return m;

@@ -119,9 +119,10 @@ struct Model {
 // Reads a file that the model names (an external buffer), relative to the model's folder;
 // throws with a message naming it. Given the relative uri as written in the model.
 using ReadFile = std::function<std::vector<unsigned char>(const std::string &uri, uint64_t max_bytes)>;
-// Decodes an external image file (relative uri) to 8-bit RGBA, checking the pixel limit
-// before decoding; throws with a message naming it.
-using DecodeImage = std::function<Texture(const std::string &uri, uint64_t max_pixels)>;
+// Decodes an encoded image (PNG or JPEG: embedded in the model or read from an external file
+// through ReadFile) to 8-bit RGBA, refusing from its header an image over max_pixels; `name`
+// ("model.glb: image 0") opens every message it throws.
+using DecodeImage = std::function<Texture(const std::string &name, const std::vector<unsigned char> &bytes, uint64_t max_pixels)>;
 
 // Parses and validates `bytes` (a .gltf or a .glb) named `name` in messages. Throws ModelError.
 Model load_model(const std::string &name, const std::vector<unsigned char> &bytes, const Limits &limits,

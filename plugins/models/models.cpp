@@ -203,24 +203,20 @@ private:
         try {
             const auto bytes = host().read_file("scene:" + file, limits_.max_file_bytes);
             auto read = [&](const std::string &uri, uint64_t max_bytes) { return host().read_file("scene:" + dir + uri, max_bytes); };
-            auto decode = [&](const std::string &uri, uint64_t max_pixels) {
-                const atl::Image image = host().load_image("scene:" + dir + uri);
+            auto decode = [&](const std::string &name, const std::vector<unsigned char> &encoded, uint64_t max_pixels) {
+                const atl::Image image = host().decode_image(encoded.data(), encoded.size(), name, max_pixels);
                 const atoll_image &raw = image.raw();
-                if (uint64_t(raw.width) * raw.height > max_pixels)
-                    throw atl::Error("'" + uri + "' has " + std::to_string(raw.width) + "x" + std::to_string(raw.height) + " pixels, over max_texture_pixels (" +
-                                     std::to_string(max_pixels) + ")");
                 models::Texture t;
                 t.width = raw.width, t.height = raw.height;
                 t.rgba.resize(size_t(raw.width) * raw.height * 4);
-                for (size_t i = 0; i < size_t(raw.width) * raw.height; ++i)
-                    for (uint32_t c = 0; c < 4; ++c) {
-                        const float grey = raw.pixels[i * raw.channels];
-                        const float v = c < raw.channels ? raw.pixels[i * raw.channels + c] : c == 3 ? 1.0f : raw.channels < 3 ? grey : 0.0f;
-                        t.rgba[i * 4 + c] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
-                    }
-                if (raw.channels == 2) // grey + alpha
-                    for (size_t i = 0; i < size_t(raw.width) * raw.height; ++i)
-                        t.rgba[i * 4 + 1] = t.rgba[i * 4 + 2] = t.rgba[i * 4], t.rgba[i * 4 + 3] = uint8_t(std::lround(std::clamp(raw.pixels[i * 2 + 1], 0.0f, 1.0f) * 255.0f));
+                // Grey and grey + alpha spread to RGB; a missing alpha is opaque.
+                const uint32_t n = raw.channels;
+                for (size_t i = 0; i < size_t(raw.width) * raw.height; ++i) {
+                    const float *px = raw.pixels + i * n;
+                    const float rgba[4] = {px[0], n >= 3 ? px[1] : px[0], n >= 3 ? px[2] : px[0], n == 4 ? px[3] : n == 2 ? px[1] : 1.0f};
+                    for (int c = 0; c < 4; ++c)
+                        t.rgba[i * 4 + size_t(c)] = std::isfinite(rgba[c]) ? uint8_t(std::lround(std::clamp(rgba[c], 0.0f, 1.0f) * 255.0f)) : 0;
+                }
                 return t;
             };
             l.model = std::make_unique<models::Model>(models::load_model(file, bytes, limits_, read, decode));

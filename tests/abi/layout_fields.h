@@ -108,7 +108,9 @@ typedef struct abi_entry {
     X(atoll_entities_suite_v1, get_string) \
     X(atoll_file, struct_size) X(atoll_file, data) X(atoll_file, size) X(atoll_file, error) \
     X(atoll_file, host_private) \
-    X(atoll_files_suite_v1, struct_size) X(atoll_files_suite_v1, read) X(atoll_files_suite_v1, release)
+    X(atoll_files_suite_v1, struct_size) X(atoll_files_suite_v1, read) X(atoll_files_suite_v1, release) \
+    X(atoll_images_suite_v2, struct_size) X(atoll_images_suite_v2, load) X(atoll_images_suite_v2, release) \
+    X(atoll_images_suite_v2, load_memory)
 
 #define ABI_STRUCTS(X) \
     X(atoll_value) X(atoll_param_desc) X(atoll_resource_desc) X(atoll_camera) X(atoll_pass_services) \
@@ -116,7 +118,8 @@ typedef struct abi_entry {
     X(atoll_panel_desc) X(atoll_entity_kind_desc) X(atoll_entity_info) X(atoll_core_suite_v1) \
     X(atoll_registry_suite_v1) X(atoll_registry_suite_v2) X(atoll_params_suite_v1) X(atoll_params_suite_v2) \
     X(atoll_entities_suite_v1) X(atoll_shader_source) X(atoll_shaders_suite_v1) X(atoll_image) \
-    X(atoll_images_suite_v1) X(atoll_file) X(atoll_files_suite_v1) X(atoll_plugin_info) X(atoll_negotiation)
+    X(atoll_images_suite_v1) X(atoll_images_suite_v2) X(atoll_file) X(atoll_files_suite_v1) X(atoll_plugin_info) \
+    X(atoll_negotiation)
 
 typedef struct abi_struct {
     const char *name;

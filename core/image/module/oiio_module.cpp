@@ -3,6 +3,7 @@
 #include "image/image_module.hpp"
 #include "util/printable.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -53,12 +54,20 @@ bool write(const std::string &path, const std::string &temp, const atl::image::I
 }
 
 // `what` opens every message about a damaged file ("PATH: damaged FORMAT file").
+// `proxy`: the bytes to read instead of the file `path` (then only a name in messages).
 RawImage decode(const std::string &path, const std::string &what, const std::string &format, uint32_t channel,
-                const ReadLimits &limits, K &stage) {
+                const ReadLimits &limits, K &stage, OIIO::Filesystem::IOProxy *proxy) {
     auto in = OIIO::ImageInput::create(format);
     if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + printable(OIIO::geterror()), K::unknown_format);
     OIIO::ImageSpec spec, config;
     config.attribute("oiio:UnassociatedAlpha", 1); // colour as stored, not multiplied by alpha
+    if (proxy) {
+        if (!in->supports("ioproxy"))
+            throw ImageError(path + ": OpenImageIO's " + format + " reader cannot read from memory (unknown_format); "
+                                    "use a PNG or JPEG image",
+                             K::unknown_format);
+        config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    }
     if (!in->open(path, spec, config))
         throw ImageError(what + " (corrupt_header): " + printable(in->geterror()), K::corrupt_header);
     const uint64_t pixels = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0));
@@ -97,13 +106,13 @@ RawImage decode(const std::string &path, const std::string &what, const std::str
     return out;
 }
 
-bool read(const std::string &path, const std::string &format, uint32_t channel, const ReadLimits &limits, RawImage &out,
-          module::Failure &failure) {
-    const std::string what = path + ": damaged " + format + " file";
+bool read_from(const std::string &path, const std::string &format, uint32_t channel, const ReadLimits &limits,
+               RawImage &out, module::Failure &failure, OIIO::Filesystem::IOProxy *proxy) {
+    const std::string what = path + ": damaged " + format + (proxy ? " image" : " file");
     K stage = K::corrupt_header; // where a decoder's own exception came from
     auto stage_name = [&] { return stage == K::corrupt_header ? " (corrupt_header): " : " (corrupt_pixels): "; };
     try {
-        out = decode(path, what, format, channel, limits, stage);
+        out = decode(path, what, format, channel, limits, stage, proxy);
         return true;
     } catch (const ImageError &e) {
         failure = {e.kind(), e.what()};
@@ -119,7 +128,18 @@ bool read(const std::string &path, const std::string &format, uint32_t channel, 
     return false;
 }
 
-const module::Functions k_functions{module::k_version, write, read};
+bool read(const std::string &path, const std::string &format, uint32_t channel, const ReadLimits &limits, RawImage &out,
+          module::Failure &failure) {
+    return read_from(path, format, channel, limits, out, failure, nullptr);
+}
+
+bool read_memory(const std::string &name, const unsigned char *data, size_t size, const std::string &format,
+                 uint32_t channel, const ReadLimits &limits, RawImage &out, module::Failure &failure) {
+    OIIO::Filesystem::IOMemReader proxy(data, size);
+    return read_from(name, format, channel, limits, out, failure, &proxy);
+}
+
+const module::Functions k_functions{module::k_version, write, read, read_memory};
 } // namespace
 
 extern "C" __attribute__((visibility("default"))) const module::Functions *atoll_image_module() { return &k_functions; }

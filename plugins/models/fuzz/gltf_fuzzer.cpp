@@ -2,6 +2,8 @@
 // animation posed and skinned. Any outcome but a model or a ModelError is a finding: a crash, a
 // sanitizer report, another exception (uncaught, so it aborts), or a message with a raw byte.
 #include "../gltf_model.hpp"
+#include "image/image.hpp"
+#include "image/image_module.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -17,13 +19,25 @@ void check_printable(const std::string &m) {
 }
 } // namespace
 
+// The host loads OpenImageIO as a module; here it is linked in (instrumented), behind the same seam.
+const atl::image::module::Functions &atl::image::module::functions() { return *atoll_image_module(); }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
     models::Limits limits;
     limits.max_vertices = 1u << 16;
     limits.max_texture_pixels = 1u << 20;
-    // External files are refused (no file system under the fuzzer); embedded ones are decoded.
+    // External files are refused (no file system under the fuzzer); embedded images are decoded
+    // by the host's reader, as the plugin has them decoded.
     auto read = [](const std::string &uri, uint64_t) -> std::vector<unsigned char> { throw std::runtime_error("no file '" + uri + "'"); };
-    auto decode = [](const std::string &uri, uint64_t) -> models::Texture { throw std::runtime_error("no image '" + uri + "'"); };
+    auto decode = [](const std::string &name, const std::vector<unsigned char> &bytes, uint64_t max_pixels) {
+        atl::image::ReadLimits lim;
+        lim.max_pixels = max_pixels;
+        const auto raw = atl::image::read_raw_memory(bytes.data(), bytes.size(), name, atl::image::all_channels, lim);
+        models::Texture t;
+        t.width = raw.width, t.height = raw.height;
+        t.rgba.assign(size_t(t.width) * t.height * 4, 255);
+        return t;
+    };
     try {
         const models::Model m = models::load_model("fuzz.gltf", std::vector<unsigned char>(data, data + size), limits, read, decode);
         for (const auto &w : m.warnings) check_printable(w);

@@ -1,7 +1,8 @@
 #!/bin/sh
 # Fuzzes the glTF loading path (load_model, then posing and skinning) with libFuzzer for SECONDS
 # (default 60), building only the fuzz target in BUILD_DIR (default: build-fuzz) with Debian's
-# clang, as tools/fuzz-scenes.sh does for scenes. Seeds: the sample models and the malformed
+# clang, as tools/fuzz-scenes.sh does for scenes. Seeds: embedded JPEG and PNG textures (seeds/,
+# written by make_seeds.py), the sample models and the malformed
 # suites under tests/data/gltf. Findings land as BUILD_DIR/gltf-crash-*;
 # replay one with BUILD_DIR/bin/atoll-gltf-fuzzer FILE.
 set -eu
@@ -14,7 +15,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COM
 cmake --build "$build" --target atoll-gltf-fuzzer
 fuzzer=$(find "$build" -name atoll-gltf-fuzzer -type f -perm -u+x | head -n 1)
 mkdir -p "$build/gltf-corpus"
-seeds="$root/scenes/models $root/tests/data/gltf/gltf-validator $root/tests/data/gltf/tinygltf $root/tests/data/gltf/gltf-samples-2"
+seeds="$root/plugins/models/fuzz/seeds $root/scenes/models $root/tests/data/gltf/gltf-validator $root/tests/data/gltf/tinygltf $root/tests/data/gltf/gltf-samples-2"
 # -rss_limit_mb: a model within the fuzzer's limits must not need more.
 # shellcheck disable=SC2086
 if ! "$fuzzer" -max_total_time="$seconds" -max_len=262144 -rss_limit_mb=2048 -artifact_prefix="$build/gltf-" \

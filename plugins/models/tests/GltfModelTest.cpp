@@ -25,6 +25,19 @@ std::vector<unsigned char> read_bytes(const fs::path &p) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// The host's image service does this for the plugin: the same reader, from memory.
+Texture decode_image(const std::string &name, const std::vector<unsigned char> &bytes, uint64_t max_pixels) {
+    atl::image::ReadLimits lim;
+    lim.max_pixels = max_pixels;
+    const auto raw = atl::image::read_raw_memory(bytes.data(), bytes.size(), name, atl::image::all_channels, lim);
+    Texture t;
+    t.width = raw.width, t.height = raw.height;
+    t.rgba.resize(size_t(t.width) * t.height * 4, 255);
+    for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
+        for (uint32_t c = 0; c < std::min(raw.channels, 4u); ++c) t.rgba[i * 4 + c] = uint8_t(raw.pixels[i * raw.channels + c] * 255.0f + 0.5f);
+    return t;
+}
+
 // What the plugin does through the host's services, done here on plain files (same rules:
 // relative, no '..').
 Model load_file(const fs::path &path, const Limits &limits = {}) {
@@ -36,24 +49,12 @@ Model load_file(const fs::path &path, const Limits &limits = {}) {
         if (fs::file_size(dir / uri) > max_bytes) throw std::runtime_error("file '" + uri + "' is over the limit");
         return read_bytes(dir / uri);
     };
-    auto decode = [&](const std::string &uri, uint64_t max_pixels) {
-        if (uri.find("..") != std::string::npos || fs::path(uri).is_absolute()) throw std::runtime_error("image path '" + uri + "' is refused");
-        atl::image::ReadLimits lim;
-        lim.max_pixels = max_pixels;
-        const auto raw = atl::image::read_raw((dir / uri).string(), atl::image::all_channels, lim);
-        Texture t;
-        t.width = raw.width, t.height = raw.height;
-        t.rgba.resize(size_t(t.width) * t.height * 4, 255);
-        for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
-            for (uint32_t c = 0; c < std::min(raw.channels, 4u); ++c) t.rgba[i * 4 + c] = uint8_t(raw.pixels[i * raw.channels + c] * 255.0f + 0.5f);
-        return t;
-    };
-    return load_model(path.filename().string(), read_bytes(path), limits, read, decode);
+    return load_model(path.filename().string(), read_bytes(path), limits, read, decode_image);
 }
 
 std::string refusal(const std::string &text, const Limits &limits = {}) {
     try {
-        load_model("test.gltf", std::vector<unsigned char>(text.begin(), text.end()), limits, {}, {});
+        load_model("test.gltf", std::vector<unsigned char>(text.begin(), text.end()), limits, {}, decode_image);
     } catch (const ModelError &e) {
         return e.what();
     }
@@ -255,20 +256,44 @@ TEST(GltfModelTest, LimitsRefuseBeforeLoading) {
     EXPECT_NE(refused(l).find("skin 0: 24 joints is over the limit of 4 (max_joints)"), std::string::npos) << refused(l);
     l = {};
     l.max_texture_pixels = 512 * 512;
-    EXPECT_NE(refused(l).find("1024x1024 pixels is over the limit"), std::string::npos) << refused(l);
+    EXPECT_NE(refused(l).find("Fox.gltf: image 0: declares 1024x1024 pixels"), std::string::npos) << refused(l);
+    EXPECT_NE(refused(l).find("(max_texture_pixels is 262144)"), std::string::npos) << refused(l);
     l = {};
     l.max_file_bytes = 1000;
     EXPECT_NE(refused(l).find("max_file_bytes"), std::string::npos) << refused(l);
     EXPECT_EQ(refused({}), "");
 }
 
-// stb_image's JPEG decoder reads out of bounds on malformed Huffman tables (a fuzzer finding),
-// so an embedded JPEG is refused with the way out, before stb sees it.
-TEST(GltfModelTest, EmbeddedJpegIsRefusedWithTheWayOut) {
-    const std::string jpeg = triangle_gltf(R"({"attributes": {"POSITION": 0}, "material": 0})",
-                                           R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+// Every image goes through the one decoder: CesiumMan's JPEG embedded in its .glb decodes to the
+// same pixels as the external JPEG of its .gltf copy; an embedded PNG (BoxTextured) decodes; a
+// damaged embedded JPEG and one over max_texture_pixels are refused by name, from the header.
+TEST(GltfModelTest, EmbeddedAndExternalImagesDecodeThroughOneReader) {
+    const Model glb = load_file(external() / "gltf-samples-2/CesiumMan/glTF-Binary/CesiumMan.glb");
+    const Model gltf = load_file(external() / "gltf-samples-2/CesiumMan/glTF/CesiumMan.gltf");
+    ASSERT_EQ(glb.textures.size(), 1u);
+    ASSERT_EQ(gltf.textures.size(), 1u);
+    EXPECT_EQ(glb.textures[0].width, 1024u);
+    EXPECT_EQ(glb.textures[0].height, 1024u);
+    EXPECT_TRUE(glb.textures[0].rgba == gltf.textures[0].rgba) << "the embedded and the external JPEG decode differently";
+    ASSERT_EQ(glb.materials.size(), 1u);
+    EXPECT_EQ(glb.materials[0].texture, 0);
+    const Model box = load_file(external() / "gltf-samples/BoxTextured/BoxTextured.gltf");
+    ASSERT_EQ(box.textures.size(), 1u);
+    EXPECT_EQ(box.textures[0].width, 211u);
+
+    const std::string damaged = triangle_gltf(R"({"attributes": {"POSITION": 0}, "material": 0})",
+                                              R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
         "textures": [{"source": 0}], "images": [{"uri": "data:image/jpeg;base64,/9j/4AAQSkZJRgABAQAAAQABAAD/2wBDAP8="}])");
-    EXPECT_NE(refusal(jpeg).find("test.gltf: image 0: embedded JPEG images are not decoded"), std::string::npos) << refusal(jpeg);
+    EXPECT_NE(refusal(damaged).find("test.gltf: image 0: damaged jpeg image"), std::string::npos) << refusal(damaged);
+    Limits small;
+    small.max_texture_pixels = 512 * 512;
+    try {
+        load_file(external() / "gltf-samples-2/CesiumMan/glTF-Binary/CesiumMan.glb", small);
+        ADD_FAILURE() << "a 1024x1024 embedded JPEG passed max_texture_pixels 512x512";
+    } catch (const ModelError &e) {
+        EXPECT_NE(std::string(e.what()).find("CesiumMan.glb: image 0: declares 1024x1024 pixels"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("too_large"), std::string::npos) << e.what();
+    }
 }
 
 // tinygltf passes an image's buffer view to the decoder without checking that the view lies
@@ -330,5 +355,16 @@ TEST(GltfModelTest, LinearAndStepInterpolation) {
         const float x = pose_nodes(m, 0, 0.25)[0][3][0];
         EXPECT_FLOAT_EQ(x, std::string(how) == "STEP" ? 0.0f : 1.0f) << how;
         EXPECT_FLOAT_EQ(pose_nodes(m, -1, 0.25)[0][3][0], 0.0f) << "the rest pose";
+    }
+}
+
+// The fuzzer's seeds (plugins/models/fuzz/seeds) reach the image decoder: each loads with its
+// JPEG or PNG texture decoded.
+TEST(GltfModelTest, FuzzerImageSeedsDecode) {
+    const fs::path seeds = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/fuzz/seeds";
+    for (const char *name : {"embedded_jpeg_uri.gltf", "embedded_jpeg_view.glb", "embedded_png_uri.gltf", "embedded_png_view.glb"}) {
+        const Model m = load_file(seeds / name);
+        ASSERT_EQ(m.textures.size(), 1u) << name;
+        EXPECT_EQ(m.textures[0].width, std::string(name).find("png") != std::string::npos ? 4u : 1000u) << name;
     }
 }

@@ -197,3 +197,25 @@ TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
     const auto glb = render(R"("models": {"entities": {"model": [{"name": "glb", "file": "external/box01.glb", "position": [0, 1, 2]}]}})");
     EXPECT_GT(differing(empty, glb), 200u);
 }
+
+// CesiumMan as exporters write it, a .glb with its JPEG in the binary chunk, draws the same
+// pixels as its .gltf copy with the JPEG as an external file: both go through the host's
+// image service, from memory.
+TEST(ModelsGLTest, EmbeddedJpegGlbDrawsLikeItsExternalCopy) {
+    const fs::path samples = source_dir() / "tests/data/gltf/gltf-samples-2/CesiumMan";
+    fs::copy(samples, work_dir() / "cesium", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    auto scene = [](const std::string &file) {
+        return R"("models": {"entities": {"model": [{"name": "man", "file": "cesium/)" + file + R"(", "position": [0, 0, 2.5], "animation": -1}]}})";
+    };
+    const auto empty = render(R"("models": {})");
+    const auto glb = render(scene("glTF-Binary/CesiumMan.glb"));
+    const auto gltf = render(scene("glTF/CesiumMan.gltf"));
+    EXPECT_GT(differing(empty, glb), 100u) << "CesiumMan is drawn";
+    EXPECT_EQ(atl::image::compare_rgb(glb, gltf).max, 0.0f) << "the embedded JPEG decodes as the external one does";
+    // The same file with its texture unreferenced (an unknown key is ignored): the JPEG shows.
+    std::ifstream in(work_dir() / "cesium/glTF/CesiumMan.gltf");
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    text.replace(text.find("\"baseColorTexture\""), 18, "\"unusedTexture\"");
+    std::ofstream(work_dir() / "cesium/glTF/untextured.gltf") << text;
+    EXPECT_GT(differing(render(scene("glTF/untextured.gltf")), glb), 100u) << "the texture changes what is drawn";
+}

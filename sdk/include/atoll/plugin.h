@@ -457,7 +457,7 @@ typedef struct atoll_shaders_suite_v1 {
  * `error` explains what failed, naming the file and the fix; the plugin decides how to report.
  */
 #define ATOLL_SUITE_IMAGES "atoll.images"
-#define ATOLL_SUITE_IMAGES_VERSION 1u
+#define ATOLL_SUITE_IMAGES_VERSION 2u
 #define ATOLL_IMAGE_ALL_CHANNELS 0xffffffffu
 
 typedef struct atoll_image {
@@ -482,6 +482,21 @@ typedef struct atoll_images_suite_v1 {
     /* Frees what load lent, also after a failed load; safe on a zeroed atoll_image. */
     void (*release)(atoll_host *host, atoll_image *image);
 } atoll_images_suite_v1;
+
+/* v2 = v1 + images decoded from memory (one embedded in a model file), under the same checks
+ * and limits as a file: the format from the content, the header's size refused before any
+ * pixel is decoded. */
+typedef struct atoll_images_suite_v2 {
+    uint32_t struct_size;
+    atoll_status (*load)(atoll_host *host, const char *path, uint32_t channel, atoll_image *out);
+    void (*release)(atoll_host *host, atoll_image *image);
+    /* `size` bytes at `data` (read during the call, not kept); `name` stands for the file in
+     * messages ("model.glb: image 2"). max_pixels: 0 for the host's limit, else a lower one the
+     * plugin sets. Returns ATOLL_ERROR_INVALID for no bytes or a bad channel, ATOLL_ERROR for an
+     * unknown format, a damaged image or one over the limits. Release as after load. */
+    atoll_status (*load_memory)(atoll_host *host, const void *data, uint64_t size, const char *name, uint32_t channel,
+                                uint64_t max_pixels, atoll_image *out);
+} atoll_images_suite_v2;
 
 /* ---------------------------------------------------------------------------------------------
  * Files: the host reads whole files that scenes name (a glTF model and its buffers), under the

@@ -297,9 +297,11 @@ public:
                              : static_cast<const atoll_params_suite_v1 *>(get_suite(ATOLL_SUITE_PARAMS, 1));
         shaders_ = static_cast<const atoll_shaders_suite_v1 *>(
             get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION));
-        // Optional: older hosts lack it, and only plugins that read images need it.
-        images_ = static_cast<const atoll_images_suite_v1 *>(
-            get_suite(ATOLL_SUITE_IMAGES, ATOLL_SUITE_IMAGES_VERSION));
+        // Optional: older hosts lack it, and only plugins that read images need it; v2 adds
+        // decoding from memory.
+        images_v2_ = static_cast<const atoll_images_suite_v2 *>(get_suite(ATOLL_SUITE_IMAGES, 2));
+        images_ = images_v2_ ? reinterpret_cast<const atoll_images_suite_v1 *>(images_v2_)
+                             : static_cast<const atoll_images_suite_v1 *>(get_suite(ATOLL_SUITE_IMAGES, 1));
         // Optional too: only plugins that read whole files (models) need it.
         files_ = static_cast<const atoll_files_suite_v1 *>(get_suite(ATOLL_SUITE_FILES, 1));
         if (!core_ || !registry_ || !params_ || !shaders_)
@@ -604,6 +606,20 @@ public:
         return image;
     }
 
+    // Decodes `size` bytes of an encoded image (PNG, JPEG...) through the host, under its limits
+    // and, when not 0, `max_pixels` (checked from the header); `name` stands for the file in
+    // messages. Throws atl::Error with the host's message.
+    Image decode_image(const void *data, size_t size, const std::string &name, uint64_t max_pixels = 0,
+                       uint32_t channel = ATOLL_IMAGE_ALL_CHANNELS) const {
+        if (!images_v2_)
+            throw Error("the host cannot decode images from memory (atoll.images version 2); update the host",
+                        ATOLL_ERROR_UNSUPPORTED);
+        Image image(host_, images_);
+        const atoll_status s = images_v2_->load_memory(host_, data, size, name.c_str(), channel, max_pixels, &image.raw_);
+        if (s != ATOLL_OK) throw Error(image.raw_.error ? image.raw_.error : name + ": the image failed to decode", s);
+        return image;
+    }
+
     // Reads a whole file through the host (paths as documented at ATOLL_SUITE_FILES); throws
     // atl::Error with the host's message, also for a file over max_bytes.
     std::vector<unsigned char> read_file(const std::string &path, uint64_t max_bytes) const {
@@ -692,6 +708,7 @@ private:
     const atoll_params_suite_v2 *params_v2_ = nullptr; // NULL on a v1 host: no STRING parameters
     const atoll_shaders_suite_v1 *shaders_ = nullptr;
     const atoll_images_suite_v1 *images_ = nullptr;
+    const atoll_images_suite_v2 *images_v2_ = nullptr;
     const atoll_files_suite_v1 *files_ = nullptr; // NULL on a host without atoll.files
     std::vector<std::unique_ptr<PassEntry>> passes_;
     std::vector<std::unique_ptr<DrawEntry>> drawables_;
