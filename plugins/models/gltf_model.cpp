@@ -161,8 +161,10 @@ private:
         const std::string &v = g_.asset.version;
         if (v.empty()) fail("the file has no 'asset' object with a 'version' (required by glTF 2.0); add \"asset\": {\"version\": \"2.0\"}");
         if (v.rfind("2.", 0) != 0) fail("asset.version is '" + v + "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
+        static const char *const supported[] = {"KHR_texture_transform"};
         for (const auto &e : g_.extensionsRequired)
-            fail("requires the extension " + e + ", which this loader does not implement");
+            if (std::find_if(std::begin(supported), std::end(supported), [&](const char *s) { return e == s; }) == std::end(supported))
+                fail("requires the extension " + e + ", which this loader does not implement; export the model without it");
     }
 
     void check_buffers() {
@@ -339,7 +341,58 @@ private:
             }
     }
 
+    void samplers() {
+        auto one_of = [&](int v, std::initializer_list<int> allowed, const std::string &what) {
+            if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(what + " " + std::to_string(v) + " is not a glTF value for it");
+        };
+        for (size_t k = 0; k < g_.samplers.size(); ++k) {
+            const auto &src = g_.samplers[k];
+            const std::string at = "sampler " + str(k);
+            Sampler d;
+            if (src.magFilter != -1) one_of(src.magFilter, {9728, 9729}, at + ": magFilter"), d.mag_filter = src.magFilter;
+            if (src.minFilter != -1) one_of(src.minFilter, {9728, 9729, 9984, 9985, 9986, 9987}, at + ": minFilter"), d.min_filter = src.minFilter;
+            one_of(src.wrapS, {33071, 33648, 10497}, at + ": wrapS");
+            one_of(src.wrapT, {33071, 33648, 10497}, at + ": wrapT");
+            d.wrap_s = src.wrapS, d.wrap_t = src.wrapT;
+            m_.samplers.push_back(d);
+        }
+    }
+
+    // KHR_texture_transform on a textureInfo: the spec's matrix, translation * rotation * scale,
+    // and its texCoord override.
+    void texture_transform(const tinygltf::ExtensionMap &extensions, const std::string &at, Material &d) {
+        const auto it = extensions.find("KHR_texture_transform");
+        if (it == extensions.end()) return;
+        const tinygltf::Value &t = it->second;
+        const std::string where = at + ": KHR_texture_transform";
+        if (!t.IsObject()) fail(where + " is not an object");
+        auto number = [&](const tinygltf::Value &v, const std::string &what) {
+            if (!v.IsNumber()) fail(where + ": " + what + " is not a number");
+            const double x = v.GetNumberAsDouble();
+            if (!std::isfinite(x)) fail(where + ": " + what + " is not finite");
+            return float(x);
+        };
+        auto pair = [&](const char *key, glm::vec2 value) {
+            if (!t.Has(key)) return value;
+            const tinygltf::Value &v = t.Get(key);
+            if (!v.IsArray() || v.ArrayLen() != 2) fail(where + ": " + key + " is not an array of 2 numbers");
+            return glm::vec2(number(v.Get(0), key), number(v.Get(1), key));
+        };
+        const glm::vec2 offset = pair("offset", glm::vec2(0.0f)), scale = pair("scale", glm::vec2(1.0f));
+        const float r = t.Has("rotation") ? number(t.Get("rotation"), "rotation") : 0.0f;
+        const glm::mat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+        const glm::mat3 rotation(std::cos(r), std::sin(r), 0, -std::sin(r), std::cos(r), 0, 0, 0, 1);
+        const glm::mat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+        d.uv_transform = translation * rotation * scaling;
+        if (t.Has("texCoord")) {
+            const tinygltf::Value &c = t.Get("texCoord");
+            if (!c.IsInt() || c.GetNumberAsInt() < 0) fail(where + ": texCoord is not a non-negative integer");
+            d.tex_coord = c.GetNumberAsInt();
+        }
+    }
+
     void materials() {
+        samplers();
         m_.textures.resize(g_.images.size());
         std::vector<bool> image_ready(g_.images.size(), false);
         for (size_t k = 0; k < g_.materials.size(); ++k) {
@@ -355,14 +408,21 @@ private:
             d.mask = src.alphaMode == "MASK";
             d.blend = src.alphaMode == "BLEND";
             if (d.blend) warn(at + ": alphaMode BLEND is drawn opaque (blending is not implemented)");
+            d.double_sided = src.doubleSided;
             d.cutoff = float(src.alphaCutoff);
             if (!std::isfinite(d.cutoff)) fail(at + ": alphaCutoff is not finite");
-            const int t = src.pbrMetallicRoughness.baseColorTexture.index;
+            const auto &info = src.pbrMetallicRoughness.baseColorTexture;
+            const int t = info.index;
             if (t >= 0) {
                 if (size_t(t) >= g_.textures.size()) fail(at + ": baseColorTexture " + std::to_string(t) + " does not exist");
-                if (src.pbrMetallicRoughness.baseColorTexture.texCoord != 0)
-                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(src.pbrMetallicRoughness.baseColorTexture.texCoord) + ", which is not loaded; the texture is ignored");
+                d.tex_coord = info.texCoord;
+                texture_transform(info.extensions, at + " baseColorTexture", d);
+                if (d.tex_coord < 0 || d.tex_coord > 1)
+                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(d.tex_coord) + " (only 0 and 1 are loaded); the texture is ignored");
                 else {
+                    const int sampler = g_.textures[size_t(t)].sampler;
+                    if (sampler >= int(g_.samplers.size())) fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) + " does not exist");
+                    d.sampler = sampler < 0 ? -1 : sampler;
                     const int img = g_.textures[size_t(t)].source;
                     if (img < 0 || size_t(img) >= g_.images.size()) fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
                     if (!image_ready[size_t(img)]) {
@@ -436,14 +496,26 @@ private:
         auto same_count = [&](const View &v, const char *what, int index) {
             if (v.count != n) fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) + " elements but POSITION has " + str(n));
         };
-        View nor, uv, joints, weights;
-        const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0;
+        View nor, uv, uv1, color, joints, weights;
+        const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0, has_uv1 = attr("TEXCOORD_1") >= 0;
+        const bool has_color = attr("COLOR_0") >= 0;
         const bool skinned = attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0;
         if (has_normal) nor = view(attr("NORMAL"), at + " NORMAL", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}), same_count(nor, "NORMAL", attr("NORMAL"));
         if (has_uv)
             uv = view(attr("TEXCOORD_0"), at + " TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
                       {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
             same_count(uv, "TEXCOORD_0", attr("TEXCOORD_0"));
+        if (has_uv1)
+            uv1 = view(attr("TEXCOORD_1"), at + " TEXCOORD_1", {TINYGLTF_TYPE_VEC2},
+                       {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
+            same_count(uv1, "TEXCOORD_1", attr("TEXCOORD_1"));
+        if (has_color) {
+            color = view(attr("COLOR_0"), at + " COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+            same_count(color, "COLOR_0", attr("COLOR_0"));
+            if (color.component != TINYGLTF_COMPONENT_TYPE_FLOAT && !color.normalized)
+                fail(at + " COLOR_0: accessor " + std::to_string(attr("COLOR_0")) + " has integer components that are not normalized (glTF requires \"normalized\": true)");
+        }
         if (skinned) {
             joints = view(attr("JOINTS_0"), at + " JOINTS_0", {TINYGLTF_TYPE_VEC4}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
             weights = view(attr("WEIGHTS_0"), at + " WEIGHTS_0", {TINYGLTF_TYPE_VEC4},
@@ -517,6 +589,15 @@ private:
                     v.uv[c] = component(uv, i, c);
                     if (!std::isfinite(v.uv[c])) v.uv[c] = 0.0f, ++bad_uvs_;
                 }
+            if (has_uv1)
+                for (int c = 0; c < 2; ++c) {
+                    v.uv1[c] = component(uv1, i, c);
+                    if (!std::isfinite(v.uv1[c])) v.uv1[c] = 0.0f, ++bad_uvs_;
+                }
+            for (int c = 0; c < 4; ++c) {
+                v.color[c] = has_color && c < color.components ? component(color, i, c) : 1.0f;
+                if (!std::isfinite(v.color[c])) v.color[c] = 1.0f, ++bad_colors_;
+            }
             return v;
         };
         auto skin_of = [&](size_t i) {
@@ -532,7 +613,7 @@ private:
                 for (float &w : s.weights) w /= sum;
             return s;
         };
-        const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_;
+        const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_, before_colors = bad_colors_;
         if (has_normal) {
             for (size_t i = 0; i < n; ++i) {
                 m_.vertices.push_back(vertex(i));
@@ -556,7 +637,8 @@ private:
             }
         }
         if (bad_normals_ > before_normals) warn(at + " NORMAL: " + str(bad_normals_ - before_normals) + " non-finite normals are set to zero");
-        if (bad_uvs_ > before_uvs) warn(at + " TEXCOORD_0: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
+        if (bad_uvs_ > before_uvs) warn(at + " TEXCOORD_0/1: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
+        if (bad_colors_ > before_colors) warn(at + " COLOR_0: " + str(bad_colors_ - before_colors) + " non-finite components are set to 1");
         if (bad_weights_ > before_weights) warn(at + " WEIGHTS_0: " + str(bad_weights_ - before_weights) + " negative or non-finite weights are set to zero");
         if (m_.vertices.size() > limits_.max_vertices) fail(at + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices)");
         out.vertex_count = uint32_t(m_.vertices.size()) - out.first_vertex;
@@ -711,7 +793,7 @@ private:
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;
     std::vector<int> skinned_by_;
-    size_t bad_normals_ = 0, bad_uvs_ = 0, bad_weights_ = 0;
+    size_t bad_normals_ = 0, bad_uvs_ = 0, bad_weights_ = 0, bad_colors_ = 0;
 };
 
 glm::mat4 local_matrix(const Node &n, const glm::vec3 &t, const glm::quat &r, const glm::vec3 &s) {

@@ -31,10 +31,12 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-struct Vertex { // the GPU's layout: 32 bytes
+struct Vertex { // the GPU's layout: 56 bytes
     float position[3];
     float normal[3];
-    float uv[2];
+    float uv[2];    // TEXCOORD_0
+    float uv1[2];   // TEXCOORD_1
+    float color[4]; // COLOR_0, linear RGBA (opaque white when absent)
 };
 
 struct Skinning { // parallel to `vertices` when the model has skins
@@ -50,9 +52,20 @@ struct Primitive {
     glm::vec3 lo{0}, hi{0};                      // bind-pose bounds of its vertices, mesh space
 };
 
+// GL's enums, as glTF stores them; an absent filter is the spec's "auto": linear, mipmapped.
+struct Sampler {
+    int mag_filter = 0x2601;             // GL_LINEAR
+    int min_filter = 0x2703;             // GL_LINEAR_MIPMAP_LINEAR
+    int wrap_s = 0x2901, wrap_t = 0x2901; // GL_REPEAT
+};
+
 struct Material {
     glm::vec4 base_color{1.0f};
-    int texture = -1; // into Model::textures
+    int texture = -1;              // into Model::textures (an image)
+    int sampler = -1;              // into Model::samplers; -1: the defaults
+    int tex_coord = 0;             // which TEXCOORD_n the texture reads (0 or 1)
+    glm::mat3 uv_transform{1.0f};  // KHR_texture_transform: offset * rotation * scale
+    bool double_sided = false;     // else back faces are culled
     bool mask = false; // alphaMode MASK
     float cutoff = 0.5f;
     bool blend = false; // alphaMode BLEND: drawn as opaque, with a warning
@@ -108,6 +121,7 @@ struct Model {
     std::vector<Primitive> primitives;
     std::vector<Material> materials;
     std::vector<Texture> textures;
+    std::vector<Sampler> samplers;
     std::vector<Node> nodes;
     std::vector<int> roots; // of the default scene
     std::vector<Skin> skins;

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -38,6 +39,7 @@ struct Loaded {
     std::string error; // why it was refused, repeated every frame until the entities change
     GLuint vao = 0, vbo = 0, ibo = 0;
     std::vector<GLuint> textures; // by image index
+    std::vector<GLuint> samplers; // by glTF sampler, then the default one
     bool skinned = false;
     int posed_animation = -2;
     double posed_time = -1.0;
@@ -125,6 +127,7 @@ private:
         glDeleteBuffers(1, &l.vbo);
         glDeleteBuffers(1, &l.ibo);
         if (!l.textures.empty()) glDeleteTextures(GLsizei(l.textures.size()), l.textures.data());
+        if (!l.samplers.empty()) glDeleteSamplers(GLsizei(l.samplers.size()), l.samplers.data());
         l = Loaded{};
     }
 
@@ -249,9 +252,10 @@ private:
         glCreateVertexArrays(1, &l.vao);
         glVertexArrayVertexBuffer(l.vao, 0, l.vbo, 0, sizeof(models::Vertex));
         glVertexArrayElementBuffer(l.vao, l.ibo);
-        const GLint sizes[] = {3, 3, 2};
-        const GLuint offsets[] = {0, 12, 24};
-        for (GLuint a = 0; a < 3; ++a) {
+        const GLint sizes[] = {3, 3, 2, 2, 4};
+        const GLuint offsets[] = {offsetof(models::Vertex, position), offsetof(models::Vertex, normal), offsetof(models::Vertex, uv),
+                                  offsetof(models::Vertex, uv1), offsetof(models::Vertex, color)};
+        for (GLuint a = 0; a < 5; ++a) {
             glEnableVertexArrayAttrib(l.vao, a);
             glVertexArrayAttribFormat(l.vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
             glVertexArrayAttribBinding(l.vao, a, 0);
@@ -274,11 +278,20 @@ private:
                 if (k + 1 < levels) level = half_size(level, w, h);
             }
             glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-            glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-            glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-            glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_REPEAT);
-            glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_REPEAT);
             l.textures[k] = tex;
+        }
+        // One image may be read through several samplers (TextureSettingsTest does), so filters
+        // and wrap modes live in sampler objects; every texture has its whole mip chain, and a
+        // sampler whose minFilter has no mipmap reads level 0 only.
+        std::vector<models::Sampler> samplers = m.samplers;
+        samplers.push_back(models::Sampler{});
+        l.samplers.assign(samplers.size(), 0);
+        glCreateSamplers(GLsizei(samplers.size()), l.samplers.data());
+        for (size_t k = 0; k < samplers.size(); ++k) {
+            glSamplerParameteri(l.samplers[k], GL_TEXTURE_MIN_FILTER, samplers[k].min_filter);
+            glSamplerParameteri(l.samplers[k], GL_TEXTURE_MAG_FILTER, samplers[k].mag_filter);
+            glSamplerParameteri(l.samplers[k], GL_TEXTURE_WRAP_S, samplers[k].wrap_s);
+            glSamplerParameteri(l.samplers[k], GL_TEXTURE_WRAP_T, samplers[k].wrap_t);
         }
         // The CPU copy of the pixels is not needed once uploaded.
         for (auto &t : l.model->textures) std::vector<uint8_t>().swap(t.rgba);
@@ -383,7 +396,8 @@ private:
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         glDepthMask(GL_TRUE);
-        glDisable(GL_CULL_FACE); // glTF's doubleSided is not honoured yet: both sides are drawn
+        // Shadow maps draw both faces of every material (a single-sided wall still casts).
+        glCullFace(GL_BACK);
         for (const Placed &p : placed_) {
             if (!wanted(p, which) || !(lit ? p.visible : p.casts)) continue;
             Loaded &l = *p.file;
@@ -399,6 +413,13 @@ private:
                     glProgramUniformMatrix3fv(program, loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(nm));
                     const models::Material mat = prim.material >= 0 ? m.materials[size_t(prim.material)] : models::Material{};
                     const GLuint tex = mat.texture >= 0 ? l.textures[size_t(mat.texture)] : 0;
+                    if (lit && !mat.double_sided) glEnable(GL_CULL_FACE);
+                    else glDisable(GL_CULL_FACE);
+                    // A mirroring transform turns the winding over (glTF 2.0, 3.7.4).
+                    glFrontFace(glm::determinant(glm::mat3(model)) < 0 ? GL_CW : GL_CCW);
+                    glProgramUniform1i(program, loc("u_uv_set"), mat.tex_coord);
+                    glProgramUniformMatrix3fv(program, loc("u_uv_transform"), 1, GL_FALSE, glm::value_ptr(mat.uv_transform));
+                    glBindSampler(0, l.samplers[mat.sampler >= 0 ? size_t(mat.sampler) : l.samplers.size() - 1]);
                     glProgramUniform4fv(program, loc("u_base_color"), 1, glm::value_ptr(mat.base_color));
                     glProgramUniform1i(program, loc("u_has_texture"), tex ? 1 : 0);
                     glProgramUniform1f(program, loc("u_cutoff"), mat.mask ? mat.cutoff : -1.0f);
@@ -409,6 +430,9 @@ private:
             }
         }
         glBindTextureUnit(0, 0);
+        glBindSampler(0, 0);
+        glDisable(GL_CULL_FACE);
+        glFrontFace(GL_CCW);
         glBindVertexArray(0);
         glUseProgram(0);
     }

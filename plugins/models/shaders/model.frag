@@ -1,5 +1,6 @@
 #version 450 core
-// glTF base colour (factor times the sRGB texture, decoded by the sampler) with alpha mask; lit
+// glTF base colour (factor times COLOR_0 times the sRGB texture, decoded by the sampler) with
+// alpha mask; lit
 // by the lighting plugin's light list when it exists (ATOLL_LIGHTS), else by a default sun.
 #include "atoll/common.glsl"
 #include "atoll/lighting.glsl"
@@ -8,6 +9,7 @@
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
+in vec4 v_color;
 uniform vec4 u_base_color;
 uniform sampler2D u_base_texture;
 uniform int u_has_texture;
@@ -19,10 +21,10 @@ uniform vec3 u_ambient;
 layout(location = 0) out vec4 o_color;
 
 void main() {
-    vec4 base = u_base_color;
+    vec4 base = u_base_color * v_color;
     if (u_has_texture != 0) base *= texture(u_base_texture, v_uv);
     if (base.a < u_cutoff) discard;
-    // Both sides are drawn: a back face is lit as seen from the eye.
+    // A back face (drawn only when the material is double-sided) is lit as seen from the eye.
     vec3 n = safe_normalize(v_normal, vec3(0.0f, 1.0f, 0.0f));
     if (!gl_FrontFacing) n = -n;
 #ifdef ATOLL_LIGHTS

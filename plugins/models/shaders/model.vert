@@ -3,17 +3,23 @@
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec2 a_uv1;
+layout(location = 4) in vec4 a_color;
 uniform mat4 u_view_projection;
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
+uniform int u_uv_set;         // the TEXCOORD_n the base colour texture reads
+uniform mat3 u_uv_transform;  // KHR_texture_transform
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
+out vec4 v_color;
 
 void main() {
     vec4 w = u_model * vec4(a_position, 1.0);
     v_world = w.xyz;
     v_normal = u_normal_matrix * a_normal;
-    v_uv = a_uv;
+    v_uv = (u_uv_transform * vec3(u_uv_set == 1 ? a_uv1 : a_uv, 1.0)).xy;
+    v_color = a_color;
     gl_Position = u_view_projection * w;
 }

@@ -368,3 +368,42 @@ TEST(GltfModelTest, FuzzerImageSeedsDecode) {
         EXPECT_EQ(m.textures[0].width, std::string(name).find("png") != std::string::npos ? 4u : 1000u) << name;
     }
 }
+
+// Samplers as the file says, the spec's defaults when absent (REPEAT, linear, mipmapped), values
+// outside glTF's refused by name; the texture transform's matrix and texCoord; a required
+// extension this loader lacks refused by name, KHR_texture_transform accepted.
+TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
+    const Model seeds = load_file(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/fuzz/seeds/embedded_png_uri.gltf");
+    ASSERT_EQ(seeds.materials.size(), 1u);
+    const Material &plain = seeds.materials[0];
+    EXPECT_EQ(plain.sampler, -1);
+    EXPECT_FALSE(plain.double_sided);
+    EXPECT_EQ(plain.uv_transform, glm::mat3(1.0f));
+    const Sampler defaults;
+    EXPECT_EQ(defaults.wrap_s, 0x2901);
+    EXPECT_EQ(defaults.min_filter, 0x2703);
+
+    const fs::path tt = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/texture_transform.gltf";
+    const Model m = load_file(tt);
+    ASSERT_EQ(m.samplers.size(), 1u);
+    EXPECT_EQ(m.samplers[0].min_filter, 9728);
+    EXPECT_EQ(m.samplers[0].wrap_t, 33071);
+    ASSERT_EQ(m.materials.size(), 4u);
+    EXPECT_EQ(m.materials[2].tex_coord, 1);
+    // offset (0.5, 0), rotation pi/2, scale 0.5: uv (1, 0) goes to (0.5, 0.5).
+    const glm::vec3 p = m.materials[1].uv_transform * glm::vec3(1, 0, 1);
+    EXPECT_NEAR(p.x, 0.5f, 1e-6f);
+    EXPECT_NEAR(p.y, 0.5f, 1e-6f);
+
+    auto text_of = [](const fs::path &f) {
+        std::ifstream in(f);
+        return std::string{std::istreambuf_iterator<char>(in), {}};
+    };
+    std::string bad = text_of(tt);
+    bad.replace(bad.find("\"wrapS\": 33071"), 14, "\"wrapS\": 12345");
+    EXPECT_NE(refusal(bad).find("test.gltf: sampler 0: wrapS 12345 is not a glTF value for it"), std::string::npos) << refusal(bad);
+    std::string unknown = text_of(tt);
+    unknown.replace(unknown.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"EXT_unknown\", ");
+    EXPECT_NE(refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"), std::string::npos)
+        << refusal(unknown);
+}

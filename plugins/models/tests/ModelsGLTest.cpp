@@ -7,6 +7,10 @@
 #include "image/image.hpp"
 #include "scene/scene_file.hpp"
 
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -218,4 +222,89 @@ TEST(ModelsGLTest, EmbeddedJpegGlbDrawsLikeItsExternalCopy) {
     text.replace(text.find("\"baseColorTexture\""), 18, "\"unusedTexture\"");
     std::ofstream(work_dir() / "cesium/glTF/untextured.gltf") << text;
     EXPECT_GT(differing(render(scene("glTF/untextured.gltf")), glb), 100u) << "the texture changes what is drawn";
+}
+
+namespace {
+// A scene of its own: `file` (relative to work_dir()) alone under the default sun, seen from
+// `eye` looking at `target`, width x height pixels; no ground, so every pixel is the model's or
+// the clear colour.
+struct View {
+    glm::vec3 eye, target;
+    float fov_y = 40.0f;
+    uint32_t width = 320, height = 180;
+    // The pixel that world point p lands on (rows top to bottom).
+    glm::ivec2 pixel(const glm::vec3 &p) const {
+        const glm::mat4 vp = glm::perspective(glm::radians(fov_y), float(width) / float(height), 0.1f, 100.0f) *
+                             glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+        const glm::vec4 c = vp * glm::vec4(p, 1.0f);
+        const glm::vec2 ndc = glm::vec2(c) / c.w;
+        return {int((ndc.x * 0.5f + 0.5f) * float(width)), int((0.5f - ndc.y * 0.5f) * float(height))};
+    }
+};
+atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "") {
+    const fs::path p = work_dir() / "alone.json";
+    auto vec = [](const glm::vec3 &a) { return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]"; };
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height << R"(},
+      "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target) << R"(, "fov_y_degrees": )" << v.fov_y
+                     << R"(, "near": 0.1, "far": 100},
+      "plugins": {"org.atoll.test.clear": {}, "models": {"entities": {"model": [{"name": "m", "file": ")" << file << R"(")" << extra
+                     << "}]}}}}";
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file(p.string()));
+    host->render_frame(0.0, 0);
+    return host->read_resource("scene.color");
+}
+glm::vec3 rgb_at(const atl::image::Image &im, glm::ivec2 px) {
+    const float *p = im.at(uint32_t(std::clamp(px.x, 0, int(im.width) - 1)), uint32_t(std::clamp(px.y, 0, int(im.height) - 1)));
+    return {p[0], p[1], p[2]};
+}
+// Hue classes robust to the sun's shading: each channel above or below half the brightest.
+std::string colour_name(const glm::vec3 &c) {
+    const float top = std::max({c.r, c.g, c.b});
+    if (top < 0.05f) return "black";
+    const bool r = c.r > 0.5f * top, g = c.g > 0.5f * top, b = c.b > 0.5f * top;
+    return r && g && b ? "white" : r && g ? "yellow" : r && b ? "magenta" : g && b ? "cyan" : r ? "red" : g ? "green" : "blue";
+}
+} // namespace
+
+// The texture transform file of plugins/models/tests/data (see make_texture_transform.py for
+// what each quad must show): two points of each quad, uv (0.25, 0.25) and (0.75, 0.75), have
+// the colour the spec's formula gives. Each of these fails it: the transform ignored (quads 0
+// and 1 show red/white and green), the rotation's sign flipped (quad 1 green), texCoord's
+// override ignored (quad 2 red/white), COLOR_0 ignored (quad 3 white).
+TEST(ModelsGLTest, TextureTransformAndVertexColoursGiveTheSpecsTexels) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/texture_transform.gltf", work_dir() / "texture_transform.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{0, 0.8f, 7.0f}, {0, 0.8f, 0}};
+    const auto im = render_alone("texture_transform.gltf", v);
+    const char *expected[] = {"white", "red", "blue", "magenta"};
+    for (int q = 0; q < 4; ++q)
+        for (const glm::vec2 uv : {glm::vec2(0.25f), glm::vec2(0.75f)}) {
+            // uv (0, 0) is the quad's top left corner: x -0.8, y 1.6 about its centre.
+            const glm::vec3 p(-3.0f + 2.0f * float(q) - 0.8f + 1.6f * uv.x, 1.6f - 1.6f * uv.y, 0.0f);
+            const glm::vec3 c = rgb_at(im, v.pixel(p));
+            EXPECT_EQ(colour_name(c), expected[q]) << "quad " << q << " at uv " << uv.x << "," << uv.y << ": " << c.r << " " << c.g << " " << c.b;
+        }
+}
+
+// TextureSettingsTest (tests/data/gltf/gltf-samples-2): every test row shows its green check
+// mark or green bar and none of the red crosses a wrong wrap mode or an ignored doubleSided shows.
+// The crosses are the only red in the file, so the test counts red pixels over the whole wall
+// and checks that the green ones are there; each of these fails it: REPEAT for every sampler
+// (the clamp rows cross), back faces drawn for single-sided materials (the single-sided row
+// crosses), culling of double-sided ones (the double-sided row crosses).
+TEST(ModelsGLTest, TextureSettingsTestShowsNoFailureCrosses) {
+    fs::copy(source_dir() / "tests/data/gltf/gltf-samples-2/TextureSettingsTest", work_dir() / "texture_settings",
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    const View v{{0, -0.5f, 15.0f}, {0, -0.5f, 0}, 45.0f, 400, 400};
+    const auto im = render_alone("texture_settings/glTF/TextureSettingsTest.gltf", v);
+    atl::image::write_image((work_dir() / "texture_settings.png").string(), im);
+    size_t red = 0, green = 0;
+    for (uint32_t y = 0; y < im.height; ++y)
+        for (uint32_t x = 0; x < im.width; ++x) {
+            const std::string c = colour_name(rgb_at(im, {int(x), int(y)}));
+            red += c == "red", green += c == "green";
+        }
+    EXPECT_EQ(red, 0u) << "failure crosses show: see " << (work_dir() / "texture_settings.png");
+    EXPECT_GT(green, 2000u) << "the check marks are missing: see " << (work_dir() / "texture_settings.png");
 }
