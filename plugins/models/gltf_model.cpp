@@ -208,6 +208,10 @@ private:
                 if (v.size() != count) fail(at + ": " + what + " has " + str(v.size()) + " numbers, not " + str(count));
                 for (size_t e = 0; e < count; ++e) out[e] = float(v[e]);
             };
+            for (double w : src.weights) {
+                if (!std::isfinite(w)) fail(at + ": weights has a non-finite number");
+                d.weights.push_back(float(w));
+            }
             vec(src.translation, 3, "translation", glm::value_ptr(d.translation));
             vec(src.scale, 3, "scale", glm::value_ptr(d.scale));
             if (!src.rotation.empty()) {
@@ -335,7 +339,7 @@ private:
                 uint64_t n = g_.accessors[size_t(it->second)].count;
                 if (prim.indices >= 0 && size_t(prim.indices) < g_.accessors.size() && prim.attributes.find("NORMAL") == prim.attributes.end())
                     n = std::max<uint64_t>(n, g_.accessors[size_t(prim.indices)].count); // flat normals un-index
-                total += n;
+                total += n * (1 + prim.targets.size()); // each morph target holds a delta per vertex
                 if (total > limits_.max_vertices)
                     fail(prim_at(m, p) + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices); raise the limit or simplify the model");
             }
@@ -473,8 +477,34 @@ private:
 
     void meshes() {
         mesh_primitives_.resize(g_.meshes.size());
-        for (size_t m = 0; m < g_.meshes.size(); ++m)
-            for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p) primitive(m, p);
+        mesh_targets_.assign(g_.meshes.size(), 0);
+        for (size_t m = 0; m < g_.meshes.size(); ++m) {
+            const auto &prims = g_.meshes[m].primitives;
+            for (size_t p = 0; p < prims.size(); ++p) {
+                if (prims[p].targets.size() != prims[0].targets.size())
+                    fail(prim_at(m, p) + ": has " + str(prims[p].targets.size()) + " morph targets but primitive 0 has " + str(prims[0].targets.size()) +
+                         " (every primitive of a mesh has the same number)");
+                primitive(m, p);
+            }
+            if (!prims.empty()) mesh_targets_[m] = prims[0].targets.size();
+            const auto &w = g_.meshes[m].weights;
+            if (!w.empty() && w.size() != mesh_targets_[m])
+                fail("mesh " + str(m) + ": weights has " + str(w.size()) + " numbers for " + str(mesh_targets_[m]) + " morph targets");
+            for (double x : w)
+                if (!std::isfinite(x)) fail("mesh " + str(m) + ": weights has a non-finite number");
+        }
+        // Rest weights per node: its own, else its mesh's, else zero.
+        for (size_t k = 0; k < m_.nodes.size(); ++k) {
+            Node &n = m_.nodes[k];
+            const size_t targets = n.mesh >= 0 ? mesh_targets_[size_t(n.mesh)] : 0;
+            if (!n.weights.empty() && n.weights.size() != targets)
+                fail("node " + str(k) + ": weights has " + str(n.weights.size()) + " numbers for the " + str(targets) + " morph targets of its mesh");
+            if (n.weights.empty() && targets) {
+                const auto &w = g_.meshes[size_t(n.mesh)].weights;
+                n.weights.assign(targets, 0.0f);
+                for (size_t t = 0; t < w.size(); ++t) n.weights[t] = float(w[t]);
+            }
+        }
     }
 
     void primitive(size_t m, size_t p) {
@@ -523,6 +553,20 @@ private:
             same_count(joints, "JOINTS_0", attr("JOINTS_0"));
             same_count(weights, "WEIGHTS_0", attr("WEIGHTS_0"));
         }
+        // Morph targets: VEC3 float deltas, as many as the vertices.
+        std::vector<View> target_pos(src.targets.size()), target_nor(src.targets.size());
+        for (size_t t = 0; t < src.targets.size(); ++t)
+            for (const auto &[semantic, index] : src.targets[t]) {
+                const std::string what = "target " + str(t) + " " + semantic;
+                if (semantic != "POSITION" && semantic != "NORMAL" && semantic != "TANGENT") {
+                    warn(at + " " + what + ": only POSITION, NORMAL and TANGENT are morphed; ignored");
+                    continue;
+                }
+                const View v = view(index, at + " " + what, {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+                same_count(v, what.c_str(), index);
+                if (semantic == "POSITION") target_pos[t] = v;
+                else if (semantic == "NORMAL") target_nor[t] = v;
+            }
         // The triangle list, every index checked against the vertex count.
         std::vector<uint32_t> list;
         if (src.indices >= 0) {
@@ -614,10 +658,12 @@ private:
             return s;
         };
         const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_, before_colors = bad_colors_;
+        std::vector<uint32_t> source; // the glTF vertex each drawn vertex is, for morph targets
         if (has_normal) {
             for (size_t i = 0; i < n; ++i) {
                 m_.vertices.push_back(vertex(i));
                 if (skinned) skin_buffer_.push_back(skin_of(i));
+                source.push_back(uint32_t(i));
             }
             for (uint32_t t : tris) m_.indices.push_back(out.first_vertex + t);
         } else {
@@ -633,6 +679,7 @@ private:
                     m_.indices.push_back(uint32_t(m_.vertices.size()));
                     m_.vertices.push_back(v[k]);
                     if (skinned) skin_buffer_.push_back(skin_of(tris[t + size_t(k)]));
+                    source.push_back(tris[t + size_t(k)]);
                 }
             }
         }
@@ -647,6 +694,28 @@ private:
         for (uint32_t i = out.first_vertex; i < out.first_vertex + out.vertex_count; ++i) {
             out.lo = glm::min(out.lo, glm::make_vec3(m_.vertices[i].position));
             out.hi = glm::max(out.hi, glm::make_vec3(m_.vertices[i].position));
+        }
+        if (!src.targets.empty()) {
+            Morph mo;
+            mo.first_vertex = out.first_vertex, mo.count = out.vertex_count, mo.targets = uint32_t(src.targets.size());
+            mo.position.assign(size_t(mo.targets) * mo.count, glm::vec3(0.0f));
+            if (has_normal) mo.normal.assign(mo.position.size(), glm::vec3(0.0f));
+            size_t bad = 0;
+            auto delta = [&](const View &v, uint32_t i) {
+                glm::vec3 d(0.0f);
+                if (!v.base) return d;
+                for (int c = 0; c < 3; ++c) d[c] = component(v, i, c);
+                if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z)) d = glm::vec3(0.0f), ++bad;
+                return d;
+            };
+            for (uint32_t t = 0; t < mo.targets; ++t)
+                for (uint32_t j = 0; j < mo.count; ++j) {
+                    mo.position[size_t(t) * mo.count + j] = delta(target_pos[t], source[j]);
+                    if (has_normal) mo.normal[size_t(t) * mo.count + j] = delta(target_nor[t], source[j]);
+                }
+            if (bad) warn(at + ": " + str(bad) + " non-finite morph target deltas are set to zero");
+            out.morph = int(m_.morphs.size());
+            m_.morphs.push_back(std::move(mo));
         }
         skinned_ranges_.push_back({out.first_vertex, out.vertex_count, skinned});
         mesh_primitives_[m].push_back(uint32_t(m_.primitives.size()));
@@ -699,40 +768,49 @@ private:
             for (size_t c = 0; c < src.channels.size(); ++c) {
                 const auto &ch = src.channels[c];
                 const std::string cat = at + " channel " + str(c);
-                if (ch.target_path == "weights") {
-                    warn(cat + ": morph target weights are not animated");
-                    continue;
-                }
                 if (ch.target_node < 0 || size_t(ch.target_node) >= g_.nodes.size()) fail(cat + ": target node " + std::to_string(ch.target_node) + " does not exist");
                 if (ch.sampler < 0 || size_t(ch.sampler) >= src.samplers.size()) fail(cat + ": sampler " + std::to_string(ch.sampler) + " does not exist");
                 const auto &s = src.samplers[size_t(ch.sampler)];
                 Channel out;
                 out.node = ch.target_node;
-                int width = 3;
                 if (ch.target_path == "translation") out.path = Channel::translation;
-                else if (ch.target_path == "rotation") out.path = Channel::rotation, width = 4;
+                else if (ch.target_path == "rotation") out.path = Channel::rotation, out.width = 4;
                 else if (ch.target_path == "scale") out.path = Channel::scale;
-                else fail(cat + ": target path '" + ch.target_path + "' is not translation, rotation, scale or weights");
-                const bool cubic = s.interpolation == "CUBICSPLINE";
-                if (cubic) warn(cat + ": CUBICSPLINE interpolation is played as LINEAR between its keys");
-                else if (s.interpolation == "STEP") out.step = true;
+                else if (ch.target_path == "weights") {
+                    out.path = Channel::weights;
+                    out.width = uint32_t(m_.nodes[size_t(ch.target_node)].weights.size());
+                    if (out.width == 0) fail(cat + ": animates the weights of node " + std::to_string(ch.target_node) + ", whose mesh has no morph targets");
+                } else fail(cat + ": target path '" + ch.target_path + "' is not translation, rotation, scale or weights");
+                if (s.interpolation == "CUBICSPLINE") out.interpolation = Channel::cubic;
+                else if (s.interpolation == "STEP") out.interpolation = Channel::step;
                 else if (s.interpolation != "LINEAR" && !s.interpolation.empty()) fail(cat + ": interpolation '" + s.interpolation + "' is unknown");
                 const View in = view(s.input, cat + " input", {TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
-                const View ov = view(s.output, cat + " output", {width == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3},
-                                     {TINYGLTF_COMPONENT_TYPE_FLOAT});
-                const size_t per_key = cubic ? 3 : 1;
-                if (ov.count != in.count * per_key)
-                    fail(cat + ": output accessor " + std::to_string(s.output) + " has " + str(ov.count) + " values for " + str(in.count) + " keys");
+                // Weights are scalars, one per target and key; rotations and weights may be
+                // normalized integers (glTF 2.0, 3.11).
+                const bool weights = out.path == Channel::weights;
+                const View ov = view(s.output, cat + " output",
+                                     {weights ? TINYGLTF_TYPE_SCALAR : out.width == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3},
+                                     out.path == Channel::rotation || weights
+                                         ? std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                                                      TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}
+                                         : std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT});
+                if (ov.component != TINYGLTF_COMPONENT_TYPE_FLOAT && !ov.normalized)
+                    fail(cat + ": output accessor " + std::to_string(s.output) + " has integer components that are not normalized");
+                const size_t per_key = out.interpolation == Channel::cubic ? 3 : 1;
+                const size_t scalars = weights ? out.width : 1; // accessor elements per value
+                if (ov.count / scalars != in.count * per_key || ov.count % scalars != 0)
+                    fail(cat + ": output accessor " + std::to_string(s.output) + " has " + str(ov.count) + " elements for " + str(in.count) + " keys (" +
+                         str(per_key * scalars) + " per key)");
                 for (size_t i = 0; i < in.count; ++i) {
                     const float t = component(in, i, 0);
                     if (!std::isfinite(t) || t < 0 || (i > 0 && t < out.times.back()))
                         fail(cat + ": input accessor " + std::to_string(s.input) + " key " + str(i) + " time is negative, not finite or decreasing");
                     out.times.push_back(t);
-                    for (int e = 0; e < width; ++e) {
-                        const float v = component(ov, i * per_key + (cubic ? 1 : 0), e);
-                        if (!std::isfinite(v)) fail(cat + ": output accessor " + std::to_string(s.output) + " value " + str(i) + " is not finite");
-                        out.values.push_back(v);
-                    }
+                }
+                for (size_t i = 0; i < ov.count * (weights ? 1 : out.width); ++i) {
+                    const float v = weights ? component(ov, i, 0) : component(ov, i / out.width, int(i % out.width));
+                    if (!std::isfinite(v)) fail(cat + ": output accessor " + std::to_string(s.output) + " number " + str(i) + " is not finite");
+                    out.values.push_back(v);
                 }
                 d.duration = std::max(d.duration, out.times.back());
                 d.channels.push_back(std::move(out));
@@ -755,6 +833,14 @@ private:
             const Node &n = m_.nodes[k];
             if (!reached[k] || n.mesh < 0 || mesh_primitives_[size_t(n.mesh)].empty()) continue;
             Draw d{int(k), mesh_primitives_[size_t(n.mesh)], n.skin};
+            for (uint32_t p : d.primitives) {
+                const int mo = m_.primitives[p].morph;
+                if (mo < 0) continue;
+                if (m_.morphs[size_t(mo)].node < 0) m_.morphs[size_t(mo)].node = int(k);
+                else if (m_.morphs[size_t(mo)].node != int(k))
+                    warn("mesh " + std::to_string(n.mesh) + " has morph targets and is drawn by nodes " + std::to_string(m_.morphs[size_t(mo)].node) +
+                         " and " + str(k) + "; every node draws it with node " + std::to_string(m_.morphs[size_t(mo)].node) + "'s weights");
+            }
             if (n.skin >= 0) {
                 const Skin &s = m_.skins[size_t(n.skin)];
                 for (uint32_t p : d.primitives) {
@@ -790,6 +876,7 @@ private:
     const Limits &limits_;
     Model &m_;
     std::vector<std::vector<uint32_t>> mesh_primitives_;
+    std::vector<size_t> mesh_targets_; // morph targets per mesh
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;
     std::vector<int> skinned_by_;
@@ -865,40 +952,82 @@ Model load_model(const std::string &name, const std::vector<unsigned char> &byte
     }
 }
 
+void sample_channel(const Channel &c, float at, float *out) {
+    const size_t keys = c.times.size(), w = c.width;
+    const bool cubic = c.interpolation == Channel::cubic;
+    auto value = [&](size_t k) { return &c.values[(cubic ? 3 * k + 1 : k) * w]; };
+    size_t k1 = size_t(std::upper_bound(c.times.begin(), c.times.end(), at) - c.times.begin());
+    const size_t k0 = k1 == 0 ? 0 : k1 - 1;
+    if (k1 >= keys) k1 = keys - 1;
+    const float td = c.times[k1] - c.times[k0];
+    if (c.interpolation == Channel::step || k1 == k0 || !(td > 0)) {
+        std::copy(value(k0), value(k0) + w, out);
+        return;
+    }
+    const float s = std::clamp((at - c.times[k0]) / td, 0.0f, 1.0f);
+    if (cubic) {
+        // glTF 2.0, Appendix C: p(s) = (2s^3 - 3s^2 + 1) v0 + td (s^3 - 2s^2 + s) b0
+        //                              + (-2s^3 + 3s^2) v1 + td (s^3 - s^2) a1
+        const float s2 = s * s, s3 = s2 * s;
+        const float *v0 = value(k0), *b0 = v0 + w, *v1 = value(k1), *a1 = v1 - w;
+        for (size_t e = 0; e < w; ++e)
+            out[e] = (2 * s3 - 3 * s2 + 1) * v0[e] + td * (s3 - 2 * s2 + s) * b0[e] + (-2 * s3 + 3 * s2) * v1[e] + td * (s3 - s2) * a1[e];
+    } else if (c.path == Channel::rotation) {
+        const float *a0 = value(k0), *a1 = value(k1);
+        const glm::quat q = glm::slerp(glm::quat(a0[3], a0[0], a0[1], a0[2]), glm::quat(a1[3], a1[0], a1[1], a1[2]), s);
+        out[0] = q.x, out[1] = q.y, out[2] = q.z, out[3] = q.w;
+    } else {
+        const float *a0 = value(k0), *a1 = value(k1);
+        for (size_t e = 0; e < w; ++e) out[e] = a0[e] + (a1[e] - a0[e]) * s;
+    }
+    if (c.path == Channel::rotation) {
+        const float len = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
+        if (len > 0 && std::isfinite(len))
+            for (int e = 0; e < 4; ++e) out[e] /= len;
+        else out[0] = out[1] = out[2] = 0, out[3] = 1;
+    }
+}
+
+namespace {
+// The animation's local time: looped in double so hours of running keep the key search exact.
+const Animation *playing(const Model &model, int animation, double time, float &at) {
+    if (animation < 0 || size_t(animation) >= model.animations.size()) return nullptr;
+    const Animation &a = model.animations[size_t(animation)];
+    double local = 0.0;
+    if (a.duration > 0) {
+        local = std::fmod(time, double(a.duration));
+        if (local < 0) local += a.duration;
+    }
+    at = float(local);
+    return &a;
+}
+} // namespace
+
+std::vector<std::vector<float>> pose_weights(const Model &model, int animation, double time) {
+    std::vector<std::vector<float>> weights(model.nodes.size());
+    for (size_t k = 0; k < model.nodes.size(); ++k) weights[k] = model.nodes[k].weights;
+    float at = 0;
+    if (const Animation *a = playing(model, animation, time, at))
+        for (const Channel &c : a->channels)
+            if (c.path == Channel::weights) sample_channel(c, at, weights[size_t(c.node)].data());
+    return weights;
+}
+
 std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time) {
     const size_t n = model.nodes.size();
     std::vector<glm::vec3> t(n), s(n);
     std::vector<glm::quat> r(n);
     for (size_t k = 0; k < n; ++k) t[k] = model.nodes[k].translation, r[k] = model.nodes[k].rotation, s[k] = model.nodes[k].scale;
-    if (animation >= 0 && size_t(animation) < model.animations.size()) {
-        const Animation &a = model.animations[size_t(animation)];
-        // Looped in double so hours of running keep the key search exact.
-        double local = 0.0;
-        if (a.duration > 0) {
-            local = std::fmod(time, double(a.duration));
-            if (local < 0) local += a.duration;
-        }
-        const float at = float(local);
-        for (const Channel &c : a.channels) {
-            const size_t keys = c.times.size(), w = c.path == Channel::rotation ? 4 : 3;
-            size_t k1 = size_t(std::upper_bound(c.times.begin(), c.times.end(), at) - c.times.begin());
-            size_t k0 = k1 == 0 ? 0 : k1 - 1;
-            if (k1 >= keys) k1 = keys - 1;
-            float f = 0.0f;
-            if (!c.step && k1 != k0 && c.times[k1] > c.times[k0]) f = std::clamp((at - c.times[k0]) / (c.times[k1] - c.times[k0]), 0.0f, 1.0f);
-            const float *a0 = &c.values[k0 * w], *a1 = &c.values[k1 * w];
+    float at = 0;
+    if (const Animation *a = playing(model, animation, time, at))
+        for (const Channel &c : a->channels) {
+            float v[4];
             const size_t node = size_t(c.node);
-            if (c.path == Channel::rotation) {
-                const glm::quat q0(a0[3], a0[0], a0[1], a0[2]), q1(a1[3], a1[0], a1[1], a1[2]);
-                glm::quat q = glm::slerp(q0, q1, f);
-                const float len = glm::length(q);
-                r[node] = len > 0 && std::isfinite(len) ? q / len : glm::quat(1, 0, 0, 0);
-            } else {
-                const glm::vec3 v = glm::mix(glm::make_vec3(a0), glm::make_vec3(a1), f);
-                (c.path == Channel::translation ? t[node] : s[node]) = v;
-            }
+            if (c.path == Channel::weights) continue;
+            sample_channel(c, at, v);
+            if (c.path == Channel::rotation) r[node] = glm::quat(v[3], v[0], v[1], v[2]);
+            else (c.path == Channel::translation ? t[node] : s[node]) = glm::make_vec3(v);
         }
-    }
     std::vector<glm::mat4> world(n, glm::mat4(1.0f));
     std::vector<bool> done(n, false);
     // Parents first: walk from the roots (the hierarchy was checked to be a forest).
@@ -916,8 +1045,24 @@ std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time
     return world;
 }
 
-void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out) {
+void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out,
+                   const std::vector<std::vector<float>> *weights) {
     out = model.vertices;
+    for (const Morph &mo : model.morphs) {
+        if (mo.node < 0) continue; // drawn by no node
+        const std::vector<float> &w = weights ? (*weights)[size_t(mo.node)] : model.nodes[size_t(mo.node)].weights;
+        for (uint32_t t = 0; t < mo.targets && t < w.size(); ++t) {
+            if (w[t] == 0.0f) continue;
+            for (uint32_t j = 0; j < mo.count; ++j) {
+                Vertex &v = out[mo.first_vertex + j];
+                const glm::vec3 p = glm::make_vec3(v.position) + w[t] * mo.position[size_t(t) * mo.count + j];
+                std::memcpy(v.position, glm::value_ptr(p), sizeof v.position);
+                if (mo.normal.empty()) continue;
+                const glm::vec3 nrm = glm::make_vec3(v.normal) + w[t] * mo.normal[size_t(t) * mo.count + j];
+                std::memcpy(v.normal, glm::value_ptr(nrm), sizeof v.normal);
+            }
+        }
+    }
     if (model.skinning.empty()) return;
     std::vector<glm::mat4> joint;
     for (const Draw &d : model.draws) {
@@ -933,7 +1078,7 @@ void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std:
                 glm::mat4 m(0.0f);
                 for (int c = 0; c < 4; ++c)
                     if (sk.weights[c] > 0) m += sk.weights[c] * joint[sk.joints[c]];
-                const Vertex &v = model.vertices[i];
+                const Vertex v = out[i]; // morphed first, then skinned
                 const glm::vec3 p3 = glm::vec3(m * glm::vec4(glm::make_vec3(v.position), 1.0f));
                 const glm::vec3 n3 = glm::mat3(m) * glm::make_vec3(v.normal);
                 std::memcpy(out[i].position, glm::value_ptr(p3), sizeof out[i].position);
@@ -950,10 +1095,12 @@ bool model_bounds(const Model &model, const std::vector<glm::mat4> &world, const
     for (const Draw &d : model.draws)
         for (uint32_t p : d.primitives) {
             const Primitive &prim = model.primitives[p];
-            if (prim.skinned && d.skin >= 0) {
+            if ((prim.skinned && d.skin >= 0) || prim.morph >= 0) {
+                // Posed vertices: skinned ones in model space, morphed ones in their mesh's.
+                const glm::mat4 m = prim.skinned && d.skin >= 0 ? glm::mat4(1.0f) : world[size_t(d.node)];
                 for (uint32_t i = prim.first_vertex; i < prim.first_vertex + prim.vertex_count; ++i) {
-                    lo = glm::min(lo, glm::make_vec3(vertices[i].position));
-                    hi = glm::max(hi, glm::make_vec3(vertices[i].position));
+                    const glm::vec3 w = glm::vec3(m * glm::vec4(glm::make_vec3(vertices[i].position), 1.0f));
+                    lo = glm::min(lo, w), hi = glm::max(hi, w);
                 }
             } else {
                 const glm::mat4 &m = world[size_t(d.node)];

@@ -49,7 +49,17 @@ struct Primitive {
     uint32_t first_vertex = 0, vertex_count = 0; // its own range of Model::vertices
     int material = -1;                           // -1: the default material
     bool skinned = false;                        // has JOINTS_0 and WEIGHTS_0
+    int morph = -1;                              // into Model::morphs when it has morph targets
     glm::vec3 lo{0}, hi{0};                      // bind-pose bounds of its vertices, mesh space
+};
+
+// A primitive's morph targets, per drawn vertex: target t's delta of vertex j (of the
+// primitive's range) at [t * count + j]. TANGENT targets are checked, not kept: tangents are not
+// drawn.
+struct Morph {
+    uint32_t first_vertex = 0, count = 0, targets = 0;
+    int node = -1; // whose weights it takes: the first node that draws its mesh
+    std::vector<glm::vec3> position, normal; // normal empty when the mesh has flat normals
 };
 
 // GL's enums, as glTF stores them; an absent filter is the spec's "auto": linear, mipmapped.
@@ -85,6 +95,7 @@ struct Node {
     int parent = -1;
     std::vector<int> children;
     int mesh = -1, skin = -1;
+    std::vector<float> weights; // morph target weights at rest: the node's, else its mesh's, else 0
 };
 
 struct Skin {
@@ -94,10 +105,12 @@ struct Skin {
 
 struct Channel {
     int node = -1;
-    enum Path { translation, rotation, scale } path = translation;
-    bool step = false;         // STEP interpolation, else LINEAR
+    enum Path { translation, rotation, scale, weights } path = translation;
+    enum Interpolation { linear, step, cubic } interpolation = linear;
+    uint32_t width = 3;        // numbers per value: 3, 4 (rotation, x y z w) or the morph targets
     std::vector<float> times;  // seconds, non-decreasing
-    std::vector<float> values; // 3 (translation, scale) or 4 (rotation, x y z w) per key
+    // Per key: one value, or for CUBICSPLINE in-tangent, value, out-tangent (glTF's order).
+    std::vector<float> values;
 };
 
 struct Animation {
@@ -125,6 +138,7 @@ struct Model {
     std::vector<Node> nodes;
     std::vector<int> roots; // of the default scene
     std::vector<Skin> skins;
+    std::vector<Morph> morphs;
     std::vector<Animation> animations;
     std::vector<Draw> draws;
     std::vector<std::string> warnings; // what was repaired, each naming the object
@@ -146,9 +160,19 @@ Model load_model(const std::string &name, const std::vector<unsigned char> &byte
 // `time` seconds, looped over the animation's duration.
 std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time);
 
-// The vertices with every skinned primitive moved by its joints' `world` matrices (from
-// pose_nodes); unskinned ones are copied. Posed skinned vertices are in model space.
-void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out);
+// Morph target weights of every node (Node::weights at rest) posed by `animation` at `time`.
+std::vector<std::vector<float>> pose_weights(const Model &model, int animation, double time);
+
+// The vertices morphed by `weights` (from pose_weights; null: the rest weights), then every
+// skinned primitive moved by its joints' `world` matrices (from pose_nodes); the rest are
+// copied. Posed skinned vertices are in model space, the others in their mesh's.
+void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out,
+                   const std::vector<std::vector<float>> *weights = nullptr);
+
+// One channel's value at `time` seconds (clamped to its keys): STEP, LINEAR (rotations by
+// slerp) or CUBICSPLINE (the spec's Hermite form, tangents scaled by the key interval;
+// rotations normalised after). Writes channel.width numbers.
+void sample_channel(const Channel &channel, float time, float *out);
 
 // Model-space bounds of what the draws cover for the posed `world` and `vertices`; false when
 // nothing is drawn.

@@ -40,7 +40,7 @@ struct Loaded {
     GLuint vao = 0, vbo = 0, ibo = 0;
     std::vector<GLuint> textures; // by image index
     std::vector<GLuint> samplers; // by glTF sampler, then the default one
-    bool skinned = false;
+    bool deformed = false; // skinned or morphed: vertices re-uploaded per pose
     int posed_animation = -2;
     double posed_time = -1.0;
     std::vector<glm::mat4> world;
@@ -242,10 +242,10 @@ private:
 
     void upload(Loaded &l) {
         const models::Model &m = *l.model;
-        l.skinned = !m.skinning.empty();
+        l.deformed = !m.skinning.empty() || !m.morphs.empty();
         glCreateBuffers(1, &l.vbo);
         glNamedBufferStorage(l.vbo, GLsizeiptr(std::max<size_t>(1, m.vertices.size()) * sizeof(models::Vertex)),
-                             m.vertices.empty() ? nullptr : m.vertices.data(), l.skinned ? GL_DYNAMIC_STORAGE_BIT : 0);
+                             m.vertices.empty() ? nullptr : m.vertices.data(), l.deformed ? GL_DYNAMIC_STORAGE_BIT : 0);
         glCreateBuffers(1, &l.ibo);
         glNamedBufferStorage(l.ibo, GLsizeiptr(std::max<size_t>(1, m.indices.size()) * sizeof(uint32_t)),
                              m.indices.empty() ? nullptr : m.indices.data(), 0);
@@ -350,8 +350,9 @@ private:
         if (animation < 0) time = 0.0;
         if (l.posed_animation == animation && l.posed_time == time) return;
         l.world = models::pose_nodes(*l.model, animation, time);
-        if (l.skinned) {
-            models::skin_vertices(*l.model, l.world, l.posed);
+        if (l.deformed) {
+            const auto weights = models::pose_weights(*l.model, animation, time);
+            models::skin_vertices(*l.model, l.world, l.posed, &weights);
             glNamedBufferSubData(l.vbo, 0, GLsizeiptr(l.posed.size() * sizeof(models::Vertex)), l.posed.data());
         } else if (l.posed.empty()) l.posed = l.model->vertices;
         l.has_bounds = models::model_bounds(*l.model, l.world, l.posed, l.lo, l.hi);

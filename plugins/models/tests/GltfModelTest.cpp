@@ -6,9 +6,12 @@
 
 #include "image/image.hpp"
 
+#include <glm/gtc/type_ptr.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -346,6 +349,79 @@ std::string animated_gltf(const char *interpolation) {
 }
 } // namespace
 
+namespace {
+// CUBICSPLINE keys at t = 0 and 2 (so the interval td = 2): values x = 0 and 1, key 0's
+// out-tangent x = 3, key 1's in-tangent 0; the unused in-tangent of key 0 and out-tangent of key
+// 1 are 9, so reading the wrong slot shows.
+std::string cubic_gltf() {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    append<float>(b, {0, 2});
+    append<float>(b, {9, 9, 9, 0, 0, 0, 3, 0, 0, /* key 1 */ 0, 0, 0, 1, 0, 0, 9, 9, 9});
+    return std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 116, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 8}, {"buffer": 0, "byteOffset": 44, "byteLength": 72}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR"},
+                    {"bufferView": 2, "componentType": 5126, "count": 6, "type": "VEC3"}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                      "samplers": [{"input": 1, "output": 2, "interpolation": "CUBICSPLINE"}]}]})";
+}
+
+// The spec's Hermite form (glTF 2.0, Appendix C) for one component.
+float hermite(float s, float td, float v0, float b0, float v1, float a1) {
+    return (2 * s * s * s - 3 * s * s + 1) * v0 + td * (s * s * s - 2 * s * s + s) * b0 + (-2 * s * s * s + 3 * s * s) * v1 + td * (s * s * s - s * s) * a1;
+}
+} // namespace
+
+// CUBICSPLINE: the key values at the keys, the spec's formula between them (tangents scaled by
+// the key interval: without the scaling t = 1 gives 0.875, played linear 0.5), rotations
+// normalised after; InterpolationTest's cubic channels hit their keys exactly.
+TEST(GltfModelTest, CubicSplineFollowsTheSpec) {
+    const std::string text = cubic_gltf();
+    const Model m = load_model("cubic.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.animations.size(), 1u);
+    const Channel &c = m.animations[0].channels.at(0);
+    EXPECT_EQ(c.interpolation, Channel::cubic);
+    for (const float t : {0.0f, 0.5f, 1.0f, 1.5f}) {
+        const glm::mat4 world = pose_nodes(m, 0, t)[0];
+        EXPECT_FLOAT_EQ(world[3][0], hermite(t / 2, 2, 0, 3, 1, 0)) << "t " << t;
+        EXPECT_FLOAT_EQ(world[3][1], 0.0f) << "t " << t;
+    }
+    EXPECT_FLOAT_EQ(pose_nodes(m, 0, 1.0)[0][3][0], 1.25f);
+    float v[4];
+    sample_channel(c, 2.0f, v);
+    EXPECT_FLOAT_EQ(v[0], 1.0f) << "the last key's value";
+
+    Channel r;
+    r.path = Channel::rotation, r.interpolation = Channel::cubic, r.width = 4, r.times = {0, 1};
+    const float h = std::sqrt(0.5f);
+    r.values = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, /* key 1 */ 0, 0, 0, 0, 0, 0, h, h, 0, 0, 0, 0};
+    sample_channel(r, 0.5f, v);
+    const glm::vec4 expected = glm::normalize(glm::vec4(0, 0, 0.5f * h, 0.5f + 0.5f * h));
+    for (int e = 0; e < 4; ++e) EXPECT_NEAR(v[e], expected[e], 1e-6f) << e;
+
+    const Model interp = load_file(external() / "gltf-samples-2/InterpolationTest/glTF/InterpolationTest.gltf");
+    size_t cubic = 0;
+    for (const Animation &a : interp.animations)
+        for (const Channel &ch : a.channels) {
+            if (ch.interpolation != Channel::cubic) continue;
+            ++cubic;
+            std::vector<float> out(ch.width);
+            for (size_t k = 0; k < ch.times.size(); ++k) {
+                sample_channel(ch, ch.times[k], out.data());
+                float len = 0;
+                for (uint32_t e = 0; e < ch.width; ++e) len += ch.values[(3 * k + 1) * ch.width + e] * ch.values[(3 * k + 1) * ch.width + e];
+                for (uint32_t e = 0; e < ch.width; ++e) {
+                    const float key = ch.values[(3 * k + 1) * ch.width + e] / (ch.path == Channel::rotation ? std::sqrt(len) : 1.0f);
+                    EXPECT_NEAR(out[e], key, 1e-5f) << a.name << " key " << k;
+                }
+            }
+        }
+    EXPECT_EQ(cubic, 3u) << "InterpolationTest has a CUBICSPLINE translation, rotation and scale";
+}
+
 TEST(GltfModelTest, LinearAndStepInterpolation) {
     for (const char *how : {"LINEAR", "STEP"}) {
         const std::string text = animated_gltf(how);
@@ -356,6 +432,60 @@ TEST(GltfModelTest, LinearAndStepInterpolation) {
         EXPECT_FLOAT_EQ(x, std::string(how) == "STEP" ? 0.0f : 1.0f) << how;
         EXPECT_FLOAT_EQ(pose_nodes(m, -1, 0.25)[0][3][0], 0.0f) << "the rest pose";
     }
+}
+
+// AnimatedMorphCube: two POSITION/NORMAL/TANGENT targets, weights animated LINEAR. A vertex the
+// targets move is where its base position plus the weighted deltas puts it, read here straight
+// from the file's buffer, at a key and mid-way between two keys; the rest weights (the mesh's:
+// 0, 0) leave it at its base.
+TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
+    const fs::path file = external() / "gltf-samples-2/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf";
+    const Model m = load_file(file);
+    const auto doc = nlohmann::json::parse(read_bytes(file));
+    const auto bin = read_bytes(file.parent_path() / doc["buffers"][0]["uri"].get<std::string>());
+    auto floats = [&](int accessor) {
+        const auto &a = doc["accessors"][accessor];
+        const auto &v = doc["bufferViews"][a["bufferView"].get<int>()];
+        const size_t at = v.value("byteOffset", 0) + a.value("byteOffset", 0);
+        const size_t n = a["count"].get<size_t>() * (a["type"] == "VEC3" ? 3 : 1);
+        std::vector<float> out(n);
+        std::memcpy(out.data(), bin.data() + at, n * 4);
+        return out;
+    };
+    const auto &prim = doc["meshes"][0]["primitives"][0];
+    const auto base = floats(prim["attributes"]["POSITION"].get<int>());
+    const auto d0 = floats(prim["targets"][0]["POSITION"].get<int>()), d1 = floats(prim["targets"][1]["POSITION"].get<int>());
+    const auto times = floats(doc["animations"][0]["samplers"][0]["input"].get<int>());
+    const auto keys = floats(doc["animations"][0]["samplers"][0]["output"].get<int>());
+    size_t vertex = 0; // the one the targets move most
+    for (size_t i = 0; i < base.size() / 3; ++i)
+        if (std::abs(d0[i * 3 + 1]) + std::abs(d1[i * 3 + 1]) > std::abs(d0[vertex * 3 + 1]) + std::abs(d1[vertex * 3 + 1])) vertex = i;
+    size_t key = 0; // the key with the largest weights
+    for (size_t k = 0; k < times.size(); ++k)
+        if (keys[2 * k] + keys[2 * k + 1] > keys[2 * key] + keys[2 * key + 1]) key = k;
+    ASSERT_GT(keys[2 * key] + keys[2 * key + 1], 0.5f);
+    ASSERT_EQ(m.morphs.size(), 1u);
+    ASSERT_EQ(m.vertices.size(), base.size() / 3) << "indexed with normals: drawn vertex i is glTF vertex i";
+    auto posed = [&](double t, int animation) {
+        std::vector<Vertex> out;
+        const auto weights = pose_weights(m, animation, t);
+        skin_vertices(m, pose_nodes(m, animation, t), out, &weights);
+        return glm::make_vec3(out[vertex].position);
+    };
+    auto expected = [&](float w0, float w1) {
+        return glm::vec3(base[vertex * 3] + w0 * d0[vertex * 3] + w1 * d1[vertex * 3], base[vertex * 3 + 1] + w0 * d0[vertex * 3 + 1] + w1 * d1[vertex * 3 + 1],
+                         base[vertex * 3 + 2] + w0 * d0[vertex * 3 + 2] + w1 * d1[vertex * 3 + 2]);
+    };
+    auto near = [](const glm::vec3 &a, const glm::vec3 &b) { return glm::length(a - b) < 1e-6f; };
+    const glm::vec3 at_key = posed(times[key], 0);
+    EXPECT_TRUE(near(at_key, expected(keys[2 * key], keys[2 * key + 1]))) << at_key.y << " vs " << expected(keys[2 * key], keys[2 * key + 1]).y;
+    const size_t next = key + 1 < times.size() ? key + 1 : key - 1;
+    const float mid = 0.5f * (times[key] + times[next]);
+    const glm::vec3 between = posed(mid, 0);
+    const glm::vec3 want = expected(0.5f * (keys[2 * key] + keys[2 * next]), 0.5f * (keys[2 * key + 1] + keys[2 * next + 1]));
+    EXPECT_TRUE(near(between, want)) << between.y << " vs " << want.y;
+    EXPECT_FALSE(near(at_key, expected(0, 0))) << "the key moves the vertex";
+    EXPECT_TRUE(near(posed(0.0, -1), expected(0, 0))) << "the rest weights are the mesh's zeros";
 }
 
 // The fuzzer's seeds (plugins/models/fuzz/seeds) reach the image decoder: each loads with its

@@ -241,7 +241,7 @@ struct View {
         return {int((ndc.x * 0.5f + 0.5f) * float(width)), int((0.5f - ndc.y * 0.5f) * float(height))};
     }
 };
-atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "") {
+atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0) {
     const fs::path p = work_dir() / "alone.json";
     auto vec = [](const glm::vec3 &a) { return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]"; };
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height << R"(},
@@ -251,7 +251,7 @@ atl::image::Image render_alone(const std::string &file, const View &v, const std
                      << "}]}}}}";
     auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
-    host->render_frame(0.0, 0);
+    host->render_frame(time, 0);
     return host->read_resource("scene.color");
 }
 glm::vec3 rgb_at(const atl::image::Image &im, glm::ivec2 px) {
@@ -307,4 +307,17 @@ TEST(ModelsGLTest, TextureSettingsTestShowsNoFailureCrosses) {
         }
     EXPECT_EQ(red, 0u) << "failure crosses show: see " << (work_dir() / "texture_settings.png");
     EXPECT_GT(green, 2000u) << "the check marks are missing: see " << (work_dir() / "texture_settings.png");
+}
+
+// AnimatedMorphCube: its weights animation changes what is drawn (the morphed vertices are
+// re-uploaded per pose); resting, two times look alike.
+TEST(ModelsGLTest, MorphTargetsAnimateInTheFrame) {
+    fs::copy(source_dir() / "tests/data/gltf/gltf-samples-2/AnimatedMorphCube", work_dir() / "morph",
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    const View v{{0, 1.5f, 5.0f}, {0, 0.5f, 0}};
+    auto at = [&](double t, int animation) {
+        return render_alone("morph/glTF/AnimatedMorphCube.gltf", v, R"(, "position": [0, 0.5, 0], "animation": )" + std::to_string(animation), t);
+    };
+    EXPECT_GT(differing(at(0.0, 0), at(1.0, 0)), 100u) << "the morph plays";
+    EXPECT_EQ(differing(at(0.0, -1), at(1.0, -1)), 0u) << "resting";
 }
