@@ -409,9 +409,10 @@ private:
                 d.base_color[c] = float(f[size_t(c)]);
                 if (!std::isfinite(d.base_color[c])) fail(at + ": baseColorFactor is not finite");
             }
+            if (src.alphaMode != "OPAQUE" && src.alphaMode != "MASK" && src.alphaMode != "BLEND")
+                fail(at + ": alphaMode '" + src.alphaMode + "' is not OPAQUE, MASK or BLEND");
             d.mask = src.alphaMode == "MASK";
             d.blend = src.alphaMode == "BLEND";
-            if (d.blend) warn(at + ": alphaMode BLEND is drawn opaque (blending is not implemented)");
             d.double_sided = src.doubleSided;
             d.cutoff = float(src.alphaCutoff);
             if (!std::isfinite(d.cutoff)) fail(at + ": alphaCutoff is not finite");

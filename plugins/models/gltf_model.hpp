@@ -78,7 +78,7 @@ struct Material {
     bool double_sided = false;     // else back faces are culled
     bool mask = false; // alphaMode MASK
     float cutoff = 0.5f;
-    bool blend = false; // alphaMode BLEND: drawn as opaque, with a warning
+    bool blend = false; // alphaMode BLEND: drawn blended after the opaque scene
 };
 
 struct Texture { // 8-bit RGBA, sRGB-encoded colour, rows top to bottom

@@ -4,6 +4,7 @@
 // and animated on the CPU (an animated caster re-renders shadow maps only while it moves).
 #include "gltf_model.hpp"
 
+#include "atoll/depth_tested.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
@@ -41,6 +42,7 @@ struct Loaded {
     std::vector<GLuint> textures; // by image index
     std::vector<GLuint> samplers; // by glTF sampler, then the default one
     bool deformed = false; // skinned or morphed: vertices re-uploaded per pose
+    bool blended = false;  // has a primitive with an alphaMode BLEND material
     int posed_animation = -2;
     double posed_time = -1.0;
     std::vector<glm::mat4> world;
@@ -93,17 +95,40 @@ public:
                                                   defines);
             });
             bindings_.bind(ctx, f);
-            draw(ctx.camera(), program, true, ctx.time(), k_all);
+            draw(ctx.camera(), program, k_opaque, ctx.time(), k_all);
+            bindings_.unbind();
+        });
+        // BLEND materials: a blended surface over the opaque scene, as the water is. Reading
+        // scene.depth and writing only scene.color orders it after every pass that writes the
+        // depth; it is depth-tested against that depth without writing it.
+        atl::PassSpec blended{"models.blend", {"scene.color", "scene.depth"}, {"scene.color"}};
+        blended.optional_reads = atl::lighting::k_optional_reads;
+        host.add_pass(blended, [this](const atl::PassContext &ctx) {
+            sync();
+            if (!error_.empty() || !any_blended()) return;
+            const auto f = atl::lighting::features(ctx);
+            const GLuint program = variants_.get(f, [&](const std::string &defines) {
+                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
+                                                  defines);
+            });
+            bindings_.bind(ctx, f);
+            blend_target_.bind(ctx, GL_LESS);
+            glEnable(GL_BLEND);
+            glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+            draw(ctx.camera(), program, k_blended, ctx.time(), k_all);
+            glDisable(GL_BLEND);
+            glBlendFunc(GL_ONE, GL_ZERO);
+            blend_target_.unbind(ctx);
             bindings_.unbind();
         });
         // Still and animated models are two drawables, so only animated ones (when any casts)
         // make shadow maps re-render every frame.
         host.add_drawable(
-            "models.still", ATOLL_PHASE_DEPTH, [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false, dc.time, k_still); },
+            "models.still", ATOLL_PHASE_DEPTH, [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, k_casters, dc.time, k_still); },
             {}, {}, 0, [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_still, mn, mx); });
         host.add_drawable(
             "models.animated", ATOLL_PHASE_DEPTH,
-            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false, dc.time, k_animated); }, {}, {},
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, k_casters, dc.time, k_animated); }, {}, {},
             ATOLL_DRAWABLE_ANIMATED, [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_animated, mn, mx); });
     }
 
@@ -243,6 +268,7 @@ private:
     void upload(Loaded &l) {
         const models::Model &m = *l.model;
         l.deformed = !m.skinning.empty() || !m.morphs.empty();
+        for (const auto &prim : m.primitives) l.blended = l.blended || (prim.material >= 0 && m.materials[size_t(prim.material)].blend);
         glCreateBuffers(1, &l.vbo);
         glNamedBufferStorage(l.vbo, GLsizeiptr(std::max<size_t>(1, m.vertices.size()) * sizeof(models::Vertex)),
                              m.vertices.empty() ? nullptr : m.vertices.data(), l.deformed ? GL_DYNAMIC_STORAGE_BIT : 0);
@@ -380,10 +406,16 @@ private:
         return any;
     }
 
-    void draw(const atoll_camera &cam, GLuint program, bool lit, double time, unsigned which) {
+    // What a pass draws: the colour pass the opaque and masked primitives, the blended pass the
+    // BLEND ones, shadow maps all of them (a translucent surface casts as if opaque).
+    enum Layer { k_opaque, k_blended, k_casters };
+
+    void draw(const atoll_camera &cam, GLuint program, Layer layer, double time, unsigned which) {
         sync();
+        const bool lit = layer != k_casters;
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
-        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
+        const glm::mat4 view = glm::make_mat4(cam.view);
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * view;
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
         glProgramUniform1i(program, loc("u_base_texture"), 0);
         if (lit) {
@@ -392,43 +424,63 @@ private:
             glProgramUniform3f(program, loc("u_to_light"), 0.45f, 0.75f, 0.35f);
             glProgramUniform3f(program, loc("u_light_color"), 1.0f, 0.95f, 0.85f);
             glProgramUniform3f(program, loc("u_ambient"), 0.22f, 0.26f, 0.32f);
+            glProgramUniform1i(program, loc("u_blend"), layer == k_blended ? 1 : 0);
         }
         glUseProgram(program);
-        glEnable(GL_DEPTH_TEST);
-        glDepthFunc(GL_LESS);
-        glDepthMask(GL_TRUE);
+        if (layer != k_blended) { // the blended pass's target has set its own depth state
+            glEnable(GL_DEPTH_TEST);
+            glDepthFunc(GL_LESS);
+            glDepthMask(GL_TRUE);
+        }
         // Shadow maps draw both faces of every material (a single-sided wall still casts).
         glCullFace(GL_BACK);
+        struct Item {
+            Loaded *file;
+            glm::mat4 model;
+            uint32_t primitive;
+            float depth; // view-space z of the primitive's bounds centre: blended ones sort on it
+        };
+        std::vector<Item> items;
         for (const Placed &p : placed_) {
             if (!wanted(p, which) || !(lit ? p.visible : p.casts)) continue;
             Loaded &l = *p.file;
             pose(l, p.animation, time);
-            glBindVertexArray(l.vao);
             const models::Model &m = *l.model;
-            for (const models::Draw &d : m.draws) {
+            for (const models::Draw &d : m.draws)
                 for (uint32_t k : d.primitives) {
                     const models::Primitive &prim = m.primitives[k];
+                    const bool blend = prim.material >= 0 && m.materials[size_t(prim.material)].blend;
+                    if ((layer == k_opaque && blend) || (layer == k_blended && !blend)) continue;
                     const glm::mat4 model = prim.skinned ? p.matrix : p.matrix * l.world[size_t(d.node)];
-                    const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(model)));
-                    glProgramUniformMatrix4fv(program, loc("u_model"), 1, GL_FALSE, glm::value_ptr(model));
-                    glProgramUniformMatrix3fv(program, loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(nm));
-                    const models::Material mat = prim.material >= 0 ? m.materials[size_t(prim.material)] : models::Material{};
-                    const GLuint tex = mat.texture >= 0 ? l.textures[size_t(mat.texture)] : 0;
-                    if (lit && !mat.double_sided) glEnable(GL_CULL_FACE);
-                    else glDisable(GL_CULL_FACE);
-                    // A mirroring transform turns the winding over (glTF 2.0, 3.7.4).
-                    glFrontFace(glm::determinant(glm::mat3(model)) < 0 ? GL_CW : GL_CCW);
-                    glProgramUniform1i(program, loc("u_uv_set"), mat.tex_coord);
-                    glProgramUniformMatrix3fv(program, loc("u_uv_transform"), 1, GL_FALSE, glm::value_ptr(mat.uv_transform));
-                    glBindSampler(0, l.samplers[mat.sampler >= 0 ? size_t(mat.sampler) : l.samplers.size() - 1]);
-                    glProgramUniform4fv(program, loc("u_base_color"), 1, glm::value_ptr(mat.base_color));
-                    glProgramUniform1i(program, loc("u_has_texture"), tex ? 1 : 0);
-                    glProgramUniform1f(program, loc("u_cutoff"), mat.mask ? mat.cutoff : -1.0f);
-                    glBindTextureUnit(0, tex);
-                    glDrawElements(GL_TRIANGLES, GLsizei(prim.index_count), GL_UNSIGNED_INT,
-                                   reinterpret_cast<const void *>(uintptr_t(prim.first_index) * sizeof(uint32_t)));
+                    const glm::vec3 centre = 0.5f * (prim.lo + prim.hi); // bind pose: a skinned one's centre is approximate
+                    items.push_back({&l, model, k, (view * model * glm::vec4(centre, 1.0f)).z});
                 }
-            }
+        }
+        // Back to front, per primitive: view-space z is negative in front of the camera.
+        if (layer == k_blended) std::stable_sort(items.begin(), items.end(), [](const Item &a, const Item &b) { return a.depth < b.depth; });
+        for (const Item &it : items) {
+            const Loaded &l = *it.file;
+            const models::Model &m = *l.model;
+            const models::Primitive &prim = m.primitives[it.primitive];
+            glBindVertexArray(l.vao);
+            const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(it.model)));
+            glProgramUniformMatrix4fv(program, loc("u_model"), 1, GL_FALSE, glm::value_ptr(it.model));
+            glProgramUniformMatrix3fv(program, loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(nm));
+            const models::Material mat = prim.material >= 0 ? m.materials[size_t(prim.material)] : models::Material{};
+            const GLuint tex = mat.texture >= 0 ? l.textures[size_t(mat.texture)] : 0;
+            if (lit && !mat.double_sided) glEnable(GL_CULL_FACE);
+            else glDisable(GL_CULL_FACE);
+            // A mirroring transform turns the winding over (glTF 2.0, 3.7.4).
+            glFrontFace(glm::determinant(glm::mat3(it.model)) < 0 ? GL_CW : GL_CCW);
+            glProgramUniform1i(program, loc("u_uv_set"), mat.tex_coord);
+            glProgramUniformMatrix3fv(program, loc("u_uv_transform"), 1, GL_FALSE, glm::value_ptr(mat.uv_transform));
+            glBindSampler(0, l.samplers[mat.sampler >= 0 ? size_t(mat.sampler) : l.samplers.size() - 1]);
+            glProgramUniform4fv(program, loc("u_base_color"), 1, glm::value_ptr(mat.base_color));
+            glProgramUniform1i(program, loc("u_has_texture"), tex ? 1 : 0);
+            glProgramUniform1f(program, loc("u_cutoff"), mat.mask ? mat.cutoff : -1.0f);
+            glBindTextureUnit(0, tex);
+            glDrawElements(GL_TRIANGLES, GLsizei(prim.index_count), GL_UNSIGNED_INT,
+                           reinterpret_cast<const void *>(uintptr_t(prim.first_index) * sizeof(uint32_t)));
         }
         glBindTextureUnit(0, 0);
         glBindSampler(0, 0);
@@ -436,6 +488,13 @@ private:
         glFrontFace(GL_CCW);
         glBindVertexArray(0);
         glUseProgram(0);
+    }
+
+    // Whether any visible entity's file has a BLEND primitive: the blended pass is skipped else.
+    bool any_blended() const {
+        for (const Placed &p : placed_)
+            if (p.visible && p.file->blended) return true;
+        return false;
     }
 
     atl::Param max_file_mib_, max_vertices_, max_joints_, max_texture_pixels_;
@@ -450,6 +509,7 @@ private:
     GLuint depth_program_ = 0;
     atl::lighting::Variants variants_;
     atl::lighting::Bindings bindings_;
+    atl::DepthTestedTarget blend_target_;
 };
 
 } // namespace

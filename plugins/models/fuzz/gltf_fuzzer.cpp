@@ -1,5 +1,5 @@
 // libFuzzer target: load_model on arbitrary bytes (as .gltf or .glb, by the content), then every
-// animation posed and skinned. Any outcome but a model or a ModelError is a finding: a crash, a
+// animation posed, morphed and skinned. Any outcome but a model or a ModelError is a finding: a crash, a
 // sanitizer report, another exception (uncaught, so it aborts), or a message with a raw byte.
 #include "../gltf_model.hpp"
 #include "image/image.hpp"
@@ -44,7 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
         std::vector<models::Vertex> posed;
         for (int a = -1; a < int(m.animations.size()) && a < 4; ++a) {
             const auto world = models::pose_nodes(m, a, 0.37);
-            models::skin_vertices(m, world, posed);
+            const auto weights = models::pose_weights(m, a, 0.37);
+            models::skin_vertices(m, world, posed, &weights);
             glm::vec3 lo, hi;
             models::model_bounds(m, world, posed, lo, hi);
         }

@@ -18,6 +18,7 @@ uniform vec3 u_eye;
 uniform vec3 u_to_light;
 uniform vec3 u_light_color;
 uniform vec3 u_ambient;
+uniform int u_blend; // alphaMode BLEND: the alpha goes to the blending, else the surface is opaque
 layout(location = 0) out vec4 o_color;
 
 void main() {
@@ -33,5 +34,5 @@ void main() {
     float lambert = max(dot(n, safe_normalize(u_to_light, vec3(0.0f, 1.0f, 0.0f))), 0.0f);
     vec3 c = base.rgb * (u_ambient + u_light_color * lambert);
 #endif
-    o_color = vec4(c, 1.0);
+    o_color = vec4(c, u_blend != 0 ? base.a : 1.0);
 }

@@ -321,3 +321,17 @@ TEST(ModelsGLTest, MorphTargetsAnimateInTheFrame) {
     EXPECT_GT(differing(at(0.0, 0), at(1.0, 0)), 100u) << "the morph plays";
     EXPECT_EQ(differing(at(0.0, -1), at(1.0, -1)), 0u) << "resting";
 }
+
+// alphaMode BLEND (tests/data/blend.gltf, see make_blend.py): two translucent quads over an
+// opaque one blend back to front after the opaque scene, whatever their order in the file.
+// Fails with blending off (pure blue), with file order (green over blue), or with the blended
+// ones drawn before the opaque red (no red under them).
+TEST(ModelsGLTest, BlendedPrimitivesBlendBackToFrontOverTheOpaqueScene) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/blend.gltf", work_dir() / "blend.gltf", fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 0.8f, 8.0f}, {1.5f, 0.8f, 0}};
+    const auto im = render_alone("blend.gltf", v);
+    const glm::vec3 light = rgb_at(im, v.pixel({3, 0.8f, 0}));
+    const glm::vec3 stack = rgb_at(im, v.pixel({0, 0.8f, 1}));
+    const glm::vec3 want = light * glm::vec3(0.25f, 0.25f, 0.5f);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(stack[c], want[c], 0.01f) << "channel " << c << " (light " << light[c] << ")";
+}
