@@ -161,7 +161,8 @@ private:
         const std::string &v = g_.asset.version;
         if (v.empty()) fail("the file has no 'asset' object with a 'version' (required by glTF 2.0); add \"asset\": {\"version\": \"2.0\"}");
         if (v.rfind("2.", 0) != 0) fail("asset.version is '" + v + "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
-        static const char *const supported[] = {"KHR_texture_transform"};
+        static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization"};
+        quantized_ = std::find(g_.extensionsRequired.begin(), g_.extensionsRequired.end(), "KHR_mesh_quantization") != g_.extensionsRequired.end();
         for (const auto &e : g_.extensionsRequired)
             if (std::find_if(std::begin(supported), std::end(supported), [&](const char *s) { return e == s; }) == std::end(supported))
                 fail("requires the extension " + e + ", which this loader does not implement; export the model without it");
@@ -272,7 +273,7 @@ private:
         default: return 0;
         }
     }
-    View view(int index, const std::string &use, std::initializer_list<int> types, std::initializer_list<int> components) const {
+    View view(int index, const std::string &use, std::initializer_list<int> types, const std::vector<int> &components) const {
         if (index < 0 || size_t(index) >= g_.accessors.size()) fail(use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) + " accessors)");
         const auto &a = g_.accessors[size_t(index)];
         const std::string at = use + ": accessor " + std::to_string(index);
@@ -324,6 +325,31 @@ private:
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t s; std::memcpy(&s, p, 4); return s; }
         default: return 0;
         }
+    }
+
+    // A vertex attribute's accessor: float as glTF 2.0 has them (TEXCOORD also normalized
+    // UNSIGNED_BYTE/SHORT), or with KHR_mesh_quantization the integer types it allows: POSITION
+    // and TEXCOORD any 8/16-bit type, normalized or not; NORMAL normalized BYTE or SHORT; morph
+    // target deltas BYTE or SHORT.
+    enum Semantic { k_position, k_normal, k_texcoord, k_target };
+    View attribute(int index, const std::string &use, int type, Semantic semantic) const {
+        using I = std::vector<int>;
+        constexpr int f = TINYGLTF_COMPONENT_TYPE_FLOAT, b = TINYGLTF_COMPONENT_TYPE_BYTE, ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                      s = TINYGLTF_COMPONENT_TYPE_SHORT, us = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        const I quantized = semantic == k_normal ? I{f, b, s} : semantic == k_target ? I{f, b, s} : I{f, b, ub, s, us};
+        const I core = semantic == k_texcoord ? I{f, ub, us} : I{f};
+        if (index >= 0 && size_t(index) < g_.accessors.size()) {
+            const auto &a = g_.accessors[size_t(index)];
+            const I &allowed = quantized_ ? quantized : core;
+            if (std::find(allowed.begin(), allowed.end(), a.componentType) == allowed.end() && !quantized_ &&
+                std::find(quantized.begin(), quantized.end(), a.componentType) != quantized.end())
+                fail(use + ": accessor " + std::to_string(index) + " has integer componentType " + std::to_string(a.componentType) +
+                     ", which needs the extension KHR_mesh_quantization in extensionsRequired");
+            const bool must_normalize = a.componentType != f && (semantic == k_normal || (!quantized_ && semantic == k_texcoord));
+            if (must_normalize && !a.normalized)
+                fail(use + ": accessor " + std::to_string(index) + " has integer components that are not normalized (required here)");
+        }
+        return view(index, use, {type}, quantized_ ? quantized : core);
     }
 
     static std::string prim_at(size_t mesh, size_t prim) { return "mesh " + str(mesh) + " primitive " + str(prim); }
@@ -522,7 +548,7 @@ private:
             return it == src.attributes.end() ? -1 : it->second;
         };
         if (attr("POSITION") < 0) fail(at + ": has no POSITION attribute");
-        const View pos = view(attr("POSITION"), at + " POSITION", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+        const View pos = attribute(attr("POSITION"), at + " POSITION", TINYGLTF_TYPE_VEC3, k_position);
         const size_t n = pos.count;
         auto same_count = [&](const View &v, const char *what, int index) {
             if (v.count != n) fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) + " elements but POSITION has " + str(n));
@@ -531,14 +557,12 @@ private:
         const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0, has_uv1 = attr("TEXCOORD_1") >= 0;
         const bool has_color = attr("COLOR_0") >= 0;
         const bool skinned = attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0;
-        if (has_normal) nor = view(attr("NORMAL"), at + " NORMAL", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}), same_count(nor, "NORMAL", attr("NORMAL"));
+        if (has_normal) nor = attribute(attr("NORMAL"), at + " NORMAL", TINYGLTF_TYPE_VEC3, k_normal), same_count(nor, "NORMAL", attr("NORMAL"));
         if (has_uv)
-            uv = view(attr("TEXCOORD_0"), at + " TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
-                      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
+            uv = attribute(attr("TEXCOORD_0"), at + " TEXCOORD_0", TINYGLTF_TYPE_VEC2, k_texcoord),
             same_count(uv, "TEXCOORD_0", attr("TEXCOORD_0"));
         if (has_uv1)
-            uv1 = view(attr("TEXCOORD_1"), at + " TEXCOORD_1", {TINYGLTF_TYPE_VEC2},
-                       {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
+            uv1 = attribute(attr("TEXCOORD_1"), at + " TEXCOORD_1", TINYGLTF_TYPE_VEC2, k_texcoord),
             same_count(uv1, "TEXCOORD_1", attr("TEXCOORD_1"));
         if (has_color) {
             color = view(attr("COLOR_0"), at + " COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
@@ -563,7 +587,7 @@ private:
                     warn(at + " " + what + ": only POSITION, NORMAL and TANGENT are morphed; ignored");
                     continue;
                 }
-                const View v = view(index, at + " " + what, {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+                const View v = attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "NORMAL" ? k_normal : k_target);
                 same_count(v, what.c_str(), index);
                 if (semantic == "POSITION") target_pos[t] = v;
                 else if (semantic == "NORMAL") target_nor[t] = v;
@@ -792,9 +816,9 @@ private:
                 const View ov = view(s.output, cat + " output",
                                      {weights ? TINYGLTF_TYPE_SCALAR : out.width == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3},
                                      out.path == Channel::rotation || weights
-                                         ? std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                                                      TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}
-                                         : std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT});
+                                         ? std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                                            TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}
+                                         : std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT});
                 if (ov.component != TINYGLTF_COMPONENT_TYPE_FLOAT && !ov.normalized)
                     fail(cat + ": output accessor " + std::to_string(s.output) + " has integer components that are not normalized");
                 const size_t per_key = out.interpolation == Channel::cubic ? 3 : 1;
@@ -878,6 +902,7 @@ private:
     Model &m_;
     std::vector<std::vector<uint32_t>> mesh_primitives_;
     std::vector<size_t> mesh_targets_; // morph targets per mesh
+    bool quantized_ = false;           // KHR_mesh_quantization is required
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;
     std::vector<int> skinned_by_;

@@ -537,3 +537,21 @@ TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
     EXPECT_NE(refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"), std::string::npos)
         << refusal(unknown);
 }
+
+// KHR_mesh_quantization: the quantized BoxTextured (tests/data/make_quantized.py) has the
+// original's bounds (within a quantization step) once its node scale is applied; without the
+// extension in extensionsRequired its integer attributes are refused by name.
+TEST(GltfModelTest, QuantizedAttributesNeedTheExtension) {
+    const fs::path q = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_quantized.gltf";
+    const Model quantized = load_file(q), original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
+    glm::vec3 qlo, qhi, lo, hi;
+    ASSERT_TRUE(model_bounds(quantized, pose_nodes(quantized, -1, 0), quantized.vertices, qlo, qhi));
+    ASSERT_TRUE(model_bounds(original, pose_nodes(original, -1, 0), original.vertices, lo, hi));
+    EXPECT_LT(glm::length(qlo - lo) + glm::length(qhi - hi), 1e-4f);
+    std::ifstream in(q);
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    text.replace(text.find("\"KHR_mesh_quantization\",", text.find("extensionsRequired")), 24, "");
+    EXPECT_NE(refusal(text).find("POSITION: accessor 0 has integer componentType 5122, which needs the extension KHR_mesh_quantization"),
+              std::string::npos)
+        << refusal(text);
+}

@@ -241,14 +241,21 @@ struct View {
         return {int((ndc.x * 0.5f + 0.5f) * float(width)), int((0.5f - ndc.y * 0.5f) * float(height))};
     }
 };
-atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0) {
+// The models plugin's largest and mean per-channel difference (of 255) a quantized copy may
+// draw at against its original. Measured 0 and 0: the box's positions (+-0.5), normals (+-1) and uvs
+// (multiples of 1/4096) are exact in the quantized types, so only a decoding error shows.
+constexpr float k_quantized_max = 2.0f;
+constexpr double k_quantized_mean = 0.05;
+// `empty`: the scene without its model, for what the model covers.
+atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0,
+                               bool empty = false) {
     const fs::path p = work_dir() / "alone.json";
     auto vec = [](const glm::vec3 &a) { return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]"; };
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height << R"(},
       "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target) << R"(, "fov_y_degrees": )" << v.fov_y
                      << R"(, "near": 0.1, "far": 100},
-      "plugins": {"org.atoll.test.clear": {}, "models": {"entities": {"model": [{"name": "m", "file": ")" << file << R"(")" << extra
-                     << "}]}}}}";
+      "plugins": {"org.atoll.test.clear": {}, "models": {"entities": {"model": [)"
+                     << (empty ? "" : R"({"name": "m", "file": ")" + file + "\"" + extra + "}") << "]}}}}";
     auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     host->render_frame(time, 0);
@@ -334,4 +341,20 @@ TEST(ModelsGLTest, BlendedPrimitivesBlendBackToFrontOverTheOpaqueScene) {
     const glm::vec3 stack = rgb_at(im, v.pixel({0, 0.8f, 1}));
     const glm::vec3 want = light * glm::vec3(0.25f, 0.25f, 0.5f);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(stack[c], want[c], 0.01f) << "channel " << c << " (light " << light[c] << ")";
+}
+
+// KHR_mesh_quantization: BoxTextured_quantized.gltf (tests/data/make_quantized.py: normalized
+// SHORT positions under a dequantizing node scale, normalized BYTE normals, unnormalized
+// UNSIGNED_SHORT uvs under a KHR_texture_transform scale) draws within the tolerance below of
+// BoxTextured itself. Read as unnormalized or without the node scale, it is off by the box.
+TEST(ModelsGLTest, QuantizedCopyDrawsLikeTheOriginal) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_quantized.gltf", work_dir() / "BoxTextured_quantized.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
+    const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
+    const auto quantized = render_alone("BoxTextured_quantized.gltf", v);
+    const auto d = atl::image::compare_rgb(original, quantized);
+    EXPECT_LE(d.max * 255.0f, k_quantized_max) << "max " << d.max * 255.0f << "/255";
+    EXPECT_LE(d.mean * 255.0, k_quantized_mean) << "mean " << d.mean * 255.0 << "/255";
+    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
 }
