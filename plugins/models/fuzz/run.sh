@@ -18,7 +18,8 @@ mkdir -p "$build/gltf-corpus"
 seeds="$root/plugins/models/fuzz/seeds $root/scenes/models $root/tests/data/gltf/gltf-validator $root/tests/data/gltf/tinygltf $root/tests/data/gltf/gltf-samples-2"
 # -rss_limit_mb: a model within the fuzzer's limits must not need more.
 # shellcheck disable=SC2086
-if ! "$fuzzer" -max_total_time="$seconds" -max_len=262144 -rss_limit_mb=2048 -artifact_prefix="$build/gltf-" \
+# OpenImageIO's own leak on damaged images is suppressed (lsan.supp says which).
+if ! LSAN_OPTIONS="suppressions=$root/plugins/models/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}" "$fuzzer" -max_total_time="$seconds" -max_len=262144 -rss_limit_mb=2048 -artifact_prefix="$build/gltf-" \
      "$@" "$build/gltf-corpus" $seeds 2>"$build/gltf-fuzz.log"; then
   tail -n 40 "$build/gltf-fuzz.log"
   echo "fuzz-gltf: a finding; replay it with $fuzzer $build/gltf-crash-..." >&2
