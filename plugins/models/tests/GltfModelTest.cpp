@@ -536,6 +536,11 @@ TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
     unknown.replace(unknown.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"EXT_unknown\", ");
     EXPECT_NE(refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"), std::string::npos)
         << refusal(unknown);
+    for (const char *compressed : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"}) {
+        std::string text = text_of(tt);
+        text.replace(text.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"" + std::string(compressed) + "\", ");
+        EXPECT_NE(refusal(text).find("requires the extension " + std::string(compressed)), std::string::npos) << refusal(text);
+    }
 }
 
 // KHR_mesh_quantization: the quantized BoxTextured (tests/data/make_quantized.py) has the
@@ -554,4 +559,38 @@ TEST(GltfModelTest, QuantizedAttributesNeedTheExtension) {
     EXPECT_NE(refusal(text).find("POSITION: accessor 0 has integer componentType 5122, which needs the extension KHR_mesh_quantization"),
               std::string::npos)
         << refusal(text);
+}
+
+// Skinned and morphed together, in the spec's order: the morph target first, then the joints.
+// One triangle, every vertex bound to one joint turned 90 degrees about z, with one target
+// moving it by (1, 0, 0) at the mesh's weight 0.5: vertex 0 at the origin ends at R (0.5, 0, 0)
+// = (0, 0.5, 0); skinned first and morphed after it would end at (0.5, 0, 0).
+TEST(GltfModelTest, SkinnedAndMorphedTogether) {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});                    // 36: positions
+    append<uint8_t>(b, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});         // 12: JOINTS_0
+    append<float>(b, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});           // 48: WEIGHTS_0
+    append<float>(b, {1, 0, 0, 1, 0, 0, 1, 0, 0});                    // 36: target 0 POSITION
+    append<float>(b, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}); // 64: identity inverse bind
+    const std::string text = std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0, 1]}],
+      "nodes": [{"mesh": 0, "skin": 0}, {"rotation": [0, 0, 0.70710678, 0.70710678]}], "skins": [{"joints": [1], "inverseBindMatrices": 4}],
+      "buffers": [{"byteLength": 196, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 12},
+                      {"buffer": 0, "byteOffset": 48, "byteLength": 48}, {"buffer": 0, "byteOffset": 96, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 132, "byteLength": 64}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5121, "count": 3, "type": "VEC4"},
+                    {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC4"},
+                    {"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 4, "componentType": 5126, "count": 1, "type": "MAT4"}],
+      "meshes": [{"weights": [0.5], "primitives": [{"attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2}, "targets": [{"POSITION": 3}]}]}]})";
+    const Model m = load_model("skinmorph.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.morphs.size(), 1u);
+    ASSERT_FALSE(m.skinning.empty());
+    std::vector<Vertex> out;
+    skin_vertices(m, pose_nodes(m, -1, 0), out);
+    EXPECT_NEAR(out[0].position[0], 0.0f, 1e-6f);
+    EXPECT_NEAR(out[0].position[1], 0.5f, 1e-6f);
+    EXPECT_NEAR(out[1].position[0], 0.0f, 1e-6f); // (1, 0, 0) + (0.5, 0, 0) turned: (0, 1.5, 0)
+    EXPECT_NEAR(out[1].position[1], 1.5f, 1e-6f);
 }
