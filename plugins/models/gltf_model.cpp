@@ -578,7 +578,8 @@ private:
             same_count(joints, "JOINTS_0", attr("JOINTS_0"));
             same_count(weights, "WEIGHTS_0", attr("WEIGHTS_0"));
         }
-        // Morph targets: VEC3 float deltas, as many as the vertices.
+        // Morph targets: VEC3 deltas (float, or integers under KHR_mesh_quantization), as many as
+        // the vertices.
         std::vector<View> target_pos(src.targets.size()), target_nor(src.targets.size());
         for (size_t t = 0; t < src.targets.size(); ++t)
             for (const auto &[semantic, index] : src.targets[t]) {
