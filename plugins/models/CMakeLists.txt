@@ -1,8 +1,10 @@
 # The loading path (tinygltf + our checks) is CPU-only, in its own library, so the unit tests and
 # the fuzzer use exactly what the plugin uses.
-add_library(atoll_models_gltf STATIC gltf_model.cpp)
+# Compressed meshes decode through Debian's libdraco.
+find_package(draco REQUIRED)
+add_library(atoll_models_gltf STATIC gltf_model.cpp gltf_compressed.cpp)
 set_target_properties(atoll_models_gltf PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(atoll_models_gltf PUBLIC glm::glm)
+target_link_libraries(atoll_models_gltf PUBLIC glm::glm PRIVATE draco::draco nlohmann_json::nlohmann_json)
 
 atoll_add_plugin(NAME models SOURCES models.cpp SHADERS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders
                  STRESS_CASES ${CMAKE_CURRENT_SOURCE_DIR}/stress.json
@@ -19,10 +21,10 @@ endif()
 # host decodes them.
 if(ATOLL_FUZZ)
   set(models_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_executable(atoll-gltf-fuzzer fuzz/gltf_fuzzer.cpp gltf_model.cpp ${CMAKE_SOURCE_DIR}/core/image/image_file.cpp
+  add_executable(atoll-gltf-fuzzer fuzz/gltf_fuzzer.cpp gltf_model.cpp gltf_compressed.cpp ${CMAKE_SOURCE_DIR}/core/image/image_file.cpp
                  ${CMAKE_SOURCE_DIR}/core/image/module/oiio_module.cpp ${CMAKE_SOURCE_DIR}/core/util/printable.cpp)
   target_include_directories(atoll-gltf-fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
-  target_link_libraries(atoll-gltf-fuzzer PRIVATE glm::glm PkgConfig::OIIO)
+  target_link_libraries(atoll-gltf-fuzzer PRIVATE glm::glm PkgConfig::OIIO draco::draco nlohmann_json::nlohmann_json)
   target_compile_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
   target_link_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
 endif()

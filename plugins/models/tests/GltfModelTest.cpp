@@ -536,7 +536,7 @@ TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
     unknown.replace(unknown.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"EXT_unknown\", ");
     EXPECT_NE(refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"), std::string::npos)
         << refusal(unknown);
-    for (const char *compressed : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"}) {
+    for (const char *compressed : {"EXT_meshopt_compression"}) {
         std::string text = text_of(tt);
         text.replace(text.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"" + std::string(compressed) + "\", ");
         EXPECT_NE(refusal(text).find("requires the extension " + std::string(compressed)), std::string::npos) << refusal(text);
@@ -593,4 +593,88 @@ TEST(GltfModelTest, SkinnedAndMorphedTogether) {
     EXPECT_NEAR(out[0].position[1], 0.5f, 1e-6f);
     EXPECT_NEAR(out[1].position[0], 0.0f, 1e-6f); // (1, 0, 0) + (0.5, 0, 0) turned: (0, 1.5, 0)
     EXPECT_NEAR(out[1].position[1], 1.5f, 1e-6f);
+}
+
+namespace {
+std::vector<unsigned char> unbase64(const std::string &in) {
+    static const std::string k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::vector<unsigned char> out;
+    uint32_t n = 0;
+    int bits = 0;
+    for (char c : in) {
+        const size_t v = k.find(c);
+        if (v == std::string::npos) break; // '=' padding
+        n = (n << 6) | uint32_t(v), bits += 6;
+        if (bits >= 8) out.push_back(uint8_t(n >> (bits - 8))), bits -= 8;
+    }
+    return out;
+}
+
+// The Draco copy of BoxTextured (tests/data/make_draco.py) as JSON, and its text with the
+// payload (buffer 0, all of bufferView 0) replaced by `payload`.
+nlohmann::json draco_copy() {
+    return nlohmann::json::parse(read_bytes(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_draco.gltf"));
+}
+std::vector<unsigned char> draco_payload(const nlohmann::json &doc) {
+    const std::string uri = doc["buffers"][0]["uri"];
+    return unbase64(uri.substr(uri.find(',') + 1));
+}
+std::string with_payload(nlohmann::json doc, const std::vector<unsigned char> &payload) {
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(payload);
+    doc["buffers"][0]["byteLength"] = payload.size();
+    doc["bufferViews"][0]["byteLength"] = payload.size();
+    return doc.dump();
+}
+} // namespace
+
+// KHR_draco_mesh_compression: the Draco copy decodes to BoxTextured's vertices and triangles
+// within a quantization step (14 bits over the box's 1 unit and the uvs' range of 6, normals 10);
+// damaged payloads and payloads that disagree with the accessors are refused by name.
+TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
+    const Model draco = load_file(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_draco.gltf");
+    const Model original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
+    ASSERT_EQ(draco.vertices.size(), original.vertices.size());
+    ASSERT_EQ(draco.indices.size(), original.indices.size());
+    // Draco reorders vertices: every original triangle has a decoded one within the step.
+    auto near = [](const Vertex &a, const Vertex &b) {
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(a.position[c] - b.position[c]) > 1.0f / 16383 || std::abs(a.normal[c] - b.normal[c]) > 0.005f) return false;
+        return std::abs(a.uv[0] - b.uv[0]) <= 6.0f / 16383 && std::abs(a.uv[1] - b.uv[1]) <= 6.0f / 16383;
+    };
+    for (size_t t = 0; t < original.indices.size(); t += 3) {
+        bool found = false;
+        for (size_t u = 0; u < draco.indices.size() && !found; u += 3)
+            for (int r = 0; r < 3 && !found; ++r)
+                found = near(original.vertices[original.indices[t]], draco.vertices[draco.indices[u + size_t(r)]]) &&
+                        near(original.vertices[original.indices[t + 1]], draco.vertices[draco.indices[u + size_t(r + 1) % 3]]) &&
+                        near(original.vertices[original.indices[t + 2]], draco.vertices[draco.indices[u + size_t(r + 2) % 3]]);
+        EXPECT_TRUE(found) << "original triangle " << t / 3 << " is not in the decoded mesh";
+    }
+
+    const nlohmann::json doc = draco_copy();
+    const std::vector<unsigned char> payload = draco_payload(doc);
+    const std::string at = "test.gltf: mesh 0 primitive 0 KHR_draco_mesh_compression: ";
+    const std::vector<unsigned char> truncated(payload.begin(), payload.begin() + std::ptrdiff_t(payload.size() / 2));
+    EXPECT_EQ(refusal(with_payload(doc, truncated)).rfind(at + "the payload in bufferView 0 (" + std::to_string(truncated.size()) + " bytes) does not decode: ", 0), 0u)
+        << refusal(with_payload(doc, truncated));
+    std::vector<unsigned char> version = payload;
+    version[5] = 9; // the format's major version
+    EXPECT_EQ(refusal(with_payload(doc, version)).rfind(at + "the payload in bufferView 0", 0), 0u) << refusal(with_payload(doc, version));
+    // Bytes damaged in the middle of the connectivity and attribute data: refused, whichever
+    // check sees it first (the decoder, the counts, an index past the vertices).
+    for (size_t from : {payload.size() / 4, payload.size() / 2, payload.size() * 3 / 4}) {
+        std::vector<unsigned char> damaged = payload;
+        for (size_t i = from; i < from + 16 && i < damaged.size(); ++i) damaged[i] = uint8_t(damaged[i] ^ 0xa5);
+        const std::string why = refusal(with_payload(doc, damaged));
+        EXPECT_EQ(why.rfind(at, 0), 0u) << "bytes " << from << "..: " << why;
+    }
+    nlohmann::json count = doc;
+    count["accessors"][1]["count"] = 25;
+    EXPECT_EQ(refusal(count.dump()), at + "attribute POSITION: accessor 1 has 25 elements but the payload decodes 24 points");
+    nlohmann::json id = doc;
+    id["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] = 7;
+    EXPECT_EQ(refusal(id.dump()), at + "attribute NORMAL: the payload has no attribute with id 7");
+    Limits few;
+    few.max_vertices = 20;
+    EXPECT_EQ(refusal(doc.dump(), few).rfind(at + "the model's Draco primitives have more than 20 vertices (max_vertices)", 0), 0u) << refusal(doc.dump(), few);
 }

@@ -246,6 +246,11 @@ struct View {
 // (multiples of 1/4096) are exact in the quantized types, so only a decoding error shows.
 constexpr float k_quantized_max = 2.0f;
 constexpr double k_quantized_mean = 0.05;
+// A Draco copy's uvs move by up to half a 14-bit step (6 / 16383 / 2 over the box's uv range of
+// 6), which puts a few pixels on the other side of a texel edge: measured mean 0.0097/255 and 25
+// of 57,600 pixels differing (by up to 111/255); with 8-bit uvs 0.50/255 and 847 pixels.
+constexpr double k_draco_mean = 0.05;
+constexpr size_t k_draco_pixels = 100;
 // `empty`: the scene without its model, for what the model covers.
 atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0,
                                bool empty = false) {
@@ -356,5 +361,20 @@ TEST(ModelsGLTest, QuantizedCopyDrawsLikeTheOriginal) {
     const auto d = atl::image::compare_rgb(original, quantized);
     EXPECT_LE(d.max * 255.0f, k_quantized_max) << "max " << d.max * 255.0f << "/255";
     EXPECT_LE(d.mean * 255.0, k_quantized_mean) << "mean " << d.mean * 255.0 << "/255";
+    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
+}
+
+// The Draco copy (tests/data/make_draco.py: 14-bit positions and uvs, 10-bit normals) draws
+// like BoxTextured within k_draco_mean and k_draco_pixels; fails with the copy's uvs quantized
+// to 8 bits (-qt 8).
+TEST(ModelsGLTest, DracoCopyDrawsLikeTheOriginal) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_draco.gltf", work_dir() / "BoxTextured_draco.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
+    const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
+    const auto draco = render_alone("BoxTextured_draco.gltf", v);
+    const auto d = atl::image::compare_rgb(original, draco);
+    EXPECT_LE(d.mean * 255.0, k_draco_mean) << "mean " << d.mean * 255.0 << "/255";
+    EXPECT_LE(differing(original, draco), k_draco_pixels);
     EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
 }

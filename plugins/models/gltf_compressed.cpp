@@ -1,0 +1,234 @@
+// Compressed geometry through Debian's decoders: the payload's own header is trusted for
+// nothing; what it decodes to must match the accessors the file declares.
+#include "gltf_compressed.hpp"
+
+#include <draco/compression/decode.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#define TINYGLTF_NO_FS
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+#pragma GCC diagnostic pop
+
+namespace models {
+namespace {
+
+std::string str(uint64_t v) { return std::to_string(v); }
+
+int component_bytes(int type) {
+    switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+    }
+}
+
+// A new buffer holding `bytes`, and a buffer view over all of it; returns the view's index.
+int append_view(tinygltf::Model &g, std::vector<unsigned char> bytes) {
+    tinygltf::BufferView view;
+    view.buffer = int(g.buffers.size());
+    view.byteOffset = 0;
+    view.byteLength = bytes.size();
+    g.buffers.emplace_back();
+    g.buffers.back().data = std::move(bytes);
+    g.bufferViews.push_back(view);
+    return int(g.bufferViews.size()) - 1;
+}
+
+// One attribute's values, converted by draco to the accessor's component type.
+template <typename T>
+bool convert(const draco::PointAttribute &a, const draco::Mesh &mesh, int components, unsigned char *out) {
+    T value[4];
+    for (uint32_t i = 0; i < mesh.num_points(); ++i) {
+        const draco::AttributeValueIndex v = a.mapped_index(draco::PointIndex(i));
+        if (v.value() >= a.size() || !a.ConvertValue<T>(v, int8_t(components), value)) return false;
+        std::memcpy(out + size_t(i) * components * sizeof(T), value, components * sizeof(T));
+    }
+    return true;
+}
+
+class Draco {
+public:
+    Draco(const std::string &name, tinygltf::Model &g, const Limits &limits) : name_(name), g_(g), limits_(limits) {}
+
+    void run() {
+        // The vertex limit, from the accessors' counts, before any payload is decoded.
+        uint64_t vertices = 0;
+        for (size_t m = 0; m < g_.meshes.size(); ++m)
+            for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p) {
+                const auto &prim = g_.meshes[m].primitives[p];
+                if (!prim.extensions.count("KHR_draco_mesh_compression")) continue;
+                const auto it = prim.attributes.find("POSITION");
+                if (it != prim.attributes.end() && it->second >= 0 && size_t(it->second) < g_.accessors.size())
+                    vertices += g_.accessors[size_t(it->second)].count;
+                if (vertices > limits_.max_vertices)
+                    fail(m, p, "the model's Draco primitives have more than " + str(limits_.max_vertices) +
+                                   " vertices (max_vertices); raise the limit or simplify the model");
+            }
+        for (size_t m = 0; m < g_.meshes.size(); ++m)
+            for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p)
+                if (g_.meshes[m].primitives[p].extensions.count("KHR_draco_mesh_compression")) primitive(m, p);
+    }
+
+private:
+    [[noreturn]] void fail(size_t m, size_t p, const std::string &what) const {
+        throw ModelError(name_ + ": mesh " + str(m) + " primitive " + str(p) + " KHR_draco_mesh_compression: " + what);
+    }
+
+    tinygltf::Accessor &accessor(size_t m, size_t p, int index, const std::string &use) {
+        if (index < 0 || size_t(index) >= g_.accessors.size())
+            fail(m, p, use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) + " accessors)");
+        return g_.accessors[size_t(index)];
+    }
+
+    void primitive(size_t m, size_t p) {
+        tinygltf::Primitive &prim = g_.meshes[m].primitives[p];
+        const tinygltf::Value &ext = prim.extensions.at("KHR_draco_mesh_compression");
+        if (!ext.IsObject() || !ext.Has("bufferView") || !ext.Get("bufferView").IsInt())
+            fail(m, p, "has no integer bufferView");
+        if (!ext.Has("attributes") || !ext.Get("attributes").IsObject()) fail(m, p, "has no attributes object");
+        if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
+            fail(m, p, "mode " + std::to_string(prim.mode) + " is not TRIANGLES (Draco meshes decode to triangle lists)");
+        const int view = ext.Get("bufferView").GetNumberAsInt();
+        if (view < 0 || size_t(view) >= g_.bufferViews.size())
+            fail(m, p, "bufferView " + std::to_string(view) + " does not exist (" + str(g_.bufferViews.size()) + " buffer views)");
+        const tinygltf::BufferView &bv = g_.bufferViews[size_t(view)];
+        if (bv.buffer < 0 || size_t(bv.buffer) >= g_.buffers.size()) fail(m, p, "bufferView " + std::to_string(view) + "'s buffer does not exist");
+        const auto &data = g_.buffers[size_t(bv.buffer)].data;
+        if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
+            fail(m, p, "bufferView " + std::to_string(view) + " runs past its buffer of " + str(data.size()) + " bytes");
+
+        draco::DecoderBuffer in;
+        in.Init(reinterpret_cast<const char *>(data.data() + bv.byteOffset), bv.byteLength);
+        draco::Decoder decoder;
+        auto decoded = decoder.DecodeMeshFromBuffer(&in);
+        if (!decoded.ok())
+            fail(m, p, "the payload in bufferView " + std::to_string(view) + " (" + str(bv.byteLength) +
+                           " bytes) does not decode: " + decoded.status().error_msg_string());
+        const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+        if (!mesh) fail(m, p, "the payload in bufferView " + std::to_string(view) + " decodes to no mesh");
+
+        const tinygltf::Value &attributes = ext.Get("attributes");
+        for (const std::string &semantic : attributes.Keys()) {
+            const std::string use = "attribute " + semantic;
+            const auto it = prim.attributes.find(semantic);
+            if (it == prim.attributes.end()) fail(m, p, use + " is compressed but not an attribute of the primitive");
+            if (!attributes.Get(semantic).IsInt()) fail(m, p, use + ": the Draco attribute id is not an integer");
+            const int id = attributes.Get(semantic).GetNumberAsInt();
+            const draco::PointAttribute *a = id < 0 ? nullptr : mesh->GetAttributeByUniqueId(uint32_t(id));
+            if (!a) fail(m, p, use + ": the payload has no attribute with id " + std::to_string(id));
+            tinygltf::Accessor &acc = accessor(m, p, it->second, use);
+            if (acc.count != mesh->num_points())
+                fail(m, p, use + ": accessor " + std::to_string(it->second) + " has " + str(acc.count) + " elements but the payload decodes " +
+                               str(mesh->num_points()) + " points");
+            const int components = tinygltf::GetNumComponentsInType(uint32_t(acc.type)), bytes = component_bytes(acc.componentType);
+            if (components < 1 || components > 4 || bytes == 0)
+                fail(m, p, use + ": accessor " + std::to_string(it->second) + " is not a SCALAR or VECn of a glTF component type");
+            if (a->num_components() != components)
+                fail(m, p, use + ": Draco attribute " + std::to_string(id) + " has " + std::to_string(a->num_components()) +
+                               " components but accessor " + std::to_string(it->second) + " has " + std::to_string(components));
+            std::vector<unsigned char> out(size_t(acc.count) * size_t(components) * size_t(bytes));
+            bool ok = false;
+            switch (acc.componentType) {
+            case TINYGLTF_COMPONENT_TYPE_FLOAT: ok = convert<float>(*a, *mesh, components, out.data()); break;
+            case TINYGLTF_COMPONENT_TYPE_BYTE: ok = convert<int8_t>(*a, *mesh, components, out.data()); break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = convert<uint8_t>(*a, *mesh, components, out.data()); break;
+            case TINYGLTF_COMPONENT_TYPE_SHORT: ok = convert<int16_t>(*a, *mesh, components, out.data()); break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = convert<uint16_t>(*a, *mesh, components, out.data()); break;
+            default: ok = convert<uint32_t>(*a, *mesh, components, out.data()); break;
+            }
+            if (!ok) fail(m, p, use + ": Draco attribute " + std::to_string(id) + "'s values do not convert to accessor " + std::to_string(it->second) + "'s type");
+            acc.bufferView = append_view(g_, std::move(out));
+            acc.byteOffset = 0;
+        }
+        if (prim.indices >= 0) {
+            tinygltf::Accessor &acc = accessor(m, p, prim.indices, "indices");
+            if (acc.count != uint64_t(mesh->num_faces()) * 3)
+                fail(m, p, "indices: accessor " + std::to_string(prim.indices) + " has " + str(acc.count) + " elements but the payload decodes " +
+                               str(mesh->num_faces()) + " triangles");
+            std::vector<unsigned char> out(size_t(acc.count) * 4);
+            for (uint32_t f = 0; f < mesh->num_faces(); ++f)
+                for (int c = 0; c < 3; ++c) {
+                    const uint32_t index = mesh->face(draco::FaceIndex(f))[c].value();
+                    std::memcpy(out.data() + (size_t(f) * 3 + size_t(c)) * 4, &index, 4);
+                }
+            acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+            acc.bufferView = append_view(g_, std::move(out));
+            acc.byteOffset = 0;
+        } else {
+            fail(m, p, "has no indices accessor (a Draco mesh is indexed triangles)");
+        }
+    }
+
+    const std::string &name_;
+    tinygltf::Model &g_;
+    const Limits &limits_;
+};
+
+} // namespace
+
+bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out) {
+    auto u32 = [&](size_t at) {
+        uint32_t v;
+        std::memcpy(&v, bytes.data() + at, 4);
+        return v;
+    };
+    // check_glb has checked the header and that chunk 0 is the JSON, inside the file.
+    const size_t json_at = glb ? 20 : 0, json_size = glb ? u32(12) : bytes.size();
+    const char *json_text = reinterpret_cast<const char *>(bytes.data() + json_at);
+    const std::string_view text(json_text, json_size);
+    if (text.find("KHR_draco_mesh_compression") == std::string_view::npos) return false;
+    nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+    if (doc.is_discarded() || !doc.is_object()) return false;
+    bool changed = false;
+    auto at = [](const nlohmann::json &o, const char *key) -> const nlohmann::json * {
+        const auto it = o.is_object() ? o.find(key) : o.end();
+        return o.is_object() && it != o.end() ? &*it : nullptr;
+    };
+    nlohmann::json *accessors = doc.contains("accessors") && doc["accessors"].is_array() ? &doc["accessors"] : nullptr;
+    if (const auto *meshes = at(doc, "meshes"); meshes && meshes->is_array() && accessors)
+        for (const auto &mesh : *meshes)
+            if (const auto *prims = at(mesh, "primitives"); prims && prims->is_array())
+                for (const auto &prim : *prims) {
+                    const auto *ext = at(prim, "extensions");
+                    const auto *draco = ext ? at(*ext, "KHR_draco_mesh_compression") : nullptr;
+                    const auto *view = draco ? at(*draco, "bufferView") : nullptr;
+                    const auto *indices = at(prim, "indices");
+                    if (!view || !view->is_number_unsigned() || !indices || !indices->is_number_unsigned()) continue;
+                    const size_t i = indices->get<size_t>();
+                    if (i < accessors->size() && (*accessors)[i].is_object() && !(*accessors)[i].contains("bufferView"))
+                        (*accessors)[i]["bufferView"] = *view, changed = true;
+                }
+    if (!changed) return false;
+    std::string json = doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    if (!glb) {
+        out.assign(json.begin(), json.end());
+        return true;
+    }
+    json.append((4 - json.size() % 4) % 4, ' ');
+    const size_t rest = 20 + json_size;
+    out.resize(20);
+    auto put = [&](size_t where, uint32_t v) { std::memcpy(out.data() + where, &v, 4); };
+    std::memcpy(out.data(), bytes.data(), 8); // magic, version
+    put(8, uint32_t(20 + json.size() + (bytes.size() - rest)));
+    put(12, uint32_t(json.size()));
+    put(16, 0x4E4F534Au);
+    out.insert(out.end(), json.begin(), json.end());
+    out.insert(out.end(), bytes.begin() + std::ptrdiff_t(rest), bytes.end());
+    return true;
+}
+
+void decode_draco(const std::string &name, tinygltf::Model &g, const Limits &limits) { Draco(name, g, limits).run(); }
+
+} // namespace models
