@@ -7,6 +7,6 @@ apt-get update
 apt-get install -y --no-install-recommends \
   build-essential cmake ninja-build pkg-config python3-glad \
   libglm-dev libglfw3-dev libboost-filesystem-dev libopenimageio-dev \
-  libtinygltf-dev libdraco-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libimgui-dev \
+  libtinygltf-dev libdraco-dev libmeshoptimizer-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libimgui-dev \
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri \
   xvfb xauth gnuplot-nox clang libclang-rt-14-dev

@@ -3,7 +3,11 @@
 #include "gltf_compressed.hpp"
 
 #include <draco/compression/decode.h>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
 
 #include <cstring>
 
@@ -178,7 +182,7 @@ private:
 
 } // namespace
 
-bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out) {
+bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out, std::vector<int> &fallbacks) {
     auto u32 = [&](size_t at) {
         uint32_t v;
         std::memcpy(&v, bytes.data() + at, 4);
@@ -188,7 +192,8 @@ bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::
     const size_t json_at = glb ? 20 : 0, json_size = glb ? u32(12) : bytes.size();
     const char *json_text = reinterpret_cast<const char *>(bytes.data() + json_at);
     const std::string_view text(json_text, json_size);
-    if (text.find("KHR_draco_mesh_compression") == std::string_view::npos) return false;
+    if (text.find("KHR_draco_mesh_compression") == std::string_view::npos && text.find("EXT_meshopt_compression") == std::string_view::npos)
+        return false;
     nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return false;
     bool changed = false;
@@ -210,6 +215,18 @@ bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::
                     if (i < accessors->size() && (*accessors)[i].is_object() && !(*accessors)[i].contains("bufferView"))
                         (*accessors)[i]["bufferView"] = *view, changed = true;
                 }
+    if (auto *buffers = doc.contains("buffers") && doc["buffers"].is_array() ? &doc["buffers"] : nullptr)
+        for (size_t k = glb ? 1 : 0; k < buffers->size(); ++k) {
+            nlohmann::json &b = (*buffers)[k];
+            const auto *ext = at(b, "extensions");
+            const auto *meshopt = ext ? at(*ext, "EXT_meshopt_compression") : nullptr;
+            const auto *fallback = meshopt ? at(*meshopt, "fallback") : nullptr;
+            if (!fallback || *fallback != true || b.contains("uri")) continue;
+            b["uri"] = "data:application/octet-stream;base64,AA==";
+            b["byteLength"] = 1;
+            fallbacks.push_back(int(k));
+            changed = true;
+        }
     if (!changed) return false;
     std::string json = doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     if (!glb) {
@@ -230,5 +247,88 @@ bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::
 }
 
 void decode_draco(const std::string &name, tinygltf::Model &g, const Limits &limits) { Draco(name, g, limits).run(); }
+
+void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &limits, const std::vector<int> &fallbacks) {
+    struct Stream {
+        size_t view, buffer, offset, length, stride, count;
+        std::string mode, filter;
+    };
+    std::vector<Stream> streams;
+    uint64_t decoded = 0;
+    for (size_t k = 0; k < g.bufferViews.size(); ++k) {
+        const auto it = g.bufferViews[k].extensions.find("EXT_meshopt_compression");
+        const std::string at = name + ": bufferView " + str(k) + " EXT_meshopt_compression: ";
+        if (it == g.bufferViews[k].extensions.end()) {
+            const int b = g.bufferViews[k].buffer;
+            if (std::find(fallbacks.begin(), fallbacks.end(), b) != fallbacks.end())
+                throw ModelError(name + ": bufferView " + str(k) + " lies in buffer " + std::to_string(b) +
+                                 ", a fallback buffer without data, but has no EXT_meshopt_compression to decode it from");
+            continue;
+        }
+        const tinygltf::Value &e = it->second;
+        auto number = [&](const char *key, bool required, size_t otherwise) -> size_t {
+            if (!e.Has(key)) {
+                if (required) throw ModelError(at + "has no " + key);
+                return otherwise;
+            }
+            const tinygltf::Value &v = e.Get(key);
+            if (!v.IsNumber() || v.GetNumberAsDouble() < 0 || v.GetNumberAsDouble() > 9.0e15 || v.GetNumberAsDouble() != std::floor(v.GetNumberAsDouble()))
+                throw ModelError(at + key + " is not a non-negative integer");
+            return size_t(v.GetNumberAsDouble());
+        };
+        auto text = [&](const char *key, const char *otherwise) {
+            if (!e.Has(key)) return std::string(otherwise);
+            if (!e.Get(key).IsString()) throw ModelError(at + key + " is not a string");
+            return e.Get(key).Get<std::string>();
+        };
+        if (!e.IsObject()) throw ModelError(at + "is not an object");
+        Stream s{k, number("buffer", true, 0), number("byteOffset", false, 0), number("byteLength", true, 0),
+                 number("byteStride", true, 0), number("count", true, 0), text("mode", ""), text("filter", "NONE")};
+        if (s.buffer >= g.buffers.size() || std::find(fallbacks.begin(), fallbacks.end(), int(s.buffer)) != fallbacks.end())
+            throw ModelError(at + "buffer " + str(s.buffer) + (s.buffer >= g.buffers.size() ? " does not exist" : " is a fallback buffer without data"));
+        const size_t have = g.buffers[s.buffer].data.size();
+        if (s.offset > have || s.length > have - s.offset)
+            throw ModelError(at + "bytes " + str(s.offset) + ".." + str(uint64_t(s.offset) + s.length) + " run past buffer " + str(s.buffer) + " of " + str(have) + " bytes");
+        if (s.mode == "ATTRIBUTES") {
+            if (s.stride == 0 || s.stride > 256 || s.stride % 4 != 0) throw ModelError(at + "byteStride " + str(s.stride) + " is not a multiple of 4 in 4..256 (ATTRIBUTES)");
+        } else if (s.mode == "TRIANGLES" || s.mode == "INDICES") {
+            if (s.stride != 2 && s.stride != 4) throw ModelError(at + "byteStride " + str(s.stride) + " is not 2 or 4 (" + s.mode + ")");
+            if (s.mode == "TRIANGLES" && s.count % 3 != 0) throw ModelError(at + "count " + str(s.count) + " is not a multiple of 3 (TRIANGLES)");
+        } else {
+            throw ModelError(at + "mode '" + s.mode + "' is not ATTRIBUTES, TRIANGLES or INDICES");
+        }
+        const bool stride_ok = s.filter == "NONE" || (s.filter == "OCTAHEDRAL" && (s.stride == 4 || s.stride == 8)) ||
+                               (s.filter == "QUATERNION" && s.stride == 8) || (s.filter == "EXPONENTIAL" && s.stride % 4 == 0);
+        if (s.filter != "NONE" && s.filter != "OCTAHEDRAL" && s.filter != "QUATERNION" && s.filter != "EXPONENTIAL")
+            throw ModelError(at + "filter '" + s.filter + "' is not NONE, OCTAHEDRAL, QUATERNION or EXPONENTIAL");
+        if (!stride_ok || (s.filter != "NONE" && s.mode != "ATTRIBUTES"))
+            throw ModelError(at + "filter " + s.filter + " does not apply to " + s.mode + " data of byteStride " + str(s.stride));
+        if (s.count > limits.max_file_bytes / s.stride || (decoded += uint64_t(s.count) * s.stride) > limits.max_file_bytes)
+            throw ModelError(at + "the decoded views are over the limit of " + str(limits.max_file_bytes) + " bytes (max_file_bytes)");
+        if (g.bufferViews[k].byteLength > s.count * s.stride)
+            throw ModelError(at + "the view's byteLength " + str(g.bufferViews[k].byteLength) + " is more than the " + str(s.count * s.stride) +
+                             " bytes its data decodes to (count x byteStride)");
+        streams.push_back(s);
+    }
+    for (const Stream &s : streams) {
+        std::vector<unsigned char> out(s.count * s.stride);
+        const unsigned char *in = g.buffers[s.buffer].data.data() + s.offset;
+        const int rc = s.mode == "ATTRIBUTES" ? meshopt_decodeVertexBuffer(out.data(), s.count, s.stride, in, s.length)
+                       : s.mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(out.data(), s.count, s.stride, in, s.length)
+                                               : meshopt_decodeIndexSequence(out.data(), s.count, s.stride, in, s.length);
+        if (rc != 0)
+            throw ModelError(name + ": bufferView " + str(s.view) + " EXT_meshopt_compression: the " + s.mode + " data (" + str(s.length) +
+                             " bytes from byte " + str(s.offset) + " of buffer " + str(s.buffer) + ") does not decode (meshoptimizer error " +
+                             std::to_string(rc) + "); the data is corrupt or truncated");
+        if (s.filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out.data(), s.count, s.stride);
+        else if (s.filter == "QUATERNION") meshopt_decodeFilterQuat(out.data(), s.count, s.stride);
+        else if (s.filter == "EXPONENTIAL") meshopt_decodeFilterExp(out.data(), s.count, s.stride);
+        tinygltf::BufferView &bv = g.bufferViews[s.view];
+        bv.buffer = int(g.buffers.size());
+        bv.byteOffset = 0;
+        g.buffers.emplace_back();
+        g.buffers.back().data = std::move(out);
+    }
+}
 
 } // namespace models

@@ -162,7 +162,8 @@ private:
         const std::string &v = g_.asset.version;
         if (v.empty()) fail("the file has no 'asset' object with a 'version' (required by glTF 2.0); add \"asset\": {\"version\": \"2.0\"}");
         if (v.rfind("2.", 0) != 0) fail("asset.version is '" + v + "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
-        static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_draco_mesh_compression"};
+        static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_draco_mesh_compression",
+                                                "EXT_meshopt_compression"};
         quantized_ = std::find(g_.extensionsRequired.begin(), g_.extensionsRequired.end(), "KHR_mesh_quantization") != g_.extensionsRequired.end();
         for (const auto &e : g_.extensionsRequired)
             if (std::find_if(std::begin(supported), std::end(supported), [&](const char *s) { return e == s; }) == std::end(supported))
@@ -937,9 +938,10 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
     loader.SetImageLoader(keep_image_data, &ctx);
     std::string err, warn;
     bool ok = false;
+    std::vector<int> fallbacks; // meshopt buffers without data
     try {
         std::vector<unsigned char> prepared;
-        const std::vector<unsigned char> &in = prepare_compressed(bytes, glb, prepared) ? prepared : bytes;
+        const std::vector<unsigned char> &in = prepare_compressed(bytes, glb, prepared, fallbacks) ? prepared : bytes;
         ok = glb ? loader.LoadBinaryFromMemory(&g, &err, &warn, in.data(), unsigned(in.size()), "")
                  : loader.LoadASCIIFromString(&g, &err, &warn, reinterpret_cast<const char *>(in.data()), unsigned(in.size()), "");
     } catch (const std::exception &e) {
@@ -955,6 +957,7 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
     };
     if (!ok || !err.empty())
         throw ModelError(name + ": not a valid glTF 2.0 file: " + (err.empty() ? std::string("the parser refused it") : tidy(err)));
+    decode_meshopt(name, g, limits, fallbacks);
     decode_draco(name, g, limits);
     Model m;
     m.name = name;

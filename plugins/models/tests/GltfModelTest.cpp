@@ -8,12 +8,14 @@
 
 #include <glm/gtc/type_ptr.hpp>
 #include <gtest/gtest.h>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -536,11 +538,6 @@ TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
     unknown.replace(unknown.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"EXT_unknown\", ");
     EXPECT_NE(refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"), std::string::npos)
         << refusal(unknown);
-    for (const char *compressed : {"EXT_meshopt_compression"}) {
-        std::string text = text_of(tt);
-        text.replace(text.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"" + std::string(compressed) + "\", ");
-        EXPECT_NE(refusal(text).find("requires the extension " + std::string(compressed)), std::string::npos) << refusal(text);
-    }
 }
 
 // KHR_mesh_quantization: the quantized BoxTextured (tests/data/make_quantized.py) has the
@@ -677,4 +674,93 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
     Limits few;
     few.max_vertices = 20;
     EXPECT_EQ(refusal(doc.dump(), few).rfind(at + "the model's Draco primitives have more than 20 vertices (max_vertices)", 0), 0u) << refusal(doc.dump(), few);
+}
+
+// EXT_meshopt_compression: the meshopt copy of BoxTextured (tests/data/make_meshopt.cpp:
+// EXPONENTIAL positions, OCTAHEDRAL normals, plain uvs, TRIANGLES indices) decodes to the
+// original's vertices in the original's order and its triangles (meshopt's codecs are lossless; the filters'
+// 24-bit mantissas and 16-bit normals are exact to 1e-4 here); damaged streams, a filter on
+// index data, a view left in the fallback buffer and decoded views over max_file_bytes are
+// refused by name.
+TEST(GltfModelTest, MeshoptCopyDecodesLikeTheOriginal) {
+    const fs::path file = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_meshopt.gltf";
+    const Model meshopt = load_file(file);
+    const Model original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
+    ASSERT_EQ(meshopt.vertices.size(), original.vertices.size());
+    ASSERT_EQ(meshopt.indices.size(), original.indices.size());
+    // The index codec may rotate a triangle's vertices (keeping its winding).
+    for (size_t t = 0; t < original.indices.size(); t += 3) {
+        bool same = false;
+        for (size_t r = 0; r < 3; ++r)
+            same = same || (meshopt.indices[t + r] == original.indices[t] && meshopt.indices[t + (r + 1) % 3] == original.indices[t + 1] &&
+                            meshopt.indices[t + (r + 2) % 3] == original.indices[t + 2]);
+        EXPECT_TRUE(same) << "triangle " << t / 3;
+    }
+    for (size_t i = 0; i < original.vertices.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(meshopt.vertices[i].position[c], original.vertices[i].position[c], 1e-6f) << "vertex " << i;
+            EXPECT_NEAR(meshopt.vertices[i].normal[c], original.vertices[i].normal[c], 1e-4f) << "vertex " << i;
+            if (c < 2) {
+                EXPECT_EQ(meshopt.vertices[i].uv[c], original.vertices[i].uv[c]) << "vertex " << i;
+            }
+        }
+
+    const nlohmann::json doc = nlohmann::json::parse(read_bytes(file));
+    auto with_stream = [&](size_t view, const std::function<void(std::vector<unsigned char> &)> &change) {
+        nlohmann::json d = doc;
+        std::vector<unsigned char> data = draco_payload(d); // buffer 0's bytes
+        auto &ext = d["bufferViews"][view]["extensions"]["EXT_meshopt_compression"];
+        std::vector<unsigned char> stream(data.begin() + ext["byteOffset"].get<std::ptrdiff_t>(),
+                                          data.begin() + ext["byteOffset"].get<std::ptrdiff_t>() + ext["byteLength"].get<std::ptrdiff_t>());
+        change(stream);
+        std::copy(stream.begin(), stream.begin() + std::min(stream.size(), ext["byteLength"].get<size_t>()), data.begin() + ext["byteOffset"].get<std::ptrdiff_t>());
+        ext["byteLength"] = stream.size();
+        d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(data);
+        return d.dump();
+    };
+    const std::string at = "test.gltf: bufferView ";
+    for (size_t view : {0u, 1u, 2u, 3u}) {
+        const std::string truncated = with_stream(view, [](std::vector<unsigned char> &s) { s.resize(s.size() / 2); });
+        EXPECT_EQ(refusal(truncated).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u) << refusal(truncated);
+        EXPECT_NE(refusal(truncated).find(") does not decode (meshoptimizer error"), std::string::npos) << refusal(truncated);
+        const std::string header = with_stream(view, [](std::vector<unsigned char> &s) { s[0] = 0x7f; });
+        EXPECT_EQ(refusal(header).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u) << refusal(header);
+    }
+    nlohmann::json filter = doc;
+    filter["bufferViews"][3]["extensions"]["EXT_meshopt_compression"]["filter"] = "OCTAHEDRAL";
+    EXPECT_EQ(refusal(filter.dump()), at + "3 EXT_meshopt_compression: filter OCTAHEDRAL does not apply to TRIANGLES data of byteStride 2");
+    nlohmann::json plain = doc;
+    plain["bufferViews"][2].erase("extensions");
+    EXPECT_EQ(refusal(plain.dump()),
+              at + "2 lies in buffer 1, a fallback buffer without data, but has no EXT_meshopt_compression to decode it from");
+    nlohmann::json huge = doc; // 12 bytes a vertex: 67 MB decoded, over the default 64 MiB
+    huge["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["count"] = 5600000;
+    EXPECT_EQ(refusal(huge.dump()), at + "0 EXT_meshopt_compression: the decoded views are over the limit of 67108864 bytes (max_file_bytes)");
+}
+
+// EXT_meshopt_compression's QUATERNION filter, on an animation's rotation keys (normalized SHORT,
+// 12 bits a component), encoded here with meshoptimizer's own encoders.
+TEST(GltfModelTest, MeshoptQuaternionFilterDecodesRotations) {
+    const float keys[8] = {0, 0, 0, 1, 0, 0, 0.70710678f, 0.70710678f};
+    unsigned char filtered[16];
+    meshopt_encodeFilterQuat(filtered, 2, 8, 12, keys);
+    std::vector<unsigned char> b;
+    append<float>(b, {0.0f, 1.0f}); // the key times, plain
+    std::vector<unsigned char> stream(meshopt_encodeVertexBufferBound(2, 8));
+    stream.resize(meshopt_encodeVertexBuffer(stream.data(), stream.size(), filtered, 2, 8));
+    b.insert(b.end(), stream.begin(), stream.end());
+    const std::string text = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["EXT_meshopt_compression"],
+      "extensionsRequired": ["EXT_meshopt_compression"], "scenes": [{"nodes": [0]}], "nodes": [{}],
+      "buffers": [{"byteLength": )" + std::to_string(b.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + base64(b) + R"("},
+                  {"byteLength": 16, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}],
+      "bufferViews": [{"buffer": 0, "byteLength": 8},
+                      {"buffer": 1, "byteLength": 16, "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 8,
+                       "byteLength": )" + std::to_string(stream.size()) + R"(, "byteStride": 8, "count": 2, "mode": "ATTRIBUTES", "filter": "QUATERNION"}}}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                    {"bufferView": 1, "componentType": 5122, "normalized": true, "count": 2, "type": "VEC4"}],
+      "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}], "samplers": [{"input": 0, "output": 1}]}]})";
+    const Model m = load_model("quat.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.animations.size(), 1u);
+    ASSERT_EQ(m.animations[0].channels[0].values.size(), 8u);
+    for (int e = 0; e < 8; ++e) EXPECT_NEAR(m.animations[0].channels[0].values[size_t(e)], keys[e], 1e-3f) << "component " << e;
 }

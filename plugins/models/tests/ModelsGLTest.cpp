@@ -251,6 +251,10 @@ constexpr double k_quantized_mean = 0.05;
 // of 57,600 pixels differing (by up to 111/255); with 8-bit uvs 0.50/255 and 847 pixels.
 constexpr double k_draco_mean = 0.05;
 constexpr size_t k_draco_pixels = 100;
+// A meshopt copy decodes losslessly but for its filters' rounding (16-bit octahedral normals):
+// measured max 0.12/255, mean 0.00001/255.
+constexpr float k_meshopt_max = 2.0f;
+constexpr double k_meshopt_mean = 0.05;
 // `empty`: the scene without its model, for what the model covers.
 atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0,
                                bool empty = false) {
@@ -377,4 +381,18 @@ TEST(ModelsGLTest, DracoCopyDrawsLikeTheOriginal) {
     EXPECT_LE(d.mean * 255.0, k_draco_mean) << "mean " << d.mean * 255.0 << "/255";
     EXPECT_LE(differing(original, draco), k_draco_pixels);
     EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
+}
+
+// The meshopt copy (tests/data/make_meshopt.cpp) draws like BoxTextured within
+// k_meshopt_max and k_meshopt_mean; fails with the OCTAHEDRAL filter not applied to its
+// normals (measured max 116/255, mean 4.8/255).
+TEST(ModelsGLTest, MeshoptCopyDrawsLikeTheOriginal) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_meshopt.gltf", work_dir() / "BoxTextured_meshopt.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
+    const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
+    const auto meshopt = render_alone("BoxTextured_meshopt.gltf", v);
+    const auto d = atl::image::compare_rgb(original, meshopt);
+    EXPECT_LE(d.max * 255.0f, k_meshopt_max) << "max " << d.max * 255.0f << "/255";
+    EXPECT_LE(d.mean * 255.0, k_meshopt_mean) << "mean " << d.mean * 255.0 << "/255";
 }
