@@ -32,3 +32,12 @@ if(ATOLL_FUZZ)
   target_compile_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
   target_link_options(atoll-gltf-fuzzer PRIVATE ${models_fuzz_flags})
 endif()
+
+# Load time of the compressed copies against the plain file (the README's numbers).
+if(ATOLL_BUILD_TESTS AND ATOLL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(atoll-models-benchmark bench/DecodeBenchmark.cpp)
+  target_include_directories(atoll-models-benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(atoll-models-benchmark PRIVATE atoll_models_gltf benchmark::benchmark)
+  target_compile_definitions(atoll-models-benchmark PRIVATE ATOLL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

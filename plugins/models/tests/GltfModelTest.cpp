@@ -764,3 +764,19 @@ TEST(GltfModelTest, MeshoptQuaternionFilterDecodesRotations) {
     ASSERT_EQ(m.animations[0].channels[0].values.size(), 8u);
     for (int e = 0; e < 8; ++e) EXPECT_NEAR(m.animations[0].channels[0].values[size_t(e)], keys[e], 1e-3f) << "component " << e;
 }
+
+// Both compressed copies as .glb files (their JSON in the JSON chunk, no BIN chunk): the JSON
+// that tinygltf is given instead is written back into a valid container.
+TEST(GltfModelTest, CompressedCopiesLoadAsGlb) {
+    for (const char *name : {"BoxTextured_draco.gltf", "BoxTextured_meshopt.gltf"}) {
+        const fs::path file = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data" / name;
+        std::vector<unsigned char> json = read_bytes(file);
+        json.resize((json.size() + 3) / 4 * 4, ' ');
+        std::vector<unsigned char> glb;
+        append<uint32_t>(glb, {0x46546C67u, 2u, uint32_t(20 + json.size()), uint32_t(json.size()), 0x4E4F534Au});
+        glb.insert(glb.end(), json.begin(), json.end());
+        const Model m = load_model(std::string(name) + ".glb", glb, {}, {}, decode_image);
+        EXPECT_EQ(m.vertices.size(), load_file(file).vertices.size()) << name;
+        EXPECT_EQ(m.indices.size(), 36u) << name;
+    }
+}
