@@ -1,8 +1,7 @@
 // Compressed glTF geometry, decoded into plain buffers before the loader's checks see the
 // model: KHR_draco_mesh_compression (Debian's libdraco) and EXT_meshopt_compression (Debian's
-// libmeshoptimizer). Each decoded accessor points at a
-// new, tightly packed buffer view of a new buffer, so the rest of the loader reads it like any
-// other. Private to the models plugin's loading path.
+// libmeshoptimizer). Each decoded accessor or view points at a new, tightly packed buffer, so
+// the rest of the loader reads it like any other. Private to the models plugin's loading path.
 #pragma once
 
 #include "gltf_model.hpp"
@@ -18,8 +17,8 @@ namespace models {
 // the file tinygltf accepts to `out` and returns true: a Draco primitive's indices accessor
 // points at the Draco payload's view until decode_draco replaces it; a meshopt fallback buffer
 // without data (no uri) holds one byte until decode_meshopt gives its views their decoded
-// buffers, its index added to `fallbacks`. Files without one are not
-// re-parsed, nor are files whose JSON does not parse (tinygltf refuses them with its message).
+// buffers, its index added to `fallbacks`. Files without one are not re-parsed, nor are files
+// whose JSON does not parse (tinygltf refuses them with its message).
 bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out, std::vector<int> &fallbacks);
 
 // Decodes every primitive's KHR_draco_mesh_compression payload (the accessors' counts count
