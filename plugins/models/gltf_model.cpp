@@ -2,6 +2,7 @@
 // before anything is copied (tinygltf 2.7.0 accepts indices past the vertex count, accessors
 // past their buffer view, node cycles, non-finite positions and returns success with errors).
 #include "gltf_model.hpp"
+#include "gltf_compressed.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -20,13 +21,6 @@
 #pragma GCC diagnostic ignored "-Wsign-compare"
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-// PNG only: Debian's stb_image JPEG decoder reads out of bounds on malformed Huffman tables
-// (found by plugins/models/fuzz); external JPEGs go through the host's image service instead.
-#define STBI_ONLY_PNG
-#define STBI_NO_STDIO
-#include <stb_image.h>
 // Our own file and image callbacks only: tinygltf never opens a file or decodes an image.
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_FS
@@ -60,8 +54,7 @@ struct Context {
     const std::string *name;
     const Limits *limits;
     const ReadFile *read_file;
-    const DecodeImage *decode_image;
-    std::vector<Texture> *embedded; // decoded by the image callback, by image index
+    std::vector<std::vector<unsigned char>> *embedded; // encoded bytes, kept by the image callback, by image index
     const tinygltf::Model *model;   // being parsed: its buffers exist when images are decoded
     std::string failure;            // the first refusal inside a callback
 };
@@ -89,8 +82,9 @@ bool fs_write(std::string *err, const std::string &, const std::vector<unsigned 
     return false;
 }
 
-// Embedded images (data URIs, buffer views): the header's size is checked before decoding.
-bool load_image_data(tinygltf::Image *image, const int index, std::string *err, std::string *, int, int,
+// Embedded images (data URIs, buffer views): their encoded bytes are kept here and decoded,
+// like external ones, through DecodeImage once a material uses them.
+bool keep_image_data(tinygltf::Image *image, const int index, std::string *err, std::string *, int, int,
                      const unsigned char *bytes, int size, void *user) {
     auto *c = static_cast<Context *>(user);
     auto fail = [&](const std::string &why) {
@@ -100,7 +94,7 @@ bool load_image_data(tinygltf::Image *image, const int index, std::string *err, 
         return false;
     };
     // tinygltf hands over a buffer view's bytes without checking that the view lies inside its
-    // buffer, and decodes images before the loader's own bounds checks run.
+    // buffer, and calls this before the loader's own bounds checks run.
     if (image->bufferView >= 0) {
         const auto &bv = c->model->bufferViews[size_t(image->bufferView)];
         const size_t have = c->model->buffers[size_t(bv.buffer)].data.size();
@@ -109,24 +103,10 @@ bool load_image_data(tinygltf::Image *image, const int index, std::string *err, 
                         str(uint64_t(bv.byteOffset) + bv.byteLength) + ") runs past buffer " + std::to_string(bv.buffer) + " of " +
                         str(have) + " bytes");
     }
-    int w = 0, h = 0, n = 0;
-    if (bytes && size >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)
-        return fail("embedded JPEG images are not decoded; embed a PNG, or reference the JPEG as an external file (decoded by the host's image service)");
-    if (!bytes || size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &n))
-        return fail(std::string("cannot decode the embedded image (") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown") +
-                    "); embed a PNG");
-    if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > c->limits->max_texture_pixels)
-        return fail(str(uint64_t(w)) + "x" + str(uint64_t(h)) + " pixels is over the limit of " +
-                    str(c->limits->max_texture_pixels) + " (max_texture_pixels); use a smaller texture");
-    unsigned char *pixels = stbi_load_from_memory(bytes, size, &w, &h, &n, 4);
-    if (!pixels) return fail(std::string("corrupt embedded image: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown"));
-    Texture t;
-    t.width = uint32_t(w), t.height = uint32_t(h);
-    t.rgba.assign(pixels, pixels + size_t(w) * size_t(h) * 4);
-    stbi_image_free(pixels);
+    if (!bytes || size <= 0) return fail("the embedded image has no bytes");
+    if (index < 0) return fail("has no index");
     if (size_t(index) >= c->embedded->size()) c->embedded->resize(size_t(index) + 1);
-    (*c->embedded)[size_t(index)] = std::move(t);
-    image->width = w, image->height = h, image->component = 4;
+    (*c->embedded)[size_t(index)].assign(bytes, bytes + size);
     return true;
 }
 
@@ -170,7 +150,8 @@ public:
         draws();
     }
 
-    std::vector<Texture> embedded; // by image index
+    std::vector<std::vector<unsigned char>> embedded; // encoded, by image index
+    const ReadFile *read_file = nullptr;
     const DecodeImage *decode_image = nullptr;
 
 private:
@@ -181,8 +162,12 @@ private:
         const std::string &v = g_.asset.version;
         if (v.empty()) fail("the file has no 'asset' object with a 'version' (required by glTF 2.0); add \"asset\": {\"version\": \"2.0\"}");
         if (v.rfind("2.", 0) != 0) fail("asset.version is '" + v + "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
+        static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_draco_mesh_compression",
+                                                "EXT_meshopt_compression"};
+        quantized_ = std::find(g_.extensionsRequired.begin(), g_.extensionsRequired.end(), "KHR_mesh_quantization") != g_.extensionsRequired.end();
         for (const auto &e : g_.extensionsRequired)
-            fail("requires the extension " + e + ", which this loader does not implement");
+            if (std::find_if(std::begin(supported), std::end(supported), [&](const char *s) { return e == s; }) == std::end(supported))
+                fail("requires the extension " + e + ", which this loader does not implement; export the model without it");
     }
 
     void check_buffers() {
@@ -226,6 +211,10 @@ private:
                 if (v.size() != count) fail(at + ": " + what + " has " + str(v.size()) + " numbers, not " + str(count));
                 for (size_t e = 0; e < count; ++e) out[e] = float(v[e]);
             };
+            for (double w : src.weights) {
+                if (!std::isfinite(w)) fail(at + ": weights has a non-finite number");
+                d.weights.push_back(float(w));
+            }
             vec(src.translation, 3, "translation", glm::value_ptr(d.translation));
             vec(src.scale, 3, "scale", glm::value_ptr(d.scale));
             if (!src.rotation.empty()) {
@@ -286,7 +275,7 @@ private:
         default: return 0;
         }
     }
-    View view(int index, const std::string &use, std::initializer_list<int> types, std::initializer_list<int> components) const {
+    View view(int index, const std::string &use, std::initializer_list<int> types, const std::vector<int> &components) const {
         if (index < 0 || size_t(index) >= g_.accessors.size()) fail(use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) + " accessors)");
         const auto &a = g_.accessors[size_t(index)];
         const std::string at = use + ": accessor " + std::to_string(index);
@@ -340,6 +329,31 @@ private:
         }
     }
 
+    // A vertex attribute's accessor: float as glTF 2.0 has them (TEXCOORD also normalized
+    // UNSIGNED_BYTE/SHORT), or with KHR_mesh_quantization the integer types it allows: POSITION
+    // and TEXCOORD any 8/16-bit type, normalized or not; NORMAL normalized BYTE or SHORT; morph
+    // target deltas BYTE or SHORT.
+    enum Semantic { k_position, k_normal, k_texcoord, k_target };
+    View attribute(int index, const std::string &use, int type, Semantic semantic) const {
+        using I = std::vector<int>;
+        constexpr int f = TINYGLTF_COMPONENT_TYPE_FLOAT, b = TINYGLTF_COMPONENT_TYPE_BYTE, ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                      s = TINYGLTF_COMPONENT_TYPE_SHORT, us = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        const I quantized = semantic == k_normal ? I{f, b, s} : semantic == k_target ? I{f, b, s} : I{f, b, ub, s, us};
+        const I core = semantic == k_texcoord ? I{f, ub, us} : I{f};
+        if (index >= 0 && size_t(index) < g_.accessors.size()) {
+            const auto &a = g_.accessors[size_t(index)];
+            const I &allowed = quantized_ ? quantized : core;
+            if (std::find(allowed.begin(), allowed.end(), a.componentType) == allowed.end() && !quantized_ &&
+                std::find(quantized.begin(), quantized.end(), a.componentType) != quantized.end())
+                fail(use + ": accessor " + std::to_string(index) + " has integer componentType " + std::to_string(a.componentType) +
+                     ", which needs the extension KHR_mesh_quantization in extensionsRequired");
+            const bool must_normalize = a.componentType != f && (semantic == k_normal || (!quantized_ && semantic == k_texcoord));
+            if (must_normalize && !a.normalized)
+                fail(use + ": accessor " + std::to_string(index) + " has integer components that are not normalized (required here)");
+        }
+        return view(index, use, {type}, quantized_ ? quantized : core);
+    }
+
     static std::string prim_at(size_t mesh, size_t prim) { return "mesh " + str(mesh) + " primitive " + str(prim); }
 
     // The vertex limit is checked from the accessors' counts before any vertex is decoded.
@@ -353,13 +367,64 @@ private:
                 uint64_t n = g_.accessors[size_t(it->second)].count;
                 if (prim.indices >= 0 && size_t(prim.indices) < g_.accessors.size() && prim.attributes.find("NORMAL") == prim.attributes.end())
                     n = std::max<uint64_t>(n, g_.accessors[size_t(prim.indices)].count); // flat normals un-index
-                total += n;
+                total += n * (1 + prim.targets.size()); // each morph target holds a delta per vertex
                 if (total > limits_.max_vertices)
                     fail(prim_at(m, p) + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices); raise the limit or simplify the model");
             }
     }
 
+    void samplers() {
+        auto one_of = [&](int v, std::initializer_list<int> allowed, const std::string &what) {
+            if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(what + " " + std::to_string(v) + " is not a glTF value for it");
+        };
+        for (size_t k = 0; k < g_.samplers.size(); ++k) {
+            const auto &src = g_.samplers[k];
+            const std::string at = "sampler " + str(k);
+            Sampler d;
+            if (src.magFilter != -1) one_of(src.magFilter, {9728, 9729}, at + ": magFilter"), d.mag_filter = src.magFilter;
+            if (src.minFilter != -1) one_of(src.minFilter, {9728, 9729, 9984, 9985, 9986, 9987}, at + ": minFilter"), d.min_filter = src.minFilter;
+            one_of(src.wrapS, {33071, 33648, 10497}, at + ": wrapS");
+            one_of(src.wrapT, {33071, 33648, 10497}, at + ": wrapT");
+            d.wrap_s = src.wrapS, d.wrap_t = src.wrapT;
+            m_.samplers.push_back(d);
+        }
+    }
+
+    // KHR_texture_transform on a textureInfo: the spec's matrix, translation * rotation * scale,
+    // and its texCoord override.
+    void texture_transform(const tinygltf::ExtensionMap &extensions, const std::string &at, Material &d) {
+        const auto it = extensions.find("KHR_texture_transform");
+        if (it == extensions.end()) return;
+        const tinygltf::Value &t = it->second;
+        const std::string where = at + ": KHR_texture_transform";
+        if (!t.IsObject()) fail(where + " is not an object");
+        auto number = [&](const tinygltf::Value &v, const std::string &what) {
+            if (!v.IsNumber()) fail(where + ": " + what + " is not a number");
+            const double x = v.GetNumberAsDouble();
+            if (!std::isfinite(x)) fail(where + ": " + what + " is not finite");
+            return float(x);
+        };
+        auto pair = [&](const char *key, glm::vec2 value) {
+            if (!t.Has(key)) return value;
+            const tinygltf::Value &v = t.Get(key);
+            if (!v.IsArray() || v.ArrayLen() != 2) fail(where + ": " + key + " is not an array of 2 numbers");
+            return glm::vec2(number(v.Get(0), key), number(v.Get(1), key));
+        };
+        const glm::vec2 offset = pair("offset", glm::vec2(0.0f)), scale = pair("scale", glm::vec2(1.0f));
+        const float r = t.Has("rotation") ? number(t.Get("rotation"), "rotation") : 0.0f;
+        const glm::mat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+        const glm::mat3 rotation(std::cos(r), std::sin(r), 0, -std::sin(r), std::cos(r), 0, 0, 0, 1);
+        const glm::mat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+        d.uv_transform = translation * rotation * scaling;
+        if (t.Has("texCoord")) {
+            const tinygltf::Value &c = t.Get("texCoord");
+            if (!c.IsInt() || c.GetNumberAsInt() < 0) fail(where + ": texCoord is not a non-negative integer");
+            d.tex_coord = c.GetNumberAsInt();
+        }
+    }
+
     void materials() {
+        samplers();
         m_.textures.resize(g_.images.size());
         std::vector<bool> image_ready(g_.images.size(), false);
         for (size_t k = 0; k < g_.materials.size(); ++k) {
@@ -372,17 +437,25 @@ private:
                 d.base_color[c] = float(f[size_t(c)]);
                 if (!std::isfinite(d.base_color[c])) fail(at + ": baseColorFactor is not finite");
             }
+            if (src.alphaMode != "OPAQUE" && src.alphaMode != "MASK" && src.alphaMode != "BLEND")
+                fail(at + ": alphaMode '" + src.alphaMode + "' is not OPAQUE, MASK or BLEND");
             d.mask = src.alphaMode == "MASK";
             d.blend = src.alphaMode == "BLEND";
-            if (d.blend) warn(at + ": alphaMode BLEND is drawn opaque (blending is not implemented)");
+            d.double_sided = src.doubleSided;
             d.cutoff = float(src.alphaCutoff);
             if (!std::isfinite(d.cutoff)) fail(at + ": alphaCutoff is not finite");
-            const int t = src.pbrMetallicRoughness.baseColorTexture.index;
+            const auto &info = src.pbrMetallicRoughness.baseColorTexture;
+            const int t = info.index;
             if (t >= 0) {
                 if (size_t(t) >= g_.textures.size()) fail(at + ": baseColorTexture " + std::to_string(t) + " does not exist");
-                if (src.pbrMetallicRoughness.baseColorTexture.texCoord != 0)
-                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(src.pbrMetallicRoughness.baseColorTexture.texCoord) + ", which is not loaded; the texture is ignored");
+                d.tex_coord = info.texCoord;
+                texture_transform(info.extensions, at + " baseColorTexture", d);
+                if (d.tex_coord < 0 || d.tex_coord > 1)
+                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(d.tex_coord) + " (only 0 and 1 are loaded); the texture is ignored");
                 else {
+                    const int sampler = g_.textures[size_t(t)].sampler;
+                    if (sampler >= int(g_.samplers.size())) fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) + " does not exist");
+                    d.sampler = sampler < 0 ? -1 : sampler;
                     const int img = g_.textures[size_t(t)].source;
                     if (img < 0 || size_t(img) >= g_.images.size()) fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
                     if (!image_ready[size_t(img)]) {
@@ -396,28 +469,71 @@ private:
         }
     }
 
+    // Every image, embedded or external, is decoded by decode_image from its encoded bytes.
     Texture image(size_t k) {
         const auto &im = g_.images[k];
         const std::string at = "image " + str(k);
+        std::vector<unsigned char> external;
+        const std::vector<unsigned char> *bytes = nullptr;
         if (!im.uri.empty() && im.uri.rfind("data:", 0) != 0) {
-            if (!decode_image || !*decode_image) fail(at + ": external image '" + im.uri + "' cannot be read here");
-            Texture t;
+            if (!read_file || !*read_file) fail(at + ": external image '" + im.uri + "' cannot be read here");
             try {
-                t = (*decode_image)(im.uri, limits_.max_texture_pixels);
+                external = (*read_file)(strip_dot(im.uri), limits_.max_file_bytes);
             } catch (const std::exception &e) {
                 fail(at + ": " + e.what());
             }
-            if (t.width == 0 || t.height == 0 || t.rgba.size() != size_t(t.width) * t.height * 4) fail(at + ": '" + im.uri + "' decoded to no pixels");
-            return t;
+            bytes = &external;
+        } else {
+            if (k >= embedded.size() || embedded[k].empty()) fail(at + ": the embedded image has no data (no bufferView and no data URI)");
+            bytes = &embedded[k];
         }
-        if (k >= embedded.size() || embedded[k].rgba.empty()) fail(at + ": the embedded image was not decoded (see the messages above)");
-        return std::move(embedded[k]);
+        if (!decode_image || !*decode_image) fail(at + ": images cannot be decoded here");
+        Texture t;
+        try {
+            t = (*decode_image)(name_ + ": " + at + (external.empty() ? "" : " ('" + im.uri + "')"), *bytes, limits_.max_texture_pixels);
+        } catch (const std::exception &e) {
+            std::string why = e.what();
+            if (why.find("too_large") != std::string::npos) why += " (max_texture_pixels is " + str(limits_.max_texture_pixels) + ")";
+            fail(why.rfind(name_ + ": ", 0) == 0 ? why.substr(name_.size() + 2) : at + ": " + why);
+        }
+        if (t.width == 0 || t.height == 0 || t.rgba.size() != size_t(t.width) * t.height * 4) fail(at + ": decoded to no pixels");
+        if (uint64_t(t.width) * t.height > limits_.max_texture_pixels)
+            fail(at + ": " + str(t.width) + "x" + str(t.height) + " pixels is over the limit of " + str(limits_.max_texture_pixels) +
+                 " (max_texture_pixels); use a smaller texture");
+        if (bytes != &external) std::vector<unsigned char>().swap(embedded[k]); // decoded once, by image_ready
+        return t;
     }
 
     void meshes() {
         mesh_primitives_.resize(g_.meshes.size());
-        for (size_t m = 0; m < g_.meshes.size(); ++m)
-            for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p) primitive(m, p);
+        mesh_targets_.assign(g_.meshes.size(), 0);
+        for (size_t m = 0; m < g_.meshes.size(); ++m) {
+            const auto &prims = g_.meshes[m].primitives;
+            for (size_t p = 0; p < prims.size(); ++p) {
+                if (prims[p].targets.size() != prims[0].targets.size())
+                    fail(prim_at(m, p) + ": has " + str(prims[p].targets.size()) + " morph targets but primitive 0 has " + str(prims[0].targets.size()) +
+                         " (every primitive of a mesh has the same number)");
+                primitive(m, p);
+            }
+            if (!prims.empty()) mesh_targets_[m] = prims[0].targets.size();
+            const auto &w = g_.meshes[m].weights;
+            if (!w.empty() && w.size() != mesh_targets_[m])
+                fail("mesh " + str(m) + ": weights has " + str(w.size()) + " numbers for " + str(mesh_targets_[m]) + " morph targets");
+            for (double x : w)
+                if (!std::isfinite(x)) fail("mesh " + str(m) + ": weights has a non-finite number");
+        }
+        // Rest weights per node: its own, else its mesh's, else zero.
+        for (size_t k = 0; k < m_.nodes.size(); ++k) {
+            Node &n = m_.nodes[k];
+            const size_t targets = n.mesh >= 0 ? mesh_targets_[size_t(n.mesh)] : 0;
+            if (!n.weights.empty() && n.weights.size() != targets)
+                fail("node " + str(k) + ": weights has " + str(n.weights.size()) + " numbers for the " + str(targets) + " morph targets of its mesh");
+            if (n.weights.empty() && targets) {
+                const auto &w = g_.meshes[size_t(n.mesh)].weights;
+                n.weights.assign(targets, 0.0f);
+                for (size_t t = 0; t < w.size(); ++t) n.weights[t] = float(w[t]);
+            }
+        }
     }
 
     void primitive(size_t m, size_t p) {
@@ -434,19 +550,29 @@ private:
             return it == src.attributes.end() ? -1 : it->second;
         };
         if (attr("POSITION") < 0) fail(at + ": has no POSITION attribute");
-        const View pos = view(attr("POSITION"), at + " POSITION", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+        const View pos = attribute(attr("POSITION"), at + " POSITION", TINYGLTF_TYPE_VEC3, k_position);
         const size_t n = pos.count;
         auto same_count = [&](const View &v, const char *what, int index) {
             if (v.count != n) fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) + " elements but POSITION has " + str(n));
         };
-        View nor, uv, joints, weights;
-        const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0;
+        View nor, uv, uv1, color, joints, weights;
+        const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0, has_uv1 = attr("TEXCOORD_1") >= 0;
+        const bool has_color = attr("COLOR_0") >= 0;
         const bool skinned = attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0;
-        if (has_normal) nor = view(attr("NORMAL"), at + " NORMAL", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}), same_count(nor, "NORMAL", attr("NORMAL"));
+        if (has_normal) nor = attribute(attr("NORMAL"), at + " NORMAL", TINYGLTF_TYPE_VEC3, k_normal), same_count(nor, "NORMAL", attr("NORMAL"));
         if (has_uv)
-            uv = view(attr("TEXCOORD_0"), at + " TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
-                      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
+            uv = attribute(attr("TEXCOORD_0"), at + " TEXCOORD_0", TINYGLTF_TYPE_VEC2, k_texcoord),
             same_count(uv, "TEXCOORD_0", attr("TEXCOORD_0"));
+        if (has_uv1)
+            uv1 = attribute(attr("TEXCOORD_1"), at + " TEXCOORD_1", TINYGLTF_TYPE_VEC2, k_texcoord),
+            same_count(uv1, "TEXCOORD_1", attr("TEXCOORD_1"));
+        if (has_color) {
+            color = view(attr("COLOR_0"), at + " COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+            same_count(color, "COLOR_0", attr("COLOR_0"));
+            if (color.component != TINYGLTF_COMPONENT_TYPE_FLOAT && !color.normalized)
+                fail(at + " COLOR_0: accessor " + std::to_string(attr("COLOR_0")) + " has integer components that are not normalized (glTF requires \"normalized\": true)");
+        }
         if (skinned) {
             joints = view(attr("JOINTS_0"), at + " JOINTS_0", {TINYGLTF_TYPE_VEC4}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
             weights = view(attr("WEIGHTS_0"), at + " WEIGHTS_0", {TINYGLTF_TYPE_VEC4},
@@ -454,6 +580,21 @@ private:
             same_count(joints, "JOINTS_0", attr("JOINTS_0"));
             same_count(weights, "WEIGHTS_0", attr("WEIGHTS_0"));
         }
+        // Morph targets: VEC3 deltas (float, or integers under KHR_mesh_quantization), as many as
+        // the vertices.
+        std::vector<View> target_pos(src.targets.size()), target_nor(src.targets.size());
+        for (size_t t = 0; t < src.targets.size(); ++t)
+            for (const auto &[semantic, index] : src.targets[t]) {
+                const std::string what = "target " + str(t) + " " + semantic;
+                if (semantic != "POSITION" && semantic != "NORMAL" && semantic != "TANGENT") {
+                    warn(at + " " + what + ": only POSITION, NORMAL and TANGENT are morphed; ignored");
+                    continue;
+                }
+                const View v = attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "NORMAL" ? k_normal : k_target);
+                same_count(v, what.c_str(), index);
+                if (semantic == "POSITION") target_pos[t] = v;
+                else if (semantic == "NORMAL") target_nor[t] = v;
+            }
         // The triangle list, every index checked against the vertex count.
         std::vector<uint32_t> list;
         if (src.indices >= 0) {
@@ -520,6 +661,15 @@ private:
                     v.uv[c] = component(uv, i, c);
                     if (!std::isfinite(v.uv[c])) v.uv[c] = 0.0f, ++bad_uvs_;
                 }
+            if (has_uv1)
+                for (int c = 0; c < 2; ++c) {
+                    v.uv1[c] = component(uv1, i, c);
+                    if (!std::isfinite(v.uv1[c])) v.uv1[c] = 0.0f, ++bad_uvs_;
+                }
+            for (int c = 0; c < 4; ++c) {
+                v.color[c] = has_color && c < color.components ? component(color, i, c) : 1.0f;
+                if (!std::isfinite(v.color[c])) v.color[c] = 1.0f, ++bad_colors_;
+            }
             return v;
         };
         auto skin_of = [&](size_t i) {
@@ -535,11 +685,13 @@ private:
                 for (float &w : s.weights) w /= sum;
             return s;
         };
-        const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_;
+        const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_, before_colors = bad_colors_;
+        std::vector<uint32_t> source; // the glTF vertex each drawn vertex is, for morph targets
         if (has_normal) {
             for (size_t i = 0; i < n; ++i) {
                 m_.vertices.push_back(vertex(i));
                 if (skinned) skin_buffer_.push_back(skin_of(i));
+                source.push_back(uint32_t(i));
             }
             for (uint32_t t : tris) m_.indices.push_back(out.first_vertex + t);
         } else {
@@ -555,11 +707,13 @@ private:
                     m_.indices.push_back(uint32_t(m_.vertices.size()));
                     m_.vertices.push_back(v[k]);
                     if (skinned) skin_buffer_.push_back(skin_of(tris[t + size_t(k)]));
+                    source.push_back(tris[t + size_t(k)]);
                 }
             }
         }
         if (bad_normals_ > before_normals) warn(at + " NORMAL: " + str(bad_normals_ - before_normals) + " non-finite normals are set to zero");
-        if (bad_uvs_ > before_uvs) warn(at + " TEXCOORD_0: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
+        if (bad_uvs_ > before_uvs) warn(at + " TEXCOORD_0/1: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
+        if (bad_colors_ > before_colors) warn(at + " COLOR_0: " + str(bad_colors_ - before_colors) + " non-finite components are set to 1");
         if (bad_weights_ > before_weights) warn(at + " WEIGHTS_0: " + str(bad_weights_ - before_weights) + " negative or non-finite weights are set to zero");
         if (m_.vertices.size() > limits_.max_vertices) fail(at + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices)");
         out.vertex_count = uint32_t(m_.vertices.size()) - out.first_vertex;
@@ -568,6 +722,28 @@ private:
         for (uint32_t i = out.first_vertex; i < out.first_vertex + out.vertex_count; ++i) {
             out.lo = glm::min(out.lo, glm::make_vec3(m_.vertices[i].position));
             out.hi = glm::max(out.hi, glm::make_vec3(m_.vertices[i].position));
+        }
+        if (!src.targets.empty()) {
+            Morph mo;
+            mo.first_vertex = out.first_vertex, mo.count = out.vertex_count, mo.targets = uint32_t(src.targets.size());
+            mo.position.assign(size_t(mo.targets) * mo.count, glm::vec3(0.0f));
+            if (has_normal) mo.normal.assign(mo.position.size(), glm::vec3(0.0f));
+            size_t bad = 0;
+            auto delta = [&](const View &v, uint32_t i) {
+                glm::vec3 d(0.0f);
+                if (!v.base) return d;
+                for (int c = 0; c < 3; ++c) d[c] = component(v, i, c);
+                if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z)) d = glm::vec3(0.0f), ++bad;
+                return d;
+            };
+            for (uint32_t t = 0; t < mo.targets; ++t)
+                for (uint32_t j = 0; j < mo.count; ++j) {
+                    mo.position[size_t(t) * mo.count + j] = delta(target_pos[t], source[j]);
+                    if (has_normal) mo.normal[size_t(t) * mo.count + j] = delta(target_nor[t], source[j]);
+                }
+            if (bad) warn(at + ": " + str(bad) + " non-finite morph target deltas are set to zero");
+            out.morph = int(m_.morphs.size());
+            m_.morphs.push_back(std::move(mo));
         }
         skinned_ranges_.push_back({out.first_vertex, out.vertex_count, skinned});
         mesh_primitives_[m].push_back(uint32_t(m_.primitives.size()));
@@ -620,40 +796,49 @@ private:
             for (size_t c = 0; c < src.channels.size(); ++c) {
                 const auto &ch = src.channels[c];
                 const std::string cat = at + " channel " + str(c);
-                if (ch.target_path == "weights") {
-                    warn(cat + ": morph target weights are not animated");
-                    continue;
-                }
                 if (ch.target_node < 0 || size_t(ch.target_node) >= g_.nodes.size()) fail(cat + ": target node " + std::to_string(ch.target_node) + " does not exist");
                 if (ch.sampler < 0 || size_t(ch.sampler) >= src.samplers.size()) fail(cat + ": sampler " + std::to_string(ch.sampler) + " does not exist");
                 const auto &s = src.samplers[size_t(ch.sampler)];
                 Channel out;
                 out.node = ch.target_node;
-                int width = 3;
                 if (ch.target_path == "translation") out.path = Channel::translation;
-                else if (ch.target_path == "rotation") out.path = Channel::rotation, width = 4;
+                else if (ch.target_path == "rotation") out.path = Channel::rotation, out.width = 4;
                 else if (ch.target_path == "scale") out.path = Channel::scale;
-                else fail(cat + ": target path '" + ch.target_path + "' is not translation, rotation, scale or weights");
-                const bool cubic = s.interpolation == "CUBICSPLINE";
-                if (cubic) warn(cat + ": CUBICSPLINE interpolation is played as LINEAR between its keys");
-                else if (s.interpolation == "STEP") out.step = true;
+                else if (ch.target_path == "weights") {
+                    out.path = Channel::weights;
+                    out.width = uint32_t(m_.nodes[size_t(ch.target_node)].weights.size());
+                    if (out.width == 0) fail(cat + ": animates the weights of node " + std::to_string(ch.target_node) + ", whose mesh has no morph targets");
+                } else fail(cat + ": target path '" + ch.target_path + "' is not translation, rotation, scale or weights");
+                if (s.interpolation == "CUBICSPLINE") out.interpolation = Channel::cubic;
+                else if (s.interpolation == "STEP") out.interpolation = Channel::step;
                 else if (s.interpolation != "LINEAR" && !s.interpolation.empty()) fail(cat + ": interpolation '" + s.interpolation + "' is unknown");
                 const View in = view(s.input, cat + " input", {TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
-                const View ov = view(s.output, cat + " output", {width == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3},
-                                     {TINYGLTF_COMPONENT_TYPE_FLOAT});
-                const size_t per_key = cubic ? 3 : 1;
-                if (ov.count != in.count * per_key)
-                    fail(cat + ": output accessor " + std::to_string(s.output) + " has " + str(ov.count) + " values for " + str(in.count) + " keys");
+                // Weights are scalars, one per target and key; rotations and weights may be
+                // normalized integers (glTF 2.0, 3.11).
+                const bool weights = out.path == Channel::weights;
+                const View ov = view(s.output, cat + " output",
+                                     {weights ? TINYGLTF_TYPE_SCALAR : out.width == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3},
+                                     out.path == Channel::rotation || weights
+                                         ? std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                                            TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}
+                                         : std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT});
+                if (ov.component != TINYGLTF_COMPONENT_TYPE_FLOAT && !ov.normalized)
+                    fail(cat + ": output accessor " + std::to_string(s.output) + " has integer components that are not normalized");
+                const size_t per_key = out.interpolation == Channel::cubic ? 3 : 1;
+                const size_t scalars = weights ? out.width : 1; // accessor elements per value
+                if (ov.count / scalars != in.count * per_key || ov.count % scalars != 0)
+                    fail(cat + ": output accessor " + std::to_string(s.output) + " has " + str(ov.count) + " elements for " + str(in.count) + " keys (" +
+                         str(per_key * scalars) + " per key)");
                 for (size_t i = 0; i < in.count; ++i) {
                     const float t = component(in, i, 0);
                     if (!std::isfinite(t) || t < 0 || (i > 0 && t < out.times.back()))
                         fail(cat + ": input accessor " + std::to_string(s.input) + " key " + str(i) + " time is negative, not finite or decreasing");
                     out.times.push_back(t);
-                    for (int e = 0; e < width; ++e) {
-                        const float v = component(ov, i * per_key + (cubic ? 1 : 0), e);
-                        if (!std::isfinite(v)) fail(cat + ": output accessor " + std::to_string(s.output) + " value " + str(i) + " is not finite");
-                        out.values.push_back(v);
-                    }
+                }
+                for (size_t i = 0; i < ov.count * (weights ? 1 : out.width); ++i) {
+                    const float v = weights ? component(ov, i, 0) : component(ov, i / out.width, int(i % out.width));
+                    if (!std::isfinite(v)) fail(cat + ": output accessor " + std::to_string(s.output) + " number " + str(i) + " is not finite");
+                    out.values.push_back(v);
                 }
                 d.duration = std::max(d.duration, out.times.back());
                 d.channels.push_back(std::move(out));
@@ -676,6 +861,14 @@ private:
             const Node &n = m_.nodes[k];
             if (!reached[k] || n.mesh < 0 || mesh_primitives_[size_t(n.mesh)].empty()) continue;
             Draw d{int(k), mesh_primitives_[size_t(n.mesh)], n.skin};
+            for (uint32_t p : d.primitives) {
+                const int mo = m_.primitives[p].morph;
+                if (mo < 0) continue;
+                if (m_.morphs[size_t(mo)].node < 0) m_.morphs[size_t(mo)].node = int(k);
+                else if (m_.morphs[size_t(mo)].node != int(k))
+                    warn("mesh " + std::to_string(n.mesh) + " has morph targets and is drawn by nodes " + std::to_string(m_.morphs[size_t(mo)].node) +
+                         " and " + str(k) + "; every node draws it with node " + std::to_string(m_.morphs[size_t(mo)].node) + "'s weights");
+            }
             if (n.skin >= 0) {
                 const Skin &s = m_.skins[size_t(n.skin)];
                 for (uint32_t p : d.primitives) {
@@ -711,10 +904,12 @@ private:
     const Limits &limits_;
     Model &m_;
     std::vector<std::vector<uint32_t>> mesh_primitives_;
+    std::vector<size_t> mesh_targets_; // morph targets per mesh
+    bool quantized_ = false;           // KHR_mesh_quantization is required
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;
     std::vector<int> skinned_by_;
-    size_t bad_normals_ = 0, bad_uvs_ = 0, bad_weights_ = 0;
+    size_t bad_normals_ = 0, bad_uvs_ = 0, bad_weights_ = 0, bad_colors_ = 0;
 };
 
 glm::mat4 local_matrix(const Node &n, const glm::vec3 &t, const glm::quat &r, const glm::vec3 &s) {
@@ -732,20 +927,23 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
     if (bytes.empty()) throw ModelError(name + ": the file is empty");
     const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     if (glb) check_glb(name, bytes);
-    std::vector<Texture> embedded;
+    std::vector<std::vector<unsigned char>> embedded;
     ReadFile no_files = [&](const std::string &uri, uint64_t) -> std::vector<unsigned char> {
         throw ModelError(name + ": external file '" + uri + "' cannot be read here");
     };
     tinygltf::Model g;
-    Context ctx{&name, &limits, read_file ? &read_file : &no_files, &decode_image, &embedded, &g, {}};
+    Context ctx{&name, &limits, read_file ? &read_file : &no_files, &embedded, &g, {}};
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({fs_exists, fs_expand, fs_read, fs_write, &ctx});
-    loader.SetImageLoader(load_image_data, &ctx);
+    loader.SetImageLoader(keep_image_data, &ctx);
     std::string err, warn;
     bool ok = false;
+    std::vector<int> fallbacks; // meshopt buffers without data
     try {
-        ok = glb ? loader.LoadBinaryFromMemory(&g, &err, &warn, bytes.data(), unsigned(bytes.size()), "")
-                 : loader.LoadASCIIFromString(&g, &err, &warn, reinterpret_cast<const char *>(bytes.data()), unsigned(bytes.size()), "");
+        std::vector<unsigned char> prepared;
+        const std::vector<unsigned char> &in = prepare_compressed(bytes, glb, prepared, fallbacks) ? prepared : bytes;
+        ok = glb ? loader.LoadBinaryFromMemory(&g, &err, &warn, in.data(), unsigned(in.size()), "")
+                 : loader.LoadASCIIFromString(&g, &err, &warn, reinterpret_cast<const char *>(in.data()), unsigned(in.size()), "");
     } catch (const std::exception &e) {
         throw ModelError(name + ": the glTF parser failed: " + e.what());
     }
@@ -759,11 +957,14 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
     };
     if (!ok || !err.empty())
         throw ModelError(name + ": not a valid glTF 2.0 file: " + (err.empty() ? std::string("the parser refused it") : tidy(err)));
+    decode_meshopt(name, g, limits, fallbacks);
+    decode_draco(name, g, limits);
     Model m;
     m.name = name;
     if (!warn.empty()) m.warnings.push_back(name + ": " + tidy(warn));
     Builder b(name, g, limits, m);
     b.embedded = std::move(embedded);
+    b.read_file = ctx.read_file;
     b.decode_image = &decode_image;
     b.build();
     return m;
@@ -785,40 +986,82 @@ Model load_model(const std::string &name, const std::vector<unsigned char> &byte
     }
 }
 
+void sample_channel(const Channel &c, float at, float *out) {
+    const size_t keys = c.times.size(), w = c.width;
+    const bool cubic = c.interpolation == Channel::cubic;
+    auto value = [&](size_t k) { return &c.values[(cubic ? 3 * k + 1 : k) * w]; };
+    size_t k1 = size_t(std::upper_bound(c.times.begin(), c.times.end(), at) - c.times.begin());
+    const size_t k0 = k1 == 0 ? 0 : k1 - 1;
+    if (k1 >= keys) k1 = keys - 1;
+    const float td = c.times[k1] - c.times[k0];
+    if (c.interpolation == Channel::step || k1 == k0 || !(td > 0)) {
+        std::copy(value(k0), value(k0) + w, out);
+        return;
+    }
+    const float s = std::clamp((at - c.times[k0]) / td, 0.0f, 1.0f);
+    if (cubic) {
+        // glTF 2.0, Appendix C: p(s) = (2s^3 - 3s^2 + 1) v0 + td (s^3 - 2s^2 + s) b0
+        //                              + (-2s^3 + 3s^2) v1 + td (s^3 - s^2) a1
+        const float s2 = s * s, s3 = s2 * s;
+        const float *v0 = value(k0), *b0 = v0 + w, *v1 = value(k1), *a1 = v1 - w;
+        for (size_t e = 0; e < w; ++e)
+            out[e] = (2 * s3 - 3 * s2 + 1) * v0[e] + td * (s3 - 2 * s2 + s) * b0[e] + (-2 * s3 + 3 * s2) * v1[e] + td * (s3 - s2) * a1[e];
+    } else if (c.path == Channel::rotation) {
+        const float *a0 = value(k0), *a1 = value(k1);
+        const glm::quat q = glm::slerp(glm::quat(a0[3], a0[0], a0[1], a0[2]), glm::quat(a1[3], a1[0], a1[1], a1[2]), s);
+        out[0] = q.x, out[1] = q.y, out[2] = q.z, out[3] = q.w;
+    } else {
+        const float *a0 = value(k0), *a1 = value(k1);
+        for (size_t e = 0; e < w; ++e) out[e] = a0[e] + (a1[e] - a0[e]) * s;
+    }
+    if (c.path == Channel::rotation) {
+        const float len = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
+        if (len > 0 && std::isfinite(len))
+            for (int e = 0; e < 4; ++e) out[e] /= len;
+        else out[0] = out[1] = out[2] = 0, out[3] = 1;
+    }
+}
+
+namespace {
+// The animation's local time: looped in double so hours of running keep the key search exact.
+const Animation *playing(const Model &model, int animation, double time, float &at) {
+    if (animation < 0 || size_t(animation) >= model.animations.size()) return nullptr;
+    const Animation &a = model.animations[size_t(animation)];
+    double local = 0.0;
+    if (a.duration > 0) {
+        local = std::fmod(time, double(a.duration));
+        if (local < 0) local += a.duration;
+    }
+    at = float(local);
+    return &a;
+}
+} // namespace
+
+std::vector<std::vector<float>> pose_weights(const Model &model, int animation, double time) {
+    std::vector<std::vector<float>> weights(model.nodes.size());
+    for (size_t k = 0; k < model.nodes.size(); ++k) weights[k] = model.nodes[k].weights;
+    float at = 0;
+    if (const Animation *a = playing(model, animation, time, at))
+        for (const Channel &c : a->channels)
+            if (c.path == Channel::weights) sample_channel(c, at, weights[size_t(c.node)].data());
+    return weights;
+}
+
 std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time) {
     const size_t n = model.nodes.size();
     std::vector<glm::vec3> t(n), s(n);
     std::vector<glm::quat> r(n);
     for (size_t k = 0; k < n; ++k) t[k] = model.nodes[k].translation, r[k] = model.nodes[k].rotation, s[k] = model.nodes[k].scale;
-    if (animation >= 0 && size_t(animation) < model.animations.size()) {
-        const Animation &a = model.animations[size_t(animation)];
-        // Looped in double so hours of running keep the key search exact.
-        double local = 0.0;
-        if (a.duration > 0) {
-            local = std::fmod(time, double(a.duration));
-            if (local < 0) local += a.duration;
-        }
-        const float at = float(local);
-        for (const Channel &c : a.channels) {
-            const size_t keys = c.times.size(), w = c.path == Channel::rotation ? 4 : 3;
-            size_t k1 = size_t(std::upper_bound(c.times.begin(), c.times.end(), at) - c.times.begin());
-            size_t k0 = k1 == 0 ? 0 : k1 - 1;
-            if (k1 >= keys) k1 = keys - 1;
-            float f = 0.0f;
-            if (!c.step && k1 != k0 && c.times[k1] > c.times[k0]) f = std::clamp((at - c.times[k0]) / (c.times[k1] - c.times[k0]), 0.0f, 1.0f);
-            const float *a0 = &c.values[k0 * w], *a1 = &c.values[k1 * w];
+    float at = 0;
+    if (const Animation *a = playing(model, animation, time, at))
+        for (const Channel &c : a->channels) {
+            float v[4];
             const size_t node = size_t(c.node);
-            if (c.path == Channel::rotation) {
-                const glm::quat q0(a0[3], a0[0], a0[1], a0[2]), q1(a1[3], a1[0], a1[1], a1[2]);
-                glm::quat q = glm::slerp(q0, q1, f);
-                const float len = glm::length(q);
-                r[node] = len > 0 && std::isfinite(len) ? q / len : glm::quat(1, 0, 0, 0);
-            } else {
-                const glm::vec3 v = glm::mix(glm::make_vec3(a0), glm::make_vec3(a1), f);
-                (c.path == Channel::translation ? t[node] : s[node]) = v;
-            }
+            if (c.path == Channel::weights) continue;
+            sample_channel(c, at, v);
+            if (c.path == Channel::rotation) r[node] = glm::quat(v[3], v[0], v[1], v[2]);
+            else (c.path == Channel::translation ? t[node] : s[node]) = glm::make_vec3(v);
         }
-    }
     std::vector<glm::mat4> world(n, glm::mat4(1.0f));
     std::vector<bool> done(n, false);
     // Parents first: walk from the roots (the hierarchy was checked to be a forest).
@@ -836,8 +1079,24 @@ std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time
     return world;
 }
 
-void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out) {
+void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std::vector<Vertex> &out,
+                   const std::vector<std::vector<float>> *weights) {
     out = model.vertices;
+    for (const Morph &mo : model.morphs) {
+        if (mo.node < 0) continue; // drawn by no node
+        const std::vector<float> &w = weights ? (*weights)[size_t(mo.node)] : model.nodes[size_t(mo.node)].weights;
+        for (uint32_t t = 0; t < mo.targets && t < w.size(); ++t) {
+            if (w[t] == 0.0f) continue;
+            for (uint32_t j = 0; j < mo.count; ++j) {
+                Vertex &v = out[mo.first_vertex + j];
+                const glm::vec3 p = glm::make_vec3(v.position) + w[t] * mo.position[size_t(t) * mo.count + j];
+                std::memcpy(v.position, glm::value_ptr(p), sizeof v.position);
+                if (mo.normal.empty()) continue;
+                const glm::vec3 nrm = glm::make_vec3(v.normal) + w[t] * mo.normal[size_t(t) * mo.count + j];
+                std::memcpy(v.normal, glm::value_ptr(nrm), sizeof v.normal);
+            }
+        }
+    }
     if (model.skinning.empty()) return;
     std::vector<glm::mat4> joint;
     for (const Draw &d : model.draws) {
@@ -853,7 +1112,7 @@ void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std:
                 glm::mat4 m(0.0f);
                 for (int c = 0; c < 4; ++c)
                     if (sk.weights[c] > 0) m += sk.weights[c] * joint[sk.joints[c]];
-                const Vertex &v = model.vertices[i];
+                const Vertex v = out[i]; // morphed first, then skinned
                 const glm::vec3 p3 = glm::vec3(m * glm::vec4(glm::make_vec3(v.position), 1.0f));
                 const glm::vec3 n3 = glm::mat3(m) * glm::make_vec3(v.normal);
                 std::memcpy(out[i].position, glm::value_ptr(p3), sizeof out[i].position);
@@ -870,10 +1129,12 @@ bool model_bounds(const Model &model, const std::vector<glm::mat4> &world, const
     for (const Draw &d : model.draws)
         for (uint32_t p : d.primitives) {
             const Primitive &prim = model.primitives[p];
-            if (prim.skinned && d.skin >= 0) {
+            if ((prim.skinned && d.skin >= 0) || prim.morph >= 0) {
+                // Posed vertices: skinned ones in model space, morphed ones in their mesh's.
+                const glm::mat4 m = prim.skinned && d.skin >= 0 ? glm::mat4(1.0f) : world[size_t(d.node)];
                 for (uint32_t i = prim.first_vertex; i < prim.first_vertex + prim.vertex_count; ++i) {
-                    lo = glm::min(lo, glm::make_vec3(vertices[i].position));
-                    hi = glm::max(hi, glm::make_vec3(vertices[i].position));
+                    const glm::vec3 w = glm::vec3(m * glm::vec4(glm::make_vec3(vertices[i].position), 1.0f));
+                    lo = glm::min(lo, w), hi = glm::max(hi, w);
                 }
             } else {
                 const glm::mat4 &m = world[size_t(d.node)];

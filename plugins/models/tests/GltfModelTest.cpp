@@ -6,11 +6,16 @@
 
 #include "image/image.hpp"
 
+#include <glm/gtc/type_ptr.hpp>
 #include <gtest/gtest.h>
+#include <meshoptimizer.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -25,6 +30,19 @@ std::vector<unsigned char> read_bytes(const fs::path &p) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// The host's image service does this for the plugin: the same reader, from memory.
+Texture decode_image(const std::string &name, const std::vector<unsigned char> &bytes, uint64_t max_pixels) {
+    atl::image::ReadLimits lim;
+    lim.max_pixels = max_pixels;
+    const auto raw = atl::image::read_raw_memory(bytes.data(), bytes.size(), name, atl::image::all_channels, lim);
+    Texture t;
+    t.width = raw.width, t.height = raw.height;
+    t.rgba.resize(size_t(t.width) * t.height * 4, 255);
+    for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
+        for (uint32_t c = 0; c < std::min(raw.channels, 4u); ++c) t.rgba[i * 4 + c] = uint8_t(raw.pixels[i * raw.channels + c] * 255.0f + 0.5f);
+    return t;
+}
+
 // What the plugin does through the host's services, done here on plain files (same rules:
 // relative, no '..').
 Model load_file(const fs::path &path, const Limits &limits = {}) {
@@ -36,24 +54,12 @@ Model load_file(const fs::path &path, const Limits &limits = {}) {
         if (fs::file_size(dir / uri) > max_bytes) throw std::runtime_error("file '" + uri + "' is over the limit");
         return read_bytes(dir / uri);
     };
-    auto decode = [&](const std::string &uri, uint64_t max_pixels) {
-        if (uri.find("..") != std::string::npos || fs::path(uri).is_absolute()) throw std::runtime_error("image path '" + uri + "' is refused");
-        atl::image::ReadLimits lim;
-        lim.max_pixels = max_pixels;
-        const auto raw = atl::image::read_raw((dir / uri).string(), atl::image::all_channels, lim);
-        Texture t;
-        t.width = raw.width, t.height = raw.height;
-        t.rgba.resize(size_t(t.width) * t.height * 4, 255);
-        for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
-            for (uint32_t c = 0; c < std::min(raw.channels, 4u); ++c) t.rgba[i * 4 + c] = uint8_t(raw.pixels[i * raw.channels + c] * 255.0f + 0.5f);
-        return t;
-    };
-    return load_model(path.filename().string(), read_bytes(path), limits, read, decode);
+    return load_model(path.filename().string(), read_bytes(path), limits, read, decode_image);
 }
 
 std::string refusal(const std::string &text, const Limits &limits = {}) {
     try {
-        load_model("test.gltf", std::vector<unsigned char>(text.begin(), text.end()), limits, {}, {});
+        load_model("test.gltf", std::vector<unsigned char>(text.begin(), text.end()), limits, {}, decode_image);
     } catch (const ModelError &e) {
         return e.what();
     }
@@ -255,20 +261,44 @@ TEST(GltfModelTest, LimitsRefuseBeforeLoading) {
     EXPECT_NE(refused(l).find("skin 0: 24 joints is over the limit of 4 (max_joints)"), std::string::npos) << refused(l);
     l = {};
     l.max_texture_pixels = 512 * 512;
-    EXPECT_NE(refused(l).find("1024x1024 pixels is over the limit"), std::string::npos) << refused(l);
+    EXPECT_NE(refused(l).find("Fox.gltf: image 0: declares 1024x1024 pixels"), std::string::npos) << refused(l);
+    EXPECT_NE(refused(l).find("(max_texture_pixels is 262144)"), std::string::npos) << refused(l);
     l = {};
     l.max_file_bytes = 1000;
     EXPECT_NE(refused(l).find("max_file_bytes"), std::string::npos) << refused(l);
     EXPECT_EQ(refused({}), "");
 }
 
-// stb_image's JPEG decoder reads out of bounds on malformed Huffman tables (a fuzzer finding),
-// so an embedded JPEG is refused with the way out, before stb sees it.
-TEST(GltfModelTest, EmbeddedJpegIsRefusedWithTheWayOut) {
-    const std::string jpeg = triangle_gltf(R"({"attributes": {"POSITION": 0}, "material": 0})",
-                                           R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+// Every image goes through the one decoder: CesiumMan's JPEG embedded in its .glb decodes to the
+// same pixels as the external JPEG of its .gltf copy; an embedded PNG (BoxTextured) decodes; a
+// damaged embedded JPEG and one over max_texture_pixels are refused by name, from the header.
+TEST(GltfModelTest, EmbeddedAndExternalImagesDecodeThroughOneReader) {
+    const Model glb = load_file(external() / "gltf-samples-2/CesiumMan/glTF-Binary/CesiumMan.glb");
+    const Model gltf = load_file(external() / "gltf-samples-2/CesiumMan/glTF/CesiumMan.gltf");
+    ASSERT_EQ(glb.textures.size(), 1u);
+    ASSERT_EQ(gltf.textures.size(), 1u);
+    EXPECT_EQ(glb.textures[0].width, 1024u);
+    EXPECT_EQ(glb.textures[0].height, 1024u);
+    EXPECT_TRUE(glb.textures[0].rgba == gltf.textures[0].rgba) << "the embedded and the external JPEG decode differently";
+    ASSERT_EQ(glb.materials.size(), 1u);
+    EXPECT_EQ(glb.materials[0].texture, 0);
+    const Model box = load_file(external() / "gltf-samples/BoxTextured/BoxTextured.gltf");
+    ASSERT_EQ(box.textures.size(), 1u);
+    EXPECT_EQ(box.textures[0].width, 211u);
+
+    const std::string damaged = triangle_gltf(R"({"attributes": {"POSITION": 0}, "material": 0})",
+                                              R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
         "textures": [{"source": 0}], "images": [{"uri": "data:image/jpeg;base64,/9j/4AAQSkZJRgABAQAAAQABAAD/2wBDAP8="}])");
-    EXPECT_NE(refusal(jpeg).find("test.gltf: image 0: embedded JPEG images are not decoded"), std::string::npos) << refusal(jpeg);
+    EXPECT_NE(refusal(damaged).find("test.gltf: image 0: damaged jpeg image"), std::string::npos) << refusal(damaged);
+    Limits small;
+    small.max_texture_pixels = 512 * 512;
+    try {
+        load_file(external() / "gltf-samples-2/CesiumMan/glTF-Binary/CesiumMan.glb", small);
+        ADD_FAILURE() << "a 1024x1024 embedded JPEG passed max_texture_pixels 512x512";
+    } catch (const ModelError &e) {
+        EXPECT_NE(std::string(e.what()).find("CesiumMan.glb: image 0: declares 1024x1024 pixels"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("too_large"), std::string::npos) << e.what();
+    }
 }
 
 // tinygltf passes an image's buffer view to the decoder without checking that the view lies
@@ -321,6 +351,79 @@ std::string animated_gltf(const char *interpolation) {
 }
 } // namespace
 
+namespace {
+// CUBICSPLINE keys at t = 0 and 2 (so the interval td = 2): values x = 0 and 1, key 0's
+// out-tangent x = 3, key 1's in-tangent 0; the unused in-tangent of key 0 and out-tangent of key
+// 1 are 9, so reading the wrong slot shows.
+std::string cubic_gltf() {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    append<float>(b, {0, 2});
+    append<float>(b, {9, 9, 9, 0, 0, 0, 3, 0, 0, /* key 1 */ 0, 0, 0, 1, 0, 0, 9, 9, 9});
+    return std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 116, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 8}, {"buffer": 0, "byteOffset": 44, "byteLength": 72}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR"},
+                    {"bufferView": 2, "componentType": 5126, "count": 6, "type": "VEC3"}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                      "samplers": [{"input": 1, "output": 2, "interpolation": "CUBICSPLINE"}]}]})";
+}
+
+// The spec's Hermite form (glTF 2.0, Appendix C) for one component.
+float hermite(float s, float td, float v0, float b0, float v1, float a1) {
+    return (2 * s * s * s - 3 * s * s + 1) * v0 + td * (s * s * s - 2 * s * s + s) * b0 + (-2 * s * s * s + 3 * s * s) * v1 + td * (s * s * s - s * s) * a1;
+}
+} // namespace
+
+// CUBICSPLINE: the key values at the keys, the spec's formula between them (tangents scaled by
+// the key interval: without the scaling t = 1 gives 0.875, played linear 0.5), rotations
+// normalised after; InterpolationTest's cubic channels hit their keys exactly.
+TEST(GltfModelTest, CubicSplineFollowsTheSpec) {
+    const std::string text = cubic_gltf();
+    const Model m = load_model("cubic.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.animations.size(), 1u);
+    const Channel &c = m.animations[0].channels.at(0);
+    EXPECT_EQ(c.interpolation, Channel::cubic);
+    for (const float t : {0.0f, 0.5f, 1.0f, 1.5f}) {
+        const glm::mat4 world = pose_nodes(m, 0, t)[0];
+        EXPECT_FLOAT_EQ(world[3][0], hermite(t / 2, 2, 0, 3, 1, 0)) << "t " << t;
+        EXPECT_FLOAT_EQ(world[3][1], 0.0f) << "t " << t;
+    }
+    EXPECT_FLOAT_EQ(pose_nodes(m, 0, 1.0)[0][3][0], 1.25f);
+    float v[4];
+    sample_channel(c, 2.0f, v);
+    EXPECT_FLOAT_EQ(v[0], 1.0f) << "the last key's value";
+
+    Channel r;
+    r.path = Channel::rotation, r.interpolation = Channel::cubic, r.width = 4, r.times = {0, 1};
+    const float h = std::sqrt(0.5f);
+    r.values = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, /* key 1 */ 0, 0, 0, 0, 0, 0, h, h, 0, 0, 0, 0};
+    sample_channel(r, 0.5f, v);
+    const glm::vec4 expected = glm::normalize(glm::vec4(0, 0, 0.5f * h, 0.5f + 0.5f * h));
+    for (int e = 0; e < 4; ++e) EXPECT_NEAR(v[e], expected[e], 1e-6f) << e;
+
+    const Model interp = load_file(external() / "gltf-samples-2/InterpolationTest/glTF/InterpolationTest.gltf");
+    size_t cubic = 0;
+    for (const Animation &a : interp.animations)
+        for (const Channel &ch : a.channels) {
+            if (ch.interpolation != Channel::cubic) continue;
+            ++cubic;
+            std::vector<float> out(ch.width);
+            for (size_t k = 0; k < ch.times.size(); ++k) {
+                sample_channel(ch, ch.times[k], out.data());
+                float len = 0;
+                for (uint32_t e = 0; e < ch.width; ++e) len += ch.values[(3 * k + 1) * ch.width + e] * ch.values[(3 * k + 1) * ch.width + e];
+                for (uint32_t e = 0; e < ch.width; ++e) {
+                    const float key = ch.values[(3 * k + 1) * ch.width + e] / (ch.path == Channel::rotation ? std::sqrt(len) : 1.0f);
+                    EXPECT_NEAR(out[e], key, 1e-5f) << a.name << " key " << k;
+                }
+            }
+        }
+    EXPECT_EQ(cubic, 3u) << "InterpolationTest has a CUBICSPLINE translation, rotation and scale";
+}
+
 TEST(GltfModelTest, LinearAndStepInterpolation) {
     for (const char *how : {"LINEAR", "STEP"}) {
         const std::string text = animated_gltf(how);
@@ -330,5 +433,350 @@ TEST(GltfModelTest, LinearAndStepInterpolation) {
         const float x = pose_nodes(m, 0, 0.25)[0][3][0];
         EXPECT_FLOAT_EQ(x, std::string(how) == "STEP" ? 0.0f : 1.0f) << how;
         EXPECT_FLOAT_EQ(pose_nodes(m, -1, 0.25)[0][3][0], 0.0f) << "the rest pose";
+    }
+}
+
+// AnimatedMorphCube: two POSITION/NORMAL/TANGENT targets, weights animated LINEAR. A vertex the
+// targets move is where its base position plus the weighted deltas puts it, read here straight
+// from the file's buffer, at a key and mid-way between two keys; the rest weights (the mesh's:
+// 0, 0) leave it at its base.
+TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
+    const fs::path file = external() / "gltf-samples-2/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf";
+    const Model m = load_file(file);
+    const auto doc = nlohmann::json::parse(read_bytes(file));
+    const auto bin = read_bytes(file.parent_path() / doc["buffers"][0]["uri"].get<std::string>());
+    auto floats = [&](int accessor) {
+        const auto &a = doc["accessors"][accessor];
+        const auto &v = doc["bufferViews"][a["bufferView"].get<int>()];
+        const size_t at = v.value("byteOffset", 0) + a.value("byteOffset", 0);
+        const size_t n = a["count"].get<size_t>() * (a["type"] == "VEC3" ? 3 : 1);
+        std::vector<float> out(n);
+        std::memcpy(out.data(), bin.data() + at, n * 4);
+        return out;
+    };
+    const auto &prim = doc["meshes"][0]["primitives"][0];
+    const auto base = floats(prim["attributes"]["POSITION"].get<int>());
+    const auto d0 = floats(prim["targets"][0]["POSITION"].get<int>()), d1 = floats(prim["targets"][1]["POSITION"].get<int>());
+    const auto times = floats(doc["animations"][0]["samplers"][0]["input"].get<int>());
+    const auto keys = floats(doc["animations"][0]["samplers"][0]["output"].get<int>());
+    size_t vertex = 0; // the one the targets move most
+    for (size_t i = 0; i < base.size() / 3; ++i)
+        if (std::abs(d0[i * 3 + 1]) + std::abs(d1[i * 3 + 1]) > std::abs(d0[vertex * 3 + 1]) + std::abs(d1[vertex * 3 + 1])) vertex = i;
+    size_t key = 0; // the key with the largest weights
+    for (size_t k = 0; k < times.size(); ++k)
+        if (keys[2 * k] + keys[2 * k + 1] > keys[2 * key] + keys[2 * key + 1]) key = k;
+    ASSERT_GT(keys[2 * key] + keys[2 * key + 1], 0.5f);
+    ASSERT_EQ(m.morphs.size(), 1u);
+    ASSERT_EQ(m.vertices.size(), base.size() / 3) << "indexed with normals: drawn vertex i is glTF vertex i";
+    auto posed = [&](double t, int animation) {
+        std::vector<Vertex> out;
+        const auto weights = pose_weights(m, animation, t);
+        skin_vertices(m, pose_nodes(m, animation, t), out, &weights);
+        return glm::make_vec3(out[vertex].position);
+    };
+    auto expected = [&](float w0, float w1) {
+        return glm::vec3(base[vertex * 3] + w0 * d0[vertex * 3] + w1 * d1[vertex * 3], base[vertex * 3 + 1] + w0 * d0[vertex * 3 + 1] + w1 * d1[vertex * 3 + 1],
+                         base[vertex * 3 + 2] + w0 * d0[vertex * 3 + 2] + w1 * d1[vertex * 3 + 2]);
+    };
+    auto near = [](const glm::vec3 &a, const glm::vec3 &b) { return glm::length(a - b) < 1e-6f; };
+    const glm::vec3 at_key = posed(times[key], 0);
+    EXPECT_TRUE(near(at_key, expected(keys[2 * key], keys[2 * key + 1]))) << at_key.y << " vs " << expected(keys[2 * key], keys[2 * key + 1]).y;
+    const size_t next = key + 1 < times.size() ? key + 1 : key - 1;
+    const float mid = 0.5f * (times[key] + times[next]);
+    const glm::vec3 between = posed(mid, 0);
+    const glm::vec3 want = expected(0.5f * (keys[2 * key] + keys[2 * next]), 0.5f * (keys[2 * key + 1] + keys[2 * next + 1]));
+    EXPECT_TRUE(near(between, want)) << between.y << " vs " << want.y;
+    EXPECT_FALSE(near(at_key, expected(0, 0))) << "the key moves the vertex";
+    EXPECT_TRUE(near(posed(0.0, -1), expected(0, 0))) << "the rest weights are the mesh's zeros";
+}
+
+// The fuzzer's seeds (plugins/models/fuzz/seeds) reach the image decoder: each loads with its
+// JPEG or PNG texture decoded.
+TEST(GltfModelTest, FuzzerImageSeedsDecode) {
+    const fs::path seeds = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/fuzz/seeds";
+    for (const char *name : {"embedded_jpeg_uri.gltf", "embedded_jpeg_view.glb", "embedded_png_uri.gltf", "embedded_png_view.glb"}) {
+        const Model m = load_file(seeds / name);
+        ASSERT_EQ(m.textures.size(), 1u) << name;
+        EXPECT_EQ(m.textures[0].width, std::string(name).find("png") != std::string::npos ? 4u : 1000u) << name;
+    }
+}
+
+// Samplers as the file says, the spec's defaults when absent (REPEAT, linear, mipmapped), values
+// outside glTF's refused by name; the texture transform's matrix and texCoord; a required
+// extension this loader lacks refused by name, KHR_texture_transform accepted.
+TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
+    const Model seeds = load_file(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/fuzz/seeds/embedded_png_uri.gltf");
+    ASSERT_EQ(seeds.materials.size(), 1u);
+    const Material &plain = seeds.materials[0];
+    EXPECT_EQ(plain.sampler, -1);
+    EXPECT_FALSE(plain.double_sided);
+    EXPECT_EQ(plain.uv_transform, glm::mat3(1.0f));
+    const Sampler defaults;
+    EXPECT_EQ(defaults.wrap_s, 0x2901);
+    EXPECT_EQ(defaults.min_filter, 0x2703);
+
+    const fs::path tt = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/texture_transform.gltf";
+    const Model m = load_file(tt);
+    ASSERT_EQ(m.samplers.size(), 1u);
+    EXPECT_EQ(m.samplers[0].min_filter, 9728);
+    EXPECT_EQ(m.samplers[0].wrap_t, 33071);
+    ASSERT_EQ(m.materials.size(), 4u);
+    EXPECT_EQ(m.materials[2].tex_coord, 1);
+    // offset (0.5, 0), rotation pi/2, scale 0.5: uv (1, 0) goes to (0.5, 0.5).
+    const glm::vec3 p = m.materials[1].uv_transform * glm::vec3(1, 0, 1);
+    EXPECT_NEAR(p.x, 0.5f, 1e-6f);
+    EXPECT_NEAR(p.y, 0.5f, 1e-6f);
+
+    auto text_of = [](const fs::path &f) {
+        std::ifstream in(f);
+        return std::string{std::istreambuf_iterator<char>(in), {}};
+    };
+    std::string bad = text_of(tt);
+    bad.replace(bad.find("\"wrapS\": 33071"), 14, "\"wrapS\": 12345");
+    EXPECT_NE(refusal(bad).find("test.gltf: sampler 0: wrapS 12345 is not a glTF value for it"), std::string::npos) << refusal(bad);
+    std::string unknown = text_of(tt);
+    unknown.replace(unknown.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"EXT_unknown\", ");
+    EXPECT_NE(refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"), std::string::npos)
+        << refusal(unknown);
+}
+
+// KHR_mesh_quantization: the quantized BoxTextured (tests/data/make_quantized.py) has the
+// original's bounds (within a quantization step) once its node scale is applied; without the
+// extension in extensionsRequired its integer attributes are refused by name.
+TEST(GltfModelTest, QuantizedAttributesNeedTheExtension) {
+    const fs::path q = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_quantized.gltf";
+    const Model quantized = load_file(q), original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
+    glm::vec3 qlo, qhi, lo, hi;
+    ASSERT_TRUE(model_bounds(quantized, pose_nodes(quantized, -1, 0), quantized.vertices, qlo, qhi));
+    ASSERT_TRUE(model_bounds(original, pose_nodes(original, -1, 0), original.vertices, lo, hi));
+    EXPECT_LT(glm::length(qlo - lo) + glm::length(qhi - hi), 1e-4f);
+    std::ifstream in(q);
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    text.replace(text.find("\"KHR_mesh_quantization\",", text.find("extensionsRequired")), 24, "");
+    EXPECT_NE(refusal(text).find("POSITION: accessor 0 has integer componentType 5122, which needs the extension KHR_mesh_quantization"),
+              std::string::npos)
+        << refusal(text);
+}
+
+// Skinned and morphed together, in the spec's order: the morph target first, then the joints.
+// One triangle, every vertex bound to one joint turned 90 degrees about z, with one target
+// moving it by (1, 0, 0) at the mesh's weight 0.5: vertex 0 at the origin ends at R (0.5, 0, 0)
+// = (0, 0.5, 0); skinned first and morphed after it would end at (0.5, 0, 0).
+TEST(GltfModelTest, SkinnedAndMorphedTogether) {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});                    // 36: positions
+    append<uint8_t>(b, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});         // 12: JOINTS_0
+    append<float>(b, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});           // 48: WEIGHTS_0
+    append<float>(b, {1, 0, 0, 1, 0, 0, 1, 0, 0});                    // 36: target 0 POSITION
+    append<float>(b, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}); // 64: identity inverse bind
+    const std::string text = std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0, 1]}],
+      "nodes": [{"mesh": 0, "skin": 0}, {"rotation": [0, 0, 0.70710678, 0.70710678]}], "skins": [{"joints": [1], "inverseBindMatrices": 4}],
+      "buffers": [{"byteLength": 196, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 12},
+                      {"buffer": 0, "byteOffset": 48, "byteLength": 48}, {"buffer": 0, "byteOffset": 96, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 132, "byteLength": 64}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5121, "count": 3, "type": "VEC4"},
+                    {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC4"},
+                    {"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 4, "componentType": 5126, "count": 1, "type": "MAT4"}],
+      "meshes": [{"weights": [0.5], "primitives": [{"attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2}, "targets": [{"POSITION": 3}]}]}]})";
+    const Model m = load_model("skinmorph.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.morphs.size(), 1u);
+    ASSERT_FALSE(m.skinning.empty());
+    std::vector<Vertex> out;
+    skin_vertices(m, pose_nodes(m, -1, 0), out);
+    EXPECT_NEAR(out[0].position[0], 0.0f, 1e-6f);
+    EXPECT_NEAR(out[0].position[1], 0.5f, 1e-6f);
+    EXPECT_NEAR(out[1].position[0], 0.0f, 1e-6f); // (1, 0, 0) + (0.5, 0, 0) turned: (0, 1.5, 0)
+    EXPECT_NEAR(out[1].position[1], 1.5f, 1e-6f);
+}
+
+namespace {
+std::vector<unsigned char> unbase64(const std::string &in) {
+    static const std::string k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::vector<unsigned char> out;
+    uint32_t n = 0;
+    int bits = 0;
+    for (char c : in) {
+        const size_t v = k.find(c);
+        if (v == std::string::npos) break; // '=' padding
+        n = (n << 6) | uint32_t(v), bits += 6;
+        if (bits >= 8) out.push_back(uint8_t(n >> (bits - 8))), bits -= 8;
+    }
+    return out;
+}
+
+// The Draco copy of BoxTextured (tests/data/make_draco.py) as JSON, and its text with the
+// payload (buffer 0, all of bufferView 0) replaced by `payload`.
+nlohmann::json draco_copy() {
+    return nlohmann::json::parse(read_bytes(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_draco.gltf"));
+}
+std::vector<unsigned char> draco_payload(const nlohmann::json &doc) {
+    const std::string uri = doc["buffers"][0]["uri"];
+    return unbase64(uri.substr(uri.find(',') + 1));
+}
+std::string with_payload(nlohmann::json doc, const std::vector<unsigned char> &payload) {
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(payload);
+    doc["buffers"][0]["byteLength"] = payload.size();
+    doc["bufferViews"][0]["byteLength"] = payload.size();
+    return doc.dump();
+}
+} // namespace
+
+// KHR_draco_mesh_compression: the Draco copy decodes to BoxTextured's vertices and triangles
+// within a quantization step (14 bits over the box's 1 unit and the uvs' range of 6, normals 10);
+// damaged payloads and payloads that disagree with the accessors are refused by name.
+TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
+    const Model draco = load_file(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_draco.gltf");
+    const Model original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
+    ASSERT_EQ(draco.vertices.size(), original.vertices.size());
+    ASSERT_EQ(draco.indices.size(), original.indices.size());
+    // Draco reorders vertices: every original triangle has a decoded one within the step.
+    auto near = [](const Vertex &a, const Vertex &b) {
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(a.position[c] - b.position[c]) > 1.0f / 16383 || std::abs(a.normal[c] - b.normal[c]) > 0.005f) return false;
+        return std::abs(a.uv[0] - b.uv[0]) <= 6.0f / 16383 && std::abs(a.uv[1] - b.uv[1]) <= 6.0f / 16383;
+    };
+    for (size_t t = 0; t < original.indices.size(); t += 3) {
+        bool found = false;
+        for (size_t u = 0; u < draco.indices.size() && !found; u += 3)
+            for (int r = 0; r < 3 && !found; ++r)
+                found = near(original.vertices[original.indices[t]], draco.vertices[draco.indices[u + size_t(r)]]) &&
+                        near(original.vertices[original.indices[t + 1]], draco.vertices[draco.indices[u + size_t(r + 1) % 3]]) &&
+                        near(original.vertices[original.indices[t + 2]], draco.vertices[draco.indices[u + size_t(r + 2) % 3]]);
+        EXPECT_TRUE(found) << "original triangle " << t / 3 << " is not in the decoded mesh";
+    }
+
+    const nlohmann::json doc = draco_copy();
+    const std::vector<unsigned char> payload = draco_payload(doc);
+    const std::string at = "test.gltf: mesh 0 primitive 0 KHR_draco_mesh_compression: ";
+    const std::vector<unsigned char> truncated(payload.begin(), payload.begin() + std::ptrdiff_t(payload.size() / 2));
+    EXPECT_EQ(refusal(with_payload(doc, truncated)).rfind(at + "the payload in bufferView 0 (" + std::to_string(truncated.size()) + " bytes) does not decode: ", 0), 0u)
+        << refusal(with_payload(doc, truncated));
+    std::vector<unsigned char> version = payload;
+    version[5] = 9; // the format's major version
+    EXPECT_EQ(refusal(with_payload(doc, version)).rfind(at + "the payload in bufferView 0", 0), 0u) << refusal(with_payload(doc, version));
+    // Bytes damaged in the middle of the connectivity and attribute data: refused, whichever
+    // check sees it first (the decoder, the counts, an index past the vertices).
+    for (size_t from : {payload.size() / 4, payload.size() / 2, payload.size() * 3 / 4}) {
+        std::vector<unsigned char> damaged = payload;
+        for (size_t i = from; i < from + 16 && i < damaged.size(); ++i) damaged[i] = uint8_t(damaged[i] ^ 0xa5);
+        const std::string why = refusal(with_payload(doc, damaged));
+        EXPECT_EQ(why.rfind(at, 0), 0u) << "bytes " << from << "..: " << why;
+    }
+    nlohmann::json count = doc;
+    count["accessors"][1]["count"] = 25;
+    EXPECT_EQ(refusal(count.dump()), at + "attribute POSITION: accessor 1 has 25 elements but the payload decodes 24 points");
+    nlohmann::json id = doc;
+    id["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] = 7;
+    EXPECT_EQ(refusal(id.dump()), at + "attribute NORMAL: the payload has no attribute with id 7");
+    Limits few;
+    few.max_vertices = 20;
+    EXPECT_EQ(refusal(doc.dump(), few).rfind(at + "the model's Draco primitives have more than 20 vertices (max_vertices)", 0), 0u) << refusal(doc.dump(), few);
+}
+
+// EXT_meshopt_compression: the meshopt copy of BoxTextured (tests/data/make_meshopt.cpp:
+// EXPONENTIAL positions, OCTAHEDRAL normals, plain uvs, TRIANGLES indices) decodes to the
+// original's vertices in the original's order and its triangles (meshopt's codecs are lossless; the filters'
+// 24-bit mantissas and 16-bit normals are exact to 1e-4 here); damaged streams, a filter on
+// index data, a view left in the fallback buffer and decoded views over max_file_bytes are
+// refused by name.
+TEST(GltfModelTest, MeshoptCopyDecodesLikeTheOriginal) {
+    const fs::path file = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_meshopt.gltf";
+    const Model meshopt = load_file(file);
+    const Model original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
+    ASSERT_EQ(meshopt.vertices.size(), original.vertices.size());
+    ASSERT_EQ(meshopt.indices.size(), original.indices.size());
+    // The index codec may rotate a triangle's vertices (keeping its winding).
+    for (size_t t = 0; t < original.indices.size(); t += 3) {
+        bool same = false;
+        for (size_t r = 0; r < 3; ++r)
+            same = same || (meshopt.indices[t + r] == original.indices[t] && meshopt.indices[t + (r + 1) % 3] == original.indices[t + 1] &&
+                            meshopt.indices[t + (r + 2) % 3] == original.indices[t + 2]);
+        EXPECT_TRUE(same) << "triangle " << t / 3;
+    }
+    for (size_t i = 0; i < original.vertices.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(meshopt.vertices[i].position[c], original.vertices[i].position[c], 1e-6f) << "vertex " << i;
+            EXPECT_NEAR(meshopt.vertices[i].normal[c], original.vertices[i].normal[c], 1e-4f) << "vertex " << i;
+            if (c < 2) {
+                EXPECT_EQ(meshopt.vertices[i].uv[c], original.vertices[i].uv[c]) << "vertex " << i;
+            }
+        }
+
+    const nlohmann::json doc = nlohmann::json::parse(read_bytes(file));
+    auto with_stream = [&](size_t view, const std::function<void(std::vector<unsigned char> &)> &change) {
+        nlohmann::json d = doc;
+        std::vector<unsigned char> data = draco_payload(d); // buffer 0's bytes
+        auto &ext = d["bufferViews"][view]["extensions"]["EXT_meshopt_compression"];
+        std::vector<unsigned char> stream(data.begin() + ext["byteOffset"].get<std::ptrdiff_t>(),
+                                          data.begin() + ext["byteOffset"].get<std::ptrdiff_t>() + ext["byteLength"].get<std::ptrdiff_t>());
+        change(stream);
+        std::copy(stream.begin(), stream.begin() + std::min(stream.size(), ext["byteLength"].get<size_t>()), data.begin() + ext["byteOffset"].get<std::ptrdiff_t>());
+        ext["byteLength"] = stream.size();
+        d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(data);
+        return d.dump();
+    };
+    const std::string at = "test.gltf: bufferView ";
+    for (size_t view : {0u, 1u, 2u, 3u}) {
+        const std::string truncated = with_stream(view, [](std::vector<unsigned char> &s) { s.resize(s.size() / 2); });
+        EXPECT_EQ(refusal(truncated).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u) << refusal(truncated);
+        EXPECT_NE(refusal(truncated).find(") does not decode (meshoptimizer error"), std::string::npos) << refusal(truncated);
+        const std::string header = with_stream(view, [](std::vector<unsigned char> &s) { s[0] = 0x7f; });
+        EXPECT_EQ(refusal(header).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u) << refusal(header);
+    }
+    nlohmann::json filter = doc;
+    filter["bufferViews"][3]["extensions"]["EXT_meshopt_compression"]["filter"] = "OCTAHEDRAL";
+    EXPECT_EQ(refusal(filter.dump()), at + "3 EXT_meshopt_compression: filter OCTAHEDRAL does not apply to TRIANGLES data of byteStride 2");
+    nlohmann::json plain = doc;
+    plain["bufferViews"][2].erase("extensions");
+    EXPECT_EQ(refusal(plain.dump()),
+              at + "2 lies in buffer 1, a fallback buffer without data, but has no EXT_meshopt_compression to decode it from");
+    nlohmann::json huge = doc; // 12 bytes a vertex: 67 MB decoded, over the default 64 MiB
+    huge["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["count"] = 5600000;
+    EXPECT_EQ(refusal(huge.dump()), at + "0 EXT_meshopt_compression: the decoded views are over the limit of 67108864 bytes (max_file_bytes)");
+}
+
+// EXT_meshopt_compression's QUATERNION filter, on an animation's rotation keys (normalized SHORT,
+// 12 bits a component), encoded here with meshoptimizer's own encoders.
+TEST(GltfModelTest, MeshoptQuaternionFilterDecodesRotations) {
+    const float keys[8] = {0, 0, 0, 1, 0, 0, 0.70710678f, 0.70710678f};
+    unsigned char filtered[16];
+    meshopt_encodeFilterQuat(filtered, 2, 8, 12, keys);
+    std::vector<unsigned char> b;
+    append<float>(b, {0.0f, 1.0f}); // the key times, plain
+    std::vector<unsigned char> stream(meshopt_encodeVertexBufferBound(2, 8));
+    stream.resize(meshopt_encodeVertexBuffer(stream.data(), stream.size(), filtered, 2, 8));
+    b.insert(b.end(), stream.begin(), stream.end());
+    const std::string text = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["EXT_meshopt_compression"],
+      "extensionsRequired": ["EXT_meshopt_compression"], "scenes": [{"nodes": [0]}], "nodes": [{}],
+      "buffers": [{"byteLength": )" + std::to_string(b.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + base64(b) + R"("},
+                  {"byteLength": 16, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}],
+      "bufferViews": [{"buffer": 0, "byteLength": 8},
+                      {"buffer": 1, "byteLength": 16, "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 8,
+                       "byteLength": )" + std::to_string(stream.size()) + R"(, "byteStride": 8, "count": 2, "mode": "ATTRIBUTES", "filter": "QUATERNION"}}}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                    {"bufferView": 1, "componentType": 5122, "normalized": true, "count": 2, "type": "VEC4"}],
+      "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}], "samplers": [{"input": 0, "output": 1}]}]})";
+    const Model m = load_model("quat.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.animations.size(), 1u);
+    ASSERT_EQ(m.animations[0].channels[0].values.size(), 8u);
+    for (int e = 0; e < 8; ++e) EXPECT_NEAR(m.animations[0].channels[0].values[size_t(e)], keys[e], 1e-3f) << "component " << e;
+}
+
+// Both compressed copies as .glb files (their JSON in the JSON chunk, no BIN chunk): the JSON
+// that tinygltf is given instead is written back into a valid container.
+TEST(GltfModelTest, CompressedCopiesLoadAsGlb) {
+    for (const char *name : {"BoxTextured_draco.gltf", "BoxTextured_meshopt.gltf"}) {
+        const fs::path file = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data" / name;
+        std::vector<unsigned char> json = read_bytes(file);
+        json.resize((json.size() + 3) / 4 * 4, ' ');
+        std::vector<unsigned char> glb;
+        append<uint32_t>(glb, {0x46546C67u, 2u, uint32_t(20 + json.size()), uint32_t(json.size()), 0x4E4F534Au});
+        glb.insert(glb.end(), json.begin(), json.end());
+        const Model m = load_model(std::string(name) + ".glb", glb, {}, {}, decode_image);
+        EXPECT_EQ(m.vertices.size(), load_file(file).vertices.size()) << name;
+        EXPECT_EQ(m.indices.size(), 36u) << name;
     }
 }

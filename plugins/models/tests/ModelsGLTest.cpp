@@ -7,6 +7,10 @@
 #include "image/image.hpp"
 #include "scene/scene_file.hpp"
 
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -196,4 +200,199 @@ TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
     EXPECT_GT(red_pixels, 200u) << "the quad shows its external red texture";
     const auto glb = render(R"("models": {"entities": {"model": [{"name": "glb", "file": "external/box01.glb", "position": [0, 1, 2]}]}})");
     EXPECT_GT(differing(empty, glb), 200u);
+}
+
+// CesiumMan as exporters write it, a .glb with its JPEG in the binary chunk, draws the same
+// pixels as its .gltf copy with the JPEG as an external file: both go through the host's
+// image service, from memory.
+TEST(ModelsGLTest, EmbeddedJpegGlbDrawsLikeItsExternalCopy) {
+    const fs::path samples = source_dir() / "tests/data/gltf/gltf-samples-2/CesiumMan";
+    fs::copy(samples, work_dir() / "cesium", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    auto scene = [](const std::string &file) {
+        return R"("models": {"entities": {"model": [{"name": "man", "file": "cesium/)" + file + R"(", "position": [0, 0, 2.5], "animation": -1}]}})";
+    };
+    const auto empty = render(R"("models": {})");
+    const auto glb = render(scene("glTF-Binary/CesiumMan.glb"));
+    const auto gltf = render(scene("glTF/CesiumMan.gltf"));
+    EXPECT_GT(differing(empty, glb), 100u) << "CesiumMan is drawn";
+    EXPECT_EQ(atl::image::compare_rgb(glb, gltf).max, 0.0f) << "the embedded JPEG decodes as the external one does";
+    // The same file with its texture unreferenced (an unknown key is ignored): the JPEG shows.
+    std::ifstream in(work_dir() / "cesium/glTF/CesiumMan.gltf");
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    text.replace(text.find("\"baseColorTexture\""), 18, "\"unusedTexture\"");
+    std::ofstream(work_dir() / "cesium/glTF/untextured.gltf") << text;
+    EXPECT_GT(differing(render(scene("glTF/untextured.gltf")), glb), 100u) << "the texture changes what is drawn";
+}
+
+namespace {
+// A scene of its own: `file` (relative to work_dir()) alone under the default sun, seen from
+// `eye` looking at `target`, width x height pixels; no ground, so every pixel is the model's or
+// the clear colour.
+struct View {
+    glm::vec3 eye, target;
+    float fov_y = 40.0f;
+    uint32_t width = 320, height = 180;
+    // The pixel that world point p lands on (rows top to bottom).
+    glm::ivec2 pixel(const glm::vec3 &p) const {
+        const glm::mat4 vp = glm::perspective(glm::radians(fov_y), float(width) / float(height), 0.1f, 100.0f) *
+                             glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+        const glm::vec4 c = vp * glm::vec4(p, 1.0f);
+        const glm::vec2 ndc = glm::vec2(c) / c.w;
+        return {int((ndc.x * 0.5f + 0.5f) * float(width)), int((0.5f - ndc.y * 0.5f) * float(height))};
+    }
+};
+// The models plugin's largest and mean per-channel difference (of 255) a quantized copy may
+// draw at against its original. Measured 0 and 0: the box's positions (+-0.5), normals (+-1) and uvs
+// (multiples of 1/4096) are exact in the quantized types, so only a decoding error shows.
+constexpr float k_quantized_max = 2.0f;
+constexpr double k_quantized_mean = 0.05;
+// A Draco copy's uvs move by up to half a 14-bit step (6 / 16383 / 2 over the box's uv range of
+// 6), which puts a few pixels on the other side of a texel edge: measured mean 0.0097/255 and 25
+// of 57,600 pixels differing (by up to 111/255); with 8-bit uvs 0.50/255 and 847 pixels.
+constexpr double k_draco_mean = 0.05;
+constexpr size_t k_draco_pixels = 100;
+// A meshopt copy decodes losslessly but for its filters' rounding (16-bit octahedral normals):
+// measured max 0.12/255, mean 0.00001/255.
+constexpr float k_meshopt_max = 2.0f;
+constexpr double k_meshopt_mean = 0.05;
+// `empty`: the scene without its model, for what the model covers.
+atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0,
+                               bool empty = false) {
+    const fs::path p = work_dir() / "alone.json";
+    auto vec = [](const glm::vec3 &a) { return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]"; };
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height << R"(},
+      "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target) << R"(, "fov_y_degrees": )" << v.fov_y
+                     << R"(, "near": 0.1, "far": 100},
+      "plugins": {"org.atoll.test.clear": {}, "models": {"entities": {"model": [)"
+                     << (empty ? "" : R"({"name": "m", "file": ")" + file + "\"" + extra + "}") << "]}}}}";
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file(p.string()));
+    host->render_frame(time, 0);
+    return host->read_resource("scene.color");
+}
+glm::vec3 rgb_at(const atl::image::Image &im, glm::ivec2 px) {
+    const float *p = im.at(uint32_t(std::clamp(px.x, 0, int(im.width) - 1)), uint32_t(std::clamp(px.y, 0, int(im.height) - 1)));
+    return {p[0], p[1], p[2]};
+}
+// Hue classes robust to the sun's shading: each channel above or below half the brightest.
+std::string colour_name(const glm::vec3 &c) {
+    const float top = std::max({c.r, c.g, c.b});
+    if (top < 0.05f) return "black";
+    const bool r = c.r > 0.5f * top, g = c.g > 0.5f * top, b = c.b > 0.5f * top;
+    return r && g && b ? "white" : r && g ? "yellow" : r && b ? "magenta" : g && b ? "cyan" : r ? "red" : g ? "green" : "blue";
+}
+} // namespace
+
+// The texture transform file of plugins/models/tests/data (see make_texture_transform.py for
+// what each quad must show): two points of each quad, uv (0.25, 0.25) and (0.75, 0.75), have
+// the colour the spec's formula gives. Each of these fails it: the transform ignored (quads 0
+// and 1 show red/white and green), the rotation's sign flipped (quad 1 green), texCoord's
+// override ignored (quad 2 red/white), COLOR_0 ignored (quad 3 white).
+TEST(ModelsGLTest, TextureTransformAndVertexColoursGiveTheSpecsTexels) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/texture_transform.gltf", work_dir() / "texture_transform.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{0, 0.8f, 7.0f}, {0, 0.8f, 0}};
+    const auto im = render_alone("texture_transform.gltf", v);
+    const char *expected[] = {"white", "red", "blue", "magenta"};
+    for (int q = 0; q < 4; ++q)
+        for (const glm::vec2 uv : {glm::vec2(0.25f), glm::vec2(0.75f)}) {
+            // uv (0, 0) is the quad's top left corner: x -0.8, y 1.6 about its centre.
+            const glm::vec3 p(-3.0f + 2.0f * float(q) - 0.8f + 1.6f * uv.x, 1.6f - 1.6f * uv.y, 0.0f);
+            const glm::vec3 c = rgb_at(im, v.pixel(p));
+            EXPECT_EQ(colour_name(c), expected[q]) << "quad " << q << " at uv " << uv.x << "," << uv.y << ": " << c.r << " " << c.g << " " << c.b;
+        }
+}
+
+// TextureSettingsTest (tests/data/gltf/gltf-samples-2): every test row shows its green check
+// mark or green bar and none of the red crosses a wrong wrap mode or an ignored doubleSided shows.
+// The crosses are the only red in the file, so the test counts red pixels over the whole wall
+// and checks that the green ones are there; each of these fails it: REPEAT for every sampler
+// (the clamp rows cross), back faces drawn for single-sided materials (the single-sided row
+// crosses), culling of double-sided ones (the double-sided row crosses).
+TEST(ModelsGLTest, TextureSettingsTestShowsNoFailureCrosses) {
+    fs::copy(source_dir() / "tests/data/gltf/gltf-samples-2/TextureSettingsTest", work_dir() / "texture_settings",
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    const View v{{0, -0.5f, 15.0f}, {0, -0.5f, 0}, 45.0f, 400, 400};
+    const auto im = render_alone("texture_settings/glTF/TextureSettingsTest.gltf", v);
+    atl::image::write_image((work_dir() / "texture_settings.png").string(), im);
+    size_t red = 0, green = 0;
+    for (uint32_t y = 0; y < im.height; ++y)
+        for (uint32_t x = 0; x < im.width; ++x) {
+            const std::string c = colour_name(rgb_at(im, {int(x), int(y)}));
+            red += c == "red", green += c == "green";
+        }
+    EXPECT_EQ(red, 0u) << "failure crosses show: see " << (work_dir() / "texture_settings.png");
+    EXPECT_GT(green, 2000u) << "the check marks are missing: see " << (work_dir() / "texture_settings.png");
+}
+
+// AnimatedMorphCube: its weights animation changes what is drawn (the morphed vertices are
+// re-uploaded per pose); resting, two times look alike.
+TEST(ModelsGLTest, MorphTargetsAnimateInTheFrame) {
+    fs::copy(source_dir() / "tests/data/gltf/gltf-samples-2/AnimatedMorphCube", work_dir() / "morph",
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    const View v{{0, 1.5f, 5.0f}, {0, 0.5f, 0}};
+    auto at = [&](double t, int animation) {
+        return render_alone("morph/glTF/AnimatedMorphCube.gltf", v, R"(, "position": [0, 0.5, 0], "animation": )" + std::to_string(animation), t);
+    };
+    EXPECT_GT(differing(at(0.0, 0), at(1.0, 0)), 100u) << "the morph plays";
+    EXPECT_EQ(differing(at(0.0, -1), at(1.0, -1)), 0u) << "resting";
+}
+
+// alphaMode BLEND (tests/data/blend.gltf, see make_blend.py): two translucent quads over an
+// opaque one blend back to front after the opaque scene, whatever their order in the file.
+// Fails with blending off (pure blue), with file order (green over blue), or with the blended
+// ones drawn before the opaque red (no red under them).
+TEST(ModelsGLTest, BlendedPrimitivesBlendBackToFrontOverTheOpaqueScene) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/blend.gltf", work_dir() / "blend.gltf", fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 0.8f, 8.0f}, {1.5f, 0.8f, 0}};
+    const auto im = render_alone("blend.gltf", v);
+    const glm::vec3 light = rgb_at(im, v.pixel({3, 0.8f, 0}));
+    const glm::vec3 stack = rgb_at(im, v.pixel({0, 0.8f, 1}));
+    const glm::vec3 want = light * glm::vec3(0.25f, 0.25f, 0.5f);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(stack[c], want[c], 0.01f) << "channel " << c << " (light " << light[c] << ")";
+}
+
+// KHR_mesh_quantization: BoxTextured_quantized.gltf (tests/data/make_quantized.py: normalized
+// SHORT positions under a dequantizing node scale, normalized BYTE normals, unnormalized
+// UNSIGNED_SHORT uvs under a KHR_texture_transform scale) draws within the tolerance below of
+// BoxTextured itself. Read as unnormalized or without the node scale, it is off by the box.
+TEST(ModelsGLTest, QuantizedCopyDrawsLikeTheOriginal) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_quantized.gltf", work_dir() / "BoxTextured_quantized.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
+    const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
+    const auto quantized = render_alone("BoxTextured_quantized.gltf", v);
+    const auto d = atl::image::compare_rgb(original, quantized);
+    EXPECT_LE(d.max * 255.0f, k_quantized_max) << "max " << d.max * 255.0f << "/255";
+    EXPECT_LE(d.mean * 255.0, k_quantized_mean) << "mean " << d.mean * 255.0 << "/255";
+    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
+}
+
+// The Draco copy (tests/data/make_draco.py: 14-bit positions and uvs, 10-bit normals) draws
+// like BoxTextured within k_draco_mean and k_draco_pixels; fails with the copy's uvs quantized
+// to 8 bits (-qt 8).
+TEST(ModelsGLTest, DracoCopyDrawsLikeTheOriginal) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_draco.gltf", work_dir() / "BoxTextured_draco.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
+    const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
+    const auto draco = render_alone("BoxTextured_draco.gltf", v);
+    const auto d = atl::image::compare_rgb(original, draco);
+    EXPECT_LE(d.mean * 255.0, k_draco_mean) << "mean " << d.mean * 255.0 << "/255";
+    EXPECT_LE(differing(original, draco), k_draco_pixels);
+    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
+}
+
+// The meshopt copy (tests/data/make_meshopt.cpp) draws like BoxTextured within
+// k_meshopt_max and k_meshopt_mean; fails with the OCTAHEDRAL filter not applied to its
+// normals (measured max 116/255, mean 4.8/255).
+TEST(ModelsGLTest, MeshoptCopyDrawsLikeTheOriginal) {
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_meshopt.gltf", work_dir() / "BoxTextured_meshopt.gltf",
+                  fs::copy_options::overwrite_existing);
+    const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
+    const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
+    const auto meshopt = render_alone("BoxTextured_meshopt.gltf", v);
+    const auto d = atl::image::compare_rgb(original, meshopt);
+    EXPECT_LE(d.max * 255.0f, k_meshopt_max) << "max " << d.max * 255.0f << "/255";
+    EXPECT_LE(d.mean * 255.0, k_meshopt_mean) << "mean " << d.mean * 255.0 << "/255";
 }
