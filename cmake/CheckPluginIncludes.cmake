@@ -1,5 +1,6 @@
 # A plugin sees only the installed SDK: every quoted #include in a plugin's own sources (its
-# tests/ excepted, which run it inside the host and may use the host's headers) must name an SDK
+# tests/, fuzz/ and bench/ excepted: they run its code inside the host's, or beside it, and may
+# use the host's headers) must name an SDK
 # header ("atoll/...") or a file of that plugin's folder. Run as
 #   cmake -DROOT=<source dir> -P cmake/CheckPluginIncludes.cmake
 file(GLOB plugin_dirs LIST_DIRECTORIES true "${ROOT}/plugins/*")
@@ -13,7 +14,7 @@ foreach(plugin ${plugin_dirs})
        "${plugin}/*.tese" "${plugin}/*.glsl")
   foreach(source ${sources})
     file(RELATIVE_PATH rel "${plugin}" "${source}")
-    if(rel MATCHES "^tests/")
+    if(rel MATCHES "^(tests|fuzz|bench)/")
       continue()
     endif()
     file(STRINGS "${source}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")

@@ -437,6 +437,7 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     for (auto &p : im.plugins) {
         if (!p->enabled) continue;
         for (auto &pass : p->passes) {
+            LedgerScope scope(&p->ledger); // enabled() may create GL objects (a file loaded on first use)
             pass.poll();
             if (pass.wanted != pass.active) im.dirty = true;
         }

@@ -104,9 +104,13 @@ public:
         // depth; it is depth-tested against that depth without writing it.
         atl::PassSpec blended{"models.blend", {"scene.color", "scene.depth"}, {"scene.color"}};
         blended.optional_reads = atl::lighting::k_optional_reads;
+        // Left out of the graph unless some visible model has a BLEND material.
+        blended.enabled = [this] {
+            sync();
+            return any_blended();
+        };
         host.add_pass(blended, [this](const atl::PassContext &ctx) {
             sync();
-            if (!any_blended()) return; // a refused entity is named by the opaque pass
             const auto f = atl::lighting::features(ctx);
             const GLuint program = variants_.get(f, [&](const std::string &defines) {
                 return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},

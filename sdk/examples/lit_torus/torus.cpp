@@ -50,7 +50,11 @@ public:
                                                   defines);
             });
             bindings_.bind(ctx, config); // refuses a light list of another layout version
+            // The pass turns on what it needs and turns it off again (the GL state contract); in
+            // the shadow pass the host depth-tests the drawable itself.
+            glEnable(GL_DEPTH_TEST);
             draw(ctx.camera(), program, true);
+            glDisable(GL_DEPTH_TEST);
             bindings_.unbind();
         });
         // The shadow pass draws every depth-phase drawable with the light's camera; the box lets
@@ -130,9 +134,6 @@ private:
         }
         glUseProgram(program);
         glBindVertexArray(vao_);
-        glEnable(GL_DEPTH_TEST);
-        glDepthFunc(GL_LESS);
-        glDepthMask(GL_TRUE);
         glEnable(GL_CULL_FACE); // a closed surface: back faces are never seen
         glDrawElements(GL_TRIANGLES, count_, GL_UNSIGNED_INT, nullptr);
         glDisable(GL_CULL_FACE);
