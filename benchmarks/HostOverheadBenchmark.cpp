@@ -28,9 +28,9 @@ void frame(benchmark::State &state, bool timer_queries, const char *dir = ATOLL_
     host.render_frame(0.0, n++); // compile the graph and allocate outside the timed loop
     for (auto _ : state) benchmark::DoNotOptimize(host.render_frame(0.0, n++));
     state.counters["passes"] = passes;
-    state.counters["us_per_pass"] = benchmark::Counter(
-        static_cast<double>(passes) * static_cast<double>(state.iterations()),
-        benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
+    state.counters["us_per_pass"] =
+        benchmark::Counter(static_cast<double>(passes) * static_cast<double>(state.iterations()),
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
 }
 
 void BM_FrameEmptyPasses(benchmark::State &state) { frame(state, false); }

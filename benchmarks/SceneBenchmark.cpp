@@ -40,8 +40,8 @@ void lighting_scene(benchmark::State &state, Motion motion) {
     for (auto _ : state) {
         const auto start = std::chrono::steady_clock::now();
         if (motion == Motion::sun)
-            host.apply_assignment("lighting.directional_light[sun].direction=" + std::to_string(0.5 + 0.01 * double(frame % 20)) +
-                                  ",-0.55,0.65");
+            host.apply_assignment("lighting.directional_light[sun].direction=" +
+                                  std::to_string(0.5 + 0.01 * double(frame % 20)) + ",-0.55,0.65");
         host.render_frame(double(frame) / 60.0, frame);
         glFinish();
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());

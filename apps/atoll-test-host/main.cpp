@@ -103,8 +103,8 @@ int main(int argc, char **argv) {
         const double ms = host.render(frames);
         std::string live;
         for (const auto &p : host.live_passes()) live += " " + p;
-        std::printf("rendered %u frame(s) at %ux%u; last frame %.3f ms CPU; live passes:%s\n", frames,
-                    options.width, options.height, ms, live.c_str());
+        std::printf("rendered %u frame(s) at %ux%u; last frame %.3f ms CPU; live passes:%s\n", frames, options.width,
+                    options.height, ms, live.c_str());
         const auto image = host.read();
         const auto f = atl::testhost::finiteness(image);
         std::printf("%s: nan %llu  inf %llu  max|v| %g\n", options.output.c_str(),

@@ -89,8 +89,8 @@ const atoll_widgets k_recording_widgets = {
         const auto *e = t_recorder->edit(label);
         if (e)
             for (size_t k = 0; k < 3; ++k) rgb[k] = (*e)[std::min(k, e->size() - 1)];
-        t_recorder->lines.push_back(std::string("color_edit3 ") + label + " " + num(rgb[0]) + "," + num(rgb[1]) +
-                                    "," + num(rgb[2]));
+        t_recorder->lines.push_back(std::string("color_edit3 ") + label + " " + num(rgb[0]) + "," + num(rgb[1]) + "," +
+                                    num(rgb[2]));
         return e != nullptr;
     },
     [](const char *label, int *current, const char *const *items, int count) -> int {
@@ -109,7 +109,8 @@ Image from_core(image::Image in) { return {in.width, in.height, std::move(in.pix
 
 // Anything the core throws leaves as std::runtime_error with the same message, so callers
 // need no core header (and no core type's RTTI crosses this library's boundary).
-template <class F> auto rethrow(F &&f) -> decltype(f()) {
+template <class F>
+auto rethrow(F &&f) -> decltype(f()) {
     try {
         return f();
     } catch (const std::runtime_error &) {
@@ -233,9 +234,7 @@ double TestHost::render(uint32_t frames, double dt) {
 }
 
 Image TestHost::read(const std::string &resource) const {
-    return rethrow([&] {
-        return from_core(impl_->host->read_resource(resource));
-    });
+    return rethrow([&] { return from_core(impl_->host->read_resource(resource)); });
 }
 
 std::vector<std::string> TestHost::panels() const { return impl_->host->panel_titles(impl_->id); }
@@ -283,8 +282,7 @@ std::vector<StressResult> TestHost::run_stress(const std::string &file, const st
         results.push_back({plugin::short_name(c.plugin) + "." + c.name, r.pass, r.detail});
     }
     start.restore(h);
-    if (results.empty() && !only.empty())
-        throw std::runtime_error(path + ": no stress case '" + only + "'");
+    if (results.empty() && !only.empty()) throw std::runtime_error(path + ": no stress case '" + only + "'");
     return results;
 }
 

@@ -56,8 +56,10 @@ Options parse_options(int argc, char **argv) {
         else if (arg == "--frames") o.frames = number(arg, value());
         else if (arg == "--screenshot") o.screenshot = value();
         else if (arg == "--save") o.save = true;
-        else if (arg == "--save-as") { o.save_as = value(); o.save = true; }
-        else if (arg == "--hide-gui") o.hide_gui = true;
+        else if (arg == "--save-as") {
+            o.save_as = value();
+            o.save = true;
+        } else if (arg == "--hide-gui") o.hide_gui = true;
         else if (arg == "--entity-action") o.entity_actions.push_back(value());
         else if (arg == "--repeat-entity-actions") o.repeat_entity_actions = true;
         else if (arg == "--edit-field") o.edit_field = value();
@@ -67,8 +69,7 @@ Options parse_options(int argc, char **argv) {
             o.camera_save = value();
             if (o.camera_save != "path" && o.camera_save != "pose")
                 throw UsageError("--camera-save takes path or pose, got '" + o.camera_save + "'");
-        }
-        else if (arg == "--frame-delay") o.frame_delay_ms = static_cast<uint32_t>(number(arg, value()));
+        } else if (arg == "--frame-delay") o.frame_delay_ms = static_cast<uint32_t>(number(arg, value()));
         else if (arg == "--quit-after-reloads") o.quit_after_reloads = static_cast<uint32_t>(number(arg, value()));
         else if (arg == "--size") {
             const std::string v = value();

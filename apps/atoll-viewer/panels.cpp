@@ -170,7 +170,8 @@ bool edit_parameter(PanelState &state, const std::string &field, const params::P
     switch (d.type) {
     case ATOLL_PARAM_FLOAT: {
         if (ranged) {
-            changed = ImGui::SliderScalar(l, ImGuiDataType_Double, &value.f, &d.min, &d.max, "%.4g", slider_flags(d) | no_input);
+            changed = ImGui::SliderScalar(l, ImGuiDataType_Double, &value.f, &d.min, &d.max, "%.4g",
+                                          slider_flags(d) | no_input);
         } else {
             const float speed = d.step > 0 ? static_cast<float>(d.step) : 0.01f;
             changed = ImGui::DragScalar(l, ImGuiDataType_Double, &value.f, speed, nullptr, nullptr, "%.4g", no_input);
@@ -196,8 +197,7 @@ bool edit_parameter(PanelState &state, const std::string &field, const params::P
         std::vector<const char *> names;
         for (const auto &n : d.enum_names) names.push_back(n.c_str());
         int current = static_cast<int>(value.i);
-        if ((changed = ImGui::Combo(l, &current, names.data(), static_cast<int>(names.size()))))
-            value.i = current;
+        if ((changed = ImGui::Combo(l, &current, names.data(), static_cast<int>(names.size())))) value.i = current;
         break;
     }
     case ATOLL_PARAM_COLOR: {
@@ -209,7 +209,8 @@ bool edit_parameter(PanelState &state, const std::string &field, const params::P
     case ATOLL_PARAM_DIRECTION: changed = edit_direction(l, value.v); break;
     default: {
         const float lo = ranged ? static_cast<float>(d.min) : 0.0f, hi = ranged ? static_cast<float>(d.max) : 0.0f;
-        changed = ImGui::DragFloat3(l, value.v, d.step > 0 ? static_cast<float>(d.step) : 0.05f, lo, hi, "%.3f", no_input);
+        changed =
+            ImGui::DragFloat3(l, value.v, d.step > 0 ? static_cast<float>(d.step) : 0.05f, lo, hi, "%.3f", no_input);
         break;
     }
     }
@@ -241,7 +242,8 @@ bool edit_string(const params::ParamDecl &d, std::string &text) {
 // the user changed it.
 bool edit_value(PanelState &state, const std::string &field, const params::ParamDecl &decl, atoll_value &value,
                 std::string &text) {
-    const bool changed = decl.type == ATOLL_PARAM_STRING ? edit_string(decl, text) : edit_parameter(state, field, decl, value);
+    const bool changed =
+        decl.type == ATOLL_PARAM_STRING ? edit_string(decl, text) : edit_parameter(state, field, decl, value);
     const auto refusal = state.field_refusals.find(field);
     if (refusal != state.field_refusals.end()) show_message(field.c_str(), refusal->second, k_refusal);
     return changed;
@@ -270,10 +272,11 @@ void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &stat
     for (const auto *kind : host.entity_kinds(id)) {
         const std::string &k = kind->name();
         ImGui::PushID(k.c_str());
-        const std::string title = (kind->label().empty() ? k : kind->label()) + " (" +
-                                  std::to_string(kind->entities().size()) + ")";
+        const std::string title =
+            (kind->label().empty() ? k : kind->label()) + " (" + std::to_string(kind->entities().size()) + ")";
         const bool open = ImGui::TreeNodeEx("##kind", ImGuiTreeNodeFlags_DefaultOpen, "%s", title.c_str());
-        if (!kind->description().empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", kind->description().c_str());
+        if (!kind->description().empty() && ImGui::IsItemHovered())
+            ImGui::SetTooltip("%s", kind->description().c_str());
         if (open) {
             if (ImGui::SmallButton("Add")) {
                 action = EntityAction{Op::add, id, k};
@@ -296,7 +299,7 @@ void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &stat
                         std::string text = e.values.texts[i];
                         if (!edit_value(state, fields + decls[i].name, decls[i], value, text)) continue;
                         const auto json = decls[i].type == ATOLL_PARAM_STRING ? nlohmann::ordered_json(text)
-                                                                             : params::to_json(decls[i], value);
+                                                                              : params::to_json(decls[i], value);
                         action = EntityAction{Op::set, id, k, e.name, decls[i].name, json};
                         action_at = at;
                         action_field = fields + decls[i].name;
@@ -383,7 +386,9 @@ std::string perform(host::Host &host, const EntityAction &a) {
     }
     case EntityAction::Op::rename: host.rename_entity(a.plugin, a.kind, a.entity, a.text); return a.text;
     case EntityAction::Op::remove: host.remove_entity(a.plugin, a.kind, a.entity); return {};
-    case EntityAction::Op::set: host.set_entity_parameter_json(a.plugin, a.kind, a.entity, a.text, a.value); return a.entity;
+    case EntityAction::Op::set:
+        host.set_entity_parameter_json(a.plugin, a.kind, a.entity, a.text, a.value);
+        return a.entity;
     }
     return {};
 }
@@ -444,8 +449,8 @@ void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<h
         if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
             if (!on) ImGui::TextDisabled("disabled: its passes do not run");
             for (const auto *f : own)
-                show_message(f->pass.c_str(), "pass '" + f->pass + "' failed; the frame renders without it: " + f->message,
-                             k_refusal);
+                show_message(f->pass.c_str(),
+                             "pass '" + f->pass + "' failed; the frame renders without it: " + f->message, k_refusal);
             for (const auto *decl : host.parameters(id)) {
                 const bool is_string = decl->type == ATOLL_PARAM_STRING;
                 atoll_value value = host.parameter(id, decl->name);

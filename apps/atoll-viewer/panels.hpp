@@ -28,8 +28,8 @@ struct EntityAction {
     enum class Op { add, duplicate, rename, remove, set };
     Op op = Op::add;
     std::string plugin, kind;
-    std::string entity = {}; // all but add
-    std::string text = {};   // rename: the new name; set: the parameter
+    std::string entity = {};           // all but add
+    std::string text = {};             // rename: the new name; set: the parameter
     nlohmann::ordered_json value = {}; // set: the scene-file form (a STRING's text)
 };
 // Carries the action out between frames; returns the name of the entity it created or renamed
@@ -55,8 +55,8 @@ struct PanelState {
     // host's rules (params::from_string, "x,y,z" for vectors), so a refusal says why: not a
     // number, NaN or Inf, outside the range.
     std::string typing, typed;
-    bool focus_typing = false;  // the field takes the keyboard on the next frame
-    std::string open_typing;    // --edit-field: open this field's text entry when it is drawn
+    bool focus_typing = false; // the field takes the keyboard on the next frame
+    std::string open_typing;   // --edit-field: open this field's text entry when it is drawn
     // The last refusal of each field, shown under it until the field takes a value.
     std::map<std::string, std::string> field_refusals;
 };

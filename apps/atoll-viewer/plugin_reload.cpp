@@ -61,7 +61,8 @@ void restore_loaded_names(host::Host &host, const std::string &id, const std::ve
     for (const auto *kind : host.entity_kinds(id))
         for (const auto &old : saved)
             if (old.name() == kind->name())
-                for (const auto &e : old.entities()) host.set_entity_loaded_name(id, kind->name(), e.name, e.loaded_name);
+                for (const auto &e : old.entities())
+                    host.set_entity_loaded_name(id, kind->name(), e.name, e.loaded_name);
 }
 } // namespace
 
@@ -121,11 +122,14 @@ ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
     if (!dropped.empty()) {
         std::string lines;
         for (const auto &d : dropped) lines += "\n  " + d;
-        log::write(log::Level::warning, "reloaded '" + id + "', but its new build does not take these values; "
-                                        "they were left out and the rest re-applied:" + lines);
+        log::write(log::Level::warning, "reloaded '" + id +
+                                            "', but its new build does not take these values; "
+                                            "they were left out and the rest re-applied:" +
+                                            lines);
     }
-    return {true, "reloaded '" + id + "' from " + t.library.string() +
-                      (dropped.empty() ? std::string() : " (" + std::to_string(dropped.size()) + " value(s) left out)")};
+    return {true,
+            "reloaded '" + id + "' from " + t.library.string() +
+                (dropped.empty() ? std::string() : " (" + std::to_string(dropped.size()) + " value(s) left out)")};
 }
 
 void PluginReloader::entities_saved() {

@@ -45,9 +45,7 @@ GLuint compile(GLenum stage, const char *source, const char *what) {
     return s;
 }
 
-float srgb_to_linear(float s) {
-    return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-}
+float srgb_to_linear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
 
 } // namespace
 
@@ -111,8 +109,7 @@ image::Image Presenter::read_window(uint32_t width, uint32_t height) {
     for (uint32_t y = 0; y < height; ++y) { // GL's first row is the bottom one
         const unsigned char *row = &bytes[static_cast<size_t>(height - 1 - y) * width * 4];
         float *dst = out.at(0, y);
-        for (uint32_t x = 0; x < width * 4; ++x)
-            dst[x] = (x % 4 == 3) ? 1.0f : table[row[x]];
+        for (uint32_t x = 0; x < width * 4; ++x) dst[x] = (x % 4 == 3) ? 1.0f : table[row[x]];
     }
     return out;
 }

@@ -82,7 +82,8 @@ Viewer::Viewer(Options options) : options_(std::move(options)), journal_(options
     reloader_.track(*host_);
     left_over_ = journal_.left_over();
     if (options_.restore) {
-        if (!left_over_) throw scene::SceneError("--restore: no unsaved edits to restore (" + journal_.path() + " is not there)");
+        if (!left_over_)
+            throw scene::SceneError("--restore: no unsaved edits to restore (" + journal_.path() + " is not there)");
         restore(*left_over_);
     }
     scene_watch_ = FileWatch({scene_.path});
@@ -157,8 +158,7 @@ scene::Json Viewer::edited_document() const {
         state.plugins.push_back(std::move(ps));
     }
     // A camera taken off its path: the setting says whether the file keeps the path.
-    if (keep_camera_path_ && !scene_.camera.path.empty() && host_->settings().camera.path.empty())
-        state.camera.reset();
+    if (keep_camera_path_ && !scene_.camera.path.empty() && host_->settings().camera.path.empty()) state.camera.reset();
     return scene::merge_state(scene_.document, state);
 }
 
@@ -279,7 +279,9 @@ void Viewer::handle_keys(const FrameInput &input) {
         case GLFW_KEY_F1: show_gui_ = !show_gui_; break;
         case GLFW_KEY_F5: want_reload_ = true; break;
         case GLFW_KEY_F12: want_screenshot_ = true; break;
-        case GLFW_KEY_TAB: camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit; break;
+        case GLFW_KEY_TAB:
+            camera_mode_ = camera_mode_ == CameraMode::orbit ? CameraMode::fly : CameraMode::orbit;
+            break;
         default: break;
         }
     }
@@ -334,7 +336,8 @@ void Viewer::draw_timing() {
         }
         ImGui::EndTable();
     }
-    ImGui::Text("GPU total %.2f ms, transient textures %.1f MiB", gpu, static_cast<double>(stats_.transient_bytes) / (1 << 20));
+    ImGui::Text("GPU total %.2f ms, transient textures %.1f MiB", gpu,
+                static_cast<double>(stats_.transient_bytes) / (1 << 20));
     if (!stats_.culled.empty()) {
         std::string culled;
         for (const auto &c : stats_.culled) culled += (culled.empty() ? "" : ", ") + c;
@@ -376,8 +379,9 @@ void Viewer::draw_gui() {
         if (ImGui::Button("leave path")) cam = host::camera_at(cam, time_);
     } else if (!scene_.camera.path.empty()) {
         ImGui::Checkbox("save keeps the camera path", &keep_camera_path_);
-        ImGui::TextWrapped(keep_camera_path_ ? "the camera left its path; a save keeps the path and not this pose"
-                                             : "the camera left its path; a save writes this pose in place of the path");
+        ImGui::TextWrapped(keep_camera_path_
+                               ? "the camera left its path; a save keeps the path and not this pose"
+                               : "the camera left its path; a save writes this pose in place of the path");
         if (ImGui::Button("back on the path")) cam = scene_.camera;
     }
     if (cam.path.empty()) {
@@ -385,7 +389,8 @@ void Viewer::draw_gui() {
         ImGui::DragFloat3("camera target", cam.target.data(), 0.1f);
     }
     ImGui::SliderFloat("field of view", &cam.fov_y_degrees, 5.0f, 120.0f, "%.0f deg");
-    if (camera_mode_ == CameraMode::fly) ImGui::SliderFloat("fly speed", &fly_speed_, 0.1f, 200.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
+    if (camera_mode_ == CameraMode::fly)
+        ImGui::SliderFloat("fly speed", &fly_speed_, 0.1f, 200.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
 
     if (!status_.empty()) show_message("status", status_, status_is_error_ ? k_red : k_green);
     if (!render_error_.empty()) show_message("frame", "frame failed: " + render_error_, k_red);
@@ -437,8 +442,8 @@ void Viewer::frame() {
     auto &camera = host_->settings().camera;
     scene::Camera moved = host::camera_at(camera, time_);
     const scene::Camera posed = moved;
-    update_camera(moved, camera_mode_, read_input(input, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard),
-                  dt, fly_speed_);
+    update_camera(moved, camera_mode_, read_input(input, camera_mode_, io.WantCaptureMouse, io.WantCaptureKeyboard), dt,
+                  fly_speed_);
     if (camera.path.empty() || moved.position != posed.position || moved.target != posed.target) camera = moved;
 
     const auto [fw, fh] = window_->framebuffer_size();
@@ -460,7 +465,7 @@ void Viewer::frame() {
     }
     if (show_gui_) draw_gui();
     if (left_over_) draw_left_over(); // shown with the panels hidden too: the choice is needed
-    run_entity_action(); // where a click on an entity panel takes effect
+    run_entity_action();              // where a click on an entity panel takes effect
     journal_edits();
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

@@ -77,7 +77,7 @@ private:
     bool want_screenshot_ = false, want_save_ = false, want_reload_ = false;
     uint64_t frame_ = 0;
     double time_ = 0, last_wall_ = 0, fps_ = 0, frame_dt_ = 0, last_journal_ = 0;
-    uint32_t reloads_ = 0;        // scene and plugin reloads, failed ones included
+    uint32_t reloads_ = 0; // scene and plugin reloads, failed ones included
     bool screenshot_ok_ = false;
     uint32_t exit_countdown_ = 0; // frames left after the last reload --quit-after-reloads wants
 };

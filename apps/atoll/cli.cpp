@@ -34,13 +34,14 @@ CLI::Option *add_number(CLI::App *c, const std::string &flag, std::optional<doub
 }
 
 CLI::Option *add_frames(CLI::App *c, Options &o, const std::string &help) {
-    return c->add_option_function<uint32_t>("--frames", [&o](uint32_t n) { o.frames = n; }, help)
+    return c
+        ->add_option_function<uint32_t>(
+            "--frames", [&o](uint32_t n) { o.frames = n; }, help)
         ->check(CLI::Range(1u, 100000u).description(""));
 }
 
 void add_plugin_dirs(CLI::App *c, Options &o) {
-    c->add_option("--plugin-dir", o.plugin_dirs, "a folder to search for plugins first (repeatable)")
-        ->type_name("DIR");
+    c->add_option("--plugin-dir", o.plugin_dirs, "a folder to search for plugins first (repeatable)")->type_name("DIR");
 }
 
 // What every command that renders a scene takes.
@@ -62,16 +63,16 @@ void add_scene_options(CLI::App *c, Options &o, bool scene_required = true) {
          [&o](const std::string &s) {
              unsigned w = 0, h = 0;
              char extra = 0;
-             if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 ||
-                 h > 16384)
+             if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384)
                  throw CLI::ValidationError("--size", "expects WIDTHxHEIGHT within 1..16384, got '" + s + "'");
              o.size = {{w, h}};
          },
          "output size in pixels (default: the scene's)")
         ->type_name("WxH");
     add_number(c, "--time", o.time, "scene time in seconds (default: the scene's)")->type_name("SECONDS");
-    c->add_flag("--strict", o.strict, "an optional read of a resource no loaded plugin declares (a misspelt name) "
-                                      "is an error, not a warning");
+    c->add_flag("--strict", o.strict,
+                "an optional read of a resource no loaded plugin declares (a misspelt name) "
+                "is an error, not a warning");
     add_plugin_dirs(c, o);
 }
 
@@ -100,8 +101,10 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
 
     auto *render = app.add_subcommand("render", "render frames of a scene to PNG or EXR and print per-pass times");
     add_scene_options(render, o);
-    render->add_option("-o,--output", o.output, "the image file: .png or .exr; a %d-style field (frame_%04d.png) "
-                                                "takes the frame number, and --frames N > 1 needs one")
+    render
+        ->add_option("-o,--output", o.output,
+                     "the image file: .png or .exr; a %d-style field (frame_%04d.png) "
+                     "takes the frame number, and --frames N > 1 needs one")
         ->required()
         ->type_name("OUT");
     render->add_option("--frame", o.frame, "the (first) frame number passed to the plugins (default 0)")
@@ -125,9 +128,11 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     add_number(sweep, "--flicker-threshold", o.flicker_threshold,
                "the luminance step both sides of a flicker exceed, > 0 (default 0.01)", true)
         ->type_name("V");
-    sweep->add_option_function<uint32_t>("--rounds", [&o](uint32_t n) { o.rounds = n; },
-                                         "rounds of reference and setting frames for the time ratio and its 95% "
-                                         "interval, 0 for none (default 5)")
+    sweep
+        ->add_option_function<uint32_t>(
+            "--rounds", [&o](uint32_t n) { o.rounds = n; },
+            "rounds of reference and setting frames for the time ratio and its 95% "
+            "interval, 0 for none (default 5)")
         ->check(CLI::Range(0u, 100000u).description(""))
         ->type_name("N");
     sweep->add_option("--cost", o.cost, "what counts as time: frame (default) or gpu")->type_name("frame|gpu");
@@ -135,17 +140,19 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");
     sweep->add_flag("--presets", o.sweep_presets, "one row per preset of the scene, against the preset \"ultra\"");
     sweep->add_flag("--images", o.images, "write each setting's output as DIR/images/setting-K.png");
-    sweep->add_option_function<std::string>(
-         "--shard",
-         [&o](const std::string &v) {
-             unsigned k = 0, n = 0;
-             char extra = 0;
-             if (std::sscanf(v.c_str(), "%u/%u%c", &k, &n, &extra) != 2 || n == 0 || k == 0 || k > n || n > 100000)
-                 throw CLI::ValidationError("--shard", "expects K/N with 1 <= K <= N (run every N-th setting from "
-                                                       "the K-th), got '" + v + "'");
-             o.shard = {{k, n}};
-         },
-         "run only settings K-1, K-1+N, ... of the sweep (one job of an array); join with --merge")
+    sweep
+        ->add_option_function<std::string>(
+            "--shard",
+            [&o](const std::string &v) {
+                unsigned k = 0, n = 0;
+                char extra = 0;
+                if (std::sscanf(v.c_str(), "%u/%u%c", &k, &n, &extra) != 2 || n == 0 || k == 0 || k > n || n > 100000)
+                    throw CLI::ValidationError("--shard", "expects K/N with 1 <= K <= N (run every N-th setting from "
+                                                          "the K-th), got '" +
+                                                              v + "'");
+                o.shard = {{k, n}};
+            },
+            "run only settings K-1, K-1+N, ... of the sweep (one job of an array); join with --merge")
         ->type_name("K/N");
     sweep->add_option("--merge", o.merge, "join the sweep.csv of these shard folders into -o DIR (no SCENE)")
         ->type_name("DIR...");
@@ -153,8 +160,9 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     auto *bench = app.add_subcommand("bench", "per-pass and per-frame times, culled passes, fps");
     add_scene_options(bench, o);
     add_frames(bench, o, "measured frames after one warm-up (default 20, at most 100000)")->type_name("N");
-    bench->add_flag("--sync", o.sync, "time each pass on the wall clock with glFinish before and after it, "
-                                      "instead of GL timestamp queries");
+    bench->add_flag("--sync", o.sync,
+                    "time each pass on the wall clock with glFinish before and after it, "
+                    "instead of GL timestamp queries");
     add_number(bench, "--time-step", o.time_step, "frame k at --time + k * DT, to measure animation (default 0)")
         ->type_name("DT");
     bench->add_flag("--json", o.json, "print JSON instead of a table");
@@ -168,7 +176,9 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     auto *report = app.add_subcommand("report", "one HTML page: per plugin its knobs' sweeps with their Pareto "
                                                 "sets and images, its stress cases and its passes' times");
     add_scene_options(report, o);
-    report->add_option("-o,--output", o.output, "the folder for index.html and what it shows")->required()->type_name("DIR");
+    report->add_option("-o,--output", o.output, "the folder for index.html and what it shows")
+        ->required()
+        ->type_name("DIR");
     add_frames(report, o, "measured frames per setting and for the bench (default 3)")->type_name("N");
     add_number(report, "--time-step", o.time_step,
                "sweep each knob in motion, frame k at --time + k * DT: temporal error and the frames of the worst jump")
@@ -180,8 +190,9 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     graph->add_option("-o,--output", o.output, "graph.dot (Graphviz text) or graph.svg (drawn by Graphviz's dot)")
         ->required()
         ->type_name("OUT");
-    graph->add_flag("--bench", o.bench, "measure the frames and show each pass's median wall time "
-                                        "(glFinish around each pass)");
+    graph->add_flag("--bench", o.bench,
+                    "measure the frames and show each pass's median wall time "
+                    "(glFinish around each pass)");
     add_frames(graph, o, "measured frames after one warm-up with --bench (default 5, at most 100000)")->type_name("N");
 
     auto *plugins = app.add_subcommand("plugins", "list the installed plugins: id, version, ABI, file");

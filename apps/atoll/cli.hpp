@@ -25,9 +25,9 @@ struct UsageError : std::runtime_error {
 
 struct Options {
     std::string command;
-    std::string scene; // SCENE of the commands that render
-    std::string file;  // check-plugin's FILE, compare's ACTUAL
-    std::string reference; // compare's EXPECTED
+    std::string scene;                                     // SCENE of the commands that render
+    std::string file;                                      // check-plugin's FILE, compare's ACTUAL
+    std::string reference;                                 // compare's EXPECTED
     std::optional<double> max_difference, mean_difference; // compare's limits, in 1/255 (default 0)
     std::string output;
     std::optional<std::pair<uint32_t, uint32_t>> size;
@@ -45,17 +45,17 @@ struct Options {
     std::optional<double> flicker_threshold; // sweep: the step a flicker must exceed
     std::optional<uint32_t> rounds;          // sweep: timing rounds against the reference
     std::string stress_case;
-    std::string cost; // sweep: what the Pareto set and plot use as time
-    std::string metric; // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
+    std::string cost;                                   // sweep: what the Pareto set and plot use as time
+    std::string metric;                                 // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
     std::optional<std::pair<uint32_t, uint32_t>> shard; // sweep: K of N
     std::vector<std::string> merge;                     // sweep: shard folders to join
     bool json = false, no_plot = false;
-    bool images = false; // sweep: each setting's output as DIR/images/setting-K.png
+    bool images = false;        // sweep: each setting's output as DIR/images/setting-K.png
     bool sweep_presets = false; // sweep: the scene's presets against "ultra"
-    bool sync = false; // bench: per-pass wall clock, glFinish around each pass
-    bool strict = false; // unknown optional reads fail the graph (HostOptions::strict_resource_names)
-    bool keep_going = false; // render: a pass that fails (an entity it cannot draw) is left out
-    bool bench = false; // graph: per-pass times on the picture
+    bool sync = false;          // bench: per-pass wall clock, glFinish around each pass
+    bool strict = false;        // unknown optional reads fail the graph (HostOptions::strict_resource_names)
+    bool keep_going = false;    // render: a pass that fails (an entity it cannot draw) is left out
+    bool bench = false;         // graph: per-pass times on the picture
 };
 
 // Fills `o` from the command line. Returns an exit status when the command line is all there
@@ -100,7 +100,7 @@ struct PassSeries {
     std::vector<double> gpu_ms, cpu_ms, wall_ms; // wall_ms: PassClock::sync only
 };
 struct Measurement {
-    std::vector<PassSeries> passes; // first appearance order
+    std::vector<PassSeries> passes;                   // first appearance order
     std::vector<double> gpu_ms, cpu_ms, pass_wall_ms; // per frame, summed over passes
     std::vector<double> wall_ms;                      // per frame, the whole frame
     std::vector<std::string> culled;

@@ -52,38 +52,40 @@ public:
             throw ContextError("EGL lacks EGL_MESA_platform_surfaceless; headless rendering needs "
                                "Mesa's EGL (libegl-mesa0)");
         // Without a display glad can only assume EGL 1.4, so the 1.5 entry point is fetched here.
-        auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYPROC>(
-            library_.lookup("eglGetPlatformDisplay"));
+        auto get_platform_display =
+            reinterpret_cast<PFNEGLGETPLATFORMDISPLAYPROC>(library_.lookup("eglGetPlatformDisplay"));
         if (!get_platform_display) throw ContextError("libEGL.so.1 lacks eglGetPlatformDisplay (EGL 1.5)");
         display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         EGLint major = 0, minor = 0;
         if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor))
-            throw ContextError("eglInitialize failed on the surfaceless platform (error 0x" +
-                               hex(eglGetError()) + ")");
+            throw ContextError("eglInitialize failed on the surfaceless platform (error 0x" + hex(eglGetError()) + ")");
         // Reload with the display so display extensions resolve too.
         gladLoadEGL(display_, egl_loader);
         if (!eglBindAPI(EGL_OPENGL_API)) throw ContextError("eglBindAPI(EGL_OPENGL_API) failed");
 
-        const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
-                                         EGL_OPENGL_BIT, EGL_NONE};
+        const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                         EGL_NONE};
         EGLConfig config = nullptr;
         EGLint count = 0;
         if (!eglChooseConfig(display_, config_attribs, &config, 1, &count) || count < 1)
             config = nullptr; // EGL_KHR_no_config_context: Mesa accepts a context without one
-        const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+        const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                          4,
+                                          EGL_CONTEXT_MINOR_VERSION,
+                                          5,
                                           EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                           EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                          EGL_CONTEXT_OPENGL_DEBUG, EGL_TRUE, EGL_NONE};
+                                          EGL_CONTEXT_OPENGL_DEBUG,
+                                          EGL_TRUE,
+                                          EGL_NONE};
         context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, context_attribs);
         if (context_ == EGL_NO_CONTEXT)
-            throw ContextError("cannot create an OpenGL 4.5 core context (EGL error 0x" +
-                               hex(eglGetError()) + "); Mesa 20+ with llvmpipe provides one");
+            throw ContextError("cannot create an OpenGL 4.5 core context (EGL error 0x" + hex(eglGetError()) +
+                               "); Mesa 20+ with llvmpipe provides one");
         if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
-            throw ContextError("eglMakeCurrent without a surface failed (EGL error 0x" +
-                               hex(eglGetError()) + ")");
+            throw ContextError("eglMakeCurrent without a surface failed (EGL error 0x" + hex(eglGetError()) + ")");
         set_current_loader(this);
-        if (!gladLoadGL(current_proc_address))
-            throw ContextError("cannot load OpenGL functions through EGL");
+        if (!gladLoadGL(current_proc_address)) throw ContextError("cannot load OpenGL functions through EGL");
         GLint gl_major = 0, gl_minor = 0;
         glGetIntegerv(GL_MAJOR_VERSION, &gl_major);
         glGetIntegerv(GL_MINOR_VERSION, &gl_minor);

@@ -40,8 +40,8 @@ const char *severity_name(GLenum severity) {
     }
 }
 
-void GLAD_API_PTR debug_callback(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei,
-                                 const GLchar *message, const void *) {
+void GLAD_API_PTR debug_callback(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei, const GLchar *message,
+                                 const void *) {
     // Push/pop group markers arrive as notifications; they are labels, not news.
     if (severity == GL_DEBUG_SEVERITY_NOTIFICATION || type == GL_DEBUG_TYPE_PUSH_GROUP ||
         type == GL_DEBUG_TYPE_POP_GROUP)
@@ -53,8 +53,8 @@ void GLAD_API_PTR debug_callback(GLenum source, GLenum type, GLuint id, GLenum s
         else ++g_dropped_messages;
     }
     auto level = type == GL_DEBUG_TYPE_ERROR ? log::Level::error : log::Level::warning;
-    log::write(level, "GL debug (" + std::string(severity_name(severity)) + ", id " +
-                          std::to_string(id) + "): " + message);
+    log::write(level,
+               "GL debug (" + std::string(severity_name(severity)) + ", id " + std::to_string(id) + "): " + message);
 }
 } // namespace
 
@@ -70,9 +70,7 @@ std::string Context::renderer() const {
 
 void set_current_loader(const Context *context) { g_current = context; }
 
-ProcAddress current_proc_address(const char *name) {
-    return g_current ? g_current->get_proc_address(name) : nullptr;
-}
+ProcAddress current_proc_address(const char *name) { return g_current ? g_current->get_proc_address(name) : nullptr; }
 
 void enable_debug_output() {
     if (!GLAD_GL_KHR_debug && !GLAD_GL_VERSION_4_3) return;
@@ -93,8 +91,7 @@ std::string take_errors() {
     }
     std::string messages;
     for (const auto &m : g_error_messages) messages += (messages.empty() ? "" : "; ") + m;
-    if (g_dropped_messages > 0)
-        messages += "; and " + std::to_string(g_dropped_messages) + " more";
+    if (g_dropped_messages > 0) messages += "; and " + std::to_string(g_dropped_messages) + " more";
     g_error_messages.clear();
     g_dropped_messages = 0;
     if (messages.empty()) return codes;

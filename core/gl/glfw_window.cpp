@@ -27,8 +27,7 @@ public:
         glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
         glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, GLFW_TRUE);
         glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
-        window_ = glfwCreateWindow(static_cast<int>(width), static_cast<int>(height), title.c_str(),
-                                   nullptr, nullptr);
+        window_ = glfwCreateWindow(static_cast<int>(width), static_cast<int>(height), title.c_str(), nullptr, nullptr);
         if (!window_) {
             const std::string why = last_glfw_error();
             glfwTerminate();

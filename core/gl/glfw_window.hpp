@@ -18,7 +18,6 @@ public:
 };
 
 // Throws ContextError naming what is missing (a display, GL 4.5 core).
-std::unique_ptr<Window> create_window(const std::string &title, uint32_t width, uint32_t height,
-                                      bool visible = true);
+std::unique_ptr<Window> create_window(const std::string &title, uint32_t width, uint32_t height, bool visible = true);
 
 } // namespace atl::gl

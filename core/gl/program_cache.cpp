@@ -27,8 +27,12 @@ std::string gl_string(GLenum name) {
     return s ? s : "";
 }
 
-template <class T> void put(std::string &out, T value) { out.append(reinterpret_cast<const char *>(&value), sizeof value); }
-template <class T> bool get(const std::string &in, size_t &at, T &value) {
+template <class T>
+void put(std::string &out, T value) {
+    out.append(reinterpret_cast<const char *>(&value), sizeof value);
+}
+template <class T>
+bool get(const std::string &in, size_t &at, T &value) {
     if (in.size() - at < sizeof value) return false;
     std::memcpy(&value, in.data() + at, sizeof value);
     at += sizeof value;

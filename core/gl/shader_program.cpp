@@ -25,8 +25,7 @@ GLenum gl_stage(atoll_shader_stage s) {
 
 std::string info_log(GLuint object, bool program) {
     GLint length = 0;
-    program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length)
-            : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+    program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length) : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
     std::string text(static_cast<size_t>(std::max(length, 0)), '\0');
     if (length > 0)
         program ? glGetProgramInfoLog(object, length, nullptr, text.data())
@@ -36,8 +35,8 @@ std::string info_log(GLuint object, bool program) {
 }
 } // namespace
 
-uint32_t build_program(const std::vector<StageSource> &stages,
-                       const std::vector<std::filesystem::path> &include_dirs, std::string &log, ProgramCache *cache) {
+uint32_t build_program(const std::vector<StageSource> &stages, const std::vector<std::filesystem::path> &include_dirs,
+                       std::string &log, ProgramCache *cache) {
     log.clear();
     const auto start = std::chrono::steady_clock::now();
     struct Count { // on every return path
@@ -46,7 +45,8 @@ uint32_t build_program(const std::vector<StageSource> &stages,
         ~Count() {
             ++g_build_stats.programs;
             g_build_stats.stages += static_cast<uint32_t>(stages);
-            g_build_stats.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+            g_build_stats.ms +=
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         }
     } count{start, stages.size()};
     bool ok = !stages.empty();

@@ -22,9 +22,8 @@ class ProgramCache;
 // log). Shader objects are deleted before returning. With a `cache`, a program compiled before
 // from the same text by the same driver is loaded from it instead (and `log` stays empty), and
 // a compiled one is stored in it.
-uint32_t build_program(const std::vector<StageSource> &stages,
-                       const std::vector<std::filesystem::path> &include_dirs, std::string &log,
-                       ProgramCache *cache = nullptr);
+uint32_t build_program(const std::vector<StageSource> &stages, const std::vector<std::filesystem::path> &include_dirs,
+                       std::string &log, ProgramCache *cache = nullptr);
 
 // Programs built in this process and the wall time spent in them (source expansion, compile,
 // link, status queries, which wait for the driver): for `ATOLL_STARTUP_TIMES` start-up reports.

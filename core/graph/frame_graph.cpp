@@ -86,8 +86,7 @@ public:
 private:
     // Every pass Kahn left over has a left-over predecessor, so walking predecessors from one
     // must come back to a pass already seen: that loop is a cycle.
-    std::string cycle_message(const std::vector<PassInfo> &passes,
-                              const std::vector<size_t> &indegree) const {
+    std::string cycle_message(const std::vector<PassInfo> &passes, const std::vector<size_t> &indegree) const {
         size_t v = 0;
         while (indegree[v] == 0) ++v;
         std::vector<size_t> walk;
@@ -95,8 +94,7 @@ private:
         while (!seen[v]) {
             seen[v] = true;
             walk.push_back(v);
-            v = *std::find_if(pred_[v].begin(), pred_[v].end(),
-                              [&](size_t p) { return indegree[p] != 0; });
+            v = *std::find_if(pred_[v].begin(), pred_[v].end(), [&](size_t p) { return indegree[p] != 0; });
         }
         std::vector<size_t> cycle(std::find(walk.begin(), walk.end(), v), walk.end());
         std::reverse(cycle.begin(), cycle.end());
@@ -115,16 +113,14 @@ private:
     std::map<std::pair<size_t, size_t>, std::string> why_;
 };
 
-std::string edge_reason(const std::vector<PassInfo> &passes, size_t from, size_t to,
-                        const std::string &resource) {
+std::string edge_reason(const std::vector<PassInfo> &passes, size_t from, size_t to, const std::string &resource) {
     return "'" + passes[from].name + "' writes '" + resource + "' read by '" + passes[to].name + "'";
 }
 
 } // namespace
 
 namespace {
-CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
-                               const std::vector<ResourceInfo> &resources,
+CompiledGraph compile_resolved(const std::vector<PassInfo> &passes, const std::vector<ResourceInfo> &resources,
                                const std::vector<std::string> &outputs);
 } // namespace
 
@@ -142,8 +138,7 @@ CompiledGraph compile(const std::vector<PassInfo> &passes, const std::vector<Res
 }
 
 namespace {
-CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
-                               const std::vector<ResourceInfo> &resources,
+CompiledGraph compile_resolved(const std::vector<PassInfo> &passes, const std::vector<ResourceInfo> &resources,
                                const std::vector<std::string> &outputs) {
     std::unordered_map<std::string, size_t> by_name;
     for (size_t i = 0; i < passes.size(); ++i) {
@@ -194,8 +189,8 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
 
     for (const auto &o : outputs)
         if (!usage.count(o) || usage[o].writers().empty())
-            throw GraphError("output '" + o + "' is not written by any pass; add a pass that writes '" +
-                             o + "' or remove it from the outputs");
+            throw GraphError("output '" + o + "' is not written by any pass; add a pass that writes '" + o +
+                             "' or remove it from the outputs");
 
     // What data alone demands: a creator before its modifiers, every writer before a read-only
     // reader. A pass that only reads scene.depth therefore follows every pass that writes it,
@@ -216,8 +211,7 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
         std::vector<size_t> left = u.modifiers, chain;
         while (!left.empty()) {
             auto free = [&](size_t m) {
-                return std::none_of(left.begin(), left.end(),
-                                    [&](size_t o) { return o != m && dag.reaches(o, m); });
+                return std::none_of(left.begin(), left.end(), [&](size_t o) { return o != m && dag.reaches(o, m); });
             };
             size_t best = left.size();
             for (size_t i = 0; i < left.size(); ++i)
@@ -244,8 +238,7 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
         }
         for (size_t r : u.readers) {
             needs[r].push_back(chain.back());
-            if (!persistent.count(name))
-                dag.add(chain.back(), r, edge_reason(passes, chain.back(), r, name));
+            if (!persistent.count(name)) dag.add(chain.back(), r, edge_reason(passes, chain.back(), r, name));
         }
     }
     // A persistent read sees this frame's version unless the reader feeds its writers; then it
@@ -256,11 +249,10 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
             const auto chain = usage[name].writers();
             if (chain.empty()) continue;
             if (dag.reaches(r, chain.back()))
-                dag.add(r, chain.front(), "'" + passes[r].name + "' reads last frame's '" + name +
-                                              "' before '" + passes[chain.front()].name +
-                                              "' overwrites it");
-            else
-                dag.add(chain.back(), r, edge_reason(passes, chain.back(), r, name));
+                dag.add(r, chain.front(),
+                        "'" + passes[r].name + "' reads last frame's '" + name + "' before '" +
+                            passes[chain.front()].name + "' overwrites it");
+            else dag.add(chain.back(), r, edge_reason(passes, chain.back(), r, name));
         }
     const auto sorted = dag.sort(passes);
 
@@ -291,11 +283,12 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
         if (auto m = first_live(u.modifiers); m && !keeps)
             throw GraphError(describe(passes[*m]) + " modifies resource '" + name +
                              "' (reads and writes it) but no pass creates it; add a pass that "
-                             "writes '" + name + "' without reading it, or declare it persistent");
+                             "writes '" +
+                             name + "' without reading it, or declare it persistent");
         if (auto r = first_live(u.readers); r && u.modifiers.empty())
-            throw GraphError(describe(passes[*r]) + " reads " + (keeps ? "persistent " : "") + "resource '" +
-                             name + "' but no pass writes it (missing producer); add a pass that writes '" +
-                             name + "' or remove the read");
+            throw GraphError(describe(passes[*r]) + " reads " + (keeps ? "persistent " : "") + "resource '" + name +
+                             "' but no pass writes it (missing producer); add a pass that writes '" + name +
+                             "' or remove the read");
     }
 
     CompiledGraph g;
@@ -319,8 +312,7 @@ CompiledGraph compile_resolved(const std::vector<PassInfo> &passes,
     }
     // Outputs stay alive past the last pass; persistent resources are never returned.
     for (const auto &name : g.live_resources)
-        if (!persistent.count(name) && !contains(outputs, name))
-            g.order[last[name]].last_use.push_back(name);
+        if (!persistent.count(name) && !contains(outputs, name)) g.order[last[name]].last_use.push_back(name);
     return g;
 }
 

@@ -38,14 +38,14 @@ struct PassInfo {
 };
 
 struct CompiledPass {
-    size_t pass = 0;                         // index into the PassInfo list
-    std::vector<std::string> first_use;      // transient resources to acquire before it runs
-    std::vector<std::string> last_use;       // transient resources to release after it runs
+    size_t pass = 0;                    // index into the PassInfo list
+    std::vector<std::string> first_use; // transient resources to acquire before it runs
+    std::vector<std::string> last_use;  // transient resources to release after it runs
 };
 
 struct CompiledGraph {
-    std::vector<CompiledPass> order;  // live passes in execution order
-    std::vector<size_t> culled;       // indices of passes that will not run
+    std::vector<CompiledPass> order; // live passes in execution order
+    std::vector<size_t> culled;      // indices of passes that will not run
     std::vector<std::string> live_resources;
 };
 
@@ -55,8 +55,7 @@ struct CompiledGraph {
 // A pass is live when it has a side effect or writes something a live pass reads or `outputs`
 // names (Filament-style reference-count culling). Throws GraphError naming the passes and
 // resources involved.
-CompiledGraph compile(const std::vector<PassInfo> &passes,
-                      const std::vector<ResourceInfo> &resources,
+CompiledGraph compile(const std::vector<PassInfo> &passes, const std::vector<ResourceInfo> &resources,
                       const std::vector<std::string> &outputs);
 
 // Key of a poolable texture.

@@ -15,7 +15,7 @@ namespace atl::graph {
 // output chain, and the resources the SDK's contracts publish (atoll/lighting.hpp,
 // atoll/tessellation.hpp), which are absent when their plugin is not loaded.
 inline constexpr const char *k_well_known_resources[] = {
-    "scene.color", "scene.depth", "post.color", "display.color",
+    "scene.color", "scene.depth",     "post.color",  "display.color",
     "lights.data", "lights.clusters", "shadow.maps", "tessellation.policy",
 };
 

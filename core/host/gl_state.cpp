@@ -18,10 +18,14 @@ struct Capability {
     const char *name;
 };
 constexpr Capability k_capabilities[] = {
-    {GL_DEPTH_TEST, "GL_DEPTH_TEST"},   {GL_BLEND, "GL_BLEND"},
-    {GL_CULL_FACE, "GL_CULL_FACE"},     {GL_SCISSOR_TEST, "GL_SCISSOR_TEST"},
-    {GL_STENCIL_TEST, "GL_STENCIL_TEST"}, {GL_POLYGON_OFFSET_FILL, "GL_POLYGON_OFFSET_FILL"},
-    {GL_POLYGON_OFFSET_LINE, "GL_POLYGON_OFFSET_LINE"}, {GL_DEPTH_CLAMP, "GL_DEPTH_CLAMP"},
+    {GL_DEPTH_TEST, "GL_DEPTH_TEST"},
+    {GL_BLEND, "GL_BLEND"},
+    {GL_CULL_FACE, "GL_CULL_FACE"},
+    {GL_SCISSOR_TEST, "GL_SCISSOR_TEST"},
+    {GL_STENCIL_TEST, "GL_STENCIL_TEST"},
+    {GL_POLYGON_OFFSET_FILL, "GL_POLYGON_OFFSET_FILL"},
+    {GL_POLYGON_OFFSET_LINE, "GL_POLYGON_OFFSET_LINE"},
+    {GL_DEPTH_CLAMP, "GL_DEPTH_CLAMP"},
 };
 static_assert(std::size(k_capabilities) == std::tuple_size_v<decltype(GlState::enabled)>);
 
@@ -87,7 +91,8 @@ std::string describe_changes(const GlState &a, const GlState &b) {
     };
     for (size_t k = 0; k < a.enabled.size(); ++k)
         if (a.enabled[k] != b.enabled[k])
-            add(std::string(k_capabilities[k].name) + (b.enabled[k] ? " enabled (found disabled)" : " disabled (found enabled)"));
+            add(std::string(k_capabilities[k].name) +
+                (b.enabled[k] ? " enabled (found disabled)" : " disabled (found enabled)"));
     if (a.depth_mask != b.depth_mask) add(std::string("glDepthMask ") + (b.depth_mask ? "GL_TRUE" : "GL_FALSE"));
     if (a.color_mask != b.color_mask) add("glColorMask changed");
     value("GL_DEPTH_FUNC", a.depth_func, b.depth_func);

@@ -8,11 +8,13 @@ namespace atl::host {
 namespace {
 thread_local GlLedger *t_ledger = nullptr;
 
-template <GlObject T> void record(GLsizei n, const GLuint *names) {
+template <GlObject T>
+void record(GLsizei n, const GLuint *names) {
     if (t_ledger && names)
         for (GLsizei k = 0; k < n; ++k) t_ledger->add(T, names[k]);
 }
-template <GlObject T> void forget(GLsizei n, const GLuint *names) {
+template <GlObject T>
+void forget(GLsizei n, const GLuint *names) {
     if (t_ledger && names)
         for (GLsizei k = 0; k < n; ++k) t_ledger->remove(T, names[k]);
 }
@@ -23,21 +25,21 @@ template <GlObject T> void forget(GLsizei n, const GLuint *names) {
 #define ATOLL_REAL(fn) decltype(fn) real_##fn = nullptr;
 
 // Wrappers for glGen*/glCreate*/glDelete* of one object type.
-#define ATOLL_TRACK_ARRAY(TYPE, Gen, Create, Delete)                                           \
-    decltype(Gen) real_##Gen = nullptr;                                                         \
-    decltype(Create) real_##Create = nullptr;                                                   \
-    decltype(Delete) real_##Delete = nullptr;                                                   \
-    void GLAD_API_PTR w_##Gen(GLsizei n, GLuint *names) {                                       \
-        real_##Gen(n, names);                                                                   \
-        record<GlObject::TYPE>(n, names);                                                       \
-    }                                                                                           \
-    void GLAD_API_PTR w_##Create(GLsizei n, GLuint *names) {                                    \
-        real_##Create(n, names);                                                                \
-        record<GlObject::TYPE>(n, names);                                                       \
-    }                                                                                           \
-    void GLAD_API_PTR w_##Delete(GLsizei n, const GLuint *names) {                              \
-        forget<GlObject::TYPE>(n, names);                                                       \
-        real_##Delete(n, names);                                                                \
+#define ATOLL_TRACK_ARRAY(TYPE, Gen, Create, Delete)                                                                   \
+    decltype(Gen) real_##Gen = nullptr;                                                                                \
+    decltype(Create) real_##Create = nullptr;                                                                          \
+    decltype(Delete) real_##Delete = nullptr;                                                                          \
+    void GLAD_API_PTR w_##Gen(GLsizei n, GLuint *names) {                                                              \
+        real_##Gen(n, names);                                                                                          \
+        record<GlObject::TYPE>(n, names);                                                                              \
+    }                                                                                                                  \
+    void GLAD_API_PTR w_##Create(GLsizei n, GLuint *names) {                                                           \
+        real_##Create(n, names);                                                                                       \
+        record<GlObject::TYPE>(n, names);                                                                              \
+    }                                                                                                                  \
+    void GLAD_API_PTR w_##Delete(GLsizei n, const GLuint *names) {                                                     \
+        forget<GlObject::TYPE>(n, names);                                                                              \
+        real_##Delete(n, names);                                                                                       \
     }
 
 ATOLL_TRACK_ARRAY(buffer, glGenBuffers, glCreateBuffers, glDeleteBuffers)
@@ -117,19 +119,41 @@ struct Wrapper {
     void **real; // where the wrapper finds the context's entry point
 };
 
-#define W(fn) {#fn, reinterpret_cast<gl::ProcAddress>(&w_##fn), reinterpret_cast<void **>(&real_##fn)}
+#define W(fn)                                                                                                          \
+    { #fn, reinterpret_cast < gl::ProcAddress>(&w_##fn), reinterpret_cast < void **>(&real_##fn) }
 const Wrapper k_wrappers[] = {
-    W(glGenBuffers), W(glCreateBuffers), W(glDeleteBuffers),
-    W(glGenVertexArrays), W(glCreateVertexArrays), W(glDeleteVertexArrays),
-    W(glGenFramebuffers), W(glCreateFramebuffers), W(glDeleteFramebuffers),
-    W(glGenRenderbuffers), W(glCreateRenderbuffers), W(glDeleteRenderbuffers),
-    W(glGenSamplers), W(glCreateSamplers), W(glDeleteSamplers),
-    W(glGenProgramPipelines), W(glCreateProgramPipelines), W(glDeleteProgramPipelines),
-    W(glGenTransformFeedbacks), W(glCreateTransformFeedbacks), W(glDeleteTransformFeedbacks),
-    W(glGenQueries), W(glCreateQueries), W(glDeleteQueries),
-    W(glGenTextures), W(glCreateTextures), W(glDeleteTextures),
-    W(glCreateProgram), W(glDeleteProgram), W(glCreateShaderProgramv),
-    W(glCreateShader), W(glDeleteShader),
+    W(glGenBuffers),
+    W(glCreateBuffers),
+    W(glDeleteBuffers),
+    W(glGenVertexArrays),
+    W(glCreateVertexArrays),
+    W(glDeleteVertexArrays),
+    W(glGenFramebuffers),
+    W(glCreateFramebuffers),
+    W(glDeleteFramebuffers),
+    W(glGenRenderbuffers),
+    W(glCreateRenderbuffers),
+    W(glDeleteRenderbuffers),
+    W(glGenSamplers),
+    W(glCreateSamplers),
+    W(glDeleteSamplers),
+    W(glGenProgramPipelines),
+    W(glCreateProgramPipelines),
+    W(glDeleteProgramPipelines),
+    W(glGenTransformFeedbacks),
+    W(glCreateTransformFeedbacks),
+    W(glDeleteTransformFeedbacks),
+    W(glGenQueries),
+    W(glCreateQueries),
+    W(glDeleteQueries),
+    W(glGenTextures),
+    W(glCreateTextures),
+    W(glDeleteTextures),
+    W(glCreateProgram),
+    W(glDeleteProgram),
+    W(glCreateShaderProgramv),
+    W(glCreateShader),
+    W(glDeleteShader),
 };
 #undef W
 } // namespace

@@ -11,12 +11,26 @@
 
 namespace atl::host {
 
-enum class GlObject { buffer, texture, vertex_array, framebuffer, renderbuffer, sampler, query,
-                      program_pipeline, transform_feedback, program, shader, count };
+enum class GlObject {
+    buffer,
+    texture,
+    vertex_array,
+    framebuffer,
+    renderbuffer,
+    sampler,
+    query,
+    program_pipeline,
+    transform_feedback,
+    program,
+    shader,
+    count
+};
 
 class GlLedger {
 public:
-    void add(GlObject type, uint32_t name) { if (name) objects_[static_cast<int>(type)].insert(name); }
+    void add(GlObject type, uint32_t name) {
+        if (name) objects_[static_cast<int>(type)].insert(name);
+    }
     void remove(GlObject type, uint32_t name) { objects_[static_cast<int>(type)].erase(name); }
     size_t size() const;
     // Deletes every recorded object; returns how many there were.

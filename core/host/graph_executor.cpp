@@ -30,9 +30,7 @@ GLenum internal_format(atoll_format f) {
     }
 }
 
-bool is_depth(atoll_format f) {
-    return f == ATOLL_FORMAT_DEPTH32F || f == ATOLL_FORMAT_DEPTH24_STENCIL8;
-}
+bool is_depth(atoll_format f) { return f == ATOLL_FORMAT_DEPTH32F || f == ATOLL_FORMAT_DEPTH24_STENCIL8; }
 
 GLint gl_limit(GLenum what) {
     GLint v = 0;
@@ -167,7 +165,8 @@ void Host::Impl::update_resource_sizes() {
             if (r.info.layers > 0) next.layers = std::max(1u, size[2]);
             else if (size[2] > 1)
                 throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() + ": get_size asked for " +
-                                         std::to_string(size[2]) + " layers, but it was declared as a 2D texture; "
+                                         std::to_string(size[2]) +
+                                         " layers, but it was declared as a 2D texture; "
                                          "declare it with layers >= 1");
             if (next.width == 0 || (next.format != ATOLL_FORMAT_BUFFER && next.height == 0))
                 throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() +
@@ -231,8 +230,10 @@ void Host::Impl::compile_graph(const RenderSettings &s) {
     for (const auto &unknown : graph::unknown_names(pass_infos, declared)) {
         const std::string message = unknown.message();
         if (options.strict_resource_names || unknown.use != std::string("optionally reads"))
-            throw graph::GraphError(message + (options.strict_resource_names && unknown.use == std::string("optionally reads")
-                                                   ? " (an error with --strict)" : ""));
+            throw graph::GraphError(message +
+                                    (options.strict_resource_names && unknown.use == std::string("optionally reads")
+                                         ? " (an error with --strict)"
+                                         : ""));
         if (warned_names.insert(message).second) log::warning(message);
     }
     resolved_output = s.output.empty() ? chain_output(pass_infos) : s.output;
@@ -341,8 +342,10 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
             else glNamedFramebufferDrawBuffers(fbo, static_cast<GLsizei>(buffers.size()), buffers.data());
             const GLenum fb_status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
             if (fb_status != GL_FRAMEBUFFER_COMPLETE)
-                throw std::runtime_error("pass '" + timing.name + "': its written resources do not form a "
-                                         "complete framebuffer (GL status " + std::to_string(fb_status) +
+                throw std::runtime_error("pass '" + timing.name +
+                                         "': its written resources do not form a "
+                                         "complete framebuffer (GL status " +
+                                         std::to_string(fb_status) +
                                          "); its colour and depth resources must share one size");
         }
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -394,8 +397,10 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
         const std::string message = owner.last_error.empty() ? "it logged no message" : owner.last_error;
         std::string &said = failing_passes[timing.name];
         if (said != message)
-            log::error("pass '" + timing.name + "' of plugin '" + owner.id + "' failed; the rest of the frame "
-                       "renders without it: " + message);
+            log::error("pass '" + timing.name + "' of plugin '" + owner.id +
+                       "' failed; the rest of the frame "
+                       "renders without it: " +
+                       message);
         said = message;
         stats.failures.push_back({timing.name, owner.id, message});
         stats.passes.push_back(timing);
@@ -407,12 +412,12 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     failing_passes.erase(timing.name);
     if (status != ATOLL_OK)
         throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id + "' failed (status " +
-                                 std::to_string(status) + "): " +
-                                 (owner.last_error.empty() ? "it logged no message" : owner.last_error) +
+                                 std::to_string(status) +
+                                 "): " + (owner.last_error.empty() ? "it logged no message" : owner.last_error) +
                                  (gl_errors.empty() ? "" : "; it also raised GL errors: " + gl_errors));
     if (!gl_errors.empty())
-        throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id + "' raised a GL error: " +
-                                 gl_errors + "; fix the GL call this names");
+        throw std::runtime_error("pass '" + timing.name + "' of plugin '" + owner.id +
+                                 "' raised a GL error: " + gl_errors + "; fix the GL call this names");
     if (!drawable_state_leak.empty()) throw std::runtime_error("in pass '" + timing.name + "': " + drawable_state_leak);
     if (check_state)
         if (const std::string leaked = describe_changes(state_before, GlState::capture()); !leaked.empty())
@@ -474,7 +479,8 @@ image::Image Host::read_resource(const std::string &name, uint32_t layer) const 
     const uint32_t texture = im.texture_of(resource);
     auto it = im.resources.find(resource);
     if (!texture || it == im.resources.end())
-        throw std::runtime_error("resource '" + resource + "' holds no image: it is not written by any "
+        throw std::runtime_error("resource '" + resource +
+                                 "' holds no image: it is not written by any "
                                  "live pass of the last frame; render it as the output or make it persistent");
     const auto key = im.key_of(it->second, settings_);
     if (layer >= std::max(1u, key.layers))

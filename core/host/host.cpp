@@ -19,8 +19,8 @@ atl::params::EntityKind &atoll_host::require_kind(const std::string &name) const
         if (k->name() == name) return *k;
     std::string known;
     for (const auto &k : kinds) known += (known.empty() ? "" : ", ") + k->name();
-    throw ParamError("plugin '" + short_name + "' has no entity kind '" + name + "'; its kinds: " +
-                     (known.empty() ? "none" : known));
+    throw ParamError("plugin '" + short_name + "' has no entity kind '" + name +
+                     "'; its kinds: " + (known.empty() ? "none" : known));
 }
 
 namespace atl::host {
@@ -51,9 +51,9 @@ atoll_host &Host::Impl::adopt(std::unique_ptr<plugin::Library> lib) {
     const auto &d = lib->description();
     for (const auto &p : plugins)
         if (p->id == d.id)
-            throw LoadError(LoadErrorKind::duplicate_id,
-                            "plugin id '" + d.id + "' is declared by both " + p->library->path().string() +
-                                " and " + lib->path().string() + "; ids must be unique");
+            throw LoadError(LoadErrorKind::duplicate_id, "plugin id '" + d.id + "' is declared by both " +
+                                                             p->library->path().string() + " and " +
+                                                             lib->path().string() + "; ids must be unique");
     auto record = std::make_unique<atoll_host>();
     record->impl = this;
     record->id = d.id;
@@ -79,8 +79,8 @@ void Host::Impl::initialise(atoll_host &p) {
     }
     std::string why;
     for (const auto &m : p.init_errors) why += "\n  " + m;
-    const std::string message = p.label() + " (" + p.library->path().string() +
-                                ") failed to initialise (status " + std::to_string(status) + ")" +
+    const std::string message = p.label() + " (" + p.library->path().string() + ") failed to initialise (status " +
+                                std::to_string(status) + ")" +
                                 (why.empty() ? std::string(": it gave no reason") : ":" + why);
     p.ledger.release_all();
     auto it = std::find_if(plugins.begin(), plugins.end(), [&](const auto &q) { return q.get() == &p; });
@@ -101,19 +101,17 @@ void Host::Impl::load_recursive(const std::string &id, std::vector<std::string> 
     try {
         if (const auto *linked = plugin::find_static(id))
             lib = plugin::Library::open_static(*linked, get_suite, options.abi);
-        else
-            lib = plugin::Library::open(plugin::find_library(id, dirs), get_suite, options.abi);
+        else lib = plugin::Library::open(plugin::find_library(id, dirs), get_suite, options.abi);
     } catch (const LoadError &e) {
         if (!stack.empty() && e.kind() == LoadErrorKind::not_found)
-            throw LoadError(LoadErrorKind::missing_dependency,
-                            "plugin '" + stack.back() + "' depends on '" + id + "', which is not installed: " + e.what());
+            throw LoadError(LoadErrorKind::missing_dependency, "plugin '" + stack.back() + "' depends on '" + id +
+                                                                   "', which is not installed: " + e.what());
         throw;
     }
     if (lib->description().id != id)
-        throw LoadError(LoadErrorKind::id_mismatch,
-                        lib->path().string() + " declares id '" + lib->description().id +
-                            "' but its file name says '" + id + "'; rename the file to " +
-                            plugin::library_file_name(lib->description().id));
+        throw LoadError(LoadErrorKind::id_mismatch, lib->path().string() + " declares id '" + lib->description().id +
+                                                        "' but its file name says '" + id + "'; rename the file to " +
+                                                        plugin::library_file_name(lib->description().id));
     stack.push_back(id);
     for (const auto &dep : lib->description().depends) load_recursive(dep, stack, dirs);
     stack.pop_back();
@@ -125,16 +123,16 @@ void Host::Impl::unload(atoll_host &p) {
         if (other.get() != &p)
             for (const auto &dep : other->library->description().depends)
                 if (dep == p.id)
-                    throw LoadError(LoadErrorKind::missing_dependency,
-                                    "cannot unload plugin '" + p.id + "': plugin '" + other->id +
-                                        "' depends on it; unload that first");
+                    throw LoadError(LoadErrorKind::missing_dependency, "cannot unload plugin '" + p.id + "': plugin '" +
+                                                                           other->id +
+                                                                           "' depends on it; unload that first");
     if (p.library->info().shutdown) {
         LedgerScope scope(&p.ledger);
         p.library->info().shutdown(p.user);
     }
     if (size_t leaked = p.ledger.release_all())
-        log::write(log::Level::debug, p.id + ": released " + std::to_string(leaked) +
-                                          " GL object(s) the plugin left behind");
+        log::write(log::Level::debug,
+                   p.id + ": released " + std::to_string(leaked) + " GL object(s) the plugin left behind");
     release_graph_objects();
     auto it = std::find_if(plugins.begin(), plugins.end(), [&](const auto &q) { return q.get() == &p; });
     plugins.erase(it); // closes the library last
@@ -162,8 +160,7 @@ Host::~Host() {
     impl_->release_graph_objects();
     for (auto &[_, t] : impl_->persistent_textures) glDeleteTextures(1, &t);
     for (auto &[_, b] : impl_->buffers) glDeleteBuffers(1, &b);
-    if (!impl_->queries.empty())
-        glDeleteQueries(static_cast<GLsizei>(impl_->queries.size()), impl_->queries.data());
+    if (!impl_->queries.empty()) glDeleteQueries(static_cast<GLsizei>(impl_->queries.size()), impl_->queries.data());
 }
 
 void Host::load_plugins(const std::vector<std::string> &names) {
@@ -178,9 +175,9 @@ const plugin::PluginDescription &Host::load_file(const std::filesystem::path &fi
     auto lib = plugin::Library::open(file, get_suite, impl_->options.abi);
     for (const auto &dep : lib->description().depends)
         if (!impl_->find(dep))
-            throw LoadError(LoadErrorKind::missing_dependency,
-                            "plugin '" + lib->description().id + "' (" + lib->path().string() +
-                                ") depends on '" + dep + "', which is not loaded; load it first");
+            throw LoadError(LoadErrorKind::missing_dependency, "plugin '" + lib->description().id + "' (" +
+                                                                   lib->path().string() + ") depends on '" + dep +
+                                                                   "', which is not loaded; load it first");
     atoll_host &p = impl_->adopt(std::move(lib));
     impl_->initialise(p);
     return p.library->description();
@@ -201,7 +198,8 @@ bool Host::is_loaded(const std::string &id) const { return impl_->find(id) != nu
 namespace {
 
 // Wraps a ParamError from `f` with the scene position of the value it is about.
-template <class F> void at(const scene::Scene *scene, const std::string &pointer, F &&f) {
+template <class F>
+void at(const scene::Scene *scene, const std::string &pointer, F &&f) {
     try {
         f();
     } catch (const ParamError &e) {
@@ -280,7 +278,8 @@ params::EntityKind &kind_of(Host::Impl &im, const std::string &plugin, const std
 
 // An edit of one kind's entities, then the plugin's generation moves on, so caches keyed on
 // atoll.params' generation (shadow maps of its drawables) see entity edits too.
-template <class F> void edit_kind(Host::Impl &im, const std::string &plugin, const std::string &kind, F &&f) {
+template <class F>
+void edit_kind(Host::Impl &im, const std::string &plugin, const std::string &kind, F &&f) {
     atoll_host &p = im.require(plugin);
     f(p.require_kind(kind));
     p.changed();
@@ -306,7 +305,8 @@ void Host::apply_scene(const scene::Scene &scene) {
         for (const auto &[key, value] : entry.params.items())
             at(&scene, pointer + "/params/" + scene::pointer_escape(key),
                [&] { p.values.set_json(p.schema, p.schema.index_of(key), value); });
-        if (!entry.entities.empty() || !p.kinds.empty()) apply_entities(p, entry.entities, &scene, pointer + "/entities");
+        if (!entry.entities.empty() || !p.kinds.empty())
+            apply_entities(p, entry.entities, &scene, pointer + "/entities");
         p.changed();
     }
     impl_->dirty = true;
@@ -318,9 +318,9 @@ void Host::apply_preset(const scene::Scene &scene, const std::string &name) {
     if (it == scene.presets.end()) {
         std::string names;
         for (const auto &p : scene.presets) names += (names.empty() ? "" : ", ") + p.name;
-        throw ParamError(scene.path + ": no preset '" + name + "'; " +
-                         (names.empty() ? "the scene declares none (\"presets\": {\"low\": {...}})"
-                                        : "its presets: " + names));
+        throw ParamError(
+            scene.path + ": no preset '" + name + "'; " +
+            (names.empty() ? "the scene declares none (\"presets\": {\"low\": {...}})" : "its presets: " + names));
     }
     const std::string base = "/presets/" + scene::pointer_escape(name);
     for (const auto &[key, value] : it->values)
@@ -439,7 +439,8 @@ nlohmann::ordered_json Host::entities_json(const std::string &plugin) const {
         auto &list = out[k->name()] = nlohmann::ordered_json::array();
         for (const auto &e : k->entities()) {
             nlohmann::ordered_json item = {{"name", e.name}};
-            for (size_t i = 0; i < k->schema().size(); ++i) item[k->schema().decls()[i].name] = e.values.json(k->schema(), i);
+            for (size_t i = 0; i < k->schema().size(); ++i)
+                item[k->schema().decls()[i].name] = e.values.json(k->schema(), i);
             list.push_back(std::move(item));
         }
     }
@@ -481,8 +482,8 @@ std::vector<std::string> Host::panel_titles(const std::string &plugin) const {
 void Host::draw_panel(const std::string &plugin, size_t index, const atoll_widgets &widgets) {
     atoll_host &p = impl_->require(plugin);
     if (index >= p.panels.size())
-        throw ParamError("plugin '" + p.short_name + "' has no panel " + std::to_string(index) +
-                         " (it registered " + std::to_string(p.panels.size()) + ")");
+        throw ParamError("plugin '" + p.short_name + "' has no panel " + std::to_string(index) + " (it registered " +
+                         std::to_string(p.panels.size()) + ")");
     const auto &panel = p.panels[index];
     LedgerScope scope(&p.ledger);
     panel.desc.draw(panel.desc.user, &widgets);

@@ -39,9 +39,9 @@ struct HostOptions {
 struct PassTiming {
     std::string name;
     std::string plugin;
-    double gpu_ms = 0; // from GL_TIME_ELAPSED; 0 when timer queries are off
-    double cpu_ms = 0; // wall time of the execute call
-    double wall_ms = 0; // execute call to GPU drained; 0 unless HostOptions::sync_passes
+    double gpu_ms = 0;    // from GL_TIME_ELAPSED; 0 when timer queries are off
+    double cpu_ms = 0;    // wall time of the execute call
+    double wall_ms = 0;   // execute call to GPU drained; 0 unless HostOptions::sync_passes
     bool skipped = false; // persistent output unchanged
 };
 
@@ -52,11 +52,11 @@ struct PassFailure {
 };
 
 struct FrameStats {
-    std::vector<PassTiming> passes; // live passes, in execution order
+    std::vector<PassTiming> passes;    // live passes, in execution order
     std::vector<PassFailure> failures; // HostOptions::keep_going: passes that failed this frame
     std::vector<std::string> culled;
-    double cpu_ms = 0;              // whole frame on the CPU, graph compile included
-    uint64_t transient_bytes = 0;   // textures owned by the pool
+    double cpu_ms = 0;            // whole frame on the CPU, graph compile included
+    uint64_t transient_bytes = 0; // textures owned by the pool
 };
 
 // The post-processing chain, last stage first: without an explicit RenderSettings::output the
@@ -129,7 +129,8 @@ public:
     // The same for entities saved from another build of the plugin (hot reload): a kind or
     // parameter it no longer declares, or a value it now refuses, is left out instead of
     // failing the whole set, and named in the result ("lighting.spot_light[beach].gain: why").
-    std::vector<std::string> set_entities_json_lenient(const std::string &plugin, const nlohmann::ordered_json &entities);
+    std::vector<std::string> set_entities_json_lenient(const std::string &plugin,
+                                                       const nlohmann::ordered_json &entities);
     // The entity's name in the scene file saves merge into (params::Entity::loaded_name): moved
     // on after a save wrote the file, restored after hot reload re-created the entity.
     void set_entity_loaded_name(const std::string &plugin, const std::string &kind, const std::string &entity,

@@ -35,7 +35,7 @@ struct atoll_host {
 
     atl::params::Schema schema;
     atl::params::ParamValues values;
-    uint64_t generation = 1; // atoll.params' generation: parameters and entities
+    uint64_t generation = 1;                                     // atoll.params' generation: parameters and entities
     std::vector<std::unique_ptr<atl::params::EntityKind>> kinds; // stable addresses
 
     struct Resource {
@@ -109,7 +109,7 @@ public:
 struct Host::Impl {
     HostOptions options;
     Host *self = nullptr;
-    gl::ProgramCache program_cache{{}}; // from options.program_cache_dir (Host::Host)
+    gl::ProgramCache program_cache{{}};               // from options.program_cache_dir (Host::Host)
     std::vector<std::unique_ptr<atoll_host>> plugins; // load order
 
     // Graph state
@@ -131,8 +131,8 @@ struct Host::Impl {
     std::map<std::vector<uint32_t>, GLuint> framebuffers;
     std::vector<GLuint> queries;
     uint32_t compiled_width = 0, compiled_height = 0;
-    std::string compiled_output;   // RenderSettings::output as asked ("" = the chain's choice)
-    std::string resolved_output;   // the resource the frame's image is read from
+    std::string compiled_output; // RenderSettings::output as asked ("" = the chain's choice)
+    std::string resolved_output; // the resource the frame's image is read from
     double time = 0;
     uint64_t frame = 0;
     atoll_camera frame_camera{}; // the camera at this frame's time (its path's pose), once a frame
@@ -156,8 +156,8 @@ struct Host::Impl {
     bool is_written(const std::string &name) const;
     uint32_t buffer_of(const graph::ResourceInfo &r);
     void run_pass(const graph::CompiledPass &cp, const RenderSettings &s, FrameStats &stats);
-    void run_instance(atoll_host &owner, atoll_host::Pass &pass, const graph::CompiledPass &cp,
-                      const RenderSettings &s, uint32_t instance, FrameStats &stats);
+    void run_instance(atoll_host &owner, atoll_host::Pass &pass, const graph::CompiledPass &cp, const RenderSettings &s,
+                      uint32_t instance, FrameStats &stats);
     void release_graph_objects();
     void release_persistent(const std::string &name);
     void release_last_use(const graph::CompiledPass &cp);

@@ -29,7 +29,8 @@ bool escapes(const fs::path &p) {
 
 // Runs `read` (which fills a RawImage) into `out`, turning every failure into a status and a
 // message that the plugin may print.
-template <class Read> atoll_status lend_image(atoll_image *out, const std::string &name, Read &&read) {
+template <class Read>
+atoll_status lend_image(atoll_image *out, const std::string &name, Read &&read) {
     Lent *lent = lend<Lent>(out);
     if (!lent) return lent_status(out);
     try {
@@ -39,9 +40,9 @@ template <class Read> atoll_status lend_image(atoll_image *out, const std::strin
         lent->error = util::printable(e.what());
         out->error = lent->error.c_str();
         const auto k = e.kind();
-        return k == image::ImageErrorKind::not_found ? ATOLL_ERROR_NOT_FOUND
+        return k == image::ImageErrorKind::not_found                                          ? ATOLL_ERROR_NOT_FOUND
                : k == image::ImageErrorKind::bad_channel || k == image::ImageErrorKind::other ? ATOLL_ERROR_INVALID
-                                                                                               : ATOLL_ERROR;
+                                                                                              : ATOLL_ERROR;
     } catch (const std::exception &e) { // bad_alloc of the pixel vector, filesystem errors
         lent->error = util::printable("image '" + name + "' failed to load: " + e.what());
         out->error = lent->error.c_str();
@@ -111,22 +112,28 @@ fs::path resolve_image_path(const std::string &path, const fs::path &resource_di
         std::lock_guard lock(g_mutex);
         root = g_scene_folder;
         if (root.empty())
-            throw ImageError(std::string(what) + " path '" + path + "': no scene file was applied, so 'scene:' paths have "
-                             "no folder; load the scene from a file or use a path in the plugin's folder", K::other);
+            throw ImageError(std::string(what) + " path '" + path +
+                                 "': no scene file was applied, so 'scene:' paths have "
+                                 "no folder; load the scene from a file or use a path in the plugin's folder",
+                             K::other);
     }
     const fs::path p(rel);
     if (rel.empty() || p.is_absolute() || rel.find('\\') != std::string::npos || escapes(p))
-        throw ImageError(std::string(what) + " path '" + path + "' is refused: paths must be relative, without '..' or '\\', "
-                         "and stay inside the " + std::string(in_scene ? "scene's folder" : "plugin's folder") +
-                         " (" + root.string() + "); copy the file there and name it relative to it", K::other);
+        throw ImageError(std::string(what) + " path '" + path +
+                             "' is refused: paths must be relative, without '..' or '\\', "
+                             "and stay inside the " +
+                             std::string(in_scene ? "scene's folder" : "plugin's folder") + " (" + root.string() +
+                             "); copy the file there and name it relative to it",
+                         K::other);
     // A symbolic link could still point outside the root: compare the resolved paths too.
     std::error_code ec;
     const fs::path base = fs::weakly_canonical(root, ec);
     const fs::path full = fs::weakly_canonical(root / p, ec);
     const auto [b, f] = std::mismatch(base.begin(), base.end(), full.begin(), full.end());
     if (ec || b != base.end())
-        throw ImageError(std::string(what) + " path '" + path + "' resolves to " + full.string() + ", outside " + base.string() +
-                         " (through a symbolic link); refusing to read it", K::other);
+        throw ImageError(std::string(what) + " path '" + path + "' resolves to " + full.string() + ", outside " +
+                             base.string() + " (through a symbolic link); refusing to read it",
+                         K::other);
     return full;
 }
 

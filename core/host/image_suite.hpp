@@ -32,25 +32,30 @@ extern const atoll_files_suite_v1 k_files_suite;
 // begin with struct_size and own a host-side `Lent` through host_private until released.
 // lend() zeroes `out` (keeping struct_size) and attaches a new Lent; nullptr when `out` is too
 // small to hold host_private or memory ran out (lent_status() says which).
-template <class Desc> bool holds_host_private(const Desc *d) {
+template <class Desc>
+bool holds_host_private(const Desc *d) {
     return d && d->struct_size >= offsetof(Desc, host_private) + sizeof(void *);
 }
-template <class Desc> void clear_keeping_size(Desc *d) {
+template <class Desc>
+void clear_keeping_size(Desc *d) {
     const uint32_t size = d->struct_size;
     std::memset(d, 0, size);
     d->struct_size = size;
 }
-template <class Lent, class Desc> Lent *lend(Desc *out) {
+template <class Lent, class Desc>
+Lent *lend(Desc *out) {
     if (!holds_host_private(out)) return nullptr;
     clear_keeping_size(out);
     Lent *lent = new (std::nothrow) Lent;
     out->host_private = lent;
     return lent;
 }
-template <class Desc> atoll_status lent_status(const Desc *out) {
+template <class Desc>
+atoll_status lent_status(const Desc *out) {
     return holds_host_private(out) ? ATOLL_ERROR : ATOLL_ERROR_INVALID; // no room for even the error
 }
-template <class Lent, class Desc> void release_lent(Desc *d) {
+template <class Lent, class Desc>
+void release_lent(Desc *d) {
     if (!holds_host_private(d)) return;
     delete static_cast<Lent *>(d->host_private);
     clear_keeping_size(d);

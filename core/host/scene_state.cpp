@@ -13,7 +13,8 @@ scene::KindState kind_state(const params::EntityKind &kind) {
     const auto &decls = kind.schema().decls();
     for (const auto &e : kind.entities()) {
         scene::EntityState state{e.name, e.loaded_name};
-        for (size_t i = 0; i < decls.size(); ++i) state.values.push_back({&decls[i], e.values.values[i], e.values.texts[i]});
+        for (size_t i = 0; i < decls.size(); ++i)
+            state.values.push_back({&decls[i], e.values.values[i], e.values.texts[i]});
         k.entities.push_back(std::move(state));
     }
     return k;

@@ -18,15 +18,17 @@ namespace {
 
 // Size-checked copy of a plugin descriptor (OBS's rule, size checked first): fields beyond the
 // plugin's struct_size stay zero; a struct too small for the required fields is refused.
-template <class T> bool copy_sized(const T *in, size_t required_end, T &out, std::string &error) {
+template <class T>
+bool copy_sized(const T *in, size_t required_end, T &out, std::string &error) {
     if (!in) {
         error = "descriptor is NULL";
         return false;
     }
     if (in->struct_size < required_end) {
-        error = "struct_size is " + std::to_string(in->struct_size) + " bytes, but the required "
-                "fields end at byte " + std::to_string(required_end) +
-                "; zero-initialise the descriptor and set struct_size = sizeof(it)";
+        error = "struct_size is " + std::to_string(in->struct_size) +
+                " bytes, but the required "
+                "fields end at byte " +
+                std::to_string(required_end) + "; zero-initialise the descriptor and set struct_size = sizeof(it)";
         return false;
     }
     std::memset(&out, 0, sizeof out);
@@ -98,12 +100,13 @@ atoll_status reg_add_entity_kind(atoll_host *h, const atoll_entity_kind_desc *de
     if (!copy_sized(desc, ATOLL_END_OF(atoll_entity_kind_desc, name), d, error))
         return refuse(h, "add_entity_kind: " + error);
     const std::string name = d.name ? d.name : "";
-    if (!params::valid_name(name)) return refuse(h, "add_entity_kind: name '" + name + "' must be [a-z][a-z0-9_]*, at most 64 bytes");
+    if (!params::valid_name(name))
+        return refuse(h, "add_entity_kind: name '" + name + "' must be [a-z][a-z0-9_]*, at most 64 bytes");
     for (const auto &k : h->kinds)
         if (k->name() == name) return refuse(h, "add_entity_kind: kind '" + name + "' is declared twice");
-    h->kinds.push_back(std::make_unique<params::EntityKind>(
-        h->short_name, name, d.max_count ? d.max_count : ATOLL_ENTITY_MAX_DEFAULT, d.label ? d.label : name,
-        d.description ? d.description : ""));
+    h->kinds.push_back(
+        std::make_unique<params::EntityKind>(h->short_name, name, d.max_count ? d.max_count : ATOLL_ENTITY_MAX_DEFAULT,
+                                             d.label ? d.label : name, d.description ? d.description : ""));
     if (out) *out = static_cast<atoll_entity_kind>(h->kinds.size());
     return ATOLL_OK;
 }
@@ -112,8 +115,9 @@ atoll_status reg_add_entity_parameter(atoll_host *h, atoll_entity_kind kind, con
                                       atoll_param_id *out) {
     if (!check_registration(h, "add_entity_parameter")) return ATOLL_ERROR_INVALID;
     auto *k = h->kind(kind);
-    if (!k) return refuse(h, "add_entity_parameter: no entity kind with id " + std::to_string(kind) +
-                                 "; pass the id add_entity_kind returned");
+    if (!k)
+        return refuse(h, "add_entity_parameter: no entity kind with id " + std::to_string(kind) +
+                             "; pass the id add_entity_kind returned");
     try {
         const atoll_param_id id = k->schema().add(desc);
         if (out) *out = id;
@@ -131,8 +135,7 @@ atoll_status reg_add_resource(atoll_host *h, const atoll_resource_desc *desc) {
         return refuse(h, "add_resource: " + error);
     if (!d.name || !*d.name) return refuse(h, "add_resource: name is required");
     if (d.format >= ATOLL_FORMAT_COUNT)
-        return refuse(h, "add_resource '" + std::string(d.name) + "': unknown format " +
-                             std::to_string(d.format));
+        return refuse(h, "add_resource '" + std::string(d.name) + "': unknown format " + std::to_string(d.format));
     // Buffers may be as large as GL 4.3 guarantees for a storage block (128 MiB).
     const uint32_t max_width = d.format == ATOLL_FORMAT_BUFFER ? (1u << 27) : 16384u;
     if (!(d.scale >= 0.0f && d.scale <= 16.0f) || d.width > max_width || d.height > 16384)
@@ -163,11 +166,9 @@ atoll_status reg_add_resource(atoll_host *h, const atoll_resource_desc *desc) {
     for (const auto &other : h->impl->plugins)
         for (const auto &existing : other->resources)
             if (existing.info.name == r.name)
-                return refuse(h, "add_resource: '" + r.name + "' is already declared by plugin '" +
-                                     other->id + "'");
+                return refuse(h, "add_resource: '" + r.name + "' is already declared by plugin '" + other->id + "'");
     for (const auto &existing : h->resources)
-        if (existing.info.name == r.name)
-            return refuse(h, "add_resource: '" + r.name + "' is declared twice");
+        if (existing.info.name == r.name) return refuse(h, "add_resource: '" + r.name + "' is declared twice");
     h->resources.push_back({r, d.get_size, d.user});
     return ATOLL_OK;
 }
@@ -184,8 +185,8 @@ atoll_status reg_add_pass(atoll_host *h, const atoll_pass_desc *desc) {
     for (const auto &other : h->impl->plugins)
         for (const auto &existing : other->passes)
             if (existing.info.name == name)
-                return refuse(h, "add_pass: a pass named '" + name + "' already exists (plugin '" +
-                                     other->id + "'); pass names are global, prefix them with the plugin name");
+                return refuse(h, "add_pass: a pass named '" + name + "' already exists (plugin '" + other->id +
+                                     "'); pass names are global, prefix them with the plugin name");
     pass.info.name = name;
     pass.info.owner = h->id;
     pass.info.reads = string_list(pass.desc.reads);
@@ -194,8 +195,9 @@ atoll_status reg_add_pass(atoll_host *h, const atoll_pass_desc *desc) {
     pass.info.side_effect = (pass.desc.flags & ATOLL_PASS_SIDE_EFFECT) != 0;
     pass.info.order = pass.desc.order;
     if (pass.info.writes.empty() && !pass.info.side_effect)
-        return refuse(h, "add_pass '" + name + "': writes nothing and has no side effect, so it "
-                                               "would always be culled");
+        return refuse(h, "add_pass '" + name +
+                             "': writes nothing and has no side effect, so it "
+                             "would always be culled");
     pass.desc.name = nullptr;
     pass.desc.reads = pass.desc.writes = pass.desc.optional_reads = nullptr;
     h->passes.push_back(std::move(pass));
@@ -222,8 +224,7 @@ atoll_status reg_add_panel(atoll_host *h, const atoll_panel_desc *desc) {
     if (!check_registration(h, "add_panel")) return ATOLL_ERROR_INVALID;
     atoll_host::Panel p;
     std::string error;
-    if (!copy_sized(desc, ATOLL_END_OF(atoll_panel_desc, user), p.desc, error))
-        return refuse(h, "add_panel: " + error);
+    if (!copy_sized(desc, ATOLL_END_OF(atoll_panel_desc, user), p.desc, error)) return refuse(h, "add_panel: " + error);
     if (!p.desc.title || !*p.desc.title) return refuse(h, "add_panel: title is required");
     p.title = p.desc.title;
     p.desc.title = nullptr;
@@ -252,9 +253,10 @@ long string_index(atoll_host *h, const params::Schema &schema, atoll_param_id id
     }
     const auto &decl = schema.decls()[id - 1];
     if (decl.type != ATOLL_PARAM_STRING) {
-        core_log(h, ATOLL_LOG_ERROR, (std::string(what) + ": " + decl.full_name() + " is a " +
-                                      params::type_name(decl.type) + ", not a string; read it with get")
-                                         .c_str());
+        core_log(h, ATOLL_LOG_ERROR,
+                 (std::string(what) + ": " + decl.full_name() + " is a " + params::type_name(decl.type) +
+                  ", not a string; read it with get")
+                     .c_str());
         return -1;
     }
     return static_cast<long>(id - 1);
@@ -291,10 +293,10 @@ const params::Entity *entity_at(atoll_host *h, atoll_entity_kind kind, uint32_t 
         return nullptr;
     }
     if (index >= k->entities().size()) {
-        core_log(h, ATOLL_LOG_ERROR, (std::string(what) + ": " + k->full_name() + " has " +
-                                      std::to_string(k->entities().size()) + " entities, no index " +
-                                      std::to_string(index) + "; loop below count()")
-                                         .c_str());
+        core_log(h, ATOLL_LOG_ERROR,
+                 (std::string(what) + ": " + k->full_name() + " has " + std::to_string(k->entities().size()) +
+                  " entities, no index " + std::to_string(index) + "; loop below count()")
+                     .c_str());
         return nullptr;
     }
     if (kind_out) *kind_out = k;
@@ -327,8 +329,8 @@ atoll_status entities_get(atoll_host *h, atoll_entity_kind kind, uint32_t index,
     const auto *e = entity_at(h, kind, index, "entities.get", &k);
     if (!e) return ATOLL_ERROR_NOT_FOUND;
     if (param == 0 || param > k->schema().size()) {
-        core_log(h, ATOLL_LOG_ERROR, ("entities.get: " + k->full_name() + " has no parameter with id " +
-                                      std::to_string(param)).c_str());
+        core_log(h, ATOLL_LOG_ERROR,
+                 ("entities.get: " + k->full_name() + " has no parameter with id " + std::to_string(param)).c_str());
         return ATOLL_ERROR_NOT_FOUND;
     }
     *out = e->values.values[param - 1];
@@ -347,8 +349,7 @@ atoll_status entities_get_string(atoll_host *h, atoll_entity_kind kind, uint32_t
     return ATOLL_OK;
 }
 
-atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uint32_t count,
-                           uint32_t *program) {
+atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uint32_t count, uint32_t *program) {
     if (!h || !program) return ATOLL_ERROR_INVALID;
     *program = 0;
     std::vector<gl::StageSource> sources;
@@ -386,8 +387,7 @@ uint32_t declared_object(const atoll_pass_context *ctx, const char *name, bool b
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
     const auto &info = e->impl->pass_infos[e->index];
     auto in = [&](const std::vector<std::string> &v) { return std::find(v.begin(), v.end(), name) != v.end(); };
-    if (!in(info.reads) && !in(info.writes) && !(in(info.optional_reads) && e->impl->is_written(name)))
-        return 0;
+    if (!in(info.reads) && !in(info.writes) && !(in(info.optional_reads) && e->impl->is_written(name))) return 0;
     const auto it = e->impl->resources.find(name);
     if (it == e->impl->resources.end() || (it->second.format == ATOLL_FORMAT_BUFFER) != buffer) return 0;
     return buffer ? e->impl->buffer_of(it->second) : e->impl->texture_of(name);
@@ -425,9 +425,10 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
             // is a callback from plugin code, which no exception may cross.
             if (check_state)
                 if (const std::string leaked = describe_changes(before, GlState::capture()); !leaked.empty())
-                    e->impl->drawable_state_leak = "drawable '" + d.name + "' of plugin '" + p->id +
-                                                   "' did not leave the GL state as it found it: " + leaked +
-                                                   "; restore what it changes before it returns (docs/writing-a-plugin.md, GL state)";
+                    e->impl->drawable_state_leak =
+                        "drawable '" + d.name + "' of plugin '" + p->id +
+                        "' did not leave the GL state as it found it: " + leaked +
+                        "; restore what it changes before it returns (docs/writing-a-plugin.md, GL state)";
         }
     }
     if (!pass_depth_test) glDisable(GL_DEPTH_TEST);
@@ -489,8 +490,7 @@ uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase)
     return h;
 }
 
-uint32_t svc_drawables_bounds(const atoll_pass_context *ctx, uint32_t phase, float bounds_min[3],
-                              float bounds_max[3]) {
+uint32_t svc_drawables_bounds(const atoll_pass_context *ctx, uint32_t phase, float bounds_min[3], float bounds_max[3]) {
     if (!ctx || !bounds_min || !bounds_max) return 0;
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
     const atoll_draw_context dc = draw_context_of(ctx, phase);
@@ -520,7 +520,8 @@ uint32_t svc_drawables_bounds(const atoll_pass_context *ctx, uint32_t phase, flo
             }
             if (!drawn) continue;
             bool finite = true;
-            for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(mn[k]) && std::isfinite(mx[k]) && mn[k] <= mx[k];
+            for (int k = 0; k < 3; ++k)
+                finite = finite && std::isfinite(mn[k]) && std::isfinite(mx[k]) && mn[k] <= mx[k];
             if (!finite) {
                 unusable("gave a non-finite or inverted box; bounds_min must be <= bounds_max, both finite");
                 continue;
@@ -536,20 +537,30 @@ uint32_t svc_drawables_bounds(const atoll_pass_context *ctx, uint32_t phase, flo
 
 const atoll_core_suite_v1 k_core = {sizeof(atoll_core_suite_v1), core_log, core_gl_proc, core_resource_dir};
 // One table serves v1 and v2 requests: v2 only appends to v1.
-const atoll_registry_suite_v2 k_registry = {sizeof(atoll_registry_suite_v2), reg_add_parameter, reg_add_resource,
-                                            reg_add_pass,   reg_add_drawable,  reg_add_panel,
-                                            reg_add_entity_kind, reg_add_entity_parameter};
-const atoll_entities_suite_v1 k_entities = {sizeof(atoll_entities_suite_v1), entities_count, entities_generation,
-                                            entities_info, entities_get, entities_get_string};
+const atoll_registry_suite_v2 k_registry = {sizeof(atoll_registry_suite_v2),
+                                            reg_add_parameter,
+                                            reg_add_resource,
+                                            reg_add_pass,
+                                            reg_add_drawable,
+                                            reg_add_panel,
+                                            reg_add_entity_kind,
+                                            reg_add_entity_parameter};
+const atoll_entities_suite_v1 k_entities = {sizeof(atoll_entities_suite_v1),
+                                            entities_count,
+                                            entities_generation,
+                                            entities_info,
+                                            entities_get,
+                                            entities_get_string};
 // One table serves v1 and v2 requests: v2 only appends to v1.
-const atoll_params_suite_v2 k_params = {sizeof(atoll_params_suite_v2), params_get, params_generation,
-                                        params_get_string, params_set_string};
+const atoll_params_suite_v2 k_params = {sizeof(atoll_params_suite_v2), params_get, params_generation, params_get_string,
+                                        params_set_string};
 const atoll_shaders_suite_v1 k_shaders = {sizeof(atoll_shaders_suite_v1), shaders_build};
 
 } // namespace
 
-const atoll_pass_services k_pass_services = {sizeof(atoll_pass_services), svc_texture, svc_draw_drawables,
-                                             svc_buffer, svc_drawables_generation, svc_drawables_bounds};
+const atoll_pass_services k_pass_services = {sizeof(atoll_pass_services), svc_texture,
+                                             svc_draw_drawables,          svc_buffer,
+                                             svc_drawables_generation,    svc_drawables_bounds};
 
 const void *get_suite(const char *name, uint32_t version) {
     if (!name || version == 0) return nullptr;

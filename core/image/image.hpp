@@ -72,9 +72,9 @@ constexpr uint32_t all_channels = 0xffffffffu;
 struct RawImage {
     uint32_t width = 0, height = 0, channels = 0; // channels handed back
     uint32_t file_channels = 0;
-    uint32_t bits = 0;       // per channel as stored: 8, 16, 32...
-    bool is_float = false;   // stored as half/float (heights in metres), not normalised integers
-    std::string format;      // OpenImageIO's name: "png", "openexr", "tiff"...
+    uint32_t bits = 0;         // per channel as stored: 8, 16, 32...
+    bool is_float = false;     // stored as half/float (heights in metres), not normalised integers
+    std::string format;        // OpenImageIO's name: "png", "openexr", "tiff"...
     std::vector<float> pixels; // width * height * channels, rows top to bottom; integers in [0, 1]
 };
 // `channel` picks one channel, or all_channels for every one.
@@ -100,7 +100,8 @@ Image difference_image(const Image &a, const Image &b, float gain);
 
 // The exact sRGB transfer function, as an 8-bit PNG would store the value.
 float linear_to_srgb(float linear);
-Image encode_srgb(const Image &linear); // alpha unchanged, values clamped to [0, 1]; a display_encoded image only clamped
-float srgb_to_linear(float encoded);      // the inverse, for display-encoded values in [0, 1]
+Image encode_srgb(
+    const Image &linear);            // alpha unchanged, values clamped to [0, 1]; a display_encoded image only clamped
+float srgb_to_linear(float encoded); // the inverse, for display-encoded values in [0, 1]
 
 } // namespace atl::image

@@ -63,9 +63,8 @@ void write_image(const std::string &path, const Image &image) {
     const fs::path target = fs::absolute(path);
     static std::atomic<unsigned> counter{0};
     // The temporary keeps the extension so OpenImageIO picks the same writer.
-    const fs::path temp = target.parent_path() /
-                          ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) + "-" +
-                           std::to_string(counter++) + ext);
+    const fs::path temp = target.parent_path() / ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) +
+                                                  "-" + std::to_string(counter++) + ext);
     const auto &io = module::functions();
     const bool linear = is_float_format(ext);
     const Image encoded = linear ? (image.display_encoded ? decode_srgb(image) : image) : encode_srgb(image);
@@ -107,8 +106,7 @@ std::string sniff_format(const unsigned char *b, size_t n) {
     };
     if (is({0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a})) return "png";
     if (is({0x76, 0x2f, 0x31, 0x01})) return "openexr";
-    if (is({'I', 'I', 42, 0}) || is({'M', 'M', 0, 42}) || is({'I', 'I', 43, 0}) || is({'M', 'M', 0, 43}))
-        return "tiff";
+    if (is({'I', 'I', 42, 0}) || is({'M', 'M', 0, 42}) || is({'I', 'I', 43, 0}) || is({'M', 'M', 0, 43})) return "tiff";
     if (is({0xff, 0xd8, 0xff})) return "jpeg";
     if (is({'#', '?'})) return "hdr";
     if (is({'B', 'M'})) return "bmp";
@@ -144,13 +142,16 @@ RawImage read_raw(const std::string &path, uint32_t channel, const ReadLimits &l
     if (format.empty()) throw unknown_format(path);
     RawImage out;
     module::Failure failure;
-    if (!module::functions().read(path, format, channel, limits, out, failure)) throw ImageError(failure.message, failure.kind);
+    if (!module::functions().read(path, format, channel, limits, out, failure))
+        throw ImageError(failure.message, failure.kind);
     return out;
 }
 
-RawImage read_raw_memory(const void *data, size_t size, const std::string &name, uint32_t channel, const ReadLimits &limits) {
+RawImage read_raw_memory(const void *data, size_t size, const std::string &name, uint32_t channel,
+                         const ReadLimits &limits) {
     const auto *bytes = static_cast<const unsigned char *>(data);
-    if (!bytes || size == 0) throw ImageError(name + ": the image has no bytes (corrupt_header)", ImageErrorKind::corrupt_header);
+    if (!bytes || size == 0)
+        throw ImageError(name + ": the image has no bytes (corrupt_header)", ImageErrorKind::corrupt_header);
     const std::string format = sniff_format(bytes, size);
     if (format.empty()) throw unknown_format(name);
     RawImage out;
@@ -183,8 +184,8 @@ Image read_image(const std::string &path) {
 namespace {
 Difference compare_channels(const Image &a, const Image &b, bool with_alpha) {
     if (a.width != b.width || a.height != b.height)
-        throw ImageError("image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
-                         " and " + std::to_string(b.width) + "x" + std::to_string(b.height));
+        throw ImageError("image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) + " and " +
+                         std::to_string(b.width) + "x" + std::to_string(b.height));
     Difference d;
     double sum = 0;
     size_t counted = 0;

@@ -23,8 +23,7 @@ bool valid_name(const std::string &name) {
 }
 
 std::array<float, 3> vec3_of(const Json &v, const std::string &where) {
-    if (!v.is_array() || v.size() != 3)
-        throw HarnessError(where + " must be an array of 3 numbers, got " + v.dump());
+    if (!v.is_array() || v.size() != 3) throw HarnessError(where + " must be an array of 3 numbers, got " + v.dump());
     std::array<float, 3> out{};
     for (size_t k = 0; k < 3; ++k) {
         if (!v[k].is_number() || !std::isfinite(v[k].get<double>()))
@@ -200,8 +199,8 @@ std::vector<std::vector<size_t>> cartesian(const std::vector<size_t> &counts) {
     }
 }
 
-std::vector<StressCase> parse_stress_file(const std::string &text, const std::string &path,
-                                          const std::string &plugin, const scene::Camera &scene_camera) {
+std::vector<StressCase> parse_stress_file(const std::string &text, const std::string &path, const std::string &plugin,
+                                          const scene::Camera &scene_camera) {
     Json doc;
     try {
         doc = Json::parse(text);

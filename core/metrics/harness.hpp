@@ -62,11 +62,11 @@ struct StressCase {
     std::string name;
     std::string about;
     nlohmann::ordered_json set = nlohmann::ordered_json::object();
-    bool expect_reject = false;      // the host must refuse the assignments or the frame
-    std::string message;             // reject: a substring the refusal must contain
+    bool expect_reject = false; // the host must refuse the assignments or the frame
+    std::string message;        // reject: a substring the refusal must contain
     std::optional<std::pair<uint32_t, uint32_t>> size;
     std::optional<scene::Camera> camera; // replaces the scene's camera
-    double bound = 0;                // accept: every |value| of the output must be <= bound
+    double bound = 0;                    // accept: every |value| of the output must be <= bound
     // The case's own plugin's entities: {"kind": {"param": value}} for every entity of the kind
     // the scene has, and {"kind": [{"name": N, "count": K, "param": value}]} for K new ones
     // (named N0..N(K-1) when K > 1).
@@ -81,7 +81,7 @@ struct StressCase {
 
 // Parses a plugin's stress.json. `scene_camera` is the base a case's partial "camera" object
 // is laid over. Errors read "FILE: cases[K] (NAME): what; what to do".
-std::vector<StressCase> parse_stress_file(const std::string &text, const std::string &path,
-                                          const std::string &plugin, const scene::Camera &scene_camera);
+std::vector<StressCase> parse_stress_file(const std::string &text, const std::string &path, const std::string &plugin,
+                                          const scene::Camera &scene_camera);
 
 } // namespace atl::metrics

@@ -100,8 +100,8 @@ double ssim(const image::Image &a, const image::Image &b, double data_range) {
         double sum = 0;
         for (size_t k = 0; k < mx.size(); ++k) {
             const double vx = sxx[k] - mx[k] * mx[k], vy = syy[k] - my[k] * my[k], cov = sxy[k] - mx[k] * my[k];
-            sum += ((2 * mx[k] * my[k] + c1) * (2 * cov + c2)) /
-                   ((mx[k] * mx[k] + my[k] * my[k] + c1) * (vx + vy + c2));
+            sum +=
+                ((2 * mx[k] * my[k] + c1) * (2 * cov + c2)) / ((mx[k] * mx[k] + my[k] * my[k] + c1) * (vx + vy + c2));
         }
         total += sum / static_cast<double>(mx.size());
     }
@@ -194,7 +194,8 @@ Planes to_ycxcz(const image::Image &im) {
         for (int k = 0; k < 3; ++k) {
             const double v = im.pixels[4 * t + k];
             // A non-finite value must not be clamped into a colour: it poisons the error as NaN.
-            const double c = std::isfinite(v) ? std::min(1.0, std::max(0.0, v)) : std::numeric_limits<double>::quiet_NaN();
+            const double c =
+                std::isfinite(v) ? std::min(1.0, std::max(0.0, v)) : std::numeric_limits<double>::quiet_NaN();
             rgb[k] = im.display_encoded ? srgb_to_linear(c) : c;
         }
         linear_to_xyz(rgb, xyz);
@@ -357,7 +358,8 @@ std::vector<float> flip_map(const image::Image &test, const image::Image &refere
         const double a[3] = {lab_t.c[0][k], lab_t.c[1][k], lab_t.c[2][k]};
         const double b[3] = {lab_r.c[0][k], lab_r.c[1][k], lab_r.c[2][k]};
         const double e = std::pow(hyab(a, b), qc);
-        const double colour = e < pc * cmax ? pt / (pc * cmax) * e : pt + (e - pc * cmax) / (cmax - pc * cmax) * (1 - pt);
+        const double colour =
+            e < pc * cmax ? pt / (pc * cmax) * e : pt + (e - pc * cmax) / (cmax - pc * cmax) * (1 - pt);
         const double df = std::max(std::abs(edge_t[k] - edge_r[k]), std::abs(point_t[k] - point_r[k]));
         const double feature = std::pow(df / std::sqrt(2.0), qf);
         out[k] = static_cast<float>(std::pow(colour, 1 - feature));

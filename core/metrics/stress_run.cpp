@@ -10,7 +10,8 @@ namespace atl::metrics {
 HostSnapshot::HostSnapshot(const host::Host &host) : settings_(host.settings()) {
     for (const auto *p : host.plugins()) {
         Plugin s{p->id, host.enabled(p->id), {}, host.entities_json(p->id)};
-        for (const auto *d : host.parameters(p->id)) s.params.emplace_back(d->name, host.parameter_json(p->id, d->name));
+        for (const auto *d : host.parameters(p->id))
+            s.params.emplace_back(d->name, host.parameter_json(p->id, d->name));
         plugins_.push_back(std::move(s));
     }
 }
@@ -117,7 +118,8 @@ StressOutcome run_stress_case(host::Host &host, const StressCase &c, double time
                   " (frame " + std::to_string(motion.max_jump_frame) + ")  bound " + format_number(m.max_jump);
         // NaN jumps fail too: !(x <= bound).
         if (!(motion.max_jump <= m.max_jump))
-            why += "frame " + std::to_string(motion.max_jump_frame) + " jumps from the one before by more than the bound; ";
+            why += "frame " + std::to_string(motion.max_jump_frame) +
+                   " jumps from the one before by more than the bound; ";
     }
     if (why.empty()) return {true, counted};
     return {false, counted + ": " + why.substr(0, why.size() - 2)};

@@ -17,8 +17,9 @@ void TemporalAccumulator::add(const image::Image &test, const image::Image &refe
         throw MetricError("temporal error: frame " + std::to_string(frames_) + " is " + std::to_string(test.width) +
                           "x" + std::to_string(test.height) + " against a reference of " +
                           std::to_string(reference.width) + "x" + std::to_string(reference.height) +
-                          (frames_ > 0 ? " and earlier frames of " + std::to_string(width_) + "x" + std::to_string(height_)
-                                       : std::string()) +
+                          (frames_ > 0
+                               ? " and earlier frames of " + std::to_string(width_) + "x" + std::to_string(height_)
+                               : std::string()) +
                           "; render every frame of both sequences at one --size");
     width_ = test.width;
     height_ = test.height;
@@ -48,7 +49,8 @@ void TemporalAccumulator::add(const image::Image &test, const image::Image &refe
             if (frames_ > 1) {
                 const double before = prev_step_[t];
                 ++flicker_pairs_;
-                if (std::abs(before) > threshold_ && std::abs(lum) > threshold_ && (before < 0) != (lum < 0)) ++flicker_;
+                if (std::abs(before) > threshold_ && std::abs(lum) > threshold_ && (before < 0) != (lum < 0))
+                    ++flicker_;
             }
         }
         sum_ += frame_sum;

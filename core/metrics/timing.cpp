@@ -34,7 +34,8 @@ RatioInterval ratio_interval(const std::vector<double> &setting, const std::vect
     double var = 0;
     for (double v : logs) var += (v - mean) * (v - mean);
     var /= static_cast<double>(logs.size() - 1);
-    const double half = student_t95(static_cast<uint32_t>(logs.size() - 1)) * std::sqrt(var / static_cast<double>(logs.size()));
+    const double half =
+        student_t95(static_cast<uint32_t>(logs.size() - 1)) * std::sqrt(var / static_cast<double>(logs.size()));
     r.low = std::exp(mean - half);
     r.high = std::exp(mean + half);
     return r;

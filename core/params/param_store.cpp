@@ -62,7 +62,8 @@ void ParamValues::set_value(const Schema &schema, size_t index, const atoll_valu
 void ParamValues::set_string(const Schema &schema, size_t index, std::string_view text) {
     const auto &d = schema.decls().at(index);
     if (d.type != ATOLL_PARAM_STRING)
-        throw ParamError(d.full_name() + " is a " + type_name(d.type) + " parameter, not a string; set it with set_parameter");
+        throw ParamError(d.full_name() + " is a " + type_name(d.type) +
+                         " parameter, not a string; set it with set_parameter");
     texts[index] = check_string(d, text);
 }
 
@@ -89,8 +90,7 @@ size_t utf8_sequence(const std::string &text, size_t k) {
     for (size_t i = 1; i < n; ++i)
         if ((byte(k + i) & 0xC0) != 0x80) return 0;
     const unsigned char c1 = byte(k + 1);
-    if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 >= 0xA0) || (c == 0xF0 && c1 < 0x90) ||
-        (c == 0xF4 && c1 >= 0x90))
+    if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 >= 0xA0) || (c == 0xF0 && c1 < 0x90) || (c == 0xF4 && c1 >= 0x90))
         return 0;
     return n;
 }
@@ -98,7 +98,8 @@ size_t utf8_sequence(const std::string &text, size_t k) {
 
 void check_entity_name(const std::string &kind, const std::string &name) {
     auto refuse = [&](const std::string &why) {
-        throw ParamError(kind + ": entity name " + nlohmann::ordered_json(name).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) +
+        throw ParamError(kind + ": entity name " +
+                         nlohmann::ordered_json(name).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) +
                          " " + why + "; names are 1 to 64 bytes of UTF-8 without control characters, '[', ']' or '='");
     };
     if (name.empty()) refuse("is empty");
@@ -131,19 +132,18 @@ Entity &EntityKind::find(const std::string &name) {
     if (Entity *e = find_if_any(name)) return *e;
     std::string names;
     for (const auto &e : entities_) names += (names.empty() ? "" : ", ") + e.name;
-    throw ParamError(full_name() + " has no entity named '" + name + "'; its entities: " +
-                     (names.empty() ? "none" : names));
+    throw ParamError(full_name() + " has no entity named '" + name +
+                     "'; its entities: " + (names.empty() ? "none" : names));
 }
 
-const Entity &EntityKind::find(const std::string &name) const {
-    return const_cast<EntityKind *>(this)->find(name);
-}
+const Entity &EntityKind::find(const std::string &name) const { return const_cast<EntityKind *>(this)->find(name); }
 
 void EntityKind::check_new_name(const std::string &name) const {
     check_entity_name(full_name(), name);
     for (const auto &e : entities_)
         if (e.name == name)
-            throw ParamError(full_name() + ": an entity named '" + name + "' already exists; names are unique within a kind");
+            throw ParamError(full_name() + ": an entity named '" + name +
+                             "' already exists; names are unique within a kind");
 }
 
 Entity &EntityKind::add(const std::string &name) {

@@ -49,8 +49,8 @@ struct ParamValues {
 
 // One instance of an entity kind.
 struct Entity {
-    uint64_t id = 0;    // stable across renames and reordering, never reused in a process
-    std::string name;   // unique within its kind
+    uint64_t id = 0;         // stable across renames and reordering, never reused in a process
+    std::string name;        // unique within its kind
     std::string loaded_name; // its name in the scene file it came from ("" when added later)
     ParamValues values;
 };
@@ -58,8 +58,7 @@ struct Entity {
 // An entity kind a plugin declared, and its instances in scene order.
 class EntityKind {
 public:
-    EntityKind(std::string plugin, std::string name, uint32_t max_count, std::string label,
-               std::string description);
+    EntityKind(std::string plugin, std::string name, uint32_t max_count, std::string label, std::string description);
     const std::string &name() const { return name_; }
     const std::string &label() const { return label_; }
     const std::string &description() const { return description_; }
@@ -73,12 +72,12 @@ public:
 
     // Every change below validates first (ParamError naming the kind, the entity and what
     // exists) and moves the generation on.
-    Entity &add(const std::string &name);                         // at its defaults, at the end
+    Entity &add(const std::string &name); // at its defaults, at the end
     Entity &duplicate(const std::string &name, const std::string &copy_name);
     void remove(const std::string &name);
     void rename(const std::string &name, const std::string &new_name);
     void clear();
-    Entity &find(const std::string &name);                        // ParamError listing the names
+    Entity &find(const std::string &name); // ParamError listing the names
     const Entity &find(const std::string &name) const;
     Entity *find_if_any(const std::string &name);
     // One parameter of one entity, validated as ParamValues::set_json/set_text do.

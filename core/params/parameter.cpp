@@ -20,12 +20,12 @@ using Json = nlohmann::ordered_json;
 
 constexpr std::size_t kMaxNameLength = 64;
 // A plugin must fill at least these: struct_size, name, type, default_value.
-constexpr std::size_t kRequiredSize =
-    offsetof(atoll_param_desc, default_value) + sizeof(atoll_value);
+constexpr std::size_t kRequiredSize = offsetof(atoll_param_desc, default_value) + sizeof(atoll_value);
 // int64_t's range as doubles: [-2^63, 2^63).
 constexpr double kInt64Low = -9223372036854775808.0, kInt64High = 9223372036854775808.0;
 
-template <typename T> std::string format(T value) {
+template <typename T>
+std::string format(T value) {
     char buffer[64];
     return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
 }
@@ -63,9 +63,7 @@ std::string names_of(const ParamDecl &decl) {
     return list;
 }
 
-std::string range_of(const ParamDecl &decl) {
-    return "[" + format(decl.min) + ", " + format(decl.max) + "]";
-}
+std::string range_of(const ParamDecl &decl) { return "[" + format(decl.min) + ", " + format(decl.max) + "]"; }
 
 bool is_vector(atoll_param_type type) {
     return type == ATOLL_PARAM_VEC3 || type == ATOLL_PARAM_COLOR || type == ATOLL_PARAM_DIRECTION;
@@ -87,22 +85,19 @@ std::string problem(const ParamDecl &decl, const atoll_value &value) {
         return {};
     }
     case ATOLL_PARAM_BOOL:
-        if (value.i != 0 && value.i != 1)
-            return std::to_string(value.i) + " is not 0 (false) or 1 (true)";
+        if (value.i != 0 && value.i != 1) return std::to_string(value.i) + " is not 0 (false) or 1 (true)";
         return {};
     case ATOLL_PARAM_ENUM:
         if (value.i < 0 || value.i >= static_cast<int64_t>(decl.enum_names.size()))
             return "index " + std::to_string(value.i) + " is outside 0.." +
-                   std::to_string(static_cast<int64_t>(decl.enum_names.size()) - 1) + " (" +
-                   names_of(decl) + ")";
+                   std::to_string(static_cast<int64_t>(decl.enum_names.size()) - 1) + " (" + names_of(decl) + ")";
         return {};
     case ATOLL_PARAM_VEC3:
     case ATOLL_PARAM_COLOR:
     case ATOLL_PARAM_DIRECTION:
         for (int i = 0; i < 3; ++i) {
             const char component = (decl.type == ATOLL_PARAM_COLOR ? "rgb" : "xyz")[i];
-            const std::string which =
-                std::string("component ") + component + " = " + format(value.v[i]);
+            const std::string which = std::string("component ") + component + " = " + format(value.v[i]);
             if (!std::isfinite(value.v[i])) return which + " is not a finite number";
             if (ranged && (value.v[i] < decl.min || value.v[i] > decl.max))
                 return which + " is outside the range " + range_of(decl);
@@ -125,10 +120,8 @@ float to_float(const ParamDecl &decl, double value) {
 }
 
 int64_t integral(const ParamDecl &decl, double value, const std::string &given) {
-    if (!std::isfinite(value) || value != std::trunc(value))
-        fail(decl, given + " is not an integer");
-    if (value < kInt64Low || value >= kInt64High)
-        fail(decl, given + " is outside the 64-bit integer range");
+    if (!std::isfinite(value) || value != std::trunc(value)) fail(decl, given + " is not an integer");
+    if (value < kInt64Low || value >= kInt64High) fail(decl, given + " is outside the 64-bit integer range");
     return static_cast<int64_t>(value);
 }
 
@@ -141,15 +134,15 @@ int64_t json_integer(const ParamDecl &decl, const Json &value) {
 }
 
 // from_chars reads no '+' sign; people type one. The whole text must be the number.
-template <typename T> std::optional<T> parse_number(const ParamDecl &decl, std::string_view text) {
+template <typename T>
+std::optional<T> parse_number(const ParamDecl &decl, std::string_view text) {
     std::string_view digits = text;
-    if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+')
-        digits.remove_prefix(1);
+    if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+') digits.remove_prefix(1);
     T out{};
     const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), out);
     if (error == std::errc::result_out_of_range)
-        fail(decl, quote(text) + " is outside the range of " +
-                       (std::is_integral_v<T> ? "a 64-bit integer" : "a double"));
+        fail(decl,
+             quote(text) + " is outside the range of " + (std::is_integral_v<T> ? "a 64-bit integer" : "a double"));
     if (error != std::errc() || end != digits.data() + digits.size()) return {};
     return out;
 }
@@ -173,23 +166,19 @@ std::optional<int64_t> find_enum(const ParamDecl &decl, std::string_view name) {
                    std::to_string(decl.enum_names.size() - 1) + ")");
 }
 
-
 } // namespace
 
 bool valid_name(const std::string &name) {
-    if (name.empty() || name.size() > kMaxNameLength || name[0] < 'a' || name[0] > 'z')
-        return false;
-    return std::all_of(name.begin(), name.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-    });
+    if (name.empty() || name.size() > kMaxNameLength || name[0] < 'a' || name[0] > 'z') return false;
+    return std::all_of(name.begin(), name.end(),
+                       [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
 }
 
 ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *desc) {
     if (!desc) throw ParamError(plugin + ": parameter descriptor is NULL");
     if (desc->struct_size < kRequiredSize)
-        throw ParamError(plugin + ": atoll_param_desc.struct_size is " +
-                         std::to_string(desc->struct_size) + ", smaller than the " +
-                         std::to_string(kRequiredSize) +
+        throw ParamError(plugin + ": atoll_param_desc.struct_size is " + std::to_string(desc->struct_size) +
+                         ", smaller than the " + std::to_string(kRequiredSize) +
                          " bytes of its required fields (struct_size, name, type, default_value)");
     // ABI rule: a plugin built against an older header leaves the newer fields zero.
     atoll_param_desc d;
@@ -201,12 +190,11 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
     decl.plugin = plugin;
     decl.name = d.name;
     if (!valid_name(decl.name))
-        throw ParamError(plugin + ": parameter name " + quote(decl.name) +
-                         " is invalid; names are 1 to " + std::to_string(kMaxNameLength) +
-                         " characters of a-z, 0-9 and _, starting with a letter");
+        throw ParamError(plugin + ": parameter name " + quote(decl.name) + " is invalid; names are 1 to " +
+                         std::to_string(kMaxNameLength) + " characters of a-z, 0-9 and _, starting with a letter");
     if (static_cast<uint32_t>(d.type) >= ATOLL_PARAM_TYPE_COUNT)
-        fail(decl, "unknown type " + std::to_string(static_cast<uint32_t>(d.type)) +
-                       " (this host knows 0.." + std::to_string(ATOLL_PARAM_TYPE_COUNT - 1) + ")");
+        fail(decl, "unknown type " + std::to_string(static_cast<uint32_t>(d.type)) + " (this host knows 0.." +
+                       std::to_string(ATOLL_PARAM_TYPE_COUNT - 1) + ")");
     decl.type = d.type;
     decl.default_value = d.default_value;
     decl.min = d.min;
@@ -216,19 +204,15 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
     decl.label = d.label && *d.label ? d.label : decl.name;
     decl.description = d.description ? d.description : "";
 
-    if (!std::isfinite(d.min) || !std::isfinite(d.max))
-        fail(decl, "min and max must be finite, got " + range_of(decl));
-    if (!std::isfinite(d.step) || d.step < 0)
-        fail(decl, "step must be a finite number >= 0, got " + format(d.step));
-    if (decl.has_range() && decl.min > decl.max)
-        fail(decl, "min is greater than max in " + range_of(decl));
+    if (!std::isfinite(d.min) || !std::isfinite(d.max)) fail(decl, "min and max must be finite, got " + range_of(decl));
+    if (!std::isfinite(d.step) || d.step < 0) fail(decl, "step must be a finite number >= 0, got " + format(d.step));
+    if (decl.has_range() && decl.min > decl.max) fail(decl, "min is greater than max in " + range_of(decl));
     if ((decl.flags & ATOLL_PARAM_LOG_SCALE) && !(decl.min > 0))
         fail(decl, "ATOLL_PARAM_LOG_SCALE needs min > 0, got min " + format(decl.min));
     if (decl.type == ATOLL_PARAM_ENUM) {
         for (const char *const *name = d.enum_names; name && *name; ++name) {
             if (!**name) fail(decl, "enum_names contains an empty name");
-            if (std::find(decl.enum_names.begin(), decl.enum_names.end(), *name) !=
-                decl.enum_names.end())
+            if (std::find(decl.enum_names.begin(), decl.enum_names.end(), *name) != decl.enum_names.end())
                 fail(decl, "enum_names contains " + quote(*name) + " twice");
             decl.enum_names.emplace_back(*name);
         }
@@ -244,8 +228,8 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
                 fail(decl, "enum_aliases names " + quote(alias) + ", which is already a name or an alias");
             const auto target = std::find(decl.enum_names.begin(), decl.enum_names.end(), pair[1]);
             if (target == decl.enum_names.end())
-                fail(decl, "enum_aliases maps " + quote(alias) + " to " + quote(pair[1]) + ", which is not one of: " +
-                               names_of(decl));
+                fail(decl, "enum_aliases maps " + quote(alias) + " to " + quote(pair[1]) +
+                               ", which is not one of: " + names_of(decl));
             decl.enum_aliases.emplace_back(alias, target - decl.enum_names.begin());
         }
     }
@@ -256,8 +240,9 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
     for (const char *const *alias = has_aliases ? d.aliases : nullptr; alias && *alias; ++alias) {
         if (!valid_name(*alias) || *alias == decl.name ||
             std::find(decl.aliases.begin(), decl.aliases.end(), *alias) != decl.aliases.end())
-            fail(decl, "aliases holds " + quote(*alias) + ", which is not a valid parameter name or is "
-                                                        "already the name or an alias");
+            fail(decl, "aliases holds " + quote(*alias) +
+                           ", which is not a valid parameter name or is "
+                           "already the name or an alias");
         decl.aliases.emplace_back(*alias);
     }
     if (decl.type == ATOLL_PARAM_STRING) {
@@ -280,10 +265,8 @@ ParamDecl copy_declaration(const std::string &plugin, const atoll_param_desc *de
         if (const std::string p = problem(decl, decl.reference_value); !p.empty())
             fail(decl, "the declared reference_value is invalid: " + p);
         if (d.sweep_count > 0 && !d.sweep_values)
-            fail(decl,
-                 "sweep_count is " + std::to_string(d.sweep_count) + " but sweep_values is NULL");
-        if (d.sweep_count > 0)
-            decl.sweep_values.assign(d.sweep_values, d.sweep_values + d.sweep_count);
+            fail(decl, "sweep_count is " + std::to_string(d.sweep_count) + " but sweep_values is NULL");
+        if (d.sweep_count > 0) decl.sweep_values.assign(d.sweep_values, d.sweep_values + d.sweep_count);
         for (const double v : decl.sweep_values)
             if (!std::isfinite(v)) fail(decl, "sweep_values contains " + format(v));
     }
@@ -300,9 +283,8 @@ std::string check_string(const ParamDecl &decl, std::string_view text) {
                        std::to_string(kMaxStringLength) + " a string parameter holds");
     for (std::size_t k = 0; k < text.size(); ++k)
         if (static_cast<unsigned char>(text[k]) < 0x20 || text[k] == 0x7f)
-            fail(decl, "the text has a control character (code " +
-                           std::to_string(static_cast<unsigned char>(text[k])) + ") at byte " + std::to_string(k) +
-                           "; a string parameter is one line of printable text");
+            fail(decl, "the text has a control character (code " + std::to_string(static_cast<unsigned char>(text[k])) +
+                           ") at byte " + std::to_string(k) + "; a string parameter is one line of printable text");
     return std::string(text);
 }
 
@@ -330,10 +312,8 @@ atoll_value from_json(const ParamDecl &decl, const nlohmann::ordered_json &json)
             const auto i = find_enum(decl, json.get_ref<const std::string &>());
             if (!i) not_an_enum(decl, shown(json));
             value.i = *i;
-        } else if (json.is_number())
-            value.i = json_integer(decl, json);
-        else
-            fail(decl, "expected one of " + names_of(decl) + " (or its index), got " + shown(json));
+        } else if (json.is_number()) value.i = json_integer(decl, json);
+        else fail(decl, "expected one of " + names_of(decl) + " (or its index), got " + shown(json));
         break;
     default:
         if (!is_vector(decl.type)) fail(decl, problem(decl, value));
@@ -367,12 +347,9 @@ atoll_value from_string(const ParamDecl &decl, std::string_view text) {
         std::string lower(t);
         std::transform(lower.begin(), lower.end(), lower.begin(),
                        [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-        if (lower == "true" || lower == "on" || lower == "1")
-            value.i = 1;
-        else if (lower == "false" || lower == "off" || lower == "0")
-            value.i = 0;
-        else
-            fail(decl, quote(text) + " is not a boolean; use true/false, on/off or 1/0");
+        if (lower == "true" || lower == "on" || lower == "1") value.i = 1;
+        else if (lower == "false" || lower == "off" || lower == "0") value.i = 0;
+        else fail(decl, quote(text) + " is not a boolean; use true/false, on/off or 1/0");
         break;
     }
     case ATOLL_PARAM_ENUM: {
@@ -385,18 +362,15 @@ atoll_value from_string(const ParamDecl &decl, std::string_view text) {
     default: {
         if (!is_vector(decl.type)) fail(decl, problem(decl, value));
         std::string_view inner = t;
-        if (inner.starts_with('[') && inner.ends_with(']'))
-            inner = inner.substr(1, inner.size() - 2);
+        if (inner.starts_with('[') && inner.ends_with(']')) inner = inner.substr(1, inner.size() - 2);
         std::vector<std::string_view> parts;
         for (std::size_t start = 0, comma = 0; comma != std::string_view::npos; start = comma + 1) {
             comma = inner.find(',', start);
             parts.push_back(trim(inner.substr(start, comma - start)));
         }
         std::optional<double> d[3];
-        for (std::size_t i = 0; i < 3 && parts.size() == 3; ++i)
-            d[i] = parse_number<double>(decl, parts[i]);
-        if (!d[0] || !d[1] || !d[2])
-            fail(decl, quote(text) + " is not a vector; expected x,y,z such as 0.1,0.2,0.3");
+        for (std::size_t i = 0; i < 3 && parts.size() == 3; ++i) d[i] = parse_number<double>(decl, parts[i]);
+        if (!d[0] || !d[1] || !d[2]) fail(decl, quote(text) + " is not a vector; expected x,y,z such as 0.1,0.2,0.3");
         for (int i = 0; i < 3; ++i) value.v[i] = to_float(decl, *d[i]);
     }
     }
@@ -504,8 +478,7 @@ EntityReference parse_entity_reference(std::string_view text) {
                           "; expected plugin.kind[entity], e.g. lighting.spot_light[beach]");
     };
     const auto close = text.rfind(']');
-    if (close != std::string_view::npos && !trim(text.substr(close + 1)).empty())
-        throw refuse("text after ]");
+    if (close != std::string_view::npos && !trim(text.substr(close + 1)).empty()) throw refuse("text after ]");
     return split_reference(trim(text), refuse);
 }
 

@@ -21,8 +21,7 @@ static std::string violation_of(std::string_view name, std::string_view id) {
         at = " (byte " + std::to_string(k + 1) + ": '" + util::printable(name.substr(k, 1)) + "')";
     }
     return "'" + util::printable(name.substr(0, 200)) + (name.size() > 200 ? "..." : "") +
-           "' is not a plugin id: " + rule + at +
-           "; plugin ids are names such as sky or org.example.foo, never paths";
+           "' is not a plugin id: " + rule + at + "; plugin ids are names such as sky or org.example.foo, never paths";
 }
 
 std::string id_violation(std::string_view name) {
@@ -33,8 +32,7 @@ std::string id_violation(std::string_view name) {
 }
 
 void require_valid_id(std::string_view name) {
-    if (std::string message = id_violation(name); !message.empty())
-        throw LoadError(LoadErrorKind::invalid_id, message);
+    if (std::string message = id_violation(name); !message.empty()) throw LoadError(LoadErrorKind::invalid_id, message);
 }
 
 std::string resolve_id(const std::string &name) {

@@ -25,8 +25,7 @@ enum class LoadErrorKind {
 
 class LoadError : public std::runtime_error {
 public:
-    LoadError(LoadErrorKind kind, const std::string &message)
-        : std::runtime_error(message), kind_(kind) {}
+    LoadError(LoadErrorKind kind, const std::string &message) : std::runtime_error(message), kind_(kind) {}
     LoadErrorKind kind() const noexcept { return kind_; }
 
 private:

@@ -28,19 +28,14 @@ struct Library::Impl {
 };
 
 std::string PluginDescription::version() const {
-    return std::to_string(version_major) + "." + std::to_string(version_minor) + "." +
-           std::to_string(version_patch);
+    return std::to_string(version_major) + "." + std::to_string(version_minor) + "." + std::to_string(version_patch);
 }
 
 static fs::path executable_dir() { return boost::dll::program_location().parent_path(); }
 
-fs::path install_plugin_dir() {
-    return (executable_dir() / ".." / ATOLL_PLUGIN_RELATIVE_DIR).lexically_normal();
-}
+fs::path install_plugin_dir() { return (executable_dir() / ".." / ATOLL_PLUGIN_RELATIVE_DIR).lexically_normal(); }
 
-fs::path install_shader_dir() {
-    return (executable_dir() / ".." / ATOLL_SHADER_RELATIVE_DIR).lexically_normal();
-}
+fs::path install_shader_dir() { return (executable_dir() / ".." / ATOLL_SHADER_RELATIVE_DIR).lexically_normal(); }
 
 std::vector<fs::path> search_dirs(const SearchOptions &options) {
     std::vector<fs::path> dirs;
@@ -105,10 +100,9 @@ fs::path find_library(const std::string &id, const std::vector<fs::path> &dirs) 
                                 "there or add its own folder with --plugin-dir or ATOLL_PLUGIN_PATH");
         return candidate;
     }
-    throw LoadError(LoadErrorKind::not_found,
-                    "plugin '" + id + "' not found: no " + file + " in " + join_dirs(dirs) +
-                        "; add its folder with --plugin-dir or ATOLL_PLUGIN_PATH, or run "
-                        "`atoll plugins` to list the installed ones");
+    throw LoadError(LoadErrorKind::not_found, "plugin '" + id + "' not found: no " + file + " in " + join_dirs(dirs) +
+                                                  "; add its folder with --plugin-dir or ATOLL_PLUGIN_PATH, or run "
+                                                  "`atoll plugins` to list the installed ones");
 }
 
 std::vector<fs::path> list_libraries(const std::vector<fs::path> &dirs) {
@@ -146,11 +140,9 @@ static std::vector<std::string> copy_list(const char *const *list) {
 }
 
 // Field `member` of atoll_plugin_info lies inside a struct of `size` bytes.
-#define ATOLL_INFO_HAS(size, member)                                                            \
-    (offsetof(atoll_plugin_info, member) + sizeof(atoll_plugin_info::member) <= (size))
+#define ATOLL_INFO_HAS(size, member) (offsetof(atoll_plugin_info, member) + sizeof(atoll_plugin_info::member) <= (size))
 
-std::unique_ptr<Library> Library::open(const fs::path &file, atoll_get_suite_fn get_suite,
-                                       AbiRange range) {
+std::unique_ptr<Library> Library::open(const fs::path &file, atoll_get_suite_fn get_suite, AbiRange range) {
     std::unique_ptr<Library> lib(new Library);
     lib->impl_ = std::make_unique<Impl>();
     lib->path_ = fs::absolute(file).lexically_normal();
@@ -160,20 +152,17 @@ std::unique_ptr<Library> Library::open(const fs::path &file, atoll_get_suite_fn 
         throw LoadError(LoadErrorKind::not_found, where + ": no such plugin file");
 
     boost::dll::fs::error_code ec;
-    lib->impl_->library.load(lib->path_,
-                             boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
+    lib->impl_->library.load(lib->path_, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
     if (ec) {
         const char *reason = dlerror();
-        throw LoadError(LoadErrorKind::not_a_plugin,
-                        where + ": cannot be loaded as a shared library (" +
-                            (reason ? std::string(reason) : ec.message()) + ")");
+        throw LoadError(LoadErrorKind::not_a_plugin, where + ": cannot be loaded as a shared library (" +
+                                                         (reason ? std::string(reason) : ec.message()) + ")");
     }
     if (!lib->impl_->library.has(ATOLL_ENTRY_SYMBOL))
-        throw LoadError(LoadErrorKind::not_a_plugin,
-                        where + ": not an Atoll plugin: it does not export " ATOLL_ENTRY_SYMBOL
-                                "; define it with ATOLL_PLUGIN(...) or export it from C");
-    lib->negotiate(&lib->impl_->library.get<atoll_status(atoll_negotiation *)>(ATOLL_ENTRY_SYMBOL),
-                   get_suite, range);
+        throw LoadError(LoadErrorKind::not_a_plugin, where +
+                                                         ": not an Atoll plugin: it does not export " ATOLL_ENTRY_SYMBOL
+                                                         "; define it with ATOLL_PLUGIN(...) or export it from C");
+    lib->negotiate(&lib->impl_->library.get<atoll_status(atoll_negotiation *)>(ATOLL_ENTRY_SYMBOL), get_suite, range);
     return lib;
 }
 
@@ -205,21 +194,19 @@ void Library::negotiate(atoll_negotiate_fn entry, atoll_get_suite_fn get_suite, 
 
     // The info is read even on refusal so the message can name the plugin.
     const atoll_plugin_info *raw = n.info;
-    std::string id = raw && ATOLL_INFO_HAS(raw->struct_size, id) && raw->id
-                         ? raw->id
-                         : "";
+    std::string id = raw && ATOLL_INFO_HAS(raw->struct_size, id) && raw->id ? raw->id : "";
     const std::string named = id.empty() ? where : "plugin '" + id + "' (" + where + ")";
-    const std::string host_range = std::to_string(range.min) + (range.min == range.max ? "" : ".." + std::to_string(range.max));
+    const std::string host_range =
+        std::to_string(range.min) + (range.min == range.max ? "" : ".." + std::to_string(range.max));
     if (status == ATOLL_ERROR_ABI || n.abi_version < range.min || n.abi_version > range.max)
-        throw LoadError(LoadErrorKind::abi_mismatch,
-                        named + " was built for Atoll plugin ABI " + std::to_string(n.abi_version) +
-                            ", but this host supports ABI " + host_range +
-                            "; rebuild the plugin against this host's SDK");
+        throw LoadError(LoadErrorKind::abi_mismatch, named + " was built for Atoll plugin ABI " +
+                                                         std::to_string(n.abi_version) +
+                                                         ", but this host supports ABI " + host_range +
+                                                         "; rebuild the plugin against this host's SDK");
     if (status != ATOLL_OK)
         throw LoadError(LoadErrorKind::not_a_plugin,
                         named + ": negotiation failed with status " + std::to_string(status));
-    if (!raw)
-        throw LoadError(LoadErrorKind::invalid_info, named + ": negotiation returned no plugin info");
+    if (!raw) throw LoadError(LoadErrorKind::invalid_info, named + ": negotiation returned no plugin info");
 
     const uint32_t size = raw->struct_size;
     if (!ATOLL_INFO_HAS(size, init))
@@ -237,8 +224,7 @@ void Library::negotiate(atoll_negotiate_fn entry, atoll_get_suite_fn get_suite, 
     if (!info.name || !*info.name) missing += " name";
     if (!info.init) missing += " init";
     if (!missing.empty())
-        throw LoadError(LoadErrorKind::invalid_info,
-                        named + ": atoll_plugin_info lacks required field(s):" + missing);
+        throw LoadError(LoadErrorKind::invalid_info, named + ": atoll_plugin_info lacks required field(s):" + missing);
 
     // What a plugin declares about itself is outside input too: its id names its resource
     // folder and its depends are loaded by id.
@@ -295,9 +281,8 @@ ProbeResult probe_isolated(const fs::path &file, AbiRange range) {
         try {
             auto lib = Library::open(file, no_suites, range);
             const auto &d = lib->description();
-            report = "ok\nid " + d.id + "\nname " + escape_line(d.name) + "\nversion " +
-                     d.version() + "\nabi " + std::to_string(d.abi_version) + "\ndescription " +
-                     escape_line(d.description) + "\n";
+            report = "ok\nid " + d.id + "\nname " + escape_line(d.name) + "\nversion " + d.version() + "\nabi " +
+                     std::to_string(d.abi_version) + "\ndescription " + escape_line(d.description) + "\n";
             for (const auto &dep : d.depends) report += "depends " + dep + "\n";
             for (const auto &p : d.provides) report += "provides " + p + "\n";
         } catch (const std::exception &e) {
@@ -325,7 +310,8 @@ ProbeResult probe_isolated(const fs::path &file, AbiRange range) {
     }
     close(fds[0]);
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
 
     const std::string where = fs::absolute(file).lexically_normal().string();
     const bool complete = text.size() >= 4 && text.ends_with("end\n");
@@ -335,8 +321,10 @@ ProbeResult probe_isolated(const fs::path &file, AbiRange range) {
                            std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) +
                            "); the caller is unaffected";
         else
-            result.error = where + ": the plugin ended the process while being negotiated (exit "
-                                   "status " + std::to_string(WEXITSTATUS(status)) + ")";
+            result.error = where +
+                           ": the plugin ended the process while being negotiated (exit "
+                           "status " +
+                           std::to_string(WEXITSTATUS(status)) + ")";
         return result;
     }
     std::istringstream lines(text);

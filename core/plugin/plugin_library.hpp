@@ -62,8 +62,7 @@ const StaticPlugin *find_static(const std::string &id);
 class Library {
 public:
     // Opens `file` (made absolute) and negotiates. Throws LoadError.
-    static std::unique_ptr<Library> open(const fs::path &file, atoll_get_suite_fn get_suite,
-                                         AbiRange range = {});
+    static std::unique_ptr<Library> open(const fs::path &file, atoll_get_suite_fn get_suite, AbiRange range = {});
     // Negotiates with a plugin linked into the host. Its files live where a library of the
     // same id would be installed.
     static std::unique_ptr<Library> open_static(const StaticPlugin &plugin, atoll_get_suite_fn get_suite,

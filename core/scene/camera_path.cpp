@@ -16,7 +16,8 @@ std::array<float, 3> to_float(const Vec &v) {
 
 // Tangent (units per second) of one coordinate track at key i. Without loop the end keys use
 // their one neighbour, as if the end key were doubled (the usual clamped Catmull-Rom end).
-template <class Get> Vec tangent(const CameraPath &p, size_t i, Get get) {
+template <class Get>
+Vec tangent(const CameraPath &p, size_t i, Get get) {
     const auto &k = p.keys;
     const size_t n = k.size();
     size_t before = i, after = i;
@@ -40,7 +41,8 @@ template <class Get> Vec tangent(const CameraPath &p, size_t i, Get get) {
     return {(b[0] - a[0]) / dt, (b[1] - a[1]) / dt, (b[2] - a[2]) / dt};
 }
 
-template <class Get> std::array<float, 3> track(const CameraPath &p, size_t i, double s, Get get) {
+template <class Get>
+std::array<float, 3> track(const CameraPath &p, size_t i, double s, Get get) {
     const Vec a = of(get(p.keys[i])), b = of(get(p.keys[i + 1]));
     Vec out;
     if (p.interpolation == Interpolation::linear) {
@@ -70,7 +72,8 @@ Pose sample(const CameraPath &p, double time) {
     if (time <= first) return {k.front().position, k.front().target};
     if (time >= last) return {k.back().position, k.back().target};
     // The segment [k[i].time, k[i+1].time) holding `time`.
-    const auto next = std::upper_bound(k.begin(), k.end(), time, [](double t, const CameraKey &key) { return t < key.time; });
+    const auto next =
+        std::upper_bound(k.begin(), k.end(), time, [](double t, const CameraKey &key) { return t < key.time; });
     const size_t i = static_cast<size_t>(next - k.begin()) - 1;
     if (time == k[i].time) return {k[i].position, k[i].target};
     const double s = (time - k[i].time) / (k[i + 1].time - k[i].time);

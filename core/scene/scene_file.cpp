@@ -106,8 +106,7 @@ std::string describe(const Json &value) {
 // Builds the ordered document and records positions. Errors are thrown from the callbacks.
 class Builder final : public nlohmann::json_sax<Json> {
 public:
-    Builder(const std::string &text, const std::string &path, const std::size_t &consumed,
-            PositionMap &positions)
+    Builder(const std::string &text, const std::string &path, const std::size_t &consumed, PositionMap &positions)
         : text_(text), path_(path), consumed_(consumed), positions_(positions), locator_(text) {}
 
     Json root;
@@ -116,9 +115,7 @@ public:
     bool boolean(bool value) override { return add(value, consumed_ - (value ? 4 : 5)); }
     bool number_integer(number_integer_t value) override { return add(value, number_start()); }
     bool number_unsigned(number_unsigned_t value) override { return add(value, number_start()); }
-    bool number_float(number_float_t value, const string_t &) override {
-        return add(value, number_start());
-    }
+    bool number_float(number_float_t value, const string_t &) override { return add(value, number_start()); }
     bool string(string_t &value) override { return add(std::move(value), string_start()); }
     bool binary(binary_t &) override { return false; } // JSON text never produces binary
     bool start_object(std::size_t) override { return open(Json::object()); }
@@ -129,16 +126,14 @@ public:
     bool key(string_t &key) override {
         const SourcePos pos = locator_.at(string_start());
         if (const PositionMap::Entry *first = positions_.find(stack_.back().id, key))
-            throw SceneError(format_where(path_, pos) + ": duplicate key " + json_quote(key) +
-                             " (first at line " + std::to_string(first->key.line) + ", column " +
-                             std::to_string(first->key.column) + ")");
+            throw SceneError(format_where(path_, pos) + ": duplicate key " + json_quote(key) + " (first at line " +
+                             std::to_string(first->key.line) + ", column " + std::to_string(first->key.column) + ")");
         key_ = std::move(key);
         key_pos_ = pos;
         return true;
     }
 
-    bool parse_error(std::size_t byte, const std::string &,
-                     const nlohmann::detail::exception &error) override {
+    bool parse_error(std::size_t byte, const std::string &, const nlohmann::detail::exception &error) override {
         // `byte` counts the characters read, including the one that failed (or end of input).
         const SourcePos pos = locator_.at(byte > 0 ? byte - 1 : 0);
         // what() is "[json.exception.parse_error.101] parse error at line L, column C: reason"
@@ -146,8 +141,7 @@ public:
         std::string reason = error.what();
         auto drop_through = [&](const char *prefix, const char *separator) {
             const auto end = reason.find(separator);
-            if (reason.starts_with(prefix) && end != std::string::npos)
-                reason.erase(0, end + std::strlen(separator));
+            if (reason.starts_with(prefix) && end != std::string::npos) reason.erase(0, end + std::strlen(separator));
         };
         drop_through("[json.exception.", "] ");
         drop_through("parse error", ": ");
@@ -171,8 +165,8 @@ private:
     bool open(Json container) {
         // Before the container is built: depth is what a hostile file multiplies cost with.
         if (stack_.size() == kMaxSceneDepth)
-            throw SceneError(format_where(path_, locator_.at(consumed_ - 1)) +
-                             ": nesting deeper than the limit of " + std::to_string(kMaxSceneDepth) +
+            throw SceneError(format_where(path_, locator_.at(consumed_ - 1)) + ": nesting deeper than the limit of " +
+                             std::to_string(kMaxSceneDepth) +
                              " arrays and objects inside one another; a scene needs a few levels, "
                              "so check for unbalanced brackets or flatten the structure");
         stack_.push_back(insert(std::move(container), consumed_ - 1));
@@ -198,8 +192,7 @@ private:
         }
         // ordered_map::emplace looks for the key first, a linear search per member; key()
         // has already refused duplicates, so the member is appended directly.
-        auto &members = static_cast<Json::object_t::Container &>(
-            parent_node->get_ref<Json::object_t &>());
+        auto &members = static_cast<Json::object_t::Container &>(parent_node->get_ref<Json::object_t &>());
         members.emplace_back(key_, std::move(value));
         return {&members.back().second, positions_.add(parent, std::move(key_), pos, key_pos_)};
     }
@@ -219,8 +212,7 @@ private:
     // The lexer reads one character past a number (unless the input ends there).
     std::size_t number_start() const {
         auto numeric = [](char c) {
-            return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' ||
-                   c == 'E';
+            return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
         };
         std::size_t start = consumed_;
         if (start > 0 && !numeric(text_[start - 1])) --start;
@@ -248,21 +240,15 @@ public:
         if (!doc.is_object()) fail("", "a scene file must be a JSON object, got " + describe(doc));
         const Json *version = find(doc, "atoll_scene");
         const std::string readable = "this host reads version " + std::to_string(kFormatVersion);
-        if (!version)
-            fail("", "missing required key \"atoll_scene\" (the scene format version; " + readable +
-                         ")");
+        if (!version) fail("", "missing required key \"atoll_scene\" (the scene format version; " + readable + ")");
         if (!version->is_number_integer())
-            fail("/atoll_scene",
-                 "\"atoll_scene\" must be an integer format version, got " + describe(*version));
+            fail("/atoll_scene", "\"atoll_scene\" must be an integer format version, got " + describe(*version));
         if (*version != kFormatVersion)
-            fail("/atoll_scene",
-                 "scene format version " + version->dump() + " is not supported; " + readable);
-        known_keys(doc, "", "at the top level",
-                   {"atoll_scene", "output", "time", "camera", "plugins", "presets"});
+            fail("/atoll_scene", "scene format version " + version->dump() + " is not supported; " + readable);
+        known_keys(doc, "", "at the top level", {"atoll_scene", "output", "time", "camera", "plugins", "presets"});
 
         if (const Json *output = find(doc, "output")) read_output(*output);
-        if (const Json *time = find(doc, "time"))
-            s_.time = number(*time, "/time", "time", "a number of seconds");
+        if (const Json *time = find(doc, "time")) s_.time = number(*time, "/time", "time", "a number of seconds");
         if (const Json *camera = find(doc, "camera")) read_camera(*camera);
         const Json *plugins = find(doc, "plugins");
         if (!plugins)
@@ -288,8 +274,7 @@ private:
         return pointer + "/" + pointer_escape(key);
     }
 
-    void expect_object(const Json &value, const std::string &pointer,
-                       const std::string &what) const {
+    void expect_object(const Json &value, const std::string &pointer, const std::string &what) const {
         if (!value.is_object()) fail(pointer, what + " must be an object, got " + describe(value));
     }
 
@@ -302,8 +287,7 @@ private:
             if (found) continue;
             std::string list;
             for (const char *k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-            fail_key(child(pointer, key),
-                     "unknown key " + json_quote(key) + " " + context + "; known keys: " + list);
+            fail_key(child(pointer, key), "unknown key " + json_quote(key) + " " + context + "; known keys: " + list);
         }
     }
 
@@ -318,8 +302,8 @@ private:
                  const std::string &expected) const {
         const double d = number(value, pointer, key, expected);
         if (std::abs(d) > FLT_MAX)
-            fail(pointer, json_quote(key) + " must be " + expected +
-                              " within single precision, got " + describe(value));
+            fail(pointer,
+                 json_quote(key) + " must be " + expected + " within single precision, got " + describe(value));
         return static_cast<float>(d);
     }
 
@@ -335,8 +319,8 @@ private:
             for (const auto &[key, value] : values.items()) {
                 if (key.starts_with('_')) continue;
                 if (key.find('.') == std::string::npos)
-                    fail_key(child(at, key), "preset key " + json_quote(key) +
-                                                 " must name plugin.param or plugin.kind[entity].param");
+                    fail_key(child(at, key),
+                             "preset key " + json_quote(key) + " must name plugin.param or plugin.kind[entity].param");
                 p.values.emplace_back(key, value);
             }
             s_.presets.push_back(std::move(p));
@@ -351,30 +335,26 @@ private:
             if (!v) return;
             if (!v->is_number_integer() || *v < 1 || *v > kMaxOutputSize)
                 fail(child("/output", key), json_quote(key) + " must be an integer in [1, " +
-                                                std::to_string(kMaxOutputSize) + "], got " +
-                                                describe(*v));
+                                                std::to_string(kMaxOutputSize) + "], got " + describe(*v));
             out = v->get<uint32_t>();
         };
         size("width", s_.width);
         size("height", s_.height);
         if (const Json *resource = find(output, "resource")) {
             if (!resource->is_string() || resource->get_ref<const std::string &>().empty())
-                fail(
-                    "/output/resource",
-                    "\"resource\" must be a non-empty resource name such as \"scene.color\", got " +
-                        describe(*resource));
+                fail("/output/resource",
+                     "\"resource\" must be a non-empty resource name such as \"scene.color\", got " +
+                         describe(*resource));
             s_.output = resource->get<std::string>();
         }
     }
 
-    std::array<float, 3> vec3(const Json &value, const std::string &pointer,
-                              const std::string &key) const {
+    std::array<float, 3> vec3(const Json &value, const std::string &pointer, const std::string &key) const {
         const std::string expected = "an array of 3 numbers [x, y, z]";
         if (!value.is_array() || value.size() != 3)
             fail(pointer, json_quote(key) + " must be " + expected + ", got " + describe(value));
         std::array<float, 3> out{};
-        for (std::size_t i = 0; i < 3; ++i)
-            out[i] = single(value[i], pointer + "/" + std::to_string(i), key, expected);
+        for (std::size_t i = 0; i < 3; ++i) out[i] = single(value[i], pointer + "/" + std::to_string(i), key, expected);
         return out;
     }
 
@@ -402,22 +382,20 @@ private:
             const std::string expected = "a number in (0, 180)";
             c.fov_y_degrees = single(*v, at("fov_y_degrees"), "fov_y_degrees", expected);
             if (!(c.fov_y_degrees > 0 && c.fov_y_degrees < 180)) // as stored, after rounding
-                fail(at("fov_y_degrees"),
-                     "\"fov_y_degrees\" must be " + expected + ", got " + describe(*v));
+                fail(at("fov_y_degrees"), "\"fov_y_degrees\" must be " + expected + ", got " + describe(*v));
         }
         if (const Json *v = field("near")) {
             c.near_plane = single(*v, at("near"), "near", "a number > 0");
-            if (!(c.near_plane > 0))
-                fail(at("near"), "\"near\" must be a number > 0, got " + describe(*v));
+            if (!(c.near_plane > 0)) fail(at("near"), "\"near\" must be a number > 0, got " + describe(*v));
         }
         if (const Json *v = field("far")) {
             c.far_plane = single(*v, at("far"), "far", "a number");
             if (!(c.far_plane > c.near_plane))
-                fail(at("far"), "\"far\" must be greater than \"near\" (" + show(c.near_plane) +
-                                    "), got " + describe(*v));
+                fail(at("far"),
+                     "\"far\" must be greater than \"near\" (" + show(c.near_plane) + "), got " + describe(*v));
         } else if (!(c.far_plane > c.near_plane)) {
-            fail(at("near"), "\"near\" must be less than \"far\" (" + show(c.far_plane) +
-                                 " when not given), got " + show(c.near_plane));
+            fail(at("near"), "\"near\" must be less than \"far\" (" + show(c.far_plane) + " when not given), got " +
+                                 show(c.near_plane));
         }
 
         if (field("path")) {
@@ -426,8 +404,8 @@ private:
             for (size_t i = 0; i < c.path.keys.size(); ++i) {
                 const auto &key = c.path.keys[i];
                 const std::string k = "/camera/path/keys/" + std::to_string(i);
-                check_view(key.position, key.target, c.up, k + "/target",
-                           field("up") ? at("up") : k + "/target", " of key " + std::to_string(i));
+                check_view(key.position, key.target, c.up, k + "/target", field("up") ? at("up") : k + "/target",
+                           " of key " + std::to_string(i));
             }
         } else {
             check_view(c.position, c.target, c.up, at(field("target") ? "target" : "position"), at("up"), "");
@@ -443,15 +421,13 @@ private:
             d[i] = double(target[i]) - position[i];
             u[i] = up[i];
         }
-        const double cross[3] = {u[1] * d[2] - u[2] * d[1], u[2] * d[0] - u[0] * d[2],
-                                 u[0] * d[1] - u[1] * d[0]};
-        auto length = [](const double *x) {
-            return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-        };
+        const double cross[3] = {u[1] * d[2] - u[2] * d[1], u[2] * d[0] - u[0] * d[2], u[0] * d[1] - u[1] * d[0]};
+        auto length = [](const double *x) { return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); };
         if (length(d) == 0) fail(target_at, "\"target\"" + which + " must differ from \"position\"");
         if (length(u) == 0 || length(cross) <= 1e-6 * length(u) * length(d))
             fail(up_at, "\"up\" must be non-zero and not parallel to the view direction "
-                        "(target - position" + which + ")");
+                        "(target - position" +
+                            which + ")");
     }
 
     void read_path(const Json &path) {
@@ -498,8 +474,9 @@ private:
         // A loop that did not close would jump from the last pose to the first each period.
         const auto &first = p.keys.front(), &last = p.keys.back();
         if (p.loop && (first.position != last.position || first.target != last.target))
-            fail(at + "/keys/" + std::to_string(keys->size() - 1), "with \"loop\": true the last key must repeat the first key's position "
-                                       "and target, so the loop closes; copy them or set \"loop\": false");
+            fail(at + "/keys/" + std::to_string(keys->size() - 1),
+                 "with \"loop\": true the last key must repeat the first key's position "
+                 "and target, so the loop closes; copy them or set \"loop\": false");
     }
 
     void read_plugins(const Json &plugins) {
@@ -517,8 +494,7 @@ private:
             plugin.name = name;
             if (const Json *enabled = find(entry, "enabled")) {
                 if (!enabled->is_boolean())
-                    fail(at + "/enabled",
-                         "\"enabled\" must be true or false, got " + describe(*enabled));
+                    fail(at + "/enabled", "\"enabled\" must be true or false, got " + describe(*enabled));
                 plugin.enabled = enabled->get<bool>();
             }
             if (const Json *params = find(entry, "params")) {
@@ -579,11 +555,9 @@ const PositionMap::Entry &PositionMap::resolve(const std::string &pointer, bool 
     for (std::size_t i = 0; i < pointer.size() && pointer[i] == '/';) {
         std::string token = std::to_string(id) + "/";
         for (++i; i < pointer.size() && pointer[i] != '/'; ++i) {
-            if (pointer[i] == '~' && i + 1 < pointer.size() &&
-                (pointer[i + 1] == '0' || pointer[i + 1] == '1'))
+            if (pointer[i] == '~' && i + 1 < pointer.size() && (pointer[i + 1] == '0' || pointer[i + 1] == '1'))
                 token += pointer[++i] == '0' ? '~' : '/';
-            else
-                token += pointer[i];
+            else token += pointer[i];
         }
         const auto it = children_.find(token);
         if (it == children_.end()) {
@@ -608,32 +582,25 @@ SourcePos PositionMap::key_at(const std::string &pointer) const {
     return complete && e.key.line != 0 ? e.key : e.value;
 }
 
-std::string Scene::where(const std::string &pointer) const {
-    return format_where(path, positions.at(pointer));
-}
+std::string Scene::where(const std::string &pointer) const { return format_where(path, positions.at(pointer)); }
 
-std::string Scene::where_key(const std::string &pointer) const {
-    return format_where(path, positions.key_at(pointer));
-}
+std::string Scene::where_key(const std::string &pointer) const { return format_where(path, positions.key_at(pointer)); }
 
 std::string pointer_escape(const std::string &key) {
     std::string out;
     out.reserve(key.size());
     for (const char c : key) {
-        if (c == '~')
-            out += "~0";
-        else if (c == '/')
-            out += "~1";
-        else
-            out += c;
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
     }
     return out;
 }
 
 namespace {
 SceneError too_large(const std::string &path, const std::string &bytes) {
-    return SceneError(path + ":1:1: scene file of " + bytes +
-                      " bytes is over the limit of " + std::to_string(kMaxSceneBytes >> 20) +
+    return SceneError(path + ":1:1: scene file of " + bytes + " bytes is over the limit of " +
+                      std::to_string(kMaxSceneBytes >> 20) +
                       " MiB; a scene holds settings, so keep large data (heightmaps, meshes) in "
                       "the files it names");
 }
@@ -645,8 +612,8 @@ Scene parse_scene(const std::string &text, const std::string &path_for_messages)
     scene.path = path_for_messages;
     std::size_t consumed = 0;
     Builder builder(text, scene.path, consumed, scene.positions);
-    Json::sax_parse(CountingIterator(text.data(), 0, &consumed),
-                    CountingIterator(text.data(), text.size(), nullptr), &builder);
+    Json::sax_parse(CountingIterator(text.data(), 0, &consumed), CountingIterator(text.data(), text.size(), nullptr),
+                    &builder);
     scene.document = std::move(builder.root);
     Checker(scene).run();
     return scene;
@@ -655,8 +622,7 @@ Scene parse_scene(const std::string &text, const std::string &path_for_messages)
 Scene load_scene_file(const std::string &path) {
     // stdio rather than iostreams: it reliably leaves the reason in errno.
     auto fail = [&](int err) {
-        return SceneError(path +
-                          ": cannot read scene file: " + std::generic_category().message(err));
+        return SceneError(path + ": cannot read scene file: " + std::generic_category().message(err));
     };
     struct Close {
         void operator()(std::FILE *f) const { std::fclose(f); }
@@ -671,12 +637,10 @@ Scene load_scene_file(const std::string &path) {
     std::string text;
     char buffer[65536];
     std::size_t n;
-    while (text.size() <= kMaxSceneBytes &&
-           (n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0)
+    while (text.size() <= kMaxSceneBytes && (n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0)
         text.append(buffer, n);
     if (std::ferror(file.get())) throw fail(errno);
-    if (text.size() > kMaxSceneBytes)
-        throw too_large(path, "more than " + std::to_string(kMaxSceneBytes));
+    if (text.size() > kMaxSceneBytes) throw too_large(path, "more than " + std::to_string(kMaxSceneBytes));
     return parse_scene(text, path);
 }
 

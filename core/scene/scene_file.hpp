@@ -40,9 +40,9 @@ struct Camera {
 };
 
 struct PluginEntry {
-    std::string name;     // as written: "sky" or "org.example.foo"
+    std::string name; // as written: "sky" or "org.example.foo"
     bool enabled = true;
-    Json params = Json::object(); // parameter name -> JSON value, unvalidated
+    Json params = Json::object();   // parameter name -> JSON value, unvalidated
     Json entities = Json::object(); // kind -> [{"name": ..., param: value}], checked by the host
 };
 
@@ -62,9 +62,10 @@ public:
     // records the root; its parent and token are ignored.
     Id add(Id parent, std::string token, SourcePos value, SourcePos key = {});
     const Entry *find(Id parent, const std::string &token) const; // nullptr when absent
-    SourcePos at(const std::string &pointer) const; // nearest known ancestor when absent
+    SourcePos at(const std::string &pointer) const;               // nearest known ancestor when absent
     // Position of the key naming the value at `pointer`; at(pointer) when it has none.
     SourcePos key_at(const std::string &pointer) const;
+
 private:
     const Entry &resolve(const std::string &pointer, bool &complete) const;
     std::vector<Entry> entries_;
@@ -85,7 +86,7 @@ struct Scene {
         std::vector<std::pair<std::string, Json>> values; // key as written, value
     };
     std::vector<Preset> presets;
-    Json document;                    // whole file, key order kept, for lossless saving
+    Json document; // whole file, key order kept, for lossless saving
     PositionMap positions;
 
     // "path:line:col" of the value at `pointer` (just "path" when unknown); callers append

@@ -118,8 +118,7 @@ void merge_entities(Json &entry, const PluginState &p) {
 
 void merge_plugin(Json &plugins, const PluginState &p) {
     bool non_default = !p.enabled || has_entities(p);
-    for (const auto &param : p.params)
-        non_default = non_default || !is_default(param);
+    for (const auto &param : p.params) non_default = non_default || !is_default(param);
     if (!plugins.contains(p.name)) {
         if (!non_default) return;
         plugins[p.name] = Json::object();
@@ -152,9 +151,8 @@ void merge_camera(Json &doc, const Camera &c) {
         });
     };
     auto one = [&](const char *key, float v, float dflt) {
-        put(cam, key, tidy(v), v != dflt, [&](const Json &old) {
-            return !old.is_number() || static_cast<float>(old.get<double>()) != v;
-        });
+        put(cam, key, tidy(v), v != dflt,
+            [&](const Json &old) { return !old.is_number() || static_cast<float>(old.get<double>()) != v; });
     };
     // The path is edited in the file, not in the host, so the file's path stays as written; a
     // camera that left its path (the viewer's camera taken over) writes its pose instead.
@@ -257,7 +255,6 @@ void write_scene_file(const std::string &path, const std::string &text) {
     if (ec) throw fail("renaming " + temp.string() + " over it failed: " + ec.message());
 }
 
-
 namespace {
 
 // Where each value of a JSON text is: [begin, end) of the value, and for an object's members
@@ -357,7 +354,8 @@ public:
 
     void diff(const Json &old, const Json &now, const Span &s) {
         if (old == now) return;
-        if (old.is_object() && now.is_object() && !old.empty() && keys_kept_in_order(old, now)) return object(old, now, s);
+        if (old.is_object() && now.is_object() && !old.empty() && keys_kept_in_order(old, now))
+            return object(old, now, s);
         if (old.is_array() && now.is_array() && !old.empty() && !now.empty()) return array(old, now, s);
         edits_.push_back({s.begin, s.end, written(now, s)});
     }
@@ -464,7 +462,8 @@ private:
         size_t anchor = none;
         std::string after;
         auto flush = [&] {
-            if (anchor != none && !after.empty()) edits_.push_back({s.children[anchor].end, s.children[anchor].end, after});
+            if (anchor != none && !after.empty())
+                edits_.push_back({s.children[anchor].end, s.children[anchor].end, after});
             after.clear();
         };
         for (size_t i = 0; i < now.size(); ++i) {

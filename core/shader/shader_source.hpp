@@ -24,8 +24,7 @@ struct ExpandedSource {
 // `#include "name"` with the named file, searched relative to the including file, then in
 // `include_dirs` in order. Each file is included once per expansion (#pragma once semantics).
 // Display names are relative to the first root (file's folder or include dir) that holds them.
-ExpandedSource expand(const std::filesystem::path &file,
-                      const std::vector<std::filesystem::path> &include_dirs,
+ExpandedSource expand(const std::filesystem::path &file, const std::vector<std::filesystem::path> &include_dirs,
                       const std::string &defines = {});
 
 // Rewrites Mesa ("3:12(5): error: x") and NVIDIA/AMD-style ("ERROR: 3:12: x", "3(12) : error")

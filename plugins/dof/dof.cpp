@@ -33,8 +33,14 @@ enum Mode { k_depth_blend = 0, k_thin_lens = 1 };
 class DepthOfField final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.dof", "Depth of field", 1, 0, 0,
-                "Depth-blend and thin-lens depth of field: scene.color and scene.depth to post.color.", {}, {"dof"}};
+        return {"org.atoll.dof",
+                "Depth of field",
+                1,
+                0,
+                0,
+                "Depth-blend and thin-lens depth of field: scene.color and scene.depth to post.color.",
+                {},
+                {"dof"}};
     }
 
     explicit DepthOfField(atl::Host &host) : Plugin(host) {
@@ -45,17 +51,20 @@ public:
             "depth_blend: blend sharp and blurred by |focus depth - depth| * blend_scale on window depth; "
             "thin_lens: circle of confusion from aperture, focal length and focus distance on linear depth.",
             k_mode_aliases));
-        sigma_ = host.add_float("sigma", 6.0, 0.0, 1000.0,
-                                "depth_blend: the Gaussian's sigma in output pixels; thin_lens: the largest sigma drawn.");
+        sigma_ =
+            host.add_float("sigma", 6.0, 0.0, 1000.0,
+                           "depth_blend: the Gaussian's sigma in output pixels; thin_lens: the largest sigma drawn.");
         focus_u_ = host.add_float("focus_u", 0.5, 0.0, 1.0,
                                   "Where focus is measured (depth_blend, autofocus): 0 left edge, 1 right edge.");
-        focus_v_ = host.add_float("focus_v", 0.5, 0.0, 1.0,
-                                  "Where focus is measured: 0 bottom edge, 1 top edge (the reference scene used 1, usually sky).");
+        focus_v_ = host.add_float(
+            "focus_v", 0.5, 0.0, 1.0,
+            "Where focus is measured: 0 bottom edge, 1 top edge (the reference scene used 1, usually sky).");
         blend_scale_ = host.add_parameter(atl::renamed_from(
             atl::float_param("blend_scale", 300.0, 0.0, 1e6, "depth_blend: factor on the window-depth difference."),
             k_blend_scale_aliases));
-        aperture_ = host.add_float("aperture_mm", 25.0, 0.0, 10000.0,
-                                   "thin_lens: aperture diameter in millimetres (focal length / f-number); 0 is a pinhole.");
+        aperture_ =
+            host.add_float("aperture_mm", 25.0, 0.0, 10000.0,
+                           "thin_lens: aperture diameter in millimetres (focal length / f-number); 0 is a pinhole.");
         focal_ = host.add_float("focal_length_mm", 50.0, 1.0, 10000.0, "thin_lens: focal length in millimetres.");
         focus_distance_ = host.add_float("focus_distance", 10.0, 0.001, 1e7,
                                          "thin_lens: distance in focus, metres (unless autofocus).");
@@ -130,18 +139,16 @@ private:
         const std::string defines = "#define DOF_MODE " + std::to_string(host().get_int(mode_)) + "\n" + extra;
         GLuint &p = programs_[fragment + defines];
         if (!p)
-            p = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}},
-                                     defines);
+            p = host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}}, defines);
         return p;
     }
 
-    void add_blur_pass(const char *name, std::vector<std::string> reads, const char *write, bool half_res,
-                       bool first) {
+    void add_blur_pass(const char *name, std::vector<std::string> reads, const char *write, bool half_res, bool first) {
         atl::PassSpec spec{name, std::move(reads), {write}};
         spec.enabled = [this, half_res] { return blurs() && half() == half_res; };
-        host().add_pass(spec, [this, half_res, first](const atl::PassContext &ctx) {
-            draw_blur(ctx, half_res, first);
-        });
+        host().add_pass(spec,
+                        [this, half_res, first](const atl::PassContext &ctx) { draw_blur(ctx, half_res, first); });
     }
 
     // Focus distance for this frame: the parameter, or the depth under the focus point eased
@@ -178,7 +185,8 @@ private:
         };
         f1("u_sigma", host().get_float(sigma_));
         glProgramUniform2f(program, glGetUniformLocation(program, "u_focus_uv"),
-                           static_cast<float>(host().get_float(focus_u_)), static_cast<float>(host().get_float(focus_v_)));
+                           static_cast<float>(host().get_float(focus_u_)),
+                           static_cast<float>(host().get_float(focus_v_)));
         f1("u_blend_scale", host().get_float(blend_scale_));
         f1("u_focus", focus_);
         f1("u_aperture", host().get_float(aperture_) * 1e-3);
@@ -197,10 +205,12 @@ private:
             defines += "#define DOF_DEPTH_IN_ALPHA 1\n";
         const GLuint program = this->program("shaders/blur.frag", defines.c_str());
         set_lens_uniforms(program, ctx);
-        glProgramUniform2f(program, glGetUniformLocation(program, "u_direction"), first ? 1.0f : 0.0f, first ? 0.0f : 1.0f);
+        glProgramUniform2f(program, glGetUniformLocation(program, "u_direction"), first ? 1.0f : 0.0f,
+                           first ? 0.0f : 1.0f);
         glProgramUniform1f(program, glGetUniformLocation(program, "u_dst_scale"), half_res ? 0.5f : 1.0f);
         glProgramUniform1i(program, glGetUniformLocation(program, "u_bilinear"), host().get_int(taps_) == 1);
-        const char *source = half_res ? (first ? "dof.half_color" : "dof.half_h") : (first ? "scene.color" : "dof.blur_h");
+        const char *source =
+            half_res ? (first ? "dof.half_color" : "dof.half_h") : (first ? "scene.color" : "dof.blur_h");
         glBindTextureUnit(0, ctx.texture(source));
         glBindTextureUnit(3, ctx.texture(half_res ? "dof.half_coc" : "dof.coc"));
         draw(program);

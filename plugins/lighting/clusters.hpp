@@ -51,8 +51,8 @@ inline ClusterHeader cluster_header(const glm::mat4 &view, const glm::mat4 &proj
 
 // One bit per (cell, light): words[cell * dims[3] + i / 32] bit i % 32 for lights[i]. `view`,
 // `projection` and the header must be the same camera.
-inline std::vector<uint32_t> assign_clusters(const ClusterHeader &h, const glm::mat4 &view,
-                                             const glm::mat4 &projection, const std::vector<Sphere> &lights) {
+inline std::vector<uint32_t> assign_clusters(const ClusterHeader &h, const glm::mat4 &view, const glm::mat4 &projection,
+                                             const std::vector<Sphere> &lights) {
     const uint32_t nx = h.dims[0], ny = h.dims[1], nz = h.dims[2], words = h.dims[3];
     std::vector<uint32_t> mask(size_t(nx) * ny * nz * words, 0u);
     const float n = h.slicing[0], per_log = h.slicing[1];
@@ -66,7 +66,8 @@ inline std::vector<uint32_t> assign_clusters(const ClusterHeader &h, const glm::
     for (uint32_t y = 0; y <= ny; ++y)
         for (uint32_t x = 0; x <= nx; ++x) {
             const float ndc_x = 2.0f * float(x) / float(nx) - 1.0f, ndc_y = 2.0f * float(y) / float(ny) - 1.0f;
-            const glm::vec4 a = inv * glm::vec4(ndc_x, ndc_y, -1.0f, 1.0f), b = inv * glm::vec4(ndc_x, ndc_y, 1.0f, 1.0f);
+            const glm::vec4 a = inv * glm::vec4(ndc_x, ndc_y, -1.0f, 1.0f),
+                            b = inv * glm::vec4(ndc_x, ndc_y, 1.0f, 1.0f);
             ray0[y * (nx + 1) + x] = glm::vec3(a) / a.w;
             ray1[y * (nx + 1) + x] = glm::vec3(b) / b.w;
         }

@@ -50,10 +50,15 @@ glm::vec3 vec(const std::array<float, 3> &v) { return {v[0], v[1], v[2]}; }
 class Lighting final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.lighting", "Lighting", 2, 0, 0,
+        return {"org.atoll.lighting",
+                "Lighting",
+                2,
+                0,
+                0,
                 "Any number of directional, spot and point lights in one buffer; shadow maps for directional and "
                 "spot lights with PCF.",
-                {}, {"lights", "shadows"}};
+                {},
+                {"lights", "shadows"}};
     }
 
     explicit Lighting(atl::Host &host) : Plugin(host) {
@@ -65,7 +70,8 @@ public:
         {
             static const double sweep[] = {0, 1, 2, 3, 4};
             map_size_ = host.add_parameter(atl::quality_knob(
-                atl::enum_param("shadow_map_size", k_map_sizes, 2, "Shadow map texels per side, every map."), 4, sweep));
+                atl::enum_param("shadow_map_size", k_map_sizes, 2, "Shadow map texels per side, every map."), 4,
+                sweep));
             static const double pcf_sweep[] = {0, 1, 2, 3};
             pcf_ = host.add_parameter(atl::quality_knob(
                 atl::int_param("pcf_radius", 1, 0, 3, "PCF kernel (2r+1)^2 bilinear compare taps; 0 = one tap."), 3,
@@ -73,7 +79,8 @@ public:
         }
         bias_ = host.add_float("constant_bias", 0.02, 0.0, 100.0, "Receiver depth bias, world units.");
         slope_bias_ = host.add_float("slope_bias", 1.5, 0.0, 64.0, "glPolygonOffset factor while drawing casters.");
-        normal_offset_ = host.add_float("normal_offset", 0.05, 0.0, 100.0, "Receiver offset along its normal at grazing light, world units.");
+        normal_offset_ = host.add_float("normal_offset", 0.05, 0.0, 100.0,
+                                        "Receiver offset along its normal at grazing light, world units.");
         center_ = host.add_vec3("shadow_center", ATOLL_PARAM_VEC3, {0.0f, 2.0f, 0.0f}, 0, 0,
                                 "Centre of the volume directional shadow maps cover.", ATOLL_PARAM_NO_RANGE);
         radius_ = host.add_float("shadow_radius", 36.0, 1e-3, 1e6, "Half-width of the covered volume.");
@@ -95,9 +102,8 @@ public:
                                                 return true;
                                             }});
         host.add_resource(atl::ResourceSpec{"shadow.maps", ATOLL_FORMAT_DEPTH32F, 1.0f, 512, 512,
-                                            ATOLL_RESOURCE_PERSISTENT, 1, [this](std::array<uint32_t, 3> &size) {
-                                                return shadow_size(size);
-                                            }});
+                                            ATOLL_RESOURCE_PERSISTENT, 1,
+                                            [this](std::array<uint32_t, 3> &size) { return shadow_size(size); }});
 
         host.add_resource(atl::ResourceSpec{"lights.clusters", ATOLL_FORMAT_BUFFER, 0.0f, 112, 0, 0, 0,
                                             [this](std::array<uint32_t, 3> &size) {
@@ -149,19 +155,24 @@ private:
     void declare_lights(atl::Host &h) {
         auto common = [&](Kind &k, const char *what) {
             k.enabled = h.add_entity_parameter(k.kind, atl::bool_param("enabled", true, "Light on."));
-            k.color = h.add_entity_parameter(k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 64, "Light colour."));
+            k.color = h.add_entity_parameter(
+                k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 64, "Light colour."));
             k.intensity = h.add_entity_parameter(k.kind, atl::float_param("intensity", 1.0, 0.0, 64.0, what));
         };
         auto placed = [&](Kind &k) {
             k.position = h.add_entity_parameter(k.kind, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 10, 0}, 0, 0,
                                                                         "World position.", ATOLL_PARAM_NO_RANGE));
-            k.c = h.add_entity_parameter(k.kind, atl::float_param("attenuation_constant", 0.5, 0.0, 1e6, "c in 1/(c + l d + q d^2)."));
-            k.l = h.add_entity_parameter(k.kind, atl::float_param("attenuation_linear", 0.125, 0.0, 1e6, "l in 1/(c + l d + q d^2)."));
-            k.q = h.add_entity_parameter(k.kind, atl::float_param("attenuation_quadratic", 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2)."));
+            k.c = h.add_entity_parameter(
+                k.kind, atl::float_param("attenuation_constant", 0.5, 0.0, 1e6, "c in 1/(c + l d + q d^2)."));
+            k.l = h.add_entity_parameter(
+                k.kind, atl::float_param("attenuation_linear", 0.125, 0.0, 1e6, "l in 1/(c + l d + q d^2)."));
+            k.q = h.add_entity_parameter(
+                k.kind, atl::float_param("attenuation_quadratic", 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2)."));
             k.range = h.add_entity_parameter(
-                k.kind, atl::float_param("range", 0.0, 0.0, 1e6,
-                                         "Distance where the light fades to exactly 0 (0 = unlimited, the reference scene's "
-                                         "falloff); ranged lights can be clustered."));
+                k.kind,
+                atl::float_param("range", 0.0, 0.0, 1e6,
+                                 "Distance where the light fades to exactly 0 (0 = unlimited, the reference scene's "
+                                 "falloff); ranged lights can be clustered."));
         };
         auto &dir = kinds_[k_directional];
         dir.kind = h.add_entity_kind("directional_light", 64, "A light from infinitely far away: sun, moon, sky fill.");
@@ -178,16 +189,20 @@ private:
         spot.direction = h.add_entity_parameter(
             spot.kind, atl::vec3_param("direction", ATOLL_PARAM_DIRECTION, {0.0f, -1.0f, 0.0f}, 0, 0,
                                        "Axis of the cone (zero = straight down).", ATOLL_PARAM_NO_RANGE));
-        spot.inner = h.add_entity_parameter(spot.kind, atl::float_param("inner_angle", 15.0, 0.0, 180.0,
-                                                                        "Half-angle of the full-intensity cone, degrees."));
-        spot.outer = h.add_entity_parameter(spot.kind, atl::float_param("outer_angle", 25.0, 0.0, 180.0,
-                                                                        "Half-angle where the light reaches 0, degrees."));
-        spot.shadows = h.add_entity_parameter(spot.kind, atl::bool_param("shadows", false,
-                                                                         "Casts a perspective shadow map (cones up to 85 degrees)."));
-        spot.near_plane = h.add_entity_parameter(spot.kind, atl::float_param("shadow_near", 0.5, 1e-4, 1e9,
-                                                                             "Shadow map near plane, distance from the light."));
-        spot.far_plane = h.add_entity_parameter(spot.kind, atl::float_param("shadow_far", 100.0, 1e-3, 1e9,
-                                                                            "Shadow map far plane: casters beyond it cast nothing."));
+        spot.inner =
+            h.add_entity_parameter(spot.kind, atl::float_param("inner_angle", 15.0, 0.0, 180.0,
+                                                               "Half-angle of the full-intensity cone, degrees."));
+        spot.outer =
+            h.add_entity_parameter(spot.kind, atl::float_param("outer_angle", 25.0, 0.0, 180.0,
+                                                               "Half-angle where the light reaches 0, degrees."));
+        spot.shadows = h.add_entity_parameter(
+            spot.kind, atl::bool_param("shadows", false, "Casts a perspective shadow map (cones up to 85 degrees)."));
+        spot.near_plane =
+            h.add_entity_parameter(spot.kind, atl::float_param("shadow_near", 0.5, 1e-4, 1e9,
+                                                               "Shadow map near plane, distance from the light."));
+        spot.far_plane = h.add_entity_parameter(
+            spot.kind,
+            atl::float_param("shadow_far", 100.0, 1e-3, 1e9, "Shadow map far plane: casters beyond it cast nothing."));
 
         auto &point = kinds_[k_point];
         point.kind = h.add_entity_kind("point_light", 4096, "Light from a point in every direction.");
@@ -268,7 +283,8 @@ private:
             spheres.push_back({list[k].position, list[k].range});
         const auto mask = atl::lighting::assign_clusters(head, view, projection, spheres);
         const GLuint buffer = ctx.buffer("lights.clusters");
-        if (!buffer) throw atl::Error("lighting.cluster: the host gave no buffer for 'lights.clusters'; update the host");
+        if (!buffer)
+            throw atl::Error("lighting.cluster: the host gave no buffer for 'lights.clusters'; update the host");
         glNamedBufferSubData(buffer, 0, sizeof head, &head);
         glNamedBufferSubData(buffer, sizeof head, GLsizeiptr(mask.size() * sizeof(uint32_t)), mask.data());
     }
@@ -280,8 +296,8 @@ private:
         const uint64_t bytes = layers * n * n * 4;
         if (bytes > k_shadow_budget_bytes)
             throw atl::Error("lighting: " + std::to_string(layers) + " shadow-casting lights at shadow_map_size " +
-                             std::to_string(n) + " need " + std::to_string(bytes >> 20) + " MiB of shadow maps, over the " +
-                             std::to_string(k_shadow_budget_bytes >> 20) +
+                             std::to_string(n) + " need " + std::to_string(bytes >> 20) +
+                             " MiB of shadow maps, over the " + std::to_string(k_shadow_budget_bytes >> 20) +
                              " MiB limit; lower shadow_map_size or turn off some lights' shadows");
         size = {n, n, uint32_t(layers)};
         return true;
@@ -313,8 +329,9 @@ private:
         const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
         if (light.type == k_spot) {
             if (!(light.far_plane > light.near_plane))
-                throw atl::Error("lighting: spot light '" + light.name + "': shadow_far (" + std::to_string(light.far_plane) +
-                                 ") must exceed shadow_near (" + std::to_string(light.near_plane) + ")");
+                throw atl::Error("lighting: spot light '" + light.name + "': shadow_far (" +
+                                 std::to_string(light.far_plane) + ") must exceed shadow_near (" +
+                                 std::to_string(light.near_plane) + ")");
             s.view = glm::lookAt(light.position, light.position + dir, up);
             const float fov = glm::radians(std::clamp(2.0f * light.outer, 1.0f, 170.0f));
             s.projection = glm::perspective(fov, 1.0f, light.near_plane, light.far_plane);
@@ -341,8 +358,9 @@ private:
                 s.near_plane = h.get_float(near_) > 0 ? float(h.get_float(near_)) : 0.0f;
                 s.far_plane = h.get_float(far_) > 0 ? float(h.get_float(far_)) : 4.0f * r;
                 if (!(s.far_plane > s.near_plane))
-                    throw atl::Error("lighting: shadow_far (" + std::to_string(s.far_plane) + ") must exceed shadow_near (" +
-                                     std::to_string(s.near_plane) + "); set shadow_far larger or 0 for automatic");
+                    throw atl::Error("lighting: shadow_far (" + std::to_string(s.far_plane) +
+                                     ") must exceed shadow_near (" + std::to_string(s.near_plane) +
+                                     "); set shadow_far larger or 0 for automatic");
                 s.projection = glm::ortho(-r, r, -r, r, s.near_plane, s.far_plane);
             }
         }
@@ -402,7 +420,8 @@ private:
 
     Light make(const Source &src, uint32_t layer, const atoll_pass_context *ctx) const {
         auto &h = host();
-        const float types[] = {atl::glsl::ATOLL_LIGHT_DIRECTIONAL, atl::glsl::ATOLL_LIGHT_SPOT, atl::glsl::ATOLL_LIGHT_POINT};
+        const float types[] = {atl::glsl::ATOLL_LIGHT_DIRECTIONAL, atl::glsl::ATOLL_LIGHT_SPOT,
+                               atl::glsl::ATOLL_LIGHT_POINT};
         Light l;
         std::memset(&l, 0, sizeof l);
         l.position_type = glm::vec4(src.position, types[src.type]);

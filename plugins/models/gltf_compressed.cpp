@@ -30,9 +30,12 @@ std::string str(uint64_t v) { return std::to_string(v); }
 
 int component_bytes(int type) {
     switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
     default: return 0;
     }
 }
@@ -76,8 +79,9 @@ public:
                 if (it != prim.attributes.end() && it->second >= 0 && size_t(it->second) < g_.accessors.size())
                     vertices += g_.accessors[size_t(it->second)].count;
                 if (vertices > limits_.max_vertices)
-                    fail(m, p, "the model's Draco primitives have more than " + str(limits_.max_vertices) +
-                                   " vertices (max_vertices); raise the limit or simplify the model");
+                    fail(m, p,
+                         "the model's Draco primitives have more than " + str(limits_.max_vertices) +
+                             " vertices (max_vertices); raise the limit or simplify the model");
             }
         for (size_t m = 0; m < g_.meshes.size(); ++m)
             for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p)
@@ -91,7 +95,9 @@ private:
 
     tinygltf::Accessor &accessor(size_t m, size_t p, int index, const std::string &use) {
         if (index < 0 || size_t(index) >= g_.accessors.size())
-            fail(m, p, use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) + " accessors)");
+            fail(m, p,
+                 use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) +
+                     " accessors)");
         return g_.accessors[size_t(index)];
     }
 
@@ -102,23 +108,29 @@ private:
             fail(m, p, "has no integer bufferView");
         if (!ext.Has("attributes") || !ext.Get("attributes").IsObject()) fail(m, p, "has no attributes object");
         if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
-            fail(m, p, "mode " + std::to_string(prim.mode) + " is not TRIANGLES (Draco meshes decode to triangle lists)");
+            fail(m, p,
+                 "mode " + std::to_string(prim.mode) + " is not TRIANGLES (Draco meshes decode to triangle lists)");
         const int view = ext.Get("bufferView").GetNumberAsInt();
         if (view < 0 || size_t(view) >= g_.bufferViews.size())
-            fail(m, p, "bufferView " + std::to_string(view) + " does not exist (" + str(g_.bufferViews.size()) + " buffer views)");
+            fail(m, p,
+                 "bufferView " + std::to_string(view) + " does not exist (" + str(g_.bufferViews.size()) +
+                     " buffer views)");
         const tinygltf::BufferView &bv = g_.bufferViews[size_t(view)];
-        if (bv.buffer < 0 || size_t(bv.buffer) >= g_.buffers.size()) fail(m, p, "bufferView " + std::to_string(view) + "'s buffer does not exist");
+        if (bv.buffer < 0 || size_t(bv.buffer) >= g_.buffers.size())
+            fail(m, p, "bufferView " + std::to_string(view) + "'s buffer does not exist");
         const auto &data = g_.buffers[size_t(bv.buffer)].data;
         if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
-            fail(m, p, "bufferView " + std::to_string(view) + " runs past its buffer of " + str(data.size()) + " bytes");
+            fail(m, p,
+                 "bufferView " + std::to_string(view) + " runs past its buffer of " + str(data.size()) + " bytes");
 
         draco::DecoderBuffer in;
         in.Init(reinterpret_cast<const char *>(data.data() + bv.byteOffset), bv.byteLength);
         draco::Decoder decoder;
         auto decoded = decoder.DecodeMeshFromBuffer(&in);
         if (!decoded.ok())
-            fail(m, p, "the payload in bufferView " + std::to_string(view) + " (" + str(bv.byteLength) +
-                           " bytes) does not decode: " + decoded.status().error_msg_string());
+            fail(m, p,
+                 "the payload in bufferView " + std::to_string(view) + " (" + str(bv.byteLength) +
+                     " bytes) does not decode: " + decoded.status().error_msg_string());
         const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
         if (!mesh) fail(m, p, "the payload in bufferView " + std::to_string(view) + " decodes to no mesh");
 
@@ -133,14 +145,20 @@ private:
             if (!a) fail(m, p, use + ": the payload has no attribute with id " + std::to_string(id));
             tinygltf::Accessor &acc = accessor(m, p, it->second, use);
             if (acc.count != mesh->num_points())
-                fail(m, p, use + ": accessor " + std::to_string(it->second) + " has " + str(acc.count) + " elements but the payload decodes " +
-                               str(mesh->num_points()) + " points");
-            const int components = tinygltf::GetNumComponentsInType(uint32_t(acc.type)), bytes = component_bytes(acc.componentType);
+                fail(m, p,
+                     use + ": accessor " + std::to_string(it->second) + " has " + str(acc.count) +
+                         " elements but the payload decodes " + str(mesh->num_points()) + " points");
+            const int components = tinygltf::GetNumComponentsInType(uint32_t(acc.type)),
+                      bytes = component_bytes(acc.componentType);
             if (components < 1 || components > 4 || bytes == 0)
-                fail(m, p, use + ": accessor " + std::to_string(it->second) + " is not a SCALAR or VECn of a glTF component type");
+                fail(m, p,
+                     use + ": accessor " + std::to_string(it->second) +
+                         " is not a SCALAR or VECn of a glTF component type");
             if (a->num_components() != components)
-                fail(m, p, use + ": Draco attribute " + std::to_string(id) + " has " + std::to_string(a->num_components()) +
-                               " components but accessor " + std::to_string(it->second) + " has " + std::to_string(components));
+                fail(m, p,
+                     use + ": Draco attribute " + std::to_string(id) + " has " + std::to_string(a->num_components()) +
+                         " components but accessor " + std::to_string(it->second) + " has " +
+                         std::to_string(components));
             std::vector<unsigned char> out(size_t(acc.count) * size_t(components) * size_t(bytes));
             bool ok = false;
             switch (acc.componentType) {
@@ -148,18 +166,24 @@ private:
             case TINYGLTF_COMPONENT_TYPE_BYTE: ok = convert<int8_t>(*a, *mesh, components, out.data()); break;
             case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = convert<uint8_t>(*a, *mesh, components, out.data()); break;
             case TINYGLTF_COMPONENT_TYPE_SHORT: ok = convert<int16_t>(*a, *mesh, components, out.data()); break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = convert<uint16_t>(*a, *mesh, components, out.data()); break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+                ok = convert<uint16_t>(*a, *mesh, components, out.data());
+                break;
             default: ok = convert<uint32_t>(*a, *mesh, components, out.data()); break;
             }
-            if (!ok) fail(m, p, use + ": Draco attribute " + std::to_string(id) + "'s values do not convert to accessor " + std::to_string(it->second) + "'s type");
+            if (!ok)
+                fail(m, p,
+                     use + ": Draco attribute " + std::to_string(id) + "'s values do not convert to accessor " +
+                         std::to_string(it->second) + "'s type");
             acc.bufferView = append_view(g_, std::move(out));
             acc.byteOffset = 0;
         }
         if (prim.indices >= 0) {
             tinygltf::Accessor &acc = accessor(m, p, prim.indices, "indices");
             if (acc.count != uint64_t(mesh->num_faces()) * 3)
-                fail(m, p, "indices: accessor " + std::to_string(prim.indices) + " has " + str(acc.count) + " elements but the payload decodes " +
-                               str(mesh->num_faces()) + " triangles");
+                fail(m, p,
+                     "indices: accessor " + std::to_string(prim.indices) + " has " + str(acc.count) +
+                         " elements but the payload decodes " + str(mesh->num_faces()) + " triangles");
             std::vector<unsigned char> out(size_t(acc.count) * 4);
             for (uint32_t f = 0; f < mesh->num_faces(); ++f)
                 for (int c = 0; c < 3; ++c) {
@@ -181,7 +205,8 @@ private:
 
 } // namespace
 
-bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out, std::vector<int> &fallbacks) {
+bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out,
+                        std::vector<int> &fallbacks) {
     auto u32 = [&](size_t at) {
         uint32_t v;
         std::memcpy(&v, bytes.data() + at, 4);
@@ -191,7 +216,8 @@ bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::
     const size_t json_at = glb ? 20 : 0, json_size = glb ? u32(12) : bytes.size();
     const char *json_text = reinterpret_cast<const char *>(bytes.data() + json_at);
     const std::string_view text(json_text, json_size);
-    if (text.find("KHR_draco_mesh_compression") == std::string_view::npos && text.find("EXT_meshopt_compression") == std::string_view::npos)
+    if (text.find("KHR_draco_mesh_compression") == std::string_view::npos &&
+        text.find("EXT_meshopt_compression") == std::string_view::npos)
         return false;
     nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return false;
@@ -247,7 +273,8 @@ bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::
 
 void decode_draco(const std::string &name, tinygltf::Model &g, const Limits &limits) { Draco(name, g, limits).run(); }
 
-void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &limits, const std::vector<int> &fallbacks) {
+void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &limits,
+                    const std::vector<int> &fallbacks) {
     struct Stream {
         size_t view, buffer, offset, length, stride, count;
         std::string mode, filter;
@@ -260,8 +287,9 @@ void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &l
         if (it == g.bufferViews[k].extensions.end()) {
             const int b = g.bufferViews[k].buffer;
             if (std::find(fallbacks.begin(), fallbacks.end(), b) != fallbacks.end())
-                throw ModelError(name + ": bufferView " + str(k) + " lies in buffer " + std::to_string(b) +
-                                 ", a fallback buffer without data, but has no EXT_meshopt_compression to decode it from");
+                throw ModelError(
+                    name + ": bufferView " + str(k) + " lies in buffer " + std::to_string(b) +
+                    ", a fallback buffer without data, but has no EXT_meshopt_compression to decode it from");
             continue;
         }
         const tinygltf::Value &e = it->second;
@@ -271,7 +299,8 @@ void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &l
                 return otherwise;
             }
             const tinygltf::Value &v = e.Get(key);
-            if (!v.IsNumber() || v.GetNumberAsDouble() < 0 || v.GetNumberAsDouble() > 9.0e15 || v.GetNumberAsDouble() != std::floor(v.GetNumberAsDouble()))
+            if (!v.IsNumber() || v.GetNumberAsDouble() < 0 || v.GetNumberAsDouble() > 9.0e15 ||
+                v.GetNumberAsDouble() != std::floor(v.GetNumberAsDouble()))
                 throw ModelError(at + key + " is not a non-negative integer");
             return size_t(v.GetNumberAsDouble());
         };
@@ -281,44 +310,62 @@ void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &l
             return e.Get(key).Get<std::string>();
         };
         if (!e.IsObject()) throw ModelError(at + "is not an object");
-        Stream s{k, number("buffer", true, 0), number("byteOffset", false, 0), number("byteLength", true, 0),
-                 number("byteStride", true, 0), number("count", true, 0), text("mode", ""), text("filter", "NONE")};
-        if (s.buffer >= g.buffers.size() || std::find(fallbacks.begin(), fallbacks.end(), int(s.buffer)) != fallbacks.end())
-            throw ModelError(at + "buffer " + str(s.buffer) + (s.buffer >= g.buffers.size() ? " does not exist" : " is a fallback buffer without data"));
+        Stream s{k,
+                 number("buffer", true, 0),
+                 number("byteOffset", false, 0),
+                 number("byteLength", true, 0),
+                 number("byteStride", true, 0),
+                 number("count", true, 0),
+                 text("mode", ""),
+                 text("filter", "NONE")};
+        if (s.buffer >= g.buffers.size() ||
+            std::find(fallbacks.begin(), fallbacks.end(), int(s.buffer)) != fallbacks.end())
+            throw ModelError(at + "buffer " + str(s.buffer) +
+                             (s.buffer >= g.buffers.size() ? " does not exist" : " is a fallback buffer without data"));
         const size_t have = g.buffers[s.buffer].data.size();
         if (s.offset > have || s.length > have - s.offset)
-            throw ModelError(at + "bytes " + str(s.offset) + ".." + str(uint64_t(s.offset) + s.length) + " run past buffer " + str(s.buffer) + " of " + str(have) + " bytes");
+            throw ModelError(at + "bytes " + str(s.offset) + ".." + str(uint64_t(s.offset) + s.length) +
+                             " run past buffer " + str(s.buffer) + " of " + str(have) + " bytes");
         if (s.mode == "ATTRIBUTES") {
-            if (s.stride == 0 || s.stride > 256 || s.stride % 4 != 0) throw ModelError(at + "byteStride " + str(s.stride) + " is not a multiple of 4 in 4..256 (ATTRIBUTES)");
+            if (s.stride == 0 || s.stride > 256 || s.stride % 4 != 0)
+                throw ModelError(at + "byteStride " + str(s.stride) + " is not a multiple of 4 in 4..256 (ATTRIBUTES)");
         } else if (s.mode == "TRIANGLES" || s.mode == "INDICES") {
-            if (s.stride != 2 && s.stride != 4) throw ModelError(at + "byteStride " + str(s.stride) + " is not 2 or 4 (" + s.mode + ")");
-            if (s.mode == "TRIANGLES" && s.count % 3 != 0) throw ModelError(at + "count " + str(s.count) + " is not a multiple of 3 (TRIANGLES)");
+            if (s.stride != 2 && s.stride != 4)
+                throw ModelError(at + "byteStride " + str(s.stride) + " is not 2 or 4 (" + s.mode + ")");
+            if (s.mode == "TRIANGLES" && s.count % 3 != 0)
+                throw ModelError(at + "count " + str(s.count) + " is not a multiple of 3 (TRIANGLES)");
         } else {
             throw ModelError(at + "mode '" + s.mode + "' is not ATTRIBUTES, TRIANGLES or INDICES");
         }
         const bool stride_ok = s.filter == "NONE" || (s.filter == "OCTAHEDRAL" && (s.stride == 4 || s.stride == 8)) ||
-                               (s.filter == "QUATERNION" && s.stride == 8) || (s.filter == "EXPONENTIAL" && s.stride % 4 == 0);
+                               (s.filter == "QUATERNION" && s.stride == 8) ||
+                               (s.filter == "EXPONENTIAL" && s.stride % 4 == 0);
         if (s.filter != "NONE" && s.filter != "OCTAHEDRAL" && s.filter != "QUATERNION" && s.filter != "EXPONENTIAL")
             throw ModelError(at + "filter '" + s.filter + "' is not NONE, OCTAHEDRAL, QUATERNION or EXPONENTIAL");
         if (!stride_ok || (s.filter != "NONE" && s.mode != "ATTRIBUTES"))
-            throw ModelError(at + "filter " + s.filter + " does not apply to " + s.mode + " data of byteStride " + str(s.stride));
-        if (s.count > limits.max_file_bytes / s.stride || (decoded += uint64_t(s.count) * s.stride) > limits.max_file_bytes)
-            throw ModelError(at + "the decoded views are over the limit of " + str(limits.max_file_bytes) + " bytes (max_file_bytes)");
+            throw ModelError(at + "filter " + s.filter + " does not apply to " + s.mode + " data of byteStride " +
+                             str(s.stride));
+        if (s.count > limits.max_file_bytes / s.stride ||
+            (decoded += uint64_t(s.count) * s.stride) > limits.max_file_bytes)
+            throw ModelError(at + "the decoded views are over the limit of " + str(limits.max_file_bytes) +
+                             " bytes (max_file_bytes)");
         if (g.bufferViews[k].byteLength > s.count * s.stride)
-            throw ModelError(at + "the view's byteLength " + str(g.bufferViews[k].byteLength) + " is more than the " + str(s.count * s.stride) +
-                             " bytes its data decodes to (count x byteStride)");
+            throw ModelError(at + "the view's byteLength " + str(g.bufferViews[k].byteLength) + " is more than the " +
+                             str(s.count * s.stride) + " bytes its data decodes to (count x byteStride)");
         streams.push_back(s);
     }
     for (const Stream &s : streams) {
         std::vector<unsigned char> out(s.count * s.stride);
         const unsigned char *in = g.buffers[s.buffer].data.data() + s.offset;
         const int rc = s.mode == "ATTRIBUTES" ? meshopt_decodeVertexBuffer(out.data(), s.count, s.stride, in, s.length)
-                       : s.mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(out.data(), s.count, s.stride, in, s.length)
-                                               : meshopt_decodeIndexSequence(out.data(), s.count, s.stride, in, s.length);
+                       : s.mode == "TRIANGLES"
+                           ? meshopt_decodeIndexBuffer(out.data(), s.count, s.stride, in, s.length)
+                           : meshopt_decodeIndexSequence(out.data(), s.count, s.stride, in, s.length);
         if (rc != 0)
-            throw ModelError(name + ": bufferView " + str(s.view) + " EXT_meshopt_compression: the " + s.mode + " data (" + str(s.length) +
-                             " bytes from byte " + str(s.offset) + " of buffer " + str(s.buffer) + ") does not decode (meshoptimizer error " +
-                             std::to_string(rc) + "); the data is corrupt or truncated");
+            throw ModelError(name + ": bufferView " + str(s.view) + " EXT_meshopt_compression: the " + s.mode +
+                             " data (" + str(s.length) + " bytes from byte " + str(s.offset) + " of buffer " +
+                             str(s.buffer) + ") does not decode (meshoptimizer error " + std::to_string(rc) +
+                             "); the data is corrupt or truncated");
         if (s.filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out.data(), s.count, s.stride);
         else if (s.filter == "QUATERNION") meshopt_decodeFilterQuat(out.data(), s.count, s.stride);
         else if (s.filter == "EXPONENTIAL") meshopt_decodeFilterExp(out.data(), s.count, s.stride);

@@ -19,7 +19,8 @@ namespace models {
 // without data (no uri) holds one byte until decode_meshopt gives its views their decoded
 // buffers, its index added to `fallbacks`. Files without one are not re-parsed, nor are files
 // whose JSON does not parse (tinygltf refuses them with its message).
-bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out, std::vector<int> &fallbacks);
+bool prepare_compressed(const std::vector<unsigned char> &bytes, bool glb, std::vector<unsigned char> &out,
+                        std::vector<int> &fallbacks);
 
 // Decodes every primitive's KHR_draco_mesh_compression payload (the accessors' counts count
 // toward limits.max_vertices before anything is decoded); throws ModelError naming the file,
@@ -30,6 +31,7 @@ void decode_draco(const std::string &name, tinygltf::Model &g, const Limits &lim
 // its own, the decoded bytes summed over the file refused over limits.max_file_bytes before
 // any is decoded; a view left in a fallback buffer is refused. Throws ModelError naming the
 // file, the bufferView and the defect.
-void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &limits, const std::vector<int> &fallbacks);
+void decode_meshopt(const std::string &name, tinygltf::Model &g, const Limits &limits,
+                    const std::vector<int> &fallbacks);
 
 } // namespace models

@@ -55,8 +55,8 @@ struct Context {
     const Limits *limits;
     const ReadFile *read_file;
     std::vector<std::vector<unsigned char>> *embedded; // encoded bytes, kept by the image callback, by image index
-    const tinygltf::Model *model;   // being parsed: its buffers exist when images are decoded
-    std::string failure;            // the first refusal inside a callback
+    const tinygltf::Model *model;                      // being parsed: its buffers exist when images are decoded
+    std::string failure;                               // the first refusal inside a callback
 };
 
 std::string strip_dot(const std::string &p) { return p.rfind("./", 0) == 0 ? p.substr(2) : p; }
@@ -68,7 +68,8 @@ bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::strin
     try {
         // tinygltf hands over data URIs it cannot decode as if they were files.
         if (strip_dot(path).rfind("data:", 0) == 0)
-            throw ModelError("a buffer's data URI is not base64 application/octet-stream or application/gltf-buffer data");
+            throw ModelError(
+                "a buffer's data URI is not base64 application/octet-stream or application/gltf-buffer data");
         *out = (*c->read_file)(strip_dot(path), c->limits->max_file_bytes);
         return true;
     } catch (const std::exception &e) {
@@ -100,8 +101,8 @@ bool keep_image_data(tinygltf::Image *image, const int index, std::string *err, 
         const size_t have = c->model->buffers[size_t(bv.buffer)].data.size();
         if (bv.byteOffset > have || bv.byteLength > have - bv.byteOffset)
             return fail("bufferView " + std::to_string(image->bufferView) + " (bytes " + str(bv.byteOffset) + ".." +
-                        str(uint64_t(bv.byteOffset) + bv.byteLength) + ") runs past buffer " + std::to_string(bv.buffer) + " of " +
-                        str(have) + " bytes");
+                        str(uint64_t(bv.byteOffset) + bv.byteLength) + ") runs past buffer " +
+                        std::to_string(bv.buffer) + " of " + str(have) + " bytes");
     }
     if (!bytes || size <= 0) return fail("the embedded image has no bytes");
     if (index < 0) return fail("has no index");
@@ -117,16 +118,23 @@ void check_glb(const std::string &name, const std::vector<unsigned char> &b) {
         std::memcpy(&v, b.data() + at, 4);
         return v;
     };
-    if (b.size() < 20) throw ModelError(name + ": GLB file of " + str(b.size()) + " bytes is shorter than its 12-byte header and first chunk header");
-    if (u32(4) != 2) throw ModelError(name + ": GLB container version " + str(u32(4)) + " is not 2 (glTF 1.0 binary is not supported; convert the model to glTF 2.0)");
+    if (b.size() < 20)
+        throw ModelError(name + ": GLB file of " + str(b.size()) +
+                         " bytes is shorter than its 12-byte header and first chunk header");
+    if (u32(4) != 2)
+        throw ModelError(name + ": GLB container version " + str(u32(4)) +
+                         " is not 2 (glTF 1.0 binary is not supported; convert the model to glTF 2.0)");
     if (u32(8) != b.size())
-        throw ModelError(name + ": GLB header says " + str(u32(8)) + " bytes but the file has " + str(b.size()) + "; the file is truncated or padded");
+        throw ModelError(name + ": GLB header says " + str(u32(8)) + " bytes but the file has " + str(b.size()) +
+                         "; the file is truncated or padded");
     size_t at = 12;
     for (int chunk = 0; at < b.size(); ++chunk) {
-        if (b.size() - at < 8) throw ModelError(name + ": GLB chunk " + str(uint64_t(chunk)) + " header runs past the end of the file");
+        if (b.size() - at < 8)
+            throw ModelError(name + ": GLB chunk " + str(uint64_t(chunk)) + " header runs past the end of the file");
         const uint64_t length = u32(at), type = u32(at + 4);
         if (length > b.size() - at - 8)
-            throw ModelError(name + ": GLB chunk " + str(uint64_t(chunk)) + " declares " + str(length) + " bytes, past the end of the file");
+            throw ModelError(name + ": GLB chunk " + str(uint64_t(chunk)) + " declares " + str(length) +
+                             " bytes, past the end of the file");
         if (chunk == 0 && type != 0x4E4F534Au) throw ModelError(name + ": GLB chunk 0 is not the JSON chunk");
         if (chunk == 0 && length == 0) throw ModelError(name + ": GLB JSON chunk is empty");
         at += 8 + size_t(length);
@@ -160,25 +168,33 @@ private:
 
     void check_asset() {
         const std::string &v = g_.asset.version;
-        if (v.empty()) fail("the file has no 'asset' object with a 'version' (required by glTF 2.0); add \"asset\": {\"version\": \"2.0\"}");
-        if (v.rfind("2.", 0) != 0) fail("asset.version is '" + v + "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
-        static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_draco_mesh_compression",
-                                                "EXT_meshopt_compression"};
-        quantized_ = std::find(g_.extensionsRequired.begin(), g_.extensionsRequired.end(), "KHR_mesh_quantization") != g_.extensionsRequired.end();
+        if (v.empty())
+            fail("the file has no 'asset' object with a 'version' (required by glTF 2.0); add \"asset\": {\"version\": "
+                 "\"2.0\"}");
+        if (v.rfind("2.", 0) != 0)
+            fail("asset.version is '" + v +
+                 "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
+        static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization",
+                                                "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
+        quantized_ = std::find(g_.extensionsRequired.begin(), g_.extensionsRequired.end(), "KHR_mesh_quantization") !=
+                     g_.extensionsRequired.end();
         for (const auto &e : g_.extensionsRequired)
-            if (std::find_if(std::begin(supported), std::end(supported), [&](const char *s) { return e == s; }) == std::end(supported))
-                fail("requires the extension " + e + ", which this loader does not implement; export the model without it");
+            if (std::find_if(std::begin(supported), std::end(supported), [&](const char *s) { return e == s; }) ==
+                std::end(supported))
+                fail("requires the extension " + e +
+                     ", which this loader does not implement; export the model without it");
     }
 
     void check_buffers() {
         for (size_t k = 0; k < g_.bufferViews.size(); ++k) {
             const auto &v = g_.bufferViews[k];
             const std::string at = "bufferView " + str(k);
-            if (v.buffer < 0 || size_t(v.buffer) >= g_.buffers.size()) fail(at + ": buffer " + std::to_string(v.buffer) + " does not exist");
+            if (v.buffer < 0 || size_t(v.buffer) >= g_.buffers.size())
+                fail(at + ": buffer " + std::to_string(v.buffer) + " does not exist");
             const size_t size = g_.buffers[size_t(v.buffer)].data.size();
             if (v.byteOffset > size || v.byteLength > size - v.byteOffset)
-                fail(at + ": bytes " + str(v.byteOffset) + ".." + str(uint64_t(v.byteOffset) + v.byteLength) + " run past buffer " +
-                     std::to_string(v.buffer) + " of " + str(size) + " bytes");
+                fail(at + ": bytes " + str(v.byteOffset) + ".." + str(uint64_t(v.byteOffset) + v.byteLength) +
+                     " run past buffer " + std::to_string(v.buffer) + " of " + str(size) + " bytes");
             if (v.byteStride != 0 && (v.byteStride < 4 || v.byteStride > 252 || v.byteStride % 4 != 0))
                 fail(at + ": byteStride " + str(v.byteStride) + " is not a multiple of 4 in 4..252");
         }
@@ -193,14 +209,19 @@ private:
             Node &d = m_.nodes[k];
             const std::string at = "node " + str(k);
             for (int c : src.children) {
-                if (c < 0 || size_t(c) >= n) fail(at + ": child " + std::to_string(c) + " does not exist (" + str(n) + " nodes)");
+                if (c < 0 || size_t(c) >= n)
+                    fail(at + ": child " + std::to_string(c) + " does not exist (" + str(n) + " nodes)");
                 if (m_.nodes[size_t(c)].parent >= 0 || size_t(c) == k)
-                    fail(at + ": node " + std::to_string(c) + " is its child but already has a parent (a node may have one parent; the hierarchy must be a forest)");
+                    fail(at + ": node " + std::to_string(c) +
+                         " is its child but already has a parent (a node may have one parent; the hierarchy must be a "
+                         "forest)");
                 m_.nodes[size_t(c)].parent = int(k);
                 d.children.push_back(c);
             }
-            if (src.mesh >= 0 && size_t(src.mesh) >= g_.meshes.size()) fail(at + ": mesh " + std::to_string(src.mesh) + " does not exist");
-            if (src.skin >= 0 && size_t(src.skin) >= g_.skins.size()) fail(at + ": skin " + std::to_string(src.skin) + " does not exist");
+            if (src.mesh >= 0 && size_t(src.mesh) >= g_.meshes.size())
+                fail(at + ": mesh " + std::to_string(src.mesh) + " does not exist");
+            if (src.skin >= 0 && size_t(src.skin) >= g_.skins.size())
+                fail(at + ": skin " + std::to_string(src.skin) + " does not exist");
             d.mesh = src.mesh, d.skin = src.skin;
             if (src.matrix.size() == 16) {
                 d.has_matrix = true;
@@ -222,7 +243,8 @@ private:
                 vec(src.rotation, 4, "rotation", q);
                 d.rotation = glm::quat(q[3], q[0], q[1], q[2]);
             }
-            const float *all[] = {glm::value_ptr(d.matrix), glm::value_ptr(d.translation), glm::value_ptr(d.scale), &d.rotation.x};
+            const float *all[] = {glm::value_ptr(d.matrix), glm::value_ptr(d.translation), glm::value_ptr(d.scale),
+                                  &d.rotation.x};
             const int sizes[] = {16, 3, 3, 4};
             for (int a = 0; a < 4; ++a)
                 for (int e = 0; e < sizes[a]; ++e)
@@ -232,7 +254,8 @@ private:
         for (size_t k = 0; k < n; ++k) {
             int p = int(k);
             for (size_t steps = 0; p >= 0; ++steps) {
-                if (steps > n) fail("node " + str(k) + " is part of a cycle in the node hierarchy (a node is its own ancestor)");
+                if (steps > n)
+                    fail("node " + str(k) + " is part of a cycle in the node hierarchy (a node is its own ancestor)");
                 p = m_.nodes[size_t(p)].parent;
             }
         }
@@ -241,10 +264,14 @@ private:
             for (size_t k = 0; k < n; ++k)
                 if (m_.nodes[k].parent < 0) m_.roots.push_back(int(k));
         } else {
-            if (size_t(scene) >= g_.scenes.size()) fail("scene " + std::to_string(scene) + " (the default scene) does not exist");
+            if (size_t(scene) >= g_.scenes.size())
+                fail("scene " + std::to_string(scene) + " (the default scene) does not exist");
             for (int r : g_.scenes[size_t(scene)].nodes) {
-                if (r < 0 || size_t(r) >= n) fail("scene " + std::to_string(scene) + ": node " + std::to_string(r) + " does not exist");
-                if (m_.nodes[size_t(r)].parent >= 0) fail("scene " + std::to_string(scene) + ": node " + std::to_string(r) + " is a root of the scene but has a parent");
+                if (r < 0 || size_t(r) >= n)
+                    fail("scene " + std::to_string(scene) + ": node " + std::to_string(r) + " does not exist");
+                if (m_.nodes[size_t(r)].parent >= 0)
+                    fail("scene " + std::to_string(scene) + ": node " + std::to_string(r) +
+                         " is a root of the scene but has a parent");
                 m_.roots.push_back(r);
             }
         }
@@ -259,9 +286,12 @@ private:
     };
     static int component_bytes(int type) {
         switch (type) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-        case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
         default: return 0;
         }
     }
@@ -275,33 +305,43 @@ private:
         default: return 0;
         }
     }
-    View view(int index, const std::string &use, std::initializer_list<int> types, const std::vector<int> &components) const {
-        if (index < 0 || size_t(index) >= g_.accessors.size()) fail(use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) + " accessors)");
+    View view(int index, const std::string &use, std::initializer_list<int> types,
+              const std::vector<int> &components) const {
+        if (index < 0 || size_t(index) >= g_.accessors.size())
+            fail(use + ": accessor " + std::to_string(index) + " does not exist (" + str(g_.accessors.size()) +
+                 " accessors)");
         const auto &a = g_.accessors[size_t(index)];
         const std::string at = use + ": accessor " + std::to_string(index);
         if (a.sparse.isSparse) fail(at + ": sparse accessors are not supported");
         if (a.bufferView >= 0 && size_t(a.bufferView) >= g_.bufferViews.size())
-            fail(at + ": bufferView " + std::to_string(a.bufferView) + " does not exist (" + str(g_.bufferViews.size()) + " buffer views)");
-        if (std::find(types.begin(), types.end(), a.type) == types.end()) fail(at + ": type " + std::to_string(a.type) + " is not allowed here");
+            fail(at + ": bufferView " + std::to_string(a.bufferView) + " does not exist (" +
+                 str(g_.bufferViews.size()) + " buffer views)");
+        if (std::find(types.begin(), types.end(), a.type) == types.end())
+            fail(at + ": type " + std::to_string(a.type) + " is not allowed here");
         if (std::find(components.begin(), components.end(), a.componentType) == components.end())
             fail(at + ": componentType " + std::to_string(a.componentType) + " is not allowed here");
         if (a.count == 0) fail(at + ": count is 0");
         if (a.bufferView < 0) { // no data: every element is zero (glTF 2.0, 3.6.2.4)
             static const unsigned char zeros[64] = {};
             View v;
-            v.base = zeros, v.stride = 0, v.count = a.count, v.component = a.componentType, v.components = type_components(a.type);
+            v.base = zeros, v.stride = 0, v.count = a.count, v.component = a.componentType,
+            v.components = type_components(a.type);
             return v;
         }
         const auto &bv = g_.bufferViews[size_t(a.bufferView)];
         const size_t elem = size_t(component_bytes(a.componentType)) * size_t(type_components(a.type));
         const size_t stride = bv.byteStride ? bv.byteStride : elem;
-        if (stride < elem) fail(at + ": bufferView " + std::to_string(a.bufferView) + "'s byteStride " + str(stride) + " is smaller than an element (" + str(elem) + " bytes)");
-        if (a.byteOffset % size_t(component_bytes(a.componentType)) != 0) fail(at + ": byteOffset " + str(a.byteOffset) + " is not aligned to its component size");
+        if (stride < elem)
+            fail(at + ": bufferView " + std::to_string(a.bufferView) + "'s byteStride " + str(stride) +
+                 " is smaller than an element (" + str(elem) + " bytes)");
+        if (a.byteOffset % size_t(component_bytes(a.componentType)) != 0)
+            fail(at + ": byteOffset " + str(a.byteOffset) + " is not aligned to its component size");
         // Overflow-free: count is bounded by the view's length before multiplying.
         if (a.byteOffset > bv.byteLength || (a.count - 1) > (bv.byteLength - a.byteOffset) / stride ||
             (a.count - 1) * stride + elem > bv.byteLength - a.byteOffset)
-            fail(at + ": " + str(a.count) + " elements of " + str(elem) + " bytes (stride " + str(stride) + ") from byte " + str(a.byteOffset) +
-                 " run past bufferView " + std::to_string(a.bufferView) + " of " + str(bv.byteLength) + " bytes");
+            fail(at + ": " + str(a.count) + " elements of " + str(elem) + " bytes (stride " + str(stride) +
+                 ") from byte " + str(a.byteOffset) + " run past bufferView " + std::to_string(a.bufferView) + " of " +
+                 str(bv.byteLength) + " bytes");
         View v;
         v.base = g_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + a.byteOffset;
         v.stride = stride, v.count = a.count, v.component = a.componentType, v.components = type_components(a.type);
@@ -311,11 +351,27 @@ private:
     static float component(const View &v, size_t i, int c) {
         const unsigned char *p = v.base + i * v.stride + size_t(c) * size_t(component_bytes(v.component));
         switch (v.component) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float f;
+            std::memcpy(&f, p, 4);
+            return f;
+        }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return v.normalized ? float(*p) / 255.0f : float(*p);
-        case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t s; std::memcpy(&s, p, 1); return v.normalized ? std::max(float(s) / 127.0f, -1.0f) : float(s); }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); return v.normalized ? float(s) / 65535.0f : float(s); }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t s; std::memcpy(&s, p, 2); return v.normalized ? std::max(float(s) / 32767.0f, -1.0f) : float(s); }
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            int8_t s;
+            std::memcpy(&s, p, 1);
+            return v.normalized ? std::max(float(s) / 127.0f, -1.0f) : float(s);
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t s;
+            std::memcpy(&s, p, 2);
+            return v.normalized ? float(s) / 65535.0f : float(s);
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            int16_t s;
+            std::memcpy(&s, p, 2);
+            return v.normalized ? std::max(float(s) / 32767.0f, -1.0f) : float(s);
+        }
         default: return 0.0f;
         }
     }
@@ -323,8 +379,16 @@ private:
         const unsigned char *p = v.base + i * v.stride + size_t(c) * size_t(component_bytes(v.component));
         switch (v.component) {
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); return s; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t s; std::memcpy(&s, p, 4); return s; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t s;
+            std::memcpy(&s, p, 2);
+            return s;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            uint32_t s;
+            std::memcpy(&s, p, 4);
+            return s;
+        }
         default: return 0;
         }
     }
@@ -336,8 +400,9 @@ private:
     enum Semantic { k_position, k_normal, k_texcoord, k_target };
     View attribute(int index, const std::string &use, int type, Semantic semantic) const {
         using I = std::vector<int>;
-        constexpr int f = TINYGLTF_COMPONENT_TYPE_FLOAT, b = TINYGLTF_COMPONENT_TYPE_BYTE, ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                      s = TINYGLTF_COMPONENT_TYPE_SHORT, us = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        constexpr int f = TINYGLTF_COMPONENT_TYPE_FLOAT, b = TINYGLTF_COMPONENT_TYPE_BYTE,
+                      ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, s = TINYGLTF_COMPONENT_TYPE_SHORT,
+                      us = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
         const I quantized = semantic == k_normal ? I{f, b, s} : semantic == k_target ? I{f, b, s} : I{f, b, ub, s, us};
         const I core = semantic == k_texcoord ? I{f, ub, us} : I{f};
         if (index >= 0 && size_t(index) < g_.accessors.size()) {
@@ -345,11 +410,14 @@ private:
             const I &allowed = quantized_ ? quantized : core;
             if (std::find(allowed.begin(), allowed.end(), a.componentType) == allowed.end() && !quantized_ &&
                 std::find(quantized.begin(), quantized.end(), a.componentType) != quantized.end())
-                fail(use + ": accessor " + std::to_string(index) + " has integer componentType " + std::to_string(a.componentType) +
+                fail(use + ": accessor " + std::to_string(index) + " has integer componentType " +
+                     std::to_string(a.componentType) +
                      ", which needs the extension KHR_mesh_quantization in extensionsRequired");
-            const bool must_normalize = a.componentType != f && (semantic == k_normal || (!quantized_ && semantic == k_texcoord));
+            const bool must_normalize =
+                a.componentType != f && (semantic == k_normal || (!quantized_ && semantic == k_texcoord));
             if (must_normalize && !a.normalized)
-                fail(use + ": accessor " + std::to_string(index) + " has integer components that are not normalized (required here)");
+                fail(use + ": accessor " + std::to_string(index) +
+                     " has integer components that are not normalized (required here)");
         }
         return view(index, use, {type}, quantized_ ? quantized : core);
     }
@@ -363,26 +431,33 @@ private:
             for (size_t p = 0; p < g_.meshes[m].primitives.size(); ++p) {
                 const auto &prim = g_.meshes[m].primitives[p];
                 const auto it = prim.attributes.find("POSITION");
-                if (it == prim.attributes.end() || it->second < 0 || size_t(it->second) >= g_.accessors.size()) continue;
+                if (it == prim.attributes.end() || it->second < 0 || size_t(it->second) >= g_.accessors.size())
+                    continue;
                 uint64_t n = g_.accessors[size_t(it->second)].count;
-                if (prim.indices >= 0 && size_t(prim.indices) < g_.accessors.size() && prim.attributes.find("NORMAL") == prim.attributes.end())
+                if (prim.indices >= 0 && size_t(prim.indices) < g_.accessors.size() &&
+                    prim.attributes.find("NORMAL") == prim.attributes.end())
                     n = std::max<uint64_t>(n, g_.accessors[size_t(prim.indices)].count); // flat normals un-index
                 total += n * (1 + prim.targets.size()); // each morph target holds a delta per vertex
                 if (total > limits_.max_vertices)
-                    fail(prim_at(m, p) + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices); raise the limit or simplify the model");
+                    fail(prim_at(m, p) + ": the model has more than " + str(limits_.max_vertices) +
+                         " vertices (max_vertices); raise the limit or simplify the model");
             }
     }
 
     void samplers() {
         auto one_of = [&](int v, std::initializer_list<int> allowed, const std::string &what) {
-            if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(what + " " + std::to_string(v) + " is not a glTF value for it");
+            if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+                fail(what + " " + std::to_string(v) + " is not a glTF value for it");
         };
         for (size_t k = 0; k < g_.samplers.size(); ++k) {
             const auto &src = g_.samplers[k];
             const std::string at = "sampler " + str(k);
             Sampler d;
-            if (src.magFilter != -1) one_of(src.magFilter, {9728, 9729}, at + ": magFilter"), d.mag_filter = src.magFilter;
-            if (src.minFilter != -1) one_of(src.minFilter, {9728, 9729, 9984, 9985, 9986, 9987}, at + ": minFilter"), d.min_filter = src.minFilter;
+            if (src.magFilter != -1)
+                one_of(src.magFilter, {9728, 9729}, at + ": magFilter"), d.mag_filter = src.magFilter;
+            if (src.minFilter != -1)
+                one_of(src.minFilter, {9728, 9729, 9984, 9985, 9986, 9987}, at + ": minFilter"),
+                    d.min_filter = src.minFilter;
             one_of(src.wrapS, {33071, 33648, 10497}, at + ": wrapS");
             one_of(src.wrapT, {33071, 33648, 10497}, at + ": wrapT");
             d.wrap_s = src.wrapS, d.wrap_t = src.wrapT;
@@ -447,17 +522,22 @@ private:
             const auto &info = src.pbrMetallicRoughness.baseColorTexture;
             const int t = info.index;
             if (t >= 0) {
-                if (size_t(t) >= g_.textures.size()) fail(at + ": baseColorTexture " + std::to_string(t) + " does not exist");
+                if (size_t(t) >= g_.textures.size())
+                    fail(at + ": baseColorTexture " + std::to_string(t) + " does not exist");
                 d.tex_coord = info.texCoord;
                 texture_transform(info.extensions, at + " baseColorTexture", d);
                 if (d.tex_coord < 0 || d.tex_coord > 1)
-                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(d.tex_coord) + " (only 0 and 1 are loaded); the texture is ignored");
+                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(d.tex_coord) +
+                         " (only 0 and 1 are loaded); the texture is ignored");
                 else {
                     const int sampler = g_.textures[size_t(t)].sampler;
-                    if (sampler >= int(g_.samplers.size())) fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) + " does not exist");
+                    if (sampler >= int(g_.samplers.size()))
+                        fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) +
+                             " does not exist");
                     d.sampler = sampler < 0 ? -1 : sampler;
                     const int img = g_.textures[size_t(t)].source;
-                    if (img < 0 || size_t(img) >= g_.images.size()) fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
+                    if (img < 0 || size_t(img) >= g_.images.size())
+                        fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
                     if (!image_ready[size_t(img)]) {
                         m_.textures[size_t(img)] = image(size_t(img));
                         image_ready[size_t(img)] = true;
@@ -484,22 +564,26 @@ private:
             }
             bytes = &external;
         } else {
-            if (k >= embedded.size() || embedded[k].empty()) fail(at + ": the embedded image has no data (no bufferView and no data URI)");
+            if (k >= embedded.size() || embedded[k].empty())
+                fail(at + ": the embedded image has no data (no bufferView and no data URI)");
             bytes = &embedded[k];
         }
         if (!decode_image || !*decode_image) fail(at + ": images cannot be decoded here");
         Texture t;
         try {
-            t = (*decode_image)(name_ + ": " + at + (external.empty() ? "" : " ('" + im.uri + "')"), *bytes, limits_.max_texture_pixels);
+            t = (*decode_image)(name_ + ": " + at + (external.empty() ? "" : " ('" + im.uri + "')"), *bytes,
+                                limits_.max_texture_pixels);
         } catch (const std::exception &e) {
             std::string why = e.what();
-            if (why.find("too_large") != std::string::npos) why += " (max_texture_pixels is " + str(limits_.max_texture_pixels) + ")";
+            if (why.find("too_large") != std::string::npos)
+                why += " (max_texture_pixels is " + str(limits_.max_texture_pixels) + ")";
             fail(why.rfind(name_ + ": ", 0) == 0 ? why.substr(name_.size() + 2) : at + ": " + why);
         }
-        if (t.width == 0 || t.height == 0 || t.rgba.size() != size_t(t.width) * t.height * 4) fail(at + ": decoded to no pixels");
+        if (t.width == 0 || t.height == 0 || t.rgba.size() != size_t(t.width) * t.height * 4)
+            fail(at + ": decoded to no pixels");
         if (uint64_t(t.width) * t.height > limits_.max_texture_pixels)
-            fail(at + ": " + str(t.width) + "x" + str(t.height) + " pixels is over the limit of " + str(limits_.max_texture_pixels) +
-                 " (max_texture_pixels); use a smaller texture");
+            fail(at + ": " + str(t.width) + "x" + str(t.height) + " pixels is over the limit of " +
+                 str(limits_.max_texture_pixels) + " (max_texture_pixels); use a smaller texture");
         if (bytes != &external) std::vector<unsigned char>().swap(embedded[k]); // decoded once, by image_ready
         return t;
     }
@@ -511,14 +595,16 @@ private:
             const auto &prims = g_.meshes[m].primitives;
             for (size_t p = 0; p < prims.size(); ++p) {
                 if (prims[p].targets.size() != prims[0].targets.size())
-                    fail(prim_at(m, p) + ": has " + str(prims[p].targets.size()) + " morph targets but primitive 0 has " + str(prims[0].targets.size()) +
+                    fail(prim_at(m, p) + ": has " + str(prims[p].targets.size()) +
+                         " morph targets but primitive 0 has " + str(prims[0].targets.size()) +
                          " (every primitive of a mesh has the same number)");
                 primitive(m, p);
             }
             if (!prims.empty()) mesh_targets_[m] = prims[0].targets.size();
             const auto &w = g_.meshes[m].weights;
             if (!w.empty() && w.size() != mesh_targets_[m])
-                fail("mesh " + str(m) + ": weights has " + str(w.size()) + " numbers for " + str(mesh_targets_[m]) + " morph targets");
+                fail("mesh " + str(m) + ": weights has " + str(w.size()) + " numbers for " + str(mesh_targets_[m]) +
+                     " morph targets");
             for (double x : w)
                 if (!std::isfinite(x)) fail("mesh " + str(m) + ": weights has a non-finite number");
         }
@@ -527,7 +613,8 @@ private:
             Node &n = m_.nodes[k];
             const size_t targets = n.mesh >= 0 ? mesh_targets_[size_t(n.mesh)] : 0;
             if (!n.weights.empty() && n.weights.size() != targets)
-                fail("node " + str(k) + ": weights has " + str(n.weights.size()) + " numbers for the " + str(targets) + " morph targets of its mesh");
+                fail("node " + str(k) + ": weights has " + str(n.weights.size()) + " numbers for the " + str(targets) +
+                     " morph targets of its mesh");
             if (n.weights.empty() && targets) {
                 const auto &w = g_.meshes[size_t(n.mesh)].weights;
                 n.weights.assign(targets, 0.0f);
@@ -543,8 +630,10 @@ private:
             warn(at + ": mode " + std::to_string(src.mode) + " (points or lines) is not drawn");
             return;
         }
-        if (src.mode > 6 || src.mode < 0) fail(at + ": mode " + std::to_string(src.mode) + " is not a glTF primitive mode (0..6)");
-        if (src.material >= 0 && size_t(src.material) >= g_.materials.size()) fail(at + ": material " + std::to_string(src.material) + " does not exist");
+        if (src.mode > 6 || src.mode < 0)
+            fail(at + ": mode " + std::to_string(src.mode) + " is not a glTF primitive mode (0..6)");
+        if (src.material >= 0 && size_t(src.material) >= g_.materials.size())
+            fail(at + ": material " + std::to_string(src.material) + " does not exist");
         auto attr = [&](const char *n) {
             const auto it = src.attributes.find(n);
             return it == src.attributes.end() ? -1 : it->second;
@@ -553,13 +642,18 @@ private:
         const View pos = attribute(attr("POSITION"), at + " POSITION", TINYGLTF_TYPE_VEC3, k_position);
         const size_t n = pos.count;
         auto same_count = [&](const View &v, const char *what, int index) {
-            if (v.count != n) fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) + " elements but POSITION has " + str(n));
+            if (v.count != n)
+                fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) +
+                     " elements but POSITION has " + str(n));
         };
         View nor, uv, uv1, color, joints, weights;
-        const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0, has_uv1 = attr("TEXCOORD_1") >= 0;
+        const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0,
+                   has_uv1 = attr("TEXCOORD_1") >= 0;
         const bool has_color = attr("COLOR_0") >= 0;
         const bool skinned = attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0;
-        if (has_normal) nor = attribute(attr("NORMAL"), at + " NORMAL", TINYGLTF_TYPE_VEC3, k_normal), same_count(nor, "NORMAL", attr("NORMAL"));
+        if (has_normal)
+            nor = attribute(attr("NORMAL"), at + " NORMAL", TINYGLTF_TYPE_VEC3, k_normal),
+            same_count(nor, "NORMAL", attr("NORMAL"));
         if (has_uv)
             uv = attribute(attr("TEXCOORD_0"), at + " TEXCOORD_0", TINYGLTF_TYPE_VEC2, k_texcoord),
             same_count(uv, "TEXCOORD_0", attr("TEXCOORD_0"));
@@ -568,15 +662,19 @@ private:
             same_count(uv1, "TEXCOORD_1", attr("TEXCOORD_1"));
         if (has_color) {
             color = view(attr("COLOR_0"), at + " COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
-                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
             same_count(color, "COLOR_0", attr("COLOR_0"));
             if (color.component != TINYGLTF_COMPONENT_TYPE_FLOAT && !color.normalized)
-                fail(at + " COLOR_0: accessor " + std::to_string(attr("COLOR_0")) + " has integer components that are not normalized (glTF requires \"normalized\": true)");
+                fail(at + " COLOR_0: accessor " + std::to_string(attr("COLOR_0")) +
+                     " has integer components that are not normalized (glTF requires \"normalized\": true)");
         }
         if (skinned) {
-            joints = view(attr("JOINTS_0"), at + " JOINTS_0", {TINYGLTF_TYPE_VEC4}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+            joints = view(attr("JOINTS_0"), at + " JOINTS_0", {TINYGLTF_TYPE_VEC4},
+                          {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
             weights = view(attr("WEIGHTS_0"), at + " WEIGHTS_0", {TINYGLTF_TYPE_VEC4},
-                           {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+                           {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
             same_count(joints, "JOINTS_0", attr("JOINTS_0"));
             same_count(weights, "WEIGHTS_0", attr("WEIGHTS_0"));
         }
@@ -590,7 +688,8 @@ private:
                     warn(at + " " + what + ": only POSITION, NORMAL and TANGENT are morphed; ignored");
                     continue;
                 }
-                const View v = attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "NORMAL" ? k_normal : k_target);
+                const View v =
+                    attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "NORMAL" ? k_normal : k_target);
                 same_count(v, what.c_str(), index);
                 if (semantic == "POSITION") target_pos[t] = v;
                 else if (semantic == "NORMAL") target_nor[t] = v;
@@ -599,21 +698,25 @@ private:
         std::vector<uint32_t> list;
         if (src.indices >= 0) {
             const View iv = view(src.indices, at + " indices", {TINYGLTF_TYPE_SCALAR},
-                                 {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
+                                 {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
             list.resize(iv.count);
             for (size_t i = 0; i < iv.count; ++i) {
                 list[i] = integer(iv, i, 0);
                 if (list[i] >= n)
-                    fail(at + " indices: accessor " + std::to_string(src.indices) + " element " + str(i) + " is " + str(list[i]) + ", past the " + str(n) + " vertices; the index data is corrupt");
+                    fail(at + " indices: accessor " + std::to_string(src.indices) + " element " + str(i) + " is " +
+                         str(list[i]) + ", past the " + str(n) + " vertices; the index data is corrupt");
             }
         } else {
             list.resize(n);
             for (size_t i = 0; i < n; ++i) list[i] = uint32_t(i);
         }
         if (src.mode == TINYGLTF_MODE_TRIANGLES && list.size() % 3 != 0)
-            fail(at + ": " + str(list.size()) + (src.indices >= 0 ? " indices" : " vertices") + " is not a multiple of 3 for TRIANGLES");
+            fail(at + ": " + str(list.size()) + (src.indices >= 0 ? " indices" : " vertices") +
+                 " is not a multiple of 3 for TRIANGLES");
         if ((src.mode == TINYGLTF_MODE_TRIANGLE_STRIP || src.mode == TINYGLTF_MODE_TRIANGLE_FAN) && list.size() < 3) {
-            warn(at + ": a triangle " + std::string(src.mode == TINYGLTF_MODE_TRIANGLE_FAN ? "fan" : "strip") + " of " + str(list.size()) + " indices draws nothing; dropped");
+            warn(at + ": a triangle " + std::string(src.mode == TINYGLTF_MODE_TRIANGLE_FAN ? "fan" : "strip") + " of " +
+                 str(list.size()) + " indices draws nothing; dropped");
             return;
         }
         std::vector<uint32_t> tris;
@@ -634,9 +737,10 @@ private:
         if (bad_count) {
             std::vector<uint32_t> kept;
             for (size_t t = 0; t + 2 < tris.size(); t += 3)
-                if (!bad[tris[t]] && !bad[tris[t + 1]] && !bad[tris[t + 2]]) kept.insert(kept.end(), {tris[t], tris[t + 1], tris[t + 2]});
-            warn(at + " POSITION: accessor " + std::to_string(attr("POSITION")) + " has " + str(bad_count) + " non-finite vertices; " +
-                 str((tris.size() - kept.size()) / 3) + " triangles using them are skipped");
+                if (!bad[tris[t]] && !bad[tris[t + 1]] && !bad[tris[t + 2]])
+                    kept.insert(kept.end(), {tris[t], tris[t + 1], tris[t + 2]});
+            warn(at + " POSITION: accessor " + std::to_string(attr("POSITION")) + " has " + str(bad_count) +
+                 " non-finite vertices; " + str((tris.size() - kept.size()) / 3) + " triangles using them are skipped");
             tris = std::move(kept);
         }
         if (tris.empty()) {
@@ -654,7 +758,8 @@ private:
             if (has_normal)
                 for (int c = 0; c < 3; ++c) {
                     v.normal[c] = component(nor, i, c);
-                    if (!std::isfinite(v.normal[c])) v.normal[0] = v.normal[1] = v.normal[2] = 0.0f, c = 3, ++bad_normals_;
+                    if (!std::isfinite(v.normal[c]))
+                        v.normal[0] = v.normal[1] = v.normal[2] = 0.0f, c = 3, ++bad_normals_;
                 }
             if (has_uv)
                 for (int c = 0; c < 2; ++c) {
@@ -685,7 +790,8 @@ private:
                 for (float &w : s.weights) w /= sum;
             return s;
         };
-        const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_, before_colors = bad_colors_;
+        const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_,
+                     before_colors = bad_colors_;
         std::vector<uint32_t> source; // the glTF vertex each drawn vertex is, for morph targets
         if (has_normal) {
             for (size_t i = 0; i < n; ++i) {
@@ -698,7 +804,8 @@ private:
             // Flat normals: each triangle gets its own three vertices with the face's normal.
             for (size_t t = 0; t + 2 < tris.size(); t += 3) {
                 Vertex v[3] = {vertex(tris[t]), vertex(tris[t + 1]), vertex(tris[t + 2])};
-                const glm::vec3 a = glm::make_vec3(v[0].position), b = glm::make_vec3(v[1].position), c = glm::make_vec3(v[2].position);
+                const glm::vec3 a = glm::make_vec3(v[0].position), b = glm::make_vec3(v[1].position),
+                                c = glm::make_vec3(v[2].position);
                 glm::vec3 nrm = glm::cross(b - a, c - a);
                 const float len = glm::length(nrm);
                 nrm = len > 0 && std::isfinite(len) ? nrm / len : glm::vec3(0.0f);
@@ -711,11 +818,17 @@ private:
                 }
             }
         }
-        if (bad_normals_ > before_normals) warn(at + " NORMAL: " + str(bad_normals_ - before_normals) + " non-finite normals are set to zero");
-        if (bad_uvs_ > before_uvs) warn(at + " TEXCOORD_0/1: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
-        if (bad_colors_ > before_colors) warn(at + " COLOR_0: " + str(bad_colors_ - before_colors) + " non-finite components are set to 1");
-        if (bad_weights_ > before_weights) warn(at + " WEIGHTS_0: " + str(bad_weights_ - before_weights) + " negative or non-finite weights are set to zero");
-        if (m_.vertices.size() > limits_.max_vertices) fail(at + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices)");
+        if (bad_normals_ > before_normals)
+            warn(at + " NORMAL: " + str(bad_normals_ - before_normals) + " non-finite normals are set to zero");
+        if (bad_uvs_ > before_uvs)
+            warn(at + " TEXCOORD_0/1: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
+        if (bad_colors_ > before_colors)
+            warn(at + " COLOR_0: " + str(bad_colors_ - before_colors) + " non-finite components are set to 1");
+        if (bad_weights_ > before_weights)
+            warn(at + " WEIGHTS_0: " + str(bad_weights_ - before_weights) +
+                 " negative or non-finite weights are set to zero");
+        if (m_.vertices.size() > limits_.max_vertices)
+            fail(at + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices)");
         out.vertex_count = uint32_t(m_.vertices.size()) - out.first_vertex;
         out.index_count = uint32_t(m_.indices.size()) - out.first_index;
         out.lo = glm::vec3(INFINITY), out.hi = glm::vec3(-INFINITY);
@@ -757,8 +870,8 @@ private:
             size_t from = 0;
             for (const auto &r : skinned_ranges_) {
                 if (!r.skinned) continue;
-                std::copy(skin_buffer_.begin() + std::ptrdiff_t(from), skin_buffer_.begin() + std::ptrdiff_t(from + r.count),
-                          m_.skinning.begin() + r.first);
+                std::copy(skin_buffer_.begin() + std::ptrdiff_t(from),
+                          skin_buffer_.begin() + std::ptrdiff_t(from + r.count), m_.skinning.begin() + r.first);
                 from += r.count;
             }
         }
@@ -767,20 +880,26 @@ private:
             const std::string at = "skin " + str(k);
             if (src.joints.empty()) fail(at + ": has no joints");
             if (src.joints.size() > limits_.max_joints)
-                fail(at + ": " + str(src.joints.size()) + " joints is over the limit of " + str(limits_.max_joints) + " (max_joints)");
+                fail(at + ": " + str(src.joints.size()) + " joints is over the limit of " + str(limits_.max_joints) +
+                     " (max_joints)");
             Skin d;
             for (int j : src.joints) {
-                if (j < 0 || size_t(j) >= g_.nodes.size()) fail(at + ": joint node " + std::to_string(j) + " does not exist");
+                if (j < 0 || size_t(j) >= g_.nodes.size())
+                    fail(at + ": joint node " + std::to_string(j) + " does not exist");
                 d.joints.push_back(j);
             }
             d.inverse_bind.assign(d.joints.size(), glm::mat4(1.0f));
             if (src.inverseBindMatrices >= 0) {
-                const View v = view(src.inverseBindMatrices, at + " inverseBindMatrices", {TINYGLTF_TYPE_MAT4}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
-                if (v.count < d.joints.size()) fail(at + ": inverseBindMatrices accessor " + std::to_string(src.inverseBindMatrices) + " has " + str(v.count) + " matrices for " + str(d.joints.size()) + " joints");
+                const View v = view(src.inverseBindMatrices, at + " inverseBindMatrices", {TINYGLTF_TYPE_MAT4},
+                                    {TINYGLTF_COMPONENT_TYPE_FLOAT});
+                if (v.count < d.joints.size())
+                    fail(at + ": inverseBindMatrices accessor " + std::to_string(src.inverseBindMatrices) + " has " +
+                         str(v.count) + " matrices for " + str(d.joints.size()) + " joints");
                 for (size_t j = 0; j < d.joints.size(); ++j)
                     for (int e = 0; e < 16; ++e) {
                         glm::value_ptr(d.inverse_bind[j])[e] = component(v, j, e);
-                        if (!std::isfinite(glm::value_ptr(d.inverse_bind[j])[e])) fail(at + ": inverse bind matrix " + str(j) + " is not finite");
+                        if (!std::isfinite(glm::value_ptr(d.inverse_bind[j])[e]))
+                            fail(at + ": inverse bind matrix " + str(j) + " is not finite");
                     }
             }
             m_.skins.push_back(std::move(d));
@@ -796,8 +915,10 @@ private:
             for (size_t c = 0; c < src.channels.size(); ++c) {
                 const auto &ch = src.channels[c];
                 const std::string cat = at + " channel " + str(c);
-                if (ch.target_node < 0 || size_t(ch.target_node) >= g_.nodes.size()) fail(cat + ": target node " + std::to_string(ch.target_node) + " does not exist");
-                if (ch.sampler < 0 || size_t(ch.sampler) >= src.samplers.size()) fail(cat + ": sampler " + std::to_string(ch.sampler) + " does not exist");
+                if (ch.target_node < 0 || size_t(ch.target_node) >= g_.nodes.size())
+                    fail(cat + ": target node " + std::to_string(ch.target_node) + " does not exist");
+                if (ch.sampler < 0 || size_t(ch.sampler) >= src.samplers.size())
+                    fail(cat + ": sampler " + std::to_string(ch.sampler) + " does not exist");
                 const auto &s = src.samplers[size_t(ch.sampler)];
                 Channel out;
                 out.node = ch.target_node;
@@ -807,37 +928,49 @@ private:
                 else if (ch.target_path == "weights") {
                     out.path = Channel::weights;
                     out.width = uint32_t(m_.nodes[size_t(ch.target_node)].weights.size());
-                    if (out.width == 0) fail(cat + ": animates the weights of node " + std::to_string(ch.target_node) + ", whose mesh has no morph targets");
-                } else fail(cat + ": target path '" + ch.target_path + "' is not translation, rotation, scale or weights");
+                    if (out.width == 0)
+                        fail(cat + ": animates the weights of node " + std::to_string(ch.target_node) +
+                             ", whose mesh has no morph targets");
+                } else
+                    fail(cat + ": target path '" + ch.target_path + "' is not translation, rotation, scale or weights");
                 if (s.interpolation == "CUBICSPLINE") out.interpolation = Channel::cubic;
                 else if (s.interpolation == "STEP") out.interpolation = Channel::step;
-                else if (s.interpolation != "LINEAR" && !s.interpolation.empty()) fail(cat + ": interpolation '" + s.interpolation + "' is unknown");
+                else if (s.interpolation != "LINEAR" && !s.interpolation.empty())
+                    fail(cat + ": interpolation '" + s.interpolation + "' is unknown");
                 const View in = view(s.input, cat + " input", {TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
                 // Weights are scalars, one per target and key; rotations and weights may be
                 // normalized integers (glTF 2.0, 3.11).
                 const bool weights = out.path == Channel::weights;
-                const View ov = view(s.output, cat + " output",
-                                     {weights ? TINYGLTF_TYPE_SCALAR : out.width == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3},
-                                     out.path == Channel::rotation || weights
-                                         ? std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                                            TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}
-                                         : std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT});
+                const View ov =
+                    view(s.output, cat + " output",
+                         {weights          ? TINYGLTF_TYPE_SCALAR
+                          : out.width == 4 ? TINYGLTF_TYPE_VEC4
+                                           : TINYGLTF_TYPE_VEC3},
+                         out.path == Channel::rotation || weights
+                             ? std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}
+                             : std::vector<int>{TINYGLTF_COMPONENT_TYPE_FLOAT});
                 if (ov.component != TINYGLTF_COMPONENT_TYPE_FLOAT && !ov.normalized)
-                    fail(cat + ": output accessor " + std::to_string(s.output) + " has integer components that are not normalized");
+                    fail(cat + ": output accessor " + std::to_string(s.output) +
+                         " has integer components that are not normalized");
                 const size_t per_key = out.interpolation == Channel::cubic ? 3 : 1;
                 const size_t scalars = weights ? out.width : 1; // accessor elements per value
                 if (ov.count / scalars != in.count * per_key || ov.count % scalars != 0)
-                    fail(cat + ": output accessor " + std::to_string(s.output) + " has " + str(ov.count) + " elements for " + str(in.count) + " keys (" +
-                         str(per_key * scalars) + " per key)");
+                    fail(cat + ": output accessor " + std::to_string(s.output) + " has " + str(ov.count) +
+                         " elements for " + str(in.count) + " keys (" + str(per_key * scalars) + " per key)");
                 for (size_t i = 0; i < in.count; ++i) {
                     const float t = component(in, i, 0);
                     if (!std::isfinite(t) || t < 0 || (i > 0 && t < out.times.back()))
-                        fail(cat + ": input accessor " + std::to_string(s.input) + " key " + str(i) + " time is negative, not finite or decreasing");
+                        fail(cat + ": input accessor " + std::to_string(s.input) + " key " + str(i) +
+                             " time is negative, not finite or decreasing");
                     out.times.push_back(t);
                 }
                 for (size_t i = 0; i < ov.count * (weights ? 1 : out.width); ++i) {
                     const float v = weights ? component(ov, i, 0) : component(ov, i / out.width, int(i % out.width));
-                    if (!std::isfinite(v)) fail(cat + ": output accessor " + std::to_string(s.output) + " number " + str(i) + " is not finite");
+                    if (!std::isfinite(v))
+                        fail(cat + ": output accessor " + std::to_string(s.output) + " number " + str(i) +
+                             " is not finite");
                     out.values.push_back(v);
                 }
                 d.duration = std::max(d.duration, out.times.back());
@@ -866,8 +999,10 @@ private:
                 if (mo < 0) continue;
                 if (m_.morphs[size_t(mo)].node < 0) m_.morphs[size_t(mo)].node = int(k);
                 else if (m_.morphs[size_t(mo)].node != int(k))
-                    warn("mesh " + std::to_string(n.mesh) + " has morph targets and is drawn by nodes " + std::to_string(m_.morphs[size_t(mo)].node) +
-                         " and " + str(k) + "; every node draws it with node " + std::to_string(m_.morphs[size_t(mo)].node) + "'s weights");
+                    warn("mesh " + std::to_string(n.mesh) + " has morph targets and is drawn by nodes " +
+                         std::to_string(m_.morphs[size_t(mo)].node) + " and " + str(k) +
+                         "; every node draws it with node " + std::to_string(m_.morphs[size_t(mo)].node) +
+                         "'s weights");
             }
             if (n.skin >= 0) {
                 const Skin &s = m_.skins[size_t(n.skin)];
@@ -877,14 +1012,18 @@ private:
                     for (uint32_t i = prim.first_vertex; i < prim.first_vertex + prim.vertex_count; ++i)
                         for (int c = 0; c < 4; ++c)
                             if (m_.skinning[i].weights[c] > 0 && m_.skinning[i].joints[c] >= s.joints.size())
-                                fail("mesh " + std::to_string(n.mesh) + ": JOINTS_0 value " + std::to_string(m_.skinning[i].joints[c]) + " is past skin " +
-                                     std::to_string(n.skin) + "'s " + str(s.joints.size()) + " joints (node " + str(k) + ")");
+                                fail("mesh " + std::to_string(n.mesh) + ": JOINTS_0 value " +
+                                     std::to_string(m_.skinning[i].joints[c]) + " is past skin " +
+                                     std::to_string(n.skin) + "'s " + str(s.joints.size()) + " joints (node " + str(k) +
+                                     ")");
                 }
                 if (skinned_by_.size() < m_.primitives.size()) skinned_by_.resize(m_.primitives.size(), -1);
                 for (uint32_t p : d.primitives)
                     if (m_.primitives[p].skinned) {
                         if (skinned_by_[p] >= 0 && skinned_by_[p] != n.skin)
-                            fail("mesh " + std::to_string(n.mesh) + " is skinned by skins " + std::to_string(skinned_by_[p]) + " and " + std::to_string(n.skin) + "; one skin per mesh is supported");
+                            fail("mesh " + std::to_string(n.mesh) + " is skinned by skins " +
+                                 std::to_string(skinned_by_[p]) + " and " + std::to_string(n.skin) +
+                                 "; one skin per mesh is supported");
                         skinned_by_[p] = n.skin;
                     }
             }
@@ -892,7 +1031,8 @@ private:
         }
         // A skinned primitive drawn without a skin keeps its rest pose.
         for (auto &p : m_.primitives)
-            if (p.skinned && (skinned_by_.empty() || skinned_by_[size_t(&p - m_.primitives.data())] < 0)) p.skinned = false;
+            if (p.skinned && (skinned_by_.empty() || skinned_by_[size_t(&p - m_.primitives.data())] < 0))
+                p.skinned = false;
     }
 
     struct Range {
@@ -923,7 +1063,8 @@ namespace {
 Model load_unchecked(const std::string &name, const std::vector<unsigned char> &bytes, const Limits &limits,
                      const ReadFile &read_file, const DecodeImage &decode_image) {
     if (bytes.size() > limits.max_file_bytes)
-        throw ModelError(name + ": " + str(bytes.size()) + " bytes is over the limit of " + str(limits.max_file_bytes) + " (max_file_bytes)");
+        throw ModelError(name + ": " + str(bytes.size()) + " bytes is over the limit of " + str(limits.max_file_bytes) +
+                         " (max_file_bytes)");
     if (bytes.empty()) throw ModelError(name + ": the file is empty");
     const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     if (glb) check_glb(name, bytes);
@@ -943,11 +1084,13 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
         std::vector<unsigned char> prepared;
         const std::vector<unsigned char> &in = prepare_compressed(bytes, glb, prepared, fallbacks) ? prepared : bytes;
         ok = glb ? loader.LoadBinaryFromMemory(&g, &err, &warn, in.data(), unsigned(in.size()), "")
-                 : loader.LoadASCIIFromString(&g, &err, &warn, reinterpret_cast<const char *>(in.data()), unsigned(in.size()), "");
+                 : loader.LoadASCIIFromString(&g, &err, &warn, reinterpret_cast<const char *>(in.data()),
+                                              unsigned(in.size()), "");
     } catch (const std::exception &e) {
         throw ModelError(name + ": the glTF parser failed: " + e.what());
     }
-    if (!ctx.failure.empty()) throw ModelError(ctx.failure.rfind(name, 0) == 0 ? ctx.failure : name + ": " + ctx.failure);
+    if (!ctx.failure.empty())
+        throw ModelError(ctx.failure.rfind(name, 0) == 0 ? ctx.failure : name + ": " + ctx.failure);
     // tinygltf can answer success with errors; either one refuses the file.
     auto tidy = [](std::string s) {
         while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
@@ -956,7 +1099,8 @@ Model load_unchecked(const std::string &name, const std::vector<unsigned char> &
         return s;
     };
     if (!ok || !err.empty())
-        throw ModelError(name + ": not a valid glTF 2.0 file: " + (err.empty() ? std::string("the parser refused it") : tidy(err)));
+        throw ModelError(
+            name + ": not a valid glTF 2.0 file: " + (err.empty() ? std::string("the parser refused it") : tidy(err)));
     decode_meshopt(name, g, limits, fallbacks);
     decode_draco(name, g, limits);
     Model m;
@@ -1005,7 +1149,8 @@ void sample_channel(const Channel &c, float at, float *out) {
         const float s2 = s * s, s3 = s2 * s;
         const float *v0 = value(k0), *b0 = v0 + w, *v1 = value(k1), *a1 = v1 - w;
         for (size_t e = 0; e < w; ++e)
-            out[e] = (2 * s3 - 3 * s2 + 1) * v0[e] + td * (s3 - 2 * s2 + s) * b0[e] + (-2 * s3 + 3 * s2) * v1[e] + td * (s3 - s2) * a1[e];
+            out[e] = (2 * s3 - 3 * s2 + 1) * v0[e] + td * (s3 - 2 * s2 + s) * b0[e] + (-2 * s3 + 3 * s2) * v1[e] +
+                     td * (s3 - s2) * a1[e];
     } else if (c.path == Channel::rotation) {
         const float *a0 = value(k0), *a1 = value(k1);
         const glm::quat q = glm::slerp(glm::quat(a0[3], a0[0], a0[1], a0[2]), glm::quat(a1[3], a1[0], a1[1], a1[2]), s);
@@ -1051,7 +1196,8 @@ std::vector<glm::mat4> pose_nodes(const Model &model, int animation, double time
     const size_t n = model.nodes.size();
     std::vector<glm::vec3> t(n), s(n);
     std::vector<glm::quat> r(n);
-    for (size_t k = 0; k < n; ++k) t[k] = model.nodes[k].translation, r[k] = model.nodes[k].rotation, s[k] = model.nodes[k].scale;
+    for (size_t k = 0; k < n; ++k)
+        t[k] = model.nodes[k].translation, r[k] = model.nodes[k].rotation, s[k] = model.nodes[k].scale;
     float at = 0;
     if (const Animation *a = playing(model, animation, time, at))
         for (const Channel &c : a->channels) {
@@ -1139,14 +1285,16 @@ bool model_bounds(const Model &model, const std::vector<glm::mat4> &world, const
             } else {
                 const glm::mat4 &m = world[size_t(d.node)];
                 for (int c = 0; c < 8; ++c) {
-                    const glm::vec3 corner((c & 1) ? prim.hi.x : prim.lo.x, (c & 2) ? prim.hi.y : prim.lo.y, (c & 4) ? prim.hi.z : prim.lo.z);
+                    const glm::vec3 corner((c & 1) ? prim.hi.x : prim.lo.x, (c & 2) ? prim.hi.y : prim.lo.y,
+                                           (c & 4) ? prim.hi.z : prim.lo.z);
                     const glm::vec3 w = glm::vec3(m * glm::vec4(corner, 1.0f));
                     lo = glm::min(lo, w), hi = glm::max(hi, w);
                 }
             }
             any = true;
         }
-    return any && std::isfinite(lo.x) && std::isfinite(hi.x) && std::isfinite(lo.y) && std::isfinite(hi.y) && std::isfinite(lo.z) && std::isfinite(hi.z);
+    return any && std::isfinite(lo.x) && std::isfinite(hi.x) && std::isfinite(lo.y) && std::isfinite(hi.y) &&
+           std::isfinite(lo.z) && std::isfinite(hi.z);
 }
 
 } // namespace models

@@ -18,9 +18,9 @@ namespace models {
 // Refusals happen before the memory they guard is spent: from headers, accessor counts and
 // image headers, never after decoding.
 struct Limits {
-    uint64_t max_file_bytes = 64ull << 20;     // the .gltf/.glb and each external buffer
-    uint64_t max_vertices = 1u << 20;          // summed over every primitive, after repair
-    uint32_t max_joints = 256;                 // per skin
+    uint64_t max_file_bytes = 64ull << 20;           // the .gltf/.glb and each external buffer
+    uint64_t max_vertices = 1u << 20;                // summed over every primitive, after repair
+    uint32_t max_joints = 256;                       // per skin
     uint64_t max_texture_pixels = 4096ull * 4096ull; // per image
 };
 
@@ -45,7 +45,7 @@ struct Skinning { // parallel to `vertices` when the model has skins
 };
 
 struct Primitive {
-    uint32_t first_index = 0, index_count = 0;  // triangles in Model::indices
+    uint32_t first_index = 0, index_count = 0;   // triangles in Model::indices
     uint32_t first_vertex = 0, vertex_count = 0; // its own range of Model::vertices
     int material = -1;                           // -1: the default material
     bool skinned = false;                        // has JOINTS_0 and WEIGHTS_0
@@ -58,25 +58,25 @@ struct Primitive {
 // drawn.
 struct Morph {
     uint32_t first_vertex = 0, count = 0, targets = 0;
-    int node = -1; // whose weights it takes: the first node that draws its mesh
+    int node = -1;                           // whose weights it takes: the first node that draws its mesh
     std::vector<glm::vec3> position, normal; // normal empty when the mesh has flat normals
 };
 
 // GL's enums, as glTF stores them; an absent filter is the spec's "auto": linear, mipmapped.
 struct Sampler {
-    int mag_filter = 0x2601;             // GL_LINEAR
-    int min_filter = 0x2703;             // GL_LINEAR_MIPMAP_LINEAR
+    int mag_filter = 0x2601;              // GL_LINEAR
+    int min_filter = 0x2703;              // GL_LINEAR_MIPMAP_LINEAR
     int wrap_s = 0x2901, wrap_t = 0x2901; // GL_REPEAT
 };
 
 struct Material {
     glm::vec4 base_color{1.0f};
-    int texture = -1;              // into Model::textures (an image)
-    int sampler = -1;              // into Model::samplers; -1: the defaults
-    int tex_coord = 0;             // which TEXCOORD_n the texture reads (0 or 1)
-    glm::mat3 uv_transform{1.0f};  // KHR_texture_transform: offset * rotation * scale
-    bool double_sided = false;     // else back faces are culled
-    bool mask = false; // alphaMode MASK
+    int texture = -1;             // into Model::textures (an image)
+    int sampler = -1;             // into Model::samplers; -1: the defaults
+    int tex_coord = 0;            // which TEXCOORD_n the texture reads (0 or 1)
+    glm::mat3 uv_transform{1.0f}; // KHR_texture_transform: offset * rotation * scale
+    bool double_sided = false;    // else back faces are culled
+    bool mask = false;            // alphaMode MASK
     float cutoff = 0.5f;
     bool blend = false; // alphaMode BLEND: drawn blended after the opaque scene
 };
@@ -99,7 +99,7 @@ struct Node {
 };
 
 struct Skin {
-    std::vector<int> joints;            // node indices
+    std::vector<int> joints;             // node indices
     std::vector<glm::mat4> inverse_bind; // one per joint
 };
 
@@ -107,8 +107,8 @@ struct Channel {
     int node = -1;
     enum Path { translation, rotation, scale, weights } path = translation;
     enum Interpolation { linear, step, cubic } interpolation = linear;
-    uint32_t width = 3;        // numbers per value: 3, 4 (rotation, x y z w) or the morph targets
-    std::vector<float> times;  // seconds, non-decreasing
+    uint32_t width = 3;       // numbers per value: 3, 4 (rotation, x y z w) or the morph targets
+    std::vector<float> times; // seconds, non-decreasing
     // Per key: one value, or for CUBICSPLINE in-tangent, value, out-tangent (glTF's order).
     std::vector<float> values;
 };
@@ -150,7 +150,8 @@ using ReadFile = std::function<std::vector<unsigned char>(const std::string &uri
 // Decodes an encoded image (PNG or JPEG: embedded in the model or read from an external file
 // through ReadFile) to 8-bit RGBA, refusing from its header an image over max_pixels; `name`
 // ("model.glb: image 0") opens every message it throws.
-using DecodeImage = std::function<Texture(const std::string &name, const std::vector<unsigned char> &bytes, uint64_t max_pixels)>;
+using DecodeImage =
+    std::function<Texture(const std::string &name, const std::vector<unsigned char> &bytes, uint64_t max_pixels)>;
 
 // Parses and validates `bytes` (a .gltf or a .glb) named `name` in messages. Throws ModelError.
 Model load_model(const std::string &name, const std::vector<unsigned char> &bytes, const Limits &limits,

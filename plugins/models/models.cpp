@@ -41,8 +41,8 @@ struct Loaded {
     GLuint vao = 0, vbo = 0, ibo = 0;
     std::vector<GLuint> textures; // by image index
     std::vector<GLuint> samplers; // by glTF sampler, then the default one
-    bool deformed = false; // skinned or morphed: vertices re-uploaded per pose
-    bool blended = false;  // has a primitive with an alphaMode BLEND material
+    bool deformed = false;        // skinned or morphed: vertices re-uploaded per pose
+    bool blended = false;         // has a primitive with an alphaMode BLEND material
     int posed_animation = -2;
     double posed_time = -1.0;
     std::vector<glm::mat4> world;
@@ -54,16 +54,25 @@ struct Loaded {
 class Models final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.models", "Models", 1, 0, 0,
+        return {"org.atoll.models",
+                "Models",
+                1,
+                0,
+                0,
                 "Any number of glTF 2.0 models: loaded once per file, validated, lit, shadowed, skinned and animated.",
-                {}, {"geometry"}};
+                {},
+                {"geometry"}};
     }
 
     explicit Models(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("models: cannot load OpenGL functions through the host");
-        max_file_mib_ = host.add_int("max_file_mib", 64, 1, 4096, "Largest model or external buffer file, MiB; a larger one is refused before it is read.");
-        max_vertices_ = host.add_int("max_vertices", 1 << 20, 1, 1 << 26, "Most vertices of one model; a model with more is refused from its accessor counts.");
+        max_file_mib_ =
+            host.add_int("max_file_mib", 64, 1, 4096,
+                         "Largest model or external buffer file, MiB; a larger one is refused before it is read.");
+        max_vertices_ =
+            host.add_int("max_vertices", 1 << 20, 1, 1 << 26,
+                         "Most vertices of one model; a model with more is refused from its accessor counts.");
         max_joints_ = host.add_int("max_joints", 256, 1, 65536, "Most joints of one skin.");
         max_texture_pixels_ = host.add_int("max_texture_pixels", 4096 * 4096, 1, 1 << 28,
                                            "Most pixels of one texture; a larger one is refused from its header.");
@@ -73,16 +82,22 @@ public:
         file.default_string = "";
         file_ = host.add_entity_parameter(kind_, file);
         position_ = host.add_entity_parameter(kind_, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0,
-                                                                     "Where the model's origin goes, world units.", ATOLL_PARAM_NO_RANGE));
-        rotation_ = host.add_entity_parameter(kind_, atl::vec3_param("rotation", ATOLL_PARAM_VEC3, {0, 0, 0}, -360, 360,
-                                                                     "Degrees about x, y and z (applied z, then x, then y)."));
-        scale_ = host.add_entity_parameter(kind_, atl::vec3_param("scale", ATOLL_PARAM_VEC3, {1, 1, 1}, 1e-4, 1e6, "Scale along x, y, z."));
+                                                                     "Where the model's origin goes, world units.",
+                                                                     ATOLL_PARAM_NO_RANGE));
+        rotation_ =
+            host.add_entity_parameter(kind_, atl::vec3_param("rotation", ATOLL_PARAM_VEC3, {0, 0, 0}, -360, 360,
+                                                             "Degrees about x, y and z (applied z, then x, then y)."));
+        scale_ = host.add_entity_parameter(
+            kind_, atl::vec3_param("scale", ATOLL_PARAM_VEC3, {1, 1, 1}, 1e-4, 1e6, "Scale along x, y, z."));
         visible_ = host.add_entity_parameter(kind_, atl::bool_param("visible", true, "Drawn in the colour pass."));
         casts_ = host.add_entity_parameter(kind_, atl::bool_param("casts_shadows", true, "Drawn into shadow maps."));
-        animation_ = host.add_entity_parameter(kind_, atl::int_param("animation", 0, -1, 1023,
-                                                                     "Which of the file's animations plays, looped (-1: the rest pose; a model without animations always rests)."));
+        animation_ =
+            host.add_entity_parameter(kind_, atl::int_param("animation", 0, -1, 1023,
+                                                            "Which of the file's animations plays, looped (-1: the "
+                                                            "rest pose; a model without animations always rests)."));
 
-        depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
+        depth_program_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         atl::PassSpec spec{"models.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
         spec.order = 20; // after the terrain (0) and primitives (10): all depth-test against each other
         spec.optional_reads = atl::lighting::k_optional_reads;
@@ -90,8 +105,9 @@ public:
             sync();
             const auto f = atl::lighting::features(ctx);
             const GLuint program = variants_.get(f, [&](const std::string &defines) {
-                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
-                                                  defines);
+                return this->host().build_program(
+                    {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
+                    defines);
             });
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, k_opaque, ctx.time(), k_all);
@@ -113,8 +129,9 @@ public:
             sync();
             const auto f = atl::lighting::features(ctx);
             const GLuint program = variants_.get(f, [&](const std::string &defines) {
-                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
-                                                  defines);
+                return this->host().build_program(
+                    {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
+                    defines);
             });
             bindings_.bind(ctx, f);
             blend_target_.bind(ctx, GL_LESS);
@@ -129,12 +146,15 @@ public:
         // Still and animated models are two drawables, so only animated ones (when any casts)
         // make shadow maps re-render every frame.
         host.add_drawable(
-            "models.still", ATOLL_PHASE_DEPTH, [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, k_casters, dc.time, k_still); },
-            {}, {}, 0, [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_still, mn, mx); });
+            "models.still", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, k_casters, dc.time, k_still); }, {},
+            {}, 0,
+            [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_still, mn, mx); });
         host.add_drawable(
             "models.animated", ATOLL_PHASE_DEPTH,
-            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, k_casters, dc.time, k_animated); }, {}, {},
-            ATOLL_DRAWABLE_ANIMATED, [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_animated, mn, mx); });
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, k_casters, dc.time, k_animated); },
+            {}, {}, ATOLL_DRAWABLE_ANIMATED,
+            [this](const atoll_draw_context &dc, auto &mn, auto &mx) { return bounds(dc.time, k_animated, mn, mx); });
     }
 
     ~Models() override {
@@ -188,8 +208,8 @@ private:
         synced_ = true, generation_ = generation, error_.clear();
         placed_.clear();
         const models::Limits lim = limits();
-        if (lim.max_file_bytes != limits_.max_file_bytes || lim.max_vertices != limits_.max_vertices || lim.max_joints != limits_.max_joints ||
-            lim.max_texture_pixels != limits_.max_texture_pixels) {
+        if (lim.max_file_bytes != limits_.max_file_bytes || lim.max_vertices != limits_.max_vertices ||
+            lim.max_joints != limits_.max_joints || lim.max_texture_pixels != limits_.max_texture_pixels) {
             for (auto &[_, l] : files_) release(l);
             files_.clear();
             limits_ = lim;
@@ -200,7 +220,8 @@ private:
         for (const atl::Entity &e : h.entities(kind_)) {
             const std::string file = e.get_string(file_);
             if (file.empty()) {
-                refuse("models: model '" + e.name() + "' has no file; set its \"file\" to a .gltf or .glb beside the scene");
+                refuse("models: model '" + e.name() +
+                       "' has no file; set its \"file\" to a .gltf or .glb beside the scene");
                 continue;
             }
             Loaded &l = load(file);
@@ -217,11 +238,13 @@ private:
             int animation = int(e.get_int(animation_));
             const int count = int(l.model->animations.size());
             if (animation >= count && count > 0) {
-                refuse("models: model '" + e.name() + "': animation " + std::to_string(animation) + " does not exist; " + file + " has " +
-                       std::to_string(count) + " (0.." + std::to_string(count - 1) + ", or -1 for the rest pose)");
+                refuse("models: model '" + e.name() + "': animation " + std::to_string(animation) +
+                       " does not exist; " + file + " has " + std::to_string(count) + " (0.." +
+                       std::to_string(count - 1) + ", or -1 for the rest pose)");
                 continue;
             }
-            if (animation >= count || (animation >= 0 && !(l.model->animations[size_t(animation)].duration > 0))) animation = -1;
+            if (animation >= count || (animation >= 0 && !(l.model->animations[size_t(animation)].duration > 0)))
+                animation = -1;
             placed_.push_back({&l, e.name(), m, e.get_bool(visible_), e.get_bool(casts_), animation});
         }
     }
@@ -237,7 +260,9 @@ private:
         const auto start = std::chrono::steady_clock::now();
         try {
             const auto bytes = host().read_file("scene:" + file, limits_.max_file_bytes);
-            auto read = [&](const std::string &uri, uint64_t max_bytes) { return host().read_file("scene:" + dir + uri, max_bytes); };
+            auto read = [&](const std::string &uri, uint64_t max_bytes) {
+                return host().read_file("scene:" + dir + uri, max_bytes);
+            };
             auto decode = [&](const std::string &name, const std::vector<unsigned char> &encoded, uint64_t max_pixels) {
                 const atl::Image image = host().decode_image(encoded.data(), encoded.size(), name, max_pixels);
                 const atoll_image &raw = image.raw();
@@ -248,9 +273,13 @@ private:
                 const uint32_t n = raw.channels;
                 for (size_t i = 0; i < size_t(raw.width) * raw.height; ++i) {
                     const float *px = raw.pixels + i * n;
-                    const float rgba[4] = {px[0], n >= 3 ? px[1] : px[0], n >= 3 ? px[2] : px[0], n == 4 ? px[3] : n == 2 ? px[1] : 1.0f};
+                    const float rgba[4] = {px[0], n >= 3 ? px[1] : px[0], n >= 3 ? px[2] : px[0],
+                                           n == 4   ? px[3]
+                                           : n == 2 ? px[1]
+                                                    : 1.0f};
                     for (int c = 0; c < 4; ++c)
-                        t.rgba[i * 4 + size_t(c)] = std::isfinite(rgba[c]) ? uint8_t(std::lround(std::clamp(rgba[c], 0.0f, 1.0f) * 255.0f)) : 0;
+                        t.rgba[i * 4 + size_t(c)] =
+                            std::isfinite(rgba[c]) ? uint8_t(std::lround(std::clamp(rgba[c], 0.0f, 1.0f) * 255.0f)) : 0;
                 }
                 return t;
             };
@@ -265,9 +294,12 @@ private:
         glFinish(); // the upload belongs to the load time
         using ms = std::chrono::duration<double, std::milli>;
         char text[160];
-        std::snprintf(text, sizeof text, "%zu vertices, %zu triangles, %zu textures, %zu animations in %.1f ms (read and checked %.1f, uploaded %.1f)",
-                      l.model->vertices.size(), l.model->indices.size() / 3, l.model->textures.size(), l.model->animations.size(),
-                      ms(std::chrono::steady_clock::now() - start).count(), ms(parsed - start).count(), ms(std::chrono::steady_clock::now() - parsed).count());
+        std::snprintf(text, sizeof text,
+                      "%zu vertices, %zu triangles, %zu textures, %zu animations in %.1f ms (read and checked %.1f, "
+                      "uploaded %.1f)",
+                      l.model->vertices.size(), l.model->indices.size() / 3, l.model->textures.size(),
+                      l.model->animations.size(), ms(std::chrono::steady_clock::now() - start).count(),
+                      ms(parsed - start).count(), ms(std::chrono::steady_clock::now() - parsed).count());
         host().log(ATOLL_LOG_INFO, "models: loaded " + file + ": " + text);
         return l;
     }
@@ -275,7 +307,8 @@ private:
     void upload(Loaded &l) {
         const models::Model &m = *l.model;
         l.deformed = !m.skinning.empty() || !m.morphs.empty();
-        for (const auto &prim : m.primitives) l.blended = l.blended || (prim.material >= 0 && m.materials[size_t(prim.material)].blend);
+        for (const auto &prim : m.primitives)
+            l.blended = l.blended || (prim.material >= 0 && m.materials[size_t(prim.material)].blend);
         glCreateBuffers(1, &l.vbo);
         glNamedBufferStorage(l.vbo, GLsizeiptr(std::max<size_t>(1, m.vertices.size()) * sizeof(models::Vertex)),
                              m.vertices.empty() ? nullptr : m.vertices.data(), l.deformed ? GL_DYNAMIC_STORAGE_BIT : 0);
@@ -286,8 +319,9 @@ private:
         glVertexArrayVertexBuffer(l.vao, 0, l.vbo, 0, sizeof(models::Vertex));
         glVertexArrayElementBuffer(l.vao, l.ibo);
         const GLint sizes[] = {3, 3, 2, 2, 4};
-        const GLuint offsets[] = {offsetof(models::Vertex, position), offsetof(models::Vertex, normal), offsetof(models::Vertex, uv),
-                                  offsetof(models::Vertex, uv1), offsetof(models::Vertex, color)};
+        const GLuint offsets[] = {offsetof(models::Vertex, position), offsetof(models::Vertex, normal),
+                                  offsetof(models::Vertex, uv), offsetof(models::Vertex, uv1),
+                                  offsetof(models::Vertex, color)};
         for (GLuint a = 0; a < 5; ++a) {
             glEnableVertexArrayAttrib(l.vao, a);
             glVertexArrayAttribFormat(l.vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
@@ -392,7 +426,9 @@ private:
         l.posed_animation = animation, l.posed_time = time;
     }
 
-    static bool wanted(const Placed &p, unsigned which) { return (which & (p.animation >= 0 ? k_animated : k_still)) != 0; }
+    static bool wanted(const Placed &p, unsigned which) {
+        return (which & (p.animation >= 0 ? k_animated : k_still)) != 0;
+    }
 
     bool bounds(double time, unsigned which, std::array<float, 3> &mn, std::array<float, 3> &mx) {
         sync();
@@ -403,7 +439,8 @@ private:
             pose(*p.file, p.animation, time);
             if (!p.file->has_bounds) continue;
             for (int c = 0; c < 8; ++c) {
-                const glm::vec3 corner((c & 1) ? p.file->hi.x : p.file->lo.x, (c & 2) ? p.file->hi.y : p.file->lo.y, (c & 4) ? p.file->hi.z : p.file->lo.z);
+                const glm::vec3 corner((c & 1) ? p.file->hi.x : p.file->lo.x, (c & 2) ? p.file->hi.y : p.file->lo.y,
+                                       (c & 4) ? p.file->hi.z : p.file->lo.z);
                 const glm::vec3 w = glm::vec3(p.matrix * glm::vec4(corner, 1.0f));
                 lo = glm::min(lo, w), hi = glm::max(hi, w);
             }
@@ -459,12 +496,15 @@ private:
                     const bool blend = prim.material >= 0 && m.materials[size_t(prim.material)].blend;
                     if ((layer == k_opaque && blend) || (layer == k_blended && !blend)) continue;
                     const glm::mat4 model = prim.skinned ? p.matrix : p.matrix * l.world[size_t(d.node)];
-                    const glm::vec3 centre = 0.5f * (prim.lo + prim.hi); // bind pose: a skinned one's centre is approximate
+                    const glm::vec3 centre =
+                        0.5f * (prim.lo + prim.hi); // bind pose: a skinned one's centre is approximate
                     items.push_back({&l, model, k, (view * model * glm::vec4(centre, 1.0f)).z});
                 }
         }
         // Back to front, per primitive: view-space z is negative in front of the camera.
-        if (layer == k_blended) std::stable_sort(items.begin(), items.end(), [](const Item &a, const Item &b) { return a.depth < b.depth; });
+        if (layer == k_blended)
+            std::stable_sort(items.begin(), items.end(),
+                             [](const Item &a, const Item &b) { return a.depth < b.depth; });
         for (const Item &it : items) {
             const Loaded &l = *it.file;
             const models::Model &m = *l.model;

@@ -27,37 +27,47 @@ struct Mesh {
 class Primitives final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.primitives", "Primitives", 2, 0, 0,
-                "Any number of boxes, spheres and planes placed by parameters; lit and casting shadows.", {},
+        return {"org.atoll.primitives",
+                "Primitives",
+                2,
+                0,
+                0,
+                "Any number of boxes, spheres and planes placed by parameters; lit and casting shadows.",
+                {},
                 {"geometry"}};
     }
 
     explicit Primitives(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("primitives: cannot load OpenGL functions through the host");
-        const char *what[] = {"An axis-aligned box.", "A sphere.", "A square, horizontal plane (seen from both sides)."};
+        const char *what[] = {"An axis-aligned box.", "A sphere.",
+                              "A square, horizontal plane (seen from both sides)."};
         const char *names[] = {"box", "sphere", "plane"};
         for (int t = 0; t < 3; ++t) {
             auto &k = kinds_[t];
             k.kind = host.add_entity_kind(names[t], 4096, what[t]);
-            k.position = host.add_entity_parameter(k.kind, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 1, 0}, 0, 0,
-                                                                           "Centre, world units.", ATOLL_PARAM_NO_RANGE));
+            k.position =
+                host.add_entity_parameter(k.kind, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 1, 0}, 0, 0,
+                                                                  "Centre, world units.", ATOLL_PARAM_NO_RANGE));
             if (t == k_box)
-                k.size = host.add_entity_parameter(k.kind, atl::vec3_param("size", ATOLL_PARAM_VEC3, {2, 2, 2}, 0, 1e6, "Edge lengths."));
+                k.size = host.add_entity_parameter(
+                    k.kind, atl::vec3_param("size", ATOLL_PARAM_VEC3, {2, 2, 2}, 0, 1e6, "Edge lengths."));
             else if (t == k_sphere)
                 k.size = host.add_entity_parameter(k.kind, atl::float_param("radius", 1.0, 0.0, 1e6, "Radius."));
-            else
-                k.size = host.add_entity_parameter(k.kind, atl::float_param("size", 40.0, 0.0, 1e6, "Edge length."));
+            else k.size = host.add_entity_parameter(k.kind, atl::float_param("size", 40.0, 0.0, 1e6, "Edge length."));
             const std::array<float, 3> colors[] = {{0.8f, 0.3f, 0.25f}, {0.85f, 0.85f, 0.8f}, {0.55f, 0.6f, 0.5f}};
-            k.color = host.add_entity_parameter(k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, colors[t], 0, 64, "Albedo."));
+            k.color = host.add_entity_parameter(
+                k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, colors[t], 0, 64, "Albedo."));
             if (t != k_plane)
-                k.bob = host.add_entity_parameter(k.kind, atl::float_param("bob", 0.0, 0.0, 1e6,
-                                                                           "Vertical bobbing amplitude, world units (0 = still): an animated shadow caster."));
+                k.bob = host.add_entity_parameter(
+                    k.kind, atl::float_param(
+                                "bob", 0.0, 0.0, 1e6,
+                                "Vertical bobbing amplitude, world units (0 = still): an animated shadow caster."));
         }
         bob_period_ = host.add_float("bob_period", 2.0, 1e-3, 1e6, "Seconds per bobbing cycle.");
         build_meshes();
-        depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"},
-                                             {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
+        depth_program_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         atl::PassSpec spec{"primitives.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
         spec.order = 10; // after the terrain, which draws at 0: both depth-test against each other
         spec.optional_reads = atl::lighting::k_optional_reads;
@@ -177,7 +187,8 @@ private:
         const uint32_t base = uint32_t(v.size() / 6);
         for (int r = 0; r <= rings; ++r)
             for (int s = 0; s <= seg; ++s) {
-                const float th = glm::pi<float>() * float(r) / float(rings), ph = 2.0f * glm::pi<float>() * float(s) / float(seg);
+                const float th = glm::pi<float>() * float(r) / float(rings),
+                            ph = 2.0f * glm::pi<float>() * float(s) / float(seg);
                 const glm::vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
                 vertex(p, p);
             }
@@ -236,8 +247,9 @@ private:
         for (const auto &s : shapes()) {
             if (!wanted(s, which)) continue;
             // The unit box has edge 1, the unit sphere radius 1, the unit plane edge 1.
-            const glm::vec3 scale = s.type == k_sphere ? s.half : s.type == k_box ? 2.0f * s.half
-                                                                                   : glm::vec3(2.0f * s.half.x, 1, 2.0f * s.half.z);
+            const glm::vec3 scale = s.type == k_sphere ? s.half
+                                    : s.type == k_box  ? 2.0f * s.half
+                                                       : glm::vec3(2.0f * s.half.x, 1, 2.0f * s.half.z);
             one(*meshes[s.type], glm::scale(glm::translate(glm::mat4(1), place(s, time)), scale), s.color);
         }
         glBindVertexArray(0);

@@ -22,49 +22,48 @@ namespace {
 class Sky final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.sky", "Sky", 1, 0, 0,
-                "Gradient sky behind everything; clears colour and depth.", {}, {"sky"}};
+        return {"org.atoll.sky", "Sky", 1, 0, 0, "Gradient sky behind everything; clears colour and depth.", {},
+                {"sky"}};
     }
 
     explicit Sky(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("cannot load OpenGL functions through the host");
-        zenith_ = host.add_vec3("zenith_color", ATOLL_PARAM_COLOR, {0.12f, 0.32f, 0.75f}, 0, 64,
-                                "Colour straight up.");
-        horizon_ = host.add_vec3("horizon_color", ATOLL_PARAM_COLOR, {0.70f, 0.82f, 0.95f}, 0, 64,
-                                 "Colour at the horizon.");
-        ground_ = host.add_vec3("ground_color", ATOLL_PARAM_COLOR, {0.25f, 0.22f, 0.20f}, 0, 64,
-                                "Colour below the horizon.");
-        sharpness_ = host.add_float("sharpness", 1.0, 0.05, 16.0,
-                                    "How fast the horizon colour gives way to the zenith colour.");
+        zenith_ = host.add_vec3("zenith_color", ATOLL_PARAM_COLOR, {0.12f, 0.32f, 0.75f}, 0, 64, "Colour straight up.");
+        horizon_ =
+            host.add_vec3("horizon_color", ATOLL_PARAM_COLOR, {0.70f, 0.82f, 0.95f}, 0, 64, "Colour at the horizon.");
+        ground_ =
+            host.add_vec3("ground_color", ATOLL_PARAM_COLOR, {0.25f, 0.22f, 0.20f}, 0, 64, "Colour below the horizon.");
+        sharpness_ =
+            host.add_float("sharpness", 1.0, 0.05, 16.0, "How fast the horizon colour gives way to the zenith colour.");
         ground_fade_ = host.add_float("ground_fade", 4.0, 0.25, 1000.0,
                                       "How fast the horizon colour gives way to the ground colour below the "
                                       "horizon, per unit of the view direction's downward component.",
                                       ATOLL_PARAM_LOG_SCALE);
         exposure_ = host.add_float("exposure", 1.0, 0.0, 64.0, "Linear scale of the result.");
         static const double k_scales[] = {0.5, 0.25, 0.125, 0.0625};
-        scale_ = host.add_parameter(atl::quality_knob(
-            atl::float_param("resolution_scale", 1.0, 0.0625, 1.0,
-                             "Fraction of the output size the gradient is shaded at, then upsampled.",
-                             ATOLL_PARAM_LOG_SCALE),
-            1.0, k_scales));
+        scale_ = host.add_parameter(
+            atl::quality_knob(atl::float_param("resolution_scale", 1.0, 0.0625, 1.0,
+                                               "Fraction of the output size the gradient is shaded at, then upsampled.",
+                                               ATOLL_PARAM_LOG_SCALE),
+                              1.0, k_scales));
         sun_size_ = host.add_float("sun_size_degrees", 1.5, 0.0, 30.0,
                                    "Angular radius of the sun disc (0: no disc; the real sun's is 0.27).");
         sun_disc_ = host.add_float("sun_disc", 20.0, 0.0, 1000.0,
                                    "Radiance of the sun disc as a multiple of the light's colour * intensity.");
         sun_glow_ = host.add_float("sun_glow", 0.4, 0.0, 64.0,
                                    "Glow around the sun (in the sky and in the haze), times colour * intensity.");
-        sun_glow_sharpness_ = host.add_float("sun_glow_sharpness", 32.0, 1.0, 1e4,
-                                             "Exponent of the glow's cosine falloff: larger is tighter.",
-                                             ATOLL_PARAM_LOG_SCALE);
+        sun_glow_sharpness_ =
+            host.add_float("sun_glow_sharpness", 32.0, 1.0, 1e4,
+                           "Exponent of the glow's cosine falloff: larger is tighter.", ATOLL_PARAM_LOG_SCALE);
         haze_density_ = host.add_float("haze_density", 0.0, 0.0, 10.0,
                                        "Aerial perspective: haze per world unit at height 0 (0: no sky.haze pass).");
         haze_falloff_ = host.add_float("haze_height_falloff", 0.0, 0.0, 10.0,
                                        "Haze thins as exp(-falloff * height) above height 0 (0: uniform).");
-        program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                       {ATOLL_STAGE_FRAGMENT, "shaders/sky.frag"}});
-        upsample_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                        {ATOLL_STAGE_FRAGMENT, "shaders/upsample.frag"}});
+        program_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/sky.frag"}});
+        upsample_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/upsample.frag"}});
         glCreateVertexArrays(1, &vao_);
         // lights.data is optional: the graph runs the sky after the lighting plugin's upload when
         // one is loaded; without it the sky is the plain gradient, with no sun code compiled.
@@ -103,9 +102,9 @@ private:
         if (sun) bindings_.bind(ctx, lights); // checks the list's layout version
         GLuint &program = sun ? lit : plain;
         if (!program)
-            program = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                            {ATOLL_STAGE_FRAGMENT, fragment}},
-                                           sun ? "#define ATOLL_LIGHTS 1\n" : "");
+            program = host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}},
+                sun ? "#define ATOLL_LIGHTS 1\n" : "");
         return program;
     }
 

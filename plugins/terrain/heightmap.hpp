@@ -28,7 +28,7 @@ struct Heights {
     // The range the [0, 1] values stand for: metres for float and Terrain-RGB sources, the
     // stored fraction for integer greyscale (which is used as is, so 8/16-bit images keep 0).
     double low = 0, high = 1;
-    uint64_t voids = 0; // NaN, infinite or nodata texels, filled with the lowest valid height
+    uint64_t voids = 0;            // NaN, infinite or nodata texels, filled with the lowest valid height
     float at(int x, int z) const { // clamped to the edge
         x = std::clamp(x, 0, int(width) - 1);
         z = std::clamp(z, 0, int(height) - 1);
@@ -106,8 +106,10 @@ inline glm::vec3 normal_at(const Heights &h, int x, int z, float world_size, flo
                                                        std::max(dx, 1e-30f), std::max(dz, 1e-30f));
     }
     const int method = int(m);
-    const float sx = glsl::heightfield_slope(H(x - 2, z), H(x - 1, z), H(x, z), H(x + 1, z), H(x + 2, z), x, w, dx, method);
-    const float sz = glsl::heightfield_slope(H(x, z - 2), H(x, z - 1), H(x, z), H(x, z + 1), H(x, z + 2), z, n, dz, method);
+    const float sx =
+        glsl::heightfield_slope(H(x - 2, z), H(x - 1, z), H(x, z), H(x + 1, z), H(x + 2, z), x, w, dx, method);
+    const float sz =
+        glsl::heightfield_slope(H(x, z - 2), H(x, z - 1), H(x, z), H(x, z + 1), H(x, z + 2), z, n, dz, method);
     return glsl::heightfield_normal(sx, sz);
 }
 

@@ -20,7 +20,7 @@ using atl::terrain::Encoding;
 const char *const k_encodings[] = {"greyscale", "terrain_rgb", nullptr};
 const char *const k_methods[] = {"cross_products", "central", "central_clamp", "analytic", nullptr};
 const char *const k_method_aliases[] = {"seed", "cross_products", nullptr}; // older scene files' name
-constexpr int k_analytic_method = 3; // HEIGHTFIELD_ANALYTIC
+constexpr int k_analytic_method = 3;                                        // HEIGHTFIELD_ANALYTIC
 const char *const k_stages[] = {"vertex", "fragment", nullptr};
 // The `heightmap` names that are not files. analytic: heightfield_analytic (shaders/atoll/
 // heightfield.glsl) sampled and quantised here, the field whose exact normals (normal_method
@@ -40,17 +40,25 @@ std::string heightmap_path(const std::string &name) {
 class Terrain final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.terrain", "Terrain", 1, 0, 0,
-                "Heightmap terrain: displaced grid, height-field normals, sand/grass/rock shading.", {}, {"terrain"}};
+        return {"org.atoll.terrain",
+                "Terrain",
+                1,
+                0,
+                0,
+                "Heightmap terrain: displaced grid, height-field normals, sand/grass/rock shading.",
+                {},
+                {"terrain"}};
     }
 
     explicit Terrain(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("cannot load OpenGL functions through the host");
-        heightmap_ = host.add_string("heightmap", k_island, "island (or empty): the generated island; analytic: "
+        heightmap_ = host.add_string("heightmap", k_island,
+                                     "island (or empty): the generated island; analytic: "
                                      "the test field; else an image file relative to the scene's folder "
                                      "(any format, found by content; ./island for a file named island).");
-        encoding_ = add_enum("encoding", k_encodings, 0, "greyscale: one channel; terrain_rgb: "
+        encoding_ = add_enum("encoding", k_encodings, 0,
+                             "greyscale: one channel; terrain_rgb: "
                              "h = (R*65536 + G*256 + B)*0.1 - 10000 metres.");
         channel_ = host.add_int("channel", 0, 0, 3, "Channel holding heights (greyscale encoding).");
         nodata_ = host.add_float("nodata", -32768.0, -1e30, 1e30, "Height value marking voids; filled, never used.");
@@ -73,18 +81,22 @@ public:
         world_size_ = host.add_float("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.");
         height_scale_ = host.add_float("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.");
         // analytic is left out of the default sweep: it exists only for heightmap analytic.
-        method_ = add_enum("normal_method", k_methods, 1, "cross_products: the mean of four cross products "
+        method_ = add_enum("normal_method", k_methods, 1,
+                           "cross_products: the mean of four cross products "
                            "towards the neighbours, clamp-to-edge (the reference scene's); central: central "
                            "differences, one-sided at borders; central_clamp: clamp-to-edge borders; "
                            "analytic: exact (heightmap analytic only; the error reference).",
                            ATOLL_PARAM_QUALITY_KNOB, 1, 3, k_method_aliases);
-        stage_ = add_enum("normal_stage", k_stages, 0, "vertex: normals baked per texel, interpolated "
+        stage_ = add_enum("normal_stage", k_stages, 0,
+                          "vertex: normals baked per texel, interpolated "
                           "between grid vertices; fragment: computed per fragment from the heights.",
                           ATOLL_PARAM_QUALITY_KNOB, 1, 2);
         analytic_size_ = host.add_int("analytic_size", 513, 1, 8192, "Texels per side of heightmap analytic.");
-        analytic_bits_ = host.add_int("analytic_bits", 16, 0, 16, "Quantisation of heightmap analytic, like an "
+        analytic_bits_ = host.add_int("analytic_bits", 16, 0, 16,
+                                      "Quantisation of heightmap analytic, like an "
                                       "integer image of that many bits; 0 keeps 32-bit floats.");
-        rebake_ = host.add_bool("rebake_every_frame", false, "Bake the vertex-stage normals every frame, not once "
+        rebake_ = host.add_bool("rebake_every_frame", false,
+                                "Bake the vertex-stage normals every frame, not once "
                                 "per change, so a sweep's GPU time includes their cost (measurement only).");
         sand_level_ = host.add_float("sand_level", 0.12, 0.0, 1.0, "Height fraction where sand turns to grass.");
         blend_ = host.add_float("blend", 0.04, 0.0, 0.5, "Half-width of the sand-to-grass transition.");
@@ -92,11 +104,12 @@ public:
                              "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
         sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Sun colour.");
         ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Sky fill light.");
-        patches_ = host.add_int("tess_patches", 32, 1, 1024, "Patches per side of the tessellated variant (drawn "
+        patches_ = host.add_int("tess_patches", 32, 1, 1024,
+                                "Patches per side of the tessellated variant (drawn "
                                 "instead of the grid while a tessellation plugin offers its policy).");
         wireframe_ = host.add_bool("wireframe", false, "Draw the triangles' edges (either variant).");
-        depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
-                                             {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
+        depth_program_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         normal_program_ = host.build_program({{ATOLL_STAGE_COMPUTE, "shaders/normals.comp"}});
         glCreateVertexArrays(1, &vao_);
         // World-space normals in plan view, for the angular-error sweep (plugins/terrain/sweep):
@@ -120,8 +133,8 @@ public:
         atl::PassSpec policy{"terrain.tessellation", {}, {"terrain.tessellation"}, ATOLL_PASS_NO_FRAMEBUFFER};
         policy.optional_reads = atl::tessellation::k_optional_reads;
         host.add_pass(policy, [this](const atl::PassContext &ctx) { policy_.read(ctx); });
-        atl::PassSpec spec{"terrain.draw", {"scene.color", "scene.depth", "terrain.tessellation"},
-                           {"scene.color", "scene.depth"}};
+        atl::PassSpec spec{
+            "terrain.draw", {"scene.color", "scene.depth", "terrain.tessellation"}, {"scene.color", "scene.depth"}};
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) { draw_lit(ctx); });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
@@ -189,9 +202,9 @@ private:
 
         const auto f = atl::lighting::features(ctx);
         const GLuint program = resolve_.get(f, [&](const std::string &defines) {
-            return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/resolve.vert"},
-                                         {ATOLL_STAGE_FRAGMENT, "shaders/resolve.frag"}},
-                                        defines);
+            return host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/resolve.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/resolve.frag"}},
+                defines);
         });
         set_shading(program, ctx.camera());
         bindings_.bind(ctx, f);
@@ -288,9 +301,10 @@ private:
         const bool analytic = source == k_analytic;
         const int method = static_cast<int>(h.get_int(method_));
         if (method == k_analytic_method && !analytic)
-            throw atl::Error("normal_method analytic is exact only for heightmap analytic (the test field it "
-                             "differentiates), but heightmap is '" + source +
-                             "'; set normal_method to cross_products, central or central_clamp, or heightmap to analytic");
+            throw atl::Error(
+                "normal_method analytic is exact only for heightmap analytic (the test field it "
+                "differentiates), but heightmap is '" +
+                source + "'; set normal_method to cross_products, central or central_clamp, or heightmap to analytic");
         std::ostringstream source_key;
         if (analytic) {
             source_key << "analytic|" << h.get_int(analytic_size_) << '|' << h.get_int(analytic_bits_);
@@ -301,7 +315,8 @@ private:
         if (source_key.str() != source_key_) {
             source_key_.clear(); // stays clear if loading throws, so the next frame retries
             if (analytic)
-                load_analytic(static_cast<uint32_t>(h.get_int(analytic_size_)), static_cast<int>(h.get_int(analytic_bits_)));
+                load_analytic(static_cast<uint32_t>(h.get_int(analytic_size_)),
+                              static_cast<int>(h.get_int(analytic_bits_)));
             else
                 load(heightmap_path(source), static_cast<Encoding>(h.get_int(encoding_)),
                      static_cast<uint32_t>(h.get_int(channel_)), h.get_float(nodata_));
@@ -332,13 +347,13 @@ private:
                              std::to_string(image.height()) + " texels is over this GL's GL_MAX_TEXTURE_SIZE of " +
                              std::to_string(max_size) + "; resample it to at most " + std::to_string(max_size) +
                              " texels a side");
-        const auto heights = atl::terrain::decode(image.pixels(), image.width(), image.height(), image.channels(),
-                                                  raw.is_float != 0, encoding, channel, nodata,
-                                                  "heightmap '" + path + "'");
+        const auto heights =
+            atl::terrain::decode(image.pixels(), image.width(), image.height(), image.channels(), raw.is_float != 0,
+                                 encoding, channel, nodata, "heightmap '" + path + "'");
         std::ostringstream msg;
         msg << "heightmap '" << path << "': " << raw.width << "x" << raw.height << " " << raw.format << ", "
-            << raw.bits_per_channel << "-bit" << (raw.is_float ? " float" : "") << "; heights " << heights.low
-            << " to " << heights.high << (raw.is_float || encoding == Encoding::terrain_rgb ? " m" : " (fraction)")
+            << raw.bits_per_channel << "-bit" << (raw.is_float ? " float" : "") << "; heights " << heights.low << " to "
+            << heights.high << (raw.is_float || encoding == Encoding::terrain_rgb ? " m" : " (fraction)")
             << " mapped to 0..height_scale";
         if (heights.voids) msg << "; " << heights.voids << " void texel(s) filled with the lowest height";
         host().info(msg.str());
@@ -447,9 +462,9 @@ private:
     }
     // The lit (or normals-output) program with `defines`, in this frame's normal stage.
     GLuint build_lit(const std::string &defines) {
-        return host().build_program({{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"},
-                                     {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
-                                    lit_defines() + defines);
+        return host().build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/terrain.frag"}},
+            lit_defines() + defines);
     }
 
     void draw(const atoll_camera &cam, GLuint program, Mode mode, bool tessellated = false) {
@@ -509,8 +524,9 @@ private:
         glUseProgram(0);
     }
 
-    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, caster_step_, world_size_, height_scale_, method_, stage_,
-        analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_, patches_, wireframe_;
+    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, caster_step_, world_size_, height_scale_, method_,
+        stage_, analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_, patches_,
+        wireframe_;
     GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
     GLuint normals_out_programs_[2] = {}; // by fragment_stage()
     GLuint heights_tex_ = 0, normals_tex_ = 0;

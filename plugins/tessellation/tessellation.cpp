@@ -26,10 +26,16 @@ const char *const k_partitions[] = {"integer", "fractional_even", "fractional_od
 class Tessellation final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.tessellation", "Tessellation", 1, 0, 0,
-                "Distance and screen-space adaptive tessellation policy for any surface plugin, and the reference scene's "
-                "tessellated quad.",
-                {}, {"tessellation"}};
+        return {
+            "org.atoll.tessellation",
+            "Tessellation",
+            1,
+            0,
+            0,
+            "Distance and screen-space adaptive tessellation policy for any surface plugin, and the reference scene's "
+            "tessellated quad.",
+            {},
+            {"tessellation"}};
     }
 
     explicit Tessellation(atl::Host &host) : Plugin(host) {
@@ -42,16 +48,18 @@ public:
                              "; it needs OpenGL 4.0 tessellation shaders");
         gl_max_ = float(gl_max);
 
-        metric_ = host.add_parameter(atl::enum_param("metric", k_metrics, tess::k_distance,
-                                                     "uniform: every factor max_level; distance: the reference scene's ramp "
-                                                     "from max_level at near to min_level at far; screen: projected "
-                                                     "edge length over target_pixels; deviation: chords at most "
-                                                     "target_pixels from the surface, from its curvature."));
+        metric_ =
+            host.add_parameter(atl::enum_param("metric", k_metrics, tess::k_distance,
+                                               "uniform: every factor max_level; distance: the reference scene's ramp "
+                                               "from max_level at near to min_level at far; screen: projected "
+                                               "edge length over target_pixels; deviation: chords at most "
+                                               "target_pixels from the surface, from its curvature."));
         partition_ = host.add_parameter(atl::enum_param("partition", k_partitions, tess::k_fractional_odd,
                                                         "Spacing of the generated vertices (GLSL equal_spacing, "
                                                         "fractional_even_spacing, fractional_odd_spacing)."));
         near_ = host.add_float("near", 10.0, 0.0, 1e9, "Distance metric: at this distance and closer, max_level.");
-        far_ = host.add_float("far", 80.0, 0.0, 1e9, "Distance metric: at this distance and beyond, min_level; "
+        far_ = host.add_float("far", 80.0, 0.0, 1e9,
+                              "Distance metric: at this distance and beyond, min_level; "
                               "far <= near steps from max to min at near (no ramp).");
         min_level_ = host.add_float("min_level", 1.0, 1.0, 64.0, "Smallest factor any metric gives.");
         {
@@ -61,16 +69,19 @@ public:
                                  "Largest factor (also the uniform metric's), at most the GL's GL_MAX_TESS_GEN_LEVEL."),
                 64.0, sweep));
         }
-        target_ = host.add_float("target_pixels", 8.0, 1e-3, 1e6, "Screen metric: projected length of one "
+        target_ = host.add_float("target_pixels", 8.0, 1e-3, 1e6,
+                                 "Screen metric: projected length of one "
                                  "generated segment, pixels; deviation metric: largest distance of a generated "
                                  "triangle from the surface, pixels.");
-        quad_ = host.add_bool("quad", true, "Draw the plugin's own tessellated quad (off: the policy only, for "
+        quad_ = host.add_bool("quad", true,
+                              "Draw the plugin's own tessellated quad (off: the policy only, for "
                               "other surfaces).");
         center_ = host.add_vec3("quad_center", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0, "Centre of the quad, world units.",
                                 ATOLL_PARAM_NO_RANGE);
         size_ = host.add_float("quad_size", 40.0, 0.0, 1e6, "Edge length of the quad.");
         patches_ = host.add_int("quad_patches", 8, 1, 256, "Patches per side of the quad.");
-        bump_height_ = host.add_float("bump_height", 1.5, 0.0, 1e6, "Height of the bumps displacing the quad "
+        bump_height_ = host.add_float("bump_height", 1.5, 0.0, 1e6,
+                                      "Height of the bumps displacing the quad "
                                       "(0: the reference scene's flat quad).");
         bump_waves_ = host.add_float("bump_waves", 3.0, 0.0, 1e3, "Bumps across the quad, per side.");
         color_ = host.add_vec3("quad_color", ATOLL_PARAM_COLOR, {0.75f, 0.55f, 0.35f}, 0, 64, "Albedo of the quad.");
@@ -82,17 +93,16 @@ public:
         atl::PassSpec policy{"tessellation.policy", {}, {tess::k_resource}, ATOLL_PASS_NO_FRAMEBUFFER};
         host.add_pass(policy, [this](const atl::PassContext &ctx) { publish(ctx); });
 
-        atl::PassSpec spec{"tessellation.draw", {"scene.color", "scene.depth", tess::k_resource},
-                           {"scene.color", "scene.depth"}};
+        atl::PassSpec spec{
+            "tessellation.draw", {"scene.color", "scene.depth", tess::k_resource}, {"scene.color", "scene.depth"}};
         spec.order = 10; // with the other surfaces after the terrain; the depth test sorts them out
         spec.optional_reads = atl::lighting::k_optional_reads;
         spec.enabled = [this] { return drawn(); };
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             const auto f = atl::lighting::features(ctx);
             const uint32_t partition = policy_.header.z;
-            const GLuint program = variants_[partition].get(f, [&](const std::string &defines) {
-                return build("shaders/surface.frag", defines);
-            });
+            const GLuint program = variants_[partition].get(
+                f, [&](const std::string &defines) { return build("shaders/surface.frag", defines); });
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, true);
             glDisable(GL_DEPTH_TEST); // draw() enables it, as drawables are depth-tested
@@ -147,7 +157,8 @@ private:
                 warned_ = key;
                 if (far_d <= near_d)
                     h.warn("tessellation: far (" + std::to_string(far_d) + ") is not beyond near (" +
-                           std::to_string(near_d) + "): the distance metric steps from max_level to min_level at "
+                           std::to_string(near_d) +
+                           "): the distance metric steps from max_level to min_level at "
                            "near instead of ramping; set far > near for a ramp");
                 if (lo > hi)
                     h.warn("tessellation: min_level (" + std::to_string(lo) + ") is above max_level (" +
@@ -155,7 +166,8 @@ private:
             }
         }
         tess::PolicyData p{};
-        p.header = glm::uvec4(tess::k_layout_version, uint32_t(h.get_int(metric_)), uint32_t(h.get_int(partition_)), 0u);
+        p.header =
+            glm::uvec4(tess::k_layout_version, uint32_t(h.get_int(metric_)), uint32_t(h.get_int(partition_)), 0u);
         p.levels = glm::vec4(lo, std::min(hi, gl_max_), gl_max_, 0.0f);
         p.distance = glm::vec4(near_d, far_d, 0.0f, 0.0f);
         // Focal length in pixels from the projection's y scale (1 / tan(fov / 2)).
@@ -163,7 +175,8 @@ private:
         p.screen = glm::vec4(float(h.get_float(target_)), focal, float(ctx.width()), float(ctx.height()));
         p.eye = glm::vec4(cam.position[0], cam.position[1], cam.position[2], 0.0f);
         const GLuint buffer = ctx.buffer(tess::k_resource);
-        if (!buffer) throw atl::Error("tessellation.policy: the host gave no buffer for 'tessellation.policy'; update the host");
+        if (!buffer)
+            throw atl::Error("tessellation.policy: the host gave no buffer for 'tessellation.policy'; update the host");
         glNamedBufferSubData(buffer, 0, tess::k_bytes, &p);
         policy_ = p;
         buffer_ = buffer;
@@ -198,7 +211,9 @@ private:
         glProgramUniform1f(program, loc("u_curvature"), float(std::sqrt(2.0) * h.get_float(bump_height_) * k * k));
         const bool wire = h.get_bool(wireframe_);
         if (lit) {
-            auto set3 = [&](const char *name, std::array<float, 3> v) { glProgramUniform3f(program, loc(name), v[0], v[1], v[2]); };
+            auto set3 = [&](const char *name, std::array<float, 3> v) {
+                glProgramUniform3f(program, loc(name), v[0], v[1], v[2]);
+            };
             set3("u_albedo", h.get_vec3(color_));
             set3("u_eye", {cam.position[0], cam.position[1], cam.position[2]});
             // The default sun matches the terrain's and the primitives', so scenes look alike

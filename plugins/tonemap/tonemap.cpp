@@ -13,9 +13,14 @@ const char *const k_curves[] = {"none", "reinhard", "aces", nullptr};
 class Tonemap final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.tonemap", "Tone mapping", 1, 0, 0,
+        return {"org.atoll.tonemap",
+                "Tone mapping",
+                1,
+                0,
+                0,
                 "Exposure, a tone curve and the sRGB transfer: HDR scene.color/post.color to 8-bit display.color.",
-                {}, {"tonemap"}};
+                {},
+                {"tonemap"}};
     }
 
     explicit Tonemap(atl::Host &host) : Plugin(host) {
@@ -23,11 +28,11 @@ public:
             throw atl::Error("cannot load OpenGL functions through the host");
         ev_ = host.add_float("exposure_ev", 0.0, -16.0, 16.0,
                              "Exposure in stops: the HDR image is scaled by 2^exposure_ev before the curve.");
-        curve_ = host.add_parameter(atl::enum_param(
-            "curve", k_curves, 2,
-            "Tone curve: none (clip at 1), reinhard (x / (1 + x)) or aces (Narkowicz's fit of ACES)."));
-        program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"},
-                                       {ATOLL_STAGE_FRAGMENT, "shaders/tonemap.frag"}});
+        curve_ = host.add_parameter(
+            atl::enum_param("curve", k_curves, 2,
+                            "Tone curve: none (clip at 1), reinhard (x / (1 + x)) or aces (Narkowicz's fit of ACES)."));
+        program_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/tonemap.frag"}});
         glCreateVertexArrays(1, &vao_);
         host.add_resource("display.color", ATOLL_FORMAT_RGBA8);
         atl::PassSpec pass{"tonemap.display", {"scene.color"}, {"display.color"}};
@@ -43,8 +48,7 @@ public:
 private:
     void draw(const atl::PassContext &ctx) {
         const uint32_t post = ctx.texture("post.color");
-        glProgramUniform1f(program_, glGetUniformLocation(program_, "u_ev"),
-                           static_cast<float>(host().get_float(ev_)));
+        glProgramUniform1f(program_, glGetUniformLocation(program_, "u_ev"), static_cast<float>(host().get_float(ev_)));
         glProgramUniform1i(program_, glGetUniformLocation(program_, "u_curve"),
                            static_cast<GLint>(host().get_int(curve_)));
         glDisable(GL_DEPTH_TEST);

@@ -28,39 +28,47 @@ const char *const k_models[] = {"gerstner", "blend", nullptr};
 const char *const k_normal_methods[] = {"analytic", "finite_differences", nullptr};
 const char *const k_stages[] = {"fragment", "vertex", nullptr}; // shadow_stage, light_stage
 enum Model { k_gerstner = 0, k_blend = 1 };
-constexpr int k_tiles = 16;           // tiles per side: the unit of culling
-constexpr int k_cosines = 8;          // per heightmap of the blend model
-constexpr double k_steepness_limit = 1.0; // sum of Q k A at which crests fold into cusps
-constexpr GLuint k_wave_binding = 4;  // water.vert's WaterWaves (the lighting contract owns 3)
+constexpr int k_tiles = 16;                // tiles per side: the unit of culling
+constexpr int k_cosines = 8;               // per heightmap of the blend model
+constexpr double k_steepness_limit = 1.0;  // sum of Q k A at which crests fold into cusps
+constexpr GLuint k_wave_binding = 4;       // water.vert's WaterWaves (the lighting contract owns 3)
 constexpr size_t k_max_uniform_waves = 32; // up to this many, the set is compiled in (water.vert)
 
 class Water final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.water", "Water", 1, 0, 0,
+        return {"org.atoll.water",
+                "Water",
+                1,
+                0,
+                0,
                 "Animated water (Gerstner waves or the reference scene's heightmap blend), blended over the opaque "
-                "scene with Fresnel, depth tint, shore fade, lit and shadowed.", {}, {"water"}};
+                "scene with Fresnel, depth tint, shore fade, lit and shadowed.",
+                {},
+                {"water"}};
     }
 
     explicit Water(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("water: cannot load OpenGL functions through the host");
-        model_ = host.add_parameter(atl::enum_param("model", k_models, k_gerstner,
-                                                    "gerstner: a sum of Gerstner waves; blend: the reference scene's blend of "
-                                                    "two heightmaps with a per-vertex random amplitude."));
+        model_ = host.add_parameter(
+            atl::enum_param("model", k_models, k_gerstner,
+                            "gerstner: a sum of Gerstner waves; blend: the reference scene's blend of "
+                            "two heightmaps with a per-vertex random amplitude."));
         static const double k_second[] = {1}; // the enum knobs: their second choice against the first
         normal_method_ = host.add_parameter(atl::quality_knob(
-            atl::enum_param("normal_method", k_normal_methods, 0,
-                            "analytic: exact (Gerstner partial derivatives; for blend the blend of the "
-                            "gradients); finite_differences: the reference scene's four neighbours at the grid spacing."),
+            atl::enum_param(
+                "normal_method", k_normal_methods, 0,
+                "analytic: exact (Gerstner partial derivatives; for blend the blend of the "
+                "gradients); finite_differences: the reference scene's four neighbours at the grid spacing."),
             0, k_second));
         level_ = host.add_float("level", 0.5, -1e6, 1e6, "Rest height of the surface, world units.");
         size_ = host.add_float("size", 192.0, 1e-3, 1e6, "Width and depth of the water grid, centred on the origin.");
         static const double k_resolutions[] = {64, 128, 256, 512};
-        resolution_ = host.add_parameter(atl::quality_knob(
-            atl::int_param("resolution", 256, k_tiles, 4096,
-                           "Grid cells per side, a multiple of 16 (the grid is 16x16 tiles)."),
-            1024, k_resolutions));
+        resolution_ = host.add_parameter(
+            atl::quality_knob(atl::int_param("resolution", 256, k_tiles, 4096,
+                                             "Grid cells per side, a multiple of 16 (the grid is 16x16 tiles)."),
+                              1024, k_resolutions));
         static const double k_lod_distances[] = {64, 32, 16, 8};
         lod_distance_ = host.add_parameter(atl::quality_knob(
             atl::float_param("lod_distance", 32.0, 0.0, 1e6,
@@ -71,8 +79,9 @@ public:
         auto stage_knob = [&](const char *name, const char *description) {
             return host.add_parameter(atl::quality_knob(atl::enum_param(name, k_stages, 0, description), 0, k_second));
         };
-        shadow_stage_ = stage_knob("shadow_stage", "fragment: shadow maps looked up per pixel; vertex: per grid vertex "
-                                                   "and interpolated (softer shadow edges, a fraction of the lookups).");
+        shadow_stage_ =
+            stage_knob("shadow_stage", "fragment: shadow maps looked up per pixel; vertex: per grid vertex "
+                                       "and interpolated (softer shadow edges, a fraction of the lookups).");
         light_stage_ = stage_knob("light_stage", "fragment: each light's direction, falloff and spot cone per pixel; "
                                                  "vertex: per grid vertex and interpolated, the highlights still per "
                                                  "pixel (a fraction of the light math; cones and falloff smoothed over "
@@ -81,39 +90,56 @@ public:
         // Gerstner
         wave_count_ = host.add_int("wave_count", 4, 0, 10000, "Gerstner waves in the set.");
         wavelength_ = host.add_float("wavelength", 8.0, 0.01, 1e4, "Median wavelength (waves span half to twice it).");
-        amplitude_ = host.add_float("amplitude", 0.15, 0.0, 1e3, "Amplitude of a median wave in a set of one; "
+        amplitude_ = host.add_float("amplitude", 0.15, 0.0, 1e3,
+                                    "Amplitude of a median wave in a set of one; "
                                     "divided by sqrt(wave_count), proportional to each wavelength.");
-        steepness_ = host.add_float("steepness", 0.6, 0.0, 8.0, "Sum of Q k A over the waves; 1 is the "
+        steepness_ = host.add_float("steepness", 0.6, 0.0, 8.0,
+                                    "Sum of Q k A over the waves; 1 is the "
                                     "self-intersection limit, above it a frame is refused.");
-        wind_ = host.add_float("wind_degrees", 30.0, -360.0, 360.0, "Mean direction the waves travel, degrees from +x towards +z.");
-        spread_ = host.add_float("spread_degrees", 40.0, 0.0, 180.0, "Directions spread this much either side of the wind.");
-        repeat_ = host.add_float("repeat_period", 120.0, 1.0, 1e6, "Seconds after which the wave set repeats exactly "
+        wind_ = host.add_float("wind_degrees", 30.0, -360.0, 360.0,
+                               "Mean direction the waves travel, degrees from +x towards +z.");
+        spread_ =
+            host.add_float("spread_degrees", 40.0, 0.0, 180.0, "Directions spread this much either side of the wind.");
+        repeat_ = host.add_float("repeat_period", 120.0, 1.0, 1e6,
+                                 "Seconds after which the wave set repeats exactly "
                                  "(each wave's frequency is rounded to whole cycles of it).");
-        seed_ = host.add_int("seed", 1, 0, 2147483647, "Seed of the wave set, the heightmaps and the random amplitudes.");
+        seed_ =
+            host.add_int("seed", 1, 0, 2147483647, "Seed of the wave set, the heightmaps and the random amplitudes.");
         // Blend
         blend_period_ = host.add_float("blend_period", 4.0, 1e-3, 1e6, "Seconds for t to go 0 -> 1 -> 0.");
-        blend_height_ = host.add_float("blend_height", 0.004, 0.0, 100.0, "Root-mean-square height of each heightmap "
+        blend_height_ = host.add_float("blend_height", 0.004, 0.0, 100.0,
+                                       "Root-mean-square height of each heightmap "
                                        "before the random amplitude, world units.");
-        heightmap_tile_ = host.add_float("heightmap_tile", 24.0, 1e-3, 1e6, "World units over which the heightmaps repeat.");
+        heightmap_tile_ =
+            host.add_float("heightmap_tile", 24.0, 1e-3, 1e6, "World units over which the heightmaps repeat.");
         amplitude_min_ = host.add_float("amplitude_min", 1.0, 0.0, 1e3, "Smallest random amplitude factor.");
         amplitude_max_ = host.add_float("amplitude_max", 30.0, 0.0, 1e3, "Largest random amplitude factor.");
-        amplitude_cell_ = host.add_float("amplitude_cell", 1.0, 1e-3, 1e6, "Spacing of the random amplitudes, world units.");
+        amplitude_cell_ =
+            host.add_float("amplitude_cell", 1.0, 1e-3, 1e6, "Spacing of the random amplitudes, world units.");
         // Look
-        shallow_ = host.add_vec3("shallow_color", ATOLL_PARAM_COLOR, {0.10f, 0.50f, 0.50f}, 0, 64, "Body colour of thin water.");
-        deep_ = host.add_vec3("deep_color", ATOLL_PARAM_COLOR, {0.02f, 0.10f, 0.20f}, 0, 64, "Body colour of deep water.");
-        sky_zenith_ = host.add_vec3("sky_zenith", ATOLL_PARAM_COLOR, {0.10f, 0.30f, 0.78f}, 0, 64, "Reflected sky overhead.");
-        sky_horizon_ = host.add_vec3("sky_horizon", ATOLL_PARAM_COLOR, {0.75f, 0.85f, 0.95f}, 0, 64, "Reflected sky at the horizon.");
-        tint_depth_ = host.add_float("tint_depth", 1.5, 1e-3, 1e6, "Water depth (world units) over which shallow turns to deep.");
+        shallow_ = host.add_vec3("shallow_color", ATOLL_PARAM_COLOR, {0.10f, 0.50f, 0.50f}, 0, 64,
+                                 "Body colour of thin water.");
+        deep_ =
+            host.add_vec3("deep_color", ATOLL_PARAM_COLOR, {0.02f, 0.10f, 0.20f}, 0, 64, "Body colour of deep water.");
+        sky_zenith_ =
+            host.add_vec3("sky_zenith", ATOLL_PARAM_COLOR, {0.10f, 0.30f, 0.78f}, 0, 64, "Reflected sky overhead.");
+        sky_horizon_ = host.add_vec3("sky_horizon", ATOLL_PARAM_COLOR, {0.75f, 0.85f, 0.95f}, 0, 64,
+                                     "Reflected sky at the horizon.");
+        tint_depth_ =
+            host.add_float("tint_depth", 1.5, 1e-3, 1e6, "Water depth (world units) over which shallow turns to deep.");
         clarity_ = host.add_float("clarity", 0.6, 1e-3, 1e6, "Depth through which the bottom shows at 1/e.");
-        shore_fade_ = host.add_float("shore_fade", 0.3, 1e-3, 1e6, "Depth over which the water fades in from the shore.");
+        shore_fade_ =
+            host.add_float("shore_fade", 0.3, 1e-3, 1e6, "Depth over which the water fades in from the shore.");
         f0_ = host.add_float("fresnel_f0", 0.02, 0.0, 1.0, "Reflectance seen straight down (water: 0.02).");
         specular_ = host.add_float("specular", 1.0, 0.0, 64.0, "Strength of the lights' highlights.");
         shininess_ = host.add_float("shininess", 200.0, 0.0, 1e4, "Blinn-Phong exponent of the highlights.");
         sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
                              "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
         sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Default sun colour.");
-        ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Default sky fill light.");
-        cast_shadows_ = host.add_bool("cast_shadows", false, "Draw the water into shadow maps (re-renders them every frame).");
+        ambient_ =
+            host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Default sky fill light.");
+        cast_shadows_ =
+            host.add_bool("cast_shadows", false, "Draw the water into shadow maps (re-renders them every frame).");
 
         glCreateVertexArrays(1, &vao_);
         glCreateBuffers(1, &waves_buffer_);
@@ -183,8 +209,8 @@ private:
         g.seed = uint32_t(h.get_int(seed_));
         if (s.model == k_gerstner && g.count > 0 && g.steepness > k_steepness_limit) {
             std::ostringstream m;
-            m << "water.steepness is " << g.steepness << ", above the self-intersection limit "
-              << k_steepness_limit << " (the sum of Q k A over the waves: above it the crests fold over "
+            m << "water.steepness is " << g.steepness << ", above the self-intersection limit " << k_steepness_limit
+              << " (the sum of Q k A over the waves: above it the crests fold over "
               << "themselves); set water.steepness to at most " << k_steepness_limit;
             throw atl::Error(m.str());
         }
@@ -245,7 +271,8 @@ private:
         if (uniform_waves(s)) {
             glProgramUniform4fv(program, loc("water_waves"), GLsizei(packed_.size()), glm::value_ptr(packed_[0]));
         } else {
-            glNamedBufferData(waves_buffer_, GLsizeiptr(packed_.size() * sizeof(glm::vec4)), packed_.data(), GL_STREAM_DRAW);
+            glNamedBufferData(waves_buffer_, GLsizeiptr(packed_.size() * sizeof(glm::vec4)), packed_.data(),
+                              GL_STREAM_DRAW);
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, waves_buffer_);
         }
         glProgramUniform1f(program, loc("u_level"), s.level);
@@ -335,7 +362,8 @@ private:
         glProgramUniform3f(program, glGetUniformLocation(program, "u_grid"), -0.5f * s.size, -0.5f * s.size, cell);
         glProgramUniform4f(program, glGetUniformLocation(program, "u_lod"), cam.position[0], cam.position[1],
                            cam.position[2], lod_distance);
-        const GLint tile_loc = glGetUniformLocation(program, "u_tile"), stitch_loc = glGetUniformLocation(program, "u_stitch"),
+        const GLint tile_loc = glGetUniformLocation(program, "u_tile"),
+                    stitch_loc = glGetUniformLocation(program, "u_stitch"),
                     fd_loc = glGetUniformLocation(program, "u_fd_spacing");
         choose_levels(cam, vp, s, cull, lod_distance);
         auto level_at = [&](int tx, int tz) {
@@ -373,15 +401,18 @@ private:
         // Per-vertex terms need the counts as constants (the varying arrays' sizes): the
         // specialised light configurations have them; the generic one works per fragment.
         if (atl::lighting::specialised(f)) {
-            const bool vertex_shadows = h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0;
+            const bool vertex_shadows =
+                h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0;
             if (vertex_shadows) extra += "#define WATER_VERTEX_SHADOWS 1\n";
             if (h.get_int(light_stage_) == 1 && f.lights > 0) {
-                if (vertex_light_terms_fit(f.lights, vertex_shadows ? f.shadowed : 0)) extra += "#define WATER_VERTEX_LIGHTS 1\n";
+                if (vertex_light_terms_fit(f.lights, vertex_shadows ? f.shadowed : 0))
+                    extra += "#define WATER_VERTEX_LIGHTS 1\n";
             }
         }
         const GLuint program = variants_[extra].get(f, [&](const std::string &defines) {
-            return h.build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/water.frag"}},
-                                   extra + defines);
+            return h.build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/water.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/water.frag"}},
+                extra + defines);
         });
         upload(program, s, ctx.time());
         const atoll_camera &cam = ctx.camera();
@@ -455,8 +486,8 @@ private:
         const std::string extra = model_defines(s);
         GLuint &program = depth_programs_[extra];
         if (!program)
-            program = host().build_program({{ATOLL_STAGE_VERTEX, "shaders/water.vert"},
-                                            {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}}, extra);
+            program = host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/water.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}}, extra);
         upload(program, s, dc.time);
         draw_grid(program, *dc.camera, s, false);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);

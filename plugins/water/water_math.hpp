@@ -44,9 +44,9 @@ private:
 // directions around the wind, amplitude proportional to wavelength).
 struct GerstnerSettings {
     int count = 4;
-    double wavelength = 8.0;  // median, world units
-    double amplitude = 0.15;  // of a median wave in a set of one; divided by sqrt(count)
-    double steepness = 0.6;   // sum over the waves of Q k A: 1 is the self-intersection limit
+    double wavelength = 8.0;         // median, world units
+    double amplitude = 0.15;         // of a median wave in a set of one; divided by sqrt(count)
+    double steepness = 0.6;          // sum over the waves of Q k A: 1 is the self-intersection limit
     double direction_degrees = 30.0; // wind, around +y (0 = +x, 90 = +z)
     double spread_degrees = 40.0;
     double repeat_period = 120.0; // seconds after which the whole set repeats exactly
@@ -128,8 +128,8 @@ inline std::vector<glm::vec4> blend_heightmaps(int count, double tile, double he
             used.emplace_back(mx, mz);
             const double m = std::max(1.0, std::sqrt(double(mx * mx + mz * mz)));
             const double a = 1.0 / m; // longer waves carry more height, as in a natural spectrum
-            terms.emplace_back(float(k_tau * mx / tile), float(k_tau * mz / tile),
-                               float(a), float(k_tau * random.next()));
+            terms.emplace_back(float(k_tau * mx / tile), float(k_tau * mz / tile), float(a),
+                               float(k_tau * random.next()));
             sum += a * a;
         }
         for (auto &t : terms) t.z = float(t.z * height / std::sqrt(0.5 * sum));

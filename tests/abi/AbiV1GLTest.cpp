@@ -98,7 +98,8 @@ TEST(AbiV1Test, AddedFieldsAreAtStructEnds) {
         const auto now = fields_of(type), before = fields_of(previous);
         ASSERT_FALSE(before.empty()) << type << ": no fields of " << previous << " in layout_fields.h";
         for (const abi_entry *old : before) {
-            const auto it = std::find_if(now.begin(), now.end(), [&](const abi_entry *f) { return member_of(f) == member_of(old); });
+            const auto it = std::find_if(now.begin(), now.end(),
+                                         [&](const abi_entry *f) { return member_of(f) == member_of(old); });
             ASSERT_NE(it, now.end()) << type << " lacks " << old->name << ": a suite version extends the one before it";
             EXPECT_EQ((*it)->offset, old->offset) << (*it)->name << " moved from where " << old->name << " is";
             EXPECT_EQ((*it)->size, old->size) << (*it)->name << " differs in size from " << old->name;

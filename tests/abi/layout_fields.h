@@ -11,6 +11,9 @@
 #ifndef ATOLL_ABI_LAYOUT_FIELDS_H
 #define ATOLL_ABI_LAYOUT_FIELDS_H
 
+/* One entry a line, as written: clang-format would run the X-macro lists together. */
+/* clang-format off */
+
 #include <stddef.h>
 
 typedef struct abi_entry {
@@ -136,5 +139,7 @@ typedef struct abi_struct {
 #define ABI_STRUCT_ENTRY(type) {#type, sizeof(type), offsetof(struct abi_align_##type, t)},
 #define ABI_STRUCT_TABLE(symbol) \
     ABI_STRUCTS(ABI_ALIGN_PROBE) const abi_struct symbol[] = {ABI_STRUCTS(ABI_STRUCT_ENTRY) {NULL, 0, 0}}
+
+/* clang-format on */
 
 #endif

@@ -45,11 +45,11 @@ extern "C" {
  */
 typedef enum atoll_status {
     ATOLL_OK = 0,
-    ATOLL_ERROR = 1,              /* generic failure; the log line says what */
-    ATOLL_ERROR_ABI = 2,          /* no ABI version in common */
-    ATOLL_ERROR_INVALID = 3,      /* a descriptor or argument is malformed */
-    ATOLL_ERROR_NOT_FOUND = 4,    /* a named thing (suite, resource, parameter) does not exist */
-    ATOLL_ERROR_UNSUPPORTED = 5,  /* the host or GL cannot do what was asked */
+    ATOLL_ERROR = 1,             /* generic failure; the log line says what */
+    ATOLL_ERROR_ABI = 2,         /* no ABI version in common */
+    ATOLL_ERROR_INVALID = 3,     /* a descriptor or argument is malformed */
+    ATOLL_ERROR_NOT_FOUND = 4,   /* a named thing (suite, resource, parameter) does not exist */
+    ATOLL_ERROR_UNSUPPORTED = 5, /* the host or GL cannot do what was asked */
     ATOLL_STATUS_FORCE_U32 = 0x7fffffff
 } atoll_status;
 
@@ -77,7 +77,7 @@ typedef enum atoll_param_type {
     ATOLL_PARAM_FLOAT = 0,
     ATOLL_PARAM_INT = 1,
     ATOLL_PARAM_BOOL = 2,
-    ATOLL_PARAM_ENUM = 3,      /* value.i indexes enum_names */
+    ATOLL_PARAM_ENUM = 3, /* value.i indexes enum_names */
     ATOLL_PARAM_VEC3 = 4,
     ATOLL_PARAM_COLOR = 5,     /* linear RGB in value.v */
     ATOLL_PARAM_DIRECTION = 6, /* a vec3 the host normalises for the GUI; may be zero */
@@ -92,24 +92,24 @@ typedef enum atoll_param_flags {
 } atoll_param_flags;
 
 typedef struct atoll_value {
-    double f;       /* FLOAT */
-    int64_t i;      /* INT, ENUM, BOOL (0 or 1) */
-    float v[3];     /* VEC3, COLOR, DIRECTION */
+    double f;   /* FLOAT */
+    int64_t i;  /* INT, ENUM, BOOL (0 or 1) */
+    float v[3]; /* VEC3, COLOR, DIRECTION */
 } atoll_value;
 
 typedef uint32_t atoll_param_id; /* 0 is invalid */
 
 typedef struct atoll_param_desc {
     uint32_t struct_size;
-    const char *name;          /* required: [a-z0-9_]+, unique within the plugin */
+    const char *name; /* required: [a-z0-9_]+, unique within the plugin */
     atoll_param_type type;
     atoll_value default_value;
-    double min, max;           /* inclusive; ignored when min == max == 0 or NO_RANGE is set */
-    double step;               /* GUI hint; 0 = automatic */
-    uint32_t flags;            /* atoll_param_flags */
+    double min, max;               /* inclusive; ignored when min == max == 0 or NO_RANGE is set */
+    double step;                   /* GUI hint; 0 = automatic */
+    uint32_t flags;                /* atoll_param_flags */
     const char *const *enum_names; /* ENUM: NULL-terminated, required */
-    const char *label;         /* GUI label; NULL = name */
-    const char *description;   /* one sentence for docs and tooltips */
+    const char *label;             /* GUI label; NULL = name */
+    const char *description;       /* one sentence for docs and tooltips */
     atoll_value reference_value;   /* QUALITY_KNOB: the setting errors are measured against */
     const double *sweep_values;    /* QUALITY_KNOB: the settings `atoll sweep` tries */
     uint32_t sweep_count;
@@ -139,15 +139,15 @@ typedef enum atoll_resource_flags {
  * host's own (RGBA16F and DEPTH32F at output size) and need no declaration. */
 typedef struct atoll_resource_desc {
     uint32_t struct_size;
-    const char *name;     /* required */
+    const char *name; /* required */
     atoll_format format;
     uint32_t width, height; /* absolute size; 0 = output size times scale */
-    float scale;          /* 0 = 1.0 */
-    uint32_t flags;       /* atoll_resource_flags */
+    float scale;            /* 0 = 1.0 */
+    uint32_t flags;         /* atoll_resource_flags */
 } atoll_resource_desc;
 
 typedef struct atoll_camera {
-    float view[16];       /* column-major, like GLSL */
+    float view[16]; /* column-major, like GLSL */
     float projection[16];
     float position[3];
     float near_plane, far_plane;
@@ -179,19 +179,19 @@ struct atoll_pass_context {
 };
 
 typedef enum atoll_pass_flags {
-    ATOLL_PASS_SIDE_EFFECT = 1u << 0, /* never culled, even when nothing reads its outputs */
+    ATOLL_PASS_SIDE_EFFECT = 1u << 0,   /* never culled, even when nothing reads its outputs */
     ATOLL_PASS_NO_FRAMEBUFFER = 1u << 1 /* the pass binds its own targets */
 } atoll_pass_flags;
 
 typedef struct atoll_pass_desc {
     uint32_t struct_size;
-    const char *name;                /* required: unique among all passes */
-    const char *const *reads;        /* NULL-terminated resource names; NULL = none */
-    const char *const *writes;       /* NULL-terminated; a name also in reads is modified */
+    const char *name;          /* required: unique among all passes */
+    const char *const *reads;  /* NULL-terminated resource names; NULL = none */
+    const char *const *writes; /* NULL-terminated; a name also in reads is modified */
     atoll_status (*execute)(void *user, const atoll_pass_context *ctx); /* required */
     void *user;
-    uint32_t flags;                  /* atoll_pass_flags */
-    int32_t order;                   /* among passes modifying the same resource: lower first */
+    uint32_t flags; /* atoll_pass_flags */
+    int32_t order;  /* among passes modifying the same resource: lower first */
     /* Optional, for passes that write persistent resources: a hash of everything the output
      * depends on. While it returns the value of the last run, the pass is skipped. */
     uint64_t (*depends_hash)(void *user, const atoll_pass_context *ctx);
@@ -207,7 +207,7 @@ typedef enum atoll_draw_phase {
 
 typedef struct atoll_draw_context {
     uint32_t struct_size;
-    uint32_t phase;            /* one atoll_draw_phase bit */
+    uint32_t phase; /* one atoll_draw_phase bit */
     const atoll_camera *camera;
     double time;
     uint64_t frame;
@@ -215,8 +215,8 @@ typedef struct atoll_draw_context {
 
 typedef struct atoll_drawable_desc {
     uint32_t struct_size;
-    const char *name;          /* required */
-    uint32_t phases;           /* atoll_draw_phase bits; required non-zero */
+    const char *name;                                                /* required */
+    uint32_t phases;                                                 /* atoll_draw_phase bits; required non-zero */
     atoll_status (*draw)(void *user, const atoll_draw_context *ctx); /* required */
     void *user;
     float bounds_min[3], bounds_max[3]; /* world-space box; all zero = unknown */
@@ -237,7 +237,7 @@ typedef struct atoll_widgets {
 
 typedef struct atoll_panel_desc {
     uint32_t struct_size;
-    const char *title;         /* required */
+    const char *title;                                      /* required */
     void (*draw)(void *user, const atoll_widgets *widgets); /* required */
     void *user;
 } atoll_panel_desc;
@@ -293,8 +293,8 @@ typedef enum atoll_shader_stage {
 typedef struct atoll_shader_source {
     uint32_t struct_size;
     atoll_shader_stage stage;
-    const char *path;     /* relative to the plugin's resource_dir, else the shared library */
-    const char *defines;  /* lines inserted after #version, e.g. "#define SHADOWS 1\n"; may be NULL */
+    const char *path;    /* relative to the plugin's resource_dir, else the shared library */
+    const char *defines; /* lines inserted after #version, e.g. "#define SHADOWS 1\n"; may be NULL */
 } atoll_shader_source;
 
 typedef struct atoll_shaders_suite_v1 {
@@ -302,8 +302,8 @@ typedef struct atoll_shaders_suite_v1 {
     /* Loads, expands #include, compiles and links. On failure logs "file:line: message" for
      * every error and returns non-OK with *program = 0. The program belongs to the plugin and
      * is deleted by the host at unload if the plugin has not deleted it. */
-    atoll_status (*build_program)(atoll_host *host, const atoll_shader_source *stages,
-                                  uint32_t count, uint32_t *program);
+    atoll_status (*build_program)(atoll_host *host, const atoll_shader_source *stages, uint32_t count,
+                                  uint32_t *program);
 } atoll_shaders_suite_v1;
 
 /* ---------------------------------------------------------------------------------------------
@@ -322,7 +322,7 @@ typedef struct atoll_shaders_suite_v1 {
 #define ATOLL_IMAGE_ALL_CHANNELS 0xffffffffu
 
 typedef struct atoll_image {
-    uint32_t struct_size;      /* set by the plugin before load */
+    uint32_t struct_size; /* set by the plugin before load */
     uint32_t width, height;
     uint32_t channels;         /* in `pixels`: 1 when one channel was asked for */
     const float *pixels;       /* host-owned, width*height*channels, rows top to bottom;
@@ -349,11 +349,11 @@ typedef struct atoll_images_suite_v1 {
  */
 typedef struct atoll_plugin_info {
     uint32_t struct_size;
-    const char *id;             /* required: reverse-DNS, e.g. "org.atoll.sky" */
-    const char *name;           /* required: human name */
+    const char *id;   /* required: reverse-DNS, e.g. "org.atoll.sky" */
+    const char *name; /* required: human name */
     uint32_t version_major, version_minor, version_patch;
-    const char *const *depends; /* plugin ids that must be loaded first; NULL-terminated */
-    const char *const *provides;/* capabilities, e.g. "lights"; NULL-terminated */
+    const char *const *depends;  /* plugin ids that must be loaded first; NULL-terminated */
+    const char *const *provides; /* capabilities, e.g. "lights"; NULL-terminated */
     const char *description;
     /* Required. Register parameters, resources, passes, drawables, panels. *user is handed back
      * to shutdown. On failure log why and return non-OK; shutdown is not called. */
@@ -363,11 +363,11 @@ typedef struct atoll_plugin_info {
 
 typedef struct atoll_negotiation {
     uint32_t struct_size;
-    uint32_t host_abi_min;        /* in */
-    uint32_t host_abi_max;        /* in */
-    atoll_get_suite_fn get_suite; /* in */
-    uint32_t abi_version;         /* out: chosen; when none is in common, the plugin's own */
-    const atoll_plugin_info *info;/* out: static storage, valid while loaded */
+    uint32_t host_abi_min;         /* in */
+    uint32_t host_abi_max;         /* in */
+    atoll_get_suite_fn get_suite;  /* in */
+    uint32_t abi_version;          /* out: chosen; when none is in common, the plugin's own */
+    const atoll_plugin_info *info; /* out: static storage, valid while loaded */
 } atoll_negotiation;
 
 /* Exported by every plugin as ATOLL_ENTRY_SYMBOL. Returns ATOLL_ERROR_ABI (and still fills

@@ -14,8 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     } catch (const atl::scene::SceneError &e) {
         for (const char *c = e.what(); *c; ++c) {
             if (*c < 0x20 || *c > 0x7e) {
-                std::fprintf(stderr, "SceneError message has the raw byte 0x%02x: %s\n",
-                             static_cast<unsigned char>(*c), e.what());
+                std::fprintf(stderr, "SceneError message has the raw byte 0x%02x: %s\n", static_cast<unsigned char>(*c),
+                             e.what());
                 std::abort();
             }
         }

@@ -87,6 +87,7 @@ TEST(CameraPathGLTest, CatmullRomPoseAndHeldEnd) {
     const auto expected = render(still("cr_still", pose), "--time 2");
     // The still camera's pose went through decimal text: allow a rounding's worth of pixels.
     EXPECT_LT(atl::image::compare_rgb(between, expected).mean, 1e-4) << pose;
-    EXPECT_EQ(atl::image::compare_rgb(render(path_scene, "--time 9"), render(still("end", "[8, 3, 0]"), "--time 9")).max,
-              0.0f);
+    EXPECT_EQ(
+        atl::image::compare_rgb(render(path_scene, "--time 9"), render(still("end", "[8, 3, 0]"), "--time 9")).max,
+        0.0f);
 }

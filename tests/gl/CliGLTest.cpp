@@ -22,7 +22,8 @@ std::string write_scene(const std::string &name, const std::string &text) {
 
 TEST(CliGLTest, RenderWritesPngAndTimingTable) {
     const auto out = temp_path("sky.png");
-    const auto r = run_atoll("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 64x32");
+    const auto r =
+        run_atoll("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 64x32");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("sky.gradient"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("GPU ms"), std::string::npos) << r.output;
@@ -34,14 +35,16 @@ TEST(CliGLTest, RenderWritesPngAndTimingTable) {
 
 TEST(CliGLTest, RenderWritesExr) {
     const auto out = temp_path("sky.exr");
-    const auto r = run_atoll("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 16x8");
+    const auto r =
+        run_atoll("render " + (source_dir() / "scenes/sky.json").string() + " -o " + out.string() + " --size 16x8");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(atl::image::read_image(out.string()).width, 16u);
     std::filesystem::remove(out);
 }
 
 TEST(CliGLTest, MalformedSceneReportsLineAndColumn) {
-    const auto scene = write_scene("bad.json", "{\n  \"atoll_scene\": 1,\n  \"plugins\": {\n    \"sky\": {\"params\": {,}}\n  }\n}\n");
+    const auto scene =
+        write_scene("bad.json", "{\n  \"atoll_scene\": 1,\n  \"plugins\": {\n    \"sky\": {\"params\": {,}}\n  }\n}\n");
     const auto r = run_atoll("render " + scene + " -o " + temp_path("x.png").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find(scene + ":4:"), std::string::npos) << r.output;
@@ -58,10 +61,13 @@ TEST(CliGLTest, UnknownPluginIsNamed) {
 
 TEST(CliGLTest, IncompatiblePluginNamesBothAbiVersions) {
     const auto scene = write_scene("abi.json", "{\"atoll_scene\": 1, \"plugins\": {\"org.atoll.test.abi_new\": {}}}\n");
-    const auto r = run_atoll("render " + scene + " -o " + temp_path("x.png").string() + " --plugin-dir " + test_plugin_dir().string());
+    const auto r = run_atoll("render " + scene + " -o " + temp_path("x.png").string() + " --plugin-dir " +
+                             test_plugin_dir().string());
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_NE(r.output.find("built for Atoll plugin ABI " + std::to_string(ATOLL_ABI_VERSION + 1)), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("this host supports ABI " + std::to_string(ATOLL_ABI_VERSION)), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("built for Atoll plugin ABI " + std::to_string(ATOLL_ABI_VERSION + 1)), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("this host supports ABI " + std::to_string(ATOLL_ABI_VERSION)), std::string::npos)
+        << r.output;
 }
 
 TEST(CliGLTest, SetOverridesAndRangeErrors) {
@@ -92,8 +98,9 @@ TEST(CliGLTest, CheckPluginDescribesPlugin) {
 TEST(CliGLTest, CheckPluginListsParametersAndEntityKinds) {
     const auto r = run_atoll("check-plugin " + (plugin_dir() / "org.atoll.lighting.so").string());
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const char *line : {"parameters:", "  shadow_map_size", "entity kinds:", "  spot_light (at most 1024)",
-                             "    outer_angle              float     default 25 in [0, 180]", "  point_light (at most 4096)"})
+    for (const char *line :
+         {"parameters:", "  shadow_map_size", "entity kinds:", "  spot_light (at most 1024)",
+          "    outer_angle              float     default 25 in [0, 180]", "  point_light (at most 4096)"})
         EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
 }
 
@@ -110,7 +117,8 @@ TEST(CliGLTest, EntitiesFromTheCommandLine) {
     EXPECT_EQ(r.output.find("lighting.shadow[tower]"), std::string::npos) << r.output;
     r = run_atoll(base + "--set 'lighting.spot_light[nope].color=1,0,0'");
     EXPECT_NE(r.status, 0);
-    EXPECT_NE(r.output.find("has no entity named 'nope'; its entities: tower, pier, hut"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("has no entity named 'nope'; its entities: tower, pier, hut"), std::string::npos)
+        << r.output;
     r = run_atoll(base + "--add 'lighting.lamp[x]'");
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.output.find("no entity kind 'lamp'; its kinds: directional_light, spot_light, point_light"),
@@ -179,6 +187,7 @@ TEST(CliGLTest, PresetsApplyOverTheSceneAndUnknownOnesAreListed) {
     EXPECT_NE(r.output.find("no preset 'nope'; its presets: dark, bad"), std::string::npos) << r.output;
     r = run_atoll("render " + scene + " -o " + out.string() + " --preset bad");
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_NE(r.output.find("presets.json:5:68: sky.exposure: 1000 is outside the range"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("presets.json:5:68: sky.exposure: 1000 is outside the range"), std::string::npos)
+        << r.output;
     std::filesystem::remove(out);
 }

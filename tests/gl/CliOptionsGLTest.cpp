@@ -43,7 +43,8 @@ TEST(CliOptionsGLTest, HelpOnEveryCommand) {
         for (const char *command : k_commands) {
             r = run_atoll(std::string(command) + " " + flag);
             EXPECT_EQ(r.status, 0) << command << " " << flag << "\n" << r.output;
-            EXPECT_TRUE(contains(r, std::string("Usage: atoll ") + command)) << command << " " << flag << "\n" << r.output;
+            EXPECT_TRUE(contains(r, std::string("Usage: atoll ") + command)) << command << " " << flag << "\n"
+                                                                             << r.output;
         }
     }
     auto r = run_atoll("help");
@@ -54,7 +55,8 @@ TEST(CliOptionsGLTest, HelpOnEveryCommand) {
     EXPECT_TRUE(contains(r, "Usage: atoll bench")) << r.output;
     EXPECT_TRUE(contains(r, "--frames")) << r.output;
     r = run_atoll("render --help");
-    for (const char *option : {"--output", "--size", "--set", "--time", "--frame", "--frames", "--time-step", "--plugin-dir"})
+    for (const char *option :
+         {"--output", "--size", "--set", "--time", "--frame", "--frames", "--time-step", "--plugin-dir"})
         EXPECT_TRUE(contains(r, option)) << option << "\n" << r.output;
     r = run_atoll("bench --help");
     for (const char *option : {"--frames", "--sync", "--time-step", "--json"})
@@ -65,8 +67,8 @@ TEST(CliOptionsGLTest, VersionPrintsProjectVersion) {
     const auto r = run_atoll("--version");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(contains(r, std::string("atoll ") + ATOLL_VERSION)) << r.output;
-    EXPECT_TRUE(contains(r, "plugin ABI " + std::to_string(ATOLL_ABI_VERSION_MIN) + ".." +
-                                std::to_string(ATOLL_ABI_VERSION)))
+    EXPECT_TRUE(
+        contains(r, "plugin ABI " + std::to_string(ATOLL_ABI_VERSION_MIN) + ".." + std::to_string(ATOLL_ABI_VERSION)))
         << r.output;
 }
 
@@ -159,7 +161,8 @@ TEST(CliOptionsGLTest, RenderFramesFollowTimeStep) {
         std::snprintf(name, sizeof name, "frame_%03d.png", frame);
         return temp_path(name).string();
     };
-    auto r = run_atoll("render " + animated_scene() + " -o " + pattern + " --size 64x36 --frames 2 --frame 5 --time-step 0.5");
+    auto r = run_atoll("render " + animated_scene() + " -o " + pattern +
+                       " --size 64x36 --frames 2 --frame 5 --time-step 0.5");
     ASSERT_EQ(r.status, 0) << r.output;
     // t = 0 and 0.5: the box is at its rest height, then a quarter cycle up.
     EXPECT_NE(atl::image::read_image(file(5)).pixels, atl::image::read_image(file(6)).pixels);
@@ -185,9 +188,10 @@ TEST(CliOptionsGLTest, StartupTimesNameEveryPhase) {
     const auto out = temp_path("startup.png").string();
     auto r = run_atoll("render " + sky() + " -o " + out + " --size 64x36", "ATOLL_STARTUP_TIMES=1");
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const char *phase : {"start-up times (ms):", "exec to command", "scene file read and parsed", "EGL context",
-                              "plugins loaded and initialised", "first frame (GPU drained)", "read back", "image written",
-                              "command total", "of which 2 programs (4 stages) built", "program binary formats"})
+    for (const char *phase :
+         {"start-up times (ms):", "exec to command", "scene file read and parsed", "EGL context",
+          "plugins loaded and initialised", "first frame (GPU drained)", "read back", "image written", "command total",
+          "of which 2 programs (4 stages) built", "program binary formats"})
         EXPECT_TRUE(contains(r, phase)) << phase << "\n" << r.output;
     r = run_atoll("render " + sky() + " -o " + out + " --size 64x36");
     ASSERT_EQ(r.status, 0) << r.output;

@@ -48,7 +48,8 @@ protected:
     // The report the plugin logs when it reads the kind at generation `g`.
     std::string expected(uint64_t g, const std::vector<std::pair<std::string, std::string>> &dots) const {
         std::string s = "dots: generation " + std::to_string(g) + ", " + std::to_string(dots.size()) + ":";
-        for (const auto &[name, values] : dots) s += " #" + std::to_string(id(name)) + " '" + name + "' " + values + ";";
+        for (const auto &[name, values] : dots)
+            s += " #" + std::to_string(id(name)) + " '" + name + "' " + values + ";";
         return s;
     }
     // The message of the SceneError that applying `text` throws.
@@ -123,7 +124,11 @@ TEST_F(EntitiesGLTest, GenerationMovesOnEveryChangeAndNeverReturns) {
         {"remove", [&] { host.remove_entity(k_plugin, "dot", "d"); }},
         {"--remove", [&] { host.apply_entity_command("org.atoll.test.dots.dot[c]", false); }},
         {"--add", [&] { host.apply_entity_command("org.atoll.test.dots.dot[c]", true); }},
-        {"reorder", [&] { host.set_entities_json(k_plugin, nlohmann::ordered_json::parse(R"({"dot": [{"name": "c"}, {"name": "a"}]})")); }},
+        {"reorder",
+         [&] {
+             host.set_entities_json(k_plugin,
+                                    nlohmann::ordered_json::parse(R"({"dot": [{"name": "c"}, {"name": "a"}]})"));
+         }},
         {"same scene again", [&] { apply(scene_with(R"([{"name": "a"}])")); }},
     };
     for (const auto &[what, change] : changes) {
@@ -164,7 +169,8 @@ TEST_F(EntitiesGLTest, SceneFileErrorsNameThePlaceAndWhatExists) {
         {R"([{"name": "a", "size": 1}])",
          "dots.json:2:81: 'test.dots.dot' has no parameter 'size'; its parameters: color (color), weight (float)"},
         {R"([{"name": "a", "weight": 11}])", "dots.json:2:83: test.dots.dot.weight: 11 is outside the range [0, 10]"},
-        {R"([{"color": [1, 0, 0]}])", "dots.json:2:59: entity 0 of \"dot\" needs a \"name\" string, unique within its kind"},
+        {R"([{"color": [1, 0, 0]}])",
+         "dots.json:2:59: entity 0 of \"dot\" needs a \"name\" string, unique within its kind"},
         {R"({"name": "a"})", "dots.json:2:58: entity kind \"dot\" must list its entities"},
     };
     for (const auto &[dots, message] : cases) {

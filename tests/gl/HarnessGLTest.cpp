@@ -70,9 +70,10 @@ TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
     ASSERT_EQ(r.status, 0) << r.output;
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
     ASSERT_EQ(t.rows.size(), 5u) << r.output; // the reference and the 4 declared sweep values
-    for (const char *c : {"sky.resolution_scale", "label", "reference", "frames", "gpu_ms_median", "gpu_ms_min",
-                          "gpu_ms_max", "cpu_ms_median", "frame_ms_median", "rmse", "psnr_db", "ssim", "flip", "nan_pixels",
-                          "inf_pixels", "pareto", "sky.gradient:gpu_ms_median", "sky.gradient:cpu_ms_max"})
+    for (const char *c :
+         {"sky.resolution_scale", "label", "reference", "frames", "gpu_ms_median", "gpu_ms_min", "gpu_ms_max",
+          "cpu_ms_median", "frame_ms_median", "rmse", "psnr_db", "ssim", "flip", "nan_pixels", "inf_pixels", "pareto",
+          "sky.gradient:gpu_ms_median", "sky.gradient:cpu_ms_max"})
         EXPECT_NO_THROW(t.column(c)) << c;
     EXPECT_EQ(t.at(0, "sky.resolution_scale"), "1");
     EXPECT_EQ(t.at(0, "reference"), "1");
@@ -112,7 +113,7 @@ TEST(HarnessGLTest, SweepErrorsMatchClosedForm) {
     TempDir dir("sweep-analytic");
     // value 0.3 rounded to `levels` steps; RGBA16F holds these exactly (307/1024 = 1228 * 2^-12).
     const auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
-                       " --frames 2 --no-plot --knob org.atoll.test.harness.levels=1,2,ref:1024,4");
+                             " --frames 2 --no-plot --knob org.atoll.test.harness.levels=1,2,ref:1024,4");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(r.output.find("sweep.png"), std::string::npos) << r.output; // --no-plot
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
@@ -131,13 +132,13 @@ TEST(HarnessGLTest, SweepErrorsMatchClosedForm) {
 TEST(HarnessGLTest, SweepCartesianNeedsReferenceForPlainParameters) {
     TempDir dir("sweep-cartesian");
     auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
-                 " --frames 1 --no-plot --knob org.atoll.test.harness.value=0.5,1");
+                       " --frames 1 --no-plot --knob org.atoll.test.harness.value=0.5,1");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("not a declared quality knob"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("ref:"), std::string::npos) << r.output;
     r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
-            " --frames 1 --no-plot --knob org.atoll.test.harness.levels=ref:1024,2 "
-            "--knob org.atoll.test.harness.value=ref:0.3,1");
+                  " --frames 1 --no-plot --knob org.atoll.test.harness.levels=ref:1024,2 "
+                  "--knob org.atoll.test.harness.value=ref:0.3,1");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
     ASSERT_EQ(t.rows.size(), 4u);
@@ -173,7 +174,8 @@ TEST(HarnessGLTest, ShardedSweepMergesIntoTheSingleRun) {
     const auto merged = atl::metrics::parse_csv(read_file(dir.path() / "merged" / "sweep.csv"));
     ASSERT_EQ(merged.rows.size(), 7u);
     for (size_t k = 0; k < whole.rows.size(); ++k)
-        for (const char *c : {"test.harness.levels", "setting", "label", "reference", "rmse", "psnr_db", "ssim", "nan_pixels"})
+        for (const char *c :
+             {"test.harness.levels", "setting", "label", "reference", "rmse", "psnr_db", "ssim", "nan_pixels"})
             EXPECT_EQ(merged.at(k, c), whole.at(k, c)) << c << " of row " << k;
 
     r = run_atoll("sweep --no-plot -o " + (dir.path() / "partial").string() + " --merge " +
@@ -196,9 +198,8 @@ TEST(HarnessGLTest, SweepTemporalErrorIsZeroForTheReferenceAndGrowsWithAPop) {
     TempDir dir("sweep-temporal");
     const std::string h = "org.atoll.test.harness.";
     const auto r = run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
-                             " --frames 6 --time-step 0.1 --no-plot --images --set " + h +
-                             "pop_start=0.25 --set " + h + "pop_end=0.35 --knob " + h + "value=ref:0.3,0.30004 --knob " +
-                             h + "pop=ref:0,0.1,0.2");
+                             " --frames 6 --time-step 0.1 --no-plot --images --set " + h + "pop_start=0.25 --set " + h +
+                             "pop_end=0.35 --knob " + h + "value=ref:0.3,0.30004 --knob " + h + "pop=ref:0,0.1,0.2");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
     ASSERT_EQ(t.rows.size(), 6u) << r.output;
@@ -236,10 +237,12 @@ TEST(HarnessGLTest, SweepTemporalErrorIsZeroForTheReferenceAndGrowsWithAPop) {
     EXPECT_GT(number(t, row("pop=0.2"), "max_jump"), number(t, row("pop=0.1"), "max_jump"));
     // Flicker needs three frames, and a flicker threshold needs frames in motion.
     EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
-                        " --frames 2 --time-step 0.1 --no-plot").status,
+                        " --frames 2 --time-step 0.1 --no-plot")
+                  .status,
               2);
     EXPECT_EQ(run_atoll("sweep " + harness_scene(dir) + " -o " + dir.path().string() +
-                        " --frames 3 --flicker-threshold 0.1 --no-plot").status,
+                        " --frames 3 --flicker-threshold 0.1 --no-plot")
+                  .status,
               2);
 }
 
@@ -285,7 +288,7 @@ TEST(HarnessGLTest, SweepNamesUnknownKnobsAndBadSyntax) {
 TEST(HarnessGLTest, SweepWithoutGnuplotStillWritesCsv) {
     TempDir dir("sweep-nognuplot");
     const auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --size 32x18 --frames 1",
-                       "PATH=" + (dir.path() / "empty").string());
+                             "PATH=" + (dir.path() / "empty").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("gnuplot is not on PATH"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("--no-plot"), std::string::npos) << r.output;
@@ -332,10 +335,10 @@ TEST(HarnessGLTest, StressReportsEveryKindOfFailure) {
     const auto r = run_atoll("stress " + harness_scene(dir) + " --case all");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_EQ(count(r.output, "\nPASS  ") + r.output.starts_with("PASS  "), 3u) << r.output;
-    for (const char *line : {"PASS  test.harness.clean", "PASS  test.harness.levels_zero", "PASS  test.harness.smooth_motion",
-                             "FAIL  test.harness.popping_in_motion",
-                             "FAIL  test.harness.planted_nan", "FAIL  test.harness.overflow",
-                             "FAIL  test.harness.over_bound", "FAIL  test.harness.wrongly_expects_reject"})
+    for (const char *line :
+         {"PASS  test.harness.clean", "PASS  test.harness.levels_zero", "PASS  test.harness.smooth_motion",
+          "FAIL  test.harness.popping_in_motion", "FAIL  test.harness.planted_nan", "FAIL  test.harness.overflow",
+          "FAIL  test.harness.over_bound", "FAIL  test.harness.wrongly_expects_reject"})
         EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
     EXPECT_NE(r.output.find("max|v| 29.96"), std::string::npos) << r.output; // 0.3 * 100 in half precision
     EXPECT_NE(r.output.find("accepted, but the case expects a refusal"), std::string::npos) << r.output;
@@ -408,9 +411,9 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
 TEST(HarnessGLTest, ReportInMotionShowsTemporalErrorAndTheWorstJump) {
     TempDir dir("report-motion");
     const std::string h = "org.atoll.test.harness.";
-    const auto r = run_atoll("report " + harness_scene(dir) + " -o " + dir.path().string() +
-                             " --frames 6 --time-step 0.1 --set " + h + "pop=0.4 --set " + h + "pop_start=0.25 --set " +
-                             h + "pop_end=0.35");
+    const auto r =
+        run_atoll("report " + harness_scene(dir) + " -o " + dir.path().string() + " --frames 6 --time-step 0.1 --set " +
+                  h + "pop=0.4 --set " + h + "pop_start=0.25 --set " + h + "pop_end=0.35");
     ASSERT_EQ(r.status, 0) << r.output;
     const std::string html = read_file(dir.path() / "index.html");
     for (const std::string attr : {"src=\"", "href=\""})

@@ -77,8 +77,11 @@ TEST(PluginLoaderGLTest, AbiTooOldNamesBothVersions) {
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.abi_old"}, &message), LoadErrorKind::abi_mismatch);
     EXPECT_NE(message.find("org.atoll.test.abi_old"), std::string::npos) << message;
-    EXPECT_NE(message.find("built for Atoll plugin ABI " + std::to_string(ATOLL_ABI_VERSION_MIN - 1)), std::string::npos) << message;
-    EXPECT_NE(message.find("this host supports ABI " + std::to_string(ATOLL_ABI_VERSION)), std::string::npos) << message;
+    EXPECT_NE(message.find("built for Atoll plugin ABI " + std::to_string(ATOLL_ABI_VERSION_MIN - 1)),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("this host supports ABI " + std::to_string(ATOLL_ABI_VERSION)), std::string::npos)
+        << message;
     EXPECT_NE(message.find(file_of("org.atoll.test.abi_old")), std::string::npos) << message;
 }
 
@@ -96,7 +99,8 @@ TEST(PluginLoaderGLTest, HostWithNewerRangeRefusesCurrentPlugin) {
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.cplugin"}, &message), LoadErrorKind::abi_mismatch);
     EXPECT_NE(message.find(std::to_string(ATOLL_ABI_VERSION + 1) + ".." + std::to_string(ATOLL_ABI_VERSION + 2)),
-              std::string::npos) << message;
+              std::string::npos)
+        << message;
 }
 
 TEST(PluginLoaderGLTest, MissingEntrySymbol) {
@@ -170,7 +174,9 @@ TEST(PluginLoaderGLTest, MissingDependencyNamesBoth) {
     Host host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.depends_missing"}, &message), LoadErrorKind::missing_dependency);
-    EXPECT_NE(message.find("'org.atoll.test.depends_missing' depends on 'org.atoll.test.nonexistent'"), std::string::npos) << message;
+    EXPECT_NE(message.find("'org.atoll.test.depends_missing' depends on 'org.atoll.test.nonexistent'"),
+              std::string::npos)
+        << message;
     EXPECT_FALSE(host.is_loaded("org.atoll.test.depends_missing"));
 }
 
@@ -178,7 +184,9 @@ TEST(PluginLoaderGLTest, DependencyCycleIsReported) {
     Host host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.cycle_a"}, &message), LoadErrorKind::dependency_cycle);
-    EXPECT_NE(message.find("org.atoll.test.cycle_a -> org.atoll.test.cycle_b -> org.atoll.test.cycle_a"), std::string::npos) << message;
+    EXPECT_NE(message.find("org.atoll.test.cycle_a -> org.atoll.test.cycle_b -> org.atoll.test.cycle_a"),
+              std::string::npos)
+        << message;
     EXPECT_TRUE(host.plugins().empty());
 }
 

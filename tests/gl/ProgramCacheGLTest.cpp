@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 struct TempDir {
-    fs::path path = fs::temp_directory_path() / ("atoll-program-cache-" + std::to_string(getpid()) + "-" +
-                                                 std::to_string(counter++));
+    fs::path path = fs::temp_directory_path() /
+                    ("atoll-program-cache-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
     TempDir() { fs::create_directories(path); }
     ~TempDir() { fs::remove_all(path); }
     std::vector<fs::path> files() const {
@@ -36,10 +36,11 @@ struct TempDir {
 // `offset_times` multiplies OFFSET in the source itself, so an edited file computes otherwise.
 fs::path write_shader(const TempDir &dir, const std::string &offset_times = "1.0") {
     const fs::path file = dir.path / "values.comp";
-    std::ofstream(file) << "#version 450 core\nlayout(local_size_x = 8) in;\n"
-                           "layout(std430, binding = 0) buffer Out { float v[]; };\nuniform float scale;\n"
-                           "void main() { v[gl_LocalInvocationIndex] = scale * float(gl_LocalInvocationIndex) + OFFSET * "
-                        << offset_times << "; }\n";
+    std::ofstream(file)
+        << "#version 450 core\nlayout(local_size_x = 8) in;\n"
+           "layout(std430, binding = 0) buffer Out { float v[]; };\nuniform float scale;\n"
+           "void main() { v[gl_LocalInvocationIndex] = scale * float(gl_LocalInvocationIndex) + OFFSET * "
+        << offset_times << "; }\n";
     return file;
 }
 
@@ -61,8 +62,8 @@ std::vector<float> run(uint32_t program) {
 
 uint32_t build(const fs::path &file, const std::string &offset, atl::gl::ProgramCache &cache) {
     std::string log;
-    const uint32_t p = atl::gl::build_program({{ATOLL_STAGE_COMPUTE, file, "#define OFFSET " + offset + "\n"}}, {}, log,
-                                              &cache);
+    const uint32_t p =
+        atl::gl::build_program({{ATOLL_STAGE_COMPUTE, file, "#define OFFSET " + offset + "\n"}}, {}, log, &cache);
     EXPECT_NE(p, 0u) << log;
     return p;
 }

@@ -24,10 +24,11 @@ struct TempDir {
 TEST(ShaderProgramGLTest, ErrorInIncludedFileNamesThatFileAndLine) {
     TempDir dir;
     dir.write("lib/helpers.glsl", "float ok() { return 1.0; }\n\nfloat broken() { return undeclared_thing; }\n");
-    dir.write("main.frag", "#version 450 core\n#include \"helpers.glsl\"\nout vec4 c;\nvoid main() { c = vec4(ok()); }\n");
+    dir.write("main.frag",
+              "#version 450 core\n#include \"helpers.glsl\"\nout vec4 c;\nvoid main() { c = vec4(ok()); }\n");
     std::string log;
-    const auto program = atl::gl::build_program({{ATOLL_STAGE_FRAGMENT, dir.path / "main.frag", ""}},
-                                                {dir.path / "lib"}, log);
+    const auto program =
+        atl::gl::build_program({{ATOLL_STAGE_FRAGMENT, dir.path / "main.frag", ""}}, {dir.path / "lib"}, log);
     EXPECT_EQ(program, 0u);
     EXPECT_NE(log.find("lib/helpers.glsl:3:25: error: `undeclared_thing' undeclared"), std::string::npos) << log;
     EXPECT_EQ(log.find("main.frag:3:"), std::string::npos) << log;
@@ -36,18 +37,22 @@ TEST(ShaderProgramGLTest, ErrorInIncludedFileNamesThatFileAndLine) {
 TEST(ShaderProgramGLTest, ErrorAfterIncludeKeepsTopFileLines) {
     TempDir dir;
     dir.write("lib/helpers.glsl", "float ok() { return 1.0; }\n");
-    dir.write("main.frag", "#version 450 core\n#include \"helpers.glsl\"\nout vec4 c;\nvoid main() { c = vec4(nope); }\n");
+    dir.write("main.frag",
+              "#version 450 core\n#include \"helpers.glsl\"\nout vec4 c;\nvoid main() { c = vec4(nope); }\n");
     std::string log;
-    EXPECT_EQ(atl::gl::build_program({{ATOLL_STAGE_FRAGMENT, dir.path / "main.frag", ""}}, {dir.path / "lib"}, log), 0u);
+    EXPECT_EQ(atl::gl::build_program({{ATOLL_STAGE_FRAGMENT, dir.path / "main.frag", ""}}, {dir.path / "lib"}, log),
+              0u);
     EXPECT_NE(log.find("main.frag:4:24: error: `nope' undeclared"), std::string::npos) << log;
 }
 
 TEST(ShaderProgramGLTest, DefinesSelectVariants) {
     TempDir dir;
-    dir.write("main.frag", "#version 450 core\nout vec4 c;\nvoid main() {\n#ifndef FEATURE\n  c = vec4(missing);\n#else\n  c = vec4(1.0);\n#endif\n}\n");
+    dir.write("main.frag", "#version 450 core\nout vec4 c;\nvoid main() {\n#ifndef FEATURE\n  c = "
+                           "vec4(missing);\n#else\n  c = vec4(1.0);\n#endif\n}\n");
     std::string log;
     EXPECT_EQ(atl::gl::build_program({{ATOLL_STAGE_FRAGMENT, dir.path / "main.frag", ""}}, {}, log), 0u);
-    const auto program = atl::gl::build_program({{ATOLL_STAGE_FRAGMENT, dir.path / "main.frag", "#define FEATURE 1\n"}}, {}, log);
+    const auto program =
+        atl::gl::build_program({{ATOLL_STAGE_FRAGMENT, dir.path / "main.frag", "#define FEATURE 1\n"}}, {}, log);
     EXPECT_NE(program, 0u) << log;
     glDeleteProgram(program);
 }

@@ -53,7 +53,8 @@ TEST(SkyGLTest, GoldenFailsWhenTheGradientChanges) {
     };
     for (const auto &m : mutations) {
         atl::host::Host host(isolated_options({plugin_dir()}));
-        const auto r = compare_golden(render_sky(host, {m}), k_golden, k_golden_max, k_golden_mean, true, Channels::rgba);
+        const auto r =
+            compare_golden(render_sky(host, {m}), k_golden, k_golden_max, k_golden_mean, true, Channels::rgba);
         std::printf("mutation %s: %s\n", m.c_str(), r.message.c_str());
         EXPECT_FALSE(r.pass) << m << " still matches the golden: " << r.message;
     }

@@ -28,9 +28,7 @@ struct Sandbox {
         std::ofstream(path) << "{\n  \"atoll_scene\": 1,\n  \"plugins\": {\n    " << plugins_json << "\n  }\n}\n";
         return path.string();
     }
-    Run atoll(const std::string &args) const {
-        return run_atoll(args, "ATOLL_TEST_MARKER=" + marker.string());
-    }
+    Run atoll(const std::string &args) const { return run_atoll(args, "ATOLL_TEST_MARKER=" + marker.string()); }
     std::string out() const { return (dir / "out.png").string(); }
 };
 
@@ -84,8 +82,9 @@ TEST(UntrustedIdGLTest, OptionPrefixesThatArePathsAreRefused) {
     Sandbox s;
     const std::string scene = (source_dir() / "scenes/sky.json").string();
     const std::string escape = "../../../../../../../../../../../../.." + (untrusted() / "evil").string();
-    for (const std::string &option : std::vector<std::string>{"--disable " + escape, "--set " + escape + ".x=1",
-                                     "--add '" + escape + ".kind[a]'", "--remove '/tmp/evil.kind[a]'"}) {
+    for (const std::string &option :
+         std::vector<std::string>{"--disable " + escape, "--set " + escape + ".x=1", "--add '" + escape + ".kind[a]'",
+                                  "--remove '/tmp/evil.kind[a]'"}) {
         const auto r = s.atoll("render " + scene + " -o " + s.out() + " --size 8x8 " + option);
         EXPECT_NE(r.status, 0) << option << "\n" << r.output;
         EXPECT_NE(r.output.find("is not a plugin id"), std::string::npos) << option << "\n" << r.output;
@@ -119,6 +118,7 @@ TEST(UntrustedIdGLTest, DependsEntryThatIsAPathIsRefused) {
     const std::string scene = s.scene("\"org.atoll.test.depends_escape\": {}");
     const auto r = s.atoll("render " + scene + " -o " + s.out() + " --size 8x8 --plugin-dir " ATOLL_TEST_PLUGIN_DIR);
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_NE(r.output.find("its depends list names '../untrusted/evil' is not a plugin id"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("its depends list names '../untrusted/evil' is not a plugin id"), std::string::npos)
+        << r.output;
     EXPECT_FALSE(fs::exists(s.marker)) << "a depends entry loaded the library";
 }

@@ -31,7 +31,8 @@ enum class Channels { rgb, rgba };
 
 namespace detail {
 // `stored`: the image as its PNG holds it; `write_actual` writes that PNG to a path.
-inline GoldenResult compare_stored(const image::Image &stored, const std::function<void(const std::string &)> &write_actual,
+inline GoldenResult compare_stored(const image::Image &stored,
+                                   const std::function<void(const std::string &)> &write_actual,
                                    const std::filesystem::path &golden, float max_255, double mean_255, bool quiet,
                                    Channels channels) {
     if (std::getenv("ATOLL_UPDATE_GOLDENS")) {
@@ -39,11 +40,12 @@ inline GoldenResult compare_stored(const image::Image &stored, const std::functi
         return {true, {}, "golden image written to " + golden.string()};
     }
     const auto expected = image::read_image(golden.string());
-    GoldenResult r{false, channels == Channels::rgba ? image::compare(stored, expected) : image::compare_rgb(stored, expected),
+    GoldenResult r{false,
+                   channels == Channels::rgba ? image::compare(stored, expected) : image::compare_rgb(stored, expected),
                    {}};
     char text[400];
-    std::snprintf(text, sizeof text, "%s: max %.1f/255 (limit %.1f), mean %.3f/255 (limit %.3f)", golden.string().c_str(),
-                  r.diff.max * 255.0f, max_255, r.diff.mean * 255.0, mean_255);
+    std::snprintf(text, sizeof text, "%s: max %.1f/255 (limit %.1f), mean %.3f/255 (limit %.3f)",
+                  golden.string().c_str(), r.diff.max * 255.0f, max_255, r.diff.mean * 255.0, mean_255);
     r.message = text;
     r.pass = r.diff.max * 255.0f <= max_255 && r.diff.mean * 255.0 <= mean_255;
     if (!r.pass && !quiet) {
@@ -70,8 +72,9 @@ inline GoldenResult compare_golden(const image::Image &linear, const std::filesy
 }
 
 // A PNG written by a program (a screenshot) against its golden.
-inline GoldenResult compare_golden_png(const std::filesystem::path &png, const std::filesystem::path &golden, float max_255,
-                                       double mean_255, bool quiet = false, Channels channels = Channels::rgb) {
+inline GoldenResult compare_golden_png(const std::filesystem::path &png, const std::filesystem::path &golden,
+                                       float max_255, double mean_255, bool quiet = false,
+                                       Channels channels = Channels::rgb) {
     return detail::compare_stored(
         image::read_image(png.string()),
         [&](const std::string &path) {

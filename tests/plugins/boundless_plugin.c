@@ -27,8 +27,17 @@ static atoll_status init(atoll_host *host, void **user) {
     return g_registry->add_drawable(host, &d);
 }
 
-static const atoll_plugin_info k_info = {sizeof(atoll_plugin_info), "org.atoll.test.boundless", "Boundless", 1, 0, 0,
-                                         NULL, NULL, "A depth drawable without bounds (tests).", init, NULL};
+static const atoll_plugin_info k_info = {sizeof(atoll_plugin_info),
+                                         "org.atoll.test.boundless",
+                                         "Boundless",
+                                         1,
+                                         0,
+                                         0,
+                                         NULL,
+                                         NULL,
+                                         "A depth drawable without bounds (tests).",
+                                         init,
+                                         NULL};
 
 ATOLL_EXPORT atoll_status atoll_plugin_negotiate(atoll_negotiation *n) {
     if (!n) return ATOLL_ERROR_INVALID;

@@ -35,8 +35,17 @@ static atoll_status init(atoll_host *host, void **user) {
     return g_registry->add_pass(host, &pass);
 }
 
-static const atoll_plugin_info k_info = {sizeof(atoll_plugin_info), "org.atoll.test.clear", "Clear", 1, 0, 0,
-                                         NULL, NULL, "Clears the scene targets (tests).", init, NULL};
+static const atoll_plugin_info k_info = {sizeof(atoll_plugin_info),
+                                         "org.atoll.test.clear",
+                                         "Clear",
+                                         1,
+                                         0,
+                                         0,
+                                         NULL,
+                                         NULL,
+                                         "Clears the scene targets (tests).",
+                                         init,
+                                         NULL};
 
 ATOLL_EXPORT atoll_status atoll_plugin_negotiate(atoll_negotiation *n) {
     if (!n) return ATOLL_ERROR_INVALID;

@@ -17,8 +17,14 @@ namespace {
 class Harness final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.test.harness", "Harness test plugin", 1, 0, 0,
-                "Flat grey quantised to `levels` steps; `poison` plants NaN.", {}, {}};
+        return {"org.atoll.test.harness",
+                "Harness test plugin",
+                1,
+                0,
+                0,
+                "Flat grey quantised to `levels` steps; `poison` plants NaN.",
+                {},
+                {}};
     }
 
     explicit Harness(atl::Host &host) : Plugin(host) {
@@ -50,7 +56,8 @@ private:
     void fill(const atl::PassContext &ctx) {
         const double levels = static_cast<double>(host().get_int(levels_));
         const double t = ctx.time();
-        const double pop = t >= host().get_float(pop_start_) && t < host().get_float(pop_end_) ? host().get_float(pop_) : 0;
+        const double pop =
+            t >= host().get_float(pop_start_) && t < host().get_float(pop_end_) ? host().get_float(pop_) : 0;
         const auto grey = static_cast<float>(std::round((host().get_float(value_) + pop) * levels) / levels *
                                              host().get_float(gain_));
         const float color[4] = {grey, grey, grey, 1.0f};

@@ -62,8 +62,17 @@ static atoll_status init(atoll_host *host, void **user) {
     return g_registry->add_drawable(host, &drawable);
 }
 
-static const atoll_plugin_info k_info = {sizeof(atoll_plugin_info), PLUGIN_ID, "GL state leak", 1, 0, 0,
-                                         NULL, NULL, "Changes GL state in its pass and drawable (tests).", init, NULL};
+static const atoll_plugin_info k_info = {sizeof(atoll_plugin_info),
+                                         PLUGIN_ID,
+                                         "GL state leak",
+                                         1,
+                                         0,
+                                         0,
+                                         NULL,
+                                         NULL,
+                                         "Changes GL state in its pass and drawable (tests).",
+                                         init,
+                                         NULL};
 
 ATOLL_EXPORT atoll_status atoll_plugin_negotiate(atoll_negotiation *n) {
     if (!n) return ATOLL_ERROR_INVALID;

@@ -79,7 +79,9 @@ TEST(CameraPathTest, CatmullRomBetweenKeys) {
     expect_near(sample(p, 2.0).position, {6 + 0.25f * (8.0f / 3) - 0.25f * 2, 10, 0});
     expect_near(sample(p, 2.0).target, {0, 1 + 0.25f * (2.0f / 3) - 0.25f * 1, 0});
     // A straight, evenly timed line is traversed at constant speed: Catmull-Rom reproduces it.
-    const CameraPath line = path_of({{0, {0, 0, 0}, {0, 0, -1}}, {1, {1, 0, 0}, {1, 0, -1}}, {2, {2, 0, 0}, {2, 0, -1}},
+    const CameraPath line = path_of({{0, {0, 0, 0}, {0, 0, -1}},
+                                     {1, {1, 0, 0}, {1, 0, -1}},
+                                     {2, {2, 0, 0}, {2, 0, -1}},
                                      {3, {3, 0, 0}, {3, 0, -1}}},
                                     Interpolation::catmull_rom);
     expect_near(sample(line, 1.25).position, {1.25f, 0, 0});
@@ -136,7 +138,8 @@ TEST(CameraPathTest, MalformedPathsNameLineAndColumn) {
         {R"({"loop": true})", R"({"loop")", "missing required key \"keys\""},
         {R"({"keys": [{"time": 0, "position": [0, 1, 0], "target": [0, 0, 1]}]})", "[{", "at least 2 keys"},
         {R"({"keys": 3})", "3}", "at least 2 keys"},
-        {R"({"keys": [{"time": 0, "position": [0, 1, 0], "target": [0, 0, 1]}, 7]})", "7]", "key 1 of \"path\" must be an object"},
+        {R"({"keys": [{"time": 0, "position": [0, 1, 0], "target": [0, 0, 1]}, 7]})", "7]",
+         "key 1 of \"path\" must be an object"},
         {R"({"keys": [{"time": 0, "position": [0, 1, 0], "target": [0, 0, 1]}, {"time": 1, "position": [0, 1, 0]}]})",
          "{\"time\": 1", "key 1 of \"path\" lacks \"target\""},
         {R"({"keys": [{"time": 2, "position": [0, 1, 0], "target": [0, 0, 1]}, {"time": 1, "position": [0, 1, 0], "target": [0, 0, 1]}]})",
@@ -155,7 +158,8 @@ TEST(CameraPathTest, MalformedPathsNameLineAndColumn) {
         {R"({"loop": 1, "keys": []})", "1,", "\"loop\" must be true or false"},
         {R"({"loop": true, "keys": [{"time": 0, "position": [0, 1, 0], "target": [0, 0, 1]}, {"time": 1, "position": [1, 1, 0], "target": [0, 0, 1]}]})",
          "{\"time\": 1", "the last key must repeat the first key's position and target"},
-        {k_keys, "\"position\": [1", "\"position\" and \"path\" both set the camera's pose", "\n    \"position\": [1, 2, 3],"},
+        {k_keys, "\"position\": [1", "\"position\" and \"path\" both set the camera's pose",
+         "\n    \"position\": [1, 2, 3],"},
     };
     for (const auto &c : cases) {
         const std::string text = scene_with_path(c.path, c.camera_extra);

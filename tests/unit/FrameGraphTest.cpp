@@ -13,12 +13,10 @@ namespace {
 
 PassInfo pass(std::string name, std::vector<std::string> reads, std::vector<std::string> writes,
               bool side_effect = false, int32_t order = 0) {
-    return PassInfo{std::move(name), "org.atoll.test", std::move(reads), std::move(writes),
-                    side_effect, order, {}};
+    return PassInfo{std::move(name), "org.atoll.test", std::move(reads), std::move(writes), side_effect, order, {}};
 }
 
-ResourceInfo resource(std::string name, bool persistent = false,
-                      atoll_format format = ATOLL_FORMAT_RGBA16F) {
+ResourceInfo resource(std::string name, bool persistent = false, atoll_format format = ATOLL_FORMAT_RGBA16F) {
     ResourceInfo r;
     r.name = std::move(name);
     r.format = format;
@@ -32,8 +30,7 @@ std::vector<std::string> order_names(const CompiledGraph &g, const std::vector<P
     return names;
 }
 
-const CompiledPass &compiled(const CompiledGraph &g, const std::vector<PassInfo> &passes,
-                             const std::string &name) {
+const CompiledPass &compiled(const CompiledGraph &g, const std::vector<PassInfo> &passes, const std::string &name) {
     for (const auto &cp : g.order)
         if (passes.at(cp.pass).name == name) return cp;
     throw std::runtime_error("pass " + name + " is not live");
@@ -74,16 +71,14 @@ public:
 } // namespace
 
 TEST(FrameGraphTest, LinearChainRunsInDependencyOrder) {
-    std::vector<PassInfo> passes{pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}),
-                                 pass("c", {"y"}, {"scene.color"})};
+    std::vector<PassInfo> passes{pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}), pass("c", {"y"}, {"scene.color"})};
     auto g = compile(passes, {resource("x"), resource("y")}, {"scene.color"});
     EXPECT_EQ(order_names(g, passes), (Strings{"a", "b", "c"}));
     EXPECT_TRUE(g.culled.empty());
 }
 
 TEST(FrameGraphTest, OrderDoesNotDependOnRegistrationOrder) {
-    std::vector<PassInfo> passes{pass("c", {"y"}, {"scene.color"}), pass("b", {"x"}, {"y"}),
-                                 pass("a", {}, {"x"})};
+    std::vector<PassInfo> passes{pass("c", {"y"}, {"scene.color"}), pass("b", {"x"}, {"y"}), pass("a", {}, {"x"})};
     auto g = compile(passes, {resource("x"), resource("y")}, {"scene.color"});
     EXPECT_EQ(order_names(g, passes), (Strings{"a", "b", "c"}));
     ASSERT_EQ(g.order.size(), 3u);
@@ -92,18 +87,18 @@ TEST(FrameGraphTest, OrderDoesNotDependOnRegistrationOrder) {
 }
 
 TEST(FrameGraphTest, IndependentPassesKeepRegistrationOrder) {
-    std::vector<PassInfo> passes{pass("z", {}, {"b"}, true), pass("y", {}, {"a"}, true),
-                                 pass("x", {}, {"c"}, true)};
+    std::vector<PassInfo> passes{pass("z", {}, {"b"}, true), pass("y", {}, {"a"}, true), pass("x", {}, {"c"}, true)};
     auto g = compile(passes, {resource("a"), resource("b"), resource("c")}, {});
     EXPECT_EQ(order_names(g, passes), (Strings{"z", "y", "x"}));
 }
 
 TEST(FrameGraphTest, ModifiersRunAfterCreatorByOrderThenRegistration) {
-    std::vector<PassInfo> passes{
-        pass("tonemap", {"scene.color"}, {"ldr"}), pass("m1", {"scene.color"}, {"scene.color"}, false, 5),
-        pass("m2", {"scene.color"}, {"scene.color"}, false, -1),
-        pass("m3", {"scene.color"}, {"scene.color"}, false, 5),
-        pass("m4", {"scene.color"}, {"scene.color"}, false, 0), pass("base", {}, {"scene.color"})};
+    std::vector<PassInfo> passes{pass("tonemap", {"scene.color"}, {"ldr"}),
+                                 pass("m1", {"scene.color"}, {"scene.color"}, false, 5),
+                                 pass("m2", {"scene.color"}, {"scene.color"}, false, -1),
+                                 pass("m3", {"scene.color"}, {"scene.color"}, false, 5),
+                                 pass("m4", {"scene.color"}, {"scene.color"}, false, 0),
+                                 pass("base", {}, {"scene.color"})};
     auto g = compile(passes, {resource("ldr")}, {"ldr"});
     EXPECT_EQ(order_names(g, passes), (Strings{"base", "m2", "m4", "m1", "m3", "tonemap"}));
     EXPECT_TRUE(g.culled.empty());
@@ -112,23 +107,23 @@ TEST(FrameGraphTest, ModifiersRunAfterCreatorByOrderThenRegistration) {
 TEST(FrameGraphTest, BlendedPassFollowsEveryDepthWriterWhateverItsOrder) {
     // "water" reads scene.depth without writing it, so it sees the depth of all opaque geometry,
     // although its order (0) would put it before "primitives" (10) among scene.color's modifiers.
-    std::vector<PassInfo> passes{pass("sky", {}, {"scene.color", "scene.depth"}),
-                                 pass("terrain", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}),
-                                 pass("water", {"scene.color", "scene.depth"}, {"scene.color"}),
-                                 pass("primitives", {"scene.color", "scene.depth"},
-                                      {"scene.color", "scene.depth"}, false, 10),
-                                 pass("fog", {"scene.color"}, {"scene.color"}, false, 20)};
+    std::vector<PassInfo> passes{
+        pass("sky", {}, {"scene.color", "scene.depth"}),
+        pass("terrain", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}),
+        pass("water", {"scene.color", "scene.depth"}, {"scene.color"}),
+        pass("primitives", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}, false, 10),
+        pass("fog", {"scene.color"}, {"scene.color"}, false, 20)};
     auto g = compile(passes, {}, {"scene.color"});
     EXPECT_EQ(order_names(g, passes), (Strings{"sky", "terrain", "primitives", "water", "fog"}));
     EXPECT_TRUE(g.culled.empty());
 }
 
 TEST(FrameGraphTest, BlendedPassesAmongThemselvesKeepTheirOrder) {
-    std::vector<PassInfo> passes{pass("sky", {}, {"scene.color", "scene.depth"}),
-                                 pass("glass", {"scene.color", "scene.depth"}, {"scene.color"}, false, 5),
-                                 pass("water", {"scene.color", "scene.depth"}, {"scene.color"}, false, -5),
-                                 pass("terrain", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"},
-                                      false, 50)};
+    std::vector<PassInfo> passes{
+        pass("sky", {}, {"scene.color", "scene.depth"}),
+        pass("glass", {"scene.color", "scene.depth"}, {"scene.color"}, false, 5),
+        pass("water", {"scene.color", "scene.depth"}, {"scene.color"}, false, -5),
+        pass("terrain", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}, false, 50)};
     auto g = compile(passes, {}, {"scene.color"});
     EXPECT_EQ(order_names(g, passes), (Strings{"sky", "terrain", "water", "glass"}));
 }
@@ -144,8 +139,7 @@ TEST(FrameGraphTest, DataThatContradictsItselfIsStillACycle) {
 }
 
 TEST(FrameGraphTest, OutputKeepsWholeModifierChainAlive) {
-    std::vector<PassInfo> passes{pass("base", {}, {"scene.color"}),
-                                 pass("fog", {"scene.color"}, {"scene.color"}),
+    std::vector<PassInfo> passes{pass("base", {}, {"scene.color"}), pass("fog", {"scene.color"}, {"scene.color"}),
                                  pass("dead", {"scene.color"}, {"x"})};
     auto g = compile(passes, {resource("x")}, {"scene.color"});
     EXPECT_EQ(order_names(g, passes), (Strings{"base", "fog"}));
@@ -160,8 +154,8 @@ TEST(FrameGraphTest, CullsPassWhoseOutputNobodyReads) {
 }
 
 TEST(FrameGraphTest, CullsChainFeedingOnlyCulledPasses) {
-    std::vector<PassInfo> passes{pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}),
-                                 pass("lit", {}, {"scene.color"}), pass("c", {"y"}, {"z"})};
+    std::vector<PassInfo> passes{pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}), pass("lit", {}, {"scene.color"}),
+                                 pass("c", {"y"}, {"z"})};
     auto g = compile(passes, {resource("x"), resource("y"), resource("z")}, {"scene.color"});
     EXPECT_EQ(order_names(g, passes), (Strings{"lit"}));
     EXPECT_EQ(g.culled, (std::vector<size_t>{0, 1, 3}));
@@ -169,8 +163,8 @@ TEST(FrameGraphTest, CullsChainFeedingOnlyCulledPasses) {
 }
 
 TEST(FrameGraphTest, SideEffectPassSurvivesAndKeepsItsProducers) {
-    std::vector<PassInfo> passes{pass("shadow", {}, {"shadow.map"}),
-                                 pass("debug", {"shadow.map"}, {}, true), pass("other", {}, {"x"})};
+    std::vector<PassInfo> passes{pass("shadow", {}, {"shadow.map"}), pass("debug", {"shadow.map"}, {}, true),
+                                 pass("other", {}, {"x"})};
     auto g = compile(passes, {resource("shadow.map"), resource("x")}, {});
     EXPECT_EQ(order_names(g, passes), (Strings{"shadow", "debug"}));
     EXPECT_EQ(g.culled, (std::vector<size_t>{2}));
@@ -192,8 +186,8 @@ TEST(FrameGraphTest, CulledPassCallbacksAreNeverInvoked) {
 }
 
 TEST(FrameGraphTest, CycleErrorNamesPassesInOrder) {
-    std::vector<PassInfo> passes{pass("a", {"z"}, {"x"}), pass("b", {"x"}, {"y"}),
-                                 pass("c", {"y"}, {"z"}), pass("after", {"x"}, {"w"})};
+    std::vector<PassInfo> passes{pass("a", {"z"}, {"x"}), pass("b", {"x"}, {"y"}), pass("c", {"y"}, {"z"}),
+                                 pass("after", {"x"}, {"w"})};
     auto msg = error_of(passes, {resource("x"), resource("y"), resource("z"), resource("w")}, {"w"});
     EXPECT_NE(msg.find("cycle: a -> b -> c -> a"), std::string::npos) << msg;
     EXPECT_EQ(msg.find("after"), std::string::npos) << msg;
@@ -218,8 +212,7 @@ TEST(FrameGraphTest, CulledPassesNeedNoProducers) {
     // A debug view outputs the terrain's normals; the lit pass nobody reads would need
     // scene.color and a shadow map nobody writes, and a fog pass modifies what nobody creates.
     std::vector<PassInfo> passes{pass("lit", {"shadow.map", "scene.color"}, {"scene.color"}),
-                                 pass("fog", {"fog.tex"}, {"fog.tex"}),
-                                 pass("normals", {}, {"terrain.normals"})};
+                                 pass("fog", {"fog.tex"}, {"fog.tex"}), pass("normals", {}, {"terrain.normals"})};
     auto g = compile(passes, {resource("shadow.map"), resource("fog.tex"), resource("terrain.normals")},
                      {"terrain.normals"});
     EXPECT_EQ(order_names(g, passes), (Strings{"normals"}));
@@ -253,8 +246,7 @@ TEST(FrameGraphTest, PersistentResourceMayBeReadBeforeItIsWritten) {
 }
 
 TEST(FrameGraphTest, PersistentResourceReadAfterWriterWhenPossible) {
-    std::vector<PassInfo> passes{pass("sky", {"sky.lut"}, {"scene.color"}),
-                                 pass("bake", {}, {"sky.lut"})};
+    std::vector<PassInfo> passes{pass("sky", {"sky.lut"}, {"scene.color"}), pass("bake", {}, {"sky.lut"})};
     auto g = compile(passes, {resource("sky.lut", true)}, {"scene.color"});
     EXPECT_EQ(order_names(g, passes), (Strings{"bake", "sky"}));
 }
@@ -275,8 +267,7 @@ TEST(FrameGraphTest, ModifierWithoutCreatorIsAnError) {
 }
 
 TEST(FrameGraphTest, UnknownResourceIsAnError) {
-    std::vector<PassInfo> passes{pass("bloom", {"scene.color"}, {"bloom.tex"}),
-                                 pass("lit", {}, {"scene.color"})};
+    std::vector<PassInfo> passes{pass("bloom", {"scene.color"}, {"bloom.tex"}), pass("lit", {}, {"scene.color"})};
     auto msg = error_of(passes, {resource("bloom.half")}, {"scene.color"});
     EXPECT_NE(msg.find("unknown resource 'bloom.tex' used by pass 'bloom'"), std::string::npos) << msg;
     EXPECT_NE(msg.find("add_resource"), std::string::npos) << msg;
@@ -304,8 +295,8 @@ TEST(FrameGraphTest, DuplicatePassNamesAreAnError) {
 }
 
 TEST(FrameGraphTest, LifetimesSpanFirstToLastLiveUse) {
-    std::vector<PassInfo> passes{pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}),
-                                 pass("c", {"x", "y"}, {"scene.color"}), pass("dead", {"y"}, {"z"})};
+    std::vector<PassInfo> passes{pass("a", {}, {"x"}), pass("b", {"x"}, {"y"}), pass("c", {"x", "y"}, {"scene.color"}),
+                                 pass("dead", {"y"}, {"z"})};
     auto g = compile(passes, {resource("x"), resource("y"), resource("z")}, {"scene.color"});
     ASSERT_EQ(order_names(g, passes), (Strings{"a", "b", "c"}));
     EXPECT_EQ(compiled(g, passes, "a").first_use, (Strings{"x"}));
@@ -327,8 +318,7 @@ TEST(FrameGraphTest, OutputsAreNeverReleased) {
 }
 
 TEST(FrameGraphTest, PoolSharesTextureBetweenDisjointLifetimes) {
-    std::vector<ResourceInfo> resources{resource("x"), resource("z", false, ATOLL_FORMAT_RGBA8),
-                                        resource("y")};
+    std::vector<ResourceInfo> resources{resource("x"), resource("z", false, ATOLL_FORMAT_RGBA8), resource("y")};
     std::vector<PassInfo> passes{pass("a", {}, {"x"}), pass("b", {"x"}, {"z"}), pass("c", {"z"}, {"y"}),
                                  pass("d", {"y"}, {"scene.color"})};
     auto g = compile(passes, resources, {"scene.color"});

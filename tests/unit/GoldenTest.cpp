@@ -50,7 +50,8 @@ TEST(GoldenTest, EqualPassesAndADifferentPixelFailsNamingEverything) {
     const auto r = compare_golden(changed, golden, 1.5f, 0.1);
     EXPECT_FALSE(r.pass);
     EXPECT_GT(r.diff.max * 255.0f, 1.5f);
-    for (const std::string &part : std::vector<std::string>{golden.string(), "max ", "(limit 1.5)", "mean ", "(limit 0.100)"})
+    for (const std::string &part :
+         std::vector<std::string>{golden.string(), "max ", "(limit 1.5)", "mean ", "(limit 0.100)"})
         EXPECT_NE(r.message.find(part), std::string::npos) << part << " is not in: " << r.message;
     const fs::path failures = fs::path(ATOLL_BINARY_DIR) / "golden-failures";
     for (const char *file : {"gradient.actual.png", "gradient.diff.png"}) {

@@ -21,7 +21,8 @@ std::string read_file(const std::string &path) {
     return s.str();
 }
 
-template <class F> std::string error_of(F &&f) {
+template <class F>
+std::string error_of(F &&f) {
     try {
         f();
     } catch (const std::exception &e) {
@@ -107,7 +108,8 @@ TEST(HarnessTest, StressFileDefaultsAndOverrides) {
         {"name": "tight", "bound": 0.5, "set": {"exposure": 2, "other.gain": 1}, "size": [3, 2],
          "camera": {"target": [0, 9, 0], "fov_y_degrees": 10}},
         {"name": "refused", "set": {"exposure": 99}, "expect": "reject", "message": "outside"}
-      ]})", "x/stress.json", "org.atoll.sky", base);
+      ]})",
+                                            "x/stress.json", "org.atoll.sky", base);
     ASSERT_EQ(cases.size(), 3u);
     EXPECT_EQ(cases[0].full_name(), "org.atoll.sky.plain");
     EXPECT_EQ(cases[0].bound, 8);
@@ -186,12 +188,14 @@ TEST(HarnessTest, StressMotionParsesAndInterpolates) {
 
     auto error = [](const std::string &motion) {
         return error_of([&] {
-            m::parse_stress_file(R"({"atoll_stress": 1, "bound": 10, "cases": [{"name": "c", "motion": )" + motion + "}]}",
+            m::parse_stress_file(R"({"atoll_stress": 1, "bound": 10, "cases": [{"name": "c", "motion": )" + motion +
+                                     "}]}",
                                  "p/stress.json", "sky", {});
         });
     };
-    EXPECT_NE(error(R"({"frames": 1, "max_jump": 1, "from": {}, "to": {}})").find("frames must be a whole number in 2..1000"),
-              std::string::npos);
+    EXPECT_NE(
+        error(R"({"frames": 1, "max_jump": 1, "from": {}, "to": {}})").find("frames must be a whole number in 2..1000"),
+        std::string::npos);
     EXPECT_NE(error(R"({"frames": 3, "from": {}, "to": {}})").find("max_jump is missing"), std::string::npos);
     EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {"set": {"a": 1}}, "to": {"set": {"b": 1}}})")
                   .find("\"a\" is in \"from\" but not in \"to\""),
@@ -199,7 +203,8 @@ TEST(HarnessTest, StressMotionParsesAndInterpolates) {
     EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {"set": {"a": [1, 2]}}, "to": {"set": {"a": [1]}}})")
                   .find("give both ends the same keys"),
               std::string::npos);
-    EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {"add": {}}, "to": {"add": {}}})").find("known: set, every, camera"),
+    EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {"add": {}}, "to": {"add": {}}})")
+                  .find("known: set, every, camera"),
               std::string::npos);
     EXPECT_NE(error(R"({"frames": 3, "max_jump": 1, "from": {}, "to": {}, "speed": 2})").find("unknown key 'speed'"),
               std::string::npos);

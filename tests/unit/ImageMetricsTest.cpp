@@ -160,8 +160,8 @@ TEST(ImageMetricsTest, NonFiniteValuesAreCountedAndNeverLookSmall) {
 
 TEST(ImageMetricsTest, ParetoFront) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    const std::vector<std::pair<double, double>> points = {
-        {1, 5}, {2, 3}, {3, 3}, {4, 1}, {2.5, 4}, {nan, 0}, {0.5, nan}, {4, 1}, {5, 0}};
+    const std::vector<std::pair<double, double>> points = {{1, 5},   {2, 3},     {3, 3}, {4, 1}, {2.5, 4},
+                                                           {nan, 0}, {0.5, nan}, {4, 1}, {5, 0}};
     const std::vector<bool> expected = {true, true, false, true, false, false, false, true, true};
     EXPECT_EQ(m::pareto_front(points), expected);
     EXPECT_TRUE(m::pareto_front({}).empty());

@@ -116,7 +116,8 @@ TEST(ImageReaderTest, ExrDeclaring2To31PixelsWideIsRefusedBeforeReading) {
     write_bytes(p, b);
     const auto k = kind_of(p);
     EXPECT_TRUE(k == ImageErrorKind::too_large || k == ImageErrorKind::corrupt_header ||
-                k == ImageErrorKind::out_of_memory) << atl::image::kind_name(k);
+                k == ImageErrorKind::out_of_memory)
+        << atl::image::kind_name(k);
 }
 
 TEST(ImageReaderTest, TiffDeclaringHugeSizeIsRefused) {
@@ -153,7 +154,8 @@ TEST(ImageReaderTest, CorruptedExrBlocksAreNamedOrDecodeWithoutCrashing) {
         const auto im = atl::image::read_raw(p.string());
         EXPECT_EQ(im.width, 256u); // decoders may accept garbage pixels; sizes still hold
     } catch (const ImageError &e) {
-        EXPECT_TRUE(e.kind() == ImageErrorKind::corrupt_pixels || e.kind() == ImageErrorKind::corrupt_header) << e.what();
+        EXPECT_TRUE(e.kind() == ImageErrorKind::corrupt_pixels || e.kind() == ImageErrorKind::corrupt_header)
+            << e.what();
     }
 }
 

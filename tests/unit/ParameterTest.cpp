@@ -33,7 +33,8 @@ ParamDecl tonemap() {
 }
 
 // The ParamError message, or a test failure when `f` does not throw one.
-template <typename F> std::string error_of(F &&f) {
+template <typename F>
+std::string error_of(F &&f) {
     try {
         f();
     } catch (const ParamError &e) {
@@ -99,10 +100,7 @@ TEST(ParameterTest, FloatRangeErrors) {
     EXPECT_EQ(json_error(d, 12), "sky.exposure: 12 is outside the range [0, 8]");
     EXPECT_EQ(json_error(d, -0.25), "sky.exposure: -0.25 is outside the range [0, 8]");
     EXPECT_EQ(string_error(d, "8.5"), "sky.exposure: 8.5 is outside the range [0, 8]");
-    EXPECT_EQ(error_of([&] {
-                  check_range(d, atoll_value{9, 0, {}});
-              }),
-              "sky.exposure: 9 is outside the range [0, 8]");
+    EXPECT_EQ(error_of([&] { check_range(d, atoll_value{9, 0, {}}); }), "sky.exposure: 9 is outside the range [0, 8]");
     EXPECT_NO_THROW(check_range(d, atoll_value{8, 0, {}}));
 
     ParamDecl unbounded = d;
@@ -137,16 +135,13 @@ TEST(ParameterTest, NonFiniteValuesAreRefused) {
     EXPECT_EQ(string_error(d, "1e400"), "sky.exposure: \"1e400\" is outside the range of a double");
 
     const ParamDecl color = decl_of(ATOLL_PARAM_COLOR, 0, 0, "tint");
-    EXPECT_EQ(json_error(color, Json::array({0, kInf, 0})),
-              "sky.tint: inf is not a finite 32-bit number");
-    EXPECT_EQ(json_error(color, Json::array({0, 0, 1e39})),
-              "sky.tint: 1e+39 is not a finite 32-bit number");
+    EXPECT_EQ(json_error(color, Json::array({0, kInf, 0})), "sky.tint: inf is not a finite 32-bit number");
+    EXPECT_EQ(json_error(color, Json::array({0, 0, 1e39})), "sky.tint: 1e+39 is not a finite 32-bit number");
     EXPECT_EQ(string_error(color, "0,nan,0"), "sky.tint: nan is not a finite 32-bit number");
-    EXPECT_EQ(
-        error_of([&] {
-            check_range(color, atoll_value{0, 0, {0, 0, std::numeric_limits<float>::infinity()}});
-        }),
-        "sky.tint: component b = inf is not a finite number");
+    EXPECT_EQ(error_of([&] {
+                  check_range(color, atoll_value{0, 0, {0, 0, std::numeric_limits<float>::infinity()}});
+              }),
+              "sky.tint: component b = inf is not a finite number");
 }
 
 TEST(ParameterTest, IntFromJson) {
@@ -187,14 +182,10 @@ TEST(ParameterTest, BoolFromJsonAndString) {
     EXPECT_EQ(from_json(d, false).i, 0);
     EXPECT_EQ(json_error(d, 1), "sky.shadows: expected true or false, got 1");
     EXPECT_EQ(json_error(d, "true"), "sky.shadows: expected true or false, got \"true\"");
-    for (const char *yes : {"true", "on", "1", "TRUE", "On"})
-        EXPECT_EQ(from_string(d, yes).i, 1) << yes;
-    for (const char *no : {"false", "off", "0", " False "})
-        EXPECT_EQ(from_string(d, no).i, 0) << no;
-    EXPECT_EQ(string_error(d, "yes"),
-              "sky.shadows: \"yes\" is not a boolean; use true/false, on/off or 1/0");
-    EXPECT_EQ(string_error(d, "2"),
-              "sky.shadows: \"2\" is not a boolean; use true/false, on/off or 1/0");
+    for (const char *yes : {"true", "on", "1", "TRUE", "On"}) EXPECT_EQ(from_string(d, yes).i, 1) << yes;
+    for (const char *no : {"false", "off", "0", " False "}) EXPECT_EQ(from_string(d, no).i, 0) << no;
+    EXPECT_EQ(string_error(d, "yes"), "sky.shadows: \"yes\" is not a boolean; use true/false, on/off or 1/0");
+    EXPECT_EQ(string_error(d, "2"), "sky.shadows: \"2\" is not a boolean; use true/false, on/off or 1/0");
 }
 
 TEST(ParameterTest, EnumByNameAndIndex) {
@@ -204,15 +195,13 @@ TEST(ParameterTest, EnumByNameAndIndex) {
     EXPECT_EQ(from_json(d, 1).i, 1);
     EXPECT_EQ(from_string(d, "srgb").i, 1);
     EXPECT_EQ(from_string(d, "2").i, 2);
-    EXPECT_EQ(json_error(d, "ACES"),
-              "sky.tonemap: \"ACES\" is not one of: linear, srgb, aces (or an index 0..2)");
+    EXPECT_EQ(json_error(d, "ACES"), "sky.tonemap: \"ACES\" is not one of: linear, srgb, aces (or an index 0..2)");
     EXPECT_EQ(string_error(d, "filmic"),
               "sky.tonemap: \"filmic\" is not one of: linear, srgb, aces (or an index 0..2)");
     EXPECT_EQ(json_error(d, 3), "sky.tonemap: index 3 is outside 0..2 (linear, srgb, aces)");
     EXPECT_EQ(json_error(d, -1), "sky.tonemap: index -1 is outside 0..2 (linear, srgb, aces)");
     EXPECT_EQ(string_error(d, "7"), "sky.tonemap: index 7 is outside 0..2 (linear, srgb, aces)");
-    EXPECT_EQ(json_error(d, true),
-              "sky.tonemap: expected one of linear, srgb, aces (or its index), got true");
+    EXPECT_EQ(json_error(d, true), "sky.tonemap: expected one of linear, srgb, aces (or its index), got true");
     EXPECT_EQ(json_error(d, 1.5), "sky.tonemap: 1.5 is not an integer");
 }
 
@@ -222,14 +211,12 @@ TEST(ParameterTest, VectorsFromJson) {
     EXPECT_EQ(v.v[0], 0.1f);
     EXPECT_EQ(v.v[1], -2.0f);
     EXPECT_EQ(v.v[2], 3.0f);
-    EXPECT_EQ(json_error(d, Json::array({1, 2})),
-              "sky.offset: expected an array of 3 numbers [x, y, z], got [1,2]");
+    EXPECT_EQ(json_error(d, Json::array({1, 2})), "sky.offset: expected an array of 3 numbers [x, y, z], got [1,2]");
     EXPECT_EQ(json_error(d, Json::array({1, 2, 3, 4})),
               "sky.offset: expected an array of 3 numbers [x, y, z], got [1,2,3,4]");
     EXPECT_EQ(json_error(d, Json::array({1, "a", 3})),
               "sky.offset: expected an array of 3 numbers [x, y, z], got [1,\"a\",3]");
-    EXPECT_EQ(json_error(d, "1,2,3"),
-              "sky.offset: expected an array of 3 numbers [x, y, z], got \"1,2,3\"");
+    EXPECT_EQ(json_error(d, "1,2,3"), "sky.offset: expected an array of 3 numbers [x, y, z], got \"1,2,3\"");
     EXPECT_EQ(json_error(d, Json::object({{"x", 1}})),
               "sky.offset: expected an array of 3 numbers [x, y, z], got {\"x\":1}");
 
@@ -238,26 +225,23 @@ TEST(ParameterTest, VectorsFromJson) {
     EXPECT_EQ(json_error(color, Json::array({0.1, 1.5, 0.3})),
               "sky.top_color: component g = 1.5 is outside the range [0, 1]");
     const ParamDecl dir = decl_of(ATOLL_PARAM_DIRECTION, -1, 1, "sun");
-    EXPECT_EQ(json_error(dir, Json::array({0, 0, -2})),
-              "sky.sun: component z = -2 is outside the range [-1, 1]");
+    EXPECT_EQ(json_error(dir, Json::array({0, 0, -2})), "sky.sun: component z = -2 is outside the range [-1, 1]");
     EXPECT_EQ(from_json(dir, Json::array({0, 0, 0})).v[2], 0.0f); // a zero direction is allowed
 }
 
 TEST(ParameterTest, VectorsFromString) {
     const ParamDecl d = decl_of(ATOLL_PARAM_COLOR, 0, 1, "top_color");
-    for (const char *text :
-         {"0.1,0.2,0.3", "[0.1,0.2,0.3]", " [ 0.1 , 0.2 , 0.3 ] ", "0.1, 0.2, 0.3"}) {
+    for (const char *text : {"0.1,0.2,0.3", "[0.1,0.2,0.3]", " [ 0.1 , 0.2 , 0.3 ] ", "0.1, 0.2, 0.3"}) {
         const atoll_value v = from_string(d, text);
         EXPECT_EQ(v.v[0], 0.1f) << text;
         EXPECT_EQ(v.v[1], 0.2f) << text;
         EXPECT_EQ(v.v[2], 0.3f) << text;
     }
-    for (const char *bad : {"0.1,0.2", "0.1,0.2,0.3,0.4", "a,b,c", "[0.1,0.2,0.3", "0.1,,0.3",
-                            "0.1,0.2,", "", "0.1 0.2 0.3"})
-        EXPECT_EQ(string_error(d, bad), "sky.top_color: " + Json(bad).dump() +
-                                            " is not a vector; expected x,y,z such as 0.1,0.2,0.3");
-    EXPECT_EQ(string_error(d, "0,0,2"),
-              "sky.top_color: component b = 2 is outside the range [0, 1]");
+    for (const char *bad :
+         {"0.1,0.2", "0.1,0.2,0.3,0.4", "a,b,c", "[0.1,0.2,0.3", "0.1,,0.3", "0.1,0.2,", "", "0.1 0.2 0.3"})
+        EXPECT_EQ(string_error(d, bad),
+                  "sky.top_color: " + Json(bad).dump() + " is not a vector; expected x,y,z such as 0.1,0.2,0.3");
+    EXPECT_EQ(string_error(d, "0,0,2"), "sky.top_color: component b = 2 is outside the range [0, 1]");
 }
 
 TEST(ParameterTest, ToJsonAndToStringRoundTrip) {
@@ -325,15 +309,13 @@ TEST(ParameterTest, CopyDeclarationFull) {
 }
 
 TEST(ParameterTest, CopyDeclarationRefusesSmallOrNullDescriptors) {
-    EXPECT_EQ(error_of([] { copy_declaration("sky", nullptr); }),
-              "sky: parameter descriptor is NULL");
+    EXPECT_EQ(error_of([] { copy_declaration("sky", nullptr); }), "sky: parameter descriptor is NULL");
     atoll_param_desc desc = float_desc();
     for (const std::size_t size : {std::size_t(0), std::size_t(4), kRequired - 1}) {
         desc.struct_size = static_cast<uint32_t>(size);
-        EXPECT_EQ(decl_error(desc),
-                  "sky: atoll_param_desc.struct_size is " + std::to_string(size) +
-                      ", smaller than the " + std::to_string(kRequired) +
-                      " bytes of its required fields (struct_size, name, type, default_value)");
+        EXPECT_EQ(decl_error(desc), "sky: atoll_param_desc.struct_size is " + std::to_string(size) +
+                                        ", smaller than the " + std::to_string(kRequired) +
+                                        " bytes of its required fields (struct_size, name, type, default_value)");
     }
 }
 
@@ -386,14 +368,12 @@ TEST(ParameterTest, CopyDeclarationFromALargerNewerStruct) {
 }
 
 TEST(ParameterTest, CopyDeclarationRefusesBadNames) {
-    const std::string rule =
-        " is invalid; names are 1 to 64 characters of a-z, 0-9 and _, starting with a letter";
+    const std::string rule = " is invalid; names are 1 to 64 characters of a-z, 0-9 and _, starting with a letter";
     const std::string long_ok(64, 'a'), too_long(65, 'a');
-    for (const std::string bad : {"", "Exposure", "1abc", "_x", "a-b", "a b", "a.b",
-                                  "\xc3\xa9t\xc3\xa9", too_long.c_str()}) {
+    for (const std::string bad :
+         {"", "Exposure", "1abc", "_x", "a-b", "a b", "a.b", "\xc3\xa9t\xc3\xa9", too_long.c_str()}) {
         const atoll_param_desc desc = float_desc(bad.c_str());
-        EXPECT_EQ(decl_error(desc), "sky: parameter name " + Json(bad).dump(-1, ' ', true) + rule)
-            << bad;
+        EXPECT_EQ(decl_error(desc), "sky: parameter name " + Json(bad).dump(-1, ' ', true) + rule) << bad;
     }
     for (const std::string good : {"a", "x1", "top_color", "a_1_b", long_ok.c_str()}) {
         const atoll_param_desc desc = float_desc(good.c_str());
@@ -505,11 +485,9 @@ TEST(ParameterTest, CopyDeclarationRefusesBadTypesAndEnums) {
     const char *const two[] = {"a", "b", nullptr};
     desc.enum_names = two;
     desc.default_value.i = 2;
-    EXPECT_EQ(decl_error(desc),
-              "sky.mode: the declared default is invalid: index 2 is outside 0..1 (a, b)");
+    EXPECT_EQ(decl_error(desc), "sky.mode: the declared default is invalid: index 2 is outside 0..1 (a, b)");
     desc.default_value.i = -1;
-    EXPECT_EQ(decl_error(desc),
-              "sky.mode: the declared default is invalid: index -1 is outside 0..1 (a, b)");
+    EXPECT_EQ(decl_error(desc), "sky.mode: the declared default is invalid: index -1 is outside 0..1 (a, b)");
     desc.default_value.i = 1;
     EXPECT_EQ(copy_declaration("sky", &desc).enum_names.size(), 2u);
     const char *const twice[] = {"a", "a", nullptr};
@@ -522,18 +500,15 @@ TEST(ParameterTest, CopyDeclarationRefusesBadTypesAndEnums) {
     desc = float_desc("on");
     desc.type = ATOLL_PARAM_BOOL;
     desc.default_value.i = 2;
-    EXPECT_EQ(decl_error(desc),
-              "sky.on: the declared default is invalid: 2 is not 0 (false) or 1 (true)");
+    EXPECT_EQ(decl_error(desc), "sky.on: the declared default is invalid: 2 is not 0 (false) or 1 (true)");
 }
 
 TEST(ParameterTest, CopyDeclarationRefusesBadDefaultsAndRanges) {
     atoll_param_desc desc = float_desc();
     desc.default_value.f = 12;
-    EXPECT_EQ(decl_error(desc),
-              "sky.exposure: the declared default is invalid: 12 is outside the range [0, 8]");
+    EXPECT_EQ(decl_error(desc), "sky.exposure: the declared default is invalid: 12 is outside the range [0, 8]");
     desc.default_value.f = kNaN;
-    EXPECT_EQ(decl_error(desc),
-              "sky.exposure: the declared default is invalid: nan is not a finite number");
+    EXPECT_EQ(decl_error(desc), "sky.exposure: the declared default is invalid: nan is not a finite number");
     desc.flags = ATOLL_PARAM_NO_RANGE;
     desc.default_value.f = 12; // no range: fine
     EXPECT_EQ(copy_declaration("sky", &desc).default_value.f, 12.0);
@@ -561,9 +536,8 @@ TEST(ParameterTest, CopyDeclarationRefusesBadDefaultsAndRanges) {
     desc.min = 0;
     desc.max = 1;
     desc.default_value.v[0] = 2;
-    EXPECT_EQ(
-        decl_error(desc),
-        "sky.tint: the declared default is invalid: component r = 2 is outside the range [0, 1]");
+    EXPECT_EQ(decl_error(desc),
+              "sky.tint: the declared default is invalid: component r = 2 is outside the range [0, 1]");
 }
 
 TEST(ParameterTest, CopyDeclarationQualityKnob) {
@@ -581,9 +555,7 @@ TEST(ParameterTest, CopyDeclarationQualityKnob) {
     sweep[1] = kInf;
     EXPECT_EQ(decl_error(desc), "sky.samples: sweep_values contains inf");
     desc.reference_value.f = 9;
-    EXPECT_EQ(
-        decl_error(desc),
-        "sky.samples: the declared reference_value is invalid: 9 is outside the range [0, 8]");
+    EXPECT_EQ(decl_error(desc), "sky.samples: the declared reference_value is invalid: 9 is outside the range [0, 8]");
 }
 
 TEST(ParameterTest, ParseAssignment) {
@@ -620,14 +592,11 @@ TEST(ParameterTest, ParseAssignment) {
     EXPECT_EQ(error("sky.exposure"), "invalid assignment \"sky.exposure\": no '='" + form);
     EXPECT_EQ(error("exposure=2"),
               "invalid assignment \"exposure=2\": no '.' between plugin and parameter name" + form);
-    EXPECT_EQ(error(".exposure=2"),
-              "invalid assignment \".exposure=2\": the plugin name is empty" + form);
+    EXPECT_EQ(error(".exposure=2"), "invalid assignment \".exposure=2\": the plugin name is empty" + form);
     EXPECT_EQ(error("sky.=2"), "invalid assignment \"sky.=2\": the parameter name is empty" + form);
-    EXPECT_EQ(error("sky.exposure="),
-              "invalid assignment \"sky.exposure=\": the value is empty" + form);
+    EXPECT_EQ(error("sky.exposure="), "invalid assignment \"sky.exposure=\": the value is empty" + form);
     EXPECT_EQ(error(""), "invalid assignment \"\": no '='" + form);
-    EXPECT_EQ(error("=1"),
-              "invalid assignment \"=1\": no '.' between plugin and parameter name" + form);
+    EXPECT_EQ(error("=1"), "invalid assignment \"=1\": no '.' between plugin and parameter name" + form);
     EXPECT_EQ(error("lighting.spot_light[beach.color=1"),
               "invalid assignment \"lighting.spot_light[beach.color=1\": '[' without ']'" + form);
     EXPECT_EQ(error("lighting.spot_light[].color=1"),
@@ -645,7 +614,8 @@ TEST(ParameterTest, ParseEntityReference) {
     EXPECT_EQ(r.entity, "beach");
     auto error = [](const char *text) { return error_of([&] { parse_entity_reference(text); }); };
     const std::string form = "; expected plugin.kind[entity], e.g. lighting.spot_light[beach]";
-    EXPECT_EQ(error("lighting.spot_light"), "invalid entity \"lighting.spot_light\": expected plugin.kind[entity]" + form);
+    EXPECT_EQ(error("lighting.spot_light"),
+              "invalid entity \"lighting.spot_light\": expected plugin.kind[entity]" + form);
     EXPECT_EQ(error("lighting.spot_light[a].x"), "invalid entity \"lighting.spot_light[a].x\": text after ]" + form);
 }
 

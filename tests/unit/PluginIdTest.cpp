@@ -33,8 +33,8 @@ void touch(const fs::path &file) { std::ofstream(file) << "not a library"; }
 } // namespace
 
 TEST(PluginIdTest, AcceptsReverseDnsNamesAndShortNames) {
-    for (const char *id : {"sky", "org.atoll.sky", "com.example.hello", "org.atoll.test.info_no_optional",
-                           "a-b.c_d", "0ad.x9", "x"})
+    for (const char *id :
+         {"sky", "org.atoll.sky", "com.example.hello", "org.atoll.test.info_no_optional", "a-b.c_d", "0ad.x9", "x"})
         EXPECT_EQ(violation(id), "") << id;
     // Exactly at the limits: a 63-byte label, a 128-byte id.
     const std::string label(63, 'a');
@@ -53,8 +53,8 @@ TEST(PluginIdTest, RefusesEveryFormOfPathWithItsRule) {
     const std::string empty_label = "no empty label";
     const Case cases[] = {
         {"../../../../../../../../../../home/user/Downloads/evil", empty_label},
-        {"/tmp/evil", bytes},                 // absolute: '/' is not an id byte
-        {"org.atoll./tmp/evil", bytes},       // a '/' after the org.atoll. prefix
+        {"/tmp/evil", bytes},           // absolute: '/' is not an id byte
+        {"org.atoll./tmp/evil", bytes}, // a '/' after the org.atoll. prefix
         {"sky/../../evil", bytes},
         {"..", empty_label},
         {".", empty_label},
@@ -66,9 +66,9 @@ TEST(PluginIdTest, RefusesEveryFormOfPathWithItsRule) {
         {"sky\x1b[31m", bytes},               // control byte (an escape sequence)
         {"sky\n", bytes},
         {"sky evil", bytes},
-        {"SKY", bytes},                       // upper case: file systems that fold case would alias ids
-        {"\xd1\x95ky", bytes},                // Cyrillic dze, a look-alike of 's'
-        {"sk\xc3\xbd", bytes},                // non-ASCII letter
+        {"SKY", bytes},        // upper case: file systems that fold case would alias ids
+        {"\xd1\x95ky", bytes}, // Cyrillic dze, a look-alike of 's'
+        {"sk\xc3\xbd", bytes}, // non-ASCII letter
         {"-sky", "begins with [a-z0-9]"},
         {"org.atoll._x", "begins with [a-z0-9]"},
         {std::string(64, 'a') + ".b", "at most 63 bytes"},
@@ -86,7 +86,8 @@ TEST(PluginIdTest, RefusesEveryFormOfPathWithItsRule) {
 }
 
 TEST(PluginIdTest, MessageNamesTheOffendingByte) {
-    EXPECT_NE(violation("org.atoll./tmp/evil").find("(byte 11: '/')"), std::string::npos) << violation("org.atoll./tmp/evil");
+    EXPECT_NE(violation("org.atoll./tmp/evil").find("(byte 11: '/')"), std::string::npos)
+        << violation("org.atoll./tmp/evil");
     EXPECT_NE(violation("a\x01z").find("(byte 2: '\\x01')"), std::string::npos) << violation("a\x01z");
     size_t offset = 99;
     EXPECT_NE(atoll_plugin_id_error("ab/c", 4, &offset), nullptr);
@@ -117,8 +118,8 @@ TEST(PluginIdTest, ResolveThrowsInvalidIdBeforeAnyLookup) {
 
 TEST(PluginIdTest, AssignmentsAndEntityReferencesCheckThePluginPrefix) {
     using atl::params::ParamError;
-    for (const char *text : {"../../evil.param=1", "/tmp/evil.param=1", "org.atoll./tmp/evil.x=1",
-                             "../x.kind[a].param=1"}) {
+    for (const char *text :
+         {"../../evil.param=1", "/tmp/evil.param=1", "org.atoll./tmp/evil.x=1", "../x.kind[a].param=1"}) {
         try {
             atl::params::parse_assignment(text);
             FAIL() << text << " was accepted";

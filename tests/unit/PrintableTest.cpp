@@ -14,7 +14,7 @@ TEST(PrintableTest, EveryOtherByteIsEscaped) {
     EXPECT_EQ(printable("\x1b[31mred\x7f"), "\\x1b[31mred\\x7f");
     EXPECT_EQ(printable("line\nnext\ttab\r"), "line\\x0anext\\x09tab\\x0d");
     EXPECT_EQ(printable("\xff\x80\x9b"), "\\xff\\x80\\x9b"); // invalid UTF-8 and an 8-bit CSI
-    EXPECT_EQ(printable("\xc3\xa9"), "\\xc3\\xa9");           // valid UTF-8 too: one rule
+    EXPECT_EQ(printable("\xc3\xa9"), "\\xc3\\xa9");          // valid UTF-8 too: one rule
     std::string all;
     for (int b = 0; b < 256; ++b) all += static_cast<char>(b);
     for (const char c : printable(all)) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << int(c);

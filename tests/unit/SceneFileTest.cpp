@@ -36,8 +36,7 @@ const char *const kFullScene = R"({
 
 // A minimal valid scene with `extra` spliced in as further top-level members.
 std::string scene_with(const std::string &extra) {
-    return "{\n  \"atoll_scene\": 1,\n  \"plugins\": {}" + (extra.empty() ? "" : ",\n  " + extra) +
-           "\n}\n";
+    return "{\n  \"atoll_scene\": 1,\n  \"plugins\": {}" + (extra.empty() ? "" : ",\n  " + extra) + "\n}\n";
 }
 
 std::vector<std::string> keys_of(const Json &object) {
@@ -77,15 +76,12 @@ TEST(SceneFileTest, FullSceneFields) {
 
 TEST(SceneFileTest, DocumentKeepsKeyOrderAndEverything) {
     const Scene s = parse_scene(kFullScene, "x.json");
-    EXPECT_EQ(keys_of(s.document), (std::vector<std::string>{"atoll_scene", "_comment", "output",
-                                                             "time", "camera", "plugins"}));
-    EXPECT_EQ(keys_of(s.document["output"]),
-              (std::vector<std::string>{"width", "height", "resource"}));
-    EXPECT_EQ(
-        keys_of(s.document["camera"]),
-        (std::vector<std::string>{"position", "target", "up", "fov_y_degrees", "near", "far"}));
-    EXPECT_EQ(keys_of(s.document["plugins"]),
-              (std::vector<std::string>{"sky", "org.example.hello", "ground"}));
+    EXPECT_EQ(keys_of(s.document),
+              (std::vector<std::string>{"atoll_scene", "_comment", "output", "time", "camera", "plugins"}));
+    EXPECT_EQ(keys_of(s.document["output"]), (std::vector<std::string>{"width", "height", "resource"}));
+    EXPECT_EQ(keys_of(s.document["camera"]),
+              (std::vector<std::string>{"position", "target", "up", "fov_y_degrees", "near", "far"}));
+    EXPECT_EQ(keys_of(s.document["plugins"]), (std::vector<std::string>{"sky", "org.example.hello", "ground"}));
     EXPECT_EQ(s.document["_comment"], "kept as written");
     EXPECT_EQ(s.document["plugins"]["org.example.hello"]["params"]["_note"], "x");
     // The document is the file itself: reparsing its dump gives the same document.
@@ -139,9 +135,8 @@ TEST(SceneFileTest, PositionsOfKeysAndValues) {
 TEST(SceneFileTest, PositionsOfTrickyTokens) {
     // Escaped quotes and backslashes in strings, exponents, literals, and a two-byte UTF-8
     // character that counts as one column.
-    const std::string text =
-        "{\"atoll_scene\": 1, \"plugins\": {},\n"
-        " \"_a\\\"b\": [ -1.5e3 , true,null,\"q\\\\\"], \"_\xc3\xa9\": \"\xc3\xa9\", \"_k\": 30}";
+    const std::string text = "{\"atoll_scene\": 1, \"plugins\": {},\n"
+                             " \"_a\\\"b\": [ -1.5e3 , true,null,\"q\\\\\"], \"_\xc3\xa9\": \"\xc3\xa9\", \"_k\": 30}";
     const Scene s = parse_scene(text, "x.json");
     auto at = [&](const std::string &pointer, bool key = false) {
         const SourcePos p = key ? s.positions.key_at(pointer) : s.positions.at(pointer);
@@ -164,8 +159,7 @@ TEST(SceneFileTest, PointerEscape) {
     EXPECT_EQ(pointer_escape("sky"), "sky");
     EXPECT_EQ(pointer_escape("a/b~c"), "a~1b~0c");
     EXPECT_EQ(pointer_escape("~1"), "~01");
-    const Scene s =
-        parse_scene("{\"atoll_scene\": 1, \"plugins\": {\"sky\": {\"params\": {\"a/b\": 1}}}}", "x.json");
+    const Scene s = parse_scene("{\"atoll_scene\": 1, \"plugins\": {\"sky\": {\"params\": {\"a/b\": 1}}}}", "x.json");
     EXPECT_EQ(s.where("/plugins/sky/params/a~1b"), "x.json:1:58");
 }
 
@@ -179,30 +173,25 @@ TEST(SceneFileTest, WhereWithoutPositionsIsJustThePath) {
 TEST(SceneFileTest, SyntaxErrorMissingComma) {
     const std::string text = "{\n  \"atoll_scene\": 1\n  \"plugins\": {}\n}\n";
     // nlohmann detects the error on the last character of the unexpected token.
-    EXPECT_EQ(
-        error_of(text),
-        "x.json:3:11: invalid JSON: syntax error while parsing object - unexpected string literal; "
-        "expected '}'");
+    EXPECT_EQ(error_of(text),
+              "x.json:3:11: invalid JSON: syntax error while parsing object - unexpected string literal; "
+              "expected '}'");
 }
 
 TEST(SceneFileTest, SyntaxErrorsAtTheirPositions) {
-    EXPECT_EQ(
-        error_of(""),
-        "x.json:1:1: invalid JSON: syntax error while parsing value - unexpected end of input; "
-        "expected '[', '{', or a literal");
+    EXPECT_EQ(error_of(""), "x.json:1:1: invalid JSON: syntax error while parsing value - unexpected end of input; "
+                            "expected '[', '{', or a literal");
     // End of input is reported just past the last character.
-    EXPECT_EQ(
-        error_of("{\"atoll_scene\": 1,\n \"plugins\": {}"),
-        "x.json:2:15: invalid JSON: syntax error while parsing object - unexpected end of input; "
-        "expected '}'");
+    EXPECT_EQ(error_of("{\"atoll_scene\": 1,\n \"plugins\": {}"),
+              "x.json:2:15: invalid JSON: syntax error while parsing object - unexpected end of input; "
+              "expected '}'");
     EXPECT_EQ(error_of("{\"atoll_scene\": 1,\n\n   \"plugins\": {},}"),
               "x.json:3:18: invalid JSON: syntax error while parsing object key - unexpected '}'; "
               "expected string literal");
     const std::string overflow = scene_with("\"time\": 1e400");
     const std::string error = error_of(overflow);
     EXPECT_EQ(error.substr(0, error.find(": ")), "x.json:4:15") << error;
-    EXPECT_NE(error.find("invalid JSON: number overflow parsing '1e400'"), std::string::npos)
-        << error;
+    EXPECT_NE(error.find("invalid JSON: number overflow parsing '1e400'"), std::string::npos) << error;
 }
 
 TEST(SceneFileTest, DuplicateKeyIsAnError) {
@@ -211,10 +200,8 @@ TEST(SceneFileTest, DuplicateKeyIsAnError) {
 }
 
 TEST(SceneFileTest, TopLevelMustBeAnObject) {
-    EXPECT_EQ(error_of("[1, 2]"),
-              "x.json:1:1: a scene file must be a JSON object, got array [1,2]");
-    EXPECT_EQ(error_of("  \"scene\""),
-              "x.json:1:3: a scene file must be a JSON object, got string \"scene\"");
+    EXPECT_EQ(error_of("[1, 2]"), "x.json:1:1: a scene file must be a JSON object, got array [1,2]");
+    EXPECT_EQ(error_of("  \"scene\""), "x.json:1:3: a scene file must be a JSON object, got string \"scene\"");
 }
 
 TEST(SceneFileTest, FormatVersion) {
@@ -247,9 +234,7 @@ TEST(SceneFileTest, UnknownKeysListTheKnownOnes) {
   },
   "plugins": {}
 })";
-    EXPECT_EQ(
-        error_of(text),
-        "x.json:5:5: unknown key \"colour\" in \"output\"; known keys: width, height, resource");
+    EXPECT_EQ(error_of(text), "x.json:5:5: unknown key \"colour\" in \"output\"; known keys: width, height, resource");
     EXPECT_EQ(error_of(scene_with("\"lights\": []")),
               "x.json:4:3: unknown key \"lights\" at the top level; known keys: atoll_scene, "
               "output, time, "
@@ -257,9 +242,8 @@ TEST(SceneFileTest, UnknownKeysListTheKnownOnes) {
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"fov\": 50}")),
               "x.json:4:14: unknown key \"fov\" in \"camera\"; known keys: position, target, up, "
               "fov_y_degrees, near, far, path");
-    EXPECT_EQ(
-        error_of("{\"atoll_scene\": 1, \"plugins\": {\"sky\": {\"parameters\": {}}}}"),
-        "x.json:1:40: unknown key \"parameters\" in plugin \"sky\"; known keys: enabled, params, entities");
+    EXPECT_EQ(error_of("{\"atoll_scene\": 1, \"plugins\": {\"sky\": {\"parameters\": {}}}}"),
+              "x.json:1:40: unknown key \"parameters\" in plugin \"sky\"; known keys: enabled, params, entities");
 }
 
 TEST(SceneFileTest, UnderscoreKeysAreAllowedEverywhereAndKept) {
@@ -290,8 +274,7 @@ TEST(SceneFileTest, WrongTypesNameExpectedAndActual) {
                               "    \"width\": \"800\"\n"
                               "  },\n"
                               "  \"plugins\": {}\n}";
-    EXPECT_EQ(error_of(width),
-              "x.json:4:14: \"width\" must be an integer in [1, 16384], got string \"800\"");
+    EXPECT_EQ(error_of(width), "x.json:4:14: \"width\" must be an integer in [1, 16384], got string \"800\"");
     EXPECT_EQ(error_of(scene_with("\"output\": [640, 360]")),
               "x.json:4:13: \"output\" must be an object, got array [640,360]");
     EXPECT_EQ(error_of(scene_with("\"output\": {\"resource\": 5}")),
@@ -299,8 +282,7 @@ TEST(SceneFileTest, WrongTypesNameExpectedAndActual) {
               "\"scene.color\", got 5");
     EXPECT_EQ(error_of(scene_with("\"time\": \"now\"")),
               "x.json:4:11: \"time\" must be a number of seconds, got string \"now\"");
-    EXPECT_EQ(error_of(scene_with("\"camera\": true")),
-              "x.json:4:13: \"camera\" must be an object, got boolean true");
+    EXPECT_EQ(error_of(scene_with("\"camera\": true")), "x.json:4:13: \"camera\" must be an object, got boolean true");
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"position\": [1, 2]}")),
               "x.json:4:26: \"position\" must be an array of 3 numbers [x, y, z], got array [1,2]");
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"up\": [0, null, 0]}")),
@@ -324,8 +306,7 @@ TEST(SceneFileTest, OutputSizeBounds) {
     for (const char *bad : {"0", "-1", "16385", "1.5", "640.0", "1e10", "18446744073709551615"}) {
         const std::string text = scene_with(std::string("\"output\": {\"height\": ") + bad + "}");
         EXPECT_EQ(error_of(text), "x.json:" + pos_of(text, bad) +
-                                      ": \"height\" must be an integer in [1, 16384], got " +
-                                      Json::parse(bad).dump());
+                                      ": \"height\" must be an integer in [1, 16384], got " + Json::parse(bad).dump());
     }
     Scene s = parse_scene(scene_with("\"output\": {\"width\": 1, \"height\": 16384}"), "x.json");
     EXPECT_EQ(s.width, 1u);
@@ -341,22 +322,17 @@ TEST(SceneFileTest, CameraChecks) {
                             "    \"fov_y_degrees\": 200\n"
                             "  },\n"
                             "  \"plugins\": {}\n}";
-    EXPECT_EQ(error_of(fov),
-              "x.json:4:22: \"fov_y_degrees\" must be a number in (0, 180), got 200");
+    EXPECT_EQ(error_of(fov), "x.json:4:22: \"fov_y_degrees\" must be a number in (0, 180), got 200");
     for (const char *bad : {"0", "180", "-5", "179.99999999"}) {
-        const std::string text =
-            scene_with(std::string("\"camera\": {\"fov_y_degrees\": ") + bad + "}");
-        EXPECT_EQ(error_of(text), "x.json:" + pos_of(text, bad) +
-                                      ": \"fov_y_degrees\" must be a number in (0, 180), got " +
-                                      bad);
+        const std::string text = scene_with(std::string("\"camera\": {\"fov_y_degrees\": ") + bad + "}");
+        EXPECT_EQ(error_of(text),
+                  "x.json:" + pos_of(text, bad) + ": \"fov_y_degrees\" must be a number in (0, 180), got " + bad);
     }
-    EXPECT_FLOAT_EQ(parse_scene(scene_with("\"camera\": {\"fov_y_degrees\": 179.5}"), "x.json")
-                        .camera.fov_y_degrees,
+    EXPECT_FLOAT_EQ(parse_scene(scene_with("\"camera\": {\"fov_y_degrees\": 179.5}"), "x.json").camera.fov_y_degrees,
                     179.5f);
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"fov_y_degrees\": \"wide\"}")),
               "x.json:4:31: \"fov_y_degrees\" must be a number in (0, 180), got string \"wide\"");
-    EXPECT_EQ(error_of(scene_with("\"camera\": {\"near\": 0}")),
-              "x.json:4:22: \"near\" must be a number > 0, got 0");
+    EXPECT_EQ(error_of(scene_with("\"camera\": {\"near\": 0}")), "x.json:4:22: \"near\" must be a number > 0, got 0");
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"near\": -0.1}")),
               "x.json:4:22: \"near\" must be a number > 0, got -0.1");
     EXPECT_EQ(error_of(scene_with("\"camera\": {\"near\": 1, \"far\": 1}")),
@@ -374,16 +350,13 @@ TEST(SceneFileTest, CameraChecks) {
               "x.json:4:20: \"up\" must be non-zero and not parallel to the view direction (target "
               "- position)");
     EXPECT_NO_THROW(parse_scene(
-        scene_with(
-            "\"camera\": {\"position\": [0, 5, 0], \"target\": [0, 0, 0], \"up\": [0, 0, -1]}"),
-        "x.json"));
+        scene_with("\"camera\": {\"position\": [0, 5, 0], \"target\": [0, 0, 0], \"up\": [0, 0, -1]}"), "x.json"));
 }
 
 TEST(SceneFileTest, PluginsKeepFileOrder) {
-    const Scene s = parse_scene(
-        R"({"atoll_scene": 1, "plugins": {"zeta": {}, "alpha": {"enabled": false},)"
-        R"( "org.example.hello": {}, "mid": {}}})",
-        "x.json");
+    const Scene s = parse_scene(R"({"atoll_scene": 1, "plugins": {"zeta": {}, "alpha": {"enabled": false},)"
+                                R"( "org.example.hello": {}, "mid": {}}})",
+                                "x.json");
     std::vector<std::string> names;
     for (const auto &p : s.plugins) names.push_back(p.name);
     EXPECT_EQ(names, (std::vector<std::string>{"zeta", "alpha", "org.example.hello", "mid"}));
@@ -392,10 +365,9 @@ TEST(SceneFileTest, PluginsKeepFileOrder) {
 }
 
 TEST(SceneFileTest, PluginParamsAreKeptRaw) {
-    const Scene s = parse_scene(
-        R"({"atoll_scene": 1, "plugins": {"sky": {"params": {"mode": "aces", "samples": 1.5,)"
-        R"( "list": [1, {"a": null}]}}}})",
-        "x.json");
+    const Scene s = parse_scene(R"({"atoll_scene": 1, "plugins": {"sky": {"params": {"mode": "aces", "samples": 1.5,)"
+                                R"( "list": [1, {"a": null}]}}}})",
+                                "x.json");
     EXPECT_EQ(s.plugins[0].params.dump(), R"({"mode":"aces","samples":1.5,"list":[1,{"a":null}]})");
     EXPECT_EQ(s.where("/plugins/sky/params/samples"), "x.json:1:78");
 }
@@ -425,9 +397,7 @@ TEST(SceneFileTest, UnreadableSceneFile) {
         load_scene_file("/nonexistent/atoll/scene.json");
         ADD_FAILURE() << "accepted";
     } catch (const SceneError &e) {
-        EXPECT_STREQ(
-            e.what(),
-            "/nonexistent/atoll/scene.json: cannot read scene file: No such file or directory");
+        EXPECT_STREQ(e.what(), "/nonexistent/atoll/scene.json: cannot read scene file: No such file or directory");
     }
     try {
         load_scene_file("/tmp");
@@ -443,10 +413,9 @@ TEST(SceneFileTest, UnreadableSceneFile) {
 TEST(SceneFileTest, DeepNestingIsRefusedAtTheLimit) {
     // 50,000 brackets took 30 s and 5.5 GB to refuse while every value kept its full pointer.
     const std::string deep(50000, '[');
-    EXPECT_EQ(error_of(deep),
-              "x.json:1:65: nesting deeper than the limit of 64 arrays and objects inside one "
-              "another; a scene needs a few levels, so check for unbalanced brackets or flatten "
-              "the structure");
+    EXPECT_EQ(error_of(deep), "x.json:1:65: nesting deeper than the limit of 64 arrays and objects inside one "
+                              "another; a scene needs a few levels, so check for unbalanced brackets or flatten "
+                              "the structure");
     // The same limit inside a scene, counted from the top-level object: 63 arrays under it
     // reach the limit, one more crosses it.
     const std::string inner = std::string(63, '[') + std::string(63, ']');
@@ -460,8 +429,8 @@ TEST(SceneFileTest, DeepNestingIsRefusedAtTheLimit) {
 
 TEST(SceneFileTest, AtTheDepthLimitTheSchemaSpeaks) {
     const std::string at_limit = std::string(64, '[') + std::string(64, ']');
-    EXPECT_EQ(error_of(at_limit), "x.json:1:1: a scene file must be a JSON object, got array " +
-                                      std::string(37, '[') + "...");
+    EXPECT_EQ(error_of(at_limit),
+              "x.json:1:1: a scene file must be a JSON object, got array " + std::string(37, '[') + "...");
 }
 
 TEST(SceneFileTest, OverSizeTextIsRefused) {
@@ -497,8 +466,8 @@ TEST(SceneFileTest, LongKeysAndManyMembersParseInLinearTime) {
     for (int i = 1; i < 100000; ++i) elements += ",0";
     std::string members = "\"_m0\": 0";
     for (int i = 1; i < 100000; ++i) members += ", \"_m" + std::to_string(i) + "\": 0";
-    const Scene s = parse_scene(
-        scene_with("\"" + key + "\": [" + elements + "],\n  \"_many\": {" + members + "}"), "x.json");
+    const Scene s =
+        parse_scene(scene_with("\"" + key + "\": [" + elements + "],\n  \"_many\": {" + members + "}"), "x.json");
     EXPECT_EQ(s.document[key].size(), 100000u);
     EXPECT_EQ(s.document["_many"].size(), 100000u);
     EXPECT_EQ(s.positions.at("/" + key + "/99999").column, int(key.size()) + 8 + 2 * 99999);
@@ -514,8 +483,7 @@ TEST(SceneFileTest, RawBytesInSyntaxErrorsAreEscaped) {
     // A damaged file: an invalid UTF-8 byte and a terminal escape sequence where a value goes.
     const std::string error = error_of("{\"atoll_scene\": \xff\x1b[31m}");
     EXPECT_NE(error.find("\\xff"), std::string::npos) << error;
-    for (const char c : error)
-        EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << int(static_cast<unsigned char>(c));
+    for (const char c : error) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << int(static_cast<unsigned char>(c));
     // The token quoted by the reason may be all of an unterminated string: it is cut short.
     const std::string unterminated = error_of("{\"atoll_scene\": \"" + std::string(100000, 'a'));
     EXPECT_LT(unterminated.size(), 300u) << unterminated.substr(0, 300);

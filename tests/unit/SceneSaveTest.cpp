@@ -25,9 +25,23 @@ params::ParamDecl decl(const char *name, atoll_param_type type, atoll_value dflt
     return d;
 }
 
-atoll_value f(double x) { atoll_value v{}; v.f = x; return v; }
-atoll_value i(int64_t x) { atoll_value v{}; v.i = x; return v; }
-atoll_value v3(float a, float b, float c) { atoll_value v{}; v.v[0] = a; v.v[1] = b; v.v[2] = c; return v; }
+atoll_value f(double x) {
+    atoll_value v{};
+    v.f = x;
+    return v;
+}
+atoll_value i(int64_t x) {
+    atoll_value v{};
+    v.i = x;
+    return v;
+}
+atoll_value v3(float a, float b, float c) {
+    atoll_value v{};
+    v.v[0] = a;
+    v.v[1] = b;
+    v.v[2] = c;
+    return v;
+}
 
 const char *k_scene = R"({
   "atoll_scene": 1,
@@ -265,15 +279,19 @@ struct SceneSaveEntitiesTest : ::testing::Test {
     params::ParamDecl shadows = decl("shadows", ATOLL_PARAM_BOOL, i(0));
     Json doc = Json::parse(k_lights);
 
-    scene::EntityState light(const std::string &name, const std::string &loaded, double power,
-                             atoll_value where, bool shadow) {
+    scene::EntityState light(const std::string &name, const std::string &loaded, double power, atoll_value where,
+                             bool shadow) {
         return {name, loaded, {{&intensity, f(power)}, {&position, where}, {&shadows, i(shadow)}}};
     }
     // The state matching k_lights.
     scene::SceneState state() {
         scene::SceneState s;
-        s.plugins.push_back({"lighting", true, {}, {{"spot_light", {light("beach", "beach", 4, v3(-8, 14, 8), false),
-                                                                    light("hut", "hut", 1, v3(0, 9, -10), true)}}}});
+        s.plugins.push_back(
+            {"lighting",
+             true,
+             {},
+             {{"spot_light",
+               {light("beach", "beach", 4, v3(-8, 14, 8), false), light("hut", "hut", 1, v3(0, 9, -10), true)}}}});
         return s;
     }
     std::vector<scene::EntityState> &spots(scene::SceneState &s) { return s.plugins[0].kinds[0].entities; }
@@ -352,7 +370,8 @@ TEST_F(SceneSaveEntitiesTest, KindsAndPluginsAddedOnlyWithEntities) {
     EXPECT_EQ(scene::merge_state(doc, s), doc) << "an empty kind the file did not list is not added";
     s.plugins[0].kinds.back().entities.push_back(light("lagoon", "", 3, v3(7, 7, 6), false));
     const Json out = scene::merge_state(doc, s);
-    EXPECT_EQ(keys(out["plugins"]["lighting"]["entities"]), (std::vector<std::string>{"_note", "spot_light", "point_light"}));
+    EXPECT_EQ(keys(out["plugins"]["lighting"]["entities"]),
+              (std::vector<std::string>{"_note", "spot_light", "point_light"}));
 
     scene::SceneState other;
     other.plugins.push_back({"primitives", true, {}, {{"box", {}}}});
@@ -438,7 +457,8 @@ TEST(SceneSaveTextTest, EveryShippedSceneChangesOnlyTheEditedValue) {
         const std::string saved = scene::save_text(text, original, edited);
         EXPECT_EQ(Json::parse(saved), edited);
         const auto [was, now] = difference(text, saved);
-        EXPECT_EQ(Json::parse(was), original[*at]) << "only the value's text differs: '" << was << "' -> '" << now << "'";
+        EXPECT_EQ(Json::parse(was), original[*at])
+            << "only the value's text differs: '" << was << "' -> '" << now << "'";
         EXPECT_EQ(Json::parse(now), edited[*at]) << now;
     }
     EXPECT_GE(scenes, 10u);
@@ -464,7 +484,7 @@ TEST(SceneSaveTextTest, AddedAndRemovedMembersAreEditsBesideTheirNeighbours) {
     const Json original = Json::parse(text);
     Json edited = original;
     auto &spots = edited["plugins"]["lighting"]["entities"]["spot_light"];
-    spots.erase(1);                                          // hut goes
+    spots.erase(1);                                                        // hut goes
     spots.push_back(Json::parse(R"({"name": "cove", "intensity": 3.5})")); // cove comes
     edited["plugins"]["lighting"]["params"]["shadow_map_size"] = "1024";
     edited["plugins"]["lighting"]["params"].erase("pcf_radius");

@@ -16,18 +16,15 @@ namespace {
 
 class ShaderSourceTest : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
+    void SetUp() override {
         std::random_device rd;
         do {
-            dir_ = fs::temp_directory_path() /
-                   ("atoll_shader_test_" + std::to_string(rd()) + std::to_string(rd()));
+            dir_ = fs::temp_directory_path() / ("atoll_shader_test_" + std::to_string(rd()) + std::to_string(rd()));
         } while (!fs::create_directories(dir_));
     }
     void TearDown() override { fs::remove_all(dir_); }
 
-    fs::path write(const fs::path &relative, const std::string &text)
-    {
+    fs::path write(const fs::path &relative, const std::string &text) {
         const fs::path path = dir_ / relative;
         fs::create_directories(path.parent_path());
         std::ofstream(path, std::ios::binary) << text;
@@ -35,8 +32,7 @@ protected:
     }
 
     // The error message of expand(), or "" when it did not throw.
-    static std::string error_of(const fs::path &file, const std::vector<fs::path> &dirs = {})
-    {
+    static std::string error_of(const fs::path &file, const std::vector<fs::path> &dirs = {}) {
         try {
             expand(file, dirs);
         } catch (const ShaderSourceError &e) {
@@ -50,8 +46,7 @@ protected:
 
 // Replays the expanded text the way a GLSL >= 3.30 compiler counts lines and returns
 // "file:line" for the first line containing `needle`.
-std::string locate(const ExpandedSource &src, const std::string &needle)
-{
+std::string locate(const ExpandedSource &src, const std::string &needle) {
     std::istringstream in(src.text);
     std::size_t line = 1, file = 0;
     for (std::string text; std::getline(in, text);) {
@@ -62,51 +57,43 @@ std::string locate(const ExpandedSource &src, const std::string &needle)
             line %= 100000;
             continue;
         }
-        if (text.find(needle) != std::string::npos)
-            return src.files.at(file) + ":" + std::to_string(line);
+        if (text.find(needle) != std::string::npos) return src.files.at(file) + ":" + std::to_string(line);
         ++line;
     }
     return "<" + needle + " not found>";
 }
 
-std::size_t count(const std::string &text, const std::string &needle)
-{
+std::size_t count(const std::string &text, const std::string &needle) {
     std::size_t n = 0;
-    for (auto pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1))
-        ++n;
+    for (auto pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1)) ++n;
     return n;
 }
 
 } // namespace
 
-TEST_F(ShaderSourceTest, VersionComesFirstThenDefines)
-{
+TEST_F(ShaderSourceTest, VersionComesFirstThenDefines) {
     const fs::path top = write("top.frag", "// header comment\n/* block\n   comment */\n\n"
                                            "#version 450 core\nvoid main() {} // TOP5\n");
     const ExpandedSource src = expand(top, {}, "#define A 1\n#define B 2");
-    EXPECT_EQ(src.text.rfind("#version 450 core\n#define A 1\n#define B 2\n#line 6 0\n", 0), 0u)
-        << src.text;
+    EXPECT_EQ(src.text.rfind("#version 450 core\n#define A 1\n#define B 2\n#line 6 0\n", 0), 0u) << src.text;
     ASSERT_EQ(src.files.size(), 1u);
     EXPECT_EQ(src.files[0], top.string());
     EXPECT_EQ(locate(src, "TOP5"), top.string() + ":6");
 }
 
-TEST_F(ShaderSourceTest, WithoutDefinesLineNumbersAreUnchanged)
-{
+TEST_F(ShaderSourceTest, WithoutDefinesLineNumbersAreUnchanged) {
     const fs::path top = write("top.frag", "#version 450\nfloat a; // L2\n");
     const ExpandedSource src = expand(top, {});
     EXPECT_EQ(src.text, "#version 450\n#line 2 0\nfloat a; // L2\n");
 }
 
-TEST_F(ShaderSourceTest, LegacyVersionsUseOldLineSemantics)
-{
+TEST_F(ShaderSourceTest, LegacyVersionsUseOldLineSemantics) {
     // Before GLSL 3.30, "#line N" made the *following* line N+1.
     const fs::path top = write("top.vert", "#version 150\nfloat a;\n");
     EXPECT_EQ(expand(top, {}).text.rfind("#version 150\n#line 1 0\n", 0), 0u);
 }
 
-TEST_F(ShaderSourceTest, IncludedLinesMapBackToTheirFile)
-{
+TEST_F(ShaderSourceTest, IncludedLinesMapBackToTheirFile) {
     const fs::path top = write("src/top.frag", "#version 450\n#include \"inc.glsl\"\nfloat TOP3;\n");
     write("src/inc.glsl", "// one\n// two\nfloat INC3 = ;\n");
     const ExpandedSource src = expand(top, {});
@@ -123,8 +110,7 @@ TEST_F(ShaderSourceTest, IncludedLinesMapBackToTheirFile)
     EXPECT_EQ(src.text.substr(after, src.text.find('\n', after) - after), "#line 3 0");
 }
 
-TEST_F(ShaderSourceTest, NestedIncludesAndDirectiveSpellings)
-{
+TEST_F(ShaderSourceTest, NestedIncludesAndDirectiveSpellings) {
     const fs::path top = write("src/top.frag", "#version 450\n  #  include   <a.glsl>  // why\n"
                                                "float TOP3;\n");
     write("src/a.glsl", "float A1;\n#include \"sub/b.glsl\" /* c */\nfloat A3;\n");
@@ -138,8 +124,7 @@ TEST_F(ShaderSourceTest, NestedIncludesAndDirectiveSpellings)
     EXPECT_EQ(map_log("2:3(1): error: y", src), "src/sub/b.glsl:3:1: error: y");
 }
 
-TEST_F(ShaderSourceTest, IncludesInCommentsAreIgnored)
-{
+TEST_F(ShaderSourceTest, IncludesInCommentsAreIgnored) {
     const fs::path top = write("top.frag", "#version 450\n// #include \"nope.glsl\"\n"
                                            "/*\n#include \"nope.glsl\"\n*/\nfloat TOP6;\n");
     const ExpandedSource src = expand(top, {});
@@ -147,8 +132,7 @@ TEST_F(ShaderSourceTest, IncludesInCommentsAreIgnored)
     EXPECT_EQ(locate(src, "TOP6"), top.string() + ":6");
 }
 
-TEST_F(ShaderSourceTest, BlockCommentOpenedOnIncludeLineStaysOpen)
-{
+TEST_F(ShaderSourceTest, BlockCommentOpenedOnIncludeLineStaysOpen) {
     const fs::path top = write("top.frag", "#version 450\n#include \"a.glsl\" /* open\n"
                                            "still comment */ float TOP3;\n");
     write("a.glsl", "float A1;\n");
@@ -157,11 +141,9 @@ TEST_F(ShaderSourceTest, BlockCommentOpenedOnIncludeLineStaysOpen)
     EXPECT_NE(src.text.find("/*\nstill comment */"), std::string::npos) << src.text;
 }
 
-TEST_F(ShaderSourceTest, SearchOrderIsRelativeFirstThenIncludeDirsInOrder)
-{
-    const fs::path top = write("src/top.frag",
-                               "#version 450\n#include \"x.glsl\"\n#include \"y.glsl\"\n"
-                               "#include \"lib/z.glsl\"\n");
+TEST_F(ShaderSourceTest, SearchOrderIsRelativeFirstThenIncludeDirsInOrder) {
+    const fs::path top = write("src/top.frag", "#version 450\n#include \"x.glsl\"\n#include \"y.glsl\"\n"
+                                               "#include \"lib/z.glsl\"\n");
     write("src/x.glsl", "float X_SRC;\n");
     write("inc1/x.glsl", "float X_INC1;\n");
     write("inc1/y.glsl", "float Y_INC1;\n");
@@ -172,12 +154,10 @@ TEST_F(ShaderSourceTest, SearchOrderIsRelativeFirstThenIncludeDirsInOrder)
     EXPECT_EQ(src.text.find("X_INC1"), std::string::npos);
     EXPECT_NE(src.text.find("Y_INC1"), std::string::npos);
     EXPECT_EQ(src.text.find("Y_INC2"), std::string::npos);
-    EXPECT_EQ(src.files,
-              (std::vector<std::string>{top.string(), "src/x.glsl", "inc1/y.glsl", "inc2/lib/z.glsl"}));
+    EXPECT_EQ(src.files, (std::vector<std::string>{top.string(), "src/x.glsl", "inc1/y.glsl", "inc2/lib/z.glsl"}));
 }
 
-TEST_F(ShaderSourceTest, EachFileIsIncludedOnce)
-{
+TEST_F(ShaderSourceTest, EachFileIsIncludedOnce) {
     const fs::path top = write("top.frag", "#version 450\n#include \"a.glsl\"\n#include \"b.glsl\"\n"
                                            "#include \"sub/../a.glsl\"\n#include \"top.frag\"\n"
                                            "float TOP6;\n");
@@ -198,13 +178,11 @@ TEST_F(ShaderSourceTest, EachFileIsIncludedOnce)
     EXPECT_EQ(locate(src, "TOP6"), top.string() + ":6");
 }
 
-TEST_F(ShaderSourceTest, MissingIncludeNamesLocationAndSearchedDirs)
-{
+TEST_F(ShaderSourceTest, MissingIncludeNamesLocationAndSearchedDirs) {
     const fs::path top = write("src/top.frag", "#version 450\n\n#include \"nope.glsl\"\n");
     const std::string error = error_of(top, {dir_ / "inc1", dir_ / "inc2"});
-    EXPECT_NE(error.find(top.string() + ":3: cannot find include \"nope.glsl\" (searched: " +
-                         (dir_ / "src").string() + ", " + (dir_ / "inc1").string() + ", " +
-                         (dir_ / "inc2").string() + ")"),
+    EXPECT_NE(error.find(top.string() + ":3: cannot find include \"nope.glsl\" (searched: " + (dir_ / "src").string() +
+                         ", " + (dir_ / "inc1").string() + ", " + (dir_ / "inc2").string() + ")"),
               std::string::npos)
         << error;
 
@@ -215,21 +193,17 @@ TEST_F(ShaderSourceTest, MissingIncludeNamesLocationAndSearchedDirs)
 
     write("src/a.glsl", "float A;\n#include <gone.glsl>\n");
     write("src/top2.frag", "#version 450\n#include \"a.glsl\"\n");
-    EXPECT_EQ(error_of(dir_ / "src/top2.frag").rfind("src/a.glsl:2: cannot find include \"gone.glsl\"", 0),
-              0u);
+    EXPECT_EQ(error_of(dir_ / "src/top2.frag").rfind("src/a.glsl:2: cannot find include \"gone.glsl\"", 0), 0u);
 }
 
-TEST_F(ShaderSourceTest, TopFileNeedsVersion)
-{
+TEST_F(ShaderSourceTest, TopFileNeedsVersion) {
     const fs::path top = write("top.frag", "// comment\n\nvoid main() {}\n#version 450\n");
     EXPECT_EQ(error_of(top), top.string() + ":1: shader has no #version line");
     EXPECT_EQ(error_of(write("empty.frag", "")), (dir_ / "empty.frag").string() + ":1: shader has no #version line");
-    EXPECT_NE(error_of(write("twice.frag", "#version 450\n#version 450\n")).find("twice.frag:2:"),
-              std::string::npos);
+    EXPECT_NE(error_of(write("twice.frag", "#version 450\n#version 450\n")).find("twice.frag:2:"), std::string::npos);
 }
 
-TEST_F(ShaderSourceTest, IncludedFileMustNotHaveVersion)
-{
+TEST_F(ShaderSourceTest, IncludedFileMustNotHaveVersion) {
     const fs::path top = write("src/top.frag", "#version 450\n#include \"a.glsl\"\n");
     write("src/a.glsl", "// fine\n#version 450\n");
     const std::string error = error_of(top);
@@ -237,21 +211,18 @@ TEST_F(ShaderSourceTest, IncludedFileMustNotHaveVersion)
     EXPECT_NE(error.find("#version"), std::string::npos);
 }
 
-TEST_F(ShaderSourceTest, MalformedIncludeIsAnError)
-{
+TEST_F(ShaderSourceTest, MalformedIncludeIsAnError) {
     const fs::path top = write("top.frag", "#version 450\n#include nope.glsl\n");
     EXPECT_EQ(error_of(top), top.string() + ":2: malformed #include directive");
 }
 
-TEST_F(ShaderSourceTest, UnreadableFileIsNamed)
-{
+TEST_F(ShaderSourceTest, UnreadableFileIsNamed) {
     const fs::path missing = dir_ / "missing.frag";
     EXPECT_NE(error_of(missing).find(missing.string()), std::string::npos);
     EXPECT_THROW(expand(dir_, {}), ShaderSourceError); // a folder is not a shader
 }
 
-TEST_F(ShaderSourceTest, MapLogRewritesKnownFormats)
-{
+TEST_F(ShaderSourceTest, MapLogRewritesKnownFormats) {
     ExpandedSource src;
     src.files = {"top.frag", "shaders/atoll/common.glsl"};
     EXPECT_EQ(map_log("0:12(5): error: `foo' undeclared", src), "top.frag:12:5: error: `foo' undeclared");
@@ -263,8 +234,7 @@ TEST_F(ShaderSourceTest, MapLogRewritesKnownFormats)
               "shaders/atoll/common.glsl:2:3: warning: w\r\ntop.frag:4: error C1: e\n");
 }
 
-TEST_F(ShaderSourceTest, MapLogKeepsUnknownLines)
-{
+TEST_F(ShaderSourceTest, MapLogKeepsUnknownLines) {
     ExpandedSource src;
     src.files = {"top.frag"};
     const std::string log = "Shader compile failed:\n\n7:12(5): error: unknown source\n"

@@ -47,7 +47,6 @@ TEST(TimingStatsTest, ParetoCountsTimeOnlyBeyondTheIntervals) {
     for (const auto &p : pts) points_only.push_back({(p.low + p.high) / 2, (p.low + p.high) / 2, p.error});
     EXPECT_EQ(m::pareto_front(points_only), (std::vector<bool>{true, true, true, true, false}));
     // Equal points are all kept; NaN is never on the front.
-    EXPECT_EQ(m::pareto_front(std::vector<m::TimedPoint>{{1, 2, 0}, {1, 2, 0},
-                                                        {std::nan(""), 1, 0}}),
+    EXPECT_EQ(m::pareto_front(std::vector<m::TimedPoint>{{1, 2, 0}, {1, 2, 0}, {std::nan(""), 1, 0}}),
               (std::vector<bool>{true, true, false}));
 }

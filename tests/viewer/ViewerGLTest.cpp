@@ -114,8 +114,8 @@ std::array<float, 3> centre(const fs::path &png) {
 
 TEST_F(ViewerGLTest, SkyScreenshotMatchesGolden) {
     const fs::path shot = dir / "out.png";
-    const auto r = run_viewer(quote(k_source / "scenes/sky.json") + " --frames 5 --size 320x180 --hide-gui --screenshot " +
-                              quote(shot));
+    const auto r = run_viewer(quote(k_source / "scenes/sky.json") +
+                              " --frames 5 --size 320x180 --hide-gui --screenshot " + quote(shot));
     ASSERT_EQ(r.status, 0) << r.output;
     const auto image = atl::image::read_image(shot.string());
     ASSERT_EQ(image.width, 320u);
@@ -128,8 +128,9 @@ TEST_F(ViewerGLTest, SkyScreenshotMatchesGolden) {
 // The screenshot shows the scene as the viewer set it: a parameter changed a little fails it.
 TEST_F(ViewerGLTest, SkyScreenshotGoldenFailsWhenTheSkyChanges) {
     const fs::path shot = dir / "mutated.png";
-    const auto r = run_viewer(quote(k_source / "scenes/sky.json") +
-                              " --frames 5 --size 320x180 --hide-gui --set sky.sharpness=1.3 --screenshot " + quote(shot));
+    const auto r =
+        run_viewer(quote(k_source / "scenes/sky.json") +
+                   " --frames 5 --size 320x180 --hide-gui --set sky.sharpness=1.3 --screenshot " + quote(shot));
     ASSERT_EQ(r.status, 0) << r.output;
     const auto g = atl::test::compare_golden_png(shot, k_golden, 1.5f, 0.1, true, atl::test::Channels::rgba);
     EXPECT_FALSE(g.pass) << "sky.sharpness=1.3 still matches the golden: " << g.message;
@@ -137,7 +138,8 @@ TEST_F(ViewerGLTest, SkyScreenshotGoldenFailsWhenTheSkyChanges) {
 
 TEST_F(ViewerGLTest, GuiDrawsPanelsOverTheScene) {
     const fs::path shot = dir / "gui.png";
-    const auto r = run_viewer(quote(k_source / "scenes/sky.json") + " --frames 3 --size 320x180 --screenshot " + quote(shot));
+    const auto r =
+        run_viewer(quote(k_source / "scenes/sky.json") + " --frames 3 --size 320x180 --screenshot " + quote(shot));
     ASSERT_EQ(r.status, 0) << r.output;
     const auto g = atl::test::compare_golden_png(shot, k_golden, 1.5f, 0.1, true, atl::test::Channels::rgba);
     EXPECT_GT(g.diff.mean, 5.0 / 255.0) << "the panels should cover much of a small window: " << g.message;
@@ -178,21 +180,22 @@ TEST_F(ViewerGLTest, SaveRoundTripKeepsUnknownKeysAndOrder) {
     r = run_viewer(common);
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(read_text(scene), saved);
-    for (const auto &e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    for (const auto &e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST_F(ViewerGLTest, SceneReloadsWhenTheFileChanges) {
     const fs::path scene = dir / "sky.json";
     fs::copy_file(k_source / "scenes/sky.json", scene);
     const fs::path shot = dir / "out.png";
-    const auto r = run_viewer(quote(scene) + " --frames 100000 --quit-after-reloads 1 --hide-gui --size 64x36 --screenshot " +
-                                  quote(shot),
-                              [&](const std::string &line) {
-                                  if (line.find("watching for changes") == std::string::npos) return;
-                                  Json doc = Json::parse(read_text(scene));
-                                  doc["plugins"]["sky"]["params"]["exposure"] = 0.0;
-                                  swap_in(scene, [&](const fs::path &p) { write_text(p, doc.dump(2)); });
-                              });
+    const auto r = run_viewer(
+        quote(scene) + " --frames 100000 --quit-after-reloads 1 --hide-gui --size 64x36 --screenshot " + quote(shot),
+        [&](const std::string &line) {
+            if (line.find("watching for changes") == std::string::npos) return;
+            Json doc = Json::parse(read_text(scene));
+            doc["plugins"]["sky"]["params"]["exposure"] = 0.0;
+            swap_in(scene, [&](const fs::path &p) { write_text(p, doc.dump(2)); });
+        });
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("reloaded " + scene.string()), std::string::npos) << r.output;
     const auto c = centre(shot);
@@ -336,7 +339,8 @@ TEST_F(ViewerGLTest, EntityActionThatIsNoneOfTheFormsIsAUsageError) {
     write_text(scene, k_lights_scene);
     const auto r = run_viewer(quote(scene) + " --frames 1 --hide-gui" + actions({"paint lighting.spot_light[beach]"}));
     EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_NE(r.output.find("--entity-action 'paint lighting.spot_light[beach]': unknown verb 'paint'"), std::string::npos)
+    EXPECT_NE(r.output.find("--entity-action 'paint lighting.spot_light[beach]': unknown verb 'paint'"),
+              std::string::npos)
         << r.output;
 }
 
@@ -355,8 +359,9 @@ TEST_F(ViewerGLTest, EntityChurnLeaksNoGlObjectsNorMemory) {
     const long long gl_last = number_after(r.output, "after the first, ");
     const long long bytes_first = number_after(r.output, "entity store: ");
     const long long bytes_last = number_after(r.output, "bytes after the first, ");
-    std::printf("GL objects held by plugins: %lld after round 1, %lld after round 500; entity store %lld -> %lld bytes\n",
-                gl_first, gl_last, bytes_first, bytes_last);
+    std::printf(
+        "GL objects held by plugins: %lld after round 1, %lld after round 500; entity store %lld -> %lld bytes\n",
+        gl_first, gl_last, bytes_first, bytes_last);
     EXPECT_GT(gl_first, 0) << r.output;
     EXPECT_EQ(gl_last, gl_first) << r.output;
     EXPECT_GT(bytes_first, 0) << r.output;
@@ -372,19 +377,19 @@ TEST_F(ViewerGLTest, PluginHotReloadKeepsEntitiesAndTheirValues) {
         Json::parse(R"({"patch": [{"name": "a", "_note": "kept", "size": 2.0, "gain": 3.0}, {"name": "b"}]})");
     write_text(scene, doc.dump(2));
     bool swapped = false;
-    const auto r = run_viewer(quote(scene) + " --plugin-dir " + quote(plugins) +
-                                  " --frames 100000 --quit-after-reloads 1 --hide-gui --save" +
-                                  actions({"rename org.atoll.test.reload.patch[a]=c",
-                                           "set org.atoll.test.reload.patch[b].size=4"}),
-                              [&](const std::string &line) {
-                                  if (swapped || line.find("watching for changes") == std::string::npos) return;
-                                  swapped = true; // build 2: "patch" without "gain"
-                                  swap_in(library, [](const fs::path &p) { fs::copy_file(RELOAD_V2, p); });
-                              });
+    const auto r = run_viewer(
+        quote(scene) + " --plugin-dir " + quote(plugins) + " --frames 100000 --quit-after-reloads 1 --hide-gui --save" +
+            actions({"rename org.atoll.test.reload.patch[a]=c", "set org.atoll.test.reload.patch[b].size=4"}),
+        [&](const std::string &line) {
+            if (swapped || line.find("watching for changes") == std::string::npos) return;
+            swapped = true; // build 2: "patch" without "gain"
+            swap_in(library, [](const fs::path &p) { fs::copy_file(RELOAD_V2, p); });
+        });
     ASSERT_EQ(r.status, 0) << r.output;
     ASSERT_TRUE(swapped) << r.output;
     EXPECT_NE(r.output.find("reloaded 'org.atoll.test.reload'"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("patch[c].gain"), std::string::npos) << "the warning names what was left out:\n" << r.output;
+    EXPECT_NE(r.output.find("patch[c].gain"), std::string::npos) << "the warning names what was left out:\n"
+                                                                 << r.output;
     const Json patches = Json::parse(read_text(scene))["plugins"]["org.atoll.test.reload"]["entities"]["patch"];
     ASSERT_EQ(patches.size(), 2u) << patches.dump();
     EXPECT_EQ(patches[0]["name"], "c");
@@ -430,28 +435,30 @@ TEST_F(ViewerGLTest, CtrlChordNeverMovesTheCamera) {
     fs::copy_file(k_source / "scenes/sky.json", scene);
     const Json original = Json::parse(read_text(scene));
     std::vector<Json> saved;
-    const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10", [&](XInput &x, int saves) {
-        if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
-        if (saves == 0) {
-            x.tap(XK_Tab); // fly mode
-            x.key(XK_Control_L, true);
-            x.key(XK_s, true, XInput::k_control);
-            XInput::wait_ms(300); // held over many frames
-            x.key(XK_s, false, XInput::k_control);
-            x.key(XK_Control_L, false, XInput::k_control);
-        } else if (saves == 1) {
-            x.key(XK_s, true);
-            XInput::wait_ms(300);
-            x.key(XK_s, false);
-            x.ctrl_tap(XK_s);
-        } else {
-            x.close();
-        }
-    });
+    const auto r =
+        drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10", [&](XInput &x, int saves) {
+            if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
+            if (saves == 0) {
+                x.tap(XK_Tab); // fly mode
+                x.key(XK_Control_L, true);
+                x.key(XK_s, true, XInput::k_control);
+                XInput::wait_ms(300); // held over many frames
+                x.key(XK_s, false, XInput::k_control);
+                x.key(XK_Control_L, false, XInput::k_control);
+            } else if (saves == 1) {
+                x.key(XK_s, true);
+                XInput::wait_ms(300);
+                x.key(XK_s, false);
+                x.ctrl_tap(XK_s);
+            } else {
+                x.close();
+            }
+        });
     ASSERT_EQ(r.status, 0) << r.output;
     ASSERT_EQ(saved.size(), 2u) << r.output;
     EXPECT_EQ(camera_position(saved[0]), camera_position(original)) << "Ctrl+S moved the camera:\n" << saved[0].dump(2);
-    EXPECT_GT(camera_position(saved[1])[2], camera_position(original)[2] + 0.1) << "S alone flies back:\n" << saved[1].dump(2);
+    EXPECT_GT(camera_position(saved[1])[2], camera_position(original)[2] + 0.1) << "S alone flies back:\n"
+                                                                                << saved[1].dump(2);
 }
 
 // At about 3 frames a second, a key chord and a mouse drag that start and end within one frame
@@ -461,20 +468,21 @@ TEST_F(ViewerGLTest, SlowFramesLoseNoInput) {
     fs::copy_file(k_source / "scenes/sky.json", scene);
     const Json original = Json::parse(read_text(scene));
     std::vector<Json> saved;
-    const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 60 --frame-delay 300", [&](XInput &x, int saves) {
-        if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
-        if (saves == 0) {
-            x.ctrl_tap(XK_s); // press and release inside one frame
-        } else if (saves == 1) {
-            x.move(80, 45);
-            x.button(1, true, 80, 45); // an orbit drag, all inside one frame
-            x.move(120, 45, XInput::k_button1);
-            x.button(1, false, 120, 45);
-            x.ctrl_tap(XK_s);
-        } else {
-            x.close();
-        }
-    });
+    const auto r =
+        drive_viewer(scene, "--hide-gui --size 160x90 --frames 60 --frame-delay 300", [&](XInput &x, int saves) {
+            if (saves > 0) saved.push_back(Json::parse(read_text(scene)));
+            if (saves == 0) {
+                x.ctrl_tap(XK_s); // press and release inside one frame
+            } else if (saves == 1) {
+                x.move(80, 45);
+                x.button(1, true, 80, 45); // an orbit drag, all inside one frame
+                x.move(120, 45, XInput::k_button1);
+                x.button(1, false, 120, 45);
+                x.ctrl_tap(XK_s);
+            } else {
+                x.close();
+            }
+        });
     ASSERT_EQ(r.status, 0) << r.output;
     ASSERT_EQ(saved.size(), 2u) << "a quick Ctrl+S was lost:\n" << r.output;
     EXPECT_EQ(camera_position(saved[0]), camera_position(original));
@@ -515,7 +523,8 @@ Result type_into_field(const fs::path &scene, const std::string &field, const st
             x.ctrl_tap(XK_s); // applied after the Return, once the field has let the keyboard go
         }
     };
-    return run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10 --report-items --edit-field '" + field + "'",
+    return run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10 --report-items --edit-field '" +
+                          field + "'",
                       [&](const std::string &line) {
                           if (!found) found = x.find("atoll-viewer: " + scene.string());
                           if (!found) return;
@@ -531,14 +540,16 @@ Result type_into_field(const fs::path &scene, const std::string &field, const st
 TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
     const fs::path scene = dir / "lights.json";
     write_text(scene, k_lights_scene);
-    const std::vector<std::pair<std::string, std::string>> refused = {
-        {"abc", "\"abc\" is not a number"}, {"-100", "outside the range"},
-        {"nan", "is not a finite number"}, {"1e30", "outside the range"}};
+    const std::vector<std::pair<std::string, std::string>> refused = {{"abc", "\"abc\" is not a number"},
+                                                                      {"-100", "outside the range"},
+                                                                      {"nan", "is not a finite number"},
+                                                                      {"1e30", "outside the range"}};
     std::vector<std::string> texts;
     for (const auto &[text, why] : refused) texts.push_back(text);
     auto r = type_into_field(scene, "lighting.spot_light[beach].intensity", texts, "2.5");
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const auto &[text, why] : refused) EXPECT_NE(r.output.find(why), std::string::npos) << why << ":\n" << r.output;
+    for (const auto &[text, why] : refused)
+        EXPECT_NE(r.output.find(why), std::string::npos) << why << ":\n" << r.output;
     EXPECT_EQ(count(r.output, "refused: lighting.spot_light.intensity: "), refused.size())
         << "one log line per refusal, naming the field:\n"
         << r.output;
@@ -551,7 +562,8 @@ TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
     EXPECT_NE(r.output.find("is not a finite 32-bit number"), std::string::npos) << r.output;
     EXPECT_EQ(count(r.output, "refused: lighting.spot_light.position: "), 2u) << r.output;
     saved = Json::parse(read_text(scene));
-    EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["position"], Json::parse("[1.0, 2.0, 3.0]")) << r.output;
+    EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["position"], Json::parse("[1.0, 2.0, 3.0]"))
+        << r.output;
 }
 
 // Panels from the first frame: a one-frame run with the GUI differs from one without it where
@@ -585,28 +597,28 @@ TEST_F(ViewerGLTest, MessagesCanBeCopiedWhole) {
     XInput x;
     std::string status, copied;
     int step = 0;
-    const auto r = run_viewer(
-        quote(scene) + " --size 480x400 --frames 3000 --frame-delay 10 --report-items", [&](const std::string &line) {
-            const std::string prefix = "atoll-viewer: reloading ";
-            if (step == 0 && line.find("watching for changes") != std::string::npos) {
-                ASSERT_TRUE(x.find("atoll-viewer: " + scene.string()));
-                ++step;
-                swap_in(scene, [&](const fs::path &p) { write_text(p, broken); });
-            } else if (step == 1 && line.starts_with(prefix)) {
-                ++step;
-                status = line.substr(std::string("atoll-viewer: ").size());
-                status.pop_back(); // the newline
-            } else if (step == 2 && line.starts_with("atoll-viewer: item 'status' at ")) {
-                ++step;
-                int cx = 0, cy = 0;
-                std::sscanf(line.c_str(), "atoll-viewer: item 'status' at %d,%d", &cx, &cy);
-                x.move(cx, cy);
-                x.button(1, true, cx, cy);
-                x.button(1, false, cx, cy);
-                copied = x.clipboard();
-                x.close();
-            }
-        });
+    const auto r = run_viewer(quote(scene) + " --size 480x400 --frames 3000 --frame-delay 10 --report-items",
+                              [&](const std::string &line) {
+                                  const std::string prefix = "atoll-viewer: reloading ";
+                                  if (step == 0 && line.find("watching for changes") != std::string::npos) {
+                                      ASSERT_TRUE(x.find("atoll-viewer: " + scene.string()));
+                                      ++step;
+                                      swap_in(scene, [&](const fs::path &p) { write_text(p, broken); });
+                                  } else if (step == 1 && line.starts_with(prefix)) {
+                                      ++step;
+                                      status = line.substr(std::string("atoll-viewer: ").size());
+                                      status.pop_back(); // the newline
+                                  } else if (step == 2 && line.starts_with("atoll-viewer: item 'status' at ")) {
+                                      ++step;
+                                      int cx = 0, cy = 0;
+                                      std::sscanf(line.c_str(), "atoll-viewer: item 'status' at %d,%d", &cx, &cy);
+                                      x.move(cx, cy);
+                                      x.button(1, true, cx, cy);
+                                      x.button(1, false, cx, cy);
+                                      copied = x.clipboard();
+                                      x.close();
+                                  }
+                              });
     ASSERT_EQ(r.status, 0) << r.output;
     ASSERT_EQ(step, 3) << r.output;
     EXPECT_EQ(copied, status);
@@ -632,7 +644,8 @@ TEST_F(ViewerGLTest, BrokenEntityNeverBreaksTheFrame) {
     EXPECT_EQ(count(r.output, "model 'model 1' has no file"), 3u)
         << "once in the log, then in the save's refusal and the exit message:\n"
         << r.output;
-    EXPECT_EQ(count(r.output, "pass 'models.draw' of plugin 'org.atoll.models' failed; the rest of the frame renders"), 1u)
+    EXPECT_EQ(count(r.output, "pass 'models.draw' of plugin 'org.atoll.models' failed; the rest of the frame renders"),
+              1u)
         << r.output;
     EXPECT_NE(r.output.find("not saved: the scene would not render"), std::string::npos) << r.output;
     EXPECT_EQ(read_text(scene), before) << "nothing written";
@@ -652,7 +665,8 @@ TEST_F(ViewerGLTest, RenderKeepsGoingPastABrokenEntityWhenAsked) {
     const fs::path out = dir / "out.png";
     auto render = [&](const std::string &extra) {
         Result r;
-        FILE *pipe = ::popen((std::string(ATOLL_CLI) + " render " + quote(scene) + " -o " + quote(out) + extra + " 2>&1").c_str(), "r");
+        FILE *pipe = ::popen(
+            (std::string(ATOLL_CLI) + " render " + quote(scene) + " -o " + quote(out) + extra + " 2>&1").c_str(), "r");
         char line[4096];
         while (pipe && std::fgets(line, sizeof line, pipe)) r.output += line;
         const int status = pipe ? ::pclose(pipe) : -1;
@@ -686,15 +700,16 @@ TEST_F(ViewerGLTest, LeavingTheCameraPathKeepsItUnlessThePoseIsAskedFor) {
     for (const std::string mode : {"path", "pose"}) {
         SCOPED_TRACE(mode);
         write_text(scene, text);
-        const auto r = drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10 --camera-save " + mode,
-                                    [&](XInput &x, int saves) {
-                                        if (saves > 0) return x.close();
-                                        x.move(80, 45);
-                                        x.button(1, true, 80, 45);
-                                        x.move(120, 45, XInput::k_button1);
-                                        x.button(1, false, 120, 45);
-                                        x.ctrl_tap(XK_s);
-                                    });
+        const auto r =
+            drive_viewer(scene, "--hide-gui --size 160x90 --frames 2000 --frame-delay 10 --camera-save " + mode,
+                         [&](XInput &x, int saves) {
+                             if (saves > 0) return x.close();
+                             x.move(80, 45);
+                             x.button(1, true, 80, 45);
+                             x.move(120, 45, XInput::k_button1);
+                             x.button(1, false, 120, 45);
+                             x.ctrl_tap(XK_s);
+                         });
         ASSERT_EQ(r.status, 0) << r.output;
         const std::string saved = read_text(scene);
         if (mode == "path") {
@@ -703,7 +718,9 @@ TEST_F(ViewerGLTest, LeavingTheCameraPathKeepsItUnlessThePoseIsAskedFor) {
             const Json camera = Json::parse(saved)["camera"];
             EXPECT_FALSE(camera.contains("path")) << saved;
             EXPECT_TRUE(camera.contains("position")) << saved;
-            EXPECT_NE(saved.find(R"("output": {"width": 64,   "height": 36})"), std::string::npos) << "the rest keeps its text:\n" << saved;
+            EXPECT_NE(saved.find(R"("output": {"width": 64,   "height": 36})"), std::string::npos)
+                << "the rest keeps its text:\n"
+                << saved;
             EXPECT_NE(saved.find(R"("sharpness": 1.50)"), std::string::npos) << saved;
         }
     }
@@ -751,8 +768,8 @@ std::string run_and_kill(const std::string &args, const std::string &marker, int
 // Edits, then SIGKILL: the next start with --restore brings them back, and saving then writes
 // what a save before the crash would have. Without --restore the journal waits for the choice.
 TEST_F(ViewerGLTest, KilledViewerRestoresItsUnsavedEdits) {
-    const std::vector<std::string> edits = {"set lighting.spot_light[beach].intensity=2.5", "delete lighting.point_light[lagoon]",
-                                            "add primitives.box"};
+    const std::vector<std::string> edits = {"set lighting.spot_light[beach].intensity=2.5",
+                                            "delete lighting.point_light[lagoon]", "add primitives.box"};
     // What saving the edits writes when nothing crashes.
     const fs::path reference = dir / "reference.json";
     write_text(reference, k_lights_scene);

@@ -11,7 +11,8 @@ struct XInput::Impl {
     Window window = 0;
     Time time = 1000;
 
-    template <class E> void fill(E &e) {
+    template <class E>
+    void fill(E &e) {
         e.display = display;
         e.window = window;
         e.root = DefaultRootWindow(display);
@@ -113,8 +114,9 @@ std::string XInput::clipboard() {
         int format;
         unsigned long count, after;
         unsigned char *data = nullptr;
-        if (XGetWindowProperty(d, w, property, 0, 1 << 20, True, AnyPropertyType, &type, &format, &count, &after, &data) ==
-                Success && data) {
+        if (XGetWindowProperty(d, w, property, 0, 1 << 20, True, AnyPropertyType, &type, &format, &count, &after,
+                               &data) == Success &&
+            data) {
             text.assign(reinterpret_cast<const char *>(data), count);
             XFree(data);
         }

@@ -34,7 +34,7 @@ int cmd_bench(const Options &o) {
     // Per-pass numbers come from one clock; say which, since they disagree on llvmpipe.
     const std::string clock = o.sync ? "sync" : "timer_queries";
     const bool llvmpipe = s.context->renderer().find("llvmpipe") != std::string::npos;
-    const std::string clock_text = o.sync ? "synchronised wall clock (glFinish around each pass)"
+    const std::string clock_text = o.sync     ? "synchronised wall clock (glFinish around each pass)"
                                    : llvmpipe ? "GL timestamp queries (llvmpipe misattributes work between passes; "
                                                 "--sync for the wall clock)"
                                               : "GL timestamp queries";
@@ -59,7 +59,9 @@ int cmd_bench(const Options &o) {
         const char *key = o.sync ? "wall_ms" : "gpu_ms";
         j["passes"] = nlohmann::ordered_json::array();
         for (const auto &p : with.passes)
-            j["passes"].push_back({{"name", p.name}, {"plugin", p.plugin}, {key, spread_json(per_pass(p))},
+            j["passes"].push_back({{"name", p.name},
+                                   {"plugin", p.plugin},
+                                   {key, spread_json(per_pass(p))},
                                    {"cpu_ms", spread_json(p.cpu_ms)}});
         j["culled"] = with.culled;
         j[key] = spread_json(per_frame);
@@ -67,14 +69,13 @@ int cmd_bench(const Options &o) {
         j["frame_ms"] = spread_json(without.wall_ms);
         j["fps"] = 1000.0 / frame_without.median;
         j["peak_transient_bytes"] = with.peak_transient_bytes;
-        j[clock] = {{"frame_ms_with", frame_with.median}, {"frame_ms_without", frame_without.median},
-                    {"ratio", ratio}};
+        j[clock] = {{"frame_ms_with", frame_with.median}, {"frame_ms_without", frame_without.median}, {"ratio", ratio}};
         std::cout << j.dump(2) << "\n";
         return 0;
     }
     auto num = metrics::format_number;
-    std::printf("%s, %ux%u, %u frames after 1 warm-up, on %s\n", s.scene.path.c_str(), settings.width,
-                settings.height, frames, s.context->renderer().c_str());
+    std::printf("%s, %ux%u, %u frames after 1 warm-up, on %s\n", s.scene.path.c_str(), settings.width, settings.height,
+                frames, s.context->renderer().c_str());
     if (dt == 0) std::printf("scene time: %s s in every frame\n", num(t0).c_str());
     else std::printf("scene time: frame k at %s + k * %s s\n", num(t0).c_str(), num(dt).c_str());
     std::printf("per-pass times: %s\n", clock_text.c_str());
@@ -97,8 +98,9 @@ int cmd_bench(const Options &o) {
     std::printf("peak transient textures: %llu bytes (%.2f MiB)\n",
                 static_cast<unsigned long long>(with.peak_transient_bytes),
                 static_cast<double>(with.peak_transient_bytes) / (1024.0 * 1024.0));
-    std::printf("%s: frame %s ms with, %s ms without: ratio %s\n", o.sync ? "glFinish around each pass" : "timer queries",
-                num(frame_with.median).c_str(), num(frame_without.median).c_str(), num(ratio).c_str());
+    std::printf("%s: frame %s ms with, %s ms without: ratio %s\n",
+                o.sync ? "glFinish around each pass" : "timer queries", num(frame_with.median).c_str(),
+                num(frame_without.median).c_str(), num(ratio).c_str());
     return 0;
 }
 

@@ -23,8 +23,8 @@ void print_timings(const host::FrameStats &stats) {
     std::printf("%-28s %-22s %10s %10s\n", "pass", "plugin", "GPU ms", "CPU ms");
     double gpu = 0, cpu = 0;
     for (const auto &p : stats.passes) {
-        std::printf("%-28s %-22s %10.3f %10.3f%s\n", p.name.c_str(), p.plugin.c_str(), p.gpu_ms,
-                    p.cpu_ms, p.skipped ? "  (unchanged, skipped)" : "");
+        std::printf("%-28s %-22s %10.3f %10.3f%s\n", p.name.c_str(), p.plugin.c_str(), p.gpu_ms, p.cpu_ms,
+                    p.skipped ? "  (unchanged, skipped)" : "");
         gpu += p.gpu_ms;
         cpu += p.cpu_ms;
     }
@@ -64,7 +64,8 @@ double seconds_since_exec() {
     if (close == std::string::npos || !(uptime >> up)) return -1;
     std::istringstream fields(text.substr(close + 2));
     std::string field;
-    for (int k = 3; k < 22 && fields >> field; ++k) {} // field 22 is starttime
+    for (int k = 3; k < 22 && fields >> field; ++k) {
+    } // field 22 is starttime
     unsigned long long start_ticks = 0;
     if (!(fields >> start_ticks)) return -1;
     return up - static_cast<double>(start_ticks) / static_cast<double>(sysconf(_SC_CLK_TCK));
@@ -82,8 +83,8 @@ public:
     }
     void print() const {
         if (!on_) return;
-        std::fprintf(stderr, "start-up times (ms):\n  %-44s %8.0f (10 ms resolution)\n", "exec to command (loader, static init)",
-                     before_main_ * 1000.0);
+        std::fprintf(stderr, "start-up times (ms):\n  %-44s %8.0f (10 ms resolution)\n",
+                     "exec to command (loader, static init)", before_main_ * 1000.0);
         double total = 0;
         for (const auto &[phase, ms] : phases_) {
             std::fprintf(stderr, "  %-44s %8.1f\n", phase.c_str(), ms);
@@ -98,6 +99,7 @@ public:
                      "cache; program binary formats: %d\n",
                      "command total", total, b.programs, b.stages, b.ms, b.from_cache, formats);
     }
+
 private:
     bool on_;
     double before_main_;
@@ -110,7 +112,7 @@ int cmd_render(const Options &o) {
     const auto start = std::chrono::steady_clock::now();
     StartupTimes times;
     const std::string first = frame_file(o.output, o.frame, frames); // a bad pattern fails before any work
-    image::load_library(); // render always writes an image
+    image::load_library();                                           // render always writes an image
     times.mark("OpenImageIO loaded");
     auto s = open_session(o, PassClock::timer_queries, [&](const char *phase) { times.mark(phase); });
     auto &host = *s.host;
@@ -155,8 +157,7 @@ int cmd_plugins(const Options &o) {
         if (r.ok)
             std::printf("%-26s %-9s %-4u %-18s %s\n", r.description.id.c_str(), r.description.version().c_str(),
                         r.description.abi_version, r.description.name.c_str(), file.string().c_str());
-        else
-            std::printf("%-26s refused: %s\n", file.filename().string().c_str(), r.error.c_str());
+        else std::printf("%-26s refused: %s\n", file.filename().string().c_str(), r.error.c_str());
     }
     return 0;
 }
@@ -175,9 +176,9 @@ int cmd_check_plugin(const Options &o) {
     };
     std::printf("file:        %s\nid:          %s\nname:        %s\nversion:     %s\nABI:         %u "
                 "(this host: %u..%u)\ndepends:     %s\nprovides:    %s\ndescription: %s\n",
-                std::filesystem::absolute(o.file).string().c_str(), d.id.c_str(), d.name.c_str(),
-                d.version().c_str(), d.abi_version, ATOLL_ABI_VERSION_MIN, ATOLL_ABI_VERSION,
-                join(d.depends).c_str(), join(d.provides).c_str(), d.description.c_str());
+                std::filesystem::absolute(o.file).string().c_str(), d.id.c_str(), d.name.c_str(), d.version().c_str(),
+                d.abi_version, ATOLL_ABI_VERSION_MIN, ATOLL_ABI_VERSION, join(d.depends).c_str(),
+                join(d.provides).c_str(), d.description.c_str());
     // What it declares needs its init, so only a plugin that negotiated in the child is loaded
     // here, on a headless context, with its dependencies from the search folders.
     const auto context = gl::create_headless_context();

@@ -112,10 +112,10 @@ std::string sweep_section(const Child &child, const fs::path &dir, const std::st
     const std::string id = k.plugin + "." + k.name;
     const fs::path sub = dir / ("sweep-" + id);
     const fs::path log = dir / ("sweep-" + id + ".log");
-    const int status = child.run("sweep " + shell_quote(scene) + " --images --frames " + std::to_string(frames) +
-                                     motion + " -o " + shell_quote(sub.string()) + " --knob " +
-                                     shell_quote(id + "=" + k.values),
-                                 log);
+    const int status =
+        child.run("sweep " + shell_quote(scene) + " --images --frames " + std::to_string(frames) + motion + " -o " +
+                      shell_quote(sub.string()) + " --knob " + shell_quote(id + "=" + k.values),
+                  log);
     std::string h = "<h3>Quality knob <code>" + html_escape(id) + "</code></h3>\n";
     if (status != 0) return h + failed_part("atoll sweep", status, log);
     const auto t = metrics::parse_csv(read_text(sub / "sweep.csv"));
@@ -127,7 +127,8 @@ std::string sweep_section(const Child &child, const fs::path &dir, const std::st
     const bool rounds = std::find(t.header.begin(), t.header.end(), "rounds") != t.header.end();
     const std::string ratio = t.rows.empty() ? "" : t.at(0, "pareto_by");
     h += std::string("<table><tr><th>setting</th><th>frame ms (median)</th>") +
-         (rounds ? "<th>time over the reference's (95% interval, rounds)</th>" : "") + "<th>RMSE</th><th>PSNR dB</th><th>SSIM</th>"
+         (rounds ? "<th>time over the reference's (95% interval, rounds)</th>" : "") +
+         "<th>RMSE</th><th>PSNR dB</th><th>SSIM</th>"
          "<th>FLIP</th>" +
          (moving ? "<th>temporal mean</th><th>temporal p99</th><th>largest jump</th><th>flickering</th>" : "") +
          "<th>Pareto</th></tr>\n";
@@ -139,13 +140,12 @@ std::string sweep_section(const Child &child, const fs::path &dir, const std::st
              (rounds ? t.at(r, ratio) + " (" + t.at(r, ratio + "_low") + ".." + t.at(r, ratio + "_high") + ", " +
                            t.at(r, "rounds") + ")</td><td>"
                      : "") +
-             t.at(r, "rmse") + "</td><td>" +
-             t.at(r, "psnr_db") + "</td><td>" + t.at(r, "ssim") + "</td><td>" + t.at(r, "flip") + "</td><td>" +
+             t.at(r, "rmse") + "</td><td>" + t.at(r, "psnr_db") + "</td><td>" + t.at(r, "ssim") + "</td><td>" +
+             t.at(r, "flip") + "</td><td>" +
              (moving ? t.at(r, "temporal_mean") + "</td><td>" + t.at(r, "temporal_p99") + "</td><td>" +
                            t.at(r, "max_jump") + "</td><td>" + t.at(r, "flicker_share") + "</td><td>"
                      : "") +
-             (pareto ? "yes" : "") +
-             "</td></tr>\n";
+             (pareto ? "yes" : "") + "</td></tr>\n";
         const std::string image = rel + "/images/setting-" + t.at(r, "setting") + ".png";
         if ((pareto || reference) && fs::exists(dir / image))
             images += "<figure><img src=\"" + html_escape(image) + "\" alt=\"" + html_escape(t.at(r, "label")) +
@@ -192,13 +192,14 @@ int cmd_report(const Options &o) {
 
     // The whole scene once: rendered image, bench (per-pass times) and stress.
     std::string head;
-    const int render_status = child.run("render " + shell_quote(scene) + " -o " + shell_quote((dir / "scene.png").string()),
-                                        dir / "render.log");
-    const int bench_status = child.run("bench " + shell_quote(scene) + " --sync --json --frames " + std::to_string(frames),
-                                       dir / "bench.json", dir / "bench.log");
+    const int render_status = child.run(
+        "render " + shell_quote(scene) + " -o " + shell_quote((dir / "scene.png").string()), dir / "render.log");
+    const int bench_status =
+        child.run("bench " + shell_quote(scene) + " --sync --json --frames " + std::to_string(frames),
+                  dir / "bench.json", dir / "bench.log");
     const int stress_status = child.run("stress " + shell_quote(scene) + " --case all", dir / "stress.txt");
-    const int graph_status = child.run("graph " + shell_quote(scene) + " -o " + shell_quote((dir / "graph.svg").string()),
-                                       dir / "graph.log");
+    const int graph_status = child.run(
+        "graph " + shell_quote(scene) + " -o " + shell_quote((dir / "graph.svg").string()), dir / "graph.log");
     nlohmann::json bench;
     if (bench_status == 0) bench = nlohmann::json::parse(read_text(dir / "bench.json"), nullptr, false);
     // stress.txt: "== plugin" headers, then "PASS|FAIL  plugin.case  detail" lines.
@@ -216,22 +217,19 @@ int cmd_report(const Options &o) {
     }
 
     std::string body;
-    if (render_status == 0)
-        body += "<img class=\"scene\" src=\"scene.png\" alt=\"the scene as written\">\n";
-    else
-        body += failed_part("atoll render", render_status, dir / "render.log");
+    if (render_status == 0) body += "<img class=\"scene\" src=\"scene.png\" alt=\"the scene as written\">\n";
+    else body += failed_part("atoll render", render_status, dir / "render.log");
     if (bench_status == 0 && bench.is_object() && bench.contains("frame_ms"))
         body += "<p>Frame: " + metrics::format_number(bench["frame_ms"]["median"].get<double>()) + " ms median over " +
-                std::to_string(frames) + " frames (wall clock, GPU drained, each pass timed with glFinish around it), " +
-                html_escape(renderer) + ".</p>\n";
-    else
-        body += failed_part("atoll bench", bench_status, dir / "bench.log");
+                std::to_string(frames) +
+                " frames (wall clock, GPU drained, each pass timed with glFinish around it), " + html_escape(renderer) +
+                ".</p>\n";
+    else body += failed_part("atoll bench", bench_status, dir / "bench.log");
     if (stress_status > 1) body += failed_part("atoll stress", stress_status, dir / "stress.txt");
     if (graph_status == 0)
         body += "<h2>Frame graph</h2>\n<img class=\"graph\" src=\"graph.svg\" alt=\"the compiled frame graph: passes "
                 "by plugin in execution order, resources, culled passes grey\">\n";
-    else
-        body += failed_part("atoll graph", graph_status, dir / "graph.log");
+    else body += failed_part("atoll graph", graph_status, dir / "graph.log");
 
     for (const auto &plugin : plugins) {
         body += "<section>\n<h2>" + html_escape(plugin) + "</h2>\n";
@@ -242,7 +240,8 @@ int cmd_report(const Options &o) {
                     rows += "<tr><td>" + html_escape(p.value("name", "")) + "</td><td>" +
                             metrics::format_number(p["wall_ms"]["median"].get<double>()) + "</td></tr>\n";
             if (!rows.empty())
-                body += "<h3>Passes</h3>\n<table><tr><th>pass</th><th>wall ms (median)</th></tr>\n" + rows + "</table>\n";
+                body +=
+                    "<h3>Passes</h3>\n<table><tr><th>pass</th><th>wall ms (median)</th></tr>\n" + rows + "</table>\n";
         }
         for (const auto &k : knobs)
             if (k.plugin == plugin) body += sweep_section(child, dir, scene, k, sweep_frames, motion);

@@ -22,8 +22,8 @@ std::vector<metrics::StressCase> load_cases(const Options &o, const host::Host &
     const auto dirs = plugin::search_dirs(host_options(o).search);
     std::vector<metrics::StressCase> out;
     for (const auto *p : host.plugins()) {
-        const fs::path folder = plugin::find_static(p->id) ? plugin::install_plugin_dir()
-                                                           : plugin::find_library(p->id, dirs).parent_path();
+        const fs::path folder =
+            plugin::find_static(p->id) ? plugin::install_plugin_dir() : plugin::find_library(p->id, dirs).parent_path();
         const fs::path file = folder / p->id / "stress.json";
         looked_at.push_back(file.string());
         if (!fs::exists(file)) continue;

@@ -68,8 +68,8 @@ std::string describe(const std::vector<Axis> &knobs) {
         std::string values;
         for (double v : k.decl->sweep_values)
             values += (values.empty() ? "" : ",") + params::to_string(*k.decl, from_double(*k.decl, v));
-        s += (s.empty() ? "" : "; ") + k.name() + " (sweeps " + (values.empty() ? "nothing" : values) +
-             ", reference " + params::to_string(*k.decl, k.reference) + ")";
+        s += (s.empty() ? "" : "; ") + k.name() + " (sweeps " + (values.empty() ? "nothing" : values) + ", reference " +
+             params::to_string(*k.decl, k.reference) + ")";
     }
     return s;
 }
@@ -91,8 +91,10 @@ std::vector<Axis> make_axes(const host::Host &host, const std::vector<metrics::K
                     if (d->name == spec.param) found = {p->id, d, {}, d->reference_value};
         const ParamDecl *decl = found.decl;
         if (!decl)
-            throw std::runtime_error("--knob " + spec.full_name() + ": the scene's plugins have no such parameter; "
-                                     "their quality knobs: " + describe(knobs));
+            throw std::runtime_error("--knob " + spec.full_name() +
+                                     ": the scene's plugins have no such parameter; "
+                                     "their quality knobs: " +
+                                     describe(knobs));
         if (!is_scalar(decl->type))
             throw std::runtime_error("--knob " + spec.full_name() + ": a " + params::type_name(decl->type) +
                                      " cannot be swept; sweep a float, int, bool or enum parameter");
@@ -109,9 +111,11 @@ std::vector<Axis> make_axes(const host::Host &host, const std::vector<metrics::K
         }
         if (spec.reference) it->reference = it->values[*spec.reference];
         else if (!(decl->flags & ATOLL_PARAM_QUALITY_KNOB))
-            throw std::runtime_error("--knob " + spec.full_name() + ": not a declared quality knob, so it has no "
-                                     "reference value; mark one with ref:, e.g. --knob " + spec.full_name() +
-                                     "=ref:" + spec.values[0] + (spec.values.size() > 1 ? "," + spec.values[1] : ""));
+            throw std::runtime_error("--knob " + spec.full_name() +
+                                     ": not a declared quality knob, so it has no "
+                                     "reference value; mark one with ref:, e.g. --knob " +
+                                     spec.full_name() + "=ref:" + spec.values[0] +
+                                     (spec.values.size() > 1 ? "," + spec.values[1] : ""));
     }
     return axes;
 }
@@ -169,25 +173,35 @@ std::string plot_script(const metrics::Table &t, const std::string &by, bool ang
     auto col = [&](const std::string &name) { return std::to_string(t.column(name) + 1); };
     const std::string cost = by.substr(0, by.find('_'));
     const bool ratio = by.ends_with("_ratio");
-    const std::string clock = cost == "gpu" ? "GPU time per frame from timer queries" : "frame time with the GPU drained";
-    const std::string axis = ratio ? clock + " relative to the reference (geometric mean of the rounds; bars: 95% interval)"
-                                   : clock + ", ms (median; bars: min to max)";
+    const std::string clock =
+        cost == "gpu" ? "GPU time per frame from timer queries" : "frame time with the GPU drained";
+    const std::string axis =
+        ratio ? clock + " relative to the reference (geometric mean of the rounds; bars: 95% interval)"
+              : clock + ", ms (median; bars: min to max)";
     std::string s = "# Written by `atoll sweep`; run `gnuplot sweep.gp` in this folder to redraw sweep.png.\n"
                     "set datafile separator ','\n"
                     "set terminal pngcairo size 960,600 noenhanced font 'sans,10'\n"
                     "set output 'sweep.png'\n"
-                    "set title '" + title + "'\n"
-                    "set xlabel '" + axis + "'\n"
-                    "set ylabel '" + std::string(angle ? "mean angular error against the reference, interior, degrees"
-                                                       : "RMSE against the reference (linear RGB)") + "'\n"
+                    "set title '" +
+                    title +
+                    "'\n"
+                    "set xlabel '" +
+                    axis +
+                    "'\n"
+                    "set ylabel '" +
+                    std::string(angle ? "mean angular error against the reference, interior, degrees"
+                                      : "RMSE against the reference (linear RGB)") +
+                    "'\n"
                     "set grid\nset key top right opaque box\n"
                     "set offsets graph 0.08, graph 0.25, graph 0.12, graph 0.04\n"
                     "$pareto << EOD\n";
     for (const auto &[x, y] : front) s += metrics::format_number(x) + "," + metrics::format_number(y) + "\n";
     const std::string x = col(by), e = col(angle ? "angle_interior_mean_deg" : "rmse");
     s += "EOD\nplot 'sweep.csv' every ::1 using " + x + ":" + e + ":" + col(ratio ? by + "_low" : cost + "_ms_min") +
-         ":" + col(ratio ? by + "_high" : cost + "_ms_max") + " with xerrorbars pt 7 ps 1.2 lc rgb '#3060a0' title 'setting', \\\n"
-         "     '' every ::1 using " + x + ":" + e + ":(stringcolumn(" + col("label") +
+         ":" + col(ratio ? by + "_high" : cost + "_ms_max") +
+         " with xerrorbars pt 7 ps 1.2 lc rgb '#3060a0' title 'setting', \\\n"
+         "     '' every ::1 using " +
+         x + ":" + e + ":(stringcolumn(" + col("label") +
          ")) with labels left offset char 1,char 0.7 font ',8' notitle, \\\n"
          "     $pareto using 1:2 with linespoints lw 2 pt 6 ps 2.4 lc rgb '#d03020' title 'Pareto set'\n";
     return s;
@@ -201,14 +215,20 @@ std::string temporal_plot_script(const metrics::Table &t, const std::string &by,
            "set datafile separator ','\n"
            "set terminal pngcairo size 960,480 noenhanced font 'sans,10'\n"
            "set output 'temporal.png'\n"
-           "set title '" + title + "'\n"
-           "set xlabel '" + std::string(by.ends_with("_ratio") ? "time relative to the reference" : "time, ms") + "'\n"
+           "set title '" +
+           title +
+           "'\n"
+           "set xlabel '" +
+           std::string(by.ends_with("_ratio") ? "time relative to the reference" : "time, ms") +
+           "'\n"
            "set ylabel 'temporal error, mean (bars: up to the largest jump)'\n"
            "set grid\nset key top right opaque box\n"
            "set offsets graph 0.08, graph 0.25, graph 0.12, graph 0.04\n"
-           "plot 'sweep.csv' every ::1 using " + x + ":" + y + ":" + y + ":" + col("max_jump") +
+           "plot 'sweep.csv' every ::1 using " +
+           x + ":" + y + ":" + y + ":" + col("max_jump") +
            " with yerrorbars pt 7 ps 1.2 lc rgb '#208040' title 'setting', \\\n"
-           "     '' every ::1 using " + x + ":" + y + ":(stringcolumn(" + col("label") +
+           "     '' every ::1 using " +
+           x + ":" + y + ":(stringcolumn(" + col("label") +
            ")) with labels left offset char 1,char 0.7 font ',8' notitle\n";
 }
 
@@ -217,8 +237,7 @@ void write_text(const fs::path &path, const std::string &text) {
     {
         std::ofstream out(tmp);
         out << text;
-        if (!out.flush())
-            throw std::runtime_error("cannot write " + tmp.string() + "; check the folder is writable");
+        if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string() + "; check the folder is writable");
     }
     fs::rename(tmp, path);
 }
@@ -268,9 +287,10 @@ int write_sweep(const fs::path &dir, const metrics::Table &t, const std::string 
     if (no_plot) return 0;
     if (!on_path("gnuplot"))
         throw std::runtime_error("gnuplot is not on PATH, so " + (dir / "sweep.png").string() + " was not drawn; " +
-                                 (dir / "sweep.csv").string() + " and sweep.gp are written: install gnuplot "
-                                 "(apt-get install gnuplot-nox) and run `gnuplot sweep.gp` in " + dir.string() +
-                                 ", or pass --no-plot");
+                                 (dir / "sweep.csv").string() +
+                                 " and sweep.gp are written: install gnuplot "
+                                 "(apt-get install gnuplot-nox) and run `gnuplot sweep.gp` in " +
+                                 dir.string() + ", or pass --no-plot");
     for (const std::string plot : {"sweep", "temporal"}) {
         if (plot == "temporal" && !temporal) continue;
         const int status = std::system(("cd " + shell_quote(dir.string()) + " && gnuplot " + plot + ".gp").c_str());
@@ -322,9 +342,10 @@ int merge_sweeps(const Options &o) {
                 const auto &v = t.at(r, c);
                 auto [it, fresh] = agreed.emplace(c, v);
                 if (!fresh && it->second != v)
-                    throw std::runtime_error(file + ": " + c + " is " + v + " where another shard has " + it->second +
-                                             "; run every shard with the same --size, --frames, --data-range, --cost, --time-step and "
-                                             "--flicker-threshold");
+                    throw std::runtime_error(
+                        file + ": " + c + " is " + v + " where another shard has " + it->second +
+                        "; run every shard with the same --size, --frames, --data-range, --cost, --time-step and "
+                        "--flicker-threshold");
             }
             const long k = std::strtol(t.at(r, "setting").c_str(), nullptr, 10);
             std::vector<std::string> row;
@@ -344,7 +365,8 @@ int merge_sweeps(const Options &o) {
         expected = k + 1;
     }
     if (rows.empty() || rows.begin()->first != 0 || !missing.empty())
-        throw std::runtime_error("the shards hold no row for setting(s) " + (missing.empty() ? std::string("0") : missing) +
+        throw std::runtime_error("the shards hold no row for setting(s) " +
+                                 (missing.empty() ? std::string("0") : missing) +
                                  "; merge the folders of every shard K/N, K = 1..N");
 
     metrics::Table t;
@@ -355,13 +377,13 @@ int merge_sweeps(const Options &o) {
     const bool angle = std::find(header.begin(), header.end(), "angle_interior_mean_deg") != header.end();
     const auto front = mark_pareto(t, by, angle);
     std::printf("merged %zu settings from %zu shards\n", t.rows.size(), parts.size());
-    return write_sweep(o.output, t, by, angle, front,
-                       "merged sweep (" + std::to_string(parts.size()) + " shards): error against " +
-                           (cost == "gpu" ? "GPU" : "frame") + " time" +
-                           (by.ends_with("_ratio") ? " relative to the reference"
-                                                   : " (median of " + agreed["frames"] + " frames)") +
-                           ", " + agreed["width"] + "x" + agreed["height"],
-                       o.no_plot);
+    return write_sweep(
+        o.output, t, by, angle, front,
+        "merged sweep (" + std::to_string(parts.size()) + " shards): error against " +
+            (cost == "gpu" ? "GPU" : "frame") + " time" +
+            (by.ends_with("_ratio") ? " relative to the reference" : " (median of " + agreed["frames"] + " frames)") +
+            ", " + agreed["width"] + "x" + agreed["height"],
+        o.no_plot);
 }
 
 // What a sweep measures and how: read from the options before any host exists, so a usage
@@ -438,13 +460,15 @@ void choose_settings(Plan &p, const Options &o, Session &s) {
     if (!p.by_preset) p.axes = make_axes(host, p.specs);
     if (p.axes.empty() && !p.by_preset)
         throw std::runtime_error(s.scene.path + ": no plugin of this scene declares a quality knob; sweep a "
-                                 "parameter with --knob plugin.param=ref:v1,v2");
+                                                "parameter with --knob plugin.param=ref:v1,v2");
     for (const auto &a : p.axes)
         if (const auto set = host.parameter(a.plugin, a.decl->name); !same(*a.decl, set, a.reference))
-            std::fprintf(stderr, "atoll: note: the scene sets %s to %s; every row uses the reference %s unless it "
-                         "sweeps that knob (pin it with --knob %s=ref:%s)\n", a.name().c_str(),
-                         params::to_string(*a.decl, set).c_str(), params::to_string(*a.decl, a.reference).c_str(),
-                         a.name().c_str(), params::to_string(*a.decl, set).c_str());
+            std::fprintf(stderr,
+                         "atoll: note: the scene sets %s to %s; every row uses the reference %s unless it "
+                         "sweeps that knob (pin it with --knob %s=ref:%s)\n",
+                         a.name().c_str(), params::to_string(*a.decl, set).c_str(),
+                         params::to_string(*a.decl, a.reference).c_str(), a.name().c_str(),
+                         params::to_string(*a.decl, set).c_str());
     if (!p.by_preset) {
         p.settings = make_settings(p.axes, !p.specs.empty());
         return;
@@ -453,8 +477,10 @@ void choose_settings(Plan &p, const Options &o, Session &s) {
     std::string names;
     for (const auto &preset : presets) names += (names.empty() ? "" : ", ") + preset.name;
     if (std::none_of(presets.begin(), presets.end(), [](const auto &preset) { return preset.name == "ultra"; }))
-        throw std::runtime_error(s.scene.path + ": --presets measures every preset against the one named "
-                                 "\"ultra\"; the scene's presets: " + (names.empty() ? "none" : names));
+        throw std::runtime_error(s.scene.path +
+                                 ": --presets measures every preset against the one named "
+                                 "\"ultra\"; the scene's presets: " +
+                                 (names.empty() ? "none" : names));
     p.settings.push_back({{}, true, "ultra"});
     for (const auto &preset : presets)
         if (preset.name != "ultra") p.settings.push_back({{}, false, preset.name});
@@ -515,9 +541,10 @@ std::string summary(const Plan &p, const Row &row) {
     const auto num = metrics::format_number;
     return num(metrics::spread(row.m.wall_ms).median) + " ms frame, " + num(metrics::spread(row.m.gpu_ms).median) +
            " ms GPU, " +
-           (p.angle ? "angle interior " + num(row.angle.interior.mean_deg) + " deg, border " +
-                          num(row.angle.border.mean_deg) + " deg"
-                    : "RMSE " + num(row.error.rmse) + ", SSIM " + num(row.error.ssim) + ", FLIP " + num(row.error.flip));
+           (p.angle
+                ? "angle interior " + num(row.angle.interior.mean_deg) + " deg, border " +
+                      num(row.angle.border.mean_deg) + " deg"
+                : "RMSE " + num(row.error.rmse) + ", SSIM " + num(row.error.ssim) + ", FLIP " + num(row.error.flip));
 }
 
 // One warm-up frame (graph compile, first allocations, the driver's lazy shader compiles),
@@ -562,7 +589,7 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
     std::vector<Row> rows;
     image::Image reference;
     std::vector<image::Image> reference_frames; // in motion: the reference's sequence
-    std::vector<uint64_t> strip_frames;          // the reference frames the images of worst jumps need
+    std::vector<uint64_t> strip_frames;         // the reference frames the images of worst jumps need
     const fs::path images = fs::path(o.output) / "images";
     std::optional<TimingReference> timing;
     if (p.rounds) timing.emplace(timing_reference(p, o, s));
@@ -613,8 +640,10 @@ std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
             }
         }
         if (k == 0 && (row.bad.nan_pixels || row.bad.inf_pixels))
-            std::fprintf(stderr, "atoll: warning: the reference holds %llu NaN and %llu Inf pixels, so every error "
-                         "is nan; run atoll stress on the scene\n", static_cast<unsigned long long>(row.bad.nan_pixels),
+            std::fprintf(stderr,
+                         "atoll: warning: the reference holds %llu NaN and %llu Inf pixels, so every error "
+                         "is nan; run atoll stress on the scene\n",
+                         static_cast<unsigned long long>(row.bad.nan_pixels),
                          static_cast<unsigned long long>(row.bad.inf_pixels));
         progress.finish(summary(p, row));
         if (p.mine(k)) rows.push_back(std::move(row));
@@ -635,10 +664,11 @@ metrics::Table sweep_table(const Plan &p, const std::vector<Row> &rows, uint32_t
             if (std::find(passes.begin(), passes.end(), pass.name) == passes.end()) passes.push_back(pass.name);
     metrics::Table t;
     for (const auto &a : p.axes) t.header.push_back(a.name());
-    for (const char *c : {"setting", "label", "reference", "width", "height", "frames", "gpu_ms_median", "gpu_ms_min",
-                          "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max", "frame_ms_median", "frame_ms_min",
-                          "frame_ms_max", "rmse", "psnr_db", "ssim", "flip", "data_range", "nan_pixels", "inf_pixels",
-                          "pareto", "pareto_by"})
+    for (const char *c :
+         {"setting",      "label",      "reference",     "width",      "height",     "frames",          "gpu_ms_median",
+          "gpu_ms_min",   "gpu_ms_max", "cpu_ms_median", "cpu_ms_min", "cpu_ms_max", "frame_ms_median", "frame_ms_min",
+          "frame_ms_max", "rmse",       "psnr_db",       "ssim",       "flip",       "data_range",      "nan_pixels",
+          "inf_pixels",   "pareto",     "pareto_by"})
         t.header.emplace_back(c);
     if (p.rounds)
         for (const char *c : {"_ratio", "_ratio_low", "_ratio_high"}) t.header.push_back(p.cost + c);
@@ -728,8 +758,8 @@ void print_rows(const Plan &p, const std::vector<Row> &rows, const metrics::Tabl
                     static_cast<unsigned long long>(rows[k].bad.nan_pixels), t.at(k, "pareto") == "1" ? "*" : "");
     }
     if (p.shards > 1)
-        std::printf("shard %u/%u: %zu of %zu settings; join the shards with atoll sweep --merge DIR... -o OUT\n", p.shard,
-                    p.shards, rows.size(), p.settings.size());
+        std::printf("shard %u/%u: %zu of %zu settings; join the shards with atoll sweep --merge DIR... -o OUT\n",
+                    p.shard, p.shards, rows.size(), p.settings.size());
 }
 
 } // namespace

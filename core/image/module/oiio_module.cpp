@@ -22,7 +22,8 @@ bool write(const std::string &path, const std::string &temp, const atl::image::I
     try {
         auto out = OIIO::ImageOutput::create(temp);
         if (!out) {
-            failure = {K::other, path + ": cannot write this format (" + printable(OIIO::geterror()) + "); use .png or .exr"};
+            failure = {K::other,
+                       path + ": cannot write this format (" + printable(OIIO::geterror()) + "); use .png or .exr"};
             return false;
         }
         OIIO::ImageSpec spec(static_cast<int>(encoded.width), static_cast<int>(encoded.height), 4,
@@ -58,13 +59,16 @@ bool write(const std::string &path, const std::string &temp, const atl::image::I
 RawImage decode(const std::string &path, const std::string &what, const std::string &format, uint32_t channel,
                 const ReadLimits &limits, K &stage, OIIO::Filesystem::IOProxy *proxy) {
     auto in = OIIO::ImageInput::create(format);
-    if (!in) throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + printable(OIIO::geterror()), K::unknown_format);
+    if (!in)
+        throw ImageError(path + ": no " + format + " reader in OpenImageIO: " + printable(OIIO::geterror()),
+                         K::unknown_format);
     OIIO::ImageSpec spec, config;
     config.attribute("oiio:UnassociatedAlpha", 1); // colour as stored, not multiplied by alpha
     if (proxy) {
         if (!in->supports("ioproxy"))
-            throw ImageError(path + ": OpenImageIO's " + format + " reader cannot read from memory (unknown_format); "
-                                    "use a PNG or JPEG image",
+            throw ImageError(path + ": OpenImageIO's " + format +
+                                 " reader cannot read from memory (unknown_format); "
+                                 "use a PNG or JPEG image",
                              K::unknown_format);
         config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
     }
@@ -72,8 +76,8 @@ RawImage decode(const std::string &path, const std::string &what, const std::str
         throw ImageError(what + " (corrupt_header): " + printable(in->geterror()), K::corrupt_header);
     const uint64_t pixels = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0));
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
-        throw ImageError(what + " (corrupt_header): declares an empty or 3D image of " + std::to_string(spec.width) + "x" +
-                             std::to_string(spec.height) + "x" + std::to_string(spec.nchannels) + " channels",
+        throw ImageError(what + " (corrupt_header): declares an empty or 3D image of " + std::to_string(spec.width) +
+                             "x" + std::to_string(spec.height) + "x" + std::to_string(spec.nchannels) + " channels",
                          K::corrupt_header);
     if (channel != atl::image::all_channels && channel >= uint32_t(spec.nchannels))
         throw ImageError(path + ": has " + std::to_string(spec.nchannels) + " channel(s), no channel " +
@@ -86,7 +90,8 @@ RawImage decode(const std::string &path, const std::string &what, const std::str
     if (pixels > limits.max_pixels || bytes > limits.max_bytes)
         throw ImageError(path + ": declares " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                              " pixels (" + std::to_string(bytes >> 20) + " MiB as float), over the limit of " +
-                             std::to_string(limits.max_pixels) + " pixels and " + std::to_string(limits.max_bytes >> 20) +
+                             std::to_string(limits.max_pixels) + " pixels and " +
+                             std::to_string(limits.max_bytes >> 20) +
                              " MiB (too_large); use a smaller image or raise the reader's limits",
                          K::too_large);
     stage = K::corrupt_pixels;

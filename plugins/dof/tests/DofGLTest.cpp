@@ -113,7 +113,8 @@ TEST(DofGLTest, ConstantImageStaysConstant) {
     for (const auto &variant : k_variants) {
         for (const char *mode : {"dof.mode=seed", "dof.mode=thin_lens"}) {
             auto host = pattern_host(with({mode, "dof.aperture_mm=5000", "dof.sigma=7", "dof.focus_distance=0.5",
-                                           "org.atoll.test.dof_pattern.color=0.3,2.5,1000"}, variant));
+                                           "org.atoll.test.dof_pattern.color=0.3,2.5,1000"},
+                                          variant));
             const auto im = post(*host);
             const auto sharp = sharp_of(*host);
             const float *c = sharp.at(0, 0); // 0.3 as llvmpipe stores it in a half
@@ -145,7 +146,8 @@ TEST(DofGLTest, NaNAndInfDoNotSpread) {
     for (const auto &variant : k_variants) {
         for (const char *mode : {"dof.mode=seed", "dof.mode=thin_lens"}) {
             auto host = pattern_host(with({mode, "org.atoll.test.dof_pattern.pattern=special", "dof.aperture_mm=5000",
-                                           "dof.sigma=3", "dof.focus_distance=0.5"}, variant));
+                                           "dof.sigma=3", "dof.focus_distance=0.5"},
+                                          variant));
             const auto im = post(*host);
             EXPECT_EQ(non_finite(im), 0u) << mode << " " << variant[0] << " " << variant[1];
             // Far from the blocks the background is untouched.
@@ -159,10 +161,10 @@ TEST(DofGLTest, NaNAndInfDoNotSpread) {
 
 TEST(DofGLTest, FocusOnTheSkyAtTheFocalLengthAndNearFarTenMillion) {
     const std::vector<std::vector<std::string>> cases = {
-        {"dof.mode=seed", "dof.focus_v=1"},                        // the seed's point: the top edge, sky
+        {"dof.mode=seed", "dof.focus_v=1"},                            // the seed's point: the top edge, sky
         {"dof.mode=thin_lens", "dof.autofocus=true", "dof.focus_v=1"}, // autofocus on the sky: far plane
-        {"dof.mode=thin_lens", "dof.focus_distance=0.05"},          // = focal length
-        {"dof.mode=thin_lens", "dof.focus_distance=0.001"},         // inside it
+        {"dof.mode=thin_lens", "dof.focus_distance=0.05"},             // = focal length
+        {"dof.mode=thin_lens", "dof.focus_distance=0.001"},            // inside it
         {"dof.mode=thin_lens", "dof.focus_distance=10000000"},
     };
     for (const auto &c : cases) {
@@ -201,13 +203,14 @@ TEST(DofGLTest, NoBleedingAcrossADepthEdge) {
     for (const auto &variant : k_variants) {
         auto host = pattern_host(with({"org.atoll.test.dof_pattern.pattern=step", "dof.mode=thin_lens",
                                        "dof.aperture_mm=2000", "dof.sigma=6", "dof.focus_distance=0.9991"},
-                                      variant), 64, 16);
+                                      variant),
+                                 64, 16);
         const auto im = post(*host);
         const auto sharp = sharp_of(*host);
         for (uint32_t y = 0; y < 16; ++y) {
             for (uint32_t x = 33; x < 40; ++x)
                 EXPECT_LT(im.at(x, y)[0], 0.02f) << "orange bled into the blurred background at x " << x << " ("
-                                                  << variant[0] << ", " << variant[1] << ")";
+                                                 << variant[0] << ", " << variant[1] << ")";
             for (uint32_t x = 0; x < 31; ++x)
                 EXPECT_EQ(im.at(x, y)[0], sharp.at(x, y)[0]) << "the sharp foreground changed at x " << x;
         }
@@ -267,7 +270,8 @@ TEST(DofGLTest, HalfResolutionInputsAreTheFullSizeOnesBroughtDown) {
                 ASSERT_NEAR(gl(colour, i, j)[c], mean, 2e-3f * std::max(1.0f, std::abs(mean))) << i << ", " << j;
             }
             for (int c = 0; c < 2; ++c)
-                ASSERT_EQ(gl(half_coc, i, j)[c], gl(coc, 2 * i + 1, 2 * j + 1)[c]) << i << ", " << j << " channel " << c;
+                ASSERT_EQ(gl(half_coc, i, j)[c], gl(coc, 2 * i + 1, 2 * j + 1)[c])
+                    << i << ", " << j << " channel " << c;
             // The colour's alpha is that pixel's depth too, for the thin lens's one-fetch taps.
             ASSERT_EQ(gl(colour, i, j)[3], gl(half_coc, i, j)[0]) << i << ", " << j;
             blurred += gl(half_coc, i, j)[1] > 0.5f;
@@ -352,12 +356,12 @@ TEST(DofGLTest, MatchesGoldenImage) {
 TEST(DofGLTest, GoldenFailsWhenTheFeatureBreaks) {
     if (std::getenv("ATOLL_UPDATE_GOLDENS")) GTEST_SKIP();
     const std::vector<std::string> mutations = {
-        "dof.aperture_mm=0",        // no depth of field
-        "dof.aperture_mm=300",      // a smaller aperture
-        "dof.focus_distance=12",    // focus moved behind the sphere
-        "dof.mode=seed",            // the other technique
-        "dof.sigma=2",              // a lower blur limit (the near sphere reaches sigma 2.6 here)
-        "dof.resolution=half",      // the variant is not the reference
+        "dof.aperture_mm=0",     // no depth of field
+        "dof.aperture_mm=300",   // a smaller aperture
+        "dof.focus_distance=12", // focus moved behind the sphere
+        "dof.mode=seed",         // the other technique
+        "dof.sigma=2",           // a lower blur limit (the near sphere reaches sigma 2.6 here)
+        "dof.resolution=half",   // the variant is not the reference
     };
     for (const auto &m : mutations) {
         const auto r = compare_golden(golden_frame({m}), source_dir() / k_golden, k_golden_max, k_golden_mean, true);
@@ -394,7 +398,8 @@ TEST(DofGLTest, EveryTableRowAgainstTheAccumulationReference) {
         {{"dof.mode=seed", "dof.sigma=2.6", "dof.resolution=half"}, {}},
         {{"dof.autofocus=true", "dof.autofocus_time=0"}, {}},
     };
-    std::printf("%ux%u, the sharp image: %.2f dB, SSIM %.4f\n| setting | PSNR dB | SSIM |\n", w, h, sharp.psnr, sharp.ssim);
+    std::printf("%ux%u, the sharp image: %.2f dB, SSIM %.4f\n| setting | PSNR dB | SSIM |\n", w, h, sharp.psnr,
+                sharp.ssim);
     for (auto &row : rows) {
         auto h_row = scene_host(row.assignments, w, h);
         const auto image = post(*h_row);

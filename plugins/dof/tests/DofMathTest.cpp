@@ -64,15 +64,16 @@ TEST(DofMathTest, CircleOfConfusion) {
     EXPECT_EQ(dof_coc_pixels(10.0f, 10.0f, 0.4f, 0.05f, t, 360.0f, 48.0f), 0.0f);
     EXPECT_EQ(dof_coc_pixels(500.0f, 10.0f, 0.0f, 0.05f, t, 360.0f, 48.0f), 0.0f);
     // A f |z - z_f| / (z (z_f - f)) * height / (2 tan(fov / 2)), by hand at z = 5.
-    EXPECT_NEAR(dof_coc_pixels(5.0f, 10.0f, 0.4f, 0.05f, t, 360.0f, 1e9f), 0.4f * 5.0f / (5.0f * 9.95f) * 360.0f / (2.0f * t),
-                1e-3f);
+    EXPECT_NEAR(dof_coc_pixels(5.0f, 10.0f, 0.4f, 0.05f, t, 360.0f, 1e9f),
+                0.4f * 5.0f / (5.0f * 9.95f) * 360.0f / (2.0f * t), 1e-3f);
     // Focus distance equal to (or inside) the focal length: the image plane is at infinity.
     EXPECT_EQ(dof_coc_pixels(5.0f, 0.05f, 0.4f, 0.05f, t, 360.0f, 48.0f), 48.0f);
     EXPECT_EQ(dof_coc_pixels(5.0f, 0.01f, 0.4f, 0.05f, t, 360.0f, 48.0f), 48.0f);
     // Nearly equal: huge, capped, finite.
     EXPECT_EQ(dof_coc_pixels(5.0f, 0.0500001f, 0.4f, 0.05f, t, 360.0f, 48.0f), 48.0f);
     // Sky focus (focus at far): finite everywhere.
-    for (float z : {0.1f, 1.0f, 100.0f, 500.0f}) EXPECT_TRUE(std::isfinite(dof_coc_pixels(z, 500.0f, 0.4f, 0.05f, t, 360.0f, 48.0f)));
+    for (float z : {0.1f, 1.0f, 100.0f, 500.0f})
+        EXPECT_TRUE(std::isfinite(dof_coc_pixels(z, 500.0f, 0.4f, 0.05f, t, 360.0f, 48.0f)));
     EXPECT_NEAR(dof_sigma_of_coc(8.0f), 2.0f, 0.0f);
 }
 

@@ -117,8 +117,9 @@ TEST(LightingGLTest, GrazingLightAcneNeedsTheBiases) {
 
 TEST(LightingGLTest, CpuAndLlvmpipeAgree) {
     std::string log;
-    const GLuint program = atl::gl::build_program(
-        {{ATOLL_STAGE_COMPUTE, source_dir() / "plugins/lighting/tests/agreement.comp", ""}}, {source_dir() / "shaders"}, log);
+    const GLuint program =
+        atl::gl::build_program({{ATOLL_STAGE_COMPUTE, source_dir() / "plugins/lighting/tests/agreement.comp", ""}},
+                               {source_dir() / "shaders"}, log);
     ASSERT_NE(program, 0u) << log;
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -176,10 +177,12 @@ TEST(LightingGLTest, CpuAndLlvmpipeAgree) {
     for (size_t i = 0; i < samples.size(); ++i) {
         const auto &s = samples[i];
         const AtollLight &l = lights[i % lights.size()];
-        const vec3 c = light_contribution(l, vec3(s.position), vec3(s.normal), vec3(s.view), vec3(0.7f, 0.5f, 0.3f), s.view.w);
+        const vec3 c =
+            light_contribution(l, vec3(s.position), vec3(s.normal), vec3(s.view), vec3(0.7f, 0.5f, 0.3f), s.view.w);
         const vec4 m = l.shadow_matrix * vec4(vec3(s.position), 1.0f);
         const vec2 bp = blinn_phong(vec3(s.normal), vec3(light_vector(l, vec3(s.position))), vec3(s.view), s.normal.w);
-        const float sp = spot_factor(vec3(s.position) - vec3(l.position_type), vec3(l.direction_range), l.cone_shadow.x, l.cone_shadow.y);
+        const float sp = spot_factor(vec3(s.position) - vec3(l.position_type), vec3(l.direction_range), l.cone_shadow.x,
+                                     l.cone_shadow.y);
         const float tol = s.normal.w > 100.0f ? 5e-3f : 1e-4f;
         for (int k = 0; k < 3; ++k) near(gpu[3 * i][k], c[k], 1e-4f, "contribution", i);
         near(gpu[3 * i].w, light_attenuation(s.position.w, vec3(l.attenuation)), 1e-5f, "attenuation", i);
@@ -237,7 +240,8 @@ TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
                 const vec2 uv = clamp(vec2(c) + vec2(float(x), float(y)) / float(n), vec2(h), vec2(1.0f - h));
                 const vec2 t = uv * float(n) - 0.5f, i0 = floor(t), f = t - i0;
                 auto lit = [&](int dx, int dy) { return c.z <= texel(m, int(i0.x) + dx, int(i0.y) + dy) ? 1.0 : 0.0; };
-                sum += (lit(0, 0) * (1 - f.x) + lit(1, 0) * f.x) * (1 - f.y) + (lit(0, 1) * (1 - f.x) + lit(1, 1) * f.x) * f.y;
+                sum += (lit(0, 0) * (1 - f.x) + lit(1, 0) * f.x) * (1 - f.y) +
+                       (lit(0, 1) * (1 - f.x) + lit(1, 1) * f.x) * f.y;
             }
         return sum / double((2 * r + 1) * (2 * r + 1));
     };
@@ -295,7 +299,8 @@ TEST(LightingGLTest, GatherPcfEqualsBilinearTapLoop) {
 TEST(LightingGLTest, SceneRendersWithVisibleShadows) {
     auto lit = scene_host();
     const auto with = render(*lit);
-    auto unlit = scene_host({"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].shadows=false"});
+    auto unlit =
+        scene_host({"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].shadows=false"});
     const auto without = render(*unlit);
     ASSERT_EQ(bad_pixels(with), 0u);
     size_t shadowed = 0, brighter = 0;
@@ -334,14 +339,15 @@ TEST(LightingGLTest, GoldenFailsWhenTheFeatureBreaks) {
         {"lighting.directional_light[fill].shadows=false"}, // the second shadow map off
         {"lighting.pcf_radius=0"},
         {"lighting.shadow_map_size=512"},
-        {"lighting.constant_bias=0.2"},                       // ten times the bias
-        {"primitives.sphere[sphere0].position=0,12.5,5"},    // a caster moved by its radius
+        {"lighting.constant_bias=0.2"},                   // ten times the bias
+        {"primitives.sphere[sphere0].position=0,12.5,5"}, // a caster moved by its radius
         {"lighting.spot_light[beach].enabled=false"},
-        {"lighting.point_light[lagoon].intensity=1.5"},      // half the point light
+        {"lighting.point_light[lagoon].intensity=1.5"}, // half the point light
     };
     for (const auto &m : mutations) {
-        const auto r = compare_golden(render(*scene_host(m)), source_dir() / "plugins/lighting/tests/golden/lighting.png",
-                                      k_golden_max, k_golden_mean, true);
+        const auto r =
+            compare_golden(render(*scene_host(m)), source_dir() / "plugins/lighting/tests/golden/lighting.png",
+                           k_golden_max, k_golden_mean, true);
         std::printf("mutation %s: %s\n", m[0].c_str(), r.message.c_str());
         EXPECT_FALSE(r.pass) << m[0] << " still matches the golden: " << r.message;
     }
@@ -427,11 +433,13 @@ double changed_texels(const atl::image::Image &a, const atl::image::Image &b, ui
 // the manual default's reach; moving a caster re-fits the whole map (a large part of its texels change, where a
 // manual volume changes only the caster's few), and re-renders it.
 TEST(LightingGLTest, ShadowVolumeFittedToTheCasters) {
-    const std::vector<std::string> high = {"primitives.sphere[sphere0].position=0,26,5", "lighting.shadow_map_size=2048"};
+    const std::vector<std::string> high = {"primitives.sphere[sphere0].position=0,26,5",
+                                           "lighting.shadow_map_size=2048"};
     auto with_fit = high, without = high, wide = high;
     with_fit.push_back("lighting.shadow_fit=scene_bounds");
     wide.insert(wide.end(), {"lighting.shadow_radius=80", "lighting.shadow_map_size=4096"});
-    without.insert(without.end(), {"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].shadows=false"});
+    without.insert(without.end(),
+                   {"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].shadows=false"});
     auto fit_host = scene_host(with_fit);
     const auto fitted = render(*fit_host);
     const auto reference = render(*scene_host(wide));
@@ -480,7 +488,8 @@ TEST(LightingGLTest, FittedVolumeFallsBackForACasterWithoutBounds) {
     host->apply_scene(atl::scene::parse_scene(json.dump(), "lighting+boundless.json"));
     host->settings().width = 320;
     host->settings().height = 180;
-    for (const char *a : {"terrain.mesh_resolution=129", "lighting.shadow_map_size=1024", "lighting.shadow_fit=scene_bounds"})
+    for (const char *a :
+         {"terrain.mesh_resolution=129", "lighting.shadow_map_size=1024", "lighting.shadow_fit=scene_bounds"})
         host->apply_assignment(a);
     LogCapture log;
     render(*host, 0);
@@ -490,12 +499,14 @@ TEST(LightingGLTest, FittedVolumeFallsBackForACasterWithoutBounds) {
     EXPECT_EQ(std::count_if(log.lines().begin(), log.lines().end(),
                             [&](const std::string &l) { return l.find(warning) != std::string::npos; }),
               1)
-        << "warned every frame:\n" << log.all();
+        << "warned every frame:\n"
+        << log.all();
     EXPECT_LE(atl::image::compare(image, render(*scene_host())).max, 1e-3f);
 }
 
 TEST(LightingGLTest, NoShadowCastersMeansNoShadowPasses) {
-    auto host = scene_host({"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].enabled=false"});
+    auto host =
+        scene_host({"lighting.directional_light[sun].shadows=false", "lighting.directional_light[fill].enabled=false"});
     const auto stats = host->render_frame(0.0, 0);
     for (const auto &p : stats.passes) EXPECT_EQ(p.name.find("lighting.shadow"), std::string::npos) << p.name;
     EXPECT_NE(find(stats, "lighting.upload"), nullptr);
@@ -511,7 +522,8 @@ TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
     const auto path = source_dir() / "plugins/lighting/stress.json";
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto cases = atl::metrics::parse_stress_file(text, path.string(), "org.atoll.lighting", host->settings().camera);
+    const auto cases =
+        atl::metrics::parse_stress_file(text, path.string(), "org.atoll.lighting", host->settings().camera);
     ASSERT_GE(cases.size(), 20u);
     const atl::metrics::HostSnapshot start(*host);
     for (const auto &c : cases) {
@@ -521,7 +533,8 @@ TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
     }
     // A light exactly on the box's face, with no attenuation to soften the distance of 0.
     start.restore(*host);
-    for (const char *a : {"lighting.point_light[lagoon].position=-4,4,3.25", "lighting.point_light[lagoon].attenuation_constant=0"})
+    for (const char *a :
+         {"lighting.point_light[lagoon].position=-4,4,3.25", "lighting.point_light[lagoon].attenuation_constant=0"})
         host->apply_assignment(a);
     const auto image = render(*host);
     EXPECT_EQ(bad_pixels(image), 0u);
@@ -609,8 +622,8 @@ TEST(LightingGLTest, SixtyFourShadowCastersAndTheMemoryLimit) {
         const std::string name = "sun" + std::to_string(k);
         host->add_entity("lighting", "directional_light", name);
         host->apply_assignment("lighting.directional_light[" + name + "].intensity=0.02");
-        host->apply_assignment("lighting.directional_light[" + name + "].direction=" + std::to_string(std::cos(k * 0.1)) +
-                               ",-1," + std::to_string(std::sin(k * 0.1)));
+        host->apply_assignment("lighting.directional_light[" + name + "].direction=" +
+                               std::to_string(std::cos(k * 0.1)) + ",-1," + std::to_string(std::sin(k * 0.1)));
     }
     LogCapture log;
     try {
@@ -632,8 +645,9 @@ TEST(LightingGLTest, SixtyFourShadowCastersAndTheMemoryLimit) {
 // Any number of point lights: 0, 1 and 1,000 render without NaN; the light buffer grows with
 // the count (1,000 would not fit the seed's fixed 260-light buffer) and light adds up.
 TEST(LightingGLTest, AThousandPointLights) {
-    auto host = scene_host({"lighting.directional_light[sun].enabled=false", "lighting.directional_light[fill].enabled=false",
-                            "lighting.spot_light[beach].enabled=false", "lighting.point_light[lagoon].enabled=false"});
+    auto host =
+        scene_host({"lighting.directional_light[sun].enabled=false", "lighting.directional_light[fill].enabled=false",
+                    "lighting.spot_light[beach].enabled=false", "lighting.point_light[lagoon].enabled=false"});
     const auto dark = render(*host);
     double previous = 0;
     int added = 0;
@@ -766,8 +780,8 @@ TEST(LightingGLTest, ShadowErrorFallsAsTheMapGrows) {
     const std::vector<std::string> sizes = full ? std::vector<std::string>{"512", "1024", "2048", "4096"}
                                                 : std::vector<std::string>{"512", "1024", "2048"};
     const std::vector<int> radii = full ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{1, 3};
-    auto host = scene_host({"terrain.mesh_resolution=257", "lighting.shadow_map_size=" + reference_size,
-                            "lighting.pcf_radius=3"});
+    auto host = scene_host(
+        {"terrain.mesh_resolution=257", "lighting.shadow_map_size=" + reference_size, "lighting.pcf_radius=3"});
     if (full) host->settings().width = 640, host->settings().height = 360;
     const auto reference = atl::image::encode_srgb(render(*host));
     std::printf("reference %sx%s, PCF 3, %ux%u\nmap,pcf,rmse,psnr_db\n", reference_size.c_str(), reference_size.c_str(),
@@ -786,20 +800,20 @@ TEST(LightingGLTest, ShadowErrorFallsAsTheMapGrows) {
         // Each step no worse (PCF 0 levels off at the reference's own blur), the whole range better.
         for (size_t k = 1; k < errors.size(); ++k)
             EXPECT_LE(errors[k], errors[k - 1] * 1.05) << sizes[k] << " against " << sizes[k - 1] << ", PCF " << pcf;
-        EXPECT_LT(errors.back(), 0.75 * errors.front()) << "PCF " << pcf << ": " << sizes.back() << " against "
-                                                        << sizes.front();
+        EXPECT_LT(errors.back(), 0.75 * errors.front())
+            << "PCF " << pcf << ": " << sizes.back() << " against " << sizes.front();
         EXPECT_GT(errors.front(), 0.0) << "PCF " << pcf << ": the smallest map cannot match the reference";
     }
 }
 
 TEST(LightingGLTest, AcneFallsAsEveryBiasGrows) {
     const bool full = readme_tables();
-    const std::vector<std::string> constant = full ? std::vector<std::string>{"0", "0.02", "0.1"}
-                                                   : std::vector<std::string>{"0", "0.02"};
-    const std::vector<std::string> slope = full ? std::vector<std::string>{"0", "1.5", "4"}
-                                                : std::vector<std::string>{"0", "1.5"};
-    const std::vector<std::string> offset = full ? std::vector<std::string>{"0", "0.05", "0.2"}
-                                                 : std::vector<std::string>{"0", "0.05"};
+    const std::vector<std::string> constant =
+        full ? std::vector<std::string>{"0", "0.02", "0.1"} : std::vector<std::string>{"0", "0.02"};
+    const std::vector<std::string> slope =
+        full ? std::vector<std::string>{"0", "1.5", "4"} : std::vector<std::string>{"0", "1.5"};
+    const std::vector<std::string> offset =
+        full ? std::vector<std::string>{"0", "0.05", "0.2"} : std::vector<std::string>{"0", "0.05"};
     Acne acne(full ? 640 : 320, full ? 360 : 180);
     std::printf("constant_bias,slope_bias,normal_offset,acne_percent\n");
     // rate[b][s][o]
@@ -835,14 +849,16 @@ TEST(LightingGLTest, AcneFallsAsEveryBiasGrows) {
 // stay (their error is a small part of what they add to the image) and the error grows with
 // the step, which shows that the step reaches the maps.
 TEST(LightingGLTest, CoarserTerrainCasterKeepsTheShadows) {
-    const auto unshadowed = render(*scene_host({"terrain.mesh_resolution=257", "lighting.directional_light[sun].shadows=false",
-                                                "lighting.directional_light[fill].shadows=false"}));
+    const auto unshadowed =
+        render(*scene_host({"terrain.mesh_resolution=257", "lighting.directional_light[sun].shadows=false",
+                            "lighting.directional_light[fill].shadows=false"}));
     const auto fine = render(*scene_host({"terrain.mesh_resolution=257"}));
     const auto step2 = render(*scene_host({"terrain.mesh_resolution=257", "terrain.shadow_caster_step=2"}));
     const auto step4 = render(*scene_host({"terrain.mesh_resolution=257", "terrain.shadow_caster_step=4"}));
     const double shadows = atl::metrics::rmse(fine, unshadowed), e2 = atl::metrics::rmse(fine, step2),
                  e4 = atl::metrics::rmse(fine, step4);
-    std::printf("RMSE against the full caster: step 2 %.5f, step 4 %.5f; the shadows themselves %.5f\n", e2, e4, shadows);
+    std::printf("RMSE against the full caster: step 2 %.5f, step 4 %.5f; the shadows themselves %.5f\n", e2, e4,
+                shadows);
     EXPECT_GT(e2, 0.0);
     EXPECT_GT(e4, e2);
     EXPECT_LT(e2, 0.1 * shadows);

@@ -33,8 +33,8 @@ AtollLight light(float type, vec3 pos, vec3 dir) {
 
 TEST(LightingMathTest, AttenuationIsTheSeedFormulaAndGuarded) {
     EXPECT_FLOAT_EQ(light_attenuation(4.0f, vec3(0.5f, 0.125f, 0.0f)), 1.0f / (0.5f + 0.5f));
-    EXPECT_FLOAT_EQ(light_attenuation(0.0f, vec3(0.5f, 0.125f, 0.0f)), 2.0f); // the seed's default at d = 0
-    EXPECT_EQ(light_attenuation(3.0f, vec3(0.0f)), 1.0f);                    // all zero: no falloff, not 1/0
+    EXPECT_FLOAT_EQ(light_attenuation(0.0f, vec3(0.5f, 0.125f, 0.0f)), 2.0f);          // the seed's default at d = 0
+    EXPECT_EQ(light_attenuation(3.0f, vec3(0.0f)), 1.0f);                              // all zero: no falloff, not 1/0
     EXPECT_EQ(light_attenuation(0.0f, vec3(0.0f, 1.0f, 1.0f)), ATOLL_MAX_ATTENUATION); // light on the surface
     for (float d : {0.0f, 1e-30f, 1.0f, 1e20f, k_inf, k_nan, -5.0f})
         for (vec3 c : {vec3(0.0f), vec3(0.5f, 0.125f, 0.0f), vec3(0.0f, 0.0f, 1e6f), vec3(k_nan), vec3(-1.0f)}) {
@@ -45,17 +45,18 @@ TEST(LightingMathTest, AttenuationIsTheSeedFormulaAndGuarded) {
 
 TEST(LightingMathTest, SpotConeEdgesAreDefined) {
     const vec3 down(0.0f, -1.0f, 0.0f);
-    EXPECT_EQ(spot_factor(down, down, 1.0f, 1.0f), 1.0f);                  // 0 degrees: only the axis
+    EXPECT_EQ(spot_factor(down, down, 1.0f, 1.0f), 1.0f); // 0 degrees: only the axis
     EXPECT_EQ(spot_factor(vec3(0.1f, -1.0f, 0.0f), down, 1.0f, 1.0f), 0.0f);
     EXPECT_EQ(spot_factor(vec3(0.0f, 1.0f, 0.0f), down, -1.0f, -1.0f), 1.0f); // 180: everything
     EXPECT_EQ(spot_factor(vec3(1.0f, 0.0f, 0.0f), down, -1.0f, -1.0f), 1.0f);
     EXPECT_FLOAT_EQ(spot_factor(down, down, 0.9f, 0.8f), 1.0f);
     EXPECT_EQ(spot_factor(vec3(1.0f, 0.0f, 0.0f), down, 0.9f, 0.8f), 0.0f);
-    const float mid = spot_factor(normalize(vec3(std::sin(0.6f), -std::cos(0.6f), 0.0f)), down, std::cos(0.5f), std::cos(0.7f));
+    const float mid =
+        spot_factor(normalize(vec3(std::sin(0.6f), -std::cos(0.6f), 0.0f)), down, std::cos(0.5f), std::cos(0.7f));
     EXPECT_GT(mid, 0.0f);
     EXPECT_LT(mid, 1.0f);
     EXPECT_EQ(spot_factor(vec3(0.0f), vec3(0.0f), 0.9f, 0.8f), 1.0f); // zero vectors fall back to the axis
-    EXPECT_EQ(spot_factor(down, down, 0.5f, 0.9f), 1.0f);              // inner wider than outer: hard edge
+    EXPECT_EQ(spot_factor(down, down, 0.5f, 0.9f), 1.0f);             // inner wider than outer: hard edge
 }
 
 TEST(LightingMathTest, BlinnPhongExtremes) {
@@ -64,7 +65,7 @@ TEST(LightingMathTest, BlinnPhongExtremes) {
     EXPECT_FLOAT_EQ(flat.y, 1.0f); // power 0: a flat lobe, never pow(0, 0)
     EXPECT_FLOAT_EQ(flat.x, l.y);
     const vec2 needle = blinn_phong(n, l, vec3(0.0f, 1.0f, 0.0f), 1e4f);
-    EXPECT_EQ(needle.y, 0.0f); // off-peak underflows cleanly
+    EXPECT_EQ(needle.y, 0.0f);                                        // off-peak underflows cleanly
     EXPECT_FLOAT_EQ(blinn_phong(n, l, reflect(-l, n), 1e4f).y, 1.0f); // on the peak
     EXPECT_FLOAT_EQ(blinn_phong(n, n, n, 1e4f).y, 1.0f);              // view == light direction
     EXPECT_EQ(blinn_phong(n, -n, n, 32.0f), vec2(0.0f));              // unlit side: nothing
@@ -91,11 +92,11 @@ TEST(LightingMathTest, ShadowCompareAndNormalOffset) {
 TEST(LightingMathTest, ContributionIsFiniteForEveryDegenerateLight) {
     const vec3 p(0.0f), n(0.0f, 1.0f, 0.0f), v(0.0f, 1.0f, 1.0f), albedo(0.5f);
     std::vector<AtollLight> lights = {
-        light(ATOLL_LIGHT_DIRECTIONAL, vec3(0.0f), vec3(0.0f)),       // zero direction
+        light(ATOLL_LIGHT_DIRECTIONAL, vec3(0.0f), vec3(0.0f)),              // zero direction
         light(ATOLL_LIGHT_DIRECTIONAL, vec3(0.0f), vec3(0.0f, 1.0f, -1.0f)), // light == view direction
-        light(ATOLL_LIGHT_POINT, p, vec3(0.0f)),                       // light on the surface
-        light(ATOLL_LIGHT_SPOT, vec3(0.0f, 2.0f, 0.0f), vec3(0.0f)),   // zero spot axis
-        light(ATOLL_LIGHT_SPOT, p, vec3(0.0f, -1.0f, 0.0f)),           // spot on the surface
+        light(ATOLL_LIGHT_POINT, p, vec3(0.0f)),                             // light on the surface
+        light(ATOLL_LIGHT_SPOT, vec3(0.0f, 2.0f, 0.0f), vec3(0.0f)),         // zero spot axis
+        light(ATOLL_LIGHT_SPOT, p, vec3(0.0f, -1.0f, 0.0f)),                 // spot on the surface
     };
     AtollLight zero = light(ATOLL_LIGHT_POINT, p, vec3(0.0f));
     zero.attenuation = vec4(0.0f);
@@ -235,9 +236,11 @@ double check_clusters(const mat4 &view, const mat4 &projection, float near_plane
 
 TEST(LightingMathTest, ClusterAssignmentListsEveryLightWhereItShines) {
     const mat4 view = lookAt(vec3(0.0f, 22.0f, 58.0f), vec3(0.0f, 2.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f));
-    const double island = check_clusters(view, perspective(radians(55.0f), 16.0f / 9.0f, 0.5f, 500.0f), 0.5f, 500.0f, 1);
-    const double inside = check_clusters(lookAt(vec3(0.0f, 2.0f, 0.0f), vec3(10.0f, 0.0f, 3.0f), vec3(0.0f, 1.0f, 0.0f)),
-                                         perspective(radians(70.0f), 1.0f, 0.1f, 200.0f), 0.1f, 200.0f, 2);
+    const double island =
+        check_clusters(view, perspective(radians(55.0f), 16.0f / 9.0f, 0.5f, 500.0f), 0.5f, 500.0f, 1);
+    const double inside =
+        check_clusters(lookAt(vec3(0.0f, 2.0f, 0.0f), vec3(10.0f, 0.0f, 3.0f), vec3(0.0f, 1.0f, 0.0f)),
+                       perspective(radians(70.0f), 1.0f, 0.1f, 200.0f), 0.1f, 200.0f, 2);
     const double flat = check_clusters(view, ortho(-40.0f, 40.0f, -25.0f, 25.0f, 1.0f, 150.0f), 1.0f, 150.0f, 3);
     std::printf("bits set: perspective %.4f, camera among the lights %.4f, orthographic %.4f\n", island, inside, flat);
     for (double f : {island, inside, flat}) EXPECT_LT(f, 0.05); // each light reaches a small part of the view

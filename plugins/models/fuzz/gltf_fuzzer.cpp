@@ -28,7 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     limits.max_texture_pixels = 1u << 20;
     // External files are refused (no file system under the fuzzer); embedded images are decoded
     // by the host's reader, as the plugin has them decoded.
-    auto read = [](const std::string &uri, uint64_t) -> std::vector<unsigned char> { throw std::runtime_error("no file '" + uri + "'"); };
+    auto read = [](const std::string &uri, uint64_t) -> std::vector<unsigned char> {
+        throw std::runtime_error("no file '" + uri + "'");
+    };
     auto decode = [](const std::string &name, const std::vector<unsigned char> &bytes, uint64_t max_pixels) {
         atl::image::ReadLimits lim;
         lim.max_pixels = max_pixels;
@@ -39,7 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
         return t;
     };
     try {
-        const models::Model m = models::load_model("fuzz.gltf", std::vector<unsigned char>(data, data + size), limits, read, decode);
+        const models::Model m =
+            models::load_model("fuzz.gltf", std::vector<unsigned char>(data, data + size), limits, read, decode);
         for (const auto &w : m.warnings) check_printable(w);
         std::vector<models::Vertex> posed;
         for (int a = -1; a < int(m.animations.size()) && a < 4; ++a) {

@@ -39,7 +39,8 @@ Texture decode_image(const std::string &name, const std::vector<unsigned char> &
     t.width = raw.width, t.height = raw.height;
     t.rgba.resize(size_t(t.width) * t.height * 4, 255);
     for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
-        for (uint32_t c = 0; c < std::min(raw.channels, 4u); ++c) t.rgba[i * 4 + c] = uint8_t(raw.pixels[i * raw.channels + c] * 255.0f + 0.5f);
+        for (uint32_t c = 0; c < std::min(raw.channels, 4u); ++c)
+            t.rgba[i * 4 + c] = uint8_t(raw.pixels[i * raw.channels + c] * 255.0f + 0.5f);
     return t;
 }
 
@@ -71,17 +72,20 @@ std::vector<std::string> warnings(const std::string &text) {
 
 // A triangle (3 float positions: 36 bytes) plus 6 u16 indices (12 bytes), base64 in a data URI;
 // `mesh` is the primitive's JSON, `extra` more top-level members.
-std::string triangle_gltf(const std::string &primitive, const std::string &extra = "", const char *positions = nullptr) {
+std::string triangle_gltf(const std::string &primitive, const std::string &extra = "",
+                          const char *positions = nullptr) {
     // Positions (0,0,0) (1,0,0) (0,1,0), then indices 0 1 2 0 1 2.
     const std::string data = positions ? positions : "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAABAAIA";
     return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-      "buffers": [{"byteLength": 48, "uri": "data:application/octet-stream;base64,)" + data + R"("}],
+      "buffers": [{"byteLength": 48, "uri": "data:application/octet-stream;base64,)" +
+           data + R"("}],
       "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 12}],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
                     {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"},
                     {"bufferView": 1, "componentType": 5123, "count": 2, "type": "SCALAR"},
                     {"bufferView": 1, "componentType": 5123, "count": 4, "type": "SCALAR"}],
-      "meshes": [{"primitives": [)" + primitive + "]}]" + extra + "}";
+      "meshes": [{"primitives": [)" +
+           primitive + "]}]" + extra + "}";
 }
 } // namespace
 
@@ -112,7 +116,8 @@ TEST(GltfModelTest, FoxSkinsAndAnimates) {
     skin_vertices(fox, pose_nodes(fox, -1, 0.0), rest);
     double rest_error = 0;
     for (size_t i = 0; i < rest.size(); ++i)
-        for (int c = 0; c < 3; ++c) rest_error = std::max(rest_error, double(std::abs(rest[i].position[c] - fox.vertices[i].position[c])));
+        for (int c = 0; c < 3; ++c)
+            rest_error = std::max(rest_error, double(std::abs(rest[i].position[c] - fox.vertices[i].position[c])));
     EXPECT_LT(rest_error, 0.05) << "skinning the rest pose should give the mesh as modelled";
     int walk = -1;
     for (size_t k = 0; k < fox.animations.size(); ++k)
@@ -186,7 +191,8 @@ TEST(GltfModelTest, MalformedSuitesLoadOrRefuseByName) {
                 ++refused;
                 EXPECT_EQ(message.rfind(name + ": ", 0), 0u) << "the message should begin with the file: " << message;
             }
-            std::printf("%-48s %s\n", (std::string(suite) + "/" + p.parent_path().filename().string() + "/" + name).c_str(),
+            std::printf("%-48s %s\n",
+                        (std::string(suite) + "/" + p.parent_path().filename().string() + "/" + name).c_str(),
                         message.empty() ? "loaded" : message.c_str());
             const auto it = must_refuse.find(p.parent_path().filename().string() + "/" + name);
             if (it != must_refuse.end()) {
@@ -205,30 +211,44 @@ TEST(GltfModelTest, CatchesWhatTinygltfLetsThrough) {
     // An index past the vertex count (2 vertices, index 2).
     std::string oob = triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 1})");
     oob.replace(oob.find(R"("count": 3)"), 10, R"("count": 2)");
-    EXPECT_NE(refusal(oob).find("mesh 0 primitive 0 indices: accessor 1 element 2 is 2, past the 2 vertices"), std::string::npos) << refusal(oob);
+    EXPECT_NE(refusal(oob).find("mesh 0 primitive 0 indices: accessor 1 element 2 is 2, past the 2 vertices"),
+              std::string::npos)
+        << refusal(oob);
     // An accessor past its buffer view.
     std::string past = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
     past.replace(past.find(R"("count": 3)"), 10, R"("count": 4)");
     EXPECT_NE(refusal(past).find("accessor 0: 4 elements"), std::string::npos) << refusal(past);
     // Vertex counts that are not a multiple of 3 for TRIANGLES (4 indices).
-    EXPECT_NE(refusal(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 3})")).find("4 indices is not a multiple of 3"), std::string::npos);
+    EXPECT_NE(refusal(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 3})"))
+                  .find("4 indices is not a multiple of 3"),
+              std::string::npos);
     // Degenerate strips and fans (2 indices) are dropped with a warning.
-    const auto strip = warnings(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 2, "mode": 5}, {"attributes": {"POSITION": 0}})"));
+    const auto strip = warnings(
+        triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 2, "mode": 5}, {"attributes": {"POSITION": 0}})"));
     ASSERT_EQ(strip.size(), 1u);
-    EXPECT_NE(strip[0].find("mesh 0 primitive 0: a triangle strip of 2 indices draws nothing; dropped"), std::string::npos) << strip[0];
-    const auto fan = warnings(triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 2, "mode": 6}, {"attributes": {"POSITION": 0}})"));
+    EXPECT_NE(strip[0].find("mesh 0 primitive 0: a triangle strip of 2 indices draws nothing; dropped"),
+              std::string::npos)
+        << strip[0];
+    const auto fan = warnings(
+        triangle_gltf(R"({"attributes": {"POSITION": 0}, "indices": 2, "mode": 6}, {"attributes": {"POSITION": 0}})"));
     ASSERT_EQ(fan.size(), 1u);
     // Node cycles.
     std::string cycle = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
-    cycle.replace(cycle.find(R"("nodes": [{"mesh": 0}])"), 22, R"("nodes": [{"mesh": 0}, {"children": [2]}, {"children": [1]}])");
+    cycle.replace(cycle.find(R"("nodes": [{"mesh": 0}])"), 22,
+                  R"("nodes": [{"mesh": 0}, {"children": [2]}, {"children": [1]}])");
     EXPECT_NE(refusal(cycle).find("node"), std::string::npos) << refusal(cycle);
     EXPECT_NE(refusal(cycle).find("cycle"), std::string::npos) << refusal(cycle);
     // Non-finite positions: (NaN, 0, 0) as the first vertex; its triangle is skipped, and with
     // no triangle left the primitive is dropped.
-    const auto nan = warnings(triangle_gltf(R"({"attributes": {"POSITION": 0}}, {"attributes": {"POSITION": 0}, "indices": 1})", "",
-                                            "AADA/wAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAABAAIA"));
+    const auto nan =
+        warnings(triangle_gltf(R"({"attributes": {"POSITION": 0}}, {"attributes": {"POSITION": 0}, "indices": 1})", "",
+                               "AADA/wAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAABAAIA"));
     ASSERT_GE(nan.size(), 1u);
-    EXPECT_NE(nan[0].find("mesh 0 primitive 0 POSITION: accessor 0 has 1 non-finite vertices; 1 triangles using them are skipped"), std::string::npos) << nan[0];
+    EXPECT_NE(
+        nan[0].find(
+            "mesh 0 primitive 0 POSITION: accessor 0 has 1 non-finite vertices; 1 triangles using them are skipped"),
+        std::string::npos)
+        << nan[0];
     // Missing asset, glTF 1.0.
     std::string no_asset = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
     no_asset.replace(no_asset.find(R"("asset": {"version": "2.0"}, )"), 29, "");
@@ -237,7 +257,12 @@ TEST(GltfModelTest, CatchesWhatTinygltfLetsThrough) {
     v1.replace(v1.find(R"("2.0")"), 5, R"("1.0")");
     EXPECT_NE(refusal(v1).find("glTF 1.0"), std::string::npos) << refusal(v1);
     // Flat normals when NORMAL is absent: one face normal per triangle, +z here.
-    const Model flat = load_model("flat.gltf", [] { const auto s = triangle_gltf(R"({"attributes": {"POSITION": 0}})"); return std::vector<unsigned char>(s.begin(), s.end()); }(), {}, {}, {});
+    const Model flat = load_model("flat.gltf",
+                                  [] {
+                                      const auto s = triangle_gltf(R"({"attributes": {"POSITION": 0}})");
+                                      return std::vector<unsigned char>(s.begin(), s.end());
+                                  }(),
+                                  {}, {}, {});
     ASSERT_EQ(flat.vertices.size(), 3u);
     EXPECT_FLOAT_EQ(flat.vertices[0].normal[2], 1.0f);
 }
@@ -258,7 +283,8 @@ TEST(GltfModelTest, LimitsRefuseBeforeLoading) {
     EXPECT_NE(refused(l).find("max_vertices"), std::string::npos) << refused(l);
     l = {};
     l.max_joints = 4;
-    EXPECT_NE(refused(l).find("skin 0: 24 joints is over the limit of 4 (max_joints)"), std::string::npos) << refused(l);
+    EXPECT_NE(refused(l).find("skin 0: 24 joints is over the limit of 4 (max_joints)"), std::string::npos)
+        << refused(l);
     l = {};
     l.max_texture_pixels = 512 * 512;
     EXPECT_NE(refused(l).find("Fox.gltf: image 0: declares 1024x1024 pixels"), std::string::npos) << refused(l);
@@ -279,15 +305,17 @@ TEST(GltfModelTest, EmbeddedAndExternalImagesDecodeThroughOneReader) {
     ASSERT_EQ(gltf.textures.size(), 1u);
     EXPECT_EQ(glb.textures[0].width, 1024u);
     EXPECT_EQ(glb.textures[0].height, 1024u);
-    EXPECT_TRUE(glb.textures[0].rgba == gltf.textures[0].rgba) << "the embedded and the external JPEG decode differently";
+    EXPECT_TRUE(glb.textures[0].rgba == gltf.textures[0].rgba)
+        << "the embedded and the external JPEG decode differently";
     ASSERT_EQ(glb.materials.size(), 1u);
     EXPECT_EQ(glb.materials[0].texture, 0);
     const Model box = load_file(external() / "gltf-samples/BoxTextured/BoxTextured.gltf");
     ASSERT_EQ(box.textures.size(), 1u);
     EXPECT_EQ(box.textures[0].width, 211u);
 
-    const std::string damaged = triangle_gltf(R"({"attributes": {"POSITION": 0}, "material": 0})",
-                                              R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+    const std::string damaged =
+        triangle_gltf(R"({"attributes": {"POSITION": 0}, "material": 0})",
+                      R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
         "textures": [{"source": 0}], "images": [{"uri": "data:image/jpeg;base64,/9j/4AAQSkZJRgABAQAAAQABAAD/2wBDAP8="}])");
     EXPECT_NE(refusal(damaged).find("test.gltf: image 0: damaged jpeg image"), std::string::npos) << refusal(damaged);
     Limits small;
@@ -296,7 +324,8 @@ TEST(GltfModelTest, EmbeddedAndExternalImagesDecodeThroughOneReader) {
         load_file(external() / "gltf-samples-2/CesiumMan/glTF-Binary/CesiumMan.glb", small);
         ADD_FAILURE() << "a 1024x1024 embedded JPEG passed max_texture_pixels 512x512";
     } catch (const ModelError &e) {
-        EXPECT_NE(std::string(e.what()).find("CesiumMan.glb: image 0: declares 1024x1024 pixels"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("CesiumMan.glb: image 0: declares 1024x1024 pixels"), std::string::npos)
+            << e.what();
         EXPECT_NE(std::string(e.what()).find("too_large"), std::string::npos) << e.what();
     }
 }
@@ -307,7 +336,8 @@ TEST(GltfModelTest, ImageViewPastItsBufferIsRefused) {
     const std::string text = R"({"asset": {"version": "2.0"},
         "buffers": [{"byteLength": 8, "uri": "data:application/octet-stream;base64,iVBORw0KGgo="}],
         "bufferViews": [{"buffer": 0, "byteLength": 73}], "images": [{"bufferView": 0, "mimeType": "image/png"}]})";
-    EXPECT_NE(refusal(text).find("test.gltf: image 0: bufferView 0 (bytes 0..73) runs past buffer 0 of 8 bytes"), std::string::npos)
+    EXPECT_NE(refusal(text).find("test.gltf: image 0: bufferView 0 (bytes 0..73) runs past buffer 0 of 8 bytes"),
+              std::string::npos)
         << refusal(text);
     std::string inside = text;
     inside.replace(inside.find(R"("byteLength": 73)"), 16, R"("byteLength": 8)");
@@ -319,14 +349,16 @@ std::string base64(const std::vector<unsigned char> &in) {
     static const char *k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     for (size_t i = 0; i < in.size(); i += 3) {
-        const uint32_t n = (uint32_t(in[i]) << 16) | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) | (i + 2 < in.size() ? in[i + 2] : 0);
+        const uint32_t n = (uint32_t(in[i]) << 16) | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) |
+                           (i + 2 < in.size() ? in[i + 2] : 0);
         out += k[(n >> 18) & 63], out += k[(n >> 12) & 63];
         out += i + 1 < in.size() ? k[(n >> 6) & 63] : '=';
         out += i + 2 < in.size() ? k[n & 63] : '=';
     }
     return out;
 }
-template <class T> void append(std::vector<unsigned char> &b, std::initializer_list<T> values) {
+template <class T>
+void append(std::vector<unsigned char> &b, std::initializer_list<T> values) {
     for (T v : values) {
         const auto *p = reinterpret_cast<const unsigned char *>(&v);
         b.insert(b.end(), p, p + sizeof v);
@@ -340,14 +372,16 @@ std::string animated_gltf(const char *interpolation) {
     append<float>(b, {0, 1});                      // 8: key times
     append<float>(b, {0, 0, 0, 4, 0, 0});          // 24: translations
     return std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-      "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)") +
+           base64(b) + R"("}],
       "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 8}, {"buffer": 0, "byteOffset": 44, "byteLength": 24}],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
                     {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR"},
                     {"bufferView": 2, "componentType": 5126, "count": 2, "type": "VEC3"}],
       "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
       "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
-                      "samplers": [{"input": 1, "output": 2, "interpolation": ")" + interpolation + R"("}]}]})";
+                      "samplers": [{"input": 1, "output": 2, "interpolation": ")" +
+           interpolation + R"("}]}]})";
 }
 } // namespace
 
@@ -361,7 +395,8 @@ std::string cubic_gltf() {
     append<float>(b, {0, 2});
     append<float>(b, {9, 9, 9, 0, 0, 0, 3, 0, 0, /* key 1 */ 0, 0, 0, 1, 0, 0, 9, 9, 9});
     return std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-      "buffers": [{"byteLength": 116, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "buffers": [{"byteLength": 116, "uri": "data:application/octet-stream;base64,)") +
+           base64(b) + R"("}],
       "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 8}, {"buffer": 0, "byteOffset": 44, "byteLength": 72}],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
                     {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR"},
@@ -373,7 +408,8 @@ std::string cubic_gltf() {
 
 // The spec's Hermite form (glTF 2.0, Appendix C) for one component.
 float hermite(float s, float td, float v0, float b0, float v1, float a1) {
-    return (2 * s * s * s - 3 * s * s + 1) * v0 + td * (s * s * s - 2 * s * s + s) * b0 + (-2 * s * s * s + 3 * s * s) * v1 + td * (s * s * s - s * s) * a1;
+    return (2 * s * s * s - 3 * s * s + 1) * v0 + td * (s * s * s - 2 * s * s + s) * b0 +
+           (-2 * s * s * s + 3 * s * s) * v1 + td * (s * s * s - s * s) * a1;
 }
 } // namespace
 
@@ -414,9 +450,11 @@ TEST(GltfModelTest, CubicSplineFollowsTheSpec) {
             for (size_t k = 0; k < ch.times.size(); ++k) {
                 sample_channel(ch, ch.times[k], out.data());
                 float len = 0;
-                for (uint32_t e = 0; e < ch.width; ++e) len += ch.values[(3 * k + 1) * ch.width + e] * ch.values[(3 * k + 1) * ch.width + e];
+                for (uint32_t e = 0; e < ch.width; ++e)
+                    len += ch.values[(3 * k + 1) * ch.width + e] * ch.values[(3 * k + 1) * ch.width + e];
                 for (uint32_t e = 0; e < ch.width; ++e) {
-                    const float key = ch.values[(3 * k + 1) * ch.width + e] / (ch.path == Channel::rotation ? std::sqrt(len) : 1.0f);
+                    const float key =
+                        ch.values[(3 * k + 1) * ch.width + e] / (ch.path == Channel::rotation ? std::sqrt(len) : 1.0f);
                     EXPECT_NEAR(out[e], key, 1e-5f) << a.name << " key " << k;
                 }
             }
@@ -456,12 +494,15 @@ TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
     };
     const auto &prim = doc["meshes"][0]["primitives"][0];
     const auto base = floats(prim["attributes"]["POSITION"].get<int>());
-    const auto d0 = floats(prim["targets"][0]["POSITION"].get<int>()), d1 = floats(prim["targets"][1]["POSITION"].get<int>());
+    const auto d0 = floats(prim["targets"][0]["POSITION"].get<int>()),
+               d1 = floats(prim["targets"][1]["POSITION"].get<int>());
     const auto times = floats(doc["animations"][0]["samplers"][0]["input"].get<int>());
     const auto keys = floats(doc["animations"][0]["samplers"][0]["output"].get<int>());
     size_t vertex = 0; // the one the targets move most
     for (size_t i = 0; i < base.size() / 3; ++i)
-        if (std::abs(d0[i * 3 + 1]) + std::abs(d1[i * 3 + 1]) > std::abs(d0[vertex * 3 + 1]) + std::abs(d1[vertex * 3 + 1])) vertex = i;
+        if (std::abs(d0[i * 3 + 1]) + std::abs(d1[i * 3 + 1]) >
+            std::abs(d0[vertex * 3 + 1]) + std::abs(d1[vertex * 3 + 1]))
+            vertex = i;
     size_t key = 0; // the key with the largest weights
     for (size_t k = 0; k < times.size(); ++k)
         if (keys[2 * k] + keys[2 * k + 1] > keys[2 * key] + keys[2 * key + 1]) key = k;
@@ -475,16 +516,19 @@ TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
         return glm::make_vec3(out[vertex].position);
     };
     auto expected = [&](float w0, float w1) {
-        return glm::vec3(base[vertex * 3] + w0 * d0[vertex * 3] + w1 * d1[vertex * 3], base[vertex * 3 + 1] + w0 * d0[vertex * 3 + 1] + w1 * d1[vertex * 3 + 1],
+        return glm::vec3(base[vertex * 3] + w0 * d0[vertex * 3] + w1 * d1[vertex * 3],
+                         base[vertex * 3 + 1] + w0 * d0[vertex * 3 + 1] + w1 * d1[vertex * 3 + 1],
                          base[vertex * 3 + 2] + w0 * d0[vertex * 3 + 2] + w1 * d1[vertex * 3 + 2]);
     };
     auto near = [](const glm::vec3 &a, const glm::vec3 &b) { return glm::length(a - b) < 1e-6f; };
     const glm::vec3 at_key = posed(times[key], 0);
-    EXPECT_TRUE(near(at_key, expected(keys[2 * key], keys[2 * key + 1]))) << at_key.y << " vs " << expected(keys[2 * key], keys[2 * key + 1]).y;
+    EXPECT_TRUE(near(at_key, expected(keys[2 * key], keys[2 * key + 1])))
+        << at_key.y << " vs " << expected(keys[2 * key], keys[2 * key + 1]).y;
     const size_t next = key + 1 < times.size() ? key + 1 : key - 1;
     const float mid = 0.5f * (times[key] + times[next]);
     const glm::vec3 between = posed(mid, 0);
-    const glm::vec3 want = expected(0.5f * (keys[2 * key] + keys[2 * next]), 0.5f * (keys[2 * key + 1] + keys[2 * next + 1]));
+    const glm::vec3 want =
+        expected(0.5f * (keys[2 * key] + keys[2 * next]), 0.5f * (keys[2 * key + 1] + keys[2 * next + 1]));
     EXPECT_TRUE(near(between, want)) << between.y << " vs " << want.y;
     EXPECT_FALSE(near(at_key, expected(0, 0))) << "the key moves the vertex";
     EXPECT_TRUE(near(posed(0.0, -1), expected(0, 0))) << "the rest weights are the mesh's zeros";
@@ -494,7 +538,8 @@ TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
 // JPEG or PNG texture decoded.
 TEST(GltfModelTest, FuzzerImageSeedsDecode) {
     const fs::path seeds = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/fuzz/seeds";
-    for (const char *name : {"embedded_jpeg_uri.gltf", "embedded_jpeg_view.glb", "embedded_png_uri.gltf", "embedded_png_view.glb"}) {
+    for (const char *name :
+         {"embedded_jpeg_uri.gltf", "embedded_jpeg_view.glb", "embedded_png_uri.gltf", "embedded_png_view.glb"}) {
         const Model m = load_file(seeds / name);
         ASSERT_EQ(m.textures.size(), 1u) << name;
         EXPECT_EQ(m.textures[0].width, std::string(name).find("png") != std::string::npos ? 4u : 1000u) << name;
@@ -533,10 +578,13 @@ TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
     };
     std::string bad = text_of(tt);
     bad.replace(bad.find("\"wrapS\": 33071"), 14, "\"wrapS\": 12345");
-    EXPECT_NE(refusal(bad).find("test.gltf: sampler 0: wrapS 12345 is not a glTF value for it"), std::string::npos) << refusal(bad);
+    EXPECT_NE(refusal(bad).find("test.gltf: sampler 0: wrapS 12345 is not a glTF value for it"), std::string::npos)
+        << refusal(bad);
     std::string unknown = text_of(tt);
     unknown.replace(unknown.find("\"extensionsRequired\": ["), 23, "\"extensionsRequired\": [\"EXT_unknown\", ");
-    EXPECT_NE(refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"), std::string::npos)
+    EXPECT_NE(
+        refusal(unknown).find("test.gltf: requires the extension EXT_unknown, which this loader does not implement"),
+        std::string::npos)
         << refusal(unknown);
 }
 
@@ -545,7 +593,8 @@ TEST(GltfModelTest, SamplersTextureInfoAndRequiredExtensions) {
 // extension in extensionsRequired its integer attributes are refused by name.
 TEST(GltfModelTest, QuantizedAttributesNeedTheExtension) {
     const fs::path q = fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_quantized.gltf";
-    const Model quantized = load_file(q), original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
+    const Model quantized = load_file(q),
+                original = load_file(fs::path(ATOLL_SOURCE_DIR) / "scenes/models/BoxTextured/BoxTextured.gltf");
     glm::vec3 qlo, qhi, lo, hi;
     ASSERT_TRUE(model_bounds(quantized, pose_nodes(quantized, -1, 0), quantized.vertices, qlo, qhi));
     ASSERT_TRUE(model_bounds(original, pose_nodes(original, -1, 0), original.vertices, lo, hi));
@@ -553,8 +602,10 @@ TEST(GltfModelTest, QuantizedAttributesNeedTheExtension) {
     std::ifstream in(q);
     std::string text{std::istreambuf_iterator<char>(in), {}};
     text.replace(text.find("\"KHR_mesh_quantization\",", text.find("extensionsRequired")), 24, "");
-    EXPECT_NE(refusal(text).find("POSITION: accessor 0 has integer componentType 5122, which needs the extension KHR_mesh_quantization"),
-              std::string::npos)
+    EXPECT_NE(
+        refusal(text).find(
+            "POSITION: accessor 0 has integer componentType 5122, which needs the extension KHR_mesh_quantization"),
+        std::string::npos)
         << refusal(text);
 }
 
@@ -564,14 +615,15 @@ TEST(GltfModelTest, QuantizedAttributesNeedTheExtension) {
 // = (0, 0.5, 0); skinned first and morphed after it would end at (0.5, 0, 0).
 TEST(GltfModelTest, SkinnedAndMorphedTogether) {
     std::vector<unsigned char> b;
-    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});                    // 36: positions
-    append<uint8_t>(b, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});         // 12: JOINTS_0
-    append<float>(b, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});           // 48: WEIGHTS_0
-    append<float>(b, {1, 0, 0, 1, 0, 0, 1, 0, 0});                    // 36: target 0 POSITION
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});                      // 36: positions
+    append<uint8_t>(b, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});           // 12: JOINTS_0
+    append<float>(b, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});             // 48: WEIGHTS_0
+    append<float>(b, {1, 0, 0, 1, 0, 0, 1, 0, 0});                      // 36: target 0 POSITION
     append<float>(b, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}); // 64: identity inverse bind
     const std::string text = std::string(R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0, 1]}],
       "nodes": [{"mesh": 0, "skin": 0}, {"rotation": [0, 0, 0.70710678, 0.70710678]}], "skins": [{"joints": [1], "inverseBindMatrices": 4}],
-      "buffers": [{"byteLength": 196, "uri": "data:application/octet-stream;base64,)") + base64(b) + R"("}],
+      "buffers": [{"byteLength": 196, "uri": "data:application/octet-stream;base64,)") +
+                             base64(b) + R"("}],
       "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 12},
                       {"buffer": 0, "byteOffset": 48, "byteLength": 48}, {"buffer": 0, "byteOffset": 96, "byteLength": 36},
                       {"buffer": 0, "byteOffset": 132, "byteLength": 64}],
@@ -610,7 +662,8 @@ std::vector<unsigned char> unbase64(const std::string &in) {
 // The Draco copy of BoxTextured (tests/data/make_draco.py) as JSON, and its text with the
 // payload (buffer 0, all of bufferView 0) replaced by `payload`.
 nlohmann::json draco_copy() {
-    return nlohmann::json::parse(read_bytes(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_draco.gltf"));
+    return nlohmann::json::parse(
+        read_bytes(fs::path(ATOLL_SOURCE_DIR) / "plugins/models/tests/data/BoxTextured_draco.gltf"));
 }
 std::vector<unsigned char> draco_payload(const nlohmann::json &doc) {
     const std::string uri = doc["buffers"][0]["uri"];
@@ -635,7 +688,8 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
     // Draco reorders vertices: every original triangle has a decoded one within the step.
     auto near = [](const Vertex &a, const Vertex &b) {
         for (int c = 0; c < 3; ++c)
-            if (std::abs(a.position[c] - b.position[c]) > 1.0f / 16383 || std::abs(a.normal[c] - b.normal[c]) > 0.005f) return false;
+            if (std::abs(a.position[c] - b.position[c]) > 1.0f / 16383 || std::abs(a.normal[c] - b.normal[c]) > 0.005f)
+                return false;
         return std::abs(a.uv[0] - b.uv[0]) <= 6.0f / 16383 && std::abs(a.uv[1] - b.uv[1]) <= 6.0f / 16383;
     };
     for (size_t t = 0; t < original.indices.size(); t += 3) {
@@ -643,8 +697,10 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
         for (size_t u = 0; u < draco.indices.size() && !found; u += 3)
             for (int r = 0; r < 3 && !found; ++r)
                 found = near(original.vertices[original.indices[t]], draco.vertices[draco.indices[u + size_t(r)]]) &&
-                        near(original.vertices[original.indices[t + 1]], draco.vertices[draco.indices[u + size_t(r + 1) % 3]]) &&
-                        near(original.vertices[original.indices[t + 2]], draco.vertices[draco.indices[u + size_t(r + 2) % 3]]);
+                        near(original.vertices[original.indices[t + 1]],
+                             draco.vertices[draco.indices[u + size_t(r + 1) % 3]]) &&
+                        near(original.vertices[original.indices[t + 2]],
+                             draco.vertices[draco.indices[u + size_t(r + 2) % 3]]);
         EXPECT_TRUE(found) << "original triangle " << t / 3 << " is not in the decoded mesh";
     }
 
@@ -652,11 +708,16 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
     const std::vector<unsigned char> payload = draco_payload(doc);
     const std::string at = "test.gltf: mesh 0 primitive 0 KHR_draco_mesh_compression: ";
     const std::vector<unsigned char> truncated(payload.begin(), payload.begin() + std::ptrdiff_t(payload.size() / 2));
-    EXPECT_EQ(refusal(with_payload(doc, truncated)).rfind(at + "the payload in bufferView 0 (" + std::to_string(truncated.size()) + " bytes) does not decode: ", 0), 0u)
+    EXPECT_EQ(refusal(with_payload(doc, truncated))
+                  .rfind(at + "the payload in bufferView 0 (" + std::to_string(truncated.size()) +
+                             " bytes) does not decode: ",
+                         0),
+              0u)
         << refusal(with_payload(doc, truncated));
     std::vector<unsigned char> version = payload;
     version[5] = 9; // the format's major version
-    EXPECT_EQ(refusal(with_payload(doc, version)).rfind(at + "the payload in bufferView 0", 0), 0u) << refusal(with_payload(doc, version));
+    EXPECT_EQ(refusal(with_payload(doc, version)).rfind(at + "the payload in bufferView 0", 0), 0u)
+        << refusal(with_payload(doc, version));
     // Bytes damaged in the middle of the connectivity and attribute data: refused, whichever
     // check sees it first (the decoder, the counts, an index past the vertices).
     for (size_t from : {payload.size() / 4, payload.size() / 2, payload.size() * 3 / 4}) {
@@ -667,13 +728,17 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
     }
     nlohmann::json count = doc;
     count["accessors"][1]["count"] = 25;
-    EXPECT_EQ(refusal(count.dump()), at + "attribute POSITION: accessor 1 has 25 elements but the payload decodes 24 points");
+    EXPECT_EQ(refusal(count.dump()),
+              at + "attribute POSITION: accessor 1 has 25 elements but the payload decodes 24 points");
     nlohmann::json id = doc;
     id["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] = 7;
     EXPECT_EQ(refusal(id.dump()), at + "attribute NORMAL: the payload has no attribute with id 7");
     Limits few;
     few.max_vertices = 20;
-    EXPECT_EQ(refusal(doc.dump(), few).rfind(at + "the model's Draco primitives have more than 20 vertices (max_vertices)", 0), 0u) << refusal(doc.dump(), few);
+    EXPECT_EQ(refusal(doc.dump(), few)
+                  .rfind(at + "the model's Draco primitives have more than 20 vertices (max_vertices)", 0),
+              0u)
+        << refusal(doc.dump(), few);
 }
 
 // EXT_meshopt_compression: the meshopt copy of BoxTextured (tests/data/make_meshopt.cpp:
@@ -692,7 +757,8 @@ TEST(GltfModelTest, MeshoptCopyDecodesLikeTheOriginal) {
     for (size_t t = 0; t < original.indices.size(); t += 3) {
         bool same = false;
         for (size_t r = 0; r < 3; ++r)
-            same = same || (meshopt.indices[t + r] == original.indices[t] && meshopt.indices[t + (r + 1) % 3] == original.indices[t + 1] &&
+            same = same || (meshopt.indices[t + r] == original.indices[t] &&
+                            meshopt.indices[t + (r + 1) % 3] == original.indices[t + 1] &&
                             meshopt.indices[t + (r + 2) % 3] == original.indices[t + 2]);
         EXPECT_TRUE(same) << "triangle " << t / 3;
     }
@@ -711,9 +777,11 @@ TEST(GltfModelTest, MeshoptCopyDecodesLikeTheOriginal) {
         std::vector<unsigned char> data = draco_payload(d); // buffer 0's bytes
         auto &ext = d["bufferViews"][view]["extensions"]["EXT_meshopt_compression"];
         std::vector<unsigned char> stream(data.begin() + ext["byteOffset"].get<std::ptrdiff_t>(),
-                                          data.begin() + ext["byteOffset"].get<std::ptrdiff_t>() + ext["byteLength"].get<std::ptrdiff_t>());
+                                          data.begin() + ext["byteOffset"].get<std::ptrdiff_t>() +
+                                              ext["byteLength"].get<std::ptrdiff_t>());
         change(stream);
-        std::copy(stream.begin(), stream.begin() + std::min(stream.size(), ext["byteLength"].get<size_t>()), data.begin() + ext["byteOffset"].get<std::ptrdiff_t>());
+        std::copy(stream.begin(), stream.begin() + std::min(stream.size(), ext["byteLength"].get<size_t>()),
+                  data.begin() + ext["byteOffset"].get<std::ptrdiff_t>());
         ext["byteLength"] = stream.size();
         d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(data);
         return d.dump();
@@ -721,21 +789,29 @@ TEST(GltfModelTest, MeshoptCopyDecodesLikeTheOriginal) {
     const std::string at = "test.gltf: bufferView ";
     for (size_t view : {0u, 1u, 2u, 3u}) {
         const std::string truncated = with_stream(view, [](std::vector<unsigned char> &s) { s.resize(s.size() / 2); });
-        EXPECT_EQ(refusal(truncated).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u) << refusal(truncated);
-        EXPECT_NE(refusal(truncated).find(") does not decode (meshoptimizer error"), std::string::npos) << refusal(truncated);
+        EXPECT_EQ(refusal(truncated).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u)
+            << refusal(truncated);
+        EXPECT_NE(refusal(truncated).find(") does not decode (meshoptimizer error"), std::string::npos)
+            << refusal(truncated);
         const std::string header = with_stream(view, [](std::vector<unsigned char> &s) { s[0] = 0x7f; });
-        EXPECT_EQ(refusal(header).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u) << refusal(header);
+        EXPECT_EQ(refusal(header).rfind(at + std::to_string(view) + " EXT_meshopt_compression: the ", 0), 0u)
+            << refusal(header);
     }
     nlohmann::json filter = doc;
     filter["bufferViews"][3]["extensions"]["EXT_meshopt_compression"]["filter"] = "OCTAHEDRAL";
-    EXPECT_EQ(refusal(filter.dump()), at + "3 EXT_meshopt_compression: filter OCTAHEDRAL does not apply to TRIANGLES data of byteStride 2");
+    EXPECT_EQ(refusal(filter.dump()),
+              at + "3 EXT_meshopt_compression: filter OCTAHEDRAL does not apply to TRIANGLES data of byteStride 2");
     nlohmann::json plain = doc;
     plain["bufferViews"][2].erase("extensions");
-    EXPECT_EQ(refusal(plain.dump()),
-              at + "2 lies in buffer 1, a fallback buffer without data, but has no EXT_meshopt_compression to decode it from");
+    EXPECT_EQ(
+        refusal(plain.dump()),
+        at +
+            "2 lies in buffer 1, a fallback buffer without data, but has no EXT_meshopt_compression to decode it from");
     nlohmann::json huge = doc; // 12 bytes a vertex: 67 MB decoded, over the default 64 MiB
     huge["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["count"] = 5600000;
-    EXPECT_EQ(refusal(huge.dump()), at + "0 EXT_meshopt_compression: the decoded views are over the limit of 67108864 bytes (max_file_bytes)");
+    EXPECT_EQ(refusal(huge.dump()),
+              at +
+                  "0 EXT_meshopt_compression: the decoded views are over the limit of 67108864 bytes (max_file_bytes)");
 }
 
 // EXT_meshopt_compression's QUATERNION filter, on an animation's rotation keys (normalized SHORT,
@@ -751,18 +827,23 @@ TEST(GltfModelTest, MeshoptQuaternionFilterDecodesRotations) {
     b.insert(b.end(), stream.begin(), stream.end());
     const std::string text = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["EXT_meshopt_compression"],
       "extensionsRequired": ["EXT_meshopt_compression"], "scenes": [{"nodes": [0]}], "nodes": [{}],
-      "buffers": [{"byteLength": )" + std::to_string(b.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + base64(b) + R"("},
+      "buffers": [{"byteLength": )" +
+                             std::to_string(b.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+                             base64(b) + R"("},
                   {"byteLength": 16, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}],
       "bufferViews": [{"buffer": 0, "byteLength": 8},
                       {"buffer": 1, "byteLength": 16, "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 8,
-                       "byteLength": )" + std::to_string(stream.size()) + R"(, "byteStride": 8, "count": 2, "mode": "ATTRIBUTES", "filter": "QUATERNION"}}}],
+                       "byteLength": )" +
+                             std::to_string(stream.size()) +
+                             R"(, "byteStride": 8, "count": 2, "mode": "ATTRIBUTES", "filter": "QUATERNION"}}}],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
                     {"bufferView": 1, "componentType": 5122, "normalized": true, "count": 2, "type": "VEC4"}],
       "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}], "samplers": [{"input": 0, "output": 1}]}]})";
     const Model m = load_model("quat.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
     ASSERT_EQ(m.animations.size(), 1u);
     ASSERT_EQ(m.animations[0].channels[0].values.size(), 8u);
-    for (int e = 0; e < 8; ++e) EXPECT_NEAR(m.animations[0].channels[0].values[size_t(e)], keys[e], 1e-3f) << "component " << e;
+    for (int e = 0; e < 8; ++e)
+        EXPECT_NEAR(m.animations[0].channels[0].values[size_t(e)], keys[e], 1e-3f) << "component " << e;
 }
 
 // Both compressed copies as .glb files (their JSON in the JSON chunk, no BIN chunk): the JSON

@@ -23,7 +23,8 @@ fs::path work_dir() {
     static const fs::path dir = [] {
         const fs::path d = fs::temp_directory_path() / ("atoll-models-" + std::to_string(::getpid()));
         fs::create_directories(d);
-        fs::copy(source_dir() / "scenes/models", d / "models", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+        fs::copy(source_dir() / "scenes/models", d / "models",
+                 fs::copy_options::recursive | fs::copy_options::overwrite_existing);
         return d;
     }();
     return dir;
@@ -33,7 +34,8 @@ const std::string k_models = R"("models": {"entities": {"model": [
     {"name": "box", "file": "models/Box/Box.gltf", "position": [-2.2, 0.5, 0], "rotation": [0, 20, 0]},
     {"name": "textured", "file": "models/BoxTextured/BoxTextured.gltf", "position": [0, 0.5, 0.4], "rotation": [0, -25, 0]},
     {"name": "fox", "file": "models/Fox/Fox.gltf", "position": [2.0, 0, 0], "rotation": [0, -60, 0], "scale": [0.015, 0.015, 0.015], "animation": 1}]}})";
-const std::string k_lighting = R"("lighting": {"params": {"shadow_center": [0, 0.5, 0], "shadow_radius": 5, "shadow_map_size": "1024"},
+const std::string k_lighting =
+    R"("lighting": {"params": {"shadow_center": [0, 0.5, 0], "shadow_radius": 5, "shadow_map_size": "1024"},
     "entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.8, -0.4]},
     {"name": "fill", "direction": [-0.7, -0.45, -0.25], "intensity": 0.5, "shadows": false}]}})";
 
@@ -59,7 +61,8 @@ atl::image::Image render(const std::string &plugins, std::vector<std::string> as
 }
 size_t differing(const atl::image::Image &a, const atl::image::Image &b) {
     size_t n = 0;
-    for (size_t i = 0; i < a.pixels.size(); i += 4) n += std::abs(a.pixels[i] - b.pixels[i]) + std::abs(a.pixels[i + 1] - b.pixels[i + 1]) > 0.02f;
+    for (size_t i = 0; i < a.pixels.size(); i += 4)
+        n += std::abs(a.pixels[i] - b.pixels[i]) + std::abs(a.pixels[i + 1] - b.pixels[i + 1]) > 0.02f;
     return n;
 }
 const atl::host::PassTiming *find(const atl::host::FrameStats &s, const std::string &name) {
@@ -90,26 +93,29 @@ TEST(ModelsGLTest, GoldenFailsWhenTheFeatureBreaks) {
     if (std::getenv("ATOLL_UPDATE_GOLDENS")) GTEST_SKIP();
     const std::vector<std::vector<std::string>> mutations = {
         {"lighting.directional_light[sun].shadows=false"},
-        {"models.model[fox].animation=-1"},                        // the rest pose instead of the walk
+        {"models.model[fox].animation=-1"}, // the rest pose instead of the walk
         {"models.model[fox].casts_shadows=false"},
-        {"models.model[textured].file=models/Box/Box.gltf"},       // no texture
+        {"models.model[textured].file=models/Box/Box.gltf"}, // no texture
         {"models.model[box].position=-2.2,0.6,0"},
         {"models.model[box].rotation=0,30,0"},
         {"models.model[textured].scale=1,1.1,1"},
         {"-models.model[fox]"},
     };
     for (const auto &m : mutations) {
-        const auto r = compare_golden(render(k_models + ", " + k_lighting, m), k_golden, k_golden_max, k_golden_mean, true);
+        const auto r =
+            compare_golden(render(k_models + ", " + k_lighting, m), k_golden, k_golden_max, k_golden_mean, true);
         std::printf("mutation %s: %s\n", m[0].c_str(), r.message.c_str());
         EXPECT_FALSE(r.pass) << m[0] << " still matches the golden: " << r.message;
     }
-    const auto later = compare_golden(render(k_models + ", " + k_lighting, {}, 0.9), k_golden, k_golden_max, k_golden_mean, true);
+    const auto later =
+        compare_golden(render(k_models + ", " + k_lighting, {}, 0.9), k_golden, k_golden_max, k_golden_mean, true);
     std::printf("mutation time 0.9 s: %s\n", later.message.c_str());
     EXPECT_FALSE(later.pass) << "the Fox at another time still matches the golden: " << later.message;
 }
 
 TEST(ModelsGLTest, TheFoxWalks) {
-    const auto a = render(k_models, {}, 0.2), b = render(k_models, {}, 0.6), rest_a = render(k_models, {"models.model[fox].animation=-1"}, 0.2),
+    const auto a = render(k_models, {}, 0.2), b = render(k_models, {}, 0.6),
+               rest_a = render(k_models, {"models.model[fox].animation=-1"}, 0.2),
                rest_b = render(k_models, {"models.model[fox].animation=-1"}, 0.6);
     EXPECT_GT(differing(a, b), 20u) << "the walk moves the legs";
     EXPECT_EQ(differing(rest_a, rest_b), 0u) << "the rest pose does not move";
@@ -135,7 +141,8 @@ TEST(ModelsGLTest, AFileSharedByEntitiesIsLoadedOnce) {
 
 TEST(ModelsGLTest, ARefusedFileFailsTheFrameNamingIt) {
     std::ofstream(work_dir() / "broken.gltf") << R"({"asset": {"version": "2.0"}, "nodes": [{"children": [0]}]})";
-    for (const std::string &file : {std::string("missing.gltf"), std::string("broken.gltf"), std::string("../escape.gltf")}) {
+    for (const std::string &file :
+         {std::string("missing.gltf"), std::string("broken.gltf"), std::string("../escape.gltf")}) {
         auto host = scene_host(k_models, {"models.model[box].file=" + file});
         LogCapture log;
         EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error) << file;
@@ -183,7 +190,8 @@ TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
     red.pixels.assign(4 * 4 * 4, 0.0f);
     for (size_t i = 0; i < red.pixels.size(); i += 4) red.pixels[i] = red.pixels[i + 3] = 1.0f;
     atl::image::write_image((dir / "red.png").string(), red);
-    std::ofstream(dir / "quad.gltf") << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    std::ofstream(dir / "quad.gltf")
+        << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
       "buffers": [{"byteLength": 92, "uri": "quad.bin"}],
       "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32}, {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
@@ -191,14 +199,18 @@ TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
                     {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
       "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}], "textures": [{"source": 0}], "images": [{"uri": "red.png"}],
       "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}]})";
-    fs::copy_file(source_dir() / "tests/data/gltf/tinygltf/box01.glb", dir / "box01.glb", fs::copy_options::overwrite_existing);
+    fs::copy_file(source_dir() / "tests/data/gltf/tinygltf/box01.glb", dir / "box01.glb",
+                  fs::copy_options::overwrite_existing);
     const std::string none = R"("models": {})";
     const auto empty = render(none);
-    const auto quad = render(R"("models": {"entities": {"model": [{"name": "quad", "file": "external/quad.gltf", "position": [0, 1, 2]}]}})");
+    const auto quad = render(
+        R"("models": {"entities": {"model": [{"name": "quad", "file": "external/quad.gltf", "position": [0, 1, 2]}]}})");
     size_t red_pixels = 0;
-    for (size_t i = 0; i < quad.pixels.size(); i += 4) red_pixels += quad.pixels[i] > 0.3f && quad.pixels[i + 1] < 0.1f && quad.pixels[i + 2] < 0.1f;
+    for (size_t i = 0; i < quad.pixels.size(); i += 4)
+        red_pixels += quad.pixels[i] > 0.3f && quad.pixels[i + 1] < 0.1f && quad.pixels[i + 2] < 0.1f;
     EXPECT_GT(red_pixels, 200u) << "the quad shows its external red texture";
-    const auto glb = render(R"("models": {"entities": {"model": [{"name": "glb", "file": "external/box01.glb", "position": [0, 1, 2]}]}})");
+    const auto glb = render(
+        R"("models": {"entities": {"model": [{"name": "glb", "file": "external/box01.glb", "position": [0, 1, 2]}]}})");
     EXPECT_GT(differing(empty, glb), 200u);
 }
 
@@ -209,7 +221,8 @@ TEST(ModelsGLTest, EmbeddedJpegGlbDrawsLikeItsExternalCopy) {
     const fs::path samples = source_dir() / "tests/data/gltf/gltf-samples-2/CesiumMan";
     fs::copy(samples, work_dir() / "cesium", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     auto scene = [](const std::string &file) {
-        return R"("models": {"entities": {"model": [{"name": "man", "file": "cesium/)" + file + R"(", "position": [0, 0, 2.5], "animation": -1}]}})";
+        return R"("models": {"entities": {"model": [{"name": "man", "file": "cesium/)" + file +
+               R"(", "position": [0, 0, 2.5], "animation": -1}]}})";
     };
     const auto empty = render(R"("models": {})");
     const auto glb = render(scene("glTF-Binary/CesiumMan.glb"));
@@ -259,9 +272,13 @@ constexpr double k_meshopt_mean = 0.05;
 atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0,
                                bool empty = false) {
     const fs::path p = work_dir() / "alone.json";
-    auto vec = [](const glm::vec3 &a) { return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]"; };
-    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height << R"(},
-      "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target) << R"(, "fov_y_degrees": )" << v.fov_y
+    auto vec = [](const glm::vec3 &a) {
+        return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]";
+    };
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height
+                     << R"(},
+      "camera": {"position": )"
+                     << vec(v.eye) << R"(, "target": )" << vec(v.target) << R"(, "fov_y_degrees": )" << v.fov_y
                      << R"(, "near": 0.1, "far": 100},
       "plugins": {"org.atoll.test.clear": {}, "models": {"entities": {"model": [)"
                      << (empty ? "" : R"({"name": "m", "file": ")" + file + "\"" + extra + "}") << "]}}}}";
@@ -271,7 +288,8 @@ atl::image::Image render_alone(const std::string &file, const View &v, const std
     return host->read_resource("scene.color");
 }
 glm::vec3 rgb_at(const atl::image::Image &im, glm::ivec2 px) {
-    const float *p = im.at(uint32_t(std::clamp(px.x, 0, int(im.width) - 1)), uint32_t(std::clamp(px.y, 0, int(im.height) - 1)));
+    const float *p =
+        im.at(uint32_t(std::clamp(px.x, 0, int(im.width) - 1)), uint32_t(std::clamp(px.y, 0, int(im.height) - 1)));
     return {p[0], p[1], p[2]};
 }
 // Hue classes robust to the sun's shading: each channel above or below half the brightest.
@@ -279,7 +297,13 @@ std::string colour_name(const glm::vec3 &c) {
     const float top = std::max({c.r, c.g, c.b});
     if (top < 0.05f) return "black";
     const bool r = c.r > 0.5f * top, g = c.g > 0.5f * top, b = c.b > 0.5f * top;
-    return r && g && b ? "white" : r && g ? "yellow" : r && b ? "magenta" : g && b ? "cyan" : r ? "red" : g ? "green" : "blue";
+    return r && g && b ? "white"
+           : r && g    ? "yellow"
+           : r && b    ? "magenta"
+           : g && b    ? "cyan"
+           : r         ? "red"
+           : g         ? "green"
+                       : "blue";
 }
 } // namespace
 
@@ -289,8 +313,8 @@ std::string colour_name(const glm::vec3 &c) {
 // and 1 show red/white and green), the rotation's sign flipped (quad 1 green), texCoord's
 // override ignored (quad 2 red/white), COLOR_0 ignored (quad 3 white).
 TEST(ModelsGLTest, TextureTransformAndVertexColoursGiveTheSpecsTexels) {
-    fs::copy_file(source_dir() / "plugins/models/tests/data/texture_transform.gltf", work_dir() / "texture_transform.gltf",
-                  fs::copy_options::overwrite_existing);
+    fs::copy_file(source_dir() / "plugins/models/tests/data/texture_transform.gltf",
+                  work_dir() / "texture_transform.gltf", fs::copy_options::overwrite_existing);
     const View v{{0, 0.8f, 7.0f}, {0, 0.8f, 0}};
     const auto im = render_alone("texture_transform.gltf", v);
     const char *expected[] = {"white", "red", "blue", "magenta"};
@@ -299,7 +323,8 @@ TEST(ModelsGLTest, TextureTransformAndVertexColoursGiveTheSpecsTexels) {
             // uv (0, 0) is the quad's top left corner: x -0.8, y 1.6 about its centre.
             const glm::vec3 p(-3.0f + 2.0f * float(q) - 0.8f + 1.6f * uv.x, 1.6f - 1.6f * uv.y, 0.0f);
             const glm::vec3 c = rgb_at(im, v.pixel(p));
-            EXPECT_EQ(colour_name(c), expected[q]) << "quad " << q << " at uv " << uv.x << "," << uv.y << ": " << c.r << " " << c.g << " " << c.b;
+            EXPECT_EQ(colour_name(c), expected[q])
+                << "quad " << q << " at uv " << uv.x << "," << uv.y << ": " << c.r << " " << c.g << " " << c.b;
         }
 }
 
@@ -332,7 +357,8 @@ TEST(ModelsGLTest, MorphTargetsAnimateInTheFrame) {
              fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     const View v{{0, 1.5f, 5.0f}, {0, 0.5f, 0}};
     auto at = [&](double t, int animation) {
-        return render_alone("morph/glTF/AnimatedMorphCube.gltf", v, R"(, "position": [0, 0.5, 0], "animation": )" + std::to_string(animation), t);
+        return render_alone("morph/glTF/AnimatedMorphCube.gltf", v,
+                            R"(, "position": [0, 0.5, 0], "animation": )" + std::to_string(animation), t);
     };
     EXPECT_GT(differing(at(0.0, 0), at(1.0, 0)), 100u) << "the morph plays";
     EXPECT_EQ(differing(at(0.0, -1), at(1.0, -1)), 0u) << "resting";
@@ -343,13 +369,15 @@ TEST(ModelsGLTest, MorphTargetsAnimateInTheFrame) {
 // Fails with blending off (pure blue), with file order (green over blue), or with the blended
 // ones drawn before the opaque red (no red under them).
 TEST(ModelsGLTest, BlendedPrimitivesBlendBackToFrontOverTheOpaqueScene) {
-    fs::copy_file(source_dir() / "plugins/models/tests/data/blend.gltf", work_dir() / "blend.gltf", fs::copy_options::overwrite_existing);
+    fs::copy_file(source_dir() / "plugins/models/tests/data/blend.gltf", work_dir() / "blend.gltf",
+                  fs::copy_options::overwrite_existing);
     const View v{{1.5f, 0.8f, 8.0f}, {1.5f, 0.8f, 0}};
     const auto im = render_alone("blend.gltf", v);
     const glm::vec3 light = rgb_at(im, v.pixel({3, 0.8f, 0}));
     const glm::vec3 stack = rgb_at(im, v.pixel({0, 0.8f, 1}));
     const glm::vec3 want = light * glm::vec3(0.25f, 0.25f, 0.5f);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(stack[c], want[c], 0.01f) << "channel " << c << " (light " << light[c] << ")";
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(stack[c], want[c], 0.01f) << "channel " << c << " (light " << light[c] << ")";
 }
 
 // KHR_mesh_quantization: BoxTextured_quantized.gltf (tests/data/make_quantized.py: normalized
@@ -357,38 +385,40 @@ TEST(ModelsGLTest, BlendedPrimitivesBlendBackToFrontOverTheOpaqueScene) {
 // UNSIGNED_SHORT uvs under a KHR_texture_transform scale) draws within the tolerance below of
 // BoxTextured itself. Read as unnormalized or without the node scale, it is off by the box.
 TEST(ModelsGLTest, QuantizedCopyDrawsLikeTheOriginal) {
-    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_quantized.gltf", work_dir() / "BoxTextured_quantized.gltf",
-                  fs::copy_options::overwrite_existing);
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_quantized.gltf",
+                  work_dir() / "BoxTextured_quantized.gltf", fs::copy_options::overwrite_existing);
     const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
     const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
     const auto quantized = render_alone("BoxTextured_quantized.gltf", v);
     const auto d = atl::image::compare_rgb(original, quantized);
     EXPECT_LE(d.max * 255.0f, k_quantized_max) << "max " << d.max * 255.0f << "/255";
     EXPECT_LE(d.mean * 255.0, k_quantized_mean) << "mean " << d.mean * 255.0 << "/255";
-    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
+    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u)
+        << "the box covers much of the frame";
 }
 
 // The Draco copy (tests/data/make_draco.py: 14-bit positions and uvs, 10-bit normals) draws
 // like BoxTextured within k_draco_mean and k_draco_pixels; fails with the copy's uvs quantized
 // to 8 bits (-qt 8).
 TEST(ModelsGLTest, DracoCopyDrawsLikeTheOriginal) {
-    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_draco.gltf", work_dir() / "BoxTextured_draco.gltf",
-                  fs::copy_options::overwrite_existing);
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_draco.gltf",
+                  work_dir() / "BoxTextured_draco.gltf", fs::copy_options::overwrite_existing);
     const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
     const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
     const auto draco = render_alone("BoxTextured_draco.gltf", v);
     const auto d = atl::image::compare_rgb(original, draco);
     EXPECT_LE(d.mean * 255.0, k_draco_mean) << "mean " << d.mean * 255.0 << "/255";
     EXPECT_LE(differing(original, draco), k_draco_pixels);
-    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u) << "the box covers much of the frame";
+    EXPECT_GT(differing(render_alone("none.gltf", v, "", 0.0, true), original), 5000u)
+        << "the box covers much of the frame";
 }
 
 // The meshopt copy (tests/data/make_meshopt.cpp) draws like BoxTextured within
 // k_meshopt_max and k_meshopt_mean; fails with the OCTAHEDRAL filter not applied to its
 // normals (measured max 116/255, mean 4.8/255).
 TEST(ModelsGLTest, MeshoptCopyDrawsLikeTheOriginal) {
-    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_meshopt.gltf", work_dir() / "BoxTextured_meshopt.gltf",
-                  fs::copy_options::overwrite_existing);
+    fs::copy_file(source_dir() / "plugins/models/tests/data/BoxTextured_meshopt.gltf",
+                  work_dir() / "BoxTextured_meshopt.gltf", fs::copy_options::overwrite_existing);
     const View v{{1.5f, 1.8f, 3.0f}, {0, 0, 0}};
     const auto original = render_alone("models/BoxTextured/BoxTextured.gltf", v);
     const auto meshopt = render_alone("BoxTextured_meshopt.gltf", v);

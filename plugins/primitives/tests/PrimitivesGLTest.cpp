@@ -20,7 +20,8 @@ atl::image::Image render(const std::string &plugins, std::vector<std::string> as
       "plugins": {"org.atoll.test.clear": {}, "primitives": {"entities": {
         "box": [{"name": "box0", "position": [0, 1, 0]}],
         "sphere": [{"name": "sphere0", "position": [3, 1, 0]}],
-        "plane": [{"name": "ground", "position": [0, 0, 0]}]}}, )" << plugins << "}}";
+        "plane": [{"name": "ground", "position": [0, 0, 0]}]}}, )"
+                     << plugins << "}}";
     atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     // "+plugin.kind[name]" adds an entity, "-plugin.kind[name]" removes one, as --add and --remove.
@@ -39,7 +40,8 @@ size_t differing(const atl::image::Image &a, const atl::image::Image &b) {
 } // namespace
 
 TEST(PrimitivesGLTest, DrawsAloneUnderTheDefaultSun) {
-    const auto none = render("\"_x\": {}", {"-primitives.plane[ground]", "-primitives.box[box0]", "-primitives.sphere[sphere0]"});
+    const auto none =
+        render("\"_x\": {}", {"-primitives.plane[ground]", "-primitives.box[box0]", "-primitives.sphere[sphere0]"});
     const auto shapes = render("\"_x\": {}");
     for (float v : shapes.pixels) ASSERT_TRUE(std::isfinite(v));
     EXPECT_GT(differing(none, shapes), 160u * 90u / 4) << "ground, box and sphere should cover a quarter of the view";
@@ -87,8 +89,9 @@ TEST(PrimitivesGLTest, GoldenFailsWhenTheFeatureBreaks) {
         {"-primitives.plane[ground]"},
     };
     for (const auto &m : mutations) {
-        const auto r = compare_golden(render(k_lit_scene, m), source_dir() / "plugins/primitives/tests/golden/primitives.png",
-                                      k_golden_max, k_golden_mean, true);
+        const auto r =
+            compare_golden(render(k_lit_scene, m), source_dir() / "plugins/primitives/tests/golden/primitives.png",
+                           k_golden_max, k_golden_mean, true);
         std::printf("mutation %s: %s\n", m[0].c_str(), r.message.c_str());
         EXPECT_FALSE(r.pass) << m[0] << " still matches the golden: " << r.message;
     }
@@ -98,14 +101,16 @@ TEST(PrimitivesGLTest, ZeroSizesDrawNothingAndStayFinite) {
     const auto im = render("\"_x\": {}", {"primitives.box[box0].size=0,0,0", "primitives.sphere[sphere0].radius=0",
                                           "primitives.plane[ground].size=0"});
     for (float v : im.pixels) ASSERT_TRUE(std::isfinite(v));
-    const auto none = render("\"_x\": {}", {"-primitives.plane[ground]", "-primitives.box[box0]", "-primitives.sphere[sphere0]"});
+    const auto none =
+        render("\"_x\": {}", {"-primitives.plane[ground]", "-primitives.box[box0]", "-primitives.sphere[sphere0]"});
     EXPECT_EQ(differing(im, none), 0u) << "a zero size draws nothing";
 }
 
 // Any number of shapes: a row of spheres added one by one covers more of the view each time,
 // and removing them restores the image exactly.
 TEST(PrimitivesGLTest, AnyNumberOfShapes) {
-    std::vector<std::string> edits = {"-primitives.plane[ground]", "-primitives.box[box0]", "-primitives.sphere[sphere0]"};
+    std::vector<std::string> edits = {"-primitives.plane[ground]", "-primitives.box[box0]",
+                                      "-primitives.sphere[sphere0]"};
     const auto empty = render("\"_x\": {}", edits);
     size_t previous = 0;
     for (int n : {1, 10, 40}) {

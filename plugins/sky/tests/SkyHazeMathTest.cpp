@@ -22,13 +22,15 @@ TEST(SkyHazeMathTest, OpticalDepthAndAmount) {
     EXPECT_NEAR(haze_optical_depth(0.5f, 0.3f, 0.0f, 0.0f, 4.0f), 2.0f, 1e-5f);
     // Closed form: density e^(-k y0) (1 - e^(-k dy D)) / (k dy).
     const float k = 0.3f, y0 = 2.0f, dy = 0.6f, D = 10.0f;
-    EXPECT_NEAR(haze_optical_depth(0.1f, k, y0, dy, D), 0.1f * std::exp(-k * y0) * (1 - std::exp(-k * dy * D)) / (k * dy), 1e-6f);
+    EXPECT_NEAR(haze_optical_depth(0.1f, k, y0, dy, D),
+                0.1f * std::exp(-k * y0) * (1 - std::exp(-k * dy * D)) / (k * dy), 1e-6f);
     EXPECT_EQ(haze_amount(1.0f, 0.0f, 0.0f, 0.0f, 0.0f), 0.0f);
     for (float eye : {-1e30f, -1e6f, 0.0f, 1e6f, 1e30f})
         for (float dy : {-1.0f, -1e-9f, 0.0f, 1e-9f, 1.0f})
             for (float dist : {0.0f, 1e-6f, 1.0f, 1e7f, 1e30f})
                 for (float falloff : {0.0f, 1e-6f, 10.0f}) {
                     const float a = haze_amount(10.0f, falloff, eye, dy, dist);
-                    EXPECT_TRUE(a >= 0.0f && a <= 1.0f) << eye << " " << dy << " " << dist << " " << falloff << ": " << a;
+                    EXPECT_TRUE(a >= 0.0f && a <= 1.0f)
+                        << eye << " " << dy << " " << dist << " " << falloff << ": " << a;
                 }
 }

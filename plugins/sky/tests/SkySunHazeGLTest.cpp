@@ -29,9 +29,11 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr uint32_t k_w = 160, k_h = 90;
-const std::string k_sky = R"("sky": {"params": {"zenith_color": [0.1, 0.3, 0.78], "horizon_color": [0.75, 0.85, 0.95], "sharpness": 1.5}})";
+const std::string k_sky =
+    R"("sky": {"params": {"zenith_color": [0.1, 0.3, 0.78], "horizon_color": [0.75, 0.85, 0.95], "sharpness": 1.5}})";
 // Looking north (-z) and a little up: a sun in front of the camera is on screen.
-const std::string k_camera = R"({"position": [0, 2, 0], "target": [0, 2.4, -1], "fov_y_degrees": 60, "near": 0.5, "far": 500})";
+const std::string k_camera =
+    R"({"position": [0, 2, 0], "target": [0, 2.4, -1], "fov_y_degrees": 60, "near": 0.5, "far": 500})";
 
 std::string lights(const std::string &directional) {
     return R"(, "lighting": {"entities": {"directional_light": [)" + directional + "]}}";
@@ -39,8 +41,9 @@ std::string lights(const std::string &directional) {
 
 std::unique_ptr<atl::host::Host> make_host(const std::string &plugins, const std::string &camera = k_camera) {
     const fs::path p = fs::temp_directory_path() / ("atoll-sky-" + std::to_string(::getpid()) + ".json");
-    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90, "resource": "scene.color"}, "camera": )"
-                     << camera << R"(, "plugins": {)" << plugins << "}}";
+    std::ofstream(p)
+        << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90, "resource": "scene.color"}, "camera": )"
+        << camera << R"(, "plugins": {)" << plugins << "}}";
     auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     return host;
@@ -58,9 +61,7 @@ atl::image::Image render(const std::string &plugins, const std::vector<std::stri
     return render(*host);
 }
 
-atoll_camera camera_of(atl::host::Host &host) {
-    return atl::host::make_camera(host.settings().camera, k_w, k_h);
-}
+atoll_camera camera_of(atl::host::Host &host) { return atl::host::make_camera(host.settings().camera, k_w, k_h); }
 
 // Where a direction at infinity lands, in pixels from the top-left corner.
 glm::vec2 project_direction(const atoll_camera &cam, glm::vec3 direction) {
@@ -118,7 +119,8 @@ TEST(SkySunHazeGLTest, SunDiscSitsWhereTheLightComesFromAndMovesWithIt) {
 
     host->apply_assignment("lighting.directional_light[sun].direction=-0.4,-0.15,1");
     const auto moved = find_disc(render(*host));
-    const glm::vec2 expected_moved = project_direction(camera_of(*host), -glm::normalize(glm::vec3(-0.4f, -0.15f, 1.0f)));
+    const glm::vec2 expected_moved =
+        project_direction(camera_of(*host), -glm::normalize(glm::vec3(-0.4f, -0.15f, 1.0f)));
     ASSERT_GT(moved.pixels, 4u);
     EXPECT_LT(glm::distance(moved.centre, expected_moved), 0.75f);
     EXPECT_GT(glm::distance(moved.centre, first.centre), 20.0f); // it followed the light
@@ -135,8 +137,9 @@ TEST(SkySunHazeGLTest, TheBrightestDirectionalLightIsTheSunTintedByItsColour) {
     auto host = make_host(k_sky);
     const auto disc = find_disc(image);
     ASSERT_GT(disc.pixels, 4u);
-    EXPECT_LT(glm::distance(disc.centre, project_direction(camera_of(*host), -glm::normalize(glm::vec3(0.2f, -0.3f, 1.0f)))),
-              0.75f);
+    EXPECT_LT(
+        glm::distance(disc.centre, project_direction(camera_of(*host), -glm::normalize(glm::vec3(0.2f, -0.3f, 1.0f)))),
+        0.75f);
     // Inside the disc its radiance dwarfs the sky's: the colour's ratios are the light's.
     EXPECT_NEAR(disc.color.g / disc.color.r, 0.5f, 0.05f);
     EXPECT_NEAR(disc.color.b / disc.color.r, 0.25f, 0.05f);
@@ -146,7 +149,8 @@ TEST(SkySunHazeGLTest, TheBrightestDirectionalLightIsTheSunTintedByItsColour) {
 TEST(SkySunHazeGLTest, WithoutADirectionalLightTheSkyIsTheGradient) {
     const auto plain = render(k_sky);
     // Only a point light, or the sun switched off: the list has no directional light.
-    const auto point = render(k_sky + R"(, "lighting": {"entities": {"point_light": [{"name": "p", "position": [0, 5, -5]}]}})");
+    const auto point =
+        render(k_sky + R"(, "lighting": {"entities": {"point_light": [{"name": "p", "position": [0, 5, -5]}]}})");
     EXPECT_EQ(max_difference(plain, point), 0.0f);
     const auto off = render(k_sky + lights(R"({"name": "sun", "direction": [0.2, -0.3, 1], "enabled": false})"));
     EXPECT_EQ(max_difference(plain, off), 0.0f);
@@ -155,7 +159,8 @@ TEST(SkySunHazeGLTest, WithoutADirectionalLightTheSkyIsTheGradient) {
 }
 
 TEST(SkySunHazeGLTest, DegenerateLightDirectionsStayFiniteAndTheSunSets) {
-    const std::string sun = R"({"name": "sun", "direction": [0.2, -0.3, 1], "intensity": 64, "color": [64, 64, 64], "shadows": false})";
+    const std::string sun =
+        R"({"name": "sun", "direction": [0.2, -0.3, 1], "intensity": 64, "color": [64, 64, 64], "shadows": false})";
     auto host = make_host(k_sky + lights(sun));
     const std::array<float, 3> looks[] = {{0, 2.4f, -1}, {0, 3, 0}, {0, 1, 0}}; // forward, straight up, straight down
     for (const char *direction : {"0,-1,0", "0,1,0", "0,0,0", "0,0,1", "1e-30,0,0"}) {
@@ -178,8 +183,9 @@ TEST(SkySunHazeGLTest, DegenerateLightDirectionsStayFiniteAndTheSunSets) {
 }
 
 TEST(SkySunHazeGLTest, StressCataloguePassesWithALightList) {
-    auto host = make_host(k_sky + lights(R"({"name": "sun", "direction": [0.2, -0.3, 1]})") +
-                          R"(, "primitives": {"entities": {"plane": [{"name": "sea", "position": [0, 0, 0], "size": 900}]}})");
+    auto host =
+        make_host(k_sky + lights(R"({"name": "sun", "direction": [0.2, -0.3, 1]})") +
+                  R"(, "primitives": {"entities": {"plane": [{"name": "sea", "position": [0, 0, 0], "size": 900}]}})");
     const auto path = source_dir() / "plugins/sky/stress.json";
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -196,8 +202,11 @@ TEST(SkySunHazeGLTest, StressCataloguePassesWithALightList) {
 namespace {
 // A grey plane at height 0 under a camera 4 units up, looking at the horizon: every pixel below
 // it is the plane, at a distance known from the ray.
-const std::string k_ground = k_sky + R"(, "primitives": {"entities": {"plane": [{"name": "ground", "position": [0, 0, 0], "size": 4000, "color": [0.2, 0.2, 0.2]}]}})";
-const std::string k_low_camera = R"({"position": [0, 4, 0], "target": [0, 3.8, -1], "fov_y_degrees": 60, "near": 0.5, "far": 2000})";
+const std::string k_ground =
+    k_sky +
+    R"(, "primitives": {"entities": {"plane": [{"name": "ground", "position": [0, 0, 0], "size": 4000, "color": [0.2, 0.2, 0.2]}]}})";
+const std::string k_low_camera =
+    R"({"position": [0, 4, 0], "target": [0, 3.8, -1], "fov_y_degrees": 60, "near": 0.5, "far": 2000})";
 
 bool has_pass(const atl::host::FrameStats &s, const std::string &name) {
     for (const auto &p : s.passes)
@@ -250,7 +259,8 @@ TEST(SkySunHazeGLTest, HazeBlendsTheSurfaceTowardsTheSkyByDistanceAndLeavesTheSk
                 const float dist = -eye.y / dir.y;
                 if (dist > 1500.0f) continue; // beyond the far plane
                 const float f = atl::glsl::haze_amount(0.01f, std::stof(falloff), eye.y, dir.y, dist);
-                const glm::vec3 sky = atl::glsl::sky_gradient(glm::vec3(dir.x, 0.0f, dir.z), horizon, zenith, ground, 1.5f);
+                const glm::vec3 sky =
+                    atl::glsl::sky_gradient(glm::vec3(dir.x, 0.0f, dir.z), horizon, zenith, ground, 1.5f);
                 most = std::max(most, f);
                 for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(b[c] - (a[c] * (1 - f) + sky[c] * f)));
             }

@@ -14,7 +14,9 @@ namespace {
 
 constexpr double k_pi = 3.14159265358979323846;
 // v(u, w) in [0.2, 0.8] over the unit square; heights are v * scale over world x world.
-double field(double u, double w) { return 0.5 + 0.3 * std::sin(2 * k_pi * (0.8 * u + 0.1)) * std::cos(2 * k_pi * 0.6 * w); }
+double field(double u, double w) {
+    return 0.5 + 0.3 * std::sin(2 * k_pi * (0.8 * u + 0.1)) * std::cos(2 * k_pi * 0.6 * w);
+}
 glm::dvec2 field_gradient(double u, double w) {
     return {0.3 * 2 * k_pi * 0.8 * std::cos(2 * k_pi * (0.8 * u + 0.1)) * std::cos(2 * k_pi * 0.6 * w),
             -0.3 * 2 * k_pi * 0.6 * std::sin(2 * k_pi * (0.8 * u + 0.1)) * std::sin(2 * k_pi * 0.6 * w)};
@@ -42,7 +44,8 @@ Error normal_error(const Heights &h, float world, float scale, NormalMethod m) {
     const int n = int(h.width);
     for (int z = 0; z < n; ++z)
         for (int x = 0; x < n; ++x) {
-            const glm::dvec2 g = field_gradient(double(x) / (n - 1), double(z) / (n - 1)) * double(scale) / double(world);
+            const glm::dvec2 g =
+                field_gradient(double(x) / (n - 1), double(z) / (n - 1)) * double(scale) / double(world);
             const glm::dvec3 exact = glm::normalize(glm::dvec3(-g.x, 1.0, -g.y));
             const glm::dvec3 got = glm::dvec3(normal_at(h, x, z, world, scale, m));
             const double deg = std::acos(std::clamp(glm::dot(exact, got), -1.0, 1.0)) * 180.0 / k_pi;
@@ -89,21 +92,24 @@ TEST(HeightfieldTest, NormalErrorTableOrder) {
     for (int m = 0; m < 3; ++m)
         for (int b = 0; b < 2; ++b)
             for (int s = 0; s < 2; ++s) {
-                const auto &r = e[m][b][s] = normal_error(sample(513, bit_depths[b]), 64.0f, scales[s], NormalMethod(m));
+                const auto &r = e[m][b][s] =
+                    normal_error(sample(513, bit_depths[b]), 64.0f, scales[s], NormalMethod(m));
                 std::printf("%s,%d,%g,%.4f,%.4f,%.4f,%.4f\n", names[m], bit_depths[b], scales[s], r.interior_mean,
                             r.interior_max, r.border_mean, r.border_max);
                 EXPECT_TRUE(std::isfinite(r.interior_max) && std::isfinite(r.border_max));
             }
     for (int m = 0; m < 3; ++m)
         for (int s = 0; s < 2; ++s) {
-            EXPECT_LT(e[m][1][s].interior_mean, 0.1 * e[m][0][s].interior_mean) << names[m] << " at scale " << scales[s];
+            EXPECT_LT(e[m][1][s].interior_mean, 0.1 * e[m][0][s].interior_mean)
+                << names[m] << " at scale " << scales[s];
             for (int b = 0; b < 2; ++b)
-                EXPECT_GT(e[m][b][1].interior_mean, e[m][b][0].interior_mean) << names[m] << ", " << bit_depths[b] << " bits";
+                EXPECT_GT(e[m][b][1].interior_mean, e[m][b][0].interior_mean)
+                    << names[m] << ", " << bit_depths[b] << " bits";
         }
     for (int s = 0; s < 2; ++s)
         for (int other : {0, 2})
-            EXPECT_LT(e[1][1][s].border_mean, 0.1 * e[other][1][s].border_mean) << "central against " << names[other]
-                                                                                << " at scale " << scales[s];
+            EXPECT_LT(e[1][1][s].border_mean, 0.1 * e[other][1][s].border_mean)
+                << "central against " << names[other] << " at scale " << scales[s];
 }
 
 TEST(HeightfieldTest, NumericalHazardsGiveFiniteUnitNormals) {
@@ -129,8 +135,8 @@ TEST(HeightfieldTest, NumericalHazardsGiveFiniteUnitNormals) {
         }
     }
     // Zero normal and zero light direction in the shading.
-    const glm::vec3 c = atl::glsl::terrain_shade(glm::vec3(0.5f), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(1.0f),
-                                                 glm::vec3(0.1f));
+    const glm::vec3 c =
+        atl::glsl::terrain_shade(glm::vec3(0.5f), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(1.0f), glm::vec3(0.1f));
     EXPECT_TRUE(std::isfinite(c.x + c.y + c.z));
     const glm::vec3 a = atl::glsl::terrain_albedo(0.5f, 0.0f, 0.5f, 0.0f);
     EXPECT_TRUE(std::isfinite(a.x + a.y + a.z));

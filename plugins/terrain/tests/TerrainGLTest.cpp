@@ -33,7 +33,8 @@ fs::path write_scene(const std::string &name, const std::string &params) {
     const fs::path p = work_dir() / (name + ".json");
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90},
       "camera": {"position": [0, 40, 70], "target": [0, 0, 0], "fov_y_degrees": 55},
-      "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {)" << params << "}}}}";
+      "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {)"
+                     << params << "}}}}";
     return p;
 }
 
@@ -65,9 +66,7 @@ void write_heightmap(const fs::path &dir, uint32_t w, uint32_t h, const std::str
     fs::rename(tmp, dir / "terrain.heightmap");
 }
 
-atl::host::HostOptions options() {
-    return isolated_options({plugin_dir(), test_plugin_dir()});
-}
+atl::host::HostOptions options() { return isolated_options({plugin_dir(), test_plugin_dir()}); }
 
 } // namespace
 
@@ -104,10 +103,10 @@ TEST(TerrainGLTest, MatchesGoldenImage) {
 // the heightmap's border only, outside this view).
 TEST(TerrainGLTest, GoldenFailsWhenAFeatureIsOffOrCoarser) {
     const std::vector<std::string> mutations = {
-        R"("mesh_resolution": 129, "height_scale": 10)",    // lower hills
-        R"("mesh_resolution": 65, "height_scale": 12)",     // a coarser grid
-        k_golden_params + R"(, "blend": 0.15)",             // a wider sand-to-grass transition
-        k_golden_params + R"(, "sand_level": 0.2)",         // the sand-to-grass boundary moved
+        R"("mesh_resolution": 129, "height_scale": 10)", // lower hills
+        R"("mesh_resolution": 65, "height_scale": 12)",  // a coarser grid
+        k_golden_params + R"(, "blend": 0.15)",          // a wider sand-to-grass transition
+        k_golden_params + R"(, "sand_level": 0.2)",      // the sand-to-grass boundary moved
         k_golden_params + R"(, "sun_direction": [0.6, 0.6, 0.35])",
         k_golden_params + R"(, "ambient_color": [0.1, 0.1, 0.1])", // less fill light
     };
@@ -174,9 +173,10 @@ namespace {
 // have a creator before culling, and terrain.draw reads scene.color.
 fs::path write_normals_scene(const std::string &name, uint32_t size, const std::string &params) {
     const fs::path p = work_dir() / (name + ".json");
-    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << size << R"(, "height": )" << size
-                     << R"(, "resource": "terrain.normals"}, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"heightmap": "analytic", )"
-                     << R"("world_size": 64, "height_scale": 16, )" << params << "}}}}";
+    std::ofstream(p)
+        << R"({"atoll_scene": 1, "output": {"width": )" << size << R"(, "height": )" << size
+        << R"(, "resource": "terrain.normals"}, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"heightmap": "analytic", )"
+        << R"("world_size": 64, "height_scale": 16, )" << params << "}}}}";
     return p;
 }
 
@@ -202,8 +202,9 @@ TEST(TerrainGLTest, NormalsOutputHoldsExactAnalyticNormalsAndMarksTheBorderBand)
         for (uint32_t x = 0; x < 128; ++x) {
             const float *p = image.at(x, y);
             const glm::dvec3 got(p[0], p[1], p[2]);
-            worst = std::max(worst, std::acos(std::min(1.0, glm::dot(got, exact_normal(x, y, 128, 16)) /
-                                                       glm::length(got))) * 180 / k_pi);
+            worst = std::max(worst,
+                             std::acos(std::min(1.0, glm::dot(got, exact_normal(x, y, 128, 16)) / glm::length(got))) *
+                                 180 / k_pi);
             const bool border = x < 4 || y < 4 || x >= 124 || y >= 124;
             ASSERT_EQ(p[3], border ? 0.5f : 1.0f) << x << "," << y;
         }
@@ -241,7 +242,8 @@ TEST(TerrainGLTest, FragmentAndVertexNormalsMatchTheAnalyticFieldAndQuantisation
     const auto coarse = error(R"("analytic_bits": 0, "normal_method": "central", "normal_stage": "vertex",
       "mesh_resolution": 17)");
     EXPECT_GT(coarse.interior.mean_deg, 5 * error(R"("analytic_bits": 0, "normal_method": "central",
-      "normal_stage": "fragment", "mesh_resolution": 17)").interior.mean_deg);
+      "normal_stage": "fragment", "mesh_resolution": 17)")
+                                                .interior.mean_deg);
 }
 
 TEST(TerrainGLTest, AnalyticNormalsOnAnotherHeightmapAreRefusedNamingTheFix) {
@@ -277,7 +279,8 @@ TEST(TerrainGLTest, HeightmapOverTheMaximumTextureSizeIsRefusedNamingFileSizeAnd
     LogCapture log;
     EXPECT_THROW(render(host, scene), std::runtime_error);
     EXPECT_TRUE(log.contains("heightmap 'scene:terrain.heightmap': 65623x1 texels is over this GL's "
-                             "GL_MAX_TEXTURE_SIZE of " + std::to_string(max_size) + "; resample it"))
+                             "GL_MAX_TEXTURE_SIZE of " +
+                             std::to_string(max_size) + "; resample it"))
         << log.all();
 }
 
@@ -329,7 +332,8 @@ TEST(TerrainGLTest, HeightmapPathsOutsideTheSceneFolderAreRefusedNamingThePath) 
 TEST(TerrainGLTest, SweepWithTheAngleMetricThroughTheCli) {
     const fs::path out = work_dir() / "sweep";
     const std::string scene = (source_dir() / "plugins/terrain/sweep/normals.json").string();
-    const auto r = run_atoll("sweep " + scene + " -o " + out.string() + " --size 64x64 --frames 1 --no-plot "
+    const auto r = run_atoll("sweep " + scene + " -o " + out.string() +
+                             " --size 64x64 --frames 1 --no-plot "
                              "--metric angle --set terrain.analytic_size=33 --set terrain.analytic_bits=0 "
                              "--knob terrain.mesh_resolution=ref:33 --knob terrain.normal_stage=ref:fragment "
                              "--knob terrain.normal_method=ref:analytic,central,central_clamp");
@@ -369,10 +373,13 @@ TEST(TerrainGLTest, BakedNormalsMatchTheCpuBuildOfTheSameGlsl) {
     atl::host::Host host(options());
     for (const char *method : {"seed", "central", "central_clamp"}) {
         SCOPED_TRACE(method);
-        const auto image = render(host, write_normals_scene("bake", size, std::string(R"("analytic_size": 17,
-          "analytic_bits": 0, "mesh_resolution": 17, "normal_stage": "vertex", "normal_method": ")") + method + "\""));
-        const auto m = static_cast<atl::terrain::NormalMethod>(std::string(method) == "seed" ? 0
-                                                               : std::string(method) == "central" ? 1 : 2);
+        const auto image = render(host, write_normals_scene("bake", size,
+                                                            std::string(R"("analytic_size": 17,
+          "analytic_bits": 0, "mesh_resolution": 17, "normal_stage": "vertex", "normal_method": ")") +
+                                                                method + "\""));
+        const auto m = static_cast<atl::terrain::NormalMethod>(std::string(method) == "seed"      ? 0
+                                                               : std::string(method) == "central" ? 1
+                                                                                                  : 2);
         auto cpu = [&](int x, int z) { return glm::dvec3(atl::terrain::normal_at(h, x, z, 64.0f, 16.0f, m)); };
         double worst = 0;
         for (uint32_t py = 0; py < size; ++py)
@@ -381,8 +388,9 @@ TEST(TerrainGLTest, BakedNormalsMatchTheCpuBuildOfTheSameGlsl) {
                 const int i = int(su), j = int(sw);
                 const double fx = su - i, fz = sw - j;
                 const glm::dvec3 expected =
-                    fx + fz <= 1 ? (1 - fx - fz) * cpu(i, j) + fx * cpu(i + 1, j) + fz * cpu(i, j + 1)
-                                 : (1 - fz) * cpu(i + 1, j) + (1 - fx) * cpu(i, j + 1) + (fx + fz - 1) * cpu(i + 1, j + 1);
+                    fx + fz <= 1
+                        ? (1 - fx - fz) * cpu(i, j) + fx * cpu(i + 1, j) + fz * cpu(i, j + 1)
+                        : (1 - fz) * cpu(i + 1, j) + (1 - fx) * cpu(i, j + 1) + (fx + fz - 1) * cpu(i + 1, j + 1);
                 const float *p = image.at(px, py);
                 const glm::dvec3 got(p[0], p[1], p[2]), e = glm::normalize(expected);
                 worst = std::max(worst, std::atan2(glm::length(glm::cross(got, e)), glm::dot(got, e)) * 180 / k_pi);

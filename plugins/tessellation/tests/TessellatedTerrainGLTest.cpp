@@ -21,7 +21,8 @@ namespace {
 const char *const k_top = R"({"position": [0, 25, 0.01], "target": [0, 0, 0], "fov_y_degrees": 55})";
 // Far enough that the whole terrain is inside the view and the sun's shadow volume.
 const char *const k_whole = R"({"position": [0, 70, 75], "target": [0, 0, 0], "fov_y_degrees": 55, "far": 500})";
-const char *const k_sun = R"(, "lighting": {"entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.55, 0.65]}]},
+const char *const k_sun =
+    R"(, "lighting": {"entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.55, 0.65]}]},
     "params": {"shadow_center": [0, 3, 0], "shadow_radius": 40}})";
 
 // terrain.draw shades deferred: one full-screen triangle after the surface's own primitives.
@@ -38,11 +39,13 @@ struct Frame {
 Frame render(const std::string &camera, bool tessellation, const std::string &lighting = "",
              std::vector<std::string> assignments = {}, int width = 160, int height = 90) {
     const fs::path p = fs::temp_directory_path() / ("atoll-tess-terrain-" + std::to_string(::getpid()) + ".json");
-    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << width << R"(, "height": )" << height
-                     << R"(}, "camera": )" << camera
-                     << R"(, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 129, "tess_patches": 8}})"
-                     << (tessellation ? R"(, "tessellation": {"params": {"quad": false, "near": 10, "far": 80, "max_level": 16}})" : "")
-                     << lighting << "}}";
+    std::ofstream(p)
+        << R"({"atoll_scene": 1, "output": {"width": )" << width << R"(, "height": )" << height << R"(}, "camera": )"
+        << camera
+        << R"(, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 129, "tess_patches": 8}})"
+        << (tessellation ? R"(, "tessellation": {"params": {"quad": false, "near": 10, "far": 80, "max_level": 16}})"
+                         : "")
+        << lighting << "}}";
     atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     for (const auto &a : assignments) host.apply_assignment(a);
@@ -69,7 +72,8 @@ size_t background_pixels(const atl::image::Image &im) {
     // The test clear plugin's flat colour, as scene.color holds it.
     static const auto clear = [] {
         const fs::path p = fs::temp_directory_path() / ("atoll-tess-clear-" + std::to_string(::getpid()) + ".json");
-        std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 1, "height": 1}, "plugins": {"org.atoll.test.clear": {}}})";
+        std::ofstream(p)
+            << R"({"atoll_scene": 1, "output": {"width": 1, "height": 1}, "plugins": {"org.atoll.test.clear": {}}})";
         atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
         host.apply_scene(atl::scene::load_scene_file(p.string()));
         host.render_frame(0.0, 0);
@@ -77,14 +81,16 @@ size_t background_pixels(const atl::image::Image &im) {
     }();
     size_t n = 0;
     for (size_t i = 0; i + 3 < im.pixels.size(); i += 4)
-        n += im.pixels[i] == clear.pixels[0] && im.pixels[i + 1] == clear.pixels[1] && im.pixels[i + 2] == clear.pixels[2];
+        n += im.pixels[i] == clear.pixels[0] && im.pixels[i + 1] == clear.pixels[1] &&
+             im.pixels[i + 2] == clear.pixels[2];
     return n;
 }
 
 size_t differing(const atl::image::Image &a, const atl::image::Image &b, float tolerance) {
     size_t n = 0;
     for (size_t i = 0; i < a.pixels.size(); i += 4)
-        n += std::abs(a.pixels[i] - b.pixels[i]) > tolerance || std::abs(a.pixels[i + 1] - b.pixels[i + 1]) > tolerance ||
+        n += std::abs(a.pixels[i] - b.pixels[i]) > tolerance ||
+             std::abs(a.pixels[i + 1] - b.pixels[i + 1]) > tolerance ||
              std::abs(a.pixels[i + 2] - b.pixels[i + 2]) > tolerance;
     return n;
 }
@@ -131,10 +137,12 @@ TEST(TessellatedTerrainGLTest, NoCrackPixelsInAnyMetricOrPartitionMode) {
 // the triangles the colour pass does, for the adaptive metrics too.
 TEST(TessellatedTerrainGLTest, ShadowMapsUseTheSameTessellation) {
     for (const char *metric : {"distance", "screen"}) {
-        const std::vector<std::string> set = {std::string("tessellation.metric=") + metric, "tessellation.target_pixels=6"};
+        const std::vector<std::string> set = {std::string("tessellation.metric=") + metric,
+                                              "tessellation.target_pixels=6"};
         const auto unlit = render(k_whole, true, "", set);
         const auto lit = render(k_whole, true, k_sun, set);
-        EXPECT_EQ(lit.primitives - k_resolve, 2 * (unlit.primitives - k_resolve)) << metric << ": colour + one shadow map";
+        EXPECT_EQ(lit.primitives - k_resolve, 2 * (unlit.primitives - k_resolve))
+            << metric << ": colour + one shadow map";
         for (float v : lit.image.pixels) ASSERT_TRUE(std::isfinite(v));
     }
     // And the shadows look like the plain terrain's (no acne from mismatched surfaces).

@@ -32,10 +32,10 @@ struct Frame {
 Frame render(const std::string &camera, std::vector<std::string> assignments = {}, const std::string &extra = "",
              int width = 160, int height = 90) {
     const fs::path p = fs::temp_directory_path() / ("atoll-tessellation-" + std::to_string(::getpid()) + ".json");
-    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << width << R"(, "height": )" << height
-                     << R"(}, "camera": )" << camera
-                     << R"(, "plugins": {"org.atoll.test.clear": {}, "tessellation": {"params": {"near": 10, "far": 40}})"
-                     << extra << "}}";
+    std::ofstream(p)
+        << R"({"atoll_scene": 1, "output": {"width": )" << width << R"(, "height": )" << height << R"(}, "camera": )"
+        << camera << R"(, "plugins": {"org.atoll.test.clear": {}, "tessellation": {"params": {"near": 10, "far": 40}})"
+        << extra << "}}";
     atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     for (const auto &a : assignments) host.apply_assignment(a);
@@ -58,7 +58,8 @@ size_t background_pixels(const atl::image::Image &im) {
     for (size_t i = 0; i + 3 < im.pixels.size(); i += 4) {
         const bool hole = im.pixels[i] == clear.pixels[0] && im.pixels[i + 1] == clear.pixels[1] &&
                           im.pixels[i + 2] == clear.pixels[2];
-        if (hole && std::getenv("TESS_DEBUG")) std::printf("hole at %zu, %zu\n", (i / 4) % im.width, (i / 4) / im.width);
+        if (hole && std::getenv("TESS_DEBUG"))
+            std::printf("hole at %zu, %zu\n", (i / 4) % im.width, (i / 4) / im.width);
         n += hole;
     }
     return n;
@@ -100,8 +101,9 @@ uint64_t expected_distance_triangles(int patches, float size, glm::vec3 eye, flo
     for (int j = 0; j < patches; ++j)
         for (int i = 0; i < patches; ++i) {
             const glm::vec3 c0 = corner(i, j), c1 = corner(i + 1, j), c2 = corner(i + 1, j + 1), c3 = corner(i, j + 1);
-            const float outer[4] = {atl::glsl::atoll_tess_edge_level(p, c0, c3), atl::glsl::atoll_tess_edge_level(p, c0, c1),
-                                    atl::glsl::atoll_tess_edge_level(p, c1, c2), atl::glsl::atoll_tess_edge_level(p, c3, c2)};
+            const float outer[4] = {
+                atl::glsl::atoll_tess_edge_level(p, c0, c3), atl::glsl::atoll_tess_edge_level(p, c0, c1),
+                atl::glsl::atoll_tess_edge_level(p, c1, c2), atl::glsl::atoll_tess_edge_level(p, c3, c2)};
             const glm::vec2 mid = glm::vec2(float(i) + 0.5f, float(j) + 0.5f) / float(patches);
             const glm::vec3 center((mid.x - 0.5f) * size, 0.0f, (mid.y - 0.5f) * size);
             total += integer_triangles(outer, atl::glsl::atoll_tess_inside_level(p, center, outer[1], outer[3]),
@@ -124,14 +126,18 @@ TEST(TessellationGLTest, DistanceMetricCountsMatchTheCpuAtKnownCameras) {
     struct Case {
         glm::vec3 eye;
         float near_d, far_d;
-    } cases[] = {{{0, 12, 0.01f}, 10, 40}, {{0, 9, 26}, 10, 40}, {{-15, 3, -15}, 5, 30}, {{0, 1e6f, 0}, 10, 40},
+    } cases[] = {{{0, 12, 0.01f}, 10, 40},
+                 {{0, 9, 26}, 10, 40},
+                 {{-15, 3, -15}, 5, 30},
+                 {{0, 1e6f, 0}, 10, 40},
                  {{0, 12, 0.01f}, 20, 20}};
     for (const auto &c : cases) {
         char camera[200];
-        std::snprintf(camera, sizeof camera, R"({"position": [%g, %g, %g], "target": [0, 0, 0.5], "up": [0, 0, -1], "far": 2e6})", c.eye.x,
+        std::snprintf(camera, sizeof camera,
+                      R"({"position": [%g, %g, %g], "target": [0, 0, 0.5], "up": [0, 0, -1], "far": 2e6})", c.eye.x,
                       c.eye.y, c.eye.z);
-        const auto f = render(camera, {"tessellation.partition=integer", "tessellation.cull=false", "tessellation.bump_height=0",
-                                       "tessellation.near=" + std::to_string(c.near_d),
+        const auto f = render(camera, {"tessellation.partition=integer", "tessellation.cull=false",
+                                       "tessellation.bump_height=0", "tessellation.near=" + std::to_string(c.near_d),
                                        "tessellation.far=" + std::to_string(c.far_d), "tessellation.max_level=24"});
         const uint64_t expected = expected_distance_triangles(8, 40.0f, c.eye, c.near_d, c.far_d, 1.0f, 24.0f);
         EXPECT_EQ(f.primitives, expected) << "eye " << c.eye.x << "," << c.eye.y << "," << c.eye.z;
@@ -142,10 +148,11 @@ TEST(TessellationGLTest, NoCrackPixelsInAnyMetricOrPartitionMode) {
     for (const char *metric : {"uniform", "distance", "screen", "deviation"})
         for (const char *partition : {"integer", "fractional_even", "fractional_odd"})
             for (const char *target : {"3", "20"}) {
-                const auto f = render(k_top, {std::string("tessellation.metric=") + metric,
-                                              std::string("tessellation.partition=") + partition,
-                                              std::string("tessellation.target_pixels=") + target,
-                                              "tessellation.max_level=" + std::string(target[0] == '3' ? "13" : "64")},
+                const auto f = render(k_top,
+                                      {std::string("tessellation.metric=") + metric,
+                                       std::string("tessellation.partition=") + partition,
+                                       std::string("tessellation.target_pixels=") + target,
+                                       "tessellation.max_level=" + std::string(target[0] == '3' ? "13" : "64")},
                                       "", 320, 180);
                 ASSERT_TRUE(finite(f.image));
                 EXPECT_GT(f.primitives, 0u);
@@ -157,13 +164,13 @@ TEST(TessellationGLTest, NoCrackPixelsInAnyMetricOrPartitionMode) {
 // no NaN). A dropped patch would show as fewer than 2 triangles for it, or as background.
 TEST(TessellationGLTest, StabilityCasesRenderAClosedSurface) {
     const std::vector<std::vector<std::string>> cases = {
-        {"tessellation.near=20", "tessellation.far=20"},                                  // near == far
-        {"tessellation.near=40", "tessellation.far=10"},                                  // near > far
-        {"tessellation.near=0", "tessellation.far=0"},                                    // both 0
-        {"tessellation.metric=screen", "tessellation.target_pixels=0.001"},               // factors over GL's maximum
-        {"tessellation.metric=screen", "tessellation.target_pixels=1000000"},             // factors below 1
-        {"tessellation.min_level=30", "tessellation.max_level=2"},                         // min above max
-        {"tessellation.bump_height=1000000", "tessellation.metric=screen"},                // huge displacement
+        {"tessellation.near=20", "tessellation.far=20"},                      // near == far
+        {"tessellation.near=40", "tessellation.far=10"},                      // near > far
+        {"tessellation.near=0", "tessellation.far=0"},                        // both 0
+        {"tessellation.metric=screen", "tessellation.target_pixels=0.001"},   // factors over GL's maximum
+        {"tessellation.metric=screen", "tessellation.target_pixels=1000000"}, // factors below 1
+        {"tessellation.min_level=30", "tessellation.max_level=2"},            // min above max
+        {"tessellation.bump_height=1000000", "tessellation.metric=screen"},   // huge displacement
     };
     for (const auto &c : cases) {
         auto all = c;
@@ -179,9 +186,10 @@ TEST(TessellationGLTest, StabilityCasesRenderAClosedSurface) {
 
 TEST(TessellationGLTest, CameraInsideAPatchAndFarAwayKeepEveryPatch) {
     // d = 0: the eye on an edge's midpoint and on a corner (the quad's corners sit 5 apart).
-    for (const char *camera : {R"({"position": [2.5, 0, 0], "target": [2.5, -1, 0.5]})",
-                               R"({"position": [0, 0, 0], "target": [0, -1, 0.5]})",
-                               R"({"position": [0, 1000000, 0.01], "target": [0, 0, 0], "up": [0, 0, -1], "far": 2e6})"})
+    for (const char *camera :
+         {R"({"position": [2.5, 0, 0], "target": [2.5, -1, 0.5]})",
+          R"({"position": [0, 0, 0], "target": [0, -1, 0.5]})",
+          R"({"position": [0, 1000000, 0.01], "target": [0, 0, 0], "up": [0, 0, -1], "far": 2e6})"})
         for (const char *metric : {"distance", "screen"}) {
             const auto f = render(camera, {std::string("tessellation.metric=") + metric, "tessellation.cull=false",
                                            "tessellation.bump_height=0"});
@@ -191,8 +199,9 @@ TEST(TessellationGLTest, CameraInsideAPatchAndFarAwayKeepEveryPatch) {
 }
 
 TEST(TessellationGLTest, ZeroAreaPatchesGiveTheMinimumLevelAndStayFinite) {
-    const auto f = render(k_top, {"tessellation.quad_size=0", "tessellation.bump_height=0", "tessellation.metric=screen", "tessellation.cull=false",
-                                  "tessellation.partition=integer"});
+    const auto f =
+        render(k_top, {"tessellation.quad_size=0", "tessellation.bump_height=0", "tessellation.metric=screen",
+                       "tessellation.cull=false", "tessellation.partition=integer"});
     ASSERT_TRUE(finite(f.image));
     EXPECT_EQ(f.primitives, 2u * 64u) << "zero-length edges: level 1, two triangles a patch, none dropped";
 }
@@ -222,14 +231,16 @@ TEST(TessellationGLTest, AdaptiveMetricsGenerateFewerTrianglesThanTheMaximumLeve
 
 TEST(TessellationGLTest, WireframeShowsTheTriangles) {
     const auto solid = render(k_oblique, {"tessellation.metric=uniform", "tessellation.max_level=4"});
-    const auto wire = render(k_oblique, {"tessellation.metric=uniform", "tessellation.max_level=4", "tessellation.wireframe=true"});
+    const auto wire =
+        render(k_oblique, {"tessellation.metric=uniform", "tessellation.max_level=4", "tessellation.wireframe=true"});
     EXPECT_EQ(solid.primitives, wire.primitives);
     const size_t bg_solid = background_pixels(solid.image), bg_wire = background_pixels(wire.image);
     EXPECT_GT(bg_wire, bg_solid + 1000) << "lines leave the background visible between them";
 }
 
 namespace {
-const std::string k_lit = R"(, "lighting": {"entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.55, 0.65]},
+const std::string k_lit =
+    R"(, "lighting": {"entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.55, 0.65]},
     {"name": "fill", "direction": [0.7, -0.45, -0.25], "intensity": 0.5, "shadows": false}]},
     "params": {"shadow_center": [0, 0, 0], "shadow_radius": 30}})";
 // Bit-exact on llvmpipe run to run; below the smallest mutation that must fail (see below).
@@ -244,8 +255,9 @@ TEST(TessellationGLTest, MatchesGoldenImages) {
                                     k_golden_max, k_golden_mean);
     std::printf("%s\n", lit.message.c_str());
     EXPECT_TRUE(lit.pass) << lit.message;
-    const auto wire = compare_golden(render(k_oblique, {"tessellation.wireframe=true", "tessellation.max_level=12"}, "", 320, 180).image,
-                                     source_dir() / k_wire_golden, k_golden_max, k_golden_mean);
+    const auto wire = compare_golden(
+        render(k_oblique, {"tessellation.wireframe=true", "tessellation.max_level=12"}, "", 320, 180).image,
+        source_dir() / k_wire_golden, k_golden_max, k_golden_mean);
     std::printf("%s\n", wire.message.c_str());
     EXPECT_TRUE(wire.pass) << wire.message;
 }
@@ -254,7 +266,7 @@ TEST(TessellationGLTest, GoldensFailWhenTheFeatureBreaks) {
     if (std::getenv("ATOLL_UPDATE_GOLDENS")) GTEST_SKIP();
     const std::vector<std::string> lit_mutations = {
         "lighting.directional_light[sun].shadows=false",
-        "tessellation.max_level=4",      // coarser everywhere: the bumps' silhouettes change
+        "tessellation.max_level=4", // coarser everywhere: the bumps' silhouettes change
         "tessellation.bump_height=1.7",
         "tessellation.quad_center=0,0.3,0",
     };
@@ -265,13 +277,15 @@ TEST(TessellationGLTest, GoldensFailWhenTheFeatureBreaks) {
         EXPECT_FALSE(r.pass) << m << " still matches the golden: " << r.message;
     }
     const std::vector<std::string> wire_mutations = {
-        "tessellation.partition=integer", "tessellation.partition=fractional_even", "tessellation.metric=screen",
-        "tessellation.metric=uniform",    "tessellation.near=12",                   "tessellation.far=35",
+        "tessellation.partition=integer", "tessellation.partition=fractional_even",
+        "tessellation.metric=screen",     "tessellation.metric=uniform",
+        "tessellation.near=12",           "tessellation.far=35",
         "tessellation.min_level=2",
     };
     for (const auto &m : wire_mutations) {
-        const auto r = compare_golden(render(k_oblique, {"tessellation.wireframe=true", "tessellation.max_level=12", m}, "", 320, 180).image,
-                                      source_dir() / k_wire_golden, k_golden_max, k_golden_mean, true);
+        const auto r = compare_golden(
+            render(k_oblique, {"tessellation.wireframe=true", "tessellation.max_level=12", m}, "", 320, 180).image,
+            source_dir() / k_wire_golden, k_golden_max, k_golden_mean, true);
         std::printf("wireframe mutation %s: %s\n", m.c_str(), r.message.c_str());
         EXPECT_FALSE(r.pass) << m << " still matches the golden: " << r.message;
     }
@@ -283,7 +297,8 @@ TEST(TessellationGLTest, NoTessellationShaderWithoutThePlugin) {
     const fs::path p = fs::temp_directory_path() / ("atoll-tess-absent-" + std::to_string(::getpid()) + ".json");
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 64, "height": 36},
       "camera": {"position": [0, 22, 58], "target": [0, 2, 0]},
-      "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 65}})" << k_lit << "}}";
+      "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 65}})"
+                     << k_lit << "}}";
     atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     host.render_frame(0.0, 0);

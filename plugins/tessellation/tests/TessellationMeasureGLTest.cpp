@@ -75,12 +75,13 @@ void expect_quality_order(const std::vector<std::vector<std::string>> &rows, con
     std::vector<double> error;
     for (size_t k = 0; k < rows.size(); ++k) {
         error.push_back(atl::metrics::rmse(measured[k].image, reference));
-        std::printf("%s%s,%llu,%.6f\n", prefix, label(rows[k]).c_str(), static_cast<unsigned long long>(measured[k].primitives),
-                    error.back());
+        std::printf("%s%s,%llu,%.6f\n", prefix, label(rows[k]).c_str(),
+                    static_cast<unsigned long long>(measured[k].primitives), error.back());
         ASSERT_TRUE(std::isfinite(error.back())) << label(rows[k]);
     }
     for (size_t k = 1; k < rows.size(); ++k) {
-        EXPECT_GT(measured[k].primitives, measured[k - 1].primitives) << label(rows[k]) << " after " << label(rows[k - 1]);
+        EXPECT_GT(measured[k].primitives, measured[k - 1].primitives)
+            << label(rows[k]) << " after " << label(rows[k - 1]);
         if (error[k - 1] > 0) {
             EXPECT_LT(error[k], error[k - 1]) << label(rows[k]) << " after " << label(rows[k - 1]);
         }
@@ -95,21 +96,27 @@ TEST(TessellationMeasureGLTest, ErrorAgainstPrimitives) {
     const auto reference =
         measure(*ground_host(w, h), {"tessellation.metric=uniform", "tessellation.max_level=" + std::to_string(top)});
     auto uniform = [](int level) {
-        return std::vector<std::string>{"tessellation.metric=uniform", "tessellation.max_level=" + std::to_string(level)};
+        return std::vector<std::string>{"tessellation.metric=uniform",
+                                        "tessellation.max_level=" + std::to_string(level)};
     };
     auto adaptive = [](const char *metric, const std::string &key, const char *value) {
-        return std::vector<std::string>{std::string("tessellation.metric=") + metric, "tessellation." + key + "=" + value};
+        return std::vector<std::string>{std::string("tessellation.metric=") + metric,
+                                        "tessellation." + key + "=" + value};
     };
     std::vector<std::vector<std::vector<std::string>>> metrics(4);
-    for (int level : full ? std::vector<int>{1, 2, 4, 8, 16, 32} : std::vector<int>{1, 4, 16}) metrics[0].push_back(uniform(level));
-    for (const char *far_d : full ? std::vector<const char *>{"20", "40", "80", "160", "320"} : std::vector<const char *>{"20", "80"}) {
+    for (int level : full ? std::vector<int>{1, 2, 4, 8, 16, 32} : std::vector<int>{1, 4, 16})
+        metrics[0].push_back(uniform(level));
+    for (const char *far_d :
+         full ? std::vector<const char *>{"20", "40", "80", "160", "320"} : std::vector<const char *>{"20", "80"}) {
         auto row = adaptive("distance", "far", far_d);
         row.insert(row.begin() + 1, "tessellation.near=5");
         metrics[1].push_back(row);
     }
-    for (const char *t : full ? std::vector<const char *>{"32", "16", "8", "4", "2", "1", "0.5"} : std::vector<const char *>{"16", "4"})
+    for (const char *t :
+         full ? std::vector<const char *>{"32", "16", "8", "4", "2", "1", "0.5"} : std::vector<const char *>{"16", "4"})
         metrics[2].push_back(adaptive("screen", "target_pixels", t));
-    for (const char *t : full ? std::vector<const char *>{"1.6", "0.8", "0.4", "0.2", "0.1", "0.05"} : std::vector<const char *>{"1.6", "0.4"})
+    for (const char *t : full ? std::vector<const char *>{"1.6", "0.8", "0.4", "0.2", "0.1", "0.05"}
+                              : std::vector<const char *>{"1.6", "0.4"})
         metrics[3].push_back(adaptive("deviation", "target_pixels", t));
     std::printf("%ux%u against uniform %d (%llu primitives)\nsetting,primitives,rmse\n", w, h, top,
                 static_cast<unsigned long long>(reference.primitives));

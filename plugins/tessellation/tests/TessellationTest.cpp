@@ -60,8 +60,12 @@ TEST(TessellationTest, DistanceRampIsTheSeedsWithAGuardedDenominator) {
 }
 
 TEST(TessellationTest, EveryMetricGivesAFactorInRangeOnExtremeInputs) {
-    const vec3 points[] = {vec3(0.0f, 5.0f, 20.0f) /* the eye */, vec3(1e6f, 0.0f, 0.0f), vec3(-1e6f, 1e6f, 0.0f),
-                           vec3(0.0f), vec3(1e-30f, 0.0f, 0.0f), vec3(3.0f, 1.0f, -2.0f)};
+    const vec3 points[] = {vec3(0.0f, 5.0f, 20.0f) /* the eye */,
+                           vec3(1e6f, 0.0f, 0.0f),
+                           vec3(-1e6f, 1e6f, 0.0f),
+                           vec3(0.0f),
+                           vec3(1e-30f, 0.0f, 0.0f),
+                           vec3(3.0f, 1.0f, -2.0f)};
     for (uint32_t metric : {tess::k_uniform, tess::k_distance, tess::k_screen, tess::k_deviation})
         for (float near_d : {0.0f, 10.0f, 80.0f})
             for (float far_d : {0.0f, 10.0f, 80.0f})
@@ -118,8 +122,11 @@ TEST(TessellationTest, DeviationMetricFollowsTheCurvature) {
     p.screen.x = 0.5f; // half a pixel of chord error
     const vec3 a(0.0f, 0.0f, -10.0f), b(4.0f, 0.0f, -10.0f);
     EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, 0.0f), 1.0f) << "a flat surface needs no subdivision";
-    EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, -1.0f), atoll_tess_screen_level(p, a, b) > 64.0f ? 64.0f
-              : atoll_tess_limit(atoll_tess_screen_level(p, a, b), 1.0f, 64.0f)) << "unknown curvature: the screen metric";
+    EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, -1.0f),
+              atoll_tess_screen_level(p, a, b) > 64.0f
+                  ? 64.0f
+                  : atoll_tess_limit(atoll_tess_screen_level(p, a, b), 1.0f, 64.0f))
+        << "unknown curvature: the screen metric";
     EXPECT_EQ(atoll_tess_surface_edge_level(p, a, b, k_nan), atoll_tess_surface_edge_level(p, a, b, -1.0f));
     // Four times the curvature, twice the segments; the chord error n segments leave is the target.
     const float n1 = atoll_tess_deviation_level(p, a, b, 0.01f), n4 = atoll_tess_deviation_level(p, a, b, 0.04f);

@@ -54,8 +54,9 @@ TEST(TonemapGLTest, LlvmpipeAgreesWithTheCpuCurves) {
         for (float ev : {-2.0f, 0.0f, 3.0f}) {
             for (float v : {0.0f, 0.125f, 0.5f, 1.0f}) {
                 const float gain = 4.0f;
-                const auto f = flat(v, gain, {std::string("tonemap.curve=") + k_curve_names[curve],
-                                              "tonemap.exposure_ev=" + std::to_string(ev)});
+                const auto f = flat(v, gain,
+                                    {std::string("tonemap.curve=") + k_curve_names[curve],
+                                     "tonemap.exposure_ev=" + std::to_string(ev)});
                 ASSERT_EQ(f.output, "display.color");
                 ASSERT_TRUE(f.image.display_encoded);
                 const float expected = atl::glsl::tonemap_display(atl::glsl::vec3(v * gain), ev, curve).x;
@@ -90,7 +91,8 @@ TEST(TonemapGLTest, ZeroHalfMaxInfinityAndNaN) {
 
 TEST(TonemapGLTest, ReadsPostColorWhenAPostEffectWritesIt) {
     // org.atoll.test.chain_post writes (2, 0.25, 0) into post.color over the harness's grey.
-    const auto f = render({"org.atoll.test.harness", "org.atoll.test.chain_post", "tonemap"}, {"tonemap.curve=reinhard"});
+    const auto f =
+        render({"org.atoll.test.harness", "org.atoll.test.chain_post", "tonemap"}, {"tonemap.curve=reinhard"});
     EXPECT_EQ(f.output, "display.color");
     ASSERT_EQ(f.stats.passes.size(), 3u);
     EXPECT_NEAR(f.image.pixels[0], byte(atl::glsl::linear_to_srgb(2.0f / 3.0f)), 0.6f / 255.0f);

@@ -37,7 +37,8 @@ const std::string k_dry_island = R"(
 const std::string k_island =
     k_dry_island + R"(, "water": {"params": {"level": 0.6, "wavelength": 6, "amplitude": 0.12, "steepness": 0.6}})";
 
-const std::string k_camera = R"({"position": [0, 14, 44], "target": [0, 1, 0], "fov_y_degrees": 55, "near": 0.5, "far": 500})";
+const std::string k_camera =
+    R"({"position": [0, 14, 44], "target": [0, 1, 0], "fov_y_degrees": 55, "near": 0.5, "far": 500})";
 
 std::unique_ptr<atl::host::Host> make_host(const std::string &plugins, const std::string &camera = k_camera) {
     const fs::path p = fs::temp_directory_path() / ("atoll-water-" + std::to_string(::getpid()) + ".json");
@@ -74,7 +75,8 @@ size_t differing(const atl::image::Image &a, const atl::image::Image &b, float b
     size_t n = 0;
     for (size_t i = 0; i < a.pixels.size(); i += 4)
         n += std::abs(a.pixels[i] - b.pixels[i]) + std::abs(a.pixels[i + 1] - b.pixels[i + 1]) +
-                 std::abs(a.pixels[i + 2] - b.pixels[i + 2]) > by;
+                 std::abs(a.pixels[i + 2] - b.pixels[i + 2]) >
+             by;
     return n;
 }
 void expect_finite(const atl::image::Image &im, const std::string &what) {
@@ -108,7 +110,8 @@ TEST(WaterGLTest, RepeatsAfterItsPeriodAtLateTimes) {
             EXPECT_LT(max_difference(a, b), 0.01f) << model << " at t = " << t;
         }
         // And the late image is the early one: nothing drifts with the magnitude of t.
-        const auto early = render(k_island, {m}, 0.5), late = render(k_island, {m}, 0.5 + std::round(1e9 / period) * period);
+        const auto early = render(k_island, {m}, 0.5),
+                   late = render(k_island, {m}, 0.5 + std::round(1e9 / period) * period);
         EXPECT_LT(max_difference(early, late), 0.02f) << model;
     }
 }
@@ -222,15 +225,18 @@ TEST(WaterGLTest, LevelsOfDetailLeaveNoCracks) {
     const auto clear = render(R"("org.atoll.test.clear": {})", {}, 0.0, across);
     for (const char *model : {"gerstner", "blend"})
         for (const char *lod : {"2", "6"}) {
-            const auto im = render(k_alone, {std::string("water.model=") + model, std::string("water.lod_distance=") + lod,
-                                             "water.amplitude=0.5"}, 0.7, across);
+            const auto im = render(
+                k_alone,
+                {std::string("water.model=") + model, std::string("water.lod_distance=") + lod, "water.amplitude=0.5"},
+                0.7, across);
             size_t background = 0;
             std::string where;
             for (uint32_t y = im.height / 2; y < im.height; ++y)
                 for (uint32_t x = 0; x < im.width; ++x) {
                     const size_t i = 4 * (size_t(y) * im.width + x);
                     if (std::abs(im.pixels[i] - clear.pixels[i]) + std::abs(im.pixels[i + 1] - clear.pixels[i + 1]) +
-                            std::abs(im.pixels[i + 2] - clear.pixels[i + 2]) < 1e-3f) {
+                            std::abs(im.pixels[i + 2] - clear.pixels[i + 2]) <
+                        1e-3f) {
                         ++background;
                         where += " (" + std::to_string(x) + ", " + std::to_string(y) + ")";
                     }
@@ -242,14 +248,16 @@ TEST(WaterGLTest, LevelsOfDetailLeaveNoCracks) {
 TEST(WaterGLTest, LitByEveryLightAndShadowed) {
     const auto lit = render(k_island);
     expect_finite(lit, "lit");
-    EXPECT_GT(differing(lit, render(k_island, {"-lighting.point_light[lagoon]"})), 50u) << "the point light's highlight";
+    EXPECT_GT(differing(lit, render(k_island, {"-lighting.point_light[lagoon]"})), 50u)
+        << "the point light's highlight";
     EXPECT_GT(differing(lit, render(k_island, {"lighting.directional_light[sun].shadows=false"})), 30u);
     EXPECT_GT(differing(lit, render(k_island, {"water.specular=0"})), 50u);
     // Shadows looked up per vertex: still shadowed, close to the per-fragment image.
     const auto per_vertex = render(k_island, {"water.shadow_stage=vertex"});
     expect_finite(per_vertex, "shadow_stage vertex");
     EXPECT_GT(differing(per_vertex, render(k_island, {"water.shadow_stage=vertex",
-                                                      "lighting.directional_light[sun].shadows=false"})), 30u);
+                                                      "lighting.directional_light[sun].shadows=false"})),
+              30u);
     EXPECT_GT(differing(lit, per_vertex, 0.005f), 0u);
     EXPECT_LT(differing(lit, per_vertex), 160u * 90u / 50) << "per-vertex shadows differ only at shadow edges";
 }
@@ -262,10 +270,13 @@ TEST(WaterGLTest, LightsComputedPerVertexStayLitAndShadowed) {
     for (const char *shadows : {"water.shadow_stage=fragment", "water.shadow_stage=vertex"}) {
         const auto per_vertex = render(k_island, {"water.light_stage=vertex", shadows});
         expect_finite(per_vertex, shadows);
+        EXPECT_GT(differing(per_vertex,
+                            render(k_island, {"water.light_stage=vertex", shadows, "-lighting.point_light[lagoon]"})),
+                  50u)
+            << shadows;
         EXPECT_GT(differing(per_vertex, render(k_island, {"water.light_stage=vertex", shadows,
-                                                          "-lighting.point_light[lagoon]"})), 50u) << shadows;
-        EXPECT_GT(differing(per_vertex, render(k_island, {"water.light_stage=vertex", shadows,
-                                                          "lighting.directional_light[sun].shadows=false"})), 30u)
+                                                          "lighting.directional_light[sun].shadows=false"})),
+                  30u)
             << shadows;
         EXPECT_GT(differing(lit, per_vertex, 0.001f), 0u) << shadows << ": not the per-fragment shader";
         EXPECT_LT(differing(lit, per_vertex), 160u * 90u / 50) << shadows;
@@ -327,9 +338,7 @@ namespace {
 constexpr float k_golden_max = 10.0f;
 constexpr double k_golden_mean = 0.1;
 const double k_golden_times[] = {0.0, 1.5};
-fs::path golden(int k) {
-    return source_dir() / ("plugins/water/tests/golden/water_t" + std::to_string(k) + ".png");
-}
+fs::path golden(int k) { return source_dir() / ("plugins/water/tests/golden/water_t" + std::to_string(k) + ".png"); }
 } // namespace
 
 TEST(WaterGLTest, MatchesGoldenImagesAtTwoTimes) {
@@ -361,13 +370,14 @@ TEST(WaterGLTest, GoldensFailWhenTheFeatureBreaks) {
     };
     for (int k = 0; k < 2; ++k)
         for (const auto &m : mutations) {
-            const auto r = compare_golden(render(k_island, m, k_golden_times[k]), golden(k), k_golden_max,
-                                          k_golden_mean, true);
+            const auto r =
+                compare_golden(render(k_island, m, k_golden_times[k]), golden(k), k_golden_max, k_golden_mean, true);
             std::printf("t = %g, mutation %s: %s\n", k_golden_times[k], m[0].c_str(), r.message.c_str());
             EXPECT_FALSE(r.pass) << m[0] << " still matches golden " << k << ": " << r.message;
         }
     // The other time's image must not match either: the goldens pin the animation.
-    const auto r = compare_golden(render(k_island, {}, k_golden_times[1]), golden(0), k_golden_max, k_golden_mean, true);
+    const auto r =
+        compare_golden(render(k_island, {}, k_golden_times[1]), golden(0), k_golden_max, k_golden_mean, true);
     EXPECT_FALSE(r.pass) << r.message;
 }
 
@@ -379,8 +389,8 @@ TEST(WaterGLTest, SceneRendersAndAnimatesThroughTheCli) {
     std::vector<atl::image::Image> frames;
     for (const char *t : {"0", "2.5"}) {
         const fs::path out = dir / (std::string("t") + t + ".png");
-        const auto r = run_atoll("render " + (source_dir() / "scenes/water.json").string() + " --size 160x90 --time " + t +
-                                 " -o " + out.string() + " --plugin-dir " + plugin_dir().string());
+        const auto r = run_atoll("render " + (source_dir() / "scenes/water.json").string() + " --size 160x90 --time " +
+                                 t + " -o " + out.string() + " --plugin-dir " + plugin_dir().string());
         ASSERT_EQ(r.status, 0) << r.output;
         frames.push_back(atl::image::read_image(out.string()));
     }

@@ -42,8 +42,9 @@ struct Blend {
         const size_t n = maps.size() / 2;
         for (size_t i = 0; i < n; ++i) m0 += g::cosine_term(p, maps[i]), m1 += g::cosine_term(p, maps[n + i]);
         const glm::vec3 a = g::lattice_noise(p * inv_cell, seed);
-        return g::blend_height(m0, m1, t, glm::vec3(amin + (amax - amin) * a.x, (amax - amin) * inv_cell * a.y,
-                                                    (amax - amin) * inv_cell * a.z));
+        return g::blend_height(
+            m0, m1, t,
+            glm::vec3(amin + (amax - amin) * a.x, (amax - amin) * inv_cell * a.y, (amax - amin) * inv_cell * a.z));
     }
     glm::vec3 normal_fd(glm::vec2 p, float d) const {
         return g::height_normal_fd(field(p - glm::vec2(d, 0)).x, field(p + glm::vec2(d, 0)).x,
@@ -109,7 +110,8 @@ TEST(WaterMathTest, PhasesWrapInDoubleAndRepeat) {
     const auto waves = gerstner_waves(s);
     for (double t : {0.0, 1e6, 1e9}) {
         for (const auto &w : waves) {
-            const double a = wrapped_phase(w, t, s.repeat_period), b = wrapped_phase(w, t + s.repeat_period, s.repeat_period);
+            const double a = wrapped_phase(w, t, s.repeat_period),
+                         b = wrapped_phase(w, t + s.repeat_period, s.repeat_period);
             EXPECT_GE(a, 0.0);
             EXPECT_LT(a, k_tau);
             EXPECT_LT(std::min(std::abs(a - b), k_tau - std::abs(a - b)), 1e-5) << t;

@@ -21,8 +21,8 @@ public:
         color_ = host.add_vec3("color", ATOLL_PARAM_COLOR, {1.0f, 0.6f, 0.2f}, 0.0, 16.0, "Colour of the rings.");
         rings_ = host.add_int("rings", 4, 1, 64, "Rings from the centre to the nearest edge.");
         // shaders/ is relative to the plugin's resource folder; atoll/common.glsl is the SDK's.
-        program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/hello.vert"},
-                                       {ATOLL_STAGE_FRAGMENT, "shaders/hello.frag"}});
+        program_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/hello.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/hello.frag"}});
         glCreateVertexArrays(1, &vao_);
         host.add_pass({"hello.rings", {}, {"scene.color"}}, [this](const atl::PassContext &ctx) { draw(ctx); });
         // A custom panel: drawn by the viewer through the host's widget table, never ImGui.
@@ -44,8 +44,8 @@ private:
         glProgramUniform1f(program_, glGetUniformLocation(program_, "u_rings"),
                            static_cast<float>(host().get_int(rings_)));
         glProgramUniform1i(program_, glGetUniformLocation(program_, "u_invert"), invert_);
-        glProgramUniform2f(program_, glGetUniformLocation(program_, "u_viewport"),
-                           static_cast<float>(ctx.width()), static_cast<float>(ctx.height()));
+        glProgramUniform2f(program_, glGetUniformLocation(program_, "u_viewport"), static_cast<float>(ctx.width()),
+                           static_cast<float>(ctx.height()));
         glDisable(GL_DEPTH_TEST);
         glUseProgram(program_);
         glBindVertexArray(vao_);

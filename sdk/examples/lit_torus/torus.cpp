@@ -21,8 +21,8 @@ namespace {
 class Torus final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"com.example.torus", "Lit torus", 1, 0, 0,
-                "A torus lit and shadowed through the SDK's lighting contract."};
+        return {
+            "com.example.torus", "Lit torus", 1, 0, 0, "A torus lit and shadowed through the SDK's lighting contract."};
     }
 
     explicit Torus(atl::Host &host) : Plugin(host) {
@@ -35,8 +35,8 @@ public:
         color_ = host.add_vec3("color", ATOLL_PARAM_COLOR, {0.9f, 0.6f, 0.2f}, 0, 64, "Albedo.");
         casts_ = host.add_bool("casts_shadows", true, "Drawn into the lighting plugin's shadow maps.");
         build_mesh();
-        depth_program_ = host.build_program({{ATOLL_STAGE_VERTEX, "shaders/torus.vert"},
-                                             {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
+        depth_program_ = host.build_program(
+            {{ATOLL_STAGE_VERTEX, "shaders/torus.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
 
         // The contract's resources as optional reads: ordered after the lighting plugin's
         // passes when one is loaded, ignored when none is.
@@ -45,9 +45,9 @@ public:
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             const auto config = atl::lighting::features(ctx);
             const GLuint program = variants_.get(config, [&](const std::string &defines) {
-                return this->host().build_program({{ATOLL_STAGE_VERTEX, "shaders/torus.vert"},
-                                                   {ATOLL_STAGE_FRAGMENT, "shaders/torus.frag"}},
-                                                  defines);
+                return this->host().build_program(
+                    {{ATOLL_STAGE_VERTEX, "shaders/torus.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/torus.frag"}},
+                    defines);
             });
             bindings_.bind(ctx, config); // refuses a light list of another layout version
             // The pass turns on what it needs and turns it off again (the GL state contract); in
@@ -60,8 +60,9 @@ public:
         // The shadow pass draws every depth-phase drawable with the light's camera; the box lets
         // it fit the shadow volume to what casts.
         host.add_drawable(
-            "torus.caster", ATOLL_PHASE_DEPTH, [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); },
-            {}, {}, 0, [this](const atoll_draw_context &, auto &mn, auto &mx) { return bounds(mn, mx); });
+            "torus.caster", ATOLL_PHASE_DEPTH,
+            [this](const atoll_draw_context &dc) { draw(*dc.camera, depth_program_, false); }, {}, {}, 0,
+            [this](const atoll_draw_context &, auto &mn, auto &mx) { return bounds(mn, mx); });
     }
 
     ~Torus() override {

@@ -26,10 +26,13 @@ public:
         background_ = host.add_vec3("background", ATOLL_PARAM_COLOR, {0, 0, 0}, 0, 16, "Colour between the markers.");
         // What a scene has any number of: an entity kind, and the parameters each one has.
         marker_ = host.add_entity_kind("marker", 256, "A filled square on the screen.");
-        x_ = host.add_entity_parameter(marker_, atl::float_param("x", 0.5, 0, 1, "Centre: 0 at the left edge, 1 at the right."));
-        y_ = host.add_entity_parameter(marker_, atl::float_param("y", 0.5, 0, 1, "Centre: 0 at the top edge, 1 at the bottom."));
+        x_ = host.add_entity_parameter(marker_,
+                                       atl::float_param("x", 0.5, 0, 1, "Centre: 0 at the left edge, 1 at the right."));
+        y_ = host.add_entity_parameter(marker_,
+                                       atl::float_param("y", 0.5, 0, 1, "Centre: 0 at the top edge, 1 at the bottom."));
         size_ = host.add_entity_parameter(marker_, atl::int_param("size", 16, 1, 4096, "Edge length in pixels."));
-        color_ = host.add_entity_parameter(marker_, atl::vec3_param("color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 16, "Fill colour."));
+        color_ = host.add_entity_parameter(
+            marker_, atl::vec3_param("color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 16, "Fill colour."));
         host.add_pass({"markers.draw", {}, {"scene.color"}}, [this](const atl::PassContext &ctx) { draw(ctx); });
     }
 

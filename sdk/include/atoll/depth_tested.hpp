@@ -56,7 +56,8 @@ public:
             const GLenum status = glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER);
             if (status != GL_FRAMEBUFFER_COMPLETE)
                 throw atl::Error("scene.color and scene.depth do not form a complete framebuffer (GL status " +
-                                 std::to_string(status) + ") for a pass depth-tested against the opaque scene; "
+                                 std::to_string(status) +
+                                 ") for a pass depth-tested against the opaque scene; "
                                  "they must share one size");
             color_ = color, depth_ = depth;
         }
@@ -79,7 +80,7 @@ public:
 private:
     GLuint fbo_ = 0, copy_ = 0;
     GLuint color_ = 0, depth_ = 0; // what fbo_ attaches
-    GLint w_ = 0, h_ = 0;           // copy_'s size
+    GLint w_ = 0, h_ = 0;          // copy_'s size
 };
 
 } // namespace atl

@@ -80,9 +80,7 @@ struct ClusterHeader {
     float slicing[4];          // near, slices / log2(far / near), 0, 0
     uint32_t dims[4];          // tiles across, tiles up, depth slices, words per cell
 
-    static constexpr uint64_t bytes_for(const uint32_t d[4]) {
-        return 112u + uint64_t(d[0]) * d[1] * d[2] * d[3] * 4u;
-    }
+    static constexpr uint64_t bytes_for(const uint32_t d[4]) { return 112u + uint64_t(d[0]) * d[1] * d[2] * d[3] * 4u; }
 };
 static_assert(sizeof(ClusterHeader) == 112);
 
@@ -112,9 +110,9 @@ constexpr uint32_t k_max_specialized_lights = 16;
 
 // What the lighting offers this frame: which resources, and how many lights of each sort.
 struct Config {
-    unsigned flags = 0;     // Feature bits
-    uint32_t lights = 0;    // in lights.data
-    uint32_t shadowed = 0;  // the first `shadowed` lights cast, one layer of shadow.maps each
+    unsigned flags = 0;    // Feature bits
+    uint32_t lights = 0;   // in lights.data
+    uint32_t shadowed = 0; // the first `shadowed` lights cast, one layer of shadow.maps each
     bool operator<(const Config &o) const {
         return flags != o.flags ? flags < o.flags : lights != o.lights ? lights < o.lights : shadowed < o.shadowed;
     }
@@ -193,7 +191,8 @@ inline std::string defines(const Config &c) {
 // One program per light configuration, built lazily by `build(defines)` and kept.
 class Variants {
 public:
-    template <class Build> GLuint get(const Config &c, Build &&build) {
+    template <class Build>
+    GLuint get(const Config &c, Build &&build) {
         Config key = c;
         if (!specialised(key)) key.lights = UINT32_MAX, key.shadowed = uniform_capacity(c); // generic, per capacity
         GLuint &p = programs_[key];
@@ -221,15 +220,17 @@ public:
                 Header head{};
                 glGetNamedBufferSubData(buffer, 0, sizeof head, &head);
                 if (head.layout_version != k_layout_version)
-                    throw atl::Error("lights.data has light-list layout version " + std::to_string(head.layout_version) +
-                                     ", but this plugin reads version " + std::to_string(k_layout_version) +
+                    throw atl::Error("lights.data has light-list layout version " +
+                                     std::to_string(head.layout_version) + ", but this plugin reads version " +
+                                     std::to_string(k_layout_version) +
                                      "; rebuild it against the SDK of the lighting plugin in use");
                 checked_ = buffer;
             }
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_binding, buffer);
             bind_uniform(buffer, c);
         }
-        if (c.flags & k_clusters) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_cluster_binding, ctx.buffer("lights.clusters"));
+        if (c.flags & k_clusters)
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_cluster_binding, ctx.buffer("lights.clusters"));
         if (!(c.flags & k_shadows)) return;
         if (!sampler_) {
             glCreateSamplers(1, &sampler_);
@@ -277,9 +278,9 @@ private:
     }
 
     GLuint sampler_ = 0;
-    GLuint uniform_ = 0;           // the generic variants' block
+    GLuint uniform_ = 0;            // the generic variants' block
     uint32_t uniform_capacity_ = 0; // its light array's size
-    GLuint checked_ = 0; // the light buffer whose layout version was checked
+    GLuint checked_ = 0;            // the light buffer whose layout version was checked
 };
 
 } // namespace atl::lighting

@@ -54,7 +54,8 @@ struct EntityKind {
 };
 
 // Zero-initialised descriptor of the given type with its struct_size set.
-template <class T> T desc() {
+template <class T>
+T desc() {
     T d;
     std::memset(&d, 0, sizeof d);
     d.struct_size = static_cast<uint32_t>(sizeof d);
@@ -88,9 +89,8 @@ inline atoll_param_desc bool_param(const char *name, bool def, const char *descr
     d.default_value.i = def ? 1 : 0;
     return d;
 }
-inline atoll_param_desc vec3_param(const char *name, atoll_param_type type, std::array<float, 3> def,
-                                   double min = 0, double max = 0, const char *description = nullptr,
-                                   uint32_t flags = 0) {
+inline atoll_param_desc vec3_param(const char *name, atoll_param_type type, std::array<float, 3> def, double min = 0,
+                                   double max = 0, const char *description = nullptr, uint32_t flags = 0) {
     auto d = float_param(name, 0.0, min, max, description, flags);
     d.type = type;
     for (int k = 0; k < 3; ++k) d.default_value.v[k] = def[k];
@@ -118,7 +118,8 @@ inline atoll_param_desc renamed_from(atoll_param_desc d, const char *const *alia
 // Makes `d` a quality knob: `atoll sweep` measures each of the `sweep` settings (a static
 // array, read when the parameter is added) against `reference`, which is stored as the
 // parameter's type holds it (a float's .f, an int's, enum's or bool's .i).
-template <size_t N> atoll_param_desc quality_knob(atoll_param_desc d, double reference, const double (&sweep)[N]) {
+template <size_t N>
+atoll_param_desc quality_knob(atoll_param_desc d, double reference, const double (&sweep)[N]) {
     d.flags |= ATOLL_PARAM_QUALITY_KNOB;
     if (d.type == ATOLL_PARAM_FLOAT) d.reference_value.f = reference;
     else d.reference_value.i = static_cast<int64_t>(reference);
@@ -130,7 +131,8 @@ template <size_t N> atoll_param_desc quality_knob(atoll_param_desc d, double ref
 namespace detail {
 // Typed reads over a class's get(Param) -> atoll_value, shared by the plugin's own parameters
 // (Host) and an entity's (Entity).
-template <class Self> class Getters {
+template <class Self>
+class Getters {
 public:
     double get_float(Param p) const { return self().get(p).f; }
     int64_t get_int(Param p) const { return self().get(p).i; }
@@ -145,7 +147,8 @@ private:
 };
 
 // Runs f, converting any exception to a status and logging it through `log`.
-template <class Log, class F> atoll_status guarded(Log &&log, const char *where, F &&f) noexcept {
+template <class Log, class F>
+atoll_status guarded(Log &&log, const char *where, F &&f) noexcept {
     try {
         f();
         return ATOLL_OK;
@@ -195,9 +198,7 @@ public:
     uint32_t instance() const {
         return c_->struct_size >= offsetof(atoll_pass_context, instance) + sizeof(c_->instance) ? c_->instance : 0;
     }
-    uint32_t texture(const char *resource) const {
-        return c_->services->texture(c_, resource);
-    }
+    uint32_t texture(const char *resource) const { return c_->services->texture(c_, resource); }
     // 0 on a host older than the buffer service, like an absent resource.
     uint32_t buffer(const char *resource) const {
         const auto *s = c_->services;
@@ -293,20 +294,19 @@ private:
 class Host : public detail::Getters<Host> {
 public:
     Host(atoll_host *host, atoll_get_suite_fn get_suite) : host_(host) {
-        core_ = static_cast<const atoll_core_suite_v1 *>(
-            get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
+        core_ = static_cast<const atoll_core_suite_v1 *>(get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
         // v2 adds entity kinds; a v1 host still runs every plugin that declares none.
         registry_v2_ = static_cast<const atoll_registry_suite_v2 *>(get_suite(ATOLL_SUITE_REGISTRY, 2));
         registry_ = registry_v2_ ? reinterpret_cast<const atoll_registry_suite_v1 *>(registry_v2_)
                                  : static_cast<const atoll_registry_suite_v1 *>(get_suite(ATOLL_SUITE_REGISTRY, 1));
-        entities_ = static_cast<const atoll_entities_suite_v1 *>(
-            get_suite(ATOLL_SUITE_ENTITIES, ATOLL_SUITE_ENTITIES_VERSION));
+        entities_ =
+            static_cast<const atoll_entities_suite_v1 *>(get_suite(ATOLL_SUITE_ENTITIES, ATOLL_SUITE_ENTITIES_VERSION));
         // v2 adds STRING parameters; a v1 host still runs every plugin that declares none.
         params_v2_ = static_cast<const atoll_params_suite_v2 *>(get_suite(ATOLL_SUITE_PARAMS, 2));
         params_ = params_v2_ ? reinterpret_cast<const atoll_params_suite_v1 *>(params_v2_)
                              : static_cast<const atoll_params_suite_v1 *>(get_suite(ATOLL_SUITE_PARAMS, 1));
-        shaders_ = static_cast<const atoll_shaders_suite_v1 *>(
-            get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION));
+        shaders_ =
+            static_cast<const atoll_shaders_suite_v1 *>(get_suite(ATOLL_SUITE_SHADERS, ATOLL_SUITE_SHADERS_VERSION));
         // Optional: older hosts lack it, and only plugins that read images need it; v2 adds
         // decoding from memory.
         images_v2_ = static_cast<const atoll_images_suite_v2 *>(get_suite(ATOLL_SUITE_IMAGES, 2));
@@ -323,9 +323,7 @@ public:
     Host &operator=(const Host &) = delete;
 
     atoll_host *raw() const { return host_; }
-    void log(atoll_log_level level, const std::string &message) const {
-        core_->log(host_, level, message.c_str());
-    }
+    void log(atoll_log_level level, const std::string &message) const { core_->log(host_, level, message.c_str()); }
     void info(const std::string &m) const { log(ATOLL_LOG_INFO, m); }
     void warn(const std::string &m) const { log(ATOLL_LOG_WARNING, m); }
     void error(const std::string &m) const { log(ATOLL_LOG_ERROR, m); }
@@ -337,20 +335,19 @@ public:
         check(registry_->add_parameter(host_, &d, &p.id), "add_parameter", d.name);
         return p;
     }
-    Param add_float(const char *name, double def, double min, double max,
-                    const char *description = nullptr, uint32_t flags = 0) {
+    Param add_float(const char *name, double def, double min, double max, const char *description = nullptr,
+                    uint32_t flags = 0) {
         return add_parameter(float_param(name, def, min, max, description, flags));
     }
-    Param add_int(const char *name, int64_t def, int64_t min, int64_t max,
-                  const char *description = nullptr, uint32_t flags = 0) {
+    Param add_int(const char *name, int64_t def, int64_t min, int64_t max, const char *description = nullptr,
+                  uint32_t flags = 0) {
         return add_parameter(int_param(name, def, min, max, description, flags));
     }
     Param add_bool(const char *name, bool def, const char *description = nullptr) {
         return add_parameter(bool_param(name, def, description));
     }
-    Param add_vec3(const char *name, atoll_param_type type, std::array<float, 3> def,
-                   double min = 0, double max = 0, const char *description = nullptr,
-                   uint32_t flags = 0) {
+    Param add_vec3(const char *name, atoll_param_type type, std::array<float, 3> def, double min = 0, double max = 0,
+                   const char *description = nullptr, uint32_t flags = 0) {
         return add_parameter(vec3_param(name, type, def, min, max, description, flags));
     }
 
@@ -429,8 +426,8 @@ public:
     }
     uint64_t params_generation() const { return params_->generation(host_); }
 
-    void add_resource(const char *name, atoll_format format, float scale = 1.0f,
-                      uint32_t width = 0, uint32_t height = 0, uint32_t flags = 0) {
+    void add_resource(const char *name, atoll_format format, float scale = 1.0f, uint32_t width = 0,
+                      uint32_t height = 0, uint32_t flags = 0) {
         auto d = desc<atoll_resource_desc>();
         d.name = name;
         d.format = format;
@@ -524,9 +521,8 @@ public:
     /* The box of what the drawable draws now; false when it draws nothing (see get_bounds). */
     using BoundsFn = std::function<bool(const atoll_draw_context &, std::array<float, 3> &bounds_min,
                                         std::array<float, 3> &bounds_max)>;
-    void add_drawable(const std::string &name, uint32_t phases, DrawFn fn,
-                      std::array<float, 3> bounds_min = {}, std::array<float, 3> bounds_max = {},
-                      uint32_t flags = 0, BoundsFn bounds = {}) {
+    void add_drawable(const std::string &name, uint32_t phases, DrawFn fn, std::array<float, 3> bounds_min = {},
+                      std::array<float, 3> bounds_max = {}, uint32_t flags = 0, BoundsFn bounds = {}) {
         auto entry = std::make_unique<DrawEntry>();
         entry->self = this;
         entry->name = name;
@@ -597,8 +593,7 @@ public:
             sources.push_back(s);
         }
         uint32_t program = 0;
-        if (shaders_->build_program(host_, sources.data(), static_cast<uint32_t>(sources.size()),
-                                    &program) != ATOLL_OK)
+        if (shaders_->build_program(host_, sources.data(), static_cast<uint32_t>(sources.size()), &program) != ATOLL_OK)
             throw Error("shader program failed to build (errors above)");
         return program;
     }
@@ -611,8 +606,7 @@ public:
                         ATOLL_ERROR_UNSUPPORTED);
         Image image(host_, images_);
         const atoll_status s = images_->load(host_, path.c_str(), channel, &image.raw_);
-        if (s != ATOLL_OK)
-            throw Error(image.raw_.error ? image.raw_.error : "image '" + path + "' failed to load", s);
+        if (s != ATOLL_OK) throw Error(image.raw_.error ? image.raw_.error : "image '" + path + "' failed to load", s);
         return image;
     }
 
@@ -625,7 +619,8 @@ public:
             throw Error("the host cannot decode images from memory (atoll.images version 2); update the host",
                         ATOLL_ERROR_UNSUPPORTED);
         Image image(host_, images_);
-        const atoll_status s = images_v2_->load_memory(host_, data, size, name.c_str(), channel, max_pixels, &image.raw_);
+        const atoll_status s =
+            images_v2_->load_memory(host_, data, size, name.c_str(), channel, max_pixels, &image.raw_);
         if (s != ATOLL_OK) throw Error(image.raw_.error ? image.raw_.error : name + ": the image failed to decode", s);
         return image;
     }
@@ -684,11 +679,13 @@ private:
 
     // Runs a callback of one of this host's entries (a pass, drawable, panel or resource): what it
     // throws is logged under `where` and becomes an error status.
-    template <class Entry, class F> static atoll_status guard(Entry *e, const std::string &where, F &&f) {
+    template <class Entry, class F>
+    static atoll_status guard(Entry *e, const std::string &where, F &&f) {
         return detail::guarded([e](const std::string &m) { e->self->error(m); }, where.c_str(), std::forward<F>(f));
     }
     // The same for a callback that answers a value: `fallback` when it throws.
-    template <class Entry, class T, class F> static T guarded_value(Entry *e, T fallback, F &&f) {
+    template <class Entry, class T, class F>
+    static T guarded_value(Entry *e, T fallback, F &&f) {
         T out = fallback;
         guard(e, e->name, [&] { out = f(); });
         return out;
@@ -747,7 +744,8 @@ private:
 
 namespace detail {
 // Per-library state behind the generated entry point.
-template <class P> struct Entry {
+template <class P>
+struct Entry {
     static inline atoll_get_suite_fn get_suite = nullptr;
     struct Instance {
         std::unique_ptr<Host> host;
@@ -756,17 +754,17 @@ template <class P> struct Entry {
 
     static void log_raw(atoll_host *host, const std::string &message) {
         if (!get_suite) return;
-        auto core = static_cast<const atoll_core_suite_v1 *>(
-            get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
+        auto core = static_cast<const atoll_core_suite_v1 *>(get_suite(ATOLL_SUITE_CORE, ATOLL_SUITE_CORE_VERSION));
         if (core) core->log(host, ATOLL_LOG_ERROR, message.c_str());
     }
 
     static atoll_status init(atoll_host *h, void **user) {
         auto instance = std::make_unique<Instance>();
-        atoll_status s = guarded([h](const std::string &m) { log_raw(h, m); }, "init", [&] {
-            instance->host = std::make_unique<Host>(h, get_suite);
-            instance->plugin = std::make_unique<P>(*instance->host);
-        });
+        atoll_status s = guarded([h](const std::string &m) { log_raw(h, m); }, "init",
+                                 [&] {
+                                     instance->host = std::make_unique<Host>(h, get_suite);
+                                     instance->plugin = std::make_unique<P>(*instance->host);
+                                 });
         if (s == ATOLL_OK) *user = instance.release();
         return s;
     }
@@ -774,15 +772,12 @@ template <class P> struct Entry {
     static void shutdown(void *user) {
         auto *instance = static_cast<Instance *>(user);
         atoll_host *h = instance->host ? instance->host->raw() : nullptr;
-        guarded([h](const std::string &m) { log_raw(h, m); }, "shutdown", [&] {
-            instance->plugin.reset();
-        });
+        guarded([h](const std::string &m) { log_raw(h, m); }, "shutdown", [&] { instance->plugin.reset(); });
         delete instance;
     }
 
     static atoll_status negotiate(atoll_negotiation *n, const PluginInfo &meta) noexcept {
-        if (!n || n->struct_size < offsetof(atoll_negotiation, info) + sizeof(n->info))
-            return ATOLL_ERROR_INVALID;
+        if (!n || n->struct_size < offsetof(atoll_negotiation, info) + sizeof(n->info)) return ATOLL_ERROR_INVALID;
         static std::vector<const char *> depends, provides;
         static atoll_plugin_info info;
         depends = meta.depends;
@@ -802,8 +797,7 @@ template <class P> struct Entry {
         info.shutdown = &shutdown;
         n->info = &info;
         n->abi_version = ATOLL_ABI_VERSION;
-        if (ATOLL_ABI_VERSION < n->host_abi_min || ATOLL_ABI_VERSION > n->host_abi_max)
-            return ATOLL_ERROR_ABI;
+        if (ATOLL_ABI_VERSION < n->host_abi_min || ATOLL_ABI_VERSION > n->host_abi_max) return ATOLL_ERROR_ABI;
         get_suite = n->get_suite;
         return ATOLL_OK;
     }
@@ -821,10 +815,10 @@ template <class P> struct Entry {
 
 // Defines the plugin's entry point. CLASS derives from atl::Plugin and has a static
 // `atl::PluginInfo info()`.
-#define ATOLL_PLUGIN(CLASS)                                                                      \
-    extern "C" ATOLL_EXPORT atoll_status ATOLL_DETAIL_ENTRY_NAME(atoll_negotiation *n) {       \
-        static const ::atl::PluginInfo meta = CLASS::info();                                   \
-        return ::atl::detail::Entry<CLASS>::negotiate(n, meta);                                \
+#define ATOLL_PLUGIN(CLASS)                                                                                            \
+    extern "C" ATOLL_EXPORT atoll_status ATOLL_DETAIL_ENTRY_NAME(atoll_negotiation *n) {                               \
+        static const ::atl::PluginInfo meta = CLASS::info();                                                           \
+        return ::atl::detail::Entry<CLASS>::negotiate(n, meta);                                                        \
     }
 
 #endif // ATOLL_PLUGIN_HPP

@@ -33,8 +33,8 @@ static atoll_status paint(void *user, const atoll_pass_context *ctx) {
     if (g_params->get(s->host, s->level, &v) != ATOLL_OK) return ATOLL_ERROR;
     level = (float)v.f;
     glUseProgram(s->program);
-    glProgramUniform3f(s->program, glGetUniformLocation(s->program, "u_color"),
-                       RELOAD_VERSION == 1 ? level : 0.0f, RELOAD_VERSION == 2 ? level : 0.0f, 0.0f);
+    glProgramUniform3f(s->program, glGetUniformLocation(s->program, "u_color"), RELOAD_VERSION == 1 ? level : 0.0f,
+                       RELOAD_VERSION == 2 ? level : 0.0f, 0.0f);
     glDisable(GL_DEPTH_TEST);
     glBindVertexArray(s->vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);

@@ -63,12 +63,12 @@ public:
     TestHost(const TestHost &) = delete;
     TestHost &operator=(const TestHost &) = delete;
 
-    const std::string &id() const;           // the id the plugin declared
-    std::string resource_dir() const;        // <library folder>/<id>: its shaders, stress.json
-    std::vector<std::string> parameters() const;   // the plugin's parameter names, in order
-    std::vector<std::string> passes() const;       // every registered pass (helpers' too), from
-                                                   // the graph of the last frame: render first
-    std::vector<std::string> live_passes() const;  // those the last frame executed, in order
+    const std::string &id() const;                // the id the plugin declared
+    std::string resource_dir() const;             // <library folder>/<id>: its shaders, stress.json
+    std::vector<std::string> parameters() const;  // the plugin's parameter names, in order
+    std::vector<std::string> passes() const;      // every registered pass (helpers' too), from
+                                                  // the graph of the last frame: render first
+    std::vector<std::string> live_passes() const; // those the last frame executed, in order
 
     // "name=value" sets the plugin's own parameter, "plugin.name=value" any loaded plugin's;
     // values are written as on the command line ("0.5", "1,0,0", "true", enum names).

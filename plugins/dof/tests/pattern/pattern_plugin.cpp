@@ -22,7 +22,8 @@ public:
             throw atl::Error("cannot load OpenGL functions through the host");
         pattern_ = host.add_parameter(atl::enum_param("pattern", k_patterns, 0, "Which pattern."));
         color_ = host.add_vec3("color", ATOLL_PARAM_COLOR, {0.25f, 0.5f, 0.75f}, 0, 65504, "The constant colour.");
-        near_ = host.add_float("near_depth", 0.9, 0.0, 1.0, "Window depth of the constant pattern and the step's left half.");
+        near_ = host.add_float("near_depth", 0.9, 0.0, 1.0,
+                               "Window depth of the constant pattern and the step's left half.");
         far_ = host.add_float("far_depth", 0.999, 0.0, 1.0, "Window depth of the step's right half.");
         host.add_pass({"pattern.fill", {}, {"scene.color", "scene.depth"}},
                       [this](const atl::PassContext &ctx) { fill(ctx); });
@@ -41,7 +42,8 @@ private:
         const auto c = host().get_vec3(color_);
         const float base[4] = {c[0], c[1], c[2], 1.0f};
         const auto w = static_cast<GLsizei>(ctx.width()), h = static_cast<GLsizei>(ctx.height());
-        const auto near_depth = static_cast<float>(host().get_float(near_)), far_depth = static_cast<float>(host().get_float(far_));
+        const auto near_depth = static_cast<float>(host().get_float(near_)),
+                   far_depth = static_cast<float>(host().get_float(far_));
         rect(0, 0, w, h, base, near_depth);
         const int64_t pattern = host().get_int(pattern_);
         if (pattern == 1) {

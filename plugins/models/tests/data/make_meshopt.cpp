@@ -36,7 +36,8 @@ std::vector<unsigned char> unbase64(const std::string &in) {
 std::string base64(const std::vector<unsigned char> &in) {
     std::string out;
     for (size_t i = 0; i < in.size(); i += 3) {
-        const uint32_t n = (uint32_t(in[i]) << 16) | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) | (i + 2 < in.size() ? in[i + 2] : 0);
+        const uint32_t n = (uint32_t(in[i]) << 16) | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) |
+                           (i + 2 < in.size() ? in[i + 2] : 0);
         out += k_alphabet[(n >> 18) & 63], out += k_alphabet[(n >> 12) & 63];
         out += i + 1 < in.size() ? k_alphabet[(n >> 6) & 63] : '=';
         out += i + 2 < in.size() ? k_alphabet[n & 63] : '=';
@@ -58,17 +59,21 @@ int main(int argc, char **argv) {
     auto floats = [&](int index, int n) {
         const auto &a = doc["accessors"][index];
         const auto &v = doc["bufferViews"][a["bufferView"].get<int>()];
-        const size_t stride = v.value("byteStride", size_t(n) * 4), at = v.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0));
+        const size_t stride = v.value("byteStride", size_t(n) * 4),
+                     at = v.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0));
         std::vector<float> out(a["count"].get<size_t>() * size_t(n));
-        for (size_t i = 0; i < a["count"].get<size_t>(); ++i) std::memcpy(&out[i * size_t(n)], &data[at + i * stride], size_t(n) * 4);
+        for (size_t i = 0; i < a["count"].get<size_t>(); ++i)
+            std::memcpy(&out[i * size_t(n)], &data[at + i * stride], size_t(n) * 4);
         return out;
     };
     const auto &prim = doc["meshes"][0]["primitives"][0];
-    const std::vector<float> pos = floats(prim["attributes"]["POSITION"], 3), nor = floats(prim["attributes"]["NORMAL"], 3),
+    const std::vector<float> pos = floats(prim["attributes"]["POSITION"], 3),
+                             nor = floats(prim["attributes"]["NORMAL"], 3),
                              uv = floats(prim["attributes"]["TEXCOORD_0"], 2);
     const size_t n = pos.size() / 3;
     const auto &ia = doc["accessors"][prim["indices"].get<int>()];
-    const size_t index_at = doc["bufferViews"][ia["bufferView"].get<int>()].value("byteOffset", size_t(0)) + ia.value("byteOffset", size_t(0));
+    const size_t index_at = doc["bufferViews"][ia["bufferView"].get<int>()].value("byteOffset", size_t(0)) +
+                            ia.value("byteOffset", size_t(0));
     std::vector<uint32_t> indices(ia["count"].get<size_t>());
     for (size_t i = 0; i < indices.size(); ++i) {
         uint16_t v;
@@ -87,7 +92,8 @@ int main(int argc, char **argv) {
     std::vector<unsigned char> compressed;
     nlohmann::json views = nlohmann::json::array();
     size_t fallback = 0;
-    auto stream = [&](const std::vector<unsigned char> &raw, size_t stride, size_t count, const char *mode, const char *filter) {
+    auto stream = [&](const std::vector<unsigned char> &raw, size_t stride, size_t count, const char *mode,
+                      const char *filter) {
         std::vector<unsigned char> enc;
         if (std::string(mode) == "ATTRIBUTES") {
             enc.resize(meshopt_encodeVertexBufferBound(count, stride));
@@ -96,10 +102,17 @@ int main(int argc, char **argv) {
             enc.resize(meshopt_encodeIndexBufferBound(count, n));
             enc.resize(meshopt_encodeIndexBuffer(enc.data(), enc.size(), indices.data(), count));
         }
-        nlohmann::json ext = {{"buffer", 0}, {"byteOffset", compressed.size()}, {"byteLength", enc.size()},
-                              {"byteStride", stride}, {"count", count}, {"mode", mode}};
+        nlohmann::json ext = {{"buffer", 0},
+                              {"byteOffset", compressed.size()},
+                              {"byteLength", enc.size()},
+                              {"byteStride", stride},
+                              {"count", count},
+                              {"mode", mode}};
         if (std::string(filter) != "NONE") ext["filter"] = filter;
-        nlohmann::json view = {{"buffer", 1}, {"byteOffset", fallback}, {"byteLength", count * stride}, {"extensions", {{"EXT_meshopt_compression", ext}}}};
+        nlohmann::json view = {{"buffer", 1},
+                               {"byteOffset", fallback},
+                               {"byteLength", count * stride},
+                               {"extensions", {{"EXT_meshopt_compression", ext}}}};
         if (std::string(mode) == "ATTRIBUTES") view["byteStride"] = stride;
         views.push_back(view);
         compressed.insert(compressed.end(), enc.begin(), enc.end());
@@ -111,17 +124,23 @@ int main(int argc, char **argv) {
     stream(fuv, 8, n, "ATTRIBUTES", "NONE");
     stream({}, 2, indices.size(), "TRIANGLES", "NONE"); // from `indices`
 
-    doc["asset"]["generator"] = "plugins/models/tests/data/make_meshopt.cpp (meshoptimizer " + std::to_string(MESHOPTIMIZER_VERSION) + ")";
+    doc["asset"]["generator"] =
+        "plugins/models/tests/data/make_meshopt.cpp (meshoptimizer " + std::to_string(MESHOPTIMIZER_VERSION) + ")";
     doc["extensionsUsed"] = doc["extensionsRequired"] = {"EXT_meshopt_compression", "KHR_mesh_quantization"};
-    doc["buffers"] = {{{"byteLength", compressed.size()}, {"uri", "data:application/octet-stream;base64," + base64(compressed)}},
-                      {{"byteLength", fallback}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}}};
+    doc["buffers"] = {
+        {{"byteLength", compressed.size()}, {"uri", "data:application/octet-stream;base64," + base64(compressed)}},
+        {{"byteLength", fallback}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}}};
     doc["bufferViews"] = views;
-    doc["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"},
-                         {"min", doc["accessors"][prim["attributes"]["POSITION"].get<int>()]["min"]},
-                         {"max", doc["accessors"][prim["attributes"]["POSITION"].get<int>()]["max"]}},
-                        {{"bufferView", 1}, {"componentType", 5122}, {"normalized", true}, {"count", n}, {"type", "VEC3"}},
-                        {{"bufferView", 2}, {"componentType", 5126}, {"count", n}, {"type", "VEC2"}},
-                        {{"bufferView", 3}, {"componentType", 5123}, {"count", indices.size()}, {"type", "SCALAR"}}};
+    doc["accessors"] = {
+        {{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", n},
+         {"type", "VEC3"},
+         {"min", doc["accessors"][prim["attributes"]["POSITION"].get<int>()]["min"]},
+         {"max", doc["accessors"][prim["attributes"]["POSITION"].get<int>()]["max"]}},
+        {{"bufferView", 1}, {"componentType", 5122}, {"normalized", true}, {"count", n}, {"type", "VEC3"}},
+        {{"bufferView", 2}, {"componentType", 5126}, {"count", n}, {"type", "VEC2"}},
+        {{"bufferView", 3}, {"componentType", 5123}, {"count", indices.size()}, {"type", "SCALAR"}}};
     doc["meshes"][0]["primitives"][0]["attributes"] = {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}};
     doc["meshes"][0]["primitives"][0]["indices"] = 3;
     std::ofstream("BoxTextured_meshopt.gltf") << doc.dump(1) << "\n";
