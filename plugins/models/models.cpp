@@ -104,11 +104,7 @@ public:
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             sync();
             const auto f = atl::lighting::features(ctx);
-            const GLuint program = variants_.get(f, [&](const std::string &defines) {
-                return this->host().build_program(
-                    {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
-                    defines);
-            });
+            const GLuint program = lit_program(f);
             bindings_.bind(ctx, f);
             draw(ctx.camera(), program, k_opaque, ctx.time(), k_all);
             glDisable(GL_DEPTH_TEST); // draw() enables it, as drawables are depth-tested
@@ -128,11 +124,7 @@ public:
         host.add_pass(blended, [this](const atl::PassContext &ctx) {
             sync();
             const auto f = atl::lighting::features(ctx);
-            const GLuint program = variants_.get(f, [&](const std::string &defines) {
-                return this->host().build_program(
-                    {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
-                    defines);
-            });
+            const GLuint program = lit_program(f);
             bindings_.bind(ctx, f);
             blend_target_.bind(ctx, GL_LESS);
             glEnable(GL_BLEND);
@@ -538,6 +530,14 @@ private:
     }
 
     // Whether any visible entity's file has a BLEND primitive: the blended pass is skipped else.
+    // The lit program for the lighting contract's features, built on first use.
+    GLuint lit_program(const atl::lighting::Config &features) {
+        return variants_.get(features, [&](const std::string &defines) {
+            return host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}}, defines);
+        });
+    }
+
     bool any_blended() const {
         for (const Placed &p : placed_)
             if (p.visible && p.file->blended) return true;
