@@ -35,7 +35,8 @@ target_compile_definitions(atoll-gl-tests PRIVATE
   ATOLL_VERSION="${Atoll_VERSION}")
 get_property(test_plugins GLOBAL PROPERTY ATOLL_TEST_PLUGINS)
 add_dependencies(atoll-gl-tests ${test_plugins} atoll atoll_plugin_sky atoll_plugin_primitives
-  atoll_plugin_lighting atoll_plugin_terrain)
+  atoll_plugin_lighting atoll_plugin_terrain atoll_plugin_tessellation atoll_plugin_models atoll_plugin_water
+  atoll_plugin_dof atoll_plugin_tonemap)
 gtest_discover_tests(atoll-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 
 # Window tests need a display: CTest starts them under xvfb-run.

@@ -451,15 +451,14 @@ void Viewer::frame() {
         auto &s = host_->settings();
         s.width = std::max(1u, static_cast<uint32_t>(std::lround(fw * render_scale_)));
         s.height = std::max(1u, static_cast<uint32_t>(std::lround(fh * render_scale_)));
+        s.wireframe = wireframe_; // the host draws scene geometry (ATOLL_PASS_GEOMETRY) in lines
         try {
-            if (wireframe_) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
             stats_ = host_->render_frame(time_, frame_);
             render_error_.clear();
         } catch (const std::exception &e) {
             stats_ = {};
             render_error_ = e.what();
         }
-        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
         presenter_->present(render_error_.empty() ? host_->output_texture() : 0, fw, fh,
                             host_->output_resource() == host::k_display_output);
     }

@@ -26,7 +26,8 @@ struct GlState {
 
 // Sets the baseline every frame starts from: OpenGL's defaults for the state above (no depth
 // test, blend, culling, scissor, stencil or polygon offset; program and vertex array 0; texture
-// unit 0), except that the viewer may choose the polygon mode (wireframe).
+// unit 0). The polygon mode is set by the host before each pass (RenderSettings::wireframe,
+// ATOLL_PASS_GEOMETRY).
 void apply_baseline_state();
 
 // "" when equal; otherwise each difference as "GL_BLEND enabled (found disabled)", joined.

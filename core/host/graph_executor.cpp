@@ -370,6 +370,8 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
         glQueryCounter(queries[2 * slot], GL_TIMESTAMP);
     }
     if (options.sync_passes) glFinish(); // earlier passes' queued work is not billed to this one
+    // The polygon mode is the host's: lines for scene geometry in the wireframe view, else fill.
+    glPolygonMode(GL_FRONT_AND_BACK, s.wireframe && (pass.desc.flags & ATOLL_PASS_GEOMETRY) ? GL_LINE : GL_FILL);
     const bool check_state = gl_state_checks_enabled();
     const GlState state_before = check_state ? GlState::capture() : GlState{};
     drawable_state_leak.clear();
@@ -458,6 +460,7 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     im.frame_camera = make_camera(camera_at(settings_.camera, time), settings_.width, settings_.height);
     apply_baseline_state();
     for (const auto &cp : im.compiled.order) im.run_pass(cp, settings_, stats);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     for (size_t k : im.compiled.culled) stats.culled.push_back(im.pass_infos[k].name);
     if (im.options.timer_queries) {
         for (size_t k = 0; k < stats.passes.size(); ++k) {

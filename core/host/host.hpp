@@ -69,6 +69,7 @@ struct RenderSettings {
     uint32_t width = 1280, height = 720;
     std::string output; // the resource written to the image; "" = the chain's choice (k_output_chain)
     scene::Camera camera;
+    bool wireframe = false; // passes flagged ATOLL_PASS_GEOMETRY draw with GL_LINE polygon mode
 };
 
 class Host {

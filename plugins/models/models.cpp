@@ -98,7 +98,8 @@ public:
 
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
-        atl::PassSpec spec{"models.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
+        atl::PassSpec spec{
+            "models.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}, ATOLL_PASS_GEOMETRY};
         spec.order = 20; // after the terrain (0) and primitives (10): all depth-test against each other
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
@@ -114,7 +115,7 @@ public:
         // BLEND materials: a blended surface over the opaque scene, as the water is. Reading
         // scene.depth and writing only scene.color orders it after every pass that writes the
         // depth; it is depth-tested against that depth without writing it.
-        atl::PassSpec blended{"models.blend", {"scene.color", "scene.depth"}, {"scene.color"}};
+        atl::PassSpec blended{"models.blend", {"scene.color", "scene.depth"}, {"scene.color"}, ATOLL_PASS_GEOMETRY};
         blended.optional_reads = atl::lighting::k_optional_reads;
         // Left out of the graph unless some visible model has a BLEND material.
         blended.enabled = [this] {

@@ -68,7 +68,8 @@ public:
         build_meshes();
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
-        atl::PassSpec spec{"primitives.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}};
+        atl::PassSpec spec{
+            "primitives.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}, ATOLL_PASS_GEOMETRY};
         spec.order = 10; // after the terrain, which draws at 0: both depth-test against each other
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {

@@ -133,8 +133,10 @@ public:
         atl::PassSpec policy{"terrain.tessellation", {}, {"terrain.tessellation"}, ATOLL_PASS_NO_FRAMEBUFFER};
         policy.optional_reads = atl::tessellation::k_optional_reads;
         host.add_pass(policy, [this](const atl::PassContext &ctx) { policy_.read(ctx); });
-        atl::PassSpec spec{
-            "terrain.draw", {"scene.color", "scene.depth", "terrain.tessellation"}, {"scene.color", "scene.depth"}};
+        atl::PassSpec spec{"terrain.draw",
+                           {"scene.color", "scene.depth", "terrain.tessellation"},
+                           {"scene.color", "scene.depth"},
+                           ATOLL_PASS_GEOMETRY};
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) { draw_lit(ctx); });
         // Depth only for now: the colour phase joins when the shared lit pass exists, so the
@@ -214,9 +216,15 @@ private:
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_GREATER); // the triangle lies at depth 1: only where a surface drew
         glDepthMask(GL_FALSE);
+        // The shading triangle covers the screen whatever the polygon mode (the wireframe view
+        // draws this pass in lines): only where the surface drew is it shaded.
+        GLint found_mode[2] = {GL_FILL, GL_FILL};
+        glGetIntegerv(GL_POLYGON_MODE, found_mode);
+        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
         glBindVertexArray(vao_);
         glDrawArrays(GL_TRIANGLES, 0, 3);
         glBindVertexArray(0);
+        glPolygonMode(GL_FRONT_AND_BACK, static_cast<GLenum>(found_mode[0]));
         glDepthMask(GL_TRUE);
         glDepthFunc(GL_LESS);
         glDisable(GL_DEPTH_TEST);

@@ -93,8 +93,10 @@ public:
         atl::PassSpec policy{"tessellation.policy", {}, {tess::k_resource}, ATOLL_PASS_NO_FRAMEBUFFER};
         host.add_pass(policy, [this](const atl::PassContext &ctx) { publish(ctx); });
 
-        atl::PassSpec spec{
-            "tessellation.draw", {"scene.color", "scene.depth", tess::k_resource}, {"scene.color", "scene.depth"}};
+        atl::PassSpec spec{"tessellation.draw",
+                           {"scene.color", "scene.depth", tess::k_resource},
+                           {"scene.color", "scene.depth"},
+                           ATOLL_PASS_GEOMETRY};
         spec.order = 10; // with the other surfaces after the terrain; the depth test sorts them out
         spec.optional_reads = atl::lighting::k_optional_reads;
         spec.enabled = [this] { return drawn(); };

@@ -150,7 +150,7 @@ public:
 
         // Blended over the opaque scene: it reads the opaque depth without writing it, so the frame
         // graph runs it after every pass that writes scene.depth, and it modifies the colour.
-        atl::PassSpec spec{"water.draw", {"scene.color", "scene.depth"}, {"scene.color"}};
+        atl::PassSpec spec{"water.draw", {"scene.color", "scene.depth"}, {"scene.color"}, ATOLL_PASS_GEOMETRY};
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) { draw_lit(ctx); });
         host.add_drawable(

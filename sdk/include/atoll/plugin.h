@@ -216,8 +216,12 @@ struct atoll_pass_context {
 };
 
 typedef enum atoll_pass_flags {
-    ATOLL_PASS_SIDE_EFFECT = 1u << 0,   /* never culled, even when nothing reads its outputs */
-    ATOLL_PASS_NO_FRAMEBUFFER = 1u << 1 /* the pass binds its own targets */
+    ATOLL_PASS_SIDE_EFFECT = 1u << 0,    /* never culled, even when nothing reads its outputs */
+    ATOLL_PASS_NO_FRAMEBUFFER = 1u << 1, /* the pass binds its own targets */
+    /* The pass draws the scene's surfaces (terrain, shapes, models, water): the host's wireframe
+     * view (the viewer's) sets GL_LINE polygon mode before it runs, and GL_FILL before every
+     * other pass. Full-screen work inside such a pass sets GL_FILL itself and restores. */
+    ATOLL_PASS_GEOMETRY = 1u << 2
 } atoll_pass_flags;
 
 typedef struct atoll_pass_desc {
