@@ -37,10 +37,10 @@ std::vector<UnknownName> unknown_names(const std::vector<PassInfo> &passes, cons
     std::set<std::string> known(declared);
     known.insert(std::begin(k_well_known_resources), std::end(k_well_known_resources));
     std::vector<UnknownName> out;
-    auto check = [&](const PassInfo &p, const std::vector<std::string> &names, const char *use) {
+    auto check = [&](const PassInfo &p, const std::vector<std::string> &names, const char *use, bool optional) {
         for (const auto &name : names) {
             if (known.count(name)) continue;
-            UnknownName u{p.name, p.owner, name, use, {}};
+            UnknownName u{p.name, p.owner, name, use, {}, optional};
             // A third of the name's length in edits, at least one: close enough to be a typo.
             const size_t limit = std::max<size_t>(1, name.size() / 3);
             std::vector<std::pair<size_t, std::string>> scored;
@@ -52,9 +52,9 @@ std::vector<UnknownName> unknown_names(const std::vector<PassInfo> &passes, cons
         }
     };
     for (const auto &p : passes) {
-        check(p, p.reads, "reads");
-        check(p, p.writes, "writes");
-        check(p, p.optional_reads, "optionally reads");
+        check(p, p.reads, "reads", false);
+        check(p, p.writes, "writes", false);
+        check(p, p.optional_reads, "optionally reads", true);
     }
     return out;
 }

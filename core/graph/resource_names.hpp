@@ -23,6 +23,7 @@ struct UnknownName {
     std::string pass, owner, name;
     const char *use = "";             // "reads", "writes" or "optionally reads"
     std::vector<std::string> nearest; // declared or well-known names a few edits away
+    bool optional = false;            // an optional read: absent rather than an error unless strict
     // "pass 'p' of plugin 'o' optionally reads 'shadows.maps', which no loaded plugin declares
     //  and is not a well-known resource; did you mean 'shadow.maps'?"
     std::string message() const;

@@ -229,11 +229,8 @@ void Host::Impl::compile_graph(const RenderSettings &s) {
     // misspelt read or write fails in compile() below; its message gains the nearest names here.
     for (const auto &unknown : graph::unknown_names(pass_infos, declared)) {
         const std::string message = unknown.message();
-        if (options.strict_resource_names || unknown.use != std::string("optionally reads"))
-            throw graph::GraphError(message +
-                                    (options.strict_resource_names && unknown.use == std::string("optionally reads")
-                                         ? " (an error with --strict)"
-                                         : ""));
+        if (!unknown.optional) throw graph::GraphError(message);
+        if (options.strict_resource_names) throw graph::GraphError(message + " (an error with --strict)");
         if (warned_names.insert(message).second) log::warning(message);
     }
     resolved_output = s.output.empty() ? chain_output(pass_infos) : s.output;
