@@ -282,11 +282,11 @@ std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scen
     return host;
 }
 
-Session open_session(const Options &o, PassClock clock, const std::function<void(const char *)> &phase_done) {
+LoadedScene load_scene(const Options &o, PassClock clock, const std::function<void(const char *)> &phase_done) {
     auto done = [&](const char *phase) {
         if (phase_done) phase_done(phase);
     };
-    Session s;
+    LoadedScene s;
     s.scene = scene::load_scene_file(o.scene);
     done("scene file read and parsed");
     s.context = gl::create_headless_context();

@@ -75,14 +75,14 @@ std::string shell_quote(const std::string &s);
 bool on_path(const std::string &program);
 
 // The scene loaded into a host on a fresh headless context, with --set and --size applied.
-struct Session {
+struct LoadedScene {
     scene::Scene scene;
     std::unique_ptr<gl::Context> context;
     std::unique_ptr<host::Host> host;
 };
 // `phase_done`, when given, is called after each step with its name (for start-up reports).
-Session open_session(const Options &o, PassClock clock = PassClock::timer_queries,
-                     const std::function<void(const char *)> &phase_done = {});
+LoadedScene load_scene(const Options &o, PassClock clock = PassClock::timer_queries,
+                       const std::function<void(const char *)> &phase_done = {});
 // A further host on the session's context, set up the same way.
 std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, PassClock clock);
 

@@ -12,7 +12,7 @@ namespace atl::cli {
 
 int cmd_bench(const Options &o) {
     const uint32_t frames = o.frames.value_or(20);
-    auto s = open_session(o, o.sync ? PassClock::sync : PassClock::timer_queries);
+    auto s = load_scene(o, o.sync ? PassClock::sync : PassClock::timer_queries);
     // A second host that measures nothing renders the same scene on the same context; frames
     // alternate between the two (ABBA) so drift on a shared machine hits both alike.
     auto plain = make_host(o, s.scene, PassClock::none);

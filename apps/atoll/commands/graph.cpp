@@ -19,7 +19,7 @@ int cmd_graph(const Options &o) {
         throw std::runtime_error("writing " + o.output +
                                  " needs Graphviz's 'dot' program, which is not on PATH; "
                                  "install it (Debian: apt-get install graphviz) or write DOT text with -o graph.dot");
-    auto s = open_session(o, o.bench ? PassClock::sync : PassClock::none);
+    auto s = load_scene(o, o.bench ? PassClock::sync : PassClock::none);
     auto &host = *s.host;
     const double t = o.time.value_or(s.scene.time);
     graph::DotOptions dot;

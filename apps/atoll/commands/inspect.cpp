@@ -114,7 +114,7 @@ int cmd_render(const Options &o) {
     const std::string first = frame_file(o.output, o.frame, frames); // a bad pattern fails before any work
     image::load_library();                                           // render always writes an image
     times.mark("OpenImageIO loaded");
-    auto s = open_session(o, PassClock::timer_queries, [&](const char *phase) { times.mark(phase); });
+    auto s = load_scene(o, PassClock::timer_queries, [&](const char *phase) { times.mark(phase); });
     auto &host = *s.host;
     const double t0 = o.time.value_or(s.scene.time), dt = o.time_step.value_or(0);
     host::FrameStats stats;

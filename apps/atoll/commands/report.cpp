@@ -180,7 +180,7 @@ int cmd_report(const Options &o) {
     std::vector<Knob> knobs;
     std::string renderer;
     {
-        auto s = open_session(o, PassClock::none);
+        auto s = load_scene(o, PassClock::none);
         renderer = s.context->renderer();
         for (const auto *p : s.host->plugins()) {
             plugins.push_back(plugin::short_name(p->id));

@@ -41,7 +41,7 @@ std::string display_name(const metrics::StressCase &c) { return plugin::short_na
 } // namespace
 
 int cmd_stress(const Options &o) {
-    auto s = open_session(o, PassClock::none);
+    auto s = load_scene(o, PassClock::none);
     auto &host = *s.host;
     std::vector<std::string> looked_at;
     const auto cases = load_cases(o, host, s.scene, looked_at);

@@ -450,7 +450,7 @@ Plan plan_options(const Options &o) {
     return p;
 }
 
-void choose_settings(Plan &p, const Options &o, Session &s) {
+void choose_settings(Plan &p, const Options &o, LoadedScene &s) {
     auto &host = *s.host;
     p.time = o.time.value_or(s.scene.time);
     const auto &out = host.settings();
@@ -511,7 +511,7 @@ struct TimingReference {
     uint64_t frame = 0;
 };
 
-TimingReference timing_reference(const Plan &p, const Options &o, Session &s) {
+TimingReference timing_reference(const Plan &p, const Options &o, LoadedScene &s) {
     TimingReference r{make_host(o, s.scene, PassClock::timer_queries), 0};
     if (p.by_preset) r.host->apply_preset(s.scene, "ultra");
     for (const auto &a : p.axes) r.host->set_parameter(a.plugin, a.decl->name, a.reference);
@@ -579,7 +579,7 @@ std::string frame_image(size_t setting, uint64_t frame) {
 
 // Renders every setting of this shard (and the reference), in setting order; the rows of this
 // shard's settings.
-std::vector<Row> measure_settings(const Plan &p, const Options &o, Session &s) {
+std::vector<Row> measure_settings(const Plan &p, const Options &o, LoadedScene &s) {
     auto &host = *s.host;
     std::optional<metrics::HostSnapshot> start; // what each preset is applied over
     if (p.by_preset) start.emplace(host);
@@ -767,7 +767,7 @@ void print_rows(const Plan &p, const std::vector<Row> &rows, const metrics::Tabl
 int cmd_sweep(const Options &o) {
     if (!o.merge.empty()) return merge_sweeps(o);
     Plan plan = plan_options(o);
-    auto s = open_session(o);
+    auto s = load_scene(o);
     choose_settings(plan, o, s);
     const auto rows = measure_settings(plan, o, s);
 
