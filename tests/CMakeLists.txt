@@ -6,12 +6,35 @@ include(GoogleTest)
 file(GLOB ATOLL_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 atoll_add_unit_tests(atoll-unit-tests ${ATOLL_UNIT_TEST_SOURCES})
 target_include_directories(atoll-unit-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gl) # golden.hpp
+target_compile_definitions(atoll-unit-tests PRIVATE ATOLL_SHADER_SOURCE_DIR="${CMAKE_SOURCE_DIR}/shaders")
 
 # plugin.h compiled as C99 and as C++ with -Werror: a build failure is the test.
 add_library(atoll_abi_header_check OBJECT abi/header_c.c abi/header_cxx.cpp)
 target_link_libraries(atoll_abi_header_check PRIVATE Atoll::sdk)
 target_compile_options(atoll_abi_header_check PRIVATE -Werror -Wpedantic
   $<$<COMPILE_LANGUAGE:C>:-std=c99>)
+
+# The usage snippet of atoll/lighting.hpp's top comment, compiled as written there: a build
+# failure is the test.
+file(READ ${CMAKE_SOURCE_DIR}/sdk/include/atoll/lighting.hpp lighting_header)
+string(REGEX MATCH "then each frame[^\n]*\n((//     [^\n]*\n)+)" _ "${lighting_header}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "atoll/lighting.hpp: its top comment lost the per-frame usage snippet the tests compile")
+endif()
+string(REGEX REPLACE "(^|\n)//     " "\\1" lighting_snippet "${CMAKE_MATCH_1}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/lighting_snippet.cpp CONTENT [[
+#include <glad/gl.h>
+#include "atoll/lighting.hpp"
+namespace {
+GLuint build(const std::string &) { return 0; }
+} // namespace
+void lighting_snippet(const atl::PassContext &ctx, atl::lighting::Variants &variants, atl::lighting::Bindings &bindings) {
+@lighting_snippet@}
+]] @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sdk/include/atoll/lighting.hpp)
+add_library(atoll_doc_snippets OBJECT ${CMAKE_CURRENT_BINARY_DIR}/lighting_snippet.cpp)
+target_link_libraries(atoll_doc_snippets PRIVATE Atoll::sdk atoll_glad_plugin)
+target_compile_options(atoll_doc_snippets PRIVATE -Werror)
 
 # A plugin sees only the SDK: the check passes on the tree and refuses a fixture plugin that
 # includes the host and another plugin (naming both lines).

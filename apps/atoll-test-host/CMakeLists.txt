@@ -2,7 +2,7 @@
 # the `atoll-test-host` CLI over the same library. The library carries the host (atoll_core,
 # static) inside it and exports only atoll/testhost.hpp's API.
 file(RELATIVE_PATH shader_rel /${CMAKE_INSTALL_LIBDIR} /${ATOLL_SHADER_INSTALL_DIR})
-add_library(atoll_testhost SHARED testhost.cpp)
+add_library(atoll_testhost SHARED testhost.cpp canvas.cpp)
 add_library(Atoll::testhost ALIAS atoll_testhost)
 target_include_directories(atoll_testhost PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -18,7 +18,9 @@ set_target_properties(atoll_testhost PROPERTIES EXPORT_NAME testhost OUTPUT_NAME
 target_link_options(atoll_testhost PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 
 add_executable(atoll-test-host main.cpp)
-target_link_libraries(atoll-test-host PRIVATE atoll_testhost)
+find_package(CLI11 CONFIG REQUIRED)
+target_link_libraries(atoll-test-host PRIVATE atoll_testhost CLI11::CLI11 Atoll::sdk)
+target_compile_definitions(atoll-test-host PRIVATE ATOLL_VERSION="${Atoll_VERSION}")
 file(RELATIVE_PATH lib_rel /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(atoll-test-host PROPERTIES INSTALL_RPATH "$ORIGIN/${lib_rel}")
 

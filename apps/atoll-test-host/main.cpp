@@ -1,123 +1,138 @@
 // atoll-test-host: one plugin alone on a headless context, for plugin authors and CI.
+// Exit status: 0 success, 1 when a frame or a stress case fails, 2 a command-line mistake.
+#include "atoll/plugin.h"
 #include "atoll/testhost.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
-#include <stdexcept>
 #include <string>
 
 namespace {
 
-const char *k_usage =
-    "usage: atoll-test-host PLUGIN.so [options]\n"
-    "  --set NAME=VALUE     a parameter of the plugin (or PLUGIN.NAME=VALUE of a helper); repeatable\n"
-    "  --frames N           frames to render (default 1)\n"
-    "  --size WxH           output size (default 64x64)\n"
-    "  --read RESOURCE      the resource to render and read back (default scene.color)\n"
-    "  -o FILE              write it: .png/.jpg sRGB 8-bit, .exr linear float\n"
-    "  --with HELPER.so     load another library first (e.g. one that creates scene.color)\n"
-    "  --shader-dir DIR     the shared GLSL library (default: the one installed beside the SDK)\n"
-    "  --stress CASE|all    run the plugin's stress cases (<plugin dir>/<id>/stress.json)\n"
-    "  --stress-file FILE   a stress catalogue elsewhere\n"
-    "  --panels             draw each custom panel once and print its widgets\n"
-    "Exit status: 0 on success, 1 when a frame or a stress case fails, 2 on a usage error.\n";
-
-struct Usage : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct Command {
+    std::string plugin, output_file, stress, stress_file;
+    std::vector<std::string> sets, adds, removes;
+    uint32_t frames = 1;
+    bool panels = false, no_canvas = false;
+    atl::testhost::Options options;
 };
 
-uint32_t to_u32(const std::string &text, const std::string &what) {
-    size_t used = 0;
-    unsigned long v = 0;
-    try {
-        v = std::stoul(text, &used);
-    } catch (const std::exception &) {
-        used = 0;
+int usage_error(const std::string &message) {
+    std::fprintf(stderr, "atoll-test-host: %s\nRun 'atoll-test-host --help' for the options.\n", message.c_str());
+    return 2;
+}
+
+int run(const Command &c) {
+    atl::testhost::TestHost host(c.plugin, c.options);
+    for (const auto &e : c.adds) host.add(e);
+    for (const auto &e : c.removes) host.remove(e);
+    for (const auto &s : c.sets) host.set(s);
+    std::printf("plugin %s (%s)\n", host.id().c_str(), c.plugin.c_str());
+    if (!c.stress.empty()) {
+        size_t failed = 0;
+        const auto results = host.run_stress(c.stress_file, c.stress == "all" ? "" : c.stress);
+        for (const auto &r : results) {
+            failed += !r.pass;
+            std::printf("%s  %-36s %s\n", r.pass ? "PASS" : "FAIL", r.name.c_str(), r.detail.c_str());
+        }
+        std::printf("%zu cases: %zu passed, %zu failed\n", results.size(), results.size() - failed, failed);
+        return failed ? 1 : 0;
     }
-    if (used != text.size() || v == 0 || v > 16384)
-        throw Usage(what + " '" + text + "' is not a whole number in 1..16384");
-    return static_cast<uint32_t>(v);
+    if (c.panels) {
+        const auto titles = host.panels();
+        for (size_t k = 0; k < titles.size(); ++k) {
+            std::printf("panel \"%s\"\n", titles[k].c_str());
+            for (const auto &line : host.draw_panel(k)) std::printf("  %s\n", line.c_str());
+        }
+    }
+    const double ms = host.render(c.frames);
+    std::string live;
+    for (const auto &p : host.live_passes()) live += " " + p;
+    std::printf("rendered %u frame(s) at %ux%u; last frame %.3f ms CPU; live passes:%s\n", c.frames, c.options.width,
+                c.options.height, ms, live.c_str());
+    const auto image = host.read();
+    const auto f = atl::testhost::finiteness(image);
+    std::printf("%s: nan %llu  inf %llu  max|v| %g\n", c.options.output.c_str(),
+                static_cast<unsigned long long>(f.nan_pixels), static_cast<unsigned long long>(f.inf_pixels),
+                f.max_abs);
+    if (!c.output_file.empty()) {
+        atl::testhost::write_image(c.output_file, image);
+        std::printf("wrote %s\n", c.output_file.c_str());
+    }
+    return f.nan_pixels || f.inf_pixels ? 1 : 0;
 }
 
 } // namespace
 
 int main(int argc, char **argv) {
+    Command c;
+    CLI::App app("Stands one plugin library up alone on a headless OpenGL context: sets its parameters and "
+                 "entities, renders frames, reads a resource back, runs its stress cases.",
+                 "atoll-test-host");
+    app.set_help_flag("-h,--help", "print this help and exit");
+    app.set_version_flag("--version",
+                         std::string("atoll-test-host " ATOLL_VERSION " (plugin ABI ") +
+                             std::to_string(ATOLL_ABI_VERSION_MIN) + ".." + std::to_string(ATOLL_ABI_VERSION) + ")",
+                         "print the version and the plugin ABI range, then exit");
+    app.add_option("PLUGIN", c.plugin, "the plugin library (.so)")->required();
+    app.add_option("--set", c.sets,
+                   "NAME=VALUE of the plugin, KIND[ENTITY].NAME=VALUE of one of its entities, or "
+                   "PLUGIN.NAME=VALUE of a helper; repeatable")
+        ->type_name("ASSIGNMENT")
+        ->allow_extra_args(false);
+    app.add_option("--add", c.adds, "KIND[ENTITY]: add an entity of the plugin at its defaults; repeatable")
+        ->type_name("ENTITY")
+        ->allow_extra_args(false);
+    app.add_option("--remove", c.removes, "KIND[ENTITY]: remove one of the plugin's entities; repeatable")
+        ->type_name("ENTITY")
+        ->allow_extra_args(false);
+    app.add_option("--frames", c.frames, "frames to render (default 1)")->check(CLI::Range(1u, 16384u));
+    app.add_option_function<std::string>(
+           "--size",
+           [&c](const std::string &s) {
+               unsigned w = 0, h = 0;
+               char extra = 0;
+               if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384)
+                   throw CLI::ValidationError("--size", "expects WIDTHxHEIGHT within 1..16384, got '" + s + "'");
+               c.options.width = w;
+               c.options.height = h;
+           },
+           "output size (default 64x64)")
+        ->type_name("WxH");
+    app.add_option("--read", c.options.output, "the resource to render and read back (default scene.color)")
+        ->type_name("RESOURCE");
+    app.add_option("-o", c.output_file, "write it: .png/.jpg sRGB 8-bit, .exr linear float")->type_name("FILE");
+    app.add_option("--with", c.options.helpers, "load another library first (e.g. a sky); repeatable")
+        ->type_name("HELPER.so")
+        ->allow_extra_args(false);
+    app.add_option("--shader-dir", c.options.shader_dirs,
+                   "the shared GLSL library (default: the one installed beside the SDK)")
+        ->type_name("DIR")
+        ->allow_extra_args(false);
+    app.add_flag("--no-canvas", c.no_canvas,
+                 "do not create scene.color/scene.depth when no plugin does (a missing creator fails the frame)");
+    app.add_option("--stress", c.stress, "run the plugin's stress cases (<plugin dir>/<id>/stress.json)")
+        ->type_name("CASE|all");
+    app.add_option("--stress-file", c.stress_file, "a stress catalogue elsewhere (implies --stress all)")
+        ->type_name("FILE");
+    app.add_flag("--panels", c.panels, "draw each custom panel once and print its widgets");
+    app.footer("Without --no-canvas, scene.color starts opaque black and scene.depth at the far plane when no\n"
+               "loaded plugin creates them, so a plugin that draws onto the scene is tested alone.");
     try {
-        std::string plugin, output_file, stress, stress_file;
-        std::vector<std::string> sets;
-        uint32_t frames = 1;
-        bool panels = false;
-        atl::testhost::Options options;
-        for (int k = 1; k < argc; ++k) {
-            const std::string a = argv[k];
-            auto value = [&]() -> std::string {
-                if (k + 1 >= argc) throw Usage(a + " needs a value");
-                return argv[++k];
-            };
-            if (a == "-h" || a == "--help") {
-                std::fputs(k_usage, stdout);
-                return 0;
-            } else if (a == "--set") sets.push_back(value());
-            else if (a == "--frames") frames = to_u32(value(), "--frames");
-            else if (a == "--size") {
-                const std::string s = value();
-                const auto x = s.find('x');
-                if (x == std::string::npos) throw Usage("--size '" + s + "' is not WxH, e.g. 256x128");
-                options.width = to_u32(s.substr(0, x), "--size width");
-                options.height = to_u32(s.substr(x + 1), "--size height");
-            } else if (a == "--read") options.output = value();
-            else if (a == "-o") output_file = value();
-            else if (a == "--with") options.helpers.push_back(value());
-            else if (a == "--shader-dir") options.shader_dirs.push_back(value());
-            else if (a == "--stress") stress = value();
-            else if (a == "--stress-file") stress_file = value();
-            else if (a == "--panels") panels = true;
-            else if (!a.empty() && a[0] == '-') throw Usage("unknown option '" + a + "'");
-            else if (plugin.empty()) plugin = a;
-            else throw Usage("one plugin at a time: '" + plugin + "' and '" + a + "' given");
-        }
-        if (plugin.empty()) throw Usage("no plugin library given");
-        if (!stress_file.empty() && stress.empty()) stress = "all";
-
-        atl::testhost::TestHost host(plugin, options);
-        for (const auto &s : sets) host.set(s);
-        std::printf("plugin %s (%s)\n", host.id().c_str(), plugin.c_str());
-        if (!stress.empty()) {
-            size_t failed = 0;
-            const auto results = host.run_stress(stress_file, stress == "all" ? "" : stress);
-            for (const auto &r : results) {
-                failed += !r.pass;
-                std::printf("%s  %-36s %s\n", r.pass ? "PASS" : "FAIL", r.name.c_str(), r.detail.c_str());
-            }
-            std::printf("%zu cases: %zu passed, %zu failed\n", results.size(), results.size() - failed, failed);
-            return failed ? 1 : 0;
-        }
-        if (panels) {
-            const auto titles = host.panels();
-            for (size_t k = 0; k < titles.size(); ++k) {
-                std::printf("panel \"%s\"\n", titles[k].c_str());
-                for (const auto &line : host.draw_panel(k)) std::printf("  %s\n", line.c_str());
-            }
-        }
-        const double ms = host.render(frames);
-        std::string live;
-        for (const auto &p : host.live_passes()) live += " " + p;
-        std::printf("rendered %u frame(s) at %ux%u; last frame %.3f ms CPU; live passes:%s\n", frames, options.width,
-                    options.height, ms, live.c_str());
-        const auto image = host.read();
-        const auto f = atl::testhost::finiteness(image);
-        std::printf("%s: nan %llu  inf %llu  max|v| %g\n", options.output.c_str(),
-                    static_cast<unsigned long long>(f.nan_pixels), static_cast<unsigned long long>(f.inf_pixels),
-                    f.max_abs);
-        if (!output_file.empty()) {
-            atl::testhost::write_image(output_file, image);
-            std::printf("wrote %s\n", output_file.c_str());
-        }
-        return f.nan_pixels || f.inf_pixels ? 1 : 0;
-    } catch (const Usage &e) {
-        std::fprintf(stderr, "atoll-test-host: %s\n%s", e.what(), k_usage);
-        return 2;
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion &e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError &e) {
+        return usage_error(e.what());
+    }
+    c.options.canvas = !c.no_canvas;
+    if (!c.stress_file.empty() && c.stress.empty()) c.stress = "all";
+    try {
+        return run(c);
     } catch (const std::exception &e) {
         std::fprintf(stderr, "atoll-test-host: error: %s\n", e.what());
         return 1;

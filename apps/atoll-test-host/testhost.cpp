@@ -3,6 +3,7 @@
 // users run, not a mock of it.
 #include "atoll/testhost.hpp"
 
+#include "canvas.hpp"
 #include "gl/gl_context.hpp"
 #include "host/host.hpp"
 #include "image/image.hpp"
@@ -104,6 +105,24 @@ const atoll_widgets k_recording_widgets = {
     [](const char *text) { t_recorder->lines.push_back(std::string("text ") + (text ? text : "")); },
 };
 
+// "name" and "kind[entity]..." are the plugin's own; anything with a dot before its first
+// bracket names its plugin ("org.atoll.sky.turbidity", "org.atoll.lighting.spot_light[a]").
+std::string qualified(const std::string &id, const std::string &key) {
+    const auto end = std::min(key.find('['), key.find('='));
+    return key.find('.') < end ? key : id + "." + key;
+}
+
+// Read by some pass, and created (written without being read) by none.
+bool wants_canvas(const std::vector<graph::PassInfo> &passes, const std::string &resource) {
+    bool read = false;
+    for (const auto &p : passes) {
+        const bool reads = std::count(p.reads.begin(), p.reads.end(), resource) > 0;
+        if (!reads && std::count(p.writes.begin(), p.writes.end(), resource)) return false;
+        read = read || reads;
+    }
+    return read;
+}
+
 image::Image to_core(const Image &in) { return {in.width, in.height, in.pixels}; }
 Image from_core(image::Image in) { return {in.width, in.height, std::move(in.pixels)}; }
 
@@ -164,6 +183,13 @@ TestHost::TestHost(const std::string &plugin_file, Options options) : impl_(std:
         for (const auto &helper : m.options.helpers) m.host->load_file(helper);
         m.id = m.host->load_file(plugin_file).id;
         m.resource_dir = (fs::absolute(plugin_file).parent_path() / m.id).lexically_normal().string();
+        const auto passes = m.host->registered_passes();
+        const bool color = wants_canvas(passes, "scene.color"), depth = wants_canvas(passes, "scene.depth");
+        if (m.options.canvas && (color || depth)) {
+            m.host->load_linked(canvas_plugin());
+            m.host->apply_assignment(std::string(k_canvas_id) + ".color=" + (color ? "true" : "false"));
+            m.host->apply_assignment(std::string(k_canvas_id) + ".depth=" + (depth ? "true" : "false"));
+        }
     } catch (const std::exception &e) {
         m.host.reset();
         log::set_sink(m.previous);
@@ -194,11 +220,15 @@ std::vector<std::string> TestHost::passes() const {
 std::vector<std::string> TestHost::live_passes() const { return impl_->live; }
 
 void TestHost::set(const std::string &assignment) {
-    const auto eq = assignment.find('=');
-    const auto dot = assignment.rfind('.', eq);
-    // Parameter names have no dot, so a key without one names the plugin's own parameter.
-    const bool own = eq != std::string::npos && dot == std::string::npos;
-    rethrow([&] { impl_->host->apply_assignment(own ? impl_->id + "." + assignment : assignment); });
+    rethrow([&] { impl_->host->apply_assignment(qualified(impl_->id, assignment)); });
+}
+
+void TestHost::add(const std::string &entity) {
+    rethrow([&] { impl_->host->apply_entity_command(qualified(impl_->id, entity), true); });
+}
+
+void TestHost::remove(const std::string &entity) {
+    rethrow([&] { impl_->host->apply_entity_command(qualified(impl_->id, entity), false); });
 }
 
 std::string TestHost::get(const std::string &name) const {

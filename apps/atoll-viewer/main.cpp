@@ -7,14 +7,13 @@
 int main(int argc, char **argv) {
     atl::heap::keep_freed_memory();
     using namespace atl::viewer;
+    Options options;
+    if (const auto status = parse_options(argc, argv, options)) return *status;
     try {
-        Options options = parse_options(argc, argv);
         Viewer viewer(std::move(options));
         return viewer.run();
     } catch (const UsageError &e) {
-        if (*e.what()) std::fprintf(stderr, "atoll-viewer: %s\n", e.what());
-        std::fputs(k_usage, *e.what() ? stderr : stdout);
-        return *e.what() ? 2 : 0;
+        return usage_error(e.what());
     } catch (const std::exception &e) {
         std::fprintf(stderr, "atoll-viewer: error: %s\n", e.what());
         return 1;

@@ -38,7 +38,9 @@ struct Options {
     bool repeat_entity_actions = false; // start over after the last, and report GL objects and memory
 };
 
-extern const char *const k_usage;
-Options parse_options(int argc, char **argv); // throws UsageError
+// Fills `options`; a value when the program should exit with it: 0 after --help or --version,
+// 2 after a mistake (printed, naming the argument).
+std::optional<int> parse_options(int argc, char **argv, Options &options);
+int usage_error(const std::string &message); // prints it with a pointer to --help; returns 2
 
 } // namespace atl::viewer

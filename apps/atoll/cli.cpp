@@ -200,6 +200,16 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
 
     auto *check = app.add_subcommand("check-plugin", "negotiate with a plugin in a child process and describe it");
     check->add_option("FILE", o.file, "the plugin library (.so)")->required();
+    check->add_flag("--shaders", o.check_shaders,
+                    "build every program the plugin builds, at load and in one frame, on a headless context; "
+                    "errors give file, line, include chain and a missing #include");
+    check
+        ->add_option("--with", o.with_plugins,
+                     "load PLUGIN beside it first (a plugin that draws onto the scene needs one creating it, "
+                     "e.g. sky; lighting builds the lit variants); repeatable")
+        ->type_name("PLUGIN")
+        ->allow_extra_args(false);
+    add_plugin_dirs(check, o);
 
     auto *compare = app.add_subcommand("compare", "an image against a reference: RGB max and mean difference "
                                                   "in 1/255, exit 1 above the limits");

@@ -50,12 +50,14 @@ struct Options {
     std::optional<std::pair<uint32_t, uint32_t>> shard; // sweep: K of N
     std::vector<std::string> merge;                     // sweep: shard folders to join
     bool json = false, no_plot = false;
-    bool images = false;        // sweep: each setting's output as DIR/images/setting-K.png
-    bool sweep_presets = false; // sweep: the scene's presets against "ultra"
-    bool sync = false;          // bench: per-pass wall clock, glFinish around each pass
-    bool strict = false;        // unknown optional reads fail the graph (HostOptions::strict_resource_names)
-    bool keep_going = false;    // render: a pass that fails (an entity it cannot draw) is left out
-    bool bench = false;         // graph: per-pass times on the picture
+    bool images = false;                   // sweep: each setting's output as DIR/images/setting-K.png
+    bool sweep_presets = false;            // sweep: the scene's presets against "ultra"
+    bool sync = false;                     // bench: per-pass wall clock, glFinish around each pass
+    bool strict = false;                   // unknown optional reads fail the graph (HostOptions::strict_resource_names)
+    bool keep_going = false;               // render: a pass that fails (an entity it cannot draw) is left out
+    bool bench = false;                    // graph: per-pass times on the picture
+    bool check_shaders = false;            // check-plugin: build its programs
+    std::vector<std::string> with_plugins; // check-plugin: loaded beside it
 };
 
 // Fills `o` from the command line. Returns an exit status when the command line is all there

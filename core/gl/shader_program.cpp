@@ -81,6 +81,8 @@ uint32_t build_program(const std::vector<StageSource> &stages, const std::vector
         const std::string stage_log = info_log(s, false);
         if (!stage_log.empty()) log += shader::map_log(stage_log, source) + "\n";
         if (!compiled) {
+            if (const auto hints = shader::missing_include_hints(source, include_dirs); !hints.empty())
+                log += hints + "\n";
             log += stage.file.string() + ": compilation failed\n";
             ok = false;
         }

@@ -517,6 +517,13 @@ image::Image Host::read_resource(const std::string &name, uint32_t layer) const 
 
 const graph::CompiledGraph &Host::compiled_graph() const { return impl_->compiled; }
 const std::vector<graph::PassInfo> &Host::pass_infos() const { return impl_->pass_infos; }
+
+std::vector<graph::PassInfo> Host::registered_passes() const {
+    std::vector<graph::PassInfo> out;
+    for (const auto &p : impl_->plugins)
+        for (const auto &pass : p->passes) out.push_back(pass.info);
+    return out;
+}
 std::vector<graph::ResourceInfo> Host::resource_infos() const {
     std::vector<graph::ResourceInfo> list;
     for (const auto &[_, r] : impl_->resources) list.push_back(r);

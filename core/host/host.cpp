@@ -172,14 +172,21 @@ void Host::load_plugins(const std::vector<std::string> &names) {
 }
 
 const plugin::PluginDescription &Host::load_file(const std::filesystem::path &file) {
-    auto lib = plugin::Library::open(file, get_suite, impl_->options.abi);
+    return impl_->load_opened(plugin::Library::open(file, get_suite, impl_->options.abi));
+}
+
+const plugin::PluginDescription &Host::load_linked(const plugin::StaticPlugin &linked) {
+    return impl_->load_opened(plugin::Library::open_static(linked, get_suite, impl_->options.abi));
+}
+
+const plugin::PluginDescription &Host::Impl::load_opened(std::unique_ptr<plugin::Library> lib) {
     for (const auto &dep : lib->description().depends)
-        if (!impl_->find(dep))
+        if (!find(dep))
             throw LoadError(LoadErrorKind::missing_dependency, "plugin '" + lib->description().id + "' (" +
                                                                    lib->path().string() + ") depends on '" + dep +
                                                                    "', which is not loaded; load it first");
-    atoll_host &p = impl_->adopt(std::move(lib));
-    impl_->initialise(p);
+    atoll_host &p = adopt(std::move(lib));
+    initialise(p);
     return p.library->description();
 }
 

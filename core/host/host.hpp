@@ -84,6 +84,8 @@ public:
     void load_plugins(const std::vector<std::string> &names);
     // Loads one library by path, bypassing the search folders (test hosts, check tools).
     const plugin::PluginDescription &load_file(const std::filesystem::path &file);
+    // Loads a plugin linked into the calling program (the test host's canvas), as load_file.
+    const plugin::PluginDescription &load_linked(const plugin::StaticPlugin &linked);
     void unload(const std::string &id); // releases every GL object the plugin left behind
     std::vector<const plugin::PluginDescription *> plugins() const;
     bool is_loaded(const std::string &id) const;
@@ -153,6 +155,8 @@ public:
     const std::string &output_resource() const;
     const graph::CompiledGraph &compiled_graph() const;
     const std::vector<graph::PassInfo> &pass_infos() const;
+    // Every pass the loaded plugins registered, enabled or not, before any graph is compiled.
+    std::vector<graph::PassInfo> registered_passes() const;
     std::vector<graph::ResourceInfo> resource_infos() const; // of the last compiled graph
 
     // For the viewer: custom panels, the output texture, and what hot reload watches.

@@ -145,6 +145,7 @@ struct Host::Impl {
     void load_recursive(const std::string &id, std::vector<std::string> &stack,
                         const std::vector<std::filesystem::path> &dirs);
     atoll_host &adopt(std::unique_ptr<plugin::Library> lib);
+    const plugin::PluginDescription &load_opened(std::unique_ptr<plugin::Library> lib); // its depends loaded
     void initialise(atoll_host &p);
     void unload(atoll_host &p);
 

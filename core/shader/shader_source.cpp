@@ -1,5 +1,6 @@
 #include "shader/shader_source.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <fstream>
@@ -266,6 +267,64 @@ std::string map_log(const std::string &log, const ExpandedSource &source) {
         start = end + 1;
     }
     return result;
+}
+
+namespace {
+
+std::string code_only(const std::string &text) {
+    std::string code;
+    bool in_comment = false;
+    for (const auto &line : split_lines(text)) code += strip_comments(line, in_comment) + "\n";
+    return code;
+}
+
+// Names a file declares: macros, structs, blocks' members, and functions and globals at file
+// scope; only the SDK's prefixes count, so a plugin's own names are never hinted at.
+std::set<std::string> sdk_declarations(const std::string &code) {
+    static const std::regex declaration(
+        R"((?:#define|\bstruct)\s+((?:atoll_|Atoll)\w*))"                              // macro, struct
+        R"(|^\s*(?!return\b|else\b)(?:\w+\s+)+((?:atoll_|Atoll)\w*)\s*(?:\(|\[|;|=))", // function, global, member
+        std::regex::multiline);
+    std::set<std::string> out;
+    for (std::sregex_iterator it(code.begin(), code.end(), declaration), end; it != end; ++it)
+        out.insert((*it)[1].matched ? (*it)[1].str() : (*it)[2].str());
+    return out;
+}
+
+} // namespace
+
+std::string missing_include_hints(const ExpandedSource &source, const std::vector<fs::path> &include_dirs) {
+    const std::string code = code_only(source.text);
+    const auto declared = sdk_declarations(code);
+    static const std::regex name(R"(\b(?:atoll_|Atoll)\w*)");
+    std::set<std::string> missing;
+    for (std::sregex_iterator it(code.begin(), code.end(), name), end; it != end; ++it)
+        if (!declared.count(it->str())) missing.insert(it->str());
+    if (missing.empty()) return {};
+    std::string hints;
+    std::set<std::string> seen;
+    for (const auto &dir : include_dirs) {
+        std::error_code ec;
+        std::vector<fs::path> files;
+        for (const auto &e : fs::directory_iterator(dir / "atoll", ec))
+            if (e.path().extension() == ".glsl") files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+        for (const auto &file : files) {
+            const std::string include = "atoll/" + file.filename().string();
+            std::string text;
+            try {
+                text = read_file(file);
+            } catch (const ShaderSourceError &) {
+                continue;
+            }
+            for (const auto &n : sdk_declarations(code_only(text)))
+                if (missing.count(n) && seen.insert(n).second)
+                    hints += "hint: '" + n + "' is declared in " + include +
+                             ", which this shader does not include: add #include \"" + include + "\"\n";
+        }
+    }
+    while (!hints.empty() && hints.back() == '\n') hints.pop_back();
+    return hints;
 }
 
 } // namespace atl::shader

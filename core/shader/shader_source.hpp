@@ -31,4 +31,11 @@ ExpandedSource expand(const std::filesystem::path &file, const std::vector<std::
 // log lines as "file.glsl:12:5: error: x"; lines it does not recognise pass through.
 std::string map_log(const std::string &log, const ExpandedSource &source);
 
+// After a failed compile: for each SDK name (atoll_*, Atoll*) the source uses but no file it
+// includes declares, the shared library's file that does, as "hint: 'AtollLight' is declared
+// in atoll/lighting.glsl, which this shader does not include: add #include
+// \"atoll/lighting.glsl\"" lines ("" when there is none). A type the compiler does not know is
+// only a syntax error to it; this names the include instead.
+std::string missing_include_hints(const ExpandedSource &source, const std::vector<std::filesystem::path> &include_dirs);
+
 } // namespace atl::shader

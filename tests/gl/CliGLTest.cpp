@@ -104,6 +104,31 @@ TEST(CliGLTest, CheckPluginListsParametersAndEntityKinds) {
         EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
 }
 
+TEST(CliGLTest, CheckPluginListsEnumValues) {
+    const auto r = run_atoll("check-plugin " + (plugin_dir() / "org.atoll.water.so").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("one of: gerstner, blend"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("one of: analytic, finite_differences"), std::string::npos) << r.output;
+}
+
+// --shaders builds the plugin's programs; a shader using the lighting contract's light type
+// without its #include fails, naming the file and line, and the include to add.
+TEST(CliGLTest, CheckPluginShadersBuildsThePluginsPrograms) {
+    const auto r = run_atoll("check-plugin --shaders " + (test_plugin_dir() / "org.atoll.test.shader_lit.so").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("shaders:     2 stage file(s) build"), std::string::npos) << r.output;
+}
+
+TEST(CliGLTest, CheckPluginShadersNamesAMissingInclude) {
+    const auto r = run_atoll("check-plugin --shaders " +
+                             (test_plugin_dir() / "org.atoll.test.shader_missing_include.so").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    for (const char *text : {"shaders:     FAILED", "shaders/missing_include.frag:5:",
+                             "hint: 'AtollLight' is declared in atoll/lighting.glsl, which this shader does not "
+                             "include: add #include \"atoll/lighting.glsl\""})
+        EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
+}
+
 // --add and --remove edit a scene's entities from the command line; --set reaches an entity's
 // parameter; each names what exists when the target does not.
 TEST(CliGLTest, EntitiesFromTheCommandLine) {

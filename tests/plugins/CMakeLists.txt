@@ -83,3 +83,12 @@ foreach(name evil org.atoll.evil)
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/untrusted)
   set_property(GLOBAL APPEND PROPERTY ATOLL_TEST_PLUGINS ${target})
 endforeach()
+
+# One program from its own shader files, built at init: `check-plugin --shaders` passes the
+# first and names the missing #include of the second.
+foreach(shader lit missing_include)
+  atoll_test_plugin(org.atoll.test.shader_${shader} SOURCES shader_plugin.cpp
+    DEFINES PLUGIN_ID="org.atoll.test.shader_${shader}" SHADER="${shader}")
+  file(MAKE_DIRECTORY ${dir}/org.atoll.test.shader_${shader})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/shader_check ${dir}/org.atoll.test.shader_${shader}/shaders SYMBOLIC)
+endforeach()

@@ -3,12 +3,27 @@ if(NOT ATOLL_STATIC_PLUGINS)
   # Linked-in plugins have no library file to hand to the test host.
   add_test(NAME TestHostSkyStress COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_sky> --stress all)
   add_test(NAME TestHostTerrain COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_terrain>
-           --with $<TARGET_FILE:test_plugin_org_atoll_test_clear> --size 96x64 --frames 2 -o ${CMAKE_CURRENT_BINARY_DIR}/terrain.exr)
-  set_tests_properties(TestHostSkyStress TestHostTerrain PROPERTIES LABELS gl)
+           --size 96x64 --frames 2 -o ${CMAKE_CURRENT_BINARY_DIR}/terrain.exr)
+  # Water only draws onto the scene: the test host's canvas stands in for the sky.
+  add_test(NAME TestHostWaterStress COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_water> --stress all)
+  add_test(NAME TestHostNoCanvas COMMAND atoll-test-host $<TARGET_FILE:atoll_plugin_water> --no-canvas)
+  set_tests_properties(TestHostNoCanvas PROPERTIES PASS_REGULAR_EXPRESSION "no pass creates it")
+  set_tests_properties(TestHostSkyStress TestHostTerrain TestHostWaterStress TestHostNoCanvas PROPERTIES LABELS gl)
+
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(atoll-testhost-tests TestHostGLTest.cpp)
+  target_link_libraries(atoll-testhost-tests PRIVATE Atoll::testhost GTest::gtest_main)
+  target_compile_definitions(atoll-testhost-tests PRIVATE
+    ATOLL_TERRAIN_PLUGIN="$<TARGET_FILE:atoll_plugin_terrain>" ATOLL_SKY_PLUGIN="$<TARGET_FILE:atoll_plugin_sky>"
+    ATOLL_PRIMITIVES_PLUGIN="$<TARGET_FILE:atoll_plugin_primitives>")
+  add_dependencies(atoll-testhost-tests atoll_plugin_terrain atoll_plugin_sky atoll_plugin_primitives)
+  gtest_discover_tests(atoll-testhost-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 endif()
 add_test(NAME TestHostUsage COMMAND atoll-test-host --frames 0)
-set_tests_properties(TestHostUsage PROPERTIES
-  PASS_REGULAR_EXPRESSION "--frames '0' is not a whole number in 1..16384")
+set_tests_properties(TestHostUsage PROPERTIES PASS_REGULAR_EXPRESSION "--frames: Value 0 not in range 1 to 16384")
+add_test(NAME TestHostUnknownOption COMMAND atoll-test-host plugin.so --sett a=1)
+set_tests_properties(TestHostUnknownOption PROPERTIES PASS_REGULAR_EXPRESSION "--sett")
 
 if(ATOLL_TEST_INSTALL)
   # Python reads the rendered PNGs (run.cmake) and follows the walkthrough.

@@ -3,7 +3,8 @@
 # tree with CMAKE_PREFIX_PATH, render it with the INSTALLED atoll, run its own tests (the
 # installed test host), install it into the prefix and render it again with no search path.
 # Then sdk/examples/markers, the entity example: its scene's three markers are in the image,
-# and one fewer after --remove. Then sdk/examples/lit_torus against its golden.
+# and one fewer after --remove; alone in the installed test host with an entity added and edited
+# from its command line. Then sdk/examples/lit_torus against its golden.
 #   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DPYTHON=python3 [-DGENERATOR=Ninja] [-DSTATIC=ON] -P run.cmake
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR PYTHON)
   if(NOT ${var})
@@ -110,6 +111,18 @@ run("render with --remove 'com.example.markers.marker[green]'" ${render_markers}
     --remove "com.example.markers.marker[green]")
 run("two markers in markers-removed.png" ${pixels} ${WORK_DIR}/markers-removed.png
     40,22=255,0,0 80,45=0,0,0 120,67=0,0,255)
+# The same plugin alone in the installed test host, its entities given on the command line:
+# a red marker near the top left, then moved to the bottom right and recoloured.
+set(test_markers ${prefix}/bin/atoll-test-host ${markers}/atoll-plugins/com.example.markers.so --size 160x90
+    --add "marker[a]" --set "marker[a].x=0.25" --set "marker[a].y=0.25" --set "marker[a].size=20"
+    --set "marker[a].color=1,0,0")
+run("one marker added in the test host" ${test_markers} -o ${WORK_DIR}/markers-testhost.png)
+run("the added marker in markers-testhost.png" ${pixels} ${WORK_DIR}/markers-testhost.png
+    40,22=255,0,0 120,67=0,0,0 40,11=0,0,0)
+run("the marker moved and recoloured in the test host" ${test_markers} --set "marker[a].x=0.75"
+    --set "marker[a].y=0.75" --set "marker[a].color=0,0,1" -o ${WORK_DIR}/markers-testhost-moved.png)
+run("the moved marker in markers-testhost-moved.png" ${pixels} ${WORK_DIR}/markers-testhost-moved.png
+    40,22=0,0,0 120,67=0,0,255)
 # Lit geometry from outside the tree: sdk/examples/lit_torus is lit and shadowed by the
 # installed lighting plugin, casts onto the installed primitives plugin's plane and receives the
 # box's shadow. Its golden must match, and each mutation (a shadow or a light lost, a coarser

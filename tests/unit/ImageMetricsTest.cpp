@@ -274,7 +274,9 @@ TEST(ImageMetricsTest, FlipOfOnePixelIsSmallAndLocal) {
         for (uint32_t x = 0; x < 64; ++x) {
             const float v = map[y * 64 + x];
             peak = std::max(peak, v);
-            if (std::abs(int(x) - 32) > 10 || std::abs(int(y) - 32) > 10) EXPECT_EQ(v, 0.0f) << x << "," << y;
+            if (std::abs(int(x) - 32) > 10 || std::abs(int(y) - 32) > 10) {
+                EXPECT_EQ(v, 0.0f) << x << "," << y;
+            }
         }
     EXPECT_EQ(map[32 * 64 + 32], peak) << "the error peaks at the changed pixel";
     EXPECT_GT(peak, 0.05f);

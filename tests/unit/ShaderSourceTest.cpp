@@ -10,6 +10,7 @@ namespace fs = std::filesystem;
 using atl::shader::expand;
 using atl::shader::ExpandedSource;
 using atl::shader::map_log;
+using atl::shader::missing_include_hints;
 using atl::shader::ShaderSourceError;
 
 namespace {
@@ -242,4 +243,43 @@ TEST_F(ShaderSourceTest, MapLogKeepsUnknownLines) {
                             "99999999999999999999999:1(1): error: overflow\nERROR: 1 compilation errors.";
     EXPECT_EQ(map_log(log, src), log);
     EXPECT_EQ(map_log("", src), "");
+}
+
+TEST_F(ShaderSourceTest, MissingIncludeHintsNameTheFileThatDeclaresTheName) {
+    write("lib/atoll/types.glsl", "struct AtollThing { vec3 atoll_value; };\n#define ATOLL_TYPES 1\n");
+    write("lib/atoll/funcs.glsl", "// uses AtollThing\nvec3 atoll_shade_thing(AtollThing t) { return t.atoll_value; }\n"
+                                  "const float atoll_scale = 2.0;\n");
+    const std::vector<fs::path> dirs = {dir_ / "lib"};
+    // The type without its include: a syntax error to the compiler, a named include here.
+    auto src = expand(write("a.frag", "#version 450\nAtollThing t;\nvoid main() {}\n"), dirs);
+    EXPECT_EQ(missing_include_hints(src, dirs),
+              "hint: 'AtollThing' is declared in atoll/types.glsl, which this shader does not include: "
+              "add #include \"atoll/types.glsl\"");
+    // A call and a constant from another file, after a return; the included type is not hinted.
+    src = expand(write("b.frag", "#version 450\n#include \"atoll/types.glsl\"\nout vec4 c;\n"
+                                 "vec3 f(AtollThing t) { return atoll_shade_thing(t) * atoll_scale; }\n"
+                                 "void main() { c = vec4(0); }\n"),
+                 dirs);
+    EXPECT_EQ(missing_include_hints(src, dirs),
+              "hint: 'atoll_scale' is declared in atoll/funcs.glsl, which this shader does not include: add "
+              "#include \"atoll/funcs.glsl\"\nhint: 'atoll_shade_thing' is declared in atoll/funcs.glsl, which "
+              "this shader does not include: add #include \"atoll/funcs.glsl\"");
+    // Everything included, names in comments, and a plugin's own names: nothing to say.
+    src = expand(write("c.frag", "#version 450\n#include \"atoll/types.glsl\"\n#include \"atoll/funcs.glsl\"\n"
+                                 "// atoll_missing_in_a_comment\nfloat mine = atoll_scale; void main() {}\n"),
+                 dirs);
+    EXPECT_EQ(missing_include_hints(src, dirs), "");
+    src = expand(write("d.frag", "#version 450\nfloat atoll_unknown_to_the_sdk(); void main() {}\n"), dirs);
+    EXPECT_EQ(missing_include_hints(src, dirs), "");
+}
+
+// The shared library as installed: lights_block.glsl's light type lives in lighting.glsl.
+TEST_F(ShaderSourceTest, LightsBlockWithoutLightingNamesLightingGlsl) {
+    const std::vector<fs::path> dirs = {ATOLL_SHADER_SOURCE_DIR};
+    const auto src = expand(write("lit.frag", "#version 450\n#define ATOLL_LIGHTS\n#include \"atoll/common.glsl\"\n"
+                                              "#include \"atoll/lights_block.glsl\"\nvoid main() {}\n"),
+                            dirs);
+    EXPECT_NE(missing_include_hints(src, dirs).find("'AtollLight' is declared in atoll/lighting.glsl"),
+              std::string::npos)
+        << missing_include_hints(src, dirs);
 }

@@ -37,3 +37,11 @@ else()
   add_test(NAME ViewerGLTest COMMAND atoll-viewer-tests)
 endif()
 set_tests_properties(ViewerGLTest PROPERTIES LABELS window TIMEOUT 300)
+
+# Command-line mistakes are refused before any window opens: exit 2, naming the argument.
+add_test(NAME ViewerUsageBadNumber COMMAND atoll-viewer scene.json --frames x)
+set_tests_properties(ViewerUsageBadNumber PROPERTIES PASS_REGULAR_EXPRESSION "--frames = x")
+add_test(NAME ViewerUsageUnknownOption COMMAND atoll-viewer scene.json --framez 2)
+set_tests_properties(ViewerUsageUnknownOption PROPERTIES PASS_REGULAR_EXPRESSION "--framez")
+add_test(NAME ViewerVersion COMMAND atoll-viewer --version)
+set_tests_properties(ViewerVersion PROPERTIES PASS_REGULAR_EXPRESSION "atoll-viewer [0-9.]+ \\(plugin ABI [0-9]+\\.\\.[0-9]+\\)")

@@ -186,8 +186,16 @@ int cmd_check_plugin(const Options &o) {
     options.search.explicit_dirs = o.plugin_dirs;
     options.search.explicit_dirs.push_back(std::filesystem::absolute(o.file).parent_path());
     host::Host host(options);
+    host.load_plugins(o.with_plugins);
     host.load_plugins(d.depends);
-    host.load_file(o.file);
+    try {
+        host.load_file(o.file);
+    } catch (const plugin::LoadError &e) {
+        // Programs built in the plugin's init fail it: with --shaders that is the answer.
+        if (!o.check_shaders) throw;
+        std::printf("shaders:     FAILED at load\n%s\n", e.what());
+        return 1;
+    }
     auto print_params = [](const std::vector<const params::ParamDecl *> &list, const char *indent) {
         for (const auto *p : list) {
             char range[64] = "";
@@ -196,6 +204,11 @@ int cmd_check_plugin(const Options &o) {
                                                                   : params::to_string(*p, p->default_value);
             std::printf("%s%-24s %-9s default %s%s%s%s\n", indent, p->name.c_str(), params::type_name(p->type),
                         def.c_str(), range, p->description.empty() ? "" : ": ", p->description.c_str());
+            if (p->type == ATOLL_PARAM_ENUM) {
+                std::string values;
+                for (const auto &n : p->enum_names) values += (values.empty() ? "" : ", ") + n;
+                std::printf("%s%-24s one of: %s\n", indent, "", values.c_str());
+            }
         }
     };
     std::printf("parameters:\n");
@@ -209,6 +222,21 @@ int cmd_check_plugin(const Options &o) {
         for (const auto &p : k->schema().decls()) list.push_back(&p);
         print_params(list, "    ");
     }
+    if (!o.check_shaders) return 0;
+    // Programs built lazily (a lit variant, a pass's first run) are built by rendering a frame.
+    host.settings().width = host.settings().height = 64;
+    try {
+        host.render_frame(0.0, 0);
+    } catch (const std::exception &e) {
+        std::printf("shaders:     FAILED in a frame\n%s\n", e.what());
+        return 1;
+    }
+    const std::string errors = host.check_shaders(d.id);
+    if (!errors.empty()) {
+        std::printf("shaders:     FAILED\n%s", errors.c_str());
+        return 1;
+    }
+    std::printf("shaders:     %zu stage file(s) build\n", host.shader_files(d.id).size());
     return 0;
 }
 

@@ -15,10 +15,12 @@
 //              ATOLL_LIGHTS, ATOLL_SHADOWS and ATOLL_CLUSTERS select what is compiled in
 //   version    Header::layout_version == k_layout_version, checked by Bindings::bind
 //
-// A lit pass lists k_optional_reads as optional reads, then each frame:
-//     const unsigned f = atl::lighting::features(ctx);        // what exists this frame
+// A lit pass lists k_optional_reads as optional reads, then each frame (a test compiles this):
+//     const atl::lighting::Config f = atl::lighting::features(ctx); // what exists this frame
 //     GLuint program = variants.get(f, [&](const std::string &defines) { return build(defines); });
-//     bindings.bind(ctx, f);  ... draw ...  bindings.unbind();
+//     bindings.bind(ctx, f);
+//     glUseProgram(program); // ... draw ...
+//     bindings.unbind();
 // Variants are built on first use, so a scene without lights or shadows never compiles them.
 // Header-only; GL through the including plugin's own glad. AtollLight comes from
 // atoll/lighting.glsl compiled as C++, so the struct the GPU reads and the one the CPU writes

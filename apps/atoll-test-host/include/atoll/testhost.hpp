@@ -46,6 +46,12 @@ struct Options {
     // The shared GLSL library (#include "atoll/..."). Empty: the one installed beside the SDK.
     std::vector<std::string> shader_dirs;
     bool echo_log = true; // also print the host's log lines to stderr
+    // When a loaded plugin reads scene.color or scene.depth and none creates it (a pass writing
+    // it without reading it), the test host creates what is missing: scene.color cleared to opaque black
+    // (0, 0, 0, 1), scene.depth cleared to the far plane (1). Its passes are "canvas.color" and
+    // "canvas.depth", of plugin org.atoll.testhost.canvas. false: a missing creator fails the
+    // frame, as in a scene.
+    bool canvas = true;
 };
 
 struct StressResult {
@@ -66,13 +72,18 @@ public:
     const std::string &id() const;                // the id the plugin declared
     std::string resource_dir() const;             // <library folder>/<id>: its shaders, stress.json
     std::vector<std::string> parameters() const;  // the plugin's parameter names, in order
-    std::vector<std::string> passes() const;      // every registered pass (helpers' too), from
+    std::vector<std::string> passes() const;      // every registered pass (helpers', canvas'), from
                                                   // the graph of the last frame: render first
     std::vector<std::string> live_passes() const; // those the last frame executed, in order
 
-    // "name=value" sets the plugin's own parameter, "plugin.name=value" any loaded plugin's;
+    // "name=value" sets the plugin's own parameter, "kind[entity].name=value" one of its
+    // entities', "plugin.name=value" (or "plugin.kind[entity].name=value") any loaded plugin's;
     // values are written as on the command line ("0.5", "1,0,0", "true", enum names).
     void set(const std::string &assignment);
+    // "kind[entity]" adds an entity of the plugin's kind at its defaults, or removes it;
+    // "plugin.kind[entity]" any loaded plugin's. Throws naming the kinds or entities that exist.
+    void add(const std::string &entity);
+    void remove(const std::string &entity);
     std::string get(const std::string &name) const; // the value as text, e.g. "0.5"
     void set_size(uint32_t width, uint32_t height);
     void set_output(const std::string &resource);
