@@ -1,10 +1,9 @@
 // Primitives: any number of boxes, spheres and planes (entity kinds), each placed by parameters; lit
 // by the lighting plugin when a scene has one (else a default sun) and drawn into shadow maps
 // through a depth-phase drawable. Simple geometry for scenes and for other plugins' tests.
+#include "atoll/gl.hpp"
 #include "atoll/lighting.hpp"
-#include "atoll/plugin.hpp"
-
-#include <glad/gl.h>
+#include "atoll/settings.hpp"
 
 #include <glm/glm.hpp>
 #include <glm/gtc/constants.hpp>
@@ -37,34 +36,11 @@ public:
                 {"geometry"}};
     }
 
-    explicit Primitives(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("primitives: cannot load OpenGL functions through the host");
-        const char *what[] = {"An axis-aligned box.", "A sphere.",
-                              "A square, horizontal plane (seen from both sides)."};
-        const char *names[] = {"box", "sphere", "plane"};
-        for (int t = 0; t < 3; ++t) {
-            auto &k = kinds_[t];
-            k.kind = host.add_entity_kind(names[t], 4096, what[t]);
-            k.position =
-                host.add_entity_parameter(k.kind, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 1, 0}, 0, 0,
-                                                                  "Centre, world units.", ATOLL_PARAM_NO_RANGE));
-            if (t == k_box)
-                k.size = host.add_entity_parameter(
-                    k.kind, atl::vec3_param("size", ATOLL_PARAM_VEC3, {2, 2, 2}, 0, 1e6, "Edge lengths."));
-            else if (t == k_sphere)
-                k.size = host.add_entity_parameter(k.kind, atl::float_param("radius", 1.0, 0.0, 1e6, "Radius."));
-            else k.size = host.add_entity_parameter(k.kind, atl::float_param("size", 40.0, 0.0, 1e6, "Edge length."));
-            const std::array<float, 3> colors[] = {{0.8f, 0.3f, 0.25f}, {0.85f, 0.85f, 0.8f}, {0.55f, 0.6f, 0.5f}};
-            k.color = host.add_entity_parameter(
-                k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, colors[t], 0, 64, "Albedo."));
-            if (t != k_plane)
-                k.bob = host.add_entity_parameter(
-                    k.kind, atl::float_param(
-                                "bob", 0.0, 0.0, 1e6,
-                                "Vertical bobbing amplitude, world units (0 = still): an animated shadow caster."));
-        }
-        bob_period_ = host.add_float("bob_period", 2.0, 1e-3, 1e6, "Seconds per bobbing cycle.");
+    explicit Primitives(atl::Host &host)
+        : Plugin(host), kinds_{kind(host, k_box), kind(host, k_sphere), kind(host, k_plane)},
+          settings_(host, {atl::setting(&Settings::bob_period, atl::float_param("bob_period", 2.0, 1e-3, 1e6,
+                                                                                "Seconds per bobbing cycle."))}) {
+        atl::load_gl(host);
         build_meshes();
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/primitives.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
@@ -107,10 +83,38 @@ public:
 
 private:
     enum Type { k_box, k_sphere, k_plane };
-    struct Kind {
-        atl::EntityKind kind;
-        atl::Param position, size, color, bob;
+    // One entity's parameters: a box's size is its edge lengths, a sphere's extent its radius,
+    // a plane's its edge length.
+    struct Declared {
+        std::array<float, 3> position, size, color;
+        double extent, bob;
     };
+    struct Settings {
+        double bob_period;
+    };
+    static atl::Entities<Declared> kind(atl::Host &host, Type t) {
+        static const char *const names[] = {"box", "sphere", "plane"};
+        static const char *const what[] = {"An axis-aligned box.", "A sphere.",
+                                           "A square, horizontal plane (seen from both sides)."};
+        const std::array<float, 3> colors[] = {{0.8f, 0.3f, 0.25f}, {0.85f, 0.85f, 0.8f}, {0.55f, 0.6f, 0.5f}};
+        std::vector<atl::Setting<Declared>> list = {
+            atl::setting(&Declared::position, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 1, 0}, 0, 0,
+                                                              "Centre, world units.", ATOLL_PARAM_NO_RANGE))};
+        if (t == k_box)
+            list.push_back(atl::setting(&Declared::size,
+                                        atl::vec3_param("size", ATOLL_PARAM_VEC3, {2, 2, 2}, 0, 1e6, "Edge lengths.")));
+        else if (t == k_sphere)
+            list.push_back(atl::setting(&Declared::extent, atl::float_param("radius", 1.0, 0.0, 1e6, "Radius.")));
+        else list.push_back(atl::setting(&Declared::extent, atl::float_param("size", 40.0, 0.0, 1e6, "Edge length.")));
+        list.push_back(
+            atl::setting(&Declared::color, atl::vec3_param("color", ATOLL_PARAM_COLOR, colors[t], 0, 64, "Albedo.")));
+        if (t != k_plane)
+            list.push_back(atl::setting(
+                &Declared::bob,
+                atl::float_param("bob", 0.0, 0.0, 1e6,
+                                 "Vertical bobbing amplitude, world units (0 = still): an animated shadow caster.")));
+        return atl::Entities<Declared>(host, names[t], 4096, what[t], std::move(list));
+    }
     // One entity as drawn: what its parameters say, read once per change of them.
     struct Shape {
         Type type;
@@ -122,23 +126,23 @@ private:
     // The shapes that draw something, cached on the parameters' generation (which entity edits
     // move on too). A zero size is left out: it would make the normal matrix singular (NaN).
     const std::vector<Shape> &shapes() const {
-        auto &h = host();
-        if (shapes_valid_ && shapes_generation_ == h.params_generation()) return shapes_;
+        uint64_t generation = 0; // each kind's only grows, so the sum moves when any does
+        for (auto &k : kinds_) generation += k.generation();
+        if (shapes_valid_ && shapes_generation_ == generation) return shapes_;
         shapes_.clear();
-        for (int t = 0; t < 3; ++t) {
-            const auto &k = kinds_[t];
-            for (const auto &e : h.entities(k.kind)) {
-                Shape s{Type(t), vec(e.get_vec3(k.position)), {}, vec(e.get_vec3(k.color)), 0.0};
-                if (t == k_box) s.half = 0.5f * vec(e.get_vec3(k.size));
-                else if (t == k_sphere) s.half = glm::vec3(float(e.get_float(k.size)));
-                else s.half = glm::vec3(0.5f * float(e.get_float(k.size)), 0.0f, 0.5f * float(e.get_float(k.size)));
-                if (t != k_plane) s.bob = e.get_float(k.bob);
+        for (int t = 0; t < 3; ++t)
+            for (const auto &e : kinds_[t].get()) {
+                const Declared &d = e.value;
+                Shape s{Type(t), vec(d.position), {}, vec(d.color), t != k_plane ? d.bob : 0.0};
+                const float extent = float(d.extent);
+                if (t == k_box) s.half = 0.5f * vec(d.size);
+                else if (t == k_sphere) s.half = glm::vec3(extent);
+                else s.half = glm::vec3(0.5f * extent, 0.0f, 0.5f * extent);
                 const bool flat_ok = t == k_plane;
                 if (!(s.half.x > 0 && s.half.z > 0 && (flat_ok || s.half.y > 0))) continue;
                 shapes_.push_back(s);
             }
-        }
-        shapes_generation_ = h.params_generation();
+        shapes_generation_ = generation;
         shapes_valid_ = true;
         return shapes_;
     }
@@ -147,7 +151,7 @@ private:
     // keep float precision.
     glm::vec3 place(const Shape &s, double time) const {
         if (s.bob <= 0) return s.center;
-        const double cycles = time / host().get_float(bob_period_);
+        const double cycles = time / settings_.get().bob_period;
         const float y = float(s.bob * std::sin(2.0 * glm::pi<double>() * (cycles - std::floor(cycles))));
         return s.center + glm::vec3(0, y, 0);
     }
@@ -225,10 +229,9 @@ private:
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
         if (lit) {
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
-            // The default sun matches the terrain's, so scenes look alike with or without lighting.
-            glProgramUniform3f(program, loc("u_to_light"), 0.45f, 0.75f, 0.35f);
-            glProgramUniform3f(program, loc("u_light_color"), 1.0f, 0.95f, 0.85f);
-            glProgramUniform3f(program, loc("u_ambient"), 0.22f, 0.26f, 0.32f);
+            glProgramUniform3fv(program, loc("u_to_light"), 1, atl::lighting::k_default_sun_direction.data());
+            glProgramUniform3fv(program, loc("u_light_color"), 1, atl::lighting::k_default_sun_color.data());
+            glProgramUniform3fv(program, loc("u_ambient"), 1, atl::lighting::k_default_ambient.data());
         }
         glUseProgram(program);
         glBindVertexArray(vao_);
@@ -257,8 +260,8 @@ private:
         glUseProgram(0);
     }
 
-    Kind kinds_[3];
-    atl::Param bob_period_;
+    mutable atl::Entities<Declared> kinds_[3];
+    mutable atl::Settings<Settings> settings_;
     mutable std::vector<Shape> shapes_;
     mutable uint64_t shapes_generation_ = 0;
     mutable bool shapes_valid_ = false;

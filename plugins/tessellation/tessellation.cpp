@@ -4,6 +4,8 @@
 // lit and shadow-casting surface, with a wireframe view.
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
+#include "atoll/settings.hpp"
+#include "atoll/gl.hpp"
 #include "atoll/tessellation.hpp"
 
 #include <glad/gl.h>
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -38,56 +41,14 @@ public:
             {"tessellation"}};
     }
 
-    explicit Tessellation(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("tessellation: cannot load OpenGL functions through the host");
+    explicit Tessellation(atl::Host &host) : Plugin(host), config_(host, settings()) {
+        atl::load_gl(host);
         GLint gl_max = 0;
         glGetIntegerv(GL_MAX_TESS_GEN_LEVEL, &gl_max);
         if (gl_max < 1)
             throw atl::Error("tessellation: this GL reports GL_MAX_TESS_GEN_LEVEL " + std::to_string(gl_max) +
                              "; it needs OpenGL 4.0 tessellation shaders");
         gl_max_ = float(gl_max);
-
-        metric_ =
-            host.add_parameter(atl::enum_param("metric", k_metrics, tess::k_distance,
-                                               "uniform: every factor max_level; distance: the reference scene's ramp "
-                                               "from max_level at near to min_level at far; screen: projected "
-                                               "edge length over target_pixels; deviation: chords at most "
-                                               "target_pixels from the surface, from its curvature."));
-        partition_ = host.add_parameter(atl::enum_param("partition", k_partitions, tess::k_fractional_odd,
-                                                        "Spacing of the generated vertices (GLSL equal_spacing, "
-                                                        "fractional_even_spacing, fractional_odd_spacing)."));
-        near_ = host.add_float("near", 10.0, 0.0, 1e9, "Distance metric: at this distance and closer, max_level.");
-        far_ = host.add_float("far", 80.0, 0.0, 1e9,
-                              "Distance metric: at this distance and beyond, min_level; "
-                              "far <= near steps from max to min at near (no ramp).");
-        min_level_ = host.add_float("min_level", 1.0, 1.0, 64.0, "Smallest factor any metric gives.");
-        {
-            static const double sweep[] = {1, 2, 4, 8, 16, 32};
-            max_level_ = host.add_parameter(atl::quality_knob(
-                atl::float_param("max_level", 64.0, 1.0, 64.0,
-                                 "Largest factor (also the uniform metric's), at most the GL's GL_MAX_TESS_GEN_LEVEL."),
-                64.0, sweep));
-        }
-        target_ = host.add_float("target_pixels", 8.0, 1e-3, 1e6,
-                                 "Screen metric: projected length of one "
-                                 "generated segment, pixels; deviation metric: largest distance of a generated "
-                                 "triangle from the surface, pixels.");
-        quad_ = host.add_bool("quad", true,
-                              "Draw the plugin's own tessellated quad (off: the policy only, for "
-                              "other surfaces).");
-        center_ = host.add_vec3("quad_center", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0, "Centre of the quad, world units.",
-                                ATOLL_PARAM_NO_RANGE);
-        size_ = host.add_float("quad_size", 40.0, 0.0, 1e6, "Edge length of the quad.");
-        patches_ = host.add_int("quad_patches", 8, 1, 256, "Patches per side of the quad.");
-        bump_height_ = host.add_float("bump_height", 1.5, 0.0, 1e6,
-                                      "Height of the bumps displacing the quad "
-                                      "(0: the reference scene's flat quad).");
-        bump_waves_ = host.add_float("bump_waves", 3.0, 0.0, 1e3, "Bumps across the quad, per side.");
-        color_ = host.add_vec3("quad_color", ATOLL_PARAM_COLOR, {0.75f, 0.55f, 0.35f}, 0, 64, "Albedo of the quad.");
-        wireframe_ = host.add_bool("wireframe", false, "Draw the quad's triangles as lines.");
-        wire_color_ = host.add_vec3("wire_color", ATOLL_PARAM_COLOR, {1.0f, 1.0f, 0.9f}, 0, 64, "Wireframe colour.");
-        cull_ = host.add_bool("cull", true, "Cull patches outside the drawing camera's view in the control stage.");
 
         host.add_resource(atl::ResourceSpec{tess::k_resource, ATOLL_FORMAT_BUFFER, 0.0f, tess::k_bytes, 0, 0, 0, {}});
         atl::PassSpec policy{"tessellation.policy", {}, {tess::k_resource}, ATOLL_PASS_NO_FRAMEBUFFER};
@@ -132,12 +93,78 @@ public:
     }
 
 private:
-    bool drawn() const { return host().get_bool(quad_); }
+    struct Config {
+        int metric, partition;
+        double near, far, min_level, max_level, target_pixels;
+        bool quad;
+        std::array<float, 3> center;
+        double size;
+        int patches;
+        double bump_height, bump_waves;
+        std::array<float, 3> color;
+        bool wireframe;
+        std::array<float, 3> wire_color;
+        bool cull;
+    };
+    static std::vector<atl::Setting<Config>> settings() {
+        static const double max_levels[] = {1, 2, 4, 8, 16, 32};
+        return {
+            atl::setting(&Config::metric,
+                         atl::enum_param("metric", k_metrics, tess::k_distance,
+                                         "uniform: every factor max_level; distance: the reference scene's ramp "
+                                         "from max_level at near to min_level at far; screen: projected "
+                                         "edge length over target_pixels; deviation: chords at most "
+                                         "target_pixels from the surface, from its curvature.")),
+            atl::setting(&Config::partition, atl::enum_param("partition", k_partitions, tess::k_fractional_odd,
+                                                             "Spacing of the generated vertices (GLSL equal_spacing, "
+                                                             "fractional_even_spacing, fractional_odd_spacing).")),
+            atl::setting(&Config::near, atl::float_param("near", 10.0, 0.0, 1e9,
+                                                         "Distance metric: at this distance and closer, max_level.")),
+            atl::setting(&Config::far, atl::float_param("far", 80.0, 0.0, 1e9,
+                                                        "Distance metric: at this distance and beyond, min_level; "
+                                                        "far <= near steps from max to min at near (no ramp).")),
+            atl::setting(&Config::min_level,
+                         atl::float_param("min_level", 1.0, 1.0, 64.0, "Smallest factor any metric gives.")),
+            atl::setting(&Config::max_level,
+                         atl::quality_knob(atl::float_param("max_level", 64.0, 1.0, 64.0,
+                                                            "Largest factor (also the uniform metric's), at most "
+                                                            "the GL's GL_MAX_TESS_GEN_LEVEL."),
+                                           64.0, max_levels)),
+            atl::setting(&Config::target_pixels,
+                         atl::float_param("target_pixels", 8.0, 1e-3, 1e6,
+                                          "Screen metric: projected length of one generated segment, pixels; "
+                                          "deviation metric: largest distance of a generated triangle from the "
+                                          "surface, pixels.")),
+            atl::setting(&Config::quad, atl::bool_param("quad", true,
+                                                        "Draw the plugin's own tessellated quad (off: the policy "
+                                                        "only, for other surfaces).")),
+            atl::setting(&Config::center, atl::vec3_param("quad_center", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0,
+                                                          "Centre of the quad, world units.", ATOLL_PARAM_NO_RANGE)),
+            atl::setting(&Config::size, atl::float_param("quad_size", 40.0, 0.0, 1e6, "Edge length of the quad.")),
+            atl::setting(&Config::patches, atl::int_param("quad_patches", 8, 1, 256, "Patches per side of the quad.")),
+            atl::setting(&Config::bump_height, atl::float_param("bump_height", 1.5, 0.0, 1e6,
+                                                                "Height of the bumps displacing the quad (0: the "
+                                                                "reference scene's flat quad).")),
+            atl::setting(&Config::bump_waves,
+                         atl::float_param("bump_waves", 3.0, 0.0, 1e3, "Bumps across the quad, per side.")),
+            atl::setting(&Config::color, atl::vec3_param("quad_color", ATOLL_PARAM_COLOR, {0.75f, 0.55f, 0.35f}, 0, 64,
+                                                         "Albedo of the quad.")),
+            atl::setting(&Config::wireframe,
+                         atl::bool_param("wireframe", false, "Draw the quad's triangles as lines.")),
+            atl::setting(&Config::wire_color, atl::vec3_param("wire_color", ATOLL_PARAM_COLOR, {1.0f, 1.0f, 0.9f}, 0,
+                                                              64, "Wireframe colour.")),
+            atl::setting(&Config::cull, atl::bool_param("cull", true,
+                                                        "Cull patches outside the drawing camera's view in the "
+                                                        "control stage.")),
+        };
+    }
+
+    bool drawn() const { return config_.get().quad; }
 
     bool quad_bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) const {
-        const auto &h = host();
-        const auto c = h.get_vec3(center_);
-        const float r = 0.5f * float(h.get_float(size_)), b = float(h.get_float(bump_height_));
+        const Config &cfg = config_.get();
+        const auto c = cfg.center;
+        const float r = 0.5f * float(cfg.size), b = float(cfg.bump_height);
         mn = {c[0] - r, c[1] - b, c[2] - r}, mx = {c[0] + r, c[1] + b, c[2] + r};
         return drawn();
     }
@@ -147,9 +174,10 @@ private:
     // computed factor again, so no metric ever asks the primitive generator for more.
     void publish(const atl::PassContext &ctx) {
         auto &h = host();
+        const Config &cfg = config_.get();
         const atoll_camera &cam = ctx.camera();
-        const float near_d = float(h.get_float(near_)), far_d = float(h.get_float(far_));
-        const float lo = float(h.get_float(min_level_)), hi = float(h.get_float(max_level_));
+        const float near_d = float(cfg.near), far_d = float(cfg.far);
+        const float lo = float(cfg.min_level), hi = float(cfg.max_level);
         if (far_d <= near_d || lo > hi) {
             // Rendered, not refused (a closed surface either way), but never silently: say once
             // per setting what the GLSL library does with it.
@@ -168,13 +196,12 @@ private:
             }
         }
         tess::PolicyData p{};
-        p.header =
-            glm::uvec4(tess::k_layout_version, uint32_t(h.get_int(metric_)), uint32_t(h.get_int(partition_)), 0u);
+        p.header = glm::uvec4(tess::k_layout_version, uint32_t(cfg.metric), uint32_t(cfg.partition), 0u);
         p.levels = glm::vec4(lo, std::min(hi, gl_max_), gl_max_, 0.0f);
         p.distance = glm::vec4(near_d, far_d, 0.0f, 0.0f);
         // Focal length in pixels from the projection's y scale (1 / tan(fov / 2)).
         const float focal = 0.5f * float(ctx.height()) * cam.projection[5];
-        p.screen = glm::vec4(float(h.get_float(target_)), focal, float(ctx.width()), float(ctx.height()));
+        p.screen = glm::vec4(float(cfg.target_pixels), focal, float(ctx.width()), float(ctx.height()));
         p.eye = glm::vec4(cam.position[0], cam.position[1], cam.position[2], 0.0f);
         const GLuint buffer = ctx.buffer(tess::k_resource);
         if (!buffer)
@@ -194,37 +221,35 @@ private:
     }
 
     void draw(const atoll_camera &cam, GLuint program, bool lit) {
-        auto &h = host();
+        const Config &cfg = config_.get();
         if (!vao_) glCreateVertexArrays(1, &vao_);
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
-        const int patches = int(h.get_int(patches_));
-        const auto c = h.get_vec3(center_);
+        const int patches = int(cfg.patches);
+        const auto c = cfg.center;
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
         glProgramUniform1i(program, loc("u_patches"), patches);
-        glProgramUniform1f(program, loc("u_size"), float(h.get_float(size_)));
+        glProgramUniform1f(program, loc("u_size"), float(cfg.size));
         glProgramUniform3f(program, loc("u_center"), c[0], c[1], c[2]);
-        glProgramUniform2f(program, loc("u_bump"), float(h.get_float(bump_height_)), float(h.get_float(bump_waves_)));
-        glProgramUniform1i(program, loc("u_cull"), h.get_bool(cull_));
+        glProgramUniform2f(program, loc("u_bump"), float(cfg.bump_height), float(cfg.bump_waves));
+        glProgramUniform1i(program, loc("u_cull"), cfg.cull);
         // The bumps' largest curvature: the Hessian of A sin(kx) sin(kz) has eigenvalues of at
         // most sqrt(2) A k^2 (k in radians per world unit), for the deviation metric.
-        const double size = h.get_float(size_);
-        const double k = size > 0.0 ? 2.0 * 3.14159265358979 * h.get_float(bump_waves_) / size : 0.0;
-        glProgramUniform1f(program, loc("u_curvature"), float(std::sqrt(2.0) * h.get_float(bump_height_) * k * k));
-        const bool wire = h.get_bool(wireframe_);
+        const double size = cfg.size;
+        const double k = size > 0.0 ? 2.0 * 3.14159265358979 * cfg.bump_waves / size : 0.0;
+        glProgramUniform1f(program, loc("u_curvature"), float(std::sqrt(2.0) * cfg.bump_height * k * k));
+        const bool wire = cfg.wireframe;
         if (lit) {
             auto set3 = [&](const char *name, std::array<float, 3> v) {
                 glProgramUniform3f(program, loc(name), v[0], v[1], v[2]);
             };
-            set3("u_albedo", h.get_vec3(color_));
+            set3("u_albedo", cfg.color);
             set3("u_eye", {cam.position[0], cam.position[1], cam.position[2]});
-            // The default sun matches the terrain's and the primitives', so scenes look alike
-            // with or without the lighting plugin.
-            set3("u_to_light", {0.45f, 0.75f, 0.35f});
-            set3("u_light_color", {1.0f, 0.95f, 0.85f});
-            set3("u_ambient", {0.22f, 0.26f, 0.32f});
+            set3("u_to_light", atl::lighting::k_default_sun_direction);
+            set3("u_light_color", atl::lighting::k_default_sun_color);
+            set3("u_ambient", atl::lighting::k_default_ambient);
             glProgramUniform1i(program, loc("u_wireframe"), wire);
-            set3("u_wire_color", h.get_vec3(wire_color_));
+            set3("u_wire_color", cfg.wire_color);
         }
         glUseProgram(program);
         glBindVertexArray(vao_);
@@ -244,8 +269,7 @@ private:
         glUseProgram(0);
     }
 
-    atl::Param metric_, partition_, near_, far_, min_level_, max_level_, target_, quad_, center_, size_, patches_,
-        bump_height_, bump_waves_, color_, wireframe_, wire_color_, cull_;
+    mutable atl::Settings<Config> config_;
     float gl_max_ = 64.0f;
     tess::PolicyData policy_{};
     GLuint buffer_ = 0;

@@ -2,13 +2,17 @@
 // when a post effect such as depth of field wrote it, else scene.color), applies exposure in
 // stops, a tone curve (none, Reinhard, an ACES fit) and the sRGB transfer, and writes
 // display.color, RGBA8 already sRGB-encoded, which the host then shows as the frame's output.
-#include "atoll/plugin.hpp"
-
-#include <glad/gl.h>
+#include "atoll/gl.hpp"
+#include "atoll/settings.hpp"
 
 namespace {
 
 const char *const k_curves[] = {"none", "reinhard", "aces", nullptr};
+
+struct Look {
+    float exposure_ev;
+    int curve;
+};
 
 class Tonemap final : public atl::Plugin {
 public:
@@ -23,14 +27,17 @@ public:
                 {"tonemap"}};
     }
 
-    explicit Tonemap(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("cannot load OpenGL functions through the host");
-        ev_ = host.add_float("exposure_ev", 0.0, -16.0, 16.0,
-                             "Exposure in stops: the HDR image is scaled by 2^exposure_ev before the curve.");
-        curve_ = host.add_parameter(
-            atl::enum_param("curve", k_curves, 2,
-                            "Tone curve: none (clip at 1), reinhard (x / (1 + x)) or aces (Narkowicz's fit of ACES)."));
+    explicit Tonemap(atl::Host &host)
+        : Plugin(host),
+          look_(host,
+                {atl::setting(&Look::exposure_ev,
+                              atl::float_param("exposure_ev", 0.0, -16.0, 16.0,
+                                               "Exposure in stops: the HDR image is scaled by 2^exposure_ev "
+                                               "before the curve.")),
+                 atl::setting(&Look::curve, atl::enum_param("curve", k_curves, 2,
+                                                            "Tone curve: none (clip at 1), reinhard (x / (1 + x)) "
+                                                            "or aces (Narkowicz's fit of ACES)."))}) {
+        atl::load_gl(host);
         program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/tonemap.frag"}});
         glCreateVertexArrays(1, &vao_);
@@ -48,9 +55,9 @@ public:
 private:
     void draw(const atl::PassContext &ctx) {
         const uint32_t post = ctx.texture("post.color");
-        glProgramUniform1f(program_, glGetUniformLocation(program_, "u_ev"), static_cast<float>(host().get_float(ev_)));
-        glProgramUniform1i(program_, glGetUniformLocation(program_, "u_curve"),
-                           static_cast<GLint>(host().get_int(curve_)));
+        const Look &look = look_.get();
+        glProgramUniform1f(program_, glGetUniformLocation(program_, "u_ev"), look.exposure_ev);
+        glProgramUniform1i(program_, glGetUniformLocation(program_, "u_curve"), look.curve);
         glDisable(GL_DEPTH_TEST);
         glDisable(GL_BLEND);
         glUseProgram(program_);
@@ -62,7 +69,7 @@ private:
         glUseProgram(0);
     }
 
-    atl::Param ev_, curve_;
+    atl::Settings<Look> look_;
     GLuint program_ = 0, vao_ = 0;
 };
 

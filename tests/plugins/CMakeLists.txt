@@ -92,3 +92,7 @@ foreach(shader lit missing_include)
   file(MAKE_DIRECTORY ${dir}/org.atoll.test.shader_${shader})
   file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/shader_check ${dir}/org.atoll.test.shader_${shader}/shaders SYMBOLIC)
 endforeach()
+
+# A settings struct whose member cannot hold its parameter: refused at init (tests/sdk).
+atoll_test_plugin(org.atoll.test.settings_mismatch SOURCES settings_plugin.cpp
+  DEFINES PLUGIN_ID="org.atoll.test.settings_mismatch")

@@ -40,6 +40,7 @@ namespace atl::glsl {
 #include <glad/gl.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <cstddef>
 #include <cstdint>
@@ -102,6 +103,13 @@ static_assert(Header::bytes_for(1) == sizeof(Header) + sizeof(Light));
 enum Feature : unsigned { k_lights = 1u, k_shadows = 2u, k_clusters = 4u };
 
 inline const std::vector<std::string> k_optional_reads = {"lights.data", "shadow.maps", "lights.clusters"};
+
+// The light a lit plugin shades with when no lighting plugin is loaded: one sun and a sky fill,
+// the same in every plugin, so a scene looks alike whichever of them draw it. The direction
+// points towards the sun (not normalised: shaders normalise it).
+inline constexpr std::array<float, 3> k_default_sun_direction = {0.45f, 0.75f, 0.35f};
+inline constexpr std::array<float, 3> k_default_sun_color = {1.0f, 0.95f, 0.85f};
+inline constexpr std::array<float, 3> k_default_ambient = {0.22f, 0.26f, 0.32f};
 
 // Up to this many lights the lit shader is compiled for the exact counts (loops with constant
 // bounds, nothing for a light type that is absent); above it one generic variant reads the

@@ -96,6 +96,13 @@ inline atoll_param_desc vec3_param(const char *name, atoll_param_type type, std:
     for (int k = 0; k < 3; ++k) d.default_value.v[k] = def[k];
     return d;
 }
+// A STRING parameter (atoll.params v2): text such as a file name.
+inline atoll_param_desc string_param(const char *name, const char *def, const char *description = nullptr) {
+    auto d = float_param(name, 0.0, 0.0, 0.0, description);
+    d.type = ATOLL_PARAM_STRING;
+    d.default_string = def;
+    return d;
+}
 // `aliases`: {old name, name, ..., nullptr} (atoll_param_desc::enum_aliases), so scene files
 // written before a value was renamed keep loading.
 inline atoll_param_desc enum_param(const char *name, const char *const *names, int64_t def,
@@ -401,12 +408,7 @@ public:
     // A STRING parameter; throws atl::Error on a host without atoll.params v2.
     Param add_string(const char *name, const char *def, const char *description = nullptr) {
         require_strings("add_string", name);
-        auto d = desc<atoll_param_desc>();
-        d.name = name;
-        d.type = ATOLL_PARAM_STRING;
-        d.default_string = def;
-        d.description = description;
-        return add_parameter(d);
+        return add_parameter(string_param(name, def, description));
     }
     std::string get_string(Param p) const {
         require_strings("get_string", nullptr);
