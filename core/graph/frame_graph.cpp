@@ -324,7 +324,7 @@ TextureKey texture_key(const ResourceInfo &r, uint32_t width, uint32_t height) {
         w = std::max(1u, static_cast<uint32_t>(std::lround(width * r.scale)));
         h = std::max(1u, static_cast<uint32_t>(std::lround(height * r.scale)));
     }
-    return {r.format, w, h, r.layers};
+    return {r.format, w, h, r.layers, r.cube};
 }
 
 uint64_t bytes_per_texel(atoll_format format) {
@@ -375,8 +375,11 @@ void TexturePool::clear() {
 
 uint64_t TexturePool::allocated_bytes() const {
     uint64_t total = 0;
-    for (const auto &e : entries_)
-        total += uint64_t(e.key.width) * e.key.height * std::max(1u, e.key.layers) * bytes_per_texel(e.key.format);
+    for (const auto &e : entries_) {
+        // A cube's six faces and its mip chain (a third more).
+        const uint64_t layers = e.key.cube ? 8 : std::max(1u, e.key.layers);
+        total += uint64_t(e.key.width) * e.key.height * layers * bytes_per_texel(e.key.format);
+    }
     return total;
 }
 

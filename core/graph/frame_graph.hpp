@@ -23,6 +23,7 @@ struct ResourceInfo {
     float scale = 1.0f;
     bool persistent = false;
     uint32_t layers = 0; // 0: a 2D texture; >= 1: a 2D array texture of that many layers
+    bool cube = false;   // a cube map with a full mip chain (ATOLL_RESOURCE_CUBE); layers 0
 };
 
 struct PassInfo {
@@ -63,6 +64,7 @@ struct TextureKey {
     atoll_format format;
     uint32_t width, height;
     uint32_t layers = 0; // as ResourceInfo::layers
+    bool cube = false;   // as ResourceInfo::cube
     bool operator==(const TextureKey &) const = default;
 };
 

@@ -49,6 +49,7 @@ std::string size_text(const ResourceInfo &r, const DotOptions &o) {
         s = std::to_string(key.width) + "x" + std::to_string(key.height);
     }
     if (r.layers > 0) s += ", " + std::to_string(r.layers) + (r.layers == 1 ? " layer" : " layers");
+    if (r.cube) s += ", cube with mips";
     return s;
 }
 

@@ -13,10 +13,11 @@ namespace atl::graph {
 
 // Names that mean something without a declaration in the loaded set: the host's canvas and
 // output chain, and the resources the SDK's contracts publish (atoll/lighting.hpp,
-// atoll/tessellation.hpp), which are absent when their plugin is not loaded.
+// atoll/tessellation.hpp, atoll/environment.hpp), which are absent when their plugin is not loaded.
 inline constexpr const char *k_well_known_resources[] = {
-    "scene.color", "scene.depth",     "post.color",  "display.color",
-    "lights.data", "lights.clusters", "shadow.maps", "tessellation.policy",
+    "scene.color",      "scene.depth", "post.color",          "display.color",          "lights.data",
+    "lights.clusters",  "shadow.maps", "tessellation.policy", "environment.irradiance", "environment.specular",
+    "environment.brdf",
 };
 
 struct UnknownName {

@@ -52,9 +52,10 @@ void check_limits(const graph::ResourceInfo &r, const graph::TextureKey &key, co
             refuse("size in bytes", key.width, "GL_MAX_SHADER_STORAGE_BLOCK_SIZE", max);
         return;
     }
-    const GLint max_size = gl_limit(GL_MAX_TEXTURE_SIZE);
+    const GLint max_size = gl_limit(key.cube ? GL_MAX_CUBE_MAP_TEXTURE_SIZE : GL_MAX_TEXTURE_SIZE);
     if (key.width > static_cast<uint32_t>(max_size) || key.height > static_cast<uint32_t>(max_size))
-        refuse("size", std::max(key.width, key.height), "GL_MAX_TEXTURE_SIZE", max_size);
+        refuse("size", std::max(key.width, key.height),
+               key.cube ? "GL_MAX_CUBE_MAP_TEXTURE_SIZE" : "GL_MAX_TEXTURE_SIZE", max_size);
     const GLint max_layers = gl_limit(GL_MAX_ARRAY_TEXTURE_LAYERS);
     if (key.layers > static_cast<uint32_t>(max_layers))
         refuse("layer count", key.layers, "GL_MAX_ARRAY_TEXTURE_LAYERS", max_layers);
@@ -70,6 +71,18 @@ std::string instance_label(const atoll_host::Pass &pass, uint32_t instance) {
 uint32_t GlTextureAllocator::create(const graph::TextureKey &key) {
     GLuint t = 0;
     const auto w = static_cast<GLsizei>(key.width), h = static_cast<GLsizei>(key.height);
+    if (key.cube) {
+        GLsizei levels = 1;
+        while ((w >> levels) > 0) ++levels;
+        glCreateTextures(GL_TEXTURE_CUBE_MAP, 1, &t);
+        glTextureStorage2D(t, levels, internal_format(key.format), w, h);
+        glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(t, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+        return t;
+    }
     if (key.layers > 0) {
         glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &t);
         glTextureStorage3D(t, 1, internal_format(key.format), w, h, static_cast<GLsizei>(key.layers));
@@ -168,11 +181,16 @@ void Host::Impl::update_resource_sizes() {
                                          std::to_string(size[2]) +
                                          " layers, but it was declared as a 2D texture; "
                                          "declare it with layers >= 1");
+            if (next.cube && next.width != next.height)
+                throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() + ": get_size answered " +
+                                         std::to_string(next.width) + "x" + std::to_string(next.height) +
+                                         " for a cube map; answer width == height");
             if (next.width == 0 || (next.format != ATOLL_FORMAT_BUFFER && next.height == 0))
                 throw std::runtime_error("resource '" + r.info.name + "' of " + p->label() +
                                          ": get_size answered a zero size; answer 0 to keep the declared size");
             if (next.width == r.info.width && next.height == r.info.height && next.layers == r.info.layers) continue;
-            check_limits(next, {next.format, next.width, std::max(1u, next.height), next.layers}, p->label());
+            check_limits(next, {next.format, next.width, std::max(1u, next.height), next.layers, next.cube},
+                         p->label());
             r.info = next;
             release_persistent(r.info.name);
             dirty = true;
@@ -273,6 +291,7 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
             auto &t = persistent_textures[r.name];
             if (!t) t = allocator.create(key_of(r, s));
         }
+        if (r.cube) continue; // rendered face by face by the pass itself, not attached
         if (r.layers > 0 && pass.desc.instance_count) {
             if (instance >= r.layers)
                 throw std::runtime_error("pass '" + timing.name + "' of " + owner.label() + " is instance " +
@@ -483,9 +502,10 @@ image::Image Host::read_resource(const std::string &name, uint32_t layer) const 
                                  "' holds no image: it is not written by any "
                                  "live pass of the last frame; render it as the output or make it persistent");
     const auto key = im.key_of(it->second, settings_);
-    if (layer >= std::max(1u, key.layers))
-        throw std::runtime_error("resource '" + resource + "' has " + std::to_string(std::max(1u, key.layers)) +
-                                 " layer(s), no layer " + std::to_string(layer));
+    const uint32_t layers = key.cube ? 6 : std::max(1u, key.layers); // a cube's faces, level 0
+    if (layer >= layers)
+        throw std::runtime_error("resource '" + resource + "' has " + std::to_string(layers) + " layer(s), no layer " +
+                                 std::to_string(layer));
     const auto w = static_cast<GLsizei>(key.width), h = static_cast<GLsizei>(key.height);
     const auto z = static_cast<GLint>(layer);
     image::Image image;

@@ -159,6 +159,12 @@ atoll_status reg_add_resource(atoll_host *h, const atoll_resource_desc *desc) {
     r.layers = d.layers;
     if (d.layers > 0 && (d.format == ATOLL_FORMAT_BUFFER))
         return refuse(h, "add_resource '" + r.name + "': a buffer has no layers; set layers = 0");
+    r.cube = (d.flags & ATOLL_RESOURCE_CUBE) != 0;
+    if (r.cube && (d.format == ATOLL_FORMAT_BUFFER || d.format == ATOLL_FORMAT_DEPTH32F ||
+                   d.format == ATOLL_FORMAT_DEPTH24_STENCIL8 || d.layers > 0 || d.width == 0 || d.width != d.height))
+        return refuse(h, "add_resource '" + r.name +
+                             "': a cube map (ATOLL_RESOURCE_CUBE) is a colour texture with width == height given "
+                             "and layers = 0");
     // Buffers hold data a pass uploads when it changes (light lists), so they always persist.
     r.persistent = (d.flags & ATOLL_RESOURCE_PERSISTENT) != 0 || d.format == ATOLL_FORMAT_BUFFER;
     if (r.name == "scene.color" || r.name == "scene.depth")

@@ -5,7 +5,11 @@
 // With a lighting plugin's light list (an optional read through the SDK's lighting contract) it
 // draws a sun where the brightest directional light comes from; with haze_density > 0 a second
 // pass, sky.haze, fades the opaque scene into that sky with distance (aerial perspective).
+// It publishes that sky as light from the environment (atoll/environment.hpp): sky.environment
+// renders it into a cube, projects it on 9 SH coefficients and prefilters it per roughness, only
+// when what it depends on changes; sky.brdf computes the split-sum table once.
 #include "atoll/depth_tested.hpp"
+#include "atoll/environment.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
@@ -15,9 +19,26 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstring>
+#include <string>
 
 namespace {
+
+constexpr uint32_t k_brdf_size = 64;     // texels of the split-sum table each way
+constexpr uint32_t k_brdf_samples = 512; // GGX samples per texel of it (computed once)
+
+// FNV-1a over the bytes of the values the environment is rendered from.
+struct Hash {
+    uint64_t h = 1469598103934665603ull;
+    template <class T>
+    void add(const T &v) {
+        unsigned char bytes[sizeof v];
+        std::memcpy(bytes, &v, sizeof v);
+        for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+    }
+};
 
 class Sky final : public atl::Plugin {
 public:
@@ -60,6 +81,19 @@ public:
                                        "Aerial perspective: haze per world unit at height 0 (0: no sky.haze pass).");
         haze_falloff_ = host.add_float("haze_height_falloff", 0.0, 0.0, 10.0,
                                        "Haze thins as exp(-falloff * height) above height 0 (0: uniform).");
+        environment_ = host.add_bool("environment", true,
+                                     "Publish the sky as light from the environment (SH irradiance, a prefiltered "
+                                     "specular cube, the split-sum table) for the lit passes that read it.");
+        static const double k_sizes[] = {8, 16, 32, 64};
+        environment_size_ = host.add_parameter(
+            atl::quality_knob(atl::int_param("environment_size", 32, 4, 1024,
+                                             "Width of the environment's cube faces (level 0 of the specular cube)."),
+                              256, k_sizes));
+        static const double k_samples[] = {4, 16, 64, 256};
+        environment_samples_ = host.add_parameter(
+            atl::quality_knob(atl::int_param("environment_samples", 32, 1, 4096,
+                                             "GGX samples per texel when the specular cube is prefiltered."),
+                              1024, k_samples));
         program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/sky.frag"}});
         upsample_ = host.build_program(
@@ -80,9 +114,17 @@ public:
         haze.order = -1;
         haze.enabled = [this] { return this->host().get_float(haze_density_) > 0.0; };
         host.add_pass(haze, [this](const atl::PassContext &ctx) { draw_haze(ctx); });
+        add_environment(host);
     }
 
     ~Sky() override {
+        glDeleteSamplers(1, &nearest_);
+        glDeleteFramebuffers(1, &cube_fbo_);
+        glDeleteTextures(1, &radiance_);
+        glDeleteProgram(sh_program_);
+        glDeleteProgram(prefilter_program_);
+        glDeleteProgram(radiance_program_);
+        glDeleteProgram(brdf_program_);
         glDeleteProgram(haze_lit_);
         glDeleteProgram(haze_);
         glDeleteProgram(program_lit_);
@@ -108,11 +150,8 @@ private:
         return program;
     }
 
-    // Camera, gradient and sun uniforms, shared by the sky and the haze.
-    void set_sky_uniforms(GLuint program, const atl::PassContext &ctx, float viewport_w, float viewport_h) {
-        const atoll_camera &cam = ctx.camera();
-        const glm::mat4 view = glm::make_mat4(cam.view), projection = glm::make_mat4(cam.projection);
-        const glm::mat4 inverse = glm::inverse(projection * view);
+    // The gradient's colours and shape, and the exposure (gradient.glsl).
+    void set_gradient_uniforms(GLuint program) {
         auto set3 = [&](const char *name, atl::Param p) {
             const auto v = host().get_vec3(p);
             glProgramUniform3f(program, glGetUniformLocation(program, name), v[0], v[1], v[2]);
@@ -120,16 +159,27 @@ private:
         auto set1 = [&](const char *name, atl::Param p) {
             glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(host().get_float(p)));
         };
-        glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_inverse_view_projection"), 1, GL_FALSE,
-                                  glm::value_ptr(inverse));
-        glProgramUniform3fv(program, glGetUniformLocation(program, "u_camera_position"), 1, cam.position);
-        glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), viewport_w, viewport_h);
         set3("u_zenith", zenith_);
         set3("u_horizon", horizon_);
         set3("u_ground", ground_);
         set1("u_sharpness", sharpness_);
         set1("u_ground_fade", ground_fade_);
         set1("u_exposure", exposure_);
+    }
+
+    // Camera, gradient and sun uniforms, shared by the sky and the haze.
+    void set_sky_uniforms(GLuint program, const atl::PassContext &ctx, float viewport_w, float viewport_h) {
+        const atoll_camera &cam = ctx.camera();
+        const glm::mat4 view = glm::make_mat4(cam.view), projection = glm::make_mat4(cam.projection);
+        const glm::mat4 inverse = glm::inverse(projection * view);
+        auto set1 = [&](const char *name, atl::Param p) {
+            glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(host().get_float(p)));
+        };
+        glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_inverse_view_projection"), 1, GL_FALSE,
+                                  glm::value_ptr(inverse));
+        glProgramUniform3fv(program, glGetUniformLocation(program, "u_camera_position"), 1, cam.position);
+        glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), viewport_w, viewport_h);
+        set_gradient_uniforms(program);
         set1("u_sun_disc", sun_disc_);
         // The rim (15% of the radius, at least 0.05 degrees) keeps the disc's edge from aliasing.
         const double radius = glm::radians(host().get_float(sun_size_));
@@ -196,6 +246,173 @@ private:
         bindings_.unbind();
     }
 
+    // The environment's resources and its two passes, culled unless a lit pass reads them.
+    void add_environment(atl::Host &host) {
+        auto env_size = [this](std::array<uint32_t, 3> &size) {
+            const auto n = static_cast<uint32_t>(this->host().get_int(environment_size_));
+            size = {n, n, 0};
+            return true;
+        };
+        atl::ResourceSpec irradiance{"environment.irradiance", ATOLL_FORMAT_BUFFER};
+        irradiance.width = sizeof(atl::environment::Block);
+        host.add_resource(irradiance);
+        atl::ResourceSpec specular{"environment.specular", ATOLL_FORMAT_RGBA16F};
+        specular.width = specular.height = 32;
+        specular.flags = ATOLL_RESOURCE_PERSISTENT | ATOLL_RESOURCE_CUBE;
+        specular.size = env_size;
+        host.add_resource(specular);
+        atl::ResourceSpec brdf{"environment.brdf", ATOLL_FORMAT_RGBA16F};
+        brdf.width = brdf.height = k_brdf_size;
+        brdf.flags = ATOLL_RESOURCE_PERSISTENT;
+        host.add_resource(brdf);
+
+        atl::PassSpec env{"sky.environment", {}, {"environment.irradiance", "environment.specular"}};
+        env.flags = ATOLL_PASS_NO_FRAMEBUFFER;
+        env.enabled = [this] { return this->host().get_bool(environment_); };
+        env.depends_hash = [this](const atl::PassContext &) { return environment_hash(); };
+        host.add_pass(env, [this](const atl::PassContext &ctx) { prefilter(ctx); });
+        // The table depends on nothing but its own constants: it runs once (and again only
+        // when the host re-creates its texture).
+        atl::PassSpec lut{"sky.brdf", {}, {"environment.brdf"}};
+        lut.flags = ATOLL_PASS_NO_FRAMEBUFFER;
+        lut.enabled = env.enabled;
+        lut.depends_hash = [](const atl::PassContext &) { return uint64_t(k_brdf_samples); };
+        host.add_pass(lut, [this](const atl::PassContext &ctx) { compute_brdf(ctx); });
+    }
+
+    uint64_t environment_hash() const {
+        Hash h;
+        for (atl::Param p : {zenith_, horizon_, ground_}) h.add(host().get_vec3(p));
+        for (atl::Param p : {sharpness_, ground_fade_, exposure_}) h.add(host().get_float(p));
+        for (atl::Param p : {environment_size_, environment_samples_}) h.add(host().get_int(p));
+        return h.h;
+    }
+
+    // Saves the draw framebuffer and viewport the host set, for the passes that bind their own.
+    struct SavedTarget {
+        GLint framebuffer = 0, viewport[4] = {};
+        SavedTarget() {
+            glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &framebuffer);
+            glGetIntegerv(GL_VIEWPORT, viewport);
+        }
+        ~SavedTarget() {
+            glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(framebuffer));
+            glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+        }
+    };
+
+    // Draws the full-screen triangle into each face of `cube`'s `level` with `program`, whose
+    // uniforms u_face and u_size say which.
+    void draw_faces(GLuint program, GLuint cube, GLint level, GLsizei size) {
+        glUseProgram(program);
+        glViewport(0, 0, size, size);
+        glProgramUniform1f(program, glGetUniformLocation(program, "u_size"), static_cast<float>(size));
+        const GLint face_loc = glGetUniformLocation(program, "u_face");
+        for (GLint face = 0; face < 6; ++face) {
+            glNamedFramebufferTextureLayer(cube_fbo_, GL_COLOR_ATTACHMENT0, cube, level, face);
+            glProgramUniform1i(program, face_loc, face);
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+        }
+    }
+
+    void prefilter(const atl::PassContext &ctx) {
+        const auto start = std::chrono::steady_clock::now();
+        const auto size = static_cast<GLsizei>(host().get_int(environment_size_));
+        const auto samples = static_cast<uint32_t>(host().get_int(environment_samples_));
+        GLsizei levels = 1;
+        while ((size >> levels) > 0) ++levels;
+        if (!radiance_program_) {
+            radiance_program_ = host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/environment.frag"}});
+            prefilter_program_ = host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/prefilter.frag"}});
+            sh_program_ = host().build_program({{ATOLL_STAGE_COMPUTE, "shaders/sh_project.comp"}});
+            glCreateFramebuffers(1, &cube_fbo_);
+            glCreateSamplers(1, &nearest_);
+            glSamplerParameteri(nearest_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            glSamplerParameteri(nearest_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        }
+        if (!radiance_ || radiance_size_ != size) {
+            glDeleteTextures(1, &radiance_);
+            glCreateTextures(GL_TEXTURE_CUBE_MAP, 1, &radiance_);
+            glTextureStorage2D(radiance_, levels, GL_RGBA16F, size, size);
+            glTextureParameteri(radiance_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+            glTextureParameteri(radiance_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            radiance_size_ = size;
+        }
+        const SavedTarget saved;
+        glDisable(GL_DEPTH_TEST);
+        glBindFramebuffer(GL_FRAMEBUFFER, cube_fbo_);
+        glBindVertexArray(vao_);
+        glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+
+        // The radiance, and its mips for the prefilter's filtered importance sampling.
+        set_gradient_uniforms(radiance_program_);
+        draw_faces(radiance_program_, radiance_, 0, size);
+        glGenerateTextureMipmap(radiance_);
+
+        // Level k for perceptual roughness k / (levels - 1).
+        const GLuint specular = ctx.texture("environment.specular");
+        const GLuint p = prefilter_program_;
+        glBindTextureUnit(0, radiance_);
+        glProgramUniform1f(p, glGetUniformLocation(p, "u_source_size"), static_cast<float>(size));
+        glProgramUniform1ui(p, glGetUniformLocation(p, "u_samples"), samples);
+        for (GLint level = 0; level < levels; ++level) {
+            const float roughness = levels > 1 ? static_cast<float>(level) / static_cast<float>(levels - 1) : 0.0f;
+            glProgramUniform1f(p, glGetUniformLocation(p, "u_roughness"), roughness);
+            draw_faces(p, specular, level, std::max<GLsizei>(1, size >> level));
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(saved.framebuffer));
+        glNamedFramebufferTexture(cube_fbo_, GL_COLOR_ATTACHMENT0, 0, 0);
+
+        // Irradiance: the header from here, the coefficients from the GPU's projection.
+        const GLuint block = ctx.buffer("environment.irradiance");
+        const atl::environment::Header header{atl::environment::k_layout_version, static_cast<uint32_t>(levels),
+                                              static_cast<uint32_t>(size), samples};
+        glNamedBufferSubData(block, 0, sizeof header, &header);
+        glUseProgram(sh_program_);
+        glProgramUniform1i(sh_program_, glGetUniformLocation(sh_program_, "u_size"), size);
+        glBindSampler(0, nearest_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, block);
+        glDispatchCompute(1, 1, 1);
+        glMemoryBarrier(GL_UNIFORM_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
+        glBindSampler(0, 0);
+        glBindTextureUnit(0, 0);
+
+        glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+        glBindVertexArray(0);
+        glUseProgram(0);
+        glFinish(); // the time below is the GPU's too; this runs only when the environment changes
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        host().info("sky.environment: prefiltered a " + std::to_string(size) + "x" + std::to_string(size) + " cube (" +
+                    std::to_string(levels) + " levels, " + std::to_string(samples) +
+                    " samples a texel) and its irradiance in " + std::to_string(ms) + " ms");
+    }
+
+    void compute_brdf(const atl::PassContext &ctx) {
+        if (!brdf_program_) {
+            brdf_program_ = host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/brdf_lut.frag"}});
+            if (!cube_fbo_) glCreateFramebuffers(1, &cube_fbo_);
+        }
+        const SavedTarget saved;
+        glDisable(GL_DEPTH_TEST);
+        glNamedFramebufferTexture(cube_fbo_, GL_COLOR_ATTACHMENT0, ctx.texture("environment.brdf"), 0);
+        glBindFramebuffer(GL_FRAMEBUFFER, cube_fbo_);
+        glViewport(0, 0, k_brdf_size, k_brdf_size);
+        glUseProgram(brdf_program_);
+        glProgramUniform2f(brdf_program_, glGetUniformLocation(brdf_program_, "u_size"), float(k_brdf_size),
+                           float(k_brdf_size));
+        glProgramUniform1ui(brdf_program_, glGetUniformLocation(brdf_program_, "u_samples"), k_brdf_samples);
+        glBindVertexArray(vao_);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glBindVertexArray(0);
+        glUseProgram(0);
+        glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(saved.framebuffer));
+        glNamedFramebufferTexture(cube_fbo_, GL_COLOR_ATTACHMENT0, 0, 0);
+    }
+
     // The low-resolution target lives in the plugin, not the frame graph: its size follows a
     // parameter, and graph resources have a size fixed at registration.
     void resize_low(GLsizei w, GLsizei h) {
@@ -216,6 +433,10 @@ private:
 
     atl::Param zenith_, horizon_, ground_, sharpness_, ground_fade_, exposure_, scale_;
     atl::Param sun_size_, sun_disc_, sun_glow_, sun_glow_sharpness_, haze_density_, haze_falloff_;
+    atl::Param environment_, environment_size_, environment_samples_;
+    GLuint radiance_program_ = 0, prefilter_program_ = 0, sh_program_ = 0, brdf_program_ = 0; // on first use
+    GLuint radiance_ = 0, cube_fbo_ = 0, nearest_ = 0;
+    GLsizei radiance_size_ = 0;
     atl::lighting::Bindings bindings_;
     atl::DepthTestedTarget haze_target_;
     GLuint program_ = 0, upsample_ = 0, vao_ = 0, low_ = 0, fbo_ = 0;

@@ -83,3 +83,11 @@ foreach(name evil org.atoll.evil)
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/untrusted)
   set_property(GLOBAL APPEND PROPERTY ATOLL_TEST_PLUGINS ${target})
 endforeach()
+
+# Reads the environment contract (atoll/environment.hpp) and draws its parts for the sky's
+# tests; its shaders sit in its resource folder.
+atoll_test_plugin(org.atoll.test.envprobe SOURCES environment_probe.cpp)
+target_link_libraries(test_plugin_org_atoll_test_envprobe PRIVATE glm::glm)
+set_target_properties(test_plugin_org_atoll_test_envprobe PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/environment_probe ${dir}/org.atoll.test.envprobe SYMBOLIC)

@@ -143,7 +143,11 @@ typedef enum atoll_format {
 
 typedef enum atoll_resource_flags {
     /* Kept across frames instead of returned to the pool; see atoll_pass_desc.depends_hash. */
-    ATOLL_RESOURCE_PERSISTENT = 1u << 0
+    ATOLL_RESOURCE_PERSISTENT = 1u << 0,
+    /* A cube map with a full mip chain (width == height, given; levels down to 1x1), e.g. an
+     * environment prefiltered per level. Not attached to the writing pass's framebuffer: the pass
+     * sets ATOLL_PASS_NO_FRAMEBUFFER and renders each face and level itself. No layers. */
+    ATOLL_RESOURCE_CUBE = 1u << 1
 } atoll_resource_flags;
 
 /* A named texture. The host owns it and creates it when a live pass first needs it.
