@@ -5,6 +5,7 @@
 #include "water_math.hpp"
 
 #include "atoll/depth_tested.hpp"
+#include "atoll/environment.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
@@ -132,7 +133,8 @@ public:
             host.add_float("shore_fade", 0.3, 1e-3, 1e6, "Depth over which the water fades in from the shore.");
         f0_ = host.add_float("fresnel_f0", 0.02, 0.0, 1.0, "Reflectance seen straight down (water: 0.02).");
         specular_ = host.add_float("specular", 1.0, 0.0, 64.0, "Strength of the lights' highlights.");
-        shininess_ = host.add_float("shininess", 200.0, 0.0, 1e4, "Blinn-Phong exponent of the highlights.");
+        roughness_ = host.add_float("roughness", 0.08, 0.0, 1.0,
+                                    "Perceptual GGX roughness of the highlights and of the environment's reflection.");
         sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
                              "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
         sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Default sun colour.");
@@ -152,6 +154,7 @@ public:
         // graph runs it after every pass that writes scene.depth, and it modifies the colour.
         atl::PassSpec spec{"water.draw", {"scene.color", "scene.depth"}, {"scene.color"}, ATOLL_PASS_GEOMETRY};
         spec.optional_reads = atl::lighting::k_optional_reads;
+        for (const auto &r : atl::environment::k_optional_reads) spec.optional_reads.push_back(r);
         host.add_pass(spec, [this](const atl::PassContext &ctx) { draw_lit(ctx); });
         host.add_drawable(
             "water.surface", ATOLL_PHASE_DEPTH, [this](const atoll_draw_context &dc) { draw_depth(dc); }, {}, {},
@@ -398,6 +401,8 @@ private:
         auto &h = host();
         const auto f = atl::lighting::features(ctx);
         std::string extra = model_defines(s);
+        const bool environment = atl::environment::available(ctx);
+        extra += atl::environment::defines(environment);
         // Per-vertex terms need the counts as constants (the varying arrays' sizes): the
         // specialised light configurations have them; the generic one works per fragment.
         if (atl::lighting::specialised(f)) {
@@ -432,8 +437,9 @@ private:
         vec("u_ambient", ambient_);
         glProgramUniform4f(program, loc("u_depths"), float(h.get_float(tint_depth_)), float(h.get_float(clarity_)),
                            float(h.get_float(shore_fade_)), float(h.get_float(f0_)));
-        glProgramUniform2f(program, loc("u_specular"), float(h.get_float(specular_)), float(h.get_float(shininess_)));
+        glProgramUniform2f(program, loc("u_specular"), float(h.get_float(specular_)), float(h.get_float(roughness_)));
         bindings_.bind(ctx, f);
+        if (environment) environment_.bind(ctx);
         // Depth-tested against the opaque scene without writing depth, so the water behind the
         // island is not shaded; the shader reads a copy of the depth for the thickness.
         glBindTextureUnit(0, depth_target_.bind(ctx, GL_LESS));
@@ -457,6 +463,7 @@ private:
         glBindTextureUnit(0, 0);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
         bindings_.unbind();
+        if (environment) environment_.unbind();
     }
 
     // Whether the varyings of light_stage vertex fit the driver (a slot each for the position,
@@ -497,7 +504,7 @@ private:
     atl::Param wave_count_, wavelength_, amplitude_, steepness_, wind_, spread_, repeat_, seed_;
     atl::Param blend_period_, blend_height_, heightmap_tile_, amplitude_min_, amplitude_max_, amplitude_cell_;
     atl::Param shallow_, deep_, sky_zenith_, sky_horizon_, tint_depth_, clarity_, shore_fade_, f0_, specular_,
-        shininess_, sun_, sun_color_, ambient_, cast_shadows_;
+        roughness_, sun_, sun_color_, ambient_, cast_shadows_;
     Settings s_;
     uint64_t settings_generation_ = 0;
     bool settings_valid_ = false;
@@ -507,6 +514,7 @@ private:
     std::map<std::string, atl::lighting::Variants> variants_;
     std::map<std::string, GLuint> depth_programs_;
     atl::lighting::Bindings bindings_;
+    atl::environment::Bindings environment_;
     atl::DepthTestedTarget depth_target_;
     std::array<int, k_tiles * k_tiles> levels_{};
     int drawn_tiles_ = 0, logged_tiles_ = -1;

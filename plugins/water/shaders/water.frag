@@ -1,11 +1,14 @@
 #version 450 core
-// Water over the opaque scene: Fresnel between the sky's reflection and a body colour tinted by
-// the depth of water under it, specular highlights from every light of the lighting plugin
-// (shadowed where it has shadow maps), and a fade of alpha and colour towards the shore, where
-// the water above the terrain gets thin. Output is premultiplied: rgb + (1 - a) * background.
+// Water over the opaque scene: Fresnel between the sky's reflection (the environment's
+// prefiltered cube where the sky publishes one, else a gradient of the water's own) and a body
+// colour tinted by the depth of water under it, GGX highlights from every light of the lighting
+// plugin (shadowed where it has shadow maps), and a fade of alpha and colour towards the shore,
+// where the water above the terrain gets thin. Output is premultiplied: rgb + (1 - a) * background.
 #include "atoll/common.glsl"
 #include "atoll/lighting.glsl"
 #include "atoll/lights_block.glsl"
+#include "atoll/environment.glsl"
+#include "atoll/environment_block.glsl"
 #include "water_math.glsl"
 #include "opaque_depth.glsl"
 
@@ -25,7 +28,7 @@ uniform vec3 u_deep_color;
 uniform vec3 u_sky_zenith;
 uniform vec3 u_sky_horizon;
 uniform vec4 u_depths;     // tint depth, clarity (transmittance 1/e), shore fade, Fresnel F0
-uniform vec2 u_specular;   // strength, shininess
+uniform vec2 u_specular;   // strength, perceptual roughness
 uniform vec3 u_to_sun;     // the default sun, without a lighting plugin
 uniform vec3 u_sun_color;
 uniform vec3 u_ambient;
@@ -36,9 +39,8 @@ struct WaterLight { vec3 diffuse; vec3 specular; };
 
 void add_light(inout WaterLight acc, vec3 radiance, vec3 l, vec3 n, vec3 v)
 {
-    vec2 bp = blinn_phong(n, l, v, u_specular.y);
-    acc.diffuse += radiance * bp.x;
-    acc.specular += radiance * (u_specular.x * bp.y);
+    acc.diffuse += radiance * max(dot(n, l), 0.0);
+    acc.specular += radiance * (u_specular.x * water_ggx_specular(n, l, v, u_specular.y, u_depths.w));
 }
 
 #ifdef ATOLL_LIGHTS
@@ -98,7 +100,12 @@ void main()
 #endif
 
     float fresnel = water_fresnel(dot(n, v), u_depths.w);
+#ifdef ATOLL_ENVIRONMENT
+    vec3 sky = atoll_environment_radiance(reflect(-v, n), u_specular.y);
+    ambient = atoll_environment_diffuse(n);
+#else
     vec3 sky = sky_gradient(reflect(-v, n), u_sky_horizon, u_sky_zenith, u_sky_horizon, 1.5);
+#endif
     vec3 body = mix(u_shallow_color, u_deep_color, 1.0 - exp(-thickness / u_depths.x)) * (ambient + acc.diffuse);
     float transmit = exp(-thickness / u_depths.y); // of the opaque surface seen through the water
     float shore = saturate(thickness / u_depths.z);

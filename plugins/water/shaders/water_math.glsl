@@ -154,4 +154,28 @@ ATOLL_FN float water_fresnel(float cos_view, float f0)
     return f0 + (1.0f - f0) * c2 * c2 * c;
 }
 
+// A light's specular highlight on the water: GGX (Walter et al. 2007) with height-correlated
+// Smith visibility and Schlick's Fresnel, times n.l: radiance reflected per unit of the light's.
+// `roughness` is perceptual (alpha = roughness^2), at least 0.02 so the sun stays a finite peak.
+// Zero on the unlit side; zero or opposite vectors fall back as blinn_phong's do.
+ATOLL_FN float water_ggx_specular(vec3 normal, vec3 to_light, vec3 to_view, float roughness, float f0)
+{
+    vec3 n = safe_normalize(normal, vec3(0.0f, 1.0f, 0.0f));
+    vec3 l = safe_normalize(to_light, n);
+    vec3 v = safe_normalize(to_view, n);
+    float nl = dot(n, l);
+    float nv = dot(n, v);
+    if (!(nl > 0.0f) || !(nv > 0.0f)) {
+        return 0.0f;
+    }
+    vec3 h = safe_normalize(l + v, n);
+    float nh = saturate(dot(n, h));
+    float r = clamp(roughness, 0.02f, 1.0f);
+    float a2 = r * r * r * r;
+    float d = nh * nh * (a2 - 1.0f) + 1.0f;
+    float distribution = a2 / (3.14159265f * d * d);
+    float visibility = 0.5f / (nl * sqrt(nv * nv * (1.0f - a2) + a2) + nv * sqrt(nl * nl * (1.0f - a2) + a2));
+    return distribution * visibility * water_fresnel(dot(v, h), f0) * nl;
+}
+
 #endif // WATER_MATH_GLSL

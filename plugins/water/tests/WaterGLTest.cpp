@@ -334,6 +334,11 @@ TEST(WaterGLTest, CastsShadowsOnlyWhenAsked) {
 }
 
 namespace {
+// k_island under the sky instead of the clear plugin: the water reflects the sky's environment
+// (the prefiltered cube, through the optional reads) and its ambient is the SH irradiance.
+const std::string k_sky_island =
+    R"("sky": {"params": {"zenith_color": [0.1, 0.3, 0.78], "horizon_color": [0.75, 0.85, 0.95], "ground_color": [0.2, 0.3, 0.35]}},)" +
+    k_island.substr(k_island.find("\"terrain\""));
 // Bit-exact on llvmpipe run to run; below the smallest mutation that must fail.
 constexpr float k_golden_max = 10.0f;
 constexpr double k_golden_mean = 0.1;
@@ -343,11 +348,13 @@ fs::path golden(int k) { return source_dir() / ("plugins/water/tests/golden/wate
 
 TEST(WaterGLTest, MatchesGoldenImagesAtTwoTimes) {
     for (int k = 0; k < 2; ++k) {
-        const auto r = compare_golden(render(k_island, {}, k_golden_times[k]), golden(k), k_golden_max, k_golden_mean);
+        const auto r =
+            compare_golden(render(k_sky_island, {}, k_golden_times[k]), golden(k), k_golden_max, k_golden_mean);
         std::printf("t = %g: %s\n", k_golden_times[k], r.message.c_str());
         EXPECT_TRUE(r.pass) << r.message;
     }
-    EXPECT_GT(max_difference(render(k_island, {}, k_golden_times[0]), render(k_island, {}, k_golden_times[1])), 0.05f)
+    EXPECT_GT(max_difference(render(k_sky_island, {}, k_golden_times[0]), render(k_sky_island, {}, k_golden_times[1])),
+              0.05f)
         << "the two goldens should show two states of the animation";
 }
 
@@ -365,19 +372,22 @@ TEST(WaterGLTest, GoldensFailWhenTheFeatureBreaks) {
         {"water.specular=0.5"},
         {"lighting.directional_light[sun].shadows=false"},
         {"-lighting.point_light[lagoon]"},
-        {"water.sky_zenith=0.1,0.3,0.5"},
         {"water.normal_method=finite_differences"},
+        {"sky.environment=false"},         // the environment off: the water's own gradient and ambient
+        {"water.fresnel_f0=1"},            // Fresnel off: the mirror at every angle
+        {"water.roughness=0.3"},           // a rougher level of the cube and broader highlights
+        {"sky.zenith_color=0.3,0.3,0.78"}, // the environment follows the sky
     };
     for (int k = 0; k < 2; ++k)
         for (const auto &m : mutations) {
-            const auto r =
-                compare_golden(render(k_island, m, k_golden_times[k]), golden(k), k_golden_max, k_golden_mean, true);
+            const auto r = compare_golden(render(k_sky_island, m, k_golden_times[k]), golden(k), k_golden_max,
+                                          k_golden_mean, true);
             std::printf("t = %g, mutation %s: %s\n", k_golden_times[k], m[0].c_str(), r.message.c_str());
             EXPECT_FALSE(r.pass) << m[0] << " still matches golden " << k << ": " << r.message;
         }
     // The other time's image must not match either: the goldens pin the animation.
     const auto r =
-        compare_golden(render(k_island, {}, k_golden_times[1]), golden(0), k_golden_max, k_golden_mean, true);
+        compare_golden(render(k_sky_island, {}, k_golden_times[1]), golden(0), k_golden_max, k_golden_mean, true);
     EXPECT_FALSE(r.pass) << r.message;
 }
 

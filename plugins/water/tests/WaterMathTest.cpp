@@ -224,3 +224,36 @@ TEST(WaterMathTest, FiniteDifferenceErrorPerResolution) {
         }
     }
 }
+
+// The highlight's GGX against its closed forms: light, view and normal aligned give
+// F0 / (4 pi alpha^2); nothing on the unlit side or seen from below; energy bounded: the
+// highlight integrated over light directions (for one view) stays below 1.
+TEST(WaterMathTest, GgxHighlightClosedForms) {
+    const glm::vec3 up(0, 1, 0);
+    for (float r : {0.1f, 0.3f, 1.0f}) {
+        const float alpha = r * r;
+        EXPECT_NEAR(g::water_ggx_specular(up, up, up, r, 0.02f), 0.02f / (4.0f * 3.14159265f * alpha * alpha),
+                    1e-4f * 0.02f / (alpha * alpha))
+            << r;
+    }
+    EXPECT_EQ(g::water_ggx_specular(up, -up, up, 0.1f, 0.02f), 0.0f);
+    EXPECT_EQ(g::water_ggx_specular(up, up, -up, 0.1f, 0.02f), 0.0f);
+    EXPECT_TRUE(std::isfinite(g::water_ggx_specular(glm::vec3(0), up, up, 0.0f, 0.02f)));
+    // Roughness 0 is clamped to 0.02: a finite, very tall peak.
+    EXPECT_TRUE(std::isfinite(g::water_ggx_specular(up, up, up, 0.0f, 0.02f)));
+    // (Roughness from 0.3 up: the midpoint grid resolves those lobes.)
+    const glm::vec3 v = glm::normalize(glm::vec3(0.5f, 1.0f, 0.0f));
+    for (float r : {0.3f, 0.5f, 1.0f}) {
+        double total = 0;
+        const int n = 400;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                const double ct = (i + 0.5) / n, phi = 2 * 3.14159265358979 * (j + 0.5) / n;
+                const double st = std::sqrt(1 - ct * ct);
+                const glm::vec3 l(float(st * std::cos(phi)), float(ct), float(st * std::sin(phi)));
+                total += g::water_ggx_specular(up, l, v, r, 1.0f) * (2 * 3.14159265358979 / n) / n;
+            }
+        EXPECT_LE(total, 1.0) << r;
+        EXPECT_GT(total, 0.3) << r;
+    }
+}
