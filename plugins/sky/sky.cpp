@@ -22,12 +22,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <string>
 
 namespace {
 
 constexpr uint32_t k_brdf_size = 64;     // texels of the split-sum table each way
 constexpr uint32_t k_brdf_samples = 512; // GGX samples per texel of it (computed once)
+constexpr GLuint k_image_unit = 5;       // gradient.glsl's u_sky_image
 
 // FNV-1a over the bytes of the values the environment is rendered from.
 struct Hash {
@@ -94,7 +96,10 @@ public:
             atl::quality_knob(atl::int_param("environment_samples", 32, 1, 4096,
                                              "GGX samples per texel when the specular cube is prefiltered."),
                               1024, k_samples));
-        program_ = host.build_program(
+        map_ = host.add_string("environment_map", "",
+                               "An equirectangular HDR or EXR image (\"scene:sky.hdr\", beside the scene file) "
+                               "that replaces the gradient, in the sky and in the environment; \"\": the gradient.");
+        programs_["shaders/sky.frag"] = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/sky.frag"}});
         upsample_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/upsample.frag"}});
@@ -123,31 +128,78 @@ public:
         glDeleteTextures(1, &radiance_);
         glDeleteProgram(sh_program_);
         glDeleteProgram(prefilter_program_);
-        glDeleteProgram(radiance_program_);
+        glDeleteTextures(1, &image_);
+        for (const auto &[_, p] : programs_) glDeleteProgram(p);
         glDeleteProgram(brdf_program_);
-        glDeleteProgram(haze_lit_);
-        glDeleteProgram(haze_);
-        glDeleteProgram(program_lit_);
         glDeleteFramebuffers(1, &fbo_);
         glDeleteTextures(1, &low_);
         glDeleteVertexArrays(1, &vao_);
         glDeleteProgram(upsample_);
-        glDeleteProgram(program_);
     }
 
 private:
-    // The program for this frame: with a light list, the variant that finds and draws the sun.
-    // Each is built on first use, so a scene without lights compiles none of the sun's code.
-    GLuint pick(const atl::PassContext &ctx, GLuint &plain, GLuint &lit, const char *fragment) {
+    // The program for `fragment` with `defines`, plus SKY_IMAGE while an environment map
+    // replaces the gradient (bound at k_image_unit). Each is built on first use.
+    GLuint variant(const char *fragment, std::string defines) {
+        if (image_) defines += "#define SKY_IMAGE 1\n";
+        GLuint &program = programs_[fragment + defines];
+        if (!program)
+            program = host().build_program(
+                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}}, defines);
+        return program;
+    }
+
+    // The program for this frame: with a light list, the variant that finds and draws the sun,
+    // so a scene without lights compiles none of the sun's code.
+    GLuint pick(const atl::PassContext &ctx, const char *fragment) {
         const atl::lighting::Config lights = atl::lighting::features(ctx);
         const bool sun = lights.flags & atl::lighting::k_lights;
         if (sun) bindings_.bind(ctx, lights); // checks the list's layout version
-        GLuint &program = sun ? lit : plain;
-        if (!program)
-            program = host().build_program(
-                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}},
-                sun ? "#define ATOLL_LIGHTS 1\n" : "");
-        return program;
+        load_image();
+        return variant(fragment, sun ? "#define ATOLL_LIGHTS 1\n" : "");
+    }
+
+    // The environment map named by `environment_map`, loaded through the host's image service
+    // when the name changes; none for "". Throws atl::Error naming the parameter, the file and
+    // the fix.
+    void load_image() {
+        const std::string path = host().get_string(map_);
+        if (path == image_path_) return;
+        glDeleteTextures(1, &image_);
+        image_ = 0;
+        image_path_.clear();
+        if (path.empty()) return;
+        const std::string what = "sky.environment_map '" + path + "'";
+        try {
+            const atl::Image im = host().load_image(path);
+            if (im.channels() < 3)
+                throw atl::Error("has " + std::to_string(im.channels()) +
+                                 " channel(s); an environment map needs RGB: save it as RGB HDR or EXR");
+            if (im.width() != 2 * im.height())
+                throw atl::Error("is " + std::to_string(im.width()) + "x" + std::to_string(im.height()) +
+                                 ", not an equirectangular (latitude-longitude) map twice as wide as high; export "
+                                 "the panorama as equirectangular");
+            glCreateTextures(GL_TEXTURE_2D, 1, &image_);
+            glTextureStorage2D(image_, 1, GL_RGB32F, static_cast<GLsizei>(im.width()),
+                               static_cast<GLsizei>(im.height()));
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            glTextureSubImage2D(image_, 0, 0, 0, static_cast<GLsizei>(im.width()), static_cast<GLsizei>(im.height()),
+                                im.channels() == 3 ? GL_RGB : GL_RGBA, GL_FLOAT, im.pixels());
+            glTextureParameteri(image_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+            glTextureParameteri(image_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            glTextureParameteri(image_, GL_TEXTURE_WRAP_S, GL_REPEAT);
+            glTextureParameteri(image_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        } catch (const atl::Error &e) {
+            glDeleteTextures(1, &image_);
+            image_ = 0;
+            throw atl::Error(what + ": " + e.what());
+        }
+        image_path_ = path;
+        host().info(what + ": loaded, replacing the gradient");
+    }
+
+    void bind_image() {
+        if (image_) glBindTextureUnit(k_image_unit, image_);
     }
 
     // The gradient's colours and shape, and the exposure (gradient.glsl).
@@ -191,8 +243,9 @@ private:
     }
 
     void draw(const atl::PassContext &ctx) {
-        const GLuint program = pick(ctx, program_, program_lit_, "shaders/sky.frag");
+        const GLuint program = pick(ctx, "shaders/sky.frag");
         glUseProgram(program);
+        bind_image();
         const double scale = host().get_float(scale_);
         const auto w = static_cast<GLsizei>(std::max(1L, std::lround(ctx.width() * scale)));
         const auto h = static_cast<GLsizei>(std::max(1L, std::lround(ctx.height() * scale)));
@@ -217,18 +270,20 @@ private:
         glClear(GL_DEPTH_BUFFER_BIT);
         glDrawArrays(GL_TRIANGLES, 0, 3);
         if (low) glBindTextureUnit(0, 0);
+        glBindTextureUnit(k_image_unit, 0);
         glBindVertexArray(0);
         glUseProgram(0);
         bindings_.unbind();
     }
 
     void draw_haze(const atl::PassContext &ctx) {
-        const GLuint program = pick(ctx, haze_, haze_lit_, "shaders/haze.frag");
+        const GLuint program = pick(ctx, "shaders/haze.frag");
         set_sky_uniforms(program, ctx, static_cast<float>(ctx.width()), static_cast<float>(ctx.height()));
         glProgramUniform2f(program, glGetUniformLocation(program, "u_haze"),
                            static_cast<float>(host().get_float(haze_density_)),
                            static_cast<float>(host().get_float(haze_falloff_)));
         glUseProgram(program);
+        bind_image();
         // The triangle lies at depth 1: GL_GREATER reaches only the surfaces, and the sky's pixels
         // (depth 1) are not shaded at all.
         glBindTextureUnit(0, haze_target_.bind(ctx, GL_GREATER));
@@ -242,6 +297,7 @@ private:
         glBlendFunc(GL_ONE, GL_ZERO);
         haze_target_.unbind(ctx);
         glBindTextureUnit(0, 0);
+        glBindTextureUnit(k_image_unit, 0);
         glUseProgram(0);
         bindings_.unbind();
     }
@@ -285,6 +341,7 @@ private:
         for (atl::Param p : {zenith_, horizon_, ground_}) h.add(host().get_vec3(p));
         for (atl::Param p : {sharpness_, ground_fade_, exposure_}) h.add(host().get_float(p));
         for (atl::Param p : {environment_size_, environment_samples_}) h.add(host().get_int(p));
+        for (char c : host().get_string(map_)) h.add(c);
         return h.h;
     }
 
@@ -316,14 +373,13 @@ private:
     }
 
     void prefilter(const atl::PassContext &ctx) {
-        const auto start = std::chrono::steady_clock::now();
         const auto size = static_cast<GLsizei>(host().get_int(environment_size_));
         const auto samples = static_cast<uint32_t>(host().get_int(environment_samples_));
         GLsizei levels = 1;
         while ((size >> levels) > 0) ++levels;
-        if (!radiance_program_) {
-            radiance_program_ = host().build_program(
-                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/environment.frag"}});
+        load_image();
+        const GLuint radiance_program = variant("shaders/environment.frag", "");
+        if (!prefilter_program_) {
             prefilter_program_ = host().build_program(
                 {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/prefilter.frag"}});
             sh_program_ = host().build_program({{ATOLL_STAGE_COMPUTE, "shaders/sh_project.comp"}});
@@ -340,6 +396,9 @@ private:
             glTextureParameteri(radiance_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
             radiance_size_ = size;
         }
+        // Timed from here: the programs' first build is not the prefilter's cost.
+        glFinish();
+        const auto start = std::chrono::steady_clock::now();
         const SavedTarget saved;
         glDisable(GL_DEPTH_TEST);
         glBindFramebuffer(GL_FRAMEBUFFER, cube_fbo_);
@@ -347,8 +406,10 @@ private:
         glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
 
         // The radiance, and its mips for the prefilter's filtered importance sampling.
-        set_gradient_uniforms(radiance_program_);
-        draw_faces(radiance_program_, radiance_, 0, size);
+        set_gradient_uniforms(radiance_program);
+        bind_image();
+        draw_faces(radiance_program, radiance_, 0, size);
+        glBindTextureUnit(k_image_unit, 0);
         glGenerateTextureMipmap(radiance_);
 
         // Level k for perceptual roughness k / (levels - 1).
@@ -434,13 +495,16 @@ private:
     atl::Param zenith_, horizon_, ground_, sharpness_, ground_fade_, exposure_, scale_;
     atl::Param sun_size_, sun_disc_, sun_glow_, sun_glow_sharpness_, haze_density_, haze_falloff_;
     atl::Param environment_, environment_size_, environment_samples_;
-    GLuint radiance_program_ = 0, prefilter_program_ = 0, sh_program_ = 0, brdf_program_ = 0; // on first use
+    GLuint prefilter_program_ = 0, sh_program_ = 0, brdf_program_ = 0; // built on first use
+    std::map<std::string, GLuint> programs_;                           // variant(), built on first use
+    atl::Param map_;
+    GLuint image_ = 0; // the environment map, while one is named
+    std::string image_path_;
     GLuint radiance_ = 0, cube_fbo_ = 0, nearest_ = 0;
     GLsizei radiance_size_ = 0;
     atl::lighting::Bindings bindings_;
     atl::DepthTestedTarget haze_target_;
-    GLuint program_ = 0, upsample_ = 0, vao_ = 0, low_ = 0, fbo_ = 0;
-    GLuint program_lit_ = 0, haze_ = 0, haze_lit_ = 0; // built on first use
+    GLuint upsample_ = 0, vao_ = 0, low_ = 0, fbo_ = 0;
     GLsizei low_w_ = 0, low_h_ = 0;
 };
 

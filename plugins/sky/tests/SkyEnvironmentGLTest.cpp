@@ -183,3 +183,65 @@ TEST(SkyEnvironmentGLTest, PrefiltersOnlyOnChange) {
     for (uint32_t y = 0; y < off.height; ++y)
         for (uint32_t x = 0; x < off.width; ++x) EXPECT_EQ(pixel(off, x, y), glm::vec3(0.25f, 0.5f, 0.75f));
 }
+
+namespace {
+// A test image beside the scene file make_host writes, named as a scene would name it.
+std::string copy_beside_scene(const std::string &name) {
+    const std::string copy = "atoll-env-" + std::to_string(::getpid()) + "-" + name;
+    fs::copy_file(source_dir() / "tests/data/sky" / name, fs::temp_directory_path() / copy,
+                  fs::copy_options::overwrite_existing);
+    return "scene:" + copy;
+}
+} // namespace
+
+// An equirectangular HDR file replaces the gradient in the sky and in the environment. Its
+// image is (2, 1, 0.5) above the horizon and 0.25 below: a constant plus an odd function, whose
+// SH irradiance is exact (the clamped cosine has no odd band above 1), so irradiance / pi is
+// a + b n.y with a the mean and b half the difference of the two halves.
+TEST(SkyEnvironmentGLTest, EnvironmentMapReplacesTheGradient) {
+    const std::string map = copy_beside_scene("two_tone.hdr");
+    const std::string sky = R"("sky": {"params": {"environment_map": ")" + map + R"(", "environment_size": 32}})";
+    auto host = make_host(sky, R"("mode": "irradiance")", 48, 24);
+    const auto im = render(*host);
+    const glm::vec3 top(2.0f, 1.0f, 0.5f), bottom(0.25f);
+    const glm::vec3 a = (top + bottom) * 0.5f, b = (top - bottom) * 0.5f;
+    float worst = 0;
+    for (uint32_t y = 0; y < im.height; ++y)
+        for (uint32_t x = 0; x < im.width; ++x) {
+            const float lat = (0.5f - (y + 0.5f) / im.height) * 3.14159265f;
+            const glm::vec3 expected = a + b * std::sin(lat);
+            worst = std::max(worst, glm::length(pixel(im, x, y) - expected) / glm::length(expected));
+        }
+    // The cube's texels that straddle the horizon blend the two halves: 1% here.
+    EXPECT_LT(worst, 0.02f);
+    // Straight up and straight down in the specular cube at roughness 0: the two colours.
+    host->apply_assignment("org.atoll.test.envprobe.mode=radiance");
+    host->apply_assignment("org.atoll.test.envprobe.roughness=0");
+    const auto radiance = render(*host);
+    EXPECT_LT(glm::length(pixel(radiance, 24, 0) - top), 0.01f);
+    EXPECT_LT(glm::length(pixel(radiance, 24, 23) - bottom), 0.01f);
+    // Without the file, the gradient (its default ground is brown-grey, not 0.25).
+    auto plain = make_host(R"("sky": {})", R"("mode": "radiance", "roughness": 0)", 48, 24);
+    EXPECT_GT(glm::length(pixel(render(*plain), 24, 23) - bottom), 0.05f);
+}
+
+// A bad file fails the frame with a message naming the parameter, the file and the fix.
+TEST(SkyEnvironmentGLTest, BadEnvironmentMapIsAClearError) {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {copy_beside_scene("square.hdr"), "twice as wide as high"},
+        {copy_beside_scene("not_an_image.hdr"), "not_an_image.hdr"},
+        {"scene:no-such-sky.hdr", "no-such-sky.hdr"},
+    };
+    for (const auto &[map, expected] : cases) {
+        auto host =
+            make_host(R"("sky": {"params": {"environment_map": ")" + map + R"("}})", R"("mode": "irradiance")", 16, 8);
+        try {
+            host->render_frame(0.0, 0);
+            ADD_FAILURE() << map << " rendered";
+        } catch (const std::exception &e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("sky.environment_map '" + map + "'"), std::string::npos) << what;
+            EXPECT_NE(what.find(expected), std::string::npos) << what;
+        }
+    }
+}
