@@ -26,7 +26,7 @@ TEST(GraphCliGLTest, IslandDotShowsClustersEdgesAndTheCulledPass) {
     const auto out = temp_path("island.dot");
     const auto r = run_atoll("graph " + (source_dir() / "scenes/island.json").string() + " -o " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_TRUE(has(r.output, "wrote " + out.string() + ": 15 passes run, 1 culled")) << r.output;
+    EXPECT_TRUE(has(r.output, "wrote " + out.string() + ": 17 passes run, 1 culled")) << r.output;
     const auto dot = read_text(out);
     ASSERT_EQ(dot.rfind("digraph frame_graph {", 0), 0u) << dot;
     for (const char *plugin : {"sky", "terrain", "lighting", "tessellation", "models", "water", "dof", "tonemap"})
@@ -37,6 +37,9 @@ TEST(GraphCliGLTest, IslandDotShowsClustersEdgesAndTheCulledPass) {
         << dot;
     EXPECT_TRUE(has(dot, "\"p:terrain.normals\" -> \"r:terrain.normals\" [color=\"gray60\"];")) << dot;
     EXPECT_TRUE(has(dot, "\"p:sky.gradient\" -> \"r:scene.color\";")) << dot;
+    // The sky's environment, optionally read by the water.
+    EXPECT_TRUE(has(dot, "\"p:sky.environment\" -> \"r:environment.specular\";")) << dot;
+    EXPECT_TRUE(has(dot, "\"r:environment.specular\" -> \"p:water.draw\" [style=dotted];")) << dot;
     EXPECT_TRUE(has(dot, "\"r:scene.color\" -> \"p:tonemap.display\";")) << dot;
     EXPECT_TRUE(has(dot, "\"p:lighting.shadow\" -> \"r:shadow.maps\";")) << dot;
     EXPECT_TRUE(has(dot, "\"r:lights.data\" -> \"p:water.draw\" [style=dotted];")) << dot;

@@ -66,7 +66,10 @@ size_t count(const std::string &text, const std::string &what) {
 
 TEST(HarnessGLTest, SweepSkyWritesCsvAndPlot) {
     TempDir dir("sweep-sky");
-    const auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() + " --size 96x54 --frames 3");
+    // The sky's resolution knob at its declared values; its environment knobs change nothing in
+    // the sky alone (nothing reads the environment), so they are left at their references.
+    const auto r = run_atoll("sweep " + sky() + " -o " + dir.path().string() +
+                             " --size 96x54 --frames 3 --knob sky.resolution_scale=ref:1,0.5,0.25,0.125,0.0625");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto t = atl::metrics::parse_csv(read_file(dir.path() / "sweep.csv"));
     ASSERT_EQ(t.rows.size(), 5u) << r.output; // the reference and the 4 declared sweep values
@@ -306,7 +309,8 @@ TEST(HarnessGLTest, BenchJsonAndTable) {
     ASSERT_EQ(j["passes"].size(), 1u);
     EXPECT_EQ(j["passes"][0]["name"], "sky.gradient");
     EXPECT_GE(j["passes"][0]["gpu_ms"]["median"].get<double>(), 0.0);
-    EXPECT_TRUE(j["culled"].empty());
+    // Nothing reads the sky's environment in the sky alone: its two passes are culled.
+    EXPECT_EQ(j["culled"], nlohmann::json::parse(R"(["sky.environment", "sky.brdf"])"));
     EXPECT_GT(j["fps"].get<double>(), 0.0);
     EXPECT_EQ(j["peak_transient_bytes"], 64 * 36 * (8 + 4)); // scene.color RGBA16F + scene.depth DEPTH32F
     const double ratio = j["timer_queries"]["ratio"].get<double>();
@@ -314,7 +318,7 @@ TEST(HarnessGLTest, BenchJsonAndTable) {
     EXPECT_TRUE(std::isfinite(ratio));
     r = run_atoll("bench " + sky() + " --frames 2 --size 64x36");
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const char *text : {"sky.gradient", "passes culled: 0", "frames per second",
+    for (const char *text : {"sky.gradient", "passes culled: 2 (sky.environment, sky.brdf)", "frames per second",
                              "peak transient textures: 27648 bytes", "timer queries: frame"})
         EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
 }
@@ -386,21 +390,26 @@ TEST(HarnessGLTest, ReportIsOnePageWhoseLinksAllExist) {
     EXPECT_NE(html.find("sky.resolution_scale"), std::string::npos);
     EXPECT_NE(html.find("sweep-sky.resolution_scale/images/setting-0.png"), std::string::npos);
     EXPECT_NE(html.find("sky.gradient"), std::string::npos);
-    const auto cases = atl::metrics::parse_csv(read_file(dir.path() / "sweep-sky.resolution_scale" / "sweep.csv"));
-    EXPECT_EQ(cases.rows.size(), 5u);
-    // The scene, the frame graph, the sweep plot, and one image per row that is the reference or
-    // in the Pareto set; which rows are in it depends on timings, so the count comes from the
-    // sweep's own table.
+    // The scene, the frame graph, and per knob the sweep plot and one image per row that is the
+    // reference or in the Pareto set; which rows are in it depends on timings, so the count
+    // comes from each sweep's own table.
     size_t shown = 0;
-    for (size_t r = 0; r < cases.rows.size(); ++r)
-        if (cases.at(r, "pareto") == "1" || cases.at(r, "reference") == "1") {
-            ++shown;
-            EXPECT_NE(html.find("sweep-sky.resolution_scale/images/setting-" + cases.at(r, "setting") + ".png"),
-                      std::string::npos)
-                << "row " << r;
-        }
-    EXPECT_GE(shown, 1u);
-    EXPECT_EQ(links, 3 + shown);
+    const char *const knobs[] = {"sky.resolution_scale", "sky.environment_size", "sky.environment_samples"};
+    for (const std::string knob : knobs) {
+        const auto cases = atl::metrics::parse_csv(read_file(dir.path() / ("sweep-" + knob) / "sweep.csv"));
+        EXPECT_EQ(cases.rows.size(), 5u) << knob;
+        size_t here = 0;
+        for (size_t r = 0; r < cases.rows.size(); ++r)
+            if (cases.at(r, "pareto") == "1" || cases.at(r, "reference") == "1") {
+                ++here;
+                EXPECT_NE(html.find("sweep-" + knob + "/images/setting-" + cases.at(r, "setting") + ".png"),
+                          std::string::npos)
+                    << knob << " row " << r;
+            }
+        EXPECT_GE(here, 1u) << knob;
+        shown += here;
+    }
+    EXPECT_EQ(links, 2 + std::size(knobs) + shown);
     EXPECT_NE(html.find("<img class=\"graph\" src=\"graph.svg\""), std::string::npos);
     EXPECT_NE(html.find("Stress cases: 32 of 32 pass"), std::string::npos) << html.substr(0, 4000);
 }
