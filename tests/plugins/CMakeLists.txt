@@ -85,9 +85,16 @@ foreach(name evil org.atoll.evil)
 endforeach()
 
 # Reads the environment contract (atoll/environment.hpp) and draws its parts for the sky's
-# tests; its shaders sit in its resource folder.
-atoll_test_plugin(org.atoll.test.envprobe SOURCES environment_probe.cpp)
-target_link_libraries(test_plugin_org_atoll_test_envprobe PRIVATE glm::glm)
-set_target_properties(test_plugin_org_atoll_test_envprobe PROPERTIES
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# tests; its shaders sit in its resource folder. badcube: the same, declaring a cube map the
+# host refuses.
+foreach(id envprobe badcube)
+  set(defines PLUGIN_ID="org.atoll.test.${id}")
+  if(id STREQUAL "badcube")
+    list(APPEND defines BAD_CUBE)
+  endif()
+  atoll_test_plugin(org.atoll.test.${id} SOURCES environment_probe.cpp DEFINES ${defines})
+  target_link_libraries(test_plugin_org_atoll_test_${id} PRIVATE glm::glm)
+  set_target_properties(test_plugin_org_atoll_test_${id} PROPERTIES
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endforeach()
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/environment_probe ${dir}/org.atoll.test.envprobe SYMBOLIC)

@@ -5,7 +5,7 @@
 //   irradiance  the SH irradiance / pi, likewise
 //   brdf        the split-sum table, n.v across and roughness up, one pixel per table texel at 64x64
 // Without the environment it fills the frame with its fallback colour and compiles no
-// environment code.
+// environment code. Built with BAD_CUBE it declares a cube map the host must refuse.
 #include "atoll/environment.hpp"
 #include "atoll/plugin.hpp"
 
@@ -18,19 +18,20 @@ const char *const k_modes[] = {"sphere", "radiance", "irradiance", "brdf", nullp
 class Probe final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
-        return {"org.atoll.test.envprobe",
-                "Environment probe",
-                1,
-                0,
-                0,
-                "Draws the environment contract's parts for tests.",
-                {},
-                {}};
+        return {PLUGIN_ID, "Environment probe", 1, 0, 0, "Draws the environment contract's parts for tests.", {}, {}};
     }
 
     explicit Probe(atl::Host &host) : Plugin(host) {
         if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
             throw atl::Error("cannot load OpenGL functions through the host");
+#ifdef BAD_CUBE
+        // A cube map that is not square: the host refuses it at registration.
+        atl::ResourceSpec cube{"envprobe.cube", ATOLL_FORMAT_RGBA16F};
+        cube.width = 16;
+        cube.height = 8;
+        cube.flags = ATOLL_RESOURCE_PERSISTENT | ATOLL_RESOURCE_CUBE;
+        host.add_resource(cube);
+#endif
         mode_ = host.add_parameter(atl::enum_param("mode", k_modes, 0, "What to draw."));
         base_ = host.add_vec3("base_color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 1, "Sphere's base colour.");
         metallic_ = host.add_float("metallic", 0.0, 0.0, 1.0, "Sphere's metallic.");

@@ -245,3 +245,18 @@ TEST(SkyEnvironmentGLTest, BadEnvironmentMapIsAClearError) {
         }
     }
 }
+
+// A cube map resource must be square, given and without layers: the host refuses another at
+// registration, and the plugin does not load.
+TEST(SkyEnvironmentGLTest, AMisshapenCubeIsRefused) {
+    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    try {
+        host.load_plugins({"org.atoll.test.badcube"});
+        ADD_FAILURE() << "a 16x8 cube map was accepted";
+    } catch (const std::exception &e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("envprobe.cube"), std::string::npos) << what;
+        EXPECT_NE(what.find("width == height"), std::string::npos) << what;
+    }
+    EXPECT_FALSE(host.is_loaded("org.atoll.test.badcube"));
+}
