@@ -179,10 +179,10 @@ private:
                 throw atl::Error("is " + std::to_string(im.width()) + "x" + std::to_string(im.height()) +
                                  ", not an equirectangular (latitude-longitude) map twice as wide as high; export "
                                  "the panorama as equirectangular");
+            // Rows of 3 or 4 floats are 4-byte aligned, as GL_UNPACK_ALIGNMENT's default expects.
             glCreateTextures(GL_TEXTURE_2D, 1, &image_);
             glTextureStorage2D(image_, 1, GL_RGB32F, static_cast<GLsizei>(im.width()),
                                static_cast<GLsizei>(im.height()));
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
             glTextureSubImage2D(image_, 0, 0, 0, static_cast<GLsizei>(im.width()), static_cast<GLsizei>(im.height()),
                                 im.channels() == 3 ? GL_RGB : GL_RGBA, GL_FLOAT, im.pixels());
             glTextureParameteri(image_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);

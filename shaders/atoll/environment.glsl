@@ -40,15 +40,23 @@ ATOLL_FN float sh_cosine_band(int i)
 }
 
 // Irradiance E(n) divided by pi (what a white Lambert surface reflects) from the radiance's
-// coefficients `sh` (rgb in xyz). Never negative: band-limited ringing below 0 is clamped.
+// coefficients `sh` (rgb in xyz): sum over i of sh_cosine_band(i) / pi * sh_basis(i, n) * sh[i],
+// written out (a loop over the basis's branches runs per pixel lane on llvmpipe). Never
+// negative: band-limited ringing below 0 is clamped.
 ATOLL_FN vec3 sh_irradiance_over_pi(vec4 sh[9], vec3 n)
 {
     vec3 d = safe_normalize(n, vec3(0.0f, 1.0f, 0.0f));
-    vec3 e = vec3(0.0f);
-    for (int i = 0; i < 9; ++i) {
-        e += vec3(sh[i]) * (sh_cosine_band(i) * sh_basis(i, d));
-    }
-    return max(e / ATOLL_PI, vec3(0.0f));
+    // Band factors 1, 2/3, 1/4 times the basis constants.
+    const float c0 = 0.282094792f;
+    const float c1 = 0.325735008f;  // 2/3 * 0.488602512
+    const float c2 = 0.273137108f;  // 1/4 * 1.092548431
+    const float c20 = 0.078847891f; // 1/4 * 0.315391565
+    const float c22 = 0.136568554f; // 1/4 * 0.546274215
+    vec3 e = vec3(sh[0]) * c0;
+    e += (vec3(sh[1]) * d.y + vec3(sh[2]) * d.z + vec3(sh[3]) * d.x) * c1;
+    e += (vec3(sh[4]) * (d.x * d.y) + vec3(sh[5]) * (d.y * d.z) + vec3(sh[7]) * (d.x * d.z)) * c2;
+    e += vec3(sh[6]) * ((3.0f * d.z * d.z - 1.0f) * c20) + vec3(sh[8]) * ((d.x * d.x - d.y * d.y) * c22);
+    return max(e, vec3(0.0f));
 }
 
 // Direction through face coordinates (s, t) of cube face `face`, not normalised.

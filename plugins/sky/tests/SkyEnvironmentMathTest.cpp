@@ -108,6 +108,16 @@ TEST(SkyEnvironmentMathTest, ShProjectionOfKnownEnvironments) {
         const glm::vec3 e = g::sh_irradiance_over_pi(const_cast<glm::vec4 *>(linear.data()), n);
         EXPECT_NEAR(e.x, 1.0f + 2.0f / 3.0f * glm::normalize(n).y, 1e-3f) << n.x << " " << n.y << " " << n.z;
     }
+    // The written-out sum is the basis's: every band, for any coefficients.
+    Sh any;
+    for (int i = 0; i < 9; ++i) any[i] = glm::vec4(0.3f + 0.1f * i, 0.2f * (i % 3), 1.0f / (1 + i), 0.0f);
+    for (glm::vec3 n : {glm::vec3(0.2f, 0.9f, 0.4f), glm::vec3(-0.7f, 0.1f, 0.7f), glm::vec3(0.5f, -0.5f, -0.7f)}) {
+        const glm::vec3 d = glm::normalize(n);
+        glm::vec3 sum(0.0f);
+        for (int i = 0; i < 9; ++i) sum += glm::vec3(any[i]) * (g::sh_cosine_band(i) / k_pi * g::sh_basis(i, d));
+        const glm::vec3 e = g::sh_irradiance_over_pi(any.data(), n);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(e[c], std::max(sum[c], 0.0f), 1e-5f) << c;
+    }
     // A zero normal falls back to straight up rather than NaN.
     const glm::vec3 up = g::sh_irradiance_over_pi(const_cast<glm::vec4 *>(linear.data()), glm::vec3(0.0f));
     EXPECT_NEAR(up.x, 5.0f / 3.0f, 1e-3f);
