@@ -374,13 +374,15 @@ private:
     // UNSIGNED_BYTE/SHORT), or with KHR_mesh_quantization the integer types it allows: POSITION
     // and TEXCOORD any 8/16-bit type, normalized or not; NORMAL normalized BYTE or SHORT; morph
     // target deltas BYTE or SHORT.
-    enum Semantic { k_position, k_normal, k_texcoord, k_target };
+    enum Semantic { k_position, k_normal, k_tangent, k_texcoord, k_target };
     View attribute(int index, const std::string &use, int type, Semantic semantic) const {
         using I = std::vector<int>;
         constexpr int f = TINYGLTF_COMPONENT_TYPE_FLOAT, b = TINYGLTF_COMPONENT_TYPE_BYTE,
                       ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, s = TINYGLTF_COMPONENT_TYPE_SHORT,
                       us = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-        const I quantized = semantic == k_normal ? I{f, b, s} : semantic == k_target ? I{f, b, s} : I{f, b, ub, s, us};
+        const I quantized = semantic == k_normal || semantic == k_tangent || semantic == k_target
+                                ? I{f, b, s}
+                                : I{f, b, ub, s, us};
         const I core = semantic == k_texcoord ? I{f, ub, us} : I{f};
         if (index >= 0 && size_t(index) < g_.accessors.size()) {
             const auto &a = g_.accessors[size_t(index)];
@@ -391,7 +393,8 @@ private:
                      std::to_string(a.componentType) +
                      ", which needs the extension KHR_mesh_quantization in extensionsRequired");
             const bool must_normalize =
-                a.componentType != f && (semantic == k_normal || (!quantized_ && semantic == k_texcoord));
+                a.componentType != f &&
+                (semantic == k_normal || semantic == k_tangent || (!quantized_ && semantic == k_texcoord));
             if (must_normalize && !a.normalized)
                 fail(use + ": accessor " + std::to_string(index) +
                      " has integer components that are not normalized (required here)");
@@ -623,14 +626,19 @@ private:
                 fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) +
                      " elements but POSITION has " + str(n));
         };
-        View nor, uv, uv1, color, joints, weights;
+        View nor, tan, uv, uv1, color, joints, weights;
         const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0,
                    has_uv1 = attr("TEXCOORD_1") >= 0;
+        // Without NORMAL the normals are flat and glTF says supplied tangents are ignored.
+        const bool has_tangent = has_normal && attr("TANGENT") >= 0;
         const bool has_color = attr("COLOR_0") >= 0;
         const bool skinned = attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0;
         if (has_normal)
             nor = attribute(attr("NORMAL"), at + " NORMAL", TINYGLTF_TYPE_VEC3, k_normal),
             same_count(nor, "NORMAL", attr("NORMAL"));
+        if (has_tangent)
+            tan = attribute(attr("TANGENT"), at + " TANGENT", TINYGLTF_TYPE_VEC4, k_tangent),
+            same_count(tan, "TANGENT", attr("TANGENT"));
         if (has_uv)
             uv = attribute(attr("TEXCOORD_0"), at + " TEXCOORD_0", TINYGLTF_TYPE_VEC2, k_texcoord),
             same_count(uv, "TEXCOORD_0", attr("TEXCOORD_0"));
@@ -657,7 +665,8 @@ private:
         }
         // Morph targets: VEC3 deltas (float, or integers under KHR_mesh_quantization), as many as
         // the vertices.
-        std::vector<View> target_pos(src.targets.size()), target_nor(src.targets.size());
+        std::vector<View> target_pos(src.targets.size()), target_nor(src.targets.size()),
+            target_tan(src.targets.size());
         for (size_t t = 0; t < src.targets.size(); ++t)
             for (const auto &[semantic, index] : src.targets[t]) {
                 const std::string what = "target " + str(t) + " " + semantic;
@@ -665,11 +674,12 @@ private:
                     warn(at + " " + what + ": only POSITION, NORMAL and TANGENT are morphed; ignored");
                     continue;
                 }
-                const View v =
-                    attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "NORMAL" ? k_normal : k_target);
+                const View v = attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3,
+                                         semantic == "POSITION" ? k_target : k_normal);
                 same_count(v, what.c_str(), index);
                 if (semantic == "POSITION") target_pos[t] = v;
                 else if (semantic == "NORMAL") target_nor[t] = v;
+                else target_tan[t] = v;
             }
         // The triangle list, every index checked against the vertex count.
         std::vector<uint32_t> list;
@@ -738,6 +748,13 @@ private:
                     if (!std::isfinite(v.normal[c]))
                         v.normal[0] = v.normal[1] = v.normal[2] = 0.0f, c = 3, ++bad_normals_;
                 }
+            if (has_tangent) {
+                for (int c = 0; c < 4; ++c) v.tangent[c] = component(tan, i, c);
+                v.tangent[3] = v.tangent[3] < 0.0f ? -1.0f : 1.0f; // glTF writes +-1; keep only the sign
+                for (int c = 0; c < 3; ++c)
+                    if (!std::isfinite(v.tangent[c]))
+                        v.tangent[0] = v.tangent[1] = v.tangent[2] = v.tangent[3] = 0.0f, c = 3, ++bad_tangents_;
+            }
             if (has_uv)
                 for (int c = 0; c < 2; ++c) {
                     v.uv[c] = component(uv, i, c);
@@ -767,6 +784,7 @@ private:
                 for (float &w : s.weights) w /= sum;
             return s;
         };
+        const size_t before_tangents = bad_tangents_;
         const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_,
                      before_colors = bad_colors_;
         std::vector<uint32_t> source; // the glTF vertex each drawn vertex is, for morph targets
@@ -797,6 +815,8 @@ private:
         }
         if (bad_normals_ > before_normals)
             warn(at + " NORMAL: " + str(bad_normals_ - before_normals) + " non-finite normals are set to zero");
+        if (bad_tangents_ > before_tangents)
+            warn(at + " TANGENT: " + str(bad_tangents_ - before_tangents) + " non-finite tangents are set to zero");
         if (bad_uvs_ > before_uvs)
             warn(at + " TEXCOORD_0/1: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
         if (bad_colors_ > before_colors)
@@ -818,6 +838,7 @@ private:
             mo.first_vertex = out.first_vertex, mo.count = out.vertex_count, mo.targets = uint32_t(src.targets.size());
             mo.position.assign(size_t(mo.targets) * mo.count, glm::vec3(0.0f));
             if (has_normal) mo.normal.assign(mo.position.size(), glm::vec3(0.0f));
+            if (has_tangent) mo.tangent.assign(mo.position.size(), glm::vec3(0.0f));
             size_t bad = 0;
             auto delta = [&](const View &v, uint32_t i) {
                 glm::vec3 d(0.0f);
@@ -830,6 +851,7 @@ private:
                 for (uint32_t j = 0; j < mo.count; ++j) {
                     mo.position[size_t(t) * mo.count + j] = delta(target_pos[t], source[j]);
                     if (has_normal) mo.normal[size_t(t) * mo.count + j] = delta(target_nor[t], source[j]);
+                    if (has_tangent) mo.tangent[size_t(t) * mo.count + j] = delta(target_tan[t], source[j]);
                 }
             if (bad) warn(at + ": " + str(bad) + " non-finite morph target deltas are set to zero");
             out.morph = int(m_.morphs.size());
@@ -1026,7 +1048,7 @@ private:
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;
     std::vector<int> skinned_by_;
-    size_t bad_normals_ = 0, bad_uvs_ = 0, bad_weights_ = 0, bad_colors_ = 0;
+    size_t bad_normals_ = 0, bad_tangents_ = 0, bad_uvs_ = 0, bad_weights_ = 0, bad_colors_ = 0;
 };
 
 glm::mat4 local_matrix(const Node &n, const glm::vec3 &t, const glm::quat &r, const glm::vec3 &s) {
@@ -1214,9 +1236,14 @@ void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std:
                 Vertex &v = out[mo.first_vertex + j];
                 const glm::vec3 p = glm::make_vec3(v.position) + w[t] * mo.position[size_t(t) * mo.count + j];
                 std::memcpy(v.position, glm::value_ptr(p), sizeof v.position);
-                if (mo.normal.empty()) continue;
-                const glm::vec3 nrm = glm::make_vec3(v.normal) + w[t] * mo.normal[size_t(t) * mo.count + j];
-                std::memcpy(v.normal, glm::value_ptr(nrm), sizeof v.normal);
+                if (!mo.normal.empty()) {
+                    const glm::vec3 nrm = glm::make_vec3(v.normal) + w[t] * mo.normal[size_t(t) * mo.count + j];
+                    std::memcpy(v.normal, glm::value_ptr(nrm), sizeof v.normal);
+                }
+                if (!mo.tangent.empty()) {
+                    const glm::vec3 tng = glm::make_vec3(v.tangent) + w[t] * mo.tangent[size_t(t) * mo.count + j];
+                    std::memcpy(v.tangent, glm::value_ptr(tng), sizeof(float) * 3);
+                }
             }
         }
     }
@@ -1238,8 +1265,10 @@ void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std:
                 const Vertex v = out[i]; // morphed first, then skinned
                 const glm::vec3 p3 = glm::vec3(m * glm::vec4(glm::make_vec3(v.position), 1.0f));
                 const glm::vec3 n3 = glm::mat3(m) * glm::make_vec3(v.normal);
+                const glm::vec3 t3 = glm::mat3(m) * glm::make_vec3(v.tangent);
                 std::memcpy(out[i].position, glm::value_ptr(p3), sizeof out[i].position);
                 std::memcpy(out[i].normal, glm::value_ptr(n3), sizeof out[i].normal);
+                std::memcpy(out[i].tangent, glm::value_ptr(t3), sizeof(float) * 3);
             }
         }
     }

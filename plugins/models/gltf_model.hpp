@@ -31,12 +31,13 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-struct Vertex { // the GPU's layout: 56 bytes
+struct Vertex { // the GPU's layout: 72 bytes
     float position[3];
     float normal[3];
-    float uv[2];    // TEXCOORD_0
-    float uv1[2];   // TEXCOORD_1
-    float color[4]; // COLOR_0, linear RGBA (opaque white when absent)
+    float uv[2];      // TEXCOORD_0
+    float uv1[2];     // TEXCOORD_1
+    float color[4];   // COLOR_0, linear RGBA (opaque white when absent)
+    float tangent[4]; // TANGENT: xyz and the bitangent's sign in w (all 0 when the primitive has none)
 };
 
 struct Skinning { // parallel to `vertices` when the model has skins
@@ -54,12 +55,12 @@ struct Primitive {
 };
 
 // A primitive's morph targets, per drawn vertex: target t's delta of vertex j (of the
-// primitive's range) at [t * count + j]. TANGENT targets are checked, not kept: tangents are not
-// drawn.
+// primitive's range) at [t * count + j].
 struct Morph {
     uint32_t first_vertex = 0, count = 0, targets = 0;
-    int node = -1;                           // whose weights it takes: the first node that draws its mesh
-    std::vector<glm::vec3> position, normal; // normal empty when the mesh has flat normals
+    int node = -1; // whose weights it takes: the first node that draws its mesh
+    // normal empty when the mesh has flat normals; tangent empty when it has no TANGENT attribute
+    std::vector<glm::vec3> position, normal, tangent;
 };
 
 // GL's enums, as glTF stores them; an absent filter is the spec's "auto": linear, mipmapped.

@@ -311,11 +311,11 @@ private:
         glCreateVertexArrays(1, &l.vao);
         glVertexArrayVertexBuffer(l.vao, 0, l.vbo, 0, sizeof(models::Vertex));
         glVertexArrayElementBuffer(l.vao, l.ibo);
-        const GLint sizes[] = {3, 3, 2, 2, 4};
+        const GLint sizes[] = {3, 3, 2, 2, 4, 4};
         const GLuint offsets[] = {offsetof(models::Vertex, position), offsetof(models::Vertex, normal),
-                                  offsetof(models::Vertex, uv), offsetof(models::Vertex, uv1),
-                                  offsetof(models::Vertex, color)};
-        for (GLuint a = 0; a < 5; ++a) {
+                                  offsetof(models::Vertex, uv),       offsetof(models::Vertex, uv1),
+                                  offsetof(models::Vertex, color),    offsetof(models::Vertex, tangent)};
+        for (GLuint a = 0; a < 6; ++a) {
             glEnableVertexArrayAttrib(l.vao, a);
             glVertexArrayAttribFormat(l.vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
             glVertexArrayAttribBinding(l.vao, a, 0);

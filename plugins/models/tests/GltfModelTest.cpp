@@ -534,6 +534,58 @@ TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
     EXPECT_TRUE(near(posed(0.0, -1), expected(0, 0))) << "the rest weights are the mesh's zeros";
 }
 
+// Tangents morph with positions and normals (AnimatedMorphCube's TANGENT deltas are all zero, so
+// a hand-written triangle): one target turns every tangent from +x towards +z by (-1, 0, 1) and
+// lifts the vertices by 1; its weight goes 0 -> 1 -> 0 over keys 0, 1, 2 (LINEAR). At the key
+// t = 1 the tangent is (0, 0, 1), mid-way (t = 0.5) (0.5, 0, 0.5), the sign in w (-1 as written)
+// kept; at rest and at t = 0 the tangent is the base (1, 0, 0).
+TEST(GltfModelTest, MorphTargetsMoveTangents) {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});           // 0: positions
+    append<float>(b, {0, 0, 1, 0, 0, 1, 0, 0, 1});           // 36: normals
+    append<float>(b, {1, 0, 0, -1, 1, 0, 0, -1, 1, 0, 0, -1}); // 72: tangents
+    append<float>(b, {0, 1, 0, 0, 1, 0, 0, 1, 0});           // 120: target POSITION
+    append<float>(b, {-1, 0, 1, -1, 0, 1, -1, 0, 1});        // 156: target TANGENT
+    append<float>(b, {0, 1, 2});                             // 192: key times
+    append<float>(b, {0, 1, 0});                             // 204: weights
+    const std::string text = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 216, "uri": "data:application/octet-stream;base64,)" +
+                             base64(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 72, "byteLength": 48}, {"buffer": 0, "byteOffset": 120, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 156, "byteLength": 36}, {"buffer": 0, "byteOffset": 192, "byteLength": 12},
+                      {"buffer": 0, "byteOffset": 204, "byteLength": 12}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC4"},
+                    {"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 4, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 5, "componentType": 5126, "count": 3, "type": "SCALAR"},
+                    {"bufferView": 6, "componentType": 5126, "count": 3, "type": "SCALAR"}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TANGENT": 2},
+                                  "targets": [{"POSITION": 3, "TANGENT": 4}]}]}],
+      "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}],
+                      "samplers": [{"input": 5, "output": 6}]}]})";
+    const Model m = load_model("tangents.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.morphs.size(), 1u);
+    auto at = [&](double t, int animation) {
+        std::vector<Vertex> out;
+        const auto weights = pose_weights(m, animation, t);
+        skin_vertices(m, pose_nodes(m, animation, t), out, &weights);
+        return out;
+    };
+    auto near = [](const float *a, glm::vec4 b) { return glm::length(glm::make_vec4(a) - b) < 1e-6f; };
+    for (int v = 0; v < 3; ++v) {
+        const auto key = at(1.0, 0), mid = at(0.5, 0), start = at(0.0, 0), rest = at(0.0, -1);
+        EXPECT_TRUE(near(key[size_t(v)].tangent, {0, 0, 1, -1})) << v;
+        EXPECT_TRUE(near(mid[size_t(v)].tangent, {0.5f, 0, 0.5f, -1})) << v;
+        EXPECT_TRUE(near(start[size_t(v)].tangent, {1, 0, 0, -1})) << v;
+        EXPECT_TRUE(near(rest[size_t(v)].tangent, {1, 0, 0, -1})) << v;
+        EXPECT_FLOAT_EQ(key[size_t(v)].position[1], m.vertices[size_t(v)].position[1] + 1.0f) << v;
+        EXPECT_FLOAT_EQ(mid[size_t(v)].position[1], m.vertices[size_t(v)].position[1] + 0.5f) << v;
+    }
+}
+
 // The fuzzer's seeds (plugins/models/fuzz/seeds) reach the image decoder: each loads with its
 // JPEG or PNG texture decoded.
 TEST(GltfModelTest, FuzzerImageSeedsDecode) {
@@ -739,6 +791,7 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
                   .rfind(at + "the model's Draco primitives have more than 20 vertices (max_vertices)", 0),
               0u)
         << refusal(doc.dump(), few);
+
 }
 
 // EXT_meshopt_compression: the meshopt copy of BoxTextured (tests/data/make_meshopt.cpp:
