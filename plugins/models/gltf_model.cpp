@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream> // tinygltf's writer needs it even without TINYGLTF_NO_FS's reader
 #include <limits>
+#include <map>
 #include <sstream>
 
 #define TINYGLTF_IMPLEMENTATION
@@ -289,7 +290,6 @@ private:
                  " accessors)");
         const auto &a = g_.accessors[size_t(index)];
         const std::string at = use + ": accessor " + std::to_string(index);
-        if (a.sparse.isSparse) fail(at + ": sparse accessors are not supported");
         if (a.bufferView >= 0 && size_t(a.bufferView) >= g_.bufferViews.size())
             fail(at + ": bufferView " + std::to_string(a.bufferView) + " does not exist (" +
                  str(g_.bufferViews.size()) + " buffer views)");
@@ -303,7 +303,8 @@ private:
             View v;
             v.base = zeros, v.stride = 0, v.count = a.count, v.component = a.componentType,
             v.components = type_components(a.type);
-            return v;
+            v.normalized = a.normalized;
+            return a.sparse.isSparse ? sparse(index, at, v) : v;
         }
         const auto &bv = g_.bufferViews[size_t(a.bufferView)];
         const size_t elem = size_t(component_bytes(a.componentType)) * size_t(type_components(a.type));
@@ -323,6 +324,72 @@ private:
         v.base = g_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + a.byteOffset;
         v.stride = stride, v.count = a.count, v.component = a.componentType, v.components = type_components(a.type);
         v.normalized = a.normalized;
+        return a.sparse.isSparse ? sparse(index, at, v) : v;
+    }
+    // A sparse accessor (glTF 2.0, 3.6.2.3): its dense elements (`dense`, zeros without a
+    // bufferView) copied, then the elements its indices name replaced by its values. The copy is
+    // kept for the load, bounded by max_file_bytes before it is made.
+    View sparse(int index, const std::string &at, View dense) const {
+        const auto &a = g_.accessors[size_t(index)];
+        const auto &sp = a.sparse;
+        const std::string where = at + " sparse";
+        const size_t elem = size_t(component_bytes(a.componentType)) * size_t(dense.components);
+        if (sp.count < 1 || size_t(sp.count) > a.count)
+            fail(where + ": count " + std::to_string(sp.count) + " is not in 1.." + str(a.count) +
+                 " (the accessor's count)");
+        if (a.count > limits_.max_file_bytes / elem)
+            fail(where + ": " + str(a.count) + " elements of " + str(elem) + " bytes are over max_file_bytes (" +
+                 str(limits_.max_file_bytes) + ")");
+        const auto cached = sparse_.find(index);
+        if (cached == sparse_.end()) {
+            const size_t n = size_t(sp.count);
+            const int ic = sp.indices.componentType;
+            if (ic != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ic != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                ic != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+                fail(where + ": indices componentType " + std::to_string(ic) +
+                     " is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+            // Indices and values are tightly packed runs inside their buffer views.
+            auto region = [&](int bv_index, int offset, size_t item, const char *what) {
+                const std::string w = where + " " + what;
+                if (bv_index < 0 || size_t(bv_index) >= g_.bufferViews.size())
+                    fail(w + ": bufferView " + std::to_string(bv_index) + " does not exist (" +
+                         str(g_.bufferViews.size()) + " buffer views)");
+                const auto &bv = g_.bufferViews[size_t(bv_index)];
+                if (bv.byteStride != 0)
+                    fail(w + ": bufferView " + std::to_string(bv_index) +
+                         " has a byteStride; sparse indices and values are tightly packed");
+                const size_t align = std::string(what) == "indices" ? item : size_t(component_bytes(a.componentType));
+                if (offset < 0 || size_t(offset) % align != 0)
+                    fail(w + ": byteOffset " + std::to_string(offset) + " is negative or not aligned to " +
+                         str(align) + " bytes");
+                if (size_t(offset) > bv.byteLength || n > (bv.byteLength - size_t(offset)) / item)
+                    fail(w + ": " + str(n) + " elements of " + str(item) + " bytes from byte " + std::to_string(offset) +
+                         " run past bufferView " + std::to_string(bv_index) + " of " + str(bv.byteLength) + " bytes");
+                return g_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + size_t(offset);
+            };
+            View indices;
+            indices.base = region(sp.indices.bufferView, sp.indices.byteOffset, size_t(component_bytes(ic)), "indices");
+            indices.stride = size_t(component_bytes(ic)), indices.count = n, indices.component = ic,
+            indices.components = 1;
+            const unsigned char *values = region(sp.values.bufferView, sp.values.byteOffset, elem, "values");
+            std::vector<unsigned char> data(a.count * elem);
+            for (size_t i = 0; i < a.count; ++i) std::memcpy(data.data() + i * elem, dense.base + i * dense.stride, elem);
+            uint32_t previous = 0;
+            for (size_t k = 0; k < n; ++k) {
+                const uint32_t i = integer(indices, k, 0);
+                if (i >= a.count)
+                    fail(where + " indices: element " + str(k) + " is " + str(i) + ", past the accessor's " +
+                         str(a.count) + " elements");
+                if (k > 0 && i <= previous)
+                    fail(where + " indices: element " + str(k) + " is " + str(i) + " after " + str(previous) +
+                         "; sparse indices must be strictly increasing");
+                previous = i;
+                std::memcpy(data.data() + size_t(i) * elem, values + k * elem, elem);
+            }
+            sparse_.emplace(index, std::move(data));
+        }
+        View v = dense;
+        v.base = sparse_.at(index).data(), v.stride = elem;
         return v;
     }
     static float component(const View &v, size_t i, int c) {
@@ -1044,6 +1111,7 @@ private:
     Model &m_;
     std::vector<std::vector<uint32_t>> mesh_primitives_;
     std::vector<size_t> mesh_targets_; // morph targets per mesh
+    mutable std::map<int, std::vector<unsigned char>> sparse_; // sparse accessors' elements, by accessor
     bool quantized_ = false;           // KHR_mesh_quantization is required
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;

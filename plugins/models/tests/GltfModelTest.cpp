@@ -794,6 +794,62 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
 
 }
 
+// Sparse accessors (tests/data/gltf/sparse/make_sparse.py says what each holds): dense data with
+// UNSIGNED_SHORT-indexed replacements, zeros (no bufferView) with UNSIGNED_INT- and
+// UNSIGNED_BYTE-indexed values, the last a morph target. Malformed sparse data is refused naming
+// the accessor and the defect: indices out of order (sparse_unordered.gltf), past the count, of a
+// non-integer type, running past their view; a count over the accessor's; a byte limit.
+TEST(GltfModelTest, SparseAccessors) {
+    const fs::path dir = external() / "sparse";
+    const Model m = load_file(dir / "sparse.gltf");
+    // No NORMAL: flat normals, the drawn vertices are glTF vertices 0 1 2 0 2 3.
+    ASSERT_EQ(m.vertices.size(), 6u);
+    const glm::vec3 positions[] = {{0, 0, 0}, {2, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 2, 0}};
+    const glm::vec2 uvs[] = {{0.25f, 0.5f}, {0, 0}, {1, 1}, {0.25f, 0.5f}, {1, 1}, {0, 0}};
+    std::vector<Vertex> posed;
+    skin_vertices(m, pose_nodes(m, -1, 0.0), posed);
+    for (size_t v = 0; v < 6; ++v) {
+        EXPECT_EQ(glm::make_vec3(m.vertices[v].position), positions[v]) << v;
+        EXPECT_EQ(glm::make_vec2(m.vertices[v].uv), uvs[v]) << v;
+        const float lift = (v == 2 || v == 4) ? 1.0f : 0.0f; // the morph target's one delta, weight 1
+        EXPECT_EQ(glm::make_vec3(posed[v].position), positions[v] + glm::vec3(0, 0, lift)) << v;
+    }
+
+    const std::string at = "mesh 0 primitive 0 POSITION: accessor 0 sparse";
+    const auto unordered = read_bytes(dir / "sparse_unordered.gltf");
+    EXPECT_EQ(refusal(std::string(unordered.begin(), unordered.end())),
+              "test.gltf: " + at + " indices: element 1 is 1 after 3; sparse indices must be strictly increasing");
+    const auto doc = nlohmann::json::parse(read_bytes(dir / "sparse.gltf"));
+    auto refused = [&](const std::function<void(nlohmann::json &)> &change, const Limits &limits = {}) {
+        nlohmann::json d = doc;
+        change(d);
+        return refusal(d.dump(), limits);
+    };
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["count"] = 5; }),
+              "test.gltf: " + at + ": count 5 is not in 1..4 (the accessor's count)");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["indices"]["componentType"] = 5126; }),
+              "test.gltf: " + at + ": indices componentType 5126 is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["indices"]["byteOffset"] = 2; }),
+              "test.gltf: " + at + " indices: 2 elements of 2 bytes from byte 2 run past bufferView 2 of 4 bytes");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["values"]["bufferView"] = 5; }),
+              "test.gltf: " + at + " values: 2 elements of 12 bytes from byte 0 run past bufferView 5 of 12 bytes");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["indices"]["bufferView"] = 9; }),
+              "test.gltf: " + at + " indices: bufferView 9 does not exist (8 buffer views)");
+    // Index 3 rewritten as 4 (the u16 at byte 62 of the buffer).
+    EXPECT_EQ(refused([](nlohmann::json &d) {
+                  const std::string uri = d["buffers"][0]["uri"];
+                  auto bytes = unbase64(uri.substr(uri.find(',') + 1));
+                  bytes[62] = 4;
+                  d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bytes);
+              }),
+              "test.gltf: " + at + " indices: element 1 is 4, past the accessor's 4 elements");
+    Limits small;
+    small.max_file_bytes = 4000; // over the file's 2,197 bytes, under 1000 uvs' 8,000
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][2]["count"] = 1000; }, small),
+              "test.gltf: mesh 0 primitive 0 TEXCOORD_0: accessor 2 sparse: 1000 elements of 8 bytes are over "
+              "max_file_bytes (4000)");
+}
+
 // EXT_meshopt_compression: the meshopt copy of BoxTextured (tests/data/make_meshopt.cpp:
 // EXPONENTIAL positions, OCTAHEDRAL normals, plain uvs, TRIANGLES indices) decodes to the
 // original's vertices in the original's order and its triangles (meshopt's codecs are lossless; the filters'
