@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 
 #include "tiny_gltf_config.hpp"
 
@@ -39,6 +40,69 @@ bool convert(const draco::PointAttribute &a, const draco::Mesh &mesh, int compon
         std::memcpy(out + size_t(i) * components * sizeof(T), value, components * sizeof(T));
     }
     return true;
+}
+
+// The counts a Draco mesh payload declares before its data (KHR_draco_mesh_compression's
+// bitstream 2.2: header, optional metadata, connectivity header). libdraco sizes its buffers by
+// them while decoding, so they are read and bounded first. Returns "" or what is wrong.
+struct DracoCounts {
+    uint64_t points = 0, faces = 0;
+};
+std::string draco_counts(const unsigned char *data, size_t size, DracoCounts &out) {
+    size_t at = 0;
+    bool short_read = false;
+    auto u8 = [&]() -> uint32_t {
+        if (at >= size) return short_read = true, 0;
+        return data[at++];
+    };
+    auto var32 = [&]() { // LEB128, at most 5 bytes
+        uint64_t v = 0;
+        for (int shift = 0; shift < 35; shift += 7) {
+            const uint32_t b = u8();
+            v |= uint64_t(b & 0x7f) << shift;
+            if (!(b & 0x80)) break;
+        }
+        return v;
+    };
+    auto skip = [&](size_t n) {
+        if (n > size - std::min(at, size)) short_read = true;
+        at = std::min(size, at + n);
+    };
+    if (size < 11 || std::memcmp(data, "DRACO", 5) != 0) return "does not begin with a Draco header";
+    at = 5;
+    const uint32_t major = u8(), minor = u8(), type = u8(), method = u8();
+    const uint32_t flags_low = u8(), flags = flags_low | (u8() << 8);
+    if (major != 2 || minor != 2)
+        return "has Draco bitstream version " + str(major) + "." + str(minor) +
+               " (KHR_draco_mesh_compression payloads are version 2.2)";
+    if (type != 1) return "is not a Draco triangle mesh (encoder type " + str(type) + ")";
+    if (flags & 0x8000) { // metadata: attribute records then the file's, each a tree of name/value pairs
+        std::function<void(int)> element = [&](int depth) {
+            if (depth > 32 || short_read) return void(short_read = true);
+            const uint64_t entries = var32();
+            for (uint64_t e = 0; e < entries && !short_read; ++e) skip(u8()), skip(u8());
+            const uint64_t children = var32();
+            for (uint64_t c = 0; c < children && !short_read; ++c) skip(u8()), element(depth + 1);
+        };
+        const uint64_t records = var32();
+        for (uint64_t r = 0; r < records && !short_read; ++r) var32(), element(0);
+        element(0);
+    }
+    if (method == 0) { // sequential
+        out.faces = var32();
+        out.points = var32();
+    } else if (method == 1) { // edgebreaker: seams add points, at most one per split symbol
+        u8();                 // traversal
+        const uint64_t vertices = var32();
+        out.faces = var32();
+        u8(); // attribute data
+        var32(); // symbols
+        out.points = vertices + var32();
+    } else {
+        return "has an unknown Draco encoding method " + str(method);
+    }
+    if (short_read) return "ends inside its Draco header";
+    return "";
 }
 
 class Draco {
@@ -99,6 +163,27 @@ private:
         if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
             fail(m, p,
                  "bufferView " + std::to_string(view) + " runs past its buffer of " + str(data.size()) + " bytes");
+
+        DracoCounts counts;
+        const std::string payload =
+            "the payload in bufferView " + std::to_string(view) + " (" + str(bv.byteLength) + " bytes) ";
+        const std::string header = draco_counts(data.data() + bv.byteOffset, bv.byteLength, counts);
+        if (!header.empty()) fail(m, p, payload + header);
+        declared_points_ += counts.points;
+        if (declared_points_ > limits_.max_vertices)
+            fail(m, p,
+                 payload + "declares " + str(counts.points) + " points, which takes the model's Draco primitives over " +
+                     str(limits_.max_vertices) + " vertices (max_vertices)");
+        if (counts.faces > limits_.max_file_bytes / 12)
+            fail(m, p,
+                 payload + "declares " + str(counts.faces) + " triangles, whose indices are over max_file_bytes (" +
+                     str(limits_.max_file_bytes) + ")");
+        if (prim.indices >= 0 && size_t(prim.indices) < g_.accessors.size() &&
+            g_.accessors[size_t(prim.indices)].count != counts.faces * 3)
+            fail(m, p,
+                 payload + "declares " + str(counts.faces) + " triangles but the indices accessor " +
+                     std::to_string(prim.indices) + " has " + str(g_.accessors[size_t(prim.indices)].count) +
+                     " elements");
 
         draco::DecoderBuffer in;
         in.Init(reinterpret_cast<const char *>(data.data() + bv.byteOffset), bv.byteLength);
@@ -178,6 +263,7 @@ private:
     const std::string &name_;
     tinygltf::Model &g_;
     const Limits &limits_;
+    uint64_t declared_points_ = 0; // over the Draco primitives decoded so far
 };
 
 } // namespace

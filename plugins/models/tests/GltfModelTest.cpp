@@ -792,6 +792,39 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
               0u)
         << refusal(doc.dump(), few);
 
+    // Crafted payloads: a 17-byte sequential mesh header declaring 2^28 - 1 points or triangles
+    // (what libdraco sizes its buffers by) is refused from its header, before libdraco sees it; so are a header cut short, another bitstream version
+    // and counts that disagree with the indices accessor.
+    auto crafted = [&](uint32_t faces, uint32_t points) {
+        std::vector<unsigned char> b = {'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0};
+        for (uint32_t v : {faces, points}) {
+            for (; v >= 0x80; v >>= 7) b.push_back(uint8_t(0x80 | (v & 0x7f)));
+            b.push_back(uint8_t(v));
+        }
+        b.push_back(1); // uncompressed indices follow (they do not)
+        return b;
+    };
+    auto payload_at = [&](const std::vector<unsigned char> &b) {
+        return at + "the payload in bufferView 0 (" + std::to_string(b.size()) + " bytes) ";
+    };
+    const auto many_points = crafted(12, (1u << 28) - 1), many_faces = crafted((1u << 28) - 1, 24),
+               other_faces = crafted(13, 24);
+    EXPECT_EQ(refusal(with_payload(doc, many_points)),
+              payload_at(many_points) +
+                  "declares 268435455 points, which takes the model's Draco primitives over 1048576 vertices "
+                  "(max_vertices)");
+    EXPECT_EQ(refusal(with_payload(doc, many_faces)),
+              payload_at(many_faces) + "declares 268435455 triangles, whose indices are over max_file_bytes (67108864)");
+    EXPECT_EQ(refusal(with_payload(doc, other_faces)),
+              payload_at(other_faces) + "declares 13 triangles but the indices accessor 0 has 36 elements");
+    std::vector<unsigned char> cut = many_points;
+    cut.resize(13);
+    EXPECT_EQ(refusal(with_payload(doc, cut)), payload_at(cut) + "ends inside its Draco header");
+    std::vector<unsigned char> older = payload;
+    older[6] = 1;
+    EXPECT_EQ(refusal(with_payload(doc, older)),
+              at + "the payload in bufferView 0 (" + std::to_string(payload.size()) +
+                  " bytes) has Draco bitstream version 2.1 (KHR_draco_mesh_compression payloads are version 2.2)");
 }
 
 // Sparse accessors (tests/data/gltf/sparse/make_sparse.py says what each holds): dense data with
