@@ -1,14 +1,17 @@
 // The lighting plugin's light list and shadow maps as a geometry plugin's lit shader sees them.
 // GLSL only (it declares a buffer and a sampler). Include after atoll/common.glsl and
-// atoll/lighting.glsl. Compiled in only under the defines a geometry plugin sets when the
-// resources exist: ATOLL_LIGHTS (buffer "lights.data" bound at ATOLL_LIGHTS_BINDING) and
-// ATOLL_SHADOWS (the depth array "shadow.maps" at unit ATOLL_SHADOW_UNIT, with a
+// atoll/lighting.glsl (it includes atoll/brdf.glsl itself). atoll_shade lights a surface with
+// Blinn-Phong, atoll_shade_brdf with the physically based BRDF. Compiled in only under the
+// defines a geometry plugin sets when the resources exist: ATOLL_LIGHTS (buffer "lights.data"
+// bound at ATOLL_LIGHTS_BINDING) and ATOLL_SHADOWS (the depth array "shadow.maps" at unit ATOLL_SHADOW_UNIT, with a
 // GL_COMPARE_REF_TO_TEXTURE sampler) and ATOLL_CLUSTERS (buffer "lights.clusters" at
 // ATOLL_CLUSTERS_BINDING). Numbers mirror atoll/lighting.hpp (layout version 3: the lights that
 // cast shadows come first, light k on layer k; then those every pixel loops over; then, when
 // clustered, the ones only the clusters they reach list).
 #ifndef ATOLL_LIGHTS_BLOCK_GLSL
 #define ATOLL_LIGHTS_BLOCK_GLSL
+
+#include "atoll/brdf.glsl"
 
 #ifdef ATOLL_LIGHTS
 #define ATOLL_LIGHTS_BINDING 3
@@ -89,24 +92,36 @@ float atoll_shadow_pcf(AtollLight light, vec3 world, vec3 normal)
 }
 #endif
 
-// Ambient plus every light of the list, with shadows where compiled in. The shadow-casting
+// Which reflection model atoll_shade_lights_ evaluates: lighting.glsl's Blinn-Phong (the
+// material's base colour as the albedo) or brdf.glsl's BRDF. Always a constant argument, so the
+// compiler keeps only one side.
+const int ATOLL_SHADING_BLINN_PHONG = 0;
+const int ATOLL_SHADING_BRDF = 1;
+
+vec3 atoll_light_(AtollLight light, vec3 world, vec3 normal, vec3 to_view, AtollMaterial m, int model,
+                  float shadow)
+{
+    if (model == ATOLL_SHADING_BRDF) return brdf_light_contribution(light, world, normal, to_view, m, shadow);
+    return light_contribution(light, world, normal, to_view, m.base_color, shadow);
+}
+
+// `color` plus every light of the list, with shadows where compiled in. The shadow-casting
 // lights come first, so two loops with uniform bounds replace a per-light branch (llvmpipe runs
 // both sides of a branch, which would pay the PCF lookups for every light).
-vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
+vec3 atoll_shade_lights_(vec3 color, vec3 world, vec3 normal, vec3 to_view, AtollMaterial m, int model)
 {
-    vec3 color = albedo * atoll_ambient.rgb;
 #ifdef ATOLL_LIGHT_COUNT
     // Specialised for the scene's counts (atl::lighting::defines): one call per light at a
     // constant index, which NIR does not unroll from a loop (the body is over its size limit):
     // a constant index is one load per draw on llvmpipe, a loop counter one per pixel lane.
 #ifdef ATOLL_SHADOWS
 #define ATOLL_SHADE_SHADOWED_(i) \
-    color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, \
-                                atoll_shadow_pcf(atoll_lights[i], world, normal));
+    color += atoll_light_(atoll_lights[i], world, normal, to_view, m, model, \
+                          atoll_shadow_pcf(atoll_lights[i], world, normal));
     ATOLL_SHADOWED_LIGHTS(ATOLL_SHADE_SHADOWED_)
 #undef ATOLL_SHADE_SHADOWED_
 #endif
-#define ATOLL_SHADE_(i) color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, 1.0);
+#define ATOLL_SHADE_(i) color += atoll_light_(atoll_lights[i], world, normal, to_view, m, model, 1.0);
     ATOLL_UNSHADOWED_LIGHTS(ATOLL_SHADE_)
 #undef ATOLL_SHADE_
 #else
@@ -118,8 +133,8 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
     uint shadowed = min(atoll_light_header.y, count);
 #ifdef ATOLL_SHADOWS
     for (uint i = 0u; i < shadowed; ++i)
-        color += light_contribution(atoll_lights[i], world, normal, to_view, albedo,
-                                    atoll_shadow_pcf(atoll_lights[i], world, normal));
+        color += atoll_light_(atoll_lights[i], world, normal, to_view, m, model,
+                              atoll_shadow_pcf(atoll_lights[i], world, normal));
 #else
     shadowed = 0u;
 #endif
@@ -129,7 +144,7 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
     uint everywhere = count;
 #endif
     for (uint i = shadowed; i < everywhere; ++i)
-        color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, 1.0);
+        color += atoll_light_(atoll_lights[i], world, normal, to_view, m, model, 1.0);
 #ifdef ATOLL_CLUSTERS
     vec4 dims = vec4(atoll_cluster_dims);
     int cell = cluster_index(atoll_cluster_view_projection * vec4(world, 1.0),
@@ -142,12 +157,27 @@ vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
             uint i = everywhere + 32u * k + uint(findLSB(bits));
             bits &= bits - 1u;
             if (i < count)
-                color += light_contribution(atoll_lights[i], world, normal, to_view, albedo, 1.0);
+                color += atoll_light_(atoll_lights[i], world, normal, to_view, m, model, 1.0);
         }
     }
 #endif
 #endif
     return color;
+}
+
+// Ambient plus every light of the list under Blinn-Phong.
+vec3 atoll_shade(vec3 world, vec3 normal, vec3 to_view, vec3 albedo)
+{
+    return atoll_shade_lights_(albedo * atoll_ambient.rgb, world, normal, to_view, atoll_material(albedo, 0.0, 1.0),
+                               ATOLL_SHADING_BLINN_PHONG);
+}
+
+// The same lights, shadows and clusters under the physically based BRDF (atoll/brdf.glsl): the
+// ambient light through brdf_ambient (occlusion applied), the material's emission added.
+vec3 atoll_shade_brdf(vec3 world, vec3 normal, vec3 to_view, AtollMaterial m)
+{
+    vec3 color = brdf_ambient(normal, to_view, m, atoll_ambient.rgb) + m.emissive;
+    return atoll_shade_lights_(color, world, normal, to_view, m, ATOLL_SHADING_BRDF);
 }
 #endif // ATOLL_LIGHTS
 
