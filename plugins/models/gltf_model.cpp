@@ -164,7 +164,8 @@ private:
             fail("asset.version is '" + v +
                  "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
         static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization",
-                                                "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
+                                                "KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                                "KHR_materials_emissive_strength"};
         quantized_ = std::find(g_.extensionsRequired.begin(), g_.extensionsRequired.end(), "KHR_mesh_quantization") !=
                      g_.extensionsRequired.end();
         for (const auto &e : g_.extensionsRequired)
@@ -514,7 +515,7 @@ private:
 
     // KHR_texture_transform on a textureInfo: the spec's matrix, translation * rotation * scale,
     // and its texCoord override.
-    void texture_transform(const tinygltf::ExtensionMap &extensions, const std::string &at, Material &d) {
+    void texture_transform(const tinygltf::ExtensionMap &extensions, const std::string &at, TextureRef &d) {
         const auto it = extensions.find("KHR_texture_transform");
         if (it == extensions.end()) return;
         const tinygltf::Value &t = it->second;
@@ -552,8 +553,45 @@ private:
         for (size_t k = 0; k < g_.materials.size(); ++k) {
             const auto &src = g_.materials[k];
             const std::string at = "material " + str(k);
+            // A textureInfo: its texture, sampler, image (decoded once, on first use), texCoord
+            // and KHR_texture_transform; `srgb` for colour, else data.
+            auto texture = [&](int t, int tex_coord, const tinygltf::ExtensionMap &extensions, const char *what,
+                               bool srgb) {
+                TextureRef r;
+                if (t < 0) return r;
+                if (size_t(t) >= g_.textures.size())
+                    fail(at + ": " + what + " " + std::to_string(t) + " does not exist");
+                r.tex_coord = tex_coord;
+                texture_transform(extensions, at + " " + what, r);
+                if (r.tex_coord < 0 || r.tex_coord > 1) {
+                    warn(at + ": " + what + " uses TEXCOORD_" + std::to_string(r.tex_coord) +
+                         " (only 0 and 1 are loaded); the texture is ignored");
+                    return TextureRef{};
+                }
+                const int sampler = g_.textures[size_t(t)].sampler;
+                if (sampler >= int(g_.samplers.size()))
+                    fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) + " does not exist");
+                r.sampler = sampler < 0 ? -1 : sampler;
+                const int img = g_.textures[size_t(t)].source;
+                if (img < 0 || size_t(img) >= g_.images.size())
+                    fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
+                if (!image_ready[size_t(img)]) {
+                    m_.textures[size_t(img)] = image(size_t(img));
+                    image_ready[size_t(img)] = true;
+                }
+                (srgb ? m_.textures[size_t(img)].srgb : m_.textures[size_t(img)].linear) = true;
+                r.texture = img;
+                return r;
+            };
+            auto number = [&](double v, const std::string &what, double lo, double hi) {
+                if (!std::isfinite(v) || v < lo || v > hi)
+                    fail(at + ": " + what + " is " + std::to_string(v) + ", not a number in " + std::to_string(lo) +
+                         ".." + (std::isinf(hi) ? std::string("inf") : std::to_string(hi)));
+                return float(v);
+            };
             Material d;
-            const auto &f = src.pbrMetallicRoughness.baseColorFactor;
+            const auto &pbr = src.pbrMetallicRoughness;
+            const auto &f = pbr.baseColorFactor;
             if (f.size() != 4) fail(at + ": baseColorFactor has " + str(f.size()) + " numbers, not 4");
             for (int c = 0; c < 4; ++c) {
                 d.base_color[c] = float(f[size_t(c)]);
@@ -566,30 +604,33 @@ private:
             d.double_sided = src.doubleSided;
             d.cutoff = float(src.alphaCutoff);
             if (!std::isfinite(d.cutoff)) fail(at + ": alphaCutoff is not finite");
-            const auto &info = src.pbrMetallicRoughness.baseColorTexture;
-            const int t = info.index;
-            if (t >= 0) {
-                if (size_t(t) >= g_.textures.size())
-                    fail(at + ": baseColorTexture " + std::to_string(t) + " does not exist");
-                d.tex_coord = info.texCoord;
-                texture_transform(info.extensions, at + " baseColorTexture", d);
-                if (d.tex_coord < 0 || d.tex_coord > 1)
-                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(d.tex_coord) +
-                         " (only 0 and 1 are loaded); the texture is ignored");
-                else {
-                    const int sampler = g_.textures[size_t(t)].sampler;
-                    if (sampler >= int(g_.samplers.size()))
-                        fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) +
-                             " does not exist");
-                    d.sampler = sampler < 0 ? -1 : sampler;
-                    const int img = g_.textures[size_t(t)].source;
-                    if (img < 0 || size_t(img) >= g_.images.size())
-                        fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
-                    if (!image_ready[size_t(img)]) {
-                        m_.textures[size_t(img)] = image(size_t(img));
-                        image_ready[size_t(img)] = true;
-                    }
-                    d.texture = img;
+            static_cast<TextureRef &>(d) = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                                   pbr.baseColorTexture.extensions, "baseColorTexture", true);
+            d.metallic = number(pbr.metallicFactor, "metallicFactor", 0, 1);
+            d.roughness = number(pbr.roughnessFactor, "roughnessFactor", 0, 1);
+            d.metallic_roughness =
+                texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                        pbr.metallicRoughnessTexture.extensions, "metallicRoughnessTexture", false);
+            d.normal = texture(src.normalTexture.index, src.normalTexture.texCoord, src.normalTexture.extensions,
+                               "normalTexture", false);
+            d.normal_scale = number(src.normalTexture.scale, "normalTexture.scale", -1e6, 1e6);
+            d.occlusion = texture(src.occlusionTexture.index, src.occlusionTexture.texCoord,
+                                  src.occlusionTexture.extensions, "occlusionTexture", false);
+            d.occlusion_strength = number(src.occlusionTexture.strength, "occlusionTexture.strength", 0, 1);
+            d.emissive_map = texture(src.emissiveTexture.index, src.emissiveTexture.texCoord,
+                                     src.emissiveTexture.extensions, "emissiveTexture", true);
+            const auto &e = src.emissiveFactor;
+            if (e.size() != 3) fail(at + ": emissiveFactor has " + str(e.size()) + " numbers, not 3");
+            for (int c = 0; c < 3; ++c) d.emissive[c] = number(e[size_t(c)], "emissiveFactor", 0, 1);
+            const auto strength = src.extensions.find("KHR_materials_emissive_strength");
+            if (strength != src.extensions.end()) {
+                const tinygltf::Value &v = strength->second;
+                const std::string where = at + ": KHR_materials_emissive_strength";
+                if (!v.IsObject()) fail(where + " is not an object");
+                if (v.Has("emissiveStrength")) {
+                    if (!v.Get("emissiveStrength").IsNumber()) fail(where + ": emissiveStrength is not a number");
+                    d.emissive *= number(v.Get("emissiveStrength").GetNumberAsDouble(),
+                                         "KHR_materials_emissive_strength emissiveStrength", 0, INFINITY);
                 }
             }
             m_.materials.push_back(d);
@@ -895,6 +936,13 @@ private:
             fail(at + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices)");
         out.vertex_count = uint32_t(m_.vertices.size()) - out.first_vertex;
         out.index_count = uint32_t(m_.indices.size()) - out.first_index;
+        // A normal map without supplied tangents: generated from the map's UVs.
+        const int normal_map_uvs = src.material >= 0 && m_.materials[size_t(src.material)].normal.texture >= 0
+                                       ? m_.materials[size_t(src.material)].normal.tex_coord
+                                       : -1;
+        if (!has_tangent && normal_map_uvs >= 0)
+            generate_tangents(m_.vertices, out.first_vertex, out.vertex_count, m_.indices.data() + out.first_index,
+                              out.index_count, normal_map_uvs);
         out.lo = glm::vec3(INFINITY), out.hi = glm::vec3(-INFINITY);
         for (uint32_t i = out.first_vertex; i < out.first_vertex + out.vertex_count; ++i) {
             out.lo = glm::min(out.lo, glm::make_vec3(m_.vertices[i].position));
@@ -1339,6 +1387,40 @@ void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std:
                 std::memcpy(out[i].tangent, glm::value_ptr(t3), sizeof(float) * 3);
             }
         }
+    }
+}
+
+void generate_tangents(std::vector<Vertex> &vertices, uint32_t first, uint32_t count, const uint32_t *indices,
+                       size_t index_count, int uv_set) {
+    std::vector<glm::vec3> u_dir(count, glm::vec3(0.0f)), v_dir(count, glm::vec3(0.0f));
+    auto uv = [&](uint32_t i) {
+        return uv_set == 1 ? glm::make_vec2(vertices[i].uv1) : glm::make_vec2(vertices[i].uv);
+    };
+    for (size_t k = 0; k + 2 < index_count; k += 3) {
+        const uint32_t i0 = indices[k], i1 = indices[k + 1], i2 = indices[k + 2];
+        const glm::vec3 p0 = glm::make_vec3(vertices[i0].position);
+        const glm::vec3 e1 = glm::make_vec3(vertices[i1].position) - p0, e2 = glm::make_vec3(vertices[i2].position) - p0;
+        const glm::vec2 d1 = uv(i1) - uv(i0), d2 = uv(i2) - uv(i0);
+        const float det = d1.x * d2.y - d2.x * d1.y;
+        if (!(std::abs(det) > 1e-20f) || !std::isfinite(det)) continue; // no UV area: no direction
+        const glm::vec3 su = (e1 * d2.y - e2 * d1.y) / det, sv = (e2 * d1.x - e1 * d2.x) / det;
+        if (!std::isfinite(su.x + su.y + su.z + sv.x + sv.y + sv.z)) continue;
+        for (uint32_t i : {i0, i1, i2}) u_dir[i - first] += su, v_dir[i - first] += sv;
+    }
+    for (uint32_t j = 0; j < count; ++j) {
+        Vertex &v = vertices[first + j];
+        const glm::vec3 n = glm::make_vec3(v.normal);
+        glm::vec3 t = u_dir[j] - n * glm::dot(n, u_dir[j]);
+        float len = glm::length(t);
+        if (!(len > 1e-20f) || !std::isfinite(len)) { // any direction perpendicular to the normal
+            t = std::abs(n.x) < 0.9f ? glm::cross(n, glm::vec3(1, 0, 0)) : glm::cross(n, glm::vec3(0, 1, 0));
+            len = glm::length(t);
+            if (!(len > 1e-20f)) t = glm::vec3(1, 0, 0), len = 1.0f;
+        }
+        t /= len;
+        // glTF's v runs down the image and the bitangent up it (the map's green).
+        const float w = glm::dot(glm::cross(n, t), v_dir[j]) > 0.0f ? -1.0f : 1.0f;
+        v.tangent[0] = t.x, v.tangent[1] = t.y, v.tangent[2] = t.z, v.tangent[3] = w;
     }
 }
 

@@ -70,21 +70,36 @@ struct Sampler {
     int wrap_s = 0x2901, wrap_t = 0x2901; // GL_REPEAT
 };
 
-struct Material {
-    glm::vec4 base_color{1.0f};
-    int texture = -1;             // into Model::textures (an image)
+// A material's texture: which image, read through which sampler, from which TEXCOORD_n.
+struct TextureRef {
+    int texture = -1;             // into Model::textures (an image); -1: none
     int sampler = -1;             // into Model::samplers; -1: the defaults
     int tex_coord = 0;            // which TEXCOORD_n the texture reads (0 or 1)
     glm::mat3 uv_transform{1.0f}; // KHR_texture_transform: offset * rotation * scale
-    bool double_sided = false;    // else back faces are culled
-    bool mask = false;            // alphaMode MASK
+};
+
+// glTF's metallic-roughness material. Colour textures (base, emissive) hold sRGB, the others
+// linear data.
+struct Material : TextureRef { // the base colour texture
+    glm::vec4 base_color{1.0f};
+    float metallic = 1.0f, roughness = 1.0f;
+    TextureRef metallic_roughness; // B: metallic, G: roughness (multiplying the factors)
+    TextureRef normal;             // tangent-space normals
+    float normal_scale = 1.0f;     // scales the map's x and y
+    TextureRef occlusion;          // R: ambient occlusion
+    float occlusion_strength = 1.0f;
+    glm::vec3 emissive{0.0f}; // emissiveFactor times KHR_materials_emissive_strength
+    TextureRef emissive_map;
+    bool double_sided = false; // else back faces are culled
+    bool mask = false;         // alphaMode MASK
     float cutoff = 0.5f;
     bool blend = false; // alphaMode BLEND: drawn blended after the opaque scene
 };
 
-struct Texture { // 8-bit RGBA, sRGB-encoded colour, rows top to bottom
+struct Texture { // 8-bit RGBA, rows top to bottom
     uint32_t width = 0, height = 0;
     std::vector<uint8_t> rgba;
+    bool srgb = false, linear = false; // read as colour (base, emissive), as data (the others)
 };
 
 struct Node {
@@ -157,6 +172,16 @@ using DecodeImage =
 // Parses and validates `bytes` (a .gltf or a .glb) named `name` in messages. Throws ModelError.
 Model load_model(const std::string &name, const std::vector<unsigned char> &bytes, const Limits &limits,
                  const ReadFile &read_file, const DecodeImage &decode_image);
+
+// Per-vertex tangents (Vertex::tangent, handedness sign in w) for vertices [first, first + count)
+// of `vertices` from the triangles `indices` (absolute vertex indices) and TEXCOORD_`uv_set`:
+// each triangle's u and v directions in position space (Lengyel's method), summed at its
+// vertices, the u direction made orthogonal to the vertex normal, the sign from where the summed
+// v direction lies against normal x tangent (glTF's bitangent points up the image, against v), so
+// mirrored UVs give the other sign. A vertex no triangle with
+// non-degenerate UVs touches gets a tangent perpendicular to its normal, sign +1.
+void generate_tangents(std::vector<Vertex> &vertices, uint32_t first, uint32_t count, const uint32_t *indices,
+                       size_t index_count, int uv_set);
 
 // World matrices (model space) of every node, posed by `animation` (-1: the rest pose) at
 // `time` seconds, looped over the animation's duration.

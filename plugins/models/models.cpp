@@ -39,7 +39,8 @@ struct Loaded {
     std::unique_ptr<models::Model> model;
     std::string error; // why it was refused, repeated every frame until the entities change
     GLuint vao = 0, vbo = 0, ibo = 0;
-    std::vector<GLuint> textures; // by image index
+    std::vector<GLuint> textures; // by image index, sRGB (colour)
+    std::vector<GLuint> data;     // by image index, linear (metallic-roughness, normal, occlusion)
     std::vector<GLuint> samplers; // by glTF sampler, then the default one
     bool deformed = false;        // skinned or morphed: vertices re-uploaded per pose
     bool blended = false;         // has a primitive with an alphaMode BLEND material
@@ -76,6 +77,14 @@ public:
         max_joints_ = host.add_int("max_joints", 256, 1, 65536, "Most joints of one skin.");
         max_texture_pixels_ = host.add_int("max_texture_pixels", 4096 * 4096, 1, 1 << 28,
                                            "Most pixels of one texture; a larger one is refused from its header.");
+        brdf_ = host.add_bool("brdf", true,
+                              "Shade with the physically based BRDF and glTF's whole material (false: Blinn-Phong on "
+                              "the base colour alone).");
+        debug_material_ = host.add_string(
+            "debug_material", "",
+            "Switches one part of the material off, to show what it does (and that tests see it): "
+            "no_normal_map, no_metallic (metallic 0), no_emissive, flip_tangents (bitangent sign turned over); "
+            "empty: none.");
         kind_ = host.add_entity_kind("model", 1024, "A glTF 2.0 model (.gltf or .glb) placed in the scene.");
         auto file = atl::float_param("file", 0, 0, 0, "The .gltf or .glb file, relative to the scene's folder.");
         file.type = ATOLL_PARAM_STRING;
@@ -170,6 +179,7 @@ private:
         glDeleteBuffers(1, &l.vbo);
         glDeleteBuffers(1, &l.ibo);
         if (!l.textures.empty()) glDeleteTextures(GLsizei(l.textures.size()), l.textures.data());
+        if (!l.data.empty()) glDeleteTextures(GLsizei(l.data.size()), l.data.data());
         if (!l.samplers.empty()) glDeleteSamplers(GLsizei(l.samplers.size()), l.samplers.data());
         l = Loaded{};
     }
@@ -201,12 +211,22 @@ private:
         synced_ = true, generation_ = generation, error_.clear();
         placed_.clear();
         const models::Limits lim = limits();
+        const std::string debug = h.get_string(debug_material_);
+        if (debug != "" && debug != "no_normal_map" && debug != "no_metallic" && debug != "no_emissive" &&
+            debug != "flip_tangents") {
+            refuse("models: debug_material is '" + debug +
+                   "'; use no_normal_map, no_metallic, no_emissive, flip_tangents or \"\"");
+            return;
+        }
+        // Flipped tangents are uploaded flipped: the files are uploaded again.
         if (lim.max_file_bytes != limits_.max_file_bytes || lim.max_vertices != limits_.max_vertices ||
-            lim.max_joints != limits_.max_joints || lim.max_texture_pixels != limits_.max_texture_pixels) {
+            lim.max_joints != limits_.max_joints || lim.max_texture_pixels != limits_.max_texture_pixels ||
+            (debug == "flip_tangents") != (debug_ == "flip_tangents")) {
             for (auto &[_, l] : files_) release(l);
             files_.clear();
             limits_ = lim;
         }
+        debug_ = debug;
         for (auto it = files_.begin(); it != files_.end();) // a refused file is tried again
             if (!it->second.model) it = files_.erase(it);
             else ++it;
@@ -302,6 +322,8 @@ private:
         l.deformed = !m.skinning.empty() || !m.morphs.empty();
         for (const auto &prim : m.primitives)
             l.blended = l.blended || (prim.material >= 0 && m.materials[size_t(prim.material)].blend);
+        if (debug_ == "flip_tangents") // before the pose copies them
+            for (auto &v : l.model->vertices) v.tangent[3] = -v.tangent[3];
         glCreateBuffers(1, &l.vbo);
         glNamedBufferStorage(l.vbo, GLsizeiptr(std::max<size_t>(1, m.vertices.size()) * sizeof(models::Vertex)),
                              m.vertices.empty() ? nullptr : m.vertices.data(), l.deformed ? GL_DYNAMIC_STORAGE_BIT : 0);
@@ -321,24 +343,12 @@ private:
             glVertexArrayAttribBinding(l.vao, a, 0);
         }
         l.textures.assign(m.textures.size(), 0);
+        l.data.assign(m.textures.size(), 0);
         for (size_t k = 0; k < m.textures.size(); ++k) {
             const auto &t = m.textures[k];
             if (t.rgba.empty()) continue; // an image no material uses
-            GLuint tex = 0;
-            glCreateTextures(GL_TEXTURE_2D, 1, &tex);
-            const GLsizei levels = GLsizei(1 + std::floor(std::log2(double(std::max(t.width, t.height)))));
-            glTextureStorage2D(tex, levels, GL_SRGB8_ALPHA8, GLsizei(t.width), GLsizei(t.height));
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            // Mip levels are averaged here, in linear light: llvmpipe's glGenerateTextureMipmap
-            // is far slower than this on the CPU.
-            std::vector<uint8_t> level = t.rgba;
-            uint32_t w = t.width, h = t.height;
-            for (GLint k = 0; k < levels; ++k) {
-                glTextureSubImage2D(tex, k, 0, 0, GLsizei(w), GLsizei(h), GL_RGBA, GL_UNSIGNED_BYTE, level.data());
-                if (k + 1 < levels) level = half_size(level, w, h);
-            }
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-            l.textures[k] = tex;
+            if (t.srgb) l.textures[k] = upload_texture(t, true);
+            if (t.linear) l.data[k] = upload_texture(t, false);
         }
         // One image may be read through several samplers (TextureSettingsTest does), so filters
         // and wrap modes live in sampler objects; every texture has its whole mip chain, and a
@@ -358,9 +368,28 @@ private:
         pose(l, -1, 0.0);
     }
 
-    // The next mip level of an sRGB-encoded RGBA8 image: 2x2 (or 2x1, 1x2 at an odd edge) texels
-    // averaged in linear light, alpha linearly; w and h become the new size.
-    static std::vector<uint8_t> half_size(const std::vector<uint8_t> &src, uint32_t &w, uint32_t &h) {
+    // One image with its whole mip chain: colour as sRGB (decoded by the sampler), data as
+    // plain RGBA8. Mip levels are averaged here (colour in linear light): llvmpipe's
+    // glGenerateTextureMipmap is far slower than this on the CPU.
+    static GLuint upload_texture(const models::Texture &t, bool srgb) {
+        GLuint tex = 0;
+        glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+        const GLsizei levels = GLsizei(1 + std::floor(std::log2(double(std::max(t.width, t.height)))));
+        glTextureStorage2D(tex, levels, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, GLsizei(t.width), GLsizei(t.height));
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        std::vector<uint8_t> level = t.rgba;
+        uint32_t w = t.width, h = t.height;
+        for (GLint k = 0; k < levels; ++k) {
+            glTextureSubImage2D(tex, k, 0, 0, GLsizei(w), GLsizei(h), GL_RGBA, GL_UNSIGNED_BYTE, level.data());
+            if (k + 1 < levels) level = half_size(level, w, h, srgb);
+        }
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        return tex;
+    }
+
+    // The next mip level of an RGBA8 image: 2x2 (or 2x1, 1x2 at an odd edge) texels averaged,
+    // sRGB-encoded colour in linear light, data and alpha linearly; w and h become the new size.
+    static std::vector<uint8_t> half_size(const std::vector<uint8_t> &src, uint32_t &w, uint32_t &h, bool srgb) {
         static const auto to_linear = [] {
             std::array<float, 256> t{};
             for (int i = 0; i < 256; ++i) {
@@ -392,12 +421,13 @@ private:
                     for (uint32_t dx = 0; dx < 2; ++dx) {
                         const uint32_t sx = std::min(w - 1, 2 * x + dx), sy = std::min(h - 1, 2 * y + dy);
                         const uint8_t *p = &src[(size_t(sy) * w + sx) * 4];
-                        for (int c = 0; c < 3; ++c) sum[c] += to_linear[p[c]];
+                        for (int c = 0; c < 3; ++c) sum[c] += srgb ? to_linear[p[c]] : float(p[c]) / 255.0f;
                         sum[3] += float(p[3]) / 255.0f;
                         ++n;
                     }
                 uint8_t *q = &dst[(size_t(y) * nw + x) * 4];
-                for (int c = 0; c < 3; ++c) q[c] = to_srgb(sum[c] / float(n));
+                for (int c = 0; c < 3; ++c)
+                    q[c] = srgb ? to_srgb(sum[c] / float(n)) : uint8_t(std::lround(sum[c] / float(n) * 255.0f));
                 q[3] = uint8_t(std::lround(sum[3] / float(n) * 255.0f));
             }
         w = nw, h = nh;
@@ -456,6 +486,8 @@ private:
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
         glProgramUniform1i(program, loc("u_base_texture"), 0);
         if (lit) {
+            const GLint units[4] = {1, 2, 3, 4};
+            glProgramUniform1iv(program, loc("u_maps"), 4, units);
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
             // The default sun matches the terrain's and primitives', so scenes look alike without lighting.
             glProgramUniform3f(program, loc("u_to_light"), 0.45f, 0.75f, 0.35f);
@@ -519,25 +551,56 @@ private:
             glProgramUniform1i(program, loc("u_has_texture"), tex ? 1 : 0);
             glProgramUniform1f(program, loc("u_cutoff"), mat.mask ? mat.cutoff : -1.0f);
             glBindTextureUnit(0, tex);
+            if (lit) material_maps(program, l, mat);
             glDrawElements(GL_TRIANGLES, GLsizei(prim.index_count), GL_UNSIGNED_INT,
                            reinterpret_cast<const void *>(uintptr_t(prim.first_index) * sizeof(uint32_t)));
         }
-        glBindTextureUnit(0, 0);
-        glBindSampler(0, 0);
+        for (GLuint unit = 0; unit <= 4; ++unit) glBindTextureUnit(unit, 0), glBindSampler(unit, 0);
         glDisable(GL_CULL_FACE);
         glFrontFace(GL_CCW);
         glBindVertexArray(0);
         glUseProgram(0);
     }
 
-    // Whether any visible entity's file has a BLEND primitive: the blended pass is skipped else.
-    // The lit program for the lighting contract's features, built on first use.
+    // The metallic-roughness, normal, occlusion and emissive textures at units 1..4 with their
+    // samplers, texCoords and transforms, and the factors; debug_material switches one off.
+    void material_maps(GLuint program, const Loaded &l, const models::Material &mat) {
+        auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
+        const models::TextureRef *maps[4] = {&mat.metallic_roughness, &mat.normal, &mat.occlusion, &mat.emissive_map};
+        GLint has[4], sets[4];
+        glm::mat3 transforms[4];
+        for (int i = 0; i < 4; ++i) {
+            const models::TextureRef &r = *maps[i];
+            const GLuint tex = r.texture < 0 ? 0 : i == 3 ? l.textures[size_t(r.texture)] : l.data[size_t(r.texture)];
+            has[i] = tex != 0 && !(i == 1 && debug_ == "no_normal_map") && !(i == 3 && debug_ == "no_emissive");
+            sets[i] = r.tex_coord;
+            transforms[i] = r.uv_transform;
+            glBindTextureUnit(GLuint(1 + i), tex);
+            glBindSampler(GLuint(1 + i), l.samplers[r.sampler >= 0 ? size_t(r.sampler) : l.samplers.size() - 1]);
+        }
+        glProgramUniform1iv(program, loc("u_has_map"), 4, has);
+        glProgramUniform1iv(program, loc("u_map_uv_set"), 4, sets);
+        glProgramUniformMatrix3fv(program, loc("u_map_uv_transform"), 4, GL_FALSE, glm::value_ptr(transforms[0]));
+        glProgramUniform1f(program, loc("u_metallic"), debug_ == "no_metallic" ? 0.0f : mat.metallic);
+        glProgramUniform1f(program, loc("u_roughness"), mat.roughness);
+        glProgramUniform1f(program, loc("u_normal_scale"), mat.normal_scale);
+        glProgramUniform1f(program, loc("u_occlusion_strength"), mat.occlusion_strength);
+        const glm::vec3 emissive = debug_ == "no_emissive" ? glm::vec3(0.0f) : mat.emissive;
+        glProgramUniform3fv(program, loc("u_emissive"), 1, glm::value_ptr(emissive));
+    }
+
+    // The lit program for the lighting contract's features and the reflection model, built on
+    // first use.
     GLuint lit_program(const atl::lighting::Config &features) {
-        return variants_.get(features, [&](const std::string &defines) {
+        const bool brdf = host().get_bool(brdf_);
+        return variants_[brdf ? 1 : 0].get(features, [&](const std::string &defines) {
             return host().build_program(
-                {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}}, defines);
+                {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
+                brdf ? defines : defines + "#define MODELS_BLINN_PHONG 1\n");
         });
     }
+
+    // Whether any visible entity's file has a BLEND primitive: the blended pass is skipped else.
 
     bool any_blended() const {
         for (const Placed &p : placed_)
@@ -545,7 +608,8 @@ private:
         return false;
     }
 
-    atl::Param max_file_mib_, max_vertices_, max_joints_, max_texture_pixels_;
+    atl::Param max_file_mib_, max_vertices_, max_joints_, max_texture_pixels_, brdf_, debug_material_;
+    std::string debug_; // debug_material as last synced
     atl::EntityKind kind_;
     atl::Param file_, position_, rotation_, scale_, visible_, casts_, animation_;
     std::map<std::string, Loaded> files_;
@@ -555,7 +619,7 @@ private:
     uint64_t generation_ = 0;
     std::string error_;
     GLuint depth_program_ = 0;
-    atl::lighting::Variants variants_;
+    atl::lighting::Variants variants_[2]; // Blinn-Phong, the BRDF
     atl::lighting::Bindings bindings_;
     atl::DepthTestedTarget blend_target_;
 };

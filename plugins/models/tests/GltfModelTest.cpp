@@ -586,6 +586,110 @@ TEST(GltfModelTest, MorphTargetsMoveTangents) {
     }
 }
 
+// glTF's material model: NormalTangentMirrorTest's one material reads metallic-roughness and
+// occlusion from image 0 and normals from image 1 (both data, linear) and its base colour from
+// image 2 (sRGB); the spheres' emissive material is emissiveFactor times
+// KHR_materials_emissive_strength; the factors default as glTF says (metallic 1, roughness 1);
+// values outside glTF's ranges are refused naming the material.
+TEST(GltfModelTest, MetallicRoughnessMaterials) {
+    const Model mirror =
+        load_file(external() / "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb");
+    ASSERT_EQ(mirror.materials.size(), 1u);
+    const Material &m = mirror.materials[0];
+    EXPECT_EQ(m.metallic_roughness.texture, 0);
+    EXPECT_EQ(m.occlusion.texture, 0);
+    EXPECT_EQ(m.normal.texture, 1);
+    EXPECT_EQ(m.texture, 2);
+    EXPECT_EQ(m.metallic, 1.0f);
+    EXPECT_EQ(m.roughness, 1.0f);
+    EXPECT_EQ(m.normal_scale, 1.0f);
+    EXPECT_EQ(m.occlusion_strength, 1.0f);
+    EXPECT_TRUE(mirror.textures[0].linear && !mirror.textures[0].srgb);
+    EXPECT_TRUE(mirror.textures[1].linear && !mirror.textures[1].srgb);
+    EXPECT_TRUE(mirror.textures[2].srgb && !mirror.textures[2].linear);
+    EXPECT_EQ(m.emissive, glm::vec3(0.0f));
+
+    const Model spheres = load_file(external() / "spheres/spheres.gltf");
+    ASSERT_EQ(spheres.materials.size(), 17u);
+    EXPECT_NEAR(spheres.materials[5].metallic, 1.0f / 3.0f, 1e-6f);
+    EXPECT_NEAR(spheres.materials[5].roughness, 0.4f, 1e-6f);
+    const glm::vec3 emissive = spheres.materials[16].emissive;
+    EXPECT_NEAR(emissive.r, 2.0f, 1e-6f);
+    EXPECT_NEAR(emissive.g, 0.7f, 1e-6f);
+    EXPECT_NEAR(emissive.b, 0.2f, 1e-6f);
+
+    const auto doc = nlohmann::json::parse(read_bytes(external() / "spheres/spheres.gltf"));
+    auto refused = [&](const std::function<void(nlohmann::json &)> &change) {
+        nlohmann::json d = doc;
+        change(d);
+        return refusal(d.dump());
+    };
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["materials"][3]["pbrMetallicRoughness"]["metallicFactor"] = 2; }),
+              "test.gltf: material 3: metallicFactor is 2.000000, not a number in 0.000000..1.000000");
+    EXPECT_EQ(refused([](nlohmann::json &d) {
+                  d["materials"][16]["extensions"]["KHR_materials_emissive_strength"]["emissiveStrength"] = -1;
+              }),
+              "test.gltf: material 16: KHR_materials_emissive_strength emissiveStrength is -1.000000, not a number in "
+              "0.000000..inf");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["extensionsRequired"] = {"KHR_materials_emissive_strength"}; }), "")
+        << "a supported extension may be required";
+}
+
+// Generated tangents: a quad facing +z with u along +x and v along -y (the image's rows run
+// down, as glTF's v does) has tangent +x and sign +1; mirrored (u along -x) tangent -x and sign
+// -1, so the bitangent cross(n, t) w is +y, up the image, both times. NormalTangentMirrorTest supplies MikkTSpace tangents over mirrored
+// UVs: generated from its UVs they agree in sign at nearly every vertex and in direction within
+// a few degrees (the methods differ in weighting; README).
+TEST(GltfModelTest, GeneratedTangentsFollowTheUvs) {
+    for (float mirror : {1.0f, -1.0f}) {
+        std::vector<Vertex> v(4);
+        const float xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        for (int i = 0; i < 4; ++i) {
+            v[size_t(i)].position[0] = xy[i][0], v[size_t(i)].position[1] = xy[i][1];
+            v[size_t(i)].normal[2] = 1.0f;
+            v[size_t(i)].uv[0] = mirror > 0 ? xy[i][0] : 1.0f - xy[i][0], v[size_t(i)].uv[1] = 1.0f - xy[i][1];
+        }
+        const uint32_t tris[6] = {0, 1, 2, 0, 2, 3};
+        generate_tangents(v, 0, 4, tris, 6, 0);
+        for (const Vertex &x : v) {
+            EXPECT_NEAR(x.tangent[0], mirror, 1e-6f);
+            EXPECT_NEAR(x.tangent[1], 0.0f, 1e-6f);
+            EXPECT_EQ(x.tangent[3], mirror);
+        }
+    }
+    // Degenerate UVs (all 0): a unit tangent perpendicular to the normal, sign +1.
+    std::vector<Vertex> flat(3);
+    for (auto &x : flat) x.normal[1] = 1.0f;
+    flat[1].position[0] = 1.0f, flat[2].position[2] = 1.0f;
+    const uint32_t tri[3] = {0, 1, 2};
+    generate_tangents(flat, 0, 3, tri, 3, 0);
+    for (const Vertex &x : flat) {
+        EXPECT_NEAR(glm::length(glm::make_vec3(x.tangent)), 1.0f, 1e-6f);
+        EXPECT_NEAR(x.tangent[1], 0.0f, 1e-6f);
+        EXPECT_EQ(x.tangent[3], 1.0f);
+    }
+
+    const Model m = load_file(external() / "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb");
+    std::vector<Vertex> generated = m.vertices;
+    size_t same_sign = 0, close = 0, total = 0;
+    for (const Primitive &p : m.primitives) {
+        const Material &mat = m.materials[size_t(p.material)];
+        ASSERT_GE(mat.normal.texture, 0);
+        generate_tangents(generated, p.first_vertex, p.vertex_count, m.indices.data() + p.first_index, p.index_count,
+                          mat.normal.tex_coord);
+        for (uint32_t i = p.first_vertex; i < p.first_vertex + p.vertex_count; ++i, ++total) {
+            ASSERT_NE(m.vertices[i].tangent[3], 0.0f) << "the file supplies its tangents";
+            same_sign += generated[i].tangent[3] == m.vertices[i].tangent[3];
+            close += glm::dot(glm::normalize(glm::make_vec3(generated[i].tangent)),
+                              glm::normalize(glm::make_vec3(m.vertices[i].tangent))) > std::cos(glm::radians(10.0f));
+        }
+    }
+    std::printf("NormalTangentMirrorTest: %zu vertices, sign agrees at %zu, direction within 10 degrees at %zu\n",
+                total, same_sign, close);
+    EXPECT_GE(double(same_sign), 0.99 * double(total));
+    EXPECT_GE(double(close), 0.95 * double(total));
+}
+
 // The fuzzer's seeds (plugins/models/fuzz/seeds) reach the image decoder: each loads with its
 // JPEG or PNG texture decoded.
 TEST(GltfModelTest, FuzzerImageSeedsDecode) {

@@ -100,6 +100,7 @@ TEST(ModelsGLTest, GoldenFailsWhenTheFeatureBreaks) {
         {"models.model[box].rotation=0,30,0"},
         {"models.model[textured].scale=1,1.1,1"},
         {"-models.model[fox]"},
+        {"models.brdf=false"}, // Blinn-Phong instead of the BRDF
     };
     for (const auto &m : mutations) {
         const auto r =
@@ -197,7 +198,7 @@ TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
                     {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
                     {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
-      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}], "textures": [{"source": 0}], "images": [{"uri": "red.png"}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}}], "textures": [{"source": 0}], "images": [{"uri": "red.png"}],
       "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}]})";
     fs::copy_file(source_dir() / "tests/data/gltf/tinygltf/box01.glb", dir / "box01.glb",
                   fs::copy_options::overwrite_existing);
@@ -425,4 +426,110 @@ TEST(ModelsGLTest, MeshoptCopyDrawsLikeTheOriginal) {
     const auto d = atl::image::compare_rgb(original, meshopt);
     EXPECT_LE(d.max * 255.0f, k_meshopt_max) << "max " << d.max * 255.0f << "/255";
     EXPECT_LE(d.mean * 255.0, k_meshopt_mean) << "mean " << d.mean * 255.0 << "/255";
+}
+
+namespace {
+// The physically based goldens: one model from tests/data/gltf (copied beside the scene) under
+// a sun and a fill light of the lighting plugin, no shadows, seen from `v`; `assignments` as in
+// render().
+atl::image::Image render_pbr(const std::string &file, const View &v, const std::vector<std::string> &assignments = {},
+                             const std::string &extra = "") {
+    const fs::path dir = work_dir() / "pbr";
+    fs::create_directories(dir);
+    for (const char *f : {"gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb",
+                          "spheres/spheres.gltf"})
+        fs::copy_file(source_dir() / "tests/data/gltf" / f, dir / fs::path(f).filename(),
+                      fs::copy_options::overwrite_existing);
+    auto vec = [](const glm::vec3 &a) {
+        return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]";
+    };
+    const fs::path p = dir / "scene.json";
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height
+                     << R"(}, "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target)
+                     << R"(, "fov_y_degrees": )" << v.fov_y << R"(, "near": 0.1, "far": 100},
+      "plugins": {"org.atoll.test.clear": {}, "lighting": {"params": {"ambient_color": [0.16, 0.19, 0.24]},
+        "entities": {"directional_light": [
+          {"name": "sun", "direction": [-0.35, -0.45, -0.82], "color": [1.0, 0.95, 0.88], "intensity": 1.0, "shadows": false},
+          {"name": "fill", "direction": [0.6, -0.2, -0.8], "color": [0.45, 0.5, 0.65], "intensity": 0.35, "shadows": false}]}},
+      "models": {"entities": {"model": [{"name": "m", "file": ")"
+                     << fs::path(file).filename().string() << "\"" << extra << "}]}}}}";
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file(p.string()));
+    for (const auto &a : assignments) host->apply_assignment(a);
+    host->render_frame(0.0, 0);
+    return host->read_resource("scene.color");
+}
+const View k_mirror_view{{0.0f, -0.08f, 3.4f}, {0.0f, -0.08f, 0.0f}, 45.0f, 240, 192};
+const View k_spheres_view{{0.6f, 0.0f, 8.6f}, {0.6f, 0.0f, 0.0f}, 40.0f, 256, 160};
+const fs::path k_mirror_golden = source_dir() / "plugins/models/tests/golden/pbr_mirror.png";
+const fs::path k_spheres_golden = source_dir() / "plugins/models/tests/golden/pbr_spheres.png";
+// As the samples' golden: bit-exact run to run on llvmpipe, below the smallest mutation.
+constexpr float k_pbr_max = 10.0f;
+constexpr double k_pbr_mean = 0.1;
+// Generated against supplied tangents, mean of 255 (measured: see the test).
+constexpr double k_generated_mean = 2.0;
+} // namespace
+
+// NormalTangentMirrorTest: the normal map in the supplied tangent frames over mirrored UVs,
+// metallic-roughness and occlusion from one map, shaded by the BRDF. Mutations that must each
+// fail the golden (measured max / mean of 255 on llvmpipe):
+//   models.debug_material=no_normal_map   (the flat panel)
+//   models.debug_material=flip_tangents   (every bitangent turned over: bumps read as dents)
+//   models.debug_material=no_metallic     (metallic forced to 0)
+//   models.brdf=false                     (Blinn-Phong on the base colour)
+TEST(ModelsGLTest, NormalTangentMirrorMatchesGolden) {
+    const std::string file = "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb";
+    const auto r = compare_golden(render_pbr(file, k_mirror_view), k_mirror_golden, k_pbr_max, k_pbr_mean);
+    std::printf("%s\n", r.message.c_str());
+    EXPECT_TRUE(r.pass) << r.message;
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) return;
+    for (const char *m : {"models.debug_material=no_normal_map", "models.debug_material=flip_tangents",
+                          "models.debug_material=no_metallic", "models.brdf=false"}) {
+        const auto bad = compare_golden(render_pbr(file, k_mirror_view, {m}), k_mirror_golden, k_pbr_max, k_pbr_mean, true);
+        std::printf("mutation %s: %s\n", m, bad.message.c_str());
+        EXPECT_FALSE(bad.pass) << m << " still matches the golden: " << bad.message;
+    }
+}
+
+// The metal/rough grid (tests/data/gltf/spheres/make_spheres.py): metallic 0..1 across,
+// roughness 0.1..1 down, one emissive sphere. Mutations that must each fail the golden
+// (measured max / mean of 255 on llvmpipe):
+//   models.debug_material=no_metallic     (every sphere a dielectric)
+//   models.debug_material=no_emissive     (the emissive sphere dark)
+//   models.brdf=false                     (Blinn-Phong on the base colour)
+TEST(ModelsGLTest, MetalRoughSpheresMatchGolden) {
+    const std::string file = "spheres/spheres.gltf";
+    const auto r = compare_golden(render_pbr(file, k_spheres_view), k_spheres_golden, k_pbr_max, k_pbr_mean);
+    std::printf("%s\n", r.message.c_str());
+    EXPECT_TRUE(r.pass) << r.message;
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) return;
+    for (const char *m : {"models.debug_material=no_metallic", "models.debug_material=no_emissive", "models.brdf=false"}) {
+        const auto bad =
+            compare_golden(render_pbr(file, k_spheres_view, {m}), k_spheres_golden, k_pbr_max, k_pbr_mean, true);
+        std::printf("mutation %s: %s\n", m, bad.message.c_str());
+        EXPECT_FALSE(bad.pass) << m << " still matches the golden: " << bad.message;
+    }
+}
+
+// Tangents generated from the UVs (the file's TANGENT renamed to an application-specific
+// "_ANGENT", which the loader ignores) shade NormalTangentMirrorTest's mirrored halves as its
+// supplied MikkTSpace tangents do, within the difference the methods' weighting makes; flipped
+// generated tangents do not.
+TEST(ModelsGLTest, GeneratedTangentsShadeLikeSuppliedOnes) {
+    const fs::path dir = work_dir() / "pbr";
+    const std::string file = "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb";
+    const auto supplied = render_pbr(file, k_mirror_view);
+    std::ifstream in(dir / "NormalTangentMirrorTest.glb", std::ios::binary);
+    std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    const size_t at = bytes.find("\"TANGENT\"");
+    ASSERT_NE(at, std::string::npos);
+    bytes.replace(at, 9, "\"_ANGENT\"");
+    std::ofstream(dir / "generated.glb", std::ios::binary) << bytes;
+    const auto generated = render_pbr("generated.glb", k_mirror_view);
+    const auto flipped = render_pbr("generated.glb", k_mirror_view, {"models.debug_material=flip_tangents"});
+    const auto same = atl::image::compare_rgb(generated, supplied), worse = atl::image::compare_rgb(flipped, supplied);
+    std::printf("generated against supplied tangents: max %.1f mean %.3f of 255; flipped: max %.1f mean %.3f\n",
+                same.max * 255.0, same.mean * 255.0, worse.max * 255.0, worse.mean * 255.0);
+    EXPECT_LT(same.mean * 255.0, k_generated_mean);
+    EXPECT_GT(worse.mean, 4.0 * same.mean);
 }
