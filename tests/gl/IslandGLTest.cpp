@@ -61,6 +61,7 @@ TEST(IslandGLTest, GoldenFailsWhenAPartBreaks) {
         "lighting.shadow_map_size=1024", // the low preset's 512
         "sky.haze_density=0",            // haze off: the sky.haze pass is left out
         "sky.sun_size_degrees=0",        // sun off: no disc (its glow stays)
+        "models.brdf=false",             // the models' Blinn-Phong instead of the BRDF
     };
     for (const auto &m : mutations) {
         const auto r = compare_golden(render_island({m}), k_golden, k_max, k_mean, true);
