@@ -127,7 +127,8 @@ run("lit_torus.png matches its golden" ${compare} ${WORK_DIR}/lit_torus.png ${go
     --diff ${WORK_DIR}/lit_torus.diff.png)
 foreach(mutation "--set;com.example.torus.casts_shadows=false" "--set;lighting.pcf_radius=0"
                  "--set;lighting.shadow_map_size=512" "--set;lighting.spot_light[lamp].shadows=false"
-                 "--remove;primitives.box[block]" "--set;com.example.torus.tilt_degrees=62")
+                 "--remove;primitives.box[block]" "--set;com.example.torus.tilt_degrees=62"
+                 "--set;com.example.torus.brdf=true")
   run("render lit_torus with ${mutation}" ${render_torus} -o ${WORK_DIR}/lit_torus_mutated.png ${mutation})
   execute_process(COMMAND ${compare} ${WORK_DIR}/lit_torus_mutated.png ${golden} RESULT_VARIABLE rc
                   OUTPUT_VARIABLE out ERROR_VARIABLE out)

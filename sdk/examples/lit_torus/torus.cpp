@@ -2,6 +2,7 @@
 // scene loads, through the installed SDK's lit-geometry contract only (atoll/lighting.hpp and
 // the GLSL library beside it). It knows no other plugin: without a lighting plugin it shades
 // with a default sun, with one it is lit by every light, casts shadows and receives them.
+// `brdf` chooses the SDK's physically based BRDF (atoll/brdf.glsl) over Blinn-Phong.
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
@@ -34,6 +35,10 @@ public:
         tilt_ = host.add_float("tilt_degrees", 60, -180, 180, "Rotation about the x axis; 0 lies flat.");
         color_ = host.add_vec3("color", ATOLL_PARAM_COLOR, {0.9f, 0.6f, 0.2f}, 0, 64, "Albedo.");
         casts_ = host.add_bool("casts_shadows", true, "Drawn into the lighting plugin's shadow maps.");
+        brdf_ = host.add_bool("brdf", false,
+                              "Shade with the physically based BRDF (metallic, roughness) instead of Blinn-Phong.");
+        metallic_ = host.add_float("metallic", 0, 0, 1, "With brdf: 0 dielectric .. 1 metal.");
+        roughness_ = host.add_float("roughness", 0.5, 0, 1, "With brdf: perceptual roughness, 0 mirror .. 1.");
         build_mesh();
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/torus.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
@@ -44,10 +49,12 @@ public:
         spec.optional_reads = atl::lighting::k_optional_reads;
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             const auto config = atl::lighting::features(ctx);
-            const GLuint program = variants_.get(config, [&](const std::string &defines) {
+            // One set of variants per reflection model: TORUS_BRDF picks atoll_shade_brdf.
+            const bool brdf = this->host().get_bool(brdf_);
+            const GLuint program = variants_[brdf].get(config, [&](const std::string &defines) {
                 return this->host().build_program(
                     {{ATOLL_STAGE_VERTEX, "shaders/torus.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/torus.frag"}},
-                    defines);
+                    brdf ? defines + "#define TORUS_BRDF 1\n" : defines);
             });
             bindings_.bind(ctx, config); // refuses a light list of another layout version
             // The pass turns on what it needs and turns it off again (the GL state contract); in
@@ -132,6 +139,8 @@ private:
             const auto c = host().get_vec3(color_);
             glProgramUniform3f(program, loc("u_albedo"), c[0], c[1], c[2]);
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
+            glProgramUniform1f(program, loc("u_metallic"), float(host().get_float(metallic_)));
+            glProgramUniform1f(program, loc("u_roughness"), float(host().get_float(roughness_)));
         }
         glUseProgram(program);
         glBindVertexArray(vao_);
@@ -142,10 +151,10 @@ private:
         glUseProgram(0);
     }
 
-    atl::Param position_, major_, minor_, tilt_, color_, casts_;
+    atl::Param position_, major_, minor_, tilt_, color_, casts_, brdf_, metallic_, roughness_;
     GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, depth_program_ = 0;
     GLsizei count_ = 0;
-    atl::lighting::Variants variants_;
+    atl::lighting::Variants variants_[2]; // Blinn-Phong, the BRDF
     atl::lighting::Bindings bindings_;
 };
 
