@@ -95,7 +95,7 @@ std::string draco_counts(const unsigned char *data, size_t size, DracoCounts &ou
         u8();                 // traversal
         const uint64_t vertices = var32();
         out.faces = var32();
-        u8(); // attribute data
+        u8();    // attribute data
         var32(); // symbols
         out.points = vertices + var32();
     } else {
@@ -172,8 +172,9 @@ private:
         declared_points_ += counts.points;
         if (declared_points_ > limits_.max_vertices)
             fail(m, p,
-                 payload + "declares " + str(counts.points) + " points, which takes the model's Draco primitives over " +
-                     str(limits_.max_vertices) + " vertices (max_vertices)");
+                 payload + "declares " + str(counts.points) +
+                     " points, which takes the model's Draco primitives over " + str(limits_.max_vertices) +
+                     " vertices (max_vertices)");
         if (counts.faces > limits_.max_file_bytes / 12)
             fail(m, p,
                  payload + "declares " + str(counts.faces) + " triangles, whose indices are over max_file_bytes (" +

@@ -361,11 +361,12 @@ private:
                          " has a byteStride; sparse indices and values are tightly packed");
                 const size_t align = std::string(what) == "indices" ? item : size_t(component_bytes(a.componentType));
                 if (offset < 0 || size_t(offset) % align != 0)
-                    fail(w + ": byteOffset " + std::to_string(offset) + " is negative or not aligned to " +
-                         str(align) + " bytes");
+                    fail(w + ": byteOffset " + std::to_string(offset) + " is negative or not aligned to " + str(align) +
+                         " bytes");
                 if (size_t(offset) > bv.byteLength || n > (bv.byteLength - size_t(offset)) / item)
-                    fail(w + ": " + str(n) + " elements of " + str(item) + " bytes from byte " + std::to_string(offset) +
-                         " run past bufferView " + std::to_string(bv_index) + " of " + str(bv.byteLength) + " bytes");
+                    fail(w + ": " + str(n) + " elements of " + str(item) + " bytes from byte " +
+                         std::to_string(offset) + " run past bufferView " + std::to_string(bv_index) + " of " +
+                         str(bv.byteLength) + " bytes");
                 return g_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + size_t(offset);
             };
             View indices;
@@ -374,7 +375,8 @@ private:
             indices.components = 1;
             const unsigned char *values = region(sp.values.bufferView, sp.values.byteOffset, elem, "values");
             std::vector<unsigned char> data(a.count * elem);
-            for (size_t i = 0; i < a.count; ++i) std::memcpy(data.data() + i * elem, dense.base + i * dense.stride, elem);
+            for (size_t i = 0; i < a.count; ++i)
+                std::memcpy(data.data() + i * elem, dense.base + i * dense.stride, elem);
             uint32_t previous = 0;
             for (size_t k = 0; k < n; ++k) {
                 const uint32_t i = integer(indices, k, 0);
@@ -448,9 +450,8 @@ private:
         constexpr int f = TINYGLTF_COMPONENT_TYPE_FLOAT, b = TINYGLTF_COMPONENT_TYPE_BYTE,
                       ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, s = TINYGLTF_COMPONENT_TYPE_SHORT,
                       us = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-        const I quantized = semantic == k_normal || semantic == k_tangent || semantic == k_target
-                                ? I{f, b, s}
-                                : I{f, b, ub, s, us};
+        const I quantized =
+            semantic == k_normal || semantic == k_tangent || semantic == k_target ? I{f, b, s} : I{f, b, ub, s, us};
         const I core = semantic == k_texcoord ? I{f, ub, us} : I{f};
         if (index >= 0 && size_t(index) < g_.accessors.size()) {
             const auto &a = g_.accessors[size_t(index)];
@@ -460,9 +461,8 @@ private:
                 fail(use + ": accessor " + std::to_string(index) + " has integer componentType " +
                      std::to_string(a.componentType) +
                      ", which needs the extension KHR_mesh_quantization in extensionsRequired");
-            const bool must_normalize =
-                a.componentType != f &&
-                (semantic == k_normal || semantic == k_tangent || (!quantized_ && semantic == k_texcoord));
+            const bool must_normalize = a.componentType != f && (semantic == k_normal || semantic == k_tangent ||
+                                                                 (!quantized_ && semantic == k_texcoord));
             if (must_normalize && !a.normalized)
                 fail(use + ": accessor " + std::to_string(index) +
                      " has integer components that are not normalized (required here)");
@@ -608,9 +608,8 @@ private:
                                                    pbr.baseColorTexture.extensions, "baseColorTexture", true);
             d.metallic = number(pbr.metallicFactor, "metallicFactor", 0, 1);
             d.roughness = number(pbr.roughnessFactor, "roughnessFactor", 0, 1);
-            d.metallic_roughness =
-                texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                        pbr.metallicRoughnessTexture.extensions, "metallicRoughnessTexture", false);
+            d.metallic_roughness = texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                                           pbr.metallicRoughnessTexture.extensions, "metallicRoughnessTexture", false);
             d.normal = texture(src.normalTexture.index, src.normalTexture.texCoord, src.normalTexture.extensions,
                                "normalTexture", false);
             d.normal_scale = number(src.normalTexture.scale, "normalTexture.scale", -1e6, 1e6);
@@ -782,8 +781,8 @@ private:
                     warn(at + " " + what + ": only POSITION, NORMAL and TANGENT are morphed; ignored");
                     continue;
                 }
-                const View v = attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3,
-                                         semantic == "POSITION" ? k_target : k_normal);
+                const View v =
+                    attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "POSITION" ? k_target : k_normal);
                 same_count(v, what.c_str(), index);
                 if (semantic == "POSITION") target_pos[t] = v;
                 else if (semantic == "NORMAL") target_nor[t] = v;
@@ -1158,9 +1157,9 @@ private:
     const Limits &limits_;
     Model &m_;
     std::vector<std::vector<uint32_t>> mesh_primitives_;
-    std::vector<size_t> mesh_targets_; // morph targets per mesh
+    std::vector<size_t> mesh_targets_;                         // morph targets per mesh
     mutable std::map<int, std::vector<unsigned char>> sparse_; // sparse accessors' elements, by accessor
-    bool quantized_ = false;           // KHR_mesh_quantization is required
+    bool quantized_ = false;                                   // KHR_mesh_quantization is required
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;
     std::vector<int> skinned_by_;
@@ -1399,7 +1398,8 @@ void generate_tangents(std::vector<Vertex> &vertices, uint32_t first, uint32_t c
     for (size_t k = 0; k + 2 < index_count; k += 3) {
         const uint32_t i0 = indices[k], i1 = indices[k + 1], i2 = indices[k + 2];
         const glm::vec3 p0 = glm::make_vec3(vertices[i0].position);
-        const glm::vec3 e1 = glm::make_vec3(vertices[i1].position) - p0, e2 = glm::make_vec3(vertices[i2].position) - p0;
+        const glm::vec3 e1 = glm::make_vec3(vertices[i1].position) - p0,
+                        e2 = glm::make_vec3(vertices[i2].position) - p0;
         const glm::vec2 d1 = uv(i1) - uv(i0), d2 = uv(i2) - uv(i0);
         const float det = d1.x * d2.y - d2.x * d1.y;
         if (!(std::abs(det) > 1e-20f) || !std::isfinite(det)) continue; // no UV area: no direction

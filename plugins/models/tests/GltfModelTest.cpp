@@ -541,13 +541,13 @@ TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
 // kept; at rest and at t = 0 the tangent is the base (1, 0, 0).
 TEST(GltfModelTest, MorphTargetsMoveTangents) {
     std::vector<unsigned char> b;
-    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});           // 0: positions
-    append<float>(b, {0, 0, 1, 0, 0, 1, 0, 0, 1});           // 36: normals
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});             // 0: positions
+    append<float>(b, {0, 0, 1, 0, 0, 1, 0, 0, 1});             // 36: normals
     append<float>(b, {1, 0, 0, -1, 1, 0, 0, -1, 1, 0, 0, -1}); // 72: tangents
-    append<float>(b, {0, 1, 0, 0, 1, 0, 0, 1, 0});           // 120: target POSITION
-    append<float>(b, {-1, 0, 1, -1, 0, 1, -1, 0, 1});        // 156: target TANGENT
-    append<float>(b, {0, 1, 2});                             // 192: key times
-    append<float>(b, {0, 1, 0});                             // 204: weights
+    append<float>(b, {0, 1, 0, 0, 1, 0, 0, 1, 0});             // 120: target POSITION
+    append<float>(b, {-1, 0, 1, -1, 0, 1, -1, 0, 1});          // 156: target TANGENT
+    append<float>(b, {0, 1, 2});                               // 192: key times
+    append<float>(b, {0, 1, 0});                               // 204: weights
     const std::string text = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
       "buffers": [{"byteLength": 216, "uri": "data:application/octet-stream;base64,)" +
                              base64(b) + R"("}],
@@ -637,8 +637,8 @@ TEST(GltfModelTest, MetallicRoughnessMaterials) {
 
 // Generated tangents: a quad facing +z with u along +x and v along -y (the image's rows run
 // down, as glTF's v does) has tangent +x and sign +1; mirrored (u along -x) tangent -x and sign
-// -1, so the bitangent cross(n, t) w is +y, up the image, both times. NormalTangentMirrorTest supplies MikkTSpace tangents over mirrored
-// UVs: generated from its UVs they agree in sign at nearly every vertex and in direction within
+// -1, so the bitangent cross(n, t) w is +y, up the image, both times. NormalTangentMirrorTest supplies MikkTSpace
+// tangents over mirrored UVs: generated from its UVs they agree in sign at nearly every vertex and in direction within
 // a few degrees (the methods differ in weighting; README).
 TEST(GltfModelTest, GeneratedTangentsFollowTheUvs) {
     for (float mirror : {1.0f, -1.0f}) {
@@ -669,7 +669,8 @@ TEST(GltfModelTest, GeneratedTangentsFollowTheUvs) {
         EXPECT_EQ(x.tangent[3], 1.0f);
     }
 
-    const Model m = load_file(external() / "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb");
+    const Model m =
+        load_file(external() / "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb");
     std::vector<Vertex> generated = m.vertices;
     size_t same_sign = 0, close = 0, total = 0;
     for (const Primitive &p : m.primitives) {
@@ -897,8 +898,8 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
         << refusal(doc.dump(), few);
 
     // Crafted payloads: a 17-byte sequential mesh header declaring 2^28 - 1 points or triangles
-    // (what libdraco sizes its buffers by) is refused from its header, before libdraco sees it; so are a header cut short, another bitstream version
-    // and counts that disagree with the indices accessor.
+    // (what libdraco sizes its buffers by) is refused from its header, before libdraco sees it; so are a header cut
+    // short, another bitstream version and counts that disagree with the indices accessor.
     auto crafted = [&](uint32_t faces, uint32_t points) {
         std::vector<unsigned char> b = {'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0};
         for (uint32_t v : {faces, points}) {
@@ -918,7 +919,8 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
                   "declares 268435455 points, which takes the model's Draco primitives over 1048576 vertices "
                   "(max_vertices)");
     EXPECT_EQ(refusal(with_payload(doc, many_faces)),
-              payload_at(many_faces) + "declares 268435455 triangles, whose indices are over max_file_bytes (67108864)");
+              payload_at(many_faces) +
+                  "declares 268435455 triangles, whose indices are over max_file_bytes (67108864)");
     EXPECT_EQ(refusal(with_payload(doc, other_faces)),
               payload_at(other_faces) + "declares 13 triangles but the indices accessor 0 has 36 elements");
     std::vector<unsigned char> cut = many_points;

@@ -269,13 +269,15 @@ constexpr size_t k_draco_pixels = 100;
 // measured max 0.12/255, mean 0.00001/255.
 constexpr float k_meshopt_max = 2.0f;
 constexpr double k_meshopt_mean = 0.05;
+// A vector as scene JSON: [x, y, z].
+std::string json_vec(const glm::vec3 &a) {
+    return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]";
+}
 // `empty`: the scene without its model, for what the model covers.
 atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0,
                                bool empty = false) {
     const fs::path p = work_dir() / "alone.json";
-    auto vec = [](const glm::vec3 &a) {
-        return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]";
-    };
+    const auto vec = json_vec;
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height
                      << R"(},
       "camera": {"position": )"
@@ -432,17 +434,14 @@ namespace {
 // The physically based goldens: one model from tests/data/gltf (copied beside the scene) under
 // a sun and a fill light of the lighting plugin, no shadows, seen from `v`; `assignments` as in
 // render().
-atl::image::Image render_pbr(const std::string &file, const View &v, const std::vector<std::string> &assignments = {},
-                             const std::string &extra = "") {
+atl::image::Image render_pbr(const std::string &file, const View &v, const std::vector<std::string> &assignments = {}) {
     const fs::path dir = work_dir() / "pbr";
     fs::create_directories(dir);
-    for (const char *f : {"gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb",
-                          "spheres/spheres.gltf"})
+    for (const char *f :
+         {"gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb", "spheres/spheres.gltf"})
         fs::copy_file(source_dir() / "tests/data/gltf" / f, dir / fs::path(f).filename(),
                       fs::copy_options::overwrite_existing);
-    auto vec = [](const glm::vec3 &a) {
-        return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]";
-    };
+    const auto vec = json_vec;
     const fs::path p = dir / "scene.json";
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height
                      << R"(}, "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target)
@@ -452,7 +451,7 @@ atl::image::Image render_pbr(const std::string &file, const View &v, const std::
           {"name": "sun", "direction": [-0.35, -0.45, -0.82], "color": [1.0, 0.95, 0.88], "intensity": 1.0, "shadows": false},
           {"name": "fill", "direction": [0.6, -0.2, -0.8], "color": [0.45, 0.5, 0.65], "intensity": 0.35, "shadows": false}]}},
       "models": {"entities": {"model": [{"name": "m", "file": ")"
-                     << fs::path(file).filename().string() << "\"" << extra << "}]}}}}";
+                     << fs::path(file).filename().string() << "\"}]}}}}";
     auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     for (const auto &a : assignments) host->apply_assignment(a);
@@ -466,49 +465,48 @@ const fs::path k_spheres_golden = source_dir() / "plugins/models/tests/golden/pb
 // As the samples' golden: bit-exact run to run on llvmpipe, below the smallest mutation.
 constexpr float k_pbr_max = 10.0f;
 constexpr double k_pbr_mean = 0.1;
-// Generated against supplied tangents, mean of 255 (measured: see the test).
+// Generated against supplied tangents, mean of 255 (measured max 1.7/255, mean 0.000/255).
 constexpr double k_generated_mean = 2.0;
+// `file` matches `golden` (or rewrites it with ATOLL_UPDATE_GOLDENS=1), and each of
+// `mutations` (an assignment) fails it.
+void expect_pbr_golden(const std::string &file, const View &v, const fs::path &golden,
+                       const std::vector<std::string> &mutations) {
+    const auto r = compare_golden(render_pbr(file, v), golden, k_pbr_max, k_pbr_mean);
+    std::printf("%s\n", r.message.c_str());
+    EXPECT_TRUE(r.pass) << r.message;
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) return;
+    for (const auto &m : mutations) {
+        const auto bad = compare_golden(render_pbr(file, v, {m}), golden, k_pbr_max, k_pbr_mean, true);
+        std::printf("mutation %s: %s\n", m.c_str(), bad.message.c_str());
+        EXPECT_FALSE(bad.pass) << m << " still matches the golden: " << bad.message;
+    }
+}
 } // namespace
 
 // NormalTangentMirrorTest: the normal map in the supplied tangent frames over mirrored UVs,
 // metallic-roughness and occlusion from one map, shaded by the BRDF. Mutations that must each
 // fail the golden (measured max / mean of 255 on llvmpipe):
-//   models.debug_material=no_normal_map   (the flat panel)
-//   models.debug_material=flip_tangents   (every bitangent turned over: bumps read as dents)
-//   models.debug_material=no_metallic     (metallic forced to 0)
-//   models.brdf=false                     (Blinn-Phong on the base colour)
+//   models.debug_material=no_normal_map   (the flat panel)                       183 / 1.27
+//   models.debug_material=flip_tangents   (every bitangent turned over)          185 / 1.31
+//   models.debug_material=no_metallic     (metallic forced to 0)                 152 / 20.4
+//   models.brdf=false                     (Blinn-Phong on the base colour)       155 / 24.8
 TEST(ModelsGLTest, NormalTangentMirrorMatchesGolden) {
-    const std::string file = "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb";
-    const auto r = compare_golden(render_pbr(file, k_mirror_view), k_mirror_golden, k_pbr_max, k_pbr_mean);
-    std::printf("%s\n", r.message.c_str());
-    EXPECT_TRUE(r.pass) << r.message;
-    if (std::getenv("ATOLL_UPDATE_GOLDENS")) return;
-    for (const char *m : {"models.debug_material=no_normal_map", "models.debug_material=flip_tangents",
-                          "models.debug_material=no_metallic", "models.brdf=false"}) {
-        const auto bad = compare_golden(render_pbr(file, k_mirror_view, {m}), k_mirror_golden, k_pbr_max, k_pbr_mean, true);
-        std::printf("mutation %s: %s\n", m, bad.message.c_str());
-        EXPECT_FALSE(bad.pass) << m << " still matches the golden: " << bad.message;
-    }
+    expect_pbr_golden("gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb", k_mirror_view,
+                      k_mirror_golden,
+                      {"models.debug_material=no_normal_map", "models.debug_material=flip_tangents",
+                       "models.debug_material=no_metallic", "models.brdf=false"});
 }
 
 // The metal/rough grid (tests/data/gltf/spheres/make_spheres.py): metallic 0..1 across,
 // roughness 0.1..1 down, one emissive sphere. Mutations that must each fail the golden
 // (measured max / mean of 255 on llvmpipe):
-//   models.debug_material=no_metallic     (every sphere a dielectric)
-//   models.debug_material=no_emissive     (the emissive sphere dark)
-//   models.brdf=false                     (Blinn-Phong on the base colour)
+//   models.debug_material=no_metallic     (every sphere a dielectric)            148 / 6.5
+//   models.debug_material=no_emissive     (the emissive sphere dark)             225 / 1.8
+//   models.brdf=false                     (Blinn-Phong on the base colour)       233 / 8.4
+// (The normal-map mutations change nothing here: the spheres have no normal map.)
 TEST(ModelsGLTest, MetalRoughSpheresMatchGolden) {
-    const std::string file = "spheres/spheres.gltf";
-    const auto r = compare_golden(render_pbr(file, k_spheres_view), k_spheres_golden, k_pbr_max, k_pbr_mean);
-    std::printf("%s\n", r.message.c_str());
-    EXPECT_TRUE(r.pass) << r.message;
-    if (std::getenv("ATOLL_UPDATE_GOLDENS")) return;
-    for (const char *m : {"models.debug_material=no_metallic", "models.debug_material=no_emissive", "models.brdf=false"}) {
-        const auto bad =
-            compare_golden(render_pbr(file, k_spheres_view, {m}), k_spheres_golden, k_pbr_max, k_pbr_mean, true);
-        std::printf("mutation %s: %s\n", m, bad.message.c_str());
-        EXPECT_FALSE(bad.pass) << m << " still matches the golden: " << bad.message;
-    }
+    expect_pbr_golden("spheres/spheres.gltf", k_spheres_view, k_spheres_golden,
+                      {"models.debug_material=no_metallic", "models.debug_material=no_emissive", "models.brdf=false"});
 }
 
 // Tangents generated from the UVs (the file's TANGENT renamed to an application-specific
@@ -531,5 +529,5 @@ TEST(ModelsGLTest, GeneratedTangentsShadeLikeSuppliedOnes) {
     std::printf("generated against supplied tangents: max %.1f mean %.3f of 255; flipped: max %.1f mean %.3f\n",
                 same.max * 255.0, same.mean * 255.0, worse.max * 255.0, worse.mean * 255.0);
     EXPECT_LT(same.mean * 255.0, k_generated_mean);
-    EXPECT_GT(worse.mean, 4.0 * same.mean);
+    EXPECT_GT(worse.mean * 255.0, 1.0) << "flipped generated tangents (measured mean 3.8/255) show";
 }
