@@ -3,7 +3,7 @@
 # (default 60), building only the fuzz target in BUILD_DIR (default: build-fuzz) with Debian's
 # clang, as tools/fuzz-scenes.sh does for scenes. Seeds: embedded JPEG and PNG textures (seeds/,
 # written by make_seeds.py), the compressed and quantized copies of tests/data, the sample models and the malformed
-# suites under tests/data/gltf. Findings land as BUILD_DIR/gltf-crash-*;
+# suites under tests/data/gltf, and its sparse/ and spheres/ files. Findings land as BUILD_DIR/gltf-crash-*;
 # replay one with BUILD_DIR/bin/atoll-gltf-fuzzer FILE.
 set -eu
 root=$(cd "$(dirname "$0")/../../.." && pwd)
@@ -15,7 +15,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COM
 cmake --build "$build" --target atoll-gltf-fuzzer
 fuzzer=$(find "$build" -name atoll-gltf-fuzzer -type f -perm -u+x | head -n 1)
 mkdir -p "$build/gltf-corpus"
-seeds="$root/plugins/models/fuzz/seeds $root/plugins/models/tests/data $root/scenes/models $root/tests/data/gltf/gltf-validator $root/tests/data/gltf/tinygltf $root/tests/data/gltf/gltf-samples-2"
+seeds="$root/plugins/models/fuzz/seeds $root/plugins/models/tests/data $root/scenes/models $root/tests/data/gltf/gltf-validator $root/tests/data/gltf/tinygltf $root/tests/data/gltf/gltf-samples-2 $root/tests/data/gltf/sparse $root/tests/data/gltf/spheres"
 # -rss_limit_mb: a model within the fuzzer's limits must not need more.
 # shellcheck disable=SC2086
 # OpenImageIO's own leak on damaged images is suppressed (lsan.supp says which).
