@@ -154,6 +154,11 @@ TEST(ModelsGLTest, ARefusedFileFailsTheFrameNamingIt) {
     LogCapture log;
     EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error);
     EXPECT_TRUE(log.contains("animation 7 does not exist; models/Fox/Fox.gltf has 3")) << log.all();
+    auto debug = scene_host(k_models, {"models.debug_material=no_roughness"});
+    LogCapture debug_log;
+    EXPECT_THROW(debug->render_frame(0.0, 0), std::runtime_error);
+    EXPECT_TRUE(debug_log.contains("debug_material is 'no_roughness'; use no_normal_map, no_metallic"))
+        << debug_log.all();
 }
 
 // Still models leave cached shadow maps alone; the walking Fox re-renders them every frame,
