@@ -37,7 +37,7 @@ struct Vertex { // the GPU's layout: 72 bytes
     float uv[2];      // TEXCOORD_0
     float uv1[2];     // TEXCOORD_1
     float color[4];   // COLOR_0, linear RGBA (opaque white when absent)
-    float tangent[4]; // TANGENT: xyz and the bitangent's sign in w (all 0 when the primitive has none)
+    float tangent[4]; // xyz and the bitangent's sign in w: TANGENT, else generated for a normal map, else 0
 };
 
 struct Skinning { // parallel to `vertices` when the model has skins
@@ -178,8 +178,8 @@ Model load_model(const std::string &name, const std::vector<unsigned char> &byte
 // each triangle's u and v directions in position space (Lengyel's method), summed at its
 // vertices, the u direction made orthogonal to the vertex normal, the sign from where the summed
 // v direction lies against normal x tangent (glTF's bitangent points up the image, against v), so
-// mirrored UVs give the other sign. A vertex no triangle with
-// non-degenerate UVs touches gets a tangent perpendicular to its normal, sign +1.
+// mirrored UVs give the other sign. A vertex no triangle with non-degenerate UVs touches gets a
+// tangent perpendicular to its normal, sign +1.
 void generate_tangents(std::vector<Vertex> &vertices, uint32_t first, uint32_t count, const uint32_t *indices,
                        size_t index_count, int uv_set);
 

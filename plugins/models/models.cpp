@@ -601,7 +601,6 @@ private:
     }
 
     // Whether any visible entity's file has a BLEND primitive: the blended pass is skipped else.
-
     bool any_blended() const {
         for (const Placed &p : placed_)
             if (p.visible && p.file->blended) return true;
