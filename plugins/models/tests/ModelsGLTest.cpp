@@ -459,7 +459,10 @@ atl::image::Image render_pbr(const std::string &file, const View &v, const std::
                      << fs::path(file).filename().string() << "\"}]}}}}";
     auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
-    for (const auto &a : assignments) host->apply_assignment(a);
+    for (const auto &a : assignments) {
+        if (a[0] == '+' || a[0] == '-') host->apply_entity_command(a.substr(1), a[0] == '+');
+        else host->apply_assignment(a);
+    }
     host->render_frame(0.0, 0);
     return host->read_resource("scene.color");
 }
@@ -535,4 +538,26 @@ TEST(ModelsGLTest, GeneratedTangentsShadeLikeSuppliedOnes) {
                 same.max * 255.0, same.mean * 255.0, worse.max * 255.0, worse.mean * 255.0);
     EXPECT_LT(same.mean * 255.0, k_generated_mean);
     EXPECT_GT(worse.mean * 255.0, 1.0) << "flipped generated tangents (measured mean 3.8/255) show";
+}
+
+// The BRDF under every light kind of the lighting contract: a ranged point light (clustered) and
+// a shadow-casting spot light in front of the spheres each light them (many pixels change), the
+// frame stays finite, and the BRDF shades them otherwise than Blinn-Phong does.
+TEST(ModelsGLTest, BrdfLightsEveryLightKind) {
+    const std::string file = "spheres/spheres.gltf";
+    const auto base = render_pbr(file, k_spheres_view);
+    const std::vector<std::string> point = {"+lighting.point_light[p]", "lighting.point_light[p].position=-1,1,2",
+                                            "lighting.point_light[p].range=6", "lighting.point_light[p].intensity=3",
+                                            "lighting.clustering=on"};
+    const std::vector<std::string> spot = {"+lighting.spot_light[s]", "lighting.spot_light[s].position=1,-1,4",
+                                           "lighting.spot_light[s].direction=0,0,-1",
+                                           "lighting.spot_light[s].intensity=3", "lighting.spot_light[s].shadows=true"};
+    for (const auto &light : {point, spot}) {
+        const auto lit = render_pbr(file, k_spheres_view, light);
+        for (float v : lit.pixels) ASSERT_TRUE(std::isfinite(v)) << light[0];
+        EXPECT_GT(differing(base, lit), 1000u) << light[0] << " lights the spheres";
+        auto phong = light;
+        phong.push_back("models.brdf=false");
+        EXPECT_GT(differing(lit, render_pbr(file, k_spheres_view, phong)), 1000u) << light[0];
+    }
 }
