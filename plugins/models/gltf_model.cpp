@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream> // tinygltf's writer needs it even without TINYGLTF_NO_FS's reader
 #include <limits>
+#include <map>
 #include <sstream>
 
 #define TINYGLTF_IMPLEMENTATION
@@ -163,7 +164,8 @@ private:
             fail("asset.version is '" + v +
                  "'; only glTF 2.x is supported (convert glTF 1.0 models with a converter such as gltf-pipeline)");
         static const char *const supported[] = {"KHR_texture_transform", "KHR_mesh_quantization",
-                                                "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
+                                                "KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                                "KHR_materials_emissive_strength"};
         quantized_ = std::find(g_.extensionsRequired.begin(), g_.extensionsRequired.end(), "KHR_mesh_quantization") !=
                      g_.extensionsRequired.end();
         for (const auto &e : g_.extensionsRequired)
@@ -289,7 +291,6 @@ private:
                  " accessors)");
         const auto &a = g_.accessors[size_t(index)];
         const std::string at = use + ": accessor " + std::to_string(index);
-        if (a.sparse.isSparse) fail(at + ": sparse accessors are not supported");
         if (a.bufferView >= 0 && size_t(a.bufferView) >= g_.bufferViews.size())
             fail(at + ": bufferView " + std::to_string(a.bufferView) + " does not exist (" +
                  str(g_.bufferViews.size()) + " buffer views)");
@@ -303,7 +304,8 @@ private:
             View v;
             v.base = zeros, v.stride = 0, v.count = a.count, v.component = a.componentType,
             v.components = type_components(a.type);
-            return v;
+            v.normalized = a.normalized;
+            return a.sparse.isSparse ? sparse(index, at, v) : v;
         }
         const auto &bv = g_.bufferViews[size_t(a.bufferView)];
         const size_t elem = size_t(component_bytes(a.componentType)) * size_t(type_components(a.type));
@@ -323,6 +325,74 @@ private:
         v.base = g_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + a.byteOffset;
         v.stride = stride, v.count = a.count, v.component = a.componentType, v.components = type_components(a.type);
         v.normalized = a.normalized;
+        return a.sparse.isSparse ? sparse(index, at, v) : v;
+    }
+    // A sparse accessor (glTF 2.0, 3.6.2.3): its dense elements (`dense`, zeros without a
+    // bufferView) copied, then the elements its indices name replaced by its values. The copy is
+    // kept for the load, bounded by max_file_bytes before it is made.
+    View sparse(int index, const std::string &at, View dense) const {
+        const auto &a = g_.accessors[size_t(index)];
+        const auto &sp = a.sparse;
+        const std::string where = at + " sparse";
+        const size_t elem = size_t(component_bytes(a.componentType)) * size_t(dense.components);
+        if (sp.count < 1 || size_t(sp.count) > a.count)
+            fail(where + ": count " + std::to_string(sp.count) + " is not in 1.." + str(a.count) +
+                 " (the accessor's count)");
+        if (a.count > limits_.max_file_bytes / elem)
+            fail(where + ": " + str(a.count) + " elements of " + str(elem) + " bytes are over max_file_bytes (" +
+                 str(limits_.max_file_bytes) + ")");
+        const auto cached = sparse_.find(index);
+        if (cached == sparse_.end()) {
+            const size_t n = size_t(sp.count);
+            const int ic = sp.indices.componentType;
+            if (ic != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ic != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                ic != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+                fail(where + ": indices componentType " + std::to_string(ic) +
+                     " is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+            // Indices and values are tightly packed runs inside their buffer views.
+            auto region = [&](int bv_index, int offset, size_t item, const char *what) {
+                const std::string w = where + " " + what;
+                if (bv_index < 0 || size_t(bv_index) >= g_.bufferViews.size())
+                    fail(w + ": bufferView " + std::to_string(bv_index) + " does not exist (" +
+                         str(g_.bufferViews.size()) + " buffer views)");
+                const auto &bv = g_.bufferViews[size_t(bv_index)];
+                if (bv.byteStride != 0)
+                    fail(w + ": bufferView " + std::to_string(bv_index) +
+                         " has a byteStride; sparse indices and values are tightly packed");
+                const size_t align = std::string(what) == "indices" ? item : size_t(component_bytes(a.componentType));
+                if (offset < 0 || size_t(offset) % align != 0)
+                    fail(w + ": byteOffset " + std::to_string(offset) + " is negative or not aligned to " + str(align) +
+                         " bytes");
+                if (size_t(offset) > bv.byteLength || n > (bv.byteLength - size_t(offset)) / item)
+                    fail(w + ": " + str(n) + " elements of " + str(item) + " bytes from byte " +
+                         std::to_string(offset) + " run past bufferView " + std::to_string(bv_index) + " of " +
+                         str(bv.byteLength) + " bytes");
+                return g_.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + size_t(offset);
+            };
+            View indices;
+            indices.base = region(sp.indices.bufferView, sp.indices.byteOffset, size_t(component_bytes(ic)), "indices");
+            indices.stride = size_t(component_bytes(ic)), indices.count = n, indices.component = ic,
+            indices.components = 1;
+            const unsigned char *values = region(sp.values.bufferView, sp.values.byteOffset, elem, "values");
+            std::vector<unsigned char> data(a.count * elem);
+            for (size_t i = 0; i < a.count; ++i)
+                std::memcpy(data.data() + i * elem, dense.base + i * dense.stride, elem);
+            uint32_t previous = 0;
+            for (size_t k = 0; k < n; ++k) {
+                const uint32_t i = integer(indices, k, 0);
+                if (i >= a.count)
+                    fail(where + " indices: element " + str(k) + " is " + str(i) + ", past the accessor's " +
+                         str(a.count) + " elements");
+                if (k > 0 && i <= previous)
+                    fail(where + " indices: element " + str(k) + " is " + str(i) + " after " + str(previous) +
+                         "; sparse indices must be strictly increasing");
+                previous = i;
+                std::memcpy(data.data() + size_t(i) * elem, values + k * elem, elem);
+            }
+            sparse_.emplace(index, std::move(data));
+        }
+        View v = dense;
+        v.base = sparse_.at(index).data(), v.stride = elem;
         return v;
     }
     static float component(const View &v, size_t i, int c) {
@@ -374,13 +444,14 @@ private:
     // UNSIGNED_BYTE/SHORT), or with KHR_mesh_quantization the integer types it allows: POSITION
     // and TEXCOORD any 8/16-bit type, normalized or not; NORMAL normalized BYTE or SHORT; morph
     // target deltas BYTE or SHORT.
-    enum Semantic { k_position, k_normal, k_texcoord, k_target };
+    enum Semantic { k_position, k_normal, k_tangent, k_texcoord, k_target };
     View attribute(int index, const std::string &use, int type, Semantic semantic) const {
         using I = std::vector<int>;
         constexpr int f = TINYGLTF_COMPONENT_TYPE_FLOAT, b = TINYGLTF_COMPONENT_TYPE_BYTE,
                       ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, s = TINYGLTF_COMPONENT_TYPE_SHORT,
                       us = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-        const I quantized = semantic == k_normal ? I{f, b, s} : semantic == k_target ? I{f, b, s} : I{f, b, ub, s, us};
+        const I quantized =
+            semantic == k_normal || semantic == k_tangent || semantic == k_target ? I{f, b, s} : I{f, b, ub, s, us};
         const I core = semantic == k_texcoord ? I{f, ub, us} : I{f};
         if (index >= 0 && size_t(index) < g_.accessors.size()) {
             const auto &a = g_.accessors[size_t(index)];
@@ -390,8 +461,8 @@ private:
                 fail(use + ": accessor " + std::to_string(index) + " has integer componentType " +
                      std::to_string(a.componentType) +
                      ", which needs the extension KHR_mesh_quantization in extensionsRequired");
-            const bool must_normalize =
-                a.componentType != f && (semantic == k_normal || (!quantized_ && semantic == k_texcoord));
+            const bool must_normalize = a.componentType != f && (semantic == k_normal || semantic == k_tangent ||
+                                                                 (!quantized_ && semantic == k_texcoord));
             if (must_normalize && !a.normalized)
                 fail(use + ": accessor " + std::to_string(index) +
                      " has integer components that are not normalized (required here)");
@@ -444,7 +515,7 @@ private:
 
     // KHR_texture_transform on a textureInfo: the spec's matrix, translation * rotation * scale,
     // and its texCoord override.
-    void texture_transform(const tinygltf::ExtensionMap &extensions, const std::string &at, Material &d) {
+    void texture_transform(const tinygltf::ExtensionMap &extensions, const std::string &at, TextureRef &d) {
         const auto it = extensions.find("KHR_texture_transform");
         if (it == extensions.end()) return;
         const tinygltf::Value &t = it->second;
@@ -482,8 +553,45 @@ private:
         for (size_t k = 0; k < g_.materials.size(); ++k) {
             const auto &src = g_.materials[k];
             const std::string at = "material " + str(k);
+            // A textureInfo: its texture, sampler, image (decoded once, on first use), texCoord
+            // and KHR_texture_transform; `srgb` for colour, else data.
+            auto texture = [&](int t, int tex_coord, const tinygltf::ExtensionMap &extensions, const char *what,
+                               bool srgb) {
+                TextureRef r;
+                if (t < 0) return r;
+                if (size_t(t) >= g_.textures.size())
+                    fail(at + ": " + what + " " + std::to_string(t) + " does not exist");
+                r.tex_coord = tex_coord;
+                texture_transform(extensions, at + " " + what, r);
+                if (r.tex_coord < 0 || r.tex_coord > 1) {
+                    warn(at + ": " + what + " uses TEXCOORD_" + std::to_string(r.tex_coord) +
+                         " (only 0 and 1 are loaded); the texture is ignored");
+                    return TextureRef{};
+                }
+                const int sampler = g_.textures[size_t(t)].sampler;
+                if (sampler >= int(g_.samplers.size()))
+                    fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) + " does not exist");
+                r.sampler = sampler < 0 ? -1 : sampler;
+                const int img = g_.textures[size_t(t)].source;
+                if (img < 0 || size_t(img) >= g_.images.size())
+                    fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
+                if (!image_ready[size_t(img)]) {
+                    m_.textures[size_t(img)] = image(size_t(img));
+                    image_ready[size_t(img)] = true;
+                }
+                (srgb ? m_.textures[size_t(img)].srgb : m_.textures[size_t(img)].linear) = true;
+                r.texture = img;
+                return r;
+            };
+            auto number = [&](double v, const std::string &what, double lo, double hi) {
+                if (!std::isfinite(v) || v < lo || v > hi)
+                    fail(at + ": " + what + " is " + std::to_string(v) + ", not a number in " + std::to_string(lo) +
+                         ".." + (std::isinf(hi) ? std::string("inf") : std::to_string(hi)));
+                return float(v);
+            };
             Material d;
-            const auto &f = src.pbrMetallicRoughness.baseColorFactor;
+            const auto &pbr = src.pbrMetallicRoughness;
+            const auto &f = pbr.baseColorFactor;
             if (f.size() != 4) fail(at + ": baseColorFactor has " + str(f.size()) + " numbers, not 4");
             for (int c = 0; c < 4; ++c) {
                 d.base_color[c] = float(f[size_t(c)]);
@@ -496,30 +604,32 @@ private:
             d.double_sided = src.doubleSided;
             d.cutoff = float(src.alphaCutoff);
             if (!std::isfinite(d.cutoff)) fail(at + ": alphaCutoff is not finite");
-            const auto &info = src.pbrMetallicRoughness.baseColorTexture;
-            const int t = info.index;
-            if (t >= 0) {
-                if (size_t(t) >= g_.textures.size())
-                    fail(at + ": baseColorTexture " + std::to_string(t) + " does not exist");
-                d.tex_coord = info.texCoord;
-                texture_transform(info.extensions, at + " baseColorTexture", d);
-                if (d.tex_coord < 0 || d.tex_coord > 1)
-                    warn(at + ": baseColorTexture uses TEXCOORD_" + std::to_string(d.tex_coord) +
-                         " (only 0 and 1 are loaded); the texture is ignored");
-                else {
-                    const int sampler = g_.textures[size_t(t)].sampler;
-                    if (sampler >= int(g_.samplers.size()))
-                        fail("texture " + std::to_string(t) + ": sampler " + std::to_string(sampler) +
-                             " does not exist");
-                    d.sampler = sampler < 0 ? -1 : sampler;
-                    const int img = g_.textures[size_t(t)].source;
-                    if (img < 0 || size_t(img) >= g_.images.size())
-                        fail("texture " + std::to_string(t) + ": image " + std::to_string(img) + " does not exist");
-                    if (!image_ready[size_t(img)]) {
-                        m_.textures[size_t(img)] = image(size_t(img));
-                        image_ready[size_t(img)] = true;
-                    }
-                    d.texture = img;
+            static_cast<TextureRef &>(d) = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                                   pbr.baseColorTexture.extensions, "baseColorTexture", true);
+            d.metallic = number(pbr.metallicFactor, "metallicFactor", 0, 1);
+            d.roughness = number(pbr.roughnessFactor, "roughnessFactor", 0, 1);
+            d.metallic_roughness = texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                                           pbr.metallicRoughnessTexture.extensions, "metallicRoughnessTexture", false);
+            d.normal = texture(src.normalTexture.index, src.normalTexture.texCoord, src.normalTexture.extensions,
+                               "normalTexture", false);
+            d.normal_scale = number(src.normalTexture.scale, "normalTexture.scale", -1e6, 1e6);
+            d.occlusion = texture(src.occlusionTexture.index, src.occlusionTexture.texCoord,
+                                  src.occlusionTexture.extensions, "occlusionTexture", false);
+            d.occlusion_strength = number(src.occlusionTexture.strength, "occlusionTexture.strength", 0, 1);
+            d.emissive_map = texture(src.emissiveTexture.index, src.emissiveTexture.texCoord,
+                                     src.emissiveTexture.extensions, "emissiveTexture", true);
+            const auto &e = src.emissiveFactor;
+            if (e.size() != 3) fail(at + ": emissiveFactor has " + str(e.size()) + " numbers, not 3");
+            for (int c = 0; c < 3; ++c) d.emissive[c] = number(e[size_t(c)], "emissiveFactor", 0, 1);
+            const auto strength = src.extensions.find("KHR_materials_emissive_strength");
+            if (strength != src.extensions.end()) {
+                const tinygltf::Value &v = strength->second;
+                const std::string where = at + ": KHR_materials_emissive_strength";
+                if (!v.IsObject()) fail(where + " is not an object");
+                if (v.Has("emissiveStrength")) {
+                    if (!v.Get("emissiveStrength").IsNumber()) fail(where + ": emissiveStrength is not a number");
+                    d.emissive *= number(v.Get("emissiveStrength").GetNumberAsDouble(),
+                                         "KHR_materials_emissive_strength emissiveStrength", 0, INFINITY);
                 }
             }
             m_.materials.push_back(d);
@@ -623,14 +733,19 @@ private:
                 fail(at + " " + what + ": accessor " + std::to_string(index) + " has " + str(v.count) +
                      " elements but POSITION has " + str(n));
         };
-        View nor, uv, uv1, color, joints, weights;
+        View nor, tan, uv, uv1, color, joints, weights;
         const bool has_normal = attr("NORMAL") >= 0, has_uv = attr("TEXCOORD_0") >= 0,
                    has_uv1 = attr("TEXCOORD_1") >= 0;
+        // Without NORMAL the normals are flat and glTF says supplied tangents are ignored.
+        const bool has_tangent = has_normal && attr("TANGENT") >= 0;
         const bool has_color = attr("COLOR_0") >= 0;
         const bool skinned = attr("JOINTS_0") >= 0 && attr("WEIGHTS_0") >= 0;
         if (has_normal)
             nor = attribute(attr("NORMAL"), at + " NORMAL", TINYGLTF_TYPE_VEC3, k_normal),
             same_count(nor, "NORMAL", attr("NORMAL"));
+        if (has_tangent)
+            tan = attribute(attr("TANGENT"), at + " TANGENT", TINYGLTF_TYPE_VEC4, k_tangent),
+            same_count(tan, "TANGENT", attr("TANGENT"));
         if (has_uv)
             uv = attribute(attr("TEXCOORD_0"), at + " TEXCOORD_0", TINYGLTF_TYPE_VEC2, k_texcoord),
             same_count(uv, "TEXCOORD_0", attr("TEXCOORD_0"));
@@ -657,7 +772,8 @@ private:
         }
         // Morph targets: VEC3 deltas (float, or integers under KHR_mesh_quantization), as many as
         // the vertices.
-        std::vector<View> target_pos(src.targets.size()), target_nor(src.targets.size());
+        std::vector<View> target_pos(src.targets.size()), target_nor(src.targets.size()),
+            target_tan(src.targets.size());
         for (size_t t = 0; t < src.targets.size(); ++t)
             for (const auto &[semantic, index] : src.targets[t]) {
                 const std::string what = "target " + str(t) + " " + semantic;
@@ -666,10 +782,11 @@ private:
                     continue;
                 }
                 const View v =
-                    attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "NORMAL" ? k_normal : k_target);
+                    attribute(index, at + " " + what, TINYGLTF_TYPE_VEC3, semantic == "POSITION" ? k_target : k_normal);
                 same_count(v, what.c_str(), index);
                 if (semantic == "POSITION") target_pos[t] = v;
                 else if (semantic == "NORMAL") target_nor[t] = v;
+                else target_tan[t] = v;
             }
         // The triangle list, every index checked against the vertex count.
         std::vector<uint32_t> list;
@@ -738,6 +855,13 @@ private:
                     if (!std::isfinite(v.normal[c]))
                         v.normal[0] = v.normal[1] = v.normal[2] = 0.0f, c = 3, ++bad_normals_;
                 }
+            if (has_tangent) {
+                for (int c = 0; c < 4; ++c) v.tangent[c] = component(tan, i, c);
+                v.tangent[3] = v.tangent[3] < 0.0f ? -1.0f : 1.0f; // glTF writes +-1; keep only the sign
+                for (int c = 0; c < 3; ++c)
+                    if (!std::isfinite(v.tangent[c]))
+                        v.tangent[0] = v.tangent[1] = v.tangent[2] = v.tangent[3] = 0.0f, c = 3, ++bad_tangents_;
+            }
             if (has_uv)
                 for (int c = 0; c < 2; ++c) {
                     v.uv[c] = component(uv, i, c);
@@ -767,6 +891,7 @@ private:
                 for (float &w : s.weights) w /= sum;
             return s;
         };
+        const size_t before_tangents = bad_tangents_;
         const size_t before_normals = bad_normals_, before_uvs = bad_uvs_, before_weights = bad_weights_,
                      before_colors = bad_colors_;
         std::vector<uint32_t> source; // the glTF vertex each drawn vertex is, for morph targets
@@ -797,6 +922,8 @@ private:
         }
         if (bad_normals_ > before_normals)
             warn(at + " NORMAL: " + str(bad_normals_ - before_normals) + " non-finite normals are set to zero");
+        if (bad_tangents_ > before_tangents)
+            warn(at + " TANGENT: " + str(bad_tangents_ - before_tangents) + " non-finite tangents are set to zero");
         if (bad_uvs_ > before_uvs)
             warn(at + " TEXCOORD_0/1: " + str(bad_uvs_ - before_uvs) + " non-finite coordinates are set to zero");
         if (bad_colors_ > before_colors)
@@ -808,6 +935,13 @@ private:
             fail(at + ": the model has more than " + str(limits_.max_vertices) + " vertices (max_vertices)");
         out.vertex_count = uint32_t(m_.vertices.size()) - out.first_vertex;
         out.index_count = uint32_t(m_.indices.size()) - out.first_index;
+        // A normal map without supplied tangents: generated from the map's UVs.
+        const int normal_map_uvs = src.material >= 0 && m_.materials[size_t(src.material)].normal.texture >= 0
+                                       ? m_.materials[size_t(src.material)].normal.tex_coord
+                                       : -1;
+        if (!has_tangent && normal_map_uvs >= 0)
+            generate_tangents(m_.vertices, out.first_vertex, out.vertex_count, m_.indices.data() + out.first_index,
+                              out.index_count, normal_map_uvs);
         out.lo = glm::vec3(INFINITY), out.hi = glm::vec3(-INFINITY);
         for (uint32_t i = out.first_vertex; i < out.first_vertex + out.vertex_count; ++i) {
             out.lo = glm::min(out.lo, glm::make_vec3(m_.vertices[i].position));
@@ -818,6 +952,7 @@ private:
             mo.first_vertex = out.first_vertex, mo.count = out.vertex_count, mo.targets = uint32_t(src.targets.size());
             mo.position.assign(size_t(mo.targets) * mo.count, glm::vec3(0.0f));
             if (has_normal) mo.normal.assign(mo.position.size(), glm::vec3(0.0f));
+            if (has_tangent) mo.tangent.assign(mo.position.size(), glm::vec3(0.0f));
             size_t bad = 0;
             auto delta = [&](const View &v, uint32_t i) {
                 glm::vec3 d(0.0f);
@@ -830,6 +965,7 @@ private:
                 for (uint32_t j = 0; j < mo.count; ++j) {
                     mo.position[size_t(t) * mo.count + j] = delta(target_pos[t], source[j]);
                     if (has_normal) mo.normal[size_t(t) * mo.count + j] = delta(target_nor[t], source[j]);
+                    if (has_tangent) mo.tangent[size_t(t) * mo.count + j] = delta(target_tan[t], source[j]);
                 }
             if (bad) warn(at + ": " + str(bad) + " non-finite morph target deltas are set to zero");
             out.morph = int(m_.morphs.size());
@@ -1021,12 +1157,13 @@ private:
     const Limits &limits_;
     Model &m_;
     std::vector<std::vector<uint32_t>> mesh_primitives_;
-    std::vector<size_t> mesh_targets_; // morph targets per mesh
-    bool quantized_ = false;           // KHR_mesh_quantization is required
+    std::vector<size_t> mesh_targets_;                         // morph targets per mesh
+    mutable std::map<int, std::vector<unsigned char>> sparse_; // sparse accessors' elements, by accessor
+    bool quantized_ = false;                                   // KHR_mesh_quantization is required
     std::vector<Skinning> skin_buffer_;
     std::vector<Range> skinned_ranges_;
     std::vector<int> skinned_by_;
-    size_t bad_normals_ = 0, bad_uvs_ = 0, bad_weights_ = 0, bad_colors_ = 0;
+    size_t bad_normals_ = 0, bad_tangents_ = 0, bad_uvs_ = 0, bad_weights_ = 0, bad_colors_ = 0;
 };
 
 glm::mat4 local_matrix(const Node &n, const glm::vec3 &t, const glm::quat &r, const glm::vec3 &s) {
@@ -1214,9 +1351,14 @@ void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std:
                 Vertex &v = out[mo.first_vertex + j];
                 const glm::vec3 p = glm::make_vec3(v.position) + w[t] * mo.position[size_t(t) * mo.count + j];
                 std::memcpy(v.position, glm::value_ptr(p), sizeof v.position);
-                if (mo.normal.empty()) continue;
-                const glm::vec3 nrm = glm::make_vec3(v.normal) + w[t] * mo.normal[size_t(t) * mo.count + j];
-                std::memcpy(v.normal, glm::value_ptr(nrm), sizeof v.normal);
+                if (!mo.normal.empty()) {
+                    const glm::vec3 nrm = glm::make_vec3(v.normal) + w[t] * mo.normal[size_t(t) * mo.count + j];
+                    std::memcpy(v.normal, glm::value_ptr(nrm), sizeof v.normal);
+                }
+                if (!mo.tangent.empty()) {
+                    const glm::vec3 tng = glm::make_vec3(v.tangent) + w[t] * mo.tangent[size_t(t) * mo.count + j];
+                    std::memcpy(v.tangent, glm::value_ptr(tng), sizeof(float) * 3);
+                }
             }
         }
     }
@@ -1238,10 +1380,47 @@ void skin_vertices(const Model &model, const std::vector<glm::mat4> &world, std:
                 const Vertex v = out[i]; // morphed first, then skinned
                 const glm::vec3 p3 = glm::vec3(m * glm::vec4(glm::make_vec3(v.position), 1.0f));
                 const glm::vec3 n3 = glm::mat3(m) * glm::make_vec3(v.normal);
+                const glm::vec3 t3 = glm::mat3(m) * glm::make_vec3(v.tangent);
                 std::memcpy(out[i].position, glm::value_ptr(p3), sizeof out[i].position);
                 std::memcpy(out[i].normal, glm::value_ptr(n3), sizeof out[i].normal);
+                std::memcpy(out[i].tangent, glm::value_ptr(t3), sizeof(float) * 3);
             }
         }
+    }
+}
+
+void generate_tangents(std::vector<Vertex> &vertices, uint32_t first, uint32_t count, const uint32_t *indices,
+                       size_t index_count, int uv_set) {
+    std::vector<glm::vec3> u_dir(count, glm::vec3(0.0f)), v_dir(count, glm::vec3(0.0f));
+    auto uv = [&](uint32_t i) {
+        return uv_set == 1 ? glm::make_vec2(vertices[i].uv1) : glm::make_vec2(vertices[i].uv);
+    };
+    for (size_t k = 0; k + 2 < index_count; k += 3) {
+        const uint32_t i0 = indices[k], i1 = indices[k + 1], i2 = indices[k + 2];
+        const glm::vec3 p0 = glm::make_vec3(vertices[i0].position);
+        const glm::vec3 e1 = glm::make_vec3(vertices[i1].position) - p0,
+                        e2 = glm::make_vec3(vertices[i2].position) - p0;
+        const glm::vec2 d1 = uv(i1) - uv(i0), d2 = uv(i2) - uv(i0);
+        const float det = d1.x * d2.y - d2.x * d1.y;
+        if (!(std::abs(det) > 1e-20f) || !std::isfinite(det)) continue; // no UV area: no direction
+        const glm::vec3 su = (e1 * d2.y - e2 * d1.y) / det, sv = (e2 * d1.x - e1 * d2.x) / det;
+        if (!std::isfinite(su.x + su.y + su.z + sv.x + sv.y + sv.z)) continue;
+        for (uint32_t i : {i0, i1, i2}) u_dir[i - first] += su, v_dir[i - first] += sv;
+    }
+    for (uint32_t j = 0; j < count; ++j) {
+        Vertex &v = vertices[first + j];
+        const glm::vec3 n = glm::make_vec3(v.normal);
+        glm::vec3 t = u_dir[j] - n * glm::dot(n, u_dir[j]);
+        float len = glm::length(t);
+        if (!(len > 1e-20f) || !std::isfinite(len)) { // any direction perpendicular to the normal
+            t = std::abs(n.x) < 0.9f ? glm::cross(n, glm::vec3(1, 0, 0)) : glm::cross(n, glm::vec3(0, 1, 0));
+            len = glm::length(t);
+            if (!(len > 1e-20f)) t = glm::vec3(1, 0, 0), len = 1.0f;
+        }
+        t /= len;
+        // glTF's v runs down the image and the bitangent up it (the map's green).
+        const float w = glm::dot(glm::cross(n, t), v_dir[j]) > 0.0f ? -1.0f : 1.0f;
+        v.tangent[0] = t.x, v.tangent[1] = t.y, v.tangent[2] = t.z, v.tangent[3] = w;
     }
 }
 

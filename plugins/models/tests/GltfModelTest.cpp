@@ -534,6 +534,163 @@ TEST(GltfModelTest, MorphTargetsFollowTheirWeights) {
     EXPECT_TRUE(near(posed(0.0, -1), expected(0, 0))) << "the rest weights are the mesh's zeros";
 }
 
+// Tangents morph with positions and normals (AnimatedMorphCube's TANGENT deltas are all zero, so
+// a hand-written triangle): one target turns every tangent from +x towards +z by (-1, 0, 1) and
+// lifts the vertices by 1; its weight goes 0 -> 1 -> 0 over keys 0, 1, 2 (LINEAR). At the key
+// t = 1 the tangent is (0, 0, 1), mid-way (t = 0.5) (0.5, 0, 0.5), the sign in w (-1 as written)
+// kept; at rest and at t = 0 the tangent is the base (1, 0, 0).
+TEST(GltfModelTest, MorphTargetsMoveTangents) {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});             // 0: positions
+    append<float>(b, {0, 0, 1, 0, 0, 1, 0, 0, 1});             // 36: normals
+    append<float>(b, {1, 0, 0, -1, 1, 0, 0, -1, 1, 0, 0, -1}); // 72: tangents
+    append<float>(b, {0, 1, 0, 0, 1, 0, 0, 1, 0});             // 120: target POSITION
+    append<float>(b, {-1, 0, 1, -1, 0, 1, -1, 0, 1});          // 156: target TANGENT
+    append<float>(b, {0, 1, 2});                               // 192: key times
+    append<float>(b, {0, 1, 0});                               // 204: weights
+    const std::string text = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "buffers": [{"byteLength": 216, "uri": "data:application/octet-stream;base64,)" +
+                             base64(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 72, "byteLength": 48}, {"buffer": 0, "byteOffset": 120, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 156, "byteLength": 36}, {"buffer": 0, "byteOffset": 192, "byteLength": 12},
+                      {"buffer": 0, "byteOffset": 204, "byteLength": 12}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC4"},
+                    {"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 4, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 5, "componentType": 5126, "count": 3, "type": "SCALAR"},
+                    {"bufferView": 6, "componentType": 5126, "count": 3, "type": "SCALAR"}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TANGENT": 2},
+                                  "targets": [{"POSITION": 3, "TANGENT": 4}]}]}],
+      "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}],
+                      "samplers": [{"input": 5, "output": 6}]}]})";
+    const Model m = load_model("tangents.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, {}, {});
+    ASSERT_EQ(m.morphs.size(), 1u);
+    auto at = [&](double t, int animation) {
+        std::vector<Vertex> out;
+        const auto weights = pose_weights(m, animation, t);
+        skin_vertices(m, pose_nodes(m, animation, t), out, &weights);
+        return out;
+    };
+    auto near = [](const float *a, glm::vec4 b) { return glm::length(glm::make_vec4(a) - b) < 1e-6f; };
+    for (int v = 0; v < 3; ++v) {
+        const auto key = at(1.0, 0), mid = at(0.5, 0), start = at(0.0, 0), rest = at(0.0, -1);
+        EXPECT_TRUE(near(key[size_t(v)].tangent, {0, 0, 1, -1})) << v;
+        EXPECT_TRUE(near(mid[size_t(v)].tangent, {0.5f, 0, 0.5f, -1})) << v;
+        EXPECT_TRUE(near(start[size_t(v)].tangent, {1, 0, 0, -1})) << v;
+        EXPECT_TRUE(near(rest[size_t(v)].tangent, {1, 0, 0, -1})) << v;
+        EXPECT_FLOAT_EQ(key[size_t(v)].position[1], m.vertices[size_t(v)].position[1] + 1.0f) << v;
+        EXPECT_FLOAT_EQ(mid[size_t(v)].position[1], m.vertices[size_t(v)].position[1] + 0.5f) << v;
+    }
+}
+
+// glTF's material model: NormalTangentMirrorTest's one material reads metallic-roughness and
+// occlusion from image 0 and normals from image 1 (both data, linear) and its base colour from
+// image 2 (sRGB); the spheres' emissive material is emissiveFactor times
+// KHR_materials_emissive_strength; the factors default as glTF says (metallic 1, roughness 1);
+// values outside glTF's ranges are refused naming the material.
+TEST(GltfModelTest, MetallicRoughnessMaterials) {
+    const Model mirror =
+        load_file(external() / "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb");
+    ASSERT_EQ(mirror.materials.size(), 1u);
+    const Material &m = mirror.materials[0];
+    EXPECT_EQ(m.metallic_roughness.texture, 0);
+    EXPECT_EQ(m.occlusion.texture, 0);
+    EXPECT_EQ(m.normal.texture, 1);
+    EXPECT_EQ(m.texture, 2);
+    EXPECT_EQ(m.metallic, 1.0f);
+    EXPECT_EQ(m.roughness, 1.0f);
+    EXPECT_EQ(m.normal_scale, 1.0f);
+    EXPECT_EQ(m.occlusion_strength, 1.0f);
+    EXPECT_TRUE(mirror.textures[0].linear && !mirror.textures[0].srgb);
+    EXPECT_TRUE(mirror.textures[1].linear && !mirror.textures[1].srgb);
+    EXPECT_TRUE(mirror.textures[2].srgb && !mirror.textures[2].linear);
+    EXPECT_EQ(m.emissive, glm::vec3(0.0f));
+
+    const Model spheres = load_file(external() / "spheres/spheres.gltf");
+    ASSERT_EQ(spheres.materials.size(), 17u);
+    EXPECT_NEAR(spheres.materials[5].metallic, 1.0f / 3.0f, 1e-6f);
+    EXPECT_NEAR(spheres.materials[5].roughness, 0.4f, 1e-6f);
+    const glm::vec3 emissive = spheres.materials[16].emissive;
+    EXPECT_NEAR(emissive.r, 2.0f, 1e-6f);
+    EXPECT_NEAR(emissive.g, 0.7f, 1e-6f);
+    EXPECT_NEAR(emissive.b, 0.2f, 1e-6f);
+
+    const auto doc = nlohmann::json::parse(read_bytes(external() / "spheres/spheres.gltf"));
+    auto refused = [&](const std::function<void(nlohmann::json &)> &change) {
+        nlohmann::json d = doc;
+        change(d);
+        return refusal(d.dump());
+    };
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["materials"][3]["pbrMetallicRoughness"]["metallicFactor"] = 2; }),
+              "test.gltf: material 3: metallicFactor is 2.000000, not a number in 0.000000..1.000000");
+    EXPECT_EQ(refused([](nlohmann::json &d) {
+                  d["materials"][16]["extensions"]["KHR_materials_emissive_strength"]["emissiveStrength"] = -1;
+              }),
+              "test.gltf: material 16: KHR_materials_emissive_strength emissiveStrength is -1.000000, not a number in "
+              "0.000000..inf");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["extensionsRequired"] = {"KHR_materials_emissive_strength"}; }), "")
+        << "a supported extension may be required";
+}
+
+// Generated tangents: a quad facing +z with u along +x and v along -y (the image's rows run
+// down, as glTF's v does) has tangent +x and sign +1; mirrored (u along -x) tangent -x and sign
+// -1, so the bitangent cross(n, t) w is +y, up the image, both times. NormalTangentMirrorTest supplies MikkTSpace
+// tangents over mirrored UVs: generated from its UVs they agree in sign at nearly every vertex and in direction within
+// a few degrees (the methods differ in weighting; README).
+TEST(GltfModelTest, GeneratedTangentsFollowTheUvs) {
+    for (float mirror : {1.0f, -1.0f}) {
+        std::vector<Vertex> v(4);
+        const float xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        for (int i = 0; i < 4; ++i) {
+            v[size_t(i)].position[0] = xy[i][0], v[size_t(i)].position[1] = xy[i][1];
+            v[size_t(i)].normal[2] = 1.0f;
+            v[size_t(i)].uv[0] = mirror > 0 ? xy[i][0] : 1.0f - xy[i][0], v[size_t(i)].uv[1] = 1.0f - xy[i][1];
+        }
+        const uint32_t tris[6] = {0, 1, 2, 0, 2, 3};
+        generate_tangents(v, 0, 4, tris, 6, 0);
+        for (const Vertex &x : v) {
+            EXPECT_NEAR(x.tangent[0], mirror, 1e-6f);
+            EXPECT_NEAR(x.tangent[1], 0.0f, 1e-6f);
+            EXPECT_EQ(x.tangent[3], mirror);
+        }
+    }
+    // Degenerate UVs (all 0): a unit tangent perpendicular to the normal, sign +1.
+    std::vector<Vertex> flat(3);
+    for (auto &x : flat) x.normal[1] = 1.0f;
+    flat[1].position[0] = 1.0f, flat[2].position[2] = 1.0f;
+    const uint32_t tri[3] = {0, 1, 2};
+    generate_tangents(flat, 0, 3, tri, 3, 0);
+    for (const Vertex &x : flat) {
+        EXPECT_NEAR(glm::length(glm::make_vec3(x.tangent)), 1.0f, 1e-6f);
+        EXPECT_NEAR(x.tangent[1], 0.0f, 1e-6f);
+        EXPECT_EQ(x.tangent[3], 1.0f);
+    }
+
+    const Model m =
+        load_file(external() / "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb");
+    std::vector<Vertex> generated = m.vertices;
+    size_t same_sign = 0, close = 0, total = 0;
+    for (const Primitive &p : m.primitives) {
+        const Material &mat = m.materials[size_t(p.material)];
+        ASSERT_GE(mat.normal.texture, 0);
+        generate_tangents(generated, p.first_vertex, p.vertex_count, m.indices.data() + p.first_index, p.index_count,
+                          mat.normal.tex_coord);
+        for (uint32_t i = p.first_vertex; i < p.first_vertex + p.vertex_count; ++i, ++total) {
+            ASSERT_NE(m.vertices[i].tangent[3], 0.0f) << "the file supplies its tangents";
+            same_sign += generated[i].tangent[3] == m.vertices[i].tangent[3];
+            close += glm::dot(glm::normalize(glm::make_vec3(generated[i].tangent)),
+                              glm::normalize(glm::make_vec3(m.vertices[i].tangent))) > std::cos(glm::radians(10.0f));
+        }
+    }
+    std::printf("NormalTangentMirrorTest: %zu vertices, sign agrees at %zu, direction within 10 degrees at %zu\n",
+                total, same_sign, close);
+    EXPECT_GE(double(same_sign), 0.99 * double(total));
+    EXPECT_GE(double(close), 0.95 * double(total));
+}
+
 // The fuzzer's seeds (plugins/models/fuzz/seeds) reach the image decoder: each loads with its
 // JPEG or PNG texture decoded.
 TEST(GltfModelTest, FuzzerImageSeedsDecode) {
@@ -739,6 +896,97 @@ TEST(GltfModelTest, DracoCopyDecodesLikeTheOriginal) {
                   .rfind(at + "the model's Draco primitives have more than 20 vertices (max_vertices)", 0),
               0u)
         << refusal(doc.dump(), few);
+
+    // Crafted payloads: a 17-byte sequential mesh header declaring 2^28 - 1 points or triangles
+    // (what libdraco sizes its buffers by) is refused from its header, before libdraco sees it; so are a header cut
+    // short, another bitstream version and counts that disagree with the indices accessor.
+    auto crafted = [&](uint32_t faces, uint32_t points) {
+        std::vector<unsigned char> b = {'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0};
+        for (uint32_t v : {faces, points}) {
+            for (; v >= 0x80; v >>= 7) b.push_back(uint8_t(0x80 | (v & 0x7f)));
+            b.push_back(uint8_t(v));
+        }
+        b.push_back(1); // uncompressed indices follow (they do not)
+        return b;
+    };
+    auto payload_at = [&](const std::vector<unsigned char> &b) {
+        return at + "the payload in bufferView 0 (" + std::to_string(b.size()) + " bytes) ";
+    };
+    const auto many_points = crafted(12, (1u << 28) - 1), many_faces = crafted((1u << 28) - 1, 24),
+               other_faces = crafted(13, 24);
+    EXPECT_EQ(refusal(with_payload(doc, many_points)),
+              payload_at(many_points) +
+                  "declares 268435455 points, which takes the model's Draco primitives over 1048576 vertices "
+                  "(max_vertices)");
+    EXPECT_EQ(refusal(with_payload(doc, many_faces)),
+              payload_at(many_faces) +
+                  "declares 268435455 triangles, whose indices are over max_file_bytes (67108864)");
+    EXPECT_EQ(refusal(with_payload(doc, other_faces)),
+              payload_at(other_faces) + "declares 13 triangles but the indices accessor 0 has 36 elements");
+    std::vector<unsigned char> cut = many_points;
+    cut.resize(13);
+    EXPECT_EQ(refusal(with_payload(doc, cut)), payload_at(cut) + "ends inside its Draco header");
+    std::vector<unsigned char> older = payload;
+    older[6] = 1;
+    EXPECT_EQ(refusal(with_payload(doc, older)),
+              at + "the payload in bufferView 0 (" + std::to_string(payload.size()) +
+                  " bytes) has Draco bitstream version 2.1 (KHR_draco_mesh_compression payloads are version 2.2)");
+}
+
+// Sparse accessors (tests/data/gltf/sparse/make_sparse.py says what each holds): dense data with
+// UNSIGNED_SHORT-indexed replacements, zeros (no bufferView) with UNSIGNED_INT- and
+// UNSIGNED_BYTE-indexed values, the last a morph target. Malformed sparse data is refused naming
+// the accessor and the defect: indices out of order (sparse_unordered.gltf), past the count, of a
+// non-integer type, running past their view; a count over the accessor's; a byte limit.
+TEST(GltfModelTest, SparseAccessors) {
+    const fs::path dir = external() / "sparse";
+    const Model m = load_file(dir / "sparse.gltf");
+    // No NORMAL: flat normals, the drawn vertices are glTF vertices 0 1 2 0 2 3.
+    ASSERT_EQ(m.vertices.size(), 6u);
+    const glm::vec3 positions[] = {{0, 0, 0}, {2, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 2, 0}};
+    const glm::vec2 uvs[] = {{0.25f, 0.5f}, {0, 0}, {1, 1}, {0.25f, 0.5f}, {1, 1}, {0, 0}};
+    std::vector<Vertex> posed;
+    skin_vertices(m, pose_nodes(m, -1, 0.0), posed);
+    for (size_t v = 0; v < 6; ++v) {
+        EXPECT_EQ(glm::make_vec3(m.vertices[v].position), positions[v]) << v;
+        EXPECT_EQ(glm::make_vec2(m.vertices[v].uv), uvs[v]) << v;
+        const float lift = (v == 2 || v == 4) ? 1.0f : 0.0f; // the morph target's one delta, weight 1
+        EXPECT_EQ(glm::make_vec3(posed[v].position), positions[v] + glm::vec3(0, 0, lift)) << v;
+    }
+
+    const std::string at = "mesh 0 primitive 0 POSITION: accessor 0 sparse";
+    const auto unordered = read_bytes(dir / "sparse_unordered.gltf");
+    EXPECT_EQ(refusal(std::string(unordered.begin(), unordered.end())),
+              "test.gltf: " + at + " indices: element 1 is 1 after 3; sparse indices must be strictly increasing");
+    const auto doc = nlohmann::json::parse(read_bytes(dir / "sparse.gltf"));
+    auto refused = [&](const std::function<void(nlohmann::json &)> &change, const Limits &limits = {}) {
+        nlohmann::json d = doc;
+        change(d);
+        return refusal(d.dump(), limits);
+    };
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["count"] = 5; }),
+              "test.gltf: " + at + ": count 5 is not in 1..4 (the accessor's count)");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["indices"]["componentType"] = 5126; }),
+              "test.gltf: " + at + ": indices componentType 5126 is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["indices"]["byteOffset"] = 2; }),
+              "test.gltf: " + at + " indices: 2 elements of 2 bytes from byte 2 run past bufferView 2 of 4 bytes");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["values"]["bufferView"] = 5; }),
+              "test.gltf: " + at + " values: 2 elements of 12 bytes from byte 0 run past bufferView 5 of 12 bytes");
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][0]["sparse"]["indices"]["bufferView"] = 9; }),
+              "test.gltf: " + at + " indices: bufferView 9 does not exist (8 buffer views)");
+    // Index 3 rewritten as 4 (the u16 at byte 62 of the buffer).
+    EXPECT_EQ(refused([](nlohmann::json &d) {
+                  const std::string uri = d["buffers"][0]["uri"];
+                  auto bytes = unbase64(uri.substr(uri.find(',') + 1));
+                  bytes[62] = 4;
+                  d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bytes);
+              }),
+              "test.gltf: " + at + " indices: element 1 is 4, past the accessor's 4 elements");
+    Limits small;
+    small.max_file_bytes = 4000; // over the file's 2,197 bytes, under 1000 uvs' 8,000
+    EXPECT_EQ(refused([](nlohmann::json &d) { d["accessors"][2]["count"] = 1000; }, small),
+              "test.gltf: mesh 0 primitive 0 TEXCOORD_0: accessor 2 sparse: 1000 elements of 8 bytes are over "
+              "max_file_bytes (4000)");
 }
 
 // EXT_meshopt_compression: the meshopt copy of BoxTextured (tests/data/make_meshopt.cpp:

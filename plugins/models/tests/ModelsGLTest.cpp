@@ -100,6 +100,7 @@ TEST(ModelsGLTest, GoldenFailsWhenTheFeatureBreaks) {
         {"models.model[box].rotation=0,30,0"},
         {"models.model[textured].scale=1,1.1,1"},
         {"-models.model[fox]"},
+        {"models.brdf=false"}, // Blinn-Phong instead of the BRDF
     };
     for (const auto &m : mutations) {
         const auto r =
@@ -153,6 +154,11 @@ TEST(ModelsGLTest, ARefusedFileFailsTheFrameNamingIt) {
     LogCapture log;
     EXPECT_THROW(host->render_frame(0.0, 0), std::runtime_error);
     EXPECT_TRUE(log.contains("animation 7 does not exist; models/Fox/Fox.gltf has 3")) << log.all();
+    auto debug = scene_host(k_models, {"models.debug_material=no_roughness"});
+    LogCapture debug_log;
+    EXPECT_THROW(debug->render_frame(0.0, 0), std::runtime_error);
+    EXPECT_TRUE(debug_log.contains("debug_material is 'no_roughness'; use no_normal_map, no_metallic"))
+        << debug_log.all();
 }
 
 // Still models leave cached shadow maps alone; the walking Fox re-renders them every frame,
@@ -197,7 +203,7 @@ TEST(ModelsGLTest, ExternalBuffersImagesAndGlbDraw) {
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
                     {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
                     {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
-      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}], "textures": [{"source": 0}], "images": [{"uri": "red.png"}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}}], "textures": [{"source": 0}], "images": [{"uri": "red.png"}],
       "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}]})";
     fs::copy_file(source_dir() / "tests/data/gltf/tinygltf/box01.glb", dir / "box01.glb",
                   fs::copy_options::overwrite_existing);
@@ -268,13 +274,15 @@ constexpr size_t k_draco_pixels = 100;
 // measured max 0.12/255, mean 0.00001/255.
 constexpr float k_meshopt_max = 2.0f;
 constexpr double k_meshopt_mean = 0.05;
+// A vector as scene JSON: [x, y, z].
+std::string json_vec(const glm::vec3 &a) {
+    return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]";
+}
 // `empty`: the scene without its model, for what the model covers.
 atl::image::Image render_alone(const std::string &file, const View &v, const std::string &extra = "", double time = 0.0,
                                bool empty = false) {
     const fs::path p = work_dir() / "alone.json";
-    auto vec = [](const glm::vec3 &a) {
-        return "[" + std::to_string(a.x) + ", " + std::to_string(a.y) + ", " + std::to_string(a.z) + "]";
-    };
+    const auto vec = json_vec;
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height
                      << R"(},
       "camera": {"position": )"
@@ -425,4 +433,131 @@ TEST(ModelsGLTest, MeshoptCopyDrawsLikeTheOriginal) {
     const auto d = atl::image::compare_rgb(original, meshopt);
     EXPECT_LE(d.max * 255.0f, k_meshopt_max) << "max " << d.max * 255.0f << "/255";
     EXPECT_LE(d.mean * 255.0, k_meshopt_mean) << "mean " << d.mean * 255.0 << "/255";
+}
+
+namespace {
+// The physically based goldens: one model from tests/data/gltf (copied beside the scene) under
+// a sun and a fill light of the lighting plugin, no shadows, seen from `v`; `assignments` as in
+// render().
+atl::image::Image render_pbr(const std::string &file, const View &v, const std::vector<std::string> &assignments = {}) {
+    const fs::path dir = work_dir() / "pbr";
+    fs::create_directories(dir);
+    for (const char *f :
+         {"gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb", "spheres/spheres.gltf"})
+        fs::copy_file(source_dir() / "tests/data/gltf" / f, dir / fs::path(f).filename(),
+                      fs::copy_options::overwrite_existing);
+    const auto vec = json_vec;
+    const fs::path p = dir / "scene.json";
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height
+                     << R"(}, "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target)
+                     << R"(, "fov_y_degrees": )" << v.fov_y << R"(, "near": 0.1, "far": 100},
+      "plugins": {"org.atoll.test.clear": {}, "lighting": {"params": {"ambient_color": [0.16, 0.19, 0.24]},
+        "entities": {"directional_light": [
+          {"name": "sun", "direction": [-0.35, -0.45, -0.82], "color": [1.0, 0.95, 0.88], "intensity": 1.0, "shadows": false},
+          {"name": "fill", "direction": [0.6, -0.2, -0.8], "color": [0.45, 0.5, 0.65], "intensity": 0.35, "shadows": false}]}},
+      "models": {"entities": {"model": [{"name": "m", "file": ")"
+                     << fs::path(file).filename().string() << "\"}]}}}}";
+    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host->apply_scene(atl::scene::load_scene_file(p.string()));
+    for (const auto &a : assignments) {
+        if (a[0] == '+' || a[0] == '-') host->apply_entity_command(a.substr(1), a[0] == '+');
+        else host->apply_assignment(a);
+    }
+    host->render_frame(0.0, 0);
+    return host->read_resource("scene.color");
+}
+const View k_mirror_view{{0.0f, -0.08f, 3.4f}, {0.0f, -0.08f, 0.0f}, 45.0f, 240, 192};
+const View k_spheres_view{{0.6f, 0.0f, 8.6f}, {0.6f, 0.0f, 0.0f}, 40.0f, 256, 160};
+const fs::path k_mirror_golden = source_dir() / "plugins/models/tests/golden/pbr_mirror.png";
+const fs::path k_spheres_golden = source_dir() / "plugins/models/tests/golden/pbr_spheres.png";
+// As the samples' golden: bit-exact run to run on llvmpipe, below the smallest mutation.
+constexpr float k_pbr_max = 10.0f;
+constexpr double k_pbr_mean = 0.1;
+// Generated against supplied tangents, mean of 255 (measured max 1.7/255, mean 0.000/255).
+constexpr double k_generated_mean = 2.0;
+// `file` matches `golden` (or rewrites it with ATOLL_UPDATE_GOLDENS=1), and each of
+// `mutations` (an assignment) fails it.
+void expect_pbr_golden(const std::string &file, const View &v, const fs::path &golden,
+                       const std::vector<std::string> &mutations) {
+    const auto r = compare_golden(render_pbr(file, v), golden, k_pbr_max, k_pbr_mean);
+    std::printf("%s\n", r.message.c_str());
+    EXPECT_TRUE(r.pass) << r.message;
+    if (std::getenv("ATOLL_UPDATE_GOLDENS")) return;
+    for (const auto &m : mutations) {
+        const auto bad = compare_golden(render_pbr(file, v, {m}), golden, k_pbr_max, k_pbr_mean, true);
+        std::printf("mutation %s: %s\n", m.c_str(), bad.message.c_str());
+        EXPECT_FALSE(bad.pass) << m << " still matches the golden: " << bad.message;
+    }
+}
+} // namespace
+
+// NormalTangentMirrorTest: the normal map in the supplied tangent frames over mirrored UVs,
+// metallic-roughness and occlusion from one map, shaded by the BRDF. Mutations that must each
+// fail the golden (measured max / mean of 255 on llvmpipe):
+//   models.debug_material=no_normal_map   (the flat panel)                       183 / 1.27
+//   models.debug_material=flip_tangents   (every bitangent turned over)          185 / 1.31
+//   models.debug_material=no_metallic     (metallic forced to 0)                 152 / 20.4
+//   models.brdf=false                     (Blinn-Phong on the base colour)       155 / 24.8
+TEST(ModelsGLTest, NormalTangentMirrorMatchesGolden) {
+    expect_pbr_golden("gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb", k_mirror_view,
+                      k_mirror_golden,
+                      {"models.debug_material=no_normal_map", "models.debug_material=flip_tangents",
+                       "models.debug_material=no_metallic", "models.brdf=false"});
+}
+
+// The metal/rough grid (tests/data/gltf/spheres/make_spheres.py): metallic 0..1 across,
+// roughness 0.1..1 down, one emissive sphere. Mutations that must each fail the golden
+// (measured max / mean of 255 on llvmpipe):
+//   models.debug_material=no_metallic     (every sphere a dielectric)            148 / 6.5
+//   models.debug_material=no_emissive     (the emissive sphere dark)             225 / 1.8
+//   models.brdf=false                     (Blinn-Phong on the base colour)       233 / 8.4
+// (The normal-map mutations change nothing here: the spheres have no normal map.)
+TEST(ModelsGLTest, MetalRoughSpheresMatchGolden) {
+    expect_pbr_golden("spheres/spheres.gltf", k_spheres_view, k_spheres_golden,
+                      {"models.debug_material=no_metallic", "models.debug_material=no_emissive", "models.brdf=false"});
+}
+
+// Tangents generated from the UVs (the file's TANGENT renamed to an application-specific
+// "_ANGENT", which the loader ignores) shade NormalTangentMirrorTest's mirrored halves as its
+// supplied MikkTSpace tangents do, within the difference the methods' weighting makes; flipped
+// generated tangents do not.
+TEST(ModelsGLTest, GeneratedTangentsShadeLikeSuppliedOnes) {
+    const fs::path dir = work_dir() / "pbr";
+    const std::string file = "gltf-samples-2/NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb";
+    const auto supplied = render_pbr(file, k_mirror_view);
+    std::ifstream in(dir / "NormalTangentMirrorTest.glb", std::ios::binary);
+    std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    const size_t at = bytes.find("\"TANGENT\"");
+    ASSERT_NE(at, std::string::npos);
+    bytes.replace(at, 9, "\"_ANGENT\"");
+    std::ofstream(dir / "generated.glb", std::ios::binary) << bytes;
+    const auto generated = render_pbr("generated.glb", k_mirror_view);
+    const auto flipped = render_pbr("generated.glb", k_mirror_view, {"models.debug_material=flip_tangents"});
+    const auto same = atl::image::compare_rgb(generated, supplied), worse = atl::image::compare_rgb(flipped, supplied);
+    std::printf("generated against supplied tangents: max %.1f mean %.3f of 255; flipped: max %.1f mean %.3f\n",
+                same.max * 255.0, same.mean * 255.0, worse.max * 255.0, worse.mean * 255.0);
+    EXPECT_LT(same.mean * 255.0, k_generated_mean);
+    EXPECT_GT(worse.mean * 255.0, 1.0) << "flipped generated tangents (measured mean 3.8/255) show";
+}
+
+// The BRDF under every light kind of the lighting contract: a ranged point light (clustered) and
+// a shadow-casting spot light in front of the spheres each light them (many pixels change), the
+// frame stays finite, and the BRDF shades them otherwise than Blinn-Phong does.
+TEST(ModelsGLTest, BrdfLightsEveryLightKind) {
+    const std::string file = "spheres/spheres.gltf";
+    const auto base = render_pbr(file, k_spheres_view);
+    const std::vector<std::string> point = {"+lighting.point_light[p]", "lighting.point_light[p].position=-1,1,2",
+                                            "lighting.point_light[p].range=6", "lighting.point_light[p].intensity=3",
+                                            "lighting.clustering=on"};
+    const std::vector<std::string> spot = {"+lighting.spot_light[s]", "lighting.spot_light[s].position=1,-1,4",
+                                           "lighting.spot_light[s].direction=0,0,-1",
+                                           "lighting.spot_light[s].intensity=3", "lighting.spot_light[s].shadows=true"};
+    for (const auto &light : {point, spot}) {
+        const auto lit = render_pbr(file, k_spheres_view, light);
+        for (float v : lit.pixels) ASSERT_TRUE(std::isfinite(v)) << light[0];
+        EXPECT_GT(differing(base, lit), 1000u) << light[0] << " lights the spheres";
+        auto phong = light;
+        phong.push_back("models.brdf=false");
+        EXPECT_GT(differing(lit, render_pbr(file, k_spheres_view, phong)), 1000u) << light[0];
+    }
 }
