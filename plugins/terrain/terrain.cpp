@@ -107,6 +107,10 @@ public:
         patches_ = host.add_int("tess_patches", 32, 1, 1024,
                                 "Patches per side of the tessellated variant (drawn "
                                 "instead of the grid while a tessellation plugin offers its policy).");
+        morph_ = host.add_float("lod_morph", 0.3, 0.0, 1.0,
+                                "Geomorphing of the tessellated variant under the policy's integer partition: "
+                                "levels are powers of two and vertices morph towards the next coarser level "
+                                "over this last part of each level's range (0: no morph, the levels pop).");
         wireframe_ = host.add_bool("wireframe", false, "Draw the triangles' edges (either variant).");
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
@@ -158,7 +162,7 @@ public:
             "terrain.tessellated", ATOLL_PHASE_DEPTH,
             [this](const atoll_draw_context &dc) {
                 if (!policy_.present()) return;
-                GLuint &program = tess_depth_[partition()];
+                GLuint &program = tess_depth_[tess_variant()];
                 if (!program) program = build_tessellated("shaders/depth.frag", "");
                 draw(*dc.camera, program, Mode::depth, true);
             },
@@ -196,7 +200,7 @@ private:
     // the level of detail's 6-pixel triangles touch several times the pixels they cover.
     void draw_lit(const atl::PassContext &ctx) {
         const bool tess = policy_.present();
-        GLuint &surface = tess ? tess_surface_[fragment_stage()][partition()] : surface_[fragment_stage()];
+        GLuint &surface = tess ? tess_surface_[fragment_stage()][tess_variant()] : surface_[fragment_stage()];
         if (!surface) surface = tess ? build_tessellated("shaders/terrain.frag", lit_defines()) : build_lit("");
         bind_surface_targets(ctx);
         draw(ctx.camera(), surface, Mode::lit, tess);
@@ -449,6 +453,10 @@ private:
 
     bool fragment_stage() const { return host().get_int(stage_) == 1; }
     uint32_t partition() const { return std::min<uint32_t>(policy_.data().header.z, 2u); }
+    // The policy's partition mode, or 3: the integer one geomorphed (shaders/morph.glsl). The
+    // fractional modes already move vertices continuously as factors change.
+    bool morphing() const { return partition() == atl::tessellation::k_integer && host().get_float(morph_) > 0.0; }
+    uint32_t tess_variant() const { return morphing() ? 3u : partition(); }
 
     // Heights are normalised to [0, 1] and scaled by height_scale, so the box is exact in x and
     // z and conservative in y (for shadow volumes fitted to the casters).
@@ -466,7 +474,8 @@ private:
                                      {ATOLL_STAGE_TESS_CONTROL, "shaders/patches.tesc"},
                                      {ATOLL_STAGE_TESS_EVALUATION, "shaders/patches.tese"},
                                      {ATOLL_STAGE_FRAGMENT, fragment}},
-                                    atl::tessellation::defines(policy_.data()) + defines);
+                                    atl::tessellation::defines(policy_.data()) +
+                                        (morphing() ? "#define TERRAIN_MORPH 1\n" : "") + defines);
     }
     // The lit (or normals-output) program with `defines`, in this frame's normal stage.
     GLuint build_lit(const std::string &defines) {
@@ -504,7 +513,10 @@ private:
         glProgramUniform1i(program, loc("u_plan"), mode == Mode::normals);
         glProgramUniform1i(program, loc("u_method"), int(h.get_int(method_)));
         const int patches = int(h.get_int(patches_));
-        if (tessellated) glProgramUniform1i(program, loc("u_patches"), patches);
+        if (tessellated) {
+            glProgramUniform1i(program, loc("u_patches"), patches);
+            glProgramUniform1f(program, loc("u_morph_region"), float(h.get_float(morph_)));
+        }
         glUseProgram(program);
         glBindTextureUnit(0, heights_tex_);
         glBindTextureUnit(1, normals_tex_);
@@ -534,7 +546,7 @@ private:
 
     atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, caster_step_, world_size_, height_scale_, method_,
         stage_, analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_, patches_,
-        wireframe_;
+        morph_, wireframe_;
     GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
     GLuint normals_out_programs_[2] = {}; // by fragment_stage()
     GLuint heights_tex_ = 0, normals_tex_ = 0;
@@ -547,11 +559,11 @@ private:
     uint64_t generation_ = 0;
     std::string source_key_, bake_key_;
     GLuint surface_[2] = {};          // by fragment_stage()
-    GLuint tess_surface_[2][3] = {};  // by fragment_stage() and partition mode (a layout qualifier)
+    GLuint tess_surface_[2][4] = {};  // by fragment_stage() and tess_variant() (a layout qualifier, the morph)
     atl::lighting::Variants resolve_; // by the lighting's configuration
     GLuint surface_fbo_ = 0, surface_tex_[2] = {}, surface_depth_ = 0;
     GLsizei surface_w_ = 0, surface_h_ = 0;
-    GLuint tess_depth_[3] = {};
+    GLuint tess_depth_[4] = {}; // by tess_variant()
     atl::tessellation::Policy policy_;
     atl::lighting::Bindings bindings_;
 };

@@ -6,12 +6,22 @@
 #include "atoll/common.glsl"
 #include "atoll/tessellation.glsl"
 #include "atoll/tessellation_block.glsl"
+#ifdef TERRAIN_MORPH
+#include "morph.glsl"
+#endif
 
 layout(vertices = 4) out;
 
 in vec2 v_grid[];
 in vec3 v_corner[];
 out vec2 tc_grid[];
+#ifdef TERRAIN_MORPH
+// Geomorphing (morph.glsl): the levels are powers of two, and each edge and inside direction
+// carries how far it has morphed towards the next coarser level.
+patch out vec4 tc_morph_outer;
+patch out vec2 tc_morph_inner;
+uniform float u_morph_region;
+#endif
 
 uniform mat4 u_view_projection; // the camera drawing now: the view, or a light's in a shadow map
 uniform float u_height_scale;
@@ -41,10 +51,23 @@ void main() {
     float e2 = atoll_tess_edge_level(atoll_tess_policy, v_corner[1], v_corner[2]);
     float e3 = atoll_tess_edge_level(atoll_tess_policy, v_corner[3], v_corner[2]);
     vec3 center = 0.25 * (v_corner[0] + v_corner[1] + v_corner[2] + v_corner[3]);
+    float i0 = atoll_tess_inside_level(atoll_tess_policy, center, e1, e3);
+    float i1 = atoll_tess_inside_level(atoll_tess_policy, center, e0, e2);
+#ifdef TERRAIN_MORPH
+    tc_morph_outer = vec4(terrain_morph_factor(e0, u_morph_region), terrain_morph_factor(e1, u_morph_region),
+                          terrain_morph_factor(e2, u_morph_region), terrain_morph_factor(e3, u_morph_region));
+    tc_morph_inner = vec2(terrain_morph_factor(i0, u_morph_region), terrain_morph_factor(i1, u_morph_region));
+    e0 = terrain_morph_level(e0);
+    e1 = terrain_morph_level(e1);
+    e2 = terrain_morph_level(e2);
+    e3 = terrain_morph_level(e3);
+    i0 = terrain_morph_level(i0);
+    i1 = terrain_morph_level(i1);
+#endif
     gl_TessLevelOuter[0] = e0;
     gl_TessLevelOuter[1] = e1;
     gl_TessLevelOuter[2] = e2;
     gl_TessLevelOuter[3] = e3;
-    gl_TessLevelInner[0] = atoll_tess_inside_level(atoll_tess_policy, center, e1, e3);
-    gl_TessLevelInner[1] = atoll_tess_inside_level(atoll_tess_policy, center, e0, e2);
+    gl_TessLevelInner[0] = i0;
+    gl_TessLevelInner[1] = i1;
 }
