@@ -89,6 +89,10 @@ public:
         fit_ = host.add_parameter(atl::enum_param("shadow_fit", k_fit_modes, k_fit_manual,
                                                   "Directional shadow volumes: manual (shadow_center/radius/near/far) "
                                                   "or fitted to the casters' bounds."));
+        snap_ = host.add_bool("shadow_snap", true,
+                              "shadow_fit=scene_bounds: snap the fitted volume to whole shadow-map texels (a "
+                              "square window of quantised size), so moving casters do not make still shadows "
+                              "shimmer.");
         static const std::string clustering_about =
             "Lights with a range reach only the screen cells their sphere touches: auto (from " +
             std::to_string(k_cluster_auto_threshold) + " ranged lights), off, on.";
@@ -341,7 +345,7 @@ private:
             glm::vec3 mn, mx;
             const bool fit = h.get_int(fit_) == k_fit_scene_bounds;
             if (fit && caster_bounds(ctx, mn, mx)) {
-                const auto v = atl::lighting::fit_directional(dir, mn, mx);
+                const auto v = atl::lighting::fit_directional(dir, mn, mx, h.get_bool(snap_) ? map_size() : 0u);
                 s.view = v.view;
                 s.projection = v.projection;
                 s.near_plane = v.near_plane;
@@ -474,7 +478,7 @@ private:
 
     Kind kinds_[3];
     atl::Param ambient_, specular_, shininess_, map_size_, pcf_, bias_, slope_bias_, normal_offset_, center_, radius_,
-        near_, far_, fit_, clustering_;
+        near_, far_, fit_, snap_, clustering_;
     mutable std::vector<Source> sources_;
     mutable size_t shadow_count_ = 0, ranged_count_ = 0;
     mutable uint64_t sources_generation_ = 0;

@@ -171,6 +171,61 @@ TEST(LightingMathTest, FittedShadowVolumeHoldsTheBoxTightly) {
     }
 }
 
+// Snapped to the map's texels: for the same random boxes and directions the snapped volume still
+// holds the box (within a window at most 2^(1/8) and one texel wider than the tight one), and as
+// the box slides by less than a texel, step by step in every direction, a point fixed in the
+// world keeps its position within its texel (the grid is aligned: the window moved by whole
+// texels) and the texel size stays; without snapping the same slide moves the grid.
+TEST(LightingMathTest, SnappedShadowVolumeKeepsTheTexelGridInPlace) {
+    constexpr uint32_t n = 2048;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<vec3> dirs = {vec3(0, -1, 0), vec3(1, -0.1f, 0), vec3(0.5f, -0.55f, 0.65f)};
+    for (int k = 0; k < 12; ++k) dirs.push_back(vec3(u(rng), u(rng), u(rng)));
+    // Where a world point falls in the map, in texels.
+    auto texel_of = [](const atl::lighting::LightVolume &v, vec3 p) {
+        const vec4 c = v.projection * v.view * vec4(p, 1.0f);
+        return (vec2(c) / c.w * 0.5f + 0.5f) * float(n);
+    };
+    auto texel_size = [](const atl::lighting::LightVolume &v) { return 2.0f / v.projection[0][0] / float(n); };
+    for (size_t k = 0; k < dirs.size(); ++k) {
+        const vec3 c(u(rng) * 50, u(rng) * 10, u(rng) * 50);
+        const vec3 half(std::abs(u(rng)) * 30 + 1.0f, std::abs(u(rng)) * 8 + 0.1f, std::abs(u(rng)) * 30 + 1.0f);
+        const auto tight = atl::lighting::fit_directional(dirs[k], c - half, c + half);
+        const auto snapped = atl::lighting::fit_directional(dirs[k], c - half, c + half, n);
+        ASSERT_GT(snapped.far_plane, snapped.near_plane);
+        const float size = texel_size(snapped);
+        EXPECT_NEAR(2.0f / snapped.projection[1][1] / float(n), size, 1e-6f * size) << "square texels";
+        const float tight_side = std::max(2.0f / tight.projection[0][0], 2.0f / tight.projection[1][1]);
+        EXPECT_LE(size * n, tight_side * 1.0906f + 2.0f * size) << "dir " << k;
+        for (int i = 0; i < 8; ++i) {
+            const vec3 corner = c + half * vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1);
+            const vec4 p = snapped.projection * snapped.view * vec4(corner, 1.0f);
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_GE(p[a] / p.w, -1.0f) << "dir " << k << " corner " << i << " axis " << a;
+                EXPECT_LE(p[a] / p.w, 1.0f) << "dir " << k << " corner " << i << " axis " << a;
+            }
+        }
+        const vec3 fixed = c + 0.3f * half; // a point of the world, say a shadow's edge
+        const vec2 at = texel_of(snapped, fixed);
+        float unsnapped_drift = 0;
+        for (int step = 1; step <= 8; ++step) {
+            const vec3 slide = 0.9f * size * vec3(u(rng), u(rng), u(rng)) * (float(step) / 8.0f);
+            const auto moved = atl::lighting::fit_directional(dirs[k], c - half + slide, c + half + slide, n);
+            EXPECT_EQ(texel_size(moved), size) << "dir " << k << " step " << step;
+            const vec2 offset = texel_of(moved, fixed) - at;
+            for (int a = 0; a < 2; ++a)
+                EXPECT_NEAR(offset[a], std::round(offset[a]), 2e-3f)
+                    << "dir " << k << " step " << step << ": the grid moved by a part of a texel";
+            const auto loose = atl::lighting::fit_directional(dirs[k], c - half + slide, c + half + slide);
+            const vec2 drift = texel_of(loose, fixed) - texel_of(tight, fixed);
+            unsnapped_drift = std::max(
+                {unsnapped_drift, std::abs(drift.x - std::round(drift.x)), std::abs(drift.y - std::round(drift.y))});
+        }
+        EXPECT_GT(unsnapped_drift, 0.05f) << "dir " << k << ": without snapping the grid slides with the box";
+    }
+}
+
 // A ranged light fades to exactly 0 at its range and keeps the seed's falloff near the light;
 // range 0 (and NaN or negative) is unlimited.
 TEST(LightingMathTest, RangeWindowEndsAtTheRange) {
