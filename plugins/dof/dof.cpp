@@ -169,10 +169,9 @@ private:
         float d = 1.0f;
         glGetTextureSubImage(depth, 0, x, y, 0, 1, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, sizeof d, &d);
         const float target = atl::glsl::dof_linear_depth(d, cam.near_plane, cam.far_plane);
-        const double tau = host().get_float(autofocus_time_);
-        const double dt = ctx.time() - focus_time_;
-        if (!have_focus_ || tau <= 0.0 || dt < 0.0) focus_ = target;
-        else focus_ += static_cast<float>((target - focus_) * (1.0 - std::exp(-dt / tau)));
+        focus_ = have_focus_ ? atl::glsl::dof_focus_ease(focus_, target, static_cast<float>(ctx.time() - focus_time_),
+                                                         static_cast<float>(host().get_float(autofocus_time_)))
+                             : target;
         focus_time_ = ctx.time();
         have_focus_ = true;
     }

@@ -89,4 +89,16 @@ ATOLL_FN float dof_tap_mask(float centre_z, float tap_z, float tap_sigma, float 
     return clamp(3.0f * tap_sigma - distance + 1.0f, 0.0f, 1.0f);
 }
 
+// The autofocus: the focus distance `focus` eased towards the measured `target` over `dt`
+// seconds with time constant `tau`, exponentially: the distance left shrinks by exp(-dt / tau)
+// whatever the frame rate (two steps of dt / 2 land where one of dt does). tau <= 0 (or NaN)
+// and a step back in time jump to the target.
+ATOLL_FN float dof_focus_ease(float focus, float target, float dt, float tau)
+{
+    if (!(tau > 0.0f) || !(dt >= 0.0f)) {
+        return target;
+    }
+    return target + (focus - target) * exp(-dt / tau);
+}
+
 #endif // ATOLL_DOF_GLSL

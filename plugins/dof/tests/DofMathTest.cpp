@@ -87,3 +87,25 @@ TEST(DofMathTest, SeedBlendAndBleedingMask) {
     EXPECT_EQ(dof_tap_mask(10.0f, 5.0f, 0.0f, 5.0f), 0.0f);
     EXPECT_EQ(dof_tap_mask(10.0f, 5.0f, 4.0f, 5.0f), 1.0f);
 }
+
+// A step in the depth under the focus point (1 m to 100 m): the focus approaches it
+// exponentially, never jumping, at the same pace whatever the frame rate; time constant 0 jumps.
+TEST(DofMathTest, AutofocusApproachesADepthStepExponentially) {
+    const float tau = 0.25f, near = 1.0f, far = 100.0f;
+    for (float fps : {15.0f, 30.0f, 60.0f, 144.0f}) {
+        const float dt = 1.0f / fps;
+        float focus = near, previous = near;
+        for (int frame = 1; float(frame) * dt <= 1.0f; ++frame) {
+            focus = dof_focus_ease(focus, far, dt, tau);
+            const float t = float(frame) * dt;
+            EXPECT_NEAR(far - focus, (far - near) * std::exp(-t / tau), 1e-3f * (far - near)) << fps << " fps, " << t;
+            EXPECT_GT(focus, previous) << "towards the target, every frame";
+            EXPECT_LT(focus - previous, (far - near) * dt / tau) << "no frame jumps further than the slope at the step";
+            previous = focus;
+        }
+    }
+    EXPECT_EQ(dof_focus_ease(near, far, 0.0f, tau), near) << "no time, no change";
+    EXPECT_EQ(dof_focus_ease(near, far, 0.1f, 0.0f), far) << "time constant 0: the target at once";
+    EXPECT_EQ(dof_focus_ease(near, far, -0.1f, tau), far) << "time stepped back: start over";
+    EXPECT_EQ(dof_focus_ease(near, far, 0.1f, std::numeric_limits<float>::quiet_NaN()), far);
+}
