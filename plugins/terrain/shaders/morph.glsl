@@ -1,8 +1,8 @@
 // Geomorphing of the tessellated variant, after CDLOD (Strugar 2009): the levels of detail are
 // nested grids (powers of two), and over the last part of each level's range, as the factor
-// falls towards the next coarser grid's, every odd vertex slides onto its even neighbour, so the
-// mesh becomes the coarser one before the tessellator switches to it and the switch changes no
-// pixel. In the dual GLSL/C++ subset of atoll/common.glsl (its rules apply): the CPU tests call
+// falls towards the next coarser grid's, every odd vertex slides onto its even neighbour, so an
+// edge has become the coarser one when the tessellator switches to it and the switch does not
+// move it. In the dual GLSL/C++ subset of atoll/common.glsl (its rules apply): the CPU tests call
 // what the control and evaluation stages run.
 #ifndef TERRAIN_MORPH_GLSL
 #define TERRAIN_MORPH_GLSL
@@ -23,11 +23,14 @@ ATOLL_FN float terrain_morph_scaled(float factor)
     return g > 1.0f ? g : 1.0f;
 }
 
-// The tessellation level drawn for a factor: a power of two, 1 for factors up to sqrt 2. For
-// factors up to 64 (GL's minimum GL_MAX_TESS_GEN_LEVEL), as policies give.
-ATOLL_FN float terrain_morph_level(float factor)
+// The tessellation level drawn for a factor: a power of two, 1 for factors up to sqrt 2, and
+// at most the largest power of two within the policy's `max_level`, so a draw never holds more
+// vertices than the policy's maximum level allows (atoll/tessellation.hpp's patches_per_draw).
+ATOLL_FN float terrain_morph_level(float factor, float max_level)
 {
-    return pow(2.0f, -floor(-log2(terrain_morph_scaled(factor))));
+    float level = pow(2.0f, -floor(-log2(terrain_morph_scaled(factor))));
+    float top = pow(2.0f, floor(log2(max_level > 1.0f ? max_level : 1.0f)));
+    return level < top ? level : top;
 }
 
 // How far the level drawn for `factor` has morphed towards the next coarser one, in [0, 1]:
@@ -35,10 +38,11 @@ ATOLL_FN float terrain_morph_level(float factor)
 // distance, which a screen-space factor falls with as 1 / distance. With g the factor scaled to
 // (L / 2, L], q = L / g - 1 runs from 0 at the range's fine end to 1 at its coarse end, and the
 // morph rises from 0 at q = 1 - region to 1 at q = 1. Level 1 has nothing coarser; a region of
-// 0 (or NaN) morphs nothing: the plain power-of-two levels, which pop.
-ATOLL_FN float terrain_morph_factor(float factor, float region)
+// 0 (or NaN) morphs nothing: the plain power-of-two levels, which pop. At the top level there is
+// no finer one to come from: q < 0, no morph.
+ATOLL_FN float terrain_morph_factor(float factor, float region, float max_level)
 {
-    float level = terrain_morph_level(factor);
+    float level = terrain_morph_level(factor, max_level);
     if (!(region > 0.0f) || level < 2.0f) {
         return 0.0f;
     }

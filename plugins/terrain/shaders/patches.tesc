@@ -54,15 +54,16 @@ void main() {
     float i0 = atoll_tess_inside_level(atoll_tess_policy, center, e1, e3);
     float i1 = atoll_tess_inside_level(atoll_tess_policy, center, e0, e2);
 #ifdef TERRAIN_MORPH
-    tc_morph_outer = vec4(terrain_morph_factor(e0, u_morph_region), terrain_morph_factor(e1, u_morph_region),
-                          terrain_morph_factor(e2, u_morph_region), terrain_morph_factor(e3, u_morph_region));
-    tc_morph_inner = vec2(terrain_morph_factor(i0, u_morph_region), terrain_morph_factor(i1, u_morph_region));
-    e0 = terrain_morph_level(e0);
-    e1 = terrain_morph_level(e1);
-    e2 = terrain_morph_level(e2);
-    e3 = terrain_morph_level(e3);
-    i0 = terrain_morph_level(i0);
-    i1 = terrain_morph_level(i1);
+    float top = atoll_tess_policy.levels.y;
+    tc_morph_outer = vec4(terrain_morph_factor(e0, u_morph_region, top), terrain_morph_factor(e1, u_morph_region, top),
+                          terrain_morph_factor(e2, u_morph_region, top), terrain_morph_factor(e3, u_morph_region, top));
+    tc_morph_inner = vec2(terrain_morph_factor(i0, u_morph_region, top), terrain_morph_factor(i1, u_morph_region, top));
+    e0 = terrain_morph_level(e0, top);
+    e1 = terrain_morph_level(e1, top);
+    e2 = terrain_morph_level(e2, top);
+    e3 = terrain_morph_level(e3, top);
+    i0 = terrain_morph_level(i0, top);
+    i1 = terrain_morph_level(i1, top);
 #endif
     gl_TessLevelOuter[0] = e0;
     gl_TessLevelOuter[1] = e1;

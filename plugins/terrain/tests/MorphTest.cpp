@@ -29,8 +29,8 @@ struct Vertex {
 // The edge's vertices as the evaluation stage places them for `factor`: level parts, each
 // vertex morphed, its height sampled where it lands.
 std::vector<Vertex> edge(float factor, float region) {
-    const float level = terrain_morph_level(factor);
-    const float morph = terrain_morph_factor(factor, region);
+    const float level = terrain_morph_level(factor, 64.0f);
+    const float morph = terrain_morph_factor(factor, region, 64.0f);
     std::vector<Vertex> v;
     for (int i = 0; i <= int(level); ++i) {
         const double x = terrain_morph_coord(float(i) / level, level, morph);
@@ -70,29 +70,33 @@ double largest_jump(float region, float step) {
 const float k_s = std::sqrt(2.0f);
 
 TEST(MorphTest, LevelsArePowersOfTwoNearestTheFactor) {
-    EXPECT_EQ(terrain_morph_level(1.0f), 1.0f);
-    EXPECT_EQ(terrain_morph_level(1.4f), 1.0f);
-    EXPECT_EQ(terrain_morph_level(1.5f), 2.0f);
-    EXPECT_EQ(terrain_morph_level(5.0f), 4.0f);
-    EXPECT_EQ(terrain_morph_level(6.0f), 8.0f);
-    EXPECT_EQ(terrain_morph_level(16.0f), 16.0f);
-    EXPECT_EQ(terrain_morph_level(64.0f), 64.0f);
+    EXPECT_EQ(terrain_morph_level(1.0f, 64.0f), 1.0f);
+    EXPECT_EQ(terrain_morph_level(1.4f, 64.0f), 1.0f);
+    EXPECT_EQ(terrain_morph_level(1.5f, 64.0f), 2.0f);
+    EXPECT_EQ(terrain_morph_level(5.0f, 64.0f), 4.0f);
+    EXPECT_EQ(terrain_morph_level(6.0f, 64.0f), 8.0f);
+    EXPECT_EQ(terrain_morph_level(16.0f, 64.0f), 16.0f);
+    EXPECT_EQ(terrain_morph_level(64.0f, 64.0f), 64.0f);
+    // Never above the policy's maximum level (rounded down to a power of two): no morph there.
+    EXPECT_EQ(terrain_morph_level(60.0f, 16.0f), 16.0f);
+    EXPECT_EQ(terrain_morph_level(60.0f, 12.0f), 8.0f);
+    EXPECT_EQ(terrain_morph_factor(13.0f, 0.3f, 12.0f), 0.0f);
     for (float bad : {0.0f, -3.0f, std::numeric_limits<float>::quiet_NaN()}) {
-        EXPECT_EQ(terrain_morph_level(bad), 1.0f) << bad;
-        EXPECT_EQ(terrain_morph_factor(bad, 0.3f), 0.0f) << bad;
+        EXPECT_EQ(terrain_morph_level(bad, 64.0f), 1.0f) << bad;
+        EXPECT_EQ(terrain_morph_factor(bad, 0.3f, 64.0f), 0.0f) << bad;
     }
 }
 
 TEST(MorphTest, MorphRisesOverTheLastPartOfEachBand) {
     // Level 8 draws the factors (4 sqrt 2, 8 sqrt 2]; q = 8 / (f / sqrt 2) - 1 is 1/3 at
     // f = 6 sqrt 2: outside a region of 0.3.
-    EXPECT_EQ(terrain_morph_factor(8.0f * k_s, 0.3f), 0.0f);
-    EXPECT_EQ(terrain_morph_factor(6.0f * k_s, 0.3f), 0.0f);
-    EXPECT_NEAR(terrain_morph_factor(4.0001f * k_s, 0.3f), 1.0f, 1e-3f);
-    EXPECT_NEAR(terrain_morph_factor(8.0f / 1.85f * k_s, 0.3f), 0.5f, 1e-4f) << "q = 0.85, half way through";
-    EXPECT_EQ(terrain_morph_factor(1.2f, 0.3f), 0.0f) << "level 1 has nothing coarser";
-    EXPECT_EQ(terrain_morph_factor(4.0001f * k_s, 0.0f), 0.0f) << "region 0: no morph";
-    EXPECT_EQ(terrain_morph_factor(4.0001f * k_s, std::numeric_limits<float>::quiet_NaN()), 0.0f);
+    EXPECT_EQ(terrain_morph_factor(8.0f * k_s, 0.3f, 64.0f), 0.0f);
+    EXPECT_EQ(terrain_morph_factor(6.0f * k_s, 0.3f, 64.0f), 0.0f);
+    EXPECT_NEAR(terrain_morph_factor(4.0001f * k_s, 0.3f, 64.0f), 1.0f, 1e-3f);
+    EXPECT_NEAR(terrain_morph_factor(8.0f / 1.85f * k_s, 0.3f, 64.0f), 0.5f, 1e-4f) << "q = 0.85, half way through";
+    EXPECT_EQ(terrain_morph_factor(1.2f, 0.3f, 64.0f), 0.0f) << "level 1 has nothing coarser";
+    EXPECT_EQ(terrain_morph_factor(4.0001f * k_s, 0.0f, 64.0f), 0.0f) << "region 0: no morph";
+    EXPECT_EQ(terrain_morph_factor(4.0001f * k_s, std::numeric_limits<float>::quiet_NaN(), 64.0f), 0.0f);
 }
 
 TEST(MorphTest, FullMorphIsTheCoarserLevel) {
@@ -101,7 +105,11 @@ TEST(MorphTest, FullMorphIsTheCoarserLevel) {
     EXPECT_EQ(terrain_morph_coord(4.0f / 8.0f, 8.0f, 1.0f), 4.0f / 8.0f);
     EXPECT_EQ(terrain_morph_coord(1.0f, 8.0f, 1.0f), 1.0f);
     EXPECT_EQ(terrain_morph_coord(0.0f, 8.0f, 1.0f), 0.0f);
-    EXPECT_EQ(terrain_morph_coord(0.5f, 2.0f, 0.0f), 0.5f) << "no morph: untouched (an inside level of 1 drawn as 2)";
+    EXPECT_EQ(terrain_morph_coord(0.5f, 2.0f, 0.0f), 0.5f) << "no morph: untouched";
+    // Inside a patch the first odd vertex slides up, onto level 4's first inside vertex.
+    for (int i = 1; i < 8; ++i)
+        EXPECT_EQ(terrain_morph_inside_coord(float(i) / 8.0f, 8.0f, 1.0f), float(i == 1 ? 2 : i - i % 2) / 8.0f) << i;
+    EXPECT_EQ(terrain_morph_inside_coord(0.5f, 2.0f, 1.0f), 0.5f) << "level 2's centre stays (level 1 draws it too)";
     // Just above a band's end the profile of level 16 is that of level 8 just below it.
     const auto fine = edge(8.001f * k_s, 0.3f), coarse = edge(7.999f * k_s, 0.3f);
     ASSERT_EQ(fine.size(), 17u);
