@@ -63,14 +63,14 @@ public:
         channel_ = host.add_int("channel", 0, 0, 3, "Channel holding heights (greyscale encoding).");
         nodata_ = host.add_float("nodata", -32768.0, -1e30, 1e30, "Height value marking voids; filled, never used.");
         {
-            static const double sweep[] = {65, 129, 257, 513, 1025};
+            static const double sweep[] = {65, 129, 257, 513}; // the reference, 1025, is measured anyway
             resolution_ = host.add_parameter(atl::quality_knob(
                 atl::int_param("mesh_resolution", 257, 2, 2049,
                                "Grid vertices per side (one per texel when equal to the heightmap's size)."),
                 1025, sweep));
         }
         {
-            static const double sweep[] = {1, 2, 4};
+            static const double sweep[] = {2, 4}; // the reference, 1, is measured anyway
             caster_step_ = host.add_parameter(atl::quality_knob(
                 atl::int_param("shadow_caster_step", 1, 1, 64,
                                "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other "
