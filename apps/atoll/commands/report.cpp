@@ -67,7 +67,10 @@ struct Knob {
 
 std::string knob_values(const params::ParamDecl &d) {
     std::string v = "ref:" + params::to_string(d, d.reference_value);
-    for (double s : d.sweep_values) v += "," + metrics::format_number(s);
+    // A plugin may list its reference among the settings too; the sweep takes each value once.
+    const double reference = d.type == ATOLL_PARAM_FLOAT ? d.reference_value.f : double(d.reference_value.i);
+    for (double s : d.sweep_values)
+        if (s != reference) v += "," + metrics::format_number(s);
     return v;
 }
 
