@@ -1,15 +1,19 @@
 // The terrain's tessellated variant, driven only by the SDK contract (tessellation.policy):
 // it is drawn when the tessellation plugin is loaded, closed (no crack pixels) in every metric
 // and partition mode, culled per patch outside the view, and drawn into shadow maps with the
-// very factors the camera's view gets (the depth phase generates the same primitives).
+// very factors the camera's view gets (the depth phase generates the same primitives); under
+// the integer partition its geomorphing keeps level switches from popping.
 #include "gl_test_support.hpp"
 
 #include "image/image.hpp"
+#include "metrics/image_metrics.hpp"
 #include "scene/scene_file.hpp"
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 using namespace atl::test;
@@ -159,4 +163,32 @@ TEST(TessellatedTerrainGLTest, WireframeViewOfBothVariants) {
         EXPECT_EQ(background_pixels(solid.image), 0u);
         EXPECT_GT(background_pixels(wire.image), 160u * 90u / 10) << (tessellation ? "tessellated" : "plain");
     }
+}
+
+// Geomorphing (the terrain's lod_morph, plugins/terrain/shaders/morph.glsl) on the terrain's
+// fly-through (plugins/terrain/sweep/flythrough.json: 4 x 4 patches under the integer partition,
+// the camera flying in): with the morph off, patches switch level at once and the largest change
+// between two consecutive frames is a pop; morphed, no frame stands out that far above the
+// motion itself.
+TEST(TessellatedTerrainGLTest, GeomorphingRemovesTheLevelPops) {
+    auto largest_step = [](const char *morph) {
+        atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+        host.apply_scene(
+            atl::scene::load_scene_file((source_dir() / "plugins/terrain/sweep/flythrough.json").string()));
+        host.settings().width = 160, host.settings().height = 90;
+        host.settings().output = "scene.color";
+        host.apply_assignment(std::string("terrain.lod_morph=") + morph);
+        atl::image::Image previous;
+        double largest = 0;
+        for (int k = 0; k <= 16; ++k) {
+            host.render_frame(0.5 + 0.02 * k, uint64_t(k));
+            auto frame = host.read_resource("scene.color");
+            if (k > 0) largest = std::max(largest, atl::metrics::rmse(frame, previous));
+            previous = std::move(frame);
+        }
+        return largest;
+    };
+    const double popping = largest_step("0"), morphed = largest_step("0.3");
+    std::printf("largest RMSE between consecutive frames: %.5f without the morph, %.5f with it\n", popping, morphed);
+    EXPECT_LT(morphed, 0.8 * popping);
 }
