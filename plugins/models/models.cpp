@@ -5,6 +5,7 @@
 #include "gltf_model.hpp"
 
 #include "atoll/depth_tested.hpp"
+#include "atoll/environment.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/plugin.hpp"
 
@@ -110,22 +111,20 @@ public:
         atl::PassSpec spec{
             "models.draw", {"scene.color", "scene.depth"}, {"scene.color", "scene.depth"}, ATOLL_PASS_GEOMETRY};
         spec.order = 20; // after the terrain (0) and primitives (10): all depth-test against each other
-        spec.optional_reads = atl::lighting::k_optional_reads;
+        spec.optional_reads = lit_reads();
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             sync();
-            const auto f = atl::lighting::features(ctx);
-            const GLuint program = lit_program(f);
-            bindings_.bind(ctx, f);
+            const GLuint program = bind_lit(ctx);
             draw(ctx.camera(), program, k_opaque, ctx.time(), k_all);
             glDisable(GL_DEPTH_TEST); // draw() enables it, as drawables are depth-tested
-            bindings_.unbind();
+            unbind_lit();
             if (!error_.empty()) throw atl::Error(error_); // after drawing the models that can be
         });
         // BLEND materials: a blended surface over the opaque scene, as the water is. Reading
         // scene.depth and writing only scene.color orders it after every pass that writes the
         // depth; it is depth-tested against that depth without writing it.
         atl::PassSpec blended{"models.blend", {"scene.color", "scene.depth"}, {"scene.color"}, ATOLL_PASS_GEOMETRY};
-        blended.optional_reads = atl::lighting::k_optional_reads;
+        blended.optional_reads = lit_reads();
         // Left out of the graph unless some visible model has a BLEND material.
         blended.enabled = [this] {
             sync();
@@ -133,9 +132,7 @@ public:
         };
         host.add_pass(blended, [this](const atl::PassContext &ctx) {
             sync();
-            const auto f = atl::lighting::features(ctx);
-            const GLuint program = lit_program(f);
-            bindings_.bind(ctx, f);
+            const GLuint program = bind_lit(ctx);
             blend_target_.bind(ctx, GL_LESS);
             glEnable(GL_BLEND);
             glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
@@ -143,7 +140,7 @@ public:
             glDisable(GL_BLEND);
             glBlendFunc(GL_ONE, GL_ZERO);
             blend_target_.unbind(ctx);
-            bindings_.unbind();
+            unbind_lit();
         });
         // Still and animated models are two drawables, so only animated ones (when any casts)
         // make shadow maps re-render every frame.
@@ -589,15 +586,32 @@ private:
         glProgramUniform3fv(program, loc("u_emissive"), 1, glm::value_ptr(emissive));
     }
 
-    // The lit program for the lighting contract's features and the reflection model, built on
-    // first use.
-    GLuint lit_program(const atl::lighting::Config &features) {
+    // The lights and shadows of a lighting plugin, and the sky's environment, when loaded.
+    static std::vector<std::string> lit_reads() {
+        auto reads = atl::lighting::k_optional_reads;
+        reads.insert(reads.end(), atl::environment::k_optional_reads.begin(), atl::environment::k_optional_reads.end());
+        return reads;
+    }
+
+    // The lit program for the lighting contract's features, the environment's presence and the
+    // reflection model, built on first use, with what it reads bound. The environment lights
+    // only the BRDF: Blinn-Phong has no roughness to prefilter by.
+    GLuint bind_lit(const atl::PassContext &ctx) {
         const bool brdf = host().get_bool(brdf_);
-        return variants_[brdf ? 1 : 0].get(features, [&](const std::string &defines) {
+        const auto f = atl::lighting::features(ctx);
+        environment_bound_ = brdf && atl::environment::available(ctx);
+        const GLuint program = variants_[brdf ? 1 + environment_bound_ : 0].get(f, [&](const std::string &defines) {
             return host().build_program(
                 {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/model.frag"}},
-                brdf ? defines : defines + "#define MODELS_BLINN_PHONG 1\n");
+                defines + (brdf ? atl::environment::defines(environment_bound_) : "#define MODELS_BLINN_PHONG 1\n"));
         });
+        bindings_.bind(ctx, f);
+        if (environment_bound_) environment_.bind(ctx);
+        return program;
+    }
+    void unbind_lit() {
+        if (environment_bound_) environment_.unbind();
+        bindings_.unbind();
     }
 
     // Whether any visible entity's file has a BLEND primitive: the blended pass is skipped else.
@@ -618,8 +632,10 @@ private:
     uint64_t generation_ = 0;
     std::string error_;
     GLuint depth_program_ = 0;
-    atl::lighting::Variants variants_[2]; // Blinn-Phong, the BRDF
+    atl::lighting::Variants variants_[3]; // Blinn-Phong, the BRDF, the BRDF and the environment
     atl::lighting::Bindings bindings_;
+    atl::environment::Bindings environment_;
+    bool environment_bound_ = false;
     atl::DepthTestedTarget blend_target_;
 };
 

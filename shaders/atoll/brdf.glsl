@@ -12,8 +12,6 @@
 #ifndef ATOLL_BRDF_GLSL
 #define ATOLL_BRDF_GLSL
 
-const float ATOLL_PI = 3.14159265358979f;
-
 // Perceptual roughness is clamped to this before shading (Filament's desktop
 // MIN_PERCEPTUAL_ROUGHNESS), so GGX's peak 1 / (pi a^2) stays finite in 32-bit floats.
 const float ATOLL_MIN_ROUGHNESS = 0.045f;

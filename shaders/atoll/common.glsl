@@ -24,6 +24,7 @@
 #endif
 
 const float ATOLL_FLT_MAX = 3.402823466e+38f;
+const float ATOLL_PI = 3.14159265358979f;
 
 ATOLL_FN float saturate(float x)
 {

@@ -17,8 +17,6 @@
 
 // Needs atoll/common.glsl included first.
 
-const float ATOLL_PI = 3.14159265358979f;
-
 // Real SH basis function i (0: l=0; 1..3: l=1, m=-1,0,1; 4..8: l=2, m=-2..2) at unit d.
 ATOLL_FN float sh_basis(int i, vec3 d)
 {

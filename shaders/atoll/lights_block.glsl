@@ -179,6 +179,13 @@ vec3 atoll_shade_brdf(vec3 world, vec3 normal, vec3 to_view, AtollMaterial m)
     vec3 color = brdf_ambient(normal, to_view, m, atoll_ambient.rgb) + m.emissive;
     return atoll_shade_lights_(color, world, normal, to_view, m, ATOLL_SHADING_BRDF);
 }
+
+// The lights over light the caller gathered otherwise (the environment's, atoll/environment.glsl,
+// and the emission): `base` is added as it is.
+vec3 atoll_shade_brdf_over(vec3 base, vec3 world, vec3 normal, vec3 to_view, AtollMaterial m)
+{
+    return atoll_shade_lights_(base, world, normal, to_view, m, ATOLL_SHADING_BRDF);
+}
 #endif // ATOLL_LIGHTS
 
 #endif // ATOLL_LIGHTS_BLOCK_GLSL

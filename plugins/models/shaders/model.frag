@@ -4,11 +4,14 @@
 // texture's B and G), the normal map in the vertex's tangent frame, occlusion and emission;
 // shaded by the physically based BRDF (atoll/brdf.glsl), or with MODELS_BLINN_PHONG by the
 // lighting contract's Blinn-Phong on the base colour alone. Lit by the lighting plugin's light
-// list when it exists (ATOLL_LIGHTS), else by a default sun.
+// list when it exists (ATOLL_LIGHTS), else by a default sun; the BRDF's ambient light is the
+// sky's environment when it exists (ATOLL_ENVIRONMENT), else a uniform colour.
 #include "atoll/common.glsl"
 #include "atoll/lighting.glsl"
 #include "atoll/brdf.glsl"
 #include "atoll/lights_block.glsl"
+#include "atoll/environment.glsl"
+#include "atoll/environment_block.glsl"
 
 in vec3 v_world;
 in vec3 v_normal;
@@ -78,11 +81,19 @@ void main() {
     if (u_has_map[2] != 0) m.occlusion = 1.0 + u_occlusion_strength * (map(2).r - 1.0);
     m.emissive = u_emissive;
     if (u_has_map[3] != 0) m.emissive *= map(3).rgb;
+#ifdef ATOLL_ENVIRONMENT
+    // The sky's light from every direction in place of a uniform ambient colour.
+    vec3 ambient = atoll_environment_light(n, to_view, m.base_color, m.metallic, m.roughness, m.occlusion);
+#elif defined(ATOLL_LIGHTS)
+    vec3 ambient = brdf_ambient(n, to_view, m, atoll_ambient.rgb);
+#else
+    vec3 ambient = brdf_ambient(n, to_view, m, u_ambient);
+#endif
 #ifdef ATOLL_LIGHTS
-    vec3 c = atoll_shade_brdf(v_world, n, to_view, m);
+    vec3 c = atoll_shade_brdf_over(ambient + m.emissive, v_world, n, to_view, m);
 #else
     vec3 sun = u_light_color * ATOLL_PI * brdf_evaluate(n, u_to_light, to_view, m);
-    vec3 c = brdf_ambient(n, to_view, m, u_ambient) + sun + m.emissive;
+    vec3 c = ambient + sun + m.emissive;
 #endif
 #endif
     o_color = vec4(c, u_blend != 0 ? base.a : 1.0);

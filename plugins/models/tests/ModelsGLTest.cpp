@@ -439,7 +439,10 @@ namespace {
 // The physically based goldens: one model from tests/data/gltf (copied beside the scene) under
 // a sun and a fill light of the lighting plugin, no shadows, seen from `v`; `assignments` as in
 // render().
-atl::image::Image render_pbr(const std::string &file, const View &v, const std::vector<std::string> &assignments = {}) {
+// Behind the model: the clear test plugin (a flat colour, no environment), or "sky" (the
+// gradient, and its environment lighting the BRDF).
+atl::image::Image render_pbr(const std::string &file, const View &v, const std::vector<std::string> &assignments = {},
+                             const std::string &background = "org.atoll.test.clear") {
     const fs::path dir = work_dir() / "pbr";
     fs::create_directories(dir);
     for (const char *f :
@@ -451,7 +454,8 @@ atl::image::Image render_pbr(const std::string &file, const View &v, const std::
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << v.width << R"(, "height": )" << v.height
                      << R"(}, "camera": {"position": )" << vec(v.eye) << R"(, "target": )" << vec(v.target)
                      << R"(, "fov_y_degrees": )" << v.fov_y << R"(, "near": 0.1, "far": 100},
-      "plugins": {"org.atoll.test.clear": {}, "lighting": {"params": {"ambient_color": [0.16, 0.19, 0.24]},
+      "plugins": {")" << background
+                     << R"(": {}, "lighting": {"params": {"ambient_color": [0.16, 0.19, 0.24]},
         "entities": {"directional_light": [
           {"name": "sun", "direction": [-0.35, -0.45, -0.82], "color": [1.0, 0.95, 0.88], "intensity": 1.0, "shadows": false},
           {"name": "fill", "direction": [0.6, -0.2, -0.8], "color": [0.45, 0.5, 0.65], "intensity": 0.35, "shadows": false}]}},
@@ -470,6 +474,7 @@ const View k_mirror_view{{0.0f, -0.08f, 3.4f}, {0.0f, -0.08f, 0.0f}, 45.0f, 240,
 const View k_spheres_view{{0.6f, 0.0f, 8.6f}, {0.6f, 0.0f, 0.0f}, 40.0f, 256, 160};
 const fs::path k_mirror_golden = source_dir() / "plugins/models/tests/golden/pbr_mirror.png";
 const fs::path k_spheres_golden = source_dir() / "plugins/models/tests/golden/pbr_spheres.png";
+const fs::path k_sky_spheres_golden = source_dir() / "plugins/models/tests/golden/pbr_spheres_sky.png";
 // As the samples' golden: bit-exact run to run on llvmpipe, below the smallest mutation.
 constexpr float k_pbr_max = 10.0f;
 constexpr double k_pbr_mean = 0.1;
@@ -478,13 +483,14 @@ constexpr double k_generated_mean = 2.0;
 // `file` matches `golden` (or rewrites it with ATOLL_UPDATE_GOLDENS=1), and each of
 // `mutations` (an assignment) fails it.
 void expect_pbr_golden(const std::string &file, const View &v, const fs::path &golden,
-                       const std::vector<std::string> &mutations) {
-    const auto r = compare_golden(render_pbr(file, v), golden, k_pbr_max, k_pbr_mean);
+                       const std::vector<std::string> &mutations,
+                       const std::string &background = "org.atoll.test.clear") {
+    const auto r = compare_golden(render_pbr(file, v, {}, background), golden, k_pbr_max, k_pbr_mean);
     std::printf("%s\n", r.message.c_str());
     EXPECT_TRUE(r.pass) << r.message;
     if (std::getenv("ATOLL_UPDATE_GOLDENS")) return;
     for (const auto &m : mutations) {
-        const auto bad = compare_golden(render_pbr(file, v, {m}), golden, k_pbr_max, k_pbr_mean, true);
+        const auto bad = compare_golden(render_pbr(file, v, {m}, background), golden, k_pbr_max, k_pbr_mean, true);
         std::printf("mutation %s: %s\n", m.c_str(), bad.message.c_str());
         EXPECT_FALSE(bad.pass) << m << " still matches the golden: " << bad.message;
     }
@@ -515,6 +521,17 @@ TEST(ModelsGLTest, NormalTangentMirrorMatchesGolden) {
 TEST(ModelsGLTest, MetalRoughSpheresMatchGolden) {
     expect_pbr_golden("spheres/spheres.gltf", k_spheres_view, k_spheres_golden,
                       {"models.debug_material=no_metallic", "models.debug_material=no_emissive", "models.brdf=false"});
+}
+
+// The same grid under the sky, whose environment (irradiance and prefiltered specular light)
+// replaces the uniform ambient colour: the metals reflect the gradient. Mutations that must each
+// fail the golden (measured max / mean of 255 on llvmpipe):
+//   sky.environment=false                 (the uniform ambient colour instead)   106 / 6.07
+//   models.debug_material=no_metallic     (every sphere a dielectric)            154 / 4.51
+//   models.brdf=false                     (Blinn-Phong, which ignores it)        233 / 6.20
+TEST(ModelsGLTest, MetalRoughSpheresUnderTheSkyMatchGolden) {
+    expect_pbr_golden("spheres/spheres.gltf", k_spheres_view, k_sky_spheres_golden,
+                      {"sky.environment=false", "models.debug_material=no_metallic", "models.brdf=false"}, "sky");
 }
 
 // Tangents generated from the UVs (the file's TANGENT renamed to an application-specific
