@@ -58,11 +58,12 @@ TEST(IslandGLTest, GoldenFailsWhenAPartBreaks) {
         "water.level=0.7", // the shore line moves
         "tonemap.curve=reinhard",
         "dof.resolution=full",
-        "lighting.shadow_map_size=1024", // the low preset's 512
-        "sky.haze_density=0",            // haze off: the sky.haze pass is left out
-        "sky.sun_size_degrees=0",        // sun off: no disc (its glow stays)
-        "sky.environment=false",         // no environment: the water reflects its own gradient
-        "models.brdf=false",             // the models' Blinn-Phong instead of the BRDF
+        "lighting.shadow_map_size=1024",                  // the low preset's 512
+        "sky.haze_density=0",                             // haze off: the sky.haze pass is left out
+        "lighting.directional_light[fill].shadows=false", // the second shadow-casting sun
+        "terrain.sand_level=0.12",                        // the beach under the water line
+        "sky.environment=false",                          // no environment: the water reflects its own gradient
+        "models.brdf=false",                              // the models' Blinn-Phong instead of the BRDF
     };
     for (const auto &m : mutations) {
         const auto r = compare_golden(render_island({m}), k_golden, k_max, k_mean, true);

@@ -142,6 +142,12 @@ TEST(TessellationMeasureGLTest, IslandTerrainAgainstThePlainGrid) {
         host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/island.json").string()));
         if (!full) host->settings().width = 320, host->settings().height = 180;
         host->settings().output = "scene.color"; // the lit scene, before depth of field and tone mapping
+        // The whole island from afar, as the bounds below were measured, whatever the scene's
+        // own first view.
+        auto &camera = host->settings().camera;
+        camera.path = {};
+        camera.position = {0.0f, 22.0f, 58.0f};
+        camera.target = {0.0f, 2.0f, 0.0f};
         host->apply_assignment("tessellation.quad=false");
         return host;
     };
