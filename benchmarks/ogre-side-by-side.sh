@@ -40,9 +40,12 @@ fi
 # `full` (terrain, water, three prefab models, both maps re-rendered, no post-processing) is
 # set against Atoll's island as written (more: Gerstner water to the horizon, glTF models with
 # a skinned Fox, haze, depth of field, tone mapping), without its depth of field, and at its
-# low preset.
+# low preset. Like the peer's, these run animated (scene time advancing 0.04 s a frame: the
+# water moves, the Fox walks, both shadow maps are rendered again) with the camera standing
+# still at its first pose (--hold-camera), not along the island's fly-through.
 full="--disable tessellation"
 unshadowed="--set lighting.directional_light[sun].shadows=false --set lighting.directional_light[fill].shadows=false"
+animated="--time-step 0.04 --hold-camera"
 moving="--add primitives.sphere[bob] --set primitives.sphere[bob].position=0,60,0 --set primitives.sphere[bob].radius=4 --set primitives.sphere[bob].bob=5 --time-step 0.04"
 configs="terrain|terrain|$terrain_scene|$full $unshadowed
 terrain_lod|terrain|$terrain_scene|$unshadowed
@@ -51,9 +54,9 @@ terrainshadow_lod|terrainshadow|$terrain_scene|
 terrainshadow_moving|terrainshadow|$terrain_scene|$full $moving
 terrainshadow_moving_lod|terrainshadow|$terrain_scene|$moving
 terrainshadow_moving_caster2|terrainshadow|$terrain_scene|$full $moving --set terrain.shadow_caster_step=2
-full|full|$island|
-full_no_dof|full|$island|--disable dof
-full_low|full|$island|--preset low"
+full|full|$island|$animated
+full_no_dof|full|$island|$animated --disable dof
+full_low|full|$island|$animated --preset low"
 if [ -n "${ONLY:-}" ]; then
   configs=$(echo "$configs" | while IFS='|' read -r name rest; do
     case " $ONLY " in *" $name "*) echo "$name|$rest" ;; esac

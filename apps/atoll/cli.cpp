@@ -2,6 +2,7 @@
 
 #include "atoll/plugin.h"
 #include "gl/program_cache.hpp"
+#include "host/camera.hpp"
 #include "metrics/table.hpp"
 
 #include <CLI/CLI.hpp>
@@ -38,6 +39,28 @@ CLI::Option *add_frames(CLI::App *c, Options &o, const std::string &help) {
         ->add_option_function<uint32_t>(
             "--frames", [&o](uint32_t n) { o.frames = n; }, help)
         ->check(CLI::Range(1u, 100000u).description(""));
+}
+
+// One job of an array: every N-th `item` from the K-th.
+void add_shard(CLI::App *c, Options &o, const std::string &item, const std::string &help) {
+    c->add_option_function<std::string>(
+         "--shard",
+         [&o, item](const std::string &v) {
+             unsigned k = 0, n = 0;
+             char extra = 0;
+             if (std::sscanf(v.c_str(), "%u/%u%c", &k, &n, &extra) != 2 || n == 0 || k == 0 || k > n || n > 100000)
+                 throw CLI::ValidationError("--shard", "expects K/N with 1 <= K <= N <= 100000 (run every N-th " +
+                                                           item + " from the K-th), got '" + v + "'");
+             o.shard = {{k, n}};
+         },
+         help)
+        ->type_name("K/N");
+}
+
+void add_hold_camera(CLI::App *c, Options &o) {
+    c->add_flag("--hold-camera", o.hold_camera,
+                "keep the camera at its path's pose at --time while the scene time advances "
+                "(animation without the fly-through)");
 }
 
 void add_plugin_dirs(CLI::App *c, Options &o) {
@@ -111,6 +134,10 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
         ->type_name("N");
     add_frames(render, o, "render N frames, numbered from --frame (default 1, at most 100000)")->type_name("N");
     add_number(render, "--time-step", o.time_step, "frame k at --time + k * DT (default 0)")->type_name("DT");
+    add_hold_camera(render, o);
+    add_shard(render, o, "frame",
+              "render only frames K-1, K-1+N, ... of the --frames (one job of an array); each file is named by "
+              "its frame number, so the shards' files together are the whole run's");
     render->add_flag("--keep-going", o.keep_going,
                      "a pass that fails (a model with no file) is left out, named on stderr, and the rest "
                      "renders (default: the render fails)");
@@ -140,20 +167,8 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     sweep->add_flag("--no-plot", o.no_plot, "write sweep.gp but do not run gnuplot");
     sweep->add_flag("--presets", o.sweep_presets, "one row per preset of the scene, against the preset \"ultra\"");
     sweep->add_flag("--images", o.images, "write each setting's output as DIR/images/setting-K.png");
-    sweep
-        ->add_option_function<std::string>(
-            "--shard",
-            [&o](const std::string &v) {
-                unsigned k = 0, n = 0;
-                char extra = 0;
-                if (std::sscanf(v.c_str(), "%u/%u%c", &k, &n, &extra) != 2 || n == 0 || k == 0 || k > n || n > 100000)
-                    throw CLI::ValidationError("--shard", "expects K/N with 1 <= K <= N (run every N-th setting from "
-                                                          "the K-th), got '" +
-                                                              v + "'");
-                o.shard = {{k, n}};
-            },
-            "run only settings K-1, K-1+N, ... of the sweep (one job of an array); join with --merge")
-        ->type_name("K/N");
+    add_shard(sweep, o, "setting",
+              "run only settings K-1, K-1+N, ... of the sweep (one job of an array); join with --merge");
     sweep->add_option("--merge", o.merge, "join the sweep.csv of these shard folders into -o DIR (no SCENE)")
         ->type_name("DIR...");
 
@@ -165,6 +180,7 @@ std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
                     "instead of GL timestamp queries");
     add_number(bench, "--time-step", o.time_step, "frame k at --time + k * DT, to measure animation (default 0)")
         ->type_name("DT");
+    add_hold_camera(bench, o);
     bench->add_flag("--json", o.json, "print JSON instead of a table");
 
     auto *stress = app.add_subcommand("stress", "extreme parameters of each plugin, checked for NaN, Inf and bounds");
@@ -275,6 +291,8 @@ std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scen
     for (const auto &a : o.adds) host->apply_entity_command(a, true);
     for (const auto &s : o.sets) host->apply_assignment(s);
     for (const auto &d : o.disables) host->set_enabled(d, false);
+    if (o.hold_camera) // a camera without a path stands still at every time
+        host->settings().camera = host::camera_at(host->settings().camera, o.time.value_or(scene.time));
     if (o.size) {
         host->settings().width = o.size->first;
         host->settings().height = o.size->second;

@@ -47,7 +47,7 @@ struct Options {
     std::string stress_case;
     std::string cost;                                   // sweep: what the Pareto set and plot use as time
     std::string metric;                                 // sweep: rgb (RMSE/PSNR/SSIM) or angle (RGB as unit vectors)
-    std::optional<std::pair<uint32_t, uint32_t>> shard; // sweep: K of N
+    std::optional<std::pair<uint32_t, uint32_t>> shard; // sweep, render: K of N
     std::vector<std::string> merge;                     // sweep: shard folders to join
     bool json = false, no_plot = false;
     bool images = false;        // sweep: each setting's output as DIR/images/setting-K.png
@@ -56,6 +56,7 @@ struct Options {
     bool strict = false;        // unknown optional reads fail the graph (HostOptions::strict_resource_names)
     bool keep_going = false;    // render: a pass that fails (an entity it cannot draw) is left out
     bool bench = false;         // graph: per-pass times on the picture
+    bool hold_camera = false;   // bench, render: the camera stays at its pose at --time while time advances
 };
 
 // Fills `o` from the command line. Returns an exit status when the command line is all there

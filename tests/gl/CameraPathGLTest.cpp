@@ -91,3 +91,31 @@ TEST(CameraPathGLTest, CatmullRomPoseAndHeldEnd) {
         atl::image::compare_rgb(render(path_scene, "--time 9"), render(still("end", "[8, 3, 0]"), "--time 9")).max,
         0.0f);
 }
+
+// --hold-camera keeps the camera at the path's pose at --time while the scene time advances
+// (a benchmark of the animation without the fly-through): every frame is the still camera at
+// that pose, though the path moves the camera between them. Mutation: were the path applied
+// with the option (the hold ignored), frames 1 and 2 would differ from the still image, as the
+// frames rendered without the option do.
+TEST(CameraPathGLTest, HoldCameraKeepsThePoseAtTheStartTime) {
+    const std::string path_scene = scene("hold", R"({"path": {"interpolation": "linear", "keys": [
+      {"time": 0, "position": [0, 3, 8], "target": [0, 0.5, 0]},
+      {"time": 2, "position": [6, 2, 4], "target": [0, 0.5, 0]}]}})");
+    const auto expected = render(still("hold_still", "[3, 2.5, 6]"), "--time 1");
+    for (const bool hold : {true, false}) {
+        const auto r = run_atoll("render " + path_scene + " -o " + temp_path("f_%04d.png").string() +
+                                 " --size 96x54 --time 1 --frames 3 --time-step 0.5" + (hold ? " --hold-camera" : ""));
+        ASSERT_EQ(r.status, 0) << r.output;
+        for (int k = 0; k < 3; ++k) {
+            const auto frame = atl::image::read_image(frame_file(k));
+            std::filesystem::remove(frame_file(k));
+            const float max = atl::image::compare_rgb(frame, expected).max;
+            if (hold || k == 0) EXPECT_EQ(max, 0.0f) << "frame " << k << (hold ? " held" : "");
+            else EXPECT_GT(max, 0.0f) << "frame " << k << ": the path moves the camera without --hold-camera";
+        }
+    }
+    // bench says that it holds the camera.
+    const auto r = run_atoll("bench " + path_scene + " --size 32x18 --frames 2 --time-step 0.5 --hold-camera --json");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("\"hold_camera\": true"), std::string::npos) << r.output;
+}

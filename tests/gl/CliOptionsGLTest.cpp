@@ -182,6 +182,50 @@ TEST(CliOptionsGLTest, RenderFramesFollowTimeStep) {
     EXPECT_FALSE(std::filesystem::exists(temp_path("one.png")));
 }
 
+// render --shard K/N renders frames K-1, K-1+N, ... of --frames, each in the file of its frame
+// number: shards 1/2 and 2/2 together write the unsharded run's files, byte for byte.
+TEST(CliOptionsGLTest, RenderShardsTogetherAreTheWholeRun) {
+    const std::string args = " --size 64x36 --frames 5 --frame 3 --time-step 0.25";
+    auto file = [&](const std::string &dir, int frame) {
+        char name[16];
+        std::snprintf(name, sizeof name, "%03d.png", frame);
+        return temp_path(dir + "-" + name);
+    };
+    auto bytes = [](const std::filesystem::path &p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    auto r = run_atoll("render " + animated_scene() + " -o " + temp_path("whole-%03d.png").string() + args);
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char *shard : {"1/2", "2/2"}) {
+        r = run_atoll("render " + animated_scene() + " -o " + temp_path("shards-%03d.png").string() + args +
+                      " --shard " + shard);
+        ASSERT_EQ(r.status, 0) << r.output;
+        if (std::string(shard) == "1/2") // frames 0, 2 and 4 of the run: files 3, 5 and 7
+            for (int f = 3; f < 8; ++f) EXPECT_EQ(std::filesystem::exists(file("shards", f)), f % 2 == 1) << f;
+    }
+    for (int f = 3; f < 8; ++f) {
+        const std::string whole = bytes(file("whole", f));
+        EXPECT_FALSE(whole.empty()) << f;
+        EXPECT_EQ(bytes(file("shards", f)), whole) << "frame " << f;
+        if (f > 3) EXPECT_NE(bytes(file("whole", f - 1)), whole) << "the box moves: frames differ";
+    }
+    for (int f = 3; f < 8; ++f)
+        for (const char *dir : {"whole", "shards"}) std::filesystem::remove(file(dir, f));
+
+    const std::string render = "render " + animated_scene() + " -o " + temp_path("bad-%03d.png").string();
+    for (const std::string shard : {"0/2", "3/2", "1/0", "a/b", "1/2/3", "2"}) {
+        r = run_atoll(render + " --frames 4 --shard " + shard);
+        EXPECT_EQ(r.status, 2) << shard << "\n" << r.output;
+        EXPECT_TRUE(contains(r, "--shard: expects K/N with 1 <= K <= N")) << shard << "\n" << r.output;
+        EXPECT_TRUE(contains(r, "got '" + shard + "'")) << shard << "\n" << r.output;
+    }
+    r = run_atoll(render + " --frames 2 --shard 3/4");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_TRUE(contains(r, "shard 3 of 2 frame(s) has no frame to render")) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(temp_path("bad-000.png")));
+}
+
 // ATOLL_STARTUP_TIMES=1 splits the first written frame into its phases; without it nothing is
 // added to the output.
 TEST(CliOptionsGLTest, StartupTimesNameEveryPhase) {

@@ -50,6 +50,7 @@ int cmd_bench(const Options &o) {
         j["frames"] = frames;
         j["time"] = t0;
         j["time_step"] = dt;
+        j["hold_camera"] = o.hold_camera;
         j["per_pass_clock"] = clock;
         j["per_pass_clock_description"] = clock_text;
         auto spread_json = [](const std::vector<double> &v) {
@@ -77,7 +78,9 @@ int cmd_bench(const Options &o) {
     std::printf("%s, %ux%u, %u frames after 1 warm-up, on %s\n", s.scene.path.c_str(), settings.width, settings.height,
                 frames, s.context->renderer().c_str());
     if (dt == 0) std::printf("scene time: %s s in every frame\n", num(t0).c_str());
-    else std::printf("scene time: frame k at %s + k * %s s\n", num(t0).c_str(), num(dt).c_str());
+    else
+        std::printf("scene time: frame k at %s + k * %s s%s\n", num(t0).c_str(), num(dt).c_str(),
+                    o.hold_camera ? ", the camera held at its pose at the first" : "");
     std::printf("per-pass times: %s\n", clock_text.c_str());
     const char *unit = o.sync ? "wall" : "GPU";
     std::printf("%-28s %-22s %7s ms %7s min %7s max %10s\n", "pass", "plugin", unit, unit, unit, "CPU ms");

@@ -109,26 +109,33 @@ private:
 
 int cmd_render(const Options &o) {
     const uint32_t frames = o.frames.value_or(1);
+    // --shard K/N: frames K-1, K-1+N, ... (frame k at --time + k * DT as in the whole run).
+    const uint32_t from = o.shard ? o.shard->first - 1 : 0, stride = o.shard ? o.shard->second : 1;
+    if (from >= frames)
+        throw UsageError("--shard " + std::to_string(o.shard->first) + "/" + std::to_string(o.shard->second) +
+                         ": shard " + std::to_string(o.shard->first) + " of " + std::to_string(frames) +
+                         " frame(s) has no frame to render; use at most --frames shards");
     const auto start = std::chrono::steady_clock::now();
     StartupTimes times;
-    const std::string first = frame_file(o.output, o.frame, frames); // a bad pattern fails before any work
-    image::load_library();                                           // render always writes an image
+    const std::string first = frame_file(o.output, o.frame + from, frames); // a bad pattern fails before any work
+    image::load_library();                                                  // render always writes an image
     times.mark("OpenImageIO loaded");
     auto s = load_scene(o, PassClock::timer_queries, [&](const char *phase) { times.mark(phase); });
     auto &host = *s.host;
     const double t0 = o.time.value_or(s.scene.time), dt = o.time_step.value_or(0);
     host::FrameStats stats;
-    for (uint32_t k = 0; k < frames; ++k) {
-        const std::string file = k == 0 ? first : frame_file(o.output, o.frame + k, frames);
+    uint32_t rendered = 0;
+    for (uint32_t k = from; k < frames; k += stride, ++rendered) {
+        const std::string file = k == from ? first : frame_file(o.output, o.frame + k, frames);
         stats = host.render_frame(t0 + k * dt, o.frame + k);
-        if (k == 0) {
+        if (k == from) {
             glFinish();
             times.mark("first frame (GPU drained)");
         }
         const auto image = host.read_resource(host.output_resource());
-        if (k == 0) times.mark("read back");
+        if (k == from) times.mark("read back");
         image::write_image(file, image);
-        if (k == 0) {
+        if (k == from) {
             times.mark("image written");
             times.print();
         }
@@ -139,9 +146,9 @@ int cmd_render(const Options &o) {
                          f.pass.c_str(), f.message.c_str());
     }
     const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (frames > 1) std::printf("the last frame's passes:\n");
+    if (rendered > 1) std::printf("the last frame's passes:\n");
     print_timings(stats);
-    std::printf("cold start to %swritten image: %.1f ms\n", frames > 1 ? "the last " : "", total);
+    std::printf("cold start to %swritten image: %.1f ms\n", rendered > 1 ? "the last " : "", total);
     return 0;
 }
 
