@@ -396,7 +396,13 @@ uint32_t declared_object(const atoll_pass_context *ctx, const char *name, bool b
 uint32_t svc_texture(const atoll_pass_context *ctx, const char *name) { return declared_object(ctx, name, false); }
 uint32_t svc_buffer(const atoll_pass_context *ctx, const char *name) { return declared_object(ctx, name, true); }
 
-void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const atoll_camera *camera) {
+bool selected(const atoll_host::Drawable &d, uint32_t phase, uint32_t selection) {
+    const uint32_t kind = d.desc.flags & ATOLL_DRAWABLE_ANIMATED ? ATOLL_DRAWABLES_ANIMATED : ATOLL_DRAWABLES_STILL;
+    return (d.desc.phases & phase) && (selection & kind);
+}
+
+void svc_draw_drawables_selected(const atoll_pass_context *ctx, uint32_t phase, const atoll_camera *camera,
+                                 uint32_t selection) {
     if (!ctx) return;
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
     atoll_draw_context dc;
@@ -413,7 +419,7 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
     for (const auto &p : e->impl->plugins) {
         if (!p->enabled) continue;
         for (const auto &d : p->drawables) {
-            if (!(d.desc.phases & phase)) continue;
+            if (!selected(d, phase, selection)) continue;
             const bool check_state = gl_state_checks_enabled() && e->impl->drawable_state_leak.empty();
             const GlState before = check_state ? GlState::capture() : GlState{};
             {
@@ -432,6 +438,10 @@ void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const ato
         }
     }
     if (!pass_depth_test) glDisable(GL_DEPTH_TEST);
+}
+
+void svc_draw_drawables(const atoll_pass_context *ctx, uint32_t phase, const atoll_camera *camera) {
+    svc_draw_drawables_selected(ctx, phase, camera, ATOLL_DRAWABLES_ALL);
 }
 
 atoll_draw_context draw_context_of(const atoll_pass_context *ctx, uint32_t phase) {
@@ -460,7 +470,7 @@ bool drawable_bounds(const atoll_host::Drawable &d, const atoll_draw_context &dc
     return known;
 }
 
-uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase) {
+uint64_t svc_drawables_generation_selected(const atoll_pass_context *ctx, uint32_t phase, uint32_t selection) {
     if (!ctx) return 0;
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
     const atoll_draw_context dc = draw_context_of(ctx, phase);
@@ -469,14 +479,14 @@ uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase)
     for (size_t k = 0; k < e->impl->plugins.size(); ++k) {
         const auto &p = e->impl->plugins[k];
         if (std::none_of(p->drawables.begin(), p->drawables.end(),
-                         [&](const auto &d) { return (d.desc.phases & phase) != 0; }))
+                         [&](const auto &d) { return selected(d, phase, selection); }))
             continue;
         for (uint64_t v : {uint64_t(k), uint64_t(p->enabled), p->generation}) mix(v);
         if (!p->enabled) continue;
         // An animated drawable draws something new whenever the time moves (a paused clock
         // keeps the cache), unless it says it draws nothing now.
         for (const auto &d : p->drawables) {
-            if (!(d.desc.phases & phase) || !(d.desc.flags & ATOLL_DRAWABLE_ANIMATED)) continue;
+            if (!selected(d, phase, selection & ATOLL_DRAWABLES_ANIMATED)) continue;
             float mn[3], mx[3];
             bool known;
             LedgerScope scope(&p->ledger);
@@ -488,6 +498,10 @@ uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase)
         }
     }
     return h;
+}
+
+uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase) {
+    return svc_drawables_generation_selected(ctx, phase, ATOLL_DRAWABLES_ALL);
 }
 
 uint32_t svc_drawables_bounds(const atoll_pass_context *ctx, uint32_t phase, float bounds_min[3], float bounds_max[3]) {
@@ -558,9 +572,9 @@ const atoll_shaders_suite_v1 k_shaders = {sizeof(atoll_shaders_suite_v1), shader
 
 } // namespace
 
-const atoll_pass_services k_pass_services = {sizeof(atoll_pass_services), svc_texture,
-                                             svc_draw_drawables,          svc_buffer,
-                                             svc_drawables_generation,    svc_drawables_bounds};
+const atoll_pass_services k_pass_services = {
+    sizeof(atoll_pass_services), svc_texture,          svc_draw_drawables,          svc_buffer,
+    svc_drawables_generation,    svc_drawables_bounds, svc_draw_drawables_selected, svc_drawables_generation_selected};
 
 const void *get_suite(const char *name, uint32_t version) {
     if (!name || version == 0) return nullptr;

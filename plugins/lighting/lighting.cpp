@@ -2,7 +2,9 @@
 // std430 buffer ("lights.data") sized from the light count, and a shadow map for every
 // directional or spot light that casts one, all layers of one depth array ("shadow.maps") sized
 // from the scene: one layer per shadow-casting light at the requested size. One instanced pass
-// renders each map from every plugin's depth-phase drawables and is cached per map. Geometry
+// renders each map from every plugin's depth-phase drawables and is cached per map; within it the
+// still casters' depth is kept apart (static_cache), so an animated caster costs a copy of that
+// depth and its own draw, not the whole map again. Geometry
 // plugins read both as optional reads; the shading math lives in shaders/atoll/lighting.glsl.
 #include "clusters.hpp"
 #include "shadow_fit.hpp"
@@ -19,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +89,9 @@ public:
         radius_ = host.add_float("shadow_radius", 36.0, 1e-3, 1e6, "Half-width of the covered volume.");
         near_ = host.add_float("shadow_near", 0.0, 0.0, 1e9, "Near plane, distance from the light's eye (0 = auto).");
         far_ = host.add_float("shadow_far", 0.0, 0.0, 1e9, "Far plane (0 = auto: 4 radii).");
+        static_cache_ = host.add_bool("static_cache", true,
+                                      "Keep each map's still casters' depth apart and, while a caster is animated, "
+                                      "draw only the animated ones over a copy of it; off: every caster again.");
         fit_ = host.add_parameter(atl::enum_param("shadow_fit", k_fit_modes, k_fit_manual,
                                                   "Directional shadow volumes: manual (shadow_center/radius/near/far) "
                                                   "or fitted to the casters' bounds."));
@@ -130,6 +136,11 @@ public:
         shadow.instance_count = [this] { return uint32_t(caster_count()); };
         shadow.instance_name = [this](uint32_t k) { return caster(k).name; };
         host.add_pass(shadow, [this](const atl::PassContext &ctx) { render_shadow(ctx); });
+    }
+
+    ~Lighting() override {
+        glDeleteFramebuffers(1, &still_.framebuffer);
+        glDeleteTextures(1, &still_.texture);
     }
 
 private:
@@ -398,11 +409,44 @@ private:
     }
 
     // The host attached layer ctx.instance() of shadow.maps and set the viewport to the map.
-    void render_shadow(const atl::PassContext &ctx) const {
-        const ShadowSetup s = setup(caster(ctx.instance()), &ctx.raw());
+    // With static_cache the still casters are drawn into the layer of the same index in
+    // still_'s texture when what they show changed (the light's view, their plugins' parameters),
+    // copied into the map, and the animated casters drawn over the copy: the depth test keeps
+    // the nearer of both, as one draw of every caster would.
+    void render_shadow(const atl::PassContext &ctx) {
+        const uint32_t layer = ctx.instance();
+        const ShadowSetup s = setup(caster(layer), &ctx.raw());
+        if (!host().get_bool(static_cache_) || !ctx.selects_drawables()) {
+            draw_casters(ctx, s, ATOLL_DRAWABLES_ALL, true);
+            return;
+        }
+        const GLuint map = ctx.texture("shadow.maps");
+        GLint target = 0, size = 0, layers = 0;
+        glGetTextureParameteriv(map, GL_TEXTURE_TARGET, &target);
+        glGetTextureLevelParameteriv(map, 0, GL_TEXTURE_WIDTH, &size);
+        glGetTextureLevelParameteriv(map, 0, GL_TEXTURE_DEPTH, &layers);
+        still_.resize(uint32_t(size), uint32_t(layers));
+        uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
+        const uint64_t g = ctx.drawables_generation(ATOLL_PHASE_DEPTH, ATOLL_DRAWABLES_STILL);
+        h = fnv(h, &g, sizeof g);
+        if (still_.hashes[layer] != h) {
+            glBindFramebuffer(GL_FRAMEBUFFER, still_.framebuffer);
+            glNamedFramebufferTextureLayer(still_.framebuffer, GL_DEPTH_ATTACHMENT, still_.texture, 0, GLint(layer));
+            draw_casters(ctx, s, ATOLL_DRAWABLES_STILL, true);
+            glBindFramebuffer(GL_FRAMEBUFFER, ctx.framebuffer());
+            still_.hashes[layer] = h;
+        }
+        glCopyImageSubData(still_.texture, GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(layer), map, GLenum(target), 0, 0, 0,
+                           target == GL_TEXTURE_2D_ARRAY ? GLint(layer) : 0, size, size, 1);
+        draw_casters(ctx, s, ATOLL_DRAWABLES_ANIMATED, false);
+    }
+
+    void draw_casters(const atl::PassContext &ctx, const ShadowSetup &s, uint32_t selection, bool clear) const {
         glDepthMask(GL_TRUE);
-        glClearDepth(1.0);
-        glClear(GL_DEPTH_BUFFER_BIT);
+        if (clear) {
+            glClearDepth(1.0);
+            glClear(GL_DEPTH_BUFFER_BIT);
+        }
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(s.slope_bias, 1.0f);
         atoll_camera cam;
@@ -413,7 +457,8 @@ private:
         cam.position[0] = eye.x, cam.position[1] = eye.y, cam.position[2] = eye.z;
         cam.near_plane = s.near_plane;
         cam.far_plane = s.far_plane;
-        ctx.draw_drawables(ATOLL_PHASE_DEPTH, cam);
+        if (selection == ATOLL_DRAWABLES_ALL) ctx.draw_drawables(ATOLL_PHASE_DEPTH, cam);
+        else ctx.draw_drawables(ATOLL_PHASE_DEPTH, cam, selection);
         glDisable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(0.0f, 0.0f);
     }
@@ -472,9 +517,30 @@ private:
             glNamedBufferSubData(buffer, sizeof head, GLsizeiptr(lights.size() * sizeof(Light)), lights.data());
     }
 
+    // The still casters' depth of every map (static_cache), shaped like shadow.maps' texture.
+    struct StillDepth {
+        GLuint texture = 0, framebuffer = 0;
+        uint32_t size = 0, layers = 0;
+        std::vector<std::optional<uint64_t>> hashes; // per layer: what it holds (setup, generation)
+        void resize(uint32_t n, uint32_t count) {
+            if (texture && n == size && count == layers) return;
+            glDeleteTextures(1, &texture);
+            glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &texture);
+            glTextureStorage3D(texture, 1, GL_DEPTH_COMPONENT32F, GLsizei(n), GLsizei(n), GLsizei(count));
+            if (!framebuffer) {
+                glCreateFramebuffers(1, &framebuffer);
+                glNamedFramebufferDrawBuffer(framebuffer, GL_NONE);
+                glNamedFramebufferReadBuffer(framebuffer, GL_NONE);
+            }
+            size = n, layers = count;
+            hashes.assign(count, std::nullopt);
+        }
+    };
+
     Kind kinds_[3];
     atl::Param ambient_, specular_, shininess_, map_size_, pcf_, bias_, slope_bias_, normal_offset_, center_, radius_,
-        near_, far_, fit_, clustering_;
+        near_, far_, fit_, clustering_, static_cache_;
+    StillDepth still_;
     mutable std::vector<Source> sources_;
     mutable size_t shadow_count_ = 0, ranged_count_ = 0;
     mutable uint64_t sources_generation_ = 0;

@@ -92,7 +92,8 @@ typedef struct abi_entry {
     X(atoll_param_desc, default_string) X(atoll_param_desc, enum_aliases) X(atoll_param_desc, aliases) \
     X(atoll_resource_desc, layers) X(atoll_resource_desc, get_size) X(atoll_resource_desc, user) \
     X(atoll_pass_services, buffer) X(atoll_pass_services, drawables_generation) \
-    X(atoll_pass_services, drawables_bounds) \
+    X(atoll_pass_services, drawables_bounds) X(atoll_pass_services, draw_drawables_selected) \
+    X(atoll_pass_services, drawables_generation_selected) \
     X(atoll_pass_context, instance) \
     X(atoll_pass_desc, optional_reads) X(atoll_pass_desc, enabled) X(atoll_pass_desc, instance_count) \
     X(atoll_pass_desc, instance_name) \

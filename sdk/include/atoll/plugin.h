@@ -198,6 +198,13 @@ typedef struct atoll_pass_services {
      * or a drawable declares no bounds (the host logs which one). Check struct_size first. */
     uint32_t (*drawables_bounds)(const atoll_pass_context *ctx, uint32_t phase, float bounds_min[3],
                                  float bounds_max[3]);
+    /* draw_drawables and drawables_generation over a part of the drawables of `phase`: those
+     * with or without ATOLL_DRAWABLE_ANIMATED (atoll_drawable_selection bits), e.g. a shadow map
+     * that keeps the still casters' depth apart and draws only the animated ones over a copy of
+     * it each frame. Check struct_size first. */
+    void (*draw_drawables_selected)(const atoll_pass_context *ctx, uint32_t phase, const atoll_camera *camera,
+                                    uint32_t selection);
+    uint64_t (*drawables_generation_selected)(const atoll_pass_context *ctx, uint32_t phase, uint32_t selection);
 } atoll_pass_services;
 
 struct atoll_pass_context {
@@ -279,6 +286,13 @@ typedef enum atoll_drawable_flags {
      * get_bounds returns 0 (nothing to draw now) it does not count. */
     ATOLL_DRAWABLE_ANIMATED = 1u << 0
 } atoll_drawable_flags;
+
+/* Which drawables of a phase atoll_pass_services.draw_drawables_selected draws. */
+typedef enum atoll_drawable_selection {
+    ATOLL_DRAWABLES_STILL = 1u << 0,    /* those without ATOLL_DRAWABLE_ANIMATED */
+    ATOLL_DRAWABLES_ANIMATED = 1u << 1, /* those with it */
+    ATOLL_DRAWABLES_ALL = ATOLL_DRAWABLES_STILL | ATOLL_DRAWABLES_ANIMATED
+} atoll_drawable_selection;
 
 typedef struct atoll_drawable_desc {
     uint32_t struct_size;

@@ -209,6 +209,20 @@ public:
     void draw_drawables(uint32_t phase, const atoll_camera &cam) const {
         c_->services->draw_drawables(c_, phase, &cam);
     }
+    // Whether the host can draw a part of the drawables (draw_drawables_selected and
+    // drawables_generation_selected); older hosts cannot.
+    bool selects_drawables() const {
+        const auto *s = c_->services;
+        return s->struct_size >= offsetof(atoll_pass_services, drawables_generation_selected) + sizeof(void *) &&
+               s->draw_drawables_selected && s->drawables_generation_selected;
+    }
+    // Only with selects_drawables(); `selection` is atoll_drawable_selection bits.
+    void draw_drawables(uint32_t phase, const atoll_camera &cam, uint32_t selection) const {
+        c_->services->draw_drawables_selected(c_, phase, &cam, selection);
+    }
+    uint64_t drawables_generation(uint32_t phase, uint32_t selection) const {
+        return c_->services->drawables_generation_selected(c_, phase, selection);
+    }
 
 private:
     const atoll_pass_context *c_;
