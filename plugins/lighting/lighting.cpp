@@ -39,6 +39,9 @@ enum Clustering { k_cluster_auto = 0, k_cluster_off = 1, k_cluster_on = 2 };
 // clustering=auto clusters from this many ranged lights on: where clustered shading overtakes
 // looping over every light (plugins/lighting/README.md, "Clustered shading").
 constexpr size_t k_cluster_auto_threshold = 16;
+// static_cache keeps a map's still casters apart when they draw at least one triangle per this
+// many of its texels; fewer are drawn again with the animated ones, which beats copying the map.
+constexpr uint64_t k_texels_per_cached_triangle = 256;
 // All maps together may take this much memory: 128 lights at 1024^2, or 32 at 2048^2.
 constexpr uint64_t k_shadow_budget_bytes = 512ull << 20;
 
@@ -139,6 +142,7 @@ public:
     }
 
     ~Lighting() override {
+        glDeleteQueries(1, &still_.query);
         glDeleteFramebuffers(1, &still_.framebuffer);
         glDeleteTextures(1, &still_.texture);
     }
@@ -432,9 +436,18 @@ private:
         if (still_.hashes[layer] != h) {
             glBindFramebuffer(GL_FRAMEBUFFER, still_.framebuffer);
             glNamedFramebufferTextureLayer(still_.framebuffer, GL_DEPTH_ATTACHMENT, still_.texture, 0, GLint(layer));
+            glBeginQuery(GL_PRIMITIVES_GENERATED, still_.query);
             draw_casters(ctx, s, ATOLL_DRAWABLES_STILL, true);
+            glEndQuery(GL_PRIMITIVES_GENERATED);
+            glGetQueryObjectuiv(still_.query, GL_QUERY_RESULT, &still_.primitives[layer]);
             glBindFramebuffer(GL_FRAMEBUFFER, ctx.framebuffer());
             still_.hashes[layer] = h;
+        }
+        // A few still triangles are cheaper to draw again than the map is to copy (on llvmpipe a
+        // 2048² copy costs about what drawing 10k to 20k depth-only triangles does).
+        if (uint64_t(still_.primitives[layer]) * k_texels_per_cached_triangle < uint64_t(size) * uint64_t(size)) {
+            draw_casters(ctx, s, ATOLL_DRAWABLES_ALL, true);
+            return;
         }
         glCopyImageSubData(still_.texture, GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(layer), map, GLenum(target), 0, 0, 0,
                            target == GL_TEXTURE_2D_ARRAY ? GLint(layer) : 0, size, size, 1);
@@ -519,9 +532,10 @@ private:
 
     // The still casters' depth of every map (static_cache), shaped like shadow.maps' texture.
     struct StillDepth {
-        GLuint texture = 0, framebuffer = 0;
+        GLuint texture = 0, framebuffer = 0, query = 0;
         uint32_t size = 0, layers = 0;
         std::vector<std::optional<uint64_t>> hashes; // per layer: what it holds (setup, generation)
+        std::vector<GLuint> primitives;              // per layer: the still casters' triangles
         void resize(uint32_t n, uint32_t count) {
             if (texture && n == size && count == layers) return;
             glDeleteTextures(1, &texture);
@@ -531,9 +545,11 @@ private:
                 glCreateFramebuffers(1, &framebuffer);
                 glNamedFramebufferDrawBuffer(framebuffer, GL_NONE);
                 glNamedFramebufferReadBuffer(framebuffer, GL_NONE);
+                glCreateQueries(GL_PRIMITIVES_GENERATED, 1, &query);
             }
             size = n, layers = count;
             hashes.assign(count, std::nullopt);
+            primitives.assign(count, 0);
         }
     };
 
