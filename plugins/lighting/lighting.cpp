@@ -429,25 +429,38 @@ private:
         glGetTextureParameteriv(map, GL_TEXTURE_TARGET, &target);
         glGetTextureLevelParameteriv(map, 0, GL_TEXTURE_WIDTH, &size);
         glGetTextureLevelParameteriv(map, 0, GL_TEXTURE_DEPTH, &layers);
+        // The still depth takes the maps' memory again: kept only while both fit the maps' limit.
+        if (2 * uint64_t(size) * uint64_t(size) * uint64_t(layers) * 4 > k_shadow_budget_bytes) {
+            still_.release();
+            draw_casters(ctx, s, ATOLL_DRAWABLES_ALL, true);
+            return;
+        }
         still_.resize(uint32_t(size), uint32_t(layers));
         uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
         const uint64_t g = ctx.drawables_generation(ATOLL_PHASE_DEPTH, ATOLL_DRAWABLES_STILL);
         h = fnv(h, &g, sizeof g);
+        if (still_.hashes[layer] == h && !still_.worth_copying(layer)) {
+            draw_casters(ctx, s, ATOLL_DRAWABLES_ALL, true);
+            return;
+        }
         if (still_.hashes[layer] != h) {
             glBindFramebuffer(GL_FRAMEBUFFER, still_.framebuffer);
             glNamedFramebufferTextureLayer(still_.framebuffer, GL_DEPTH_ATTACHMENT, still_.texture, 0, GLint(layer));
-            glBeginQuery(GL_PRIMITIVES_GENERATED, still_.query);
+            // Counted unless a caller already counts primitives around the frame (queries of a
+            // target do not nest); uncounted still depth is kept.
+            GLint counting = 0;
+            glGetQueryiv(GL_PRIMITIVES_GENERATED, GL_CURRENT_QUERY, &counting);
+            still_.primitives[layer] = std::nullopt;
+            if (!counting) glBeginQuery(GL_PRIMITIVES_GENERATED, still_.query);
             draw_casters(ctx, s, ATOLL_DRAWABLES_STILL, true);
-            glEndQuery(GL_PRIMITIVES_GENERATED);
-            glGetQueryObjectuiv(still_.query, GL_QUERY_RESULT, &still_.primitives[layer]);
+            if (!counting) {
+                glEndQuery(GL_PRIMITIVES_GENERATED);
+                GLuint n = 0;
+                glGetQueryObjectuiv(still_.query, GL_QUERY_RESULT, &n);
+                still_.primitives[layer] = n;
+            }
             glBindFramebuffer(GL_FRAMEBUFFER, ctx.framebuffer());
             still_.hashes[layer] = h;
-        }
-        // A few still triangles are cheaper to draw again than the map is to copy (on llvmpipe a
-        // 2048² copy costs about what drawing 10k to 20k depth-only triangles does).
-        if (uint64_t(still_.primitives[layer]) * k_texels_per_cached_triangle < uint64_t(size) * uint64_t(size)) {
-            draw_casters(ctx, s, ATOLL_DRAWABLES_ALL, true);
-            return;
         }
         glCopyImageSubData(still_.texture, GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(layer), map, GLenum(target), 0, 0, 0,
                            target == GL_TEXTURE_2D_ARRAY ? GLint(layer) : 0, size, size, 1);
@@ -534,8 +547,18 @@ private:
     struct StillDepth {
         GLuint texture = 0, framebuffer = 0, query = 0;
         uint32_t size = 0, layers = 0;
-        std::vector<std::optional<uint64_t>> hashes; // per layer: what it holds (setup, generation)
-        std::vector<GLuint> primitives;              // per layer: the still casters' triangles
+        std::vector<std::optional<uint64_t>> hashes;   // per layer: what it holds (setup, generation)
+        std::vector<std::optional<GLuint>> primitives; // per layer: the still casters' triangles
+        // A few still triangles are cheaper to draw again than the map is to copy (on llvmpipe a
+        // 2048² copy costs about what drawing 10k to 20k depth-only triangles does).
+        bool worth_copying(uint32_t layer) const {
+            const auto &n = primitives[layer];
+            return !n || uint64_t(*n) * k_texels_per_cached_triangle >= uint64_t(size) * size;
+        }
+        void release() {
+            glDeleteTextures(1, &texture);
+            texture = 0, size = 0, layers = 0;
+        }
         void resize(uint32_t n, uint32_t count) {
             if (texture && n == size && count == layers) return;
             glDeleteTextures(1, &texture);
@@ -549,7 +572,7 @@ private:
             }
             size = n, layers = count;
             hashes.assign(count, std::nullopt);
-            primitives.assign(count, 0);
+            primitives.assign(count, std::nullopt);
         }
     };
 

@@ -431,42 +431,49 @@ double changed_texels(const atl::image::Image &a, const atl::image::Image &b, ui
 // static_cache: each map's still casters (terrain, box, the still sphere) are kept apart and the
 // bobbing sphere is drawn over a copy of their depth every frame. The maps equal, texel for
 // texel, those of a host drawing every caster into each map at once (static_cache=false),
-// frame after frame, through a light that turns and a still caster that moves in between.
-// Mutations this catches (each tried): the still depth not drawn again when a still caster
-// moves (its hash without the still drawables' generation) or when the light turns (without
-// the light's view), and the animated casters not drawn over the copy.
+// frame after frame, through a light that turns and a still caster that moves in between; and
+// so they do without the terrain, where the still casters are too few triangles to be worth the
+// copy and every caster is drawn again. Mutations this catches (each tried): the still depth
+// not drawn again when a still caster moves (its hash without the still drawables' generation)
+// or when the light turns (without the light's view), and the animated casters not drawn over
+// the copy.
 TEST(LightingGLTest, AnimatedCasterIsDrawnOverTheStillCastersDepth) {
-    const std::vector<std::string> bob = {"primitives.sphere[sphere0].bob=1.5"};
-    auto cached = scene_host(bob);
-    auto every = bob;
-    every.push_back("lighting.static_cache=false");
-    auto full = scene_host(every);
-    const char *changes[] = {nullptr,
-                             nullptr,
-                             "lighting.directional_light[sun].direction=-0.4,-0.8,-0.2",
-                             nullptr,
-                             "primitives.box[box0].position=-3,7,1",
-                             nullptr};
-    std::vector<atl::image::Image> sun;
-    for (int k = 0; k < 6; ++k) {
-        if (changes[k])
-            for (auto *h : {cached.get(), full.get()}) h->apply_assignment(changes[k]);
-        const auto st = cached->render_frame(k / 60.0, k);
-        EXPECT_FALSE(find(st, "lighting.shadow[sun]")->skipped) << "frame " << k << ": the sphere bobs";
-        full->render_frame(k / 60.0, k);
-        for (uint32_t layer : {0u, 1u}) {
-            const auto a = cached->read_resource("shadow.maps", layer), b = full->read_resource("shadow.maps", layer);
-            ASSERT_EQ(a.pixels.size(), b.pixels.size());
-            size_t differ = 0;
-            for (size_t i = 0; i < a.pixels.size(); i += 4) differ += a.pixels[i] != b.pixels[i];
-            EXPECT_EQ(differ, 0u) << "frame " << k << ", map " << layer << ": texels unlike one draw of every caster";
-            if (layer == 0) sun.push_back(a);
+    for (const bool terrain : {true, false}) {
+        const std::vector<std::string> bob = {"primitives.sphere[sphere0].bob=1.5"};
+        auto cached = scene_host(bob);
+        auto every = bob;
+        every.push_back("lighting.static_cache=false");
+        auto full = scene_host(every);
+        for (auto *h : {cached.get(), full.get()}) h->set_enabled("terrain", terrain);
+        const char *changes[] = {nullptr,
+                                 nullptr,
+                                 "lighting.directional_light[sun].direction=-0.4,-0.8,-0.2",
+                                 nullptr,
+                                 "primitives.box[box0].position=-3,7,1",
+                                 nullptr};
+        std::vector<atl::image::Image> sun;
+        for (int k = 0; k < 6; ++k) {
+            if (changes[k])
+                for (auto *h : {cached.get(), full.get()}) h->apply_assignment(changes[k]);
+            const auto st = cached->render_frame(k / 60.0, k);
+            EXPECT_FALSE(find(st, "lighting.shadow[sun]")->skipped) << "frame " << k << ": the sphere bobs";
+            full->render_frame(k / 60.0, k);
+            for (uint32_t layer : {0u, 1u}) {
+                const auto a = cached->read_resource("shadow.maps", layer),
+                           b = full->read_resource("shadow.maps", layer);
+                ASSERT_EQ(a.pixels.size(), b.pixels.size());
+                size_t differ = 0;
+                for (size_t i = 0; i < a.pixels.size(); i += 4) differ += a.pixels[i] != b.pixels[i];
+                EXPECT_EQ(differ, 0u) << (terrain ? "" : "no terrain, ") << "frame " << k << ", map " << layer
+                                      << ": texels unlike one draw of every caster";
+                if (layer == 0) sun.push_back(a);
+            }
         }
+        // The sphere moved between frames, and a part of the map with it only.
+        const double moved = changed_texels(sun[0], sun[1], 1024);
+        EXPECT_GT(moved, 0.0);
+        EXPECT_LT(moved, 0.05);
     }
-    // The sphere moved between frames, and a part of the map with it only.
-    const double moved = changed_texels(sun[0], sun[1], 1024);
-    EXPECT_GT(moved, 0.0);
-    EXPECT_LT(moved, 0.05);
 }
 
 // shadow_fit=scene_bounds: the volume fitted to the casters' boxes (terrain, primitives) casts
