@@ -489,6 +489,17 @@ uint64_t svc_drawables_generation_selected(const atoll_pass_context *ctx, uint32
             continue;
         for (uint64_t v : {uint64_t(k), uint64_t(p->enabled), p->generation}) mix(v);
         if (!p->enabled) continue;
+        // A drawable that follows the view draws something new whenever the main camera moves.
+        for (const auto &d : p->drawables) {
+            if (!(d.desc.flags & ATOLL_DRAWABLE_FOLLOWS_VIEW) || !selected(d, phase, selection) || !ctx->camera)
+                continue;
+            for (const float *m : {ctx->camera->view, ctx->camera->projection})
+                for (int i = 0; i < 16; ++i) {
+                    uint32_t bits;
+                    std::memcpy(&bits, &m[i], sizeof bits);
+                    mix(bits);
+                }
+        }
         // An animated drawable draws something new whenever the time moves (a paused clock
         // keeps the cache), unless it says it draws nothing now.
         for (const auto &d : p->drawables) {

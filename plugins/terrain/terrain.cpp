@@ -147,8 +147,8 @@ public:
         // terrain is not drawn twice by terrain.draw and by that pass.
         // Two drawables, one drawing at a time: the grid, cached in shadow maps while nothing
         // changes, and the tessellated variant, whose factors follow the main camera, so a
-        // shadow map re-renders every frame it is drawn (ANIMATED) and sees the surface the
-        // camera sees (the policy's camera drives the factors in every phase).
+        // shadow map re-renders whenever that camera moves (FOLLOWS_VIEW) and sees the surface
+        // the camera sees (the policy's camera drives the factors in every phase).
         host.add_drawable(
             "terrain.mesh", ATOLL_PHASE_DEPTH,
             [this](const atoll_draw_context &dc) {
@@ -166,7 +166,7 @@ public:
                 if (!program) program = build_tessellated("shaders/depth.frag", "");
                 draw(*dc.camera, program, Mode::depth, true);
             },
-            {}, {}, ATOLL_DRAWABLE_ANIMATED,
+            {}, {}, ATOLL_DRAWABLE_FOLLOWS_VIEW,
             [this](const atoll_draw_context &, std::array<float, 3> &mn, std::array<float, 3> &mx) {
                 return bounds(mn, mx) && policy_.present();
             });

@@ -72,7 +72,7 @@ public:
             bindings_.unbind();
         });
         // Factors follow the main camera, so the caster changes whenever the view does: the
-        // shadow maps re-render each frame while the quad is drawn (ANIMATED).
+        // shadow maps re-render while the camera moves, and are kept while it stands still.
         host.add_drawable(
             "tessellation.quad", ATOLL_PHASE_DEPTH,
             [this](const atoll_draw_context &dc) {
@@ -81,7 +81,7 @@ public:
                 if (!program) program = build("shaders/depth.frag", "");
                 draw(*dc.camera, program, false);
             },
-            {}, {}, ATOLL_DRAWABLE_ANIMATED,
+            {}, {}, ATOLL_DRAWABLE_FOLLOWS_VIEW,
             [this](const atoll_draw_context &, std::array<float, 3> &mn, std::array<float, 3> &mx) {
                 return quad_bounds(mn, mx);
             });

@@ -192,3 +192,29 @@ TEST(TessellatedTerrainGLTest, GeomorphingRemovesTheLevelPops) {
     std::printf("largest RMSE between consecutive frames: %.5f without the morph, %.5f with it\n", popping, morphed);
     EXPECT_LT(morphed, 0.8 * popping);
 }
+
+// The tessellated terrain follows the main camera (ATOLL_DRAWABLE_FOLLOWS_VIEW), not the time:
+// with the camera standing still its shadow map is kept while time advances, and a camera move
+// renders it again.
+TEST(TessellatedTerrainGLTest, ShadowMapIsKeptWhileTheCameraStandsStill) {
+    const fs::path p = fs::temp_directory_path() / ("atoll-tess-still-" + std::to_string(::getpid()) + ".json");
+    std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90}, "camera": )" << k_whole
+                     << R"(, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 129,
+                     "tess_patches": 8}}, "tessellation": {"params": {"quad": false, "metric": "screen"}})"
+                     << k_sun << "}}";
+    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    host.apply_scene(atl::scene::load_scene_file(p.string()));
+    auto sun_map = [](const atl::host::FrameStats &s) -> const atl::host::PassTiming & {
+        for (const auto &t : s.passes)
+            if (t.name == "lighting.shadow[sun]") return t;
+        throw std::runtime_error("no pass lighting.shadow[sun] in the frame");
+    };
+    uint64_t frame = 0;
+    EXPECT_FALSE(sun_map(host.render_frame(0.0, frame++)).skipped) << "the first frame renders it";
+    for (int k = 1; k <= 3; ++k)
+        EXPECT_TRUE(sun_map(host.render_frame(k / 30.0, frame++)).skipped)
+            << "frame " << k << ": the camera stands still";
+    host.settings().camera.position[0] += 2.0f;
+    EXPECT_FALSE(sun_map(host.render_frame(4 / 30.0, frame++)).skipped) << "the camera moved";
+    EXPECT_TRUE(sun_map(host.render_frame(5 / 30.0, frame++)).skipped) << "and stands still again";
+}

@@ -288,7 +288,13 @@ typedef enum atoll_drawable_flags {
      * do not (an animated caster): drawables_generation of its phases then changes whenever the
      * time does, so cached passes that draw it (shadow maps) are rendered again. While its
      * get_bounds returns 0 (nothing to draw now) it does not count. */
-    ATOLL_DRAWABLE_ANIMATED = 1u << 0
+    ATOLL_DRAWABLE_ANIMATED = 1u << 0,
+    /* What draw() draws changes with the main camera (atoll_pass_context.camera: tessellation
+     * factors or a level of detail that follow the view) but not with time: drawables_generation
+     * of its phases then changes whenever that camera's view or projection does, so a shadow
+     * map of it is kept while the camera stands still. It counts among the still drawables of
+     * draw_drawables_selected. Hosts before it ignore the bit (use ANIMATED as well there). */
+    ATOLL_DRAWABLE_FOLLOWS_VIEW = 1u << 1
 } atoll_drawable_flags;
 
 /* Which drawables of a phase atoll_pass_services.draw_drawables_selected draws. */
