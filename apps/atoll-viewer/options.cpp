@@ -59,8 +59,8 @@ std::optional<int> parse_options(int argc, char **argv, Options &o) {
         ->type_name("path|pose");
     app.add_flag("--restore", o.restore, "restore the unsaved edits a crashed run left (.SCENE.journal)");
     app.add_flag("--report-items", o.report_items,
-                 "print where each Copy button is drawn and when a text entry takes the keyboard (tests click "
-                 "and type)");
+                 "print where each Copy button is drawn, when a text entry takes the keyboard and how the "
+                 "fields' labels fit the panel (tests click, type and check the layout)");
     app.add_option("--frame-delay", o.frame_delay_ms, "sleep MS after each frame, as on a slow machine (input tests)")
         ->type_name("MS");
     app.add_option("--entity-action", o.entity_actions,

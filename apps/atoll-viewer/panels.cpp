@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <set>
+#include <string>
 #include <vector>
 
 namespace atl::viewer {
@@ -41,12 +43,23 @@ ImGuiSliderFlags slider_flags(const params::ParamDecl &d) {
     return (d.flags & ATOLL_PARAM_LOG_SCALE) && d.min > 0 ? ImGuiSliderFlags_Logarithmic : 0;
 }
 
+bool g_report_items = false;
+
+// What the fields' labels did in the last frame, for --report-items: a label cut at the
+// panel's edge is a layout fault a test can see.
+struct LabelCounts {
+    int beside = 0, own_line = 0, cut = 0;
+    bool operator==(const LabelCounts &) const = default;
+};
+LabelCounts g_labels, g_labels_reported;
+std::set<std::string> g_cut_reported;
+
 // A label that does not fit left of its field at the panel's width goes on its own line above
 // a field as wide as the panel; the widget then takes `id` ("##label") as its label.
 class FieldLabel {
 public:
     // `beside` false: the label never moves (a checkbox's stands right of its box).
-    FieldLabel(const std::string &label, bool beside) : id_(label) {
+    FieldLabel(const std::string &label, bool beside) : label_(label), id_(label) {
         if (!beside) return;
         const ImGuiStyle &style = ImGui::GetStyle();
         const float room = ImGui::GetContentRegionAvail().x - ImGui::CalcItemWidth() - style.ItemInnerSpacing.x;
@@ -56,15 +69,29 @@ public:
         ImGui::PushItemWidth(-FLT_MIN);
         own_line_ = true;
     }
+    // Runs once the field is drawn: the last item is the field with its label.
     ~FieldLabel() {
         if (own_line_) ImGui::PopItemWidth();
+        if (!g_report_items) return;
+        const float edge = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+        const float past = ImGui::GetItemRectMax().x - edge;
+        if (past <= 1.0f) {
+            ++(own_line_ ? g_labels.own_line : g_labels.beside);
+            return;
+        }
+        ++g_labels.cut;
+        if (g_cut_reported.insert(label_).second) {
+            std::printf("atoll-viewer: label '%s' is cut at the panel's edge (%.0f px past it)\n", label_.c_str(),
+                        past);
+            std::fflush(stdout);
+        }
     }
     FieldLabel(const FieldLabel &) = delete;
     FieldLabel &operator=(const FieldLabel &) = delete;
     const char *id() const { return id_.c_str(); }
 
 private:
-    std::string id_;
+    std::string label_, id_;
     bool own_line_ = false;
 };
 
@@ -102,7 +129,6 @@ std::string fresh_name(const params::EntityKind &kind, const std::string &base, 
 
 const ImVec4 k_refusal(1.0f, 0.45f, 0.4f, 1.0f);
 
-bool g_report_items = false;
 std::map<std::string, std::pair<std::pair<int, int>, std::string>> g_reported; // where each was last, and its text
 
 // A refused value: under its field until the field takes one, and once in the log.
@@ -435,6 +461,7 @@ EntityAction parse_entity_action(const std::string &text) {
 
 void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<host::PassFailure> &failures,
                         std::string &error) {
+    g_labels = {};
     for (const auto *plugin : host.plugins()) {
         const std::string &id = plugin->id;
         std::vector<const host::PassFailure *> own;
@@ -481,6 +508,12 @@ void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<h
             }
         }
         ImGui::PopID();
+    }
+    if (g_report_items && !(g_labels == g_labels_reported)) {
+        g_labels_reported = g_labels;
+        std::printf("atoll-viewer: labels: %d beside their field, %d on their own line, %d cut at the panel's edge\n",
+                    g_labels.beside, g_labels.own_line, g_labels.cut);
+        std::fflush(stdout);
     }
 }
 

@@ -587,6 +587,26 @@ TEST_F(ViewerGLTest, PanelsShowFromTheFirstFrame) {
     EXPECT_GT(mean_delta(a.width - 40, 12, a.width - 12, 30), 0.05) << "no timing window on the first frame";
 }
 
+// At the main panel's default width every field of the island's plugins shows its whole label:
+// a label too long to stand beside its field goes on its own line (the island has several,
+// e.g. sky's haze_height_falloff); none runs past the panel's edge.
+TEST_F(ViewerGLTest, LabelsFitThePanel) {
+    const auto r = run_viewer(quote(k_source / "scenes/island.json") + " --frames 3 --size 640x900 --report-items");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string prefix = "atoll-viewer: labels: ";
+    const auto last = r.output.rfind(prefix);
+    ASSERT_NE(last, std::string::npos) << "no label report:\n" << r.output;
+    int beside = 0, own_line = 0, cut = -1;
+    ASSERT_EQ(std::sscanf(r.output.c_str() + last + prefix.size(),
+                          "%d beside their field, %d on their own line, %d cut", &beside, &own_line, &cut),
+              3)
+        << r.output;
+    EXPECT_EQ(cut, 0) << r.output;
+    EXPECT_EQ(r.output.find("is cut at the panel's edge"), std::string::npos) << r.output;
+    EXPECT_GT(beside, 50) << "the island's panels were not drawn:\n" << r.output;
+    EXPECT_GT(own_line, 0) << "no label needed its own line at the default width:\n" << r.output;
+}
+
 // A message in a panel is wrapped, not cut, and its Copy button puts the whole of it, the
 // file:line:column included, on the clipboard.
 TEST_F(ViewerGLTest, MessagesCanBeCopiedWhole) {
