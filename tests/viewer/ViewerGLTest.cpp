@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <csignal>
 #include <sys/wait.h>
@@ -671,6 +672,33 @@ TEST_F(ViewerGLTest, BrokenEntityNeverBreaksTheFrame) {
     EXPECT_EQ(read_text(scene), before) << "nothing written";
     const auto c = centre(shot);
     EXPECT_GT(c[0] + c[1] + c[2], 0.1f) << "the rest of the frame renders";
+}
+
+// The failure is shown under the plugin's header and under the one entity its message names
+// ('model 2', added without a file), not under the model that draws ("box", a file of its own).
+TEST_F(ViewerGLTest, BrokenEntityIsNamedUnderItsEntity) {
+    const fs::path scene = dir / "broken.json";
+    fs::copy_file(k_source / "tests/data/gltf/gltf-samples/Box/Box.gltf", dir / "Box.gltf");
+    write_text(scene, R"({
+  "atoll_scene": 1,
+  "output": {"width": 64, "height": 36},
+  "plugins": {"sky": {}, "models": {"entities": {"model": [{"name": "box", "file": "Box.gltf"}]}}}
+})");
+    const auto r =
+        run_viewer(quote(scene) + " --frames 20 --size 640x480 --report-items" + actions({"add models.model"}));
+    EXPECT_EQ(r.status, 1) << "the last frame rendered without models.draw:\n" << r.output;
+    std::set<std::string> items;
+    std::istringstream lines(r.output);
+    for (std::string line; std::getline(lines, line);) {
+        const std::string prefix = "atoll-viewer: item '";
+        if (!line.starts_with(prefix)) continue;
+        items.insert(line.substr(prefix.size(), line.find('\'', prefix.size()) - prefix.size()));
+    }
+    std::vector<std::string> under_entities;
+    for (const auto &id : items)
+        if (id.starts_with("models.model#") && id.ends_with("models.draw")) under_entities.push_back(id);
+    EXPECT_TRUE(items.count("models.draw")) << "not under the plugin's header:\n" << r.output;
+    EXPECT_EQ(under_entities.size(), 1u) << "under exactly the entity it names:\n" << r.output;
 }
 
 // The same rule in `atoll render`: a model with no file is an error by default; --keep-going
