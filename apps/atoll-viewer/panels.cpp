@@ -387,13 +387,17 @@ void show_message(const char *id, const std::string &text, const ImVec4 &colour)
     if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(text.c_str());
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("copy the whole message");
     ImGui::PopID();
+    report_item(id, text);
+}
+
+void report_item(const std::string &id, const std::string &text) {
     if (!g_report_items) return;
     const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
     const std::pair<int, int> at{static_cast<int>((lo.x + hi.x) / 2), static_cast<int>((lo.y + hi.y) / 2)};
     auto [it, fresh] = g_reported.try_emplace(id, at, text);
     if (!fresh && it->second.first == at && it->second.second == text) return;
     it->second = {at, text};
-    std::printf("atoll-viewer: item '%s' at %d,%d\n", id, at.first, at.second);
+    std::printf("atoll-viewer: item '%s' at %d,%d\n", id.c_str(), at.first, at.second);
     std::fflush(stdout);
 }
 

@@ -16,11 +16,15 @@ const atoll_widgets &widget_table();
 // A message in a panel: wrapped at the panel's width, in `colour`, with a Copy button that puts
 // the whole text on the clipboard. `id` tells its Copy button from the others.
 void show_message(const char *id, const std::string &text, const ImVec4 &colour);
-// Tests click what the panels show: with this on, each Copy button prints where it is,
+// Tests click what the panels show: with this on, each Copy button (and the wireframe
+// checkbox) prints where it is,
 // "atoll-viewer: item 'ID' at X,Y" (window pixels, its centre), when it appears, moves or its
 // message changes, and a number's text entry prints "item 'FIELD' takes the keyboard" when it
 // does, so keys are sent once they have somewhere to go.
 void report_items(bool on);
+// With report_items on: where the last item is drawn (its centre), printed when it moves or its
+// text changes, for tests that click it.
+void report_item(const std::string &id, const std::string &text = {});
 
 // What an entity panel's buttons and fields do. The panels and --entity-action (the tests'
 // way to press them) both go through perform(), so a scripted run tests the GUI's own path.

@@ -362,6 +362,7 @@ void Viewer::draw_gui() {
     ImGui::SameLine();
     if (ImGui::Button("Screenshot (F12)")) want_screenshot_ = true;
     ImGui::Checkbox("wireframe", &wireframe_);
+    report_item("wireframe");
     ImGui::SameLine();
     ImGui::Checkbox("pause time", &paused_);
     ImGui::SliderFloat("render scale", &render_scale_, 0.25f, 1.0f, "%.2f");

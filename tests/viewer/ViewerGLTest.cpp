@@ -608,6 +608,56 @@ TEST_F(ViewerGLTest, LabelsFitThePanel) {
     EXPECT_GT(own_line, 0) << "no label needed its own line at the default width:\n" << r.output;
 }
 
+// The panel's wireframe checkbox, clicked as a user does, turns the model and the water into
+// lines (every drawable follows it, not only the terrain); the sky behind them stays as it was.
+TEST_F(ViewerGLTest, WireframeCheckboxCoversModelsAndWater) {
+    const fs::path scene = dir / "wire.json";
+    fs::copy_file(k_source / "tests/data/gltf/gltf-samples/Box/Box.gltf", dir / "Box.gltf");
+    write_text(scene, R"({
+  "atoll_scene": 1,
+  "output": {"width": 1000, "height": 600},
+  "camera": {"position": [0, 1.2, 2.6], "target": [0, 0, 0], "fov_y_degrees": 60},
+  "plugins": {"sky": {}, "water": {"params": {"level": -0.8, "size": 40}},
+              "models": {"entities": {"model": [{"name": "box", "file": "Box.gltf"}]}}}
+})");
+    auto shoot = [&](const std::string &name, bool click) {
+        const fs::path shot = dir / name;
+        XInput x;
+        bool found = false, clicked = false;
+        const auto r =
+            run_viewer(quote(scene) + " --frames 20 --frame-delay 10 --report-items --screenshot " + quote(shot),
+                       [&](const std::string &line) {
+                           if (!found) found = x.find("atoll-viewer: " + scene.string());
+                           int cx = 0, cy = 0;
+                           if (found && click && !clicked &&
+                               std::sscanf(line.c_str(), "atoll-viewer: item 'wireframe' at %d,%d", &cx, &cy) == 2) {
+                               x.move(cx, cy);
+                               x.button(1, true, cx, cy);
+                               x.button(1, false, cx, cy);
+                               clicked = true;
+                           }
+                       });
+        EXPECT_EQ(r.status, 0) << r.output;
+        EXPECT_EQ(clicked, click) << r.output;
+        return atl::image::read_image(shot.string());
+    };
+    const auto solid = shoot("solid.png", false), wire = shoot("wire.png", true);
+    ASSERT_EQ(solid.width, wire.width);
+    auto delta = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
+        double sum = 0;
+        for (uint32_t y = y0; y < y1; ++y)
+            for (uint32_t x = x0; x < x1; ++x)
+                for (int c = 0; c < 3; ++c) sum += std::abs(solid.at(x, y)[c] - wire.at(x, y)[c]);
+        return sum / (3.0 * (x1 - x0) * (y1 - y0));
+    };
+    // Right of the main panel (440 pixels wide at x 10): the box at the centre, water below it.
+    const double box = delta(470, 250, 530, 330), water = delta(600, 520, 990, 590), sky = delta(600, 60, 990, 120);
+    std::printf("mean change: box %.3f, water %.3f, sky %.3f\n", box, water, sky);
+    EXPECT_GT(box, 0.05) << "the model stayed solid";
+    EXPECT_GT(water, 0.02) << "the water stayed solid";
+    EXPECT_LT(sky, 0.01) << "the sky changed";
+}
+
 // A message in a panel is wrapped, not cut, and its Copy button puts the whole of it, the
 // file:line:column included, on the clipboard.
 TEST_F(ViewerGLTest, MessagesCanBeCopiedWhole) {
