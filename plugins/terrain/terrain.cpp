@@ -1,17 +1,19 @@
 // Terrain: a grid displaced by a heightmap the host's image service reads, normals baked on
 // the GPU by the shared height-field GLSL, shaded sand to grass to rock under a default sun.
 #include "heightmap.hpp"
+#include "atoll/gl.hpp"
 #include "atoll/lighting.hpp"
+#include "atoll/settings.hpp"
 #include "atoll/tessellation.hpp"
-
-#include "atoll/plugin.hpp"
-
-#include <glad/gl.h>
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include <array>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 namespace {
 
@@ -37,6 +39,115 @@ std::string heightmap_path(const std::string &name) {
     return "scene:" + name;
 }
 
+struct Config {
+    std::string heightmap;
+    Encoding encoding;
+    uint32_t channel;
+    double nodata;
+    int mesh_resolution, shadow_caster_step;
+    double world_size, height_scale;
+    int normal_method, normal_stage;
+    uint32_t analytic_size;
+    int analytic_bits;
+    bool rebake_every_frame;
+    double sand_level, blend;
+    std::array<float, 3> sun_direction, sun_color, ambient_color;
+    int tess_patches;
+    double lod_morph;
+    bool wireframe;
+};
+
+std::vector<atl::Setting<Config>> settings() {
+    static const double resolutions[] = {65, 129, 257, 513}; // the reference, 1025, is measured anyway
+    static const double caster_steps[] = {2, 4};             // the reference, 1, is measured anyway
+    // analytic is left out of the methods swept: it exists only for heightmap analytic.
+    static const double methods[] = {0, 1, 2};
+    static const double stages[] = {0, 1};
+    namespace lit = atl::lighting;
+    return {
+        atl::setting(
+            &Config::heightmap,
+            atl::string_param(
+                "heightmap", k_island,
+                "island (or empty): the generated island; analytic: the test field; else an image file relative to the "
+                "scene's folder (any format, found by content; ./island for a file named island).")),
+        atl::setting(
+            &Config::encoding,
+            atl::enum_param("encoding", k_encodings, 0,
+                            "greyscale: one channel; terrain_rgb: h = (R*65536 + G*256 + B)*0.1 - 10000 metres.")),
+        atl::setting(&Config::channel,
+                     atl::int_param("channel", 0, 0, 3, "Channel holding heights (greyscale encoding).")),
+        atl::setting(&Config::nodata, atl::float_param("nodata", -32768.0, -1e30, 1e30,
+                                                       "Height value marking voids; filled, never used.")),
+        atl::setting(&Config::mesh_resolution,
+                     atl::quality_knob(
+                         atl::int_param("mesh_resolution", 257, 2, 2049,
+                                        "Grid vertices per side (one per texel when equal to the heightmap's size)."),
+                         1025, resolutions)),
+        atl::setting(
+            &Config::shadow_caster_step,
+            atl::quality_knob(
+                atl::int_param(
+                    "shadow_caster_step", 1, 1, 64,
+                    "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other one (a quarter of "
+                    "the triangles), 4 every fourth. The grid only: the tessellated variant casts as it is drawn."),
+                1, caster_steps)),
+        atl::setting(&Config::world_size,
+                     atl::float_param("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.")),
+        atl::setting(&Config::height_scale,
+                     atl::float_param("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.")),
+        atl::setting(
+            &Config::normal_method,
+            atl::quality_knob(
+                atl::enum_param(
+                    "normal_method", k_methods, 1,
+                    "cross_products: the mean of four cross products towards the neighbours, clamp-to-edge (the "
+                    "reference scene's); central: central differences, one-sided at borders; central_clamp: "
+                    "clamp-to-edge borders; analytic: exact (heightmap analytic only; the error reference).",
+                    k_method_aliases),
+                1, methods)),
+        atl::setting(&Config::normal_stage,
+                     atl::quality_knob(atl::enum_param("normal_stage", k_stages, 0,
+                                                       "vertex: normals baked per texel, interpolated between grid "
+                                                       "vertices; fragment: computed per fragment from the heights."),
+                                       1, stages)),
+        atl::setting(&Config::analytic_size,
+                     atl::int_param("analytic_size", 513, 1, 8192, "Texels per side of heightmap analytic.")),
+        atl::setting(
+            &Config::analytic_bits,
+            atl::int_param(
+                "analytic_bits", 16, 0, 16,
+                "Quantisation of heightmap analytic, like an integer image of that many bits; 0 keeps 32-bit floats.")),
+        atl::setting(&Config::rebake_every_frame,
+                     atl::bool_param("rebake_every_frame", false,
+                                     "Bake the vertex-stage normals every frame, not once per change, so a sweep's GPU "
+                                     "time includes their cost (measurement only).")),
+        atl::setting(&Config::sand_level,
+                     atl::float_param("sand_level", 0.12, 0.0, 1.0, "Height fraction where sand turns to grass.")),
+        atl::setting(&Config::blend,
+                     atl::float_param("blend", 0.04, 0.0, 0.5, "Half-width of the sand-to-grass transition.")),
+        atl::setting(&Config::sun_direction,
+                     atl::vec3_param("sun_direction", ATOLL_PARAM_DIRECTION, lit::k_default_sun_direction, 0, 0,
+                                     "Towards the default sun (used when no lighting plugin is loaded).",
+                                     ATOLL_PARAM_NO_RANGE)),
+        atl::setting(&Config::sun_color,
+                     atl::vec3_param("sun_color", ATOLL_PARAM_COLOR, lit::k_default_sun_color, 0, 64, "Sun colour.")),
+        atl::setting(&Config::ambient_color, atl::vec3_param("ambient_color", ATOLL_PARAM_COLOR, lit::k_default_ambient,
+                                                             0, 64, "Sky fill light.")),
+        atl::setting(&Config::tess_patches,
+                     atl::int_param("tess_patches", 32, 1, 1024,
+                                    "Patches per side of the tessellated variant (drawn instead of the grid while a "
+                                    "tessellation plugin offers its policy).")),
+        atl::setting(&Config::lod_morph,
+                     atl::float_param("lod_morph", 0.3, 0.0, 1.0,
+                                      "Geomorphing of the tessellated variant under the policy's integer partition: "
+                                      "levels are powers of two and vertices morph towards the next coarser level over "
+                                      "this last part of each level's range (0: no morph, the levels pop).")),
+        atl::setting(&Config::wireframe,
+                     atl::bool_param("wireframe", false, "Draw the triangles' edges (either variant).")),
+    };
+}
+
 class Terrain final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
@@ -50,68 +161,8 @@ public:
                 {"terrain"}};
     }
 
-    explicit Terrain(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("cannot load OpenGL functions through the host");
-        heightmap_ = host.add_string("heightmap", k_island,
-                                     "island (or empty): the generated island; analytic: "
-                                     "the test field; else an image file relative to the scene's folder "
-                                     "(any format, found by content; ./island for a file named island).");
-        encoding_ = add_enum("encoding", k_encodings, 0,
-                             "greyscale: one channel; terrain_rgb: "
-                             "h = (R*65536 + G*256 + B)*0.1 - 10000 metres.");
-        channel_ = host.add_int("channel", 0, 0, 3, "Channel holding heights (greyscale encoding).");
-        nodata_ = host.add_float("nodata", -32768.0, -1e30, 1e30, "Height value marking voids; filled, never used.");
-        {
-            static const double sweep[] = {65, 129, 257, 513}; // the reference, 1025, is measured anyway
-            resolution_ = host.add_parameter(atl::quality_knob(
-                atl::int_param("mesh_resolution", 257, 2, 2049,
-                               "Grid vertices per side (one per texel when equal to the heightmap's size)."),
-                1025, sweep));
-        }
-        {
-            static const double sweep[] = {2, 4}; // the reference, 1, is measured anyway
-            caster_step_ = host.add_parameter(atl::quality_knob(
-                atl::int_param("shadow_caster_step", 1, 1, 64,
-                               "Grid step of the terrain as shadow maps see it: 1 every vertex, 2 every other "
-                               "one (a quarter of the triangles), 4 every fourth. The grid only: the "
-                               "tessellated variant casts as it is drawn."),
-                1, sweep));
-        }
-        world_size_ = host.add_float("world_size", 64.0, 0.0, 1e6, "Width and depth of the terrain, world units.");
-        height_scale_ = host.add_float("height_scale", 8.0, 0.0, 1e6, "World height of the top of the height range.");
-        // analytic is left out of the default sweep: it exists only for heightmap analytic.
-        method_ = add_enum("normal_method", k_methods, 1,
-                           "cross_products: the mean of four cross products "
-                           "towards the neighbours, clamp-to-edge (the reference scene's); central: central "
-                           "differences, one-sided at borders; central_clamp: clamp-to-edge borders; "
-                           "analytic: exact (heightmap analytic only; the error reference).",
-                           ATOLL_PARAM_QUALITY_KNOB, 1, 3, k_method_aliases);
-        stage_ = add_enum("normal_stage", k_stages, 0,
-                          "vertex: normals baked per texel, interpolated "
-                          "between grid vertices; fragment: computed per fragment from the heights.",
-                          ATOLL_PARAM_QUALITY_KNOB, 1, 2);
-        analytic_size_ = host.add_int("analytic_size", 513, 1, 8192, "Texels per side of heightmap analytic.");
-        analytic_bits_ = host.add_int("analytic_bits", 16, 0, 16,
-                                      "Quantisation of heightmap analytic, like an "
-                                      "integer image of that many bits; 0 keeps 32-bit floats.");
-        rebake_ = host.add_bool("rebake_every_frame", false,
-                                "Bake the vertex-stage normals every frame, not once "
-                                "per change, so a sweep's GPU time includes their cost (measurement only).");
-        sand_level_ = host.add_float("sand_level", 0.12, 0.0, 1.0, "Height fraction where sand turns to grass.");
-        blend_ = host.add_float("blend", 0.04, 0.0, 0.5, "Half-width of the sand-to-grass transition.");
-        sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
-                             "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
-        sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Sun colour.");
-        ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Sky fill light.");
-        patches_ = host.add_int("tess_patches", 32, 1, 1024,
-                                "Patches per side of the tessellated variant (drawn "
-                                "instead of the grid while a tessellation plugin offers its policy).");
-        morph_ = host.add_float("lod_morph", 0.3, 0.0, 1.0,
-                                "Geomorphing of the tessellated variant under the policy's integer partition: "
-                                "levels are powers of two and vertices morph towards the next coarser level "
-                                "over this last part of each level's range (0: no morph, the levels pop).");
-        wireframe_ = host.add_bool("wireframe", false, "Draw the triangles' edges (either variant).");
+    explicit Terrain(atl::Host &host) : Plugin(host), settings_(host, settings()) {
+        atl::load_gl(host);
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/terrain.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         normal_program_ = host.build_program({{ATOLL_STAGE_COMPUTE, "shaders/normals.comp"}});
@@ -269,82 +320,47 @@ private:
 
     // The lit shading's uniforms: the eye and the default sun's, used when no lighting plugin is.
     void set_shading(GLuint program, const atoll_camera &cam) {
-        auto &h = host();
+        const Config &c = settings_.get();
         auto loc = [&](const char *name) { return glGetUniformLocation(program, name); };
         glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
-        auto set3 = [&](const char *name, atl::Param p) {
-            const auto v = h.get_vec3(p);
+        auto set3 = [&](const char *name, const std::array<float, 3> &v) {
             glProgramUniform3f(program, loc(name), v[0], v[1], v[2]);
         };
-        set3("u_to_light", sun_);
-        set3("u_light_color", sun_color_);
-        set3("u_ambient", ambient_);
-        glProgramUniform1f(program, loc("u_sand_level"), float(h.get_float(sand_level_)));
-        glProgramUniform1f(program, loc("u_blend"), float(h.get_float(blend_)));
-    }
-
-    // A quality knob sweeps the first `sweep_count` choices by default.
-    atl::Param add_enum(const char *name, const char *const *names, int def, const char *description,
-                        uint32_t flags = 0, int reference = -1, uint32_t sweep_count = 0,
-                        const char *const *aliases = nullptr) {
-        static const double sweep[] = {0, 1, 2, 3};
-        auto d = atl::desc<atoll_param_desc>();
-        if (reference >= 0) {
-            d.reference_value.i = reference;
-            d.sweep_values = sweep;
-            d.sweep_count = sweep_count;
-        }
-        d.name = name;
-        d.type = ATOLL_PARAM_ENUM;
-        d.default_value.i = def;
-        d.enum_names = names;
-        d.enum_aliases = aliases;
-        d.description = description;
-        d.flags = flags;
-        return host().add_parameter(d);
+        set3("u_to_light", c.sun_direction);
+        set3("u_light_color", c.sun_color);
+        set3("u_ambient", c.ambient_color);
+        glProgramUniform1f(program, loc("u_sand_level"), float(c.sand_level));
+        glProgramUniform1f(program, loc("u_blend"), float(c.blend));
     }
 
     // Brings GPU state up to date with the parameters; each stage only when its inputs changed.
     void update() {
-        auto &h = host();
-        const uint64_t generation = h.params_generation();
+        const uint64_t generation = settings_.generation();
         if (generation == generation_) return;
-        const std::string source = h.get_string(heightmap_);
-        const bool analytic = source == k_analytic;
-        const int method = static_cast<int>(h.get_int(method_));
-        if (method == k_analytic_method && !analytic)
+        const Config &c = settings_.get();
+        const bool analytic = c.heightmap == k_analytic;
+        if (c.normal_method == k_analytic_method && !analytic)
             throw atl::Error(
                 "normal_method analytic is exact only for heightmap analytic (the test field it "
                 "differentiates), but heightmap is '" +
-                source + "'; set normal_method to cross_products, central or central_clamp, or heightmap to analytic");
-        std::ostringstream source_key;
-        if (analytic) {
-            source_key << "analytic|" << h.get_int(analytic_size_) << '|' << h.get_int(analytic_bits_);
-        } else {
-            source_key << heightmap_path(source) << '|' << h.get_int(encoding_) << '|' << h.get_int(channel_) << '|'
-                       << h.get_float(nodata_);
+                c.heightmap +
+                "'; set normal_method to cross_products, central or central_clamp, or heightmap to analytic");
+        // Only the parameters the heights come from: those of the other source stay out.
+        const Source source = analytic ? Source{k_analytic, {}, 0, 0.0, c.analytic_size, c.analytic_bits}
+                                       : Source{heightmap_path(c.heightmap), c.encoding, c.channel, c.nodata, 0, 0};
+        if (source != loaded_) {
+            loaded_.reset(); // stays empty if loading throws, so the next frame retries
+            if (analytic) load_analytic(c.analytic_size, c.analytic_bits);
+            else load(heightmap_path(c.heightmap), c.encoding, c.channel, c.nodata);
+            loaded_ = source;
+            baked_.reset();
         }
-        if (source_key.str() != source_key_) {
-            source_key_.clear(); // stays clear if loading throws, so the next frame retries
-            if (analytic)
-                load_analytic(static_cast<uint32_t>(h.get_int(analytic_size_)),
-                              static_cast<int>(h.get_int(analytic_bits_)));
-            else
-                load(heightmap_path(source), static_cast<Encoding>(h.get_int(encoding_)),
-                     static_cast<uint32_t>(h.get_int(channel_)), h.get_float(nodata_));
-            source_key_ = source_key.str();
-            bake_key_.clear();
+        const float world = float(c.world_size), scale = float(c.height_scale);
+        if (const Bake inputs{world, scale, c.normal_method}; inputs != baked_) {
+            bake(world, scale, c.normal_method);
+            baked_ = inputs;
         }
-        const float world = static_cast<float>(h.get_float(world_size_));
-        const float scale = static_cast<float>(h.get_float(height_scale_));
-        std::ostringstream bake_key;
-        bake_key << world << '|' << scale << '|' << method;
-        if (bake_key.str() != bake_key_) {
-            bake(world, scale, method);
-            bake_key_ = bake_key.str();
-        }
-        const int grid = static_cast<int>(h.get_int(resolution_));
-        if (grid != grid_) build_grid(grid);
+        if (c.mesh_resolution != grid_) build_grid(c.mesh_resolution);
         generation_ = generation; // only once everything succeeded: a failure retries next frame
     }
 
@@ -449,20 +465,21 @@ private:
 
     // The grid shadow maps draw: every step-th vertex of the mesh grid (its corners kept, so the
     // caster covers the same square), from the same heights texture.
-    int caster_grid() const { return std::max(2, (grid_ - 1) / int(host().get_int(caster_step_)) + 1); }
+    int caster_grid() const { return std::max(2, (grid_ - 1) / settings_.get().shadow_caster_step + 1); }
 
-    bool fragment_stage() const { return host().get_int(stage_) == 1; }
+    bool fragment_stage() const { return settings_.get().normal_stage == 1; }
     uint32_t partition() const { return std::min<uint32_t>(policy_.data().header.z, 2u); }
     // The policy's partition mode, or 3: the integer one geomorphed (shaders/morph.glsl). The
     // fractional modes already move vertices continuously as factors change.
-    bool morphing() const { return partition() == atl::tessellation::k_integer && host().get_float(morph_) > 0.0; }
+    bool morphing() const { return partition() == atl::tessellation::k_integer && settings_.get().lod_morph > 0.0; }
     uint32_t tess_variant() const { return morphing() ? 3u : partition(); }
 
     // Heights are normalised to [0, 1] and scaled by height_scale, so the box is exact in x and
     // z and conservative in y (for shadow volumes fitted to the casters).
     bool bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) const {
-        const float w = 0.5f * float(host().get_float(world_size_));
-        const float top = float(host().get_float(height_scale_));
+        const Config &c = settings_.get();
+        const float w = 0.5f * float(c.world_size);
+        const float top = float(c.height_scale);
         mn = {-w, 0.0f, -w}, mx = {w, top, w};
         return w > 0.0f;
     }
@@ -486,10 +503,10 @@ private:
 
     void draw(const atoll_camera &cam, GLuint program, Mode mode, bool tessellated = false) {
         update();
-        auto &h = host();
+        const Config &c = settings_.get();
         // The depth phase needs no normals; only a draw that reads the baked ones re-bakes.
-        if (mode != Mode::depth && !fragment_stage() && h.get_bool(rebake_))
-            bake(float(h.get_float(world_size_)), float(h.get_float(height_scale_)), int(h.get_int(method_)));
+        if (mode != Mode::depth && !fragment_stage() && c.rebake_every_frame)
+            bake(float(c.world_size), float(c.height_scale), c.normal_method);
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
         auto loc = [&](const char *name) { return glGetUniformLocation(program, name); };
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
@@ -508,14 +525,14 @@ private:
             count = caster_count_;
         }
         glProgramUniform1i(program, loc("u_grid"), grid);
-        glProgramUniform1f(program, loc("u_world_size"), float(h.get_float(world_size_)));
-        glProgramUniform1f(program, loc("u_height_scale"), float(h.get_float(height_scale_)));
+        glProgramUniform1f(program, loc("u_world_size"), float(c.world_size));
+        glProgramUniform1f(program, loc("u_height_scale"), float(c.height_scale));
         glProgramUniform1i(program, loc("u_plan"), mode == Mode::normals);
-        glProgramUniform1i(program, loc("u_method"), int(h.get_int(method_)));
-        const int patches = int(h.get_int(patches_));
+        glProgramUniform1i(program, loc("u_method"), c.normal_method);
+        const int patches = c.tess_patches;
         if (tessellated) {
             glProgramUniform1i(program, loc("u_patches"), patches);
-            glProgramUniform1f(program, loc("u_morph_region"), float(h.get_float(morph_)));
+            glProgramUniform1f(program, loc("u_morph_region"), float(c.lod_morph));
         }
         glUseProgram(program);
         glBindTextureUnit(0, heights_tex_);
@@ -527,7 +544,7 @@ private:
         glDepthMask(GL_TRUE);
         glDisable(GL_CULL_FACE); // seen from below at grazing angles the skirt-less edge stays closed
         glBindVertexArray(vao);
-        const bool wire = mode == Mode::lit && h.get_bool(wireframe_);
+        const bool wire = mode == Mode::lit && c.wireframe;
         // The polygon mode is left as found: the viewer's wireframe sets it for the whole frame.
         GLint found_mode[2] = {GL_FILL, GL_FILL};
         glGetIntegerv(GL_POLYGON_MODE, found_mode);
@@ -544,9 +561,11 @@ private:
         glUseProgram(0);
     }
 
-    atl::Param heightmap_, encoding_, channel_, nodata_, resolution_, caster_step_, world_size_, height_scale_, method_,
-        stage_, analytic_size_, analytic_bits_, rebake_, sand_level_, blend_, sun_, sun_color_, ambient_, patches_,
-        morph_, wireframe_;
+    // What the heights texture and the baked normals were made from: each is redone only when
+    // its own inputs change, not on every change of the parameters.
+    using Source = std::tuple<std::string, Encoding, uint32_t, double, uint32_t, int>;
+    using Bake = std::tuple<float, float, int>;
+    mutable atl::Settings<Config> settings_; // read by the const queries the drawables ask
     GLuint depth_program_ = 0, normal_program_ = 0, vao_ = 0, indices_ = 0;
     GLuint normals_out_programs_[2] = {}; // by fragment_stage()
     GLuint heights_tex_ = 0, normals_tex_ = 0;
@@ -556,8 +575,9 @@ private:
     GLuint caster_vao_ = 0, caster_indices_ = 0; // the shadow maps' grid (shadow_caster_step > 1)
     int caster_grid_ = 0;
     GLsizei caster_count_ = 0;
-    uint64_t generation_ = 0;
-    std::string source_key_, bake_key_;
+    uint64_t generation_ = 0; // settings_'s generation the GPU state was last brought up to
+    std::optional<Source> loaded_;
+    std::optional<Bake> baked_;
     GLuint surface_[2] = {};          // by fragment_stage()
     GLuint tess_surface_[2][4] = {};  // by fragment_stage() and tess_variant() (a layout qualifier, the morph)
     atl::lighting::Variants resolve_; // by the lighting's configuration
