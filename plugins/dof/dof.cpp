@@ -4,9 +4,8 @@
 // window-depth difference (depth_blend), and a thin lens's circle of confusion on linear depth.
 // The blur is a separable Gaussian gathered per pixel, at full or half resolution, with discrete
 // or bilinear taps.
-#include "atoll/plugin.hpp"
-
-#include <glad/gl.h>
+#include "atoll/gl.hpp"
+#include "atoll/settings.hpp"
 
 #include "atoll/glsl.hpp"
 #define ATOLL_FN inline
@@ -20,6 +19,7 @@ namespace atl::glsl {
 #include <cstring>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -29,6 +29,67 @@ const char *const k_blend_scale_aliases[] = {"seed_scale", nullptr};
 const char *const k_resolutions[] = {"full", "half", nullptr};
 const char *const k_taps[] = {"discrete", "bilinear", nullptr};
 enum Mode { k_depth_blend = 0, k_thin_lens = 1 };
+const double k_second_choice[] = {1}; // what sweeping a two-choice knob measures against the first
+
+struct Lens {
+    int mode;
+    double sigma, focus_u, focus_v, blend_scale, aperture_mm, focal_length_mm, focus_distance;
+    bool autofocus;
+    double autofocus_time;
+    int resolution, taps;
+};
+
+atoll_param_desc knob(const char *name, const char *const *names, const char *description) {
+    return atl::quality_knob(atl::enum_param(name, names, 0, description), 0, k_second_choice);
+}
+
+std::vector<atl::Setting<Lens>> settings() {
+    return {
+        atl::setting(
+            &Lens::mode,
+            atl::enum_param(
+                "mode", k_modes, k_thin_lens,
+                "depth_blend: blend sharp and blurred by |focus depth - depth| * blend_scale on window depth; "
+                "thin_lens: circle of confusion from aperture, focal length and focus distance on linear depth.",
+                k_mode_aliases)),
+        atl::setting(&Lens::sigma,
+                     atl::float_param(
+                         "sigma", 6.0, 0.0, 1000.0,
+                         "depth_blend: the Gaussian's sigma in output pixels; thin_lens: the largest sigma drawn.")),
+        atl::setting(&Lens::focus_u,
+                     atl::float_param("focus_u", 0.5, 0.0, 1.0,
+                                      "Where focus is measured (depth_blend, autofocus): 0 left edge, 1 right edge.")),
+        atl::setting(
+            &Lens::focus_v,
+            atl::float_param(
+                "focus_v", 0.5, 0.0, 1.0,
+                "Where focus is measured: 0 bottom edge, 1 top edge (the reference scene used 1, usually sky).")),
+        atl::setting(&Lens::blend_scale,
+                     atl::renamed_from(atl::float_param("blend_scale", 300.0, 0.0, 1e6,
+                                                        "depth_blend: factor on the window-depth difference."),
+                                       k_blend_scale_aliases)),
+        atl::setting(
+            &Lens::aperture_mm,
+            atl::float_param("aperture_mm", 25.0, 0.0, 10000.0,
+                             "thin_lens: aperture diameter in millimetres (focal length / f-number); 0 is a pinhole.")),
+        atl::setting(&Lens::focal_length_mm, atl::float_param("focal_length_mm", 50.0, 1.0, 10000.0,
+                                                              "thin_lens: focal length in millimetres.")),
+        atl::setting(&Lens::focus_distance,
+                     atl::float_param("focus_distance", 10.0, 0.001, 1e7,
+                                      "thin_lens: distance in focus, metres (unless autofocus).")),
+        atl::setting(&Lens::autofocus,
+                     atl::bool_param("autofocus", false,
+                                     "thin_lens: focus on the depth at (focus_u, focus_v), smoothed over time.")),
+        atl::setting(&Lens::autofocus_time,
+                     atl::float_param("autofocus_time", 0.25, 0.0, 60.0,
+                                      "Time constant of the autofocus in seconds; 0 jumps at once.")),
+        atl::setting(&Lens::resolution,
+                     knob("resolution", k_resolutions,
+                          "Resolution of the blur: full, or half (a quarter of the pixels, upsampled).")),
+        atl::setting(&Lens::taps,
+                     knob("taps", k_taps, "discrete: one fetch per tap; bilinear: two taps per linear fetch.")),
+    };
+}
 
 class DepthOfField final : public atl::Plugin {
 public:
@@ -43,39 +104,8 @@ public:
                 {"dof"}};
     }
 
-    explicit DepthOfField(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("cannot load OpenGL functions through the host");
-        mode_ = host.add_parameter(atl::enum_param(
-            "mode", k_modes, k_thin_lens,
-            "depth_blend: blend sharp and blurred by |focus depth - depth| * blend_scale on window depth; "
-            "thin_lens: circle of confusion from aperture, focal length and focus distance on linear depth.",
-            k_mode_aliases));
-        sigma_ =
-            host.add_float("sigma", 6.0, 0.0, 1000.0,
-                           "depth_blend: the Gaussian's sigma in output pixels; thin_lens: the largest sigma drawn.");
-        focus_u_ = host.add_float("focus_u", 0.5, 0.0, 1.0,
-                                  "Where focus is measured (depth_blend, autofocus): 0 left edge, 1 right edge.");
-        focus_v_ = host.add_float(
-            "focus_v", 0.5, 0.0, 1.0,
-            "Where focus is measured: 0 bottom edge, 1 top edge (the reference scene used 1, usually sky).");
-        blend_scale_ = host.add_parameter(atl::renamed_from(
-            atl::float_param("blend_scale", 300.0, 0.0, 1e6, "depth_blend: factor on the window-depth difference."),
-            k_blend_scale_aliases));
-        aperture_ =
-            host.add_float("aperture_mm", 25.0, 0.0, 10000.0,
-                           "thin_lens: aperture diameter in millimetres (focal length / f-number); 0 is a pinhole.");
-        focal_ = host.add_float("focal_length_mm", 50.0, 1.0, 10000.0, "thin_lens: focal length in millimetres.");
-        focus_distance_ = host.add_float("focus_distance", 10.0, 0.001, 1e7,
-                                         "thin_lens: distance in focus, metres (unless autofocus).");
-        autofocus_ = host.add_bool("autofocus", false,
-                                   "thin_lens: focus on the depth at (focus_u, focus_v), smoothed over time.");
-        autofocus_time_ = host.add_float("autofocus_time", 0.25, 0.0, 60.0,
-                                         "Time constant of the autofocus in seconds; 0 jumps at once.");
-        resolution_ = add_knob("resolution", k_resolutions,
-                               "Resolution of the blur: full, or half (a quarter of the pixels, upsampled).");
-        taps_ = add_knob("taps", k_taps, "discrete: one fetch per tap; bilinear: two taps per linear fetch.");
-
+    explicit DepthOfField(atl::Host &host) : Plugin(host), lens_(host, settings()) {
+        atl::load_gl(host);
         glCreateVertexArrays(1, &vao_);
 
         host.add_resource("dof.coc", ATOLL_FORMAT_RGBA16F);
@@ -118,25 +148,20 @@ public:
     }
 
 private:
-    atl::Param add_knob(const char *name, const char *const *names, const char *description) {
-        static const double k_second[] = {1};
-        return host().add_parameter(atl::quality_knob(atl::enum_param(name, names, 0, description), 0, k_second));
-    }
-
     // Whether any pixel can be blurred: a zero sigma or a pinhole leaves the blur passes out of
     // the frame graph, and the composite copies the sharp image.
     bool blurs() const {
-        if (host().get_float(sigma_) <= 0.0) return false;
-        return host().get_int(mode_) == k_depth_blend ? host().get_float(blend_scale_) > 0.0
-                                                      : host().get_float(aperture_) > 0.0;
+        const Lens &s = lens_.get();
+        if (s.sigma <= 0.0) return false;
+        return s.mode == k_depth_blend ? s.blend_scale > 0.0 : s.aperture_mm > 0.0;
     }
-    bool half() const { return host().get_int(resolution_) == 1; }
+    bool half() const { return lens_.get().resolution == 1; }
 
     // A full-screen program with the mode compiled in (llvmpipe runs both sides of a branch on
     // a uniform: the composite paid for the depth blend in thin-lens mode), built on first use,
     // so a scene compiles only the mode and resolution it draws.
     GLuint program(const char *fragment, const char *extra = "") {
-        const std::string defines = "#define DOF_MODE " + std::to_string(host().get_int(mode_)) + "\n" + extra;
+        const std::string defines = "#define DOF_MODE " + std::to_string(lens_.get().mode) + "\n" + extra;
         GLuint &p = programs_[fragment + defines];
         if (!p)
             p = host().build_program(
@@ -154,8 +179,9 @@ private:
     // Focus distance for this frame: the parameter, or the depth under the focus point eased
     // towards with time constant autofocus_time. One texel read back per frame.
     void update_focus(const atl::PassContext &ctx) {
-        if (!host().get_bool(autofocus_)) {
-            focus_ = static_cast<float>(host().get_float(focus_distance_));
+        const Lens &s = lens_.get();
+        if (!s.autofocus) {
+            focus_ = static_cast<float>(s.focus_distance);
             have_focus_ = false; // autofocus, once on, starts from the depth it finds
             return;
         }
@@ -164,13 +190,13 @@ private:
         const atoll_camera &cam = ctx.camera();
         const uint32_t depth = ctx.texture("scene.depth");
         const uint32_t w = ctx.raw().output_width, h = ctx.raw().output_height;
-        const auto x = static_cast<GLint>(std::min<double>(w - 1, std::floor(host().get_float(focus_u_) * w)));
-        const auto y = static_cast<GLint>(std::min<double>(h - 1, std::floor(host().get_float(focus_v_) * h)));
+        const auto x = static_cast<GLint>(std::min<double>(w - 1, std::floor(s.focus_u * w)));
+        const auto y = static_cast<GLint>(std::min<double>(h - 1, std::floor(s.focus_v * h)));
         float d = 1.0f;
         glGetTextureSubImage(depth, 0, x, y, 0, 1, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, sizeof d, &d);
         const float target = atl::glsl::dof_linear_depth(d, cam.near_plane, cam.far_plane);
         focus_ = have_focus_ ? atl::glsl::dof_focus_ease(focus_, target, static_cast<float>(ctx.time() - focus_time_),
-                                                         static_cast<float>(host().get_float(autofocus_time_)))
+                                                         static_cast<float>(s.autofocus_time))
                              : target;
         focus_time_ = ctx.time();
         have_focus_ = true;
@@ -178,18 +204,18 @@ private:
 
     void set_lens_uniforms(GLuint program, const atl::PassContext &ctx) {
         update_focus(ctx);
+        const Lens &s = lens_.get();
         const atoll_camera &cam = ctx.camera();
         auto f1 = [&](const char *name, double v) {
             glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(v));
         };
-        f1("u_sigma", host().get_float(sigma_));
-        glProgramUniform2f(program, glGetUniformLocation(program, "u_focus_uv"),
-                           static_cast<float>(host().get_float(focus_u_)),
-                           static_cast<float>(host().get_float(focus_v_)));
-        f1("u_blend_scale", host().get_float(blend_scale_));
+        f1("u_sigma", s.sigma);
+        glProgramUniform2f(program, glGetUniformLocation(program, "u_focus_uv"), static_cast<float>(s.focus_u),
+                           static_cast<float>(s.focus_v));
+        f1("u_blend_scale", s.blend_scale);
         f1("u_focus", focus_);
-        f1("u_aperture", host().get_float(aperture_) * 1e-3);
-        f1("u_focal", host().get_float(focal_) * 1e-3);
+        f1("u_aperture", s.aperture_mm * 1e-3);
+        f1("u_focal", s.focal_length_mm * 1e-3);
         f1("u_tan_half_fov", std::tan(0.5 * cam.fov_y_radians));
         f1("u_height", ctx.raw().output_height);
         f1("u_near", cam.near_plane);
@@ -198,16 +224,16 @@ private:
     }
 
     void draw_blur(const atl::PassContext &ctx, bool half_res, bool first) {
+        const Lens &s = lens_.get();
         std::string defines = half_res ? "#define DOF_HALF_INPUTS 1\n" : "";
         // The thin lens's discrete taps at half resolution read each tap's depth from its colour.
-        if (half_res && host().get_int(mode_) == k_thin_lens && host().get_int(taps_) == 0)
-            defines += "#define DOF_DEPTH_IN_ALPHA 1\n";
+        if (half_res && s.mode == k_thin_lens && s.taps == 0) defines += "#define DOF_DEPTH_IN_ALPHA 1\n";
         const GLuint program = this->program("shaders/blur.frag", defines.c_str());
         set_lens_uniforms(program, ctx);
         glProgramUniform2f(program, glGetUniformLocation(program, "u_direction"), first ? 1.0f : 0.0f,
                            first ? 0.0f : 1.0f);
         glProgramUniform1f(program, glGetUniformLocation(program, "u_dst_scale"), half_res ? 0.5f : 1.0f);
-        glProgramUniform1i(program, glGetUniformLocation(program, "u_bilinear"), host().get_int(taps_) == 1);
+        glProgramUniform1i(program, glGetUniformLocation(program, "u_bilinear"), s.taps == 1);
         const char *source =
             half_res ? (first ? "dof.half_color" : "dof.half_h") : (first ? "scene.color" : "dof.blur_h");
         glBindTextureUnit(0, ctx.texture(source));
@@ -241,8 +267,7 @@ private:
         glBindTextureUnit(1, 0);
     }
 
-    atl::Param mode_, sigma_, focus_u_, focus_v_, blend_scale_, aperture_, focal_, focus_distance_, autofocus_,
-        autofocus_time_, resolution_, taps_;
+    mutable atl::Settings<Lens> lens_;       // read by the const queries the passes' enabled() ask
     std::map<std::string, GLuint> programs_; // by fragment shader and defines
     GLuint vao_ = 0;
     float focus_ = 10.0f;
