@@ -6,10 +6,9 @@
 
 #include "atoll/depth_tested.hpp"
 #include "atoll/environment.hpp"
+#include "atoll/gl.hpp"
 #include "atoll/lighting.hpp"
-#include "atoll/plugin.hpp"
-
-#include <glad/gl.h>
+#include "atoll/settings.hpp"
 
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -66,46 +65,50 @@ public:
                 {"geometry"}};
     }
 
-    explicit Models(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("models: cannot load OpenGL functions through the host");
-        max_file_mib_ =
-            host.add_int("max_file_mib", 64, 1, 4096,
-                         "Largest model or external buffer file, MiB; a larger one is refused before it is read.");
-        max_vertices_ =
-            host.add_int("max_vertices", 1 << 20, 1, 1 << 26,
-                         "Most vertices of one model; a model with more is refused from its accessor counts.");
-        max_joints_ = host.add_int("max_joints", 256, 1, 65536, "Most joints of one skin.");
-        max_texture_pixels_ = host.add_int("max_texture_pixels", 4096 * 4096, 1, 1 << 28,
-                                           "Most pixels of one texture; a larger one is refused from its header.");
-        brdf_ = host.add_bool("brdf", true,
-                              "Shade with the physically based BRDF and glTF's whole material (false: Blinn-Phong on "
-                              "the base colour alone).");
-        debug_material_ = host.add_string(
-            "debug_material", "",
-            "Switches one part of the material off, to show what it does (and that tests see it): "
-            "no_normal_map, no_metallic (metallic 0), no_emissive, flip_tangents (bitangent sign turned over); "
-            "empty: none.");
-        kind_ = host.add_entity_kind("model", 1024, "A glTF 2.0 model (.gltf or .glb) placed in the scene.");
-        auto file = atl::float_param("file", 0, 0, 0, "The .gltf or .glb file, relative to the scene's folder.");
-        file.type = ATOLL_PARAM_STRING;
-        file.default_string = "";
-        file_ = host.add_entity_parameter(kind_, file);
-        position_ = host.add_entity_parameter(kind_, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0,
-                                                                     "Where the model's origin goes, world units.",
-                                                                     ATOLL_PARAM_NO_RANGE));
-        rotation_ =
-            host.add_entity_parameter(kind_, atl::vec3_param("rotation", ATOLL_PARAM_VEC3, {0, 0, 0}, -360, 360,
-                                                             "Degrees about x, y and z (applied z, then x, then y)."));
-        scale_ = host.add_entity_parameter(
-            kind_, atl::vec3_param("scale", ATOLL_PARAM_VEC3, {1, 1, 1}, 1e-4, 1e6, "Scale along x, y, z."));
-        visible_ = host.add_entity_parameter(kind_, atl::bool_param("visible", true, "Drawn in the colour pass."));
-        casts_ = host.add_entity_parameter(kind_, atl::bool_param("casts_shadows", true, "Drawn into shadow maps."));
-        animation_ =
-            host.add_entity_parameter(kind_, atl::int_param("animation", 0, -1, 1023,
-                                                            "Which of the file's animations plays, looped (-1: the "
-                                                            "rest pose; a model without animations always rests)."));
-
+    explicit Models(atl::Host &host)
+        : Plugin(host),
+          settings_(
+              host,
+              {atl::setting(&Settings::max_file_mib,
+                            atl::int_param("max_file_mib", 64, 1, 4096,
+                                           "Largest model or external buffer file, MiB; a larger one is refused "
+                                           "before it is read.")),
+               atl::setting(&Settings::max_vertices,
+                            atl::int_param("max_vertices", 1 << 20, 1, 1 << 26,
+                                           "Most vertices of one model; a model with more is refused from its "
+                                           "accessor counts.")),
+               atl::setting(&Settings::max_joints,
+                            atl::int_param("max_joints", 256, 1, 65536, "Most joints of one skin.")),
+               atl::setting(&Settings::max_texture_pixels,
+                            atl::int_param("max_texture_pixels", 4096 * 4096, 1, 1 << 28,
+                                           "Most pixels of one texture; a larger one is refused from its header.")),
+               atl::setting(&Settings::brdf,
+                            atl::bool_param("brdf", true,
+                                            "Shade with the physically based BRDF and glTF's whole material (false: "
+                                            "Blinn-Phong on the base colour alone).")),
+               atl::setting(&Settings::debug_material,
+                            atl::string_param("debug_material", "",
+                                              "Switches one part of the material off, to show what it does (and that "
+                                              "tests see it): no_normal_map, no_metallic (metallic 0), no_emissive, "
+                                              "flip_tangents (bitangent sign turned over); empty: none."))}),
+          kind_(host, "model", 1024, "A glTF 2.0 model (.gltf or .glb) placed in the scene.",
+                {atl::setting(&Declared::file,
+                              atl::string_param("file", "", "The .gltf or .glb file, relative to the scene's folder.")),
+                 atl::setting(&Declared::position,
+                              atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 0, 0}, 0, 0,
+                                              "Where the model's origin goes, world units.", ATOLL_PARAM_NO_RANGE)),
+                 atl::setting(&Declared::rotation,
+                              atl::vec3_param("rotation", ATOLL_PARAM_VEC3, {0, 0, 0}, -360, 360,
+                                              "Degrees about x, y and z (applied z, then x, then y).")),
+                 atl::setting(&Declared::scale,
+                              atl::vec3_param("scale", ATOLL_PARAM_VEC3, {1, 1, 1}, 1e-4, 1e6, "Scale along x, y, z.")),
+                 atl::setting(&Declared::visible, atl::bool_param("visible", true, "Drawn in the colour pass.")),
+                 atl::setting(&Declared::casts, atl::bool_param("casts_shadows", true, "Drawn into shadow maps.")),
+                 atl::setting(&Declared::animation,
+                              atl::int_param("animation", 0, -1, 1023,
+                                             "Which of the file's animations plays, looped (-1: the rest pose; a "
+                                             "model without animations always rests)."))}) {
+        atl::load_gl(host);
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/model.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
         atl::PassSpec spec{
@@ -162,10 +165,20 @@ public:
     }
 
 private:
+    struct Settings {
+        int64_t max_file_mib, max_vertices, max_joints, max_texture_pixels;
+        bool brdf;
+        std::string debug_material;
+    };
+    struct Declared {
+        std::string file;
+        std::array<float, 3> position, rotation, scale;
+        bool visible, casts;
+        int64_t animation;
+    };
     enum Which : unsigned { k_still = 1, k_animated = 2, k_all = 3 };
     struct Placed {
         Loaded *file;
-        std::string name;
         glm::mat4 matrix;
         bool visible, casts;
         int animation; // -1 when it rests
@@ -181,12 +194,12 @@ private:
         l = Loaded{};
     }
 
-    models::Limits limits() const {
+    static models::Limits limits(const Settings &s) {
         models::Limits lim;
-        lim.max_file_bytes = uint64_t(host().get_int(max_file_mib_)) << 20;
-        lim.max_vertices = uint64_t(host().get_int(max_vertices_));
-        lim.max_joints = uint32_t(host().get_int(max_joints_));
-        lim.max_texture_pixels = uint64_t(host().get_int(max_texture_pixels_));
+        lim.max_file_bytes = uint64_t(s.max_file_mib) << 20;
+        lim.max_vertices = uint64_t(s.max_vertices);
+        lim.max_joints = uint32_t(s.max_joints);
+        lim.max_texture_pixels = uint64_t(s.max_texture_pixels);
         return lim;
     }
 
@@ -202,13 +215,13 @@ private:
         }
     }
     void sync_entities() {
-        auto &h = host();
-        const uint64_t generation = h.params_generation();
+        const uint64_t generation = settings_.generation() + kind_.generation(); // both only grow
         if (synced_ && generation == generation_) return;
         synced_ = true, generation_ = generation, error_.clear();
         placed_.clear();
-        const models::Limits lim = limits();
-        const std::string debug = h.get_string(debug_material_);
+        const Settings &settings = settings_.get();
+        const models::Limits lim = limits(settings);
+        const std::string &debug = settings.debug_material;
         if (debug != "" && debug != "no_normal_map" && debug != "no_metallic" && debug != "no_emissive" &&
             debug != "flip_tangents") {
             refuse("models: debug_material is '" + debug +
@@ -227,35 +240,36 @@ private:
         for (auto it = files_.begin(); it != files_.end();) // a refused file is tried again
             if (!it->second.model) it = files_.erase(it);
             else ++it;
-        for (const atl::Entity &e : h.entities(kind_)) {
-            const std::string file = e.get_string(file_);
+        for (const auto &e : kind_.get()) {
+            const Declared &d = e.value;
+            const std::string &file = d.file;
             if (file.empty()) {
-                refuse("models: model '" + e.name() +
+                refuse("models: model '" + e.name +
                        "' has no file; set its \"file\" to a .gltf or .glb beside the scene");
                 continue;
             }
             Loaded &l = load(file);
             if (!l.model) {
-                refuse("models: model '" + e.name() + "': " + l.error);
+                refuse("models: model '" + e.name + "': " + l.error);
                 continue;
             }
-            const auto p = e.get_vec3(position_), r = e.get_vec3(rotation_), s = e.get_vec3(scale_);
+            const auto &p = d.position, &r = d.rotation, &s = d.scale;
             glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(p[0], p[1], p[2]));
             m = glm::rotate(m, glm::radians(r[1]), glm::vec3(0, 1, 0));
             m = glm::rotate(m, glm::radians(r[0]), glm::vec3(1, 0, 0));
             m = glm::rotate(m, glm::radians(r[2]), glm::vec3(0, 0, 1));
             m = glm::scale(m, glm::vec3(s[0], s[1], s[2]));
-            int animation = int(e.get_int(animation_));
+            int animation = int(d.animation);
             const int count = int(l.model->animations.size());
             if (animation >= count && count > 0) {
-                refuse("models: model '" + e.name() + "': animation " + std::to_string(animation) +
-                       " does not exist; " + file + " has " + std::to_string(count) + " (0.." +
-                       std::to_string(count - 1) + ", or -1 for the rest pose)");
+                refuse("models: model '" + e.name + "': animation " + std::to_string(animation) + " does not exist; " +
+                       file + " has " + std::to_string(count) + " (0.." + std::to_string(count - 1) +
+                       ", or -1 for the rest pose)");
                 continue;
             }
             if (animation >= count || (animation >= 0 && !(l.model->animations[size_t(animation)].duration > 0)))
                 animation = -1;
-            placed_.push_back({&l, e.name(), m, e.get_bool(visible_), e.get_bool(casts_), animation});
+            placed_.push_back({&l, m, d.visible, d.casts, animation});
         }
     }
 
@@ -486,10 +500,9 @@ private:
             const GLint units[4] = {1, 2, 3, 4};
             glProgramUniform1iv(program, loc("u_maps"), 4, units);
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
-            // The default sun matches the terrain's and primitives', so scenes look alike without lighting.
-            glProgramUniform3f(program, loc("u_to_light"), 0.45f, 0.75f, 0.35f);
-            glProgramUniform3f(program, loc("u_light_color"), 1.0f, 0.95f, 0.85f);
-            glProgramUniform3f(program, loc("u_ambient"), 0.22f, 0.26f, 0.32f);
+            glProgramUniform3fv(program, loc("u_to_light"), 1, atl::lighting::k_default_sun_direction.data());
+            glProgramUniform3fv(program, loc("u_light_color"), 1, atl::lighting::k_default_sun_color.data());
+            glProgramUniform3fv(program, loc("u_ambient"), 1, atl::lighting::k_default_ambient.data());
             glProgramUniform1i(program, loc("u_blend"), layer == k_blended ? 1 : 0);
         }
         glUseProgram(program);
@@ -597,7 +610,7 @@ private:
     // reflection model, built on first use, with what it reads bound. The environment lights
     // only the BRDF: Blinn-Phong has no roughness to prefilter by.
     GLuint bind_lit(const atl::PassContext &ctx) {
-        const bool brdf = host().get_bool(brdf_);
+        const bool brdf = settings_.get().brdf;
         const auto f = atl::lighting::features(ctx);
         environment_bound_ = brdf && atl::environment::available(ctx);
         const GLuint program = variants_[brdf ? 1 + environment_bound_ : 0].get(f, [&](const std::string &defines) {
@@ -621,10 +634,9 @@ private:
         return false;
     }
 
-    atl::Param max_file_mib_, max_vertices_, max_joints_, max_texture_pixels_, brdf_, debug_material_;
+    atl::Settings<Settings> settings_;
+    atl::Entities<Declared> kind_;
     std::string debug_; // debug_material as last synced
-    atl::EntityKind kind_;
-    atl::Param file_, position_, rotation_, scale_, visible_, casts_, animation_;
     std::map<std::string, Loaded> files_;
     std::vector<Placed> placed_;
     models::Limits limits_;
