@@ -9,10 +9,9 @@
 #include "clusters.hpp"
 #include "shadow_fit.hpp"
 
+#include "atoll/gl.hpp"
 #include "atoll/lighting.hpp"
-#include "atoll/plugin.hpp"
-
-#include <glad/gl.h>
+#include "atoll/settings.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -67,48 +66,10 @@ public:
                 {"lights", "shadows"}};
     }
 
-    explicit Lighting(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("lighting: cannot load OpenGL functions through the host");
-        ambient_ = host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.18f, 0.21f, 0.26f}, 0, 64, "Ambient light.");
-        specular_ = host.add_float("specular_strength", 0.25, 0.0, 16.0, "Specular colour scale of every surface.");
-        shininess_ = host.add_float("shininess", 32.0, 0.0, 1e4, "Blinn-Phong specular power (0 = flat lobe).");
-        {
-            static const double sweep[] = {0, 1, 2, 3, 4};
-            map_size_ = host.add_parameter(atl::quality_knob(
-                atl::enum_param("shadow_map_size", k_map_sizes, 2, "Shadow map texels per side, every map."), 4,
-                sweep));
-            static const double pcf_sweep[] = {0, 1, 2, 3};
-            pcf_ = host.add_parameter(atl::quality_knob(
-                atl::int_param("pcf_radius", 1, 0, 3, "PCF kernel (2r+1)^2 bilinear compare taps; 0 = one tap."), 3,
-                pcf_sweep));
-        }
-        bias_ = host.add_float("constant_bias", 0.02, 0.0, 100.0, "Receiver depth bias, world units.");
-        slope_bias_ = host.add_float("slope_bias", 1.5, 0.0, 64.0, "glPolygonOffset factor while drawing casters.");
-        normal_offset_ = host.add_float("normal_offset", 0.05, 0.0, 100.0,
-                                        "Receiver offset along its normal at grazing light, world units.");
-        center_ = host.add_vec3("shadow_center", ATOLL_PARAM_VEC3, {0.0f, 2.0f, 0.0f}, 0, 0,
-                                "Centre of the volume directional shadow maps cover.", ATOLL_PARAM_NO_RANGE);
-        radius_ = host.add_float("shadow_radius", 36.0, 1e-3, 1e6, "Half-width of the covered volume.");
-        near_ = host.add_float("shadow_near", 0.0, 0.0, 1e9, "Near plane, distance from the light's eye (0 = auto).");
-        far_ = host.add_float("shadow_far", 0.0, 0.0, 1e9, "Far plane (0 = auto: 4 radii).");
-        static_cache_ = host.add_bool("static_cache", true,
-                                      "Keep each map's still casters' depth apart and, while a caster is animated, "
-                                      "draw only the animated ones over a copy of it; off: every caster again.");
-        fit_ = host.add_parameter(atl::enum_param("shadow_fit", k_fit_modes, k_fit_manual,
-                                                  "Directional shadow volumes: manual (shadow_center/radius/near/far) "
-                                                  "or fitted to the casters' bounds."));
-        snap_ = host.add_bool("shadow_snap", true,
-                              "shadow_fit=scene_bounds: snap the fitted volume to whole shadow-map texels (a "
-                              "square window of quantised size), so moving casters do not make still shadows "
-                              "shimmer.");
-        static const std::string clustering_about =
-            "Lights with a range reach only the screen cells their sphere touches: auto (from " +
-            std::to_string(k_cluster_auto_threshold) + " ranged lights), off, on.";
-        clustering_ = host.add_parameter(
-            atl::enum_param("clustering", k_cluster_modes, k_cluster_auto, clustering_about.c_str()));
-        declare_lights(host);
-
+    explicit Lighting(atl::Host &host)
+        : Plugin(host),
+          settings_(host, settings_list()), kinds_{kind(host, k_directional), kind(host, k_spot), kind(host, k_point)} {
+        atl::load_gl(host);
         host.add_resource(atl::ResourceSpec{"lights.data", ATOLL_FORMAT_BUFFER, 0.0f, Header::bytes_for(1), 0, 0, 0,
                                             [this](std::array<uint32_t, 3> &size) {
                                                 size = {Header::bytes_for(lit_count()), 0, 0};
@@ -153,10 +114,20 @@ public:
 
 private:
     enum Type { k_directional, k_spot, k_point };
-    struct Kind {
-        atl::EntityKind kind;
-        atl::Param enabled, position, direction, color, intensity, shadows, c, l, q, range, inner, outer, near_plane,
-            far_plane;
+    struct Settings {
+        std::array<float, 3> ambient, center;
+        double specular, shininess, bias, slope_bias, normal_offset, radius, near_plane, far_plane;
+        int map_size; // index into k_map_size_values
+        int64_t pcf;
+        bool static_cache, snap;
+        Fit fit;
+        Clustering clustering;
+    };
+    // One light's parameters; a kind declares only those it has (a point light no direction).
+    struct Declared {
+        bool enabled, shadows;
+        std::array<float, 3> position, direction, color;
+        double intensity, c, l, q, range, inner, outer, near_plane, far_plane;
     };
     // One light as this frame sees it, whichever kind it came from.
     struct Source {
@@ -171,93 +142,137 @@ private:
         float size, slope_bias, near_plane, far_plane;
     };
 
-    void declare_lights(atl::Host &h) {
-        auto common = [&](Kind &k, const char *what) {
-            k.enabled = h.add_entity_parameter(k.kind, atl::bool_param("enabled", true, "Light on."));
-            k.color = h.add_entity_parameter(
-                k.kind, atl::vec3_param("color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 64, "Light colour."));
-            k.intensity = h.add_entity_parameter(k.kind, atl::float_param("intensity", 1.0, 0.0, 64.0, what));
+    static std::vector<atl::Setting<Settings>> settings_list() {
+        static const double sweep[] = {0, 1, 2, 3, 4};
+        static const double pcf_sweep[] = {0, 1, 2, 3};
+        static const std::string clustering_about =
+            "Lights with a range reach only the screen cells their sphere touches: auto (from " +
+            std::to_string(k_cluster_auto_threshold) + " ranged lights), off, on.";
+        return {
+            atl::setting(&Settings::ambient, atl::vec3_param("ambient_color", ATOLL_PARAM_COLOR, {0.18f, 0.21f, 0.26f},
+                                                             0, 64, "Ambient light.")),
+            atl::setting(&Settings::specular, atl::float_param("specular_strength", 0.25, 0.0, 16.0,
+                                                               "Specular colour scale of every surface.")),
+            atl::setting(&Settings::shininess,
+                         atl::float_param("shininess", 32.0, 0.0, 1e4, "Blinn-Phong specular power (0 = flat lobe).")),
+            atl::setting(&Settings::map_size,
+                         atl::quality_knob(atl::enum_param("shadow_map_size", k_map_sizes, 2,
+                                                           "Shadow map texels per side, every map."),
+                                           4, sweep)),
+            atl::setting(&Settings::pcf,
+                         atl::quality_knob(atl::int_param("pcf_radius", 1, 0, 3,
+                                                          "PCF kernel (2r+1)^2 bilinear compare taps; 0 = one tap."),
+                                           3, pcf_sweep)),
+            atl::setting(&Settings::bias,
+                         atl::float_param("constant_bias", 0.02, 0.0, 100.0, "Receiver depth bias, world units.")),
+            atl::setting(&Settings::slope_bias, atl::float_param("slope_bias", 1.5, 0.0, 64.0,
+                                                                 "glPolygonOffset factor while drawing casters.")),
+            atl::setting(&Settings::normal_offset,
+                         atl::float_param("normal_offset", 0.05, 0.0, 100.0,
+                                          "Receiver offset along its normal at grazing light, world units.")),
+            atl::setting(&Settings::center,
+                         atl::vec3_param("shadow_center", ATOLL_PARAM_VEC3, {0.0f, 2.0f, 0.0f}, 0, 0,
+                                         "Centre of the volume directional shadow maps cover.", ATOLL_PARAM_NO_RANGE)),
+            atl::setting(&Settings::radius,
+                         atl::float_param("shadow_radius", 36.0, 1e-3, 1e6, "Half-width of the covered volume.")),
+            atl::setting(&Settings::near_plane,
+                         atl::float_param("shadow_near", 0.0, 0.0, 1e9,
+                                          "Near plane, distance from the light's eye (0 = auto).")),
+            atl::setting(&Settings::far_plane,
+                         atl::float_param("shadow_far", 0.0, 0.0, 1e9, "Far plane (0 = auto: 4 radii).")),
+            atl::setting(&Settings::static_cache,
+                         atl::bool_param("static_cache", true,
+                                         "Keep each map's still casters' depth apart and, while a caster is animated, "
+                                         "draw only the animated ones over a copy of it; off: every caster again.")),
+            atl::setting(&Settings::fit, atl::enum_param("shadow_fit", k_fit_modes, k_fit_manual,
+                                                         "Directional shadow volumes: manual "
+                                                         "(shadow_center/radius/near/far) or fitted to the casters' "
+                                                         "bounds.")),
+            atl::setting(&Settings::snap,
+                         atl::bool_param("shadow_snap", true,
+                                         "shadow_fit=scene_bounds: snap the fitted volume to whole shadow-map texels "
+                                         "(a square window of quantised size), so moving casters do not make still "
+                                         "shadows shimmer.")),
+            atl::setting(&Settings::clustering,
+                         atl::enum_param("clustering", k_cluster_modes, k_cluster_auto, clustering_about.c_str())),
         };
-        auto placed = [&](Kind &k) {
-            k.position = h.add_entity_parameter(k.kind, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 10, 0}, 0, 0,
-                                                                        "World position.", ATOLL_PARAM_NO_RANGE));
-            k.c = h.add_entity_parameter(
-                k.kind, atl::float_param("attenuation_constant", 0.5, 0.0, 1e6, "c in 1/(c + l d + q d^2)."));
-            k.l = h.add_entity_parameter(
-                k.kind, atl::float_param("attenuation_linear", 0.125, 0.0, 1e6, "l in 1/(c + l d + q d^2)."));
-            k.q = h.add_entity_parameter(
-                k.kind, atl::float_param("attenuation_quadratic", 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2)."));
-            k.range = h.add_entity_parameter(
-                k.kind,
+    }
+
+    static atl::Entities<Declared> kind(atl::Host &h, Type t) {
+        std::vector<atl::Setting<Declared>> list = {
+            atl::setting(&Declared::enabled, atl::bool_param("enabled", true, "Light on.")),
+            atl::setting(&Declared::color,
+                         atl::vec3_param("color", ATOLL_PARAM_COLOR, {1, 1, 1}, 0, 64, "Light colour.")),
+            atl::setting(&Declared::intensity, atl::float_param("intensity", 1.0, 0.0, 64.0, "Intensity."))};
+        auto add = [&](auto member, const atoll_param_desc &d) { list.push_back(atl::setting(member, d)); };
+        if (t != k_directional) {
+            add(&Declared::position, atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 10, 0}, 0, 0, "World position.",
+                                                     ATOLL_PARAM_NO_RANGE));
+            add(&Declared::c, atl::float_param("attenuation_constant", 0.5, 0.0, 1e6, "c in 1/(c + l d + q d^2)."));
+            add(&Declared::l, atl::float_param("attenuation_linear", 0.125, 0.0, 1e6, "l in 1/(c + l d + q d^2)."));
+            add(&Declared::q, atl::float_param("attenuation_quadratic", 0.0, 0.0, 1e6, "q in 1/(c + l d + q d^2)."));
+            add(&Declared::range,
                 atl::float_param("range", 0.0, 0.0, 1e6,
                                  "Distance where the light fades to exactly 0 (0 = unlimited, the reference scene's "
                                  "falloff); ranged lights can be clustered."));
-        };
-        auto &dir = kinds_[k_directional];
-        dir.kind = h.add_entity_kind("directional_light", 64, "A light from infinitely far away: sun, moon, sky fill.");
-        common(dir, "Intensity.");
-        dir.direction = h.add_entity_parameter(
-            dir.kind, atl::vec3_param("direction", ATOLL_PARAM_DIRECTION, {-0.45f, -0.75f, -0.35f}, 0, 0,
-                                      "Direction the light travels (zero = straight down).", ATOLL_PARAM_NO_RANGE));
-        dir.shadows = h.add_entity_parameter(dir.kind, atl::bool_param("shadows", true, "Casts a shadow map."));
-
-        auto &spot = kinds_[k_spot];
-        spot.kind = h.add_entity_kind("spot_light", 1024, "A cone of light from a point.");
-        common(spot, "Intensity.");
-        placed(spot);
-        spot.direction = h.add_entity_parameter(
-            spot.kind, atl::vec3_param("direction", ATOLL_PARAM_DIRECTION, {0.0f, -1.0f, 0.0f}, 0, 0,
-                                       "Axis of the cone (zero = straight down).", ATOLL_PARAM_NO_RANGE));
-        spot.inner =
-            h.add_entity_parameter(spot.kind, atl::float_param("inner_angle", 15.0, 0.0, 180.0,
-                                                               "Half-angle of the full-intensity cone, degrees."));
-        spot.outer =
-            h.add_entity_parameter(spot.kind, atl::float_param("outer_angle", 25.0, 0.0, 180.0,
-                                                               "Half-angle where the light reaches 0, degrees."));
-        spot.shadows = h.add_entity_parameter(
-            spot.kind, atl::bool_param("shadows", false, "Casts a perspective shadow map (cones up to 85 degrees)."));
-        spot.near_plane =
-            h.add_entity_parameter(spot.kind, atl::float_param("shadow_near", 0.5, 1e-4, 1e9,
-                                                               "Shadow map near plane, distance from the light."));
-        spot.far_plane = h.add_entity_parameter(
-            spot.kind,
+        }
+        if (t == k_directional) {
+            // Shining from where the lit plugins' default sun is (atoll/lighting.hpp).
+            const auto &sun = atl::lighting::k_default_sun_direction;
+            add(&Declared::direction,
+                atl::vec3_param("direction", ATOLL_PARAM_DIRECTION, {-sun[0], -sun[1], -sun[2]}, 0, 0,
+                                "Direction the light travels (zero = straight down).", ATOLL_PARAM_NO_RANGE));
+            add(&Declared::shadows, atl::bool_param("shadows", true, "Casts a shadow map."));
+            return atl::Entities<Declared>(h, "directional_light", 64,
+                                           "A light from infinitely far away: sun, moon, sky fill.", std::move(list));
+        }
+        if (t == k_point)
+            return atl::Entities<Declared>(h, "point_light", 4096, "Light from a point in every direction.",
+                                           std::move(list));
+        add(&Declared::direction, atl::vec3_param("direction", ATOLL_PARAM_DIRECTION, {0.0f, -1.0f, 0.0f}, 0, 0,
+                                                  "Axis of the cone (zero = straight down).", ATOLL_PARAM_NO_RANGE));
+        add(&Declared::inner,
+            atl::float_param("inner_angle", 15.0, 0.0, 180.0, "Half-angle of the full-intensity cone, degrees."));
+        add(&Declared::outer,
+            atl::float_param("outer_angle", 25.0, 0.0, 180.0, "Half-angle where the light reaches 0, degrees."));
+        add(&Declared::shadows,
+            atl::bool_param("shadows", false, "Casts a perspective shadow map (cones up to 85 degrees)."));
+        add(&Declared::near_plane,
+            atl::float_param("shadow_near", 0.5, 1e-4, 1e9, "Shadow map near plane, distance from the light."));
+        add(&Declared::far_plane,
             atl::float_param("shadow_far", 100.0, 1e-3, 1e9, "Shadow map far plane: casters beyond it cast nothing."));
-
-        auto &point = kinds_[k_point];
-        point.kind = h.add_entity_kind("point_light", 4096, "Light from a point in every direction.");
-        common(point, "Intensity.");
-        placed(point);
+        return atl::Entities<Declared>(h, "spot_light", 1024, "A cone of light from a point.", std::move(list));
     }
 
     // This frame's lights, cached on the kinds' generations: shadow casters first, in the order
     // of their map layers, then the unlimited ones, then those with a range (the clustered ones).
     const std::vector<Source> &sources() const {
-        auto &h = host();
-        const uint64_t gen = h.params_generation(); // moves on with every entity edit too
+        uint64_t gen = 0; // each kind's only grows, so the sum moves when any does
+        for (auto &k : kinds_) gen += k.generation();
         if (gen == sources_generation_ && sources_valid_) return sources_;
         std::vector<Source> shadowed, rest, ranged;
         for (int t = 0; t < 3; ++t) {
-            const Kind &k = kinds_[t];
-            for (const auto &e : h.entities(k.kind)) {
-                if (!e.get_bool(k.enabled)) continue;
+            for (const auto &e : kinds_[t].get()) {
+                const Declared &d = e.value;
+                if (!d.enabled) continue;
                 Source s;
                 s.type = Type(t);
-                s.name = e.name();
-                s.color = vec(e.get_vec3(k.color));
-                s.intensity = float(e.get_float(k.intensity));
-                if (t != k_point) s.direction = vec(e.get_vec3(k.direction));
+                s.name = e.name;
+                s.color = vec(d.color);
+                s.intensity = float(d.intensity);
+                if (t != k_point) s.direction = vec(d.direction);
                 if (t != k_directional) {
-                    s.position = vec(e.get_vec3(k.position));
-                    s.c = float(e.get_float(k.c)), s.l = float(e.get_float(k.l)), s.q = float(e.get_float(k.q));
-                    s.range = float(e.get_float(k.range));
+                    s.position = vec(d.position);
+                    s.c = float(d.c), s.l = float(d.l), s.q = float(d.q);
+                    s.range = float(d.range);
                 }
                 if (t == k_spot) {
-                    s.outer = float(e.get_float(k.outer));
-                    s.inner = std::min(float(e.get_float(k.inner)), s.outer);
-                    s.near_plane = float(e.get_float(k.near_plane));
-                    s.far_plane = float(e.get_float(k.far_plane));
+                    s.outer = float(d.outer);
+                    s.inner = std::min(float(d.inner), s.outer);
+                    s.near_plane = float(d.near_plane);
+                    s.far_plane = float(d.far_plane);
                 }
-                s.shadows = t != k_point && e.get_bool(k.shadows);
+                s.shadows = t != k_point && d.shadows;
                 (s.shadows ? shadowed : s.range > 0 ? ranged : rest).push_back(std::move(s));
             }
         }
@@ -286,7 +301,7 @@ private:
     // "lights.clusters" instead of every pixel looping over them.
     bool clustered() const {
         sources();
-        const int mode = int(host().get_int(clustering_));
+        const Clustering mode = settings_.get().clustering;
         return ranged_count_ > 0 &&
                (mode == k_cluster_on || (mode == k_cluster_auto && ranged_count_ >= k_cluster_auto_threshold));
     }
@@ -307,7 +322,7 @@ private:
         glNamedBufferSubData(buffer, 0, sizeof head, &head);
         glNamedBufferSubData(buffer, sizeof head, GLsizeiptr(mask.size() * sizeof(uint32_t)), mask.data());
     }
-    uint32_t map_size() const { return k_map_size_values[host().get_int(map_size_)]; }
+    uint32_t map_size() const { return k_map_size_values[settings_.get().map_size]; }
 
     bool shadow_size(std::array<uint32_t, 3> &size) const {
         const uint32_t n = map_size();
@@ -341,7 +356,7 @@ private:
     // known bounds it falls back to manual, once saying so. A spot light's perspective view: its
     // cone (twice the outer angle, at most 170 degrees) from its position.
     ShadowSetup setup(const Source &light, const atoll_pass_context *ctx) const {
-        auto &h = host();
+        const Settings &set = settings_.get();
         ShadowSetup s;
         std::memset(&s, 0, sizeof s); // padding-free, but hashed bytewise: keep it deterministic
         const glm::vec3 dir = atl::glsl::safe_normalize(light.direction, glm::vec3(0, -1, 0));
@@ -358,24 +373,25 @@ private:
             s.far_plane = light.far_plane;
         } else {
             glm::vec3 mn, mx;
-            const bool fit = h.get_int(fit_) == k_fit_scene_bounds;
+            const bool fit = set.fit == k_fit_scene_bounds;
             if (fit && caster_bounds(ctx, mn, mx)) {
-                const auto v = atl::lighting::fit_directional(dir, mn, mx, h.get_bool(snap_) ? map_size() : 0u);
+                const auto v = atl::lighting::fit_directional(dir, mn, mx, set.snap ? map_size() : 0u);
                 s.view = v.view;
                 s.projection = v.projection;
                 s.near_plane = v.near_plane;
                 s.far_plane = v.far_plane;
             } else {
                 if (fit && !warned_fit_) {
-                    h.warn("lighting: shadow_fit=scene_bounds, but the casters' bounds are unknown (see above, or the "
-                           "host is older); using the manual volume (shadow_center, shadow_radius)");
+                    host().warn(
+                        "lighting: shadow_fit=scene_bounds, but the casters' bounds are unknown (see above, or the "
+                        "host is older); using the manual volume (shadow_center, shadow_radius)");
                     warned_fit_ = true;
                 }
-                const glm::vec3 center = vec(h.get_vec3(center_));
-                const float r = float(h.get_float(radius_));
+                const glm::vec3 center = vec(set.center);
+                const float r = float(set.radius);
                 s.view = glm::lookAt(center - dir * (2.0f * r), center, up);
-                s.near_plane = h.get_float(near_) > 0 ? float(h.get_float(near_)) : 0.0f;
-                s.far_plane = h.get_float(far_) > 0 ? float(h.get_float(far_)) : 4.0f * r;
+                s.near_plane = set.near_plane > 0 ? float(set.near_plane) : 0.0f;
+                s.far_plane = set.far_plane > 0 ? float(set.far_plane) : 4.0f * r;
                 if (!(s.far_plane > s.near_plane))
                     throw atl::Error("lighting: shadow_far (" + std::to_string(s.far_plane) +
                                      ") must exceed shadow_near (" + std::to_string(s.near_plane) +
@@ -384,7 +400,7 @@ private:
             }
         }
         s.size = float(map_size());
-        s.slope_bias = float(h.get_float(slope_bias_));
+        s.slope_bias = float(set.slope_bias);
         return s;
     }
 
@@ -393,7 +409,7 @@ private:
     // the lit passes would look up the re-fitted map with the old matrix.
     uint64_t upload_hash(const atl::PassContext &ctx) const {
         uint64_t h = host().params_generation();
-        if (host().get_int(fit_) != k_fit_scene_bounds) return h;
+        if (settings_.get().fit != k_fit_scene_bounds) return h;
         for (size_t k = 0; k < caster_count(); ++k) {
             const ShadowSetup s = setup(caster(k), &ctx.raw());
             h = fnv(h, &s, sizeof s);
@@ -424,7 +440,7 @@ private:
     void render_shadow(const atl::PassContext &ctx) {
         const uint32_t layer = ctx.instance();
         const ShadowSetup s = setup(caster(layer), &ctx.raw());
-        if (!host().get_bool(static_cache_) || !ctx.selects_drawables()) {
+        if (!settings_.get().static_cache || !ctx.selects_drawables()) {
             draw_casters(ctx, s, ATOLL_DRAWABLES_ALL, true);
             return;
         }
@@ -494,7 +510,7 @@ private:
     }
 
     Light make(const Source &src, uint32_t layer, const atoll_pass_context *ctx) const {
-        auto &h = host();
+        const Settings &set = settings_.get();
         const float types[] = {atl::glsl::ATOLL_LIGHT_DIRECTIONAL, atl::glsl::ATOLL_LIGHT_SPOT,
                                atl::glsl::ATOLL_LIGHT_POINT};
         Light l;
@@ -502,9 +518,9 @@ private:
         l.position_type = glm::vec4(src.position, types[src.type]);
         l.direction_range = glm::vec4(src.type == k_point ? glm::vec3(0) : src.direction, src.range);
         l.color_intensity = glm::vec4(src.color, src.intensity);
-        l.attenuation = glm::vec4(src.c, src.l, src.q, float(h.get_float(specular_)));
+        l.attenuation = glm::vec4(src.c, src.l, src.q, float(set.specular));
         if (src.type == k_directional) l.attenuation = glm::vec4(0.0f, 0.0f, 0.0f, l.attenuation.w);
-        l.cone_shadow = glm::vec4(-1.0f, -1.0f, -1.0f, float(h.get_float(shininess_)));
+        l.cone_shadow = glm::vec4(-1.0f, -1.0f, -1.0f, float(set.shininess));
         if (src.type == k_spot) {
             l.cone_shadow.x = std::cos(glm::radians(src.inner));
             l.cone_shadow.y = std::cos(glm::radians(src.outer));
@@ -521,8 +537,8 @@ private:
             // Orthographic depth is linear, so the bias in world units divides by the range.
             // Perspective depth is not; the same division over-biases far receivers a little
             // (slope bias and normal offset carry most of the work there).
-            l.shadow_params = glm::vec4(float(h.get_float(bias_)) / (s.far_plane - s.near_plane),
-                                        float(h.get_float(normal_offset_)), float(h.get_int(pcf_)), 1.0f);
+            l.shadow_params = glm::vec4(float(set.bias) / (s.far_plane - s.near_plane), float(set.normal_offset),
+                                        float(set.pcf), 1.0f);
         }
         return l;
     }
@@ -538,7 +554,7 @@ private:
         head.shadow_count = uint32_t(shadow_count_);
         head.everywhere = uint32_t(lights.size() - (clustered() ? ranged_count_ : 0));
         head.layout_version = atl::lighting::k_layout_version;
-        const glm::vec3 amb = vec(host().get_vec3(ambient_));
+        const glm::vec3 amb = vec(settings_.get().ambient);
         head.ambient[0] = amb.x, head.ambient[1] = amb.y, head.ambient[2] = amb.z;
         const GLuint buffer = ctx.buffer("lights.data");
         if (!buffer) throw atl::Error("lighting.upload: the host gave no buffer for 'lights.data'; update the host");
@@ -580,9 +596,8 @@ private:
         }
     };
 
-    Kind kinds_[3];
-    atl::Param ambient_, specular_, shininess_, map_size_, pcf_, bias_, slope_bias_, normal_offset_, center_, radius_,
-        near_, far_, fit_, snap_, clustering_, static_cache_;
+    mutable atl::Settings<Settings> settings_;
+    mutable atl::Entities<Declared> kinds_[3];
     StillDepth still_;
     mutable std::vector<Source> sources_;
     mutable size_t shadow_count_ = 0, ranged_count_ = 0;
