@@ -27,7 +27,8 @@ target_compile_definitions(atoll-viewer-tests PRIVATE
   ATOLL_CLI="$<TARGET_FILE:atoll>"
   RELOAD_V1="$<TARGET_FILE:test_plugin_viewer_reload_v1>"
   RELOAD_V2="$<TARGET_FILE:test_plugin_viewer_reload_v2>")
-add_dependencies(atoll-viewer-tests atoll-viewer atoll atoll_plugin_sky atoll_plugin_lighting atoll_plugin_primitives atoll_plugin_models
+add_dependencies(atoll-viewer-tests atoll-viewer atoll atoll_plugin_sky atoll_plugin_lighting atoll_plugin_primitives atoll_plugin_models atoll_plugin_water
+  atoll_plugin_terrain atoll_plugin_tessellation atoll_plugin_dof atoll_plugin_tonemap
   test_plugin_viewer_reload_v1 test_plugin_viewer_reload_v2)
 
 # Every viewer the tests start inherits the Xvfb display of the test binary.
@@ -36,7 +37,9 @@ if(XVFB_RUN)
 else()
   add_test(NAME ViewerGLTest COMMAND atoll-viewer-tests)
 endif()
-set_tests_properties(ViewerGLTest PROPERTIES LABELS window TIMEOUT 300)
+# Alone: its keys and clicks go through a real X server to a viewer rendering on the same
+# cores, and a press timed against frames is only as steady as the machine is idle.
+set_tests_properties(ViewerGLTest PROPERTIES LABELS window TIMEOUT 300 RUN_SERIAL TRUE)
 
 # Command-line mistakes are refused before any window opens: exit 2, naming the argument.
 add_test(NAME ViewerUsageBadNumber COMMAND atoll-viewer scene.json --frames x)
