@@ -6,8 +6,9 @@
 
 #include "atoll/depth_tested.hpp"
 #include "atoll/environment.hpp"
+#include "atoll/gl.hpp"
 #include "atoll/lighting.hpp"
-#include "atoll/plugin.hpp"
+#include "atoll/settings.hpp"
 
 #include <glad/gl.h>
 
@@ -49,100 +50,8 @@ public:
                 {"water"}};
     }
 
-    explicit Water(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("water: cannot load OpenGL functions through the host");
-        model_ = host.add_parameter(
-            atl::enum_param("model", k_models, k_gerstner,
-                            "gerstner: a sum of Gerstner waves; blend: the reference scene's blend of "
-                            "two heightmaps with a per-vertex random amplitude."));
-        static const double k_second[] = {1}; // the enum knobs: their second choice against the first
-        normal_method_ = host.add_parameter(atl::quality_knob(
-            atl::enum_param(
-                "normal_method", k_normal_methods, 0,
-                "analytic: exact (Gerstner partial derivatives; for blend the blend of the "
-                "gradients); finite_differences: the reference scene's four neighbours at the grid spacing."),
-            0, k_second));
-        level_ = host.add_float("level", 0.5, -1e6, 1e6, "Rest height of the surface, world units.");
-        size_ = host.add_float("size", 192.0, 1e-3, 1e6, "Width and depth of the water grid, centred on the origin.");
-        static const double k_resolutions[] = {64, 128, 256, 512};
-        resolution_ = host.add_parameter(
-            atl::quality_knob(atl::int_param("resolution", 256, k_tiles, 4096,
-                                             "Grid cells per side, a multiple of 16 (the grid is 16x16 tiles)."),
-                              1024, k_resolutions));
-        static const double k_lod_distances[] = {64, 32, 16, 8};
-        lod_distance_ = host.add_parameter(atl::quality_knob(
-            atl::float_param("lod_distance", 32.0, 0.0, 1e6,
-                             "Distance from the camera (world units) beyond which the grid spacing grows "
-                             "with the distance (tiles coarsen by halves; waves shorter than four "
-                             "spacings fade out). 0: full resolution everywhere."),
-            0.0, k_lod_distances));
-        auto stage_knob = [&](const char *name, const char *description) {
-            return host.add_parameter(atl::quality_knob(atl::enum_param(name, k_stages, 0, description), 0, k_second));
-        };
-        shadow_stage_ =
-            stage_knob("shadow_stage", "fragment: shadow maps looked up per pixel; vertex: per grid vertex "
-                                       "and interpolated (softer shadow edges, a fraction of the lookups).");
-        light_stage_ = stage_knob("light_stage", "fragment: each light's direction, falloff and spot cone per pixel; "
-                                                 "vertex: per grid vertex and interpolated, the highlights still per "
-                                                 "pixel (a fraction of the light math; cones and falloff smoothed over "
-                                                 "a grid cell).");
-        cull_ = host.add_bool("cull", true, "Skip the tiles outside the view (off only to measure what it saves).");
-        // Gerstner
-        wave_count_ = host.add_int("wave_count", 4, 0, 10000, "Gerstner waves in the set.");
-        wavelength_ = host.add_float("wavelength", 8.0, 0.01, 1e4, "Median wavelength (waves span half to twice it).");
-        amplitude_ = host.add_float("amplitude", 0.15, 0.0, 1e3,
-                                    "Amplitude of a median wave in a set of one; "
-                                    "divided by sqrt(wave_count), proportional to each wavelength.");
-        steepness_ = host.add_float("steepness", 0.6, 0.0, 8.0,
-                                    "Sum of Q k A over the waves; 1 is the "
-                                    "self-intersection limit, above it a frame is refused.");
-        wind_ = host.add_float("wind_degrees", 30.0, -360.0, 360.0,
-                               "Mean direction the waves travel, degrees from +x towards +z.");
-        spread_ =
-            host.add_float("spread_degrees", 40.0, 0.0, 180.0, "Directions spread this much either side of the wind.");
-        repeat_ = host.add_float("repeat_period", 120.0, 1.0, 1e6,
-                                 "Seconds after which the wave set repeats exactly "
-                                 "(each wave's frequency is rounded to whole cycles of it).");
-        seed_ =
-            host.add_int("seed", 1, 0, 2147483647, "Seed of the wave set, the heightmaps and the random amplitudes.");
-        // Blend
-        blend_period_ = host.add_float("blend_period", 4.0, 1e-3, 1e6, "Seconds for t to go 0 -> 1 -> 0.");
-        blend_height_ = host.add_float("blend_height", 0.004, 0.0, 100.0,
-                                       "Root-mean-square height of each heightmap "
-                                       "before the random amplitude, world units.");
-        heightmap_tile_ =
-            host.add_float("heightmap_tile", 24.0, 1e-3, 1e6, "World units over which the heightmaps repeat.");
-        amplitude_min_ = host.add_float("amplitude_min", 1.0, 0.0, 1e3, "Smallest random amplitude factor.");
-        amplitude_max_ = host.add_float("amplitude_max", 30.0, 0.0, 1e3, "Largest random amplitude factor.");
-        amplitude_cell_ =
-            host.add_float("amplitude_cell", 1.0, 1e-3, 1e6, "Spacing of the random amplitudes, world units.");
-        // Look
-        shallow_ = host.add_vec3("shallow_color", ATOLL_PARAM_COLOR, {0.10f, 0.50f, 0.50f}, 0, 64,
-                                 "Body colour of thin water.");
-        deep_ =
-            host.add_vec3("deep_color", ATOLL_PARAM_COLOR, {0.02f, 0.10f, 0.20f}, 0, 64, "Body colour of deep water.");
-        sky_zenith_ =
-            host.add_vec3("sky_zenith", ATOLL_PARAM_COLOR, {0.10f, 0.30f, 0.78f}, 0, 64, "Reflected sky overhead.");
-        sky_horizon_ = host.add_vec3("sky_horizon", ATOLL_PARAM_COLOR, {0.75f, 0.85f, 0.95f}, 0, 64,
-                                     "Reflected sky at the horizon.");
-        tint_depth_ =
-            host.add_float("tint_depth", 1.5, 1e-3, 1e6, "Water depth (world units) over which shallow turns to deep.");
-        clarity_ = host.add_float("clarity", 0.6, 1e-3, 1e6, "Depth through which the bottom shows at 1/e.");
-        shore_fade_ =
-            host.add_float("shore_fade", 0.3, 1e-3, 1e6, "Depth over which the water fades in from the shore.");
-        f0_ = host.add_float("fresnel_f0", 0.02, 0.0, 1.0, "Reflectance seen straight down (water: 0.02).");
-        specular_ = host.add_float("specular", 1.0, 0.0, 64.0, "Strength of the lights' highlights.");
-        roughness_ = host.add_float("roughness", 0.08, 0.0, 1.0,
-                                    "Perceptual GGX roughness of the highlights and of the environment's reflection.");
-        sun_ = host.add_vec3("sun_direction", ATOLL_PARAM_DIRECTION, {0.45f, 0.75f, 0.35f}, 0, 0,
-                             "Towards the default sun (used when no lighting plugin is loaded).", ATOLL_PARAM_NO_RANGE);
-        sun_color_ = host.add_vec3("sun_color", ATOLL_PARAM_COLOR, {1.0f, 0.95f, 0.85f}, 0, 64, "Default sun colour.");
-        ambient_ =
-            host.add_vec3("ambient_color", ATOLL_PARAM_COLOR, {0.22f, 0.26f, 0.32f}, 0, 64, "Default sky fill light.");
-        cast_shadows_ =
-            host.add_bool("cast_shadows", false, "Draw the water into shadow maps (re-renders them every frame).");
-
+    explicit Water(atl::Host &host) : Plugin(host), params_(host, declared()) {
+        atl::load_gl(host);
         glCreateVertexArrays(1, &vao_);
         glCreateBuffers(1, &waves_buffer_);
         glCreateSamplers(1, &depth_sampler_);
@@ -170,57 +79,176 @@ public:
     }
 
 private:
-    // Parameters as the draw uses them, re-read when the parameters' generation moves.
-    struct Settings {
-        int model = k_gerstner;
-        bool finite_differences = false;
-        float level = 0, size = 0, lod_distance = 0;
-        int resolution = 0;
-        atl::water::GerstnerSettings gerstner;
+    struct Params {
+        int model, normal_method;
+        float level, size;
+        int resolution;
+        float lod_distance;
+        int shadow_stage, light_stage;
+        bool cull;
+        // Gerstner
+        int wave_count;
+        double wavelength, amplitude, steepness, wind_degrees, spread_degrees, repeat_period;
+        uint32_t seed;
+        // Blend
+        double blend_period, blend_height, heightmap_tile;
+        float amplitude_min, amplitude_max, amplitude_cell;
+        // Look
+        std::array<float, 3> shallow_color, deep_color, sky_zenith, sky_horizon;
+        float tint_depth, clarity, shore_fade, fresnel_f0, specular, roughness;
+        std::array<float, 3> sun_direction, sun_color, ambient_color;
+        bool cast_shadows;
+    };
+
+    // In the order the host lists them (scene files, atoll check-plugin, the sweeps).
+    static std::vector<atl::Setting<Params>> declared() {
+        static const double k_second[] = {1}; // the enum knobs: their second choice against the first
+        static const double k_resolutions[] = {64, 128, 256, 512};
+        static const double k_lod_distances[] = {64, 32, 16, 8};
+        auto stage_knob = [](const char *name, const char *description) {
+            return atl::quality_knob(atl::enum_param(name, k_stages, 0, description), 0, k_second);
+        };
+        return {
+            atl::setting(&Params::model,
+                         atl::enum_param("model", k_models, k_gerstner,
+                                         "gerstner: a sum of Gerstner waves; blend: the reference scene's blend of "
+                                         "two heightmaps with a per-vertex random amplitude.")),
+            atl::setting(&Params::normal_method,
+                         atl::quality_knob(atl::enum_param("normal_method", k_normal_methods, 0,
+                                                           "analytic: exact (Gerstner partial derivatives; for blend "
+                                                           "the blend of the gradients); finite_differences: the "
+                                                           "reference scene's four neighbours at the grid spacing."),
+                                           0, k_second)),
+            atl::setting(&Params::level,
+                         atl::float_param("level", 0.5, -1e6, 1e6, "Rest height of the surface, world units.")),
+            atl::setting(&Params::size, atl::float_param("size", 192.0, 1e-3, 1e6,
+                                                         "Width and depth of the water grid, centred on the origin.")),
+            atl::setting(&Params::resolution,
+                         atl::quality_knob(atl::int_param("resolution", 256, k_tiles, 4096,
+                                                          "Grid cells per side, a multiple of 16 (the grid is 16x16 "
+                                                          "tiles)."),
+                                           1024, k_resolutions)),
+            atl::setting(&Params::lod_distance,
+                         atl::quality_knob(atl::float_param("lod_distance", 32.0, 0.0, 1e6,
+                                                            "Distance from the camera (world units) beyond which the "
+                                                            "grid spacing grows with the distance (tiles coarsen by "
+                                                            "halves; waves shorter than four spacings fade out). 0: "
+                                                            "full resolution everywhere."),
+                                           0.0, k_lod_distances)),
+            atl::setting(&Params::shadow_stage,
+                         stage_knob("shadow_stage", "fragment: shadow maps looked up per pixel; vertex: per grid "
+                                                    "vertex and interpolated (softer shadow edges, a fraction of the "
+                                                    "lookups).")),
+            atl::setting(&Params::light_stage,
+                         stage_knob("light_stage", "fragment: each light's direction, falloff and spot cone per "
+                                                   "pixel; vertex: per grid vertex and interpolated, the highlights "
+                                                   "still per pixel (a fraction of the light math; cones and falloff "
+                                                   "smoothed over a grid cell).")),
+            atl::setting(
+                &Params::cull,
+                atl::bool_param("cull", true, "Skip the tiles outside the view (off only to measure what it saves).")),
+            atl::setting(&Params::wave_count, atl::int_param("wave_count", 4, 0, 10000, "Gerstner waves in the set.")),
+            atl::setting(&Params::wavelength, atl::float_param("wavelength", 8.0, 0.01, 1e4,
+                                                               "Median wavelength (waves span half to twice it).")),
+            atl::setting(&Params::amplitude, atl::float_param("amplitude", 0.15, 0.0, 1e3,
+                                                              "Amplitude of a median wave in a set of one; divided "
+                                                              "by sqrt(wave_count), proportional to each "
+                                                              "wavelength.")),
+            atl::setting(&Params::steepness, atl::float_param("steepness", 0.6, 0.0, 8.0,
+                                                              "Sum of Q k A over the waves; 1 is the "
+                                                              "self-intersection limit, above it a frame is "
+                                                              "refused.")),
+            atl::setting(&Params::wind_degrees,
+                         atl::float_param("wind_degrees", 30.0, -360.0, 360.0,
+                                          "Mean direction the waves travel, degrees from +x towards +z.")),
+            atl::setting(&Params::spread_degrees,
+                         atl::float_param("spread_degrees", 40.0, 0.0, 180.0,
+                                          "Directions spread this much either side of the wind.")),
+            atl::setting(&Params::repeat_period,
+                         atl::float_param("repeat_period", 120.0, 1.0, 1e6,
+                                          "Seconds after which the wave set repeats exactly (each wave's frequency "
+                                          "is rounded to whole cycles of it).")),
+            atl::setting(&Params::seed,
+                         atl::int_param("seed", 1, 0, 2147483647,
+                                        "Seed of the wave set, the heightmaps and the random amplitudes.")),
+            atl::setting(&Params::blend_period,
+                         atl::float_param("blend_period", 4.0, 1e-3, 1e6, "Seconds for t to go 0 -> 1 -> 0.")),
+            atl::setting(&Params::blend_height,
+                         atl::float_param("blend_height", 0.004, 0.0, 100.0,
+                                          "Root-mean-square height of each heightmap before the random amplitude, "
+                                          "world units.")),
+            atl::setting(&Params::heightmap_tile, atl::float_param("heightmap_tile", 24.0, 1e-3, 1e6,
+                                                                   "World units over which the heightmaps repeat.")),
+            atl::setting(&Params::amplitude_min,
+                         atl::float_param("amplitude_min", 1.0, 0.0, 1e3, "Smallest random amplitude factor.")),
+            atl::setting(&Params::amplitude_max,
+                         atl::float_param("amplitude_max", 30.0, 0.0, 1e3, "Largest random amplitude factor.")),
+            atl::setting(&Params::amplitude_cell, atl::float_param("amplitude_cell", 1.0, 1e-3, 1e6,
+                                                                   "Spacing of the random amplitudes, world units.")),
+            atl::setting(&Params::shallow_color,
+                         atl::vec3_param("shallow_color", ATOLL_PARAM_COLOR, {0.10f, 0.50f, 0.50f}, 0, 64,
+                                         "Body colour of thin water.")),
+            atl::setting(&Params::deep_color, atl::vec3_param("deep_color", ATOLL_PARAM_COLOR, {0.02f, 0.10f, 0.20f}, 0,
+                                                              64, "Body colour of deep water.")),
+            atl::setting(&Params::sky_zenith, atl::vec3_param("sky_zenith", ATOLL_PARAM_COLOR, {0.10f, 0.30f, 0.78f}, 0,
+                                                              64, "Reflected sky overhead.")),
+            atl::setting(&Params::sky_horizon, atl::vec3_param("sky_horizon", ATOLL_PARAM_COLOR, {0.75f, 0.85f, 0.95f},
+                                                               0, 64, "Reflected sky at the horizon.")),
+            atl::setting(&Params::tint_depth,
+                         atl::float_param("tint_depth", 1.5, 1e-3, 1e6,
+                                          "Water depth (world units) over which shallow turns to deep.")),
+            atl::setting(&Params::clarity,
+                         atl::float_param("clarity", 0.6, 1e-3, 1e6, "Depth through which the bottom shows at 1/e.")),
+            atl::setting(&Params::shore_fade, atl::float_param("shore_fade", 0.3, 1e-3, 1e6,
+                                                               "Depth over which the water fades in from the shore.")),
+            atl::setting(&Params::fresnel_f0, atl::float_param("fresnel_f0", 0.02, 0.0, 1.0,
+                                                               "Reflectance seen straight down (water: 0.02).")),
+            atl::setting(&Params::specular,
+                         atl::float_param("specular", 1.0, 0.0, 64.0, "Strength of the lights' highlights.")),
+            atl::setting(&Params::roughness, atl::float_param("roughness", 0.08, 0.0, 1.0,
+                                                              "Perceptual GGX roughness of the highlights and of "
+                                                              "the environment's reflection.")),
+            atl::setting(&Params::sun_direction,
+                         atl::vec3_param("sun_direction", ATOLL_PARAM_DIRECTION, atl::lighting::k_default_sun_direction,
+                                         0, 0, "Towards the default sun (used when no lighting plugin is loaded).",
+                                         ATOLL_PARAM_NO_RANGE)),
+            atl::setting(&Params::sun_color,
+                         atl::vec3_param("sun_color", ATOLL_PARAM_COLOR, atl::lighting::k_default_sun_color, 0, 64,
+                                         "Default sun colour.")),
+            atl::setting(&Params::ambient_color,
+                         atl::vec3_param("ambient_color", ATOLL_PARAM_COLOR, atl::lighting::k_default_ambient, 0, 64,
+                                         "Default sky fill light.")),
+            atl::setting(&Params::cast_shadows,
+                         atl::bool_param("cast_shadows", false,
+                                         "Draw the water into shadow maps (re-renders them every frame).")),
+        };
+    }
+
+    // The parameters with what the draw derives from them, re-derived when they change.
+    struct Surface : Params {
         std::vector<atl::water::Wave> waves;
         std::vector<glm::vec4> heightmaps;
-        double blend_period = 1;
-        float amplitude_min = 0, amplitude_max = 0, amplitude_cell = 1;
         float vertical = 0, horizontal = 0; // largest displacement, for the tiles' bounds
     };
 
-    const Settings &settings() {
-        auto &h = host();
-        if (settings_valid_ && settings_generation_ == h.params_generation()) return s_;
-        settings_valid_ = false;
-        Settings s;
-        s.model = int(h.get_int(model_));
-        s.finite_differences = h.get_int(normal_method_) == 1;
-        s.level = float(h.get_float(level_));
-        s.size = float(h.get_float(size_));
-        s.resolution = int(h.get_int(resolution_));
-        s.lod_distance = float(h.get_float(lod_distance_));
+    const Surface &surface() {
+        const uint64_t generation = params_.generation();
+        if (surface_generation_ == generation) return surface_;
+        Surface s;
+        static_cast<Params &>(s) = params_.get();
         if (s.resolution % k_tiles != 0) {
             const int lo = s.resolution / k_tiles * k_tiles;
             throw atl::Error("water.resolution is " + std::to_string(s.resolution) +
                              ", not a multiple of 16 (the grid is drawn as 16x16 tiles of equal size); set it to " +
                              std::to_string(std::max(lo, k_tiles)) + " or " + std::to_string(lo + k_tiles));
         }
-        auto &g = s.gerstner;
-        g.count = int(h.get_int(wave_count_));
-        g.wavelength = h.get_float(wavelength_);
-        g.amplitude = h.get_float(amplitude_);
-        g.steepness = h.get_float(steepness_);
-        g.direction_degrees = h.get_float(wind_);
-        g.spread_degrees = h.get_float(spread_);
-        g.repeat_period = h.get_float(repeat_);
-        g.seed = uint32_t(h.get_int(seed_));
-        if (s.model == k_gerstner && g.count > 0 && g.steepness > k_steepness_limit) {
+        if (s.model == k_gerstner && s.wave_count > 0 && s.steepness > k_steepness_limit) {
             std::ostringstream m;
-            m << "water.steepness is " << g.steepness << ", above the self-intersection limit " << k_steepness_limit
+            m << "water.steepness is " << s.steepness << ", above the self-intersection limit " << k_steepness_limit
               << " (the sum of Q k A over the waves: above it the crests fold over "
               << "themselves); set water.steepness to at most " << k_steepness_limit;
             throw atl::Error(m.str());
         }
-        s.blend_period = h.get_float(blend_period_);
-        s.amplitude_min = float(h.get_float(amplitude_min_));
-        s.amplitude_max = float(h.get_float(amplitude_max_));
-        s.amplitude_cell = float(h.get_float(amplitude_cell_));
         if (s.model == k_blend && s.amplitude_max < s.amplitude_min) {
             std::ostringstream m;
             m << "water.amplitude_max (" << s.amplitude_max << ") is below water.amplitude_min (" << s.amplitude_min
@@ -228,37 +256,36 @@ private:
             throw atl::Error(m.str());
         }
         if (s.model == k_gerstner) {
-            s.waves = atl::water::gerstner_waves(g);
+            s.waves = atl::water::gerstner_waves({s.wave_count, s.wavelength, s.amplitude, s.steepness, s.wind_degrees,
+                                                  s.spread_degrees, s.repeat_period, s.seed});
             for (const auto &w : s.waves) {
                 s.vertical += float(w.amplitude);
                 s.horizontal += float(w.q * w.amplitude);
             }
         } else {
-            const double height = h.get_float(blend_height_);
-            s.heightmaps = atl::water::blend_heightmaps(k_cosines, h.get_float(heightmap_tile_), height, g.seed);
+            s.heightmaps = atl::water::blend_heightmaps(k_cosines, s.heightmap_tile, s.blend_height, s.seed);
             s.vertical = float(atl::water::heightmaps_peak(s.heightmaps) * std::max(s.amplitude_min, s.amplitude_max));
         }
-        s_ = std::move(s);
-        settings_generation_ = h.params_generation();
-        settings_valid_ = true;
-        return s_;
+        surface_ = std::move(s);
+        surface_generation_ = generation;
+        return surface_;
     }
 
     bool bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) {
-        if (!host().get_bool(cast_shadows_)) return false;
-        const Settings &s = settings();
+        if (!params_.get().cast_shadows) return false;
+        const Surface &s = surface();
         const float w = 0.5f * s.size + s.horizontal;
         mn = {-w, s.level - s.vertical, -w};
         mx = {w, s.level + s.vertical, w};
         return true;
     }
 
-    static size_t wave_terms(const Settings &s) { return s.model == k_gerstner ? s.waves.size() : size_t(k_cosines); }
-    static bool uniform_waves(const Settings &s) { return wave_terms(s) <= k_max_uniform_waves; }
+    static size_t wave_terms(const Surface &s) { return s.model == k_gerstner ? s.waves.size() : size_t(k_cosines); }
+    static bool uniform_waves(const Surface &s) { return wave_terms(s) <= k_max_uniform_waves; }
 
-    std::string model_defines(const Settings &s) const {
+    std::string model_defines(const Surface &s) const {
         std::string d = s.model == k_gerstner ? "#define WATER_GERSTNER 1\n" : "";
-        if (s.finite_differences) d += "#define WATER_FINITE_DIFFERENCES 1\n";
+        if (s.normal_method == 1) d += "#define WATER_FINITE_DIFFERENCES 1\n";
         if (uniform_waves(s))
             d += "#define WATER_WAVE_COUNT " + std::to_string(wave_terms(s)) + "\n#define WATER_WAVE_VEC4S " +
                  std::to_string(std::max<size_t>(1, 2 * wave_terms(s))) + "\n";
@@ -266,8 +293,8 @@ private:
     }
 
     // Uploads what the vertex shader reads at `time`: phases are wrapped per wave in double.
-    void upload(GLuint program, const Settings &s, double time) {
-        if (s.model == k_gerstner) atl::water::pack_gerstner(s.waves, time, s.gerstner.repeat_period, packed_);
+    void upload(GLuint program, const Surface &s, double time) {
+        if (s.model == k_gerstner) atl::water::pack_gerstner(s.waves, time, s.repeat_period, packed_);
         else packed_ = s.heightmaps;
         if (packed_.empty()) packed_.emplace_back(0.0f); // a zero-sized storage buffer cannot be bound
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
@@ -286,7 +313,7 @@ private:
             glProgramUniform1f(program, loc("u_blend_t"), float(atl::water::blend_t(time, s.blend_period)));
             glProgramUniform3f(program, loc("u_amplitude"), s.amplitude_min, s.amplitude_max - s.amplitude_min,
                                1.0f / s.amplitude_cell);
-            glProgramUniform1ui(program, loc("u_seed"), s.gerstner.seed);
+            glProgramUniform1ui(program, loc("u_seed"), s.seed);
         }
     }
 
@@ -325,7 +352,7 @@ private:
     // Levels of detail per tile: level L has c / 2^L cells per side, chosen from the distance
     // between the camera and the tile's box, with levels only while the cells halve evenly (so a
     // tile's cells are whole multiples of a finer neighbour's); -1 marks a culled tile.
-    void choose_levels(const atoll_camera &cam, const glm::mat4 &vp, const Settings &s, bool cull, float lod_distance) {
+    void choose_levels(const atoll_camera &cam, const glm::mat4 &vp, const Surface &s, bool cull, float lod_distance) {
         const int c = s.resolution / k_tiles;
         int max_level = 0;
         while ((c >> max_level) % 2 == 0 && (c >> max_level) > 1) ++max_level;
@@ -354,8 +381,8 @@ private:
 
     // `view`: the camera's own view, culled and coarsened with distance; a light's view (shadow
     // maps) gets the whole grid at full resolution, as the camera's frustum does not bound it.
-    void draw_grid(GLuint program, const atoll_camera &cam, const Settings &s, bool view) {
-        const bool cull = view && host().get_bool(cull_);
+    void draw_grid(GLuint program, const atoll_camera &cam, const Surface &s, bool view) {
+        const bool cull = view && s.cull;
         const float lod_distance = view ? s.lod_distance : 0.0f;
         const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view);
         glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_view_projection"), 1, GL_FALSE,
@@ -397,7 +424,7 @@ private:
     }
 
     void draw_lit(const atl::PassContext &ctx) {
-        const Settings &s = settings();
+        const Surface &s = surface();
         auto &h = host();
         const auto f = atl::lighting::features(ctx);
         std::string extra = model_defines(s);
@@ -406,10 +433,9 @@ private:
         // Per-vertex terms need the counts as constants (the varying arrays' sizes): the
         // specialised light configurations have them; the generic one works per fragment.
         if (atl::lighting::specialised(f)) {
-            const bool vertex_shadows =
-                h.get_int(shadow_stage_) == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0;
+            const bool vertex_shadows = s.shadow_stage == 1 && (f.flags & atl::lighting::k_shadows) && f.shadowed > 0;
             if (vertex_shadows) extra += "#define WATER_VERTEX_SHADOWS 1\n";
-            if (h.get_int(light_stage_) == 1 && f.lights > 0) {
+            if (s.light_stage == 1 && f.lights > 0) {
                 if (vertex_light_terms_fit(f.lights, vertex_shadows ? f.shadowed : 0))
                     extra += "#define WATER_VERTEX_LIGHTS 1\n";
             }
@@ -422,22 +448,20 @@ private:
         upload(program, s, ctx.time());
         const atoll_camera &cam = ctx.camera();
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
-        auto vec = [&](const char *n, atl::Param p) {
-            const auto v = h.get_vec3(p);
+        auto vec = [&](const char *n, const std::array<float, 3> &v) {
             glProgramUniform3f(program, loc(n), v[0], v[1], v[2]);
         };
         glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
         glProgramUniform2f(program, loc("u_near_far"), cam.near_plane, cam.far_plane);
-        vec("u_shallow_color", shallow_);
-        vec("u_deep_color", deep_);
-        vec("u_sky_zenith", sky_zenith_);
-        vec("u_sky_horizon", sky_horizon_);
-        vec("u_to_sun", sun_);
-        vec("u_sun_color", sun_color_);
-        vec("u_ambient", ambient_);
-        glProgramUniform4f(program, loc("u_depths"), float(h.get_float(tint_depth_)), float(h.get_float(clarity_)),
-                           float(h.get_float(shore_fade_)), float(h.get_float(f0_)));
-        glProgramUniform2f(program, loc("u_specular"), float(h.get_float(specular_)), float(h.get_float(roughness_)));
+        vec("u_shallow_color", s.shallow_color);
+        vec("u_deep_color", s.deep_color);
+        vec("u_sky_zenith", s.sky_zenith);
+        vec("u_sky_horizon", s.sky_horizon);
+        vec("u_to_sun", s.sun_direction);
+        vec("u_sun_color", s.sun_color);
+        vec("u_ambient", s.ambient_color);
+        glProgramUniform4f(program, loc("u_depths"), s.tint_depth, s.clarity, s.shore_fade, s.fresnel_f0);
+        glProgramUniform2f(program, loc("u_specular"), s.specular, s.roughness);
         bindings_.bind(ctx, f);
         if (environment) environment_.bind(ctx);
         // Depth-tested against the opaque scene without writing depth, so the water behind the
@@ -488,8 +512,8 @@ private:
     }
 
     void draw_depth(const atoll_draw_context &dc) {
-        if (!host().get_bool(cast_shadows_)) return;
-        const Settings &s = settings();
+        if (!params_.get().cast_shadows) return;
+        const Surface &s = surface();
         const std::string extra = model_defines(s);
         GLuint &program = depth_programs_[extra];
         if (!program)
@@ -500,14 +524,9 @@ private:
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k_wave_binding, 0);
     }
 
-    atl::Param model_, normal_method_, level_, size_, resolution_, lod_distance_, shadow_stage_, light_stage_, cull_;
-    atl::Param wave_count_, wavelength_, amplitude_, steepness_, wind_, spread_, repeat_, seed_;
-    atl::Param blend_period_, blend_height_, heightmap_tile_, amplitude_min_, amplitude_max_, amplitude_cell_;
-    atl::Param shallow_, deep_, sky_zenith_, sky_horizon_, tint_depth_, clarity_, shore_fade_, f0_, specular_,
-        roughness_, sun_, sun_color_, ambient_, cast_shadows_;
-    Settings s_;
-    uint64_t settings_generation_ = 0;
-    bool settings_valid_ = false;
+    atl::Settings<Params> params_;
+    Surface surface_;
+    uint64_t surface_generation_ = 0; // params_'s generation surface_ was derived at (0: none yet)
     std::vector<glm::vec4> packed_;
     GLuint vao_ = 0, waves_buffer_ = 0, depth_sampler_ = 0;
     std::map<int, GLuint> indices_;
