@@ -96,6 +96,9 @@ endforeach()
 # A settings struct whose member cannot hold its parameter: refused at init (tests/sdk).
 atoll_test_plugin(org.atoll.test.settings_mismatch SOURCES settings_plugin.cpp
   DEFINES PLUGIN_ID="org.atoll.test.settings_mismatch")
+# A std::string member bound to a STRING parameter: accepted, and read back (tests/sdk).
+atoll_test_plugin(org.atoll.test.settings_text SOURCES settings_text_plugin.cpp
+  DEFINES PLUGIN_ID="org.atoll.test.settings_text")
 
 # Reads the environment contract (atoll/environment.hpp) and draws its parts for the sky's
 # tests; its shaders sit in its resource folder. badcube: the same, declaring a cube map the

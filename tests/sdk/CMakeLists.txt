@@ -24,6 +24,10 @@ add_test(NAME SettingsMemberOfTheWrongTypeIsRefused
          COMMAND atoll-test-host $<TARGET_FILE:test_plugin_org_atoll_test_settings_mismatch>)
 set_tests_properties(SettingsMemberOfTheWrongTypeIsRefused PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION
   "setting 'exposure': the member's C\\+\\+ type does not hold the parameter's type")
+add_test(NAME SettingsStringMemberIsReadBack
+         COMMAND atoll check-plugin $<TARGET_FILE:test_plugin_org_atoll_test_settings_text>)
+set_tests_properties(SettingsStringMemberIsReadBack PROPERTIES LABELS gl
+  PASS_REGULAR_EXPRESSION "file +string +default \"scene:sky.hdr\"" FAIL_REGULAR_EXPRESSION "error")
 add_test(NAME TestHostUsage COMMAND atoll-test-host --frames 0)
 set_tests_properties(TestHostUsage PROPERTIES PASS_REGULAR_EXPRESSION "--frames: Value 0 not in range 1 to 16384")
 add_test(NAME TestHostUnknownOption COMMAND atoll-test-host plugin.so --sett a=1)

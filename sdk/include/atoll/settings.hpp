@@ -60,7 +60,7 @@ constexpr bool settable(atoll_param_type type) {
 // refused when the plugin declares it, naming the parameter.
 template <class S>
 void check_setting(const Setting<S> &s, bool is_text) {
-    if (is_text != (s.desc.type == ATOLL_PARAM_STRING) || !s.assign)
+    if (is_text != (s.desc.type == ATOLL_PARAM_STRING) || (is_text ? !s.assign_text : !s.assign))
         throw Error(std::string("setting '") + (s.desc.name ? s.desc.name : "?") +
                         "': the member's C++ type does not hold the parameter's type; see atoll/settings.hpp",
                     ATOLL_ERROR_INVALID);
