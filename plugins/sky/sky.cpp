@@ -10,8 +10,9 @@
 // when what it depends on changes; sky.brdf computes the split-sum table once.
 #include "atoll/depth_tested.hpp"
 #include "atoll/environment.hpp"
+#include "atoll/gl.hpp"
 #include "atoll/lighting.hpp"
-#include "atoll/plugin.hpp"
+#include "atoll/settings.hpp"
 
 #include <glad/gl.h>
 
@@ -19,11 +20,13 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -49,56 +52,8 @@ public:
                 {"sky"}};
     }
 
-    explicit Sky(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("cannot load OpenGL functions through the host");
-        zenith_ = host.add_vec3("zenith_color", ATOLL_PARAM_COLOR, {0.12f, 0.32f, 0.75f}, 0, 64, "Colour straight up.");
-        horizon_ =
-            host.add_vec3("horizon_color", ATOLL_PARAM_COLOR, {0.70f, 0.82f, 0.95f}, 0, 64, "Colour at the horizon.");
-        ground_ =
-            host.add_vec3("ground_color", ATOLL_PARAM_COLOR, {0.25f, 0.22f, 0.20f}, 0, 64, "Colour below the horizon.");
-        sharpness_ =
-            host.add_float("sharpness", 1.0, 0.05, 16.0, "How fast the horizon colour gives way to the zenith colour.");
-        ground_fade_ = host.add_float("ground_fade", 4.0, 0.25, 1000.0,
-                                      "How fast the horizon colour gives way to the ground colour below the "
-                                      "horizon, per unit of the view direction's downward component.",
-                                      ATOLL_PARAM_LOG_SCALE);
-        exposure_ = host.add_float("exposure", 1.0, 0.0, 64.0, "Linear scale of the result.");
-        static const double k_scales[] = {0.5, 0.25, 0.125, 0.0625};
-        scale_ = host.add_parameter(
-            atl::quality_knob(atl::float_param("resolution_scale", 1.0, 0.0625, 1.0,
-                                               "Fraction of the output size the gradient is shaded at, then upsampled.",
-                                               ATOLL_PARAM_LOG_SCALE),
-                              1.0, k_scales));
-        sun_size_ = host.add_float("sun_size_degrees", 1.5, 0.0, 30.0,
-                                   "Angular radius of the sun disc (0: no disc; the real sun's is 0.27).");
-        sun_disc_ = host.add_float("sun_disc", 20.0, 0.0, 1000.0,
-                                   "Radiance of the sun disc as a multiple of the light's colour * intensity.");
-        sun_glow_ = host.add_float("sun_glow", 0.4, 0.0, 64.0,
-                                   "Glow around the sun (in the sky and in the haze), times colour * intensity.");
-        sun_glow_sharpness_ =
-            host.add_float("sun_glow_sharpness", 32.0, 1.0, 1e4,
-                           "Exponent of the glow's cosine falloff: larger is tighter.", ATOLL_PARAM_LOG_SCALE);
-        haze_density_ = host.add_float("haze_density", 0.0, 0.0, 10.0,
-                                       "Aerial perspective: haze per world unit at height 0 (0: no sky.haze pass).");
-        haze_falloff_ = host.add_float("haze_height_falloff", 0.0, 0.0, 10.0,
-                                       "Haze thins as exp(-falloff * height) above height 0 (0: uniform).");
-        environment_ = host.add_bool("environment", true,
-                                     "Publish the sky as light from the environment (SH irradiance, a prefiltered "
-                                     "specular cube, the split-sum table) for the lit passes that read it.");
-        static const double k_sizes[] = {8, 16, 32, 64};
-        environment_size_ = host.add_parameter(
-            atl::quality_knob(atl::int_param("environment_size", 32, 4, 1024,
-                                             "Width of the environment's cube faces (level 0 of the specular cube)."),
-                              256, k_sizes));
-        static const double k_samples[] = {4, 16, 64, 256};
-        environment_samples_ = host.add_parameter(
-            atl::quality_knob(atl::int_param("environment_samples", 32, 1, 4096,
-                                             "GGX samples per texel when the specular cube is prefiltered."),
-                              1024, k_samples));
-        map_ = host.add_string("environment_map", "",
-                               "An equirectangular HDR or EXR image (\"scene:sky.hdr\", beside the scene file) "
-                               "that replaces the gradient, in the sky and in the environment; \"\": the gradient.");
+    explicit Sky(atl::Host &host) : Plugin(host), params_(host, declared()) {
+        atl::load_gl(host);
         programs_["shaders/sky.frag"] = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/sky.frag"}});
         upsample_ = host.build_program(
@@ -117,7 +72,7 @@ public:
         atl::PassSpec haze{"sky.haze", {"scene.color", "scene.depth"}, {"scene.color"}};
         haze.optional_reads = {"lights.data"};
         haze.order = -1;
-        haze.enabled = [this] { return this->host().get_float(haze_density_) > 0.0; };
+        haze.enabled = [this] { return params_.get().haze_density > 0.0; };
         host.add_pass(haze, [this](const atl::PassContext &ctx) { draw_haze(ctx); });
         add_environment(host);
     }
@@ -138,6 +93,90 @@ public:
     }
 
 private:
+    struct Params {
+        std::array<float, 3> zenith_color, horizon_color, ground_color;
+        double sharpness, ground_fade, exposure, resolution_scale;
+        double sun_size_degrees, sun_disc, sun_glow, sun_glow_sharpness, haze_density, haze_height_falloff;
+        bool environment;
+        int environment_size, environment_samples;
+        std::string environment_map;
+    };
+
+    // In the order the host lists them (scene files, atoll check-plugin, the sweeps).
+    static std::vector<atl::Setting<Params>> declared() {
+        static const double k_scales[] = {0.5, 0.25, 0.125, 0.0625};
+        static const double k_sizes[] = {8, 16, 32, 64};
+        static const double k_samples[] = {4, 16, 64, 256};
+        return {
+            atl::setting(&Params::zenith_color, atl::vec3_param("zenith_color", ATOLL_PARAM_COLOR,
+                                                                {0.12f, 0.32f, 0.75f}, 0, 64, "Colour straight up.")),
+            atl::setting(&Params::horizon_color,
+                         atl::vec3_param("horizon_color", ATOLL_PARAM_COLOR, {0.70f, 0.82f, 0.95f}, 0, 64,
+                                         "Colour at the horizon.")),
+            atl::setting(&Params::ground_color,
+                         atl::vec3_param("ground_color", ATOLL_PARAM_COLOR, {0.25f, 0.22f, 0.20f}, 0, 64,
+                                         "Colour below the horizon.")),
+            atl::setting(&Params::sharpness,
+                         atl::float_param("sharpness", 1.0, 0.05, 16.0,
+                                          "How fast the horizon colour gives way to the zenith colour.")),
+            atl::setting(&Params::ground_fade,
+                         atl::float_param("ground_fade", 4.0, 0.25, 1000.0,
+                                          "How fast the horizon colour gives way to the ground colour below the "
+                                          "horizon, per unit of the view direction's downward component.",
+                                          ATOLL_PARAM_LOG_SCALE)),
+            atl::setting(&Params::exposure,
+                         atl::float_param("exposure", 1.0, 0.0, 64.0, "Linear scale of the result.")),
+            atl::setting(&Params::resolution_scale,
+                         atl::quality_knob(atl::float_param("resolution_scale", 1.0, 0.0625, 1.0,
+                                                            "Fraction of the output size the gradient is shaded "
+                                                            "at, then upsampled.",
+                                                            ATOLL_PARAM_LOG_SCALE),
+                                           1.0, k_scales)),
+            atl::setting(&Params::sun_size_degrees,
+                         atl::float_param("sun_size_degrees", 1.5, 0.0, 30.0,
+                                          "Angular radius of the sun disc (0: no disc; the real sun's is 0.27).")),
+            atl::setting(&Params::sun_disc,
+                         atl::float_param("sun_disc", 20.0, 0.0, 1000.0,
+                                          "Radiance of the sun disc as a multiple of the light's colour * "
+                                          "intensity.")),
+            atl::setting(&Params::sun_glow,
+                         atl::float_param("sun_glow", 0.4, 0.0, 64.0,
+                                          "Glow around the sun (in the sky and in the haze), times colour * "
+                                          "intensity.")),
+            atl::setting(&Params::sun_glow_sharpness,
+                         atl::float_param("sun_glow_sharpness", 32.0, 1.0, 1e4,
+                                          "Exponent of the glow's cosine falloff: larger is tighter.",
+                                          ATOLL_PARAM_LOG_SCALE)),
+            atl::setting(&Params::haze_density,
+                         atl::float_param("haze_density", 0.0, 0.0, 10.0,
+                                          "Aerial perspective: haze per world unit at height 0 (0: no sky.haze "
+                                          "pass).")),
+            atl::setting(&Params::haze_height_falloff,
+                         atl::float_param("haze_height_falloff", 0.0, 0.0, 10.0,
+                                          "Haze thins as exp(-falloff * height) above height 0 (0: uniform).")),
+            atl::setting(&Params::environment,
+                         atl::bool_param("environment", true,
+                                         "Publish the sky as light from the environment (SH irradiance, a "
+                                         "prefiltered specular cube, the split-sum table) for the lit passes that "
+                                         "read it.")),
+            atl::setting(&Params::environment_size,
+                         atl::quality_knob(atl::int_param("environment_size", 32, 4, 1024,
+                                                          "Width of the environment's cube faces (level 0 of the "
+                                                          "specular cube)."),
+                                           256, k_sizes)),
+            atl::setting(&Params::environment_samples,
+                         atl::quality_knob(atl::int_param("environment_samples", 32, 1, 4096,
+                                                          "GGX samples per texel when the specular cube is "
+                                                          "prefiltered."),
+                                           1024, k_samples)),
+            atl::setting(&Params::environment_map,
+                         atl::string_param("environment_map", "",
+                                           "An equirectangular HDR or EXR image (\"scene:sky.hdr\", beside the "
+                                           "scene file) that replaces the gradient, in the sky and in the "
+                                           "environment; \"\": the gradient.")),
+        };
+    }
+
     // The program for `fragment` with `defines`, plus SKY_IMAGE while an environment map
     // replaces the gradient (bound at k_image_unit). Each is built on first use.
     GLuint variant(const char *fragment, std::string defines) {
@@ -163,7 +202,7 @@ private:
     // when the name changes; none for "". Throws atl::Error naming the parameter, the file and
     // the fix.
     void load_image() {
-        const std::string path = host().get_string(map_);
+        const std::string path = params_.get().environment_map;
         if (path == image_path_) return;
         glDeleteTextures(1, &image_);
         image_ = 0;
@@ -203,50 +242,46 @@ private:
     }
 
     // The gradient's colours and shape, and the exposure (gradient.glsl).
-    void set_gradient_uniforms(GLuint program) {
-        auto set3 = [&](const char *name, atl::Param p) {
-            const auto v = host().get_vec3(p);
+    void set_gradient_uniforms(GLuint program, const Params &p) {
+        auto set3 = [&](const char *name, const std::array<float, 3> &v) {
             glProgramUniform3f(program, glGetUniformLocation(program, name), v[0], v[1], v[2]);
         };
-        auto set1 = [&](const char *name, atl::Param p) {
-            glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(host().get_float(p)));
+        auto set1 = [&](const char *name, double v) {
+            glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(v));
         };
-        set3("u_zenith", zenith_);
-        set3("u_horizon", horizon_);
-        set3("u_ground", ground_);
-        set1("u_sharpness", sharpness_);
-        set1("u_ground_fade", ground_fade_);
-        set1("u_exposure", exposure_);
+        set3("u_zenith", p.zenith_color);
+        set3("u_horizon", p.horizon_color);
+        set3("u_ground", p.ground_color);
+        set1("u_sharpness", p.sharpness);
+        set1("u_ground_fade", p.ground_fade);
+        set1("u_exposure", p.exposure);
     }
 
     // Camera, gradient and sun uniforms, shared by the sky and the haze.
     void set_sky_uniforms(GLuint program, const atl::PassContext &ctx, float viewport_w, float viewport_h) {
+        const Params &p = params_.get();
         const atoll_camera &cam = ctx.camera();
         const glm::mat4 view = glm::make_mat4(cam.view), projection = glm::make_mat4(cam.projection);
         const glm::mat4 inverse = glm::inverse(projection * view);
-        auto set1 = [&](const char *name, atl::Param p) {
-            glProgramUniform1f(program, glGetUniformLocation(program, name), static_cast<float>(host().get_float(p)));
-        };
         glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "u_inverse_view_projection"), 1, GL_FALSE,
                                   glm::value_ptr(inverse));
         glProgramUniform3fv(program, glGetUniformLocation(program, "u_camera_position"), 1, cam.position);
         glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), viewport_w, viewport_h);
-        set_gradient_uniforms(program);
-        set1("u_sun_disc", sun_disc_);
+        set_gradient_uniforms(program, p);
+        glProgramUniform1f(program, glGetUniformLocation(program, "u_sun_disc"), static_cast<float>(p.sun_disc));
         // The rim (15% of the radius, at least 0.05 degrees) keeps the disc's edge from aliasing.
-        const double radius = glm::radians(host().get_float(sun_size_));
+        const double radius = glm::radians(p.sun_size_degrees);
         const double rim = std::max(0.15 * radius, glm::radians(0.05));
         glProgramUniform4f(program, glGetUniformLocation(program, "u_sun_shape"), static_cast<float>(std::cos(radius)),
                            static_cast<float>(std::cos(std::min(radius + rim, glm::pi<double>()))),
-                           static_cast<float>(host().get_float(sun_glow_)),
-                           static_cast<float>(host().get_float(sun_glow_sharpness_)));
+                           static_cast<float>(p.sun_glow), static_cast<float>(p.sun_glow_sharpness));
     }
 
     void draw(const atl::PassContext &ctx) {
         const GLuint program = pick(ctx, "shaders/sky.frag");
         glUseProgram(program);
         bind_image();
-        const double scale = host().get_float(scale_);
+        const double scale = params_.get().resolution_scale;
         const auto w = static_cast<GLsizei>(std::max(1L, std::lround(ctx.width() * scale)));
         const auto h = static_cast<GLsizei>(std::max(1L, std::lround(ctx.height() * scale)));
         const bool low = w != static_cast<GLsizei>(ctx.width()) || h != static_cast<GLsizei>(ctx.height());
@@ -279,9 +314,9 @@ private:
     void draw_haze(const atl::PassContext &ctx) {
         const GLuint program = pick(ctx, "shaders/haze.frag");
         set_sky_uniforms(program, ctx, static_cast<float>(ctx.width()), static_cast<float>(ctx.height()));
-        glProgramUniform2f(program, glGetUniformLocation(program, "u_haze"),
-                           static_cast<float>(host().get_float(haze_density_)),
-                           static_cast<float>(host().get_float(haze_falloff_)));
+        const Params &p = params_.get();
+        glProgramUniform2f(program, glGetUniformLocation(program, "u_haze"), static_cast<float>(p.haze_density),
+                           static_cast<float>(p.haze_height_falloff));
         glUseProgram(program);
         bind_image();
         // The triangle lies at depth 1: GL_GREATER reaches only the surfaces, and the sky's pixels
@@ -305,7 +340,7 @@ private:
     // The environment's resources and its two passes, culled unless a lit pass reads them.
     void add_environment(atl::Host &host) {
         auto env_size = [this](std::array<uint32_t, 3> &size) {
-            const auto n = static_cast<uint32_t>(this->host().get_int(environment_size_));
+            const auto n = static_cast<uint32_t>(params_.get().environment_size);
             size = {n, n, 0};
             return true;
         };
@@ -324,7 +359,7 @@ private:
 
         atl::PassSpec env{"sky.environment", {}, {"environment.irradiance", "environment.specular"}};
         env.flags = ATOLL_PASS_NO_FRAMEBUFFER;
-        env.enabled = [this] { return this->host().get_bool(environment_); };
+        env.enabled = [this] { return params_.get().environment; };
         env.depends_hash = [this](const atl::PassContext &) { return environment_hash(); };
         host.add_pass(env, [this](const atl::PassContext &ctx) { prefilter(ctx); });
         // The table depends on nothing but its own constants: it runs once (and again only
@@ -336,12 +371,13 @@ private:
         host.add_pass(lut, [this](const atl::PassContext &ctx) { compute_brdf(ctx); });
     }
 
-    uint64_t environment_hash() const {
+    uint64_t environment_hash() {
+        const Params &p = params_.get();
         Hash h;
-        for (atl::Param p : {zenith_, horizon_, ground_}) h.add(host().get_vec3(p));
-        for (atl::Param p : {sharpness_, ground_fade_, exposure_}) h.add(host().get_float(p));
-        for (atl::Param p : {environment_size_, environment_samples_}) h.add(host().get_int(p));
-        for (char c : host().get_string(map_)) h.add(c);
+        for (const auto &v : {p.zenith_color, p.horizon_color, p.ground_color}) h.add(v);
+        for (double v : {p.sharpness, p.ground_fade, p.exposure}) h.add(v);
+        for (int v : {p.environment_size, p.environment_samples}) h.add(int64_t(v));
+        for (char c : p.environment_map) h.add(c);
         return h.h;
     }
 
@@ -373,8 +409,9 @@ private:
     }
 
     void prefilter(const atl::PassContext &ctx) {
-        const auto size = static_cast<GLsizei>(host().get_int(environment_size_));
-        const auto samples = static_cast<uint32_t>(host().get_int(environment_samples_));
+        const Params &params = params_.get();
+        const auto size = static_cast<GLsizei>(params.environment_size);
+        const auto samples = static_cast<uint32_t>(params.environment_samples);
         GLsizei levels = 1;
         while ((size >> levels) > 0) ++levels;
         load_image();
@@ -406,7 +443,7 @@ private:
         glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
 
         // The radiance, and its mips for the prefilter's filtered importance sampling.
-        set_gradient_uniforms(radiance_program);
+        set_gradient_uniforms(radiance_program, params);
         bind_image();
         draw_faces(radiance_program, radiance_, 0, size);
         glBindTextureUnit(k_image_unit, 0);
@@ -492,13 +529,10 @@ private:
         low_h_ = h;
     }
 
-    atl::Param zenith_, horizon_, ground_, sharpness_, ground_fade_, exposure_, scale_;
-    atl::Param sun_size_, sun_disc_, sun_glow_, sun_glow_sharpness_, haze_density_, haze_falloff_;
-    atl::Param environment_, environment_size_, environment_samples_;
+    atl::Settings<Params> params_;
     GLuint prefilter_program_ = 0, sh_program_ = 0, brdf_program_ = 0; // built on first use
     std::map<std::string, GLuint> programs_;                           // variant(), built on first use
-    atl::Param map_;
-    GLuint image_ = 0; // the environment map, while one is named
+    GLuint image_ = 0;                                                 // the environment map, while one is named
     std::string image_path_;
     GLuint radiance_ = 0, cube_fbo_ = 0, nearest_ = 0;
     GLsizei radiance_size_ = 0;
