@@ -27,7 +27,7 @@ atoll_status read(atoll_host *host, const char *path, uint64_t max_bytes, atoll_
         return s;
     };
     try {
-        const fs::path file = resolve_image_path(name, plugin_resource_dir(host), "file");
+        const fs::path file = resolve_image_path(name, plugin_resource_dir(host), plugin_scene_folder(host), "file");
         std::error_code ec;
         if (!fs::is_regular_file(file, ec))
             return fail("file '" + name + "' (" + file.string() + ") does not exist or is not a regular file",

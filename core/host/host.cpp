@@ -4,7 +4,6 @@
 
 #include "gl/gl_context.hpp"
 #include "gl/shader_program.hpp"
-#include "host/image_suite.hpp"
 #include "util/log.hpp"
 
 #include <algorithm>
@@ -299,7 +298,7 @@ void Host::apply_scene(const scene::Scene &scene) {
     settings_.height = scene.height;
     settings_.output = scene.output;
     settings_.camera = scene.camera;
-    if (!scene.path.empty()) set_scene_folder(std::filesystem::absolute(scene.path).parent_path());
+    if (!scene.path.empty()) impl_->scene_folder = std::filesystem::absolute(scene.path).parent_path();
     for (const auto &entry : scene.plugins) {
         const std::string pointer = "/plugins/" + scene::pointer_escape(entry.name);
         try {

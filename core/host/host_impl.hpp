@@ -111,6 +111,9 @@ struct Host::Impl {
     Host *self = nullptr;
     gl::ProgramCache program_cache{{}};               // from options.program_cache_dir (Host::Host)
     std::vector<std::unique_ptr<atoll_host>> plugins; // load order
+    // Root of its plugins' "scene:" paths: the folder of the scene file this host applied last;
+    // empty until one is (a scene built in memory has no folder).
+    std::filesystem::path scene_folder;
 
     // Graph state
     bool dirty = true;

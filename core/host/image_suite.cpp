@@ -12,7 +12,6 @@ namespace {
 namespace fs = std::filesystem;
 
 std::mutex g_mutex;
-fs::path g_scene_folder;
 image::ReadLimits g_limits;
 
 // What the host keeps behind atoll_image::host_private.
@@ -63,7 +62,7 @@ atoll_status lend_image(atoll_image *out, const std::string &name, Read &&read) 
 atoll_status load(atoll_host *host, const char *path, uint32_t channel, atoll_image *out) {
     const std::string name = path ? path : "";
     return lend_image(out, name, [&] {
-        const fs::path file = resolve_image_path(name, plugin_resource_dir(host));
+        const fs::path file = resolve_image_path(name, plugin_resource_dir(host), plugin_scene_folder(host));
         return image::read_raw(file.string(), channel, image_limits());
     });
 }
@@ -86,11 +85,6 @@ void release(atoll_host *, atoll_image *img) { release_lent<Lent>(img); }
 // One table serves v1 and v2 requests: v2 only appends to v1.
 const atoll_images_suite_v2 k_images_suite = {sizeof(atoll_images_suite_v2), load, release, load_memory};
 
-void set_scene_folder(const fs::path &folder) {
-    std::lock_guard lock(g_mutex);
-    g_scene_folder = folder;
-}
-
 void set_image_limits(const image::ReadLimits &limits) {
     std::lock_guard lock(g_mutex);
     g_limits = limits;
@@ -101,7 +95,8 @@ image::ReadLimits image_limits() {
     return g_limits;
 }
 
-fs::path resolve_image_path(const std::string &path, const fs::path &resource_dir, const char *what) {
+fs::path resolve_image_path(const std::string &path, const fs::path &resource_dir, const fs::path &scene_folder,
+                            const char *what) {
     using image::ImageError;
     using K = image::ImageErrorKind;
     std::string rel = path;
@@ -109,8 +104,7 @@ fs::path resolve_image_path(const std::string &path, const fs::path &resource_di
     const bool in_scene = rel.rfind("scene:", 0) == 0;
     if (in_scene) {
         rel = rel.substr(6);
-        std::lock_guard lock(g_mutex);
-        root = g_scene_folder;
+        root = scene_folder;
         if (root.empty())
             throw ImageError(std::string(what) + " path '" + path +
                                  "': no scene file was applied, so 'scene:' paths have "

@@ -617,4 +617,9 @@ const void *get_suite(const char *name, uint32_t version) {
 
 const char *plugin_resource_dir(atoll_host *h) { return core_resource_dir(h); } // for image_suite.cpp
 
+const std::filesystem::path &plugin_scene_folder(atoll_host *h) {
+    static const std::filesystem::path none;
+    return h && h->impl ? h->impl->scene_folder : none;
+}
+
 } // namespace atl::host

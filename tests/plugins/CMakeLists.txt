@@ -17,6 +17,9 @@ atoll_test_plugin(org.atoll.test.cplugin SOURCES c_plugin.c)
 set_source_files_properties(c_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
 atoll_test_plugin(org.atoll.test.strings SOURCES string_plugin.c)
 set_source_files_properties(string_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
+# The files suite: clears to the grey level written in the file its `path` names.
+atoll_test_plugin(org.atoll.test.files SOURCES file_plugin.c)
+set_source_files_properties(file_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
 
 foreach(variant abi_old abi_new no_entry info_too_small info_no_optional info_larger null_init
                 depends_missing cycle_a cycle_b depends_ok depends_escape crash init_fail)

@@ -10,7 +10,7 @@
 TEST(ImagePathTest, PathsThatEscapeTheirFolderAreRefused) {
     const std::filesystem::path root = std::filesystem::temp_directory_path() / "atoll-image-path";
     for (const char *bad : {"/etc/passwd", "../x.png", "a/../../x.png", "", "a\\b.png", "scene:../x.png"}) {
-        EXPECT_THROW(atl::host::resolve_image_path(bad, root), atl::image::ImageError) << bad;
+        EXPECT_THROW(atl::host::resolve_image_path(bad, root, {}), atl::image::ImageError) << bad;
     }
-    EXPECT_NO_THROW(atl::host::resolve_image_path("assets/island.png", root));
+    EXPECT_NO_THROW(atl::host::resolve_image_path("assets/island.png", root, {}));
 }

@@ -484,7 +484,7 @@ typedef struct atoll_shaders_suite_v1 {
  *
  * Paths are data a downloaded scene may control, so they are always relative and may not leave
  * their root: an absolute path, a '..' component, a backslash or an empty path is refused.
- *   "scene:<rel>"  relative to the folder of the scene file the host applied last
+ *   "scene:<rel>"  relative to the folder of the scene file that the plugin's own host applied last
  *   "<rel>"        relative to the plugin's resource_dir (files the plugin ships)
  * The format is detected from the content, not the extension. The header is read first and a
  * declared size above the host's limits is refused before any pixel is read. On failure
