@@ -1,7 +1,7 @@
 // The host's private state, shared by its files: the record of each loaded plugin (what the
 // plugin registered and what the scene set), and Host::Impl (the plugins, the compiled graph
-// and its GL objects). host.cpp loads plugins and serves the public API, suites.cpp the C
-// suites plugins call, graph_executor.cpp compiles and runs the frame graph.
+// and its GL objects). host.cpp loads plugins and serves the public API, scene_application.cpp
+// applies scenes, suites.cpp serves the C suites, graph_executor.cpp runs the frame graph.
 #pragma once
 
 #include "gl/program_cache.hpp"
