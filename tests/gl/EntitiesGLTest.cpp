@@ -162,6 +162,8 @@ TEST_F(EntitiesGLTest, SceneFileErrorsNameThePlaceAndWhatExists) {
          "dots.json:2:83: test.dots.dot: an entity named 'a' already exists; names are unique within a kind"},
         {R"([{"name": ""}])", "dots.json:2:68: test.dots.dot: entity name \"\" is empty" + names},
         {R"([{"name": "a[1]"}])", "dots.json:2:68: test.dots.dot: entity name \"a[1]\" contains '['" + names},
+        {R"([{"name": "a]"}])", "dots.json:2:68: test.dots.dot: entity name \"a]\" contains ']'" + names},
+        {R"([{"name": "a=b"}])", "dots.json:2:68: test.dots.dot: entity name \"a=b\" contains '='" + names},
         {R"([{"name": "a\tb"}])",
          "dots.json:2:68: test.dots.dot: entity name \"a\\tb\" contains a control character" + names},
         {"[{\"name\": \"" + std::string(65, 'x') + "\"}]",
@@ -187,4 +189,25 @@ TEST_F(EntitiesGLTest, SceneFileErrorsNameThePlaceAndWhatExists) {
     const std::string bad = "dots.json:2:70: invalid JSON: syntax error while parsing value - invalid string: "
                             "ill-formed UTF-8 byte";
     EXPECT_EQ(scene_error(scene_with("[{\"name\": \"a\xff\"}]")).substr(0, bad.size()), bad);
+}
+
+// Names from the host's API meet the same rule as a scene file's; bytes that are not UTF-8 reach
+// it only this way.
+TEST_F(EntitiesGLTest, ApiNamesFollowTheSceneFilesRule) {
+    apply(scene_with(R"([{"name": "kept"}])"));
+    const std::string names = "; names are 1 to 64 bytes of UTF-8 without control characters, '[', ']' or '='";
+    auto add_error = [&](const std::string &name) {
+        try {
+            host.add_entity(k_plugin, "dot", name);
+        } catch (const atl::params::ParamError &e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ(add_error("a\xff"), "test.dots.dot: entity name \"a\\ufffd\" is not valid UTF-8" + names);
+    EXPECT_EQ(add_error("a=b"), "test.dots.dot: entity name \"a=b\" contains '='" + names);
+    EXPECT_THROW(host.rename_entity(k_plugin, "dot", "kept", "a]"), atl::params::ParamError);
+    EXPECT_EQ(add_error(std::string(64, 'x')), "accepted");
+    ASSERT_EQ(kind().entities().size(), 2u);
+    EXPECT_EQ(kind().entities()[0].name, "kept");
 }

@@ -20,6 +20,9 @@ set_source_files_properties(string_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99
 # The files suite: clears to the grey level written in the file its `path` names.
 atoll_test_plugin(org.atoll.test.files SOURCES file_plugin.c)
 set_source_files_properties(file_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
+# Every name the registry checks, given wrongly: its init fails if the host accepts one.
+atoll_test_plugin(org.atoll.test.names SOURCES names_plugin.c)
+set_source_files_properties(names_plugin.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic")
 
 foreach(variant abi_old abi_new no_entry info_too_small info_no_optional info_larger null_init
                 depends_missing cycle_a cycle_b depends_ok depends_escape crash init_fail)

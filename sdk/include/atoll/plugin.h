@@ -100,13 +100,13 @@ typedef uint32_t atoll_param_id; /* 0 is invalid */
 
 typedef struct atoll_param_desc {
     uint32_t struct_size;
-    const char *name; /* required: [a-z0-9_]+, unique within the plugin */
+    const char *name; /* required: [a-z][a-z0-9_]*, 1..64 bytes; unique in the plugin, aliases too */
     atoll_param_type type;
     atoll_value default_value;
     double min, max;               /* inclusive; ignored when min == max == 0 or NO_RANGE is set */
     double step;                   /* GUI hint; 0 = automatic */
     uint32_t flags;                /* atoll_param_flags */
-    const char *const *enum_names; /* ENUM: NULL-terminated, required */
+    const char *const *enum_names; /* ENUM: required, NULL-terminated; at least one, non-empty, distinct */
     const char *label;             /* GUI label; NULL = name */
     const char *description;       /* one sentence for docs and tooltips */
     atoll_value reference_value;   /* QUALITY_KNOB: the setting errors are measured against */
@@ -114,11 +114,11 @@ typedef struct atoll_param_desc {
     uint32_t sweep_count;
     /* Added after v1 (struct_size tells): */
     const char *default_string; /* STRING: the default; NULL = "" */
-    /* ENUM: NULL or a NULL-terminated list of pairs {old name, name, ..., NULL}: each old name
-     * is still accepted for the name it became (scene files, --set), never shown or saved. */
+    /* ENUM: NULL or a NULL-terminated list of pairs {old name, name, ..., NULL}: each old name (not
+     * a name or another old name) is still accepted for the name it became, never shown or saved. */
     const char *const *enum_aliases;
-    /* NULL or a NULL-terminated list of the parameter's former names, still accepted wherever a
-     * name is (scene files, presets, --set); never shown or saved. */
+    /* NULL or a NULL-terminated list of the parameter's former names (each by the rule of `name`, and
+     * no other parameter's name or alias), accepted in scene files, presets, --set; never shown or saved. */
     const char *const *aliases;
 } atoll_param_desc;
 
@@ -151,11 +151,11 @@ typedef enum atoll_resource_flags {
 } atoll_resource_flags;
 
 /* A named texture. The host owns it and creates it when a live pass first needs it.
- * Names are "<owner>.<what>" such as "scene.color"; "scene.color" and "scene.depth" are the
- * host's own (RGBA16F and DEPTH32F at output size) and need no declaration. */
+ * Names are by convention "<owner>.<what>"; "scene.color" and "scene.depth" are the host's own
+ * (RGBA16F and DEPTH32F at output size): they need no declaration, and one is refused. */
 typedef struct atoll_resource_desc {
     uint32_t struct_size;
-    const char *name; /* required */
+    const char *name; /* required: non-empty; unique among the resources of all loaded plugins */
     atoll_format format;
     uint32_t width, height; /* absolute size; 0 = output size times scale */
     float scale;            /* 0 = 1.0 */
@@ -237,7 +237,7 @@ typedef enum atoll_pass_flags {
 
 typedef struct atoll_pass_desc {
     uint32_t struct_size;
-    const char *name;          /* required: unique among all passes */
+    const char *name;          /* required: non-empty; unique among the passes of all loaded plugins */
     const char *const *reads;  /* NULL-terminated resource names; NULL = none */
     const char *const *writes; /* NULL-terminated; a name also in reads is modified */
     atoll_status (*execute)(void *user, const atoll_pass_context *ctx); /* required */
@@ -306,7 +306,7 @@ typedef enum atoll_drawable_selection {
 
 typedef struct atoll_drawable_desc {
     uint32_t struct_size;
-    const char *name;                                                /* required */
+    const char *name;                                                /* required: non-empty */
     uint32_t phases;                                                 /* atoll_draw_phase bits; required non-zero */
     atoll_status (*draw)(void *user, const atoll_draw_context *ctx); /* required */
     void *user;
@@ -334,17 +334,17 @@ typedef struct atoll_widgets {
 
 typedef struct atoll_panel_desc {
     uint32_t struct_size;
-    const char *title;                                      /* required */
+    const char *title;                                      /* required: non-empty */
     void (*draw)(void *user, const atoll_widgets *widgets); /* required */
     void *user;
 } atoll_panel_desc;
 
 /* ---------------------------------------------------------------------------------------------
  * Entities: what a scene holds any number of (lights, shapes, models), after OBS's source types.
- * During init a plugin declares entity kinds (registry v2), each with its own parameter schema;
- * scene files, `--set plugin.kind[name].param=value`, the viewer and the host's API add,
- * rename, edit and remove named instances between frames. The plugin reads them each frame
- * through atoll.entities, and keys caches on the kind's generation.
+ * During init a plugin declares entity kinds (registry v2), each with its own parameter schema; scene
+ * files, `--set plugin.kind[name].param=value`, the viewer and the host's API add, rename, edit and remove
+ * named instances between frames (names: 1..64 bytes of UTF-8 without control characters, '[', ']' or
+ * '=', unique in a kind). The plugin reads them through atoll.entities, keying caches on the kind's generation.
  */
 typedef uint32_t atoll_entity_kind; /* 0 is invalid */
 
@@ -352,7 +352,7 @@ typedef uint32_t atoll_entity_kind; /* 0 is invalid */
 
 typedef struct atoll_entity_kind_desc {
     uint32_t struct_size;
-    const char *name;        /* required: [a-z0-9_]+, unique within the plugin */
+    const char *name;        /* required: [a-z][a-z0-9_]*, 1..64 bytes; unique within the plugin */
     uint32_t max_count;      /* the host refuses more instances; 0 = ATOLL_ENTITY_MAX_DEFAULT */
     const char *label;       /* GUI label; NULL = name */
     const char *description; /* one sentence for docs and tooltips */
