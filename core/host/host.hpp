@@ -72,6 +72,9 @@ struct RenderSettings {
     bool wireframe = false; // passes flagged ATOLL_PASS_GEOMETRY draw with GL_LINE polygon mode
 };
 
+// The core's side of hosting: one per render (a viewer, a CLI run, a test). Not atl::Host, the
+// SDK facade a plugin calls, nor atoll_host, the C ABI's handle of one loaded plugin (the record
+// Impl keeps for it).
 class Host {
 public:
     explicit Host(HostOptions options = {});

@@ -58,7 +58,7 @@ typedef enum atoll_log_level {
     ATOLL_LOG_FORCE_U32 = 0x7fffffff
 } atoll_log_level;
 
-/* Opaque: the host's record of one loaded plugin. Passed back on every host call. */
+/* Opaque handle of one loaded plugin, not of the host: its record there, passed on every host call. */
 typedef struct atoll_host atoll_host;
 
 typedef void (*atoll_proc)(void);

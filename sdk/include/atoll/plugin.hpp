@@ -24,6 +24,10 @@
 
 namespace atl {
 
+// The C ABI's handle of one loaded plugin (atoll_host): the host's record of this plugin, which
+// every suite call takes. Not the host itself; Host below is the facade over one (Host::raw()).
+using PluginHandle = atoll_host;
+
 // Thrown by the wrapper (and by plugins) to fail an init or a pass with a message.
 class Error : public std::runtime_error {
 public:
