@@ -18,7 +18,7 @@ void frame(benchmark::State &state, bool timer_queries, const char *dir = ATOLL_
     options.search.use_environment = false;
     options.search.use_install_dir = false;
     options.timer_queries = timer_queries;
-    atl::host::Host host(options);
+    atl::host::Engine host(options);
     const std::string id = prefix + std::to_string(passes);
     host.load_plugins({id});
     state.SetLabel(atl::plugin::find_static(id) ? "static" : "dynamic");

@@ -27,7 +27,7 @@ void lighting_scene(benchmark::State &state, Motion motion) {
     options.search.use_environment = false;
     options.search.use_install_dir = false;
     options.shader_dirs = {std::string(ATOLL_SOURCE_DIR) + "/shaders"};
-    atl::host::Host host(options);
+    atl::host::Engine host(options);
     host.apply_scene(atl::scene::load_scene_file(ATOLL_SOURCE_DIR "/scenes/lighting.json"));
     if (motion == Motion::caster) {
         host.apply_assignment("lighting.directional_light[sun].direction=0.5,-0.55,0.65");

@@ -145,7 +145,7 @@ struct TestHost::Impl {
     Options options;
     std::vector<std::string> lines;
     log::Sink previous;
-    std::unique_ptr<host::Host> host;
+    std::unique_ptr<host::Engine> host;
     std::string id, resource_dir;
     std::vector<std::string> live;
     double time = 0;
@@ -176,7 +176,7 @@ TestHost::TestHost(const std::string &plugin_file, Options options) : impl_(std:
         o.strict_resource_names = true; // a plugin under test must not misspell what it reads
         if (m.options.shader_dirs.empty()) o.shader_dirs = {default_shader_dir()};
         for (const auto &d : m.options.shader_dirs) o.shader_dirs.emplace_back(d);
-        m.host = std::make_unique<host::Host>(o);
+        m.host = std::make_unique<host::Engine>(o);
         m.host->settings().width = m.options.width;
         m.host->settings().height = m.options.height;
         m.host->settings().output = m.options.output;

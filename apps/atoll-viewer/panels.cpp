@@ -263,7 +263,7 @@ bool rename_field(PanelState &state) {
 }
 
 // Each kind of the plugin: Add, then a section per entity built from the kind's schema.
-void draw_entity_kinds(host::Host &host, const std::string &id, PanelState &state,
+void draw_entity_kinds(host::Engine &host, const std::string &id, PanelState &state,
                        const std::vector<const host::PassFailure *> &failures) {
     using Op = EntityAction::Op;
     // Carried out after the loop, which walks the list the action changes.
@@ -371,7 +371,7 @@ void show_message(const char *id, const std::string &text, const ImVec4 &colour)
     std::fflush(stdout);
 }
 
-std::string perform(host::Host &host, const EntityAction &a) {
+std::string perform(host::Engine &host, const EntityAction &a) {
     switch (a.op) {
     case EntityAction::Op::add: {
         const auto &kind = host.entity_kind(a.plugin, a.kind);
@@ -433,7 +433,7 @@ EntityAction parse_entity_action(const std::string &text) {
     throw refuse("unknown verb '" + verb + "'");
 }
 
-void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<host::PassFailure> &failures,
+void draw_plugin_panels(host::Engine &host, PanelState &state, const std::vector<host::PassFailure> &failures,
                         std::string &error) {
     for (const auto *plugin : host.plugins()) {
         const std::string &id = plugin->id;

@@ -35,7 +35,7 @@ struct EntityAction {
 // Carries the action out between frames; returns the name of the entity it created or renamed
 // (add and duplicate pick a fresh one: "spot_light 2", "beach 2"). Throws params::ParamError
 // with the host's message when the host refuses (a taken or invalid name, a value out of range).
-std::string perform(host::Host &host, const EntityAction &action);
+std::string perform(host::Engine &host, const EntityAction &action);
 // "add plugin.kind", "duplicate plugin.kind[name]", "rename plugin.kind[name]=new name",
 // "delete plugin.kind[name]", "set plugin.kind[name].param=JSON"; UsageError naming the text
 // and the forms when it is none of them.
@@ -65,7 +65,7 @@ struct PanelState {
 // section per entity with Duplicate, Rename, Delete), its custom panels. A pass of the plugin
 // that failed this frame is shown under its header, and under each entity its message names
 // (quoted, as 'name'). Errors of custom panels go to `error`.
-void draw_plugin_panels(host::Host &host, PanelState &state, const std::vector<host::PassFailure> &failures,
+void draw_plugin_panels(host::Engine &host, PanelState &state, const std::vector<host::PassFailure> &failures,
                         std::string &error);
 
 } // namespace atl::viewer

@@ -17,7 +17,7 @@ PluginReloader::~PluginReloader() {
     fs::remove_all(temp_root_, ec);
 }
 
-void PluginReloader::watch_shaders(host::Host &host, const std::string &id, Tracked &t) {
+void PluginReloader::watch_shaders(host::Engine &host, const std::string &id, Tracked &t) {
     // Includes are not listed per program, so every file of the shared library counts too.
     std::vector<fs::path> files = host.shader_files(id);
     for (const auto &dir : host.shader_dirs()) {
@@ -29,7 +29,7 @@ void PluginReloader::watch_shaders(host::Host &host, const std::string &id, Trac
     t.shader_watch = FileWatch(std::move(files));
 }
 
-void PluginReloader::track(host::Host &host) {
+void PluginReloader::track(host::Engine &host) {
     tracked_.clear();
     missing_.clear();
     for (const auto *p : host.plugins()) {
@@ -57,7 +57,7 @@ fs::path PluginReloader::fresh_copy(const std::string &id, const fs::path &libra
 namespace {
 // Entities re-created from their JSON count as loaded under their current names; the next save
 // must still find the objects they came from, under the names the file has.
-void restore_loaded_names(host::Host &host, const std::string &id, const std::vector<params::EntityKind> &saved) {
+void restore_loaded_names(host::Engine &host, const std::string &id, const std::vector<params::EntityKind> &saved) {
     for (const auto *kind : host.entity_kinds(id))
         for (const auto &old : saved)
             if (old.name() == kind->name())
@@ -66,7 +66,7 @@ void restore_loaded_names(host::Host &host, const std::string &id, const std::ve
 }
 } // namespace
 
-ReloadEvent PluginReloader::reload(host::Host &host, const std::string &id) {
+ReloadEvent PluginReloader::reload(host::Engine &host, const std::string &id) {
     auto it = tracked_.find(id);
     if (it == tracked_.end())
         return {false, "cannot reload '" + id + "': it was not loaded from a library file (static build?)"};
@@ -138,7 +138,7 @@ void PluginReloader::entities_saved() {
             for (auto &e : kind.entities_mutable()) e.loaded_name = e.name;
 }
 
-std::vector<ReloadEvent> PluginReloader::poll(host::Host &host) {
+std::vector<ReloadEvent> PluginReloader::poll(host::Engine &host) {
     std::vector<ReloadEvent> out;
     for (auto &[id, t] : tracked_) {
         if (t.library_watch.changed()) {

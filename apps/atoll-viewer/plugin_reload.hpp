@@ -31,11 +31,11 @@ public:
     ~PluginReloader(); // removes the copies (the host may still map them: Linux allows that)
 
     // Starts watching every loaded plugin's library and shaders (after a scene load).
-    void track(host::Host &host);
+    void track(host::Engine &host);
     // Polls the files; reloads what changed. Returns one line per reload or failure.
-    std::vector<ReloadEvent> poll(host::Host &host);
+    std::vector<ReloadEvent> poll(host::Engine &host);
     // Unloads the plugin and loads a copy of its original library in its place.
-    ReloadEvent reload(host::Host &host, const std::string &id);
+    ReloadEvent reload(host::Engine &host, const std::string &id);
 
     struct Missing {
         std::string why; // the load error
@@ -47,7 +47,7 @@ public:
         };
         std::vector<Value> values;
         bool enabled = true;
-        // Entities in the scene file's form, re-applied through Host::set_entities_json_lenient,
+        // Entities in the scene file's form, re-applied through Engine::set_entities_json_lenient,
         // and copies of the kinds: their declarations (to save them while the plugin is missing)
         // and each entity's name in the scene file.
         nlohmann::ordered_json entities;
@@ -65,7 +65,7 @@ private:
         FileWatch library_watch;
         FileWatch shader_watch;
     };
-    void watch_shaders(host::Host &host, const std::string &id, Tracked &t);
+    void watch_shaders(host::Engine &host, const std::string &id, Tracked &t);
     std::filesystem::path fresh_copy(const std::string &id, const std::filesystem::path &library);
 
     std::map<std::string, Tracked> tracked_;

@@ -29,7 +29,7 @@ double wall_seconds() {
     return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-size_t entity_store_bytes(const host::Host &host) {
+size_t entity_store_bytes(const host::Engine &host) {
     size_t n = 0;
     for (const auto *p : host.plugins()) {
         for (const auto *kind : host.entity_kinds(p->id)) {
@@ -111,12 +111,12 @@ Viewer::~Viewer() {
     window_.reset();
 }
 
-std::unique_ptr<host::Host> Viewer::make_host(const scene::Scene &scene, bool initial) {
+std::unique_ptr<host::Engine> Viewer::make_host(const scene::Scene &scene, bool initial) {
     host::HostOptions o;
     for (const auto &d : options_.plugin_dirs) o.search.explicit_dirs.emplace_back(d);
     o.program_cache_dir = gl::default_program_cache_dir();
     o.keep_going = true; // an entity that cannot be drawn is shown failing; the rest renders
-    auto host = std::make_unique<host::Host>(o);
+    auto host = std::make_unique<host::Engine>(o);
     host->apply_scene(scene);
     if (initial) { // command-line overrides apply to the first load; a reload takes the file as it is
         for (const auto &s : options_.sets) host->apply_assignment(s);

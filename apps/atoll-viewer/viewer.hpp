@@ -28,7 +28,7 @@ public:
     int run(); // the frame loop; returns the exit status
 
 private:
-    std::unique_ptr<host::Host> make_host(const scene::Scene &scene, bool initial);
+    std::unique_ptr<host::Engine> make_host(const scene::Scene &scene, bool initial);
     void reload_scene();
     bool save(const std::string &path);
     scene::Json edited_document() const; // what a save would write
@@ -49,7 +49,7 @@ private:
     std::unique_ptr<InputQueue> input_;
     std::unique_ptr<Presenter> presenter_;
     scene::Scene scene_;
-    std::unique_ptr<host::Host> host_;
+    std::unique_ptr<host::Engine> host_;
     PluginReloader reloader_;
     FileWatch scene_watch_;
     Journal journal_;
@@ -64,7 +64,7 @@ private:
     std::vector<EntityAction> entity_actions_; // --entity-action, parsed
     // What --repeat-entity-actions reports: what the host holds after each full round.
     struct Footprint {
-        size_t gl_objects = 0;   // created by plugins and not deleted (Host::gl_object_count)
+        size_t gl_objects = 0;   // created by plugins and not deleted (Engine::gl_object_count)
         size_t entity_bytes = 0; // the entity store: vectors and strings, by capacity
     };
     Footprint first_round_, last_round_;

@@ -292,8 +292,8 @@ host::HostOptions host_options(const Options &o, PassClock clock) {
     return h;
 }
 
-std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, PassClock clock) {
-    auto host = std::make_unique<host::Host>(host_options(o, clock));
+std::unique_ptr<host::Engine> make_host(const Options &o, const scene::Scene &scene, PassClock clock) {
+    auto host = std::make_unique<host::Engine>(host_options(o, clock));
     host->apply_scene(scene);
     if (!o.preset.empty()) host->apply_preset(scene, o.preset);
     // Removals, then additions, then values: --add X --set X.param=v works in any order.
@@ -325,7 +325,7 @@ LoadedScene load_scene(const Options &o, PassClock clock, const std::function<vo
     return s;
 }
 
-TimedFrame timed_frame(host::Host &host, double time, uint64_t frame) {
+TimedFrame timed_frame(host::Engine &host, double time, uint64_t frame) {
     const auto start = std::chrono::steady_clock::now();
     TimedFrame f;
     f.stats = host.render_frame(time, frame);
@@ -354,7 +354,7 @@ void Measurement::add(const TimedFrame &f) {
     peak_transient_bytes = std::max(peak_transient_bytes, f.stats.transient_bytes);
 }
 
-Measurement measure(host::Host &host, double time, uint32_t frames) {
+Measurement measure(host::Engine &host, double time, uint32_t frames) {
     Measurement m;
     timed_frame(host, time, 0);
     for (uint32_t k = 0; k < frames; ++k) m.add(timed_frame(host, time, k + 1));

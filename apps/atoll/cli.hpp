@@ -81,13 +81,13 @@ bool on_path(const std::string &program);
 struct LoadedScene {
     scene::Scene scene;
     std::unique_ptr<gl::Context> context;
-    std::unique_ptr<host::Host> host;
+    std::unique_ptr<host::Engine> host;
 };
 // `phase_done`, when given, is called after each step with its name (for start-up reports).
 LoadedScene load_scene(const Options &o, PassClock clock = PassClock::timer_queries,
                        const std::function<void(const char *)> &phase_done = {});
 // A further host on the session's context, set up the same way.
-std::unique_ptr<host::Host> make_host(const Options &o, const scene::Scene &scene, PassClock clock);
+std::unique_ptr<host::Engine> make_host(const Options &o, const scene::Scene &scene, PassClock clock);
 
 // One frame with the GPU drained (glFinish), so wall time is the frame's real cost whether or
 // not timer queries synchronise.
@@ -95,7 +95,7 @@ struct TimedFrame {
     host::FrameStats stats;
     double wall_ms = 0;
 };
-TimedFrame timed_frame(host::Host &host, double time, uint64_t frame);
+TimedFrame timed_frame(host::Engine &host, double time, uint64_t frame);
 
 // Per-pass and per-frame samples of a series of frames.
 struct PassSeries {
@@ -112,7 +112,7 @@ struct Measurement {
 };
 // One warm-up frame (graph compile, first allocations, driver shader compiles) that is not
 // counted, then `frames` measured ones at one scene time.
-Measurement measure(host::Host &host, double time, uint32_t frames);
+Measurement measure(host::Engine &host, double time, uint32_t frames);
 
 // A bar redrawn in place on a terminal (stderr); one plain line per step otherwise (stdout),
 // so logs of CI runs stay readable.

@@ -97,23 +97,23 @@ uint32_t GlTextureAllocator::create(const graph::TextureKey &key) {
     return t;
 }
 
-graph::TextureKey Host::Impl::key_of(const graph::ResourceInfo &r, const RenderSettings &s) const {
+graph::TextureKey Engine::Impl::key_of(const graph::ResourceInfo &r, const RenderSettings &s) const {
     return graph::texture_key(r, s.width, s.height);
 }
 
-uint32_t Host::Impl::texture_of(const std::string &name) const {
+uint32_t Engine::Impl::texture_of(const std::string &name) const {
     if (auto it = frame_textures.find(name); it != frame_textures.end()) return it->second;
     if (auto it = persistent_textures.find(name); it != persistent_textures.end()) return it->second;
     return 0;
 }
 
-bool Host::Impl::is_written(const std::string &name) const {
+bool Engine::Impl::is_written(const std::string &name) const {
     for (const auto &p : pass_infos)
         if (std::find(p.writes.begin(), p.writes.end(), name) != p.writes.end()) return true;
     return false;
 }
 
-uint32_t Host::Impl::buffer_of(const graph::ResourceInfo &r) {
+uint32_t Engine::Impl::buffer_of(const graph::ResourceInfo &r) {
     GLuint &b = buffers[r.name];
     if (!b) {
         glCreateBuffers(1, &b);
@@ -122,14 +122,14 @@ uint32_t Host::Impl::buffer_of(const graph::ResourceInfo &r) {
     return b;
 }
 
-void Host::Impl::release_last_use(const graph::CompiledPass &cp) {
+void Engine::Impl::release_last_use(const graph::CompiledPass &cp) {
     for (const auto &name : cp.last_use) {
         pool.release(frame_textures.at(name));
         frame_textures.erase(name);
     }
 }
 
-void Host::Impl::release_graph_objects() {
+void Engine::Impl::release_graph_objects() {
     for (auto &[_, fbo] : framebuffers) glDeleteFramebuffers(1, &fbo);
     framebuffers.clear();
     for (auto &[_, t] : frame_textures) pool.release(t);
@@ -138,7 +138,7 @@ void Host::Impl::release_graph_objects() {
 }
 
 // A persistent resource re-created at a new size starts empty: every pass writing it runs again.
-void Host::Impl::release_persistent(const std::string &name) {
+void Engine::Impl::release_persistent(const std::string &name) {
     for (auto *objects : {&persistent_textures, &buffers}) {
         auto it = objects->find(name);
         if (it == objects->end()) continue;
@@ -155,7 +155,7 @@ void Host::Impl::release_persistent(const std::string &name) {
                 pass.caches.clear();
 }
 
-void Host::Impl::update_resource_sizes() {
+void Engine::Impl::update_resource_sizes() {
     for (auto &p : plugins) {
         if (!p->enabled) continue;
         for (auto &r : p->resources) {
@@ -210,7 +210,7 @@ std::string chain_output(const std::vector<graph::PassInfo> &passes) {
 }
 } // namespace
 
-void Host::Impl::compile_graph(const RenderSettings &s) {
+void Engine::Impl::compile_graph(const RenderSettings &s) {
     if (s.width != compiled_width || s.height != compiled_height) {
         release_graph_objects();
         for (auto &[_, t] : persistent_textures) glDeleteTextures(1, &t);
@@ -259,7 +259,7 @@ void Host::Impl::compile_graph(const RenderSettings &s) {
     dirty = false;
 }
 
-void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s, FrameStats &stats) {
+void Engine::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s, FrameStats &stats) {
     auto [owner, index] = pass_refs[cp.pass];
     auto &pass = owner->passes[index];
     for (const auto &name : cp.first_use) frame_textures[name] = pool.acquire(key_of(resources.at(name), s));
@@ -269,8 +269,8 @@ void Host::Impl::run_pass(const graph::CompiledPass &cp, const RenderSettings &s
     release_last_use(cp);
 }
 
-void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const graph::CompiledPass &cp,
-                              const RenderSettings &s, uint32_t instance, FrameStats &stats) {
+void Engine::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const graph::CompiledPass &cp,
+                                const RenderSettings &s, uint32_t instance, FrameStats &stats) {
     PassTiming timing;
     timing.name = pass.desc.instance_count ? instance_label(pass, instance) : pass.info.name;
     timing.plugin = owner.id;
@@ -451,7 +451,7 @@ void Host::Impl::run_instance(atoll_host &owner, atoll_host::Pass &pass, const g
     stats.passes.push_back(timing);
 }
 
-FrameStats Host::render_frame(double time, uint64_t frame) {
+FrameStats Engine::render_frame(double time, uint64_t frame) {
     const auto start = std::chrono::steady_clock::now();
     FrameStats stats;
     auto &im = *impl_;
@@ -492,7 +492,7 @@ FrameStats Host::render_frame(double time, uint64_t frame) {
     return stats;
 }
 
-image::Image Host::read_resource(const std::string &name, uint32_t layer) const {
+image::Image Engine::read_resource(const std::string &name, uint32_t layer) const {
     const auto &im = *impl_;
     const std::string &resource = name.empty() ? im.resolved_output : name;
     const uint32_t texture = im.texture_of(resource);
@@ -535,16 +535,16 @@ image::Image Host::read_resource(const std::string &name, uint32_t layer) const 
     return image;
 }
 
-const graph::CompiledGraph &Host::compiled_graph() const { return impl_->compiled; }
-const std::vector<graph::PassInfo> &Host::pass_infos() const { return impl_->pass_infos; }
+const graph::CompiledGraph &Engine::compiled_graph() const { return impl_->compiled; }
+const std::vector<graph::PassInfo> &Engine::pass_infos() const { return impl_->pass_infos; }
 
-std::vector<graph::PassInfo> Host::registered_passes() const {
+std::vector<graph::PassInfo> Engine::registered_passes() const {
     std::vector<graph::PassInfo> out;
     for (const auto &p : impl_->plugins)
         for (const auto &pass : p->passes) out.push_back(pass.info);
     return out;
 }
-std::vector<graph::ResourceInfo> Host::resource_infos() const {
+std::vector<graph::ResourceInfo> Engine::resource_infos() const {
     std::vector<graph::ResourceInfo> list;
     for (const auto &[_, r] : impl_->resources) list.push_back(r);
     return list;

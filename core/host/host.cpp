@@ -25,21 +25,21 @@ atl::params::EntityKind &atoll_host::require_kind(const std::string &name) const
 
 namespace atl::host {
 
-atoll_host *Host::Impl::find(const std::string &name) const {
+atoll_host *Engine::Impl::find(const std::string &name) const {
     const std::string id = plugin::resolve_id(name);
     for (const auto &p : plugins)
         if (p->id == id) return p.get();
     return nullptr;
 }
 
-atoll_host &Host::Impl::require(const std::string &name) const {
+atoll_host &Engine::Impl::require(const std::string &name) const {
     if (auto *p = find(name)) return *p;
     std::string loaded;
     for (const auto &p : plugins) loaded += (loaded.empty() ? "" : ", ") + p->short_name;
     throw ParamError("no plugin '" + name + "' is loaded (loaded: " + (loaded.empty() ? "none" : loaded) + ")");
 }
 
-std::vector<std::filesystem::path> Host::Impl::shader_dirs() const {
+std::vector<std::filesystem::path> Engine::Impl::shader_dirs() const {
     if (!options.shader_dirs.empty()) return options.shader_dirs;
     return {plugin::install_shader_dir()};
 }
@@ -47,7 +47,7 @@ std::vector<std::filesystem::path> Host::Impl::shader_dirs() const {
 // ---------------------------------------------------------------------------------------------
 // Loading
 
-atoll_host &Host::Impl::adopt(std::unique_ptr<plugin::Library> lib) {
+atoll_host &Engine::Impl::adopt(std::unique_ptr<plugin::Library> lib) {
     const auto &d = lib->description();
     for (const auto &p : plugins)
         if (p->id == d.id)
@@ -65,7 +65,7 @@ atoll_host &Host::Impl::adopt(std::unique_ptr<plugin::Library> lib) {
     return *plugins.back();
 }
 
-void Host::Impl::initialise(atoll_host &p) {
+void Engine::Impl::initialise(atoll_host &p) {
     p.in_init = true;
     atoll_status status;
     {
@@ -88,8 +88,8 @@ void Host::Impl::initialise(atoll_host &p) {
     throw LoadError(LoadErrorKind::init_failed, message);
 }
 
-void Host::Impl::load_recursive(const std::string &id, std::vector<std::string> &stack,
-                                const std::vector<std::filesystem::path> &dirs) {
+void Engine::Impl::load_recursive(const std::string &id, std::vector<std::string> &stack,
+                                  const std::vector<std::filesystem::path> &dirs) {
     if (find(id)) return;
     if (std::find(stack.begin(), stack.end(), id) != stack.end()) {
         std::string cycle;
@@ -118,7 +118,7 @@ void Host::Impl::load_recursive(const std::string &id, std::vector<std::string> 
     initialise(adopt(std::move(lib)));
 }
 
-void Host::Impl::unload(atoll_host &p) {
+void Engine::Impl::unload(atoll_host &p) {
     for (const auto &other : plugins)
         if (other.get() != &p)
             for (const auto &dep : other->library->description().depends)
@@ -140,15 +140,15 @@ void Host::Impl::unload(atoll_host &p) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Host
+// Engine
 
-Host::Host(HostOptions options) : impl_(std::make_unique<Impl>()) {
+Engine::Engine(HostOptions options) : impl_(std::make_unique<Impl>()) {
     impl_->options = std::move(options);
     impl_->self = this;
     impl_->program_cache = gl::ProgramCache(impl_->options.program_cache_dir);
 }
 
-Host::~Host() {
+Engine::~Engine() {
     while (!impl_->plugins.empty()) {
         try {
             impl_->unload(*impl_->plugins.back());
@@ -163,7 +163,7 @@ Host::~Host() {
     if (!impl_->queries.empty()) glDeleteQueries(static_cast<GLsizei>(impl_->queries.size()), impl_->queries.data());
 }
 
-void Host::load_plugins(const std::vector<std::string> &names) {
+void Engine::load_plugins(const std::vector<std::string> &names) {
     const auto dirs = plugin::search_dirs(impl_->options.search);
     for (const auto &name : names) {
         std::vector<std::string> stack;
@@ -171,15 +171,15 @@ void Host::load_plugins(const std::vector<std::string> &names) {
     }
 }
 
-const plugin::PluginDescription &Host::load_file(const std::filesystem::path &file) {
+const plugin::PluginDescription &Engine::load_file(const std::filesystem::path &file) {
     return impl_->load_opened(plugin::Library::open(file, get_suite, impl_->options.abi));
 }
 
-const plugin::PluginDescription &Host::load_linked(const plugin::StaticPlugin &linked) {
+const plugin::PluginDescription &Engine::load_linked(const plugin::StaticPlugin &linked) {
     return impl_->load_opened(plugin::Library::open_static(linked, get_suite, impl_->options.abi));
 }
 
-const plugin::PluginDescription &Host::Impl::load_opened(std::unique_ptr<plugin::Library> lib) {
+const plugin::PluginDescription &Engine::Impl::load_opened(std::unique_ptr<plugin::Library> lib) {
     for (const auto &dep : lib->description().depends)
         if (!find(dep))
             throw LoadError(LoadErrorKind::missing_dependency, "plugin '" + lib->description().id + "' (" +
@@ -190,28 +190,28 @@ const plugin::PluginDescription &Host::Impl::load_opened(std::unique_ptr<plugin:
     return p.library->description();
 }
 
-void Host::unload(const std::string &id) {
+void Engine::unload(const std::string &id) {
     if (auto *p = impl_->find(id)) impl_->unload(*p);
 }
 
-std::vector<const plugin::PluginDescription *> Host::plugins() const {
+std::vector<const plugin::PluginDescription *> Engine::plugins() const {
     std::vector<const plugin::PluginDescription *> out;
     for (const auto &p : impl_->plugins) out.push_back(&p->library->description());
     return out;
 }
 
-bool Host::is_loaded(const std::string &id) const { return impl_->find(id) != nullptr; }
+bool Engine::is_loaded(const std::string &id) const { return impl_->find(id) != nullptr; }
 
 namespace {
 
-params::EntityKind &kind_of(Host::Impl &im, const std::string &plugin, const std::string &kind) {
+params::EntityKind &kind_of(Engine::Impl &im, const std::string &plugin, const std::string &kind) {
     return im.require(plugin).require_kind(kind);
 }
 
 // An edit of one kind's entities, then the plugin's generation moves on, so caches keyed on
 // atoll.params' generation (shadow maps of its drawables) see entity edits too.
 template <class F>
-void edit_kind(Host::Impl &im, const std::string &plugin, const std::string &kind, F &&f) {
+void edit_kind(Engine::Impl &im, const std::string &plugin, const std::string &kind, F &&f) {
     atoll_host &p = im.require(plugin);
     f(p.require_kind(kind));
     p.changed();
@@ -219,7 +219,7 @@ void edit_kind(Host::Impl &im, const std::string &plugin, const std::string &kin
 
 } // namespace
 
-void Host::apply_assignment(const std::string &assignment) {
+void Engine::apply_assignment(const std::string &assignment) {
     const auto a = params::parse_assignment(assignment);
     atoll_host &p = impl_->require(a.plugin);
     if (a.kind.empty()) {
@@ -230,25 +230,25 @@ void Host::apply_assignment(const std::string &assignment) {
     p.changed();
 }
 
-void Host::apply_entity_command(const std::string &reference, bool add) {
+void Engine::apply_entity_command(const std::string &reference, bool add) {
     const auto r = params::parse_entity_reference(reference);
     if (add) add_entity(r.plugin, r.kind, r.entity);
     else remove_entity(r.plugin, r.kind, r.entity);
 }
 
-void Host::set_parameter(const std::string &plugin, const std::string &name, const atoll_value &value) {
+void Engine::set_parameter(const std::string &plugin, const std::string &name, const atoll_value &value) {
     atoll_host &p = impl_->require(plugin);
     p.values.set_value(p.schema, p.schema.index_of(name), value);
     p.changed();
 }
 
-void Host::set_string_parameter(const std::string &plugin, const std::string &name, const std::string &text) {
+void Engine::set_string_parameter(const std::string &plugin, const std::string &name, const std::string &text) {
     atoll_host &p = impl_->require(plugin);
     p.values.set_string(p.schema, p.schema.index_of(name), text);
     p.changed();
 }
 
-std::string Host::string_parameter(const std::string &plugin, const std::string &name) const {
+std::string Engine::string_parameter(const std::string &plugin, const std::string &name) const {
     atoll_host &p = impl_->require(plugin);
     const size_t k = p.schema.index_of(name);
     if (p.schema.decls()[k].type != ATOLL_PARAM_STRING)
@@ -257,23 +257,24 @@ std::string Host::string_parameter(const std::string &plugin, const std::string 
     return p.values.texts[k];
 }
 
-atoll_value Host::parameter(const std::string &plugin, const std::string &name) const {
+atoll_value Engine::parameter(const std::string &plugin, const std::string &name) const {
     atoll_host &p = impl_->require(plugin);
     return p.values.values[p.schema.index_of(name)];
 }
 
-nlohmann::ordered_json Host::parameter_json(const std::string &plugin, const std::string &name) const {
+nlohmann::ordered_json Engine::parameter_json(const std::string &plugin, const std::string &name) const {
     atoll_host &p = impl_->require(plugin);
     return p.values.json(p.schema, p.schema.index_of(name));
 }
 
-void Host::set_parameter_json(const std::string &plugin, const std::string &name, const nlohmann::ordered_json &value) {
+void Engine::set_parameter_json(const std::string &plugin, const std::string &name,
+                                const nlohmann::ordered_json &value) {
     atoll_host &p = impl_->require(plugin);
     p.values.set_json(p.schema, p.schema.index_of(name), value);
     p.changed();
 }
 
-std::vector<const params::ParamDecl *> Host::parameters(const std::string &plugin) const {
+std::vector<const params::ParamDecl *> Engine::parameters(const std::string &plugin) const {
     std::vector<const params::ParamDecl *> out;
     for (const auto &d : impl_->require(plugin).schema.decls()) out.push_back(&d);
     return out;
@@ -282,46 +283,46 @@ std::vector<const params::ParamDecl *> Host::parameters(const std::string &plugi
 // ---------------------------------------------------------------------------------------------
 // Entities
 
-std::vector<const params::EntityKind *> Host::entity_kinds(const std::string &plugin) const {
+std::vector<const params::EntityKind *> Engine::entity_kinds(const std::string &plugin) const {
     std::vector<const params::EntityKind *> out;
     for (const auto &k : impl_->require(plugin).kinds) out.push_back(k.get());
     return out;
 }
 
-const params::EntityKind &Host::entity_kind(const std::string &plugin, const std::string &kind) const {
+const params::EntityKind &Engine::entity_kind(const std::string &plugin, const std::string &kind) const {
     return kind_of(*impl_, plugin, kind);
 }
 
-void Host::add_entity(const std::string &plugin, const std::string &kind, const std::string &name) {
+void Engine::add_entity(const std::string &plugin, const std::string &kind, const std::string &name) {
     edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.add(name); });
 }
 
-void Host::duplicate_entity(const std::string &plugin, const std::string &kind, const std::string &name,
-                            const std::string &copy) {
+void Engine::duplicate_entity(const std::string &plugin, const std::string &kind, const std::string &name,
+                              const std::string &copy) {
     edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.duplicate(name, copy); });
 }
 
-void Host::remove_entity(const std::string &plugin, const std::string &kind, const std::string &name) {
+void Engine::remove_entity(const std::string &plugin, const std::string &kind, const std::string &name) {
     edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.remove(name); });
 }
 
-void Host::rename_entity(const std::string &plugin, const std::string &kind, const std::string &name,
-                         const std::string &new_name) {
+void Engine::rename_entity(const std::string &plugin, const std::string &kind, const std::string &name,
+                           const std::string &new_name) {
     edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.rename(name, new_name); });
 }
 
-void Host::set_entity_parameter_json(const std::string &plugin, const std::string &kind, const std::string &entity,
-                                     const std::string &param, const nlohmann::ordered_json &value) {
+void Engine::set_entity_parameter_json(const std::string &plugin, const std::string &kind, const std::string &entity,
+                                       const std::string &param, const nlohmann::ordered_json &value) {
     edit_kind(*impl_, plugin, kind, [&](params::EntityKind &k) { k.set_json(entity, param, value); });
 }
 
-nlohmann::ordered_json Host::entity_parameter_json(const std::string &plugin, const std::string &kind,
-                                                   const std::string &entity, const std::string &param) const {
+nlohmann::ordered_json Engine::entity_parameter_json(const std::string &plugin, const std::string &kind,
+                                                     const std::string &entity, const std::string &param) const {
     const auto &k = kind_of(*impl_, plugin, kind);
     return k.find(entity).values.json(k.schema(), k.schema().index_of(param));
 }
 
-nlohmann::ordered_json Host::entities_json(const std::string &plugin) const {
+nlohmann::ordered_json Engine::entities_json(const std::string &plugin) const {
     nlohmann::ordered_json out = nlohmann::ordered_json::object();
     for (const auto &k : impl_->require(plugin).kinds) {
         auto &list = out[k->name()] = nlohmann::ordered_json::array();
@@ -335,28 +336,28 @@ nlohmann::ordered_json Host::entities_json(const std::string &plugin) const {
     return out;
 }
 
-void Host::set_entity_loaded_name(const std::string &plugin, const std::string &kind, const std::string &entity,
-                                  const std::string &loaded_name) {
+void Engine::set_entity_loaded_name(const std::string &plugin, const std::string &kind, const std::string &entity,
+                                    const std::string &loaded_name) {
     // What the plugin reads does not change, so neither do the generations.
     kind_of(*impl_, plugin, kind).find(entity).loaded_name = loaded_name;
 }
 
-void Host::set_enabled(const std::string &plugin, bool on) {
+void Engine::set_enabled(const std::string &plugin, bool on) {
     atoll_host &p = impl_->require(plugin);
     if (p.enabled != on) impl_->dirty = true;
     p.enabled = on;
 }
 
-bool Host::enabled(const std::string &plugin) const { return impl_->require(plugin).enabled; }
+bool Engine::enabled(const std::string &plugin) const { return impl_->require(plugin).enabled; }
 // For the viewer
 
-std::vector<std::string> Host::panel_titles(const std::string &plugin) const {
+std::vector<std::string> Engine::panel_titles(const std::string &plugin) const {
     std::vector<std::string> out;
     for (const auto &p : impl_->require(plugin).panels) out.push_back(p.title);
     return out;
 }
 
-void Host::draw_panel(const std::string &plugin, size_t index, const atoll_widgets &widgets) {
+void Engine::draw_panel(const std::string &plugin, size_t index, const atoll_widgets &widgets) {
     atoll_host &p = impl_->require(plugin);
     if (index >= p.panels.size())
         throw ParamError("plugin '" + p.short_name + "' has no panel " + std::to_string(index) + " (it registered " +
@@ -366,16 +367,16 @@ void Host::draw_panel(const std::string &plugin, size_t index, const atoll_widge
     panel.desc.draw(panel.desc.user, &widgets);
 }
 
-uint32_t Host::output_texture() const { return impl_->texture_of(impl_->resolved_output); }
-const std::string &Host::output_resource() const { return impl_->resolved_output; }
+uint32_t Engine::output_texture() const { return impl_->texture_of(impl_->resolved_output); }
+const std::string &Engine::output_resource() const { return impl_->resolved_output; }
 
-std::filesystem::path Host::library_path(const std::string &plugin) const {
+std::filesystem::path Engine::library_path(const std::string &plugin) const {
     return impl_->require(plugin).library->path();
 }
 
-size_t Host::gl_object_count(const std::string &plugin) const { return impl_->require(plugin).ledger.size(); }
+size_t Engine::gl_object_count(const std::string &plugin) const { return impl_->require(plugin).ledger.size(); }
 
-std::vector<std::filesystem::path> Host::shader_files(const std::string &plugin) const {
+std::vector<std::filesystem::path> Engine::shader_files(const std::string &plugin) const {
     std::vector<std::filesystem::path> out;
     for (const auto &build : impl_->require(plugin).shader_builds)
         for (const auto &stage : build)
@@ -383,9 +384,9 @@ std::vector<std::filesystem::path> Host::shader_files(const std::string &plugin)
     return out;
 }
 
-std::vector<std::filesystem::path> Host::shader_dirs() const { return impl_->shader_dirs(); }
+std::vector<std::filesystem::path> Engine::shader_dirs() const { return impl_->shader_dirs(); }
 
-std::string Host::check_shaders(const std::string &plugin) const {
+std::string Engine::check_shaders(const std::string &plugin) const {
     std::string errors;
     for (const auto &build : impl_->require(plugin).shader_builds) {
         std::string log_text;

@@ -75,12 +75,12 @@ struct RenderSettings {
 // The core's side of hosting: one per render (a viewer, a CLI run, a test). Not atl::Host, the
 // SDK facade a plugin calls, nor atoll_host, the C ABI's handle of one loaded plugin (the record
 // Impl keeps for it).
-class Host {
+class Engine {
 public:
-    explicit Host(HostOptions options = {});
-    ~Host(); // unloads every plugin in reverse load order; needs the GL context still current
-    Host(const Host &) = delete;
-    Host &operator=(const Host &) = delete;
+    explicit Engine(HostOptions options = {});
+    ~Engine(); // unloads every plugin in reverse load order; needs the GL context still current
+    Engine(const Engine &) = delete;
+    Engine &operator=(const Engine &) = delete;
 
     // Loads the named plugins (ids or short names) and their dependencies, dependencies first.
     // Plugins already loaded are kept. Throws plugin::LoadError.

@@ -1,5 +1,5 @@
 // The host's private state, shared by its files: the record of each loaded plugin (what the
-// plugin registered and what the scene set), and Host::Impl (the plugins, the compiled graph
+// plugin registered and what the scene set), and Engine::Impl (the plugins, the compiled graph
 // and its GL objects). host.cpp loads plugins and serves the public API, scene_application.cpp
 // applies scenes, suites.cpp serves the C suites, graph_executor.cpp runs the frame graph.
 #pragma once
@@ -22,7 +22,7 @@
 
 // The host's record of one loaded plugin; plugins hold it as an opaque atoll_host*.
 struct atoll_host {
-    atl::host::Host::Impl *impl = nullptr;
+    atl::host::Engine::Impl *impl = nullptr;
     std::unique_ptr<atl::plugin::Library> library;
     std::string id, short_name, resource_dir;
     void *user = nullptr;
@@ -75,7 +75,7 @@ struct atoll_host {
         atoll_panel_desc desc;
     };
     std::vector<Panel> panels;
-    std::vector<std::vector<atl::gl::StageSource>> shader_builds; // for Host::check_shaders
+    std::vector<std::vector<atl::gl::StageSource>> shader_builds; // for Engine::check_shaders
 
     std::string label() const { return "plugin '" + id + "'"; }
     // The kind by its 1-based id, or by name (ParamError listing the kinds).
@@ -92,7 +92,7 @@ namespace atl::host {
 // The pass context a plugin sees is the first member, so services can find the rest.
 struct ExecContext {
     atoll_pass_context c;
-    Host::Impl *impl;
+    Engine::Impl *impl;
     size_t index; // into pass_infos
 };
 
@@ -106,10 +106,10 @@ public:
     void destroy(uint32_t texture) override { glDeleteTextures(1, &texture); }
 };
 
-struct Host::Impl {
+struct Engine::Impl {
     HostOptions options;
-    Host *self = nullptr;
-    gl::ProgramCache program_cache{{}};               // from options.program_cache_dir (Host::Host)
+    Engine *self = nullptr;
+    gl::ProgramCache program_cache{{}};               // from options.program_cache_dir (Engine::Engine)
     std::vector<std::unique_ptr<atoll_host>> plugins; // load order
     // Root of its plugins' "scene:" paths: the folder of the scene file this host applied last;
     // empty until one is (a scene built in memory has no folder).

@@ -87,7 +87,7 @@ void apply_entities(atoll_host &p, const scene::Json &entities, const scene::Sce
 
 } // namespace
 
-void Host::apply_scene(const scene::Scene &scene) {
+void Engine::apply_scene(const scene::Scene &scene) {
     settings_.width = scene.width;
     settings_.height = scene.height;
     settings_.output = scene.output;
@@ -112,7 +112,7 @@ void Host::apply_scene(const scene::Scene &scene) {
     impl_->dirty = true;
 }
 
-void Host::apply_preset(const scene::Scene &scene, const std::string &name) {
+void Engine::apply_preset(const scene::Scene &scene, const std::string &name) {
     const auto it = std::find_if(scene.presets.begin(), scene.presets.end(),
                                  [&](const scene::Scene::Preset &p) { return p.name == name; });
     if (it == scene.presets.end()) {
@@ -131,12 +131,12 @@ void Host::apply_preset(const scene::Scene &scene, const std::string &name) {
         });
 }
 
-void Host::set_entities_json(const std::string &plugin, const nlohmann::ordered_json &entities) {
+void Engine::set_entities_json(const std::string &plugin, const nlohmann::ordered_json &entities) {
     apply_entities(impl_->require(plugin), entities, nullptr, "");
 }
 
-std::vector<std::string> Host::set_entities_json_lenient(const std::string &plugin,
-                                                         const nlohmann::ordered_json &entities) {
+std::vector<std::string> Engine::set_entities_json_lenient(const std::string &plugin,
+                                                           const nlohmann::ordered_json &entities) {
     std::vector<std::string> skipped;
     apply_entities(impl_->require(plugin), entities, nullptr, "", &skipped);
     return skipped;

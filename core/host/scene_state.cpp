@@ -20,7 +20,7 @@ scene::KindState kind_state(const params::EntityKind &kind) {
     return k;
 }
 
-scene::SceneState scene_state(const Host &host, const scene::Scene &scene) {
+scene::SceneState scene_state(const Engine &host, const scene::Scene &scene) {
     scene::SceneState state;
     const auto &c = host.settings().camera, &s = scene.camera;
     if (c.position != s.position || c.target != s.target || c.up != s.up || c.fov_y_degrees != s.fov_y_degrees ||
@@ -37,7 +37,7 @@ scene::SceneState scene_state(const Host &host, const scene::Scene &scene) {
     return state;
 }
 
-void entities_saved(Host &host) {
+void entities_saved(Engine &host) {
     for (const auto *p : host.plugins())
         for (const auto *kind : host.entity_kinds(p->id))
             for (const auto &e : kind->entities()) host.set_entity_loaded_name(p->id, kind->name(), e.name, e.name);

@@ -15,8 +15,8 @@ std::string scene_name(const scene::Scene &scene, const std::string &id);
 scene::KindState kind_state(const params::EntityKind &kind);
 // Every loaded plugin's enable flag, parameters and entities, and the camera where it moved
 // from the scene's; points into the host, so use it before the host changes.
-scene::SceneState scene_state(const Host &host, const scene::Scene &scene);
+scene::SceneState scene_state(const Engine &host, const scene::Scene &scene);
 // After a save wrote the scene file: each entity's object there now bears its current name.
-void entities_saved(Host &host);
+void entities_saved(Engine &host);
 
 } // namespace atl::host

@@ -7,7 +7,7 @@
 
 namespace atl::metrics {
 
-HostSnapshot::HostSnapshot(const host::Host &host) : settings_(host.settings()) {
+HostSnapshot::HostSnapshot(const host::Engine &host) : settings_(host.settings()) {
     for (const auto *p : host.plugins()) {
         Plugin s{p->id, host.enabled(p->id), {}, host.entities_json(p->id)};
         for (const auto *d : host.parameters(p->id))
@@ -16,7 +16,7 @@ HostSnapshot::HostSnapshot(const host::Host &host) : settings_(host.settings()) 
     }
 }
 
-void HostSnapshot::restore(host::Host &host) const {
+void HostSnapshot::restore(host::Engine &host) const {
     for (const auto &p : plugins_) {
         for (const auto &[name, value] : p.params) host.set_parameter_json(p.id, name, value);
         host.set_entities_json(p.id, p.entities);
@@ -34,7 +34,7 @@ std::pair<std::string, std::string> owner_and_name(const StressCase &c, const st
     return {key.substr(0, dot), key.substr(dot + 1)};
 }
 
-void set_values(host::Host &host, const StressCase &c, const nlohmann::ordered_json &set,
+void set_values(host::Engine &host, const StressCase &c, const nlohmann::ordered_json &set,
                 const nlohmann::ordered_json &every) {
     for (const auto &[key, value] : set.items()) {
         const auto [owner, name] = owner_and_name(c, key);
@@ -47,7 +47,7 @@ void set_values(host::Host &host, const StressCase &c, const nlohmann::ordered_j
                 host.set_entity_parameter_json(c.plugin, kind, e.name, param, value);
 }
 
-void apply(host::Host &host, const StressCase &c) {
+void apply(host::Engine &host, const StressCase &c) {
     if (c.size) std::tie(host.settings().width, host.settings().height) = *c.size;
     if (c.camera) host.settings().camera = *c.camera;
     if (c.alone)
@@ -69,7 +69,7 @@ void apply(host::Host &host, const StressCase &c) {
 
 } // namespace
 
-StressOutcome run_stress_case(host::Host &host, const StressCase &c, double time, uint64_t frame) {
+StressOutcome run_stress_case(host::Engine &host, const StressCase &c, double time, uint64_t frame) {
     NonFinite bad;
     const auto &m = c.motion;
     TemporalError motion;

@@ -14,8 +14,8 @@ namespace atl::metrics {
 // plugin's parameters, entities and enabled flag, and the render settings.
 class HostSnapshot {
 public:
-    explicit HostSnapshot(const host::Host &host);
-    void restore(host::Host &host) const;
+    explicit HostSnapshot(const host::Engine &host);
+    void restore(host::Engine &host) const;
 
 private:
     struct Plugin {
@@ -36,6 +36,6 @@ struct StressOutcome {
 // Applies the case to the host as it is (size, camera, "alone", "set", "every", "add"), renders
 // one frame at `time` (or, in motion, the case's frames, frame k at time + k * time_step) and
 // checks the output against the case's expectation. The counts are the worst of any frame.
-StressOutcome run_stress_case(host::Host &host, const StressCase &c, double time, uint64_t frame = 0);
+StressOutcome run_stress_case(host::Engine &host, const StressCase &c, double time, uint64_t frame = 0);
 
 } // namespace atl::metrics

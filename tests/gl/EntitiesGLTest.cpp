@@ -8,7 +8,7 @@
 #include <functional>
 #include <set>
 
-using atl::host::Host;
+using atl::host::Engine;
 using namespace atl::test;
 
 namespace {
@@ -64,7 +64,7 @@ protected:
     }
 
     LogCapture log;
-    Host host;
+    Engine host;
 };
 
 } // namespace

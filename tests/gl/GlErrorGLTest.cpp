@@ -7,11 +7,11 @@
 #include <fstream>
 #include <unistd.h>
 
-using atl::host::Host;
+using atl::host::Engine;
 using namespace atl::test;
 
 namespace {
-std::string render_error(Host &host) {
+std::string render_error(Engine &host) {
     host.settings().width = 8;
     host.settings().height = 4;
     try {
@@ -26,7 +26,7 @@ std::string render_error(Host &host) {
 
 TEST(GlErrorGLTest, ErrorInAPassFailsTheFrameNamingPassPluginAndMessage) {
     LogCapture log;
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.glerror"});
     const std::string error = render_error(host);
     EXPECT_NE(error.find("pass 'glerror.bind' of plugin 'org.atoll.test.glerror' raised a GL error: "
@@ -41,7 +41,7 @@ TEST(GlErrorGLTest, ErrorInAPassFailsTheFrameNamingPassPluginAndMessage) {
 
 TEST(GlErrorGLTest, ErrorBeforeAPassIsNotBlamedOnIt) {
     LogCapture log;
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.clear"});
     glBindTexture(0x1234, 0);
     const std::string error = render_error(host);
@@ -80,7 +80,7 @@ TEST(GlErrorGLTest, PassThatLeaksStateFailsNamingTheState) {
                                          "GL_CULL_FACE enabled (found disabled)"},
     };
     for (const auto &[id, expected] : cases) {
-        Host host(isolated_options({test_plugin_dir()}));
+        Engine host(isolated_options({test_plugin_dir()}));
         host.load_plugins({id});
         const std::string error = render_error(host);
         EXPECT_NE(error.find(expected), std::string::npos) << error;
@@ -89,7 +89,7 @@ TEST(GlErrorGLTest, PassThatLeaksStateFailsNamingTheState) {
             EXPECT_EQ(error.find("GL_BLEND"), std::string::npos) << error;
         }
     }
-    Host tidy(isolated_options({test_plugin_dir()}));
+    Engine tidy(isolated_options({test_plugin_dir()}));
     tidy.load_plugins({"org.atoll.test.leak_tidy"});
     tidy.settings().width = 8;
     tidy.settings().height = 4;
@@ -98,7 +98,7 @@ TEST(GlErrorGLTest, PassThatLeaksStateFailsNamingTheState) {
 
 TEST(GlErrorGLTest, FrameStartsFromTheBaselineState) {
     LogCapture log;
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.leak_tidy"});
     host.settings().width = 8;
     host.settings().height = 4;

@@ -15,7 +15,7 @@ namespace {
 
 // "-plugin" switches a plugin off; anything else is a --set assignment.
 atl::image::Image render_island(const std::vector<std::string> &changes, std::string *output = nullptr) {
-    atl::host::Host host(isolated_options({plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir()}));
     const auto scene = atl::scene::load_scene_file((source_dir() / "scenes/island.json").string());
     host.apply_scene(scene);
     host.apply_preset(scene, "low");

@@ -12,8 +12,8 @@ using namespace atl::test;
 namespace fs = std::filesystem;
 
 namespace {
-std::unique_ptr<atl::host::Host> chain(const std::vector<std::string> &plugins) {
-    auto host = std::make_unique<atl::host::Host>(isolated_options({test_plugin_dir()}));
+std::unique_ptr<atl::host::Engine> chain(const std::vector<std::string> &plugins) {
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({test_plugin_dir()}));
     host->load_plugins(plugins);
     host->settings().width = 16;
     host->settings().height = 8;

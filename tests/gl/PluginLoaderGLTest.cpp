@@ -5,14 +5,14 @@
 
 #include <fstream>
 
-using atl::host::Host;
+using atl::host::Engine;
 using atl::plugin::LoadError;
 using atl::plugin::LoadErrorKind;
 using namespace atl::test;
 
 namespace {
 
-LoadErrorKind load_error_kind(Host &host, const std::vector<std::string> &names, std::string *message = nullptr) {
+LoadErrorKind load_error_kind(Engine &host, const std::vector<std::string> &names, std::string *message = nullptr) {
     try {
         host.load_plugins(names);
     } catch (const LoadError &e) {
@@ -29,7 +29,7 @@ std::string file_of(const std::string &id) { return (test_plugin_dir() / (id + "
 
 TEST(PluginLoaderGLTest, InRangeCPluginLoadsAndRenders) {
     LogCapture log;
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.cplugin"});
     ASSERT_TRUE(host.is_loaded("org.atoll.test.cplugin"));
     const auto *d = host.plugins().at(0);
@@ -59,7 +59,7 @@ TEST(PluginLoaderGLTest, UnloadReleasesLeftoverGlObjects) {
     LogCapture log;
     unsigned buffer = 0;
     {
-        Host host(isolated_options({test_plugin_dir()}));
+        Engine host(isolated_options({test_plugin_dir()}));
         host.load_plugins({"org.atoll.test.cplugin"});
         for (const auto &line : log.lines())
             if (auto at = line.find("leaked buffer "); at != std::string::npos)
@@ -73,7 +73,7 @@ TEST(PluginLoaderGLTest, UnloadReleasesLeftoverGlObjects) {
 }
 
 TEST(PluginLoaderGLTest, AbiTooOldNamesBothVersions) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.abi_old"}, &message), LoadErrorKind::abi_mismatch);
     EXPECT_NE(message.find("org.atoll.test.abi_old"), std::string::npos) << message;
@@ -86,7 +86,7 @@ TEST(PluginLoaderGLTest, AbiTooOldNamesBothVersions) {
 }
 
 TEST(PluginLoaderGLTest, AbiTooNewNamesBothVersions) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.abi_new"}, &message), LoadErrorKind::abi_mismatch);
     EXPECT_NE(message.find("ABI " + std::to_string(ATOLL_ABI_VERSION + 1)), std::string::npos) << message;
@@ -95,7 +95,7 @@ TEST(PluginLoaderGLTest, AbiTooNewNamesBothVersions) {
 TEST(PluginLoaderGLTest, HostWithNewerRangeRefusesCurrentPlugin) {
     auto options = isolated_options({test_plugin_dir()});
     options.abi = {ATOLL_ABI_VERSION + 1, ATOLL_ABI_VERSION + 2};
-    Host host(options);
+    Engine host(options);
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.cplugin"}, &message), LoadErrorKind::abi_mismatch);
     EXPECT_NE(message.find(std::to_string(ATOLL_ABI_VERSION + 1) + ".." + std::to_string(ATOLL_ABI_VERSION + 2)),
@@ -104,7 +104,7 @@ TEST(PluginLoaderGLTest, HostWithNewerRangeRefusesCurrentPlugin) {
 }
 
 TEST(PluginLoaderGLTest, MissingEntrySymbol) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.no_entry"}, &message), LoadErrorKind::not_a_plugin);
     EXPECT_NE(message.find("does not export atoll_plugin_negotiate"), std::string::npos) << message;
@@ -114,7 +114,7 @@ TEST(PluginLoaderGLTest, NotASharedLibrary) {
     const auto dir = std::filesystem::temp_directory_path() / ("atoll-garbage-" + std::to_string(getpid()));
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "org.atoll.test.garbage.so") << "this is not an ELF file\n";
-    Host host(isolated_options({dir}));
+    Engine host(isolated_options({dir}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.garbage"}, &message), LoadErrorKind::not_a_plugin);
     EXPECT_NE(message.find("cannot be loaded as a shared library"), std::string::npos) << message;
@@ -122,14 +122,14 @@ TEST(PluginLoaderGLTest, NotASharedLibrary) {
 }
 
 TEST(PluginLoaderGLTest, InfoSmallerThanRequiredIsRefused) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.info_too_small"}, &message), LoadErrorKind::invalid_info);
     EXPECT_NE(message.find("too small for the required fields"), std::string::npos) << message;
 }
 
 TEST(PluginLoaderGLTest, InfoFromOlderHeaderLoadsWithOptionalFieldsZero) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.info_no_optional"});
     EXPECT_TRUE(host.is_loaded("org.atoll.test.info_no_optional"));
     host.unload("org.atoll.test.info_no_optional"); // no shutdown callback to call: must not crash
@@ -137,20 +137,20 @@ TEST(PluginLoaderGLTest, InfoFromOlderHeaderLoadsWithOptionalFieldsZero) {
 }
 
 TEST(PluginLoaderGLTest, InfoLargerThanHostsLoads) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.info_larger"});
     EXPECT_TRUE(host.is_loaded("org.atoll.test.info_larger"));
 }
 
 TEST(PluginLoaderGLTest, NullRequiredCallbackIsRefused) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.null_init"}, &message), LoadErrorKind::invalid_info);
     EXPECT_NE(message.find("lacks required field(s): init"), std::string::npos) << message;
 }
 
 TEST(PluginLoaderGLTest, DuplicateIdIsRefused) {
-    Host host(isolated_options({}));
+    Engine host(isolated_options({}));
     host.load_file(file_of("org.atoll.test.dup_a"));
     try {
         host.load_file(file_of("org.atoll.test.dup_b"));
@@ -164,14 +164,14 @@ TEST(PluginLoaderGLTest, DuplicateIdIsRefused) {
 }
 
 TEST(PluginLoaderGLTest, FileNameMustMatchDeclaredId) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.dup_a"}, &message), LoadErrorKind::id_mismatch);
     EXPECT_NE(message.find("declares id 'org.atoll.test.dup'"), std::string::npos) << message;
 }
 
 TEST(PluginLoaderGLTest, MissingDependencyNamesBoth) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.depends_missing"}, &message), LoadErrorKind::missing_dependency);
     EXPECT_NE(message.find("'org.atoll.test.depends_missing' depends on 'org.atoll.test.nonexistent'"),
@@ -181,7 +181,7 @@ TEST(PluginLoaderGLTest, MissingDependencyNamesBoth) {
 }
 
 TEST(PluginLoaderGLTest, DependencyCycleIsReported) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.cycle_a"}, &message), LoadErrorKind::dependency_cycle);
     EXPECT_NE(message.find("org.atoll.test.cycle_a -> org.atoll.test.cycle_b -> org.atoll.test.cycle_a"),
@@ -191,7 +191,7 @@ TEST(PluginLoaderGLTest, DependencyCycleIsReported) {
 }
 
 TEST(PluginLoaderGLTest, DependenciesLoadFirst) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.depends_ok"});
     const auto loaded = host.plugins();
     ASSERT_EQ(loaded.size(), 2u);
@@ -203,7 +203,7 @@ TEST(PluginLoaderGLTest, DependenciesLoadFirst) {
 
 TEST(PluginLoaderGLTest, InitFailureCarriesThePluginsMessage) {
     LogCapture log;
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"org.atoll.test.init_fail"}, &message), LoadErrorKind::init_failed);
     EXPECT_NE(message.find("the frobnicator is missing"), std::string::npos) << message;
@@ -211,7 +211,7 @@ TEST(PluginLoaderGLTest, InitFailureCarriesThePluginsMessage) {
 }
 
 TEST(PluginLoaderGLTest, UnknownPluginListsSearchedFolders) {
-    Host host(isolated_options({test_plugin_dir(), plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir(), plugin_dir()}));
     std::string message;
     EXPECT_EQ(load_error_kind(host, {"nosuchplugin"}, &message), LoadErrorKind::not_found);
     EXPECT_NE(message.find("org.atoll.nosuchplugin"), std::string::npos) << message;
@@ -236,7 +236,7 @@ TEST(PluginLoaderGLTest, ProbeDescribesAGoodPlugin) {
 }
 
 TEST(PluginLoaderGLTest, UnknownParameterListsTheExistingOnes) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.cplugin"});
     try {
         host.apply_assignment("org.atoll.test.cplugin.grey=0.5");
@@ -252,7 +252,7 @@ TEST(PluginLoaderGLTest, UnknownParameterListsTheExistingOnes) {
 // STRING parameters end to end through the raw C suite (atoll.params v2): the declared
 // default, a value from the host, and set_string called by the plugin during a frame.
 TEST(PluginLoaderGLTest, StringParametersReachACPluginAndComeBack) {
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.strings"});
     host.settings().width = 4;
     host.settings().height = 2;

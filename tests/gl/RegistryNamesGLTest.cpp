@@ -2,12 +2,12 @@
 // each one wrongly and fails its init when the host accepts it; here each refusal's message.
 #include "gl_test_support.hpp"
 
-using atl::host::Host;
+using atl::host::Engine;
 using namespace atl::test;
 
 TEST(RegistryNamesGLTest, EachBadNameIsRefusedWithTheRuleItBreaks) {
     LogCapture log;
-    Host host(isolated_options({test_plugin_dir()}));
+    Engine host(isolated_options({test_plugin_dir()}));
     ASSERT_NO_THROW(host.load_plugins({"org.atoll.test.names"})) << log.all();
     const std::string p = "org.atoll.test.names: ";
     const std::string kind_rule = "' must be [a-z][a-z0-9_]*, at most 64 bytes";

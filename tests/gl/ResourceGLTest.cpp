@@ -7,7 +7,7 @@
 using namespace atl::test;
 
 namespace {
-std::array<float, 4> first_pixel(atl::host::Host &host) {
+std::array<float, 4> first_pixel(atl::host::Engine &host) {
     host.settings().width = 4;
     host.settings().height = 4;
     host.render_frame(0.0, 0);
@@ -17,13 +17,13 @@ std::array<float, 4> first_pixel(atl::host::Host &host) {
 } // namespace
 
 TEST(ResourceGLTest, OptionalReadWithoutProducerGivesZeroAndRuns) {
-    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.bufreader"});
     EXPECT_EQ(first_pixel(host), (std::array<float, 4>{1.0f, 0.0f, 0.0f, 1.0f}));
 }
 
 TEST(ResourceGLTest, OptionalReadOfBufferSeesProducersData) {
-    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({test_plugin_dir()}));
     // The reader is loaded first; the graph still runs the writer before it.
     host.load_plugins({"org.atoll.test.bufreader", "org.atoll.test.bufwriter"});
     EXPECT_EQ(first_pixel(host), (std::array<float, 4>{0.25f, 0.5f, 0.75f, 1.0f}));
@@ -34,7 +34,7 @@ TEST(ResourceGLTest, OptionalReadOfBufferSeesProducersData) {
 }
 
 TEST(ResourceGLTest, DisablingTheProducerFallsBackWithoutRecompilingPlugins) {
-    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.bufreader", "org.atoll.test.bufwriter"});
     EXPECT_EQ(first_pixel(host)[0], 0.25f);
     host.set_enabled("org.atoll.test.bufwriter", false);
@@ -46,7 +46,7 @@ TEST(ResourceGLTest, DisablingTheProducerFallsBackWithoutRecompilingPlugins) {
 // is attached whole; each instance is timed on its own.
 TEST(ResourceGLTest, InstancedPassWritesOneLayerEachAndPlainTexturesWhole) {
     LogCapture log;
-    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.layers"});
     host.settings().width = host.settings().height = 4;
     host.settings().output = "layers.flat";
@@ -71,7 +71,7 @@ TEST(ResourceGLTest, InstancedPassWritesOneLayerEachAndPlainTexturesWhole) {
 }
 
 TEST(ResourceGLTest, SizesOverTheGlLimitOrRefusedFailTheFrameNamingWhy) {
-    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.layers"});
     host.settings().width = host.settings().height = 4;
     host.settings().output = "layers.flat";
@@ -99,7 +99,7 @@ TEST(ResourceGLTest, OptionalReadOfAnUndeclaredNameWarnsOnceOrFailsWhenStrict) {
     // bufreader optionally reads "absent.thing", which nothing declares and no contract names.
     {
         LogCapture log;
-        atl::host::Host host(isolated_options({test_plugin_dir()}));
+        atl::host::Engine host(isolated_options({test_plugin_dir()}));
         host.load_plugins({"org.atoll.test.bufreader"});
         EXPECT_EQ(first_pixel(host)[0], 1.0f);
         host.set_enabled("org.atoll.test.bufreader", false); // the graph compiles again
@@ -113,7 +113,7 @@ TEST(ResourceGLTest, OptionalReadOfAnUndeclaredNameWarnsOnceOrFailsWhenStrict) {
     }
     auto options = isolated_options({test_plugin_dir()});
     options.strict_resource_names = true;
-    atl::host::Host strict(options);
+    atl::host::Engine strict(options);
     strict.load_plugins({"org.atoll.test.bufreader", "org.atoll.test.bufwriter"});
     try {
         first_pixel(strict);

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <unistd.h>
 
-using atl::host::Host;
+using atl::host::Engine;
 using namespace atl::test;
 namespace fs = std::filesystem;
 
@@ -33,7 +33,7 @@ private:
     fs::path path_;
 };
 
-float red(Host &host) {
+float red(Engine &host) {
     host.render_frame(0.0, 0);
     return host.read_resource("scene.color").pixels[0];
 }
@@ -42,8 +42,8 @@ float red(Host &host) {
 
 TEST(SceneFolderGLTest, EachHostResolvesSceneFilesAgainstItsOwnScenesFolder) {
     const SceneFolder a("a", "0.25"), b("b", "0.75");
-    Host first(isolated_options({test_plugin_dir()}));
-    Host second(isolated_options({test_plugin_dir()}));
+    Engine first(isolated_options({test_plugin_dir()}));
+    Engine second(isolated_options({test_plugin_dir()}));
     first.apply_scene(atl::scene::load_scene_file(a.scene()));
     second.apply_scene(atl::scene::load_scene_file(b.scene()));
     // The second host's scene, applied last, leaves the first host's folder as it was.
@@ -56,9 +56,9 @@ TEST(SceneFolderGLTest, EachHostResolvesSceneFilesAgainstItsOwnScenesFolder) {
 
 TEST(SceneFolderGLTest, AHostWithoutASceneFileHasNoSceneFolder) {
     const SceneFolder a("c", "0.25");
-    Host first(isolated_options({test_plugin_dir()}));
+    Engine first(isolated_options({test_plugin_dir()}));
     first.apply_scene(atl::scene::load_scene_file(a.scene()));
-    Host second(isolated_options({test_plugin_dir()}));
+    Engine second(isolated_options({test_plugin_dir()}));
     second.load_plugins({"org.atoll.test.files"});
     second.settings().width = 4;
     second.settings().height = 2;

@@ -20,11 +20,11 @@ std::string read_text(const std::filesystem::path &p) {
 
 // What the viewer's Ctrl+S writes for `scene` loaded into a host.
 struct Saved {
-    std::unique_ptr<host::Host> host;
+    std::unique_ptr<host::Engine> host;
     std::string text;
 };
-Saved load_and_save(const scene::Scene &scene, const std::function<void(host::Host &)> &edit = {}) {
-    Saved s{std::make_unique<host::Host>(test::isolated_options({test::plugin_dir()})), {}};
+Saved load_and_save(const scene::Scene &scene, const std::function<void(host::Engine &)> &edit = {}) {
+    Saved s{std::make_unique<host::Engine>(test::isolated_options({test::plugin_dir()})), {}};
     s.host->apply_scene(scene);
     if (edit) edit(*s.host);
     s.text = scene::dump_scene(scene::merge_state(scene.document, host::scene_state(*s.host, scene)));
@@ -43,7 +43,7 @@ TEST(SceneSaveGLTest, LightingSpotsSavesByteForByteAndSaveLoadSaveIsStable) {
 
 TEST(SceneSaveGLTest, EntityEditsThroughTheHostSurviveSaveAndLoad) {
     const auto path = test::source_dir() / "scenes/lighting_spots.json";
-    const auto edited = load_and_save(scene::parse_scene(read_text(path), path.string()), [](host::Host &h) {
+    const auto edited = load_and_save(scene::parse_scene(read_text(path), path.string()), [](host::Engine &h) {
         h.rename_entity("lighting", "spot_light", "tower", "beacon");
         h.remove_entity("lighting", "spot_light", "hut");
         h.add_entity("lighting", "spot_light", "dock");
@@ -76,7 +76,7 @@ TEST(SceneSaveGLTest, SecondSaveAfterARenameKeepsTheObject) {
     scene::Json doc = scene::parse_scene(read_text(path), path.string()).document;
     doc["plugins"]["lighting"]["entities"]["spot_light"][0]["_why"] = "lights the tower";
     const auto scene = scene::parse_scene(scene::dump_scene(doc), path.string());
-    host::Host h(test::isolated_options({test::plugin_dir()}));
+    host::Engine h(test::isolated_options({test::plugin_dir()}));
     h.apply_scene(scene);
     h.rename_entity("lighting", "spot_light", "tower", "beacon");
     const scene::Json first = scene::merge_state(scene.document, host::scene_state(h, scene));

@@ -18,7 +18,7 @@ using namespace atl::test;
 
 namespace {
 
-atl::image::Image render_sky(atl::host::Host &host, const std::vector<std::string> &assignments = {}) {
+atl::image::Image render_sky(atl::host::Engine &host, const std::vector<std::string> &assignments = {}) {
     host.apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/sky.json").string()));
     for (const auto &a : assignments) host.apply_assignment(a);
     host.settings().width = 160;
@@ -36,7 +36,7 @@ constexpr double k_golden_mean = 0.1;
 } // namespace
 
 TEST(SkyGLTest, MatchesGoldenImage) {
-    atl::host::Host host(isolated_options({plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir()}));
     const auto r = compare_golden(render_sky(host), k_golden, k_golden_max, k_golden_mean, false, Channels::rgba);
     EXPECT_TRUE(r.pass) << r.message;
 }
@@ -52,7 +52,7 @@ TEST(SkyGLTest, GoldenFailsWhenTheGradientChanges) {
         "sky.resolution_scale=0.5", // the quality knob: shaded at half size, upsampled
     };
     for (const auto &m : mutations) {
-        atl::host::Host host(isolated_options({plugin_dir()}));
+        atl::host::Engine host(isolated_options({plugin_dir()}));
         const auto r =
             compare_golden(render_sky(host, {m}), k_golden, k_golden_max, k_golden_mean, true, Channels::rgba);
         std::printf("mutation %s: %s\n", m.c_str(), r.message.c_str());
@@ -61,7 +61,7 @@ TEST(SkyGLTest, GoldenFailsWhenTheGradientChanges) {
 }
 
 TEST(SkyGLTest, AgreesWithCpuEvaluationOfSharedMath) {
-    atl::host::Host host(isolated_options({plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir()}));
     const auto image = render_sky(host);
     const auto scene = atl::scene::load_scene_file((source_dir() / "scenes/sky.json").string());
     const atoll_camera cam = atl::host::make_camera(scene.camera, image.width, image.height);
@@ -90,7 +90,7 @@ TEST(SkyGLTest, AgreesWithCpuEvaluationOfSharedMath) {
 }
 
 TEST(SkyGLTest, ParameterChangesTheImage) {
-    atl::host::Host host(isolated_options({plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir()}));
     const auto before = render_sky(host);
     host.apply_assignment("sky.exposure=0");
     host.render_frame(0.0, 1);

@@ -22,7 +22,7 @@ const char *const k_geometry[] = {"terrain", "tessellation", "primitives", "mode
 // The scene with `plugin` the only geometry plugin left on (or none, when `plugin_on` is false),
 // so what the wireframe view changes is that plugin's own doing.
 atl::image::Image render(const std::string &scene_file, const std::string &plugin, bool plugin_on, bool wireframe) {
-    atl::host::Host host(isolated_options({plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir()}));
     const auto scene = atl::scene::load_scene_file((source_dir() / "scenes" / scene_file).string());
     host.apply_scene(scene);
     for (const char *other : k_geometry)
@@ -73,7 +73,7 @@ TEST(WireframeGLTest, EveryGeometryPluginDrawsLinesAndTheRestStillFills) {
 }
 
 TEST(WireframeGLTest, TheFrameEndsInFillMode) {
-    atl::host::Host host(isolated_options({plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/models.json").string()));
     host.settings().width = 32;
     host.settings().height = 18;

@@ -192,7 +192,7 @@ int cmd_check_plugin(const Options &o) {
     host::HostOptions options;
     options.search.explicit_dirs = o.plugin_dirs;
     options.search.explicit_dirs.push_back(std::filesystem::absolute(o.file).parent_path());
-    host::Host host(options);
+    host::Engine host(options);
     host.load_plugins(o.with_plugins);
     host.load_plugins(d.depends);
     try {

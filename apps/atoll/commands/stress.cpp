@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 // stress.json sits in the plugin's resource folder, <plugin dir>/<id>/, found as the host
 // found the plugin: linked in (its files are installed beside the host) or by the search.
-std::vector<metrics::StressCase> load_cases(const Options &o, const host::Host &host, const scene::Scene &scene,
+std::vector<metrics::StressCase> load_cases(const Options &o, const host::Engine &host, const scene::Scene &scene,
                                             std::vector<std::string> &looked_at) {
     const auto dirs = plugin::search_dirs(host_options(o).search);
     std::vector<metrics::StressCase> out;

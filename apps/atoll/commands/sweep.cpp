@@ -53,7 +53,7 @@ atoll_value from_double(const ParamDecl &d, double v) {
 }
 
 // Every quality knob of the loaded plugins, at its reference, with no values to sweep yet.
-std::vector<Axis> quality_knobs(const host::Host &host) {
+std::vector<Axis> quality_knobs(const host::Engine &host) {
     std::vector<Axis> out;
     for (const auto *p : host.plugins())
         for (const auto *d : host.parameters(p->id))
@@ -76,7 +76,7 @@ std::string describe(const std::vector<Axis> &knobs) {
 
 // Every quality knob is an axis, so all of them appear in the CSV and are pinned in every row;
 // --knob adds parameters or replaces the values of a knob.
-std::vector<Axis> make_axes(const host::Host &host, const std::vector<metrics::KnobSpec> &specs) {
+std::vector<Axis> make_axes(const host::Engine &host, const std::vector<metrics::KnobSpec> &specs) {
     const auto knobs = quality_knobs(host);
     std::vector<Axis> axes = knobs;
     if (specs.empty())
@@ -507,7 +507,7 @@ double cost_ms(const Plan &p, const TimedFrame &f) {
 // The reference in a host of its own on the same context, so the rounds switch no parameter
 // (a switch would bill reallocations and recompiles to the frame after it).
 struct TimingReference {
-    std::unique_ptr<host::Host> host;
+    std::unique_ptr<host::Engine> host;
     uint64_t frame = 0;
 };
 
@@ -521,7 +521,7 @@ TimingReference timing_reference(const Plan &p, const Options &o, LoadedScene &s
 
 // p.rounds rounds of one frame of the reference and one of the setting, in alternating order
 // (so drift within a round hits both), round r at time + (r + 1) * time_step on both hosts.
-metrics::RatioInterval time_rounds(const Plan &p, host::Host &host, TimingReference &ref) {
+metrics::RatioInterval time_rounds(const Plan &p, host::Engine &host, TimingReference &ref) {
     std::vector<double> setting_ms, reference_ms;
     uint64_t frame = p.frames + 1;
     // The reference's host sat idle through the setting's frames: one frame of each, untimed.
@@ -553,7 +553,7 @@ std::string summary(const Plan &p, const Row &row) {
 // taken and added to the temporal error against `reference` (the reference's own frames,
 // filled when this is the reference); `frames` keeps them for the images of the worst jump.
 // Returns the last frame.
-image::Image render_sequence(const Plan &p, host::Host &host, Row &row, std::vector<image::Image> &reference,
+image::Image render_sequence(const Plan &p, host::Engine &host, Row &row, std::vector<image::Image> &reference,
                              std::vector<image::Image> *frames) {
     const double dt = p.time_step.value_or(0.0);
     timed_frame(host, p.time, 0);

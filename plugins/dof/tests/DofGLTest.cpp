@@ -19,9 +19,9 @@ namespace fs = std::filesystem;
 namespace {
 const std::string k_pattern = "org.atoll.test.dof_pattern";
 
-std::unique_ptr<atl::host::Host> pattern_host(const std::vector<std::string> &assignments, uint32_t w = 48,
-                                              uint32_t h = 24) {
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+std::unique_ptr<atl::host::Engine> pattern_host(const std::vector<std::string> &assignments, uint32_t w = 48,
+                                                uint32_t h = 24) {
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->load_plugins({k_pattern, "dof"});
     host->settings().width = w;
     host->settings().height = h;
@@ -31,20 +31,20 @@ std::unique_ptr<atl::host::Host> pattern_host(const std::vector<std::string> &as
     return host;
 }
 // A transient resource lives until its last reader: each image is its own frame's output.
-atl::image::Image read(atl::host::Host &host, const std::string &resource, double time = 0.0, uint64_t frame = 0) {
+atl::image::Image read(atl::host::Engine &host, const std::string &resource, double time = 0.0, uint64_t frame = 0) {
     host.settings().output = resource;
     host.render_frame(time, frame);
     auto image = host.read_resource(resource);
     host.settings().output.clear();
     return image;
 }
-atl::image::Image post(atl::host::Host &host, double time = 0.0, uint64_t frame = 0) {
+atl::image::Image post(atl::host::Engine &host, double time = 0.0, uint64_t frame = 0) {
     return read(host, "post.color", time, frame);
 }
-atl::image::Image sharp_of(atl::host::Host &host) { return read(host, "scene.color", 0.0, 0); }
-std::unique_ptr<atl::host::Host> scene_host(const std::vector<std::string> &assignments = {}, uint32_t w = 320,
-                                            uint32_t h = 180) {
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+atl::image::Image sharp_of(atl::host::Engine &host) { return read(host, "scene.color", 0.0, 0); }
+std::unique_ptr<atl::host::Engine> scene_host(const std::vector<std::string> &assignments = {}, uint32_t w = 320,
+                                              uint32_t h = 180) {
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/dof.json").string()));
     host->settings().width = w;
     host->settings().height = h;

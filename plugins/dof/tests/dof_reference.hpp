@@ -14,7 +14,7 @@
 
 #include <cmath>
 
-inline atl::image::Image accumulation_reference(atl::host::Host &host, float aperture, float focus, int samples) {
+inline atl::image::Image accumulation_reference(atl::host::Engine &host, float aperture, float focus, int samples) {
     const auto camera = host.settings().camera;
     const glm::vec3 eye(camera.position[0], camera.position[1], camera.position[2]);
     const glm::vec3 target(camera.target[0], camera.target[1], camera.target[2]);

@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // scenes/lighting.json, smaller and coarser so the test runs in seconds on llvmpipe.
-std::unique_ptr<atl::host::Host> scene_host(std::vector<std::string> assignments = {}) {
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+std::unique_ptr<atl::host::Engine> scene_host(std::vector<std::string> assignments = {}) {
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting.json").string()));
     host->settings().width = 320;
     host->settings().height = 180;
@@ -39,7 +39,7 @@ std::unique_ptr<atl::host::Host> scene_host(std::vector<std::string> assignments
     return host;
 }
 
-atl::image::Image render(atl::host::Host &host, uint64_t frame = 0) {
+atl::image::Image render(atl::host::Engine &host, uint64_t frame = 0) {
     host.render_frame(double(frame) / 60.0, frame);
     return host.read_resource("scene.color");
 }
@@ -74,10 +74,10 @@ namespace {
 // shadow their lit side). Lit pixels: where the sun adds light with its shadows off. Acne: a lit
 // pixel whose shadow lookup removes more than 10% of the sun's light. Returns the acne fraction.
 struct Acne {
-    std::unique_ptr<atl::host::Host> host;
+    std::unique_ptr<atl::host::Engine> host;
     atl::image::Image reference, dark;
     explicit Acne(uint32_t w, uint32_t h) {
-        host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+        host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir()}));
         host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting_acne.json").string()));
         host->settings().width = w, host->settings().height = h;
         host->apply_assignment("lighting.directional_light[sun].shadows=false");
@@ -532,7 +532,7 @@ TEST(LightingGLTest, FittedVolumeFallsBackForACasterWithoutBounds) {
     std::ifstream in(source_dir() / "scenes/lighting.json");
     auto json = nlohmann::ordered_json::parse(in);
     json["plugins"]["org.atoll.test.boundless"] = nlohmann::ordered_json::object();
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::parse_scene(json.dump(), "lighting+boundless.json"));
     host->settings().width = 320;
     host->settings().height = 180;
@@ -590,8 +590,8 @@ TEST(LightingGLTest, StabilityCasesRenderWithoutNaN) {
 }
 
 namespace {
-std::unique_ptr<atl::host::Host> spots_host(std::vector<std::string> assignments = {}) {
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+std::unique_ptr<atl::host::Engine> spots_host(std::vector<std::string> assignments = {}) {
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/lighting_spots.json").string()));
     host->settings().width = 320;
     host->settings().height = 180;
@@ -660,7 +660,7 @@ TEST(LightingGLTest, ShadowMapArrayFollowsTheCasterCount) {
 // 64 shadow-casting lights at 2048^2 would take 1 GiB: refused with the sizes and the fix, not a
 // GL error; at 512^2 all 64 maps render.
 TEST(LightingGLTest, SixtyFourShadowCastersAndTheMemoryLimit) {
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir()}));
     host->apply_scene(atl::scene::parse_scene(R"({"atoll_scene": 1, "output": {"width": 160, "height": 90},
         "camera": {"position": [0, 8, 12]}, "plugins": {"sky": {}, "lighting": {"params": {"shadow_map_size": "2048"}},
         "primitives": {"entities": {"sphere": [{"name": "s", "position": [0, 1, 0]}],
@@ -736,7 +736,7 @@ TEST(LightingGLTest, SpecialisedAndGenericLitShadersAgree) {
 }
 
 // `count` ranged point lights on the spiral, each reaching `range`.
-void add_ranged_lights(atl::host::Host &host, int count, float range) {
+void add_ranged_lights(atl::host::Engine &host, int count, float range) {
     for (int k = 0; k < count; ++k) {
         const std::string name = "ranged" + std::to_string(k);
         host.add_entity("lighting", "point_light", name);

@@ -39,13 +39,13 @@ const std::string k_lighting =
     "entities": {"directional_light": [{"name": "sun", "direction": [0.5, -0.8, -0.4]},
     {"name": "fill", "direction": [-0.7, -0.45, -0.25], "intensity": 0.5, "shadows": false}]}})";
 
-std::unique_ptr<atl::host::Host> scene_host(const std::string &plugins, std::vector<std::string> assignments = {}) {
+std::unique_ptr<atl::host::Engine> scene_host(const std::string &plugins, std::vector<std::string> assignments = {}) {
     const fs::path p = work_dir() / "scene.json";
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90},
       "camera": {"position": [0, 3.2, 6.5], "target": [0, 0.6, 0], "fov_y_degrees": 50, "near": 0.1, "far": 100},
       "plugins": {"org.atoll.test.clear": {}, "primitives": {"entities": {"plane": [{"name": "ground", "position": [0, 0, 0], "size": 12}]}}, )"
                      << plugins << "}}";
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     // "+plugin.kind[name]" adds an entity, "-plugin.kind[name]" removes one, as --add and --remove.
     for (const auto &a : assignments) {
@@ -290,7 +290,7 @@ atl::image::Image render_alone(const std::string &file, const View &v, const std
                      << R"(, "near": 0.1, "far": 100},
       "plugins": {"org.atoll.test.clear": {}, "models": {"entities": {"model": [)"
                      << (empty ? "" : R"({"name": "m", "file": ")" + file + "\"" + extra + "}") << "]}}}}";
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     host->render_frame(time, 0);
     return host->read_resource("scene.color");
@@ -461,7 +461,7 @@ atl::image::Image render_pbr(const std::string &file, const View &v, const std::
           {"name": "fill", "direction": [0.6, -0.2, -0.8], "color": [0.45, 0.5, 0.65], "intensity": 0.35, "shadows": false}]}},
       "models": {"entities": {"model": [{"name": "m", "file": ")"
                      << fs::path(file).filename().string() << "\"}]}}}}";
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     for (const auto &a : assignments) {
         if (a[0] == '+' || a[0] == '-') host->apply_entity_command(a.substr(1), a[0] == '+');

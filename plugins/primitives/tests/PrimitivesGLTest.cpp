@@ -22,7 +22,7 @@ atl::image::Image render(const std::string &plugins, std::vector<std::string> as
         "sphere": [{"name": "sphere0", "position": [3, 1, 0]}],
         "plane": [{"name": "ground", "position": [0, 0, 0]}]}}, )"
                      << plugins << "}}";
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     // "+plugin.kind[name]" adds an entity, "-plugin.kind[name]" removes one, as --add and --remove.
     for (const auto &a : assignments) {

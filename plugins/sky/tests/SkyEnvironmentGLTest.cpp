@@ -32,18 +32,18 @@ const std::string k_white_sky =
 const std::string k_blue_sky =
     R"("sky": {"params": {"zenith_color": [0.1, 0.3, 0.8], "horizon_color": [0.9, 0.8, 0.6], "ground_color": [0.3, 0.2, 0.1], "sharpness": 2.0}})";
 
-std::unique_ptr<atl::host::Host> make_host(const std::string &sky, const std::string &probe, uint32_t w = 64,
-                                           uint32_t h = 64) {
+std::unique_ptr<atl::host::Engine> make_host(const std::string &sky, const std::string &probe, uint32_t w = 64,
+                                             uint32_t h = 64) {
     const fs::path p = fs::temp_directory_path() / ("atoll-env-" + std::to_string(::getpid()) + ".json");
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": )" << w << R"(, "height": )" << h
                      << R"(, "resource": "scene.color"}, "plugins": {)" << sky
                      << R"(, "org.atoll.test.envprobe": {"params": {)" << probe << "}}}}";
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     return host;
 }
 
-atl::image::Image render(atl::host::Host &host, atl::host::FrameStats *stats = nullptr) {
+atl::image::Image render(atl::host::Engine &host, atl::host::FrameStats *stats = nullptr) {
     const auto s = host.render_frame(0.0, 0);
     if (stats) *stats = s;
     return host.read_resource("scene.color");
@@ -249,7 +249,7 @@ TEST(SkyEnvironmentGLTest, BadEnvironmentMapIsAClearError) {
 // A cube map resource must be square, given and without layers: the host refuses another at
 // registration, and the plugin does not load.
 TEST(SkyEnvironmentGLTest, AMisshapenCubeIsRefused) {
-    atl::host::Host host(isolated_options({test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({test_plugin_dir()}));
     try {
         host.load_plugins({"org.atoll.test.badcube"});
         ADD_FAILURE() << "a 16x8 cube map was accepted";

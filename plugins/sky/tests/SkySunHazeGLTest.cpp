@@ -39,17 +39,17 @@ std::string lights(const std::string &directional) {
     return R"(, "lighting": {"entities": {"directional_light": [)" + directional + "]}}";
 }
 
-std::unique_ptr<atl::host::Host> make_host(const std::string &plugins, const std::string &camera = k_camera) {
+std::unique_ptr<atl::host::Engine> make_host(const std::string &plugins, const std::string &camera = k_camera) {
     const fs::path p = fs::temp_directory_path() / ("atoll-sky-" + std::to_string(::getpid()) + ".json");
     std::ofstream(p)
         << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90, "resource": "scene.color"}, "camera": )"
         << camera << R"(, "plugins": {)" << plugins << "}}";
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     return host;
 }
 
-atl::image::Image render(atl::host::Host &host, atl::host::FrameStats *stats = nullptr) {
+atl::image::Image render(atl::host::Engine &host, atl::host::FrameStats *stats = nullptr) {
     const auto s = host.render_frame(0.0, 0);
     if (stats) *stats = s;
     return host.read_resource("scene.color");
@@ -61,7 +61,7 @@ atl::image::Image render(const std::string &plugins, const std::vector<std::stri
     return render(*host);
 }
 
-atoll_camera camera_of(atl::host::Host &host) { return atl::host::make_camera(host.settings().camera, k_w, k_h); }
+atoll_camera camera_of(atl::host::Engine &host) { return atl::host::make_camera(host.settings().camera, k_w, k_h); }
 
 // Where a direction at infinity lands, in pixels from the top-left corner.
 glm::vec2 project_direction(const atoll_camera &cam, glm::vec3 direction) {

@@ -38,7 +38,7 @@ fs::path write_scene(const std::string &name, const std::string &params) {
     return p;
 }
 
-atl::image::Image render(atl::host::Host &host, const fs::path &scene) {
+atl::image::Image render(atl::host::Engine &host, const fs::path &scene) {
     const auto s = atl::scene::load_scene_file(scene.string());
     host.apply_scene(s);
     host.render_frame(0.0, 0);
@@ -71,7 +71,7 @@ atl::host::HostOptions options() { return isolated_options({plugin_dir(), test_p
 } // namespace
 
 TEST(TerrainGLTest, LoadsAloneAndDrawsOverTheClearedTargets) {
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     const auto image = render(host, write_scene("alone", R"("mesh_resolution": 129, "height_scale": 12)"));
     EXPECT_EQ(bad_pixels(image), 0u);
     // The centre of the view is terrain, not the clear colour (0.3, 0.4, 0.6).
@@ -93,7 +93,7 @@ constexpr float k_golden_max = 40.0f;
 constexpr double k_golden_mean = 0.5;
 
 TEST(TerrainGLTest, MatchesGoldenImage) {
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     const auto r = compare_golden(render(host, write_scene("golden", k_golden_params)), k_golden, k_golden_max,
                                   k_golden_mean, false, Channels::rgba);
     EXPECT_TRUE(r.pass) << r.message;
@@ -111,7 +111,7 @@ TEST(TerrainGLTest, GoldenFailsWhenAFeatureIsOffOrCoarser) {
         k_golden_params + R"(, "ambient_color": [0.1, 0.1, 0.1])", // less fill light
     };
     for (const auto &m : mutations) {
-        atl::host::Host host(options());
+        atl::host::Engine host(options());
         const auto scene = write_scene("mutated", m);
         const auto r = compare_golden(render(host, scene), k_golden, k_golden_max, k_golden_mean, true, Channels::rgba);
         std::printf("mutation %s: %s\n", m.c_str(), r.message.c_str());
@@ -147,7 +147,7 @@ TEST(TerrainGLTest, StabilityCasesRenderWithoutNaN) {
         if (c.params != "{}") params = R"("heightmap": "terrain.heightmap", )" + c.params;
         const fs::path scene = dir / "scene.json";
         fs::rename(write_scene(c.name, params), scene);
-        atl::host::Host host(options());
+        atl::host::Engine host(options());
         EXPECT_EQ(bad_pixels(render(host, scene)), 0u);
     }
 }
@@ -159,7 +159,7 @@ TEST(TerrainGLTest, MissingOrCorruptHeightmapFailsNamingTheFile) {
         if (std::string(what) == "corrupt") std::ofstream(dir / "terrain.heightmap") << "\x89PNG\r\n\x1a\nbroken";
         const fs::path scene = dir / "scene.json";
         fs::rename(write_scene(what, R"("heightmap": "terrain.heightmap")"), scene);
-        atl::host::Host host(options());
+        atl::host::Engine host(options());
         LogCapture log;
         EXPECT_THROW(render(host, scene), std::runtime_error);
         EXPECT_TRUE(log.contains((dir / "terrain.heightmap").string())) << log.all();
@@ -192,7 +192,7 @@ glm::dvec3 exact_normal(uint32_t x, uint32_t y, uint32_t size, double scale) {
 } // namespace
 
 TEST(TerrainGLTest, NormalsOutputHoldsExactAnalyticNormalsAndMarksTheBorderBand) {
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     // 33 texels over 128 pixels: the border band (a texel, 1/32 of the width) is 4 pixels wide.
     const auto image = render(host, write_normals_scene("analytic", 128, R"("analytic_size": 33,
       "normal_method": "analytic", "normal_stage": "fragment")"));
@@ -213,7 +213,7 @@ TEST(TerrainGLTest, NormalsOutputHoldsExactAnalyticNormalsAndMarksTheBorderBand)
 }
 
 TEST(TerrainGLTest, FragmentAndVertexNormalsMatchTheAnalyticFieldAndQuantisationCosts) {
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     auto error = [&](const std::string &params) {
         const auto reference = render(host, write_normals_scene("ref", 256, R"("analytic_size": 129,
           "normal_method": "analytic", "normal_stage": "fragment")"));
@@ -247,7 +247,7 @@ TEST(TerrainGLTest, FragmentAndVertexNormalsMatchTheAnalyticFieldAndQuantisation
 }
 
 TEST(TerrainGLTest, AnalyticNormalsOnAnotherHeightmapAreRefusedNamingTheFix) {
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     LogCapture log;
     EXPECT_THROW(render(host, write_scene("analytic_island", R"("normal_method": "analytic")")), std::runtime_error);
     EXPECT_TRUE(log.contains("normal_method analytic is exact only for heightmap analytic")) << log.all();
@@ -255,7 +255,7 @@ TEST(TerrainGLTest, AnalyticNormalsOnAnotherHeightmapAreRefusedNamingTheFix) {
 }
 
 TEST(TerrainGLTest, ShadedFragmentStageRendersWithoutNaNAndCloseToTheVertexStage) {
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     const auto vertex = render(host, write_scene("vs", R"("mesh_resolution": 513, "height_scale": 12)"));
     const auto fragment = render(host, write_scene("fs", R"("mesh_resolution": 513, "height_scale": 12,
       "normal_stage": "fragment")"));
@@ -275,7 +275,7 @@ TEST(TerrainGLTest, HeightmapOverTheMaximumTextureSizeIsRefusedNamingFileSizeAnd
     write_heightmap(dir, 65623, 1, ".exr", false); // through OpenImageIO
     const fs::path scene = dir / "scene.json";
     fs::rename(write_scene("wide", R"("heightmap": "terrain.heightmap")"), scene);
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     LogCapture log;
     EXPECT_THROW(render(host, scene), std::runtime_error);
     EXPECT_TRUE(log.contains("heightmap 'scene:terrain.heightmap': 65623x1 texels is over this GL's "
@@ -291,7 +291,7 @@ TEST(TerrainGLTest, HeightmapNamesAFileRelativeToTheSceneFolder) {
     fs::rename(dir / "maps" / "terrain.heightmap", dir / "maps" / "hill.png");
     const fs::path scene = dir / "scene.json";
     fs::rename(write_scene("named", R"("heightmap": "maps/hill.png", "mesh_resolution": 33)"), scene);
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     LogCapture log;
     const auto named = render(host, scene);
     EXPECT_EQ(bad_pixels(named), 0u);
@@ -308,14 +308,14 @@ TEST(TerrainGLTest, HeightmapNamesAFileRelativeToTheSceneFolder) {
 TEST(TerrainGLTest, HeightmapPathsOutsideTheSceneFolderAreRefusedNamingThePath) {
     for (const char *bad : {"../escape.png", "/etc/passwd", "maps/../../escape.png"}) {
         SCOPED_TRACE(bad);
-        atl::host::Host host(options());
+        atl::host::Engine host(options());
         LogCapture log;
         EXPECT_THROW(render(host, write_scene("escape", std::string(R"("heightmap": ")") + bad + "\"")),
                      std::runtime_error);
         EXPECT_TRUE(log.contains(std::string("image path 'scene:") + bad + "' is refused")) << log.all();
     }
     // A control character is refused by the host's parameter store, with line and column.
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     try {
         render(host, write_scene("control", R"("heightmap": "a\nb.png")"));
         ADD_FAILURE() << "a newline in a string parameter was accepted";
@@ -370,7 +370,7 @@ TEST(TerrainGLTest, BakedNormalsMatchTheCpuBuildOfTheSameGlsl) {
     for (uint32_t z = 0; z < n; ++z)
         for (uint32_t x = 0; x < n; ++x) // as the plugin's load_analytic makes them, unquantised
             h.values.push_back(atl::glsl::heightfield_analytic(glm::vec2(float(x) / (n - 1), float(z) / (n - 1))));
-    atl::host::Host host(options());
+    atl::host::Engine host(options());
     for (const char *method : {"seed", "central", "central_clamp"}) {
         SCOPED_TRACE(method);
         const auto image = render(host, write_normals_scene("bake", size,

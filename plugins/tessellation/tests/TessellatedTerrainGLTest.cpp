@@ -50,7 +50,7 @@ Frame render(const std::string &camera, bool tessellation, const std::string &li
         << (tessellation ? R"(, "tessellation": {"params": {"quad": false, "near": 10, "far": 80, "max_level": 16}})"
                          : "")
         << lighting << "}}";
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     for (const auto &a : assignments) host.apply_assignment(a);
     GLuint query = 0;
@@ -78,7 +78,7 @@ size_t background_pixels(const atl::image::Image &im) {
         const fs::path p = fs::temp_directory_path() / ("atoll-tess-clear-" + std::to_string(::getpid()) + ".json");
         std::ofstream(p)
             << R"({"atoll_scene": 1, "output": {"width": 1, "height": 1}, "plugins": {"org.atoll.test.clear": {}}})";
-        atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+        atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
         host.apply_scene(atl::scene::load_scene_file(p.string()));
         host.render_frame(0.0, 0);
         return host.read_resource("scene.color");
@@ -172,7 +172,7 @@ TEST(TessellatedTerrainGLTest, WireframeViewOfBothVariants) {
 // motion itself.
 TEST(TessellatedTerrainGLTest, GeomorphingRemovesTheLevelPops) {
     auto largest_step = [](const char *morph) {
-        atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+        atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
         host.apply_scene(
             atl::scene::load_scene_file((source_dir() / "plugins/terrain/sweep/flythrough.json").string()));
         host.settings().width = 160, host.settings().height = 90;
@@ -202,7 +202,7 @@ TEST(TessellatedTerrainGLTest, ShadowMapIsKeptWhileTheCameraStandsStill) {
                      << R"(, "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 129,
                      "tess_patches": 8}}, "tessellation": {"params": {"quad": false, "metric": "screen"}})"
                      << k_sun << "}}";
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     auto sun_map = [](const atl::host::FrameStats &s) -> const atl::host::PassTiming & {
         for (const auto &t : s.passes)

@@ -36,7 +36,7 @@ Frame render(const std::string &camera, std::vector<std::string> assignments = {
         << R"({"atoll_scene": 1, "output": {"width": )" << width << R"(, "height": )" << height << R"(}, "camera": )"
         << camera << R"(, "plugins": {"org.atoll.test.clear": {}, "tessellation": {"params": {"near": 10, "far": 40}})"
         << extra << "}}";
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     for (const auto &a : assignments) host.apply_assignment(a);
     GLuint query = 0;
@@ -299,7 +299,7 @@ TEST(TessellationGLTest, NoTessellationShaderWithoutThePlugin) {
       "camera": {"position": [0, 22, 58], "target": [0, 2, 0]},
       "plugins": {"org.atoll.test.clear": {}, "terrain": {"params": {"mesh_resolution": 65}})"
                      << k_lit << "}}";
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     host.render_frame(0.0, 0);
     host.render_frame(0.1, 1);

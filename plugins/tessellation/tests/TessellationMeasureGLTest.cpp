@@ -27,7 +27,7 @@ struct Measured {
 
 // The two frames of one row: a warm-up (programs compiled, shadow map rendered once), then the
 // measured frame. A host is reused along one metric's rows, which all set the same parameters.
-Measured measure(atl::host::Host &host, const std::vector<std::string> &assignments) {
+Measured measure(atl::host::Engine &host, const std::vector<std::string> &assignments) {
     for (const auto &a : assignments) host.apply_assignment(a);
     host.render_frame(0.0, 0);
     GLuint query = 0;
@@ -42,8 +42,8 @@ Measured measure(atl::host::Host &host, const std::vector<std::string> &assignme
     return m;
 }
 
-std::unique_ptr<atl::host::Host> ground_host(uint32_t width, uint32_t height) {
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+std::unique_ptr<atl::host::Engine> ground_host(uint32_t width, uint32_t height) {
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file((source_dir() / "plugins/tessellation/sweep/ground.json").string()));
     // ATOLL_TESS_MEASURE_SET: more assignments for every row, ';'-separated (another surface size).
     if (const char *extra = std::getenv("ATOLL_TESS_MEASURE_SET")) {
@@ -138,7 +138,7 @@ TEST(TessellationMeasureGLTest, ErrorAgainstPrimitives) {
 TEST(TessellationMeasureGLTest, IslandTerrainAgainstThePlainGrid) {
     const bool full = readme_tables();
     auto island_host = [&] {
-        auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+        auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
         host->apply_scene(atl::scene::load_scene_file((source_dir() / "scenes/island.json").string()));
         if (!full) host->settings().width = 320, host->settings().height = 180;
         host->settings().output = "scene.color"; // the lit scene, before depth of field and tone mapping

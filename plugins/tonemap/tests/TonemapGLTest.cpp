@@ -27,7 +27,7 @@ struct Frame {
     atl::host::FrameStats stats;
 };
 Frame render(const std::vector<std::string> &plugins, const std::vector<std::string> &assignments) {
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.load_plugins(plugins);
     host.settings().width = 32;
     host.settings().height = 16;
@@ -101,7 +101,7 @@ TEST(TonemapGLTest, ReadsPostColorWhenAPostEffectWritesIt) {
 }
 
 TEST(TonemapGLTest, DisabledItLeavesTheOutputAsBefore) {
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.load_plugins({"org.atoll.test.harness", "tonemap"});
     host.settings().width = host.settings().height = 16;
     host.set_enabled("org.atoll.tonemap", false);
@@ -124,7 +124,7 @@ atl::image::Image lit(std::vector<std::string> assignments = {}) {
         "primitives": {"entities": {"box": [{"name": "box0", "position": [-1.5, 1, 0]}],
           "sphere": [{"name": "sphere0", "position": [1.5, 1, 0]}], "plane": [{"name": "ground"}]}},
         "tonemap": {"params": {"curve": "aces", "exposure_ev": 0}}}})";
-    atl::host::Host host(isolated_options({plugin_dir(), test_plugin_dir()}));
+    atl::host::Engine host(isolated_options({plugin_dir(), test_plugin_dir()}));
     host.apply_scene(atl::scene::load_scene_file(p.string()));
     for (const auto &a : assignments) host.apply_assignment(a);
     host.render_frame(0.0, 0);

@@ -40,16 +40,16 @@ const std::string k_island =
 const std::string k_camera =
     R"({"position": [0, 14, 44], "target": [0, 1, 0], "fov_y_degrees": 55, "near": 0.5, "far": 500})";
 
-std::unique_ptr<atl::host::Host> make_host(const std::string &plugins, const std::string &camera = k_camera) {
+std::unique_ptr<atl::host::Engine> make_host(const std::string &plugins, const std::string &camera = k_camera) {
     const fs::path p = fs::temp_directory_path() / ("atoll-water-" + std::to_string(::getpid()) + ".json");
     std::ofstream(p) << R"({"atoll_scene": 1, "output": {"width": 160, "height": 90}, "camera": )" << camera
                      << R"(, "plugins": {)" << plugins << "}}";
-    auto host = std::make_unique<atl::host::Host>(isolated_options({plugin_dir(), test_plugin_dir()}));
+    auto host = std::make_unique<atl::host::Engine>(isolated_options({plugin_dir(), test_plugin_dir()}));
     host->apply_scene(atl::scene::load_scene_file(p.string()));
     return host;
 }
 
-void apply_edits(atl::host::Host &host, const std::vector<std::string> &assignments) {
+void apply_edits(atl::host::Engine &host, const std::vector<std::string> &assignments) {
     // "+plugin.kind[name]" adds an entity, "-plugin.kind[name]" removes one, as --add and --remove.
     for (const auto &a : assignments) {
         if (a[0] == '+' || a[0] == '-') host.apply_entity_command(a.substr(1), a[0] == '+');
