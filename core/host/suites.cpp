@@ -355,6 +355,18 @@ atoll_status entities_get_string(atoll_host *h, atoll_entity_kind kind, uint32_t
     return ATOLL_OK;
 }
 
+// A stage's file: "atoll/..." is one of the SDK's shaders, found where #include "atoll/..." is;
+// anything else belongs to the plugin.
+std::filesystem::path stage_path(const atoll_host *h, const std::filesystem::path &relative) {
+    if (*relative.begin() == "atoll") {
+        const auto dirs = h->impl->shader_dirs();
+        for (const auto &dir : dirs)
+            if (std::filesystem::exists(dir / relative)) return dir / relative;
+        if (!dirs.empty()) return dirs.front() / relative; // its build fails naming this path
+    }
+    return std::filesystem::path(h->resource_dir) / relative;
+}
+
 atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uint32_t count, uint32_t *program) {
     if (!h || !program) return ATOLL_ERROR_INVALID;
     *program = 0;
@@ -367,7 +379,7 @@ atoll_status shaders_build(atoll_host *h, const atoll_shader_source *stages, uin
         if (!s.path || s.stage >= ATOLL_STAGE_COUNT)
             return refuse(h, "build_program: stage " + std::to_string(k) + " needs a path and a valid stage");
         std::filesystem::path path = s.path;
-        if (path.is_relative()) path = std::filesystem::path(h->resource_dir) / path;
+        if (path.is_relative()) path = stage_path(h, path);
         sources.push_back({s.stage, path, s.defines ? s.defines : ""});
     }
     std::string log_text;

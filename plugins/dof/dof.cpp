@@ -165,7 +165,7 @@ private:
         GLuint &p = programs_[fragment + defines];
         if (!p)
             p = host().build_program(
-                {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}}, defines);
+                {{ATOLL_STAGE_VERTEX, "atoll/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}}, defines);
         return p;
     }
 

@@ -39,7 +39,7 @@ public:
                                                             "or aces (Narkowicz's fit of ACES)."))}) {
         atl::load_gl(host);
         program_ = host.build_program(
-            {{ATOLL_STAGE_VERTEX, "shaders/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/tonemap.frag"}});
+            {{ATOLL_STAGE_VERTEX, "atoll/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/tonemap.frag"}});
         glCreateVertexArrays(1, &vao_);
         host.add_resource("display.color", ATOLL_FORMAT_RGBA8);
         atl::PassSpec pass{"tonemap.display", {"scene.color"}, {"display.color"}};

@@ -201,14 +201,17 @@ TEST(CliOptionsGLTest, RenderShardsTogetherAreTheWholeRun) {
         r = run_atoll("render " + animated_scene() + " -o " + temp_path("shards-%03d.png").string() + args +
                       " --shard " + shard);
         ASSERT_EQ(r.status, 0) << r.output;
-        if (std::string(shard) == "1/2") // frames 0, 2 and 4 of the run: files 3, 5 and 7
+        if (std::string(shard) == "1/2") { // frames 0, 2 and 4 of the run: files 3, 5 and 7
             for (int f = 3; f < 8; ++f) EXPECT_EQ(std::filesystem::exists(file("shards", f)), f % 2 == 1) << f;
+        }
     }
     for (int f = 3; f < 8; ++f) {
         const std::string whole = bytes(file("whole", f));
         EXPECT_FALSE(whole.empty()) << f;
         EXPECT_EQ(bytes(file("shards", f)), whole) << "frame " << f;
-        if (f > 3) EXPECT_NE(bytes(file("whole", f - 1)), whole) << "the box moves: frames differ";
+        if (f > 3) {
+            EXPECT_NE(bytes(file("whole", f - 1)), whole) << "the box moves: frames differ";
+        }
     }
     for (int f = 3; f < 8; ++f)
         for (const char *dir : {"whole", "shards"}) std::filesystem::remove(file(dir, f));

@@ -466,7 +466,10 @@ typedef enum atoll_shader_stage {
 typedef struct atoll_shader_source {
     uint32_t struct_size;
     atoll_shader_stage stage;
-    const char *path;    /* relative to the plugin's resource_dir, else the shared library */
+    /* Relative to the plugin's resource_dir, else the shared library's folder; "atoll/..." names
+     * one of the SDK's shaders instead (those #include "atoll/..." reads), e.g. the full-screen
+     * triangle "atoll/fullscreen.vert". */
+    const char *path;
     const char *defines; /* lines inserted after #version, e.g. "#define SHADOWS 1\n"; may be NULL */
 } atoll_shader_source;
 
