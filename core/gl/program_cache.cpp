@@ -1,5 +1,7 @@
 #include "gl/program_cache.hpp"
 
+#include "atoll/hash.hpp"
+
 #include <glad/gl.h>
 
 #include <unistd.h>
@@ -17,9 +19,8 @@ namespace {
 
 constexpr char k_magic[] = "atoll-program-binary 2\n";
 
-uint64_t fnv1a(const std::string &text, uint64_t h = 1469598103934665603ull) {
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-    return h;
+uint64_t fnv1a(const std::string &text, uint64_t seed = atl::Hash::k_offset_basis) {
+    return atl::Hash(seed).bytes(text.data(), text.size()).value();
 }
 
 std::string gl_string(GLenum name) {

@@ -7,6 +7,8 @@
 #include "gl/shader_program.hpp"
 #include "util/log.hpp"
 
+#include "atoll/hash.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -492,25 +494,19 @@ uint64_t svc_drawables_generation_selected(const atoll_pass_context *ctx, uint32
     if (!ctx) return 0;
     const auto *e = reinterpret_cast<const ExecContext *>(ctx);
     const atoll_draw_context dc = draw_context_of(ctx, phase);
-    uint64_t h = 1469598103934665603ull; // FNV-1a over (plugin, enabled, generation[, time])
-    auto mix = [&](uint64_t v) { h = (h ^ v) * 1099511628211ull; };
+    atl::Hash h; // over (plugin, enabled, generation[, view][, time])
     for (size_t k = 0; k < e->impl->plugins.size(); ++k) {
         const auto &p = e->impl->plugins[k];
         if (std::none_of(p->drawables.begin(), p->drawables.end(),
                          [&](const auto &d) { return selected(d, phase, selection); }))
             continue;
-        for (uint64_t v : {uint64_t(k), uint64_t(p->enabled), p->generation}) mix(v);
+        h.add(uint64_t(k)).add(uint64_t(p->enabled)).add(p->generation);
         if (!p->enabled) continue;
         // A drawable that follows the view draws something new whenever the main camera moves.
         for (const auto &d : p->drawables) {
             if (!(d.desc.flags & ATOLL_DRAWABLE_FOLLOWS_VIEW) || !selected(d, phase, selection) || !ctx->camera)
                 continue;
-            for (const float *m : {ctx->camera->view, ctx->camera->projection})
-                for (int i = 0; i < 16; ++i) {
-                    uint32_t bits;
-                    std::memcpy(&bits, &m[i], sizeof bits);
-                    mix(bits);
-                }
+            h.add(ctx->camera->view).add(ctx->camera->projection);
         }
         // An animated drawable draws something new whenever the time moves (a paused clock
         // keeps the cache), unless it says it draws nothing now.
@@ -519,14 +515,10 @@ uint64_t svc_drawables_generation_selected(const atoll_pass_context *ctx, uint32
             float mn[3], mx[3];
             bool known;
             LedgerScope scope(&p->ledger);
-            if (!d.desc.get_bounds || drawable_bounds(d, dc, mn, mx, known)) {
-                uint64_t bits;
-                std::memcpy(&bits, &ctx->time, sizeof bits);
-                mix(bits);
-            }
+            if (!d.desc.get_bounds || drawable_bounds(d, dc, mn, mx, known)) h.add(ctx->time);
         }
     }
-    return h;
+    return h.value();
 }
 
 uint64_t svc_drawables_generation(const atoll_pass_context *ctx, uint32_t phase) {

@@ -10,6 +10,7 @@
 #include "shadow_fit.hpp"
 
 #include "atoll/gl.hpp"
+#include "atoll/hash.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/settings.hpp"
 
@@ -43,12 +44,6 @@ constexpr size_t k_cluster_auto_threshold = 16;
 constexpr uint64_t k_texels_per_cached_triangle = 256;
 // All maps together may take this much memory: 128 lights at 1024^2, or 32 at 2048^2.
 constexpr uint64_t k_shadow_budget_bytes = 512ull << 20;
-
-uint64_t fnv(uint64_t h, const void *data, size_t n) {
-    const auto *p = static_cast<const unsigned char *>(data);
-    for (size_t k = 0; k < n; ++k) h = (h ^ p[k]) * 1099511628211ull;
-    return h;
-}
 
 glm::vec3 vec(const std::array<float, 3> &v) { return {v[0], v[1], v[2]}; }
 
@@ -95,7 +90,7 @@ public:
         atl::PassSpec cluster{"lighting.cluster", {}, {"lights.clusters"}, ATOLL_PASS_NO_FRAMEBUFFER};
         cluster.enabled = [this] { return clustered(); };
         cluster.depends_hash = [this](const atl::PassContext &ctx) {
-            return fnv(this->host().params_generation(), ctx.raw().camera, sizeof(atoll_camera));
+            return atl::Hash(this->host().params_generation()).bytes(ctx.raw().camera, sizeof(atoll_camera)).value();
         };
         host.add_pass(cluster, [this](const atl::PassContext &ctx) { upload_clusters(ctx); });
 
@@ -408,28 +403,22 @@ private:
     // the casters' bounds through the shadow matrices: a moving caster must re-upload them, or
     // the lit passes would look up the re-fitted map with the old matrix.
     uint64_t upload_hash(const atl::PassContext &ctx) const {
-        uint64_t h = host().params_generation();
-        if (settings_.get().fit != k_fit_scene_bounds) return h;
-        for (size_t k = 0; k < caster_count(); ++k) {
-            const ShadowSetup s = setup(caster(k), &ctx.raw());
-            h = fnv(h, &s, sizeof s);
-        }
-        return h;
+        const uint64_t g = host().params_generation();
+        if (settings_.get().fit != k_fit_scene_bounds) return g;
+        atl::Hash h(g);
+        for (size_t k = 0; k < caster_count(); ++k) h.add(setup(caster(k), &ctx.raw()));
+        return h.value();
     }
 
     uint64_t shadow_hash(const atl::PassContext &ctx) const {
-        const ShadowSetup s = setup(caster(ctx.instance()), &ctx.raw());
-        uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
+        atl::Hash h;
+        h.add(setup(caster(ctx.instance()), &ctx.raw()));
         const auto *svc = ctx.raw().services;
         if (svc->struct_size >= offsetof(atoll_pass_services, drawables_generation) + sizeof(void *) &&
-            svc->drawables_generation) {
-            const uint64_t g = svc->drawables_generation(&ctx.raw(), ATOLL_PHASE_DEPTH);
-            h = fnv(h, &g, sizeof g);
-        } else {
-            const uint64_t f = ctx.frame(); // a host that cannot tell: re-render every frame
-            h = fnv(h, &f, sizeof f);
-        }
-        return h;
+            svc->drawables_generation)
+            h.add(svc->drawables_generation(&ctx.raw(), ATOLL_PHASE_DEPTH));
+        else h.add(uint64_t(ctx.frame())); // a host that cannot tell: re-render every frame
+        return h.value();
     }
 
     // The host attached layer ctx.instance() of shadow.maps and set the viewport to the map.
@@ -456,9 +445,8 @@ private:
             return;
         }
         still_.resize(uint32_t(size), uint32_t(layers));
-        uint64_t h = fnv(1469598103934665603ull, &s, sizeof s);
-        const uint64_t g = ctx.drawables_generation(ATOLL_PHASE_DEPTH, ATOLL_DRAWABLES_STILL);
-        h = fnv(h, &g, sizeof g);
+        const uint64_t h =
+            atl::Hash().add(s).add(ctx.drawables_generation(ATOLL_PHASE_DEPTH, ATOLL_DRAWABLES_STILL)).value();
         if (still_.hashes[layer] == h && !still_.worth_copying(layer)) {
             draw_casters(ctx, s, ATOLL_DRAWABLES_ALL, true);
             return;

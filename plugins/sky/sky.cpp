@@ -11,6 +11,7 @@
 #include "atoll/depth_tested.hpp"
 #include "atoll/environment.hpp"
 #include "atoll/gl.hpp"
+#include "atoll/hash.hpp"
 #include "atoll/lighting.hpp"
 #include "atoll/settings.hpp"
 
@@ -33,17 +34,6 @@ namespace {
 constexpr uint32_t k_brdf_size = 64;     // texels of the split-sum table each way
 constexpr uint32_t k_brdf_samples = 512; // GGX samples per texel of it (computed once)
 constexpr GLuint k_image_unit = 5;       // gradient.glsl's u_sky_image
-
-// FNV-1a over the bytes of the values the environment is rendered from.
-struct Hash {
-    uint64_t h = 1469598103934665603ull;
-    template <class T>
-    void add(const T &v) {
-        unsigned char bytes[sizeof v];
-        std::memcpy(bytes, &v, sizeof v);
-        for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
-    }
-};
 
 class Sky final : public atl::Plugin {
 public:
@@ -373,12 +363,13 @@ private:
 
     uint64_t environment_hash() {
         const Params &p = params_.get();
-        Hash h;
+        // The values the environment is rendered from, not the generation: a change of the sun
+        // disc or the haze keeps the prefiltered cube.
+        atl::Hash h;
         for (const auto &v : {p.zenith_color, p.horizon_color, p.ground_color}) h.add(v);
         for (double v : {p.sharpness, p.ground_fade, p.exposure}) h.add(v);
         for (int v : {p.environment_size, p.environment_samples}) h.add(int64_t(v));
-        for (char c : p.environment_map) h.add(c);
-        return h.h;
+        return h.add(p.environment_map).value();
     }
 
     // Saves the draw framebuffer and viewport the host set, for the passes that bind their own.
