@@ -3,10 +3,9 @@
 // the GLSL library beside it). It knows no other plugin: without a lighting plugin it shades
 // with a default sun, with one it is lit by every light, casts shadows and receives them.
 // `brdf` chooses the SDK's physically based BRDF (atoll/brdf.glsl) over Blinn-Phong.
+#include "atoll/gl.hpp"
 #include "atoll/lighting.hpp"
-#include "atoll/plugin.hpp"
-
-#include <glad/gl.h>
+#include "atoll/settings.hpp"
 
 #include <glm/glm.hpp>
 #include <glm/gtc/constants.hpp>
@@ -19,6 +18,34 @@
 
 namespace {
 
+struct Shape {
+    std::array<float, 3> position, color;
+    float major_radius, minor_radius, tilt_degrees, metallic, roughness;
+    bool casts_shadows, brdf;
+};
+
+std::vector<atl::Setting<Shape>> settings() {
+    using atl::setting;
+    return {
+        setting(&Shape::position,
+                atl::vec3_param("position", ATOLL_PARAM_VEC3, {0, 2, 0}, -1e6, 1e6, "Centre, world units.")),
+        setting(&Shape::major_radius,
+                atl::float_param("major_radius", 1.5, 1e-3, 1e4, "From the centre to the middle of the tube.")),
+        setting(&Shape::minor_radius, atl::float_param("minor_radius", 0.5, 1e-3, 1e4, "Radius of the tube.")),
+        setting(&Shape::tilt_degrees,
+                atl::float_param("tilt_degrees", 60, -180, 180, "Rotation about the x axis; 0 lies flat.")),
+        setting(&Shape::color, atl::vec3_param("color", ATOLL_PARAM_COLOR, {0.9f, 0.6f, 0.2f}, 0, 64, "Albedo.")),
+        setting(&Shape::casts_shadows,
+                atl::bool_param("casts_shadows", true, "Drawn into the lighting plugin's shadow maps.")),
+        setting(&Shape::brdf, atl::bool_param("brdf", false,
+                                              "Shade with the physically based BRDF (metallic, roughness) instead "
+                                              "of Blinn-Phong.")),
+        setting(&Shape::metallic, atl::float_param("metallic", 0, 0, 1, "With brdf: 0 dielectric .. 1 metal.")),
+        setting(&Shape::roughness,
+                atl::float_param("roughness", 0.5, 0, 1, "With brdf: perceptual roughness, 0 mirror .. 1.")),
+    };
+}
+
 class Torus final : public atl::Plugin {
 public:
     static atl::PluginInfo info() {
@@ -26,19 +53,8 @@ public:
             "com.example.torus", "Lit torus", 1, 0, 0, "A torus lit and shadowed through the SDK's lighting contract."};
     }
 
-    explicit Torus(atl::Host &host) : Plugin(host) {
-        if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(host.gl_loader())))
-            throw atl::Error("cannot load OpenGL 4.5 through the host");
-        position_ = host.add_vec3("position", ATOLL_PARAM_VEC3, {0, 2, 0}, -1e6, 1e6, "Centre, world units.");
-        major_ = host.add_float("major_radius", 1.5, 1e-3, 1e4, "From the centre to the middle of the tube.");
-        minor_ = host.add_float("minor_radius", 0.5, 1e-3, 1e4, "Radius of the tube.");
-        tilt_ = host.add_float("tilt_degrees", 60, -180, 180, "Rotation about the x axis; 0 lies flat.");
-        color_ = host.add_vec3("color", ATOLL_PARAM_COLOR, {0.9f, 0.6f, 0.2f}, 0, 64, "Albedo.");
-        casts_ = host.add_bool("casts_shadows", true, "Drawn into the lighting plugin's shadow maps.");
-        brdf_ = host.add_bool("brdf", false,
-                              "Shade with the physically based BRDF (metallic, roughness) instead of Blinn-Phong.");
-        metallic_ = host.add_float("metallic", 0, 0, 1, "With brdf: 0 dielectric .. 1 metal.");
-        roughness_ = host.add_float("roughness", 0.5, 0, 1, "With brdf: perceptual roughness, 0 mirror .. 1.");
+    explicit Torus(atl::Host &host) : Plugin(host), shape_(host, settings()) {
+        atl::load_gl(host);
         build_mesh();
         depth_program_ = host.build_program(
             {{ATOLL_STAGE_VERTEX, "shaders/torus.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/depth.frag"}});
@@ -50,7 +66,7 @@ public:
         host.add_pass(spec, [this](const atl::PassContext &ctx) {
             const auto config = atl::lighting::features(ctx);
             // One set of variants per reflection model: TORUS_BRDF picks atoll_shade_brdf.
-            const bool brdf = this->host().get_bool(brdf_);
+            const bool brdf = shape_.get().brdf;
             const GLuint program = variants_[brdf].get(config, [&](const std::string &defines) {
                 return this->host().build_program(
                     {{ATOLL_STAGE_VERTEX, "shaders/torus.vert"}, {ATOLL_STAGE_FRAGMENT, "shaders/torus.frag"}},
@@ -107,17 +123,17 @@ private:
         glVertexArrayAttribBinding(vao_, 0, 0);
     }
 
-    glm::mat4 model() const {
-        const auto p = host().get_vec3(position_);
-        return glm::rotate(glm::translate(glm::mat4(1), glm::vec3(p[0], p[1], p[2])),
-                           glm::radians(float(host().get_float(tilt_))), glm::vec3(1, 0, 0));
+    glm::mat4 model(const Shape &s) const {
+        return glm::rotate(glm::translate(glm::mat4(1), glm::vec3(s.position[0], s.position[1], s.position[2])),
+                           glm::radians(s.tilt_degrees), glm::vec3(1, 0, 0));
     }
 
     // A conservative world box: the rotated box of the torus's own box.
-    bool bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) const {
-        if (!host().get_bool(casts_)) return false; // nothing to draw into the maps
-        const float R = float(host().get_float(major_)), r = float(host().get_float(minor_));
-        const glm::mat4 m = model();
+    bool bounds(std::array<float, 3> &mn, std::array<float, 3> &mx) {
+        const Shape &s = shape_.get();
+        if (!s.casts_shadows) return false; // nothing to draw into the maps
+        const float R = s.major_radius, r = s.minor_radius;
+        const glm::mat4 m = model(s);
         glm::vec3 lo(INFINITY), hi(-INFINITY);
         for (int k = 0; k < 8; ++k) {
             const glm::vec3 c((k & 1 ? 1.f : -1.f) * (R + r), (k & 2 ? 1.f : -1.f) * r, (k & 4 ? 1.f : -1.f) * (R + r));
@@ -129,18 +145,18 @@ private:
     }
 
     void draw(const atoll_camera &cam, GLuint program, bool lit) {
-        if (!lit && !host().get_bool(casts_)) return;
+        const Shape &s = shape_.get();
+        if (!lit && !s.casts_shadows) return;
         auto loc = [&](const char *n) { return glGetUniformLocation(program, n); };
-        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view), m = model();
+        const glm::mat4 vp = glm::make_mat4(cam.projection) * glm::make_mat4(cam.view), m = model(s);
         glProgramUniformMatrix4fv(program, loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
         glProgramUniformMatrix4fv(program, loc("u_model"), 1, GL_FALSE, glm::value_ptr(m));
-        glProgramUniform2f(program, loc("u_radii"), float(host().get_float(major_)), float(host().get_float(minor_)));
+        glProgramUniform2f(program, loc("u_radii"), s.major_radius, s.minor_radius);
         if (lit) {
-            const auto c = host().get_vec3(color_);
-            glProgramUniform3f(program, loc("u_albedo"), c[0], c[1], c[2]);
+            glProgramUniform3f(program, loc("u_albedo"), s.color[0], s.color[1], s.color[2]);
             glProgramUniform3f(program, loc("u_eye"), cam.position[0], cam.position[1], cam.position[2]);
-            glProgramUniform1f(program, loc("u_metallic"), float(host().get_float(metallic_)));
-            glProgramUniform1f(program, loc("u_roughness"), float(host().get_float(roughness_)));
+            glProgramUniform1f(program, loc("u_metallic"), s.metallic);
+            glProgramUniform1f(program, loc("u_roughness"), s.roughness);
         }
         glUseProgram(program);
         glBindVertexArray(vao_);
@@ -151,7 +167,7 @@ private:
         glUseProgram(0);
     }
 
-    atl::Param position_, major_, minor_, tilt_, color_, casts_, brdf_, metallic_, roughness_;
+    atl::Settings<Shape> shape_;
     GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, depth_program_ = 0;
     GLsizei count_ = 0;
     atl::lighting::Variants variants_[2]; // Blinn-Phong, the BRDF
