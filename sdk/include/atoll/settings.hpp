@@ -59,8 +59,8 @@ constexpr bool settable(atoll_param_type type) {
 // A member's type against its description's: a mismatch is the plugin author's mistake,
 // refused when the plugin declares it, naming the parameter.
 template <class S>
-void check_setting(const Setting<S> &s, bool is_text) {
-    if (is_text != (s.desc.type == ATOLL_PARAM_STRING) || !(is_text ? bool(s.assign_text) : bool(s.assign)))
+void check_setting(const Setting<S> &s) {
+    if (s.desc.type == ATOLL_PARAM_STRING ? !s.assign_text : !s.assign)
         throw Error(std::string("setting '") + (s.desc.name ? s.desc.name : "?") +
                         "': the member's C++ type does not hold the parameter's type; see atoll/settings.hpp",
                     ATOLL_ERROR_INVALID);
@@ -82,7 +82,7 @@ class Settings {
 public:
     Settings(Host &host, std::vector<Setting<S>> list) : host_(&host), list_(std::move(list)) {
         for (const auto &s : list_) {
-            detail::check_setting(s, s.desc.type == ATOLL_PARAM_STRING);
+            detail::check_setting(s);
             params_.push_back(s.desc.type == ATOLL_PARAM_STRING
                                   ? host.add_string(s.desc.name, s.desc.default_string, s.desc.description)
                                   : host.add_parameter(s.desc)); // add_string: the v1 host's clear refusal
@@ -133,7 +133,7 @@ public:
         : host_(&host), list_(std::move(list)) {
         kind_ = host.add_entity_kind(kind, max_count, description, label);
         for (const auto &s : list_) {
-            detail::check_setting(s, s.desc.type == ATOLL_PARAM_STRING);
+            detail::check_setting(s);
             params_.push_back(host.add_entity_parameter(kind_, s.desc));
         }
     }
