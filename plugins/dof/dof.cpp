@@ -164,8 +164,8 @@ private:
         const std::string defines = "#define DOF_MODE " + std::to_string(lens_.get().mode) + "\n" + extra;
         GLuint &p = programs_[fragment + defines];
         if (!p)
-            p = host().build_program(
-                {{ATOLL_STAGE_VERTEX, "atoll/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}}, defines);
+            p = host().build_program({{ATOLL_STAGE_VERTEX, "atoll/fullscreen.vert"}, {ATOLL_STAGE_FRAGMENT, fragment}},
+                                     defines);
         return p;
     }
 
