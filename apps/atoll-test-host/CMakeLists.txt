@@ -19,7 +19,7 @@ target_link_options(atoll_testhost PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undef
 
 add_executable(atoll-test-host main.cpp)
 find_package(CLI11 CONFIG REQUIRED)
-target_link_libraries(atoll-test-host PRIVATE atoll_testhost CLI11::CLI11 Atoll::sdk)
+target_link_libraries(atoll-test-host PRIVATE atoll_testhost atoll_command_line Atoll::sdk)
 target_compile_definitions(atoll-test-host PRIVATE ATOLL_VERSION="${Atoll_VERSION}")
 file(RELATIVE_PATH lib_rel /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(atoll-test-host PROPERTIES INSTALL_RPATH "$ORIGIN/${lib_rel}")

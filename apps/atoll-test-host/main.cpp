@@ -3,7 +3,7 @@
 #include "atoll/plugin.h"
 #include "atoll/testhost.hpp"
 
-#include <CLI/CLI.hpp>
+#include "command_line.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -72,9 +72,7 @@ int main(int argc, char **argv) {
                  "entities, renders frames, reads a resource back, runs its stress cases.",
                  "atoll-test-host");
     app.set_help_flag("-h,--help", "print this help and exit");
-    app.set_version_flag("--version",
-                         std::string("atoll-test-host " ATOLL_VERSION " (plugin ABI ") +
-                             std::to_string(ATOLL_ABI_VERSION_MIN) + ".." + std::to_string(ATOLL_ABI_VERSION) + ")",
+    app.set_version_flag("--version", atl::command_line::version("atoll-test-host"),
                          "print the version and the plugin ABI range, then exit");
     app.add_option("PLUGIN", c.plugin, "the plugin library (.so)")->required();
     app.add_option("--set", c.sets,
@@ -89,18 +87,10 @@ int main(int argc, char **argv) {
         ->type_name("ENTITY")
         ->allow_extra_args(false);
     app.add_option("--frames", c.frames, "frames to render (default 1)")->check(CLI::Range(1u, 16384u));
-    app.add_option_function<std::string>(
-           "--size",
-           [&c](const std::string &s) {
-               unsigned w = 0, h = 0;
-               char extra = 0;
-               if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384)
-                   throw CLI::ValidationError("--size", "expects WIDTHxHEIGHT within 1..16384, got '" + s + "'");
-               c.options.width = w;
-               c.options.height = h;
-           },
-           "output size (default 64x64)")
-        ->type_name("WxH");
+    atl::command_line::add_size(&app, "output size (default 64x64)", [&c](unsigned w, unsigned h) {
+        c.options.width = w;
+        c.options.height = h;
+    });
     app.add_option("--read", c.options.output, "the resource to render and read back (default scene.color)")
         ->type_name("RESOURCE");
     app.add_option("-o", c.output_file, "write it: .png/.jpg sRGB 8-bit, .exr linear float")->type_name("FILE");

@@ -20,6 +20,6 @@ target_link_libraries(atoll_imgui_backends PUBLIC PkgConfig::IMGUI glfw atoll_gl
 add_executable(atoll-viewer main.cpp options.cpp viewer.cpp panels.cpp camera_control.cpp
                             presenter.cpp file_watch.cpp plugin_reload.cpp input_queue.cpp journal.cpp)
 find_package(CLI11 CONFIG REQUIRED)
-target_link_libraries(atoll-viewer PRIVATE Atoll::core atoll_imgui_backends glfw CLI11::CLI11)
+target_link_libraries(atoll-viewer PRIVATE Atoll::core atoll_imgui_backends glfw atoll_command_line)
 target_compile_definitions(atoll-viewer PRIVATE ATOLL_VERSION="${Atoll_VERSION}")
 install(TARGETS atoll-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

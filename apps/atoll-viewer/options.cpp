@@ -2,7 +2,7 @@
 
 #include "atoll/plugin.h"
 
-#include <CLI/CLI.hpp>
+#include "command_line.hpp"
 
 #include <cstdio>
 
@@ -17,9 +17,7 @@ std::optional<int> parse_options(int argc, char **argv, Options &o) {
     CLI::App app("Shows an Atoll scene in a window, with a panel per plugin; edits save back to the scene file.",
                  "atoll-viewer");
     app.set_help_flag("-h,--help", "print this help and exit");
-    app.set_version_flag("--version",
-                         std::string("atoll-viewer " ATOLL_VERSION " (plugin ABI ") +
-                             std::to_string(ATOLL_ABI_VERSION_MIN) + ".." + std::to_string(ATOLL_ABI_VERSION) + ")",
+    app.set_version_flag("--version", command_line::version("atoll-viewer"),
                          "print the version and the plugin ABI range, then exit");
     app.add_option("SCENE", o.scene, "the scene file (.json)")->required();
     app.add_option("--set", o.sets, "plugin.param=value or plugin.kind[entity].param=value; repeatable")
@@ -31,17 +29,9 @@ std::optional<int> parse_options(int argc, char **argv, Options &o) {
     app.add_option("--plugin-dir", o.plugin_dirs, "search DIR for plugins first; repeatable")
         ->type_name("DIR")
         ->allow_extra_args(false);
-    app.add_option_function<std::string>(
-           "--size",
-           [&o](const std::string &s) {
-               unsigned w = 0, h = 0;
-               char extra = 0;
-               if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384)
-                   throw CLI::ValidationError("--size", "expects WIDTHxHEIGHT within 1..16384, got '" + s + "'");
-               o.size = {{w, h}};
-           },
-           "window size (default: the scene's output size)")
-        ->type_name("WxH");
+    command_line::add_size(&app, "window size (default: the scene's output size)", [&o](unsigned w, unsigned h) {
+        o.size = {{w, h}};
+    });
     app.add_option("--frames", o.frames, "render N frames, then exit (with --screenshot / --save)")->type_name("N");
     app.add_option("--screenshot", o.screenshot, "with --frames: write the last frame")->type_name("FILE.png");
     app.add_flag("--save", o.save, "with --frames: save the scene file after the last frame");

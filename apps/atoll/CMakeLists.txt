@@ -3,6 +3,6 @@ add_executable(atoll main.cpp cli.cpp commands/inspect.cpp commands/sweep.cpp co
                      commands/report.cpp commands/graph.cpp)
 target_include_directories(atoll PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(CLI11 CONFIG REQUIRED)
-target_link_libraries(atoll PRIVATE Atoll::core CLI11::CLI11)
+target_link_libraries(atoll PRIVATE Atoll::core atoll_command_line)
 target_compile_definitions(atoll PRIVATE ATOLL_VERSION="${Atoll_VERSION}")
 install(TARGETS atoll RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,7 +5,7 @@
 #include "host/camera.hpp"
 #include "metrics/table.hpp"
 
-#include <CLI/CLI.hpp>
+#include "command_line.hpp"
 #include <glad/gl.h>
 
 #include <algorithm>
@@ -81,27 +81,14 @@ void add_scene_options(CLI::App *c, Options &o, bool scene_required = true) {
         ->type_name("NAME");
     c->add_option("--disable", o.disables, "switch a plugin of the scene off: its passes are culled (repeatable)")
         ->type_name("PLUGIN");
-    c->add_option_function<std::string>(
-         "--size",
-         [&o](const std::string &s) {
-             unsigned w = 0, h = 0;
-             char extra = 0;
-             if (std::sscanf(s.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384)
-                 throw CLI::ValidationError("--size", "expects WIDTHxHEIGHT within 1..16384, got '" + s + "'");
-             o.size = {{w, h}};
-         },
-         "output size in pixels (default: the scene's)")
-        ->type_name("WxH");
+    command_line::add_size(c, "output size in pixels (default: the scene's)", [&o](unsigned w, unsigned h) {
+        o.size = {{w, h}};
+    });
     add_number(c, "--time", o.time, "scene time in seconds (default: the scene's)")->type_name("SECONDS");
     c->add_flag("--strict", o.strict,
                 "an optional read of a resource no loaded plugin declares (a misspelt name) "
                 "is an error, not a warning");
     add_plugin_dirs(c, o);
-}
-
-std::string version() {
-    return "atoll " ATOLL_VERSION " (plugin ABI " + std::to_string(ATOLL_ABI_VERSION_MIN) + ".." +
-           std::to_string(ATOLL_ABI_VERSION) + ")";
 }
 
 } // namespace
@@ -116,7 +103,8 @@ int usage_error(const std::string &command, const std::string &message) {
 std::optional<int> parse_command_line(int argc, char **argv, Options &o) {
     CLI::App app("Renders Atoll scenes headless, measures them and inspects plugins.", "atoll");
     app.set_help_flag("-h,--help", "print this help and exit"); // subcommands inherit it
-    app.set_version_flag("--version", version, "print the version and the plugin ABI range, then exit");
+    app.set_version_flag("--version", command_line::version("atoll"),
+                         "print the version and the plugin ABI range, then exit");
     app.require_subcommand(1);
     app.footer("Plugins are searched in --plugin-dir folders, then ATOLL_PLUGIN_PATH (absolute folders,\n"
                "':'-separated), then the install folder next to this program; never the current directory.\n"
