@@ -86,7 +86,7 @@ struct LoadedScene {
 // `phase_done`, when given, is called after each step with its name (for start-up reports).
 LoadedScene load_scene(const Options &o, PassClock clock = PassClock::timer_queries,
                        const std::function<void(const char *)> &phase_done = {});
-// A further host on the session's context, set up the same way.
+// A further engine on the GL context load_scene made, set up the same way.
 std::unique_ptr<host::Engine> make_host(const Options &o, const scene::Scene &scene, PassClock clock);
 
 // One frame with the GPU drained (glFinish), so wall time is the frame's real cost whether or

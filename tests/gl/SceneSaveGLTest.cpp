@@ -69,7 +69,7 @@ TEST(SceneSaveGLTest, EntityEditsThroughTheHostSurviveSaveAndLoad) {
     EXPECT_EQ(without_spots(reread.document), without_spots(scene::parse_scene(read_text(path), "x").document));
 }
 
-// The viewer saves the same session more than once: after a save, a renamed entity is found
+// The viewer saves the same open scene more than once: after a save, a renamed entity is found
 // in the document under the name that save wrote.
 TEST(SceneSaveGLTest, SecondSaveAfterARenameKeepsTheObject) {
     const auto path = test::source_dir() / "scenes/lighting_spots.json";
