@@ -102,9 +102,6 @@ endforeach()
 # A settings struct whose member cannot hold its parameter: refused at init (tests/sdk).
 atoll_test_plugin(org.atoll.test.settings_mismatch SOURCES settings_plugin.cpp
   DEFINES PLUGIN_ID="org.atoll.test.settings_mismatch")
-# A std::string member bound to a STRING parameter: accepted, and read back (tests/sdk).
-atoll_test_plugin(org.atoll.test.settings_string SOURCES settings_plugin.cpp
-  DEFINES SETTINGS_STRING PLUGIN_ID="org.atoll.test.settings_string")
 # std::string members bound to STRING parameters, the plugin's and an entity kind's (tests/sdk).
 atoll_test_plugin(org.atoll.test.settings_text SOURCES settings_text_plugin.cpp
   DEFINES PLUGIN_ID="org.atoll.test.settings_text")

@@ -24,10 +24,11 @@ add_test(NAME SettingsMemberOfTheWrongTypeIsRefused
          COMMAND atoll-test-host $<TARGET_FILE:test_plugin_org_atoll_test_settings_mismatch>)
 set_tests_properties(SettingsMemberOfTheWrongTypeIsRefused PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION
   "setting 'exposure': the member's C\\+\\+ type does not hold the parameter's type")
-add_test(NAME SettingsStringMemberReadsItsParameter
-         COMMAND atoll-test-host $<TARGET_FILE:test_plugin_org_atoll_test_settings_string> --set label=beach)
-set_tests_properties(SettingsStringMemberReadsItsParameter PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION
-  "label at init: unset.*label: beach")
+add_test(NAME SettingsStringMembersReadTheirParameters
+         COMMAND atoll-test-host $<TARGET_FILE:test_plugin_org_atoll_test_settings_text> --set label=beach
+                 --add "item[a]" --set "item[a].file=b.gltf")
+set_tests_properties(SettingsStringMembersReadTheirParameters PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION
+  "label: beach, item a: b\\.gltf")
 add_test(NAME SettingsOfTextAreDeclaredAndRead
          COMMAND atoll check-plugin $<TARGET_FILE:test_plugin_org_atoll_test_settings_text>)
 set_tests_properties(SettingsOfTextAreDeclaredAndRead PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION
