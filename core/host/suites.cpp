@@ -502,15 +502,13 @@ uint64_t svc_drawables_generation_selected(const atoll_pass_context *ctx, uint32
             continue;
         h.add(uint64_t(k)).add(uint64_t(p->enabled)).add(p->generation);
         if (!p->enabled) continue;
-        // A drawable that follows the view draws something new whenever the main camera moves.
         for (const auto &d : p->drawables) {
-            if (!(d.desc.flags & ATOLL_DRAWABLE_FOLLOWS_VIEW) || !selected(d, phase, selection) || !ctx->camera)
-                continue;
-            h.add(ctx->camera->view).add(ctx->camera->projection);
-        }
-        // An animated drawable draws something new whenever the time moves (a paused clock
-        // keeps the cache), unless it says it draws nothing now.
-        for (const auto &d : p->drawables) {
+            if (!selected(d, phase, selection)) continue;
+            // A drawable that follows the view draws something new whenever the main camera moves.
+            if ((d.desc.flags & ATOLL_DRAWABLE_FOLLOWS_VIEW) && ctx->camera)
+                h.add(ctx->camera->view).add(ctx->camera->projection);
+            // An animated drawable draws something new whenever the time moves (a paused clock
+            // keeps the cache), unless it says it draws nothing now.
             if (!selected(d, phase, selection & ATOLL_DRAWABLES_ANIMATED)) continue;
             float mn[3], mx[3];
             bool known;
