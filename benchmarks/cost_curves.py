@@ -4,13 +4,16 @@ against the output resolution, as CSV and gnuplot plots.
 
     benchmarks/cost_curves.py [--build build] [--out DIR] [--rounds 2] [--frames 5]
         [--heightmaps 513,1025,2049,4097] [--sizes 640x360,1280x720,1920x1080,2560x1440,3840x2160]
-        [--curves heightmap,heightmap_grid,resolution] [--no-plot]
+        [--instances 1,10,100,1000] [--curves heightmap,heightmap_grid,resolution,instances] [--no-plot]
 
 Heightmap curve: the island's generator (atoll-island-heightmap, seed 7) writes an N x N 16-bit
 heightmap; scenes/island.json draws it with terrain.mesh_resolution = min(N, 2049) (the
 terrain's limit) at 1280x720, with the terrain's level of detail (the tessellation plugin, as the
 island is written) and, heightmap_grid, without it (--disable tessellation: the full grid in the
 view and in both shadow maps). Resolution curve: scenes/island.json as written at each --size.
+Instances curve: the island with its one Fox replaced by N Foxes of the same file on a grid
+around it (1.2 units apart), playing the file's three animations in turn: the models plugin draws
+the entities sharing a file instanced, one call per primitive and pose.
 Each point, in every round (points interleaved, so a load change on a shared machine spreads over
 all of them): `atoll bench --sync --json --time-step 0.04 --hold-camera` (median frame, the
 animated island from a still camera: the shadow maps redraw what moves) and `ATOLL_STARTUP_TIMES=1
@@ -68,7 +71,8 @@ def main():
     ap.add_argument("--frames", type=int, default=5)
     ap.add_argument("--heightmaps", default="513,1025,2049,4097")
     ap.add_argument("--sizes", default="640x360,1280x720,1920x1080,2560x1440,3840x2160")
-    ap.add_argument("--curves", default="heightmap,heightmap_grid,resolution")
+    ap.add_argument("--instances", default="1,10,100,1000")
+    ap.add_argument("--curves", default="heightmap,heightmap_grid,resolution,instances")
     ap.add_argument("--no-plot", action="store_true")
     args = ap.parse_args()
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))  # a killed run still removes its files
@@ -102,6 +106,25 @@ def main():
             w, h = (int(v) for v in size.split("x"))
             points.append(("resolution", size, w * h / 1e6, island, ["--size", size]))
 
+    if "instances" in curves:
+        for n in (int(v) for v in args.instances.split(",")):
+            with open(island) as f:
+                scene = json.load(f)
+            models = scene["plugins"]["models"]["entities"]["model"]
+            fox = next(m for m in models if m["name"] == "fox")
+            models.remove(fox)
+            side = max(1, round(n ** 0.5))
+            for k in range(n):
+                row, column = divmod(k, side)
+                x = fox["position"][0] + 1.2 * (column - (side - 1) / 2)
+                z = fox["position"][2] + 1.2 * (row - (side - 1) / 2)
+                models.append(dict(fox, name=f"fox{k}", position=[x, fox["position"][1], z], animation=k % 3))
+            base = os.path.join(ROOT, "scenes", f".cost_island_foxes_{n}")
+            with open(base + ".json", "w") as f:
+                json.dump(scene, f)
+            made.append(base + ".json")
+            points.append(("instances", str(n), n, base + ".json", []))
+
     results = {p[:3]: ([], [], []) for p in points}
     try:
         measure(args, atoll, points, results, image)
@@ -127,7 +150,9 @@ def write(args, results):
             ("heightmap", "heightmap texels per side", 2, "The island against its heightmap's size (1280x720)", True),
             ("heightmap_grid", "heightmap texels per side", 2,
              "The same, --disable tessellation: the full grid, also in the shadow maps", True),
-            ("resolution", "megapixels", 2, "The island against the output resolution", True)):
+            ("resolution", "megapixels", 2, "The island against the output resolution", True),
+            ("instances", "Foxes (one file, drawn instanced)", 2, "The island against the number of Foxes (1280x720)",
+             True)):
         rows = [(k[1], k[2]) + tuple(statistics.median(v) for v in vals) for k, vals in results.items()
                 if k[0] == curve]
         if not rows:

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <tuple>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +36,18 @@ std::string folder_of(const std::string &file) {
 }
 
 // One file, loaded and uploaded once; posed per (animation, time) on demand.
+// One animation of a file at one time: its nodes, and for a skinned or morphed file its own
+// posed vertices, so entities of one file that play different animations each draw theirs.
+struct Pose {
+    bool valid = false;
+    double time = 0.0;
+    std::vector<glm::mat4> world;
+    std::vector<models::Vertex> posed; // deformed files only
+    GLuint vbo = 0;                    // deformed files: the posed vertices (else the file's own)
+    glm::vec3 lo{0}, hi{0};
+    bool has_bounds = false;
+};
+
 struct Loaded {
     std::unique_ptr<models::Model> model;
     std::string error; // why it was refused, repeated every frame until the entities change
@@ -44,12 +57,14 @@ struct Loaded {
     std::vector<GLuint> samplers; // by glTF sampler, then the default one
     bool deformed = false;        // skinned or morphed: vertices re-uploaded per pose
     bool blended = false;         // has a primitive with an alphaMode BLEND material
-    int posed_animation = -2;
-    double posed_time = -1.0;
-    std::vector<glm::mat4> world;
-    std::vector<models::Vertex> posed;
-    glm::vec3 lo{0}, hi{0};
-    bool has_bounds = false;
+    std::map<int, Pose> poses;    // by animation, -1 the rest pose
+};
+
+// What one instance of a primitive draws with (model.vert's per-instance attributes): the
+// entity's and the node's matrix, and its normal matrix in three padded columns.
+struct Instance {
+    glm::mat4 model;
+    glm::vec4 normal[3];
 };
 
 class Models final : public atl::Plugin {
@@ -162,6 +177,7 @@ public:
     ~Models() override {
         for (auto &[_, l] : files_) release(l);
         glDeleteProgram(depth_program_);
+        glDeleteBuffers(1, &instance_vbo_);
     }
 
 private:
@@ -188,6 +204,8 @@ private:
         glDeleteVertexArrays(1, &l.vao);
         glDeleteBuffers(1, &l.vbo);
         glDeleteBuffers(1, &l.ibo);
+        for (const auto &[_, pose] : l.poses)
+            if (pose.vbo != l.vbo) glDeleteBuffers(1, &pose.vbo);
         if (!l.textures.empty()) glDeleteTextures(GLsizei(l.textures.size()), l.textures.data());
         if (!l.data.empty()) glDeleteTextures(GLsizei(l.data.size()), l.data.data());
         if (!l.samplers.empty()) glDeleteSamplers(GLsizei(l.samplers.size()), l.samplers.data());
@@ -337,7 +355,7 @@ private:
             for (auto &v : l.model->vertices) v.tangent[3] = -v.tangent[3];
         glCreateBuffers(1, &l.vbo);
         glNamedBufferStorage(l.vbo, GLsizeiptr(std::max<size_t>(1, m.vertices.size()) * sizeof(models::Vertex)),
-                             m.vertices.empty() ? nullptr : m.vertices.data(), l.deformed ? GL_DYNAMIC_STORAGE_BIT : 0);
+                             m.vertices.empty() ? nullptr : m.vertices.data(), 0);
         glCreateBuffers(1, &l.ibo);
         glNamedBufferStorage(l.ibo, GLsizeiptr(std::max<size_t>(1, m.indices.size()) * sizeof(uint32_t)),
                              m.indices.empty() ? nullptr : m.indices.data(), 0);
@@ -353,6 +371,16 @@ private:
             glVertexArrayAttribFormat(l.vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
             glVertexArrayAttribBinding(l.vao, a, 0);
         }
+        // Binding 1: one Instance per drawn copy (locations 6-9 the model matrix, 10-12 the
+        // normal matrix), so the entities sharing a file draw each primitive in one call.
+        for (GLuint a = 6; a < 13; ++a) {
+            glEnableVertexArrayAttrib(l.vao, a);
+            glVertexArrayAttribFormat(l.vao, a, a < 10 ? 4 : 3, GL_FLOAT, GL_FALSE,
+                                      a < 10 ? GLuint(offsetof(Instance, model) + 16 * (a - 6))
+                                             : GLuint(offsetof(Instance, normal) + 16 * (a - 10)));
+            glVertexArrayAttribBinding(l.vao, a, 1);
+        }
+        glVertexArrayBindingDivisor(l.vao, 1, 1);
         l.textures.assign(m.textures.size(), 0);
         l.data.assign(m.textures.size(), 0);
         for (size_t k = 0; k < m.textures.size(); ++k) {
@@ -446,18 +474,26 @@ private:
     }
 
     // Nodes (and skinned vertices, uploaded) for one animation at one time, kept until asked
-    // for another: the colour pass and every shadow map of a frame share one pose.
-    void pose(Loaded &l, int animation, double time) {
+    // for another time: the colour pass and every shadow map of a frame share one pose, and
+    // every entity playing that animation.
+    Pose &pose(Loaded &l, int animation, double time) {
         if (animation < 0) time = 0.0;
-        if (l.posed_animation == animation && l.posed_time == time) return;
-        l.world = models::pose_nodes(*l.model, animation, time);
+        Pose &p = l.poses[animation];
+        if (p.valid && p.time == time) return p;
+        p.world = models::pose_nodes(*l.model, animation, time);
         if (l.deformed) {
             const auto weights = models::pose_weights(*l.model, animation, time);
-            models::skin_vertices(*l.model, l.world, l.posed, &weights);
-            glNamedBufferSubData(l.vbo, 0, GLsizeiptr(l.posed.size() * sizeof(models::Vertex)), l.posed.data());
-        } else if (l.posed.empty()) l.posed = l.model->vertices;
-        l.has_bounds = models::model_bounds(*l.model, l.world, l.posed, l.lo, l.hi);
-        l.posed_animation = animation, l.posed_time = time;
+            models::skin_vertices(*l.model, p.world, p.posed, &weights);
+            const auto bytes = GLsizeiptr(std::max<size_t>(1, p.posed.size()) * sizeof(models::Vertex));
+            if (!p.vbo) {
+                glCreateBuffers(1, &p.vbo);
+                glNamedBufferStorage(p.vbo, bytes, nullptr, GL_DYNAMIC_STORAGE_BIT);
+            }
+            if (!p.posed.empty()) glNamedBufferSubData(p.vbo, 0, bytes, p.posed.data());
+        } else p.vbo = l.vbo;
+        p.has_bounds = models::model_bounds(*l.model, p.world, l.deformed ? p.posed : l.model->vertices, p.lo, p.hi);
+        p.valid = true, p.time = time;
+        return p;
     }
 
     static bool wanted(const Placed &p, unsigned which) {
@@ -470,11 +506,11 @@ private:
         bool any = false;
         for (const Placed &p : placed_) {
             if (!p.casts || !wanted(p, which)) continue;
-            pose(*p.file, p.animation, time);
-            if (!p.file->has_bounds) continue;
+            const Pose &posed = pose(*p.file, p.animation, time);
+            if (!posed.has_bounds) continue;
             for (int c = 0; c < 8; ++c) {
-                const glm::vec3 corner((c & 1) ? p.file->hi.x : p.file->lo.x, (c & 2) ? p.file->hi.y : p.file->lo.y,
-                                       (c & 4) ? p.file->hi.z : p.file->lo.z);
+                const glm::vec3 corner((c & 1) ? posed.hi.x : posed.lo.x, (c & 2) ? posed.hi.y : posed.lo.y,
+                                       (c & 4) ? posed.hi.z : posed.lo.z);
                 const glm::vec3 w = glm::vec3(p.matrix * glm::vec4(corner, 1.0f));
                 lo = glm::min(lo, w), hi = glm::max(hi, w);
             }
@@ -514,46 +550,70 @@ private:
         // Shadow maps draw both faces of every material (a single-sided wall still casts).
         glCullFace(GL_BACK);
         struct Item {
-            Loaded *file;
-            glm::mat4 model;
+            const Loaded *file;
+            const Pose *pose;
             uint32_t primitive;
-            float depth; // view-space z of the primitive's bounds centre: blended ones sort on it
+            bool mirrored; // a mirroring transform turns the winding over (glTF 2.0, 3.7.4)
+            float depth;   // view-space z of the primitive's bounds centre: blended ones sort on it
+            glm::mat4 model;
         };
         std::vector<Item> items;
         for (const Placed &p : placed_) {
             if (!wanted(p, which) || !(lit ? p.visible : p.casts)) continue;
-            Loaded &l = *p.file;
-            pose(l, p.animation, time);
+            const Loaded &l = *p.file;
+            const Pose &posed = pose(*p.file, p.animation, time);
             const models::Model &m = *l.model;
             for (const models::Draw &d : m.draws)
                 for (uint32_t k : d.primitives) {
                     const models::Primitive &prim = m.primitives[k];
                     const bool blend = prim.material >= 0 && m.materials[size_t(prim.material)].blend;
                     if ((layer == k_opaque && blend) || (layer == k_blended && !blend)) continue;
-                    const glm::mat4 model = prim.skinned ? p.matrix : p.matrix * l.world[size_t(d.node)];
+                    const glm::mat4 model = prim.skinned ? p.matrix : p.matrix * posed.world[size_t(d.node)];
                     const glm::vec3 centre =
                         0.5f * (prim.lo + prim.hi); // bind pose: a skinned one's centre is approximate
-                    items.push_back({&l, model, k, (view * model * glm::vec4(centre, 1.0f)).z});
+                    items.push_back({&l, &posed, k, glm::determinant(glm::mat3(model)) < 0.0f,
+                                     (view * model * glm::vec4(centre, 1.0f)).z, model});
                 }
         }
-        // Back to front, per primitive: view-space z is negative in front of the camera.
-        if (layer == k_blended)
+        // Blended ones back to front, per primitive (view-space z is negative in front of the
+        // camera); the others by what they draw, so that each run of copies of one primitive in
+        // one pose is one instanced call.
+        const bool sorted_by_depth = layer == k_blended;
+        auto same = [](const Item &a, const Item &b) {
+            return a.file == b.file && a.pose == b.pose && a.primitive == b.primitive && a.mirrored == b.mirrored;
+        };
+        if (sorted_by_depth)
             std::stable_sort(items.begin(), items.end(),
                              [](const Item &a, const Item &b) { return a.depth < b.depth; });
-        for (const Item &it : items) {
+        else
+            std::stable_sort(items.begin(), items.end(), [](const Item &a, const Item &b) {
+                return std::tie(a.file, a.pose, a.primitive, a.mirrored) <
+                       std::tie(b.file, b.pose, b.primitive, b.mirrored);
+            });
+        instances_.resize(items.size());
+        for (size_t i = 0; i < items.size(); ++i) {
+            const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(items[i].model)));
+            instances_[i] = {items[i].model, {glm::vec4(nm[0], 0.0f), glm::vec4(nm[1], 0.0f), glm::vec4(nm[2], 0.0f)}};
+        }
+        if (!instance_vbo_) glCreateBuffers(1, &instance_vbo_);
+        glNamedBufferData(instance_vbo_, GLsizeiptr(std::max<size_t>(1, instances_.size()) * sizeof(Instance)),
+                          instances_.empty() ? nullptr : instances_.data(), GL_STREAM_DRAW);
+        for (size_t first = 0, end = 0; first < items.size(); first = end) {
+            end = first + 1;
+            if (!sorted_by_depth)
+                while (end < items.size() && same(items[first], items[end])) ++end;
+            const Item &it = items[first];
             const Loaded &l = *it.file;
             const models::Model &m = *l.model;
             const models::Primitive &prim = m.primitives[it.primitive];
             glBindVertexArray(l.vao);
-            const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(it.model)));
-            glProgramUniformMatrix4fv(program, loc("u_model"), 1, GL_FALSE, glm::value_ptr(it.model));
-            glProgramUniformMatrix3fv(program, loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(nm));
+            glVertexArrayVertexBuffer(l.vao, 0, it.pose->vbo, 0, sizeof(models::Vertex));
+            glVertexArrayVertexBuffer(l.vao, 1, instance_vbo_, 0, sizeof(Instance));
             const models::Material mat = prim.material >= 0 ? m.materials[size_t(prim.material)] : models::Material{};
             const GLuint tex = mat.texture >= 0 ? l.textures[size_t(mat.texture)] : 0;
             if (lit && !mat.double_sided) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);
-            // A mirroring transform turns the winding over (glTF 2.0, 3.7.4).
-            glFrontFace(glm::determinant(glm::mat3(it.model)) < 0 ? GL_CW : GL_CCW);
+            glFrontFace(it.mirrored ? GL_CW : GL_CCW);
             glProgramUniform1i(program, loc("u_uv_set"), mat.tex_coord);
             glProgramUniformMatrix3fv(program, loc("u_uv_transform"), 1, GL_FALSE, glm::value_ptr(mat.uv_transform));
             glBindSampler(0, l.samplers[mat.sampler >= 0 ? size_t(mat.sampler) : l.samplers.size() - 1]);
@@ -562,8 +622,10 @@ private:
             glProgramUniform1f(program, loc("u_cutoff"), mat.mask ? mat.cutoff : -1.0f);
             glBindTextureUnit(0, tex);
             if (lit) material_maps(program, l, mat);
-            glDrawElements(GL_TRIANGLES, GLsizei(prim.index_count), GL_UNSIGNED_INT,
-                           reinterpret_cast<const void *>(uintptr_t(prim.first_index) * sizeof(uint32_t)));
+            glDrawElementsInstancedBaseInstance(
+                GL_TRIANGLES, GLsizei(prim.index_count), GL_UNSIGNED_INT,
+                reinterpret_cast<const void *>(uintptr_t(prim.first_index) * sizeof(uint32_t)), GLsizei(end - first),
+                GLuint(first));
         }
         for (GLuint unit = 0; unit <= 4; ++unit) glBindTextureUnit(unit, 0), glBindSampler(unit, 0);
         glDisable(GL_CULL_FACE);
@@ -644,6 +706,8 @@ private:
     uint64_t generation_ = 0;
     std::string error_;
     GLuint depth_program_ = 0;
+    GLuint instance_vbo_ = 0;
+    std::vector<Instance> instances_;     // this draw's, in the order of its calls
     atl::lighting::Variants variants_[3]; // Blinn-Phong, the BRDF, the BRDF and the environment
     atl::lighting::Bindings bindings_;
     atl::environment::Bindings environment_;

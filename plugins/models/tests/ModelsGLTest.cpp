@@ -140,6 +140,37 @@ TEST(ModelsGLTest, AFileSharedByEntitiesIsLoadedOnce) {
     EXPECT_GT(differing(many, render(k_models)), 100u);
 }
 
+// Entities sharing a file are drawn instanced, one call per primitive and pose, each in its own
+// pose: the same pixels, bit for bit, as each entity reading a copy of the file of its own (one
+// non-instanced draw each). Three Foxes playing two animations (two share a pose) and two crates.
+TEST(ModelsGLTest, EntitiesSharingAFileDrawAsCopiesOfItWould) {
+    const fs::path fox = work_dir() / "models/Fox", box = work_dir() / "models/BoxTextured";
+    fs::copy_file(fox / "Fox.gltf", fox / "Fox2.gltf", fs::copy_options::overwrite_existing);
+    fs::copy_file(fox / "Fox.gltf", fox / "Fox3.gltf", fs::copy_options::overwrite_existing);
+    fs::copy_file(box / "BoxTextured.gltf", box / "BoxTextured2.gltf", fs::copy_options::overwrite_existing);
+    auto scene = [](const std::string &fox2, const std::string &fox3, const std::string &box2) {
+        return R"("models": {"entities": {"model": [
+            {"name": "a", "file": "models/Fox/Fox.gltf", "position": [-2.2, 0, 0], "rotation": [0, -60, 0], "scale": [0.012, 0.012, 0.012], "animation": 1},
+            {"name": "b", "file": "models/Fox/)" +
+               fox2 +
+               R"(", "position": [0, 0, -1], "rotation": [0, 30, 0], "scale": [0.012, 0.012, 0.012], "animation": 2},
+            {"name": "c", "file": "models/Fox/)" +
+               fox3 +
+               R"(", "position": [2.2, 0, 0.3], "rotation": [0, -100, 0], "scale": [0.012, 0.012, 0.012], "animation": 1},
+            {"name": "d", "file": "models/BoxTextured/BoxTextured.gltf", "position": [-1, 0.5, 1.5], "scale": [0.6, 0.6, 0.6]},
+            {"name": "e", "file": "models/BoxTextured/)" +
+               box2 + R"(", "position": [1, 0.5, 1.5], "rotation": [0, 40, 0], "scale": [0.6, 0.6, 0.6]}]}}, )" +
+               k_lighting;
+    };
+    const auto shared = render(scene("Fox.gltf", "Fox.gltf", "BoxTextured.gltf"), {}, 0.7);
+    const auto copies = render(scene("Fox2.gltf", "Fox3.gltf", "BoxTextured2.gltf"), {}, 0.7);
+    const auto one_pose =
+        render(scene("Fox.gltf", "Fox.gltf", "BoxTextured.gltf"), {"models.model[b].animation=1"}, 0.7);
+    ASSERT_EQ(shared.pixels.size(), copies.pixels.size());
+    EXPECT_TRUE(shared.pixels == copies.pixels) << differing(shared, copies) << " pixels differ";
+    EXPECT_GT(differing(shared, one_pose), 20u) << "the Fox playing the other animation shows its own pose";
+}
+
 TEST(ModelsGLTest, ARefusedFileFailsTheFrameNamingIt) {
     std::ofstream(work_dir() / "broken.gltf") << R"({"asset": {"version": "2.0"}, "nodes": [{"children": [0]}]})";
     for (const std::string &file :
