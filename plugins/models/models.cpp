@@ -22,9 +22,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
-#include <tuple>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -35,7 +35,6 @@ std::string folder_of(const std::string &file) {
     return slash == std::string::npos ? std::string() : file.substr(0, slash + 1);
 }
 
-// One file, loaded and uploaded once; posed per (animation, time) on demand.
 // One animation of a file at one time: its nodes, and for a skinned or morphed file its own
 // posed vertices, so entities of one file that play different animations each draw theirs.
 struct Pose {
@@ -48,6 +47,7 @@ struct Pose {
     bool has_bounds = false;
 };
 
+// One file, loaded and uploaded once; posed per (animation, time) on demand.
 struct Loaded {
     std::unique_ptr<models::Model> model;
     std::string error; // why it was refused, repeated every frame until the entities change
@@ -576,20 +576,31 @@ private:
                 }
         }
         // Blended ones back to front, per primitive (view-space z is negative in front of the
-        // camera); the others by what they draw, so that each run of copies of one primitive in
-        // one pose is one instanced call.
+        // camera); the others gathered by what they draw, in the order each first appears (so
+        // the draw order, and with it every depth tie, follows the entities'), each run of
+        // copies of one primitive in one pose one instanced call.
         const bool sorted_by_depth = layer == k_blended;
         auto same = [](const Item &a, const Item &b) {
             return a.file == b.file && a.pose == b.pose && a.primitive == b.primitive && a.mirrored == b.mirrored;
         };
-        if (sorted_by_depth)
+        if (sorted_by_depth) {
             std::stable_sort(items.begin(), items.end(),
                              [](const Item &a, const Item &b) { return a.depth < b.depth; });
-        else
-            std::stable_sort(items.begin(), items.end(), [](const Item &a, const Item &b) {
-                return std::tie(a.file, a.pose, a.primitive, a.mirrored) <
-                       std::tie(b.file, b.pose, b.primitive, b.mirrored);
-            });
+        } else {
+            std::map<std::tuple<const Loaded *, const Pose *, uint32_t, bool>, size_t> runs;
+            std::vector<size_t> run_of(items.size());
+            for (size_t i = 0; i < items.size(); ++i)
+                run_of[i] = runs.emplace(std::tie(items[i].file, items[i].pose, items[i].primitive, items[i].mirrored),
+                                         runs.size())
+                                .first->second;
+            std::vector<size_t> order(items.size());
+            for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+            std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return run_of[a] < run_of[b]; });
+            std::vector<Item> gathered;
+            gathered.reserve(items.size());
+            for (size_t i : order) gathered.push_back(items[i]);
+            items.swap(gathered);
+        }
         instances_.resize(items.size());
         for (size_t i = 0; i < items.size(); ++i) {
             const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(items[i].model)));
