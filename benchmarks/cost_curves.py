@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Cost curves of the island: frame time and first-frame time against the heightmap's size and
-against the output resolution, as CSV and gnuplot plots.
+"""Cost curves of the island: frame time and first-frame time against the heightmap's size, the
+output resolution and the number of model instances, as CSV and gnuplot plots.
 
     benchmarks/cost_curves.py [--build build] [--out DIR] [--rounds 2] [--frames 5]
         [--heightmaps 513,1025,2049,4097] [--sizes 640x360,1280x720,1920x1080,2560x1440,3840x2160]
