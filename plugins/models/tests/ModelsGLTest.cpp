@@ -1,7 +1,7 @@
 // The models plugin in the host: the three Khronos samples lit and shadowed (golden image and
-// its mutations), the Fox walking, a file shared by many entities loaded once, refused files
-// failing the frame with the file's name, and the animated Fox as the only reason shadow maps
-// re-render.
+// its mutations), the Fox walking, a file shared by many entities loaded once and drawn
+// instanced like copies of it, refused files failing the frame with the file's name, and the
+// animated Fox as the only reason shadow maps re-render.
 #include "gl_test_support.hpp"
 
 #include "image/image.hpp"
