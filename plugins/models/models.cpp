@@ -556,6 +556,7 @@ private:
             bool mirrored; // a mirroring transform turns the winding over (glTF 2.0, 3.7.4)
             float depth;   // view-space z of the primitive's bounds centre: blended ones sort on it
             glm::mat4 model;
+            size_t run = 0; // the instanced call that draws it
         };
         std::vector<Item> items;
         for (const Placed &p : placed_) {
@@ -575,31 +576,19 @@ private:
                                      (view * model * glm::vec4(centre, 1.0f)).z, model});
                 }
         }
-        // Blended ones back to front, per primitive (view-space z is negative in front of the
-        // camera); the others gathered by what they draw, in the order each first appears (so
-        // the draw order, and with it every depth tie, follows the entities'), each run of
-        // copies of one primitive in one pose one instanced call.
-        const bool sorted_by_depth = layer == k_blended;
-        auto same = [](const Item &a, const Item &b) {
-            return a.file == b.file && a.pose == b.pose && a.primitive == b.primitive && a.mirrored == b.mirrored;
-        };
-        if (sorted_by_depth) {
+        // Blended ones back to front, one call each (view-space z is negative in front of the
+        // camera); the others gathered into one instanced call per primitive, pose and winding,
+        // the calls in the order each first appears (so the draw order, and with it every depth
+        // tie, follows the entities').
+        if (layer == k_blended) {
+            for (size_t i = 0; i < items.size(); ++i) items[i].run = i;
             std::stable_sort(items.begin(), items.end(),
                              [](const Item &a, const Item &b) { return a.depth < b.depth; });
         } else {
             std::map<std::tuple<const Loaded *, const Pose *, uint32_t, bool>, size_t> runs;
-            std::vector<size_t> run_of(items.size());
-            for (size_t i = 0; i < items.size(); ++i)
-                run_of[i] = runs.emplace(std::tie(items[i].file, items[i].pose, items[i].primitive, items[i].mirrored),
-                                         runs.size())
-                                .first->second;
-            std::vector<size_t> order(items.size());
-            for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-            std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return run_of[a] < run_of[b]; });
-            std::vector<Item> gathered;
-            gathered.reserve(items.size());
-            for (size_t i : order) gathered.push_back(items[i]);
-            items.swap(gathered);
+            for (Item &it : items)
+                it.run = runs.emplace(std::tie(it.file, it.pose, it.primitive, it.mirrored), runs.size()).first->second;
+            std::stable_sort(items.begin(), items.end(), [](const Item &a, const Item &b) { return a.run < b.run; });
         }
         instances_.resize(items.size());
         for (size_t i = 0; i < items.size(); ++i) {
@@ -611,8 +600,7 @@ private:
                           instances_.empty() ? nullptr : instances_.data(), GL_STREAM_DRAW);
         for (size_t first = 0, end = 0; first < items.size(); first = end) {
             end = first + 1;
-            if (!sorted_by_depth)
-                while (end < items.size() && same(items[first], items[end])) ++end;
+            while (end < items.size() && items[end].run == items[first].run) ++end;
             const Item &it = items[first];
             const Loaded &l = *it.file;
             const models::Model &m = *l.model;
