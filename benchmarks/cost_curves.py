@@ -3,12 +3,13 @@
 output resolution and the number of model instances, as CSV and gnuplot plots.
 
     benchmarks/cost_curves.py [--build build] [--out DIR] [--rounds 2] [--frames 5]
-        [--heightmaps 513,1025,2049,4097] [--sizes 640x360,1280x720,1920x1080,2560x1440,3840x2160]
+        [--heightmaps 513,1025,2049,4097,8193] [--sizes 640x360,1280x720,1920x1080,2560x1440,3840x2160]
         [--instances 1,10,100,1000] [--curves heightmap,heightmap_grid,resolution,instances] [--no-plot]
 
 Heightmap curve: the island's generator (atoll-island-heightmap, seed 7) writes an N x N 16-bit
 heightmap; scenes/island.json draws it with terrain.mesh_resolution = min(N, 2049) (the
-terrain's limit) at 1280x720, with the terrain's level of detail (the tessellation plugin, as the
+terrain's limit) at 1280x720 (with --max-image-pixels N*N above the image reader's default
+of 8192x8192), with the terrain's level of detail (the tessellation plugin, as the
 island is written) and, heightmap_grid, without it (--disable tessellation: the full grid in the
 view and in both shadow maps). Resolution curve: scenes/island.json as written at each --size.
 Instances curve: the island with its one Fox replaced by N Foxes of the same file on a grid
@@ -69,7 +70,7 @@ def main():
     ap.add_argument("--out", default="cost-curves")
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--frames", type=int, default=5)
-    ap.add_argument("--heightmaps", default="513,1025,2049,4097")
+    ap.add_argument("--heightmaps", default="513,1025,2049,4097,8193")
     ap.add_argument("--sizes", default="640x360,1280x720,1920x1080,2560x1440,3840x2160")
     ap.add_argument("--instances", default="1,10,100,1000")
     ap.add_argument("--curves", default="heightmap,heightmap_grid,resolution,instances")
@@ -97,10 +98,11 @@ def main():
             with open(base + ".json", "w") as f:
                 json.dump(scene, f)
             made += [base + ".png", base + ".json"]
+            limit = ["--max-image-pixels", str(n * n)] if n > 8192 else []
             if "heightmap" in curves:
-                points.append(("heightmap", f"{n}x{n}", n, base + ".json", []))
+                points.append(("heightmap", f"{n}x{n}", n, base + ".json", limit))
             if "heightmap_grid" in curves:
-                points.append(("heightmap_grid", f"{n}x{n}", n, base + ".json", ["--disable", "tessellation"]))
+                points.append(("heightmap_grid", f"{n}x{n}", n, base + ".json", ["--disable", "tessellation"] + limit))
     if "resolution" in curves:
         for size in args.sizes.split(","):
             w, h = (int(v) for v in size.split("x"))

@@ -31,6 +31,7 @@ struct Options {
     std::optional<double> max_difference, mean_difference; // compare's limits, in 1/255 (default 0)
     std::string output;
     std::optional<std::pair<uint32_t, uint32_t>> size;
+    std::optional<uint64_t> max_image_pixels; // HostOptions::image_limits
     std::vector<std::string> sets;
     std::vector<std::string> adds, removes; // entities, plugin.kind[name]
     std::vector<std::string> disables;      // plugins switched off

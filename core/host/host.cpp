@@ -2,6 +2,7 @@
 // suites plugins call in suites.cpp, graph execution in graph_executor.cpp; the state they
 // share is in host_impl.hpp.
 #include "host/host_impl.hpp"
+#include "host/image_suite.hpp"
 
 #include "gl/gl_context.hpp"
 #include "gl/shader_program.hpp"
@@ -146,6 +147,7 @@ Engine::Engine(HostOptions options) : impl_(std::make_unique<Impl>()) {
     impl_->options = std::move(options);
     impl_->self = this;
     impl_->program_cache = gl::ProgramCache(impl_->options.program_cache_dir);
+    set_image_limits(impl_->options.image_limits);
 }
 
 Engine::~Engine() {

@@ -34,6 +34,9 @@ struct HostOptions {
     // got, reported in FrameStats::failures and logged once, and the rest of the frame renders.
     // Off: such a pass fails the frame (render_frame throws). GL errors fail the frame either way.
     bool keep_going = false;
+    // What an image a scene names (a heightmap, a model's texture) may declare: the image
+    // service refuses a larger one from its header, before a pixel is read (--max-image-pixels).
+    image::ReadLimits image_limits;
 };
 
 struct PassTiming {

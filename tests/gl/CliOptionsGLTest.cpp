@@ -1,6 +1,6 @@
 // The `atoll` command line's conventions (--help and -h on every command, --version, usage
 // errors that name the argument, point at --help and exit 2) and its options for measuring and
-// animating: bench --sync, --time-step, render --frames.
+// animating: bench --sync, --time-step, render --frames; the image limit, --max-image-pixels.
 #include "gl_test_support.hpp"
 
 #include "image/image.hpp"
@@ -244,4 +244,69 @@ TEST(CliOptionsGLTest, StartupTimesNameEveryPhase) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_FALSE(contains(r, "start-up times")) << r.output;
     std::filesystem::remove(out);
+}
+
+namespace {
+// The PNG at `path` with its header declaring w x h pixels (the header's CRC made to match),
+// its pixel data left as it was: a reader that accepts the header runs out of data.
+void declare_size(const std::string &path, uint32_t w, uint32_t h) {
+    std::ifstream in(path, std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(b.size(), 33u);
+    ASSERT_EQ(b.substr(12, 4), "IHDR");
+    auto put = [&](size_t at, uint32_t v) {
+        for (int k = 0; k < 4; ++k) b[at + k] = char((v >> (24 - 8 * k)) & 0xff);
+    };
+    put(16, w);
+    put(20, h);
+    uint32_t crc = 0xffffffffu; // over the chunk's type and data
+    for (size_t k = 12; k < 29; ++k) {
+        crc ^= uint8_t(b[k]);
+        for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    put(29, ~crc);
+    std::ofstream(path, std::ios::binary) << b;
+}
+} // namespace
+
+TEST(CliOptionsGLTest, MaxImagePixelsMovesTheImageLimit) {
+    atl::image::Image im;
+    im.width = 64, im.height = 48;
+    im.pixels.assign(size_t(64) * 48 * 4, 0.5f);
+    const auto small = temp_path("small.png"), big = temp_path("big.png");
+    atl::image::write_image(small.string(), im);
+    atl::image::write_image(big.string(), im);
+    declare_size(big.string(), 8193, 8193); // one row and column over the default's 8192x8192
+    auto scene = [&](const std::filesystem::path &heightmap) {
+        const auto path = temp_path(heightmap.stem().string() + ".json");
+        std::ofstream(path) << R"({"atoll_scene": 1, "camera": {"position": [0, 22, 58], "target": [0, 2, 0]},
+  "plugins": {"sky": {}, "terrain": {"params": {"heightmap": ")"
+                            << heightmap.filename().string() << R"(", "mesh_resolution": 33}}}})";
+        return path.string();
+    };
+    const std::string out = " -o " + temp_path("out.png").string() + " --size 64x36";
+
+    auto r = run_atoll("render " + scene(small) + out);
+    EXPECT_EQ(r.status, 0) << r.output;
+    r = run_atoll("render " + scene(small) + out + " --max-image-pixels 3000"); // 64x48 is 3072
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_TRUE(contains(r, "declares 64x48 pixels")) << r.output;
+    EXPECT_TRUE(contains(r, "over the limit of 3000 pixels")) << r.output;
+    EXPECT_TRUE(contains(r, "--max-image-pixels")) << r.output;
+
+    r = run_atoll("render " + scene(big) + out);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_TRUE(contains(r, "declares 8193x8193 pixels")) << r.output;
+    EXPECT_TRUE(contains(r, "(too_large)")) << r.output;
+    // Raised, the header passes and the reader goes on to the pixels, which are not there.
+    r = run_atoll("render " + scene(big) + out + " --max-image-pixels 67125249");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_FALSE(contains(r, "(too_large)")) << r.output;
+    EXPECT_TRUE(contains(r, "corrupt_pixels")) << r.output;
+
+    r = run_atoll("render " + scene(small) + out + " --max-image-pixels 0");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_TRUE(contains(r, "--max-image-pixels")) << r.output;
+    for (const auto &p : {small, big}) std::filesystem::remove(p);
+    for (const char *name : {"small.json", "big.json", "out.png"}) std::filesystem::remove(temp_path(name));
 }

@@ -92,7 +92,7 @@ RawImage decode(const std::string &path, const std::string &what, const std::str
                              " pixels (" + std::to_string(bytes >> 20) + " MiB as float), over the limit of " +
                              std::to_string(limits.max_pixels) + " pixels and " +
                              std::to_string(limits.max_bytes >> 20) +
-                             " MiB (too_large); use a smaller image or raise the reader's limits",
+                             " MiB (too_large); use a smaller image, or raise the limit (atoll --max-image-pixels)",
                          K::too_large);
     stage = K::corrupt_pixels;
     RawImage out;
