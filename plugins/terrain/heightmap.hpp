@@ -113,4 +113,56 @@ inline glm::vec3 normal_at(const Heights &h, int x, int z, float world_size, flo
     return glsl::heightfield_normal(sx, sz);
 }
 
+// Lowest and highest height of each block x block texel tile of a heightmap (the last row and
+// column of tiles clipped to the map): all the level of detail asks of the heights, kept in
+// place of them (1/32 of their size at 8 x 8).
+struct TileBounds {
+    uint32_t width = 0, height = 0; // the heightmap's texels
+    uint32_t block = 8, cols = 0, rows = 0;
+    std::vector<float> lo, hi; // rows * cols, row-major
+};
+
+inline TileBounds tile_bounds(const Heights &h, uint32_t block = 8) {
+    TileBounds t;
+    t.width = h.width, t.height = h.height, t.block = std::max(block, 1u);
+    t.cols = (h.width + t.block - 1) / t.block, t.rows = (h.height + t.block - 1) / t.block;
+    t.lo.assign(size_t(t.cols) * t.rows, INFINITY);
+    t.hi.assign(size_t(t.cols) * t.rows, -INFINITY);
+    for (uint32_t z = 0; z < h.height; ++z)
+        for (uint32_t x = 0; x < h.width; ++x) {
+            const float v = h.values[size_t(z) * h.width + x];
+            const size_t k = size_t(z / t.block) * t.cols + x / t.block;
+            t.lo[k] = std::min(t.lo[k], v);
+            t.hi[k] = std::max(t.hi[k], v);
+        }
+    return t;
+}
+
+// The heights (as the [0, 1] fractions stored) that patch (px, pz) of a patches x patches grid
+// over the heightmap can show: its texels (edges at s = uv * (n - 1), the bilinear pairs on
+// both sides) and the two beyond each side, where the normals' stencils reach, widened to
+// whole tiles. lo == hi: the patch is flat, every point of it one plane with one normal
+// (normals from heights only: not the analytic field's).
+struct PatchRange {
+    float lo = 0, hi = 0;
+};
+inline PatchRange patch_range(const TileBounds &t, int patches, int px, int pz) {
+    auto span = [&](int p, uint32_t texels) {
+        const double n1 = double(texels) - 1.0;
+        const int first = int(std::floor(double(p) * n1 / patches)) - 2;
+        const int last = int(std::ceil(double(p + 1) * n1 / patches)) + 2;
+        return std::pair<uint32_t, uint32_t>(uint32_t(std::clamp(first, 0, int(texels) - 1)) / t.block,
+                                             uint32_t(std::clamp(last, 0, int(texels) - 1)) / t.block);
+    };
+    const auto [x0, x1] = span(px, t.width);
+    const auto [z0, z1] = span(pz, t.height);
+    PatchRange r{INFINITY, -INFINITY};
+    for (uint32_t z = z0; z <= z1; ++z)
+        for (uint32_t x = x0; x <= x1; ++x) {
+            r.lo = std::min(r.lo, t.lo[size_t(z) * t.cols + x]);
+            r.hi = std::max(r.hi, t.hi[size_t(z) * t.cols + x]);
+        }
+    return r;
+}
+
 } // namespace atl::terrain

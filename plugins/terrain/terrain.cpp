@@ -54,6 +54,7 @@ struct Config {
     std::array<float, 3> sun_direction, sun_color, ambient_color;
     int tess_patches;
     double lod_morph;
+    bool flat_patches;
     bool wireframe;
 };
 
@@ -143,6 +144,11 @@ std::vector<atl::Setting<Config>> settings() {
                                       "Geomorphing of the tessellated variant under the policy's integer partition: "
                                       "levels are powers of two and vertices morph towards the next coarser level over "
                                       "this last part of each level's range (0: no morph, the levels pop).")),
+        atl::setting(
+            &Config::flat_patches,
+            atl::bool_param("flat_patches", true,
+                            "Draw a patch of the tessellated variant whose heights are all equal (a sea floor, "
+                            "a plateau, filled voids) as one quad: the same image from fewer triangles.")),
         atl::setting(&Config::wireframe,
                      atl::bool_param("wireframe", false, "Draw the triangles' edges (either variant).")),
     };
@@ -230,6 +236,7 @@ public:
         glDeleteBuffers(1, &caster_indices_);
         glDeleteTextures(1, &heights_tex_);
         glDeleteTextures(1, &normals_tex_);
+        glDeleteTextures(1, &patch_bounds_tex_);
         glDeleteProgram(depth_program_);
         glDeleteProgram(normal_program_);
         for (GLuint p : normals_out_programs_) glDeleteProgram(p);
@@ -361,6 +368,7 @@ private:
             baked_ = inputs;
         }
         if (c.mesh_resolution != grid_) build_grid(c.mesh_resolution);
+        if (c.tess_patches != bounds_patches_) build_patch_bounds(c.tess_patches);
         generation_ = generation; // only once everything succeeded: a failure retries next frame
     }
 
@@ -402,10 +410,13 @@ private:
                 if (levels > 0) v = std::round(v * levels) / levels;
                 heights.values[size_t(z) * size + x] = float(v);
             }
-        upload(heights);
+        upload(heights, false); // the normals are the field's own, not its heights'
     }
 
-    void upload(const atl::terrain::Heights &heights) {
+    void upload(const atl::terrain::Heights &heights, bool normals_from_heights = true) {
+        tiles_ = atl::terrain::tile_bounds(heights);
+        flat_allowed_ = normals_from_heights;
+        bounds_patches_ = 0;
         glDeleteTextures(1, &heights_tex_);
         glDeleteTextures(1, &normals_tex_);
         width_ = heights.width;
@@ -439,6 +450,24 @@ private:
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
         glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
         glUseProgram(0);
+    }
+
+    // Per patch of the tessellated variant, the range of height fractions it can show
+    // (atl::terrain::patch_range): its culling box, and whether it is flat.
+    void build_patch_bounds(int patches) {
+        std::vector<float> texels(size_t(patches) * size_t(patches) * 2);
+        for (int z = 0; z < patches; ++z)
+            for (int x = 0; x < patches; ++x) {
+                const auto r = atl::terrain::patch_range(tiles_, patches, x, z);
+                texels[(size_t(z) * size_t(patches) + size_t(x)) * 2] = r.lo;
+                texels[(size_t(z) * size_t(patches) + size_t(x)) * 2 + 1] = r.hi;
+            }
+        glDeleteTextures(1, &patch_bounds_tex_);
+        glCreateTextures(GL_TEXTURE_2D, 1, &patch_bounds_tex_);
+        glTextureStorage2D(patch_bounds_tex_, 1, GL_RG32F, patches, patches);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTextureSubImage2D(patch_bounds_tex_, 0, 0, 0, patches, patches, GL_RG, GL_FLOAT, texels.data());
+        bounds_patches_ = patches;
     }
 
     // The triangles of a grid x grid vertex grid into `buffer` (replaced), bound to `vao`.
@@ -533,6 +562,8 @@ private:
         if (tessellated) {
             glProgramUniform1i(program, loc("u_patches"), patches);
             glProgramUniform1f(program, loc("u_morph_region"), float(c.lod_morph));
+            glProgramUniform1i(program, loc("u_flat_patches"), c.flat_patches && flat_allowed_);
+            glBindTextureUnit(2, patch_bounds_tex_);
         }
         glUseProgram(program);
         glBindTextureUnit(0, heights_tex_);
@@ -570,6 +601,10 @@ private:
     GLuint normals_out_programs_[2] = {}; // by fragment_stage()
     GLuint heights_tex_ = 0, normals_tex_ = 0;
     uint32_t width_ = 0, height_ = 0;
+    atl::terrain::TileBounds tiles_; // of the heights loaded
+    bool flat_allowed_ = true;       // the normals come from the heights (not the analytic field)
+    GLuint patch_bounds_tex_ = 0;    // build_patch_bounds for bounds_patches_ (0: none yet)
+    int bounds_patches_ = 0;
     int grid_ = 0;
     GLsizei index_count_ = 0;
     GLuint caster_vao_ = 0, caster_indices_ = 0; // the shadow maps' grid (shadow_caster_step > 1)

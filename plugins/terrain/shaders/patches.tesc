@@ -1,8 +1,10 @@
 #version 450 core
 // Factors from the tessellation plugin's policy (the SDK's atoll/tessellation.glsl): each outer
 // level from its edge's two corners only, so neighbouring patches agree and nothing cracks; the
-// inside levels from the patch. Patches whose box (their corners' x and z, the terrain's whole
-// height range) lies outside the drawing camera's view get level 0: culled.
+// inside levels from the patch. Patches whose box (their corners' x and z, the heights they can
+// show) lies outside the drawing camera's view get level 0: culled. A flat patch (one height
+// over it and its normals' reach: one plane, one normal) is one quad inside, and an edge
+// between two flat patches, or of one at the border, one segment: the same surface.
 #include "atoll/common.glsl"
 #include "atoll/tessellation.glsl"
 #include "atoll/tessellation_block.glsl"
@@ -25,16 +27,32 @@ uniform float u_morph_region;
 
 uniform mat4 u_view_projection; // the camera drawing now: the view, or a light's in a shadow map
 uniform float u_height_scale;
+uniform int u_patches;
+uniform bool u_flat_patches;
+// Per patch: the lowest and highest height fraction it can show (patch_range in heightmap.hpp).
+layout(binding = 2) uniform sampler2D u_patch_bounds;
+
+bool flat_patch(ivec2 p) {
+    vec2 r = texelFetch(u_patch_bounds, p, 0).rg;
+    return r.x == r.y;
+}
+
+// An edge towards the patch at `p`: flat where that patch is too, or where none is.
+bool flat_edge(ivec2 p) {
+    return any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, ivec2(u_patches))) || flat_patch(p);
+}
 
 void main() {
     tc_grid[gl_InvocationID] = v_grid[gl_InvocationID];
     if (gl_InvocationID != 0) {
         return;
     }
+    ivec2 cell = ivec2(v_grid[0]);
+    vec2 range = texelFetch(u_patch_bounds, cell, 0).rg * u_height_scale;
     vec3 lo = min(min(v_corner[0], v_corner[1]), min(v_corner[2], v_corner[3]));
     vec3 hi = max(max(v_corner[0], v_corner[1]), max(v_corner[2], v_corner[3]));
-    lo.y = min(0.0, u_height_scale);
-    hi.y = max(0.0, u_height_scale);
+    lo.y = min(range.x, range.y);
+    hi.y = max(range.x, range.y);
     if (atoll_tess_outside_frustum(u_view_projection, lo, hi)) {
         gl_TessLevelOuter[0] = 0.0;
         gl_TessLevelOuter[1] = 0.0;
@@ -65,6 +83,22 @@ void main() {
     i0 = terrain_morph_level(i0, top);
     i1 = terrain_morph_level(i1, top);
 #endif
+    if (u_flat_patches && range.x == range.y) {
+        i0 = 1.0;
+        i1 = 1.0;
+        // Quad domain order as above: u = 0 faces the patch at x - 1, v = 0 the one at z - 1.
+        bvec4 flat_edges = bvec4(flat_edge(cell - ivec2(1, 0)), flat_edge(cell - ivec2(0, 1)),
+                                 flat_edge(cell + ivec2(1, 0)), flat_edge(cell + ivec2(0, 1)));
+        e0 = flat_edges.x ? 1.0 : e0;
+        e1 = flat_edges.y ? 1.0 : e1;
+        e2 = flat_edges.z ? 1.0 : e2;
+        e3 = flat_edges.w ? 1.0 : e3;
+#ifdef TERRAIN_MORPH
+        // A single segment has nothing to morph (its ends are the patch's corners).
+        tc_morph_outer = mix(tc_morph_outer, vec4(0.0), flat_edges);
+        tc_morph_inner = vec2(0.0);
+#endif
+    }
     gl_TessLevelOuter[0] = e0;
     gl_TessLevelOuter[1] = e1;
     gl_TessLevelOuter[2] = e2;

@@ -192,3 +192,64 @@ TEST(HeightfieldTest, RuleIndexPicksTheBorderRuleWithinATexelOfAnEdge) {
     EXPECT_EQ(heightfield_rule_index(0.5f, 2), 0);
     EXPECT_EQ(heightfield_rule_index(1.0f, 2), 1); // n - 1 == 1: the last texel's rule
 }
+
+namespace {
+// The heights a patch shows, straight from the texels: the surface's bilinear pairs and the
+// normals' stencil (two texels) beyond each side, as patch_range promises to bound.
+PatchRange texel_range(const Heights &h, int patches, int px, int pz) {
+    auto span = [&](int p, uint32_t n) {
+        const double s0 = double(p) * (n - 1) / patches, s1 = double(p + 1) * (n - 1) / patches;
+        return std::pair<int, int>(std::max(int(std::floor(s0)) - 2, 0), std::min(int(std::ceil(s1)) + 2, int(n) - 1));
+    };
+    const auto [x0, x1] = span(px, h.width);
+    const auto [z0, z1] = span(pz, h.height);
+    PatchRange r{INFINITY, -INFINITY};
+    for (int z = z0; z <= z1; ++z)
+        for (int x = x0; x <= x1; ++x) r.lo = std::min(r.lo, h.at(x, z)), r.hi = std::max(r.hi, h.at(x, z));
+    return r;
+}
+} // namespace
+
+TEST(HeightfieldTest, PatchRangesBoundTheirTexelsAndFindFlatPatches) {
+    // A flat map with one raised texel: the patches whose texels or normals reach it are not flat.
+    Heights h;
+    h.width = 65, h.height = 49; // not square, not a multiple of the tiles or the patches
+    h.values.assign(size_t(h.width) * h.height, 0.25f);
+    const int bx = 30, bz = 20;
+    h.values[size_t(bz) * h.width + bx] = 0.75f;
+    for (uint32_t block : {1u, 8u}) {
+        const auto tiles = tile_bounds(h, block);
+        for (int patches : {1, 4, 7, 16}) {
+            int flat = 0;
+            for (int pz = 0; pz < patches; ++pz)
+                for (int px = 0; px < patches; ++px) {
+                    const auto exact = texel_range(h, patches, px, pz);
+                    const auto r = patch_range(tiles, patches, px, pz);
+                    EXPECT_LE(r.lo, exact.lo) << patches << " " << px << "," << pz;
+                    EXPECT_GE(r.hi, exact.hi) << patches << " " << px << "," << pz;
+                    if (block == 1) { // texel tiles: exactly the texels' range
+                        EXPECT_EQ(r.lo, exact.lo);
+                        EXPECT_EQ(r.hi, exact.hi);
+                    }
+                    flat += r.lo == r.hi;
+                    EXPECT_EQ(r.lo == r.hi, r.hi == 0.25f) << patches << " " << px << "," << pz;
+                }
+            // The texel's reach (two beyond a patch) lies in at most 2 x 2 patches, 3 x 3 where
+            // patches are narrower than it; whole tiles widen it.
+            if (block == 1) {
+                EXPECT_GE(flat, patches * patches - (patches >= 16 ? 9 : 4)) << patches << " patches";
+            }
+            EXPECT_LT(flat, patches * patches) << patches << " patches, tiles of " << block;
+        }
+    }
+    // The bump two texels beyond a patch's edge still unflattens it (the normals' stencil); at
+    // three it does not. 64 texels over 8 patches: patch 1 spans texels 8..16 in x.
+    Heights g;
+    g.width = g.height = 65;
+    for (int gap : {2, 3}) {
+        g.values.assign(size_t(65) * 65, 0.0f);
+        g.values[size_t(12) * 65 + 16 + gap] = 1.0f;
+        const auto r = patch_range(tile_bounds(g, 1), 8, 1, 1);
+        EXPECT_EQ(r.lo == r.hi, gap == 3) << "gap " << gap;
+    }
+}

@@ -2,7 +2,8 @@
 // it is drawn when the tessellation plugin is loaded, closed (no crack pixels) in every metric
 // and partition mode, culled per patch outside the view, and drawn into shadow maps with the
 // very factors the camera's view gets (the depth phase generates the same primitives); under
-// the integer partition its geomorphing keeps level switches from popping.
+// the integer partition its geomorphing keeps level switches from popping; flat patches are
+// drawn as single quads.
 #include "gl_test_support.hpp"
 
 #include "image/image.hpp"
@@ -116,10 +117,12 @@ TEST(TessellatedTerrainGLTest, TessellatesOnlyWhenThePolicyExists) {
 
 TEST(TessellatedTerrainGLTest, UniformLevelCountsAndCulling) {
     // The whole terrain in view: 8 x 8 patches at level 16 under equal spacing.
-    const auto all = render(k_whole, true, "", {"tessellation.metric=uniform", "tessellation.partition=integer"});
+    const std::vector<std::string> uniform = {"tessellation.metric=uniform", "tessellation.partition=integer",
+                                              "terrain.flat_patches=false"};
+    const auto all = render(k_whole, true, "", uniform);
     EXPECT_EQ(all.primitives, 2u * 16u * 16u * 64u + k_resolve);
     // From above only the middle of the terrain is in view: the rest is culled in the control stage.
-    const auto top = render(k_top, true, "", {"tessellation.metric=uniform", "tessellation.partition=integer"});
+    const auto top = render(k_top, true, "", uniform);
     EXPECT_LT(top.primitives, all.primitives);
     EXPECT_EQ(background_pixels(top.image), 0u);
 }
@@ -134,6 +137,46 @@ TEST(TessellatedTerrainGLTest, NoCrackPixelsInAnyMetricOrPartitionMode) {
                                   320, 180);
             EXPECT_EQ(background_pixels(f.image), 0u) << metric << " " << partition;
         }
+}
+
+// A patch whose heights are all equal, out to where its normals read (two texels), is drawn as
+// one quad (terrain.flat_patches): a 129 x 129 heightmap, flat but for a bump on texels 56..71
+// in x and z, which only the 2 x 2 middle patches of 8 x 8 see (16 texels a patch; the terrain
+// widens each patch's reach to its 8 x 8 texel tiles). Under the uniform level 16 the 52 flat
+// patches with flat neighbours on every side are 2 triangles each, the 8 beside the bump keep
+// the 16 segments of the edge they share with it (no T-junction, no crack), and the image is
+// the same, shadows included.
+TEST(TessellatedTerrainGLTest, FlatPatchesAreOneQuadAndLookTheSame) {
+    atl::image::Image hm;
+    hm.width = hm.height = 129;
+    hm.pixels.assign(size_t(129) * 129 * 4, 1.0f);
+    for (uint32_t z = 0; z < 129; ++z)
+        for (uint32_t x = 0; x < 129; ++x) {
+            const bool bump = x >= 56 && x <= 71 && z >= 56 && z <= 71;
+            const float v = bump ? 0.6f * std::sin(0.2f * float(x - 55)) * std::sin(0.2f * float(z - 55)) : 0.0f;
+            float *p = hm.at(x, z);
+            p[0] = p[1] = p[2] = std::max(v, 0.0f);
+        }
+    atl::image::write_image((fs::temp_directory_path() / "atoll-tess-flat.png").string(), hm);
+    std::vector<std::string> set = {"terrain.heightmap=atoll-tess-flat.png", "terrain.height_scale=12",
+                                    "tessellation.metric=uniform", "tessellation.partition=integer"};
+    const auto merged = render(k_whole, true, "", set);
+    set.push_back("terrain.flat_patches=false");
+    const auto full = render(k_whole, true, "", set);
+    EXPECT_EQ(full.primitives, 2u * 16u * 16u * 64u + k_resolve);
+    const uint64_t bump = 4 * 2 * 16 * 16, flat = 52 * 2;
+    EXPECT_GE(merged.primitives, bump + flat + 8 * 16 + k_resolve) << "a triangle on each shared segment";
+    EXPECT_LE(merged.primitives, bump + flat + 8 * 2 * 16 + k_resolve);
+    std::printf("primitives: %llu with flat patches merged, %llu without\n",
+                static_cast<unsigned long long>(merged.primitives), static_cast<unsigned long long>(full.primitives));
+    EXPECT_EQ(differing(merged.image, full.image, 1e-3f), 0u);
+    EXPECT_EQ(background_pixels(merged.image), background_pixels(full.image)) << "no cracks";
+    // Lit, with the flat patches merged in the shadow map too: the bump's shadow falls the same.
+    const auto lit_merged = render(k_whole, true, k_sun, {set.begin(), set.end() - 1});
+    const auto lit_full = render(k_whole, true, k_sun, set);
+    EXPECT_EQ(differing(lit_merged.image, lit_full.image, 1e-3f), 0u);
+    EXPECT_GT(differing(lit_full.image, full.image, 0.05f), 160u * 90u / 20) << "the sun lights the view";
+    fs::remove(fs::temp_directory_path() / "atoll-tess-flat.png");
 }
 
 // The shadow pass draws the depth phase with the policy's camera driving the factors: with
