@@ -49,6 +49,7 @@ void main() {
     }
     ivec2 cell = ivec2(v_grid[0]);
     vec2 range = texelFetch(u_patch_bounds, cell, 0).rg * u_height_scale;
+    bool flat_self = flat_patch(cell); // as its neighbours see it, whatever the scale
     vec3 lo = min(min(v_corner[0], v_corner[1]), min(v_corner[2], v_corner[3]));
     vec3 hi = max(max(v_corner[0], v_corner[1]), max(v_corner[2], v_corner[3]));
     lo.y = min(range.x, range.y);
@@ -83,7 +84,7 @@ void main() {
     i0 = terrain_morph_level(i0, top);
     i1 = terrain_morph_level(i1, top);
 #endif
-    if (u_flat_patches && range.x == range.y) {
+    if (u_flat_patches && flat_self) {
         i0 = 1.0;
         i1 = 1.0;
         // Quad domain order as above: u = 0 faces the patch at x - 1, v = 0 the one at z - 1.
