@@ -29,6 +29,7 @@ std::optional<int> parse_options(int argc, char **argv, Options &o) {
     app.add_option("--plugin-dir", o.plugin_dirs, "search DIR for plugins first; repeatable")
         ->type_name("DIR")
         ->allow_extra_args(false);
+    command_line::add_max_image_pixels(&app, [&o](uint64_t n) { o.max_image_pixels = n; });
     command_line::add_size(&app, "window size (default: the scene's output size)", [&o](unsigned w, unsigned h) {
         o.size = {{w, h}};
     });

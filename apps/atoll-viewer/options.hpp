@@ -20,6 +20,7 @@ struct Options {
     std::vector<std::string> sets;                     // --set plugin.param=value, after the scene
     std::vector<std::string> disabled;                 // --disable plugin
     std::vector<std::string> plugin_dirs;              // --plugin-dir, searched first
+    std::optional<uint64_t> max_image_pixels;          // HostOptions::image_limits
     std::optional<std::pair<uint32_t, uint32_t>> size; // window size; default: the scene's
     uint64_t frames = 0;                               // 0: run until the window closes; N: N frames, then exit
     std::string screenshot;                            // with --frames: the last frame, as the window shows it

@@ -116,6 +116,7 @@ std::unique_ptr<host::Engine> Viewer::make_host(const scene::Scene &scene, bool 
     for (const auto &d : options_.plugin_dirs) o.search.explicit_dirs.emplace_back(d);
     o.program_cache_dir = gl::default_program_cache_dir();
     o.keep_going = true; // an entity that cannot be drawn is shown failing; the rest renders
+    if (options_.max_image_pixels) o.image_limits = image::ReadLimits::for_pixels(*options_.max_image_pixels);
     auto host = std::make_unique<host::Engine>(o);
     host->apply_scene(scene);
     if (initial) { // command-line overrides apply to the first load; a reload takes the file as it is

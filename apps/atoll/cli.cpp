@@ -88,12 +88,7 @@ void add_scene_options(CLI::App *c, Options &o, bool scene_required = true) {
     c->add_flag("--strict", o.strict,
                 "an optional read of a resource no loaded plugin declares (a misspelt name) "
                 "is an error, not a warning");
-    c->add_option_function<uint64_t>(
-         "--max-image-pixels", [&o](uint64_t n) { o.max_image_pixels = n; },
-         "the most pixels an image the scene reads may declare (default 67108864, 8192x8192; "
-         "a larger heightmap needs more)")
-        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 32).description(""))
-        ->type_name("N");
+    command_line::add_max_image_pixels(c, [&o](uint64_t n) { o.max_image_pixels = n; });
     add_plugin_dirs(c, o);
 }
 
@@ -283,11 +278,7 @@ host::HostOptions host_options(const Options &o, PassClock clock) {
     h.sync_passes = clock == PassClock::sync;
     h.program_cache_dir = gl::default_program_cache_dir();
     h.keep_going = o.keep_going;
-    if (o.max_image_pixels) {
-        // Room for the float RGBA copy the reader hands back of an image that many pixels declare.
-        h.image_limits.max_pixels = *o.max_image_pixels;
-        h.image_limits.max_bytes = std::max(h.image_limits.max_bytes, *o.max_image_pixels * 4 * sizeof(float));
-    }
+    if (o.max_image_pixels) h.image_limits = image::ReadLimits::for_pixels(*o.max_image_pixels);
     return h;
 }
 

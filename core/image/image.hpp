@@ -66,6 +66,13 @@ Image read_image(const std::string &path);
 struct ReadLimits {
     uint64_t max_pixels = uint64_t(1) << 26; // 64 Mi pixels: 8192x8192
     uint64_t max_bytes = uint64_t(1) << 30;  // of the float buffer handed back
+    // Up to `pixels` pixels, with room for the float RGBA copy handed back of an image that big.
+    static ReadLimits for_pixels(uint64_t pixels) {
+        ReadLimits l;
+        l.max_pixels = pixels;
+        if (pixels * 4 * sizeof(float) > l.max_bytes) l.max_bytes = pixels * 4 * sizeof(float);
+        return l;
+    }
 };
 constexpr uint32_t all_channels = 0xffffffffu;
 

@@ -893,3 +893,25 @@ TEST_F(ViewerGLTest, KilledViewerRestoresItsUnsavedEdits) {
     EXPECT_EQ(read_text(scene), read_text(reference));
     EXPECT_FALSE(fs::exists(journal)) << "a save removes the journal";
 }
+
+// The viewer holds the images a scene reads to the same limit as `atoll`, --max-image-pixels
+// included: the island's 513x513 heightmap over a limit of 3000 pixels is refused, named, and
+// the rest of the frame renders; without the flag it draws.
+TEST_F(ViewerGLTest, MaxImagePixelsHoldsTheSceneImages) {
+    const fs::path scene = dir / "terrain.json";
+    write_text(scene, R"({
+  "atoll_scene": 1,
+  "output": {"width": 64, "height": 36},
+  "camera": {"position": [0, 22, 58], "target": [0, 2, 0]},
+  "plugins": {"sky": {}, "terrain": {"params": {"mesh_resolution": 33}}}
+})");
+    auto r = run_viewer(quote(scene) + " --frames 3 --hide-gui");
+    EXPECT_EQ(r.status, 0) << r.output;
+    r = run_viewer(quote(scene) + " --frames 3 --hide-gui --max-image-pixels 3000");
+    EXPECT_EQ(r.status, 1) << "the last frame rendered without terrain.draw:\n" << r.output;
+    EXPECT_NE(r.output.find("declares 513x513 pixels"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("over the limit of 3000 pixels"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--max-image-pixels"), std::string::npos) << r.output;
+    r = run_viewer(quote(scene) + " --frames 3 --max-image-pixels 0");
+    EXPECT_EQ(r.status, 2) << r.output;
+}
