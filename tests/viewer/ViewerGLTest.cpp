@@ -514,6 +514,7 @@ Result type_into_field(const fs::path &scene, const std::string &field, const st
     size_t typed = 0;
     XInput x;
     bool found = false;
+    int pending = 0; // times the field took the keyboard, not yet answered
     auto next = [&] {
         if (typed < refused.size()) {
             type_text(x, refused[typed++]);
@@ -527,10 +528,15 @@ Result type_into_field(const fs::path &scene, const std::string &field, const st
     return run_viewer(quote(scene) + " --size 640x900 --frames 1500 --frame-delay 10 --report-items --edit-field '" +
                           field + "'",
                       [&](const std::string &line) {
-                          if (!found) found = x.find("atoll-viewer: " + scene.string());
+                          // The field takes the keyboard while the first frame is drawn; keys
+                          // reach the window for sure once that frame is shown, so the first
+                          // value waits for it.
+                          if (line.find("takes the keyboard") != std::string::npos) ++pending;
+                          if (!found && line.find("watching for changes") != std::string::npos)
+                              found = x.find("atoll-viewer: " + scene.string());
                           if (!found) return;
-                          if (line.find("takes the keyboard") != std::string::npos) next(); // again after each refusal
-                          else if (line.find("atoll-viewer: saved ") != std::string::npos) x.close();
+                          for (; pending > 0; --pending) next(); // again after each refusal
+                          if (line.find("atoll-viewer: saved ") != std::string::npos) x.close();
                       });
 }
 
@@ -557,12 +563,15 @@ TEST_F(ViewerGLTest, RefusedEditsSayWhy) {
     Json saved = Json::parse(read_text(scene));
     EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["intensity"], 2.5) << r.output;
 
-    r = type_into_field(scene, "lighting.spot_light[beach].position", {"1,2", "1,nan,3"}, "1,2,3");
+    // The next run on a copy: its window's title is its own (see WireframeCheckboxCoversModelsAndWater).
+    const fs::path again = dir / "lights_again.json";
+    fs::copy_file(scene, again);
+    r = type_into_field(again, "lighting.spot_light[beach].position", {"1,2", "1,nan,3"}, "1,2,3");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("\"1,2\" is not a vector; expected x,y,z"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("is not a finite 32-bit number"), std::string::npos) << r.output;
     EXPECT_EQ(count(r.output, "refused: lighting.spot_light.position: "), 2u) << r.output;
-    saved = Json::parse(read_text(scene));
+    saved = Json::parse(read_text(again));
     EXPECT_EQ(saved["plugins"]["lighting"]["entities"]["spot_light"][0]["position"], Json::parse("[1.0, 2.0, 3.0]"))
         << r.output;
 }
@@ -611,7 +620,7 @@ TEST_F(ViewerGLTest, LabelsFitThePanel) {
 // The panel's wireframe checkbox, clicked as a user does, turns the model and the water into
 // lines (every drawable follows it, not only the terrain); the sky behind them stays as it was.
 TEST_F(ViewerGLTest, WireframeCheckboxCoversModelsAndWater) {
-    const fs::path scene = dir / "wire.json";
+    const fs::path scene = dir / "boxes.json";
     fs::copy_file(k_source / "tests/data/gltf/gltf-samples/Box/Box.gltf", dir / "Box.gltf");
     write_text(scene, R"({
   "atoll_scene": 1,
@@ -621,16 +630,22 @@ TEST_F(ViewerGLTest, WireframeCheckboxCoversModelsAndWater) {
               "models": {"entities": {"model": [{"name": "box", "file": "Box.gltf"}]}}}
 })");
     auto shoot = [&](const std::string &name, bool click) {
-        const fs::path shot = dir / name;
+        const fs::path shot = dir / (name + ".png");
+        // A scene file of its own, so the window's title is this run's, not the last run's,
+        // whose window a loaded X server may still hold.
+        const fs::path own = dir / (name + ".json");
+        fs::copy_file(scene, own, fs::copy_options::overwrite_existing);
         XInput x;
-        bool found = false, clicked = false;
+        bool clicked = false;
+        int cx = -1, cy = -1;
+        // The checkbox is reported while the first frame is drawn; the window is certain to be
+        // there only once that frame is shown ("watching for changes"), so the click waits for it.
         const auto r =
-            run_viewer(quote(scene) + " --frames 20 --frame-delay 10 --report-items --screenshot " + quote(shot),
+            run_viewer(quote(own) + " --frames 40 --frame-delay 10 --report-items --screenshot " + quote(shot),
                        [&](const std::string &line) {
-                           if (!found) found = x.find("atoll-viewer: " + scene.string());
-                           int cx = 0, cy = 0;
-                           if (found && click && !clicked &&
-                               std::sscanf(line.c_str(), "atoll-viewer: item 'wireframe' at %d,%d", &cx, &cy) == 2) {
+                           std::sscanf(line.c_str(), "atoll-viewer: item 'wireframe' at %d,%d", &cx, &cy);
+                           if (click && !clicked && cx >= 0 && line.find("watching for changes") != std::string::npos &&
+                               x.find("atoll-viewer: " + own.string())) {
                                x.move(cx, cy);
                                x.button(1, true, cx, cy);
                                x.button(1, false, cx, cy);
@@ -641,7 +656,7 @@ TEST_F(ViewerGLTest, WireframeCheckboxCoversModelsAndWater) {
         EXPECT_EQ(clicked, click) << r.output;
         return atl::image::read_image(shot.string());
     };
-    const auto solid = shoot("solid.png", false), wire = shoot("wire.png", true);
+    const auto solid = shoot("solid", false), wire = shoot("wire", true);
     ASSERT_EQ(solid.width, wire.width);
     auto delta = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
         double sum = 0;

@@ -32,21 +32,25 @@ XInput::~XInput() {
     if (impl_->display) XCloseDisplay(impl_->display);
 }
 
-bool XInput::find(const std::string &title) {
+bool XInput::find(const std::string &title, int timeout_ms) {
     Display *d = impl_->display;
     if (!d) return false;
-    Window root = DefaultRootWindow(d), parent, *children = nullptr;
-    unsigned count = 0;
-    if (!XQueryTree(d, root, &root, &parent, &children, &count)) return false;
-    for (unsigned k = 0; k < count && !impl_->window; ++k) {
-        char *name = nullptr;
-        if (XFetchName(d, children[k], &name) && name) {
-            if (std::string(name).find(title) != std::string::npos) impl_->window = children[k];
-            XFree(name);
+    for (int waited = 0;; waited += 20) {
+        Window root = DefaultRootWindow(d), parent, *children = nullptr;
+        unsigned count = 0;
+        if (XQueryTree(d, root, &root, &parent, &children, &count)) {
+            for (unsigned k = 0; k < count && !impl_->window; ++k) {
+                char *name = nullptr;
+                if (XFetchName(d, children[k], &name) && name) {
+                    if (std::string(name).find(title) != std::string::npos) impl_->window = children[k];
+                    XFree(name);
+                }
+            }
+            if (children) XFree(children);
         }
+        if (impl_->window || waited >= timeout_ms) return impl_->window != 0;
+        wait_ms(20);
     }
-    if (children) XFree(children);
-    return impl_->window != 0;
 }
 
 void XInput::key(unsigned long keysym, bool press, unsigned state) {

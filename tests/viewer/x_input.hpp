@@ -19,8 +19,9 @@ public:
     XInput(const XInput &) = delete;
     XInput &operator=(const XInput &) = delete;
 
-    // The first top-level window whose title contains `title`; false when there is none.
-    bool find(const std::string &title);
+    // The first top-level window whose title contains `title`, waited for up to `timeout_ms`
+    // (a loaded X server may show a window after the viewer reports it); false when none came.
+    bool find(const std::string &title, int timeout_ms = 5000);
     void key(unsigned long keysym, bool press, unsigned state = 0);
     void tap(unsigned long keysym, unsigned state = 0) {
         key(keysym, true, state);
