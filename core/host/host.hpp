@@ -36,6 +36,7 @@ struct HostOptions {
     bool keep_going = false;
     // What an image a scene names (a heightmap, a model's texture) may declare: the image
     // service refuses a larger one from its header, before a pixel is read (--max-image-pixels).
+    // The service is the process's: the Engine made last sets the limits for all.
     image::ReadLimits image_limits;
 };
 
