@@ -368,7 +368,6 @@ private:
             baked_ = inputs;
         }
         if (c.mesh_resolution != grid_) build_grid(c.mesh_resolution);
-        if (c.tess_patches != bounds_patches_) build_patch_bounds(c.tess_patches);
         generation_ = generation; // only once everything succeeded: a failure retries next frame
     }
 
@@ -560,6 +559,7 @@ private:
         glProgramUniform1i(program, loc("u_method"), c.normal_method);
         const int patches = c.tess_patches;
         if (tessellated) {
+            if (patches != bounds_patches_) build_patch_bounds(patches); // only a tessellated scene pays
             glProgramUniform1i(program, loc("u_patches"), patches);
             glProgramUniform1f(program, loc("u_morph_region"), float(c.lod_morph));
             glProgramUniform1i(program, loc("u_flat_patches"), c.flat_patches && flat_allowed_);

@@ -24,6 +24,20 @@ struct XInput::Impl {
         XSendEvent(display, window, False, mask, &e);
         XFlush(display);
     }
+    // One look at the top-level windows for the first whose title contains `title`.
+    void look_for(const std::string &title) {
+        Window root = DefaultRootWindow(display), parent, *children = nullptr;
+        unsigned count = 0;
+        if (!XQueryTree(display, root, &root, &parent, &children, &count)) return;
+        for (unsigned k = 0; k < count && !window; ++k) {
+            char *name = nullptr;
+            if (XFetchName(display, children[k], &name) && name) {
+                if (std::string(name).find(title) != std::string::npos) window = children[k];
+                XFree(name);
+            }
+        }
+        if (children) XFree(children);
+    }
 };
 
 XInput::XInput() : impl_(std::make_unique<Impl>()) {}
@@ -33,21 +47,9 @@ XInput::~XInput() {
 }
 
 bool XInput::find(const std::string &title, int timeout_ms) {
-    Display *d = impl_->display;
-    if (!d) return false;
+    if (!impl_->display) return false;
     for (int waited = 0;; waited += 20) {
-        Window root = DefaultRootWindow(d), parent, *children = nullptr;
-        unsigned count = 0;
-        if (XQueryTree(d, root, &root, &parent, &children, &count)) {
-            for (unsigned k = 0; k < count && !impl_->window; ++k) {
-                char *name = nullptr;
-                if (XFetchName(d, children[k], &name) && name) {
-                    if (std::string(name).find(title) != std::string::npos) impl_->window = children[k];
-                    XFree(name);
-                }
-            }
-            if (children) XFree(children);
-        }
+        impl_->look_for(title);
         if (impl_->window || waited >= timeout_ms) return impl_->window != 0;
         wait_ms(20);
     }

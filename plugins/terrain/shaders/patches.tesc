@@ -48,8 +48,9 @@ void main() {
         return;
     }
     ivec2 cell = ivec2(v_grid[0]);
-    vec2 range = texelFetch(u_patch_bounds, cell, 0).rg * u_height_scale;
-    bool flat_self = flat_patch(cell); // as its neighbours see it, whatever the scale
+    vec2 fractions = texelFetch(u_patch_bounds, cell, 0).rg;
+    vec2 range = fractions * u_height_scale;
+    bool flat_self = fractions.x == fractions.y; // as flat_patch tells its neighbours, whatever the scale
     vec3 lo = min(min(v_corner[0], v_corner[1]), min(v_corner[2], v_corner[3]));
     vec3 hi = max(max(v_corner[0], v_corner[1]), max(v_corner[2], v_corner[3]));
     lo.y = min(range.x, range.y);
